@@ -1,0 +1,355 @@
+//! Extremum seeking on an oscillating signal, as a plain discrete-time algorithm.
+//!
+//! The cost is `J = amplitude(y) · penalty^p1`, with `amplitude = sqrt(2 · lowpass(y²))`
+//! (for `y = A sin ωt` the low-passed square tends to A²/2). Mode 1 is the standard
+//! dithered scheme of Ariyur & Krstic (2003, ch. 1): each channel adds a sinusoidal dither
+//! of its own frequency, the high-passed cost is demodulated with the same sinusoid, and
+//! an integrator drives the estimate down the gradient. Mode 2 is the paper's loop
+//! (Krstic et al., §3.1, fig. 5): no added dither; the demodulated signal is low-passed by
+//! a second-order filter before the integrator, and the wave-induced oscillation of the
+//! cost supplies the perturbation.
+//!
+//! The seeker works on `ln J` when `log_cost` is set: the minimum is the same, and the
+//! gains become independent of the scale of `y`.
+
+use serde::{Deserialize, Serialize};
+
+/// One tuned parameter (for the ramp: p1 = ramp length in m, p2 = heading in rad).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Channel {
+    pub initial: f64,
+    pub min: f64,
+    pub max: f64,
+    /// Integrator gain: with mode 1 the estimate moves at `-gain · ∂(ln)J/∂p` on average
+    /// [unit of p² per unit of cost per s].
+    pub gain: f64,
+    /// Dither amplitude [unit of p] (mode 1).
+    pub dither_amplitude: f64,
+    /// Dither (mode 1) or demodulation (mode 2) frequency [rad/s].
+    pub dither_frequency: f64,
+    /// Largest rate of the estimate [unit of p per s].
+    pub max_rate: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    Dithered,
+    PaperLoop,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    pub channels: [Channel; 2],
+    /// High-pass corner on the cost [rad/s]; below the dither frequencies.
+    pub highpass_frequency: f64,
+    /// Low-pass corner on the demodulated signal [rad/s]: first order in mode 1 (it removes
+    /// the products of the two dithers), second order in mode 2.
+    pub lowpass_frequency: f64,
+    /// Time constant of the amplitude detector's low-pass on y² [s]: two first-order stages
+    /// of half this each, which reject the 2ω ripple of y² far better than one stage.
+    pub amplitude_time_constant: f64,
+    /// Ramp penalty base P in J = A · P^p1 (1 disables it).
+    pub penalty: f64,
+    pub mode: Mode,
+    /// Hold the initial values this long while the cost settles [s].
+    pub start_delay: f64,
+    pub log_cost: bool,
+    /// Internal update interval [s]; a communication step is cut into pieces of at most this.
+    pub max_dt: f64,
+}
+
+impl Default for Params {
+    /// Defaults suited to the ramp plant in sea state 4: p1 = ramp length in m (2–30),
+    /// p2 = heading in rad (0–π/2), a wave period of about 8.8 s.
+    fn default() -> Self {
+        Params {
+            channels: [
+                Channel {
+                    initial: 5.0,
+                    min: 2.0,
+                    max: 30.0,
+                    gain: 0.1,
+                    dither_amplitude: 0.5,
+                    dither_frequency: 2.0 * std::f64::consts::PI / 200.0,
+                    max_rate: 0.05,
+                },
+                Channel {
+                    initial: 60f64.to_radians(),
+                    min: 0.0,
+                    max: std::f64::consts::FRAC_PI_2,
+                    gain: 0.0003,
+                    dither_amplitude: 3f64.to_radians(),
+                    dither_frequency: 2.0 * std::f64::consts::PI / 500.0,
+                    max_rate: 0.5f64.to_radians(),
+                },
+            ],
+            highpass_frequency: 0.005,
+            lowpass_frequency: 0.004,
+            amplitude_time_constant: 20.0,
+            penalty: 1.09,
+            mode: Mode::Dithered,
+            start_delay: 200.0,
+            log_cost: true,
+            max_dt: 0.1,
+        }
+    }
+}
+
+impl Params {
+    /// Checks the parameter set as a whole; `Err` names the offending parameter.
+    pub fn check(&self) -> Result<(), String> {
+        for (k, c) in self.channels.iter().enumerate() {
+            let n = k + 1;
+            if !(c.min < c.max) {
+                return Err(format!("p{n}.min = {} must be below p{n}.max = {}", c.min, c.max));
+            }
+            if c.initial < c.min || c.initial > c.max {
+                return Err(format!("p{n}.initial = {} lies outside [p{n}.min, p{n}.max] = [{}, {}]", c.initial, c.min, c.max));
+            }
+            if self.mode == Mode::Dithered && !(c.dither_amplitude > 0.0) {
+                return Err(format!("p{n}.ditherAmplitude must be positive in mode 1"));
+            }
+        }
+        if self.channels[0].dither_frequency == self.channels[1].dither_frequency {
+            return Err("p1.ditherFrequency and p2.ditherFrequency must differ".into());
+        }
+        Ok(())
+    }
+}
+
+/// The running state; plain data.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Seeker {
+    pub p: Params,
+    pub t: f64,
+    /// Time the search starts (start time + delay).
+    t_search: f64,
+    /// Low-passed y²: first stage and output stage.
+    ms_stage: f64,
+    mean_square: f64,
+    /// p1 through the same two-stage low-pass, for the penalty: the amplitude and the
+    /// penalty then lag the dither alike, and the seeker finds the true optimum instead of
+    /// one biased by the detector's phase lag.
+    p1_filtered: [f64; 2],
+    /// High-pass filter state (the slow part of the cost).
+    hp_state: f64,
+    hp_ready: bool,
+    /// Estimates p̂.
+    pub estimate: [f64; 2],
+    /// Mode-2 low-pass states (value, rate) per channel.
+    lp: [[f64; 2]; 2],
+    /// Latest gradient estimates.
+    pub gradient: [f64; 2],
+}
+
+impl Seeker {
+    pub fn new(p: Params, t0: f64) -> Self {
+        Seeker {
+            p,
+            t: t0,
+            t_search: t0 + p.start_delay,
+            ms_stage: 0.0,
+            mean_square: 0.0,
+            p1_filtered: [p.channels[0].initial; 2],
+            hp_state: 0.0,
+            hp_ready: false,
+            estimate: [p.channels[0].initial, p.channels[1].initial],
+            lp: [[0.0; 2]; 2],
+            gradient: [0.0; 2],
+        }
+    }
+
+    pub fn amplitude(&self) -> f64 {
+        (2.0 * self.mean_square.max(0.0)).sqrt()
+    }
+
+    /// J = amplitude · penalty^p1, with p1 the command low-passed like the amplitude.
+    pub fn cost(&self) -> f64 {
+        self.amplitude() * self.p.penalty.powf(self.p1_filtered[1])
+    }
+
+    fn dither(&self, k: usize, t: f64) -> f64 {
+        let c = &self.p.channels[k];
+        if self.p.mode == Mode::Dithered && t >= self.t_search {
+            c.dither_amplitude * (c.dither_frequency * (t - self.t_search)).sin()
+        } else {
+            0.0
+        }
+    }
+
+    /// The command for channel k (estimate plus dither, within bounds).
+    pub fn command(&self, k: usize) -> f64 {
+        let c = &self.p.channels[k];
+        (self.estimate[k] + self.dither(k, self.t)).clamp(c.min, c.max)
+    }
+
+    /// Advances by `h` with the measured signal `y` held constant over the step.
+    pub fn step(&mut self, y: f64, h: f64) {
+        let n = (h / self.p.max_dt).ceil().max(1.0);
+        let dt = h / n;
+        let t0 = self.t;
+        for i in 0..n as u64 {
+            self.substep(y, dt);
+            self.t = t0 + (i + 1) as f64 * dt;
+        }
+    }
+
+    fn substep(&mut self, y: f64, dt: f64) {
+        let alpha = 1.0 - (-2.0 * dt / self.p.amplitude_time_constant).exp();
+        self.ms_stage += alpha * (y * y - self.ms_stage);
+        self.mean_square += alpha * (self.ms_stage - self.mean_square);
+        let p1 = self.command(0);
+        self.p1_filtered[0] += alpha * (p1 - self.p1_filtered[0]);
+        self.p1_filtered[1] += alpha * (self.p1_filtered[0] - self.p1_filtered[1]);
+        if self.t < self.t_search {
+            return;
+        }
+        let j = self.cost();
+        let signal = if self.p.log_cost { j.max(1e-300).ln() } else { j };
+        if !self.hp_ready {
+            // The high-pass starts from the settled cost, so the search starts without a jolt.
+            self.hp_state = signal;
+            self.hp_ready = true;
+        }
+        let beta = 1.0 - (-dt * self.p.highpass_frequency).exp();
+        self.hp_state += beta * (signal - self.hp_state);
+        let xi = signal - self.hp_state;
+        let ts = self.t - self.t_search;
+        for k in 0..2 {
+            let c = self.p.channels[k];
+            let g = match self.p.mode {
+                Mode::Dithered => {
+                    let demod = 2.0 / c.dither_amplitude * xi * (c.dither_frequency * ts).sin();
+                    let a = 1.0 - (-dt * self.p.lowpass_frequency).exp();
+                    self.lp[k][0] += a * (demod - self.lp[k][0]);
+                    self.lp[k][0]
+                }
+                Mode::PaperLoop => {
+                    // Demodulation with sin for p1 and cos for p2 (the paper's fig. 5), then a
+                    // critically damped second-order low-pass, integrated semi-implicitly.
+                    let demod = if k == 0 { (c.dither_frequency * ts).sin() } else { (c.dither_frequency * ts).cos() };
+                    let wl = self.p.lowpass_frequency;
+                    let [x, v] = self.lp[k];
+                    let a = wl * wl * (xi * demod - x) - 2.0 * wl * v;
+                    let v = v + dt * a;
+                    let x = x + dt * v;
+                    self.lp[k] = [x, v];
+                    x
+                }
+            };
+            self.gradient[k] = g;
+            let rate = (-c.gain * g).clamp(-c.max_rate, c.max_rate);
+            self.estimate[k] = (self.estimate[k] + rate * dt).clamp(c.min, c.max);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const AMPLITUDE_TOL: f64 = 0.01; // relative, issue requirement
+    const W_WAVE: f64 = 0.714; // sea state 4 modal frequency [rad/s] (physics.md §4)
+
+    /// A static map with its minimum at (11.5 m, 0.5 rad): amplitude × penalty^R has
+    /// d/dR ln J = 0 at R = 1/ln(P) when amplitude ∝ 1/R; the heading term is quadratic.
+    fn synthetic_amplitude(r: f64, b: f64, penalty: f64) -> f64 {
+        let r_opt = 1.0 / penalty.ln();
+        let scale = 0.1 * r_opt;
+        (scale / r) * (1.0 + 2.0 * (b - 0.5).powi(2))
+    }
+
+    fn run(params: Params, t_end: f64) -> Seeker {
+        let mut s = Seeker::new(params, 0.0);
+        let h = 0.1;
+        let mut t = 0.0;
+        while t < t_end {
+            // The map sees the commands currently sent.
+            let a = synthetic_amplitude(s.command(0), s.command(1), params.penalty);
+            let y = a * (W_WAVE * t).sin();
+            s.step(y, h);
+            t += h;
+        }
+        s
+    }
+
+    #[test]
+    fn amplitude_detector_returns_a_for_a_sine() {
+        let p = Params::default();
+        let mut s = Seeker::new(p, 0.0);
+        let a = 0.07;
+        let h = 0.05;
+        let mut worst: f64 = 0.0;
+        for i in 0..40_000 {
+            let t = i as f64 * h;
+            s.step(a * (W_WAVE * t).sin(), h);
+            if t > 10.0 * p.amplitude_time_constant {
+                worst = worst.max((s.amplitude() / a - 1.0).abs());
+            }
+        }
+        assert!(worst < AMPLITUDE_TOL, "worst relative amplitude error {worst}");
+    }
+
+    #[test]
+    fn dithered_es_converges_to_the_known_minimum_from_far_away() {
+        // P = exp(1/11.5) puts the optimum of amplitude ∝ 1/R times P^R at R = 11.5 m.
+        let p = Params { penalty: (1.0f64 / 11.5).exp(), ..Params::default() };
+        let s = run(p, 12_000.0);
+        let r_opt = 11.5;
+        // Start 6.5 m (13 dither amplitudes) and 0.55 rad (8 dither amplitudes) away.
+        assert!((s.estimate[0] - r_opt).abs() < 0.5, "R = {}", s.estimate[0]);
+        assert!((s.estimate[1] - 0.5).abs() < 0.05, "beta = {}", s.estimate[1]);
+    }
+
+    #[test]
+    fn bounds_and_rate_limits_hold() {
+        let mut p = Params::default();
+        p.channels[0].gain = 1e6;
+        p.channels[1].gain = 1e6;
+        p.channels[0].max = 8.0;
+        p.start_delay = 0.0;
+        let mut s = Seeker::new(p, 0.0);
+        let h = 0.1;
+        let mut prev = s.estimate;
+        for i in 0..20_000 {
+            let t = i as f64 * h;
+            let a = synthetic_amplitude(s.command(0), s.command(1), 1.09);
+            s.step(a * (W_WAVE * t).sin(), h);
+            for k in 0..2 {
+                let c = p.channels[k];
+                let rate = (s.estimate[k] - prev[k]).abs() / h;
+                assert!(rate <= c.max_rate * (1.0 + 1e-9), "channel {k} rate {rate}");
+                assert!(s.estimate[k] >= c.min && s.estimate[k] <= c.max);
+                let cmd = s.command(k);
+                assert!(cmd >= c.min && cmd <= c.max);
+            }
+            prev = s.estimate;
+        }
+        assert!((s.estimate[0] - 8.0).abs() < 1e-12, "the upper bound should stop p1: {}", s.estimate[0]);
+    }
+
+    #[test]
+    fn start_delay_holds_the_initial_values() {
+        let p = Params::default();
+        let mut s = Seeker::new(p, 0.0);
+        for i in 0..((p.start_delay / 0.1) as usize - 1) {
+            s.step(0.05 * (W_WAVE * i as f64 * 0.1).sin(), 0.1);
+            assert_eq!(s.command(0), p.channels[0].initial);
+            assert_eq!(s.command(1), p.channels[1].initial);
+        }
+    }
+
+    #[test]
+    fn paper_loop_sends_the_estimate_without_dither() {
+        let p = Params { mode: Mode::PaperLoop, ..Params::default() };
+        let mut s = Seeker::new(p, 0.0);
+        for i in 0..50_000 {
+            let t = i as f64 * 0.1;
+            let a = synthetic_amplitude(s.command(0), s.command(1), p.penalty);
+            s.step(a * (W_WAVE * t).sin(), 0.1);
+            // No dither: the command is the estimate.
+            assert_eq!(s.command(0), s.estimate[0].clamp(2.0, 30.0));
+        }
+        assert!(s.estimate.iter().all(|x| x.is_finite()));
+    }
+}

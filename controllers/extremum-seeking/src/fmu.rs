@@ -1,0 +1,159 @@
+//! The ExtremumSeeking FMU: the variable table (interfaces.md) and the model hooks.
+
+use crate::es::{Channel, Mode, Params, Seeker};
+use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
+
+struct ChannelVars {
+    initial: RealVar,
+    min: RealVar,
+    max: RealVar,
+    gain: RealVar,
+    dither_amplitude: RealVar,
+    dither_frequency: RealVar,
+    max_rate: RealVar,
+    output: RealVar,
+    estimate: RealVar,
+    gradient: RealVar,
+}
+
+struct Vars {
+    y: RealVar,
+    ch: [ChannelVars; 2],
+    highpass: RealVar,
+    lowpass: RealVar,
+    amp_tau: RealVar,
+    penalty: RealVar,
+    mode: IntVar,
+    delay: RealVar,
+    log_cost: BoolVar,
+    max_dt: RealVar,
+    cost: RealVar,
+    amplitude: RealVar,
+}
+
+fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'static str) -> ChannelVars {
+    let p = format!("p{n}");
+    ChannelVars {
+        initial: b.real(&format!("{p}.initial")).parameter(c.initial).unit(unit).desc(&format!("initial value of {what}")).add(),
+        min: b.real(&format!("{p}.min")).parameter(c.min).unit(unit).desc(&format!("lower bound of {what}")).add(),
+        max: b.real(&format!("{p}.max")).parameter(c.max).unit(unit).desc(&format!("upper bound of {what}")).add(),
+        gain: b.real(&format!("{p}.gain")).parameter(c.gain).tunable().min(0.0).desc("integrator gain: the estimate moves at -gain times the cost gradient").add(),
+        dither_amplitude: b.real(&format!("{p}.ditherAmplitude")).parameter(c.dither_amplitude).unit(unit).min(0.0).desc("dither amplitude (mode 1)").add(),
+        dither_frequency: b.real(&format!("{p}.ditherFrequency")).parameter(c.dither_frequency).unit("rad/s").min(1e-9).desc("dither (mode 1) or demodulation (mode 2) frequency").add(),
+        max_rate: b.real(&format!("{p}.maxRate")).parameter(c.max_rate).min(0.0).desc(&format!("largest rate of the estimate of {what} [its unit per s]")).add(),
+        output: b.real(&p).output().unit(unit).desc(&format!("command for {what}: estimate plus dither, within bounds")).add(),
+        estimate: b.real(&format!("{p}.estimate")).output().unit(unit).desc(&format!("current estimate of the optimal {what}")).add(),
+        gradient: b.real(&format!("{p}.gradient")).output().desc("demodulated gradient estimate of the (log) cost").add(),
+    }
+}
+
+fn build() -> (ModelInfo, Vars) {
+    let d = Params::default();
+    let mut b = ModelBuilder::new(
+        "ExtremumSeeking",
+        "Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1",
+        "2026-12-12T00:00:00Z",
+    );
+    b.default_experiment(0.0, 6000.0, 0.1);
+    let y = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add();
+    let ch = [
+        channel(&mut b, 1, &d.channels[0], "parameter 1 (ramp length)", "m"),
+        channel(&mut b, 2, &d.channels[1], "parameter 2 (wave heading)", "rad"),
+    ];
+    let v = Vars {
+        y,
+        ch,
+        highpass: b.real("highpass.frequency").parameter(d.highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
+        lowpass: b.real("lowpass.frequency").parameter(d.lowpass_frequency).unit("rad/s").min(1e-9).desc("low-pass corner on the demodulated signal (mode 2)").add(),
+        amp_tau: b.real("amplitude.timeConstant").parameter(d.amplitude_time_constant).unit("s").min(1e-6).desc("time constant of the low-pass on y^2 in the amplitude detector").add(),
+        penalty: b.real("penalty").parameter(d.penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
+        mode: b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
+        delay: b.real("start.delay").parameter(d.start_delay).unit("s").min(0.0).desc("hold the initial values this long while the cost settles").add(),
+        log_cost: b.boolean("cost.log").parameter(d.log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
+        max_dt: b.real("solver.maxStep").parameter(d.max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
+        cost: b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
+        amplitude: b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
+    };
+    (b.finish(), v)
+}
+
+fn built() -> &'static (ModelInfo, Vars) {
+    static BUILT: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
+    BUILT.get_or_init(build)
+}
+
+fn vars() -> &'static Vars {
+    &built().1
+}
+
+/// The FMU's state: the seeker, once initialized.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct ExtremumSeeking {
+    seeker: Option<Seeker>,
+}
+
+fn params(v: &Values) -> Params {
+    let x = vars();
+    let ch = |c: &ChannelVars| Channel {
+        initial: v.real(c.initial),
+        min: v.real(c.min),
+        max: v.real(c.max),
+        gain: v.real(c.gain),
+        dither_amplitude: v.real(c.dither_amplitude),
+        dither_frequency: v.real(c.dither_frequency),
+        max_rate: v.real(c.max_rate),
+    };
+    Params {
+        channels: [ch(&x.ch[0]), ch(&x.ch[1])],
+        highpass_frequency: v.real(x.highpass),
+        lowpass_frequency: v.real(x.lowpass),
+        amplitude_time_constant: v.real(x.amp_tau),
+        penalty: v.real(x.penalty),
+        mode: if v.int(x.mode) == 2 { Mode::PaperLoop } else { Mode::Dithered },
+        start_delay: v.real(x.delay),
+        log_cost: v.boolean(x.log_cost),
+        max_dt: v.real(x.max_dt),
+    }
+}
+
+impl Model for ExtremumSeeking {
+    fn info() -> &'static ModelInfo {
+        &built().0
+    }
+
+    fn new() -> Self {
+        ExtremumSeeking { seeker: None }
+    }
+
+    fn initialize(&mut self, v: &Values, t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
+        let p = params(v);
+        p.check().map_err(ModelError::error)?;
+        self.seeker = Some(Seeker::new(p, t0));
+        Ok(())
+    }
+
+    fn outputs(&self, v: &mut Values) {
+        let Some(s) = &self.seeker else { return };
+        let x = vars();
+        for k in 0..2 {
+            v.set_real(x.ch[k].output, s.command(k));
+            v.set_real(x.ch[k].estimate, s.estimate[k]);
+            v.set_real(x.ch[k].gradient, s.gradient[k]);
+        }
+        v.set_real(x.cost, s.cost());
+        v.set_real(x.amplitude, s.amplitude());
+    }
+
+    fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
+        let s = self.seeker.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
+        // Tunable gains take effect between steps.
+        let x = vars();
+        for k in 0..2 {
+            s.p.channels[k].gain = v.real(x.ch[k].gain);
+        }
+        s.step(v.real(x.y), h);
+        Ok(StepOutcome::Continue)
+    }
+}

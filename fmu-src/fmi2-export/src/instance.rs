@@ -1,0 +1,418 @@
+//! One FMU instance: the safe implementation behind every `fmi2*` entry point. The FFI
+//! module converts pointers to slices and calls these methods; nothing here is unsafe.
+
+use crate::log::Logger;
+use crate::model::{Ctx, Model, ModelError, StepOutcome};
+use crate::state::CallState;
+use crate::vars::{Causality, ModelInfo, VarType, Values, Variable};
+use fmi2_abi::fmi2Status;
+use serde::{Deserialize, Serialize};
+use std::ffi::CString;
+use std::path::PathBuf;
+
+pub type Status = fmi2Status;
+const OK: Status = fmi2Status::fmi2OK;
+const ERR: Status = fmi2Status::fmi2Error;
+
+/// Everything that is saved and restored as FMU state: plain data, no pointers.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "M: Model")]
+pub struct Sim<M: Model> {
+    pub state: CallState,
+    pub values: Values,
+    pub model: M,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The time of the first step of the current run of equal steps, their size and count,
+    /// so that the clock is `origin + n·h` and does not drift.
+    step_origin: f64,
+    step_size: f64,
+    step_count: u64,
+    outputs_dirty: bool,
+    terminated: bool,
+    last_successful_time: f64,
+}
+
+impl<M: Model> Sim<M> {
+    fn fresh(info: &ModelInfo) -> Self {
+        Sim {
+            state: CallState::Instantiated,
+            values: info.defaults.clone(),
+            model: M::new(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            step_origin: 0.0,
+            step_size: 0.0,
+            step_count: 0,
+            outputs_dirty: true,
+            terminated: false,
+            last_successful_time: 0.0,
+        }
+    }
+}
+
+/// A saved FMU state, as handed out by fmi2GetFMUstate.
+pub struct Snapshot<M: Model> {
+    pub sim: Sim<M>,
+}
+
+const MAGIC: &[u8; 8] = b"RCFMUST1";
+
+pub struct Instance<M: Model> {
+    pub info: &'static ModelInfo,
+    pub logger: Logger,
+    pub resources: Option<PathBuf>,
+    pub sim: Sim<M>,
+    /// Keeps strings returned by fmi2GetString alive until the next call.
+    pub string_out: Vec<CString>,
+}
+
+/// A value for a typed set call.
+pub trait SetValue: Copy {
+    const TYPE: VarType;
+    /// Converts and checks the value for `var`; `Err` is the log message.
+    fn check(self, var: &Variable) -> Result<(), String>;
+    fn store(self, values: &mut Values, slot: usize);
+}
+
+impl SetValue for f64 {
+    const TYPE: VarType = VarType::Real;
+    fn check(self, var: &Variable) -> Result<(), String> {
+        if !self.is_finite() {
+            return Err(format!("{} = {} refused: the value is not finite", var.name, self));
+        }
+        var.check_range(self)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        values.reals[slot] = self;
+    }
+}
+
+impl SetValue for i32 {
+    const TYPE: VarType = VarType::Integer;
+    fn check(self, var: &Variable) -> Result<(), String> {
+        var.check_range(self as f64)
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        values.ints[slot] = self;
+    }
+}
+
+impl SetValue for bool {
+    const TYPE: VarType = VarType::Boolean;
+    fn check(self, _var: &Variable) -> Result<(), String> {
+        Ok(())
+    }
+    fn store(self, values: &mut Values, slot: usize) {
+        values.bools[slot] = self;
+    }
+}
+
+impl<M: Model> Instance<M> {
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+        let info = M::info();
+        Instance { info, logger, resources, sim: Sim::fresh(info), string_out: Vec::new() }
+    }
+
+    pub fn state(&self) -> CallState {
+        self.sim.state
+    }
+
+    /// Logs an error and returns fmi2Error; the caller moves the instance to Error.
+    pub fn fail(&self, msg: &str) -> Status {
+        self.logger.error(msg);
+        ERR
+    }
+
+    fn model_error(&mut self, what: &str, e: ModelError) -> Status {
+        if e.fatal {
+            self.logger.fatal(&format!("{what}: {}", e.message));
+            fmi2Status::fmi2Fatal
+        } else {
+            self.fail(&format!("{what}: {}", e.message))
+        }
+    }
+
+    pub fn setup_experiment(&mut self, tol: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+        if !start.is_finite() {
+            return self.fail(&format!("fmi2SetupExperiment: startTime = {start} is not finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop >= start) {
+                return self.fail(&format!("fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}"));
+            }
+        }
+        if let Some(t) = tol {
+            if !(t > 0.0) {
+                return self.fail(&format!("fmi2SetupExperiment: tolerance = {t} must be positive"));
+            }
+        }
+        self.sim.start_time = start;
+        self.sim.time = start;
+        self.sim.stop_time = stop;
+        OK
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.sim.state = CallState::InitializationMode;
+        self.sim.outputs_dirty = true;
+        OK
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        let start = self.sim.start_time;
+        let r = {
+            let ctx = Ctx { resources: self.resources.as_deref(), logger: &self.logger };
+            self.sim.model.initialize(&self.sim.values, start, &ctx)
+        };
+        if let Err(e) = r {
+            return self.model_error("initialization failed", e);
+        }
+        self.sim.model.outputs(&mut self.sim.values);
+        self.sim.outputs_dirty = false;
+        self.sim.time = start;
+        self.sim.step_origin = start;
+        self.sim.step_count = 0;
+        self.sim.step_size = 0.0;
+        self.sim.last_successful_time = start;
+        self.sim.state = CallState::StepComplete;
+        self.logger.event(&format!("initialized at t = {start}"));
+        OK
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.sim.state = CallState::Terminated;
+        OK
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.sim = Sim::fresh(self.info);
+        OK
+    }
+
+    /// Brings outputs up to date before a get.
+    fn refresh(&mut self) -> Status {
+        if !self.sim.outputs_dirty {
+            return OK;
+        }
+        if self.sim.state == CallState::InitializationMode {
+            let start = self.sim.start_time;
+            let r = {
+                let ctx = Ctx { resources: self.resources.as_deref(), logger: &self.logger };
+                self.sim.model.initialize(&self.sim.values, start, &ctx)
+            };
+            if let Err(e) = r {
+                return self.model_error("computing initial outputs failed", e);
+            }
+        }
+        self.sim.model.outputs(&mut self.sim.values);
+        self.sim.outputs_dirty = false;
+        OK
+    }
+
+    /// Looks up each value reference and checks its type; `Err` is the log message.
+    fn lookup(&self, vrs: &[u32], ty: VarType, func: &str) -> Result<Vec<&'static Variable>, String> {
+        let mut out = Vec::with_capacity(vrs.len());
+        for &vr in vrs {
+            let info: &'static ModelInfo = self.info;
+            match info.variable(vr) {
+                None => return Err(format!("{func}: unknown value reference {vr}")),
+                Some(v) if v.ty != ty => {
+                    return Err(format!("{func}: value reference {vr} is {} \"{}\", not {}", v.ty.name(), v.name, ty.name()))
+                }
+                Some(v) => out.push(v),
+            }
+        }
+        Ok(out)
+    }
+
+    pub fn get<T>(&mut self, vrs: &[u32], out: &mut [T], ty: VarType, func: &str, read: impl Fn(&Values, usize) -> T) -> Status {
+        let vars = match self.lookup(vrs, ty, func) {
+            Ok(v) => v,
+            Err(m) => return self.fail(&m),
+        };
+        let s = self.refresh();
+        if s != OK {
+            return s;
+        }
+        for (o, v) in out.iter_mut().zip(vars) {
+            *o = read(&self.sim.values, v.slot);
+        }
+        OK
+    }
+
+    pub fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<*const std::os::raw::c_char>, Status> {
+        let vars = match self.lookup(vrs, VarType::String, "fmi2GetString") {
+            Ok(v) => v,
+            Err(m) => return Err(self.fail(&m)),
+        };
+        let s = self.refresh();
+        if s != OK {
+            return Err(s);
+        }
+        self.string_out = vars
+            .iter()
+            .map(|v| CString::new(self.sim.values.strings[v.slot].replace('\0', "")).unwrap_or_default())
+            .collect();
+        Ok(self.string_out.iter().map(|c| c.as_ptr()).collect())
+    }
+
+    /// Checks causality/variability against the state, then every value; stores nothing
+    /// unless all pass.
+    fn check_settable(&self, vars: &[&Variable], func: &str) -> Result<(), String> {
+        let before_exit = matches!(self.sim.state, CallState::Instantiated | CallState::InitializationMode);
+        let instantiated = self.sim.state == CallState::Instantiated || self.sim.state == CallState::InitializationMode;
+        for v in vars {
+            if !v.settable(before_exit, instantiated) {
+                let why = match v.causality {
+                    Causality::Parameter => "a fixed parameter can only be set before fmi2ExitInitializationMode",
+                    Causality::Output | Causality::Local => "it is computed by the model",
+                    Causality::CalculatedParameter => "it is a calculated parameter",
+                    Causality::Independent => "it is the independent variable",
+                    Causality::Input => "it cannot be set now",
+                };
+                let why = if v.variability == crate::vars::Variability::Constant { "it is a constant" } else { why };
+                return Err(format!("{func}: cannot set \"{}\": {why}", v.name));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn set<T: SetValue>(&mut self, vrs: &[u32], vals: &[T], func: &str) -> Status {
+        let vars = match self.lookup(vrs, T::TYPE, func) {
+            Ok(v) => v,
+            Err(m) => return self.fail(&m),
+        };
+        if let Err(m) = self.check_settable(&vars, func) {
+            return self.fail(&m);
+        }
+        for (v, x) in vars.iter().zip(vals) {
+            if let Err(m) = x.check(v) {
+                return self.fail(&format!("{func}: {m}"));
+            }
+        }
+        for (v, x) in vars.iter().zip(vals) {
+            x.store(&mut self.sim.values, v.slot);
+        }
+        self.sim.outputs_dirty = true;
+        OK
+    }
+
+    pub fn set_strings(&mut self, vrs: &[u32], vals: &[String]) -> Status {
+        let vars = match self.lookup(vrs, VarType::String, "fmi2SetString") {
+            Ok(v) => v,
+            Err(m) => return self.fail(&m),
+        };
+        if let Err(m) = self.check_settable(&vars, "fmi2SetString") {
+            return self.fail(&m);
+        }
+        for (v, x) in vars.iter().zip(vals) {
+            self.sim.values.strings[v.slot] = x.clone();
+        }
+        self.sim.outputs_dirty = true;
+        OK
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        if !(h > 0.0) || !h.is_finite() {
+            return self.fail(&format!("fmi2DoStep: communicationStepSize = {h} must be positive and finite"));
+        }
+        let now = self.sim.time;
+        let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
+        if !t.is_finite() || (t - now).abs() > tol {
+            return self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {now}"
+            ));
+        }
+        if let Some(stop) = self.sim.stop_time {
+            if now + h > stop + 1e-9 * stop.abs().max(1.0) + 1e-6 * h {
+                return self.fail(&format!("fmi2DoStep: a step of {h} from {now} passes the stop time {stop}"));
+            }
+        }
+        let r = {
+            let ctx = Ctx { resources: self.resources.as_deref(), logger: &self.logger };
+            self.sim.model.step(&self.sim.values, now, h, &ctx)
+        };
+        match r {
+            Ok(outcome) => {
+                if h == self.sim.step_size {
+                    self.sim.step_count += 1;
+                } else {
+                    self.sim.step_origin = now;
+                    self.sim.step_size = h;
+                    self.sim.step_count = 1;
+                }
+                self.sim.time = self.sim.step_origin + self.sim.step_count as f64 * h;
+                self.sim.last_successful_time = self.sim.time;
+                self.sim.model.outputs(&mut self.sim.values);
+                self.sim.outputs_dirty = false;
+                match outcome {
+                    StepOutcome::Continue => OK,
+                    StepOutcome::Terminate(why) => {
+                        self.sim.terminated = true;
+                        self.sim.state = CallState::StepFailed;
+                        self.logger.log(fmi2Status::fmi2Discard, crate::log::CAT_WARNING, &format!("the model ends the simulation at t = {}: {why}", self.sim.time));
+                        fmi2Status::fmi2Discard
+                    }
+                }
+            }
+            Err(e) => self.model_error(&format!("fmi2DoStep from t = {now} with h = {h} failed"), e),
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.sim.last_successful_time
+    }
+    pub fn terminated_by_model(&self) -> bool {
+        self.sim.terminated
+    }
+
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot { sim: self.sim.clone() }
+    }
+
+    pub fn restore(&mut self, snap: &Snapshot<M>) {
+        self.sim = snap.sim.clone();
+        self.sim.outputs_dirty = true;
+    }
+
+    pub fn serialize(&self, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
+        let mut out = Vec::new();
+        out.extend_from_slice(MAGIC);
+        let guid = self.info.guid.as_bytes();
+        out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+        out.extend_from_slice(guid);
+        let body = postcard::to_stdvec(&snap.sim).map_err(|e| format!("serializing the FMU state failed: {e}"))?;
+        out.extend_from_slice(&body);
+        Ok(out)
+    }
+
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+        let bad = || "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string();
+        if bytes.len() < 12 || &bytes[..8] != MAGIC {
+            return Err(bad());
+        }
+        let mut len = [0u8; 4];
+        len.copy_from_slice(&bytes[8..12]);
+        let n = u32::from_le_bytes(len) as usize;
+        let guid = bytes.get(12..12 + n).ok_or_else(bad)?;
+        if guid != self.info.guid.as_bytes() {
+            return Err(format!(
+                "fmi2DeSerializeFMUstate: the state was saved by a model with GUID {}, this one is {}",
+                String::from_utf8_lossy(guid),
+                self.info.guid
+            ));
+        }
+        let sim: Sim<M> = postcard::from_bytes(&bytes[12 + n..]).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        if sim.values.reals.len() != self.info.defaults.reals.len()
+            || sim.values.ints.len() != self.info.defaults.ints.len()
+            || sim.values.bools.len() != self.info.defaults.bools.len()
+            || sim.values.strings.len() != self.info.defaults.strings.len()
+        {
+            return Err(bad());
+        }
+        Ok(Snapshot { sim })
+    }
+}

@@ -1,0 +1,184 @@
+//! The FMI 2.0 Co-Simulation export layer shared by every FMU of the project.
+//!
+//! A model implements the safe [`Model`] trait and declares its variables once with a
+//! [`ModelBuilder`]; [`export_fmu!`] then exports all 34 `fmi2*` functions for it. The
+//! layer checks the call sequence from one table ([`state`]), refuses bad values before
+//! anything is applied, saves FMU states as plain data, logs only through the callback,
+//! and never lets a panic cross the C boundary.
+
+pub mod ffi;
+pub mod instance;
+pub mod log;
+pub mod model;
+pub mod state;
+pub mod uri;
+pub mod vars;
+pub mod xml;
+
+pub use fmi2_abi;
+pub use model::{Ctx, Model, ModelError, StepOutcome};
+pub use vars::{BoolVar, IntVar, ModelBuilder, ModelInfo, RealVar, StrVar, Values};
+
+/// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Call it once, in the
+/// crate that builds the FMU's cdylib.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        mod __fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::*;
+            use $crate::ffi;
+            use $crate::fmi2_abi::*;
+            use $crate::state::Func;
+            use std::os::raw::{c_char, c_int};
+            type M = $model;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                ffi::get_types_platform()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                ffi::get_version()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
+                unsafe { ffi::set_debug_logging::<M>(c, on, n, cats) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: fmi2String, ty: c_int, guid: fmi2String, res: fmi2String,
+                f: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging: fmi2Boolean,
+            ) -> fmi2Component {
+                unsafe { ffi::instantiate::<M>(name, ty, guid, res, f, visible, logging) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                unsafe { ffi::free_instance::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> c_int {
+                unsafe { ffi::setup_experiment::<M>(c, td, tol, t0, sd, t1) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> c_int {
+                unsafe { ffi::enter_initialization_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> c_int {
+                unsafe { ffi::exit_initialization_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> c_int {
+                unsafe { ffi::terminate::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> c_int {
+                unsafe { ffi::reset::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> c_int {
+                unsafe { ffi::get_real::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> c_int {
+                unsafe { ffi::get_integer::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> c_int {
+                unsafe { ffi::get_boolean::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> c_int {
+                unsafe { ffi::get_string::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> c_int {
+                unsafe { ffi::set_real::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> c_int {
+                unsafe { ffi::set_integer::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> c_int {
+                unsafe { ffi::set_boolean::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
+                unsafe { ffi::set_string::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
+                unsafe { ffi::get_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> c_int {
+                unsafe { ffi::set_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
+                unsafe { ffi::free_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, n: *mut usize) -> c_int {
+                unsafe { ffi::serialized_fmu_state_size::<M>(c, s, n) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, n: usize) -> c_int {
+                unsafe { ffi::serialize_fmu_state::<M>(c, s, b, n) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, b: *const fmi2Byte, n: usize, s: *mut fmi2FMUstate) -> c_int {
+                unsafe { ffi::deserialize_fmu_state::<M>(c, b, n, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _z: *const fmi2ValueReference,
+                _nz: usize, _dv: *const fmi2Real, _df: *mut fmi2Real,
+            ) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::GetDirectionalDerivative, "providesDirectionalDerivative is false") }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *const fmi2Real,
+            ) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::SetRealInputDerivatives, "canInterpolateInputs is false") }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *mut fmi2Real,
+            ) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0") }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, p: fmi2Boolean) -> c_int {
+                unsafe { ffi::do_step::<M>(c, t, h, p) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::CancelStep, "steps never run asynchronously") }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: c_int, v: *mut c_int) -> c_int {
+                unsafe { ffi::get_status::<M>(c, k, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: c_int, v: *mut fmi2Real) -> c_int {
+                unsafe { ffi::get_real_status::<M>(c, k, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2Integer) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::GetIntegerStatus, "no integer status is defined for Co-Simulation") }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, k: c_int, v: *mut fmi2Boolean) -> c_int {
+                unsafe { ffi::get_boolean_status::<M>(c, k, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2String) -> c_int {
+                unsafe { ffi::unsupported::<M>(c, Func::GetStringStatus, "asynchronous steps are not provided") }
+            }
+        }
+    };
+}

@@ -1,0 +1,103 @@
+//! Logging through the environment's callback only, filtered by category.
+
+use crate::vars::LOG_CATEGORIES;
+use fmi2_abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use std::ffi::CString;
+use std::os::raw::c_int;
+
+pub const CAT_ERROR: usize = 0;
+pub const CAT_FATAL: usize = 1;
+pub const CAT_WARNING: usize = 2;
+pub const CAT_EVENTS: usize = 3;
+pub const CAT_CALLS: usize = 4;
+
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+// SAFETY: the environment pointer is never dereferenced by the FMU; it is only handed back
+// to the environment's own logger, which the standard requires to accept calls from the
+// thread the instance is used on.
+unsafe impl Send for Logger {}
+
+fn c_string(s: &str) -> CString {
+    // Interior NULs cannot cross a C string; they are replaced rather than dropping the line.
+    CString::new(s.replace('\0', "\\0")).unwrap_or_default()
+}
+
+impl Logger {
+    pub fn new(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, instance_name: &str, debug: bool) -> Self {
+        let mut l = Logger { callback, env, instance_name: c_string(instance_name), enabled: [false; LOG_CATEGORIES.len()] };
+        l.set_debug(debug);
+        l
+    }
+
+    /// Switches the debug categories (events, calls). Status messages (errors, fatal
+    /// errors, warnings) are passed on regardless; only a warning can be silenced, by name.
+    pub fn set_debug(&mut self, on: bool) {
+        for (i, e) in self.enabled.iter_mut().enumerate() {
+            *e = on || i == CAT_ERROR || i == CAT_FATAL || i == CAT_WARNING;
+        }
+    }
+
+    /// Enables or disables named categories; `Err` names an unknown one.
+    pub fn set_categories(&mut self, on: bool, names: &[String]) -> Result<(), String> {
+        let mut idx = Vec::with_capacity(names.len());
+        for n in names {
+            match LOG_CATEGORIES.iter().position(|c| c.name == n) {
+                Some(i) => idx.push(i),
+                None => return Err(format!("unknown log category \"{n}\"")),
+            }
+        }
+        for i in idx {
+            self.enabled[i] = on || i == CAT_ERROR || i == CAT_FATAL;
+        }
+        Ok(())
+    }
+
+    pub fn is_enabled(&self, category: usize) -> bool {
+        self.enabled[category]
+    }
+
+    pub fn log(&self, status: fmi2Status, category: usize, msg: &str) {
+        if !self.enabled[category] {
+            return;
+        }
+        let Some(cb) = self.callback else { return };
+        let cat = c_string(LOG_CATEGORIES[category].name);
+        let text = c_string(msg);
+        // SAFETY: every pointer passed is a valid NUL-terminated string that outlives the
+        // call; the message goes in as the argument of a "%s" format, never as the format.
+        unsafe {
+            cb(
+                self.env,
+                self.instance_name.as_ptr(),
+                status as c_int,
+                cat.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    pub fn error(&self, msg: &str) {
+        self.log(fmi2Status::fmi2Error, CAT_ERROR, msg);
+    }
+    pub fn fatal(&self, msg: &str) {
+        self.log(fmi2Status::fmi2Fatal, CAT_FATAL, msg);
+    }
+    pub fn warning(&self, msg: &str) {
+        self.log(fmi2Status::fmi2Warning, CAT_WARNING, msg);
+    }
+    pub fn event(&self, msg: &str) {
+        self.log(fmi2Status::fmi2OK, CAT_EVENTS, msg);
+    }
+    pub fn call(&self, msg: &str) {
+        if self.enabled[CAT_CALLS] {
+            self.log(fmi2Status::fmi2OK, CAT_CALLS, msg);
+        }
+    }
+}

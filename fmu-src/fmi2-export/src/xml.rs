@@ -1,0 +1,263 @@
+//! The modelDescription.xml writer and the GUID derived from it.
+
+use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, Variability, LOG_CATEGORIES};
+use std::fmt::Write;
+
+/// SI base-unit exponents (kg, m, s, rad) of every unit a variable may name.
+/// A unit missing here is a programming error caught by the layer's tests.
+const UNITS: &[(&str, [i32; 4])] = &[
+    ("m", [0, 1, 0, 0]),
+    ("m2", [0, 2, 0, 0]),
+    ("m3", [0, 3, 0, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("kg", [1, 0, 0, 0]),
+    ("kg/m", [1, -1, 0, 0]),
+    ("kg/m3", [1, -3, 0, 0]),
+    ("kg.m2", [1, 2, 0, 0]),
+    ("rad", [0, 0, 0, 1]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("m/s", [0, 1, -1, 0]),
+    ("m/s2", [0, 1, -2, 0]),
+    ("N", [1, 1, -2, 0]),
+    ("N/m", [1, 0, -2, 0]),
+    ("N.s/m", [1, 0, -1, 0]),
+    ("N.m", [1, 2, -2, 0]),
+    ("N.m/rad", [1, 2, -2, -1]),
+    ("N.m.s/rad", [1, 2, -1, -1]),
+    ("J", [1, 2, -2, 0]),
+    ("1/s", [0, 0, -1, 0]),
+    ("m2.s", [0, 2, 1, 0]),
+];
+
+const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+pub fn unit_exponents(unit: &str) -> Option<[i32; 4]> {
+    UNITS.iter().find(|(n, _)| *n == unit).map(|(_, e)| *e)
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Shortest text that parses back to the same f64.
+fn num(x: f64) -> String {
+    if x == f64::INFINITY {
+        "INF".into()
+    } else if x == f64::NEG_INFINITY {
+        "-INF".into()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The full modelDescription.xml text for `info` with the given GUID.
+pub fn model_description(info: &ModelInfo, guid: &str) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    // Writing into a String cannot fail; the results of write! are ignored for that reason.
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="ramp-craft fmi2-export {}" generationDateAndTime="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        info.model_identifier,
+        guid,
+        esc(info.description),
+        env!("CARGO_PKG_VERSION"),
+        info.generation_date
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        info.model_identifier
+    );
+
+    // Units actually used, in catalogue order.
+    let used: Vec<&(&str, [i32; 4])> =
+        UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).collect();
+    if !used.is_empty() {
+        let _ = writeln!(w, "  <UnitDefinitions>");
+        for (name, e) in used {
+            let mut base = String::new();
+            for (k, sym) in ["kg", "m", "s", "rad"].iter().enumerate() {
+                if e[k] != 0 {
+                    let _ = write!(base, r#" {}="{}""#, sym, e[k]);
+                }
+            }
+            let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(name));
+            let _ = writeln!(w, "      <BaseUnit{base}/>");
+            if *name == "rad" {
+                let _ = writeln!(w, r#"      <DisplayUnit name="deg" factor="{}"/>"#, num(DEG_PER_RAD));
+            }
+            if *name == "rad/s" {
+                let _ = writeln!(w, r#"      <DisplayUnit name="deg/s" factor="{}"/>"#, num(DEG_PER_RAD));
+            }
+            let _ = writeln!(w, "    </Unit>");
+        }
+        let _ = writeln!(w, "  </UnitDefinitions>");
+    }
+
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in LOG_CATEGORIES {
+        let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, c.name, esc(c.description));
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+
+    if let Some(d) = info.default_experiment {
+        let _ = writeln!(
+            w,
+            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
+            num(d.start),
+            num(d.stop),
+            num(d.step)
+        );
+    }
+
+    let _ = writeln!(w, "  <ModelVariables>");
+    for (i, v) in info.variables.iter().enumerate() {
+        let _ = writeln!(w, "    <!-- index {} -->", i + 1);
+        let _ = write!(
+            w,
+            r#"    <ScalarVariable name="{}" valueReference="{}""#,
+            esc(&v.name),
+            v.vr
+        );
+        if !v.description.is_empty() {
+            let _ = write!(w, r#" description="{}""#, esc(&v.description));
+        }
+        let _ = write!(w, r#" causality="{}" variability="{}""#, causality(v.causality), variability(v.variability));
+        // Inputs and the independent variable carry no initial attribute.
+        if let Some(ini) = v.initial {
+            if !matches!(v.causality, Causality::Input | Causality::Independent) {
+                let _ = write!(w, r#" initial="{}""#, initial(ini));
+            }
+        }
+        let _ = writeln!(w, ">");
+        let mut attrs = String::new();
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, esc(u));
+        }
+        if let Some(u) = v.display_unit {
+            let _ = write!(attrs, r#" displayUnit="{}""#, esc(u));
+        }
+        let show_range = v.ty != VarType::Boolean && v.ty != VarType::String;
+        if show_range {
+            if let Some(m) = v.min {
+                let _ = write!(attrs, r#" min="{}""#, if v.ty == VarType::Integer { format!("{}", m as i64) } else { num(m) });
+            }
+            if let Some(m) = v.max {
+                let _ = write!(attrs, r#" max="{}""#, if v.ty == VarType::Integer { format!("{}", m as i64) } else { num(m) });
+            }
+        }
+        match &v.start {
+            Some(Start::Real(s)) => {
+                let _ = write!(attrs, r#" start="{}""#, num(*s));
+            }
+            Some(Start::Integer(s)) => {
+                let _ = write!(attrs, r#" start="{s}""#);
+            }
+            Some(Start::Boolean(s)) => {
+                let _ = write!(attrs, r#" start="{s}""#);
+            }
+            Some(Start::String(s)) => {
+                let _ = write!(attrs, r#" start="{}""#, esc(s));
+            }
+            None => {}
+        }
+        let _ = writeln!(w, "      <{}{attrs}/>", v.ty.name());
+        let _ = writeln!(w, "    </ScalarVariable>");
+    }
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    let _ = writeln!(w, "  <ModelStructure>");
+    let outputs: Vec<usize> = info
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let _ = writeln!(w, "    <Outputs>");
+    for i in &outputs {
+        let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+    }
+    let _ = writeln!(w, "    </Outputs>");
+    let initial_unknowns: Vec<usize> = info
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .map(|(i, _)| i + 1)
+        .collect();
+    if !initial_unknowns.is_empty() {
+        let _ = writeln!(w, "    <InitialUnknowns>");
+        for i in &initial_unknowns {
+            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
+        }
+        let _ = writeln!(w, "    </InitialUnknowns>");
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+/// FNV-1a, 64 bit, with a chosen offset basis.
+fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
+    let mut h = basis;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// A GUID that is a hash of the model description written with a placeholder GUID: it
+/// changes whenever a variable, unit or attribute changes, and differs between models.
+pub fn guid_of(info: &ModelInfo) -> String {
+    let text = model_description(info, "{GUID}");
+    let a = fnv1a(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
+    let b = fnv1a(text.as_bytes(), 0x6c62_272e_07bb_0142);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        (a >> 32) as u32,
+        (a >> 16) as u16,
+        a as u16,
+        (b >> 48) as u16,
+        b & 0xffff_ffff_ffff
+    )
+}
