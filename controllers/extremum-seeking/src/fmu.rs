@@ -157,3 +157,32 @@ impl Model for ExtremumSeeking {
         Ok(StepOutcome::Continue)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `cargo xtask model-descriptions` regenerates the committed file.
+    #[test]
+    fn committed_model_description_is_current() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription/ExtremumSeeking.xml");
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(
+            committed == ExtremumSeeking::info().model_description(),
+            "modelDescription/ExtremumSeeking.xml is stale: run `cargo xtask model-descriptions`"
+        );
+    }
+
+    #[test]
+    fn interface_names_of_interfaces_md_are_present() {
+        let info = ExtremumSeeking::info();
+        for n in [
+            "y", "p1", "p2", "cost", "amplitude", "p1.initial", "p1.min", "p1.max", "p1.gain", "p1.ditherAmplitude",
+            "p1.ditherFrequency", "p1.maxRate", "p2.initial", "p2.min", "p2.max", "p2.gain", "p2.ditherAmplitude",
+            "p2.ditherFrequency", "p2.maxRate", "highpass.frequency", "amplitude.timeConstant", "penalty", "mode",
+            "start.delay",
+        ] {
+            assert!(info.by_name(n).is_some(), "missing variable {n}");
+        }
+    }
+}

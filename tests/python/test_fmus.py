@@ -1,0 +1,141 @@
+"""Every packaged FMU, checked by fmpy: a tool none of us wrote."""
+import ctypes
+import pathlib
+import shutil
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from ctypes import byref
+from fmpy import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy
+from fmpy.validation import validate_fmu
+
+from conftest import fmu_paths
+
+FMUS = [pytest.param(p, id=p.stem) for p in fmu_paths()]
+
+# The 25 common and 9 co-simulation functions of FMI 2.0 (FMI 2.0.4, section 2.1 and 4.2).
+FMI2_CS_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate
+fmi2FreeInstance fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode
+fmi2Terminate fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal
+fmi2SetInteger fmi2SetBoolean fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate
+fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate
+fmi2GetDirectionalDerivative fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
+fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
+fmi2GetBooleanStatus fmi2GetStringStatus""".split()
+
+
+def test_there_are_fmus(fmu_dir):
+    assert FMUS, "target/fmu holds no FMU"
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_validate_fmu_finds_no_problems(fmu):
+    assert validate_fmu(str(fmu)) == []
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_binary_exports_all_34_functions(fmu, tmp_path):
+    md = read_model_description(str(fmu))
+    d = extract(str(fmu), str(tmp_path / "x"))
+    lib = ctypes.CDLL(str(pathlib.Path(d) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"))
+    missing = [f for f in FMI2_CS_FUNCTIONS if not hasattr(lib, f)]
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    assert missing == []
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_simulate_fmu_runs_in_cosimulation(fmu):
+    md = read_model_description(str(fmu))
+    stop = min(float(md.defaultExperiment.stopTime) if md.defaultExperiment else 10.0, 60.0)
+    res = simulate_fmu(str(fmu), fmi_type="CoSimulation", stop_time=stop, output_interval=0.1)
+    outputs = [v.name for v in md.modelVariables if v.causality == "output"]
+    assert len(res) > 0
+    for name in outputs:
+        assert np.all(np.isfinite(res[name])), name
+
+
+def _open(fmu, tmp_path, name="inst"):
+    md = read_model_description(str(fmu))
+    d = extract(str(fmu), str(tmp_path / name))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    return md, s
+
+
+def _outputs(md):
+    return [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_fmu_state_round_trip_continues_bit_identically(fmu, tmp_path):
+    md, s = _open(fmu, tmp_path)
+    vrs = _outputs(md)
+    h = 0.1
+    for i in range(50):
+        s.doStep(i * h, h)
+    state = s.getFMUstate()
+    blob = s.serializeFMUstate(state)
+    first = []
+    for i in range(50, 80):
+        s.doStep(i * h, h)
+        first.append(s.getReal(vrs))
+    s.setFMUstate(state)
+    again = []
+    for i in range(50, 80):
+        s.doStep(i * h, h)
+        again.append(s.getReal(vrs))
+    assert first == again
+    # A serialized state restores in another instance.
+    md2, s2 = _open(fmu, tmp_path, "other")
+    s2.setFMUstate(s2.deSerializeFMUstate(blob))
+    third = []
+    for i in range(50, 80):
+        s2.doStep(i * h, h)
+        third.append(s2.getReal(vrs))
+    assert first == third
+    s.freeFMUstate(state)
+    for x in (s, s2):
+        x.terminate()
+        x.freeInstance()
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_nan_input_is_refused_with_a_log_line_naming_it(fmu, tmp_path):
+    md = read_model_description(str(fmu))
+    inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    if not inputs:
+        pytest.skip("no Real inputs")
+    messages = []
+    d = extract(str(fmu), str(tmp_path / "nan"))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="nan")
+
+    def logger(env, name, status, category, message):
+        messages.append(message.decode())
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))  # fmpy's native shim formats the variadic message
+    s.instantiate(callbacks=callbacks)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    from fmpy.fmi1 import FMICallException
+
+    with pytest.raises(FMICallException):
+        s.setReal([inputs[0].valueReference], [float("nan")])
+    assert any(inputs[0].name in m and "not finite" in m for m in messages), messages
+    s.freeInstance()

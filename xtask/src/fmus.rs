@@ -1,0 +1,152 @@
+//! Building and packaging the FMUs, and the C ABI test.
+
+use crate::{cargo, root, run};
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::Command;
+
+/// One FMU of the project: the cargo package that builds its cdylib, the library file it
+/// produces, and the binary that prints its model description.
+pub struct Fmu {
+    pub package: &'static str,
+    pub lib: &'static str,
+    pub id: &'static str,
+    pub xml_bin: &'static str,
+}
+
+pub const FMUS: &[Fmu] = &[Fmu {
+    package: "extremum-seeking",
+    lib: "libextremum_seeking.so",
+    id: "ExtremumSeeking",
+    xml_bin: "es-model-description",
+}];
+
+fn release_dir() -> PathBuf {
+    root().join("target/release")
+}
+
+fn build() -> Result<()> {
+    let mut cmd = cargo();
+    cmd.args(["build", "--release"]);
+    for f in FMUS {
+        cmd.args(["-p", f.package]);
+    }
+    run(&mut cmd, "building the FMU binaries (release)")
+}
+
+fn model_description(f: &Fmu) -> Result<String> {
+    let out = Command::new(release_dir().join(f.xml_bin))
+        .output()
+        .with_context(|| format!("running {}", f.xml_bin))?;
+    if !out.status.success() {
+        bail!("{} failed", f.xml_bin);
+    }
+    Ok(String::from_utf8(out.stdout)?)
+}
+
+/// Builds every FMU and writes `target/fmu/<id>.fmu`; returns their paths.
+pub fn build_all() -> Result<Vec<PathBuf>> {
+    build()?;
+    let dir = root().join("target/fmu");
+    std::fs::create_dir_all(&dir)?;
+    let mut paths = Vec::new();
+    for f in FMUS {
+        let xml = model_description(f)?;
+        let lib = std::fs::read(release_dir().join(f.lib)).with_context(|| format!("reading {}", f.lib))?;
+        let path = dir.join(format!("{}.fmu", f.id));
+        let tmp = dir.join(format!(".{}.fmu.part", f.id));
+        {
+            let file = std::fs::File::create(&tmp)?;
+            let mut z = zip::ZipWriter::new(file);
+            let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+            z.start_file("modelDescription.xml", opts)?;
+            z.write_all(xml.as_bytes())?;
+            z.add_directory("binaries/", opts)?;
+            z.add_directory("binaries/linux64/", opts)?;
+            z.start_file(format!("binaries/linux64/{}.so", f.id), opts.unix_permissions(0o755))?;
+            z.write_all(&lib)?;
+            z.add_directory("documentation/", opts)?;
+            z.start_file("documentation/index.html", opts)?;
+            write!(
+                z,
+                "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{id}</title></head><body><h1>{id}</h1><p>See the project README for the model, its variables and how to use it.</p></body></html>\n",
+                id = f.id
+            )?;
+            z.finish()?;
+        }
+        std::fs::rename(&tmp, &path)?;
+        eprintln!("xtask: packaged {}", path.display());
+        paths.push(path);
+    }
+    Ok(paths)
+}
+
+pub fn write_model_descriptions() -> Result<()> {
+    build()?;
+    for f in FMUS {
+        let p = root().join("modelDescription").join(format!("{}.xml", f.id));
+        std::fs::write(&p, model_description(f)?)?;
+        eprintln!("xtask: wrote {}", p.display());
+    }
+    Ok(())
+}
+
+fn attr<'a>(xml: &'a str, anchor: &str, name: &str) -> Option<&'a str> {
+    let at = xml.find(anchor)?;
+    let rest = &xml[at..];
+    let key = format!("{name}=\"");
+    let s = rest.find(&key)? + key.len();
+    let e = rest[s..].find('"')?;
+    Some(&rest[s..s + e])
+}
+
+/// Compiles tests/c/cosim.c with the C compiler `cc` finds and runs it on each FMU's
+/// binary: the whole call sequence through plain C function pointers.
+pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
+    let root = root();
+    let exe = root.join("target/c-abi/cosim");
+    std::fs::create_dir_all(exe.parent().context("path")?)?;
+    let compiler = cc::Build::new()
+        .cargo_metadata(false)
+        .target("x86_64-unknown-linux-gnu")
+        .host("x86_64-unknown-linux-gnu")
+        .opt_level(1)
+        .get_compiler();
+    let mut cmd = compiler.to_command();
+    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/cosim.c")).arg("-ldl");
+    run(&mut cmd, "compiling the C ABI test (tests/c/cosim.c)")?;
+    for fmu in fmus {
+        let id = fmu.file_stem().and_then(|s| s.to_str()).context("FMU name")?;
+        let dir = root.join("target/c-abi").join(id);
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)?;
+        }
+        std::fs::create_dir_all(&dir)?;
+        let mut z = zip::ZipArchive::new(std::fs::File::open(fmu)?)?;
+        z.extract(&dir)?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))?;
+        let guid = attr(&xml, "<fmiModelDescription", "guid").context("guid")?;
+        let (input, output) = c_test_variables(id);
+        let in_vr = attr(&xml, &format!("name=\"{input}\""), "valueReference").context("input vr")?;
+        let out_vr = attr(&xml, &format!("name=\"{output}\""), "valueReference").context("output vr")?;
+        let so = dir.join("binaries/linux64").join(format!("{id}.so"));
+        let res = format!("file://{}", dir.join("resources").display());
+        run(
+            Command::new(&exe).arg(&so).arg(guid).arg(&res).arg(in_vr).arg(out_vr),
+            &format!("C ABI test on {id}.fmu"),
+        )?;
+    }
+    Ok(())
+}
+
+/// The input the C test drives and the output it reads, per FMU.
+fn c_test_variables(id: &str) -> (&'static str, &'static str) {
+    match id {
+        "ExtremumSeeking" => ("y", "amplitude"),
+        "ShipRampShip" => ("fin.torque", "ramp.pitch"),
+        "FinLqr" => ("tcraft.heave", "fin.torque"),
+        _ => ("", ""),
+    }
+}
+

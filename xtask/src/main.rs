@@ -1,0 +1,118 @@
+//! `cargo xtask <task>`: the project's build, test and study commands.
+//!
+//! - `fmus`: builds (release) and packages every FMU into `target/fmu/<id>.fmu`
+//! - `model-descriptions`: rewrites `modelDescription/<id>.xml` from the variable tables
+//! - `test`: every test of the project (Rust, C, Python with fmpy)
+//! - `paper`: the main job, the paper's studies end to end
+//! - `bench`: speed figures
+
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+mod fmus;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root());
+    c
+}
+
+fn run(cmd: &mut Command, what: &str) -> Result<()> {
+    eprintln!("xtask: {what}");
+    let st = cmd.status().with_context(|| format!("could not start: {what}"))?;
+    if !st.success() {
+        bail!("{what} failed ({st})");
+    }
+    Ok(())
+}
+
+fn usage() -> ! {
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench>");
+    std::process::exit(2)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(task) = args.first() else { usage() };
+    let rest = &args[1..];
+    let r = match task.as_str() {
+        "fmus" => fmus::build_all().map(|_| ()),
+        "model-descriptions" => fmus::write_model_descriptions(),
+        "test" => test(rest),
+        "paper" => paper(rest),
+        "bench" => bench(rest),
+        _ => usage(),
+    };
+    if let Err(e) = r {
+        eprintln!("xtask: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+/// The Python virtual environment with the pinned test packages, created when missing.
+fn venv() -> Result<PathBuf> {
+    let root = root();
+    let venv = root.join(".venv");
+    let py = venv.join("bin/python");
+    let req = root.join("tests/requirements.txt");
+    let stamp = venv.join(".requirements.txt");
+    let want = std::fs::read_to_string(&req).context("reading tests/requirements.txt")?;
+    if py.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) {
+        return Ok(py);
+    }
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    run(Command::new(&python).args(["-m", "venv"]).arg(&venv), "creating .venv")?;
+    run(
+        Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&req),
+        "installing the pinned Python packages into .venv",
+    )?;
+    std::fs::write(&stamp, want)?;
+    Ok(py)
+}
+
+fn test(args: &[String]) -> Result<()> {
+    let t0 = Instant::now();
+    let fmus = fmus::build_all()?;
+    run(cargo().args(["test", "--release", "--workspace"]), "Rust tests (cargo test --release --workspace)")?;
+    fmus::c_abi_test(&fmus)?;
+    let py = venv()?;
+    let mut cmd = Command::new(py);
+    cmd.current_dir(root()).args(["-m", "pytest", "-q", "tests/python"]).args(args);
+    run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
+    eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+fn paper(_args: &[String]) -> Result<()> {
+    let t0 = Instant::now();
+    let fmus = fmus::build_all()?;
+    let out = root().join("results/paper");
+    std::fs::create_dir_all(&out)?;
+    let mut f = std::fs::File::create(out.join("report.md"))?;
+    writeln!(f, "# Ramp-connected craft: the paper's studies\n")?;
+    writeln!(f, "FMUs built:\n")?;
+    for p in &fmus {
+        writeln!(f, "- `{}`", p.display())?;
+    }
+    writeln!(f, "\nThe studies (extremum seeking, passive absorbers, fins) need the ShipRampShip plant, which is not in the project yet.")?;
+    eprintln!(
+        "xtask paper: built {} FMU(s) into target/fmu; the studies need the ShipRampShip plant, which is not in the project yet. Wrote {} ({:.1} s)",
+        fmus.len(),
+        out.join("report.md").display(),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn bench(_args: &[String]) -> Result<()> {
+    fmus::build_all()?;
+    run(cargo().args(["run", "--release", "-p", "extremum-seeking", "--bin", "es-model-description"]).stdout(std::process::Stdio::null()), "bench: nothing to measure yet besides a build")?;
+    Ok(())
+}
