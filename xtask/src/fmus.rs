@@ -114,7 +114,7 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
         .opt_level(1)
         .get_compiler();
     let mut cmd = compiler.to_command();
-    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/cosim.c")).arg("-ldl");
+    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/cosim.c")).arg("-ldl").arg("-lm");
     run(&mut cmd, "compiling the C ABI test (tests/c/cosim.c)")?;
     for fmu in fmus {
         let id = fmu.file_stem().and_then(|s| s.to_str()).context("FMU name")?;
