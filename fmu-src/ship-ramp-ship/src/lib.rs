@@ -1,0 +1,10 @@
+//! The ship–ramp–ship plant of physics.md: half-cylinder hulls in waves joined by a ramp,
+//! as plain physics modules, the control plant model for the fin LQR, and the
+//! `ShipRampShip` FMU model (exported by the `ship-ramp-ship-fmu` crate).
+
+pub mod hull;
+pub mod joints;
+pub mod loads;
+pub mod plant;
+pub mod ramp;
+pub mod waves;

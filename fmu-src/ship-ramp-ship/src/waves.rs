@@ -1,0 +1,281 @@
+//! Long-crested seas in deep water (physics.md §4): regular waves, the paper's Saelid
+//! filter on seeded white noise, and a seeded JONSWAP spectrum.
+//!
+//! Every model is expressed as components with wavenumber k and, at time t, an in-phase
+//! part `c` and a quadrature part `s`, such that the elevation at horizontal phase
+//! φ = k (x cos β + y sin β) is η = c cos φ + s sin φ, and a sin χ = s cos φ − c sin φ.
+//! For a regular wave c = a cos ωt and s = a sin ωt.
+
+use crate::hull::G;
+use serde::{Deserialize, Serialize};
+
+/// The largest number of components a sea may have.
+pub const MAX_COMPONENTS: usize = 128;
+
+/// One component at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Component {
+    /// Wavenumber [rad/m].
+    pub k: f64,
+    /// In-phase and quadrature amplitudes at this instant [m].
+    pub c: f64,
+    pub s: f64,
+}
+
+/// The sea at one instant: up to MAX_COMPONENTS components, on the stack.
+#[derive(Clone, Copy, Debug)]
+pub struct Field {
+    pub n: usize,
+    pub comps: [Component; MAX_COMPONENTS],
+}
+
+impl Default for Field {
+    fn default() -> Self {
+        Field { n: 0, comps: [Component::default(); MAX_COMPONENTS] }
+    }
+}
+
+impl Field {
+    pub fn components(&self) -> &[Component] {
+        &self.comps[..self.n]
+    }
+
+    /// Elevation [m] at world (x, y) for waves travelling at heading β [rad].
+    pub fn elevation(&self, x: f64, y: f64, beta: f64) -> f64 {
+        let (sb, cb) = beta.sin_cos();
+        self.components()
+            .iter()
+            .map(|q| {
+                let (sp, cp) = (q.k * (x * cb + y * sb)).sin_cos();
+                q.c * cp + q.s * sp
+            })
+            .sum()
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a counter-based generator, so that the noise of
+/// interval j is a function of (seed, j) alone and the same seed gives the same sea.
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+fn uniform(seed: u64, i: u64, stream: u64) -> f64 {
+    let h = splitmix(seed ^ splitmix(i.wrapping_mul(2).wrapping_add(stream)));
+    // 53 random bits in (0, 1).
+    ((h >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+}
+
+/// Standard normal sample number i of a seeded stream (Box–Muller).
+pub fn gaussian(seed: u64, i: u64) -> f64 {
+    let u1 = uniform(seed, i, 0);
+    let u2 = uniform(seed, i, 1);
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+/// The paper's eq. 0.3: h(s) = K_w s / (s² + 2λω₀ s + ω₀²), driven by white noise held
+/// constant over intervals `dt` with variance π/dt. States x1, x2 with ẋ1 = x2,
+/// ẋ2 = −ω₀² x1 − 2λω₀ x2 + w; elevation (in phase) K_w x2, quadrature K_w ω₀ x1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Saelid {
+    pub omega0: f64,
+    pub lambda: f64,
+    pub gain: f64,
+    pub dt: f64,
+    pub seed: u64,
+    /// Start of interval `j` is t0 + j·dt; `x` is the state there.
+    t0: f64,
+    j: u64,
+    x: [f64; 2],
+}
+
+impl Saelid {
+    /// σ is the paper's intensity: K_w = 2λω₀σ.
+    pub fn new(omega0: f64, lambda: f64, sigma: f64, dt: f64, seed: u64, t0: f64) -> Self {
+        Saelid { omega0, lambda, gain: 2.0 * lambda * omega0 * sigma, dt, seed, t0, j: 0, x: [0.0; 2] }
+    }
+
+    /// Variance of the elevation, K_w² π / (4 λ ω₀) [m²].
+    pub fn variance(&self) -> f64 {
+        self.gain * self.gain * std::f64::consts::PI / (4.0 * self.lambda * self.omega0)
+    }
+
+    fn noise(&self, j: u64) -> f64 {
+        (std::f64::consts::PI / self.dt).sqrt() * gaussian(self.seed, j)
+    }
+
+    /// Exact solution over τ from state x with constant input w.
+    fn propagate(&self, x: [f64; 2], w: f64, tau: f64) -> [f64; 2] {
+        let w0 = self.omega0;
+        let sig = self.lambda * w0;
+        let wd = w0 * (1.0 - self.lambda * self.lambda).sqrt();
+        let xp = w / (w0 * w0);
+        let x1 = x[0] - xp;
+        let x2 = x[1];
+        let e = (-sig * tau).exp();
+        let (s, c) = (wd * tau).sin_cos();
+        [
+            xp + e * (x1 * c + (x2 + sig * x1) / wd * s),
+            e * (x2 * c - (w0 * w0 * x1 + sig * x2) / wd * s),
+        ]
+    }
+
+    /// State at time t ≥ the current interval start (earlier times restart from t0).
+    pub fn state_at(&mut self, t: f64) -> [f64; 2] {
+        let t_rel = (t - self.t0).max(0.0);
+        let target = (t_rel / self.dt).floor() as u64;
+        if target < self.j {
+            self.j = 0;
+            self.x = [0.0; 2];
+        }
+        while self.j < target {
+            self.x = self.propagate(self.x, self.noise(self.j), self.dt);
+            self.j += 1;
+        }
+        let tau = t_rel - self.j as f64 * self.dt;
+        self.propagate(self.x, self.noise(self.j), tau)
+    }
+
+    pub fn component(&mut self, t: f64) -> Component {
+        let x = self.state_at(t);
+        Component { k: self.omega0 * self.omega0 / G, c: self.gain * x[1], s: self.gain * self.omega0 * x[0] }
+    }
+}
+
+/// A JONSWAP spectrum cut into components with seeded random phases.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spectrum {
+    /// (ω, amplitude, phase) per component.
+    pub comps: Vec<(f64, f64, f64)>,
+}
+
+/// JONSWAP spectral shape (unnormalised) at ω for peak ωp and peakedness γ
+/// (DNV-RP-C205 §3.5.5; γ = 1 is Pierson–Moskowitz).
+fn jonswap_shape(w: f64, wp: f64, gamma: f64) -> f64 {
+    let sigma = if w <= wp { 0.07 } else { 0.09 };
+    let r = (-(w - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
+    w.powi(-5) * (-1.25 * (wp / w).powi(4)).exp() * gamma.powf(r)
+}
+
+impl Spectrum {
+    /// `n` components between 0.5 ωp and 3 ωp, each at a seeded random frequency within
+    /// its band (so the sea does not repeat), scaled so that 4√m0 = Hs.
+    pub fn jonswap(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> Self {
+        let wp = 2.0 * std::f64::consts::PI / tp;
+        let (lo, hi) = (0.5 * wp, 3.0 * wp);
+        let dw = (hi - lo) / n as f64;
+        let mut raw = Vec::with_capacity(n);
+        let mut m0 = 0.0;
+        for i in 0..n {
+            let w = lo + (i as f64 + uniform(seed, i as u64, 7)) * dw;
+            let s = jonswap_shape(w, wp, gamma);
+            m0 += s * dw;
+            raw.push((w, s));
+        }
+        let scale = (hs / 4.0).powi(2) / m0;
+        let comps = raw
+            .iter()
+            .enumerate()
+            .map(|(i, &(w, s))| (w, (2.0 * s * scale * dw).sqrt(), 2.0 * std::f64::consts::PI * uniform(seed, i as u64, 9)))
+            .collect();
+        Spectrum { comps }
+    }
+}
+
+/// The sea the plant sees.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Sea {
+    Regular,
+    Saelid(Saelid),
+    Spectrum(Spectrum),
+}
+
+impl Sea {
+    /// The field at time t. `amplitude` and `omega` are the regular wave's; for the other
+    /// models `scale` multiplies the sea's intensity (the amplitude input over its
+    /// design value).
+    pub fn field(&mut self, t: f64, amplitude: f64, omega: f64, scale: f64) -> Field {
+        let mut f = Field::default();
+        match self {
+            Sea::Regular => {
+                let (s, c) = (omega * t).sin_cos();
+                f.n = 1;
+                f.comps[0] = Component { k: omega * omega / G, c: amplitude * c, s: amplitude * s };
+            }
+            Sea::Saelid(m) => {
+                let q = m.component(t);
+                f.n = 1;
+                f.comps[0] = Component { k: q.k, c: scale * q.c, s: scale * q.s };
+            }
+            Sea::Spectrum(sp) => {
+                f.n = sp.comps.len().min(MAX_COMPONENTS);
+                for (i, &(w, a, eps)) in sp.comps.iter().take(MAX_COMPONENTS).enumerate() {
+                    let (s, c) = (w * t + eps).sin_cos();
+                    f.comps[i] = Component { k: w * w / G, c: scale * a * c, s: scale * a * s };
+                }
+            }
+        }
+        f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const VARIANCE_TOL: f64 = 0.05; // relative, over 1e5 s (issue requirement)
+
+    #[test]
+    fn saelid_variance_matches_the_closed_form() {
+        // Sea state 4 fit of physics.md §4: λ = 0.257, σ = 0.6655, ω₀ = 0.714 → 0.255 m².
+        let mut m = Saelid::new(0.714, 0.257, 0.6655, 0.05, 42, 0.0);
+        assert!((m.gain - 0.244).abs() < 5e-4, "K_w = {}", m.gain);
+        assert!((m.variance() - 0.255).abs() < 5e-4, "{}", m.variance());
+        let h = 0.1;
+        let n = 1_000_000; // 1e5 s
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for i in 0..n {
+            let e = m.component(i as f64 * h).c;
+            sum += e;
+            sum2 += e * e;
+        }
+        let mean = sum / n as f64;
+        let var = sum2 / n as f64 - mean * mean;
+        assert!((var / m.variance() - 1.0).abs() < VARIANCE_TOL, "variance {var} vs {}", m.variance());
+    }
+
+    #[test]
+    fn same_seed_same_sea_bit_for_bit_and_other_seed_other_sea() {
+        let run = |seed| {
+            let mut m = Saelid::new(0.714, 0.257, 0.6655, 0.05, seed, 0.0);
+            (0..5000).map(|i| m.component(i as f64 * 0.037).c.to_bits()).collect::<Vec<_>>()
+        };
+        assert_eq!(run(7), run(7));
+        assert_ne!(run(7), run(8));
+        let a = Spectrum::jonswap(1.88, 8.8, 3.3, 64, 5);
+        assert_eq!(a, Spectrum::jonswap(1.88, 8.8, 3.3, 64, 5));
+        assert_ne!(a, Spectrum::jonswap(1.88, 8.8, 3.3, 64, 6));
+    }
+
+    #[test]
+    fn the_sea_does_not_depend_on_the_sampling_step() {
+        // The noise is held over fixed intervals, so sampling at other times gives the
+        // same process: compare at common instants.
+        let mut a = Saelid::new(0.714, 0.257, 0.6655, 0.05, 3, 0.0);
+        let mut b = Saelid::new(0.714, 0.257, 0.6655, 0.05, 3, 0.0);
+        for i in 0..2000 {
+            let t = i as f64 * 0.2;
+            let _ = b.component(t - 0.1);
+            assert!((a.component(t).c - b.component(t).c).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn spectrum_components_add_up_to_hs() {
+        let sp = Spectrum::jonswap(1.88, 8.8, 1.0, 64, 1);
+        let m0: f64 = sp.comps.iter().map(|c| c.1 * c.1 / 2.0).sum();
+        assert!((4.0 * m0.sqrt() - 1.88).abs() < 1e-9);
+    }
+}
