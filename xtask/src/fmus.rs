@@ -15,12 +15,10 @@ pub struct Fmu {
     pub xml_bin: &'static str,
 }
 
-pub const FMUS: &[Fmu] = &[Fmu {
-    package: "extremum-seeking",
-    lib: "libextremum_seeking.so",
-    id: "ExtremumSeeking",
-    xml_bin: "es-model-description",
-}];
+pub const FMUS: &[Fmu] = &[
+    Fmu { package: "extremum-seeking", lib: "libextremum_seeking.so", id: "ExtremumSeeking", xml_bin: "es-model-description" },
+    Fmu { package: "ship-ramp-ship-fmu", lib: "libship_ramp_ship_fmu.so", id: "ShipRampShip", xml_bin: "srs-model-description" },
+];
 
 fn release_dir() -> PathBuf {
     root().join("target/release")
@@ -32,6 +30,8 @@ fn build() -> Result<()> {
     for f in FMUS {
         cmd.args(["-p", f.package]);
     }
+    // The model-description printers.
+    cmd.args(["-p", "ship-ramp-ship"]);
     run(&mut cmd, "building the FMU binaries (release)")
 }
 

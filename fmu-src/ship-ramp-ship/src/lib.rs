@@ -8,3 +8,6 @@ pub mod loads;
 pub mod plant;
 pub mod ramp;
 pub mod waves;
+pub mod fmu;
+
+pub use fmu::ShipRampShip;

@@ -519,12 +519,12 @@ impl Plant {
         before
     }
 
-    fn field(&mut self, t: f64, inp: &Inputs) -> Field {
+    fn field(&self, t: f64, inp: &Inputs) -> Field {
         let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
         self.sea.field(t, inp.amplitude, inp.omega, scale)
     }
 
-    fn stage(&mut self, t0: f64, dt: f64, inp: &Inputs) -> Stage {
+    fn stage(&self, t0: f64, dt: f64, inp: &Inputs) -> Stage {
         let (length, length_rate, length_acc) = self.p.ramp_actuator.advance(self.length, inp.cmd_length, dt);
         let (heading, _, _) = self.p.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
         Stage { field: self.field(t0 + dt, inp), length, length_rate, length_acc, heading }
@@ -560,6 +560,7 @@ impl Plant {
         for i in 0..n {
             let t0 = t_start + i as f64 * dt;
             self.t = t0;
+            self.sea.advance(t0);
             let s0 = self.stage(t0, 0.0, inp);
             let s1 = self.stage(t0, dt / 2.0, inp);
             let s2 = self.stage(t0, dt, inp);
@@ -667,7 +668,7 @@ impl Plant {
     }
 
     /// The outputs at the current state.
-    pub fn report(&mut self, inp: &Inputs) -> Report {
+    pub fn report(&self, inp: &Inputs) -> Report {
         let rots = Self::rots(&self.bodies);
         let st = Stage { field: self.field(self.t, inp), length: self.length, length_rate: self.length_rate, length_acc: 0.0, heading: self.heading };
         let (_, js) = self.forces(&self.bodies, &rots, &st, inp);

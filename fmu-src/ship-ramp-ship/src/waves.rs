@@ -122,10 +122,16 @@ impl Saelid {
         ]
     }
 
-    /// State at time t ≥ the current interval start (earlier times restart from t0).
-    pub fn state_at(&mut self, t: f64) -> [f64; 2] {
+    fn interval(&self, t: f64) -> (u64, f64) {
         let t_rel = (t - self.t0).max(0.0);
-        let target = (t_rel / self.dt).floor() as u64;
+        let j = (t_rel / self.dt).floor() as u64;
+        (j, t_rel - j as f64 * self.dt)
+    }
+
+    /// Moves the stored interval state forward to the interval holding t (earlier times
+    /// restart from t0), so that later look-ups are O(1).
+    pub fn advance(&mut self, t: f64) {
+        let (target, _) = self.interval(t);
         if target < self.j {
             self.j = 0;
             self.x = [0.0; 2];
@@ -134,11 +140,20 @@ impl Saelid {
             self.x = self.propagate(self.x, self.noise(self.j), self.dt);
             self.j += 1;
         }
-        let tau = t_rel - self.j as f64 * self.dt;
-        self.propagate(self.x, self.noise(self.j), tau)
     }
 
-    pub fn component(&mut self, t: f64) -> Component {
+    /// The filter state at time t, without changing the stored state.
+    pub fn state_at(&self, t: f64) -> [f64; 2] {
+        let (target, tau) = self.interval(t);
+        let (mut j, mut x) = if target >= self.j { (self.j, self.x) } else { (0, [0.0; 2]) };
+        while j < target {
+            x = self.propagate(x, self.noise(j), self.dt);
+            j += 1;
+        }
+        self.propagate(x, self.noise(j), tau)
+    }
+
+    pub fn component(&self, t: f64) -> Component {
         let x = self.state_at(t);
         Component { k: self.omega0 * self.omega0 / G, c: self.gain * x[1], s: self.gain * self.omega0 * x[0] }
     }
@@ -193,10 +208,17 @@ pub enum Sea {
 }
 
 impl Sea {
+    /// Moves any stored noise state forward to time t (see [`Saelid::advance`]).
+    pub fn advance(&mut self, t: f64) {
+        if let Sea::Saelid(m) = self {
+            m.advance(t);
+        }
+    }
+
     /// The field at time t. `amplitude` and `omega` are the regular wave's; for the other
     /// models `scale` multiplies the sea's intensity (the amplitude input over its
     /// design value).
-    pub fn field(&mut self, t: f64, amplitude: f64, omega: f64, scale: f64) -> Field {
+    pub fn field(&self, t: f64, amplitude: f64, omega: f64, scale: f64) -> Field {
         let mut f = Field::default();
         match self {
             Sea::Regular => {
@@ -237,6 +259,7 @@ mod tests {
         let n = 1_000_000; // 1e5 s
         let (mut sum, mut sum2) = (0.0, 0.0);
         for i in 0..n {
+            m.advance(i as f64 * h);
             let e = m.component(i as f64 * h).c;
             sum += e;
             sum2 += e * e;
@@ -250,7 +273,12 @@ mod tests {
     fn same_seed_same_sea_bit_for_bit_and_other_seed_other_sea() {
         let run = |seed| {
             let mut m = Saelid::new(0.714, 0.257, 0.6655, 0.05, seed, 0.0);
-            (0..5000).map(|i| m.component(i as f64 * 0.037).c.to_bits()).collect::<Vec<_>>()
+            (0..5000)
+                .map(|i| {
+                    m.advance(i as f64 * 0.037);
+                    m.component(i as f64 * 0.037).c.to_bits()
+                })
+                .collect::<Vec<_>>()
         };
         assert_eq!(run(7), run(7));
         assert_ne!(run(7), run(8));
@@ -267,7 +295,8 @@ mod tests {
         let mut b = Saelid::new(0.714, 0.257, 0.6655, 0.05, 3, 0.0);
         for i in 0..2000 {
             let t = i as f64 * 0.2;
-            let _ = b.component(t - 0.1);
+            b.advance(t - 0.1);
+            a.advance(t);
             assert!((a.component(t).c - b.component(t).c).abs() < 1e-12);
         }
     }

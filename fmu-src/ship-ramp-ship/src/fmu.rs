@@ -1,0 +1,440 @@
+//! The ShipRampShip FMU model: the variable table of interfaces.md and the hooks that put
+//! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
+
+use crate::hull::HullParams;
+use crate::joints::{JointCase, SpringDamper};
+use crate::plant::{Inputs, Plant, PlantParams};
+use crate::ramp::{Actuator, RampParams};
+use crate::waves::{Saelid, Sea, Spectrum};
+use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
+
+struct HullVars {
+    length: RealVar,
+    radius: RealVar,
+    freeboard: RealVar,
+    zeta: [RealVar; 3],
+    drift: RealVar,
+}
+
+/// Per vessel outputs.
+struct VesselOut {
+    heave: RealVar,
+    z: RealVar,
+    attitude: [RealVar; 3],
+    heave_rate: RealVar,
+    roll_rate: RealVar,
+    pitch_rate: RealVar,
+}
+
+struct Vars {
+    case: IntVar,
+    wave_model: IntVar,
+    seed: IntVar,
+    hs: RealVar,
+    tp: RealVar,
+    gamma: RealVar,
+    components: IntVar,
+    lambda: RealVar,
+    sigma: RealVar,
+    noise_dt: RealVar,
+    hulls: [HullVars; 2],
+    sb_yaw_period: RealVar,
+    density: RealVar,
+    ramp_width: RealVar,
+    ramp_mpl: RealVar,
+    ramp_thickness: RealVar,
+    ramp_initial: RealVar,
+    ramp_min: RealVar,
+    ramp_max: RealVar,
+    ramp_tau: RealVar,
+    ramp_rate: RealVar,
+    heading_initial: RealVar,
+    heading_tau: RealVar,
+    heading_rate: RealVar,
+    max_step: RealVar,
+    max_angle: RealVar,
+    damping: BoolVar,
+    // inputs
+    amplitude: RealVar,
+    frequency: RealVar,
+    cmd_length: RealVar,
+    cmd_heading: RealVar,
+    /// [tc, sb][roll, pitch, yaw] (k, c)
+    joint_k: [[RealVar; 3]; 2],
+    joint_c: [[RealVar; 3]; 2],
+    fin: RealVar,
+    // outputs
+    ramp_att: [RealVar; 3],
+    joint_angle: [[RealVar; 3]; 2],
+    joint_torque: [[RealVar; 3]; 2],
+    vessels: [VesselOut; 2],
+    tc_surge: RealVar,
+    tc_sway: RealVar,
+    delta_heave: RealVar,
+    attach_z: [RealVar; 2],
+    attach_dz: RealVar,
+    attach_dz_rate: RealVar,
+    length: RealVar,
+    heading: RealVar,
+    elevation: [RealVar; 2],
+    energy: RealVar,
+    constraint_error: RealVar,
+}
+
+const ENDS: [&str; 2] = ["tc", "sb"];
+const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
+
+fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
+    HullVars {
+        length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc(&format!("length of the {what}")).add(),
+        radius: b.real(&format!("{v}.radius")).parameter(d.radius).unit("m").range(0.1, 100.0).desc(&format!("radius of the {what}'s half-cylinder hull")).add(),
+        freeboard: b.real(&format!("{v}.freeboard")).parameter(d.freeboard).unit("m").range(0.0, 50.0).desc("deck height above the waterline (moves the joint point)").add(),
+        zeta: [
+            b.real(&format!("{v}.zetaHeave")).parameter(d.zeta_heave).range(0.0, 10.0).desc("heave damping ratio").add(),
+            b.real(&format!("{v}.zetaRoll")).parameter(d.zeta_roll).range(0.0, 10.0).desc("roll damping ratio").add(),
+            b.real(&format!("{v}.zetaPitch")).parameter(d.zeta_pitch).range(0.0, 10.0).desc("pitch damping ratio").add(),
+        ],
+        drift: b.real(&format!("{v}.driftTime")).parameter(d.drift_time).unit("s").range(1e-3, 1e9).desc("surge, sway and yaw damping time: D = (M + A)/T_d").add(),
+    }
+}
+
+fn vessel_out(b: &mut ModelBuilder, v: &str) -> VesselOut {
+    VesselOut {
+        heave: b.real(&format!("{v}.heave")).output().unit("m").desc("heave of the centre of gravity about its unloaded rest, up").add(),
+        z: b.real(&format!("{v}.z")).output().unit("m").desc("absolute height of the centre of gravity").add(),
+        attitude: [
+            b.real(&format!("{v}.roll")).output().unit("rad").desc("roll (ZYX Euler), positive lowers starboard").add(),
+            b.real(&format!("{v}.pitch")).output().unit("rad").desc("pitch (ZYX Euler), positive lowers the bow").add(),
+            b.real(&format!("{v}.yaw")).output().unit("rad").desc("yaw (ZYX Euler), positive turns the bow to port").add(),
+        ],
+        heave_rate: b.real(&format!("{v}.heaveRate")).output().unit("m/s").desc("vertical velocity of the centre of gravity").add(),
+        roll_rate: b.real(&format!("{v}.rollRate")).output().unit("rad/s").desc("roll rate").add(),
+        pitch_rate: b.real(&format!("{v}.pitchRate")).output().unit("rad/s").desc("pitch rate").add(),
+    }
+}
+
+fn build() -> (ModelInfo, Vars) {
+    let dp = PlantParams::default();
+    let di = Inputs::default();
+    let mut b = ModelBuilder::new(
+        "ShipRampShip",
+        "Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves",
+        "2026-12-12T00:00:00Z",
+    );
+    b.default_experiment(0.0, 600.0, 0.1);
+    let case = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw").add();
+    let wave_model = b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add();
+    let seed = b.int("wave.seed").parameter(1).min(0.0).desc("seed of the random sea (models 2 and 3)").add();
+    let hs = b.real("wave.Hs").parameter(1.88).unit("m").range(0.01, 20.0).desc("significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)").add();
+    let tp = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add();
+    let gamma = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add();
+    let components = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add();
+    let lambda = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add();
+    let sigma = b.real("wave.saelid.sigma").parameter(0.6655).range(0.0, 10.0).desc("intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization").add();
+    let noise_dt = b.real("wave.noiseInterval").parameter(0.05).unit("s").range(1e-3, 10.0).desc("the white noise is held over intervals of this length (model 2)").add();
+    let hulls = [hull_vars(&mut b, "tcraft", &dp.t_craft, "T-Craft"), hull_vars(&mut b, "seabase", &dp.sea_base, "Sea Base")];
+    let sb_yaw_period = b.real("seabase.yawPeriod").parameter(dp.sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add();
+    let density = b.real("water.density").parameter(dp.sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add();
+    let ramp_width = b.real("ramp.width").parameter(dp.ramp.width).unit("m").range(0.1, 100.0).desc("ramp width").add();
+    let ramp_mpl = b.real("ramp.massPerLength").parameter(dp.ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add();
+    let ramp_thickness = b.real("ramp.thickness").parameter(dp.ramp.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness").add();
+    let ramp_initial = b.real("ramp.initialLength").parameter(dp.initial_length).unit("m").range(2.0, 30.0).desc("ramp length at the start").add();
+    let ramp_min = b.real("ramp.minLength").parameter(dp.ramp_actuator.min).unit("m").range(0.5, 100.0).desc("shortest ramp").add();
+    let ramp_max = b.real("ramp.maxLength").parameter(dp.ramp_actuator.max).unit("m").range(0.5, 100.0).desc("longest ramp").add();
+    let ramp_tau = b.real("ramp.timeConstant").parameter(dp.ramp_actuator.tau).unit("s").range(1e-3, 1e4).desc("time constant of the ramp-length actuator").add();
+    let ramp_rate = b.real("ramp.maxRate").parameter(dp.ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0).desc("fastest ramp extension").add();
+    let heading_initial = b.real("heading.initial").parameter(dp.initial_heading).unit("rad").range(-3.2, 3.2).desc("wave heading at the start: 0 = waves from the T-Craft toward the Sea Base").add();
+    let heading_tau = b.real("heading.timeConstant").parameter(dp.heading_actuator.tau).unit("s").range(1e-3, 1e5).desc("time constant of turning the pair in the waves").add();
+    let heading_rate = b.real("heading.maxRate").parameter(dp.heading_actuator.max_rate).unit("rad/s").range(1e-6, 10.0).desc("fastest turn").add();
+    let max_step = b.real("solver.maxStep").parameter(dp.max_step).unit("s").range(1e-4, 1.0).desc("largest internal RK4 step (shortened automatically for stiff joint springs)").add();
+    let max_angle = b.real("solver.maxAngle").parameter(dp.max_angle).unit("rad").range(0.05, 1.5).desc("a vessel roll or pitch beyond this is reported as divergence").add();
+    let damping = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add();
+
+    let amplitude = b.real("wave.amplitude").input(di.amplitude).unit("m").range(0.0, 20.0).desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)").add();
+    let frequency = b.real("wave.frequency").input(di.omega).unit("rad/s").range(0.05, 10.0).desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)").add();
+    let cmd_length = b.real("cmd.rampLength").input(di.cmd_length).unit("m").range(0.5, 100.0).desc("commanded ramp length (held within ramp.minLength..maxLength)").add();
+    let cmd_heading = b.real("cmd.heading").input(di.cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add();
+    let mut joint_k = [[RealVar(0); 3]; 2];
+    let mut joint_c = [[RealVar(0); 3]; 2];
+    for (e, end) in ENDS.iter().enumerate() {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            joint_k[e][a] = b.real(&format!("joint.{end}.{axis}.k")).input(0.0).unit("N.m/rad").min(0.0).desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis)")).add();
+            joint_c[e][a] = b.real(&format!("joint.{end}.{axis}.c")).input(0.0).unit("N.m.s/rad").min(0.0).desc(&format!("{axis} damper of the {end} joint")).add();
+        }
+    }
+    let fin = b.real("fin.torque").input(0.0).unit("N.m").desc("fin torque about the T-Craft's y axis (positive lowers its bow)").add();
+
+    let ramp_att = [
+        b.real("ramp.roll").output().unit("rad").desc("ramp roll in the world (ZYX Euler)").add(),
+        b.real("ramp.pitch").output().unit("rad").desc("ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end").add(),
+        b.real("ramp.yaw").output().unit("rad").desc("ramp yaw in the world (ZYX Euler)").add(),
+    ];
+    let mut joint_angle = [[RealVar(0); 3]; 2];
+    let mut joint_torque = [[RealVar(0); 3]; 2];
+    for (e, end) in ENDS.iter().enumerate() {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            joint_angle[e][a] = b.real(&format!("joint.{end}.{axis}")).output().unit("rad").desc(&format!("{axis} of the ramp relative to the {end} vessel (a locked axis reads its residual)")).add();
+        }
+    }
+    for (e, end) in ENDS.iter().enumerate() {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            joint_torque[e][a] = b.real(&format!("joint.{end}.{axis}.torque")).output().unit("N.m").desc(&format!("spring-damper torque on the {end} {axis} axis")).add();
+        }
+    }
+    let vessels = [vessel_out(&mut b, "tcraft"), vessel_out(&mut b, "seabase")];
+    let v = Vars {
+        case,
+        wave_model,
+        seed,
+        hs,
+        tp,
+        gamma,
+        components,
+        lambda,
+        sigma,
+        noise_dt,
+        hulls,
+        sb_yaw_period,
+        density,
+        ramp_width,
+        ramp_mpl,
+        ramp_thickness,
+        ramp_initial,
+        ramp_min,
+        ramp_max,
+        ramp_tau,
+        ramp_rate,
+        heading_initial,
+        heading_tau,
+        heading_rate,
+        max_step,
+        max_angle,
+        damping,
+        amplitude,
+        frequency,
+        cmd_length,
+        cmd_heading,
+        joint_k,
+        joint_c,
+        fin,
+        ramp_att,
+        joint_angle,
+        joint_torque,
+        vessels,
+        tc_surge: b.real("tcraft.surge").output().unit("m").desc("T-Craft surge about its rest position").add(),
+        tc_sway: b.real("tcraft.sway").output().unit("m").desc("T-Craft sway").add(),
+        delta_heave: b.real("deltaHeave").output().unit("m").desc("tcraft.z - seabase.z").add(),
+        attach_z: [
+            b.real("attach.tc.z").output().unit("m").desc("height of the T-Craft joint point").add(),
+            b.real("attach.sb.z").output().unit("m").desc("height of the Sea Base joint point").add(),
+        ],
+        attach_dz: b.real("attach.dz").output().unit("m").desc("attach.tc.z - attach.sb.z").add(),
+        attach_dz_rate: b.real("attach.dzRate").output().unit("m/s").desc("rate of attach.dz").add(),
+        length: b.real("ramp.length").output().unit("m").desc("actual ramp length after its actuator").add(),
+        heading: b.real("heading").output().unit("rad").desc("actual wave heading after its actuator").add(),
+        elevation: [
+            b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add(),
+            b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(),
+        ],
+        energy: b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity").add(),
+        constraint_error: b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
+    };
+    (b.finish(), v)
+}
+
+fn built() -> &'static (ModelInfo, Vars) {
+    static BUILT: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
+    BUILT.get_or_init(build)
+}
+
+fn vars() -> &'static Vars {
+    &built().1
+}
+
+fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
+    HullParams {
+        length: v.real(h.length),
+        radius: v.real(h.radius),
+        freeboard: v.real(h.freeboard),
+        density,
+        zeta_heave: v.real(h.zeta[0]),
+        zeta_roll: v.real(h.zeta[1]),
+        zeta_pitch: v.real(h.zeta[2]),
+        drift_time: v.real(h.drift),
+    }
+}
+
+fn inputs(v: &Values) -> Inputs {
+    let x = vars();
+    let mut joints = [SpringDamper::default(); 2];
+    for (e, j) in joints.iter_mut().enumerate() {
+        for a in 0..3 {
+            j.k[a] = v.real(x.joint_k[e][a]);
+            j.c[a] = v.real(x.joint_c[e][a]);
+        }
+    }
+    Inputs {
+        amplitude: v.real(x.amplitude),
+        omega: v.real(x.frequency),
+        cmd_length: v.real(x.cmd_length),
+        cmd_heading: v.real(x.cmd_heading),
+        joints,
+        fin_torque: v.real(x.fin),
+    }
+}
+
+/// The FMU's state: the plant, once initialized.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct ShipRampShip {
+    plant: Option<Plant>,
+}
+
+impl ShipRampShip {
+    /// Builds the plant from a complete set of values (also used by tests and studies).
+    pub fn plant_from(v: &Values, t0: f64) -> Result<Plant, String> {
+        let x = vars();
+        let case = JointCase::from_index(v.int(x.case)).ok_or("jointCase must be 1, 2 or 3")?;
+        let density = v.real(x.density);
+        let (rmin, rmax) = (v.real(x.ramp_min), v.real(x.ramp_max));
+        if !(rmin < rmax) {
+            return Err(format!("ramp.minLength = {rmin} must be below ramp.maxLength = {rmax}"));
+        }
+        let p = PlantParams {
+            case,
+            t_craft: hull_params(v, &x.hulls[0], density),
+            sea_base: hull_params(v, &x.hulls[1], density),
+            ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
+            ramp_actuator: Actuator { tau: v.real(x.ramp_tau), max_rate: v.real(x.ramp_rate), min: rmin, max: rmax },
+            heading_actuator: Actuator {
+                tau: v.real(x.heading_tau),
+                max_rate: v.real(x.heading_rate),
+                min: -std::f64::consts::PI,
+                max: std::f64::consts::PI,
+            },
+            initial_length: v.real(x.ramp_initial).clamp(rmin, rmax),
+            initial_heading: v.real(x.heading_initial),
+            sb_yaw_period: v.real(x.sb_yaw_period),
+            damping: v.boolean(x.damping),
+            ramp_gravity: true,
+            max_step: v.real(x.max_step),
+            detached: false,
+            max_angle: v.real(x.max_angle),
+        };
+        let hs = v.real(x.hs);
+        let seed = v.int(x.seed) as u64;
+        let sea = match v.int(x.wave_model) {
+            1 => Sea::Regular,
+            2 => Sea::Saelid(Saelid::new(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.real(x.noise_dt), seed, t0)),
+            3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
+            m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
+        };
+        Ok(Plant::new(p, sea, hs / 2.0, t0))
+    }
+}
+
+impl Model for ShipRampShip {
+    fn info() -> &'static ModelInfo {
+        &built().0
+    }
+
+    fn new() -> Self {
+        ShipRampShip { plant: None }
+    }
+
+    fn initialize(&mut self, v: &Values, t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
+        self.plant = Some(Self::plant_from(v, t0).map_err(ModelError::error)?);
+        Ok(())
+    }
+
+    fn outputs(&self, v: &mut Values) {
+        let Some(pl) = &self.plant else { return };
+        let inp = inputs(v);
+        let r = pl.report(&inp);
+        let x = vars();
+        for a in 0..3 {
+            v.set_real(x.ramp_att[a], r.ramp_attitude[a]);
+            for e in 0..2 {
+                v.set_real(x.joint_angle[e][a], r.joints[e].angles[a]);
+                v.set_real(x.joint_torque[e][a], r.joints[e].torque[a]);
+            }
+        }
+        // Report order is [Sea Base, T-Craft]; the table's is [T-Craft, Sea Base].
+        for (e, i) in [(0usize, 1usize), (1, 0)] {
+            let o = &x.vessels[e];
+            v.set_real(o.heave, r.vessel_heave[i]);
+            v.set_real(o.z, r.vessel_z[i]);
+            for a in 0..3 {
+                v.set_real(o.attitude[a], r.vessel_attitude[i][a]);
+            }
+            v.set_real(o.heave_rate, r.vessel_heave_rate[i]);
+            v.set_real(o.roll_rate, r.vessel_rates[i][0]);
+            v.set_real(o.pitch_rate, r.vessel_rates[i][1]);
+            v.set_real(x.attach_z[e], r.attach_z[i]);
+            v.set_real(x.elevation[e], r.elevation[i]);
+        }
+        v.set_real(x.tc_surge, r.tc_surge);
+        v.set_real(x.tc_sway, r.tc_sway);
+        v.set_real(x.delta_heave, r.vessel_z[1] - r.vessel_z[0]);
+        v.set_real(x.attach_dz, r.attach_z[1] - r.attach_z[0]);
+        v.set_real(x.attach_dz_rate, r.attach_dz_rate);
+        v.set_real(x.length, r.length);
+        v.set_real(x.heading, r.heading);
+        v.set_real(x.energy, r.energy);
+        v.set_real(x.constraint_error, r.constraint_error);
+    }
+
+    fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
+        let pl = self.plant.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
+        let inp = inputs(v);
+        pl.step(h, &inp).map_err(|e| ModelError::error(format!("the plant diverged: {e}")))?;
+        Ok(StepOutcome::Continue)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `cargo xtask model-descriptions` regenerates the committed file.
+    #[test]
+    fn committed_model_description_is_current() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription/ShipRampShip.xml");
+        let committed = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(committed == ShipRampShip::info().model_description(), "modelDescription/ShipRampShip.xml is stale: run `cargo xtask model-descriptions`");
+    }
+
+    #[test]
+    fn interface_names_of_interfaces_md_are_present() {
+        let info = ShipRampShip::info();
+        let mut names = vec![
+            "jointCase", "wave.model", "wave.seed", "wave.Hs", "wave.Tp", "wave.gamma", "wave.components", "seabase.length",
+            "seabase.radius", "tcraft.length", "tcraft.radius", "ramp.width", "ramp.massPerLength", "ramp.initialLength",
+            "heading.initial", "wave.amplitude", "wave.frequency", "cmd.rampLength", "cmd.heading", "fin.torque", "ramp.pitch",
+            "ramp.roll", "ramp.yaw", "deltaHeave", "attach.sb.z", "attach.tc.z", "attach.dz", "attach.dzRate", "ramp.length",
+            "heading", "wave.elevation.sb", "wave.elevation.tc", "energy", "constraintError", "tcraft.surge", "tcraft.sway",
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        for end in ENDS {
+            for axis in AXES {
+                for s in ["", ".k", ".c", ".torque"] {
+                    names.push(format!("joint.{end}.{axis}{s}"));
+                }
+            }
+        }
+        for v in ["seabase", "tcraft"] {
+            for s in ["heave", "z", "roll", "pitch", "yaw", "heaveRate", "rollRate", "pitchRate"] {
+                names.push(format!("{v}.{s}"));
+            }
+        }
+        for n in names {
+            assert!(info.by_name(&n).is_some(), "missing variable {n}");
+        }
+    }
+}

@@ -1,0 +1,549 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{ded19709-9011-2574-75c1-f3c5c1ad02dd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning or fmi2Discard"/>
+    <Category name="logEvents" description="Model events: initialization, termination requests"/>
+    <Category name="logCalls" description="Every call into the FMU"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="600.0" stepSize="0.1"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="jointCase" valueReference="0" description="joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="wave.model" valueReference="1" description="1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="wave.seed" valueReference="2" description="seed of the random sea (models 2 and 3)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="1"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="wave.Hs" valueReference="3" description="significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="20.0" start="1.88"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="wave.Tp" valueReference="4" description="peak period of the spectrum (model 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="30.0" start="8.8"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="wave.gamma" valueReference="5" description="JONSWAP peakedness (1 = Pierson-Moskowitz), model 3" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1.0" max="10.0" start="3.3"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="wave.components" valueReference="6" description="number of spectral components (model 3)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="128" start="64"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="wave.saelid.lambda" valueReference="7" description="damping of the Saelid filter (model 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="0.999" start="0.257"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="wave.saelid.sigma" valueReference="8" description="intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.6655"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="wave.noiseInterval" valueReference="9" description="the white noise is held over intervals of this length (model 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="10.0" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="tcraft.length" valueReference="10" description="length of the T-Craft" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1.0" max="1000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="tcraft.radius" valueReference="11" description="radius of the T-Craft's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="tcraft.freeboard" valueReference="12" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="50.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="tcraft.zetaHeave" valueReference="13" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="tcraft.zetaRoll" valueReference="14" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="tcraft.zetaPitch" valueReference="15" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="tcraft.driftTime" valueReference="16" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="seabase.length" valueReference="17" description="length of the Sea Base" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1.0" max="1000.0" start="200.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="seabase.radius" valueReference="18" description="radius of the Sea Base's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="16.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="seabase.freeboard" valueReference="19" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="50.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="seabase.zetaHeave" valueReference="20" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="seabase.zetaRoll" valueReference="21" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="seabase.zetaPitch" valueReference="22" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="seabase.driftTime" valueReference="23" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="seabase.yawPeriod" valueReference="24" description="period of the Sea Base's weak yaw spring" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="1000000.0" start="300.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="water.density" valueReference="25" description="sea water density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="500.0" max="2000.0" start="1025.0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="ramp.width" valueReference="26" description="ramp width" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="ramp.massPerLength" valueReference="27" description="ramp mass per metre of length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m" min="1.0" max="1000000.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="ramp.thickness" valueReference="28" description="ramp thickness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="ramp.initialLength" valueReference="29" description="ramp length at the start" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="2.0" max="30.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="ramp.minLength" valueReference="30" description="shortest ramp" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.5" max="100.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="ramp.maxLength" valueReference="31" description="longest ramp" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.5" max="100.0" start="30.0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="ramp.timeConstant" valueReference="32" description="time constant of the ramp-length actuator" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="10000.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="ramp.maxRate" valueReference="33" description="fastest ramp extension" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="1e-6" max="100.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="heading.initial" valueReference="34" description="wave heading at the start: 0 = waves from the T-Craft toward the Sea Base" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="heading.timeConstant" valueReference="35" description="time constant of turning the pair in the waves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100000.0" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="heading.maxRate" valueReference="36" description="fastest turn" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="1e-6" max="10.0" start="0.008726646259971648"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="solver.maxStep" valueReference="37" description="largest internal RK4 step (shortened automatically for stiff joint springs)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0001" max="1.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="solver.maxAngle" valueReference="38" description="a vessel roll or pitch beyond this is reported as divergence" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.05" max="1.5" start="1.0471975511965976"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="hydro.damping" valueReference="39" description="linear hydrodynamic damping on (off only for energy checks)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="wave.amplitude" valueReference="40" description="regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)" causality="input" variability="continuous">
+      <Real unit="m" min="0.0" max="20.0" start="0.94"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="wave.frequency" valueReference="41" description="regular-wave frequency; for model 2 the modal frequency (read at initialization)" causality="input" variability="continuous">
+      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="cmd.rampLength" valueReference="42" description="commanded ramp length (held within ramp.minLength..maxLength)" causality="input" variability="continuous">
+      <Real unit="m" min="0.5" max="100.0" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="cmd.heading" valueReference="43" description="commanded wave heading" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="joint.tc.pitch.k" valueReference="44" description="pitch spring of the tc joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="joint.tc.pitch.c" valueReference="45" description="pitch damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="joint.tc.roll.k" valueReference="46" description="roll spring of the tc joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="joint.tc.roll.c" valueReference="47" description="roll damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="joint.tc.yaw.k" valueReference="48" description="yaw spring of the tc joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="joint.tc.yaw.c" valueReference="49" description="yaw damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="joint.sb.pitch.k" valueReference="50" description="pitch spring of the sb joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="joint.sb.pitch.c" valueReference="51" description="pitch damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="joint.sb.roll.k" valueReference="52" description="roll spring of the sb joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="joint.sb.roll.c" valueReference="53" description="roll damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="joint.sb.yaw.k" valueReference="54" description="yaw spring of the sb joint (ignored where the joint case locks the axis)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="joint.sb.yaw.c" valueReference="55" description="yaw damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="fin.torque" valueReference="56" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="ramp.roll" valueReference="57" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="ramp.pitch" valueReference="58" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="ramp.yaw" valueReference="59" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="joint.tc.pitch" valueReference="60" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="joint.tc.roll" valueReference="61" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="joint.tc.yaw" valueReference="62" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="joint.sb.pitch" valueReference="63" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="joint.sb.roll" valueReference="64" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="joint.sb.yaw" valueReference="65" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="joint.tc.pitch.torque" valueReference="66" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="joint.tc.roll.torque" valueReference="67" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="joint.tc.yaw.torque" valueReference="68" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="joint.sb.pitch.torque" valueReference="69" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="joint.sb.roll.torque" valueReference="70" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="joint.sb.yaw.torque" valueReference="71" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="tcraft.heave" valueReference="72" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="tcraft.z" valueReference="73" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="tcraft.roll" valueReference="74" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="tcraft.pitch" valueReference="75" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="tcraft.yaw" valueReference="76" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="tcraft.heaveRate" valueReference="77" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="tcraft.rollRate" valueReference="78" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="tcraft.pitchRate" valueReference="79" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="seabase.heave" valueReference="80" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="seabase.z" valueReference="81" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="seabase.roll" valueReference="82" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="seabase.pitch" valueReference="83" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="seabase.yaw" valueReference="84" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="seabase.heaveRate" valueReference="85" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="seabase.rollRate" valueReference="86" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="seabase.pitchRate" valueReference="87" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="tcraft.surge" valueReference="88" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="tcraft.sway" valueReference="89" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="deltaHeave" valueReference="90" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="attach.tc.z" valueReference="91" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="attach.sb.z" valueReference="92" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="attach.dz" valueReference="93" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="attach.dzRate" valueReference="94" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="ramp.length" valueReference="95" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="heading" valueReference="96" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="wave.elevation.tc" valueReference="97" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="wave.elevation.sb" valueReference="98" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="energy" valueReference="99" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="constraintError" valueReference="100" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,40 @@
+"""The ShipRampShip FMU in fmpy: 600 s of sea state 4 in every joint case and wave model."""
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+# Springs that keep the free ramp axes bounded: PR with roll springs (without them the
+# ramp's spin about its own axis is pumped by its pitching, physics of a pitching plate),
+# PRY with the paper's minimum springs (physics.md section 5).
+SPRINGS = {
+    1: {},
+    2: {"joint.tc.roll.k": 1e5, "joint.sb.roll.k": 1e5},
+    3: {"joint.tc.roll.k": 1e2, "joint.tc.yaw.k": 1e6, "joint.sb.roll.k": 1e5, "joint.sb.yaw.k": 1e6},
+}
+CASES = [pytest.param(c, m, id=f"case{c}-model{m}") for c in (1, 2, 3) for m in (1, 2, 3)]
+# A plausible ramp-pitch amplitude for R = 5 m in sea state 4 at 45 deg: the ends move by
+# about a metre each (T-Craft heave RAO near 1, plus its pitch at a 20 m lever), so the
+# ramp swings by tens of degrees, never near the 80 deg fold-over limit.
+PITCH_AMPLITUDE_DEG = (3.0, 60.0)
+
+
+@pytest.mark.parametrize("case,model", CASES)
+def test_600_s_of_sea_state_4(case, model, fmu_dir):
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    start = {"jointCase": case, "wave.model": model, **SPRINGS[case]}
+    res = simulate_fmu(fmu, stop_time=600.0, output_interval=0.1, start_values=start)
+    for name in res.dtype.names:
+        assert np.all(np.isfinite(res[name])), name
+    pitch = res["ramp.pitch"][res["time"] > 200.0]
+    amp = np.degrees(pitch.max() - pitch.min()) / 2.0
+    assert PITCH_AMPLITUDE_DEG[0] < amp < PITCH_AMPLITUDE_DEG[1], amp
+    assert res["constraintError"].max() < 1e-6
+    assert np.all(np.abs(res["ramp.length"] - 5.0) < 1e-9)
+
+
+def test_an_unrestrained_spinning_ramp_is_reported_as_an_error_not_as_nan(fmu_dir):
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    from fmpy.fmi1 import FMICallException
+
+    with pytest.raises(FMICallException):
+        simulate_fmu(fmu, stop_time=600.0, output_interval=0.1, start_values={"jointCase": 2})
