@@ -21,6 +21,7 @@ from fmpy.validation import validate_fmu
 from conftest import fmu_paths
 
 FMUS = [pytest.param(p, id=p.stem) for p in fmu_paths()]
+_KEEP_ALIVE = []
 
 # The 25 common and 9 co-simulation functions of FMI 2.0 (FMI 2.0.4, section 2.1 and 4.2).
 FMI2_CS_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate
@@ -123,9 +124,14 @@ def test_nan_input_is_refused_with_a_log_line_naming_it(fmu, tmp_path):
 
     def logger(env, name, status, category, message):
         messages.append(message.decode())
+        print(f"[{status}] {message.decode()}")
 
+    # fmpy's native proxy keeps the last logger it was given in a global, so the
+    # callbacks must outlive this test (later FMUs log through the same proxy).
     callbacks = fmi2CallbackFunctions()
+    _KEEP_ALIVE.append((callbacks, logger))
     callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    _KEEP_ALIVE.append(callbacks.logger)
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(callbacks))  # fmpy's native shim formats the variadic message
