@@ -8,6 +8,7 @@ pub mod loads;
 pub mod plant;
 pub mod ramp;
 pub mod waves;
+pub mod control_model;
 pub mod fmu;
 
 pub use fmu::ShipRampShip;

@@ -537,7 +537,12 @@ impl Plant {
         let (_, i) = self.p.ramp.mass_inertia(self.length);
         let free = self.p.case.free_axes();
         let mut h = self.p.max_step;
-        for (axis, inertia) in [(0usize, i[0]), (2usize, i[2])] {
+        // Pitch springs turn the ramp against the T-Craft's bow, whose effective mass
+        // for a vertical push at the bow is 1/(1/M33 + (L/2)²/I55).
+        let (m, iy) = (self.tc.mass_total()[2], self.tc.inertia_total()[1]);
+        let bow_mass = 1.0 / (1.0 / m + (self.tc.p.length / 2.0).powi(2) / iy);
+        let pitch_inertia = i[1] + bow_mass * self.length * self.length;
+        for (axis, inertia) in [(0usize, i[0]), (1usize, pitch_inertia), (2usize, i[2])] {
             if free[axis] {
                 let k: f64 = inp.joints.iter().map(|j| j.k[axis]).sum();
                 let c: f64 = inp.joints.iter().map(|j| j.c[axis]).sum();
@@ -656,6 +661,51 @@ impl Plant {
             e += s.energy;
         }
         e
+    }
+
+    /// Jacobian of the state derivative by central differences about the current state,
+    /// without waves: 36 × 36, per body (position, rotation vector in body axes, u, ω).
+    /// Directions that break the constraints show as zero eigenvalues (C̈ = 0 is
+    /// enforced); the others are the physical modes.
+    pub fn linearize(&self, inp: &Inputs) -> Result<nalgebra::DMatrix<f64>, Divergence> {
+        let still = Inputs { amplitude: 0.0, ..*inp };
+        let st = Stage { field: self.field(self.t, &still), length: self.length, length_rate: 0.0, length_acc: 0.0, heading: self.heading };
+        let pack = |d: &[Deriv; 3], bodies: &[Body; 3]| {
+            let mut v = nalgebra::DVector::<f64>::zeros(36);
+            for b in 0..3 {
+                for k in 0..3 {
+                    v[12 * b + k] = d[b].dp[k];
+                    v[12 * b + 3 + k] = bodies[b].w[k];
+                    v[12 * b + 6 + k] = d[b].du[k];
+                    v[12 * b + 9 + k] = d[b].dw[k];
+                }
+            }
+            v
+        };
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(36, 36);
+        for col in 0..36 {
+            let (b, k) = (col / 12, col % 12);
+            let eps = if k < 6 { 1e-6 } else { 1e-6 };
+            let mut out = [nalgebra::DVector::<f64>::zeros(36), nalgebra::DVector::<f64>::zeros(36)];
+            for (si, sign) in [1.0, -1.0].iter().enumerate() {
+                let mut y = self.bodies;
+                let h = sign * eps;
+                match k / 3 {
+                    0 => y[b].p[k % 3] += h,
+                    1 => {
+                        let mut r = Vector3::zeros();
+                        r[k % 3] = h;
+                        y[b].q = (UnitQuaternion::new_normalize(y[b].q) * UnitQuaternion::from_scaled_axis(r)).into_inner();
+                    }
+                    2 => y[b].u[k % 3] += h,
+                    _ => y[b].w[k % 3] += h,
+                }
+                let d = self.derivative(&y, &st, &still)?;
+                out[si] = pack(&d, &y);
+            }
+            jac.set_column(col, &((&out[0] - &out[1]) / (2.0 * eps)));
+        }
+        Ok(jac)
     }
 
     /// Rank of the constraint Jacobian at the current state (for the DOF count).
