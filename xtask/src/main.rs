@@ -113,6 +113,6 @@ fn paper(_args: &[String]) -> Result<()> {
 
 fn bench(_args: &[String]) -> Result<()> {
     fmus::build_all()?;
-    run(cargo().args(["run", "--release", "-p", "extremum-seeking", "--bin", "es-model-description"]).stdout(std::process::Stdio::null()), "bench: nothing to measure yet besides a build")?;
+    run(cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]), "plant benchmark (one hour of sea state 4 per case and sea)")?;
     Ok(())
 }
