@@ -6,6 +6,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::Command;
 
+/// Test-only FMUs, packaged into `target/test-fmu`.
+pub const TEST_FMUS: &[Fmu] = &[Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description" }];
+
 /// One FMU of the project: the cargo package that builds its cdylib, the library file it
 /// produces, and the binary that prints its model description.
 pub struct Fmu {
@@ -27,7 +30,7 @@ fn release_dir() -> PathBuf {
 fn build() -> Result<()> {
     let mut cmd = cargo();
     cmd.args(["build", "--release"]);
-    for f in FMUS {
+    for f in FMUS.iter().chain(TEST_FMUS) {
         cmd.args(["-p", f.package]);
     }
     // The model-description printers.
@@ -45,13 +48,19 @@ fn model_description(f: &Fmu) -> Result<String> {
     Ok(String::from_utf8(out.stdout)?)
 }
 
-/// Builds every FMU and writes `target/fmu/<id>.fmu`; returns their paths.
+/// Builds every FMU and writes `target/fmu/<id>.fmu` (and the test FMUs into
+/// `target/test-fmu`); returns the paths of the project's FMUs.
 pub fn build_all() -> Result<Vec<PathBuf>> {
     build()?;
-    let dir = root().join("target/fmu");
+    package(TEST_FMUS, "target/test-fmu")?;
+    package(FMUS, "target/fmu")
+}
+
+fn package(list: &[Fmu], folder: &str) -> Result<Vec<PathBuf>> {
+    let dir = root().join(folder);
     std::fs::create_dir_all(&dir)?;
     let mut paths = Vec::new();
-    for f in FMUS {
+    for f in list {
         let xml = model_description(f)?;
         let lib = std::fs::read(release_dir().join(f.lib)).with_context(|| format!("reading {}", f.lib))?;
         let path = dir.join(format!("{}.fmu", f.id));

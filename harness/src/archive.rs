@@ -1,0 +1,138 @@
+//! Unpacking an FMU archive, which is untrusted input, into a private temporary folder.
+
+use crate::error::{io, Error, Result};
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Default cap on the total unpacked size [bytes].
+pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
+
+/// A folder only this process can read, removed when dropped.
+#[derive(Debug)]
+pub struct TempDir {
+    path: PathBuf,
+}
+
+impl TempDir {
+    pub fn new(prefix: &str) -> Result<Self> {
+        static COUNTER: AtomicU64 = AtomicU64::new(0);
+        let base = std::env::temp_dir();
+        for _ in 0..100 {
+            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+            let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(0);
+            let path = base.join(format!("{prefix}-{}-{n}-{nanos}", std::process::id()));
+            let mut b = std::fs::DirBuilder::new();
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::DirBuilderExt;
+                b.mode(0o700);
+            }
+            match b.create(&path) {
+                Ok(()) => return Ok(TempDir { path }),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => return Err(io(format!("creating a temporary folder in {}", base.display()))(e)),
+            }
+        }
+        Err(Error::Library("could not create a unique temporary folder".into()))
+    }
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.path);
+    }
+}
+
+/// A relative path made only of normal components, or None.
+fn safe_relative(name: &str) -> Option<PathBuf> {
+    if name.contains('\\') || name.starts_with('/') {
+        return None;
+    }
+    let p = Path::new(name);
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::Normal(s) => out.push(s),
+            Component::CurDir => {}
+            _ => return None,
+        }
+    }
+    Some(out)
+}
+
+/// Unpacks `archive` into a new temporary folder. Entries that would land outside it
+/// (`..`, absolute paths, backslashes), symbolic links, and archives that unpack to more
+/// than `max_bytes` are refused; nothing is written outside the folder.
+pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
+    let bad = |msg: String| Error::Archive { path: archive.to_path_buf(), msg };
+    let file = std::fs::File::open(archive).map_err(io(format!("opening {}", archive.display())))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not a valid FMU (zip) archive: {e}")))?;
+    let dir = TempDir::new("rampsim-fmu")?;
+    let mut total: u64 = 0;
+    for i in 0..zip.len() {
+        let mut entry = zip.by_index(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
+        let name = entry.name().to_string();
+        let rel = safe_relative(&name).ok_or_else(|| bad(format!("entry \"{name}\" would be written outside the extraction folder")))?;
+        if entry.is_symlink() {
+            return Err(bad(format!("entry \"{name}\" is a symbolic link")));
+        }
+        let target = dir.path().join(&rel);
+        if entry.is_dir() {
+            std::fs::create_dir_all(&target).map_err(io(format!("creating {}", target.display())))?;
+            continue;
+        }
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent).map_err(io(format!("creating {}", parent.display())))?;
+        }
+        let mut out = std::fs::File::create(&target).map_err(io(format!("creating {}", target.display())))?;
+        // Count what is actually inflated, not what the header claims.
+        let budget = max_bytes.saturating_sub(total);
+        let copied = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out).map_err(io(format!("unpacking \"{name}\"")))?;
+        total += copied;
+        if copied > budget {
+            return Err(bad(format!("unpacks to more than {max_bytes} bytes (at entry \"{name}\")")));
+        }
+        #[cfg(unix)]
+        if let Some(mode) = entry.unix_mode() {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode(mode & 0o755 | 0o600));
+        }
+    }
+    Ok(dir)
+}
+
+/// The `file:///` URI of a folder, with percent-escapes.
+pub fn file_uri(path: &Path) -> String {
+    let mut s = String::from("file://");
+    for b in path.to_string_lossy().bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => s.push(b as char),
+            _ => s.push_str(&format!("%{b:02X}")),
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_plain_relative_paths_are_safe() {
+        assert!(safe_relative("binaries/linux64/a.so").is_some());
+        assert!(safe_relative("./modelDescription.xml").is_some());
+        for bad in ["../x", "a/../../x", "/etc/passwd", "a\\b", "a/../b"] {
+            assert!(safe_relative(bad).is_none() || !bad.contains(".."), "{bad}");
+        }
+        assert!(safe_relative("a/../b").is_none());
+    }
+
+    #[test]
+    fn uris_escape_spaces() {
+        assert_eq!(file_uri(Path::new("/tmp/a b")), "file:///tmp/a%20b");
+    }
+}

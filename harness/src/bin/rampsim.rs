@@ -1,0 +1,212 @@
+//! rampsim: run FMUs and systems of FMUs from the command line.
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use harness::csv::{CsvWriter, InputTable};
+use harness::master::{run, InstanceDecl, Plan, RunOptions};
+use harness::md::Causality;
+use harness::system::{Algorithm, StartValue, SystemFile};
+use harness::Fmu;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "rampsim", version, about = "Run FMI 2.0 Co-Simulation FMUs and systems of them")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Print a model's variables as a table.
+    Info { fmu: PathBuf },
+    /// Run one FMU.
+    Simulate {
+        fmu: PathBuf,
+        #[arg(long)]
+        start_time: Option<f64>,
+        #[arg(long)]
+        stop_time: Option<f64>,
+        /// Communication step and output interval [s].
+        #[arg(long)]
+        output_interval: Option<f64>,
+        /// NAME=VALUE, repeatable.
+        #[arg(long = "start-value", value_name = "NAME=VALUE")]
+        start_values: Vec<String>,
+        /// CSV with a time column and one column per input (linearly interpolated).
+        #[arg(long)]
+        input_file: Option<PathBuf>,
+        /// Where to write the results (default: standard output).
+        #[arg(long)]
+        output_file: Option<PathBuf>,
+        /// Comma-separated variables to record (default: every output).
+        #[arg(long, value_delimiter = ',')]
+        output: Vec<String>,
+        /// No progress bar and no informational messages.
+        #[arg(long)]
+        quiet: bool,
+        /// Switch on the FMU's debug logging and echo its messages.
+        #[arg(long)]
+        debug_logging: bool,
+    },
+    /// Run a system file (TOML).
+    Run {
+        system: PathBuf,
+        #[arg(long)]
+        output_file: Option<PathBuf>,
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
+    let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
+    let v = fmu.md.variable(name).with_context(|| {
+        format!("--start-value: {} has no variable \"{name}\"{}", fmu.md.model_name, harness::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str())))
+    })?;
+    let value = value.trim();
+    let parsed = match v.var_type() {
+        harness::md::VarType::Real => StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?),
+        harness::md::VarType::Integer => StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?),
+        harness::md::VarType::Boolean => StartValue::Bool(match value {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => bail!("--start-value {name}: \"{value}\" is not true or false"),
+        }),
+        harness::md::VarType::String => StartValue::Text(value.to_string()),
+    };
+    Ok((name.to_string(), parsed))
+}
+
+fn info(path: &PathBuf) -> Result<()> {
+    use std::io::Write;
+    let fmu = Fmu::load(path)?;
+    let md = &fmu.md;
+    // Output errors (a closed pipe, as with `| head`) end the listing quietly.
+    let mut o = std::io::stdout().lock();
+    let _ = writeln!(o, "{} ({})", md.model_name, md.description.clone().unwrap_or_default());
+    let _ = writeln!(o, "FMI {}  GUID {}  binary reports FMI {}", md.fmi_version, md.guid, fmu.lib.version());
+    if let Some(d) = md.default_experiment {
+        let _ = writeln!(o, "default experiment: start {:?}, stop {:?}, step {:?}", d.start_time, d.stop_time, d.step_size);
+    }
+    let _ = writeln!(o);
+    let _ = writeln!(o, "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
+    for v in &md.model_variables.variables {
+        let r = writeln!(
+            o,
+            "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} {}",
+            v.name,
+            v.value_reference,
+            v.var_type().name(),
+            format!("{:?}", v.causality()).to_lowercase(),
+            format!("{:?}", v.variability()).to_lowercase(),
+            v.start_text().unwrap_or_default(),
+            v.unit().unwrap_or(""),
+            v.description.clone().unwrap_or_default()
+        );
+        if r.is_err() {
+            break;
+        }
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn simulate(
+    path: &PathBuf,
+    start_time: Option<f64>,
+    stop_time: Option<f64>,
+    interval: Option<f64>,
+    start_values: &[String],
+    input_file: Option<&PathBuf>,
+    output_file: Option<&PathBuf>,
+    output: &[String],
+    quiet: bool,
+    debug: bool,
+) -> Result<()> {
+    let fmu = Fmu::load(path)?;
+    let de = fmu.md.default_experiment;
+    let start = start_time.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
+    let stop = stop_time.or(de.and_then(|d| d.stop_time)).unwrap_or(start + 1.0);
+    let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
+    let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
+    let table = input_file.map(|p| InputTable::read(p)).transpose()?;
+    let fmus = [fmu];
+    let decl = InstanceDecl { name: fmus[0].md.model_name.as_str(), fmu: 0, start: starts };
+    let record: Vec<String> = output.to_vec();
+    let plan = Plan::new(&fmus, &[decl], &[], &record, (start, stop, step), Algorithm::Jacobi, &[], table)?;
+    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut out = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+    let opts = RunOptions { progress: !quiet, echo_info: debug };
+    let s = run(&fmus, &plan, &mut out, &opts).with_context(|| format!("simulating {}", path.display()))?;
+    if let Some(why) = s.ended_early {
+        eprintln!("rampsim: {why}");
+    }
+    if !quiet {
+        eprintln!("rampsim: {} steps to t = {} in {:.3} s", s.steps, s.final_time, s.wall.as_secs_f64());
+    }
+    Ok(())
+}
+
+fn run_system(path: &PathBuf, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
+    let sys = SystemFile::read(path)?;
+    let mut fmus = Vec::new();
+    let mut decls = Vec::new();
+    for (i, inst) in sys.instances.iter().enumerate() {
+        let fmu = Fmu::load(&inst.fmu).with_context(|| format!("instance \"{}\": loading {}", inst.name, inst.fmu.display()))?;
+        fmus.push(fmu);
+        decls.push(InstanceDecl { name: inst.name.as_str(), fmu: i, start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect() });
+    }
+    let conns = sys.connections()?;
+    let e = &sys.experiment;
+    let plan = Plan::new(&fmus, &decls, &conns, &sys.record, (e.start, e.stop, e.step), e.algorithm, &e.order, None)
+        .with_context(|| format!("checking {}", path.display()))?;
+    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut out = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+    let opts = RunOptions { progress: !quiet, echo_info: false };
+    let s = run(&fmus, &plan, &mut out, &opts).with_context(|| format!("running {}", path.display()))?;
+    if let Some(why) = s.ended_early {
+        eprintln!("rampsim: {why}");
+    }
+    if !quiet {
+        let inputs: usize = fmus.iter().map(|f| f.md.model_variables.variables.iter().filter(|v| v.causality() == Causality::Input).count()).sum();
+        eprintln!(
+            "rampsim: {} instances, {} connections ({} inputs in all), {} data exchange, {} steps to t = {} in {:.3} s",
+            plan.names.len(),
+            conns.len(),
+            inputs,
+            plan.algorithm.name(),
+            s.steps,
+            s.final_time,
+            s.wall.as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let r = match &cli.cmd {
+        Cmd::Info { fmu } => info(fmu),
+        Cmd::Simulate { fmu, start_time, stop_time, output_interval, start_values, input_file, output_file, output, quiet, debug_logging } => simulate(
+            fmu,
+            *start_time,
+            *stop_time,
+            *output_interval,
+            start_values,
+            input_file.as_ref(),
+            output_file.as_ref(),
+            output,
+            *quiet,
+            *debug_logging,
+        ),
+        Cmd::Run { system, output_file, quiet } => run_system(system, output_file.as_ref(), *quiet),
+    };
+    if let Err(e) = r {
+        eprintln!("rampsim: error: {e}");
+        for cause in e.chain().skip(1) {
+            eprintln!("  caused by: {cause}");
+        }
+        std::process::exit(2);
+    }
+}

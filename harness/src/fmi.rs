@@ -1,0 +1,354 @@
+//! Loading an FMU's binary and calling it. An [`Instance`] borrows its [`Library`], so it
+//! cannot outlive it; every call's status becomes a `Result` naming the instance, the
+//! function and the time.
+
+use crate::error::{Error, Result};
+use fmi2_abi::*;
+use std::ffi::{CStr, CString};
+use std::os::raw::{c_char, c_int, c_void};
+use std::path::Path;
+use std::sync::Mutex;
+
+/// The functions of an FMI 2.0 Co-Simulation binary this master calls.
+pub struct Library {
+    _lib: libloading::Library,
+    pub get_version: fmi2GetVersionTYPE,
+    pub get_types_platform: fmi2GetTypesPlatformTYPE,
+    set_debug_logging: fmi2SetDebugLoggingTYPE,
+    instantiate: fmi2InstantiateTYPE,
+    free_instance: fmi2FreeInstanceTYPE,
+    setup_experiment: fmi2SetupExperimentTYPE,
+    enter_init: fmi2EnterInitializationModeTYPE,
+    exit_init: fmi2ExitInitializationModeTYPE,
+    terminate: fmi2TerminateTYPE,
+    reset: fmi2ResetTYPE,
+    get_real: fmi2GetRealTYPE,
+    get_integer: fmi2GetIntegerTYPE,
+    get_boolean: fmi2GetBooleanTYPE,
+    get_string: fmi2GetStringTYPE,
+    set_real: fmi2SetRealTYPE,
+    set_integer: fmi2SetIntegerTYPE,
+    set_boolean: fmi2SetBooleanTYPE,
+    set_string: fmi2SetStringTYPE,
+    do_step: fmi2DoStepTYPE,
+    get_real_status: fmi2GetRealStatusTYPE,
+    get_boolean_status: fmi2GetBooleanStatusTYPE,
+    get_state: Option<fmi2GetFMUstateTYPE>,
+    set_state: Option<fmi2SetFMUstateTYPE>,
+    free_state: Option<fmi2FreeFMUstateTYPE>,
+    state_size: Option<fmi2SerializedFMUstateSizeTYPE>,
+    serialize: Option<fmi2SerializeFMUstateTYPE>,
+    deserialize: Option<fmi2DeSerializeFMUstateTYPE>,
+}
+
+macro_rules! sym {
+    ($lib:expr, $path:expr, $name:literal) => {{
+        // SAFETY: the symbol is looked up by its FMI 2.0 name and cast to the function
+        // type the standard gives it.
+        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
+        match s {
+            Ok(f) => *f,
+            Err(_) => return Err(Error::Library(format!("{}: the binary does not export {}", $path.display(), $name))),
+        }
+    }};
+}
+
+macro_rules! opt_sym {
+    ($lib:expr, $name:literal) => {{
+        // SAFETY: as for `sym!`.
+        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
+        s.ok().map(|f| *f)
+    }};
+}
+
+impl Library {
+    pub fn load(path: &Path) -> Result<Self> {
+        // SAFETY: loading a shared library runs its initializers; an FMU binary is code the
+        // user chose to run, as in every FMI tool.
+        let lib = unsafe { libloading::Library::new(path) }.map_err(|e| Error::Library(format!("{}: cannot be loaded: {e}", path.display())))?;
+        Ok(Library {
+            get_version: sym!(lib, path, "fmi2GetVersion"),
+            get_types_platform: sym!(lib, path, "fmi2GetTypesPlatform"),
+            set_debug_logging: sym!(lib, path, "fmi2SetDebugLogging"),
+            instantiate: sym!(lib, path, "fmi2Instantiate"),
+            free_instance: sym!(lib, path, "fmi2FreeInstance"),
+            setup_experiment: sym!(lib, path, "fmi2SetupExperiment"),
+            enter_init: sym!(lib, path, "fmi2EnterInitializationMode"),
+            exit_init: sym!(lib, path, "fmi2ExitInitializationMode"),
+            terminate: sym!(lib, path, "fmi2Terminate"),
+            reset: sym!(lib, path, "fmi2Reset"),
+            get_real: sym!(lib, path, "fmi2GetReal"),
+            get_integer: sym!(lib, path, "fmi2GetInteger"),
+            get_boolean: sym!(lib, path, "fmi2GetBoolean"),
+            get_string: sym!(lib, path, "fmi2GetString"),
+            set_real: sym!(lib, path, "fmi2SetReal"),
+            set_integer: sym!(lib, path, "fmi2SetInteger"),
+            set_boolean: sym!(lib, path, "fmi2SetBoolean"),
+            set_string: sym!(lib, path, "fmi2SetString"),
+            do_step: sym!(lib, path, "fmi2DoStep"),
+            get_real_status: sym!(lib, path, "fmi2GetRealStatus"),
+            get_boolean_status: sym!(lib, path, "fmi2GetBooleanStatus"),
+            get_state: opt_sym!(lib, "fmi2GetFMUstate"),
+            set_state: opt_sym!(lib, "fmi2SetFMUstate"),
+            free_state: opt_sym!(lib, "fmi2FreeFMUstate"),
+            state_size: opt_sym!(lib, "fmi2SerializedFMUstateSize"),
+            serialize: opt_sym!(lib, "fmi2SerializeFMUstate"),
+            deserialize: opt_sym!(lib, "fmi2DeSerializeFMUstate"),
+            _lib: lib,
+        })
+    }
+
+    /// `fmi2GetVersion` of the binary.
+    pub fn version(&self) -> String {
+        // SAFETY: returns a static NUL-terminated string (FMI 2.0 §2.1.4).
+        let p = unsafe { (self.get_version)() };
+        if p.is_null() {
+            return String::new();
+        }
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Where the FMU's log messages go.
+pub struct LogContext {
+    pub instance: String,
+    /// Echo messages with status OK (debug output) to stderr.
+    pub echo_info: bool,
+    pub last_error: Mutex<String>,
+}
+
+unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+    let r = std::panic::catch_unwind(|| {
+        // SAFETY: ctx is the LogContext this module boxed for the instance; the strings
+        // come from the C shim and are valid for the call.
+        let c = unsafe { &*(ctx as *const LogContext) };
+        let cat = if category.is_null() { String::new() } else { unsafe { CStr::from_ptr(category) }.to_string_lossy().into_owned() };
+        let msg = if message.is_null() { String::new() } else { unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned() };
+        let st = fmi2Status::from_raw(status).map(|s| s.name()).unwrap_or("?");
+        if status >= fmi2Status::fmi2Error as c_int {
+            if let Ok(mut l) = c.last_error.lock() {
+                *l = msg.clone();
+            }
+        }
+        if status != 0 || c.echo_info {
+            eprintln!("[{}] {st} {cat}: {msg}", c.instance);
+        }
+    });
+    let _ = r;
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepResult {
+    Completed,
+    /// The FMU ended the step early or ended the run (fmi2Discard).
+    Discarded { terminated: bool, last_successful_time: f64 },
+}
+
+/// One instance of an FMU.
+pub struct Instance<'lib> {
+    lib: &'lib Library,
+    c: fmi2Component,
+    pub name: String,
+    /// The time of the last successful step (for error messages).
+    pub time: f64,
+    _callbacks: Box<fmi2CallbackFunctions>,
+    _sink: Box<LogSink>,
+    log: Box<LogContext>,
+}
+
+// SAFETY: an FMU instance may be used from another thread as long as calls are not
+// concurrent (FMI 2.0 §2.1.5); `&mut self` on every call enforces that.
+unsafe impl Send for Instance<'_> {}
+
+impl<'lib> Instance<'lib> {
+    /// `fmi2Instantiate` for Co-Simulation.
+    pub fn new(lib: &'lib Library, name: &str, guid: &str, resource_uri: &str, echo_info: bool) -> Result<Self> {
+        let log = Box::new(LogContext { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()) });
+        let sink = Box::new(LogSink { sink: Some(log_sink), ctx: &*log as *const LogContext as *mut c_void });
+        let callbacks = Box::new(fmi2CallbackFunctions {
+            logger: Some(fmi2_logger_shim),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*sink as *const LogSink as *mut c_void,
+        });
+        let cs = |s: &str| CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")));
+        let (n, g, r) = (cs(name)?, cs(guid)?, cs(resource_uri)?);
+        // SAFETY: all pointers are valid for the call; the callbacks and the sink they
+        // point to are boxed and live as long as the instance.
+        let c = unsafe { (lib.instantiate)(n.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, g.as_ptr(), r.as_ptr(), &*callbacks, fmi2False, fmi2False) };
+        if c.is_null() {
+            let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
+            return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });
+        }
+        Ok(Instance { lib, c, name: name.to_string(), time: 0.0, _callbacks: callbacks, _sink: sink, log })
+    }
+
+    fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
+        let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
+        match st {
+            fmi2Status::fmi2OK | fmi2Status::fmi2Warning | fmi2Status::fmi2Discard | fmi2Status::fmi2Pending => Ok(st),
+            _ => Err(Error::Fmi {
+                instance: self.name.clone(),
+                function,
+                status: st.name(),
+                time: self.time,
+                message: self.log.last_error.lock().map(|s| s.clone()).unwrap_or_default(),
+            }),
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool) -> Result<()> {
+        // SAFETY: valid component; zero categories with a NULL array.
+        let s = unsafe { (self.lib.set_debug_logging)(self.c, on as fmi2Boolean, 0, std::ptr::null()) };
+        self.check("fmi2SetDebugLogging", s).map(|_| ())
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+        self.time = start;
+        // SAFETY: valid component.
+        let s = unsafe {
+            (self.lib.setup_experiment)(self.c, tolerance.is_some() as fmi2Boolean, tolerance.unwrap_or(0.0), start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+        };
+        self.check("fmi2SetupExperiment", s).map(|_| ())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        let s = unsafe { (self.lib.enter_init)(self.c) };
+        self.check("fmi2EnterInitializationMode", s).map(|_| ())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        let s = unsafe { (self.lib.exit_init)(self.c) };
+        self.check("fmi2ExitInitializationMode", s).map(|_| ())
+    }
+
+    pub fn terminate(&mut self) -> Result<()> {
+        let s = unsafe { (self.lib.terminate)(self.c) };
+        self.check("fmi2Terminate", s).map(|_| ())
+    }
+
+    pub fn reset(&mut self) -> Result<()> {
+        let s = unsafe { (self.lib.reset)(self.c) };
+        self.check("fmi2Reset", s).map(|_| ())
+    }
+
+    pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
+        assert_eq!(vr.len(), v.len());
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe { (self.lib.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetReal", s).map(|_| ())
+    }
+
+    pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        // SAFETY: both arrays hold vr.len() elements.
+        let s = unsafe { (self.lib.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetReal", s).map(|_| ())
+    }
+
+    pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<()> {
+        assert_eq!(vr.len(), v.len());
+        let s = unsafe { (self.lib.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
+        self.check("fmi2SetInteger", s).map(|_| ())
+    }
+
+    pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()> {
+        assert_eq!(vr.len(), out.len());
+        let s = unsafe { (self.lib.get_integer)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
+        self.check("fmi2GetInteger", s).map(|_| ())
+    }
+
+    pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()> {
+        let b: Vec<fmi2Boolean> = v.iter().map(|&x| x as fmi2Boolean).collect();
+        let s = unsafe { (self.lib.set_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_ptr()) };
+        self.check("fmi2SetBoolean", s).map(|_| ())
+    }
+
+    pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
+        let mut b = vec![0 as fmi2Boolean; vr.len()];
+        let s = unsafe { (self.lib.get_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_mut_ptr()) };
+        self.check("fmi2GetBoolean", s)?;
+        for (o, x) in out.iter_mut().zip(b) {
+            *o = x != 0;
+        }
+        Ok(())
+    }
+
+    pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
+        let owned: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap_or_default()).collect();
+        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        let s = unsafe { (self.lib.set_string)(self.c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };
+        self.check("fmi2SetString", s).map(|_| ())
+    }
+
+    pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>> {
+        let mut p: Vec<fmi2String> = vec![std::ptr::null(); vr.len()];
+        let s = unsafe { (self.lib.get_string)(self.c, vr.as_ptr(), vr.len(), p.as_mut_ptr()) };
+        self.check("fmi2GetString", s)?;
+        // SAFETY: the FMU returns valid strings, alive until its next call.
+        Ok(p.iter().map(|&q| if q.is_null() { String::new() } else { unsafe { CStr::from_ptr(q) }.to_string_lossy().into_owned() }).collect())
+    }
+
+    /// `fmi2DoStep`; a discard is answered with what the FMU says about it.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult> {
+        // SAFETY: valid component.
+        let s = unsafe { (self.lib.do_step)(self.c, t, h, fmi2True) };
+        let st = self.check("fmi2DoStep", s)?;
+        if st == fmi2Status::fmi2Discard {
+            let mut term: fmi2Boolean = 0;
+            let mut last = t;
+            unsafe {
+                (self.lib.get_boolean_status)(self.c, fmi2StatusKind::fmi2Terminated as c_int, &mut term);
+                (self.lib.get_real_status)(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as c_int, &mut last);
+            }
+            self.time = last;
+            return Ok(StepResult::Discarded { terminated: term != 0, last_successful_time: last });
+        }
+        self.time = t + h;
+        Ok(StepResult::Completed)
+    }
+
+    /// The FMU's state as bytes (needs canSerializeFMUstate).
+    pub fn save_state(&mut self) -> Result<Vec<u8>> {
+        let (Some(get), Some(size), Some(ser), Some(free)) = (self.lib.get_state, self.lib.state_size, self.lib.serialize, self.lib.free_state) else {
+            return Err(Error::Library(format!("instance \"{}\": the FMU cannot serialize its state", self.name)));
+        };
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let s = unsafe { get(self.c, &mut st) };
+        self.check("fmi2GetFMUstate", s)?;
+        let mut n = 0usize;
+        let s = unsafe { size(self.c, st, &mut n) };
+        self.check("fmi2SerializedFMUstateSize", s)?;
+        let mut buf = vec![0u8; n];
+        let s = unsafe { ser(self.c, st, buf.as_mut_ptr() as *mut fmi2Byte, n) };
+        let r = self.check("fmi2SerializeFMUstate", s);
+        let s2 = unsafe { free(self.c, &mut st) };
+        r?;
+        self.check("fmi2FreeFMUstate", s2)?;
+        Ok(buf)
+    }
+
+    /// Restores a state saved by [`Instance::save_state`]; `time` is the time it was saved at.
+    pub fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()> {
+        let (Some(de), Some(set), Some(free)) = (self.lib.deserialize, self.lib.set_state, self.lib.free_state) else {
+            return Err(Error::Library(format!("instance \"{}\": the FMU cannot restore a serialized state", self.name)));
+        };
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let s = unsafe { de(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
+        self.check("fmi2DeSerializeFMUstate", s)?;
+        let s = unsafe { set(self.c, st) };
+        let r = self.check("fmi2SetFMUstate", s);
+        unsafe { free(self.c, &mut st) };
+        r?;
+        self.time = time;
+        Ok(())
+    }
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the component is valid and freed once; the callbacks outlive the call.
+        unsafe { (self.lib.free_instance)(self.c) };
+    }
+}

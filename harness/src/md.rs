@@ -1,0 +1,329 @@
+//! modelDescription.xml as typed structs (FMI 2.0), read with serde.
+
+use crate::error::{Error, Result};
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ModelDescription {
+    #[serde(rename = "@fmiVersion")]
+    pub fmi_version: String,
+    #[serde(rename = "@modelName")]
+    pub model_name: String,
+    #[serde(rename = "@guid")]
+    pub guid: String,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    #[serde(rename = "@generationTool", default)]
+    pub generation_tool: Option<String>,
+    #[serde(rename = "@variableNamingConvention", default)]
+    pub variable_naming_convention: Option<String>,
+    #[serde(rename = "CoSimulation", default)]
+    pub co_simulation: Option<CoSimulation>,
+    #[serde(rename = "UnitDefinitions", default)]
+    pub unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "DefaultExperiment", default)]
+    pub default_experiment: Option<DefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    pub model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    pub model_structure: ModelStructure,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", default)]
+    pub can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canGetAndSetFMUstate", default)]
+    pub can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate", default)]
+    pub can_serialize_fmu_state: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess", default)]
+    pub can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@needsExecutionTool", default)]
+    pub needs_execution_tool: bool,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    pub units: Vec<Unit>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Unit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "DisplayUnit", default)]
+    pub display_units: Vec<DisplayUnit>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct DisplayUnit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@factor", default)]
+    pub factor: Option<f64>,
+    #[serde(rename = "@offset", default)]
+    pub offset: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub struct DefaultExperiment {
+    #[serde(rename = "@startTime", default)]
+    pub start_time: Option<f64>,
+    #[serde(rename = "@stopTime", default)]
+    pub stop_time: Option<f64>,
+    #[serde(rename = "@tolerance", default)]
+    pub tolerance: Option<f64>,
+    #[serde(rename = "@stepSize", default)]
+    pub step_size: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    pub variables: Vec<ScalarVariable>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct RealAttrs {
+    #[serde(rename = "@unit", default)]
+    pub unit: Option<String>,
+    #[serde(rename = "@displayUnit", default)]
+    pub display_unit: Option<String>,
+    #[serde(rename = "@min", default)]
+    pub min: Option<f64>,
+    #[serde(rename = "@max", default)]
+    pub max: Option<f64>,
+    #[serde(rename = "@start", default)]
+    pub start: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct IntAttrs {
+    #[serde(rename = "@min", default)]
+    pub min: Option<i64>,
+    #[serde(rename = "@max", default)]
+    pub max: Option<i64>,
+    #[serde(rename = "@start", default)]
+    pub start: Option<i64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct BoolAttrs {
+    #[serde(rename = "@start", default)]
+    pub start: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct StrAttrs {
+    #[serde(rename = "@start", default)]
+    pub start: Option<String>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct ScalarVariable {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@valueReference")]
+    pub value_reference: u32,
+    #[serde(rename = "@description", default)]
+    pub description: Option<String>,
+    #[serde(rename = "@causality", default)]
+    pub causality: Option<Causality>,
+    #[serde(rename = "@variability", default)]
+    pub variability: Option<Variability>,
+    #[serde(rename = "@initial", default)]
+    pub initial: Option<Initial>,
+    #[serde(rename = "Real", default)]
+    pub real: Option<RealAttrs>,
+    #[serde(rename = "Integer", default)]
+    pub integer: Option<IntAttrs>,
+    #[serde(rename = "Boolean", default)]
+    pub boolean: Option<BoolAttrs>,
+    #[serde(rename = "String", default)]
+    pub string: Option<StrAttrs>,
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<IntAttrs>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+impl ScalarVariable {
+    pub fn var_type(&self) -> VarType {
+        if self.real.is_some() {
+            VarType::Real
+        } else if self.integer.is_some() || self.enumeration.is_some() {
+            VarType::Integer
+        } else if self.boolean.is_some() {
+            VarType::Boolean
+        } else {
+            VarType::String
+        }
+    }
+    pub fn causality(&self) -> Causality {
+        self.causality.unwrap_or(Causality::Local)
+    }
+    pub fn variability(&self) -> Variability {
+        self.variability.unwrap_or(Variability::Continuous)
+    }
+    pub fn unit(&self) -> Option<&str> {
+        self.real.as_ref().and_then(|r| r.unit.as_deref())
+    }
+    /// The start value as text, if any.
+    pub fn start_text(&self) -> Option<String> {
+        if let Some(r) = &self.real {
+            return r.start.map(|v| format!("{v}"));
+        }
+        if let Some(i) = self.integer.as_ref().or(self.enumeration.as_ref()) {
+            return i.start.map(|v| format!("{v}"));
+        }
+        if let Some(b) = &self.boolean {
+            return b.start.clone();
+        }
+        self.string.as_ref().and_then(|s| s.start.clone())
+    }
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct ModelStructure {
+    #[serde(rename = "Outputs", default)]
+    pub outputs: Option<Unknowns>,
+    #[serde(rename = "InitialUnknowns", default)]
+    pub initial_unknowns: Option<Unknowns>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct Unknowns {
+    #[serde(rename = "Unknown", default)]
+    pub unknowns: Vec<Unknown>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct Unknown {
+    #[serde(rename = "@index")]
+    pub index: usize,
+}
+
+fn line_of(text: &str, pos: usize) -> usize {
+    text.as_bytes()[..pos.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// Checks that the text is well-formed XML; the error names the line.
+fn well_formed(text: &str) -> Result<()> {
+    let mut r = quick_xml::Reader::from_str(text);
+    let mut depth: i64 = 0;
+    let mut seen_root = false;
+    loop {
+        match r.read_event() {
+            Ok(quick_xml::events::Event::Start(_)) => {
+                depth += 1;
+                seen_root = true;
+            }
+            Ok(quick_xml::events::Event::Empty(_)) => seen_root = true,
+            Ok(quick_xml::events::Event::End(_)) => depth -= 1,
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(_) => {}
+            Err(e) => {
+                return Err(Error::ModelDescription { line: Some(line_of(text, r.error_position() as usize)), msg: format!("not well-formed XML: {e}") })
+            }
+        }
+    }
+    if depth != 0 || !seen_root {
+        return Err(Error::ModelDescription { line: Some(line_of(text, text.len())), msg: "the document ends before its elements are closed".into() });
+    }
+    Ok(())
+}
+
+impl ModelDescription {
+    pub fn parse(text: &str) -> Result<Self> {
+        well_formed(text)?;
+        let md: ModelDescription = quick_xml::de::from_str(text).map_err(|e| Error::ModelDescription { line: None, msg: e.to_string() })?;
+        if md.fmi_version != "2.0" {
+            return Err(Error::ModelDescription { line: None, msg: format!("fmiVersion is \"{}\", this master reads FMI 2.0", md.fmi_version) });
+        }
+        for v in &md.model_variables.variables {
+            let n = [v.real.is_some(), v.integer.is_some(), v.boolean.is_some(), v.string.is_some(), v.enumeration.is_some()].iter().filter(|b| **b).count();
+            if n != 1 {
+                let line = text.find(&format!("name=\"{}\"", v.name)).map(|p| line_of(text, p));
+                return Err(Error::ModelDescription { line, msg: format!("variable \"{}\" must have exactly one type element", v.name) });
+            }
+        }
+        Ok(md)
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
+        self.model_variables.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
+        self.model_variables.variables.iter().filter(|v| v.causality() == Causality::Output)
+    }
+
+    pub fn model_identifier(&self) -> Result<&str> {
+        self.co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.as_str())
+            .ok_or_else(|| Error::ModelDescription { line: None, msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs".into() })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_truncated_file_names_a_line() {
+        let text = "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\">\n  <ModelVariables>\n    <ScalarVar";
+        let e = ModelDescription::parse(text).unwrap_err().to_string();
+        assert!(e.starts_with("modelDescription.xml, line "), "{e}");
+    }
+}

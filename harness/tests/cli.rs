@@ -1,0 +1,293 @@
+//! The rampsim binary, run for real: outputs, files and exit codes.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+fn fmu(name: &str) -> PathBuf {
+    let p = root().join("target/fmu").join(format!("{name}.fmu"));
+    let p = if p.exists() { p } else { root().join("target/test-fmu").join(format!("{name}.fmu")) };
+    assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
+    p
+}
+
+fn rampsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).output().unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rampsim-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &std::process::Output) -> (String, String) {
+    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+#[test]
+fn info_prints_the_variables() {
+    let o = rampsim(&["info", fmu("ShipRampShip").to_str().unwrap()]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    for n in ["ramp.pitch", "cmd.rampLength", "jointCase", "causality"] {
+        assert!(out.contains(n), "{n} missing from\n{out}");
+    }
+}
+
+#[test]
+fn simulate_writes_time_then_every_output() {
+    let d = tmp("sim");
+    let csv = d.join("out.csv");
+    let o = rampsim(&["simulate", fmu("ExtremumSeeking").to_str().unwrap(), "--stop-time", "5", "--output-interval", "0.5", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let t = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = t.lines();
+    assert_eq!(lines.next().unwrap(), "time,p1,p1.estimate,p1.gradient,p2,p2.estimate,p2.gradient,cost,amplitude");
+    assert_eq!(t.lines().count(), 1 + 11);
+    assert!(t.lines().last().unwrap().starts_with("5.0,"));
+}
+
+#[test]
+fn start_values_and_chosen_outputs_and_input_files() {
+    let d = tmp("inputs");
+    let input = d.join("in.csv");
+    std::fs::write(&input, "time,u\n0,0\n1,10\n").unwrap();
+    let csv = d.join("out.csv");
+    let o = rampsim(&[
+        "simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.25", "--input-file", input.to_str().unwrap(),
+        "--output", "y,steps", "--output-file", csv.to_str().unwrap(), "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let t = std::fs::read_to_string(&csv).unwrap();
+    // y = u sampled after each step: u is interpolated at the start of the step.
+    assert_eq!(t, "time,y,steps\n0.0,0.0,0.0\n0.25,0.0,1.0\n0.5,2.5,2.0\n0.75,5.0,3.0\n1.0,7.5,4.0\n");
+}
+
+#[test]
+fn a_bad_start_value_name_gets_a_suggestion_and_exit_code_2() {
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--start-value", "jointCas=2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("did you mean \"jointCase\""), "{}", text(&o).1);
+}
+
+fn write_system(d: &Path, body: &str) -> PathBuf {
+    let p = d.join("system.toml");
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+#[test]
+fn a_connection_typo_is_an_error_naming_it() {
+    let d = tmp("typo");
+    let sys = write_system(
+        &d,
+        &format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n[[instance]]\nname = \"b\"\nfmu = \"{}\"\n[[connection]]\nfrom = \"a.yy\"\nto = \"b.u\"\n",
+            fmu("Trivial").display(),
+            fmu("Trivial").display()
+        ),
+    );
+    let o = rampsim(&["run", sys.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o).1;
+    assert!(err.contains("connection a.yy -> b.u") && err.contains("did you mean \"y\""), "{err}");
+}
+
+#[test]
+fn an_input_connected_twice_and_a_type_mismatch_are_errors() {
+    let d = tmp("twice");
+    let t = fmu("Trivial");
+    let sys = write_system(
+        &d,
+        &format!(
+            "connections = [\"a.y -> b.u\", \"c.y -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n[[instance]]\nname = \"c\"\nfmu = \"{0}\"\n",
+            t.display()
+        ),
+    );
+    let o = rampsim(&["run", sys.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("input \"b.u\" is connected twice"), "{}", text(&o).1);
+    let sys = write_system(
+        &d,
+        &format!("connections = [\"a.steps -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n", t.display()),
+    );
+    let o = rampsim(&["run", sys.to_str().unwrap()]);
+    assert!(text(&o).1.contains("connects Integer to Real"), "{}", text(&o).1);
+}
+
+#[test]
+fn jacobi_delays_a_chain_by_one_step_and_gauss_seidel_does_not() {
+    let d = tmp("chain");
+    let t = fmu("Trivial");
+    for (alg, want) in [("jacobi", 0.2), ("gauss-seidel", 0.3)] {
+        let order = if alg == "gauss-seidel" { "order = [\"a\", \"b\"]\n" } else { "" };
+        let sys = write_system(
+            &d,
+            &format!(
+                "connections = [\"a.clock -> b.u\"]\nrecord = [\"a.clock\", \"b.y\"]\n[experiment]\nstop = 0.3\nstep = 0.1\nalgorithm = \"{alg}\"\n{order}[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n",
+                t.display()
+            ),
+        );
+        let csv = d.join(format!("{alg}.csv"));
+        let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", csv.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        assert!(text(&o).1.contains(&format!("{alg} data exchange")), "the run says which algorithm it used: {}", text(&o).1);
+        let s = std::fs::read_to_string(&csv).unwrap();
+        let last: Vec<f64> = s.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+        assert!((last[0] - 0.3).abs() < 1e-12 && (last[1] - 0.3).abs() < 1e-12, "{s}");
+        assert!((last[2] - want).abs() < 1e-12, "{alg}: b.y = {} ({s})", last[2]);
+    }
+}
+
+#[test]
+fn an_fmu_failing_mid_run_leaves_a_partial_csv_and_exit_code_2() {
+    let d = tmp("fail");
+    let csv = d.join("out.csv");
+    let o = rampsim(&["simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "10", "--output-interval", "0.5", "--start-value", "failAt=3.2", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = text(&o).1;
+    assert!(err.contains("instance \"Trivial\": fmi2DoStep returned fmi2Error at t = 3") && err.contains("failAt = 3.2 reached"), "{err}");
+    let t = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(t.lines().count(), 1 + 7, "header and rows up to t = 3.0:\n{t}");
+    assert!(t.lines().last().unwrap().starts_with("3.0,"));
+}
+
+#[test]
+fn the_plant_diverging_mid_run_is_reported_with_the_time() {
+    let d = tmp("diverge");
+    let csv = d.join("out.csv");
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "600", "--output-interval", "0.1", "--start-value", "jointCase=2", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("the plant diverged"), "{}", text(&o).1);
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert!(rows > 100 && rows < 6002, "{rows}");
+}
+
+#[test]
+fn an_fmu_ending_the_run_itself_stops_it_cleanly() {
+    let d = tmp("discard");
+    let csv = d.join("out.csv");
+    let o = rampsim(&["simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "10", "--output-interval", "1", "--start-value", "stopAt=4", "--output-file", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    assert!(text(&o).1.contains("ended the run at t = 4"), "{}", text(&o).1);
+    let t = std::fs::read_to_string(&csv).unwrap();
+    assert!(t.lines().last().unwrap().starts_with("4.0,"), "{t}");
+}
+
+// ---- hostile and broken archives --------------------------------------------------------
+
+fn make_zip(path: &Path, entries: &[(&str, &[u8])], symlink: Option<(&str, &str)>) {
+    let f = std::fs::File::create(path).unwrap();
+    let mut z = zip::ZipWriter::new(f);
+    let o = zip::write::SimpleFileOptions::default();
+    for (name, data) in entries {
+        z.start_file(*name, o).unwrap();
+        z.write_all(data).unwrap();
+    }
+    if let Some((name, target)) = symlink {
+        z.add_symlink(name, target, o).unwrap();
+    }
+    z.finish().unwrap();
+}
+
+fn fmu_entries() -> Vec<(String, Vec<u8>)> {
+    let f = std::fs::File::open(fmu("Trivial")).unwrap();
+    let mut z = zip::ZipArchive::new(f).unwrap();
+    let mut v = Vec::new();
+    for i in 0..z.len() {
+        let mut e = z.by_index(i).unwrap();
+        if e.is_dir() {
+            continue;
+        }
+        let mut b = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut b).unwrap();
+        v.push((e.name().to_string(), b));
+    }
+    v
+}
+
+fn refused(archive: &Path, needle: &str) {
+    let child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["info", archive.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains(needle), "{needle}: {}", text(&o).1);
+    // The run's own extraction folder is gone too.
+    let prefix = format!("rampsim-fmu-{pid}-");
+    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(&prefix))
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}
+
+#[test]
+fn hostile_archives_are_refused_and_write_nothing_outside() {
+    let d = tmp("hostile");
+    let mut entries = fmu_entries();
+    let marker = format!("rampsim-escape-{}.txt", std::process::id());
+    for (i, evil) in [format!("../{marker}"), format!("/tmp/{marker}"), format!("a/../../{marker}")].iter().enumerate() {
+        entries.push((evil.clone(), b"pwned".to_vec()));
+        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let p = d.join(format!("evil{i}.fmu"));
+        make_zip(&p, &refs, None);
+        refused(&p, "outside the extraction folder");
+        entries.pop();
+        assert!(!std::env::temp_dir().join(&marker).exists());
+        assert!(!Path::new("/tmp").join(&marker).exists());
+    }
+    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("link.fmu");
+    make_zip(&p, &refs, Some(("resources/passwd", "/etc/passwd")));
+    refused(&p, "symbolic link");
+}
+
+#[test]
+fn an_oversize_archive_is_refused() {
+    let d = tmp("big");
+    let mut entries = fmu_entries();
+    let big = vec![0u8; 4 << 20];
+    entries.push(("resources/big.bin".into(), big));
+    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("big.fmu");
+    make_zip(&p, &refs, None);
+    let e = harness::Fmu::load_with_limit(&p, 1 << 20).err().expect("refused");
+    assert!(e.to_string().contains("unpacks to more than 1048576 bytes"), "{e}");
+    assert!(harness::Fmu::load_with_limit(&p, 64 << 20).is_ok());
+}
+
+#[test]
+fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
+    let d = tmp("broken");
+    let entries = fmu_entries();
+    let mut cut: Vec<(String, Vec<u8>)> = entries.clone();
+    for e in &mut cut {
+        if e.0 == "modelDescription.xml" {
+            let n = e.1.len() / 2;
+            e.1.truncate(n);
+        }
+    }
+    let refs: Vec<(&str, &[u8])> = cut.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("cut.fmu");
+    make_zip(&p, &refs, None);
+    refused(&p, "modelDescription.xml, line ");
+    let nobin: Vec<(&str, &[u8])> = entries.iter().filter(|(n, _)| !n.starts_with("binaries/")).map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("nobin.fmu");
+    make_zip(&p, &nobin, None);
+    refused(&p, "looked for binaries/linux64/Trivial.so");
+    std::fs::write(d.join("junk.fmu"), b"not a zip").unwrap();
+    refused(&d.join("junk.fmu"), "not a valid FMU (zip) archive");
+}
