@@ -8,18 +8,19 @@ use std::path::Path;
 pub struct CsvWriter {
     out: Box<dyn Write>,
     what: String,
+    line: String,
 }
 
 impl CsvWriter {
     pub fn create(path: Option<&Path>, header: &[String]) -> Result<Self> {
         let (out, what): (Box<dyn Write>, String) = match path {
             Some(p) => (
-                Box::new(std::io::BufWriter::new(std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?)),
+                Box::new(std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?)),
                 p.display().to_string(),
             ),
             None => (Box::new(std::io::BufWriter::new(std::io::stdout())), "standard output".into()),
         };
-        let mut w = CsvWriter { out, what };
+        let mut w = CsvWriter { out, what, line: String::new() };
         let mut line = String::from("time");
         for h in header {
             line.push(',');
@@ -36,14 +37,17 @@ impl CsvWriter {
 
     /// One row; numbers in the shortest form that reads back exactly.
     pub fn row(&mut self, time: f64, values: &[f64]) -> Result<()> {
-        let mut line = String::with_capacity(16 * (values.len() + 1));
-        line.push_str(&format!("{time:?}"));
+        self.line.clear();
+        let mut b = ryu::Buffer::new();
+        self.line.push_str(b.format(time));
         for v in values {
-            line.push(',');
-            line.push_str(&format!("{v:?}"));
+            self.line.push(',');
+            // ryu writes NaN and infinities as "NaN", "inf", "-inf".
+            self.line.push_str(b.format(*v));
         }
-        line.push('\n');
-        self.out.write_all(line.as_bytes()).map_err(io(format!("writing {}", self.what)))
+        self.line.push('\n');
+        let what = &self.what;
+        self.out.write_all(self.line.as_bytes()).map_err(|e| Error::Io { what: format!("writing {what}"), source: e })
     }
 
     pub fn flush(&mut self) -> Result<()> {

@@ -207,6 +207,9 @@ pub struct Summary {
 pub struct Simulation<'f> {
     pub plan: &'f Plan,
     pub instances: Vec<Instance<'f>>,
+    /// Recorded Real variables grouped per instance (one fmi2GetReal each):
+    /// (instance, value references, positions in the row, buffer).
+    sample_groups: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)>,
     /// Latest value of every connection source, per link.
     link_values: Vec<f64>,
     pub time: f64,
@@ -250,7 +253,21 @@ impl<'f> Simulation<'f> {
         for (i, n) in plan.names.iter().enumerate() {
             instances.push(fmus[plan.fmu_of[i]].instantiate(n, echo_info)?);
         }
-        let mut sim = Simulation { plan, instances, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
+        let mut sample_groups: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)> = Vec::new();
+        for (pos, (v, _)) in plan.record.iter().enumerate() {
+            if v.ty != VarType::Real {
+                continue;
+            }
+            match sample_groups.iter_mut().find(|g| g.0 == v.instance) {
+                Some(g) => {
+                    g.1.push(v.vr);
+                    g.2.push(pos);
+                    g.3.push(0.0);
+                }
+                None => sample_groups.push((v.instance, vec![v.vr], vec![pos], vec![0.0])),
+            }
+        }
+        let mut sim = Simulation { plan, instances, sample_groups, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
         for (i, starts) in plan.starts.iter().enumerate() {
             let inst = &mut sim.instances[i];
             for (v, _, val) in starts {
@@ -338,8 +355,17 @@ impl<'f> Simulation<'f> {
     /// The recorded variables' current values.
     pub fn sample(&mut self, out: &mut Vec<f64>) -> Result<()> {
         out.clear();
-        for (v, _) in &self.plan.record {
-            out.push(read_one(&mut self.instances[v.instance], *v)?);
+        out.resize(self.plan.record.len(), 0.0);
+        for (pos, (v, _)) in self.plan.record.iter().enumerate() {
+            if v.ty != VarType::Real {
+                out[pos] = read_one(&mut self.instances[v.instance], *v)?;
+            }
+        }
+        for (inst, vrs, positions, buf) in &mut self.sample_groups {
+            self.instances[*inst].get_real(vrs, buf)?;
+            for (p, x) in positions.iter().zip(buf.iter()) {
+                out[*p] = *x;
+            }
         }
         Ok(())
     }

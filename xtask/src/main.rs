@@ -114,5 +114,30 @@ fn paper(_args: &[String]) -> Result<()> {
 fn bench(_args: &[String]) -> Result<()> {
     fmus::build_all()?;
     run(cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]), "plant benchmark (one hour of sea state 4 per case and sea)")?;
+    let steps = "200000";
+    let trivial = root().join("target/test-fmu/Trivial.fmu");
+    let out = cargo()
+        .args(["run", "--release", "--quiet", "-p", "harness", "--bin", "master-bench", "--"])
+        .arg(&trivial)
+        .arg(steps)
+        .output()
+        .context("running the master benchmark")?;
+    let master = String::from_utf8_lossy(&out.stdout).into_owned();
+    if !out.status.success() {
+        bail!("master benchmark failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let py = venv()?;
+    let out = Command::new(py).current_dir(root()).arg("tests/python/bench_fmpy.py").arg(&trivial).arg(steps).output().context("timing fmpy")?;
+    let fmpy = String::from_utf8_lossy(&out.stdout).into_owned();
+    if !out.status.success() {
+        bail!("fmpy timing failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let grab = |text: &str, key: &str| -> Option<f64> { text.lines().find_map(|l| l.strip_prefix(key)).and_then(|v| v.trim().parse().ok()) };
+    for l in master.lines().chain(fmpy.lines()).filter(|l| !l.contains('=')) {
+        println!("{l}");
+    }
+    if let (Some(a), Some(b)) = (grab(&master, "RAMPSIM_SIMULATE_SECONDS="), grab(&fmpy, "FMPY_SECONDS=")) {
+        println!("rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps", b / a);
+    }
     Ok(())
 }

@@ -1,0 +1,47 @@
+//! The master's overhead per FMU per step, measured with the trivial test FMU
+//! (y = u, no computation): the cost of set, doStep and get through the C ABI and of the
+//! master's bookkeeping. Run through `cargo xtask bench`, which also times fmpy.
+
+use harness::csv::CsvWriter;
+use harness::master::{run, InstanceDecl, Plan, RunOptions, Simulation};
+use harness::system::{Algorithm, Connection};
+use harness::Fmu;
+use std::time::Instant;
+
+fn main() -> anyhow::Result<()> {
+    let path = std::env::args().nth(1).unwrap_or_else(|| "target/test-fmu/Trivial.fmu".into());
+    let steps: u64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(200_000);
+    let fmus = [Fmu::load(std::path::Path::new(&path))?];
+    let h = 0.1;
+    let stop = steps as f64 * h;
+
+    // Two instances in a ring, so every step sets an input and reads an output of each.
+    let decls = [InstanceDecl { name: "a", fmu: 0, start: vec![] }, InstanceDecl { name: "b", fmu: 0, start: vec![] }];
+    let ring = [
+        Connection { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()), factor: 1.0, offset: 0.5 },
+        Connection { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()), factor: 0.5, offset: 0.0 },
+    ];
+    let plan = Plan::new(&fmus, &decls, &ring, &["a.y".to_string()], (0.0, stop, h), Algorithm::Jacobi, &[], None)?;
+    let mut sim = Simulation::new(&fmus, &plan, false)?;
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        sim.step(h)?;
+    }
+    let ring_us = t0.elapsed().as_secs_f64() / steps as f64 / 2.0 * 1e6;
+
+    // One instance, as `rampsim simulate` runs it, with every output recorded to a CSV.
+    let decl = [InstanceDecl { name: "Trivial", fmu: 0, start: vec![] }];
+    let plan = Plan::new(&fmus, &decl, &[], &[], (0.0, stop, h), Algorithm::Jacobi, &[], None)?;
+    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let out_path = std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
+    let mut out = CsvWriter::create(Some(&out_path), &header)?;
+    let t0 = Instant::now();
+    let s = run(&fmus, &plan, &mut out, &RunOptions::default())?;
+    let sim_s = t0.elapsed().as_secs_f64();
+    let _ = std::fs::remove_file(&out_path);
+
+    println!("master overhead (two instances, Jacobi exchange, no recording): {ring_us:.3} us per FMU per step");
+    println!("rampsim simulate, {} steps with CSV recording: {sim_s:.3} s ({:.3} us per step)", s.steps, sim_s / s.steps as f64 * 1e6);
+    println!("RAMPSIM_SIMULATE_SECONDS={sim_s}");
+    Ok(())
+}

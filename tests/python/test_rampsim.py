@@ -1,0 +1,44 @@
+"""rampsim against fmpy: the same FMU, start values and output interval give the same
+results (to 1e-12), which shows the master calls FMUs as an independent tool does."""
+import csv
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+RAMPSIM = ROOT / "target" / "release" / "rampsim"
+AGREEMENT = 1e-12  # absolute and relative, issue requirement
+
+RUNS = [
+    pytest.param("ExtremumSeeking", 600.0, 0.1, {"penalty": 1.05, "start.delay": 50.0}, id="ExtremumSeeking"),
+    pytest.param("ShipRampShip", 300.0, 0.1, {"jointCase": 1, "wave.model": 2, "wave.seed": 7}, id="ShipRampShip-P-saelid"),
+    pytest.param("ShipRampShip", 120.0, 0.05, {"jointCase": 3, "joint.tc.roll.k": 1e2, "joint.tc.yaw.k": 1e6, "joint.sb.roll.k": 1e5, "joint.sb.yaw.k": 1e6}, id="ShipRampShip-PRY-regular"),
+]
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    return header, data
+
+
+@pytest.mark.parametrize("name,stop,interval,start", RUNS)
+def test_rampsim_simulate_equals_fmpy(name, stop, interval, start, fmu_dir, tmp_path):
+    fmu = str(fmu_dir / f"{name}.fmu")
+    ref = simulate_fmu(fmu, fmi_type="CoSimulation", stop_time=stop, output_interval=interval, start_values=start)
+    out = tmp_path / "out.csv"
+    args = [str(RAMPSIM), "simulate", fmu, "--stop-time", str(stop), "--output-interval", str(interval), "--output-file", str(out), "--quiet"]
+    for k, v in start.items():
+        args += ["--start-value", f"{k}={v}"]
+    subprocess.run(args, check=True)
+    header, data = read_csv(out)
+    assert header == list(ref.dtype.names)
+    assert data.shape[0] == len(ref)
+    for i, col in enumerate(header):
+        a, b = data[:, i], ref[col].astype(float)
+        assert np.allclose(a, b, rtol=AGREEMENT, atol=AGREEMENT), f"{col}: largest difference {np.max(np.abs(a - b))}"
