@@ -21,6 +21,7 @@ pub struct Fmu {
 pub const FMUS: &[Fmu] = &[
     Fmu { package: "extremum-seeking", lib: "libextremum_seeking.so", id: "ExtremumSeeking", xml_bin: "es-model-description" },
     Fmu { package: "ship-ramp-ship-fmu", lib: "libship_ramp_ship_fmu.so", id: "ShipRampShip", xml_bin: "srs-model-description" },
+    Fmu { package: "fin-lqr", lib: "libfin_lqr.so", id: "FinLqr", xml_bin: "finlqr-model-description" },
 ];
 
 fn release_dir() -> PathBuf {

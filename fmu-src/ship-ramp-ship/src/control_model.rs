@@ -41,6 +41,11 @@ pub struct ControlModel {
     pub mass: SMatrix<f64, 4, 4>,
     pub stiffness: SMatrix<f64, 4, 4>,
     pub damping: SMatrix<f64, 4, 4>,
+    /// Generalised force of the ramp's weight on q [N, N m].
+    pub ramp_weight: SVector<f64, 4>,
+    /// Horizontal wave phase k₀·x of the T-Craft's centre at rest [rad] (the Sea Base's
+    /// is 0).
+    pub tc_phase: f64,
 }
 
 impl ControlModel {
@@ -138,7 +143,18 @@ impl ControlModel {
         for i in 0..4 {
             c[i] = y[i];
         }
-        ControlModel { a, b, e, c, mass, stiffness: k, damping: d }
+        let ramp_weight = -(e_a1 + e_a2) / 2.0 * (mr * G);
+        ControlModel { a, b, e, c, mass, stiffness: k, damping: d, ramp_weight, tc_phase: kw * x_tc }
+    }
+
+    /// The static state under the ramp's weight, K q = f (velocities and waves zero).
+    pub fn static_offset(&self) -> StateVector {
+        let q = self.stiffness.lu().solve(&self.ramp_weight).unwrap_or_else(SVector::zeros);
+        let mut x = StateVector::zeros();
+        for i in 0..4 {
+            x[i] = q[i];
+        }
+        x
     }
 
     /// Eigenvalues of the mechanical part (the 8 × 8 block without the wave filter).
