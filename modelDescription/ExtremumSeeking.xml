@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ExtremumSeeking" guid="{6b2e6cf3-5e62-5e9f-bafd-aa96cf8a5cac}" description="Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ExtremumSeeking" guid="{dfe60a24-6399-e81e-0d4c-9e50296ec1e1}" description="Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ExtremumSeeking" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -139,15 +139,19 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="solver.maxStep" valueReference="28" description="largest internal update interval" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" start="0.1"/>
+    <ScalarVariable name="response.lag" valueReference="28" description="time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="cost" valueReference="29" description="J = amplitude * penalty^p1" causality="output" variability="continuous" initial="calculated">
-      <Real/>
+    <ScalarVariable name="solver.maxStep" valueReference="29" description="largest internal update interval" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" start="0.1"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="amplitude" valueReference="30" description="sqrt(2 * lowpass(y^2))" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="cost" valueReference="30" description="J = amplitude * penalty^p1" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="amplitude" valueReference="31" description="sqrt(2 * lowpass(y^2))" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
   </ModelVariables>
@@ -159,8 +163,8 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
-      <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="9"/>
@@ -169,8 +173,8 @@
       <Unknown index="19"/>
       <Unknown index="20"/>
       <Unknown index="21"/>
-      <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

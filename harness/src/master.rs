@@ -51,7 +51,7 @@ pub struct InstanceDecl<'a> {
     pub start: Vec<(String, StartValue)>,
 }
 
-fn lookup(fmus: &[Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
+fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
     let i = names.iter().position(|n| n == inst).ok_or_else(|| {
         Error::System(format!("{what}: unknown instance \"{inst}\"{}", did_you_mean(inst, names.iter().map(String::as_str))))
     })?;
@@ -69,7 +69,7 @@ fn lookup(fmus: &[Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &st
 impl Plan {
     #[allow(clippy::too_many_arguments)]
     pub fn new(
-        fmus: &[Fmu],
+        fmus: &[&Fmu],
         decls: &[InstanceDecl],
         connections: &[Connection],
         record: &[String],
@@ -248,7 +248,7 @@ fn write_one(inst: &mut Instance, v: VarRef, x: f64) -> Result<()> {
 
 impl<'f> Simulation<'f> {
     /// Instantiates every FMU, applies start values, and initializes the system.
-    pub fn new(fmus: &'f [Fmu], plan: &'f Plan, echo_info: bool) -> Result<Self> {
+    pub fn new(fmus: &[&'f Fmu], plan: &'f Plan, echo_info: bool) -> Result<Self> {
         let mut instances = Vec::with_capacity(plan.names.len());
         for (i, n) in plan.names.iter().enumerate() {
             instances.push(fmus[plan.fmu_of[i]].instantiate(n, echo_info)?);
@@ -412,7 +412,7 @@ pub struct RunOptions {
 
 /// Runs the plan from start to stop, writing a CSV row per communication point. On an
 /// error the rows written so far stay in the file, flushed.
-pub fn run(fmus: &[Fmu], plan: &Plan, out: &mut CsvWriter, opts: &RunOptions) -> Result<Summary> {
+pub fn run(fmus: &[&Fmu], plan: &Plan, out: &mut CsvWriter, opts: &RunOptions) -> Result<Summary> {
     let t0 = Instant::now();
     let r = run_inner(fmus, plan, out, opts, t0);
     let f = out.flush();
@@ -421,7 +421,7 @@ pub fn run(fmus: &[Fmu], plan: &Plan, out: &mut CsvWriter, opts: &RunOptions) ->
     Ok(s)
 }
 
-fn run_inner(fmus: &[Fmu], plan: &Plan, out: &mut CsvWriter, opts: &RunOptions, t0: Instant) -> Result<Summary> {
+fn run_inner(fmus: &[&Fmu], plan: &Plan, out: &mut CsvWriter, opts: &RunOptions, t0: Instant) -> Result<Summary> {
     let mut sim = Simulation::new(fmus, plan, opts.echo_info)?;
     let mut row = Vec::with_capacity(plan.record.len());
     sim.sample(&mut row)?;

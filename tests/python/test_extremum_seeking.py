@@ -22,7 +22,7 @@ def test_es_fmu_converges_to_the_minimum_of_a_synthetic_map(es_fmu, tmp_path):
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     penalty = float(np.exp(1.0 / R_OPT))
-    s.setReal([vr["penalty"]], [penalty])
+    s.setReal([vr["penalty"], vr["response.lag"]], [penalty, 0.0])  # a static map has no lag
     s.exitInitializationMode()
     h = 0.1
     t = 0.0

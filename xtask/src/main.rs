@@ -7,12 +7,12 @@
 //! - `bench`: speed figures
 
 use anyhow::{bail, Context, Result};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
 mod fmus;
+mod paper;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
@@ -90,24 +90,25 @@ fn test(args: &[String]) -> Result<()> {
     Ok(())
 }
 
-fn paper(_args: &[String]) -> Result<()> {
+fn paper(args: &[String]) -> Result<()> {
+    let quick = args.iter().any(|a| a == "--quick");
     let t0 = Instant::now();
-    let fmus = fmus::build_all()?;
-    let out = root().join("results/paper");
-    std::fs::create_dir_all(&out)?;
-    let mut f = std::fs::File::create(out.join("report.md"))?;
-    writeln!(f, "# Ramp-connected craft: the paper's studies\n")?;
-    writeln!(f, "FMUs built:\n")?;
-    for p in &fmus {
-        writeln!(f, "- `{}`", p.display())?;
+    fmus::build_all()?;
+    let out = if quick { root().join("target/paper-quick") } else { root().join("results/paper") };
+    let t1 = Instant::now();
+    let o = paper::run(&root().join("target/fmu"), &out, paper::Scale { quick })?;
+    for (s, ok) in &o.checks {
+        eprintln!("paper: {} {s}", if *ok { "PASS" } else { "FAIL" });
     }
-    writeln!(f, "\nThe studies (extremum seeking, passive absorbers, fins) need the ShipRampShip plant, which is not in the project yet.")?;
     eprintln!(
-        "xtask paper: built {} FMU(s) into target/fmu; the studies need the ShipRampShip plant, which is not in the project yet. Wrote {} ({:.1} s)",
-        fmus.len(),
-        out.join("report.md").display(),
-        t0.elapsed().as_secs_f64()
+        "paper: wrote {} (report.md, summary.json, figures) in {:.0} s after a {:.0} s build",
+        o.dir.display(),
+        t1.elapsed().as_secs_f64(),
+        (t1 - t0).as_secs_f64()
     );
+    if !quick && o.checks.iter().any(|c| !c.1) {
+        bail!("some checks of the studies failed (see {}/report.md)", o.dir.display());
+    }
     Ok(())
 }
 

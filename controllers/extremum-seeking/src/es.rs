@@ -56,6 +56,11 @@ pub struct Params {
     pub log_cost: bool,
     /// Internal update interval [s]; a communication step is cut into pieces of at most this.
     pub max_dt: f64,
+    /// Time constant of the plant's response to p1 [s]: the amplitude of y follows a
+    /// change of p1 with this lag, so the penalty is delayed alike; a lag seen by one
+    /// term of J and not the other biases the optimum found. The default is the ramp
+    /// actuator's time constant (physics.md §5), which dominates the plant's lag.
+    pub response_lag: f64,
 }
 
 impl Default for Params {
@@ -91,6 +96,7 @@ impl Default for Params {
             start_delay: 200.0,
             log_cost: true,
             max_dt: 0.1,
+            response_lag: 5.0,
         }
     }
 }
@@ -127,10 +133,10 @@ pub struct Seeker {
     /// Low-passed y²: first stage and output stage.
     ms_stage: f64,
     mean_square: f64,
-    /// p1 through the same two-stage low-pass, for the penalty: the amplitude and the
-    /// penalty then lag the dither alike, and the seeker finds the true optimum instead of
-    /// one biased by the detector's phase lag.
-    p1_filtered: [f64; 2],
+    /// p1 through the plant's response lag and the same two-stage low-pass as the
+    /// amplitude, for the penalty: both terms of J then lag the dither alike, and the
+    /// seeker finds the true optimum instead of one biased by the lags.
+    p1_filtered: [f64; 3],
     /// High-pass filter state (the slow part of the cost).
     hp_state: f64,
     hp_ready: bool,
@@ -150,7 +156,7 @@ impl Seeker {
             t_search: t0 + p.start_delay,
             ms_stage: 0.0,
             mean_square: 0.0,
-            p1_filtered: [p.channels[0].initial; 2],
+            p1_filtered: [p.channels[0].initial; 3],
             hp_state: 0.0,
             hp_ready: false,
             estimate: [p.channels[0].initial, p.channels[1].initial],
@@ -163,9 +169,9 @@ impl Seeker {
         (2.0 * self.mean_square.max(0.0)).sqrt()
     }
 
-    /// J = amplitude · penalty^p1, with p1 the command low-passed like the amplitude.
+    /// J = amplitude · penalty^p1, with p1 delayed as the amplitude is.
     pub fn cost(&self) -> f64 {
-        self.amplitude() * self.p.penalty.powf(self.p1_filtered[1])
+        self.amplitude() * self.p.penalty.powf(self.p1_filtered[2])
     }
 
     fn dither(&self, k: usize, t: f64) -> f64 {
@@ -199,8 +205,10 @@ impl Seeker {
         self.ms_stage += alpha * (y * y - self.ms_stage);
         self.mean_square += alpha * (self.ms_stage - self.mean_square);
         let p1 = self.command(0);
-        self.p1_filtered[0] += alpha * (p1 - self.p1_filtered[0]);
+        let lag = if self.p.response_lag > 0.0 { 1.0 - (-dt / self.p.response_lag).exp() } else { 1.0 };
+        self.p1_filtered[0] += lag * (p1 - self.p1_filtered[0]);
         self.p1_filtered[1] += alpha * (self.p1_filtered[0] - self.p1_filtered[1]);
+        self.p1_filtered[2] += alpha * (self.p1_filtered[1] - self.p1_filtered[2]);
         if self.t < self.t_search {
             return;
         }
@@ -293,7 +301,8 @@ mod tests {
     #[test]
     fn dithered_es_converges_to_the_known_minimum_from_far_away() {
         // P = exp(1/11.5) puts the optimum of amplitude ∝ 1/R times P^R at R = 11.5 m.
-        let p = Params { penalty: (1.0f64 / 11.5).exp(), ..Params::default() };
+        // A static map responds without lag.
+        let p = Params { penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, ..Params::default() };
         let s = run(p, 12_000.0);
         let r_opt = 11.5;
         // Start 6.5 m (13 dither amplitudes) and 0.55 rad (8 dither amplitudes) away.

@@ -29,6 +29,7 @@ struct Vars {
     delay: RealVar,
     log_cost: BoolVar,
     max_dt: RealVar,
+    response_lag: RealVar,
     cost: RealVar,
     amplitude: RealVar,
 }
@@ -72,6 +73,7 @@ fn build() -> (ModelInfo, Vars) {
         mode: b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
         delay: b.real("start.delay").parameter(d.start_delay).unit("s").min(0.0).desc("hold the initial values this long while the cost settles").add(),
         log_cost: b.boolean("cost.log").parameter(d.log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
+        response_lag: b.real("response.lag").parameter(d.response_lag).unit("s").min(0.0).desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)").add(),
         max_dt: b.real("solver.maxStep").parameter(d.max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
         cost: b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
         amplitude: b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
@@ -115,6 +117,7 @@ fn params(v: &Values) -> Params {
         start_delay: v.real(x.delay),
         log_cost: v.boolean(x.log_cost),
         max_dt: v.real(x.max_dt),
+        response_lag: v.real(x.response_lag),
     }
 }
 

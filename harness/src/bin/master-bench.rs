@@ -11,7 +11,8 @@ use std::time::Instant;
 fn main() -> anyhow::Result<()> {
     let path = std::env::args().nth(1).unwrap_or_else(|| "target/test-fmu/Trivial.fmu".into());
     let steps: u64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(200_000);
-    let fmus = [Fmu::load(std::path::Path::new(&path))?];
+    let owned = Fmu::load(std::path::Path::new(&path))?;
+    let fmus = [&owned];
     let h = 0.1;
     let stop = steps as f64 * h;
 

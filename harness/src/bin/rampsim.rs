@@ -131,7 +131,8 @@ fn simulate(
     let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
     let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
     let table = input_file.map(|p| InputTable::read(p)).transpose()?;
-    let fmus = [fmu];
+    let owned = [fmu];
+    let fmus: Vec<&Fmu> = owned.iter().collect();
     let decl = InstanceDecl { name: fmus[0].md.model_name.as_str(), fmu: 0, start: starts };
     let record: Vec<String> = output.to_vec();
     let plan = Plan::new(&fmus, &[decl], &[], &record, (start, stop, step), Algorithm::Jacobi, &[], table)?;
@@ -157,6 +158,7 @@ fn run_system(path: &PathBuf, output_file: Option<&PathBuf>, quiet: bool) -> Res
         fmus.push(fmu);
         decls.push(InstanceDecl { name: inst.name.as_str(), fmu: i, start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect() });
     }
+    let fmus: Vec<&Fmu> = fmus.iter().collect();
     let conns = sys.connections()?;
     let e = &sys.experiment;
     let plan = Plan::new(&fmus, &decls, &conns, &sys.record, (e.start, e.stop, e.step), e.algorithm, &e.order, None)

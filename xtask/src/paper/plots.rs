@@ -1,0 +1,169 @@
+//! Figures as PNG with plotters, with an embedded font (DejaVu Sans) so they render
+//! without system fonts.
+
+use anyhow::{anyhow, Result};
+use plotters::prelude::*;
+use std::path::Path;
+
+const W: u32 = 1100;
+const H: u32 = 620;
+
+pub fn init_font() {
+    // Registering twice is harmless; failure leaves plotters without text, which the
+    // first figure then reports.
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing a figure failed: {e:?}")
+}
+
+const COLORS: [RGBColor; 6] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(255, 127, 14), RGBColor(148, 103, 189), RGBColor(23, 190, 207)];
+
+/// One panel of lines.
+pub struct Panel<'a> {
+    pub title: &'a str,
+    pub y_label: &'a str,
+    pub lines: Vec<(&'a str, &'a [f64], &'a [f64])>,
+}
+
+fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = vals.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// Stacked line panels sharing an x axis.
+pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
+    let root = BitMapBackend::new(path, (W, H * panels.len() as u32 / 2 + H / 2)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let areas = root.split_evenly((panels.len(), 1));
+    for (area, p) in areas.iter().zip(panels) {
+        let (x0, x1) = range(p.lines.iter().flat_map(|l| l.1.iter().copied()));
+        let (y0, y1) = range(p.lines.iter().flat_map(|l| l.2.iter().copied()));
+        let mut c = ChartBuilder::on(area)
+            .caption(p.title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        c.configure_mesh().x_desc(x_label).y_desc(p.y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+        for (i, (name, xs, ys)) in p.lines.iter().enumerate() {
+            let col = COLORS[i % COLORS.len()];
+            c.draw_series(LineSeries::new(xs.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))
+                .map_err(err)?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+        }
+        c.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// A heat map of z over a regular (x, y) grid, a marked minimum and a path drawn on it.
+#[allow(clippy::too_many_arguments)]
+pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>], x_label: &str, y_label: &str, z_label: &str, minimum: (f64, f64), trail: &[(f64, f64)]) -> Result<()> {
+    let root = BitMapBackend::new(path, (W, H + 80)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (main, bar) = root.split_horizontally(W - 130);
+    let dx = if xs.len() > 1 { xs[1] - xs[0] } else { 1.0 };
+    let dy = if ys.len() > 1 { ys[1] - ys[0] } else { 1.0 };
+    let (x0, x1) = (xs[0] - dx / 2.0, xs[xs.len() - 1] + dx / 2.0);
+    let (y0, y1) = (ys[0] - dy / 2.0, ys[ys.len() - 1] + dy / 2.0);
+    let (zlo, zhi) = range(z.iter().flatten().copied());
+    let colour = |v: f64| {
+        let f = ((v - zlo) / (zhi - zlo)).clamp(0.0, 1.0);
+        ViridisRGB::get_color(f)
+    };
+    let mut c = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    c.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 15)).disable_mesh().draw().map_err(err)?;
+    for (i, x) in xs.iter().enumerate() {
+        for (j, y) in ys.iter().enumerate() {
+            let v = z[i][j];
+            let col = if v.is_finite() { colour(v) } else { RGBColor(200, 200, 200) };
+            c.draw_series(std::iter::once(Rectangle::new([(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)], col.filled()))).map_err(err)?;
+        }
+    }
+    if !trail.is_empty() {
+        c.draw_series(LineSeries::new(trail.iter().copied(), WHITE.stroke_width(2)))
+            .map_err(err)?
+            .label("extremum seeking")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        let start = trail[0];
+        c.draw_series(std::iter::once(Circle::new(start, 6, WHITE.filled()))).map_err(err)?;
+    }
+    c.draw_series(std::iter::once(Cross::new(minimum, 9, RED.stroke_width(3))))
+        .map_err(err)?
+        .label("cost-map minimum")
+        .legend(|(x, y)| Cross::new((x + 10, y), 6, RED.stroke_width(3)));
+    c.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    // Colour bar.
+    let mut cb = ChartBuilder::on(&bar).margin(12).margin_top(60).y_label_area_size(70).x_label_area_size(45).build_cartesian_2d(0.0..1.0, zlo..zhi).map_err(err)?;
+    cb.configure_mesh().disable_x_axis().disable_mesh().y_desc(z_label).label_style(("sans-serif", 14)).draw().map_err(err)?;
+    let n = 100;
+    for k in 0..n {
+        let a = zlo + (zhi - zlo) * k as f64 / n as f64;
+        let b = zlo + (zhi - zlo) * (k + 1) as f64 / n as f64;
+        cb.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], colour((a + b) / 2.0).filled()))).map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Grouped bars: `groups` along x, one bar per series in each group.
+pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f64>)], y_label: &str) -> Result<()> {
+    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let ymax = series.iter().flat_map(|s| s.1.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.15;
+    let ymax = if ymax > 0.0 { ymax } else { 1.0 };
+    let n = groups.len() as f64;
+    let mut c = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(60)
+        .y_label_area_size(80)
+        .build_cartesian_2d(-0.5..n - 0.5, 0.0..ymax)
+        .map_err(err)?;
+    let g = groups.to_vec();
+    c.configure_mesh()
+        .disable_x_mesh()
+        .x_labels(groups.len())
+        .x_label_formatter(&move |x: &f64| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < g.len() {
+                g[i as usize].clone()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let m = series.len() as f64;
+    let width = 0.8 / m;
+    for (k, (name, vals)) in series.iter().enumerate() {
+        let col = COLORS[k % COLORS.len()];
+        c.draw_series(vals.iter().enumerate().filter(|(_, v)| v.is_finite()).map(|(i, v)| {
+            let x = i as f64 - 0.4 + k as f64 * width;
+            Rectangle::new([(x, 0.0), (x + width * 0.92, *v)], col.filled())
+        }))
+        .map_err(err)?
+        .label(*name)
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], col.filled()));
+    }
+    c.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}

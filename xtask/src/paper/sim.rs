@@ -1,0 +1,125 @@
+//! Running the project's FMUs through the harness library (the project's own master).
+
+use anyhow::{Context, Result};
+use harness::master::{InstanceDecl, Plan, Simulation};
+use harness::system::{split_name, Algorithm, Connection, StartValue};
+use harness::Fmu;
+use std::path::Path;
+
+/// The three FMUs of the project, loaded once and shared by every run and thread.
+pub struct Fmus {
+    pub plant: Fmu,
+    pub es: Fmu,
+    pub lqr: Fmu,
+}
+
+impl Fmus {
+    pub fn load(dir: &Path) -> Result<Self> {
+        let load = |n: &str| Fmu::load(&dir.join(format!("{n}.fmu"))).with_context(|| format!("loading {n}.fmu"));
+        Ok(Fmus { plant: load("ShipRampShip")?, es: load("ExtremumSeeking")?, lqr: load("FinLqr")? })
+    }
+}
+
+pub fn starts(list: &[(&str, f64)]) -> Vec<(String, StartValue)> {
+    list.iter()
+        .map(|(k, v)| {
+            // Integer parameters of the plant take whole numbers.
+            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode"].contains(k) { StartValue::Int(*v as i64) } else { StartValue::Real(*v) };
+            (k.to_string(), sv)
+        })
+        .collect()
+}
+
+/// Recorded columns of a run, sampled every `every` steps.
+pub struct Series {
+    pub time: Vec<f64>,
+    pub columns: Vec<Vec<f64>>,
+    /// Set when the run stopped early (an FMU error, or an FMU ending the run).
+    pub stopped: Option<String>,
+}
+
+impl Series {
+    pub fn col(&self, i: usize) -> &[f64] {
+        &self.columns[i]
+    }
+    /// Indices of samples with time in [t0, t1].
+    pub fn window(&self, t0: f64, t1: f64) -> std::ops::Range<usize> {
+        let a = self.time.partition_point(|&t| t < t0);
+        let b = self.time.partition_point(|&t| t <= t1);
+        a..b
+    }
+}
+
+/// What to run.
+pub struct RunSpec<'a> {
+    pub instances: Vec<(&'a str, &'a Fmu, Vec<(String, StartValue)>)>,
+    pub connections: Vec<(&'a str, &'a str)>,
+    pub record: Vec<&'a str>,
+    pub stop: f64,
+    pub step: f64,
+    pub order: Option<Vec<&'a str>>,
+    pub every: usize,
+}
+
+pub fn run(spec: &RunSpec) -> Result<Series> {
+    let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
+    let decls: Vec<InstanceDecl> = spec.instances.iter().enumerate().map(|(k, (n, _, s))| InstanceDecl { name: n, fmu: k, start: s.clone() }).collect();
+    let mut conns = Vec::new();
+    for (a, b) in &spec.connections {
+        conns.push(Connection { from: split_name(a)?, to: split_name(b)?, factor: 1.0, offset: 0.0 });
+    }
+    let record: Vec<String> = spec.record.iter().map(|s| s.to_string()).collect();
+    let (alg, ord): (Algorithm, Vec<String>) = match &spec.order {
+        Some(o) => (Algorithm::GaussSeidel, o.iter().map(|s| s.to_string()).collect()),
+        None => (Algorithm::Jacobi, vec![]),
+    };
+    let plan = Plan::new(&fmus, &decls, &conns, &record, (0.0, spec.stop, spec.step), alg, &ord, None)?;
+    let mut sim = Simulation::new(&fmus, &plan, false)?;
+    let n = (spec.stop / spec.step).round() as u64;
+    let mut s = Series { time: Vec::new(), columns: vec![Vec::new(); record.len()], stopped: None };
+    let mut row = Vec::new();
+    for i in 0..n {
+        match sim.step(spec.step) {
+            Ok(None) => {}
+            Ok(Some(why)) => {
+                s.stopped = Some(why);
+                break;
+            }
+            Err(e) => {
+                s.stopped = Some(e.to_string());
+                break;
+            }
+        }
+        sim.time = (i + 1) as f64 * spec.step;
+        if (i as usize + 1) % spec.every == 0 {
+            sim.sample(&mut row)?;
+            s.time.push(sim.time);
+            for (c, v) in s.columns.iter_mut().zip(&row) {
+                c.push(*v);
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// sqrt(2 · mean(y²)): the ES FMU's amplitude detector at steady state.
+pub fn amplitude(y: &[f64]) -> f64 {
+    if y.is_empty() {
+        return f64::NAN;
+    }
+    (2.0 * y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
+}
+
+pub fn max_abs(y: &[f64]) -> f64 {
+    y.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
+pub fn mean(y: &[f64]) -> f64 {
+    y.iter().sum::<f64>() / y.len().max(1) as f64
+}
+
+/// (max − min)/2.
+pub fn half_range(y: &[f64]) -> f64 {
+    let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    (hi - lo) / 2.0
+}
