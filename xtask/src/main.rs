@@ -82,11 +82,63 @@ fn test(args: &[String]) -> Result<()> {
     let fmus = fmus::build_all()?;
     run(cargo().args(["test", "--release", "--workspace"]), "Rust tests (cargo test --release --workspace)")?;
     fmus::c_abi_test(&fmus)?;
+    paper_quick_check()?;
     let py = venv()?;
     let mut cmd = Command::new(py);
     cmd.current_dir(root()).args(["-m", "pytest", "-q", "tests/python"]).args(args);
     run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
     eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// A reduced main job (coarse grid, short runs), checked for its outputs.
+fn paper_quick_check() -> Result<()> {
+    eprintln!("xtask: reduced main job (cargo xtask paper --quick)");
+    let out = root().join("target/paper-quick");
+    let _ = std::fs::remove_dir_all(&out);
+    paper::run(&root().join("target/fmu"), &out, paper::Scale { quick: true })?;
+    let mut passed = 0;
+    let mut failed = Vec::new();
+    let mut check = |ok: bool, what: String| {
+        if ok {
+            passed += 1;
+        } else {
+            failed.push(what);
+        }
+    };
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or(serde_json::Value::Null);
+    for key in [
+        "/es/costmap_min/ramp_length",
+        "/es/costmap_min/heading_deg",
+        "/es/costmap_min/cost",
+        "/es/final/ramp_length",
+        "/es/final/heading_deg",
+        "/es/pitch_amplitude_deg/initial",
+        "/es/pitch_amplitude_deg/final",
+        "/fins/max_dz_open",
+        "/fins/max_dz_closed",
+        "/fins/peak_torque",
+        "/fins/fin_force",
+        "/fins/fin_area",
+        "/passive/0/max_joint_deg/tc/pitch",
+        "/passive/11/max_ramp_deg/yaw",
+        "/passive/5/delta_heave_amplitude",
+    ] {
+        check(v.pointer(key).and_then(|x| x.as_f64()).is_some_and(f64::is_finite), format!("summary.json has a number at {key}"));
+    }
+    let rows = v.pointer("/passive").and_then(|p| p.as_array()).map(|a| a.len()).unwrap_or(0);
+    check(rows == 12, format!("summary.json has 12 passive rows, not {rows}"));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap_or_default();
+    for fig in ["es_costmap", "es_trajectory", "es_pitch", "passive_joint_pitch", "passive_joint_roll_yaw", "passive_delta_heave", "passive_ramp_angles", "fins_dz", "fins_torque"] {
+        let bytes = std::fs::read(out.join(format!("{fig}.png"))).unwrap_or_default();
+        check(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, format!("{fig}.png is a PNG with content"));
+        check(report.contains(&format!("({fig}.png)")), format!("report.md shows {fig}.png"));
+    }
+    println!("paper-quick: {passed} passed, {} failed", failed.len());
+    if !failed.is_empty() {
+        bail!("the reduced main job is incomplete: {}", failed.join("; "));
+    }
     Ok(())
 }
 

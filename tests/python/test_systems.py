@@ -1,0 +1,46 @@
+"""The system files under harness/systems run with rampsim, and the fins close the loop
+on the full 3-D plant as the FinLqr issue asks (1800 s of Saelid sea state 4, P joint,
+head seas, R = 10 m)."""
+import csv
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+RAMPSIM = ROOT / "target" / "release" / "rampsim"
+SYSTEMS = ROOT / "harness" / "systems"
+MIN_CUT = 0.70  # fins cut max |attach.dz| by at least this (issue requirement)
+MAX_TORQUE = 60e6  # N m, the paper's peak LQR torque
+
+
+def run(system, tmp_path, name="out.csv"):
+    out = tmp_path / name
+    subprocess.run([str(RAMPSIM), "run", str(system), "--output-file", str(out), "--quiet"], check=True)
+    with open(out) as f:
+        rows = list(csv.reader(f))
+    data = np.array([[float(x) for x in r] for r in rows[1:]])
+    return {h: data[:, i] for i, h in enumerate(rows[0])}
+
+
+@pytest.mark.parametrize("name", ["plant", "plant-fins", "plant-es"])
+def test_system_runs(name, tmp_path, fmu_dir):
+    res = run(SYSTEMS / f"{name}.toml", tmp_path)
+    assert len(res["time"]) > 1000
+    for k, v in res.items():
+        assert np.all(np.isfinite(v)), k
+
+
+def test_fins_cut_the_heave_difference_of_the_ramp_ends(tmp_path, fmu_dir):
+    on = run(SYSTEMS / "plant-fins.toml", tmp_path, "on.csv")
+    text = (SYSTEMS / "plant-fins.toml").read_text().replace('start = { "ramp.length" = 10.0 }', 'start = { "ramp.length" = 10.0, "enabled" = false }')
+    assert "enabled" in text
+    off_file = tmp_path / "off.toml"
+    off_file.write_text(text.replace('"../../target/', f'"{ROOT}/target/'))
+    off = run(off_file, tmp_path, "off.csv")
+    open_dz = np.abs(off["plant.attach.dz"]).max()
+    closed_dz = np.abs(on["plant.attach.dz"]).max()
+    assert 1.0 - closed_dz / open_dz >= MIN_CUT, (open_dz, closed_dz)
+    assert np.abs(on["lqr.fin.torque"]).max() <= MAX_TORQUE
+    assert np.abs(off["lqr.fin.torque"]).max() == 0.0
