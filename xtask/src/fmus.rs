@@ -34,8 +34,8 @@ fn build() -> Result<()> {
     for f in FMUS.iter().chain(TEST_FMUS) {
         cmd.args(["-p", f.package]);
     }
-    // The model-description printers.
-    cmd.args(["-p", "ship-ramp-ship"]);
+    // The model-description printers, the master and the Riccati command line.
+    cmd.args(["-p", "ship-ramp-ship", "-p", "harness"]);
     run(&mut cmd, "building the FMU binaries (release)")
 }
 
