@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FinLqr" guid="{5aac9707-dbbe-659b-9f38-f498773371e4}" description="Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FinLqr" guid="{5f82cb7e-825a-2715-6a79-e0636d1c8972}" description="Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FinLqr" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -95,59 +95,59 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="tcraft.length" valueReference="11" description="hull length (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.length" valueReference="11" description="length of the T-Craft" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1.0" max="1000.0" start="40.0"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="tcraft.radius" valueReference="12" description="hull radius (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.radius" valueReference="12" description="radius of the T-Craft's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.1" max="100.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="tcraft.freeboard" valueReference="13" description="deck height above the waterline (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.freeboard" valueReference="13" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="tcraft.zetaHeave" valueReference="14" description="heave damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.zetaHeave" valueReference="14" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="tcraft.zetaRoll" valueReference="15" description="roll damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.zetaRoll" valueReference="15" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="tcraft.zetaPitch" valueReference="16" description="pitch damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.zetaPitch" valueReference="16" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="tcraft.driftTime" valueReference="17" description="drift damping time (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.driftTime" valueReference="17" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="seabase.length" valueReference="18" description="hull length (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.length" valueReference="18" description="length of the Sea Base" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1.0" max="1000.0" start="200.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="seabase.radius" valueReference="19" description="hull radius (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.radius" valueReference="19" description="radius of the Sea Base's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.1" max="100.0" start="16.0"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="seabase.freeboard" valueReference="20" description="deck height above the waterline (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.freeboard" valueReference="20" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" max="50.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="seabase.zetaHeave" valueReference="21" description="heave damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.zetaHeave" valueReference="21" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="seabase.zetaRoll" valueReference="22" description="roll damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.zetaRoll" valueReference="22" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="seabase.zetaPitch" valueReference="23" description="pitch damping ratio (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.zetaPitch" valueReference="23" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="seabase.driftTime" valueReference="24" description="drift damping time (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="seabase.driftTime" valueReference="24" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 26 -->

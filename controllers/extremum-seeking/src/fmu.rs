@@ -168,12 +168,7 @@ mod tests {
     /// `cargo xtask model-descriptions` regenerates the committed file.
     #[test]
     fn committed_model_description_is_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription/ExtremumSeeking.xml");
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(
-            committed == ExtremumSeeking::info().model_description(),
-            "modelDescription/ExtremumSeeking.xml is stale: run `cargo xtask model-descriptions`"
-        );
+        ExtremumSeeking::info().check_committed(concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
     }
 
     #[test]

@@ -4,18 +4,11 @@ use crate::design::{fin_area, DesignParams, Lqr, Measurements};
 use fmi2_export::{BoolVar, Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use serde::{Deserialize, Serialize};
 use ship_ramp_ship::control_model::{WaveFilter, N};
+use ship_ramp_ship::fmu::{hull_params, hull_vars, HullVars};
 use ship_ramp_ship::hull::HullParams;
 use ship_ramp_ship::joints::SpringDamper;
 use ship_ramp_ship::ramp::RampParams;
 use std::sync::OnceLock;
-
-struct HullVars {
-    length: RealVar,
-    radius: RealVar,
-    freeboard: RealVar,
-    zeta: [RealVar; 3],
-    drift: RealVar,
-}
 
 struct Vars {
     meas_sb: [RealVar; 4],
@@ -50,20 +43,6 @@ struct Vars {
     unsaturated: RealVar,
 }
 
-fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams) -> HullVars {
-    HullVars {
-        length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc("hull length (as the plant's)").add(),
-        radius: b.real(&format!("{v}.radius")).parameter(d.radius).unit("m").range(0.1, 100.0).desc("hull radius (as the plant's)").add(),
-        freeboard: b.real(&format!("{v}.freeboard")).parameter(d.freeboard).unit("m").range(0.0, 50.0).desc("deck height above the waterline (as the plant's)").add(),
-        zeta: [
-            b.real(&format!("{v}.zetaHeave")).parameter(d.zeta_heave).range(0.0, 10.0).desc("heave damping ratio (as the plant's)").add(),
-            b.real(&format!("{v}.zetaRoll")).parameter(d.zeta_roll).range(0.0, 10.0).desc("roll damping ratio (as the plant's)").add(),
-            b.real(&format!("{v}.zetaPitch")).parameter(d.zeta_pitch).range(0.0, 10.0).desc("pitch damping ratio (as the plant's)").add(),
-        ],
-        drift: b.real(&format!("{v}.driftTime")).parameter(d.drift_time).unit("s").range(1e-3, 1e9).desc("drift damping time (as the plant's)").add(),
-    }
-}
-
 fn build() -> (ModelInfo, Vars) {
     let mut b = ModelBuilder::new(
         "FinLqr",
@@ -86,7 +65,7 @@ fn build() -> (ModelInfo, Vars) {
     let enabled = b.boolean("enabled").input(true).desc("fins on").add();
     let sbd = HullParams::sea_base();
     let tcd = HullParams::t_craft();
-    let hulls = [hull_vars(&mut b, "tcraft", &tcd), hull_vars(&mut b, "seabase", &sbd)];
+    let hulls = [hull_vars(&mut b, "tcraft", &tcd, "T-Craft"), hull_vars(&mut b, "seabase", &sbd, "Sea Base")];
     let rd = RampParams::default();
     let mut gains = Vec::new();
     let v = Vars {
@@ -144,19 +123,6 @@ fn vars() -> &'static Vars {
     &built().1
 }
 
-fn hull(v: &Values, h: &HullVars, density: f64) -> HullParams {
-    HullParams {
-        length: v.real(h.length),
-        radius: v.real(h.radius),
-        freeboard: v.real(h.freeboard),
-        density,
-        zeta_heave: v.real(h.zeta[0]),
-        zeta_roll: v.real(h.zeta[1]),
-        zeta_pitch: v.real(h.zeta[2]),
-        drift_time: v.real(h.drift),
-    }
-}
-
 /// Design parameters from the FMU's values.
 pub fn design_params(v: &Values) -> DesignParams {
     let x = vars();
@@ -165,8 +131,8 @@ pub fn design_params(v: &Values) -> DesignParams {
     let lambda = v.real(x.lambda);
     let r = v.real(x.r);
     DesignParams {
-        t_craft: hull(v, &x.hulls[0], rho),
-        sea_base: hull(v, &x.hulls[1], rho),
+        t_craft: hull_params(v, &x.hulls[0], rho),
+        sea_base: hull_params(v, &x.hulls[1], rho),
         ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
         length: v.real(x.ramp_length),
         joints: [
@@ -255,9 +221,7 @@ mod tests {
 
     #[test]
     fn committed_model_description_is_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription/FinLqr.xml");
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(committed == FinLqr::info().model_description(), "modelDescription/FinLqr.xml is stale: run `cargo xtask model-descriptions`");
+        FinLqr::info().check_committed(concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
     }
 
     #[test]

@@ -260,6 +260,18 @@ impl ModelInfo {
     pub fn model_description(&self) -> String {
         crate::xml::model_description(self, &self.guid)
     }
+
+    /// Compares `<dir>/<modelIdentifier>.xml` with the description the table gives;
+    /// `Err` says it is stale and how to regenerate it.
+    pub fn check_committed(&self, dir: &str) -> Result<(), String> {
+        let path = std::path::Path::new(dir).join(format!("{}.xml", self.model_identifier));
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        if committed == self.model_description() {
+            Ok(())
+        } else {
+            Err(format!("{} is stale: run `cargo xtask model-descriptions`", path.display()))
+        }
+    }
 }
 
 /// Builds a [`ModelInfo`] one variable at a time; each `add` returns the typed handle the

@@ -10,7 +10,9 @@ use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelIn
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
-struct HullVars {
+/// The variables of one hull (`seabase.*` or `tcraft.*`), shared with the FinLqr FMU so
+/// that both declare the vessels with the same names, units, ranges and defaults.
+pub struct HullVars {
     length: RealVar,
     radius: RealVar,
     freeboard: RealVar,
@@ -86,7 +88,8 @@ struct Vars {
 const ENDS: [&str; 2] = ["tc", "sb"];
 const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 
-fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
+/// Declares the hull variables of vessel `v` ("seabase" or "tcraft").
+pub fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
     HullVars {
         length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc(&format!("length of the {what}")).add(),
         radius: b.real(&format!("{v}.radius")).parameter(d.radius).unit("m").range(0.1, 100.0).desc(&format!("radius of the {what}'s half-cylinder hull")).add(),
@@ -256,7 +259,8 @@ fn vars() -> &'static Vars {
     &built().1
 }
 
-fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
+/// Reads a hull's parameters.
+pub fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
     HullParams {
         length: v.real(h.length),
         radius: v.real(h.radius),
@@ -403,9 +407,7 @@ mod tests {
     /// `cargo xtask model-descriptions` regenerates the committed file.
     #[test]
     fn committed_model_description_is_current() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription/ShipRampShip.xml");
-        let committed = std::fs::read_to_string(path).unwrap_or_default();
-        assert!(committed == ShipRampShip::info().model_description(), "modelDescription/ShipRampShip.xml is stale: run `cargo xtask model-descriptions`");
+        ShipRampShip::info().check_committed(concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
     }
 
     #[test]
