@@ -363,12 +363,31 @@ pub fn fins(fmus: &Fmus, out: &Path, scale: Scale) -> Result<FinsResult> {
         fin_area: closed.col(2).last().copied().unwrap_or(f64::NAN),
     };
     let torque_mn: Vec<f64> = closed.col(1).iter().map(|v| v / 1e6).collect();
+    // A 100 s detail around the largest open-loop excursion, where the waveforms show.
+    let peak_at = open.col(0).iter().enumerate().fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) }).0;
+    let tp = open.time.get(peak_at).copied().unwrap_or(0.0);
+    let dw = open.window(tp - 50.0, tp + 50.0);
+    let cw = closed.window(tp - 50.0, tp + 50.0);
     lines(
         &out.join("fins_dz.png"),
         "time [s]",
-        &[Panel { title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4, head seas, R = 10 m", y_label: "attach.dz [m]", lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))] }],
+        &[
+            Panel { title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4, head seas, R = 10 m", y_label: "attach.dz [m]", lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))] },
+            Panel {
+                title: "Detail around the largest excursion without fins",
+                y_label: "attach.dz [m]",
+                lines: vec![("fins off", &open.time[dw.clone()], &open.col(0)[dw]), ("fins on (LQR)", &closed.time[cw.clone()], &closed.col(0)[cw.clone()])],
+            },
+        ],
     )?;
-    lines(&out.join("fins_torque.png"), "time [s]", &[Panel { title: "Fin torque of the LQR", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] }])?;
+    lines(
+        &out.join("fins_torque.png"),
+        "time [s]",
+        &[
+            Panel { title: "Fin torque of the LQR", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] },
+            Panel { title: "Detail (the same 100 s)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time[cw.clone()], &torque_mn[cw])] },
+        ],
+    )?;
     Ok(r)
 }
 
