@@ -12,7 +12,43 @@ use crate::vars::VarType;
 use fmi2_abi::*;
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
+use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
+
+thread_local! {
+    /// Depth of calls into the FMU on this thread.
+    static INSIDE: Cell<u32> = const { Cell::new(0) };
+    /// Where the last panic inside the FMU happened.
+    static PANIC_AT: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// A panic inside an FMU call must not print to stderr (an FMU talks only through the
+/// logger): this hook keeps the location for the log line instead, and leaves panics
+/// elsewhere to the previous hook. A cdylib carries its own copy of std, so this touches
+/// only the FMU's own panics, never the host's.
+fn install_panic_hook() {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if INSIDE.with(|c| c.get()) > 0 {
+                let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+                PANIC_AT.with(|p| *p.borrow_mut() = at);
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Runs `f` marked as inside the FMU, catching any panic.
+fn guarded<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
+    INSIDE.with(|c| c.set(c.get() + 1));
+    let r = catch_unwind(AssertUnwindSafe(f));
+    INSIDE.with(|c| c.set(c.get().saturating_sub(1)));
+    r
+}
 
 const OK: c_int = fmi2Status::fmi2OK as c_int;
 const ERROR: c_int = fmi2Status::fmi2Error as c_int;
@@ -83,7 +119,7 @@ unsafe fn with_instance<M: Model>(
         return ERROR;
     }
     inst.logger.call(func.c_name());
-    let r = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    let r = guarded(|| body(&mut *inst));
     match r {
         Ok(s) => {
             match s {
@@ -94,7 +130,8 @@ unsafe fn with_instance<M: Model>(
             s as c_int
         }
         Err(p) => {
-            let msg = panic_text(&*p);
+            let at = PANIC_AT.with(|a| std::mem::take(&mut *a.borrow_mut()));
+            let msg = format!("{}{at}", panic_text(&*p));
             // The logger itself may have panicked; a second panic must not escape either.
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 inst.logger.fatal(&format!("{}: internal error (panic): {msg}", func.c_name()))
@@ -122,7 +159,8 @@ pub unsafe fn instantiate<M: Model>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    let r = catch_unwind(|| {
+    install_panic_hook();
+    let r = guarded(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
         }
@@ -165,7 +203,7 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     if c.is_null() {
         return;
     }
-    let _ = catch_unwind(|| {
+    let _ = guarded(|| {
         // SAFETY: `c` came from fmi2Instantiate and is freed exactly once (caller's duty).
         drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
     });

@@ -465,6 +465,8 @@ fn an_injected_panic_gives_fatal_and_a_log_message() {
         assert_eq!(set_bool(c, "panicNow", true), OK);
         assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), FATAL);
         assert!(env.any("injected panic for the test"), "{:?}", env.messages());
+        // The log line says where; nothing went to stderr (the FMU's panic hook).
+        assert!(env.messages().iter().any(|m| m.contains("injected panic for the test at ") && m.contains("layer.rs:")), "{:?}", env.messages());
         // Only free is left.
         assert_eq!(ffi::reset::<M>(c), ERROR);
         ffi::free_instance::<M>(c);
