@@ -150,7 +150,14 @@ impl Plan {
             }
         } else {
             for r in record {
-                let (inst, var) = crate::system::split_name(r).or_else(|e| if names.len() == 1 { Ok((names[0].clone(), r.clone())) } else { Err(e) })?;
+                // "instance.variable"; with a single instance a plain variable name, which
+                // may itself contain dots ("ramp.pitch"), is accepted too.
+                let split = crate::system::split_name(r).ok().filter(|(i, _)| names.contains(i));
+                let (inst, var) = match split {
+                    Some(x) => x,
+                    None if names.len() == 1 => (names[0].clone(), r.clone()),
+                    None => crate::system::split_name(r)?,
+                };
                 let (v, _) = lookup(fmus, &names, &fmu_of, &inst, &var, "record")?;
                 if v.ty == VarType::String {
                     return Err(Error::System(format!("record: \"{r}\" is a String")));

@@ -70,6 +70,15 @@ fn start_values_and_chosen_outputs_and_input_files() {
 }
 
 #[test]
+fn simulate_records_chosen_outputs_whose_names_contain_dots() {
+    let d = tmp("dotted");
+    let csv = d.join("out.csv");
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.5", "--output", "ramp.pitch,attach.dz", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    assert!(std::fs::read_to_string(&csv).unwrap().starts_with("time,ramp.pitch,attach.dz\n"));
+}
+
+#[test]
 fn a_bad_start_value_name_gets_a_suggestion_and_exit_code_2() {
     let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--start-value", "jointCas=2"]);
     assert_eq!(o.status.code(), Some(2));
