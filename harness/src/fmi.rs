@@ -184,6 +184,14 @@ impl<'lib> Instance<'lib> {
         Ok(Instance { lib, c, name: name.to_string(), time: 0.0, _callbacks: callbacks, _sink: sink, log })
     }
 
+    fn same_len(&self, function: &'static str, a: usize, b: usize) -> Result<()> {
+        if a == b {
+            Ok(())
+        } else {
+            Err(Error::Library(format!("instance \"{}\": {function} called with {a} value references and {b} values", self.name)))
+        }
+    }
+
     fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
         let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
         match st {
@@ -234,38 +242,40 @@ impl<'lib> Instance<'lib> {
     }
 
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
-        assert_eq!(vr.len(), v.len());
+        self.same_len("fmi2SetReal", vr.len(), v.len())?;
         // SAFETY: both arrays hold vr.len() elements.
         let s = unsafe { (self.lib.set_real)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetReal", s).map(|_| ())
     }
 
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()> {
-        assert_eq!(vr.len(), out.len());
+        self.same_len("fmi2GetReal", vr.len(), out.len())?;
         // SAFETY: both arrays hold vr.len() elements.
         let s = unsafe { (self.lib.get_real)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetReal", s).map(|_| ())
     }
 
     pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<()> {
-        assert_eq!(vr.len(), v.len());
+        self.same_len("fmi2SetInteger", vr.len(), v.len())?;
         let s = unsafe { (self.lib.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", s).map(|_| ())
     }
 
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()> {
-        assert_eq!(vr.len(), out.len());
+        self.same_len("fmi2GetInteger", vr.len(), out.len())?;
         let s = unsafe { (self.lib.get_integer)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetInteger", s).map(|_| ())
     }
 
     pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()> {
+        self.same_len("fmi2SetBoolean", vr.len(), v.len())?;
         let b: Vec<fmi2Boolean> = v.iter().map(|&x| x as fmi2Boolean).collect();
         let s = unsafe { (self.lib.set_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_ptr()) };
         self.check("fmi2SetBoolean", s).map(|_| ())
     }
 
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
+        self.same_len("fmi2GetBoolean", vr.len(), out.len())?;
         let mut b = vec![0 as fmi2Boolean; vr.len()];
         let s = unsafe { (self.lib.get_boolean)(self.c, vr.as_ptr(), vr.len(), b.as_mut_ptr()) };
         self.check("fmi2GetBoolean", s)?;
@@ -276,6 +286,7 @@ impl<'lib> Instance<'lib> {
     }
 
     pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
+        self.same_len("fmi2SetString", vr.len(), v.len())?;
         let owned: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap_or_default()).collect();
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let s = unsafe { (self.lib.set_string)(self.c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };

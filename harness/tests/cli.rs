@@ -300,3 +300,41 @@ fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
     std::fs::write(d.join("junk.fmu"), b"not a zip").unwrap();
     refused(&d.join("junk.fmu"), "not a valid FMU (zip) archive");
 }
+
+#[test]
+fn saved_system_states_continue_bit_identically() {
+    use harness::master::{InstanceDecl, Plan, Simulation};
+    use harness::system::{Algorithm, Connection, StartValue};
+    let plant = harness::Fmu::load(&fmu("ShipRampShip")).unwrap();
+    let es = harness::Fmu::load(&fmu("ExtremumSeeking")).unwrap();
+    let fmus = [&plant, &es];
+    let decls = [
+        InstanceDecl { name: "plant", fmu: 0, start: vec![("wave.model".into(), StartValue::Int(2))] },
+        InstanceDecl { name: "es", fmu: 1, start: vec![("start.delay".into(), StartValue::Real(5.0))] },
+    ];
+    let conns = [
+        Connection { from: ("plant".into(), "ramp.pitch".into()), to: ("es".into(), "y".into()), factor: 1.0, offset: 0.0 },
+        Connection { from: ("es".into(), "p1".into()), to: ("plant".into(), "cmd.rampLength".into()), factor: 1.0, offset: 0.0 },
+    ];
+    let rec = ["plant.ramp.pitch".to_string(), "es.p1".to_string(), "plant.ramp.length".to_string()];
+    let plan = Plan::new(&fmus, &decls, &conns, &rec, (0.0, 100.0, 0.1), Algorithm::Jacobi, &[], None).unwrap();
+    let mut sim = Simulation::new(&fmus, &plan, false).unwrap();
+    for _ in 0..200 {
+        sim.step(0.1).unwrap();
+    }
+    let saved = sim.save().unwrap();
+    let mut run = |sim: &mut Simulation| {
+        let mut rows = Vec::new();
+        let mut row = Vec::new();
+        for _ in 0..300 {
+            sim.step(0.1).unwrap();
+            sim.sample(&mut row).unwrap();
+            rows.push(row.clone());
+        }
+        rows
+    };
+    let first = run(&mut sim);
+    sim.restore(&saved).unwrap();
+    let again = run(&mut sim);
+    assert_eq!(first, again);
+}

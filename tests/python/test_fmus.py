@@ -145,3 +145,49 @@ def test_nan_input_is_refused_with_a_log_line_naming_it(fmu, tmp_path):
         s.setReal([inputs[0].valueReference], [float("nan")])
     assert any(inputs[0].name in m and "not finite" in m for m in messages), messages
     s.freeInstance()
+
+
+RESTORE_SCRIPT = r"""
+import sys, json
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+fmu, blob_path, out_path = sys.argv[1:4]
+md = read_model_description(fmu)
+d = extract(fmu)
+s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="other")
+s.instantiate()
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.exitInitializationMode()
+s.setFMUstate(s.deSerializeFMUstate(open(blob_path, "rb").read()))
+vrs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+rows = []
+for i in range(50, 80):
+    s.doStep(i * 0.1, 0.1)
+    rows.append(s.getReal(vrs))
+json.dump(rows, open(out_path, "w"))
+"""
+
+
+@pytest.mark.parametrize("fmu", FMUS)
+def test_a_serialized_state_restores_in_another_process(fmu, tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    md, s = _open(fmu, tmp_path)
+    vrs = _outputs(md)
+    for i in range(50):
+        s.doStep(i * 0.1, 0.1)
+    blob = tmp_path / "state.bin"
+    blob.write_bytes(bytes(s.serializeFMUstate(s.getFMUstate())))
+    here = []
+    for i in range(50, 80):
+        s.doStep(i * 0.1, 0.1)
+        here.append(s.getReal(vrs))
+    out = tmp_path / "rows.json"
+    subprocess.run([sys.executable, "-c", RESTORE_SCRIPT, str(fmu), str(blob), str(out)], check=True)
+    # JSON keeps doubles exactly (shortest round-trip repr).
+    assert json.loads(out.read_text()) == here
+    s.terminate()
+    s.freeInstance()
