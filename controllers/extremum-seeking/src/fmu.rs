@@ -3,7 +3,6 @@
 use crate::es::{Channel, Mode, Params, Seeker};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use serde::{Deserialize, Serialize};
-use std::sync::OnceLock;
 
 struct ChannelVars {
     initial: RealVar,
@@ -81,14 +80,7 @@ fn build() -> (ModelInfo, Vars) {
     (b.finish(), v)
 }
 
-fn built() -> &'static (ModelInfo, Vars) {
-    static BUILT: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
-    BUILT.get_or_init(build)
-}
-
-fn vars() -> &'static Vars {
-    &built().1
-}
+fmi2_export::variable_table!(Vars, build);
 
 /// The FMU's state: the seeker, once initialized.
 #[derive(Clone, Serialize, Deserialize)]

@@ -8,7 +8,6 @@ use ship_ramp_ship::fmu::{hull_params, hull_vars, HullVars};
 use ship_ramp_ship::hull::HullParams;
 use ship_ramp_ship::joints::SpringDamper;
 use ship_ramp_ship::ramp::RampParams;
-use std::sync::OnceLock;
 
 struct Vars {
     meas_sb: [RealVar; 4],
@@ -114,14 +113,7 @@ fn build() -> (ModelInfo, Vars) {
     (b.finish(), v)
 }
 
-fn built() -> &'static (ModelInfo, Vars) {
-    static B: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
-    B.get_or_init(build)
-}
-
-fn vars() -> &'static Vars {
-    &built().1
-}
+fmi2_export::variable_table!(Vars, build);
 
 /// Design parameters from the FMU's values.
 pub fn design_params(v: &Values) -> DesignParams {

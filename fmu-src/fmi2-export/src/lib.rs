@@ -19,6 +19,23 @@ pub use fmi2_abi;
 pub use model::{Ctx, Model, ModelError, StepOutcome};
 pub use vars::{BoolVar, IntVar, ModelBuilder, ModelInfo, RealVar, StrVar, Values};
 
+/// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
+/// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.
+#[macro_export]
+macro_rules! variable_table {
+    ($vars:ty, $build:path) => {
+        fn built() -> &'static ($crate::ModelInfo, $vars) {
+            static BUILT: std::sync::OnceLock<($crate::ModelInfo, $vars)> = std::sync::OnceLock::new();
+            BUILT.get_or_init($build)
+        }
+
+        #[allow(dead_code)]
+        fn vars() -> &'static $vars {
+            &built().1
+        }
+    };
+}
+
 /// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Call it once, in the
 /// crate that builds the FMU's cdylib.
 #[macro_export]

@@ -8,7 +8,6 @@ use crate::ramp::{Actuator, RampParams};
 use crate::waves::{Saelid, Sea, Spectrum};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use serde::{Deserialize, Serialize};
-use std::sync::OnceLock;
 
 /// The variables of one hull (`seabase.*` or `tcraft.*`), shared with the FinLqr FMU so
 /// that both declare the vessels with the same names, units, ranges and defaults.
@@ -250,14 +249,7 @@ fn build() -> (ModelInfo, Vars) {
     (b.finish(), v)
 }
 
-fn built() -> &'static (ModelInfo, Vars) {
-    static BUILT: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
-    BUILT.get_or_init(build)
-}
-
-fn vars() -> &'static Vars {
-    &built().1
-}
+fmi2_export::variable_table!(Vars, build);
 
 /// Reads a hull's parameters.
 pub fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
