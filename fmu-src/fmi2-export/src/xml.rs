@@ -103,12 +103,21 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         info.model_identifier
     );
 
-    // Units actually used, in catalogue order.
-    let used: Vec<&(&str, [i32; 4])> =
-        UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).collect();
+    // Units actually used: the catalogue's in its order, then any other one (declared
+    // without base units, which the schema allows), so every unit a variable names is
+    // declared.
+    let mut used: Vec<(&str, [i32; 4])> =
+        UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).copied().collect();
+    for v in &info.variables {
+        if let Some(u) = v.unit {
+            if !used.iter().any(|(n, _)| *n == u) {
+                used.push((u, [0; 4]));
+            }
+        }
+    }
     if !used.is_empty() {
         let _ = writeln!(w, "  <UnitDefinitions>");
-        for (name, e) in used {
+        for (name, e) in &used {
             let mut base = String::new();
             for (k, sym) in ["kg", "m", "s", "rad"].iter().enumerate() {
                 if e[k] != 0 {
@@ -116,7 +125,9 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
                 }
             }
             let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(name));
-            let _ = writeln!(w, "      <BaseUnit{base}/>");
+            if !base.is_empty() {
+                let _ = writeln!(w, "      <BaseUnit{base}/>");
+            }
             if *name == "rad" {
                 let _ = writeln!(w, r#"      <DisplayUnit name="deg" factor="{}"/>"#, num(DEG_PER_RAD));
             }
@@ -260,4 +271,22 @@ pub fn guid_of(info: &ModelInfo) -> String {
         (b >> 48) as u16,
         b & 0xffff_ffff_ffff
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::vars::ModelBuilder;
+
+    #[test]
+    fn every_unit_a_variable_names_is_declared() {
+        let mut b = ModelBuilder::new("U", "units", "2026-12-12T00:00:00Z");
+        b.real("a").output().unit("m").add();
+        b.real("b").output().unit("furlong/fortnight").add();
+        b.real("c").output().unit("rad").add();
+        let xml = b.finish().model_description();
+        for u in ["m", "furlong/fortnight", "rad"] {
+            assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{u} not declared:\n{xml}");
+        }
+        assert!(xml.contains("<DisplayUnit name=\"deg\""));
+    }
 }
