@@ -145,7 +145,7 @@ pub fn extremum_seeking(fmus: &Fmus, out: &Path, scale: Scale) -> Result<EsResul
         instances: vec![("plant", &fmus.plant, plant_regular(5.0, 60.0 / DEG))],
         connections: vec![],
         record: vec!["plant.ramp.pitch"],
-        stop: scale.secs(600.0, 120.0),
+        stop: scale.secs(800.0, 120.0),
         step: 0.1,
         order: None,
         every: 1,
@@ -198,7 +198,9 @@ pub fn extremum_seeking(fmus: &Fmus, out: &Path, scale: Scale) -> Result<EsResul
             Panel { title: "Wave heading under extremum seeking", y_label: "heading [deg]", lines: vec![("heading", &t, &hd)] },
         ],
     )?;
-    let win = scale.secs(600.0, 100.0);
+    // 120 s of each, on one scale: without ES at the start point after its transient, and
+    // at the end of the ES run.
+    let win = 120.0;
     let ow = open.window(open.time.last().copied().unwrap_or(0.0) - win, f64::INFINITY);
     let to: Vec<f64> = open.time[ow.clone()].iter().map(|x| x - open.time[ow.start]).collect();
     let po: Vec<f64> = open.col(0)[ow].iter().map(|v| v * DEG).collect();
@@ -208,10 +210,11 @@ pub fn extremum_seeking(fmus: &Fmus, out: &Path, scale: Scale) -> Result<EsResul
     lines(
         &out.join("es_pitch.png"),
         "time within the window [s]",
-        &[
-            Panel { title: "Ramp pitch without ES (R = 5 m, heading 60 deg)", y_label: "ramp pitch [deg]", lines: vec![("open loop", &to, &po)] },
-            Panel { title: "Ramp pitch with ES (last part of the run)", y_label: "ramp pitch [deg]", lines: vec![("with ES", &te, &pe)] },
-        ],
+        &[Panel {
+            title: "Ramp pitch without ES (R = 5 m, heading 60 deg) and at the end of the ES run",
+            y_label: "ramp pitch [deg]",
+            lines: vec![("without ES", &to, &po), ("with ES", &te, &pe)],
+        }],
     )?;
     Ok(EsResult { grid_r, grid_b, cost, grid_min, min, final_r, final_b_deg, amp_initial_deg, amp_final_deg })
 }
