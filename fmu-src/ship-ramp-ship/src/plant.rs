@@ -478,18 +478,20 @@ impl Plant {
     fn project(&mut self, length: f64, rate: f64) -> f64 {
         let minv = self.inv_mass(length);
         let mut before = 0.0;
-        for it in 0..5 {
+        // Up to five Newton corrections; the system built at the final positions is kept
+        // for the velocity projection rather than built again.
+        let mut it = 0;
+        let (j, c, vt, active) = loop {
             let rots = Self::rots(&self.bodies);
-            let (j, c, _, _, active) = self.constraints(&self.bodies, &rots, length, rate, 0.0);
+            let (j, c, vt, _, active) = self.constraints(&self.bodies, &rots, length, rate, 0.0);
             let err = c.amax();
             if it == 0 {
                 before = err;
             }
-            self.constraint_error = err;
-            if err < 1e-13 {
-                break;
+            if err < 1e-13 || it == 5 {
+                break (j, c, vt, active);
             }
-            let Some(chol) = Self::schur(&j, &minv, &active) else { break };
+            let Some(chol) = Self::schur(&j, &minv, &active) else { break (j, c, vt, active) };
             let dx = -minv.component_mul(&(j.transpose() * chol.solve(&c)));
             for b in 0..3 {
                 let bd = &mut self.bodies[b];
@@ -498,9 +500,8 @@ impl Plant {
                 let dq = UnitQuaternion::from_scaled_axis(Vector3::new(dx[6 * b + 3], dx[6 * b + 4], dx[6 * b + 5]));
                 bd.q = (UnitQuaternion::new_normalize(bd.q) * dq).into_inner();
             }
-        }
-        let rots = Self::rots(&self.bodies);
-        let (j, c, vt, _, active) = self.constraints(&self.bodies, &rots, length, rate, 0.0);
+            it += 1;
+        };
         self.constraint_error = c.amax();
         if let Some(chol) = Self::schur(&j, &minv, &active) {
             let mut nu = SVector::<f64, 18>::zeros();
