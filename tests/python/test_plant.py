@@ -8,7 +8,7 @@ from fmpy import simulate_fmu
 # PRY with the paper's minimum springs (physics.md section 5).
 SPRINGS = {
     1: {},
-    2: {"joint.tc.roll.k": 1e5, "joint.sb.roll.k": 1e5},
+    2: {"joint.tc.roll.k": 1e5, "joint.sb.roll.k": 1e5},  # stiffer than the default 1e2 at the T-Craft
     3: {"joint.tc.roll.k": 1e2, "joint.tc.yaw.k": 1e6, "joint.sb.roll.k": 1e5, "joint.sb.yaw.k": 1e6},
 }
 CASES = [pytest.param(c, m, id=f"case{c}-model{m}") for c in (1, 2, 3) for m in (1, 2, 3)]
@@ -37,4 +37,15 @@ def test_an_unrestrained_spinning_ramp_is_reported_as_an_error_not_as_nan(fmu_di
     from fmpy.fmi1 import FMICallException
 
     with pytest.raises(FMICallException):
-        simulate_fmu(fmu, stop_time=600.0, output_interval=0.1, start_values={"jointCase": 2})
+        simulate_fmu(fmu, stop_time=600.0, output_interval=0.1, start_values={"jointCase": 2, "joint.tc.roll.k": 0.0, "joint.sb.roll.k": 0.0})
+
+
+@pytest.mark.parametrize("case,model", [pytest.param(c, m, id=f"case{c}-model{m}") for c in (2, 3) for m in (1, 2)])
+def test_default_start_values_run_600_s_in_every_joint_case(case, model, fmu_dir):
+    # A user's first run names only the joint case and the sea: the default roll and yaw
+    # springs (the paper's minimum springs) keep the ramp upright.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    res = simulate_fmu(fmu, stop_time=600.0, output_interval=0.1, start_values={"jointCase": case, "wave.model": model})
+    assert res["time"][-1] == pytest.approx(600.0)
+    assert np.all(np.isfinite(res["ramp.pitch"]))
+    assert np.degrees(np.abs(res["joint.tc.roll"]).max()) < 80.0

@@ -2,8 +2,8 @@
 //! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
 
 use crate::hull::HullParams;
-use crate::joints::{JointCase, SpringDamper};
-use crate::plant::{Inputs, Plant, PlantParams};
+use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
+use crate::plant::{Inputs, Plant, PlantParams, StationKeeping};
 use crate::ramp::{Actuator, RampParams};
 use crate::waves::{Saelid, Sea, Spectrum};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
@@ -57,6 +57,9 @@ struct Vars {
     max_step: RealVar,
     max_angle: RealVar,
     damping: BoolVar,
+    /// T-Craft station keeping: on/off, then (period, damping ratio) of surge, sway, yaw.
+    sk_enabled: BoolVar,
+    sk: [[RealVar; 2]; 3],
     // inputs
     amplitude: RealVar,
     frequency: RealVar,
@@ -153,6 +156,17 @@ fn build() -> (ModelInfo, Vars) {
     let max_step = b.real("solver.maxStep").parameter(dp.max_step).unit("s").range(1e-4, 1.0).desc("largest internal RK4 step (shortened automatically for stiff joint springs)").add();
     let max_angle = b.real("solver.maxAngle").parameter(dp.max_angle).unit("rad").range(0.05, 1.5).desc("a vessel roll or pitch beyond this is reported as divergence").add();
     let damping = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add();
+    let dsk = StationKeeping::default();
+    let sk_enabled = b
+        .boolean("tcraft.stationKeeping")
+        .parameter(dsk.enabled)
+        .desc("hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp")
+        .add();
+    let mut sk = [[RealVar(0); 2]; 3];
+    for (a, axis) in ["surge", "sway", "yaw"].iter().enumerate() {
+        sk[a][0] = b.real(&format!("tcraft.stationKeeping.{axis}.period")).parameter(dsk.period[a]).unit("s").range(1.0, 1e5).desc(&format!("undamped natural period of the T-Craft's station keeping in {axis} (on its mass with added mass)")).add();
+        sk[a][1] = b.real(&format!("tcraft.stationKeeping.{axis}.dampingRatio")).parameter(dsk.zeta[a]).range(0.0, 10.0).desc(&format!("damping ratio of the T-Craft's station keeping in {axis}")).add();
+    }
 
     let amplitude = b.real("wave.amplitude").input(di.amplitude).unit("m").range(0.0, 20.0).desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)").add();
     let frequency = b.real("wave.frequency").input(di.omega).unit("rad/s").range(0.05, 10.0).desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)").add();
@@ -163,7 +177,13 @@ fn build() -> (ModelInfo, Vars) {
     for (e, end) in ENDS.iter().enumerate() {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
-            joint_k[e][a] = b.real(&format!("joint.{end}.{axis}.k")).input(0.0).unit("N.m/rad").min(0.0).desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis)")).add();
+            joint_k[e][a] = b
+                .real(&format!("joint.{end}.{axis}.k"))
+                .input(MINIMUM_SPRINGS[e].k[a])
+                .unit("N.m/rad")
+                .min(0.0)
+                .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
+                .add();
             joint_c[e][a] = b.real(&format!("joint.{end}.{axis}.c")).input(0.0).unit("N.m.s/rad").min(0.0).desc(&format!("{axis} damper of the {end} joint")).add();
         }
     }
@@ -217,6 +237,8 @@ fn build() -> (ModelInfo, Vars) {
         max_step,
         max_angle,
         damping,
+        sk_enabled,
+        sk,
         amplitude,
         frequency,
         cmd_length,
@@ -320,6 +342,11 @@ impl ShipRampShip {
             max_step: v.real(x.max_step),
             detached: false,
             max_angle: v.real(x.max_angle),
+            station_keeping: StationKeeping {
+                enabled: v.boolean(x.sk_enabled),
+                period: [v.real(x.sk[0][0]), v.real(x.sk[1][0]), v.real(x.sk[2][0])],
+                zeta: [v.real(x.sk[0][1]), v.real(x.sk[1][1]), v.real(x.sk[2][1])],
+            },
         };
         let hs = v.real(x.hs);
         let seed = v.int(x.seed) as u64;

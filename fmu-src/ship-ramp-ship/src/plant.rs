@@ -63,6 +63,42 @@ struct Deriv {
     dw: Vector3<f64>,
 }
 
+/// Station keeping of the T-Craft (physics.md §3): spring-dampers in surge, sway and yaw
+/// that stand for a dynamic-positioning loop holding the craft at the ramp's length behind
+/// the Sea Base. Each axis is set by its undamped natural period on the craft's own mass
+/// (rigid body plus added mass) and a damping ratio: k = M ω², c = 2 ζ M ω with ω = 2π/T.
+/// The hull's own drift damping (D = (M + A)/T_d) comes on top.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StationKeeping {
+    pub enabled: bool,
+    /// Undamped natural periods [s]: surge, sway, yaw.
+    pub period: [f64; 3],
+    /// Damping ratios: surge, sway, yaw.
+    pub zeta: [f64; 3],
+}
+
+impl Default for StationKeeping {
+    /// Off (the paper's free T-Craft); when on, 100 s periods and ζ = 0.7, the order of
+    /// magnitude to which dynamic-positioning loops are tuned.
+    fn default() -> Self {
+        StationKeeping { enabled: false, period: [100.0; 3], zeta: [0.7; 3] }
+    }
+}
+
+impl StationKeeping {
+    /// (stiffness, damping) per axis for the masses (M + A) of surge, sway and yaw.
+    pub fn coefficients(&self, mass: [f64; 3]) -> [(f64, f64); 3] {
+        let mut out = [(0.0, 0.0); 3];
+        if self.enabled {
+            for a in 0..3 {
+                let w = 2.0 * std::f64::consts::PI / self.period[a];
+                out[a] = (mass[a] * w * w, 2.0 * self.zeta[a] * mass[a] * w);
+            }
+        }
+        out
+    }
+}
+
 /// Everything that defines the plant apart from its inputs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
@@ -87,6 +123,8 @@ pub struct PlantParams {
     pub detached: bool,
     /// Vessel roll or pitch, or a joint angle, beyond this is divergence [rad].
     pub max_angle: f64,
+    /// Station keeping of the T-Craft (off by default).
+    pub station_keeping: StationKeeping,
 }
 
 impl Default for PlantParams {
@@ -111,6 +149,7 @@ impl Default for PlantParams {
             max_step: 0.1,
             detached: false,
             max_angle: 60f64.to_radians(),
+            station_keeping: StationKeeping::default(),
         }
     }
 }
@@ -265,6 +304,19 @@ impl Plant {
         [(self.sb.mass_total(), self.sb.inertia_total()), ([m; 3], i), (self.tc.mass_total(), self.tc.inertia_total())]
     }
 
+    /// Station-keeping (stiffness, damping) of the T-Craft: surge, sway, yaw.
+    fn station_keeping_coefficients(&self) -> [(f64, f64); 3] {
+        let (m, i) = (self.tc.mass_total(), self.tc.inertia_total());
+        self.p.station_keeping.coefficients([m[0], m[1], i[2]])
+    }
+
+    /// The T-Craft's offset in world x and y from its station: a ramp length behind the
+    /// Sea Base's stern, on the Sea Base's centreline [m].
+    fn tc_offset(&self, bodies: &[Body; 3], length: f64) -> (f64, f64) {
+        let x_station = bodies[SB].p.x - self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0;
+        (bodies[TC].p.x - x_station, bodies[TC].p.y - bodies[SB].p.y)
+    }
+
     fn inv_mass(&self, length: f64) -> SVector<f64, 18> {
         let ms = self.masses(length);
         let mut v = SVector::<f64, 18>::zeros();
@@ -410,6 +462,17 @@ impl Plant {
         let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
         f[SB][1] += -self.c66 * r[(1, 0)] * ex.cross(&r2);
         f[TC][1].y += inp.fin_torque;
+        let [(kx, cx), (ky, cy), (kz, cz)] = self.station_keeping_coefficients();
+        if kx > 0.0 || ky > 0.0 || kz > 0.0 {
+            let (r, bd) = (&rots[TC], &bodies[TC]);
+            let (dx, dy) = self.tc_offset(bodies, st.length);
+            let v = r * bd.u;
+            let fw = Vector3::new(-kx * dx - cx * (v.x + st.length_rate), -ky * dy - cy * v.y, 0.0);
+            f[TC][0] += r.transpose() * fw;
+            // Yaw: V = ½ k R21², as the Sea Base's yaw spring, and a damper on the world yaw rate.
+            let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
+            f[TC][1] += -kz * r[(1, 0)] * ex.cross(&r2) - r.transpose() * Vector3::new(0.0, 0.0, cz * (r * bd.w).z);
+        }
         if self.p.ramp_gravity {
             let m = ms[RAMP].0[0];
             f[RAMP][0] += rots[RAMP].transpose() * Vector3::new(0.0, 0.0, -m * G);
@@ -654,6 +717,9 @@ impl Plant {
             e += 0.5 * h.c33 * z * z + 0.5 * h.c55 * r[(2, 0)].powi(2) + 0.5 * h.c44 * r[(2, 1)].powi(2);
         }
         e += 0.5 * self.c66 * rots[SB][(1, 0)].powi(2);
+        let [(kx, _), (ky, _), (kz, _)] = self.station_keeping_coefficients();
+        let (dx, dy) = self.tc_offset(&self.bodies, self.length);
+        e += 0.5 * kx * dx * dx + 0.5 * ky * dy * dy + 0.5 * kz * rots[TC][(1, 0)].powi(2);
         if self.p.ramp_gravity {
             e += ms[RAMP].0[0] * G * self.bodies[RAMP].p.z;
         }

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 use ship_ramp_ship::hull::Hull;
 use ship_ramp_ship::joints::{JointCase, SpringDamper};
-use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, Report, RAMP, SB, TC};
+use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, Report, StationKeeping, RAMP, SB, TC};
 use ship_ramp_ship::waves::{Saelid, Sea};
 
 const ENERGY_DRIFT_TOL: f64 = 1e-6; // relative over 1000 s (physics.md §6)
@@ -120,6 +120,84 @@ fn single_vessel_free_decay_periods() {
             assert!((got / want - 1.0).abs() < PERIOD_TOL, "vessel {i} dof {dof}: {got} s vs {want} s");
         }
     }
+}
+
+const STATION_PERIOD_TOL: f64 = 0.01; // relative (issue: the set period within 1 %)
+
+#[test]
+fn station_keeping_free_decay_gives_the_set_periods() {
+    // The T-Craft alone (no ramp), hydrodynamic damping off, station keeping lightly
+    // damped: each axis, kicked alone, rings at its damped period T / sqrt(1 - ζ²) and
+    // decays with the logarithmic decrement 2πζ / sqrt(1 - ζ²). (Kicked together, surge
+    // and sway couple into yaw through the Munk moment (M22 - M11) u v of Kirchhoff's
+    // equations.)
+    let zeta = 0.05;
+    let sk = StationKeeping { enabled: true, period: [80.0, 120.0, 150.0], zeta: [zeta; 3] };
+    let inp = still();
+    for a in 0..3 {
+        let mut pl = plant(JointCase::Pitch, |p| {
+            p.detached = true;
+            p.damping = false;
+            p.ramp_gravity = false;
+            p.station_keeping = sk;
+        });
+        pl.perturb(|b| match a {
+            0 => b[TC].p.x += 2.0,
+            1 => b[TC].p.y -= 1.5,
+            _ => b[TC].q = (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05) * nalgebra::UnitQuaternion::new_normalize(b[TC].q)).into_inner(),
+        });
+        let (mut t, mut sig) = (Vec::new(), Vec::new());
+        for _ in 0..12_000 {
+            pl.step(0.1, &inp).unwrap();
+            let r = pl.report(&inp);
+            t.push(pl.t);
+            sig.push([r.tc_surge, r.tc_sway, r.vessel_attitude[1][2]][a]);
+        }
+        let want = sk.period[a] / (1.0 - zeta * zeta).sqrt();
+        let got = period(&t, &sig);
+        assert!((got / want - 1.0).abs() < STATION_PERIOD_TOL, "axis {a}: damped period {got} s, want {want} s");
+        // Decay over four periods against the damping ratio.
+        let n = (want / 0.1) as usize;
+        let peak = |k: usize| sig[k * n..(k + 1) * n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let ratio = peak(0) / peak(4);
+        let want_ratio = (2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt() * 4.0).exp();
+        assert!((ratio / want_ratio - 1.0).abs() < 0.05, "axis {a}: decay over 4 periods {ratio}, want {want_ratio}");
+    }
+    // Off, the same kick drifts away without returning.
+    let mut free = plant(JointCase::Pitch, |p| {
+        p.detached = true;
+        p.damping = false;
+        p.ramp_gravity = false;
+    });
+    free.perturb(|b| b[TC].u.x = 0.01);
+    for _ in 0..1000 {
+        free.step(0.1, &inp).unwrap();
+    }
+    assert!(free.report(&inp).tc_surge > 0.9, "a free T-Craft keeps drifting");
+}
+
+#[test]
+fn station_keeping_conserves_energy_undamped() {
+    let mut pl = plant(JointCase::PitchRollYaw, |p| {
+        p.damping = false;
+        p.max_step = ENERGY_STEP;
+        p.station_keeping = StationKeeping { enabled: true, period: [60.0; 3], zeta: [0.0; 3] };
+    });
+    let springs = SpringDamper { k: [1e5, 1e6, 1e6], c: [0.0; 3] };
+    let inp = Inputs { joints: [springs, springs], ..still() };
+    let e_rest = pl.energy(&inp);
+    pl.perturb(|b| {
+        kick(b);
+        b[TC].u.x = 0.2;
+        b[TC].u.y = 0.1;
+    });
+    let e0 = pl.energy(&inp);
+    let mut worst = 0.0f64;
+    for _ in 0..5000 {
+        pl.step(0.1, &inp).unwrap();
+        worst = worst.max((pl.energy(&inp) - e0).abs() / (e0 - e_rest));
+    }
+    assert!(worst < ENERGY_DRIFT_TOL, "relative energy drift {worst:e}");
 }
 
 fn amplitude(x: &[f64]) -> f64 {
