@@ -1,5 +1,6 @@
 """The ExtremumSeeking FMU closed in a loop in Python with a synthetic plant."""
 import numpy as np
+import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
@@ -13,7 +14,20 @@ def synthetic_amplitude(r, beta, penalty):
     return (0.1 / np.log(penalty) / r) * (1.0 + 2.0 * (beta - BETA_OPT) ** 2)
 
 
-def test_es_fmu_converges_to_the_minimum_of_a_synthetic_map(es_fmu, tmp_path):
+# Mode 2, the paper's loop without dither: demodulation periods 200 s and 300 s, gains
+# for excursions of 1.5 m and 0.1 rad (gain = 2 w a), the cost divided by its slow mean.
+PAPER_LOOP = {
+    "mode": 2,
+    "highpass.frequency": 0.001,
+    "p1.ditherFrequency": 2 * np.pi / 200.0,
+    "p2.ditherFrequency": 2 * np.pi / 300.0,
+    "p1.gain": 2 * (2 * np.pi / 200.0) * 1.5,
+    "p2.gain": 2 * (2 * np.pi / 300.0) * 0.1,
+}
+
+
+@pytest.mark.parametrize("mode", [1, 2], ids=["dithered", "paper-loop"])
+def test_es_fmu_converges_to_the_minimum_of_a_synthetic_map(es_fmu, tmp_path, mode):
     md = read_model_description(es_fmu)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     d = extract(es_fmu, str(tmp_path / "es"))
@@ -23,6 +37,10 @@ def test_es_fmu_converges_to_the_minimum_of_a_synthetic_map(es_fmu, tmp_path):
     s.enterInitializationMode()
     penalty = float(np.exp(1.0 / R_OPT))
     s.setReal([vr["penalty"], vr["response.lag"]], [penalty, 0.0])  # a static map has no lag
+    if mode == 2:
+        s.setInteger([vr["mode"]], [2])
+        names = [n for n in PAPER_LOOP if n != "mode"]
+        s.setReal([vr[n] for n in names], [PAPER_LOOP[n] for n in names])
     s.exitInitializationMode()
     h = 0.1
     t = 0.0

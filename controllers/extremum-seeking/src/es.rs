@@ -4,13 +4,32 @@
 //! (for `y = A sin ωt` the low-passed square tends to A²/2). Mode 1 is the standard
 //! dithered scheme of Ariyur & Krstic (2003, ch. 1): each channel adds a sinusoidal dither
 //! of its own frequency, the high-passed cost is demodulated with the same sinusoid, and
-//! an integrator drives the estimate down the gradient. Mode 2 is the paper's loop
-//! (Krstic et al., §3.1, fig. 5): no added dither; the demodulated signal is low-passed by
-//! a second-order filter before the integrator, and the wave-induced oscillation of the
-//! cost supplies the perturbation.
+//! an integrator drives the estimate down the gradient.
 //!
-//! The seeker works on `ln J` when `log_cost` is set: the minimum is the same, and the
-//! gains become independent of the scale of `y`.
+//! Mode 2 is the paper's loop (Krstic et al., §3.1, fig. 5): nothing is added to the
+//! command; the cost is demodulated with sin(ω₁t) for p1 and cos(ω₂t) for p2, low-passed
+//! by a critically damped second-order filter and integrated. What perturbs the parameters
+//! is the loop itself: the cost's own level r, demodulated, passes the second-order filter
+//! (tuned to the channel's frequency, where it lags by 90°) and the integrator as an
+//! excursion of the estimate a·sin(ω₁t) with a = gain·r/(2ω₁), in phase with the
+//! demodulator; the cost's response to that excursion, demodulated again, is the gradient
+//! (its mean is ½·a·∂r/∂p), and the integrator descends it. So the level must not be
+//! removed: mode 2 divides the cost by its slow mean (the low-pass at the high-pass
+//! corner) instead of subtracting it, which keeps r near 1 and makes the excursion and the
+//! gains independent of the scale of `y`. The paper names the wave-induced oscillation of
+//! the cost as its perturbation; the ripple of the amplitude at twice the wave frequency is
+//! far above the demodulation frequencies and averages out, so in this loop it is the
+//! cost's level that excites the estimate.
+//!
+//! The seeker works on `ln J` in mode 1 when `log_cost` is set: the minimum is the same,
+//! and the gains become independent of the scale of `y`.
+//!
+//! A channel may work on the logarithm of its command (`log_scale`): the estimate, its
+//! bounds and dither are then in decades, and the command is 10^(estimate + dither), for
+//! parameters such as spring constants that span orders of magnitude.
+//!
+//! An optional second term penalises the amplitudes of two further signals z1, z2 (for the
+//! absorbers, the joint spring torques): J = A(y) · P^p1 · (1 + (A(z1) + A(z2)) / z_ref).
 
 use serde::{Deserialize, Serialize};
 
@@ -29,6 +48,9 @@ pub struct Channel {
     pub dither_frequency: f64,
     /// Largest rate of the estimate [unit of p per s].
     pub max_rate: f64,
+    /// Work on log10 of the command: initial, min, max, dither amplitude and max_rate are
+    /// then in decades, and the command is 10^(estimate + dither).
+    pub log_scale: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -42,8 +64,8 @@ pub struct Params {
     pub channels: [Channel; 2],
     /// High-pass corner on the cost [rad/s]; below the dither frequencies.
     pub highpass_frequency: f64,
-    /// Low-pass corner on the demodulated signal [rad/s]: first order in mode 1 (it removes
-    /// the products of the two dithers), second order in mode 2.
+    /// Low-pass corner on the demodulated signal in mode 1, first order [rad/s] (it removes
+    /// the products of the two dithers). Mode 2 filters at each channel's own frequency.
     pub lowpass_frequency: f64,
     /// Time constant of the amplitude detector's low-pass on y² [s]: two first-order stages
     /// of half this each, which reject the 2ω ripple of y² far better than one stage.
@@ -61,6 +83,9 @@ pub struct Params {
     /// term of J and not the other biases the optimum found. The default is the ramp
     /// actuator's time constant (physics.md §5), which dominates the plant's lag.
     pub response_lag: f64,
+    /// Reference of the penalty on the amplitudes of z1 and z2 (0 = no such term) [unit
+    /// of z].
+    pub z_reference: f64,
 }
 
 impl Default for Params {
@@ -77,6 +102,7 @@ impl Default for Params {
                     dither_amplitude: 0.5,
                     dither_frequency: 2.0 * std::f64::consts::PI / 200.0,
                     max_rate: 0.05,
+                    log_scale: false,
                 },
                 Channel {
                     initial: 60f64.to_radians(),
@@ -86,6 +112,7 @@ impl Default for Params {
                     dither_amplitude: 3f64.to_radians(),
                     dither_frequency: 2.0 * std::f64::consts::PI / 500.0,
                     max_rate: 0.5f64.to_radians(),
+                    log_scale: false,
                 },
             ],
             highpass_frequency: 0.005,
@@ -97,6 +124,7 @@ impl Default for Params {
             log_cost: true,
             max_dt: 0.1,
             response_lag: 5.0,
+            z_reference: 0.0,
         }
     }
 }
@@ -116,10 +144,22 @@ impl Params {
                 return Err(format!("p{n}.ditherAmplitude must be positive in mode 1"));
             }
         }
-        if self.channels[0].dither_frequency == self.channels[1].dither_frequency {
-            return Err("p1.ditherFrequency and p2.ditherFrequency must differ".into());
+        if self.mode == Mode::Dithered && self.channels[0].dither_frequency == self.channels[1].dither_frequency {
+            return Err("p1.ditherFrequency and p2.ditherFrequency must differ in mode 1".into());
+        }
+        if self.mode == Mode::PaperLoop && !(self.highpass_frequency > 0.0) {
+            return Err("highpass.frequency must be positive in mode 2 (the cost is divided by its slow mean)".into());
         }
         Ok(())
+    }
+}
+
+impl Channel {
+    /// The mode-2 gain that gives an excursion of the estimate of `excursion` (unit of p)
+    /// at a relative cost level of 1: a = gain / (2ω), since the second-order filter at ω
+    /// halves the demodulated level and the integrator divides it by ω.
+    pub fn paper_loop_gain(excursion: f64, frequency: f64) -> f64 {
+        2.0 * frequency * excursion
     }
 }
 
@@ -133,6 +173,8 @@ pub struct Seeker {
     /// Low-passed y²: first stage and output stage.
     ms_stage: f64,
     mean_square: f64,
+    /// Low-passed z1², z2²: (first stage, output stage) each.
+    z_ms: [[f64; 2]; 2],
     /// p1 through the plant's response lag and the same two-stage low-pass as the
     /// amplitude, for the penalty: both terms of J then lag the dither alike, and the
     /// seeker finds the true optimum instead of one biased by the lags.
@@ -156,6 +198,7 @@ impl Seeker {
             t_search: t0 + p.start_delay,
             ms_stage: 0.0,
             mean_square: 0.0,
+            z_ms: [[0.0; 2]; 2],
             p1_filtered: [p.channels[0].initial; 3],
             hp_state: 0.0,
             hp_ready: false,
@@ -169,9 +212,16 @@ impl Seeker {
         (2.0 * self.mean_square.max(0.0)).sqrt()
     }
 
-    /// J = amplitude · penalty^p1, with p1 delayed as the amplitude is.
+    /// The amplitude of z1 or z2, as that of y.
+    pub fn z_amplitude(&self, k: usize) -> f64 {
+        (2.0 * self.z_ms[k][1].max(0.0)).sqrt()
+    }
+
+    /// J = amplitude · penalty^p1 · (1 + (A(z1) + A(z2))/z_ref), with p1 (in its channel
+    /// coordinate: decades on a log scale) delayed as the amplitude is.
     pub fn cost(&self) -> f64 {
-        self.amplitude() * self.p.penalty.powf(self.p1_filtered[2])
+        let z = if self.p.z_reference > 0.0 { 1.0 + (self.z_amplitude(0) + self.z_amplitude(1)) / self.p.z_reference } else { 1.0 };
+        self.amplitude() * self.p.penalty.powf(self.p1_filtered[2]) * z
     }
 
     fn dither(&self, k: usize, t: f64) -> f64 {
@@ -183,28 +233,56 @@ impl Seeker {
         }
     }
 
-    /// The command for channel k (estimate plus dither, within bounds).
-    pub fn command(&self, k: usize) -> f64 {
+    /// Channel k's coordinate: estimate plus dither, within bounds (decades on a log scale).
+    pub fn coordinate(&self, k: usize) -> f64 {
         let c = &self.p.channels[k];
         (self.estimate[k] + self.dither(k, self.t)).clamp(c.min, c.max)
     }
 
+    /// The command for channel k: its coordinate, or 10^coordinate on a log scale.
+    pub fn command(&self, k: usize) -> f64 {
+        let x = self.coordinate(k);
+        if self.p.channels[k].log_scale {
+            10f64.powf(x)
+        } else {
+            x
+        }
+    }
+
+    /// The estimate of channel k as a command (10^estimate on a log scale).
+    pub fn estimate_value(&self, k: usize) -> f64 {
+        if self.p.channels[k].log_scale {
+            10f64.powf(self.estimate[k])
+        } else {
+            self.estimate[k]
+        }
+    }
+
     /// Advances by `h` with the measured signal `y` held constant over the step.
     pub fn step(&mut self, y: f64, h: f64) {
+        self.step_with(y, [0.0, 0.0], h);
+    }
+
+    /// Advances by `h` with `y` and the penalised signals `z` held constant over the step.
+    pub fn step_with(&mut self, y: f64, z: [f64; 2], h: f64) {
         let n = (h / self.p.max_dt).ceil().max(1.0);
         let dt = h / n;
         let t0 = self.t;
         for i in 0..n as u64 {
-            self.substep(y, dt);
+            self.substep(y, z, dt);
             self.t = t0 + (i + 1) as f64 * dt;
         }
     }
 
-    fn substep(&mut self, y: f64, dt: f64) {
+    fn substep(&mut self, y: f64, z: [f64; 2], dt: f64) {
         let alpha = 1.0 - (-2.0 * dt / self.p.amplitude_time_constant).exp();
         self.ms_stage += alpha * (y * y - self.ms_stage);
         self.mean_square += alpha * (self.ms_stage - self.mean_square);
-        let p1 = self.command(0);
+        for (m, zk) in self.z_ms.iter_mut().zip(z) {
+            m[0] += alpha * (zk * zk - m[0]);
+            m[1] += alpha * (m[0] - m[1]);
+        }
+        let p1 = self.coordinate(0);
         let lag = if self.p.response_lag > 0.0 { 1.0 - (-dt / self.p.response_lag).exp() } else { 1.0 };
         self.p1_filtered[0] += lag * (p1 - self.p1_filtered[0]);
         self.p1_filtered[1] += alpha * (self.p1_filtered[0] - self.p1_filtered[1]);
@@ -213,7 +291,7 @@ impl Seeker {
             return;
         }
         let j = self.cost();
-        let signal = if self.p.log_cost { j.max(1e-300).ln() } else { j };
+        let signal = if self.p.log_cost && self.p.mode == Mode::Dithered { j.max(1e-300).ln() } else { j };
         if !self.hp_ready {
             // The high-pass starts from the settled cost, so the search starts without a jolt.
             self.hp_state = signal;
@@ -221,7 +299,11 @@ impl Seeker {
         }
         let beta = 1.0 - (-dt * self.p.highpass_frequency).exp();
         self.hp_state += beta * (signal - self.hp_state);
-        let xi = signal - self.hp_state;
+        // Mode 1 removes the slow part of the cost; mode 2 divides by it and keeps the level.
+        let xi = match self.p.mode {
+            Mode::Dithered => signal - self.hp_state,
+            Mode::PaperLoop => signal / self.hp_state.max(1e-300),
+        };
         let ts = self.t - self.t_search;
         for k in 0..2 {
             let c = self.p.channels[k];
@@ -234,9 +316,10 @@ impl Seeker {
                 }
                 Mode::PaperLoop => {
                     // Demodulation with sin for p1 and cos for p2 (the paper's fig. 5), then a
-                    // critically damped second-order low-pass, integrated semi-implicitly.
+                    // critically damped second-order low-pass at the channel's own frequency
+                    // (a 90° lag there), integrated semi-implicitly.
                     let demod = if k == 0 { (c.dither_frequency * ts).sin() } else { (c.dither_frequency * ts).cos() };
-                    let wl = self.p.lowpass_frequency;
+                    let wl = c.dither_frequency;
                     let [x, v] = self.lp[k];
                     let a = wl * wl * (xi * demod - x) - 2.0 * wl * v;
                     let v = v + dt * a;
@@ -351,6 +434,57 @@ mod tests {
             assert_eq!(s.command(0), p.channels[0].initial);
             assert_eq!(s.command(1), p.channels[1].initial);
         }
+    }
+
+    /// Mode-2 parameters for the static map: excursions of 1.5 m and 0.1 rad.
+    fn paper_loop_params() -> Params {
+        let mut p = Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.001, ..Params::default() };
+        p.channels[0].dither_frequency = 2.0 * std::f64::consts::PI / 200.0;
+        p.channels[1].dither_frequency = 2.0 * std::f64::consts::PI / 300.0;
+        p.channels[0].gain = Channel::paper_loop_gain(1.5, p.channels[0].dither_frequency);
+        p.channels[1].gain = Channel::paper_loop_gain(0.1, p.channels[1].dither_frequency);
+        p
+    }
+
+    #[test]
+    fn paper_loop_converges_to_the_known_minimum_within_the_tolerance_of_the_dithered_loop() {
+        // The same map, start point, run length and tolerances as the dithered test above.
+        let s = run(paper_loop_params(), 12_000.0);
+        assert!((s.estimate[0] - 11.5).abs() < 0.5, "R = {}", s.estimate[0]);
+        assert!((s.estimate[1] - 0.5).abs() < 0.05, "beta = {}", s.estimate[1]);
+    }
+
+    #[test]
+    fn paper_loop_excursion_follows_its_gain() {
+        // Flat map: J = const, so r = 1 and only the excursion a = gain/(2ω) remains.
+        let mut p = paper_loop_params();
+        p.penalty = 1.0;
+        let mut s = Seeker::new(p, 0.0);
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        for i in 0..30_000 {
+            s.step(0.1 * (W_WAVE * i as f64 * 0.1).sin(), 0.1);
+            if i > 20_000 {
+                lo = lo.min(s.estimate[0]);
+                hi = hi.max(s.estimate[0]);
+            }
+        }
+        let a = (hi - lo) / 2.0;
+        assert!((a / 1.5 - 1.0).abs() < 0.05, "excursion {a} m, set 1.5 m");
+    }
+
+    #[test]
+    fn log_scale_channel_commands_powers_of_ten_and_penalises_z() {
+        let mut p = Params { penalty: 1.0, z_reference: 2.0, start_delay: 1e9, ..Params::default() };
+        p.channels[0] = Channel { initial: 6.0, min: 4.0, max: 9.0, log_scale: true, ..p.channels[0] };
+        let mut s = Seeker::new(p, 0.0);
+        for i in 0..20_000 {
+            let t = i as f64 * 0.05;
+            s.step_with((W_WAVE * t).sin(), [3.0 * (W_WAVE * t).sin(), (W_WAVE * t).cos()], 0.05);
+        }
+        assert!((s.command(0) / 1e6 - 1.0).abs() < 1e-12);
+        assert!((s.estimate_value(0) / 1e6 - 1.0).abs() < 1e-12);
+        // A(y) = 1, A(z1) = 3, A(z2) = 1: J = 1 · (1 + 4/2).
+        assert!((s.cost() / 3.0 - 1.0).abs() < 0.02, "cost {}", s.cost());
     }
 
     #[test]

@@ -12,6 +12,7 @@ struct ChannelVars {
     dither_amplitude: RealVar,
     dither_frequency: RealVar,
     max_rate: RealVar,
+    log_scale: BoolVar,
     output: RealVar,
     estimate: RealVar,
     gradient: RealVar,
@@ -19,6 +20,8 @@ struct ChannelVars {
 
 struct Vars {
     y: RealVar,
+    z: [RealVar; 2],
+    z_reference: RealVar,
     ch: [ChannelVars; 2],
     highpass: RealVar,
     lowpass: RealVar,
@@ -43,6 +46,11 @@ fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'stat
         dither_amplitude: b.real(&format!("{p}.ditherAmplitude")).parameter(c.dither_amplitude).unit(unit).min(0.0).desc("dither amplitude (mode 1)").add(),
         dither_frequency: b.real(&format!("{p}.ditherFrequency")).parameter(c.dither_frequency).unit("rad/s").min(1e-9).desc("dither (mode 1) or demodulation (mode 2) frequency").add(),
         max_rate: b.real(&format!("{p}.maxRate")).parameter(c.max_rate).min(0.0).desc(&format!("largest rate of the estimate of {what} [its unit per s]")).add(),
+        log_scale: b
+            .boolean(&format!("{p}.logScale"))
+            .parameter(c.log_scale)
+            .desc(&format!("seek on log10 of {p}: initial, min, max, ditherAmplitude and maxRate in decades, {p} = 10^(estimate + dither), {p}.estimate = 10^estimate"))
+            .add(),
         output: b.real(&p).output().unit(unit).desc(&format!("command for {what}: estimate plus dither, within bounds")).add(),
         estimate: b.real(&format!("{p}.estimate")).output().unit(unit).desc(&format!("current estimate of the optimal {what}")).add(),
         gradient: b.real(&format!("{p}.gradient")).output().desc("demodulated gradient estimate of the (log) cost").add(),
@@ -58,15 +66,21 @@ fn build() -> (ModelInfo, Vars) {
     );
     b.default_experiment(0.0, 6000.0, 0.1);
     let y = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add();
+    let z = [
+        b.real("z1").input(0.0).desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference").add(),
+        b.real("z2").input(0.0).desc("second penalised signal").add(),
+    ];
     let ch = [
         channel(&mut b, 1, &d.channels[0], "parameter 1 (ramp length)", "m"),
         channel(&mut b, 2, &d.channels[1], "parameter 2 (wave heading)", "rad"),
     ];
     let v = Vars {
         y,
+        z,
+        z_reference: b.real("z.reference").parameter(d.z_reference).min(0.0).desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)").add(),
         ch,
         highpass: b.real("highpass.frequency").parameter(d.highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
-        lowpass: b.real("lowpass.frequency").parameter(d.lowpass_frequency).unit("rad/s").min(1e-9).desc("low-pass corner on the demodulated signal (mode 2)").add(),
+        lowpass: b.real("lowpass.frequency").parameter(d.lowpass_frequency).unit("rad/s").min(1e-9).desc("low-pass corner on the demodulated signal (mode 1; mode 2 filters at each channel's own frequency)").add(),
         amp_tau: b.real("amplitude.timeConstant").parameter(d.amplitude_time_constant).unit("s").min(1e-6).desc("time constant of the low-pass on y^2 in the amplitude detector").add(),
         penalty: b.real("penalty").parameter(d.penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
         mode: b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
@@ -98,6 +112,7 @@ fn params(v: &Values) -> Params {
         dither_amplitude: v.real(c.dither_amplitude),
         dither_frequency: v.real(c.dither_frequency),
         max_rate: v.real(c.max_rate),
+        log_scale: v.boolean(c.log_scale),
     };
     Params {
         channels: [ch(&x.ch[0]), ch(&x.ch[1])],
@@ -110,6 +125,7 @@ fn params(v: &Values) -> Params {
         log_cost: v.boolean(x.log_cost),
         max_dt: v.real(x.max_dt),
         response_lag: v.real(x.response_lag),
+        z_reference: v.real(x.z_reference),
     }
 }
 
@@ -134,7 +150,7 @@ impl Model for ExtremumSeeking {
         let x = vars();
         for k in 0..2 {
             v.set_real(x.ch[k].output, s.command(k));
-            v.set_real(x.ch[k].estimate, s.estimate[k]);
+            v.set_real(x.ch[k].estimate, s.estimate_value(k));
             v.set_real(x.ch[k].gradient, s.gradient[k]);
         }
         v.set_real(x.cost, s.cost());
@@ -148,7 +164,7 @@ impl Model for ExtremumSeeking {
         for k in 0..2 {
             s.p.channels[k].gain = v.real(x.ch[k].gain);
         }
-        s.step(v.real(x.y), h);
+        s.step_with(v.real(x.y), [v.real(x.z[0]), v.real(x.z[1])], h);
         Ok(StepOutcome::Continue)
     }
 }
