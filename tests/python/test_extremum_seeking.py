@@ -14,16 +14,19 @@ def synthetic_amplitude(r, beta, penalty):
     return (0.1 / np.log(penalty) / r) * (1.0 + 2.0 * (beta - BETA_OPT) ** 2)
 
 
-# Mode 2, the paper's loop without dither: demodulation periods 200 s and 300 s, gains
-# for excursions of 1.5 m and 0.1 rad (gain = 2 w a), the cost divided by its slow mean.
+# Mode 2, the paper's loop without dither, as the paper study runs it: demodulation
+# periods 200 s and 1000 s, gains for excursions of 2 m and 0.12 rad (gain = 2 w a), the
+# cost divided by its mean over about 2000 s.
 PAPER_LOOP = {
     "mode": 2,
-    "highpass.frequency": 0.001,
+    "highpass.frequency": 0.0005,
     "p1.ditherFrequency": 2 * np.pi / 200.0,
-    "p2.ditherFrequency": 2 * np.pi / 300.0,
-    "p1.gain": 2 * (2 * np.pi / 200.0) * 1.5,
-    "p2.gain": 2 * (2 * np.pi / 300.0) * 0.1,
+    "p2.ditherFrequency": 2 * np.pi / 1000.0,
+    "p1.gain": 2 * (2 * np.pi / 200.0) * 2.0,
+    "p2.gain": 2 * (2 * np.pi / 1000.0) * 0.12,
+    "p1.maxRate": 0.1,
 }
+STEPS = {1: 120_000, 2: 240_000}  # the paper's loop descends the shallow heading term more slowly
 
 
 @pytest.mark.parametrize("mode", [1, 2], ids=["dithered", "paper-loop"])
@@ -44,7 +47,7 @@ def test_es_fmu_converges_to_the_minimum_of_a_synthetic_map(es_fmu, tmp_path, mo
     s.exitInitializationMode()
     h = 0.1
     t = 0.0
-    for i in range(120_000):
+    for i in range(STEPS[mode]):
         p1, p2 = s.getReal([vr["p1"], vr["p2"]])
         y = synthetic_amplitude(p1, p2, penalty) * np.sin(W_WAVE * t)
         s.setReal([vr["y"]], [y])

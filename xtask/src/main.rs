@@ -124,13 +124,55 @@ fn paper_quick_check() -> Result<()> {
         "/passive/0/max_joint_deg/tc/pitch",
         "/passive/11/max_ramp_deg/yaw",
         "/passive/5/delta_heave_amplitude",
+        "/sea/regular_amplitude",
+        "/es/paper_loop/final/ramp_length",
+        "/es/paper_loop/final/heading_deg",
+        "/es/pitch_amplitude_deg/initial_station_keeping",
+        "/es_half_hs/costmap_min/ramp_length",
+        "/fins/seeds",
+        "/fins/sigma_dz_open",
+        "/fins/sigma_dz_closed",
+        "/fins/max_dz_open_unity_power",
+        "/absorber_es/final_k_tc",
+        "/absorber_es/final_k_sb",
+        "/absorber_es/grid_best_k_tc",
+        "/absorber_es/grid_best_k_sb",
+        "/absorber_es/final_cost",
+        "/absorber_es/grid_best_cost",
     ] {
         check(v.pointer(key).and_then(|x| x.as_f64()).is_some_and(f64::is_finite), format!("summary.json has a number at {key}"));
     }
     let rows = v.pointer("/passive").and_then(|p| p.as_array()).map(|a| a.len()).unwrap_or(0);
     check(rows == 12, format!("summary.json has 12 passive rows, not {rows}"));
+    let rule = v.pointer("/sea/amplitude_rule").and_then(|x| x.as_str()).unwrap_or("");
+    check(rule.contains("calibrated"), "summary.json states the amplitude rule".into());
+    let cmp = v.pointer("/comparison").and_then(|p| p.as_array()).cloned().unwrap_or_default();
+    // physics.md §8 has 44 numbers and statements to compare (with the mode-2 end point).
+    check(cmp.len() >= 44, format!("the comparison has a row for each number of physics.md §8 ({} rows)", cmp.len()));
+    for c in &cmp {
+        let q = c.get("quantity").and_then(|x| x.as_str()).unwrap_or("?");
+        let fields = ["paper", "verdict", "cause"].iter().all(|k| c.get(k).and_then(|x| x.as_str()).is_some()) && c.get("model").and_then(|x| x.as_f64()).is_some();
+        check(fields, format!("comparison row '{q}' has paper, model, verdict and cause"));
+        let verdict = c.get("verdict").and_then(|x| x.as_str()).unwrap_or("");
+        let cause = c.get("cause").and_then(|x| x.as_str()).unwrap_or("");
+        check(verdict != "differs" || cause.contains('`'), format!("comparison row '{q}' differs and names the run that shows its cause"));
+    }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap_or_default();
-    for fig in ["es_costmap", "es_trajectory", "es_pitch", "passive_joint_pitch", "passive_joint_roll_yaw", "passive_delta_heave", "passive_ramp_angles", "fins_dz", "fins_torque"] {
+    for fig in [
+        "es_costmap",
+        "es_costmap_hs2",
+        "es_trajectory",
+        "es_pitch",
+        "passive_joint_pitch",
+        "passive_joint_roll_yaw",
+        "passive_delta_heave",
+        "passive_ramp_angles",
+        "fins_dz",
+        "fins_torque",
+        "fins_seeds",
+        "absorber_es_costmap",
+        "absorber_es_trajectory",
+    ] {
         let bytes = std::fs::read(out.join(format!("{fig}.png"))).unwrap_or_default();
         check(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, format!("{fig}.png is a PNG with content"));
         check(report.contains(&format!("({fig}.png)")), format!("report.md shows {fig}.png"));

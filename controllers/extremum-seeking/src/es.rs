@@ -436,20 +436,25 @@ mod tests {
         }
     }
 
-    /// Mode-2 parameters for the static map: excursions of 1.5 m and 0.1 rad.
+    /// Mode-2 parameters for the static map, those of the paper study (`cargo xtask
+    /// paper`): demodulation periods 200 s and 1000 s, excursions of 2 m and 0.12 rad.
     fn paper_loop_params() -> Params {
-        let mut p = Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.001, ..Params::default() };
+        let mut p = Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.0005, ..Params::default() };
         p.channels[0].dither_frequency = 2.0 * std::f64::consts::PI / 200.0;
-        p.channels[1].dither_frequency = 2.0 * std::f64::consts::PI / 300.0;
-        p.channels[0].gain = Channel::paper_loop_gain(1.5, p.channels[0].dither_frequency);
-        p.channels[1].gain = Channel::paper_loop_gain(0.1, p.channels[1].dither_frequency);
+        p.channels[1].dither_frequency = 2.0 * std::f64::consts::PI / 1000.0;
+        p.channels[0].gain = Channel::paper_loop_gain(2.0, p.channels[0].dither_frequency);
+        p.channels[1].gain = Channel::paper_loop_gain(0.12, p.channels[1].dither_frequency);
+        // The 2 m excursion at 200 s moves at up to 0.063 m/s.
+        p.channels[0].max_rate = 0.1;
         p
     }
 
     #[test]
     fn paper_loop_converges_to_the_known_minimum_within_the_tolerance_of_the_dithered_loop() {
-        // The same map, start point, run length and tolerances as the dithered test above.
-        let s = run(paper_loop_params(), 12_000.0);
+        // The same map, start point and tolerances as the dithered test above; the paper's
+        // loop descends the shallow heading term more slowly (its speed is ω a² per unit
+        // gradient, with the heading's 1000 s period), so it runs twice as long.
+        let s = run(paper_loop_params(), 24_000.0);
         assert!((s.estimate[0] - 11.5).abs() < 0.5, "R = {}", s.estimate[0]);
         assert!((s.estimate[1] - 0.5).abs() < 0.05, "beta = {}", s.estimate[1]);
     }
@@ -469,7 +474,7 @@ mod tests {
             }
         }
         let a = (hi - lo) / 2.0;
-        assert!((a / 1.5 - 1.0).abs() < 0.05, "excursion {a} m, set 1.5 m");
+        assert!((a / 2.0 - 1.0).abs() < 0.05, "excursion {a} m, set 2 m");
     }
 
     #[test]

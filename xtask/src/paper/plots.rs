@@ -65,9 +65,12 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
     Ok(())
 }
 
-/// A heat map of z over a regular (x, y) grid, a marked minimum and a path drawn on it.
+/// A named path drawn on a heat map: its start is a dot, its end a square.
+pub type Trail<'a> = (&'a str, &'a [(f64, f64)]);
+
+/// A heat map of z over a regular (x, y) grid, a marked minimum and paths drawn on it.
 #[allow(clippy::too_many_arguments)]
-pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>], x_label: &str, y_label: &str, z_label: &str, minimum: (f64, f64), trail: &[(f64, f64)]) -> Result<()> {
+pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>], x_label: &str, y_label: &str, z_label: &str, minimum: (f64, f64), trails: &[Trail]) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H + 80)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (main, bar) = root.split_horizontally(W - 130);
@@ -95,13 +98,17 @@ pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>]
             c.draw_series(std::iter::once(Rectangle::new([(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)], col.filled()))).map_err(err)?;
         }
     }
-    if !trail.is_empty() {
-        c.draw_series(LineSeries::new(trail.iter().copied(), WHITE.stroke_width(2)))
+    let trail_colours = [WHITE, RGBColor(255, 127, 14), RGBColor(23, 190, 207)];
+    for (k, (name, trail)) in trails.iter().enumerate() {
+        let (Some(&start), Some(&end)) = (trail.first(), trail.last()) else { continue };
+        let col = trail_colours[k % trail_colours.len()];
+        let legend = if k == 0 { BLACK } else { col };
+        c.draw_series(LineSeries::new(trail.iter().copied(), col.stroke_width(2)))
             .map_err(err)?
-            .label("extremum seeking")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        let start = trail[0];
-        c.draw_series(std::iter::once(Circle::new(start, 6, WHITE.filled()))).map_err(err)?;
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], legend.stroke_width(3)));
+        c.draw_series(std::iter::once(Circle::new(start, 6, col.filled()))).map_err(err)?;
+        c.draw_series(std::iter::once(Rectangle::new([(end.0 - dx * 0.3, end.1 - dy * 0.3), (end.0 + dx * 0.3, end.1 + dy * 0.3)], col.filled()))).map_err(err)?;
     }
     c.draw_series(std::iter::once(Cross::new(minimum, 9, RED.stroke_width(3))))
         .map_err(err)?

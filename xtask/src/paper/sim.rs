@@ -23,8 +23,14 @@ impl Fmus {
 pub fn starts(list: &[(&str, f64)]) -> Vec<(String, StartValue)> {
     list.iter()
         .map(|(k, v)| {
-            // Integer parameters of the plant take whole numbers.
-            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode"].contains(k) { StartValue::Int(*v as i64) } else { StartValue::Real(*v) };
+            // Integer parameters take whole numbers; Boolean ones are on when non-zero.
+            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode"].contains(k) {
+                StartValue::Int(*v as i64)
+            } else if ["tcraft.stationKeeping", "p1.logScale", "p2.logScale", "enabled"].contains(k) {
+                StartValue::Bool(*v != 0.0)
+            } else {
+                StartValue::Real(*v)
+            };
             (k.to_string(), sv)
         })
         .collect()
@@ -108,6 +114,42 @@ pub fn amplitude(y: &[f64]) -> f64 {
         return f64::NAN;
     }
     (2.0 * y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt()
+}
+
+/// Population standard deviation.
+pub fn std_dev(y: &[f64]) -> f64 {
+    let m = mean(y);
+    (y.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / y.len().max(1) as f64).sqrt()
+}
+
+/// Runs `f` on every item on all cores, in order of the items, with a progress bar.
+pub fn par_map<T: Sync, R: Send>(items: &[T], label: &str, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let out: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(items.len().max(1));
+    let bar = indicatif::ProgressBar::new(items.len() as u64);
+    let style = format!("paper: {label} {{bar:40}} {{pos}}/{{len}} runs, eta {{eta}}");
+    bar.set_style(indicatif::ProgressStyle::with_template(&style).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= items.len() {
+                    break;
+                }
+                let r = f(&items[k]);
+                if let Ok(mut slot) = out[k].lock() {
+                    *slot = Some(r);
+                }
+                bar.inc(1);
+            });
+        }
+    });
+    bar.finish_and_clear();
+    // Every slot was filled by the loop above (each index is taken exactly once).
+    out.into_iter().filter_map(|m| m.into_inner().ok().flatten()).collect()
 }
 
 pub fn max_abs(y: &[f64]) -> f64 {

@@ -1,35 +1,126 @@
-//! The three studies of the paper (Krstic et al.): extremum seeking (§3), passive
-//! absorbers (§4) and fins (§5), with their figures, report and summary.
+//! The paper's studies (Krstic et al.): the calibrated sea, extremum seeking (§3), passive
+//! absorbers (§4), the runs that isolate the causes of the PR roll and PRY yaw, fins (§5)
+//! over several seeds, and extremum seeking on the absorbers (the paper's future work).
 
 use super::plots::{bars, heat_map, lines, Panel};
-use super::sim::{amplitude, half_range, max_abs, mean, run, starts, Fmus, RunSpec, Series};
+use super::sim::{amplitude, half_range, max_abs, mean, par_map, run, starts, std_dev, Fmus, RunSpec, Series};
 use super::Scale;
 use anyhow::{Context, Result};
-use serde_json::json;
-use std::fmt::Write as _;
+use harness::system::StartValue;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
-/// Ramp penalty P of the ES cost J = amplitude · P^R (physics.md §8; the ES FMU's default).
-const PENALTY: f64 = 1.09;
+pub const DEG: f64 = 180.0 / std::f64::consts::PI;
+/// Ramp penalty P of the ES cost J = amplitude · P^R: this project's choice (physics.md §8:
+/// it puts the optimum near 11.5 m if the amplitude falls as 1/R), the ES FMU's default.
+pub const PENALTY: f64 = 1.09;
+/// The sea-state-4 significant wave height (physics.md §4) [m].
+pub const HS: f64 = 1.88;
+/// The paper's open-loop joint pitch (§4.3: "about ±10 degrees" at both joints), the one
+/// number the regular-wave amplitude is calibrated on [deg].
+pub const CALIBRATION_TARGET_DEG: f64 = 10.0;
+/// The paper's white noise of "unity power" read as a Simulink noise power of 1 gives a
+/// sea of Hs ≈ 1.14 m instead of our fit's 2.02 m (physics.md §4).
+pub const UNITY_POWER_HS: f64 = 1.14;
+pub const SAELID_HS: f64 = 2.02;
+
+pub type Starts = Vec<(String, StartValue)>;
+
+/// A plant in a regular sea: joint case, amplitude [m], ramp length [m], heading [rad],
+/// then any further start values.
+fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts {
+    let mut s = starts(&[
+        ("jointCase", case),
+        ("wave.model", 1.0),
+        ("wave.amplitude", a),
+        ("ramp.initialLength", r),
+        ("cmd.rampLength", r),
+        ("heading.initial", beta),
+        ("cmd.heading", beta),
+    ]);
+    s.extend(starts(extra));
+    s
+}
+
+fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Series> {
+    run(&RunSpec { instances: vec![("plant", &fmus.plant, st)], connections: vec![], record: record.to_vec(), stop, step: 0.1, order: None, every: 1 })
+}
+
+// ---------------------------------------------------------------------------------------
+// The sea
+
+/// The one regular-wave amplitude of every regular-wave study, and how it was chosen.
+#[derive(Clone, Debug)]
+pub struct SeaChoice {
+    pub calibrated: f64,
+    pub half_hs: f64,
+    /// Mean of the two joints' largest pitch at the calibrated amplitude [deg].
+    pub achieved_deg: f64,
+    /// The same at a = Hs/2 [deg].
+    pub half_hs_deg: f64,
+    pub rule: String,
+}
+
+/// Mean of the largest |joint pitch| at both joints, P joints, R = 5 m, heading 45°, no
+/// absorbers, after the transient [deg].
+fn open_loop_joint_pitch(fmus: &Fmus, a: f64, scale: Scale) -> Result<f64> {
+    let (stop, settle) = (scale.secs(600.0, 120.0), scale.secs(200.0, 60.0));
+    let s = single(fmus, plant(1.0, a, 5.0, 45.0 / DEG, &[]), &["plant.joint.tc.pitch", "plant.joint.sb.pitch"], stop)?;
+    if let Some(why) = &s.stopped {
+        anyhow::bail!("calibration run at a = {a} m stopped: {why}");
+    }
+    let w = s.window(settle, stop);
+    Ok(0.5 * (max_abs(&s.col(0)[w.clone()]) + max_abs(&s.col(1)[w])) * DEG)
+}
+
+/// Bisection on the amplitude for the paper's ±10° open-loop joint pitch.
+pub fn calibrate(fmus: &Fmus, scale: Scale) -> Result<SeaChoice> {
+    let (mut lo, mut hi) = (0.02, HS / 2.0);
+    let half_hs_deg = open_loop_joint_pitch(fmus, hi, scale)?;
+    if half_hs_deg < CALIBRATION_TARGET_DEG {
+        anyhow::bail!("the open-loop joint pitch at a = Hs/2 is {half_hs_deg:.2} deg, below the {CALIBRATION_TARGET_DEG} deg to calibrate on");
+    }
+    while hi - lo > 5e-4 {
+        let mid = 0.5 * (lo + hi);
+        if open_loop_joint_pitch(fmus, mid, scale)? < CALIBRATION_TARGET_DEG {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let calibrated = (0.5 * (lo + hi) * 1e3).round() / 1e3;
+    let achieved_deg = open_loop_joint_pitch(fmus, calibrated, scale)?;
+    let rule = format!(
+        "one regular-wave amplitude for every regular-wave study, calibrated on one number of the paper: the open-loop joint pitch of about ±10 deg (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
+    );
+    Ok(SeaChoice { calibrated, half_hs: HS / 2.0, achieved_deg, half_hs_deg, rule })
+}
+
+// ---------------------------------------------------------------------------------------
+// Extremum seeking (§3)
+
+pub struct EsRun {
+    pub final_r: f64,
+    pub final_b_deg: f64,
+    pub amp_final_deg: f64,
+    pub trail: Vec<(f64, f64)>,
+    pub series: Series,
+}
 
 pub struct EsResult {
+    pub amplitude: f64,
     pub grid_r: Vec<f64>,
     pub grid_b: Vec<f64>,
     pub cost: Vec<Vec<f64>>,
-    /// Grid minimum and its refinement by a quadratic fit: (R, heading deg, cost).
+    /// Grid minimum and the interior minimum refined by a quadratic fit: (R, heading deg, cost).
     pub grid_min: (f64, f64, f64),
     pub min: (f64, f64, f64),
-    pub final_r: f64,
-    pub final_b_deg: f64,
+    /// Ramp-pitch amplitude at the start point (5 m, 60°) without ES [deg]: free T-Craft,
+    /// and with station keeping.
     pub amp_initial_deg: f64,
-    pub amp_final_deg: f64,
-}
-
-fn plant_regular(r: f64, beta: f64) -> Vec<(String, harness::system::StartValue)> {
-    starts(&[("jointCase", 1.0), ("wave.model", 1.0), ("ramp.initialLength", r), ("cmd.rampLength", r), ("heading.initial", beta), ("cmd.heading", beta)])
+    pub amp_initial_sk_deg: f64,
+    pub open: Series,
+    pub dithered: EsRun,
+    pub paper_loop: Option<EsRun>,
 }
 
 /// Least-squares quadratic through the 3 × 3 neighbourhood of the grid minimum; its
@@ -61,7 +152,87 @@ fn refine(xs: &[f64], ys: &[f64], z: &[Vec<f64>], i: usize, j: usize) -> (f64, f
     }
 }
 
-pub fn extremum_seeking(fmus: &Fmus, out: &Path, scale: Scale) -> Result<EsResult> {
+/// Grid minimum (any cell) and lowest interior local minimum (lower than its eight
+/// neighbours) of a map; the map may fall lowest on its edge, where no seeker inside the
+/// range settles.
+fn minima(z: &[Vec<f64>]) -> ((usize, usize), Option<(usize, usize)>) {
+    let (nx, ny) = (z.len(), z.first().map_or(0, Vec::len));
+    let (mut bi, mut bj) = (0, 0);
+    for i in 0..nx {
+        for j in 0..ny {
+            if z[i][j] < z[bi][bj] || !z[bi][bj].is_finite() {
+                (bi, bj) = (i, j);
+            }
+        }
+    }
+    let mut interior: Option<(usize, usize)> = None;
+    for i in 1..nx.saturating_sub(1) {
+        for j in 1..ny.saturating_sub(1) {
+            let c = z[i][j];
+            let lowest = (0..3).all(|a| (0..3).all(|b| !(z[i + a - 1][j + b - 1] < c)));
+            if lowest && c.is_finite() && interior.is_none_or(|(p, q)| c < z[p][q]) {
+                interior = Some((i, j));
+            }
+        }
+    }
+    ((bi, bj), interior)
+}
+
+/// The paper-loop (mode 2) settings for the plant: demodulation periods of 200 s and
+/// 1000 s, gains for excursions of 2 m and 0.12 rad at a relative cost of 1 (gain = 2ωa),
+/// the cost divided by its mean over about 2000 s.
+///
+/// Why these: the loop's second-order filter sits at each channel's own frequency, so the
+/// length channel's signal leaks into the heading channel at ω₁ − ω₂ and, through the
+/// cross-curvature of the map, biases the heading; with periods of 200 s and 300 s the
+/// heading ran to the beam-sea edge (90°), with 1000 s the leak is 25 times weaker.
+/// Shorter length periods (100 s) put the plant's lag (actuator, amplitude detector) past
+/// 90° and the length runs the wrong way. The loop's speed is ω a² per unit gradient, so
+/// the excursions cannot be small.
+fn paper_loop_starts() -> Starts {
+    let (w1, w2) = (2.0 * std::f64::consts::PI / 200.0, 2.0 * std::f64::consts::PI / 1000.0);
+    starts(&[
+        ("mode", 2.0),
+        ("highpass.frequency", 0.0005),
+        ("p1.ditherFrequency", w1),
+        ("p2.ditherFrequency", w2),
+        ("p1.gain", 2.0 * w1 * 2.0),
+        ("p2.gain", 2.0 * w2 * 0.12),
+        // The 2 m excursion at 200 s moves at up to 0.063 m/s.
+        ("p1.maxRate", 0.1),
+    ])
+}
+
+fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun> {
+    let t_es = scale.secs(12000.0, 600.0);
+    let mut es = starts(&[("p1.initial", 5.0), ("p2.initial", 60.0 / DEG)]);
+    es.extend(es_starts);
+    let s = run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, plant(1.0, a, 5.0, 60.0 / DEG, &[])), ("es", &fmus.es, es)],
+        connections: vec![("plant.ramp.pitch", "es.y"), ("es.p1", "plant.cmd.rampLength"), ("es.p2", "plant.cmd.heading")],
+        record: vec!["plant.ramp.pitch", "plant.ramp.length", "plant.heading", "es.amplitude", "es.cost"],
+        stop: t_es,
+        step: 0.1,
+        order: None,
+        every: 1,
+    })?;
+    if let Some(why) = &s.stopped {
+        anyhow::bail!("the ES run stopped early: {why}");
+    }
+    let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
+    let trail = (0..s.time.len()).step_by(50).map(|k| (s.col(1)[k], s.col(2)[k] * DEG)).collect();
+    Ok(EsRun {
+        final_r: mean(&s.col(1)[last.clone()]),
+        final_b_deg: mean(&s.col(2)[last.clone()]) * DEG,
+        amp_final_deg: amplitude(&s.col(0)[last]) * DEG,
+        trail,
+        series: s,
+    })
+}
+
+/// Cost map, the open loop at the start point (with and without station keeping) and the
+/// ES runs, in the regular sea of amplitude `a`.
+pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale) -> Result<EsResult> {
     // Cost map over R = 5–20 m and heading 0–90°, every 0.5 m and 2.5°.
     let (grid_r, grid_b): (Vec<f64>, Vec<f64>) = if scale.quick {
         (vec![5.0, 10.0, 15.0, 20.0], vec![0.0, 30.0, 60.0, 90.0])
@@ -70,154 +241,94 @@ pub fn extremum_seeking(fmus: &Fmus, out: &Path, scale: Scale) -> Result<EsResul
     };
     let (settle, stop) = (scale.secs(200.0, 60.0), scale.secs(400.0, 120.0));
     let points: Vec<(usize, usize)> = (0..grid_r.len()).flat_map(|i| (0..grid_b.len()).map(move |j| (i, j))).collect();
-    let cost = Mutex::new(vec![vec![f64::NAN; grid_b.len()]; grid_r.len()]);
-    let next = AtomicUsize::new(0);
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let bar = indicatif::ProgressBar::new(points.len() as u64);
-    bar.set_style(indicatif::ProgressStyle::with_template("paper: cost map {bar:40} {pos}/{len} points, eta {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
-    let failure: Mutex<Option<String>> = Mutex::new(None);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= points.len() {
-                    break;
-                }
-                let (i, j) = points[k];
-                let spec = RunSpec {
-                    instances: vec![("plant", &fmus.plant, plant_regular(grid_r[i], grid_b[j] / DEG))],
-                    connections: vec![],
-                    record: vec!["plant.ramp.pitch"],
-                    stop,
-                    step: 0.1,
-                    order: None,
-                    every: 1,
-                };
-                match run(&spec) {
-                    Ok(sr) => {
-                        let w = sr.window(settle, stop);
-                        let c = if sr.stopped.is_none() { amplitude(&sr.col(0)[w]) * PENALTY.powf(grid_r[i]) } else { f64::NAN };
-                        if let Ok(mut m) = cost.lock() {
-                            m[i][j] = c;
-                        }
-                    }
-                    Err(e) => {
-                        if let Ok(mut f) = failure.lock() {
-                            *f = Some(format!("{e:#}"));
-                        }
-                    }
-                }
-                bar.inc(1);
-            });
-        }
+    let costs = par_map(&points, &format!("cost map (a = {a} m)"), |&(i, j)| -> Result<f64> {
+        let sr = single(fmus, plant(1.0, a, grid_r[i], grid_b[j] / DEG, &[]), &["plant.ramp.pitch"], stop)?;
+        let w = sr.window(settle, stop);
+        Ok(if sr.stopped.is_none() { amplitude(&sr.col(0)[w]) * PENALTY.powf(grid_r[i]) } else { f64::NAN })
     });
-    bar.finish_and_clear();
-    if let Some(f) = failure.into_inner().unwrap_or(None) {
-        anyhow::bail!("cost map: {f}");
+    let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
+    for (&(i, j), c) in points.iter().zip(costs) {
+        cost[i][j] = c.context("cost map")?;
     }
-    let cost = cost.into_inner().unwrap_or_default();
-    let (mut bi, mut bj) = (0, 0);
-    for i in 0..grid_r.len() {
-        for j in 0..grid_b.len() {
-            if cost[i][j] < cost[bi][bj] || !cost[bi][bj].is_finite() {
-                (bi, bj) = (i, j);
-            }
-        }
-    }
+    let ((bi, bj), interior) = minima(&cost);
     let grid_min = (grid_r[bi], grid_b[bj], cost[bi][bj]);
-    // The lowest interior local minimum (lower than its eight neighbours): the map may
-    // fall lowest on its edge (beam seas), where no seeker inside the range settles.
-    let mut interior: Option<(usize, usize)> = None;
-    for i in 1..grid_r.len().saturating_sub(1) {
-        for j in 1..grid_b.len().saturating_sub(1) {
-            let c = cost[i][j];
-            let lowest = (0..3).all(|a| (0..3).all(|b| !(cost[i + a - 1][j + b - 1] < c)));
-            if lowest && c.is_finite() && interior.is_none_or(|(p, q)| c < cost[p][q]) {
-                interior = Some((i, j));
-            }
-        }
-    }
     let (mi, mj) = interior.unwrap_or((bi, bj));
     let min = refine(&grid_r, &grid_b, &cost, mi, mj);
 
-    // The open loop at the start point (5 m, 60°) and the ES run from there.
-    let open = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, plant_regular(5.0, 60.0 / DEG))],
-        connections: vec![],
-        record: vec!["plant.ramp.pitch"],
-        stop: scale.secs(800.0, 120.0),
-        step: 0.1,
-        order: None,
-        every: 1,
-    })?;
-    let w = open.window(scale.secs(200.0, 60.0), f64::INFINITY);
-    let amp_initial_deg = amplitude(&open.col(0)[w]) * DEG;
-    let t_es = scale.secs(12000.0, 600.0);
-    let es = run(&RunSpec {
-        instances: vec![
-            ("plant", &fmus.plant, plant_regular(5.0, 60.0 / DEG)),
-            ("es", &fmus.es, starts(&[("p1.initial", 5.0), ("p2.initial", 60.0 / DEG)])),
-        ],
-        connections: vec![("plant.ramp.pitch", "es.y"), ("es.p1", "plant.cmd.rampLength"), ("es.p2", "plant.cmd.heading")],
-        record: vec!["plant.ramp.pitch", "plant.ramp.length", "plant.heading", "es.amplitude", "es.cost"],
-        stop: t_es,
-        step: 0.1,
-        order: None,
-        every: 1,
-    })?;
-    if let Some(why) = &es.stopped {
-        anyhow::bail!("the ES run stopped early: {why}");
-    }
-    let last = es.window(t_es - scale.secs(1000.0, 100.0), t_es);
-    let final_r = mean(&es.col(1)[last.clone()]);
-    let final_b_deg = mean(&es.col(2)[last.clone()]) * DEG;
-    let amp_final_deg = amplitude(&es.col(0)[last]) * DEG;
+    let open_stop = scale.secs(800.0, 120.0);
+    let start_amp = |sk: f64| -> Result<(f64, Series)> {
+        let s = single(fmus, plant(1.0, a, 5.0, 60.0 / DEG, &[("tcraft.stationKeeping", sk)]), &["plant.ramp.pitch"], open_stop)?;
+        let w = s.window(scale.secs(200.0, 60.0), f64::INFINITY);
+        Ok((amplitude(&s.col(0)[w]) * DEG, s))
+    };
+    let (amp_initial_deg, open) = start_amp(0.0)?;
+    let (amp_initial_sk_deg, _) = start_amp(1.0)?;
+    let dithered = es_run(fmus, a, vec![], scale)?;
+    let paper_loop = if with_paper_loop { Some(es_run(fmus, a, paper_loop_starts(), scale)?) } else { None };
+    Ok(EsResult { amplitude: a, grid_r, grid_b, cost, grid_min, min, amp_initial_deg, amp_initial_sk_deg, open, dithered, paper_loop })
+}
 
-    // Figures.
-    let trail: Vec<(f64, f64)> = es.time.iter().enumerate().step_by(50).map(|(k, _)| (es.col(1)[k], es.col(2)[k] * DEG)).collect();
+pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
+    let mut trails = vec![("extremum seeking, dithered (mode 1)", es.dithered.trail.as_slice())];
+    if let Some(p) = &es.paper_loop {
+        trails.push(("extremum seeking, the paper's loop (mode 2)", p.trail.as_slice()));
+    }
     heat_map(
-        &out.join("es_costmap.png"),
-        "ES cost J = amplitude(ramp pitch) x 1.09^R, regular sea state 4, pitch joints",
-        &grid_r,
-        &grid_b,
-        &cost,
+        &out.join(format!("es_costmap{suffix}.png")),
+        &format!("ES cost J = amplitude(ramp pitch) x 1.09^R, regular wave a = {:.3} m, pitch joints", es.amplitude),
+        &es.grid_r,
+        &es.grid_b,
+        &es.cost,
         "ramp length R [m]",
         "wave heading [deg]",
         "cost J [rad]",
-        (min.0, min.1),
-        &trail,
+        (es.min.0, es.min.1),
+        &trails,
     )?;
-    let t: Vec<f64> = es.time.clone();
-    let rl = es.col(1).to_vec();
-    let hd: Vec<f64> = es.col(2).iter().map(|v| v * DEG).collect();
+    if !suffix.is_empty() {
+        return Ok(());
+    }
+    let d = &es.dithered.series;
+    let rl = d.col(1).to_vec();
+    let hd: Vec<f64> = d.col(2).iter().map(|v| v * DEG).collect();
+    let (mut rl_lines, mut hd_lines) = (vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())], vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())]);
+    let (prl, phd): (Vec<f64>, Vec<f64>) = match &es.paper_loop {
+        Some(p) => (p.series.col(1).to_vec(), p.series.col(2).iter().map(|v| v * DEG).collect()),
+        None => (vec![], vec![]),
+    };
+    if let Some(p) = &es.paper_loop {
+        rl_lines.push(("paper's loop (mode 2)", p.series.time.as_slice(), prl.as_slice()));
+        hd_lines.push(("paper's loop (mode 2)", p.series.time.as_slice(), phd.as_slice()));
+    }
     lines(
         &out.join("es_trajectory.png"),
         "time [s]",
         &[
-            Panel { title: "Ramp length under extremum seeking", y_label: "ramp length [m]", lines: vec![("ramp length", &t, &rl)] },
-            Panel { title: "Wave heading under extremum seeking", y_label: "heading [deg]", lines: vec![("heading", &t, &hd)] },
+            Panel { title: "Ramp length under extremum seeking", y_label: "ramp length [m]", lines: rl_lines },
+            Panel { title: "Wave heading under extremum seeking", y_label: "heading [deg]", lines: hd_lines },
         ],
     )?;
     // 120 s of each, on one scale: without ES at the start point after its transient, and
     // at the end of the ES run.
     let win = 120.0;
+    let open = &es.open;
     let ow = open.window(open.time.last().copied().unwrap_or(0.0) - win, f64::INFINITY);
     let to: Vec<f64> = open.time[ow.clone()].iter().map(|x| x - open.time[ow.start]).collect();
     let po: Vec<f64> = open.col(0)[ow].iter().map(|v| v * DEG).collect();
-    let ew = es.window(t_es - win, t_es);
-    let te: Vec<f64> = es.time[ew.clone()].iter().map(|x| x - es.time[ew.start]).collect();
-    let pe: Vec<f64> = es.col(0)[ew].iter().map(|v| v * DEG).collect();
+    let t_end = d.time.last().copied().unwrap_or(0.0);
+    let ew = d.window(t_end - win, t_end);
+    let te: Vec<f64> = d.time[ew.clone()].iter().map(|x| x - d.time[ew.start]).collect();
+    let pe: Vec<f64> = d.col(0)[ew].iter().map(|v| v * DEG).collect();
     lines(
         &out.join("es_pitch.png"),
         "time within the window [s]",
-        &[Panel {
-            title: "Ramp pitch without ES (R = 5 m, heading 60 deg) and at the end of the ES run",
-            y_label: "ramp pitch [deg]",
-            lines: vec![("without ES", &to, &po), ("with ES", &te, &pe)],
-        }],
+        &[Panel { title: "Ramp pitch without ES (R = 5 m, heading 60 deg) and at the end of the ES run", y_label: "ramp pitch [deg]", lines: vec![("without ES", &to, &po), ("with ES (mode 1)", &te, &pe)] }],
     )?;
-    Ok(EsResult { grid_r, grid_b, cost, grid_min, min, final_r, final_b_deg, amp_initial_deg, amp_final_deg })
+    Ok(())
 }
+
+// ---------------------------------------------------------------------------------------
+// Passive absorbers (§4)
 
 pub struct PassiveRow {
     pub case: &'static str,
@@ -228,70 +339,93 @@ pub struct PassiveRow {
     pub delta_heave_mean: f64,
     pub delta_heave_amplitude: f64,
     pub max_ramp_deg: [f64; 3],
+    /// The T-Craft's own roll and yaw in the world, largest |.| [deg].
+    pub tc_world_deg: [f64; 2],
     pub stopped: Option<String>,
 }
 
 const ENDS: [&str; 2] = ["tc", "sb"];
 const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
+pub const CASES: [(&str, f64); 3] = [("P", 1.0), ("PR", 2.0), ("PRY", 3.0)];
+pub const ARRANGEMENTS: [(&str, [bool; 2]); 4] = [("none", [false, false]), ("tc", [true, false]), ("sb", [false, true]), ("both", [true, true])];
 
-pub fn passive(fmus: &Fmus, out: &Path, scale: Scale) -> Result<Vec<PassiveRow>> {
-    // Paper §4: R = 5 m, heading 45°, damping 100 N m s/rad; springs pitch 5e8, PR roll
-    // 1e3, PRY roll 1e6 and yaw 1e8 N m/rad. Joints without absorbers keep the minimum
-    // springs the free ramp needs (physics.md §5: TC roll 1e2, SB roll 1e5, yaw 1e6).
-    let (stop, settle) = (scale.secs(600.0, 60.0), scale.secs(200.0, 20.0));
-    let mut rows = Vec::new();
-    for (case, idx) in [("P", 1.0), ("PR", 2.0), ("PRY", 3.0)] {
-        for (arr, on) in [("none", [false, false]), ("tc", [true, false]), ("sb", [false, true]), ("both", [true, true])] {
-            let mut st = starts(&[("jointCase", idx), ("wave.model", 1.0), ("ramp.initialLength", 5.0), ("cmd.rampLength", 5.0), ("heading.initial", 45.0 / DEG), ("cmd.heading", 45.0 / DEG)]);
-            for (e, end) in ENDS.iter().enumerate() {
-                let min_roll = if e == 0 { 1e2 } else { 1e5 };
-                let (kp, kr, ky, c) = match (case, on[e]) {
-                    (_, false) => (0.0, if case == "P" { 0.0 } else { min_roll }, if case == "PRY" { 1e6 } else { 0.0 }, 0.0),
-                    ("P", true) => (5e8, 0.0, 0.0, 100.0),
-                    ("PR", true) => (5e8, 1e3f64.max(min_roll), 0.0, 100.0),
-                    (_, true) => (5e8, 1e6, 1e8, 100.0),
-                };
-                for (axis, k) in [("pitch", kp), ("roll", kr), ("yaw", ky)] {
-                    st.extend(starts(&[(&format!("joint.{end}.{axis}.k"), k), (&format!("joint.{end}.{axis}.c"), if k > 0.0 { c } else { 0.0 })]));
-                }
-            }
-            let mut record: Vec<String> = Vec::new();
-            for end in ENDS {
-                for axis in AXES {
-                    record.push(format!("plant.joint.{end}.{axis}"));
-                }
-            }
-            for end in ENDS {
-                for axis in AXES {
-                    record.push(format!("plant.joint.{end}.{axis}.torque"));
-                }
-            }
-            record.extend(["plant.deltaHeave".into(), "plant.ramp.roll".into(), "plant.ramp.pitch".into(), "plant.ramp.yaw".into()]);
-            let rec: Vec<&str> = record.iter().map(String::as_str).collect();
-            let s = run(&RunSpec { instances: vec![("plant", &fmus.plant, st)], connections: vec![], record: rec, stop, step: 0.1, order: None, every: 1 })
-                .with_context(|| format!("passive study, {case} with absorbers {arr}"))?;
-            let w = s.window(settle, stop);
-            let w = if w.is_empty() { 0..s.time.len() } else { w };
-            let m = |k: usize| max_abs(&s.col(k)[w.clone()]);
-            let mut row = PassiveRow {
-                case,
-                absorbers: arr,
-                max_joint_deg: [[0.0; 3]; 2],
-                peak_torque: [[0.0; 3]; 2],
-                delta_heave_mean: mean(&s.col(12)[w.clone()]),
-                delta_heave_amplitude: half_range(&s.col(12)[w.clone()]),
-                max_ramp_deg: [m(13) * DEG, m(14) * DEG, m(15) * DEG],
-                stopped: s.stopped.clone(),
-            };
-            for e in 0..2 {
-                for a in 0..3 {
-                    row.max_joint_deg[e][a] = m(3 * e + a) * DEG;
-                    row.peak_torque[e][a] = m(6 + 3 * e + a);
-                }
-            }
-            rows.push(row);
+/// Joint springs of the paper's §4 for a case and absorber arrangement: damping 100 N m
+/// s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N m/rad; joints without
+/// absorbers keep the minimum springs the free ramp axes need (physics.md §5: TC roll 1e2,
+/// SB roll 1e5, yaw 1e6).
+fn absorber_springs(case: &str, on: [bool; 2]) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for (e, end) in ENDS.iter().enumerate() {
+        let min_roll = if e == 0 { 1e2 } else { 1e5 };
+        let (kp, kr, ky, c) = match (case, on[e]) {
+            (_, false) => (0.0, if case == "P" { 0.0 } else { min_roll }, if case == "PRY" { 1e6 } else { 0.0 }, 0.0),
+            ("P", true) => (5e8, 0.0, 0.0, 100.0),
+            ("PR", true) => (5e8, 1e3f64.max(min_roll), 0.0, 100.0),
+            (_, true) => (5e8, 1e6, 1e8, 100.0),
+        };
+        for (axis, k) in [("pitch", kp), ("roll", kr), ("yaw", ky)] {
+            out.push((format!("joint.{end}.{axis}.k"), k));
+            out.push((format!("joint.{end}.{axis}.c"), if k > 0.0 { c } else { 0.0 }));
         }
     }
+    out
+}
+
+fn passive_record() -> Vec<String> {
+    let mut record: Vec<String> = Vec::new();
+    for end in ENDS {
+        for axis in AXES {
+            record.push(format!("plant.joint.{end}.{axis}"));
+        }
+    }
+    for end in ENDS {
+        for axis in AXES {
+            record.push(format!("plant.joint.{end}.{axis}.torque"));
+        }
+    }
+    record.extend(["plant.deltaHeave", "plant.ramp.roll", "plant.ramp.pitch", "plant.ramp.yaw", "plant.tcraft.roll", "plant.tcraft.yaw"].map(String::from));
+    record
+}
+
+/// One passive run: R = 5 m, heading 45°, in the regular sea `a`, with `extra` start values.
+fn passive_run(fmus: &Fmus, case: (&'static str, f64), arr: (&'static str, [bool; 2]), a: f64, extra: &[(&str, f64)], scale: Scale) -> Result<PassiveRow> {
+    let (stop, settle) = (scale.secs(600.0, 60.0), scale.secs(200.0, 20.0));
+    let springs = absorber_springs(case.0, arr.1);
+    let mut ex: Vec<(&str, f64)> = springs.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    ex.extend_from_slice(extra);
+    let record = passive_record();
+    let rec: Vec<&str> = record.iter().map(String::as_str).collect();
+    let s = single(fmus, plant(case.1, a, 5.0, 45.0 / DEG, &ex), &rec, stop).with_context(|| format!("passive study, {} with absorbers {}", case.0, arr.0))?;
+    let w = s.window(settle, stop);
+    let w = if w.is_empty() { 0..s.time.len() } else { w };
+    let m = |k: usize| max_abs(&s.col(k)[w.clone()]);
+    let mut row = PassiveRow {
+        case: case.0,
+        absorbers: arr.0,
+        max_joint_deg: [[0.0; 3]; 2],
+        peak_torque: [[0.0; 3]; 2],
+        delta_heave_mean: mean(&s.col(12)[w.clone()]),
+        delta_heave_amplitude: half_range(&s.col(12)[w.clone()]),
+        max_ramp_deg: [m(13) * DEG, m(14) * DEG, m(15) * DEG],
+        tc_world_deg: [m(16) * DEG, m(17) * DEG],
+        stopped: s.stopped.clone(),
+    };
+    for e in 0..2 {
+        for ax in 0..3 {
+            row.max_joint_deg[e][ax] = m(3 * e + ax) * DEG;
+            row.peak_torque[e][ax] = m(6 + 3 * e + ax);
+        }
+    }
+    Ok(row)
+}
+
+/// The 12 runs of §4 (3 joint cases × 4 absorber arrangements) in the regular sea `a`.
+pub fn passive(fmus: &Fmus, a: f64, scale: Scale) -> Result<Vec<PassiveRow>> {
+    let items: Vec<_> = CASES.iter().flat_map(|&c| ARRANGEMENTS.iter().map(move |&r| (c, r))).collect();
+    par_map(&items, &format!("passive (a = {a} m)"), |&(c, r)| passive_run(fmus, c, r, a, &[], scale)).into_iter().collect()
+}
+
+pub fn passive_figures(rows: &[PassiveRow], out: &Path) -> Result<()> {
     let groups: Vec<String> = rows.iter().map(|r| format!("{} {}", r.case, r.absorbers)).collect();
     let col = |f: &dyn Fn(&PassiveRow) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     bars(
@@ -321,50 +455,156 @@ pub fn passive(fmus: &Fmus, out: &Path, scale: Scale) -> Result<Vec<PassiveRow>>
         &[("pitch", col(&|r| r.max_ramp_deg[1])), ("roll", col(&|r| r.max_ramp_deg[0])), ("yaw", col(&|r| r.max_ramp_deg[2]))],
         "max |ramp angle| [deg]",
     )?;
-    Ok(rows)
+    Ok(())
 }
 
-pub struct FinsResult {
-    pub max_dz_open: f64,
-    pub max_dz_closed: f64,
+// ---------------------------------------------------------------------------------------
+// Runs that isolate the causes of the PR roll and the PRY yaw
+
+/// One run of the diagnosis: open loop (no absorbers, minimum springs), R = 5 m, 45°.
+pub struct DiagRow {
+    pub id: String,
+    pub what: String,
+    pub case: &'static str,
+    pub amplitude: f64,
+    pub row: PassiveRow,
+}
+
+/// Varies one suspected cause at a time, the rest held: the amplitude; the T-Craft's
+/// station keeping (holds its surge, sway and yaw); its pitch about the bow hinge (a
+/// 5e8 N m/rad spring locks it); head seas (no roll or yaw excitation); a softer Sea Base
+/// roll spring.
+pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> {
+    let mut items: Vec<(String, String, (&'static str, f64), f64, Vec<(&'static str, f64)>)> = Vec::new();
+    for case in [CASES[0], CASES[1], CASES[2]] {
+        for a in [0.1, 0.2, a_cal, 0.6, HS / 2.0] {
+            items.push((format!("diag/{}/a={a}", case.0), format!("amplitude {a} m"), case, a, vec![]));
+        }
+    }
+    for case in [CASES[1], CASES[2]] {
+        items.push((format!("diag/{}/station-keeping", case.0), "T-Craft station keeping on".into(), case, a_cal, vec![("tcraft.stationKeeping", 1.0)]));
+        items.push((format!("diag/{}/tc-pitch-locked", case.0), "T-Craft pitch hinge locked (k = 5e8)".into(), case, a_cal, vec![("joint.tc.pitch.k", 5e8), ("joint.tc.pitch.c", 100.0)]));
+        items.push((format!("diag/{}/head-seas", case.0), "head seas (heading 0)".into(), case, a_cal, vec![("heading.initial", 0.0), ("cmd.heading", 0.0)]));
+        items.push((format!("diag/{}/sb-roll-1e4", case.0), "Sea Base roll spring 1e4 instead of 1e5".into(), case, a_cal, vec![("joint.sb.roll.k", 1e4)]));
+    }
+    let rows = par_map(&items, "diagnosis", |(id, what, case, a, extra)| -> Result<DiagRow> {
+        let row = passive_run(fmus, *case, ARRANGEMENTS[0], *a, extra, scale)?;
+        Ok(DiagRow { id: id.clone(), what: what.clone(), case: case.0, amplitude: *a, row })
+    });
+    rows.into_iter().collect()
+}
+
+// ---------------------------------------------------------------------------------------
+// Fins (§5)
+
+pub struct SeedRow {
+    pub seed: u64,
+    pub sigma_open: f64,
+    pub sigma_closed: f64,
+    pub max_open: f64,
+    pub max_closed: f64,
     pub peak_torque: f64,
-    pub fin_force: f64,
     pub fin_area: f64,
 }
 
-pub fn fins(fmus: &Fmus, out: &Path, scale: Scale) -> Result<FinsResult> {
-    // Paper §5 on the full plant: Saelid sea state 4, pitch joints, head seas, R = 10 m.
-    let stop = scale.secs(1800.0, 200.0);
+pub struct FinsResult {
+    pub seeds: Vec<SeedRow>,
+    pub sigma_open: f64,
+    pub sigma_closed: f64,
+    pub mean_max_open: f64,
+    pub spread_max_open: f64,
+    pub mean_max_closed: f64,
+    pub spread_max_closed: f64,
+    pub peak_torque: f64,
+    pub fin_force: f64,
+    pub fin_area: f64,
+    /// Mean open-loop maximum over the same seeds with the sea scaled to the "unity power"
+    /// reading, Hs ≈ 1.14 m [m].
+    pub mean_max_open_unity_power: f64,
+    /// The first seed's runs, for the figures.
+    pub open: Series,
+    pub closed: Series,
+}
+
+/// The paper's fin study on the full plant: Saelid sea state 4, pitch joints, head seas,
+/// R = 10 m; open and closed loop per seed; `scale_sea` scales the sea's intensity.
+fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64) -> Result<Series> {
     let meas = ["seabase.heave", "seabase.pitch", "seabase.heaveRate", "seabase.pitchRate", "tcraft.heave", "tcraft.pitch", "tcraft.heaveRate", "tcraft.pitchRate", "wave.elevation.sb", "wave.elevation.tc"];
     let conns: Vec<(String, String)> = meas.iter().map(|m| (format!("plant.{m}"), format!("lqr.{m}"))).chain(std::iter::once(("lqr.fin.torque".to_string(), "plant.fin.torque".to_string()))).collect();
-    let mut res = Vec::new();
-    for enabled in [false, true] {
-        let plant = starts(&[("jointCase", 1.0), ("wave.model", 2.0), ("wave.seed", 1.0), ("ramp.initialLength", 10.0), ("cmd.rampLength", 10.0), ("heading.initial", 0.0), ("cmd.heading", 0.0)]);
-        let mut lqr = starts(&[("ramp.length", 10.0)]);
-        lqr.push(("enabled".into(), harness::system::StartValue::Bool(enabled)));
-        let s = run(&RunSpec {
-            instances: vec![("plant", &fmus.plant, plant), ("lqr", &fmus.lqr, lqr)],
-            connections: conns.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect(),
-            record: vec!["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"],
-            stop,
-            step: 0.1,
-            order: Some(vec!["lqr", "plant"]),
-            every: 1,
-        })?;
-        if let Some(why) = &s.stopped {
-            anyhow::bail!("fin study (fins {}) stopped early: {why}", if enabled { "on" } else { "off" });
-        }
-        res.push(s);
+    let plant = starts(&[
+        ("jointCase", 1.0),
+        ("wave.model", 2.0),
+        ("wave.seed", seed as f64),
+        ("wave.amplitude", HS / 2.0 * scale_sea),
+        ("ramp.initialLength", 10.0),
+        ("cmd.rampLength", 10.0),
+        ("heading.initial", 0.0),
+        ("cmd.heading", 0.0),
+    ]);
+    let mut lqr = starts(&[("ramp.length", 10.0)]);
+    lqr.push(("enabled".into(), StartValue::Bool(enabled)));
+    let s = run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, plant), ("lqr", &fmus.lqr, lqr)],
+        connections: conns.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect(),
+        record: vec!["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"],
+        stop,
+        step: 0.1,
+        order: Some(vec!["lqr", "plant"]),
+        every: 1,
+    })?;
+    if let Some(why) = &s.stopped {
+        anyhow::bail!("fin study (seed {seed}, fins {}) stopped early: {why}", if enabled { "on" } else { "off" });
     }
-    let (open, closed): (&Series, &Series) = (&res[0], &res[1]);
-    let peak = max_abs(closed.col(1));
+    Ok(s)
+}
+
+pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
+    let stop = scale.secs(1800.0, 200.0);
+    // The Saelid filter takes a while to excite fully (§5.3): σ is taken after 200 s.
+    let settle = scale.secs(200.0, 50.0);
+    let n_seeds: u64 = if scale.quick { 2 } else { 8 };
+    let items: Vec<(u64, bool, f64)> = (1..=n_seeds).flat_map(|s| [(s, false, 1.0), (s, true, 1.0), (s, false, UNITY_POWER_HS / SAELID_HS)]).collect();
+    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k)| fin_run(fmus, seed, on, k, stop)).into_iter().collect::<Result<_>>()?;
+    let mut seeds = Vec::new();
+    let mut unity = Vec::new();
+    for (i, chunk) in runs.chunks(3).enumerate() {
+        let (o, c, u) = (&chunk[0], &chunk[1], &chunk[2]);
+        let (wo, wc) = (o.window(settle, stop), c.window(settle, stop));
+        seeds.push(SeedRow {
+            seed: i as u64 + 1,
+            sigma_open: std_dev(&o.col(0)[wo]),
+            sigma_closed: std_dev(&c.col(0)[wc]),
+            max_open: max_abs(o.col(0)),
+            max_closed: max_abs(c.col(0)),
+            peak_torque: max_abs(c.col(1)),
+            fin_area: c.col(2).last().copied().unwrap_or(f64::NAN),
+        });
+        unity.push(max_abs(u.col(0)));
+    }
+    let pick = |f: &dyn Fn(&SeedRow) -> f64| seeds.iter().map(f).collect::<Vec<f64>>();
+    let peak = pick(&|s| s.peak_torque).into_iter().fold(0.0, f64::max);
+    let mut it = runs.into_iter();
+    let (open, closed) = (it.next().context("no fin run")?, it.next().context("no fin run")?);
     let r = FinsResult {
-        max_dz_open: max_abs(open.col(0)),
-        max_dz_closed: max_abs(closed.col(0)),
+        sigma_open: mean(&pick(&|s| s.sigma_open)),
+        sigma_closed: mean(&pick(&|s| s.sigma_closed)),
+        mean_max_open: mean(&pick(&|s| s.max_open)),
+        spread_max_open: std_dev(&pick(&|s| s.max_open)),
+        mean_max_closed: mean(&pick(&|s| s.max_closed)),
+        spread_max_closed: std_dev(&pick(&|s| s.max_closed)),
         peak_torque: peak,
         fin_force: peak / 20.0,
-        fin_area: closed.col(2).last().copied().unwrap_or(f64::NAN),
+        fin_area: pick(&|s| s.fin_area).into_iter().fold(0.0, f64::max),
+        mean_max_open_unity_power: mean(&unity),
+        seeds,
+        open,
+        closed,
     };
+    Ok(r)
+}
+
+pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
+    let (open, closed) = (&f.open, &f.closed);
     let torque_mn: Vec<f64> = closed.col(1).iter().map(|v| v / 1e6).collect();
     // A 100 s detail around the largest open-loop excursion, where the waveforms show.
     let peak_at = open.col(0).iter().enumerate().fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) }).0;
@@ -375,7 +615,7 @@ pub fn fins(fmus: &Fmus, out: &Path, scale: Scale) -> Result<FinsResult> {
         &out.join("fins_dz.png"),
         "time [s]",
         &[
-            Panel { title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4, head seas, R = 10 m", y_label: "attach.dz [m]", lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))] },
+            Panel { title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4 (seed 1), head seas, R = 10 m", y_label: "attach.dz [m]", lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))] },
             Panel {
                 title: "Detail around the largest excursion without fins",
                 y_label: "attach.dz [m]",
@@ -387,94 +627,158 @@ pub fn fins(fmus: &Fmus, out: &Path, scale: Scale) -> Result<FinsResult> {
         &out.join("fins_torque.png"),
         "time [s]",
         &[
-            Panel { title: "Fin torque of the LQR", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] },
+            Panel { title: "Fin torque of the LQR (seed 1)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] },
             Panel { title: "Detail (the same 100 s)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time[cw.clone()], &torque_mn[cw])] },
         ],
     )?;
-    Ok(r)
+    let groups: Vec<String> = f.seeds.iter().map(|s| format!("seed {}", s.seed)).collect();
+    bars(
+        &out.join("fins_seeds.png"),
+        "Largest |attach.dz| over 1800 s per seed, fins off and on",
+        &groups,
+        &[("fins off", f.seeds.iter().map(|s| s.max_open).collect()), ("fins on", f.seeds.iter().map(|s| s.max_closed).collect())],
+        "max |attach.dz| [m]",
+    )?;
+    Ok(())
 }
 
-pub fn checks(es: &EsResult, f: &FinsResult) -> Vec<(String, bool)> {
-    let cut = 1.0 - f.max_dz_closed / f.max_dz_open;
-    vec![
-        (format!("fins cut max |attach.dz| by {:.0} % (>= 70 %)", 100.0 * cut), cut >= 0.70),
-        (format!("peak fin torque {:.1} MN m (<= 60 MN m)", f.peak_torque / 1e6), f.peak_torque <= 60e6 * (1.0 + 1e-9)),
-        (format!("ES settles at R = {:.2} m, {:.0} mm from the cost map's interior minimum {:.2} m (<= 0.3 m)", es.final_r, 1000.0 * (es.final_r - es.min.0).abs(), es.min.0), (es.final_r - es.min.0).abs() <= 0.3),
-        (format!("ES settles at heading {:.1} deg, {:.1} deg from the cost map's interior minimum {:.1} deg (<= 2 deg)", es.final_b_deg, (es.final_b_deg - es.min.1).abs(), es.min.1), (es.final_b_deg - es.min.1).abs() <= 2.0),
-        (format!("ramp-pitch amplitude falls {:.1}x, {:.1} -> {:.1} deg (>= 2.5x)", es.amp_initial_deg / es.amp_final_deg, es.amp_initial_deg, es.amp_final_deg), es.amp_initial_deg / es.amp_final_deg >= 2.5),
-    ]
+// ---------------------------------------------------------------------------------------
+// Extremum seeking on the absorbers (the paper's future work)
+
+/// Reference of the torque penalty: J = A(ramp pitch) · (1 + (A(T_tc) + A(T_sb)) / T_ref).
+pub const TORQUE_REFERENCE: f64 = 1e6;
+/// log10 of the pitch spring constants the seeker and the grid span [log10 N m/rad].
+pub const LOG_K_RANGE: (f64, f64) = (4.0, 9.0);
+
+pub struct AbsorberEs {
+    pub log_k: Vec<f64>,
+    /// Cost over (log10 k_tc, log10 k_sb).
+    pub cost: Vec<Vec<f64>>,
+    pub grid_best: (f64, f64, f64),
+    /// ES end point (k_tc, k_sb) [N m/rad] and the cost of a fixed run there.
+    pub final_k: (f64, f64),
+    pub final_cost: f64,
+    pub start_cost: f64,
+    pub series: Series,
+    pub amplitude: f64,
 }
 
-fn row_json(r: &PassiveRow) -> serde_json::Value {
-    let axes = |v: &[f64; 3]| json!({"roll": v[0], "pitch": v[1], "yaw": v[2]});
-    json!({
-        "joint_case": r.case,
-        "absorbers": r.absorbers,
-        "max_joint_deg": {"tc": axes(&r.max_joint_deg[0]), "sb": axes(&r.max_joint_deg[1])},
-        "delta_heave_mean": r.delta_heave_mean,
-        "delta_heave_amplitude": r.delta_heave_amplitude,
-        "peak_torque": {"tc": axes(&r.peak_torque[0]), "sb": axes(&r.peak_torque[1])},
-        "max_ramp_deg": axes(&r.max_ramp_deg),
-        "stopped": r.stopped,
-    })
+fn absorber_plant(a: f64, k_tc: f64, k_sb: f64) -> Starts {
+    plant(
+        3.0,
+        a,
+        5.0,
+        45.0 / DEG,
+        &[
+            ("joint.tc.pitch.k", k_tc),
+            ("joint.sb.pitch.k", k_sb),
+            ("joint.tc.pitch.c", 100.0),
+            ("joint.sb.pitch.c", 100.0),
+            ("joint.tc.roll.k", 1e2),
+            ("joint.sb.roll.k", 1e5),
+            ("joint.tc.yaw.k", 1e6),
+            ("joint.sb.yaw.k", 1e6),
+        ],
+    )
 }
 
-pub fn write_report(out: &Path, es: &EsResult, passive: &[PassiveRow], f: &FinsResult, checks: &[(String, bool)], times: [f64; 3], scale: Scale) -> Result<()> {
-    let summary = json!({
-        "reduced": scale.quick,
-        "es": {
-            "costmap_min": {"ramp_length": es.min.0, "heading_deg": es.min.1, "cost": es.min.2},
-            "costmap_grid_min": {"ramp_length": es.grid_min.0, "heading_deg": es.grid_min.1, "cost": es.grid_min.2},
-            "costmap": {"ramp_length": es.grid_r, "heading_deg": es.grid_b, "cost": es.cost},
-            "final": {"ramp_length": es.final_r, "heading_deg": es.final_b_deg},
-            "pitch_amplitude_deg": {"initial": es.amp_initial_deg, "final": es.amp_final_deg},
-        },
-        "passive": passive.iter().map(row_json).collect::<Vec<_>>(),
-        "fins": {"max_dz_open": f.max_dz_open, "max_dz_closed": f.max_dz_closed, "peak_torque": f.peak_torque, "fin_force": f.fin_force, "fin_area": f.fin_area},
-        "checks": checks.iter().map(|(s, ok)| json!({"check": s, "passed": ok})).collect::<Vec<_>>(),
-        "seconds": {"es": times[0], "passive": times[1], "fins": times[2]},
-    });
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
-    let mut r = String::new();
-    let w = &mut r;
-    let _ = writeln!(w, "# The paper's studies on the ship-ramp-ship model\n");
-    if scale.quick {
-        let _ = writeln!(w, "**Reduced run** (coarse grid, short runs): for the tests, not for reading.\n");
+/// The cost of a fixed spring pair, as the ES FMU forms it at steady state.
+fn absorber_cost(fmus: &Fmus, a: f64, k_tc: f64, k_sb: f64, scale: Scale) -> Result<f64> {
+    let (stop, settle) = (scale.secs(600.0, 120.0), scale.secs(200.0, 60.0));
+    let s = single(fmus, absorber_plant(a, k_tc, k_sb), &["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"], stop)?;
+    if s.stopped.is_some() {
+        return Ok(f64::NAN);
     }
-    let _ = writeln!(w, "Krstic, Toubi, Doblack, Veksler, Basturk, *Optimization of Wave-Induced Motion of Ramp-Interconnected Craft for Cargo Transfer*, rebuilt on this project's FMUs (`ShipRampShip`, `ExtremumSeeking`, `FinLqr`) and master. Study times: ES {:.0} s, passive {:.0} s, fins {:.0} s.\n", times[0], times[1], times[2]);
-    let _ = writeln!(w, "## Checks\n");
-    for (s, ok) in checks {
-        let _ = writeln!(w, "- {} {s}", if *ok { "PASS" } else { "FAIL" });
+    let w = s.window(settle, stop);
+    Ok(amplitude(&s.col(0)[w.clone()]) * (1.0 + (amplitude(&s.col(1)[w.clone()]) + amplitude(&s.col(2)[w])) / TORQUE_REFERENCE))
+}
+
+pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
+    let n = if scale.quick { 3 } else { 11 };
+    let log_k: Vec<f64> = (0..n).map(|i| LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64).collect();
+    let points: Vec<(usize, usize)> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
+    let costs = par_map(&points, "absorber grid", |&(i, j)| absorber_cost(fmus, a, 10f64.powf(log_k[i]), 10f64.powf(log_k[j]), scale));
+    let mut cost = vec![vec![f64::NAN; n]; n];
+    for (&(i, j), c) in points.iter().zip(costs) {
+        cost[i][j] = c?;
     }
-    let _ = writeln!(w, "\n## Headline numbers next to the paper's\n");
-    let _ = writeln!(w, "| quantity | this model | paper | note |\n|---|---|---|---|");
-    let _ = writeln!(w, "| cost-map interior minimum, ramp length | {:.2} m | just under 11.5 m | the penalty 1.09^R is the paper's (physics.md §8); our amplitude falls a little faster than 1/R, which moves the optimum out a metre |", es.min.0);
-    let _ = writeln!(w, "| cost-map interior minimum, heading | {:.1} deg | just under 28.5 deg | our hull and wave-load model differ from the paper's SimMechanics parameters, which are not published |", es.min.1);
-    if (es.grid_min.0, es.grid_min.1) != (es.min.0, es.min.1) && (es.grid_min.2 < es.min.2) {
-        let _ = writeln!(w, "| lowest cost on the map | {:.2} at {:.1} m, {:.0} deg | - | on the edge of the range: in beam seas both vessels meet each crest at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 deg settles in the interior valley, as the paper's does |", es.grid_min.2, es.grid_min.0, es.grid_min.1);
+    let ((bi, bj), _) = minima(&cost);
+    let grid_best = (10f64.powf(log_k[bi]), 10f64.powf(log_k[bj]), cost[bi][bj]);
+    // Dithered ES on ln J in decades of k: dither 0.2 decades at 200 s and 500 s periods.
+    let t_es = scale.secs(12000.0, 600.0);
+    let start = 7.0;
+    let es = starts(&[
+        ("p1.logScale", 1.0),
+        ("p2.logScale", 1.0),
+        ("p1.initial", start),
+        ("p2.initial", start),
+        ("p1.min", LOG_K_RANGE.0),
+        ("p2.min", LOG_K_RANGE.0),
+        ("p1.max", LOG_K_RANGE.1),
+        ("p2.max", LOG_K_RANGE.1),
+        ("p1.ditherAmplitude", 0.2),
+        ("p2.ditherAmplitude", 0.2),
+        ("p1.ditherFrequency", 2.0 * std::f64::consts::PI / 200.0),
+        ("p2.ditherFrequency", 2.0 * std::f64::consts::PI / 500.0),
+        ("p1.gain", 0.003),
+        ("p2.gain", 0.003),
+        ("p1.maxRate", 0.01),
+        ("p2.maxRate", 0.01),
+        ("penalty", 1.0),
+        ("z.reference", TORQUE_REFERENCE),
+        ("response.lag", 0.0),
+    ]);
+    let s = run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, absorber_plant(a, 10f64.powf(start), 10f64.powf(start))), ("es", &fmus.es, es)],
+        connections: vec![
+            ("plant.ramp.pitch", "es.y"),
+            ("plant.joint.tc.pitch.torque", "es.z1"),
+            ("plant.joint.sb.pitch.torque", "es.z2"),
+            ("es.p1", "plant.joint.tc.pitch.k"),
+            ("es.p2", "plant.joint.sb.pitch.k"),
+        ],
+        record: vec!["es.p1.estimate", "es.p2.estimate", "es.cost", "plant.ramp.pitch"],
+        stop: t_es,
+        step: 0.1,
+        order: None,
+        every: 10,
+    })?;
+    if let Some(why) = &s.stopped {
+        anyhow::bail!("the absorber ES run stopped early: {why}");
     }
-    let _ = writeln!(w, "| ES final ramp length / heading | {:.2} m / {:.1} deg | 11.5 m / 28.5 deg | the seeker settles on our map's minimum |", es.final_r, es.final_b_deg);
-    let _ = writeln!(w, "| ramp-pitch amplitude, start → end of ES | {:.1} → {:.1} deg | 15 → just over 5 deg | our vessels move more at 5 m and 60 deg: the T-Craft's heave and pitch are lightly damped and its bow swings about a metre |", es.amp_initial_deg, es.amp_final_deg);
-    let _ = writeln!(w, "| open-loop max attach.dz (fins study) | {:.2} m | about 2.2 m | our Saelid sea has the paper's fit (σ = 0.6655, variance 0.255 m², Hs = 2.02 m), slightly above Hs = 1.88 m |", f.max_dz_open);
-    let _ = writeln!(w, "| with fins (LQR) | {:.2} m | - | cut by {:.0} % |", f.max_dz_closed, 100.0 * (1.0 - f.max_dz_closed / f.max_dz_open));
-    let _ = writeln!(w, "| peak fin torque | {:.1} MN m | 60 MN m | Bryson's rule with 60 MN m and saturation at 60 MN m |", f.peak_torque / 1e6);
-    let _ = writeln!(w, "| fin force at 20 m | {:.2} MN | 3 MN | |", f.fin_force / 1e6);
-    let _ = writeln!(w, "| fin area (10 m/s, 1030 kg/m³, C_L = 1) | {:.1} m² | 58 m² | the paper's 58 m² matches C_L = 1.0 |", f.fin_area);
-    let _ = writeln!(w, "\n## Extremum seeking (paper §3)\n");
-    let _ = writeln!(w, "Cost map over {} ramp lengths and {} headings, the minimum (refined by a quadratic fit) marked, the ES path from (5 m, 60 deg) drawn on it:\n\n![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n", es.grid_r.len(), es.grid_b.len());
-    let _ = writeln!(w, "## Passive absorbers (paper §4)\n");
-    let _ = writeln!(w, "R = 5 m, heading 45 deg, damping 100 N m s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N m/rad; joints without absorbers keep the minimum springs the free ramp axes need.\n");
-    let _ = writeln!(w, "| case | absorbers | max TC joint pitch [deg] | max SB joint pitch [deg] | delta heave mean [m] | delta heave amplitude [m] | max ramp pitch / roll / yaw [deg] | note |\n|---|---|---|---|---|---|---|---|");
-    for p in passive {
-        let _ = writeln!(
-            w,
-            "| {} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.1} / {:.1} / {:.1} | {} |",
-            p.case, p.absorbers, p.max_joint_deg[0][1], p.max_joint_deg[1][1], p.delta_heave_mean, p.delta_heave_amplitude, p.max_ramp_deg[1], p.max_ramp_deg[0], p.max_ramp_deg[2],
-            p.stopped.clone().unwrap_or_default()
-        );
-    }
-    let _ = writeln!(w, "\n![joint pitch](passive_joint_pitch.png)\n\n![joint roll and yaw](passive_joint_roll_yaw.png)\n\n![delta heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n");
-    let _ = writeln!(w, "## Fins (paper §5)\n\n![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n");
-    std::fs::write(out.join("report.md"), r)?;
+    let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
+    let lk = |c: usize| mean(&s.col(c)[last.clone()].iter().map(|k| k.log10()).collect::<Vec<_>>());
+    let final_k = (10f64.powf(lk(0)), 10f64.powf(lk(1)));
+    let final_cost = absorber_cost(fmus, a, final_k.0, final_k.1, scale)?;
+    let start_cost = absorber_cost(fmus, a, 10f64.powf(start), 10f64.powf(start), scale)?;
+    Ok(AbsorberEs { log_k, cost, grid_best, final_k, final_cost, start_cost, series: s, amplitude: a })
+}
+
+pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
+    let trail: Vec<(f64, f64)> = (0..r.series.time.len()).step_by(10).map(|k| (r.series.col(0)[k].log10(), r.series.col(1)[k].log10())).collect();
+    heat_map(
+        &out.join("absorber_es_costmap.png"),
+        &format!("Absorber cost A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, R = 5 m, 45 deg, a = {:.3} m", r.amplitude),
+        &r.log_k,
+        &r.log_k,
+        &r.cost,
+        "log10 T-Craft joint pitch spring [N m/rad]",
+        "log10 Sea Base joint pitch spring [N m/rad]",
+        "cost [rad]",
+        (r.grid_best.0.log10(), r.grid_best.1.log10()),
+        &[("extremum seeking on the springs", trail.as_slice())],
+    )?;
+    let t = &r.series.time;
+    let k1: Vec<f64> = r.series.col(0).iter().map(|k| k.log10()).collect();
+    let k2: Vec<f64> = r.series.col(1).iter().map(|k| k.log10()).collect();
+    let c: Vec<f64> = r.series.col(2).iter().map(|v| v * DEG).collect();
+    lines(
+        &out.join("absorber_es_trajectory.png"),
+        "time [s]",
+        &[
+            Panel { title: "Pitch spring constants under extremum seeking", y_label: "log10 k [N m/rad]", lines: vec![("T-Craft joint", t, &k1), ("Sea Base joint", t, &k2)] },
+            Panel { title: "Cost seen by the seeker", y_label: "J [deg]", lines: vec![("cost", t, &c)] },
+        ],
+    )?;
     Ok(())
 }
