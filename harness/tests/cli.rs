@@ -171,7 +171,25 @@ fn an_fmu_failing_mid_run_leaves_a_partial_csv_and_exit_code_2() {
 fn the_plant_diverging_mid_run_is_reported_with_the_time() {
     let d = tmp("diverge");
     let csv = d.join("out.csv");
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "600", "--output-interval", "0.1", "--start-value", "jointCase=2", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    // PR joints without the default roll springs: the ramp spins about its own axis and
+    // folds over.
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--stop-time",
+        "600",
+        "--output-interval",
+        "0.1",
+        "--start-value",
+        "jointCase=2",
+        "--start-value",
+        "joint.tc.roll.k=0",
+        "--start-value",
+        "joint.sb.roll.k=0",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).1.contains("the plant diverged"), "{}", text(&o).1);
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count();

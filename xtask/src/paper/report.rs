@@ -104,21 +104,34 @@ fn minimum_with_penalty(es: &EsResult, penalty: f64) -> Option<(f64, f64)> {
 }
 
 /// A cause for an open-loop quantity of a joint case, from the runs that vary one suspect
-/// at a time: every run's value, and those that bring the model within 25 % of the paper.
-fn open_loop_cause(s: &Studies, case: &str, paper: f64, q: &dyn Fn(&PassiveRow) -> f64) -> String {
+/// at a time: every run's value, and those that bring the model within 25 % of the paper
+/// (or the closest). Head seas remove the roll and yaw excitation and locking the pitch
+/// hinge removes the joint pitch itself: they are shown, but not offered as causes of
+/// those quantities.
+fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(&PassiveRow) -> f64) -> String {
     let mut parts = Vec::new();
     let mut within = Vec::new();
+    let mut closest: Option<(&str, f64)> = None;
     for d in s.diag(case) {
         let v = q(&d.row);
         parts.push(format!("{} {v:.2}", d.what));
+        let suspect = !d.id.ends_with("head-seas") && !(axis == 1 && d.id.ends_with("tc-pitch-locked"));
+        if !suspect {
+            continue;
+        }
         if verdict(v, paper) == "matches" {
             within.push(format!("`{}`", d.id));
         }
+        if closest.is_none_or(|(_, c)| (v / paper).ln().abs() < (c / paper).ln().abs()) {
+            closest = Some((&d.id, v));
+        }
     }
-    let found = if within.is_empty() {
-        "no run that varies one of amplitude, station keeping, the T-Craft pitch hinge, heading or the Sea Base roll spring brings it within 25 %: unexplained".to_string()
-    } else {
+    let found = if !within.is_empty() {
         format!("within 25 % of the paper in {}", within.join(", "))
+    } else if let Some((id, v)) = closest {
+        format!("no single suspect brings it within 25 %; the closest is `{id}` ({v:.2})")
+    } else {
+        "no run varies a suspect".to_string()
     };
     format!("{found} (runs `diag/{case}/*`: {})", parts.join("; "))
 }
@@ -138,14 +151,16 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         let (ov, cause) = if case == "P" {
             (Some("calibrated".to_string()), format!("calibrated: the amplitude a = {a:.3} m makes the mean of the two P joints' largest pitch 10 deg (`calibration`)"))
         } else {
-            (None, open_loop_cause(s, case, 10.0, &|r| r.max_joint_deg[e][1]))
+            (None, open_loop_cause(s, case, 10.0, 1, &|r| r.max_joint_deg[e][1]))
         };
         push(format!("open-loop joint pitch, {case}, {end}"), "about ±10 deg".into(), 10.0, m, "deg", ov, cause);
     }
     for (case, axis, e, end, paper) in [("PR", 0, 0, "TC", 0.34), ("PR", 0, 1, "SB", 0.89), ("PRY", 0, 0, "TC", 2.93), ("PRY", 0, 1, "SB", 2.76), ("PRY", 2, 0, "TC", 1.14), ("PRY", 2, 1, "SB", 1.09)] {
         let Some(r) = s.p(case, "none") else { continue };
         let name = ["roll", "pitch", "yaw"][axis];
-        push(format!("open-loop joint {name}, {case}, {end}"), format!("{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, open_loop_cause(s, case, paper, &|r| r.max_joint_deg[e][axis]));
+        let see = if (case, axis) == ("PR", 0) || (case, axis) == ("PRY", 2) { "; see \"What makes the PR roll and the PRY yaw large\"" } else { "" };
+        let cause = open_loop_cause(s, case, paper, axis, &|r| r.max_joint_deg[e][axis]) + see;
+        push(format!("open-loop joint {name}, {case}, {end}"), format!("{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, cause);
     }
     // Mean delta heave.
     let statics = 4.0 * (16.0 - 6.0) / (3.0 * std::f64::consts::PI);
@@ -244,12 +259,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     );
     push("cost-map minimum, ramp length".into(), "just under 11.5 m".into(), 11.5, es.min.0, "m", None, map_cause.clone());
     push("cost-map minimum, heading".into(), "just under 28.5 deg".into(), 28.5, es.min.1, "deg", None, map_cause);
-    let follow = |r: f64, b: f64| format!("the seeker settles on this model's map minimum ({:.2} m, {:.1} deg); the difference is the map's (see the cost-map rows); end point {r:.2} m, {b:.1} deg", es.min.0, es.min.1);
-    push("ES (dithered) final ramp length".into(), "just under 11.5 m".into(), 11.5, es.dithered.final_r, "m", None, follow(es.dithered.final_r, es.dithered.final_b_deg));
-    push("ES (dithered) final heading".into(), "28.5 deg".into(), 28.5, es.dithered.final_b_deg, "deg", None, follow(es.dithered.final_r, es.dithered.final_b_deg));
+    let follow = |run: &str, r: f64, b: f64| {
+        format!("the seeker settles on this model's map minimum ({:.2} m, {:.1} deg, `es/costmap`): the difference is the map's (see the cost-map rows); end point {r:.2} m, {b:.1} deg (`{run}`)", es.min.0, es.min.1)
+    };
+    let d = &es.dithered;
+    push("ES (dithered) final ramp length".into(), "just under 11.5 m".into(), 11.5, d.final_r, "m", None, follow("es/dithered", d.final_r, d.final_b_deg));
+    push("ES (dithered) final heading".into(), "28.5 deg".into(), 28.5, d.final_b_deg, "deg", None, follow("es/dithered", d.final_r, d.final_b_deg));
     if let Some(p) = &es.paper_loop {
-        push("ES (the paper's loop) final ramp length".into(), "just under 11.5 m".into(), 11.5, p.final_r, "m", None, follow(p.final_r, p.final_b_deg));
-        push("ES (the paper's loop) final heading".into(), "28.5 deg".into(), 28.5, p.final_b_deg, "deg", None, follow(p.final_r, p.final_b_deg));
+        push("ES (the paper's loop) final ramp length".into(), "just under 11.5 m".into(), 11.5, p.final_r, "m", None, follow("es/paper-loop", p.final_r, p.final_b_deg));
+        push("ES (the paper's loop) final heading".into(), "28.5 deg".into(), 28.5, p.final_b_deg, "deg", None, follow("es/paper-loop", p.final_r, p.final_b_deg));
     }
     push(
         "ramp-pitch amplitude at the ES start (5 m, 60 deg)".into(),
@@ -284,8 +302,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         ),
     );
     push("peak fin torque".into(), "60 MN m".into(), 60.0, f.peak_torque / 1e6, "MN m", Some("input".into()), "imposed by the LQR weight (Bryson's rule at 60 MN m) and the saturation: an input, not a result".into());
-    push("fin force at a 20 m lever".into(), "3 MN".into(), 3.0, f.fin_force / 1e6, "MN", None, "follows the peak torque".into());
-    push("fin area (10 m/s, 1030 kg/m3, C_L = 1)".into(), "58 m2".into(), 58.0, f.fin_area, "m2", None, "follows the peak force; the paper's 58 m2 matches C_L = 1.0, not the 1.2 it quotes (48.5 m2)".into());
+    push("fin force at a 20 m lever".into(), "3 MN".into(), 3.0, f.fin_force / 1e6, "MN", None, "follows the peak torque (`fins/*`)".into());
+    push("fin area (10 m/s, 1030 kg/m3, C_L = 1)".into(), "58 m2".into(), 58.0, f.fin_area, "m2", None, "follows the peak force (`fins/*`); the paper's 58 m2 matches C_L = 1.0, not the 1.2 it quotes (48.5 m2)".into());
     rows
 }
 
@@ -418,8 +436,13 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "\n## T-Craft station keeping\n");
     let _ = writeln!(
         w,
-        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point (5 m, 60 deg) it changes the ramp-pitch amplitude from {:.1} deg to {:.1} deg (`es/open` and `es/open-station-keeping`), at a = Hs/2 from {:.1} to {:.1} deg. Its effect on the PR roll and PRY yaw is in the diagnosis below (`diag/*/station-keeping`).\n",
-        es.amp_initial_deg, es.amp_initial_sk_deg, h.amp_initial_deg, h.amp_initial_sk_deg
+        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
+        es.amp_initial_deg,
+        es.amp_initial_sk_deg,
+        100.0 * (es.amp_initial_sk_deg / es.amp_initial_deg - 1.0),
+        h.amp_initial_deg,
+        h.amp_initial_sk_deg,
+        100.0 * (h.amp_initial_sk_deg / h.amp_initial_deg - 1.0)
     );
 
     let _ = writeln!(w, "## What makes the PR roll and the PRY yaw large\n");
@@ -522,15 +545,23 @@ fn diagnosis_text(s: &Studies) -> String {
     {
         let _ = write!(
             t,
-            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch equals the P case's ({:.2} against {:.2} deg): the roll is fed by the T-Craft's pitch about the hinge, two modes near 1 rad/s that exchange energy once the sea is large enough (a nonlinear coupling; the paper's 0.34 deg is in the range of our small-sea runs). Station keeping lowers it to {:.2} deg. ",
+            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",
             pr.tc_world_deg[0], pr.max_joint_deg[0][0], pr.max_ramp_deg[0], pr1.max_joint_deg[0][0], pr2.max_joint_deg[0][0], pr.max_joint_deg[0][0], lock.max_joint_deg[0][0], pr2.max_joint_deg[0][1], p2.max_joint_deg[0][1], sk.max_joint_deg[0][0]
         );
     }
     if let (Some(pry), Some(sk), Some(head)) = (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas")) {
         let _ = write!(
             t,
-            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The free T-Craft's yaw is the cause: the paper's SimMechanics T-Craft must have had some yaw restraint that it does not describe.",
-            pry.tc_world_deg[1], pry.max_joint_deg[0][2], pry.max_joint_deg[1][2], sk.max_joint_deg[0][2], sk.max_joint_deg[1][2], head.max_joint_deg[0][2], head.max_joint_deg[1][2]
+            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its T-Craft was held in yaw.",
+            pry.tc_world_deg[1],
+            pry.max_joint_deg[0][2],
+            pry.max_joint_deg[1][2],
+            sk.max_joint_deg[0][2],
+            sk.max_joint_deg[1][2],
+            head.max_joint_deg[0][2],
+            head.max_joint_deg[1][2],
+            100.0 * (sk.max_joint_deg[0][2] / 1.14 - 1.0),
+            100.0 * (sk.max_joint_deg[1][2] / 1.09 - 1.0)
         );
     }
     t
