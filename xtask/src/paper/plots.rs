@@ -73,7 +73,7 @@ pub type Trail<'a> = (&'a str, &'a [(f64, f64)]);
 pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>], x_label: &str, y_label: &str, z_label: &str, minimum: (f64, f64), trails: &[Trail]) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H + 80)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (main, bar) = root.split_horizontally(W - 130);
+    let (main, bar) = root.split_horizontally(W - 150);
     let dx = if xs.len() > 1 { xs[1] - xs[0] } else { 1.0 };
     let dy = if ys.len() > 1 { ys[1] - ys[0] } else { 1.0 };
     let (x0, x1) = (xs[0] - dx / 2.0, xs[xs.len() - 1] + dx / 2.0);
@@ -108,15 +108,17 @@ pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>]
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], legend.stroke_width(3)));
         c.draw_series(std::iter::once(Circle::new(start, 6, col.filled()))).map_err(err)?;
-        c.draw_series(std::iter::once(Rectangle::new([(end.0 - dx * 0.3, end.1 - dy * 0.3), (end.0 + dx * 0.3, end.1 + dy * 0.3)], col.filled()))).map_err(err)?;
+        let corners = [(end.0 - dx * 0.45, end.1 - dy * 0.45), (end.0 + dx * 0.45, end.1 + dy * 0.45)];
+        c.draw_series(std::iter::once(Rectangle::new(corners, col.filled()))).map_err(err)?;
+        c.draw_series(std::iter::once(Rectangle::new(corners, BLACK.stroke_width(1)))).map_err(err)?;
     }
     c.draw_series(std::iter::once(Cross::new(minimum, 9, RED.stroke_width(3))))
         .map_err(err)?
-        .label("cost-map minimum")
+        .label("cost-map minimum (paths: dot = start, square = end)")
         .legend(|(x, y)| Cross::new((x + 10, y), 6, RED.stroke_width(3)));
-    c.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    c.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
     // Colour bar.
-    let mut cb = ChartBuilder::on(&bar).margin(12).margin_top(60).y_label_area_size(70).x_label_area_size(45).build_cartesian_2d(0.0..1.0, zlo..zhi).map_err(err)?;
+    let mut cb = ChartBuilder::on(&bar).margin(12).margin_top(60).y_label_area_size(90).x_label_area_size(45).build_cartesian_2d(0.0..1.0, zlo..zhi).map_err(err)?;
     cb.configure_mesh().disable_x_axis().disable_mesh().y_desc(z_label).label_style(("sans-serif", 14)).draw().map_err(err)?;
     let n = 100;
     for k in 0..n {

@@ -220,7 +220,7 @@ fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun>
         anyhow::bail!("the ES run stopped early: {why}");
     }
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
-    let trail = (0..s.time.len()).step_by(50).map(|k| (s.col(1)[k], s.col(2)[k] * DEG)).collect();
+    let trail = moving_mean_path(&s, 1, 2, scale.secs(1000.0, 100.0));
     Ok(EsRun {
         final_r: mean(&s.col(1)[last.clone()]),
         final_b_deg: mean(&s.col(2)[last.clone()]) * DEG,
@@ -228,6 +228,29 @@ fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun>
         trail,
         series: s,
     })
+}
+
+/// The path of columns (x, y·DEG) averaged over a sliding window of `span` seconds that
+/// ends at each point (one excursion period of the slower channel: it draws where the
+/// seeker is, not its excursions), from the start point on.
+fn moving_mean_path(s: &Series, x: usize, y: usize, span: f64) -> Vec<(f64, f64)> {
+    let dt = if s.time.len() > 1 { s.time[1] - s.time[0] } else { 1.0 };
+    let n = ((span / dt).round() as usize).max(1);
+    let (mut sx, mut sy) = (0.0, 0.0);
+    let mut out = Vec::new();
+    for k in 0..s.time.len() {
+        sx += s.col(x)[k];
+        sy += s.col(y)[k];
+        if k >= n {
+            sx -= s.col(x)[k - n];
+            sy -= s.col(y)[k - n];
+        }
+        let m = (k + 1).min(n) as f64;
+        if k % 50 == 0 || k + 1 == s.time.len() {
+            out.push((sx / m, sy / m * DEG));
+        }
+    }
+    out
 }
 
 /// Cost map, the open loop at the start point (with and without station keeping) and the
@@ -269,9 +292,9 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
 }
 
 pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
-    let mut trails = vec![("extremum seeking, dithered (mode 1)", es.dithered.trail.as_slice())];
+    let mut trails = vec![("dithered ES (mode 1), mean over 1000 s", es.dithered.trail.as_slice())];
     if let Some(p) = &es.paper_loop {
-        trails.push(("extremum seeking, the paper's loop (mode 2)", p.trail.as_slice()));
+        trails.push(("the paper's loop (mode 2), mean over 1000 s", p.trail.as_slice()));
     }
     heat_map(
         &out.join(format!("es_costmap{suffix}.png")),
@@ -758,7 +781,7 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
     let trail: Vec<(f64, f64)> = (0..r.series.time.len()).step_by(10).map(|k| (r.series.col(0)[k].log10(), r.series.col(1)[k].log10())).collect();
     heat_map(
         &out.join("absorber_es_costmap.png"),
-        &format!("Absorber cost A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, R = 5 m, 45 deg, a = {:.3} m", r.amplitude),
+        &format!("Absorber cost A(pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, a = {:.3} m", r.amplitude),
         &r.log_k,
         &r.log_k,
         &r.cost,
