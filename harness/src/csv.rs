@@ -89,7 +89,8 @@ impl InputTable {
             }
             let mut vals = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
-                let v: f64 = cell.trim().parse().map_err(|_| bad(i + 1, format!("\"{}\" in column \"{}\" is not a number", cell.trim(), names[c])))?;
+                let v: f64 =
+                    cell.trim().parse().map_err(|_| bad(i + 1, format!("\"{}\" in column \"{}\" is not a number", cell.trim(), names[c])))?;
                 if !v.is_finite() {
                     return Err(bad(i + 1, format!("{v} in column \"{}\" is not finite", names[c])));
                 }

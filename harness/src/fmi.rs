@@ -141,7 +141,10 @@ unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_
 pub enum StepResult {
     Completed,
     /// The FMU ended the step early or ended the run (fmi2Discard).
-    Discarded { terminated: bool, last_successful_time: f64 },
+    Discarded {
+        terminated: bool,
+        last_successful_time: f64,
+    },
 }
 
 /// One instance of an FMU.
@@ -176,7 +179,8 @@ impl<'lib> Instance<'lib> {
         let (n, g, r) = (cs(name)?, cs(guid)?, cs(resource_uri)?);
         // SAFETY: all pointers are valid for the call; the callbacks and the sink they
         // point to are boxed and live as long as the instance.
-        let c = unsafe { (lib.instantiate)(n.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, g.as_ptr(), r.as_ptr(), &*callbacks, fmi2False, fmi2False) };
+        let c =
+            unsafe { (lib.instantiate)(n.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, g.as_ptr(), r.as_ptr(), &*callbacks, fmi2False, fmi2False) };
         if c.is_null() {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });
@@ -216,7 +220,14 @@ impl<'lib> Instance<'lib> {
         self.time = start;
         // SAFETY: valid component.
         let s = unsafe {
-            (self.lib.setup_experiment)(self.c, tolerance.is_some() as fmi2Boolean, tolerance.unwrap_or(0.0), start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+            (self.lib.setup_experiment)(
+                self.c,
+                tolerance.is_some() as fmi2Boolean,
+                tolerance.unwrap_or(0.0),
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
         };
         self.check("fmi2SetupExperiment", s).map(|_| ())
     }
@@ -322,7 +333,8 @@ impl<'lib> Instance<'lib> {
 
     /// The FMU's state as bytes (needs canSerializeFMUstate).
     pub fn save_state(&mut self) -> Result<Vec<u8>> {
-        let (Some(get), Some(size), Some(ser), Some(free)) = (self.lib.get_state, self.lib.state_size, self.lib.serialize, self.lib.free_state) else {
+        let (Some(get), Some(size), Some(ser), Some(free)) = (self.lib.get_state, self.lib.state_size, self.lib.serialize, self.lib.free_state)
+        else {
             return Err(Error::Library(format!("instance \"{}\": the FMU cannot serialize its state", self.name)));
         };
         let mut st: fmi2FMUstate = std::ptr::null_mut();

@@ -52,9 +52,10 @@ pub struct InstanceDecl<'a> {
 }
 
 fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
-    let i = names.iter().position(|n| n == inst).ok_or_else(|| {
-        Error::System(format!("{what}: unknown instance \"{inst}\"{}", did_you_mean(inst, names.iter().map(String::as_str))))
-    })?;
+    let i = names
+        .iter()
+        .position(|n| n == inst)
+        .ok_or_else(|| Error::System(format!("{what}: unknown instance \"{inst}\"{}", did_you_mean(inst, names.iter().map(String::as_str)))))?;
     let md = &fmus[fmu_of[i]].md;
     let v = md.variable(var).ok_or_else(|| {
         Error::System(format!(
@@ -168,9 +169,10 @@ impl Plan {
         let order: Vec<usize> = if algorithm == Algorithm::GaussSeidel && !order.is_empty() {
             let mut o = Vec::new();
             for n in order {
-                let i = names.iter().position(|x| x == n).ok_or_else(|| {
-                    Error::System(format!("order: unknown instance \"{n}\"{}", did_you_mean(n, names.iter().map(String::as_str))))
-                })?;
+                let i = names
+                    .iter()
+                    .position(|x| x == n)
+                    .ok_or_else(|| Error::System(format!("order: unknown instance \"{n}\"{}", did_you_mean(n, names.iter().map(String::as_str)))))?;
                 if o.contains(&i) {
                     return Err(Error::System(format!("order: instance \"{n}\" appears twice")));
                 }
@@ -339,7 +341,10 @@ impl<'f> Simulation<'f> {
                 }
                 for inst in &mut self.instances {
                     if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
-                        ended.get_or_insert(format!("instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})", inst.name));
+                        ended.get_or_insert(format!(
+                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
+                            inst.name
+                        ));
                     }
                 }
             }
@@ -348,7 +353,10 @@ impl<'f> Simulation<'f> {
                     self.exchange_into(i)?;
                     let inst = &mut self.instances[i];
                     if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
-                        ended.get_or_insert(format!("instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})", inst.name));
+                        ended.get_or_insert(format!(
+                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
+                            inst.name
+                        ));
                         break;
                     }
                 }

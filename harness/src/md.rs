@@ -273,12 +273,18 @@ fn well_formed(text: &str) -> Result<()> {
             Ok(quick_xml::events::Event::Eof) => break,
             Ok(_) => {}
             Err(e) => {
-                return Err(Error::ModelDescription { line: Some(line_of(text, r.error_position() as usize)), msg: format!("not well-formed XML: {e}") })
+                return Err(Error::ModelDescription {
+                    line: Some(line_of(text, r.error_position() as usize)),
+                    msg: format!("not well-formed XML: {e}"),
+                })
             }
         }
     }
     if depth != 0 || !seen_root {
-        return Err(Error::ModelDescription { line: Some(line_of(text, text.len())), msg: "the document ends before its elements are closed".into() });
+        return Err(Error::ModelDescription {
+            line: Some(line_of(text, text.len())),
+            msg: "the document ends before its elements are closed".into(),
+        });
     }
     Ok(())
 }
@@ -291,7 +297,10 @@ impl ModelDescription {
             return Err(Error::ModelDescription { line: None, msg: format!("fmiVersion is \"{}\", this master reads FMI 2.0", md.fmi_version) });
         }
         for v in &md.model_variables.variables {
-            let n = [v.real.is_some(), v.integer.is_some(), v.boolean.is_some(), v.string.is_some(), v.enumeration.is_some()].iter().filter(|b| **b).count();
+            let n = [v.real.is_some(), v.integer.is_some(), v.boolean.is_some(), v.string.is_some(), v.enumeration.is_some()]
+                .iter()
+                .filter(|b| **b)
+                .count();
             if n != 1 {
                 let line = text.find(&format!("name=\"{}\"", v.name)).map(|p| line_of(text, p));
                 return Err(Error::ModelDescription { line, msg: format!("variable \"{}\" must have exactly one type element", v.name) });
@@ -309,10 +318,10 @@ impl ModelDescription {
     }
 
     pub fn model_identifier(&self) -> Result<&str> {
-        self.co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.as_str())
-            .ok_or_else(|| Error::ModelDescription { line: None, msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs".into() })
+        self.co_simulation.as_ref().map(|c| c.model_identifier.as_str()).ok_or_else(|| Error::ModelDescription {
+            line: None,
+            msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs".into(),
+        })
     }
 }
 

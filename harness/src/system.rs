@@ -143,7 +143,12 @@ impl SystemFile {
     pub fn connections(&self) -> Result<Vec<Connection>> {
         let mut out = Vec::new();
         for t in &self.connection_tables {
-            out.push(Connection { from: split_name(&t.from)?, to: split_name(&t.to)?, factor: t.factor.unwrap_or(1.0), offset: t.offset.unwrap_or(0.0) });
+            out.push(Connection {
+                from: split_name(&t.from)?,
+                to: split_name(&t.to)?,
+                factor: t.factor.unwrap_or(1.0),
+                offset: t.offset.unwrap_or(0.0),
+            });
         }
         for c in &self.connections {
             match c {
@@ -151,9 +156,12 @@ impl SystemFile {
                     let (a, b) = s.split_once("->").ok_or_else(|| Error::System(format!("connection \"{s}\" is not of the form a.x -> b.y")))?;
                     out.push(Connection { from: split_name(a)?, to: split_name(b)?, factor: 1.0, offset: 0.0 });
                 }
-                ConnectionSpec::Table(t) => {
-                    out.push(Connection { from: split_name(&t.from)?, to: split_name(&t.to)?, factor: t.factor.unwrap_or(1.0), offset: t.offset.unwrap_or(0.0) })
-                }
+                ConnectionSpec::Table(t) => out.push(Connection {
+                    from: split_name(&t.from)?,
+                    to: split_name(&t.to)?,
+                    factor: t.factor.unwrap_or(1.0),
+                    offset: t.offset.unwrap_or(0.0),
+                }),
             }
         }
         Ok(out)

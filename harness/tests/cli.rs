@@ -44,7 +44,17 @@ fn info_prints_the_variables() {
 fn simulate_writes_time_then_every_output() {
     let d = tmp("sim");
     let csv = d.join("out.csv");
-    let o = rampsim(&["simulate", fmu("ExtremumSeeking").to_str().unwrap(), "--stop-time", "5", "--output-interval", "0.5", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ExtremumSeeking").to_str().unwrap(),
+        "--stop-time",
+        "5",
+        "--output-interval",
+        "0.5",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let t = std::fs::read_to_string(&csv).unwrap();
     let mut lines = t.lines();
@@ -60,8 +70,19 @@ fn start_values_and_chosen_outputs_and_input_files() {
     std::fs::write(&input, "time,u\n0,0\n1,10\n").unwrap();
     let csv = d.join("out.csv");
     let o = rampsim(&[
-        "simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.25", "--input-file", input.to_str().unwrap(),
-        "--output", "y,steps", "--output-file", csv.to_str().unwrap(), "--quiet",
+        "simulate",
+        fmu("Trivial").to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--output-interval",
+        "0.25",
+        "--input-file",
+        input.to_str().unwrap(),
+        "--output",
+        "y,steps",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
     ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let t = std::fs::read_to_string(&csv).unwrap();
@@ -73,7 +94,19 @@ fn start_values_and_chosen_outputs_and_input_files() {
 fn simulate_records_chosen_outputs_whose_names_contain_dots() {
     let d = tmp("dotted");
     let csv = d.join("out.csv");
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.5", "--output", "ramp.pitch,attach.dz", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--output-interval",
+        "0.5",
+        "--output",
+        "ramp.pitch,attach.dz",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     assert!(std::fs::read_to_string(&csv).unwrap().starts_with("time,ramp.pitch,attach.dz\n"));
 }
@@ -158,7 +191,19 @@ fn jacobi_delays_a_chain_by_one_step_and_gauss_seidel_does_not() {
 fn an_fmu_failing_mid_run_leaves_a_partial_csv_and_exit_code_2() {
     let d = tmp("fail");
     let csv = d.join("out.csv");
-    let o = rampsim(&["simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "10", "--output-interval", "0.5", "--start-value", "failAt=3.2", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("Trivial").to_str().unwrap(),
+        "--stop-time",
+        "10",
+        "--output-interval",
+        "0.5",
+        "--start-value",
+        "failAt=3.2",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o).1;
     assert!(err.contains("instance \"Trivial\": fmi2DoStep returned fmi2Error at t = 3") && err.contains("failAt = 3.2 reached"), "{err}");
@@ -200,7 +245,18 @@ fn the_plant_diverging_mid_run_is_reported_with_the_time() {
 fn an_fmu_ending_the_run_itself_stops_it_cleanly() {
     let d = tmp("discard");
     let csv = d.join("out.csv");
-    let o = rampsim(&["simulate", fmu("Trivial").to_str().unwrap(), "--stop-time", "10", "--output-interval", "1", "--start-value", "stopAt=4", "--output-file", csv.to_str().unwrap()]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("Trivial").to_str().unwrap(),
+        "--stop-time",
+        "10",
+        "--output-interval",
+        "1",
+        "--start-value",
+        "stopAt=4",
+        "--output-file",
+        csv.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     assert!(text(&o).1.contains("ended the run at t = 4"), "{}", text(&o).1);
     let t = std::fs::read_to_string(&csv).unwrap();

@@ -40,9 +40,7 @@ fn build() -> Result<()> {
 }
 
 fn model_description(f: &Fmu) -> Result<String> {
-    let out = Command::new(release_dir().join(f.xml_bin))
-        .output()
-        .with_context(|| format!("running {}", f.xml_bin))?;
+    let out = Command::new(release_dir().join(f.xml_bin)).output().with_context(|| format!("running {}", f.xml_bin))?;
     if !out.status.success() {
         bail!("{} failed", f.xml_bin);
     }
@@ -117,12 +115,8 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
     let root = root();
     let exe = root.join("target/c-abi/cosim");
     std::fs::create_dir_all(exe.parent().context("path")?)?;
-    let compiler = cc::Build::new()
-        .cargo_metadata(false)
-        .target("x86_64-unknown-linux-gnu")
-        .host("x86_64-unknown-linux-gnu")
-        .opt_level(1)
-        .get_compiler();
+    let compiler =
+        cc::Build::new().cargo_metadata(false).target("x86_64-unknown-linux-gnu").host("x86_64-unknown-linux-gnu").opt_level(1).get_compiler();
     let mut cmd = compiler.to_command();
     cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/cosim.c")).arg("-ldl").arg("-lm");
     run(&mut cmd, "compiling the C ABI test (tests/c/cosim.c)")?;
@@ -142,10 +136,7 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
         let out_vr = attr(&xml, &format!("name=\"{output}\""), "valueReference").context("output vr")?;
         let so = dir.join("binaries/linux64").join(format!("{id}.so"));
         let res = format!("file://{}", dir.join("resources").display());
-        run(
-            Command::new(&exe).arg(&so).arg(guid).arg(&res).arg(in_vr).arg(out_vr),
-            &format!("C ABI test on {id}.fmu"),
-        )?;
+        run(Command::new(&exe).arg(&so).arg(guid).arg(&res).arg(in_vr).arg(out_vr), &format!("C ABI test on {id}.fmu"))?;
     }
     Ok(())
 }
@@ -159,4 +150,3 @@ fn c_test_variables(id: &str) -> (&'static str, &'static str) {
         _ => ("", ""),
     }
 }
-

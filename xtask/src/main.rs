@@ -151,7 +151,8 @@ fn paper_quick_check() -> Result<()> {
     check(cmp.len() >= 44, format!("the comparison has a row for each number of physics.md §8 ({} rows)", cmp.len()));
     for c in &cmp {
         let q = c.get("quantity").and_then(|x| x.as_str()).unwrap_or("?");
-        let fields = ["paper", "verdict", "cause"].iter().all(|k| c.get(k).and_then(|x| x.as_str()).is_some()) && c.get("model").and_then(|x| x.as_f64()).is_some();
+        let fields = ["paper", "verdict", "cause"].iter().all(|k| c.get(k).and_then(|x| x.as_str()).is_some())
+            && c.get("model").and_then(|x| x.as_f64()).is_some();
         check(fields, format!("comparison row '{q}' has paper, model, verdict and cause"));
         let verdict = c.get("verdict").and_then(|x| x.as_str()).unwrap_or("");
         let cause = c.get("cause").and_then(|x| x.as_str()).unwrap_or("");
@@ -208,7 +209,10 @@ fn paper(args: &[String]) -> Result<()> {
 
 fn bench(_args: &[String]) -> Result<()> {
     fmus::build_all()?;
-    run(cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]), "plant benchmark (one hour of sea state 4 per case and sea)")?;
+    run(
+        cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]),
+        "plant benchmark (one hour of sea state 4 per case and sea)",
+    )?;
     let steps = "200000";
     let trivial = root().join("target/test-fmu/Trivial.fmu");
     let out = cargo()

@@ -439,7 +439,8 @@ mod tests {
     /// Mode-2 parameters for the static map, those of the paper study (`cargo xtask
     /// paper`): demodulation periods 200 s and 1000 s, excursions of 2 m and 0.12 rad.
     fn paper_loop_params() -> Params {
-        let mut p = Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.0005, ..Params::default() };
+        let mut p =
+            Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.0005, ..Params::default() };
         p.channels[0].dither_frequency = 2.0 * std::f64::consts::PI / 200.0;
         p.channels[1].dither_frequency = 2.0 * std::f64::consts::PI / 1000.0;
         p.channels[0].gain = Channel::paper_loop_gain(2.0, p.channels[0].dither_frequency);

@@ -67,7 +67,10 @@ fn build() -> (ModelInfo, Vars) {
     b.default_experiment(0.0, 6000.0, 0.1);
     let y = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add();
     let z = [
-        b.real("z1").input(0.0).desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference").add(),
+        b.real("z1")
+            .input(0.0)
+            .desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference")
+            .add(),
         b.real("z2").input(0.0).desc("second penalised signal").add(),
     ];
     let ch = [
@@ -77,16 +80,45 @@ fn build() -> (ModelInfo, Vars) {
     let v = Vars {
         y,
         z,
-        z_reference: b.real("z.reference").parameter(d.z_reference).min(0.0).desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)").add(),
+        z_reference: b
+            .real("z.reference")
+            .parameter(d.z_reference)
+            .min(0.0)
+            .desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)")
+            .add(),
         ch,
         highpass: b.real("highpass.frequency").parameter(d.highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
-        lowpass: b.real("lowpass.frequency").parameter(d.lowpass_frequency).unit("rad/s").min(1e-9).desc("low-pass corner on the demodulated signal (mode 1; mode 2 filters at each channel's own frequency)").add(),
-        amp_tau: b.real("amplitude.timeConstant").parameter(d.amplitude_time_constant).unit("s").min(1e-6).desc("time constant of the low-pass on y^2 in the amplitude detector").add(),
+        lowpass: b
+            .real("lowpass.frequency")
+            .parameter(d.lowpass_frequency)
+            .unit("rad/s")
+            .min(1e-9)
+            .desc("low-pass corner on the demodulated signal (mode 1; mode 2 filters at each channel's own frequency)")
+            .add(),
+        amp_tau: b
+            .real("amplitude.timeConstant")
+            .parameter(d.amplitude_time_constant)
+            .unit("s")
+            .min(1e-6)
+            .desc("time constant of the low-pass on y^2 in the amplitude detector")
+            .add(),
         penalty: b.real("penalty").parameter(d.penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
         mode: b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
-        delay: b.real("start.delay").parameter(d.start_delay).unit("s").min(0.0).desc("hold the initial values this long while the cost settles").add(),
+        delay: b
+            .real("start.delay")
+            .parameter(d.start_delay)
+            .unit("s")
+            .min(0.0)
+            .desc("hold the initial values this long while the cost settles")
+            .add(),
         log_cost: b.boolean("cost.log").parameter(d.log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
-        response_lag: b.real("response.lag").parameter(d.response_lag).unit("s").min(0.0).desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)").add(),
+        response_lag: b
+            .real("response.lag")
+            .parameter(d.response_lag)
+            .unit("s")
+            .min(0.0)
+            .desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)")
+            .add(),
         max_dt: b.real("solver.maxStep").parameter(d.max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
         cost: b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
         amplitude: b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
@@ -183,9 +215,29 @@ mod tests {
     fn interface_names_of_interfaces_md_are_present() {
         let info = ExtremumSeeking::info();
         for n in [
-            "y", "p1", "p2", "cost", "amplitude", "p1.initial", "p1.min", "p1.max", "p1.gain", "p1.ditherAmplitude",
-            "p1.ditherFrequency", "p1.maxRate", "p2.initial", "p2.min", "p2.max", "p2.gain", "p2.ditherAmplitude",
-            "p2.ditherFrequency", "p2.maxRate", "highpass.frequency", "amplitude.timeConstant", "penalty", "mode",
+            "y",
+            "p1",
+            "p2",
+            "cost",
+            "amplitude",
+            "p1.initial",
+            "p1.min",
+            "p1.max",
+            "p1.gain",
+            "p1.ditherAmplitude",
+            "p1.ditherFrequency",
+            "p1.maxRate",
+            "p2.initial",
+            "p2.min",
+            "p2.max",
+            "p2.gain",
+            "p2.ditherAmplitude",
+            "p2.ditherFrequency",
+            "p2.maxRate",
+            "highpass.frequency",
+            "amplitude.timeConstant",
+            "penalty",
+            "mode",
             "start.delay",
         ] {
             assert!(info.by_name(n).is_some(), "missing variable {n}");

@@ -74,9 +74,21 @@ fn build() -> (ModelInfo, Vars) {
         eta_tc,
         enabled,
         hulls,
-        hydro_density: b.real("hydro.density").parameter(sbd.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density of the design model (the plant's water.density)").add(),
+        hydro_density: b
+            .real("hydro.density")
+            .parameter(sbd.density)
+            .unit("kg/m3")
+            .range(500.0, 2000.0)
+            .desc("sea water density of the design model (the plant's water.density)")
+            .add(),
         ramp_width: b.real("ramp.width").parameter(rd.width).unit("m").range(0.1, 100.0).desc("ramp width (as the plant's)").add(),
-        ramp_mpl: b.real("ramp.massPerLength").parameter(rd.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre (as the plant's)").add(),
+        ramp_mpl: b
+            .real("ramp.massPerLength")
+            .parameter(rd.mass_per_length)
+            .unit("kg/m")
+            .range(1.0, 1e6)
+            .desc("ramp mass per metre (as the plant's)")
+            .add(),
         ramp_thickness: b.real("ramp.thickness").parameter(rd.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness (as the plant's)").add(),
         ramp_length: b.real("ramp.length").parameter(10.0).unit("m").range(0.5, 100.0).desc("ramp length the gain is designed for").add(),
         joint_k: [
@@ -87,7 +99,13 @@ fn build() -> (ModelInfo, Vars) {
             b.real("joint.tc.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the T-Craft joint in the design model").add(),
             b.real("joint.sb.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the Sea Base joint in the design model").add(),
         ],
-        omega0: b.real("wave.frequency").parameter(0.714).unit("rad/s").range(0.05, 10.0).desc("modal frequency of the design sea (Saelid filter)").add(),
+        omega0: b
+            .real("wave.frequency")
+            .parameter(0.714)
+            .unit("rad/s")
+            .range(0.05, 10.0)
+            .desc("modal frequency of the design sea (Saelid filter)")
+            .add(),
         lambda: b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter").add(),
         sigma: b.real("wave.saelid.sigma").parameter(0.6655).range(1e-6, 10.0).desc("intensity of the Saelid filter").add(),
         q: b.real("lqr.q").parameter(0.4).min(0.0).desc("weight on (attach.tc.z - attach.sb.z)^2 [1/m^2]").add(),
@@ -101,7 +119,12 @@ fn build() -> (ModelInfo, Vars) {
         on_time: b.real("fin.onTime").parameter(0.0).unit("s").desc("the fins act from this time on").add(),
         gains: {
             for i in 0..N {
-                gains.push(b.real(&format!("lqr.K[{}]", i + 1)).calculated_parameter().desc("LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)").add());
+                gains.push(
+                    b.real(&format!("lqr.K[{}]", i + 1))
+                        .calculated_parameter()
+                        .desc("LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)")
+                        .add(),
+                );
             }
             gains
         },
@@ -220,10 +243,35 @@ mod tests {
     fn interface_names_of_interfaces_md_are_present() {
         let info = FinLqr::info();
         for n in [
-            "seabase.heave", "seabase.pitch", "seabase.heaveRate", "seabase.pitchRate", "tcraft.heave", "tcraft.pitch", "tcraft.heaveRate",
-            "tcraft.pitchRate", "wave.elevation.sb", "wave.elevation.tc", "fin.torque", "fin.force", "fin.requiredArea", "lqr.q", "lqr.r",
-            "lqr.maxTorque", "fin.lever", "fin.speed", "fin.liftCoefficient", "water.density", "fin.maxTorque", "enabled", "fin.onTime",
-            "lqr.K[1]", "lqr.K[10]", "seabase.length", "seabase.radius", "tcraft.length", "tcraft.radius",
+            "seabase.heave",
+            "seabase.pitch",
+            "seabase.heaveRate",
+            "seabase.pitchRate",
+            "tcraft.heave",
+            "tcraft.pitch",
+            "tcraft.heaveRate",
+            "tcraft.pitchRate",
+            "wave.elevation.sb",
+            "wave.elevation.tc",
+            "fin.torque",
+            "fin.force",
+            "fin.requiredArea",
+            "lqr.q",
+            "lqr.r",
+            "lqr.maxTorque",
+            "fin.lever",
+            "fin.speed",
+            "fin.liftCoefficient",
+            "water.density",
+            "fin.maxTorque",
+            "enabled",
+            "fin.onTime",
+            "lqr.K[1]",
+            "lqr.K[10]",
+            "seabase.length",
+            "seabase.radius",
+            "tcraft.length",
+            "tcraft.radius",
         ] {
             assert!(info.by_name(n).is_some(), "missing {n}");
         }

@@ -75,16 +75,7 @@ pub enum fmi2StatusKind {
 
 /// The variadic logger: `(env, instanceName, status, category, message, ...)`.
 /// The status travels as a C `int`.
-pub type fmi2CallbackLogger = Option<
-    unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        c_int,
-        fmi2String,
-        fmi2String,
-        ...
-    ),
->;
+pub type fmi2CallbackLogger = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, c_int, fmi2String, fmi2String, ...)>;
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(*mut c_void)>;
 pub type fmi2StepFinished = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, c_int)>;
@@ -102,72 +93,35 @@ pub struct fmi2CallbackFunctions {
 // Function-pointer types, one per FMI 2.0 Co-Simulation function (for importers).
 pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
 pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
-pub type fmi2SetDebugLoggingTYPE =
-    unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> c_int;
-pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
-    fmi2String,
-    c_int,
-    fmi2String,
-    fmi2String,
-    *const fmi2CallbackFunctions,
-    fmi2Boolean,
-    fmi2Boolean,
-) -> fmi2Component;
+pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> c_int;
+pub type fmi2InstantiateTYPE =
+    unsafe extern "C" fn(fmi2String, c_int, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component;
 pub type fmi2FreeInstanceTYPE = unsafe extern "C" fn(fmi2Component);
-pub type fmi2SetupExperimentTYPE =
-    unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> c_int;
+pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> c_int;
 pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 pub type fmi2ExitInitializationModeTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 pub type fmi2TerminateTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 pub type fmi2ResetTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
-pub type fmi2GetRealTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> c_int;
-pub type fmi2GetIntegerTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer) -> c_int;
-pub type fmi2GetBooleanTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean) -> c_int;
-pub type fmi2GetStringTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String) -> c_int;
-pub type fmi2SetRealTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> c_int;
-pub type fmi2SetIntegerTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> c_int;
-pub type fmi2SetBooleanTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean) -> c_int;
-pub type fmi2SetStringTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2String) -> c_int;
+pub type fmi2GetRealTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> c_int;
+pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer) -> c_int;
+pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean) -> c_int;
+pub type fmi2GetStringTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String) -> c_int;
+pub type fmi2SetRealTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> c_int;
+pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> c_int;
+pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean) -> c_int;
+pub type fmi2SetStringTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2String) -> c_int;
 pub type fmi2GetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
 pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> c_int;
 pub type fmi2FreeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
-pub type fmi2SerializedFMUstateSizeTYPE =
-    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int;
-pub type fmi2SerializeFMUstateTYPE =
-    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> c_int;
-pub type fmi2DeSerializeFMUstateTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> c_int;
-pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
-    fmi2Component,
-    *const fmi2ValueReference,
-    usize,
-    *const fmi2ValueReference,
-    usize,
-    *const fmi2Real,
-    *mut fmi2Real,
-) -> c_int;
-pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
-    fmi2Component,
-    *const fmi2ValueReference,
-    usize,
-    *const fmi2Integer,
-    *const fmi2Real,
-) -> c_int;
-pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
-    fmi2Component,
-    *const fmi2ValueReference,
-    usize,
-    *const fmi2Integer,
-    *mut fmi2Real,
-) -> c_int;
+pub type fmi2SerializedFMUstateSizeTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int;
+pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> c_int;
+pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> c_int;
+pub type fmi2GetDirectionalDerivativeTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2ValueReference, usize, *const fmi2Real, *mut fmi2Real) -> c_int;
+pub type fmi2SetRealInputDerivativesTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> c_int;
+pub type fmi2GetRealOutputDerivativesTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *mut fmi2Real) -> c_int;
 pub type fmi2DoStepTYPE = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> c_int;
 pub type fmi2CancelStepTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 pub type fmi2GetStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut c_int) -> c_int;
@@ -227,12 +181,5 @@ pub struct LogSink {
 extern "C" {
     /// The C shim (csrc/logger_shim.c): a variadic FMI logger that formats its message
     /// and forwards it to the [`LogSink`] passed as component environment.
-    pub fn fmi2_logger_shim(
-        env: fmi2ComponentEnvironment,
-        instance: fmi2String,
-        status: c_int,
-        category: fmi2String,
-        format: fmi2String,
-        ...
-    );
+    pub fn fmi2_logger_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: c_int, category: fmi2String, format: fmi2String, ...);
 }

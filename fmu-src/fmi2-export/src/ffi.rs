@@ -10,9 +10,9 @@ use crate::state::{CallState, Func};
 use crate::uri::resource_path;
 use crate::vars::VarType;
 use fmi2_abi::*;
+use std::cell::{Cell, RefCell};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
-use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Once;
 
@@ -99,11 +99,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 /// Runs `body` on the instance behind `c` after checking that `func` may be called in its
 /// state. Any fmi2Error moves the instance to the error state and any fmi2Fatal or panic
 /// to the fatal state.
-unsafe fn with_instance<M: Model>(
-    c: fmi2Component,
-    func: Func,
-    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
-) -> c_int {
+unsafe fn with_instance<M: Model>(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance<M>) -> fmi2Status) -> c_int {
     if c.is_null() {
         return ERROR;
     }
@@ -133,9 +129,7 @@ unsafe fn with_instance<M: Model>(
             let at = PANIC_AT.with(|a| std::mem::take(&mut *a.borrow_mut()));
             let msg = format!("{}{at}", panic_text(&*p));
             // The logger itself may have panicked; a second panic must not escape either.
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.logger.fatal(&format!("{}: internal error (panic): {msg}", func.c_name()))
-            }));
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.fatal(&format!("{}: internal error (panic): {msg}", func.c_name()))));
             inst.sim.state = CallState::Fatal;
             FATAL
         }
@@ -180,10 +174,7 @@ pub unsafe fn instantiate<M: Model>(
         }
         let given = unsafe { str_arg(guid) }.unwrap_or_default();
         if given != info.guid {
-            logger.error(&format!(
-                "fmi2Instantiate: GUID {given} does not match {} of this binary of {}",
-                info.guid, info.model_identifier
-            ));
+            logger.error(&format!("fmi2Instantiate: GUID {given} does not match {} of this binary of {}", info.guid, info.model_identifier));
             return std::ptr::null_mut();
         }
         let resources = unsafe { str_arg(resource_location) }.and_then(|u| match resource_path(&u) {

@@ -4,7 +4,7 @@
 use crate::log::Logger;
 use crate::model::{Ctx, Model, ModelError, StepOutcome};
 use crate::state::CallState;
-use crate::vars::{Causality, ModelInfo, VarType, Values, Variable};
+use crate::vars::{Causality, ModelInfo, Values, VarType, Variable};
 use fmi2_abi::fmi2Status;
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
@@ -219,9 +219,7 @@ impl<M: Model> Instance<M> {
             let info: &'static ModelInfo = self.info;
             match info.variable(vr) {
                 None => return Err(format!("{func}: unknown value reference {vr}")),
-                Some(v) if v.ty != ty => {
-                    return Err(format!("{func}: value reference {vr} is {} \"{}\", not {}", v.ty.name(), v.name, ty.name()))
-                }
+                Some(v) if v.ty != ty => return Err(format!("{func}: value reference {vr} is {} \"{}\", not {}", v.ty.name(), v.name, ty.name())),
                 Some(v) => out.push(v),
             }
         }
@@ -252,10 +250,7 @@ impl<M: Model> Instance<M> {
         if s != OK {
             return Err(s);
         }
-        self.string_out = vars
-            .iter()
-            .map(|v| CString::new(self.sim.values.strings[v.slot].replace('\0', "")).unwrap_or_default())
-            .collect();
+        self.string_out = vars.iter().map(|v| CString::new(self.sim.values.strings[v.slot].replace('\0', "")).unwrap_or_default()).collect();
         Ok(self.string_out.iter().map(|c| c.as_ptr()).collect())
     }
 
@@ -322,9 +317,7 @@ impl<M: Model> Instance<M> {
         let now = self.sim.time;
         let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
         if !t.is_finite() || (t - now).abs() > tol {
-            return self.fail(&format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {now}"
-            ));
+            return self.fail(&format!("fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {now}"));
         }
         if let Some(stop) = self.sim.stop_time {
             if now + h > stop + 1e-9 * stop.abs().max(1.0) + 1e-6 * h {
@@ -353,7 +346,11 @@ impl<M: Model> Instance<M> {
                     StepOutcome::Terminate(why) => {
                         self.sim.terminated = true;
                         self.sim.state = CallState::StepFailed;
-                        self.logger.log(fmi2Status::fmi2Discard, crate::log::CAT_WARNING, &format!("the model ends the simulation at t = {}: {why}", self.sim.time));
+                        self.logger.log(
+                            fmi2Status::fmi2Discard,
+                            crate::log::CAT_WARNING,
+                            &format!("the model ends the simulation at t = {}: {why}", self.sim.time),
+                        );
                         fmi2Status::fmi2Discard
                     }
                 }

@@ -44,10 +44,10 @@ macro_rules! export_fmu {
         mod __fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]
             use super::*;
+            use std::os::raw::{c_char, c_int};
             use $crate::ffi;
             use $crate::fmi2_abi::*;
             use $crate::state::Func;
-            use std::os::raw::{c_char, c_int};
             type M = $model;
 
             #[no_mangle]
@@ -64,8 +64,13 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
-                name: fmi2String, ty: c_int, guid: fmi2String, res: fmi2String,
-                f: *const fmi2CallbackFunctions, visible: fmi2Boolean, logging: fmi2Boolean,
+                name: fmi2String,
+                ty: c_int,
+                guid: fmi2String,
+                res: fmi2String,
+                f: *const fmi2CallbackFunctions,
+                visible: fmi2Boolean,
+                logging: fmi2Boolean,
             ) -> fmi2Component {
                 unsafe { ffi::instantiate::<M>(name, ty, guid, res, f, visible, logging) }
             }
@@ -74,7 +79,14 @@ macro_rules! export_fmu {
                 unsafe { ffi::free_instance::<M>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component,
+                td: fmi2Boolean,
+                tol: fmi2Real,
+                t0: fmi2Real,
+                sd: fmi2Boolean,
+                t1: fmi2Real,
+            ) -> c_int {
                 unsafe { ffi::setup_experiment::<M>(c, td, tol, t0, sd, t1) }
             }
             #[no_mangle]
@@ -151,20 +163,33 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _z: *const fmi2ValueReference,
-                _nz: usize, _dv: *const fmi2Real, _df: *mut fmi2Real,
+                c: fmi2Component,
+                _u: *const fmi2ValueReference,
+                _nu: usize,
+                _z: *const fmi2ValueReference,
+                _nz: usize,
+                _dv: *const fmi2Real,
+                _df: *mut fmi2Real,
             ) -> c_int {
                 unsafe { ffi::unsupported::<M>(c, Func::GetDirectionalDerivative, "providesDirectionalDerivative is false") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *const fmi2Real,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *const fmi2Real,
             ) -> c_int {
                 unsafe { ffi::unsupported::<M>(c, Func::SetRealInputDerivatives, "canInterpolateInputs is false") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *mut fmi2Real,
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *mut fmi2Real,
             ) -> c_int {
                 unsafe { ffi::unsupported::<M>(c, Func::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0") }
             }

@@ -72,14 +72,7 @@ impl Logger {
         // SAFETY: every pointer passed is a valid NUL-terminated string that outlives the
         // call; the message goes in as the argument of a "%s" format, never as the format.
         unsafe {
-            cb(
-                self.env,
-                self.instance_name.as_ptr(),
-                status as c_int,
-                cat.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+            cb(self.env, self.instance_name.as_ptr(), status as c_int, cat.as_ptr(), c"%s".as_ptr(), text.as_ptr());
         }
     }
 

@@ -132,11 +132,7 @@ impl Func {
             Func::DoStep => SC,
             // Steps never run asynchronously, so there is never a step to cancel.
             Func::CancelStep => 0,
-            Func::GetStatus
-            | Func::GetRealStatus
-            | Func::GetIntegerStatus
-            | Func::GetBooleanStatus
-            | Func::GetStringStatus => SC | SF | T,
+            Func::GetStatus | Func::GetRealStatus | Func::GetIntegerStatus | Func::GetBooleanStatus | Func::GetStringStatus => SC | SF | T,
         }
     }
 

@@ -23,9 +23,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
 /// Accepts `file:/p`, `file://localhost/p`, `file:///p` (and, leniently, `file://p`),
 /// with percent-escapes, and returns the local path.
 pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
-    let rest = uri
-        .strip_prefix("file:")
-        .ok_or_else(|| format!("\"{uri}\" is not a file: URI"))?;
+    let rest = uri.strip_prefix("file:").ok_or_else(|| format!("\"{uri}\" is not a file: URI"))?;
     let rest = rest.strip_prefix("//localhost").unwrap_or(rest);
     let trimmed = rest.trim_start_matches('/');
     if trimmed.is_empty() && rest.is_empty() {

@@ -109,9 +109,7 @@ impl Variable {
             (Causality::Parameter, Variability::Tunable) => true,
             (Causality::Input, _) => true,
             // Variables with initial = exact or approx may be set before initialization.
-            (Causality::Local, _) | (Causality::Output, _) => {
-                instantiated && matches!(self.initial, Some(Initial::Exact) | Some(Initial::Approx))
-            }
+            (Causality::Local, _) | (Causality::Output, _) => instantiated && matches!(self.initial, Some(Initial::Exact) | Some(Initial::Approx)),
             _ => false,
         }
     }
@@ -288,14 +286,7 @@ pub struct ModelBuilder {
 impl ModelBuilder {
     /// `generation_date` is an ISO 8601 date-time written into the XML.
     pub fn new(model_identifier: &'static str, description: &'static str, generation_date: &'static str) -> Self {
-        ModelBuilder {
-            model_identifier,
-            description,
-            generation_date,
-            default_experiment: None,
-            variables: Vec::new(),
-            counts: [0; 4],
-        }
+        ModelBuilder { model_identifier, description, generation_date, default_experiment: None, variables: Vec::new(), counts: [0; 4] }
     }
 
     pub fn default_experiment(&mut self, start: f64, stop: f64, step: f64) -> &mut Self {

@@ -36,10 +36,7 @@ pub fn unit_exponents(unit: &str) -> Option<[i32; 4]> {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// Shortest text that parses back to the same f64.
@@ -106,8 +103,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     // Units actually used: the catalogue's in its order, then any other one (declared
     // without base units, which the schema allows), so every unit a variable names is
     // declared.
-    let mut used: Vec<(&str, [i32; 4])> =
-        UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).copied().collect();
+    let mut used: Vec<(&str, [i32; 4])> = UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).copied().collect();
     for v in &info.variables {
         if let Some(u) = v.unit {
             if !used.iter().any(|(n, _)| *n == u) {
@@ -146,24 +142,13 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     let _ = writeln!(w, "  </LogCategories>");
 
     if let Some(d) = info.default_experiment {
-        let _ = writeln!(
-            w,
-            r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-            num(d.start),
-            num(d.stop),
-            num(d.step)
-        );
+        let _ = writeln!(w, r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#, num(d.start), num(d.stop), num(d.step));
     }
 
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in info.variables.iter().enumerate() {
         let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let _ = write!(
-            w,
-            r#"    <ScalarVariable name="{}" valueReference="{}""#,
-            esc(&v.name),
-            v.vr
-        );
+        let _ = write!(w, r#"    <ScalarVariable name="{}" valueReference="{}""#, esc(&v.name), v.vr);
         if !v.description.is_empty() {
             let _ = write!(w, r#" description="{}""#, esc(&v.description));
         }
@@ -212,13 +197,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     let _ = writeln!(w, "  </ModelVariables>");
 
     let _ = writeln!(w, "  <ModelStructure>");
-    let outputs: Vec<usize> = info
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| i + 1)
-        .collect();
+    let outputs: Vec<usize> = info.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
     let _ = writeln!(w, "    <Outputs>");
     for i in &outputs {
         let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
@@ -229,8 +208,7 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (v.causality == Causality::Output
-                && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+            (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
                 || v.causality == Causality::CalculatedParameter
         })
         .map(|(i, _)| i + 1)
@@ -263,14 +241,7 @@ pub fn guid_of(info: &ModelInfo) -> String {
     let text = model_description(info, "{GUID}");
     let a = fnv1a(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
     let b = fnv1a(text.as_bytes(), 0x6c62_272e_07bb_0142);
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        (a >> 32) as u32,
-        (a >> 16) as u16,
-        a as u16,
-        (b >> 48) as u16,
-        b & 0xffff_ffff_ffff
-    )
+    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", (a >> 32) as u32, (a >> 16) as u16, a as u16, (b >> 48) as u16, b & 0xffff_ffff_ffff)
 }
 
 #[cfg(test)]

@@ -132,9 +132,7 @@ fn instantiate(env: &Env) -> fmi2Component {
     let _ = &env.sink;
     let name = CString::new("inst").unwrap();
     let res = CString::new("file:///tmp/res%20dir").unwrap();
-    unsafe {
-        ffi::instantiate::<M>(name.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, guid().as_ptr(), res.as_ptr(), &*env.callbacks, 0, 0)
-    }
+    unsafe { ffi::instantiate::<M>(name.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, guid().as_ptr(), res.as_ptr(), &*env.callbacks, 0, 0) }
 }
 
 const OK: c_int = 0;
@@ -475,7 +473,9 @@ fn an_injected_panic_gives_fatal_and_a_log_message() {
 
 #[test]
 fn do_step_checks_the_communication_point_the_step_size_and_the_stop_time() {
-    for (t, h, needle) in [(0.5, 0.1, "does not match"), (0.0, 0.0, "must be positive"), (0.0, -1.0, "must be positive"), (0.0, 2.0, "passes the stop time")] {
+    for (t, h, needle) in
+        [(0.5, 0.1, "does not match"), (0.0, 0.0, "must be positive"), (0.0, -1.0, "must be positive"), (0.0, 2.0, "passes the stop time")]
+    {
         let env = Env::new();
         let c = instantiate(&env);
         unsafe {

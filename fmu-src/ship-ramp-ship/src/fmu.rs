@@ -94,14 +94,32 @@ const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 pub fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
     HullVars {
         length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc(&format!("length of the {what}")).add(),
-        radius: b.real(&format!("{v}.radius")).parameter(d.radius).unit("m").range(0.1, 100.0).desc(&format!("radius of the {what}'s half-cylinder hull")).add(),
-        freeboard: b.real(&format!("{v}.freeboard")).parameter(d.freeboard).unit("m").range(0.0, 50.0).desc("deck height above the waterline (moves the joint point)").add(),
+        radius: b
+            .real(&format!("{v}.radius"))
+            .parameter(d.radius)
+            .unit("m")
+            .range(0.1, 100.0)
+            .desc(&format!("radius of the {what}'s half-cylinder hull"))
+            .add(),
+        freeboard: b
+            .real(&format!("{v}.freeboard"))
+            .parameter(d.freeboard)
+            .unit("m")
+            .range(0.0, 50.0)
+            .desc("deck height above the waterline (moves the joint point)")
+            .add(),
         zeta: [
             b.real(&format!("{v}.zetaHeave")).parameter(d.zeta_heave).range(0.0, 10.0).desc("heave damping ratio").add(),
             b.real(&format!("{v}.zetaRoll")).parameter(d.zeta_roll).range(0.0, 10.0).desc("roll damping ratio").add(),
             b.real(&format!("{v}.zetaPitch")).parameter(d.zeta_pitch).range(0.0, 10.0).desc("pitch damping ratio").add(),
         ],
-        drift: b.real(&format!("{v}.driftTime")).parameter(d.drift_time).unit("s").range(1e-3, 1e9).desc("surge, sway and yaw damping time: D = (M + A)/T_d").add(),
+        drift: b
+            .real(&format!("{v}.driftTime"))
+            .parameter(d.drift_time)
+            .unit("s")
+            .range(1e-3, 1e9)
+            .desc("surge, sway and yaw damping time: D = (M + A)/T_d")
+            .add(),
     }
 }
 
@@ -130,31 +148,82 @@ fn build() -> (ModelInfo, Vars) {
     );
     b.default_experiment(0.0, 600.0, 0.1);
     let case = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw").add();
-    let wave_model = b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add();
+    let wave_model =
+        b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add();
     let seed = b.int("wave.seed").parameter(1).min(0.0).desc("seed of the random sea (models 2 and 3)").add();
-    let hs = b.real("wave.Hs").parameter(1.88).unit("m").range(0.01, 20.0).desc("significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)").add();
+    let hs = b
+        .real("wave.Hs")
+        .parameter(1.88)
+        .unit("m")
+        .range(0.01, 20.0)
+        .desc("significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)")
+        .add();
     let tp = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add();
     let gamma = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add();
-    let components = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add();
+    let components =
+        b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add();
     let lambda = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add();
-    let sigma = b.real("wave.saelid.sigma").parameter(0.6655).range(0.0, 10.0).desc("intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization").add();
-    let noise_dt = b.real("wave.noiseInterval").parameter(0.05).unit("s").range(1e-3, 10.0).desc("the white noise is held over intervals of this length (model 2)").add();
+    let sigma = b
+        .real("wave.saelid.sigma")
+        .parameter(0.6655)
+        .range(0.0, 10.0)
+        .desc("intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization")
+        .add();
+    let noise_dt = b
+        .real("wave.noiseInterval")
+        .parameter(0.05)
+        .unit("s")
+        .range(1e-3, 10.0)
+        .desc("the white noise is held over intervals of this length (model 2)")
+        .add();
     let hulls = [hull_vars(&mut b, "tcraft", &dp.t_craft, "T-Craft"), hull_vars(&mut b, "seabase", &dp.sea_base, "Sea Base")];
-    let sb_yaw_period = b.real("seabase.yawPeriod").parameter(dp.sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add();
+    let sb_yaw_period =
+        b.real("seabase.yawPeriod").parameter(dp.sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add();
     let density = b.real("water.density").parameter(dp.sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add();
     let ramp_width = b.real("ramp.width").parameter(dp.ramp.width).unit("m").range(0.1, 100.0).desc("ramp width").add();
-    let ramp_mpl = b.real("ramp.massPerLength").parameter(dp.ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add();
+    let ramp_mpl =
+        b.real("ramp.massPerLength").parameter(dp.ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add();
     let ramp_thickness = b.real("ramp.thickness").parameter(dp.ramp.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness").add();
     let ramp_initial = b.real("ramp.initialLength").parameter(dp.initial_length).unit("m").range(2.0, 30.0).desc("ramp length at the start").add();
     let ramp_min = b.real("ramp.minLength").parameter(dp.ramp_actuator.min).unit("m").range(0.5, 100.0).desc("shortest ramp").add();
     let ramp_max = b.real("ramp.maxLength").parameter(dp.ramp_actuator.max).unit("m").range(0.5, 100.0).desc("longest ramp").add();
-    let ramp_tau = b.real("ramp.timeConstant").parameter(dp.ramp_actuator.tau).unit("s").range(1e-3, 1e4).desc("time constant of the ramp-length actuator").add();
+    let ramp_tau = b
+        .real("ramp.timeConstant")
+        .parameter(dp.ramp_actuator.tau)
+        .unit("s")
+        .range(1e-3, 1e4)
+        .desc("time constant of the ramp-length actuator")
+        .add();
     let ramp_rate = b.real("ramp.maxRate").parameter(dp.ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0).desc("fastest ramp extension").add();
-    let heading_initial = b.real("heading.initial").parameter(dp.initial_heading).unit("rad").range(-3.2, 3.2).desc("wave heading at the start: 0 = waves from the T-Craft toward the Sea Base").add();
-    let heading_tau = b.real("heading.timeConstant").parameter(dp.heading_actuator.tau).unit("s").range(1e-3, 1e5).desc("time constant of turning the pair in the waves").add();
+    let heading_initial = b
+        .real("heading.initial")
+        .parameter(dp.initial_heading)
+        .unit("rad")
+        .range(-3.2, 3.2)
+        .desc("wave heading at the start: 0 = waves from the T-Craft toward the Sea Base")
+        .add();
+    let heading_tau = b
+        .real("heading.timeConstant")
+        .parameter(dp.heading_actuator.tau)
+        .unit("s")
+        .range(1e-3, 1e5)
+        .desc("time constant of turning the pair in the waves")
+        .add();
     let heading_rate = b.real("heading.maxRate").parameter(dp.heading_actuator.max_rate).unit("rad/s").range(1e-6, 10.0).desc("fastest turn").add();
-    let max_step = b.real("solver.maxStep").parameter(dp.max_step).unit("s").range(1e-4, 1.0).desc("largest internal RK4 step (shortened automatically for stiff joint springs)").add();
-    let max_angle = b.real("solver.maxAngle").parameter(dp.max_angle).unit("rad").range(0.05, 1.5).desc("a vessel roll or pitch beyond this is reported as divergence").add();
+    let max_step = b
+        .real("solver.maxStep")
+        .parameter(dp.max_step)
+        .unit("s")
+        .range(1e-4, 1.0)
+        .desc("largest internal RK4 step (shortened automatically for stiff joint springs)")
+        .add();
+    let max_angle = b
+        .real("solver.maxAngle")
+        .parameter(dp.max_angle)
+        .unit("rad")
+        .range(0.05, 1.5)
+        .desc("a vessel roll or pitch beyond this is reported as divergence")
+        .add();
     let damping = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add();
     let dsk = StationKeeping::default();
     let sk_enabled = b
@@ -164,13 +233,42 @@ fn build() -> (ModelInfo, Vars) {
         .add();
     let mut sk = [[RealVar(0); 2]; 3];
     for (a, axis) in ["surge", "sway", "yaw"].iter().enumerate() {
-        sk[a][0] = b.real(&format!("tcraft.stationKeeping.{axis}.period")).parameter(dsk.period[a]).unit("s").range(1.0, 1e5).desc(&format!("undamped natural period of the T-Craft's station keeping in {axis} (on its mass with added mass)")).add();
-        sk[a][1] = b.real(&format!("tcraft.stationKeeping.{axis}.dampingRatio")).parameter(dsk.zeta[a]).range(0.0, 10.0).desc(&format!("damping ratio of the T-Craft's station keeping in {axis}")).add();
+        sk[a][0] = b
+            .real(&format!("tcraft.stationKeeping.{axis}.period"))
+            .parameter(dsk.period[a])
+            .unit("s")
+            .range(1.0, 1e5)
+            .desc(&format!("undamped natural period of the T-Craft's station keeping in {axis} (on its mass with added mass)"))
+            .add();
+        sk[a][1] = b
+            .real(&format!("tcraft.stationKeeping.{axis}.dampingRatio"))
+            .parameter(dsk.zeta[a])
+            .range(0.0, 10.0)
+            .desc(&format!("damping ratio of the T-Craft's station keeping in {axis}"))
+            .add();
     }
 
-    let amplitude = b.real("wave.amplitude").input(di.amplitude).unit("m").range(0.0, 20.0).desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)").add();
-    let frequency = b.real("wave.frequency").input(di.omega).unit("rad/s").range(0.05, 10.0).desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)").add();
-    let cmd_length = b.real("cmd.rampLength").input(di.cmd_length).unit("m").range(0.5, 100.0).desc("commanded ramp length (held within ramp.minLength..maxLength)").add();
+    let amplitude = b
+        .real("wave.amplitude")
+        .input(di.amplitude)
+        .unit("m")
+        .range(0.0, 20.0)
+        .desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)")
+        .add();
+    let frequency = b
+        .real("wave.frequency")
+        .input(di.omega)
+        .unit("rad/s")
+        .range(0.05, 10.0)
+        .desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)")
+        .add();
+    let cmd_length = b
+        .real("cmd.rampLength")
+        .input(di.cmd_length)
+        .unit("m")
+        .range(0.5, 100.0)
+        .desc("commanded ramp length (held within ramp.minLength..maxLength)")
+        .add();
     let cmd_heading = b.real("cmd.heading").input(di.cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add();
     let mut joint_k = [[RealVar(0); 3]; 2];
     let mut joint_c = [[RealVar(0); 3]; 2];
@@ -184,7 +282,13 @@ fn build() -> (ModelInfo, Vars) {
                 .min(0.0)
                 .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
                 .add();
-            joint_c[e][a] = b.real(&format!("joint.{end}.{axis}.c")).input(0.0).unit("N.m.s/rad").min(0.0).desc(&format!("{axis} damper of the {end} joint")).add();
+            joint_c[e][a] = b
+                .real(&format!("joint.{end}.{axis}.c"))
+                .input(0.0)
+                .unit("N.m.s/rad")
+                .min(0.0)
+                .desc(&format!("{axis} damper of the {end} joint"))
+                .add();
         }
     }
     let fin = b.real("fin.torque").input(0.0).unit("N.m").desc("fin torque about the T-Craft's y axis (positive lowers its bow)").add();
@@ -199,13 +303,23 @@ fn build() -> (ModelInfo, Vars) {
     for (e, end) in ENDS.iter().enumerate() {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
-            joint_angle[e][a] = b.real(&format!("joint.{end}.{axis}")).output().unit("rad").desc(&format!("{axis} of the ramp relative to the {end} vessel (a locked axis reads its residual)")).add();
+            joint_angle[e][a] = b
+                .real(&format!("joint.{end}.{axis}"))
+                .output()
+                .unit("rad")
+                .desc(&format!("{axis} of the ramp relative to the {end} vessel (a locked axis reads its residual)"))
+                .add();
         }
     }
     for (e, end) in ENDS.iter().enumerate() {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
-            joint_torque[e][a] = b.real(&format!("joint.{end}.{axis}.torque")).output().unit("N.m").desc(&format!("spring-damper torque on the {end} {axis} axis")).add();
+            joint_torque[e][a] = b
+                .real(&format!("joint.{end}.{axis}.torque"))
+                .output()
+                .unit("N.m")
+                .desc(&format!("spring-damper torque on the {end} {axis} axis"))
+                .add();
         }
     }
     let vessels = [vessel_out(&mut b, "tcraft"), vessel_out(&mut b, "seabase")];
@@ -433,11 +547,42 @@ mod tests {
     fn interface_names_of_interfaces_md_are_present() {
         let info = ShipRampShip::info();
         let mut names = vec![
-            "jointCase", "wave.model", "wave.seed", "wave.Hs", "wave.Tp", "wave.gamma", "wave.components", "seabase.length",
-            "seabase.radius", "tcraft.length", "tcraft.radius", "ramp.width", "ramp.massPerLength", "ramp.initialLength",
-            "heading.initial", "wave.amplitude", "wave.frequency", "cmd.rampLength", "cmd.heading", "fin.torque", "ramp.pitch",
-            "ramp.roll", "ramp.yaw", "deltaHeave", "attach.sb.z", "attach.tc.z", "attach.dz", "attach.dzRate", "ramp.length",
-            "heading", "wave.elevation.sb", "wave.elevation.tc", "energy", "constraintError", "tcraft.surge", "tcraft.sway",
+            "jointCase",
+            "wave.model",
+            "wave.seed",
+            "wave.Hs",
+            "wave.Tp",
+            "wave.gamma",
+            "wave.components",
+            "seabase.length",
+            "seabase.radius",
+            "tcraft.length",
+            "tcraft.radius",
+            "ramp.width",
+            "ramp.massPerLength",
+            "ramp.initialLength",
+            "heading.initial",
+            "wave.amplitude",
+            "wave.frequency",
+            "cmd.rampLength",
+            "cmd.heading",
+            "fin.torque",
+            "ramp.pitch",
+            "ramp.roll",
+            "ramp.yaw",
+            "deltaHeave",
+            "attach.sb.z",
+            "attach.tc.z",
+            "attach.dz",
+            "attach.dzRate",
+            "ramp.length",
+            "heading",
+            "wave.elevation.sb",
+            "wave.elevation.tc",
+            "energy",
+            "constraintError",
+            "tcraft.surge",
+            "tcraft.sway",
         ]
         .into_iter()
         .map(String::from)

@@ -27,7 +27,16 @@ pub struct HullParams {
 
 impl HullParams {
     pub fn sea_base() -> Self {
-        HullParams { length: 200.0, radius: 16.0, freeboard: 0.0, density: 1025.0, zeta_heave: 0.2, zeta_roll: 0.1, zeta_pitch: 0.2, drift_time: 100.0 }
+        HullParams {
+            length: 200.0,
+            radius: 16.0,
+            freeboard: 0.0,
+            density: 1025.0,
+            zeta_heave: 0.2,
+            zeta_roll: 0.1,
+            zeta_pitch: 0.2,
+            drift_time: 100.0,
+        }
     }
     pub fn t_craft() -> Self {
         HullParams { length: 40.0, radius: 6.0, ..Self::sea_base() }

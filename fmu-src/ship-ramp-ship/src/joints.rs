@@ -94,7 +94,6 @@ pub struct SpringDamper {
 /// with them. Axes that a joint case locks ignore them.
 pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }];
 
-
 /// What a joint reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointState {

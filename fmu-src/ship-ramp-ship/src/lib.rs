@@ -2,13 +2,13 @@
 //! as plain physics modules, the control plant model for the fin LQR, and the
 //! `ShipRampShip` FMU model (exported by the `ship-ramp-ship-fmu` crate).
 
+pub mod control_model;
+pub mod fmu;
 pub mod hull;
 pub mod joints;
 pub mod loads;
 pub mod plant;
 pub mod ramp;
 pub mod waves;
-pub mod control_model;
-pub mod fmu;
 
 pub use fmu::ShipRampShip;

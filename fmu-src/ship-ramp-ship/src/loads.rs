@@ -135,8 +135,12 @@ mod tests {
                 let base = h.p.density * G * (-k * h.volume / h.waterplane).exp() * 0.94;
                 let scale = [base * l * b, base * l * b.powi(3) / 12.0 * k, base * b * l.powi(3) / 12.0 * k];
                 for i in 0..3 {
-                    assert!((c[i] - q[i]).abs() / scale[i] < QUADRATURE_TOL,
-                        "component {i}: closed form {} vs quadrature {} (w {w}, beta {beta})", c[i], q[i]);
+                    assert!(
+                        (c[i] - q[i]).abs() / scale[i] < QUADRATURE_TOL,
+                        "component {i}: closed form {} vs quadrature {} (w {w}, beta {beta})",
+                        c[i],
+                        q[i]
+                    );
                 }
             }
         }

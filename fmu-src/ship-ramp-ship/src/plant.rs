@@ -135,12 +135,7 @@ impl Default for PlantParams {
             t_craft: HullParams::t_craft(),
             ramp: RampParams::default(),
             ramp_actuator: Actuator { tau: 5.0, max_rate: 0.5, min: 2.0, max: 30.0 },
-            heading_actuator: Actuator {
-                tau: 20.0,
-                max_rate: 0.5f64.to_radians(),
-                min: -std::f64::consts::PI,
-                max: std::f64::consts::PI,
-            },
+            heading_actuator: Actuator { tau: 20.0, max_rate: 0.5f64.to_radians(), min: -std::f64::consts::PI, max: std::f64::consts::PI },
             initial_length: 5.0,
             initial_heading: 45f64.to_radians(),
             sb_yaw_period: 300.0,
@@ -332,7 +327,14 @@ impl Plant {
     /// Constraint Jacobian (body-axis velocities → constraint rates), position residuals,
     /// velocity targets (rheonomic part of a changing ramp length) and the right-hand side
     /// of J ν̇ = γ. Unused rows are zero and flagged false in `active`.
-    fn constraints(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], length: f64, rate: f64, acc: f64) -> (Jac, RowVec, RowVec, RowVec, [bool; ROWS]) {
+    fn constraints(
+        &self,
+        bodies: &[Body; 3],
+        rots: &[Matrix3<f64>; 3],
+        length: f64,
+        rate: f64,
+        acc: f64,
+    ) -> (Jac, RowVec, RowVec, RowVec, [bool; ROWS]) {
         let mut j = Jac::zeros();
         let mut c = RowVec::zeros();
         let mut vt = RowVec::zeros();
@@ -382,7 +384,9 @@ impl Plant {
         }
         // Joint orientations: the vessel's y axis stays normal to the ramp's x (and z).
         let pairs: &[(Vector3<f64>, Vector3<f64>)] = match self.p.case {
-            JointCase::Pitch => &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)), (Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 1.0))],
+            JointCase::Pitch => {
+                &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)), (Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 1.0))]
+            }
             JointCase::PitchRoll => &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0))],
             JointCase::PitchRollYaw => &[],
         };
@@ -504,7 +508,8 @@ impl Plant {
             }
         }
         let a_free = minv.component_mul(&fv);
-        let chol = Self::schur(&j, &minv, &active).ok_or_else(|| Divergence(format!("the constraint system became singular at t = {:.3} s", self.t)))?;
+        let chol =
+            Self::schur(&j, &minv, &active).ok_or_else(|| Divergence(format!("the constraint system became singular at t = {:.3} s", self.t)))?;
         let lambda = chol.solve(&(gamma - j * a_free));
         let acc = a_free + minv.component_mul(&(j.transpose() * lambda));
         let mut d = [Deriv { dp: Vector3::zeros(), dq: Quaternion::identity(), du: Vector3::zeros(), dw: Vector3::zeros() }; 3];
@@ -675,7 +680,9 @@ impl Plant {
             if e[0].abs() > lim || e[1].abs() > lim {
                 return Err(Divergence(format!(
                     "the {name} capsizes at t = {t:.3} s (roll {:.1} deg, pitch {:.1} deg, limit {:.0} deg)",
-                    e[0].to_degrees(), e[1].to_degrees(), lim.to_degrees()
+                    e[0].to_degrees(),
+                    e[1].to_degrees(),
+                    lim.to_degrees()
                 )));
             }
         }
@@ -685,7 +692,9 @@ impl Plant {
             if e.iter().any(|a| a.abs() > lim.max(80f64.to_radians())) {
                 return Err(Divergence(format!(
                     "the ramp folds over at the {name} joint at t = {t:.3} s (relative roll {:.1}, pitch {:.1}, yaw {:.1} deg)",
-                    e[0].to_degrees(), e[1].to_degrees(), e[2].to_degrees()
+                    e[0].to_degrees(),
+                    e[1].to_degrees(),
+                    e[2].to_degrees()
                 )));
             }
         }

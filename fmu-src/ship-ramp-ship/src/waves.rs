@@ -116,10 +116,7 @@ impl Saelid {
         let x2 = x[1];
         let e = (-sig * tau).exp();
         let (s, c) = (wd * tau).sin_cos();
-        [
-            xp + e * (x1 * c + (x2 + sig * x1) / wd * s),
-            e * (x2 * c - (w0 * w0 * x1 + sig * x2) / wd * s),
-        ]
+        [xp + e * (x1 * c + (x2 + sig * x1) / wd * s), e * (x2 * c - (w0 * w0 * x1 + sig * x2) / wd * s)]
     }
 
     fn interval(&self, t: f64) -> (u64, f64) {

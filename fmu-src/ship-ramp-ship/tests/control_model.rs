@@ -24,7 +24,10 @@ fn compare(joints: [SpringDamper; 2], length: f64) {
     assert_eq!(ev.len(), 8);
     for z in &ev {
         let nearest = physical.iter().map(|w| (w - z).norm()).fold(f64::INFINITY, f64::min);
-        assert!(nearest / z.norm() < EIGEN_TOL, "control-model eigenvalue {z} has no plant eigenvalue within 1 % (nearest off by {nearest}); plant: {physical:?}");
+        assert!(
+            nearest / z.norm() < EIGEN_TOL,
+            "control-model eigenvalue {z} has no plant eigenvalue within 1 % (nearest off by {nearest}); plant: {physical:?}"
+        );
     }
 }
 

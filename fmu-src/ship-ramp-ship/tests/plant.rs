@@ -144,7 +144,10 @@ fn station_keeping_free_decay_gives_the_set_periods() {
         pl.perturb(|b| match a {
             0 => b[TC].p.x += 2.0,
             1 => b[TC].p.y -= 1.5,
-            _ => b[TC].q = (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05) * nalgebra::UnitQuaternion::new_normalize(b[TC].q)).into_inner(),
+            _ => {
+                b[TC].q =
+                    (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05) * nalgebra::UnitQuaternion::new_normalize(b[TC].q)).into_inner()
+            }
         });
         let (mut t, mut sig) = (Vec::new(), Vec::new());
         for _ in 0..12_000 {

@@ -62,12 +62,18 @@ enum Cmd {
 fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
     let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
     let v = fmu.md.variable(name).with_context(|| {
-        format!("--start-value: {} has no variable \"{name}\"{}", fmu.md.model_name, harness::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str())))
+        format!(
+            "--start-value: {} has no variable \"{name}\"{}",
+            fmu.md.model_name,
+            harness::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str()))
+        )
     })?;
     let value = value.trim();
     let parsed = match v.var_type() {
         harness::md::VarType::Real => StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?),
-        harness::md::VarType::Integer => StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?),
+        harness::md::VarType::Integer => {
+            StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?)
+        }
         harness::md::VarType::Boolean => StartValue::Bool(match value {
             "true" | "1" => true,
             "false" | "0" => false,
@@ -90,7 +96,8 @@ fn info(path: &PathBuf) -> Result<()> {
         let _ = writeln!(o, "default experiment: start {:?}, stop {:?}, step {:?}", d.start_time, d.stop_time, d.step_size);
     }
     let _ = writeln!(o);
-    let _ = writeln!(o, "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
+    let _ =
+        writeln!(o, "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
     for v in &md.model_variables.variables {
         let r = writeln!(
             o,
@@ -190,18 +197,20 @@ fn main() {
     let cli = Cli::parse();
     let r = match &cli.cmd {
         Cmd::Info { fmu } => info(fmu),
-        Cmd::Simulate { fmu, start_time, stop_time, output_interval, start_values, input_file, output_file, output, quiet, debug_logging } => simulate(
-            fmu,
-            *start_time,
-            *stop_time,
-            *output_interval,
-            start_values,
-            input_file.as_ref(),
-            output_file.as_ref(),
-            output,
-            *quiet,
-            *debug_logging,
-        ),
+        Cmd::Simulate { fmu, start_time, stop_time, output_interval, start_values, input_file, output_file, output, quiet, debug_logging } => {
+            simulate(
+                fmu,
+                *start_time,
+                *stop_time,
+                *output_interval,
+                start_values,
+                input_file.as_ref(),
+                output_file.as_ref(),
+                output,
+                *quiet,
+                *debug_logging,
+            )
+        }
         Cmd::Run { system, output_file, quiet } => run_system(system, output_file.as_ref(), *quiet),
     };
     if let Err(e) = r {

@@ -18,7 +18,8 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing a figure failed: {e:?}")
 }
 
-const COLORS: [RGBColor; 6] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(255, 127, 14), RGBColor(148, 103, 189), RGBColor(23, 190, 207)];
+const COLORS: [RGBColor; 6] =
+    [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(255, 127, 14), RGBColor(148, 103, 189), RGBColor(23, 190, 207)];
 
 /// One panel of lines.
 pub struct Panel<'a> {
@@ -70,7 +71,18 @@ pub type Trail<'a> = (&'a str, &'a [(f64, f64)]);
 
 /// A heat map of z over a regular (x, y) grid, a marked minimum and paths drawn on it.
 #[allow(clippy::too_many_arguments)]
-pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>], x_label: &str, y_label: &str, z_label: &str, minimum: (f64, f64), trails: &[Trail]) -> Result<()> {
+pub fn heat_map(
+    path: &Path,
+    title: &str,
+    xs: &[f64],
+    ys: &[f64],
+    z: &[Vec<f64>],
+    x_label: &str,
+    y_label: &str,
+    z_label: &str,
+    minimum: (f64, f64),
+    trails: &[Trail],
+) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H + 80)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (main, bar) = root.split_horizontally(W - 150);
@@ -95,7 +107,8 @@ pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>]
         for (j, y) in ys.iter().enumerate() {
             let v = z[i][j];
             let col = if v.is_finite() { colour(v) } else { RGBColor(200, 200, 200) };
-            c.draw_series(std::iter::once(Rectangle::new([(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)], col.filled()))).map_err(err)?;
+            c.draw_series(std::iter::once(Rectangle::new([(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)], col.filled())))
+                .map_err(err)?;
         }
     }
     let trail_colours = [WHITE, RGBColor(255, 127, 14), RGBColor(23, 190, 207)];
@@ -116,9 +129,21 @@ pub fn heat_map(path: &Path, title: &str, xs: &[f64], ys: &[f64], z: &[Vec<f64>]
         .map_err(err)?
         .label("cost-map minimum (paths: dot = start, square = end)")
         .legend(|(x, y)| Cross::new((x + 10, y), 6, RED.stroke_width(3)));
-    c.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
     // Colour bar.
-    let mut cb = ChartBuilder::on(&bar).margin(12).margin_top(60).y_label_area_size(90).x_label_area_size(45).build_cartesian_2d(0.0..1.0, zlo..zhi).map_err(err)?;
+    let mut cb = ChartBuilder::on(&bar)
+        .margin(12)
+        .margin_top(60)
+        .y_label_area_size(90)
+        .x_label_area_size(45)
+        .build_cartesian_2d(0.0..1.0, zlo..zhi)
+        .map_err(err)?;
     cb.configure_mesh().disable_x_axis().disable_mesh().y_desc(z_label).label_style(("sans-serif", 14)).draw().map_err(err)?;
     let n = 100;
     for k in 0..n {
@@ -172,7 +197,13 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
         .label(*name)
         .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], col.filled()));
     }
-    c.configure_series_labels().position(SeriesLabelPosition::UpperLeft).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)?;
     Ok(())
 }

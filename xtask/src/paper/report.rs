@@ -1,7 +1,10 @@
 //! The checks, the comparison with the paper (physics.md §8), `summary.json` and
 //! `report.md` of the paper's studies.
 
-use super::studies::{AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG, PENALTY, SAELID_HS, TORQUE_REFERENCE, UNITY_POWER_HS};
+use super::studies::{
+    AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG, PENALTY, SAELID_HS, TORQUE_REFERENCE,
+    UNITY_POWER_HS,
+};
 use super::Scale;
 use anyhow::Result;
 use serde_json::json;
@@ -47,21 +50,70 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     let es = &s.es;
     let d = &es.dithered;
     let mut c = vec![
-        (format!("the calibrated amplitude {:.3} m gives an open-loop joint pitch of {:.2} deg (target {CALIBRATION_TARGET_DEG} deg, within 0.1 deg)", s.sea.calibrated, s.sea.achieved_deg), (s.sea.achieved_deg - CALIBRATION_TARGET_DEG).abs() <= 0.1),
+        (
+            format!(
+                "the calibrated amplitude {:.3} m gives an open-loop joint pitch of {:.2} deg (target {CALIBRATION_TARGET_DEG} deg, within 0.1 deg)",
+                s.sea.calibrated, s.sea.achieved_deg
+            ),
+            (s.sea.achieved_deg - CALIBRATION_TARGET_DEG).abs() <= 0.1,
+        ),
         (format!("fins cut the seed-mean max |attach.dz| by {:.0} % over {} seeds (>= 70 %)", 100.0 * cut_max, f.seeds.len()), cut_max >= 0.70),
         (format!("fins cut sigma of attach.dz by {:.0} % (>= 70 %)", 100.0 * cut_sigma), cut_sigma >= 0.70),
         (format!("peak fin torque {:.1} MN m over all seeds (<= 60 MN m)", f.peak_torque / 1e6), f.peak_torque <= 60e6 * (1.0 + 1e-9)),
-        (format!("dithered ES settles at R = {:.2} m, {:.0} mm from the cost map's interior minimum {:.2} m (<= 0.3 m)", d.final_r, 1000.0 * (d.final_r - es.min.0).abs(), es.min.0), (d.final_r - es.min.0).abs() <= 0.3),
-        (format!("dithered ES settles at heading {:.1} deg, {:.1} deg from the cost map's interior minimum {:.1} deg (<= 2 deg)", d.final_b_deg, (d.final_b_deg - es.min.1).abs(), es.min.1), (d.final_b_deg - es.min.1).abs() <= 2.0),
-        (format!("ramp-pitch amplitude falls {:.1}x, {:.1} -> {:.1} deg (>= 2.5x)", es.amp_initial_deg / d.amp_final_deg, es.amp_initial_deg, d.amp_final_deg), es.amp_initial_deg / d.amp_final_deg >= 2.5),
+        (
+            format!(
+                "dithered ES settles at R = {:.2} m, {:.0} mm from the cost map's interior minimum {:.2} m (<= 0.3 m)",
+                d.final_r,
+                1000.0 * (d.final_r - es.min.0).abs(),
+                es.min.0
+            ),
+            (d.final_r - es.min.0).abs() <= 0.3,
+        ),
+        (
+            format!(
+                "dithered ES settles at heading {:.1} deg, {:.1} deg from the cost map's interior minimum {:.1} deg (<= 2 deg)",
+                d.final_b_deg,
+                (d.final_b_deg - es.min.1).abs(),
+                es.min.1
+            ),
+            (d.final_b_deg - es.min.1).abs() <= 2.0,
+        ),
+        (
+            format!(
+                "ramp-pitch amplitude falls {:.1}x, {:.1} -> {:.1} deg (>= 2.5x)",
+                es.amp_initial_deg / d.amp_final_deg,
+                es.amp_initial_deg,
+                d.amp_final_deg
+            ),
+            es.amp_initial_deg / d.amp_final_deg >= 2.5,
+        ),
     ];
     if let Some(p) = &es.paper_loop {
-        c.push((format!("the paper's loop (mode 2) settles at R = {:.2} m, {:.2} m from the interior minimum (<= 0.5 m)", p.final_r, (p.final_r - es.min.0).abs()), (p.final_r - es.min.0).abs() <= 0.5));
-        c.push((format!("the paper's loop (mode 2) settles at heading {:.1} deg, {:.1} deg from the interior minimum (<= 3 deg)", p.final_b_deg, (p.final_b_deg - es.min.1).abs()), (p.final_b_deg - es.min.1).abs() <= 3.0));
+        c.push((
+            format!(
+                "the paper's loop (mode 2) settles at R = {:.2} m, {:.2} m from the interior minimum (<= 0.5 m)",
+                p.final_r,
+                (p.final_r - es.min.0).abs()
+            ),
+            (p.final_r - es.min.0).abs() <= 0.5,
+        ));
+        c.push((
+            format!(
+                "the paper's loop (mode 2) settles at heading {:.1} deg, {:.1} deg from the interior minimum (<= 3 deg)",
+                p.final_b_deg,
+                (p.final_b_deg - es.min.1).abs()
+            ),
+            (p.final_b_deg - es.min.1).abs() <= 3.0,
+        ));
     }
     let a = &s.absorber;
     c.push((
-        format!("absorber ES ends at a cost of {:.4} deg, {:+.1} % from the grid's best {:.4} deg (<= 10 %)", a.final_cost * DEG, 100.0 * (a.final_cost / a.grid_best.2 - 1.0), a.grid_best.2 * DEG),
+        format!(
+            "absorber ES ends at a cost of {:.4} deg, {:+.1} % from the grid's best {:.4} deg (<= 10 %)",
+            a.final_cost * DEG,
+            100.0 * (a.final_cost / a.grid_best.2 - 1.0),
+            a.grid_best.2 * DEG
+        ),
         a.final_cost <= 1.1 * a.grid_best.2,
     ));
     c
@@ -90,7 +142,8 @@ fn verdict(model: f64, paper: f64) -> &'static str {
 /// amplitude map is the cost over P^R).
 fn minimum_with_penalty(es: &EsResult, penalty: f64) -> Option<(f64, f64)> {
     let mut best: Option<(f64, f64, f64)> = None;
-    let z: Vec<Vec<f64>> = es.cost.iter().zip(&es.grid_r).map(|(row, r)| row.iter().map(|c| c / PENALTY.powf(*r) * penalty.powf(*r)).collect()).collect();
+    let z: Vec<Vec<f64>> =
+        es.cost.iter().zip(&es.grid_r).map(|(row, r)| row.iter().map(|c| c / PENALTY.powf(*r) * penalty.powf(*r)).collect()).collect();
     for i in 1..z.len().saturating_sub(1) {
         for j in 1..z[i].len().saturating_sub(1) {
             let c = z[i][j];
@@ -138,24 +191,35 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
 
 fn comparison(s: &Studies) -> Vec<Cmp> {
     let mut rows = Vec::new();
-    let mut push = |quantity: String, paper: String, paper_value: f64, model: f64, unit: &'static str, verdict_override: Option<String>, cause: String| {
-        let v = verdict_override.unwrap_or_else(|| verdict(model, paper_value).to_string());
-        let cause = if v == "matches" && !cause.starts_with("calibrated") { String::new() } else { cause };
-        rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
-    };
+    let mut push =
+        |quantity: String, paper: String, paper_value: f64, model: f64, unit: &'static str, verdict_override: Option<String>, cause: String| {
+            let v = verdict_override.unwrap_or_else(|| verdict(model, paper_value).to_string());
+            let cause = if v == "matches" && !cause.starts_with("calibrated") { String::new() } else { cause };
+            rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
+        };
     let a = s.sea.calibrated;
     // Passive, open loop.
     for (case, e, end) in [("P", 0, "TC"), ("P", 1, "SB"), ("PR", 0, "TC"), ("PR", 1, "SB"), ("PRY", 0, "TC"), ("PRY", 1, "SB")] {
         let Some(r) = s.p(case, "none") else { continue };
         let m = r.max_joint_deg[e][1];
         let (ov, cause) = if case == "P" {
-            (Some("calibrated".to_string()), format!("calibrated: the amplitude a = {a:.3} m makes the mean of the two P joints' largest pitch 10 deg (`calibration`)"))
+            (
+                Some("calibrated".to_string()),
+                format!("calibrated: the amplitude a = {a:.3} m makes the mean of the two P joints' largest pitch 10 deg (`calibration`)"),
+            )
         } else {
             (None, open_loop_cause(s, case, 10.0, 1, &|r| r.max_joint_deg[e][1]))
         };
         push(format!("open-loop joint pitch, {case}, {end}"), "about ±10 deg".into(), 10.0, m, "deg", ov, cause);
     }
-    for (case, axis, e, end, paper) in [("PR", 0, 0, "TC", 0.34), ("PR", 0, 1, "SB", 0.89), ("PRY", 0, 0, "TC", 2.93), ("PRY", 0, 1, "SB", 2.76), ("PRY", 2, 0, "TC", 1.14), ("PRY", 2, 1, "SB", 1.09)] {
+    for (case, axis, e, end, paper) in [
+        ("PR", 0, 0, "TC", 0.34),
+        ("PR", 0, 1, "SB", 0.89),
+        ("PRY", 0, 0, "TC", 2.93),
+        ("PRY", 0, 1, "SB", 2.76),
+        ("PRY", 2, 0, "TC", 1.14),
+        ("PRY", 2, 1, "SB", 1.09),
+    ] {
         let Some(r) = s.p(case, "none") else { continue };
         let name = ["roll", "pitch", "yaw"][axis];
         let see = if (case, axis) == ("PR", 0) || (case, axis) == ("PRY", 2) { "; see \"What makes the PR roll and the PRY yaw large\"" } else { "" };
@@ -172,7 +236,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
                 "the mean of tcraft.z - seabase.z is set by statics, 4(r_SB - r_TC)/(3 pi) = {statics:.3} m less the ramp weight's sinkage; spring torques average zero, so no absorber moves it (`passive/{case}/none` {:.3} m, `passive/{case}/{arr}` {:.3} m)",
                 r0.delta_heave_mean, r.delta_heave_mean
             );
-            push(format!("mean delta heave (CG to CG), {case}, absorber {arr}"), format!("{} m", vals[k]), vals[k], r.delta_heave_mean, "m", None, cause);
+            push(
+                format!("mean delta heave (CG to CG), {case}, absorber {arr}"),
+                format!("{} m", vals[k]),
+                vals[k],
+                r.delta_heave_mean,
+                "m",
+                None,
+                cause,
+            );
         }
     }
     // Absorbers.
@@ -208,14 +280,23 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
             "neither sea brings it within 25 % (`passive/{case}/{arr}`: {:.3} deg at a = {a:.3} m, {hs:.3} deg at a = Hs/2); the absorber changes it from {none:.3} deg (`passive/{case}/none`), so the residual follows the open-loop {name} of the same joint, whose cause is in its own row",
             r.max_joint_deg[e][axis]
         );
-        push(format!("joint {name} with absorber K = {k}, {case}, {end}"), format!("about ±{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, cause);
+        push(
+            format!("joint {name} with absorber K = {k}, {case}, {end}"),
+            format!("about ±{paper} deg"),
+            paper,
+            r.max_joint_deg[e][axis],
+            "deg",
+            None,
+            cause,
+        );
     }
     // Ramp angles smallest with both absorbers.
     let mut smallest_both = 0;
     let mut smallest_sb_pitch = 0;
     for case in ["P", "PR", "PRY"] {
         for ax in 0..3 {
-            let vals: Vec<(&str, f64)> = ["none", "tc", "sb", "both"].iter().filter_map(|arr| s.p(case, arr).map(|r| (*arr, r.max_ramp_deg[ax]))).collect();
+            let vals: Vec<(&str, f64)> =
+                ["none", "tc", "sb", "both"].iter().filter_map(|arr| s.p(case, arr).map(|r| (*arr, r.max_ramp_deg[ax]))).collect();
             if let Some(best) = vals.iter().min_by(|x, y| x.1.total_cmp(&y.1)) {
                 if best.0 == "both" {
                     smallest_both += 1;
@@ -243,7 +324,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
             n.delta_heave_mean - t.delta_heave_mean,
             "m",
             None,
-            format!("statics set the mean (see the mean delta heave rows): `passive/P/none` {:.3} m, `passive/P/tc` {:.3} m", n.delta_heave_mean, t.delta_heave_mean),
+            format!(
+                "statics set the mean (see the mean delta heave rows): `passive/P/none` {:.3} m, `passive/P/tc` {:.3} m",
+                n.delta_heave_mean, t.delta_heave_mean
+            ),
         );
     }
     // Extremum seeking.
@@ -263,11 +347,35 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         format!("the seeker settles on this model's map minimum ({:.2} m, {:.1} deg, `es/costmap`): the difference is the map's (see the cost-map rows); end point {r:.2} m, {b:.1} deg (`{run}`)", es.min.0, es.min.1)
     };
     let d = &es.dithered;
-    push("ES (dithered) final ramp length".into(), "just under 11.5 m".into(), 11.5, d.final_r, "m", None, follow("es/dithered", d.final_r, d.final_b_deg));
+    push(
+        "ES (dithered) final ramp length".into(),
+        "just under 11.5 m".into(),
+        11.5,
+        d.final_r,
+        "m",
+        None,
+        follow("es/dithered", d.final_r, d.final_b_deg),
+    );
     push("ES (dithered) final heading".into(), "28.5 deg".into(), 28.5, d.final_b_deg, "deg", None, follow("es/dithered", d.final_r, d.final_b_deg));
     if let Some(p) = &es.paper_loop {
-        push("ES (the paper's loop) final ramp length".into(), "just under 11.5 m".into(), 11.5, p.final_r, "m", None, follow("es/paper-loop", p.final_r, p.final_b_deg));
-        push("ES (the paper's loop) final heading".into(), "28.5 deg".into(), 28.5, p.final_b_deg, "deg", None, follow("es/paper-loop", p.final_r, p.final_b_deg));
+        push(
+            "ES (the paper's loop) final ramp length".into(),
+            "just under 11.5 m".into(),
+            11.5,
+            p.final_r,
+            "m",
+            None,
+            follow("es/paper-loop", p.final_r, p.final_b_deg),
+        );
+        push(
+            "ES (the paper's loop) final heading".into(),
+            "28.5 deg".into(),
+            28.5,
+            p.final_b_deg,
+            "deg",
+            None,
+            follow("es/paper-loop", p.final_r, p.final_b_deg),
+        );
     }
     push(
         "ramp-pitch amplitude at the ES start (5 m, 60 deg)".into(),
@@ -276,7 +384,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         es.amp_initial_deg,
         "deg",
         None,
-        format!("at a = Hs/2 it is {:.1} deg (`es-hs2/open`); with T-Craft station keeping {:.1} deg (`es/open-station-keeping`)", h.amp_initial_deg, es.amp_initial_sk_deg),
+        format!(
+            "at a = Hs/2 it is {:.1} deg (`es-hs2/open`); with T-Craft station keeping {:.1} deg (`es/open-station-keeping`)",
+            h.amp_initial_deg, es.amp_initial_sk_deg
+        ),
     );
     push(
         "ramp-pitch amplitude at the end of ES".into(),
@@ -285,7 +396,11 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         es.dithered.amp_final_deg,
         "deg",
         None,
-        format!("the end point's amplitude on this model's map: {:.2} deg at the map minimum; at a = Hs/2 {:.2} deg (`es-hs2/dithered`)", es.min.2 / PENALTY.powf(es.min.0) * DEG, h.dithered.amp_final_deg),
+        format!(
+            "the end point's amplitude on this model's map: {:.2} deg at the map minimum; at a = Hs/2 {:.2} deg (`es-hs2/dithered`)",
+            es.min.2 / PENALTY.powf(es.min.0) * DEG,
+            h.dithered.amp_final_deg
+        ),
     );
     // Fins.
     let f = &s.fins;
@@ -301,9 +416,25 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
             f.mean_max_open_unity_power
         ),
     );
-    push("peak fin torque".into(), "60 MN m".into(), 60.0, f.peak_torque / 1e6, "MN m", Some("input".into()), "imposed by the LQR weight (Bryson's rule at 60 MN m) and the saturation: an input, not a result".into());
+    push(
+        "peak fin torque".into(),
+        "60 MN m".into(),
+        60.0,
+        f.peak_torque / 1e6,
+        "MN m",
+        Some("input".into()),
+        "imposed by the LQR weight (Bryson's rule at 60 MN m) and the saturation: an input, not a result".into(),
+    );
     push("fin force at a 20 m lever".into(), "3 MN".into(), 3.0, f.fin_force / 1e6, "MN", None, "follows the peak torque (`fins/*`)".into());
-    push("fin area (10 m/s, 1030 kg/m3, C_L = 1)".into(), "58 m2".into(), 58.0, f.fin_area, "m2", None, "follows the peak force (`fins/*`); the paper's 58 m2 matches C_L = 1.0, not the 1.2 it quotes (48.5 m2)".into());
+    push(
+        "fin area (10 m/s, 1030 kg/m3, C_L = 1)".into(),
+        "58 m2".into(),
+        58.0,
+        f.fin_area,
+        "m2",
+        None,
+        "follows the peak force (`fins/*`); the paper's 58 m2 matches C_L = 1.0, not the 1.2 it quotes (48.5 m2)".into(),
+    );
     rows
 }
 
@@ -419,18 +550,45 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let h = &s.es_half_hs;
     let _ = writeln!(w, "\n## Headline numbers in both seas\n");
     let _ = writeln!(w, "| quantity | a = {a:.3} m (calibrated) | a = Hs/2 = {:.2} m | paper |\n|---|---|---|---|", s.sea.half_hs);
-    let _ = writeln!(w, "| open-loop joint pitch, P (mean of both joints) | {:.2} deg | {:.2} deg | about ±10 deg |", s.sea.achieved_deg, s.sea.half_hs_deg);
-    let _ = writeln!(w, "| cost-map interior minimum | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | just under 11.5 m, 28.5 deg |", es.min.0, es.min.1, h.min.0, h.min.1);
-    let _ = writeln!(w, "| dithered ES end point | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | 11.5 m, 28.5 deg |", es.dithered.final_r, es.dithered.final_b_deg, h.dithered.final_r, h.dithered.final_b_deg);
-    let _ = writeln!(w, "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |", es.amp_initial_deg, h.amp_initial_deg);
-    let _ = writeln!(w, "| ramp-pitch amplitude at the end of ES | {:.1} deg | {:.1} deg | just over 5 deg |", es.dithered.amp_final_deg, h.dithered.amp_final_deg);
+    let _ = writeln!(
+        w,
+        "| open-loop joint pitch, P (mean of both joints) | {:.2} deg | {:.2} deg | about ±10 deg |",
+        s.sea.achieved_deg, s.sea.half_hs_deg
+    );
+    let _ = writeln!(
+        w,
+        "| cost-map interior minimum | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | just under 11.5 m, 28.5 deg |",
+        es.min.0, es.min.1, h.min.0, h.min.1
+    );
+    let _ = writeln!(
+        w,
+        "| dithered ES end point | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | 11.5 m, 28.5 deg |",
+        es.dithered.final_r, es.dithered.final_b_deg, h.dithered.final_r, h.dithered.final_b_deg
+    );
+    let _ =
+        writeln!(w, "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |", es.amp_initial_deg, h.amp_initial_deg);
+    let _ = writeln!(
+        w,
+        "| ramp-pitch amplitude at the end of ES | {:.1} deg | {:.1} deg | just over 5 deg |",
+        es.dithered.amp_final_deg, h.dithered.amp_final_deg
+    );
     for (case, e) in [("PR", 0usize), ("PRY", 0)] {
         if let (Some(p), Some(q)) = (s.p(case, "none"), s.h(case, "none")) {
-            let _ = writeln!(w, "| open-loop TC joint roll, {case} | {:.2} deg | {:.2} deg | {} |", p.max_joint_deg[e][0], q.max_joint_deg[e][0], if case == "PR" { "0.34 deg" } else { "2.93 deg" });
+            let _ = writeln!(
+                w,
+                "| open-loop TC joint roll, {case} | {:.2} deg | {:.2} deg | {} |",
+                p.max_joint_deg[e][0],
+                q.max_joint_deg[e][0],
+                if case == "PR" { "0.34 deg" } else { "2.93 deg" }
+            );
         }
     }
     if let (Some(p), Some(q)) = (s.p("PRY", "none"), s.h("PRY", "none")) {
-        let _ = writeln!(w, "| open-loop joint yaw, PRY, TC / SB | {:.2} / {:.2} deg | {:.2} / {:.2} deg | 1.14 / 1.09 deg |", p.max_joint_deg[0][2], p.max_joint_deg[1][2], q.max_joint_deg[0][2], q.max_joint_deg[1][2]);
+        let _ = writeln!(
+            w,
+            "| open-loop joint yaw, PRY, TC / SB | {:.2} / {:.2} deg | {:.2} / {:.2} deg | 1.14 / 1.09 deg |",
+            p.max_joint_deg[0][2], p.max_joint_deg[1][2], q.max_joint_deg[0][2], q.max_joint_deg[1][2]
+        );
     }
 
     let _ = writeln!(w, "\n## T-Craft station keeping\n");
@@ -451,7 +609,11 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     for d in &s.diagnosis {
         let j = &d.row.max_joint_deg;
         let note = d.row.stopped.as_deref().map(|x| format!(" (stopped: {x})")).unwrap_or_default();
-        let _ = writeln!(w, "| `{}` | {}{note} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |", d.id, d.what, j[0][1], j[0][0], j[1][0], j[0][2], j[1][2], d.row.tc_world_deg[0], d.row.tc_world_deg[1]);
+        let _ = writeln!(
+            w,
+            "| `{}` | {}{note} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            d.id, d.what, j[0][1], j[0][0], j[1][0], j[0][2], j[1][2], d.row.tc_world_deg[0], d.row.tc_world_deg[1]
+        );
     }
     let _ = writeln!(w, "\n{}\n", diagnosis_text(s));
 
@@ -463,7 +625,11 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         es.grid_b.len()
     );
     if let Some(p) = &es.paper_loop {
-        let _ = writeln!(w, "End points: dithered {:.2} m, {:.1} deg; paper's loop {:.2} m, {:.1} deg; map minimum {:.2} m, {:.1} deg.\n", es.dithered.final_r, es.dithered.final_b_deg, p.final_r, p.final_b_deg, es.min.0, es.min.1);
+        let _ = writeln!(
+            w,
+            "End points: dithered {:.2} m, {:.1} deg; paper's loop {:.2} m, {:.1} deg; map minimum {:.2} m, {:.1} deg.\n",
+            es.dithered.final_r, es.dithered.final_b_deg, p.final_r, p.final_b_deg, es.min.0, es.min.1
+        );
     }
     if es.grid_min.2 < es.min.2 {
         let _ = writeln!(w, "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 deg settles in the interior valley, as the paper's does.\n", es.grid_min.2, es.grid_min.0, es.grid_min.1);
@@ -478,7 +644,15 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(
             w,
             "| {} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.2} / {:.2} / {:.2} | {hh} | {} |",
-            p.case, p.absorbers, p.max_joint_deg[0][1], p.max_joint_deg[1][1], p.delta_heave_mean, p.delta_heave_amplitude, p.max_ramp_deg[1], p.max_ramp_deg[0], p.max_ramp_deg[2],
+            p.case,
+            p.absorbers,
+            p.max_joint_deg[0][1],
+            p.max_joint_deg[1][1],
+            p.delta_heave_mean,
+            p.delta_heave_amplitude,
+            p.max_ramp_deg[1],
+            p.max_ramp_deg[0],
+            p.max_ramp_deg[2],
             p.stopped.clone().unwrap_or_default()
         );
     }
@@ -517,8 +691,22 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         f.seeds.len()
     );
     let _ = writeln!(w, "| | fins off | fins on | cut |\n|---|---|---|---|");
-    let _ = writeln!(w, "| sigma of attach.dz (seed mean) | {:.3} m | {:.3} m | {:.0} % |", f.sigma_open, f.sigma_closed, 100.0 * (1.0 - f.sigma_closed / f.sigma_open));
-    let _ = writeln!(w, "| max over the record, mean ± spread over seeds | {:.2} ± {:.2} m | {:.2} ± {:.2} m | {:.0} % |", f.mean_max_open, f.spread_max_open, f.mean_max_closed, f.spread_max_closed, 100.0 * (1.0 - f.mean_max_closed / f.mean_max_open));
+    let _ = writeln!(
+        w,
+        "| sigma of attach.dz (seed mean) | {:.3} m | {:.3} m | {:.0} % |",
+        f.sigma_open,
+        f.sigma_closed,
+        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
+    );
+    let _ = writeln!(
+        w,
+        "| max over the record, mean ± spread over seeds | {:.2} ± {:.2} m | {:.2} ± {:.2} m | {:.0} % |",
+        f.mean_max_open,
+        f.spread_max_open,
+        f.mean_max_closed,
+        f.spread_max_closed,
+        100.0 * (1.0 - f.mean_max_closed / f.mean_max_open)
+    );
     let _ = writeln!(w, "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
         f.peak_torque / 1e6,
         f.fin_force / 1e6,
@@ -540,9 +728,14 @@ fn diagnosis_text(s: &Studies) -> String {
     let a = s.sea.calibrated;
     let mut t = String::new();
     let cal = |case: &str| format!("diag/{case}/a={a}");
-    if let (Some(pr), Some(pr1), Some(pr2), Some(lock), Some(sk), Some(p2)) =
-        (find(s, &cal("PR")), find(s, "diag/PR/a=0.1"), find(s, "diag/PR/a=0.2"), find(s, "diag/PR/tc-pitch-locked"), find(s, "diag/PR/station-keeping"), find(s, "diag/P/a=0.2"))
-    {
+    if let (Some(pr), Some(pr1), Some(pr2), Some(lock), Some(sk), Some(p2)) = (
+        find(s, &cal("PR")),
+        find(s, "diag/PR/a=0.1"),
+        find(s, "diag/PR/a=0.2"),
+        find(s, "diag/PR/tc-pitch-locked"),
+        find(s, "diag/PR/station-keeping"),
+        find(s, "diag/P/a=0.2"),
+    ) {
         let _ = write!(
             t,
             "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",

@@ -69,7 +69,8 @@ pub struct RunSpec<'a> {
 
 pub fn run(spec: &RunSpec) -> Result<Series> {
     let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
-    let decls: Vec<InstanceDecl> = spec.instances.iter().enumerate().map(|(k, (n, _, s))| InstanceDecl { name: n, fmu: k, start: s.clone() }).collect();
+    let decls: Vec<InstanceDecl> =
+        spec.instances.iter().enumerate().map(|(k, (n, _, s))| InstanceDecl { name: n, fmu: k, start: s.clone() }).collect();
     let mut conns = Vec::new();
     for (a, b) in &spec.connections {
         conns.push(Connection { from: split_name(a)?, to: split_name(b)?, factor: 1.0, offset: 0.0 });

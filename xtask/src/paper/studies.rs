@@ -42,7 +42,15 @@ fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts 
 }
 
 fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Series> {
-    run(&RunSpec { instances: vec![("plant", &fmus.plant, st)], connections: vec![], record: record.to_vec(), stop, step: 0.1, order: None, every: 1 })
+    run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, st)],
+        connections: vec![],
+        record: record.to_vec(),
+        stop,
+        step: 0.1,
+        order: None,
+        every: 1,
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -314,7 +322,8 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
     let d = &es.dithered.series;
     let rl = d.col(1).to_vec();
     let hd: Vec<f64> = d.col(2).iter().map(|v| v * DEG).collect();
-    let (mut rl_lines, mut hd_lines) = (vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())], vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())]);
+    let (mut rl_lines, mut hd_lines) =
+        (vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())], vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())]);
     let (prl, phd): (Vec<f64>, Vec<f64>) = match &es.paper_loop {
         Some(p) => (p.series.col(1).to_vec(), p.series.col(2).iter().map(|v| v * DEG).collect()),
         None => (vec![], vec![]),
@@ -345,7 +354,11 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
     lines(
         &out.join("es_pitch.png"),
         "time within the window [s]",
-        &[Panel { title: "Ramp pitch without ES (R = 5 m, heading 60 deg) and at the end of the ES run", y_label: "ramp pitch [deg]", lines: vec![("without ES", &to, &po), ("with ES (mode 1)", &te, &pe)] }],
+        &[Panel {
+            title: "Ramp pitch without ES (R = 5 m, heading 60 deg) and at the end of the ES run",
+            y_label: "ramp pitch [deg]",
+            lines: vec![("without ES", &to, &po), ("with ES (mode 1)", &te, &pe)],
+        }],
     )?;
     Ok(())
 }
@@ -406,19 +419,29 @@ fn passive_record() -> Vec<String> {
             record.push(format!("plant.joint.{end}.{axis}.torque"));
         }
     }
-    record.extend(["plant.deltaHeave", "plant.ramp.roll", "plant.ramp.pitch", "plant.ramp.yaw", "plant.tcraft.roll", "plant.tcraft.yaw"].map(String::from));
+    record.extend(
+        ["plant.deltaHeave", "plant.ramp.roll", "plant.ramp.pitch", "plant.ramp.yaw", "plant.tcraft.roll", "plant.tcraft.yaw"].map(String::from),
+    );
     record
 }
 
 /// One passive run: R = 5 m, heading 45°, in the regular sea `a`, with `extra` start values.
-fn passive_run(fmus: &Fmus, case: (&'static str, f64), arr: (&'static str, [bool; 2]), a: f64, extra: &[(&str, f64)], scale: Scale) -> Result<PassiveRow> {
+fn passive_run(
+    fmus: &Fmus,
+    case: (&'static str, f64),
+    arr: (&'static str, [bool; 2]),
+    a: f64,
+    extra: &[(&str, f64)],
+    scale: Scale,
+) -> Result<PassiveRow> {
     let (stop, settle) = (scale.secs(600.0, 60.0), scale.secs(200.0, 20.0));
     let springs = absorber_springs(case.0, arr.1);
     let mut ex: Vec<(&str, f64)> = springs.iter().map(|(k, v)| (k.as_str(), *v)).collect();
     ex.extend_from_slice(extra);
     let record = passive_record();
     let rec: Vec<&str> = record.iter().map(String::as_str).collect();
-    let s = single(fmus, plant(case.1, a, 5.0, 45.0 / DEG, &ex), &rec, stop).with_context(|| format!("passive study, {} with absorbers {}", case.0, arr.0))?;
+    let s = single(fmus, plant(case.1, a, 5.0, 45.0 / DEG, &ex), &rec, stop)
+        .with_context(|| format!("passive study, {} with absorbers {}", case.0, arr.0))?;
     let w = s.window(settle, stop);
     let w = if w.is_empty() { 0..s.time.len() } else { w };
     let m = |k: usize| max_abs(&s.col(k)[w.clone()]);
@@ -470,7 +493,13 @@ pub fn passive_figures(rows: &[PassiveRow], out: &Path) -> Result<()> {
         ],
         "max |joint angle| [deg]",
     )?;
-    bars(&out.join("passive_delta_heave.png"), "Oscillation amplitude of the heave difference tcraft.z - seabase.z", &groups, &[("delta heave amplitude", col(&|r| r.delta_heave_amplitude))], "amplitude [m]")?;
+    bars(
+        &out.join("passive_delta_heave.png"),
+        "Oscillation amplitude of the heave difference tcraft.z - seabase.z",
+        &groups,
+        &[("delta heave amplitude", col(&|r| r.delta_heave_amplitude))],
+        "amplitude [m]",
+    )?;
     bars(
         &out.join("passive_ramp_angles.png"),
         "Largest ramp angles in the world",
@@ -505,10 +534,34 @@ pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> 
         }
     }
     for case in [CASES[1], CASES[2]] {
-        items.push((format!("diag/{}/station-keeping", case.0), "T-Craft station keeping on".into(), case, a_cal, vec![("tcraft.stationKeeping", 1.0)]));
-        items.push((format!("diag/{}/tc-pitch-locked", case.0), "T-Craft pitch hinge locked (k = 5e8)".into(), case, a_cal, vec![("joint.tc.pitch.k", 5e8), ("joint.tc.pitch.c", 100.0)]));
-        items.push((format!("diag/{}/head-seas", case.0), "head seas (heading 0)".into(), case, a_cal, vec![("heading.initial", 0.0), ("cmd.heading", 0.0)]));
-        items.push((format!("diag/{}/sb-roll-1e4", case.0), "Sea Base roll spring 1e4 instead of 1e5".into(), case, a_cal, vec![("joint.sb.roll.k", 1e4)]));
+        items.push((
+            format!("diag/{}/station-keeping", case.0),
+            "T-Craft station keeping on".into(),
+            case,
+            a_cal,
+            vec![("tcraft.stationKeeping", 1.0)],
+        ));
+        items.push((
+            format!("diag/{}/tc-pitch-locked", case.0),
+            "T-Craft pitch hinge locked (k = 5e8)".into(),
+            case,
+            a_cal,
+            vec![("joint.tc.pitch.k", 5e8), ("joint.tc.pitch.c", 100.0)],
+        ));
+        items.push((
+            format!("diag/{}/head-seas", case.0),
+            "head seas (heading 0)".into(),
+            case,
+            a_cal,
+            vec![("heading.initial", 0.0), ("cmd.heading", 0.0)],
+        ));
+        items.push((
+            format!("diag/{}/sb-roll-1e4", case.0),
+            "Sea Base roll spring 1e4 instead of 1e5".into(),
+            case,
+            a_cal,
+            vec![("joint.sb.roll.k", 1e4)],
+        ));
     }
     let rows = par_map(&items, "diagnosis", |(id, what, case, a, extra)| -> Result<DiagRow> {
         let row = passive_run(fmus, *case, ARRANGEMENTS[0], *a, extra, scale)?;
@@ -552,8 +605,23 @@ pub struct FinsResult {
 /// The paper's fin study on the full plant: Saelid sea state 4, pitch joints, head seas,
 /// R = 10 m; open and closed loop per seed; `scale_sea` scales the sea's intensity.
 fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64) -> Result<Series> {
-    let meas = ["seabase.heave", "seabase.pitch", "seabase.heaveRate", "seabase.pitchRate", "tcraft.heave", "tcraft.pitch", "tcraft.heaveRate", "tcraft.pitchRate", "wave.elevation.sb", "wave.elevation.tc"];
-    let conns: Vec<(String, String)> = meas.iter().map(|m| (format!("plant.{m}"), format!("lqr.{m}"))).chain(std::iter::once(("lqr.fin.torque".to_string(), "plant.fin.torque".to_string()))).collect();
+    let meas = [
+        "seabase.heave",
+        "seabase.pitch",
+        "seabase.heaveRate",
+        "seabase.pitchRate",
+        "tcraft.heave",
+        "tcraft.pitch",
+        "tcraft.heaveRate",
+        "tcraft.pitchRate",
+        "wave.elevation.sb",
+        "wave.elevation.tc",
+    ];
+    let conns: Vec<(String, String)> = meas
+        .iter()
+        .map(|m| (format!("plant.{m}"), format!("lqr.{m}")))
+        .chain(std::iter::once(("lqr.fin.torque".to_string(), "plant.fin.torque".to_string())))
+        .collect();
     let plant = starts(&[
         ("jointCase", 1.0),
         ("wave.model", 2.0),
@@ -586,7 +654,8 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // The Saelid filter takes a while to excite fully (§5.3): σ is taken after 200 s.
     let settle = scale.secs(200.0, 50.0);
     let n_seeds: u64 = if scale.quick { 2 } else { 8 };
-    let items: Vec<(u64, bool, f64)> = (1..=n_seeds).flat_map(|s| [(s, false, 1.0), (s, true, 1.0), (s, false, UNITY_POWER_HS / SAELID_HS)]).collect();
+    let items: Vec<(u64, bool, f64)> =
+        (1..=n_seeds).flat_map(|s| [(s, false, 1.0), (s, true, 1.0), (s, false, UNITY_POWER_HS / SAELID_HS)]).collect();
     let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k)| fin_run(fmus, seed, on, k, stop)).into_iter().collect::<Result<_>>()?;
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
@@ -638,11 +707,18 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
         &out.join("fins_dz.png"),
         "time [s]",
         &[
-            Panel { title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4 (seed 1), head seas, R = 10 m", y_label: "attach.dz [m]", lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))] },
+            Panel {
+                title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4 (seed 1), head seas, R = 10 m",
+                y_label: "attach.dz [m]",
+                lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))],
+            },
             Panel {
                 title: "Detail around the largest excursion without fins",
                 y_label: "attach.dz [m]",
-                lines: vec![("fins off", &open.time[dw.clone()], &open.col(0)[dw]), ("fins on (LQR)", &closed.time[cw.clone()], &closed.col(0)[cw.clone()])],
+                lines: vec![
+                    ("fins off", &open.time[dw.clone()], &open.col(0)[dw]),
+                    ("fins on (LQR)", &closed.time[cw.clone()], &closed.col(0)[cw.clone()]),
+                ],
             },
         ],
     )?;
@@ -651,7 +727,11 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
         "time [s]",
         &[
             Panel { title: "Fin torque of the LQR (seed 1)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] },
-            Panel { title: "Detail (the same 100 s)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time[cw.clone()], &torque_mn[cw])] },
+            Panel {
+                title: "Detail (the same 100 s)",
+                y_label: "fin torque [MN m]",
+                lines: vec![("fin.torque", &closed.time[cw.clone()], &torque_mn[cw])],
+            },
         ],
     )?;
     let groups: Vec<String> = f.seeds.iter().map(|s| format!("seed {}", s.seed)).collect();
@@ -799,7 +879,11 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
         &out.join("absorber_es_trajectory.png"),
         "time [s]",
         &[
-            Panel { title: "Pitch spring constants under extremum seeking", y_label: "log10 k [N m/rad]", lines: vec![("T-Craft joint", t, &k1), ("Sea Base joint", t, &k2)] },
+            Panel {
+                title: "Pitch spring constants under extremum seeking",
+                y_label: "log10 k [N m/rad]",
+                lines: vec![("T-Craft joint", t, &k1), ("Sea Base joint", t, &k2)],
+            },
             Panel { title: "Cost seen by the seeker", y_label: "J [deg]", lines: vec![("cost", t, &c)] },
         ],
     )?;

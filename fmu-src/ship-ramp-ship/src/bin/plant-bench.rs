@@ -16,10 +16,7 @@ fn main() {
         let joints = match case {
             JointCase::Pitch => [SpringDamper::default(); 2],
             JointCase::PitchRoll => [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2],
-            JointCase::PitchRollYaw => [
-                SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] },
-                SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] },
-            ],
+            JointCase::PitchRollYaw => [SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }],
         };
         let inp = Inputs { joints, ..Inputs::default() };
         for (name, sea) in [
@@ -42,15 +39,7 @@ fn main() {
             }
             let wall = t0.elapsed().as_secs_f64();
             let note = if ok { "" } else { "  (diverged)" };
-            println!(
-                "{:<5} {:<9} {:>12.3} {:>14.0} {:>12.1} {:>10}{note}",
-                case.name(),
-                name,
-                wall,
-                hour / wall,
-                wall / n as f64 * 1e6,
-                sub
-            );
+            println!("{:<5} {:<9} {:>12.3} {:>14.0} {:>12.1} {:>10}{note}", case.name(), name, wall, hour / wall, wall / n as f64 * 1e6, sub);
         }
     }
 }
