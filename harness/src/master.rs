@@ -212,13 +212,20 @@ pub struct Summary {
     pub wall: Duration,
 }
 
+/// Recorded Real variables of one instance, read with one fmi2GetReal: (instance, value
+/// references, positions in the row, buffer).
+type SampleGroup = (usize, Vec<u32>, Vec<usize>, Vec<f64>);
+
+/// Every instance's state with the clock and step count, from [`Simulation::save`].
+pub type SavedState = (f64, u64, Vec<Vec<u8>>);
+
 /// A system being simulated: its instances and the values exchanged between them.
 pub struct Simulation<'f> {
     pub plan: &'f Plan,
     pub instances: Vec<Instance<'f>>,
     /// Recorded Real variables grouped per instance (one fmi2GetReal each):
     /// (instance, value references, positions in the row, buffer).
-    sample_groups: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)>,
+    sample_groups: Vec<SampleGroup>,
     /// Latest value of every connection source, per link.
     link_values: Vec<f64>,
     pub time: f64,
@@ -262,7 +269,7 @@ impl<'f> Simulation<'f> {
         for (i, n) in plan.names.iter().enumerate() {
             instances.push(fmus[plan.fmu_of[i]].instantiate(n, echo_info)?);
         }
-        let mut sample_groups: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)> = Vec::new();
+        let mut sample_groups: Vec<SampleGroup> = Vec::new();
         for (pos, (v, _)) in plan.record.iter().enumerate() {
             if v.ty != VarType::Real {
                 continue;
@@ -386,7 +393,7 @@ impl<'f> Simulation<'f> {
     }
 
     /// Saves every instance's state (for sweeps and what-if runs).
-    pub fn save(&mut self) -> Result<(f64, u64, Vec<Vec<u8>>)> {
+    pub fn save(&mut self) -> Result<SavedState> {
         let mut v = Vec::new();
         for inst in &mut self.instances {
             v.push(inst.save_state()?);
@@ -394,7 +401,7 @@ impl<'f> Simulation<'f> {
         Ok((self.time, self.steps, v))
     }
 
-    pub fn restore(&mut self, saved: &(f64, u64, Vec<Vec<u8>>)) -> Result<()> {
+    pub fn restore(&mut self, saved: &SavedState) -> Result<()> {
         for (inst, s) in self.instances.iter_mut().zip(&saved.2) {
             inst.restore_state(s, saved.0)?;
         }

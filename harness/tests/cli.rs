@@ -1,5 +1,8 @@
 //! The rampsim binary, run for real: outputs, files and exit codes.
 
+// Test helpers unwrap too: a panic there is the failure report.
+#![allow(clippy::unwrap_used)]
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -397,7 +400,7 @@ fn saved_system_states_continue_bit_identically() {
         sim.step(0.1).unwrap();
     }
     let saved = sim.save().unwrap();
-    let mut run = |sim: &mut Simulation| {
+    let run = |sim: &mut Simulation| {
         let mut rows = Vec::new();
         let mut row = Vec::new();
         for _ in 0..300 {

@@ -77,8 +77,23 @@ fn venv() -> Result<PathBuf> {
     Ok(py)
 }
 
+/// The toolchain's rustfmt and clippy, added with rustup where a minimal toolchain lacks them.
+fn lint_tools() -> Result<()> {
+    let have = |sub: &str| cargo().args([sub, "--version"]).output().map(|o| o.status.success()).unwrap_or(false);
+    if !(have("fmt") && have("clippy")) {
+        run(Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]), "adding rustfmt and clippy to the toolchain")?;
+    }
+    Ok(())
+}
+
 fn test(args: &[String]) -> Result<()> {
     let t0 = Instant::now();
+    lint_tools()?;
+    run(cargo().args(["fmt", "--all", "--check"]), "formatting (cargo fmt --check)")?;
+    run(
+        cargo().args(["clippy", "--release", "--workspace", "--all-targets", "--quiet", "--", "-D", "warnings"]),
+        "lints (cargo clippy, warnings denied)",
+    )?;
     let fmus = fmus::build_all()?;
     run(cargo().args(["test", "--release", "--workspace"]), "Rust tests (cargo test --release --workspace)")?;
     fmus::c_abi_test(&fmus)?;

@@ -411,9 +411,8 @@ mod tests {
             let t = i as f64 * h;
             let a = 1.0 / s.command(0) * (1.0 + 2.0 * (s.command(1) - 0.5).powi(2));
             s.step(a * (W_WAVE * t).sin(), h);
-            for k in 0..2 {
-                let c = p.channels[k];
-                let rate = (s.estimate[k] - prev[k]).abs() / h;
+            for (k, (c, prev_k)) in p.channels.iter().zip(prev).enumerate() {
+                let rate = (s.estimate[k] - prev_k).abs() / h;
                 assert!(rate <= c.max_rate * (1.0 + 1e-9), "channel {k} rate {rate}");
                 assert!(s.estimate[k] >= c.min && s.estimate[k] <= c.max);
                 let cmd = s.command(k);

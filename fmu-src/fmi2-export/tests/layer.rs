@@ -1,6 +1,9 @@
 //! The export layer through its C surface, with a small test model: the call-state table,
 //! value checks, FMU state, logging, panics and threads.
 
+// Test helpers unwrap too: a panic there is the failure report.
+#![allow(clippy::unwrap_used)]
+
 use fmi2_export::ffi;
 use fmi2_export::fmi2_abi::*;
 use fmi2_export::state::{CallState, Func};

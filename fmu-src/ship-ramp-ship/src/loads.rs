@@ -57,8 +57,7 @@ mod tests {
     const QUADRATURE_TOL: f64 = 1e-6; // relative (issue requirement)
 
     fn regular(a: f64, w: f64, t: f64) -> Field {
-        let mut f = Field::default();
-        f.n = 1;
+        let mut f = Field { n: 1, ..Field::default() };
         f.comps[0] = Component { k: w * w / G, c: a * (w * t).cos(), s: a * (w * t).sin() };
         f
     }

@@ -715,9 +715,8 @@ impl Plant {
         let ms = self.masses(self.length);
         let rots = Self::rots(&self.bodies);
         let mut e = 0.0;
-        for b in 0..3 {
-            let bd = &self.bodies[b];
-            let (mt, it) = (Vector3::from(ms[b].0), Vector3::from(ms[b].1));
+        for (bd, m) in self.bodies.iter().zip(&ms) {
+            let (mt, it) = (Vector3::from(m.0), Vector3::from(m.1));
             e += 0.5 * bd.u.dot(&mt.component_mul(&bd.u)) + 0.5 * bd.w.dot(&it.component_mul(&bd.w));
         }
         for (v, h, zi) in [(SB, &self.sb, 0usize), (TC, &self.tc, 1usize)] {
@@ -761,7 +760,7 @@ impl Plant {
         let mut jac = nalgebra::DMatrix::<f64>::zeros(36, 36);
         for col in 0..36 {
             let (b, k) = (col / 12, col % 12);
-            let eps = if k < 6 { 1e-6 } else { 1e-6 };
+            let eps = 1e-6;
             let mut out = [nalgebra::DVector::<f64>::zeros(36), nalgebra::DVector::<f64>::zeros(36)];
             for (si, sign) in [1.0, -1.0].iter().enumerate() {
                 let mut y = self.bodies;

@@ -2,6 +2,9 @@
 //! head seas): this project's version of the paper's cross-check between its
 //! SimMechanics model and its Lagrangian equations (physics.md §7).
 
+// Test helpers unwrap too: a panic there is the failure report.
+#![allow(clippy::unwrap_used)]
+
 use nalgebra::Complex;
 use ship_ramp_ship::control_model::{ControlModel, WaveFilter};
 use ship_ramp_ship::joints::{JointCase, SpringDamper};

@@ -1,5 +1,8 @@
 //! Verification of the plant against closed forms and the checks of physics.md §3–6.
 
+// Test helpers unwrap too: a panic there is the failure report.
+#![allow(clippy::unwrap_used)]
+
 use nalgebra::Vector3;
 use ship_ramp_ship::hull::Hull;
 use ship_ramp_ship::joints::{JointCase, SpringDamper};

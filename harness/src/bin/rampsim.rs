@@ -7,7 +7,7 @@ use harness::master::{run, InstanceDecl, Plan, RunOptions};
 use harness::md::Causality;
 use harness::system::{Algorithm, StartValue, SystemFile};
 use harness::Fmu;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(name = "rampsim", version, about = "Run FMI 2.0 Co-Simulation FMUs and systems of them")]
@@ -84,7 +84,7 @@ fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
     Ok((name.to_string(), parsed))
 }
 
-fn info(path: &PathBuf) -> Result<()> {
+fn info(path: &Path) -> Result<()> {
     use std::io::Write;
     let fmu = Fmu::load(path)?;
     let md = &fmu.md;
@@ -120,7 +120,7 @@ fn info(path: &PathBuf) -> Result<()> {
 
 #[allow(clippy::too_many_arguments)]
 fn simulate(
-    path: &PathBuf,
+    path: &Path,
     start_time: Option<f64>,
     stop_time: Option<f64>,
     interval: Option<f64>,
@@ -156,7 +156,7 @@ fn simulate(
     Ok(())
 }
 
-fn run_system(path: &PathBuf, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
+fn run_system(path: &Path, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
     let sys = SystemFile::read(path)?;
     let mut fmus = Vec::new();
     let mut decls = Vec::new();

@@ -168,7 +168,7 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
     for d in s.diag(case) {
         let v = q(&d.row);
         parts.push(format!("{} {v:.2}", d.what));
-        let suspect = !d.id.ends_with("head-seas") && !(axis == 1 && d.id.ends_with("tc-pitch-locked"));
+        let suspect = !d.id.ends_with("head-seas") && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
         if !suspect {
             continue;
         }

@@ -56,9 +56,12 @@ impl Series {
     }
 }
 
+/// An instance of a run: its name, FMU and start values.
+pub type InstanceSpec<'a> = (&'a str, &'a Fmu, Vec<(String, StartValue)>);
+
 /// What to run.
 pub struct RunSpec<'a> {
-    pub instances: Vec<(&'a str, &'a Fmu, Vec<(String, StartValue)>)>,
+    pub instances: Vec<InstanceSpec<'a>>,
     pub connections: Vec<(&'a str, &'a str)>,
     pub record: Vec<&'a str>,
     pub stop: f64,
@@ -98,7 +101,7 @@ pub fn run(spec: &RunSpec) -> Result<Series> {
             }
         }
         sim.time = (i + 1) as f64 * spec.step;
-        if (i as usize + 1) % spec.every == 0 {
+        if (i as usize + 1).is_multiple_of(spec.every) {
             sim.sample(&mut row)?;
             s.time.push(sim.time);
             for (c, v) in s.columns.iter_mut().zip(&row) {

@@ -522,12 +522,15 @@ pub struct DiagRow {
     pub row: PassiveRow,
 }
 
+/// A diagnosis run to do: id, what is varied, joint case, amplitude, extra start values.
+type DiagItem = (String, String, (&'static str, f64), f64, Vec<(&'static str, f64)>);
+
 /// Varies one suspected cause at a time, the rest held: the amplitude; the T-Craft's
 /// station keeping (holds its surge, sway and yaw); its pitch about the bow hinge (a
 /// 5e8 N m/rad spring locks it); head seas (no roll or yaw excitation); a softer Sea Base
 /// roll spring.
 pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> {
-    let mut items: Vec<(String, String, (&'static str, f64), f64, Vec<(&'static str, f64)>)> = Vec::new();
+    let mut items: Vec<DiagItem> = Vec::new();
     for case in [CASES[0], CASES[1], CASES[2]] {
         for a in [0.1, 0.2, a_cal, 0.6, HS / 2.0] {
             items.push((format!("diag/{}/a={a}", case.0), format!("amplitude {a} m"), case, a, vec![]));
