@@ -150,9 +150,11 @@ pub fn design_params(v: &Values) -> DesignParams {
         sea_base: hull_params(v, &x.hulls[1], rho),
         ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
         length: v.real(x.ramp_length),
+        // Declared T-Craft first (index 0); the design model's joints are per vessel,
+        // [Sea Base, T-Craft].
         joints: [
-            SpringDamper { k: [0.0, v.real(x.joint_k[0]), 0.0], c: [0.0, v.real(x.joint_c[0]), 0.0] },
             SpringDamper { k: [0.0, v.real(x.joint_k[1]), 0.0], c: [0.0, v.real(x.joint_c[1]), 0.0] },
+            SpringDamper { k: [0.0, v.real(x.joint_k[0]), 0.0], c: [0.0, v.real(x.joint_c[0]), 0.0] },
         ],
         wave: WaveFilter { omega0, lambda, gain: 2.0 * lambda * omega0 * v.real(x.sigma) },
         q: v.real(x.q),

@@ -49,7 +49,7 @@ pub struct ControlModel {
 }
 
 impl ControlModel {
-    /// `joints` = [T-Craft, Sea Base] spring–dampers (only pitch is used);
+    /// `joints` = [Sea Base, T-Craft] spring–dampers (only pitch is used);
     /// `x_tc` = the T-Craft's centre at rest (the phase delay of the waves).
     pub fn new(sb: &Hull, tc: &Hull, ramp: &RampParams, length: f64, joints: &[SpringDamper; 2], wave: WaveFilter, damping: bool) -> Self {
         let (a1, a2) = (sb.p.length / 2.0, tc.p.length / 2.0);
@@ -85,7 +85,7 @@ impl ControlModel {
         } else {
             SMatrix::<f64, 4, 4>::zeros()
         };
-        for (j, th) in [(&joints[0], th_tc), (&joints[1], th_sb)] {
+        for (j, th) in [(&joints[crate::plant::T_CRAFT], th_tc), (&joints[crate::plant::SEA_BASE], th_sb)] {
             let g = ramp_pitch - th;
             k += g * g.transpose() * j.k[1];
             d += g * g.transpose() * j.c[1];

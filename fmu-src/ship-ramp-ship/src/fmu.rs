@@ -3,7 +3,7 @@
 
 use crate::hull::HullParams;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
-use crate::plant::{Inputs, Plant, PlantParams, StationKeeping};
+use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, SEA_BASE, T_CRAFT};
 use crate::ramp::{Actuator, RampParams};
 use crate::waves::{Saelid, Sea, Spectrum};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
@@ -66,6 +66,7 @@ struct Vars {
     cmd_length: RealVar,
     cmd_heading: RealVar,
     /// [tc, sb][roll, pitch, yaw] (k, c)
+    /// Per vessel [Sea Base, T-Craft], per axis [roll, pitch, yaw].
     joint_k: [[RealVar; 3]; 2],
     joint_c: [[RealVar; 3]; 2],
     fin: RealVar,
@@ -87,7 +88,8 @@ struct Vars {
     constraint_error: RealVar,
 }
 
-const ENDS: [&str; 2] = ["tc", "sb"];
+/// The joint ends in declaration (value reference) order, with their vessel index.
+const ENDS: [(usize, &str); 2] = [(T_CRAFT, "tc"), (SEA_BASE, "sb")];
 const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 
 /// Declares the hull variables of vessel `v` ("seabase" or "tcraft").
@@ -272,7 +274,7 @@ fn build() -> (ModelInfo, Vars) {
     let cmd_heading = b.real("cmd.heading").input(di.cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add();
     let mut joint_k = [[RealVar(0); 3]; 2];
     let mut joint_c = [[RealVar(0); 3]; 2];
-    for (e, end) in ENDS.iter().enumerate() {
+    for &(e, end) in &ENDS {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
             joint_k[e][a] = b
@@ -300,7 +302,7 @@ fn build() -> (ModelInfo, Vars) {
     ];
     let mut joint_angle = [[RealVar(0); 3]; 2];
     let mut joint_torque = [[RealVar(0); 3]; 2];
-    for (e, end) in ENDS.iter().enumerate() {
+    for &(e, end) in &ENDS {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
             joint_angle[e][a] = b
@@ -311,7 +313,7 @@ fn build() -> (ModelInfo, Vars) {
                 .add();
         }
     }
-    for (e, end) in ENDS.iter().enumerate() {
+    for &(e, end) in &ENDS {
         for &a in &[1usize, 0, 2] {
             let axis = AXES[a];
             joint_torque[e][a] = b
@@ -322,7 +324,10 @@ fn build() -> (ModelInfo, Vars) {
                 .add();
         }
     }
-    let vessels = [vessel_out(&mut b, "tcraft"), vessel_out(&mut b, "seabase")];
+    // Declared T-Craft first (value-reference order), stored per vessel.
+    let tcraft_out = vessel_out(&mut b, "tcraft");
+    let seabase_out = vessel_out(&mut b, "seabase");
+    let vessels = [seabase_out, tcraft_out];
     let v = Vars {
         case,
         wave_model,
@@ -367,18 +372,18 @@ fn build() -> (ModelInfo, Vars) {
         tc_surge: b.real("tcraft.surge").output().unit("m").desc("T-Craft surge about its rest position").add(),
         tc_sway: b.real("tcraft.sway").output().unit("m").desc("T-Craft sway").add(),
         delta_heave: b.real("deltaHeave").output().unit("m").desc("tcraft.z - seabase.z").add(),
-        attach_z: [
-            b.real("attach.tc.z").output().unit("m").desc("height of the T-Craft joint point").add(),
-            b.real("attach.sb.z").output().unit("m").desc("height of the Sea Base joint point").add(),
-        ],
+        attach_z: {
+            let tc = b.real("attach.tc.z").output().unit("m").desc("height of the T-Craft joint point").add();
+            [b.real("attach.sb.z").output().unit("m").desc("height of the Sea Base joint point").add(), tc]
+        },
         attach_dz: b.real("attach.dz").output().unit("m").desc("attach.tc.z - attach.sb.z").add(),
         attach_dz_rate: b.real("attach.dzRate").output().unit("m/s").desc("rate of attach.dz").add(),
         length: b.real("ramp.length").output().unit("m").desc("actual ramp length after its actuator").add(),
         heading: b.real("heading").output().unit("rad").desc("actual wave heading after its actuator").add(),
-        elevation: [
-            b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add(),
-            b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(),
-        ],
+        elevation: {
+            let tc = b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add();
+            [b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(), tc]
+        },
         energy: b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity").add(),
         constraint_error: b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
     };
@@ -436,7 +441,7 @@ impl ShipRampShip {
         if !(rmin < rmax) {
             return Err(format!("ramp.minLength = {rmin} must be below ramp.maxLength = {rmax}"));
         }
-        let p = PlantParams {
+        let params = PlantParams {
             case,
             t_craft: hull_params(v, &x.hulls[0], density),
             sea_base: hull_params(v, &x.hulls[1], density),
@@ -461,6 +466,7 @@ impl ShipRampShip {
                 period: [v.real(x.sk[0][0]), v.real(x.sk[1][0]), v.real(x.sk[2][0])],
                 zeta: [v.real(x.sk[0][1]), v.real(x.sk[1][1]), v.real(x.sk[2][1])],
             },
+            tolerances: Tolerances::default(),
         };
         let hs = v.real(x.hs);
         let seed = v.int(x.seed) as u64;
@@ -470,7 +476,7 @@ impl ShipRampShip {
             3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
             m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
         };
-        Ok(Plant::new(p, sea, hs / 2.0, t0))
+        Ok(Plant::new(params, sea, hs / 2.0, t0))
     }
 }
 
@@ -500,9 +506,9 @@ impl Model for ShipRampShip {
                 v.set_real(x.joint_torque[e][a], r.joints[e].torque[a]);
             }
         }
-        // Report order is [Sea Base, T-Craft]; the table's is [T-Craft, Sea Base].
-        for (e, i) in [(0usize, 1usize), (1, 0)] {
-            let o = &x.vessels[e];
+        // Both are per vessel: [Sea Base, T-Craft].
+        for i in [SEA_BASE, T_CRAFT] {
+            let o = &x.vessels[i];
             v.set_real(o.heave, r.vessel_heave[i]);
             v.set_real(o.z, r.vessel_z[i]);
             for a in 0..3 {
@@ -511,13 +517,13 @@ impl Model for ShipRampShip {
             v.set_real(o.heave_rate, r.vessel_heave_rate[i]);
             v.set_real(o.roll_rate, r.vessel_rates[i][0]);
             v.set_real(o.pitch_rate, r.vessel_rates[i][1]);
-            v.set_real(x.attach_z[e], r.attach_z[i]);
-            v.set_real(x.elevation[e], r.elevation[i]);
+            v.set_real(x.attach_z[i], r.attach_z[i]);
+            v.set_real(x.elevation[i], r.elevation[i]);
         }
         v.set_real(x.tc_surge, r.tc_surge);
         v.set_real(x.tc_sway, r.tc_sway);
-        v.set_real(x.delta_heave, r.vessel_z[1] - r.vessel_z[0]);
-        v.set_real(x.attach_dz, r.attach_z[1] - r.attach_z[0]);
+        v.set_real(x.delta_heave, r.vessel_z[T_CRAFT] - r.vessel_z[SEA_BASE]);
+        v.set_real(x.attach_dz, r.attach_z[T_CRAFT] - r.attach_z[SEA_BASE]);
         v.set_real(x.attach_dz_rate, r.attach_dz_rate);
         v.set_real(x.length, r.length);
         v.set_real(x.heading, r.heading);
@@ -587,7 +593,7 @@ mod tests {
         .into_iter()
         .map(String::from)
         .collect::<Vec<_>>();
-        for end in ENDS {
+        for (_, end) in ENDS {
             for axis in AXES {
                 for s in ["", ".k", ".c", ".torque"] {
                     names.push(format!("joint.{end}.{axis}{s}"));

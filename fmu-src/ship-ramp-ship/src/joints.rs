@@ -88,11 +88,11 @@ pub struct SpringDamper {
 }
 
 /// The paper's "minimum" springs on the free roll and yaw axes (Krstic et al. §4.1): T-Craft
-/// roll 1e2, Sea Base roll 1e5, both yaw 1e6 N m/rad; [T-Craft, Sea Base], axes (roll,
-/// pitch, yaw). A pitching ramp on free roll (and yaw) axes is pumped into spinning about
+/// roll 1e2, Sea Base roll 1e5, both yaw 1e6 N m/rad; per vessel [Sea Base, T-Craft], axes
+/// (roll, pitch, yaw). A pitching ramp on free roll (and yaw) axes is pumped into spinning about
 /// its long axis and folds over within a minute; these hold it upright, so the FMU starts
 /// with them. Axes that a joint case locks ignore them.
-pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }];
+pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
 
 /// What a joint reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -275,7 +275,7 @@ fn halving_the_step_changes_the_ramp_pitch_amplitude_by_less_than_a_tenth_of_a_p
 #[test]
 fn reruns_are_bit_identical() {
     // PRY with the paper's minimum springs (physics.md §5).
-    let mins = [SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }];
+    let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
     let inp = Inputs { joints: mins, ..Inputs::default() };
     let (a, ra) = run(JointCase::PitchRollYaw, &inp, 100.0, 0.0, |_| {});
     let (b, rb) = run(JointCase::PitchRollYaw, &inp, 100.0, 0.0, |_| {});
@@ -306,5 +306,6 @@ fn divergence_is_detected_and_reported_not_returned_as_nan() {
         assert!(r.ramp_attitude.iter().all(|x| x.is_finite()));
     }
     let e = err.expect("the unrestrained ramp should be reported as diverging");
-    assert!(e.0.contains(" at t = "), "{}", e.0);
+    let e = e.to_string();
+    assert!(e.contains(" at t = "), "{}", e);
 }

@@ -1,0 +1,86 @@
+//! Quantities computed from the state for checks and design, not needed to step: the
+//! mechanical energy and the numerical linearisation.
+
+use super::bodies::{rots, Body, Deriv};
+use super::{Divergence, Inputs, Plant, Stage, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
+use crate::hull::G;
+use crate::joints::joint;
+use nalgebra::{UnitQuaternion, Vector3};
+
+impl Plant {
+    /// Total mechanical energy: kinetic (with added mass), hydrostatic, springs, ramp
+    /// gravity [J].
+    pub fn energy(&self, inp: &Inputs) -> f64 {
+        let ms = self.masses(self.length);
+        let rots = rots(&self.bodies);
+        let mut e = 0.0;
+        for (bd, m) in self.bodies.iter().zip(&ms) {
+            let (mt, it) = (Vector3::from(m.0), Vector3::from(m.1));
+            e += 0.5 * bd.u.dot(&mt.component_mul(&bd.u)) + 0.5 * bd.w.dot(&it.component_mul(&bd.w));
+        }
+        for (vessel, h) in [(SEA_BASE, &self.sb), (T_CRAFT, &self.tc)] {
+            let v = BODY[vessel];
+            let r = &rots[v];
+            let z = self.bodies[v].p.z - self.z_rest[vessel];
+            e += 0.5 * h.c33 * z * z + 0.5 * h.c55 * r[(2, 0)].powi(2) + 0.5 * h.c44 * r[(2, 1)].powi(2);
+        }
+        e += 0.5 * self.c66 * rots[SB][(1, 0)].powi(2);
+        let [(kx, _), (ky, _), (kz, _)] = self.station_keeping_coefficients();
+        let (dx, dy) = self.tc_offset(&self.bodies, self.length);
+        e += 0.5 * kx * dx * dx + 0.5 * ky * dy * dy + 0.5 * kz * rots[TC][(1, 0)].powi(2);
+        if self.params.ramp_gravity {
+            e += ms[RAMP].0[0] * G * self.bodies[RAMP].p.z;
+        }
+        for vessel in [T_CRAFT, SEA_BASE] {
+            let v = BODY[vessel];
+            let (s, _, _) = joint(self.params.case, &inp.joints[vessel], &rots[v], &self.bodies[v].w, &rots[RAMP], &self.bodies[RAMP].w);
+            e += s.energy;
+        }
+        e
+    }
+
+    /// Jacobian of the state derivative by central differences about the current state,
+    /// without waves: 36 × 36, per body (position, rotation vector in body axes, u, ω).
+    /// Directions that break the constraints show as zero eigenvalues (C̈ = 0 is
+    /// enforced); the others are the physical modes.
+    pub fn linearize(&self, inp: &Inputs) -> Result<nalgebra::DMatrix<f64>, Divergence> {
+        let still = Inputs { amplitude: 0.0, ..*inp };
+        let st = Stage { field: self.field(self.t, &still), length: self.length, length_rate: 0.0, length_acc: 0.0, heading: self.heading };
+        let flatten = |d: &[Deriv; 3], bodies: &[Body; 3]| {
+            let mut v = nalgebra::DVector::<f64>::zeros(36);
+            for b in 0..3 {
+                for k in 0..3 {
+                    v[12 * b + k] = d[b].dp[k];
+                    v[12 * b + 3 + k] = bodies[b].w[k];
+                    v[12 * b + 6 + k] = d[b].du[k];
+                    v[12 * b + 9 + k] = d[b].dw[k];
+                }
+            }
+            v
+        };
+        let eps = 1e-6;
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(36, 36);
+        for col in 0..36 {
+            let (b, k) = (col / 12, col % 12);
+            let mut out = [nalgebra::DVector::<f64>::zeros(36), nalgebra::DVector::<f64>::zeros(36)];
+            for (si, sign) in [1.0, -1.0].iter().enumerate() {
+                let mut y = self.bodies;
+                let h = sign * eps;
+                match k / 3 {
+                    0 => y[b].p[k % 3] += h,
+                    1 => {
+                        let mut r = Vector3::zeros();
+                        r[k % 3] = h;
+                        y[b].q = (UnitQuaternion::new_normalize(y[b].q) * UnitQuaternion::from_scaled_axis(r)).into_inner();
+                    }
+                    2 => y[b].u[k % 3] += h,
+                    _ => y[b].w[k % 3] += h,
+                }
+                let d = self.derivative(&y, &st, &still)?;
+                out[si] = flatten(&d, &y);
+            }
+            jac.set_column(col, &((&out[0] - &out[1]) / (2.0 * eps)));
+        }
+        Ok(jac)
+    }
+}

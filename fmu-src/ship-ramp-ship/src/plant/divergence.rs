@@ -1,0 +1,81 @@
+//! Divergence: the ways a step can fail, detected after every internal step and reported
+//! through the FMI status and log, never as NaN outputs (physics.md §6).
+
+use super::bodies::rots;
+use super::{Plant, RAMP, SB, TC};
+use crate::joints::euler_zyx;
+
+/// Why a step failed. Angles in degrees, times in seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Divergence {
+    /// A body's state holds NaN or infinity.
+    NonFinite { body: &'static str, t: f64 },
+    /// The Schur complement of the constraints is not positive definite.
+    Singular { t: f64 },
+    /// The joint constraints fail by more than the tolerance after the projection [m].
+    Constraints { error: f64, t: f64 },
+    /// A vessel rolls or pitches beyond `max_angle`.
+    Capsize { vessel: &'static str, t: f64, roll: f64, pitch: f64, limit: f64 },
+    /// The ramp turns beyond the fold angle relative to a vessel.
+    FoldOver { vessel: &'static str, t: f64, roll: f64, pitch: f64, yaw: f64 },
+    /// The T-Craft's bow comes within the minimum gap of the Sea Base's stern [m].
+    Crash { t: f64, gap: f64 },
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Divergence::NonFinite { body, t } => write!(f, "the state of the {body} is no longer finite at t = {t:.3} s"),
+            Divergence::Singular { t } => write!(f, "the constraint system became singular at t = {t:.3} s"),
+            Divergence::Constraints { error, t } => write!(f, "the joint constraints fail by {error:.3e} m at t = {t:.3} s"),
+            Divergence::Capsize { vessel, t, roll, pitch, limit } => {
+                write!(f, "the {vessel} capsizes at t = {t:.3} s (roll {roll:.1} deg, pitch {pitch:.1} deg, limit {limit:.0} deg)")
+            }
+            Divergence::FoldOver { vessel, t, roll, pitch, yaw } => {
+                write!(f, "the ramp folds over at the {vessel} joint at t = {t:.3} s (relative roll {roll:.1}, pitch {pitch:.1}, yaw {yaw:.1} deg)")
+            }
+            Divergence::Crash { t, gap } => write!(f, "the ships crash at t = {t:.3} s (gap {gap:.2} m)"),
+        }
+    }
+}
+
+impl std::error::Error for Divergence {}
+
+impl Plant {
+    pub(super) fn check(&self) -> Result<(), Divergence> {
+        let t = self.t;
+        let tol = self.params.tolerances;
+        for (body, b) in ["Sea Base", "ramp", "T-Craft"].into_iter().zip(&self.bodies) {
+            let ok = b.p.iter().chain(b.u.iter()).chain(b.w.iter()).all(|x| x.is_finite()) && b.q.coords.iter().all(|x| x.is_finite());
+            if !ok {
+                return Err(Divergence::NonFinite { body, t });
+            }
+        }
+        if !(self.constraint_error < tol.constraint_limit) {
+            return Err(Divergence::Constraints { error: self.constraint_error, t });
+        }
+        let lim = self.params.max_angle;
+        for (vessel, v) in [("Sea Base", SB), ("T-Craft", TC)] {
+            let e = euler_zyx(&self.bodies[v].rot());
+            if e[0].abs() > lim || e[1].abs() > lim {
+                return Err(Divergence::Capsize { vessel, t, roll: e[0].to_degrees(), pitch: e[1].to_degrees(), limit: lim.to_degrees() });
+            }
+        }
+        let rots = rots(&self.bodies);
+        for (vessel, v) in [("T-Craft", TC), ("Sea Base", SB)] {
+            let e = euler_zyx(&(rots[v].transpose() * rots[RAMP]));
+            if e.iter().any(|a| a.abs() > lim.max(tol.fold_angle)) {
+                return Err(Divergence::FoldOver { vessel, t, roll: e[0].to_degrees(), pitch: e[1].to_degrees(), yaw: e[2].to_degrees() });
+            }
+        }
+        if self.params.detached {
+            return Ok(());
+        }
+        // The T-Craft must stay astern of the Sea Base.
+        let gap = (self.bodies[SB].p.x - self.sb.p.length / 2.0) - (self.bodies[TC].p.x + self.tc.p.length / 2.0);
+        if gap < tol.min_gap {
+            return Err(Divergence::Crash { t, gap });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,98 @@
+//! External and gyroscopic forces on the three bodies at one stage: hydrostatics and wave
+//! loads (physics.md §4), hydrodynamic damping, the Sea Base's yaw spring, the T-Craft's
+//! station keeping and fin torque, the ramp's weight and the joint spring–dampers.
+//! Forces and torques are in body axes [N, N m].
+
+use super::bodies::Body;
+use super::{Inputs, Plant, Stage, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
+use crate::hull::G;
+use crate::joints::{joint, JointState};
+use crate::loads::excitation;
+use nalgebra::{Matrix3, Vector3};
+
+/// Per body, (force, torque) in body axes.
+pub(super) type BodyForces = [[Vector3<f64>; 2]; 3];
+
+impl Plant {
+    /// Station-keeping (stiffness, damping) of the T-Craft: surge, sway, yaw.
+    pub(super) fn station_keeping_coefficients(&self) -> [(f64, f64); 3] {
+        let (m, i) = (self.tc.mass_total(), self.tc.inertia_total());
+        self.params.station_keeping.coefficients([m[0], m[1], i[2]])
+    }
+
+    /// The T-Craft's offset in world x and y from its station: a ramp length behind the
+    /// Sea Base's stern, on the Sea Base's centreline [m].
+    pub(super) fn tc_offset(&self, bodies: &[Body; 3], length: f64) -> (f64, f64) {
+        let x_station = bodies[SB].p.x - self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0;
+        (bodies[TC].p.x - x_station, bodies[TC].p.y - bodies[SB].p.y)
+    }
+
+    /// External and gyroscopic forces per body, and the joints' states (per vessel).
+    pub(super) fn forces(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], st: &Stage, inp: &Inputs) -> (BodyForces, [JointState; 2]) {
+        let params = &self.params;
+        let ms = self.masses(st.length);
+        let mut f = [[Vector3::zeros(); 2]; 3];
+        for b in 0..3 {
+            let (mt, it) = (Vector3::from(ms[b].0), Vector3::from(ms[b].1));
+            let (u, w) = (bodies[b].u, bodies[b].w);
+            let pu = mt.component_mul(&u);
+            f[b][0] = -w.cross(&pu);
+            f[b][1] = -w.cross(&it.component_mul(&w)) - u.cross(&pu);
+        }
+        let ex = Vector3::new(1.0, 0.0, 0.0);
+        let ey = Vector3::new(0.0, 1.0, 0.0);
+        for (vessel, hull) in [(SEA_BASE, &self.sb), (T_CRAFT, &self.tc)] {
+            let v = BODY[vessel];
+            let (r, bd) = (&rots[v], &bodies[v]);
+            let rt = r.transpose();
+            let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+            let exc = excitation(hull, &st.field, bd.p.x, bd.p.y, yaw, st.heading);
+            let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]) + exc[0];
+            if params.damping {
+                fz -= hull.damping[2] * (r * bd.u).z;
+            }
+            f[v][0] += rt * Vector3::new(0.0, 0.0, fz);
+            // Restoring from V = ½C55 R31² + ½C44 R32² (≈ ½C55 θ² + ½C44 φ²).
+            let r3 = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
+            f[v][1] += -hull.c55 * r[(2, 0)] * ex.cross(&r3) - hull.c44 * r[(2, 1)] * ey.cross(&r3);
+            f[v][1].x += exc[1];
+            f[v][1].y += exc[2];
+            if params.damping {
+                let d = &hull.damping;
+                f[v][0].x -= d[0] * bd.u.x;
+                f[v][0].y -= d[1] * bd.u.y;
+                f[v][1] -= Vector3::new(d[3] * bd.w.x, d[4] * bd.w.y, d[5] * bd.w.z);
+            }
+        }
+        // The Sea Base's weak yaw spring, V = ½ C66 R21².
+        let r = &rots[SB];
+        let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
+        f[SB][1] += -self.c66 * r[(1, 0)] * ex.cross(&r2);
+        f[TC][1].y += inp.fin_torque;
+        let [(kx, cx), (ky, cy), (kz, cz)] = self.station_keeping_coefficients();
+        if kx > 0.0 || ky > 0.0 || kz > 0.0 {
+            let (r, bd) = (&rots[TC], &bodies[TC]);
+            let (dx, dy) = self.tc_offset(bodies, st.length);
+            let v = r * bd.u;
+            let fw = Vector3::new(-kx * dx - cx * (v.x + st.length_rate), -ky * dy - cy * v.y, 0.0);
+            f[TC][0] += r.transpose() * fw;
+            // Yaw: V = ½ k R21², as the Sea Base's yaw spring, and a damper on the world yaw rate.
+            let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
+            f[TC][1] += -kz * r[(1, 0)] * ex.cross(&r2) - r.transpose() * Vector3::new(0.0, 0.0, cz * (r * bd.w).z);
+        }
+        if params.ramp_gravity {
+            let m = ms[RAMP].0[0];
+            f[RAMP][0] += rots[RAMP].transpose() * Vector3::new(0.0, 0.0, -m * G);
+        }
+        // The T-Craft's joint first: the ramp's torque is summed in this order.
+        let mut js = [JointState::default(); 2];
+        for vessel in [T_CRAFT, SEA_BASE] {
+            let v = BODY[vessel];
+            let (s, tr, tv) = joint(params.case, &inp.joints[vessel], &rots[v], &bodies[v].w, &rots[RAMP], &bodies[RAMP].w);
+            f[RAMP][1] += tr;
+            f[v][1] += tv;
+            js[vessel] = s;
+        }
+        (f, js)
+    }
+}

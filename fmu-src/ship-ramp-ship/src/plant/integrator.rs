@@ -1,0 +1,106 @@
+//! The step: stages of the time-dependent inputs (sea, actuators), the constrained
+//! state derivative, and classical RK4 with a projection and the divergence checks after
+//! every internal step.
+
+use super::bodies::{advance, pack, rots, unpack, Body, Deriv};
+use super::{Divergence, Inputs, Plant, Stage};
+use crate::waves::Field;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+impl Plant {
+    pub(super) fn field(&self, t: f64, inp: &Inputs) -> Field {
+        let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+        self.sea.field(t, inp.amplitude, inp.omega, scale)
+    }
+
+    /// The sea, ramp length and heading `dt` after the start `t0` of an internal step.
+    fn stage(&self, t0: f64, dt: f64, inp: &Inputs) -> Stage {
+        let (length, length_rate, length_acc) = self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
+        let (heading, _, _) = self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
+        Stage { field: self.field(t0 + dt, inp), length, length_rate, length_acc, heading }
+    }
+
+    /// The state derivative with the constraint forces from the Schur-complement solve
+    /// (J M⁻¹ Jᵀ) λ = γ − J M⁻¹ f.
+    pub(super) fn derivative(&self, bodies: &[Body; 3], st: &Stage, inp: &Inputs) -> Result<[Deriv; 3], Divergence> {
+        let rots = rots(bodies);
+        let (f, _) = self.forces(bodies, &rots, st, inp);
+        let minv = self.inv_mass(st.length);
+        let cs = self.constraints(bodies, &rots, st.length, st.length_rate, st.length_acc);
+        let fv = pack(|b| (f[b][0], f[b][1]));
+        let a_free = minv.component_mul(&fv);
+        let chol = cs.factor(&minv).ok_or(Divergence::Singular { t: self.t })?;
+        let lambda = chol.solve(&(cs.gamma - cs.jacobian * a_free));
+        let acc = a_free + minv.component_mul(&(cs.jacobian.transpose() * lambda));
+        let mut d = [Deriv { dp: Vector3::zeros(), dq: Quaternion::identity(), du: Vector3::zeros(), dw: Vector3::zeros() }; 3];
+        for (b, (db, bd)) in d.iter_mut().zip(bodies).enumerate() {
+            db.dp = rots[b] * bd.u;
+            db.dq = bd.q * Quaternion::new(0.0, bd.w.x, bd.w.y, bd.w.z) * 0.5;
+            (db.du, db.dw) = unpack(&acc, b);
+        }
+        Ok(d)
+    }
+
+    /// The internal step: at most `max_step`, and short enough to resolve the joint
+    /// spring–damper modes of the light ramp about its own axes (ω h ≤ 0.25 and
+    /// c h / I ≤ 0.5), which are the fastest of the system when the springs are stiff.
+    pub fn internal_step(&self, inp: &Inputs) -> f64 {
+        let (_, i) = self.params.ramp.mass_inertia(self.length);
+        let free = self.params.case.free_axes();
+        let mut h = self.params.max_step;
+        // Pitch springs turn the ramp against the T-Craft's bow, whose effective mass
+        // for a vertical push at the bow is 1/(1/M33 + (L/2)²/I55).
+        let (m, iy) = (self.tc.mass_total()[2], self.tc.inertia_total()[1]);
+        let bow_mass = 1.0 / (1.0 / m + (self.tc.p.length / 2.0).powi(2) / iy);
+        let pitch_inertia = i[1] + bow_mass * self.length * self.length;
+        for (axis, inertia) in [(0usize, i[0]), (1usize, pitch_inertia), (2usize, i[2])] {
+            if free[axis] {
+                let k: f64 = inp.joints.iter().map(|j| j.k[axis]).sum();
+                let c: f64 = inp.joints.iter().map(|j| j.c[axis]).sum();
+                if k > 0.0 {
+                    h = h.min(0.25 / (k / inertia).sqrt());
+                }
+                if c > 0.0 {
+                    h = h.min(0.5 * inertia / c);
+                }
+            }
+        }
+        h
+    }
+
+    /// Advances from `self.t` by `h` in internal RK4 steps (see [`Plant::internal_step`]).
+    pub fn step(&mut self, h: f64, inp: &Inputs) -> Result<(), Divergence> {
+        let n = (h / self.internal_step(inp)).ceil().max(1.0) as u64;
+        let dt = h / n as f64;
+        let t_start = self.t;
+        for i in 0..n {
+            let t0 = t_start + i as f64 * dt;
+            self.t = t0;
+            self.sea.advance(t0);
+            let s0 = self.stage(t0, 0.0, inp);
+            let s1 = self.stage(t0, dt / 2.0, inp);
+            let s2 = self.stage(t0, dt, inp);
+            let y = self.bodies;
+            let k1 = self.derivative(&y, &s0, inp)?;
+            let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &s1, inp)?;
+            let k3 = self.derivative(&advance(&y, &k2, dt / 2.0), &s1, inp)?;
+            let k4 = self.derivative(&advance(&y, &k3, dt), &s2, inp)?;
+            for (b, bd) in self.bodies.iter_mut().enumerate() {
+                let (a, bb, c, d) = (&k1[b], &k2[b], &k3[b], &k4[b]);
+                bd.p += (a.dp + (bb.dp + c.dp) * 2.0 + d.dp) * (dt / 6.0);
+                bd.q += (a.dq + (bb.dq + c.dq) * 2.0 + d.dq) * (dt / 6.0);
+                bd.u += (a.du + (bb.du + c.du) * 2.0 + d.du) * (dt / 6.0);
+                bd.w += (a.dw + (bb.dw + c.dw) * 2.0 + d.dw) * (dt / 6.0);
+                bd.q = UnitQuaternion::new_normalize(bd.q).into_inner();
+            }
+            self.length = s2.length;
+            self.length_rate = s2.length_rate;
+            self.heading = s2.heading;
+            self.t = t_start + (i + 1) as f64 * dt;
+            let drift = self.project(s2.length, s2.length_rate);
+            self.max_drift = self.max_drift.max(drift);
+            self.check()?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,188 @@
+//! The three-body system: Sea Base, ramp and T-Craft in maximal coordinates with the joint
+//! constraints solved at every right-hand side (physics.md §6), split by phase as a step
+//! runs:
+//!
+//! - `params`: parameters, station keeping, tolerances, inputs
+//! - `bodies`: body state, masses, the packing of per-body pairs into 18-vectors
+//! - `forces`: hydrostatics and wave loads, damping, springs, fins, gravity, joints
+//! - `constraints`: the constraint Jacobian, the Schur solve, the projection
+//! - `integrator`: stages, the constrained derivative, RK4
+//! - `divergence`: what ends a step, and the checks after each internal step
+//! - `analysis`: energy and the numerical linearisation
+//!
+//! Each body carries its world position, orientation (body → world), and its linear and
+//! angular velocity (u, ω) in body axes. With the mass matrix diagonal in body axes
+//! (added mass included), the free motion follows Kirchhoff's equations
+//! M ν̇ = −(ω × M_t u, ω × I ω + u × M_t u) + f, which conserve kinetic energy. The
+//! constraint forces come from a Schur-complement solve (J M⁻¹ Jᵀ) λ = γ − J M⁻¹ f;
+//! after every RK4 step the positions and velocities are projected back onto the
+//! constraint manifold in the mass metric.
+//!
+//! One vessel order everywhere: every per-vessel array (joints, reports, rest heights) is
+//! indexed [`SEA_BASE`], [`T_CRAFT`]; [`BODY`] maps a vessel to its body index.
+
+mod analysis;
+mod bodies;
+mod constraints;
+mod divergence;
+mod forces;
+mod integrator;
+mod params;
+
+pub use bodies::Body;
+pub use divergence::Divergence;
+pub use params::{Inputs, PlantParams, StationKeeping, Tolerances};
+
+use crate::hull::{Hull, G};
+use crate::joints::{euler_rates, euler_zyx, JointState};
+use crate::waves::{Field, Sea};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Body indices of the state: Sea Base, ramp, T-Craft.
+pub const SB: usize = 0;
+pub const RAMP: usize = 1;
+pub const TC: usize = 2;
+/// Vessel indices of every per-vessel array.
+pub const SEA_BASE: usize = 0;
+pub const T_CRAFT: usize = 1;
+/// The body index of each vessel.
+pub const BODY: [usize; 2] = [SB, TC];
+/// Constraint rows (see `constraints`).
+pub const ROWS: usize = 12;
+
+/// Time-dependent quantities at one RK stage.
+struct Stage {
+    field: Field,
+    length: f64,
+    length_rate: f64,
+    length_acc: f64,
+    heading: f64,
+}
+
+/// What the plant reports after a step (physics.md, interfaces.md). Per-vessel arrays
+/// are indexed [`SEA_BASE`], [`T_CRAFT`]; angles in rad, heights in m.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Report {
+    pub ramp_attitude: [f64; 3],
+    pub joints: [JointState; 2],
+    pub vessel_attitude: [[f64; 3]; 2],
+    pub vessel_rates: [[f64; 3]; 2],
+    pub vessel_z: [f64; 2],
+    pub vessel_heave: [f64; 2],
+    pub vessel_heave_rate: [f64; 2],
+    pub tc_surge: f64,
+    pub tc_sway: f64,
+    pub attach_z: [f64; 2],
+    pub attach_dz_rate: f64,
+    pub length: f64,
+    pub heading: f64,
+    pub elevation: [f64; 2],
+    pub energy: f64,
+    pub constraint_error: f64,
+}
+
+/// The plant: parameters, derived hulls, sea and state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    pub params: PlantParams,
+    pub sb: Hull,
+    pub tc: Hull,
+    pub sea: Sea,
+    /// Amplitude input at which the stochastic seas have their design intensity [m].
+    pub design_amplitude: f64,
+    pub bodies: [Body; 3],
+    pub t: f64,
+    pub length: f64,
+    pub heading: f64,
+    pub length_rate: f64,
+    /// Largest position-constraint residual after the last projection [m].
+    pub constraint_error: f64,
+    /// Largest residual before projection over the run [m] (the integrator's drift).
+    pub max_drift: f64,
+    c66: f64,
+    /// Joint points in vessel body axes: SB stern, TC bow.
+    s_sb: Vector3<f64>,
+    s_tc: Vector3<f64>,
+    /// Rest heights of the two centres of gravity (unloaded), per vessel [m].
+    pub z_rest: [f64; 2],
+    x_tc_rest: f64,
+}
+
+impl Plant {
+    /// The plant at rest at time t0 (vessels sunk and trimmed statically by the ramp's
+    /// weight, ramp between its joint points).
+    pub fn new(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64) -> Self {
+        let sb = Hull::new(params.sea_base);
+        let tc = Hull::new(params.t_craft);
+        let it = sb.inertia_total();
+        let c66 = it[2] * (2.0 * std::f64::consts::PI / params.sb_yaw_period).powi(2);
+        let s_sb = Vector3::new(-sb.p.length / 2.0, 0.0, sb.kb + sb.p.freeboard);
+        let s_tc = Vector3::new(tc.p.length / 2.0, 0.0, tc.kb + tc.p.freeboard);
+        let r = params.initial_length;
+        let z_rest = [-sb.kb, -tc.kb];
+        let x_tc_rest = -sb.p.length / 2.0 - r - tc.p.length / 2.0;
+        let mut plant = Plant {
+            params,
+            sb,
+            tc,
+            sea,
+            design_amplitude,
+            bodies: [Body::at(Vector3::zeros(), 0.0); 3],
+            t: t0,
+            length: r,
+            heading: params.initial_heading,
+            length_rate: 0.0,
+            constraint_error: 0.0,
+            max_drift: 0.0,
+            c66,
+            s_sb,
+            s_tc,
+            z_rest,
+            x_tc_rest,
+        };
+        // Linear statics of half the ramp's weight on each joint point.
+        let w = if params.ramp_gravity { params.ramp.mass_inertia(r).0 * G / 2.0 } else { 0.0 };
+        let (dz_sb, th_sb) = (-w / sb.c33, -w * sb.p.length / 2.0 / sb.c55);
+        let (dz_tc, th_tc) = (-w / tc.c33, w * tc.p.length / 2.0 / tc.c55);
+        let body_sb = Body::at(Vector3::new(0.0, 0.0, z_rest[SEA_BASE] + dz_sb), th_sb);
+        let body_tc = Body::at(Vector3::new(x_tc_rest, 0.0, z_rest[T_CRAFT] + dz_tc), th_tc);
+        let a_sb = body_sb.p + body_sb.rot() * s_sb;
+        let a_tc = body_tc.p + body_tc.rot() * s_tc;
+        let d = a_sb - a_tc;
+        let pitch = (-d.z).atan2(d.x);
+        let body_ramp = Body::at((a_sb + a_tc) / 2.0, pitch);
+        plant.bodies = [body_sb, body_ramp, body_tc];
+        plant.project(r, 0.0);
+        plant
+    }
+
+    /// The outputs at the current state.
+    pub fn report(&self, inp: &Inputs) -> Report {
+        let rots = bodies::rots(&self.bodies);
+        let st = Stage { field: self.field(self.t, inp), length: self.length, length_rate: self.length_rate, length_acc: 0.0, heading: self.heading };
+        let (_, js) = self.forces(&self.bodies, &rots, &st, inp);
+        let mut r = Report { ramp_attitude: euler_zyx(&rots[RAMP]), joints: js, length: self.length, heading: self.heading, ..Report::default() };
+        let points = [self.s_sb, self.s_tc];
+        let mut dz_rate = 0.0;
+        for (i, v) in BODY.into_iter().enumerate() {
+            let b = &self.bodies[v];
+            let e = euler_zyx(&rots[v]);
+            r.vessel_attitude[i] = e;
+            r.vessel_rates[i] = euler_rates(&e, &b.w);
+            r.vessel_z[i] = b.p.z;
+            r.vessel_heave[i] = b.p.z - self.z_rest[i];
+            r.vessel_heave_rate[i] = (rots[v] * b.u).z;
+            r.attach_z[i] = (b.p + rots[v] * points[i]).z;
+            let vz = (rots[v] * (b.u + b.w.cross(&points[i]))).z;
+            dz_rate += if i == SEA_BASE { -vz } else { vz };
+            r.elevation[i] = st.field.elevation(b.p.x, b.p.y, self.heading);
+        }
+        r.attach_dz_rate = dz_rate;
+        r.tc_surge = self.bodies[TC].p.x - self.x_tc_rest;
+        r.tc_sway = self.bodies[TC].p.y;
+        r.energy = self.energy(inp);
+        r.constraint_error = self.constraint_error;
+        r
+    }
+}
