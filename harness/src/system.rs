@@ -23,37 +23,11 @@
 //! Connections may also be written as strings: `connections = ["a.y -> b.u"]`.
 
 use crate::error::{io, Error, Result};
+pub use crate::spec::{did_you_mean, levenshtein, split_name, Algorithm, Connection, StartValue};
+use crate::spec::{ExperimentSpec, InstanceSpec as Instance, SystemSpec};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Algorithm {
-    /// Every FMU sees the others' outputs of the previous communication point.
-    #[default]
-    Jacobi,
-    /// FMUs step in the declared order, each seeing the outputs of those before it.
-    GaussSeidel,
-}
-
-impl Algorithm {
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Jacobi => "jacobi",
-            Algorithm::GaussSeidel => "gauss-seidel",
-        }
-    }
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
-pub enum StartValue {
-    Bool(bool),
-    Int(i64),
-    Real(f64),
-    Text(String),
-}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -70,7 +44,7 @@ pub struct Experiment {
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct InstanceSpec {
+pub struct InstanceEntry {
     pub name: String,
     pub fmu: PathBuf,
     #[serde(default)]
@@ -100,31 +74,13 @@ pub enum ConnectionSpec {
 pub struct SystemFile {
     pub experiment: Experiment,
     #[serde(rename = "instance", default)]
-    pub instances: Vec<InstanceSpec>,
+    pub instances: Vec<InstanceEntry>,
     #[serde(rename = "connection", default)]
     pub connection_tables: Vec<ConnectionTable>,
     #[serde(default)]
     pub connections: Vec<ConnectionSpec>,
     #[serde(default)]
     pub record: Vec<String>,
-}
-
-/// One connection, normalised.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Connection {
-    pub from: (String, String),
-    pub to: (String, String),
-    pub factor: f64,
-    pub offset: f64,
-}
-
-/// Splits `instance.variable` at the first dot.
-pub fn split_name(s: &str) -> Result<(String, String)> {
-    let s = s.trim();
-    match s.split_once('.') {
-        Some((i, v)) if !i.is_empty() && !v.is_empty() => Ok((i.to_string(), v.to_string())),
-        _ => Err(Error::System(format!("\"{s}\" is not of the form instance.variable"))),
-    }
 }
 
 impl SystemFile {
@@ -138,6 +94,27 @@ impl SystemFile {
             }
         }
         Ok(sys)
+    }
+
+    /// The system model, instance i using FMU i (the FMUs loaded from `instances[i].fmu`).
+    pub fn spec(&self) -> Result<SystemSpec> {
+        let e = &self.experiment;
+        Ok(SystemSpec {
+            instances: self
+                .instances
+                .iter()
+                .enumerate()
+                .map(|(i, inst)| Instance {
+                    name: inst.name.clone(),
+                    fmu: i,
+                    start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                })
+                .collect(),
+            connections: self.connections()?,
+            record: self.record.clone(),
+            experiment: ExperimentSpec { start: e.start, stop: e.stop, step: e.step, algorithm: e.algorithm, order: e.order.clone() },
+            input_table: None,
+        })
     }
 
     pub fn connections(&self) -> Result<Vec<Connection>> {
@@ -168,39 +145,9 @@ impl SystemFile {
     }
 }
 
-/// Edit distance, for did-you-mean suggestions.
-pub fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + (ca != *cb) as usize).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
-/// " (did you mean \"x\"?)" for the closest candidate, if it is close.
-pub fn did_you_mean<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
-    let best = candidates.map(|c| (levenshtein(name, c), c)).min();
-    match best {
-        Some((d, c)) if d <= (name.len() / 3).max(2) => format!(" (did you mean \"{c}\"?)"),
-        _ => String::new(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn suggestions_come_from_close_names() {
-        assert_eq!(levenshtein("ramp.pitch", "ramp.pitch"), 0);
-        assert_eq!(did_you_mean("ramp.ptich", ["ramp.pitch", "ramp.roll"].into_iter()), " (did you mean \"ramp.pitch\"?)");
-        assert_eq!(did_you_mean("xyz", ["ramp.pitch"].into_iter()), "");
-    }
 
     #[test]
     fn both_connection_forms_parse() {

@@ -380,31 +380,34 @@ fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
 
 #[test]
 fn saved_system_states_continue_bit_identically() {
-    use harness::master::{InstanceDecl, Plan, Simulation};
-    use harness::system::{Algorithm, Connection, StartValue};
+    use harness::execution::Simulation;
+    use harness::plan::Plan;
+    use harness::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
     let plant = harness::Fmu::load(&fmu("ShipRampShip")).unwrap();
     let es = harness::Fmu::load(&fmu("ExtremumSeeking")).unwrap();
     let fmus = [&plant, &es];
-    let decls = [
-        InstanceDecl { name: "plant", fmu: 0, start: vec![("wave.model".into(), StartValue::Int(2))] },
-        InstanceDecl { name: "es", fmu: 1, start: vec![("start.delay".into(), StartValue::Real(5.0))] },
+    let instances = vec![
+        InstanceSpec { name: "plant".into(), fmu: 0, start: vec![("wave.model".into(), StartValue::Int(2))] },
+        InstanceSpec { name: "es".into(), fmu: 1, start: vec![("start.delay".into(), StartValue::Real(5.0))] },
     ];
-    let conns = [
+    let connections = vec![
         Connection { from: ("plant".into(), "ramp.pitch".into()), to: ("es".into(), "y".into()), factor: 1.0, offset: 0.0 },
         Connection { from: ("es".into(), "p1".into()), to: ("plant".into(), "cmd.rampLength".into()), factor: 1.0, offset: 0.0 },
     ];
-    let rec = ["plant.ramp.pitch".to_string(), "es.p1".to_string(), "plant.ramp.length".to_string()];
-    let plan = Plan::new(&fmus, &decls, &conns, &rec, (0.0, 100.0, 0.1), Algorithm::Jacobi, &[], None).unwrap();
+    let record = vec!["plant.ramp.pitch".to_string(), "es.p1".to_string(), "plant.ramp.length".to_string()];
+    let experiment = ExperimentSpec { start: 0.0, stop: 100.0, step: 0.1, algorithm: Algorithm::Jacobi, order: vec![] };
+    let spec = SystemSpec { instances, connections, record, experiment, input_table: None };
+    let plan = Plan::new(&fmus, &spec).unwrap();
     let mut sim = Simulation::new(&fmus, &plan, false).unwrap();
     for _ in 0..200 {
-        sim.step(0.1).unwrap();
+        sim.step().unwrap();
     }
     let saved = sim.save().unwrap();
     let run = |sim: &mut Simulation| {
         let mut rows = Vec::new();
         let mut row = Vec::new();
         for _ in 0..300 {
-            sim.step(0.1).unwrap();
+            sim.step().unwrap();
             sim.sample(&mut row).unwrap();
             rows.push(row.clone());
         }

@@ -265,7 +265,9 @@ impl Seeker {
 
     /// Advances by `h` with `y` and the penalised signals `z` held constant over the step.
     pub fn step_with(&mut self, y: f64, z: [f64; 2], h: f64) {
-        let n = (h / self.p.max_dt).ceil().max(1.0);
+        // A step a few ULP longer than a whole number of intervals (h = t(n+1) − t(n) from
+        // a master) still takes that number.
+        let n = (h / self.p.max_dt * (1.0 - 1e-12)).ceil().max(1.0);
         let dt = h / n;
         let t0 = self.t;
         for i in 0..n as u64 {

@@ -309,3 +309,24 @@ fn divergence_is_detected_and_reported_not_returned_as_nan() {
     let e = e.to_string();
     assert!(e.contains(" at t = "), "{}", e);
 }
+
+#[test]
+fn a_step_a_few_ulp_long_is_not_cut_in_two() {
+    // Regression: h = t(n+1) − t(n) from a master exceeds 0.1 s by an ULP on about a
+    // third of the steps; with the default 0.1 s internal step those were taken as two.
+    use ship_ramp_ship::plant::substeps;
+    let long = 3.0f64 * 0.1 - 2.0 * 0.1;
+    assert!(long > 0.1);
+    assert_eq!(substeps(long, 0.1), 1);
+    assert_eq!(substeps(0.1, 0.1), 1);
+    assert_eq!(substeps(0.1 * (1.0 + 1e-9), 0.1), 2);
+    assert_eq!(substeps(0.25, 0.1), 3);
+    let (mut a, mut b) = (plant(JointCase::Pitch, |_| {}), plant(JointCase::Pitch, |_| {}));
+    let inp = Inputs::default();
+    for n in 0..200u32 {
+        a.step(0.1, &inp).unwrap();
+        b.step(f64::from(n + 1) * 0.1 - f64::from(n) * 0.1, &inp).unwrap();
+    }
+    let (ra, rb) = (a.report(&inp), b.report(&inp));
+    assert!((ra.ramp_attitude[1] - rb.ramp_attitude[1]).abs() < 1e-12, "{} vs {}", ra.ramp_attitude[1], rb.ramp_attitude[1]);
+}

@@ -3,8 +3,9 @@
 //! master's bookkeeping. Run through `cargo xtask bench`, which also times fmpy.
 
 use harness::csv::CsvWriter;
-use harness::master::{run, InstanceDecl, Plan, RunOptions, Simulation};
-use harness::system::{Algorithm, Connection};
+use harness::execution::Simulation;
+use harness::plan::Plan;
+use harness::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, SystemSpec};
 use harness::Fmu;
 use std::time::Instant;
 
@@ -17,27 +18,34 @@ fn main() -> anyhow::Result<()> {
     let stop = steps as f64 * h;
 
     // Two instances in a ring, so every step sets an input and reads an output of each.
-    let decls = [InstanceDecl { name: "a", fmu: 0, start: vec![] }, InstanceDecl { name: "b", fmu: 0, start: vec![] }];
-    let ring = [
-        Connection { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()), factor: 1.0, offset: 0.5 },
-        Connection { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()), factor: 0.5, offset: 0.0 },
-    ];
-    let plan = Plan::new(&fmus, &decls, &ring, &["a.y".to_string()], (0.0, stop, h), Algorithm::Jacobi, &[], None)?;
+    let instance = |name: &str| InstanceSpec { name: name.into(), fmu: 0, start: vec![] };
+    let experiment = ExperimentSpec { start: 0.0, stop, step: h, algorithm: Algorithm::Jacobi, order: vec![] };
+    let ring = SystemSpec {
+        instances: vec![instance("a"), instance("b")],
+        connections: vec![
+            Connection { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()), factor: 1.0, offset: 0.5 },
+            Connection { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()), factor: 0.5, offset: 0.0 },
+        ],
+        record: vec!["a.y".into()],
+        experiment: experiment.clone(),
+        input_table: None,
+    };
+    let plan = Plan::new(&fmus, &ring)?;
     let mut sim = Simulation::new(&fmus, &plan, false)?;
     let t0 = Instant::now();
     for _ in 0..steps {
-        sim.step(h)?;
+        sim.step()?;
     }
     let ring_us = t0.elapsed().as_secs_f64() / steps as f64 / 2.0 * 1e6;
 
     // One instance, as `rampsim simulate` runs it, with every output recorded to a CSV.
-    let decl = [InstanceDecl { name: "Trivial", fmu: 0, start: vec![] }];
-    let plan = Plan::new(&fmus, &decl, &[], &[], (0.0, stop, h), Algorithm::Jacobi, &[], None)?;
+    let single = SystemSpec { instances: vec![instance("Trivial")], connections: vec![], record: vec![], experiment, input_table: None };
+    let plan = Plan::new(&fmus, &single)?;
     let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let out_path = std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
     let mut out = CsvWriter::create(Some(&out_path), &header)?;
     let t0 = Instant::now();
-    let s = run(&fmus, &plan, &mut out, &RunOptions::default())?;
+    let s = Simulation::new(&fmus, &plan, false)?.run(&mut [&mut out])?;
     let sim_s = t0.elapsed().as_secs_f64();
     let _ = std::fs::remove_file(&out_path);
 

@@ -3,9 +3,12 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use harness::csv::{CsvWriter, InputTable};
-use harness::master::{run, InstanceDecl, Plan, RunOptions};
+use harness::execution::{Simulation, Summary};
 use harness::md::Causality;
-use harness::system::{Algorithm, StartValue, SystemFile};
+use harness::observer::{Observer, Progress};
+use harness::plan::Plan;
+use harness::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+use harness::system::SystemFile;
 use harness::Fmu;
 use std::path::{Path, PathBuf};
 
@@ -138,15 +141,16 @@ fn simulate(
     let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
     let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
     let table = input_file.map(|p| InputTable::read(p)).transpose()?;
-    let owned = [fmu];
-    let fmus: Vec<&Fmu> = owned.iter().collect();
-    let decl = InstanceDecl { name: fmus[0].md.model_name.as_str(), fmu: 0, start: starts };
-    let record: Vec<String> = output.to_vec();
-    let plan = Plan::new(&fmus, &[decl], &[], &record, (start, stop, step), Algorithm::Jacobi, &[], table)?;
-    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
-    let mut out = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
-    let opts = RunOptions { progress: !quiet, echo_info: debug };
-    let s = run(&fmus, &plan, &mut out, &opts).with_context(|| format!("simulating {}", path.display()))?;
+    let spec = SystemSpec {
+        instances: vec![InstanceSpec { name: fmu.md.model_name.clone(), fmu: 0, start: starts }],
+        connections: vec![],
+        record: output.to_vec(),
+        experiment: ExperimentSpec { start, stop, step, algorithm: Algorithm::Jacobi, order: vec![] },
+        input_table: table,
+    };
+    let fmus = [&fmu];
+    let plan = Plan::new(&fmus, &spec)?;
+    let s = run(&fmus, &plan, output_file, quiet, debug).with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -159,21 +163,14 @@ fn simulate(
 fn run_system(path: &Path, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
     let sys = SystemFile::read(path)?;
     let mut fmus = Vec::new();
-    let mut decls = Vec::new();
-    for (i, inst) in sys.instances.iter().enumerate() {
-        let fmu = Fmu::load(&inst.fmu).with_context(|| format!("instance \"{}\": loading {}", inst.name, inst.fmu.display()))?;
-        fmus.push(fmu);
-        decls.push(InstanceDecl { name: inst.name.as_str(), fmu: i, start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect() });
+    for inst in &sys.instances {
+        fmus.push(Fmu::load(&inst.fmu).with_context(|| format!("instance \"{}\": loading {}", inst.name, inst.fmu.display()))?);
     }
     let fmus: Vec<&Fmu> = fmus.iter().collect();
-    let conns = sys.connections()?;
-    let e = &sys.experiment;
-    let plan = Plan::new(&fmus, &decls, &conns, &sys.record, (e.start, e.stop, e.step), e.algorithm, &e.order, None)
-        .with_context(|| format!("checking {}", path.display()))?;
-    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
-    let mut out = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
-    let opts = RunOptions { progress: !quiet, echo_info: false };
-    let s = run(&fmus, &plan, &mut out, &opts).with_context(|| format!("running {}", path.display()))?;
+    let spec = sys.spec()?;
+    let conns = &spec.connections;
+    let plan = Plan::new(&fmus, &spec).with_context(|| format!("checking {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, false).with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -191,6 +188,19 @@ fn run_system(path: &Path, output_file: Option<&PathBuf>, quiet: bool) -> Result
         );
     }
     Ok(())
+}
+
+/// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.
+fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool) -> harness::Result<Summary> {
+    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+    let mut progress = Progress::default();
+    let mut sim = Simulation::new(fmus, plan, debug)?;
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
+    if !quiet {
+        observers.push(&mut progress);
+    }
+    sim.run(&mut observers)
 }
 
 fn main() {

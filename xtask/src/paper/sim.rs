@@ -1,8 +1,10 @@
 //! Running the project's FMUs through the harness library (the project's own master).
 
 use anyhow::{Context, Result};
-use harness::master::{InstanceDecl, Plan, Simulation};
-use harness::system::{split_name, Algorithm, Connection, StartValue};
+use harness::execution::Simulation;
+use harness::observer::TimeSeries;
+use harness::plan::Plan;
+use harness::spec::{Algorithm, Connection, ExperimentSpec, StartValue, SystemSpec};
 use harness::Fmu;
 use std::path::Path;
 
@@ -36,17 +38,26 @@ pub fn starts(list: &[(&str, f64)]) -> Vec<(String, StartValue)> {
         .collect()
 }
 
-/// Recorded columns of a run, sampled every `every` steps.
+/// Recorded columns of a run, read by name.
 pub struct Series {
+    data: TimeSeries,
     pub time: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
-    /// Set when the run stopped early (an FMU error, or an FMU ending the run).
+    /// Set when an FMU ended the run itself (fmi2Discard).
     pub stopped: Option<String>,
 }
 
 impl Series {
-    pub fn col(&self, i: usize) -> &[f64] {
-        &self.columns[i]
+    /// The columns of recorded variables, by the names they were recorded under.
+    pub fn cols<const N: usize>(&self, names: [&str; N]) -> Result<[&[f64]; N]> {
+        let mut out: [&[f64]; N] = [&[]; N];
+        for (o, n) in out.iter_mut().zip(names) {
+            *o = self.data.col(n)?;
+        }
+        Ok(out)
+    }
+    /// One column by name.
+    pub fn col(&self, name: &str) -> Result<&[f64]> {
+        Ok(self.data.col(name)?)
     }
     /// Indices of samples with time in [t0, t1].
     pub fn window(&self, t0: f64, t1: f64) -> std::ops::Range<usize> {
@@ -67,49 +78,38 @@ pub struct RunSpec<'a> {
     pub stop: f64,
     pub step: f64,
     pub order: Option<Vec<&'a str>>,
+    /// Keep every `every`-th step (not the initial point).
     pub every: usize,
 }
 
+/// Runs through the harness's one run loop. An FMU's error is an error here too; an FMU
+/// ending the run itself leaves `stopped` set.
 pub fn run(spec: &RunSpec) -> Result<Series> {
     let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
-    let decls: Vec<InstanceDecl> =
-        spec.instances.iter().enumerate().map(|(k, (n, _, s))| InstanceDecl { name: n, fmu: k, start: s.clone() }).collect();
-    let mut conns = Vec::new();
-    for (a, b) in &spec.connections {
-        conns.push(Connection { from: split_name(a)?, to: split_name(b)?, factor: 1.0, offset: 0.0 });
-    }
-    let record: Vec<String> = spec.record.iter().map(|s| s.to_string()).collect();
-    let (alg, ord): (Algorithm, Vec<String>) = match &spec.order {
+    let instances = spec
+        .instances
+        .iter()
+        .enumerate()
+        .map(|(k, (n, _, s))| harness::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() })
+        .collect();
+    let connections = spec.connections.iter().map(|(a, b)| Connection::between(a, b)).collect::<harness::Result<Vec<_>>>()?;
+    let (algorithm, order): (Algorithm, Vec<String>) = match &spec.order {
         Some(o) => (Algorithm::GaussSeidel, o.iter().map(|s| s.to_string()).collect()),
         None => (Algorithm::Jacobi, vec![]),
     };
-    let plan = Plan::new(&fmus, &decls, &conns, &record, (0.0, spec.stop, spec.step), alg, &ord, None)?;
+    let system = SystemSpec {
+        instances,
+        connections,
+        record: spec.record.iter().map(|s| s.to_string()).collect(),
+        experiment: ExperimentSpec { start: 0.0, stop: spec.stop, step: spec.step, algorithm, order },
+        input_table: None,
+    };
+    let plan = Plan::new(&fmus, &system)?;
     let mut sim = Simulation::new(&fmus, &plan, false)?;
-    let n = (spec.stop / spec.step).round() as u64;
-    let mut s = Series { time: Vec::new(), columns: vec![Vec::new(); record.len()], stopped: None };
-    let mut row = Vec::new();
-    for i in 0..n {
-        match sim.step(spec.step) {
-            Ok(None) => {}
-            Ok(Some(why)) => {
-                s.stopped = Some(why);
-                break;
-            }
-            Err(e) => {
-                s.stopped = Some(e.to_string());
-                break;
-            }
-        }
-        sim.time = (i + 1) as f64 * spec.step;
-        if (i as usize + 1).is_multiple_of(spec.every) {
-            sim.sample(&mut row)?;
-            s.time.push(sim.time);
-            for (c, v) in s.columns.iter_mut().zip(&row) {
-                c.push(*v);
-            }
-        }
-    }
-    Ok(s)
+    let mut data = TimeSeries::new(spec.every as u64, false);
+    let summary = sim.run(&mut [&mut data])?;
+    let time = std::mem::take(&mut data.time);
+    Ok(Series { data, time, stopped: summary.ended_early })
 }
 
 /// sqrt(2 · mean(y²)): the ES FMU's amplitude detector at steady state.

@@ -77,7 +77,8 @@ fn open_loop_joint_pitch(fmus: &Fmus, a: f64, scale: Scale) -> Result<f64> {
         anyhow::bail!("calibration run at a = {a} m stopped: {why}");
     }
     let w = s.window(settle, stop);
-    Ok(0.5 * (max_abs(&s.col(0)[w.clone()]) + max_abs(&s.col(1)[w])) * DEG)
+    let [tc, sb] = s.cols(["plant.joint.tc.pitch", "plant.joint.sb.pitch"])?;
+    Ok(0.5 * (max_abs(&tc[w.clone()]) + max_abs(&sb[w])) * DEG)
 }
 
 /// Bisection on the amplitude for the paper's ±10° open-loop joint pitch.
@@ -228,11 +229,12 @@ fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun>
         anyhow::bail!("the ES run stopped early: {why}");
     }
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
-    let trail = moving_mean_path(&s, 1, 2, scale.secs(1000.0, 100.0));
+    let [pitch, length, heading] = s.cols(["plant.ramp.pitch", "plant.ramp.length", "plant.heading"])?;
+    let trail = moving_mean_path(&s.time, length, heading, scale.secs(1000.0, 100.0));
     Ok(EsRun {
-        final_r: mean(&s.col(1)[last.clone()]),
-        final_b_deg: mean(&s.col(2)[last.clone()]) * DEG,
-        amp_final_deg: amplitude(&s.col(0)[last]) * DEG,
+        final_r: mean(&length[last.clone()]),
+        final_b_deg: mean(&heading[last.clone()]) * DEG,
+        amp_final_deg: amplitude(&pitch[last]) * DEG,
         trail,
         series: s,
     })
@@ -241,20 +243,20 @@ fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun>
 /// The path of columns (x, y·DEG) averaged over a sliding window of `span` seconds that
 /// ends at each point (one excursion period of the slower channel: it draws where the
 /// seeker is, not its excursions), from the start point on.
-fn moving_mean_path(s: &Series, x: usize, y: usize, span: f64) -> Vec<(f64, f64)> {
-    let dt = if s.time.len() > 1 { s.time[1] - s.time[0] } else { 1.0 };
+fn moving_mean_path(time: &[f64], x: &[f64], y: &[f64], span: f64) -> Vec<(f64, f64)> {
+    let dt = if time.len() > 1 { time[1] - time[0] } else { 1.0 };
     let n = ((span / dt).round() as usize).max(1);
     let (mut sx, mut sy) = (0.0, 0.0);
     let mut out = Vec::new();
-    for k in 0..s.time.len() {
-        sx += s.col(x)[k];
-        sy += s.col(y)[k];
+    for k in 0..time.len() {
+        sx += x[k];
+        sy += y[k];
         if k >= n {
-            sx -= s.col(x)[k - n];
-            sy -= s.col(y)[k - n];
+            sx -= x[k - n];
+            sy -= y[k - n];
         }
         let m = (k + 1).min(n) as f64;
-        if k % 50 == 0 || k + 1 == s.time.len() {
+        if k % 50 == 0 || k + 1 == time.len() {
             out.push((sx / m, sy / m * DEG));
         }
     }
@@ -275,7 +277,10 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
     let costs = par_map(&points, &format!("cost map (a = {a} m)"), |&(i, j)| -> Result<f64> {
         let sr = single(fmus, plant(1.0, a, grid_r[i], grid_b[j] / DEG, &[]), &["plant.ramp.pitch"], stop)?;
         let w = sr.window(settle, stop);
-        Ok(if sr.stopped.is_none() { amplitude(&sr.col(0)[w]) * PENALTY.powf(grid_r[i]) } else { f64::NAN })
+        if let Some(why) = &sr.stopped {
+            anyhow::bail!("cost map at R = {} m, heading {} deg: {why}", grid_r[i], grid_b[j]);
+        }
+        Ok(amplitude(&sr.col("plant.ramp.pitch")?[w]) * PENALTY.powf(grid_r[i]))
     });
     let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
     for (&(i, j), c) in points.iter().zip(costs) {
@@ -290,7 +295,7 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
     let start_amp = |sk: f64| -> Result<(f64, Series)> {
         let s = single(fmus, plant(1.0, a, 5.0, 60.0 / DEG, &[("tcraft.stationKeeping", sk)]), &["plant.ramp.pitch"], open_stop)?;
         let w = s.window(scale.secs(200.0, 60.0), f64::INFINITY);
-        Ok((amplitude(&s.col(0)[w]) * DEG, s))
+        Ok((amplitude(&s.col("plant.ramp.pitch")?[w]) * DEG, s))
     };
     let (amp_initial_deg, open) = start_amp(0.0)?;
     let (amp_initial_sk_deg, _) = start_amp(1.0)?;
@@ -320,12 +325,12 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
         return Ok(());
     }
     let d = &es.dithered.series;
-    let rl = d.col(1).to_vec();
-    let hd: Vec<f64> = d.col(2).iter().map(|v| v * DEG).collect();
+    let rl = d.col("plant.ramp.length")?.to_vec();
+    let hd: Vec<f64> = d.col("plant.heading")?.iter().map(|v| v * DEG).collect();
     let (mut rl_lines, mut hd_lines) =
         (vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())], vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())]);
     let (prl, phd): (Vec<f64>, Vec<f64>) = match &es.paper_loop {
-        Some(p) => (p.series.col(1).to_vec(), p.series.col(2).iter().map(|v| v * DEG).collect()),
+        Some(p) => (p.series.col("plant.ramp.length")?.to_vec(), p.series.col("plant.heading")?.iter().map(|v| v * DEG).collect()),
         None => (vec![], vec![]),
     };
     if let Some(p) = &es.paper_loop {
@@ -346,11 +351,11 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
     let open = &es.open;
     let ow = open.window(open.time.last().copied().unwrap_or(0.0) - win, f64::INFINITY);
     let to: Vec<f64> = open.time[ow.clone()].iter().map(|x| x - open.time[ow.start]).collect();
-    let po: Vec<f64> = open.col(0)[ow].iter().map(|v| v * DEG).collect();
+    let po: Vec<f64> = open.col("plant.ramp.pitch")?[ow].iter().map(|v| v * DEG).collect();
     let t_end = d.time.last().copied().unwrap_or(0.0);
     let ew = d.window(t_end - win, t_end);
     let te: Vec<f64> = d.time[ew.clone()].iter().map(|x| x - d.time[ew.start]).collect();
-    let pe: Vec<f64> = d.col(0)[ew].iter().map(|v| v * DEG).collect();
+    let pe: Vec<f64> = d.col("plant.ramp.pitch")?[ew].iter().map(|v| v * DEG).collect();
     lines(
         &out.join("es_pitch.png"),
         "time within the window [s]",
@@ -444,14 +449,15 @@ fn passive_run(
         .with_context(|| format!("passive study, {} with absorbers {}", case.0, arr.0))?;
     let w = s.window(settle, stop);
     let w = if w.is_empty() { 0..s.time.len() } else { w };
-    let m = |k: usize| max_abs(&s.col(k)[w.clone()]);
+    let cols: Vec<&[f64]> = record.iter().map(|n| s.col(n)).collect::<Result<_>>()?;
+    let m = |k: usize| max_abs(&cols[k][w.clone()]);
     let mut row = PassiveRow {
         case: case.0,
         absorbers: arr.0,
         max_joint_deg: [[0.0; 3]; 2],
         peak_torque: [[0.0; 3]; 2],
-        delta_heave_mean: mean(&s.col(12)[w.clone()]),
-        delta_heave_amplitude: half_range(&s.col(12)[w.clone()]),
+        delta_heave_mean: mean(&cols[12][w.clone()]),
+        delta_heave_amplitude: half_range(&cols[12][w.clone()]),
         max_ramp_deg: [m(13) * DEG, m(14) * DEG, m(15) * DEG],
         tc_world_deg: [m(16) * DEG, m(17) * DEG],
         stopped: s.stopped.clone(),
@@ -663,18 +669,21 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
     for (i, chunk) in runs.chunks(3).enumerate() {
-        let (o, c, u) = (&chunk[0], &chunk[1], &chunk[2]);
+        let [o_dz] = chunk[0].cols(["plant.attach.dz"])?;
+        let [c_dz, c_torque, c_area] = chunk[1].cols(["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"])?;
+        let [u_dz] = chunk[2].cols(["plant.attach.dz"])?;
+        let (o, c) = (&chunk[0], &chunk[1]);
         let (wo, wc) = (o.window(settle, stop), c.window(settle, stop));
         seeds.push(SeedRow {
             seed: i as u64 + 1,
-            sigma_open: std_dev(&o.col(0)[wo]),
-            sigma_closed: std_dev(&c.col(0)[wc]),
-            max_open: max_abs(o.col(0)),
-            max_closed: max_abs(c.col(0)),
-            peak_torque: max_abs(c.col(1)),
-            fin_area: c.col(2).last().copied().unwrap_or(f64::NAN),
+            sigma_open: std_dev(&o_dz[wo]),
+            sigma_closed: std_dev(&c_dz[wc]),
+            max_open: max_abs(o_dz),
+            max_closed: max_abs(c_dz),
+            peak_torque: max_abs(c_torque),
+            fin_area: c_area.last().copied().unwrap_or(f64::NAN),
         });
-        unity.push(max_abs(u.col(0)));
+        unity.push(max_abs(u_dz));
     }
     let pick = |f: &dyn Fn(&SeedRow) -> f64| seeds.iter().map(f).collect::<Vec<f64>>();
     let peak = pick(&|s| s.peak_torque).into_iter().fold(0.0, f64::max);
@@ -700,9 +709,11 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
 
 pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
     let (open, closed) = (&f.open, &f.closed);
-    let torque_mn: Vec<f64> = closed.col(1).iter().map(|v| v / 1e6).collect();
+    let [open_dz] = open.cols(["plant.attach.dz"])?;
+    let [closed_dz, closed_torque] = closed.cols(["plant.attach.dz", "lqr.fin.torque"])?;
+    let torque_mn: Vec<f64> = closed_torque.iter().map(|v| v / 1e6).collect();
     // A 100 s detail around the largest open-loop excursion, where the waveforms show.
-    let peak_at = open.col(0).iter().enumerate().fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) }).0;
+    let peak_at = open_dz.iter().enumerate().fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) }).0;
     let tp = open.time.get(peak_at).copied().unwrap_or(0.0);
     let dw = open.window(tp - 50.0, tp + 50.0);
     let cw = closed.window(tp - 50.0, tp + 50.0);
@@ -713,15 +724,12 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
             Panel {
                 title: "Heave difference of the ramp ends attach.dz, Saelid sea state 4 (seed 1), head seas, R = 10 m",
                 y_label: "attach.dz [m]",
-                lines: vec![("fins off", &open.time, open.col(0)), ("fins on (LQR)", &closed.time, closed.col(0))],
+                lines: vec![("fins off", &open.time, open_dz), ("fins on (LQR)", &closed.time, closed_dz)],
             },
             Panel {
                 title: "Detail around the largest excursion without fins",
                 y_label: "attach.dz [m]",
-                lines: vec![
-                    ("fins off", &open.time[dw.clone()], &open.col(0)[dw]),
-                    ("fins on (LQR)", &closed.time[cw.clone()], &closed.col(0)[cw.clone()]),
-                ],
+                lines: vec![("fins off", &open.time[dw.clone()], &open_dz[dw]), ("fins on (LQR)", &closed.time[cw.clone()], &closed_dz[cw.clone()])],
             },
         ],
     )?;
@@ -796,7 +804,8 @@ fn absorber_cost(fmus: &Fmus, a: f64, k_tc: f64, k_sb: f64, scale: Scale) -> Res
         return Ok(f64::NAN);
     }
     let w = s.window(settle, stop);
-    Ok(amplitude(&s.col(0)[w.clone()]) * (1.0 + (amplitude(&s.col(1)[w.clone()]) + amplitude(&s.col(2)[w])) / TORQUE_REFERENCE))
+    let [pitch, t_tc, t_sb] = s.cols(["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"])?;
+    Ok(amplitude(&pitch[w.clone()]) * (1.0 + (amplitude(&t_tc[w.clone()]) + amplitude(&t_sb[w])) / TORQUE_REFERENCE))
 }
 
 pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
@@ -853,15 +862,17 @@ pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
         anyhow::bail!("the absorber ES run stopped early: {why}");
     }
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
-    let lk = |c: usize| mean(&s.col(c)[last.clone()].iter().map(|k| k.log10()).collect::<Vec<_>>());
-    let final_k = (10f64.powf(lk(0)), 10f64.powf(lk(1)));
+    let [k_tc, k_sb] = s.cols(["es.p1.estimate", "es.p2.estimate"])?;
+    let lk = |c: &[f64]| mean(&c[last.clone()].iter().map(|k| k.log10()).collect::<Vec<_>>());
+    let final_k = (10f64.powf(lk(k_tc)), 10f64.powf(lk(k_sb)));
     let final_cost = absorber_cost(fmus, a, final_k.0, final_k.1, scale)?;
     let start_cost = absorber_cost(fmus, a, 10f64.powf(start), 10f64.powf(start), scale)?;
     Ok(AbsorberEs { log_k, cost, grid_best, final_k, final_cost, start_cost, series: s, amplitude: a })
 }
 
 pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
-    let trail: Vec<(f64, f64)> = (0..r.series.time.len()).step_by(10).map(|k| (r.series.col(0)[k].log10(), r.series.col(1)[k].log10())).collect();
+    let [k_tc, k_sb, cost] = r.series.cols(["es.p1.estimate", "es.p2.estimate", "es.cost"])?;
+    let trail: Vec<(f64, f64)> = (0..r.series.time.len()).step_by(10).map(|k| (k_tc[k].log10(), k_sb[k].log10())).collect();
     heat_map(
         &out.join("absorber_es_costmap.png"),
         &format!("Absorber cost A(pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, a = {:.3} m", r.amplitude),
@@ -875,9 +886,9 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
         &[("extremum seeking on the springs", trail.as_slice())],
     )?;
     let t = &r.series.time;
-    let k1: Vec<f64> = r.series.col(0).iter().map(|k| k.log10()).collect();
-    let k2: Vec<f64> = r.series.col(1).iter().map(|k| k.log10()).collect();
-    let c: Vec<f64> = r.series.col(2).iter().map(|v| v * DEG).collect();
+    let k1: Vec<f64> = k_tc.iter().map(|k| k.log10()).collect();
+    let k2: Vec<f64> = k_sb.iter().map(|k| k.log10()).collect();
+    let c: Vec<f64> = cost.iter().map(|v| v * DEG).collect();
     lines(
         &out.join("absorber_es_trajectory.png"),
         "time [s]",

@@ -26,7 +26,7 @@ fn main() {
         ] {
             let p = PlantParams { case, ..PlantParams::default() };
             let mut plant = Plant::new(p, sea, 0.94, 0.0);
-            let sub = (h / plant.internal_step(&inp)).ceil();
+            let sub = ship_ramp_ship::plant::substeps(h, plant.internal_step(&inp)) as f64;
             let t0 = Instant::now();
             let n = (hour / h) as usize;
             let mut ok = true;

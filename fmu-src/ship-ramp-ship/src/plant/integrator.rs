@@ -7,6 +7,17 @@ use super::{Divergence, Inputs, Plant, Stage};
 use crate::waves::Field;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
+/// Relative slack of [`substeps`]: a step this much longer than a whole number of
+/// internal steps still takes that number.
+pub const SUBSTEP_SLACK: f64 = 1e-12;
+
+/// Internal steps for a communication step `h` of at most `max` each. Masters pass
+/// h = t(n+1) − t(n), which can exceed the nominal step by a few ULP; without the slack
+/// such a step would be cut in two and the result would depend on the last bits of h.
+pub fn substeps(h: f64, max: f64) -> u64 {
+    (h / max * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as u64
+}
+
 impl Plant {
     pub(super) fn field(&self, t: f64, inp: &Inputs) -> Field {
         let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
@@ -70,7 +81,7 @@ impl Plant {
 
     /// Advances from `self.t` by `h` in internal RK4 steps (see [`Plant::internal_step`]).
     pub fn step(&mut self, h: f64, inp: &Inputs) -> Result<(), Divergence> {
-        let n = (h / self.internal_step(inp)).ceil().max(1.0) as u64;
+        let n = substeps(h, self.internal_step(inp));
         let dt = h / n as f64;
         let t_start = self.t;
         for i in 0..n {

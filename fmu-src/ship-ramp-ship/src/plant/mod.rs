@@ -31,6 +31,7 @@ mod params;
 
 pub use bodies::Body;
 pub use divergence::Divergence;
+pub use integrator::{substeps, SUBSTEP_SLACK};
 pub use params::{Inputs, PlantParams, StationKeeping, Tolerances};
 
 use crate::hull::{Hull, G};

@@ -1,0 +1,308 @@
+//! The execution of a plan: instances, the data exchanged between them and the clock,
+//! stepped at start + n·step. A run steps to the stop time and tells its observers
+//! (`observer`) every sample; an FMU's error reaches the caller after the observers are
+//! finished, so the rows so far stay written.
+
+use crate::error::{Error, Result};
+use crate::fmi::{Instance, StepResult};
+use crate::fmu::Fmu;
+use crate::md::VarType;
+use crate::observer::Observer;
+use crate::plan::{Plan, VarRef};
+use crate::spec::{Algorithm, StartValue};
+use std::time::{Duration, Instant};
+
+/// How a run went.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    pub steps: u64,
+    pub final_time: f64,
+    /// Set when an FMU ended the run itself (fmi2Discard).
+    pub ended_early: Option<String>,
+    pub wall: Duration,
+}
+
+/// Recorded Real variables of one instance, read with one fmi2GetReal: (instance, value
+/// references, positions in the row, buffer).
+type SampleGroup = (usize, Vec<u32>, Vec<usize>, Vec<f64>);
+
+/// Every instance's state with the clock and step count, from [`Simulation::save`].
+pub type SavedState = (f64, u64, Vec<Vec<u8>>);
+
+/// A system being simulated: its instances and the values exchanged between them.
+pub struct Simulation<'f> {
+    pub plan: &'f Plan,
+    pub instances: Vec<Instance<'f>>,
+    /// Recorded Real variables grouped per instance (one fmi2GetReal each):
+    /// (instance, value references, positions in the row, buffer).
+    sample_groups: Vec<SampleGroup>,
+    /// Latest value of every connection source, per link.
+    link_values: Vec<f64>,
+    /// The clock: start + steps · step, owned by the execution.
+    time: f64,
+    steps: u64,
+}
+
+fn read_one(inst: &mut Instance, v: VarRef) -> Result<f64> {
+    Ok(match v.ty {
+        VarType::Real => {
+            let mut x = [0.0];
+            inst.get_real(&[v.vr], &mut x)?;
+            x[0]
+        }
+        VarType::Integer => {
+            let mut x = [0];
+            inst.get_integer(&[v.vr], &mut x)?;
+            x[0] as f64
+        }
+        VarType::Boolean => {
+            let mut x = [false];
+            inst.get_boolean(&[v.vr], &mut x)?;
+            x[0] as u8 as f64
+        }
+        VarType::String => f64::NAN,
+    })
+}
+
+fn write_one(inst: &mut Instance, v: VarRef, x: f64) -> Result<()> {
+    match v.ty {
+        VarType::Real => inst.set_real(&[v.vr], &[x]),
+        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i32]),
+        VarType::Boolean => inst.set_boolean(&[v.vr], &[x != 0.0]),
+        VarType::String => Ok(()),
+    }
+}
+
+impl<'f> Simulation<'f> {
+    /// Instantiates every FMU, applies start values, and initializes the system.
+    pub fn new(fmus: &[&'f Fmu], plan: &'f Plan, echo_info: bool) -> Result<Self> {
+        let mut instances = Vec::with_capacity(plan.names.len());
+        for (i, n) in plan.names.iter().enumerate() {
+            instances.push(fmus[plan.fmu_of[i]].instantiate(n, echo_info)?);
+        }
+        let mut sample_groups: Vec<SampleGroup> = Vec::new();
+        for (pos, (v, _)) in plan.record.iter().enumerate() {
+            if v.ty != VarType::Real {
+                continue;
+            }
+            match sample_groups.iter_mut().find(|g| g.0 == v.instance) {
+                Some(g) => {
+                    g.1.push(v.vr);
+                    g.2.push(pos);
+                    g.3.push(0.0);
+                }
+                None => sample_groups.push((v.instance, vec![v.vr], vec![pos], vec![0.0])),
+            }
+        }
+        let mut sim = Simulation { plan, instances, sample_groups, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
+        for (i, starts) in plan.starts.iter().enumerate() {
+            let inst = &mut sim.instances[i];
+            for (v, _, val) in starts {
+                match val {
+                    StartValue::Real(x) => write_one(inst, *v, *x)?,
+                    StartValue::Int(x) => write_one(inst, *v, *x as f64)?,
+                    StartValue::Bool(b) => write_one(inst, *v, *b as u8 as f64)?,
+                    StartValue::Text(s) => inst.set_string(&[v.vr], &[s.as_str()])?,
+                }
+            }
+        }
+        for inst in &mut sim.instances {
+            inst.setup_experiment(None, plan.start, Some(plan.stop))?;
+            inst.enter_initialization_mode()?;
+        }
+        sim.apply_inputs(plan.start)?;
+        for &i in &plan.order {
+            sim.exchange_into(i)?;
+        }
+        for inst in &mut sim.instances {
+            inst.exit_initialization_mode()?;
+        }
+        Ok(sim)
+    }
+
+    fn apply_inputs(&mut self, t: f64) -> Result<()> {
+        if let Some(tab) = &self.plan.input_table {
+            for &(v, col) in &self.plan.inputs {
+                let x = tab.value(col, t);
+                self.instances[v.instance].set_real(&[v.vr], &[x])?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads the sources of the links that feed instance `target` and sets its inputs.
+    fn exchange_into(&mut self, target: usize) -> Result<()> {
+        for (k, l) in self.plan.links.iter().enumerate() {
+            if l.to.instance == target {
+                let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                self.link_values[k] = l.factor * x + l.offset;
+                write_one(&mut self.instances[target], l.to, self.link_values[k])?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The current communication point [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Communication steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Whether the clock has reached the stop time.
+    pub fn done(&self) -> bool {
+        self.time > self.plan.stop || isclose(self.time, self.plan.stop)
+    }
+
+    /// One communication step to the next point start + (n+1)·step (or the stop time),
+    /// of size h = t(n+1) − t(n) as fmpy and libcosim pass it. Returns Some(reason) when
+    /// an FMU ends the run.
+    pub fn step(&mut self) -> Result<Option<String>> {
+        let plan = self.plan;
+        if self.done() {
+            return Err(Error::System(format!("the run is at its stop time {}", plan.stop)));
+        }
+        let mut next = plan.start + (self.steps + 1) as f64 * plan.step;
+        if next > plan.stop && !isclose(next, plan.stop) {
+            next = plan.stop;
+        }
+        let ended = self.exchange_and_step(next - self.time)?;
+        self.steps += 1;
+        self.time = next;
+        Ok(ended)
+    }
+
+    fn exchange_and_step(&mut self, h: f64) -> Result<Option<String>> {
+        let t = self.time;
+        self.apply_inputs(t)?;
+        let mut ended = None;
+        match self.plan.algorithm {
+            Algorithm::Jacobi => {
+                // Every input from the outputs at t, then every step.
+                for (k, l) in self.plan.links.iter().enumerate() {
+                    let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                    self.link_values[k] = l.factor * x + l.offset;
+                }
+                for (k, l) in self.plan.links.iter().enumerate() {
+                    write_one(&mut self.instances[l.to.instance], l.to, self.link_values[k])?;
+                }
+                for inst in &mut self.instances {
+                    if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
+                        ended.get_or_insert(format!(
+                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
+                            inst.name
+                        ));
+                    }
+                }
+            }
+            Algorithm::GaussSeidel => {
+                for &i in &self.plan.order {
+                    self.exchange_into(i)?;
+                    let inst = &mut self.instances[i];
+                    if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
+                        ended.get_or_insert(format!(
+                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
+                            inst.name
+                        ));
+                        break;
+                    }
+                }
+            }
+        }
+        Ok(ended)
+    }
+
+    /// The recorded variables' current values.
+    pub fn sample(&mut self, out: &mut Vec<f64>) -> Result<()> {
+        out.clear();
+        out.resize(self.plan.record.len(), 0.0);
+        for (pos, (v, _)) in self.plan.record.iter().enumerate() {
+            if v.ty != VarType::Real {
+                out[pos] = read_one(&mut self.instances[v.instance], *v)?;
+            }
+        }
+        for (inst, vrs, positions, buf) in &mut self.sample_groups {
+            self.instances[*inst].get_real(vrs, buf)?;
+            for (p, x) in positions.iter().zip(buf.iter()) {
+                out[*p] = *x;
+            }
+        }
+        Ok(())
+    }
+
+    /// Saves every instance's state (for sweeps and what-if runs).
+    pub fn save(&mut self) -> Result<SavedState> {
+        let mut v = Vec::new();
+        for inst in &mut self.instances {
+            v.push(inst.save_state()?);
+        }
+        Ok((self.time, self.steps, v))
+    }
+
+    pub fn restore(&mut self, saved: &SavedState) -> Result<()> {
+        for (inst, s) in self.instances.iter_mut().zip(&saved.2) {
+            inst.restore_state(s, saved.0)?;
+        }
+        self.time = saved.0;
+        self.steps = saved.1;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Result<()> {
+        for inst in &mut self.instances {
+            inst.terminate()?;
+        }
+        Ok(())
+    }
+
+    /// Runs to the stop time, telling `observers` the initial point and every step. When
+    /// an FMU ends the run itself (fmi2Discard) the run stops there, not terminated; on an
+    /// error the observers are finished first and the error is returned.
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Summary> {
+        let t0 = Instant::now();
+        let names: Vec<String> = self.plan.record.iter().map(|r| r.1.clone()).collect();
+        let r = self.run_observed(observers, &names);
+        let mut finished = Ok(());
+        for o in observers.iter_mut() {
+            let f = o.finish(r.is_ok());
+            if finished.is_ok() {
+                finished = f;
+            }
+        }
+        let ended_early = r?;
+        finished?;
+        Ok(Summary { steps: self.steps, final_time: self.time, ended_early, wall: t0.elapsed() })
+    }
+
+    fn run_observed(&mut self, observers: &mut [&mut dyn Observer], names: &[String]) -> Result<Option<String>> {
+        for o in observers.iter_mut() {
+            o.columns(names)?;
+        }
+        let total = ((self.plan.stop - self.plan.start) / self.plan.step).ceil() as u64;
+        let mut row = Vec::with_capacity(names.len());
+        self.sample(&mut row)?;
+        for o in observers.iter_mut() {
+            o.sample(self.steps, self.time, &row)?;
+        }
+        while !self.done() {
+            let ended = self.step()?;
+            self.sample(&mut row)?;
+            for o in observers.iter_mut() {
+                o.sample(self.steps, self.time, &row)?;
+                o.progress(self.steps, total, self.time);
+            }
+            if ended.is_some() {
+                return Ok(ended);
+            }
+        }
+        self.terminate()?;
+        Ok(None)
+    }
+}
+
+fn isclose(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}

@@ -1,0 +1,128 @@
+//! Observers of an execution, as libcosim has them: each is told the recorded columns,
+//! then every sample and the progress, and is finished when the run ends (also when it
+//! fails, so what was written stays). A CSV writer, an in-memory time series and a
+//! progress bar are the ones here.
+
+use crate::csv::CsvWriter;
+use crate::error::{Error, Result};
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
+
+pub trait Observer {
+    /// The names of the recorded columns, once before the first sample.
+    fn columns(&mut self, _names: &[String]) -> Result<()> {
+        Ok(())
+    }
+    /// The recorded values at `time`, after `step` communication steps (0: the initial
+    /// point).
+    fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()>;
+    /// Progress after `step` of `total` steps.
+    fn progress(&mut self, _step: u64, _total: u64, _time: f64) {}
+    /// The run is over (normally or not); flush what is held.
+    fn finish(&mut self, _ok: bool) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Every sample as a CSV row, the initial point first.
+impl Observer for CsvWriter {
+    fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
+        self.row(time, values)
+    }
+    fn finish(&mut self, _ok: bool) -> Result<()> {
+        self.flush()
+    }
+}
+
+/// Recorded columns in memory, read by name.
+#[derive(Debug, Clone, Default)]
+pub struct TimeSeries {
+    every: u64,
+    initial: bool,
+    names: Vec<String>,
+    pub time: Vec<f64>,
+    columns: Vec<Vec<f64>>,
+}
+
+impl TimeSeries {
+    /// Keeps the sample after every `every`-th step, and the initial point if `initial`.
+    pub fn new(every: u64, initial: bool) -> Self {
+        TimeSeries { every: every.max(1), initial, ..Default::default() }
+    }
+
+    /// The column of a recorded variable, by the name it was recorded under.
+    pub fn col(&self, name: &str) -> Result<&[f64]> {
+        let i = self.names.iter().position(|n| n == name).ok_or_else(|| Error::System(format!("\"{name}\" was not recorded")))?;
+        Ok(&self.columns[i])
+    }
+
+    /// Indices of the samples with time in [t0, t1].
+    pub fn window(&self, t0: f64, t1: f64) -> std::ops::Range<usize> {
+        let a = self.time.partition_point(|&t| t < t0);
+        let b = self.time.partition_point(|&t| t <= t1);
+        a..b
+    }
+}
+
+impl Observer for TimeSeries {
+    fn columns(&mut self, names: &[String]) -> Result<()> {
+        self.names = names.to_vec();
+        self.columns = vec![Vec::new(); names.len()];
+        Ok(())
+    }
+    fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()> {
+        let keep = if step == 0 { self.initial } else { step.is_multiple_of(self.every) };
+        if keep {
+            self.time.push(time);
+            for (c, v) in self.columns.iter_mut().zip(values) {
+                c.push(*v);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A progress bar on stderr for runs that take over a second, when stderr is a terminal.
+pub struct Progress {
+    t0: Instant,
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Progress { t0: Instant::now(), bar: None }
+    }
+}
+
+impl Observer for Progress {
+    fn sample(&mut self, _step: u64, _time: f64, _values: &[f64]) -> Result<()> {
+        Ok(())
+    }
+    fn progress(&mut self, step: u64, total: u64, time: f64) {
+        if !step.is_multiple_of(256) {
+            return;
+        }
+        if self.bar.is_none() && self.t0.elapsed() > Duration::from_secs(1) && std::io::stderr().is_terminal() {
+            let b = indicatif::ProgressBar::new(total);
+            b.set_style(
+                indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps, t = {msg} s, eta {eta}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            self.bar = Some(b);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position(step);
+            b.set_message(format!("{time:.1}"));
+        }
+    }
+    fn finish(&mut self, ok: bool) -> Result<()> {
+        if let Some(b) = self.bar.take() {
+            if ok {
+                b.finish_and_clear();
+            } else {
+                b.abandon();
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,198 @@
+//! The plan of a run: a [`SystemSpec`] checked against the FMUs' model descriptions and
+//! resolved to value references, before any FMU is instantiated. Every error names the
+//! item (instance, variable, connection) and suggests a close name where there is one.
+
+use crate::csv::InputTable;
+use crate::error::{Error, Result};
+use crate::fmu::Fmu;
+use crate::md::{Causality, VarType};
+use crate::spec::{did_you_mean, Algorithm, StartValue, SystemSpec};
+
+/// A variable of one instance: the instance's index in the plan, its value reference and
+/// type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VarRef {
+    pub instance: usize,
+    pub vr: u32,
+    pub ty: VarType,
+}
+
+/// A connection resolved to value references.
+#[derive(Debug, Clone)]
+pub(crate) struct Link {
+    pub(crate) from: VarRef,
+    pub(crate) to: VarRef,
+    pub(crate) factor: f64,
+    pub(crate) offset: f64,
+}
+
+/// Everything a run needs, checked against the model descriptions before any step.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    pub names: Vec<String>,
+    /// Index into the FMUs passed to [`Plan::new`], per instance.
+    pub fmu_of: Vec<usize>,
+    pub(crate) starts: Vec<Vec<(VarRef, String, StartValue)>>,
+    pub(crate) links: Vec<Link>,
+    /// The recorded variables and their column names.
+    pub record: Vec<(VarRef, String)>,
+    pub order: Vec<usize>,
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    pub algorithm: Algorithm,
+    pub(crate) inputs: Vec<(VarRef, usize)>,
+    pub(crate) input_table: Option<InputTable>,
+}
+
+fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
+    let i = names
+        .iter()
+        .position(|n| n == inst)
+        .ok_or_else(|| Error::System(format!("{what}: unknown instance \"{inst}\"{}", did_you_mean(inst, names.iter().map(String::as_str)))))?;
+    let md = &fmus[fmu_of[i]].md;
+    let v = md.variable(var).ok_or_else(|| {
+        Error::System(format!(
+            "{what}: instance \"{inst}\" ({}) has no variable \"{var}\"{}",
+            md.model_name,
+            did_you_mean(var, md.model_variables.variables.iter().map(|v| v.name.as_str()))
+        ))
+    })?;
+    Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v.causality()))
+}
+
+impl Plan {
+    /// Checks `spec` against the model descriptions of `fmus` (which its instances index):
+    /// every name, causality, type and the experiment, before anything is instantiated.
+    pub fn new(fmus: &[&Fmu], spec: &SystemSpec) -> Result<Self> {
+        let e = &spec.experiment;
+        let (start, stop, step, algorithm) = (e.start, e.stop, e.step, e.algorithm);
+        let (order, record, connections) = (&e.order, &spec.record, &spec.connections);
+        if !(step > 0.0) || !step.is_finite() {
+            return Err(Error::System(format!("the step size must be positive, not {step}")));
+        }
+        if !(stop > start) || !stop.is_finite() || !start.is_finite() {
+            return Err(Error::System(format!("the stop time {stop} must come after the start time {start}")));
+        }
+        let names: Vec<String> = spec.instances.iter().map(|d| d.name.clone()).collect();
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
+                return Err(Error::System(format!("instance name \"{n}\" is used twice")));
+            }
+            if n.is_empty() || n.contains('.') {
+                return Err(Error::System(format!("instance name \"{n}\" must be non-empty and contain no dot")));
+            }
+        }
+        for d in &spec.instances {
+            if d.fmu >= fmus.len() {
+                return Err(Error::System(format!("instance \"{}\" names FMU {} of {}", d.name, d.fmu, fmus.len())));
+            }
+        }
+        let fmu_of: Vec<usize> = spec.instances.iter().map(|d| d.fmu).collect();
+        let mut starts = Vec::new();
+        for d in &spec.instances {
+            let mut s = Vec::new();
+            for (var, val) in &d.start {
+                let (r, c) = lookup(fmus, &names, &fmu_of, &d.name, var, "start value")?;
+                if !matches!(c, Causality::Parameter | Causality::Input) {
+                    return Err(Error::System(format!("start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set", d.name)));
+                }
+                let ok = matches!(
+                    (r.ty, val),
+                    (VarType::Real, StartValue::Real(_) | StartValue::Int(_))
+                        | (VarType::Integer, StartValue::Int(_))
+                        | (VarType::Boolean, StartValue::Bool(_) | StartValue::Int(_))
+                        | (VarType::String, StartValue::Text(_))
+                );
+                if !ok {
+                    return Err(Error::System(format!("start value: \"{}.{var}\" is {} but was given {val:?}", d.name, r.ty.name())));
+                }
+                s.push((r, var.clone(), val.clone()));
+            }
+            starts.push(s);
+        }
+        let mut links = Vec::new();
+        for c in connections {
+            let label = format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1);
+            let (f, fc) = lookup(fmus, &names, &fmu_of, &c.from.0, &c.from.1, &label)?;
+            let (t, tc) = lookup(fmus, &names, &fmu_of, &c.to.0, &c.to.1, &label)?;
+            if fc != Causality::Output {
+                return Err(Error::System(format!("{label}: \"{}.{}\" is {fc:?}, a connection starts at an output", c.from.0, c.from.1)));
+            }
+            if tc != Causality::Input {
+                return Err(Error::System(format!("{label}: \"{}.{}\" is {tc:?}, a connection ends at an input", c.to.0, c.to.1)));
+            }
+            if f.ty != t.ty {
+                return Err(Error::System(format!("{label}: connects {} to {}", f.ty.name(), t.ty.name())));
+            }
+            if f.ty == VarType::String {
+                return Err(Error::System(format!("{label}: String variables cannot be connected")));
+            }
+            if links.iter().any(|l: &Link| l.to == t) {
+                return Err(Error::System(format!("{label}: input \"{}.{}\" is connected twice", c.to.0, c.to.1)));
+            }
+            links.push(Link { from: f, to: t, factor: c.factor, offset: c.offset });
+        }
+        let mut rec = Vec::new();
+        if record.is_empty() {
+            for (i, n) in names.iter().enumerate() {
+                for v in fmus[fmu_of[i]].md.outputs() {
+                    if v.var_type() != VarType::String {
+                        let h = if names.len() == 1 { v.name.clone() } else { format!("{n}.{}", v.name) };
+                        rec.push((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, h));
+                    }
+                }
+            }
+        } else {
+            for r in record {
+                // "instance.variable"; with a single instance a plain variable name, which
+                // may itself contain dots ("ramp.pitch"), is accepted too.
+                let split = crate::system::split_name(r).ok().filter(|(i, _)| names.contains(i));
+                let (inst, var) = match split {
+                    Some(x) => x,
+                    None if names.len() == 1 => (names[0].clone(), r.clone()),
+                    None => crate::system::split_name(r)?,
+                };
+                let (v, _) = lookup(fmus, &names, &fmu_of, &inst, &var, "record")?;
+                if v.ty == VarType::String {
+                    return Err(Error::System(format!("record: \"{r}\" is a String")));
+                }
+                rec.push((v, r.clone()));
+            }
+        }
+        let order: Vec<usize> = if algorithm == Algorithm::GaussSeidel && !order.is_empty() {
+            let mut o = Vec::new();
+            for n in order {
+                let i = names
+                    .iter()
+                    .position(|x| x == n)
+                    .ok_or_else(|| Error::System(format!("order: unknown instance \"{n}\"{}", did_you_mean(n, names.iter().map(String::as_str)))))?;
+                if o.contains(&i) {
+                    return Err(Error::System(format!("order: instance \"{n}\" appears twice")));
+                }
+                o.push(i);
+            }
+            if o.len() != names.len() {
+                return Err(Error::System("order: every instance must appear exactly once".into()));
+            }
+            o
+        } else {
+            (0..names.len()).collect()
+        };
+        let mut inputs = Vec::new();
+        let input_table = spec.input_table.clone();
+        if let Some(tab) = &input_table {
+            for (col, n) in tab.names.iter().enumerate() {
+                let (v, c) = lookup(fmus, &names, &fmu_of, &names[0], n, "input file")?;
+                if c != Causality::Input || v.ty != VarType::Real {
+                    return Err(Error::System(format!("input file: column \"{n}\" is not a Real input")));
+                }
+                if links.iter().any(|l| l.to == v) {
+                    return Err(Error::System(format!("input file: input \"{n}\" is also connected")));
+                }
+                inputs.push((v, col));
+            }
+        }
+        Ok(Plan { names, fmu_of, starts, links, record: rec, order, start, stop, step, algorithm, inputs, input_table })
+    }
+}

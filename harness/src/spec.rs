@@ -1,0 +1,133 @@
+//! The system model: what a co-simulation is made of, independent of the file it came
+//! from. TOML system files parse into it (`system`), `rampsim simulate` builds one for a
+//! single FMU, and other formats (SSP, OSP) are to parse into the same; [`crate::plan::Plan`]
+//! checks it against the model descriptions.
+
+use crate::csv::InputTable;
+use crate::error::{Error, Result};
+use serde::Deserialize;
+
+/// How the FMUs exchange data within a communication step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Every FMU sees the others' outputs of the previous communication point.
+    #[default]
+    Jacobi,
+    /// FMUs step in the declared order, each seeing the outputs of those before it.
+    GaussSeidel,
+}
+
+impl Algorithm {
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Jacobi => "jacobi",
+            Algorithm::GaussSeidel => "gauss-seidel",
+        }
+    }
+}
+
+/// A start value as written in a file or on the command line.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum StartValue {
+    Bool(bool),
+    Int(i64),
+    Real(f64),
+    Text(String),
+}
+
+/// One connection: `to = factor * from + offset`, by (instance, variable) names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Connection {
+    pub from: (String, String),
+    pub to: (String, String),
+    pub factor: f64,
+    pub offset: f64,
+}
+
+impl Connection {
+    /// A plain connection between `instance.variable` names.
+    pub fn between(from: &str, to: &str) -> Result<Self> {
+        Ok(Connection { from: split_name(from)?, to: split_name(to)?, factor: 1.0, offset: 0.0 })
+    }
+}
+
+/// One instance of an FMU.
+#[derive(Debug, Clone)]
+pub struct InstanceSpec {
+    pub name: String,
+    /// Index into the FMUs passed along with the spec.
+    pub fmu: usize,
+    /// Start values of parameters and inputs, by variable name, applied in this order.
+    pub start: Vec<(String, StartValue)>,
+}
+
+/// The experiment: time span, communication step and data exchange.
+#[derive(Debug, Clone)]
+pub struct ExperimentSpec {
+    pub start: f64,
+    pub stop: f64,
+    /// The communication step [s]; the last step is shortened to end at `stop`.
+    pub step: f64,
+    pub algorithm: Algorithm,
+    /// Gauss–Seidel order by instance name (empty: declaration order).
+    pub order: Vec<String>,
+}
+
+/// A system of FMU instances, their connections, what to record and the experiment.
+#[derive(Debug, Clone)]
+pub struct SystemSpec {
+    pub instances: Vec<InstanceSpec>,
+    pub connections: Vec<Connection>,
+    /// `instance.variable` names (with one instance, plain variable names too); empty:
+    /// every output.
+    pub record: Vec<String>,
+    pub experiment: ExperimentSpec,
+    /// Inputs of the first instance read from a table (`rampsim simulate --input-file`).
+    pub input_table: Option<InputTable>,
+}
+
+/// Splits `instance.variable` at the first dot.
+pub fn split_name(s: &str) -> Result<(String, String)> {
+    let s = s.trim();
+    match s.split_once('.') {
+        Some((i, v)) if !i.is_empty() && !v.is_empty() => Ok((i.to_string(), v.to_string())),
+        _ => Err(Error::System(format!("\"{s}\" is not of the form instance.variable"))),
+    }
+}
+
+/// Edit distance, for did-you-mean suggestions.
+pub fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + (ca != *cb) as usize).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// " (did you mean \"x\"?)" for the closest candidate, if it is close.
+pub fn did_you_mean<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> String {
+    let best = candidates.map(|c| (levenshtein(name, c), c)).min();
+    match best {
+        Some((d, c)) if d <= (name.len() / 3).max(2) => format!(" (did you mean \"{c}\"?)"),
+        _ => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_come_from_close_names() {
+        assert_eq!(levenshtein("ramp.pitch", "ramp.pitch"), 0);
+        assert_eq!(did_you_mean("ramp.ptich", ["ramp.pitch", "ramp.roll"].into_iter()), " (did you mean \"ramp.pitch\"?)");
+        assert_eq!(did_you_mean("xyz", ["ramp.pitch"].into_iter()), "");
+    }
+}
