@@ -87,33 +87,37 @@ pub struct ModelVariables {
     pub variables: Vec<ScalarVariable>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
+pub use fmi2_abi::schema::{Causality, Initial, VarType, Variability};
+
+/// Reads an optional schema attribute by its standard spelling; an unknown spelling is an
+/// error that names it and the allowed ones.
+fn schema_attr<'de, D, T: Copy + std::fmt::Display>(
+    d: D,
+    parse: fn(&str) -> Option<T>,
+    all: &[T],
+    what: &str,
+) -> std::result::Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let text: Option<String> = Option::deserialize(d)?;
+    text.map(|t| {
+        parse(&t).ok_or_else(|| {
+            let allowed: Vec<String> = all.iter().map(|v| format!("\"{v}\"")).collect();
+            serde::de::Error::custom(format!("{what} \"{t}\" is none of {}", allowed.join(", ")))
+        })
+    })
+    .transpose()
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
+fn causality<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Causality>, D::Error> {
+    schema_attr(d, Causality::parse, Causality::ALL, "causality")
 }
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
+fn variability<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Variability>, D::Error> {
+    schema_attr(d, Variability::parse, Variability::ALL, "variability")
+}
+fn initial<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Initial>, D::Error> {
+    schema_attr(d, Initial::parse, Initial::ALL, "initial")
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -160,11 +164,11 @@ pub struct ScalarVariable {
     pub value_reference: u32,
     #[serde(rename = "@description", default)]
     pub description: Option<String>,
-    #[serde(rename = "@causality", default)]
+    #[serde(rename = "@causality", default, deserialize_with = "causality")]
     pub causality: Option<Causality>,
-    #[serde(rename = "@variability", default)]
+    #[serde(rename = "@variability", default, deserialize_with = "variability")]
     pub variability: Option<Variability>,
-    #[serde(rename = "@initial", default)]
+    #[serde(rename = "@initial", default, deserialize_with = "initial")]
     pub initial: Option<Initial>,
     #[serde(rename = "Real", default)]
     pub real: Option<RealAttrs>,
@@ -176,25 +180,6 @@ pub struct ScalarVariable {
     pub string: Option<StrAttrs>,
     #[serde(rename = "Enumeration", default)]
     pub enumeration: Option<IntAttrs>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl VarType {
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
 }
 
 impl ScalarVariable {

@@ -4,6 +4,8 @@
 //! that both sides agree on one definition.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
+pub mod schema;
+
 use std::os::raw::{c_char, c_int, c_uint, c_void};
 
 pub type fmi2Component = *mut c_void;

@@ -6,6 +6,7 @@
 //! anything is applied, saves FMU states as plain data, logs only through the callback,
 //! and never lets a panic cross the C boundary.
 
+pub mod builder;
 pub mod ffi;
 pub mod instance;
 pub mod log;
@@ -15,9 +16,10 @@ pub mod uri;
 pub mod vars;
 pub mod xml;
 
+pub use builder::ModelBuilder;
 pub use fmi2_abi;
 pub use model::{Ctx, Model, ModelError, StepOutcome};
-pub use vars::{BoolVar, IntVar, ModelBuilder, ModelInfo, RealVar, StrVar, Values};
+pub use vars::{BoolVar, IntVar, ModelInfo, RealVar, StrVar, Values};
 
 /// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
 /// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.

@@ -1,6 +1,6 @@
 //! The modelDescription.xml writer and the GUID derived from it.
 
-use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, Variability, LOG_CATEGORIES};
+use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, LOG_CATEGORIES};
 use std::fmt::Write;
 
 /// SI base-unit exponents (kg, m, s, rad) of every unit a variable may name.
@@ -47,35 +47,6 @@ fn num(x: f64) -> String {
         "-INF".into()
     } else {
         format!("{x:?}")
-    }
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
     }
 }
 
@@ -152,11 +123,11 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         if !v.description.is_empty() {
             let _ = write!(w, r#" description="{}""#, esc(&v.description));
         }
-        let _ = write!(w, r#" causality="{}" variability="{}""#, causality(v.causality), variability(v.variability));
+        let _ = write!(w, r#" causality="{}" variability="{}""#, v.causality.as_str(), v.variability.as_str());
         // Inputs and the independent variable carry no initial attribute.
         if let Some(ini) = v.initial {
             if !matches!(v.causality, Causality::Input | Causality::Independent) {
-                let _ = write!(w, r#" initial="{}""#, initial(ini));
+                let _ = write!(w, r#" initial="{}""#, ini.as_str());
             }
         }
         let _ = writeln!(w, ">");
@@ -244,9 +215,28 @@ pub fn guid_of(info: &ModelInfo) -> String {
     format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", (a >> 32) as u32, (a >> 16) as u16, a as u16, (b >> 48) as u16, b & 0xffff_ffff_ffff)
 }
 
+impl ModelInfo {
+    /// The modelDescription.xml of this table.
+    pub fn model_description(&self) -> String {
+        model_description(self, &self.guid)
+    }
+
+    /// Compares `<dir>/<modelIdentifier>.xml` with the description the table gives;
+    /// `Err` says it is stale and how to regenerate it.
+    pub fn check_committed(&self, dir: &str) -> Result<(), String> {
+        let path = std::path::Path::new(dir).join(format!("{}.xml", self.model_identifier));
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        if committed == self.model_description() {
+            Ok(())
+        } else {
+            Err(format!("{} is stale: run `cargo xtask model-descriptions`", path.display()))
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use crate::vars::ModelBuilder;
+    use crate::builder::ModelBuilder;
 
     #[test]
     fn every_unit_a_variable_names_is_declared() {

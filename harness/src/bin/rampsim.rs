@@ -96,7 +96,8 @@ fn info(path: &Path) -> Result<()> {
     let _ = writeln!(o, "{} ({})", md.model_name, md.description.clone().unwrap_or_default());
     let _ = writeln!(o, "FMI {}  GUID {}  binary reports FMI {}", md.fmi_version, md.guid, fmu.lib.version());
     if let Some(d) = md.default_experiment {
-        let _ = writeln!(o, "default experiment: start {:?}, stop {:?}, step {:?}", d.start_time, d.stop_time, d.step_size);
+        let show = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
+        let _ = writeln!(o, "default experiment: start {}, stop {}, step {}", show(d.start_time), show(d.stop_time), show(d.step_size));
     }
     let _ = writeln!(o);
     let _ =
@@ -108,8 +109,8 @@ fn info(path: &Path) -> Result<()> {
             v.name,
             v.value_reference,
             v.var_type().name(),
-            format!("{:?}", v.causality()).to_lowercase(),
-            format!("{:?}", v.variability()).to_lowercase(),
+            v.causality().as_str(),
+            v.variability().as_str(),
             v.start_text().unwrap_or_default(),
             v.unit().unwrap_or(""),
             v.description.clone().unwrap_or_default()

@@ -1,0 +1,101 @@
+//! The FMI 2.0 model-description schema's enumerations (FMI 2.0.4 §2.2.7), with their
+//! standard spellings: one definition for the exporter that writes modelDescription.xml,
+//! the importer that reads it and the tools that print it.
+
+macro_rules! schema_enum {
+    ($(#[$doc:meta])* $name:ident { $($variant:ident = $text:literal),* $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $name { $($variant),* }
+
+        impl $name {
+            /// Every value, in the standard's order.
+            pub const ALL: &'static [$name] = &[$($name::$variant),*];
+
+            /// The spelling in modelDescription.xml.
+            pub fn as_str(self) -> &'static str {
+                match self { $($name::$variant => $text),* }
+            }
+
+            /// The value of a spelling in modelDescription.xml.
+            pub fn parse(text: &str) -> Option<Self> {
+                match text { $($text => Some($name::$variant),)* _ => None }
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+schema_enum! {
+    /// `causality` of a ScalarVariable.
+    Causality {
+        Parameter = "parameter",
+        CalculatedParameter = "calculatedParameter",
+        Input = "input",
+        Output = "output",
+        Local = "local",
+        Independent = "independent",
+    }
+}
+
+schema_enum! {
+    /// `variability` of a ScalarVariable.
+    Variability {
+        Constant = "constant",
+        Fixed = "fixed",
+        Tunable = "tunable",
+        Discrete = "discrete",
+        Continuous = "continuous",
+    }
+}
+
+schema_enum! {
+    /// `initial` of a ScalarVariable.
+    Initial {
+        Exact = "exact",
+        Approx = "approx",
+        Calculated = "calculated",
+    }
+}
+
+schema_enum! {
+    /// The type element of a ScalarVariable (Enumeration is read as Integer).
+    VarType {
+        Real = "Real",
+        Integer = "Integer",
+        Boolean = "Boolean",
+        String = "String",
+    }
+}
+
+impl VarType {
+    /// The type's name as the standard writes it ("Real", ...).
+    pub fn name(self) -> &'static str {
+        self.as_str()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_spelling_reads_back() {
+        for c in Causality::ALL {
+            assert_eq!(Causality::parse(c.as_str()), Some(*c));
+        }
+        for v in Variability::ALL {
+            assert_eq!(Variability::parse(v.as_str()), Some(*v));
+        }
+        for i in Initial::ALL {
+            assert_eq!(Initial::parse(i.as_str()), Some(*i));
+        }
+        assert_eq!(Causality::CalculatedParameter.to_string(), "calculatedParameter");
+        assert_eq!(Causality::parse("calculatedparameter"), None);
+    }
+}
