@@ -18,22 +18,63 @@ struct ChannelVars {
     gradient: RealVar,
 }
 
-struct Vars {
-    y: RealVar,
-    z: [RealVar; 2],
-    z_reference: RealVar,
-    ch: [ChannelVars; 2],
-    highpass: RealVar,
-    lowpass: RealVar,
-    amp_tau: RealVar,
-    penalty: RealVar,
-    mode: IntVar,
-    delay: RealVar,
-    log_cost: BoolVar,
-    max_dt: RealVar,
-    response_lag: RealVar,
-    cost: RealVar,
-    amplitude: RealVar,
+fmi2_export::declare_variables! {
+    /// Every variable of the FMU, once, in value-reference order.
+    struct Vars(b) {
+        y: RealVar = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add(),
+        z: [RealVar; 2] = [
+        b.real("z1")
+            .input(0.0)
+            .desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference")
+            .add(),
+        b.real("z2").input(0.0).desc("second penalised signal").add(),
+    ],
+        ch: [ChannelVars; 2] = [
+        channel(b, 1, &Params::default().channels[0], "parameter 1 (ramp length)", "m"),
+        channel(b, 2, &Params::default().channels[1], "parameter 2 (wave heading)", "rad"),
+    ],
+        z_reference: RealVar = b
+            .real("z.reference")
+            .parameter(Params::default().z_reference)
+            .min(0.0)
+            .desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)")
+            .add(),
+        highpass: RealVar = b.real("highpass.frequency").parameter(Params::default().highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
+        lowpass: RealVar = b
+            .real("lowpass.frequency")
+            .parameter(Params::default().lowpass_frequency)
+            .unit("rad/s")
+            .min(1e-9)
+            .desc("low-pass corner on the demodulated signal (mode 1; mode 2 filters at each channel's own frequency)")
+            .add(),
+        amp_tau: RealVar = b
+            .real("amplitude.timeConstant")
+            .parameter(Params::default().amplitude_time_constant)
+            .unit("s")
+            .min(1e-6)
+            .desc("time constant of the low-pass on y^2 in the amplitude detector")
+            .add(),
+        penalty: RealVar = b.real("penalty").parameter(Params::default().penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
+        mode: IntVar = b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
+        delay: RealVar = b
+            .real("start.delay")
+            .parameter(Params::default().start_delay)
+            .unit("s")
+            .min(0.0)
+            .desc("hold the initial values this long while the cost settles")
+            .add(),
+        log_cost: BoolVar = b.boolean("cost.log").parameter(Params::default().log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
+        response_lag: RealVar = b
+            .real("response.lag")
+            .parameter(Params::default().response_lag)
+            .unit("s")
+            .min(0.0)
+            .desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)")
+            .add(),
+        max_dt: RealVar = b.real("solver.maxStep").parameter(Params::default().max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
+        cost: RealVar = b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
+        amplitude: RealVar = b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
+    }
 }
 
 fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'static str) -> ChannelVars {
@@ -58,71 +99,13 @@ fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'stat
 }
 
 fn build() -> (ModelInfo, Vars) {
-    let d = Params::default();
     let mut b = ModelBuilder::new(
         "ExtremumSeeking",
         "Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1",
         "2026-12-12T00:00:00Z",
     );
     b.default_experiment(0.0, 6000.0, 0.1);
-    let y = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add();
-    let z = [
-        b.real("z1")
-            .input(0.0)
-            .desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference")
-            .add(),
-        b.real("z2").input(0.0).desc("second penalised signal").add(),
-    ];
-    let ch = [
-        channel(&mut b, 1, &d.channels[0], "parameter 1 (ramp length)", "m"),
-        channel(&mut b, 2, &d.channels[1], "parameter 2 (wave heading)", "rad"),
-    ];
-    let v = Vars {
-        y,
-        z,
-        z_reference: b
-            .real("z.reference")
-            .parameter(d.z_reference)
-            .min(0.0)
-            .desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)")
-            .add(),
-        ch,
-        highpass: b.real("highpass.frequency").parameter(d.highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
-        lowpass: b
-            .real("lowpass.frequency")
-            .parameter(d.lowpass_frequency)
-            .unit("rad/s")
-            .min(1e-9)
-            .desc("low-pass corner on the demodulated signal (mode 1; mode 2 filters at each channel's own frequency)")
-            .add(),
-        amp_tau: b
-            .real("amplitude.timeConstant")
-            .parameter(d.amplitude_time_constant)
-            .unit("s")
-            .min(1e-6)
-            .desc("time constant of the low-pass on y^2 in the amplitude detector")
-            .add(),
-        penalty: b.real("penalty").parameter(d.penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
-        mode: b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
-        delay: b
-            .real("start.delay")
-            .parameter(d.start_delay)
-            .unit("s")
-            .min(0.0)
-            .desc("hold the initial values this long while the cost settles")
-            .add(),
-        log_cost: b.boolean("cost.log").parameter(d.log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
-        response_lag: b
-            .real("response.lag")
-            .parameter(d.response_lag)
-            .unit("s")
-            .min(0.0)
-            .desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)")
-            .add(),
-        max_dt: b.real("solver.maxStep").parameter(d.max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
-        cost: b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
-        amplitude: b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
-    };
+    let v = Vars::declare(&mut b);
     (b.finish(), v)
 }
 

@@ -4,120 +4,71 @@ use crate::design::{fin_area, DesignParams, Lqr, Measurements};
 use fmi2_export::{BoolVar, Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use serde::{Deserialize, Serialize};
 use ship_ramp_ship::control_model::{WaveFilter, N};
-use ship_ramp_ship::fmu::{hull_params, hull_vars, HullVars};
 use ship_ramp_ship::hull::HullParams;
 use ship_ramp_ship::joints::SpringDamper;
+use ship_ramp_ship::plant::{SEA_BASE, T_CRAFT};
 use ship_ramp_ship::ramp::RampParams;
+use ship_ramp_ship::vessel_vars::{hull_params, hull_vars, HullVars};
 
-struct Vars {
-    meas_sb: [RealVar; 4],
-    meas_tc: [RealVar; 4],
-    eta_sb: RealVar,
-    eta_tc: RealVar,
-    enabled: BoolVar,
-    hulls: [HullVars; 2],
-    hydro_density: RealVar,
-    ramp_width: RealVar,
-    ramp_mpl: RealVar,
-    ramp_thickness: RealVar,
-    ramp_length: RealVar,
-    joint_k: [RealVar; 2],
-    joint_c: [RealVar; 2],
-    omega0: RealVar,
-    lambda: RealVar,
-    sigma: RealVar,
-    q: RealVar,
-    r: RealVar,
-    max_torque_design: RealVar,
-    lever: RealVar,
-    speed: RealVar,
-    lift: RealVar,
-    density: RealVar,
-    max_torque: RealVar,
-    on_time: RealVar,
-    gains: Vec<RealVar>,
-    torque: RealVar,
-    force: RealVar,
-    area: RealVar,
-    unsaturated: RealVar,
-}
-
-fn build() -> (ModelInfo, Vars) {
-    let mut b = ModelBuilder::new(
-        "FinLqr",
-        "Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)",
-        "2026-12-12T00:00:00Z",
-    );
-    b.default_experiment(0.0, 600.0, 0.1);
-    let m = |b: &mut ModelBuilder, v: &str| {
-        [
-            b.real(&format!("{v}.heave")).input(0.0).unit("m").desc("measured heave about rest").add(),
-            b.real(&format!("{v}.pitch")).input(0.0).unit("rad").desc("measured pitch").add(),
-            b.real(&format!("{v}.heaveRate")).input(0.0).unit("m/s").desc("measured heave rate").add(),
-            b.real(&format!("{v}.pitchRate")).input(0.0).unit("rad/s").desc("measured pitch rate").add(),
-        ]
-    };
-    let meas_sb = m(&mut b, "seabase");
-    let meas_tc = m(&mut b, "tcraft");
-    let eta_sb = b.real("wave.elevation.sb").input(0.0).unit("m").desc("wave elevation at the Sea Base's centre").add();
-    let eta_tc = b.real("wave.elevation.tc").input(0.0).unit("m").desc("wave elevation at the T-Craft's centre").add();
-    let enabled = b.boolean("enabled").input(true).desc("fins on").add();
-    let sbd = HullParams::sea_base();
-    let tcd = HullParams::t_craft();
-    let hulls = [hull_vars(&mut b, "tcraft", &tcd, "T-Craft"), hull_vars(&mut b, "seabase", &sbd, "Sea Base")];
-    let rd = RampParams::default();
-    let mut gains = Vec::new();
-    let v = Vars {
-        meas_sb,
-        meas_tc,
-        eta_sb,
-        eta_tc,
-        enabled,
-        hulls,
-        hydro_density: b
+fmi2_export::declare_variables! {
+    /// Every variable of the FMU, once, in value-reference order.
+    struct Vars(b) {
+        meas_sb: [RealVar; 4] = measurement_vars(b, "seabase"),
+        meas_tc: [RealVar; 4] = measurement_vars(b, "tcraft"),
+        eta_sb: RealVar = b.real("wave.elevation.sb").input(0.0).unit("m").desc("wave elevation at the Sea Base's centre").add(),
+        eta_tc: RealVar = b.real("wave.elevation.tc").input(0.0).unit("m").desc("wave elevation at the T-Craft's centre").add(),
+        enabled: BoolVar = b.boolean("enabled").input(true).desc("fins on").add(),
+        hulls: [HullVars; 2] = {
+        // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
+        let tc = hull_vars(b, "tcraft", &HullParams::t_craft(), "T-Craft");
+        [hull_vars(b, "seabase", &HullParams::sea_base(), "Sea Base"), tc]
+    },
+        hydro_density: RealVar = b
             .real("hydro.density")
-            .parameter(sbd.density)
+            .parameter(HullParams::sea_base().density)
             .unit("kg/m3")
             .range(500.0, 2000.0)
             .desc("sea water density of the design model (the plant's water.density)")
             .add(),
-        ramp_width: b.real("ramp.width").parameter(rd.width).unit("m").range(0.1, 100.0).desc("ramp width (as the plant's)").add(),
-        ramp_mpl: b
+        ramp_width: RealVar = b.real("ramp.width").parameter(RampParams::default().width).unit("m").range(0.1, 100.0).desc("ramp width (as the plant's)").add(),
+        ramp_mpl: RealVar = b
             .real("ramp.massPerLength")
-            .parameter(rd.mass_per_length)
+            .parameter(RampParams::default().mass_per_length)
             .unit("kg/m")
             .range(1.0, 1e6)
             .desc("ramp mass per metre (as the plant's)")
             .add(),
-        ramp_thickness: b.real("ramp.thickness").parameter(rd.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness (as the plant's)").add(),
-        ramp_length: b.real("ramp.length").parameter(10.0).unit("m").range(0.5, 100.0).desc("ramp length the gain is designed for").add(),
-        joint_k: [
-            b.real("joint.tc.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the T-Craft joint in the design model").add(),
-            b.real("joint.sb.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the Sea Base joint in the design model").add(),
-        ],
-        joint_c: [
-            b.real("joint.tc.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the T-Craft joint in the design model").add(),
-            b.real("joint.sb.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the Sea Base joint in the design model").add(),
-        ],
-        omega0: b
+        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(RampParams::default().thickness).unit("m").range(0.01, 10.0).desc("ramp thickness (as the plant's)").add(),
+        ramp_length: RealVar = b.real("ramp.length").parameter(10.0).unit("m").range(0.5, 100.0).desc("ramp length the gain is designed for").add(),
+        joint_k: [RealVar; 2] = {
+            // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
+            let tc = b.real("joint.tc.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the T-Craft joint in the design model").add();
+            [b.real("joint.sb.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the Sea Base joint in the design model").add(), tc]
+        },
+        joint_c: [RealVar; 2] = {
+            let tc = b.real("joint.tc.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the T-Craft joint in the design model").add();
+            [b.real("joint.sb.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the Sea Base joint in the design model").add(), tc]
+        },
+        omega0: RealVar = b
             .real("wave.frequency")
             .parameter(0.714)
             .unit("rad/s")
             .range(0.05, 10.0)
             .desc("modal frequency of the design sea (Saelid filter)")
             .add(),
-        lambda: b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter").add(),
-        sigma: b.real("wave.saelid.sigma").parameter(0.6655).range(1e-6, 10.0).desc("intensity of the Saelid filter").add(),
-        q: b.real("lqr.q").parameter(0.4).min(0.0).desc("weight on (attach.tc.z - attach.sb.z)^2 [1/m^2]").add(),
-        r: b.real("lqr.r").parameter(0.0).min(0.0).desc("weight on the fin torque^2 [1/(N m)^2]; 0 = Bryson's rule, 1/lqr.maxTorque^2").add(),
-        max_torque_design: b.real("lqr.maxTorque").parameter(60e6).unit("N.m").min(1.0).desc("torque scale of Bryson's rule").add(),
-        lever: b.real("fin.lever").parameter(20.0).unit("m").min(1e-3).desc("lever arm of the fin force about the T-Craft's centre").add(),
-        speed: b.real("fin.speed").parameter(10.0).unit("m/s").min(1e-3).desc("flow speed over the fins").add(),
-        lift: b.real("fin.liftCoefficient").parameter(1.0).min(1e-3).desc("fin lift coefficient").add(),
-        density: b.real("water.density").parameter(1030.0).unit("kg/m3").range(500.0, 2000.0).desc("water density for the fin area").add(),
-        max_torque: b.real("fin.maxTorque").parameter(60e6).unit("N.m").min(0.0).desc("saturation of the fin torque").add(),
-        on_time: b.real("fin.onTime").parameter(0.0).unit("s").desc("the fins act from this time on").add(),
-        gains: {
+        lambda: RealVar = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter").add(),
+        sigma: RealVar = b.real("wave.saelid.sigma").parameter(0.6655).range(1e-6, 10.0).desc("intensity of the Saelid filter").add(),
+        q: RealVar = b.real("lqr.q").parameter(0.4).min(0.0).desc("weight on (attach.tc.z - attach.sb.z)^2 [1/m^2]").add(),
+        r: RealVar = b.real("lqr.r").parameter(0.0).min(0.0).desc("weight on the fin torque^2 [1/(N m)^2]; 0 = Bryson's rule, 1/lqr.maxTorque^2").add(),
+        max_torque_design: RealVar = b.real("lqr.maxTorque").parameter(60e6).unit("N.m").min(1.0).desc("torque scale of Bryson's rule").add(),
+        lever: RealVar = b.real("fin.lever").parameter(20.0).unit("m").min(1e-3).desc("lever arm of the fin force about the T-Craft's centre").add(),
+        speed: RealVar = b.real("fin.speed").parameter(10.0).unit("m/s").min(1e-3).desc("flow speed over the fins").add(),
+        lift: RealVar = b.real("fin.liftCoefficient").parameter(1.0).min(1e-3).desc("fin lift coefficient").add(),
+        density: RealVar = b.real("water.density").parameter(1030.0).unit("kg/m3").range(500.0, 2000.0).desc("water density for the fin area").add(),
+        max_torque: RealVar = b.real("fin.maxTorque").parameter(60e6).unit("N.m").min(0.0).desc("saturation of the fin torque").add(),
+        on_time: RealVar = b.real("fin.onTime").parameter(0.0).unit("s").desc("the fins act from this time on").add(),
+        gains: Vec<RealVar> = {
+            let mut gains = Vec::new();
             for i in 0..N {
                 gains.push(
                     b.real(&format!("lqr.K[{}]", i + 1))
@@ -128,11 +79,31 @@ fn build() -> (ModelInfo, Vars) {
             }
             gains
         },
-        torque: b.real("fin.torque").output().unit("N.m").desc("fin torque about the T-Craft's y axis, saturated").add(),
-        force: b.real("fin.force").output().unit("N").desc("fin force: torque / fin.lever").add(),
-        area: b.real("fin.requiredArea").output().unit("m2").desc("fin area for the running peak force: F / (0.5 rho v^2 C_L)").add(),
-        unsaturated: b.real("fin.torqueDemand").output().unit("N.m").desc("the LQR's torque before saturation").add(),
-    };
+        torque: RealVar = b.real("fin.torque").output().unit("N.m").desc("fin torque about the T-Craft's y axis, saturated").add(),
+        force: RealVar = b.real("fin.force").output().unit("N").desc("fin force: torque / fin.lever").add(),
+        area: RealVar = b.real("fin.requiredArea").output().unit("m2").desc("fin area for the running peak force: F / (0.5 rho v^2 C_L)").add(),
+        unsaturated: RealVar = b.real("fin.torqueDemand").output().unit("N.m").desc("the LQR's torque before saturation").add(),
+    }
+}
+
+/// The measured heave, pitch and their rates of vessel `v` (inputs).
+fn measurement_vars(b: &mut ModelBuilder, v: &str) -> [RealVar; 4] {
+    [
+        b.real(&format!("{v}.heave")).input(0.0).unit("m").desc("measured heave about rest").add(),
+        b.real(&format!("{v}.pitch")).input(0.0).unit("rad").desc("measured pitch").add(),
+        b.real(&format!("{v}.heaveRate")).input(0.0).unit("m/s").desc("measured heave rate").add(),
+        b.real(&format!("{v}.pitchRate")).input(0.0).unit("rad/s").desc("measured pitch rate").add(),
+    ]
+}
+
+fn build() -> (ModelInfo, Vars) {
+    let mut b = ModelBuilder::new(
+        "FinLqr",
+        "Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)",
+        "2026-12-12T00:00:00Z",
+    );
+    b.default_experiment(0.0, 600.0, 0.1);
+    let v = Vars::declare(&mut b);
     (b.finish(), v)
 }
 
@@ -146,15 +117,13 @@ pub fn design_params(v: &Values) -> DesignParams {
     let lambda = v.real(x.lambda);
     let r = v.real(x.r);
     DesignParams {
-        t_craft: hull_params(v, &x.hulls[0], rho),
-        sea_base: hull_params(v, &x.hulls[1], rho),
+        t_craft: hull_params(v, &x.hulls[T_CRAFT], rho),
+        sea_base: hull_params(v, &x.hulls[SEA_BASE], rho),
         ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
         length: v.real(x.ramp_length),
-        // Declared T-Craft first (index 0); the design model's joints are per vessel,
-        // [Sea Base, T-Craft].
         joints: [
-            SpringDamper { k: [0.0, v.real(x.joint_k[1]), 0.0], c: [0.0, v.real(x.joint_c[1]), 0.0] },
-            SpringDamper { k: [0.0, v.real(x.joint_k[0]), 0.0], c: [0.0, v.real(x.joint_c[0]), 0.0] },
+            SpringDamper { k: [0.0, v.real(x.joint_k[SEA_BASE]), 0.0], c: [0.0, v.real(x.joint_c[SEA_BASE]), 0.0] },
+            SpringDamper { k: [0.0, v.real(x.joint_k[T_CRAFT]), 0.0], c: [0.0, v.real(x.joint_c[T_CRAFT]), 0.0] },
         ],
         wave: WaveFilter { omega0, lambda, gain: 2.0 * lambda * omega0 * v.real(x.sigma) },
         q: v.real(x.q),

@@ -23,6 +23,37 @@ pub use vars::{BoolVar, IntVar, ModelInfo, RealVar, StrVar, Values};
 
 /// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
 /// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.
+/// Declares an FMU's variables once: each entry is a field of the handle struct and the
+/// builder calls that declare it, and the list order is the value-reference order.
+///
+/// ```ignore
+/// fmi2_export::declare_variables! {
+///     /// The handles of the model's variables.
+///     struct Vars(b) {
+///         gain: RealVar = b.real("gain").parameter(1.0).desc("gain").add(),
+///         y: RealVar = b.real("y").output().add(),
+///     }
+/// }
+/// let vars = Vars::declare(&mut builder);
+/// ```
+#[macro_export]
+macro_rules! declare_variables {
+    ($(#[$meta:meta])* $vis:vis struct $name:ident($b:ident) { $($(#[$fmeta:meta])* $field:ident : $ty:ty = $init:expr),* $(,)? }) => {
+        $(#[$meta])*
+        $vis struct $name {
+            $($(#[$fmeta])* pub $field: $ty),*
+        }
+
+        impl $name {
+            /// Declares every variable on the builder, in list order (value-reference order).
+            pub fn declare($b: &mut $crate::ModelBuilder) -> Self {
+                $(let $field: $ty = $init;)*
+                $name { $($field),* }
+            }
+        }
+    };
+}
+
 #[macro_export]
 macro_rules! variable_table {
     ($vars:ty, $build:path) => {

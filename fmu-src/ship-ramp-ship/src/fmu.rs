@@ -1,23 +1,13 @@
 //! The ShipRampShip FMU model: the variable table of interfaces.md and the hooks that put
 //! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
 
-use crate::hull::HullParams;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
 use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, SEA_BASE, T_CRAFT};
 use crate::ramp::{Actuator, RampParams};
+use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use serde::{Deserialize, Serialize};
-
-/// The variables of one hull (`seabase.*` or `tcraft.*`), shared with the FinLqr FMU so
-/// that both declare the vessels with the same names, units, ranges and defaults.
-pub struct HullVars {
-    length: RealVar,
-    radius: RealVar,
-    freeboard: RealVar,
-    zeta: [RealVar; 3],
-    drift: RealVar,
-}
 
 /// Per vessel outputs.
 struct VesselOut {
@@ -29,101 +19,229 @@ struct VesselOut {
     pitch_rate: RealVar,
 }
 
-struct Vars {
-    case: IntVar,
-    wave_model: IntVar,
-    seed: IntVar,
-    hs: RealVar,
-    tp: RealVar,
-    gamma: RealVar,
-    components: IntVar,
-    lambda: RealVar,
-    sigma: RealVar,
-    noise_dt: RealVar,
-    hulls: [HullVars; 2],
-    sb_yaw_period: RealVar,
-    density: RealVar,
-    ramp_width: RealVar,
-    ramp_mpl: RealVar,
-    ramp_thickness: RealVar,
-    ramp_initial: RealVar,
-    ramp_min: RealVar,
-    ramp_max: RealVar,
-    ramp_tau: RealVar,
-    ramp_rate: RealVar,
-    heading_initial: RealVar,
-    heading_tau: RealVar,
-    heading_rate: RealVar,
-    max_step: RealVar,
-    max_angle: RealVar,
-    damping: BoolVar,
-    /// T-Craft station keeping: on/off, then (period, damping ratio) of surge, sway, yaw.
-    sk_enabled: BoolVar,
-    sk: [[RealVar; 2]; 3],
-    // inputs
-    amplitude: RealVar,
-    frequency: RealVar,
-    cmd_length: RealVar,
-    cmd_heading: RealVar,
-    /// [tc, sb][roll, pitch, yaw] (k, c)
-    /// Per vessel [Sea Base, T-Craft], per axis [roll, pitch, yaw].
-    joint_k: [[RealVar; 3]; 2],
-    joint_c: [[RealVar; 3]; 2],
-    fin: RealVar,
-    // outputs
-    ramp_att: [RealVar; 3],
-    joint_angle: [[RealVar; 3]; 2],
-    joint_torque: [[RealVar; 3]; 2],
-    vessels: [VesselOut; 2],
-    tc_surge: RealVar,
-    tc_sway: RealVar,
-    delta_heave: RealVar,
-    attach_z: [RealVar; 2],
-    attach_dz: RealVar,
-    attach_dz_rate: RealVar,
-    length: RealVar,
-    heading: RealVar,
-    elevation: [RealVar; 2],
-    energy: RealVar,
-    constraint_error: RealVar,
+/// The joint springs' inputs, per vessel [Sea Base, T-Craft] and axis [roll, pitch, yaw].
+pub struct JointSpringVars {
+    pub k: [[RealVar; 3]; 2],
+    pub c: [[RealVar; 3]; 2],
+}
+
+fmi2_export::declare_variables! {
+    /// Every variable of the ShipRampShip FMU, once, in value-reference order.
+    struct Vars(b) {
+        case: IntVar = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw").add(),
+        wave_model: IntVar = b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add(),
+        seed: IntVar = b.int("wave.seed").parameter(1).min(0.0).desc("seed of the random sea (models 2 and 3)").add(),
+        hs: RealVar = b
+        .real("wave.Hs")
+        .parameter(1.88)
+        .unit("m")
+        .range(0.01, 20.0)
+        .desc("significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)")
+        .add(),
+        tp: RealVar = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add(),
+        gamma: RealVar = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add(),
+        components: IntVar = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add(),
+        lambda: RealVar = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add(),
+        sigma: RealVar = b
+        .real("wave.saelid.sigma")
+        .parameter(0.6655)
+        .range(0.0, 10.0)
+        .desc("intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization")
+        .add(),
+        noise_dt: RealVar = b
+        .real("wave.noiseInterval")
+        .parameter(0.05)
+        .unit("s")
+        .range(1e-3, 10.0)
+        .desc("the white noise is held over intervals of this length (model 2)")
+        .add(),
+        hulls: [HullVars; 2] = {
+            // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
+            let tcraft = hull_vars(b, "tcraft", &PlantParams::default().t_craft, "T-Craft");
+            [hull_vars(b, "seabase", &PlantParams::default().sea_base, "Sea Base"), tcraft]
+        },
+        sb_yaw_period: RealVar = b.real("seabase.yawPeriod").parameter(PlantParams::default().sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add(),
+        density: RealVar = b.real("water.density").parameter(PlantParams::default().sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add(),
+        ramp_width: RealVar = b.real("ramp.width").parameter(PlantParams::default().ramp.width).unit("m").range(0.1, 100.0).desc("ramp width").add(),
+        ramp_mpl: RealVar = b.real("ramp.massPerLength").parameter(PlantParams::default().ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add(),
+        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(PlantParams::default().ramp.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness").add(),
+        ramp_initial: RealVar = b.real("ramp.initialLength").parameter(PlantParams::default().initial_length).unit("m").range(2.0, 30.0).desc("ramp length at the start").add(),
+        ramp_min: RealVar = b.real("ramp.minLength").parameter(PlantParams::default().ramp_actuator.min).unit("m").range(0.5, 100.0).desc("shortest ramp").add(),
+        ramp_max: RealVar = b.real("ramp.maxLength").parameter(PlantParams::default().ramp_actuator.max).unit("m").range(0.5, 100.0).desc("longest ramp").add(),
+        ramp_tau: RealVar = b
+        .real("ramp.timeConstant")
+        .parameter(PlantParams::default().ramp_actuator.tau)
+        .unit("s")
+        .range(1e-3, 1e4)
+        .desc("time constant of the ramp-length actuator")
+        .add(),
+        ramp_rate: RealVar = b.real("ramp.maxRate").parameter(PlantParams::default().ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0).desc("fastest ramp extension").add(),
+        heading_initial: RealVar = b
+        .real("heading.initial")
+        .parameter(PlantParams::default().initial_heading)
+        .unit("rad")
+        .range(-3.2, 3.2)
+        .desc("wave heading at the start: 0 = waves from the T-Craft toward the Sea Base")
+        .add(),
+        heading_tau: RealVar = b
+        .real("heading.timeConstant")
+        .parameter(PlantParams::default().heading_actuator.tau)
+        .unit("s")
+        .range(1e-3, 1e5)
+        .desc("time constant of turning the pair in the waves")
+        .add(),
+        heading_rate: RealVar = b.real("heading.maxRate").parameter(PlantParams::default().heading_actuator.max_rate).unit("rad/s").range(1e-6, 10.0).desc("fastest turn").add(),
+        max_step: RealVar = b
+        .real("solver.maxStep")
+        .parameter(PlantParams::default().max_step)
+        .unit("s")
+        .range(1e-4, 1.0)
+        .desc("largest internal RK4 step (shortened automatically for stiff joint springs)")
+        .add(),
+        max_angle: RealVar = b
+        .real("solver.maxAngle")
+        .parameter(PlantParams::default().max_angle)
+        .unit("rad")
+        .range(0.05, 1.5)
+        .desc("a vessel roll or pitch beyond this is reported as divergence")
+        .add(),
+        damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add(),
+        sk_enabled: BoolVar = b
+        .boolean("tcraft.stationKeeping")
+        .parameter(StationKeeping::default().enabled)
+        .desc("hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp")
+        .add(),
+        /// T-Craft station keeping: (period, damping ratio) of surge, sway, yaw.
+        sk: [[RealVar; 2]; 3] = {
+            let mut sk = [[RealVar(0); 2]; 3];
+            for (a, axis) in ["surge", "sway", "yaw"].iter().enumerate() {
+        sk[a][0] = b
+            .real(&format!("tcraft.stationKeeping.{axis}.period"))
+            .parameter(StationKeeping::default().period[a])
+            .unit("s")
+            .range(1.0, 1e5)
+            .desc(&format!("undamped natural period of the T-Craft's station keeping in {axis} (on its mass with added mass)"))
+            .add();
+        sk[a][1] = b
+            .real(&format!("tcraft.stationKeeping.{axis}.dampingRatio"))
+            .parameter(StationKeeping::default().zeta[a])
+            .range(0.0, 10.0)
+            .desc(&format!("damping ratio of the T-Craft's station keeping in {axis}"))
+            .add();
+    }
+            sk
+        },
+        amplitude: RealVar = b
+        .real("wave.amplitude")
+        .input(Inputs::default().amplitude)
+        .unit("m")
+        .range(0.0, 20.0)
+        .desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)")
+        .add(),
+        frequency: RealVar = b
+        .real("wave.frequency")
+        .input(Inputs::default().omega)
+        .unit("rad/s")
+        .range(0.05, 10.0)
+        .desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)")
+        .add(),
+        cmd_length: RealVar = b
+        .real("cmd.rampLength")
+        .input(Inputs::default().cmd_length)
+        .unit("m")
+        .range(0.5, 100.0)
+        .desc("commanded ramp length (held within ramp.minLength..maxLength)")
+        .add(),
+        cmd_heading: RealVar = b.real("cmd.heading").input(Inputs::default().cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add(),
+        /// Joint spring-damper inputs, per vessel [Sea Base, T-Craft] and axis [roll, pitch, yaw].
+        joint_springs: JointSpringVars = {
+            let (mut k, mut c) = ([[RealVar(0); 3]; 2], [[RealVar(0); 3]; 2]);
+            for &(e, end) in &ENDS {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            k[e][a] = b
+                .real(&format!("joint.{end}.{axis}.k"))
+                .input(MINIMUM_SPRINGS[e].k[a])
+                .unit("N.m/rad")
+                .min(0.0)
+                .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
+                .add();
+            c[e][a] = b
+                .real(&format!("joint.{end}.{axis}.c"))
+                .input(0.0)
+                .unit("N.m.s/rad")
+                .min(0.0)
+                .desc(&format!("{axis} damper of the {end} joint"))
+                .add();
+        }
+    }
+            JointSpringVars { k, c }
+        },
+        fin: RealVar = b.real("fin.torque").input(0.0).unit("N.m").desc("fin torque about the T-Craft's y axis (positive lowers its bow)").add(),
+        ramp_att: [RealVar; 3] = [
+        b.real("ramp.roll").output().unit("rad").desc("ramp roll in the world (ZYX Euler)").add(),
+        b.real("ramp.pitch").output().unit("rad").desc("ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end").add(),
+        b.real("ramp.yaw").output().unit("rad").desc("ramp yaw in the world (ZYX Euler)").add(),
+    ],
+        /// Per vessel [Sea Base, T-Craft], per axis [roll, pitch, yaw].
+        joint_angle: [[RealVar; 3]; 2] = {
+            let mut joint_angle = [[RealVar(0); 3]; 2];
+            for &(e, end) in &ENDS {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            joint_angle[e][a] = b
+                .real(&format!("joint.{end}.{axis}"))
+                .output()
+                .unit("rad")
+                .desc(&format!("{axis} of the ramp relative to the {end} vessel (a locked axis reads its residual)"))
+                .add();
+        }
+    }
+            joint_angle
+        },
+        joint_torque: [[RealVar; 3]; 2] = {
+            let mut joint_torque = [[RealVar(0); 3]; 2];
+            for &(e, end) in &ENDS {
+        for &a in &[1usize, 0, 2] {
+            let axis = AXES[a];
+            joint_torque[e][a] = b
+                .real(&format!("joint.{end}.{axis}.torque"))
+                .output()
+                .unit("N.m")
+                .desc(&format!("spring-damper torque on the {end} {axis} axis"))
+                .add();
+        }
+    }
+            joint_torque
+        },
+        vessels: [VesselOut; 2] = {
+            // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
+            let tcraft = vessel_out(b, "tcraft");
+            [vessel_out(b, "seabase"), tcraft]
+        },
+        tc_surge: RealVar = b.real("tcraft.surge").output().unit("m").desc("T-Craft surge about its rest position").add(),
+        tc_sway: RealVar = b.real("tcraft.sway").output().unit("m").desc("T-Craft sway").add(),
+        delta_heave: RealVar = b.real("deltaHeave").output().unit("m").desc("tcraft.z - seabase.z").add(),
+        attach_z: [RealVar; 2] = {
+            let tc = b.real("attach.tc.z").output().unit("m").desc("height of the T-Craft joint point").add();
+            [b.real("attach.sb.z").output().unit("m").desc("height of the Sea Base joint point").add(), tc]
+        },
+        attach_dz: RealVar = b.real("attach.dz").output().unit("m").desc("attach.tc.z - attach.sb.z").add(),
+        attach_dz_rate: RealVar = b.real("attach.dzRate").output().unit("m/s").desc("rate of attach.dz").add(),
+        length: RealVar = b.real("ramp.length").output().unit("m").desc("actual ramp length after its actuator").add(),
+        heading: RealVar = b.real("heading").output().unit("rad").desc("actual wave heading after its actuator").add(),
+        elevation: [RealVar; 2] = {
+            let tc = b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add();
+            [b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(), tc]
+        },
+        energy: RealVar = b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity").add(),
+        constraint_error: RealVar = b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
+    }
 }
 
 /// The joint ends in declaration (value reference) order, with their vessel index.
 const ENDS: [(usize, &str); 2] = [(T_CRAFT, "tc"), (SEA_BASE, "sb")];
 const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
-
-/// Declares the hull variables of vessel `v` ("seabase" or "tcraft").
-pub fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
-    HullVars {
-        length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc(&format!("length of the {what}")).add(),
-        radius: b
-            .real(&format!("{v}.radius"))
-            .parameter(d.radius)
-            .unit("m")
-            .range(0.1, 100.0)
-            .desc(&format!("radius of the {what}'s half-cylinder hull"))
-            .add(),
-        freeboard: b
-            .real(&format!("{v}.freeboard"))
-            .parameter(d.freeboard)
-            .unit("m")
-            .range(0.0, 50.0)
-            .desc("deck height above the waterline (moves the joint point)")
-            .add(),
-        zeta: [
-            b.real(&format!("{v}.zetaHeave")).parameter(d.zeta_heave).range(0.0, 10.0).desc("heave damping ratio").add(),
-            b.real(&format!("{v}.zetaRoll")).parameter(d.zeta_roll).range(0.0, 10.0).desc("roll damping ratio").add(),
-            b.real(&format!("{v}.zetaPitch")).parameter(d.zeta_pitch).range(0.0, 10.0).desc("pitch damping ratio").add(),
-        ],
-        drift: b
-            .real(&format!("{v}.driftTime"))
-            .parameter(d.drift_time)
-            .unit("s")
-            .range(1e-3, 1e9)
-            .desc("surge, sway and yaw damping time: D = (M + A)/T_d")
-            .add(),
-    }
-}
 
 fn vessel_out(b: &mut ModelBuilder, v: &str) -> VesselOut {
     VesselOut {
@@ -141,278 +259,25 @@ fn vessel_out(b: &mut ModelBuilder, v: &str) -> VesselOut {
 }
 
 fn build() -> (ModelInfo, Vars) {
-    let dp = PlantParams::default();
-    let di = Inputs::default();
     let mut b = ModelBuilder::new(
         "ShipRampShip",
         "Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves",
         "2026-12-12T00:00:00Z",
     );
     b.default_experiment(0.0, 600.0, 0.1);
-    let case = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw").add();
-    let wave_model =
-        b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add();
-    let seed = b.int("wave.seed").parameter(1).min(0.0).desc("seed of the random sea (models 2 and 3)").add();
-    let hs = b
-        .real("wave.Hs")
-        .parameter(1.88)
-        .unit("m")
-        .range(0.01, 20.0)
-        .desc("significant wave height of the design sea; the stochastic seas scale with wave.amplitude / (Hs/2)")
-        .add();
-    let tp = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add();
-    let gamma = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add();
-    let components =
-        b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add();
-    let lambda = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add();
-    let sigma = b
-        .real("wave.saelid.sigma")
-        .parameter(0.6655)
-        .range(0.0, 10.0)
-        .desc("intensity of the Saelid filter, K_w = 2 lambda w0 sigma (model 2); w0 = wave.frequency at initialization")
-        .add();
-    let noise_dt = b
-        .real("wave.noiseInterval")
-        .parameter(0.05)
-        .unit("s")
-        .range(1e-3, 10.0)
-        .desc("the white noise is held over intervals of this length (model 2)")
-        .add();
-    let hulls = [hull_vars(&mut b, "tcraft", &dp.t_craft, "T-Craft"), hull_vars(&mut b, "seabase", &dp.sea_base, "Sea Base")];
-    let sb_yaw_period =
-        b.real("seabase.yawPeriod").parameter(dp.sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add();
-    let density = b.real("water.density").parameter(dp.sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add();
-    let ramp_width = b.real("ramp.width").parameter(dp.ramp.width).unit("m").range(0.1, 100.0).desc("ramp width").add();
-    let ramp_mpl =
-        b.real("ramp.massPerLength").parameter(dp.ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add();
-    let ramp_thickness = b.real("ramp.thickness").parameter(dp.ramp.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness").add();
-    let ramp_initial = b.real("ramp.initialLength").parameter(dp.initial_length).unit("m").range(2.0, 30.0).desc("ramp length at the start").add();
-    let ramp_min = b.real("ramp.minLength").parameter(dp.ramp_actuator.min).unit("m").range(0.5, 100.0).desc("shortest ramp").add();
-    let ramp_max = b.real("ramp.maxLength").parameter(dp.ramp_actuator.max).unit("m").range(0.5, 100.0).desc("longest ramp").add();
-    let ramp_tau = b
-        .real("ramp.timeConstant")
-        .parameter(dp.ramp_actuator.tau)
-        .unit("s")
-        .range(1e-3, 1e4)
-        .desc("time constant of the ramp-length actuator")
-        .add();
-    let ramp_rate = b.real("ramp.maxRate").parameter(dp.ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0).desc("fastest ramp extension").add();
-    let heading_initial = b
-        .real("heading.initial")
-        .parameter(dp.initial_heading)
-        .unit("rad")
-        .range(-3.2, 3.2)
-        .desc("wave heading at the start: 0 = waves from the T-Craft toward the Sea Base")
-        .add();
-    let heading_tau = b
-        .real("heading.timeConstant")
-        .parameter(dp.heading_actuator.tau)
-        .unit("s")
-        .range(1e-3, 1e5)
-        .desc("time constant of turning the pair in the waves")
-        .add();
-    let heading_rate = b.real("heading.maxRate").parameter(dp.heading_actuator.max_rate).unit("rad/s").range(1e-6, 10.0).desc("fastest turn").add();
-    let max_step = b
-        .real("solver.maxStep")
-        .parameter(dp.max_step)
-        .unit("s")
-        .range(1e-4, 1.0)
-        .desc("largest internal RK4 step (shortened automatically for stiff joint springs)")
-        .add();
-    let max_angle = b
-        .real("solver.maxAngle")
-        .parameter(dp.max_angle)
-        .unit("rad")
-        .range(0.05, 1.5)
-        .desc("a vessel roll or pitch beyond this is reported as divergence")
-        .add();
-    let damping = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add();
-    let dsk = StationKeeping::default();
-    let sk_enabled = b
-        .boolean("tcraft.stationKeeping")
-        .parameter(dsk.enabled)
-        .desc("hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp")
-        .add();
-    let mut sk = [[RealVar(0); 2]; 3];
-    for (a, axis) in ["surge", "sway", "yaw"].iter().enumerate() {
-        sk[a][0] = b
-            .real(&format!("tcraft.stationKeeping.{axis}.period"))
-            .parameter(dsk.period[a])
-            .unit("s")
-            .range(1.0, 1e5)
-            .desc(&format!("undamped natural period of the T-Craft's station keeping in {axis} (on its mass with added mass)"))
-            .add();
-        sk[a][1] = b
-            .real(&format!("tcraft.stationKeeping.{axis}.dampingRatio"))
-            .parameter(dsk.zeta[a])
-            .range(0.0, 10.0)
-            .desc(&format!("damping ratio of the T-Craft's station keeping in {axis}"))
-            .add();
-    }
-
-    let amplitude = b
-        .real("wave.amplitude")
-        .input(di.amplitude)
-        .unit("m")
-        .range(0.0, 20.0)
-        .desc("regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)")
-        .add();
-    let frequency = b
-        .real("wave.frequency")
-        .input(di.omega)
-        .unit("rad/s")
-        .range(0.05, 10.0)
-        .desc("regular-wave frequency; for model 2 the modal frequency (read at initialization)")
-        .add();
-    let cmd_length = b
-        .real("cmd.rampLength")
-        .input(di.cmd_length)
-        .unit("m")
-        .range(0.5, 100.0)
-        .desc("commanded ramp length (held within ramp.minLength..maxLength)")
-        .add();
-    let cmd_heading = b.real("cmd.heading").input(di.cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add();
-    let mut joint_k = [[RealVar(0); 3]; 2];
-    let mut joint_c = [[RealVar(0); 3]; 2];
-    for &(e, end) in &ENDS {
-        for &a in &[1usize, 0, 2] {
-            let axis = AXES[a];
-            joint_k[e][a] = b
-                .real(&format!("joint.{end}.{axis}.k"))
-                .input(MINIMUM_SPRINGS[e].k[a])
-                .unit("N.m/rad")
-                .min(0.0)
-                .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
-                .add();
-            joint_c[e][a] = b
-                .real(&format!("joint.{end}.{axis}.c"))
-                .input(0.0)
-                .unit("N.m.s/rad")
-                .min(0.0)
-                .desc(&format!("{axis} damper of the {end} joint"))
-                .add();
-        }
-    }
-    let fin = b.real("fin.torque").input(0.0).unit("N.m").desc("fin torque about the T-Craft's y axis (positive lowers its bow)").add();
-
-    let ramp_att = [
-        b.real("ramp.roll").output().unit("rad").desc("ramp roll in the world (ZYX Euler)").add(),
-        b.real("ramp.pitch").output().unit("rad").desc("ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end").add(),
-        b.real("ramp.yaw").output().unit("rad").desc("ramp yaw in the world (ZYX Euler)").add(),
-    ];
-    let mut joint_angle = [[RealVar(0); 3]; 2];
-    let mut joint_torque = [[RealVar(0); 3]; 2];
-    for &(e, end) in &ENDS {
-        for &a in &[1usize, 0, 2] {
-            let axis = AXES[a];
-            joint_angle[e][a] = b
-                .real(&format!("joint.{end}.{axis}"))
-                .output()
-                .unit("rad")
-                .desc(&format!("{axis} of the ramp relative to the {end} vessel (a locked axis reads its residual)"))
-                .add();
-        }
-    }
-    for &(e, end) in &ENDS {
-        for &a in &[1usize, 0, 2] {
-            let axis = AXES[a];
-            joint_torque[e][a] = b
-                .real(&format!("joint.{end}.{axis}.torque"))
-                .output()
-                .unit("N.m")
-                .desc(&format!("spring-damper torque on the {end} {axis} axis"))
-                .add();
-        }
-    }
-    // Declared T-Craft first (value-reference order), stored per vessel.
-    let tcraft_out = vessel_out(&mut b, "tcraft");
-    let seabase_out = vessel_out(&mut b, "seabase");
-    let vessels = [seabase_out, tcraft_out];
-    let v = Vars {
-        case,
-        wave_model,
-        seed,
-        hs,
-        tp,
-        gamma,
-        components,
-        lambda,
-        sigma,
-        noise_dt,
-        hulls,
-        sb_yaw_period,
-        density,
-        ramp_width,
-        ramp_mpl,
-        ramp_thickness,
-        ramp_initial,
-        ramp_min,
-        ramp_max,
-        ramp_tau,
-        ramp_rate,
-        heading_initial,
-        heading_tau,
-        heading_rate,
-        max_step,
-        max_angle,
-        damping,
-        sk_enabled,
-        sk,
-        amplitude,
-        frequency,
-        cmd_length,
-        cmd_heading,
-        joint_k,
-        joint_c,
-        fin,
-        ramp_att,
-        joint_angle,
-        joint_torque,
-        vessels,
-        tc_surge: b.real("tcraft.surge").output().unit("m").desc("T-Craft surge about its rest position").add(),
-        tc_sway: b.real("tcraft.sway").output().unit("m").desc("T-Craft sway").add(),
-        delta_heave: b.real("deltaHeave").output().unit("m").desc("tcraft.z - seabase.z").add(),
-        attach_z: {
-            let tc = b.real("attach.tc.z").output().unit("m").desc("height of the T-Craft joint point").add();
-            [b.real("attach.sb.z").output().unit("m").desc("height of the Sea Base joint point").add(), tc]
-        },
-        attach_dz: b.real("attach.dz").output().unit("m").desc("attach.tc.z - attach.sb.z").add(),
-        attach_dz_rate: b.real("attach.dzRate").output().unit("m/s").desc("rate of attach.dz").add(),
-        length: b.real("ramp.length").output().unit("m").desc("actual ramp length after its actuator").add(),
-        heading: b.real("heading").output().unit("rad").desc("actual wave heading after its actuator").add(),
-        elevation: {
-            let tc = b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add();
-            [b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(), tc]
-        },
-        energy: b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity").add(),
-        constraint_error: b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
-    };
+    let v = Vars::declare(&mut b);
     (b.finish(), v)
 }
 
 fmi2_export::variable_table!(Vars, build);
-
-/// Reads a hull's parameters.
-pub fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
-    HullParams {
-        length: v.real(h.length),
-        radius: v.real(h.radius),
-        freeboard: v.real(h.freeboard),
-        density,
-        zeta_heave: v.real(h.zeta[0]),
-        zeta_roll: v.real(h.zeta[1]),
-        zeta_pitch: v.real(h.zeta[2]),
-        drift_time: v.real(h.drift),
-    }
-}
 
 fn inputs(v: &Values) -> Inputs {
     let x = vars();
     let mut joints = [SpringDamper::default(); 2];
     for (e, j) in joints.iter_mut().enumerate() {
         for a in 0..3 {
-            j.k[a] = v.real(x.joint_k[e][a]);
-            j.c[a] = v.real(x.joint_c[e][a]);
+            j.k[a] = v.real(x.joint_springs.k[e][a]);
+            j.c[a] = v.real(x.joint_springs.c[e][a]);
         }
     }
     Inputs {
@@ -443,8 +308,8 @@ impl ShipRampShip {
         }
         let params = PlantParams {
             case,
-            t_craft: hull_params(v, &x.hulls[0], density),
-            sea_base: hull_params(v, &x.hulls[1], density),
+            t_craft: hull_params(v, &x.hulls[T_CRAFT], density),
+            sea_base: hull_params(v, &x.hulls[SEA_BASE], density),
             ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
             ramp_actuator: Actuator { tau: v.real(x.ramp_tau), max_rate: v.real(x.ramp_rate), min: rmin, max: rmax },
             heading_actuator: Actuator {

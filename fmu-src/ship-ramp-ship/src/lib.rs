@@ -9,6 +9,7 @@ pub mod joints;
 pub mod loads;
 pub mod plant;
 pub mod ramp;
+pub mod vessel_vars;
 pub mod waves;
 
 pub use fmu::ShipRampShip;
