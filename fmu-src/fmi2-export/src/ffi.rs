@@ -161,6 +161,7 @@ pub unsafe fn instantiate<M: Model>(
         // SAFETY: checked non-null; the struct is valid for the call (FMI 2.0 §2.1.5), and
         // copied so the environment's copy may go away afterwards.
         let cb = unsafe { *functions };
+        // SAFETY: the instance name is NULL or a NUL-terminated string.
         let name = unsafe { str_arg(instance_name) }.unwrap_or_default();
         let logger = Logger::new(cb.logger, cb.componentEnvironment, &name, logging_on != 0);
         let info = M::info();
@@ -172,11 +173,13 @@ pub unsafe fn instantiate<M: Model>(
             logger.error(&format!("fmi2Instantiate: {} supports Co-Simulation only (fmuType = {fmu_type})", info.model_identifier));
             return std::ptr::null_mut();
         }
+        // SAFETY: the GUID is NULL or a NUL-terminated string (FMI 2.0 §2.1.5).
         let given = unsafe { str_arg(guid) }.unwrap_or_default();
         if given != info.guid {
             logger.error(&format!("fmi2Instantiate: GUID {given} does not match {} of this binary of {}", info.guid, info.model_identifier));
             return std::ptr::null_mut();
         }
+        // SAFETY: the resource location is NULL or a NUL-terminated string.
         let resources = unsafe { str_arg(resource_location) }.and_then(|u| match resource_path(&u) {
             Ok(p) => Some(p),
             Err(e) => {
@@ -200,29 +203,48 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     });
 }
 
+// Each entry point below turns its pointer arguments into slices (or checks them for
+// NULL) in the smallest unsafe blocks, then runs a safe body through `with_instance`.
+// The component itself is dereferenced only there: `with_instance`'s contract is that a
+// non-null `c` came from fmi2Instantiate and was not freed, which FMI 2.0 §2.1.5 makes
+// the caller's duty; every call below relies on it, as `instance_call` says once.
+
+/// Calls `with_instance` for a component the host received from fmi2Instantiate.
+macro_rules! instance_call {
+    ($c:expr, $func:expr, $body:expr) => {{
+        // The body is bound outside the unsafe block, so its own unsafe operations stay
+        // in their own blocks.
+        let body = $body;
+        // SAFETY: `c` is NULL or an instance this layer created and has not freed (the
+        // caller's duty, FMI 2.0 §2.1.5); `with_instance` checks NULL.
+        unsafe { with_instance::<M>($c, $func, body) }
+    }};
+}
+
 pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetDebugLogging, |i| {
-            let Some(cats) = slice(cats, n) else {
-                return i.fail("fmi2SetDebugLogging: categories is NULL");
-            };
-            if n == 0 {
-                i.logger.set_debug(on != 0);
-                return fmi2Status::fmi2OK;
+    // SAFETY: `cats` is NULL or holds `n` string pointers (FMI 2.0 §2.1.5).
+    let cats = unsafe { slice(cats, n) };
+    instance_call!(c, Func::SetDebugLogging, |i: &mut Instance<M>| {
+        let Some(cats) = cats else {
+            return i.fail("fmi2SetDebugLogging: categories is NULL");
+        };
+        if n == 0 {
+            i.logger.set_debug(on != 0);
+            return fmi2Status::fmi2OK;
+        }
+        let mut names = Vec::with_capacity(n);
+        for &p in cats {
+            // SAFETY: each category is NULL or a NUL-terminated string.
+            match unsafe { str_arg(p) } {
+                Some(s) => names.push(s),
+                None => return i.fail("fmi2SetDebugLogging: a category is NULL"),
             }
-            let mut names = Vec::with_capacity(n);
-            for &p in cats {
-                match str_arg(p) {
-                    Some(s) => names.push(s),
-                    None => return i.fail("fmi2SetDebugLogging: a category is NULL"),
-                }
-            }
-            match i.logger.set_categories(on != 0, &names) {
-                Ok(()) => fmi2Status::fmi2OK,
-                Err(e) => i.fail(&format!("fmi2SetDebugLogging: {e}")),
-            }
-        })
-    }
+        }
+        match i.logger.set_categories(on != 0, &names) {
+            Ok(()) => fmi2Status::fmi2OK,
+            Err(e) => i.fail(&format!("fmi2SetDebugLogging: {e}")),
+        }
+    })
 }
 
 pub unsafe fn setup_experiment<M: Model>(
@@ -233,271 +255,295 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: fmi2Boolean,
     stop: fmi2Real,
 ) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetupExperiment, |i| {
-            i.setup_experiment((tol_defined != 0).then_some(tol), start, (stop_defined != 0).then_some(stop))
-        })
-    }
+    instance_call!(c, Func::SetupExperiment, |i: &mut Instance<M>| {
+        i.setup_experiment((tol_defined != 0).then_some(tol), start, (stop_defined != 0).then_some(stop))
+    })
 }
 
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
-    unsafe { with_instance::<M>(c, Func::EnterInitializationMode, |i| i.enter_initialization_mode()) }
+    instance_call!(c, Func::EnterInitializationMode, |i: &mut Instance<M>| i.enter_initialization_mode())
 }
 
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
-    unsafe { with_instance::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode()) }
+    instance_call!(c, Func::ExitInitializationMode, |i: &mut Instance<M>| i.exit_initialization_mode())
 }
 
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> c_int {
-    unsafe { with_instance::<M>(c, Func::Terminate, |i| i.terminate()) }
+    instance_call!(c, Func::Terminate, |i: &mut Instance<M>| i.terminate())
 }
 
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> c_int {
-    unsafe { with_instance::<M>(c, Func::Reset, |i| i.reset()) }
+    instance_call!(c, Func::Reset, |i: &mut Instance<M>| i.reset())
+}
+
+/// "fmiXxx: NULL array with nvr > 0" for a value function.
+fn null_array(func: Func) -> String {
+    format!("{}: NULL array with nvr > 0", func.c_name())
 }
 
 macro_rules! getter {
-    ($fname:ident, $func:expr, $cname:literal, $ty:ty, $vt:expr, $read:expr) => {
+    ($fname:ident, $func:expr, $ty:ty, $vt:expr, $read:expr) => {
         pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut $ty) -> c_int {
-            unsafe {
-                with_instance::<M>(c, $func, |i| {
-                    let (Some(vr), Some(out)) = (slice(vr, n), slice_mut(out, n)) else {
-                        return i.fail(concat!($cname, ": NULL array with nvr > 0"));
-                    };
-                    i.get(vr, out, $vt, $cname, $read)
-                })
-            }
+            // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
+            let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
+            instance_call!(c, $func, |i: &mut Instance<M>| {
+                let (Some(vr), Some(out)) = (vr, out) else {
+                    return i.fail(&null_array($func));
+                };
+                i.get(vr, out, $vt, $func.c_name(), $read)
+            })
         }
     };
 }
 
-getter!(get_real, Func::GetReal, "fmi2GetReal", fmi2Real, VarType::Real, |v, s| v.reals[s]);
-getter!(get_integer, Func::GetInteger, "fmi2GetInteger", fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
-getter!(get_boolean, Func::GetBoolean, "fmi2GetBoolean", fmi2Boolean, VarType::Boolean, |v, s| v.bools[s] as fmi2Boolean);
+getter!(get_real, Func::GetReal, fmi2Real, VarType::Real, |v, s| v.reals[s]);
+getter!(get_integer, Func::GetInteger, fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
+getter!(get_boolean, Func::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s] as fmi2Boolean);
 
 pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut fmi2String) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::GetString, |i| {
-            let (Some(vr), Some(out)) = (slice(vr, n), slice_mut(out, n)) else {
-                return i.fail("fmi2GetString: NULL array with nvr > 0");
-            };
-            match i.get_strings(vr) {
-                Ok(ptrs) => {
-                    out.copy_from_slice(&ptrs);
-                    fmi2Status::fmi2OK
-                }
-                Err(s) => s,
+    // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
+    let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
+    instance_call!(c, Func::GetString, |i: &mut Instance<M>| {
+        let (Some(vr), Some(out)) = (vr, out) else {
+            return i.fail(&null_array(Func::GetString));
+        };
+        match i.get_strings(vr) {
+            Ok(ptrs) => {
+                out.copy_from_slice(&ptrs);
+                fmi2Status::fmi2OK
             }
-        })
-    }
+            Err(s) => s,
+        }
+    })
 }
 
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetReal, |i| {
-            let (Some(vr), Some(v)) = (slice(vr, n), slice(v, n)) else {
-                return i.fail("fmi2SetReal: NULL array with nvr > 0");
-            };
-            i.set(vr, v, "fmi2SetReal")
-        })
-    }
+macro_rules! setter {
+    ($fname:ident, $func:expr, $ty:ty, $convert:expr) => {
+        pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const $ty) -> c_int {
+            // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
+            let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
+            instance_call!(c, $func, |i: &mut Instance<M>| {
+                let (Some(vr), Some(v)) = (vr, v) else {
+                    return i.fail(&null_array($func));
+                };
+                #[allow(clippy::redundant_closure_call)]
+                let values = ($convert)(v);
+                i.set(vr, &values, $func.c_name())
+            })
+        }
+    };
 }
 
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetInteger, |i| {
-            let (Some(vr), Some(v)) = (slice(vr, n), slice(v, n)) else {
-                return i.fail("fmi2SetInteger: NULL array with nvr > 0");
-            };
-            i.set(vr, v, "fmi2SetInteger")
-        })
-    }
-}
-
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetBoolean, |i| {
-            let (Some(vr), Some(v)) = (slice(vr, n), slice(v, n)) else {
-                return i.fail("fmi2SetBoolean: NULL array with nvr > 0");
-            };
-            let b: Vec<bool> = v.iter().map(|&x| x != 0).collect();
-            i.set(vr, &b, "fmi2SetBoolean")
-        })
-    }
-}
+setter!(set_real, Func::SetReal, fmi2Real, |v: &[fmi2Real]| v.to_vec());
+setter!(set_integer, Func::SetInteger, fmi2Integer, |v: &[fmi2Integer]| v.to_vec());
+setter!(set_boolean, Func::SetBoolean, fmi2Boolean, |v: &[fmi2Boolean]| v.iter().map(|&x| x != 0).collect::<Vec<bool>>());
 
 pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetString, |i| {
-            let (Some(vr), Some(v)) = (slice(vr, n), slice(v, n)) else {
-                return i.fail("fmi2SetString: NULL array with nvr > 0");
-            };
-            let mut s = Vec::with_capacity(n);
-            for &p in v {
-                match str_arg(p) {
-                    Some(x) => s.push(x),
-                    None => return i.fail("fmi2SetString: NULL or non-UTF-8 string"),
-                }
+    // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
+    let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
+    instance_call!(c, Func::SetString, |i: &mut Instance<M>| {
+        let (Some(vr), Some(v)) = (vr, v) else {
+            return i.fail(&null_array(Func::SetString));
+        };
+        let mut s = Vec::with_capacity(n);
+        for &p in v {
+            // SAFETY: each value is NULL or a NUL-terminated string.
+            match unsafe { str_arg(p) } {
+                Some(x) => s.push(x),
+                None => return i.fail("fmi2SetString: NULL or non-UTF-8 string"),
             }
-            i.set_strings(vr, &s)
-        })
+        }
+        i.set_strings(vr, &s)
+    })
+}
+
+/// Stores `snap` in `*state`: a new box when `*state` is NULL, else in the state it names.
+///
+/// # Safety
+/// `state` is non-null and writable; `*state` is NULL or a state this layer handed out
+/// for model `M` and not yet freed.
+unsafe fn store_state<M: Model>(state: *mut fmi2FMUstate, snap: Snapshot<M>) {
+    // SAFETY: `state` is non-null and readable (this function's contract).
+    let current = unsafe { *state };
+    if current.is_null() {
+        // SAFETY: `state` is writable (this function's contract).
+        unsafe { *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate };
+    } else {
+        // SAFETY: a non-null state is one this layer handed out for `M` and not yet freed.
+        unsafe { *(current as *mut Snapshot<M>) = snap };
     }
+}
+
+/// The snapshot behind a state handle.
+///
+/// # Safety
+/// `state` is non-null and a state this layer handed out for model `M`, not yet freed.
+unsafe fn snapshot_of<'a, M: Model>(state: fmi2FMUstate) -> &'a Snapshot<M> {
+    // SAFETY: this function's contract.
+    unsafe { &*(state as *const Snapshot<M>) }
 }
 
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::GetFMUstate, |i| {
-            if state.is_null() {
-                return i.fail("fmi2GetFMUstate: FMUstate is NULL");
-            }
-            let snap = i.snapshot();
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
-            } else {
-                // SAFETY: a non-null state is one this layer handed out and not yet freed.
-                *(*state as *mut Snapshot<M>) = snap;
-            }
-            fmi2Status::fmi2OK
-        })
-    }
+    instance_call!(c, Func::GetFMUstate, |i: &mut Instance<M>| {
+        if state.is_null() {
+            return i.fail("fmi2GetFMUstate: FMUstate is NULL");
+        }
+        let snap = i.snapshot();
+        // SAFETY: checked non-null; the host passes a writable handle that is NULL or one
+        // this layer handed out (FMI 2.0 §2.1.8).
+        unsafe { store_state(state, snap) };
+        fmi2Status::fmi2OK
+    })
 }
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SetFMUstate, |i| {
-            if state.is_null() {
-                return i.fail("fmi2SetFMUstate: FMUstate is NULL");
-            }
-            // SAFETY: a state this layer handed out for this model type.
-            let snap = &*(state as *const Snapshot<M>);
-            i.restore(snap);
-            fmi2Status::fmi2OK
-        })
-    }
+    instance_call!(c, Func::SetFMUstate, |i: &mut Instance<M>| {
+        if state.is_null() {
+            return i.fail("fmi2SetFMUstate: FMUstate is NULL");
+        }
+        // SAFETY: checked non-null; a state this layer handed out for this model type.
+        let snap = unsafe { snapshot_of::<M>(state) };
+        i.restore(snap);
+        fmi2Status::fmi2OK
+    })
 }
 
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::FreeFMUstate, |_i| {
-            if !state.is_null() && !(*state).is_null() {
-                // SAFETY: freed once; the pointer is cleared as the standard asks.
-                drop(Box::from_raw(*state as *mut Snapshot<M>));
+    instance_call!(c, Func::FreeFMUstate, |_i: &mut Instance<M>| {
+        if state.is_null() {
+            return fmi2Status::fmi2OK;
+        }
+        // SAFETY: checked non-null; the host passes a readable, writable handle.
+        let current = unsafe { *state };
+        if !current.is_null() {
+            // SAFETY: a state this layer handed out, freed once: the handle is cleared as
+            // the standard asks.
+            unsafe {
+                drop(Box::from_raw(current as *mut Snapshot<M>));
                 *state = std::ptr::null_mut();
             }
-            fmi2Status::fmi2OK
-        })
-    }
+        }
+        fmi2Status::fmi2OK
+    })
 }
 
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SerializedFMUstateSize, |i| {
-            if state.is_null() || size.is_null() {
-                return i.fail("fmi2SerializedFMUstateSize: NULL argument");
+    instance_call!(c, Func::SerializedFMUstateSize, |i: &mut Instance<M>| {
+        if state.is_null() || size.is_null() {
+            return i.fail("fmi2SerializedFMUstateSize: NULL argument");
+        }
+        // SAFETY: checked non-null; a state this layer handed out for this model type.
+        let snap = unsafe { snapshot_of::<M>(state) };
+        match i.serialize(snap) {
+            Ok(b) => {
+                // SAFETY: checked non-null; the host passes a writable size.
+                unsafe { *size = b.len() };
+                fmi2Status::fmi2OK
             }
-            let snap = &*(state as *const Snapshot<M>);
-            match i.serialize(snap) {
-                Ok(b) => {
-                    *size = b.len();
-                    fmi2Status::fmi2OK
-                }
-                Err(e) => i.fail(&e),
-            }
-        })
-    }
+            Err(e) => i.fail(&e),
+        }
+    })
 }
 
 pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::SerializeFMUstate, |i| {
-            if state.is_null() || out.is_null() {
-                return i.fail("fmi2SerializeFMUstate: NULL argument");
+    // SAFETY: `out` is NULL or holds `size` writable bytes (FMI 2.0 §2.1.8).
+    let buffer = unsafe { slice_mut(out as *mut u8, size) };
+    instance_call!(c, Func::SerializeFMUstate, |i: &mut Instance<M>| {
+        let (Some(buffer), false) = (buffer, state.is_null() || out.is_null()) else {
+            return i.fail("fmi2SerializeFMUstate: NULL argument");
+        };
+        // SAFETY: checked non-null; a state this layer handed out for this model type.
+        let snap = unsafe { snapshot_of::<M>(state) };
+        match i.serialize(snap) {
+            Ok(b) if b.len() <= size => {
+                buffer[..b.len()].copy_from_slice(&b);
+                fmi2Status::fmi2OK
             }
-            let snap = &*(state as *const Snapshot<M>);
-            match i.serialize(snap) {
-                Ok(b) if b.len() <= size => {
-                    std::ptr::copy_nonoverlapping(b.as_ptr() as *const fmi2Byte, out, b.len());
-                    fmi2Status::fmi2OK
-                }
-                Ok(b) => i.fail(&format!("fmi2SerializeFMUstate: buffer of {size} bytes is smaller than the {} needed", b.len())),
-                Err(e) => i.fail(&e),
-            }
-        })
-    }
+            Ok(b) => i.fail(&format!("fmi2SerializeFMUstate: buffer of {size} bytes is smaller than the {} needed", b.len())),
+            Err(e) => i.fail(&e),
+        }
+    })
 }
 
 pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::DeSerializeFMUstate, |i| {
-            let (Some(b), false) = (slice(bytes as *const u8, size), state.is_null()) else {
-                return i.fail("fmi2DeSerializeFMUstate: NULL argument");
-            };
-            match i.deserialize(b) {
-                Ok(snap) => {
-                    if (*state).is_null() {
-                        *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
-                    } else {
-                        *(*state as *mut Snapshot<M>) = snap;
-                    }
-                    fmi2Status::fmi2OK
-                }
-                Err(e) => i.fail(&e),
+    // SAFETY: `bytes` is NULL or holds `size` bytes (FMI 2.0 §2.1.8).
+    let bytes = unsafe { slice(bytes as *const u8, size) };
+    instance_call!(c, Func::DeSerializeFMUstate, |i: &mut Instance<M>| {
+        let (Some(b), false) = (bytes, state.is_null()) else {
+            return i.fail("fmi2DeSerializeFMUstate: NULL argument");
+        };
+        match i.deserialize(b) {
+            Ok(snap) => {
+                // SAFETY: checked non-null; the host passes a writable handle that is NULL
+                // or one this layer handed out.
+                unsafe { store_state(state, snap) };
+                fmi2Status::fmi2OK
             }
-        })
-    }
+            Err(e) => i.fail(&e),
+        }
+    })
 }
 
 /// The answer of every optional function this layer does not provide.
 pub unsafe fn unsupported<M: Model>(c: fmi2Component, func: Func, why: &str) -> c_int {
-    unsafe { with_instance::<M>(c, func, |i| i.fail(&format!("{}: not supported: {why}", func.c_name()))) }
+    instance_call!(c, func, |i: &mut Instance<M>| i.fail(&format!("{}: not supported: {why}", func.c_name())))
 }
 
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> c_int {
-    unsafe { with_instance::<M>(c, Func::DoStep, |i| i.do_step(t, h)) }
+    instance_call!(c, Func::DoStep, |i: &mut Instance<M>| i.do_step(t, h))
+}
+
+/// Writes a status value through the host's pointer, or fails when it is NULL.
+///
+/// # Safety
+/// `out` is NULL or writable.
+unsafe fn put_status<M: Model, T>(i: &mut Instance<M>, func: Func, out: *mut T, value: T) -> fmi2Status {
+    if out.is_null() {
+        return i.fail(&format!("{}: value is NULL", func.c_name()));
+    }
+    // SAFETY: checked non-null; writable by this function's contract.
+    unsafe { *out = value };
+    fmi2Status::fmi2OK
 }
 
 pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut c_int) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::GetStatus, |i| {
-            if out.is_null() {
-                return i.fail("fmi2GetStatus: value is NULL");
-            }
-            if kind == fmi2StatusKind::fmi2DoStepStatus as c_int {
-                // Steps complete synchronously: there is never a step in progress to report.
-                *out = OK;
-                return fmi2Status::fmi2OK;
-            }
-            i.fail(&format!("fmi2GetStatus: status kind {kind} is not provided"))
-        })
-    }
+    instance_call!(c, Func::GetStatus, |i: &mut Instance<M>| {
+        if kind == fmi2StatusKind::fmi2DoStepStatus as c_int {
+            // Steps complete synchronously: there is never a step in progress to report.
+            // SAFETY: the host passes NULL or a writable status.
+            return unsafe { put_status(i, Func::GetStatus, out, OK) };
+        }
+        if out.is_null() {
+            return i.fail("fmi2GetStatus: value is NULL");
+        }
+        i.fail(&format!("fmi2GetStatus: status kind {kind} is not provided"))
+    })
 }
 
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Real) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::GetRealStatus, |i| {
-            if out.is_null() {
-                return i.fail("fmi2GetRealStatus: value is NULL");
-            }
-            if kind == fmi2StatusKind::fmi2LastSuccessfulTime as c_int {
-                *out = i.last_successful_time();
-                return fmi2Status::fmi2OK;
-            }
-            i.fail(&format!("fmi2GetRealStatus: status kind {kind} is not provided"))
-        })
-    }
+    instance_call!(c, Func::GetRealStatus, |i: &mut Instance<M>| {
+        if kind == fmi2StatusKind::fmi2LastSuccessfulTime as c_int {
+            let t = i.last_successful_time();
+            // SAFETY: the host passes NULL or a writable value.
+            return unsafe { put_status(i, Func::GetRealStatus, out, t) };
+        }
+        if out.is_null() {
+            return i.fail("fmi2GetRealStatus: value is NULL");
+        }
+        i.fail(&format!("fmi2GetRealStatus: status kind {kind} is not provided"))
+    })
 }
 
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Boolean) -> c_int {
-    unsafe {
-        with_instance::<M>(c, Func::GetBooleanStatus, |i| {
-            if out.is_null() {
-                return i.fail("fmi2GetBooleanStatus: value is NULL");
-            }
-            if kind == fmi2StatusKind::fmi2Terminated as c_int {
-                *out = i.terminated_by_model() as fmi2Boolean;
-                return fmi2Status::fmi2OK;
-            }
-            i.fail(&format!("fmi2GetBooleanStatus: status kind {kind} is not provided"))
-        })
-    }
+    instance_call!(c, Func::GetBooleanStatus, |i: &mut Instance<M>| {
+        if kind == fmi2StatusKind::fmi2Terminated as c_int {
+            let b = i.terminated_by_model() as fmi2Boolean;
+            // SAFETY: the host passes NULL or a writable value.
+            return unsafe { put_status(i, Func::GetBooleanStatus, out, b) };
+        }
+        if out.is_null() {
+            return i.fail("fmi2GetBooleanStatus: value is NULL");
+        }
+        i.fail(&format!("fmi2GetBooleanStatus: status kind {kind} is not provided"))
+    })
 }

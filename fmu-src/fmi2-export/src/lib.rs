@@ -69,6 +69,19 @@ macro_rules! variable_table {
     };
 }
 
+/// One exported entry point's call into the generic `ffi` function of the model `M` in
+/// scope (used by [`export_fmu!`]).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_forward {
+    ($f:ident($($arg:expr),*)) => {
+        // SAFETY: the host passes the entry point's arguments as FMI 2.0 defines them
+        // (each pointer NULL or valid for the count given with it, a component from
+        // fmi2Instantiate); every `ffi` function checks NULL before it dereferences.
+        unsafe { $crate::ffi::$f::<M>($($arg),*) }
+    };
+}
+
 /// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Call it once, in the
 /// crate that builds the FMU's cdylib.
 #[macro_export]
@@ -93,7 +106,7 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
-                unsafe { ffi::set_debug_logging::<M>(c, on, n, cats) }
+                $crate::__fmi2_forward!(set_debug_logging(c, on, n, cats))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -105,11 +118,11 @@ macro_rules! export_fmu {
                 visible: fmi2Boolean,
                 logging: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe { ffi::instantiate::<M>(name, ty, guid, res, f, visible, logging) }
+                $crate::__fmi2_forward!(instantiate(name, ty, guid, res, f, visible, logging))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                unsafe { ffi::free_instance::<M>(c) }
+                $crate::__fmi2_forward!(free_instance(c))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
@@ -120,79 +133,79 @@ macro_rules! export_fmu {
                 sd: fmi2Boolean,
                 t1: fmi2Real,
             ) -> c_int {
-                unsafe { ffi::setup_experiment::<M>(c, td, tol, t0, sd, t1) }
+                $crate::__fmi2_forward!(setup_experiment(c, td, tol, t0, sd, t1))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> c_int {
-                unsafe { ffi::enter_initialization_mode::<M>(c) }
+                $crate::__fmi2_forward!(enter_initialization_mode(c))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> c_int {
-                unsafe { ffi::exit_initialization_mode::<M>(c) }
+                $crate::__fmi2_forward!(exit_initialization_mode(c))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> c_int {
-                unsafe { ffi::terminate::<M>(c) }
+                $crate::__fmi2_forward!(terminate(c))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> c_int {
-                unsafe { ffi::reset::<M>(c) }
+                $crate::__fmi2_forward!(reset(c))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> c_int {
-                unsafe { ffi::get_real::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(get_real(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> c_int {
-                unsafe { ffi::get_integer::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(get_integer(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> c_int {
-                unsafe { ffi::get_boolean::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(get_boolean(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> c_int {
-                unsafe { ffi::get_string::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(get_string(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> c_int {
-                unsafe { ffi::set_real::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(set_real(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> c_int {
-                unsafe { ffi::set_integer::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(set_integer(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> c_int {
-                unsafe { ffi::set_boolean::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(set_boolean(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
-                unsafe { ffi::set_string::<M>(c, vr, n, v) }
+                $crate::__fmi2_forward!(set_string(c, vr, n, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
-                unsafe { ffi::get_fmu_state::<M>(c, s) }
+                $crate::__fmi2_forward!(get_fmu_state(c, s))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> c_int {
-                unsafe { ffi::set_fmu_state::<M>(c, s) }
+                $crate::__fmi2_forward!(set_fmu_state(c, s))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
-                unsafe { ffi::free_fmu_state::<M>(c, s) }
+                $crate::__fmi2_forward!(free_fmu_state(c, s))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, n: *mut usize) -> c_int {
-                unsafe { ffi::serialized_fmu_state_size::<M>(c, s, n) }
+                $crate::__fmi2_forward!(serialized_fmu_state_size(c, s, n))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, n: usize) -> c_int {
-                unsafe { ffi::serialize_fmu_state::<M>(c, s, b, n) }
+                $crate::__fmi2_forward!(serialize_fmu_state(c, s, b, n))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, b: *const fmi2Byte, n: usize, s: *mut fmi2FMUstate) -> c_int {
-                unsafe { ffi::deserialize_fmu_state::<M>(c, b, n, s) }
+                $crate::__fmi2_forward!(deserialize_fmu_state(c, b, n, s))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -204,7 +217,7 @@ macro_rules! export_fmu {
                 _dv: *const fmi2Real,
                 _df: *mut fmi2Real,
             ) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::GetDirectionalDerivative, "providesDirectionalDerivative is false") }
+                $crate::__fmi2_forward!(unsupported(c, Func::GetDirectionalDerivative, "providesDirectionalDerivative is false"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -214,7 +227,7 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *const fmi2Real,
             ) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::SetRealInputDerivatives, "canInterpolateInputs is false") }
+                $crate::__fmi2_forward!(unsupported(c, Func::SetRealInputDerivatives, "canInterpolateInputs is false"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -224,35 +237,35 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *mut fmi2Real,
             ) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0") }
+                $crate::__fmi2_forward!(unsupported(c, Func::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, p: fmi2Boolean) -> c_int {
-                unsafe { ffi::do_step::<M>(c, t, h, p) }
+                $crate::__fmi2_forward!(do_step(c, t, h, p))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::CancelStep, "steps never run asynchronously") }
+                $crate::__fmi2_forward!(unsupported(c, Func::CancelStep, "steps never run asynchronously"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: c_int, v: *mut c_int) -> c_int {
-                unsafe { ffi::get_status::<M>(c, k, v) }
+                $crate::__fmi2_forward!(get_status(c, k, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: c_int, v: *mut fmi2Real) -> c_int {
-                unsafe { ffi::get_real_status::<M>(c, k, v) }
+                $crate::__fmi2_forward!(get_real_status(c, k, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2Integer) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::GetIntegerStatus, "no integer status is defined for Co-Simulation") }
+                $crate::__fmi2_forward!(unsupported(c, Func::GetIntegerStatus, "no integer status is defined for Co-Simulation"))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, k: c_int, v: *mut fmi2Boolean) -> c_int {
-                unsafe { ffi::get_boolean_status::<M>(c, k, v) }
+                $crate::__fmi2_forward!(get_boolean_status(c, k, v))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2String) -> c_int {
-                unsafe { ffi::unsupported::<M>(c, Func::GetStringStatus, "asynchronous steps are not provided") }
+                $crate::__fmi2_forward!(unsupported(c, Func::GetStringStatus, "asynchronous steps are not provided"))
             }
         }
     };

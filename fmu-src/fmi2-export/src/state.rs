@@ -30,40 +30,37 @@ impl CallState {
     }
 }
 
-/// Every function that takes an instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Func {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
+/// The table of every FMI function that takes an instance: its variant, its C name and
+/// the states in which it may be called. The enum, `ALL`, the names in messages and the
+/// call-sequence checks all come from this one list.
+macro_rules! fmi_functions {
+    ($($(#[$doc:meta])* $variant:ident($cname:ident) => $mask:expr,)*) => {
+        /// Every function that takes an instance.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Func {
+            $($(#[$doc])* $variant,)*
+        }
+
+        impl Func {
+            /// How many there are.
+            pub const COUNT: usize = [$(Func::$variant,)*].len();
+            pub const ALL: [Func; Func::COUNT] = [$(Func::$variant,)*];
+
+            /// The states in which the function may be called, as a bit set.
+            const fn mask(self) -> u8 {
+                match self {
+                    $(Func::$variant => $mask,)*
+                }
+            }
+
+            /// The C name, as exported and written in log messages.
+            pub fn c_name(self) -> &'static str {
+                match self {
+                    $(Func::$variant => stringify!($cname),)*
+                }
+            }
+        }
+    };
 }
 
 const I: u8 = CallState::Instantiated.bit();
@@ -73,106 +70,48 @@ const SF: u8 = CallState::StepFailed.bit();
 const T: u8 = CallState::Terminated.bit();
 const E: u8 = CallState::Error.bit();
 const F: u8 = CallState::Fatal.bit();
+const ANY_BUT_ERROR: u8 = I | INIT | SC | SF | T;
+const GET: u8 = INIT | SC | SF | T;
+const SET: u8 = I | INIT | SC;
+const AFTER_STEP: u8 = SC | SF | T;
+
+fmi_functions! {
+    SetDebugLogging(fmi2SetDebugLogging) => ANY_BUT_ERROR,
+    FreeInstance(fmi2FreeInstance) => ANY_BUT_ERROR | E | F,
+    SetupExperiment(fmi2SetupExperiment) => I,
+    EnterInitializationMode(fmi2EnterInitializationMode) => I,
+    ExitInitializationMode(fmi2ExitInitializationMode) => INIT,
+    Terminate(fmi2Terminate) => SC | SF | E,
+    Reset(fmi2Reset) => ANY_BUT_ERROR | E,
+    GetReal(fmi2GetReal) => GET,
+    GetInteger(fmi2GetInteger) => GET,
+    GetBoolean(fmi2GetBoolean) => GET,
+    GetString(fmi2GetString) => GET,
+    SetReal(fmi2SetReal) => SET,
+    SetInteger(fmi2SetInteger) => SET,
+    SetBoolean(fmi2SetBoolean) => SET,
+    SetString(fmi2SetString) => SET,
+    GetFMUstate(fmi2GetFMUstate) => ANY_BUT_ERROR,
+    SetFMUstate(fmi2SetFMUstate) => ANY_BUT_ERROR,
+    FreeFMUstate(fmi2FreeFMUstate) => ANY_BUT_ERROR,
+    SerializedFMUstateSize(fmi2SerializedFMUstateSize) => ANY_BUT_ERROR,
+    SerializeFMUstate(fmi2SerializeFMUstate) => ANY_BUT_ERROR,
+    DeSerializeFMUstate(fmi2DeSerializeFMUstate) => ANY_BUT_ERROR,
+    GetDirectionalDerivative(fmi2GetDirectionalDerivative) => GET,
+    SetRealInputDerivatives(fmi2SetRealInputDerivatives) => SET,
+    GetRealOutputDerivatives(fmi2GetRealOutputDerivatives) => AFTER_STEP,
+    DoStep(fmi2DoStep) => SC,
+    /// Steps never run asynchronously, so there is never a step to cancel.
+    CancelStep(fmi2CancelStep) => 0,
+    GetStatus(fmi2GetStatus) => AFTER_STEP,
+    GetRealStatus(fmi2GetRealStatus) => AFTER_STEP,
+    GetIntegerStatus(fmi2GetIntegerStatus) => AFTER_STEP,
+    GetBooleanStatus(fmi2GetBooleanStatus) => AFTER_STEP,
+    GetStringStatus(fmi2GetStringStatus) => AFTER_STEP,
+}
 
 impl Func {
-    pub const ALL: [Func; 31] = [
-        Func::SetDebugLogging,
-        Func::FreeInstance,
-        Func::SetupExperiment,
-        Func::EnterInitializationMode,
-        Func::ExitInitializationMode,
-        Func::Terminate,
-        Func::Reset,
-        Func::GetReal,
-        Func::GetInteger,
-        Func::GetBoolean,
-        Func::GetString,
-        Func::SetReal,
-        Func::SetInteger,
-        Func::SetBoolean,
-        Func::SetString,
-        Func::GetFMUstate,
-        Func::SetFMUstate,
-        Func::FreeFMUstate,
-        Func::SerializedFMUstateSize,
-        Func::SerializeFMUstate,
-        Func::DeSerializeFMUstate,
-        Func::GetDirectionalDerivative,
-        Func::SetRealInputDerivatives,
-        Func::GetRealOutputDerivatives,
-        Func::DoStep,
-        Func::CancelStep,
-        Func::GetStatus,
-        Func::GetRealStatus,
-        Func::GetIntegerStatus,
-        Func::GetBooleanStatus,
-        Func::GetStringStatus,
-    ];
-
-    /// The states in which the function may be called, as a bit set.
-    const fn mask(self) -> u8 {
-        match self {
-            Func::SetDebugLogging => I | INIT | SC | SF | T,
-            Func::FreeInstance => I | INIT | SC | SF | T | E | F,
-            Func::SetupExperiment | Func::EnterInitializationMode => I,
-            Func::ExitInitializationMode => INIT,
-            Func::Terminate => SC | SF | E,
-            Func::Reset => I | INIT | SC | SF | T | E,
-            Func::GetReal | Func::GetInteger | Func::GetBoolean | Func::GetString => INIT | SC | SF | T,
-            Func::SetReal | Func::SetInteger | Func::SetBoolean | Func::SetString => I | INIT | SC,
-            Func::GetFMUstate
-            | Func::SetFMUstate
-            | Func::FreeFMUstate
-            | Func::SerializedFMUstateSize
-            | Func::SerializeFMUstate
-            | Func::DeSerializeFMUstate => I | INIT | SC | SF | T,
-            Func::GetDirectionalDerivative => INIT | SC | SF | T,
-            Func::SetRealInputDerivatives => I | INIT | SC,
-            Func::GetRealOutputDerivatives => SC | SF | T,
-            Func::DoStep => SC,
-            // Steps never run asynchronously, so there is never a step to cancel.
-            Func::CancelStep => 0,
-            Func::GetStatus | Func::GetRealStatus | Func::GetIntegerStatus | Func::GetBooleanStatus | Func::GetStringStatus => SC | SF | T,
-        }
-    }
-
     pub const fn allowed_in(self, s: CallState) -> bool {
         self.mask() & s.bit() != 0
-    }
-
-    pub fn c_name(self) -> &'static str {
-        match self {
-            Func::SetDebugLogging => "fmi2SetDebugLogging",
-            Func::FreeInstance => "fmi2FreeInstance",
-            Func::SetupExperiment => "fmi2SetupExperiment",
-            Func::EnterInitializationMode => "fmi2EnterInitializationMode",
-            Func::ExitInitializationMode => "fmi2ExitInitializationMode",
-            Func::Terminate => "fmi2Terminate",
-            Func::Reset => "fmi2Reset",
-            Func::GetReal => "fmi2GetReal",
-            Func::GetInteger => "fmi2GetInteger",
-            Func::GetBoolean => "fmi2GetBoolean",
-            Func::GetString => "fmi2GetString",
-            Func::SetReal => "fmi2SetReal",
-            Func::SetInteger => "fmi2SetInteger",
-            Func::SetBoolean => "fmi2SetBoolean",
-            Func::SetString => "fmi2SetString",
-            Func::GetFMUstate => "fmi2GetFMUstate",
-            Func::SetFMUstate => "fmi2SetFMUstate",
-            Func::FreeFMUstate => "fmi2FreeFMUstate",
-            Func::SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            Func::SerializeFMUstate => "fmi2SerializeFMUstate",
-            Func::DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            Func::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            Func::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            Func::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            Func::DoStep => "fmi2DoStep",
-            Func::CancelStep => "fmi2CancelStep",
-            Func::GetStatus => "fmi2GetStatus",
-            Func::GetRealStatus => "fmi2GetRealStatus",
-            Func::GetIntegerStatus => "fmi2GetIntegerStatus",
-            Func::GetBooleanStatus => "fmi2GetBooleanStatus",
-            Func::GetStringStatus => "fmi2GetStringStatus",
-        }
     }
 }
