@@ -1,0 +1,231 @@
+//! The ShipRampShip FMU model: the variable table of interfaces.md and the hooks that put
+//! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
+
+use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
+use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, SEA_BASE, T_CRAFT};
+use crate::ramp::{Actuator, RampParams};
+use crate::vessel_vars::{hull_params, hull_vars, HullVars};
+use crate::waves::{Saelid, Sea, Spectrum};
+use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use serde::{Deserialize, Serialize};
+
+mod vars;
+use vars::*;
+
+fn build() -> (ModelInfo, Vars) {
+    let mut b = ModelBuilder::new(
+        "ShipRampShip",
+        "Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves",
+        "2026-12-12T00:00:00Z",
+    );
+    b.default_experiment(0.0, 600.0, 0.1);
+    let v = Vars::declare(&mut b);
+    (b.finish(), v)
+}
+
+fmi2_export::variable_table!(Vars, build);
+
+fn inputs(v: &Values) -> Inputs {
+    let x = vars();
+    let mut joints = [SpringDamper::default(); 2];
+    for (e, j) in joints.iter_mut().enumerate() {
+        for a in 0..3 {
+            j.k[a] = v.real(x.joint_springs.k[e][a]);
+            j.c[a] = v.real(x.joint_springs.c[e][a]);
+        }
+    }
+    Inputs {
+        amplitude: v.real(x.amplitude),
+        omega: v.real(x.frequency),
+        cmd_length: v.real(x.cmd_length),
+        cmd_heading: v.real(x.cmd_heading),
+        joints,
+        fin_torque: v.real(x.fin),
+    }
+}
+
+/// The FMU's state: the plant, once initialized.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct ShipRampShip {
+    plant: Option<Plant>,
+}
+
+impl ShipRampShip {
+    /// Builds the plant from a complete set of values (also used by tests and studies).
+    pub fn plant_from(v: &Values, t0: f64) -> Result<Plant, String> {
+        let x = vars();
+        let case = JointCase::from_index(v.int(x.case)).ok_or("jointCase must be 1, 2 or 3")?;
+        let density = v.real(x.density);
+        let (rmin, rmax) = (v.real(x.ramp_min), v.real(x.ramp_max));
+        if !(rmin < rmax) {
+            return Err(format!("ramp.minLength = {rmin} must be below ramp.maxLength = {rmax}"));
+        }
+        let params = PlantParams {
+            case,
+            t_craft: hull_params(v, &x.hulls[T_CRAFT], density),
+            sea_base: hull_params(v, &x.hulls[SEA_BASE], density),
+            ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
+            ramp_actuator: Actuator { tau: v.real(x.ramp_tau), max_rate: v.real(x.ramp_rate), min: rmin, max: rmax },
+            heading_actuator: Actuator {
+                tau: v.real(x.heading_tau),
+                max_rate: v.real(x.heading_rate),
+                min: -std::f64::consts::PI,
+                max: std::f64::consts::PI,
+            },
+            initial_length: v.real(x.ramp_initial).clamp(rmin, rmax),
+            initial_heading: v.real(x.heading_initial),
+            sb_yaw_period: v.real(x.sb_yaw_period),
+            damping: v.boolean(x.damping),
+            ramp_gravity: true,
+            max_step: v.real(x.max_step),
+            detached: false,
+            max_angle: v.real(x.max_angle),
+            station_keeping: StationKeeping {
+                enabled: v.boolean(x.sk_enabled),
+                period: [v.real(x.sk[0][0]), v.real(x.sk[1][0]), v.real(x.sk[2][0])],
+                zeta: [v.real(x.sk[0][1]), v.real(x.sk[1][1]), v.real(x.sk[2][1])],
+            },
+            tolerances: Tolerances::default(),
+        };
+        let hs = v.real(x.hs);
+        let seed = v.int(x.seed) as u64;
+        let sea = match v.int(x.wave_model) {
+            1 => Sea::Regular,
+            2 => Sea::Saelid(Saelid::new(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.real(x.noise_dt), seed, t0)),
+            3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
+            m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
+        };
+        Ok(Plant::new(params, sea, hs / 2.0, t0))
+    }
+}
+
+impl Model for ShipRampShip {
+    fn info() -> &'static ModelInfo {
+        &built().0
+    }
+
+    fn new() -> Self {
+        ShipRampShip { plant: None }
+    }
+
+    fn initialize(&mut self, v: &Values, t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
+        self.plant = Some(Self::plant_from(v, t0).map_err(ModelError::error)?);
+        Ok(())
+    }
+
+    fn outputs(&self, v: &mut Values) {
+        let Some(pl) = &self.plant else { return };
+        let inp = inputs(v);
+        let r = pl.report(&inp);
+        let x = vars();
+        for a in 0..3 {
+            v.set_real(x.ramp_att[a], r.ramp_attitude[a]);
+            for e in 0..2 {
+                v.set_real(x.joint_angle[e][a], r.joints[e].angles[a]);
+                v.set_real(x.joint_torque[e][a], r.joints[e].torque[a]);
+            }
+        }
+        // Both are per vessel: [Sea Base, T-Craft].
+        for i in [SEA_BASE, T_CRAFT] {
+            let o = &x.vessels[i];
+            v.set_real(o.heave, r.vessel_heave[i]);
+            v.set_real(o.z, r.vessel_z[i]);
+            for a in 0..3 {
+                v.set_real(o.attitude[a], r.vessel_attitude[i][a]);
+            }
+            v.set_real(o.heave_rate, r.vessel_heave_rate[i]);
+            v.set_real(o.roll_rate, r.vessel_rates[i][0]);
+            v.set_real(o.pitch_rate, r.vessel_rates[i][1]);
+            v.set_real(x.attach_z[i], r.attach_z[i]);
+            v.set_real(x.elevation[i], r.elevation[i]);
+        }
+        v.set_real(x.tc_surge, r.tc_surge);
+        v.set_real(x.tc_sway, r.tc_sway);
+        v.set_real(x.delta_heave, r.vessel_z[T_CRAFT] - r.vessel_z[SEA_BASE]);
+        v.set_real(x.attach_dz, r.attach_z[T_CRAFT] - r.attach_z[SEA_BASE]);
+        v.set_real(x.attach_dz_rate, r.attach_dz_rate);
+        v.set_real(x.length, r.length);
+        v.set_real(x.heading, r.heading);
+        v.set_real(x.energy, r.energy);
+        v.set_real(x.constraint_error, r.constraint_error);
+    }
+
+    fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
+        let pl = self.plant.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
+        let inp = inputs(v);
+        pl.step(h, &inp).map_err(|e| ModelError::error(format!("the plant diverged: {e}")))?;
+        Ok(StepOutcome::Continue)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `cargo xtask model-descriptions` regenerates the committed file.
+    #[test]
+    fn committed_model_description_is_current() {
+        ShipRampShip::info().check_committed(concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
+    }
+
+    #[test]
+    fn interface_names_of_interfaces_md_are_present() {
+        let info = ShipRampShip::info();
+        let mut names = vec![
+            "jointCase",
+            "wave.model",
+            "wave.seed",
+            "wave.Hs",
+            "wave.Tp",
+            "wave.gamma",
+            "wave.components",
+            "seabase.length",
+            "seabase.radius",
+            "tcraft.length",
+            "tcraft.radius",
+            "ramp.width",
+            "ramp.massPerLength",
+            "ramp.initialLength",
+            "heading.initial",
+            "wave.amplitude",
+            "wave.frequency",
+            "cmd.rampLength",
+            "cmd.heading",
+            "fin.torque",
+            "ramp.pitch",
+            "ramp.roll",
+            "ramp.yaw",
+            "deltaHeave",
+            "attach.sb.z",
+            "attach.tc.z",
+            "attach.dz",
+            "attach.dzRate",
+            "ramp.length",
+            "heading",
+            "wave.elevation.sb",
+            "wave.elevation.tc",
+            "energy",
+            "constraintError",
+            "tcraft.surge",
+            "tcraft.sway",
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+        for (_, end) in ENDS {
+            for axis in AXES {
+                for s in ["", ".k", ".c", ".torque"] {
+                    names.push(format!("joint.{end}.{axis}{s}"));
+                }
+            }
+        }
+        for v in ["seabase", "tcraft"] {
+            for s in ["heave", "z", "roll", "pitch", "yaw", "heaveRate", "rollRate", "pitchRate"] {
+                names.push(format!("{v}.{s}"));
+            }
+        }
+        for n in names {
+            assert!(info.by_name(&n).is_some(), "missing variable {n}");
+        }
+    }
+}
