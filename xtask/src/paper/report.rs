@@ -168,7 +168,7 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
     for d in s.diag(case) {
         let v = q(&d.row);
         parts.push(format!("{} {v:.2}", d.what));
-        let suspect = !d.id.ends_with("head-seas") && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
+        let suspect = !d.id.ends_with("head-seas") && !d.id.ends_with("-perturbed") && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
         if !suspect {
             continue;
         }
@@ -740,6 +740,21 @@ fn diagnosis_text(s: &Studies) -> String {
             t,
             "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",
             pr.tc_world_deg[0], pr.max_joint_deg[0][0], pr.max_ramp_deg[0], pr1.max_joint_deg[0][0], pr2.max_joint_deg[0][0], pr.max_joint_deg[0][0], lock.max_joint_deg[0][0], pr2.max_joint_deg[0][1], p2.max_joint_deg[0][1], sk.max_joint_deg[0][0]
+        );
+    }
+    let perturbed = |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
+    if let ((Some(c0), Some(c1)), (Some(h0), Some(h1))) = (perturbed(a), perturbed(0.6)) {
+        let _ = write!(
+            t,
+            "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the roll-pitch exchange above), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
+            c0.max_joint_deg[0][0],
+            c1.max_joint_deg[0][0],
+            c0.max_joint_deg[1][0],
+            c1.max_joint_deg[1][0],
+            h0.max_joint_deg[0][0],
+            h1.max_joint_deg[0][0],
+            h0.max_joint_deg[1][0],
+            h1.max_joint_deg[1][0]
         );
     }
     if let (Some(pry), Some(sk), Some(head)) = (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas")) {

@@ -572,6 +572,12 @@ pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> 
             vec![("joint.sb.roll.k", 1e4)],
         ));
     }
+    // The same runs with the amplitude changed by one part in 1e12: how far a rounding-level
+    // change moves the maxima (the PR response at larger seas is chaotic).
+    for a in [a_cal, 0.6] {
+        let perturbed = a * (1.0 + 1e-12);
+        items.push((format!("diag/PR/a={a}-perturbed"), format!("amplitude {a} m x (1 + 1e-12)"), CASES[1], perturbed, vec![]));
+    }
     let rows = par_map(&items, "diagnosis", |(id, what, case, a, extra)| -> Result<DiagRow> {
         let row = passive_run(fmus, *case, ARRANGEMENTS[0], *a, extra, scale)?;
         Ok(DiagRow { id: id.clone(), what: what.clone(), case: case.0, amplitude: *a, row })
