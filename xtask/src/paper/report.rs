@@ -397,7 +397,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "deg",
         None,
         format!(
-            "the end point's amplitude on this model's map: {:.2} deg at the map minimum; at a = Hs/2 {:.2} deg (`es-hs2/dithered`)",
+            "the reduction is close to the paper's: {:.2} -> {:.2} deg is {:.1}x (`es/open`, `es/dithered`), the paper's 15 -> 5 deg 3.0x; the end value is lower as the start value is (see the row above); {:.2} deg at the map minimum (`es/costmap`), {:.2} deg at a = Hs/2 (`es-hs2/dithered`)",
+            es.amp_initial_deg,
+            es.dithered.amp_final_deg,
+            es.amp_initial_deg / es.dithered.amp_final_deg,
             es.min.2 / PENALTY.powf(es.min.0) * DEG,
             h.dithered.amp_final_deg
         ),
