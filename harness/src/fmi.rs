@@ -61,11 +61,56 @@ macro_rules! opt_sym {
     }};
 }
 
+/// Checks that `bytes` are a whole 64-bit little-endian ELF shared object for x86-64:
+/// every program header, every loadable segment and the section headers lie inside the
+/// file. A truncated library would otherwise be mapped and fault (SIGBUS) on first touch,
+/// killing the master instead of giving an error.
+pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
+    let u16_at = |o: usize| bytes.get(o..o + 2).map(|b| u16::from_le_bytes([b[0], b[1]]) as u64);
+    let u64_at = |o: usize| bytes.get(o..o + 8).map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]));
+    if bytes.len() < 64 || &bytes[..4] != b"\x7fELF" {
+        return Err("not an ELF file".into());
+    }
+    if bytes[4] != 2 || bytes[5] != 1 {
+        return Err("not a 64-bit little-endian ELF file".into());
+    }
+    let machine = u16_at(18).unwrap_or(0);
+    if machine != 62 {
+        return Err(format!("built for ELF machine {machine}, not x86-64 (62)"));
+    }
+    let size = bytes.len() as u64;
+    let short = |what: &str| format!("truncated: its {what} reach past the end of the file ({size} bytes)");
+    let (phoff, phentsize, phnum) = (u64_at(32).unwrap_or(0), u16_at(54).unwrap_or(0), u16_at(56).unwrap_or(0));
+    let (shoff, shentsize, shnum) = (u64_at(40).unwrap_or(0), u16_at(58).unwrap_or(0), u16_at(60).unwrap_or(0));
+    let end = |off: u64, len: u64| off.checked_add(len).filter(|e| *e <= size).is_some();
+    if !end(phoff, phentsize * phnum) {
+        return Err(short("program headers"));
+    }
+    if shnum > 0 && !end(shoff, shentsize * shnum) {
+        return Err(short("section headers"));
+    }
+    for k in 0..phnum {
+        let o = (phoff + k * phentsize) as usize;
+        let ty = bytes.get(o..o + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).unwrap_or(0);
+        let (off, filesz) = (u64_at(o + 8).unwrap_or(0), u64_at(o + 32).unwrap_or(0));
+        if ty == 1 && !end(off, filesz) {
+            return Err(short("loadable segments"));
+        }
+    }
+    Ok(())
+}
+
 impl Library {
     pub fn load(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
+        check_elf(&bytes).map_err(|why| Error::Library(format!("{}: not a loadable library: {why}", path.display())))?;
         // SAFETY: loading a shared library runs its initializers; an FMU binary is code the
         // user chose to run, as in every FMI tool.
-        let lib = unsafe { libloading::Library::new(path) }.map_err(|e| Error::Library(format!("{}: cannot be loaded: {e}", path.display())))?;
+        let lib = unsafe { libloading::Library::new(path) }.map_err(|e| {
+            // The loader's own reason is the error's source (dlerror's text).
+            let reason = std::error::Error::source(&e).map(|s| format!(": {s}")).unwrap_or_default();
+            Error::Library(format!("{}: cannot be loaded: {e}{reason}", path.display()))
+        })?;
         Ok(Library {
             get_version: sym!(lib, path, "fmi2GetVersion"),
             get_types_platform: sym!(lib, path, "fmi2GetTypesPlatform"),

@@ -302,11 +302,25 @@ impl ModelDescription {
         self.model_variables.variables.iter().filter(|v| v.causality() == Causality::Output)
     }
 
+    /// The Co-Simulation model identifier, checked to be what FMI 2.0 allows (a C
+    /// identifier, §2.2.1): it names the binary's file, so anything else (`../x`, `/lib/x`)
+    /// could point the master at a library outside the archive.
     pub fn model_identifier(&self) -> Result<&str> {
-        self.co_simulation.as_ref().map(|c| c.model_identifier.as_str()).ok_or_else(|| Error::ModelDescription {
+        let id = self.co_simulation.as_ref().map(|c| c.model_identifier.as_str()).ok_or_else(|| Error::ModelDescription {
             line: None,
             msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs".into(),
-        })
+        })?;
+        let mut chars = id.chars();
+        let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !ok {
+            return Err(Error::ModelDescription {
+                line: None,
+                msg: format!(
+                    "modelIdentifier \"{id}\" is not a C identifier (letters, digits and _, not starting with a digit), as FMI 2.0 requires"
+                ),
+            });
+        }
+        Ok(id)
     }
 }
 

@@ -418,3 +418,47 @@ fn saved_system_states_continue_bit_identically() {
     let again = run(&mut sim);
     assert_eq!(first, again);
 }
+
+#[test]
+fn a_model_identifier_that_leaves_the_archive_is_refused() {
+    // Regression: the identifier named the binary's path unchecked, so "../x" or an
+    // absolute path loaded and ran a library from elsewhere on disk.
+    let d = tmp("modelid");
+    for (i, evil) in ["../../../../tmp/x", "/usr/lib/x", "a.b", "1abc"].iter().enumerate() {
+        let mut entries = fmu_entries();
+        for e in &mut entries {
+            if e.0 == "modelDescription.xml" {
+                let text = String::from_utf8(e.1.clone()).unwrap().replace("modelIdentifier=\"Trivial\"", &format!("modelIdentifier=\"{evil}\""));
+                e.1 = text.into_bytes();
+            }
+        }
+        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let p = d.join(format!("id{i}.fmu"));
+        make_zip(&p, &refs, None);
+        refused(&p, "is not a C identifier");
+    }
+}
+
+#[test]
+fn a_truncated_or_foreign_binary_is_refused_before_it_is_loaded() {
+    // Regression: a truncated library was mapped and killed rampsim with SIGBUS.
+    let d = tmp("badlib");
+    for (i, (cut, needle)) in [(Some(0.6), "truncated"), (None, "not an ELF file")].iter().enumerate() {
+        let mut entries = fmu_entries();
+        for e in &mut entries {
+            if e.0.ends_with(".so") {
+                match cut {
+                    Some(f) => {
+                        let n = (e.1.len() as f64 * f) as usize;
+                        e.1.truncate(n);
+                    }
+                    None => e.1 = b"#!/bin/sh\necho not a library\n".to_vec(),
+                }
+            }
+        }
+        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let p = d.join(format!("lib{i}.fmu"));
+        make_zip(&p, &refs, None);
+        refused(&p, needle);
+    }
+}
