@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ExtremumSeeking" guid="{534e38a3-8b55-780c-3a19-c99569872ead}" description="Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ExtremumSeeking" guid="{82d39455-f8e4-db67-0d70-93d8d105b478}" description="Two-channel extremum seeking on the amplitude of an oscillating signal times a penalty on p1" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ExtremumSeeking" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -28,15 +28,15 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="y" valueReference="0" description="measured oscillating signal (ramp pitch) whose amplitude is minimised" causality="input" variability="continuous">
-      <Real start="0.0"/>
+      <Real min="-1e100" max="1e100" start="0.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="z1" valueReference="1" description="first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference" causality="input" variability="continuous">
-      <Real start="0.0"/>
+      <Real min="-1e100" max="1e100" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="z2" valueReference="2" description="second penalised signal" causality="input" variability="continuous">
-      <Real start="0.0"/>
+      <Real min="-1e100" max="1e100" start="0.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="p1.initial" valueReference="3" description="initial value of parameter 1 (ramp length)" causality="parameter" variability="fixed" initial="exact">

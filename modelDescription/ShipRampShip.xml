@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{643c77cc-72f9-3e9f-1b68-0133aecbcdfc}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{a04e5194-df25-d37f-7bb5-b13c9c983570}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -253,51 +253,51 @@
     </ScalarVariable>
     <!-- index 52 -->
     <ScalarVariable name="joint.tc.pitch.k" valueReference="51" description="pitch spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 53 -->
     <ScalarVariable name="joint.tc.pitch.c" valueReference="52" description="pitch damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 54 -->
     <ScalarVariable name="joint.tc.roll.k" valueReference="53" description="roll spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="100.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 55 -->
     <ScalarVariable name="joint.tc.roll.c" valueReference="54" description="roll damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 56 -->
     <ScalarVariable name="joint.tc.yaw.k" valueReference="55" description="yaw spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="1000000.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 57 -->
     <ScalarVariable name="joint.tc.yaw.c" valueReference="56" description="yaw damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 58 -->
     <ScalarVariable name="joint.sb.pitch.k" valueReference="57" description="pitch spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 59 -->
     <ScalarVariable name="joint.sb.pitch.c" valueReference="58" description="pitch damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 60 -->
     <ScalarVariable name="joint.sb.roll.k" valueReference="59" description="roll spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="100000.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100000.0"/>
     </ScalarVariable>
     <!-- index 61 -->
     <ScalarVariable name="joint.sb.roll.c" valueReference="60" description="roll damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 62 -->
     <ScalarVariable name="joint.sb.yaw.k" valueReference="61" description="yaw spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" start="1000000.0"/>
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 63 -->
     <ScalarVariable name="joint.sb.yaw.c" valueReference="62" description="yaw damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 64 -->
     <ScalarVariable name="fin.torque" valueReference="63" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">

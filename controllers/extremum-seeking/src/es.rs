@@ -212,6 +212,20 @@ impl Seeker {
         (2.0 * self.mean_square.max(0.0)).sqrt()
     }
 
+    /// The first part of the state that is not finite, if any (a huge input overflows the
+    /// squared-amplitude filters; then nothing the seeker outputs is meaningful).
+    pub fn non_finite(&self) -> Option<&'static str> {
+        let parts: [(&'static str, Vec<f64>); 6] = [
+            ("amplitude filter", vec![self.ms_stage, self.mean_square]),
+            ("penalty filter", self.z_ms.concat()),
+            ("delayed p1", self.p1_filtered.to_vec()),
+            ("high-pass", vec![self.hp_state]),
+            ("estimate", self.estimate.to_vec()),
+            ("low-pass", self.lp.concat()),
+        ];
+        parts.into_iter().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(n, _)| n)
+    }
+
     /// The amplitude of z1 or z2, as that of y.
     pub fn z_amplitude(&self, k: usize) -> f64 {
         (2.0 * self.z_ms[k][1].max(0.0)).sqrt()

@@ -18,16 +18,19 @@ struct ChannelVars {
     gradient: RealVar,
 }
 
+/// The most internal updates one fmi2DoStep may take (well under a second of work).
+pub const MAX_SUBSTEPS: u64 = 10_000_000;
+
 fmi2_export::declare_variables! {
     /// Every variable of the FMU, once, in value-reference order.
     struct Vars(b) {
-        y: RealVar = b.real("y").input(0.0).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add(),
+        y: RealVar = b.real("y").input(0.0).range(-1e100, 1e100).desc("measured oscillating signal (ramp pitch) whose amplitude is minimised").add(),
         z: [RealVar; 2] = [
-        b.real("z1")
+        b.real("z1").range(-1e100, 1e100)
             .input(0.0)
             .desc("first penalised signal (e.g. a joint spring torque): J gains the factor 1 + (amplitude(z1) + amplitude(z2)) / z.reference")
             .add(),
-        b.real("z2").input(0.0).desc("second penalised signal").add(),
+        b.real("z2").range(-1e100, 1e100).input(0.0).desc("second penalised signal").add(),
     ],
         ch: [ChannelVars; 2] = [
         channel(b, 1, &Params::default().channels[0], "parameter 1 (ramp length)", "m"),
@@ -179,7 +182,17 @@ impl Model for ExtremumSeeking {
         for k in 0..2 {
             s.p.channels[k].gain = v.real(x.ch[k].gain);
         }
+        let n = h / s.p.max_dt;
+        if !(n <= MAX_SUBSTEPS as f64) {
+            return Err(ModelError::error(format!(
+                "a step of {h} s needs {n:.3e} updates of solver.maxStep = {} s, more than the {MAX_SUBSTEPS} one call may take: take shorter communication steps",
+                s.p.max_dt
+            )));
+        }
         s.step_with(v.real(x.y), [v.real(x.z[0]), v.real(x.z[1])], h);
+        if let Some(what) = s.non_finite() {
+            return Err(ModelError::error(format!("the seeker's {what} is no longer finite at t = {}", s.t)));
+        }
         Ok(StepOutcome::Continue)
     }
 }

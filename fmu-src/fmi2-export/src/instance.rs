@@ -170,8 +170,10 @@ impl<M: Model> Instance<M> {
         if let Err(e) = r {
             return self.model_error("initialization failed", e);
         }
-        self.sim.model.outputs(&mut self.sim.values);
-        self.sim.outputs_dirty = false;
+        let s = self.compute_outputs("initialization");
+        if s != OK {
+            return s;
+        }
         self.sim.time = start;
         self.sim.step_origin = start;
         self.sim.step_count = 0;
@@ -207,9 +209,28 @@ impl<M: Model> Instance<M> {
                 return self.model_error("computing initial outputs failed", e);
             }
         }
+        self.compute_outputs("computing the outputs")
+    }
+
+    /// Computes the outputs and checks that every Real the model computes (outputs,
+    /// calculated parameters, locals) is finite: a NaN or infinity never leaves the FMU
+    /// with fmi2OK, the call fails instead and the log names the variable.
+    fn compute_outputs(&mut self, when: &str) -> Status {
         self.sim.model.outputs(&mut self.sim.values);
         self.sim.outputs_dirty = false;
-        OK
+        let info: &'static ModelInfo = self.info;
+        let bad = info.variables.iter().find(|v| {
+            v.ty == VarType::Real
+                && matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local)
+                && !self.sim.values.reals[v.slot].is_finite()
+        });
+        match bad {
+            Some(v) => {
+                let x = self.sim.values.reals[v.slot];
+                self.fail(&format!("{when} at t = {}: {} = {x} is not finite", self.sim.time, v.name))
+            }
+            None => OK,
+        }
     }
 
     /// Looks up each value reference and checks its type; `Err` is the log message.
@@ -339,8 +360,10 @@ impl<M: Model> Instance<M> {
                 }
                 self.sim.time = self.sim.step_origin + self.sim.step_count as f64 * h;
                 self.sim.last_successful_time = self.sim.time;
-                self.sim.model.outputs(&mut self.sim.values);
-                self.sim.outputs_dirty = false;
+                let s = self.compute_outputs(&format!("fmi2DoStep from t = {now} with h = {h}"));
+                if s != OK {
+                    return s;
+                }
                 match outcome {
                     StepOutcome::Continue => OK,
                     StepOutcome::Terminate(why) => {

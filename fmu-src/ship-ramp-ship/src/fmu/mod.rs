@@ -10,6 +10,9 @@ use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelIn
 use serde::{Deserialize, Serialize};
 
 mod vars;
+
+/// The most internal steps one fmi2DoStep may take (about a second of work).
+pub const MAX_SUBSTEPS: u64 = 100_000;
 use vars::*;
 
 fn build() -> (ModelInfo, Vars) {
@@ -153,6 +156,15 @@ impl Model for ShipRampShip {
     fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let pl = self.plant.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
         let inp = inputs(v);
+        // Bounded work: a step that would take more internal steps than this is refused
+        // (a huge h, or joint springs and dampers so stiff that the step shrinks to nothing).
+        let internal = pl.internal_step(&inp);
+        let n = h / internal;
+        if !(n <= MAX_SUBSTEPS as f64) {
+            return Err(ModelError::error(format!(
+                "a step of {h} s needs {n:.3e} internal steps of {internal:.3e} s, more than the {MAX_SUBSTEPS} one call may take: take shorter communication steps, or softer joint springs and dampers (joint.*.k, joint.*.c)"
+            )));
+        }
         pl.step(h, &inp).map_err(|e| ModelError::error(format!("the plant diverged: {e}")))?;
         Ok(StepOutcome::Continue)
     }

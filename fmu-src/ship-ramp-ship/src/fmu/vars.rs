@@ -157,14 +157,14 @@ fmi2_export::declare_variables! {
                 .real(&format!("joint.{end}.{axis}.k"))
                 .input(MINIMUM_SPRINGS[e].k[a])
                 .unit("N.m/rad")
-                .min(0.0)
+                .range(0.0, 1e12)
                 .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
                 .add();
             c[e][a] = b
                 .real(&format!("joint.{end}.{axis}.c"))
                 .input(0.0)
                 .unit("N.m.s/rad")
-                .min(0.0)
+                .range(0.0, 1e9)
                 .desc(&format!("{axis} damper of the {end} joint"))
                 .add();
         }

@@ -1,0 +1,106 @@
+"""Regression tests for hostile and careless input through the FMUs' C ABI (fmpy): every
+call is bounded, and nothing non-finite leaves an FMU with fmi2OK."""
+from ctypes import byref
+
+import numpy as np
+import pytest
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy
+
+_KEEP_ALIVE = []
+
+
+def open_fmu(path, tmp_path, name, messages):
+    md = read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    d = extract(path, str(tmp_path / name))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+
+    def logger(env, instance, status, category, message):
+        messages.append(message.decode())
+
+    # fmpy's native proxy keeps the last logger it was given in a global, so the
+    # callbacks must outlive the test (as in test_fmus.py).
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    _KEEP_ALIVE.append((callbacks, logger, callbacks.logger))
+    addLoggerProxy(byref(callbacks))
+    s.instantiate(loggingOn=True, callbacks=callbacks)
+    s.setupExperiment(startTime=0.0)
+    return s, vr
+
+
+def test_a_huge_plant_step_is_refused_not_run(tmp_path, fmu_dir):
+    # Regression: h = 1e6 ran for ever (1e7 internal steps).
+    messages = []
+    s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, "ShipRampShip", messages)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e6)
+    assert any("internal steps" in m for m in messages), messages
+    s.freeInstance()
+
+
+def test_the_stiffest_declared_joint_damper_still_steps(tmp_path, fmu_dir):
+    # Regression: c = 1e20, inside the old declared range, cut a 1 s step without bound;
+    # the range now ends where a step stays bounded, and the bound refuses the rest.
+    messages = []
+    s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, "ShipRampShip", messages)
+    with pytest.raises(FMICallException):
+        s.setReal([vr["joint.tc.roll.c"]], [1e20])
+    assert any("joint.tc.roll.c" in m for m in messages), messages
+    s.freeInstance()
+    s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, "ShipRampShip2", [])
+    s.setInteger([vr["jointCase"]], [2])
+    s.setReal([vr["joint.tc.roll.c"]], [1e9])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(0.0, 0.1)
+    with pytest.raises(FMICallException):
+        s.doStep(0.1, 100.0)
+    s.freeInstance()
+
+
+def test_a_huge_es_step_and_a_huge_signal_are_refused(tmp_path, es_fmu):
+    # Regression: h = 1e9 ran for ever; one huge y left NaN in the filters for good and the
+    # FMU then reported amplitude 0 with fmi2OK.
+    messages = []
+    s, vr = open_fmu(es_fmu, tmp_path, "ExtremumSeeking", messages)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.setReal([vr["y"]], [1e200])
+    assert any('"y"' in m or " y " in m or "y =" in m for m in messages), messages
+    s.freeInstance()
+    s, vr = open_fmu(es_fmu, tmp_path, "ExtremumSeeking2", [])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e9)
+    s.freeInstance()
+
+
+def test_fin_lqr_never_returns_a_non_finite_output_with_ok(tmp_path, fmu_dir):
+    # Regression: huge but finite measurements gave inf torque with fmi2OK.
+    messages = []
+    s, vr = open_fmu(str(fmu_dir / "FinLqr.fmu"), tmp_path, "FinLqr", messages)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.setReal([vr["tcraft.heaveRate"], vr["seabase.heave"]], [1.7e308, -1.7e308])
+    try:
+        values = s.getReal([vr["fin.torque"], vr["fin.force"], vr["fin.torqueDemand"]])
+        assert all(np.isfinite(values)), values
+    except FMICallException:
+        assert any("is not finite" in m for m in messages), messages
+    s.freeInstance()
