@@ -104,3 +104,57 @@ def test_fin_lqr_never_returns_a_non_finite_output_with_ok(tmp_path, fmu_dir):
     except FMICallException:
         assert any("is not finite" in m for m in messages), messages
     s.freeInstance()
+
+
+def fnv1a(data):
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def es_state(tmp_path, es_fmu, name, messages, penalty=1.2345678901):
+    s, vr = open_fmu(es_fmu, tmp_path, name, messages)
+    s.setReal([vr["penalty"]], [penalty])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.doStep(0.0, 0.1)
+    state = s.getFMUstate()
+    blob = bytes(s.serializeFMUstate(state))
+    s.freeFMUstate(state)
+    return s, vr, blob
+
+
+def test_a_damaged_serialized_state_is_refused(tmp_path, es_fmu):
+    # Regression: 888 of 900 single flipped bits were accepted with fmi2OK.
+    messages = []
+    s, vr, blob = es_state(tmp_path, es_fmu, "ExtremumSeeking", messages)
+    rng = np.random.default_rng(7)
+    for bit in rng.choice(len(blob) * 8, size=60, replace=False):
+        damaged = bytearray(blob)
+        damaged[bit // 8] ^= 1 << (bit % 8)
+        with pytest.raises(FMICallException):
+            s.deSerializeFMUstate(bytes(damaged))
+        s.reset()
+    assert any("checksum" in m or "not a serialized state" in m for m in messages), messages[-3:]
+    # The intact state still restores.
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    s.setFMUstate(s.deSerializeFMUstate(blob))
+    s.freeInstance()
+
+
+def test_an_edited_state_with_a_valid_checksum_goes_through_the_setters_checks(tmp_path, es_fmu):
+    # Regression: restored values skipped the finite and range checks of the setters.
+    messages = []
+    s, vr, blob = es_state(tmp_path, es_fmu, "ExtremumSeeking", messages)
+    needle = np.float64(1.2345678901).tobytes()
+    body = blob[:-8]
+    assert needle in body
+    edited = body.replace(needle, np.float64(float("nan")).tobytes(), 1)
+    edited += fnv1a(edited).to_bytes(8, "little")
+    with pytest.raises(FMICallException):
+        s.deSerializeFMUstate(edited)
+    assert any("penalty" in m and "not finite" in m for m in messages), messages[-3:]
+    s.freeInstance()

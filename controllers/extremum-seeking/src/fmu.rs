@@ -175,6 +175,17 @@ impl Model for ExtremumSeeking {
         v.set_real(x.amplitude, s.amplitude());
     }
 
+    fn check_state(&self) -> Result<(), String> {
+        match &self.seeker {
+            Some(s) => match s.non_finite() {
+                Some(what) => Err(format!("the seeker's {what} is not finite")),
+                None if !s.t.is_finite() || !(s.p.max_dt > 0.0) => Err("the seeker's time or update interval is not finite".into()),
+                None => Ok(()),
+            },
+            None => Ok(()),
+        }
+    }
+
     fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let s = self.seeker.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
         // Tunable gains take effect between steps.

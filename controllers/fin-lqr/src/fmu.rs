@@ -192,6 +192,16 @@ impl Model for FinLqr {
         v.set_real(x.force, force);
         v.set_real(x.area, fin_area(peak, v.real(x.density), v.real(x.speed), v.real(x.lift)));
     }
+    fn check_state(&self) -> Result<(), String> {
+        let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
+        let lqr_ok = self.lqr.as_ref().is_none_or(|l| finite(&l.k) && finite(&l.x_eq) && finite(&[l.omega0, l.gain, l.tc_phase]));
+        if lqr_ok && finite(&[self.t, self.peak_force]) {
+            Ok(())
+        } else {
+            Err("the gain, its operating point, the time or the peak force is not finite".into())
+        }
+    }
+
     fn step(&mut self, v: &Values, t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let x = vars();
         let (_, torque) = self.torque(v);

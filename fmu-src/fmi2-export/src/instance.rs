@@ -398,6 +398,8 @@ impl<M: Model> Instance<M> {
         self.sim.outputs_dirty = true;
     }
 
+    /// Layout: magic, GUID length and GUID, the postcard body, and an FNV-1a checksum
+    /// of all that (8 bytes, little endian).
     pub fn serialize(&self, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
         let mut out = Vec::new();
         out.extend_from_slice(MAGIC);
@@ -406,13 +408,47 @@ impl<M: Model> Instance<M> {
         out.extend_from_slice(guid);
         let body = postcard::to_stdvec(&snap.sim).map_err(|e| format!("serializing the FMU state failed: {e}"))?;
         out.extend_from_slice(&body);
+        let sum = fnv1a(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
         Ok(out)
+    }
+
+    /// Every value of a restored state through the setters' checks (finite, within the
+    /// declared range), the call state it carries, and the model's own check.
+    fn check_restored(&self, sim: &Sim<M>) -> Result<(), String> {
+        if matches!(sim.state, CallState::Error | CallState::Fatal) {
+            return Err(format!("the state carries the call state {:?}, which no state can be taken in", sim.state));
+        }
+        let times = [("time", sim.time), ("start time", sim.start_time), ("last successful time", sim.last_successful_time)];
+        for (what, t) in times {
+            if !t.is_finite() {
+                return Err(format!("its {what} {t} is not finite"));
+            }
+        }
+        for v in &self.info.variables {
+            let r = match v.ty {
+                VarType::Real => sim.values.reals[v.slot].check(v),
+                VarType::Integer => sim.values.ints[v.slot].check(v),
+                _ => Ok(()),
+            };
+            // Computed values are checked when the outputs are next computed.
+            if matches!(v.causality, Causality::Parameter | Causality::Input) {
+                r?;
+            }
+        }
+        sim.model.check_state()
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let bad = || "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string();
-        if bytes.len() < 12 || &bytes[..8] != MAGIC {
+        if bytes.len() < 20 || &bytes[..8] != MAGIC {
             return Err(bad());
+        }
+        let (bytes, sum) = bytes.split_at(bytes.len() - 8);
+        let mut stored = [0u8; 8];
+        stored.copy_from_slice(sum);
+        if fnv1a(bytes) != u64::from_le_bytes(stored) {
+            return Err("fmi2DeSerializeFMUstate: the bytes are damaged (checksum mismatch)".into());
         }
         let mut len = [0u8; 4];
         len.copy_from_slice(&bytes[8..12]);
@@ -433,6 +469,13 @@ impl<M: Model> Instance<M> {
         {
             return Err(bad());
         }
+        self.check_restored(&sim).map_err(|e| format!("fmi2DeSerializeFMUstate: refused: {e}"))?;
         Ok(Snapshot { sim })
     }
+}
+
+/// FNV-1a, 64 bit: the checksum of a serialized state (it catches damaged bytes; the
+/// checks of `check_restored` catch edited ones).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
 }

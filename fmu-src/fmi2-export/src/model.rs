@@ -76,4 +76,11 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Advances the state from `t` to `t + h` with the inputs in `values`.
     fn step(&mut self, values: &Values, t: f64, h: f64, ctx: &Ctx) -> Result<StepOutcome, ModelError>;
+
+    /// Checks a state restored from bytes (untrusted) before it is applied: everything the
+    /// model would otherwise trust, such as finite numbers and sizes within their bounds.
+    /// `Err` names what is wrong.
+    fn check_state(&self) -> Result<(), String> {
+        Ok(())
+    }
 }

@@ -125,6 +125,21 @@ impl Saelid {
         (j, t_rel - j as f64 * self.dt)
     }
 
+    /// Checks a restored filter against the plant's time `t`: finite numbers, a positive
+    /// interval, and its stored interval the one holding t or just before it (so that
+    /// advancing it is O(1), not a loop as long as a crafted gap).
+    pub fn check(&self, t: f64) -> Result<(), String> {
+        let nums = [self.omega0, self.lambda, self.gain, self.dt, self.t0, self.x[0], self.x[1]];
+        if nums.iter().any(|x| !x.is_finite()) || !(self.dt > 0.0) {
+            return Err("the Saelid sea's state is not finite".into());
+        }
+        let (target, _) = self.interval(t);
+        if target.abs_diff(self.j) > 2 {
+            return Err(format!("the Saelid sea's stored interval {} does not belong to t = {t} (interval {target})", self.j));
+        }
+        Ok(())
+    }
+
     /// Moves the stored interval state forward to the interval holding t (earlier times
     /// restart from t0), so that later look-ups are O(1).
     pub fn advance(&mut self, t: f64) {

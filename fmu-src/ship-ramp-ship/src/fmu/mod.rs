@@ -153,6 +153,10 @@ impl Model for ShipRampShip {
         v.set_real(x.constraint_error, r.constraint_error);
     }
 
+    fn check_state(&self) -> Result<(), String> {
+        self.plant.as_ref().map_or(Ok(()), Plant::check_restored)
+    }
+
     fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let pl = self.plant.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
         let inp = inputs(v);

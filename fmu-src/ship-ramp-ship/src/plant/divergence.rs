@@ -42,6 +42,27 @@ impl std::fmt::Display for Divergence {
 impl std::error::Error for Divergence {}
 
 impl Plant {
+    /// Checks a plant restored from bytes before it is used: a finite state on the
+    /// constraints, a sea within its bounds. `Err` says what is wrong.
+    pub fn check_restored(&self) -> Result<(), String> {
+        self.check().map_err(|e| e.to_string())?;
+        let scalars = [self.t, self.length, self.heading, self.length_rate, self.design_amplitude];
+        if scalars.iter().any(|x| !x.is_finite()) || !(self.params.max_step > 0.0) {
+            return Err("the plant's time, ramp length, heading or step is not finite".into());
+        }
+        match &self.sea {
+            crate::waves::Sea::Regular => Ok(()),
+            crate::waves::Sea::Saelid(s) => s.check(self.t),
+            crate::waves::Sea::Spectrum(s) => {
+                if s.comps.len() > crate::waves::MAX_COMPONENTS || s.comps.iter().any(|c| !(c.0.is_finite() && c.1.is_finite() && c.2.is_finite())) {
+                    Err(format!("the spectrum has {} components (at most {}) or non-finite ones", s.comps.len(), crate::waves::MAX_COMPONENTS))
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+
     pub(super) fn check(&self) -> Result<(), Divergence> {
         let t = self.t;
         let tol = self.params.tolerances;
