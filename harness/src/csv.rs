@@ -73,12 +73,19 @@ pub struct InputTable {
 impl InputTable {
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+        // Spreadsheets write a UTF-8 byte-order mark first.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
         let (_, header) = lines.next().ok_or_else(|| bad(1, "the file is empty".into()))?;
         let names: Vec<String> = header.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
         if names.first().map(String::as_str) != Some("time") {
             return Err(bad(1, format!("the first column must be \"time\", not \"{}\"", names.first().cloned().unwrap_or_default())));
+        }
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
+                return Err(bad(1, format!("the column \"{n}\" appears twice")));
+            }
         }
         let mut time = Vec::new();
         let mut columns = vec![Vec::new(); names.len() - 1];

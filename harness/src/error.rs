@@ -18,6 +18,8 @@ pub enum Error {
     Csv(String),
     #[error("{what}: {source}")]
     Io { what: String, source: std::io::Error },
+    #[error("interrupted at t = {time} after {steps} steps")]
+    Interrupted { time: f64, steps: u64 },
 }
 
 pub type Result<T> = std::result::Result<T, Error>;

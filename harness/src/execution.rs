@@ -154,7 +154,7 @@ impl<'f> Simulation<'f> {
 
     /// Whether the clock has reached the stop time.
     pub fn done(&self) -> bool {
-        self.time > self.plan.stop || isclose(self.time, self.plan.stop)
+        self.time > self.plan.stop || same_point(self.time, self.plan.stop, self.plan.step)
     }
 
     /// One communication step to the next point start + (n+1)·step (or the stop time),
@@ -166,7 +166,7 @@ impl<'f> Simulation<'f> {
             return Err(Error::System(format!("the run is at its stop time {}", plan.stop)));
         }
         let mut next = plan.start + (self.steps + 1) as f64 * plan.step;
-        if next > plan.stop && !isclose(next, plan.stop) {
+        if next > plan.stop && !same_point(next, plan.stop, plan.step) {
             next = plan.stop;
         }
         let ended = self.exchange_and_step(next - self.time)?;
@@ -297,12 +297,18 @@ impl<'f> Simulation<'f> {
             if ended.is_some() {
                 return Ok(ended);
             }
+            if crate::interrupt::requested() {
+                return Err(Error::Interrupted { time: self.time, steps: self.steps });
+            }
         }
         self.terminate()?;
         Ok(None)
     }
 }
 
-fn isclose(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+/// Whether two communication points are the same: within a millionth of a step, or a few
+/// rounding errors of the times themselves (start + n·step at large times). A tolerance
+/// relative to the time alone would be a whole second wide at t = 1e9.
+fn same_point(a: f64, b: f64, step: f64) -> bool {
+    (a - b).abs() <= 1e-6 * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }

@@ -13,6 +13,7 @@ pub mod error;
 pub mod execution;
 pub mod fmi;
 pub mod fmu;
+pub mod interrupt;
 pub mod md;
 pub mod observer;
 pub mod plan;

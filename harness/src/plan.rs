@@ -8,6 +8,9 @@ use crate::fmu::Fmu;
 use crate::md::{Causality, VarType};
 use crate::spec::{did_you_mean, Algorithm, StartValue, SystemSpec};
 
+/// The most communication steps one run may take.
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
 /// A variable of one instance: the instance's index in the plan, its value reference and
 /// type.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,6 +77,15 @@ impl Plan {
         if !(stop > start) || !stop.is_finite() || !start.is_finite() {
             return Err(Error::System(format!("the stop time {stop} must come after the start time {start}")));
         }
+        let steps = ((stop - start) / step).ceil();
+        if !(steps <= MAX_STEPS as f64) {
+            return Err(Error::System(format!(
+                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps, more than the {MAX_STEPS} a run may take: choose a longer step"
+            )));
+        }
+        if spec.instances.is_empty() {
+            return Err(Error::System("the system has no instances".into()));
+        }
         let names: Vec<String> = spec.instances.iter().map(|d| d.name.clone()).collect();
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -101,11 +113,21 @@ impl Plan {
                     (r.ty, val),
                     (VarType::Real, StartValue::Real(_) | StartValue::Int(_))
                         | (VarType::Integer, StartValue::Int(_))
-                        | (VarType::Boolean, StartValue::Bool(_) | StartValue::Int(_))
+                        | (VarType::Boolean, StartValue::Bool(_) | StartValue::Int(0 | 1))
                         | (VarType::String, StartValue::Text(_))
                 );
                 if !ok {
-                    return Err(Error::System(format!("start value: \"{}.{var}\" is {} but was given {val:?}", d.name, r.ty.name())));
+                    return Err(Error::System(format!("start value: \"{}.{var}\" is {} but was given {}", d.name, r.ty.name(), val.describe())));
+                }
+                if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
+                    if i32::try_from(*i).is_err() {
+                        return Err(Error::System(format!(
+                            "start value: \"{}.{var}\" = {i} is outside the range of an FMI Integer (32 bits, {} to {})",
+                            d.name,
+                            i32::MIN,
+                            i32::MAX
+                        )));
+                    }
                 }
                 s.push((r, var.clone(), val.clone()));
             }
@@ -159,6 +181,9 @@ impl Plan {
                 }
                 rec.push((v, r.clone()));
             }
+        }
+        if algorithm == Algorithm::Jacobi && !order.is_empty() {
+            return Err(Error::System("order: only Gauss-Seidel steps instances in an order; with algorithm = \"jacobi\" leave it out".into()));
         }
         let order: Vec<usize> = if algorithm == Algorithm::GaussSeidel && !order.is_empty() {
             let mut o = Vec::new();

@@ -28,13 +28,54 @@ impl Algorithm {
 }
 
 /// A start value as written in a file or on the command line.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone)]
 pub enum StartValue {
     Bool(bool),
     Int(i64),
     Real(f64),
     Text(String),
+}
+
+impl<'de> Deserialize<'de> for StartValue {
+    /// A number, a boolean or a string; anything else is an error that says so (not "did
+    /// not match any variant").
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = StartValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a start value: a number, a boolean or a string")
+            }
+            fn visit_bool<E>(self, b: bool) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Bool(b))
+            }
+            fn visit_i64<E>(self, i: i64) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Int(i))
+            }
+            fn visit_u64<E: serde::de::Error>(self, u: u64) -> std::result::Result<StartValue, E> {
+                i64::try_from(u).map(StartValue::Int).map_err(|_| E::custom(format!("the integer {u} is too large")))
+            }
+            fn visit_f64<E>(self, x: f64) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Real(x))
+            }
+            fn visit_str<E>(self, s: &str) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Text(s.to_string()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl StartValue {
+    /// The value with its kind, for messages ("the integer 7", "the string \"x\"").
+    pub fn describe(&self) -> String {
+        match self {
+            StartValue::Bool(b) => format!("the boolean {b}"),
+            StartValue::Int(i) => format!("the integer {i}"),
+            StartValue::Real(x) => format!("the number {x}"),
+            StartValue::Text(t) => format!("the string \"{t}\""),
+        }
+    }
 }
 
 /// One connection: `to = factor * from + offset`, by (instance, variable) names.

@@ -462,3 +462,118 @@ fn a_truncated_or_foreign_binary_is_refused_before_it_is_loaded() {
         refused(&p, needle);
     }
 }
+
+#[test]
+fn careless_numbers_on_the_command_line_are_errors_not_silent_changes() {
+    let d = tmp("careless");
+    let out = d.join("o.csv");
+    let f = fmu("Trivial");
+    let f = f.to_str().unwrap();
+    let o = out.to_str().unwrap();
+    // Regression: an integer beyond 32 bits ran saturated.
+    let plant = fmu("ShipRampShip");
+    let r =
+        rampsim(&["simulate", plant.to_str().unwrap(), "--start-value", "wave.seed=4294967301", "--stop-time", "1", "--output-file", o, "--quiet"]);
+    assert_eq!(r.status.code(), Some(2), "{}", text(&r).1);
+    assert!(text(&r).1.contains("outside the range of an FMI Integer"), "{}", text(&r).1);
+    // Regression: an output interval of 1e-300 was accepted and ran until the disk was full.
+    let r = rampsim(&["simulate", f, "--stop-time", "1", "--output-interval", "1e-300", "--output-file", o, "--quiet"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("communication steps, more than"), "{}", text(&r).1);
+    // Regression: --start-time -1 got clap's tip about unexpected arguments.
+    let r = rampsim(&["simulate", f, "--start-time", "-1", "--stop-time", "1", "--output-interval", "0.5", "--output-file", o, "--quiet"]);
+    assert!(r.status.success(), "{}", text(&r).1);
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 1 + 5);
+    // Regression: a run far from t = 0 ended a second early (a tolerance relative to t).
+    let r = rampsim(&["simulate", f, "--start-time", "1e9", "--stop-time", "1000000010", "--output-interval", "0.1", "--output-file", o, "--quiet"]);
+    assert!(r.status.success(), "{}", text(&r).1);
+    let t = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(t.lines().count(), 1 + 101, "rows");
+    assert!(t.lines().last().unwrap().starts_with("1000000010"), "{}", t.lines().last().unwrap());
+}
+
+#[test]
+fn careless_system_and_input_files_are_errors() {
+    let d = tmp("carelessfiles");
+    let trivial = fmu("Trivial");
+    let sys = |body: &str| {
+        let p = d.join("s.toml");
+        std::fs::write(&p, body).unwrap();
+        rampsim(&["run", p.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()])
+    };
+    let inst = format!("[[instance]]\nname = \"a\"\nfmu = \"{}\"\n", trivial.display());
+    // Regression: a system without instances ran and exited 0.
+    let r = sys("[experiment]\nstop = 1.0\nstep = 0.1\n");
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("no instances"), "{}", text(&r).1);
+    // Regression: an order naming an unknown instance passed under Jacobi.
+    let r = sys(&format!("[experiment]\nstop = 1.0\nstep = 0.1\norder = [\"nobody\"]\n{inst}"));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("order"), "{}", text(&r).1);
+    // Regression: a start value of the wrong shape said "did not match any variant".
+    let r = sys(&format!("[experiment]\nstop = 1.0\nstep = 0.1\n{inst}start = {{ \"u\" = [1, 2] }}\n"));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("a number, a boolean or a string"), "{}", text(&r).1);
+    // An input CSV with a byte-order mark reads; a column given twice is an error.
+    let f = trivial.to_str().unwrap();
+    let csv = d.join("in.csv");
+    std::fs::write(&csv, "\u{feff}time,u\n0,1\n1,2\n").unwrap();
+    let r = rampsim(&[
+        "simulate",
+        f,
+        "--stop-time",
+        "1",
+        "--input-file",
+        csv.to_str().unwrap(),
+        "--output-file",
+        d.join("o.csv").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(r.status.success(), "{}", text(&r).1);
+    std::fs::write(&csv, "time,u,u\n0,1,1\n1,2,2\n").unwrap();
+    let r = rampsim(&[
+        "simulate",
+        f,
+        "--stop-time",
+        "1",
+        "--input-file",
+        csv.to_str().unwrap(),
+        "--output-file",
+        d.join("o.csv").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("appears twice"), "{}", text(&r).1);
+}
+
+#[test]
+fn an_interrupt_stops_cleanly_keeps_the_rows_and_removes_the_extraction_folder() {
+    // Regression: SIGINT, SIGTERM and SIGHUP left the extraction folder and lost rows.
+    let d = tmp("interrupt");
+    for signal in ["INT", "TERM", "HUP"] {
+        let out = d.join(format!("{signal}.csv"));
+        let child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
+            .args(["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "1e7", "--output-file", out.to_str().unwrap(), "--quiet"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        assert!(Command::new("kill").args([format!("-{signal}"), pid.to_string()]).status().unwrap().success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{signal}: {}", text(&o).1);
+        assert!(text(&o).1.contains("interrupted at t ="), "{}", text(&o).1);
+        let t = std::fs::read_to_string(&out).unwrap();
+        let last = t.lines().last().unwrap();
+        assert!(t.ends_with('\n') && t.lines().count() > 100, "{signal}: {} rows", t.lines().count());
+        assert_eq!(last.split(',').count(), t.lines().next().unwrap().split(',').count(), "the last row is whole");
+        let prefix = format!("rampsim-fmu-{pid}-");
+        let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+            .collect();
+        assert!(left.is_empty(), "{signal}: extraction folder left behind");
+    }
+}

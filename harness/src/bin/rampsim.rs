@@ -26,9 +26,9 @@ enum Cmd {
     /// Run one FMU.
     Simulate {
         fmu: PathBuf,
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         start_time: Option<f64>,
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
         /// Communication step and output interval [s].
         #[arg(long)]
@@ -206,6 +206,11 @@ fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, d
 
 fn main() {
     let cli = Cli::parse();
+    // SIGINT, SIGTERM, SIGHUP: the run stops after its current step, its rows are flushed,
+    // and the FMUs (with their extraction folders) are dropped before the exit below.
+    if let Err(e) = ctrlc::set_handler(harness::interrupt::request) {
+        eprintln!("rampsim: warning: no signal handler ({e}); an interrupt will not clean up");
+    }
     let r = match &cli.cmd {
         Cmd::Info { fmu } => info(fmu),
         Cmd::Simulate { fmu, start_time, stop_time, output_interval, start_values, input_file, output_file, output, quiet, debug_logging } => {
@@ -225,10 +230,14 @@ fn main() {
         Cmd::Run { system, output_file, quiet } => run_system(system, output_file.as_ref(), *quiet),
     };
     if let Err(e) = r {
-        eprintln!("rampsim: error: {e}");
+        let interrupted = e.chain().any(|c| matches!(c.downcast_ref::<harness::Error>(), Some(harness::Error::Interrupted { .. })));
+        eprintln!("rampsim: {}: {e}", if interrupted { "stopped" } else { "error" });
         for cause in e.chain().skip(1) {
             eprintln!("  caused by: {cause}");
         }
-        std::process::exit(2);
+        if interrupted {
+            eprintln!("rampsim: the rows computed so far are in the output");
+        }
+        std::process::exit(if interrupted { 130 } else { 2 });
     }
 }
