@@ -7,6 +7,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Default cap on the total unpacked size [bytes].
 pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
+/// Cap on the number of entries of an archive (an FMU has a handful to a few hundred).
+pub const MAX_ENTRIES: usize = 10_000;
 
 /// A folder only this process can read, removed when dropped.
 #[derive(Debug)]
@@ -71,6 +73,31 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     let bad = |msg: String| Error::Archive { path: archive.to_path_buf(), msg };
     let file = std::fs::File::open(archive).map_err(io(format!("opening {}", archive.display())))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not a valid FMU (zip) archive: {e}")))?;
+    // The zip reader keeps one entry per name (the last): compare with the count the
+    // archive's end record declares, so that a second entry of one name is an error.
+    if let Some(listed) = listed_entries(archive) {
+        if listed != zip.len() as u64 {
+            return Err(bad(format!("the archive lists {listed} entries but has {} distinct names: an entry appears twice", zip.len())));
+        }
+    }
+    if zip.len() > MAX_ENTRIES {
+        return Err(bad(format!("the archive has {} entries, more than the {MAX_ENTRIES} an FMU may have", zip.len())));
+    }
+    // What the headers declare, before anything is written (the inflated bytes are
+    // counted again below: a header may lie).
+    let mut declared: u64 = 0;
+    let mut seen = std::collections::HashSet::new();
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
+        declared = declared.saturating_add(entry.size());
+        let name = entry.name().trim_end_matches('/').to_string();
+        if !seen.insert(name.clone()) {
+            return Err(bad(format!("entry \"{name}\" appears twice")));
+        }
+    }
+    if declared > max_bytes {
+        return Err(bad(format!("unpacks to more than {max_bytes} bytes (its entries declare {declared})")));
+    }
     let dir = TempDir::new("rampsim-fmu")?;
     let mut total: u64 = 0;
     for i in 0..zip.len() {
@@ -103,6 +130,21 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         }
     }
     Ok(dir)
+}
+
+/// The number of entries the end-of-central-directory record declares (None for a zip64
+/// archive or when the record is not found, which the zip reader then reports).
+fn listed_entries(archive: &Path) -> Option<u64> {
+    use std::io::{Seek, SeekFrom};
+    let mut f = std::fs::File::open(archive).ok()?;
+    let len = f.metadata().ok()?.len();
+    let tail = len.min(65_557);
+    f.seek(SeekFrom::Start(len - tail)).ok()?;
+    let mut buf = vec![0u8; tail as usize];
+    f.read_exact(&mut buf).ok()?;
+    let at = buf.windows(4).rposition(|w| w == [0x50, 0x4b, 0x05, 0x06])?;
+    let total = u16::from_le_bytes([*buf.get(at + 10)?, *buf.get(at + 11)?]);
+    (total != 0xffff).then_some(u64::from(total))
 }
 
 /// The `file:///` URI of a folder, with percent-escapes.

@@ -243,17 +243,70 @@ fn line_of(text: &str, pos: usize) -> usize {
 }
 
 /// Checks that the text is well-formed XML; the error names the line.
+/// Checks one element's attributes before serde reads them, so that an error names the
+/// line and the variable: attribute syntax, a ScalarVariable's name (unique) and value
+/// reference (an unsigned 32-bit number), and the start value of its type element.
+fn check_element(
+    e: &quick_xml::events::BytesStart,
+    line: usize,
+    current: &mut (String, usize),
+    names: &mut std::collections::HashMap<String, usize>,
+) -> Result<()> {
+    let err = |msg: String| Error::ModelDescription { line: Some(line), msg };
+    let mut attrs = Vec::new();
+    for a in e.attributes() {
+        let a = a.map_err(|x| err(format!("a malformed attribute in <{}>: {x}", e.name().0)))?;
+        let value = a.normalized_value(quick_xml::XmlVersion::Implicit1_0).map_err(|x| err(format!("attribute {}: {x}", a.key.0)))?;
+        attrs.push((a.key.0.to_string(), value.into_owned()));
+    }
+    let get = |k: &str| attrs.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
+    let tag = e.name().0.to_string();
+    match tag.as_str() {
+        "ScalarVariable" => {
+            let name = get("name").unwrap_or_default().to_string();
+            if let Some(first) = names.insert(name.clone(), line) {
+                return Err(err(format!("variable \"{name}\" is declared twice (first at line {first})")));
+            }
+            if let Some(vr) = get("valueReference") {
+                vr.parse::<u32>().map_err(|_| err(format!("variable \"{name}\": valueReference \"{vr}\" is not an unsigned 32-bit number")))?;
+            }
+            *current = (name, line);
+        }
+        "Real" | "Integer" | "Enumeration" | "Boolean" => {
+            if let Some(start) = get("start") {
+                let ok = match tag.as_str() {
+                    "Real" => start.trim().parse::<f64>().is_ok() || matches!(start.trim(), "INF" | "-INF" | "NaN"),
+                    "Boolean" => matches!(start.trim(), "true" | "false" | "1" | "0"),
+                    _ => start.trim().parse::<i32>().is_ok(),
+                };
+                if !ok {
+                    return Err(err(format!("variable \"{}\": start=\"{start}\" is not a valid {tag} value", current.0)));
+                }
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
 fn well_formed(text: &str) -> Result<()> {
     let mut r = quick_xml::Reader::from_str(text);
     let mut depth: i64 = 0;
     let mut seen_root = false;
+    let mut current = (String::new(), 0usize);
+    let mut names = std::collections::HashMap::new();
     loop {
+        let pos = r.buffer_position() as usize;
         match r.read_event() {
-            Ok(quick_xml::events::Event::Start(_)) => {
+            Ok(quick_xml::events::Event::Start(e)) => {
+                check_element(&e, line_of(text, pos), &mut current, &mut names)?;
                 depth += 1;
                 seen_root = true;
             }
-            Ok(quick_xml::events::Event::Empty(_)) => seen_root = true,
+            Ok(quick_xml::events::Event::Empty(e)) => {
+                check_element(&e, line_of(text, pos), &mut current, &mut names)?;
+                seen_root = true;
+            }
             Ok(quick_xml::events::Event::End(_)) => depth -= 1,
             Ok(quick_xml::events::Event::Eof) => break,
             Ok(_) => {}
@@ -333,5 +386,22 @@ mod tests {
         let text = "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\">\n  <ModelVariables>\n    <ScalarVar";
         let e = ModelDescription::parse(text).unwrap_err().to_string();
         assert!(e.starts_with("modelDescription.xml, line "), "{e}");
+    }
+
+    const ES: &str = include_str!("../../modelDescription/ExtremumSeeking.xml");
+
+    fn refused(text: &str, needle: &str) {
+        let e = ModelDescription::parse(text).expect_err("refused").to_string();
+        assert!(e.contains(needle) && e.contains(", line "), "{needle}: {e}");
+    }
+
+    #[test]
+    fn bad_attributes_name_the_line_and_the_variable() {
+        // Regressions: these errors named neither line nor variable, or were accepted.
+        assert!(ModelDescription::parse(ES).is_ok());
+        refused(&ES.replacen("valueReference=\"1\"", "valueReference=\"-5\"", 1), "valueReference \"-5\" is not an unsigned");
+        refused(&ES.replacen("start=\"0.0\"", "start=\"abc\"", 1), "is not a valid Real value");
+        refused(&ES.replacen("name=\"p1.initial\"", "name=\"y\"", 1), "is declared twice");
+        refused(&ES.replacen("causality=\"input\"", "causality=input", 1), "malformed attribute");
     }
 }

@@ -577,3 +577,35 @@ fn an_interrupt_stops_cleanly_keeps_the_rows_and_removes_the_extraction_folder()
         assert!(left.is_empty(), "{signal}: extraction folder left behind");
     }
 }
+
+#[test]
+fn archives_with_duplicate_or_too_many_entries_are_refused_before_writing() {
+    // Regressions: a second entry of one name silently won, and 200 000 empty entries took
+    // 40 s to unpack.
+    let d = tmp("entries");
+    let mut entries = fmu_entries();
+    let md = entries.iter().find(|(n, _)| n == "modelDescription.xml").unwrap().1.clone();
+    // The zip writer refuses a second name: write another of the same length, then rename
+    // it in the bytes (local header and central directory).
+    entries.push(("modelDescription.xmX".into(), md));
+    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("dup.fmu");
+    make_zip(&p, &refs, None);
+    let mut bytes = std::fs::read(&p).unwrap();
+    let (from, to) = (b"modelDescription.xmX", b"modelDescription.xml");
+    let mut i = 0;
+    while let Some(k) = bytes[i..].windows(from.len()).position(|w| w == from) {
+        bytes[i + k..i + k + to.len()].copy_from_slice(to);
+        i += k + 1;
+    }
+    std::fs::write(&p, bytes).unwrap();
+    refused(&p, "twice");
+    let mut many = fmu_entries();
+    for i in 0..harness::archive::MAX_ENTRIES {
+        many.push((format!("resources/e{i}"), Vec::new()));
+    }
+    let refs: Vec<(&str, &[u8])> = many.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let p = d.join("many.fmu");
+    make_zip(&p, &refs, None);
+    refused(&p, "entries, more than");
+}
