@@ -158,3 +158,24 @@ def test_an_edited_state_with_a_valid_checksum_goes_through_the_setters_checks(t
         s.deSerializeFMUstate(edited)
     assert any("penalty" in m and "not finite" in m for m in messages), messages[-3:]
     s.freeInstance()
+
+
+@pytest.mark.parametrize("case", [1, 2, 3])
+def test_steps_as_libcosim_passes_them_give_the_nominal_run_bit_for_bit(case, tmp_path, fmu_dir):
+    # Regression: h = t(n+1) - t(n) exceeds the nominal step by a few ULP on about half the
+    # steps; the plant then cut those steps in two and the run differed by 1e-4.
+    def run(name, libcosim):
+        s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, name, [])
+        s.setInteger([vr["jointCase"], vr["wave.model"]], [case, 2])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        out = []
+        for n in range(3000):
+            t, h = n * 0.1, ((n + 1) * 0.1 - n * 0.1) if libcosim else 0.1
+            s.doStep(t, h)
+            out.append(s.getReal([vr["ramp.pitch"], vr["attach.dz"], vr["tcraft.roll"]]))
+        s.freeInstance()
+        return np.array(out)
+
+    nominal, libcosim = run(f"nominal{case}", False), run(f"libcosim{case}", True)
+    assert np.array_equal(nominal, libcosim), np.abs(nominal - libcosim).max()

@@ -60,6 +60,9 @@ pub struct Snapshot<M: Model> {
 
 const MAGIC: &[u8; 8] = b"RCFMUST1";
 
+/// Relative difference within which a communication step is the previous one.
+pub const STEP_SNAP: f64 = 1e-12;
+
 pub struct Instance<M: Model> {
     pub info: &'static ModelInfo,
     pub logger: Logger,
@@ -345,6 +348,11 @@ impl<M: Model> Instance<M> {
                 return self.fail(&format!("fmi2DoStep: a step of {h} from {now} passes the stop time {stop}"));
             }
         }
+        // Masters pass h = t(n+1) − t(n), which differs from the nominal step by a few ULP
+        // of t from step to step: such a step is taken as the previous one, so the model
+        // sees one step size and the run does not depend on the last bits of h.
+        let snap = STEP_SNAP * self.sim.step_size + 8.0 * f64::EPSILON * now.abs();
+        let h = if self.sim.step_size > 0.0 && (h - self.sim.step_size).abs() <= snap { self.sim.step_size } else { h };
         let r = {
             let ctx = Ctx { resources: self.resources.as_deref(), logger: &self.logger };
             self.sim.model.step(&self.sim.values, now, h, &ctx)
