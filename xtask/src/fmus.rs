@@ -141,6 +141,47 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
+/// Compiles the call-sequence fuzzer (tests/c/fuzz.c) and runs `sequences` random call
+/// sequences against each FMU's binary through its C ABI, each batch in a child process.
+pub fn fuzz(fmus: &[PathBuf], sequences: u64, seed: u64) -> Result<()> {
+    let root = root();
+    let exe = root.join("target/c-abi/fuzz");
+    std::fs::create_dir_all(exe.parent().context("path")?)?;
+    let compiler =
+        cc::Build::new().cargo_metadata(false).target("x86_64-unknown-linux-gnu").host("x86_64-unknown-linux-gnu").opt_level(2).get_compiler();
+    let mut cmd = compiler.to_command();
+    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/fuzz.c")).arg("-ldl").arg("-lm");
+    run(&mut cmd, "compiling the call-sequence fuzzer (tests/c/fuzz.c)")?;
+    let mut failures = Vec::new();
+    for fmu in fmus {
+        let id = fmu.file_stem().and_then(|s| s.to_str()).context("FMU name")?;
+        let dir = root.join("target/c-abi/fuzz-fmus").join(id);
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)?;
+        }
+        std::fs::create_dir_all(&dir)?;
+        zip::ZipArchive::new(std::fs::File::open(fmu)?)?.extract(&dir)?;
+        let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))?;
+        let guid = attr(&xml, "<fmiModelDescription", "guid").context("guid")?;
+        let nvars = xml.matches("<ScalarVariable").count();
+        let so = dir.join("binaries/linux64").join(format!("{id}.so"));
+        let res = format!("file://{}", dir.join("resources").display());
+        eprintln!("xtask: fuzzing {id}.fmu with {sequences} call sequences");
+        let out = Command::new(&exe).arg(&so).arg(guid).arg(&res).arg(nvars.to_string()).arg(sequences.to_string()).arg(seed.to_string()).output()?;
+        let text = String::from_utf8_lossy(&out.stdout);
+        for l in text.lines() {
+            println!("{id}: {l}");
+        }
+        if !out.status.success() {
+            failures.push(format!("{id}: {}", String::from_utf8_lossy(&out.stderr).trim()));
+        }
+    }
+    if !failures.is_empty() {
+        anyhow::bail!("the fuzzer found problems: {}", failures.join("; "));
+    }
+    Ok(())
+}
+
 /// The input the C test drives and the output it reads, per FMU.
 fn c_test_variables(id: &str) -> (&'static str, &'static str) {
     match id {

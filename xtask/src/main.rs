@@ -34,7 +34,7 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench>");
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | fuzz [SEQUENCES] [SEED]>");
     std::process::exit(2)
 }
 
@@ -48,6 +48,7 @@ fn main() {
         "test" => test(rest),
         "paper" => paper(rest),
         "bench" => bench(rest),
+        "fuzz" => fuzz(rest),
         _ => usage(),
     };
     if let Err(e) = r {
@@ -97,6 +98,8 @@ fn test(args: &[String]) -> Result<()> {
     let fmus = fmus::build_all()?;
     run(cargo().args(["test", "--release", "--workspace"]), "Rust tests (cargo test --release --workspace)")?;
     fmus::c_abi_test(&fmus)?;
+    // A bounded batch of the call-sequence fuzzer (`cargo xtask fuzz N` for more).
+    fmus::fuzz(&fmus, FUZZ_IN_TESTS, 1)?;
     paper_quick_check()?;
     let py = venv()?;
     let mut cmd = Command::new(py);
@@ -220,6 +223,22 @@ fn paper(args: &[String]) -> Result<()> {
         bail!("some checks of the studies failed (see {}/report.md)", o.dir.display());
     }
     Ok(())
+}
+
+/// Call sequences per FMU that `cargo xtask test` runs (well under a minute in all).
+const FUZZ_IN_TESTS: u64 = 3000;
+
+fn fuzz(args: &[String]) -> Result<()> {
+    let sequences = match args.first() {
+        Some(a) => a.parse().with_context(|| format!("fuzz: \"{a}\" is not a number of sequences"))?,
+        None => 100_000,
+    };
+    let seed = match args.get(1) {
+        Some(a) => a.parse().with_context(|| format!("fuzz: \"{a}\" is not a seed"))?,
+        None => 1,
+    };
+    let fmus = fmus::build_all()?;
+    fmus::fuzz(&fmus, sequences, seed)
 }
 
 fn bench(_args: &[String]) -> Result<()> {
