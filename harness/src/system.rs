@@ -62,11 +62,32 @@ pub struct ConnectionTable {
     pub offset: Option<f64>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// A connection as written: `"a.y -> b.u"` or a table `{ from, to, factor, offset }`.
+#[derive(Debug, Clone)]
 pub enum ConnectionSpec {
     Arrow(String),
     Table(ConnectionTable),
+}
+
+impl<'de> Deserialize<'de> for ConnectionSpec {
+    /// Either form; a table's own errors (a missing `to`, an unknown field) come through
+    /// with the field named, not as "did not match any variant".
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = ConnectionSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a connection: \"a.y -> b.u\" or a table { from, to, factor, offset }")
+            }
+            fn visit_str<E>(self, s: &str) -> std::result::Result<ConnectionSpec, E> {
+                Ok(ConnectionSpec::Arrow(s.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> std::result::Result<ConnectionSpec, A::Error> {
+                ConnectionTable::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(ConnectionSpec::Table)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]

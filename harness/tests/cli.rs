@@ -514,6 +514,10 @@ fn careless_system_and_input_files_are_errors() {
     let r = sys(&format!("[experiment]\nstop = 1.0\nstep = 0.1\n{inst}start = {{ \"u\" = [1, 2] }}\n"));
     assert_eq!(r.status.code(), Some(2));
     assert!(text(&r).1.contains("a number, a boolean or a string"), "{}", text(&r).1);
+    // Regression: a connection table with a misspelt field said "did not match any variant".
+    let r = sys(&format!("connections = [{{ from = \"a.y\", too = \"a.u\" }}]\n[experiment]\nstop = 1.0\nstep = 0.1\n{inst}"));
+    assert_eq!(r.status.code(), Some(2));
+    assert!(text(&r).1.contains("too"), "{}", text(&r).1);
     // An input CSV with a byte-order mark reads; a column given twice is an error.
     let f = trivial.to_str().unwrap();
     let csv = d.join("in.csv");
