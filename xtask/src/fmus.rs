@@ -109,17 +109,29 @@ fn attr<'a>(xml: &'a str, anchor: &str, name: &str) -> Option<&'a str> {
     Some(&rest[s..s + e])
 }
 
+/// Compiles tests/c/NAME.c with the C compiler `cc` finds into target/c-abi/NAME.
+fn compile_c(name: &str, opt_level: u32, what: &str) -> Result<PathBuf> {
+    let root = root();
+    let exe = root.join("target/c-abi").join(name);
+    std::fs::create_dir_all(exe.parent().context("path")?)?;
+    let compiler = cc::Build::new()
+        .cargo_metadata(false)
+        .target("x86_64-unknown-linux-gnu")
+        .host("x86_64-unknown-linux-gnu")
+        .opt_level(opt_level)
+        .get_compiler();
+    let mut cmd = compiler.to_command();
+    let src = root.join("tests/c").join(format!("{name}.c"));
+    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(&src).arg("-ldl").arg("-lm");
+    run(&mut cmd, &format!("compiling {what} (tests/c/{name}.c)"))?;
+    Ok(exe)
+}
+
 /// Compiles tests/c/cosim.c with the C compiler `cc` finds and runs it on each FMU's
 /// binary: the whole call sequence through plain C function pointers.
 pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
     let root = root();
-    let exe = root.join("target/c-abi/cosim");
-    std::fs::create_dir_all(exe.parent().context("path")?)?;
-    let compiler =
-        cc::Build::new().cargo_metadata(false).target("x86_64-unknown-linux-gnu").host("x86_64-unknown-linux-gnu").opt_level(1).get_compiler();
-    let mut cmd = compiler.to_command();
-    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/cosim.c")).arg("-ldl").arg("-lm");
-    run(&mut cmd, "compiling the C ABI test (tests/c/cosim.c)")?;
+    let exe = compile_c("cosim", 1, "the C ABI test")?;
     for fmu in fmus {
         let id = fmu.file_stem().and_then(|s| s.to_str()).context("FMU name")?;
         let dir = root.join("target/c-abi").join(id);
@@ -145,13 +157,7 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
 /// sequences against each FMU's binary through its C ABI, each batch in a child process.
 pub fn fuzz(fmus: &[PathBuf], sequences: u64, seed: u64) -> Result<()> {
     let root = root();
-    let exe = root.join("target/c-abi/fuzz");
-    std::fs::create_dir_all(exe.parent().context("path")?)?;
-    let compiler =
-        cc::Build::new().cargo_metadata(false).target("x86_64-unknown-linux-gnu").host("x86_64-unknown-linux-gnu").opt_level(2).get_compiler();
-    let mut cmd = compiler.to_command();
-    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(root.join("tests/c/fuzz.c")).arg("-ldl").arg("-lm");
-    run(&mut cmd, "compiling the call-sequence fuzzer (tests/c/fuzz.c)")?;
+    let exe = compile_c("fuzz", 2, "the call-sequence fuzzer")?;
     let mut failures = Vec::new();
     for fmu in fmus {
         let id = fmu.file_stem().and_then(|s| s.to_str()).context("FMU name")?;
