@@ -215,15 +215,22 @@ impl Seeker {
     /// The first part of the state that is not finite, if any (a huge input overflows the
     /// squared-amplitude filters; then nothing the seeker outputs is meaningful).
     pub fn non_finite(&self) -> Option<&'static str> {
-        let parts: [(&'static str, Vec<f64>); 6] = [
-            ("amplitude filter", vec![self.ms_stage, self.mean_square]),
-            ("penalty filter", self.z_ms.concat()),
-            ("delayed p1", self.p1_filtered.to_vec()),
-            ("high-pass", vec![self.hp_state]),
-            ("estimate", self.estimate.to_vec()),
-            ("low-pass", self.lp.concat()),
+        // Runs after every step: slices of the state, no allocation.
+        let amplitude = [self.ms_stage, self.mean_square];
+        let parts: [(&'static str, &[f64]); 6] = [
+            ("amplitude filter", &amplitude),
+            ("penalty filter", self.z_ms.as_flattened()),
+            ("delayed p1", &self.p1_filtered),
+            ("high-pass", std::slice::from_ref(&self.hp_state)),
+            ("estimate", &self.estimate),
+            ("low-pass", self.lp.as_flattened()),
         ];
-        parts.into_iter().find(|(_, v)| v.iter().any(|x| !x.is_finite())).map(|(n, _)| n)
+        for (name, values) in parts {
+            if values.iter().any(|x| !x.is_finite()) {
+                return Some(name);
+            }
+        }
+        None
     }
 
     /// The amplitude of z1 or z2, as that of y.
