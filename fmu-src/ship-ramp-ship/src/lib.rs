@@ -9,6 +9,7 @@ pub mod joints;
 pub mod loads;
 pub mod plant;
 pub mod ramp;
+pub mod trig;
 pub mod vessel_vars;
 pub mod waves;
 

@@ -211,6 +211,27 @@ impl Spectrum {
     }
 }
 
+impl Spectrum {
+    /// Elevations [m] at world points (x, y) for waves travelling at heading β, at time t
+    /// with the intensity scaled by `scale` (as [`Field::elevation`] of [`Sea::field`],
+    /// with the vectorised sine and cosine).
+    pub fn elevations<const P: usize>(&self, t: f64, scale: f64, points: [(f64, f64); P], beta: f64) -> [f64; P] {
+        let comps = &self.comps[..self.comps.len().min(MAX_COMPONENTS)];
+        let n = comps.len();
+        let (sb, cb) = beta.sin_cos();
+        let mut x = [0.0; MAX_COMPONENTS];
+        let (mut s, mut c) = ([0.0; MAX_COMPONENTS], [0.0; MAX_COMPONENTS]);
+        points.map(|(px, py)| {
+            let p = px * cb + py * sb;
+            for (x, &(w, _, eps)) in x.iter_mut().zip(comps) {
+                *x = w * t + eps - w * w / G * p;
+            }
+            crate::trig::sin_cos_into(&x[..n], &mut s[..n], &mut c[..n]);
+            scale * comps.iter().zip(&c).map(|(q, c)| q.1 * c).sum::<f64>()
+        })
+    }
+}
+
 /// The sea the plant sees.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Sea {
@@ -310,6 +331,20 @@ mod tests {
             b.advance(t - 0.1);
             a.advance(t);
             assert!((a.component(t).c - b.component(t).c).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn vectorised_elevations_equal_the_fields() {
+        let sp = Spectrum::jonswap(1.88, 8.8, 3.3, 64, 4);
+        let sea = Sea::Spectrum(sp.clone());
+        for &(t, beta) in &[(0.0, 0.0), (17.3, 0.7), (3600.1, 2.9)] {
+            let pts = [(0.2, -0.1), (-125.0, 1.5)];
+            let got = sp.elevations(t, 0.7, pts, beta);
+            let f = sea.field(t, 0.0, 0.0, 0.7);
+            for (g, p) in got.iter().zip(pts) {
+                assert!((g - f.elevation(p.0, p.1, beta)).abs() < 1e-13, "{g}");
+            }
         }
     }
 

@@ -330,3 +330,46 @@ fn a_step_a_few_ulp_long_is_not_cut_in_two() {
     let (ra, rb) = (a.report(&inp), b.report(&inp));
     assert!((ra.ramp_attitude[1] - rb.ramp_attitude[1]).abs() < 1e-12, "{} vs {}", ra.ramp_attitude[1], rb.ramp_attitude[1]);
 }
+
+#[test]
+fn expanded_spectral_loads_follow_the_exact_ones_in_every_joint_case() {
+    // One JONSWAP sea of sea state 4 at 45°, 64 components, the paper's minimum springs:
+    // the expansion of the wave loads about each step's start against their evaluation at
+    // every right-hand side, over 300 s of motion. The PR case at the full amplitude
+    // responds chaotically (see the step-refinement test): any change of the last bits
+    // grows there, so it is compared at 0.3 m, where its response is periodic; at the
+    // full amplitude the expansion (whose loads are within about 1e-10 of the exact ones,
+    // see `loads`) moves it less than a change of 1e-10 of the exact run's sea does.
+    use ship_ramp_ship::plant::WaveLoads;
+    use ship_ramp_ship::waves::Spectrum;
+    let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
+    let run = |case: JointCase, loads: WaveLoads, amplitude: f64| {
+        let inp = Inputs { joints: mins, amplitude, ..Inputs::default() };
+        let p = PlantParams { case, wave_loads: loads, ..PlantParams::default() };
+        let mut pl = Plant::new(p, Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 2)), 0.94, 0.0);
+        (0..3000)
+            .map(|_| {
+                pl.step(0.1, &inp).unwrap();
+                let r = pl.report(&inp);
+                [r.ramp_attitude[1], r.vessel_heave[1], r.elevation[1]]
+            })
+            .collect::<Vec<_>>()
+    };
+    let difference = |a: &[[f64; 3]], b: &[[f64; 3]], m: usize| {
+        let scale = a.iter().fold(0.0f64, |x, r| x.max(r[m].abs()));
+        a.iter().zip(b).fold(0.0f64, |x, (p, q)| x.max((p[m] - q[m]).abs())) / scale
+    };
+    for case in CASES {
+        let amplitude = if case == JointCase::PitchRoll { 0.3 } else { 0.94 };
+        let (exact, expanded) = (run(case, WaveLoads::Exact, amplitude), run(case, WaveLoads::Expanded, amplitude));
+        for m in 0..3 {
+            let d = difference(&exact, &expanded, m);
+            assert!(d < 1e-6, "{}: output {m} differs by {d:e} of its largest value", case.name());
+        }
+    }
+    let pr = |loads, a| run(JointCase::PitchRoll, loads, a);
+    let sensitivity = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Exact, 0.94 * (1.0 + 1e-10)), 0);
+    let expansion = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Expanded, 0.94), 0);
+    eprintln!("PR at 0.94 m: ramp pitch moves by {sensitivity:e} for a 1e-10 change of the sea, by {expansion:e} with the expansion");
+    assert!(expansion < sensitivity, "{sensitivity:e} {expansion:e}");
+}

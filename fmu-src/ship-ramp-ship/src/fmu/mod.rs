@@ -2,7 +2,7 @@
 //! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
 
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
-use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, SEA_BASE, T_CRAFT};
+use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, SEA_BASE, T_CRAFT};
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
@@ -87,6 +87,11 @@ impl ShipRampShip {
                 enabled: v.boolean(x.sk_enabled),
                 period: [v.real(x.sk[0][0]), v.real(x.sk[1][0]), v.real(x.sk[2][0])],
                 zeta: [v.real(x.sk[0][1]), v.real(x.sk[1][1]), v.real(x.sk[2][1])],
+            },
+            wave_loads: match v.int(x.wave_loads) {
+                1 => WaveLoads::Exact,
+                2 => WaveLoads::Expanded,
+                m => return Err(format!("solver.waveLoads = {m} must be 1 or 2")),
             },
             tolerances: Tolerances::default(),
         };

@@ -99,6 +99,12 @@ fmi2_export::declare_variables! {
         .range(0.05, 1.5)
         .desc("a vessel roll or pitch beyond this is reported as divergence")
         .add(),
+        wave_loads: IntVar = b
+        .int("solver.waveLoads")
+        .parameter(2)
+        .range(1.0, 2.0)
+        .desc("loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose (within 1e-6 of 1; the default)")
+        .add(),
         damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add(),
         sk_enabled: BoolVar = b
         .boolean("tcraft.stationKeeping")

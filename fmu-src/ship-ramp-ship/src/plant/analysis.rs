@@ -45,7 +45,15 @@ impl Plant {
     /// enforced); the others are the physical modes.
     pub fn linearize(&self, inp: &Inputs) -> Result<nalgebra::DMatrix<f64>, Divergence> {
         let still = Inputs { amplitude: 0.0, ..*inp };
-        let st = Stage { field: self.field(self.t, &still), length: self.length, length_rate: 0.0, length_acc: 0.0, heading: self.heading };
+        let st = Stage {
+            t: self.t,
+            field: Some(self.field(self.t, &still)),
+            expanded: None,
+            length: self.length,
+            length_rate: 0.0,
+            length_acc: 0.0,
+            heading: self.heading,
+        };
         let flatten = |d: &[Deriv; 3], bodies: &[Body; 3]| {
             let mut v = nalgebra::DVector::<f64>::zeros(36);
             for b in 0..3 {

@@ -7,7 +7,7 @@ use super::bodies::Body;
 use super::{Inputs, Plant, Stage, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
 use crate::hull::G;
 use crate::joints::{joint, JointState};
-use crate::loads::excitation;
+use crate::loads::{excitation, Pose};
 use nalgebra::{Matrix3, Vector3};
 
 /// Per body, (force, torque) in body axes.
@@ -46,7 +46,7 @@ impl Plant {
             let (r, bd) = (&rots[v], &bodies[v]);
             let rt = r.transpose();
             let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-            let exc = excitation(hull, &st.field, bd.p.x, bd.p.y, yaw, st.heading);
+            let exc = self.wave_loads(vessel, hull, st, inp, Pose { x: bd.p.x, y: bd.p.y, yaw, heading: st.heading });
             let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]) + exc[0];
             if params.damping {
                 fz -= hull.damping[2] * (r * bd.u).z;
@@ -84,15 +84,35 @@ impl Plant {
             let m = ms[RAMP].0[0];
             f[RAMP][0] += rots[RAMP].transpose() * Vector3::new(0.0, 0.0, -m * G);
         }
+        let loads = self.joint_loads(bodies, rots, inp);
         // The T-Craft's joint first: the ramp's torque is summed in this order.
-        let mut js = [JointState::default(); 2];
         for vessel in [T_CRAFT, SEA_BASE] {
-            let v = BODY[vessel];
-            let (s, tr, tv) = joint(params.case, &inp.joints[vessel], &rots[v], &bodies[v].w, &rots[RAMP], &bodies[RAMP].w);
+            let (_, tr, tv) = loads[vessel];
             f[RAMP][1] += tr;
-            f[v][1] += tv;
-            js[vessel] = s;
+            f[BODY[vessel]][1] += tv;
         }
-        (f, js)
+        (f, loads.map(|l| l.0))
+    }
+
+    /// Per vessel, the joint's state and its spring–damper torques on the ramp and on the
+    /// vessel (body axes).
+    pub(super) fn joint_loads(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], inp: &Inputs) -> [(JointState, Vector3<f64>, Vector3<f64>); 2] {
+        [SEA_BASE, T_CRAFT].map(|vessel| {
+            let v = BODY[vessel];
+            joint(self.params.case, &inp.joints[vessel], &rots[v], &bodies[v].w, &rots[RAMP], &bodies[RAMP].w)
+        })
+    }
+
+    /// The wave loads on one hull: from the step's expansion where the stage has one and
+    /// the pose is within its bounds, otherwise evaluated exactly.
+    fn wave_loads(&self, vessel: usize, hull: &crate::hull::Hull, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 3] {
+        if let Some(loads) = st.expanded.and_then(|i| self.expansion.0.loads(vessel, i, pose)) {
+            return loads;
+        }
+        let exact = |field: &crate::waves::Field| excitation(hull, field, pose.x, pose.y, pose.yaw, pose.heading);
+        match &st.field {
+            Some(field) => exact(field),
+            None => exact(&self.field(st.t, inp)),
+        }
     }
 }

@@ -3,8 +3,10 @@
 //! every internal step.
 
 use super::bodies::{advance, pack, rots, unpack, Body, Deriv};
-use super::{Divergence, Inputs, Plant, Stage};
+use super::{Divergence, Inputs, Plant, Stage, WaveLoads, BODY, SEA_BASE, T_CRAFT};
+use crate::loads::Pose;
 use crate::waves::Field;
+use crate::waves::{Sea, MAX_COMPONENTS};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// Relative slack of [`substeps`]: a step this much longer than a whole number of
@@ -24,11 +26,31 @@ impl Plant {
         self.sea.field(t, inp.amplitude, inp.omega, scale)
     }
 
-    /// The sea, ramp length and heading `dt` after the start `t0` of an internal step.
-    fn stage(&self, t0: f64, dt: f64, inp: &Inputs) -> Stage {
+    /// The sea, ramp length and heading `dt` after the start `t0` of an internal step;
+    /// `expanded` is the stage's index in the step's expansion, if it has one.
+    fn stage(&self, t0: f64, dt: f64, inp: &Inputs, expanded: Option<usize>) -> Stage {
         let (length, length_rate, length_acc) = self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
         let (heading, _, _) = self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
-        Stage { field: self.field(t0 + dt, inp), length, length_rate, length_acc, heading }
+        let field = if expanded.is_some() { None } else { Some(self.field(t0 + dt, inp)) };
+        Stage { t: t0 + dt, field, expanded, length, length_rate, length_acc, heading }
+    }
+
+    /// Builds the wave-load expansion of an internal step of `dt` from `t0` where the sea
+    /// is a spectrum and the parameters ask for it; true if it did.
+    fn expand(&mut self, t0: f64, dt: f64, inp: &Inputs) -> bool {
+        let Sea::Spectrum(sp) = &self.sea else { return false };
+        if self.params.wave_loads != WaveLoads::Expanded {
+            return false;
+        }
+        let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+        let pose = |v: usize| {
+            let b = &self.bodies[v];
+            let r = b.rot();
+            Pose { x: b.p.x, y: b.p.y, yaw: r[(1, 0)].atan2(r[(0, 0)]), heading: self.heading }
+        };
+        let comps = &sp.comps[..sp.comps.len().min(MAX_COMPONENTS)];
+        self.expansion.0.build(comps, scale, t0, dt, [(&self.sb, pose(BODY[SEA_BASE])), (&self.tc, pose(BODY[T_CRAFT]))]);
+        true
     }
 
     /// The state derivative with the constraint forces from the Schur-complement solve
@@ -88,9 +110,11 @@ impl Plant {
             let t0 = t_start + i as f64 * dt;
             self.t = t0;
             self.sea.advance(t0);
-            let s0 = self.stage(t0, 0.0, inp);
-            let s1 = self.stage(t0, dt / 2.0, inp);
-            let s2 = self.stage(t0, dt, inp);
+            let expanded = self.expand(t0, dt, inp);
+            let index = |i: usize| if expanded { Some(i) } else { None };
+            let s0 = self.stage(t0, 0.0, inp, index(0));
+            let s1 = self.stage(t0, dt / 2.0, inp, index(1));
+            let s2 = self.stage(t0, dt, inp, index(2));
             let y = self.bodies;
             let k1 = self.derivative(&y, &s0, inp)?;
             let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &s1, inp)?;

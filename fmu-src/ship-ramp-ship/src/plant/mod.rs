@@ -32,10 +32,11 @@ mod params;
 pub use bodies::Body;
 pub use divergence::Divergence;
 pub use integrator::{substeps, SUBSTEP_SLACK};
-pub use params::{Inputs, PlantParams, StationKeeping, Tolerances};
+pub use params::{Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads};
 
 use crate::hull::{Hull, G};
 use crate::joints::{euler_rates, euler_zyx, JointState};
+use crate::loads::Expansion;
 use crate::waves::{Field, Sea};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -52,9 +53,12 @@ pub const BODY: [usize; 2] = [SB, TC];
 /// Constraint rows (see `constraints`).
 pub const ROWS: usize = 12;
 
-/// Time-dependent quantities at one RK stage.
+/// Time-dependent quantities at one RK stage: the sea as a field (None where the
+/// step's [`Expansion`] stands for it, with its stage index in `expanded`).
 struct Stage {
-    field: Field,
+    t: f64,
+    field: Option<Field>,
+    expanded: Option<usize>,
     length: f64,
     length_rate: f64,
     length_acc: f64,
@@ -108,6 +112,21 @@ pub struct Plant {
     /// Rest heights of the two centres of gravity (unloaded), per vessel [m].
     pub z_rest: [f64; 2],
     x_tc_rest: f64,
+    /// The current internal step's wave-load expansion (rebuilt from the state at every
+    /// internal step, so it carries nothing from one step to the next).
+    #[serde(skip)]
+    expansion: Scratch<Expansion>,
+}
+
+/// Working memory that is rebuilt before it is read: every two are equal, and it is not
+/// part of a serialized state.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch<T>(pub T);
+
+impl<T> PartialEq for Scratch<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Plant {
@@ -141,6 +160,7 @@ impl Plant {
             s_tc,
             z_rest,
             x_tc_rest,
+            expansion: Scratch::default(),
         };
         // Linear statics of half the ramp's weight on each joint point.
         let w = if params.ramp_gravity { params.ramp.mass_inertia(r).0 * G / 2.0 } else { 0.0 };
@@ -161,8 +181,18 @@ impl Plant {
     /// The outputs at the current state.
     pub fn report(&self, inp: &Inputs) -> Report {
         let rots = bodies::rots(&self.bodies);
-        let st = Stage { field: self.field(self.t, inp), length: self.length, length_rate: self.length_rate, length_acc: 0.0, heading: self.heading };
-        let (_, js) = self.forces(&self.bodies, &rots, &st, inp);
+        let elevation = match &self.sea {
+            Sea::Spectrum(sp) => {
+                let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+                let at = |v: usize| (self.bodies[v].p.x, self.bodies[v].p.y);
+                sp.elevations(self.t, scale, BODY.map(at), self.heading)
+            }
+            _ => {
+                let field = self.field(self.t, inp);
+                BODY.map(|v| field.elevation(self.bodies[v].p.x, self.bodies[v].p.y, self.heading))
+            }
+        };
+        let js = self.joint_loads(&self.bodies, &rots, inp).map(|j| j.0);
         let mut r = Report { ramp_attitude: euler_zyx(&rots[RAMP]), joints: js, length: self.length, heading: self.heading, ..Report::default() };
         let points = [self.s_sb, self.s_tc];
         let mut dz_rate = 0.0;
@@ -177,9 +207,9 @@ impl Plant {
             r.attach_z[i] = (b.p + rots[v] * points[i]).z;
             let vz = (rots[v] * (b.u + b.w.cross(&points[i]))).z;
             dz_rate += if i == SEA_BASE { -vz } else { vz };
-            r.elevation[i] = st.field.elevation(b.p.x, b.p.y, self.heading);
         }
         r.attach_dz_rate = dz_rate;
+        r.elevation = elevation;
         r.tc_surge = self.bodies[TC].p.x - self.x_tc_rest;
         r.tc_sway = self.bodies[TC].p.y;
         r.energy = self.energy(inp);

@@ -6,6 +6,16 @@ use crate::joints::{JointCase, SpringDamper};
 use crate::ramp::{Actuator, RampParams};
 use serde::{Deserialize, Serialize};
 
+/// How the wave loads of a many-component sea are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WaveLoads {
+    /// Every component at every right-hand side (`loads::excitation`).
+    Exact,
+    /// Terms expanded once per internal step about each hull's pose at its start
+    /// (`loads::Expansion`); the exact evaluation wherever a pose leaves its bounds.
+    Expanded,
+}
+
 /// Station keeping of the T-Craft (physics.md §3): spring-dampers in surge, sway and yaw
 /// that stand for a dynamic-positioning loop holding the craft at the ramp's length behind
 /// the Sea Base. Each axis is set by its undamped natural period on the craft's own mass
@@ -97,6 +107,8 @@ pub struct PlantParams {
     pub max_angle: f64,
     /// Station keeping of the T-Craft (off by default).
     pub station_keeping: StationKeeping,
+    /// Evaluation of a spectral sea's loads (regular and Saelid seas are always exact).
+    pub wave_loads: WaveLoads,
     pub tolerances: Tolerances,
 }
 
@@ -118,6 +130,7 @@ impl Default for PlantParams {
             detached: false,
             max_angle: 60f64.to_radians(),
             station_keeping: StationKeeping::default(),
+            wave_loads: WaveLoads::Expanded,
             tolerances: Tolerances::default(),
         }
     }
