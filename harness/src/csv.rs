@@ -4,23 +4,103 @@ use crate::error::{io, Error, Result};
 use std::io::Write;
 use std::path::Path;
 
-/// Writes rows as they come, so that a run that fails keeps what it had.
+/// Bytes gathered before they go to the file.
+const CHUNK: usize = 1 << 16;
+/// Numbers gathered before a batch goes to the formatting thread.
+const BATCH: usize = 1 << 14;
+/// Rows of at least this many values are formatted on a second thread; narrower ones,
+/// whose formatting costs less than handing them over, on the caller's.
+const THREADED: usize = 6;
+
+type Out = Box<dyn Write + Send>;
+
+/// What the formatting thread is sent.
+enum Msg {
+    /// Rows, each as its length, the time and the values.
+    Rows(Vec<f64>),
+    /// Write out everything received, flush, and answer.
+    Flush(std::sync::mpsc::SyncSender<std::io::Result<()>>),
+}
+
+/// Writes rows as they come, so that a run that fails keeps what it had: the numbers
+/// are formatted and written on a second thread, in batches, while the run goes on, and
+/// everything is written out when the writer is flushed or dropped.
 pub struct CsvWriter {
-    out: Box<dyn Write>,
     what: String,
-    line: String,
+    /// Per value column, whether it holds whole numbers (Integer and Boolean variables),
+    /// written without a fraction.
+    integral: Vec<bool>,
+    batch: Vec<f64>,
+    /// Formatted rows not yet written (rows formatted on the caller's thread).
+    text: Vec<u8>,
+    /// The output until the formatting thread takes it with the first batch.
+    out: Option<Out>,
+    thread: Option<(std::sync::mpsc::SyncSender<Msg>, std::thread::JoinHandle<std::io::Result<()>>)>,
+}
+
+/// Formats one row into `buf`: numbers in the shortest form that reads back exactly,
+/// whole-number columns as integers.
+fn format_row(time: f64, values: &[f64], integral: &[bool], buf: &mut Vec<u8>) {
+    let mut b = zmij::Buffer::new();
+    let mut ib = itoa::Buffer::new();
+    buf.extend_from_slice(b.format(time).as_bytes());
+    for (c, v) in values.iter().enumerate() {
+        buf.push(b',');
+        if integral.get(c).copied().unwrap_or(false) && v.fract() == 0.0 && v.abs() < 9.0e15 {
+            buf.extend_from_slice(ib.format(*v as i64).as_bytes());
+        } else {
+            // NaN and infinities come out as "NaN", "inf", "-inf".
+            buf.extend_from_slice(b.format(*v).as_bytes());
+        }
+    }
+    buf.push(b'\n');
+}
+
+/// Formats a batch of rows, each given as its length, the time and the values.
+fn format_rows(rows: &[f64], integral: &[bool], buf: &mut Vec<u8>) {
+    let mut i = 0;
+    while i + 1 < rows.len() {
+        let n = rows[i] as usize;
+        let values = &rows[(i + 2).min(rows.len())..(i + 2 + n).min(rows.len())];
+        format_row(rows[i + 1], values, integral, buf);
+        i += 2 + n;
+    }
+}
+
+/// The formatting thread: formats each batch, writes in chunks, answers flushes; stops at
+/// the first write error, which it returns.
+fn writer(mut out: Out, integral: Vec<bool>, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
+    let mut buf = Vec::with_capacity(CHUNK + 4096);
+    for msg in rx {
+        match msg {
+            Msg::Rows(rows) => {
+                format_rows(&rows, &integral, &mut buf);
+                if buf.len() >= CHUNK {
+                    out.write_all(&buf)?;
+                    buf.clear();
+                }
+            }
+            Msg::Flush(reply) => {
+                let r = out.write_all(&buf).and_then(|_| out.flush());
+                buf.clear();
+                let failed = r.as_ref().err().map(|e| std::io::Error::new(e.kind(), e.to_string()));
+                let _ = reply.send(r);
+                if let Some(e) = failed {
+                    return Err(e);
+                }
+            }
+        }
+    }
+    out.write_all(&buf)?;
+    out.flush()
 }
 
 impl CsvWriter {
     pub fn create(path: Option<&Path>, header: &[String]) -> Result<Self> {
-        let (out, what): (Box<dyn Write>, String) = match path {
-            Some(p) => (
-                Box::new(std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?)),
-                p.display().to_string(),
-            ),
-            None => (Box::new(std::io::BufWriter::new(std::io::stdout())), "standard output".into()),
+        let (mut out, what): (Out, String) = match path {
+            Some(p) => (Box::new(std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?), p.display().to_string()),
+            None => (Box::new(std::io::stdout()), "standard output".into()),
         };
-        let mut w = CsvWriter { out, what, line: String::new() };
         let mut line = String::from("time");
         for h in header {
             line.push(',');
@@ -31,33 +111,115 @@ impl CsvWriter {
             }
         }
         line.push('\n');
-        w.out.write_all(line.as_bytes()).map_err(io(format!("writing {}", w.what)))?;
-        Ok(w)
+        out.write_all(line.as_bytes()).map_err(io(format!("writing {what}")))?;
+        Ok(CsvWriter { what, integral: Vec::new(), batch: Vec::with_capacity(BATCH + 64), text: Vec::new(), out: Some(out), thread: None })
     }
 
-    /// One row; numbers in the shortest form that reads back exactly.
+    /// Marks the value columns that hold whole numbers (Integer and Boolean variables).
+    pub fn set_integral(&mut self, integral: &[bool]) {
+        self.integral = integral.to_vec();
+    }
+
+    /// One row; numbers in the shortest form that reads back exactly, whole-number
+    /// columns as integers.
     pub fn row(&mut self, time: f64, values: &[f64]) -> Result<()> {
-        self.line.clear();
-        let mut b = ryu::Buffer::new();
-        self.line.push_str(b.format(time));
-        for v in values {
-            self.line.push(',');
-            // ryu writes NaN and infinities as "NaN", "inf", "-inf".
-            self.line.push_str(b.format(*v));
+        if values.len() < THREADED && self.thread.is_none() {
+            format_row(time, values, &self.integral, &mut self.text);
+            if self.text.len() >= CHUNK {
+                self.write_text()?;
+            }
+            return Ok(());
         }
-        self.line.push('\n');
-        let what = &self.what;
-        self.out.write_all(self.line.as_bytes()).map_err(|e| Error::Io { what: format!("writing {what}"), source: e })
+        self.batch.push(values.len() as f64);
+        self.batch.push(time);
+        self.batch.extend_from_slice(values);
+        if self.batch.len() >= BATCH {
+            self.send_batch()?;
+        }
+        Ok(())
     }
 
+    fn write_text(&mut self) -> Result<()> {
+        let r = match self.out.as_mut() {
+            Some(out) => out.write_all(&self.text),
+            None => Err(std::io::Error::other("the CSV writer stopped")),
+        };
+        self.text.clear();
+        r.map_err(|e| self.failed(e))
+    }
+
+    fn failed(&mut self, e: std::io::Error) -> Error {
+        Error::Io { what: format!("writing {}", self.what), source: e }
+    }
+
+    /// The thread's own error once it has stopped (or a generic one).
+    fn thread_error(&mut self) -> Error {
+        let e = match self.thread.take() {
+            Some((tx, handle)) => {
+                drop(tx);
+                match handle.join() {
+                    Ok(Err(e)) => e,
+                    _ => std::io::Error::other("the CSV writer stopped"),
+                }
+            }
+            None => std::io::Error::other("the CSV writer stopped"),
+        };
+        self.failed(e)
+    }
+
+    fn send_batch(&mut self) -> Result<()> {
+        if self.thread.is_none() {
+            if !self.text.is_empty() {
+                self.write_text()?;
+            }
+            let Some(out) = self.out.take() else { return Err(self.failed(std::io::Error::other("the CSV writer stopped"))) };
+            let (tx, rx) = std::sync::mpsc::sync_channel(4);
+            let integral = self.integral.clone();
+            let handle = std::thread::Builder::new()
+                .name("csv-writer".into())
+                .spawn(move || writer(out, integral, rx))
+                .map_err(|e| Error::Io { what: "starting the CSV writer thread".into(), source: e })?;
+            self.thread = Some((tx, handle));
+        }
+        let rows = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH + 64));
+        let sent = self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Rows(rows)).is_ok()).unwrap_or(false);
+        if sent {
+            Ok(())
+        } else {
+            Err(self.thread_error())
+        }
+    }
+
+    /// Writes out every row so far.
     pub fn flush(&mut self) -> Result<()> {
-        self.out.flush().map_err(io(format!("writing {}", self.what)))
+        if self.thread.is_none() && self.batch.is_empty() {
+            self.write_text()?;
+            return match self.out.as_mut().map(|o| o.flush()) {
+                Some(Err(e)) => Err(self.failed(e)),
+                _ => Ok(()),
+            };
+        }
+        self.send_batch()?;
+        let (reply, answer) = std::sync::mpsc::sync_channel(1);
+        let asked = self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Flush(reply)).is_ok()).unwrap_or(false);
+        match (asked, answer.recv()) {
+            (true, Ok(Ok(()))) => Ok(()),
+            (true, Ok(Err(e))) => {
+                let _ = self.thread_error();
+                Err(self.failed(e))
+            }
+            _ => Err(self.thread_error()),
+        }
     }
 }
 
 impl Drop for CsvWriter {
     fn drop(&mut self) {
-        let _ = self.out.flush();
+        let _ = self.flush();
+        if let Some((tx, handle)) = self.thread.take() {
+            drop(tx);
+            let _ = handle.join();
+        }
     }
 }
 
@@ -133,5 +295,61 @@ impl InputTable {
             return xs[i];
         }
         xs[i - 1] + (xs[i] - xs[i - 1]) * (t - t0) / (t1 - t0)
+    }
+}
+
+#[cfg(test)]
+mod format_tests {
+    use super::*;
+
+    #[test]
+    fn rows_read_back_exactly_and_name_non_finite_values() {
+        let path = std::env::temp_dir().join(format!("csv-format-{}.csv", std::process::id()));
+        let values = [0.1, -2.5e-300, 1e16, 123456789.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0];
+        {
+            let mut w = CsvWriter::create(Some(&path), &["a".into()]).expect("create");
+            w.row(0.30000000000000004, &values).expect("row");
+        }
+        let text = std::fs::read_to_string(&path).expect("read");
+        let _ = std::fs::remove_file(&path);
+        let row: Vec<&str> = text.lines().nth(1).expect("a row").split(',').collect();
+        assert_eq!(row[0].parse::<f64>().ok(), Some(0.30000000000000004));
+        for (s, v) in row[1..].iter().zip(values) {
+            if v.is_nan() {
+                assert_eq!(*s, "NaN");
+            } else {
+                assert_eq!(s.parse::<f64>().ok().map(f64::to_bits), Some(v.to_bits()), "{s}");
+            }
+        }
+        assert_eq!(&row[6..8], &["inf", "-inf"]);
+    }
+
+    #[test]
+    fn wide_rows_formatted_on_the_second_thread_all_arrive_in_order() {
+        let path = std::env::temp_dir().join(format!("csv-threaded-{}.csv", std::process::id()));
+        let n = 20_000;
+        {
+            let mut w = CsvWriter::create(Some(&path), &(0..8).map(|i| format!("c{i}")).collect::<Vec<_>>()).expect("create");
+            w.set_integral(&[false, true, false, false, false, false, false, true]);
+            for i in 0..n {
+                let x = i as f64;
+                w.row(x * 0.1, &[x / 3.0, x, -x, 1e-7 * x, x * x, f64::NAN, 0.5, (i % 2) as f64]).expect("row");
+                if i == n / 2 {
+                    w.flush().expect("flush mid-run");
+                }
+            }
+        }
+        let text = std::fs::read_to_string(&path).expect("read");
+        let _ = std::fs::remove_file(&path);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), n + 1);
+        for (i, l) in lines[1..].iter().enumerate() {
+            let f: Vec<&str> = l.split(',').collect();
+            assert_eq!(f.len(), 9, "{l}");
+            assert_eq!(f[0].parse::<f64>().ok(), Some(i as f64 * 0.1));
+            assert_eq!(f[1].parse::<f64>().ok(), Some(i as f64 / 3.0));
+            assert_eq!(f[2], i.to_string());
+            assert_eq!(f[8], (i % 2).to_string());
+        }
     }
 }

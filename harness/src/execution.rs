@@ -278,7 +278,9 @@ impl<'f> Simulation<'f> {
     }
 
     fn run_observed(&mut self, observers: &mut [&mut dyn Observer], names: &[String]) -> Result<Option<String>> {
+        let integral: Vec<bool> = self.plan.record.iter().map(|(v, _)| matches!(v.ty, VarType::Integer | VarType::Boolean)).collect();
         for o in observers.iter_mut() {
+            o.integral_columns(&integral);
             o.columns(names)?;
         }
         let total = ((self.plan.stop - self.plan.start) / self.plan.step).ceil() as u64;

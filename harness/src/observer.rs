@@ -13,6 +13,9 @@ pub trait Observer {
     fn columns(&mut self, _names: &[String]) -> Result<()> {
         Ok(())
     }
+    /// Which recorded columns hold Integer or Boolean variables (whole numbers), once
+    /// before the first sample.
+    fn integral_columns(&mut self, _integral: &[bool]) {}
     /// The recorded values at `time`, after `step` communication steps (0: the initial
     /// point).
     fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()>;
@@ -26,6 +29,9 @@ pub trait Observer {
 
 /// Every sample as a CSV row, the initial point first.
 impl Observer for CsvWriter {
+    fn integral_columns(&mut self, integral: &[bool]) {
+        self.set_integral(integral);
+    }
     fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
         self.row(time, values)
     }

@@ -89,8 +89,9 @@ fn start_values_and_chosen_outputs_and_input_files() {
     ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let t = std::fs::read_to_string(&csv).unwrap();
-    // y = u sampled after each step: u is interpolated at the start of the step.
-    assert_eq!(t, "time,y,steps\n0.0,0.0,0.0\n0.25,0.0,1.0\n0.5,2.5,2.0\n0.75,5.0,3.0\n1.0,7.5,4.0\n");
+    // y = u sampled after each step: u is interpolated at the start of the step. The
+    // Integer `steps` is written as an integer.
+    assert_eq!(t, "time,y,steps\n0.0,0.0,0\n0.25,0.0,1\n0.5,2.5,2\n0.75,5.0,3\n1.0,7.5,4\n");
 }
 
 #[test]

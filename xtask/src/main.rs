@@ -249,10 +249,12 @@ fn bench(_args: &[String]) -> Result<()> {
     )?;
     let steps = "200000";
     let trivial = root().join("target/test-fmu/Trivial.fmu");
+    let es = root().join("target/fmu/ExtremumSeeking.fmu");
     let out = cargo()
         .args(["run", "--release", "--quiet", "-p", "harness", "--bin", "master-bench", "--"])
         .arg(&trivial)
         .arg(steps)
+        .arg(&es)
         .output()
         .context("running the master benchmark")?;
     let master = String::from_utf8_lossy(&out.stdout).into_owned();
@@ -260,7 +262,8 @@ fn bench(_args: &[String]) -> Result<()> {
         bail!("master benchmark failed: {}", String::from_utf8_lossy(&out.stderr));
     }
     let py = venv()?;
-    let out = Command::new(py).current_dir(root()).arg("tests/python/bench_fmpy.py").arg(&trivial).arg(steps).output().context("timing fmpy")?;
+    let out =
+        Command::new(py).current_dir(root()).arg("tests/python/bench_fmpy.py").arg(&trivial).arg(steps).arg(&es).output().context("timing fmpy")?;
     let fmpy = String::from_utf8_lossy(&out.stdout).into_owned();
     if !out.status.success() {
         bail!("fmpy timing failed: {}", String::from_utf8_lossy(&out.stderr));
@@ -270,7 +273,13 @@ fn bench(_args: &[String]) -> Result<()> {
         println!("{l}");
     }
     if let (Some(a), Some(b)) = (grab(&master, "RAMPSIM_SIMULATE_SECONDS="), grab(&fmpy, "FMPY_SECONDS=")) {
-        println!("rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps", b / a);
+        println!("rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps (trivial FMU)", b / a);
+    }
+    if let (Some(a), Some(b)) = (grab(&master, "RAMPSIM_ES_SECONDS="), grab(&fmpy, "FMPY_ES_SECONDS=")) {
+        println!(
+            "rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps (ExtremumSeeking, every output recorded)",
+            b / a
+        );
     }
     Ok(())
 }

@@ -58,6 +58,10 @@ impl ModelBuilder {
                 None => {}
             }
         }
+        let computed_reals = (self.variables.iter().enumerate())
+            .filter(|(_, v)| v.ty == VarType::Real && matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local))
+            .map(|(i, _)| i)
+            .collect();
         let mut info = ModelInfo {
             model_identifier: self.model_identifier,
             description: self.description,
@@ -66,6 +70,7 @@ impl ModelBuilder {
             variables: self.variables,
             defaults,
             guid: String::new(),
+            computed_reals,
         };
         info.guid = crate::xml::guid_of(&info);
         info

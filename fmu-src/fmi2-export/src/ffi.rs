@@ -44,10 +44,14 @@ fn install_panic_hook() {
 
 /// Runs `f` marked as inside the FMU, catching any panic.
 fn guarded<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
-    INSIDE.with(|c| c.set(c.get() + 1));
-    let r = catch_unwind(AssertUnwindSafe(f));
-    INSIDE.with(|c| c.set(c.get().saturating_sub(1)));
-    r
+    // One look-up of the thread-local for both updates (in a shared library each costs a
+    // call to the TLS resolver).
+    INSIDE.with(|c| {
+        c.set(c.get() + 1);
+        let r = catch_unwind(AssertUnwindSafe(f));
+        c.set(c.get().saturating_sub(1));
+        r
+    })
 }
 
 const OK: c_int = fmi2Status::fmi2OK as c_int;
@@ -328,15 +332,25 @@ macro_rules! setter {
                 };
                 #[allow(clippy::redundant_closure_call)]
                 let values = ($convert)(v);
-                i.set(vr, &values, $func.c_name())
+                i.set(vr, &*values, $func.c_name())
             })
         }
     };
 }
 
-setter!(set_real, Func::SetReal, fmi2Real, |v: &[fmi2Real]| v.to_vec());
-setter!(set_integer, Func::SetInteger, fmi2Integer, |v: &[fmi2Integer]| v.to_vec());
-setter!(set_boolean, Func::SetBoolean, fmi2Boolean, |v: &[fmi2Boolean]| v.iter().map(|&x| x != 0).collect::<Vec<bool>>());
+/// Values as the model stores them: Reals and Integers as passed (no copy per call),
+/// Booleans converted.
+fn as_passed<T: Clone>(v: &[T]) -> std::borrow::Cow<'_, [T]> {
+    std::borrow::Cow::Borrowed(v)
+}
+
+fn booleans(v: &[fmi2Boolean]) -> std::borrow::Cow<'static, [bool]> {
+    std::borrow::Cow::Owned(v.iter().map(|&x| x != 0).collect())
+}
+
+setter!(set_real, Func::SetReal, fmi2Real, as_passed);
+setter!(set_integer, Func::SetInteger, fmi2Integer, as_passed);
+setter!(set_boolean, Func::SetBoolean, fmi2Boolean, booleans);
 
 pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
     // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).

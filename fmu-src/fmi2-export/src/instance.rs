@@ -173,7 +173,7 @@ impl<M: Model> Instance<M> {
         if let Err(e) = r {
             return self.model_error("initialization failed", e);
         }
-        let s = self.compute_outputs("initialization");
+        let s = self.compute_outputs(|| "initialization".into());
         if s != OK {
             return s;
         }
@@ -212,54 +212,63 @@ impl<M: Model> Instance<M> {
                 return self.model_error("computing initial outputs failed", e);
             }
         }
-        self.compute_outputs("computing the outputs")
+        self.compute_outputs(|| "computing the outputs".into())
     }
 
     /// Computes the outputs and checks that every Real the model computes (outputs,
     /// calculated parameters, locals) is finite: a NaN or infinity never leaves the FMU
     /// with fmi2OK, the call fails instead and the log names the variable.
-    fn compute_outputs(&mut self, when: &str) -> Status {
+    fn compute_outputs(&mut self, when: impl FnOnce() -> String) -> Status {
         self.sim.model.outputs(&mut self.sim.values);
         self.sim.outputs_dirty = false;
         let info: &'static ModelInfo = self.info;
-        let bad = info.variables.iter().find(|v| {
-            v.ty == VarType::Real
-                && matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local)
-                && !self.sim.values.reals[v.slot].is_finite()
-        });
+        let reals = &self.sim.values.reals;
+        let bad = info.computed_reals.iter().map(|&i| &info.variables[i]).find(|v| !reals[v.slot].is_finite());
         match bad {
             Some(v) => {
                 let x = self.sim.values.reals[v.slot];
-                self.fail(&format!("{when} at t = {}: {} = {x} is not finite", self.sim.time, v.name))
+                self.fail(&format!("{} at t = {}: {} = {x} is not finite", when(), self.sim.time, v.name))
             }
             None => OK,
         }
     }
 
-    /// Looks up each value reference and checks its type; `Err` is the log message.
-    fn lookup(&self, vrs: &[u32], ty: VarType, func: &str) -> Result<Vec<&'static Variable>, String> {
-        let mut out = Vec::with_capacity(vrs.len());
+    /// Checks that each value reference exists and has type `ty`; `Err` is the log
+    /// message. After it, [`Instance::vars`] yields one variable per reference.
+    fn check_refs(&self, vrs: &[u32], ty: VarType, func: &str) -> Result<(), String> {
+        let info: &'static ModelInfo = self.info;
         for &vr in vrs {
-            let info: &'static ModelInfo = self.info;
             match info.variable(vr) {
                 None => return Err(format!("{func}: unknown value reference {vr}")),
                 Some(v) if v.ty != ty => return Err(format!("{func}: value reference {vr} is {} \"{}\", not {}", v.ty.name(), v.name, ty.name())),
-                Some(v) => out.push(v),
+                Some(_) => {}
             }
         }
-        Ok(out)
+        Ok(())
+    }
+
+    /// The variables of references checked by [`Instance::check_refs`] (without a heap
+    /// allocation per call).
+    fn vars<'a>(&self, vrs: &'a [u32]) -> impl Iterator<Item = &'static Variable> + 'a {
+        let info: &'static ModelInfo = self.info;
+        vrs.iter().filter_map(move |&vr| info.variable(vr))
+    }
+
+    /// Checks the references and collects their variables (for the rarer calls).
+    fn lookup(&self, vrs: &[u32], ty: VarType, func: &str) -> Result<Vec<&'static Variable>, String> {
+        self.check_refs(vrs, ty, func)?;
+        Ok(self.vars(vrs).collect())
     }
 
     pub fn get<T>(&mut self, vrs: &[u32], out: &mut [T], ty: VarType, func: &str, read: impl Fn(&Values, usize) -> T) -> Status {
-        let vars = match self.lookup(vrs, ty, func) {
-            Ok(v) => v,
-            Err(m) => return self.fail(&m),
-        };
+        if let Err(m) = self.check_refs(vrs, ty, func) {
+            return self.fail(&m);
+        }
         let s = self.refresh();
         if s != OK {
             return s;
         }
-        for (o, v) in out.iter_mut().zip(vars) {
+        for (o, v) in out.iter_mut().zip(self.vars(vrs)) {
             *o = read(&self.sim.values, v.slot);
         }
         OK
@@ -280,7 +289,7 @@ impl<M: Model> Instance<M> {
 
     /// Checks causality/variability against the state, then every value; stores nothing
     /// unless all pass.
-    fn check_settable(&self, vars: &[&Variable], func: &str) -> Result<(), String> {
+    fn check_settable<'v>(&self, vars: impl IntoIterator<Item = &'v Variable>, func: &str) -> Result<(), String> {
         let before_exit = matches!(self.sim.state, CallState::Instantiated | CallState::InitializationMode);
         let instantiated = self.sim.state == CallState::Instantiated || self.sim.state == CallState::InitializationMode;
         for v in vars {
@@ -300,19 +309,19 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn set<T: SetValue>(&mut self, vrs: &[u32], vals: &[T], func: &str) -> Status {
-        let vars = match self.lookup(vrs, T::TYPE, func) {
-            Ok(v) => v,
-            Err(m) => return self.fail(&m),
-        };
-        if let Err(m) = self.check_settable(&vars, func) {
+        if let Err(m) = self.check_refs(vrs, T::TYPE, func) {
             return self.fail(&m);
         }
-        for (v, x) in vars.iter().zip(vals) {
+        if let Err(m) = self.check_settable(self.vars(vrs), func) {
+            return self.fail(&m);
+        }
+        for (v, x) in self.vars(vrs).zip(vals) {
             if let Err(m) = x.check(v) {
                 return self.fail(&format!("{func}: {m}"));
             }
         }
-        for (v, x) in vars.iter().zip(vals) {
+        let info: &'static ModelInfo = self.info;
+        for (v, x) in vrs.iter().filter_map(|&vr| info.variable(vr)).zip(vals) {
             x.store(&mut self.sim.values, v.slot);
         }
         self.sim.outputs_dirty = true;
@@ -324,7 +333,7 @@ impl<M: Model> Instance<M> {
             Ok(v) => v,
             Err(m) => return self.fail(&m),
         };
-        if let Err(m) = self.check_settable(&vars, "fmi2SetString") {
+        if let Err(m) = self.check_settable(vars.iter().copied(), "fmi2SetString") {
             return self.fail(&m);
         }
         for (v, x) in vars.iter().zip(vals) {
@@ -368,7 +377,7 @@ impl<M: Model> Instance<M> {
                 }
                 self.sim.time = self.sim.step_origin + self.sim.step_count as f64 * h;
                 self.sim.last_successful_time = self.sim.time;
-                let s = self.compute_outputs(&format!("fmi2DoStep from t = {now} with h = {h}"));
+                let s = self.compute_outputs(|| format!("fmi2DoStep from t = {now} with h = {h}"));
                 if s != OK {
                     return s;
                 }

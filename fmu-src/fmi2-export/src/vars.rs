@@ -195,6 +195,9 @@ pub struct ModelInfo {
     pub variables: Vec<Variable>,
     pub defaults: Values,
     pub guid: String,
+    /// Indices into `variables` of the Reals the model computes (outputs, calculated
+    /// parameters, locals): the ones checked for finiteness after each computation.
+    pub computed_reals: Vec<usize>,
 }
 
 #[derive(Clone, Copy, Debug)]

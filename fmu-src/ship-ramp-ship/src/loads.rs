@@ -95,7 +95,7 @@ fn shapes(u: f64, su: f64, cu: f64) -> ([f64; 3], [f64; 3]) {
 /// hull's largest k·max(L, B)/2, for which the second-order expansion of the waterplane
 /// factors holds (its remainder is of order this cubed over 6, relative to each
 /// component's own scale); beyond it the load is evaluated exactly.
-pub const FACTOR_GUARD: f64 = 1e-2;
+pub const FACTOR_GUARD: f64 = 5e-2;
 
 /// Components are processed in groups of this many lanes (the arrays are padded with
 /// zero components), so that the sums vectorise.

@@ -338,8 +338,8 @@ fn expanded_spectral_loads_follow_the_exact_ones_in_every_joint_case() {
     // every right-hand side, over 300 s of motion. The PR case at the full amplitude
     // responds chaotically (see the step-refinement test): any change of the last bits
     // grows there, so it is compared at 0.3 m, where its response is periodic; at the
-    // full amplitude the expansion (whose loads are within about 1e-10 of the exact ones,
-    // see `loads`) moves it less than a change of 1e-10 of the exact run's sea does.
+    // full amplitude the expansion (whose loads are within 1e-8 of the exact ones at its
+    // bounds, see `loads`) moves it less than a change of 1e-8 of the exact run's sea does.
     use ship_ramp_ship::plant::WaveLoads;
     use ship_ramp_ship::waves::Spectrum;
     let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
@@ -368,8 +368,37 @@ fn expanded_spectral_loads_follow_the_exact_ones_in_every_joint_case() {
         }
     }
     let pr = |loads, a| run(JointCase::PitchRoll, loads, a);
-    let sensitivity = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Exact, 0.94 * (1.0 + 1e-10)), 0);
+    let sensitivity = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Exact, 0.94 * (1.0 + 1e-8)), 0);
     let expansion = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Expanded, 0.94), 0);
-    eprintln!("PR at 0.94 m: ramp pitch moves by {sensitivity:e} for a 1e-10 change of the sea, by {expansion:e} with the expansion");
+    eprintln!("PR at 0.94 m: ramp pitch moves by {sensitivity:e} for a 1e-8 change of the sea, by {expansion:e} with the expansion");
     assert!(expansion < sensitivity, "{sensitivity:e} {expansion:e}");
+}
+
+#[test]
+fn the_internal_step_resolves_the_fastest_linearised_mode_and_is_no_shorter() {
+    // The step's rule (ω h ≤ 0.25 on each free axis's effective inertia) against the
+    // fastest eigenvalue of the linearised plant, for stiff springs on every free axis.
+    // The effective inertias are estimates (the yaw mode's pivot is taken at the Sea
+    // Base), within 25 % in frequency: ω h stays below 0.35, where RK4's phase error is
+    // below 1.3e-4 per step, and above 0.15 where the rule shortens the step.
+    use ship_ramp_ship::joints::MINIMUM_SPRINGS;
+    let stiff = |k: [f64; 3], c: [f64; 3]| [SpringDamper { k, c }; 2];
+    for (case, joints) in [
+        (JointCase::Pitch, stiff([0.0, 5e8, 0.0], [0.0; 3])),
+        (JointCase::PitchRoll, stiff([1e6, 0.0, 0.0], [1e4, 0.0, 0.0])),
+        (JointCase::PitchRoll, stiff([1e7, 1e8, 0.0], [0.0; 3])),
+        (JointCase::PitchRollYaw, MINIMUM_SPRINGS),
+        (JointCase::PitchRollYaw, stiff([1e5, 0.0, 1e6], [1e4, 0.0, 1e5])),
+        (JointCase::PitchRollYaw, stiff([1e2, 0.0, 1e9], [0.0; 3])),
+    ] {
+        let pl = plant(case, |_| {});
+        let inp = Inputs { joints, ..Inputs::default() };
+        let fastest = pl.linearize(&inp).unwrap().complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let h = pl.internal_step(&inp);
+        let wh = fastest * h;
+        assert!(wh <= 0.35, "{} {:?}: ω h = {wh} (ω = {fastest}, h = {h})", case.name(), joints[0].k);
+        if h < PlantParams::default().max_step {
+            assert!(wh >= 0.15, "{} {:?}: the step {h} is shorter than the fastest mode ω = {fastest} needs", case.name(), joints[0].k);
+        }
+    }
 }

@@ -39,18 +39,35 @@ fn main() -> anyhow::Result<()> {
     let ring_us = t0.elapsed().as_secs_f64() / steps as f64 / 2.0 * 1e6;
 
     // One instance, as `rampsim simulate` runs it, with every output recorded to a CSV.
-    let single = SystemSpec { instances: vec![instance("Trivial")], connections: vec![], record: vec![], experiment, input_table: None };
-    let plan = Plan::new(&fmus, &single)?;
-    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
-    let out_path = std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
-    let mut out = CsvWriter::create(Some(&out_path), &header)?;
-    let t0 = Instant::now();
-    let s = Simulation::new(&fmus, &plan, false)?.run(&mut [&mut out])?;
-    let sim_s = t0.elapsed().as_secs_f64();
-    let _ = std::fs::remove_file(&out_path);
-
+    let simulate = |fmu: &Fmu, name: &str| -> anyhow::Result<(f64, u64, usize)> {
+        let fmus = [fmu];
+        let single = SystemSpec {
+            instances: vec![InstanceSpec { name: name.into(), fmu: 0, start: vec![] }],
+            connections: vec![],
+            record: vec![],
+            experiment: experiment.clone(),
+            input_table: None,
+        };
+        let plan = Plan::new(&fmus, &single)?;
+        let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+        let out_path = std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
+        let mut out = CsvWriter::create(Some(&out_path), &header)?;
+        let t0 = Instant::now();
+        let s = Simulation::new(&fmus, &plan, false)?.run(&mut [&mut out])?;
+        let wall = t0.elapsed().as_secs_f64();
+        drop(out);
+        let _ = std::fs::remove_file(&out_path);
+        Ok((wall, s.steps, header.len()))
+    };
+    let (sim_s, n, _) = simulate(&owned, "Trivial")?;
     println!("master overhead (two instances, Jacobi exchange, no recording): {ring_us:.3} us per FMU per step");
-    println!("rampsim simulate, {} steps with CSV recording: {sim_s:.3} s ({:.3} us per step)", s.steps, sim_s / s.steps as f64 * 1e6);
+    println!("rampsim simulate, {n} steps with CSV recording: {sim_s:.3} s ({:.3} us per step)", sim_s / n as f64 * 1e6);
     println!("RAMPSIM_SIMULATE_SECONDS={sim_s}");
+    if let Some(es) = std::env::args().nth(3) {
+        let es = Fmu::load(std::path::Path::new(&es))?;
+        let (wall, n, cols) = simulate(&es, "es")?;
+        println!("rampsim simulate, ExtremumSeeking, {n} steps recording all {cols} outputs: {wall:.3} s ({:.3} us per step)", wall / n as f64 * 1e6);
+        println!("RAMPSIM_ES_SECONDS={wall}");
+    }
     Ok(())
 }

@@ -1,45 +1,72 @@
 //! Plant speed: real-time factor and wall time per communication step (0.1 s) for one
-//! hour of sea state 4, per joint case and wave model, on one core.
-//! Run through `cargo xtask bench`.
+//! hour of sea state 4, per joint case and wave model, on one core, with the ratios that
+//! carry from one machine to another (spectrum / regular, PR / P, PRY / P) and the CPU the
+//! figures come from. Run through `cargo xtask bench`.
 
-use ship_ramp_ship::joints::{JointCase, SpringDamper};
+use ship_ramp_ship::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
 use std::time::Instant;
 
+/// The processor's model name (Linux), or "unknown".
+fn cpu() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|m| m.trim().to_string()))
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Real-time factor of one hour at a 0.1 s step, and the internal steps per step.
+fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea) -> (f64, f64, u64, bool) {
+    let (hour, h) = (3600.0, 0.1);
+    let inp = Inputs { joints, ..Inputs::default() };
+    let mut plant = Plant::new(PlantParams { case, ..PlantParams::default() }, sea, 0.94, 0.0);
+    let sub = ship_ramp_ship::plant::substeps(h, plant.internal_step(&inp));
+    let n = (hour / h) as usize;
+    let t0 = Instant::now();
+    let mut ok = true;
+    for _ in 0..n {
+        if plant.step(h, &inp).is_err() {
+            ok = false;
+            break;
+        }
+        std::hint::black_box(plant.report(&inp));
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    (wall, hour / wall, sub, ok)
+}
+
 fn main() {
-    let hour = 3600.0;
-    let h = 0.1;
+    println!("CPU: {}", cpu());
     println!("{:<5} {:<9} {:>12} {:>14} {:>12} {:>10}", "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps");
-    for case in [JointCase::Pitch, JointCase::PitchRoll, JointCase::PitchRollYaw] {
-        // The springs the free ramp axes need (see the plant's tests and README).
-        let joints = match case {
-            JointCase::Pitch => [SpringDamper::default(); 2],
-            JointCase::PitchRoll => [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2],
-            JointCase::PitchRollYaw => [SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }],
-        };
-        let inp = Inputs { joints, ..Inputs::default() };
+    // The paper's minimum springs on the free roll and yaw axes (physics.md §5), and a
+    // stiff roll absorber on PR, whose light ramp rolling alone is the fastest mode there.
+    let stiff_roll = [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2];
+    let rows = [
+        ("P", JointCase::Pitch, MINIMUM_SPRINGS),
+        ("PR", JointCase::PitchRoll, MINIMUM_SPRINGS),
+        ("PRY", JointCase::PitchRollYaw, MINIMUM_SPRINGS),
+        ("PR*", JointCase::PitchRoll, stiff_roll),
+    ];
+    let mut speed = std::collections::BTreeMap::new();
+    for (label, case, joints) in rows {
         for (name, sea) in [
             ("regular", Sea::Regular),
             ("saelid", Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0))),
             ("spectrum", Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1))),
         ] {
-            let p = PlantParams { case, ..PlantParams::default() };
-            let mut plant = Plant::new(p, sea, 0.94, 0.0);
-            let sub = ship_ramp_ship::plant::substeps(h, plant.internal_step(&inp)) as f64;
-            let t0 = Instant::now();
-            let n = (hour / h) as usize;
-            let mut ok = true;
-            for _ in 0..n {
-                if plant.step(h, &inp).is_err() {
-                    ok = false;
-                    break;
-                }
-                std::hint::black_box(plant.report(&inp));
-            }
-            let wall = t0.elapsed().as_secs_f64();
+            let (wall, x, sub, ok) = run(case, joints, sea);
             let note = if ok { "" } else { "  (diverged)" };
-            println!("{:<5} {:<9} {:>12.3} {:>14.0} {:>12.1} {:>10}{note}", case.name(), name, wall, hour / wall, wall / n as f64 * 1e6, sub);
+            println!("{label:<5} {name:<9} {wall:>12.3} {x:>14.0} {:>12.1} {sub:>10}{note}", wall / 36000.0 * 1e6);
+            speed.insert((label, name), x);
         }
+    }
+    println!("PR* = PR with roll absorbers k = 1e6 N m/rad, c = 1e4 N m s/rad; the others carry the paper's minimum springs");
+    println!("ratios (real-time factors; they carry from one machine to another):");
+    for label in ["P", "PR", "PRY", "PR*"] {
+        println!("  {label:<4} spectrum / regular = {:.2}", speed[&(label, "spectrum")] / speed[&(label, "regular")]);
+    }
+    for label in ["PR", "PRY", "PR*"] {
+        println!("  {label:<4} / P in regular waves = {:.2}", speed[&(label, "regular")] / speed[&("P", "regular")]);
     }
 }

@@ -75,18 +75,22 @@ impl Plant {
     }
 
     /// The internal step: at most `max_step`, and short enough to resolve the joint
-    /// spring–damper modes of the light ramp about its own axes (ω h ≤ 0.25 and
-    /// c h / I ≤ 0.5), which are the fastest of the system when the springs are stiff.
+    /// spring–damper modes (ω h ≤ 0.25 and c h / I ≤ 0.5 on each free axis's inertia),
+    /// which are the fastest of the system when the springs are stiff.
     pub fn internal_step(&self, inp: &Inputs) -> f64 {
         let (_, i) = self.params.ramp.mass_inertia(self.length);
         let free = self.params.case.free_axes();
         let mut h = self.params.max_step;
-        // Pitch springs turn the ramp against the T-Craft's bow, whose effective mass
-        // for a vertical push at the bow is 1/(1/M33 + (L/2)²/I55).
-        let (m, iy) = (self.tc.mass_total()[2], self.tc.inertia_total()[1]);
-        let bow_mass = 1.0 / (1.0 / m + (self.tc.p.length / 2.0).powi(2) / iy);
-        let pitch_inertia = i[1] + bow_mass * self.length * self.length;
-        for (axis, inertia) in [(0usize, i[0]), (1usize, pitch_inertia), (2usize, i[2])] {
+        // The joint points lie on the ramp's x axis, so the ramp rolls alone, but it
+        // cannot pitch or yaw without moving a joint point: pitch and yaw springs turn it
+        // against the T-Craft's bow (the Sea Base, far heavier, is the pivot), whose
+        // effective mass for a push at the bow along z or y is 1/(1/M + (L/2)²/I).
+        let (m, inertia_tc) = (self.tc.mass_total(), self.tc.inertia_total());
+        let bow_mass = |m: f64, i: f64| 1.0 / (1.0 / m + (self.tc.p.length / 2.0).powi(2) / i);
+        let r2 = self.length * self.length;
+        let pitch_inertia = i[1] + bow_mass(m[2], inertia_tc[1]) * r2;
+        let yaw_inertia = i[2] + bow_mass(m[1], inertia_tc[2]) * r2;
+        for (axis, inertia) in [(0usize, i[0]), (1usize, pitch_inertia), (2usize, yaw_inertia)] {
             if free[axis] {
                 let k: f64 = inp.joints.iter().map(|j| j.k[axis]).sum();
                 let c: f64 = inp.joints.iter().map(|j| j.c[axis]).sum();
