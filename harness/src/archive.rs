@@ -50,7 +50,7 @@ impl Drop for TempDir {
 }
 
 /// A relative path made only of normal components, or None.
-fn safe_relative(name: &str) -> Option<PathBuf> {
+pub fn safe_relative(name: &str) -> Option<PathBuf> {
     if name.contains('\\') || name.starts_with('/') {
         return None;
     }

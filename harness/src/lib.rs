@@ -16,8 +16,10 @@ pub mod fmu;
 pub mod interrupt;
 pub mod md;
 pub mod observer;
+pub mod osp;
 pub mod plan;
 pub mod spec;
+pub mod ssp;
 pub mod system;
 
 pub use error::{Error, Result};

@@ -52,14 +52,132 @@ enum Cmd {
         #[arg(long)]
         debug_logging: bool,
     },
-    /// Run a system file (TOML).
+    /// Run a system: a TOML system file, an SSP archive (.ssp) or system structure
+    /// (.ssd), or an OSP system structure (OspSystemStructure.xml).
     Run {
         system: PathBuf,
         #[arg(long)]
         output_file: Option<PathBuf>,
+        /// Start time [s] (overrides the file's).
+        #[arg(long, allow_negative_numbers = true)]
+        start_time: Option<f64>,
+        /// Stop time [s] (overrides the file's; needed where the file has none).
+        #[arg(long, allow_negative_numbers = true)]
+        stop_time: Option<f64>,
+        /// Communication step [s] (overrides the file's).
+        #[arg(long)]
+        step_size: Option<f64>,
+        /// Comma-separated INSTANCE.VARIABLE to record (default: the file's list, or every
+        /// output).
+        #[arg(long, value_delimiter = ',')]
+        output: Vec<String>,
         #[arg(long)]
         quiet: bool,
     },
+    /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
+    ExportSsp { system: PathBuf, out: PathBuf },
+    /// Write a system (any format `run` reads) as an OspSystemStructure.xml in a folder,
+    /// with its FMUs copied beside it.
+    ExportOsp { system: PathBuf, out_dir: PathBuf },
+}
+
+/// Options of `run` that override a system file's experiment.
+#[derive(Default)]
+struct Overrides {
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: Option<f64>,
+    record: Vec<String>,
+}
+
+/// Reads a system in any supported format: its FMU paths and its system model, with the
+/// experiment completed from the overrides.
+fn load_system(path: &Path, over: &Overrides) -> Result<harness::ssp::Loaded> {
+    let name = path.file_name().map(|f| f.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let mut loaded = match ext.as_str() {
+        "ssp" => harness::ssp::read_archive(path)?,
+        "ssd" => harness::ssp::read_ssd(path)?,
+        "xml" if name.contains("osp") || sniff_osp(path) => harness::osp::read(path)?,
+        "toml" => {
+            let sys = SystemFile::read(path)?;
+            let spec = sys.spec()?;
+            let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
+            harness::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None }
+        }
+        _ => bail!(
+            "{}: not a system file rampsim reads (a TOML system file, an SSP .ssp archive or .ssd, or an OspSystemStructure.xml)",
+            path.display()
+        ),
+    };
+    let e = &mut loaded.spec.experiment;
+    if let Some(t) = over.start {
+        e.start = t;
+    }
+    e.stop = match over.stop.or(loaded.stop) {
+        Some(t) => t,
+        None => bail!("{}: the file gives no stop time: give --stop-time", path.display()),
+    };
+    e.step = match over.step.or(loaded.step) {
+        Some(h) => h,
+        None => bail!("{}: the file gives no step size: give --step-size", path.display()),
+    };
+    if !over.record.is_empty() {
+        loaded.spec.record = over.record.clone();
+    }
+    Ok(loaded)
+}
+
+/// Whether an .xml file's root element is an OspSystemStructure.
+fn sniff_osp(path: &Path) -> bool {
+    std::fs::read_to_string(path).map(|t| t.contains("<OspSystemStructure")).unwrap_or(false)
+}
+
+/// Loads the FMUs of a system; connections named input-first (OSP allows either order)
+/// are turned around.
+fn load_fmus(loaded: &mut harness::ssp::Loaded) -> Result<Vec<Fmu>> {
+    let mut fmus = Vec::new();
+    for (i, p) in loaded.fmus.iter().enumerate() {
+        let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
+        fmus.push(Fmu::load(p).with_context(|| format!("instance \"{}\": loading {}", users.join("\", \""), p.display()))?);
+    }
+    let causality = |inst: &str, var: &str| {
+        let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;
+        fmus.get(d.fmu)?.md.variable(var).map(|v| v.causality())
+    };
+    let mut conns = loaded.spec.connections.clone();
+    for c in &mut conns {
+        if causality(&c.from.0, &c.from.1) == Some(Causality::Input)
+            && causality(&c.to.0, &c.to.1) == Some(Causality::Output)
+            && c.factor == 1.0
+            && c.offset == 0.0
+        {
+            std::mem::swap(&mut c.from, &mut c.to);
+        }
+    }
+    loaded.spec.connections = conns;
+    Ok(fmus)
+}
+
+fn export(system: &Path, out: &Path, ssp: bool) -> Result<()> {
+    let mut loaded = load_system(system, &Overrides::default())?;
+    let fmus = load_fmus(&mut loaded)?;
+    let refs: Vec<&Fmu> = fmus.iter().collect();
+    // The same checks as a run, so that what is written runs.
+    Plan::new(&refs, &loaded.spec).with_context(|| format!("checking {}", system.display()))?;
+    let d = harness::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
+    let name = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
+    if ssp {
+        harness::ssp::write_archive(out, &name, &d)?;
+        eprintln!("rampsim: wrote {}", out.display());
+    } else {
+        let p = harness::osp::write(out, &d)?;
+        eprintln!("rampsim: wrote {}", p.display());
+    }
+    if loaded.spec.experiment.algorithm != Algorithm::Jacobi {
+        eprintln!("rampsim: note: the system exchanges data Gauss-Seidel; other tools run it the Jacobi way");
+    }
+    Ok(())
 }
 
 fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
@@ -161,16 +279,13 @@ fn simulate(
     Ok(())
 }
 
-fn run_system(path: &Path, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
-    let sys = SystemFile::read(path)?;
-    let mut fmus = Vec::new();
-    for inst in &sys.instances {
-        fmus.push(Fmu::load(&inst.fmu).with_context(|| format!("instance \"{}\": loading {}", inst.name, inst.fmu.display()))?);
-    }
+fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
+    let mut loaded = load_system(path, over)?;
+    let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
-    let spec = sys.spec()?;
+    let spec = &loaded.spec;
     let conns = &spec.connections;
-    let plan = Plan::new(&fmus, &spec).with_context(|| format!("checking {}", path.display()))?;
+    let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
     let s = run(&fmus, &plan, output_file, quiet, false).with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
@@ -227,7 +342,12 @@ fn main() {
                 *debug_logging,
             )
         }
-        Cmd::Run { system, output_file, quiet } => run_system(system, output_file.as_ref(), *quiet),
+        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, quiet } => {
+            let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
+            run_system(system, &over, output_file.as_ref(), *quiet)
+        }
+        Cmd::ExportSsp { system, out } => export(system, out, true),
+        Cmd::ExportOsp { system, out_dir } => export(system, out_dir, false),
     };
     if let Err(e) = r {
         let interrupted = e.chain().any(|c| matches!(c.downcast_ref::<harness::Error>(), Some(harness::Error::Interrupted { .. })));

@@ -1,0 +1,275 @@
+//! OSP system structures (`OspSystemStructure.xml`, the Open Simulation Platform's
+//! format, as libcosim reads it): simulators with their FMU source, step size and
+//! initial values of every type, variable connections, and linear-transformation
+//! functions between a variable and a variable. Sum and vector-sum functions, variable
+//! groups and ECCO configurations are errors that name the element.
+
+use crate::error::{io, Error, Result};
+use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+use crate::ssp::{esc, num, typed_value, Described, Loaded};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+pub const NS: &str = "http://opensimulationplatform.com/MSMI/OSPSystemStructure";
+
+fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
+    Error::System(format!("{}: {msg}", path.display()))
+}
+
+fn line(n: roxmltree::Node) -> u32 {
+    n.document().text_pos_at(n.range().start).row
+}
+
+fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
+    n.attribute(name).ok_or_else(|| bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name())))
+}
+
+fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
+    n.children().filter(|c| c.is_element())
+}
+
+fn child<'a, 'i>(n: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    elements(n).find(|c| c.tag_name().name() == name)
+}
+
+fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<f64> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| bad(file, format!("line {}: {what} \"{}\" is not a finite number", line(n), text.trim())))
+}
+
+fn unsupported(file: &Path, n: roxmltree::Node, why: &str) -> Error {
+    bad(file, format!("line {}: <{}> is not supported: {why}", line(n), n.tag_name().name()))
+}
+
+/// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
+pub fn read(path: &Path) -> Result<Loaded> {
+    let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+    let doc = roxmltree::Document::parse(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "OspSystemStructure" {
+        return Err(bad(path, format!("the root element is <{}>, not OspSystemStructure", root.tag_name().name())));
+    }
+    let base = path.parent().unwrap_or(Path::new("."));
+    let value = |name: &str| -> Result<Option<f64>> { child(root, name).map(|n| parse_num(path, n, n.text().unwrap_or(""), name)).transpose() };
+    let start = value("StartTime")?.unwrap_or(0.0);
+    let stop = value("EndTime")?;
+    let mut step = value("BaseStepSize")?;
+    if let Some(a) = child(root, "Algorithm") {
+        let alg = a.text().unwrap_or("").trim();
+        if alg != "fixedStep" {
+            return Err(unsupported(path, a, &format!("algorithm \"{alg}\" (rampsim runs fixedStep)")));
+        }
+    }
+    if let Some(e) = child(root, "EccoConfiguration") {
+        return Err(unsupported(path, e, "the ECCO adaptive step (rampsim runs fixed steps)"));
+    }
+    let sims = child(root, "Simulators").ok_or_else(|| bad(path, "there is no <Simulators>"))?;
+    let mut fmus: Vec<PathBuf> = Vec::new();
+    let mut instances = Vec::new();
+    for s in elements(sims).filter(|c| c.tag_name().name() == "Simulator") {
+        let name = attr(path, s, "name")?.to_string();
+        let src = attr(path, s, "source")?;
+        let rel = src.strip_prefix("file:///").map(|p| format!("/{p}")).unwrap_or_else(|| src.to_string());
+        if rel.contains("://") {
+            return Err(bad(path, format!("line {}: simulator \"{name}\": source \"{src}\" (only file paths are supported)", line(s))));
+        }
+        let source = base.join(rel);
+        if let Some(h) = s.attribute("stepSize") {
+            let h = parse_num(path, s, h, "stepSize")?;
+            // rampsim steps every simulator at the base step.
+            if step.is_some_and(|b| (h - b).abs() > 1e-12 * b.abs()) {
+                return Err(unsupported(
+                    path,
+                    s,
+                    &format!("simulator \"{name}\" with its own step size {h} (rampsim steps every simulator at the base step)"),
+                ));
+            }
+            step = step.or(Some(h));
+        }
+        let fmu = match fmus.iter().position(|f| *f == source) {
+            Some(i) => i,
+            None => {
+                fmus.push(source);
+                fmus.len() - 1
+            }
+        };
+        let mut start = Vec::new();
+        if let Some(ivs) = child(s, "InitialValues") {
+            for iv in elements(ivs).filter(|c| c.tag_name().name() == "InitialValue") {
+                let var = attr(path, iv, "variable")?.to_string();
+                let Some(v) = elements(iv).next() else {
+                    return Err(bad(path, format!("line {}: initial value of \"{var}\" has no value", line(iv))));
+                };
+                let text = attr(path, v, "value")?;
+                let sv = match v.tag_name().name() {
+                    "Real" => StartValue::Real(parse_num(path, v, text, "value")?),
+                    "Integer" | "Enumeration" => StartValue::Int(
+                        text.trim()
+                            .parse()
+                            .map_err(|_| bad(path, format!("line {}: initial value of \"{var}\": \"{text}\" is not an integer", line(v))))?,
+                    ),
+                    "Boolean" => StartValue::Bool(match text.trim() {
+                        "true" | "1" => true,
+                        "false" | "0" => false,
+                        _ => return Err(bad(path, format!("line {}: initial value of \"{var}\": \"{text}\" is not true or false", line(v)))),
+                    }),
+                    "String" => StartValue::Text(text.to_string()),
+                    other => return Err(bad(path, format!("line {}: initial value of \"{var}\" has a value of unknown type <{other}>", line(v)))),
+                };
+                start.push((var, sv));
+            }
+        }
+        instances.push(InstanceSpec { name, fmu, start });
+    }
+    let mut functions: HashMap<String, (f64, f64)> = HashMap::new();
+    if let Some(fs) = child(root, "Functions") {
+        for f in elements(fs) {
+            match f.tag_name().name() {
+                "LinearTransformation" => {
+                    let get = |k: &str, d: f64| f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k));
+                    functions.insert(attr(path, f, "name")?.to_string(), (get("factor", 1.0)?, get("offset", 0.0)?));
+                }
+                _ => return Err(unsupported(path, f, "only LinearTransformation functions")),
+            }
+        }
+    }
+    let mut connections = Vec::new();
+    // Signal ends of each linear transformation: (its input's source, its output's target).
+    let mut ins: HashMap<String, (String, String)> = HashMap::new();
+    let mut outs: HashMap<String, Vec<(String, String)>> = HashMap::new();
+    if let Some(cs) = child(root, "Connections") {
+        for c in elements(cs) {
+            let var = |n: roxmltree::Node| -> Result<(String, String)> {
+                Ok((attr(path, n, "simulator")?.to_string(), attr(path, n, "name")?.to_string()))
+            };
+            match c.tag_name().name() {
+                "VariableConnection" => {
+                    let vs: Vec<_> = elements(c).filter(|v| v.tag_name().name() == "Variable").collect();
+                    if vs.len() != 2 {
+                        return Err(bad(path, format!("line {}: a VariableConnection joins two variables", line(c))));
+                    }
+                    connections.push(Connection { from: var(vs[0])?, to: var(vs[1])?, factor: 1.0, offset: 0.0 });
+                }
+                "SignalConnection" => {
+                    let (Some(v), Some(s)) = (child(c, "Variable"), child(c, "Signal")) else {
+                        return Err(bad(path, format!("line {}: a SignalConnection joins a Variable and a Signal", line(c))));
+                    };
+                    let f = attr(path, s, "function")?.to_string();
+                    if !functions.contains_key(&f) {
+                        return Err(bad(path, format!("line {}: unknown function \"{f}\"", line(s))));
+                    }
+                    match attr(path, s, "name")? {
+                        "in" => {
+                            ins.insert(f, var(v)?);
+                        }
+                        "out" => outs.entry(f).or_default().push(var(v)?),
+                        other => {
+                            return Err(bad(
+                                path,
+                                format!("line {}: a linear transformation has signals \"in\" and \"out\", not \"{other}\"", line(s)),
+                            ))
+                        }
+                    }
+                }
+                "VariableGroupConnection" | "SignalGroupConnection" => return Err(unsupported(path, c, "variable groups")),
+                _ => return Err(unsupported(path, c, "unknown connection")),
+            }
+        }
+    }
+    for (f, targets) in &outs {
+        let &(factor, offset) = &functions[f];
+        let Some(from) = ins.get(f) else {
+            return Err(bad(path, format!("function \"{f}\" has an output connection but no input")));
+        };
+        for to in targets {
+            connections.push(Connection { from: from.clone(), to: to.clone(), factor, offset });
+        }
+    }
+    // libcosim lets a VariableConnection name its ends in either order: put the output
+    // first where the FMUs say so (the check happens when the system is planned).
+    if instances.is_empty() {
+        return Err(bad(path, "the system has no simulators"));
+    }
+    let spec = SystemSpec {
+        instances,
+        connections,
+        record: vec![],
+        experiment: ExperimentSpec {
+            start,
+            stop: stop.unwrap_or(f64::NAN),
+            step: step.unwrap_or(f64::NAN),
+            algorithm: Algorithm::Jacobi,
+            order: vec![],
+        },
+        input_table: None,
+    };
+    Ok(Loaded { fmus, spec, step, stop, dir: None })
+}
+
+/// Writes `dir/OspSystemStructure.xml` for a system with its FMUs copied beside it.
+pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(io(format!("creating {}", dir.display())))?;
+    let spec = d.spec;
+    let e = &spec.experiment;
+    let mut o = String::new();
+    o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    o.push_str(&format!("<OspSystemStructure xmlns=\"{NS}\" version=\"0.1\">\n"));
+    o.push_str(&format!(
+        "  <StartTime>{}</StartTime>\n  <EndTime>{}</EndTime>\n  <BaseStepSize>{}</BaseStepSize>\n",
+        num(e.start),
+        num(e.stop),
+        num(e.step)
+    ));
+    o.push_str("  <Algorithm>fixedStep</Algorithm>\n  <Simulators>\n");
+    for inst in &spec.instances {
+        let file = crate::ssp::resource_name(d.fmus, inst.fmu)?;
+        o.push_str(&format!("    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n", esc(&inst.name), esc(&file), num(e.step)));
+        if !inst.start.is_empty() {
+            o.push_str("      <InitialValues>\n");
+            for (v, val) in &inst.start {
+                let var = d.mds[inst.fmu].variable(v).ok_or_else(|| Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name)))?;
+                let (ty, text) = typed_value(var.var_type(), val);
+                o.push_str(&format!("        <InitialValue variable=\"{}\"><{ty} value=\"{text}\"/></InitialValue>\n", esc(v)));
+            }
+            o.push_str("      </InitialValues>\n");
+        }
+        o.push_str("    </Simulator>\n");
+    }
+    o.push_str("  </Simulators>\n");
+    let transformed: Vec<&Connection> = spec.connections.iter().filter(|c| c.factor != 1.0 || c.offset != 0.0).collect();
+    if !transformed.is_empty() {
+        o.push_str("  <Functions>\n");
+        for (i, c) in transformed.iter().enumerate() {
+            o.push_str(&format!("    <LinearTransformation name=\"lt{i}\" factor=\"{}\" offset=\"{}\"/>\n", num(c.factor), num(c.offset)));
+        }
+        o.push_str("  </Functions>\n");
+    }
+    if !spec.connections.is_empty() {
+        o.push_str("  <Connections>\n");
+        let mut k = 0;
+        for c in &spec.connections {
+            let v = |x: &(String, String)| format!("<Variable simulator=\"{}\" name=\"{}\"/>", esc(&x.0), esc(&x.1));
+            if c.factor != 1.0 || c.offset != 0.0 {
+                o.push_str(&format!("    <SignalConnection>{}<Signal function=\"lt{k}\" name=\"in\"/></SignalConnection>\n", v(&c.from)));
+                o.push_str(&format!("    <SignalConnection><Signal function=\"lt{k}\" name=\"out\"/>{}</SignalConnection>\n", v(&c.to)));
+                k += 1;
+            } else {
+                o.push_str(&format!("    <VariableConnection>{}{}</VariableConnection>\n", v(&c.from), v(&c.to)));
+            }
+        }
+        o.push_str("  </Connections>\n");
+    }
+    o.push_str("</OspSystemStructure>\n");
+    for i in 0..d.fmus.len() {
+        let target = dir.join(crate::ssp::resource_name(d.fmus, i)?);
+        if std::fs::canonicalize(&d.fmus[i]).ok() != std::fs::canonicalize(&target).ok() {
+            std::fs::copy(&d.fmus[i], &target).map_err(io(format!("copying {} to {}", d.fmus[i].display(), target.display())))?;
+        }
+    }
+    let path = dir.join("OspSystemStructure.xml");
+    std::fs::write(&path, o).map_err(io(format!("writing {}", path.display())))?;
+    Ok(path)
+}

@@ -1,0 +1,253 @@
+//! SSP and OSP system files through the rampsim binary: a round trip from TOML gives the
+//! same rows, and what rampsim does not support, or an archive that points outside
+//! itself, is refused with an error naming the element.
+
+#![allow(clippy::unwrap_used)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+fn trivial() -> PathBuf {
+    let p = root().join("target/test-fmu/Trivial.fmu");
+    assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
+    p
+}
+
+fn rampsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).output().unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rampsim-formats-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Two trivial FMUs in a ring with a linear transformation, start values of two types.
+fn ring_toml(d: &Path) -> PathBuf {
+    let p = d.join("ring.toml");
+    std::fs::write(
+        &p,
+        format!(
+            r#"record = ["a.y", "b.y", "a.steps"]
+connections = ["a.y -> b.u", {{ from = "b.y", to = "a.u", factor = 0.5, offset = 1.25 }}]
+[experiment]
+stop = 3.0
+step = 0.25
+[[instance]]
+name = "a"
+fmu = "{f}"
+start = {{ "u" = 2.0 }}
+[[instance]]
+name = "b"
+fmu = "{f}"
+start = {{ "stopAt" = 100 }}
+"#,
+            f = trivial().display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn run(system: &Path, d: &Path, extra: &[&str]) -> String {
+    let out = d.join(format!("{}.csv", system.file_name().unwrap().to_string_lossy()));
+    let mut args = vec!["run", system.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    let o = rampsim(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::read_to_string(out).unwrap()
+}
+
+#[test]
+fn ssp_and_osp_round_trips_give_the_rows_of_the_toml() {
+    let d = tmp("roundtrip");
+    let toml = ring_toml(&d);
+    let want = run(&toml, &d, &[]);
+    assert!(want.lines().count() == 14, "{want}");
+    let ssp = d.join("ring.ssp");
+    let o = rampsim(&["export-ssp", toml.to_str().unwrap(), ssp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(run(&ssp, &d, &[]), want);
+    let osp = d.join("osp");
+    let o = rampsim(&["export-osp", toml.to_str().unwrap(), osp.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // An OSP structure carries no record list: name the columns.
+    assert_eq!(run(&osp.join("OspSystemStructure.xml"), &d, &["--output", "a.y,b.y,a.steps"]), want);
+    // The unpacked archive runs as the archive does, and the command line overrides the
+    // experiment (a negative start time is a value, not an option).
+    let unpacked = d.join("unpacked");
+    std::fs::create_dir_all(&unpacked).unwrap();
+    let mut z = zip::ZipArchive::new(std::fs::File::open(&ssp).unwrap()).unwrap();
+    z.extract(&unpacked).unwrap();
+    assert_eq!(run(&unpacked.join("SystemStructure.ssd"), &d, &[]), want);
+    let shifted = run(&ssp, &d, &["--start-time", "-1", "--stop-time", "0.5", "--step-size", "0.5"]);
+    assert_eq!(shifted.lines().nth(1).unwrap().split(',').next(), Some("-1.0"));
+    assert_eq!(shifted.lines().count(), 5);
+}
+
+/// An ssd with one trivial component and `extra` inside its system (or replacing parts).
+fn ssd(d: &Path, name: &str, elements: &str, rest: &str) -> PathBuf {
+    std::fs::copy(trivial(), d.join("Trivial.fmu")).unwrap();
+    let p = d.join(name);
+    std::fs::write(
+        &p,
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" name="t" version="1.0">
+  <ssd:System name="t">
+    <ssd:Elements>
+      <ssd:Component name="a" source="Trivial.fmu"/>
+      {elements}
+    </ssd:Elements>
+    {rest}
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"#
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn refused(system: &Path, expect: &[&str]) {
+    let o = rampsim(&["run", system.to_str().unwrap(), "--step-size", "0.1", "--quiet"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    for e in expect {
+        assert!(err.contains(e), "expected \"{e}\" in: {err}");
+    }
+}
+
+#[test]
+fn unsupported_ssp_elements_are_named() {
+    let d = tmp("unsupported");
+    refused(&ssd(&d, "nested.ssd", r#"<ssd:System name="inner"/>"#, ""), &["<System> is not supported", "nested systems", "line 6"]);
+    refused(&ssd(&d, "dict.ssd", r#"<ssd:SignalDictionaryReference name="s" dictionary="d"/>"#, ""), &["signal dictionaries"]);
+    refused(
+        &ssd(&d, "sysconn.ssd", "", r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#),
+        &["the system's own connectors"],
+    );
+    refused(
+        &ssd(
+            &d,
+            "boolmap.ssd",
+            r#"<ssd:Component name="b" source="Trivial.fmu"/>"#,
+            r#"<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"><ssc:BooleanMappingTransformation/></ssd:Connection></ssd:Connections>"#,
+        ),
+        &["BooleanMappingTransformation", "only linear transformations"],
+    );
+    let mapping = ssd(&d, "map.ssd", "", "");
+    let text = std::fs::read_to_string(&mapping).unwrap().replace(
+        r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"><ssd:ParameterMapping/></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>"#,
+    );
+    std::fs::write(&mapping, text).unwrap();
+    refused(&mapping, &["parameter mappings"]);
+    // No stop time anywhere: the command line must give one.
+    let nostop = ssd(&d, "nostop.ssd", "", "");
+    let text = std::fs::read_to_string(&nostop).unwrap().replace(r#"stopTime="1""#, "");
+    std::fs::write(&nostop, text).unwrap();
+    refused(&nostop, &["no stop time", "--stop-time"]);
+}
+
+#[test]
+fn parameter_sets_from_ssv_files_set_start_values() {
+    let d = tmp("ssv");
+    let p = ssd(&d, "ssv.ssd", "", "");
+    let text = std::fs::read_to_string(&p).unwrap().replace(
+        r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
+    );
+    std::fs::write(&p, text).unwrap();
+    std::fs::write(
+        d.join("p.ssv"),
+        r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p"><ssv:Parameters>
+  <ssv:Parameter name="u"><ssv:Real value="3.5"/></ssv:Parameter>
+  <ssv:Parameter name="stopAt"><ssv:Real value="0.5"/></ssv:Parameter>
+</ssv:Parameters></ssv:ParameterSet>"#,
+    )
+    .unwrap();
+    let rows = run(&p, &d, &["--step-size", "0.25", "--output", "a.y,a.steps"]);
+    // y = u = 3.5 and the FMU ends the run at stopAt = 0.5.
+    assert_eq!(rows, "time,a.y,a.steps\n0.0,3.5,0\n0.25,3.5,1\n0.5,3.5,2\n");
+}
+
+#[test]
+fn an_ssp_archive_cannot_point_outside_itself() {
+    let d = tmp("escape");
+    let ssp = d.join("evil.ssp");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+    let o = zip::write::SimpleFileOptions::default();
+    z.start_file("SystemStructure.ssd", o).unwrap();
+    z.write_all(
+        br#"<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" name="t" version="1.0">
+<ssd:System name="t"><ssd:Elements><ssd:Component name="a" source="../../Trivial.fmu"/></ssd:Elements></ssd:System>
+<ssd:DefaultExperiment startTime="0" stopTime="1"/></ssd:SystemStructureDescription>"#,
+    )
+    .unwrap();
+    z.finish().unwrap();
+    refused(&ssp, &["points outside the archive"]);
+    // And an archive without its ssd says so.
+    let empty = d.join("empty.ssp");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&empty).unwrap());
+    z.start_file("readme.txt", o).unwrap();
+    z.finish().unwrap();
+    refused(&empty, &["no SystemStructure.ssd"]);
+}
+
+#[test]
+fn osp_structures_take_functions_either_order_and_refuse_groups() {
+    let d = tmp("osp");
+    std::fs::copy(trivial(), d.join("Trivial.fmu")).unwrap();
+    let write = |name: &str, connections: &str, functions: &str| {
+        let p = d.join(name);
+        std::fs::write(
+            &p,
+            format!(
+                r#"<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
+  <BaseStepSize>0.25</BaseStepSize>
+  <Simulators>
+    <Simulator name="a" source="Trivial.fmu"><InitialValues><InitialValue variable="u"><Real value="2"/></InitialValue></InitialValues></Simulator>
+    <Simulator name="b" source="Trivial.fmu"/>
+  </Simulators>
+  {functions}
+  <Connections>{connections}</Connections>
+</OspSystemStructure>"#
+            ),
+        )
+        .unwrap();
+        p
+    };
+    // Input named first, and a linear transformation through a function.
+    let p = write(
+        "OspSystemStructure.xml",
+        r#"<VariableConnection><Variable simulator="b" name="u"/><Variable simulator="a" name="y"/></VariableConnection>
+<SignalConnection><Variable simulator="b" name="y"/><Signal function="f" name="in"/></SignalConnection>
+<SignalConnection><Signal function="f" name="out"/><Variable simulator="a" name="u"/></SignalConnection>"#,
+        r#"<Functions><LinearTransformation name="f" factor="0.5" offset="1.25"/></Functions>"#,
+    );
+    let rows = run(&p, &d, &["--stop-time", "3", "--output", "a.y,b.y,a.steps"]);
+    assert_eq!(rows, run(&ring_toml(&d), &d, &[]));
+    refused(&write("sum.xml", "", r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#), &["<Sum> is not supported"]);
+    refused(
+        &write(
+            "groups.xml",
+            r#"<VariableGroupConnection><VariableGroup simulator="a" name="g"/><VariableGroup simulator="b" name="g"/></VariableGroupConnection>"#,
+            "",
+        ),
+        &["variable groups"],
+    );
+    refused(&write("nostop.xml", "", ""), &["no stop time"]);
+}
