@@ -1,6 +1,7 @@
 //! CSV in and out, with a `time` column first.
 
 use crate::error::{io, Error, Result};
+use crate::observer::ColumnKind;
 use std::io::Write;
 use std::path::Path;
 
@@ -27,9 +28,11 @@ enum Msg {
 /// everything is written out when the writer is flushed or dropped.
 pub struct CsvWriter {
     what: String,
-    /// Per value column, whether it holds whole numbers (Integer and Boolean variables),
-    /// written without a fraction.
-    integral: Vec<bool>,
+    /// What each value column holds: whole numbers (Integer and Boolean variables) are
+    /// written without a fraction, texts quoted.
+    kinds: Vec<ColumnKind>,
+    /// The texts of the next row's String columns.
+    texts: Vec<String>,
     batch: Vec<f64>,
     /// Formatted rows not yet written (rows formatted on the caller's thread).
     text: Vec<u8>,
@@ -39,14 +42,19 @@ pub struct CsvWriter {
 }
 
 /// Formats one row into `buf`: numbers in the shortest form that reads back exactly,
-/// whole-number columns as integers.
-fn format_row(time: f64, values: &[f64], integral: &[bool], buf: &mut Vec<u8>) {
+/// whole-number columns as integers, String columns quoted (from `texts`).
+fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String], buf: &mut Vec<u8>) {
     let mut b = zmij::Buffer::new();
     let mut ib = itoa::Buffer::new();
     buf.extend_from_slice(b.format(time).as_bytes());
     for (c, v) in values.iter().enumerate() {
         buf.push(b',');
-        if integral.get(c).copied().unwrap_or(false) && v.fract() == 0.0 && v.abs() < 9.0e15 {
+        let kind = kinds.get(c).copied().unwrap_or(ColumnKind::Number);
+        if kind == ColumnKind::Text {
+            buf.push(b'"');
+            buf.extend_from_slice(texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes());
+            buf.push(b'"');
+        } else if kind == ColumnKind::Whole && v.fract() == 0.0 && v.abs() < 9.0e15 {
             buf.extend_from_slice(ib.format(*v as i64).as_bytes());
         } else {
             // NaN and infinities come out as "NaN", "inf", "-inf".
@@ -57,24 +65,24 @@ fn format_row(time: f64, values: &[f64], integral: &[bool], buf: &mut Vec<u8>) {
 }
 
 /// Formats a batch of rows, each given as its length, the time and the values.
-fn format_rows(rows: &[f64], integral: &[bool], buf: &mut Vec<u8>) {
+fn format_rows(rows: &[f64], kinds: &[ColumnKind], buf: &mut Vec<u8>) {
     let mut i = 0;
     while i + 1 < rows.len() {
         let n = rows[i] as usize;
         let values = &rows[(i + 2).min(rows.len())..(i + 2 + n).min(rows.len())];
-        format_row(rows[i + 1], values, integral, buf);
+        format_row(rows[i + 1], values, kinds, &[], buf);
         i += 2 + n;
     }
 }
 
 /// The formatting thread: formats each batch, writes in chunks, answers flushes; stops at
 /// the first write error, which it returns.
-fn writer(mut out: Out, integral: Vec<bool>, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
+fn writer(mut out: Out, kinds: Vec<ColumnKind>, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
     let mut buf = Vec::with_capacity(CHUNK + 4096);
     for msg in rx {
         match msg {
             Msg::Rows(rows) => {
-                format_rows(&rows, &integral, &mut buf);
+                format_rows(&rows, &kinds, &mut buf);
                 if buf.len() >= CHUNK {
                     out.write_all(&buf)?;
                     buf.clear();
@@ -112,19 +120,35 @@ impl CsvWriter {
         }
         line.push('\n');
         out.write_all(line.as_bytes()).map_err(io(format!("writing {what}")))?;
-        Ok(CsvWriter { what, integral: Vec::new(), batch: Vec::with_capacity(BATCH + 64), text: Vec::new(), out: Some(out), thread: None })
+        Ok(CsvWriter {
+            what,
+            kinds: Vec::new(),
+            texts: Vec::new(),
+            batch: Vec::with_capacity(BATCH + 64),
+            text: Vec::new(),
+            out: Some(out),
+            thread: None,
+        })
     }
 
-    /// Marks the value columns that hold whole numbers (Integer and Boolean variables).
-    pub fn set_integral(&mut self, integral: &[bool]) {
-        self.integral = integral.to_vec();
+    /// What each value column holds (all numbers unless set).
+    pub fn set_kinds(&mut self, kinds: &[ColumnKind]) {
+        self.kinds = kinds.to_vec();
+    }
+
+    /// The texts of the String columns of the next row.
+    pub fn set_texts(&mut self, texts: &[String]) {
+        self.texts.clear();
+        self.texts.extend_from_slice(texts);
     }
 
     /// One row; numbers in the shortest form that reads back exactly, whole-number
     /// columns as integers.
     pub fn row(&mut self, time: f64, values: &[f64]) -> Result<()> {
-        if values.len() < THREADED && self.thread.is_none() {
-            format_row(time, values, &self.integral, &mut self.text);
+        // Rows with texts, and narrow rows, are formatted here.
+        let inline = (values.len() < THREADED || self.kinds.contains(&ColumnKind::Text)) && self.thread.is_none();
+        if inline {
+            format_row(time, values, &self.kinds, &self.texts, &mut self.text);
             if self.text.len() >= CHUNK {
                 self.write_text()?;
             }
@@ -174,10 +198,10 @@ impl CsvWriter {
             }
             let Some(out) = self.out.take() else { return Err(self.failed(std::io::Error::other("the CSV writer stopped"))) };
             let (tx, rx) = std::sync::mpsc::sync_channel(4);
-            let integral = self.integral.clone();
+            let kinds = self.kinds.clone();
             let handle = std::thread::Builder::new()
                 .name("csv-writer".into())
-                .spawn(move || writer(out, integral, rx))
+                .spawn(move || writer(out, kinds, rx))
                 .map_err(|e| Error::Io { what: "starting the CSV writer thread".into(), source: e })?;
             self.thread = Some((tx, handle));
         }
@@ -258,8 +282,12 @@ impl InputTable {
             }
             let mut vals = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
-                let v: f64 =
-                    cell.trim().parse().map_err(|_| bad(i + 1, format!("\"{}\" in column \"{}\" is not a number", cell.trim(), names[c])))?;
+                // Boolean columns may say true and false (as fmpy's and spreadsheets' do).
+                let v: f64 = match cell.trim().to_ascii_lowercase().as_str() {
+                    "true" if c > 0 => 1.0,
+                    "false" if c > 0 => 0.0,
+                    t => t.parse().map_err(|_| bad(i + 1, format!("\"{}\" in column \"{}\" is not a number", cell.trim(), names[c])))?,
+                };
                 if !v.is_finite() {
                     return Err(bad(i + 1, format!("{v} in column \"{}\" is not finite", names[c])));
                 }
@@ -281,6 +309,17 @@ impl InputTable {
         Ok(InputTable { names: names[1..].to_vec(), time, columns })
     }
 
+    /// The value of `column` at `t` held piecewise constant: that of the last row at or
+    /// before t (rows within a millionth of `step` of t count as at t), the first row's
+    /// before the table, the last row's after it, as fmpy holds discrete inputs.
+    pub fn held(&self, column: usize, t: f64, step: f64) -> f64 {
+        let (ts, xs) = (&self.time, &self.columns[column]);
+        let tol = 1e-6 * step + 4.0 * f64::EPSILON * t.abs();
+        let i = ts.partition_point(|&x| x <= t + tol);
+        xs[i.saturating_sub(1).min(xs.len() - 1)]
+    }
+
+    /// The value of `column` at `t`, linearly interpolated.
     pub fn value(&self, column: usize, t: f64) -> f64 {
         let (ts, xs) = (&self.time, &self.columns[column]);
         let i = ts.partition_point(|&x| x <= t);
@@ -330,7 +369,8 @@ mod format_tests {
         let n = 20_000;
         {
             let mut w = CsvWriter::create(Some(&path), &(0..8).map(|i| format!("c{i}")).collect::<Vec<_>>()).expect("create");
-            w.set_integral(&[false, true, false, false, false, false, false, true]);
+            let (r, z) = (ColumnKind::Number, ColumnKind::Whole);
+            w.set_kinds(&[r, z, r, r, r, r, r, z]);
             for i in 0..n {
                 let x = i as f64;
                 w.row(x * 0.1, &[x / 3.0, x, -x, 1e-7 * x, x * x, f64::NAN, 0.5, (i % 2) as f64]).expect("row");

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::fmi::{Instance, StepResult};
 use crate::fmu::Fmu;
 use crate::md::VarType;
-use crate::observer::Observer;
+use crate::observer::{ColumnKind, Observer};
 use crate::plan::{Plan, VarRef};
 use crate::spec::{Algorithm, StartValue};
 use std::time::{Duration, Instant};
@@ -122,9 +122,9 @@ impl<'f> Simulation<'f> {
 
     fn apply_inputs(&mut self, t: f64) -> Result<()> {
         if let Some(tab) = &self.plan.input_table {
-            for &(v, col) in &self.plan.inputs {
-                let x = tab.value(col, t);
-                self.instances[v.instance].set_real(&[v.vr], &[x])?;
+            for &(v, col, held) in &self.plan.inputs {
+                let x = if held { tab.held(col, t, self.plan.step) } else { tab.value(col, t) };
+                write_one(&mut self.instances[v.instance], v, x)?;
             }
         }
         Ok(())
@@ -233,6 +233,18 @@ impl<'f> Simulation<'f> {
         Ok(())
     }
 
+    /// The recorded String variables' current texts, at their columns.
+    pub fn sample_texts(&mut self, out: &mut [String]) -> Result<()> {
+        for (pos, (v, _)) in self.plan.record.iter().enumerate() {
+            if v.ty == VarType::String {
+                if let (Some(o), Some(s)) = (out.get_mut(pos), self.instances[v.instance].get_string(&[v.vr])?.pop()) {
+                    *o = s;
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Saves every instance's state (for sweeps and what-if runs).
     pub fn save(&mut self) -> Result<SavedState> {
         let mut v = Vec::new();
@@ -278,21 +290,44 @@ impl<'f> Simulation<'f> {
     }
 
     fn run_observed(&mut self, observers: &mut [&mut dyn Observer], names: &[String]) -> Result<Option<String>> {
-        let integral: Vec<bool> = self.plan.record.iter().map(|(v, _)| matches!(v.ty, VarType::Integer | VarType::Boolean)).collect();
+        let kinds: Vec<ColumnKind> = self
+            .plan
+            .record
+            .iter()
+            .map(|(v, _)| match v.ty {
+                VarType::Real => ColumnKind::Number,
+                VarType::Integer | VarType::Boolean => ColumnKind::Whole,
+                VarType::String => ColumnKind::Text,
+            })
+            .collect();
+        let texts = kinds.contains(&ColumnKind::Text);
         for o in observers.iter_mut() {
-            o.integral_columns(&integral);
+            o.column_kinds(&kinds);
             o.columns(names)?;
         }
         let total = ((self.plan.stop - self.plan.start) / self.plan.step).ceil() as u64;
         let mut row = Vec::with_capacity(names.len());
+        let mut text_row = vec![String::new(); if texts { names.len() } else { 0 }];
         self.sample(&mut row)?;
+        if texts {
+            self.sample_texts(&mut text_row)?;
+        }
         for o in observers.iter_mut() {
+            if texts {
+                o.sample_texts(&text_row);
+            }
             o.sample(self.steps, self.time, &row)?;
         }
         while !self.done() {
             let ended = self.step()?;
             self.sample(&mut row)?;
+            if texts {
+                self.sample_texts(&mut text_row)?;
+            }
             for o in observers.iter_mut() {
+                if texts {
+                    o.sample_texts(&text_row);
+                }
                 o.sample(self.steps, self.time, &row)?;
                 o.progress(self.steps, total, self.time);
             }

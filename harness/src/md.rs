@@ -206,7 +206,7 @@ impl ScalarVariable {
     /// The start value as text, if any.
     pub fn start_text(&self) -> Option<String> {
         if let Some(r) = &self.real {
-            return r.start.map(|v| format!("{v}"));
+            return r.start.map(|v| zmij::Buffer::new().format(v).to_string());
         }
         if let Some(i) = self.integer.as_ref().or(self.enumeration.as_ref()) {
             return i.start.map(|v| format!("{v}"));
@@ -327,9 +327,27 @@ fn well_formed(text: &str) -> Result<()> {
     Ok(())
 }
 
+/// The fmiVersion attribute of the root element, read without the FMI 2.0 schema.
+fn fmi_version(text: &str) -> Option<String> {
+    let doc = roxmltree::Document::parse(text).ok()?;
+    doc.root_element().attribute("fmiVersion").map(|v| v.trim().to_string())
+}
+
 impl ModelDescription {
     pub fn parse(text: &str) -> Result<Self> {
         well_formed(text)?;
+        // Another FMI version is told apart before the FMI 2.0 fields are read (FMI 3.0 has
+        // no guid attribute, FMI 1.0 no CoSimulation element).
+        if let Some(v) = fmi_version(text) {
+            if v != "2.0" {
+                let which = match v.split('.').next() {
+                    Some("1") => format!("an FMI 1.0 FMU (fmiVersion \"{v}\")"),
+                    Some("3") => format!("an FMI 3.0 FMU (fmiVersion \"{v}\")"),
+                    _ => format!("an FMU of fmiVersion \"{v}\""),
+                };
+                return Err(Error::ModelDescription { line: None, msg: format!("this is {which}; rampsim runs FMI 2.0 Co-Simulation FMUs") });
+            }
+        }
         let md: ModelDescription = quick_xml::de::from_str(text).map_err(|e| Error::ModelDescription { line: None, msg: e.to_string() })?;
         if md.fmi_version != "2.0" {
             return Err(Error::ModelDescription { line: None, msg: format!("fmiVersion is \"{}\", this master reads FMI 2.0", md.fmi_version) });

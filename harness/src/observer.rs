@@ -8,14 +8,27 @@ use crate::error::{Error, Result};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
+/// What a recorded column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A Real.
+    Number,
+    /// An Integer or Boolean: a whole number.
+    Whole,
+    /// A String (its value in a sample is NaN; the text comes by `sample_texts`).
+    Text,
+}
+
 pub trait Observer {
     /// The names of the recorded columns, once before the first sample.
     fn columns(&mut self, _names: &[String]) -> Result<()> {
         Ok(())
     }
-    /// Which recorded columns hold Integer or Boolean variables (whole numbers), once
-    /// before the first sample.
-    fn integral_columns(&mut self, _integral: &[bool]) {}
+    /// What each recorded column holds, once before the first sample.
+    fn column_kinds(&mut self, _kinds: &[ColumnKind]) {}
+    /// The texts of the String columns (empty for the others), just before each sample
+    /// whose value of a String column is NaN; only for plans that record Strings.
+    fn sample_texts(&mut self, _texts: &[String]) {}
     /// The recorded values at `time`, after `step` communication steps (0: the initial
     /// point).
     fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()>;
@@ -29,8 +42,11 @@ pub trait Observer {
 
 /// Every sample as a CSV row, the initial point first.
 impl Observer for CsvWriter {
-    fn integral_columns(&mut self, integral: &[bool]) {
-        self.set_integral(integral);
+    fn column_kinds(&mut self, kinds: &[ColumnKind]) {
+        self.set_kinds(kinds);
+    }
+    fn sample_texts(&mut self, texts: &[String]) {
+        self.set_texts(texts);
     }
     fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
         self.row(time, values)

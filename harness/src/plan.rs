@@ -5,7 +5,7 @@
 use crate::csv::InputTable;
 use crate::error::{Error, Result};
 use crate::fmu::Fmu;
-use crate::md::{Causality, VarType};
+use crate::md::{Causality, VarType, Variability};
 use crate::spec::{did_you_mean, Algorithm, StartValue, SystemSpec};
 
 /// The most communication steps one run may take.
@@ -44,7 +44,10 @@ pub struct Plan {
     pub stop: f64,
     pub step: f64,
     pub algorithm: Algorithm,
-    pub(crate) inputs: Vec<(VarRef, usize)>,
+    /// Input-file columns: the input, its column, and whether it is held piecewise
+    /// constant (Integer, Boolean and discrete or tunable Real inputs) rather than
+    /// interpolated.
+    pub(crate) inputs: Vec<(VarRef, usize, bool)>,
     pub(crate) input_table: Option<InputTable>,
 }
 
@@ -159,10 +162,8 @@ impl Plan {
         if record.is_empty() {
             for (i, n) in names.iter().enumerate() {
                 for v in fmus[fmu_of[i]].md.outputs() {
-                    if v.var_type() != VarType::String {
-                        let h = if names.len() == 1 { v.name.clone() } else { format!("{n}.{}", v.name) };
-                        rec.push((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, h));
-                    }
+                    let h = if names.len() == 1 { v.name.clone() } else { format!("{n}.{}", v.name) };
+                    rec.push((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, h));
                 }
             }
         } else {
@@ -176,9 +177,6 @@ impl Plan {
                     None => crate::system::split_name(r)?,
                 };
                 let (v, _) = lookup(fmus, &names, &fmu_of, &inst, &var, "record")?;
-                if v.ty == VarType::String {
-                    return Err(Error::System(format!("record: \"{r}\" is a String")));
-                }
                 rec.push((v, r.clone()));
             }
         }
@@ -209,13 +207,30 @@ impl Plan {
         if let Some(tab) = &input_table {
             for (col, n) in tab.names.iter().enumerate() {
                 let (v, c) = lookup(fmus, &names, &fmu_of, &names[0], n, "input file")?;
-                if c != Causality::Input || v.ty != VarType::Real {
-                    return Err(Error::System(format!("input file: column \"{n}\" is not a Real input")));
+                if c != Causality::Input {
+                    return Err(Error::System(format!("input file: column \"{n}\" is {c:?}, not an input")));
+                }
+                let variability = fmus[fmu_of[0]].md.variable(n).map(|x| x.variability());
+                let held = v.ty != VarType::Real || matches!(variability, Some(Variability::Discrete | Variability::Tunable));
+                let bad = |what: &str| Error::System(format!("input file: column \"{n}\" feeds {} input \"{n}\", {what}", v.ty.name()));
+                match v.ty {
+                    VarType::String => return Err(bad("which an input file cannot set (it holds numbers)")),
+                    VarType::Integer => {
+                        if let Some(x) = tab.columns[col].iter().find(|x| x.fract() != 0.0 || !(**x >= i32::MIN as f64 && **x <= i32::MAX as f64)) {
+                            return Err(bad(&format!("but holds {x}, not a 32-bit integer")));
+                        }
+                    }
+                    VarType::Boolean => {
+                        if let Some(x) = tab.columns[col].iter().find(|x| **x != 0.0 && **x != 1.0) {
+                            return Err(bad(&format!("but holds {x}, not 0, 1, true or false")));
+                        }
+                    }
+                    VarType::Real => {}
                 }
                 if links.iter().any(|l| l.to == v) {
                     return Err(Error::System(format!("input file: input \"{n}\" is also connected")));
                 }
-                inputs.push((v, col));
+                inputs.push((v, col, held));
             }
         }
         Ok(Plan { names, fmu_of, starts, links, record: rec, order, start, stop, step, algorithm, inputs, input_table })

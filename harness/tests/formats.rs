@@ -251,3 +251,43 @@ fn osp_structures_take_functions_either_order_and_refuse_groups() {
     );
     refused(&write("nostop.xml", "", ""), &["no stop time"]);
 }
+
+fn typed() -> PathBuf {
+    let p = root().join("target/test-fmu/Typed.fmu");
+    assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
+    p
+}
+
+#[test]
+fn input_files_of_every_type_are_checked_against_their_inputs() {
+    let d = tmp("typed-inputs");
+    let go = |name: &str, table: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, table).unwrap();
+        rampsim(&["simulate", typed().to_str().unwrap(), "--stop-time", "1", "--input-file", p.to_str().unwrap(), "--quiet"])
+    };
+    let o = go("ok.csv", "time,ui,ub,ud\n0,1,true,0.5\n1,2,FALSE,1.5\n");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = go("frac.csv", "time,ui\n0,1\n1,2.5\n");
+    assert!(!o.status.success() && stderr(&o).contains("column \"ui\" feeds Integer input \"ui\", but holds 2.5"), "{}", stderr(&o));
+    let o = go("bool.csv", "time,ub\n0,2\n");
+    assert!(!o.status.success() && stderr(&o).contains("not 0, 1, true or false"), "{}", stderr(&o));
+    let o = go("out.csv", "time,yi\n0,2\n");
+    assert!(!o.status.success() && stderr(&o).contains("is Output, not an input"), "{}", stderr(&o));
+}
+
+#[test]
+fn fmi_1_and_3_archives_are_named_as_such() {
+    let d = tmp("versions");
+    for (v, want) in [("3.0", "this is an FMI 3.0 FMU"), ("1.0", "this is an FMI 1.0 FMU"), ("3.0-beta.2", "FMI 3.0")] {
+        let p = d.join(format!("v{v}.fmu"));
+        let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
+        z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+        write!(z, r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m" instantiationToken="x"><ModelVariables/></fmiModelDescription>"#).unwrap();
+        z.finish().unwrap();
+        let o = rampsim(&["info", p.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert!(!o.status.success() && err.contains(want) && err.contains("rampsim runs FMI 2.0 Co-Simulation"), "{err}");
+        assert!(!err.contains("missing field"), "{err}");
+    }
+}

@@ -7,7 +7,10 @@ use std::path::PathBuf;
 use std::process::Command;
 
 /// Test-only FMUs, packaged into `target/test-fmu`.
-pub const TEST_FMUS: &[Fmu] = &[Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description" }];
+pub const TEST_FMUS: &[Fmu] = &[
+    Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description" },
+    Fmu { package: "typed-fmu", lib: "libtyped_fmu.so", id: "Typed", xml_bin: "typed-model-description" },
+];
 
 /// One FMU of the project: the cargo package that builds its cdylib, the library file it
 /// produces, and the binary that prints its model description.

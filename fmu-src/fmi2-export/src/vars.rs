@@ -166,6 +166,11 @@ impl Values {
     pub fn string(&self, h: StrVar) -> &str {
         &self.strings[h.0]
     }
+    pub fn set_string(&mut self, h: StrVar, v: &str) {
+        if self.strings[h.0] != v {
+            self.strings[h.0] = v.to_string();
+        }
+    }
 }
 
 /// A log category declared in `<LogCategories>`.
