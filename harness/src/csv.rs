@@ -247,6 +247,45 @@ impl Drop for CsvWriter {
     }
 }
 
+/// A CSV of numbers with a header: named columns, rows of values (a study's table of
+/// value sets, such as a site's sea states). Lines starting with `#` are comments.
+#[derive(Debug, Clone)]
+pub struct NumberTable {
+    pub names: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl NumberTable {
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        let (_, header) = lines.next().ok_or_else(|| bad(1, "the file has no header".into()))?;
+        let names: Vec<String> = header.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
+        let mut rows = Vec::new();
+        for (i, l) in lines {
+            let cells: Vec<&str> = l.split(',').collect();
+            if cells.len() != names.len() {
+                return Err(bad(i + 1, format!("{} cells where the header has {}", cells.len(), names.len())));
+            }
+            let row = cells
+                .iter()
+                .zip(&names)
+                .map(|(c, n)| {
+                    c.trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|x| x.is_finite())
+                        .ok_or_else(|| bad(i + 1, format!("\"{}\" in column \"{n}\" is not a finite number", c.trim())))
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            rows.push(row);
+        }
+        Ok(NumberTable { names, rows })
+    }
+}
+
 /// An input table: a `time` column and one column per input, linearly interpolated and
 /// held constant outside its range.
 #[derive(Debug, Clone)]

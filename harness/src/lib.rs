@@ -20,6 +20,7 @@ pub mod osp;
 pub mod plan;
 pub mod spec;
 pub mod ssp;
+pub mod study;
 pub mod system;
 
 pub use error::{Error, Result};

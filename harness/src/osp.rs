@@ -6,27 +6,11 @@
 
 use crate::error::{io, Error, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use crate::ssp::{esc, num, typed_value, Described, Loaded};
+use crate::ssp::{attr, bad, elements, esc, fmu_index, line, num, typed_value, unsupported, Described, Loaded};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 pub const NS: &str = "http://opensimulationplatform.com/MSMI/OSPSystemStructure";
-
-fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
-    Error::System(format!("{}: {msg}", path.display()))
-}
-
-fn line(n: roxmltree::Node) -> u32 {
-    n.document().text_pos_at(n.range().start).row
-}
-
-fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
-    n.attribute(name).ok_or_else(|| bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name())))
-}
-
-fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
-    n.children().filter(|c| c.is_element())
-}
 
 fn child<'a, 'i>(n: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
     elements(n).find(|c| c.tag_name().name() == name)
@@ -38,10 +22,6 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
         .ok()
         .filter(|x| x.is_finite())
         .ok_or_else(|| bad(file, format!("line {}: {what} \"{}\" is not a finite number", line(n), text.trim())))
-}
-
-fn unsupported(file: &Path, n: roxmltree::Node, why: &str) -> Error {
-    bad(file, format!("line {}: <{}> is not supported: {why}", line(n), n.tag_name().name()))
 }
 
 /// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
@@ -89,13 +69,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
             }
             step = step.or(Some(h));
         }
-        let fmu = match fmus.iter().position(|f| *f == source) {
-            Some(i) => i,
-            None => {
-                fmus.push(source);
-                fmus.len() - 1
-            }
-        };
+        let fmu = fmu_index(&mut fmus, source);
         let mut start = Vec::new();
         if let Some(ivs) = child(s, "InitialValues") {
             for iv in elements(ivs).filter(|c| c.tag_name().name() == "InitialValue") {

@@ -38,7 +38,18 @@ pub struct Loaded {
     pub dir: Option<TempDir>,
 }
 
-fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
+/// The index of an FMU in a system's list, adding it the first time.
+pub(crate) fn fmu_index(fmus: &mut Vec<PathBuf>, source: PathBuf) -> usize {
+    match fmus.iter().position(|f| *f == source) {
+        Some(i) => i,
+        None => {
+            fmus.push(source);
+            fmus.len() - 1
+        }
+    }
+}
+
+pub(crate) fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
     Error::System(format!("{}: {msg}", path.display()))
 }
 
@@ -82,11 +93,11 @@ fn resolve(file: &Path, base: &Path, jail: Option<&Path>, source: &str, what: &s
     }
 }
 
-fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
+pub(crate) fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
     n.attribute(name).ok_or_else(|| bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name())))
 }
 
-fn line(n: roxmltree::Node) -> u32 {
+pub(crate) fn line(n: roxmltree::Node) -> u32 {
     n.document().text_pos_at(n.range().start).row
 }
 
@@ -103,12 +114,12 @@ fn is(n: roxmltree::Node, ns: &str, name: &str) -> bool {
     n.is_element() && n.tag_name().name() == name && n.tag_name().namespace() == Some(ns)
 }
 
-fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
+pub(crate) fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
     n.children().filter(|c| c.is_element())
 }
 
 /// An element rampsim does not support: an error naming it and its line.
-fn unsupported(file: &Path, n: roxmltree::Node, why: &str) -> Error {
+pub(crate) fn unsupported(file: &Path, n: roxmltree::Node, why: &str) -> Error {
     bad(file, format!("line {}: <{}> is not supported: {why}", line(n), n.tag_name().name()))
 }
 
@@ -185,13 +196,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
                 }
             }
             let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("component \"{name}\": source"))?;
-            let fmu = match fmus.iter().position(|f| *f == source) {
-                Some(i) => i,
-                None => {
-                    fmus.push(source);
-                    fmus.len() - 1
-                }
-            };
+            let fmu = fmu_index(&mut fmus, source);
             let mut start = Vec::new();
             if let Some(bindings) = elements(el).find(|c| is(*c, NS_SSD, "ParameterBindings")) {
                 for b in elements(bindings) {

@@ -166,6 +166,87 @@ impl SystemFile {
     }
 }
 
+/// Options of `run` that override a system file's experiment.
+#[derive(Default)]
+pub struct Overrides {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    pub record: Vec<String>,
+}
+
+/// Reads a system in any supported format: its FMU paths and its system model, with the
+/// experiment completed from the overrides.
+pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> {
+    let name = path.file_name().map(|f| f.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
+    let mut loaded = match ext.as_str() {
+        "ssp" => crate::ssp::read_archive(path)?,
+        "ssd" => crate::ssp::read_ssd(path)?,
+        "xml" if name.contains("osp") || sniff_osp(path) => crate::osp::read(path)?,
+        "toml" => {
+            let sys = SystemFile::read(path)?;
+            let spec = sys.spec()?;
+            let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
+            crate::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None }
+        }
+        _ => {
+            return Err(Error::System(format!(
+                "{}: not a system file rampsim reads (a TOML system file, an SSP .ssp archive or .ssd, or an OspSystemStructure.xml)",
+                path.display()
+            )))
+        }
+    };
+    let e = &mut loaded.spec.experiment;
+    if let Some(t) = over.start {
+        e.start = t;
+    }
+    e.stop = match over.stop.or(loaded.stop) {
+        Some(t) => t,
+        None => return Err(Error::System(format!("{}: the file gives no stop time: give --stop-time", path.display()))),
+    };
+    e.step = match over.step.or(loaded.step) {
+        Some(h) => h,
+        None => return Err(Error::System(format!("{}: the file gives no step size: give --step-size", path.display()))),
+    };
+    if !over.record.is_empty() {
+        loaded.spec.record = over.record.clone();
+    }
+    Ok(loaded)
+}
+
+/// Whether an .xml file's root element is an OspSystemStructure.
+fn sniff_osp(path: &Path) -> bool {
+    std::fs::read_to_string(path).map(|t| t.contains("<OspSystemStructure")).unwrap_or(false)
+}
+
+/// Loads the FMUs of a system; connections named input-first (OSP allows either order)
+/// are turned around.
+pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<crate::Fmu>> {
+    let mut fmus = Vec::new();
+    for (i, p) in loaded.fmus.iter().enumerate() {
+        let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
+        let f = crate::Fmu::load(p).map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
+        fmus.push(f);
+    }
+    let causality = |inst: &str, var: &str| {
+        let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;
+        fmus.get(d.fmu)?.md.variable(var).map(|v| v.causality())
+    };
+    let mut conns = loaded.spec.connections.clone();
+    for c in &mut conns {
+        if causality(&c.from.0, &c.from.1) == Some(crate::md::Causality::Input)
+            && causality(&c.to.0, &c.to.1) == Some(crate::md::Causality::Output)
+            && c.factor == 1.0
+            && c.offset == 0.0
+        {
+            std::mem::swap(&mut c.from, &mut c.to);
+        }
+    }
+    loaded.spec.connections = conns;
+    Ok(fmus)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,7 +8,7 @@ use harness::md::Causality;
 use harness::observer::{Observer, Progress};
 use harness::plan::Plan;
 use harness::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use harness::system::SystemFile;
+use harness::system::{load_fmus, load_system, Overrides};
 use harness::Fmu;
 use std::path::{Path, PathBuf};
 
@@ -74,6 +74,21 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run a study: one row per cell of its sweep, with the metrics computed as each run
+    /// streams. Cells already in the output file are not run again.
+    Sweep {
+        study: PathBuf,
+        #[arg(long)]
+        output_file: PathBuf,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only these cells (comma-separated indices; for distributed engines).
+        #[arg(long, value_delimiter = ',')]
+        cells: Vec<usize>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
     ExportSsp { system: PathBuf, out: PathBuf },
     /// Write a system (any format `run` reads) as an OspSystemStructure.xml in a folder,
@@ -81,82 +96,42 @@ enum Cmd {
     ExportOsp { system: PathBuf, out_dir: PathBuf },
 }
 
-/// Options of `run` that override a system file's experiment.
-#[derive(Default)]
-struct Overrides {
-    start: Option<f64>,
-    stop: Option<f64>,
-    step: Option<f64>,
-    record: Vec<String>,
-}
-
-/// Reads a system in any supported format: its FMU paths and its system model, with the
-/// experiment completed from the overrides.
-fn load_system(path: &Path, over: &Overrides) -> Result<harness::ssp::Loaded> {
-    let name = path.file_name().map(|f| f.to_string_lossy().to_lowercase()).unwrap_or_default();
-    let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase()).unwrap_or_default();
-    let mut loaded = match ext.as_str() {
-        "ssp" => harness::ssp::read_archive(path)?,
-        "ssd" => harness::ssp::read_ssd(path)?,
-        "xml" if name.contains("osp") || sniff_osp(path) => harness::osp::read(path)?,
-        "toml" => {
-            let sys = SystemFile::read(path)?;
-            let spec = sys.spec()?;
-            let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
-            harness::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None }
+fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: bool) -> Result<()> {
+    use std::io::IsTerminal;
+    let study = harness::study::Study::read(path)?;
+    if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
+        bail!("--cells: the study has {} cells, there is no cell {c}", study.cells.len());
+    }
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let t0 = std::time::Instant::now();
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cells, eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let progress = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
         }
-        _ => bail!(
-            "{}: not a system file rampsim reads (a TOML system file, an SSP .ssp archive or .ssd, or an OspSystemStructure.xml)",
-            path.display()
-        ),
     };
-    let e = &mut loaded.spec.experiment;
-    if let Some(t) = over.start {
-        e.start = t;
+    let only = (!cells.is_empty()).then_some(cells);
+    let (run, failed) = harness::study::sweep(&study, out, jobs, only, &progress).with_context(|| format!("sweeping {}", path.display()))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
     }
-    e.stop = match over.stop.or(loaded.stop) {
-        Some(t) => t,
-        None => bail!("{}: the file gives no stop time: give --stop-time", path.display()),
-    };
-    e.step = match over.step.or(loaded.step) {
-        Some(h) => h,
-        None => bail!("{}: the file gives no step size: give --step-size", path.display()),
-    };
-    if !over.record.is_empty() {
-        loaded.spec.record = over.record.clone();
+    if !quiet {
+        eprintln!(
+            "rampsim: {run} cells run ({failed} failed) of {} in {:.1} s on {jobs} threads; results in {}",
+            study.cells.len(),
+            t0.elapsed().as_secs_f64(),
+            out.display()
+        );
     }
-    Ok(loaded)
-}
-
-/// Whether an .xml file's root element is an OspSystemStructure.
-fn sniff_osp(path: &Path) -> bool {
-    std::fs::read_to_string(path).map(|t| t.contains("<OspSystemStructure")).unwrap_or(false)
-}
-
-/// Loads the FMUs of a system; connections named input-first (OSP allows either order)
-/// are turned around.
-fn load_fmus(loaded: &mut harness::ssp::Loaded) -> Result<Vec<Fmu>> {
-    let mut fmus = Vec::new();
-    for (i, p) in loaded.fmus.iter().enumerate() {
-        let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
-        fmus.push(Fmu::load(p).with_context(|| format!("instance \"{}\": loading {}", users.join("\", \""), p.display()))?);
-    }
-    let causality = |inst: &str, var: &str| {
-        let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;
-        fmus.get(d.fmu)?.md.variable(var).map(|v| v.causality())
-    };
-    let mut conns = loaded.spec.connections.clone();
-    for c in &mut conns {
-        if causality(&c.from.0, &c.from.1) == Some(Causality::Input)
-            && causality(&c.to.0, &c.to.1) == Some(Causality::Output)
-            && c.factor == 1.0
-            && c.offset == 0.0
-        {
-            std::mem::swap(&mut c.from, &mut c.to);
-        }
-    }
-    loaded.spec.connections = conns;
-    Ok(fmus)
+    Ok(())
 }
 
 fn export(system: &Path, out: &Path, ssp: bool) -> Result<()> {
@@ -347,6 +322,7 @@ fn main() {
             run_system(system, &over, output_file.as_ref(), *quiet)
         }
         Cmd::ExportSsp { system, out } => export(system, out, true),
+        Cmd::Sweep { study, output_file, jobs, cells, quiet } => sweep(study, output_file, *jobs, cells, *quiet),
         Cmd::ExportOsp { system, out_dir } => export(system, out_dir, false),
     };
     if let Err(e) = r {

@@ -1,0 +1,780 @@
+//! Studies: a system (or several configurations of systems) run once per cell of a sweep,
+//! with metrics computed while each run streams, into one results table.
+//!
+//! A study file (TOML):
+//!
+//! ```toml
+//! system = "../harness/systems/plant.toml"       # any format `rampsim run` reads
+//! combine = "cross"                               # or "zip": how the sweeps combine
+//! [experiment]                                    # optional overrides of the system's
+//! stop = 600.0
+//! [[sweep]]                                       # one dimension
+//! variables = ["plant.ramp.initialLength", "plant.cmd.rampLength"]   # all take each value
+//! linspace = [2.0, 30.0, 8]                       # or values = [...], logspace = [a, b, n]
+//!                                                 # (10^a .. 10^b), seeds = n (1..=n),
+//!                                                 # rows = [[...], ...] one value per
+//!                                                 # variable, or table = "file.csv"
+//! [[metric]]
+//! name = "pitch"                                  # the column
+//! kind = "amplitude"                              # amplitude | max_abs | rms | mean |
+//!                                                 # percentile (p) | within (limits) | final
+//! variable = "plant.ramp.pitch"
+//! settle = 200.0                                  # seconds left out at the start
+//! ```
+//!
+//! Configurations (`[[configuration]]` with a name, a system and start values) are the
+//! outermost dimension. Each cell is independent; a failed cell is a row with its error.
+
+use crate::error::{io, Error, Result};
+use crate::execution::Simulation;
+use crate::observer::Observer;
+use crate::plan::Plan;
+use crate::spec::{split_name, StartValue, SystemSpec};
+use crate::system::{load_fmus, load_system, Overrides};
+use crate::Fmu;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    #[serde(default)]
+    pub system: Option<PathBuf>,
+    #[serde(default)]
+    pub combine: Combine,
+    #[serde(default)]
+    pub experiment: ExperimentOverride,
+    #[serde(default, rename = "configuration")]
+    pub configurations: Vec<Configuration>,
+    #[serde(default, rename = "sweep")]
+    pub sweeps: Vec<Sweep>,
+    #[serde(default, rename = "metric")]
+    pub metrics: Vec<Metric>,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Combine {
+    #[default]
+    Cross,
+    Zip,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentOverride {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Configuration {
+    pub name: String,
+    pub system: PathBuf,
+    #[serde(default)]
+    pub start: BTreeMap<String, StartValue>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    pub variables: Vec<String>,
+    pub values: Option<Vec<f64>>,
+    pub linspace: Option<(f64, f64, usize)>,
+    pub logspace: Option<(f64, f64, usize)>,
+    pub seeds: Option<usize>,
+    pub rows: Option<Vec<Vec<f64>>>,
+    /// A CSV file with one column per variable (by name) and a row per value set.
+    pub table: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metric {
+    pub name: String,
+    pub kind: MetricKind,
+    #[serde(default)]
+    pub variable: Option<String>,
+    #[serde(default)]
+    pub settle: f64,
+    /// For `percentile`: in 0..=100, of |x|.
+    #[serde(default)]
+    pub p: Option<f64>,
+    /// For `within`: every limit must hold at once.
+    #[serde(default)]
+    pub limits: Vec<Limit>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricKind {
+    Amplitude,
+    MaxAbs,
+    Rms,
+    Mean,
+    Percentile,
+    Within,
+    Final,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limit {
+    pub variable: String,
+    pub max_abs: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+impl Limit {
+    fn holds(&self, x: f64) -> bool {
+        self.max_abs.is_none_or(|m| x.abs() <= m) && self.min.is_none_or(|m| x >= m) && self.max.is_none_or(|m| x <= m)
+    }
+}
+
+/// One cell: its index, configuration, and the start values of its swept variables.
+#[derive(Debug, Clone)]
+pub struct Cell {
+    pub index: usize,
+    pub configuration: usize,
+    pub values: Vec<(String, f64)>,
+}
+
+/// A configuration's name, system file and extra start values.
+pub type ConfigurationSpec = (String, PathBuf, Vec<(String, StartValue)>);
+
+/// A study ready to run: its file, its configurations' systems, its cells.
+pub struct Study {
+    pub path: PathBuf,
+    pub file: StudyFile,
+    /// Per configuration: name, system path, extra start values.
+    pub configurations: Vec<ConfigurationSpec>,
+    /// The swept variables, in column order.
+    pub swept: Vec<String>,
+    pub cells: Vec<Cell>,
+    /// FNV-1a of the study file's bytes and of each system file's (provenance).
+    pub hash: String,
+}
+
+fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
+    Error::System(format!("{}: {msg}", path.display()))
+}
+
+/// FNV-1a, 64 bits, as hex (a content hash for provenance and caches; not cryptographic).
+pub fn fnv1a(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// The most cells a study may have.
+pub const MAX_CELLS: usize = 10_000_000;
+
+impl Sweep {
+    /// The value sets of this dimension (one value per variable each).
+    fn sets(&self, base: &Path, study: &Path) -> Result<Vec<Vec<f64>>> {
+        let nv = self.variables.len();
+        if nv == 0 {
+            return Err(bad(study, "a sweep names no variables"));
+        }
+        let given = [
+            self.values.is_some(),
+            self.linspace.is_some(),
+            self.logspace.is_some(),
+            self.seeds.is_some(),
+            self.rows.is_some(),
+            self.table.is_some(),
+        ];
+        if given.iter().filter(|g| **g).count() != 1 {
+            return Err(bad(
+                study,
+                format!("sweep of {}: give exactly one of values, linspace, logspace, seeds, rows, table", self.variables.join(", ")),
+            ));
+        }
+        let count = |n: usize| {
+            if n == 0 || n > MAX_CELLS {
+                Err(bad(study, format!("sweep of {}: {n} points (1 to {MAX_CELLS})", self.variables.join(", "))))
+            } else {
+                Ok(n)
+            }
+        };
+        let same = |xs: Vec<f64>| xs.into_iter().map(|x| vec![x; nv]).collect::<Vec<_>>();
+        let space = |(a, b, n): (f64, f64, usize), log: bool| -> Result<Vec<f64>> {
+            let n = count(n)?;
+            Ok((0..n)
+                .map(|i| {
+                    let e = if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 };
+                    if log {
+                        10f64.powf(e)
+                    } else {
+                        e
+                    }
+                })
+                .collect())
+        };
+        let sets = if let Some(v) = &self.values {
+            count(v.len())?;
+            same(v.clone())
+        } else if let Some(l) = self.linspace {
+            same(space(l, false)?)
+        } else if let Some(l) = self.logspace {
+            same(space(l, true)?)
+        } else if let Some(n) = self.seeds {
+            same((1..=count(n)?).map(|s| s as f64).collect())
+        } else if let Some(rows) = &self.rows {
+            count(rows.len())?;
+            if let Some(r) = rows.iter().find(|r| r.len() != nv) {
+                return Err(bad(study, format!("sweep of {}: the row {r:?} has {} values, not {nv}", self.variables.join(", "), r.len())));
+            }
+            rows.clone()
+        } else {
+            let p = self.table.as_ref().map(|t| base.join(t)).unwrap_or_default();
+            let t = crate::csv::NumberTable::read(&p)?;
+            let cols: Vec<usize> = self
+                .variables
+                .iter()
+                .map(|v| {
+                    let short = v.split_once('.').map_or(v.as_str(), |x| x.1);
+                    t.names
+                        .iter()
+                        .position(|n| n == v || n == short)
+                        .ok_or_else(|| bad(&p, format!("no column \"{v}\" (columns: {})", t.names.join(", "))))
+                })
+                .collect::<Result<_>>()?;
+            count(t.rows.len())?;
+            t.rows.iter().map(|r| cols.iter().map(|&c| r[c]).collect()).collect()
+        };
+        if let Some(x) = sets.iter().flatten().find(|x| !x.is_finite()) {
+            return Err(bad(study, format!("sweep of {}: {x} is not finite", self.variables.join(", "))));
+        }
+        Ok(sets)
+    }
+}
+
+impl Study {
+    pub fn read(path: &Path) -> Result<Self> {
+        let bytes = std::fs::read(path).map_err(io(format!("reading {}", path.display())))?;
+        let text = String::from_utf8(bytes.clone()).map_err(|_| bad(path, "not UTF-8 text"))?;
+        let file: StudyFile = toml::from_str(&text).map_err(|e| bad(path, e))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let mut configurations = Vec::new();
+        match (&file.system, file.configurations.is_empty()) {
+            (Some(s), true) => configurations.push((String::new(), base.join(s), vec![])),
+            (None, false) => {
+                for c in &file.configurations {
+                    if configurations.iter().any(|(n, _, _)| *n == c.name) {
+                        return Err(bad(path, format!("configuration \"{}\" appears twice", c.name)));
+                    }
+                    configurations.push((c.name.clone(), base.join(&c.system), c.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect()));
+                }
+            }
+            _ => return Err(bad(path, "give either system = \"...\" or [[configuration]] tables")),
+        }
+        if file.metrics.is_empty() {
+            return Err(bad(path, "the study has no [[metric]]"));
+        }
+        for m in &file.metrics {
+            let needs_var = m.kind != MetricKind::Within;
+            if needs_var && m.variable.is_none() {
+                return Err(bad(path, format!("metric \"{}\" ({:?}) needs a variable", m.name, m.kind)));
+            }
+            if m.kind == MetricKind::Within && m.limits.is_empty() {
+                return Err(bad(path, format!("metric \"{}\" (within) needs limits", m.name)));
+            }
+            if m.kind == MetricKind::Percentile && !m.p.is_some_and(|p| (0.0..=100.0).contains(&p)) {
+                return Err(bad(path, format!("metric \"{}\" (percentile) needs p in 0..=100", m.name)));
+            }
+            if !(m.settle >= 0.0) || !m.settle.is_finite() {
+                return Err(bad(path, format!("metric \"{}\": settle = {} must be a finite time of at least 0", m.name, m.settle)));
+            }
+        }
+        let dims: Vec<Vec<Vec<f64>>> = file.sweeps.iter().map(|s| s.sets(base, path)).collect::<Result<_>>()?;
+        let swept: Vec<String> = file.sweeps.iter().flat_map(|s| s.variables.clone()).collect();
+        for (i, v) in swept.iter().enumerate() {
+            split_name(v).map_err(|e| bad(path, e))?;
+            if swept[..i].contains(v) {
+                return Err(bad(path, format!("\"{v}\" is swept twice")));
+            }
+        }
+        // Cells: configurations outermost, then the sweeps crossed (first slowest) or zipped.
+        let combos: Vec<Vec<f64>> = match file.combine {
+            Combine::Cross => {
+                let total = dims.iter().try_fold(1usize, |n, d| n.checked_mul(d.len()).filter(|&n| n <= MAX_CELLS));
+                if total.is_none() {
+                    return Err(bad(path, format!("the sweeps make more than {MAX_CELLS} cells")));
+                }
+                dims.iter().fold(vec![vec![]], |acc, d| acc.iter().flat_map(|a| d.iter().map(move |s| [a.clone(), s.clone()].concat())).collect())
+            }
+            Combine::Zip => {
+                let n = dims.first().map_or(1, Vec::len);
+                if let Some(d) = dims.iter().find(|d| d.len() != n) {
+                    return Err(bad(path, format!("zipped sweeps must have one length: {n} and {}", d.len())));
+                }
+                (0..n).map(|i| dims.iter().flat_map(|d| d[i].clone()).collect()).collect()
+            }
+        };
+        if combos.len().saturating_mul(configurations.len()) > MAX_CELLS {
+            return Err(bad(path, format!("the study has more than {MAX_CELLS} cells")));
+        }
+        let mut cells = Vec::new();
+        for c in 0..configurations.len() {
+            for combo in &combos {
+                cells.push(Cell { index: cells.len(), configuration: c, values: swept.iter().cloned().zip(combo.iter().copied()).collect() });
+            }
+        }
+        let mut hashed = bytes;
+        for (_, sys, _) in &configurations {
+            hashed.extend(std::fs::read(sys).unwrap_or_default());
+        }
+        Ok(Study { path: path.to_path_buf(), hash: fnv1a(&hashed), file, configurations, swept, cells })
+    }
+
+    /// The results table's columns: cell, configuration, the swept variables, the
+    /// metrics, error.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["cell".to_string(), "configuration".to_string()];
+        h.extend(self.swept.iter().cloned());
+        h.extend(self.file.metrics.iter().map(|m| m.name.clone()));
+        h.push("error".into());
+        h
+    }
+}
+
+/// Streaming metrics of one run (an observer: nothing of the trajectory is kept but the
+/// samples a percentile needs).
+pub struct Metrics<'a> {
+    metrics: &'a [Metric],
+    /// Per metric, the column of its variable (or of each limit's).
+    cols: Vec<Vec<usize>>,
+    sum: Vec<f64>,
+    count: Vec<u64>,
+    extreme: Vec<f64>,
+    last: Vec<f64>,
+    kept: Vec<Vec<f64>>,
+}
+
+impl<'a> Metrics<'a> {
+    /// For `metrics` over a run that records `names` (in this order).
+    pub fn new(metrics: &'a [Metric], names: &[String]) -> Result<Self> {
+        let col = |v: &str| names.iter().position(|n| n == v).ok_or_else(|| Error::System(format!("metric: \"{v}\" is not recorded")));
+        let cols = metrics
+            .iter()
+            .map(|m| match m.kind {
+                MetricKind::Within => m.limits.iter().map(|l| col(&l.variable)).collect::<Result<Vec<_>>>(),
+                _ => Ok(vec![col(m.variable.as_deref().unwrap_or_default())?]),
+            })
+            .collect::<Result<_>>()?;
+        let n = metrics.len();
+        Ok(Metrics { metrics, cols, sum: vec![0.0; n], count: vec![0; n], extreme: vec![0.0; n], last: vec![f64::NAN; n], kept: vec![Vec::new(); n] })
+    }
+
+    /// The variables the metrics read (to record).
+    pub fn variables(metrics: &[Metric]) -> Vec<String> {
+        let mut v: Vec<String> = Vec::new();
+        for m in metrics {
+            let names: Vec<&str> = match m.kind {
+                MetricKind::Within => m.limits.iter().map(|l| l.variable.as_str()).collect(),
+                _ => m.variable.as_deref().into_iter().collect(),
+            };
+            for n in names {
+                if !v.iter().any(|x| x == n) {
+                    v.push(n.to_string());
+                }
+            }
+        }
+        v
+    }
+
+    /// The metrics' values: NaN where no sample came after the settling time.
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.metrics.len())
+            .map(|i| {
+                let n = self.count[i] as f64;
+                if self.count[i] == 0 {
+                    return f64::NAN;
+                }
+                match self.metrics[i].kind {
+                    MetricKind::Amplitude => (2.0 * self.sum[i] / n).sqrt(),
+                    MetricKind::Rms => (self.sum[i] / n).sqrt(),
+                    MetricKind::Mean | MetricKind::Within => self.sum[i] / n,
+                    MetricKind::MaxAbs => self.extreme[i],
+                    MetricKind::Final => self.last[i],
+                    MetricKind::Percentile => percentile(&self.kept[i], self.metrics[i].p.unwrap_or(50.0)),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The p-th percentile (0..=100) of |x| by linear interpolation between order statistics.
+pub fn percentile(xs: &[f64], p: f64) -> f64 {
+    if xs.is_empty() {
+        return f64::NAN;
+    }
+    let mut v: Vec<f64> = xs.iter().map(|x| x.abs()).collect();
+    v.sort_by(f64::total_cmp);
+    let r = p / 100.0 * (v.len() - 1) as f64;
+    let (lo, hi) = (r.floor() as usize, r.ceil() as usize);
+    v[lo] + (v[hi] - v[lo]) * (r - lo as f64)
+}
+
+impl Observer for Metrics<'_> {
+    fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
+        for (i, m) in self.metrics.iter().enumerate() {
+            let x = values[self.cols[i][0]];
+            self.last[i] = x;
+            // Times count from the run's start (see `Shifted`).
+            if time < m.settle - 1e-9 * m.settle.max(1.0) {
+                continue;
+            }
+            self.count[i] += 1;
+            match m.kind {
+                MetricKind::Amplitude | MetricKind::Rms => self.sum[i] += x * x,
+                MetricKind::Mean => self.sum[i] += x,
+                MetricKind::MaxAbs => self.extreme[i] = self.extreme[i].max(x.abs()),
+                MetricKind::Final => {}
+                MetricKind::Percentile => self.kept[i].push(x),
+                MetricKind::Within => {
+                    let ok = m.limits.iter().zip(&self.cols[i]).all(|(l, &c)| l.holds(values[c]));
+                    self.sum[i] += f64::from(u8::from(ok));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The FMUs and checked plans of every configuration, loaded once for all cells.
+pub struct Prepared {
+    pub fmus: Vec<Vec<Fmu>>,
+    pub specs: Vec<SystemSpec>,
+    /// Per configuration, the sorted GUIDs of its FMUs (provenance).
+    pub guids: Vec<Vec<String>>,
+    _dirs: Vec<Option<crate::archive::TempDir>>,
+}
+
+impl Study {
+    pub fn prepare(&self) -> Result<Prepared> {
+        let e = &self.file.experiment;
+        let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: Metrics::variables(&self.file.metrics) };
+        let (mut fmus, mut specs, mut guids, mut dirs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (name, sys, starts) in &self.configurations {
+            let what = if name.is_empty() { sys.display().to_string() } else { format!("configuration \"{name}\" ({})", sys.display()) };
+            let mut loaded = load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
+            let f = load_fmus(&mut loaded).map_err(|e| Error::System(format!("{what}: {e}")))?;
+            for (k, v) in starts {
+                add_start(&mut loaded.spec, k, v.clone())?;
+            }
+            // Every swept variable must exist: check the first cell's plan now.
+            if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
+                let spec = with_cell(&loaded.spec, cell)?;
+                let refs: Vec<&Fmu> = f.iter().collect();
+                Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
+            }
+            let mut g: Vec<String> = f.iter().map(|x| x.md.guid.clone()).collect();
+            g.sort();
+            guids.push(g);
+            fmus.push(f);
+            specs.push(loaded.spec);
+            dirs.push(loaded.dir);
+        }
+        Ok(Prepared { fmus, specs, guids, _dirs: dirs })
+    }
+}
+
+fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
+    let (inst, var) = split_name(name)?;
+    let d = spec
+        .instances
+        .iter_mut()
+        .find(|d| d.name == inst)
+        .ok_or_else(|| Error::System(format!("\"{name}\": the system has no instance \"{inst}\"")))?;
+    d.start.retain(|(k, _)| *k != var);
+    d.start.push((var, v));
+    Ok(())
+}
+
+/// The system of a cell: its configuration's with the swept start values.
+pub fn with_cell(spec: &SystemSpec, cell: &Cell) -> Result<SystemSpec> {
+    let mut s = spec.clone();
+    for (name, x) in &cell.values {
+        add_start(&mut s, name, StartValue::Real(*x))?;
+    }
+    Ok(s)
+}
+
+/// Runs one cell: its metrics, or the error that ended it.
+pub fn run_cell(study: &Study, prep: &Prepared, cell: &Cell) -> std::result::Result<Vec<f64>, String> {
+    let c = cell.configuration;
+    let mut spec = with_cell(&prep.specs[c], cell).map_err(|e| e.to_string())?;
+    // Integer parameters take integral swept values (seeds, joint cases).
+    let refs: Vec<&Fmu> = prep.fmus[c].iter().collect();
+    for inst in &mut spec.instances {
+        let md = &refs[inst.fmu].md;
+        for (k, v) in &mut inst.start {
+            if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
+                if var.var_type() != crate::md::VarType::Real && x.fract() == 0.0 {
+                    *v = StartValue::Int(*x as i64);
+                }
+            }
+        }
+    }
+    let plan = Plan::new(&refs, &spec).map_err(|e| e.to_string())?;
+    let names: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut m = Metrics::new(&study.file.metrics, &names).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(&refs, &plan, false).map_err(|e| e.to_string())?;
+    let start = plan.start;
+    let mut shifted = Shifted { inner: &mut m, start };
+    sim.run(&mut [&mut shifted]).map_err(|e| e.to_string())?;
+    Ok(m.values())
+}
+
+/// Passes samples to the metrics with times counted from the run's start.
+struct Shifted<'a, 'b> {
+    inner: &'a mut Metrics<'b>,
+    start: f64,
+}
+
+impl Observer for Shifted<'_, '_> {
+    fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> Result<()> {
+        self.inner.sample(step, time - self.start, values)
+    }
+}
+
+/// A results row: the cell's index, configuration and swept values, then its metrics or
+/// an error (metrics NaN), formatted as `rampsim sweep` writes it.
+pub fn format_row(study: &Study, cell: &Cell, result: &std::result::Result<Vec<f64>, String>) -> String {
+    let mut b = zmij::Buffer::new();
+    let mut s = format!("{},{}", cell.index, quote(&study.configurations[cell.configuration].0));
+    for (_, x) in &cell.values {
+        s.push(',');
+        s.push_str(b.format(*x));
+    }
+    match result {
+        Ok(v) => {
+            for x in v {
+                s.push(',');
+                s.push_str(b.format(*x));
+            }
+            s.push(',');
+        }
+        Err(e) => {
+            for _ in &study.file.metrics {
+                s.push_str(",NaN");
+            }
+            s.push(',');
+            s.push_str(&quote(e));
+        }
+    }
+    s
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The cells already in a results file (for resuming): their indices.
+pub fn done_cells(path: &Path) -> Result<std::collections::HashSet<usize>> {
+    let mut done = std::collections::HashSet::new();
+    let Ok(text) = std::fs::read_to_string(path) else { return Ok(done) };
+    for (i, l) in text.lines().enumerate().skip(1) {
+        // A last line cut off by an interrupted write has no end of line: it is run again.
+        if i == text.lines().count() - 1 && !text.ends_with('\n') {
+            break;
+        }
+        if let Some(k) = l.split(',').next().and_then(|c| c.parse().ok()) {
+            done.insert(k);
+        }
+    }
+    Ok(done)
+}
+
+/// Runs the cells not yet in `out` on `jobs` threads, appending rows in cell order as they
+/// complete in order; `progress` is told of each finished cell. Returns (run, failed).
+pub fn sweep(
+    study: &Study,
+    out: &Path,
+    jobs: usize,
+    cells_only: Option<&[usize]>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(usize, usize)> {
+    use std::io::Write;
+    let prep = study.prepare()?;
+    let header = study.header().join(",");
+    let done = done_cells(out)?;
+    let fresh = done.is_empty() && !out.exists();
+    if !fresh {
+        let first = std::fs::read_to_string(out).map_err(io(format!("reading {}", out.display())))?;
+        if first.lines().next() != Some(header.as_str()) {
+            return Err(bad(out, "exists with other columns than this study's: remove it or choose another --output-file"));
+        }
+        // Drop a cut-off last line before appending.
+        if !first.ends_with('\n') {
+            let keep = first.rfind('\n').map_or(0, |i| i + 1);
+            std::fs::write(out, &first[..keep]).map_err(io(format!("writing {}", out.display())))?;
+        }
+    }
+    let todo: Vec<&Cell> = study.cells.iter().filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index))).collect();
+    let mut file = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io(format!("opening {}", out.display())))?;
+    if fresh {
+        writeln!(file, "{header}").map_err(io(format!("writing {}", out.display())))?;
+        write_provenance(study, &prep, out)?;
+    }
+    let total = todo.len();
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, String, bool)>();
+    let mut failed = 0;
+    let mut written = 0;
+    let result = std::thread::scope(|s| -> Result<()> {
+        let prep = &prep;
+        let todo = &todo;
+        s.spawn(move || {
+            pool.install(|| {
+                use rayon::prelude::*;
+                todo.par_iter().enumerate().for_each_with(tx, |tx, (k, cell)| {
+                    if crate::interrupt::requested() {
+                        return;
+                    }
+                    let r = run_cell(study, prep, cell);
+                    let _ = tx.send((k, format_row(study, cell, &r), r.is_err()));
+                });
+            });
+        });
+        // Rows go out in cell order: a finished cell waits for those before it.
+        let mut pending: BTreeMap<usize, (String, bool)> = BTreeMap::new();
+        let mut next = 0;
+        for (k, row, err) in rx {
+            pending.insert(k, (row, err));
+            while let Some((row, err)) = pending.remove(&next) {
+                writeln!(file, "{row}").map_err(io(format!("writing {}", out.display())))?;
+                file.flush().map_err(io(format!("writing {}", out.display())))?;
+                failed += usize::from(err);
+                written += 1;
+                next += 1;
+                progress(written, total);
+            }
+        }
+        Ok(())
+    });
+    result?;
+    if crate::interrupt::requested() && written < total {
+        return Err(Error::Interrupted { time: 0.0, steps: written as u64 });
+    }
+    Ok((written, failed))
+}
+
+/// `OUT.provenance.json` beside the table: the study file's hash, each configuration's
+/// FMU GUIDs, rampsim's version.
+fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {
+    let mut s = String::from("{\n");
+    s.push_str(&format!("  \"study\": \"{}\",\n", study.path.display().to_string().replace('\\', "\\\\").replace('"', "\\\"")));
+    s.push_str(&format!("  \"study_hash_fnv1a64\": \"{}\",\n", study.hash));
+    s.push_str(&format!("  \"rampsim_version\": \"{}\",\n", env!("CARGO_PKG_VERSION")));
+    s.push_str(&format!("  \"cells\": {},\n  \"configurations\": {{\n", study.cells.len()));
+    for (i, (name, sys, _)) in study.configurations.iter().enumerate() {
+        let guids: Vec<String> = prep.guids[i].iter().map(|g| format!("\"{g}\"")).collect();
+        s.push_str(&format!(
+            "    \"{}\": {{ \"system\": \"{}\", \"fmu_guids\": [{}] }}{}\n",
+            name.replace('"', "\\\""),
+            sys.display().to_string().replace('"', "\\\""),
+            guids.join(", "),
+            if i + 1 < study.configurations.len() { "," } else { "" }
+        ));
+    }
+    s.push_str("  }\n}\n");
+    let p = provenance_path(out);
+    std::fs::write(&p, s).map_err(io(format!("writing {}", p.display())))
+}
+
+pub fn provenance_path(out: &Path) -> PathBuf {
+    let mut p = out.as_os_str().to_owned();
+    p.push(".provenance.json");
+    PathBuf::from(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metric(kind: MetricKind, settle: f64) -> Metric {
+        Metric { name: "m".into(), kind, variable: Some("x".into()), settle, p: Some(90.0), limits: vec![] }
+    }
+
+    /// Streams x(t) = a sin(ω t) + b sampled every h up to `t_end` into the metrics.
+    fn stream(ms: &[Metric], a: f64, b: f64, t_end: f64) -> Vec<f64> {
+        let names = vec!["x".to_string(), "y".to_string()];
+        let mut m = Metrics::new(ms, &names).unwrap();
+        let (w, h) = (0.7, 0.01);
+        let n = (t_end / h).round() as u64;
+        for i in 0..=n {
+            let t = i as f64 * h;
+            let x = a * (w * t).sin() + b;
+            m.sample(i, t, &[x, (w * t).cos()]).unwrap();
+        }
+        m.values()
+    }
+
+    #[test]
+    fn metrics_of_a_sine_match_the_closed_forms() {
+        // Over whole periods: amplitude a, RMS a/√2, mean b, max |x| a, final value.
+        let period = 2.0 * std::f64::consts::PI / 0.7;
+        let t_end = 50.0 * period;
+        let ms = [
+            metric(MetricKind::Amplitude, 0.0),
+            metric(MetricKind::Rms, 0.0),
+            metric(MetricKind::MaxAbs, 0.0),
+            metric(MetricKind::Mean, 0.0),
+            metric(MetricKind::Final, 0.0),
+            metric(MetricKind::Percentile, 0.0),
+        ];
+        let v = stream(&ms, 2.0, 0.0, t_end);
+        assert!((v[0] - 2.0).abs() < 1e-3, "amplitude {}", v[0]);
+        assert!((v[1] - 2.0 / 2f64.sqrt()).abs() < 1e-3, "rms {}", v[1]);
+        assert!((v[2] - 2.0).abs() < 1e-4, "max {}", v[2]);
+        assert!(v[3].abs() < 1e-3, "mean {}", v[3]);
+        let t_last = (t_end / 0.01).round() * 0.01;
+        assert!((v[4] - 2.0 * (0.7 * t_last).sin()).abs() < 1e-9, "final {}", v[4]);
+        // |a sin| exceeds a sin(π/2 · 0.9) a tenth of the time: its 90th percentile.
+        assert!((v[5] - 2.0 * (std::f64::consts::FRAC_PI_2 * 0.9).sin()).abs() < 2e-3, "p90 {}", v[5]);
+        // A mean offset: the mean metric finds it.
+        assert!((stream(&[metric(MetricKind::Mean, 0.0)], 1.0, 0.25, t_end)[0] - 0.25).abs() < 1e-3);
+    }
+
+    #[test]
+    fn fraction_within_limits_of_a_known_signal() {
+        // |sin| ≤ 0.5 for a third of the time; cos ≥ 0 for half; both hold for a sixth.
+        let period = 2.0 * std::f64::consts::PI / 0.7;
+        let t_end = 40.0 * period;
+        let lim = |v: &str, max_abs: Option<f64>, min: Option<f64>| Limit { variable: v.into(), max_abs, min, max: None };
+        let within = |limits: Vec<Limit>| Metric { name: "w".into(), kind: MetricKind::Within, variable: None, settle: 0.0, p: None, limits };
+        let one = stream(&[within(vec![lim("x", Some(0.5), None)])], 1.0, 0.0, t_end)[0];
+        assert!((one - 1.0 / 3.0).abs() < 2e-3, "{one}");
+        let both = stream(&[within(vec![lim("x", Some(0.5), None), lim("y", None, Some(0.0))])], 1.0, 0.0, t_end)[0];
+        assert!((both - 1.0 / 6.0).abs() < 2e-3, "{both}");
+    }
+
+    #[test]
+    fn the_settling_time_is_left_out() {
+        // x = 5 before t = 10, then a unit sine: the max after settling is 1.
+        let names = vec!["x".to_string()];
+        let ms = [metric(MetricKind::MaxAbs, 10.0)];
+        let mut m = Metrics::new(&ms, &names).unwrap();
+        for i in 0..=2000 {
+            let t = i as f64 * 0.01;
+            m.sample(i, t, &[if t < 10.0 { 5.0 } else { (t - 10.0).sin() }]).unwrap();
+        }
+        assert!((m.values()[0] - 1.0).abs() < 1e-3);
+        assert!(percentile(&[], 50.0).is_nan());
+    }
+}

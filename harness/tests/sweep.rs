@@ -1,0 +1,103 @@
+//! `rampsim sweep` run for real on `studies/smoke.toml`: the same rows on one thread and on
+//! two, a resumed sweep equal to an uninterrupted one, and a failed cell kept as a row.
+
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rampsim-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn sweep(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    assert!(root().join("target/fmu/ShipRampShip.fmu").exists(), "run `cargo xtask fmus` first");
+    let mut args = vec!["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(&args).output().unwrap()
+}
+
+#[test]
+fn one_thread_and_two_give_the_same_table() {
+    let d = tmp("jobs");
+    let smoke = root().join("studies/smoke.toml");
+    let (a, b) = (d.join("a.csv"), d.join("b.csv"));
+    assert!(sweep(&smoke, &a, &["--jobs", "1"]).status.success());
+    assert!(sweep(&smoke, &b, &["--jobs", "2"]).status.success());
+    let (ta, tb) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
+    assert_eq!(ta, tb);
+    assert_eq!(ta.lines().count(), 10);
+    assert!(ta.lines().skip(1).all(|l| l.ends_with(',')), "a cell failed:\n{ta}");
+    let prov = std::fs::read_to_string(d.join("a.csv.provenance.json")).unwrap();
+    assert!(prov.contains("study_hash_fnv1a64") && prov.contains("fmu_guids") && prov.contains("rampsim_version"), "{prov}");
+}
+
+#[test]
+fn a_resumed_sweep_runs_only_the_missing_cells_and_equals_a_whole_one() {
+    let d = tmp("resume");
+    let smoke = root().join("studies/smoke.toml");
+    let whole = d.join("whole.csv");
+    assert!(sweep(&smoke, &whole, &[]).status.success());
+    let want = std::fs::read_to_string(&whole).unwrap();
+    // An interrupted sweep: four rows, the last cut off mid-line.
+    let part = d.join("part.csv");
+    let lines: Vec<&str> = want.lines().collect();
+    let cut = format!("{}\n{}", lines[..4].join("\n"), &lines[4][..10]);
+    std::fs::write(&part, cut).unwrap();
+    let o = sweep(&smoke, &part, &["--jobs", "2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&part).unwrap(), want);
+    // A table of another study is not appended to.
+    std::fs::write(&part, "cell,other\n0,1\n").unwrap();
+    let o = sweep(&smoke, &part, &[]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("other columns"));
+}
+
+#[test]
+fn a_failed_cell_is_a_row_with_its_error_and_the_sweep_goes_on() {
+    let d = tmp("failed");
+    // The second ramp length is outside the FMU's range: that cell fails, the others run.
+    let study = d.join("s.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "system = \"{}\"\n[experiment]\nstop = 20.0\n[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [5.0, 500.0, 6.0]\n[[metric]]\nname = \"pitch\"\nkind = \"max_abs\"\nvariable = \"plant.ramp.pitch\"\n",
+            root().join("harness/systems/plant.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = d.join("out.csv");
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<&str> = t.lines().collect();
+    assert_eq!(rows.len(), 4, "{t}");
+    assert!(rows[1].ends_with(',') && rows[3].ends_with(','), "{t}");
+    assert!(rows[2].contains("NaN") && rows[2].contains("ramp.initialLength"), "{t}");
+}
+
+#[test]
+fn study_files_name_their_mistakes() {
+    let d = tmp("mistakes");
+    let bad = |body: &str, want: &str| {
+        let p = d.join("bad.toml");
+        std::fs::write(&p, format!("system = \"{}\"\n{body}", root().join("harness/systems/plant.toml").display())).unwrap();
+        let o = sweep(&p, &d.join("o.csv"), &[]);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert!(!o.status.success() && err.contains(want), "expected \"{want}\" in {err}");
+    };
+    bad("[[metric]]\nname = \"m\"\nkind = \"rms\"\n", "needs a variable");
+    bad("", "has no [[metric]]");
+    bad(
+        "[[sweep]]\nvariables = [\"plant.nothing\"]\nvalues = [1.0]\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"\n",
+        "nothing",
+    );
+    bad("[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [1.0]\nseeds = 3\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"\n", "exactly one of");
+}
