@@ -674,6 +674,85 @@ pub fn sweep(
     Ok((written, failed))
 }
 
+/// A self-contained copy of a study for machines that share no folder with this one: a
+/// zip of `study.toml` (its systems renamed to the archives beside it, its tables
+/// inlined as rows) and `system-<i>.ssp` per configuration (the system with its FMUs).
+/// Running the copy gives the same rows as the original.
+pub fn bundle(study: &Study, out: &Path) -> Result<()> {
+    use std::io::Write;
+    let text = std::fs::read_to_string(&study.path).map_err(io(format!("reading {}", study.path.display())))?;
+    let mut doc: toml::Table = toml::from_str(&text).map_err(|e| bad(&study.path, e))?;
+    let base = study.path.parent().unwrap_or(Path::new("."));
+    if doc.contains_key("system") {
+        doc.insert("system".into(), toml::Value::String("system-0.ssp".into()));
+    }
+    if let Some(toml::Value::Array(cs)) = doc.get_mut("configuration") {
+        for (i, c) in cs.iter_mut().enumerate() {
+            if let Some(t) = c.as_table_mut() {
+                t.insert("system".into(), toml::Value::String(format!("system-{i}.ssp")));
+            }
+        }
+    }
+    if let Some(toml::Value::Array(sw)) = doc.get_mut("sweep") {
+        for (s, def) in sw.iter_mut().zip(&study.file.sweeps) {
+            if let (Some(t), true) = (s.as_table_mut(), def.table.is_some()) {
+                let sets = def.sets(base, &study.path)?;
+                t.remove("table");
+                let rows = sets.into_iter().map(|r| toml::Value::Array(r.into_iter().map(toml::Value::Float).collect())).collect();
+                t.insert("rows".into(), toml::Value::Array(rows));
+            }
+        }
+    }
+    let tmp = std::env::temp_dir().join(format!("rampsim-bundle-{}-{}", std::process::id(), study.hash));
+    std::fs::create_dir_all(&tmp).map_err(io(format!("creating {}", tmp.display())))?;
+    let mut archives = Vec::new();
+    for (i, (_, sys, _)) in study.configurations.iter().enumerate() {
+        let mut loaded = load_system(sys, &Overrides::default())?;
+        let fmus = load_fmus(&mut loaded)?;
+        let d = crate::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
+        let p = tmp.join(format!("system-{i}.ssp"));
+        crate::ssp::write_archive(&p, &format!("system-{i}"), &d)?;
+        archives.push(p);
+    }
+    let body = toml::to_string(&doc).map_err(|e| Error::System(format!("writing the bundled study: {e}")))?;
+    let write = || -> std::io::Result<()> {
+        let mut z = zip::ZipWriter::new(std::fs::File::create(out)?);
+        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        z.start_file("study.toml", opts)?;
+        z.write_all(body.as_bytes())?;
+        for (i, p) in archives.iter().enumerate() {
+            z.start_file(format!("system-{i}.ssp"), opts)?;
+            std::io::copy(&mut std::fs::File::open(p)?, &mut z)?;
+        }
+        z.finish()?;
+        Ok(())
+    };
+    let r = write().map_err(io(format!("writing {}", out.display())));
+    let _ = std::fs::remove_dir_all(&tmp);
+    r
+}
+
+/// What a distributed engine needs to know of a study, as JSON: the table's header, the
+/// number of cells, and the provenance.
+pub fn describe(study: &Study) -> Result<String> {
+    let prep = study.prepare()?;
+    let esc = |s: &str| s.replace('\\', "\\\\").replace('"', "\\\"");
+    let guids: Vec<String> = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _, _))| format!("\"{}\": [{}]", esc(n), prep.guids[i].iter().map(|g| format!("\"{}\"", esc(g))).collect::<Vec<_>>().join(", ")))
+        .collect();
+    Ok(format!(
+        "{{\"header\": \"{}\", \"cells\": {}, \"study_hash_fnv1a64\": \"{}\", \"rampsim_version\": \"{}\", \"fmu_guids\": {{{}}}}}",
+        esc(&study.header().join(",")),
+        study.cells.len(),
+        study.hash,
+        env!("CARGO_PKG_VERSION"),
+        guids.join(", ")
+    ))
+}
+
 /// `OUT.provenance.json` beside the table: the study file's hash, each configuration's
 /// FMU GUIDs, rampsim's version.
 fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {

@@ -74,6 +74,13 @@ fn venv() -> Result<PathBuf> {
         Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&req),
         "installing the pinned Python packages into .venv",
     )?;
+    // The rampcraft package (python/), editable, with the pinned build backend.
+    run(
+        Command::new(&py)
+            .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-build-isolation", "--no-deps", "-e"])
+            .arg(root.join("python")),
+        "installing rampcraft (python/) into .venv",
+    )?;
     std::fs::write(&stamp, want)?;
     Ok(py)
 }

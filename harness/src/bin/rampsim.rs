@@ -78,8 +78,15 @@ enum Cmd {
     /// streams. Cells already in the output file are not run again.
     Sweep {
         study: PathBuf,
+        #[arg(long, required_unless_present_any = ["describe", "bundle"])]
+        output_file: Option<PathBuf>,
+        /// Print the table's header, the number of cells and the provenance as JSON, and stop.
         #[arg(long)]
-        output_file: PathBuf,
+        describe: bool,
+        /// Write a self-contained copy of the study (zip: study.toml and the systems as SSP
+        /// archives with their FMUs) for machines that share no folder with this one, and stop.
+        #[arg(long)]
+        bundle: Option<PathBuf>,
         /// Threads (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
@@ -322,7 +329,15 @@ fn main() {
             run_system(system, &over, output_file.as_ref(), *quiet)
         }
         Cmd::ExportSsp { system, out } => export(system, out, true),
-        Cmd::Sweep { study, output_file, jobs, cells, quiet } => sweep(study, output_file, *jobs, cells, *quiet),
+        Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, quiet } => {
+            if *describe {
+                harness::study::Study::read(study).and_then(|s| harness::study::describe(&s)).map(|d| println!("{d}")).map_err(Into::into)
+            } else if let Some(b) = bundle {
+                harness::study::Study::read(study).and_then(|s| harness::study::bundle(&s, b)).map_err(Into::into)
+            } else {
+                sweep(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")), *jobs, cells, *quiet)
+            }
+        }
         Cmd::ExportOsp { system, out_dir } => export(system, out_dir, false),
     };
     if let Err(e) = r {

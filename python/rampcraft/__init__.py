@@ -1,0 +1,15 @@
+"""rampcraft: the ship-ramp-ship studies on Dask.
+
+`python -m rampcraft sweep STUDY.toml --output-file OUT.csv --scheduler local:N` runs a
+study (the file `rampsim sweep` reads) on a Dask cluster: a `LocalCluster` of N worker
+processes, or an existing scheduler (`tcp://HOST:PORT`, e.g. one started by dask-jobqueue
+on SLURM). Each task runs the `rampsim` binary on a chunk of cells. Workers share no folder
+with the submitter: the study travels as a self-contained bundle (its systems as SSP
+archives with their FMUs), named by its content hash and unpacked once per worker. The
+table has the rows `rampsim sweep` writes, bit for bit, in cell order; a lost worker's
+tasks run again elsewhere, and each cell's row is written once.
+"""
+
+from .sweep import sweep  # noqa: F401
+
+__version__ = "0.1.0"

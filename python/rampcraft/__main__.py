@@ -1,0 +1,31 @@
+"""Command line: python -m rampcraft sweep STUDY.toml --output-file OUT.csv [--scheduler ...]."""
+import argparse
+import sys
+
+from .sweep import sweep
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m rampcraft", description="Run ship-ramp-ship studies on a Dask cluster.")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    s = sub.add_parser("sweep", help="run a study file (as `rampsim sweep` does) on Dask")
+    s.add_argument("study")
+    s.add_argument("--output-file", required=True)
+    s.add_argument("--scheduler", default="local:2", help="local:N (a LocalCluster of N worker processes) or tcp://HOST:PORT")
+    s.add_argument("--chunk", type=int, default=0, help="cells per task (default: about four tasks per worker)")
+    s.add_argument("--rampsim", default=None, help="the rampsim binary on the workers (default: $RAMPSIM, rampsim on PATH, or this checkout's target/release/rampsim)")
+    s.add_argument("--quiet", action="store_true")
+    a = p.parse_args(argv)
+    try:
+        sweep(a.study, a.output_file, scheduler=a.scheduler, chunk=a.chunk, rampsim=a.rampsim, quiet=a.quiet)
+    except (RuntimeError, ValueError, OSError) as e:
+        print(f"rampcraft: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rampcraft: stopped; the rows written so far are kept (run again to resume)", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,129 @@
+"""The Dask engine for studies (see the package's docstring)."""
+import hashlib
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import zipfile
+
+from distributed import Client, LocalCluster, as_completed
+
+
+def find_rampsim(explicit=None):
+    """The rampsim binary: given, $RAMPSIM, on PATH, or this checkout's release build."""
+    for c in [explicit, os.environ.get("RAMPSIM"), shutil.which("rampsim"), pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "rampsim"]:
+        if c and pathlib.Path(c).is_file():
+            return str(pathlib.Path(c).resolve())
+    raise RuntimeError("no rampsim binary: build it (cargo build --release -p harness), put it on PATH or pass --rampsim")
+
+
+def _run(args):
+    r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"{' '.join(map(str, args))}: {r.stderr.strip()}")
+    return r.stdout
+
+
+def run_chunk(bundle, digest, cells, rampsim):
+    """On a worker: unpack the bundle once (into a cache named by its hash) and run the
+    cells with rampsim; returns [(cell, row)]."""
+    cache = pathlib.Path(tempfile.gettempdir()) / "rampcraft-cache" / digest
+    if not (cache / "study.toml").is_file():
+        tmp = pathlib.Path(tempfile.mkdtemp(prefix=f"rampcraft-{digest}-"))
+        with zipfile.ZipFile(__import__("io").BytesIO(bundle)) as z:
+            for name in z.namelist():
+                if name.startswith("/") or ".." in pathlib.PurePosixPath(name).parts:
+                    raise RuntimeError(f"bundle entry {name!r} points outside it")
+            z.extractall(tmp)
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            tmp.rename(cache)
+        except OSError:
+            shutil.rmtree(tmp, ignore_errors=True)  # another task unpacked it first
+    with tempfile.TemporaryDirectory(prefix="rampcraft-cells-") as d:
+        out = pathlib.Path(d) / "part.csv"
+        _run([rampsim, "sweep", str(cache / "study.toml"), "--output-file", str(out), "--cells", ",".join(map(str, cells)), "--jobs", "1", "--quiet"])
+        lines = out.read_text().splitlines()[1:]
+    return [(int(l.split(",", 1)[0]), l) for l in lines]
+
+
+def _done(path, header):
+    """Cells already in a results file (complete lines only), as rampsim reads them."""
+    p = pathlib.Path(path)
+    if not p.exists():
+        return set()
+    text = p.read_text()
+    lines = text.splitlines()
+    if not lines or lines[0] != header:
+        raise ValueError(f"{path} exists with other columns than this study's: remove it or choose another --output-file")
+    if not text.endswith("\n"):
+        p.write_text(text[: text.rfind("\n") + 1])
+        lines = lines[:-1]
+    return {int(l.split(",", 1)[0]) for l in lines[1:]}
+
+
+def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=False):
+    """Runs `study` on Dask into `output_file` (resuming a partial one); returns the
+    number of cells run."""
+    rampsim = find_rampsim(rampsim)
+    study = pathlib.Path(study).resolve()
+    info = json.loads(_run([rampsim, "sweep", str(study), "--describe"]))
+    header, ncells = info["header"], info["cells"]
+    with tempfile.TemporaryDirectory(prefix="rampcraft-bundle-") as d:
+        b = pathlib.Path(d) / "bundle.zip"
+        _run([rampsim, "sweep", str(study), "--bundle", str(b)])
+        bundle = b.read_bytes()
+    digest = hashlib.sha256(bundle).hexdigest()[:32]
+    out = pathlib.Path(output_file)
+    done = _done(out, header)
+    todo = [c for c in range(ncells) if c not in done]
+    if not out.exists():
+        out.write_text(header + "\n")
+        prov = dict(info, engine="dask", study=str(study), scheduler=scheduler)
+        prov.pop("header", None)
+        pathlib.Path(str(out) + ".provenance.json").write_text(json.dumps(prov, indent=2) + "\n")
+    if not todo:
+        return 0
+    if scheduler.startswith("local:"):
+        n = int(scheduler.split(":", 1)[1])
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        cluster, client = None, Client(scheduler)
+    try:
+        workers = max(1, len(client.scheduler_info()["workers"]))
+        k = chunk if chunk > 0 else max(1, len(todo) // (4 * workers))
+        chunks = [todo[i : i + k] for i in range(0, len(todo), k)]
+        # The bundle as a task's result (not scattered data), so that a lost copy is
+        # computed again rather than lost with its worker.
+        shared = client.submit(lambda b: b, bundle, key=f"rampcraft-bundle-{digest}", pure=False)
+        futures = [client.submit(run_chunk, shared, digest, c, rampsim, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3) for c in chunks]
+        pending, nxt, written, t0 = {}, 0, 0, time.monotonic()
+        order = iter(todo)
+        nxt = next(order, None)
+        with open(out, "a") as f:
+            for fut in as_completed(futures):
+                for cell, row in fut.result():
+                    pending.setdefault(cell, row)  # a cell's row once, whatever reruns
+                while nxt is not None and nxt in pending:
+                    f.write(pending.pop(nxt) + "\n")
+                    f.flush()
+                    written += 1
+                    nxt = next(order, None)
+                if not quiet:
+                    el = time.monotonic() - t0
+                    eta = el / max(written, 1) * (len(todo) - written)
+                    print(f"\rrampcraft: {written}/{len(todo)} cells, {el:.0f} s, eta {eta:.0f} s", end="", file=sys.stderr, flush=True)
+        if not quiet:
+            print(file=sys.stderr)
+        if written != len(todo):
+            raise RuntimeError(f"{len(todo) - written} cells did not come back")
+        return written
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
