@@ -51,6 +51,10 @@ pub struct StudyFile {
     pub sweeps: Vec<Sweep>,
     #[serde(default, rename = "metric")]
     pub metrics: Vec<Metric>,
+    /// Settings of tools that read the table (the operability assessment); the sweep
+    /// ignores them.
+    #[serde(default)]
+    pub operability: Option<toml::Table>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
@@ -473,7 +477,7 @@ impl Study {
             }
             // Every swept variable must exist: check the first cell's plan now.
             if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
-                let spec = with_cell(&loaded.spec, cell)?;
+                let spec = with_cell(&loaded.spec, cell, &f)?;
                 let refs: Vec<&Fmu> = f.iter().collect();
                 Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
             }
@@ -500,11 +504,22 @@ fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
     Ok(())
 }
 
-/// The system of a cell: its configuration's with the swept start values.
-pub fn with_cell(spec: &SystemSpec, cell: &Cell) -> Result<SystemSpec> {
+/// The system of a cell: its configuration's with the swept start values (whole
+/// numbers for Integer and Boolean variables, such as seeds and joint cases).
+pub fn with_cell(spec: &SystemSpec, cell: &Cell, fmus: &[Fmu]) -> Result<SystemSpec> {
     let mut s = spec.clone();
     for (name, x) in &cell.values {
         add_start(&mut s, name, StartValue::Real(*x))?;
+    }
+    for inst in &mut s.instances {
+        let md = &fmus[inst.fmu].md;
+        for (k, v) in &mut inst.start {
+            if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
+                if var.var_type() != crate::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
+                    *v = StartValue::Int(*x as i64);
+                }
+            }
+        }
     }
     Ok(s)
 }
@@ -512,19 +527,8 @@ pub fn with_cell(spec: &SystemSpec, cell: &Cell) -> Result<SystemSpec> {
 /// Runs one cell: its metrics, or the error that ended it.
 pub fn run_cell(study: &Study, prep: &Prepared, cell: &Cell) -> std::result::Result<Vec<f64>, String> {
     let c = cell.configuration;
-    let mut spec = with_cell(&prep.specs[c], cell).map_err(|e| e.to_string())?;
-    // Integer parameters take integral swept values (seeds, joint cases).
+    let spec = with_cell(&prep.specs[c], cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
     let refs: Vec<&Fmu> = prep.fmus[c].iter().collect();
-    for inst in &mut spec.instances {
-        let md = &refs[inst.fmu].md;
-        for (k, v) in &mut inst.start {
-            if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
-                if var.var_type() != crate::md::VarType::Real && x.fract() == 0.0 {
-                    *v = StartValue::Int(*x as i64);
-                }
-            }
-        }
-    }
     let plan = Plan::new(&refs, &spec).map_err(|e| e.to_string())?;
     let names: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let mut m = Metrics::new(&study.file.metrics, &names).map_err(|e| e.to_string())?;

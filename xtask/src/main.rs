@@ -34,7 +34,7 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | fuzz [SEQUENCES] [SEED]>");
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | operability [STUDY] | fuzz [SEQUENCES] [SEED]>");
     std::process::exit(2)
 }
 
@@ -49,6 +49,7 @@ fn main() {
         "paper" => paper(rest),
         "bench" => bench(rest),
         "fuzz" => fuzz(rest),
+        "operability" => operability(rest),
         _ => usage(),
     };
     if let Err(e) = r {
@@ -234,6 +235,12 @@ fn paper(args: &[String]) -> Result<()> {
 
 /// Call sequences per FMU that `cargo xtask test` runs (well under a minute in all).
 const FUZZ_IN_TESTS: u64 = 3000;
+
+fn operability(args: &[String]) -> Result<()> {
+    fmus::build_all()?;
+    let study = args.first().map(PathBuf::from).unwrap_or_else(|| root().join("studies/operability-north-atlantic.toml"));
+    paper::operability::run(&root(), &study)
+}
 
 fn fuzz(args: &[String]) -> Result<()> {
     let sequences = match args.first() {

@@ -2,6 +2,7 @@
 //! project's own master, written to `results/paper/` as figures, `report.md` and
 //! `summary.json`.
 
+pub mod operability;
 mod plots;
 mod report;
 mod sim;

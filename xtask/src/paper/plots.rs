@@ -207,3 +207,35 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
     root.present().map_err(err)?;
     Ok(())
 }
+
+/// A polar plot of r in [0, 1] against an angle in degrees (0 to 180, drawn as a half
+/// disc: 0 to the right, 90 up), one curve per series, with rings every 0.2.
+pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_label: &str) -> Result<()> {
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut c = ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, -0.08f64..1.2f64).map_err(err)?;
+    let grey = RGBColor(190, 190, 190);
+    for k in 1..=5 {
+        let r = k as f64 * 0.2;
+        c.draw_series(LineSeries::new((0..=180).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())), grey.stroke_width(1))).map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(format!("{r:.1}"), (r + 0.01, -0.05), ("sans-serif", 13)))).map_err(err)?;
+    }
+    for d in (0..=180).step_by(30) {
+        let a = (d as f64).to_radians();
+        c.draw_series(LineSeries::new([(0.0, 0.0), (a.cos(), a.sin())], grey.stroke_width(1))).map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(format!("{d}°"), (1.07 * a.cos() - 0.04, 1.07 * a.sin()), ("sans-serif", 14)))).map_err(err)?;
+    }
+    c.draw_series(std::iter::once(Text::new(format!("radius: {r_label}; angle: wave heading"), (-1.1, 1.15), ("sans-serif", 14)))).map_err(err)?;
+    for (i, (name, pts)) in series.iter().enumerate() {
+        let col = COLORS[i % COLORS.len()];
+        let xy: Vec<(f64, f64)> = pts.iter().map(|&(deg, r)| (r * deg.to_radians().cos(), r * deg.to_radians().sin())).collect();
+        c.draw_series(LineSeries::new(xy.clone(), col.stroke_width(3)))
+            .map_err(err)?
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+        c.draw_series(xy.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
+    }
+    c.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
