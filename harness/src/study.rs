@@ -263,9 +263,16 @@ impl Sweep {
 
 impl Study {
     pub fn read(path: &Path) -> Result<Self> {
+        Self::read_with(path, |_| {})
+    }
+
+    /// Reads a study file and lets the caller change it (a reduced grid, say) before its
+    /// cells are laid out.
+    pub fn read_with(path: &Path, edit: impl FnOnce(&mut StudyFile)) -> Result<Self> {
         let bytes = std::fs::read(path).map_err(io(format!("reading {}", path.display())))?;
         let text = String::from_utf8(bytes.clone()).map_err(|_| bad(path, "not UTF-8 text"))?;
-        let file: StudyFile = toml::from_str(&text).map_err(|e| bad(path, e))?;
+        let mut file: StudyFile = toml::from_str(&text).map_err(|e| bad(path, e))?;
+        edit(&mut file);
         let base = path.parent().unwrap_or(Path::new("."));
         let mut configurations = Vec::new();
         match (&file.system, file.configurations.is_empty()) {
@@ -337,6 +344,15 @@ impl Study {
             hashed.extend(std::fs::read(sys).unwrap_or_default());
         }
         Ok(Study { path: path.to_path_buf(), hash: fnv1a(&hashed), file, configurations, swept, cells })
+    }
+
+    /// Sets a start value in every configuration (a caller's fixed input, such as the
+    /// calibrated wave amplitude).
+    pub fn set_start(&mut self, name: &str, value: StartValue) {
+        for c in &mut self.configurations {
+            c.2.retain(|(k, _)| k != name);
+            c.2.push((name.to_string(), value.clone()));
+        }
     }
 
     /// The results table's columns: cell, configuration, the swept variables, the

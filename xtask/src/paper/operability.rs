@@ -29,7 +29,8 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let bar = indicatif::ProgressBar::new(study.cells.len() as u64);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("operability: {bar:40} {pos}/{len} cells, eta {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template("operability: {bar:40} {pos}/{len} cells, eta {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let progress = |done: usize, total: usize| {
         bar.set_length(total as u64);
@@ -59,7 +60,8 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().context("an empty cells table")?.split(',').collect();
     let pos = |n: &str| header.iter().position(|h| *h == n).with_context(|| format!("no column {n} in {}", cells.display()));
-    let (p_conf, p_hs, p_head, p_m, p_err) = (pos("configuration")?, pos("plant.wave.Hs")?, pos("plant.heading.initial")?, pos(&metric)?, pos("error")?);
+    let (p_conf, p_hs, p_head, p_m, p_err) =
+        (pos("configuration")?, pos("plant.wave.Hs")?, pos("plant.heading.initial")?, pos(&metric)?, pos("error")?);
     // (configuration, heading bits, Hs bits) → (sum of fractions, seeds, diverged seeds).
     let mut acc: BTreeMap<(String, u64, u64), (f64, usize, usize)> = BTreeMap::new();
     for l in lines {
@@ -111,7 +113,12 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     std::fs::write(out.join("operability.csv"), csv)?;
     plots::init_font();
     let series: Vec<(&str, Vec<(f64, f64)>)> = configs.iter().map(|c| (c.as_str(), by[c].clone())).collect();
-    plots::polar(&out.join("operability-polar.png"), "Yearly operability in the North Atlantic by wave heading", &series, "fraction of the year the ramp is usable")?;
+    plots::polar(
+        &out.join("operability-polar.png"),
+        "Yearly operability in the North Atlantic by wave heading",
+        &series,
+        "fraction of the year the ramp is usable",
+    )?;
     let best = |c: &str| by[c].iter().copied().fold((f64::NAN, f64::NEG_INFINITY), |b, (h, o)| if o > b.1 { (h, o) } else { b });
     let mut json = serde_json::Map::new();
     let mut confs = serde_json::Map::new();
@@ -148,7 +155,11 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         failed
     ));
     md.push_str("Operability = Σ p(sea state) × (fraction of the time every limit holds, mean over seeds), plus the calm sea states counted usable ");
-    md.push_str(&format!("({:.2} %); sea states not run above the table ({:.2} %) count as unusable. The limits and seas are in the study file.\n\n", 100.0 * usable_not_run, 100.0 * unusable_not_run));
+    md.push_str(&format!(
+        "({:.2} %); sea states not run above the table ({:.2} %) count as unusable. The limits and seas are in the study file.\n\n",
+        100.0 * usable_not_run,
+        100.0 * unusable_not_run
+    ));
     md.push_str("| configuration | best heading [deg] | operability there | worst heading [deg] | operability there |\n|---|---|---|---|---|\n");
     for c in &configs {
         let (bh, bo) = best(c);

@@ -213,11 +213,16 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
 pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_label: &str) -> Result<()> {
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut c = ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, -0.08f64..1.2f64).map_err(err)?;
+    let mut c =
+        ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, -0.08f64..1.2f64).map_err(err)?;
     let grey = RGBColor(190, 190, 190);
     for k in 1..=5 {
         let r = k as f64 * 0.2;
-        c.draw_series(LineSeries::new((0..=180).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())), grey.stroke_width(1))).map_err(err)?;
+        c.draw_series(LineSeries::new(
+            (0..=180).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())),
+            grey.stroke_width(1),
+        ))
+        .map_err(err)?;
         c.draw_series(std::iter::once(Text::new(format!("{r:.1}"), (r + 0.01, -0.05), ("sans-serif", 13)))).map_err(err)?;
     }
     for d in (0..=180).step_by(30) {
@@ -235,7 +240,13 @@ pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_lab
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
         c.draw_series(xy.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
     }
-    c.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
     root.present().map_err(err)?;
     Ok(())
 }

@@ -263,6 +263,47 @@ fn moving_mean_path(time: &[f64], x: &[f64], y: &[f64], span: f64) -> Vec<(f64, 
     out
 }
 
+/// The cost map J = amplitude(ramp pitch) · P^R over the grid, through the studies engine
+/// (`studies/paper-costmap.toml`, its grid replaced by this one and its times by the
+/// quick ones where asked), in the regular sea of amplitude `a`.
+fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<Vec<f64>>> {
+    let path = crate::root().join("studies/paper-costmap.toml");
+    let (settle, stop) = (scale.secs(200.0, 60.0), scale.secs(400.0, 120.0));
+    let mut study = harness::study::Study::read_with(&path, |f| {
+        f.experiment.stop = Some(stop);
+        f.sweeps[0].linspace = None;
+        f.sweeps[0].values = Some(grid_r.to_vec());
+        f.sweeps[1].values = Some(grid_b.iter().map(|b| b / DEG).collect());
+        f.metrics[0].settle = settle;
+    })?;
+    study.set_start("plant.wave.amplitude", harness::spec::StartValue::Real(a));
+    let out = std::env::temp_dir().join(format!("paper-costmap-{}-{}.csv", std::process::id(), a.to_bits()));
+    let _ = std::fs::remove_file(&out);
+    let bar = indicatif::ProgressBar::new(study.cells.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!("paper: cost map (a = {a} m) {{bar:40}} {{pos}}/{{len}} runs, eta {{eta}}"))
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    harness::study::sweep(&study, &out, jobs, None, &|d, _| bar.set_position(d as u64))?;
+    bar.finish_and_clear();
+    let text = std::fs::read_to_string(&out)?;
+    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(harness::study::provenance_path(&out));
+    let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
+    let nb = grid_b.len();
+    for l in text.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        let (cell, amp, err): (usize, f64, &str) = (f[0].parse()?, f[f.len() - 2].parse().unwrap_or(f64::NAN), f[f.len() - 1]);
+        let (i, j) = (cell / nb, cell % nb);
+        if !err.is_empty() || !amp.is_finite() {
+            anyhow::bail!("cost map at R = {} m, heading {} deg: {err}", grid_r[i], grid_b[j]);
+        }
+        cost[i][j] = amp * PENALTY.powf(grid_r[i]);
+    }
+    Ok(cost)
+}
+
 /// Cost map, the open loop at the start point (with and without station keeping) and the
 /// ES runs, in the regular sea of amplitude `a`.
 pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale) -> Result<EsResult> {
@@ -272,20 +313,7 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
     } else {
         ((0..=30).map(|i| 5.0 + 0.5 * i as f64).collect(), (0..=36).map(|j| 2.5 * j as f64).collect())
     };
-    let (settle, stop) = (scale.secs(200.0, 60.0), scale.secs(400.0, 120.0));
-    let points: Vec<(usize, usize)> = (0..grid_r.len()).flat_map(|i| (0..grid_b.len()).map(move |j| (i, j))).collect();
-    let costs = par_map(&points, &format!("cost map (a = {a} m)"), |&(i, j)| -> Result<f64> {
-        let sr = single(fmus, plant(1.0, a, grid_r[i], grid_b[j] / DEG, &[]), &["plant.ramp.pitch"], stop)?;
-        let w = sr.window(settle, stop);
-        if let Some(why) = &sr.stopped {
-            anyhow::bail!("cost map at R = {} m, heading {} deg: {why}", grid_r[i], grid_b[j]);
-        }
-        Ok(amplitude(&sr.col("plant.ramp.pitch")?[w]) * PENALTY.powf(grid_r[i]))
-    });
-    let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
-    for (&(i, j), c) in points.iter().zip(costs) {
-        cost[i][j] = c.context("cost map")?;
-    }
+    let cost = cost_map(a, &grid_r, &grid_b, scale)?;
     let ((bi, bj), interior) = minima(&cost);
     let grid_min = (grid_r[bi], grid_b[bj], cost[bi][bj]);
     let (mi, mj) = interior.unwrap_or((bi, bj));
