@@ -36,10 +36,10 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let (ran, failed) = harness::study::sweep(&study, &cells, jobs, None, &progress)?;
+    let (ran, failed_now) = harness::study::sweep(&study, &cells, jobs, None, &progress)?;
     bar.finish_and_clear();
     let sweep_s = t0.elapsed().as_secs_f64();
-    eprintln!("operability: {ran} cells run ({failed} failed) in {sweep_s:.0} s on {jobs} threads");
+    eprintln!("operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads");
 
     let op = study.file.operability.clone().context("the study has no [operability] table")?;
     let get_f = |k: &str| op.get(k).and_then(|v| v.as_float()).with_context(|| format!("[operability] {k} (a number)"));
@@ -103,6 +103,9 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         }
     }
 
+    // Every failed cell of the table (this run's and those resumed from).
+    let failed: usize = diverged.values().sum();
+
     // Outputs.
     let mut csv = String::from("configuration,heading_deg,operability\n");
     for (c, v) in &by {
@@ -144,7 +147,7 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
 
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");
     md.push_str(&format!(
-        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` in {:.0} s on {jobs} threads ({} cells diverged: the ramp folded over; they count as never usable).\n\n",
+        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` ({:.0} s for this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they count as never usable).\n\n",
         study_path.strip_prefix(root).unwrap_or(study_path).display(),
         study.cells.len(),
         configs.len(),

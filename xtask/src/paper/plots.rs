@@ -18,6 +18,21 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing a figure failed: {e:?}")
 }
 
+type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// Draws the legend at `pos` and writes the figure.
+fn legend_and_present(c: &mut Chart<'_>, root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, pos: SeriesLabelPosition) -> Result<()> {
+    c.configure_series_labels()
+        .position(pos)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
 const COLORS: [RGBColor; 6] =
     [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(255, 127, 14), RGBColor(148, 103, 189), RGBColor(23, 190, 207)];
 
@@ -197,15 +212,7 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
         .label(*name)
         .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 16, y + 6)], col.filled()));
     }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)?;
-    Ok(())
+    legend_and_present(&mut c, &root, SeriesLabelPosition::UpperLeft)
 }
 
 /// A polar plot of r in [0, 1] against an angle in degrees (0 to 180, drawn as a half
@@ -240,13 +247,5 @@ pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_lab
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
         c.draw_series(xy.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
     }
-    c.configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)?;
-    Ok(())
+    legend_and_present(&mut c, &root, SeriesLabelPosition::UpperRight)
 }
