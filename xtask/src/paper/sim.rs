@@ -128,32 +128,21 @@ pub fn std_dev(y: &[f64]) -> f64 {
 
 /// Runs `f` on every item on all cores, in order of the items, with a progress bar.
 pub fn par_map<T: Sync, R: Send>(items: &[T], label: &str, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::Mutex;
-    let out: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
-    let next = AtomicUsize::new(0);
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(items.len().max(1));
+    use rayon::prelude::*;
     let bar = indicatif::ProgressBar::new(items.len() as u64);
     let style = format!("paper: {label} {{bar:40}} {{pos}}/{{len}} runs, eta {{eta}}");
     bar.set_style(indicatif::ProgressStyle::with_template(&style).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= items.len() {
-                    break;
-                }
-                let r = f(&items[k]);
-                if let Ok(mut slot) = out[k].lock() {
-                    *slot = Some(r);
-                }
-                bar.inc(1);
-            });
-        }
-    });
+    // rayon keeps the order of the items in the results.
+    let out = items
+        .par_iter()
+        .map(|item| {
+            let r = f(item);
+            bar.inc(1);
+            r
+        })
+        .collect();
     bar.finish_and_clear();
-    // Every slot was filled by the loop above (each index is taken exactly once).
-    out.into_iter().filter_map(|m| m.into_inner().ok().flatten()).collect()
+    out
 }
 
 pub fn max_abs(y: &[f64]) -> f64 {
