@@ -256,6 +256,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         }
     }
     let (mut start, mut stop, mut step, mut record, mut algorithm) = (0.0, None, None, Vec::new(), Algorithm::Jacobi);
+    let mut order = Vec::new();
     if let Some(de) = elements(root).find(|c| is(*c, NS_SSD, "DefaultExperiment")) {
         if de.attribute("startTime").is_some() {
             start = number(path, de, "startTime")?;
@@ -274,6 +275,9 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
                     Some(RAMPSIM_ANNOTATION) => {
                         for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Record") {
                             record.push(attr(path, r, "variable")?.to_string());
+                        }
+                        for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Order") {
+                            order.push(attr(path, r, "instance")?.to_string());
                         }
                         if let Some(x) = a.descendants().find(|d| d.is_element() && d.tag_name().name() == "Exchange") {
                             algorithm = match attr(path, x, "algorithm")? {
@@ -295,7 +299,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         instances,
         connections,
         record,
-        experiment: ExperimentSpec { start, stop: stop.unwrap_or(f64::NAN), step: step.unwrap_or(f64::NAN), algorithm, order: vec![] },
+        experiment: ExperimentSpec { start, stop: stop.unwrap_or(f64::NAN), step: step.unwrap_or(f64::NAN), algorithm, order },
         input_table: None,
     };
     Ok(Loaded { fmus, spec, step, stop, dir: None })
@@ -438,6 +442,9 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     ));
     o.push_str(&format!("      <ssc:Annotation type=\"{RAMPSIM_ANNOTATION}\">\n        <rampsim:Run xmlns:rampsim=\"{NS_RAMPSIM}\">\n"));
     o.push_str(&format!("          <rampsim:Exchange algorithm=\"{}\"/>\n", e.algorithm.name()));
+    for i in &e.order {
+        o.push_str(&format!("          <rampsim:Order instance=\"{}\"/>\n", esc(i)));
+    }
     for r in &spec.record {
         o.push_str(&format!("          <rampsim:Record variable=\"{}\"/>\n", esc(r)));
     }

@@ -91,6 +91,18 @@ fn ssp_and_osp_round_trips_give_the_rows_of_the_toml() {
     let mut z = zip::ZipArchive::new(std::fs::File::open(&ssp).unwrap()).unwrap();
     z.extract(&unpacked).unwrap();
     assert_eq!(run(&unpacked.join("SystemStructure.ssd"), &d, &[]), want);
+    // Gauss-Seidel in a chosen order survives the round trip through SSP.
+    let gs = d.join("gs.toml");
+    std::fs::write(
+        &gs,
+        std::fs::read_to_string(&toml).unwrap().replace("step = 0.25", "step = 0.25\nalgorithm = \"gauss-seidel\"\norder = [\"b\", \"a\"]"),
+    )
+    .unwrap();
+    let gs_rows = run(&gs, &d, &[]);
+    assert_ne!(gs_rows, want);
+    let gs_ssp = d.join("gs.ssp");
+    assert!(rampsim(&["export-ssp", gs.to_str().unwrap(), gs_ssp.to_str().unwrap()]).status.success());
+    assert_eq!(run(&gs_ssp, &d, &[]), gs_rows);
     let shifted = run(&ssp, &d, &["--start-time", "-1", "--stop-time", "0.5", "--step-size", "0.5"]);
     assert_eq!(shifted.lines().nth(1).unwrap().split(',').next(), Some("-1.0"));
     assert_eq!(shifted.lines().count(), 5);

@@ -110,3 +110,13 @@ def test_the_exported_systems_run_as_the_toml_does(exported, tmp_path):
     toml = rampsim_run(SYSTEM, tmp_path, 600.0, NAMES)
     assert rampsim_run(ssp, tmp_path, 600.0, NAMES) == toml
     assert rampsim_run(osp, tmp_path, 600.0, NAMES) == toml
+
+
+def test_the_exported_ssp_validates_against_the_ssp_schema(exported):
+    # fmpy reads SSP and checks SystemStructure.ssd against the SSP 1.0 schema it ships.
+    from fmpy.ssp.ssd import read_ssd
+
+    ssp, _ = exported
+    sys_ = read_ssd(str(ssp), validate=True)
+    assert [c.name for c in sys_.system.elements] == ["plant", "es"]
+    assert len(sys_.system.connections) == 3
