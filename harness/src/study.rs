@@ -298,6 +298,15 @@ impl Study {
             if m.kind == MetricKind::Within && m.limits.is_empty() {
                 return Err(bad(path, format!("metric \"{}\" (within) needs limits", m.name)));
             }
+            for l in &m.limits {
+                let bounds = [l.max_abs, l.min, l.max];
+                if bounds.iter().all(Option::is_none) {
+                    return Err(bad(path, format!("metric \"{}\": the limit on {} sets none of max_abs, min, max", m.name, l.variable)));
+                }
+                if let Some(x) = bounds.into_iter().flatten().find(|x| x.is_nan()) {
+                    return Err(bad(path, format!("metric \"{}\": the limit on {} is {x}", m.name, l.variable)));
+                }
+            }
             if m.kind == MetricKind::Percentile && !m.p.is_some_and(|p| (0.0..=100.0).contains(&p)) {
                 return Err(bad(path, format!("metric \"{}\" (percentile) needs p in 0..=100", m.name)));
             }

@@ -95,6 +95,8 @@ fn study_files_name_their_mistakes() {
     };
     bad("[[metric]]\nname = \"m\"\nkind = \"rms\"\n", "needs a variable");
     bad("", "has no [[metric]]");
+    bad("[[metric]]\nname = \"w\"\nkind = \"within\"\nlimits = [{ variable = \"plant.ramp.pitch\", max_abs = nan }]\n", "is NaN");
+    bad("[[metric]]\nname = \"w\"\nkind = \"within\"\nlimits = [{ variable = \"plant.ramp.pitch\" }]\n", "sets none of");
     bad(
         "[[sweep]]\nvariables = [\"plant.nothing\"]\nvalues = [1.0]\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"\n",
         "nothing",

@@ -119,10 +119,20 @@ fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: b
         );
         b
     });
+    // Without a terminal (a log, a batch job), a line every 10 s instead of a bar.
+    let last = std::sync::Mutex::new(std::time::Instant::now());
     let progress = |done: usize, total: usize| {
         if let Some(b) = &bar {
             b.set_length(total as u64);
             b.set_position(done as u64);
+        } else if !quiet {
+            if let Ok(mut l) = last.lock() {
+                if l.elapsed().as_secs_f64() >= 10.0 {
+                    *l = std::time::Instant::now();
+                    let el = t0.elapsed().as_secs_f64();
+                    eprintln!("rampsim: {done}/{total} cells, {el:.0} s, eta {:.0} s", el / done.max(1) as f64 * (total - done) as f64);
+                }
+            }
         }
     };
     let only = (!cells.is_empty()).then_some(cells);
