@@ -45,20 +45,28 @@ pub struct CsvWriter {
 /// whole-number columns as integers, String columns quoted (from `texts`).
 fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String], buf: &mut Vec<u8>) {
     let mut b = zmij::Buffer::new();
-    let mut ib = itoa::Buffer::new();
     buf.extend_from_slice(b.format(time).as_bytes());
-    for (c, v) in values.iter().enumerate() {
-        buf.push(b',');
-        let kind = kinds.get(c).copied().unwrap_or(ColumnKind::Number);
-        if kind == ColumnKind::Text {
-            buf.push(b'"');
-            buf.extend_from_slice(texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes());
-            buf.push(b'"');
-        } else if kind == ColumnKind::Whole && v.fract() == 0.0 && v.abs() < 9.0e15 {
-            buf.extend_from_slice(ib.format(*v as i64).as_bytes());
-        } else {
+    // Rows of numbers alone (no kinds set) take the short path.
+    if kinds.is_empty() {
+        for v in values {
+            buf.push(b',');
             // NaN and infinities come out as "NaN", "inf", "-inf".
             buf.extend_from_slice(b.format(*v).as_bytes());
+        }
+        buf.push(b'\n');
+        return;
+    }
+    let mut ib = itoa::Buffer::new();
+    for (c, v) in values.iter().enumerate() {
+        buf.push(b',');
+        match kinds.get(c).copied().unwrap_or(ColumnKind::Number) {
+            ColumnKind::Text => {
+                buf.push(b'"');
+                buf.extend_from_slice(texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes());
+                buf.push(b'"');
+            }
+            ColumnKind::Whole if v.fract() == 0.0 && v.abs() < 9.0e15 => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
+            _ => buf.extend_from_slice(b.format(*v).as_bytes()),
         }
     }
     buf.push(b'\n');

@@ -36,6 +36,8 @@ pub struct Simulation<'f> {
     /// Recorded Real variables grouped per instance (one fmi2GetReal each):
     /// (instance, value references, positions in the row, buffer).
     sample_groups: Vec<SampleGroup>,
+    /// Recorded Integer and Boolean variables: (position in the row, variable).
+    sample_whole: Vec<(usize, VarRef)>,
     /// Latest value of every connection source, per link.
     link_values: Vec<f64>,
     /// The clock: start + steps · step, owned by the execution.
@@ -94,7 +96,15 @@ impl<'f> Simulation<'f> {
                 None => sample_groups.push((v.instance, vec![v.vr], vec![pos], vec![0.0])),
             }
         }
-        let mut sim = Simulation { plan, instances, sample_groups, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
+        let sample_whole = plan
+            .record
+            .iter()
+            .enumerate()
+            .filter(|(_, (v, _))| matches!(v.ty, VarType::Integer | VarType::Boolean))
+            .map(|(p, (v, _))| (p, *v))
+            .collect();
+        let mut sim =
+            Simulation { plan, instances, sample_groups, sample_whole, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
         for (i, starts) in plan.starts.iter().enumerate() {
             let inst = &mut sim.instances[i];
             for (v, _, val) in starts {
@@ -217,12 +227,14 @@ impl<'f> Simulation<'f> {
 
     /// The recorded variables' current values.
     pub fn sample(&mut self, out: &mut Vec<f64>) -> Result<()> {
-        out.clear();
-        out.resize(self.plan.record.len(), 0.0);
-        for (pos, (v, _)) in self.plan.record.iter().enumerate() {
-            if v.ty != VarType::Real {
-                out[pos] = read_one(&mut self.instances[v.instance], *v)?;
-            }
+        let n = self.plan.record.len();
+        if out.len() != n {
+            // String columns read NaN (their texts come by `sample_texts`).
+            out.clear();
+            out.extend(self.plan.record.iter().map(|(v, _)| if v.ty == VarType::String { f64::NAN } else { 0.0 }));
+        }
+        for &(pos, v) in &self.sample_whole {
+            out[pos] = read_one(&mut self.instances[v.instance], v)?;
         }
         for (inst, vrs, positions, buf) in &mut self.sample_groups {
             self.instances[*inst].get_real(vrs, buf)?;
