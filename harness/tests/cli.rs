@@ -6,32 +6,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
-}
-
-fn fmu(name: &str) -> PathBuf {
-    let p = root().join("target/fmu").join(format!("{name}.fmu"));
-    let p = if p.exists() { p } else { root().join("target/test-fmu").join(format!("{name}.fmu")) };
-    assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
-    p
-}
-
-fn rampsim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).output().unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rampsim-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn text(o: &std::process::Output) -> (String, String) {
-    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
-}
+mod common;
+use common::{fmu, rampsim, text, tmp};
 
 #[test]
 fn info_prints_the_variables() {

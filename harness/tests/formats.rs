@@ -6,31 +6,13 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
-}
+mod common;
+use common::{rampsim, root, stderr, tmp};
 
 fn trivial() -> PathBuf {
     let p = root().join("target/test-fmu/Trivial.fmu");
     assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
     p
-}
-
-fn rampsim(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).output().unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rampsim-formats-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Two trivial FMUs in a ring with a linear transformation, start values of two types.

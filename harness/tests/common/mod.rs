@@ -1,0 +1,41 @@
+//! Helpers of the tests that run the rampsim binary.
+
+#![allow(dead_code, clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The repository's root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// A packaged FMU: the project's (`target/fmu`) or a test one (`target/test-fmu`).
+pub fn fmu(name: &str) -> PathBuf {
+    let p = root().join("target/fmu").join(format!("{name}.fmu"));
+    let p = if p.exists() { p } else { root().join("target/test-fmu").join(format!("{name}.fmu")) };
+    assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
+    p
+}
+
+/// Runs rampsim with `args`.
+pub fn rampsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).output().unwrap()
+}
+
+/// A new empty folder for one test.
+pub fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rampsim-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Standard output and standard error as text.
+pub fn text(o: &std::process::Output) -> (String, String) {
+    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+pub fn stderr(o: &std::process::Output) -> String {
+    text(o).1
+}
