@@ -391,7 +391,9 @@ fn the_internal_step_resolves_the_fastest_linearised_mode_and_is_no_shorter() {
         (JointCase::PitchRollYaw, stiff([1e5, 0.0, 1e6], [1e4, 0.0, 1e5])),
         (JointCase::PitchRollYaw, stiff([1e2, 0.0, 1e9], [0.0; 3])),
     ] {
-        let pl = plant(case, |_| {});
+        // The explicit rule alone (with the roll springs split off, the roll mode is
+        // solved exactly: see the split test below).
+        let pl = plant(case, |p| p.split_roll = false);
         let inp = Inputs { joints, ..Inputs::default() };
         let fastest = pl.linearize(&inp).unwrap().complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max);
         let h = pl.internal_step(&inp);
@@ -401,4 +403,76 @@ fn the_internal_step_resolves_the_fastest_linearised_mode_and_is_no_shorter() {
             assert!(wh >= 0.15, "{} {:?}: the step {h} is shorter than the fastest mode ω = {fastest} needs", case.name(), joints[0].k);
         }
     }
+}
+
+/// Amplitude √2·σ of a record about its mean.
+fn swing(x: &[f64]) -> f64 {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    (2.0 * x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+#[test]
+fn stiff_roll_springs_as_kicks_follow_a_fine_explicit_run_at_the_step_of_p() {
+    // PR with roll absorbers of 1e6 N m/rad (the light ramp rolling alone is an 8 rad/s
+    // mode) at 0.3 m, where the response is periodic, and PRY with the paper's absorbers:
+    // the kicks at the step the other axes allow against explicit RK4 at 0.01 s.
+    let roll = SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] };
+    let absorbers = SpringDamper { k: [1e6, 5e8, 1e8], c: [100.0; 3] };
+    let pitch_only = SpringDamper { k: [0.0, 5e8, 0.0], c: [0.0, 100.0, 0.0] };
+    for (case, joints, a, tol) in [(JointCase::PitchRoll, roll, 0.3, 5e-4), (JointCase::PitchRollYaw, absorbers, 0.94, 1e-5)] {
+        let inp = Inputs { joints: [joints; 2], amplitude: a, ..Inputs::default() };
+        let amps = |split: bool, max_step: f64| {
+            let mut pl = plant(case, |p| {
+                p.split_roll = split;
+                p.max_step = max_step;
+            });
+            let plan = pl.step_plan(&inp);
+            let (mut pitch, mut roll) = (vec![], vec![]);
+            for i in 0..4000 {
+                pl.step(0.1, &inp).unwrap();
+                if i >= 2000 {
+                    let r = pl.report(&inp);
+                    pitch.push(r.ramp_attitude[1]);
+                    roll.push(r.ramp_attitude[0]);
+                }
+            }
+            (swing(&pitch), swing(&roll), plan)
+        };
+        let (p, r, (h, split)) = amps(true, 0.1);
+        let (pf, rf, _) = amps(false, 0.01);
+        assert!(split, "{}: the kicks are not used", case.name());
+        // The same internal step as P with the same pitch springs (or the maximum).
+        let p_case = plant(JointCase::Pitch, |_| {});
+        let p_inp = Inputs { joints: [if case == JointCase::PitchRoll { SpringDamper::default() } else { pitch_only }; 2], ..inp };
+        assert_eq!(h, p_case.internal_step(&p_inp), "{}", case.name());
+        assert!(((p - pf) / pf).abs() < tol, "{}: pitch {p} vs {pf}", case.name());
+        assert!(((r - rf) / rf).abs() < tol, "{}: roll {r} vs {rf}", case.name());
+    }
+}
+
+#[test]
+fn the_kicks_energy_error_is_second_order_in_the_step() {
+    // Undamped, unforced PR with stiff roll springs: the energy error of the impulse
+    // method falls as h² (the explicit path at its own step keeps the 1e-6 of the energy
+    // check above).
+    let springs = SpringDamper { k: [1e6, 0.0, 0.0], c: [0.0; 3] };
+    let inp = Inputs { joints: [springs; 2], ..still() };
+    let drift = |h: f64| {
+        let mut pl = plant(JointCase::PitchRoll, |p| {
+            p.damping = false;
+            p.max_step = h;
+        });
+        assert!(pl.step_plan(&inp).1);
+        let e_rest = pl.energy(&inp);
+        pl.perturb(kick);
+        let e0 = pl.energy(&inp);
+        let mut worst = 0.0f64;
+        for _ in 0..10_000 {
+            pl.step(0.1, &inp).unwrap();
+            worst = worst.max((pl.energy(&inp) - e0).abs() / (e0 - e_rest));
+        }
+        worst
+    };
+    let (a, b) = (drift(0.1), drift(0.05));
+    assert!(a / b > 3.0 && b < 5e-3, "relative energy drift {a:e} at 0.1 s, {b:e} at 0.05 s");
 }

@@ -93,6 +93,7 @@ impl ShipRampShip {
                 2 => WaveLoads::Expanded,
                 m => return Err(format!("solver.waveLoads = {m} must be 1 or 2")),
             },
+            split_roll: v.boolean(x.split_roll),
             tolerances: Tolerances::default(),
         };
         let hs = v.real(x.hs);

@@ -105,6 +105,11 @@ fmi2_export::declare_variables! {
         .range(1.0, 2.0)
         .desc("loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose (within 1e-6 of 1; the default)")
         .add(),
+        split_roll: BoolVar = b
+        .boolean("solver.splitRoll")
+        .parameter(true)
+        .desc("where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the impulse method; the ramp's roll about its own axis)")
+        .add(),
         damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add(),
         sk_enabled: BoolVar = b
         .boolean("tcraft.stationKeeping")

@@ -47,6 +47,7 @@ impl Plant {
         let still = Inputs { amplitude: 0.0, ..*inp };
         let st = Stage {
             t: self.t,
+            split_roll: false,
             field: Some(self.field(self.t, &still)),
             expanded: None,
             length: self.length,

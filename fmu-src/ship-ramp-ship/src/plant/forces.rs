@@ -87,7 +87,14 @@ impl Plant {
         let loads = self.joint_loads(bodies, rots, inp);
         // The T-Craft's joint first: the ramp's torque is summed in this order.
         for vessel in [T_CRAFT, SEA_BASE] {
-            let (_, tr, tv) = loads[vessel];
+            let (s, mut tr, mut tv) = loads[vessel];
+            if st.split_roll {
+                // The roll spring–damper's torque about the ramp's own x axis, and its
+                // reaction on the vessel, are the split-off part.
+                let x = Vector3::new(s.torque[0], 0.0, 0.0);
+                tr -= x;
+                tv += rots[BODY[vessel]].transpose() * rots[RAMP] * x;
+            }
             f[RAMP][1] += tr;
             f[BODY[vessel]][1] += tv;
         }

@@ -3,7 +3,8 @@
 //! every internal step.
 
 use super::bodies::{advance, pack, rots, unpack, Body, Deriv};
-use super::{Divergence, Inputs, Plant, Stage, WaveLoads, BODY, SEA_BASE, T_CRAFT};
+use super::{Divergence, Inputs, Plant, Stage, WaveLoads, SEA_BASE, T_CRAFT};
+use super::{BODY, RAMP};
 use crate::loads::Pose;
 use crate::waves::Field;
 use crate::waves::{Sea, MAX_COMPONENTS};
@@ -32,7 +33,7 @@ impl Plant {
         let (length, length_rate, length_acc) = self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
         let (heading, _, _) = self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
         let field = if expanded.is_some() { None } else { Some(self.field(t0 + dt, inp)) };
-        Stage { t: t0 + dt, field, expanded, length, length_rate, length_acc, heading }
+        Stage { t: t0 + dt, split_roll: false, field, expanded, length, length_rate, length_acc, heading }
     }
 
     /// Builds the wave-load expansion of an internal step of `dt` from `t0` where the sea
@@ -78,9 +79,35 @@ impl Plant {
     /// spring–damper modes (ω h ≤ 0.25 and c h / I ≤ 0.5 on each free axis's inertia),
     /// which are the fastest of the system when the springs are stiff.
     pub fn internal_step(&self, inp: &Inputs) -> f64 {
+        self.step_plan(inp).0
+    }
+
+    /// The internal step, and whether the roll springs are split off: when the roll axis
+    /// alone would shorten the step and `params.split_roll` allows, the step the other
+    /// axes need, with the roll spring–dampers applied as kicks (see [`Plant::roll_kick`]).
+    pub fn step_plan(&self, inp: &Inputs) -> (f64, bool) {
+        let free = self.params.case.free_axes();
+        let (others, roll) = self.axis_steps(inp);
+        // The kicks are stable and accurate for the roll mode's quasi-static response
+        // while ω h ≤ 1 and c h / I ≤ 0.5 on the ramp's own roll inertia; beyond that the
+        // explicit rule's shorter step.
+        let i_x = self.params.ramp.mass_inertia(self.length).1[0];
+        let k: f64 = inp.joints.iter().map(|j| j.k[0]).sum();
+        let c: f64 = inp.joints.iter().map(|j| j.c[0]).sum();
+        let kick_ok = (k / i_x).sqrt() * others <= 1.0 && c * others / i_x <= 0.5;
+        if self.params.split_roll && free[0] && roll < others && kick_ok {
+            (others, true)
+        } else {
+            (others.min(roll), false)
+        }
+    }
+
+    /// (the step the pitch and yaw axes and `max_step` allow, the step the roll axis
+    /// allows).
+    fn axis_steps(&self, inp: &Inputs) -> (f64, f64) {
         let (_, i) = self.params.ramp.mass_inertia(self.length);
         let free = self.params.case.free_axes();
-        let mut h = self.params.max_step;
+        let mut h = [self.params.max_step, f64::INFINITY];
         // The joint points lie on the ramp's x axis, so the ramp rolls alone, but it
         // cannot pitch or yaw without moving a joint point: pitch and yaw springs turn it
         // against the T-Craft's bow (the Sea Base, far heavier, is the pivot), whose
@@ -94,31 +121,55 @@ impl Plant {
             if free[axis] {
                 let k: f64 = inp.joints.iter().map(|j| j.k[axis]).sum();
                 let c: f64 = inp.joints.iter().map(|j| j.c[axis]).sum();
+                let slot = usize::from(axis == 0);
                 if k > 0.0 {
-                    h = h.min(0.25 / (k / inertia).sqrt());
+                    h[slot] = h[slot].min(0.25 / (k / inertia).sqrt());
                 }
                 if c > 0.0 {
-                    h = h.min(0.5 * inertia / c);
+                    h[slot] = h[slot].min(0.5 * inertia / c);
                 }
             }
         }
-        h
+        (h[0], h[1])
     }
 
-    /// Advances from `self.t` by `h` in internal RK4 steps (see [`Plant::internal_step`]).
+    /// A kick of the joints' roll spring–dampers over `tau`: their torque about the
+    /// ramp's own x axis (which moves no joint point and no orientation constraint)
+    /// changes its roll rate, and each vessel takes the reaction impulse. Kicks of half
+    /// a step before and after an RK4 step without that torque make the impulse method
+    /// (Verlet-I / r-RESPA; Tuckerman, Berne & Martyna 1992): consistent, second order,
+    /// stable while the roll mode's ω h stays below 2.
+    pub(super) fn roll_kick(&mut self, tau: f64, inp: &Inputs) {
+        let rots = rots(&self.bodies);
+        let loads = self.joint_loads(&self.bodies, &rots, inp);
+        let ms = self.masses(self.length);
+        for (vessel, (s, _, _)) in loads.iter().enumerate() {
+            let impulse = s.torque[0] * tau;
+            self.bodies[RAMP].w.x += impulse / ms[RAMP].1[0];
+            let v = BODY[vessel];
+            let j = -(rots[v].transpose() * rots[RAMP] * Vector3::new(impulse, 0.0, 0.0));
+            self.bodies[v].w += j.component_div(&Vector3::from(ms[v].1));
+        }
+    }
+
+    /// Advances from `self.t` by `h` in internal RK4 steps (see [`Plant::internal_step`]),
+    /// with the roll springs split off around each where [`Plant::step_plan`] says so.
     pub fn step(&mut self, h: f64, inp: &Inputs) -> Result<(), Divergence> {
-        let n = substeps(h, self.internal_step(inp));
+        let (max, split) = self.step_plan(inp);
+        let n = substeps(h, max);
         let dt = h / n as f64;
         let t_start = self.t;
         for i in 0..n {
             let t0 = t_start + i as f64 * dt;
             self.t = t0;
             self.sea.advance(t0);
+            if split {
+                self.roll_kick(dt / 2.0, inp);
+            }
             let expanded = self.expand(t0, dt, inp);
             let index = |i: usize| if expanded { Some(i) } else { None };
-            let s0 = self.stage(t0, 0.0, inp, index(0));
-            let s1 = self.stage(t0, dt / 2.0, inp, index(1));
-            let s2 = self.stage(t0, dt, inp, index(2));
+            let stage = |tau: f64, i: usize| Stage { split_roll: split, ..self.stage(t0, tau, inp, index(i)) };
+            let (s0, s1, s2) = (stage(0.0, 0), stage(dt / 2.0, 1), stage(dt, 2));
             let y = self.bodies;
             let k1 = self.derivative(&y, &s0, inp)?;
             let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &s1, inp)?;
@@ -136,6 +187,9 @@ impl Plant {
             self.length_rate = s2.length_rate;
             self.heading = s2.heading;
             self.t = t_start + (i + 1) as f64 * dt;
+            if split {
+                self.roll_kick(dt / 2.0, inp);
+            }
             let drift = self.project(s2.length, s2.length_rate);
             self.max_drift = self.max_drift.max(drift);
             self.check()?;

@@ -57,6 +57,9 @@ pub const ROWS: usize = 12;
 /// step's [`Expansion`] stands for it, with its stage index in `expanded`).
 struct Stage {
     t: f64,
+    /// The joints' roll spring–dampers are split off (applied by `Plant::roll_kick`):
+    /// their torque about the ramp's own axis is left out here.
+    split_roll: bool,
     field: Option<Field>,
     expanded: Option<usize>,
     length: f64,

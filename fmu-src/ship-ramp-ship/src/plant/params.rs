@@ -109,6 +109,10 @@ pub struct PlantParams {
     pub station_keeping: StationKeeping,
     /// Evaluation of a spectral sea's loads (regular and Saelid seas are always exact).
     pub wave_loads: WaveLoads,
+    /// Where the joints' roll springs would shorten the internal step (the light ramp
+    /// rolling about its own axis is then the fastest mode), apply them as kicks of half
+    /// a step around each RK4 step (see `Plant::roll_kick`) instead.
+    pub split_roll: bool,
     pub tolerances: Tolerances,
 }
 
@@ -131,6 +135,7 @@ impl Default for PlantParams {
             max_angle: 60f64.to_radians(),
             station_keeping: StationKeeping::default(),
             wave_loads: WaveLoads::Expanded,
+            split_roll: true,
             tolerances: Tolerances::default(),
         }
     }
