@@ -57,16 +57,19 @@ fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String],
         return;
     }
     let mut ib = itoa::Buffer::new();
-    for (c, v) in values.iter().enumerate() {
+    buf.reserve(25 * values.len() + 2);
+    let kinds = kinds.iter().copied().chain(std::iter::repeat(ColumnKind::Number));
+    for (c, (v, kind)) in values.iter().zip(kinds).enumerate() {
         buf.push(b',');
-        match kinds.get(c).copied().unwrap_or(ColumnKind::Number) {
+        match kind {
+            ColumnKind::Number => buf.extend_from_slice(b.format(*v).as_bytes()),
+            ColumnKind::Whole if v.fract() == 0.0 && v.abs() < 9.0e15 => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
+            ColumnKind::Whole => buf.extend_from_slice(b.format(*v).as_bytes()),
             ColumnKind::Text => {
                 buf.push(b'"');
                 buf.extend_from_slice(texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes());
                 buf.push(b'"');
             }
-            ColumnKind::Whole if v.fract() == 0.0 && v.abs() < 9.0e15 => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
-            _ => buf.extend_from_slice(b.format(*v).as_bytes()),
         }
     }
     buf.push(b'\n');
