@@ -414,11 +414,11 @@ fn swing(x: &[f64]) -> f64 {
 #[test]
 fn stiff_roll_springs_as_kicks_follow_a_fine_explicit_run_at_the_step_of_p() {
     // PR with roll absorbers of 1e6 N m/rad (the light ramp rolling alone is an 8 rad/s
-    // mode) at 0.3 m, where the response is periodic, and PRY with the paper's absorbers:
-    // the kicks at the step the other axes allow against explicit RK4 at 0.01 s.
+    // mode) at 0.3 m, where the response is periodic, and PRY with the paper's roll
+    // absorbers and minimum yaw springs: the kicks at the step the other axes allow
+    // (P's) against explicit RK4 at 0.01 s.
     let roll = SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] };
-    let absorbers = SpringDamper { k: [1e6, 5e8, 1e8], c: [100.0; 3] };
-    let pitch_only = SpringDamper { k: [0.0, 5e8, 0.0], c: [0.0, 100.0, 0.0] };
+    let absorbers = SpringDamper { k: [1e6, 0.0, 1e6], c: [100.0, 0.0, 0.0] };
     for (case, joints, a, tol) in [(JointCase::PitchRoll, roll, 0.3, 5e-4), (JointCase::PitchRollYaw, absorbers, 0.94, 1e-5)] {
         let inp = Inputs { joints: [joints; 2], amplitude: a, ..Inputs::default() };
         let amps = |split: bool, max_step: f64| {
@@ -441,10 +441,10 @@ fn stiff_roll_springs_as_kicks_follow_a_fine_explicit_run_at_the_step_of_p() {
         let (p, r, (h, split)) = amps(true, 0.1);
         let (pf, rf, _) = amps(false, 0.01);
         assert!(split, "{}: the kicks are not used", case.name());
-        // The same internal step as P with the same pitch springs (or the maximum).
+        // As many internal steps as P.
         let p_case = plant(JointCase::Pitch, |_| {});
-        let p_inp = Inputs { joints: [if case == JointCase::PitchRoll { SpringDamper::default() } else { pitch_only }; 2], ..inp };
-        assert_eq!(h, p_case.internal_step(&p_inp), "{}", case.name());
+        let p_h = p_case.internal_step(&Inputs { joints: [SpringDamper::default(); 2], ..inp });
+        assert_eq!(ship_ramp_ship::plant::substeps(0.1, h), ship_ramp_ship::plant::substeps(0.1, p_h), "{}: {h} s against P's {p_h} s", case.name());
         assert!(((p - pf) / pf).abs() < tol, "{}: pitch {p} vs {pf}", case.name());
         assert!(((r - rf) / rf).abs() < tol, "{}: roll {r} vs {rf}", case.name());
     }
@@ -473,6 +473,8 @@ fn the_kicks_energy_error_is_second_order_in_the_step() {
         }
         worst
     };
-    let (a, b) = (drift(0.1), drift(0.05));
-    assert!(a / b > 3.0 && b < 5e-3, "relative energy drift {a:e} at 0.1 s, {b:e} at 0.05 s");
+    // Where the kicks apply with these springs (the roll mode's explicit step is 0.031 s):
+    // steps of 0.12 and 0.065 s, whose ratio squared is 3.4 (first order would give 1.8).
+    let (a, b) = (drift(0.12), drift(0.065));
+    assert!(a / b > 2.5 && b < 5e-3, "relative energy drift {a:e} at 0.12 s, {b:e} at 0.065 s");
 }

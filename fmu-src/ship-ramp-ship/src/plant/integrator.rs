@@ -83,8 +83,9 @@ impl Plant {
     }
 
     /// The internal step, and whether the roll springs are split off: when the roll axis
-    /// alone would shorten the step and `params.split_roll` allows, the step the other
-    /// axes need, with the roll spring–dampers applied as kicks (see [`Plant::roll_kick`]).
+    /// alone would cut the step to less than half and `params.split_roll` allows, the step
+    /// the other axes need, with the roll spring–dampers applied as kicks (see
+    /// [`Plant::roll_kick`]).
     pub fn step_plan(&self, inp: &Inputs) -> (f64, bool) {
         let free = self.params.case.free_axes();
         let (others, roll) = self.axis_steps(inp);
@@ -95,7 +96,9 @@ impl Plant {
         let k: f64 = inp.joints.iter().map(|j| j.k[0]).sum();
         let c: f64 = inp.joints.iter().map(|j| j.c[0]).sum();
         let kick_ok = (k / i_x).sqrt() * others <= 1.0 && c * others / i_x <= 0.5;
-        if self.params.split_roll && free[0] && roll < others && kick_ok {
+        // Only where they at least halve the internal steps: a roll mode just above the
+        // rule's limit keeps the explicit step (its response is the explicit one's).
+        if self.params.split_roll && free[0] && roll < 0.5 * others && kick_ok {
             (others, true)
         } else {
             (others.min(roll), false)
