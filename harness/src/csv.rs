@@ -9,9 +9,9 @@ use std::path::Path;
 const CHUNK: usize = 1 << 16;
 /// Numbers gathered before a batch goes to the formatting thread.
 const BATCH: usize = 1 << 14;
-/// Rows of at least this many values are formatted on a second thread; narrower ones,
-/// whose formatting costs less than handing them over, on the caller's.
-const THREADED: usize = 6;
+/// Rows of at least this many values are formatted on a second thread (all rows with a
+/// value; the time alone is formatted on the caller's).
+const THREADED: usize = 1;
 
 type Out = Box<dyn Write + Send>;
 
@@ -156,7 +156,7 @@ impl CsvWriter {
     /// One row; numbers in the shortest form that reads back exactly, whole-number
     /// columns as integers.
     pub fn row(&mut self, time: f64, values: &[f64]) -> Result<()> {
-        // Rows with texts, and narrow rows, are formatted here.
+        // Rows with texts (and rows of the time alone) are formatted here.
         let inline = (values.len() < THREADED || self.kinds.contains(&ColumnKind::Text)) && self.thread.is_none();
         if inline {
             format_row(time, values, &self.kinds, &self.texts, &mut self.text);
