@@ -9,9 +9,6 @@ use std::path::Path;
 const CHUNK: usize = 1 << 16;
 /// Numbers gathered before a batch goes to the formatting thread.
 const BATCH: usize = 1 << 14;
-/// Rows of at least this many values are formatted on a second thread (all rows with a
-/// value; the time alone is formatted on the caller's).
-const THREADED: usize = 1;
 
 type Out = Box<dyn Write + Send>;
 
@@ -31,6 +28,8 @@ pub struct CsvWriter {
     /// What each value column holds: whole numbers (Integer and Boolean variables) are
     /// written without a fraction, texts quoted.
     kinds: Vec<ColumnKind>,
+    /// Whether a column holds texts: such rows are formatted on the caller's thread.
+    has_text: bool,
     /// The texts of the next row's String columns.
     texts: Vec<String>,
     batch: Vec<f64>,
@@ -134,6 +133,7 @@ impl CsvWriter {
         Ok(CsvWriter {
             what,
             kinds: Vec::new(),
+            has_text: false,
             texts: Vec::new(),
             batch: Vec::with_capacity(BATCH + 64),
             text: Vec::new(),
@@ -145,6 +145,7 @@ impl CsvWriter {
     /// What each value column holds (all numbers unless set).
     pub fn set_kinds(&mut self, kinds: &[ColumnKind]) {
         self.kinds = kinds.to_vec();
+        self.has_text = kinds.contains(&ColumnKind::Text);
     }
 
     /// The texts of the String columns of the next row.
@@ -156,9 +157,9 @@ impl CsvWriter {
     /// One row; numbers in the shortest form that reads back exactly, whole-number
     /// columns as integers.
     pub fn row(&mut self, time: f64, values: &[f64]) -> Result<()> {
-        // Rows with texts (and rows of the time alone) are formatted here.
-        let inline = (values.len() < THREADED || self.kinds.contains(&ColumnKind::Text)) && self.thread.is_none();
-        if inline {
+        // Rows with texts are formatted here (the texts change every row), the others on
+        // the formatting thread.
+        if self.has_text && self.thread.is_none() {
             format_row(time, values, &self.kinds, &self.texts, &mut self.text);
             if self.text.len() >= CHUNK {
                 self.write_text()?;

@@ -301,6 +301,26 @@ impl<'f> Simulation<'f> {
         Ok(Summary { steps: self.steps, final_time: self.time, ended_early, wall: t0.elapsed() })
     }
 
+    /// Samples the recorded variables (and the texts of String columns, where the plan
+    /// has any) and hands them to every observer.
+    fn publish(&mut self, observers: &mut [&mut dyn Observer], row: &mut Vec<f64>, texts: Option<&mut Vec<String>>) -> Result<()> {
+        self.sample(row)?;
+        let texts = match texts {
+            Some(t) => {
+                self.sample_texts(t)?;
+                Some(&*t)
+            }
+            None => None,
+        };
+        for o in observers.iter_mut() {
+            if let Some(t) = texts {
+                o.sample_texts(t);
+            }
+            o.sample(self.steps, self.time, row)?;
+        }
+        Ok(())
+    }
+
     fn run_observed(&mut self, observers: &mut [&mut dyn Observer], names: &[String]) -> Result<Option<String>> {
         let kinds: Vec<ColumnKind> = self
             .plan
@@ -319,28 +339,12 @@ impl<'f> Simulation<'f> {
         }
         let total = ((self.plan.stop - self.plan.start) / self.plan.step).ceil() as u64;
         let mut row = Vec::with_capacity(names.len());
-        let mut text_row = vec![String::new(); if texts { names.len() } else { 0 }];
-        self.sample(&mut row)?;
-        if texts {
-            self.sample_texts(&mut text_row)?;
-        }
-        for o in observers.iter_mut() {
-            if texts {
-                o.sample_texts(&text_row);
-            }
-            o.sample(self.steps, self.time, &row)?;
-        }
+        let mut text_row = texts.then(|| vec![String::new(); names.len()]);
+        self.publish(observers, &mut row, text_row.as_mut())?;
         while !self.done() {
             let ended = self.step()?;
-            self.sample(&mut row)?;
-            if texts {
-                self.sample_texts(&mut text_row)?;
-            }
+            self.publish(observers, &mut row, text_row.as_mut())?;
             for o in observers.iter_mut() {
-                if texts {
-                    o.sample_texts(&text_row);
-                }
-                o.sample(self.steps, self.time, &row)?;
                 o.progress(self.steps, total, self.time);
             }
             if ended.is_some() {

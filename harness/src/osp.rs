@@ -199,7 +199,7 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     ));
     o.push_str("  <Algorithm>fixedStep</Algorithm>\n  <Simulators>\n");
     for inst in &spec.instances {
-        let file = crate::ssp::resource_name(d.fmus, inst.fmu)?;
+        let file = crate::ssp::resource_name(d.fmus, inst.fmu);
         o.push_str(&format!("    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n", esc(&inst.name), esc(&file), num(e.step)));
         if !inst.start.is_empty() {
             o.push_str("      <InitialValues>\n");
@@ -238,7 +238,7 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     }
     o.push_str("</OspSystemStructure>\n");
     for i in 0..d.fmus.len() {
-        let target = dir.join(crate::ssp::resource_name(d.fmus, i)?);
+        let target = dir.join(crate::ssp::resource_name(d.fmus, i));
         if std::fs::canonicalize(&d.fmus[i]).ok() != std::fs::canonicalize(&target).ok() {
             std::fs::copy(&d.fmus[i], &target).map_err(io(format!("copying {} to {}", d.fmus[i].display(), target.display())))?;
         }

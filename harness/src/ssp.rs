@@ -343,8 +343,8 @@ pub fn typed_value(ty: VarType, v: &StartValue) -> (&'static str, String) {
     }
 }
 
-/// The model description of each FMU a system names, checked against the system (names,
-/// causalities and types) the way a run checks it.
+/// A system with the model description of each FMU it names (for the types and
+/// causalities written into the files).
 pub struct Described<'a> {
     pub spec: &'a SystemSpec,
     pub fmus: &'a [PathBuf],
@@ -364,7 +364,7 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     o.push_str(&format!("  <ssd:System name=\"{}\">\n    <ssd:Elements>\n", esc(name)));
     for inst in &spec.instances {
         let md = d.mds[inst.fmu];
-        let file = resource_name(d.fmus, inst.fmu)?;
+        let file = resource_name(d.fmus, inst.fmu);
         o.push_str(&format!(
             "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">\n",
             esc(&inst.name),
@@ -454,11 +454,15 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
 }
 
 /// The file name FMU `i` gets inside the archive (its own, made unique).
-pub fn resource_name(fmus: &[PathBuf], i: usize) -> Result<String> {
+pub fn resource_name(fmus: &[PathBuf], i: usize) -> String {
     let stem = |p: &Path| p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "model.fmu".into());
     let own = stem(&fmus[i]);
     let clash = fmus[..i].iter().any(|p| stem(p) == own);
-    Ok(if clash { format!("{i}-{own}") } else { own })
+    if clash {
+        format!("{i}-{own}")
+    } else {
+        own
+    }
 }
 
 /// Writes an `.ssp` archive: the system's `SystemStructure.ssd` and its FMUs.
@@ -473,7 +477,7 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
         z.write_all(ssd.as_bytes())?;
         z.add_directory("resources/", opts)?;
         for i in 0..d.fmus.len() {
-            let name = resource_name(d.fmus, i).map_err(|e| std::io::Error::other(e.to_string()))?;
+            let name = resource_name(d.fmus, i);
             z.start_file(format!("resources/{name}"), opts.compression_method(zip::CompressionMethod::Stored))?;
             let mut f = std::fs::File::open(&d.fmus[i])?;
             std::io::copy(&mut f, &mut z)?;

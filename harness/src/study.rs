@@ -616,11 +616,9 @@ fn quote(s: &str) -> String {
 pub fn done_cells(path: &Path) -> Result<std::collections::HashSet<usize>> {
     let mut done = std::collections::HashSet::new();
     let Ok(text) = std::fs::read_to_string(path) else { return Ok(done) };
-    for (i, l) in text.lines().enumerate().skip(1) {
-        // A last line cut off by an interrupted write has no end of line: it is run again.
-        if i == text.lines().count() - 1 && !text.ends_with('\n') {
-            break;
-        }
+    // A last line cut off by an interrupted write has no end of line: it is run again.
+    let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
+    for l in complete.lines().skip(1) {
         if let Some(k) = l.split(',').next().and_then(|c| c.parse().ok()) {
             done.insert(k);
         }
