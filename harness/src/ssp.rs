@@ -485,6 +485,9 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
         z.finish()?;
         Ok(())
     };
-    write().map_err(io(format!("writing {}", out.display())))?;
-    std::fs::rename(&tmp, out).map_err(io(format!("writing {}", out.display())))
+    let written = write().and_then(|_| std::fs::rename(&tmp, out));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(io(format!("writing {}", out.display())))
 }

@@ -69,6 +69,9 @@ def _done(path, header):
 def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=False):
     """Runs `study` on Dask into `output_file` (resuming a partial one); returns the
     number of cells run."""
+    local = scheduler.startswith("local:")
+    if local and not scheduler.split(":", 1)[1].isdigit() or not local and "://" not in scheduler:
+        raise ValueError(f"--scheduler {scheduler!r}: give local:N (N worker processes) or the address of a scheduler, tcp://HOST:PORT")
     rampsim = find_rampsim(rampsim)
     study = pathlib.Path(study).resolve()
     info = json.loads(_run([rampsim, "sweep", str(study), "--describe"]))
