@@ -1,8 +1,8 @@
-"""Command line: python -m rampcraft sweep STUDY.toml --output-file OUT.csv [--scheduler ...]."""
+"""Command line: python -m rampcraft sweep STUDY.toml --output-file OUT.csv [--scheduler ...], and
+python -m rampcraft hydrodb --hull t-craft --output FILE.json (a hydrodynamic database)."""
 import argparse
 import sys
 
-from .sweep import sweep
 
 
 def main(argv=None):
@@ -15,7 +15,16 @@ def main(argv=None):
     s.add_argument("--chunk", type=int, default=0, help="cells per task (default: about four tasks per worker)")
     s.add_argument("--rampsim", default=None, help="the rampsim binary on the workers (default: $RAMPSIM, rampsim on PATH, or this checkout's target/release/rampsim)")
     s.add_argument("--quiet", action="store_true")
+    from . import hydrodb
+
+    hydrodb.add_parser(sub)
     a = p.parse_args(argv)
+    if a.cmd == "hydrodb":
+        if not (a.hull or a.mesh or a.refit or (a.length and a.radius)):
+            p.error("hydrodb needs --hull, --mesh, --refit or both --length and --radius")
+        return hydrodb.main(a)
+    from .sweep import sweep
+
     try:
         sweep(a.study, a.output_file, scheduler=a.scheduler, chunk=a.chunk, rampsim=a.rampsim, quiet=a.quiet)
     except (RuntimeError, ValueError, OSError) as e:

@@ -8,8 +8,8 @@ use std::process::Command;
 
 /// Test-only FMUs, packaged into `target/test-fmu`.
 pub const TEST_FMUS: &[Fmu] = &[
-    Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description" },
-    Fmu { package: "typed-fmu", lib: "libtyped_fmu.so", id: "Typed", xml_bin: "typed-model-description" },
+    Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description", resources: &[] },
+    Fmu { package: "typed-fmu", lib: "libtyped_fmu.so", id: "Typed", xml_bin: "typed-model-description", resources: &[] },
 ];
 
 /// One FMU of the project: the cargo package that builds its cdylib, the library file it
@@ -19,12 +19,21 @@ pub struct Fmu {
     pub lib: &'static str,
     pub id: &'static str,
     pub xml_bin: &'static str,
+    /// Files packed into `resources/` (paths from the repository's root).
+    pub resources: &'static [&'static str],
 }
 
 pub const FMUS: &[Fmu] = &[
-    Fmu { package: "extremum-seeking", lib: "libextremum_seeking.so", id: "ExtremumSeeking", xml_bin: "es-model-description" },
-    Fmu { package: "ship-ramp-ship-fmu", lib: "libship_ramp_ship_fmu.so", id: "ShipRampShip", xml_bin: "srs-model-description" },
-    Fmu { package: "fin-lqr", lib: "libfin_lqr.so", id: "FinLqr", xml_bin: "finlqr-model-description" },
+    Fmu { package: "extremum-seeking", lib: "libextremum_seeking.so", id: "ExtremumSeeking", xml_bin: "es-model-description", resources: &[] },
+    Fmu {
+        package: "ship-ramp-ship-fmu",
+        lib: "libship_ramp_ship_fmu.so",
+        id: "ShipRampShip",
+        xml_bin: "srs-model-description",
+        // The hydrodynamic databases of the default hulls (hydro.model = 2).
+        resources: &["fmu-src/ship-ramp-ship/hydro/sea-base.json", "fmu-src/ship-ramp-ship/hydro/t-craft.json"],
+    },
+    Fmu { package: "fin-lqr", lib: "libfin_lqr.so", id: "FinLqr", xml_bin: "finlqr-model-description", resources: &[] },
 ];
 
 fn release_dir() -> PathBuf {
@@ -77,6 +86,16 @@ fn package(list: &[Fmu], folder: &str) -> Result<Vec<PathBuf>> {
             z.add_directory("binaries/linux64/", opts)?;
             z.start_file(format!("binaries/linux64/{}.so", f.id), opts.unix_permissions(0o755))?;
             z.write_all(&lib)?;
+            if !f.resources.is_empty() {
+                z.add_directory("resources/", opts)?;
+                for r in f.resources {
+                    let p = root().join(r);
+                    let bytes = std::fs::read(&p).with_context(|| format!("reading the resource {}", p.display()))?;
+                    let name = p.file_name().and_then(|n| n.to_str()).context("resource name")?;
+                    z.start_file(format!("resources/{name}"), opts)?;
+                    z.write_all(&bytes)?;
+                }
+            }
             z.add_directory("documentation/", opts)?;
             z.start_file("documentation/index.html", opts)?;
             writeln!(

@@ -94,6 +94,37 @@ impl Hull {
         Hull { p, volume, mass, waterplane, kb, bm_t, bm_l, inertia, added, c33, c44, c55, damping }
     }
 
+    /// Takes the infinite-frequency added mass of a seakeeping database (its diagonal
+    /// stands for the added mass wherever a diagonal is used) and leaves the hull only
+    /// the damping the database does not give: viscous roll (ζ_roll on the database's
+    /// inertia) and the drift damping of surge, sway and yaw. Returns the 6 × 6 mass
+    /// matrix (rigid body plus A∞, about G, body axes) and its inverse.
+    pub fn use_database(&mut self, db: &crate::hydro::HydroDb) -> Result<(nalgebra::Matrix6<f64>, nalgebra::Matrix6<f64>), String> {
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+        if let Some((l, r)) = db.cylinder {
+            if !same(l, self.p.length) || !same(r, self.p.radius) {
+                return Err(format!(
+                    "the hydrodynamic database {} is of a half cylinder {l} m long of radius {r} m, not of this hull ({} m, {} m): compute one for it with python -m rampcraft hydrodb",
+                    db.name, self.p.length, self.p.radius
+                ));
+            }
+        }
+        if !same(db.rho, self.p.density) || !same(db.g, G) {
+            return Err(format!("the hydrodynamic database {} is for water of {} kg/m³ and g = {}, not {} kg/m³ and g = {G}", db.name, db.rho, db.g, self.p.density));
+        }
+        let m6 = [self.mass, self.mass, self.mass, self.inertia[0], self.inertia[1], self.inertia[2]];
+        let m = nalgebra::Matrix6::from_fn(|i, j| db.a_inf[i][j] + if i == j { m6[i] } else { 0.0 });
+        let m = (m + m.transpose()) * 0.5;
+        let inv = m.cholesky().ok_or_else(|| format!("the mass matrix with the added mass of {} is not positive definite", db.name))?.inverse();
+        for i in 0..6 {
+            self.added[i] = db.a_inf[i][i];
+        }
+        let crit = |c: f64, i: usize, z: f64| 2.0 * z * (c * (m6[i] + self.added[i])).sqrt();
+        let drift = |i: usize| (m6[i] + self.added[i]) / self.p.drift_time;
+        self.damping = [drift(0), drift(1), 0.0, crit(self.c44, 3, self.p.zeta_roll), 0.0, drift(5)];
+        Ok((m, inv))
+    }
+
     /// Beam B = 2r [m].
     pub fn beam(&self) -> f64 {
         2.0 * self.p.radius

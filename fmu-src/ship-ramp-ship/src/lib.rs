@@ -5,6 +5,7 @@
 pub mod control_model;
 pub mod fmu;
 pub mod hull;
+pub mod hydro;
 pub mod joints;
 pub mod loads;
 pub mod plant;

@@ -6,7 +6,8 @@ use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveL
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use crate::hydro::HydroDb;
+use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar, Values};
 use serde::{Deserialize, Serialize};
 
 mod vars;
@@ -54,8 +55,37 @@ pub struct ShipRampShip {
 }
 
 impl ShipRampShip {
+    /// The databases of `hydro.model = 2`: the files the parameters name, or the FMU's
+    /// own resources (`resources` is the unpacked FMU's resources folder); None for
+    /// `hydro.model = 1`.
+    pub fn databases(v: &Values, resources: Option<&std::path::Path>) -> Result<Option<[HydroDb; 2]>, String> {
+        let x = vars();
+        match v.int(x.hydro_model) {
+            1 => return Ok(None),
+            2 => {}
+            m => return Err(format!("hydro.model = {m} must be 1 or 2")),
+        }
+        let load = |vessel: usize| -> Result<HydroDb, String> {
+            let (name, file) = [("hydro.seabase.database", "sea-base.json"), ("hydro.tcraft.database", "t-craft.json")][vessel];
+            let given = v.string(x.databases[vessel]);
+            let path = if given.is_empty() {
+                let dir = resources.ok_or_else(|| format!("hydro.model = 2: {name} is empty and the FMU's resources folder is unknown (fmi2Instantiate got no resource location)"))?;
+                dir.join(file)
+            } else {
+                std::path::PathBuf::from(given)
+            };
+            HydroDb::load(&path).map_err(|e| format!("{name}: {e}"))
+        };
+        Ok(Some([load(SEA_BASE)?, load(T_CRAFT)?]))
+    }
+
     /// Builds the plant from a complete set of values (also used by tests and studies).
     pub fn plant_from(v: &Values, t0: f64) -> Result<Plant, String> {
+        Self::plant_with(v, t0, None)
+    }
+
+    /// As `plant_from`, with databases for `hydro.model = 2`.
+    pub fn plant_with(v: &Values, t0: f64, hydro: Option<[HydroDb; 2]>) -> Result<Plant, String> {
         let x = vars();
         let case = JointCase::from_index(v.int(x.case)).ok_or("jointCase must be 1, 2 or 3")?;
         let density = v.real(x.density);
@@ -79,9 +109,9 @@ impl ShipRampShip {
             initial_heading: v.real(x.heading_initial),
             sb_yaw_period: v.real(x.sb_yaw_period),
             damping: v.boolean(x.damping),
-            ramp_gravity: true,
+            ramp_gravity: !v.boolean(x.detached),
             max_step: v.real(x.max_step),
-            detached: false,
+            detached: v.boolean(x.detached),
             max_angle: v.real(x.max_angle),
             station_keeping: StationKeeping {
                 enabled: v.boolean(x.sk_enabled),
@@ -104,7 +134,10 @@ impl ShipRampShip {
             3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
             m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
         };
-        Ok(Plant::new(params, sea, hs / 2.0, t0))
+        if hydro.is_none() && v.int(x.hydro_model) == 2 {
+            return Err("hydro.model = 2 needs its databases".into());
+        }
+        Plant::with_hydro(params, sea, hs / 2.0, t0, hydro)
     }
 }
 
@@ -117,8 +150,9 @@ impl Model for ShipRampShip {
         ShipRampShip { plant: None }
     }
 
-    fn initialize(&mut self, v: &Values, t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
-        self.plant = Some(Self::plant_from(v, t0).map_err(ModelError::error)?);
+    fn initialize(&mut self, v: &Values, t0: f64, ctx: &Ctx) -> Result<(), ModelError> {
+        let hydro = Self::databases(v, ctx.resources).map_err(ModelError::error)?;
+        self.plant = Some(Self::plant_with(v, t0, hydro).map_err(ModelError::error)?);
         Ok(())
     }
 

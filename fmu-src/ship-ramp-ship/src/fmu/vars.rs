@@ -110,7 +110,28 @@ fmi2_export::declare_variables! {
         .parameter(true)
         .desc("where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the impulse method; the ramp's roll about its own axis)")
         .add(),
-        damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks)").add(),
+        damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks; with hydro.model = 2, the viscous roll and drift damping)").add(),
+        hydro_model: IntVar = b
+        .int("hydro.model")
+        .parameter(1)
+        .range(1.0, 2.0)
+        .desc("hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element database (A-infinity, radiation memory, Froude-Krylov plus diffraction)")
+        .add(),
+        databases: [StrVar; 2] = [
+            b.string("hydro.seabase.database")
+                .parameter("")
+                .desc("hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU")
+                .add(),
+            b.string("hydro.tcraft.database")
+                .parameter("")
+                .desc("hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU")
+                .add(),
+        ],
+        detached: BoolVar = b
+        .boolean("ramp.detached")
+        .parameter(false)
+        .desc("float each vessel alone, without the ramp and its weight (for response amplitude operators and free decay)")
+        .add(),
         sk_enabled: BoolVar = b
         .boolean("tcraft.stationKeeping")
         .parameter(StationKeeping::default().enabled)

@@ -14,9 +14,9 @@ impl Plant {
         let ms = self.masses(self.length);
         let rots = rots(&self.bodies);
         let mut e = 0.0;
-        for (bd, m) in self.bodies.iter().zip(&ms) {
-            let (mt, it) = (Vector3::from(m.0), Vector3::from(m.1));
-            e += 0.5 * bd.u.dot(&mt.component_mul(&bd.u)) + 0.5 * bd.w.dot(&it.component_mul(&bd.w));
+        for (b, bd) in self.bodies.iter().enumerate() {
+            let (pu, pw) = self.momentum(b, bd, &ms);
+            e += 0.5 * bd.u.dot(&pu) + 0.5 * bd.w.dot(&pw);
         }
         for (vessel, h) in [(SEA_BASE, &self.sb), (T_CRAFT, &self.tc)] {
             let v = BODY[vessel];
@@ -85,7 +85,8 @@ impl Plant {
                     2 => y[b].u[k % 3] += h,
                     _ => y[b].w[k % 3] += h,
                 }
-                let d = self.derivative(&y, &st, &still)?;
+                let mut drad = vec![0.0; self.rad.len()];
+                let d = self.derivative(&y, &self.rad, &st, &still, &mut drad)?;
                 out[si] = flatten(&d, &y);
             }
             jac.set_column(col, &((&out[0] - &out[1]) / (2.0 * eps)));

@@ -2,10 +2,12 @@
 //! of per-body (linear, angular) pairs into the 18-vectors of the constraint solve.
 //!
 //! Body frames are parallel to the world frame at rest (physics.md §2); velocities are in
-//! body axes. The mass matrix is diagonal in body axes, added mass included.
+//! body axes. The mass matrix is diagonal in body axes, added mass included, except for a
+//! vessel with a seakeeping database (`hydro.model = 2`), whose infinite-frequency added
+//! mass makes its 6 × 6 block full.
 
-use super::{Plant, RAMP, SB, TC};
-use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
+use super::{Plant, BODY, RAMP, SB, TC};
+use nalgebra::{Matrix3, Matrix6, Quaternion, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Per body, linear and angular parts: velocities, accelerations, forces.
@@ -73,6 +75,43 @@ pub(super) fn rots(bodies: &[Body; 3]) -> [Matrix3<f64>; 3] {
     [bodies[0].rot(), bodies[1].rot(), bodies[2].rot()]
 }
 
+/// The inverse of the mass matrix: diagonal, with full 6 × 6 blocks where a body has them.
+pub(super) struct InvMass {
+    pub diag: Vec18,
+    pub full: [Option<Matrix6<f64>>; 3],
+}
+
+impl InvMass {
+    /// M⁻¹ v.
+    pub fn apply(&self, v: &Vec18) -> Vec18 {
+        let mut out = self.diag.component_mul(v);
+        for (b, m) in self.full.iter().enumerate() {
+            if let Some(m) = m {
+                let part = m * v.fixed_rows::<6>(6 * b);
+                out.fixed_rows_mut::<6>(6 * b).copy_from(&part);
+            }
+        }
+        out
+    }
+
+    /// J M⁻¹ for a matrix of `R` rows over the packed velocities.
+    pub fn right_apply<const R: usize>(&self, j: &SMatrix<f64, R, 18>) -> SMatrix<f64, R, 18> {
+        let mut out = SMatrix::<f64, R, 18>::from_fn(|r, col| j[(r, col)] * self.diag[col]);
+        for (b, m) in self.full.iter().enumerate() {
+            if let Some(m) = m {
+                let part = j.fixed_columns::<6>(6 * b) * m;
+                out.fixed_columns_mut::<6>(6 * b).copy_from(&part);
+            }
+        }
+        out
+    }
+}
+
+/// A body's velocity as one 6-vector (u, ω).
+pub(super) fn nu6(b: &Body) -> Vector6<f64> {
+    Vector6::new(b.u.x, b.u.y, b.u.z, b.w.x, b.w.y, b.w.z)
+}
+
 /// Euler step of every body by `h` along `d` (the RK4 stages).
 pub(super) fn advance(bodies: &[Body; 3], d: &[Deriv; 3], h: f64) -> [Body; 3] {
     let mut out = *bodies;
@@ -97,10 +136,26 @@ impl Plant {
         out
     }
 
-    /// The inverse of the diagonal mass matrix, packed.
-    pub(super) fn inv_mass(&self, length: f64) -> Vec18 {
+    /// The inverse of the mass matrix.
+    pub(super) fn inv_mass(&self, length: f64) -> InvMass {
         let ms = self.masses(length);
-        pack(|b| (Vector3::from(ms[b].0).map(|m| 1.0 / m), Vector3::from(ms[b].1).map(|i| 1.0 / i)))
+        let diag = pack(|b| (Vector3::from(ms[b].0).map(|m| 1.0 / m), Vector3::from(ms[b].1).map(|i| 1.0 / i)));
+        let mut full = [None; 3];
+        for (vessel, v) in BODY.into_iter().enumerate() {
+            full[v] = self.mass6[vessel].map(|(_, inv)| inv);
+        }
+        InvMass { diag, full }
+    }
+
+    /// A body's momentum (linear, angular) M ν in body axes.
+    pub(super) fn momentum(&self, b: usize, bd: &Body, ms: &[([f64; 3], [f64; 3]); 3]) -> (Vector3<f64>, Vector3<f64>) {
+        if let Some(vessel) = BODY.iter().position(|&v| v == b) {
+            if let Some((m, _)) = &self.mass6[vessel] {
+                let p = m * nu6(bd);
+                return (Vector3::new(p[0], p[1], p[2]), Vector3::new(p[3], p[4], p[5]));
+            }
+        }
+        (Vector3::from(ms[b].0).component_mul(&bd.u), Vector3::from(ms[b].1).component_mul(&bd.w))
     }
 
     /// Changes the state (for initial conditions), then puts it back on the constraints.

@@ -10,7 +10,7 @@
 //! ramp takes up almost all of a correction; that is what keeps the vessels' energy
 //! from drifting.
 
-use super::bodies::{pack, rots, skew, unpack, Body, Vec18};
+use super::bodies::{pack, rots, skew, unpack, Body, InvMass};
 use super::{Plant, RAMP, ROWS, SB, TC};
 use crate::joints::JointCase;
 use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
@@ -36,9 +36,9 @@ pub(super) struct Constraints {
 impl Constraints {
     /// Schur complement J M⁻¹ Jᵀ with unit diagonal on unused rows, factorized; `None`
     /// when it is not positive definite (a singular configuration).
-    pub fn factor(&self, minv: &Vec18) -> Option<Factor> {
+    pub fn factor(&self, minv: &InvMass) -> Option<Factor> {
         let j = &self.jacobian;
-        let jm = SMatrix::<f64, ROWS, 18>::from_fn(|r, col| j[(r, col)] * minv[col]);
+        let jm = minv.right_apply(j);
         let mut s = jm * j.transpose();
         for (r, a) in self.active.iter().enumerate() {
             if !a {
@@ -152,7 +152,7 @@ impl Plant {
                 break cs;
             }
             let Some(chol) = cs.factor(&minv) else { break cs };
-            let dx = -minv.component_mul(&(cs.jacobian.transpose() * chol.solve(&cs.residual)));
+            let dx = -minv.apply(&(cs.jacobian.transpose() * chol.solve(&cs.residual)));
             for (b, bd) in self.bodies.iter_mut().enumerate() {
                 let (dp, dr) = unpack(&dx, b);
                 bd.p += rots[b] * dp;
@@ -165,7 +165,7 @@ impl Plant {
         if let Some(chol) = cs.factor(&minv) {
             let j = &cs.jacobian;
             let nu = pack(|b| (self.bodies[b].u, self.bodies[b].w));
-            let dv = -minv.component_mul(&(j.transpose() * chol.solve(&(j * nu - cs.velocity_target))));
+            let dv = -minv.apply(&(j.transpose() * chol.solve(&(j * nu - cs.velocity_target))));
             for (b, bd) in self.bodies.iter_mut().enumerate() {
                 let (du, dw) = unpack(&dv, b);
                 bd.u += du;

@@ -46,6 +46,19 @@ impl Plant {
     /// constraints, a sea within its bounds. `Err` says what is wrong.
     pub fn check_restored(&self) -> Result<(), String> {
         self.check().map_err(|e| e.to_string())?;
+        if let Some(dbs) = &self.hydro {
+            let mut n = 0;
+            for db in dbs.iter() {
+                db.check()?;
+                n += db.states();
+            }
+            if self.rad.len() != n {
+                return Err(format!("the plant has {} radiation states, its databases need {n}", self.rad.len()));
+            }
+        } else if !self.rad.is_empty() {
+            return Err("the plant has radiation states but no hydrodynamic database".into());
+        }
+        self.check_derived()?;
         let scalars = [self.t, self.length, self.heading, self.length_rate, self.design_amplitude];
         if scalars.iter().any(|x| !x.is_finite()) || !(self.params.max_step > 0.0) {
             return Err("the plant's time, ramp length, heading or step is not finite".into());
@@ -66,6 +79,9 @@ impl Plant {
     pub(super) fn check(&self) -> Result<(), Divergence> {
         let t = self.t;
         let tol = self.params.tolerances;
+        if self.rad.iter().any(|x| !x.is_finite()) {
+            return Err(Divergence::NonFinite { body: "radiation states", t });
+        }
         for (body, b) in ["Sea Base", "ramp", "T-Craft"].into_iter().zip(&self.bodies) {
             let ok = b.p.iter().chain(b.u.iter()).chain(b.w.iter()).all(|x| x.is_finite()) && b.q.coords.iter().all(|x| x.is_finite());
             if !ok {

@@ -28,35 +28,45 @@ impl Plant {
     }
 
     /// External and gyroscopic forces per body, and the joints' states (per vessel).
-    pub(super) fn forces(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], st: &Stage, inp: &Inputs) -> (BodyForces, [JointState; 2]) {
+    pub(super) fn forces(&self, bodies: &[Body; 3], rad: &[f64], rots: &[Matrix3<f64>; 3], st: &Stage, inp: &Inputs) -> (BodyForces, [JointState; 2]) {
         let params = &self.params;
         let ms = self.masses(st.length);
         let mut f = [[Vector3::zeros(); 2]; 3];
         for b in 0..3 {
-            let (mt, it) = (Vector3::from(ms[b].0), Vector3::from(ms[b].1));
             let (u, w) = (bodies[b].u, bodies[b].w);
-            let pu = mt.component_mul(&u);
+            let (pu, pw) = self.momentum(b, &bodies[b], &ms);
             f[b][0] = -w.cross(&pu);
-            f[b][1] = -w.cross(&it.component_mul(&w)) - u.cross(&pu);
+            f[b][1] = -w.cross(&pw) - u.cross(&pu);
         }
         let ex = Vector3::new(1.0, 0.0, 0.0);
         let ey = Vector3::new(0.0, 1.0, 0.0);
+        let mut dbs = self.radiation();
         for (vessel, hull) in [(SEA_BASE, &self.sb), (T_CRAFT, &self.tc)] {
             let v = BODY[vessel];
             let (r, bd) = (&rots[v], &bodies[v]);
             let rt = r.transpose();
             let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-            let exc = self.wave_loads(vessel, hull, st, inp, Pose { x: bd.p.x, y: bd.p.y, yaw, heading: st.heading });
-            let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]) + exc[0];
-            if params.damping {
-                fz -= hull.damping[2] * (r * bd.u).z;
-            }
-            f[v][0] += rt * Vector3::new(0.0, 0.0, fz);
+            let pose = Pose { x: bd.p.x, y: bd.p.y, yaw, heading: st.heading };
+            let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]);
             // Restoring from V = ½C55 R31² + ½C44 R32² (≈ ½C55 θ² + ½C44 φ²).
             let r3 = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
             f[v][1] += -hull.c55 * r[(2, 0)] * ex.cross(&r3) - hull.c44 * r[(2, 1)] * ey.cross(&r3);
-            f[v][1].x += exc[1];
-            f[v][1].y += exc[2];
+            if let Some((_, range, db)) = dbs.next() {
+                // The database's loads are in body axes: excitation and radiation.
+                let exc = self.database_loads(db, st, inp, pose);
+                let rad = db.radiation_force(&rad[range]);
+                f[v][0] += rt * Vector3::new(0.0, 0.0, fz) + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
+                f[v][1] += Vector3::new(exc[3] + rad[3], exc[4] + rad[4], exc[5] + rad[5]);
+            } else {
+                let exc = self.wave_loads(vessel, hull, st, inp, pose);
+                fz += exc[0];
+                if params.damping {
+                    fz -= hull.damping[2] * (r * bd.u).z;
+                }
+                f[v][0] += rt * Vector3::new(0.0, 0.0, fz);
+                f[v][1].x += exc[1];
+                f[v][1].y += exc[2];
+            }
             if params.damping {
                 let d = &hull.damping;
                 f[v][0].x -= d[0] * bd.u.x;
@@ -108,6 +118,30 @@ impl Plant {
             let v = BODY[vessel];
             joint(self.params.case, &inp.joints[vessel], &rots[v], &bodies[v].w, &rots[RAMP], &bodies[RAMP].w)
         })
+    }
+
+    /// A database's wave excitation on its hull (force, moment in body axes): per
+    /// component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the hull's
+    /// centre (see `hydro`).
+    fn database_loads(&self, db: &crate::hydro::HydroDb, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 6] {
+        let eval = |field: &crate::waves::Field| {
+            let (sb, cb) = pose.heading.sin_cos();
+            let beta = pose.heading - pose.yaw;
+            let mut out = [0.0; 6];
+            for q in field.components() {
+                let (sp, cp) = (q.k * (pose.x * cb + pose.y * sb)).sin_cos();
+                let (zr, zi) = (q.c * cp + q.s * sp, q.s * cp - q.c * sp);
+                let (xr, xi) = db.excitation((G * q.k).sqrt(), beta);
+                for m in 0..6 {
+                    out[m] += xr[m] * zr - xi[m] * zi;
+                }
+            }
+            out
+        };
+        match &st.field {
+            Some(field) => eval(field),
+            None => eval(&self.field(st.t, inp)),
+        }
     }
 
     /// The wave loads on one hull: from the step's expansion where the stage has one and

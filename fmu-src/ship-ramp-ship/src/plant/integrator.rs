@@ -2,7 +2,7 @@
 //! state derivative, and classical RK4 with a projection and the divergence checks after
 //! every internal step.
 
-use super::bodies::{advance, pack, rots, unpack, Body, Deriv};
+use super::bodies::{advance, nu6, pack, rots, unpack, Body, Deriv, Vec18};
 use super::{Divergence, Inputs, Plant, Stage, WaveLoads, SEA_BASE, T_CRAFT};
 use super::{BODY, RAMP};
 use crate::loads::Pose;
@@ -40,7 +40,7 @@ impl Plant {
     /// is a spectrum and the parameters ask for it; true if it did.
     fn expand(&mut self, t0: f64, dt: f64, inp: &Inputs) -> bool {
         let Sea::Spectrum(sp) = &self.sea else { return false };
-        if self.params.wave_loads != WaveLoads::Expanded {
+        if self.params.wave_loads != WaveLoads::Expanded || self.hydro.is_some() {
             return false;
         }
         let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
@@ -55,17 +55,21 @@ impl Plant {
     }
 
     /// The state derivative with the constraint forces from the Schur-complement solve
-    /// (J M⁻¹ Jᵀ) λ = γ − J M⁻¹ f.
-    pub(super) fn derivative(&self, bodies: &[Body; 3], st: &Stage, inp: &Inputs) -> Result<[Deriv; 3], Divergence> {
+    /// (J M⁻¹ Jᵀ) λ = γ − J M⁻¹ f; the radiation states' rates go to `drad`.
+    pub(super) fn derivative(&self, bodies: &[Body; 3], rad: &[f64], st: &Stage, inp: &Inputs, drad: &mut [f64]) -> Result<[Deriv; 3], Divergence> {
         let rots = rots(bodies);
-        let (f, _) = self.forces(bodies, &rots, st, inp);
+        let (f, _) = self.forces(bodies, rad, &rots, st, inp);
+        for (vessel, range, db) in self.radiation() {
+            let nu = nu6(&bodies[BODY[vessel]]);
+            db.radiation_rates(&rad[range.clone()], &nu.into(), &mut drad[range]);
+        }
         let minv = self.inv_mass(st.length);
         let cs = self.constraints(bodies, &rots, st.length, st.length_rate, st.length_acc);
         let fv = pack(|b| (f[b][0], f[b][1]));
-        let a_free = minv.component_mul(&fv);
+        let a_free = minv.apply(&fv);
         let chol = cs.factor(&minv).ok_or(Divergence::Singular { t: self.t })?;
         let lambda = chol.solve(&(cs.gamma - cs.jacobian * a_free));
-        let acc = a_free + minv.component_mul(&(cs.jacobian.transpose() * lambda));
+        let acc = a_free + minv.apply(&(cs.jacobian.transpose() * lambda));
         let mut d = [Deriv { dp: Vector3::zeros(), dq: Quaternion::identity(), du: Vector3::zeros(), dw: Vector3::zeros() }; 3];
         for (b, (db, bd)) in d.iter_mut().zip(bodies).enumerate() {
             db.dp = rots[b] * bd.u;
@@ -110,7 +114,9 @@ impl Plant {
     fn axis_steps(&self, inp: &Inputs) -> (f64, f64) {
         let (_, i) = self.params.ramp.mass_inertia(self.length);
         let free = self.params.case.free_axes();
-        let mut h = [self.params.max_step, f64::INFINITY];
+        // The radiation states: ω h ≤ 0.5 on their fastest eigenvalue.
+        let rate = self.radiation().map(|(_, _, db)| db.fastest_rate()).fold(0.0, f64::max);
+        let mut h = [if rate > 0.0 { self.params.max_step.min(0.5 / rate) } else { self.params.max_step }, f64::INFINITY];
         // The joint points lie on the ramp's x axis, so the ramp rolls alone, but it
         // cannot pitch or yaw without moving a joint point: pitch and yaw springs turn it
         // against the T-Craft's bow (the Sea Base, far heavier, is the pivot), whose
@@ -145,13 +151,22 @@ impl Plant {
     pub(super) fn roll_kick(&mut self, tau: f64, inp: &Inputs) {
         let rots = rots(&self.bodies);
         let loads = self.joint_loads(&self.bodies, &rots, inp);
-        let ms = self.masses(self.length);
+        let minv = self.inv_mass(self.length);
+        let mut impulses = Vec18::zeros();
         for (vessel, (s, _, _)) in loads.iter().enumerate() {
             let impulse = s.torque[0] * tau;
-            self.bodies[RAMP].w.x += impulse / ms[RAMP].1[0];
+            impulses[6 * RAMP + 3] += impulse;
             let v = BODY[vessel];
             let j = -(rots[v].transpose() * rots[RAMP] * Vector3::new(impulse, 0.0, 0.0));
-            self.bodies[v].w += j.component_div(&Vector3::from(ms[v].1));
+            for k in 0..3 {
+                impulses[6 * v + 3 + k] += j[k];
+            }
+        }
+        let dv = minv.apply(&impulses);
+        for (b, bd) in self.bodies.iter_mut().enumerate() {
+            let (du, dw) = unpack(&dv, b);
+            bd.u += du;
+            bd.w += dw;
         }
     }
 
@@ -174,10 +189,36 @@ impl Plant {
             let stage = |tau: f64, i: usize| Stage { split_roll: split, ..self.stage(t0, tau, inp, index(i)) };
             let (s0, s1, s2) = (stage(0.0, 0), stage(dt / 2.0, 1), stage(dt, 2));
             let y = self.bodies;
-            let k1 = self.derivative(&y, &s0, inp)?;
-            let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &s1, inp)?;
-            let k3 = self.derivative(&advance(&y, &k2, dt / 2.0), &s1, inp)?;
-            let k4 = self.derivative(&advance(&y, &k3, dt), &s2, inp)?;
+            // The radiation states ride along (empty with the paper's hydrodynamics).
+            let n_rad = self.rad.len();
+            let yr = std::mem::take(&mut self.rad);
+            let mut kr = [vec![0.0; n_rad], vec![0.0; n_rad], vec![0.0; n_rad], vec![0.0; n_rad]];
+            let at = |k: &[f64], h: f64| yr.iter().zip(k).map(|(a, b)| a + h * b).collect::<Vec<f64>>();
+            let k1 = self.derivative(&y, &yr, &s0, inp, &mut kr[0]);
+            let k1 = match k1 {
+                Ok(k) => k,
+                Err(e) => {
+                    self.rad = yr;
+                    return Err(e);
+                }
+            };
+            let r1 = at(&kr[0], dt / 2.0);
+            let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &r1, &s1, inp, &mut kr[1]);
+            let r2 = at(&kr[1], dt / 2.0);
+            let k3 = k2.and_then(|k2| Ok((k2, self.derivative(&advance(&y, &k2, dt / 2.0), &r2, &s1, inp, &mut kr[2])?)));
+            let r3 = at(&kr[2], dt);
+            let k4 = k3.and_then(|(k2, k3)| Ok((k2, k3, self.derivative(&advance(&y, &k3, dt), &r3, &s2, inp, &mut kr[3])?)));
+            let (k2, k3, k4) = match k4 {
+                Ok(k) => k,
+                Err(e) => {
+                    self.rad = yr;
+                    return Err(e);
+                }
+            };
+            self.rad = yr;
+            for (i, x) in self.rad.iter_mut().enumerate() {
+                *x += (kr[0][i] + 2.0 * (kr[1][i] + kr[2][i]) + kr[3][i]) * (dt / 6.0);
+            }
             for (b, bd) in self.bodies.iter_mut().enumerate() {
                 let (a, bb, c, d) = (&k1[b], &k2[b], &k3[b], &k4[b]);
                 bd.p += (a.dp + (bb.dp + c.dp) * 2.0 + d.dp) * (dt / 6.0);

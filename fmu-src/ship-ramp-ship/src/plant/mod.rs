@@ -35,10 +35,11 @@ pub use integrator::{substeps, SUBSTEP_SLACK};
 pub use params::{Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads};
 
 use crate::hull::{Hull, G};
+use crate::hydro::HydroDb;
 use crate::joints::{euler_rates, euler_zyx, JointState};
 use crate::loads::Expansion;
 use crate::waves::{Field, Sea};
-use nalgebra::Vector3;
+use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Body indices of the state: Sea Base, ramp, T-Craft.
@@ -115,6 +116,12 @@ pub struct Plant {
     /// Rest heights of the two centres of gravity (unloaded), per vessel [m].
     pub z_rest: [f64; 2],
     x_tc_rest: f64,
+    /// Seakeeping databases per vessel (`hydro.model = 2`), or None (the paper's model).
+    pub hydro: Option<Box<[HydroDb; 2]>>,
+    /// Per vessel with a database: its 6 × 6 mass matrix (rigid body plus A∞) and inverse.
+    mass6: [Option<(Matrix6<f64>, Matrix6<f64>)>; 2],
+    /// Radiation states: the Sea Base's, then the T-Craft's.
+    pub rad: Vec<f64>,
     /// The current internal step's wave-load expansion (rebuilt from the state at every
     /// internal step, so it carries nothing from one step to the next).
     #[serde(skip)]
@@ -136,8 +143,23 @@ impl Plant {
     /// The plant at rest at time t0 (vessels sunk and trimmed statically by the ramp's
     /// weight, ramp between its joint points).
     pub fn new(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64) -> Self {
-        let sb = Hull::new(params.sea_base);
-        let tc = Hull::new(params.t_craft);
+        Self::with_hydro(params, sea, design_amplitude, t0, None).expect("the paper's hydrodynamics cannot fail")
+    }
+
+    /// The plant at rest with the seakeeping hydrodynamics of `hydro` (per vessel), or the
+    /// paper's where None. Refuses a database that is not of the hull it is given for.
+    pub fn with_hydro(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64, hydro: Option<[HydroDb; 2]>) -> Result<Self, String> {
+        let mut sb = Hull::new(params.sea_base);
+        let mut tc = Hull::new(params.t_craft);
+        let mut mass6 = [None; 2];
+        let mut states = 0;
+        if let Some(dbs) = &hydro {
+            for (vessel, (hull, db)) in [(&mut sb, &dbs[SEA_BASE]), (&mut tc, &dbs[T_CRAFT])].into_iter().enumerate() {
+                let m = hull.use_database(db).map_err(|e| format!("{}: {e}", ["Sea Base", "T-Craft"][vessel]))?;
+                mass6[vessel] = Some(m);
+                states += db.states();
+            }
+        }
         let it = sb.inertia_total();
         let c66 = it[2] * (2.0 * std::f64::consts::PI / params.sb_yaw_period).powi(2);
         let s_sb = Vector3::new(-sb.p.length / 2.0, 0.0, sb.kb + sb.p.freeboard);
@@ -163,6 +185,9 @@ impl Plant {
             s_tc,
             z_rest,
             x_tc_rest,
+            hydro: hydro.map(Box::new),
+            mass6,
+            rad: vec![0.0; states],
             expansion: Scratch::default(),
         };
         // Linear statics of half the ramp's weight on each joint point.
@@ -178,7 +203,37 @@ impl Plant {
         let body_ramp = Body::at((a_sb + a_tc) / 2.0, pitch);
         plant.bodies = [body_sb, body_ramp, body_tc];
         plant.project(r, 0.0);
-        plant
+        Ok(plant)
+    }
+
+    /// The hulls and mass matrices computed again from the parameters and databases must
+    /// be the ones held (a restored state is not trusted for them).
+    pub(super) fn check_derived(&self) -> Result<(), String> {
+        let mut sb = Hull::new(self.params.sea_base);
+        let mut tc = Hull::new(self.params.t_craft);
+        let mut mass6 = [None; 2];
+        if let Some(dbs) = &self.hydro {
+            mass6 = [Some(sb.use_database(&dbs[SEA_BASE])?), Some(tc.use_database(&dbs[T_CRAFT])?)];
+        }
+        if sb != self.sb || tc != self.tc || mass6 != self.mass6 {
+            return Err("the restored hulls or mass matrices do not follow from their parameters".into());
+        }
+        Ok(())
+    }
+
+    /// Per vessel, the range of its radiation states in `rad` and its database.
+    pub(super) fn radiation(&self) -> impl Iterator<Item = (usize, std::ops::Range<usize>, &HydroDb)> {
+        let mut start = 0;
+        self.hydro.iter().flat_map(|dbs| dbs.iter().enumerate()).map(move |(vessel, db)| {
+            let r = start..start + db.states();
+            start = r.end;
+            (vessel, r, db)
+        })
+    }
+
+    /// Energy held by the radiation states [J] (0 with the paper's hydrodynamics).
+    pub fn radiation_energy(&self) -> f64 {
+        self.radiation().map(|(_, r, db)| db.stored_energy(&self.rad[r])).sum()
     }
 
     /// The outputs at the current state.

@@ -1,0 +1,376 @@
+//! Seakeeping hydrodynamics from a database (`hydro.model = 2`, physics.md §3): the
+//! infinite-frequency added mass, the wave excitation (Froude–Krylov plus diffraction)
+//! per frequency and heading, and the radiation memory as passive resonators, all
+//! computed by a boundary-element solver (`python -m rampcraft hydrodb`, Capytaine).
+//!
+//! The file's conventions are the project's (the tool converts them once): body axes x
+//! forward, y to port, z up, modes surge, sway, heave, roll, pitch, yaw about G; time
+//! factor e^{+iωt}, so a wave of complex elevation Z at the hull's centre
+//! (η = Re Z = a cos(ωt − k(x cos β + y sin β))) loads the hull with Re(X(ω, β_r) Z).
+//!
+//! Radiation (Cummins): F = −A∞ ν̇ − ∫ K(t − s) ν(s) ds with
+//! K(s) ≈ Σ_n d_n d_nᵀ s / (s² + 2 ζ_n ω_n s + ω_n²). Each term is a damped resonator
+//! x'' + 2 ζ ω x' + ω² x = d·ν whose rate x' gives the force −d x'. Its stored energy
+//! ½(x'² + ω² x²) changes by d·ν x' − 2 ζ ω x'², so the radiation states can only take
+//! energy from the vessel's motion and dissipate it.
+
+use serde::{Deserialize, Serialize};
+
+pub const FORMAT: &str = "rampcraft-hydrodb";
+pub const VERSION: u32 = 1;
+
+/// One resonator of the radiation memory.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Term {
+    /// Natural frequency ω_n [rad/s].
+    pub omega: f64,
+    /// Damping ratio ζ_n.
+    pub zeta: f64,
+    /// Direction d_n in the velocity space (surge … yaw), with the term's weight in it.
+    pub d: [f64; 6],
+}
+
+/// A hull's database, checked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HydroDb {
+    pub name: String,
+    /// Frequency grid [rad/s], increasing.
+    pub omega: Vec<f64>,
+    /// Heading grid [rad], uniform over the full circle from 0.
+    pub heading: Vec<f64>,
+    /// Added mass at infinite frequency, about G [kg, kg m, kg m²].
+    pub a_inf: [[f64; 6]; 6],
+    /// Excitation per (frequency, heading), per mode: real parts then imaginary parts.
+    pub excitation: Vec<[f64; 12]>,
+    pub terms: Vec<Term>,
+    /// Water density and gravity the database was computed with.
+    pub rho: f64,
+    pub g: f64,
+    /// The half cylinder's length and radius, where the database is of one [m].
+    pub cylinder: Option<(f64, f64)>,
+}
+
+#[derive(Deserialize)]
+struct RawHull {
+    length: Option<f64>,
+    radius: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct RawTerm {
+    omega: f64,
+    zeta: f64,
+    direction: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+struct RawDb {
+    format: String,
+    version: u32,
+    name: String,
+    rho: f64,
+    g: f64,
+    hull: RawHull,
+    modes: Vec<String>,
+    omega: Vec<f64>,
+    heading: Vec<f64>,
+    added_mass_inf: Vec<Vec<f64>>,
+    excitation_re: Vec<Vec<Vec<f64>>>,
+    excitation_im: Vec<Vec<Vec<f64>>>,
+    radiation_terms: Vec<RawTerm>,
+}
+
+const MODES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+/// Largest sizes a database may have (the checks keep a crafted file from costing
+/// unbounded memory or time per step).
+pub const MAX_FREQUENCIES: usize = 2000;
+pub const MAX_HEADINGS: usize = 720;
+pub const MAX_TERMS: usize = 2000;
+
+impl HydroDb {
+    /// Reads and checks a database file's text; the error names what is wrong.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let raw: RawDb = serde_json::from_str(text).map_err(|e| format!("not a hydrodynamic database: {e}"))?;
+        if raw.format != FORMAT {
+            return Err(format!("format is \"{}\", expected \"{FORMAT}\"", raw.format));
+        }
+        if raw.version != VERSION {
+            return Err(format!("version {} is not supported (this plant reads version {VERSION})", raw.version));
+        }
+        if raw.modes != MODES {
+            return Err(format!("modes must be {MODES:?}"));
+        }
+        let (nw, nb) = (raw.omega.len(), raw.heading.len());
+        if !(2..=MAX_FREQUENCIES).contains(&nw) {
+            return Err(format!("{nw} frequencies: between 2 and {MAX_FREQUENCIES} are needed"));
+        }
+        if !(2..=MAX_HEADINGS).contains(&nb) {
+            return Err(format!("{nb} headings: between 2 and {MAX_HEADINGS} are needed"));
+        }
+        if raw.radiation_terms.len() > MAX_TERMS {
+            return Err(format!("{} radiation terms: at most {MAX_TERMS}", raw.radiation_terms.len()));
+        }
+        let finite = |x: f64, what: &str| if x.is_finite() { Ok(x) } else { Err(format!("{what} is {x}")) };
+        if !(raw.omega[0] > 0.0) || raw.omega.windows(2).any(|w| !(w[1] > w[0])) || !raw.omega[nw - 1].is_finite() {
+            return Err("omega must be positive, finite and increasing".into());
+        }
+        let step = 2.0 * std::f64::consts::PI / nb as f64;
+        for (i, b) in raw.heading.iter().enumerate() {
+            if !((b - i as f64 * step).abs() <= 1e-9) {
+                return Err(format!("heading[{i}] = {b}: headings must be uniform over the full circle from 0 ({nb} of {step} rad)"));
+            }
+        }
+        let mut a_inf = [[0.0; 6]; 6];
+        if raw.added_mass_inf.len() != 6 || raw.added_mass_inf.iter().any(|r| r.len() != 6) {
+            return Err("added_mass_inf must be 6 × 6".into());
+        }
+        for i in 0..6 {
+            for j in 0..6 {
+                a_inf[i][j] = finite(raw.added_mass_inf[i][j], &format!("added_mass_inf[{i}][{j}]"))?;
+            }
+        }
+        for i in 0..6 {
+            for j in 0..i {
+                let (a, b) = (a_inf[i][j], a_inf[j][i]);
+                let scale = (a_inf[i][i].abs() * a_inf[j][j].abs()).sqrt();
+                if (a - b).abs() > 1e-3 * scale {
+                    return Err(format!("added_mass_inf is not symmetric: [{i}][{j}] = {a}, [{j}][{i}] = {b}"));
+                }
+            }
+        }
+        let mut excitation = vec![[0.0; 12]; nw * nb];
+        for (part, table) in [(0usize, &raw.excitation_re), (6usize, &raw.excitation_im)] {
+            let name = if part == 0 { "excitation_re" } else { "excitation_im" };
+            if table.len() != nw || table.iter().any(|r| r.len() != nb || r.iter().any(|m| m.len() != 6)) {
+                return Err(format!("{name} must be {nw} × {nb} × 6 (frequencies × headings × modes)"));
+            }
+            for (w, row) in table.iter().enumerate() {
+                for (b, modes) in row.iter().enumerate() {
+                    for (m, x) in modes.iter().enumerate() {
+                        excitation[w * nb + b][part + m] = finite(*x, &format!("{name}[{w}][{b}][{m}]"))?;
+                    }
+                }
+            }
+        }
+        let mut terms = Vec::with_capacity(raw.radiation_terms.len());
+        for (n, t) in raw.radiation_terms.iter().enumerate() {
+            if !(t.omega > 0.0 && t.omega.is_finite()) || !(t.zeta > 0.0 && t.zeta.is_finite()) {
+                return Err(format!("radiation_terms[{n}]: omega = {} and zeta = {} must be positive and finite", t.omega, t.zeta));
+            }
+            let d: [f64; 6] = t.direction.as_slice().try_into().map_err(|_| format!("radiation_terms[{n}].direction must have 6 entries"))?;
+            for (m, x) in d.iter().enumerate() {
+                finite(*x, &format!("radiation_terms[{n}].direction[{m}]"))?;
+            }
+            terms.push(Term { omega: t.omega, zeta: t.zeta, d });
+        }
+        for (x, what) in [(raw.rho, "rho"), (raw.g, "g")] {
+            if !(x > 0.0 && x.is_finite()) {
+                return Err(format!("{what} = {x} must be positive"));
+            }
+        }
+        let cylinder = match (raw.hull.length, raw.hull.radius) {
+            (Some(l), Some(r)) => Some((l, r)),
+            _ => None,
+        };
+        Ok(HydroDb { name: raw.name, omega: raw.omega, heading: raw.heading, a_inf, excitation, terms, rho: raw.rho, g: raw.g, cylinder })
+    }
+
+    /// Reads a database file.
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        if meta.len() > 256 << 20 {
+            return Err(format!("{}: {} bytes is more than a database may have (256 MiB)", path.display(), meta.len()));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// The checks of `parse` on a database that came another way (a restored state).
+    pub fn check(&self) -> Result<(), String> {
+        let nb = self.heading.len();
+        let ok = self.omega.len() >= 2
+            && self.omega.len() <= MAX_FREQUENCIES
+            && (2..=MAX_HEADINGS).contains(&nb)
+            && self.terms.len() <= MAX_TERMS
+            && self.excitation.len() == self.omega.len() * nb
+            && self.omega[0] > 0.0
+            && self.omega.windows(2).all(|w| w[1] > w[0])
+            && self.omega.iter().chain(&self.heading).all(|x| x.is_finite())
+            && self.a_inf.iter().flatten().all(|x| x.is_finite())
+            && self.excitation.iter().flatten().all(|x| x.is_finite())
+            && self.terms.iter().all(|t| t.omega > 0.0 && t.zeta > 0.0 && t.omega.is_finite() && t.zeta.is_finite() && t.d.iter().all(|x| x.is_finite()));
+        if ok {
+            Ok(())
+        } else {
+            Err(format!("the hydrodynamic database {} is malformed", self.name))
+        }
+    }
+
+    /// Number of radiation states (two per term).
+    pub fn states(&self) -> usize {
+        2 * self.terms.len()
+    }
+
+    /// The largest |eigenvalue| of the radiation states [1/s] (for the step rule).
+    pub fn fastest_rate(&self) -> f64 {
+        self.terms
+            .iter()
+            .map(|t| if t.zeta <= 1.0 { t.omega } else { t.omega * (t.zeta + (t.zeta * t.zeta - 1.0).sqrt()) })
+            .fold(0.0, f64::max)
+    }
+
+    /// The excitation per unit complex elevation at frequency `w` and relative heading
+    /// `beta` (bilinear in frequency and heading; constant beyond the frequency grid):
+    /// (real parts, imaginary parts) per mode.
+    pub fn excitation(&self, w: f64, beta: f64) -> ([f64; 6], [f64; 6]) {
+        let nw = self.omega.len();
+        let (i0, fw) = if w <= self.omega[0] {
+            (0, 0.0)
+        } else if w >= self.omega[nw - 1] {
+            (nw - 2, 1.0)
+        } else {
+            let i = self.omega.partition_point(|&x| x <= w) - 1;
+            let i = i.min(nw - 2);
+            (i, (w - self.omega[i]) / (self.omega[i + 1] - self.omega[i]))
+        };
+        let nb = self.heading.len();
+        let step = 2.0 * std::f64::consts::PI / nb as f64;
+        let x = beta.rem_euclid(2.0 * std::f64::consts::PI) / step;
+        let j0 = (x.floor() as usize).min(nb - 1);
+        let fb = x - j0 as f64;
+        let j1 = (j0 + 1) % nb;
+        let mut re = [0.0; 6];
+        let mut im = [0.0; 6];
+        for (wi, ww) in [(i0, 1.0 - fw), (i0 + 1, fw)] {
+            for (bj, wb) in [(j0, 1.0 - fb), (j1, fb)] {
+                let c = ww * wb;
+                if c == 0.0 {
+                    continue;
+                }
+                let e = &self.excitation[wi * nb + bj];
+                for m in 0..6 {
+                    re[m] += c * e[m];
+                    im[m] += c * e[6 + m];
+                }
+            }
+        }
+        (re, im)
+    }
+
+    /// The radiation force on the vessel from its states `x` (x_n, x_n' per term), in body
+    /// axes (force, moment).
+    pub fn radiation_force(&self, x: &[f64]) -> [f64; 6] {
+        let mut f = [0.0; 6];
+        for (t, s) in self.terms.iter().zip(x.chunks_exact(2)) {
+            for m in 0..6 {
+                f[m] -= t.d[m] * s[1];
+            }
+        }
+        f
+    }
+
+    /// The states' rates for vessel velocity `nu` (u, ω in body axes).
+    pub fn radiation_rates(&self, x: &[f64], nu: &[f64; 6], out: &mut [f64]) {
+        for ((t, s), o) in self.terms.iter().zip(x.chunks_exact(2)).zip(out.chunks_exact_mut(2)) {
+            let u: f64 = (0..6).map(|m| t.d[m] * nu[m]).sum();
+            o[0] = s[1];
+            o[1] = u - 2.0 * t.zeta * t.omega * s[1] - t.omega * t.omega * s[0];
+        }
+    }
+
+    /// Energy held by the radiation states [J].
+    pub fn stored_energy(&self, x: &[f64]) -> f64 {
+        self.terms.iter().zip(x.chunks_exact(2)).map(|(t, s)| 0.5 * (s[1] * s[1] + t.omega * t.omega * s[0] * s[0])).sum()
+    }
+
+    /// K(iω) of the fitted radiation (for checks against the database).
+    pub fn fitted_kernel(&self, w: f64) -> [[(f64, f64); 6]; 6] {
+        let mut k = [[(0.0, 0.0); 6]; 6];
+        for t in &self.terms {
+            // g = iω / (ω_n² − ω² + 2iζω_nω)
+            let (dr, di) = (t.omega * t.omega - w * w, 2.0 * t.zeta * t.omega * w);
+            let den = dr * dr + di * di;
+            let (gr, gi) = (w * di / den, w * dr / den);
+            for i in 0..6 {
+                for j in 0..6 {
+                    let c = t.d[i] * t.d[j];
+                    k[i][j].0 += c * gr;
+                    k[i][j].1 += c * gi;
+                }
+            }
+        }
+        k
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tiny() -> String {
+        let exc = |v: f64| format!("[[{}],[{}]]", [v; 6].map(|x| x.to_string()).join(","), [v; 6].map(|x| x.to_string()).join(","));
+        let table = |v: f64| format!("[{},{}]", exc(v), exc(2.0 * v));
+        format!(
+            r#"{{"format":"rampcraft-hydrodb","version":1,"name":"tiny","rho":1025,"g":9.81,"hull":{{}},"modes":["surge","sway","heave","roll","pitch","yaw"],
+            "omega":[0.5,1.0],"heading":[0,3.141592653589793],"added_mass_inf":[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]],
+            "excitation_re":{},"excitation_im":{},"radiation_terms":[{{"omega":1.0,"zeta":0.5,"direction":[0,0,2,0,0,0]}}]}}"#,
+            table(1.0),
+            table(3.0)
+        )
+    }
+
+    #[test]
+    fn parses_and_interpolates() {
+        let db = HydroDb::parse(&tiny()).unwrap();
+        db.check().unwrap();
+        // Halfway in frequency: between 1 and 2; heading π/2: between the two headings'
+        // equal values; beyond the grid: the end value.
+        let (re, im) = db.excitation(0.75, 0.5 * std::f64::consts::PI);
+        assert!((re[2] - 1.5).abs() < 1e-12 && (im[2] - 4.5).abs() < 1e-12, "{re:?} {im:?}");
+        assert_eq!(db.excitation(5.0, 0.0).0[0], 2.0);
+        assert_eq!(db.excitation(0.1, -2.0 * std::f64::consts::PI).0[0], 1.0);
+        // K(iω) of one term at its natural frequency: d² / (2 ζ ω_n), real.
+        let k = db.fitted_kernel(1.0);
+        assert!((k[2][2].0 - 4.0).abs() < 1e-12 && k[2][2].1.abs() < 1e-12);
+    }
+
+    #[test]
+    fn malformed_databases_are_named() {
+        let good = tiny();
+        for (from, to, needle) in [
+            ("\"version\":1", "\"version\":7", "version 7"),
+            ("\"omega\":[0.5,1.0]", "\"omega\":[1.0,0.5]", "increasing"),
+            ("\"zeta\":0.5", "\"zeta\":-0.5", "radiation_terms[0]"),
+            ("[0,0,2,0,0,0]", "[0,0,2,0,0]", "6 entries"),
+            ("\"heading\":[0,3.141592653589793]", "\"heading\":[0,3]", "heading[1]"),
+            ("[[1,0,0,0,0,0],[0,1", "[[1,0,5,0,0,0],[0,1", "not symmetric"),
+            ("rampcraft-hydrodb", "other", "format"),
+        ] {
+            assert!(good.contains(from), "{from}");
+            let e = HydroDb::parse(&good.replacen(from, to, 1)).unwrap_err();
+            assert!(e.contains(needle), "{e} should name {needle}");
+        }
+        let e = HydroDb::parse(&good.replacen("[[1,1,1,1,1,1]", "[[1,1,1,1,1,1e999]", 1)).unwrap_err();
+        assert!(e.contains("excitation_re[0][0][5]") || e.contains("not a hydrodynamic database"), "{e}");
+    }
+
+    #[test]
+    fn radiation_states_only_dissipate() {
+        let db = HydroDb::parse(&tiny()).unwrap();
+        // Driven at random velocities, the energy taken from the motion, ∫ d·ν x' dt, is
+        // never less than what the states hold.
+        let mut x = vec![0.0; db.states()];
+        let (mut work, h) = (0.0, 1e-3);
+        let mut rates = vec![0.0; x.len()];
+        for i in 0..20_000 {
+            let nu = [0.0, 0.0, (i as f64 * 0.0123).sin() + (i as f64 * 0.0071).cos(), 0.0, 0.0, 0.0];
+            let f = db.radiation_force(&x);
+            work -= f[2] * nu[2] * h;
+            db.radiation_rates(&x, &nu, &mut rates);
+            for (a, r) in x.iter_mut().zip(&rates) {
+                *a += h * r;
+            }
+            assert!(work >= db.stored_energy(&x) - 1e-6, "{work} < {}", db.stored_energy(&x));
+        }
+    }
+}

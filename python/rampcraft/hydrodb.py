@@ -1,0 +1,341 @@
+"""Hydrodynamic databases for the plant's `hydro.model = 2`, computed with Capytaine.
+
+For one hull (a half cylinder from its length and radius, or a user's mesh file) this
+computes, in deep water, for the six rigid-body modes about the centre of gravity:
+
+- added mass A(w) and radiation damping B(w) on a frequency grid, and A at infinite
+  frequency;
+- the excitation force (Froude-Krylov plus diffraction) and its Froude-Krylov part per
+  heading and frequency;
+- a state-space fit of the radiation memory per mode pair: K(s) ~ C (sI - A)^-1 B with
+  K(iw) = B(w) + iw (A(w) - A_inf), with its order and fit errors.
+
+The file is JSON, documented in `FORMAT` below and in fmu-src/ship-ramp-ship/hydro/README.md.
+Conventions are converted here, once: the project's time factor is e^{+iwt} (Capytaine's
+is e^{-iwt}), so every complex excitation is the conjugate of Capytaine's. A force is then
+F(t) = Re(X(w, beta) Z(t)), Z the complex elevation at the hull's centre
+(eta = Re Z = a cos(w t - k (x cos beta + y sin beta))), in body axes (x forward, y to
+port, z up; moments about G).
+"""
+import json
+import math
+import os
+
+import numpy as np
+
+FORMAT = "rampcraft-hydrodb"
+VERSION = 1
+MODES = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
+DOFS = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
+# The two default hulls (physics.md section 3) and the meshes their databases use.
+HULLS = {
+    "sea-base": dict(length=200.0, radius=16.0, resolution=(4, 48, 80)),
+    "t-craft": dict(length=40.0, radius=6.0, resolution=(4, 48, 40)),
+}
+RHO, G = 1025.0, 9.81
+
+
+def frequency_grid(lo=0.05, hi=3.0, step=0.05):
+    n = int(round((hi - lo) / step)) + 1
+    return [round(lo + i * step, 10) for i in range(n)]
+
+
+def heading_grid(step_deg=15.0):
+    n = int(round(360.0 / step_deg))
+    return [math.radians(i * step_deg) for i in range(n)]
+
+
+def half_cylinder(length, radius, resolution):
+    """The immersed half of a horizontal cylinder (axis along x, deck at the waterline),
+    with a lid just under the waterline that removes the irregular frequencies."""
+    import capytaine as cpt
+
+    full = cpt.mesh_horizontal_cylinder(length=length, radius=radius, center=(0, 0, 0), resolution=tuple(resolution))
+    mesh = full.immersed_part()
+    lid = mesh.generate_lid(z=-0.02 * radius)
+    kb = 4.0 * radius / (3.0 * math.pi)
+    return mesh, lid, (0.0, 0.0, -kb)
+
+
+def solve(mesh, lid, cog, omegas, headings, progress=False):
+    """Capytaine's dataset for the six modes about `cog`."""
+    import capytaine as cpt
+    import xarray as xr
+
+    cpt.set_logging("ERROR")
+    body = cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=cog), center_of_mass=cog, name="hull")
+    solver = cpt.BEMSolver()
+    coords = {"omega": list(omegas), "wave_direction": list(headings), "radiating_dof": DOFS, "water_depth": [np.inf], "rho": [RHO], "g": [G]}
+    ds = solver.fill_dataset(xr.Dataset(coords=coords), body, n_jobs=1, progress_bar=progress, _check_wavelength=False)
+    inf = solver.fill_dataset(xr.Dataset(coords={"omega": [np.inf], "radiating_dof": DOFS, "water_depth": [np.inf], "rho": [RHO], "g": [G]}), body, progress_bar=False)
+    return ds, inf
+
+
+def _matrix(da, **sel):
+    return np.array(da.sel(**sel).transpose("influenced_dof", "radiating_dof").sel(influenced_dof=DOFS, radiating_dof=DOFS).values, dtype=float)
+
+
+# The radiation fit: a sum of passive terms, each a damped resonator along a direction d
+# of the velocity space, K(s) ~ sum_n c_n d_n d_n^T s / (s^2 + 2 zeta_n w_n s + w_n^2)
+# with c_n >= 0. Each term's Hermitian part is c_n d_n d_n^T times
+# 2 zeta_n w_n w^2 / |w_n^2 - w^2 + 2i zeta_n w_n w|^2 >= 0, so the fitted radiation only
+# dissipates, and K(0) = 0 as it must. The weights c_n come from non-negative least squares
+# over a bank of resonators (frequencies, damping ratios) and directions.
+BANK_OMEGA = np.geomspace(0.1, 5.0, 36)
+BANK_ZETA = (0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5)
+ANGLES = 36
+
+
+def resonators(w, bank):
+    s = 1j * np.asarray(w)[:, None]
+    om = np.array([b[0] for b in bank])[None, :]
+    zt = np.array([b[1] for b in bank])[None, :]
+    return s / (s * s + 2 * zt * om * s + om * om)
+
+
+def blocks_of(k, tol=1e-2):
+    """Modes coupled by the radiation (|K_ij| above tol of sqrt(|K_ii| |K_jj|)), as groups."""
+    pk = np.max(np.abs(np.einsum("wii->wi", k)), axis=0)
+    groups = [{i} for i in range(6)]
+    for i in range(6):
+        for j in range(i + 1, 6):
+            if pk[i] > 0 and pk[j] > 0 and np.max(np.abs(k[:, i, j])) > tol * math.sqrt(pk[i] * pk[j]):
+                gi = next(g for g in groups if i in g)
+                gj = next(g for g in groups if j in g)
+                if gi is not gj:
+                    gi |= gj
+                    groups.remove(gj)
+    return [sorted(g) for g in groups if max(pk[m] for m in g) > 0]
+
+
+def directions(block, pk, k=None, w=None):
+    """Directions of the block's modes, for each pair of them ANGLES directions between,
+    and the principal directions of the block's damping at frequencies across the grid,
+    each of unit length in units where every mode's peak is 1 (d_i = e_i sqrt(peak_i))."""
+    out = []
+    if k is not None and len(block) > 1:
+        sc = np.array([1.0 / math.sqrt(pk[m]) for m in block])
+        for wi in range(0, len(w), 2):
+            b = k[wi][np.ix_(block, block)].real
+            b = (b + b.T) / 2 * np.outer(sc, sc)
+            _, v = np.linalg.eigh(b)
+            for col in v.T:
+                d = np.zeros(6)
+                d[block] = col / sc
+                out.append(d)
+    for m in block:
+        d = np.zeros(6)
+        d[m] = math.sqrt(pk[m])
+        out.append(d)
+    for x, i in enumerate(block):
+        for j in block[x + 1 :]:
+            for q in range(1, ANGLES):
+                th = math.pi * q / ANGLES
+                if abs(th - math.pi / 2) < 1e-9:
+                    continue
+                d = np.zeros(6)
+                d[i], d[j] = math.cos(th) * math.sqrt(pk[i]), math.sin(th) * math.sqrt(pk[j])
+                out.append(d)
+    return out
+
+
+def fit_radiation(w, k, fit_max=2.5, band=(0.3, 1.5)):
+    """Passive terms fitted to K(iw) on w <= fit_max (the mesh's limit), the band
+    weighted four times. Returns (terms, errors per entry: B over the band
+    and K over the fitted range, relative to sqrt(peak_i peak_j) of B)."""
+    w = np.asarray(w)
+    use = w <= fit_max + 1e-12
+    wu, ku = w[use], k[use]
+    weight = np.where((wu >= band[0]) & (wu <= band[1]), 4.0, 1.0)
+    pk = np.max(np.abs(np.einsum("wii->wi", ku)), axis=0)
+    bank = [(om, zt) for om in BANK_OMEGA for zt in BANK_ZETA]
+    g = resonators(wu, bank)
+    terms = []
+    for block in blocks_of(ku):
+        dirs = directions(block, pk, ku, wu)
+        entries = [(i, j) for x, i in enumerate(block) for j in block[x:]]
+        rows = []
+        rhs = []
+        for i, j in entries:
+            sc = math.sqrt(pk[i] * pk[j])
+            col = np.array([[d[i] * d[j] for d in dirs]])  # (1, ndirs)
+            m = (g[:, :, None] * col[None, :, :]).reshape(len(wu), -1) / sc * weight[:, None]
+            kij = (ku[:, i, j] + ku[:, j, i]) / 2 / sc * weight
+            rows += [m.real, m.imag]
+            rhs += [kij.real, kij.imag]
+        from scipy.optimize import nnls
+
+        c, _ = nnls(np.vstack(rows), np.concatenate(rhs), maxiter=20000)
+        c = c.reshape(len(bank), len(dirs))
+        keep = c > 1e-6 * c.max()
+        for b, d in zip(*np.nonzero(keep)):
+            terms.append({"omega": float(bank[b][0]), "zeta": float(bank[b][1]), "direction": (dirs[d] * math.sqrt(c[b, d])).tolist()})
+    return terms, radiation_errors(w, k, terms, fit_max, band)
+
+
+def fitted_k(w, terms):
+    g = resonators(w, [(t["omega"], t["zeta"]) for t in terms])
+    d = np.array([t["direction"] for t in terms])
+    return np.einsum("wn,ni,nj->wij", g, d, d)
+
+
+def radiation_errors(w, k, terms, fit_max, band):
+    w = np.asarray(w)
+    kf = fitted_k(w, terms)
+    inb = (w >= band[0]) & (w <= band[1])
+    use = w <= fit_max + 1e-12
+    pb = np.max(np.abs(np.einsum("wii->wi", k.real)), axis=0)
+    errors = []
+    for i in range(6):
+        for j in range(i, 6):
+            sc = math.sqrt(pb[i] * pb[j])
+            if sc == 0 or np.max(np.abs(k[:, i, j])) <= 1e-3 * sc:
+                continue
+            errors.append(
+                {
+                    "i": i,
+                    "j": j,
+                    "damping_band": float(np.max(np.abs(kf[inb, i, j].real - k[inb, i, j].real)) / sc),
+                    "transfer": float(np.max(np.abs(kf[use, i, j] - k[use, i, j])) / sc),
+                }
+            )
+    return errors
+
+
+def build(name, length=None, radius=None, resolution=None, mesh_file=None, cog=None, omegas=None, headings=None, progress=False):
+    import capytaine as cpt
+
+    omegas = frequency_grid() if omegas is None else list(omegas)
+    headings = heading_grid() if headings is None else list(headings)
+    if mesh_file:
+        mesh = cpt.load_mesh(mesh_file).immersed_part()
+        lid = mesh.generate_lid(z=mesh.lowest_lid_position(omega_max=max(omegas)) if hasattr(mesh, "lowest_lid_position") else -0.01)
+        if cog is None:
+            raise ValueError("a mesh file needs its centre of gravity (--cog X Y Z)")
+        hull = {"mesh_file": os.path.basename(mesh_file)}
+    else:
+        mesh, lid, cog = half_cylinder(length, radius, resolution)
+        hull = {"shape": "half cylinder, axis along x, deck at the waterline", "length": length, "radius": radius, "mesh_resolution": list(resolution)}
+    hull.update({"panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces), "mesh_volume": float(mesh.volume), "centre_of_gravity": list(map(float, cog))})
+    ds, inf = solve(mesh, lid, cog, omegas, headings, progress)
+    a_inf = _matrix(inf.added_mass, omega=np.inf)
+    added = np.array([_matrix(ds.added_mass, omega=w) for w in omegas])
+    damping = np.array([_matrix(ds.radiation_damping, omega=w) for w in omegas])
+
+    def forces(da):
+        v = da.transpose("omega", "wave_direction", "influenced_dof").sel(influenced_dof=DOFS).values
+        return np.conj(np.asarray(v, dtype=complex))
+
+    exc, fk = forces(ds.excitation_force), forces(ds.Froude_Krylov_force)
+    w = np.array(omegas)
+    # Panels must be below an eighth of the wavelength (Capytaine's rule): beyond this
+    # frequency the coefficients are not fitted.
+    r_max = max(float(np.max(mesh.faces_radiuses)), float(np.max(lid.faces_radiuses)))
+    valid = math.sqrt(2 * math.pi * G / (8 * r_max))
+    hull["omega_valid_max"] = valid
+    k = damping + 1j * w[:, None, None] * (added - a_inf[None])
+    terms, fit_err = fit_radiation(w, k, fit_max=min(2.5, valid))
+    out = {
+        "format": FORMAT,
+        "version": VERSION,
+        "name": name,
+        "generator": {"tool": "python -m rampcraft hydrodb", "capytaine": cpt.__version__, "numpy": np.__version__},
+        "conventions": (
+            "SI units. Body axes x forward, y to port, z up; modes surge, sway, heave, roll, pitch, yaw about the "
+            "centre of gravity. Time factor e^{+iwt}: a wave eta = a cos(w t - k (x cos b + y sin b)) at heading b "
+            "(direction of travel from +x) loads the hull at (x, y) with Re(X(w, b) a e^{i(w t - k (x cos b + y sin b))}). "
+            "Radiation: F = -A_inf a - integral K(t - s) v(s) ds, K(iw) = B(w) + iw (A(w) - A_inf), "
+            "each fitted pair K_ij(s) = c (sI - a)^-1 b acting on velocity j, giving force i."
+        ),
+        "rho": RHO,
+        "g": G,
+        "water_depth": "infinite",
+        "hull": hull,
+        "modes": MODES,
+        "omega": omegas,
+        "heading": headings,
+        "added_mass_inf": a_inf.tolist(),
+        "added_mass": added.tolist(),
+        "radiation_damping": damping.tolist(),
+        "excitation_re": exc.real.tolist(),
+        "excitation_im": exc.imag.tolist(),
+        "froude_krylov_re": fk.real.tolist(),
+        "froude_krylov_im": fk.imag.tolist(),
+        "radiation_terms": terms,
+        "radiation_fit_max": min(2.5, valid),
+        "radiation_fit_errors": fit_err,
+    }
+    return out
+
+
+def refit(db):
+    """The radiation fit of a database computed again from its coefficients."""
+    w = np.array(db["omega"])
+    added, damping, a_inf = (np.array(db[key]) for key in ("added_mass", "radiation_damping", "added_mass_inf"))
+    k = damping + 1j * w[:, None, None] * (added - a_inf[None])
+    fit_max = min(2.5, db["hull"]["omega_valid_max"])
+    db["radiation_terms"], db["radiation_fit_errors"] = fit_radiation(w, k, fit_max=fit_max)
+    db["radiation_fit_max"] = fit_max
+    return db
+
+
+def write(db, path):
+    # Shortest round-trip floats; no time stamps, so the same inputs give the same bytes.
+    with open(path, "w") as f:
+        json.dump(db, f, separators=(",", ":"), sort_keys=True)
+        f.write("\n")
+
+
+def summary(db):
+    lines = [f"{db['name']}: {db['hull'].get('panels')} panels, {len(db['omega'])} frequencies, {len(db['heading'])} headings"]
+    lines.append(f"  radiation memory: {len(db['radiation_terms'])} passive terms ({2 * len(db['radiation_terms'])} states)")
+    for e in db["radiation_fit_errors"]:
+        lines.append(
+            f"  K[{MODES[e['i']]},{MODES[e['j']]}]: B error {100 * e['damping_band']:.2f} % over 0.3-1.5 rad/s, K error {100 * e['transfer']:.2f} % up to {db['radiation_fit_max']:.2f} rad/s (of the B peak)"
+        )
+    return "\n".join(lines)
+
+
+def main(a):
+    if a.refit:
+        with open(a.refit) as f:
+            db = refit(json.load(f))
+        write(db, a.output)
+        if not a.quiet:
+            print(summary(db))
+        return 0
+    if a.hull:
+        spec = HULLS[a.hull]
+        res = tuple(a.resolution) if a.resolution else spec["resolution"]
+        kw = dict(length=spec["length"], radius=spec["radius"], resolution=res)
+    elif a.mesh:
+        kw = dict(mesh_file=a.mesh, cog=a.cog)
+    else:
+        kw = dict(length=a.length, radius=a.radius, resolution=tuple(a.resolution or (4, 48, 40)))
+    omegas = frequency_grid(a.omega_min, a.omega_max, a.omega_step)
+    headings = heading_grid(a.heading_step)
+    db = build(a.name or a.hull or "hull", omegas=omegas, headings=headings, progress=not a.quiet, **kw)
+    write(db, a.output)
+    if not a.quiet:
+        print(summary(db))
+    return 0
+
+
+def add_parser(sub):
+    h = sub.add_parser("hydrodb", help="compute a hydrodynamic database with Capytaine (hydro.model = 2)")
+    g = h.add_mutually_exclusive_group()
+    g.add_argument("--hull", choices=sorted(HULLS), help="one of the default hulls")
+    g.add_argument("--mesh", help="a mesh file Capytaine reads (any hull; needs --cog)")
+    g.add_argument("--refit", metavar="DATABASE", help="fit the radiation memory of an existing database again")
+    h.add_argument("--length", type=float, help="half cylinder length [m] (without --hull or --mesh)")
+    h.add_argument("--radius", type=float, help="half cylinder radius [m]")
+    h.add_argument("--resolution", type=int, nargs=3, metavar=("NR", "NTHETA", "NX"), help="cylinder mesh resolution (full circle)")
+    h.add_argument("--cog", type=float, nargs=3, metavar=("X", "Y", "Z"), help="centre of gravity of a mesh file's hull [m]")
+    h.add_argument("--omega-min", type=float, default=0.05)
+    h.add_argument("--omega-max", type=float, default=3.0)
+    h.add_argument("--omega-step", type=float, default=0.05)
+    h.add_argument("--heading-step", type=float, default=15.0, help="[deg], over the full circle")
+    h.add_argument("--name")
+    h.add_argument("--quiet", action="store_true")
+    h.add_argument("--output", required=True)
+    return h
