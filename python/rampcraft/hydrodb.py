@@ -216,9 +216,12 @@ def build(name, length=None, radius=None, resolution=None, mesh_file=None, cog=N
     else:
         mesh, lid, cog = half_cylinder(length, radius, resolution)
         hull = {"shape": "half cylinder, axis along x, deck at the waterline", "length": length, "radius": radius, "mesh_resolution": list(resolution)}
-    hull.update({"panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces), "mesh_volume": float(mesh.volume), "centre_of_gravity": list(map(float, cog))})
+    hull.update({"added_mass_inf_asymmetry": None, "panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces), "mesh_volume": float(mesh.volume), "centre_of_gravity": list(map(float, cog))})
     ds, inf = solve(mesh, lid, cog, omegas, headings, progress)
     a_inf = _matrix(inf.added_mass, omega=np.inf)
+    # Reciprocity makes A symmetric; the solver's is to a few per cent in the couplings.
+    asym = float(np.max(np.abs(a_inf - a_inf.T)) / np.max(np.abs(np.diag(a_inf))))
+    a_inf = (a_inf + a_inf.T) / 2
     added = np.array([_matrix(ds.added_mass, omega=w) for w in omegas])
     damping = np.array([_matrix(ds.radiation_damping, omega=w) for w in omegas])
 
@@ -233,6 +236,7 @@ def build(name, length=None, radius=None, resolution=None, mesh_file=None, cog=N
     r_max = max(float(np.max(mesh.faces_radiuses)), float(np.max(lid.faces_radiuses)))
     valid = math.sqrt(2 * math.pi * G / (8 * r_max))
     hull["omega_valid_max"] = valid
+    hull["added_mass_inf_asymmetry"] = asym
     k = damping + 1j * w[:, None, None] * (added - a_inf[None])
     terms, fit_err = fit_radiation(w, k, fit_max=min(2.5, valid))
     out = {
@@ -272,9 +276,12 @@ def refit(db):
     """The radiation fit of a database computed again from its coefficients."""
     w = np.array(db["omega"])
     added, damping, a_inf = (np.array(db[key]) for key in ("added_mass", "radiation_damping", "added_mass_inf"))
+    db["hull"].setdefault("added_mass_inf_asymmetry", float(np.max(np.abs(a_inf - a_inf.T)) / np.max(np.abs(np.diag(a_inf)))))
+    a_inf = (a_inf + a_inf.T) / 2
     k = damping + 1j * w[:, None, None] * (added - a_inf[None])
     fit_max = min(2.5, db["hull"]["omega_valid_max"])
     db["radiation_terms"], db["radiation_fit_errors"] = fit_radiation(w, k, fit_max=fit_max)
+    db["added_mass_inf"] = ((a_inf + a_inf.T) / 2).tolist()
     db["radiation_fit_max"] = fit_max
     return db
 

@@ -110,7 +110,10 @@ impl Hull {
             }
         }
         if !same(db.rho, self.p.density) || !same(db.g, G) {
-            return Err(format!("the hydrodynamic database {} is for water of {} kg/m³ and g = {}, not {} kg/m³ and g = {G}", db.name, db.rho, db.g, self.p.density));
+            return Err(format!(
+                "the hydrodynamic database {} is for water of {} kg/m³ and g = {}, not {} kg/m³ and g = {G}",
+                db.name, db.rho, db.g, self.p.density
+            ));
         }
         let m6 = [self.mass, self.mass, self.mass, self.inertia[0], self.inertia[1], self.inertia[2]];
         let m = nalgebra::Matrix6::from_fn(|i, j| db.a_inf[i][j] + if i == j { m6[i] } else { 0.0 });

@@ -198,7 +198,10 @@ impl HydroDb {
             && self.omega.iter().chain(&self.heading).all(|x| x.is_finite())
             && self.a_inf.iter().flatten().all(|x| x.is_finite())
             && self.excitation.iter().flatten().all(|x| x.is_finite())
-            && self.terms.iter().all(|t| t.omega > 0.0 && t.zeta > 0.0 && t.omega.is_finite() && t.zeta.is_finite() && t.d.iter().all(|x| x.is_finite()));
+            && self
+                .terms
+                .iter()
+                .all(|t| t.omega > 0.0 && t.zeta > 0.0 && t.omega.is_finite() && t.zeta.is_finite() && t.d.iter().all(|x| x.is_finite()));
         if ok {
             Ok(())
         } else {
@@ -213,10 +216,7 @@ impl HydroDb {
 
     /// The largest |eigenvalue| of the radiation states [1/s] (for the step rule).
     pub fn fastest_rate(&self) -> f64 {
-        self.terms
-            .iter()
-            .map(|t| if t.zeta <= 1.0 { t.omega } else { t.omega * (t.zeta + (t.zeta * t.zeta - 1.0).sqrt()) })
-            .fold(0.0, f64::max)
+        self.terms.iter().map(|t| if t.zeta <= 1.0 { t.omega } else { t.omega * (t.zeta + (t.zeta * t.zeta - 1.0).sqrt()) }).fold(0.0, f64::max)
     }
 
     /// The excitation per unit complex elevation at frequency `w` and relative heading

@@ -1,12 +1,12 @@
 //! The ShipRampShip FMU model: the variable table of interfaces.md and the hooks that put
 //! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
 
+use crate::hydro::HydroDb;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
 use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, SEA_BASE, T_CRAFT};
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
-use crate::hydro::HydroDb;
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar, Values};
 use serde::{Deserialize, Serialize};
 
@@ -69,7 +69,9 @@ impl ShipRampShip {
             let (name, file) = [("hydro.seabase.database", "sea-base.json"), ("hydro.tcraft.database", "t-craft.json")][vessel];
             let given = v.string(x.databases[vessel]);
             let path = if given.is_empty() {
-                let dir = resources.ok_or_else(|| format!("hydro.model = 2: {name} is empty and the FMU's resources folder is unknown (fmi2Instantiate got no resource location)"))?;
+                let dir = resources.ok_or_else(|| {
+                    format!("hydro.model = 2: {name} is empty and the FMU's resources folder is unknown (fmi2Instantiate got no resource location)")
+                })?;
                 dir.join(file)
             } else {
                 std::path::PathBuf::from(given)

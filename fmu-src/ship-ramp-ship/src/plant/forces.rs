@@ -28,7 +28,14 @@ impl Plant {
     }
 
     /// External and gyroscopic forces per body, and the joints' states (per vessel).
-    pub(super) fn forces(&self, bodies: &[Body; 3], rad: &[f64], rots: &[Matrix3<f64>; 3], st: &Stage, inp: &Inputs) -> (BodyForces, [JointState; 2]) {
+    pub(super) fn forces(
+        &self,
+        bodies: &[Body; 3],
+        rad: &[f64],
+        rots: &[Matrix3<f64>; 3],
+        st: &Stage,
+        inp: &Inputs,
+    ) -> (BodyForces, [JointState; 2]) {
         let params = &self.params;
         let ms = self.masses(st.length);
         let mut f = [[Vector3::zeros(); 2]; 3];
