@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{094b52f9-3cd6-5332-912e-2d7991441047}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{9481a27f-74f6-6e31-221c-1f9790cd8334}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -212,288 +212,300 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="hydro.damping" valueReference="41" description="linear hydrodynamic damping on (off only for energy checks)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="hydro.damping" valueReference="41" description="linear hydrodynamic damping on (off only for energy checks; with hydro.model = 2, the viscous roll and drift damping)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="tcraft.stationKeeping" valueReference="42" description="hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="hydro.model" valueReference="42" description="hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element database (A-infinity, radiation memory, Froude-Krylov plus diffraction)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="tcraft.stationKeeping.surge.period" valueReference="43" description="undamped natural period of the T-Craft's station keeping in surge (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
+    <ScalarVariable name="hydro.seabase.database" valueReference="43" description="hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="tcraft.stationKeeping.surge.dampingRatio" valueReference="44" description="damping ratio of the T-Craft's station keeping in surge" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="10.0" start="0.7"/>
+    <ScalarVariable name="hydro.tcraft.database" valueReference="44" description="hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="tcraft.stationKeeping.sway.period" valueReference="45" description="undamped natural period of the T-Craft's station keeping in sway (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
+    <ScalarVariable name="ramp.detached" valueReference="45" description="float each vessel alone, without the ramp and its weight (for response amplitude operators and free decay)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="tcraft.stationKeeping.sway.dampingRatio" valueReference="46" description="damping ratio of the T-Craft's station keeping in sway" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="10.0" start="0.7"/>
+    <ScalarVariable name="tcraft.stationKeeping" valueReference="46" description="hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="tcraft.stationKeeping.yaw.period" valueReference="47" description="undamped natural period of the T-Craft's station keeping in yaw (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.stationKeeping.surge.period" valueReference="47" description="undamped natural period of the T-Craft's station keeping in surge (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="tcraft.stationKeeping.yaw.dampingRatio" valueReference="48" description="damping ratio of the T-Craft's station keeping in yaw" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tcraft.stationKeeping.surge.dampingRatio" valueReference="48" description="damping ratio of the T-Craft's station keeping in surge" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="wave.amplitude" valueReference="49" description="regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)" causality="input" variability="continuous">
-      <Real unit="m" min="0.0" max="20.0" start="0.94"/>
+    <ScalarVariable name="tcraft.stationKeeping.sway.period" valueReference="49" description="undamped natural period of the T-Craft's station keeping in sway (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="wave.frequency" valueReference="50" description="regular-wave frequency; for model 2 the modal frequency (read at initialization)" causality="input" variability="continuous">
-      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
+    <ScalarVariable name="tcraft.stationKeeping.sway.dampingRatio" valueReference="50" description="damping ratio of the T-Craft's station keeping in sway" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="cmd.rampLength" valueReference="51" description="commanded ramp length (held within ramp.minLength..maxLength)" causality="input" variability="continuous">
-      <Real unit="m" min="0.5" max="100.0" start="5.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.yaw.period" valueReference="51" description="undamped natural period of the T-Craft's station keeping in yaw (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="cmd.heading" valueReference="52" description="commanded wave heading" causality="input" variability="continuous">
-      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
+    <ScalarVariable name="tcraft.stationKeeping.yaw.dampingRatio" valueReference="52" description="damping ratio of the T-Craft's station keeping in yaw" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="joint.tc.pitch.k" valueReference="53" description="pitch spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
+    <ScalarVariable name="wave.amplitude" valueReference="53" description="regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)" causality="input" variability="continuous">
+      <Real unit="m" min="0.0" max="20.0" start="0.94"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="joint.tc.pitch.c" valueReference="54" description="pitch damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="wave.frequency" valueReference="54" description="regular-wave frequency; for model 2 the modal frequency (read at initialization)" causality="input" variability="continuous">
+      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="joint.tc.roll.k" valueReference="55" description="roll spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100.0"/>
+    <ScalarVariable name="cmd.rampLength" valueReference="55" description="commanded ramp length (held within ramp.minLength..maxLength)" causality="input" variability="continuous">
+      <Real unit="m" min="0.5" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="joint.tc.roll.c" valueReference="56" description="roll damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="cmd.heading" valueReference="56" description="commanded wave heading" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="joint.tc.yaw.k" valueReference="57" description="yaw spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
+    <ScalarVariable name="joint.tc.pitch.k" valueReference="57" description="pitch spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="joint.tc.yaw.c" valueReference="58" description="yaw damper of the tc joint" causality="input" variability="continuous">
+    <ScalarVariable name="joint.tc.pitch.c" valueReference="58" description="pitch damper of the tc joint" causality="input" variability="continuous">
       <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="joint.sb.pitch.k" valueReference="59" description="pitch spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
+    <ScalarVariable name="joint.tc.roll.k" valueReference="59" description="roll spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="joint.sb.pitch.c" valueReference="60" description="pitch damper of the sb joint" causality="input" variability="continuous">
+    <ScalarVariable name="joint.tc.roll.c" valueReference="60" description="roll damper of the tc joint" causality="input" variability="continuous">
       <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="joint.sb.roll.k" valueReference="61" description="roll spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100000.0"/>
+    <ScalarVariable name="joint.tc.yaw.k" valueReference="61" description="yaw spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="joint.sb.roll.c" valueReference="62" description="roll damper of the sb joint" causality="input" variability="continuous">
+    <ScalarVariable name="joint.tc.yaw.c" valueReference="62" description="yaw damper of the tc joint" causality="input" variability="continuous">
       <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="joint.sb.yaw.k" valueReference="63" description="yaw spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
+    <ScalarVariable name="joint.sb.pitch.k" valueReference="63" description="pitch spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="joint.sb.yaw.c" valueReference="64" description="yaw damper of the sb joint" causality="input" variability="continuous">
+    <ScalarVariable name="joint.sb.pitch.c" valueReference="64" description="pitch damper of the sb joint" causality="input" variability="continuous">
       <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="fin.torque" valueReference="65" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+    <ScalarVariable name="joint.sb.roll.k" valueReference="65" description="roll spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100000.0"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="ramp.roll" valueReference="66" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.roll.c" valueReference="66" description="roll damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="ramp.pitch" valueReference="67" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.yaw.k" valueReference="67" description="yaw spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="ramp.yaw" valueReference="68" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.yaw.c" valueReference="68" description="yaw damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="joint.tc.pitch" valueReference="69" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.torque" valueReference="69" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="joint.tc.roll" valueReference="70" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.roll" valueReference="70" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="joint.tc.yaw" valueReference="71" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.pitch" valueReference="71" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="joint.sb.pitch" valueReference="72" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.yaw" valueReference="72" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="joint.sb.roll" valueReference="73" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.pitch" valueReference="73" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="joint.sb.yaw" valueReference="74" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.roll" valueReference="74" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="joint.tc.pitch.torque" valueReference="75" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.tc.yaw" valueReference="75" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="joint.tc.roll.torque" valueReference="76" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.pitch" valueReference="76" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="joint.tc.yaw.torque" valueReference="77" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.roll" valueReference="77" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="joint.sb.pitch.torque" valueReference="78" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.yaw" valueReference="78" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="joint.sb.roll.torque" valueReference="79" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.pitch.torque" valueReference="79" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="joint.sb.yaw.torque" valueReference="80" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.roll.torque" valueReference="80" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="tcraft.heave" valueReference="81" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.tc.yaw.torque" valueReference="81" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="tcraft.z" valueReference="82" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.pitch.torque" valueReference="82" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="tcraft.roll" valueReference="83" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.roll.torque" valueReference="83" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="tcraft.pitch" valueReference="84" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.yaw.torque" valueReference="84" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="tcraft.yaw" valueReference="85" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.heave" valueReference="85" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="tcraft.heaveRate" valueReference="86" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="tcraft.z" valueReference="86" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="tcraft.rollRate" valueReference="87" description="roll rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="tcraft.roll" valueReference="87" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="tcraft.pitchRate" valueReference="88" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="tcraft.pitch" valueReference="88" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="seabase.heave" valueReference="89" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="tcraft.yaw" valueReference="89" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="seabase.z" valueReference="90" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 92 -->
-    <ScalarVariable name="seabase.roll" valueReference="91" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 93 -->
-    <ScalarVariable name="seabase.pitch" valueReference="92" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 94 -->
-    <ScalarVariable name="seabase.yaw" valueReference="93" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 95 -->
-    <ScalarVariable name="seabase.heaveRate" valueReference="94" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.heaveRate" valueReference="90" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 96 -->
-    <ScalarVariable name="seabase.rollRate" valueReference="95" description="roll rate" causality="output" variability="continuous" initial="calculated">
+    <!-- index 92 -->
+    <ScalarVariable name="tcraft.rollRate" valueReference="91" description="roll rate" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="tcraft.pitchRate" valueReference="92" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="seabase.heave" valueReference="93" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="seabase.z" valueReference="94" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="seabase.roll" valueReference="95" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="seabase.pitchRate" valueReference="96" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="seabase.pitch" valueReference="96" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="tcraft.surge" valueReference="97" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.yaw" valueReference="97" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="tcraft.sway" valueReference="98" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.heaveRate" valueReference="98" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="deltaHeave" valueReference="99" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.rollRate" valueReference="99" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="attach.tc.z" valueReference="100" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.pitchRate" valueReference="100" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="attach.sb.z" valueReference="101" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.surge" valueReference="101" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="attach.dz" valueReference="102" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.sway" valueReference="102" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="attach.dzRate" valueReference="103" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="deltaHeave" valueReference="103" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="ramp.length" valueReference="104" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.tc.z" valueReference="104" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="heading" valueReference="105" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="attach.sb.z" valueReference="105" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="wave.elevation.tc" valueReference="106" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.dz" valueReference="106" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="wave.elevation.sb" valueReference="107" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="attach.dzRate" valueReference="107" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="energy" valueReference="108" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+    <ScalarVariable name="ramp.length" valueReference="108" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="constraintError" valueReference="109" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="heading" valueReference="109" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="wave.elevation.tc" valueReference="110" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="wave.elevation.sb" valueReference="111" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="energy" valueReference="112" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="constraintError" valueReference="113" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
       <Unknown index="73"/>
@@ -534,12 +546,12 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
       <Unknown index="73"/>
@@ -580,6 +592,10 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

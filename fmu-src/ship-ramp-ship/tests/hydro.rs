@@ -337,3 +337,69 @@ fn regular_wave_response_matches_the_frequency_domain_rao() {
     }
     eprintln!("largest RAO difference {:.2} %", 100.0 * worst);
 }
+
+#[test]
+fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
+    // The README's table: 600 s of sea state 4, R = 5 m, heading 45°, PR with roll springs
+    // of 1e5 N m/rad, the minimum springs otherwise; the ramp-pitch (max − min)/2 after
+    // 200 s with each hydrodynamic model, with the paper's free T-Craft and on station
+    // keeping. Every run ends at 600 s or in a physical end the plant reports (a crash,
+    // a fold-over, a capsize), never in a numerical one (non-finite state, singular or
+    // broken constraints): with the database's light pitch and roll damping the free
+    // T-Craft can surge into the Sea Base, and the PR ramp can fold over in roll.
+    use ship_ramp_ship::joints::MINIMUM_SPRINGS;
+    use ship_ramp_ship::waves::{Saelid, Spectrum};
+    let mut completed = 0;
+    for case in [JointCase::Pitch, JointCase::PitchRoll, JointCase::PitchRollYaw] {
+        let mut joints = MINIMUM_SPRINGS;
+        if case == JointCase::PitchRoll {
+            for j in &mut joints {
+                j.k[0] = 1e5;
+            }
+        }
+        let inp = Inputs { joints, ..Inputs::default() };
+        for sea_name in ["regular", "saelid", "jonswap"] {
+            let mut out = Vec::new();
+            for (model, station) in [(1, false), (2, false), (1, true), (2, true)] {
+                let sea = match sea_name {
+                    "regular" => Sea::Regular,
+                    "saelid" => Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0)),
+                    _ => Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1)),
+                };
+                let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
+                let p = PlantParams { case, station_keeping, ..PlantParams::default() };
+                let hydro = if model == 2 { Some(dbs()) } else { None };
+                let mut pl = Plant::with_hydro(p, sea, 0.94, 0.0, hydro).unwrap();
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                let mut end = None;
+                while pl.t < 600.0 - 1e-9 {
+                    if let Err(e) = pl.step(0.1, &inp) {
+                        end = Some(e);
+                        break;
+                    }
+                    if pl.t > 200.0 {
+                        let pitch = pl.report(&inp).ramp_attitude[1];
+                        lo = lo.min(pitch);
+                        hi = hi.max(pitch);
+                    }
+                }
+                if let Some(e) = &end {
+                    use ship_ramp_ship::plant::Divergence;
+                    let physical = matches!(e, Divergence::Crash { .. } | Divergence::FoldOver { .. } | Divergence::Capsize { .. });
+                    assert!(physical, "{case:?} {sea_name} hydro.model {model}: {e}");
+                }
+                completed += usize::from(end.is_none() && model == 2);
+                out.push(match end {
+                    None => format!("{:.1} deg", ((hi - lo) / 2.0).to_degrees()),
+                    Some(e) => format!("[{e}]"),
+                });
+            }
+            eprintln!(
+                "{case:?} {sea_name}: ramp pitch (max-min)/2, free T-Craft: {} (hydro.model 1), {} (2); station keeping: {} (1), {} (2)",
+                out[0], out[1], out[2], out[3]
+            );
+        }
+    }
+    // Most runs of the database model go to the end (a check that it is not broken).
+    assert!(completed >= 12, "only {completed} of 18 hydro.model = 2 runs reached 600 s");
+}
