@@ -1,0 +1,90 @@
+"""hydro.model = 2 in fmpy: the FMU reads the databases packed in its resources, and a
+database that `python -m rampcraft hydrodb` computes from scratch (a coarse one) drives it;
+a bad database file is refused with the parameter named."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+
+def tcraft_rao(db, w, beta_index, zeta_roll=0.1, drift_time=100.0, rho=1025.0, g=9.81, length=40.0, radius=6.0):
+    """Heave and pitch amplitudes per metre of wave of the T-Craft alone from its database:
+    (C - w^2 (M + A(w)) + i w (B(w) + D)) x = X(w), with the plant's rigid body (box radii
+    of gyration), hydrostatics and the damping it keeps (viscous roll, drift)."""
+    om = np.array(db["omega"])
+    lerp = lambda key: np.array([np.interp(w, om, np.array(db[key])[(slice(None),) + ij]) for ij in np.ndindex(*np.array(db[key]).shape[1:])]).reshape(np.array(db[key]).shape[1:])
+    a, b = lerp("added_mass"), lerp("radiation_damping")
+    x = lerp("excitation_re") + 1j * lerp("excitation_im")
+    a_inf = np.array(db["added_mass_inf"])
+    m = rho * np.pi * radius**2 * length / 2
+    inertia = m * np.array([(2 * radius) ** 2, length**2, length**2 + 4 * radius**2]) / 12
+    m6 = np.array([m, m, m, *inertia])
+    c44 = rho * g * (np.pi * radius**2 * length / 2) * 4 * radius / (3 * np.pi)
+    c55 = rho * g * (np.pi * radius**2 * length / 2) * length**2 / (3 * np.pi * radius)
+    c = np.diag([0, 0, rho * g * 2 * radius * length, c44, c55, 0])
+    d = np.zeros(6)
+    for i in (0, 1, 5):
+        d[i] = (m6[i] + a_inf[i, i]) / drift_time
+    d[3] = 2 * zeta_roll * np.sqrt(c44 * (m6[3] + a_inf[3, 3]))
+    z = c - w**2 * (np.diag(m6) + a) + 1j * w * (b + np.diag(d))
+    r = np.linalg.solve(z, x[beta_index])
+    return abs(r[2]), abs(r[4])
+
+
+def test_the_fmu_alone_in_waves_follows_the_rao_of_its_packed_database(fmu_dir, root):
+    # The T-Craft alone (ramp.detached) in a 0.1 m regular head sea at the sea-state-4
+    # peak, in fmpy: heave and pitch against the RAO of the database packed in the FMU.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    w, a = 0.714, 0.1
+    start = {"wave.amplitude": a, "wave.frequency": w, "heading.initial": 0.0, "cmd.heading": 0.0, "hydro.model": 2, "ramp.detached": True}
+    res = simulate_fmu(fmu, stop_time=720.0, output_interval=0.05, start_values=start)
+    for name in res.dtype.names:
+        assert np.all(np.isfinite(res[name])), name
+    db = json.loads((root / "fmu-src/ship-ramp-ship/hydro/t-craft.json").read_text())
+    heave, pitch = tcraft_rao(db, w, 0)
+    period = 2 * np.pi / w
+    tail = res["time"] > 720.0 - 14 * period
+    for name, want in (("tcraft.heave", heave * a), ("tcraft.pitch", pitch * a)):
+        got = np.sqrt(2 * np.mean(res[name][tail] ** 2))
+        assert abs(got / want - 1) < 0.03, (name, got, want)
+
+
+def test_a_database_computed_from_scratch_drives_the_fmu(fmu_dir, tmp_path):
+    # A coarse T-Craft (the default hull's dimensions, so the FMU accepts it) on a coarse grid.
+    out = tmp_path / "coarse.json"
+    cmd = [sys.executable, "-m", "rampcraft", "hydrodb", "--length", "40", "--radius", "6", "--resolution", "2", "24", "16",
+           "--omega-min", "0.1", "--omega-max", "2.0", "--omega-step", "0.1", "--heading-step", "45", "--quiet", "--output", str(out)]
+    subprocess.run(cmd, check=True, timeout=600)
+    db = json.loads(out.read_text())
+    assert db["format"] == "rampcraft-hydrodb" and db["version"] == 1
+    assert len(db["omega"]) == 20 and len(db["heading"]) == 8
+    assert db["radiation_terms"], "no radiation terms"
+    # Every fitted term is a passive resonator.
+    assert all(t["omega"] > 0 and t["zeta"] > 0 for t in db["radiation_terms"])
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    res = simulate_fmu(fmu, stop_time=120.0, output_interval=0.1,
+                       start_values={"wave.amplitude": 0.1, "hydro.model": 2, "hydro.tcraft.database": str(out)})
+    assert np.all(np.isfinite(res["ramp.pitch"]))
+    # Heave near 1 m per m of wave at 0.714 rad/s (long waves against a 40 m hull).
+    heave = np.ptp(res["tcraft.heave"][res["time"] > 60.0]) / 2 / 0.1
+    assert 0.5 < heave < 1.5, heave
+
+
+def test_a_bad_database_is_refused_with_its_parameter_named(fmu_dir, tmp_path):
+    from fmpy.fmi1 import FMICallException
+    from test_hardening import open_fmu
+
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "rampcraft-hydrodb", "version": 7}')
+    messages = []
+    s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, "ShipRampShip", messages)
+    s.setInteger([vr["hydro.model"]], [2])
+    s.setString([vr["hydro.seabase.database"]], [str(bad)])
+    with pytest.raises(FMICallException):
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+    assert any("hydro.seabase.database" in m and "bad.json" in m for m in messages), messages
+    s.freeInstance()
