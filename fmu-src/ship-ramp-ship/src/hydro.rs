@@ -14,6 +14,9 @@
 //! ½(x'² + ω² x²) changes by d·ν x' − 2 ζ ω x'², so the radiation states can only take
 //! energy from the vessel's motion and dissipate it.
 
+// Mode-indexed 6 × 6 algebra reads best with the indices written out.
+#![allow(clippy::needless_range_loop)]
+
 use serde::{Deserialize, Serialize};
 
 pub const FORMAT: &str = "rampcraft-hydrodb";
@@ -154,7 +157,7 @@ impl HydroDb {
         }
         let mut terms = Vec::with_capacity(raw.radiation_terms.len());
         for (n, t) in raw.radiation_terms.iter().enumerate() {
-            if !(t.omega > 0.0 && t.omega.is_finite()) || !(t.zeta > 0.0 && t.zeta.is_finite()) {
+            if !(t.omega > 0.0 && t.omega.is_finite() && t.zeta > 0.0 && t.zeta.is_finite()) {
                 return Err(format!("radiation_terms[{n}]: omega = {} and zeta = {} must be positive and finite", t.omega, t.zeta));
             }
             let d: [f64; 6] = t.direction.as_slice().try_into().map_err(|_| format!("radiation_terms[{n}].direction must have 6 entries"))?;

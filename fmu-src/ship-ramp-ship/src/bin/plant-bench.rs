@@ -1,10 +1,12 @@
 //! Plant speed: real-time factor and wall time per communication step (0.1 s) for one
 //! hour of sea state 4, per joint case and wave model, on one core, with the ratios that
-//! carry from one machine to another (spectrum / regular, PR / P, PRY / P) and the CPU the
-//! figures come from. Run through `cargo xtask bench`.
+//! carry from one machine to another (spectrum / regular, PR / P, PRY / P, the seakeeping
+//! hydrodynamics against the paper's) and the CPU the figures come from. Run through
+//! `cargo xtask bench`.
 
+use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
-use ship_ramp_ship::plant::{Inputs, Plant, PlantParams};
+use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
 use std::time::Instant;
 
@@ -16,11 +18,14 @@ fn cpu() -> String {
         .unwrap_or_else(|| "unknown".into())
 }
 
-/// Real-time factor of one hour at a 0.1 s step, and the internal steps per step.
-fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea) -> (f64, f64, u64, bool) {
+/// Wall time and real-time factor of one hour at a 0.1 s step (or up to a divergence),
+/// the internal steps per step, and whether it ran to the end.
+/// `station` holds the T-Craft on station keeping; `hydro` gives the seakeeping databases.
+fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea, station: bool, hydro: Option<[HydroDb; 2]>) -> (f64, f64, u64, bool) {
     let (hour, h) = (3600.0, 0.1);
     let inp = Inputs { joints, ..Inputs::default() };
-    let mut plant = Plant::new(PlantParams { case, ..PlantParams::default() }, sea, 0.94, 0.0);
+    let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
+    let mut plant = Plant::with_hydro(PlantParams { case, station_keeping, ..PlantParams::default() }, sea, 0.94, 0.0, hydro).expect("the plant");
     let sub = ship_ramp_ship::plant::substeps(h, plant.internal_step(&inp));
     let n = (hour / h) as usize;
     let t0 = Instant::now();
@@ -33,7 +38,8 @@ fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea) -> (f64, f64, u64, 
         std::hint::black_box(plant.report(&inp));
     }
     let wall = t0.elapsed().as_secs_f64();
-    (wall, hour / wall, sub, ok)
+    // Real time over wall time of what ran (a diverged run counts up to its end).
+    (wall, (plant.t - 0.0).min(hour) / wall, sub, ok)
 }
 
 fn main() {
@@ -48,17 +54,38 @@ fn main() {
         ("PRY", JointCase::PitchRollYaw, MINIMUM_SPRINGS),
         ("PR*", JointCase::PitchRoll, stiff_roll),
     ];
-    let mut speed = std::collections::BTreeMap::new();
-    for (label, case, joints) in rows {
-        for (name, sea) in [
+    let seas = || {
+        [
             ("regular", Sea::Regular),
             ("saelid", Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0))),
             ("spectrum", Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1))),
-        ] {
-            let (wall, x, sub, ok) = run(case, joints, sea);
+        ]
+    };
+    let mut speed = std::collections::BTreeMap::new();
+    for (label, case, joints) in rows {
+        for (name, sea) in seas() {
+            let (wall, x, sub, ok) = run(case, joints, sea, false, None);
             let note = if ok { "" } else { "  (diverged)" };
             println!("{label:<5} {name:<9} {wall:>12.3} {x:>14.0} {:>12.1} {sub:>10}{note}", wall / 36000.0 * 1e6);
             speed.insert((label, name), x);
+        }
+    }
+    // hydro.model = 2: the databases of the default hulls.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
+    let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
+    let mut hydro_ratio = Vec::new();
+    for (label, case) in [("P", JointCase::Pitch), ("PR", JointCase::PitchRoll), ("PRY", JointCase::PitchRollYaw)] {
+        let mut joints = MINIMUM_SPRINGS;
+        if case == JointCase::PitchRoll {
+            // The README's PR runs: roll springs of 1e5 N m/rad.
+            joints = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }; 2];
+        }
+        for (name, sea) in seas() {
+            let (_, x1, _, ok1) = run(case, joints, sea.clone(), true, None);
+            let (wall, x2, sub, ok2) = run(case, joints, sea, true, Some(dbs.clone()));
+            let note = if ok1 && ok2 { String::new() } else { format!("  (diverged: paper {}, database {})", !ok1, !ok2) };
+            println!("{:<5} {name:<9} {wall:>12.3} {x2:>14.0} {:>12.1} {sub:>10}{note}", format!("{label}h2"), wall / 36000.0 * 1e6);
+            hydro_ratio.push((label, name, x2 / x1));
         }
     }
     println!("PR* = PR with roll absorbers k = 1e6 N m/rad, c = 1e4 N m s/rad; the others carry the paper's minimum springs");
@@ -68,5 +95,9 @@ fn main() {
     }
     for label in ["PR", "PRY", "PR*"] {
         println!("  {label:<4} / P in regular waves = {:.2}", speed[&(label, "regular")] / speed[&("P", "regular")]);
+    }
+    println!("Ph2, PRh2, PRYh2 = hydro.model = 2 (database hydrodynamics), T-Craft on station keeping (PR roll springs 1e5)");
+    for (label, name, r) in hydro_ratio {
+        println!("  {label:<4} {name:<9} hydro.model 2 / 1 (both on station keeping) = {r:.2}");
     }
 }
