@@ -89,6 +89,7 @@ const MODES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 pub const MAX_FREQUENCIES: usize = 2000;
 pub const MAX_HEADINGS: usize = 720;
 pub const MAX_TERMS: usize = 2000;
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
 impl HydroDb {
     /// Reads and checks a database file's text; the error names what is wrong.
@@ -180,11 +181,18 @@ impl HydroDb {
 
     /// Reads a database file.
     pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        use std::io::Read;
         let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        if meta.len() > 256 << 20 {
-            return Err(format!("{}: {} bytes is more than a database may have (256 MiB)", path.display(), meta.len()));
+        // A regular file only: a device or a pipe could be read for ever.
+        if !meta.is_file() {
+            return Err(format!("{}: not a regular file", path.display()));
         }
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut text = String::new();
+        let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        file.take(MAX_FILE_BYTES + 1).read_to_string(&mut text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if text.len() as u64 > MAX_FILE_BYTES {
+            return Err(format!("{}: more than a database may have ({} MiB)", path.display(), MAX_FILE_BYTES >> 20));
+        }
         Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
@@ -358,22 +366,47 @@ mod tests {
     }
 
     #[test]
+    fn only_regular_files_are_read() {
+        let e = HydroDb::load(std::path::Path::new("/dev/zero")).unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
+        let e = HydroDb::load(std::path::Path::new("/nonexistent/db.json")).unwrap_err();
+        assert!(e.contains("/nonexistent/db.json"), "{e}");
+    }
+
+    #[test]
     fn radiation_states_only_dissipate() {
         let db = HydroDb::parse(&tiny()).unwrap();
-        // Driven at random velocities, the energy taken from the motion, ∫ d·ν x' dt, is
-        // never less than what the states hold.
-        let mut x = vec![0.0; db.states()];
-        let (mut work, h) = (0.0, 1e-3);
-        let mut rates = vec![0.0; x.len()];
+        // Driven at changing velocities, the energy taken from the motion, ∫ d·ν x' dt, is
+        // never less than what the states hold (the rest is dissipated), and the
+        // dissipation is real: at the end the states hold less than was taken.
+        // RK4 on the states with the work W' = −F·ν as one more state.
+        let n = db.states();
+        let h = 1e-3;
+        let nu_at = |t: f64| [0.0, 0.0, (12.3 * t).sin() + (7.1 * t).cos(), 0.0, 0.0, 0.0];
+        let rhs = |t: f64, y: &[f64]| {
+            let nu = nu_at(t);
+            let mut d = vec![0.0; n + 1];
+            db.radiation_rates(&y[..n], &nu, &mut d[..n]);
+            d[n] = -(0..6).map(|m| db.radiation_force(&y[..n])[m] * nu[m]).sum::<f64>();
+            d
+        };
+        let mut y = vec![0.0; n + 1];
         for i in 0..20_000 {
-            let nu = [0.0, 0.0, (i as f64 * 0.0123).sin() + (i as f64 * 0.0071).cos(), 0.0, 0.0, 0.0];
-            let f = db.radiation_force(&x);
-            work -= f[2] * nu[2] * h;
-            db.radiation_rates(&x, &nu, &mut rates);
-            for (a, r) in x.iter_mut().zip(&rates) {
-                *a += h * r;
+            let t = i as f64 * h;
+            let k1 = rhs(t, &y);
+            let y2: Vec<f64> = y.iter().zip(&k1).map(|(a, b)| a + 0.5 * h * b).collect();
+            let k2 = rhs(t + 0.5 * h, &y2);
+            let y3: Vec<f64> = y.iter().zip(&k2).map(|(a, b)| a + 0.5 * h * b).collect();
+            let k3 = rhs(t + 0.5 * h, &y3);
+            let y4: Vec<f64> = y.iter().zip(&k3).map(|(a, b)| a + h * b).collect();
+            let k4 = rhs(t + h, &y4);
+            for j in 0..=n {
+                y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
             }
-            assert!(work >= db.stored_energy(&x) - 1e-6, "{work} < {}", db.stored_energy(&x));
+            let stored = db.stored_energy(&y[..n]);
+            assert!(y[n] >= stored - 1e-9 * (1.0 + stored), "{} < {stored} at t = {t}", y[n]);
         }
+        let (x, work) = (&y[..n], y[n]);
+        assert!(db.stored_energy(x) < 0.5 * work, "{} of {work} stored", db.stored_energy(x));
     }
 }
