@@ -231,41 +231,53 @@ impl HydroDb {
     }
 
     /// The excitation per unit complex elevation at frequency `w` and relative heading
-    /// `beta` (bilinear in frequency and heading; constant beyond the frequency grid):
+    /// `beta` (linear in frequency, then in heading; constant beyond the frequency grid):
     /// (real parts, imaginary parts) per mode.
     pub fn excitation(&self, w: f64, beta: f64) -> ([f64; 6], [f64; 6]) {
+        let (i0, fw) = self.frequency_weight(w);
+        let (j0, j1, fb) = self.heading_weight(beta);
+        let e = blend(&self.row(i0, fw, j0), &self.row(i0, fw, j1), fb);
+        (std::array::from_fn(|m| e[m]), std::array::from_fn(|m| e[6 + m]))
+    }
+
+    /// The excitation at frequency `w` for every heading of the grid (what
+    /// [`HydroDb::excitation`] interpolates between, for a component whose frequency
+    /// does not change).
+    pub fn at_frequency(&self, w: f64) -> Vec<[f64; 12]> {
+        let (i0, fw) = self.frequency_weight(w);
+        (0..self.heading.len()).map(|b| self.row(i0, fw, b)).collect()
+    }
+
+    /// `table` (from [`HydroDb::at_frequency`]) at relative heading `beta`: the same
+    /// numbers as [`HydroDb::excitation`], bit for bit.
+    pub fn at_heading(&self, table: &[[f64; 12]], beta: f64) -> [f64; 12] {
+        let (j0, j1, fb) = self.heading_weight(beta);
+        blend(&table[j0], &table[j1], fb)
+    }
+
+    fn frequency_weight(&self, w: f64) -> (usize, f64) {
         let nw = self.omega.len();
-        let (i0, fw) = if w <= self.omega[0] {
+        if w <= self.omega[0] {
             (0, 0.0)
         } else if w >= self.omega[nw - 1] {
             (nw - 2, 1.0)
         } else {
-            let i = self.omega.partition_point(|&x| x <= w) - 1;
-            let i = i.min(nw - 2);
+            let i = (self.omega.partition_point(|&x| x <= w) - 1).min(nw - 2);
             (i, (w - self.omega[i]) / (self.omega[i + 1] - self.omega[i]))
-        };
+        }
+    }
+
+    fn heading_weight(&self, beta: f64) -> (usize, usize, f64) {
         let nb = self.heading.len();
         let step = 2.0 * std::f64::consts::PI / nb as f64;
         let x = beta.rem_euclid(2.0 * std::f64::consts::PI) / step;
         let j0 = (x.floor() as usize).min(nb - 1);
-        let fb = x - j0 as f64;
-        let j1 = (j0 + 1) % nb;
-        let mut re = [0.0; 6];
-        let mut im = [0.0; 6];
-        for (wi, ww) in [(i0, 1.0 - fw), (i0 + 1, fw)] {
-            for (bj, wb) in [(j0, 1.0 - fb), (j1, fb)] {
-                let c = ww * wb;
-                if c == 0.0 {
-                    continue;
-                }
-                let e = &self.excitation[wi * nb + bj];
-                for m in 0..6 {
-                    re[m] += c * e[m];
-                    im[m] += c * e[6 + m];
-                }
-            }
-        }
-        (re, im)
+        (j0, (j0 + 1) % nb, x - j0 as f64)
+    }
+
+    fn row(&self, i0: usize, fw: f64, b: usize) -> [f64; 12] {
+        let nb = self.heading.len();
+        blend(&self.excitation[i0 * nb + b], &self.excitation[(i0 + 1) * nb + b], fw)
     }
 
     /// The radiation force on the vessel from its states `x` (x_n, x_n' per term), in body
@@ -312,6 +324,11 @@ impl HydroDb {
         }
         k
     }
+}
+
+/// a + f (b − a), per entry.
+fn blend(a: &[f64; 12], b: &[f64; 12], f: f64) -> [f64; 12] {
+    std::array::from_fn(|m| a[m] + f * (b[m] - a[m]))
 }
 
 #[cfg(test)]

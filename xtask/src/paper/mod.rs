@@ -2,6 +2,7 @@
 //! project's own master, written to `results/paper/` as figures, `report.md` and
 //! `summary.json`.
 
+mod hydro;
 pub mod operability;
 mod plots;
 mod report;
@@ -58,12 +59,14 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     let diagnosis = timed(&mut times, "PR roll and PRY yaw diagnosis", || studies::diagnosis(&fmus, sea.calibrated, scale))?;
     let fins = timed(&mut times, "fins", || studies::fins(&fmus, scale))?;
     let absorber = timed(&mut times, "absorber extremum seeking", || studies::absorber_es(&fmus, sea.calibrated, scale))?;
+    let hydro = timed(&mut times, "hydrodynamic models", || hydro::hydro_models(&fmus, sea.calibrated, &fins, scale))?;
+    hydro::hydro_figures(&hydro, out)?;
     studies::es_figures(&es, out, "")?;
     studies::es_figures(&es_half_hs, out, "_hs2")?;
     studies::passive_figures(&passive, out)?;
     studies::fin_figures(&fins, out)?;
     studies::absorber_figures(&absorber, out)?;
-    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, times };
+    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, times };
     let checks = report::checks(&all);
     report::write(out, &all, &checks, scale)?;
     Ok(Outcome { dir: out.to_path_buf(), checks })

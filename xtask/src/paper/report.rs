@@ -24,6 +24,7 @@ pub struct Studies {
     pub diagnosis: Vec<DiagRow>,
     pub fins: FinsResult,
     pub absorber: AbsorberEs,
+    pub hydro: super::hydro::HydroStudy,
     pub times: Vec<(&'static str, f64)>,
 }
 
@@ -514,6 +515,7 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
             "torque_reference": TORQUE_REFERENCE,
             "grid": {"log10_k": a.log_k, "cost": a.cost},
         },
+        "hydro_models": hydro_json(&s.hydro),
         "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model, "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
         "checks": checks.iter().map(|(t, ok)| json!({"check": t, "passed": ok})).collect::<Vec<_>>(),
         "seconds": s.times.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
@@ -719,7 +721,81 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         f.mean_max_open_unity_power
     );
     let _ = writeln!(w, "![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n\n![per seed](fins_seeds.png)\n");
+    r.push_str(&hydro_text(&s.hydro));
     r
+}
+
+fn hydro_json(h: &super::hydro::HydroStudy) -> serde_json::Value {
+    let res = |r: &Result<f64, String>| match r {
+        Ok(x) => json!(x),
+        Err(e) => json!({"stopped": e}),
+    };
+    let fin = |r: &Result<(f64, f64), String>| match r {
+        Ok((o, c)) => json!({"sigma_dz_open": o, "sigma_dz_closed": c}),
+        Err(e) => json!({"stopped": e}),
+    };
+    let rao = |m: usize| json!({"sea_base": {"heave": h.rao[m][0][0], "pitch_deg": h.rao[m][0][1]}, "t_craft": {"heave": h.rao[m][1][0], "pitch_deg": h.rao[m][1][1]}});
+    json!({
+        "omega": h.omegas,
+        "rao_head_seas": {"model_1": rao(0), "model_2": rao(1)},
+        "start_point_ramp_pitch_deg": {"model_1": res(&h.start_amp_deg[0]), "model_2": res(&h.start_amp_deg[1])},
+        "fins": {"seeds": h.seeds, "model_1": fin(&h.fin_sigma[0]), "model_2": fin(&h.fin_sigma[1])},
+    })
+}
+
+/// The section on the two hydrodynamic models.
+fn hydro_text(h: &super::hydro::HydroStudy) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "## Seakeeping hydrodynamics (`hydro.model = 2`)
+"
+    );
+    let _ = writeln!(t, "The paper's hydrodynamics (constant added mass A33 = m, damping ratios ζ = 0.2 in heave and pitch, Froude–Krylov loads) against added mass, radiation memory and excitation with diffraction from Capytaine databases of the same hulls (`fmu-src/ship-ramp-ship/hydro/`). Each vessel alone (`ramp.detached`) in a {RAO_A} m regular head sea:
+", RAO_A = 0.1);
+    let _ = writeln!(
+        t,
+        "![RAOs of both hulls with each model](hydro_rao.png)
+"
+    );
+    let peak = |v: &[f64]| {
+        let (i, x) = v.iter().enumerate().fold((0, 0.0f64), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
+        (h.omegas[i], x)
+    };
+    for (v, name) in [(1usize, "T-Craft"), (0, "Sea Base")] {
+        let (w1, p1) = peak(&h.rao[0][v][1]);
+        let (w2, p2) = peak(&h.rao[1][v][1]);
+        let _ = writeln!(t, "- {name} pitch peaks at {p1:.2} deg/m near {w1:.2} rad/s with the paper's model and at {p2:.2} deg/m near {w2:.2} rad/s with the database's.");
+    }
+    let fmt = |r: &Result<f64, String>| match r {
+        Ok(x) => format!("{x:.1} deg"),
+        Err(e) => format!("stopped: {e}"),
+    };
+    let fins = |r: &Result<(f64, f64), String>| match r {
+        Ok((o, c)) => format!("{o:.3} m → {c:.3} m ({:.0} % cut)", 100.0 * (1.0 - c / o)),
+        Err(e) => format!("stopped: {e}"),
+    };
+    let _ = writeln!(
+        t,
+        "
+| | hydro.model = 1 (paper) | hydro.model = 2 (database) |
+|---|---|---|"
+    );
+    let _ = writeln!(
+        t,
+        "| ramp-pitch amplitude at the ES start point (5 m, 60 deg, calibrated sea, free T-Craft) | {} | {} |",
+        fmt(&h.start_amp_deg[0]),
+        fmt(&h.start_amp_deg[1])
+    );
+    let _ = writeln!(
+        t,
+        "| fin study: σ of attach.dz, fins off → on ({} seeds, the LQR designed on the paper's model) | {} | {} |
+",
+        h.seeds,
+        fins(&h.fin_sigma[0]),
+        fins(&h.fin_sigma[1])
+    );
+    t
 }
 
 fn find<'a>(s: &'a Studies, id: &str) -> Option<&'a PassiveRow> {

@@ -27,7 +27,7 @@ pub type Starts = Vec<(String, StartValue)>;
 
 /// A plant in a regular sea: joint case, amplitude [m], ramp length [m], heading [rad],
 /// then any further start values.
-fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts {
+pub fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts {
     let mut s = starts(&[
         ("jointCase", case),
         ("wave.model", 1.0),
@@ -41,7 +41,7 @@ fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts 
     s
 }
 
-fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Series> {
+pub fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Series> {
     run(&RunSpec {
         instances: vec![("plant", &fmus.plant, st)],
         connections: vec![],
@@ -647,7 +647,7 @@ pub struct FinsResult {
 
 /// The paper's fin study on the full plant: Saelid sea state 4, pitch joints, head seas,
 /// R = 10 m; open and closed loop per seed; `scale_sea` scales the sea's intensity.
-fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64) -> Result<Series> {
+pub fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64, extra: &[(&str, f64)]) -> Result<Series> {
     let meas = [
         "seabase.heave",
         "seabase.pitch",
@@ -665,7 +665,7 @@ fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64) -> 
         .map(|m| (format!("plant.{m}"), format!("lqr.{m}")))
         .chain(std::iter::once(("lqr.fin.torque".to_string(), "plant.fin.torque".to_string())))
         .collect();
-    let plant = starts(&[
+    let mut plant = starts(&[
         ("jointCase", 1.0),
         ("wave.model", 2.0),
         ("wave.seed", seed as f64),
@@ -675,6 +675,7 @@ fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64) -> 
         ("heading.initial", 0.0),
         ("cmd.heading", 0.0),
     ]);
+    plant.extend(starts(extra));
     let mut lqr = starts(&[("ramp.length", 10.0)]);
     lqr.push(("enabled".into(), StartValue::Bool(enabled)));
     let s = run(&RunSpec {
@@ -699,7 +700,7 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     let n_seeds: u64 = if scale.quick { 2 } else { 8 };
     let items: Vec<(u64, bool, f64)> =
         (1..=n_seeds).flat_map(|s| [(s, false, 1.0), (s, true, 1.0), (s, false, UNITY_POWER_HS / SAELID_HS)]).collect();
-    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k)| fin_run(fmus, seed, on, k, stop)).into_iter().collect::<Result<_>>()?;
+    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k)| fin_run(fmus, seed, on, k, stop, &[])).into_iter().collect::<Result<_>>()?;
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
     for (i, chunk) in runs.chunks(3).enumerate() {

@@ -60,7 +60,7 @@ impl Plant {
             f[v][1] += -hull.c55 * r[(2, 0)] * ex.cross(&r3) - hull.c44 * r[(2, 1)] * ey.cross(&r3);
             if let Some((_, range, db)) = dbs.next() {
                 // The database's loads are in body axes: excitation and radiation.
-                let exc = self.database_loads(db, st, inp, pose);
+                let exc = self.database_loads(vessel, db, st, inp, pose);
                 let rad = db.radiation_force(&rad[range]);
                 f[v][0] += rt * Vector3::new(0.0, 0.0, fz) + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
                 f[v][1] += Vector3::new(exc[3] + rad[3], exc[4] + rad[4], exc[5] + rad[5]);
@@ -130,17 +130,32 @@ impl Plant {
     /// A database's wave excitation on its hull (force, moment in body axes): per
     /// component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the hull's
     /// centre (see `hydro`).
-    fn database_loads(&self, db: &crate::hydro::HydroDb, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 6] {
+    fn database_loads(&self, vessel: usize, db: &crate::hydro::HydroDb, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 6] {
         let eval = |field: &crate::waves::Field| {
             let (sb, cb) = pose.heading.sin_cos();
             let beta = pose.heading - pose.yaw;
+            let comps = field.components();
+            let mut phase = [0.0; crate::waves::MAX_COMPONENTS];
+            let (mut sp, mut cp) = ([0.0; crate::waves::MAX_COMPONENTS], [0.0; crate::waves::MAX_COMPONENTS]);
+            let n = comps.len();
+            for (p, q) in phase.iter_mut().zip(comps) {
+                *p = q.k * (pose.x * cb + pose.y * sb);
+            }
+            crate::trig::sin_cos_into(&phase[..n], &mut sp[..n], &mut cp[..n]);
+            // A spectrum's components have fixed frequencies: their tables are built once.
+            let table = &self.spectral.0[vessel];
+            let cached = table.len() == n;
             let mut out = [0.0; 6];
-            for q in field.components() {
-                let (sp, cp) = (q.k * (pose.x * cb + pose.y * sb)).sin_cos();
-                let (zr, zi) = (q.c * cp + q.s * sp, q.s * cp - q.c * sp);
-                let (xr, xi) = db.excitation((G * q.k).sqrt(), beta);
+            for (j, q) in comps.iter().enumerate() {
+                let (zr, zi) = (q.c * cp[j] + q.s * sp[j], q.s * cp[j] - q.c * sp[j]);
+                let x = if cached {
+                    db.at_heading(&table[j], beta)
+                } else {
+                    let (re, im) = db.excitation((G * q.k).sqrt(), beta);
+                    std::array::from_fn(|m| if m < 6 { re[m] } else { im[m - 6] })
+                };
                 for m in 0..6 {
-                    out[m] += xr[m] * zr - xi[m] * zi;
+                    out[m] += x[m] * zr - x[6 + m] * zi;
                 }
             }
             out

@@ -173,6 +173,9 @@ impl Plant {
     /// Advances from `self.t` by `h` in internal RK4 steps (see [`Plant::internal_step`]),
     /// with the roll springs split off around each where [`Plant::step_plan`] says so.
     pub fn step(&mut self, h: f64, inp: &Inputs) -> Result<(), Divergence> {
+        if self.hydro.is_some() && self.spectral.0[0].is_empty() {
+            self.build_spectral();
+        }
         let (max, split) = self.step_plan(inp);
         let n = substeps(h, max);
         let dt = h / n as f64;

@@ -122,6 +122,10 @@ pub struct Plant {
     mass6: [Option<(Matrix6<f64>, Matrix6<f64>)>; 2],
     /// Radiation states: the Sea Base's, then the T-Craft's.
     pub rad: Vec<f64>,
+    /// Per vessel, the excitation of each spectral component at its frequency for every
+    /// heading of the database (rebuilt when missing; the same numbers either way).
+    #[serde(skip)]
+    spectral: Scratch<[Vec<Vec<[f64; 12]>>; 2]>,
     /// The current internal step's wave-load expansion (rebuilt from the state at every
     /// internal step, so it carries nothing from one step to the next).
     #[serde(skip)]
@@ -188,8 +192,10 @@ impl Plant {
             hydro: hydro.map(Box::new),
             mass6,
             rad: vec![0.0; states],
+            spectral: Scratch::default(),
             expansion: Scratch::default(),
         };
+        plant.build_spectral();
         // Linear statics of half the ramp's weight on each joint point.
         let w = if params.ramp_gravity { params.ramp.mass_inertia(r).0 * G / 2.0 } else { 0.0 };
         let (dz_sb, th_sb) = (-w / sb.c33, -w * sb.p.length / 2.0 / sb.c55);
@@ -229,6 +235,13 @@ impl Plant {
             start = r.end;
             (vessel, r, db)
         })
+    }
+
+    /// Tabulates the databases' excitation at each spectral component's frequency.
+    pub(super) fn build_spectral(&mut self) {
+        let (Some(dbs), Sea::Spectrum(sp)) = (&self.hydro, &self.sea) else { return };
+        let comps = &sp.comps[..sp.comps.len().min(crate::waves::MAX_COMPONENTS)];
+        self.spectral.0 = [0, 1].map(|v| comps.iter().map(|c| dbs[v].at_frequency(c.0)).collect());
     }
 
     /// Energy held by the radiation states [J] (0 with the paper's hydrodynamics).
