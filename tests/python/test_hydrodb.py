@@ -88,3 +88,42 @@ def test_a_bad_database_is_refused_with_its_parameter_named(fmu_dir, tmp_path):
         s.exitInitializationMode()
     assert any("hydro.seabase.database" in m and "bad.json" in m for m in messages), messages
     s.freeInstance()
+
+
+def _open_seakeeping(fmu, tmp_path, name):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu, str(tmp_path / name)), modelIdentifier="ShipRampShip", instanceName=name)
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.setInteger([vr["hydro.model"], vr["wave.model"]], [2, 3])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return s, outs
+
+
+def test_a_seakeeping_state_restores_bit_identically_here_and_in_another_instance(fmu_dir, tmp_path):
+    # The radiation states and the databases travel in the state; the per-component
+    # excitation tables are rebuilt on restore and give the same numbers.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    s, outs = _open_seakeeping(fmu, tmp_path, "a")
+    h = 0.1
+    for i in range(100):
+        s.doStep(i * h, h)
+    state = s.getFMUstate()
+    blob = s.serializeFMUstate(state)
+    run = lambda x: [x.doStep(i * h, h) or x.getReal(outs) for i in range(100, 150)]
+    first = run(s)
+    s.setFMUstate(state)
+    assert run(s) == first
+    s2, _ = _open_seakeeping(fmu, tmp_path, "b")
+    s2.setFMUstate(s2.deSerializeFMUstate(blob))
+    assert run(s2) == first
+    s.freeFMUstate(state)
+    for x in (s, s2):
+        x.terminate()
+        x.freeInstance()
