@@ -208,10 +208,11 @@ def build(name, length=None, radius=None, resolution=None, mesh_file=None, cog=N
     omegas = frequency_grid() if omegas is None else list(omegas)
     headings = heading_grid() if headings is None else list(headings)
     if mesh_file:
-        mesh = cpt.load_mesh(mesh_file).immersed_part()
-        lid = mesh.generate_lid(z=mesh.lowest_lid_position(omega_max=max(omegas)) if hasattr(mesh, "lowest_lid_position") else -0.01)
         if cog is None:
             raise ValueError("a mesh file needs its centre of gravity (--cog X Y Z)")
+        mesh = cpt.load_mesh(mesh_file).immersed_part()
+        # The lid as low as still removes the irregular frequencies up to the grid's top.
+        lid = mesh.generate_lid(z=mesh.lowest_lid_position(omega_max=max(omegas)))
         hull = {"mesh_file": os.path.basename(mesh_file)}
     else:
         mesh, lid, cog = half_cylinder(length, radius, resolution)

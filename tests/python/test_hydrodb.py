@@ -2,6 +2,7 @@
 database that `python -m rampcraft hydrodb` computes from scratch (a coarse one) drives it;
 a bad database file is refused with the parameter named."""
 import json
+import pathlib
 import subprocess
 import sys
 
@@ -52,13 +53,25 @@ def test_the_fmu_alone_in_waves_follows_the_rao_of_its_packed_database(fmu_dir, 
         assert abs(got / want - 1) < 0.03, (name, got, want)
 
 
-def test_a_database_computed_from_scratch_drives_the_fmu(fmu_dir, tmp_path):
-    # A coarse T-Craft (the default hull's dimensions, so the FMU accepts it) on a coarse grid.
-    out = tmp_path / "coarse.json"
-    cmd = [sys.executable, "-m", "rampcraft", "hydrodb", "--length", "40", "--radius", "6", "--resolution", "2", "24", "16",
-           "--omega-min", "0.1", "--omega-max", "2.0", "--omega-step", "0.1", "--heading-step", "45", "--quiet", "--output", str(out)]
-    subprocess.run(cmd, check=True, timeout=600)
-    db = json.loads(out.read_text())
+COARSE = ["--omega-min", "0.1", "--omega-max", "2.0", "--omega-step", "0.1", "--heading-step", "45", "--quiet"]
+KB_TC = 4 * 6.0 / (3 * np.pi)
+
+
+def hydrodb(*args):
+    subprocess.run([sys.executable, "-m", "rampcraft", "hydrodb", *args, *COARSE], check=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def coarse(tmp_path_factory):
+    """A coarse T-Craft (the default hull's dimensions, so the FMU accepts it) on a coarse
+    grid, computed from scratch."""
+    out = tmp_path_factory.mktemp("hydrodb") / "coarse.json"
+    hydrodb("--length", "40", "--radius", "6", "--resolution", "2", "24", "16", "--output", str(out))
+    return out
+
+
+def test_a_database_computed_from_scratch_drives_the_fmu(fmu_dir, coarse):
+    db = json.loads(coarse.read_text())
     assert db["format"] == "rampcraft-hydrodb" and db["version"] == 1
     assert len(db["omega"]) == 20 and len(db["heading"]) == 8
     assert db["radiation_terms"], "no radiation terms"
@@ -66,11 +79,46 @@ def test_a_database_computed_from_scratch_drives_the_fmu(fmu_dir, tmp_path):
     assert all(t["omega"] > 0 and t["zeta"] > 0 for t in db["radiation_terms"])
     fmu = str(fmu_dir / "ShipRampShip.fmu")
     res = simulate_fmu(fmu, stop_time=120.0, output_interval=0.1,
-                       start_values={"wave.amplitude": 0.1, "hydro.model": 2, "hydro.tcraft.database": str(out)})
+                       start_values={"wave.amplitude": 0.1, "hydro.model": 2, "hydro.tcraft.database": str(coarse)})
     assert np.all(np.isfinite(res["ramp.pitch"]))
     # Heave near 1 m per m of wave at 0.714 rad/s (long waves against a 40 m hull).
     heave = np.ptp(res["tcraft.heave"][res["time"] > 60.0]) / 2 / 0.1
     assert 0.5 < heave < 1.5, heave
+
+
+def test_a_users_mesh_file_gives_the_same_hull(fmu_dir, coarse, tmp_path):
+    # The coarse half cylinder written as a HydroStar mesh file, read back as a user's
+    # hull: the same panels, so the same added mass and excitation (the lid sits where
+    # Capytaine puts it for a mesh of unknown shape, so not to the bit).
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "python"))
+    from rampcraft.hydrodb import half_cylinder
+
+    mesh, _, _ = half_cylinder(40.0, 6.0, (2, 24, 16))
+    hst = tmp_path / "tcraft.hst"
+    with open(hst, "w") as f:
+        f.write("COORDINATES\n")
+        for i, x in enumerate(mesh.vertices):
+            f.write(f"{i + 1} {float(x[0])!r} {float(x[1])!r} {float(x[2])!r}\n")
+        f.write("ENDCOORDINATES\nPANEL TYPE 0\n")
+        for q in mesh.faces:
+            f.write(" ".join(str(int(i) + 1) for i in q) + "\n")
+        f.write("ENDPANEL\n")
+    out = tmp_path / "mesh.json"
+    hydrodb("--mesh", str(hst), "--cog", "0", "0", repr(-KB_TC), "--output", str(out))
+    a, b = json.loads(coarse.read_text()), json.loads(out.read_text())
+    assert "length" not in b["hull"] and b["hull"]["panels"] == a["hull"]["panels"]
+    for i in (2, 4):
+        ai, bi = a["added_mass_inf"][i][i], b["added_mass_inf"][i][i]
+        assert abs(bi / ai - 1) < 0.02, (i, ai, bi)
+    xa = np.array(a["excitation_re"]) + 1j * np.array(a["excitation_im"])
+    xb = np.array(b["excitation_re"]) + 1j * np.array(b["excitation_im"])
+    # Within the frequencies the coarse panels resolve (an eighth of a wavelength).
+    ok = np.array(a["omega"]) <= a["hull"]["omega_valid_max"]
+    assert ok.sum() >= 5
+    assert np.max(np.abs(xb - xa)[ok][:, :, 2]) < 0.02 * np.max(np.abs(xa[ok][:, :, 2]))
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    res = simulate_fmu(fmu, stop_time=60.0, output_interval=0.1, start_values={"hydro.model": 2, "hydro.tcraft.database": str(out)})
+    assert np.all(np.isfinite(res["tcraft.pitch"]))
 
 
 def test_a_bad_database_is_refused_with_its_parameter_named(fmu_dir, tmp_path):
