@@ -401,5 +401,5 @@ fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
         }
     }
     // Most runs of the database model go to the end (a check that it is not broken).
-    assert!(completed >= 12, "only {completed} of 18 hydro.model = 2 runs reached 600 s");
+    assert!(completed >= 15, "only {completed} of 18 hydro.model = 2 runs reached 600 s");
 }

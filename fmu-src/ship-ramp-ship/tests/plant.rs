@@ -478,3 +478,34 @@ fn the_kicks_energy_error_is_second_order_in_the_step() {
     let (a, b) = (drift(0.12), drift(0.065));
     assert!(a / b > 2.5 && b < 5e-3, "relative energy drift {a:e} at 0.12 s, {b:e} at 0.065 s");
 }
+
+#[test]
+fn the_crash_gap_is_measured_along_the_sea_base_so_a_yawed_system_is_no_crash() {
+    use nalgebra::{Rotation3, UnitQuaternion};
+    use ship_ramp_ship::plant::Divergence;
+    // The whole system turned 20° about the Sea Base's centre: the gap along the Sea Base
+    // is still the ramp's 5 m (measured along world x it would be negative).
+    let turn = |b: &mut [ship_ramp_ship::plant::Body; 3]| {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 20f64.to_radians());
+        let q = UnitQuaternion::from_rotation_matrix(&r);
+        let c = b[SB].p;
+        for body in b.iter_mut() {
+            body.p = c + r * (body.p - c);
+            body.q = (q * UnitQuaternion::new_normalize(body.q)).into_inner();
+        }
+    };
+    let mut pl = plant(JointCase::Pitch, |_| {});
+    pl.perturb(turn);
+    pl.step(0.1, &still()).unwrap();
+    // A minimum gap above the ramp's length is a crash at once, turned or not.
+    for turned in [false, true] {
+        let mut pl = plant(JointCase::Pitch, |p| p.tolerances.min_gap = 6.0);
+        if turned {
+            pl.perturb(turn);
+        }
+        match pl.step(0.1, &still()) {
+            Err(Divergence::Crash { gap, .. }) => assert!((gap - 5.0).abs() < 0.05, "gap {gap}"),
+            other => panic!("expected a crash, got {other:?}"),
+        }
+    }
+}

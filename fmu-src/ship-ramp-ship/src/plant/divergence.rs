@@ -108,8 +108,10 @@ impl Plant {
         if self.params.detached {
             return Ok(());
         }
-        // The T-Craft must stay astern of the Sea Base.
-        let gap = (self.bodies[SB].p.x - self.sb.p.length / 2.0) - (self.bodies[TC].p.x + self.tc.p.length / 2.0);
+        // The T-Craft's bow must stay astern of the Sea Base's stern, measured along the
+        // Sea Base's own x axis (so that a yaw of the whole system is no crash).
+        let bow = self.bodies[TC].p + rots[TC] * nalgebra::Vector3::new(self.tc.p.length / 2.0, 0.0, 0.0);
+        let gap = -self.sb.p.length / 2.0 - (rots[SB].transpose() * (bow - self.bodies[SB].p)).x;
         if gap < tol.min_gap {
             return Err(Divergence::Crash { t, gap });
         }
