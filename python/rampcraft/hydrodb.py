@@ -217,7 +217,7 @@ def build(name, length=None, radius=None, resolution=None, mesh_file=None, cog=N
     else:
         mesh, lid, cog = half_cylinder(length, radius, resolution)
         hull = {"shape": "half cylinder, axis along x, deck at the waterline", "length": length, "radius": radius, "mesh_resolution": list(resolution)}
-    hull.update({"added_mass_inf_asymmetry": None, "panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces), "mesh_volume": float(mesh.volume), "centre_of_gravity": list(map(float, cog))})
+    hull.update({"panels": int(mesh.nb_faces), "lid_panels": int(lid.nb_faces), "mesh_volume": float(mesh.volume), "centre_of_gravity": list(map(float, cog))})
     ds, inf = solve(mesh, lid, cog, omegas, headings, progress)
     a_inf = _matrix(inf.added_mass, omega=np.inf)
     # Reciprocity makes A symmetric; the solver's is to a few per cent in the couplings.

@@ -139,18 +139,14 @@ def test_a_bad_database_is_refused_with_its_parameter_named(fmu_dir, tmp_path):
 
 
 def _open_seakeeping(fmu, tmp_path, name):
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
+    from fmpy import read_model_description
+    from test_hardening import open_fmu
 
-    md = read_model_description(fmu)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu, str(tmp_path / name)), modelIdentifier="ShipRampShip", instanceName=name)
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
+    s, vr = open_fmu(fmu, tmp_path, name, [])
     s.setInteger([vr["hydro.model"], vr["wave.model"]], [2, 3])
     s.enterInitializationMode()
     s.exitInitializationMode()
-    outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    outs = [v.valueReference for v in read_model_description(fmu).modelVariables if v.causality == "output" and v.type == "Real"]
     return s, outs
 
 

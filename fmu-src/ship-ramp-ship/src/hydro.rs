@@ -234,10 +234,15 @@ impl HydroDb {
     /// `beta` (linear in frequency, then in heading; constant beyond the frequency grid):
     /// (real parts, imaginary parts) per mode.
     pub fn excitation(&self, w: f64, beta: f64) -> ([f64; 6], [f64; 6]) {
+        let e = self.at(w, beta);
+        (std::array::from_fn(|m| e[m]), std::array::from_fn(|m| e[6 + m]))
+    }
+
+    /// As [`HydroDb::excitation`], real parts then imaginary parts in one array.
+    pub fn at(&self, w: f64, beta: f64) -> [f64; 12] {
         let (i0, fw) = self.frequency_weight(w);
         let (j0, j1, fb) = self.heading_weight(beta);
-        let e = blend(&self.row(i0, fw, j0), &self.row(i0, fw, j1), fb);
-        (std::array::from_fn(|m| e[m]), std::array::from_fn(|m| e[6 + m]))
+        blend(&self.row(i0, fw, j0), &self.row(i0, fw, j1), fb)
     }
 
     /// The excitation at frequency `w` for every heading of the grid (what

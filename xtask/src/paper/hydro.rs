@@ -3,7 +3,7 @@
 //! ramp-pitch amplitude at the extremum seeker's start point, and the fin study's σ.
 
 use super::plots::{lines, Panel};
-use super::sim::{amplitude, par_map, std_dev, Fmus};
+use super::sim::{amplitude, mean, par_map, std_dev, Fmus};
 use super::studies::{fin_run, plant, single, FinsResult, DEG};
 use super::Scale;
 use anyhow::Result;
@@ -74,7 +74,6 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
             Err(e) => failed = Some(e.to_string()),
         }
     }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let fin_sigma = [
         Ok((fins.sigma_open, fins.sigma_closed)),
         match failed {

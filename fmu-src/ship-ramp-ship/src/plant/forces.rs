@@ -148,12 +148,7 @@ impl Plant {
             let mut out = [0.0; 6];
             for (j, q) in comps.iter().enumerate() {
                 let (zr, zi) = (q.c * cp[j] + q.s * sp[j], q.s * cp[j] - q.c * sp[j]);
-                let x = if cached {
-                    db.at_heading(&table[j], beta)
-                } else {
-                    let (re, im) = db.excitation((G * q.k).sqrt(), beta);
-                    std::array::from_fn(|m| if m < 6 { re[m] } else { im[m - 6] })
-                };
+                let x = if cached { db.at_heading(&table[j], beta) } else { db.at((G * q.k).sqrt(), beta) };
                 for m in 0..6 {
                     out[m] += x[m] * zr - x[6 + m] * zi;
                 }

@@ -193,32 +193,16 @@ impl Plant {
             let (s0, s1, s2) = (stage(0.0, 0), stage(dt / 2.0, 1), stage(dt, 2));
             let y = self.bodies;
             // The radiation states ride along (empty with the paper's hydrodynamics).
-            let n_rad = self.rad.len();
-            let yr = std::mem::take(&mut self.rad);
-            let mut kr = [vec![0.0; n_rad], vec![0.0; n_rad], vec![0.0; n_rad], vec![0.0; n_rad]];
+            let yr = self.rad.clone();
+            let mut kr = [(); 4].map(|_| vec![0.0; yr.len()]);
             let at = |k: &[f64], h: f64| yr.iter().zip(k).map(|(a, b)| a + h * b).collect::<Vec<f64>>();
-            let k1 = self.derivative(&y, &yr, &s0, inp, &mut kr[0]);
-            let k1 = match k1 {
-                Ok(k) => k,
-                Err(e) => {
-                    self.rad = yr;
-                    return Err(e);
-                }
-            };
+            let k1 = self.derivative(&y, &yr, &s0, inp, &mut kr[0])?;
             let r1 = at(&kr[0], dt / 2.0);
-            let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &r1, &s1, inp, &mut kr[1]);
+            let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &r1, &s1, inp, &mut kr[1])?;
             let r2 = at(&kr[1], dt / 2.0);
-            let k3 = k2.and_then(|k2| Ok((k2, self.derivative(&advance(&y, &k2, dt / 2.0), &r2, &s1, inp, &mut kr[2])?)));
+            let k3 = self.derivative(&advance(&y, &k2, dt / 2.0), &r2, &s1, inp, &mut kr[2])?;
             let r3 = at(&kr[2], dt);
-            let k4 = k3.and_then(|(k2, k3)| Ok((k2, k3, self.derivative(&advance(&y, &k3, dt), &r3, &s2, inp, &mut kr[3])?)));
-            let (k2, k3, k4) = match k4 {
-                Ok(k) => k,
-                Err(e) => {
-                    self.rad = yr;
-                    return Err(e);
-                }
-            };
-            self.rad = yr;
+            let k4 = self.derivative(&advance(&y, &k3, dt), &r3, &s2, inp, &mut kr[3])?;
             for (i, x) in self.rad.iter_mut().enumerate() {
                 *x += (kr[0][i] + 2.0 * (kr[1][i] + kr[2][i]) + kr[3][i]) * (dt / 6.0);
             }

@@ -119,7 +119,7 @@ pub struct Plant {
     /// Seakeeping databases per vessel (`hydro.model = 2`), or None (the paper's model).
     pub hydro: Option<Box<[HydroDb; 2]>>,
     /// Per vessel with a database: its 6 × 6 mass matrix (rigid body plus A∞) and inverse.
-    mass6: [Option<(Matrix6<f64>, Matrix6<f64>)>; 2],
+    mass6: Mass6,
     /// Radiation states: the Sea Base's, then the T-Craft's.
     pub rad: Vec<f64>,
     /// Per vessel, the excitation of each spectral component at its frequency for every
@@ -143,6 +143,23 @@ impl<T> PartialEq for Scratch<T> {
     }
 }
 
+/// Per vessel with a database: its 6 × 6 mass matrix (rigid body plus A∞) and inverse.
+type Mass6 = [Option<(Matrix6<f64>, Matrix6<f64>)>; 2];
+
+/// The two hulls from their parameters, with the databases' added mass and damping where
+/// there are databases, and the vessels' full mass matrices.
+fn hulls(params: &PlantParams, hydro: Option<&[HydroDb; 2]>) -> Result<(Hull, Hull, Mass6), String> {
+    let mut sb = Hull::new(params.sea_base);
+    let mut tc = Hull::new(params.t_craft);
+    let mut mass6 = [None; 2];
+    if let Some(dbs) = hydro {
+        for (vessel, (hull, db)) in [(&mut sb, &dbs[SEA_BASE]), (&mut tc, &dbs[T_CRAFT])].into_iter().enumerate() {
+            mass6[vessel] = Some(hull.use_database(db).map_err(|e| format!("{}: {e}", ["Sea Base", "T-Craft"][vessel]))?);
+        }
+    }
+    Ok((sb, tc, mass6))
+}
+
 impl Plant {
     /// The plant at rest at time t0 (vessels sunk and trimmed statically by the ramp's
     /// weight, ramp between its joint points).
@@ -153,17 +170,8 @@ impl Plant {
     /// The plant at rest with the seakeeping hydrodynamics of `hydro` (per vessel), or the
     /// paper's where None. Refuses a database that is not of the hull it is given for.
     pub fn with_hydro(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64, hydro: Option<[HydroDb; 2]>) -> Result<Self, String> {
-        let mut sb = Hull::new(params.sea_base);
-        let mut tc = Hull::new(params.t_craft);
-        let mut mass6 = [None; 2];
-        let mut states = 0;
-        if let Some(dbs) = &hydro {
-            for (vessel, (hull, db)) in [(&mut sb, &dbs[SEA_BASE]), (&mut tc, &dbs[T_CRAFT])].into_iter().enumerate() {
-                let m = hull.use_database(db).map_err(|e| format!("{}: {e}", ["Sea Base", "T-Craft"][vessel]))?;
-                mass6[vessel] = Some(m);
-                states += db.states();
-            }
-        }
+        let (sb, tc, mass6) = hulls(&params, hydro.as_ref())?;
+        let states = hydro.iter().flatten().map(HydroDb::states).sum();
         let it = sb.inertia_total();
         let c66 = it[2] * (2.0 * std::f64::consts::PI / params.sb_yaw_period).powi(2);
         let s_sb = Vector3::new(-sb.p.length / 2.0, 0.0, sb.kb + sb.p.freeboard);
@@ -215,12 +223,7 @@ impl Plant {
     /// The hulls and mass matrices computed again from the parameters and databases must
     /// be the ones held (a restored state is not trusted for them).
     pub(super) fn check_derived(&self) -> Result<(), String> {
-        let mut sb = Hull::new(self.params.sea_base);
-        let mut tc = Hull::new(self.params.t_craft);
-        let mut mass6 = [None; 2];
-        if let Some(dbs) = &self.hydro {
-            mass6 = [Some(sb.use_database(&dbs[SEA_BASE])?), Some(tc.use_database(&dbs[T_CRAFT])?)];
-        }
+        let (sb, tc, mass6) = hulls(&self.params, self.hydro.as_deref())?;
         if sb != self.sb || tc != self.tc || mass6 != self.mass6 {
             return Err("the restored hulls or mass matrices do not follow from their parameters".into());
         }
