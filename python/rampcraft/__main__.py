@@ -22,7 +22,13 @@ def main(argv=None):
     if a.cmd == "hydrodb":
         if not (a.hull or a.mesh or a.refit or (a.length and a.radius)):
             p.error("hydrodb needs --hull, --mesh, --refit or both --length and --radius")
-        return hydrodb.main(a)
+        if a.mesh and a.cog is None:
+            p.error("--mesh needs the hull's centre of gravity: --cog X Y Z")
+        try:
+            return hydrodb.main(a)
+        except (RuntimeError, ValueError, KeyError, OSError) as e:
+            print(f"rampcraft hydrodb: error: {e}", file=sys.stderr)
+            return 2
     from .sweep import sweep
 
     try:

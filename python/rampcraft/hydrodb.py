@@ -288,10 +288,27 @@ def refit(db):
 
 
 def write(db, path):
-    # Shortest round-trip floats; no time stamps, so the same inputs give the same bytes.
-    with open(path, "w") as f:
-        json.dump(db, f, separators=(",", ":"), sort_keys=True)
-        f.write("\n")
+    """Writes through a temporary file beside `path`, renamed at the end: a failed write
+    leaves no partial database. Shortest round-trip floats and no time stamps, so the same
+    inputs give the same bytes."""
+    tmp = f"{path}.part"
+    try:
+        with open(tmp, "w") as f:
+            json.dump(db, f, separators=(",", ":"), sort_keys=True)
+            f.write("\n")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def check_output(path):
+    """Fails before the computation, not after it, when `path` cannot be written."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise OSError(f"{folder}: no such folder for --output")
+    if not os.access(folder, os.W_OK):
+        raise OSError(f"{folder}: not writable (--output)")
 
 
 def summary(db):
@@ -305,9 +322,19 @@ def summary(db):
 
 
 def main(a):
+    check_output(a.output)
+    for name, path in (("--mesh", a.mesh), ("--refit", a.refit)):
+        if path and not os.path.isfile(path):
+            raise OSError(f"{name} {path}: no such file")
     if a.refit:
         with open(a.refit) as f:
-            db = refit(json.load(f))
+            try:
+                db = json.load(f)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"--refit {a.refit}: not JSON ({e})") from None
+        if db.get("format") != FORMAT:
+            raise ValueError(f"--refit {a.refit}: not a {FORMAT} database")
+        db = refit(db)
         write(db, a.output)
         if not a.quiet:
             print(summary(db))

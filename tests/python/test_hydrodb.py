@@ -171,3 +171,19 @@ def test_a_seakeeping_state_restores_bit_identically_here_and_in_another_instanc
     for x in (s, s2):
         x.terminate()
         x.freeInstance()
+
+
+def test_hydrodb_names_a_wrong_argument_and_leaves_nothing_behind(tmp_path):
+    bad = tmp_path / "notdb.json"
+    bad.write_text('{"a": 1}')
+    out = tmp_path / "out.json"
+    for args, needle in [
+        (["--mesh", str(tmp_path / "hull.stl"), "--output", str(out)], "--cog"),
+        (["--mesh", str(tmp_path / "hull.stl"), "--cog", "0", "0", "-1", "--output", str(out)], "no such file"),
+        (["--refit", str(bad), "--output", str(out)], "not a rampcraft-hydrodb database"),
+        (["--hull", "t-craft", "--output", str(tmp_path / "missing" / "out.json")], "no such folder"),
+    ]:
+        r = subprocess.run([sys.executable, "-m", "rampcraft", "hydrodb", *args], capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2, (args, r.stderr)
+        assert needle in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notdb.json"]
