@@ -18,6 +18,8 @@ pub enum Error {
     Csv(String),
     #[error("{what}: {source}")]
     Io { what: String, source: std::io::Error },
+    #[error("instance \"{instance}\": {variable} is {value} at t = {time}: a co-simulation exchanges finite numbers only (rampsim --allow-nonfinite records it and goes on)")]
+    NonFinite { instance: String, variable: String, value: f64, time: f64 },
     #[error("interrupted at t = {time} after {steps} steps")]
     Interrupted { time: f64, steps: u64 },
 }

@@ -43,6 +43,10 @@ pub struct Simulation<'f> {
     /// The clock: start + steps · step, owned by the execution.
     time: f64,
     steps: u64,
+    /// Record non-finite Real outputs (with a warning per variable) instead of stopping.
+    allow_nonfinite: bool,
+    /// Variables already warned about: (instance, value reference).
+    warned: Vec<(usize, u32)>,
 }
 
 fn read_one(inst: &mut Instance, v: VarRef) -> Result<f64> {
@@ -103,23 +107,30 @@ impl<'f> Simulation<'f> {
             .filter(|(_, (v, _))| matches!(v.ty, VarType::Integer | VarType::Boolean))
             .map(|(p, (v, _))| (p, *v))
             .collect();
-        let mut sim =
-            Simulation { plan, instances, sample_groups, sample_whole, link_values: vec![0.0; plan.links.len()], time: plan.start, steps: 0 };
-        for (i, starts) in plan.starts.iter().enumerate() {
-            let inst = &mut sim.instances[i];
-            for (v, _, val) in starts {
-                match val {
-                    StartValue::Real(x) => write_one(inst, *v, *x)?,
-                    StartValue::Int(x) => write_one(inst, *v, *x as f64)?,
-                    StartValue::Bool(b) => write_one(inst, *v, *b as u8 as f64)?,
-                    StartValue::Text(s) => inst.set_string(&[v.vr], &[s.as_str()])?,
-                }
-            }
-        }
+        let mut sim = Simulation {
+            plan,
+            instances,
+            sample_groups,
+            sample_whole,
+            link_values: vec![0.0; plan.links.len()],
+            time: plan.start,
+            steps: 0,
+            allow_nonfinite: false,
+            warned: Vec::new(),
+        };
+        // The calling order of fmpy and libcosim (README, "How rampsim calls an FMU"):
+        // fmi2SetupExperiment, then the start values (some exporters reset their
+        // parameters in fmi2SetupExperiment), fmi2EnterInitializationMode, the start values
+        // FMI 2.0 allows there again (inputs and initial = "exact"; for FMUs that reset on
+        // entering it) and the inputs, then fmi2ExitInitializationMode.
         for inst in &mut sim.instances {
             inst.setup_experiment(None, plan.start, Some(plan.stop))?;
+        }
+        sim.apply_starts(false)?;
+        for inst in &mut sim.instances {
             inst.enter_initialization_mode()?;
         }
+        sim.apply_starts(true)?;
         sim.apply_inputs(plan.start)?;
         for &i in &plan.order {
             sim.exchange_into(i)?;
@@ -128,6 +139,24 @@ impl<'f> Simulation<'f> {
             inst.exit_initialization_mode()?;
         }
         Ok(sim)
+    }
+
+    /// Writes the start values: all of them (`in_init` false, before initialization mode)
+    /// or those FMI 2.0 allows in initialization mode.
+    fn apply_starts(&mut self, in_init: bool) -> Result<()> {
+        for (i, starts) in self.plan.starts.iter().enumerate() {
+            let inst = &mut self.instances[i];
+            for s in starts.iter().filter(|s| !in_init || s.settable_in_init) {
+                let v = s.var;
+                match &s.value {
+                    StartValue::Real(x) => write_one(inst, v, *x)?,
+                    StartValue::Int(x) => write_one(inst, v, *x as f64)?,
+                    StartValue::Bool(b) => write_one(inst, v, *b as u8 as f64)?,
+                    StartValue::Text(t) => inst.set_string(&[v.vr], &[t.as_str()])?,
+                }
+            }
+        }
+        Ok(())
     }
 
     fn apply_inputs(&mut self, t: f64) -> Result<()> {
@@ -145,6 +174,9 @@ impl<'f> Simulation<'f> {
         for (k, l) in self.plan.links.iter().enumerate() {
             if l.to.instance == target {
                 let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                if !x.is_finite() {
+                    self.non_finite(l.from, &l.from_name, x)?;
+                }
                 self.link_values[k] = l.factor * x + l.offset;
                 write_one(&mut self.instances[target], l.to, self.link_values[k])?;
             }
@@ -194,6 +226,9 @@ impl<'f> Simulation<'f> {
                 // Every input from the outputs at t, then every step.
                 for (k, l) in self.plan.links.iter().enumerate() {
                     let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                    if !x.is_finite() {
+                        self.non_finite(l.from, &l.from_name, x)?;
+                    }
                     self.link_values[k] = l.factor * x + l.offset;
                 }
                 for (k, l) in self.plan.links.iter().enumerate() {
@@ -236,11 +271,44 @@ impl<'f> Simulation<'f> {
         for &(pos, v) in &self.sample_whole {
             out[pos] = read_one(&mut self.instances[v.instance], v)?;
         }
+        let mut bad = None;
         for (inst, vrs, positions, buf) in &mut self.sample_groups {
             self.instances[*inst].get_real(vrs, buf)?;
             for (p, x) in positions.iter().zip(buf.iter()) {
                 out[*p] = *x;
+                if !x.is_finite() && bad.is_none() {
+                    bad = Some(*p);
+                }
             }
+        }
+        if let Some(first) = bad {
+            // Rare: every non-finite column is reported (or the first stops the run).
+            for (p, (v, col)) in self.plan.record.iter().enumerate().skip(first) {
+                if v.ty == VarType::Real && !out[p].is_finite() {
+                    let name = col.strip_prefix(&format!("{}.", self.plan.names[v.instance])).unwrap_or(col);
+                    self.non_finite(*v, name, out[p])?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Records non-finite Real outputs (with a warning once per variable) instead of
+    /// stopping the run at the first one.
+    pub fn allow_nonfinite(&mut self, allow: bool) {
+        self.allow_nonfinite = allow;
+    }
+
+    /// A non-finite value read from an FMU: an error naming it, or (allowed) a warning the
+    /// first time.
+    fn non_finite(&mut self, v: VarRef, name: &str, value: f64) -> Result<()> {
+        let instance = self.plan.names[v.instance].clone();
+        if !self.allow_nonfinite {
+            return Err(Error::NonFinite { instance, variable: name.to_string(), value, time: self.time });
+        }
+        if !self.warned.contains(&(v.instance, v.vr)) {
+            self.warned.push((v.instance, v.vr));
+            eprintln!("rampsim: warning: instance \"{instance}\": {name} is {value} at t = {}; recorded as it is (--allow-nonfinite)", self.time);
         }
         Ok(())
     }

@@ -182,6 +182,27 @@ unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_
     let _ = r;
 }
 
+extern "C" {
+    fn calloc(n: usize, size: usize) -> *mut c_void;
+    fn free(p: *mut c_void);
+}
+
+/// `allocateMemory`: the C library's `calloc` (zeroed memory, as FMI 2.0 §2.1.5 asks),
+/// NULL for a zero-sized request.
+unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
+    if n == 0 || size == 0 {
+        return std::ptr::null_mut();
+    }
+    // SAFETY: calloc checks n * size for overflow itself and returns NULL then.
+    unsafe { calloc(n, size) }
+}
+
+/// `freeMemory`: the C library's `free` (NULL is allowed and does nothing).
+unsafe extern "C" fn free_memory(p: *mut c_void) {
+    // SAFETY: p is NULL or came from `allocate_memory` (the FMU's contract).
+    unsafe { free(p) }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepResult {
     Completed,
@@ -215,8 +236,11 @@ impl<'lib> Instance<'lib> {
         let sink = Box::new(LogSink { sink: Some(log_sink), ctx: &*log as *const LogContext as *mut c_void });
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(fmi2_logger_shim),
-            allocateMemory: None,
-            freeMemory: None,
+            // FMI 2.0 allows NULL here only for FMUs that declare
+            // canNotUseMemoryManagementFunctions; exporters that do not (Dymola,
+            // OpenModelica) call these, so they are always given.
+            allocateMemory: Some(allocate_memory),
+            freeMemory: Some(free_memory),
             stepFinished: None,
             componentEnvironment: &*sink as *const LogSink as *mut c_void,
         });

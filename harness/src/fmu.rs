@@ -16,6 +16,34 @@ pub struct Fmu {
     dir: TempDir,
 }
 
+/// What an archive's binaries/ folder holds, for the message when this platform's binary
+/// is missing: only platform folders that hold a shared library count.
+fn binaries_held(root: &Path) -> String {
+    let is_lib = |p: &Path| p.is_file() && p.extension().is_some_and(|e| e == "so" || e == "dll" || e == "dylib");
+    let Ok(rd) = std::fs::read_dir(root.join("binaries")) else {
+        return "the archive has no binaries folder".into();
+    };
+    let mut with_libs = Vec::new();
+    let mut empty = Vec::new();
+    for e in rd.filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let has = std::fs::read_dir(e.path()).map(|d| d.filter_map(|f| f.ok()).any(|f| is_lib(&f.path()))).unwrap_or(false);
+        if has {
+            with_libs.push(name);
+        } else {
+            empty.push(name);
+        }
+    }
+    with_libs.sort();
+    empty.sort();
+    let empty = if empty.is_empty() { String::new() } else { format!(" (binaries/{} hold no library)", empty.join("/, binaries/") + "/") };
+    if with_libs.is_empty() {
+        format!("the archive has no library for any platform{empty}")
+    } else {
+        format!("the archive has libraries for: {}{empty}", with_libs.join(", "))
+    }
+}
+
 impl Fmu {
     pub fn load(path: &Path) -> Result<Self> {
         Self::load_with_limit(path, DEFAULT_MAX_UNPACKED)
@@ -32,15 +60,9 @@ impl Fmu {
         let id = md.model_identifier()?.to_string();
         let bin = dir.path().join("binaries").join(PLATFORM).join(format!("{id}.so"));
         if !bin.exists() {
-            let have: Vec<String> = std::fs::read_dir(dir.path().join("binaries"))
-                .map(|rd| rd.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
-                .unwrap_or_default();
             return Err(Error::Archive {
                 path: path.to_path_buf(),
-                msg: format!(
-                    "no binary for this platform: looked for binaries/{PLATFORM}/{id}.so; the archive has {}",
-                    if have.is_empty() { "no binaries folder".to_string() } else { format!("binaries for: {}", have.join(", ")) }
-                ),
+                msg: format!("no binary for this platform: looked for binaries/{PLATFORM}/{id}.so; {}", binaries_held(dir.path())),
             });
         }
         let lib = Library::load(&bin)?;

@@ -200,6 +200,22 @@ impl ScalarVariable {
     pub fn variability(&self) -> Variability {
         self.variability.unwrap_or(Variability::Continuous)
     }
+    /// Whether FMI 2.0 allows setting the variable in initialization mode (§3.2.3 of the
+    /// standard, the state machine's table): an input, or a variable that is not a
+    /// constant and whose initial (given, or the default for its causality) is "exact".
+    pub fn settable_in_initialization(&self) -> bool {
+        let c = self.causality();
+        if c == Causality::Input {
+            return true;
+        }
+        if self.variability() == Variability::Constant {
+            return false;
+        }
+        match self.initial {
+            Some(i) => i == Initial::Exact,
+            None => c == Causality::Parameter,
+        }
+    }
     pub fn unit(&self) -> Option<&str> {
         self.real.as_ref().and_then(|r| r.unit.as_deref())
     }

@@ -25,8 +25,20 @@ pub struct VarRef {
 pub(crate) struct Link {
     pub(crate) from: VarRef,
     pub(crate) to: VarRef,
+    /// The source variable's name, for messages.
+    pub(crate) from_name: String,
     pub(crate) factor: f64,
     pub(crate) offset: f64,
+}
+
+/// A start value resolved to its variable.
+#[derive(Debug, Clone)]
+pub(crate) struct StartSet {
+    pub(crate) var: VarRef,
+    pub(crate) value: StartValue,
+    /// Whether FMI 2.0 allows setting it in initialization mode too (an input, or a
+    /// variable with initial = "exact"), where it is set again.
+    pub(crate) settable_in_init: bool,
 }
 
 /// Everything a run needs, checked against the model descriptions before any step.
@@ -35,7 +47,7 @@ pub struct Plan {
     pub names: Vec<String>,
     /// Index into the FMUs passed to [`Plan::new`], per instance.
     pub fmu_of: Vec<usize>,
-    pub(crate) starts: Vec<Vec<(VarRef, String, StartValue)>>,
+    pub(crate) starts: Vec<Vec<StartSet>>,
     pub(crate) links: Vec<Link>,
     /// The recorded variables and their column names.
     pub record: Vec<(VarRef, String)>,
@@ -94,8 +106,15 @@ impl Plan {
             if names[..i].contains(n) {
                 return Err(Error::System(format!("instance name \"{n}\" is used twice")));
             }
-            if n.is_empty() || n.contains('.') {
-                return Err(Error::System(format!("instance name \"{n}\" must be non-empty and contain no dot")));
+            if n.is_empty() {
+                return Err(Error::System("an instance has an empty name".into()));
+            }
+            if n.contains('.') {
+                // "instance.variable" splits at the first dot, so an instance name has none.
+                return Err(Error::System(format!(
+                    "instance name \"{n}\" contains a dot, which separates an instance from its variable in \"instance.variable\": name it \"{}\" (the model name, such as Modelica.Blocks.Math.Add, may keep its dots)",
+                    n.replace('.', "_")
+                )));
             }
         }
         for d in &spec.instances {
@@ -132,7 +151,8 @@ impl Plan {
                         )));
                     }
                 }
-                s.push((r, var.clone(), val.clone()));
+                let settable_in_init = fmus[fmu_of[r.instance]].md.variable(var).is_some_and(|v| v.settable_in_initialization());
+                s.push(StartSet { var: r, value: val.clone(), settable_in_init });
             }
             starts.push(s);
         }
@@ -156,7 +176,7 @@ impl Plan {
             if links.iter().any(|l: &Link| l.to == t) {
                 return Err(Error::System(format!("{label}: input \"{}.{}\" is connected twice", c.to.0, c.to.1)));
             }
-            links.push(Link { from: f, to: t, factor: c.factor, offset: c.offset });
+            links.push(Link { from: f, to: t, from_name: c.from.1.clone(), factor: c.factor, offset: c.offset });
         }
         let mut rec = Vec::new();
         if record.is_empty() {

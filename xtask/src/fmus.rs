@@ -64,6 +64,7 @@ fn model_description(f: &Fmu) -> Result<String> {
 pub fn build_all() -> Result<Vec<PathBuf>> {
     build()?;
     package(TEST_FMUS, "target/test-fmu")?;
+    crate::exporters::build_all()?;
     package(FMUS, "target/fmu")
 }
 

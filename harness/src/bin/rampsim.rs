@@ -51,6 +51,10 @@ enum Cmd {
         /// Switch on the FMU's debug logging and echo its messages.
         #[arg(long)]
         debug_logging: bool,
+        /// Record NaN and infinite outputs (with a warning per variable) instead of
+        /// stopping the run at the first.
+        #[arg(long)]
+        allow_nonfinite: bool,
     },
     /// Run a system: a TOML system file, an SSP archive (.ssp) or system structure
     /// (.ssd), or an OSP system structure (OspSystemStructure.xml).
@@ -73,6 +77,10 @@ enum Cmd {
         output: Vec<String>,
         #[arg(long)]
         quiet: bool,
+        /// Record NaN and infinite outputs (with a warning per variable) instead of
+        /// stopping the run at the first.
+        #[arg(long)]
+        allow_nonfinite: bool,
     },
     /// Run a study: one row per cell of its sweep, with the metrics computed as each run
     /// streams. Cells already in the output file are not run again.
@@ -244,6 +252,7 @@ fn simulate(
     output: &[String],
     quiet: bool,
     debug: bool,
+    allow_nonfinite: bool,
 ) -> Result<()> {
     let fmu = Fmu::load(path)?;
     let de = fmu.md.default_experiment;
@@ -253,7 +262,9 @@ fn simulate(
     let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
     let table = input_file.map(|p| InputTable::read(p)).transpose()?;
     let spec = SystemSpec {
-        instances: vec![InstanceSpec { name: fmu.md.model_name.clone(), fmu: 0, start: starts }],
+        // The instance is named by the modelIdentifier, a C identifier: a modelName such as
+        // Modelica.Blocks.Math.Add may hold dots, which instance names cannot.
+        instances: vec![InstanceSpec { name: fmu.md.model_identifier()?.to_string(), fmu: 0, start: starts }],
         connections: vec![],
         record: output.to_vec(),
         experiment: ExperimentSpec { start, stop, step, algorithm: Algorithm::Jacobi, order: vec![] },
@@ -261,7 +272,7 @@ fn simulate(
     };
     let fmus = [&fmu];
     let plan = Plan::new(&fmus, &spec)?;
-    let s = run(&fmus, &plan, output_file, quiet, debug).with_context(|| format!("simulating {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, debug, allow_nonfinite).with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -271,14 +282,14 @@ fn simulate(
     Ok(())
 }
 
-fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quiet: bool) -> Result<()> {
+fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quiet: bool, allow_nonfinite: bool) -> Result<()> {
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
-    let s = run(&fmus, &plan, output_file, quiet, false).with_context(|| format!("running {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, false, allow_nonfinite).with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -299,11 +310,12 @@ fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quie
 }
 
 /// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.
-fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool) -> harness::Result<Summary> {
+fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool, allow_nonfinite: bool) -> harness::Result<Summary> {
     let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let mut csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
     let mut progress = Progress::default();
     let mut sim = Simulation::new(fmus, plan, debug)?;
+    sim.allow_nonfinite(allow_nonfinite);
     let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
     if !quiet {
         observers.push(&mut progress);
@@ -320,23 +332,34 @@ fn main() {
     }
     let r = match &cli.cmd {
         Cmd::Info { fmu } => info(fmu),
-        Cmd::Simulate { fmu, start_time, stop_time, output_interval, start_values, input_file, output_file, output, quiet, debug_logging } => {
-            simulate(
-                fmu,
-                *start_time,
-                *stop_time,
-                *output_interval,
-                start_values,
-                input_file.as_ref(),
-                output_file.as_ref(),
-                output,
-                *quiet,
-                *debug_logging,
-            )
-        }
-        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, quiet } => {
+        Cmd::Simulate {
+            fmu,
+            start_time,
+            stop_time,
+            output_interval,
+            start_values,
+            input_file,
+            output_file,
+            output,
+            quiet,
+            debug_logging,
+            allow_nonfinite,
+        } => simulate(
+            fmu,
+            *start_time,
+            *stop_time,
+            *output_interval,
+            start_values,
+            input_file.as_ref(),
+            output_file.as_ref(),
+            output,
+            *quiet,
+            *debug_logging,
+            *allow_nonfinite,
+        ),
+        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, quiet, allow_nonfinite } => {
             let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
-            run_system(system, &over, output_file.as_ref(), *quiet)
+            run_system(system, &over, output_file.as_ref(), *quiet, *allow_nonfinite)
         }
         Cmd::ExportSsp { system, out } => export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, quiet } => {
