@@ -230,7 +230,8 @@ pub struct Instance<'lib> {
 unsafe impl Send for Instance<'_> {}
 
 impl<'lib> Instance<'lib> {
-    /// `fmi2Instantiate` for Co-Simulation.
+    /// `fmi2Instantiate` for Co-Simulation; `echo_info` also switches on the FMU's debug
+    /// logging (its `loggingOn` argument).
     pub fn new(lib: &'lib Library, name: &str, guid: &str, resource_uri: &str, echo_info: bool) -> Result<Self> {
         let log = Box::new(LogContext { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()) });
         let sink = Box::new(LogSink { sink: Some(log_sink), ctx: &*log as *const LogContext as *mut c_void });
@@ -248,8 +249,17 @@ impl<'lib> Instance<'lib> {
         let (n, g, r) = (cs(name)?, cs(guid)?, cs(resource_uri)?);
         // SAFETY: all pointers are valid for the call; the callbacks and the sink they
         // point to are boxed and live as long as the instance.
-        let c =
-            unsafe { (lib.instantiate)(n.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, g.as_ptr(), r.as_ptr(), &*callbacks, fmi2False, fmi2False) };
+        let c = unsafe {
+            (lib.instantiate)(
+                n.as_ptr(),
+                fmi2Type::fmi2CoSimulation as c_int,
+                g.as_ptr(),
+                r.as_ptr(),
+                &*callbacks,
+                fmi2False,
+                echo_info as fmi2Boolean,
+            )
+        };
         if c.is_null() {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });

@@ -21,6 +21,8 @@ pub struct ModelDescription {
     pub co_simulation: Option<CoSimulation>,
     #[serde(rename = "UnitDefinitions", default)]
     pub unit_definitions: Option<UnitDefinitions>,
+    #[serde(rename = "TypeDefinitions", default)]
+    pub type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "DefaultExperiment", default)]
     pub default_experiment: Option<DefaultExperiment>,
     #[serde(rename = "ModelVariables")]
@@ -67,6 +69,36 @@ pub struct DisplayUnit {
     pub factor: Option<f64>,
     #[serde(rename = "@offset", default)]
     pub offset: Option<f64>,
+}
+
+/// `<TypeDefinitions>`: the simple types variables refer to by `declaredType`; rampsim
+/// reads the items of Enumeration types (to name their values).
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct TypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    pub simple_types: Vec<SimpleType>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct SimpleType {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "Enumeration", default)]
+    pub enumeration: Option<EnumerationType>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct EnumerationType {
+    #[serde(rename = "Item", default)]
+    pub items: Vec<EnumItem>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+pub struct EnumItem {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@value")]
+    pub value: i64,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -136,6 +168,9 @@ pub struct RealAttrs {
 
 #[derive(Debug, Clone, Deserialize)]
 pub struct IntAttrs {
+    /// The simple type (for an Enumeration, the one that names its items).
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     #[serde(rename = "@min", default)]
     pub min: Option<i64>,
     #[serde(rename = "@max", default)]
@@ -379,6 +414,15 @@ impl ModelDescription {
             }
         }
         Ok(md)
+    }
+
+    /// The items of an Enumeration variable's type as "1 = linear, 2 = square" (None for
+    /// other variables or an undeclared type).
+    pub fn enumeration_items(&self, v: &ScalarVariable) -> Option<String> {
+        let ty = v.enumeration.as_ref()?.declared_type.as_deref()?;
+        let st = self.type_definitions.as_ref()?.simple_types.iter().find(|t| t.name == ty)?;
+        let items: Vec<String> = st.enumeration.as_ref()?.items.iter().map(|i| format!("{} = {}", i.value, i.name)).collect();
+        Some(items.join(", "))
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {

@@ -57,6 +57,7 @@ typedef struct {
     double u, k, time, nan_time;
     int shape;
     int initialized;
+    int logging;
 } Instance;
 
 static void logf_(Instance *m, fmi2Status s, const char *fmt, ...) {
@@ -66,8 +67,12 @@ static void logf_(Instance *m, fmi2Status s, const char *fmt, ...) {
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    m->cb.logger(m->cb.componentEnvironment, m->name, s, s == fmi2OK ? "logAll" : "logStatusError", "%s", buf);
+    m->cb.logger(m->cb.componentEnvironment, m->name, s, s == fmi2OK ? "logCalls" : "logStatusError", "%s", buf);
 }
+
+/* With logging on, every call is logged (category logCalls), so a test can read the
+ * order in which a master calls the FMU. */
+#define TRACE(m, ...) do { if ((m)->logging) logf_((m), fmi2OK, __VA_ARGS__); } while (0)
 
 static double output_y(const Instance *m) {
 #ifdef EXPORTER_NAN
@@ -87,14 +92,15 @@ EXPORT const char *fmi2GetTypesPlatform(void) { return "default"; }
 EXPORT const char *fmi2GetVersion(void) { return "2.0"; }
 
 EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String cats[]) {
-    (void)c; (void)on; (void)n; (void)cats;
+    (void)n; (void)cats;
+    ((Instance *)c)->logging = on;
     return fmi2OK;
 }
 
 EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, fmi2String resources,
                                      const fmi2CallbackFunctions *f, fmi2Boolean visible, fmi2Boolean logging) {
     Instance *m;
-    (void)resources; (void)visible; (void)logging;
+    (void)resources; (void)visible;
     if (!f || !f->logger) return NULL;
 #ifdef EXPORTER_MEMORY
     if (!f->allocateMemory || !f->freeMemory) {
@@ -118,6 +124,8 @@ EXPORT fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String 
         return NULL;
     }
     set_defaults(m);
+    m->logging = logging;
+    TRACE(m, "fmi2Instantiate");
     return m;
 }
 
@@ -135,6 +143,7 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_defined, 
                                       fmi2Boolean stop_defined, fmi2Real stop) {
     Instance *m = (Instance *)c;
     (void)tol_defined; (void)tol; (void)stop_defined; (void)stop;
+    TRACE(m, "fmi2SetupExperiment");
     m->time = start;
 #ifdef EXPORTER_RESET_IN_SETUP
     m->k = 0.0;
@@ -143,8 +152,12 @@ EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_defined, 
     return fmi2OK;
 }
 
-EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK; }
-EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) { ((Instance *)c)->initialized = 1; return fmi2OK; }
+EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) { TRACE((Instance *)c, "fmi2EnterInitializationMode"); return fmi2OK; }
+EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
+    TRACE((Instance *)c, "fmi2ExitInitializationMode");
+    ((Instance *)c)->initialized = 1;
+    return fmi2OK;
+}
 EXPORT fmi2Status fmi2Terminate(fmi2Component c) { (void)c; return fmi2OK; }
 EXPORT fmi2Status fmi2Reset(fmi2Component c) { set_defaults((Instance *)c); return fmi2OK; }
 
@@ -166,6 +179,7 @@ EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], si
 EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Real v[]) {
     Instance *m = (Instance *)c;
     for (size_t i = 0; i < n; i++) {
+        TRACE(m, "fmi2SetReal %u = %.17g", vr[i], v[i]);
         switch (vr[i]) {
         case VR_U: m->u = v[i]; break;
         case VR_K: m->k = v[i]; break;
@@ -191,6 +205,7 @@ EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[],
 EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t n, const fmi2Integer v[]) {
     Instance *m = (Instance *)c;
     for (size_t i = 0; i < n; i++) {
+        TRACE(m, "fmi2SetInteger %u = %d", vr[i], v[i]);
         if (vr[i] == VR_SHAPE && (v[i] == 1 || v[i] == 2)) {
             m->shape = v[i];
         } else {
@@ -225,6 +240,7 @@ EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], 
 EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean no_prior) {
     Instance *m = (Instance *)c;
     (void)no_prior;
+    TRACE(m, "fmi2DoStep %.17g %.17g", t, h);
     if (!m->initialized || !(h > 0.0)) {
         logf_(m, fmi2Error, "fmi2DoStep: not initialized or h = %g", h);
         return fmi2Error;

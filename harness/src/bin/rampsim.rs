@@ -231,7 +231,10 @@ fn info(path: &Path) -> Result<()> {
             v.variability().as_str(),
             v.start_text().unwrap_or_default(),
             v.unit().unwrap_or(""),
-            v.description.clone().unwrap_or_default()
+            match md.enumeration_items(v) {
+                Some(items) => format!("{} [{items}]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
+                None => v.description.clone().unwrap_or_default(),
+            }
         );
         if r.is_err() {
             break;
