@@ -419,10 +419,18 @@ impl ModelDescription {
     /// The items of an Enumeration variable's type as "1 = linear, 2 = square" (None for
     /// other variables or an undeclared type).
     pub fn enumeration_items(&self, v: &ScalarVariable) -> Option<String> {
-        let ty = v.enumeration.as_ref()?.declared_type.as_deref()?;
-        let st = self.type_definitions.as_ref()?.simple_types.iter().find(|t| t.name == ty)?;
-        let items: Vec<String> = st.enumeration.as_ref()?.items.iter().map(|i| format!("{} = {}", i.value, i.name)).collect();
-        Some(items.join(", "))
+        let items: Vec<String> = self.enumeration_item_values(v).iter().map(|(n, i)| format!("{i} = {n}")).collect();
+        (!items.is_empty()).then(|| items.join(", "))
+    }
+
+    /// The (name, value) items of an Enumeration variable's type (empty for other
+    /// variables or an undeclared type).
+    pub fn enumeration_item_values(&self, v: &ScalarVariable) -> Vec<(String, i64)> {
+        let Some(ty) = v.enumeration.as_ref().and_then(|e| e.declared_type.as_deref()) else {
+            return Vec::new();
+        };
+        let st = self.type_definitions.iter().flat_map(|t| &t.simple_types).find(|t| t.name == ty);
+        st.and_then(|t| t.enumeration.as_ref()).map(|e| e.items.iter().map(|i| (i.name.clone(), i.value)).collect()).unwrap_or_default()
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {

@@ -128,6 +128,25 @@ impl Plan {
             let mut s = Vec::new();
             for (var, val) in &d.start {
                 let (r, c) = lookup(fmus, &names, &fmu_of, &d.name, var, "start value")?;
+                let md = &fmus[fmu_of[r.instance]].md;
+                // An Enumeration's value may be given by its item's name (as SSP files do).
+                let enum_value;
+                let val = match (md.variable(var), val) {
+                    (Some(v), StartValue::Text(item)) if v.enumeration.is_some() => {
+                        let items = md.enumeration_item_values(v);
+                        let Some((_, value)) = items.iter().find(|(n, _)| n == item) else {
+                            let known: Vec<String> = items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                            return Err(Error::System(format!(
+                                "start value: Enumeration \"{}.{var}\" has no item \"{item}\" (its items: {})",
+                                d.name,
+                                if known.is_empty() { "none declared".to_string() } else { known.join(", ") }
+                            )));
+                        };
+                        enum_value = StartValue::Int(*value);
+                        &enum_value
+                    }
+                    _ => val,
+                };
                 if !matches!(c, Causality::Parameter | Causality::Input) {
                     return Err(Error::System(format!("start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set", d.name)));
                 }

@@ -3,12 +3,16 @@
 //! `.ssp` archive. Reading gives the same [`SystemSpec`] a TOML system file gives;
 //! writing packs a system with its FMUs into an archive that libcosim and rampsim run.
 //!
-//! Supported: one flat system of FMU components (Co-Simulation), their connectors,
-//! connections between components with an optional linear transformation, parameter
-//! bindings (inline or from `.ssv` files) of Real, Integer, Boolean and String values,
-//! the default experiment, and the OSP fixed-step annotation for the step size. Anything
-//! else (nested systems, signal dictionaries, parameter mappings, connections to the
-//! system's own connectors, other transformations) is an error that names the element.
+//! Supported: FMU components (Co-Simulation) in a system and in systems nested in it
+//! (flattened: a component `c` of a nested system `s` becomes the instance `s/c`),
+//! connections between components and through systems' own connectors with optional
+//! linear transformations (composed along the way), parameter bindings (inline or from
+//! `.ssv` files; on components and on systems, where a name is one of the system's
+//! connectors or `element.connector`) of Real, Integer, Boolean, String and Enumeration
+//! values, parameter mappings (inline or `.ssm`, with linear transformations), the
+//! default experiment, and the OSP fixed-step annotation for the step size. Anything else
+//! (signal dictionaries, binding prefixes, other transformations) is an error that names
+//! the element and its line.
 
 use crate::archive::{extract, safe_relative, TempDir, DEFAULT_MAX_UNPACKED};
 use crate::error::{io, Error, Result};
@@ -20,6 +24,7 @@ use std::path::{Path, PathBuf};
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
 pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 /// The annotation type rampsim reads and writes: the recorded variables and the data
 /// exchange, which the SSP standard leaves to tools.
@@ -147,13 +152,346 @@ fn parameter_set(file: &Path, set: roxmltree::Node) -> Result<Vec<(String, Start
                     _ => return Err(bad(file, format!("line {}: parameter \"{name}\": \"{text}\" is not true or false", line(v)))),
                 }),
                 "String" => StartValue::Text(text.to_string()),
-                "Enumeration" => return Err(unsupported(file, v, "enumeration parameters (give the Integer value instead)")),
+                // An item's name; the plan turns it into the item's value with the FMU's
+                // own type definition.
+                "Enumeration" => StartValue::Text(text.to_string()),
                 other => return Err(bad(file, format!("line {}: parameter \"{name}\" has a value of unknown type <{other}>", line(v)))),
             };
             out.push((name, value));
         }
     }
     Ok(out)
+}
+
+/// An end of a connection in the flattened system: a component's connector (by its
+/// flattened instance name) or a system's own connector (by the system's path, "" for the
+/// root).
+#[derive(Debug, Clone, PartialEq)]
+enum End {
+    Component(String, String),
+    System(String, String),
+}
+
+/// A connection as written in some system of the hierarchy, with its line.
+struct Edge {
+    from: End,
+    to: End,
+    factor: f64,
+    offset: f64,
+    line: u32,
+}
+
+/// What reading the hierarchy collects: every component as an instance (named by its path,
+/// "sub/comp" inside a system "sub"), every connection and the values bound to systems'
+/// own connectors.
+#[derive(Default)]
+struct Flat {
+    fmus: Vec<PathBuf>,
+    instances: Vec<InstanceSpec>,
+    edges: Vec<Edge>,
+    /// Values bound to a system's own (parameter) connectors: (system path, connector).
+    bound: Vec<(End, StartValue, u32)>,
+    /// The paths of the nested systems.
+    systems: Vec<String>,
+}
+
+/// The separator of nested system names in flattened instance names ("sub/comp"): a dot
+/// would be read as the start of a variable name.
+pub const NESTED: char = '/';
+
+/// The parameter values of an element's `ssd:ParameterBindings`, after their parameter
+/// mappings, with the line of each binding.
+fn bindings(path: &Path, el: roxmltree::Node, base: &Path, jail: Option<&Path>, who: &str) -> Result<Vec<(String, StartValue, u32)>> {
+    let mut start = Vec::new();
+    let Some(bindings) = elements(el).find(|c| is(*c, NS_SSD, "ParameterBindings")) else {
+        return Ok(start);
+    };
+    for b in elements(bindings) {
+        if !is(b, NS_SSD, "ParameterBinding") {
+            continue;
+        }
+        if b.attribute("prefix").is_some_and(|p| !p.is_empty()) {
+            return Err(unsupported(path, b, "a parameter binding with a prefix"));
+        }
+        if let Some(t) = b.attribute("type") {
+            if t != "application/x-ssp-parameter-set" {
+                return Err(unsupported(path, b, &format!("parameter bindings of type {t}")));
+            }
+        }
+        let mut values = match b.attribute("source") {
+            Some(src) => {
+                let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
+                let t = std::fs::read_to_string(&ssv).map_err(io(format!("reading {}", ssv.display())))?;
+                let d = roxmltree::Document::parse(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
+                let set = d.root_element();
+                if !is(set, NS_SSV, "ParameterSet") {
+                    return Err(bad(&ssv, format!("the root element is <{}>, not ssv:ParameterSet", set.tag_name().name())));
+                }
+                parameter_set(&ssv, set)?
+            }
+            None => {
+                let values = elements(b).find(|c| is(*c, NS_SSD, "ParameterValues"));
+                match values.and_then(|v| elements(v).find(|c| is(*c, NS_SSV, "ParameterSet"))) {
+                    Some(set) => parameter_set(path, set)?,
+                    None => Vec::new(),
+                }
+            }
+        };
+        if let Some(m) = elements(b).find(|c| is(*c, NS_SSD, "ParameterMapping")) {
+            values = mapped(path, m, base, jail, who, values)?;
+        }
+        start.extend(values.into_iter().map(|(n, v)| (n, v, line(b))));
+    }
+    Ok(start)
+}
+
+/// Applies an `ssd:ParameterMapping` (inline `ssm:ParameterMapping` or an `.ssm` file):
+/// each mapping entry renames a parameter of the set to the connector it targets,
+/// through a linear transformation for Real values; parameters without an entry keep
+/// their names.
+fn mapped(
+    path: &Path,
+    m: roxmltree::Node,
+    base: &Path,
+    jail: Option<&Path>,
+    who: &str,
+    values: Vec<(String, StartValue)>,
+) -> Result<Vec<(String, StartValue)>> {
+    if let Some(t) = m.attribute("type") {
+        if t != "application/x-ssp-parameter-mapping" {
+            return Err(unsupported(path, m, &format!("parameter mappings of type {t}")));
+        }
+    }
+    let text;
+    let doc;
+    let (file, mapping) = match m.attribute("source") {
+        Some(src) => {
+            let ssm = resolve(path, base, jail, src, &format!("{who}: parameter mapping"))?;
+            text = std::fs::read_to_string(&ssm).map_err(io(format!("reading {}", ssm.display())))?;
+            doc = roxmltree::Document::parse(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
+            (ssm, doc.root_element())
+        }
+        None => match elements(m).find(|c| is(*c, NS_SSM, "ParameterMapping")) {
+            Some(inner) => (path.to_path_buf(), inner),
+            None => return Ok(values),
+        },
+    };
+    if !is(mapping, NS_SSM, "ParameterMapping") {
+        return Err(bad(&file, format!("line {}: <{}> is not an ssm:ParameterMapping", line(mapping), mapping.tag_name().name())));
+    }
+    let mut out = values;
+    for e in elements(mapping).filter(|c| is(*c, NS_SSM, "MappingEntry")) {
+        let (source, target) = (attr(&file, e, "source")?, attr(&file, e, "target")?);
+        let Some(entry) = out.iter_mut().find(|(n, _)| n == source) else {
+            return Err(bad(&file, format!("line {}: mapping entry \"{source}\" names no parameter of the set", line(e))));
+        };
+        entry.0 = target.to_string();
+        for t in elements(e) {
+            if is(t, NS_SSC, "LinearTransformation") {
+                let factor = if t.attribute("factor").is_some() { number(&file, t, "factor")? } else { 1.0 };
+                let offset = if t.attribute("offset").is_some() { number(&file, t, "offset")? } else { 0.0 };
+                entry.1 = match &entry.1 {
+                    StartValue::Real(x) => StartValue::Real(factor * x + offset),
+                    StartValue::Int(i) => StartValue::Real(factor * *i as f64 + offset),
+                    _ => return Err(bad(&file, format!("line {}: a linear transformation of the non-numeric parameter \"{source}\"", line(t)))),
+                };
+            } else {
+                return Err(unsupported(&file, t, "only linear transformations in parameter mappings"));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The names of a system's own connectors.
+fn system_connectors(system: roxmltree::Node) -> Vec<String> {
+    elements(system)
+        .filter(|c| is(*c, NS_SSD, "Connectors"))
+        .flat_map(elements)
+        .filter(|c| is(*c, NS_SSD, "Connector"))
+        .filter_map(|c| c.attribute("name").map(str::to_string))
+        .collect()
+}
+
+/// Reads one `ssd:System` (at `sys_path`, "" for the root) and what it contains into `flat`.
+fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path, jail: Option<&Path>, flat: &mut Flat) -> Result<()> {
+    let prefix = if sys_path.is_empty() { String::new() } else { format!("{sys_path}{NESTED}") };
+    for part in elements(system) {
+        if part.tag_name().name() == "SignalDictionaries" {
+            return Err(unsupported(path, part, "signal dictionaries"));
+        }
+    }
+    // The elements first (their names say what a connection's element is).
+    let mut components: Vec<String> = Vec::new();
+    let mut systems: Vec<String> = Vec::new();
+    if let Some(els) = elements(system).find(|c| is(*c, NS_SSD, "Elements")) {
+        for el in elements(els) {
+            match el.tag_name().name() {
+                "Component" | "System" => {}
+                "SignalDictionaryReference" => return Err(unsupported(path, el, "signal dictionaries")),
+                _ => return Err(unsupported(path, el, "only FMU components and systems")),
+            }
+            let name = attr(path, el, "name")?.to_string();
+            if components.contains(&name) || systems.contains(&name) {
+                return Err(bad(path, format!("line {}: element name \"{name}\" is used twice in one system", line(el))));
+            }
+            if el.tag_name().name() == "System" {
+                systems.push(name.clone());
+                flat.systems.push(format!("{prefix}{name}"));
+                read_system(path, el, &format!("{prefix}{name}"), base, jail, flat)?;
+                continue;
+            }
+            if let Some(t) = el.attribute("type") {
+                if t != "application/x-fmu-sharedlibrary" {
+                    return Err(unsupported(path, el, &format!("component \"{name}\" of type {t} (only FMUs, application/x-fmu-sharedlibrary)")));
+                }
+            }
+            if let Some(i) = el.attribute("implementation") {
+                if i != "CoSimulation" && i != "any" {
+                    return Err(unsupported(path, el, &format!("component \"{name}\" with implementation {i} (rampsim runs Co-Simulation FMUs)")));
+                }
+            }
+            let who = format!("component \"{prefix}{name}\"");
+            let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
+            let fmu = fmu_index(&mut flat.fmus, source);
+            let start = bindings(path, el, base, jail, &who)?.into_iter().map(|(n, v, _)| (n, v)).collect();
+            components.push(name.clone());
+            flat.instances.push(InstanceSpec { name: format!("{prefix}{name}"), fmu, start });
+        }
+    }
+    // The system's own parameter bindings: a name is one of its connectors (whose value
+    // flows through its connections) or a connector of an element inside it
+    // ("element.connector", "sub.element.connector").
+    let own = system_connectors(system);
+    for (name, value, at) in bindings(path, system, base, jail, &format!("system \"{}\"", if sys_path.is_empty() { "(root)" } else { sys_path }))? {
+        if own.contains(&name) {
+            flat.bound.push((End::System(sys_path.to_string(), name), value, at));
+            continue;
+        }
+        let target = bound_target(&name, &prefix, flat);
+        match target {
+            Some(End::Component(inst, var)) => match flat.instances.iter_mut().find(|i| i.name == inst) {
+                Some(i) => i.start.push((var, value)),
+                None => return Err(bad(path, format!("line {at}: parameter \"{name}\" names no connector"))),
+            },
+            Some(end @ End::System(..)) => flat.bound.push((end, value, at)),
+            None => {
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {at}: the system's parameter \"{name}\" names none of its connectors nor \"element.connector\" of an element in it"
+                    ),
+                ))
+            }
+        }
+    }
+    if let Some(conns) = elements(system).find(|c| is(*c, NS_SSD, "Connections")) {
+        for c in elements(conns).filter(|c| is(*c, NS_SSD, "Connection")) {
+            let (sc, ec) = (attr(path, c, "startConnector")?, attr(path, c, "endConnector")?);
+            let end = |element: Option<&str>, connector: &str| -> Result<End> {
+                match element {
+                    None => Ok(End::System(sys_path.to_string(), connector.to_string())),
+                    Some(e) if systems.iter().any(|s| s == e) => Ok(End::System(format!("{prefix}{e}"), connector.to_string())),
+                    Some(e) if components.iter().any(|s| s == e) => Ok(End::Component(format!("{prefix}{e}"), connector.to_string())),
+                    Some(e) => Err(bad(path, format!("line {}: the connection names element \"{e}\", which the system does not have", line(c)))),
+                }
+            };
+            let (from, to) = (end(c.attribute("startElement"), sc)?, end(c.attribute("endElement"), ec)?);
+            let (mut factor, mut offset) = (1.0, 0.0);
+            for t in elements(c) {
+                if is(t, NS_SSC, "LinearTransformation") {
+                    factor = if t.attribute("factor").is_some() { number(path, t, "factor")? } else { 1.0 };
+                    offset = if t.attribute("offset").is_some() { number(path, t, "offset")? } else { 0.0 };
+                } else if t.tag_name().name().ends_with("Transformation") {
+                    return Err(unsupported(path, t, "only linear transformations on connections"));
+                }
+            }
+            flat.edges.push(Edge { from, to, factor, offset, line: line(c) });
+        }
+    }
+    Ok(())
+}
+
+/// Where a hierarchical parameter name ("element.connector", "sub.element.connector")
+/// bound on the system with instance-name prefix `prefix` points: the shortest run of
+/// leading names that is a component (the rest is its variable, which may hold dots) or a
+/// system whose connector the rest is.
+fn bound_target(name: &str, prefix: &str, flat: &Flat) -> Option<End> {
+    let parts: Vec<&str> = name.split('.').collect();
+    for k in 1..parts.len() {
+        let element = format!("{prefix}{}", parts[..k].join(&NESTED.to_string()));
+        let rest = parts[k..].join(".");
+        if flat.instances.iter().any(|i| i.name == element) {
+            return Some(End::Component(element, rest));
+        }
+        if flat.systems.contains(&element) && k + 1 == parts.len() {
+            return Some(End::System(element, rest));
+        }
+    }
+    None
+}
+
+/// Resolves the flattened connections: every connection that ends at a component is
+/// traced back through systems' own connectors (composing their linear transformations)
+/// to a component's output, which gives a connection, or to a value bound to a system
+/// connector, which gives a start value.
+fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
+    let show = |e: &End| match e {
+        End::Component(i, v) => format!("{i}.{v}"),
+        End::System(s, c) if s.is_empty() => format!("the system's connector \"{c}\""),
+        End::System(s, c) => format!("connector \"{c}\" of system \"{s}\""),
+    };
+    let mut connections = Vec::new();
+    let mut starts: Vec<(String, String, StartValue)> = Vec::new();
+    for e in flat.edges.iter().filter(|e| matches!(e.to, End::Component(..))) {
+        let (mut from, mut factor, mut offset) = (e.from.clone(), e.factor, e.offset);
+        let mut hops = 0;
+        while let End::System(..) = from {
+            hops += 1;
+            if hops > flat.edges.len() + 1 {
+                return Err(bad(path, format!("line {}: the connections through {} form a loop", e.line, show(&from))));
+            }
+            if let Some((_, v, _)) = flat.bound.iter().find(|(b, _, _)| *b == from) {
+                let value = match v {
+                    StartValue::Real(x) => StartValue::Real(factor * x + offset),
+                    StartValue::Int(i) if factor != 1.0 || offset != 0.0 => StartValue::Real(factor * *i as f64 + offset),
+                    other => other.clone(),
+                };
+                let End::Component(i, var) = &e.to else { unreachable!("filtered to component ends") };
+                starts.push((i.clone(), var.clone(), value));
+                break;
+            }
+            let feeding: Vec<&Edge> = flat.edges.iter().filter(|x| x.to == from).collect();
+            match feeding.as_slice() {
+                [one] => {
+                    offset += factor * one.offset;
+                    factor *= one.factor;
+                    from = one.from.clone();
+                }
+                [] => {
+                    return Err(bad(
+                        path,
+                        format!(
+                            "line {}: {} feeds {} but is connected to nothing inside or outside and has no bound value",
+                            e.line,
+                            show(&from),
+                            show(&e.to)
+                        ),
+                    ))
+                }
+                [a, b, ..] => return Err(bad(path, format!("lines {} and {}: {} is fed twice", a.line, b.line, show(&from)))),
+            }
+        }
+        if let (End::Component(fi, fv), End::Component(ti, tv)) = (&from, &e.to) {
+            connections.push(Connection { from: (fi.clone(), fv.clone()), to: (ti.clone(), tv.clone()), factor, offset });
+        }
+    }
+    for (inst, var, value) in starts {
+        if let Some(i) = flat.instances.iter_mut().find(|i| i.name == inst) {
+            i.start.push((var, value));
+        }
+    }
+    Ok(connections)
 }
 
 fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
@@ -165,96 +503,10 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
     }
     let base = path.parent().unwrap_or(Path::new("."));
     let system = elements(root).find(|c| is(*c, NS_SSD, "System")).ok_or_else(|| bad(path, "there is no ssd:System"))?;
-    let mut fmus: Vec<PathBuf> = Vec::new();
-    let mut instances = Vec::new();
-    let mut connections = Vec::new();
-    for part in elements(system) {
-        match part.tag_name().name() {
-            "Connectors" | "Annotations" | "Geometry" | "GraphicalElements" | "Elements" | "Connections" => {}
-            "ParameterBindings" => return Err(unsupported(path, part, "parameter bindings of the system itself (bind them to its components)")),
-            "SignalDictionaries" => return Err(unsupported(path, part, "signal dictionaries")),
-            _ => {}
-        }
-    }
-    if let Some(els) = elements(system).find(|c| is(*c, NS_SSD, "Elements")) {
-        for el in elements(els) {
-            match el.tag_name().name() {
-                "Component" => {}
-                "System" => return Err(unsupported(path, el, "nested systems (flatten the system into one)")),
-                "SignalDictionaryReference" => return Err(unsupported(path, el, "signal dictionaries")),
-                _ => return Err(unsupported(path, el, "only FMU components")),
-            }
-            let name = attr(path, el, "name")?.to_string();
-            if let Some(t) = el.attribute("type") {
-                if t != "application/x-fmu-sharedlibrary" {
-                    return Err(unsupported(path, el, &format!("component \"{name}\" of type {t} (only FMUs, application/x-fmu-sharedlibrary)")));
-                }
-            }
-            if let Some(i) = el.attribute("implementation") {
-                if i != "CoSimulation" && i != "any" {
-                    return Err(unsupported(path, el, &format!("component \"{name}\" with implementation {i} (rampsim runs FMI 2.0 Co-Simulation)")));
-                }
-            }
-            let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("component \"{name}\": source"))?;
-            let fmu = fmu_index(&mut fmus, source);
-            let mut start = Vec::new();
-            if let Some(bindings) = elements(el).find(|c| is(*c, NS_SSD, "ParameterBindings")) {
-                for b in elements(bindings) {
-                    if !is(b, NS_SSD, "ParameterBinding") {
-                        continue;
-                    }
-                    if b.attribute("prefix").is_some_and(|p| !p.is_empty()) {
-                        return Err(unsupported(path, b, "a parameter binding with a prefix"));
-                    }
-                    if let Some(t) = b.attribute("type") {
-                        if t != "application/x-ssp-parameter-set" {
-                            return Err(unsupported(path, b, &format!("parameter bindings of type {t}")));
-                        }
-                    }
-                    if let Some(m) = elements(b).find(|c| is(*c, NS_SSD, "ParameterMapping")) {
-                        return Err(unsupported(path, m, "parameter mappings"));
-                    }
-                    match b.attribute("source") {
-                        Some(src) => {
-                            let ssv = resolve(path, base, jail, src, &format!("component \"{name}\": parameter set"))?;
-                            let t = std::fs::read_to_string(&ssv).map_err(io(format!("reading {}", ssv.display())))?;
-                            let d = roxmltree::Document::parse(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
-                            let set = d.root_element();
-                            if !is(set, NS_SSV, "ParameterSet") {
-                                return Err(bad(&ssv, format!("the root element is <{}>, not ssv:ParameterSet", set.tag_name().name())));
-                            }
-                            start.extend(parameter_set(&ssv, set)?);
-                        }
-                        None => {
-                            let values = elements(b).find(|c| is(*c, NS_SSD, "ParameterValues"));
-                            if let Some(set) = values.and_then(|v| elements(v).find(|c| is(*c, NS_SSV, "ParameterSet"))) {
-                                start.extend(parameter_set(path, set)?);
-                            }
-                        }
-                    }
-                }
-            }
-            instances.push(InstanceSpec { name, fmu, start });
-        }
-    }
-    if let Some(conns) = elements(system).find(|c| is(*c, NS_SSD, "Connections")) {
-        for c in elements(conns).filter(|c| is(*c, NS_SSD, "Connection")) {
-            let (Some(se), Some(ee)) = (c.attribute("startElement"), c.attribute("endElement")) else {
-                return Err(unsupported(path, c, "connections to the system's own connectors (connect components to components)"));
-            };
-            let (sc, ec) = (attr(path, c, "startConnector")?, attr(path, c, "endConnector")?);
-            let (mut factor, mut offset) = (1.0, 0.0);
-            for t in elements(c) {
-                if is(t, NS_SSC, "LinearTransformation") {
-                    factor = if t.attribute("factor").is_some() { number(path, t, "factor")? } else { 1.0 };
-                    offset = if t.attribute("offset").is_some() { number(path, t, "offset")? } else { 0.0 };
-                } else if t.tag_name().name().ends_with("Transformation") {
-                    return Err(unsupported(path, t, "only linear transformations on connections"));
-                }
-            }
-            connections.push(Connection { from: (se.to_string(), sc.to_string()), to: (ee.to_string(), ec.to_string()), factor, offset });
-        }
-    }
+    let mut flat = Flat::default();
+    read_system(path, system, "", base, jail, &mut flat)?;
+    let connections = resolve_edges(path, &mut flat)?;
+    let Flat { fmus, instances, .. } = flat;
     let (mut start, mut stop, mut step, mut record, mut algorithm) = (0.0, None, None, Vec::new(), Algorithm::Jacobi);
     let mut order = Vec::new();
     if let Some(de) = elements(root).find(|c| is(*c, NS_SSD, "DefaultExperiment")) {

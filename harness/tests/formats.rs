@@ -127,11 +127,10 @@ fn refused(system: &Path, expect: &[&str]) {
 #[test]
 fn unsupported_ssp_elements_are_named() {
     let d = tmp("unsupported");
-    refused(&ssd(&d, "nested.ssd", r#"<ssd:System name="inner"/>"#, ""), &["<System> is not supported", "nested systems", "line 6"]);
     refused(&ssd(&d, "dict.ssd", r#"<ssd:SignalDictionaryReference name="s" dictionary="d"/>"#, ""), &["signal dictionaries"]);
     refused(
         &ssd(&d, "sysconn.ssd", "", r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#),
-        &["the system's own connectors"],
+        &["line 8", "the system's connector \"x\" feeds a.u but is connected to nothing"],
     );
     refused(
         &ssd(
@@ -142,13 +141,13 @@ fn unsupported_ssp_elements_are_named() {
         ),
         &["BooleanMappingTransformation", "only linear transformations"],
     );
-    let mapping = ssd(&d, "map.ssd", "", "");
-    let text = std::fs::read_to_string(&mapping).unwrap().replace(
+    let prefixed = ssd(&d, "prefix.ssd", "", "");
+    let text = std::fs::read_to_string(&prefixed).unwrap().replace(
         r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
-        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"><ssd:ParameterMapping/></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv" prefix="x."/></ssd:ParameterBindings></ssd:Component>"#,
     );
-    std::fs::write(&mapping, text).unwrap();
-    refused(&mapping, &["parameter mappings"]);
+    std::fs::write(&prefixed, text).unwrap();
+    refused(&prefixed, &["a parameter binding with a prefix"]);
     // No stop time anywhere: the command line must give one.
     let nostop = ssd(&d, "nostop.ssd", "", "");
     let text = std::fs::read_to_string(&nostop).unwrap().replace(r#"stopTime="1""#, "");
@@ -284,4 +283,139 @@ fn fmi_1_and_3_archives_are_named_as_such() {
         assert!(!o.status.success() && err.contains(want) && err.contains("rampsim runs FMI 2.0 Co-Simulation"), "{err}");
         assert!(!err.contains("missing field"), "{err}");
     }
+}
+
+const SSD_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" name="s" version="1.0">"#;
+
+/// A gain FMU (y = k u) as `Gain.fmu` in `d`.
+fn gain(d: &Path) {
+    std::fs::copy(root().join("target/test-fmu/Modelica_Blocks_Math_Gain.fmu"), d.join("Gain.fmu")).unwrap();
+}
+
+fn inline_set(params: &str) -> String {
+    format!(
+        r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{params}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#
+    )
+}
+
+fn real(name: &str, v: f64) -> String {
+    format!(r#"<ssv:Parameter name="{name}"><ssv:Real value="{v}"/></ssv:Parameter>"#)
+}
+
+#[test]
+fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for() {
+    let d = tmp("nested");
+    gain(&d);
+    // Flat: a (k = 3, u = 1.5) -> b (k = 0.5) through y = 2 x + 1, and c (k = 4) fed by b.
+    let flat = d.join("flat.ssd");
+    std::fs::write(
+        &flat,
+        format!(
+            r#"{SSD_HEAD}
+  <ssd:System name="flat">
+    <ssd:Elements>
+      <ssd:Component name="a" source="Gain.fmu">{a}</ssd:Component>
+      <ssd:Component name="b" source="Gain.fmu">{b}</ssd:Component>
+      <ssd:Component name="c" source="Gain.fmu">{c}</ssd:Component>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection>
+      <ssd:Connection startElement="b" startConnector="y" endElement="c" endConnector="u"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>"#,
+            a = inline_set(&(real("k", 3.0) + &real("u", 1.5))),
+            b = inline_set(&real("k", 0.5)),
+            c = inline_set(&real("k", 4.0)),
+        ),
+    )
+    .unwrap();
+    // Nested: b and c in a system "sub" reached through its connectors; the root binds
+    // its own parameter connector "gain" (connected to a.k), "a.u" by element name and
+    // "sub.b.k" two levels down; "sub" binds c.k itself through a parameter mapping
+    // (kc = 2, mapped to k with factor 2).
+    let nested = d.join("nested.ssd");
+    std::fs::write(
+        &nested,
+        format!(
+            r#"{SSD_HEAD}
+  <ssd:System name="root">
+    <ssd:Connectors>
+      <ssd:Connector name="gain" kind="parameter"><ssc:Real/></ssd:Connector>
+      <ssd:Connector name="result" kind="output"><ssc:Real/></ssd:Connector>
+    </ssd:Connectors>
+    {root_params}
+    <ssd:Elements>
+      <ssd:Component name="a" source="Gain.fmu"/>
+      <ssd:System name="sub">
+        <ssd:Connectors>
+          <ssd:Connector name="in" kind="input"><ssc:Real/></ssd:Connector>
+          <ssd:Connector name="out" kind="output"><ssc:Real/></ssd:Connector>
+        </ssd:Connectors>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="m"><ssv:Parameters>{kc}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>
+          <ssd:ParameterMapping><ssm:ParameterMapping><ssm:MappingEntry source="kc" target="c.k"><ssc:LinearTransformation factor="2"/></ssm:MappingEntry></ssm:ParameterMapping></ssd:ParameterMapping>
+        </ssd:ParameterBinding></ssd:ParameterBindings>
+        <ssd:Elements>
+          <ssd:Component name="b" source="Gain.fmu"/>
+          <ssd:Component name="c" source="Gain.fmu"/>
+        </ssd:Elements>
+        <ssd:Connections>
+          <ssd:Connection startConnector="in" endElement="b" endConnector="u"/>
+          <ssd:Connection startElement="b" startConnector="y" endConnector="out"/>
+          <ssd:Connection startElement="b" startConnector="y" endElement="c" endConnector="u"/>
+        </ssd:Connections>
+      </ssd:System>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startConnector="gain" endElement="a" endConnector="k"/>
+      <ssd:Connection startElement="a" startConnector="y" endElement="sub" endConnector="in"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection>
+      <ssd:Connection startElement="sub" startConnector="out" endConnector="result"/>
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>"#,
+            root_params = inline_set(&(real("gain", 3.0) + &real("a.u", 1.5) + &real("sub.b.k", 0.5))),
+            kc = real("kc", 2.0),
+        ),
+    )
+    .unwrap();
+    let f = run(&flat, &d, &["--step-size", "0.25", "--output", "a.y,b.y,c.y"]);
+    let n = run(&nested, &d, &["--step-size", "0.25", "--output", "a.y,sub/b.y,sub/c.y"]);
+    // a.y = 4.5; b.u = 2 a.y + 1 = 10, b.y = 5; c.y = 4 b.y = 20 (one step later each).
+    assert!(f.lines().last().unwrap() == "1.0,4.5,5.0,20.0", "{f}");
+    let mut nl = n.lines();
+    assert_eq!(nl.next().unwrap(), "time,a.y,sub/b.y,sub/c.y");
+    assert_eq!(nl.collect::<Vec<_>>(), f.lines().skip(1).collect::<Vec<_>>(), "nested:\n{n}\nflat:\n{f}");
+    // An unknown name in a system's binding is refused with its line.
+    let bad = d.join("bad.ssd");
+    std::fs::write(&bad, std::fs::read_to_string(&nested).unwrap().replace("sub.b.k", "sub.x.k")).unwrap();
+    refused(&bad, &["the system's parameter \"sub.x.k\" names none of its connectors"]);
+}
+
+#[test]
+fn enumeration_parameters_are_given_by_item_name_or_value() {
+    let d = tmp("enum-ssp");
+    std::fs::copy(root().join("target/test-fmu/Enumerations.fmu"), d.join("E.fmu")).unwrap();
+    let write = |name: &str, value: &str| {
+        let p = d.join(name);
+        std::fs::write(
+            &p,
+            format!(
+                r#"{SSD_HEAD}
+  <ssd:System name="e"><ssd:Elements><ssd:Component name="e" source="E.fmu">{}</ssd:Component></ssd:Elements></ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>"#,
+                inline_set(&format!(r#"<ssv:Parameter name="shape">{value}</ssv:Parameter>{}"#, real("u", 3.0)))
+            ),
+        )
+        .unwrap();
+        p
+    };
+    let by_name = run(&write("n.ssd", r#"<ssv:Enumeration value="square"/>"#), &d, &["--step-size", "0.5", "--output", "e.y,e.region"]);
+    let by_value = run(&write("v.ssd", r#"<ssv:Integer value="2"/>"#), &d, &["--step-size", "0.5", "--output", "e.y,e.region"]);
+    assert_eq!(by_name, "time,e.y,e.region\n0.0,18.0,2\n0.5,18.0,2\n1.0,18.0,2\n");
+    assert_eq!(by_name, by_value);
+    refused(&write("x.ssd", r#"<ssv:Enumeration value="cubic"/>"#), &["has no item \"cubic\" (its items: linear = 1, square = 2)"]);
 }
