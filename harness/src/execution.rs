@@ -4,7 +4,7 @@
 //! finished, so the rows so far stay written.
 
 use crate::error::{Error, Result};
-use crate::fmi::{Instance, StepResult};
+use crate::fmi::{Slave, StepResult};
 use crate::fmu::Fmu;
 use crate::md::VarType;
 use crate::observer::{ColumnKind, Observer};
@@ -32,7 +32,7 @@ pub type SavedState = (f64, u64, Vec<Vec<u8>>);
 /// A system being simulated: its instances and the values exchanged between them.
 pub struct Simulation<'f> {
     pub plan: &'f Plan,
-    pub instances: Vec<Instance<'f>>,
+    pub instances: Vec<Box<dyn Slave + Send + 'f>>,
     /// Recorded Real variables grouped per instance (one fmi2GetReal each):
     /// (instance, value references, positions in the row, buffer).
     sample_groups: Vec<SampleGroup>,
@@ -49,7 +49,10 @@ pub struct Simulation<'f> {
     warned: Vec<(usize, u32)>,
 }
 
-fn read_one(inst: &mut Instance, v: VarRef) -> Result<f64> {
+/// The largest integer an f64 holds exactly (2^53): integers are exchanged as f64.
+const EXACT_INTEGER: i64 = 1 << 53;
+
+fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
     Ok(match v.ty {
         VarType::Real => {
             let mut x = [0.0];
@@ -57,8 +60,16 @@ fn read_one(inst: &mut Instance, v: VarRef) -> Result<f64> {
             x[0]
         }
         VarType::Integer => {
-            let mut x = [0];
+            let mut x = [0i64];
             inst.get_integer(&[v.vr], &mut x)?;
+            if x[0].abs() > EXACT_INTEGER {
+                return Err(Error::Library(format!(
+                    "instance \"{}\": the integer {} (value reference {}) is beyond 2^53, which rampsim exchanges exactly",
+                    inst.name(),
+                    x[0],
+                    v.vr
+                )));
+            }
             x[0] as f64
         }
         VarType::Boolean => {
@@ -70,10 +81,10 @@ fn read_one(inst: &mut Instance, v: VarRef) -> Result<f64> {
     })
 }
 
-fn write_one(inst: &mut Instance, v: VarRef, x: f64) -> Result<()> {
+fn write_one(inst: &mut (dyn Slave + Send + '_), v: VarRef, x: f64) -> Result<()> {
     match v.ty {
         VarType::Real => inst.set_real(&[v.vr], &[x]),
-        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i32]),
+        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i64]),
         VarType::Boolean => inst.set_boolean(&[v.vr], &[x != 0.0]),
         VarType::String => Ok(()),
     }
@@ -145,13 +156,15 @@ impl<'f> Simulation<'f> {
     /// or those FMI 2.0 allows in initialization mode.
     fn apply_starts(&mut self, in_init: bool) -> Result<()> {
         for (i, starts) in self.plan.starts.iter().enumerate() {
-            let inst = &mut self.instances[i];
+            let inst = &mut *self.instances[i];
             for s in starts.iter().filter(|s| !in_init || s.settable_in_init) {
                 let v = s.var;
                 match &s.value {
                     StartValue::Real(x) => write_one(inst, v, *x)?,
+                    // Integers and Booleans go to the FMU as they are, never through f64.
+                    StartValue::Int(x) if v.ty == VarType::Integer => inst.set_integer(&[v.vr], &[*x])?,
                     StartValue::Int(x) => write_one(inst, v, *x as f64)?,
-                    StartValue::Bool(b) => write_one(inst, v, *b as u8 as f64)?,
+                    StartValue::Bool(b) => inst.set_boolean(&[v.vr], &[*b])?,
                     StartValue::Text(t) => inst.set_string(&[v.vr], &[t.as_str()])?,
                 }
             }
@@ -163,7 +176,7 @@ impl<'f> Simulation<'f> {
         if let Some(tab) = &self.plan.input_table {
             for &(v, col, held) in &self.plan.inputs {
                 let x = if held { tab.held(col, t, self.plan.step) } else { tab.value(col, t) };
-                write_one(&mut self.instances[v.instance], v, x)?;
+                write_one(&mut *self.instances[v.instance], v, x)?;
             }
         }
         Ok(())
@@ -173,12 +186,12 @@ impl<'f> Simulation<'f> {
     fn exchange_into(&mut self, target: usize) -> Result<()> {
         for (k, l) in self.plan.links.iter().enumerate() {
             if l.to.instance == target {
-                let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
                 if !x.is_finite() {
                     self.non_finite(l.from, &l.from_name, x)?;
                 }
                 self.link_values[k] = l.factor * x + l.offset;
-                write_one(&mut self.instances[target], l.to, self.link_values[k])?;
+                write_one(&mut *self.instances[target], l.to, self.link_values[k])?;
             }
         }
         Ok(())
@@ -225,20 +238,20 @@ impl<'f> Simulation<'f> {
             Algorithm::Jacobi => {
                 // Every input from the outputs at t, then every step.
                 for (k, l) in self.plan.links.iter().enumerate() {
-                    let x = read_one(&mut self.instances[l.from.instance], l.from)?;
+                    let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
                     if !x.is_finite() {
                         self.non_finite(l.from, &l.from_name, x)?;
                     }
                     self.link_values[k] = l.factor * x + l.offset;
                 }
                 for (k, l) in self.plan.links.iter().enumerate() {
-                    write_one(&mut self.instances[l.to.instance], l.to, self.link_values[k])?;
+                    write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
                 }
                 for inst in &mut self.instances {
                     if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
                         ended.get_or_insert(format!(
                             "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
-                            inst.name
+                            inst.name()
                         ));
                     }
                 }
@@ -246,11 +259,11 @@ impl<'f> Simulation<'f> {
             Algorithm::GaussSeidel => {
                 for &i in &self.plan.order {
                     self.exchange_into(i)?;
-                    let inst = &mut self.instances[i];
+                    let inst = &mut *self.instances[i];
                     if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
                         ended.get_or_insert(format!(
                             "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
-                            inst.name
+                            inst.name()
                         ));
                         break;
                     }
@@ -269,7 +282,7 @@ impl<'f> Simulation<'f> {
             out.extend(self.plan.record.iter().map(|(v, _)| if v.ty == VarType::String { f64::NAN } else { 0.0 }));
         }
         for &(pos, v) in &self.sample_whole {
-            out[pos] = read_one(&mut self.instances[v.instance], v)?;
+            out[pos] = read_one(&mut *self.instances[v.instance], v)?;
         }
         let mut bad = None;
         for (inst, vrs, positions, buf) in &mut self.sample_groups {

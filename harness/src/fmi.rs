@@ -213,6 +213,36 @@ pub enum StepResult {
     },
 }
 
+/// What the co-simulation calls on an instance of an FMU, whatever its FMI version. Values
+/// travel as f64 (Float32 and Float64), i64 (every integer type, ranges checked by the
+/// instance), bool and String.
+pub trait Slave {
+    /// The instance's name.
+    fn name(&self) -> &str;
+    /// FMI 2.0's fmi2SetupExperiment; FMI 3.0 passes the experiment on entering
+    /// initialization mode.
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()>;
+    fn set_debug_logging(&mut self, on: bool) -> Result<()>;
+    fn enter_initialization_mode(&mut self) -> Result<()>;
+    fn exit_initialization_mode(&mut self) -> Result<()>;
+    fn terminate(&mut self) -> Result<()>;
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()>;
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()>;
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()>;
+    fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()>;
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()>;
+    fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()>;
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>>;
+    fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()>;
+    /// One step; a discard or an FMU's request to terminate is answered with what the
+    /// FMU says about it.
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult>;
+    /// The FMU's state as bytes (needs a serializable FMU state).
+    fn save_state(&mut self) -> Result<Vec<u8>>;
+    /// Restores a state saved by [`Slave::save_state`] at `time`.
+    fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()>;
+}
+
 /// One instance of an FMU.
 pub struct Instance<'lib> {
     lib: &'lib Library,
@@ -452,5 +482,73 @@ impl Drop for Instance<'_> {
     fn drop(&mut self) {
         // SAFETY: the component is valid and freed once; the callbacks outlive the call.
         unsafe { (self.lib.free_instance)(self.c) };
+    }
+}
+
+impl Slave for Instance<'_> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+        Instance::setup_experiment(self, tolerance, start, stop)
+    }
+    fn set_debug_logging(&mut self, on: bool) -> Result<()> {
+        Instance::set_debug_logging(self, on)
+    }
+    fn enter_initialization_mode(&mut self) -> Result<()> {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> Result<()> {
+        Instance::exit_initialization_mode(self)
+    }
+    fn terminate(&mut self) -> Result<()> {
+        Instance::terminate(self)
+    }
+    fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()> {
+        Instance::get_real(self, vr, out)
+    }
+    fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
+        Instance::set_real(self, vr, v)
+    }
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()> {
+        let mut buf = vec![0i32; vr.len()];
+        Instance::get_integer(self, vr, &mut buf)?;
+        for (o, x) in out.iter_mut().zip(buf) {
+            *o = x as i64;
+        }
+        Ok(())
+    }
+    fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()> {
+        let mut buf = Vec::with_capacity(v.len());
+        for (r, x) in vr.iter().zip(v) {
+            buf.push(i32::try_from(*x).map_err(|_| {
+                Error::Library(format!(
+                    "instance \"{}\": {x} for value reference {r} is outside the range of an FMI 2.0 Integer (32 bits)",
+                    self.name
+                ))
+            })?);
+        }
+        Instance::set_integer(self, vr, &buf)
+    }
+    fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
+        Instance::get_boolean(self, vr, out)
+    }
+    fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()> {
+        Instance::set_boolean(self, vr, v)
+    }
+    fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>> {
+        Instance::get_string(self, vr)
+    }
+    fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
+        Instance::set_string(self, vr, v)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult> {
+        Instance::do_step(self, t, h)
+    }
+    fn save_state(&mut self) -> Result<Vec<u8>> {
+        Instance::save_state(self)
+    }
+    fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()> {
+        Instance::restore_state(self, bytes, time)
     }
 }

@@ -2,17 +2,37 @@
 
 use crate::archive::{extract, file_uri, TempDir, DEFAULT_MAX_UNPACKED};
 use crate::error::{io, Error, Result};
-use crate::fmi::{Instance, Library};
+use crate::fmi::{Instance, Library, Slave};
+use crate::fmi3::{Instance3, Library3, TypeMap};
 use crate::md::ModelDescription;
 use std::path::{Path, PathBuf};
 
-/// The platform folder this master loads binaries from.
+/// The platform folder this master loads FMI 2.0 binaries from.
 pub const PLATFORM: &str = "linux64";
+/// The platform folder of FMI 3.0 binaries (a platform tuple).
+pub const PLATFORM3: &str = "x86_64-linux";
+
+/// The loaded binary of an FMU, by FMI version.
+pub enum Binary {
+    Fmi2(Library),
+    /// With the exact type of each variable, by value reference.
+    Fmi3(Library3, TypeMap),
+}
+
+impl Binary {
+    /// The version the binary reports (fmi2GetVersion, fmi3GetVersion).
+    pub fn version(&self) -> String {
+        match self {
+            Binary::Fmi2(l) => l.version(),
+            Binary::Fmi3(l, _) => l.version(),
+        }
+    }
+}
 
 pub struct Fmu {
     pub path: PathBuf,
     pub md: ModelDescription,
-    pub lib: Library,
+    pub lib: Binary,
     dir: TempDir,
 }
 
@@ -56,16 +76,20 @@ impl Fmu {
             return Err(Error::Archive { path: path.to_path_buf(), msg: "the archive has no modelDescription.xml at its root".into() });
         }
         let text = std::fs::read_to_string(&md_path).map_err(io("reading modelDescription.xml"))?;
-        let md = ModelDescription::parse(&text)?;
+        let (md, types) = ModelDescription::parse_any(&text)?;
         let id = md.model_identifier()?.to_string();
-        let bin = dir.path().join("binaries").join(PLATFORM).join(format!("{id}.so"));
+        let platform = if types.is_some() { PLATFORM3 } else { PLATFORM };
+        let bin = dir.path().join("binaries").join(platform).join(format!("{id}.so"));
         if !bin.exists() {
             return Err(Error::Archive {
                 path: path.to_path_buf(),
-                msg: format!("no binary for this platform: looked for binaries/{PLATFORM}/{id}.so; {}", binaries_held(dir.path())),
+                msg: format!("no binary for this platform: looked for binaries/{platform}/{id}.so; {}", binaries_held(dir.path())),
             });
         }
-        let lib = Library::load(&bin)?;
+        let lib = match types {
+            None => Binary::Fmi2(Library::load(&bin)?),
+            Some(t) => Binary::Fmi3(Library3::load(&bin)?, t),
+        };
         Ok(Fmu { path: path.to_path_buf(), md, lib, dir })
     }
 
@@ -77,7 +101,31 @@ impl Fmu {
         file_uri(&self.dir.path().join("resources"))
     }
 
-    pub fn instantiate(&self, name: &str, echo_info: bool) -> Result<Instance<'_>> {
-        Instance::new(&self.lib, name, &self.md.guid, &self.resource_uri(), echo_info)
+    /// An instance of the FMU (FMI 2.0 or 3.0) behind the co-simulation's interface.
+    pub fn instantiate(&self, name: &str, echo_info: bool) -> Result<Box<dyn Slave + Send + '_>> {
+        Ok(match &self.lib {
+            Binary::Fmi2(lib) => Box::new(Instance::new(lib, name, &self.md.guid, &self.resource_uri(), echo_info)?),
+            Binary::Fmi3(lib, types) => Box::new(Instance3::new(lib, types, name, &self.md.guid, &self.dir.path().join("resources"), echo_info)?),
+        })
+    }
+
+    /// The range of an Integer variable's type, with its name for messages: 32 bits in
+    /// FMI 2.0, the variable's own type in FMI 3.0.
+    pub fn integer_range(&self, vr: u32) -> (i128, i128, String) {
+        match &self.lib {
+            Binary::Fmi3(_, types) => match types.get(&vr).and_then(|(t, _)| t.range().map(|r| (r, *t))) {
+                Some(((lo, hi), t)) => (lo, hi, format!("{t:?}")),
+                None => (i64::MIN as i128, i64::MAX as i128, "an integer".into()),
+            },
+            Binary::Fmi2(_) => (i32::MIN as i128, i32::MAX as i128, "an FMI Integer (32 bits)".into()),
+        }
+    }
+
+    /// The FMI version of the FMU ("2.0" or "3.0").
+    pub fn fmi_major(&self) -> u32 {
+        match self.lib {
+            Binary::Fmi2(_) => 2,
+            Binary::Fmi3(..) => 3,
+        }
     }
 }

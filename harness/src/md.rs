@@ -215,6 +215,9 @@ pub struct ScalarVariable {
     pub string: Option<StrAttrs>,
     #[serde(rename = "Enumeration", default)]
     pub enumeration: Option<IntAttrs>,
+    /// Why rampsim cannot exchange the variable (an FMI 3.0 array, Binary or Clock), if so.
+    #[serde(skip)]
+    pub unsupported: Option<String>,
 }
 
 impl ScalarVariable {
@@ -385,6 +388,17 @@ fn fmi_version(text: &str) -> Option<String> {
 }
 
 impl ModelDescription {
+    /// Reads an FMI 2.0 or FMI 3.0 model description; for FMI 3.0 also the exact type of
+    /// each variable (see `md3`).
+    pub fn parse_any(text: &str) -> Result<(Self, Option<crate::fmi3::TypeMap>)> {
+        well_formed(text)?;
+        match fmi_version(text) {
+            Some(v) if v.split('.').next() == Some("3") => crate::md3::parse(text).map(|(md, t)| (md, Some(t))),
+            _ => Self::parse(text).map(|md| (md, None)),
+        }
+    }
+
+    /// Reads an FMI 2.0 model description.
     pub fn parse(text: &str) -> Result<Self> {
         well_formed(text)?;
         // Another FMI version is told apart before the FMI 2.0 fields are read (FMI 3.0 has
@@ -393,10 +407,13 @@ impl ModelDescription {
             if v != "2.0" {
                 let which = match v.split('.').next() {
                     Some("1") => format!("an FMI 1.0 FMU (fmiVersion \"{v}\")"),
-                    Some("3") => format!("an FMI 3.0 FMU (fmiVersion \"{v}\")"),
+                    Some("3") => format!("an FMI 3.0 FMU (fmiVersion \"{v}\"), read with ModelDescription::parse_any"),
                     _ => format!("an FMU of fmiVersion \"{v}\""),
                 };
-                return Err(Error::ModelDescription { line: None, msg: format!("this is {which}; rampsim runs FMI 2.0 Co-Simulation FMUs") });
+                return Err(Error::ModelDescription {
+                    line: None,
+                    msg: format!("this is {which}; rampsim runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"),
+                });
             }
         }
         let md: ModelDescription = quick_xml::de::from_str(text).map_err(|e| Error::ModelDescription { line: None, msg: e.to_string() })?;
@@ -437,8 +454,9 @@ impl ModelDescription {
         self.model_variables.variables.iter().find(|v| v.name == name)
     }
 
+    /// The outputs rampsim can exchange (an FMI 3.0 array output is left out).
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.model_variables.variables.iter().filter(|v| v.causality() == Causality::Output)
+        self.model_variables.variables.iter().filter(|v| v.causality() == Causality::Output && v.unsupported.is_none())
     }
 
     /// The Co-Simulation model identifier, checked to be what FMI 2.0 allows (a C
@@ -455,7 +473,7 @@ impl ModelDescription {
             return Err(Error::ModelDescription {
                 line: None,
                 msg: format!(
-                    "modelIdentifier \"{id}\" is not a C identifier (letters, digits and _, not starting with a digit), as FMI 2.0 requires"
+                    "modelIdentifier \"{id}\" is not a C identifier (letters, digits and _, not starting with a digit), as FMI 2.0 and 3.0 require"
                 ),
             });
         }

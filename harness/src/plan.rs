@@ -76,6 +76,9 @@ fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &s
             did_you_mean(var, md.model_variables.variables.iter().map(|v| v.name.as_str()))
         ))
     })?;
+    if let Some(why) = &v.unsupported {
+        return Err(Error::System(format!("{what}: \"{inst}.{var}\" is {why}, which rampsim cannot exchange")));
+    }
     Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v.causality()))
 }
 
@@ -161,13 +164,9 @@ impl Plan {
                     return Err(Error::System(format!("start value: \"{}.{var}\" is {} but was given {}", d.name, r.ty.name(), val.describe())));
                 }
                 if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
-                    if i32::try_from(*i).is_err() {
-                        return Err(Error::System(format!(
-                            "start value: \"{}.{var}\" = {i} is outside the range of an FMI Integer (32 bits, {} to {})",
-                            d.name,
-                            i32::MIN,
-                            i32::MAX
-                        )));
+                    let (lo, hi, what) = fmus[fmu_of[r.instance]].integer_range(r.vr);
+                    if (*i as i128) < lo || (*i as i128) > hi {
+                        return Err(Error::System(format!("start value: \"{}.{var}\" = {i} is outside the range of {what} ({lo} to {hi})", d.name)));
                     }
                 }
                 let settable_in_init = fmus[fmu_of[r.instance]].md.variable(var).is_some_and(|v| v.settable_in_initialization());

@@ -138,3 +138,63 @@ fn enumerations_are_integers_by_value() {
     let out = text(&o).0;
     assert!(out.contains("1 = linear, 2 = square"), "{out}");
 }
+
+#[test]
+fn fmi3_co_simulation_runs_alone_and_beside_fmi2() {
+    // Every scalar type through a start value; y = k u, i8_out wraps at 127.
+    let (o, csv) = simulate(
+        "Fmi3Types",
+        &["--start-value", "u=1.5", "--start-value", "k=3", "--start-value", "i8_in=127", "--start-value", "u64_in=9007199254740993"],
+    );
+    let err = text(&o).1;
+    assert!(!o.status.success() && err.contains("beyond 2^53"), "a UInt64 past 2^53 is refused, not rounded: {err}");
+    let (o, csv2) = simulate(
+        "Fmi3Types",
+        &["--start-value", "u=1.5", "--start-value", "k=3", "--start-value", "i8_in=127", "--start-value", "u64_in=41", "--start-value", "label=sea"],
+    );
+    assert!(o.status.success(), "{}", text(&o).1);
+    let last = csv2.lines().last().unwrap();
+    assert_eq!(csv2.lines().next().unwrap(), "time,y,x,f32_out,i8_out,u16_out,i32_out,i64_out,u64_out,b_out,label_out,counter");
+    assert_eq!(last, "1.0,4.5,1.4999999999999998,0.0,-128,0,0,1,42,1,\"sea\",10", "{csv}");
+    // Out of a type's range (checked before instantiation), or an array: refused by name.
+    let (o, _) = simulate("Fmi3Types", &["--start-value", "i8_in=300"]);
+    assert!(text(&o).1.contains("start value: \"Fmi3Types.i8_in\" = 300 is outside the range of Int8 (-128 to 127)"), "{}", text(&o).1);
+    let (o, _) = simulate("Fmi3Types", &["--output", "vec"]);
+    assert!(text(&o).1.contains("\"Fmi3Types.vec\" is an array (1 dimension)"), "{}", text(&o).1);
+    // A system of an FMI 3.0 and an FMI 2.0 FMU in a ring: gain.u = f3.y = k u,
+    // f3.f32_in = gain.y = 2 gain.u.
+    let d = tmp("mixed");
+    let sys = d.join("mixed.toml");
+    std::fs::write(
+        &sys,
+        format!(
+            r#"record = ["f3.y", "gain.y", "f3.f32_out", "f3.counter"]
+connections = ["f3.y -> gain.u", "gain.y -> f3.f32_in"]
+[experiment]
+stop = 0.3
+step = 0.1
+[[instance]]
+name = "f3"
+fmu = "{}"
+start = {{ "u" = 0.25, "k" = 4.0 }}
+[[instance]]
+name = "gain"
+fmu = "{}"
+"#,
+            fmu("Fmi3Types").display(),
+            fmu("Modelica_Blocks_Math_Gain").display()
+        ),
+    )
+    .unwrap();
+    let out = d.join("mixed.csv");
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let rows = std::fs::read_to_string(&out).unwrap();
+    // The FMI 3.0 FMU computes its outputs on leaving initialization mode, so gain.u is
+    // still 0 at t = 0; Jacobi exchange then carries f3.y = 1 into gain (gain.y = 2 after
+    // the first step) and gain.y into f3 a step later (f32_out = 2 f32_in = 4).
+    assert_eq!(
+        rows,
+        "time,f3.y,gain.y,f3.f32_out,f3.counter\n0.0,1.0,0.0,0.0,0\n0.1,1.0,2.0,0.0,1\n0.2,1.0,2.0,4.0,2\n0.30000000000000004,1.0,2.0,4.0,3\n"
+    );
+}

@@ -270,9 +270,13 @@ fn input_files_of_every_type_are_checked_against_their_inputs() {
 }
 
 #[test]
-fn fmi_1_and_3_archives_are_named_as_such() {
+fn fmi_1_archives_are_named_and_fmi_3_archives_read() {
     let d = tmp("versions");
-    for (v, want) in [("3.0", "this is an FMI 3.0 FMU"), ("1.0", "this is an FMI 1.0 FMU"), ("3.0-beta.2", "FMI 3.0")] {
+    for (v, want) in [
+        ("1.0", "this is an FMI 1.0 FMU (fmiVersion \"1.0\"); rampsim runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"),
+        ("3.0", "the FMU has no <CoSimulation> element"),
+        ("3.0-beta.2", "the FMU has no <CoSimulation> element"),
+    ] {
         let p = d.join(format!("v{v}.fmu"));
         let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
         z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
@@ -280,7 +284,7 @@ fn fmi_1_and_3_archives_are_named_as_such() {
         z.finish().unwrap();
         let o = rampsim(&["info", p.to_str().unwrap()]);
         let err = stderr(&o);
-        assert!(!o.status.success() && err.contains(want) && err.contains("rampsim runs FMI 2.0 Co-Simulation"), "{err}");
+        assert!(!o.status.success() && err.contains(want), "{v}: {err}");
         assert!(!err.contains("missing field"), "{err}");
     }
 }

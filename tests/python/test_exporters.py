@@ -68,3 +68,32 @@ def test_rampsim_equals_fmpy(name, start, tmp_path):
         t = data[:, 0]
         expected = 69.0 * np.sin(3.0 * np.concatenate([[0.0], t[:-1]]))
         assert np.allclose(data[:, header.index("y")], expected, atol=1e-12)
+
+
+FMI3_OUTPUTS = ["y", "x", "f32_out", "i8_out", "u16_out", "i32_out", "i64_out", "u64_out", "b_out", "counter"]
+
+
+def test_fmi3_rampsim_equals_fmpy(tmp_path):
+    """FMI 3.0 Co-Simulation: every scalar type, start values of each and a time-varying
+    Float64 input, in fmpy and rampsim (scalar outputs; rampsim refuses the array)."""
+    fmu = str(TEST_FMUS / "Fmi3Types.fmu")
+    assert validate_fmu(fmu) == []
+    start = {"k": 3.0, "f32_in": 0.1, "i8_in": 127, "u16_in": 40000, "i32_in": -7, "i64_in": 2**40, "u64_in": 2**50, "b_in": True}
+    signal = input_signal(tmp_path / "u.csv")
+    ref = simulate_fmu(fmu, stop_time=1.0, output_interval=0.1, start_values=dict(start, label="sea"), input=signal, output=FMI3_OUTPUTS)
+    out = tmp_path / "out.csv"
+    args = [str(RAMPSIM), "simulate", fmu, "--stop-time", "1", "--output-interval", "0.1", "--input-file", str(tmp_path / "u.csv"),
+            "--output-file", str(out), "--quiet", "--output", ",".join(FMI3_OUTPUTS), "--start-value", "label=sea"]
+    for k, v in start.items():
+        args += ["--start-value", f"{k}={str(v).lower() if isinstance(v, bool) else v}"]
+    subprocess.run(args, check=True)
+    header, data = read_csv(out)
+    assert header == ["time"] + FMI3_OUTPUTS
+    assert data.shape[0] == len(ref)
+    for i, col in enumerate(header):
+        a, b = data[:, i], ref[col].astype(float)
+        assert np.allclose(a, b, rtol=1e-12, atol=0), f"{col}: {a} vs {b}"
+    # The wrapping integer types and the Float32 output come back as the FMU computes them.
+    assert data[-1, header.index("i8_out")] == -128
+    assert data[-1, header.index("u16_out")] == (2 * 40000) % 65536
+    assert data[-1, header.index("f32_out")] == float(np.float32(2.0) * np.float32(0.1))

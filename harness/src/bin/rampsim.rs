@@ -13,7 +13,7 @@ use harness::Fmu;
 use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
-#[command(name = "rampsim", version, about = "Run FMI 2.0 Co-Simulation FMUs and systems of them")]
+#[command(name = "rampsim", version, about = "Run FMI 2.0 and FMI 3.0 Co-Simulation FMUs and systems of them")]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -226,14 +226,18 @@ fn info(path: &Path) -> Result<()> {
             "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} {}",
             v.name,
             v.value_reference,
-            v.var_type().name(),
+            match &fmu.lib {
+                harness::fmu::Binary::Fmi3(_, types) => types.get(&v.value_reference).map(|t| format!("{:?}", t.0)).unwrap_or_else(|| "-".into()),
+                harness::fmu::Binary::Fmi2(_) => v.var_type().name().to_string(),
+            },
             v.causality().as_str(),
             v.variability().as_str(),
             v.start_text().unwrap_or_default(),
             v.unit().unwrap_or(""),
-            match md.enumeration_items(v) {
-                Some(items) => format!("{} [{items}]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
-                None => v.description.clone().unwrap_or_default(),
+            match (md.enumeration_items(v), &v.unsupported) {
+                (Some(items), _) => format!("{} [{items}]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
+                (None, Some(why)) => format!("{} [{why}: not exchanged]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
+                (None, None) => v.description.clone().unwrap_or_default(),
             }
         );
         if r.is_err() {
