@@ -18,7 +18,7 @@ def find_rampsim(explicit=None):
     for c in [explicit, os.environ.get("RAMPSIM"), shutil.which("rampsim"), pathlib.Path(__file__).resolve().parents[2] / "target" / "release" / "rampsim"]:
         if c and pathlib.Path(c).is_file():
             return str(pathlib.Path(c).resolve())
-    raise RuntimeError("no rampsim binary: build it (cargo build --release -p harness), put it on PATH or pass --rampsim")
+    raise RuntimeError("no rampsim binary: build it (cargo build --release -p rampsim), put it on PATH or pass --rampsim")
 
 
 def _run(args):

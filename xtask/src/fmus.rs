@@ -47,7 +47,7 @@ fn build() -> Result<()> {
         cmd.args(["-p", f.package]);
     }
     // The model-description printers, the master and the Riccati command line.
-    cmd.args(["-p", "ship-ramp-ship", "-p", "harness"]);
+    cmd.args(["-p", "ship-ramp-ship", "-p", "rampsim"]);
     run(&mut cmd, "building the FMU binaries (release)")
 }
 

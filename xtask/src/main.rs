@@ -13,7 +13,6 @@ use std::time::Instant;
 
 mod exporters;
 mod fmus;
-mod paper;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
@@ -123,7 +122,7 @@ fn paper_quick_check() -> Result<()> {
     eprintln!("xtask: reduced main job (cargo xtask paper --quick)");
     let out = root().join("target/paper-quick");
     let _ = std::fs::remove_dir_all(&out);
-    paper::run(&root().join("target/fmu"), &out, paper::Scale { quick: true })?;
+    run(paper_cmd().arg("--quick").arg("--out").arg(&out), "the reduced main job (paper --quick)")?;
     let mut passed = 0;
     let mut failed = Vec::new();
     let mut check = |ok: bool, what: String| {
@@ -212,25 +211,23 @@ fn paper_quick_check() -> Result<()> {
     Ok(())
 }
 
+/// The paper binary (harness/paper), built in release.
+fn paper_cmd() -> Command {
+    let mut c = cargo();
+    c.args(["run", "--release", "--quiet", "-p", "paper", "--"]);
+    c
+}
+
 fn paper(args: &[String]) -> Result<()> {
     let quick = args.iter().any(|a| a == "--quick");
     let t0 = Instant::now();
     fmus::build_all()?;
-    let out = if quick { root().join("target/paper-quick") } else { root().join("results/paper") };
-    let t1 = Instant::now();
-    let o = paper::run(&root().join("target/fmu"), &out, paper::Scale { quick })?;
-    for (s, ok) in &o.checks {
-        eprintln!("paper: {} {s}", if *ok { "PASS" } else { "FAIL" });
+    let mut cmd = paper_cmd();
+    if quick {
+        cmd.arg("--quick");
     }
-    eprintln!(
-        "paper: wrote {} (report.md, summary.json, figures) in {:.0} s after a {:.0} s build",
-        o.dir.display(),
-        t1.elapsed().as_secs_f64(),
-        (t1 - t0).as_secs_f64()
-    );
-    if !quick && o.checks.iter().any(|c| !c.1) {
-        bail!("some checks of the studies failed (see {}/report.md)", o.dir.display());
-    }
+    run(&mut cmd, "the paper's studies (harness/paper)")?;
+    eprintln!("xtask: paper done in {:.0} s with the build", t0.elapsed().as_secs_f64());
     Ok(())
 }
 
@@ -239,8 +236,9 @@ const FUZZ_IN_TESTS: u64 = 3000;
 
 fn operability(args: &[String]) -> Result<()> {
     fmus::build_all()?;
-    let study = args.first().map(PathBuf::from).unwrap_or_else(|| root().join("studies/operability-north-atlantic.toml"));
-    paper::operability::run(&root(), &study)
+    let mut cmd = paper_cmd();
+    cmd.arg("operability").args(args.first());
+    run(&mut cmd, "the operability assessment (paper operability)")
 }
 
 fn fuzz(args: &[String]) -> Result<()> {
@@ -266,7 +264,7 @@ fn bench(_args: &[String]) -> Result<()> {
     let trivial = root().join("target/test-fmu/Trivial.fmu");
     let es = root().join("target/fmu/ExtremumSeeking.fmu");
     let out = cargo()
-        .args(["run", "--release", "--quiet", "-p", "harness", "--bin", "master-bench", "--"])
+        .args(["run", "--release", "--quiet", "-p", "rampsim", "--bin", "master-bench", "--"])
         .arg(&trivial)
         .arg(steps)
         .arg(&es)

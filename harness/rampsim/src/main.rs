@@ -2,15 +2,18 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
-use harness::csv::{CsvWriter, InputTable};
-use harness::execution::{Simulation, Summary};
-use harness::md::Causality;
-use harness::observer::{Observer, Progress};
-use harness::plan::Plan;
-use harness::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use harness::system::{load_fmus, load_system, Overrides};
-use harness::Fmu;
+use cosim::csv::{CsvWriter, InputTable};
+use cosim::execution::{Simulation, Summary};
+use cosim::observer::Observer;
+use cosim::plan::Plan;
+use cosim::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+use cosim::system::{load_fmus, load_system, Overrides};
+use fmi_import::md::Causality;
+use fmi_import::Fmu;
+use progress::Progress;
 use std::path::{Path, PathBuf};
+
+mod progress;
 
 #[derive(Parser)]
 #[command(name = "rampsim", version, about = "Run FMI 2.0 and FMI 3.0 Co-Simulation FMUs and systems of them")]
@@ -113,7 +116,7 @@ enum Cmd {
 
 fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: bool) -> Result<()> {
     use std::io::IsTerminal;
-    let study = harness::study::Study::read(path)?;
+    let study = cosim_study::Study::read(path)?;
     if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
         bail!("--cells: the study has {} cells, there is no cell {c}", study.cells.len());
     }
@@ -144,7 +147,7 @@ fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: b
         }
     };
     let only = (!cells.is_empty()).then_some(cells);
-    let (run, failed) = harness::study::sweep(&study, out, jobs, only, &progress).with_context(|| format!("sweeping {}", path.display()))?;
+    let (run, failed) = cosim_study::sweep(&study, out, jobs, only, &progress).with_context(|| format!("sweeping {}", path.display()))?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -165,13 +168,13 @@ fn export(system: &Path, out: &Path, ssp: bool) -> Result<()> {
     let refs: Vec<&Fmu> = fmus.iter().collect();
     // The same checks as a run, so that what is written runs.
     Plan::new(&refs, &loaded.spec).with_context(|| format!("checking {}", system.display()))?;
-    let d = harness::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
+    let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
     let name = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
     if ssp {
-        harness::ssp::write_archive(out, &name, &d)?;
+        cosim::ssp::write_archive(out, &name, &d)?;
         eprintln!("rampsim: wrote {}", out.display());
     } else {
-        let p = harness::osp::write(out, &d)?;
+        let p = cosim::osp::write(out, &d)?;
         eprintln!("rampsim: wrote {}", p.display());
     }
     if loaded.spec.experiment.algorithm != Algorithm::Jacobi {
@@ -186,21 +189,23 @@ fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
         format!(
             "--start-value: {} has no variable \"{name}\"{}",
             fmu.md.model_name,
-            harness::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str()))
+            cosim::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str()))
         )
     })?;
     let value = value.trim();
     let parsed = match v.var_type() {
-        harness::md::VarType::Real => StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?),
-        harness::md::VarType::Integer => {
+        fmi_import::md::VarType::Real => {
+            StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?)
+        }
+        fmi_import::md::VarType::Integer => {
             StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?)
         }
-        harness::md::VarType::Boolean => StartValue::Bool(match value {
+        fmi_import::md::VarType::Boolean => StartValue::Bool(match value {
             "true" | "1" => true,
             "false" | "0" => false,
             _ => bail!("--start-value {name}: \"{value}\" is not true or false"),
         }),
-        harness::md::VarType::String => StartValue::Text(value.to_string()),
+        fmi_import::md::VarType::String => StartValue::Text(value.to_string()),
     };
     Ok((name.to_string(), parsed))
 }
@@ -227,8 +232,8 @@ fn info(path: &Path) -> Result<()> {
             v.name,
             v.value_reference,
             match &fmu.lib {
-                harness::fmu::Binary::Fmi3(_, types) => types.get(&v.value_reference).map(|t| format!("{:?}", t.0)).unwrap_or_else(|| "-".into()),
-                harness::fmu::Binary::Fmi2(_) => v.var_type().name().to_string(),
+                fmi_import::fmu::Binary::Fmi3(_, types) => types.get(&v.value_reference).map(|t| format!("{:?}", t.0)).unwrap_or_else(|| "-".into()),
+                fmi_import::fmu::Binary::Fmi2(_) => v.var_type().name().to_string(),
             },
             v.causality().as_str(),
             v.variability().as_str(),
@@ -317,7 +322,7 @@ fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quie
 }
 
 /// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.
-fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool, allow_nonfinite: bool) -> harness::Result<Summary> {
+fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool, allow_nonfinite: bool) -> cosim::Result<Summary> {
     let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let mut csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
     let mut progress = Progress::default();
@@ -334,7 +339,7 @@ fn main() {
     let cli = Cli::parse();
     // SIGINT, SIGTERM, SIGHUP: the run stops after its current step, its rows are flushed,
     // and the FMUs (with their extraction folders) are dropped before the exit below.
-    if let Err(e) = ctrlc::set_handler(harness::interrupt::request) {
+    if let Err(e) = ctrlc::set_handler(cosim::interrupt::request) {
         eprintln!("rampsim: warning: no signal handler ({e}); an interrupt will not clean up");
     }
     let r = match &cli.cmd {
@@ -371,9 +376,9 @@ fn main() {
         Cmd::ExportSsp { system, out } => export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, quiet } => {
             if *describe {
-                harness::study::Study::read(study).and_then(|s| harness::study::describe(&s)).map(|d| println!("{d}")).map_err(Into::into)
+                cosim_study::Study::read(study).and_then(|s| cosim_study::describe(&s)).map(|d| println!("{d}")).map_err(Into::into)
             } else if let Some(b) = bundle {
-                harness::study::Study::read(study).and_then(|s| harness::study::bundle(&s, b)).map_err(Into::into)
+                cosim_study::Study::read(study).and_then(|s| cosim_study::bundle(&s, b)).map_err(Into::into)
             } else {
                 sweep(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")), *jobs, cells, *quiet)
             }
@@ -381,7 +386,7 @@ fn main() {
         Cmd::ExportOsp { system, out_dir } => export(system, out_dir, false),
     };
     if let Err(e) = r {
-        let interrupted = e.chain().any(|c| matches!(c.downcast_ref::<harness::Error>(), Some(harness::Error::Interrupted { .. })));
+        let interrupted = e.chain().any(|c| matches!(c.downcast_ref::<cosim::Error>(), Some(cosim::Error::Interrupted { .. })));
         eprintln!("rampsim: {}: {e}", if interrupted { "stopped" } else { "error" });
         for cause in e.chain().skip(1) {
             eprintln!("  caused by: {cause}");

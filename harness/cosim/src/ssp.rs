@@ -14,10 +14,10 @@
 //! (signal dictionaries, binding prefixes, other transformations) is an error that names
 //! the element and its line.
 
-use crate::archive::{extract, safe_relative, TempDir, DEFAULT_MAX_UNPACKED};
 use crate::error::{io, Error, Result};
-use crate::md::{Causality, ModelDescription, VarType};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+use fmi_import::archive::{extract, safe_relative, TempDir, DEFAULT_MAX_UNPACKED};
+use fmi_import::md::{Causality, ModelDescription, VarType};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -64,7 +64,7 @@ pub fn read_archive(path: &Path) -> Result<Loaded> {
     let dir = extract(path, DEFAULT_MAX_UNPACKED)?;
     let ssd = dir.path().join("SystemStructure.ssd");
     if !ssd.is_file() {
-        return Err(Error::Archive { path: path.to_path_buf(), msg: "the archive has no SystemStructure.ssd at its root".into() });
+        return Err(fmi_import::Error::Archive { path: path.to_path_buf(), msg: "the archive has no SystemStructure.ssd at its root".into() }.into());
     }
     let mut loaded = read_ssd_inside(&ssd, Some(dir.path())).map_err(|e| match e {
         Error::System(m) => Error::System(m.replace(&ssd.display().to_string(), &format!("{} (SystemStructure.ssd)", path.display()))),

@@ -492,7 +492,7 @@ mod tests {
         assert!(e.starts_with("modelDescription.xml, line "), "{e}");
     }
 
-    const ES: &str = include_str!("../../modelDescription/ExtremumSeeking.xml");
+    const ES: &str = include_str!("../../../modelDescription/ExtremumSeeking.xml");
 
     fn refused(text: &str, needle: &str) {
         let e = ModelDescription::parse(text).expect_err("refused").to_string();

@@ -1,31 +1,33 @@
-//! The harness's error type: every variant names what failed and where.
+//! The co-simulation's error type: an FMU's own errors (from `fmi-import`) and those of
+//! systems, tables and runs; every variant names what failed and where.
 
-use std::path::PathBuf;
-
+/// What went wrong in a system or a run.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{path}: {msg}")]
-    Archive { path: PathBuf, msg: String },
-    #[error("modelDescription.xml{}: {msg}", line.map(|l| format!(", line {l}")).unwrap_or_default())]
-    ModelDescription { line: Option<usize>, msg: String },
-    #[error("{0}")]
-    Library(String),
-    #[error("instance \"{instance}\": {function} returned {status} at t = {time}{}", if message.is_empty() { String::new() } else { format!(": {message}") })]
-    Fmi { instance: String, function: &'static str, status: &'static str, time: f64, message: String },
+    /// An FMU's archive, model description, binary or call.
+    #[error(transparent)]
+    Import(#[from] fmi_import::Error),
+    /// A system that does not check out against its FMUs, or a file that describes one.
     #[error("{0}")]
     System(String),
+    /// A CSV table (an input file, a sweep's results).
     #[error("{0}")]
     Csv(String),
+    /// Reading or writing a file.
     #[error("{what}: {source}")]
     Io { what: String, source: std::io::Error },
+    /// An FMU gave a NaN or infinite output.
     #[error("instance \"{instance}\": {variable} is {value} at t = {time}: a co-simulation exchanges finite numbers only (rampsim --allow-nonfinite records it and goes on)")]
     NonFinite { instance: String, variable: String, value: f64, time: f64 },
+    /// A signal asked the run to stop.
     #[error("interrupted at t = {time} after {steps} steps")]
     Interrupted { time: f64, steps: u64 },
 }
 
+/// A result with [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// An I/O error with what was being done, for `map_err`.
 pub fn io(what: impl Into<String>) -> impl FnOnce(std::io::Error) -> Error {
     let what = what.into();
     move |source| Error::Io { what, source }

@@ -4,9 +4,9 @@
 
 use crate::csv::InputTable;
 use crate::error::{Error, Result};
-use crate::fmu::Fmu;
-use crate::md::{Causality, VarType, Variability};
 use crate::spec::{did_you_mean, Algorithm, StartValue, SystemSpec};
+use fmi_import::md::{Causality, VarType, Variability};
+use fmi_import::Fmu;
 
 /// The most communication steps one run may take.
 pub const MAX_STEPS: u64 = 1_000_000_000;

@@ -4,12 +4,12 @@
 //! finished, so the rows so far stay written.
 
 use crate::error::{Error, Result};
-use crate::fmi::{Slave, StepResult};
-use crate::fmu::Fmu;
-use crate::md::VarType;
 use crate::observer::{ColumnKind, Observer};
 use crate::plan::{Plan, VarRef};
 use crate::spec::{Algorithm, StartValue};
+use fmi_import::fmi::{Slave, StepResult};
+use fmi_import::md::VarType;
+use fmi_import::Fmu;
 use std::time::{Duration, Instant};
 
 /// How a run went.
@@ -63,7 +63,7 @@ fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
             let mut x = [0i64];
             inst.get_integer(&[v.vr], &mut x)?;
             if x[0].abs() > EXACT_INTEGER {
-                return Err(Error::Library(format!(
+                return Err(Error::System(format!(
                     "instance \"{}\": the integer {} (value reference {}) is beyond 2^53, which rampsim exchanges exactly",
                     inst.name(),
                     x[0],
@@ -83,11 +83,12 @@ fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
 
 fn write_one(inst: &mut (dyn Slave + Send + '_), v: VarRef, x: f64) -> Result<()> {
     match v.ty {
-        VarType::Real => inst.set_real(&[v.vr], &[x]),
-        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i64]),
-        VarType::Boolean => inst.set_boolean(&[v.vr], &[x != 0.0]),
-        VarType::String => Ok(()),
+        VarType::Real => inst.set_real(&[v.vr], &[x])?,
+        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i64])?,
+        VarType::Boolean => inst.set_boolean(&[v.vr], &[x != 0.0])?,
+        VarType::String => {}
     }
+    Ok(())
 }
 
 impl<'f> Simulation<'f> {

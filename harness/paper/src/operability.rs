@@ -7,8 +7,8 @@
 
 use super::plots;
 use anyhow::{bail, Context, Result};
-use harness::csv::NumberTable;
-use harness::study::Study;
+use cosim::csv::NumberTable;
+use cosim_study::Study;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -36,7 +36,7 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     };
-    let (ran, failed_now) = harness::study::sweep(&study, &cells, jobs, None, &progress)?;
+    let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &progress)?;
     bar.finish_and_clear();
     let sweep_s = t0.elapsed().as_secs_f64();
     eprintln!("operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads");

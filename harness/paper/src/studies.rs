@@ -6,7 +6,7 @@ use super::plots::{bars, heat_map, lines, Panel};
 use super::sim::{amplitude, half_range, max_abs, mean, par_map, run, starts, std_dev, Fmus, RunSpec, Series};
 use super::Scale;
 use anyhow::{Context, Result};
-use harness::system::StartValue;
+use cosim::system::StartValue;
 use std::path::Path;
 
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -269,14 +269,14 @@ fn moving_mean_path(time: &[f64], x: &[f64], y: &[f64], span: f64) -> Vec<(f64, 
 fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<Vec<f64>>> {
     let path = crate::root().join("studies/paper-costmap.toml");
     let (settle, stop) = (scale.secs(200.0, 60.0), scale.secs(400.0, 120.0));
-    let mut study = harness::study::Study::read_with(&path, |f| {
+    let mut study = cosim_study::Study::read_with(&path, |f| {
         f.experiment.stop = Some(stop);
         f.sweeps[0].linspace = None;
         f.sweeps[0].values = Some(grid_r.to_vec());
         f.sweeps[1].values = Some(grid_b.iter().map(|b| b / DEG).collect());
         f.metrics[0].settle = settle;
     })?;
-    study.set_start("plant.wave.amplitude", harness::spec::StartValue::Real(a));
+    study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
     let out = std::env::temp_dir().join(format!("paper-costmap-{}-{}.csv", std::process::id(), a.to_bits()));
     let _ = std::fs::remove_file(&out);
     let bar = indicatif::ProgressBar::new(study.cells.len() as u64);
@@ -285,11 +285,11 @@ fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    harness::study::sweep(&study, &out, jobs, None, &|d, _| bar.set_position(d as u64))?;
+    cosim_study::sweep(&study, &out, jobs, None, &|d, _| bar.set_position(d as u64))?;
     bar.finish_and_clear();
     let text = std::fs::read_to_string(&out)?;
     let _ = std::fs::remove_file(&out);
-    let _ = std::fs::remove_file(harness::study::provenance_path(&out));
+    let _ = std::fs::remove_file(cosim_study::provenance_path(&out));
     let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
     let nb = grid_b.len();
     for l in text.lines().skip(1) {

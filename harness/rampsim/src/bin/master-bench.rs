@@ -2,11 +2,11 @@
 //! (y = u, no computation): the cost of set, doStep and get through the C ABI and of the
 //! master's bookkeeping. Run through `cargo xtask bench`, which also times fmpy.
 
-use harness::csv::CsvWriter;
-use harness::execution::Simulation;
-use harness::plan::Plan;
-use harness::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, SystemSpec};
-use harness::Fmu;
+use cosim::csv::CsvWriter;
+use cosim::execution::Simulation;
+use cosim::plan::Plan;
+use cosim::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, SystemSpec};
+use fmi_import::Fmu;
 use std::time::Instant;
 
 fn main() -> anyhow::Result<()> {

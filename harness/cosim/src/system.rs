@@ -222,11 +222,12 @@ fn sniff_osp(path: &Path) -> bool {
 
 /// Loads the FMUs of a system; connections named input-first (OSP allows either order)
 /// are turned around.
-pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<crate::Fmu>> {
+pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>> {
     let mut fmus = Vec::new();
     for (i, p) in loaded.fmus.iter().enumerate() {
         let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
-        let f = crate::Fmu::load(p).map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
+        let f =
+            fmi_import::Fmu::load(p).map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
         fmus.push(f);
     }
     let causality = |inst: &str, var: &str| {
@@ -235,8 +236,8 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<crate::Fmu>> {
     };
     let mut conns = loaded.spec.connections.clone();
     for c in &mut conns {
-        if causality(&c.from.0, &c.from.1) == Some(crate::md::Causality::Input)
-            && causality(&c.to.0, &c.to.1) == Some(crate::md::Causality::Output)
+        if causality(&c.from.0, &c.from.1) == Some(fmi_import::md::Causality::Input)
+            && causality(&c.to.0, &c.to.1) == Some(fmi_import::md::Causality::Output)
             && c.factor == 1.0
             && c.offset == 0.0
         {

@@ -327,9 +327,9 @@ fn an_oversize_archive_is_refused() {
     let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
     let p = d.join("big.fmu");
     make_zip(&p, &refs, None);
-    let e = harness::Fmu::load_with_limit(&p, 1 << 20).err().expect("refused");
+    let e = fmi_import::Fmu::load_with_limit(&p, 1 << 20).err().expect("refused");
     assert!(e.to_string().contains("unpacks to more than 1048576 bytes"), "{e}");
-    assert!(harness::Fmu::load_with_limit(&p, 64 << 20).is_ok());
+    assert!(fmi_import::Fmu::load_with_limit(&p, 64 << 20).is_ok());
 }
 
 #[test]
@@ -357,11 +357,11 @@ fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
 
 #[test]
 fn saved_system_states_continue_bit_identically() {
-    use harness::execution::Simulation;
-    use harness::plan::Plan;
-    use harness::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-    let plant = harness::Fmu::load(&fmu("ShipRampShip")).unwrap();
-    let es = harness::Fmu::load(&fmu("ExtremumSeeking")).unwrap();
+    use cosim::execution::Simulation;
+    use cosim::plan::Plan;
+    use cosim::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+    let plant = fmi_import::Fmu::load(&fmu("ShipRampShip")).unwrap();
+    let es = fmi_import::Fmu::load(&fmu("ExtremumSeeking")).unwrap();
     let fmus = [&plant, &es];
     let instances = vec![
         InstanceSpec { name: "plant".into(), fmu: 0, start: vec![("wave.model".into(), StartValue::Int(2))] },
@@ -582,7 +582,7 @@ fn archives_with_duplicate_or_too_many_entries_are_refused_before_writing() {
     std::fs::write(&p, bytes).unwrap();
     refused(&p, "twice");
     let mut many = fmu_entries();
-    for i in 0..harness::archive::MAX_ENTRIES {
+    for i in 0..fmi_import::archive::MAX_ENTRIES {
         many.push((format!("resources/e{i}"), Vec::new()));
     }
     let refs: Vec<(&str, &[u8])> = many.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();

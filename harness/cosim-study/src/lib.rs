@@ -25,13 +25,13 @@
 //! Configurations (`[[configuration]]` with a name, a system and start values) are the
 //! outermost dimension. Each cell is independent; a failed cell is a row with its error.
 
-use crate::error::{io, Error, Result};
-use crate::execution::Simulation;
-use crate::observer::Observer;
-use crate::plan::Plan;
-use crate::spec::{split_name, StartValue, SystemSpec};
-use crate::system::{load_fmus, load_system, Overrides};
-use crate::Fmu;
+use cosim::error::{io, Error, Result};
+use cosim::execution::Simulation;
+use cosim::observer::Observer;
+use cosim::plan::Plan;
+use cosim::spec::{split_name, StartValue, SystemSpec};
+use cosim::system::{load_fmus, load_system, Overrides};
+use fmi_import::Fmu;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -239,7 +239,7 @@ impl Sweep {
             rows.clone()
         } else {
             let p = self.table.as_ref().map(|t| base.join(t)).unwrap_or_default();
-            let t = crate::csv::NumberTable::read(&p)?;
+            let t = cosim::csv::NumberTable::read(&p)?;
             let cols: Vec<usize> = self
                 .variables
                 .iter()
@@ -485,7 +485,7 @@ pub struct Prepared {
     pub specs: Vec<SystemSpec>,
     /// Per configuration, the sorted GUIDs of its FMUs (provenance).
     pub guids: Vec<Vec<String>>,
-    _dirs: Vec<Option<crate::archive::TempDir>>,
+    _dirs: Vec<Option<fmi_import::archive::TempDir>>,
 }
 
 impl Study {
@@ -540,7 +540,7 @@ pub fn with_cell(spec: &SystemSpec, cell: &Cell, fmus: &[Fmu]) -> Result<SystemS
         let md = &fmus[inst.fmu].md;
         for (k, v) in &mut inst.start {
             if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
-                if var.var_type() != crate::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
+                if var.var_type() != fmi_import::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
                     *v = StartValue::Int(*x as i64);
                 }
             }
@@ -670,7 +670,7 @@ pub fn sweep(
             pool.install(|| {
                 use rayon::prelude::*;
                 todo.par_iter().enumerate().for_each_with(tx, |tx, (k, cell)| {
-                    if crate::interrupt::requested() {
+                    if cosim::interrupt::requested() {
                         return;
                     }
                     let r = run_cell(study, prep, cell);
@@ -695,7 +695,7 @@ pub fn sweep(
         Ok(())
     });
     result?;
-    if crate::interrupt::requested() && written < total {
+    if cosim::interrupt::requested() && written < total {
         return Err(Error::Interrupted { time: 0.0, steps: written as u64 });
     }
     Ok((written, failed))
@@ -736,9 +736,9 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     for (i, (_, sys, _)) in study.configurations.iter().enumerate() {
         let mut loaded = load_system(sys, &Overrides::default())?;
         let fmus = load_fmus(&mut loaded)?;
-        let d = crate::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
+        let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
         let p = tmp.join(format!("system-{i}.ssp"));
-        crate::ssp::write_archive(&p, &format!("system-{i}"), &d)?;
+        cosim::ssp::write_archive(&p, &format!("system-{i}"), &d)?;
         archives.push(p);
     }
     let body = toml::to_string(&doc).map_err(|e| Error::System(format!("writing the bundled study: {e}")))?;

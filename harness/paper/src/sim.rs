@@ -1,11 +1,11 @@
 //! Running the project's FMUs through the harness library (the project's own master).
 
 use anyhow::{Context, Result};
-use harness::execution::Simulation;
-use harness::observer::TimeSeries;
-use harness::plan::Plan;
-use harness::spec::{Algorithm, Connection, ExperimentSpec, StartValue, SystemSpec};
-use harness::Fmu;
+use cosim::execution::Simulation;
+use cosim::observer::TimeSeries;
+use cosim::plan::Plan;
+use cosim::spec::{Algorithm, Connection, ExperimentSpec, StartValue, SystemSpec};
+use cosim::Fmu;
 use std::path::Path;
 
 /// The three FMUs of the project, loaded once and shared by every run and thread.
@@ -86,13 +86,9 @@ pub struct RunSpec<'a> {
 /// ending the run itself leaves `stopped` set.
 pub fn run(spec: &RunSpec) -> Result<Series> {
     let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
-    let instances = spec
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(k, (n, _, s))| harness::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() })
-        .collect();
-    let connections = spec.connections.iter().map(|(a, b)| Connection::between(a, b)).collect::<harness::Result<Vec<_>>>()?;
+    let instances =
+        spec.instances.iter().enumerate().map(|(k, (n, _, s))| cosim::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() }).collect();
+    let connections = spec.connections.iter().map(|(a, b)| Connection::between(a, b)).collect::<cosim::Result<Vec<_>>>()?;
     let (algorithm, order): (Algorithm, Vec<String>) = match &spec.order {
         Some(o) => (Algorithm::GaussSeidel, o.iter().map(|s| s.to_string()).collect()),
         None => (Algorithm::Jacobi, vec![]),

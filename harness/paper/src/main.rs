@@ -1,9 +1,13 @@
-//! `cargo xtask paper`: the paper's studies on this project's model, run through the
-//! project's own master, written to `results/paper/` as figures, `report.md` and
-//! `summary.json`.
+//! `paper`: the paper's studies on this project's model, run through the project's own
+//! co-simulation and study engine, written to `results/paper/` as figures, `report.md` and
+//! `summary.json` (`cargo xtask paper` builds the FMUs and runs it), and the North
+//! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`).
+//!
+//! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
+//!        paper operability [STUDY]
 
 mod hydro;
-pub mod operability;
+mod operability;
 mod plots;
 mod report;
 mod sim;
@@ -33,6 +37,55 @@ impl Scale {
 pub struct Outcome {
     pub dir: PathBuf,
     pub checks: Vec<(String, bool)>,
+}
+
+/// The repository's root (the studies and the FMUs are found from it).
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
+}
+
+fn usage() -> ! {
+    eprintln!("usage: paper [--quick] [--fmu-dir DIR] [--out DIR]\n       paper operability [STUDY]");
+    std::process::exit(2)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let r = if args.first().map(String::as_str) == Some("operability") {
+        let study = args.get(1).map(PathBuf::from).unwrap_or_else(|| root().join("studies/operability-north-atlantic.toml"));
+        operability::run(&root(), &study)
+    } else {
+        let (mut quick, mut fmu_dir, mut out) = (false, root().join("target/fmu"), None);
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--quick" => quick = true,
+                "--fmu-dir" => fmu_dir = it.next().map(PathBuf::from).unwrap_or_else(|| usage()),
+                "--out" => out = Some(it.next().map(PathBuf::from).unwrap_or_else(|| usage())),
+                _ => usage(),
+            }
+        }
+        let out = out.unwrap_or_else(|| root().join(if quick { "target/paper-quick" } else { "results/paper" }));
+        main_job(&fmu_dir, &out, Scale { quick })
+    };
+    if let Err(e) = r {
+        eprintln!("paper: error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+/// The main job: every study, its checks printed; failed checks fail the full job.
+fn main_job(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<()> {
+    let t0 = Instant::now();
+    let o = run(fmu_dir, out, scale)?;
+    for (s, ok) in &o.checks {
+        eprintln!("paper: {} {s}", if *ok { "PASS" } else { "FAIL" });
+    }
+    eprintln!("paper: wrote {} (report.md, summary.json, figures) in {:.0} s", o.dir.display(), t0.elapsed().as_secs_f64());
+    if !scale.quick && o.checks.iter().any(|c| !c.1) {
+        anyhow::bail!("some checks of the studies failed (see {}/report.md)", o.dir.display());
+    }
+    Ok(())
 }
 
 /// Times a study and says so.

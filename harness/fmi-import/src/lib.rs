@@ -1,0 +1,16 @@
+//! FMU import: an FMU archive unpacked with limits (untrusted input), its model
+//! description read (FMI 2.0 and FMI 3.0 into one type), its binary checked and loaded,
+//! and instances called through the C ABI behind one [`fmi::Slave`] interface whatever
+//! their FMI version. Every status becomes a `Result` naming the instance, the function
+//! and the time.
+
+pub mod archive;
+pub mod error;
+pub mod fmi;
+pub mod fmi3;
+pub mod fmu;
+pub mod md;
+pub mod md3;
+
+pub use error::{Error, Result};
+pub use fmu::Fmu;
