@@ -138,18 +138,9 @@ pub fn split_name(s: &str) -> Result<(String, String)> {
     }
 }
 
-/// Edit distance, for did-you-mean suggestions.
+/// Edit distance (Levenshtein, over characters), for did-you-mean suggestions.
 pub fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + (ca != *cb) as usize).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
+    strsim::levenshtein(a, b)
 }
 
 /// " (did you mean \"x\"?)" for the closest candidate, if it is close.

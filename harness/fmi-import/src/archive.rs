@@ -3,49 +3,32 @@
 use crate::error::{io, Error, Result};
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Default cap on the total unpacked size [bytes].
 pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
 /// Cap on the number of entries of an archive (an FMU has a handful to a few hundred).
 pub const MAX_ENTRIES: usize = 10_000;
 
-/// A folder only this process can read, removed when dropped.
+/// A folder only this process can read (mode 0700), removed when dropped: `tempfile`'s,
+/// which creates it with a random name atomically, named with a prefix for rampsim.
 #[derive(Debug)]
 pub struct TempDir {
-    path: PathBuf,
+    inner: tempfile::TempDir,
 }
 
 impl TempDir {
+    /// A new folder in the system's temporary folder, its name starting with `prefix`.
     pub fn new(prefix: &str) -> Result<Self> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let base = std::env::temp_dir();
-        for _ in 0..100 {
-            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-            let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.subsec_nanos()).unwrap_or(0);
-            let path = base.join(format!("{prefix}-{}-{n}-{nanos}", std::process::id()));
-            let mut b = std::fs::DirBuilder::new();
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::DirBuilderExt;
-                b.mode(0o700);
-            }
-            match b.create(&path) {
-                Ok(()) => return Ok(TempDir { path }),
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => return Err(io(format!("creating a temporary folder in {}", base.display()))(e)),
-            }
-        }
-        Err(Error::Library("could not create a unique temporary folder".into()))
+        tempfile::Builder::new()
+            .prefix(&format!("{prefix}-{}-", std::process::id()))
+            .tempdir()
+            .map(|inner| TempDir { inner })
+            .map_err(io(format!("creating a temporary folder in {}", std::env::temp_dir().display())))
     }
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-}
 
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.path);
+    /// The folder.
+    pub fn path(&self) -> &Path {
+        self.inner.path()
     }
 }
 
@@ -103,7 +86,12 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
         let name = entry.name().to_string();
-        let rel = safe_relative(&name).ok_or_else(|| bad(format!("entry \"{name}\" would be written outside the extraction folder")))?;
+        // The zip reader's own check (absolute names, `..` above the root, NUL bytes), and
+        // this importer's stricter one: no `..` at all and no backslashes.
+        let rel = entry
+            .enclosed_name()
+            .and_then(|_| safe_relative(&name))
+            .ok_or_else(|| bad(format!("entry \"{name}\" would be written outside the extraction folder")))?;
         if entry.is_symlink() {
             return Err(bad(format!("entry \"{name}\" is a symbolic link")));
         }

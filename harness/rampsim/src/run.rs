@@ -1,0 +1,54 @@
+//! `rampsim run`: a system (TOML, SSP, OSP) run to its stop time; and the run both
+//! `run` and `simulate` share (a CSV writer and a progress bar as the observers).
+
+use crate::progress::Progress;
+use anyhow::{Context, Result};
+use cosim::csv::CsvWriter;
+use cosim::execution::{Simulation, Summary};
+use cosim::observer::Observer;
+use cosim::plan::Plan;
+use cosim::system::{load_fmus, load_system, Overrides};
+use fmi_import::md::Causality;
+use fmi_import::Fmu;
+use std::path::{Path, PathBuf};
+
+pub fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quiet: bool, allow_nonfinite: bool) -> Result<()> {
+    let mut loaded = load_system(path, over)?;
+    let fmus = load_fmus(&mut loaded)?;
+    let fmus: Vec<&Fmu> = fmus.iter().collect();
+    let spec = &loaded.spec;
+    let conns = &spec.connections;
+    let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, false, allow_nonfinite).with_context(|| format!("running {}", path.display()))?;
+    if let Some(why) = s.ended_early {
+        eprintln!("rampsim: {why}");
+    }
+    if !quiet {
+        let inputs: usize = fmus.iter().map(|f| f.md.model_variables.variables.iter().filter(|v| v.causality() == Causality::Input).count()).sum();
+        eprintln!(
+            "rampsim: {} instances, {} connections ({} inputs in all), {} data exchange, {} steps to t = {} in {:.3} s",
+            plan.names.len(),
+            conns.len(),
+            inputs,
+            plan.algorithm.name(),
+            s.steps,
+            s.final_time,
+            s.wall.as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+/// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.
+pub fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool, allow_nonfinite: bool) -> cosim::Result<Summary> {
+    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+    let mut progress = Progress::default();
+    let mut sim = Simulation::new(fmus, plan, debug)?;
+    sim.allow_nonfinite(allow_nonfinite);
+    let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
+    if !quiet {
+        observers.push(&mut progress);
+    }
+    sim.run(&mut observers)
+}

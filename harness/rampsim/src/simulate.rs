@@ -1,0 +1,78 @@
+//! `rampsim simulate`: one FMU run as fmusim and `fmpy simulate` run it.
+
+use crate::run::run;
+use anyhow::{bail, Context, Result};
+use cosim::csv::InputTable;
+use cosim::plan::Plan;
+use cosim::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+use fmi_import::Fmu;
+use std::path::{Path, PathBuf};
+
+pub fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
+    let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
+    let v = fmu.md.variable(name).with_context(|| {
+        format!(
+            "--start-value: {} has no variable \"{name}\"{}",
+            fmu.md.model_name,
+            cosim::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str()))
+        )
+    })?;
+    let value = value.trim();
+    let parsed = match v.var_type() {
+        fmi_import::md::VarType::Real => {
+            StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?)
+        }
+        fmi_import::md::VarType::Integer => {
+            StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?)
+        }
+        fmi_import::md::VarType::Boolean => StartValue::Bool(match value {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => bail!("--start-value {name}: \"{value}\" is not true or false"),
+        }),
+        fmi_import::md::VarType::String => StartValue::Text(value.to_string()),
+    };
+    Ok((name.to_string(), parsed))
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    path: &Path,
+    start_time: Option<f64>,
+    stop_time: Option<f64>,
+    interval: Option<f64>,
+    start_values: &[String],
+    input_file: Option<&PathBuf>,
+    output_file: Option<&PathBuf>,
+    output: &[String],
+    quiet: bool,
+    debug: bool,
+    allow_nonfinite: bool,
+) -> Result<()> {
+    let fmu = Fmu::load(path)?;
+    let de = fmu.md.default_experiment;
+    let start = start_time.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
+    let stop = stop_time.or(de.and_then(|d| d.stop_time)).unwrap_or(start + 1.0);
+    let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
+    let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
+    let table = input_file.map(|p| InputTable::read(p)).transpose()?;
+    let spec = SystemSpec {
+        // The instance is named by the modelIdentifier, a C identifier: a modelName such as
+        // Modelica.Blocks.Math.Add may hold dots, which instance names cannot.
+        instances: vec![InstanceSpec { name: fmu.md.model_identifier()?.to_string(), fmu: 0, start: starts }],
+        connections: vec![],
+        record: output.to_vec(),
+        experiment: ExperimentSpec { start, stop, step, algorithm: Algorithm::Jacobi, order: vec![] },
+        input_table: table,
+    };
+    let fmus = [&fmu];
+    let plan = Plan::new(&fmus, &spec)?;
+    let s = run(&fmus, &plan, output_file, quiet, debug, allow_nonfinite).with_context(|| format!("simulating {}", path.display()))?;
+    if let Some(why) = s.ended_early {
+        eprintln!("rampsim: {why}");
+    }
+    if !quiet {
+        eprintln!("rampsim: {} steps to t = {} in {:.3} s", s.steps, s.final_time, s.wall.as_secs_f64());
+    }
+    Ok(())
+}

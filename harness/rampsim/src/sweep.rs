@@ -1,0 +1,52 @@
+//! `rampsim sweep`: a study's cells on all cores, with a progress bar or line.
+
+use anyhow::{bail, Context, Result};
+use std::path::Path;
+
+pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: bool) -> Result<()> {
+    use std::io::IsTerminal;
+    let study = cosim_study::Study::read(path)?;
+    if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
+        bail!("--cells: the study has {} cells, there is no cell {c}", study.cells.len());
+    }
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let t0 = std::time::Instant::now();
+    let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cells, eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    // Without a terminal (a log, a batch job), a line every 10 s instead of a bar.
+    let last = std::sync::Mutex::new(std::time::Instant::now());
+    let progress = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        } else if !quiet {
+            if let Ok(mut l) = last.lock() {
+                if l.elapsed().as_secs_f64() >= 10.0 {
+                    *l = std::time::Instant::now();
+                    let el = t0.elapsed().as_secs_f64();
+                    eprintln!("rampsim: {done}/{total} cells, {el:.0} s, eta {:.0} s", el / done.max(1) as f64 * (total - done) as f64);
+                }
+            }
+        }
+    };
+    let only = (!cells.is_empty()).then_some(cells);
+    let (run, failed) = cosim_study::sweep(&study, out, jobs, only, &progress).with_context(|| format!("sweeping {}", path.display()))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if !quiet {
+        eprintln!(
+            "rampsim: {run} cells run ({failed} failed) of {} in {:.1} s on {jobs} threads; results in {}",
+            study.cells.len(),
+            t0.elapsed().as_secs_f64(),
+            out.display()
+        );
+    }
+    Ok(())
+}
