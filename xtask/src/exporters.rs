@@ -17,7 +17,7 @@ struct CFmu {
     /// Preprocessor switches that select the behaviour.
     defines: &'static [&'static str],
     /// FMI 2.0 model descriptions are written by [`fmi2_description`]; FMI 3.0 ones are
-    /// committed beside the source (tests/fmus/<id>.xml).
+    /// committed beside the source (`tests/fmus/<id>.xml`).
     fmi3: bool,
     /// Extra variables of the FMI 2.0 description (after u, y, k, t), and their outputs.
     extra: Extra,

@@ -67,18 +67,18 @@ pub struct Params {
     /// Low-pass corner on the demodulated signal in mode 1, first order [rad/s] (it removes
     /// the products of the two dithers). Mode 2 filters at each channel's own frequency.
     pub lowpass_frequency: f64,
-    /// Time constant of the amplitude detector's low-pass on y² [s]: two first-order stages
+    /// Time constant of the amplitude detector's low-pass on y² \[s\]: two first-order stages
     /// of half this each, which reject the 2ω ripple of y² far better than one stage.
     pub amplitude_time_constant: f64,
     /// Ramp penalty base P in J = A · P^p1 (1 disables it).
     pub penalty: f64,
     pub mode: Mode,
-    /// Hold the initial values this long while the cost settles [s].
+    /// Hold the initial values this long while the cost settles \[s\].
     pub start_delay: f64,
     pub log_cost: bool,
-    /// Internal update interval [s]; a communication step is cut into pieces of at most this.
+    /// Internal update interval \[s\]; a communication step is cut into pieces of at most this.
     pub max_dt: f64,
-    /// Time constant of the plant's response to p1 [s]: the amplitude of y follows a
+    /// Time constant of the plant's response to p1 \[s\]: the amplitude of y follows a
     /// change of p1 with this lag, so the penalty is delayed alike; a lag seen by one
     /// term of J and not the other biases the optimum found. The default is the ramp
     /// actuator's time constant (physics.md §5), which dominates the plant's lag.

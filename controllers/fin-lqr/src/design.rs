@@ -92,7 +92,7 @@ impl Lqr {
     }
 }
 
-/// Fin area needed for a force: A = F / (½ ρ v² C_L) [m²].
+/// Fin area needed for a force: A = F / (½ ρ v² C_L) \[m²\].
 pub fn fin_area(force: f64, density: f64, speed: f64, lift: f64) -> f64 {
     force.abs() / (0.5 * density * speed * speed * lift)
 }

@@ -5,6 +5,65 @@
 //! layer checks the call sequence from one table ([`state`]), refuses bad values before
 //! anything is applied, saves FMU states as plain data, logs only through the callback,
 //! and never lets a panic cross the C boundary.
+//!
+//! A minimal FMU, y = k u, whose crate is built as a `cdylib`:
+//!
+//! ```
+//! use fmi2_export::{Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+//! use serde::{Deserialize, Serialize};
+//! use std::sync::OnceLock;
+//!
+//! struct Vars {
+//!     u: RealVar,
+//!     k: RealVar,
+//!     y: RealVar,
+//! }
+//!
+//! fn built() -> &'static (ModelInfo, Vars) {
+//!     static B: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
+//!     B.get_or_init(|| {
+//!         let mut b = ModelBuilder::new("Gain", "y = k u", "2026-01-01T00:00:00Z");
+//!         let v = Vars {
+//!             u: b.real("u").input(0.0).add(),
+//!             k: b.real("k").parameter(2.0).desc("gain").add(),
+//!             y: b.real("y").output().add(),
+//!         };
+//!         (b.finish(), v)
+//!     })
+//! }
+//!
+//! #[derive(Clone, Serialize, Deserialize)]
+//! pub struct Gain;
+//!
+//! impl Model for Gain {
+//!     fn info() -> &'static ModelInfo {
+//!         &built().0
+//!     }
+//!     fn new() -> Self {
+//!         Gain
+//!     }
+//!     fn initialize(&mut self, _v: &Values, _t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
+//!         Ok(())
+//!     }
+//!     fn outputs(&self, v: &mut Values) {
+//!         let x = &built().1;
+//!         v.set_real(x.y, v.real(x.k) * v.real(x.u));
+//!     }
+//!     fn step(&mut self, _v: &Values, _t: f64, _h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
+//!         Ok(StepOutcome::Continue)
+//!     }
+//! }
+//!
+//! // The 34 fmi2* entry points of the shared library.
+//! fmi2_export::export_fmu!(crate::Gain);
+//!
+//! fn main() {
+//!     // Its modelDescription.xml, with a GUID that is a hash of the description.
+//!     let info = Gain::info();
+//!     let xml = fmi2_export::xml::model_description(info, &fmi2_export::xml::guid_of(info));
+//!     assert!(xml.contains(r#"name="k""#) && xml.contains(r#"causality="parameter""#));
+//! }
+//! ```
 
 pub mod builder;
 pub mod ffi;
@@ -21,8 +80,6 @@ pub use fmi2_abi;
 pub use model::{Ctx, Model, ModelError, StepOutcome};
 pub use vars::{BoolVar, IntVar, ModelInfo, RealVar, StrVar, Values};
 
-/// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
-/// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.
 /// Declares an FMU's variables once: each entry is a field of the handle struct and the
 /// builder calls that declare it, and the list order is the value-reference order.
 ///
@@ -54,6 +111,8 @@ macro_rules! declare_variables {
     };
 }
 
+/// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
+/// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.
 #[macro_export]
 macro_rules! variable_table {
     ($vars:ty, $build:path) => {

@@ -43,7 +43,7 @@ pub struct ControlModel {
     pub damping: SMatrix<f64, 4, 4>,
     /// Generalised force of the ramp's weight on q [N, N m].
     pub ramp_weight: SVector<f64, 4>,
-    /// Horizontal wave phase k₀·x of the T-Craft's centre at rest [rad] (the Sea Base's
+    /// Horizontal wave phase k₀·x of the T-Craft's centre at rest \[rad\] (the Sea Base's
     /// is 0).
     pub tc_phase: f64,
 }

@@ -10,18 +10,18 @@ pub const G: f64 = 9.81;
 /// What defines a hull.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HullParams {
-    /// Length L [m].
+    /// Length L \[m\].
     pub length: f64,
-    /// Radius r of the half cylinder [m]; the beam is 2r.
+    /// Radius r of the half cylinder \[m\]; the beam is 2r.
     pub radius: f64,
-    /// Deck height above the waterline [m]; moves the joint points only.
+    /// Deck height above the waterline \[m\]; moves the joint points only.
     pub freeboard: f64,
     /// Water density ρ [kg/m³] (the hull's own density too: it floats at its deck).
     pub density: f64,
     pub zeta_heave: f64,
     pub zeta_roll: f64,
     pub zeta_pitch: f64,
-    /// Surge, sway and yaw damping time T_d [s]: D = (M + A)/T_d.
+    /// Surge, sway and yaw damping time T_d \[s\]: D = (M + A)/T_d.
     pub drift_time: f64,
 }
 
@@ -47,12 +47,12 @@ impl HullParams {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Hull {
     pub p: HullParams,
-    /// Displaced volume ∇ = π r² L / 2 [m³].
+    /// Displaced volume ∇ = π r² L / 2 \[m³\].
     pub volume: f64,
     pub mass: f64,
-    /// Waterplane area A_w = 2 r L [m²].
+    /// Waterplane area A_w = 2 r L \[m²\].
     pub waterplane: f64,
-    /// Depth of B (and G) below the waterline, 4r/(3π) [m].
+    /// Depth of B (and G) below the waterline, 4r/(3π) \[m\].
     pub kb: f64,
     pub bm_t: f64,
     pub bm_l: f64,
@@ -128,12 +128,12 @@ impl Hull {
         Ok((m, inv))
     }
 
-    /// Beam B = 2r [m].
+    /// Beam B = 2r \[m\].
     pub fn beam(&self) -> f64 {
         2.0 * self.p.radius
     }
 
-    /// Mass plus added mass, translational (body axes) [kg].
+    /// Mass plus added mass, translational (body axes) \[kg\].
     pub fn mass_total(&self) -> [f64; 3] {
         [self.mass + self.added[0], self.mass + self.added[1], self.mass + self.added[2]]
     }

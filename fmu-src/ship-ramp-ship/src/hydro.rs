@@ -39,7 +39,7 @@ pub struct HydroDb {
     pub name: String,
     /// Frequency grid [rad/s], increasing.
     pub omega: Vec<f64>,
-    /// Heading grid [rad], uniform over the full circle from 0.
+    /// Heading grid \[rad\], uniform over the full circle from 0.
     pub heading: Vec<f64>,
     /// Added mass at infinite frequency, about G [kg, kg m, kg m²].
     pub a_inf: [[f64; 6]; 6],
@@ -49,7 +49,7 @@ pub struct HydroDb {
     /// Water density and gravity the database was computed with.
     pub rho: f64,
     pub g: f64,
-    /// The half cylinder's length and radius, where the database is of one [m].
+    /// The half cylinder's length and radius, where the database is of one \[m\].
     pub cylinder: Option<(f64, f64)>,
 }
 
@@ -306,7 +306,7 @@ impl HydroDb {
         }
     }
 
-    /// Energy held by the radiation states [J].
+    /// Energy held by the radiation states \[J\].
     pub fn stored_energy(&self, x: &[f64]) -> f64 {
         self.terms.iter().zip(x.chunks_exact(2)).map(|(t, s)| 0.5 * (s[1] * s[1] + t.omega * t.omega * s[0] * s[0])).sum()
     }

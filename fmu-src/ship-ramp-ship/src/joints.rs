@@ -54,7 +54,7 @@ impl JointCase {
     }
 }
 
-/// ZYX Euler angles (φ, θ, ψ) of a rotation matrix [rad].
+/// ZYX Euler angles (φ, θ, ψ) of a rotation matrix \[rad\].
 pub fn euler_zyx(r: &Matrix3<f64>) -> [f64; 3] {
     let roll = r[(2, 1)].atan2(r[(2, 2)]);
     let pitch = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
@@ -97,12 +97,12 @@ pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [SpringDamper { k: [1e5, 0.0, 1e6
 /// What a joint reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointState {
-    /// Relative angles (roll, pitch, yaw) of the ramp to the vessel [rad].
+    /// Relative angles (roll, pitch, yaw) of the ramp to the vessel \[rad\].
     pub angles: [f64; 3],
     pub rates: [f64; 3],
     /// Spring–damper torques −k e − c ė per axis [N m] (zero on locked axes).
     pub torque: [f64; 3],
-    /// Spring energy ½ Σ k e² [J].
+    /// Spring energy ½ Σ k e² \[J\].
     pub energy: f64,
 }
 

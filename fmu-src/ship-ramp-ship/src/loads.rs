@@ -24,7 +24,7 @@ pub fn phi(u: f64) -> f64 {
 }
 
 /// Wave excitation of a hull whose centre is at world (x, y) with yaw ψ, for waves
-/// travelling at heading β: heave force along world z [N], roll and pitch moments about
+/// travelling at heading β: heave force along world z \[N\], roll and pitch moments about
 /// the body x and y axes [N m]. Signs follow physics.md §2: a wave crest under the bow
 /// pushes the bow up (negative pitch moment).
 pub fn excitation(h: &Hull, field: &Field, x: f64, y: f64, yaw: f64, beta: f64) -> [f64; 3] {
@@ -271,7 +271,7 @@ impl Expansion {
     }
 
     /// The loads on hull `vessel` (0, 1 as given to `build`) at stage `stage` (0, 1, 2
-    /// for t0, t0 + dt/2, t0 + dt) and pose `pose`: heave force along world z [N], roll
+    /// for t0, t0 + dt/2, t0 + dt) and pose `pose`: heave force along world z \[N\], roll
     /// and pitch moments about the body x and y axes [N m], as [`excitation`] gives them.
     /// None where the pose is outside the expansion's bounds.
     pub fn loads(&self, vessel: usize, stage: usize, pose: Pose) -> Option<[f64; 3]> {

@@ -5,11 +5,11 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RampParams {
-    /// Width [m].
+    /// Width \[m\].
     pub width: f64,
     /// Mass per metre of length [kg/m].
     pub mass_per_length: f64,
-    /// Thickness [m].
+    /// Thickness \[m\].
     pub thickness: f64,
 }
 
@@ -20,7 +20,7 @@ impl Default for RampParams {
 }
 
 impl RampParams {
-    /// Mass [kg] and principal inertia about the centre (I_x, I_y, I_z) [kg m²] of a
+    /// Mass \[kg\] and principal inertia about the centre (I_x, I_y, I_z) [kg m²] of a
     /// uniform plate of length `r` along its x axis.
     pub fn mass_inertia(&self, r: f64) -> (f64, [f64; 3]) {
         let m = self.mass_per_length * r;

@@ -17,7 +17,7 @@ pub const MAX_COMPONENTS: usize = 128;
 pub struct Component {
     /// Wavenumber [rad/m].
     pub k: f64,
-    /// In-phase and quadrature amplitudes at this instant [m].
+    /// In-phase and quadrature amplitudes at this instant \[m\].
     pub c: f64,
     pub s: f64,
 }
@@ -40,7 +40,7 @@ impl Field {
         &self.comps[..self.n]
     }
 
-    /// Elevation [m] at world (x, y) for waves travelling at heading β [rad].
+    /// Elevation \[m\] at world (x, y) for waves travelling at heading β \[rad\].
     pub fn elevation(&self, x: f64, y: f64, beta: f64) -> f64 {
         let (sb, cb) = beta.sin_cos();
         self.components()
@@ -97,7 +97,7 @@ impl Saelid {
         Saelid { omega0, lambda, gain: 2.0 * lambda * omega0 * sigma, dt, seed, t0, j: 0, x: [0.0; 2] }
     }
 
-    /// Variance of the elevation, K_w² π / (4 λ ω₀) [m²].
+    /// Variance of the elevation, K_w² π / (4 λ ω₀) \[m²\].
     pub fn variance(&self) -> f64 {
         self.gain * self.gain * std::f64::consts::PI / (4.0 * self.lambda * self.omega0)
     }
@@ -212,7 +212,7 @@ impl Spectrum {
 }
 
 impl Spectrum {
-    /// Elevations [m] at world points (x, y) for waves travelling at heading β, at time t
+    /// Elevations \[m\] at world points (x, y) for waves travelling at heading β, at time t
     /// with the intensity scaled by `scale` (as [`Field::elevation`] of [`Sea::field`],
     /// with the vectorised sine and cosine).
     pub fn elevations<const P: usize>(&self, t: f64, scale: f64, points: [(f64, f64); P], beta: f64) -> [f64; P] {

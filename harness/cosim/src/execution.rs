@@ -198,7 +198,7 @@ impl<'f> Simulation<'f> {
         Ok(())
     }
 
-    /// The current communication point [s].
+    /// The current communication point \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }

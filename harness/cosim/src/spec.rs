@@ -109,7 +109,7 @@ pub struct InstanceSpec {
 pub struct ExperimentSpec {
     pub start: f64,
     pub stop: f64,
-    /// The communication step [s]; the last step is shortened to end at `stop`.
+    /// The communication step \[s\]; the last step is shortened to end at `stop`.
     pub step: f64,
     pub algorithm: Algorithm,
     /// Gauss–Seidel order by instance name (empty: declaration order).

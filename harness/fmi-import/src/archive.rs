@@ -4,7 +4,7 @@ use crate::error::{io, Error, Result};
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
-/// Default cap on the total unpacked size [bytes].
+/// Default cap on the total unpacked size \[bytes\].
 pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
 /// Cap on the number of entries of an archive (an FMU has a handful to a few hundred).
 pub const MAX_ENTRIES: usize = 10_000;

@@ -14,10 +14,10 @@ pub struct HydroStudy {
     pub omegas: Vec<f64>,
     /// [model][vessel: Sea Base, T-Craft][heave m/m, pitch deg/m] per frequency.
     pub rao: [[[Vec<f64>; 2]; 2]; 2],
-    /// Ramp-pitch amplitude at the ES start point (5 m, 60°), free T-Craft [deg], or why
+    /// Ramp-pitch amplitude at the ES start point (5 m, 60°), free T-Craft \[deg\], or why
     /// the run stopped.
     pub start_amp_deg: [Result<f64, String>; 2],
-    /// Fin study σ of attach.dz, (fins off, fins on), seed mean [m], or why a run stopped.
+    /// Fin study σ of attach.dz, (fins off, fins on), seed mean \[m\], or why a run stopped.
     pub fin_sigma: [Result<(f64, f64), String>; 2],
     pub seeds: u64,
 }

@@ -4,7 +4,7 @@
 //! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`).
 //!
 //! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
-//!        paper operability [STUDY]
+//!        paper operability \[STUDY\]
 
 mod hydro;
 mod operability;

@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
 
-/// Per configuration, heading [deg] → operability in 0..1.
+/// Per configuration, heading \[deg\] → operability in 0..1.
 type ByHeading = BTreeMap<String, Vec<(f64, f64)>>;
 
 pub fn run(root: &Path, study_path: &Path) -> Result<()> {

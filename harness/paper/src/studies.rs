@@ -13,10 +13,10 @@ pub const DEG: f64 = 180.0 / std::f64::consts::PI;
 /// Ramp penalty P of the ES cost J = amplitude · P^R: this project's choice (physics.md §8:
 /// it puts the optimum near 11.5 m if the amplitude falls as 1/R), the ES FMU's default.
 pub const PENALTY: f64 = 1.09;
-/// The sea-state-4 significant wave height (physics.md §4) [m].
+/// The sea-state-4 significant wave height (physics.md §4) \[m\].
 pub const HS: f64 = 1.88;
 /// The paper's open-loop joint pitch (§4.3: "about ±10 degrees" at both joints), the one
-/// number the regular-wave amplitude is calibrated on [deg].
+/// number the regular-wave amplitude is calibrated on \[deg\].
 pub const CALIBRATION_TARGET_DEG: f64 = 10.0;
 /// The paper's white noise of "unity power" read as a Simulink noise power of 1 gives a
 /// sea of Hs ≈ 1.14 m instead of our fit's 2.02 m (physics.md §4).
@@ -25,7 +25,7 @@ pub const SAELID_HS: f64 = 2.02;
 
 pub type Starts = Vec<(String, StartValue)>;
 
-/// A plant in a regular sea: joint case, amplitude [m], ramp length [m], heading [rad],
+/// A plant in a regular sea: joint case, amplitude \[m\], ramp length \[m\], heading \[rad\],
 /// then any further start values.
 pub fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts {
     let mut s = starts(&[
@@ -61,15 +61,15 @@ pub fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Ser
 pub struct SeaChoice {
     pub calibrated: f64,
     pub half_hs: f64,
-    /// Mean of the two joints' largest pitch at the calibrated amplitude [deg].
+    /// Mean of the two joints' largest pitch at the calibrated amplitude \[deg\].
     pub achieved_deg: f64,
-    /// The same at a = Hs/2 [deg].
+    /// The same at a = Hs/2 \[deg\].
     pub half_hs_deg: f64,
     pub rule: String,
 }
 
 /// Mean of the largest |joint pitch| at both joints, P joints, R = 5 m, heading 45°, no
-/// absorbers, after the transient [deg].
+/// absorbers, after the transient \[deg\].
 fn open_loop_joint_pitch(fmus: &Fmus, a: f64, scale: Scale) -> Result<f64> {
     let (stop, settle) = (scale.secs(600.0, 120.0), scale.secs(200.0, 60.0));
     let s = single(fmus, plant(1.0, a, 5.0, 45.0 / DEG, &[]), &["plant.joint.tc.pitch", "plant.joint.sb.pitch"], stop)?;
@@ -123,7 +123,7 @@ pub struct EsResult {
     /// Grid minimum and the interior minimum refined by a quadratic fit: (R, heading deg, cost).
     pub grid_min: (f64, f64, f64),
     pub min: (f64, f64, f64),
-    /// Ramp-pitch amplitude at the start point (5 m, 60°) without ES [deg]: free T-Craft,
+    /// Ramp-pitch amplitude at the start point (5 m, 60°) without ES \[deg\]: free T-Craft,
     /// and with station keeping.
     pub amp_initial_deg: f64,
     pub amp_initial_sk_deg: f64,
@@ -408,7 +408,7 @@ pub struct PassiveRow {
     pub delta_heave_mean: f64,
     pub delta_heave_amplitude: f64,
     pub max_ramp_deg: [f64; 3],
-    /// The T-Craft's own roll and yaw in the world, largest |.| [deg].
+    /// The T-Craft's own roll and yaw in the world, largest |.| \[deg\].
     pub tc_world_deg: [f64; 2],
     pub stopped: Option<String>,
 }
@@ -638,7 +638,7 @@ pub struct FinsResult {
     pub fin_force: f64,
     pub fin_area: f64,
     /// Mean open-loop maximum over the same seeds with the sea scaled to the "unity power"
-    /// reading, Hs ≈ 1.14 m [m].
+    /// reading, Hs ≈ 1.14 m \[m\].
     pub mean_max_open_unity_power: f64,
     /// The first seed's runs, for the figures.
     pub open: Series,

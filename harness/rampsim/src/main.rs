@@ -29,7 +29,7 @@ enum Cmd {
         start_time: Option<f64>,
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
-        /// Communication step and output interval [s].
+        /// Communication step and output interval \[s\].
         #[arg(long)]
         output_interval: Option<f64>,
         /// NAME=VALUE, repeatable.
@@ -61,13 +61,13 @@ enum Cmd {
         system: PathBuf,
         #[arg(long)]
         output_file: Option<PathBuf>,
-        /// Start time [s] (overrides the file's).
+        /// Start time \[s\] (overrides the file's).
         #[arg(long, allow_negative_numbers = true)]
         start_time: Option<f64>,
-        /// Stop time [s] (overrides the file's; needed where the file has none).
+        /// Stop time \[s\] (overrides the file's; needed where the file has none).
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
-        /// Communication step [s] (overrides the file's).
+        /// Communication step \[s\] (overrides the file's).
         #[arg(long)]
         step_size: Option<f64>,
         /// Comma-separated INSTANCE.VARIABLE to record (default: the file's list, or every

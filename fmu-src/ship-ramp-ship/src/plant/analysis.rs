@@ -9,7 +9,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 impl Plant {
     /// Total mechanical energy: kinetic (with added mass), hydrostatic, springs, ramp
-    /// gravity [J].
+    /// gravity \[J\].
     pub fn energy(&self, inp: &Inputs) -> f64 {
         let ms = self.masses(self.length);
         let rots = rots(&self.bodies);

@@ -21,7 +21,7 @@ pub(super) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// One rigid body's state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Body {
-    /// World position of the centre of gravity [m].
+    /// World position of the centre of gravity \[m\].
     pub p: Vector3<f64>,
     /// Orientation, body → world (kept normalized after each step).
     pub q: Quaternion<f64>,

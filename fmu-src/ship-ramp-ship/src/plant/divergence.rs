@@ -12,13 +12,13 @@ pub enum Divergence {
     NonFinite { body: &'static str, t: f64 },
     /// The Schur complement of the constraints is not positive definite.
     Singular { t: f64 },
-    /// The joint constraints fail by more than the tolerance after the projection [m].
+    /// The joint constraints fail by more than the tolerance after the projection \[m\].
     Constraints { error: f64, t: f64 },
     /// A vessel rolls or pitches beyond `max_angle`.
     Capsize { vessel: &'static str, t: f64, roll: f64, pitch: f64, limit: f64 },
     /// The ramp turns beyond the fold angle relative to a vessel.
     FoldOver { vessel: &'static str, t: f64, roll: f64, pitch: f64, yaw: f64 },
-    /// The T-Craft's bow comes within the minimum gap of the Sea Base's stern [m].
+    /// The T-Craft's bow comes within the minimum gap of the Sea Base's stern \[m\].
     Crash { t: f64, gap: f64 },
 }
 

@@ -89,7 +89,7 @@ impl Plant {
     /// The internal step, and whether the roll springs are split off: when the roll axis
     /// alone would cut the step to less than half and `params.split_roll` allows, the step
     /// the other axes need, with the roll spring–dampers applied as kicks (see
-    /// [`Plant::roll_kick`]).
+    /// `Plant::roll_kick`).
     pub fn step_plan(&self, inp: &Inputs) -> (f64, bool) {
         let free = self.params.case.free_axes();
         let (others, roll) = self.axis_steps(inp);

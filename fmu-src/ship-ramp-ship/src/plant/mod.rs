@@ -98,22 +98,22 @@ pub struct Plant {
     pub sb: Hull,
     pub tc: Hull,
     pub sea: Sea,
-    /// Amplitude input at which the stochastic seas have their design intensity [m].
+    /// Amplitude input at which the stochastic seas have their design intensity \[m\].
     pub design_amplitude: f64,
     pub bodies: [Body; 3],
     pub t: f64,
     pub length: f64,
     pub heading: f64,
     pub length_rate: f64,
-    /// Largest position-constraint residual after the last projection [m].
+    /// Largest position-constraint residual after the last projection \[m\].
     pub constraint_error: f64,
-    /// Largest residual before projection over the run [m] (the integrator's drift).
+    /// Largest residual before projection over the run \[m\] (the integrator's drift).
     pub max_drift: f64,
     c66: f64,
     /// Joint points in vessel body axes: SB stern, TC bow.
     s_sb: Vector3<f64>,
     s_tc: Vector3<f64>,
-    /// Rest heights of the two centres of gravity (unloaded), per vessel [m].
+    /// Rest heights of the two centres of gravity (unloaded), per vessel \[m\].
     pub z_rest: [f64; 2],
     x_tc_rest: f64,
     /// Seakeeping databases per vessel (`hydro.model = 2`), or None (the paper's model).
@@ -247,7 +247,7 @@ impl Plant {
         self.spectral.0 = [0, 1].map(|v| comps.iter().map(|c| dbs[v].at_frequency(c.0)).collect());
     }
 
-    /// Energy held by the radiation states [J] (0 with the paper's hydrodynamics).
+    /// Energy held by the radiation states \[J\] (0 with the paper's hydrodynamics).
     pub fn radiation_energy(&self) -> f64 {
         self.radiation().map(|(_, r, db)| db.stored_energy(&self.rad[r])).sum()
     }

@@ -24,7 +24,7 @@ pub enum WaveLoads {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StationKeeping {
     pub enabled: bool,
-    /// Undamped natural periods [s]: surge, sway, yaw.
+    /// Undamped natural periods \[s\]: surge, sway, yaw.
     pub period: [f64; 3],
     /// Damping ratios: surge, sway, yaw.
     pub zeta: [f64; 3],
@@ -56,21 +56,21 @@ impl StationKeeping {
 /// it is off.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tolerances {
-    /// The projection stops when the largest position residual is below this [m]. Much
+    /// The projection stops when the largest position residual is below this \[m\]. Much
     /// larger and the drift of the joints accumulates into the energy; much smaller than
     /// the round-off of positions of order 100 m (about 1e-14 m) and it never stops early.
     pub projection_residual: f64,
     /// Newton corrections of the projection at most. One suffices after a regular step;
     /// more only matter after a large perturbation (`Plant::perturb`).
     pub projection_iterations: usize,
-    /// A residual above this after the projection is divergence [m] (physics.md §6 asks
+    /// A residual above this after the projection is divergence \[m\] (physics.md §6 asks
     /// for < 1e-6 m at all times).
     pub constraint_limit: f64,
     /// A relative angle of ramp to vessel above this (or above `PlantParams::max_angle`,
-    /// whichever is larger) is a ramp folding over [rad]. Below about 60° a stiffly held
+    /// whichever is larger) is a ramp folding over \[rad\]. Below about 60° a stiffly held
     /// ramp pitching in a high sea would be stopped though it is fine.
     pub fold_angle: f64,
-    /// A gap between the Sea Base's stern and the T-Craft's bow below this is a crash [m].
+    /// A gap between the Sea Base's stern and the T-Craft's bow below this is a crash \[m\].
     pub min_gap: f64,
 }
 
@@ -89,21 +89,21 @@ pub struct PlantParams {
     pub ramp: RampParams,
     pub ramp_actuator: Actuator,
     pub heading_actuator: Actuator,
-    /// Ramp length at the start [m].
+    /// Ramp length at the start \[m\].
     pub initial_length: f64,
-    /// Initial wave heading β [rad].
+    /// Initial wave heading β \[rad\].
     pub initial_heading: f64,
-    /// Period of the Sea Base's weak yaw spring [s].
+    /// Period of the Sea Base's weak yaw spring \[s\].
     pub sb_yaw_period: f64,
     /// Hydrodynamic damping on (false for the energy checks).
     pub damping: bool,
     /// Gravity on the ramp on.
     pub ramp_gravity: bool,
-    /// Largest internal step [s].
+    /// Largest internal step \[s\].
     pub max_step: f64,
     /// Drop the joint constraints (each vessel floats alone; for free-decay checks).
     pub detached: bool,
-    /// Vessel roll or pitch, or a joint angle, beyond this is divergence [rad].
+    /// Vessel roll or pitch, or a joint angle, beyond this is divergence \[rad\].
     pub max_angle: f64,
     /// Station keeping of the T-Craft (off by default).
     pub station_keeping: StationKeeping,
@@ -144,14 +144,14 @@ impl Default for PlantParams {
 /// The plant's inputs, held over a communication step.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
-    /// Regular-wave amplitude [m] (for the other sea models, Hs/2 of the design sea
+    /// Regular-wave amplitude \[m\] (for the other sea models, Hs/2 of the design sea
     /// scales their intensity).
     pub amplitude: f64,
     /// Regular-wave frequency [rad/s].
     pub omega: f64,
-    /// Commanded ramp length [m].
+    /// Commanded ramp length \[m\].
     pub cmd_length: f64,
-    /// Commanded wave heading [rad].
+    /// Commanded wave heading \[rad\].
     pub cmd_heading: f64,
     /// Joint spring–dampers, indexed by vessel: [`super::SEA_BASE`], [`super::T_CRAFT`].
     pub joints: [SpringDamper; 2],
