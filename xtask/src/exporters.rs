@@ -92,12 +92,15 @@ fn fmi2_description(f: &CFmu) -> String {
         Extra::Enumerations => {
             types = concat!(
                 "  <TypeDefinitions>\n",
-                "    <SimpleType name=\"Shape\"><Enumeration><Item name=\"linear\" value=\"1\"/><Item name=\"square\" value=\"2\"/></Enumeration></SimpleType>\n",
-                "    <SimpleType name=\"Region\"><Enumeration><Item name=\"below\" value=\"1\"/><Item name=\"above\" value=\"2\"/></Enumeration></SimpleType>\n",
+                "    <SimpleType name=\"Shape\"><Enumeration><Item name=\"linear\" value=\"1\"/><Item name=\"square\" \
+                    value=\"2\"/></Enumeration></SimpleType>\n",
+                "    <SimpleType name=\"Region\"><Enumeration><Item name=\"below\" value=\"1\"/><Item name=\"above\" \
+                    value=\"2\"/></Enumeration></SimpleType>\n",
                 "  </TypeDefinitions>\n"
             )
             .into();
-            vars.push(r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#.into());
+            vars.push(r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration \
+                declaredType="Shape" start="1"/></ScalarVariable>"#.into());
             vars.push(r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#.into());
             outputs.push(6);
         }
@@ -105,7 +108,10 @@ fn fmi2_description(f: &CFmu) -> String {
     let vars: String = vars.iter().map(|v| format!("    {v}\n")).collect();
     let outs: String = outputs.iter().map(|i| format!("      <Unknown index=\"{i}\"/>\n")).collect();
     format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" generationTool=\"tests/fmus/exporter2.c\" variableNamingConvention=\"structured\">\n  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\"/>\n{types}  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.1\"/>\n  <ModelVariables>\n{vars}  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n{outs}    </Outputs>\n    <InitialUnknowns>\n{outs}    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n",
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" \
+            generationTool=\"tests/fmus/exporter2.c\" variableNamingConvention=\"structured\">\n  <CoSimulation modelIdentifier=\"{id}\" \
+                canHandleVariableCommunicationStepSize=\"true\"/>\n{types}  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.1\"/>\n  \
+                    <ModelVariables>\n{vars}  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n{outs}    </Outputs>\n    <InitialUnknowns>\n{outs}    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n",
         name = f.model_name,
         guid = guid(f.id),
         id = f.id,

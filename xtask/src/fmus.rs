@@ -101,7 +101,8 @@ fn package(list: &[Fmu], folder: &str) -> Result<Vec<PathBuf>> {
             z.start_file("documentation/index.html", opts)?;
             writeln!(
                 z,
-                "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{id}</title></head><body><h1>{id}</h1><p>See the project README for the model, its variables and how to use it.</p></body></html>",
+                "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{id}</title></head><body><h1>{id}</h1><p>See the project README for the \
+                    model, its variables and how to use it.</p></body></html>",
                 id = f.id
             )?;
             z.finish()?;

@@ -58,7 +58,8 @@ fmi2_export::declare_variables! {
             .desc("time constant of the low-pass on y^2 in the amplitude detector")
             .add(),
         penalty: RealVar = b.real("penalty").parameter(Params::default().penalty).min(1e-6).desc("ramp penalty base P in J = amplitude * P^p1").add(),
-        mode: IntVar = b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without dither").add(),
+        mode: IntVar = b.int("mode").parameter(1).range(1.0, 2.0).desc("1 = dithered ES (Ariyur & Krstic), 2 = the paper's loop without \
+            dither").add(),
         delay: RealVar = b
             .real("start.delay")
             .parameter(Params::default().start_delay)
@@ -66,7 +67,8 @@ fmi2_export::declare_variables! {
             .min(0.0)
             .desc("hold the initial values this long while the cost settles")
             .add(),
-        log_cost: BoolVar = b.boolean("cost.log").parameter(Params::default().log_cost).desc("seek on ln J (same minimum, gains independent of the scale of y)").add(),
+        log_cost: BoolVar = b.boolean("cost.log").parameter(Params::default().log_cost).desc("seek on ln J (same minimum, gains independent of the \
+            scale of y)").add(),
         response_lag: RealVar = b
             .real("response.lag")
             .parameter(Params::default().response_lag)
@@ -74,7 +76,8 @@ fmi2_export::declare_variables! {
             .min(0.0)
             .desc("time constant of the plant's response of the amplitude to p1; the penalty is delayed alike (0 = none)")
             .add(),
-        max_dt: RealVar = b.real("solver.maxStep").parameter(Params::default().max_dt).unit("s").min(1e-6).desc("largest internal update interval").add(),
+        max_dt: RealVar = b.real("solver.maxStep").parameter(Params::default().max_dt).unit("s").min(1e-6).desc("largest internal update \
+            interval").add(),
         cost: RealVar = b.real("cost").output().desc("J = amplitude * penalty^p1").add(),
         amplitude: RealVar = b.real("amplitude").output().desc("sqrt(2 * lowpass(y^2))").add(),
     }
@@ -86,14 +89,52 @@ fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'stat
         initial: b.real(&format!("{p}.initial")).parameter(c.initial).unit(unit).desc(&format!("initial value of {what}")).add(),
         min: b.real(&format!("{p}.min")).parameter(c.min).unit(unit).desc(&format!("lower bound of {what}")).add(),
         max: b.real(&format!("{p}.max")).parameter(c.max).unit(unit).desc(&format!("upper bound of {what}")).add(),
-        gain: b.real(&format!("{p}.gain")).parameter(c.gain).tunable().min(0.0).desc("integrator gain: the estimate moves at -gain times the cost gradient").add(),
-        dither_amplitude: b.real(&format!("{p}.ditherAmplitude")).parameter(c.dither_amplitude).unit(unit).min(0.0).desc("dither amplitude (mode 1)").add(),
-        dither_frequency: b.real(&format!("{p}.ditherFrequency")).parameter(c.dither_frequency).unit("rad/s").min(1e-9).desc("dither (mode 1) or demodulation (mode 2) frequency").add(),
-        max_rate: b.real(&format!("{p}.maxRate")).parameter(c.max_rate).min(0.0).desc(&format!("largest rate of the estimate of {what} [its unit per s]")).add(),
+        gain: b
+            .real(&format!("{p}.gain"))
+            .parameter(c.gain)
+            .tunable()
+            .min(0.0)
+            .desc(
+                "integrator gain: the estimate moves at -gain times the cost \
+            gradient",
+            )
+            .add(),
+        dither_amplitude: b
+            .real(&format!("{p}.ditherAmplitude"))
+            .parameter(c.dither_amplitude)
+            .unit(unit)
+            .min(0.0)
+            .desc(
+                "dither amplitude (mode \
+            1)",
+            )
+            .add(),
+        dither_frequency: b
+            .real(&format!("{p}.ditherFrequency"))
+            .parameter(c.dither_frequency)
+            .unit("rad/s")
+            .min(1e-9)
+            .desc(
+                "dither (mode 1) or \
+            demodulation (mode 2) frequency",
+            )
+            .add(),
+        max_rate: b
+            .real(&format!("{p}.maxRate"))
+            .parameter(c.max_rate)
+            .min(0.0)
+            .desc(&format!(
+                "largest rate of the estimate of {what} [its unit per \
+            s]"
+            ))
+            .add(),
         log_scale: b
             .boolean(&format!("{p}.logScale"))
             .parameter(c.log_scale)
-            .desc(&format!("seek on log10 of {p}: initial, min, max, ditherAmplitude and maxRate in decades, {p} = 10^(estimate + dither), {p}.estimate = 10^estimate"))
+            .desc(&format!(
+                "seek on log10 of {p}: initial, min, max, ditherAmplitude and maxRate in decades, {p} = 10^(estimate + dither), \
+                {p}.estimate = 10^estimate"
+            ))
             .add(),
         output: b.real(&p).output().unit(unit).desc(&format!("command for {what}: estimate plus dither, within bounds")).add(),
         estimate: b.real(&format!("{p}.estimate")).output().unit(unit).desc(&format!("current estimate of the optimal {what}")).add(),
@@ -196,7 +237,8 @@ impl Model for ExtremumSeeking {
         let n = h / s.p.max_dt;
         if !(n <= MAX_SUBSTEPS as f64) {
             return Err(ModelError::error(format!(
-                "a step of {h} s needs {n:.3e} updates of solver.maxStep = {} s, more than the {MAX_SUBSTEPS} one call may take: take shorter communication steps",
+                "a step of {h} s needs {n:.3e} updates of solver.maxStep = {} s, more than the {MAX_SUBSTEPS} one call may take: take shorter \
+                    communication steps",
                 s.p.max_dt
             )));
         }

@@ -30,7 +30,8 @@ fmi2_export::declare_variables! {
             .range(500.0, 2000.0)
             .desc("sea water density of the design model (the plant's water.density)")
             .add(),
-        ramp_width: RealVar = b.real("ramp.width").parameter(RampParams::default().width).unit("m").range(0.1, 100.0).desc("ramp width (as the plant's)").add(),
+        ramp_width: RealVar = b.real("ramp.width").parameter(RampParams::default().width).unit("m").range(0.1, 100.0).desc("ramp width (as the \
+            plant's)").add(),
         ramp_mpl: RealVar = b
             .real("ramp.massPerLength")
             .parameter(RampParams::default().mass_per_length)
@@ -42,12 +43,16 @@ fmi2_export::declare_variables! {
         ramp_length: RealVar = b.real("ramp.length").parameter(10.0).unit("m").range(0.5, 100.0).desc("ramp length the gain is designed for").add(),
         joint_k: [RealVar; 2] = {
             // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
-            let tc = b.real("joint.tc.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the T-Craft joint in the design model").add();
-            [b.real("joint.sb.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the Sea Base joint in the design model").add(), tc]
+            let tc = b.real("joint.tc.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the T-Craft joint in the design \
+                model").add();
+            [b.real("joint.sb.pitch.k").parameter(0.0).unit("N.m/rad").min(0.0).desc("pitch spring of the Sea Base joint in the design \
+                model").add(), tc]
         },
         joint_c: [RealVar; 2] = {
-            let tc = b.real("joint.tc.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the T-Craft joint in the design model").add();
-            [b.real("joint.sb.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the Sea Base joint in the design model").add(), tc]
+            let tc = b.real("joint.tc.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the T-Craft joint in the design \
+                model").add();
+            [b.real("joint.sb.pitch.c").parameter(0.0).unit("N.m.s/rad").min(0.0).desc("pitch damper of the Sea Base joint in the design \
+                model").add(), tc]
         },
         omega0: RealVar = b
             .real("wave.frequency")
@@ -59,7 +64,8 @@ fmi2_export::declare_variables! {
         lambda: RealVar = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter").add(),
         sigma: RealVar = b.real("wave.saelid.sigma").parameter(0.6655).range(1e-6, 10.0).desc("intensity of the Saelid filter").add(),
         q: RealVar = b.real("lqr.q").parameter(0.4).min(0.0).desc("weight on (attach.tc.z - attach.sb.z)^2 [1/m^2]").add(),
-        r: RealVar = b.real("lqr.r").parameter(0.0).min(0.0).desc("weight on the fin torque^2 [1/(N m)^2]; 0 = Bryson's rule, 1/lqr.maxTorque^2").add(),
+        r: RealVar = b.real("lqr.r").parameter(0.0).min(0.0).desc("weight on the fin torque^2 [1/(N m)^2]; 0 = Bryson's rule, \
+            1/lqr.maxTorque^2").add(),
         max_torque_design: RealVar = b.real("lqr.maxTorque").parameter(60e6).unit("N.m").min(1.0).desc("torque scale of Bryson's rule").add(),
         lever: RealVar = b.real("fin.lever").parameter(20.0).unit("m").min(1e-3).desc("lever arm of the fin force about the T-Craft's centre").add(),
         speed: RealVar = b.real("fin.speed").parameter(10.0).unit("m/s").min(1e-3).desc("flow speed over the fins").add(),

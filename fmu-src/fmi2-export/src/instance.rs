@@ -291,7 +291,7 @@ impl<M: Model> Instance<M> {
     /// unless all pass.
     fn check_settable<'v>(&self, vars: impl IntoIterator<Item = &'v Variable>, func: &str) -> Result<(), String> {
         let before_exit = matches!(self.sim.state, CallState::Instantiated | CallState::InitializationMode);
-        let instantiated = self.sim.state == CallState::Instantiated || self.sim.state == CallState::InitializationMode;
+        let instantiated = self.sim.state == CallState::Instantiated;
         for v in vars {
             if !v.settable(before_exit, instantiated) {
                 let why = match v.causality {

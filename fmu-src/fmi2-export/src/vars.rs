@@ -64,8 +64,13 @@ impl Variable {
             (Causality::Parameter, Variability::Fixed) => before_exit_init,
             (Causality::Parameter, Variability::Tunable) => true,
             (Causality::Input, _) => true,
-            // Variables with initial = exact or approx may be set before initialization.
-            (Causality::Local, _) | (Causality::Output, _) => instantiated && matches!(self.initial, Some(Initial::Exact) | Some(Initial::Approx)),
+            // FMI 2.0 §3.2.3: initial = exact may be set until fmi2ExitInitializationMode,
+            // initial = approx only before fmi2EnterInitializationMode.
+            (Causality::Local, _) | (Causality::Output, _) => match self.initial {
+                Some(Initial::Exact) => before_exit_init,
+                Some(Initial::Approx) => instantiated,
+                _ => false,
+            },
             _ => false,
         }
     }

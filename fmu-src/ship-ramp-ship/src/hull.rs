@@ -104,7 +104,8 @@ impl Hull {
         if let Some((l, r)) = db.cylinder {
             if !same(l, self.p.length) || !same(r, self.p.radius) {
                 return Err(format!(
-                    "the hydrodynamic database {} is of a half cylinder {l} m long of radius {r} m, not of this hull ({} m, {} m): compute one for it with python -m rampcraft hydrodb",
+                    "the hydrodynamic database {} is of a half cylinder {l} m long of radius {r} m, not of this hull ({} m, {} m): compute one for \
+                        it with python -m rampcraft hydrodb",
                     db.name, self.p.length, self.p.radius
                 ));
             }

@@ -696,7 +696,7 @@ pub fn sweep(
     });
     result?;
     if cosim::interrupt::requested() && written < total {
-        return Err(Error::Interrupted { time: 0.0, steps: written as u64 });
+        return Err(Error::SweepInterrupted { cells: written, total });
     }
     Ok((written, failed))
 }

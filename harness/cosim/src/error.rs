@@ -17,11 +17,17 @@ pub enum Error {
     #[error("{what}: {source}")]
     Io { what: String, source: std::io::Error },
     /// An FMU gave a NaN or infinite output.
-    #[error("instance \"{instance}\": {variable} is {value} at t = {time}: a co-simulation exchanges finite numbers only (rampsim --allow-nonfinite records it and goes on)")]
+    #[error(
+        "instance \"{instance}\": {variable} is {value} at t = {time}: a co-simulation exchanges finite numbers only (rampsim --allow-nonfinite \
+        records it and goes on)"
+    )]
     NonFinite { instance: String, variable: String, value: f64, time: f64 },
     /// A signal asked the run to stop.
     #[error("interrupted at t = {time} after {steps} steps")]
     Interrupted { time: f64, steps: u64 },
+    /// A signal asked a sweep to stop.
+    #[error("interrupted after {cells} of {total} cells")]
+    SweepInterrupted { cells: usize, total: usize },
 }
 
 /// A result with [`Error`].

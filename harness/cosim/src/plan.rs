@@ -98,7 +98,8 @@ impl Plan {
         let steps = ((stop - start) / step).ceil();
         if !(steps <= MAX_STEPS as f64) {
             return Err(Error::System(format!(
-                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps, more than the {MAX_STEPS} a run may take: choose a longer step"
+                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps, more than the {MAX_STEPS} a run may take: choose a \
+                    longer step"
             )));
         }
         if spec.instances.is_empty() {
@@ -115,7 +116,8 @@ impl Plan {
             if n.contains('.') {
                 // "instance.variable" splits at the first dot, so an instance name has none.
                 return Err(Error::System(format!(
-                    "instance name \"{n}\" contains a dot, which separates an instance from its variable in \"instance.variable\": name it \"{}\" (the model name, such as Modelica.Blocks.Math.Add, may keep its dots)",
+                    "instance name \"{n}\" contains a dot, which separates an instance from its variable in \"instance.variable\": name it \"{}\" \
+                        (the model name, such as Modelica.Blocks.Math.Add, may keep its dots)",
                     n.replace('.', "_")
                 )));
             }

@@ -1,6 +1,6 @@
 //! The system model: what a co-simulation is made of, independent of the file it came
-//! from. TOML system files parse into it (`system`), `rampsim simulate` builds one for a
-//! single FMU, and other formats (SSP, OSP) are to parse into the same; [`crate::plan::Plan`]
+//! from. TOML system files (`system`), SSP (`ssp`) and OSP (`osp`) system structures parse
+//! into it, and `rampsim simulate` builds one for a single FMU; [`crate::plan::Plan`]
 //! checks it against the model descriptions.
 
 use crate::csv::InputTable;
@@ -100,7 +100,9 @@ pub struct InstanceSpec {
     pub name: String,
     /// Index into the FMUs passed along with the spec.
     pub fmu: usize,
-    /// Start values of parameters and inputs, by variable name, applied in this order.
+    /// Start values of parameters and inputs, by variable name, in the order the file gives
+    /// them; the run sets them in this order after fmi2SetupExperiment and again in
+    /// initialization mode (`execution`).
     pub start: Vec<(String, StartValue)>,
 }
 

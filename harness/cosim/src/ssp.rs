@@ -609,7 +609,8 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     o.push_str(&format!(
-        "<ssd:SystemStructureDescription xmlns:ssd=\"{NS_SSD}\" xmlns:ssc=\"{NS_SSC}\" xmlns:ssv=\"{NS_SSV}\" xmlns:osp=\"{NS_OSP}\" name=\"{}\" version=\"1.0\" generationTool=\"rampsim {}\">\n",
+        "<ssd:SystemStructureDescription xmlns:ssd=\"{NS_SSD}\" xmlns:ssc=\"{NS_SSC}\" xmlns:ssv=\"{NS_SSV}\" xmlns:osp=\"{NS_OSP}\" name=\"{}\" \
+            version=\"1.0\" generationTool=\"rampsim {}\">\n",
         esc(name),
         env!("CARGO_PKG_VERSION")
     ));
@@ -658,7 +659,10 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
                 let (ty, text) = typed_value(var.var_type(), val);
                 o.push_str(&format!("                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{text}\"/></ssv:Parameter>\n", esc(v)));
             }
-            o.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
+            o.push_str(
+                "                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          \
+                </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n",
+            );
         }
         o.push_str("      </ssd:Component>\n");
     }
@@ -689,7 +693,8 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     let e = &spec.experiment;
     o.push_str(&format!("  <ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\">\n    <ssd:Annotations>\n", num(e.start), num(e.stop)));
     o.push_str(&format!(
-        "      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize=\"{}\"/></osp:Algorithm>\n      </ssc:Annotation>\n",
+        "      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm><osp:FixedStepAlgorithm \
+            baseStepSize=\"{}\"/></osp:Algorithm>\n      </ssc:Annotation>\n",
         num(e.step)
     ));
     o.push_str(&format!("      <ssc:Annotation type=\"{RAMPSIM_ANNOTATION}\">\n        <rampsim:Run xmlns:rampsim=\"{NS_RAMPSIM}\">\n"));

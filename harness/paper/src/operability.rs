@@ -147,7 +147,8 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
 
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");
     md.push_str(&format!(
-        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` ({:.0} s for this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they count as never usable).\n\n",
+        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` ({:.0} s for \
+            this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they count as never usable).\n\n",
         study_path.strip_prefix(root).unwrap_or(study_path).display(),
         study.cells.len(),
         configs.len(),
@@ -169,7 +170,10 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         let (wh, wo) = by[c].iter().copied().fold((f64::NAN, f64::INFINITY), |b, (h, o)| if o < b.1 { (h, o) } else { b });
         md.push_str(&format!("| {c} | {bh:.0} | {:.1} % | {wh:.0} | {:.1} % |\n", 100.0 * bo, 100.0 * wo));
     }
-    md.push_str("\n![operability by heading](operability-polar.png)\n\n## Fraction of the time usable, per sea state (mean over headings and seeds)\n\n| configuration |");
+    md.push_str(
+        "\n![operability by heading](operability-polar.png)\n\n## Fraction of the time usable, per sea state (mean over headings and \
+        seeds)\n\n| configuration |",
+    );
     for (ss, p, hs) in &seas {
         md.push_str(&format!(" SS {ss:.0} (Hs {hs} m, p {:.1} %) |", 100.0 * p));
     }

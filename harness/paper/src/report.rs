@@ -234,7 +234,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         for (k, case) in ["P", "PR", "PRY"].iter().enumerate() {
             let (Some(r), Some(r0)) = (s.p(case, arr), s.p(case, "none")) else { continue };
             let cause = format!(
-                "the mean of tcraft.z - seabase.z is set by statics, 4(r_SB - r_TC)/(3 pi) = {statics:.3} m less the ramp weight's sinkage; spring torques average zero, so no absorber moves it (`passive/{case}/none` {:.3} m, `passive/{case}/{arr}` {:.3} m)",
+                "the mean of tcraft.z - seabase.z is set by statics, 4(r_SB - r_TC)/(3 pi) = {statics:.3} m less the ramp weight's sinkage; spring \
+                    torques average zero, so no absorber moves it (`passive/{case}/none` {:.3} m, `passive/{case}/{arr}` {:.3} m)",
                 r0.delta_heave_mean, r.delta_heave_mean
             );
             push(
@@ -256,7 +257,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
             let t = r.peak_torque[e][1];
             let hs = s.h(case, arr).map_or(f64::NAN, |h| h.max_joint_deg[e][1]);
             let cause = format!(
-                "the joint angle is the torque the joint carries over K: {:.2} MN m / 5e8 = {:.3} deg (`passive/{case}/{arr}`); the paper's 0.10 deg needs {:.2} MN m, i.e. a {:.0}x smaller load on the ramp end; at a = Hs/2 it is {hs:.2} deg",
+                "the joint angle is the torque the joint carries over K: {:.2} MN m / 5e8 = {:.3} deg (`passive/{case}/{arr}`); the paper's 0.10 deg \
+                    needs {:.2} MN m, i.e. a {:.0}x smaller load on the ramp end; at a = Hs/2 it is {hs:.2} deg",
                 t / 1e6,
                 t / 5e8 * DEG,
                 0.10 / DEG * 5e8 / 1e6,
@@ -278,7 +280,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         let hs = s.h(case, arr).map_or(f64::NAN, |h| h.max_joint_deg[e][axis]);
         let none = s.p(case, "none").map_or(f64::NAN, |h| h.max_joint_deg[e][axis]);
         let cause = format!(
-            "neither sea brings it within 25 % (`passive/{case}/{arr}`: {:.3} deg at a = {a:.3} m, {hs:.3} deg at a = Hs/2); the absorber changes it from {none:.3} deg (`passive/{case}/none`), so the residual follows the open-loop {name} of the same joint, whose cause is in its own row",
+            "neither sea brings it within 25 % (`passive/{case}/{arr}`: {:.3} deg at a = {a:.3} m, {hs:.3} deg at a = Hs/2); the absorber changes it \
+                from {none:.3} deg (`passive/{case}/none`), so the residual follows the open-loop {name} of the same joint, whose cause is in its own row",
             r.max_joint_deg[e][axis]
         );
         push(
@@ -315,7 +318,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         smallest_both as f64,
         "of 9",
         Some(if smallest_both >= 5 { "matches".into() } else { "differs".into() }),
-        format!("the ramp pitch is smallest with the Sea Base absorber alone in {smallest_sb_pitch} of 3 cases: the ramp then follows the Sea Base, which barely pitches, while both absorbers tie it to the T-Craft's pitch too (`passive/*/sb` against `passive/*/both`)"),
+        format!(
+            "the ramp pitch is smallest with the Sea Base absorber alone in {smallest_sb_pitch} of 3 cases: the ramp then follows the Sea Base, \
+            which barely pitches, while both absorbers tie it to the T-Craft's pitch too (`passive/*/sb` against `passive/*/both`)"
+        ),
     );
     if let (Some(n), Some(t)) = (s.p("P", "none"), s.p("P", "tc")) {
         push(
@@ -336,7 +342,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let h = &s.es_half_hs;
     let pen = |p: f64| minimum_with_penalty(es, p).map_or("none".into(), |m| format!("{:.1} m, {:.1} deg", m.0, m.1));
     let map_cause = format!(
-        "the ramp penalty 1.09 is this project's choice (physics.md §8) and sets the length: on the same amplitude map the interior minimum is at {} with P = 1.08 and {} with P = 1.10 (`es/costmap`); at a = Hs/2 it is at {:.2} m, {:.1} deg (`es-hs2/costmap`)",
+        "the ramp penalty 1.09 is this project's choice (physics.md §8) and sets the length: on the same amplitude map the interior minimum is at {} \
+            with P = 1.08 and {} with P = 1.10 (`es/costmap`); at a = Hs/2 it is at {:.2} m, {:.1} deg (`es-hs2/costmap`)",
         pen(1.08),
         pen(1.10),
         h.min.0,
@@ -345,7 +352,11 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     push("cost-map minimum, ramp length".into(), "just under 11.5 m".into(), 11.5, es.min.0, "m", None, map_cause.clone());
     push("cost-map minimum, heading".into(), "just under 28.5 deg".into(), 28.5, es.min.1, "deg", None, map_cause);
     let follow = |run: &str, r: f64, b: f64| {
-        format!("the seeker settles on this model's map minimum ({:.2} m, {:.1} deg, `es/costmap`): the difference is the map's (see the cost-map rows); end point {r:.2} m, {b:.1} deg (`{run}`)", es.min.0, es.min.1)
+        format!(
+            "the seeker settles on this model's map minimum ({:.2} m, {:.1} deg, `es/costmap`): the difference is the map's (see the cost-map \
+            rows); end point {r:.2} m, {b:.1} deg (`{run}`)",
+            es.min.0, es.min.1
+        )
     };
     let d = &es.dithered;
     push(
@@ -398,7 +409,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "deg",
         None,
         format!(
-            "the reduction is close to the paper's: {:.2} -> {:.2} deg is {:.1}x (`es/open`, `es/dithered`), the paper's 15 -> 5 deg 3.0x; the end value is lower as the start value is (see the row above); {:.2} deg at the map minimum (`es/costmap`), {:.2} deg at a = Hs/2 (`es-hs2/dithered`)",
+            "the reduction is close to the paper's: {:.2} -> {:.2} deg is {:.1}x (`es/open`, `es/dithered`), the paper's 15 -> 5 deg 3.0x; the end \
+                value is lower as the start value is (see the row above); {:.2} deg at the map minimum (`es/costmap`), {:.2} deg at a = Hs/2 (`es-hs2/dithered`)",
             es.amp_initial_deg,
             es.dithered.amp_final_deg,
             es.amp_initial_deg / es.dithered.amp_final_deg,
@@ -416,7 +428,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "m",
         None,
         format!(
-            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', physics.md §4) its sea has Hs = {UNITY_POWER_HS} m, and the same seeds give a mean maximum of {:.2} m (`fins/unity-power`)",
+            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', physics.md \
+                §4) its sea has Hs = {UNITY_POWER_HS} m, and the same seeds give a mean maximum of {:.2} m (`fins/unity-power`)",
             f.mean_max_open_unity_power
         ),
     );
@@ -534,11 +547,17 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(w, "**Reduced run** (coarse grids, short runs, few seeds): for the tests, not for reading.\n");
     }
     let times: Vec<String> = s.times.iter().map(|(k, v)| format!("{k} {v:.0} s")).collect();
-    let _ = writeln!(w, "Krstic, Toubi, Doblack, Veksler, Basturk, *Optimization of Wave-Induced Motion of Ramp-Interconnected Craft for Cargo Transfer*, rebuilt on this project's FMUs (`ShipRampShip`, `ExtremumSeeking`, `FinLqr`) and master. Study times: {}.\n", times.join(", "));
+    let _ = writeln!(
+        w,
+        "Krstic, Toubi, Doblack, Veksler, Basturk, *Optimization of Wave-Induced Motion of Ramp-Interconnected Craft for Cargo \
+        Transfer*, rebuilt on this project's FMUs (`ShipRampShip`, `ExtremumSeeking`, `FinLqr`) and master. Study times: {}.\n",
+        times.join(", ")
+    );
     let _ = writeln!(w, "## The sea\n");
     let _ = writeln!(
         w,
-        "The paper never states its regular-wave amplitude, and the response is not linear in it. Rule: {}. The bisection gives **a = {a:.3} m** ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's Saelid sea, whose intensity the paper does state.\n",
+        "The paper never states its regular-wave amplitude, and the response is not linear in it. Rule: {}. The bisection gives **a = {a:.3} m** \
+            ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's Saelid sea, whose intensity the paper does state.\n",
         s.sea.rule, s.sea.achieved_deg, s.sea.half_hs, s.sea.half_hs_deg
     );
     let _ = writeln!(w, "## Checks\n");
@@ -546,7 +565,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
     }
     let _ = writeln!(w, "\n## Comparison with the paper (physics.md §8)\n");
-    let _ = writeln!(w, "Verdict \"matches\" within 25 %; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless the row says otherwise.\n");
+    let _ = writeln!(w, "Verdict \"matches\" within 25 %; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
+        in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless the row says otherwise.\n");
     let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
     for c in cmp {
         let _ = writeln!(w, "| {} | {} | {:.3} {} | {} | {} |", c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause);
@@ -599,7 +619,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "\n## T-Craft station keeping\n");
     let _ = writeln!(
         w,
-        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
+        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: \
+            surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
         es.amp_initial_deg,
         es.amp_initial_sk_deg,
         100.0 * (es.amp_initial_sk_deg / es.amp_initial_deg - 1.0),
@@ -609,8 +630,16 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     );
 
     let _ = writeln!(w, "## What makes the PR roll and the PRY yaw large\n");
-    let _ = writeln!(w, "Open loop (no absorbers, minimum springs), R = 5 m, 45 deg; one suspect varied at a time, the rest held. Angles are the largest |.| after the transient, in deg; \"TC world\" is the T-Craft's own roll and yaw.\n");
-    let _ = writeln!(w, "| run | what is varied | TC joint pitch | TC joint roll | SB joint roll | TC joint yaw | SB joint yaw | TC world roll | TC world yaw |\n|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        w,
+        "Open loop (no absorbers, minimum springs), R = 5 m, 45 deg; one suspect varied at a time, the rest held. Angles are the \
+        largest |.| after the transient, in deg; \"TC world\" is the T-Craft's own roll and yaw.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| run | what is varied | TC joint pitch | TC joint roll | SB joint roll | TC joint yaw | SB joint yaw | TC world roll | TC \
+        world yaw |\n|---|---|---|---|---|---|---|---|---|"
+    );
     for d in &s.diagnosis {
         let j = &d.row.max_joint_deg;
         let note = d.row.stopped.as_deref().map(|x| format!(" (stopped: {x})")).unwrap_or_default();
@@ -625,7 +654,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "## Extremum seeking (paper §3)\n");
     let _ = writeln!(
         w,
-        "Cost map over {} ramp lengths and {} headings in the calibrated sea, the interior minimum (refined by a quadratic fit) marked, both seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
+        "Cost map over {} ramp lengths and {} headings in the calibrated sea, the interior minimum (refined by a quadratic fit) marked, both \
+            seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
         es.grid_r.len(),
         es.grid_b.len()
     );
@@ -637,13 +667,26 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         );
     }
     if es.grid_min.2 < es.min.2 {
-        let _ = writeln!(w, "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 deg settles in the interior valley, as the paper's does.\n", es.grid_min.2, es.grid_min.0, es.grid_min.1);
+        let _ = writeln!(w, "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest \
+            at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 deg settles in the interior valley, as the paper's does.\n", es.grid_min.2, es.grid_min.0, es.grid_min.1);
     }
-    let _ = writeln!(w, "![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n\nThe same map at a = Hs/2, with its dithered ES path:\n\n![cost map at Hs/2](es_costmap_hs2.png)\n");
+    let _ = writeln!(
+        w,
+        "![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n\nThe same map at a = Hs/2, with \
+        its dithered ES path:\n\n![cost map at Hs/2](es_costmap_hs2.png)\n"
+    );
 
     let _ = writeln!(w, "## Passive absorbers (paper §4)\n");
-    let _ = writeln!(w, "R = 5 m, heading 45 deg, a = {a:.3} m, damping 100 N m s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N m/rad; joints without absorbers keep the minimum springs the free ramp axes need.\n");
-    let _ = writeln!(w, "| case | absorbers | max TC joint pitch [deg] | max SB joint pitch [deg] | delta heave mean [m] | delta heave amplitude [m] | max ramp pitch / roll / yaw [deg] | at Hs/2: TC / SB joint pitch [deg] | note |\n|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        w,
+        "R = 5 m, heading 45 deg, a = {a:.3} m, damping 100 N m s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N \
+        m/rad; joints without absorbers keep the minimum springs the free ramp axes need.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| case | absorbers | max TC joint pitch [deg] | max SB joint pitch [deg] | delta heave mean [m] | delta heave amplitude [m] \
+        | max ramp pitch / roll / yaw [deg] | at Hs/2: TC / SB joint pitch [deg] | note |\n|---|---|---|---|---|---|---|---|---|"
+    );
     for p in &s.passive {
         let hh = s.h(p.case, p.absorbers).map_or("-".into(), |q| format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1]));
         let _ = writeln!(
@@ -661,13 +704,18 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
             p.stopped.clone().unwrap_or_default()
         );
     }
-    let _ = writeln!(w, "\n![joint pitch](passive_joint_pitch.png)\n\n![joint roll and yaw](passive_joint_roll_yaw.png)\n\n![delta heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n");
+    let _ = writeln!(
+        w,
+        "\n![joint pitch](passive_joint_pitch.png)\n\n![joint roll and yaw](passive_joint_roll_yaw.png)\n\n![delta \
+        heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n"
+    );
 
     let ab = &s.absorber;
     let _ = writeln!(w, "## Extremum seeking on the absorbers (the paper's future work)\n");
     let _ = writeln!(
         w,
-        "PRY joints (minimum roll and yaw springs), R = 5 m, 45 deg, a = {a:.3} m, dampers 100 N m s/rad. The ExtremumSeeking FMU tunes log10 of both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
+        "PRY joints (minimum roll and yaw springs), R = 5 m, 45 deg, a = {a:.3} m, dampers 100 N m s/rad. The ExtremumSeeking FMU tunes log10 of \
+            both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
         TORQUE_REFERENCE / 1e6,
         ab.log_k.len(),
         ab.log_k.len(),
@@ -676,7 +724,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     );
     let _ = writeln!(
         w,
-        "| | k_tc [N m/rad] | k_sb [N m/rad] | cost [deg] |\n|---|---|---|---|\n| start | 1e7 | 1e7 | {:.4} |\n| ES end point | {:.3e} | {:.3e} | {:.4} |\n| grid best | {:.3e} | {:.3e} | {:.4} |\n",
+        "| | k_tc [N m/rad] | k_sb [N m/rad] | cost [deg] |\n|---|---|---|---|\n| start | 1e7 | 1e7 | {:.4} |\n| ES end point | {:.3e} | {:.3e} | \
+            {:.4} |\n| grid best | {:.3e} | {:.3e} | {:.4} |\n",
         ab.start_cost * DEG,
         ab.final_k.0,
         ab.final_k.1,
@@ -692,7 +741,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "## Fins (paper §5)\n");
     let _ = writeln!(
         w,
-        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the filter takes a while to excite), maxima over the whole record.\n",
+        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the \
+            filter takes a while to excite), maxima over the whole record.\n",
         f.seeds.len()
     );
     let _ = writeln!(w, "| | fins off | fins on | cut |\n|---|---|---|---|");
@@ -712,7 +762,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         f.spread_max_closed,
         100.0 * (1.0 - f.mean_max_closed / f.mean_max_open)
     );
-    let _ = writeln!(w, "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
+    let _ = writeln!(w, "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a \
+        statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a \
+            Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
         f.peak_torque / 1e6,
         f.fin_force / 1e6,
         f.fin_area,
@@ -765,7 +817,11 @@ fn hydro_text(h: &super::hydro::HydroStudy) -> String {
     for (v, name) in [(1usize, "T-Craft"), (0, "Sea Base")] {
         let (w1, p1) = peak(&h.rao[0][v][1]);
         let (w2, p2) = peak(&h.rao[1][v][1]);
-        let _ = writeln!(t, "- {name} pitch peaks at {p1:.2} deg/m near {w1:.2} rad/s with the paper's model and at {p2:.2} deg/m near {w2:.2} rad/s with the database's.");
+        let _ = writeln!(
+            t,
+            "- {name} pitch peaks at {p1:.2} deg/m near {w1:.2} rad/s with the paper's model and at {p2:.2} deg/m near {w2:.2} rad/s \
+            with the database's."
+        );
     }
     let fmt = |r: &Result<f64, String>| match r {
         Ok(x) => format!("{x:.1} deg"),
@@ -817,7 +873,8 @@ fn diagnosis_text(s: &Studies) -> String {
     ) {
         let _ = write!(
             t,
-            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",
+            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, \
+                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",
             pr.tc_world_deg[0], pr.max_joint_deg[0][0], pr.max_ramp_deg[0], pr1.max_joint_deg[0][0], pr2.max_joint_deg[0][0], pr.max_joint_deg[0][0], lock.max_joint_deg[0][0], pr2.max_joint_deg[0][1], p2.max_joint_deg[0][1], sk.max_joint_deg[0][0]
         );
     }
@@ -825,7 +882,8 @@ fn diagnosis_text(s: &Studies) -> String {
     if let ((Some(c0), Some(c1)), (Some(h0), Some(h1))) = (perturbed(a), perturbed(0.6)) {
         let _ = write!(
             t,
-            "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the roll-pitch exchange above), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
+            "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a \
+                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the roll-pitch exchange above), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
             c0.max_joint_deg[0][0],
             c1.max_joint_deg[0][0],
             c0.max_joint_deg[1][0],
@@ -839,7 +897,8 @@ fn diagnosis_text(s: &Studies) -> String {
     if let (Some(pry), Some(sk), Some(head)) = (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas")) {
         let _ = write!(
             t,
-            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its T-Craft was held in yaw.",
+            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m \
+                craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its T-Craft was held in yaw.",
             pry.tc_world_deg[1],
             pry.max_joint_deg[0][2],
             pry.max_joint_deg[1][2],
@@ -867,7 +926,8 @@ fn absorber_text(s: &Studies) -> String {
         let sb_stiff = s.passive.iter().find(|r| r.case == "PRY" && r.absorbers == "sb");
         let _ = write!(
             t,
-            "The best lies on the edge of the range (k_tc = {:.0e}, k_sb = {:.0e}): a stiff Sea Base joint makes the ramp a cantilever of the Sea Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker runs to the bound, as the grid says it should.",
+            "The best lies on the edge of the range (k_tc = {:.0e}, k_sb = {:.0e}): a stiff Sea Base joint makes the ramp a cantilever of the Sea \
+                Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker runs to the bound, as the grid says it should.",
             ab.grid_best.0,
             ab.grid_best.1,
             sb_stiff.map_or(String::new(), |r| format!(" ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)", r.peak_torque[1][1] / 1e6))

@@ -99,7 +99,8 @@ pub fn calibrate(fmus: &Fmus, scale: Scale) -> Result<SeaChoice> {
     let calibrated = (0.5 * (lo + hi) * 1e3).round() / 1e3;
     let achieved_deg = open_loop_joint_pitch(fmus, calibrated, scale)?;
     let rule = format!(
-        "one regular-wave amplitude for every regular-wave study, calibrated on one number of the paper: the open-loop joint pitch of about ±10 deg (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
+        "one regular-wave amplitude for every regular-wave study, calibrated on one number of the paper: the open-loop joint pitch of about ±10 deg \
+            (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
     );
     Ok(SeaChoice { calibrated, half_hs: HS / 2.0, achieved_deg, half_hs_deg, rule })
 }

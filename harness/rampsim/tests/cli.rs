@@ -110,7 +110,8 @@ fn a_connection_typo_is_an_error_naming_it() {
     let sys = write_system(
         &d,
         &format!(
-            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n[[instance]]\nname = \"b\"\nfmu = \"{}\"\n[[connection]]\nfrom = \"a.yy\"\nto = \"b.u\"\n",
+            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n[[instance]]\nname = \"b\"\nfmu = \
+                \"{}\"\n[[connection]]\nfrom = \"a.yy\"\nto = \"b.u\"\n",
             fmu("Trivial").display(),
             fmu("Trivial").display()
         ),
@@ -128,7 +129,8 @@ fn an_input_connected_twice_and_a_type_mismatch_are_errors() {
     let sys = write_system(
         &d,
         &format!(
-            "connections = [\"a.y -> b.u\", \"c.y -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n[[instance]]\nname = \"c\"\nfmu = \"{0}\"\n",
+            "connections = [\"a.y -> b.u\", \"c.y -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \
+                \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n[[instance]]\nname = \"c\"\nfmu = \"{0}\"\n",
             t.display()
         ),
     );
@@ -137,7 +139,11 @@ fn an_input_connected_twice_and_a_type_mismatch_are_errors() {
     assert!(text(&o).1.contains("input \"b.u\" is connected twice"), "{}", text(&o).1);
     let sys = write_system(
         &d,
-        &format!("connections = [\"a.steps -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n", t.display()),
+        &format!(
+            "connections = [\"a.steps -> b.u\"]\n[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \
+            \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n",
+            t.display()
+        ),
     );
     let o = rampsim(&["run", sys.to_str().unwrap()]);
     assert!(text(&o).1.contains("connects Integer to Real"), "{}", text(&o).1);
@@ -152,7 +158,8 @@ fn jacobi_delays_a_chain_by_one_step_and_gauss_seidel_does_not() {
         let sys = write_system(
             &d,
             &format!(
-                "connections = [\"a.clock -> b.u\"]\nrecord = [\"a.clock\", \"b.y\"]\n[experiment]\nstop = 0.3\nstep = 0.1\nalgorithm = \"{alg}\"\n{order}[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n",
+                "connections = [\"a.clock -> b.u\"]\nrecord = [\"a.clock\", \"b.y\"]\n[experiment]\nstop = 0.3\nstep = 0.1\nalgorithm = \
+                    \"{alg}\"\n{order}[[instance]]\nname = \"a\"\nfmu = \"{0}\"\n[[instance]]\nname = \"b\"\nfmu = \"{0}\"\n",
                 t.display()
             ),
         );

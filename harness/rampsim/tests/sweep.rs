@@ -59,7 +59,8 @@ fn a_failed_cell_is_a_row_with_its_error_and_the_sweep_goes_on() {
     std::fs::write(
         &study,
         format!(
-            "system = \"{}\"\n[experiment]\nstop = 20.0\n[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [5.0, 500.0, 6.0]\n[[metric]]\nname = \"pitch\"\nkind = \"max_abs\"\nvariable = \"plant.ramp.pitch\"\n",
+            "system = \"{}\"\n[experiment]\nstop = 20.0\n[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [5.0, 500.0, \
+                6.0]\n[[metric]]\nname = \"pitch\"\nkind = \"max_abs\"\nvariable = \"plant.ramp.pitch\"\n",
             root().join("harness/systems/plant.toml").display()
         ),
     )
@@ -92,5 +93,9 @@ fn study_files_name_their_mistakes() {
         "[[sweep]]\nvariables = [\"plant.nothing\"]\nvalues = [1.0]\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"\n",
         "nothing",
     );
-    bad("[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [1.0]\nseeds = 3\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"\n", "exactly one of");
+    bad(
+        "[[sweep]]\nvariables = [\"plant.ramp.initialLength\"]\nvalues = [1.0]\nseeds = 3\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nvariable = \
+        \"plant.ramp.pitch\"\n",
+        "exactly one of",
+    );
 }

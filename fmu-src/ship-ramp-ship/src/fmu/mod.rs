@@ -208,7 +208,8 @@ impl Model for ShipRampShip {
         let n = h / internal;
         if !(n <= MAX_SUBSTEPS as f64) {
             return Err(ModelError::error(format!(
-                "a step of {h} s needs {n:.3e} internal steps of {internal:.3e} s, more than the {MAX_SUBSTEPS} one call may take: take shorter communication steps, or softer joint springs and dampers (joint.*.k, joint.*.c)"
+                "a step of {h} s needs {n:.3e} internal steps of {internal:.3e} s, more than the {MAX_SUBSTEPS} one call may take: take shorter \
+                    communication steps, or softer joint springs and dampers (joint.*.k, joint.*.c)"
             )));
         }
         pl.step(h, &inp).map_err(|e| ModelError::error(format!("the plant diverged: {e}")))?;

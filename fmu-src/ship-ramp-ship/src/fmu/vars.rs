@@ -22,8 +22,10 @@ pub struct JointSpringVars {
 fmi2_export::declare_variables! {
     /// Every variable of the ShipRampShip FMU, once, in value-reference order.
     pub struct Vars(b) {
-        case: IntVar = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = pitch-roll-yaw").add(),
-        wave_model: IntVar = b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP spectrum").add(),
+        case: IntVar = b.int("jointCase").parameter(1).range(1.0, 3.0).desc("joints at both ramp ends: 1 = pitch, 2 = pitch-roll, 3 = \
+            pitch-roll-yaw").add(),
+        wave_model: IntVar = b.int("wave.model").parameter(1).range(1.0, 3.0).desc("1 = regular, 2 = Saelid filter on white noise, 3 = JONSWAP \
+            spectrum").add(),
         seed: IntVar = b.int("wave.seed").parameter(1).min(0.0).desc("seed of the random sea (models 2 and 3)").add(),
         hs: RealVar = b
         .real("wave.Hs")
@@ -34,7 +36,8 @@ fmi2_export::declare_variables! {
         .add(),
         tp: RealVar = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add(),
         gamma: RealVar = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add(),
-        components: IntVar = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral components (model 3)").add(),
+        components: IntVar = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral \
+            components (model 3)").add(),
         lambda: RealVar = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add(),
         sigma: RealVar = b
         .real("wave.saelid.sigma")
@@ -103,19 +106,23 @@ fmi2_export::declare_variables! {
         .int("solver.waveLoads")
         .parameter(2)
         .range(1.0, 2.0)
-        .desc("loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose (within 1e-6 of 1; the default)")
+        .desc("loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose \
+            (within 1e-6 of 1; the default)")
         .add(),
         split_roll: BoolVar = b
         .boolean("solver.splitRoll")
         .parameter(true)
-        .desc("where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the impulse method; the ramp's roll about its own axis)")
+        .desc("where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the \
+            impulse method; the ramp's roll about its own axis)")
         .add(),
-        damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks; with hydro.model = 2, the viscous roll and drift damping)").add(),
+        damping: BoolVar = b.boolean("hydro.damping").parameter(true).desc("linear hydrodynamic damping on (off only for energy checks; with \
+            hydro.model = 2, the viscous roll and drift damping)").add(),
         hydro_model: IntVar = b
         .int("hydro.model")
         .parameter(1)
         .range(1.0, 2.0)
-        .desc("hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element database (A-infinity, radiation memory, Froude-Krylov plus diffraction)")
+        .desc("hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element \
+            database (A-infinity, radiation memory, Froude-Krylov plus diffraction)")
         .add(),
         databases: [StrVar; 2] = [
             b.string("hydro.seabase.database")
@@ -135,7 +142,8 @@ fmi2_export::declare_variables! {
         sk_enabled: BoolVar = b
         .boolean("tcraft.stationKeeping")
         .parameter(StationKeeping::default().enabled)
-        .desc("hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp")
+        .desc("hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft \
+            held only by the ramp")
         .add(),
         /// T-Craft station keeping: (period, damping ratio) of surge, sway, yaw.
         sk: [[RealVar; 2]; 3] = {
@@ -178,7 +186,8 @@ fmi2_export::declare_variables! {
         .range(0.5, 100.0)
         .desc("commanded ramp length (held within ramp.minLength..maxLength)")
         .add(),
-        cmd_heading: RealVar = b.real("cmd.heading").input(Inputs::default().cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave heading").add(),
+        cmd_heading: RealVar = b.real("cmd.heading").input(Inputs::default().cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave \
+            heading").add(),
         /// Joint spring-damper inputs, per vessel [Sea Base, T-Craft] and axis [roll, pitch, yaw].
         joint_springs: JointSpringVars = {
             let (mut k, mut c) = ([[RealVar(0); 3]; 2], [[RealVar(0); 3]; 2]);
@@ -190,7 +199,8 @@ fmi2_export::declare_variables! {
                 .input(MINIMUM_SPRINGS[e].k[a])
                 .unit("N.m/rad")
                 .range(0.0, 1e12)
-                .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)"))
+                .desc(&format!("{axis} spring of the {end} joint (ignored where the joint case locks the axis; roll and yaw start at the paper's \
+                    minimum springs, which keep the ramp upright)"))
                 .add();
             c[e][a] = b
                 .real(&format!("joint.{end}.{axis}.c"))
@@ -260,7 +270,8 @@ fmi2_export::declare_variables! {
             let tc = b.real("wave.elevation.tc").output().unit("m").desc("wave elevation at the T-Craft's centre").add();
             [b.real("wave.elevation.sb").output().unit("m").desc("wave elevation at the Sea Base's centre").add(), tc]
         },
-        energy: RealVar = b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity").add(),
+        energy: RealVar = b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp \
+            gravity").add(),
         constraint_error: RealVar = b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
     }
 }
