@@ -1,4 +1,5 @@
 """The Dask engine for studies (see the package's docstring)."""
+import fcntl
 import hashlib
 import json
 import os
@@ -51,19 +52,17 @@ def run_chunk(bundle, digest, cells, rampsim):
     return [(int(l.split(",", 1)[0]), l) for l in lines]
 
 
-def _done(path, header):
-    """Cells already in a results file (complete lines only), as rampsim reads them."""
+def _done(rampsim, study, path):
+    """Cells already in a results file, by rampsim's own rules for resuming (header,
+    provenance naming this study, every row a cell of the study, once), with its rows put
+    in cell order; a cut-off last line is dropped."""
     p = pathlib.Path(path)
     if not p.exists():
         return set()
     text = p.read_text()
-    lines = text.splitlines()
-    if not lines or lines[0] != header:
-        raise ValueError(f"{path} exists with other columns than this study's: remove it or choose another --output-file")
-    if not text.endswith("\n"):
+    if text and not text.endswith("\n"):
         p.write_text(text[: text.rfind("\n") + 1])
-        lines = lines[:-1]
-    return {int(l.split(",", 1)[0]) for l in lines[1:]}
+    return set(json.loads(_run([rampsim, "sweep", str(study), "--output-file", str(p), "--check"])))
 
 
 def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=False):
@@ -82,7 +81,7 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         bundle = b.read_bytes()
     digest = hashlib.sha256(bundle).hexdigest()[:32]
     out = pathlib.Path(output_file)
-    done = _done(out, header)
+    done = _done(rampsim, study, out)
     todo = [c for c in range(ncells) if c not in done]
     if not out.exists():
         out.write_text(header + "\n")
@@ -109,6 +108,11 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         order = iter(todo)
         nxt = next(order, None)
         with open(out, "a") as f:
+            # One writer at a time, the lock rampsim takes too (flock).
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                raise RuntimeError(f"{out}: another sweep is writing this file: wait for it or choose another --output-file") from None
             for fut in as_completed(futures):
                 for cell, row in fut.result():
                     pending.setdefault(cell, row)  # a cell's row once, whatever reruns
@@ -125,6 +129,7 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
             print(file=sys.stderr)
         if written != len(todo):
             raise RuntimeError(f"{len(todo) - written} cells did not come back")
+        _done(rampsim, study, out)  # rows in cell order after a resume
         return written
     finally:
         client.close()

@@ -612,18 +612,111 @@ fn quote(s: &str) -> String {
     }
 }
 
-/// The cells already in a results file (for resuming): their indices.
-pub fn done_cells(path: &Path) -> Result<std::collections::HashSet<usize>> {
+/// The number of fields of a CSV row, with quoted fields (which may hold commas).
+fn csv_fields(line: &str) -> usize {
+    let (mut n, mut quoted) = (1, false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => n += 1,
+            _ => {}
+        }
+    }
+    n
+}
+
+/// The study hash a provenance file names, if it names one.
+fn provenance_hash(text: &str) -> Option<&str> {
+    let key = "\"study_hash_fnv1a64\":";
+    let rest = text[text.find(key)? + key.len()..].trim_start().strip_prefix('"')?;
+    rest.split('"').next()
+}
+
+/// The cells already in a results file, for resuming, after checking that the file is this
+/// study's: its header, the study hash its provenance names (a file from another version
+/// of the study is refused, not trusted), and every complete row (a number of fields that
+/// fits the header, the index of a cell of the study, named once). A last line cut off by
+/// an interrupted write has no end of line: it is run again.
+pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSet<usize>> {
     let mut done = std::collections::HashSet::new();
-    let Ok(text) = std::fs::read_to_string(path) else { return Ok(done) };
-    // A last line cut off by an interrupted write has no end of line: it is run again.
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
+        Err(e) => return Err(io(format!("reading {}", path.display()))(e)),
+    };
+    let header = study.header().join(",");
+    let mut lines = text.lines();
+    if lines.next() != Some(header.as_str()) {
+        return Err(bad(path, "exists with other columns than this study's: remove it or choose another --output-file"));
+    }
     let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
-    for l in complete.lines().skip(1) {
-        if let Some(k) = l.split(',').next().and_then(|c| c.parse().ok()) {
-            done.insert(k);
+    let rows = complete.lines().skip(1).count();
+    if rows > 0 {
+        let prov = provenance_path(path);
+        let written_by = std::fs::read_to_string(&prov).ok();
+        match written_by.as_deref().map(provenance_hash) {
+            Some(Some(h)) if h == study.hash => {}
+            Some(Some(h)) => {
+                return Err(bad(
+                    path,
+                    format!(
+                        "holds results of another version of the study (its provenance names study hash {h}, the study now hashes to {}): its rows would not be this study's; remove it or choose another --output-file",
+                        study.hash
+                    ),
+                ))
+            }
+            _ => {
+                return Err(bad(
+                    path,
+                    format!("has rows but no provenance ({}) naming the study that wrote them: remove it or choose another --output-file", prov.display()),
+                ))
+            }
+        }
+    }
+    let fields = study.header().len();
+    for (k, l) in complete.lines().enumerate().skip(1) {
+        let line = k + 1;
+        let cell = l.split(',').next().and_then(|c| c.parse::<usize>().ok());
+        let Some(cell) = cell.filter(|_| csv_fields(l) == fields) else {
+            return Err(bad(
+                path,
+                format!("line {line} is not a row of this study's table ({fields} fields, the cell's index first): repair or remove it"),
+            ));
+        };
+        if cell >= study.cells.len() {
+            return Err(bad(path, format!("line {line} is a row of cell {cell}, but the study has {} cells", study.cells.len())));
+        }
+        if !done.insert(cell) {
+            return Err(bad(path, format!("line {line} repeats cell {cell}")));
         }
     }
     Ok(done)
+}
+
+/// Puts the rows of a results file in cell order (a resume after `--cells` appends earlier
+/// cells after later ones), through a temporary file renamed over it.
+pub fn sort_rows(path: &Path) -> Result<()> {
+    let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+    let mut lines = text.lines();
+    let Some(header) = lines.next() else { return Ok(()) };
+    let key = |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
+    let mut rows: Vec<&str> = lines.collect();
+    if rows.windows(2).all(|w| key(w[0]) <= key(w[1])) {
+        return Ok(());
+    }
+    rows.sort_by_key(|l| key(l));
+    let mut out = String::with_capacity(text.len());
+    out.push_str(header);
+    out.push('\n');
+    for r in rows {
+        out.push_str(r);
+        out.push('\n');
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".sorting");
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, out).map_err(io(format!("writing {}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(io(format!("renaming {} to {}", tmp.display(), path.display())))
 }
 
 /// Runs the cells not yet in `out` on `jobs` threads, appending rows in cell order as they
@@ -638,13 +731,16 @@ pub fn sweep(
     use std::io::Write;
     let prep = study.prepare()?;
     let header = study.header().join(",");
-    let done = done_cells(out)?;
-    let fresh = done.is_empty() && !out.exists();
+    // One writer at a time: the table stays locked while this sweep writes it (the lock
+    // goes with the process, however it ends).
+    let lock = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io(format!("opening {}", out.display())))?;
+    if lock.try_lock().is_err() {
+        return Err(bad(out, "another sweep is writing this file: wait for it or choose another --output-file"));
+    }
+    let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
+    let done = if fresh { Default::default() } else { done_cells(study, out)? };
     if !fresh {
         let first = std::fs::read_to_string(out).map_err(io(format!("reading {}", out.display())))?;
-        if first.lines().next() != Some(header.as_str()) {
-            return Err(bad(out, "exists with other columns than this study's: remove it or choose another --output-file"));
-        }
         // Drop a cut-off last line before appending.
         if !first.ends_with('\n') {
             let keep = first.rfind('\n').map_or(0, |i| i + 1);
@@ -674,6 +770,11 @@ pub fn sweep(
                         return;
                     }
                     let r = run_cell(study, prep, cell);
+                    // A cell cut short by the interrupt is no result: it is not written,
+                    // and a resume runs it again.
+                    if r.is_err() && cosim::interrupt::requested() {
+                        return;
+                    }
                     let _ = tx.send((k, format_row(study, cell, &r), r.is_err()));
                 });
             });
@@ -698,6 +799,9 @@ pub fn sweep(
     if cosim::interrupt::requested() && written < total {
         return Err(Error::SweepInterrupted { cells: written, total });
     }
+    drop(file);
+    sort_rows(out)?;
+    drop(lock);
     Ok((written, failed))
 }
 

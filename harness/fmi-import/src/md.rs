@@ -343,7 +343,33 @@ fn check_element(
     Ok(())
 }
 
+/// Line numbers of byte positions that only move forward, counted incrementally: one
+/// pass over the text in all (counting from the start for every element made reading
+/// quadratic in the file's size).
+struct Lines<'t> {
+    text: &'t [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t str) -> Self {
+        Lines { text: text.as_bytes(), pos: 0, line: 1 }
+    }
+
+    fn at(&mut self, pos: usize) -> usize {
+        let pos = pos.min(self.text.len());
+        if pos < self.pos {
+            return line_of(std::str::from_utf8(self.text).unwrap_or(""), pos);
+        }
+        self.line += self.text[self.pos..pos].iter().filter(|&&b| b == b'\n').count();
+        self.pos = pos;
+        self.line
+    }
+}
+
 fn well_formed(text: &str) -> Result<()> {
+    let mut lines = Lines::new(text);
     let mut r = quick_xml::Reader::from_str(text);
     let mut depth: i64 = 0;
     let mut seen_root = false;
@@ -353,22 +379,19 @@ fn well_formed(text: &str) -> Result<()> {
         let pos = r.buffer_position() as usize;
         match r.read_event() {
             Ok(quick_xml::events::Event::Start(e)) => {
-                check_element(&e, line_of(text, pos), &mut current, &mut names)?;
+                check_element(&e, lines.at(pos), &mut current, &mut names)?;
                 depth += 1;
                 seen_root = true;
             }
             Ok(quick_xml::events::Event::Empty(e)) => {
-                check_element(&e, line_of(text, pos), &mut current, &mut names)?;
+                check_element(&e, lines.at(pos), &mut current, &mut names)?;
                 seen_root = true;
             }
             Ok(quick_xml::events::Event::End(_)) => depth -= 1,
             Ok(quick_xml::events::Event::Eof) => break,
             Ok(_) => {}
             Err(e) => {
-                return Err(Error::ModelDescription {
-                    line: Some(line_of(text, r.error_position() as usize)),
-                    msg: format!("not well-formed XML: {e}"),
-                })
+                return Err(Error::ModelDescription { line: Some(lines.at(r.error_position() as usize)), msg: format!("not well-formed XML: {e}") })
             }
         }
     }
@@ -481,9 +504,40 @@ impl ModelDescription {
     }
 }
 
+/// A valid FMI 2.0 model description of `n` Real parameters (and an output), for the
+/// benchmark and the test that reading is linear in the file's size.
+pub fn synthetic_description(n: usize) -> String {
+    let mut s = String::with_capacity(n * 160 + 1000);
+    s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"big\" guid=\"{big}\">\n");
+    s.push_str("  <CoSimulation modelIdentifier=\"big\"/>\n  <ModelVariables>\n");
+    for i in 0..n {
+        s.push_str(&format!(
+            "    <ScalarVariable name=\"p{i}\" valueReference=\"{i}\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\"><Real start=\"1\"/></ScalarVariable>\n"
+        ));
+    }
+    s.push_str(&format!("    <ScalarVariable name=\"y\" valueReference=\"{n}\" causality=\"output\"><Real/></ScalarVariable>\n"));
+    s.push_str(&format!(
+        "  </ModelVariables>\n  <ModelStructure><Outputs><Unknown index=\"{}\"/></Outputs></ModelStructure>\n</fmiModelDescription>\n",
+        n + 1
+    ));
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_hundred_thousand_variables_are_read_and_errors_keep_their_lines() {
+        // The benchmark (`cargo xtask bench`) times this; here it must read, and an error
+        // near the end must still name its line.
+        let text = synthetic_description(100_000);
+        let md = ModelDescription::parse(&text).expect("parses");
+        assert_eq!(md.model_variables.variables.len(), 100_001);
+        let dup = text.replacen("name=\"p99999\"", "name=\"p5\"", 1);
+        let e = ModelDescription::parse(&dup).unwrap_err().to_string();
+        assert!(e.contains("line 100004") && e.contains("declared twice (first at line 10)"), "{e}");
+    }
 
     #[test]
     fn a_truncated_file_names_a_line() {

@@ -29,7 +29,7 @@ enum Cmd {
         start_time: Option<f64>,
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
-        /// Communication step and output interval \[s\].
+        /// Communication step and output interval, in seconds.
         #[arg(long)]
         output_interval: Option<f64>,
         /// NAME=VALUE, repeatable.
@@ -61,13 +61,13 @@ enum Cmd {
         system: PathBuf,
         #[arg(long)]
         output_file: Option<PathBuf>,
-        /// Start time \[s\] (overrides the file's).
+        /// Start time in seconds (overrides the file's).
         #[arg(long, allow_negative_numbers = true)]
         start_time: Option<f64>,
-        /// Stop time \[s\] (overrides the file's; needed where the file has none).
+        /// Stop time in seconds (overrides the file's; needed where the file has none).
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
-        /// Communication step \[s\] (overrides the file's).
+        /// Communication step in seconds (overrides the file's).
         #[arg(long)]
         step_size: Option<f64>,
         /// Comma-separated INSTANCE.VARIABLE to record (default: the file's list, or every
@@ -100,6 +100,11 @@ enum Cmd {
         /// Run only these cells (comma-separated indices; for distributed engines).
         #[arg(long, value_delimiter = ',')]
         cells: Vec<usize>,
+        /// Check the output file against the study (header, provenance, rows), put its rows
+        /// in cell order, print the cells it holds as JSON, and stop (for distributed
+        /// engines, which resume by the same rules).
+        #[arg(long, requires = "output_file")]
+        check: bool,
         #[arg(long)]
         quiet: bool,
     },
@@ -149,8 +154,10 @@ fn main() {
             run::run_system(system, &over, output_file.as_ref(), *quiet, *allow_nonfinite)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
-        Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, quiet } => {
-            if *describe {
+        Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {
+            if *check {
+                sweep::check(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")))
+            } else if *describe {
                 cosim_study::Study::read(study).and_then(|s| cosim_study::describe(&s)).map(|d| println!("{d}")).map_err(Into::into)
             } else if let Some(b) = bundle {
                 cosim_study::Study::read(study).and_then(|s| cosim_study::bundle(&s, b)).map_err(Into::into)

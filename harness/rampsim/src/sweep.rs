@@ -50,3 +50,16 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
     }
     Ok(())
 }
+
+/// `--check`: the cells a results file holds, after the checks a resume makes.
+pub fn check(path: &Path, out: &Path) -> Result<()> {
+    let study = cosim_study::Study::read(path)?;
+    let mut done: Vec<usize> = cosim_study::done_cells(&study, out)?.into_iter().collect();
+    if out.exists() {
+        cosim_study::sort_rows(out)?;
+    }
+    done.sort_unstable();
+    let list: Vec<String> = done.iter().map(|c| c.to_string()).collect();
+    println!("[{}]", list.join(","));
+    Ok(())
+}

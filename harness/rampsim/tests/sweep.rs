@@ -42,6 +42,7 @@ fn a_resumed_sweep_runs_only_the_missing_cells_and_equals_a_whole_one() {
     let lines: Vec<&str> = want.lines().collect();
     let cut = format!("{}\n{}", lines[..4].join("\n"), &lines[4][..10]);
     std::fs::write(&part, cut).unwrap();
+    std::fs::copy(d.join("whole.csv.provenance.json"), d.join("part.csv.provenance.json")).unwrap();
     let o = sweep(&smoke, &part, &["--jobs", "2"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(&part).unwrap(), want);
@@ -98,4 +99,97 @@ fn study_files_name_their_mistakes() {
         \"plant.ramp.pitch\"\n",
         "exactly one of",
     );
+}
+
+/// The smoke study with its stop time shortened (a study of its own: another hash).
+fn short_smoke(d: &Path, name: &str, stop: f64) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("studies/smoke.toml")).unwrap();
+    let text = text.replace("../harness/systems/plant.toml", &root().join("harness/systems/plant.toml").display().to_string());
+    let p = d.join(name);
+    std::fs::write(&p, text.replace("stop = 300.0", &format!("stop = {stop}"))).unwrap();
+    p
+}
+
+fn stderr_of(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn a_resume_refuses_a_table_that_is_not_this_studys() {
+    let d = tmp("stale");
+    let study = short_smoke(&d, "s.toml", 150.0);
+    let out = d.join("out.csv");
+    assert!(sweep(&study, &out, &[]).status.success());
+    let good = std::fs::read_to_string(&out).unwrap();
+    // The study's values change: its old rows are refused, not kept.
+    let text = std::fs::read_to_string(&study).unwrap();
+    std::fs::write(&study, text.replace("values = [4.0, 8.0, 12.0]", "values = [4.0, 8.0, 13.0]")).unwrap();
+    let o = sweep(&study, &out, &[]);
+    assert!(!o.status.success() && stderr_of(&o).contains("holds results of another version of the study"), "{}", stderr_of(&o));
+    std::fs::write(&study, text).unwrap();
+    // Damaged rows, a cell the study does not have, a repeated cell: refused with the line.
+    let lines: Vec<&str> = good.lines().collect();
+    for (bad, want) in [
+        (format!("{}\n{}\nthis is not a row\n", lines[0], lines[1]), "line 3 is not a row"),
+        (format!("{}\n{}\n", lines[0], lines[1].replacen("0,", "99,", 1)), "line 2 is a row of cell 99, but the study has 9 cells"),
+        (format!("{}\n{}\n{}\n", lines[0], lines[1], lines[1]), "line 3 repeats cell 0"),
+    ] {
+        std::fs::write(&out, bad).unwrap();
+        let o = sweep(&study, &out, &[]);
+        assert!(!o.status.success() && stderr_of(&o).contains(want), "expected \"{want}\": {}", stderr_of(&o));
+    }
+    // Without its provenance, a table with rows cannot tell which study wrote it.
+    std::fs::write(&out, &good).unwrap();
+    std::fs::remove_file(d.join("out.csv.provenance.json")).unwrap();
+    let o = sweep(&study, &out, &[]);
+    assert!(!o.status.success() && stderr_of(&o).contains("has rows but no provenance"), "{}", stderr_of(&o));
+}
+
+#[test]
+fn one_writer_at_a_time_and_rows_in_cell_order_after_a_partial_run() {
+    let d = tmp("order");
+    let study = short_smoke(&d, "s.toml", 120.0);
+    let whole = d.join("whole.csv");
+    assert!(sweep(&study, &whole, &[]).status.success());
+    let want = std::fs::read_to_string(&whole).unwrap();
+    // Cells 7 and 2 first, then the rest: the table ends in cell order, equal to a whole run.
+    let out = d.join("out.csv");
+    assert!(sweep(&study, &out, &["--cells", "7,2"]).status.success());
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 3);
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "{}", stderr_of(&o));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), want);
+    // --check (the Dask engine's resume) names the cells the file holds.
+    let o = Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--check"])
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "[0,1,2,3,4,5,6,7,8]", "{}", stderr_of(&o));
+    // A second sweep into a file another one is writing (holding its lock) is refused.
+    let busy = d.join("busy.csv");
+    let held = std::fs::OpenOptions::new().create(true).append(true).open(&busy).unwrap();
+    held.lock().unwrap();
+    let o = sweep(&study, &busy, &[]);
+    assert!(!o.status.success() && stderr_of(&o).contains("another sweep is writing this file"), "{}", stderr_of(&o));
+    drop(held);
+    assert!(sweep(&study, &busy, &[]).status.success());
+    assert_eq!(std::fs::read_to_string(&busy).unwrap(), want);
+}
+
+#[test]
+fn an_interrupted_cell_is_not_a_result() {
+    let d = tmp("interrupt");
+    let study = short_smoke(&d, "s.toml", 3000.0);
+    let out = d.join("out.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet", "--jobs", "2"])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let st = child.wait().unwrap();
+    assert_eq!(st.code(), Some(130));
+    let t = std::fs::read_to_string(&out).unwrap();
+    assert!(!t.contains("interrupted"), "an interrupted cell was written as a row:\n{t}");
+    assert!(t.lines().count() < 10, "the sweep ended before the interrupt; make its cells longer:\n{t}");
 }

@@ -69,5 +69,23 @@ fn main() -> anyhow::Result<()> {
         println!("rampsim simulate, ExtremumSeeking, {n} steps recording all {cols} outputs: {wall:.3} s ({:.3} us per step)", wall / n as f64 * 1e6);
         println!("RAMPSIM_ES_SECONDS={wall}");
     }
+    // Reading a model description is linear in its size: median of 3 parses of 100 000
+    // variables against 10 000.
+    let mut per = Vec::new();
+    for n in [10_000usize, 100_000] {
+        let text = fmi_import::md::synthetic_description(n);
+        let mut t: Vec<f64> = (0..3)
+            .map(|_| {
+                let t0 = Instant::now();
+                let r = fmi_import::md::ModelDescription::parse(&text);
+                let s = t0.elapsed().as_secs_f64();
+                r.map(|_| s)
+            })
+            .collect::<Result<_, _>>()?;
+        t.sort_by(f64::total_cmp);
+        println!("modelDescription.xml of {n} variables ({} MB): parsed in {:.3} s (median of 3)", text.len() / 1_000_000, t[1]);
+        per.push(t[1] / n as f64);
+    }
+    println!("parse time per variable, 100 000 / 10 000 variables: {:.2} (1 is linear)", per[1] / per[0]);
     Ok(())
 }
