@@ -269,7 +269,8 @@ impl Study {
     /// Reads a study file and lets the caller change it (a reduced grid, say) before its
     /// cells are laid out.
     pub fn read_with(path: &Path, edit: impl FnOnce(&mut StudyFile)) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(io(format!("reading {}", path.display())))?;
+        let bytes = fmi_import::archive::read_bytes(path, fmi_import::archive::MAX_DESCRIPTION, "study file")
+            .map_err(io(format!("reading {}", path.display())))?;
         let text = String::from_utf8(bytes.clone()).map_err(|_| bad(path, "not UTF-8 text"))?;
         let mut file: StudyFile = toml::from_str(&text).map_err(|e| bad(path, e))?;
         edit(&mut file);
@@ -350,7 +351,7 @@ impl Study {
         }
         let mut hashed = bytes;
         for (_, sys, _) in &configurations {
-            hashed.extend(std::fs::read(sys).unwrap_or_default());
+            hashed.extend(fmi_import::archive::read_bytes(sys, fmi_import::archive::MAX_DESCRIPTION, "system file").unwrap_or_default());
         }
         Ok(Study { path: path.to_path_buf(), hash: fnv1a(&hashed), file, configurations, swept, cells })
     }
@@ -639,7 +640,7 @@ fn provenance_hash(text: &str) -> Option<&str> {
 /// an interrupted write has no end of line: it is run again.
 pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSet<usize>> {
     let mut done = std::collections::HashSet::new();
-    let text = match std::fs::read_to_string(path) {
+    let text = match fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table") {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
         Err(e) => return Err(io(format!("reading {}", path.display()))(e)),
@@ -653,7 +654,7 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
     let rows = complete.lines().skip(1).count();
     if rows > 0 {
         let prov = provenance_path(path);
-        let written_by = std::fs::read_to_string(&prov).ok();
+        let written_by = fmi_import::archive::read_text(&prov, fmi_import::archive::MAX_DESCRIPTION, "provenance file").ok();
         match written_by.as_deref().map(provenance_hash) {
             Some(Some(h)) if h == study.hash => {}
             Some(Some(h)) => {
@@ -696,7 +697,8 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
 /// Puts the rows of a results file in cell order (a resume after `--cells` appends earlier
 /// cells after later ones), through a temporary file renamed over it.
 pub fn sort_rows(path: &Path) -> Result<()> {
-    let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+    let text =
+        fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table").map_err(io(format!("reading {}", path.display())))?;
     let mut lines = text.lines();
     let Some(header) = lines.next() else { return Ok(()) };
     let key = |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
@@ -740,7 +742,8 @@ pub fn sweep(
     let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
     let done = if fresh { Default::default() } else { done_cells(study, out)? };
     if !fresh {
-        let first = std::fs::read_to_string(out).map_err(io(format!("reading {}", out.display())))?;
+        let first = fmi_import::archive::read_text(out, fmi_import::archive::MAX_RESULTS, "results table")
+            .map_err(io(format!("reading {}", out.display())))?;
         // Drop a cut-off last line before appending.
         if !first.ends_with('\n') {
             let keep = first.rfind('\n').map_or(0, |i| i + 1);
@@ -811,7 +814,8 @@ pub fn sweep(
 /// Running the copy gives the same rows as the original.
 pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     use std::io::Write;
-    let text = std::fs::read_to_string(&study.path).map_err(io(format!("reading {}", study.path.display())))?;
+    let text = fmi_import::archive::read_text(&study.path, fmi_import::archive::MAX_DESCRIPTION, "study file")
+        .map_err(io(format!("reading {}", study.path.display())))?;
     let mut doc: toml::Table = toml::from_str(&text).map_err(|e| bad(&study.path, e))?;
     let base = study.path.parent().unwrap_or(Path::new("."));
     if doc.contains_key("system") {

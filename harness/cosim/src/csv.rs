@@ -269,7 +269,8 @@ pub struct NumberTable {
 
 impl NumberTable {
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+        let text =
+            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
         let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
@@ -309,7 +310,8 @@ pub struct InputTable {
 
 impl InputTable {
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+        let text =
+            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "input file").map_err(io(format!("reading {}", path.display())))?;
         // Spreadsheets write a UTF-8 byte-order mark first.
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));

@@ -26,7 +26,8 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
 
 /// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
 pub fn read(path: &Path) -> Result<Loaded> {
-    let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "OSP system structure")
+        .map_err(io(format!("reading {}", path.display())))?;
     let doc = roxmltree::Document::parse(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {

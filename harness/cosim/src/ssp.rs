@@ -221,7 +221,8 @@ fn bindings(path: &Path, el: roxmltree::Node, base: &Path, jail: Option<&Path>, 
         let mut values = match b.attribute("source") {
             Some(src) => {
                 let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
-                let t = std::fs::read_to_string(&ssv).map_err(io(format!("reading {}", ssv.display())))?;
+                let t = fmi_import::archive::read_text(&ssv, fmi_import::archive::MAX_DESCRIPTION, "parameter set (.ssv)")
+                    .map_err(io(format!("reading {}", ssv.display())))?;
                 let d = roxmltree::Document::parse(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
                 let set = d.root_element();
                 if !is(set, NS_SSV, "ParameterSet") {
@@ -267,7 +268,8 @@ fn mapped(
     let (file, mapping) = match m.attribute("source") {
         Some(src) => {
             let ssm = resolve(path, base, jail, src, &format!("{who}: parameter mapping"))?;
-            text = std::fs::read_to_string(&ssm).map_err(io(format!("reading {}", ssm.display())))?;
+            text = fmi_import::archive::read_text(&ssm, fmi_import::archive::MAX_DESCRIPTION, "parameter mapping (.ssm)")
+                .map_err(io(format!("reading {}", ssm.display())))?;
             doc = roxmltree::Document::parse(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
             (ssm, doc.root_element())
         }
@@ -495,7 +497,8 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
 }
 
 fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
-    let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system structure (.ssd)")
+        .map_err(io(format!("reading {}", path.display())))?;
     let doc = roxmltree::Document::parse(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if !is(root, NS_SSD, "SystemStructureDescription") {

@@ -106,7 +106,8 @@ pub struct SystemFile {
 
 impl SystemFile {
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(io(format!("reading {}", path.display())))?;
+        let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system file")
+            .map_err(io(format!("reading {}", path.display())))?;
         let mut sys: SystemFile = toml::from_str(&text).map_err(|e| Error::System(format!("{}: {e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new("."));
         for i in &mut sys.instances {
@@ -217,17 +218,28 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
 
 /// Whether an .xml file's root element is an OspSystemStructure.
 fn sniff_osp(path: &Path) -> bool {
-    std::fs::read_to_string(path).map(|t| t.contains("<OspSystemStructure")).unwrap_or(false)
+    fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system file")
+        .map(|t| t.contains("<OspSystemStructure"))
+        .unwrap_or(false)
 }
 
 /// Loads the FMUs of a system; connections named input-first (OSP allows either order)
 /// are turned around.
 pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>> {
     let mut fmus = Vec::new();
+    // One disk budget for an archive and everything unpacked from it: the FMUs of an SSP
+    // archive share what its own unpacking left.
+    let mut budget = fmi_import::archive::DEFAULT_MAX_UNPACKED;
+    if let Some(d) = &loaded.dir {
+        budget = budget.saturating_sub(fmi_import::archive::folder_bytes(d.path()));
+    }
     for (i, p) in loaded.fmus.iter().enumerate() {
         let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
-        let f =
-            fmi_import::Fmu::load(p).map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
+        let f = fmi_import::Fmu::load_with_limit(p, budget)
+            .map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
+        if loaded.dir.is_some() {
+            budget = budget.saturating_sub(fmi_import::archive::folder_bytes(f.unpacked()));
+        }
         fmus.push(f);
     }
     let causality = |inst: &str, var: &str| {

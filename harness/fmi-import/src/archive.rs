@@ -9,6 +9,43 @@ pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
 /// Cap on the number of entries of an archive (an FMU has a handful to a few hundred).
 pub const MAX_ENTRIES: usize = 10_000;
 
+/// The most a model description, a system file (TOML, SSP `.ssd`, `.ssv`, `.ssm`, OSP) or
+/// a study file may hold [bytes]; 1.4 MB is 10 000 variables.
+pub const MAX_DESCRIPTION: u64 = 256 << 20;
+/// The most a table read whole (an input file, a sweep table of values) may hold [bytes].
+pub const MAX_TABLE: u64 = 1 << 30;
+/// The most a sweep's results table that a resume reads may hold [bytes].
+pub const MAX_RESULTS: u64 = 4 << 30;
+
+/// Reads a text file of at most `max` bytes, after checking that it is a regular file (a
+/// device or a pipe could be read for ever) and its size; the error says which limit.
+pub fn read_text(path: &Path, max: u64, what: &str) -> std::io::Result<String> {
+    let bytes = read_bytes(path, max, what)?;
+    String::from_utf8(bytes).map_err(|_| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("the {what} is not UTF-8 text")))
+}
+
+/// Reads a file of at most `max` bytes, a regular file only (see [`read_text`]).
+pub fn read_bytes(path: &Path, max: u64, what: &str) -> std::io::Result<Vec<u8>> {
+    let f = std::fs::File::open(path)?;
+    let meta = f.metadata()?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("the {what} is not a regular file (a device, pipe or folder)")));
+    }
+    if meta.len() > max {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("the {what} is {} bytes, more than the {max} one may have", meta.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(meta.len() as usize);
+    // The file may grow while it is read: never past the limit.
+    f.take(max + 1).read_to_end(&mut out)?;
+    if out.len() as u64 > max {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("the {what} grew past {max} bytes while it was read")));
+    }
+    Ok(out)
+}
+
 /// A folder only this process can read (mode 0700), removed when dropped: `tempfile`'s,
 /// which creates it with a random name atomically, named with a prefix for rampsim.
 #[derive(Debug)]
@@ -104,12 +141,19 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
             std::fs::create_dir_all(parent).map_err(io(format!("creating {}", parent.display())))?;
         }
         let mut out = std::fs::File::create(&target).map_err(io(format!("creating {}", target.display())))?;
-        // Count what is actually inflated, not what the header claims.
+        // Count what is actually inflated, not what the header claims, and never more than
+        // it claims: the declared sizes were checked against the budget above, so what
+        // reaches the disk stays within it whatever the headers say.
         let budget = max_bytes.saturating_sub(total);
-        let copied = std::io::copy(&mut (&mut entry).take(budget + 1), &mut out).map_err(io(format!("unpacking \"{name}\"")))?;
+        let declared = entry.size();
+        let cap = budget.min(declared);
+        let copied = std::io::copy(&mut (&mut entry).take(cap + 1), &mut out).map_err(io(format!("unpacking \"{name}\"")))?;
         total += copied;
         if copied > budget {
             return Err(bad(format!("unpacks to more than {max_bytes} bytes (at entry \"{name}\")")));
+        }
+        if copied > declared {
+            return Err(bad(format!("entry \"{name}\" inflates to more than the {declared} bytes its header declares")));
         }
         #[cfg(unix)]
         if let Some(mode) = entry.unix_mode() {
@@ -132,7 +176,35 @@ fn listed_entries(archive: &Path) -> Option<u64> {
     f.read_exact(&mut buf).ok()?;
     let at = buf.windows(4).rposition(|w| w == [0x50, 0x4b, 0x05, 0x06])?;
     let total = u16::from_le_bytes([*buf.get(at + 10)?, *buf.get(at + 11)?]);
-    (total != 0xffff).then_some(u64::from(total))
+    if total != 0xffff {
+        return Some(u64::from(total));
+    }
+    // zip64: the locator 20 bytes before the end record gives the zip64 end record's
+    // offset, whose entry count (8 bytes at offset 32) is the archive's.
+    let loc = at.checked_sub(20)?;
+    if buf.get(loc..loc + 4)? != [0x50, 0x4b, 0x06, 0x07] {
+        return None;
+    }
+    let off = u64::from_le_bytes(buf.get(loc + 8..loc + 16)?.try_into().ok()?);
+    let mut rec = [0u8; 40];
+    f.seek(SeekFrom::Start(off)).ok()?;
+    f.read_exact(&mut rec).ok()?;
+    if rec[..4] != [0x50, 0x4b, 0x06, 0x06] {
+        return None;
+    }
+    Some(u64::from_le_bytes(rec[32..40].try_into().ok()?))
+}
+
+/// The bytes of the files in a folder and its subfolders (links not followed).
+pub fn folder_bytes(path: &Path) -> u64 {
+    let Ok(rd) = std::fs::read_dir(path) else { return 0 };
+    rd.filter_map(|e| e.ok())
+        .map(|e| match e.file_type() {
+            Ok(t) if t.is_dir() => folder_bytes(&e.path()),
+            Ok(t) if t.is_file() => e.metadata().map(|m| m.len()).unwrap_or(0),
+            _ => 0,
+        })
+        .sum()
 }
 
 /// The `file:///` URI of a folder, with percent-escapes.

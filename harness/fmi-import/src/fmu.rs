@@ -75,7 +75,8 @@ impl Fmu {
         if !md_path.exists() {
             return Err(Error::Archive { path: path.to_path_buf(), msg: "the archive has no modelDescription.xml at its root".into() });
         }
-        let text = std::fs::read_to_string(&md_path).map_err(io("reading modelDescription.xml"))?;
+        let text = crate::archive::read_text(&md_path, crate::archive::MAX_DESCRIPTION, "modelDescription.xml")
+            .map_err(io("reading modelDescription.xml"))?;
         let (md, types) = ModelDescription::parse_any(&text)?;
         let id = md.model_identifier()?.to_string();
         let platform = if types.is_some() { PLATFORM3 } else { PLATFORM };

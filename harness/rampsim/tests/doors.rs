@@ -1,0 +1,155 @@
+//! Every file door checked: devices and oversized files refused before they are read,
+//! zip64 archives given the same duplicate check as classic ones, and a zip header that
+//! lies about an entry's size stopped at the size it declares.
+
+#![allow(clippy::unwrap_used)]
+
+use std::io::{Read, Write};
+use std::path::Path;
+mod common;
+use common::{fmu, rampsim, root, text, tmp};
+
+/// The entries of the Trivial test FMU.
+fn trivial_entries() -> Vec<(String, Vec<u8>)> {
+    let mut z = zip::ZipArchive::new(std::fs::File::open(fmu("Trivial")).unwrap()).unwrap();
+    let mut v = Vec::new();
+    for i in 0..z.len() {
+        let mut e = z.by_index(i).unwrap();
+        if !e.is_dir() {
+            let mut b = Vec::new();
+            e.read_to_end(&mut b).unwrap();
+            v.push((e.name().to_string(), b));
+        }
+    }
+    v
+}
+
+fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
+    let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
+    let o = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    for (n, b) in entries {
+        z.start_file(n.as_str(), o).unwrap();
+        z.write_all(b).unwrap();
+    }
+    z.finish().unwrap();
+}
+
+fn u16_at(b: &[u8], o: usize) -> u16 {
+    u16::from_le_bytes([b[o], b[o + 1]])
+}
+fn u32_at(b: &[u8], o: usize) -> u32 {
+    u32::from_le_bytes(b[o..o + 4].try_into().unwrap())
+}
+
+/// The same archive in zip64 form: a zip64 end record and its locator before the classic
+/// end record, whose counts say "see zip64" (0xffff), as zip64 writers leave them.
+fn to_zip64(bytes: &[u8]) -> Vec<u8> {
+    let e = bytes.windows(4).rposition(|w| w == [0x50, 0x4b, 0x05, 0x06]).unwrap();
+    let n = u16_at(bytes, e + 10) as u64;
+    let (cd_size, cd_off) = (u32_at(bytes, e + 12) as u64, u32_at(bytes, e + 16) as u64);
+    let mut out = bytes[..e].to_vec();
+    let rec_at = out.len() as u64;
+    out.extend_from_slice(&[0x50, 0x4b, 0x06, 0x06]);
+    out.extend_from_slice(&44u64.to_le_bytes());
+    out.extend_from_slice(&45u16.to_le_bytes());
+    out.extend_from_slice(&45u16.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&n.to_le_bytes());
+    out.extend_from_slice(&n.to_le_bytes());
+    out.extend_from_slice(&cd_size.to_le_bytes());
+    out.extend_from_slice(&cd_off.to_le_bytes());
+    out.extend_from_slice(&[0x50, 0x4b, 0x06, 0x07]);
+    out.extend_from_slice(&0u32.to_le_bytes());
+    out.extend_from_slice(&rec_at.to_le_bytes());
+    out.extend_from_slice(&1u32.to_le_bytes());
+    let mut eocd = bytes[e..].to_vec();
+    eocd[8..10].copy_from_slice(&0xffffu16.to_le_bytes());
+    eocd[10..12].copy_from_slice(&0xffffu16.to_le_bytes());
+    out.extend_from_slice(&eocd);
+    out
+}
+
+/// Renames every occurrence of `from` to `to` (same length) in the archive's bytes, so that
+/// two entries share a name (the zip writer refuses to write one twice).
+fn rename(bytes: &mut [u8], from: &[u8], to: &[u8]) {
+    let mut i = 0;
+    while let Some(k) = bytes[i..].windows(from.len()).position(|w| w == from) {
+        bytes[i + k..i + k + to.len()].copy_from_slice(to);
+        i += k + 1;
+    }
+}
+
+#[test]
+fn zip64_archives_get_the_duplicate_entry_check_too() {
+    let d = tmp("zip64");
+    let entries = trivial_entries();
+    // The zip64 form of a sound archive runs: the conversion is a valid zip64 archive.
+    let plain = d.join("plain.fmu");
+    write_zip(&plain, &entries);
+    let z64 = d.join("z64.fmu");
+    std::fs::write(&z64, to_zip64(&std::fs::read(&plain).unwrap())).unwrap();
+    let o = rampsim(&["info", z64.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    // A second modelDescription.xml: refused in classic and in zip64 form.
+    let mut dup = entries.clone();
+    let md = dup.iter().find(|(n, _)| n == "modelDescription.xml").unwrap().1.clone();
+    dup.push(("modelDescription.xmX".into(), md));
+    let p = d.join("dup.fmu");
+    write_zip(&p, &dup);
+    let mut bytes = std::fs::read(&p).unwrap();
+    rename(&mut bytes, b"modelDescription.xmX", b"modelDescription.xml");
+    for (name, b) in [("dup-classic.fmu", bytes.clone()), ("dup-zip64.fmu", to_zip64(&bytes))] {
+        let p = d.join(name);
+        std::fs::write(&p, b).unwrap();
+        let o = rampsim(&["info", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", text(&o).1);
+        assert!(text(&o).1.contains("appears twice"), "{name}: {}", text(&o).1);
+    }
+}
+
+#[test]
+fn an_entry_that_inflates_past_its_declared_size_is_stopped_there() {
+    let d = tmp("liar");
+    let mut entries = trivial_entries();
+    entries.push(("resources/zeros.bin".into(), vec![0u8; 4 << 20]));
+    let p = d.join("liar.fmu");
+    write_zip(&p, &entries);
+    // Patch the entry's uncompressed size to 1000 bytes in its local header (offset 22)
+    // and its central-directory header (offset 24).
+    let mut b = std::fs::read(&p).unwrap();
+    let name = b"resources/zeros.bin";
+    for (sig, off) in [([0x50u8, 0x4b, 0x03, 0x04], 22usize), ([0x50, 0x4b, 0x01, 0x02], 24)] {
+        let name_at = if sig[2] == 3 { 30 } else { 46 };
+        let at = (0..b.len() - 4).find(|&i| b[i..i + 4] == sig && b[i + name_at..].starts_with(name)).unwrap();
+        b[at + off..at + off + 4].copy_from_slice(&1000u32.to_le_bytes());
+    }
+    std::fs::write(&p, b).unwrap();
+    let o = rampsim(&["info", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+    assert!(text(&o).1.contains("entry \"resources/zeros.bin\" inflates to more than the 1000 bytes its header declares"), "{}", text(&o).1);
+}
+
+#[test]
+fn devices_are_refused_as_every_kind_of_file() {
+    let smoke = root().join("studies/smoke.toml");
+    let gain = fmu("Modelica_Blocks_Math_Gain");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["run", "/dev/zero"], "not a system file"),
+        (vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"], "the input file is not a regular file"),
+        (vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"], "the study file is not a regular file"),
+        (vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"], "the results table is not a regular file"),
+    ];
+    for (args, want) in cases {
+        let o = rampsim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o).1);
+        assert!(text(&o).1.contains(want), "{args:?}: {}", text(&o).1);
+    }
+    // A system file over its size limit is refused from its size, before it is read.
+    let d = tmp("big-system");
+    let big = d.join("big.toml");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(fmi_import::archive::MAX_DESCRIPTION + 1).unwrap();
+    let o = rampsim(&["run", big.to_str().unwrap()]);
+    assert!(text(&o).1.contains("more than the 268435456 one may have"), "{}", text(&o).1);
+}
