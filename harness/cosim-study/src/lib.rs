@@ -291,7 +291,19 @@ impl Study {
         if file.metrics.is_empty() {
             return Err(bad(path, "the study has no [[metric]]"));
         }
+        let mut names_seen = std::collections::HashSet::new();
         for m in &file.metrics {
+            // The name is a column of the table: one that a CSV reader splits or a second
+            // of one name would make the header lie.
+            if m.name.is_empty() || m.name.contains([',', '"', '\n', '\r']) {
+                return Err(bad(
+                    path,
+                    format!("metric name {:?} must be non-empty, without commas, quotes or line breaks (it is a column of the table)", m.name),
+                ));
+            }
+            if !names_seen.insert(m.name.as_str()) {
+                return Err(bad(path, format!("metric name \"{}\" is used twice", m.name)));
+            }
             let needs_var = m.kind != MetricKind::Within;
             if needs_var && m.variable.is_none() {
                 return Err(bad(path, format!("metric \"{}\" ({:?}) needs a variable", m.name, m.kind)));
@@ -505,7 +517,13 @@ impl Study {
             if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
                 let spec = with_cell(&loaded.spec, cell, &f)?;
                 let refs: Vec<&Fmu> = f.iter().collect();
-                Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
+                let plan = Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
+                // Metrics are numbers: a String variable has none to give.
+                for (v, name) in &plan.record {
+                    if v.ty == fmi_import::md::VarType::String {
+                        return Err(Error::System(format!("{what}: a metric reads \"{name}\", a String variable: metrics need numbers")));
+                    }
+                }
             }
             let mut g: Vec<String> = f.iter().map(|x| x.md.guid.clone()).collect();
             g.sort();

@@ -8,7 +8,7 @@ use crate::spec::{did_you_mean, Algorithm, StartValue, SystemSpec};
 use fmi_import::md::{Causality, VarType, Variability};
 use fmi_import::Fmu;
 
-/// The most communication steps one run may take.
+/// Runs take fewer communication steps than this.
 pub const MAX_STEPS: u64 = 1_000_000_000;
 
 /// A variable of one instance: the instance's index in the plan, its value reference and
@@ -95,10 +95,18 @@ impl Plan {
         if !(stop > start) || !stop.is_finite() || !start.is_finite() {
             return Err(Error::System(format!("the stop time {stop} must come after the start time {start}")));
         }
-        let steps = ((stop - start) / step).ceil();
-        if !(steps <= MAX_STEPS as f64) {
+        // Near large times a step can fall below the spacing of f64 times: t + h = t.
+        let t_max = start.abs().max(stop.abs());
+        if t_max + step == t_max {
             return Err(Error::System(format!(
-                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps, more than the {MAX_STEPS} a run may take: choose a \
+                "a step of {step} s is below the resolution of times near {t_max:e} s (adjacent f64 values differ by {:e} s there): choose a larger step or an earlier start",
+                t_max * f64::EPSILON
+            )));
+        }
+        let steps = ((stop - start) / step).ceil();
+        if !(steps < MAX_STEPS as f64) {
+            return Err(Error::System(format!(
+                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps; a run takes fewer than {MAX_STEPS}: choose a \
                     longer step"
             )));
         }

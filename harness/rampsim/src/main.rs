@@ -30,7 +30,7 @@ enum Cmd {
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
         /// Communication step and output interval, in seconds.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         output_interval: Option<f64>,
         /// NAME=VALUE, repeatable.
         #[arg(long = "start-value", value_name = "NAME=VALUE")]
@@ -68,7 +68,7 @@ enum Cmd {
         #[arg(long, allow_negative_numbers = true)]
         stop_time: Option<f64>,
         /// Communication step in seconds (overrides the file's).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         step_size: Option<f64>,
         /// Comma-separated INSTANCE.VARIABLE to record (default: the file's list, or every
         /// output).

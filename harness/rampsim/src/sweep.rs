@@ -3,13 +3,24 @@
 use anyhow::{bail, Context, Result};
 use std::path::Path;
 
+/// The most threads `--jobs` may ask for.
+const MAX_JOBS: usize = 1024;
+
 pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: bool) -> Result<()> {
     use std::io::IsTerminal;
     let study = cosim_study::Study::read(path)?;
     if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
         bail!("--cells: the study has {} cells, there is no cell {c}", study.cells.len());
     }
-    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    // More threads than cells or than a few per core only cost their start.
+    let jobs = match jobs {
+        Some(0) => bail!("--jobs 0: give at least one thread"),
+        Some(j) if j > MAX_JOBS => bail!("--jobs {j}: at most {MAX_JOBS} threads (this machine has {cores} cores)"),
+        Some(j) => j,
+        None => cores,
+    }
+    .min(study.cells.len().max(1));
     let t0 = std::time::Instant::now();
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(0);

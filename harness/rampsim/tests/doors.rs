@@ -153,3 +153,43 @@ fn devices_are_refused_as_every_kind_of_file() {
     let o = rampsim(&["run", big.to_str().unwrap()]);
     assert!(text(&o).1.contains("more than the 268435456 one may have"), "{}", text(&o).1);
 }
+
+#[test]
+fn arguments_that_would_mislead_or_run_for_ever_are_named() {
+    let gain = fmu("Modelica_Blocks_Math_Gain");
+    let g = gain.to_str().unwrap();
+    for (args, want) in [
+        (vec!["simulate", g, "--output-interval", "-0.1"], "the step size must be positive, not -0.1"),
+        (
+            vec!["simulate", g, "--start-time", "1e17", "--stop-time", "1.00000000000001e17", "--output-interval", "0.1"],
+            "below the resolution of times",
+        ),
+        (vec!["simulate", g, "--stop-time", "1e8", "--output-interval", "0.1"], "1.000e9 communication steps; a run takes fewer than 1000000000"),
+    ] {
+        let o = rampsim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(text(&o).1.contains(want), "{args:?}: {}", text(&o).1);
+    }
+    let d = tmp("study-doors");
+    let plant = root().join("harness/systems/plant.toml");
+    let study = |name: &str, metric: &str| {
+        let p = d.join(name);
+        std::fs::write(&p, format!("system = \"{}\"\n[experiment]\nstop = 1.0\n[[metric]]\n{metric}\n", plant.display())).unwrap();
+        p
+    };
+    let comma = study("comma.toml", "name = \"a,b\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"");
+    let out = d.join("o.csv");
+    let o = rampsim(&["sweep", comma.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
+    assert!(text(&o).1.contains("metric name \"a,b\" must be non-empty, without commas"), "{}", text(&o).1);
+    let ok = study("ok.toml", "name = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"");
+    let o = rampsim(&["sweep", ok.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--jobs", "100000"]);
+    assert!(text(&o).1.contains("--jobs 100000: at most 1024 threads"), "{}", text(&o).1);
+    // A metric on a String variable (the typed test FMU's) has no numbers to give.
+    let sys = d.join("typed.toml");
+    std::fs::write(&sys, format!("[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"t\"\nfmu = \"{}\"\n", fmu("Typed").display()))
+        .unwrap();
+    let s = d.join("string.toml");
+    std::fs::write(&s, format!("system = \"{}\"\n[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"t.label\"\n", sys.display())).unwrap();
+    let o = rampsim(&["sweep", s.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
+    assert!(text(&o).1.contains("a String variable: metrics need numbers"), "{}", text(&o).1);
+}
