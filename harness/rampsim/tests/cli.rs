@@ -463,7 +463,7 @@ fn careless_numbers_on_the_command_line_are_errors_not_silent_changes() {
     // Regression: an output interval of 1e-300 was accepted and ran until the disk was full.
     let r = rampsim(&["simulate", f, "--stop-time", "1", "--output-interval", "1e-300", "--output-file", o, "--quiet"]);
     assert_eq!(r.status.code(), Some(2));
-    assert!(text(&r).1.contains("communication steps, more than"), "{}", text(&r).1);
+    assert!(text(&r).1.contains("below the resolution of times near 1e0 s"), "{}", text(&r).1);
     // Regression: --start-time -1 got clap's tip about unexpected arguments.
     let r = rampsim(&["simulate", f, "--start-time", "-1", "--stop-time", "1", "--output-interval", "0.5", "--output-file", o, "--quiet"]);
     assert!(r.status.success(), "{}", text(&r).1);
