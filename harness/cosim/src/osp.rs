@@ -50,6 +50,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
     let sims = child(root, "Simulators").ok_or_else(|| bad(path, "there is no <Simulators>"))?;
     let mut fmus: Vec<PathBuf> = Vec::new();
     let mut instances = Vec::new();
+    let mut sim_lines: HashMap<String, u32> = HashMap::new();
     for s in elements(sims).filter(|c| c.tag_name().name() == "Simulator") {
         let name = attr(path, s, "name")?.to_string();
         let src = attr(path, s, "source")?;
@@ -70,11 +71,21 @@ pub fn read(path: &Path) -> Result<Loaded> {
             }
             step = step.or(Some(h));
         }
+        if let Some(first) = sim_lines.insert(name.clone(), line(s)) {
+            return Err(bad(path, format!("line {}: simulator \"{name}\" is declared twice (first at line {first})", line(s))));
+        }
         let fmu = fmu_index(&mut fmus, source);
         let mut start = Vec::new();
+        let mut iv_lines: HashMap<String, u32> = HashMap::new();
         if let Some(ivs) = child(s, "InitialValues") {
             for iv in elements(ivs).filter(|c| c.tag_name().name() == "InitialValue") {
                 let var = attr(path, iv, "variable")?.to_string();
+                if let Some(first) = iv_lines.insert(var.clone(), line(iv)) {
+                    return Err(bad(
+                        path,
+                        format!("line {}: simulator \"{name}\" gives \"{var}\" an initial value twice (first at line {first})", line(iv)),
+                    ));
+                }
                 let Some(v) = elements(iv).next() else {
                     return Err(bad(path, format!("line {}: initial value of \"{var}\" has no value", line(iv))));
                 };
@@ -100,12 +111,17 @@ pub fn read(path: &Path) -> Result<Loaded> {
         instances.push(InstanceSpec { name, fmu, start });
     }
     let mut functions: HashMap<String, (f64, f64)> = HashMap::new();
+    let mut fn_lines: HashMap<String, u32> = HashMap::new();
     if let Some(fs) = child(root, "Functions") {
         for f in elements(fs) {
             match f.tag_name().name() {
                 "LinearTransformation" => {
                     let get = |k: &str, d: f64| f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k));
-                    functions.insert(attr(path, f, "name")?.to_string(), (get("factor", 1.0)?, get("offset", 0.0)?));
+                    let name = attr(path, f, "name")?.to_string();
+                    if let Some(first) = fn_lines.insert(name.clone(), line(f)) {
+                        return Err(bad(path, format!("line {}: function \"{name}\" is defined twice (first at line {first})", line(f))));
+                    }
+                    functions.insert(name, (get("factor", 1.0)?, get("offset", 0.0)?));
                 }
                 _ => return Err(unsupported(path, f, "only LinearTransformation functions")),
             }
@@ -115,6 +131,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
     // Signal ends of each linear transformation: (its input's source, its output's target).
     let mut ins: HashMap<String, (String, String)> = HashMap::new();
     let mut outs: HashMap<String, Vec<(String, String)>> = HashMap::new();
+    let mut in_lines: HashMap<String, u32> = HashMap::new();
     if let Some(cs) = child(root, "Connections") {
         for c in elements(cs) {
             let var = |n: roxmltree::Node| -> Result<(String, String)> {
@@ -138,6 +155,12 @@ pub fn read(path: &Path) -> Result<Loaded> {
                     }
                     match attr(path, s, "name")? {
                         "in" => {
+                            if let Some(prev) = in_lines.insert(f.clone(), line(s)) {
+                                return Err(bad(
+                                    path,
+                                    format!("line {}: function \"{f}\" has a second \"in\" signal (first at line {prev})", line(s)),
+                                ));
+                            }
                             ins.insert(f, var(v)?);
                         }
                         "out" => outs.entry(f).or_default().push(var(v)?),
@@ -154,7 +177,15 @@ pub fn read(path: &Path) -> Result<Loaded> {
             }
         }
     }
-    for (f, targets) in &outs {
+    // Functions in a fixed order, so that errors and connections do not depend on hashing.
+    let mut with_in: Vec<&String> = ins.keys().collect();
+    with_in.sort();
+    if let Some(f) = with_in.into_iter().find(|f| !outs.contains_key(*f)) {
+        return Err(bad(path, format!("line {}: function \"{f}\" has an input but no \"out\" signal: its value would go nowhere", in_lines[f])));
+    }
+    let mut outs: Vec<(&String, &Vec<(String, String)>)> = outs.iter().collect();
+    outs.sort_by(|a, b| a.0.cmp(b.0));
+    for (f, targets) in outs {
         let &(factor, offset) = &functions[f];
         let Some(from) = ins.get(f) else {
             return Err(bad(path, format!("function \"{f}\" has an output connection but no input")));
@@ -181,7 +212,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
         },
         input_table: None,
     };
-    Ok(Loaded { fmus, spec, step, stop, dir: None })
+    Ok(Loaded { fmus, spec, step, stop, dir: None, connectors: vec![] })
 }
 
 /// Writes `dir/OspSystemStructure.xml` for a system with its FMUs copied beside it.

@@ -41,6 +41,22 @@ pub struct Loaded {
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub dir: Option<TempDir>,
+    /// The connectors an SSP file declares for its components, checked against the FMUs'
+    /// variables when they are loaded.
+    pub connectors: Vec<DeclaredConnector>,
+}
+
+/// A component's connector as an SSP file declares it.
+#[derive(Debug, Clone)]
+pub struct DeclaredConnector {
+    pub instance: String,
+    pub name: String,
+    /// `input`, `output`, `parameter`, `calculatedParameter`, ...
+    pub kind: String,
+    /// The type element: `Real`, `Integer`, `Boolean`, `String`, `Enumeration` (or empty).
+    pub ty: String,
+    /// Where it is declared ("FILE, line N"), for messages.
+    pub at: String,
 }
 
 /// The index of an FMU in a system's list, adding it the first time.
@@ -193,6 +209,8 @@ struct Flat {
     bound: Vec<(End, StartValue, u32)>,
     /// The paths of the nested systems.
     systems: Vec<String>,
+    /// The connectors components declare.
+    connectors: Vec<DeclaredConnector>,
 }
 
 /// The separator of nested system names in flattened instance names ("sub/comp"): a dot
@@ -356,9 +374,38 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
             let who = format!("component \"{prefix}{name}\"");
             let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
             let fmu = fmu_index(&mut flat.fmus, source);
-            let start = bindings(path, el, base, jail, &who)?.into_iter().map(|(n, v, _)| (n, v)).collect();
+            let instance = format!("{prefix}{name}");
+            let mut declared: Vec<(String, u32)> = Vec::new();
+            for c in elements(el).filter(|c| is(*c, NS_SSD, "Connectors")).flat_map(elements).filter(|c| is(*c, NS_SSD, "Connector")) {
+                let cname = attr(path, c, "name")?.to_string();
+                if let Some((_, first)) = declared.iter().find(|(n, _)| *n == cname) {
+                    return Err(bad(
+                        path,
+                        format!("line {}: component \"{instance}\" declares connector \"{cname}\" twice (first at line {first})", line(c)),
+                    ));
+                }
+                declared.push((cname.clone(), line(c)));
+                let ty = elements(c).find(|t| t.tag_name().namespace() == Some(NS_SSC)).map(|t| t.tag_name().name().to_string()).unwrap_or_default();
+                let kind = c.attribute("kind").unwrap_or("").to_string();
+                flat.connectors.push(DeclaredConnector {
+                    instance: instance.clone(),
+                    name: cname,
+                    kind,
+                    ty,
+                    at: format!("{}, line {}", path.display(), line(c)),
+                });
+            }
+            let mut start: Vec<(String, StartValue)> = Vec::new();
+            let mut given: Vec<(String, u32)> = Vec::new();
+            for (n, v, at) in bindings(path, el, base, jail, &who)? {
+                if let Some((_, first)) = given.iter().find(|(g, _)| *g == n) {
+                    return Err(bad(path, format!("line {at}: {who} is given parameter \"{n}\" twice (first in the binding at line {first})")));
+                }
+                given.push((n.clone(), at));
+                start.push((n, v));
+            }
             components.push(name.clone());
-            flat.instances.push(InstanceSpec { name: format!("{prefix}{name}"), fmu, start });
+            flat.instances.push(InstanceSpec { name: instance, fmu, start });
         }
     }
     // The system's own parameter bindings: a name is one of its connectors (whose value
@@ -399,6 +446,37 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 }
             };
             let (from, to) = (end(c.attribute("startElement"), sc)?, end(c.attribute("endElement"), ec)?);
+            for (e, starts) in [(&from, true), (&to, false)] {
+                let End::Component(inst, conn) = e else { continue };
+                // A component that declares no connectors is taken at its FMU's word (the
+                // plan checks the names); one that declares some must declare this one.
+                if !flat.connectors.iter().any(|d| d.instance == *inst) {
+                    continue;
+                }
+                let Some(d) = flat.connectors.iter().find(|d| d.instance == *inst && d.name == *conn) else {
+                    return Err(bad(
+                        path,
+                        format!("line {}: the connection names connector \"{conn}\" of component \"{inst}\", which it does not declare", line(c)),
+                    ));
+                };
+                let ok = if starts {
+                    matches!(d.kind.as_str(), "output" | "parameter" | "calculatedParameter")
+                } else {
+                    matches!(d.kind.as_str(), "input" | "parameter")
+                };
+                if !ok {
+                    return Err(bad(
+                        path,
+                        format!(
+                            "line {}: connector \"{conn}\" of component \"{inst}\" is of kind \"{}\": a connection {} (declared at {})",
+                            line(c),
+                            d.kind,
+                            if starts { "starts at an output" } else { "ends at an input or a parameter" },
+                            d.at
+                        ),
+                    ));
+                }
+            }
             let (mut factor, mut offset) = (1.0, 0.0);
             for t in elements(c) {
                 if is(t, NS_SSC, "LinearTransformation") {
@@ -509,7 +587,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
     let mut flat = Flat::default();
     read_system(path, system, "", base, jail, &mut flat)?;
     let connections = resolve_edges(path, &mut flat)?;
-    let Flat { fmus, instances, .. } = flat;
+    let Flat { fmus, instances, connectors, .. } = flat;
     let (mut start, mut stop, mut step, mut record, mut algorithm) = (0.0, None, None, Vec::new(), Algorithm::Jacobi);
     let mut order = Vec::new();
     if let Some(de) = elements(root).find(|c| is(*c, NS_SSD, "DefaultExperiment")) {
@@ -529,7 +607,11 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
                     }
                     Some(RAMPSIM_ANNOTATION) => {
                         for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Record") {
-                            record.push(attr(path, r, "variable")?.to_string());
+                            let v = attr(path, r, "variable")?.to_string();
+                            if record.contains(&v) {
+                                return Err(bad(path, format!("line {}: \"{v}\" is recorded twice", line(r))));
+                            }
+                            record.push(v);
                         }
                         for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Order") {
                             order.push(attr(path, r, "instance")?.to_string());
@@ -557,7 +639,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         experiment: ExperimentSpec { start, stop: stop.unwrap_or(f64::NAN), step: step.unwrap_or(f64::NAN), algorithm, order },
         input_table: None,
     };
-    Ok(Loaded { fmus, spec, step, stop, dir: None })
+    Ok(Loaded { fmus, spec, step, stop, dir: None, connectors })
 }
 
 /// Escapes text for an XML attribute.

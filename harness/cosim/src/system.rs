@@ -189,7 +189,7 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
             let sys = SystemFile::read(path)?;
             let spec = sys.spec()?;
             let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
-            crate::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None }
+            crate::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None, connectors: vec![] }
         }
         _ => {
             return Err(Error::System(format!(
@@ -241,6 +241,36 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
             budget = budget.saturating_sub(fmi_import::archive::folder_bytes(f.unpacked()));
         }
         fmus.push(f);
+    }
+    // What an SSP file declares of its components' connectors must be what the FMUs have.
+    for d in &loaded.connectors {
+        let Some(i) = loaded.spec.instances.iter().find(|x| x.name == d.instance) else { continue };
+        let md = &fmus[i.fmu].md;
+        let Some(v) = md.variable(&d.name) else {
+            return Err(Error::System(format!(
+                "{}: connector \"{}\" of component \"{}\" names no variable of {}{}",
+                d.at,
+                d.name,
+                d.instance,
+                md.model_name,
+                did_you_mean(&d.name, md.model_variables.variables.iter().map(|v| v.name.as_str()))
+            )));
+        };
+        let ty = v.var_type().name();
+        let type_ok = d.ty.is_empty() || d.ty == ty || (d.ty == "Enumeration" && v.enumeration.is_some());
+        if !type_ok {
+            return Err(Error::System(format!(
+                "{}: connector \"{}\" of component \"{}\" is declared {} but the variable is {ty}",
+                d.at, d.name, d.instance, d.ty
+            )));
+        }
+        let c = v.causality().as_str();
+        if !d.kind.is_empty() && d.kind != c {
+            return Err(Error::System(format!(
+                "{}: connector \"{}\" of component \"{}\" is declared of kind \"{}\" but the variable is {c}",
+                d.at, d.name, d.instance, d.kind
+            )));
+        }
     }
     let causality = |inst: &str, var: &str| {
         let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;

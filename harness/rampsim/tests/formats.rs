@@ -234,6 +234,25 @@ fn osp_structures_take_functions_either_order_and_refuse_groups() {
     let rows = run(&p, &d, &["--stop-time", "3", "--output", "a.y,b.y,a.steps"]);
     assert_eq!(rows, run(&ring_toml(&d), &d, &[]));
     refused(&write("sum.xml", "", r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#), &["<Sum> is not supported"]);
+    // Conflicting or dangling definitions are refused with their lines, not resolved.
+    let f2 = r#"<Functions><LinearTransformation name="f" factor="0.5"/><LinearTransformation name="f" factor="2"/></Functions>"#;
+    refused(&write("twofn.xml", "", f2), &["function \"f\" is defined twice (first at line"]);
+    let f1 = r#"<Functions><LinearTransformation name="f" factor="0.5"/></Functions>"#;
+    let two_in = r#"<SignalConnection><Variable simulator="a" name="y"/><Signal function="f" name="in"/></SignalConnection>
+<SignalConnection><Variable simulator="b" name="y"/><Signal function="f" name="in"/></SignalConnection>
+<SignalConnection><Signal function="f" name="out"/><Variable simulator="a" name="u"/></SignalConnection>"#;
+    refused(&write("twoin.xml", two_in, f1), &["function \"f\" has a second \"in\" signal"]);
+    let no_out = r#"<SignalConnection><Variable simulator="a" name="y"/><Signal function="f" name="in"/></SignalConnection>"#;
+    refused(&write("noout.xml", no_out, f1), &["function \"f\" has an input but no \"out\" signal"]);
+    let text = std::fs::read_to_string(write("iv.xml", "", "")).unwrap().replace(
+        r#"<InitialValue variable="u"><Real value="2"/></InitialValue>"#,
+        r#"<InitialValue variable="u"><Real value="2"/></InitialValue><InitialValue variable="u"><Real value="3"/></InitialValue>"#,
+    );
+    std::fs::write(d.join("iv.xml"), text).unwrap();
+    refused(&d.join("iv.xml"), &["gives \"u\" an initial value twice"]);
+    let text = std::fs::read_to_string(write("sim2.xml", "", "")).unwrap().replace(r#"<Simulator name="b""#, r#"<Simulator name="a""#);
+    std::fs::write(d.join("sim2.xml"), text).unwrap();
+    refused(&d.join("sim2.xml"), &["simulator \"a\" is declared twice"]);
     refused(
         &write(
             "groups.xml",
@@ -422,4 +441,58 @@ fn enumeration_parameters_are_given_by_item_name_or_value() {
     assert_eq!(by_name, "time,e.y,e.region\n0.0,18.0,2\n0.5,18.0,2\n1.0,18.0,2\n");
     assert_eq!(by_name, by_value);
     refused(&write("x.ssd", r#"<ssv:Enumeration value="cubic"/>"#), &["has no item \"cubic\" (its items: linear = 1, square = 2)"]);
+}
+
+#[test]
+fn conflicting_ssp_definitions_are_refused_with_their_lines() {
+    let d = tmp("ssp-conflicts");
+    let conn = |name: &str, kind: &str, ty: &str| format!(r#"<ssd:Connector name="{name}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#);
+    let b =
+        |connectors: &str| format!(r#"<ssd:Component name="b" source="Trivial.fmu"><ssd:Connectors>{connectors}</ssd:Connectors></ssd:Component>"#);
+    let link = r#"<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/></ssd:Connections>"#;
+    // A connection to a connector b does not declare (where b declares its connectors).
+    refused(
+        &ssd(&d, "undeclared.ssd", &b(&conn("y", "output", "Real")), link),
+        &["names connector \"u\" of component \"b\", which it does not declare"],
+    );
+    // A connector declared twice, of the wrong kind, of the wrong type, or of no variable.
+    refused(
+        &ssd(&d, "twice.ssd", &b(&(conn("u", "input", "Real") + &conn("u", "input", "Real"))), link),
+        &["component \"b\" declares connector \"u\" twice"],
+    );
+    refused(&ssd(&d, "kind.ssd", &b(&conn("u", "output", "Real")), link), &["connector \"u\" of component \"b\" is of kind \"output\""]);
+    refused(
+        &ssd(&d, "type.ssd", &b(&conn("u", "input", "Integer")), link),
+        &["connector \"u\" of component \"b\" is declared Integer but the variable is Real"],
+    );
+    refused(
+        &ssd(&d, "novar.ssd", &b(&(conn("u", "input", "Real") + &conn("v", "input", "Real"))), link),
+        &["connector \"v\" of component \"b\" names no variable of Trivial"],
+    );
+    // Declared right, it runs.
+    let ok = ssd(&d, "ok.ssd", &b(&conn("u", "input", "Real")), link);
+    run(&ok, &d, &["--step-size", "0.5"]);
+    // A parameter given twice to one component, and a variable recorded twice.
+    std::fs::write(
+        d.join("p.ssv"),
+        r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p"><ssv:Parameters>
+  <ssv:Parameter name="stopAt"><ssv:Real value="0.5"/></ssv:Parameter>
+  <ssv:Parameter name="stopAt"><ssv:Real value="0.7"/></ssv:Parameter>
+</ssv:Parameters></ssv:ParameterSet>"#,
+    )
+    .unwrap();
+    let p = ssd(&d, "param2.ssd", "", "");
+    let text = std::fs::read_to_string(&p).unwrap().replace(
+        r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
+    );
+    std::fs::write(&p, text).unwrap();
+    refused(&p, &["component \"a\" is given parameter \"stopAt\" twice"]);
+    let r = ssd(&d, "rec2.ssd", "", "");
+    let text = std::fs::read_to_string(&r).unwrap().replace(
+        r#"<ssd:DefaultExperiment startTime="0" stopTime="1"/>"#,
+        r#"<ssd:DefaultExperiment startTime="0" stopTime="1"><ssd:Annotations><ssc:Annotation type="org.rampcraft.rampsim"><r:Rampsim xmlns:r="https://github.com/rampcraft/rampsim/ssp-annotation"><r:Record variable="a.y"/><r:Record variable="a.y"/></r:Rampsim></ssc:Annotation></ssd:Annotations></ssd:DefaultExperiment>"#,
+    );
+    std::fs::write(&r, text).unwrap();
+    refused(&r, &["\"a.y\" is recorded twice"]);
 }
