@@ -10,7 +10,6 @@
 pub mod csv;
 pub mod error;
 pub mod execution;
-pub mod interrupt;
 pub mod observer;
 pub mod osp;
 pub mod plan;
@@ -19,4 +18,4 @@ pub mod ssp;
 pub mod system;
 
 pub use error::{Error, Result};
-pub use fmi_import::Fmu;
+pub use fmi_import::{interrupt, Fmu};

@@ -121,6 +121,9 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     let dir = TempDir::new("rampsim-fmu")?;
     let mut total: u64 = 0;
     for i in 0..zip.len() {
+        if crate::interrupt::requested() {
+            return Err(Error::Interrupted(archive.to_path_buf()));
+        }
         let mut entry = zip.by_index(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
         let name = entry.name().to_string();
         // The zip reader's own check (absolute names, `..` above the root, NUL bytes), and
@@ -147,7 +150,9 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         let budget = max_bytes.saturating_sub(total);
         let declared = entry.size();
         let cap = budget.min(declared);
-        let copied = std::io::copy(&mut (&mut entry).take(cap + 1), &mut out).map_err(io(format!("unpacking \"{name}\"")))?;
+        let copied = copy_interruptible(&mut (&mut entry).take(cap + 1), &mut out)
+            .map_err(io(format!("unpacking \"{name}\"")))?
+            .ok_or_else(|| Error::Interrupted(archive.to_path_buf()))?;
         total += copied;
         if copied > budget {
             return Err(bad(format!("unpacks to more than {max_bytes} bytes (at entry \"{name}\")")));
@@ -162,6 +167,26 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         }
     }
     Ok(dir)
+}
+
+/// Copies in chunks of 1 MiB, checking between them whether a stop was asked for
+/// (None then); a large entry would otherwise keep a Ctrl-C waiting.
+fn copy_interruptible(r: &mut impl Read, w: &mut impl std::io::Write) -> std::io::Result<Option<u64>> {
+    let mut buf = vec![0u8; 1 << 20];
+    let mut n = 0u64;
+    loop {
+        if crate::interrupt::requested() {
+            return Ok(None);
+        }
+        let k = match r.read(&mut buf) {
+            Ok(0) => return Ok(Some(n)),
+            Ok(k) => k,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        w.write_all(&buf[..k])?;
+        n += k as u64;
+    }
 }
 
 /// The number of entries the end-of-central-directory record declares (None for a zip64

@@ -20,6 +20,9 @@ pub enum Error {
     /// Reading or writing a file.
     #[error("{what}: {source}")]
     Io { what: String, source: std::io::Error },
+    /// A signal asked to stop while an archive was unpacked.
+    #[error("interrupted while unpacking {0}")]
+    Interrupted(PathBuf),
 }
 
 /// A result with [`Error`].

@@ -9,6 +9,7 @@ pub mod error;
 pub mod fmi;
 pub mod fmi3;
 pub mod fmu;
+pub mod interrupt;
 pub mod md;
 pub mod md3;
 

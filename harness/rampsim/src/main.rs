@@ -168,9 +168,9 @@ fn main() {
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
     };
     if let Err(e) = r {
-        let interrupted = e
-            .chain()
-            .any(|c| matches!(c.downcast_ref::<cosim::Error>(), Some(cosim::Error::Interrupted { .. } | cosim::Error::SweepInterrupted { .. })));
+        // Every part of rampsim stops at a signal with an error of its own (unpacking,
+        // stepping, sweeping), however deep it is wrapped: a requested stop is the cause.
+        let interrupted = cosim::interrupt::requested();
         eprintln!("rampsim: {}: {e}", if interrupted { "stopped" } else { "error" });
         for cause in e.chain().skip(1) {
             eprintln!("  caused by: {cause}");

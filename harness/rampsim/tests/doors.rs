@@ -193,3 +193,37 @@ fn arguments_that_would_mislead_or_run_for_ever_are_named() {
     let o = rampsim(&["sweep", s.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
     assert!(text(&o).1.contains("a String variable: metrics need numbers"), "{}", text(&o).1);
 }
+
+#[test]
+fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
+    // Regression: Ctrl-C was ignored while an archive unpacked.
+    let d = tmp("unpack-interrupt");
+    let mut entries = trivial_entries();
+    for i in 0..3 {
+        entries.push((format!("resources/zeros{i}.bin"), vec![0u8; 256 << 20]));
+    }
+    let p = d.join("big.fmu");
+    write_zip(&p, &entries);
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["info", p.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let t0 = std::time::Instant::now();
+    assert!(std::process::Command::new("kill").args(["-INT", &pid.to_string()]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    let waited = t0.elapsed();
+    assert_eq!(o.status.code(), Some(130), "{}", text(&o).1);
+    assert!(text(&o).1.contains("interrupted while unpacking"), "{}", text(&o).1);
+    assert!(waited < std::time::Duration::from_secs(5), "the stop took {waited:?}");
+    let prefix = format!("rampsim-fmu-{pid}-");
+    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .collect();
+    assert!(left.is_empty(), "extraction folder left behind");
+}

@@ -1,7 +1,7 @@
 //! A request to stop, set from a signal handler (rampsim installs one for SIGINT, SIGTERM
-//! and SIGHUP) and read by the run loop between steps: the run then ends as after an
-//! error, with its observers flushed, and the caller's FMUs (and their extraction folders)
-//! are dropped as usual.
+//! and SIGHUP) and read while an archive unpacks (between chunks of each entry) and by the
+//! run loop between steps: either then ends as after an error, with its observers flushed,
+//! and the caller's FMUs (and their extraction folders) are dropped as usual.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
