@@ -10,11 +10,11 @@ pub const DEFAULT_MAX_UNPACKED: u64 = 1 << 30;
 pub const MAX_ENTRIES: usize = 10_000;
 
 /// The most a model description, a system file (TOML, SSP `.ssd`, `.ssv`, `.ssm`, OSP) or
-/// a study file may hold [bytes]; 1.4 MB is 10 000 variables.
+/// a study file may hold in bytes; 1.4 MB is 10 000 variables.
 pub const MAX_DESCRIPTION: u64 = 256 << 20;
-/// The most a table read whole (an input file, a sweep table of values) may hold [bytes].
+/// The most a table read whole (an input file, a sweep table of values) may hold in bytes.
 pub const MAX_TABLE: u64 = 1 << 30;
-/// The most a sweep's results table that a resume reads may hold [bytes].
+/// The most a sweep's results table that a resume reads may hold in bytes.
 pub const MAX_RESULTS: u64 = 4 << 30;
 
 /// Reads a text file of at most `max` bytes, after checking that it is a regular file (a
