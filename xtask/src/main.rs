@@ -117,6 +117,7 @@ fn test(args: &[String]) -> Result<()> {
     fmus::c_abi_test(&fmus)?;
     // A bounded batch of the call-sequence fuzzer (`cargo xtask fuzz N` for more).
     fmus::fuzz(&fmus, FUZZ_IN_TESTS, 1)?;
+    parser_fuzz(PARSER_FUZZ_IN_TESTS, 1, 60.0)?;
     paper_quick_check()?;
     let py = venv()?;
     let mut cmd = Command::new(py);
@@ -240,6 +241,20 @@ fn paper(args: &[String]) -> Result<()> {
     Ok(())
 }
 
+/// Inputs per file reader that `cargo xtask test` gives the parser fuzzer.
+const PARSER_FUZZ_IN_TESTS: u64 = 1500;
+
+/// The bounded in-process fuzzer of the file readers (harness/rampsim/src/bin/parser-fuzz.rs):
+/// `inputs` mutated inputs per reader, at most `seconds` each.
+fn parser_fuzz(inputs: u64, seed: u64, seconds: f64) -> Result<()> {
+    let mut cmd = cargo();
+    cmd.args(["run", "--release", "--quiet", "-p", "rampsim", "--bin", "parser-fuzz", "--"])
+        .arg(inputs.to_string())
+        .arg(seed.to_string())
+        .arg(seconds.to_string());
+    run(&mut cmd, &format!("fuzzing the file readers ({inputs} inputs each)"))
+}
+
 /// Call sequences per FMU that `cargo xtask test` runs (well under a minute in all).
 const FUZZ_IN_TESTS: u64 = 3000;
 
@@ -260,7 +275,9 @@ fn fuzz(args: &[String]) -> Result<()> {
         None => 1,
     };
     let fmus = fmus::build_all()?;
-    fmus::fuzz(&fmus, sequences, seed)
+    fmus::fuzz(&fmus, sequences, seed)?;
+    // The file readers: as many inputs per reader, at most 10 minutes each.
+    parser_fuzz(sequences, seed, 600.0)
 }
 
 fn bench(_args: &[String]) -> Result<()> {
