@@ -6,7 +6,7 @@
 //! input and how its time per byte compares with the seeds' (super-linear suspects), and
 //! exits 1 on any crash or suspect.
 //!
-//! usage: parser-fuzz [INPUTS-PER-READER] [SEED] [SECONDS-PER-READER]
+//! usage: `parser-fuzz [INPUTS-PER-READER] [SEED] [SECONDS-PER-READER]`
 //! (run by `cargo xtask fuzz` and, briefly, by `cargo xtask test`)
 
 use std::path::{Path, PathBuf};
