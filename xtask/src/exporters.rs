@@ -99,8 +99,7 @@ fn fmi2_description(f: &CFmu) -> String {
                 "  </TypeDefinitions>\n"
             )
             .into();
-            vars.push(r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration \
-                declaredType="Shape" start="1"/></ScalarVariable>"#.into());
+            vars.push(r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#.into());
             vars.push(r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#.into());
             outputs.push(6);
         }
