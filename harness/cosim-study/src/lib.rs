@@ -144,7 +144,9 @@ impl Limit {
 pub struct Cell {
     pub index: usize,
     pub configuration: usize,
-    pub values: Vec<(String, f64)>,
+    /// The swept values, one per variable of [`Study::swept`] (whose names are stored
+    /// once for all cells).
+    pub values: Vec<f64>,
 }
 
 /// A configuration's name, system file and extra start values.
@@ -355,10 +357,18 @@ impl Study {
         if combos.len().saturating_mul(configurations.len()) > MAX_CELLS {
             return Err(bad(path, format!("the study has more than {MAX_CELLS} cells")));
         }
-        let mut cells = Vec::new();
+        let mut cells = Vec::with_capacity(combos.len() * configurations.len());
+        let mut combos = combos;
         for c in 0..configurations.len() {
-            for combo in &combos {
-                cells.push(Cell { index: cells.len(), configuration: c, values: swept.iter().cloned().zip(combo.iter().copied()).collect() });
+            if c + 1 < configurations.len() {
+                for combo in &combos {
+                    cells.push(Cell { index: cells.len(), configuration: c, values: combo.clone() });
+                }
+            } else {
+                // The last configuration takes the combinations themselves.
+                for combo in combos.drain(..) {
+                    cells.push(Cell { index: cells.len(), configuration: c, values: combo });
+                }
             }
         }
         let mut hashed = bytes;
@@ -515,7 +525,7 @@ impl Study {
             }
             // Every swept variable must exist: check the first cell's plan now.
             if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
-                let spec = with_cell(&loaded.spec, cell, &f)?;
+                let spec = with_cell(&loaded.spec, &self.swept, cell, &f)?;
                 let refs: Vec<&Fmu> = f.iter().collect();
                 let plan = Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
                 // Metrics are numbers: a String variable has none to give.
@@ -550,9 +560,9 @@ fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
 
 /// The system of a cell: its configuration's with the swept start values (whole
 /// numbers for Integer and Boolean variables, such as seeds and joint cases).
-pub fn with_cell(spec: &SystemSpec, cell: &Cell, fmus: &[Fmu]) -> Result<SystemSpec> {
+pub fn with_cell(spec: &SystemSpec, swept: &[String], cell: &Cell, fmus: &[Fmu]) -> Result<SystemSpec> {
     let mut s = spec.clone();
-    for (name, x) in &cell.values {
+    for (name, x) in swept.iter().zip(&cell.values) {
         add_start(&mut s, name, StartValue::Real(*x))?;
     }
     for inst in &mut s.instances {
@@ -571,7 +581,7 @@ pub fn with_cell(spec: &SystemSpec, cell: &Cell, fmus: &[Fmu]) -> Result<SystemS
 /// Runs one cell: its metrics, or the error that ended it.
 pub fn run_cell(study: &Study, prep: &Prepared, cell: &Cell) -> std::result::Result<Vec<f64>, String> {
     let c = cell.configuration;
-    let spec = with_cell(&prep.specs[c], cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
+    let spec = with_cell(&prep.specs[c], &study.swept, cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
     let refs: Vec<&Fmu> = prep.fmus[c].iter().collect();
     let plan = Plan::new(&refs, &spec).map_err(|e| e.to_string())?;
     let names: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
@@ -600,7 +610,7 @@ impl Observer for Shifted<'_, '_> {
 pub fn format_row(study: &Study, cell: &Cell, result: &std::result::Result<Vec<f64>, String>) -> String {
     let mut b = zmij::Buffer::new();
     let mut s = format!("{},{}", cell.index, quote(&study.configurations[cell.configuration].0));
-    for (_, x) in &cell.values {
+    for x in &cell.values {
         s.push(',');
         s.push_str(b.format(*x));
     }
