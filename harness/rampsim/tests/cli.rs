@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 mod common;
-use common::{fmu, rampsim, text, tmp};
+use common::{fmu, fmu_entries, rampsim, text, tmp};
 
 #[test]
 fn info_prints_the_variables() {
@@ -266,22 +266,6 @@ fn make_zip(path: &Path, entries: &[(&str, &[u8])], symlink: Option<(&str, &str)
     z.finish().unwrap();
 }
 
-fn fmu_entries() -> Vec<(String, Vec<u8>)> {
-    let f = std::fs::File::open(fmu("Trivial")).unwrap();
-    let mut z = zip::ZipArchive::new(f).unwrap();
-    let mut v = Vec::new();
-    for i in 0..z.len() {
-        let mut e = z.by_index(i).unwrap();
-        if e.is_dir() {
-            continue;
-        }
-        let mut b = Vec::new();
-        std::io::Read::read_to_end(&mut e, &mut b).unwrap();
-        v.push((e.name().to_string(), b));
-    }
-    v
-}
-
 fn refused(archive: &Path, needle: &str) {
     let child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
         .args(["info", archive.to_str().unwrap()])
@@ -294,13 +278,7 @@ fn refused(archive: &Path, needle: &str) {
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).1.contains(needle), "{needle}: {}", text(&o).1);
     // The run's own extraction folder is gone too.
-    let prefix = format!("rampsim-fmu-{pid}-");
-    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with(&prefix))
-        .collect();
+    let left = common::extraction_folders_left(pid);
     assert!(left.is_empty(), "left behind: {left:?}");
 }
 
@@ -556,13 +534,7 @@ fn an_interrupt_stops_cleanly_keeps_the_rows_and_removes_the_extraction_folder()
         let last = t.lines().last().unwrap();
         assert!(t.ends_with('\n') && t.lines().count() > 100, "{signal}: {} rows", t.lines().count());
         assert_eq!(last.split(',').count(), t.lines().next().unwrap().split(',').count(), "the last row is whole");
-        let prefix = format!("rampsim-fmu-{pid}-");
-        let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
-            .unwrap()
-            .filter_map(|e| e.ok())
-            .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
-            .collect();
-        assert!(left.is_empty(), "{signal}: extraction folder left behind");
+        assert!(common::extraction_folders_left(pid).is_empty(), "{signal}: extraction folder left behind");
     }
 }
 

@@ -4,25 +4,10 @@
 
 #![allow(clippy::unwrap_used)]
 
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::Path;
 mod common;
-use common::{fmu, rampsim, root, text, tmp};
-
-/// The entries of the Trivial test FMU.
-fn trivial_entries() -> Vec<(String, Vec<u8>)> {
-    let mut z = zip::ZipArchive::new(std::fs::File::open(fmu("Trivial")).unwrap()).unwrap();
-    let mut v = Vec::new();
-    for i in 0..z.len() {
-        let mut e = z.by_index(i).unwrap();
-        if !e.is_dir() {
-            let mut b = Vec::new();
-            e.read_to_end(&mut b).unwrap();
-            v.push((e.name().to_string(), b));
-        }
-    }
-    v
-}
+use common::{fmu, fmu_entries, rampsim, root, text, tmp};
 
 fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
     let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
@@ -83,7 +68,7 @@ fn rename(bytes: &mut [u8], from: &[u8], to: &[u8]) {
 #[test]
 fn zip64_archives_get_the_duplicate_entry_check_too() {
     let d = tmp("zip64");
-    let entries = trivial_entries();
+    let entries = fmu_entries();
     // The zip64 form of a sound archive runs: the conversion is a valid zip64 archive.
     let plain = d.join("plain.fmu");
     write_zip(&plain, &entries);
@@ -111,7 +96,7 @@ fn zip64_archives_get_the_duplicate_entry_check_too() {
 #[test]
 fn an_entry_that_inflates_past_its_declared_size_is_stopped_there() {
     let d = tmp("liar");
-    let mut entries = trivial_entries();
+    let mut entries = fmu_entries();
     entries.push(("resources/zeros.bin".into(), vec![0u8; 4 << 20]));
     let p = d.join("liar.fmu");
     write_zip(&p, &entries);
@@ -198,7 +183,7 @@ fn arguments_that_would_mislead_or_run_for_ever_are_named() {
 fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
     // Regression: Ctrl-C was ignored while an archive unpacked.
     let d = tmp("unpack-interrupt");
-    let mut entries = trivial_entries();
+    let mut entries = fmu_entries();
     for i in 0..3 {
         entries.push((format!("resources/zeros{i}.bin"), vec![0u8; 256 << 20]));
     }
@@ -219,11 +204,5 @@ fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
     assert_eq!(o.status.code(), Some(130), "{}", text(&o).1);
     assert!(text(&o).1.contains("interrupted while unpacking"), "{}", text(&o).1);
     assert!(waited < std::time::Duration::from_secs(5), "the stop took {waited:?}");
-    let prefix = format!("rampsim-fmu-{pid}-");
-    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
-        .collect();
-    assert!(left.is_empty(), "extraction folder left behind");
+    assert!(common::extraction_folders_left(pid).is_empty(), "extraction folder left behind");
 }

@@ -39,3 +39,31 @@ pub fn text(o: &std::process::Output) -> (String, String) {
 pub fn stderr(o: &std::process::Output) -> String {
     text(o).1
 }
+
+/// The extraction folders a rampsim process (by its pid) left in the temporary folder.
+pub fn extraction_folders_left(pid: u32) -> Vec<String> {
+    let prefix = format!("rampsim-fmu-{pid}-");
+    std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(&prefix))
+        .collect()
+}
+
+/// The file entries of the Trivial test FMU (name, bytes).
+pub fn fmu_entries() -> Vec<(String, Vec<u8>)> {
+    let f = std::fs::File::open(fmu("Trivial")).unwrap();
+    let mut z = zip::ZipArchive::new(f).unwrap();
+    let mut v = Vec::new();
+    for i in 0..z.len() {
+        let mut e = z.by_index(i).unwrap();
+        if e.is_dir() {
+            continue;
+        }
+        let mut b = Vec::new();
+        std::io::Read::read_to_end(&mut e, &mut b).unwrap();
+        v.push((e.name().to_string(), b));
+    }
+    v
+}
