@@ -27,7 +27,7 @@ FORMAT = "rampcraft-hydrodb"
 VERSION = 1
 MODES = ["surge", "sway", "heave", "roll", "pitch", "yaw"]
 DOFS = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
-# The two default hulls (physics.md section 3) and the meshes their databases use.
+# The two default hulls (docs/model.md section 3) and the meshes their databases use.
 HULLS = {
     "sea-base": dict(length=200.0, radius=16.0, resolution=(4, 48, 80)),
     "t-craft": dict(length=40.0, radius=6.0, resolution=(4, 48, 40)),

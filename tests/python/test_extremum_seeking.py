@@ -4,7 +4,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-W_WAVE = 0.714  # sea state 4 modal frequency [rad/s], physics.md section 4
+W_WAVE = 0.714  # sea state 4 modal frequency [rad/s], docs/model.md section 4
 R_OPT, BETA_OPT = 11.5, 0.5  # the minimum of the synthetic cost below
 TOL_R, TOL_BETA = 0.5, 0.05  # [m], [rad]: one dither amplitude of p1, under one of p2
 

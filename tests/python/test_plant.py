@@ -5,7 +5,7 @@ from fmpy import simulate_fmu
 
 # Springs that keep the free ramp axes bounded: PR with roll springs (without them the
 # ramp's spin about its own axis is pumped by its pitching, physics of a pitching plate),
-# PRY with the paper's minimum springs (physics.md section 5).
+# PRY with the paper's minimum springs (docs/model.md section 5).
 SPRINGS = {
     1: {},
     2: {"joint.tc.roll.k": 1e5, "joint.sb.roll.k": 1e5},  # stiffer than the default 1e2 at the T-Craft

@@ -183,8 +183,8 @@ fn paper_quick_check() -> Result<()> {
     let rule = v.pointer("/sea/amplitude_rule").and_then(|x| x.as_str()).unwrap_or("");
     check(rule.contains("calibrated"), "summary.json states the amplitude rule".into());
     let cmp = v.pointer("/comparison").and_then(|p| p.as_array()).cloned().unwrap_or_default();
-    // physics.md §8 has 44 numbers and statements to compare (with the mode-2 end point).
-    check(cmp.len() >= 44, format!("the comparison has a row for each number of physics.md §8 ({} rows)", cmp.len()));
+    // docs/model.md §8 has 44 numbers and statements to compare (with the mode-2 end point).
+    check(cmp.len() >= 44, format!("the comparison has a row for each number of docs/model.md §8 ({} rows)", cmp.len()));
     for c in &cmp {
         let q = c.get("quantity").and_then(|x| x.as_str()).unwrap_or("?");
         let fields = ["paper", "verdict", "cause"].iter().all(|k| c.get(k).and_then(|x| x.as_str()).is_some())

@@ -81,7 +81,7 @@ pub struct Params {
     /// Time constant of the plant's response to p1 \[s\]: the amplitude of y follows a
     /// change of p1 with this lag, so the penalty is delayed alike; a lag seen by one
     /// term of J and not the other biases the optimum found. The default is the ramp
-    /// actuator's time constant (physics.md §5), which dominates the plant's lag.
+    /// actuator's time constant (docs/model.md §5), which dominates the plant's lag.
     pub response_lag: f64,
     /// Reference of the penalty on the amplitudes of z1 and z2 (0 = no such term) [unit
     /// of z].
@@ -363,7 +363,7 @@ mod tests {
     use super::*;
 
     const AMPLITUDE_TOL: f64 = 0.01; // relative, issue requirement
-    const W_WAVE: f64 = 0.714; // sea state 4 modal frequency [rad/s] (physics.md §4)
+    const W_WAVE: f64 = 0.714; // sea state 4 modal frequency [rad/s] (docs/model.md §4)
 
     /// A static map with its minimum at (11.5 m, 0.5 rad): amplitude × penalty^R has
     /// d/dR ln J = 0 at R = 1/ln(P) when amplitude ∝ 1/R; the heading term is quadratic.

@@ -1,4 +1,4 @@
-//! The ExtremumSeeking FMU: the variable table (interfaces.md) and the model hooks.
+//! The ExtremumSeeking FMU: the variable table (docs/interfaces.md) and the model hooks.
 
 use crate::es::{Channel, Mode, Params, Seeker};
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
@@ -261,7 +261,7 @@ mod tests {
     }
 
     #[test]
-    fn interface_names_of_interfaces_md_are_present() {
+    fn interface_names_are_present() {
         let info = ExtremumSeeking::info();
         for n in [
             "y",

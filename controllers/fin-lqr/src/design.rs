@@ -4,7 +4,7 @@
 //!
 //! Wave states: the Saelid sea is narrow-banded about ω₀, so its in-phase and quadrature
 //! parts follow exactly from the elevations at two places (this is the model's own
-//! narrow-band field, physics.md §4): at the Sea Base (phase 0) η_SB = K_w w2, at the
+//! narrow-band field, docs/model.md §4): at the Sea Base (phase 0) η_SB = K_w w2, at the
 //! T-Craft (phase φ) η_TC = K_w (w2 cos φ + ω₀ w1 sin φ). No observer dynamics are
 //! needed; for a regular wave at ω₀ the same relations are exact.
 
@@ -104,7 +104,7 @@ mod tests {
     #[test]
     fn fin_sizing_of_the_paper() {
         // 60 MN m at a 20 m lever is 3 MN; at 10 m/s in water of 1030 kg/m³ with C_L = 1:
-        // 58.25 m² (physics.md §8).
+        // 58.25 m² (docs/model.md §8).
         let area = fin_area(60e6 / 20.0, 1030.0, 10.0, 1.0);
         assert!((area - 58.25).abs() < 0.005, "{area}");
     }

@@ -1,4 +1,4 @@
-//! The FinLqr FMU: variables of interfaces.md; the gain is designed at initialization.
+//! The FinLqr FMU: variables of docs/interfaces.md; the gain is designed at initialization.
 
 use crate::design::{fin_area, DesignParams, Lqr, Measurements};
 use fmi2_export::{BoolVar, Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
@@ -227,7 +227,7 @@ mod tests {
     }
 
     #[test]
-    fn interface_names_of_interfaces_md_are_present() {
+    fn interface_names_are_present() {
         let info = FinLqr::info();
         for n in [
             "seabase.heave",

@@ -1,4 +1,4 @@
-//! Half-cylinder hulls: hydrostatics, added mass and damping (physics.md §3).
+//! Half-cylinder hulls: hydrostatics, added mass and damping (docs/model.md §3).
 //!
 //! Body frame: origin at the centre of gravity G (which coincides with the centre of
 //! buoyancy B), x forward, y to port, z up. Units SI.
@@ -159,16 +159,16 @@ impl Hull {
 mod tests {
     use super::*;
 
-    /// physics.md §3 quotes each check to a number of decimals; the value must round to it.
+    /// docs/model.md §3 quotes each check to a number of decimals; the value must round to it.
     fn rounds_to(x: f64, want: f64, decimals: i32) -> bool {
         (x - want).abs() <= 0.5 * 10f64.powi(-decimals)
     }
 
     #[test]
-    fn hydrostatic_numbers_of_physics_md() {
+    fn hydrostatic_numbers_of_the_model_document() {
         let sb = Hull::new(HullParams::sea_base());
         let tc = Hull::new(HullParams::t_craft());
-        // physics.md §3 checks.
+        // docs/model.md §3 checks.
         for (x, want, d) in [
             (sb.volume, 80_425.0, 0),
             (sb.bm_t, 6.791, 3),
@@ -186,7 +186,7 @@ mod tests {
     fn natural_frequencies_and_heave_periods() {
         let sb = Hull::new(HullParams::sea_base());
         let tc = Hull::new(HullParams::t_craft());
-        // √(4g/(πr)): 0.8835 rad/s (SB) and 1.4428 rad/s (TC), physics.md §3.
+        // √(4g/(πr)): 0.8835 rad/s (SB) and 1.4428 rad/s (TC), docs/model.md §3.
         for w in sb.natural_frequencies(false) {
             assert!((w - 0.8835).abs() < 5e-5, "{w}");
         }

@@ -1,4 +1,4 @@
-//! Seakeeping hydrodynamics from a database (`hydro.model = 2`, physics.md §3): the
+//! Seakeeping hydrodynamics from a database (`hydro.model = 2`, docs/model.md §3): the
 //! infinite-frequency added mass, the wave excitation (Froude–Krylov plus diffraction)
 //! per frequency and heading, and the radiation memory as passive resonators, all
 //! computed by a boundary-element solver (`python -m rampcraft hydrodb`, Capytaine).

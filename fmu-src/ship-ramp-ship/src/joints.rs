@@ -1,5 +1,5 @@
 //! The joints between ramp and vessels: kinds, relative angles, and the spring–damper
-//! torques on every free axis (physics.md §5).
+//! torques on every free axis (docs/model.md §5).
 //!
 //! Relative angles are the ZYX Euler angles (yaw ψ, pitch θ, roll φ) of the ramp's
 //! rotation relative to the vessel, R_rel = R_vesselᵀ R_ramp. A pitch joint keeps only θ,

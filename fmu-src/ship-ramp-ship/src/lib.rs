@@ -1,4 +1,4 @@
-//! The ship–ramp–ship plant of physics.md: half-cylinder hulls in waves joined by a ramp,
+//! The ship–ramp–ship plant of docs/model.md: half-cylinder hulls in waves joined by a ramp,
 //! as plain physics modules, the control plant model for the fin LQR, and the
 //! `ShipRampShip` FMU model (exported by the `ship-ramp-ship-fmu` crate).
 

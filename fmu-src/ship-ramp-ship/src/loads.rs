@@ -1,5 +1,5 @@
 //! Wave (Froude–Krylov) loads on a hull: the hydrostatic spring to the moving surface,
-//! integrated in closed form over the rectangular waterplane L × B (physics.md §4).
+//! integrated in closed form over the rectangular waterplane L × B (docs/model.md §4).
 
 use crate::hull::{Hull, G};
 use crate::trig;
@@ -25,7 +25,7 @@ pub fn phi(u: f64) -> f64 {
 
 /// Wave excitation of a hull whose centre is at world (x, y) with yaw ψ, for waves
 /// travelling at heading β: heave force along world z \[N\], roll and pitch moments about
-/// the body x and y axes [N m]. Signs follow physics.md §2: a wave crest under the bow
+/// the body x and y axes [N m]. Signs follow docs/model.md §2: a wave crest under the bow
 /// pushes the bow up (negative pitch moment).
 pub fn excitation(h: &Hull, field: &Field, x: f64, y: f64, yaw: f64, beta: f64) -> [f64; 3] {
     let (l, b) = (h.p.length, h.beam());
@@ -473,7 +473,7 @@ mod tests {
 
     #[test]
     fn long_waves_give_the_static_spring_and_the_slope_moment() {
-        // k → 0: F_z → C33 η(centre), M_y → −ρ g B L³/12 · ∂η/∂x (physics.md §4).
+        // k → 0: F_z → C33 η(centre), M_y → −ρ g B L³/12 · ∂η/∂x (docs/model.md §4).
         let h = Hull::new(HullParams::sea_base());
         let w = 0.01;
         let k = w * w / G;

@@ -1,5 +1,5 @@
 //! The ramp plate and the rate-limited first-order actuators of ramp length and heading
-//! (physics.md §5).
+//! (docs/model.md §5).
 
 use serde::{Deserialize, Serialize};
 

@@ -1,4 +1,4 @@
-//! Long-crested seas in deep water (physics.md §4): regular waves, the paper's Saelid
+//! Long-crested seas in deep water (docs/model.md §4): regular waves, the paper's Saelid
 //! filter on seeded white noise, and a seeded JONSWAP spectrum.
 //!
 //! Every model is expressed as components with wavenumber k and, at time t, an in-phase
@@ -284,7 +284,7 @@ mod tests {
 
     #[test]
     fn saelid_variance_matches_the_closed_form() {
-        // Sea state 4 fit of physics.md §4: λ = 0.257, σ = 0.6655, ω₀ = 0.714 → 0.255 m².
+        // Sea state 4 fit of docs/model.md §4: λ = 0.257, σ = 0.6655, ω₀ = 0.714 → 0.255 m².
         let mut m = Saelid::new(0.714, 0.257, 0.6655, 0.05, 42, 0.0);
         assert!((m.gain - 0.244).abs() < 5e-4, "K_w = {}", m.gain);
         assert!((m.variance() - 0.255).abs() < 5e-4, "{}", m.variance());

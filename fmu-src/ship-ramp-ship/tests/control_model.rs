@@ -1,6 +1,6 @@
 //! The control plant model against a numerical linearisation of the full plant (P joint,
 //! head seas): this project's version of the paper's cross-check between its
-//! SimMechanics model and its Lagrangian equations (physics.md §7).
+//! SimMechanics model and its Lagrangian equations (docs/model.md §7).
 
 // Test helpers unwrap too: a panic there is the failure report.
 #![allow(clippy::unwrap_used)]
@@ -11,7 +11,7 @@ use ship_ramp_ship::joints::{JointCase, SpringDamper};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams};
 use ship_ramp_ship::waves::Sea;
 
-const EIGEN_TOL: f64 = 0.01; // relative (physics.md §7)
+const EIGEN_TOL: f64 = 0.01; // relative (docs/model.md §7)
 
 fn compare(joints: [SpringDamper; 2], length: f64) {
     let p = PlantParams { case: JointCase::Pitch, initial_heading: 0.0, initial_length: length, ..PlantParams::default() };

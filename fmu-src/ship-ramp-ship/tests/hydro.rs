@@ -1,6 +1,6 @@
 //! Checks of the seakeeping hydrodynamics (`hydro.model = 2`) against the databases they
 //! come from: the sign and phase conventions (the database's Froude–Krylov loads against
-//! the closed form of physics.md §4), the radiation fit against B(ω), passivity, free
+//! the closed form of docs/model.md §4), the radiation fit against B(ω), passivity, free
 //! decay, and the steady response in regular waves against the frequency-domain RAO
 //! (C − ω²(M + A(ω)) + iω(B(ω) + D)) x = F(ω).
 
@@ -70,7 +70,7 @@ fn database_conventions_pinned_by_the_closed_form_froude_krylov() {
     // 200 %, a quarter period of phase by 141 %. Tolerance 8 % of the magnitude: the
     // closed form integrates the pressure over the waterplane with a depth factor κ, the
     // database over the curved hull about G; they differ by up to 5 % on the Sea Base.
-    // The T-Craft's heave, the check physics.md quotes, within 2 %. At 1 rad/s (61 m
+    // The T-Craft's heave, the check docs/model.md quotes, within 2 %. At 1 rad/s (61 m
     // waves) the depth factor no longer holds for the 32 m beam of the Sea Base (15 % in
     // beam seas), so the Sea Base is pinned at the longer waves.
     for vessel in [SEA_BASE, T_CRAFT] {
@@ -255,7 +255,7 @@ fn rao(pl: &Plant, vessel: usize, w: f64, beta_index: usize) -> (f64, f64) {
     let mut c = [0.0, 0.0, h.c33, h.c44, h.c55, 0.0];
     let mut d = h.damping;
     if vessel == SEA_BASE {
-        // The Sea Base's weak yaw spring (physics.md §3): 300 s on its yaw inertia.
+        // The Sea Base's weak yaw spring (docs/model.md §3): 300 s on its yaw inertia.
         c[5] = (h.inertia[2] + h.added[5]) * (2.0 * std::f64::consts::PI / 300.0f64).powi(2);
     } else {
         let (m, i) = (h.mass_total(), h.inertia_total());

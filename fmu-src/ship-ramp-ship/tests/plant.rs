@@ -1,4 +1,4 @@
-//! Verification of the plant against closed forms and the checks of physics.md §3–6.
+//! Verification of the plant against closed forms and the checks of docs/model.md §3–6.
 
 // Test helpers unwrap too: a panic there is the failure report.
 #![allow(clippy::unwrap_used)]
@@ -9,13 +9,13 @@ use ship_ramp_ship::joints::{JointCase, SpringDamper};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, Report, StationKeeping, RAMP, SB, TC};
 use ship_ramp_ship::waves::{Saelid, Sea};
 
-const ENERGY_DRIFT_TOL: f64 = 1e-6; // relative over 1000 s (physics.md §6)
+const ENERGY_DRIFT_TOL: f64 = 1e-6; // relative over 1000 s (docs/model.md §6)
 /// RK4's energy error falls as h⁶; the drift check runs at this internal step. At the
 /// default 0.1 s the drift over 1000 s is about 2e-5 (P, PRY) and 2e-3 (PR).
 const ENERGY_STEP: f64 = 0.02;
-const CONSTRAINT_TOL: f64 = 1e-6; // m (physics.md §6)
+const CONSTRAINT_TOL: f64 = 1e-6; // m (docs/model.md §6)
 const PERIOD_TOL: f64 = 0.005; // relative (issue: free decay within 0.5 %)
-const REFINEMENT_TOL: f64 = 1e-3; // relative change of the ramp-pitch amplitude (physics.md §6)
+const REFINEMENT_TOL: f64 = 1e-3; // relative change of the ramp-pitch amplitude (docs/model.md §6)
 
 const CASES: [JointCase; 3] = [JointCase::Pitch, JointCase::PitchRoll, JointCase::PitchRollYaw];
 
@@ -274,7 +274,7 @@ fn halving_the_step_changes_the_ramp_pitch_amplitude_by_less_than_a_tenth_of_a_p
 
 #[test]
 fn reruns_are_bit_identical() {
-    // PRY with the paper's minimum springs (physics.md §5).
+    // PRY with the paper's minimum springs (docs/model.md §5).
     let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
     let inp = Inputs { joints: mins, ..Inputs::default() };
     let (a, ra) = run(JointCase::PitchRollYaw, &inp, 100.0, 0.0, |_| {});

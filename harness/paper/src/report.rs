@@ -1,4 +1,4 @@
-//! The checks, the comparison with the paper (physics.md §8), `summary.json` and
+//! The checks, the comparison with the paper (docs/model.md §8), `summary.json` and
 //! `report.md` of the paper's studies.
 
 use super::studies::{
@@ -342,7 +342,7 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let h = &s.es_half_hs;
     let pen = |p: f64| minimum_with_penalty(es, p).map_or("none".into(), |m| format!("{:.1} m, {:.1} deg", m.0, m.1));
     let map_cause = format!(
-        "the ramp penalty 1.09 is this project's choice (physics.md §8) and sets the length: on the same amplitude map the interior minimum is at {} \
+        "the ramp penalty 1.09 is this project's choice (docs/model.md §8) and sets the length: on the same amplitude map the interior minimum is at {} \
             with P = 1.08 and {} with P = 1.10 (`es/costmap`); at a = Hs/2 it is at {:.2} m, {:.1} deg (`es-hs2/costmap`)",
         pen(1.08),
         pen(1.10),
@@ -428,7 +428,7 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "m",
         None,
         format!(
-            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', physics.md \
+            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', docs/model.md \
                 §4) its sea has Hs = {UNITY_POWER_HS} m, and the same seeds give a mean maximum of {:.2} m (`fins/unity-power`)",
             f.mean_max_open_unity_power
         ),
@@ -564,7 +564,7 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     for (t, ok) in checks {
         let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
     }
-    let _ = writeln!(w, "\n## Comparison with the paper (physics.md §8)\n");
+    let _ = writeln!(w, "\n## Comparison with the paper (docs/model.md §8)\n");
     let _ = writeln!(w, "Verdict \"matches\" within 25 %; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
         in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless the row says otherwise.\n");
     let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");

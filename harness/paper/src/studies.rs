@@ -10,16 +10,16 @@ use cosim::system::StartValue;
 use std::path::Path;
 
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
-/// Ramp penalty P of the ES cost J = amplitude · P^R: this project's choice (physics.md §8:
+/// Ramp penalty P of the ES cost J = amplitude · P^R: this project's choice (docs/model.md §8:
 /// it puts the optimum near 11.5 m if the amplitude falls as 1/R), the ES FMU's default.
 pub const PENALTY: f64 = 1.09;
-/// The sea-state-4 significant wave height (physics.md §4) \[m\].
+/// The sea-state-4 significant wave height (docs/model.md §4) \[m\].
 pub const HS: f64 = 1.88;
 /// The paper's open-loop joint pitch (§4.3: "about ±10 degrees" at both joints), the one
 /// number the regular-wave amplitude is calibrated on \[deg\].
 pub const CALIBRATION_TARGET_DEG: f64 = 10.0;
 /// The paper's white noise of "unity power" read as a Simulink noise power of 1 gives a
-/// sea of Hs ≈ 1.14 m instead of our fit's 2.02 m (physics.md §4).
+/// sea of Hs ≈ 1.14 m instead of our fit's 2.02 m (docs/model.md §4).
 pub const UNITY_POWER_HS: f64 = 1.14;
 pub const SAELID_HS: f64 = 2.02;
 
@@ -421,7 +421,7 @@ pub const ARRANGEMENTS: [(&str, [bool; 2]); 4] = [("none", [false, false]), ("tc
 
 /// Joint springs of the paper's §4 for a case and absorber arrangement: damping 100 N m
 /// s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N m/rad; joints without
-/// absorbers keep the minimum springs the free ramp axes need (physics.md §5: TC roll 1e2,
+/// absorbers keep the minimum springs the free ramp axes need (docs/model.md §5: TC roll 1e2,
 /// SB roll 1e5, yaw 1e6).
 fn absorber_springs(case: &str, on: [bool; 2]) -> Vec<(String, f64)> {
     let mut out = Vec::new();

@@ -45,7 +45,7 @@ fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea, station: bool, hydr
 fn main() {
     println!("CPU: {}", cpu());
     println!("{:<5} {:<9} {:>12} {:>14} {:>12} {:>10}", "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps");
-    // The paper's minimum springs on the free roll and yaw axes (physics.md §5), and a
+    // The paper's minimum springs on the free roll and yaw axes (docs/model.md §5), and a
     // stiff roll absorber on PR, whose light ramp rolling alone is the fastest mode there.
     let stiff_roll = [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2];
     let rows = [

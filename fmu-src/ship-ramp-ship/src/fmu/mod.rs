@@ -1,4 +1,4 @@
-//! The ShipRampShip FMU model: the variable table of interfaces.md and the hooks that put
+//! The ShipRampShip FMU model: the variable table of docs/interfaces.md and the hooks that put
 //! the plant behind the export layer. The cdylib is built by `ship-ramp-ship-fmu`.
 
 use crate::hydro::HydroDb;
@@ -228,7 +228,7 @@ mod tests {
     }
 
     #[test]
-    fn interface_names_of_interfaces_md_are_present() {
+    fn interface_names_are_present() {
         let info = ShipRampShip::info();
         let mut names = vec![
             "jointCase",

@@ -1,4 +1,4 @@
-//! The ShipRampShip FMU's variables (interfaces.md), each declared once in value-reference
+//! The ShipRampShip FMU's variables (docs/interfaces.md), each declared once in value-reference
 //! order.
 
 use super::*;

@@ -1,7 +1,7 @@
 //! The three rigid bodies (Sea Base, ramp, T-Craft): their state, masses and the packing
 //! of per-body (linear, angular) pairs into the 18-vectors of the constraint solve.
 //!
-//! Body frames are parallel to the world frame at rest (physics.md §2); velocities are in
+//! Body frames are parallel to the world frame at rest (docs/model.md §2); velocities are in
 //! body axes. The mass matrix is diagonal in body axes, added mass included, except for a
 //! vessel with a seakeeping database (`hydro.model = 2`), whose infinite-frequency added
 //! mass makes its 6 × 6 block full.

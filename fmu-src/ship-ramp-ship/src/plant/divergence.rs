@@ -1,5 +1,5 @@
 //! Divergence: the ways a step can fail, detected after every internal step and reported
-//! through the FMI status and log, never as NaN outputs (physics.md §6).
+//! through the FMI status and log, never as NaN outputs (docs/model.md §6).
 
 use super::bodies::rots;
 use super::{Plant, RAMP, SB, TC};

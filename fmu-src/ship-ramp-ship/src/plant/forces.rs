@@ -1,5 +1,5 @@
 //! External and gyroscopic forces on the three bodies at one stage: hydrostatics and wave
-//! loads (physics.md §4), hydrodynamic damping, the Sea Base's yaw spring, the T-Craft's
+//! loads (docs/model.md §4), hydrodynamic damping, the Sea Base's yaw spring, the T-Craft's
 //! station keeping and fin torque, the ramp's weight and the joint spring–dampers.
 //! Forces and torques are in body axes [N, N m].
 

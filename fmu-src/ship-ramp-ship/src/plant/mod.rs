@@ -1,5 +1,5 @@
 //! The three-body system: Sea Base, ramp and T-Craft in maximal coordinates with the joint
-//! constraints solved at every right-hand side (physics.md §6), split by phase as a step
+//! constraints solved at every right-hand side (docs/model.md §6), split by phase as a step
 //! runs:
 //!
 //! - `params`: parameters, station keeping, tolerances, inputs
@@ -69,7 +69,7 @@ struct Stage {
     heading: f64,
 }
 
-/// What the plant reports after a step (physics.md, interfaces.md). Per-vessel arrays
+/// What the plant reports after a step (docs/model.md, docs/interfaces.md). Per-vessel arrays
 /// are indexed [`SEA_BASE`], [`T_CRAFT`]; angles in rad, heights in m.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Report {

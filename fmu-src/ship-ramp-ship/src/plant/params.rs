@@ -16,7 +16,7 @@ pub enum WaveLoads {
     Expanded,
 }
 
-/// Station keeping of the T-Craft (physics.md §3): spring-dampers in surge, sway and yaw
+/// Station keeping of the T-Craft (docs/model.md §3): spring-dampers in surge, sway and yaw
 /// that stand for a dynamic-positioning loop holding the craft at the ramp's length behind
 /// the Sea Base. Each axis is set by its undamped natural period on the craft's own mass
 /// (rigid body plus added mass) and a damping ratio: k = M ω², c = 2 ζ M ω with ω = 2π/T.
@@ -63,7 +63,7 @@ pub struct Tolerances {
     /// Newton corrections of the projection at most. One suffices after a regular step;
     /// more only matter after a large perturbation (`Plant::perturb`).
     pub projection_iterations: usize,
-    /// A residual above this after the projection is divergence \[m\] (physics.md §6 asks
+    /// A residual above this after the projection is divergence \[m\] (docs/model.md §6 asks
     /// for < 1e-6 m at all times).
     pub constraint_limit: f64,
     /// A relative angle of ramp to vessel above this (or above `PlantParams::max_angle`,
