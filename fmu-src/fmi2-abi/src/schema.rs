@@ -6,7 +6,7 @@ macro_rules! schema_enum {
     ($(#[$doc:meta])* $name:ident { $($variant:ident = $text:literal),* $(,)? }) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        pub enum $name { $($variant),* }
+        pub enum $name { $(#[doc = concat!("`", $text, "` in modelDescription.xml.")] $variant),* }
 
         impl $name {
             /// Every value, in the standard's order.

@@ -22,20 +22,25 @@ impl ModelBuilder {
         ModelBuilder { model_identifier, description, generation_date, default_experiment: None, variables: Vec::new(), counts: [0; 4] }
     }
 
+    /// The default experiment: start and stop time and the step, in seconds.
     pub fn default_experiment(&mut self, start: f64, stop: f64, step: f64) -> &mut Self {
         self.default_experiment = Some(DefaultExperiment { start, stop, step });
         self
     }
 
+    /// Starts declaring a Real variable of this name.
     pub fn real(&mut self, name: &str) -> Spec<'_, RealVar> {
         Spec::new(self, name)
     }
+    /// Starts declaring an Integer variable of this name.
     pub fn int(&mut self, name: &str) -> Spec<'_, IntVar> {
         Spec::new(self, name)
     }
+    /// Starts declaring a Boolean variable of this name.
     pub fn boolean(&mut self, name: &str) -> Spec<'_, BoolVar> {
         Spec::new(self, name)
     }
+    /// Starts declaring a String variable of this name.
     pub fn string(&mut self, name: &str) -> Spec<'_, StrVar> {
         Spec::new(self, name)
     }
@@ -118,6 +123,7 @@ impl<'a, H: Handle> Spec<'a, H> {
         self.var.variability = Variability::Tunable;
         self
     }
+    /// A parameter the model computes from others (causality calculatedParameter).
     pub fn calculated_parameter(mut self) -> Self {
         self.var.causality = Causality::CalculatedParameter;
         self.var.variability = Variability::Fixed;
@@ -125,18 +131,21 @@ impl<'a, H: Handle> Spec<'a, H> {
         self.var.start = None;
         self
     }
+    /// An input with its start value.
     pub fn input(mut self, start: impl Into<Start>) -> Self {
         self.var.causality = Causality::Input;
         self.var.initial = None;
         self.var.start = Some(start.into());
         self
     }
+    /// An output (computed by the model).
     pub fn output(mut self) -> Self {
         self.var.causality = Causality::Output;
         self.var.initial = Some(Initial::Calculated);
         self.var.start = None;
         self
     }
+    /// Changes only at communication points (variability discrete).
     pub fn discrete(mut self) -> Self {
         self.var.variability = Variability::Discrete;
         self
@@ -155,21 +164,26 @@ impl<'a, H: Handle> Spec<'a, H> {
         self.var.display_unit = Some("deg");
         self
     }
+    /// The unit tools show the value in (a display unit of its unit).
     pub fn display_unit(mut self, unit: &'static str) -> Self {
         self.var.display_unit = Some(unit);
         self
     }
+    /// The smallest value a setter accepts.
     pub fn min(mut self, min: f64) -> Self {
         self.var.min = Some(min);
         self
     }
+    /// The largest value a setter accepts.
     pub fn max(mut self, max: f64) -> Self {
         self.var.max = Some(max);
         self
     }
+    /// The smallest and largest values a setter accepts.
     pub fn range(self, min: f64, max: f64) -> Self {
         self.min(min).max(max)
     }
+    /// The description written into modelDescription.xml.
     pub fn desc(mut self, description: &str) -> Self {
         self.var.description = description.to_string();
         self

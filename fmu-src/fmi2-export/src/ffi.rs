@@ -140,14 +140,20 @@ unsafe fn with_instance<M: Model>(c: fmi2Component, func: Func, body: impl FnOnc
     }
 }
 
+/// `fmi2GetTypesPlatform`: "default".
 pub fn get_types_platform() -> *const c_char {
     c"default".as_ptr()
 }
 
+/// `fmi2GetVersion`: "2.0".
 pub fn get_version() -> *const c_char {
     c"2.0".as_ptr()
 }
 
+/// `fmi2Instantiate` for model `M`.
+///
+/// # Safety
+/// The pointers are NULL or valid as FMI 2.0 defines them for this call.
 pub unsafe fn instantiate<M: Model>(
     instance_name: fmi2String,
     fmu_type: c_int,
@@ -197,6 +203,10 @@ pub unsafe fn instantiate<M: Model>(
     r.unwrap_or(std::ptr::null_mut())
 }
 
+/// `fmi2FreeInstance`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M` from [`instantiate`], not yet freed.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     if c.is_null() {
         return;
@@ -225,6 +235,10 @@ macro_rules! instance_call {
     }};
 }
 
+/// `fmi2SetDebugLogging`.
+///
+/// # Safety
+/// `c` is an instance of `M`; `cats` is NULL or holds `n` valid strings.
 pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
     // SAFETY: `cats` is NULL or holds `n` string pointers (FMI 2.0 §2.1.5).
     let cats = unsafe { slice(cats, n) };
@@ -251,6 +265,10 @@ pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: 
     })
 }
 
+/// `fmi2SetupExperiment`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     tol_defined: fmi2Boolean,
@@ -264,18 +282,34 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
+/// `fmi2EnterInitializationMode`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
     instance_call!(c, Func::EnterInitializationMode, |i: &mut Instance<M>| i.enter_initialization_mode())
 }
 
+/// `fmi2ExitInitializationMode`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
     instance_call!(c, Func::ExitInitializationMode, |i: &mut Instance<M>| i.exit_initialization_mode())
 }
 
+/// `fmi2Terminate`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> c_int {
     instance_call!(c, Func::Terminate, |i: &mut Instance<M>| i.terminate())
 }
 
+/// `fmi2Reset`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> c_int {
     instance_call!(c, Func::Reset, |i: &mut Instance<M>| i.reset())
 }
@@ -287,6 +321,10 @@ fn null_array(func: Func) -> String {
 
 macro_rules! getter {
     ($fname:ident, $func:expr, $ty:ty, $vt:expr, $read:expr) => {
+        /// An `fmi2Get<Type>` function (Real, Integer, Boolean): the values of `n` variables.
+        ///
+        /// # Safety
+        /// `c` is NULL or an instance of `M`; `vr` and the values hold `n` elements (or are NULL with `n` = 0).
         pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut $ty) -> c_int {
             // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
             let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
@@ -304,6 +342,10 @@ getter!(get_real, Func::GetReal, fmi2Real, VarType::Real, |v, s| v.reals[s]);
 getter!(get_integer, Func::GetInteger, fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
 getter!(get_boolean, Func::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s] as fmi2Boolean);
 
+/// `fmi2GetString`; the strings stay valid until the next call on the instance.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `vr` and `out` hold `n` elements.
 pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut fmi2String) -> c_int {
     // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
     let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
@@ -323,6 +365,11 @@ pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
 
 macro_rules! setter {
     ($fname:ident, $func:expr, $ty:ty, $convert:expr) => {
+        /// An `fmi2Set<Type>` function (Real, Integer, Boolean): the values of `n` variables,
+        /// every one checked before any is stored.
+        ///
+        /// # Safety
+        /// `c` is NULL or an instance of `M`; `vr` and the values hold `n` elements (or are NULL with `n` = 0).
         pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const $ty) -> c_int {
             // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
             let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
@@ -352,6 +399,10 @@ setter!(set_real, Func::SetReal, fmi2Real, as_passed);
 setter!(set_integer, Func::SetInteger, fmi2Integer, as_passed);
 setter!(set_boolean, Func::SetBoolean, fmi2Boolean, booleans);
 
+/// `fmi2SetString`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `vr` and `v` hold `n` elements.
 pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
     // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
     let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
@@ -397,6 +448,10 @@ unsafe fn snapshot_of<'a, M: Model>(state: fmi2FMUstate) -> &'a Snapshot<M> {
     unsafe { &*(state as *const Snapshot<M>) }
 }
 
+/// `fmi2GetFMUstate`: a copy of the whole instance state.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `state` is NULL or valid for writing.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
     instance_call!(c, Func::GetFMUstate, |i: &mut Instance<M>| {
         if state.is_null() {
@@ -410,6 +465,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     })
 }
 
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `state` is NULL or a state of `M`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> c_int {
     instance_call!(c, Func::SetFMUstate, |i: &mut Instance<M>| {
         if state.is_null() {
@@ -422,6 +481,10 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     })
 }
 
+/// `fmi2FreeFMUstate`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `state` is NULL or points to a state of `M` (or NULL).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
     instance_call!(c, Func::FreeFMUstate, |_i: &mut Instance<M>| {
         if state.is_null() {
@@ -441,6 +504,10 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     })
 }
 
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `state` a state of `M`; `size` NULL or valid for writing.
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> c_int {
     instance_call!(c, Func::SerializedFMUstateSize, |i: &mut Instance<M>| {
         if state.is_null() || size.is_null() {
@@ -459,6 +526,10 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
     })
 }
 
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `state` a state of `M`; `out` NULL or valid for `size` bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> c_int {
     // SAFETY: `out` is NULL or holds `size` writable bytes (FMI 2.0 §2.1.8).
     let buffer = unsafe { slice_mut(out as *mut u8, size) };
@@ -479,6 +550,10 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: the bytes are checked (checksum, values) before a state is made.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `bytes` NULL or valid for `size` bytes; `state` NULL or valid for writing.
 pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> c_int {
     // SAFETY: `bytes` is NULL or holds `size` bytes (FMI 2.0 §2.1.8).
     let bytes = unsafe { slice(bytes as *const u8, size) };
@@ -503,6 +578,10 @@ pub unsafe fn unsupported<M: Model>(c: fmi2Component, func: Func, why: &str) -> 
     instance_call!(c, func, |i: &mut Instance<M>| i.fail(&format!("{}: not supported: {why}", func.c_name())))
 }
 
+/// `fmi2DoStep`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`.
 pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> c_int {
     instance_call!(c, Func::DoStep, |i: &mut Instance<M>| i.do_step(t, h))
 }
@@ -520,6 +599,10 @@ unsafe fn put_status<M: Model, T>(i: &mut Instance<M>, func: Func, out: *mut T, 
     fmi2Status::fmi2OK
 }
 
+/// `fmi2GetStatus`.
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
 pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut c_int) -> c_int {
     instance_call!(c, Func::GetStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2DoStepStatus as c_int {
@@ -534,6 +617,10 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut c_in
     })
 }
 
+/// `fmi2GetRealStatus` (the last successful time).
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Real) -> c_int {
     instance_call!(c, Func::GetRealStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2LastSuccessfulTime as c_int {
@@ -548,6 +635,10 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut
     })
 }
 
+/// `fmi2GetBooleanStatus` (whether the model ended the run).
+///
+/// # Safety
+/// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Boolean) -> c_int {
     instance_call!(c, Func::GetBooleanStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2Terminated as c_int {

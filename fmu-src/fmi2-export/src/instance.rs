@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::path::PathBuf;
 
+/// The status every call returns.
 pub type Status = fmi2Status;
 const OK: Status = fmi2Status::fmi2OK;
 const ERR: Status = fmi2Status::fmi2Error;
@@ -18,11 +19,17 @@ const ERR: Status = fmi2Status::fmi2Error;
 #[derive(Clone, Serialize, Deserialize)]
 #[serde(bound = "M: Model")]
 pub struct Sim<M: Model> {
+    /// Where the instance is in the FMI 2.0 state machine.
     pub state: CallState,
+    /// The current value of every variable.
     pub values: Values,
+    /// The model's own state.
     pub model: M,
+    /// The current time in seconds.
     pub time: f64,
+    /// The start time fmi2SetupExperiment gave.
     pub start_time: f64,
+    /// The stop time fmi2SetupExperiment gave, if any.
     pub stop_time: Option<f64>,
     /// The time of the first step of the current run of equal steps, their size and count,
     /// so that the clock is `origin + n·h` and does not drift.
@@ -55,6 +62,7 @@ impl<M: Model> Sim<M> {
 
 /// A saved FMU state, as handed out by fmi2GetFMUstate.
 pub struct Snapshot<M: Model> {
+    /// The state that fmi2GetFMUstate saves.
     pub sim: Sim<M>,
 }
 
@@ -63,10 +71,15 @@ const MAGIC: &[u8; 8] = b"RCFMUST1";
 /// Relative difference within which a communication step is the previous one.
 pub const STEP_SNAP: f64 = 1e-12;
 
+/// An instance of model `M`: its state, its logger and where its resources are.
 pub struct Instance<M: Model> {
+    /// The model's variable table.
     pub info: &'static ModelInfo,
+    /// The importer's logger, with the categories switched on.
     pub logger: Logger,
+    /// The unpacked FMU's resources folder, if the importer gave one.
     pub resources: Option<PathBuf>,
+    /// The state that fmi2GetFMUstate saves.
     pub sim: Sim<M>,
     /// Keeps strings returned by fmi2GetString alive until the next call.
     pub string_out: Vec<CString>,
@@ -74,9 +87,11 @@ pub struct Instance<M: Model> {
 
 /// A value for a typed set call.
 pub trait SetValue: Copy {
+    /// The variable type the value is for.
     const TYPE: VarType;
     /// Converts and checks the value for `var`; `Err` is the log message.
     fn check(self, var: &Variable) -> Result<(), String>;
+    /// Writes the (checked) value into its slot.
     fn store(self, values: &mut Values, slot: usize);
 }
 
@@ -114,11 +129,13 @@ impl SetValue for bool {
 }
 
 impl<M: Model> Instance<M> {
+    /// A new instance at its start values.
     pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
         let info = M::info();
         Instance { info, logger, resources, sim: Sim::fresh(info), string_out: Vec::new() }
     }
 
+    /// Where the instance is in the FMI 2.0 state machine.
     pub fn state(&self) -> CallState {
         self.sim.state
     }
@@ -138,6 +155,7 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// `fmi2SetupExperiment`: checks and keeps the start and stop time.
     pub fn setup_experiment(&mut self, tol: Option<f64>, start: f64, stop: Option<f64>) -> Status {
         if !start.is_finite() {
             return self.fail(&format!("fmi2SetupExperiment: startTime = {start} is not finite"));
@@ -158,12 +176,14 @@ impl<M: Model> Instance<M> {
         OK
     }
 
+    /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Status {
         self.sim.state = CallState::InitializationMode;
         self.sim.outputs_dirty = true;
         OK
     }
 
+    /// `fmi2ExitInitializationMode`: initializes the model and computes its outputs.
     pub fn exit_initialization_mode(&mut self) -> Status {
         let start = self.sim.start_time;
         let r = {
@@ -187,11 +207,13 @@ impl<M: Model> Instance<M> {
         OK
     }
 
+    /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Status {
         self.sim.state = CallState::Terminated;
         OK
     }
 
+    /// `fmi2Reset`: back to the start values.
     pub fn reset(&mut self) -> Status {
         self.sim = Sim::fresh(self.info);
         OK
@@ -260,6 +282,7 @@ impl<M: Model> Instance<M> {
         Ok(self.vars(vrs).collect())
     }
 
+    /// Reads values of one type by value reference, checking each reference first.
     pub fn get<T>(&mut self, vrs: &[u32], out: &mut [T], ty: VarType, func: &str, read: impl Fn(&Values, usize) -> T) -> Status {
         if let Err(m) = self.check_refs(vrs, ty, func) {
             return self.fail(&m);
@@ -274,6 +297,7 @@ impl<M: Model> Instance<M> {
         OK
     }
 
+    /// Reads String values; the pointers stay valid until the next call.
     pub fn get_strings(&mut self, vrs: &[u32]) -> Result<Vec<*const std::os::raw::c_char>, Status> {
         let vars = match self.lookup(vrs, VarType::String, "fmi2GetString") {
             Ok(v) => v,
@@ -308,6 +332,7 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Sets values of one type: every reference, state and value is checked before any is stored.
     pub fn set<T: SetValue>(&mut self, vrs: &[u32], vals: &[T], func: &str) -> Status {
         if let Err(m) = self.check_refs(vrs, T::TYPE, func) {
             return self.fail(&m);
@@ -328,6 +353,7 @@ impl<M: Model> Instance<M> {
         OK
     }
 
+    /// Sets String values, checked as [`Instance::set`] checks.
     pub fn set_strings(&mut self, vrs: &[u32], vals: &[String]) -> Status {
         let vars = match self.lookup(vrs, VarType::String, "fmi2SetString") {
             Ok(v) => v,
@@ -343,6 +369,7 @@ impl<M: Model> Instance<M> {
         OK
     }
 
+    /// `fmi2DoStep`: one communication step of the model.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         if !(h > 0.0) || !h.is_finite() {
             return self.fail(&format!("fmi2DoStep: communicationStepSize = {h} must be positive and finite"));
@@ -399,17 +426,21 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The time the last step reached.
     pub fn last_successful_time(&self) -> f64 {
         self.sim.last_successful_time
     }
+    /// Whether the model ended the run.
     pub fn terminated_by_model(&self) -> bool {
         self.sim.terminated
     }
 
+    /// A copy of the saved state (fmi2GetFMUstate).
     pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot { sim: self.sim.clone() }
     }
 
+    /// Restores a saved state (fmi2SetFMUstate).
     pub fn restore(&mut self, snap: &Snapshot<M>) {
         self.sim = snap.sim.clone();
         self.sim.outputs_dirty = true;
@@ -456,6 +487,7 @@ impl<M: Model> Instance<M> {
         sim.model.check_state()
     }
 
+    /// A saved state from bytes, checked (checksum, then every value as a setter checks it).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let bad = || "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string();
         if bytes.len() < 20 || &bytes[..8] != MAGIC {

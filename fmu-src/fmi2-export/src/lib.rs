@@ -65,6 +65,8 @@
 //! }
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod builder;
 pub mod ffi;
 pub mod instance;

@@ -5,12 +5,18 @@ use fmi2_abi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 use std::ffi::CString;
 use std::os::raw::c_int;
 
+/// The log category `logStatusError`.
 pub const CAT_ERROR: usize = 0;
+/// The log category `logStatusFatal`.
 pub const CAT_FATAL: usize = 1;
+/// The log category `logStatusWarning`.
 pub const CAT_WARNING: usize = 2;
+/// The log category `logEvents`.
 pub const CAT_EVENTS: usize = 3;
+/// The log category `logCalls`.
 pub const CAT_CALLS: usize = 4;
 
+/// The importer's logger for one instance, with the categories switched on.
 pub struct Logger {
     callback: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
@@ -29,6 +35,7 @@ fn c_string(s: &str) -> CString {
 }
 
 impl Logger {
+    /// A logger for `instance_name`; `debug` switches on every category.
     pub fn new(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, instance_name: &str, debug: bool) -> Self {
         let mut l = Logger { callback, env, instance_name: c_string(instance_name), enabled: [false; LOG_CATEGORIES.len()] };
         l.set_debug(debug);
@@ -58,10 +65,12 @@ impl Logger {
         Ok(())
     }
 
+    /// Whether a category is switched on.
     pub fn is_enabled(&self, category: usize) -> bool {
         self.enabled[category]
     }
 
+    /// Logs a message in a category, if it is on and the importer gave a logger.
     pub fn log(&self, status: fmi2Status, category: usize, msg: &str) {
         if !self.enabled[category] {
             return;
@@ -76,18 +85,23 @@ impl Logger {
         }
     }
 
+    /// Logs an error.
     pub fn error(&self, msg: &str) {
         self.log(fmi2Status::fmi2Error, CAT_ERROR, msg);
     }
+    /// Logs a fatal error.
     pub fn fatal(&self, msg: &str) {
         self.log(fmi2Status::fmi2Fatal, CAT_FATAL, msg);
     }
+    /// Logs a warning.
     pub fn warning(&self, msg: &str) {
         self.log(fmi2Status::fmi2Warning, CAT_WARNING, msg);
     }
+    /// Logs an event (with debug logging on).
     pub fn event(&self, msg: &str) {
         self.log(fmi2Status::fmi2OK, CAT_EVENTS, msg);
     }
+    /// Logs a call (with debug logging on).
     pub fn call(&self, msg: &str) {
         if self.enabled[CAT_CALLS] {
             self.log(fmi2Status::fmi2OK, CAT_CALLS, msg);

@@ -9,14 +9,18 @@ use std::path::Path;
 /// in the error state (fmi2Error).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelError {
+    /// What went wrong, for the log.
     pub message: String,
+    /// Whether the FMU cannot go on (fmi2Fatal rather than fmi2Error).
     pub fatal: bool,
 }
 
 impl ModelError {
+    /// An error the instance reports with fmi2Error.
     pub fn error(message: impl Into<String>) -> Self {
         ModelError { message: message.into(), fatal: false }
     }
+    /// Whether the FMU cannot go on (fmi2Fatal rather than fmi2Error).
     pub fn fatal(message: impl Into<String>) -> Self {
         ModelError { message: message.into(), fatal: true }
     }
@@ -39,6 +43,7 @@ pub enum StepOutcome {
 
 /// What a model hook may use besides the values: the resource folder and the logger.
 pub struct Ctx<'a> {
+    /// The unpacked FMU's resources folder, if the importer gave one.
     pub resources: Option<&'a Path>,
     pub(crate) logger: &'a Logger,
 }

@@ -5,17 +5,26 @@
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The states of the FMI 2.0 Co-Simulation state machine.
 pub enum CallState {
+    /// After fmi2Instantiate or fmi2Reset.
     Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
     InitializationMode,
+    /// Ready for a step.
     StepComplete,
+    /// A step ended the run (fmi2Discard).
     StepFailed,
+    /// After fmi2Terminate.
     Terminated,
+    /// After a call returned fmi2Error.
     Error,
+    /// After a call returned fmi2Fatal.
     Fatal,
 }
 
 impl CallState {
+    /// Every state.
     pub const ALL: [CallState; 7] = [
         CallState::Instantiated,
         CallState::InitializationMode,
@@ -38,12 +47,13 @@ macro_rules! fmi_functions {
         /// Every function that takes an instance.
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum Func {
-            $($(#[$doc])* $variant,)*
+            $(#[doc = concat!("`", stringify!($cname), "`.")] $(#[$doc])* $variant,)*
         }
 
         impl Func {
             /// How many there are.
             pub const COUNT: usize = [$(Func::$variant,)*].len();
+            /// Every state.
             pub const ALL: [Func; Func::COUNT] = [$(Func::$variant,)*];
 
             /// The states in which the function may be called, as a bit set.
@@ -111,6 +121,7 @@ fmi_functions! {
 }
 
 impl Func {
+    /// Whether the function may be called in state `s`.
     pub const fn allowed_in(self, s: CallState) -> bool {
         self.mask() & s.bit() != 0
     }

@@ -8,9 +8,13 @@ pub use fmi2_abi::schema::{Causality, Initial, VarType, Variability};
 /// A start value.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Start {
+    /// A Real start value.
     Real(f64),
+    /// An Integer start value.
     Integer(i32),
+    /// A Boolean start value.
     Boolean(bool),
+    /// A String start value.
     String(String),
 }
 
@@ -38,20 +42,31 @@ impl From<&str> for Start {
 /// One scalar variable of the model description.
 #[derive(Clone, Debug)]
 pub struct Variable {
+    /// The name (unique in the model).
     pub name: String,
     /// Value reference: the variable's index in the table (unique across all types).
     pub vr: u32,
+    /// The type.
     pub ty: VarType,
     /// Index into the value store of its type.
     pub slot: usize,
+    /// The causality.
     pub causality: Causality,
+    /// The variability.
     pub variability: Variability,
+    /// The initial attribute, where one is written.
     pub initial: Option<Initial>,
+    /// The start value, where there is one.
     pub start: Option<Start>,
+    /// The unit.
     pub unit: Option<&'static str>,
+    /// The display unit.
     pub display_unit: Option<&'static str>,
+    /// The smallest value accepted.
     pub min: Option<f64>,
+    /// The largest value accepted.
     pub max: Option<f64>,
+    /// The description.
     pub description: String,
 }
 
@@ -104,8 +119,11 @@ pub struct BoolVar(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StrVar(pub usize);
 
+/// A typed handle of a variable (its slot in [`Values`]).
 pub trait Handle {
+    /// The variable type of the handle.
     const TYPE: VarType;
+    /// The handle of a slot.
     fn from_slot(slot: usize) -> Self;
 }
 impl Handle for RealVar {
@@ -137,40 +155,52 @@ impl Handle for StrVar {
 /// the serialized FMU state.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Values {
+    /// Real values by slot.
     pub reals: Vec<f64>,
+    /// Integer values by slot.
     pub ints: Vec<i32>,
+    /// Boolean values by slot.
     pub bools: Vec<bool>,
+    /// String values by slot.
     pub strings: Vec<String>,
 }
 
 impl Values {
     #[inline]
+    /// A Real value.
     pub fn real(&self, h: RealVar) -> f64 {
         self.reals[h.0]
     }
     #[inline]
+    /// Sets a Real value.
     pub fn set_real(&mut self, h: RealVar, v: f64) {
         self.reals[h.0] = v;
     }
     #[inline]
+    /// An Integer value.
     pub fn int(&self, h: IntVar) -> i32 {
         self.ints[h.0]
     }
     #[inline]
+    /// Sets an Integer value.
     pub fn set_int(&mut self, h: IntVar, v: i32) {
         self.ints[h.0] = v;
     }
     #[inline]
+    /// A Boolean value.
     pub fn boolean(&self, h: BoolVar) -> bool {
         self.bools[h.0]
     }
     #[inline]
+    /// Sets a Boolean value.
     pub fn set_boolean(&mut self, h: BoolVar, v: bool) {
         self.bools[h.0] = v;
     }
+    /// A String value.
     pub fn string(&self, h: StrVar) -> &str {
         &self.strings[h.0]
     }
+    /// Sets a String value.
     pub fn set_string(&mut self, h: StrVar, v: &str) {
         if self.strings[h.0] != v {
             self.strings[h.0] = v.to_string();
@@ -181,7 +211,9 @@ impl Values {
 /// A log category declared in `<LogCategories>`.
 #[derive(Clone, Copy, Debug)]
 pub struct LogCategory {
+    /// The category's name.
     pub name: &'static str,
+    /// What the category logs.
     pub description: &'static str,
 }
 
@@ -198,12 +230,19 @@ pub const LOG_CATEGORIES: [LogCategory; 5] = [
 /// Everything the layer needs to know about one model.
 #[derive(Debug)]
 pub struct ModelInfo {
+    /// The modelIdentifier (a C identifier, the binary's name).
     pub model_identifier: &'static str,
+    /// The model's description.
     pub description: &'static str,
+    /// The generationDateAndTime written into modelDescription.xml.
     pub generation_date: &'static str,
+    /// The default experiment, if any.
     pub default_experiment: Option<DefaultExperiment>,
+    /// Every variable, in value-reference order.
     pub variables: Vec<Variable>,
+    /// The start values, as the instance begins.
     pub defaults: Values,
+    /// The GUID (a hash of the model description).
     pub guid: String,
     /// Indices into `variables` of the Reals the model computes (outputs, calculated
     /// parameters, locals): the ones checked for finiteness after each computation.
@@ -211,16 +250,22 @@ pub struct ModelInfo {
 }
 
 #[derive(Clone, Copy, Debug)]
+/// The default experiment of a model description.
 pub struct DefaultExperiment {
+    /// Start time in seconds.
     pub start: f64,
+    /// Stop time in seconds.
     pub stop: f64,
+    /// Communication step in seconds.
     pub step: f64,
 }
 
 impl ModelInfo {
+    /// The variable of a value reference.
     pub fn variable(&self, vr: u32) -> Option<&Variable> {
         self.variables.get(vr as usize)
     }
+    /// The variable of a name.
     pub fn by_name(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }

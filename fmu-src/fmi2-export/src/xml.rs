@@ -31,6 +31,7 @@ const UNITS: &[(&str, [i32; 4])] = &[
 
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
+/// The SI base-unit exponents (kg, m, s, rad) of a unit this writer knows, for its `<BaseUnit>`.
 pub fn unit_exponents(unit: &str) -> Option<[i32; 4]> {
     UNITS.iter().find(|(n, _)| *n == unit).map(|(_, e)| *e)
 }

@@ -182,7 +182,7 @@ fn parameter_set(file: &Path, set: roxmltree::Node) -> Result<Vec<(String, Start
 /// An end of a connection in the flattened system: a component's connector (by its
 /// flattened instance name) or a system's own connector (by the system's path, "" for the
 /// root).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
 enum End {
     Component(String, String),
     System(String, String),
@@ -211,6 +211,11 @@ struct Flat {
     systems: Vec<String>,
     /// The connectors components declare.
     connectors: Vec<DeclaredConnector>,
+    /// Lookups, so that reading stays linear in the file's size: instance by name, and
+    /// connector by (instance, name).
+    instance_at: std::collections::HashMap<String, usize>,
+    connector_at: std::collections::HashMap<(String, String), usize>,
+    with_connectors: std::collections::HashSet<String>,
 }
 
 /// The separator of nested system names in flattened instance names ("sub/comp"): a dot
@@ -375,16 +380,17 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
             let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
             let fmu = fmu_index(&mut flat.fmus, source);
             let instance = format!("{prefix}{name}");
-            let mut declared: Vec<(String, u32)> = Vec::new();
+            let mut declared: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
             for c in elements(el).filter(|c| is(*c, NS_SSD, "Connectors")).flat_map(elements).filter(|c| is(*c, NS_SSD, "Connector")) {
                 let cname = attr(path, c, "name")?.to_string();
-                if let Some((_, first)) = declared.iter().find(|(n, _)| *n == cname) {
+                if let Some(first) = declared.insert(cname.clone(), line(c)) {
                     return Err(bad(
                         path,
                         format!("line {}: component \"{instance}\" declares connector \"{cname}\" twice (first at line {first})", line(c)),
                     ));
                 }
-                declared.push((cname.clone(), line(c)));
+                flat.connector_at.insert((instance.clone(), cname.clone()), flat.connectors.len());
+                flat.with_connectors.insert(instance.clone());
                 let ty = elements(c).find(|t| t.tag_name().namespace() == Some(NS_SSC)).map(|t| t.tag_name().name().to_string()).unwrap_or_default();
                 let kind = c.attribute("kind").unwrap_or("").to_string();
                 flat.connectors.push(DeclaredConnector {
@@ -396,15 +402,15 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 });
             }
             let mut start: Vec<(String, StartValue)> = Vec::new();
-            let mut given: Vec<(String, u32)> = Vec::new();
+            let mut given: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
             for (n, v, at) in bindings(path, el, base, jail, &who)? {
-                if let Some((_, first)) = given.iter().find(|(g, _)| *g == n) {
+                if let Some(first) = given.insert(n.clone(), at) {
                     return Err(bad(path, format!("line {at}: {who} is given parameter \"{n}\" twice (first in the binding at line {first})")));
                 }
-                given.push((n.clone(), at));
                 start.push((n, v));
             }
             components.push(name.clone());
+            flat.instance_at.insert(instance.clone(), flat.instances.len());
             flat.instances.push(InstanceSpec { name: instance, fmu, start });
         }
     }
@@ -419,8 +425,8 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
         }
         let target = bound_target(&name, &prefix, flat);
         match target {
-            Some(End::Component(inst, var)) => match flat.instances.iter_mut().find(|i| i.name == inst) {
-                Some(i) => i.start.push((var, value)),
+            Some(End::Component(inst, var)) => match flat.instance_at.get(&inst).copied() {
+                Some(i) => flat.instances[i].start.push((var, value)),
                 None => return Err(bad(path, format!("line {at}: parameter \"{name}\" names no connector"))),
             },
             Some(end @ End::System(..)) => flat.bound.push((end, value, at)),
@@ -450,10 +456,10 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 let End::Component(inst, conn) = e else { continue };
                 // A component that declares no connectors is taken at its FMU's word (the
                 // plan checks the names); one that declares some must declare this one.
-                if !flat.connectors.iter().any(|d| d.instance == *inst) {
+                if !flat.with_connectors.contains(inst) {
                     continue;
                 }
-                let Some(d) = flat.connectors.iter().find(|d| d.instance == *inst && d.name == *conn) else {
+                let Some(d) = flat.connector_at.get(&(inst.clone(), conn.clone())).map(|&k| &flat.connectors[k]) else {
                     return Err(bad(
                         path,
                         format!("line {}: the connection names connector \"{conn}\" of component \"{inst}\", which it does not declare", line(c)),
@@ -501,7 +507,7 @@ fn bound_target(name: &str, prefix: &str, flat: &Flat) -> Option<End> {
     for k in 1..parts.len() {
         let element = format!("{prefix}{}", parts[..k].join(&NESTED.to_string()));
         let rest = parts[k..].join(".");
-        if flat.instances.iter().any(|i| i.name == element) {
+        if flat.instance_at.contains_key(&element) {
             return Some(End::Component(element, rest));
         }
         if flat.systems.contains(&element) && k + 1 == parts.len() {
@@ -523,6 +529,16 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
     };
     let mut connections = Vec::new();
     let mut starts: Vec<(String, String, StartValue)> = Vec::new();
+    // What feeds each end, and the value bound to each system connector: looked up by
+    // hash so that resolving stays linear in the number of connections.
+    let mut feeding_of: std::collections::HashMap<&End, Vec<&Edge>> = std::collections::HashMap::new();
+    for x in &flat.edges {
+        feeding_of.entry(&x.to).or_default().push(x);
+    }
+    let mut bound_of: std::collections::HashMap<&End, &StartValue> = std::collections::HashMap::new();
+    for (b, v, _) in &flat.bound {
+        bound_of.entry(b).or_insert(v);
+    }
     for e in flat.edges.iter().filter(|e| matches!(e.to, End::Component(..))) {
         let (mut from, mut factor, mut offset) = (e.from.clone(), e.factor, e.offset);
         let mut hops = 0;
@@ -531,7 +547,7 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
             if hops > flat.edges.len() + 1 {
                 return Err(bad(path, format!("line {}: the connections through {} form a loop", e.line, show(&from))));
             }
-            if let Some((_, v, _)) = flat.bound.iter().find(|(b, _, _)| *b == from) {
+            if let Some(v) = bound_of.get(&from).copied() {
                 let value = match v {
                     StartValue::Real(x) => StartValue::Real(factor * x + offset),
                     StartValue::Int(i) if factor != 1.0 || offset != 0.0 => StartValue::Real(factor * *i as f64 + offset),
@@ -541,8 +557,8 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
                 starts.push((i.clone(), var.clone(), value));
                 break;
             }
-            let feeding: Vec<&Edge> = flat.edges.iter().filter(|x| x.to == from).collect();
-            match feeding.as_slice() {
+            let feeding: &[&Edge] = feeding_of.get(&from).map_or(&[], Vec::as_slice);
+            match feeding {
                 [one] => {
                     offset += factor * one.offset;
                     factor *= one.factor;
@@ -567,8 +583,8 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
         }
     }
     for (inst, var, value) in starts {
-        if let Some(i) = flat.instances.iter_mut().find(|i| i.name == inst) {
-            i.start.push((var, value));
+        if let Some(&i) = flat.instance_at.get(&inst) {
+            flat.instances[i].start.push((var, value));
         }
     }
     Ok(connections)

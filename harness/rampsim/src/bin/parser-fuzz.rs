@@ -3,8 +3,9 @@
 //! study files and CSV tables. Each input is a mutation of a seed (a byte changed, a token
 //! inserted, a range deleted, repeated or cut off); every read runs under `catch_unwind`
 //! and is timed. It reports, per reader, the inputs read, the panics (crashes), the slowest
-//! input and how its time per byte compares with the seeds' (super-linear suspects), and
-//! exits 1 on any crash or suspect.
+//! input and how its time per byte compares with the seeds' (super-linear suspects, timed
+//! again before they count and kept in `target/parser-fuzz/`), and exits 1 on any crash or
+//! suspect.
 //!
 //! usage: `parser-fuzz [INPUTS-PER-READER] [SEED] [SECONDS-PER-READER]`
 //! (run by `cargo xtask fuzz` and, briefly, by `cargo xtask test`)
@@ -282,9 +283,28 @@ fn main() {
                 slowest = s;
                 slowest_len = input.len();
             }
-            // Only inputs that take long enough to time well are compared.
+            // Only inputs that take long enough to time well are compared; one that looks
+            // slow is timed again (the best of three), so that a busy machine is not taken
+            // for a super-linear reader.
             if s > 0.005 {
-                worst_ratio = worst_ratio.max(s / input.len().max(1) as f64 / seed_rate.max(1e-12));
+                let rate = |s: f64| s / input.len().max(1) as f64 / seed_rate.max(1e-12);
+                let mut ratio = rate(s);
+                if ratio > 10.0 {
+                    let best = (0..3)
+                        .map(|_| {
+                            let t = Instant::now();
+                            let _ = std::panic::catch_unwind(|| (r.read)(&path, &input));
+                            t.elapsed().as_secs_f64()
+                        })
+                        .fold(s, f64::min);
+                    ratio = rate(best);
+                    if ratio > 10.0 {
+                        let keep = root.join("target/parser-fuzz");
+                        let _ = std::fs::create_dir_all(&keep);
+                        let _ = std::fs::write(keep.join(format!("slow-{}-{n}", r.name)), &input);
+                    }
+                }
+                worst_ratio = worst_ratio.max(ratio);
             }
         }
         // Super-linear: an input at least 5 ms long whose time per byte is 10 times the
