@@ -130,7 +130,7 @@ impl<'f> Simulation<'f> {
             allow_nonfinite: false,
             warned: Vec::new(),
         };
-        // The calling order of fmpy and libcosim (README, "How rampsim calls an FMU"):
+        // The calling order of fmpy and libcosim (README, "FMUs from other tools"):
         // fmi2SetupExperiment, then the start values (some exporters reset their
         // parameters in fmi2SetupExperiment), fmi2EnterInitializationMode, the start values
         // FMI 2.0 allows there again (inputs and initial = "exact"; for FMUs that reset on

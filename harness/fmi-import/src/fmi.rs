@@ -511,24 +511,38 @@ impl Slave for Instance<'_> {
         Instance::set_real(self, vr, v)
     }
     fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()> {
-        let mut buf = vec![0i32; vr.len()];
-        Instance::get_integer(self, vr, &mut buf)?;
-        for (o, x) in out.iter_mut().zip(buf) {
-            *o = x as i64;
+        // Calls in the run loop read one or a few values: no allocation for those.
+        let mut stack = [0i32; 16];
+        let mut heap = Vec::new();
+        let buf = if vr.len() <= stack.len() {
+            &mut stack[..vr.len()]
+        } else {
+            heap.resize(vr.len(), 0);
+            &mut heap[..]
+        };
+        Instance::get_integer(self, vr, buf)?;
+        for (o, x) in out.iter_mut().zip(buf.iter()) {
+            *o = *x as i64;
         }
         Ok(())
     }
     fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()> {
-        let mut buf = Vec::with_capacity(v.len());
-        for (r, x) in vr.iter().zip(v) {
-            buf.push(i32::try_from(*x).map_err(|_| {
+        let (mut stack, mut heap) = ([0i32; 16], Vec::new());
+        let buf = if v.len() <= stack.len() {
+            &mut stack[..v.len()]
+        } else {
+            heap.resize(v.len(), 0);
+            &mut heap[..]
+        };
+        for ((r, x), b) in vr.iter().zip(v).zip(buf.iter_mut()) {
+            *b = i32::try_from(*x).map_err(|_| {
                 Error::Library(format!(
                     "instance \"{}\": {x} for value reference {r} is outside the range of an FMI 2.0 Integer (32 bits)",
                     self.name
                 ))
-            })?);
+            })?;
         }
-        Instance::set_integer(self, vr, &buf)
+        Instance::set_integer(self, vr, buf)
     }
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
         Instance::get_boolean(self, vr, out)
