@@ -1,5 +1,5 @@
 /* The C ABI of an FMU proven without Rust on the calling side: this program declares the
- * FMI 2.0 types itself (from the standard, fmi2TypesPlatform.h and fmi2FunctionTypes.h),
+ * FMI 2.0 types itself (fmi2_types.h, after the standard's fmi2TypesPlatform.h and fmi2FunctionTypes.h),
  * dlopens the FMU's binary, resolves all 34 Co-Simulation functions and runs the whole
  * call sequence through plain C function pointers.
  *
@@ -12,24 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *fmi2Component;
-typedef void *fmi2ComponentEnvironment;
-typedef void *fmi2FMUstate;
-typedef unsigned int fmi2ValueReference;
-typedef double fmi2Real;
-typedef int fmi2Integer;
-typedef int fmi2Boolean;
-typedef const char *fmi2String;
-typedef enum { fmi2OK, fmi2Warning, fmi2Discard, fmi2Error, fmi2Fatal, fmi2Pending } fmi2Status;
-typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;
-typedef void (*fmi2CallbackLogger)(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-typedef struct {
-    fmi2CallbackLogger logger;
-    void *(*allocateMemory)(size_t, size_t);
-    void (*freeMemory)(void *);
-    void (*stepFinished)(fmi2ComponentEnvironment, fmi2Status);
-    fmi2ComponentEnvironment componentEnvironment;
-} fmi2CallbackFunctions;
+#include "fmi2_types.h"
 
 typedef const char *(*GetStrFn)(void);
 typedef fmi2Component (*InstantiateFn)(fmi2String, fmi2Type, fmi2String, fmi2String, const fmi2CallbackFunctions *, fmi2Boolean, fmi2Boolean);

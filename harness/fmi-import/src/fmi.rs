@@ -43,8 +43,8 @@ pub struct Library {
 
 macro_rules! sym {
     ($lib:expr, $path:expr, $name:literal) => {{
-        // SAFETY: the symbol is looked up by its FMI 2.0 name and cast to the function
-        // type the standard gives it.
+        // SAFETY: the symbol is looked up by its FMI name and cast to the function type
+        // the standard gives it (fmi2FunctionTypes.h, fmi3FunctionTypes.h).
         let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
         match s {
             Ok(f) => *f,
@@ -59,6 +59,37 @@ macro_rules! opt_sym {
         let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
         s.ok().map(|f| *f)
     }};
+}
+
+// The FMI 3.0 binary (`fmi3`) resolves its functions the same way.
+pub(crate) use {opt_sym, sym};
+
+/// Loads the shared library at `path` after checking it is a whole x86-64 ELF library (a
+/// truncated one would otherwise fault on first touch); errors name the file and the
+/// loader's own reason.
+pub(crate) fn open_library(path: &Path) -> Result<libloading::Library> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
+    check_elf(&bytes).map_err(|why| Error::Library(format!("{}: not a loadable library: {why}", path.display())))?;
+    // SAFETY: loading a shared library runs its initializers; an FMU binary is code the
+    // user chose to run, as in every FMI tool.
+    unsafe { libloading::Library::new(path) }.map_err(|e| {
+        // The loader's own reason is the error's source (dlerror's text).
+        let reason = std::error::Error::source(&e).map(|s| format!(": {s}")).unwrap_or_default();
+        Error::Library(format!("{}: cannot be loaded: {e}{reason}", path.display()))
+    })
+}
+
+/// A string a binary returns (NULL: empty).
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string valid for the call.
+pub(crate) unsafe fn c_text(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: as the caller promises.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
 }
 
 /// Checks that `bytes` are a whole 64-bit little-endian ELF shared object for x86-64:
@@ -102,15 +133,7 @@ pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
 
 impl Library {
     pub fn load(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
-        check_elf(&bytes).map_err(|why| Error::Library(format!("{}: not a loadable library: {why}", path.display())))?;
-        // SAFETY: loading a shared library runs its initializers; an FMU binary is code the
-        // user chose to run, as in every FMI tool.
-        let lib = unsafe { libloading::Library::new(path) }.map_err(|e| {
-            // The loader's own reason is the error's source (dlerror's text).
-            let reason = std::error::Error::source(&e).map(|s| format!(": {s}")).unwrap_or_default();
-            Error::Library(format!("{}: cannot be loaded: {e}{reason}", path.display()))
-        })?;
+        let lib = open_library(path)?;
         Ok(Library {
             get_version: sym!(lib, path, "fmi2GetVersion"),
             get_types_platform: sym!(lib, path, "fmi2GetTypesPlatform"),
@@ -145,12 +168,8 @@ impl Library {
 
     /// `fmi2GetVersion` of the binary.
     pub fn version(&self) -> String {
-        // SAFETY: returns a static NUL-terminated string (FMI 2.0 §2.1.4).
-        let p = unsafe { (self.get_version)() };
-        if p.is_null() {
-            return String::new();
-        }
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        // SAFETY: returns NULL or a static NUL-terminated string (FMI 2.0 §2.1.4).
+        unsafe { c_text((self.get_version)()) }
     }
 }
 
@@ -167,8 +186,7 @@ unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_
         // SAFETY: ctx is the LogContext this module boxed for the instance; the strings
         // come from the C shim and are valid for the call.
         let c = unsafe { &*(ctx as *const LogContext) };
-        let cat = if category.is_null() { String::new() } else { unsafe { CStr::from_ptr(category) }.to_string_lossy().into_owned() };
-        let msg = if message.is_null() { String::new() } else { unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned() };
+        let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
         let st = fmi2Status::from_raw(status).map(|s| s.name()).unwrap_or("?");
         if status >= fmi2Status::fmi2Error as c_int {
             if let Ok(mut l) = c.last_error.lock() {
@@ -418,7 +436,7 @@ impl<'lib> Instance<'lib> {
         let s = unsafe { (self.lib.get_string)(self.c, vr.as_ptr(), vr.len(), p.as_mut_ptr()) };
         self.check("fmi2GetString", s)?;
         // SAFETY: the FMU returns valid strings, alive until its next call.
-        Ok(p.iter().map(|&q| if q.is_null() { String::new() } else { unsafe { CStr::from_ptr(q) }.to_string_lossy().into_owned() }).collect())
+        Ok(p.iter().map(|&q| unsafe { c_text(q) }).collect())
     }
 
     /// `fmi2DoStep`; a discard is answered with what the FMU says about it.

@@ -9,9 +9,9 @@
 //! system uses them (see `md3`).
 
 use crate::error::{Error, Result};
-use crate::fmi::{Slave, StepResult};
+use crate::fmi::{c_text, opt_sym, sym, Slave, StepResult};
 use std::collections::HashMap;
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
 use std::sync::Mutex;
@@ -146,85 +146,57 @@ pub struct Library3 {
     deserialize: Option<DeserializeFn>,
 }
 
-macro_rules! sym3 {
-    ($lib:expr, $path:expr, $name:literal) => {{
-        // SAFETY: the symbol is looked up by its FMI 3.0 name and cast to the function
-        // type the standard gives it (fmi3FunctionTypes.h).
-        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
-        match s {
-            Ok(f) => *f,
-            Err(_) => return Err(Error::Library(format!("{}: the binary does not export {}", $path.display(), $name))),
-        }
-    }};
-}
-
-macro_rules! opt_sym3 {
-    ($lib:expr, $name:literal) => {{
-        // SAFETY: as for `sym3!`.
-        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
-        s.ok().map(|f| *f)
-    }};
-}
-
 impl Library3 {
     /// Loads the binary after the same whole-ELF check as an FMI 2.0 binary.
     pub fn load(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
-        crate::fmi::check_elf(&bytes).map_err(|why| Error::Library(format!("{}: not a loadable library: {why}", path.display())))?;
-        // SAFETY: loading runs the library's initializers; an FMU binary is code the user
-        // chose to run.
-        let lib = unsafe { libloading::Library::new(path) }.map_err(|e| Error::Library(format!("{}: cannot be loaded: {e}", path.display())))?;
+        let lib = crate::fmi::open_library(path)?;
         Ok(Library3 {
-            get_version: sym3!(lib, path, "fmi3GetVersion"),
-            instantiate: sym3!(lib, path, "fmi3InstantiateCoSimulation"),
-            free_instance: sym3!(lib, path, "fmi3FreeInstance"),
-            set_debug_logging: sym3!(lib, path, "fmi3SetDebugLogging"),
-            enter_init: sym3!(lib, path, "fmi3EnterInitializationMode"),
-            exit_init: sym3!(lib, path, "fmi3ExitInitializationMode"),
-            terminate: sym3!(lib, path, "fmi3Terminate"),
-            get_f64: sym3!(lib, path, "fmi3GetFloat64"),
-            set_f64: sym3!(lib, path, "fmi3SetFloat64"),
-            get_f32: sym3!(lib, path, "fmi3GetFloat32"),
-            set_f32: sym3!(lib, path, "fmi3SetFloat32"),
-            get_i8: sym3!(lib, path, "fmi3GetInt8"),
-            set_i8: sym3!(lib, path, "fmi3SetInt8"),
-            get_u8: sym3!(lib, path, "fmi3GetUInt8"),
-            set_u8: sym3!(lib, path, "fmi3SetUInt8"),
-            get_i16: sym3!(lib, path, "fmi3GetInt16"),
-            set_i16: sym3!(lib, path, "fmi3SetInt16"),
-            get_u16: sym3!(lib, path, "fmi3GetUInt16"),
-            set_u16: sym3!(lib, path, "fmi3SetUInt16"),
-            get_i32: sym3!(lib, path, "fmi3GetInt32"),
-            set_i32: sym3!(lib, path, "fmi3SetInt32"),
-            get_u32: sym3!(lib, path, "fmi3GetUInt32"),
-            set_u32: sym3!(lib, path, "fmi3SetUInt32"),
-            get_i64: sym3!(lib, path, "fmi3GetInt64"),
-            set_i64: sym3!(lib, path, "fmi3SetInt64"),
-            get_u64: sym3!(lib, path, "fmi3GetUInt64"),
-            set_u64: sym3!(lib, path, "fmi3SetUInt64"),
-            get_bool: sym3!(lib, path, "fmi3GetBoolean"),
-            set_bool: sym3!(lib, path, "fmi3SetBoolean"),
-            get_string: sym3!(lib, path, "fmi3GetString"),
-            set_string: sym3!(lib, path, "fmi3SetString"),
-            do_step: sym3!(lib, path, "fmi3DoStep"),
-            get_state: opt_sym3!(lib, "fmi3GetFMUState"),
-            set_state: opt_sym3!(lib, "fmi3SetFMUState"),
-            free_state: opt_sym3!(lib, "fmi3FreeFMUState"),
-            state_size: opt_sym3!(lib, "fmi3SerializedFMUStateSize"),
-            serialize: opt_sym3!(lib, "fmi3SerializeFMUState"),
-            deserialize: opt_sym3!(lib, "fmi3DeserializeFMUState"),
+            get_version: sym!(lib, path, "fmi3GetVersion"),
+            instantiate: sym!(lib, path, "fmi3InstantiateCoSimulation"),
+            free_instance: sym!(lib, path, "fmi3FreeInstance"),
+            set_debug_logging: sym!(lib, path, "fmi3SetDebugLogging"),
+            enter_init: sym!(lib, path, "fmi3EnterInitializationMode"),
+            exit_init: sym!(lib, path, "fmi3ExitInitializationMode"),
+            terminate: sym!(lib, path, "fmi3Terminate"),
+            get_f64: sym!(lib, path, "fmi3GetFloat64"),
+            set_f64: sym!(lib, path, "fmi3SetFloat64"),
+            get_f32: sym!(lib, path, "fmi3GetFloat32"),
+            set_f32: sym!(lib, path, "fmi3SetFloat32"),
+            get_i8: sym!(lib, path, "fmi3GetInt8"),
+            set_i8: sym!(lib, path, "fmi3SetInt8"),
+            get_u8: sym!(lib, path, "fmi3GetUInt8"),
+            set_u8: sym!(lib, path, "fmi3SetUInt8"),
+            get_i16: sym!(lib, path, "fmi3GetInt16"),
+            set_i16: sym!(lib, path, "fmi3SetInt16"),
+            get_u16: sym!(lib, path, "fmi3GetUInt16"),
+            set_u16: sym!(lib, path, "fmi3SetUInt16"),
+            get_i32: sym!(lib, path, "fmi3GetInt32"),
+            set_i32: sym!(lib, path, "fmi3SetInt32"),
+            get_u32: sym!(lib, path, "fmi3GetUInt32"),
+            set_u32: sym!(lib, path, "fmi3SetUInt32"),
+            get_i64: sym!(lib, path, "fmi3GetInt64"),
+            set_i64: sym!(lib, path, "fmi3SetInt64"),
+            get_u64: sym!(lib, path, "fmi3GetUInt64"),
+            set_u64: sym!(lib, path, "fmi3SetUInt64"),
+            get_bool: sym!(lib, path, "fmi3GetBoolean"),
+            set_bool: sym!(lib, path, "fmi3SetBoolean"),
+            get_string: sym!(lib, path, "fmi3GetString"),
+            set_string: sym!(lib, path, "fmi3SetString"),
+            do_step: sym!(lib, path, "fmi3DoStep"),
+            get_state: opt_sym!(lib, "fmi3GetFMUState"),
+            set_state: opt_sym!(lib, "fmi3SetFMUState"),
+            free_state: opt_sym!(lib, "fmi3FreeFMUState"),
+            state_size: opt_sym!(lib, "fmi3SerializedFMUStateSize"),
+            serialize: opt_sym!(lib, "fmi3SerializeFMUState"),
+            deserialize: opt_sym!(lib, "fmi3DeserializeFMUState"),
             _lib: lib,
         })
     }
 
     /// `fmi3GetVersion` of the binary.
     pub fn version(&self) -> String {
-        // SAFETY: returns a static NUL-terminated string.
-        let p = unsafe { (self.get_version)() };
-        if p.is_null() {
-            return String::new();
-        }
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        // SAFETY: returns NULL or a static NUL-terminated string.
+        unsafe { c_text((self.get_version)()) }
     }
 }
 
@@ -239,8 +211,7 @@ unsafe extern "C" fn log3(env: *mut c_void, status: c_int, category: *const c_ch
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: env is the Log3 boxed for this instance; the strings are valid for the call.
         let c = unsafe { &*(env as *const Log3) };
-        let text = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
-        let (cat, msg) = (text(category), text(message));
+        let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
         if status >= 3 {
             if let Ok(mut l) = c.last_error.lock() {
                 *l = msg.clone();
@@ -494,7 +465,7 @@ impl Slave for Instance3<'_> {
         for vr in vrs {
             let p = self.get1(self.lib.get_string, "fmi3GetString", *vr)?;
             // SAFETY: the FMU returns a valid string, alive until its next call.
-            out.push(if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() });
+            out.push(unsafe { c_text(p) });
         }
         Ok(out)
     }
