@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{9481a27f-74f6-6e31-221c-1f9790cd8334}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{9d8724ad-3dfd-90ea-9fed-2d444f3caa63}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -38,6 +38,9 @@
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="File" description="a path to a file; a master resolves a relative path against the file that gives the value"><String/></SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
     <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
@@ -221,11 +224,11 @@
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable name="hydro.seabase.database" valueReference="43" description="hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU" causality="parameter" variability="fixed" initial="exact">
-      <String start=""/>
+      <String declaredType="File" start=""/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable name="hydro.tcraft.database" valueReference="44" description="hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU" causality="parameter" variability="fixed" initial="exact">
-      <String start=""/>
+      <String declaredType="File" start=""/>
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable name="ramp.detached" valueReference="45" description="float each vessel alone, without the ramp and its weight (for response amplitude operators and free decay)" causality="parameter" variability="fixed" initial="exact">

@@ -90,6 +90,14 @@ pub struct Spec<'a, H: Handle> {
     _h: PhantomData<H>,
 }
 
+impl Spec<'_, StrVar> {
+    /// The String names a file (declared type [`FILE_TYPE`]).
+    pub fn file(mut self) -> Self {
+        self.var.declared_type = Some(FILE_TYPE);
+        self
+    }
+}
+
 impl<'a, H: Handle> Spec<'a, H> {
     fn new(builder: &'a mut ModelBuilder, name: &str) -> Self {
         let var = Variable {
@@ -106,6 +114,7 @@ impl<'a, H: Handle> Spec<'a, H> {
             min: None,
             max: None,
             description: String::new(),
+            declared_type: None,
         };
         Spec { builder, var, _h: PhantomData }
     }

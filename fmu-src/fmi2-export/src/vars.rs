@@ -66,6 +66,9 @@ pub struct Variable {
     pub min: Option<f64>,
     /// The largest value accepted.
     pub max: Option<f64>,
+    /// The simple type of `<TypeDefinitions>` the variable declares (`declaredType`);
+    /// [`FILE_TYPE`] marks a String that names a file.
+    pub declared_type: Option<&'static str>,
     /// The description.
     pub description: String,
 }
@@ -207,6 +210,12 @@ impl Values {
         }
     }
 }
+
+/// The simple type of a String variable that names a file. A master that reads the
+/// value from a file of its own (a system file, a study) resolves a relative path against
+/// that file's folder and takes the file along when it packs the system; the FMU itself
+/// reads the path as given (relative to the working folder).
+pub const FILE_TYPE: &str = "File";
 
 /// A log category declared in `<LogCategories>`.
 #[derive(Clone, Copy, Debug)]

@@ -1,6 +1,6 @@
 //! The modelDescription.xml writer and the GUID derived from it.
 
-use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, LOG_CATEGORIES};
+use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, FILE_TYPE, LOG_CATEGORIES};
 use std::fmt::Write;
 
 /// SI base-unit exponents (kg, m, s, rad) of every unit a variable may name.
@@ -107,6 +107,15 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         let _ = writeln!(w, "  </UnitDefinitions>");
     }
 
+    if info.variables.iter().any(|v| v.declared_type == Some(FILE_TYPE)) {
+        let _ = writeln!(w, "  <TypeDefinitions>");
+        let _ = writeln!(
+            w,
+            r#"    <SimpleType name="{FILE_TYPE}" description="a path to a file; a master resolves a relative path against the file that gives the value"><String/></SimpleType>"#
+        );
+        let _ = writeln!(w, "  </TypeDefinitions>");
+    }
+
     let _ = writeln!(w, "  <LogCategories>");
     for c in LOG_CATEGORIES {
         let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, c.name, esc(c.description));
@@ -133,6 +142,9 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         }
         let _ = writeln!(w, ">");
         let mut attrs = String::new();
+        if let Some(t) = v.declared_type {
+            let _ = write!(attrs, r#" declaredType="{}""#, esc(t));
+        }
         if let Some(u) = v.unit {
             let _ = write!(attrs, r#" unit="{}""#, esc(u));
         }
@@ -250,5 +262,19 @@ mod tests {
             assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{u} not declared:\n{xml}");
         }
         assert!(xml.contains("<DisplayUnit name=\"deg\""));
+    }
+
+    #[test]
+    fn a_string_that_names_a_file_declares_the_file_type() {
+        let mut b = ModelBuilder::new("F", "files", "2026-12-12T00:00:00Z");
+        b.string("plain").parameter("").add();
+        let xml = b.finish().model_description();
+        assert!(!xml.contains("TypeDefinitions"), "{xml}");
+        let mut b = ModelBuilder::new("F", "files", "2026-12-12T00:00:00Z");
+        b.string("db").parameter("x.json").file().add();
+        let xml = b.finish().model_description();
+        let (types, log) = (xml.find("<TypeDefinitions>").unwrap(), xml.find("<LogCategories>").unwrap());
+        assert!(types < log, "TypeDefinitions must precede LogCategories:\n{xml}");
+        assert!(xml.contains(r#"<SimpleType name="File""#) && xml.contains(r#"<String declaredType="File" start="x.json"/>"#), "{xml}");
     }
 }

@@ -521,7 +521,8 @@ impl Study {
             let mut loaded = load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
             let f = load_fmus(&mut loaded).map_err(|e| Error::System(format!("{what}: {e}")))?;
             for (k, v) in starts {
-                add_start(&mut loaded.spec, k, v.clone())?;
+                let v = self.start_value(&loaded.spec, &f, k, v)?;
+                add_start(&mut loaded.spec, k, v)?;
             }
             // Every swept variable must exist: check the first cell's plan now.
             if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
@@ -544,6 +545,27 @@ impl Study {
         }
         Ok(Prepared { fmus, specs, guids, _dirs: dirs })
     }
+}
+
+impl Study {
+    /// A configuration's start value as the FMU gets it: one that names a file (a String
+    /// of declared type `File`) resolves against the study's folder.
+    fn start_value(&self, spec: &SystemSpec, fmus: &[Fmu], name: &str, v: &StartValue) -> Result<StartValue> {
+        match v {
+            StartValue::Text(t) if names_file(spec, fmus, name) => {
+                let base = self.path.parent().unwrap_or(Path::new("."));
+                let resolved = cosim::ssp::resolve_file_value(t, base, None).map_err(|e| bad(&self.path, format!("{name} = {e}")))?;
+                Ok(StartValue::Text(resolved))
+            }
+            _ => Ok(v.clone()),
+        }
+    }
+}
+
+/// Whether `instance.variable` is a String that names a file.
+fn names_file(spec: &SystemSpec, fmus: &[Fmu], name: &str) -> bool {
+    let Ok((inst, var)) = split_name(name) else { return false };
+    spec.instances.iter().find(|d| d.name == inst).and_then(|d| fmus[d.fmu].md.variable(&var)).is_some_and(|x| x.names_file())
 }
 
 fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
@@ -849,10 +871,31 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     if doc.contains_key("system") {
         doc.insert("system".into(), toml::Value::String("system-0.ssp".into()));
     }
+    // Per configuration, its start values that name files: they travel inside its system
+    // archive (resolved against the study, packed with the system), not in the study.
+    let mut file_starts: Vec<Vec<(String, StartValue)>> = vec![vec![]; study.configurations.len()];
+    let mut loaded_systems = Vec::new();
+    for (i, (_, sys, starts)) in study.configurations.iter().enumerate() {
+        let mut loaded = load_system(sys, &Overrides::default())?;
+        let fmus = load_fmus(&mut loaded)?;
+        for (k, v) in starts {
+            if matches!(v, StartValue::Text(_)) && names_file(&loaded.spec, &fmus, k) {
+                let resolved = study.start_value(&loaded.spec, &fmus, k, v)?;
+                add_start(&mut loaded.spec, k, resolved)?;
+                file_starts[i].push((k.clone(), v.clone()));
+            }
+        }
+        loaded_systems.push((loaded, fmus));
+    }
     if let Some(toml::Value::Array(cs)) = doc.get_mut("configuration") {
         for (i, c) in cs.iter_mut().enumerate() {
             if let Some(t) = c.as_table_mut() {
                 t.insert("system".into(), toml::Value::String(format!("system-{i}.ssp")));
+                if let Some(toml::Value::Table(st)) = t.get_mut("start") {
+                    for (k, _) in &file_starts[i] {
+                        st.remove(k);
+                    }
+                }
             }
         }
     }
@@ -869,9 +912,7 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     let tmp = std::env::temp_dir().join(format!("rampsim-bundle-{}-{}", std::process::id(), study.hash));
     std::fs::create_dir_all(&tmp).map_err(io(format!("creating {}", tmp.display())))?;
     let mut archives = Vec::new();
-    for (i, (_, sys, _)) in study.configurations.iter().enumerate() {
-        let mut loaded = load_system(sys, &Overrides::default())?;
-        let fmus = load_fmus(&mut loaded)?;
+    for (i, (loaded, fmus)) in loaded_systems.iter().enumerate() {
         let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
         let p = tmp.join(format!("system-{i}.ssp"));
         cosim::ssp::write_archive(&p, &format!("system-{i}"), &d)?;

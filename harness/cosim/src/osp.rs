@@ -212,13 +212,21 @@ pub fn read(path: &Path) -> Result<Loaded> {
         },
         input_table: None,
     };
-    Ok(Loaded { fmus, spec, step, stop, dir: None, connectors: vec![] })
+    let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    Ok(Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![] })
 }
 
 /// Writes `dir/OspSystemStructure.xml` for a system with its FMUs copied beside it.
 pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(io(format!("creating {}", dir.display())))?;
-    let spec = d.spec;
+    // Files that start values name travel too, in `files/` beside the structure.
+    let (spec, files) = crate::ssp::pack_files(d, "files")?;
+    for (rel, src) in &files {
+        let to = dir.join(rel);
+        std::fs::create_dir_all(dir.join("files")).map_err(io(format!("creating {}", dir.join("files").display())))?;
+        std::fs::copy(src, &to).map_err(io(format!("copying {} to {}", src.display(), to.display())))?;
+    }
+    let spec = &spec;
     let e = &spec.experiment;
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");

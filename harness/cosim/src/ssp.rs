@@ -41,6 +41,9 @@ pub struct Loaded {
     pub step: Option<f64>,
     pub stop: Option<f64>,
     pub dir: Option<TempDir>,
+    /// The folder the file's relative paths resolve against (the file's own; in an
+    /// archive, the archive's root, which they may not leave).
+    pub base: PathBuf,
     /// The connectors an SSP file declares for its components, checked against the FMUs'
     /// variables when they are loaded.
     pub connectors: Vec<DeclaredConnector>,
@@ -112,6 +115,29 @@ fn resolve(file: &Path, base: &Path, jail: Option<&Path>, source: &str, what: &s
         }
         None => Ok(base.join(rel)),
     }
+}
+
+/// A file-naming start value (a String whose declared type is `File`) as the FMU should
+/// get it: a relative path joined to `base`, and, in an archive (`jail`), refused unless
+/// it stays inside.
+pub fn resolve_file_value(value: &str, base: &Path, jail: Option<&Path>) -> std::result::Result<String, String> {
+    if value.is_empty() {
+        return Ok(String::new());
+    }
+    let rel = value.strip_prefix("file:").unwrap_or(value);
+    if rel.contains("://") {
+        return Err(format!("\"{value}\": only paths are supported, not URIs"));
+    }
+    let path = match jail {
+        Some(j) => {
+            let inner = base.strip_prefix(j).unwrap_or(Path::new(""));
+            let safe = safe_relative(&inner.join(rel).to_string_lossy())
+                .ok_or_else(|| format!("\"{value}\" points outside the archive (a path inside it, relative to its root, is needed)"))?;
+            j.join(safe)
+        }
+        None => base.join(rel),
+    };
+    Ok(path.to_string_lossy().into_owned())
 }
 
 pub(crate) fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
@@ -655,7 +681,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         experiment: ExperimentSpec { start, stop: stop.unwrap_or(f64::NAN), step: step.unwrap_or(f64::NAN), algorithm, order },
         input_table: None,
     };
-    Ok(Loaded { fmus, spec, step, stop, dir: None, connectors })
+    Ok(Loaded { fmus, spec, step, stop, dir: None, base: base.to_path_buf(), connectors })
 }
 
 /// Escapes text for an XML attribute.
@@ -823,8 +849,45 @@ pub fn resource_name(fmus: &[PathBuf], i: usize) -> String {
     }
 }
 
-/// Writes an `.ssp` archive: the system's `SystemStructure.ssd` and its FMUs.
+/// The files the system's file-naming start values name, packed beside the system: a
+/// copy of the system whose values name `<folder>/<n>-<file name>` instead, and (that
+/// relative name, the file) for each file to copy. Empty values stay empty (the FMU's
+/// own default).
+pub fn pack_files(d: &Described, folder: &str) -> Result<(SystemSpec, Vec<(String, PathBuf)>)> {
+    let mut spec = d.spec.clone();
+    let mut files: Vec<(String, PathBuf)> = Vec::new();
+    for inst in &mut spec.instances {
+        let md = d.mds[inst.fmu];
+        for (k, v) in &mut inst.start {
+            let (Some(var), StartValue::Text(t)) = (md.variable(k), &mut *v) else { continue };
+            if !var.names_file() || t.is_empty() {
+                continue;
+            }
+            let src = PathBuf::from(t.as_str());
+            if !src.is_file() {
+                return Err(Error::System(format!("instance \"{}\": {k} = \"{t}\" names no file to pack with the system", inst.name)));
+            }
+            let rel = match files.iter().find(|(_, p)| *p == src) {
+                Some((r, _)) => r.clone(),
+                None => {
+                    let own = src.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "file".into());
+                    let r = format!("{folder}/{}-{own}", files.len());
+                    files.push((r.clone(), src));
+                    r
+                }
+            };
+            *t = rel;
+        }
+    }
+    Ok((spec, files))
+}
+
+/// Writes an `.ssp` archive: the system's `SystemStructure.ssd`, its FMUs, and the files
+/// its file-naming start values name (under `resources/files/`, the values rewritten to
+/// point there).
 pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
+    let (spec, files) = pack_files(d, "resources/files")?;
+    let d = &Described { spec: &spec, fmus: d.fmus, mds: d.mds.clone() };
     let ssd = ssd_text(name, d)?;
     let tmp = out.with_extension("ssp.part");
     let write = || -> std::io::Result<()> {
@@ -838,6 +901,11 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
             let name = resource_name(d.fmus, i);
             z.start_file(format!("resources/{name}"), opts.compression_method(zip::CompressionMethod::Stored))?;
             let mut f = std::fs::File::open(&d.fmus[i])?;
+            std::io::copy(&mut f, &mut z)?;
+        }
+        for (rel, src) in &files {
+            z.start_file(rel.as_str(), opts)?;
+            let mut f = std::fs::File::open(src)?;
             std::io::copy(&mut f, &mut z)?;
         }
         z.finish()?;

@@ -189,7 +189,9 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
             let sys = SystemFile::read(path)?;
             let spec = sys.spec()?;
             let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
-            crate::ssp::Loaded { fmus: sys.instances.iter().map(|i| i.fmu.clone()).collect(), spec, step, stop, dir: None, connectors: vec![] }
+            let fmus = sys.instances.iter().map(|i| i.fmu.clone()).collect();
+            let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+            crate::ssp::Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![] }
         }
         _ => {
             return Err(Error::System(format!(
@@ -270,6 +272,20 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
                 "{}: connector \"{}\" of component \"{}\" is declared of kind \"{}\" but the variable is {c}",
                 d.at, d.name, d.instance, d.kind
             )));
+        }
+    }
+    // Values that name files resolve against the system file (inside an archive, which
+    // they may not leave); the FMU gets the resolved path.
+    let jail = loaded.dir.as_ref().map(|d| d.path().to_path_buf());
+    for inst in &mut loaded.spec.instances {
+        let md = &fmus[inst.fmu].md;
+        for (k, v) in &mut inst.start {
+            if let (Some(var), StartValue::Text(t)) = (md.variable(k), &mut *v) {
+                if var.names_file() {
+                    *t = crate::ssp::resolve_file_value(t, &loaded.base, jail.as_deref())
+                        .map_err(|e| Error::System(format!("instance \"{}\": {k} = {e}", inst.name)))?;
+                }
+            }
         }
     }
     let causality = |inst: &str, var: &str| {

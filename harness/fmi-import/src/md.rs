@@ -187,6 +187,9 @@ pub struct BoolAttrs {
 
 #[derive(Debug, Clone, Deserialize)]
 pub struct StrAttrs {
+    /// The simple type; `File` marks a String that names a file.
+    #[serde(rename = "@declaredType", default)]
+    pub declared_type: Option<String>,
     #[serde(rename = "@start", default)]
     pub start: Option<String>,
 }
@@ -231,6 +234,12 @@ impl ScalarVariable {
         } else {
             VarType::String
         }
+    }
+    /// Whether the variable is a String that names a file (its declared type is
+    /// `File`): a master resolves a relative value against the folder of the file that
+    /// gives it and packs the file with the system.
+    pub fn names_file(&self) -> bool {
+        self.string.as_ref().and_then(|s| s.declared_type.as_deref()) == Some("File")
     }
     pub fn causality(&self) -> Causality {
         self.causality.unwrap_or(Causality::Local)

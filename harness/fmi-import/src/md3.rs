@@ -150,7 +150,7 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
             Some(Type3::Boolean) => sv.boolean = Some(BoolAttrs { start: v.attribute("start").map(str::to_string) }),
             Some(Type3::String) => {
                 let start = v.children().find(|c| c.is_element() && c.tag_name().name() == "Start").and_then(|s| s.attribute("value"));
-                sv.string = Some(StrAttrs { start: start.map(str::to_string) })
+                sv.string = Some(StrAttrs { declared_type: None, start: start.map(str::to_string) })
             }
             Some(_) => {
                 let attrs = IntAttrs {
@@ -168,7 +168,7 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
             None => {
                 // Binary and Clock: listed, never exchanged.
                 unsupported = Some(format!("of type {tag}"));
-                sv.string = Some(StrAttrs { start: None });
+                sv.string = Some(StrAttrs { declared_type: None, start: None });
             }
         }
         if let Some(t) = Type3::parse(tag) {

@@ -127,10 +127,12 @@ fmi2_export::declare_variables! {
         databases: [StrVar; 2] = [
             b.string("hydro.seabase.database")
                 .parameter("")
+                .file()
                 .desc("hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU")
                 .add(),
             b.string("hydro.tcraft.database")
                 .parameter("")
+                .file()
                 .desc("hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU")
                 .add(),
         ],
