@@ -52,6 +52,33 @@ def test_a_huge_plant_step_is_refused_not_run(tmp_path, fmu_dir):
     s.freeInstance()
 
 
+def test_a_step_is_bounded_by_its_work_not_only_its_internal_steps(tmp_path, fmu_dir):
+    # Regression: PRY, 128 JONSWAP components with exact loads and h = 1e4 took 1e5
+    # internal steps (within the old bound on their count) of 8x the cheapest one's cost,
+    # 6-12 s in one call. The bound counts work; the message names what to change.
+    def plant(name, messages):
+        s, vr = open_fmu(str(fmu_dir / "ShipRampShip.fmu"), tmp_path, name, messages)
+        s.setInteger([vr["jointCase"], vr["wave.model"], vr["wave.components"], vr["solver.waveLoads"]], [3, 3, 128, 1])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        return s
+
+    messages = []
+    s = plant("costly", messages)
+    with pytest.raises(FMICallException):
+        s.doStep(0.0, 1e4)
+    said = " ".join(messages)
+    assert "units of work" in said and "wave.components" in said and "solver.waveLoads" in said, messages
+    longest = float(said.split("communication steps of at most ")[1].split(" s")[0])
+    s.freeInstance()
+    # The step the message proposes is taken; one 10 % longer is not.
+    s = plant("proposed", [])
+    s.doStep(0.0, 0.99 * longest)
+    with pytest.raises(FMICallException):
+        s.doStep(0.99 * longest, 1.1 * longest)
+    s.freeInstance()
+
+
 def test_the_stiffest_declared_joint_damper_still_steps(tmp_path, fmu_dir):
     # Regression: c = 1e20, inside the old declared range, cut a 1 s step without bound;
     # the range now ends where a step stays bounded, and the bound refuses the rest.

@@ -286,6 +286,10 @@ fn bench(_args: &[String]) -> Result<()> {
         cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]),
         "plant benchmark (one hour of sea state 4 per case and sea)",
     )?;
+    run(
+        cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "work-bench"]),
+        "plant work benchmark (the per-call bound's estimate against time)",
+    )?;
     let steps = "200000";
     let trivial = root().join("target/test-fmu/Trivial.fmu");
     let es = root().join("target/fmu/ExtremumSeeking.fmu");

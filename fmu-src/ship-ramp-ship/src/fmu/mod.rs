@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 
 mod vars;
 
-/// The most internal steps one fmi2DoStep may take (about a second of work).
-pub const MAX_SUBSTEPS: u64 = 100_000;
+/// The most work one fmi2DoStep may take, in internal steps of the cheapest plant (P
+/// joints, regular waves, the paper's hydrodynamics; `Plant::work_per_substep`): about a
+/// second on one core (`work-bench` prints the figure).
+pub const MAX_WORK: f64 = 5e4;
 use vars::*;
 
 fn build() -> (ModelInfo, Vars) {
@@ -202,14 +204,18 @@ impl Model for ShipRampShip {
     fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let pl = self.plant.as_mut().ok_or_else(|| ModelError::error("not initialized"))?;
         let inp = inputs(v);
-        // Bounded work: a step that would take more internal steps than this is refused
-        // (a huge h, or joint springs and dampers so stiff that the step shrinks to nothing).
+        // Bounded work: a step that would take more than MAX_WORK is refused (a huge h;
+        // joint springs and dampers so stiff that the step shrinks to nothing; many wave
+        // components, exact loads or a large radiation memory, which cost more per step).
         let internal = pl.internal_step(&inp);
         let n = h / internal;
-        if !(n <= MAX_SUBSTEPS as f64) {
+        let per = pl.work_per_substep();
+        if !(n * per <= MAX_WORK) {
             return Err(ModelError::error(format!(
-                "a step of {h} s needs {n:.3e} internal steps of {internal:.3e} s, more than the {MAX_SUBSTEPS} one call may take: take shorter \
-                    communication steps, or softer joint springs and dampers (joint.*.k, joint.*.c)"
+                "a step of {h} s needs {n:.3e} internal steps of {internal:.3e} s at {per:.2} units of work each, more than the {MAX_WORK:.0e} \
+                    one call may take: take communication steps of at most {:.3e} s, or make each internal step longer or cheaper (softer joint \
+                    springs and dampers joint.*.k and joint.*.c, fewer wave.components, solver.waveLoads = 2)",
+                MAX_WORK / per * internal
             )));
         }
         pl.step(h, &inp).map_err(|e| ModelError::error(format!("the plant diverged: {e}")))?;

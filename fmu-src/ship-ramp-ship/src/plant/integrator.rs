@@ -21,7 +21,38 @@ pub fn substeps(h: f64, max: f64) -> u64 {
     (h / max * (1.0 - SUBSTEP_SLACK)).ceil().max(1.0) as u64
 }
 
+/// What one internal step costs, in internal steps of the cheapest plant (P joints,
+/// regular waves, the paper's hydrodynamics): per wave component with expanded loads,
+/// with every component at every right-hand side, and with a database's excitation; for a
+/// database, its fixed cost and the cost per radiation state. Measured on one core by
+/// `work-bench` (`cargo run --release -p ship-ramp-ship --bin work-bench`), which prints
+/// the estimate beside the time.
+pub const WORK_PER_COMPONENT_EXPANDED: f64 = 0.006;
+pub const WORK_PER_COMPONENT_EXACT: f64 = 0.055;
+pub const WORK_PER_COMPONENT_DATABASE: f64 = 0.022;
+pub const WORK_DATABASE: f64 = 0.2;
+pub const WORK_PER_RADIATION_STATE: f64 = 0.0007;
+
 impl Plant {
+    /// The cost of one internal step in units of the cheapest plant's (see
+    /// [`WORK_PER_COMPONENT_EXACT`]): a step's work is this times its internal steps.
+    pub fn work_per_substep(&self) -> f64 {
+        let n = match &self.sea {
+            Sea::Spectrum(sp) => sp.comps.len().min(MAX_COMPONENTS),
+            _ => 1,
+        } as f64;
+        match &self.hydro {
+            Some(db) => {
+                let states = (db[0].states() + db[1].states()) as f64;
+                1.0 + WORK_DATABASE + WORK_PER_RADIATION_STATE * states + WORK_PER_COMPONENT_DATABASE * n
+            }
+            // One regular or Saelid component is the reference's own.
+            None if !matches!(self.sea, Sea::Spectrum(_)) => 1.0,
+            None if self.params.wave_loads == WaveLoads::Expanded => 1.0 + WORK_PER_COMPONENT_EXPANDED * n,
+            None => 1.0 + WORK_PER_COMPONENT_EXACT * n,
+        }
+    }
+
     pub(super) fn field(&self, t: f64, inp: &Inputs) -> Field {
         let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
         self.sea.field(t, inp.amplitude, inp.omega, scale)

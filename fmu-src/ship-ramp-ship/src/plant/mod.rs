@@ -31,7 +31,10 @@ mod params;
 
 pub use bodies::Body;
 pub use divergence::Divergence;
-pub use integrator::{substeps, SUBSTEP_SLACK};
+pub use integrator::{
+    substeps, SUBSTEP_SLACK, WORK_DATABASE, WORK_PER_COMPONENT_DATABASE, WORK_PER_COMPONENT_EXACT, WORK_PER_COMPONENT_EXPANDED,
+    WORK_PER_RADIATION_STATE,
+};
 pub use params::{Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads};
 
 use crate::hull::{Hull, G};
