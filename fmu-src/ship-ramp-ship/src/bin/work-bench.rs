@@ -25,7 +25,7 @@ fn time(case: JointCase, sea: &Sea, loads: WaveLoads, hydro: Option<&[HydroDb; 2
     let mut runs = Vec::new();
     let mut work = 0.0;
     for _ in 0..3 {
-        let mut plant = Plant::with_hydro(params.clone(), sea.clone(), 0.94, 0.0, hydro.cloned()).expect("the plant");
+        let mut plant = Plant::with_hydro(params, sea.clone(), 0.94, 0.0, hydro.cloned()).expect("the plant");
         work = plant.work_per_substep();
         let (mut sub, t0) = (0u64, Instant::now());
         while plant.t < span {
@@ -39,6 +39,9 @@ fn time(case: JointCase, sea: &Sea, loads: WaveLoads, hydro: Option<&[HydroDb; 2
     runs.sort_by(f64::total_cmp);
     (runs[1], work)
 }
+
+/// A benchmark row: its name and the plant's kind.
+type Row<'a> = (&'static str, JointCase, Sea, WaveLoads, Option<&'a [HydroDb; 2]>);
 
 fn main() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
@@ -68,7 +71,7 @@ fn main() {
     let saelid = Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0));
     let spectrum = |n: usize| Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, n, 1));
     let (ex, xp) = (WaveLoads::Exact, WaveLoads::Expanded);
-    let rows: Vec<(&str, JointCase, Sea, WaveLoads, Option<&[HydroDb; 2]>)> = vec![
+    let rows: Vec<Row> = vec![
         ("P regular", JointCase::Pitch, regular.clone(), xp, None),
         ("PRY regular", JointCase::PitchRollYaw, regular.clone(), xp, None),
         ("PRY saelid", JointCase::PitchRollYaw, saelid.clone(), xp, None),
