@@ -78,9 +78,93 @@ struct RawDb {
     omega: Vec<f64>,
     heading: Vec<f64>,
     added_mass_inf: Vec<Vec<f64>>,
-    excitation_re: Vec<Vec<Vec<f64>>>,
-    excitation_im: Vec<Vec<Vec<f64>>>,
+    excitation_re: Table,
+    excitation_im: Table,
     radiation_terms: Vec<RawTerm>,
+}
+
+/// A frequencies × headings × modes table read straight into one flat array (8 bytes a
+/// number, not a vector per innermost triple), its sizes checked while it is read: no
+/// more than [`MAX_FREQUENCIES`] × [`MAX_HEADINGS`] rows of 6 numbers, so a crafted file
+/// cannot cost more memory than the largest database before it is refused.
+struct Table {
+    values: Vec<f64>,
+    /// Per frequency, the number of headings it has.
+    rows: Vec<usize>,
+}
+
+impl<'de> Deserialize<'de> for Table {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, SeqAccess, Visitor};
+        struct Modes<'a>(&'a mut Vec<f64>);
+        impl<'de> serde::de::DeserializeSeed<'de> for Modes<'_> {
+            type Value = ();
+            fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+                d.deserialize_seq(self)
+            }
+        }
+        impl<'de> Visitor<'de> for Modes<'_> {
+            type Value = ();
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("6 numbers (one per mode)")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<(), A::Error> {
+                let mut n = 0;
+                while let Some(x) = a.next_element::<f64>()? {
+                    n += 1;
+                    if n > 6 {
+                        return Err(A::Error::custom("a heading has more than 6 modes"));
+                    }
+                    self.0.push(x);
+                }
+                if n != 6 {
+                    return Err(A::Error::custom(format!("a heading has {n} modes, not 6")));
+                }
+                Ok(())
+            }
+        }
+        struct Headings<'a>(&'a mut Vec<f64>);
+        impl<'de> serde::de::DeserializeSeed<'de> for Headings<'_> {
+            type Value = usize;
+            fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<usize, D::Error> {
+                d.deserialize_seq(self)
+            }
+        }
+        impl<'de> Visitor<'de> for Headings<'_> {
+            type Value = usize;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a list of headings")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<usize, A::Error> {
+                let mut n = 0;
+                while a.next_element_seed(Modes(&mut *self.0))?.is_some() {
+                    n += 1;
+                    if n > MAX_HEADINGS {
+                        return Err(A::Error::custom(format!("a frequency has more than {MAX_HEADINGS} headings")));
+                    }
+                }
+                Ok(n)
+            }
+        }
+        struct Frequencies;
+        impl<'de> Visitor<'de> for Frequencies {
+            type Value = Table;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a frequencies × headings × modes table")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Table, A::Error> {
+                let mut t = Table { values: Vec::new(), rows: Vec::new() };
+                while let Some(n) = a.next_element_seed(Headings(&mut t.values))? {
+                    t.rows.push(n);
+                    if t.rows.len() > MAX_FREQUENCIES {
+                        return Err(A::Error::custom(format!("more than {MAX_FREQUENCIES} frequencies")));
+                    }
+                }
+                Ok(t)
+            }
+        }
+        d.deserialize_seq(Frequencies)
+    }
 }
 
 const MODES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
@@ -145,15 +229,12 @@ impl HydroDb {
         let mut excitation = vec![[0.0; 12]; nw * nb];
         for (part, table) in [(0usize, &raw.excitation_re), (6usize, &raw.excitation_im)] {
             let name = if part == 0 { "excitation_re" } else { "excitation_im" };
-            if table.len() != nw || table.iter().any(|r| r.len() != nb || r.iter().any(|m| m.len() != 6)) {
+            if table.rows.len() != nw || table.rows.iter().any(|&r| r != nb) {
                 return Err(format!("{name} must be {nw} × {nb} × 6 (frequencies × headings × modes)"));
             }
-            for (w, row) in table.iter().enumerate() {
-                for (b, modes) in row.iter().enumerate() {
-                    for (m, x) in modes.iter().enumerate() {
-                        excitation[w * nb + b][part + m] = finite(*x, &format!("{name}[{w}][{b}][{m}]"))?;
-                    }
-                }
+            for (i, x) in table.values.iter().enumerate() {
+                let (w, b, m) = (i / (6 * nb), (i / 6) % nb, i % 6);
+                excitation[w * nb + b][part + m] = finite(*x, &format!("{name}[{w}][{b}][{m}]"))?;
             }
         }
         let mut terms = Vec::with_capacity(raw.radiation_terms.len());
@@ -385,6 +466,28 @@ mod tests {
         }
         let e = HydroDb::parse(&good.replacen("[[1,1,1,1,1,1]", "[[1,1,1,1,1,1e999]", 1)).unwrap_err();
         assert!(e.contains("excitation_re[0][0][5]") || e.contains("not a hydrodynamic database"), "{e}");
+    }
+
+    #[test]
+    fn an_oversized_table_is_refused_while_it_is_read() {
+        // Regression: a 240 MB file was read whole into nested vectors (2 GB) before its
+        // shape was checked. Now each table is counted as it is read.
+        let good = tiny();
+        let modes = "[1,1,1,1,1,1]";
+        let many_frequencies = format!("[{}]", vec![format!("[{modes}]"); MAX_FREQUENCIES + 1].join(","));
+        let many_headings = format!("[[{}]]", vec![modes; MAX_HEADINGS + 1].join(","));
+        for (table, needle) in [
+            (many_frequencies, format!("more than {MAX_FREQUENCIES} frequencies")),
+            (many_headings, format!("more than {MAX_HEADINGS} headings")),
+            ("[[[1,1,1,1,1,1,1]]]".to_string(), "more than 6 modes".to_string()),
+            ("[[[1,1,1]]]".to_string(), "3 modes, not 6".to_string()),
+        ] {
+            let start = good.find("\"excitation_re\":").unwrap() + "\"excitation_re\":".len();
+            let end = good.find(",\"excitation_im\"").unwrap();
+            let text = format!("{}{table}{}", &good[..start], &good[end..]);
+            let e = HydroDb::parse(&text).unwrap_err();
+            assert!(e.contains(&needle), "{e} should say {needle}");
+        }
     }
 
     #[test]
