@@ -186,7 +186,57 @@ fn jonswap_shape(w: f64, wp: f64, gamma: f64) -> f64 {
     w.powi(-5) * (-1.25 * (wp / w).powi(4)).exp() * gamma.powf(r)
 }
 
+/// The band the Saelid spectrum is realised over, in multiples of ω₀: it holds 97.9 % of
+/// the filter's variance for the sea-state-4 λ = 0.257 (the tail above falls as ω⁻² and
+/// carries waves shorter than 0.5 m; below, the spectrum falls as ω²).
+pub const SAELID_BAND: (f64, f64) = (0.125, 16.0);
+
+impl Saelid {
+    /// The filter's one-sided elevation spectrum \[m² s/rad\] at ω for unit-intensity
+    /// white noise: K_w² ω² / ((ω₀² − ω²)² + (2λω₀ω)²), whose integral is
+    /// [`Saelid::variance`].
+    pub fn density(omega0: f64, lambda: f64, gain: f64, w: f64) -> f64 {
+        gain * gain * w * w / ((omega0 * omega0 - w * w).powi(2) + (2.0 * lambda * omega0 * w).powi(2))
+    }
+}
+
 impl Spectrum {
+    /// The Saelid filter's spectrum (ω₀, λ, intensity σ as in [`Saelid::new`]) as `n`
+    /// components over [`SAELID_BAND`], in bands of equal frequency ratio (fine where the
+    /// spectrum peaks, coarse in its long tail). Each component carries its band's
+    /// variance exactly (Simpson's rule on 32 panels) at a seeded random frequency within
+    /// the band, with a seeded random phase: every point of the sea has the filter's
+    /// spectrum, and each component loads the vessels at its own frequency.
+    pub fn saelid(omega0: f64, lambda: f64, sigma: f64, n: usize, seed: u64) -> Self {
+        let gain = 2.0 * lambda * omega0 * sigma;
+        let (lo, hi) = (SAELID_BAND.0 * omega0, SAELID_BAND.1 * omega0);
+        let ratio = (hi / lo).powf(1.0 / n as f64);
+        let density = |w: f64| Saelid::density(omega0, lambda, gain, w);
+        let comps = (0..n)
+            .map(|i| {
+                let (a, b) = (lo * ratio.powi(i as i32), lo * ratio.powi(i as i32 + 1));
+                let panels = 32;
+                let h = (b - a) / panels as f64;
+                let simpson: f64 = (0..=panels)
+                    .map(|j| {
+                        density(a + j as f64 * h)
+                            * if j == 0 || j == panels {
+                                1.0
+                            } else if j % 2 == 1 {
+                                4.0
+                            } else {
+                                2.0
+                            }
+                    })
+                    .sum();
+                let variance = simpson * h / 3.0;
+                let w = a + uniform(seed, i as u64, 11) * (b - a);
+                (w, (2.0 * variance).sqrt(), 2.0 * std::f64::consts::PI * uniform(seed, i as u64, 13))
+            })
+            .collect();
+        Spectrum { comps }
+    }
+
     /// `n` components between 0.5 ωp and 3 ωp, each at a seeded random frequency within
     /// its band (so the sea does not repeat), scaled so that 4√m0 = Hs.
     pub fn jonswap(hs: f64, tp: f64, gamma: f64, n: usize, seed: u64) -> Self {

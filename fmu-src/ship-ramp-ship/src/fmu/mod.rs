@@ -134,7 +134,11 @@ impl ShipRampShip {
         let seed = v.int(x.seed) as u64;
         let sea = match v.int(x.wave_model) {
             1 => Sea::Regular,
-            2 => Sea::Saelid(Saelid::new(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.real(x.noise_dt), seed, t0)),
+            2 => match v.int(x.saelid_realisation) {
+                1 => Sea::Spectrum(Spectrum::saelid(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.int(x.components) as usize, seed)),
+                2 => Sea::Saelid(Saelid::new(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.real(x.noise_dt), seed, t0)),
+                m => return Err(format!("wave.saelid.realisation = {m} must be 1 or 2")),
+            },
             3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
             m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
         };

@@ -37,7 +37,7 @@ fmi2_export::declare_variables! {
         tp: RealVar = b.real("wave.Tp").parameter(8.8).unit("s").range(1.0, 30.0).desc("peak period of the spectrum (model 3)").add(),
         gamma: RealVar = b.real("wave.gamma").parameter(3.3).range(1.0, 10.0).desc("JONSWAP peakedness (1 = Pierson-Moskowitz), model 3").add(),
         components: IntVar = b.int("wave.components").parameter(64).range(1.0, crate::waves::MAX_COMPONENTS as f64).desc("number of spectral \
-            components (model 3)").add(),
+            components (model 3, and model 2 with wave.saelid.realisation = 1)").add(),
         lambda: RealVar = b.real("wave.saelid.lambda").parameter(0.257).range(1e-3, 0.999).desc("damping of the Saelid filter (model 2)").add(),
         sigma: RealVar = b
         .real("wave.saelid.sigma")
@@ -50,7 +50,15 @@ fmi2_export::declare_variables! {
         .parameter(0.05)
         .unit("s")
         .range(1e-3, 10.0)
-        .desc("the white noise is held over intervals of this length (model 2)")
+        .desc("the white noise is held over intervals of this length (model 2 with wave.saelid.realisation = 2)")
+        .add(),
+        saelid_realisation: IntVar = b
+        .int("wave.saelid.realisation")
+        .parameter(1)
+        .range(1.0, 2.0)
+        .desc("how the Saelid sea is made (model 2): 1 = wave.components components of the filter's spectrum, each loading the vessels at its \
+            own frequency (the default); 2 = the paper's filter on white noise as one component at w0 (its quadrature part drives surge, sway \
+            and yaw at low frequency, and its phase delay between the vessels is w0's at every frequency)")
         .add(),
         hulls: [HullVars; 2] = {
             // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].

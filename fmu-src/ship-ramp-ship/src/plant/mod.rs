@@ -26,6 +26,7 @@ mod bodies;
 mod constraints;
 mod divergence;
 mod forces;
+pub mod frequency;
 mod integrator;
 mod params;
 

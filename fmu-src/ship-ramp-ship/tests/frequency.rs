@@ -1,0 +1,85 @@
+//! The time-domain plant against its linear frequency-domain model in small seas (the
+//! reduced set of `frequency-check`; the full set, three joint cases at 0, 45 and 90°, is
+//! `cargo run --release -p ship-ramp-ship --bin frequency-check`).
+
+use ship_ramp_ship::hydro::HydroDb;
+use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
+use ship_ramp_ship::plant::frequency::{compare, Comparison};
+use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
+use ship_ramp_ship::waves::{Saelid, Sea, Spectrum, SAELID_BAND};
+
+const A: f64 = 0.02;
+const DESIGN: f64 = 0.94;
+
+fn databases() -> [HydroDb; 2] {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
+    [HydroDb::load(&dir.join("sea-base.json")).unwrap(), HydroDb::load(&dir.join("t-craft.json")).unwrap()]
+}
+
+/// One comparison at 45° with the T-Craft on station keeping; `sea` is what the plant
+/// runs in, `spectrum` the components the frequency domain takes.
+fn run(case: JointCase, hydro: bool, sea: Sea, spectrum: &Spectrum) -> Comparison {
+    let heading = 45f64.to_radians();
+    let params = PlantParams {
+        case,
+        initial_heading: heading,
+        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
+        ..PlantParams::default()
+    };
+    let inp = Inputs { amplitude: A, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
+    let plant = Plant::with_hydro(params, sea, DESIGN, 0.0, if hydro { Some(databases()) } else { None }).unwrap();
+    let comps: Vec<(f64, f64)> = spectrum.comps.iter().map(|c| (c.0, c.1 * A / DESIGN)).collect();
+    compare(plant, &inp, &comps, 2400.0, 600.0).unwrap()
+}
+
+#[test]
+fn in_small_seas_the_time_domain_is_the_frequency_domain() {
+    let seas = [Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1), Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)];
+    let mut failures = Vec::new();
+    for case in [JointCase::Pitch, JointCase::PitchRollYaw] {
+        for hydro in [false, true] {
+            for sp in &seas {
+                let c = run(case, hydro, Sea::Spectrum(sp.clone()), sp);
+                // Every motion the sea drives at 45° is checked, not left under the floor.
+                for i in [0, 2, 5, 6, 7, 11, 13] {
+                    assert!(c.outputs[i].2, "{case:?} hydro {hydro}: output {i} fell under the floor: {:?}", c.outputs[i]);
+                }
+                failures.extend(c.failures().into_iter().map(|f| format!("{case:?} hydro {hydro}: {f}")));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn the_papers_white_noise_realisation_fails_these_checks() {
+    // The one component at ω₀ with its quadrature part: yaw and sway far above what the
+    // sea's spectrum drives, and the T-Craft's elevation not the sea's.
+    let sp = Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1);
+    let c = run(JointCase::Pitch, true, Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0)), &sp);
+    let f = c.failures().join("\n");
+    assert!(f.contains("tcraft.yaw") && f.contains("tcraft.sway") && f.contains("the elevation at the T-Craft"), "{f}");
+    let (td, fd, _) = c.outputs[9];
+    assert!(td > 10.0 * fd, "T-Craft yaw σ {td} against {fd}");
+}
+
+#[test]
+fn the_saelid_components_carry_the_filters_spectrum() {
+    let (w0, lambda, sigma) = (0.714, 0.257, 0.6655);
+    let sp = Spectrum::saelid(w0, lambda, sigma, 64, 3);
+    let gain = 2.0 * lambda * w0 * sigma;
+    // The band's variance by an independent rule (trapezoid on 2e5 panels).
+    let (lo, hi) = (SAELID_BAND.0 * w0, SAELID_BAND.1 * w0);
+    let n = 200_000;
+    let h = (hi - lo) / n as f64;
+    let f = |w: f64| Saelid::density(w0, lambda, gain, w);
+    let band: f64 = (0..n).map(|i| 0.5 * h * (f(lo + i as f64 * h) + f(lo + (i + 1) as f64 * h))).sum();
+    let realised: f64 = sp.comps.iter().map(|c| c.1 * c.1 / 2.0).sum();
+    assert!((realised / band - 1.0).abs() < 1e-4, "{realised} against {band}");
+    // The band keeps 97.9 % of the filter's variance K_w² π / (4 λ ω₀).
+    let whole = Saelid::new(w0, lambda, sigma, 0.05, 1, 0.0).variance();
+    assert!((band / whole - 0.979).abs() < 0.001, "{}", band / whole);
+    // Each component in its own band, in order, none repeated.
+    assert!(sp.comps.windows(2).all(|p| p[1].0 > p[0].0) && sp.comps[0].0 >= lo && sp.comps[63].0 <= hi);
+    assert_ne!(sp, Spectrum::saelid(w0, lambda, sigma, 64, 4));
+}
