@@ -2,6 +2,8 @@
 //! reduced set of `frequency-check`; the full set, three joint cases at 0, 45 and 90°, is
 //! `cargo run --release -p ship-ramp-ship --bin frequency-check`).
 
+#![allow(clippy::unwrap_used)]
+
 use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
 use ship_ramp_ship::plant::frequency::{compare, Comparison};
