@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{b74cba56-ea48-9dc4-c2d3-f1cad36b3f03}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{395abc65-19ad-4b33-42be-5d5654d303ec}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -36,6 +36,10 @@
     </Unit>
     <Unit name="J">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.s2/m2">
+    </Unit>
+    <Unit name="N.m.s2/rad2">
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -151,384 +155,432 @@
       <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="seabase.yawPeriod" valueReference="25" description="period of the Sea Base's weak yaw spring" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="1000000.0" start="300.0"/>
+    <ScalarVariable name="tcraft.viscous.zetaHeave" valueReference="25" description="hydro.model = 2: linear viscous heave damping ratio on top of the database's radiation (0 = radiation alone)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="water.density" valueReference="26" description="sea water density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="500.0" max="2000.0" start="1025.0"/>
+    <ScalarVariable name="tcraft.viscous.zetaPitch" valueReference="26" description="hydro.model = 2: linear viscous pitch damping ratio on top of the database's radiation (0 = radiation alone)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="ramp.width" valueReference="27" description="ramp width" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.surge" valueReference="27" description="quadratic surge damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="ramp.massPerLength" valueReference="28" description="ramp mass per metre of length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m" min="1.0" max="1000000.0" start="2000.0"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.sway" valueReference="28" description="quadratic sway damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="ramp.thickness" valueReference="29" description="ramp thickness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.01" max="10.0" start="0.5"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.heave" valueReference="29" description="quadratic heave damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="ramp.initialLength" valueReference="30" description="ramp length at the start" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="2.0" max="30.0" start="5.0"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.roll" valueReference="30" description="quadratic roll damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="ramp.minLength" valueReference="31" description="shortest ramp" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.5" max="100.0" start="2.0"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.pitch" valueReference="31" description="quadratic pitch damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="ramp.maxLength" valueReference="32" description="longest ramp" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.5" max="100.0" start="30.0"/>
+    <ScalarVariable name="tcraft.viscous.quadratic.yaw" valueReference="32" description="quadratic yaw damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="ramp.timeConstant" valueReference="33" description="time constant of the ramp-length actuator" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="10000.0" start="5.0"/>
+    <ScalarVariable name="seabase.viscous.zetaHeave" valueReference="33" description="hydro.model = 2: linear viscous heave damping ratio on top of the database's radiation (0 = radiation alone)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="ramp.maxRate" valueReference="34" description="fastest ramp extension" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="1e-6" max="100.0" start="0.5"/>
+    <ScalarVariable name="seabase.viscous.zetaPitch" valueReference="34" description="hydro.model = 2: linear viscous pitch damping ratio on top of the database's radiation (0 = radiation alone)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="heading.initial" valueReference="35" description="wave heading at the start: 0 = waves from the T-Craft toward the Sea Base" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
+    <ScalarVariable name="seabase.viscous.quadratic.surge" valueReference="35" description="quadratic surge damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="heading.timeConstant" valueReference="36" description="time constant of turning the pair in the waves" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.001" max="100000.0" start="20.0"/>
+    <ScalarVariable name="seabase.viscous.quadratic.sway" valueReference="36" description="quadratic sway damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="heading.maxRate" valueReference="37" description="fastest turn" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="1e-6" max="10.0" start="0.008726646259971648"/>
+    <ScalarVariable name="seabase.viscous.quadratic.heave" valueReference="37" description="quadratic heave damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="solver.maxStep" valueReference="38" description="largest internal RK4 step (shortened automatically for stiff joint springs)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0001" max="1.0" start="0.1"/>
+    <ScalarVariable name="seabase.viscous.quadratic.roll" valueReference="38" description="quadratic roll damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="solver.maxAngle" valueReference="39" description="a vessel roll or pitch beyond this is reported as divergence" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0.05" max="1.5" start="1.0471975511965976"/>
+    <ScalarVariable name="seabase.viscous.quadratic.pitch" valueReference="39" description="quadratic pitch damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="solver.waveLoads" valueReference="40" description="loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose (within 1e-6 of 1; the default)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="2"/>
+    <ScalarVariable name="seabase.viscous.quadratic.yaw" valueReference="40" description="quadratic yaw damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s2/rad2" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="solver.splitRoll" valueReference="41" description="where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the impulse method; the ramp's roll about its own axis)" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="seabase.yawPeriod" valueReference="41" description="period of the Sea Base's weak yaw spring" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="1000000.0" start="300.0"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="hydro.damping" valueReference="42" description="linear hydrodynamic damping on (off only for energy checks; with hydro.model = 2, the viscous roll and drift damping)" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="water.density" valueReference="42" description="sea water density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="500.0" max="2000.0" start="1025.0"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="hydro.model" valueReference="43" description="hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element database (A-infinity, radiation memory, Froude-Krylov plus diffraction)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="ramp.width" valueReference="43" description="ramp width" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="hydro.seabase.database" valueReference="44" description="hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU" causality="parameter" variability="fixed" initial="exact">
-      <String declaredType="File" start=""/>
+    <ScalarVariable name="ramp.massPerLength" valueReference="44" description="ramp mass per metre of length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m" min="1.0" max="1000000.0" start="2000.0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="hydro.tcraft.database" valueReference="45" description="hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU" causality="parameter" variability="fixed" initial="exact">
-      <String declaredType="File" start=""/>
+    <ScalarVariable name="ramp.thickness" valueReference="45" description="ramp thickness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="10.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="ramp.detached" valueReference="46" description="float each vessel alone, without the ramp and its weight (for response amplitude operators and free decay)" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="ramp.initialLength" valueReference="46" description="ramp length at the start" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="2.0" max="30.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="tcraft.stationKeeping" valueReference="47" description="hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="ramp.minLength" valueReference="47" description="shortest ramp" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.5" max="100.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="tcraft.stationKeeping.surge.period" valueReference="48" description="undamped natural period of the T-Craft's station keeping in surge (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
+    <ScalarVariable name="ramp.maxLength" valueReference="48" description="longest ramp" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.5" max="100.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="tcraft.stationKeeping.surge.dampingRatio" valueReference="49" description="damping ratio of the T-Craft's station keeping in surge" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="10.0" start="0.7"/>
+    <ScalarVariable name="ramp.timeConstant" valueReference="49" description="time constant of the ramp-length actuator" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="10000.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="tcraft.stationKeeping.sway.period" valueReference="50" description="undamped natural period of the T-Craft's station keeping in sway (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
+    <ScalarVariable name="ramp.maxRate" valueReference="50" description="fastest ramp extension" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="1e-6" max="100.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="tcraft.stationKeeping.sway.dampingRatio" valueReference="51" description="damping ratio of the T-Craft's station keeping in sway" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="10.0" start="0.7"/>
-    </ScalarVariable>
-    <!-- index 53 -->
-    <ScalarVariable name="tcraft.stationKeeping.yaw.period" valueReference="52" description="undamped natural period of the T-Craft's station keeping in yaw (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
-    </ScalarVariable>
-    <!-- index 54 -->
-    <ScalarVariable name="tcraft.stationKeeping.yaw.dampingRatio" valueReference="53" description="damping ratio of the T-Craft's station keeping in yaw" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="10.0" start="0.7"/>
-    </ScalarVariable>
-    <!-- index 55 -->
-    <ScalarVariable name="wave.amplitude" valueReference="54" description="regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)" causality="input" variability="continuous">
-      <Real unit="m" min="0.0" max="20.0" start="0.94"/>
-    </ScalarVariable>
-    <!-- index 56 -->
-    <ScalarVariable name="wave.frequency" valueReference="55" description="regular-wave frequency; for model 2 the modal frequency (read at initialization)" causality="input" variability="continuous">
-      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
-    </ScalarVariable>
-    <!-- index 57 -->
-    <ScalarVariable name="cmd.rampLength" valueReference="56" description="commanded ramp length (held within ramp.minLength..maxLength)" causality="input" variability="continuous">
-      <Real unit="m" min="0.5" max="100.0" start="5.0"/>
-    </ScalarVariable>
-    <!-- index 58 -->
-    <ScalarVariable name="cmd.heading" valueReference="57" description="commanded wave heading" causality="input" variability="continuous">
+    <ScalarVariable name="heading.initial" valueReference="51" description="wave heading at the start: 0 = waves from the T-Craft toward the Sea Base" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
     </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="heading.timeConstant" valueReference="52" description="time constant of turning the pair in the waves" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="100000.0" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="heading.maxRate" valueReference="53" description="fastest turn" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="1e-6" max="10.0" start="0.008726646259971648"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="solver.maxStep" valueReference="54" description="largest internal RK4 step (shortened automatically for stiff joint springs)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0001" max="1.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="solver.maxAngle" valueReference="55" description="a vessel roll or pitch beyond this is reported as divergence" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.05" max="1.5" start="1.0471975511965976"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="solver.waveLoads" valueReference="56" description="loads of a spectral sea: 1 = every component at every right-hand side, 2 = expanded once per internal step about each hull's pose (within 1e-6 of 1; the default)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="2"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="solver.splitRoll" valueReference="57" description="where the joints' roll springs would shorten the internal step, apply them as half-step kicks around each RK4 step instead (the impulse method; the ramp's roll about its own axis)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="joint.tc.pitch.k" valueReference="58" description="pitch spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
+    <ScalarVariable name="hydro.damping" valueReference="58" description="linear hydrodynamic damping on (off only for energy checks; with hydro.model = 2, the viscous roll and drift damping)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="joint.tc.pitch.c" valueReference="59" description="pitch damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="hydro.model" valueReference="59" description="hydrodynamics: 1 = the paper's (constant added mass, damping ratios, Froude-Krylov loads); 2 = seakeeping from a boundary-element database (A-infinity, radiation memory, Froude-Krylov plus diffraction)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="joint.tc.roll.k" valueReference="60" description="roll spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100.0"/>
+    <ScalarVariable name="hydro.seabase.database" valueReference="60" description="hydro.model = 2: the Sea Base's database file (python -m rampcraft hydrodb); empty = resources/sea-base.json of this FMU" causality="parameter" variability="fixed" initial="exact">
+      <String declaredType="File" start=""/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="joint.tc.roll.c" valueReference="61" description="roll damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="hydro.tcraft.database" valueReference="61" description="hydro.model = 2: the T-Craft's database file; empty = resources/t-craft.json of this FMU" causality="parameter" variability="fixed" initial="exact">
+      <String declaredType="File" start=""/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="joint.tc.yaw.k" valueReference="62" description="yaw spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
+    <ScalarVariable name="ramp.detached" valueReference="62" description="float each vessel alone, without the ramp and its weight (for response amplitude operators and free decay)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="joint.tc.yaw.c" valueReference="63" description="yaw damper of the tc joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="tcraft.stationKeeping" valueReference="63" description="hold the T-Craft on station in surge, sway and yaw with spring-dampers (a dynamic-positioning loop); off = the paper's free T-Craft held only by the ramp" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="joint.sb.pitch.k" valueReference="64" description="pitch spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.surge.period" valueReference="64" description="undamped natural period of the T-Craft's station keeping in surge (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="joint.sb.pitch.c" valueReference="65" description="pitch damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.surge.dampingRatio" valueReference="65" description="damping ratio of the T-Craft's station keeping in surge" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="joint.sb.roll.k" valueReference="66" description="roll spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100000.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.sway.period" valueReference="66" description="undamped natural period of the T-Craft's station keeping in sway (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="joint.sb.roll.c" valueReference="67" description="roll damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.sway.dampingRatio" valueReference="67" description="damping ratio of the T-Craft's station keeping in sway" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="joint.sb.yaw.k" valueReference="68" description="yaw spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
-      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.yaw.period" valueReference="68" description="undamped natural period of the T-Craft's station keeping in yaw (on its mass with added mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1.0" max="100000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="joint.sb.yaw.c" valueReference="69" description="yaw damper of the sb joint" causality="input" variability="continuous">
-      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
+    <ScalarVariable name="tcraft.stationKeeping.yaw.dampingRatio" valueReference="69" description="damping ratio of the T-Craft's station keeping in yaw" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="fin.torque" valueReference="70" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
-      <Real unit="N.m" start="0.0"/>
+    <ScalarVariable name="wave.amplitude" valueReference="70" description="regular-wave amplitude; for models 2 and 3 the sea's Hs/2 (scales the design sea)" causality="input" variability="continuous">
+      <Real unit="m" min="0.0" max="20.0" start="0.94"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="ramp.roll" valueReference="71" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="wave.frequency" valueReference="71" description="regular-wave frequency; for model 2 the modal frequency (read at initialization)" causality="input" variability="continuous">
+      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="ramp.pitch" valueReference="72" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="cmd.rampLength" valueReference="72" description="commanded ramp length (held within ramp.minLength..maxLength)" causality="input" variability="continuous">
+      <Real unit="m" min="0.5" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="ramp.yaw" valueReference="73" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="cmd.heading" valueReference="73" description="commanded wave heading" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="joint.tc.pitch" valueReference="74" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.pitch.k" valueReference="74" description="pitch spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="joint.tc.roll" valueReference="75" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.pitch.c" valueReference="75" description="pitch damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="joint.tc.yaw" valueReference="76" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.roll.k" valueReference="76" description="roll spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="joint.sb.pitch" valueReference="77" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.roll.c" valueReference="77" description="roll damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="joint.sb.roll" valueReference="78" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.yaw.k" valueReference="78" description="yaw spring of the tc joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="joint.sb.yaw" valueReference="79" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.yaw.c" valueReference="79" description="yaw damper of the tc joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="joint.tc.pitch.torque" valueReference="80" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.pitch.k" valueReference="80" description="pitch spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="joint.tc.roll.torque" valueReference="81" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.pitch.c" valueReference="81" description="pitch damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="joint.tc.yaw.torque" valueReference="82" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.roll.k" valueReference="82" description="roll spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="100000.0"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="joint.sb.pitch.torque" valueReference="83" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.roll.c" valueReference="83" description="roll damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="joint.sb.roll.torque" valueReference="84" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.yaw.k" valueReference="84" description="yaw spring of the sb joint (ignored where the joint case locks the axis; roll and yaw start at the paper's minimum springs, which keep the ramp upright)" causality="input" variability="continuous">
+      <Real unit="N.m/rad" min="0.0" max="1000000000000.0" start="1000000.0"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="joint.sb.yaw.torque" valueReference="85" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.yaw.c" valueReference="85" description="yaw damper of the sb joint" causality="input" variability="continuous">
+      <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="tcraft.heave" valueReference="86" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="fin.torque" valueReference="86" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="tcraft.z" valueReference="87" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="ramp.roll" valueReference="87" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="tcraft.roll" valueReference="88" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.pitch" valueReference="88" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="tcraft.pitch" valueReference="89" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.yaw" valueReference="89" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="tcraft.yaw" valueReference="90" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.pitch" valueReference="90" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="tcraft.heaveRate" valueReference="91" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="joint.tc.roll" valueReference="91" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="tcraft.rollRate" valueReference="92" description="roll rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="joint.tc.yaw" valueReference="92" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="tcraft.pitchRate" valueReference="93" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="joint.sb.pitch" valueReference="93" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="seabase.heave" valueReference="94" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.roll" valueReference="94" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="seabase.z" valueReference="95" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.yaw" valueReference="95" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="seabase.roll" valueReference="96" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.pitch.torque" valueReference="96" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="seabase.pitch" valueReference="97" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.roll.torque" valueReference="97" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="seabase.yaw" valueReference="98" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.yaw.torque" valueReference="98" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="seabase.heaveRate" valueReference="99" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="joint.sb.pitch.torque" valueReference="99" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="seabase.rollRate" valueReference="100" description="roll rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="joint.sb.roll.torque" valueReference="100" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="seabase.pitchRate" valueReference="101" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="joint.sb.yaw.torque" valueReference="101" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="tcraft.surge" valueReference="102" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.heave" valueReference="102" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="tcraft.sway" valueReference="103" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.z" valueReference="103" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="deltaHeave" valueReference="104" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 106 -->
-    <ScalarVariable name="attach.tc.z" valueReference="105" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 107 -->
-    <ScalarVariable name="attach.sb.z" valueReference="106" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 108 -->
-    <ScalarVariable name="attach.dz" valueReference="107" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 109 -->
-    <ScalarVariable name="attach.dzRate" valueReference="108" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
-    </ScalarVariable>
-    <!-- index 110 -->
-    <ScalarVariable name="ramp.length" valueReference="109" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 111 -->
-    <ScalarVariable name="heading" valueReference="110" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.roll" valueReference="104" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="tcraft.pitch" valueReference="105" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="tcraft.yaw" valueReference="106" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="tcraft.heaveRate" valueReference="107" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="tcraft.rollRate" valueReference="108" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="tcraft.pitchRate" valueReference="109" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="seabase.heave" valueReference="110" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="wave.elevation.tc" valueReference="111" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="seabase.z" valueReference="111" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="wave.elevation.sb" valueReference="112" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.roll" valueReference="112" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="energy" valueReference="113" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+    <ScalarVariable name="seabase.pitch" valueReference="113" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="constraintError" valueReference="114" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="seabase.yaw" valueReference="114" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="seabase.heaveRate" valueReference="115" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="seabase.rollRate" valueReference="116" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="seabase.pitchRate" valueReference="117" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="tcraft.surge" valueReference="118" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="tcraft.sway" valueReference="119" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="deltaHeave" valueReference="120" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="attach.tc.z" valueReference="121" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="attach.sb.z" valueReference="122" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="attach.dz" valueReference="123" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="attach.dzRate" valueReference="124" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="ramp.length" valueReference="125" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="heading" valueReference="126" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="wave.elevation.tc" valueReference="127" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="wave.elevation.sb" valueReference="128" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="energy" valueReference="129" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="constraintError" valueReference="130" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
       <Unknown index="90"/>
@@ -557,24 +609,24 @@
       <Unknown index="113"/>
       <Unknown index="114"/>
       <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
       <Unknown index="88"/>
       <Unknown index="89"/>
       <Unknown index="90"/>
@@ -603,6 +655,22 @@
       <Unknown index="113"/>
       <Unknown index="114"/>
       <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

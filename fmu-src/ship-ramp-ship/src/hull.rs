@@ -23,6 +23,14 @@ pub struct HullParams {
     pub zeta_pitch: f64,
     /// Surge, sway and yaw damping time T_d \[s\]: D = (M + A)/T_d.
     pub drift_time: f64,
+    /// `hydro.model = 2`: linear viscous damping ratios of heave and pitch on top of the
+    /// database's radiation damping (on M + A∞ and the hydrostatic stiffness; 0 leaves the
+    /// radiation alone, as the database gives it). Roll's viscous part is `zeta_roll`.
+    pub viscous_zeta_heave: f64,
+    pub viscous_zeta_pitch: f64,
+    /// Quadratic damping per mode (surge, sway, heave, roll, pitch, yaw) \[N s²/m²,
+    /// N m s²/rad²\]: −q |v| v on the body-axis velocity, with either hydrodynamic model.
+    pub quadratic: [f64; 6],
 }
 
 impl HullParams {
@@ -36,6 +44,9 @@ impl HullParams {
             zeta_roll: 0.1,
             zeta_pitch: 0.2,
             drift_time: 100.0,
+            viscous_zeta_heave: 0.0,
+            viscous_zeta_pitch: 0.0,
+            quadratic: [0.0; 6],
         }
     }
     pub fn t_craft() -> Self {
@@ -97,7 +108,8 @@ impl Hull {
     /// Takes the infinite-frequency added mass of a seakeeping database (its diagonal
     /// stands for the added mass wherever a diagonal is used) and leaves the hull only
     /// the damping the database does not give: viscous roll (ζ_roll on the database's
-    /// inertia) and the drift damping of surge, sway and yaw. Returns the 6 × 6 mass
+    /// inertia), viscous heave and pitch (`viscous_zeta_*`, 0 by default) and the drift
+    /// damping of surge, sway and yaw. Returns the 6 × 6 mass
     /// matrix (rigid body plus A∞, about G, body axes) and its inverse.
     pub fn use_database(&mut self, db: &crate::hydro::HydroDb) -> Result<(nalgebra::Matrix6<f64>, nalgebra::Matrix6<f64>), String> {
         let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
@@ -125,7 +137,14 @@ impl Hull {
         }
         let crit = |c: f64, i: usize, z: f64| 2.0 * z * (c * (m6[i] + self.added[i])).sqrt();
         let drift = |i: usize| (m6[i] + self.added[i]) / self.p.drift_time;
-        self.damping = [drift(0), drift(1), 0.0, crit(self.c44, 3, self.p.zeta_roll), 0.0, drift(5)];
+        self.damping = [
+            drift(0),
+            drift(1),
+            crit(self.c33, 2, self.p.viscous_zeta_heave),
+            crit(self.c44, 3, self.p.zeta_roll),
+            crit(self.c55, 4, self.p.viscous_zeta_pitch),
+            drift(5),
+        ];
         Ok((m, inv))
     }
 

@@ -58,5 +58,6 @@ pub fn hull_params(v: &Values, h: &HullVars, density: f64) -> HullParams {
         zeta_roll: v.real(h.zeta[1]),
         zeta_pitch: v.real(h.zeta[2]),
         drift_time: v.real(h.drift),
+        ..HullParams::sea_base()
     }
 }

@@ -99,8 +99,8 @@ impl ShipRampShip {
         }
         let params = PlantParams {
             case,
-            t_craft: hull_params(v, &x.hulls[T_CRAFT], density),
-            sea_base: hull_params(v, &x.hulls[SEA_BASE], density),
+            t_craft: with_viscous(hull_params(v, &x.hulls[T_CRAFT], density), v, &x.viscous[T_CRAFT]),
+            sea_base: with_viscous(hull_params(v, &x.hulls[SEA_BASE], density), v, &x.viscous[SEA_BASE]),
             ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
             ramp_actuator: Actuator { tau: v.real(x.ramp_tau), max_rate: v.real(x.ramp_rate), min: rmin, max: rmax },
             heading_actuator: Actuator {
@@ -146,6 +146,16 @@ impl ShipRampShip {
             return Err("hydro.model = 2 needs its databases".into());
         }
         Plant::with_hydro(params, sea, hs / 2.0, t0, hydro)
+    }
+}
+
+/// A hull's parameters with its viscous damping.
+fn with_viscous(h: crate::hull::HullParams, v: &Values, x: &ViscousVars) -> crate::hull::HullParams {
+    crate::hull::HullParams {
+        viscous_zeta_heave: v.real(x.zeta_heave),
+        viscous_zeta_pitch: v.real(x.zeta_pitch),
+        quadratic: x.quadratic.map(|q| v.real(q)),
+        ..h
     }
 }
 

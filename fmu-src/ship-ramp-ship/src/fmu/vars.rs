@@ -13,6 +13,37 @@ pub struct VesselOut {
     pub pitch_rate: RealVar,
 }
 
+/// A vessel's viscous damping beyond the hull's own (see `HullParams`).
+pub struct ViscousVars {
+    pub zeta_heave: RealVar,
+    pub zeta_pitch: RealVar,
+    pub quadratic: [RealVar; 6],
+}
+
+fn viscous_vars(b: &mut ModelBuilder, v: &str) -> ViscousVars {
+    let zeta = |b: &mut ModelBuilder, mode: &str| {
+        b.real(&format!("{v}.viscous.zeta{mode}"))
+            .parameter(0.0)
+            .range(0.0, 10.0)
+            .desc(&format!(
+                "hydro.model = 2: linear viscous {} damping ratio on top of the database's radiation (0 = radiation alone)",
+                mode.to_lowercase()
+            ))
+            .add()
+    };
+    let (zeta_heave, zeta_pitch) = (zeta(b, "Heave"), zeta(b, "Pitch"));
+    let quadratic = ["surge", "sway", "heave", "roll", "pitch", "yaw"].map(|m| {
+        let unit = if ["roll", "pitch", "yaw"].contains(&m) { "N.m.s2/rad2" } else { "N.s2/m2" };
+        b.real(&format!("{v}.viscous.quadratic.{m}"))
+            .parameter(0.0)
+            .unit(unit)
+            .range(0.0, 1e12)
+            .desc(&format!("quadratic {m} damping: -q |v| v on the body-axis velocity (either hydro.model; 0 = none)"))
+            .add()
+    });
+    ViscousVars { zeta_heave, zeta_pitch, quadratic }
+}
+
 /// The joint springs' inputs, per vessel [Sea Base, T-Craft] and axis [roll, pitch, yaw].
 pub struct JointSpringVars {
     pub k: [[RealVar; 3]; 2],
@@ -64,6 +95,10 @@ fmi2_export::declare_variables! {
             // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].
             let tcraft = hull_vars(b, "tcraft", &PlantParams::default().t_craft, "T-Craft");
             [hull_vars(b, "seabase", &PlantParams::default().sea_base, "Sea Base"), tcraft]
+        },
+        viscous: [ViscousVars; 2] = {
+            let tcraft = viscous_vars(b, "tcraft");
+            [viscous_vars(b, "seabase"), tcraft]
         },
         sb_yaw_period: RealVar = b.real("seabase.yawPeriod").parameter(PlantParams::default().sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add(),
         density: RealVar = b.real("water.density").parameter(PlantParams::default().sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add(),

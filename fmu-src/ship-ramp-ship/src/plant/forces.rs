@@ -63,6 +63,10 @@ impl Plant {
                 let exc = self.database_loads(vessel, db, st, inp, pose);
                 let rad = db.radiation_force(&rad[range]);
                 f[v][0] += rt * Vector3::new(0.0, 0.0, fz) + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
+                if params.damping {
+                    // Viscous heave on top of radiation (body axes, as the database's loads).
+                    f[v][0].z -= hull.damping[2] * bd.u.z;
+                }
                 f[v][1] += Vector3::new(exc[3] + rad[3], exc[4] + rad[4], exc[5] + rad[5]);
             } else {
                 let exc = self.wave_loads(vessel, hull, st, inp, pose);
@@ -79,6 +83,11 @@ impl Plant {
                 f[v][0].x -= d[0] * bd.u.x;
                 f[v][0].y -= d[1] * bd.u.y;
                 f[v][1] -= Vector3::new(d[3] * bd.w.x, d[4] * bd.w.y, d[5] * bd.w.z);
+                let q = &hull.p.quadratic;
+                if q.iter().any(|&x| x != 0.0) {
+                    f[v][0] -= Vector3::new(q[0] * bd.u.x.abs() * bd.u.x, q[1] * bd.u.y.abs() * bd.u.y, q[2] * bd.u.z.abs() * bd.u.z);
+                    f[v][1] -= Vector3::new(q[3] * bd.w.x.abs() * bd.w.x, q[4] * bd.w.y.abs() * bd.w.y, q[5] * bd.w.z.abs() * bd.w.z);
+                }
             }
         }
         // The Sea Base's weak yaw spring, V = ½ C66 R21².
@@ -171,6 +180,66 @@ impl Plant {
         match &st.field {
             Some(field) => exact(field),
             None => exact(&self.field(st.t, inp)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::bodies::rots;
+    use super::super::{Plant, PlantParams, Stage, BODY, T_CRAFT};
+    use crate::hydro::HydroDb;
+    use crate::plant::Inputs;
+    use crate::waves::{Field, Sea};
+
+    /// The T-Craft's body-axis force and moment with `hydro.model = 2` while it heaves at
+    /// 0.3 m/s and pitches at 0.02 rad/s, with the given hull parameters.
+    fn loads(edit: impl Fn(&mut crate::hull::HullParams)) -> (Plant, [f64; 2]) {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
+        let dbs = [HydroDb::load(&dir.join("sea-base.json")).unwrap(), HydroDb::load(&dir.join("t-craft.json")).unwrap()];
+        let mut params = PlantParams::default();
+        edit(&mut params.t_craft);
+        let mut p = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, Some(dbs)).unwrap();
+        let tc = BODY[T_CRAFT];
+        p.bodies[tc].u.z = 0.3;
+        p.bodies[tc].w.y = 0.02;
+        let st = Stage {
+            t: 0.0,
+            split_roll: false,
+            field: Some(Field::default()),
+            expanded: None,
+            length: p.length,
+            length_rate: 0.0,
+            length_acc: 0.0,
+            heading: 0.0,
+        };
+        let inp = Inputs { amplitude: 0.0, ..Inputs::default() };
+        let (f, _) = p.forces(&p.bodies, &p.rad, &rots(&p.bodies), &st, &inp);
+        (p, [f[tc][0].z, f[tc][1].y])
+    }
+
+    #[test]
+    fn viscous_damping_adds_its_linear_and_quadratic_parts_and_zero_adds_nothing() {
+        let (p, base) = loads(|_| {});
+        let (_, same) = loads(|h| {
+            h.viscous_zeta_heave = 0.0;
+            h.quadratic = [0.0; 6];
+        });
+        assert_eq!(base.map(f64::to_bits), same.map(f64::to_bits));
+        let (_, damped) = loads(|h| {
+            h.viscous_zeta_heave = 0.2;
+            h.viscous_zeta_pitch = 0.1;
+            h.quadratic[2] = 1e5;
+            h.quadratic[4] = 1e9;
+        });
+        let tc = &p.tc;
+        // c = 2 ζ √(C (M + A∞)) per mode, on the database's A∞.
+        let c33 = 2.0 * 0.2 * (tc.c33 * (tc.mass + tc.added[2])).sqrt();
+        let c55 = 2.0 * 0.1 * (tc.c55 * (tc.inertia[1] + tc.added[4])).sqrt();
+        let want = [-(c33 * 0.3 + 1e5 * 0.3 * 0.3), -(c55 * 0.02 + 1e9 * 0.02 * 0.02)];
+        for k in 0..2 {
+            let got = damped[k] - base[k];
+            assert!((got / want[k] - 1.0).abs() < 1e-9, "mode {k}: {got} against {}", want[k]);
         }
     }
 }
