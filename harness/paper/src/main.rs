@@ -6,6 +6,7 @@
 //! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
 //!        paper operability \[STUDY\]
 
+mod frequency;
 mod hydro;
 mod operability;
 mod plots;
@@ -113,13 +114,15 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     let fins = timed(&mut times, "fins", || studies::fins(&fmus, scale))?;
     let absorber = timed(&mut times, "absorber extremum seeking", || studies::absorber_es(&fmus, sea.calibrated, scale))?;
     let hydro = timed(&mut times, "hydrodynamic models", || hydro::hydro_models(&fmus, sea.calibrated, &fins, scale))?;
+    let frequency = timed(&mut times, "time domain against frequency domain", || frequency::study(fmu_dir))?;
+    frequency::figure(&frequency, out)?;
     hydro::hydro_figures(&hydro, out)?;
     studies::es_figures(&es, out, "")?;
     studies::es_figures(&es_half_hs, out, "_hs2")?;
     studies::passive_figures(&passive, out)?;
     studies::fin_figures(&fins, out)?;
     studies::absorber_figures(&absorber, out)?;
-    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, times };
+    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, frequency, times };
     let checks = report::checks(&all);
     report::write(out, &all, &checks, scale)?;
     Ok(Outcome { dir: out.to_path_buf(), checks })

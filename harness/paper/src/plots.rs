@@ -176,13 +176,15 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
     root.fill(&WHITE).map_err(err)?;
     let ymax = series.iter().flat_map(|s| s.1.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.15;
     let ymax = if ymax > 0.0 { ymax } else { 1.0 };
+    // Negative values (a log of a ratio below 1) hang below the axis.
+    let ymin = series.iter().flat_map(|s| s.1.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::min) * 1.15;
     let n = groups.len() as f64;
     let mut c = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))
         .margin(12)
         .x_label_area_size(60)
         .y_label_area_size(80)
-        .build_cartesian_2d(-0.5..n - 0.5, 0.0..ymax)
+        .build_cartesian_2d(-0.5..n - 0.5, ymin..ymax)
         .map_err(err)?;
     let g = groups.to_vec();
     c.configure_mesh()

@@ -2,8 +2,8 @@
 //! `report.md` of the paper's studies.
 
 use super::studies::{
-    AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG, PENALTY, SAELID_HS, TORQUE_REFERENCE,
-    UNITY_POWER_HS,
+    AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG, PENALTY, REGULAR_FIN_AMPLITUDE, SAELID_HS,
+    TORQUE_REFERENCE, UNITY_POWER_HS,
 };
 use super::Scale;
 use anyhow::Result;
@@ -25,6 +25,7 @@ pub struct Studies {
     pub fins: FinsResult,
     pub absorber: AbsorberEs,
     pub hydro: super::hydro::HydroStudy,
+    pub frequency: super::frequency::FrequencyStudy,
     pub times: Vec<(&'static str, f64)>,
 }
 
@@ -46,11 +47,24 @@ impl Studies {
 
 pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     let f = &s.fins;
-    let cut_max = 1.0 - f.mean_max_closed / f.mean_max_open;
-    let cut_sigma = 1.0 - f.sigma_closed / f.sigma_open;
+    // The paper's claim is made in its own sea, the white-noise realisation; the LQR's wave
+    // reading is exact in regular waves at ω₀. The spectrum's cut is reported, with why.
+    let cut_max = 1.0 - f.white_noise[3] / f.white_noise[2];
+    let cut_sigma = 1.0 - f.white_noise[1] / f.white_noise[0];
+    let at_w0 = f.regular.iter().find(|r| (r.0 - 0.714).abs() < 1e-9).map(|r| 1.0 - r.2 / r.1).unwrap_or(f64::NAN);
     let es = &s.es;
     let d = &es.dithered;
+    let spectra: Vec<&super::frequency::Row> = s.frequency.rows.iter().filter(|r| r.sea != "Saelid white noise").collect();
+    let passing = spectra.iter().filter(|r| r.c.failures().is_empty()).count();
     let mut c = vec![
+        (
+            format!(
+                "in small seas the time domain is the frequency domain (σ within 10 %, elevation per band within 5 %): {passing} of {} runs (PRY, 45°, \
+                 JONSWAP and the Saelid spectrum, both hydrodynamic models)",
+                spectra.len()
+            ),
+            passing == spectra.len(),
+        ),
         (
             format!(
                 "the calibrated amplitude {:.3} m gives an open-loop joint pitch of {:.2} deg (target {CALIBRATION_TARGET_DEG} deg, within 0.1 deg)",
@@ -58,8 +72,12 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
             ),
             (s.sea.achieved_deg - CALIBRATION_TARGET_DEG).abs() <= 0.1,
         ),
-        (format!("fins cut the seed-mean max |attach.dz| by {:.0} % over {} seeds (>= 70 %)", 100.0 * cut_max, f.seeds.len()), cut_max >= 0.70),
-        (format!("fins cut sigma of attach.dz by {:.0} % (>= 70 %)", 100.0 * cut_sigma), cut_sigma >= 0.70),
+        (
+            format!("in the paper's white-noise sea, fins cut the seed-mean max |attach.dz| by {:.0} % over {} seeds (>= 70 %)", 100.0 * cut_max, f.seeds.len()),
+            cut_max >= 0.70,
+        ),
+        (format!("in the paper's white-noise sea, fins cut sigma of attach.dz by {:.0} % (>= 70 %)", 100.0 * cut_sigma), cut_sigma >= 0.70),
+        (format!("in regular head waves at w0, fins cut sigma of attach.dz by {:.0} % (>= 70 %)", 100.0 * at_w0), at_w0 >= 0.70),
         (format!("peak fin torque {:.1} MN m over all seeds (<= 60 MN m)", f.peak_torque / 1e6), f.peak_torque <= 60e6 * (1.0 + 1e-9)),
         (
             format!(
@@ -512,6 +530,8 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
             "max_dz_open_spread": f.spread_max_open,
             "max_dz_closed_spread": f.spread_max_closed,
             "max_dz_open_unity_power": f.mean_max_open_unity_power,
+            "regular_head_waves": f.regular.iter().map(|r| json!({"omega": r.0, "sigma_dz_open": r.1, "sigma_dz_closed": r.2})).collect::<Vec<_>>(),
+            "white_noise_realisation": {"sigma_dz_open": f.white_noise[0], "sigma_dz_closed": f.white_noise[1], "max_dz_open": f.white_noise[2], "max_dz_closed": f.white_noise[3]},
             "per_seed": f.seeds.iter().map(|r| json!({"seed": r.seed, "sigma_open": r.sigma_open, "sigma_closed": r.sigma_closed, "max_open": r.max_open, "max_closed": r.max_closed, "peak_torque": r.peak_torque})).collect::<Vec<_>>(),
             "peak_torque": f.peak_torque,
             "fin_force": f.fin_force,
@@ -529,6 +549,7 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
             "grid": {"log10_k": a.log_k, "cost": a.cost},
         },
         "hydro_models": hydro_json(&s.hydro),
+        "frequency_check": super::frequency::json(&s.frequency),
         "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model, "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
         "checks": checks.iter().map(|(t, ok)| json!({"check": t, "passed": ok})).collect::<Vec<_>>(),
         "seconds": s.times.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
@@ -741,8 +762,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "## Fins (paper §5)\n");
     let _ = writeln!(
         w,
-        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the \
-            filter takes a while to excite), maxima over the whole record.\n",
+        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m) as the filter's spectrum in 64 components (`wave.saelid.realisation = 1`, \
+            docs/model.md §4), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the vessels' start), maxima over the \
+            whole record.\n",
         f.seeds.len()
     );
     let _ = writeln!(w, "| | fins off | fins on | cut |\n|---|---|---|---|");
@@ -772,8 +794,39 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         f.seeds.iter().map(|x| x.max_open).fold(0.0, f64::max),
         f.mean_max_open_unity_power
     );
+    let _ = writeln!(
+        w,
+        "The paper drives its filter with white noise; as one sea component at ω₀ (`wave.saelid.realisation = 2`, the realisation of earlier \
+            versions) the same seeds give σ {:.3} m → {:.3} m ({:.0} % cut) and a mean maximum {:.2} m → {:.2} m ({:.0} % cut) (`fins/white-noise`). Only the \
+            spectrum meets the frequency-domain checks (section \"Time domain against frequency domain\"), at every heading.\n\n\
+            Why the cut depends on the sea: the LQR rebuilds its two wave states from the elevations at the two vessels as if the sea were one \
+            component at ω₀ (the filter's own narrow-band field). The white-noise realisation is such a sea, so the reading is exact there; a sea \
+            with the filter's spectrum has components at other frequencies, whose phase delay between the vessels (130 m apart, k x of 6.8 rad \
+            at ω₀) is not ω₀'s. The same LQR in regular head waves of {REGULAR_FIN_AMPLITUDE} m, the frequency varied and the rest held \
+            (`fins/regular`, σ of attach.dz over the second half of the run):\n",
+        f.white_noise[0],
+        f.white_noise[1],
+        100.0 * (1.0 - f.white_noise[1] / f.white_noise[0]),
+        f.white_noise[2],
+        f.white_noise[3],
+        100.0 * (1.0 - f.white_noise[3] / f.white_noise[2])
+    );
+    let _ = writeln!(w, "| ω [rad/s] | phase delay between the vessels minus ω₀'s [rad] | fins off | fins on | cut |\n|---|---|---|---|---|");
+    // The T-Craft's centre is 130 m behind the Sea Base's (100 + 10 + 20 m).
+    for (om, o, c) in &f.regular {
+        let dphi = (om * om - 0.714f64.powi(2)) / 9.81 * 130.0;
+        let _ = writeln!(w, "| {om:.3} | {dphi:+.2} | {o:.3} m | {c:.3} m | {:.0} % |", 100.0 * (1.0 - c / o));
+    }
+    let _ = writeln!(
+        w,
+        "\nThe cut is the paper's where the phase delay is ω₀'s, and comes back where it differs by about a full turn (2π = 6.28 rad); in \
+         between, the fins act on a wrong reading of the sea. A spectrum spreads its energy over such frequencies, so the cut falls to {:.0} %. \
+         A reading of the wave states that allows for the spread is not part of this study.\n",
+        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
+    );
     let _ = writeln!(w, "![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n\n![per seed](fins_seeds.png)\n");
     r.push_str(&hydro_text(&s.hydro));
+    r.push_str(&super::frequency::text(&s.frequency));
     r
 }
 

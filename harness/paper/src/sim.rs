@@ -26,7 +26,7 @@ pub fn starts(list: &[(&str, f64)]) -> Vec<(String, StartValue)> {
     list.iter()
         .map(|(k, v)| {
             // Integer parameters take whole numbers; Boolean ones are on when non-zero.
-            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode", "hydro.model"].contains(k) {
+            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode", "hydro.model", "wave.saelid.realisation"].contains(k) {
                 StartValue::Int(*v as i64)
             } else if ["tcraft.stationKeeping", "p1.logScale", "p2.logScale", "enabled", "ramp.detached"].contains(k) {
                 StartValue::Bool(*v != 0.0)

@@ -641,10 +641,21 @@ pub struct FinsResult {
     /// Mean open-loop maximum over the same seeds with the sea scaled to the "unity power"
     /// reading, Hs ≈ 1.14 m \[m\].
     pub mean_max_open_unity_power: f64,
+    /// The same seeds in the paper's white-noise realisation of the Saelid sea
+    /// (`wave.saelid.realisation = 2`), seed means: σ open, σ closed, max open, max closed \[m\].
+    pub white_noise: [f64; 4],
+    /// Regular head waves of [`REGULAR_FIN_AMPLITUDE`] at each of
+    /// [`REGULAR_FIN_FREQUENCIES`]: (ω, σ of attach.dz fins off, fins on) over the second
+    /// half of the run.
+    pub regular: Vec<(f64, f64, f64)>,
     /// The first seed's runs, for the figures.
     pub open: Series,
     pub closed: Series,
 }
+
+/// Frequencies \[rad/s\] and amplitude \[m\] of the regular-wave fin runs (ω₀ = 0.714 among them).
+pub const REGULAR_FIN_FREQUENCIES: [f64; 5] = [0.5, 0.6, 0.714, 0.85, 1.0];
+pub const REGULAR_FIN_AMPLITUDE: f64 = 0.5;
 
 /// The paper's fin study on the full plant: Saelid sea state 4, pitch joints, head seas,
 /// R = 10 m; open and closed loop per seed; `scale_sea` scales the sea's intensity.
@@ -676,6 +687,8 @@ pub fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64,
         ("heading.initial", 0.0),
         ("cmd.heading", 0.0),
     ]);
+    // The extra values replace the defaults above.
+    plant.retain(|(k, _)| !extra.iter().any(|(e, _)| e == k));
     plant.extend(starts(extra));
     let mut lqr = starts(&[("ramp.length", 10.0)]);
     lqr.push(("enabled".into(), StartValue::Bool(enabled)));
@@ -699,12 +712,31 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // The Saelid filter takes a while to excite fully (§5.3): σ is taken after 200 s.
     let settle = scale.secs(200.0, 50.0);
     let n_seeds: u64 = if scale.quick { 2 } else { 8 };
-    let items: Vec<(u64, bool, f64)> =
-        (1..=n_seeds).flat_map(|s| [(s, false, 1.0), (s, true, 1.0), (s, false, UNITY_POWER_HS / SAELID_HS)]).collect();
-    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k)| fin_run(fmus, seed, on, k, stop, &[])).into_iter().collect::<Result<_>>()?;
+    // Per seed: open, closed, open in the "unity power" sea, and open and closed in the
+    // paper's white-noise realisation of the same Saelid sea (wave.saelid.realisation = 2).
+    let white = [("wave.saelid.realisation", 2.0)];
+    let items: Vec<(u64, bool, f64, bool)> = (1..=n_seeds)
+        .flat_map(|s| {
+            [
+                (s, false, 1.0, false),
+                (s, true, 1.0, false),
+                (s, false, UNITY_POWER_HS / SAELID_HS, false),
+                (s, false, 1.0, true),
+                (s, true, 1.0, true),
+            ]
+        })
+        .collect();
+    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k, w)| fin_run(fmus, seed, on, k, stop, if w { &white } else { &[] }))
+        .into_iter()
+        .collect::<Result<_>>()?;
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
-    for (i, chunk) in runs.chunks(3).enumerate() {
+    let mut white_noise = Vec::new();
+    for (i, chunk) in runs.chunks(5).enumerate() {
+        let [wo_dz] = chunk[3].cols(["plant.attach.dz"])?;
+        let [wc_dz] = chunk[4].cols(["plant.attach.dz"])?;
+        let (a, b) = (chunk[3].window(settle, stop), chunk[4].window(settle, stop));
+        white_noise.push([std_dev(&wo_dz[a]), std_dev(&wc_dz[b]), max_abs(wo_dz), max_abs(wc_dz)]);
         let [o_dz] = chunk[0].cols(["plant.attach.dz"])?;
         let [c_dz, c_torque, c_area] = chunk[1].cols(["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"])?;
         let [u_dz] = chunk[2].cols(["plant.attach.dz"])?;
@@ -723,6 +755,23 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     }
     let pick = |f: &dyn Fn(&SeedRow) -> f64| seeds.iter().map(f).collect::<Vec<f64>>();
     let peak = pick(&|s| s.peak_torque).into_iter().fold(0.0, f64::max);
+    // Why the cut depends on the sea: the LQR rebuilds its wave states from the elevations
+    // at the two vessels as if the sea were one component at ω₀. In regular waves of other
+    // frequencies (the same amplitude, so the same linear range) that reading is wrong.
+    let regular_stop = scale.secs(600.0, 150.0);
+    let freq: Vec<(f64, bool)> = REGULAR_FIN_FREQUENCIES.iter().flat_map(|&w| [(w, false), (w, true)]).collect();
+    let reg: Vec<Series> = par_map(&freq, "fins in regular waves", |&(w, on)| {
+        fin_run(fmus, 1, on, 1.0, regular_stop, &[("wave.model", 1.0), ("wave.frequency", w), ("wave.amplitude", REGULAR_FIN_AMPLITUDE)])
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
+    let mut regular = Vec::new();
+    for (k, pair) in reg.chunks(2).enumerate() {
+        let [o] = pair[0].cols(["plant.attach.dz"])?;
+        let [c] = pair[1].cols(["plant.attach.dz"])?;
+        let (a, b) = (pair[0].window(regular_stop / 2.0, regular_stop), pair[1].window(regular_stop / 2.0, regular_stop));
+        regular.push((REGULAR_FIN_FREQUENCIES[k], std_dev(&o[a]), std_dev(&c[b])));
+    }
     let mut it = runs.into_iter();
     let (open, closed) = (it.next().context("no fin run")?, it.next().context("no fin run")?);
     let r = FinsResult {
@@ -736,6 +785,8 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
         fin_force: peak / 20.0,
         fin_area: pick(&|s| s.fin_area).into_iter().fold(0.0, f64::max),
         mean_max_open_unity_power: mean(&unity),
+        regular,
+        white_noise: std::array::from_fn(|k| mean(&white_noise.iter().map(|r| r[k]).collect::<Vec<f64>>())),
         seeds,
         open,
         closed,

@@ -1,0 +1,138 @@
+//! The time-domain plant against its linear frequency-domain model (the plant's
+//! `frequency` module; docs/model.md §9), for the report: PRY at 45°, both hydrodynamic
+//! models, in the JONSWAP sea, the Saelid sea as its spectrum, and the Saelid sea as the
+//! paper's white noise on one component (the realisation of earlier versions), each in
+//! the design sea scaled to a = 0.02 m. The full set is `frequency-check`.
+
+use crate::plots::bars;
+use anyhow::{Context, Result};
+use ship_ramp_ship::hydro::HydroDb;
+use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
+use ship_ramp_ship::plant::frequency::{compare, Comparison, OUTPUTS};
+use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
+use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
+use std::path::Path;
+
+/// One comparison: what it is, and its outcome.
+pub struct Row {
+    pub hydro: i64,
+    pub sea: &'static str,
+    pub c: Comparison,
+}
+
+pub struct FrequencyStudy {
+    pub rows: Vec<Row>,
+}
+
+const A: f64 = 0.02;
+const DESIGN: f64 = 0.94;
+
+pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
+    // The databases the plant FMU carries.
+    let dbs = databases(&fmu_dir.join("ShipRampShip.fmu"))?;
+    let jonswap = Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1);
+    let saelid = Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1);
+    let white = Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0));
+    let mut rows = Vec::new();
+    for hydro in [1, 2] {
+        for (name, sea, sp) in [
+            ("JONSWAP", Sea::Spectrum(jonswap.clone()), &jonswap),
+            ("Saelid spectrum", Sea::Spectrum(saelid.clone()), &saelid),
+            ("Saelid white noise", white.clone(), &saelid),
+        ] {
+            let heading = 45f64.to_radians();
+            let params = PlantParams {
+                case: JointCase::PitchRollYaw,
+                initial_heading: heading,
+                station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
+                ..PlantParams::default()
+            };
+            let inp = Inputs { amplitude: A, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
+            let plant = Plant::with_hydro(params, sea, DESIGN, 0.0, if hydro == 2 { Some(dbs.clone()) } else { None }).map_err(anyhow::Error::msg)?;
+            let comps: Vec<(f64, f64)> = sp.comps.iter().map(|c| (c.0, c.1 * A / DESIGN)).collect();
+            let c = compare(plant, &inp, &comps, 2400.0, 600.0).map_err(|e| anyhow::anyhow!("frequency check ({name}, hydro.model {hydro}): {e}"))?;
+            rows.push(Row { hydro, sea: name, c });
+        }
+    }
+    Ok(FrequencyStudy { rows })
+}
+
+/// The two databases inside the plant FMU's resources.
+fn databases(fmu: &Path) -> Result<[HydroDb; 2]> {
+    let f = fmi_import::Fmu::load(fmu).with_context(|| format!("loading {}", fmu.display()))?;
+    let res = f.unpacked().join("resources");
+    let load = |n: &str| HydroDb::load(&res.join(n)).map_err(anyhow::Error::msg);
+    Ok([load("sea-base.json")?, load("t-craft.json")?])
+}
+
+/// Short names of the outputs, for the figure's axis.
+fn short(name: &str) -> String {
+    name.replace("seabase.", "SB ").replace("tcraft.", "TC ").replace("ramp.", "ramp ").replace("attach.dz", "dz")
+}
+
+pub fn figure(f: &FrequencyStudy, out: &Path) -> Result<()> {
+    let groups: Vec<String> = OUTPUTS.iter().map(|n| short(n)).collect();
+    for hydro in [1, 2] {
+        let series: Vec<(&str, Vec<f64>)> = f
+            .rows
+            .iter()
+            .filter(|r| r.hydro == hydro)
+            .map(|r| (r.sea, r.c.outputs.iter().map(|(td, fd, checked)| if *checked { (td / fd).log10() } else { f64::NAN }).collect()))
+            .collect();
+        bars(
+            &out.join(format!("frequency_check_h{hydro}.png")),
+            &format!("log10(σ time domain / σ frequency domain), PRY, 45°, hydro.model {hydro}, a = {A} m (blank: negligible)"),
+            &groups,
+            &series,
+            "log10 of the ratio",
+        )?;
+    }
+    Ok(())
+}
+
+pub fn text(f: &FrequencyStudy) -> String {
+    let mut t = String::from("## Time domain against frequency domain\n\n");
+    t.push_str(&format!(
+        "The plant linearised about rest (the `frequency` module of the plant crate: the Jacobian of the right-hand side the time domain \
+         integrates, the radiation states eliminated per frequency) against 2400 s of the time-domain plant (the first 600 s discarded), \
+         PRY with the minimum springs, the T-Craft on station keeping, 45°, the design seas scaled to a = {A} m. σ of each output within 10 % \
+         and the elevation's variance at each vessel within 5 % per band pass; an output under 1 % of the largest σ of its kind is negligible \
+         and not checked. The full set (three joint cases, 0/45/90°) is `cargo run --release -p ship-ramp-ship --bin frequency-check`.\n\n"
+    ));
+    t.push_str("| hydro.model | sea | checks failed | largest σ ratio off 1 (output) |\n|---|---|---|---|\n");
+    for r in &f.rows {
+        let worst =
+            r.c.outputs
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.2)
+                .map(|(i, o)| (i, o.0 / o.1))
+                .max_by(|a, b| (a.1.ln().abs()).total_cmp(&b.1.ln().abs()));
+        let w = worst.map(|(i, x)| format!("{x:.3} ({})", OUTPUTS[i])).unwrap_or_default();
+        t.push_str(&format!("| {} | {} | {} | {} |\n", r.hydro, r.sea, r.c.failures().len(), w));
+    }
+    t.push_str(
+        "\nThe paper's white-noise realisation is one sea component at ω₀ whose quadrature part is ω₀ times the integral of the elevation: \
+         it carries low-frequency content that the loads excite at ω₀'s strength, and gives every frequency ω₀'s phase delay between the \
+         vessels. It fails the checks: surge, sway and yaw far above what the sea's spectrum drives, and the T-Craft's elevation not the \
+         sea's. The Saelid sea is therefore made as the filter's spectrum (`wave.saelid.realisation = 1`, the default).\n\n\
+         ![frequency check, hydro.model 1](frequency_check_h1.png)\n\n![frequency check, hydro.model 2](frequency_check_h2.png)\n\n",
+    );
+    t
+}
+
+pub fn json(f: &FrequencyStudy) -> serde_json::Value {
+    serde_json::Value::Array(
+        f.rows
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "hydro_model": r.hydro,
+                    "sea": r.sea,
+                    "failures": r.c.failures(),
+                    "sigma": OUTPUTS.iter().zip(&r.c.outputs).map(|(n, o)| (n.to_string(), serde_json::json!({"td": o.0, "fd": o.1, "checked": o.2}))).collect::<serde_json::Map<_, _>>(),
+                })
+            })
+            .collect(),
+    )
+}
