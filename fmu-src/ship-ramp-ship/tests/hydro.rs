@@ -348,7 +348,7 @@ fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
     // broken constraints): with the database's light pitch and roll damping the free
     // T-Craft can surge into the Sea Base, and the PR ramp can fold over in roll.
     use ship_ramp_ship::joints::MINIMUM_SPRINGS;
-    use ship_ramp_ship::waves::{Saelid, Spectrum};
+    use ship_ramp_ship::waves::Spectrum;
     let mut completed = 0;
     for case in [JointCase::Pitch, JointCase::PitchRoll, JointCase::PitchRollYaw] {
         let mut joints = MINIMUM_SPRINGS;
@@ -363,7 +363,8 @@ fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
             for (model, station) in [(1, false), (2, false), (1, true), (2, true)] {
                 let sea = match sea_name {
                     "regular" => Sea::Regular,
-                    "saelid" => Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0)),
+                    // The FMU's default realisation: the filter's spectrum in 64 components.
+                    "saelid" => Sea::Spectrum(Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)),
                     _ => Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1)),
                 };
                 let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
