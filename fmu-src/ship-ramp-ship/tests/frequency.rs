@@ -85,3 +85,20 @@ fn the_saelid_components_carry_the_filters_spectrum() {
     assert!(sp.comps.windows(2).all(|p| p[1].0 > p[0].0) && sp.comps[0].0 >= lo && sp.comps[63].0 <= hi);
     assert_ne!(sp, Spectrum::saelid(w0, lambda, sigma, 64, 4));
 }
+
+#[test]
+fn pry_on_station_keeping_with_the_seakeeping_model_rides_out_the_saelid_sea_at_45_degrees() {
+    // Regression: in the white-noise realisation the ramp folded over in yaw at 356 s.
+    let heading = 45f64.to_radians();
+    let params = PlantParams {
+        case: JointCase::PitchRollYaw,
+        initial_heading: heading,
+        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
+        ..PlantParams::default()
+    };
+    let inp = Inputs { amplitude: DESIGN, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
+    let mut p = Plant::with_hydro(params, Sea::Spectrum(Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)), DESIGN, 0.0, Some(databases())).unwrap();
+    for _ in 0..18_000 {
+        p.step(0.1, &inp).unwrap_or_else(|e| panic!("at t = {}: {e}", p.t));
+    }
+}
