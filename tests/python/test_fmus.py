@@ -44,6 +44,27 @@ def test_validate_fmu_finds_no_problems(fmu):
 
 
 @pytest.mark.parametrize("fmu", FMUS)
+def test_the_documentation_lists_every_variable_with_its_unit(fmu):
+    import html
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as z:
+        page = z.read("documentation/index.html").decode()
+    md = read_model_description(str(fmu))
+    rows = {}
+    for line in page.splitlines():
+        if line.startswith("<tr><td><code>"):
+            name = html.unescape(line.split("<code>")[1].split("</code>")[0])
+            rows[name] = line
+    assert sorted(rows) == sorted(v.name for v in md.modelVariables)
+    for v in md.modelVariables:
+        cells = [html.unescape(c.split("</td>")[0]) for c in rows[v.name].split("<td>")[1:]]
+        assert cells[1] == v.causality and cells[3].split(" ")[0] == v.type, (v.name, cells)
+        assert cells[4] == (v.unit or ""), (v.name, cells)
+        assert cells[8] == (v.description or ""), (v.name, cells)
+
+
+@pytest.mark.parametrize("fmu", FMUS)
 def test_binary_exports_all_34_functions(fmu, tmp_path):
     md = read_model_description(str(fmu))
     d = extract(str(fmu), str(tmp_path / "x"))

@@ -52,7 +52,16 @@ fn build() -> Result<()> {
 }
 
 fn model_description(f: &Fmu) -> Result<String> {
-    let out = Command::new(release_dir().join(f.xml_bin)).output().with_context(|| format!("running {}", f.xml_bin))?;
+    description_bin(f, &[])
+}
+
+/// The FMU's documentation/index.html, from the same variable table.
+fn documentation(f: &Fmu) -> Result<String> {
+    description_bin(f, &["--documentation"])
+}
+
+fn description_bin(f: &Fmu, args: &[&str]) -> Result<String> {
+    let out = Command::new(release_dir().join(f.xml_bin)).args(args).output().with_context(|| format!("running {}", f.xml_bin))?;
     if !out.status.success() {
         bail!("{} failed", f.xml_bin);
     }
@@ -99,12 +108,7 @@ fn package(list: &[Fmu], folder: &str) -> Result<Vec<PathBuf>> {
             }
             z.add_directory("documentation/", opts)?;
             z.start_file("documentation/index.html", opts)?;
-            writeln!(
-                z,
-                "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>{id}</title></head><body><h1>{id}</h1><p>See the project README for the \
-                    model, its variables and how to use it.</p></body></html>",
-                id = f.id
-            )?;
+            z.write_all(documentation(f)?.as_bytes())?;
             z.finish()?;
         }
         std::fs::rename(&tmp, &path)?;

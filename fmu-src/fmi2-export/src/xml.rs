@@ -234,6 +234,55 @@ impl ModelInfo {
         model_description(self, &self.guid)
     }
 
+    /// `documentation/index.html` of the FMU: the model's description and every variable
+    /// with its causality, variability, type, unit, start value, range and description,
+    /// from the same table as the model description.
+    pub fn documentation(&self) -> String {
+        let mut h = String::new();
+        let id = esc(self.model_identifier);
+        let _ = write!(
+            h,
+            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>body{{font-family:sans-serif;margin:2em}}\
+             table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}</style></head><body>\n\
+             <h1>{id}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, {} variables.</p>\n",
+            esc(self.description),
+            esc(&self.guid),
+            self.variables.len()
+        );
+        let _ = writeln!(h, "<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>");
+        let bound = |v: &crate::vars::Variable, x: Option<f64>| match x {
+            Some(m) if v.ty == VarType::Integer => format!("{}", m as i64),
+            Some(m) => num(m),
+            None => String::new(),
+        };
+        for v in &self.variables {
+            let start = match &v.start {
+                Some(Start::Real(x)) => num(*x),
+                Some(Start::Integer(x)) => x.to_string(),
+                Some(Start::Boolean(x)) => x.to_string(),
+                Some(Start::String(x)) => format!("\"{}\"", esc(x)),
+                None => String::new(),
+            };
+            let ty = match v.declared_type {
+                Some(t) => format!("{} ({})", v.ty.name(), esc(t)),
+                None => v.ty.name().to_string(),
+            };
+            let _ = writeln!(
+                h,
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{ty}</td><td>{}</td><td>{start}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                esc(&v.name),
+                v.causality.as_str(),
+                v.variability.as_str(),
+                esc(v.unit.unwrap_or("")),
+                bound(v, v.min),
+                bound(v, v.max),
+                esc(&v.description)
+            );
+        }
+        let _ = writeln!(h, "</table>\n</body></html>");
+        h
+    }
+
     /// Compares `<dir>/<modelIdentifier>.xml` with the description the table gives;
     /// `Err` says it is stale and how to regenerate it.
     pub fn check_committed(&self, dir: &str) -> Result<(), String> {
@@ -262,6 +311,22 @@ mod tests {
             assert!(xml.contains(&format!("<Unit name=\"{u}\">")), "{u} not declared:\n{xml}");
         }
         assert!(xml.contains("<DisplayUnit name=\"deg\""));
+    }
+
+    #[test]
+    fn the_documentation_lists_every_variable_with_its_unit_and_range() {
+        let mut b = ModelBuilder::new("D", "a <documented> model", "2026-12-12T00:00:00Z");
+        b.real("x.pos").parameter(1.5).unit("m").range(0.0, 10.0).desc("where & how").add();
+        b.int("n").parameter(3).range(1.0, 7.0).add();
+        let info = b.finish();
+        let html = info.documentation();
+        assert!(html.contains("a &lt;documented&gt; model") && html.contains("where &amp; how"), "{html}");
+        assert!(
+            html.contains("<td><code>x.pos</code></td><td>parameter</td><td>fixed</td><td>Real</td><td>m</td><td>1.5</td><td>0.0</td><td>10.0</td>"),
+            "{html}"
+        );
+        assert!(html.contains("<td><code>n</code></td>") && html.contains("<td>3</td><td>1</td><td>7</td>"), "{html}");
+        assert!(html.contains(&info.guid));
     }
 
     #[test]

@@ -1,6 +1,12 @@
-//! Prints the ExtremumSeeking modelDescription.xml (used by `cargo xtask fmus`).
+//! Prints the ExtremumSeeking modelDescription.xml (or, with `--documentation`, its documentation/index.html; used by `cargo xtask fmus`).
 use fmi2_export::Model;
 
 fn main() {
-    print!("{}", extremum_seeking::ExtremumSeeking::info().model_description());
+    let info = extremum_seeking::ExtremumSeeking::info();
+    // `--documentation`: the FMU's documentation/index.html instead.
+    if std::env::args().any(|a| a == "--documentation") {
+        print!("{}", info.documentation());
+    } else {
+        print!("{}", info.model_description());
+    }
 }

@@ -2,5 +2,11 @@
 use fmi2_export::Model;
 
 fn main() {
-    print!("{}", trivial_fmu::Trivial::info().model_description());
+    let info = trivial_fmu::Trivial::info();
+    // `--documentation`: the FMU's documentation/index.html instead.
+    if std::env::args().any(|a| a == "--documentation") {
+        print!("{}", info.documentation());
+    } else {
+        print!("{}", info.model_description());
+    }
 }

@@ -2,5 +2,11 @@
 use fmi2_export::Model;
 
 fn main() {
-    print!("{}", typed_fmu::Typed::info().model_description());
+    let info = typed_fmu::Typed::info();
+    // `--documentation`: the FMU's documentation/index.html instead.
+    if std::env::args().any(|a| a == "--documentation") {
+        print!("{}", info.documentation());
+    } else {
+        print!("{}", info.model_description());
+    }
 }
