@@ -18,12 +18,18 @@
 //! name = "pitch"                                  # the column
 //! kind = "amplitude"                              # amplitude | max_abs | rms | mean |
 //!                                                 # percentile (p) | within (limits) | final
+//!                                                 # | window_spread (windows: the spread
+//!                                                 # of the half range over windows)
+//!                                                 # | band_fraction (omega, band = [lo,
+//!                                                 # hi] in multiples of omega)
 //! variable = "plant.ramp.pitch"
 //! settle = 200.0                                  # seconds left out at the start
 //! ```
 //!
 //! Configurations (`[[configuration]]` with a name, a system and start values) are the
 //! outermost dimension. Each cell is independent; a failed cell is a row with its error.
+
+pub mod regimes;
 
 use cosim::error::{io, Error, Result};
 use cosim::execution::Simulation;
@@ -110,6 +116,14 @@ pub struct Metric {
     /// For `within`: every limit must hold at once.
     #[serde(default)]
     pub limits: Vec<Limit>,
+    /// For `window_spread`: how many equal windows (at least 2).
+    #[serde(default)]
+    pub windows: Option<usize>,
+    /// For `band_fraction`: the forcing frequency \[rad/s\] and the band in multiples of it.
+    #[serde(default)]
+    pub omega: Option<f64>,
+    #[serde(default)]
+    pub band: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -122,6 +136,10 @@ pub enum MetricKind {
     Percentile,
     Within,
     Final,
+    /// (max − min)/mean of the half range over `windows` windows ([`regimes::windows`]).
+    WindowSpread,
+    /// The fraction of the variance in `band` × `omega` ([`regimes::band_fractions`]).
+    BandFraction,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -322,6 +340,16 @@ impl Study {
                     return Err(bad(path, format!("metric \"{}\": the limit on {} is {x}", m.name, l.variable)));
                 }
             }
+            if m.kind == MetricKind::WindowSpread && !m.windows.is_some_and(|w| (2..=10_000).contains(&w)) {
+                return Err(bad(path, format!("metric \"{}\" (window_spread) needs windows, 2 to 10000", m.name)));
+            }
+            if m.kind == MetricKind::BandFraction {
+                let ok_omega = m.omega.is_some_and(|w| w > 0.0 && w.is_finite());
+                let ok_band = m.band.is_some_and(|[lo, hi]| lo >= 0.0 && hi > lo && hi.is_finite());
+                if !ok_omega || !ok_band {
+                    return Err(bad(path, format!("metric \"{}\" (band_fraction) needs omega > 0 and band = [lo, hi] with 0 <= lo < hi", m.name)));
+                }
+            }
             if m.kind == MetricKind::Percentile && !m.p.is_some_and(|p| (0.0..=100.0).contains(&p)) {
                 return Err(bad(path, format!("metric \"{}\" (percentile) needs p in 0..=100", m.name)));
             }
@@ -409,6 +437,8 @@ pub struct Metrics<'a> {
     extreme: Vec<f64>,
     last: Vec<f64>,
     kept: Vec<Vec<f64>>,
+    /// First and last sample time after settling (for `band_fraction`'s step).
+    span: Vec<(f64, f64)>,
 }
 
 impl<'a> Metrics<'a> {
@@ -423,7 +453,16 @@ impl<'a> Metrics<'a> {
             })
             .collect::<Result<_>>()?;
         let n = metrics.len();
-        Ok(Metrics { metrics, cols, sum: vec![0.0; n], count: vec![0; n], extreme: vec![0.0; n], last: vec![f64::NAN; n], kept: vec![Vec::new(); n] })
+        Ok(Metrics {
+            metrics,
+            cols,
+            sum: vec![0.0; n],
+            count: vec![0; n],
+            extreme: vec![0.0; n],
+            last: vec![f64::NAN; n],
+            kept: vec![Vec::new(); n],
+            span: vec![(0.0, 0.0); n],
+        })
     }
 
     /// The variables the metrics read (to record).
@@ -458,6 +497,13 @@ impl<'a> Metrics<'a> {
                     MetricKind::MaxAbs => self.extreme[i],
                     MetricKind::Final => self.last[i],
                     MetricKind::Percentile => percentile(&self.kept[i], self.metrics[i].p.unwrap_or(50.0)),
+                    MetricKind::WindowSpread => regimes::windows(&self.kept[i], self.metrics[i].windows.unwrap_or(2)).spread,
+                    MetricKind::BandFraction => {
+                        let m = &self.metrics[i];
+                        let dt = (self.span[i].1 - self.span[i].0) / (n - 1.0).max(1.0);
+                        let [lo, hi] = m.band.unwrap_or([0.0, 0.0]);
+                        regimes::band_fractions(&self.kept[i], dt, m.omega.unwrap_or(f64::NAN), &[(lo, hi)])[0]
+                    }
                 }
             })
             .collect()
@@ -491,7 +537,14 @@ impl Observer for Metrics<'_> {
                 MetricKind::Mean => self.sum[i] += x,
                 MetricKind::MaxAbs => self.extreme[i] = self.extreme[i].max(x.abs()),
                 MetricKind::Final => {}
-                MetricKind::Percentile => self.kept[i].push(x),
+                MetricKind::Percentile | MetricKind::WindowSpread => self.kept[i].push(x),
+                MetricKind::BandFraction => {
+                    self.kept[i].push(x);
+                    if self.count[i] == 1 {
+                        self.span[i].0 = time;
+                    }
+                    self.span[i].1 = time;
+                }
                 MetricKind::Within => {
                     let ok = m.limits.iter().zip(&self.cols[i]).all(|(l, &c)| l.holds(values[c]));
                     self.sum[i] += f64::from(u8::from(ok));
@@ -991,7 +1044,17 @@ mod tests {
     use super::*;
 
     fn metric(kind: MetricKind, settle: f64) -> Metric {
-        Metric { name: "m".into(), kind, variable: Some("x".into()), settle, p: Some(90.0), limits: vec![] }
+        Metric {
+            name: "m".into(),
+            kind,
+            variable: Some("x".into()),
+            settle,
+            p: Some(90.0),
+            limits: vec![],
+            windows: Some(4),
+            omega: Some(0.7),
+            band: Some([0.75, 1.5]),
+        }
     }
 
     /// Streams x(t) = a sin(ω t) + b sampled every h up to `t_end` into the metrics.
@@ -1032,6 +1095,10 @@ mod tests {
         assert!((v[5] - 2.0 * (std::f64::consts::FRAC_PI_2 * 0.9).sin()).abs() < 2e-3, "p90 {}", v[5]);
         // A mean offset: the mean metric finds it.
         assert!((stream(&[metric(MetricKind::Mean, 0.0)], 1.0, 0.25, t_end)[0] - 0.25).abs() < 1e-3);
+        // A steady sine: its windows agree and all its power is at ω (the band 0.75–1.5 ω).
+        let r = stream(&[metric(MetricKind::WindowSpread, 0.0), metric(MetricKind::BandFraction, 0.0)], 2.0, 0.0, t_end);
+        assert!(r[0] < 1e-3, "window spread {}", r[0]);
+        assert!((r[1] - 1.0).abs() < 0.01, "band fraction {}", r[1]);
     }
 
     #[test]
@@ -1040,7 +1107,17 @@ mod tests {
         let period = 2.0 * std::f64::consts::PI / 0.7;
         let t_end = 40.0 * period;
         let lim = |v: &str, max_abs: Option<f64>, min: Option<f64>| Limit { variable: v.into(), max_abs, min, max: None };
-        let within = |limits: Vec<Limit>| Metric { name: "w".into(), kind: MetricKind::Within, variable: None, settle: 0.0, p: None, limits };
+        let within = |limits: Vec<Limit>| Metric {
+            name: "w".into(),
+            kind: MetricKind::Within,
+            variable: None,
+            settle: 0.0,
+            p: None,
+            limits,
+            windows: None,
+            omega: None,
+            band: None,
+        };
         let one = stream(&[within(vec![lim("x", Some(0.5), None)])], 1.0, 0.0, t_end)[0];
         assert!((one - 1.0 / 3.0).abs() < 2e-3, "{one}");
         let both = stream(&[within(vec![lim("x", Some(0.5), None), lim("y", None, Some(0.0))])], 1.0, 0.0, t_end)[0];

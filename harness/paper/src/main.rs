@@ -10,6 +10,7 @@ mod frequency;
 mod hydro;
 mod operability;
 mod plots;
+mod regimes;
 mod report;
 mod sim;
 mod studies;
@@ -114,6 +115,9 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     let fins = timed(&mut times, "fins", || studies::fins(&fmus, scale))?;
     let absorber = timed(&mut times, "absorber extremum seeking", || studies::absorber_es(&fmus, sea.calibrated, scale))?;
     let hydro = timed(&mut times, "hydrodynamic models", || hydro::hydro_models(&fmus, sea.calibrated, &fins, scale))?;
+    let regimes =
+        timed(&mut times, "regimes (continuation sweeps, long runs, calibration sensitivity)", || regimes::study(&fmus, sea.calibrated, scale))?;
+    regimes::figures(&regimes, out)?;
     let frequency = timed(&mut times, "time domain against frequency domain", || frequency::study(fmu_dir))?;
     frequency::figure(&frequency, out)?;
     hydro::hydro_figures(&hydro, out)?;
@@ -122,7 +126,7 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     studies::passive_figures(&passive, out)?;
     studies::fin_figures(&fins, out)?;
     studies::absorber_figures(&absorber, out)?;
-    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, frequency, times };
+    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, frequency, regimes, times };
     let checks = report::checks(&all);
     report::write(out, &all, &checks, scale)?;
     Ok(Outcome { dir: out.to_path_buf(), checks })

@@ -26,6 +26,7 @@ pub struct Studies {
     pub absorber: AbsorberEs,
     pub hydro: super::hydro::HydroStudy,
     pub frequency: super::frequency::FrequencyStudy,
+    pub regimes: super::regimes::RegimesStudy,
     pub times: Vec<(&'static str, f64)>,
 }
 
@@ -550,6 +551,8 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         },
         "hydro_models": hydro_json(&s.hydro),
         "frequency_check": super::frequency::json(&s.frequency),
+        "regimes": super::regimes::json(&s.regimes).0,
+        "calibration": {"sensitivity": super::regimes::json(&s.regimes).1},
         "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model, "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
         "checks": checks.iter().map(|(t, ok)| json!({"check": t, "passed": ok})).collect::<Vec<_>>(),
         "seconds": s.times.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
@@ -827,6 +830,7 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(w, "![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n\n![per seed](fins_seeds.png)\n");
     r.push_str(&hydro_text(&s.hydro));
     r.push_str(&super::frequency::text(&s.frequency));
+    r.push_str(&super::regimes::text(&s.regimes));
     r
 }
 

@@ -80,6 +80,8 @@ pub struct RunSpec<'a> {
     pub order: Option<Vec<&'a str>>,
     /// Keep every `every`-th step (not the initial point).
     pub every: usize,
+    /// Inputs of the first instance from a table (time, then one column per input).
+    pub input: Option<cosim::csv::InputTable>,
 }
 
 /// Runs through the harness's one run loop. An FMU's error is an error here too; an FMU
@@ -98,7 +100,7 @@ pub fn run(spec: &RunSpec) -> Result<Series> {
         connections,
         record: spec.record.iter().map(|s| s.to_string()).collect(),
         experiment: ExperimentSpec { start: 0.0, stop: spec.stop, step: spec.step, algorithm, order },
-        input_table: None,
+        input_table: spec.input.clone(),
     };
     let plan = Plan::new(&fmus, &system)?;
     let mut sim = Simulation::new(&fmus, &plan, false)?;

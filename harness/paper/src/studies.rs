@@ -50,6 +50,7 @@ pub fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Ser
         step: 0.1,
         order: None,
         every: 1,
+        input: None,
     })
 }
 
@@ -225,6 +226,7 @@ fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun>
         step: 0.1,
         order: None,
         every: 1,
+        input: None,
     })?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("the ES run stopped early: {why}");
@@ -460,7 +462,7 @@ fn passive_record() -> Vec<String> {
 }
 
 /// One passive run: R = 5 m, heading 45°, in the regular sea `a`, with `extra` start values.
-fn passive_run(
+pub(crate) fn passive_run(
     fmus: &Fmus,
     case: (&'static str, f64),
     arr: (&'static str, [bool; 2]),
@@ -700,6 +702,7 @@ pub fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64,
         step: 0.1,
         order: Some(vec!["lqr", "plant"]),
         every: 1,
+        input: None,
     })?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("fin study (seed {seed}, fins {}) stopped early: {why}", if enabled { "on" } else { "off" });
@@ -944,6 +947,7 @@ pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
         step: 0.1,
         order: None,
         every: 10,
+        input: None,
     })?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("the absorber ES run stopped early: {why}");

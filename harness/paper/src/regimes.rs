@@ -1,0 +1,328 @@
+//! The regimes of the report's nonlinear headlines (docs/model.md §9), with the study
+//! engine's regime tools (`cosim_study::regimes`): continuation sweeps of the wave
+//! amplitude up and back down in one run (the state carried from level to level), the
+//! branches and jumps they find; finite-time Lyapunov estimates, window statistics and
+//! the response's power by band for the PR roll; and the headlines at 0.9× and 1.1× the
+//! calibrated amplitude.
+
+use crate::plots::{lines, Panel};
+use crate::sim::{half_range, run, Fmus, RunSpec, Series};
+use crate::studies::{passive_run, plant, ARRANGEMENTS, CASES, DEG};
+use crate::Scale;
+use anyhow::{Context, Result};
+use cosim::csv::InputTable;
+use cosim_study::regimes::{band_fractions, branches, continuation_table, efold_time, windows, Branches, Windows, STANDARD_BANDS};
+use serde_json::json;
+use std::path::Path;
+
+/// Response of `quantity` in each hold of a sweep of the wave amplitude up then down.
+pub struct Continuation {
+    pub name: &'static str,
+    pub what: &'static str,
+    pub up: Vec<(f64, f64)>,
+    pub down: Vec<(f64, f64)>,
+    pub found: Branches,
+    pub hold: f64,
+}
+
+/// A long run's regime at one amplitude.
+pub struct Chaos {
+    pub amplitude: f64,
+    pub efold_s: Option<f64>,
+    pub windows: Windows,
+    /// Fractions of the variance in [`STANDARD_BANDS`].
+    pub bands: Vec<f64>,
+    pub span: f64,
+}
+
+pub struct RegimesStudy {
+    pub sweeps: Vec<Continuation>,
+    /// The PR T-Craft joint roll at the calibrated amplitude and at 0.6 m.
+    pub pr_roll: Vec<Chaos>,
+    /// Headline, unit, and its value at 0.9, 1.0 and 1.1 times the calibrated amplitude.
+    pub sensitivity: Vec<(&'static str, &'static str, [f64; 3])>,
+    pub calibrated: f64,
+}
+
+/// A jump is a change of more than this fraction of the larger value between neighbouring
+/// levels (and two states at one level differ by as much).
+const JUMP: f64 = 0.3;
+
+/// What a sweep runs: its name in the summary, what it measures, the joint case, extra
+/// start values of the plant, and the variable whose half range it reports.
+struct SweepDef<'a> {
+    name: &'static str,
+    what: &'static str,
+    case: f64,
+    extra: &'a [(&'a str, f64)],
+    quantity: &'a str,
+}
+
+fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continuation> {
+    let SweepDef { name, what, case, extra, quantity } = *d;
+    let (seq, rows) = continuation_table(levels, hold);
+    let input = InputTable {
+        names: vec!["wave.amplitude".into()],
+        time: rows.iter().map(|r| r.0).collect(),
+        columns: vec![rows.iter().map(|r| r.1).collect()],
+    };
+    let stop = hold * seq.len() as f64;
+    let st = plant(case, levels[0], 5.0, 45.0 / DEG, extra);
+    let s: Series = run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, st)],
+        connections: vec![],
+        record: vec![quantity],
+        stop,
+        step: 0.1,
+        order: None,
+        every: 1,
+        input: Some(input),
+    })
+    .with_context(|| format!("continuation sweep {name}"))?;
+    if let Some(why) = &s.stopped {
+        anyhow::bail!("continuation sweep {name} stopped early: {why}");
+    }
+    let y = s.col(quantity)?;
+    // The second half of each hold: the first is the change and its transient.
+    let vals: Vec<(f64, f64)> = seq
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| {
+            let w = s.window(hold * i as f64 + hold / 2.0, hold * (i + 1) as f64);
+            (l, half_range(&y[w]) * DEG)
+        })
+        .collect();
+    let up = vals[..levels.len()].to_vec();
+    let down = vals[levels.len() - 1..].to_vec();
+    let found = branches(&up, &down, JUMP);
+    Ok(Continuation { name, what, up, down, found, hold })
+}
+
+fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
+    let q = "plant.joint.tc.roll";
+    let go = |beta: f64| -> Result<Series> {
+        let s = run(&RunSpec {
+            instances: vec![("plant", &fmus.plant, plant(2.0, a, 5.0, beta, &[]))],
+            connections: vec![],
+            record: vec![q],
+            stop: span,
+            step: 0.1,
+            order: None,
+            every: 1,
+            input: None,
+        })?;
+        match &s.stopped {
+            Some(why) => anyhow::bail!("PR at a = {a} m stopped early: {why}"),
+            None => Ok(s),
+        }
+    };
+    let (a1, a2) = (go(45.0 / DEG)?, go(45.0 / DEG + 1e-9)?);
+    let (x, y) = (a1.col(q)?, a2.col(q)?);
+    let settle = (200.0 / 0.1) as usize;
+    let bands: Vec<(f64, f64)> = STANDARD_BANDS.iter().map(|b| b.1).collect();
+    Ok(Chaos {
+        amplitude: a,
+        efold_s: efold_time(x, y, 0.1),
+        windows: windows(&x[settle.min(x.len())..], 6),
+        bands: band_fractions(&x[settle.min(x.len())..], 0.1, 0.714, &bands),
+        span,
+    })
+}
+
+pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
+    let hold = scale.secs(400.0, 60.0);
+    let pr_levels: Vec<f64> = (0..15).map(|i| 0.25 + 0.025 * i as f64).collect();
+    let p_levels: Vec<f64> = (0..11).map(|i| 0.5 + 0.05 * i as f64).collect();
+    let sweeps = vec![
+        sweep(
+            fmus,
+            &SweepDef {
+                name: "pr_tc_joint_roll",
+                what: "PR T-Craft joint roll, half range [deg]",
+                case: 2.0,
+                extra: &[],
+                quantity: "plant.joint.tc.roll",
+            },
+            &pr_levels,
+            hold,
+        )?,
+        sweep(
+            fmus,
+            &SweepDef {
+                name: "p_ramp_pitch_hydro1",
+                what: "P ramp pitch, half range [deg], hydro.model 1",
+                case: 1.0,
+                extra: &[],
+                quantity: "plant.ramp.pitch",
+            },
+            &p_levels,
+            hold,
+        )?,
+        sweep(
+            fmus,
+            &SweepDef {
+                name: "p_ramp_pitch_hydro2",
+                what: "P ramp pitch, half range [deg], hydro.model 2",
+                case: 1.0,
+                extra: &[("hydro.model", 2.0)],
+                quantity: "plant.ramp.pitch",
+            },
+            &p_levels,
+            hold,
+        )?,
+    ];
+    let span = scale.secs(6000.0, 600.0);
+    let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
+    let mut sensitivity = Vec::new();
+    let factors = [0.9, 1.0, 1.1];
+    let mut rows = Vec::new();
+    for (case, pick) in [(CASES[0], 0usize), (CASES[1], 1), (CASES[2], 2)] {
+        let mut v = [0.0; 3];
+        for (k, f) in factors.iter().enumerate() {
+            let r = passive_run(fmus, case, ARRANGEMENTS[0], a_cal * f, &[], scale)?;
+            v[k] = match pick {
+                0 => (r.max_joint_deg[0][1] + r.max_joint_deg[1][1]) / 2.0,
+                1 => r.max_joint_deg[0][0],
+                _ => r.max_joint_deg[0][2],
+            };
+        }
+        rows.push(v);
+    }
+    sensitivity.push(("P open-loop joint pitch (mean of the two joints' largest), the calibration's own quantity", "deg", rows[0]));
+    sensitivity.push(("PR T-Craft joint roll, largest", "deg", rows[1]));
+    sensitivity.push(("PRY T-Craft joint yaw, largest", "deg", rows[2]));
+    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal })
+}
+
+pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
+    for c in &r.sweeps {
+        let (ux, uy): (Vec<f64>, Vec<f64>) = c.up.iter().copied().unzip();
+        let (dx, dy): (Vec<f64>, Vec<f64>) = c.down.iter().copied().unzip();
+        let title = format!("{}: swept up then down, {} s per level", c.what, c.hold);
+        lines(
+            &out.join(format!("regime_{}.png", c.name)),
+            "wave amplitude a [m]",
+            &[Panel { title: &title, y_label: "half range [deg]", lines: vec![("sweep up", &ux, &uy), ("sweep down", &dx, &dy)] }],
+        )?;
+    }
+    Ok(())
+}
+
+/// Which branch of a sweep holds the value nearest `x` at level `a` (for the report's rows).
+fn branch_at(c: &Continuation, a: f64) -> String {
+    let near = |pts: &[(f64, f64)]| pts.iter().min_by(|p, q| (p.0 - a).abs().total_cmp(&(q.0 - a).abs())).copied();
+    match (near(&c.up), near(&c.down)) {
+        (Some(u), Some(d)) if (u.1 - d.1).abs() > JUMP * u.1.abs().max(d.1.abs()) => {
+            format!("two states coexist near a = {:.3} m: {:.1} deg (sweep up) and {:.1} deg (sweep down)", u.0, u.1, d.1)
+        }
+        (Some(u), _) => format!("one state near a = {:.3} m: {:.1} deg", u.0, u.1),
+        _ => String::new(),
+    }
+}
+
+pub fn text(r: &RegimesStudy) -> String {
+    let mut t = String::from("## Regimes of the nonlinear headlines\n\n");
+    t.push_str(
+        "Each sweep ramps the wave amplitude up level by level and back down in one run, so each level starts from the state the last one \
+         left; the value is the half range over the second half of each hold. A change of more than 30 % between neighbouring levels is a \
+         jump; up and down values more than 30 % apart at one level are two coexisting states (`cosim_study::regimes`).\n\n",
+    );
+    for c in &r.sweeps {
+        t.push_str(&format!("### {}\n\n", c.what));
+        t.push_str("| a [m] | sweep up | sweep down |\n|---|---|---|\n");
+        for (u, d) in c.up.iter().zip(c.down.iter().rev()) {
+            t.push_str(&format!("| {:.3} | {:.2} | {:.2} |\n", u.0, u.1, d.1));
+        }
+        let jumps: Vec<String> = c
+            .found
+            .jumps
+            .iter()
+            .map(|j| format!("{} {:.3} → {:.3} m: {:.1} → {:.1} deg", j.sweep, j.from_level, j.to_level, j.from_value, j.to_value))
+            .collect();
+        t.push_str(&format!(
+            "\n{} branches; jumps: {}; coexisting states at {} level(s). At the calibrated a = {:.3} m: {}.\n\n![{}](regime_{}.png)\n\n",
+            c.found.branches.len(),
+            if jumps.is_empty() { "none".to_string() } else { jumps.join("; ") },
+            c.found.coexisting.len(),
+            r.calibrated,
+            branch_at(c, r.calibrated),
+            c.name,
+            c.name
+        ));
+    }
+    t.push_str("### The PR T-Craft joint roll over a long run\n\n");
+    t.push_str("Two runs 1e-9 rad apart in heading: the e-folding time of their separation (finite-time Lyapunov estimate; none: they do not part); the half range in six equal windows after 200 s and their spread (over 20 %: a transient or not stationary); the roll's power by band of the wave frequency ω = 0.714 rad/s.\n\n");
+    t.push_str("| a [m] | run [s] | e-folding [s] | window half ranges [deg] | spread | transient | power below 0.3ω / ω/2 / ω / 2ω / above |\n|---|---|---|---|---|---|---|\n");
+    for c in &r.pr_roll {
+        let hr: Vec<String> = c.windows.half_ranges.iter().map(|x| format!("{:.1}", x * DEG)).collect();
+        let b: Vec<String> = c.bands.iter().map(|x| format!("{:.0} %", 100.0 * x)).collect();
+        t.push_str(&format!(
+            "| {:.3} | {:.0} | {} | {} | {:.2} | {} | {} |\n",
+            c.amplitude,
+            c.span,
+            c.efold_s.map_or("none".into(), |x| format!("{x:.1}")),
+            hr.join(", "),
+            c.windows.spread,
+            if c.windows.transient { "yes" } else { "no" },
+            b.join(" / ")
+        ));
+    }
+    t.push_str(&format!(
+        "\n### The calibration's sensitivity\n\nThe headlines at 0.9, 1.0 and 1.1 times the calibrated a = {:.3} m (600 s runs, after 200 s):\n\n| headline | 0.9 a | a | 1.1 a |\n|---|---|---|---|\n",
+        r.calibrated
+    ));
+    for (name, unit, v) in &r.sensitivity {
+        t.push_str(&format!("| {name} | {:.2} {unit} | {:.2} {unit} | {:.2} {unit} |\n", v[0], v[1], v[2]));
+    }
+    t.push('\n');
+    t
+}
+
+pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
+    let mut regimes = serde_json::Map::new();
+    for c in &r.sweeps {
+        let br: Vec<serde_json::Value> = c
+            .found
+            .branches
+            .iter()
+            .map(|b| {
+                let (lo, hi) = b.levels();
+                json!({"sweep": b.sweep, "amplitude_range": [lo, hi], "values_deg": b.points.iter().map(|p| p.1).collect::<Vec<_>>()})
+            })
+            .collect();
+        let jumps: Vec<serde_json::Value> =
+            c.found.jumps.iter().map(|j| json!({"sweep": j.sweep, "from_amplitude": j.from_level, "to_amplitude": j.to_level, "from_deg": j.from_value, "to_deg": j.to_value})).collect();
+        regimes.insert(
+            c.name.to_string(),
+            json!({
+                "what": c.what,
+                "branches": br,
+                "jumps": jumps,
+                "coexisting": c.found.coexisting.iter().map(|x| json!({"amplitude": x.0, "up_deg": x.1, "down_deg": x.2})).collect::<Vec<_>>(),
+                "at_calibration": branch_at(c, r.calibrated),
+            }),
+        );
+    }
+    let roll: Vec<serde_json::Value> = r
+        .pr_roll
+        .iter()
+        .map(|c| {
+            json!({
+                "amplitude": c.amplitude,
+                "run_s": c.span,
+                "lyapunov_efold_s": c.efold_s,
+                "window_half_ranges_deg": c.windows.half_ranges.iter().map(|x| x * DEG).collect::<Vec<_>>(),
+                "window_spread": c.windows.spread,
+                "transient": c.windows.transient,
+                "band_fractions": STANDARD_BANDS.iter().zip(&c.bands).map(|(b, x)| (b.0.to_string(), json!(x))).collect::<serde_json::Map<_, _>>(),
+            })
+        })
+        .collect();
+    regimes.insert("pr_tc_joint_roll_long_runs".into(), json!(roll));
+    let sens = json!({
+        "calibrated_amplitude": r.calibrated,
+        "factors": [0.9, 1.0, 1.1],
+        "headlines": r.sensitivity.iter().map(|(n, u, v)| json!({"headline": n, "unit": u, "values": v})).collect::<Vec<_>>(),
+    });
+    (serde_json::Value::Object(regimes), sens)
+}
