@@ -28,7 +28,7 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
 pub fn read(path: &Path) -> Result<Loaded> {
     let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "OSP system structure")
         .map_err(io(format!("reading {}", path.display())))?;
-    let doc = roxmltree::Document::parse(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let doc = crate::ssp::parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {
         return Err(bad(path, format!("the root element is <{}>, not OspSystemStructure", root.tag_name().name())));

@@ -144,8 +144,35 @@ pub(crate) fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> R
     n.attribute(name).ok_or_else(|| bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name())))
 }
 
+thread_local! {
+    /// For [`line`]: the address and length of the text last asked about and the offsets
+    /// where its lines start; emptied by [`parse_xml`] for every new document, so that a
+    /// new text at a freed one's address is never read with the old offsets.
+    static LINE_STARTS: std::cell::RefCell<(usize, usize, Vec<usize>)> = const { std::cell::RefCell::new((0, 0, Vec::new())) };
+}
+
+/// Parses an XML text (and forgets the line starts of the document before).
+pub(crate) fn parse_xml(text: &str) -> std::result::Result<roxmltree::Document<'_>, roxmltree::Error> {
+    LINE_STARTS.with(|c| c.borrow_mut().2.clear());
+    roxmltree::Document::parse(text)
+}
+
+/// The 1-based line of a node. roxmltree counts lines from the start of the text on
+/// every call, which made reading quadratic in a file's size (every connection keeps its
+/// line); the offsets of the line starts are found once per document instead and
+/// searched.
 pub(crate) fn line(n: roxmltree::Node) -> u32 {
-    n.document().text_pos_at(n.range().start).row
+    let text = n.document().input_text();
+    let pos = n.range().start;
+    LINE_STARTS.with(|c| {
+        let mut c = c.borrow_mut();
+        let key = (text.as_ptr() as usize, text.len());
+        if (c.0, c.1) != key || c.2.is_empty() {
+            let starts = std::iter::once(0).chain(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1)).collect();
+            *c = (key.0, key.1, starts);
+        }
+        c.2.partition_point(|&s| s <= pos) as u32
+    })
 }
 
 fn number(file: &Path, n: roxmltree::Node, name: &str) -> Result<f64> {
@@ -272,7 +299,7 @@ fn bindings(path: &Path, el: roxmltree::Node, base: &Path, jail: Option<&Path>, 
                 let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
                 let t = fmi_import::archive::read_text(&ssv, fmi_import::archive::MAX_DESCRIPTION, "parameter set (.ssv)")
                     .map_err(io(format!("reading {}", ssv.display())))?;
-                let d = roxmltree::Document::parse(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
+                let d = parse_xml(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
                 let set = d.root_element();
                 if !is(set, NS_SSV, "ParameterSet") {
                     return Err(bad(&ssv, format!("the root element is <{}>, not ssv:ParameterSet", set.tag_name().name())));
@@ -319,7 +346,7 @@ fn mapped(
             let ssm = resolve(path, base, jail, src, &format!("{who}: parameter mapping"))?;
             text = fmi_import::archive::read_text(&ssm, fmi_import::archive::MAX_DESCRIPTION, "parameter mapping (.ssm)")
                 .map_err(io(format!("reading {}", ssm.display())))?;
-            doc = roxmltree::Document::parse(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
+            doc = parse_xml(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
             (ssm, doc.root_element())
         }
         None => match elements(m).find(|c| is(*c, NS_SSM, "ParameterMapping")) {
@@ -619,7 +646,7 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
 fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
     let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system structure (.ssd)")
         .map_err(io(format!("reading {}", path.display())))?;
-    let doc = roxmltree::Document::parse(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let doc = parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if !is(root, NS_SSD, "SystemStructureDescription") {
         return Err(bad(path, format!("the root element is <{}>, not an SSP 1.0 ssd:SystemStructureDescription", root.tag_name().name())));

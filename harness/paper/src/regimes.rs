@@ -132,7 +132,7 @@ fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
 pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let hold = scale.secs(400.0, 60.0);
     let pr_levels: Vec<f64> = (0..15).map(|i| 0.25 + 0.025 * i as f64).collect();
-    let p_levels: Vec<f64> = (0..11).map(|i| 0.5 + 0.05 * i as f64).collect();
+    let p_levels: Vec<f64> = (0..14).map(|i| 0.35 + 0.05 * i as f64).collect();
     let sweeps = vec![
         sweep(
             fmus,

@@ -87,5 +87,42 @@ fn main() -> anyhow::Result<()> {
         per.push(t[1] / n as f64);
     }
     println!("parse time per variable, 100 000 / 10 000 variables: {:.2} (1 is linear)", per[1] / per[0]);
+    // An .ssd with a nested system and n connections inside it (each keeps its line for
+    // messages): 16 000 against 2 000, median of 3 (it was quadratic: 4 000 took 0.63 s).
+    let dir = tempfile::tempdir()?;
+    let mut per = Vec::new();
+    for n in [2_000usize, 16_000] {
+        let path = dir.path().join(format!("nested-{n}.ssd"));
+        std::fs::write(&path, nested_ssd(n))?;
+        let mut t: Vec<f64> = (0..3)
+            .map(|_| {
+                let t0 = Instant::now();
+                let _ = cosim::ssp::read_ssd(&path);
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        t.sort_by(f64::total_cmp);
+        println!("SystemStructure.ssd with {n} connections in a nested system: read in {:.4} s (median of 3)", t[1]);
+        per.push(t[1] / n as f64);
+    }
+    println!("ssd read time per connection, 16 000 / 2 000: {:.2} (1 is linear)", per[1] / per[0]);
     Ok(())
+}
+
+/// An .ssd whose nested system "sub" holds `n` connections from its connector to b.u.
+fn nested_ssd(n: usize) -> String {
+    let conns = "<ssd:Connection startConnector=\"in\" endElement=\"b\" endConnector=\"u\"/>\n".repeat(n);
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" name="s" version="1.0">
+<ssd:System name="root"><ssd:Elements>
+<ssd:Component name="a" source="a.fmu"><ssd:Connectors><ssd:Connector name="y" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors></ssd:Component>
+<ssd:System name="sub"><ssd:Connectors><ssd:Connector name="in" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+<ssd:Elements><ssd:Component name="b" source="b.fmu"/></ssd:Elements>
+<ssd:Connections>
+{conns}</ssd:Connections></ssd:System></ssd:Elements>
+<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="sub" endConnector="in"/></ssd:Connections>
+</ssd:System></ssd:SystemStructureDescription>
+"#
+    )
 }

@@ -7,7 +7,9 @@
 //! again before they count and kept in `target/parser-fuzz/`), and exits 1 on any crash or
 //! suspect.
 //!
-//! usage: `parser-fuzz [INPUTS-PER-READER] [SEED] [SECONDS-PER-READER]`
+//! usage: `parser-fuzz [INPUTS-PER-READER] [SEED] [SECONDS-PER-READER]`, or
+//! `parser-fuzz --retime` to time the inputs kept in `target/parser-fuzz/` again (best of
+//! five, against the seeds' best of five), on a quiet machine
 //! (run by `cargo xtask fuzz` and, briefly, by `cargo xtask test`)
 
 use std::path::{Path, PathBuf};
@@ -240,6 +242,10 @@ fn main() {
     };
     // Panics are findings, counted and reported here, not printed one by one.
     std::panic::set_hook(Box::new(|_| {}));
+    if args.first().map(String::as_str) == Some("--retime") {
+        retime(&root, dir.path());
+        return;
+    }
     let mut problems = 0;
     println!("{:<18} {:>8} {:>8} {:>12} {:>12} {:>14}", "reader", "inputs", "crashes", "slowest ms", "its bytes", "ns/byte vs seed");
     for r in readers(&root) {
@@ -320,4 +326,34 @@ fn main() {
         std::process::exit(1);
     }
     println!("parser-fuzz: no crash, no super-linear input");
+}
+
+/// Times each kept slow input again, best of five against the seeds' best of five: a
+/// suspect from a busy machine shows its true ratio here.
+fn retime(root: &Path, tmp: &Path) {
+    let kept = root.join("target/parser-fuzz");
+    let files: Vec<PathBuf> = std::fs::read_dir(&kept).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+    let best = |r: &Reader, path: &Path, bytes: &[u8]| -> f64 {
+        let _ = std::fs::write(path, bytes);
+        (0..5)
+            .map(|_| {
+                let t = Instant::now();
+                let _ = std::panic::catch_unwind(|| (r.read)(path, bytes));
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut worst = 0.0f64;
+    for r in readers(root) {
+        let path = tmp.join(r.file);
+        let seed_rate = r.seeds.iter().filter(|s| !s.is_empty()).map(|s| best(&r, &path, s) / s.len() as f64).fold(0.0, f64::max);
+        for f in files.iter().filter(|f| f.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(&format!("slow-{}-", r.name)))) {
+            let Ok(bytes) = std::fs::read(f) else { continue };
+            let t = best(&r, &path, &bytes);
+            let ratio = t / bytes.len().max(1) as f64 / seed_rate.max(1e-12);
+            worst = worst.max(ratio);
+            println!("{:<18} {:>10} bytes {:>10.2} ms {:>8.1}x the seeds' time per byte  {}", r.name, bytes.len(), t * 1e3, ratio, f.display());
+        }
+    }
+    println!("parser-fuzz: worst ratio on a second timing {worst:.1}");
 }
