@@ -258,13 +258,18 @@ fn main() {
         let path = dir.path().join(r.file);
         let mut rng = Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ r.name.len() as u64 | 1);
         // The seeds' own time per byte, the yardstick for super-linear inputs.
-        let mut seed_rate: f64 = 0.0;
+        let (mut seed_rate, mut seed_time): (f64, f64) = (0.0, 0.0);
         for s in &seeds {
             let _ = std::fs::write(&path, s);
             let t = Instant::now();
             let _ = std::panic::catch_unwind(|| (r.read)(&path, s));
-            seed_rate = seed_rate.max(t.elapsed().as_secs_f64() / s.len().max(1) as f64);
+            let took = t.elapsed().as_secs_f64();
+            seed_rate = seed_rate.max(took / s.len().max(1) as f64);
+            seed_time = seed_time.max(took);
         }
+        // Below the smallest seed's size a reader's fixed cost dominates: such an input is
+        // compared by its whole time with the slowest seed's, not per byte.
+        let smallest = seeds.iter().map(|s| s.len()).min().unwrap_or(1);
         let (mut n, mut crashes, mut slowest, mut slowest_len, mut worst_ratio) = (0usize, 0usize, 0.0f64, 0usize, 0.0f64);
         let t0 = Instant::now();
         while n < inputs && t0.elapsed() < budget {
@@ -293,7 +298,13 @@ fn main() {
             // slow is timed again (the best of three), so that a busy machine is not taken
             // for a super-linear reader.
             if s > 0.005 {
-                let rate = |s: f64| s / input.len().max(1) as f64 / seed_rate.max(1e-12);
+                let rate = |s: f64| {
+                    if input.len() >= smallest {
+                        s / input.len().max(1) as f64 / seed_rate.max(1e-12)
+                    } else {
+                        s / seed_time.max(1e-12)
+                    }
+                };
                 let mut ratio = rate(s);
                 if ratio > 10.0 {
                     let best = (0..3)
