@@ -6,8 +6,9 @@
 //! calibrated amplitude.
 
 use crate::plots::{lines, Panel};
+use crate::sim::par_map;
 use crate::sim::{half_range, run, Fmus, RunSpec, Series};
-use crate::studies::{passive_run, plant, ARRANGEMENTS, CASES, DEG};
+use crate::studies::{es_run_from, paper_loop_starts, passive_run, plant, ARRANGEMENTS, CASES, DEG};
 use crate::Scale;
 use anyhow::{Context, Result};
 use cosim::csv::InputTable;
@@ -42,7 +43,13 @@ pub struct RegimesStudy {
     /// Headline, unit, and its value at 0.9, 1.0 and 1.1 times the calibrated amplitude.
     pub sensitivity: Vec<(&'static str, &'static str, [f64; 3])>,
     pub calibrated: f64,
+    /// Both ES loops from each start (R \[m\], heading \[deg\]): the dithered loop's and the
+    /// paper's end (R, heading, ramp-pitch amplitude \[deg\]) over the last 1000 s.
+    pub es_starts: Vec<((f64, f64), [(f64, f64, f64); 2])>,
 }
+
+/// Starts of the ES loops over the map (the paper's (5 m, 60°) first).
+pub const ES_STARTS: [(f64, f64); 8] = [(5.0, 60.0), (5.0, 10.0), (5.0, 75.0), (12.0, 10.0), (12.0, 75.0), (20.0, 10.0), (20.0, 35.0), (20.0, 60.0)];
 
 /// A jump is a change of more than this fraction of the larger value between neighbouring
 /// levels (and two states at one level differ by as much).
@@ -191,7 +198,15 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     sensitivity.push(("P open-loop joint pitch (mean of the two joints' largest), the calibration's own quantity", "deg", rows[0]));
     sensitivity.push(("PR T-Craft joint roll, largest", "deg", rows[1]));
     sensitivity.push(("PRY T-Craft joint yaw, largest", "deg", rows[2]));
-    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal })
+    let items: Vec<((f64, f64), bool)> = ES_STARTS.iter().flat_map(|&p| [(p, false), (p, true)]).collect();
+    let ends: Vec<(f64, f64, f64)> = par_map(&items, "ES from 8 starts", |&(from, paper)| -> Result<(f64, f64, f64)> {
+        let r = es_run_from(fmus, a_cal, if paper { paper_loop_starts() } else { vec![] }, scale, from)?;
+        Ok((r.final_r, r.final_b_deg, r.amp_final_deg))
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
+    let es_starts = ES_STARTS.iter().enumerate().map(|(i, &p)| (p, [ends[2 * i], ends[2 * i + 1]])).collect();
+    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal, es_starts })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -274,6 +289,16 @@ pub fn text(r: &RegimesStudy) -> String {
     for (name, unit, v) in &r.sensitivity {
         t.push_str(&format!("| {name} | {:.2} {unit} | {:.2} {unit} | {:.2} {unit} |\n", v[0], v[1], v[2]));
     }
+    t.push_str(
+        "\n### Both ES loops from eight starts\n\nThe dithered loop and the paper's loop (mode 2) from starts over the cost map, each run as the \
+         ES study's, the end the mean over the last 1000 s (`es/starts`):\n\n| start R, heading | dithered: R, heading, ramp pitch | paper's loop: R, heading, ramp pitch |\n|---|---|---|\n",
+    );
+    for ((r0, b0), [d, p]) in &r.es_starts {
+        t.push_str(&format!(
+            "| {r0:.0} m, {b0:.0} deg | {:.2} m, {:.1} deg, {:.2} deg | {:.2} m, {:.1} deg, {:.2} deg |\n",
+            d.0, d.1, d.2, p.0, p.1, p.2
+        ));
+    }
     t.push('\n');
     t
 }
@@ -324,5 +349,15 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
         "factors": [0.9, 1.0, 1.1],
         "headlines": r.sensitivity.iter().map(|(n, u, v)| json!({"headline": n, "unit": u, "values": v})).collect::<Vec<_>>(),
     });
+    let starts: Vec<serde_json::Value> = r
+        .es_starts
+        .iter()
+        .map(|((r0, b0), [d, p])| {
+            json!({"start": {"r": r0, "heading_deg": b0},
+                   "dithered": {"r": d.0, "heading_deg": d.1, "ramp_pitch_amplitude_deg": d.2},
+                   "paper_loop": {"r": p.0, "heading_deg": p.1, "ramp_pitch_amplitude_deg": p.2}})
+        })
+        .collect();
+    regimes.insert("es_starts".into(), json!(starts));
     (serde_json::Value::Object(regimes), sens)
 }

@@ -508,7 +508,7 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
     let cmp = comparison(s);
     let f = &s.fins;
     let a = &s.absorber;
-    let summary = json!({
+    let mut summary = json!({
         "reduced": scale.quick,
         "sea": {
             "regular_amplitude": s.sea.calibrated,
@@ -557,6 +557,8 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         "checks": checks.iter().map(|(t, ok)| json!({"check": t, "passed": ok})).collect::<Vec<_>>(),
         "seconds": s.times.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
     });
+    // Both ES loops from every start, beside the ES study they extend (`/es/starts`).
+    summary["es"]["starts"] = super::regimes::json(&s.regimes).0["es_starts"].clone();
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
     std::fs::write(out.join("report.md"), markdown(s, checks, &cmp, scale))?;
     Ok(())

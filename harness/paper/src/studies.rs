@@ -200,7 +200,7 @@ fn minima(z: &[Vec<f64>]) -> ((usize, usize), Option<(usize, usize)>) {
 /// Shorter length periods (100 s) put the plant's lag (actuator, amplitude detector) past
 /// 90° and the length runs the wrong way. The loop's speed is ω a² per unit gradient, so
 /// the excursions cannot be small.
-fn paper_loop_starts() -> Starts {
+pub(crate) fn paper_loop_starts() -> Starts {
     let (w1, w2) = (2.0 * std::f64::consts::PI / 200.0, 2.0 * std::f64::consts::PI / 1000.0);
     starts(&[
         ("mode", 2.0),
@@ -215,11 +215,17 @@ fn paper_loop_starts() -> Starts {
 }
 
 fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun> {
+    es_run_from(fmus, a, es_starts, scale, (5.0, 60.0))
+}
+
+/// An ES run from ramp length `from.0` \[m\] and heading `from.1` \[deg\].
+pub(crate) fn es_run_from(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale, from: (f64, f64)) -> Result<EsRun> {
     let t_es = scale.secs(12000.0, 600.0);
-    let mut es = starts(&[("p1.initial", 5.0), ("p2.initial", 60.0 / DEG)]);
+    let (r0, b0) = (from.0, from.1 / DEG);
+    let mut es = starts(&[("p1.initial", r0), ("p2.initial", b0)]);
     es.extend(es_starts);
     let s = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, plant(1.0, a, 5.0, 60.0 / DEG, &[])), ("es", &fmus.es, es)],
+        instances: vec![("plant", &fmus.plant, plant(1.0, a, r0, b0, &[])), ("es", &fmus.es, es)],
         connections: vec![("plant.ramp.pitch", "es.y"), ("es.p1", "plant.cmd.rampLength"), ("es.p2", "plant.cmd.heading")],
         record: vec!["plant.ramp.pitch", "plant.ramp.length", "plant.heading", "es.amplitude", "es.cost"],
         stop: t_es,
