@@ -45,8 +45,11 @@ pub struct RegimesStudy {
     pub calibrated: f64,
     /// Both ES loops from each start (R \[m\], heading \[deg\]): the dithered loop's and the
     /// paper's end (R, heading, ramp-pitch amplitude \[deg\]) over the last 1000 s.
-    pub es_starts: Vec<((f64, f64), [(f64, f64, f64); 2])>,
+    pub es_starts: Vec<((f64, f64), [EsEnd; 2])>,
 }
+
+/// Where an ES loop ends: R \[m\], heading \[deg\], ramp-pitch amplitude \[deg\].
+pub type EsEnd = (f64, f64, f64);
 
 /// Starts of the ES loops over the map (the paper's (5 m, 60°) first).
 pub const ES_STARTS: [(f64, f64); 8] = [(5.0, 60.0), (5.0, 10.0), (5.0, 75.0), (12.0, 10.0), (12.0, 75.0), (20.0, 10.0), (20.0, 35.0), (20.0, 60.0)];
