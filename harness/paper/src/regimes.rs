@@ -227,7 +227,7 @@ pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
 }
 
 /// Which branch of a sweep holds the value nearest `x` at level `a` (for the report's rows).
-fn branch_at(c: &Continuation, a: f64) -> String {
+pub fn branch_at(c: &Continuation, a: f64) -> String {
     let near = |pts: &[(f64, f64)]| pts.iter().min_by(|p, q| (p.0 - a).abs().total_cmp(&(q.0 - a).abs())).copied();
     match (near(&c.up), near(&c.down)) {
         (Some(u), Some(d)) if (u.1 - d.1).abs() > JUMP * u.1.abs().max(d.1.abs()) => {

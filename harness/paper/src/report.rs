@@ -150,13 +150,28 @@ struct Cmp {
     cause: String,
 }
 
-fn verdict(model: f64, paper: f64) -> &'static str {
-    if paper != 0.0 && (model / paper - 1.0).abs() <= MATCH_TOL {
+/// "matches" within the quantity's tolerance: a heading within [`HEADING_TOL`] degrees, a
+/// ramp length (the ES and cost-map rows) within [`LENGTH_TOL`] m, anything else within
+/// [`MATCH_TOL`] of the paper's value.
+fn verdict(quantity: &str, unit: &str, model: f64, paper: f64) -> &'static str {
+    let ok = if unit == "deg" && quantity.contains("heading") {
+        (model - paper).abs() <= HEADING_TOL
+    } else if unit == "m" && quantity.contains("ramp length") {
+        (model - paper).abs() <= LENGTH_TOL
+    } else {
+        paper != 0.0 && (model / paper - 1.0).abs() <= MATCH_TOL
+    };
+    if ok {
         "matches"
     } else {
         "differs"
     }
 }
+
+/// Tolerances of the verdicts that are not relative: a heading's, in degrees, and a ramp
+/// length's, in metres.
+const HEADING_TOL: f64 = 3.0;
+const LENGTH_TOL: f64 = 0.5;
 
 /// The interior minimum of an ES cost map recomputed with another penalty base (the
 /// amplitude map is the cost over P^R).
@@ -192,7 +207,7 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
         if !suspect {
             continue;
         }
-        if verdict(v, paper) == "matches" {
+        if verdict("joint angle", "deg", v, paper) == "matches" {
             within.push(format!("`{}`", d.id));
         }
         if closest.is_none_or(|(_, c)| (v / paper).ln().abs() < (c / paper).ln().abs()) {
@@ -213,7 +228,7 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let mut rows = Vec::new();
     let mut push =
         |quantity: String, paper: String, paper_value: f64, model: f64, unit: &'static str, verdict_override: Option<String>, cause: String| {
-            let v = verdict_override.unwrap_or_else(|| verdict(model, paper_value).to_string());
+            let v = verdict_override.unwrap_or_else(|| verdict(&quantity, unit, model, paper_value).to_string());
             let cause = if v == "matches" && !cause.starts_with("calibrated") { String::new() } else { cause };
             rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
         };
@@ -243,7 +258,16 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         let Some(r) = s.p(case, "none") else { continue };
         let name = ["roll", "pitch", "yaw"][axis];
         let see = if (case, axis) == ("PR", 0) || (case, axis) == ("PRY", 2) { "; see \"What makes the PR roll and the PRY yaw large\"" } else { "" };
-        let cause = open_loop_cause(s, case, paper, axis, &|r| r.max_joint_deg[e][axis]) + see;
+        let mut cause = open_loop_cause(s, case, paper, axis, &|r| r.max_joint_deg[e][axis]) + see;
+        if (case, axis, end) == ("PR", 0, "TC") {
+            // The PR roll is a state of a nonlinear response: which branch it is on.
+            if let Some(c) = s.regimes.sweeps.iter().find(|c| c.name == "pr_tc_joint_roll") {
+                cause.push_str(&format!(
+                    "; regime (`regimes/pr_tc_joint_roll`, half range; the sweep table shows the window of large roll): {}",
+                    super::regimes::branch_at(c, s.sea.calibrated)
+                ));
+            }
+        }
         push(format!("open-loop joint {name}, {case}, {end}"), format!("{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, cause);
     }
     // Mean delta heave.
@@ -591,7 +615,7 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
     }
     let _ = writeln!(w, "\n## Comparison with the paper (docs/model.md §8)\n");
-    let _ = writeln!(w, "Verdict \"matches\" within 25 %; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
+    let _ = writeln!(w, "Verdict \"matches\": a heading within {HEADING_TOL} deg, a ramp length within {LENGTH_TOL} m, any other quantity within 25 % of the paper's value; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
         in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless the row says otherwise.\n");
     let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
     for c in cmp {
