@@ -32,15 +32,36 @@ def test_system_runs(name, tmp_path, fmu_dir):
         assert np.all(np.isfinite(v)), k
 
 
+def fin_runs(tmp_path, realisation):
+    """The fins system on and off, in the Saelid sea made as `realisation` (1: the filter's
+    spectrum, the default; 2: the paper's white noise)."""
+    text = (SYSTEMS / "plant-fins.toml").read_text().replace('"../../target/', f'"{ROOT}/target/')
+    assert '"wave.model" = 2,' in text
+    text = text.replace('"wave.model" = 2,', f'"wave.model" = 2, "wave.saelid.realisation" = {realisation},')
+    on_file, off_file = tmp_path / f"on{realisation}.toml", tmp_path / f"off{realisation}.toml"
+    on_file.write_text(text)
+    off_text = text.replace('start = { "ramp.length" = 10.0 }', 'start = { "ramp.length" = 10.0, "enabled" = false }')
+    assert "enabled" in off_text
+    off_file.write_text(off_text)
+    return run(on_file, tmp_path, f"on{realisation}.csv"), run(off_file, tmp_path, f"off{realisation}.csv")
+
+
 def test_fins_cut_the_heave_difference_of_the_ramp_ends(tmp_path, fmu_dir):
-    on = run(SYSTEMS / "plant-fins.toml", tmp_path, "on.csv")
-    text = (SYSTEMS / "plant-fins.toml").read_text().replace('start = { "ramp.length" = 10.0 }', 'start = { "ramp.length" = 10.0, "enabled" = false }')
-    assert "enabled" in text
-    off_file = tmp_path / "off.toml"
-    off_file.write_text(text.replace('"../../target/', f'"{ROOT}/target/'))
-    off = run(off_file, tmp_path, "off.csv")
+    # In the paper's sea (its filter on white noise: one component at w0, which the LQR's
+    # wave reading takes the sea to be) the paper's cut holds.
+    on, off = fin_runs(tmp_path, 2)
     open_dz = np.abs(off["plant.attach.dz"]).max()
     closed_dz = np.abs(on["plant.attach.dz"]).max()
     assert 1.0 - closed_dz / open_dz >= MIN_CUT, (open_dz, closed_dz)
     assert np.abs(on["lqr.fin.torque"]).max() <= MAX_TORQUE
     assert np.abs(off["lqr.fin.torque"]).max() == 0.0
+
+
+def test_fins_cut_less_in_a_sea_with_the_filters_spectrum(tmp_path, fmu_dir):
+    # The same seed as the filter's spectrum: components off w0 have another phase delay
+    # between the vessels than the LQR assumes, so the fins cut less (the report's "Fins").
+    on, off = fin_runs(tmp_path, 1)
+    on2, off2 = fin_runs(tmp_path, 2)
+    cut = 1.0 - np.std(on["plant.attach.dz"]) / np.std(off["plant.attach.dz"])
+    cut_paper = 1.0 - np.std(on2["plant.attach.dz"]) / np.std(off2["plant.attach.dz"])
+    assert 0.0 < cut < cut_paper, (cut, cut_paper)

@@ -46,6 +46,12 @@ pub struct RegimesStudy {
     /// Both ES loops from each start (R \[m\], heading \[deg\]): the dithered loop's and the
     /// paper's end (R, heading, ramp-pitch amplitude \[deg\]) over the last 1000 s.
     pub es_starts: Vec<((f64, f64), [EsEnd; 2])>,
+    /// PR, the Sea Base joint's roll spring k swept (N m/rad): its largest joint roll \[deg\].
+    pub sb_roll_k: Vec<(f64, f64)>,
+    /// P with `hydro.model = 2` at a = 0.9 m (only the 45° state exists there): the ramp
+    /// pitch half range \[deg\] with viscous pitch damping ζ on one vessel alone: (which,
+    /// ζ, value).
+    pub bem_damping: Vec<(&'static str, f64, f64)>,
 }
 
 /// Where an ES loop ends: R \[m\], heading \[deg\], ramp-pitch amplitude \[deg\].
@@ -209,7 +215,51 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     .into_iter()
     .collect::<Result<_>>()?;
     let es_starts = ES_STARTS.iter().enumerate().map(|(i, &p)| (p, [ends[2 * i], ends[2 * i + 1]])).collect();
-    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal, es_starts })
+    // The Sea Base roll of the PR case against its roll spring: the ramp spinning about
+    // its own axis meets the wave frequency on the way.
+    let ks = [1e3, 3e3, 1e4, 1.5e4, 2e4, 3e4, 1e5, 1e6];
+    let sb_roll_k = par_map(&ks, "PR Sea Base roll spring sweep", |&k| -> Result<(f64, f64)> {
+        let r = passive_run(fmus, CASES[1], ARRANGEMENTS[0], a_cal, &[("joint.sb.roll.k", k)], scale)?;
+        Ok((k, r.max_joint_deg[1][0]))
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
+    // What holds the seakeeping model's 45° ramp pitch: viscous pitch damping on one
+    // vessel alone, the rest held (the Sea Base's radiation pitch resonance sits at
+    // 0.70 rad/s, on the wave).
+    let items: Vec<(&'static str, f64)> =
+        [("none", 0.0)].into_iter().chain([0.05, 0.1, 0.2].into_iter().flat_map(|z| [("seabase", z), ("tcraft", z)])).collect();
+    let stop = scale.secs(600.0, 100.0);
+    let bem_damping = par_map(&items, "seakeeping 45 deg state, damping one vessel", |&(who, z)| -> Result<(&'static str, f64, f64)> {
+        let var = format!("{who}.viscous.zetaPitch");
+        let mut extra: Vec<(&str, f64)> = vec![("hydro.model", 2.0)];
+        if who != "none" {
+            extra.push((var.as_str(), z));
+        }
+        // The amplitude rises from 0.5 m to 0.9 m over the first third (a start from rest
+        // at 0.9 m throws the ramp over), then holds.
+        let input = InputTable { names: vec!["wave.amplitude".into()], time: vec![0.0, stop / 3.0, stop], columns: vec![vec![0.5, 0.9, 0.9]] };
+        let r = run(&RunSpec {
+            instances: vec![("plant", &fmus.plant, plant(1.0, 0.5, 5.0, 45.0 / DEG, &extra))],
+            connections: vec![],
+            record: vec!["plant.ramp.pitch"],
+            stop,
+            step: 0.1,
+            order: None,
+            every: 1,
+            input: Some(input),
+        });
+        // A fold-over is an outcome of the run, shown as such (NaN).
+        let s = match r {
+            Ok(s) if s.stopped.is_none() => s,
+            _ => return Ok((who, z, f64::NAN)),
+        };
+        let w = s.window(2.0 * stop / 3.0, stop);
+        Ok((who, z, half_range(&s.col("plant.ramp.pitch")?[w]) * DEG))
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
+    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -302,6 +352,19 @@ pub fn text(r: &RegimesStudy) -> String {
             d.0, d.1, d.2, p.0, p.1, p.2
         ));
     }
+    t.push_str("\n### The PR Sea Base roll against its roll spring\n\nPR, the Sea Base joint's roll spring swept, the rest held (`regimes/sb_roll_k`):\n\n| k [N m/rad] | largest Sea Base joint roll [deg] |\n|---|---|\n");
+    for (k, v) in &r.sb_roll_k {
+        t.push_str(&format!("| {k:.1e} | {v:.2} |\n"));
+    }
+    t.push_str(
+        "\n### What holds the seakeeping model's 45° ramp pitch\n\nP with `hydro.model = 2` at a = 0.9 m, where the sweep finds only the upper \
+         state (the amplitude raised from 0.5 m over the first 200 s, then held); viscous pitch damping (`*.viscous.zetaPitch`) on one vessel \
+         alone, the rest held; the ramp pitch's half range over the last 200 s of 600 s (`regimes/bem_damping`):\n\n| damped vessel | ζ | ramp pitch [deg] |\n|---|---|---|\n",
+    );
+    for (who, z, v) in &r.bem_damping {
+        let v = if v.is_finite() { format!("{v:.1}") } else { "the ramp folds over".into() };
+        t.push_str(&format!("| {who} | {z:.2} | {v} |\n"));
+    }
     t.push('\n');
     t
 }
@@ -362,5 +425,10 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
         })
         .collect();
     regimes.insert("es_starts".into(), json!(starts));
+    regimes.insert("sb_roll_k".into(), json!(r.sb_roll_k.iter().map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v})).collect::<Vec<_>>()));
+    regimes.insert(
+        "bem_damping".into(),
+        json!(r.bem_damping.iter().map(|(w, z, v)| json!({"damped": w, "zeta_pitch": z, "ramp_pitch_half_range_deg": v})).collect::<Vec<_>>()),
+    );
     (serde_json::Value::Object(regimes), sens)
 }
