@@ -1,9 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{395abc65-19ad-4b33-42be-5d5654d303ec}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{f1ee6041-afcd-229d-c0ed-569abf1aeba8}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -40,6 +43,8 @@
     <Unit name="N.s2/m2">
     </Unit>
     <Unit name="N.m.s2/rad2">
+    </Unit>
+    <Unit name="1/rad">
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -399,193 +404,216 @@
       <Real unit="N.m.s/rad" min="0.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="fin.torque" valueReference="86" description="fin torque about the T-Craft's y axis (positive lowers its bow)" causality="input" variability="continuous">
+    <ScalarVariable name="fin.torque" valueReference="86" description="commanded fin torque about the T-Craft's y axis (positive lowers its bow); the fins make it as far as their lift allows (fin.appliedTorque)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="ramp.roll" valueReference="87" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.flowSpeed" valueReference="87" description="flow speed past the fins (forward speed or current); 0 = no flow, no lift" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" max="50.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="ramp.pitch" valueReference="88" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.area" valueReference="88" description="fin area (all fins)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0.0" max="10000.0" start="58.25"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="ramp.yaw" valueReference="89" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.lever" valueReference="89" description="lever arm of the fin force about the T-Craft's centre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="1000.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="joint.tc.pitch" valueReference="90" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.liftSlope" valueReference="90" description="fin lift slope dC_L/dalpha (2 pi: thin aerofoil)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/rad" min="0.0" max="20.0" start="6.283185307179586"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="joint.tc.roll" valueReference="91" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.stallAngle" valueReference="91" description="fin angle of the most lift" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0.0" max="1.5" start="0.2617993877991494"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="joint.tc.yaw" valueReference="92" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="fin.appliedTorque" valueReference="92" description="fin torque the fins make: the command, or the torque at stall (0 without flow)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="joint.sb.pitch" valueReference="93" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="fin.angle" valueReference="93" description="fin angle the applied torque needs" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="joint.sb.roll" valueReference="94" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.roll" valueReference="94" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="joint.sb.yaw" valueReference="95" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.pitch" valueReference="95" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="joint.tc.pitch.torque" valueReference="96" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="ramp.yaw" valueReference="96" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="joint.tc.roll.torque" valueReference="97" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.tc.pitch" valueReference="97" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="joint.tc.yaw.torque" valueReference="98" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.tc.roll" valueReference="98" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="joint.sb.pitch.torque" valueReference="99" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.tc.yaw" valueReference="99" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="joint.sb.roll.torque" valueReference="100" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.pitch" valueReference="100" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="joint.sb.yaw.torque" valueReference="101" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.roll" valueReference="101" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="tcraft.heave" valueReference="102" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.yaw" valueReference="102" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="tcraft.z" valueReference="103" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.tc.pitch.torque" valueReference="103" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="tcraft.roll" valueReference="104" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.roll.torque" valueReference="104" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="tcraft.pitch" valueReference="105" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.tc.yaw.torque" valueReference="105" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="tcraft.yaw" valueReference="106" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.pitch.torque" valueReference="106" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="tcraft.heaveRate" valueReference="107" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="joint.sb.roll.torque" valueReference="107" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="tcraft.rollRate" valueReference="108" description="roll rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="joint.sb.yaw.torque" valueReference="108" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="tcraft.pitchRate" valueReference="109" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="tcraft.heave" valueReference="109" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="seabase.heave" valueReference="110" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.z" valueReference="110" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="seabase.z" valueReference="111" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="tcraft.roll" valueReference="111" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="seabase.roll" valueReference="112" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.pitch" valueReference="112" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="seabase.pitch" valueReference="113" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.yaw" valueReference="113" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="seabase.yaw" valueReference="114" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 116 -->
-    <ScalarVariable name="seabase.heaveRate" valueReference="115" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.heaveRate" valueReference="114" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="tcraft.rollRate" valueReference="115" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="seabase.rollRate" valueReference="116" description="roll rate" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.pitchRate" valueReference="116" description="pitch rate" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="seabase.pitchRate" valueReference="117" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="seabase.heave" valueReference="117" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 119 -->
-    <ScalarVariable name="tcraft.surge" valueReference="118" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="seabase.z" valueReference="118" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 120 -->
-    <ScalarVariable name="tcraft.sway" valueReference="119" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.roll" valueReference="119" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="deltaHeave" valueReference="120" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.pitch" valueReference="120" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 122 -->
-    <ScalarVariable name="attach.tc.z" valueReference="121" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.yaw" valueReference="121" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 123 -->
-    <ScalarVariable name="attach.sb.z" valueReference="122" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 124 -->
-    <ScalarVariable name="attach.dz" valueReference="123" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 125 -->
-    <ScalarVariable name="attach.dzRate" valueReference="124" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="seabase.heaveRate" valueReference="122" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="seabase.rollRate" valueReference="123" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="seabase.pitchRate" valueReference="124" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="ramp.length" valueReference="125" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.surge" valueReference="125" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="heading" valueReference="126" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.sway" valueReference="126" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="wave.elevation.tc" valueReference="127" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="deltaHeave" valueReference="127" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="wave.elevation.sb" valueReference="128" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.tc.z" valueReference="128" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="energy" valueReference="129" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+    <ScalarVariable name="attach.sb.z" valueReference="129" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="constraintError" valueReference="130" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.dz" valueReference="130" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="attach.dzRate" valueReference="131" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="ramp.length" valueReference="132" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="heading" valueReference="133" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="wave.elevation.tc" valueReference="134" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="wave.elevation.sb" valueReference="135" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="energy" valueReference="136" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="constraintError" valueReference="137" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
       <Unknown index="95"/>
@@ -625,13 +653,15 @@
       <Unknown index="129"/>
       <Unknown index="130"/>
       <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
       <Unknown index="95"/>
@@ -671,6 +701,13 @@
       <Unknown index="129"/>
       <Unknown index="130"/>
       <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

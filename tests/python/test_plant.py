@@ -49,3 +49,20 @@ def test_default_start_values_run_600_s_in_every_joint_case(case, model, fmu_dir
     assert res["time"][-1] == pytest.approx(600.0)
     assert np.all(np.isfinite(res["ramp.pitch"]))
     assert np.degrees(np.abs(res["joint.tc.roll"]).max()) < 80.0
+
+
+def test_fins_make_no_torque_without_flow(fmu_dir):
+    # The fin torque is lift: with no flow past the fins (fin.flowSpeed = 0) a commanded
+    # torque moves nothing; at the paper's 10 m/s it is made in full.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+
+    def run(u, torque):
+        return simulate_fmu(
+            fmu, stop_time=20.0, output_interval=0.1, start_values={"fin.flowSpeed": u, "fin.torque": torque}, output=["tcraft.pitch", "fin.appliedTorque"]
+        )
+
+    none, still, on = run(10.0, 0.0), run(0.0, 5e7), run(10.0, 5e7)
+    assert np.array_equal(none["tcraft.pitch"], still["tcraft.pitch"])
+    assert np.all(still["fin.appliedTorque"] == 0.0)
+    assert np.all(on["fin.appliedTorque"][1:] == 5e7)
+    assert not np.array_equal(on["tcraft.pitch"], none["tcraft.pitch"])

@@ -129,6 +129,13 @@ impl ShipRampShip {
             },
             split_roll: v.boolean(x.split_roll),
             tolerances: Tolerances::default(),
+            fins: crate::plant::Fins {
+                flow_speed: v.real(x.fin_params[0]),
+                area: v.real(x.fin_params[1]),
+                lever: v.real(x.fin_params[2]),
+                lift_slope: v.real(x.fin_params[3]),
+                stall_angle: v.real(x.fin_params[4]),
+            },
         };
         let hs = v.real(x.hs);
         let seed = v.int(x.seed) as u64;
@@ -179,6 +186,9 @@ impl Model for ShipRampShip {
         let inp = inputs(v);
         let r = pl.report(&inp);
         let x = vars();
+        let (applied, angle) = pl.params.fins.apply(inp.fin_torque, pl.tc.p.density);
+        v.set_real(x.fin_applied, applied);
+        v.set_real(x.fin_angle, angle);
         for a in 0..3 {
             v.set_real(x.ramp_att[a], r.ramp_attitude[a]);
             for e in 0..2 {

@@ -258,7 +258,22 @@ fmi2_export::declare_variables! {
     }
             JointSpringVars { k, c }
         },
-        fin: RealVar = b.real("fin.torque").input(0.0).unit("N.m").desc("fin torque about the T-Craft's y axis (positive lowers its bow)").add(),
+        fin: RealVar = b.real("fin.torque").input(0.0).unit("N.m").desc("commanded fin torque about the T-Craft's y axis (positive lowers its bow); \
+            the fins make it as far as their lift allows (fin.appliedTorque)").add(),
+        fin_params: [RealVar; 5] = {
+            let d = crate::plant::Fins::default();
+            [
+                b.real("fin.flowSpeed").parameter(d.flow_speed).unit("m/s").range(0.0, 50.0).desc("flow speed past the fins (forward speed or current); \
+                    0 = no flow, no lift").add(),
+                b.real("fin.area").parameter(d.area).unit("m2").range(0.0, 1e4).desc("fin area (all fins)").add(),
+                b.real("fin.lever").parameter(d.lever).unit("m").range(0.0, 1e3).desc("lever arm of the fin force about the T-Craft's centre").add(),
+                b.real("fin.liftSlope").parameter(d.lift_slope).unit("1/rad").range(0.0, 20.0).desc("fin lift slope dC_L/dalpha (2 pi: thin aerofoil)").add(),
+                b.real("fin.stallAngle").parameter(d.stall_angle).unit("rad").range(0.0, 1.5).desc("fin angle of the most lift").add(),
+            ]
+        },
+        fin_applied: RealVar = b.real("fin.appliedTorque").output().unit("N.m").desc("fin torque the fins make: the command, or the torque at stall \
+            (0 without flow)").add(),
+        fin_angle: RealVar = b.real("fin.angle").output().unit("rad").desc("fin angle the applied torque needs").add(),
         ramp_att: [RealVar; 3] = [
         b.real("ramp.roll").output().unit("rad").desc("ramp roll in the world (ZYX Euler)").add(),
         b.real("ramp.pitch").output().unit("rad").desc("ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end").add(),

@@ -94,7 +94,8 @@ impl Plant {
         let r = &rots[SB];
         let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
         f[SB][1] += -self.c66 * r[(1, 0)] * ex.cross(&r2);
-        f[TC][1].y += inp.fin_torque;
+        // The fins make the commanded torque only as far as their lift allows.
+        f[TC][1].y += self.params.fins.apply(inp.fin_torque, self.tc.p.density).0;
         let [(kx, cx), (ky, cy), (kz, cz)] = self.station_keeping_coefficients();
         if kx > 0.0 || ky > 0.0 || kz > 0.0 {
             let (r, bd) = (&rots[TC], &bodies[TC]);

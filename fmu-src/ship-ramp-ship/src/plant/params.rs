@@ -114,6 +114,53 @@ pub struct PlantParams {
     /// a step around each RK4 step (see `Plant::roll_kick`) instead.
     pub split_roll: bool,
     pub tolerances: Tolerances,
+    /// The T-Craft's fins, which turn the commanded fin torque into lift.
+    pub fins: Fins,
+}
+
+/// The T-Craft's fins as lifting surfaces: lift ½ρU²A C_Lα α at a lever about the
+/// T-Craft's centre, so the torque for a fin angle α is k α with
+/// k = ½ρU²A C_Lα L, up to the stall angle. The commanded torque is made where the angle
+/// it needs is below stall, and the torque at stall otherwise; with no flow past the fins
+/// (U = 0) they make none. Defaults: the paper's 10 m/s, 58.25 m² (60 MN m at 20 m with
+/// C_L = 1, 1030 kg/m³), the thin-aerofoil lift slope 2π per rad and a 15° stall.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Fins {
+    /// Flow speed past the fins U \[m/s\] (forward speed or current).
+    pub flow_speed: f64,
+    /// Fin area A \[m²\] (all fins).
+    pub area: f64,
+    /// Lever arm L of the fin force about the T-Craft's centre \[m\].
+    pub lever: f64,
+    /// Lift slope C_Lα \[1/rad\].
+    pub lift_slope: f64,
+    /// Stall angle \[rad\]: the fins make no more lift beyond it.
+    pub stall_angle: f64,
+}
+
+impl Default for Fins {
+    fn default() -> Self {
+        Fins { flow_speed: 10.0, area: 58.25, lever: 20.0, lift_slope: 2.0 * std::f64::consts::PI, stall_angle: 15f64.to_radians() }
+    }
+}
+
+impl Fins {
+    /// Torque per radian of fin angle in water of `density` \[N m/rad\].
+    pub fn torque_per_rad(&self, density: f64) -> f64 {
+        0.5 * density * self.flow_speed * self.flow_speed * self.area * self.lift_slope * self.lever
+    }
+
+    /// The torque the fins apply for `commanded` \[N m\], and the fin angle \[rad\]: the
+    /// command itself (exactly) where its angle is below stall, the stall torque otherwise.
+    pub fn apply(&self, commanded: f64, density: f64) -> (f64, f64) {
+        let k = self.torque_per_rad(density);
+        let most = k * self.stall_angle;
+        if commanded.abs() <= most {
+            (commanded, if k > 0.0 { commanded / k } else { 0.0 })
+        } else {
+            (most.copysign(commanded), self.stall_angle.copysign(commanded))
+        }
+    }
 }
 
 impl Default for PlantParams {
@@ -137,6 +184,7 @@ impl Default for PlantParams {
             wave_loads: WaveLoads::Expanded,
             split_roll: true,
             tolerances: Tolerances::default(),
+            fins: Fins::default(),
         }
     }
 }
@@ -169,5 +217,29 @@ impl Default for Inputs {
             joints: [SpringDamper::default(); 2],
             fin_torque: 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod fin_tests {
+    use super::Fins;
+
+    #[test]
+    fn fins_make_no_torque_without_flow_and_their_most_torque_goes_with_the_square_of_the_flow() {
+        let rho = 1025.0;
+        let at = |u: f64| Fins { flow_speed: u, ..Fins::default() };
+        // No flow, no lift, whatever the command.
+        assert_eq!(at(0.0).apply(5e7, rho), (0.0, 15f64.to_radians()));
+        assert_eq!(at(0.0).apply(0.0, rho), (0.0, 0.0));
+        // Below stall the command is made exactly (the paper's 60 MN m at 10 m/s).
+        let (t, a) = at(10.0).apply(6e7, rho);
+        assert_eq!(t, 6e7);
+        assert!((a - 6e7 / at(10.0).torque_per_rad(rho)).abs() < 1e-15 && a < 15f64.to_radians());
+        // At stall the torque goes as U².
+        let most = |u: f64| at(u).apply(1e12, rho).0;
+        for u in [2.0, 5.0, 20.0] {
+            assert!((most(u) / most(10.0) - (u / 10.0f64).powi(2)).abs() < 1e-12, "{u}");
+        }
+        assert_eq!(at(10.0).apply(-1e12, rho).0, -most(10.0));
     }
 }
