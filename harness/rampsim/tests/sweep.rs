@@ -193,3 +193,48 @@ fn an_interrupted_cell_is_not_a_result() {
     assert!(!t.contains("interrupted"), "an interrupted cell was written as a row:\n{t}");
     assert!(t.lines().count() < 10, "the sweep ended before the interrupt; make its cells longer:\n{t}");
 }
+
+#[test]
+fn the_load_criterion_fails_a_cell_that_the_motion_criteria_pass() {
+    // Pitch absorbers of 5e8 N m/rad in a JONSWAP sea of Hs = 2 m, head seas: the ramp
+    // moves little (pitch about 2 deg, end-height rate about 0.3 m/s) while its Sea Base
+    // end carries about 18 MN m, past a 10 MN m capacity.
+    let d = tmp("load");
+    let study = d.join("load.toml");
+    std::fs::write(
+        &study,
+        format!(
+            r#"[experiment]
+stop = 300.0
+[[configuration]]
+name = "absorbers"
+system = "{}"
+start = {{ "plant.wave.model" = 3, "plant.wave.Hs" = 2.0, "plant.wave.amplitude" = 1.0, "plant.ramp.initialLength" = 10.0, "plant.cmd.rampLength" = 10.0, "plant.heading.initial" = 0.0, "plant.cmd.heading" = 0.0, "plant.joint.tc.pitch.k" = 5e8, "plant.joint.tc.pitch.c" = 100.0, "plant.joint.sb.pitch.k" = 5e8, "plant.joint.sb.pitch.c" = 100.0 }}
+[[sweep]]
+variables = ["plant.wave.seed"]
+seeds = 1
+[[metric]]
+name = "motion"
+kind = "within"
+settle = 100.0
+limits = [{{ variable = "plant.ramp.pitch", max_abs = 0.1396 }}, {{ variable = "plant.ramp.roll", max_abs = 0.0524 }}, {{ variable = "plant.attach.dzRate", max_abs = 0.5 }}]
+[[metric]]
+name = "load"
+kind = "within"
+settle = 100.0
+limits = [{{ variable = "plant.joint.tc.pitch.torque", max_abs = 10e6 }}, {{ variable = "plant.joint.sb.pitch.torque", max_abs = 10e6 }}]
+"#,
+            root().join("harness/systems/plant.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = d.join("load.csv");
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "{}", stderr_of(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    let col = |n: &str| row[header.iter().position(|h| *h == n).unwrap()].parse::<f64>().unwrap();
+    assert_eq!(col("motion"), 1.0, "{text}");
+    assert!(col("load") < 1.0, "{text}");
+}
