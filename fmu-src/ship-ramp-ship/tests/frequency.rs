@@ -6,12 +6,9 @@
 
 use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
-use ship_ramp_ship::plant::frequency::{compare, Comparison};
+use ship_ramp_ship::plant::frequency::{compare_in_small_sea, Comparison, DESIGN_AMPLITUDE as DESIGN};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum, SAELID_BAND};
-
-const A: f64 = 0.02;
-const DESIGN: f64 = 0.94;
 
 fn databases() -> [HydroDb; 2] {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
@@ -21,17 +18,7 @@ fn databases() -> [HydroDb; 2] {
 /// One comparison at 45° with the T-Craft on station keeping; `sea` is what the plant
 /// runs in, `spectrum` the components the frequency domain takes.
 fn run(case: JointCase, hydro: bool, sea: Sea, spectrum: &Spectrum) -> Comparison {
-    let heading = 45f64.to_radians();
-    let params = PlantParams {
-        case,
-        initial_heading: heading,
-        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-        ..PlantParams::default()
-    };
-    let inp = Inputs { amplitude: A, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-    let plant = Plant::with_hydro(params, sea, DESIGN, 0.0, if hydro { Some(databases()) } else { None }).unwrap();
-    let comps: Vec<(f64, f64)> = spectrum.comps.iter().map(|c| (c.0, c.1 * A / DESIGN)).collect();
-    compare(plant, &inp, &comps, 2400.0, 600.0).unwrap()
+    compare_in_small_sea(case, 45f64.to_radians(), if hydro { Some(databases()) } else { None }, sea, spectrum).unwrap()
 }
 
 #[test]

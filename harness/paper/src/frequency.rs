@@ -7,9 +7,8 @@
 use crate::plots::bars;
 use anyhow::{Context, Result};
 use ship_ramp_ship::hydro::HydroDb;
-use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
-use ship_ramp_ship::plant::frequency::{compare, Comparison, OUTPUTS};
-use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
+use ship_ramp_ship::joints::JointCase;
+use ship_ramp_ship::plant::frequency::{compare_in_small_sea, Comparison, OUTPUTS, SMALL_SEA as A};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
 use std::path::Path;
 
@@ -24,9 +23,6 @@ pub struct FrequencyStudy {
     pub rows: Vec<Row>,
 }
 
-const A: f64 = 0.02;
-const DESIGN: f64 = 0.94;
-
 pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
     // The databases the plant FMU carries.
     let dbs = databases(&fmu_dir.join("ShipRampShip.fmu"))?;
@@ -40,17 +36,9 @@ pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
             ("Saelid spectrum", Sea::Spectrum(saelid.clone()), &saelid),
             ("Saelid white noise", white.clone(), &saelid),
         ] {
-            let heading = 45f64.to_radians();
-            let params = PlantParams {
-                case: JointCase::PitchRollYaw,
-                initial_heading: heading,
-                station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-                ..PlantParams::default()
-            };
-            let inp = Inputs { amplitude: A, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-            let plant = Plant::with_hydro(params, sea, DESIGN, 0.0, if hydro == 2 { Some(dbs.clone()) } else { None }).map_err(anyhow::Error::msg)?;
-            let comps: Vec<(f64, f64)> = sp.comps.iter().map(|c| (c.0, c.1 * A / DESIGN)).collect();
-            let c = compare(plant, &inp, &comps, 2400.0, 600.0).map_err(|e| anyhow::anyhow!("frequency check ({name}, hydro.model {hydro}): {e}"))?;
+            let h = if hydro == 2 { Some(dbs.clone()) } else { None };
+            let c = compare_in_small_sea(JointCase::PitchRollYaw, 45f64.to_radians(), h, sea, sp)
+                .map_err(|e| anyhow::anyhow!("frequency check ({name}, hydro.model {hydro}): {e}"))?;
             rows.push(Row { hydro, sea: name, c });
         }
     }

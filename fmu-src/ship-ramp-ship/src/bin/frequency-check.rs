@@ -11,9 +11,8 @@
 //! the paper's filter on white noise, compared with its spectrum)
 
 use ship_ramp_ship::hydro::HydroDb;
-use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
-use ship_ramp_ship::plant::frequency::{compare, BANDS, OUTPUTS};
-use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
+use ship_ramp_ship::joints::JointCase;
+use ship_ramp_ship::plant::frequency::{compare_in_small_sea, BANDS, OUTPUTS, SMALL_SEA};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
 
 fn main() {
@@ -22,7 +21,7 @@ fn main() {
     let old_saelid = args.windows(2).any(|w| w[0] == "--saelid-realisation" && w[1] == "2");
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
     let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
-    let (a, design) = (0.02, 0.94);
+    let a = SMALL_SEA;
     let cases: &[(&str, JointCase)] = if quick {
         &[("P", JointCase::Pitch), ("PRY", JointCase::PitchRollYaw)]
     } else {
@@ -37,21 +36,13 @@ fn main() {
         for hydro in [1, 2] {
             for &deg in headings {
                 for (sname, sp) in &seas {
-                    let params = PlantParams {
-                        case,
-                        initial_heading: deg.to_radians(),
-                        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-                        ..PlantParams::default()
-                    };
-                    let inp = Inputs { amplitude: a, joints: MINIMUM_SPRINGS, cmd_heading: deg.to_radians(), ..Inputs::default() };
                     let sea = if *sname == "saelid" && old_saelid {
                         Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0))
                     } else {
                         Sea::Spectrum(sp.clone())
                     };
-                    let plant = Plant::with_hydro(params, sea, design, 0.0, if hydro == 2 { Some(dbs.clone()) } else { None }).expect("the plant");
-                    let comps: Vec<(f64, f64)> = sp.comps.iter().map(|c| (c.0, c.1 * a / design)).collect();
-                    let c = compare(plant, &inp, &comps, 2400.0, 600.0).expect("a run in the linear range");
+                    let h = if hydro == 2 { Some(dbs.clone()) } else { None };
+                    let c = compare_in_small_sea(case, deg.to_radians(), h, sea, sp).expect("a run in the linear range");
                     let fails = c.failures();
                     runs += 1;
                     println!(

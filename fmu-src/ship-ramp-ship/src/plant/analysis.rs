@@ -1,11 +1,10 @@
 //! Quantities computed from the state for checks and design, not needed to step: the
 //! mechanical energy and the numerical linearisation.
 
-use super::bodies::{rots, Body, Deriv};
-use super::{Divergence, Inputs, Plant, Stage, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
+use super::bodies::rots;
+use super::{Divergence, Inputs, Plant, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
 use crate::hull::G;
 use crate::joints::joint;
-use nalgebra::{UnitQuaternion, Vector3};
 
 impl Plant {
     /// Total mechanical energy: kinetic (with added mass), hydrostatic, springs, ramp
@@ -45,51 +44,16 @@ impl Plant {
     /// enforced); the others are the physical modes.
     pub fn linearize(&self, inp: &Inputs) -> Result<nalgebra::DMatrix<f64>, Divergence> {
         let still = Inputs { amplitude: 0.0, ..*inp };
-        let st = Stage {
-            t: self.t,
-            split_roll: false,
-            field: Some(self.field(self.t, &still)),
-            expanded: None,
-            length: self.length,
-            length_rate: 0.0,
-            length_acc: 0.0,
-            heading: self.heading,
-        };
-        let flatten = |d: &[Deriv; 3], bodies: &[Body; 3]| {
-            let mut v = nalgebra::DVector::<f64>::zeros(36);
-            for b in 0..3 {
-                for k in 0..3 {
-                    v[12 * b + k] = d[b].dp[k];
-                    v[12 * b + 3 + k] = bodies[b].w[k];
-                    v[12 * b + 6 + k] = d[b].du[k];
-                    v[12 * b + 9 + k] = d[b].dw[k];
-                }
-            }
-            v
-        };
+        let field = self.field(self.t, &still);
+        // The body block of the whole-system Jacobian (`frequency`), taken the same way.
         let eps = 1e-6;
         let mut jac = nalgebra::DMatrix::<f64>::zeros(36, 36);
         for col in 0..36 {
-            let (b, k) = (col / 12, col % 12);
-            let mut out = [nalgebra::DVector::<f64>::zeros(36), nalgebra::DVector::<f64>::zeros(36)];
-            for (si, sign) in [1.0, -1.0].iter().enumerate() {
-                let mut y = self.bodies;
-                let h = sign * eps;
-                match k / 3 {
-                    0 => y[b].p[k % 3] += h,
-                    1 => {
-                        let mut r = Vector3::zeros();
-                        r[k % 3] = h;
-                        y[b].q = (UnitQuaternion::new_normalize(y[b].q) * UnitQuaternion::from_scaled_axis(r)).into_inner();
-                    }
-                    2 => y[b].u[k % 3] += h,
-                    _ => y[b].w[k % 3] += h,
-                }
-                let mut drad = vec![0.0; self.rad.len()];
-                let d = self.derivative(&y, &self.rad, &st, &still, &mut drad)?;
-                out[si] = flatten(&d, &y);
-            }
-            jac.set_column(col, &((&out[0] - &out[1]) / (2.0 * eps)));
+            let rate = |h: f64| -> Result<nalgebra::DVector<f64>, Divergence> {
+                let (y, rad) = self.perturbed(col, h);
+                Ok(self.rates(&y, &rad, &field, &still)?.rows(0, 36).into_owned())
+            };
+            jac.set_column(col, &((rate(eps)? - rate(-eps)?) / (2.0 * eps)));
         }
         Ok(jac)
     }

@@ -103,7 +103,7 @@ impl Plant {
     }
 
     /// The state with coordinate `col` moved by `h` (see the module's documentation).
-    fn perturbed(&self, col: usize, h: f64) -> ([Body; 3], Vec<f64>) {
+    pub(super) fn perturbed(&self, col: usize, h: f64) -> ([Body; 3], Vec<f64>) {
         let mut y = self.bodies;
         let mut rad = self.rad.clone();
         if col >= BODY_STATES {
@@ -125,7 +125,7 @@ impl Plant {
     }
 
     /// The state's rates in the model's coordinates with the sea `field` held.
-    fn rates(&self, bodies: &[Body; 3], rad: &[f64], field: &Field, inp: &Inputs) -> Result<DVector<f64>, Divergence> {
+    pub(super) fn rates(&self, bodies: &[Body; 3], rad: &[f64], field: &Field, inp: &Inputs) -> Result<DVector<f64>, Divergence> {
         let st = Stage {
             t: self.t,
             split_roll: false,
@@ -381,4 +381,33 @@ impl Comparison {
         }
         out
     }
+}
+
+/// The wave amplitude input of the small seas the checks run in \[m\] (the design sea,
+/// of Hs/2 = [`DESIGN_AMPLITUDE`], scaled to it).
+pub const SMALL_SEA: f64 = 0.02;
+pub const DESIGN_AMPLITUDE: f64 = 0.94;
+
+/// One check as `frequency-check`, its test and the report make it: `case` at `heading`
+/// \[rad\], the T-Craft on station keeping, the minimum joint springs, the databases of
+/// `hydro` (None: the paper's hydrodynamics); the plant runs in `sea` for 2400 s (the
+/// first 600 s discarded) and the frequency domain takes `spectrum`'s components, both
+/// scaled to [`SMALL_SEA`].
+pub fn compare_in_small_sea(
+    case: crate::joints::JointCase,
+    heading: f64,
+    hydro: Option<[crate::hydro::HydroDb; 2]>,
+    sea: crate::waves::Sea,
+    spectrum: &crate::waves::Spectrum,
+) -> Result<Comparison, String> {
+    let params = super::PlantParams {
+        case,
+        initial_heading: heading,
+        station_keeping: super::StationKeeping { enabled: true, ..super::StationKeeping::default() },
+        ..super::PlantParams::default()
+    };
+    let inp = Inputs { amplitude: SMALL_SEA, joints: crate::joints::MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
+    let plant = Plant::with_hydro(params, sea, DESIGN_AMPLITUDE, 0.0, hydro)?;
+    let comps: Vec<(f64, f64)> = spectrum.comps.iter().map(|c| (c.0, c.1 * SMALL_SEA / DESIGN_AMPLITUDE)).collect();
+    compare(plant, &inp, &comps, 2400.0, 600.0).map_err(|e| e.to_string())
 }
