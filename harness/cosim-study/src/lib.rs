@@ -641,16 +641,22 @@ pub fn with_cell(spec: &SystemSpec, swept: &[String], cell: &Cell, fmus: &[Fmu])
         add_start(&mut s, name, StartValue::Real(*x))?;
     }
     for inst in &mut s.instances {
-        let md = &fmus[inst.fmu].md;
-        for (k, v) in &mut inst.start {
-            if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
-                if var.var_type() != fmi_import::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
-                    *v = StartValue::Int(*x as i64);
-                }
+        type_whole_numbers(inst, &fmus[inst.fmu].md);
+    }
+    Ok(s)
+}
+
+/// Start values given as numbers take their variable's type from the model description:
+/// a whole number for an Integer or Boolean variable becomes an integer (0 and 1 are
+/// Boolean values); the plan checks the rest.
+pub fn type_whole_numbers(inst: &mut cosim::spec::InstanceSpec, md: &fmi_import::md::ModelDescription) {
+    for (k, v) in &mut inst.start {
+        if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
+            if var.var_type() != fmi_import::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
+                *v = StartValue::Int(*x as i64);
             }
         }
     }
-    Ok(s)
 }
 
 /// Runs one cell: its metrics, or the error that ended it.

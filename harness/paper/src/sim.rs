@@ -22,20 +22,10 @@ impl Fmus {
     }
 }
 
+/// Start values as numbers; `run` types them by each FMU's model description (whole
+/// numbers for Integer parameters, 0 and 1 for Boolean ones).
 pub fn starts(list: &[(&str, f64)]) -> Vec<(String, StartValue)> {
-    list.iter()
-        .map(|(k, v)| {
-            // Integer parameters take whole numbers; Boolean ones are on when non-zero.
-            let sv = if ["jointCase", "wave.model", "wave.seed", "wave.components", "mode", "hydro.model", "wave.saelid.realisation"].contains(k) {
-                StartValue::Int(*v as i64)
-            } else if ["tcraft.stationKeeping", "p1.logScale", "p2.logScale", "enabled", "ramp.detached"].contains(k) {
-                StartValue::Bool(*v != 0.0)
-            } else {
-                StartValue::Real(*v)
-            };
-            (k.to_string(), sv)
-        })
-        .collect()
+    list.iter().map(|(k, v)| (k.to_string(), StartValue::Real(*v))).collect()
 }
 
 /// Recorded columns of a run, read by name.
@@ -88,8 +78,16 @@ pub struct RunSpec<'a> {
 /// ending the run itself leaves `stopped` set.
 pub fn run(spec: &RunSpec) -> Result<Series> {
     let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
-    let instances =
-        spec.instances.iter().enumerate().map(|(k, (n, _, s))| cosim::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() }).collect();
+    let instances = spec
+        .instances
+        .iter()
+        .enumerate()
+        .map(|(k, (n, fmu, s))| {
+            let mut inst = cosim::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() };
+            cosim_study::type_whole_numbers(&mut inst, &fmu.md);
+            inst
+        })
+        .collect();
     let connections = spec.connections.iter().map(|(a, b)| Connection::between(a, b)).collect::<cosim::Result<Vec<_>>>()?;
     let (algorithm, order): (Algorithm, Vec<String>) = match &spec.order {
         Some(o) => (Algorithm::GaussSeidel, o.iter().map(|s| s.to_string()).collect()),
