@@ -17,8 +17,21 @@ use ship_ramp_ship::waves::{Saelid, Sea, Spectrum};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    let old_saelid = args.windows(2).any(|w| w[0] == "--saelid-realisation" && w[1] == "2");
+    let (mut quick, mut old_saelid) = (false, false);
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match (a.as_str(), it.clone().next().map(String::as_str)) {
+            ("--quick", _) => quick = true,
+            ("--saelid-realisation", Some(r @ ("1" | "2"))) => {
+                old_saelid = r == "2";
+                it.next();
+            }
+            _ => {
+                eprintln!("frequency-check: unknown argument {a:?}\nusage: frequency-check [--quick] [--saelid-realisation 1|2]");
+                std::process::exit(2);
+            }
+        }
+    }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
     let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
     let a = SMALL_SEA;
