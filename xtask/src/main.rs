@@ -106,10 +106,10 @@ fn test(args: &[String]) -> Result<()> {
     let mut doc = cargo();
     doc.args(["doc", "--workspace", "--no-deps", "--quiet"]).env("RUSTDOCFLAGS", "-D warnings");
     run(&mut doc, "API documentation without warnings (cargo doc --no-deps)")?;
-    // The export layer stands alone: packaged (with the ABI crate it needs) and built from
+    // The export layer stands alone: packaged (with the ABI and schema crates it needs) and built from
     // the package, as a crate others can use to export FMUs from Rust.
     run(
-        cargo().args(["package", "--quiet", "--allow-dirty", "-p", "fmi2-abi", "-p", "fmi2-export"]),
+        cargo().args(["package", "--quiet", "--allow-dirty", "-p", "fmi2-abi", "-p", "fmi-schema", "-p", "fmi2-export"]),
         "fmi2-export as a package of its own (cargo package)",
     )?;
     let fmus = fmus::build_all()?;

@@ -5,8 +5,6 @@
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 #![warn(missing_docs)]
 
-pub mod schema;
-
 use std::os::raw::{c_char, c_int, c_uint, c_void};
 
 /// An FMU instance, as fmi2Instantiate returns it.

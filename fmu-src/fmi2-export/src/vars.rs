@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use fmi2_abi::schema::{Causality, Initial, VarType, Variability};
+pub use fmi_schema::{Causality, Initial, VarType, Variability};
 
 /// A start value.
 #[derive(Clone, Debug, PartialEq)]

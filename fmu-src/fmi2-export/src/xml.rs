@@ -36,41 +36,25 @@ pub fn unit_exponents(unit: &str) -> Option<[i32; 4]> {
     UNITS.iter().find(|(n, _)| *n == unit).map(|(_, e)| *e)
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
+use fmi_schema::{escape as esc, number as num};
 
-/// Shortest text that parses back to the same f64.
-fn num(x: f64) -> String {
-    if x == f64::INFINITY {
-        "INF".into()
-    } else if x == f64::NEG_INFINITY {
-        "-INF".into()
-    } else {
-        format!("{x:?}")
-    }
-}
-
-/// The full modelDescription.xml text for `info` with the given GUID.
-pub fn model_description(info: &ModelInfo, guid: &str) -> String {
-    let mut x = String::new();
-    let w = &mut x;
-    // Writing into a String cannot fail; the results of write! are ignored for that reason.
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="ramp-craft fmi2-export {}" generationDateAndTime="{}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        info.model_identifier,
-        guid,
-        esc(info.description),
-        env!("CARGO_PKG_VERSION"),
-        info.generation_date
-    );
-    let _ = writeln!(
-        w,
-        r#"  <CoSimulation modelIdentifier="{}" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        info.model_identifier
-    );
+/// The model description of `info` with the given GUID, as the schema's type.
+pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
+    use fmi_schema as s;
+    let mut md = s::ModelDescription::new(info.model_identifier, guid);
+    md.description = Some(info.description.to_string());
+    md.generation_tool = Some(format!("ramp-craft fmi2-export {}", env!("CARGO_PKG_VERSION")));
+    md.generation_date_and_time = Some(info.generation_date.to_string());
+    md.variable_naming_convention = Some("structured".into());
+    md.number_of_event_indicators = Some(0);
+    md.co_simulation = Some(s::CoSimulation {
+        model_identifier: info.model_identifier.to_string(),
+        can_handle_variable_communication_step_size: true,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        ..Default::default()
+    });
 
     // Units actually used: the catalogue's in its order, then any other one (declared
     // without base units, which the schema allows), so every unit a variable names is
@@ -84,129 +68,118 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
         }
     }
     if !used.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for (name, e) in &used {
-            let mut base = String::new();
-            for (k, sym) in ["kg", "m", "s", "rad"].iter().enumerate() {
-                if e[k] != 0 {
-                    let _ = write!(base, r#" {}="{}""#, sym, e[k]);
+        let units = used
+            .iter()
+            .map(|(name, e)| {
+                // kg, m, s and rad in the schema's order of eight (kg m s A K mol cd rad).
+                let exponents = [e[0], e[1], e[2], 0, 0, 0, 0, e[3]];
+                let display = match *name {
+                    "rad" => Some("deg"),
+                    "rad/s" => Some("deg/s"),
+                    _ => None,
+                };
+                s::Unit {
+                    name: name.to_string(),
+                    base_unit: (exponents != [0; 8]).then_some(s::BaseUnit { exponents, ..Default::default() }),
+                    display_units: display.map(|d| s::DisplayUnit { name: d.into(), factor: Some(DEG_PER_RAD), offset: None }).into_iter().collect(),
                 }
-            }
-            let _ = writeln!(w, r#"    <Unit name="{}">"#, esc(name));
-            if !base.is_empty() {
-                let _ = writeln!(w, "      <BaseUnit{base}/>");
-            }
-            if *name == "rad" {
-                let _ = writeln!(w, r#"      <DisplayUnit name="deg" factor="{}"/>"#, num(DEG_PER_RAD));
-            }
-            if *name == "rad/s" {
-                let _ = writeln!(w, r#"      <DisplayUnit name="deg/s" factor="{}"/>"#, num(DEG_PER_RAD));
-            }
-            let _ = writeln!(w, "    </Unit>");
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
+            })
+            .collect();
+        md.unit_definitions = Some(s::UnitDefinitions { units });
     }
 
     if info.variables.iter().any(|v| v.declared_type == Some(FILE_TYPE)) {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        let _ = writeln!(
-            w,
-            r#"    <SimpleType name="{FILE_TYPE}" description="a path to a file; a master resolves a relative path against the file that gives the value"><String/></SimpleType>"#
-        );
-        let _ = writeln!(w, "  </TypeDefinitions>");
+        md.type_definitions = Some(s::TypeDefinitions {
+            simple_types: vec![s::SimpleType {
+                name: FILE_TYPE.into(),
+                description: Some("a path to a file; a master resolves a relative path against the file that gives the value".into()),
+                base: Some(VarType::String),
+                enumeration: None,
+            }],
+        });
+    }
+    md.log_categories = Some(LOG_CATEGORIES.iter().map(|c| s::Category { name: c.name.into(), description: Some(c.description.into()) }).collect());
+    md.default_experiment = info.default_experiment.map(|d| s::DefaultExperiment {
+        start_time: Some(d.start),
+        stop_time: Some(d.stop),
+        tolerance: None,
+        step_size: Some(d.step),
+    });
+
+    for v in &info.variables {
+        let declared_type = v.declared_type.map(str::to_string);
+        let int = |x: Option<f64>| x.map(|m| m as i64);
+        let mut sv = s::ScalarVariable {
+            description: (!v.description.is_empty()).then(|| v.description.clone()),
+            causality: Some(v.causality),
+            variability: Some(v.variability),
+            // Inputs and the independent variable carry no initial attribute.
+            initial: v.initial.filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent)),
+            ..s::ScalarVariable::new(&v.name, v.vr)
+        };
+        match v.ty {
+            VarType::Real => {
+                sv.real = Some(s::RealAttrs {
+                    declared_type,
+                    unit: v.unit.map(str::to_string),
+                    display_unit: v.display_unit.map(str::to_string),
+                    min: v.min,
+                    max: v.max,
+                    start: match v.start {
+                        Some(Start::Real(x)) => Some(x),
+                        _ => None,
+                    },
+                })
+            }
+            VarType::Integer => {
+                sv.integer = Some(s::IntAttrs {
+                    declared_type,
+                    min: int(v.min),
+                    max: int(v.max),
+                    start: match v.start {
+                        Some(Start::Integer(x)) => Some(x.into()),
+                        _ => None,
+                    },
+                })
+            }
+            VarType::Boolean => {
+                sv.boolean = Some(s::BoolAttrs {
+                    start: match v.start {
+                        Some(Start::Boolean(x)) => Some(x.to_string()),
+                        _ => None,
+                    },
+                })
+            }
+            VarType::String => {
+                sv.string = Some(s::StrAttrs {
+                    declared_type,
+                    start: match &v.start {
+                        Some(Start::String(x)) => Some(x.clone()),
+                        _ => None,
+                    },
+                })
+            }
+        }
+        md.model_variables.variables.push(sv);
     }
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in LOG_CATEGORIES {
-        let _ = writeln!(w, r#"    <Category name="{}" description="{}"/>"#, c.name, esc(c.description));
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-
-    if let Some(d) = info.default_experiment {
-        let _ = writeln!(w, r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#, num(d.start), num(d.stop), num(d.step));
-    }
-
-    let _ = writeln!(w, "  <ModelVariables>");
-    for (i, v) in info.variables.iter().enumerate() {
-        let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let _ = write!(w, r#"    <ScalarVariable name="{}" valueReference="{}""#, esc(&v.name), v.vr);
-        if !v.description.is_empty() {
-            let _ = write!(w, r#" description="{}""#, esc(&v.description));
-        }
-        let _ = write!(w, r#" causality="{}" variability="{}""#, v.causality.as_str(), v.variability.as_str());
-        // Inputs and the independent variable carry no initial attribute.
-        if let Some(ini) = v.initial {
-            if !matches!(v.causality, Causality::Input | Causality::Independent) {
-                let _ = write!(w, r#" initial="{}""#, ini.as_str());
-            }
-        }
-        let _ = writeln!(w, ">");
-        let mut attrs = String::new();
-        if let Some(t) = v.declared_type {
-            let _ = write!(attrs, r#" declaredType="{}""#, esc(t));
-        }
-        if let Some(u) = v.unit {
-            let _ = write!(attrs, r#" unit="{}""#, esc(u));
-        }
-        if let Some(u) = v.display_unit {
-            let _ = write!(attrs, r#" displayUnit="{}""#, esc(u));
-        }
-        let show_range = v.ty != VarType::Boolean && v.ty != VarType::String;
-        if show_range {
-            if let Some(m) = v.min {
-                let _ = write!(attrs, r#" min="{}""#, if v.ty == VarType::Integer { format!("{}", m as i64) } else { num(m) });
-            }
-            if let Some(m) = v.max {
-                let _ = write!(attrs, r#" max="{}""#, if v.ty == VarType::Integer { format!("{}", m as i64) } else { num(m) });
-            }
-        }
-        match &v.start {
-            Some(Start::Real(s)) => {
-                let _ = write!(attrs, r#" start="{}""#, num(*s));
-            }
-            Some(Start::Integer(s)) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            Some(Start::Boolean(s)) => {
-                let _ = write!(attrs, r#" start="{s}""#);
-            }
-            Some(Start::String(s)) => {
-                let _ = write!(attrs, r#" start="{}""#, esc(s));
-            }
-            None => {}
-        }
-        let _ = writeln!(w, "      <{}{attrs}/>", v.ty.name());
-        let _ = writeln!(w, "    </ScalarVariable>");
-    }
-    let _ = writeln!(w, "  </ModelVariables>");
-
-    let _ = writeln!(w, "  <ModelStructure>");
-    let outputs: Vec<usize> = info.variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
-    let _ = writeln!(w, "    <Outputs>");
-    for i in &outputs {
-        let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
-    }
-    let _ = writeln!(w, "    </Outputs>");
-    let initial_unknowns: Vec<usize> = info
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
-                || v.causality == Causality::CalculatedParameter
-        })
-        .map(|(i, _)| i + 1)
-        .collect();
+    let index = |keep: &dyn Fn(&crate::vars::Variable) -> bool| -> Vec<s::Unknown> {
+        info.variables.iter().enumerate().filter(|(_, v)| keep(v)).map(|(i, _)| s::Unknown { index: i + 1 }).collect()
+    };
+    md.model_structure.outputs = Some(s::Unknowns { unknowns: index(&|v| v.causality == Causality::Output) });
+    let initial_unknowns = index(&|v| {
+        (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+            || v.causality == Causality::CalculatedParameter
+    });
     if !initial_unknowns.is_empty() {
-        let _ = writeln!(w, "    <InitialUnknowns>");
-        for i in &initial_unknowns {
-            let _ = writeln!(w, r#"      <Unknown index="{i}"/>"#);
-        }
-        let _ = writeln!(w, "    </InitialUnknowns>");
+        md.model_structure.initial_unknowns = Some(s::Unknowns { unknowns: initial_unknowns });
     }
-    let _ = writeln!(w, "  </ModelStructure>");
-    let _ = writeln!(w, "</fmiModelDescription>");
-    x
+    md
+}
+
+/// The full modelDescription.xml text for `info` with the given GUID.
+pub fn model_description(info: &ModelInfo, guid: &str) -> String {
+    schema(info, guid).to_xml()
 }
 
 /// FNV-1a, 64 bit, with a chosen offset basis.

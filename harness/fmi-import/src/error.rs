@@ -25,6 +25,12 @@ pub enum Error {
     Interrupted(PathBuf),
 }
 
+impl From<fmi_schema::Error> for Error {
+    fn from(e: fmi_schema::Error) -> Self {
+        Error::ModelDescription { line: e.line, msg: e.msg }
+    }
+}
+
 /// A result with [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
 

@@ -77,7 +77,7 @@ impl Fmu {
         }
         let text = crate::archive::read_text(&md_path, crate::archive::MAX_DESCRIPTION, "modelDescription.xml")
             .map_err(io("reading modelDescription.xml"))?;
-        let (md, types) = ModelDescription::parse_any(&text)?;
+        let (md, types) = crate::md::parse_any(&text)?;
         let id = md.model_identifier()?.to_string();
         let platform = if types.is_some() { PLATFORM3 } else { PLATFORM };
         let bin = dir.path().join("binaries").join(platform).join(format!("{id}.so"));

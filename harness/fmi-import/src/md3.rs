@@ -12,7 +12,7 @@ use crate::fmi3::{Type3, TypeMap};
 use crate::md::{
     BoolAttrs, CoSimulation, DefaultExperiment, IntAttrs, ModelDescription, ModelStructure, ModelVariables, RealAttrs, ScalarVariable, StrAttrs,
 };
-use fmi2_abi::schema::{Causality, Initial, Variability};
+use fmi_schema::{Causality, Initial, Variability};
 
 fn line(n: roxmltree::Node) -> usize {
     n.document().text_pos_at(n.range().start).row as usize
@@ -45,9 +45,8 @@ fn int_attr(n: roxmltree::Node, name: &str) -> Result<Option<i64>> {
     }
 }
 
-/// Reads an FMI 3.0 model description (fmiVersion 3.x).
-pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| Error::ModelDescription { line: None, msg: format!("not well-formed XML: {e}") })?;
+/// Reads an FMI 3.0 model description (fmiVersion 3.x) from its parsed document.
+pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, TypeMap)> {
     let root = doc.root_element();
     let need = |n: roxmltree::Node, a: &str| {
         n.attribute(a).map(str::to_string).ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
@@ -68,7 +67,7 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
                 can_get_and_set_fmu_state: flag("canGetAndSetFMUState"),
                 can_serialize_fmu_state: flag("canSerializeFMUState"),
                 can_be_instantiated_only_once_per_process: flag("canBeInstantiatedOnlyOncePerProcess"),
-                needs_execution_tool: false,
+                ..Default::default()
             })
         }
         None => None,
@@ -96,7 +95,9 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
             .trim()
             .parse()
             .map_err(|_| err(v, format!("variable \"{name}\": valueReference \"{vr_text}\" is not an unsigned 32-bit number")))?;
-        if let Some(first) = names.insert(name.clone(), line(v)) {
+        // The byte position of the first declaration; its line is counted only on error.
+        if let Some(first) = names.insert(name.clone(), v.range().start) {
+            let first = doc.text_pos_at(first).row;
             return Err(err(v, format!("variable \"{name}\" is declared twice (first at line {first})")));
         }
         let schema = |attr: &str| v.attribute(attr).map(str::trim);
@@ -140,6 +141,7 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
         match Type3::parse(tag) {
             Some(Type3::Float64 | Type3::Float32) => {
                 sv.real = Some(RealAttrs {
+                    declared_type: v.attribute("declaredType").map(str::to_string),
                     unit: v.attribute("unit").map(str::to_string),
                     display_unit: v.attribute("displayUnit").map(str::to_string),
                     min: float_attr(v, "min")?,
@@ -190,6 +192,7 @@ pub fn parse(text: &str) -> Result<(ModelDescription, TypeMap)> {
         default_experiment,
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure::default(),
+        ..Default::default()
     };
     Ok((md, types))
 }

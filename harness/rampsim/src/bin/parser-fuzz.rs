@@ -180,7 +180,7 @@ fn readers(root: &Path) -> Vec<Reader> {
                 seed(root, "tests/fmus/Fmi3Types.xml"),
             ],
             read: |_, b| {
-                let _ = fmi_import::md::ModelDescription::parse_any(&String::from_utf8_lossy(b));
+                let _ = fmi_import::md::parse_any(&String::from_utf8_lossy(b));
             },
         },
         Reader {
