@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FinLqr" guid="{5f82cb7e-825a-2715-6a79-e0636d1c8972}" description="Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FinLqr" guid="{d03053c8-a27f-5bfc-9519-1210ef4cb8f7}" description="Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="FinLqr" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

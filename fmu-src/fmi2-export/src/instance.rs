@@ -66,7 +66,7 @@ pub struct Snapshot<M: Model> {
     pub sim: Sim<M>,
 }
 
-const MAGIC: &[u8; 8] = b"RCFMUST1";
+const MAGIC: &[u8; 8] = b"RCFMUST2";
 
 /// Relative difference within which a communication step is the previous one.
 pub const STEP_SNAP: f64 = 1e-12;
@@ -446,8 +446,8 @@ impl<M: Model> Instance<M> {
         self.sim.outputs_dirty = true;
     }
 
-    /// Layout: magic, GUID length and GUID, the postcard body, and an FNV-1a checksum
-    /// of all that (8 bytes, little endian).
+    /// Layout: magic, GUID length and GUID, the postcard body, and the CRC-32 of all that
+    /// (4 bytes, little endian).
     pub fn serialize(&self, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
         let mut out = Vec::new();
         out.extend_from_slice(MAGIC);
@@ -456,7 +456,7 @@ impl<M: Model> Instance<M> {
         out.extend_from_slice(guid);
         let body = postcard::to_stdvec(&snap.sim).map_err(|e| format!("serializing the FMU state failed: {e}"))?;
         out.extend_from_slice(&body);
-        let sum = fnv1a(&out);
+        let sum = crc32fast::hash(&out);
         out.extend_from_slice(&sum.to_le_bytes());
         Ok(out)
     }
@@ -490,13 +490,13 @@ impl<M: Model> Instance<M> {
     /// A saved state from bytes, checked (checksum, then every value as a setter checks it).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let bad = || "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string();
-        if bytes.len() < 20 || &bytes[..8] != MAGIC {
+        if bytes.len() < 16 || &bytes[..8] != MAGIC {
             return Err(bad());
         }
-        let (bytes, sum) = bytes.split_at(bytes.len() - 8);
-        let mut stored = [0u8; 8];
+        let (bytes, sum) = bytes.split_at(bytes.len() - 4);
+        let mut stored = [0u8; 4];
         stored.copy_from_slice(sum);
-        if fnv1a(bytes) != u64::from_le_bytes(stored) {
+        if crc32fast::hash(bytes) != u32::from_le_bytes(stored) {
             return Err("fmi2DeSerializeFMUstate: the bytes are damaged (checksum mismatch)".into());
         }
         let mut len = [0u8; 4];
@@ -521,10 +521,4 @@ impl<M: Model> Instance<M> {
         self.check_restored(&sim).map_err(|e| format!("fmi2DeSerializeFMUstate: refused: {e}"))?;
         Ok(Snapshot { sim })
     }
-}
-
-/// FNV-1a, 64 bit: the checksum of a serialized state (it catches damaged bytes; the
-/// checks of `check_restored` catch edited ones).
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
 }

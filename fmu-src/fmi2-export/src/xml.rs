@@ -182,23 +182,18 @@ pub fn model_description(info: &ModelInfo, guid: &str) -> String {
     schema(info, guid).to_xml()
 }
 
-/// FNV-1a, 64 bit, with a chosen offset basis.
-fn fnv1a(bytes: &[u8], basis: u64) -> u64 {
-    let mut h = basis;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
+/// The namespace of the project's name-based GUIDs (itself the version-5 UUID of the
+/// URL of the FMI standard's page in the URL namespace, so that it is reproducible).
+fn namespace() -> uuid::Uuid {
+    uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, b"https://fmi-standard.org/")
 }
 
-/// A GUID that is a hash of the model description written with a placeholder GUID: it
-/// changes whenever a variable, unit or attribute changes, and differs between models.
+/// A GUID that is the name-based UUID (version 5, RFC 9562) of the model description
+/// written with a placeholder GUID: it changes whenever a variable, unit or attribute
+/// changes, and differs between models.
 pub fn guid_of(info: &ModelInfo) -> String {
     let text = model_description(info, "{GUID}");
-    let a = fnv1a(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
-    let b = fnv1a(text.as_bytes(), 0x6c62_272e_07bb_0142);
-    format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", (a >> 32) as u32, (a >> 16) as u16, a as u16, (b >> 48) as u16, b & 0xffff_ffff_ffff)
+    format!("{{{}}}", uuid::Uuid::new_v5(&namespace(), text.as_bytes()).hyphenated())
 }
 
 impl ModelInfo {
