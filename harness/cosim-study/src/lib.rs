@@ -29,6 +29,8 @@
 //! Configurations (`[[configuration]]` with a name, a system and start values) are the
 //! outermost dimension. Each cell is independent; a failed cell is a row with its error.
 
+#![warn(missing_docs)]
+
 pub mod regimes;
 
 use cosim::error::{io, Error, Result};
@@ -42,19 +44,26 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// A study file as written (see the crate's example).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudyFile {
+    /// The one system every cell runs, relative to the study file (instead of `configuration` tables).
     #[serde(default)]
     pub system: Option<PathBuf>,
+    /// How the sweeps combine into cells (default: cross).
     #[serde(default)]
     pub combine: Combine,
+    /// Values that replace the systems' own experiment.
     #[serde(default)]
     pub experiment: ExperimentOverride,
+    /// The `[[configuration]]` tables: the outermost dimension, each with its own system.
     #[serde(default, rename = "configuration")]
     pub configurations: Vec<Configuration>,
+    /// The `[[sweep]]` tables, one dimension each; crossed, the first varies slowest.
     #[serde(default, rename = "sweep")]
     pub sweeps: Vec<Sweep>,
+    /// The `[[metric]]` tables: the results table's columns after the swept values.
     #[serde(default, rename = "metric")]
     pub metrics: Vec<Metric>,
     /// Settings of tools that read the table (the operability assessment); the sweep
@@ -63,51 +72,74 @@ pub struct StudyFile {
     pub operability: Option<toml::Table>,
 }
 
+/// How the sweeps' dimensions combine into cells.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Combine {
+    /// Every combination of the sweeps' value sets, the first sweep varying slowest (the default).
     #[default]
     Cross,
+    /// The i-th value set of every sweep together; all sweeps must have the same length.
     Zip,
 }
 
+/// The `[experiment]` table of a study file: values that replace the systems' own.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExperimentOverride {
+    /// The start time \[s\].
     pub start: Option<f64>,
+    /// The stop time \[s\].
     pub stop: Option<f64>,
+    /// The communication step size \[s\].
     pub step: Option<f64>,
 }
 
+/// A `[[configuration]]` table: a named system with start values of its own.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Configuration {
+    /// The configuration's name, written in the table's `configuration` column.
     pub name: String,
+    /// Its system file, relative to the study file.
     pub system: PathBuf,
+    /// Start values by `instance.variable`; a value that names a file resolves against the study's folder.
     #[serde(default)]
     pub start: BTreeMap<String, StartValue>,
 }
 
+/// A `[[sweep]]` table: one dimension of the study, given by exactly one of its value sources.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sweep {
+    /// The swept start values as `instance.variable`, which take each value set together.
     pub variables: Vec<String>,
+    /// The values, as listed; every variable takes each.
     pub values: Option<Vec<f64>>,
+    /// `[a, b, n]`: n values evenly spaced from a to b.
     pub linspace: Option<(f64, f64, usize)>,
+    /// `[a, b, n]`: n values from 10^a to 10^b, evenly spaced in the exponent.
     pub logspace: Option<(f64, f64, usize)>,
+    /// `n`: the values 1 to n (seeds of random inputs).
     pub seeds: Option<usize>,
+    /// Value sets, one value per variable each.
     pub rows: Option<Vec<Vec<f64>>>,
     /// A CSV file with one column per variable (by name) and a row per value set.
     pub table: Option<PathBuf>,
 }
 
+/// A `[[metric]]` table: one column of the results table, computed while each run streams.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Metric {
+    /// The column's name: unique, not empty, without commas, quotes or line breaks.
     pub name: String,
+    /// What is computed.
     pub kind: MetricKind,
+    /// The recorded variable it reads, as `instance.variable` (every kind but `within`).
     #[serde(default)]
     pub variable: Option<String>,
+    /// The time from the run's start whose samples are left out \[s\] (default 0).
     #[serde(default)]
     pub settle: f64,
     /// For `percentile`: in 0..=100, of |x|.
@@ -122,19 +154,28 @@ pub struct Metric {
     /// For `band_fraction`: the forcing frequency \[rad/s\] and the band in multiples of it.
     #[serde(default)]
     pub omega: Option<f64>,
+    /// For `band_fraction`: the band `[lo, hi]` in multiples of `omega`, with 0 ≤ lo < hi.
     #[serde(default)]
     pub band: Option<[f64; 2]>,
 }
 
+/// What a metric computes from the samples after the settling time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MetricKind {
+    /// √(2 mean(x²)): the amplitude of a sine with the samples' RMS (taken about zero, not the mean).
     Amplitude,
+    /// The largest |x|.
     MaxAbs,
+    /// The root mean square √(mean(x²)).
     Rms,
+    /// The mean of x.
     Mean,
+    /// The `p`-th percentile of |x|.
     Percentile,
+    /// The fraction of samples at which every one of `limits` holds.
     Within,
+    /// The value of the last sample of the run.
     Final,
     /// (max − min)/mean of the half range over `windows` windows ([`regimes::windows`]).
     WindowSpread,
@@ -142,12 +183,17 @@ pub enum MetricKind {
     BandFraction,
 }
 
+/// A bound of a `within` metric; the bounds given must all hold.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limit {
+    /// The recorded variable it bounds, as `instance.variable`.
     pub variable: String,
+    /// The largest |x| allowed.
     pub max_abs: Option<f64>,
+    /// The smallest x allowed.
     pub min: Option<f64>,
+    /// The largest x allowed.
     pub max: Option<f64>,
 }
 
@@ -160,7 +206,9 @@ impl Limit {
 /// One cell: its index, configuration, and the start values of its swept variables.
 #[derive(Debug, Clone)]
 pub struct Cell {
+    /// The cell's index: its row's `cell` column, counting with the configurations outermost.
     pub index: usize,
+    /// The index of its configuration in [`Study::configurations`].
     pub configuration: usize,
     /// The swept values, one per variable of [`Study::swept`] (whose names are stored
     /// once for all cells).
@@ -172,12 +220,15 @@ pub type ConfigurationSpec = (String, PathBuf, Vec<(String, StartValue)>);
 
 /// A study ready to run: its file, its configurations' systems, its cells.
 pub struct Study {
+    /// The study file's path.
     pub path: PathBuf,
+    /// The study file as read (and as a caller of [`Study::read_with`] changed it).
     pub file: StudyFile,
     /// Per configuration: name, system path, extra start values.
     pub configurations: Vec<ConfigurationSpec>,
     /// The swept variables, in column order.
     pub swept: Vec<String>,
+    /// Every cell, in index order.
     pub cells: Vec<Cell>,
     /// FNV-1a of the study file's bytes and of each system file's (provenance).
     pub hash: String,
@@ -282,6 +333,7 @@ impl Sweep {
 }
 
 impl Study {
+    /// Reads a study file: its configurations, its metrics checked and its cells laid out.
     pub fn read(path: &Path) -> Result<Self> {
         Self::read_with(path, |_| {})
     }
@@ -427,7 +479,7 @@ impl Study {
 }
 
 /// Streaming metrics of one run (an observer: nothing of the trajectory is kept but the
-/// samples a percentile needs).
+/// samples a percentile, a window spread or a band fraction needs).
 pub struct Metrics<'a> {
     metrics: &'a [Metric],
     /// Per metric, the column of its variable (or of each limit's).
@@ -557,7 +609,9 @@ impl Observer for Metrics<'_> {
 
 /// The FMUs and checked plans of every configuration, loaded once for all cells.
 pub struct Prepared {
+    /// Per configuration, its FMUs, loaded.
     pub fmus: Vec<Vec<Fmu>>,
+    /// Per configuration, its system with the configuration's start values added.
     pub specs: Vec<SystemSpec>,
     /// Per configuration, the sorted GUIDs of its FMUs (provenance).
     pub guids: Vec<Vec<String>>,
@@ -565,6 +619,7 @@ pub struct Prepared {
 }
 
 impl Study {
+    /// Loads every configuration's system and FMUs, adds its start values and checks the plan of its first cell.
     pub fn prepare(&self) -> Result<Prepared> {
         let e = &self.file.experiment;
         let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: Metrics::variables(&self.file.metrics) };
@@ -1039,6 +1094,7 @@ fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {
     std::fs::write(&p, s).map_err(io(format!("writing {}", p.display())))
 }
 
+/// The provenance file of the results table `out`: `OUT.provenance.json` beside it.
 pub fn provenance_path(out: &Path) -> PathBuf {
     let mut p = out.as_os_str().to_owned();
     p.push(".provenance.json");

@@ -59,13 +59,18 @@ pub const STANDARD_BANDS: [(&str, (f64, f64)); 5] =
 /// than [`TRANSIENT_SPREAD`] is flagged a transient (or not stationary).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Windows {
+    /// The half range (max − min)/2 of each window, in time order.
     pub half_ranges: Vec<f64>,
+    /// The half ranges' (max − min)/mean; 0 when their mean is not positive.
     pub spread: f64,
+    /// Whether the spread exceeds [`TRANSIENT_SPREAD`] (or is NaN).
     pub transient: bool,
 }
 
+/// The spread of the windows' half ranges above which [`windows`] flags a run a transient (20 %).
 pub const TRANSIENT_SPREAD: f64 = 0.2;
 
+/// The statistics of `x` split into `windows` equal windows (at least one); samples after the last whole window are left out.
 pub fn windows(x: &[f64], windows: usize) -> Windows {
     let w = windows.max(1);
     let len = x.len() / w;
@@ -123,10 +128,12 @@ pub fn efold_time(a: &[f64], b: &[f64], dt: f64) -> Option<f64> {
 pub struct Branch {
     /// "up" or "down": the direction of the sweep that found it.
     pub sweep: &'static str,
+    /// (level, response) at each level of the branch, in the sweep's order.
     pub points: Vec<(f64, f64)>,
 }
 
 impl Branch {
+    /// The lowest and the highest level of the branch (NaN for an empty one).
     pub fn levels(&self) -> (f64, f64) {
         let f = self.points.first().map_or(f64::NAN, |p| p.0);
         let l = self.points.last().map_or(f64::NAN, |p| p.0);
@@ -138,20 +145,27 @@ impl Branch {
 /// [`branches`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Jump {
+    /// "up" or "down": the direction of the sweep it happened in.
     pub sweep: &'static str,
+    /// The level before the jump.
     pub from_level: f64,
+    /// The level after the jump.
     pub to_level: f64,
+    /// The response at `from_level`.
     pub from_value: f64,
+    /// The response at `to_level`.
     pub to_value: f64,
 }
 
 /// What a continuation sweep found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Branches {
+    /// The branches: those of the sweep up first, then those of the sweep down.
     pub branches: Vec<Branch>,
+    /// The jumps, those of the sweep up first.
     pub jumps: Vec<Jump>,
     /// Levels where the up and the down sweep end on states that differ by more than the
-    /// rule: two states coexist there.
+    /// rule: two states coexist there, as (level, response up, response down).
     pub coexisting: Vec<(f64, f64, f64)>,
 }
 
@@ -186,8 +200,9 @@ pub fn branches(up: &[(f64, f64)], down: &[(f64, f64)], jump: f64) -> Branches {
 }
 
 /// The levels of a continuation sweep: `levels` up, then back down without repeating the
-/// top, and the input table that holds each for `hold` seconds (after a 20 s linear
-/// change from the one before): (time, value) rows.
+/// top, and the input table that holds each for `hold` seconds (after a linear change
+/// from the one before over 20 s, or a quarter of `hold` if that is shorter): (time,
+/// value) rows.
 pub fn continuation_table(levels: &[f64], hold: f64) -> (Vec<f64>, Vec<(f64, f64)>) {
     let mut seq: Vec<f64> = levels.to_vec();
     seq.extend(levels.iter().rev().skip(1));

@@ -114,6 +114,7 @@ fn writer(mut out: Out, kinds: Vec<ColumnKind>, rx: std::sync::mpsc::Receiver<Ms
 }
 
 impl CsvWriter {
+    /// Starts a CSV at `path` (standard output without one) and writes its header: `time`, then `header`, quoted where needed.
     pub fn create(path: Option<&Path>, header: &[String]) -> Result<Self> {
         let (mut out, what): (Out, String) = match path {
             Some(p) => (Box::new(std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?), p.display().to_string()),
@@ -263,11 +264,14 @@ impl Drop for CsvWriter {
 /// value sets, such as a site's sea states). Lines starting with `#` are comments.
 #[derive(Debug, Clone)]
 pub struct NumberTable {
+    /// The column names, in the header's order.
     pub names: Vec<String>,
+    /// The rows, one value per column.
     pub rows: Vec<Vec<f64>>,
 }
 
 impl NumberTable {
+    /// Reads the table at `path`; every cell must be a finite number and every row as long as the header.
     pub fn read(path: &Path) -> Result<Self> {
         let text =
             fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
@@ -303,12 +307,16 @@ impl NumberTable {
 /// held constant outside its range.
 #[derive(Debug, Clone)]
 pub struct InputTable {
+    /// The input columns' names, in the header's order (without `time`).
     pub names: Vec<String>,
+    /// The rows' times, never decreasing \[s\].
     pub time: Vec<f64>,
+    /// Each input column's values, one per row (`true` and `false` read as 1 and 0).
     pub columns: Vec<Vec<f64>>,
 }
 
 impl InputTable {
+    /// Reads the input file at `path`: `time` first, no name twice, finite numbers, times that do not decrease, at least one row.
     pub fn read(path: &Path) -> Result<Self> {
         let text =
             fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "input file").map_err(io(format!("reading {}", path.display())))?;

@@ -15,19 +15,43 @@ pub enum Error {
     Csv(String),
     /// Reading or writing a file.
     #[error("{what}: {source}")]
-    Io { what: String, source: std::io::Error },
+    Io {
+        /// What was being read or written.
+        what: String,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
     /// An FMU gave a NaN or infinite output.
     #[error(
         "instance \"{instance}\": {variable} is {value} at t = {time}: a co-simulation exchanges finite numbers only (rampsim --allow-nonfinite \
         records it and goes on)"
     )]
-    NonFinite { instance: String, variable: String, value: f64, time: f64 },
+    NonFinite {
+        /// The instance that gave it.
+        instance: String,
+        /// The variable's name within the instance.
+        variable: String,
+        /// The value read (NaN or ±infinity).
+        value: f64,
+        /// The simulation time it was read at \[s\].
+        time: f64,
+    },
     /// A signal asked the run to stop.
     #[error("interrupted at t = {time} after {steps} steps")]
-    Interrupted { time: f64, steps: u64 },
+    Interrupted {
+        /// The simulation time the run had reached \[s\].
+        time: f64,
+        /// The steps it had completed.
+        steps: u64,
+    },
     /// A signal asked a sweep to stop.
     #[error("interrupted after {cells} of {total} cells")]
-    SweepInterrupted { cells: usize, total: usize },
+    SweepInterrupted {
+        /// The cells whose rows were written.
+        cells: usize,
+        /// The cells of the whole sweep.
+        total: usize,
+    },
 }
 
 /// A result with [`Error`].

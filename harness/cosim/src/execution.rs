@@ -15,10 +15,13 @@ use std::time::{Duration, Instant};
 /// How a run went.
 #[derive(Debug, Clone)]
 pub struct Summary {
+    /// The communication steps taken.
     pub steps: u64,
+    /// The clock when the run stopped \[s\]: the end of the last step, also when an FMU ended the run during it.
     pub final_time: f64,
     /// Set when an FMU ended the run itself (fmi2Discard).
     pub ended_early: Option<String>,
+    /// The wall-clock time the run took, observers included.
     pub wall: Duration,
 }
 
@@ -31,7 +34,9 @@ pub type SavedState = (f64, u64, Vec<Vec<u8>>);
 
 /// A system being simulated: its instances and the values exchanged between them.
 pub struct Simulation<'f> {
+    /// The checked system being run.
     pub plan: &'f Plan,
+    /// The FMU instances, in the plan's order (the index of [`VarRef::instance`]).
     pub instances: Vec<Box<dyn Slave + Send + 'f>>,
     /// Recorded Real variables grouped per instance (one fmi2GetReal each):
     /// (instance, value references, positions in the row, buffer).
@@ -348,6 +353,7 @@ impl<'f> Simulation<'f> {
         Ok((self.time, self.steps, v))
     }
 
+    /// Restores a state from [`Simulation::save`]: every instance's, the clock and the step count.
     pub fn restore(&mut self, saved: &SavedState) -> Result<()> {
         for (inst, s) in self.instances.iter_mut().zip(&saved.2) {
             inst.restore_state(s, saved.0)?;
@@ -357,6 +363,7 @@ impl<'f> Simulation<'f> {
         Ok(())
     }
 
+    /// Terminates every instance (`fmi2Terminate`), stopping at the first error.
     pub fn terminate(&mut self) -> Result<()> {
         for inst in &mut self.instances {
             inst.terminate()?;

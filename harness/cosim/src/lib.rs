@@ -7,6 +7,8 @@
 //! Gauss–Seidel data exchange, owning the clock → its [`observer::Observer`]s (CSV,
 //! in-memory series, progress) receive the samples.
 
+#![warn(missing_docs)]
+
 pub mod csv;
 pub mod error;
 pub mod execution;

@@ -17,6 +17,7 @@ pub enum ColumnKind {
     Text,
 }
 
+/// What receives a run's output: told the recorded columns, then given every sample and the progress, and finished at the end.
 pub trait Observer {
     /// The names of the recorded columns, once before the first sample.
     fn columns(&mut self, _names: &[String]) -> Result<()> {
@@ -60,6 +61,7 @@ pub struct TimeSeries {
     every: u64,
     initial: bool,
     names: Vec<String>,
+    /// The kept samples' times \[s\].
     pub time: Vec<f64>,
     columns: Vec<Vec<f64>>,
 }

@@ -10,6 +10,7 @@ use crate::ssp::{attr, bad, elements, esc, fmu_index, line, num, typed_value, un
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
+/// The XML namespace of OSP system structures (`OspSystemStructure.xml`).
 pub const NS: &str = "http://opensimulationplatform.com/MSMI/OSPSystemStructure";
 
 fn child<'a, 'i>(n: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {

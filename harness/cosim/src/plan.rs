@@ -15,8 +15,11 @@ pub const MAX_STEPS: u64 = 1_000_000_000;
 /// type.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VarRef {
+    /// The instance's index in [`Plan::names`].
     pub instance: usize,
+    /// The variable's value reference in its FMU.
     pub vr: u32,
+    /// The variable's type, which picks the getter and setter it is exchanged with.
     pub ty: VarType,
 }
 
@@ -44,6 +47,7 @@ pub(crate) struct StartSet {
 /// Everything a run needs, checked against the model descriptions before any step.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The instances' names, in the system's order.
     pub names: Vec<String>,
     /// Index into the FMUs passed to [`Plan::new`], per instance.
     pub fmu_of: Vec<usize>,
@@ -51,10 +55,15 @@ pub struct Plan {
     pub(crate) links: Vec<Link>,
     /// The recorded variables and their column names.
     pub record: Vec<(VarRef, String)>,
+    /// The order the instances step in, as indices into `names`: the system's `order` under Gauss–Seidel, else `0..n`.
     pub order: Vec<usize>,
+    /// The run's start time \[s\].
     pub start: f64,
+    /// The run's stop time \[s\].
     pub stop: f64,
+    /// The communication step size \[s\].
     pub step: f64,
+    /// How outputs reach inputs within a step: all before stepping (Jacobi) or instance by instance (Gauss–Seidel).
     pub algorithm: Algorithm,
     /// Input-file columns: the input, its column, and whether it is held piecewise
     /// constant (Integer, Boolean and discrete or tunable Real inputs) rather than

@@ -19,6 +19,7 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
+    /// The name a system file gives the algorithm: `jacobi` or `gauss-seidel`.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Jacobi => "jacobi",
@@ -30,9 +31,13 @@ impl Algorithm {
 /// A start value as written in a file or on the command line.
 #[derive(Debug, Clone)]
 pub enum StartValue {
+    /// A boolean (`true`, `false`).
     Bool(bool),
+    /// A whole number.
     Int(i64),
+    /// A number with a fraction or an exponent.
     Real(f64),
+    /// A string.
     Text(String),
 }
 
@@ -81,9 +86,13 @@ impl StartValue {
 /// One connection: `to = factor * from + offset`, by (instance, variable) names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Connection {
+    /// The output read: (instance, variable).
     pub from: (String, String),
+    /// The input set: (instance, variable).
     pub to: (String, String),
+    /// The factor applied to the output's value.
     pub factor: f64,
+    /// The offset added after the factor, in the input's unit.
     pub offset: f64,
 }
 
@@ -97,22 +106,26 @@ impl Connection {
 /// One instance of an FMU.
 #[derive(Debug, Clone)]
 pub struct InstanceSpec {
+    /// The instance's name: unique in the system, not empty and without a dot.
     pub name: String,
     /// Index into the FMUs passed along with the spec.
     pub fmu: usize,
     /// Start values of parameters and inputs, by variable name, in the order the file gives
-    /// them; the run sets them in this order after fmi2SetupExperiment and again in
-    /// initialization mode (`execution`).
+    /// them; the run sets them in this order after fmi2SetupExperiment and, those FMI 2.0
+    /// allows there (inputs, `initial = "exact"`), again in initialization mode (`execution`).
     pub start: Vec<(String, StartValue)>,
 }
 
 /// The experiment: time span, communication step and data exchange.
 #[derive(Debug, Clone)]
 pub struct ExperimentSpec {
+    /// The start time \[s\].
     pub start: f64,
+    /// The stop time \[s\].
     pub stop: f64,
     /// The communication step \[s\]; the last step is shortened to end at `stop`.
     pub step: f64,
+    /// How the instances exchange data within a communication step.
     pub algorithm: Algorithm,
     /// Gauss–Seidel order by instance name (empty: declaration order).
     pub order: Vec<String>,
@@ -121,11 +134,14 @@ pub struct ExperimentSpec {
 /// A system of FMU instances, their connections, what to record and the experiment.
 #[derive(Debug, Clone)]
 pub struct SystemSpec {
+    /// The FMU instances, in declaration order.
     pub instances: Vec<InstanceSpec>,
+    /// The connections from outputs to inputs.
     pub connections: Vec<Connection>,
     /// `instance.variable` names (with one instance, plain variable names too); empty:
     /// every output.
     pub record: Vec<String>,
+    /// The time span, communication step and data exchange of the run.
     pub experiment: ExperimentSpec,
     /// Inputs of the first instance read from a table (`rampsim simulate --input-file`).
     pub input_table: Option<InputTable>,

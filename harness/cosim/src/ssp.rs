@@ -21,25 +21,35 @@ use fmi_import::md::{Causality, ModelDescription, VarType};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The XML namespace of SSP 1.0 system structure descriptions (`.ssd`).
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
+/// The XML namespace of SSP 1.0's common elements (annotations, linear transformations, connector types).
 pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
+/// The XML namespace of SSP 1.0 parameter values (`.ssv`).
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+/// The XML namespace of SSP 1.0 parameter mappings (`.ssm`).
 pub const NS_SSM: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterMapping";
+/// The XML namespace of the Open Simulation Platform's SSP annotations (the fixed-step algorithm's step size).
 pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 /// The annotation type rampsim reads and writes: the recorded variables and the data
 /// exchange, which the SSP standard leaves to tools.
 pub const RAMPSIM_ANNOTATION: &str = "org.rampcraft.rampsim";
+/// The XML namespace of the elements inside rampsim's annotation (`rampsim:Run`).
 pub const NS_RAMPSIM: &str = "https://github.com/rampcraft/rampsim/ssp-annotation";
 
 /// A system read from a file: the FMU of each instance (indexed by its `fmu`), the
 /// system, and the folder an archive was unpacked into (kept while the system is used).
 pub struct Loaded {
+    /// The FMU files the instances use, each listed once.
     pub fmus: Vec<PathBuf>,
+    /// The system as the file describes it.
     pub spec: SystemSpec,
     /// The experiment's step and stop time, if the file gives them (a caller's own
     /// values override them).
     pub step: Option<f64>,
+    /// The experiment's stop time \[s\], if the file gives one.
     pub stop: Option<f64>,
+    /// The temporary folder a `.ssp` archive was unpacked into, removed when this is dropped; `None` for a plain file.
     pub dir: Option<TempDir>,
     /// The folder the file's relative paths resolve against (the file's own; in an
     /// archive, the archive's root, which they may not leave).
@@ -52,7 +62,9 @@ pub struct Loaded {
 /// A component's connector as an SSP file declares it.
 #[derive(Debug, Clone)]
 pub struct DeclaredConnector {
+    /// The instance it belongs to (a nested system's component as `system/component`).
     pub instance: String,
+    /// The connector's name, which names a variable of the FMU.
     pub name: String,
     /// `input`, `output`, `parameter`, `calculatedParameter`, ...
     pub kind: String,
@@ -752,12 +764,15 @@ pub fn typed_value(ty: VarType, v: &StartValue) -> (&'static str, String) {
 /// A system with the model description of each FMU it names (for the types and
 /// causalities written into the files).
 pub struct Described<'a> {
+    /// The system.
     pub spec: &'a SystemSpec,
+    /// The FMU files the instances index.
     pub fmus: &'a [PathBuf],
+    /// The model description of each FMU, in the order of `fmus`.
     pub mds: Vec<&'a ModelDescription>,
 }
 
-/// Writes `SystemStructure.ssd` for `sys` with its FMUs at `resources/<file name>`.
+/// The text of `SystemStructure.ssd` for the system `d`, named `name`, with its FMUs at `resources/<file name>`.
 pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     let spec = d.spec;
     let mut o = String::new();

@@ -1,6 +1,8 @@
 //! System files: FMU instances, their start values and connections, in TOML.
 //!
 //! ```toml
+//! record = ["plant.attach.dz", "lqr.fin.torque"]   # default: every output
+//!
 //! [experiment]
 //! start = 0.0
 //! stop = 600.0
@@ -17,8 +19,6 @@
 //! to = "lqr.tcraft.heave"
 //! factor = 1.0                  # optional: to = factor * from + offset
 //! offset = 0.0
-//!
-//! record = ["plant.attach.dz", "lqr.fin.torque"]   # default: every output
 //! ```
 //! Connections may also be written as strings: `connections = ["a.y -> b.u"]`.
 
@@ -29,35 +29,50 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The `[experiment]` table of a system file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Experiment {
+    /// The start time \[s\] (default 0).
     #[serde(default)]
     pub start: f64,
+    /// The stop time \[s\].
     pub stop: f64,
+    /// The communication step size \[s\].
     pub step: f64,
+    /// How the instances exchange data: `jacobi` (the default) or `gauss-seidel`.
     #[serde(default)]
     pub algorithm: Algorithm,
+    /// The Gauss–Seidel order by instance name (empty: declaration order).
     #[serde(default)]
     pub order: Vec<String>,
 }
 
+/// An `[[instance]]` table of a system file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InstanceEntry {
+    /// The instance's name.
     pub name: String,
+    /// The FMU file; [`SystemFile::read`] resolves a relative path against the system file's folder.
     pub fmu: PathBuf,
+    /// Start values by variable name (a map, so kept sorted by name rather than in the file's order).
     #[serde(default)]
     pub start: BTreeMap<String, StartValue>,
 }
 
+/// A connection written as a table: a `[[connection]]` or a table in `connections`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ConnectionTable {
+    /// The output, as `instance.variable`.
     pub from: String,
+    /// The input, as `instance.variable`.
     pub to: String,
+    /// The factor applied to the output (default 1).
     #[serde(default)]
     pub factor: Option<f64>,
+    /// The offset added after the factor (default 0).
     #[serde(default)]
     pub offset: Option<f64>,
 }
@@ -65,7 +80,9 @@ pub struct ConnectionTable {
 /// A connection as written: `"a.y -> b.u"` or a table `{ from, to, factor, offset }`.
 #[derive(Debug, Clone)]
 pub enum ConnectionSpec {
+    /// The string form `"a.y -> b.u"`.
     Arrow(String),
+    /// The table form.
     Table(ConnectionTable),
 }
 
@@ -90,21 +107,28 @@ impl<'de> Deserialize<'de> for ConnectionSpec {
     }
 }
 
+/// A TOML system file as written (see the module's example).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SystemFile {
+    /// The `[experiment]` table.
     pub experiment: Experiment,
+    /// The `[[instance]]` tables, in the file's order.
     #[serde(rename = "instance", default)]
     pub instances: Vec<InstanceEntry>,
+    /// The `[[connection]]` tables.
     #[serde(rename = "connection", default)]
     pub connection_tables: Vec<ConnectionTable>,
+    /// The `connections` array, of strings and tables.
     #[serde(default)]
     pub connections: Vec<ConnectionSpec>,
+    /// The variables to record, as `instance.variable` (empty: every output).
     #[serde(default)]
     pub record: Vec<String>,
 }
 
 impl SystemFile {
+    /// Reads the system file at `path`, resolving relative FMU paths against its folder.
     pub fn read(path: &Path) -> Result<Self> {
         let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system file")
             .map_err(io(format!("reading {}", path.display())))?;
@@ -139,6 +163,7 @@ impl SystemFile {
         })
     }
 
+    /// Every connection: the `[[connection]]` tables first, then the `connections` array, in order.
     pub fn connections(&self) -> Result<Vec<Connection>> {
         let mut out = Vec::new();
         for t in &self.connection_tables {
@@ -170,9 +195,13 @@ impl SystemFile {
 /// Options of `run` that override a system file's experiment.
 #[derive(Default)]
 pub struct Overrides {
+    /// The start time to use instead of the file's \[s\].
     pub start: Option<f64>,
+    /// The stop time to use instead of the file's \[s\].
     pub stop: Option<f64>,
+    /// The step size to use instead of the file's \[s\].
     pub step: Option<f64>,
+    /// The variables to record instead of the file's (empty: the file's).
     pub record: Vec<String>,
 }
 

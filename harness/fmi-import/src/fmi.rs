@@ -12,7 +12,9 @@ use std::sync::Mutex;
 /// The functions of an FMI 2.0 Co-Simulation binary this master calls.
 pub struct Library {
     _lib: libloading::Library,
+    /// `fmi2GetVersion`: the FMI version the binary implements.
     pub get_version: fmi2GetVersionTYPE,
+    /// `fmi2GetTypesPlatform`: the platform types the binary was compiled for ("default").
     pub get_types_platform: fmi2GetTypesPlatformTYPE,
     set_debug_logging: fmi2SetDebugLoggingTYPE,
     instantiate: fmi2InstantiateTYPE,
@@ -132,6 +134,7 @@ pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
 }
 
 impl Library {
+    /// Opens the binary at `path` (after the whole-ELF check) and resolves its FMI 2.0 functions; the state functions are optional.
     pub fn load(path: &Path) -> Result<Self> {
         let lib = open_library(path)?;
         Ok(Library {
@@ -175,9 +178,11 @@ impl Library {
 
 /// Where the FMU's log messages go.
 pub struct LogContext {
+    /// The instance's name, which prefixes every echoed message.
     pub instance: String,
     /// Echo messages with status OK (debug output) to stderr.
     pub echo_info: bool,
+    /// The text of the last message logged with status Error or Fatal, for the error of the failing call.
     pub last_error: Mutex<String>,
 }
 
@@ -221,12 +226,16 @@ unsafe extern "C" fn free_memory(p: *mut c_void) {
     unsafe { free(p) }
 }
 
+/// How a step ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepResult {
+    /// The FMU reached the end of the step.
     Completed,
     /// The FMU ended the step early or ended the run (fmi2Discard).
     Discarded {
+        /// The FMU asks to end the run (fmi2Terminated).
         terminated: bool,
+        /// The time up to which the FMU did integrate \[s\].
         last_successful_time: f64,
     },
 }
@@ -240,17 +249,29 @@ pub trait Slave {
     /// FMI 2.0's fmi2SetupExperiment; FMI 3.0 passes the experiment on entering
     /// initialization mode.
     fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()>;
+    /// Switches the FMU's debug logging on or off (all categories).
     fn set_debug_logging(&mut self, on: bool) -> Result<()>;
+    /// Enters initialization mode, where start values and initial inputs are set.
     fn enter_initialization_mode(&mut self) -> Result<()>;
+    /// Leaves initialization mode; the instance is then ready to step.
     fn exit_initialization_mode(&mut self) -> Result<()>;
+    /// Ends the run; the instance can only be freed (or reset) afterwards.
     fn terminate(&mut self) -> Result<()>;
+    /// Reads the floating-point variables `vr` into `out` (one value each).
     fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()>;
+    /// Sets the floating-point variables `vr` to `v` (one value each).
     fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()>;
+    /// Reads the integer variables `vr` into `out` (one value each).
     fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()>;
+    /// Sets the integer variables `vr` to `v`, refusing a value outside a variable's type.
     fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()>;
+    /// Reads the Boolean variables `vr` into `out` (one value each).
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()>;
+    /// Sets the Boolean variables `vr` to `v` (one value each).
     fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()>;
+    /// Reads the String variables `vr`, one string each.
     fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>>;
+    /// Sets the String variables `vr` to `v` (one string each).
     fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()>;
     /// One step; a discard or an FMU's request to terminate is answered with what the
     /// FMU says about it.
@@ -265,6 +286,7 @@ pub trait Slave {
 pub struct Instance<'lib> {
     lib: &'lib Library,
     c: fmi2Component,
+    /// The instance's name, as passed to `fmi2Instantiate`.
     pub name: String,
     /// The time of the last successful step (for error messages).
     pub time: f64,
@@ -337,12 +359,14 @@ impl<'lib> Instance<'lib> {
         }
     }
 
+    /// `fmi2SetDebugLogging` for all categories.
     pub fn set_debug_logging(&mut self, on: bool) -> Result<()> {
         // SAFETY: valid component; zero categories with a NULL array.
         let s = unsafe { (self.lib.set_debug_logging)(self.c, on as fmi2Boolean, 0, std::ptr::null()) };
         self.check("fmi2SetDebugLogging", s).map(|_| ())
     }
 
+    /// `fmi2SetupExperiment`; `start` also becomes the instance's time \[s\].
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
         self.time = start;
         // SAFETY: valid component.
@@ -359,26 +383,31 @@ impl<'lib> Instance<'lib> {
         self.check("fmi2SetupExperiment", s).map(|_| ())
     }
 
+    /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.lib.enter_init)(self.c) };
         self.check("fmi2EnterInitializationMode", s).map(|_| ())
     }
 
+    /// `fmi2ExitInitializationMode`.
     pub fn exit_initialization_mode(&mut self) -> Result<()> {
         let s = unsafe { (self.lib.exit_init)(self.c) };
         self.check("fmi2ExitInitializationMode", s).map(|_| ())
     }
 
+    /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Result<()> {
         let s = unsafe { (self.lib.terminate)(self.c) };
         self.check("fmi2Terminate", s).map(|_| ())
     }
 
+    /// `fmi2Reset`: back to the state after instantiation.
     pub fn reset(&mut self) -> Result<()> {
         let s = unsafe { (self.lib.reset)(self.c) };
         self.check("fmi2Reset", s).map(|_| ())
     }
 
+    /// `fmi2SetReal` of `v` to the variables `vr` (same length).
     pub fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
         self.same_len("fmi2SetReal", vr.len(), v.len())?;
         // SAFETY: both arrays hold vr.len() elements.
@@ -386,6 +415,7 @@ impl<'lib> Instance<'lib> {
         self.check("fmi2SetReal", s).map(|_| ())
     }
 
+    /// `fmi2GetReal` of the variables `vr` into `out` (same length).
     pub fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()> {
         self.same_len("fmi2GetReal", vr.len(), out.len())?;
         // SAFETY: both arrays hold vr.len() elements.
@@ -393,18 +423,21 @@ impl<'lib> Instance<'lib> {
         self.check("fmi2GetReal", s).map(|_| ())
     }
 
+    /// `fmi2SetInteger` of `v` to the variables `vr` (same length).
     pub fn set_integer(&mut self, vr: &[u32], v: &[i32]) -> Result<()> {
         self.same_len("fmi2SetInteger", vr.len(), v.len())?;
         let s = unsafe { (self.lib.set_integer)(self.c, vr.as_ptr(), vr.len(), v.as_ptr()) };
         self.check("fmi2SetInteger", s).map(|_| ())
     }
 
+    /// `fmi2GetInteger` of the variables `vr` into `out` (same length).
     pub fn get_integer(&mut self, vr: &[u32], out: &mut [i32]) -> Result<()> {
         self.same_len("fmi2GetInteger", vr.len(), out.len())?;
         let s = unsafe { (self.lib.get_integer)(self.c, vr.as_ptr(), vr.len(), out.as_mut_ptr()) };
         self.check("fmi2GetInteger", s).map(|_| ())
     }
 
+    /// `fmi2SetBoolean` of `v` to the variables `vr` (same length).
     pub fn set_boolean(&mut self, vr: &[u32], v: &[bool]) -> Result<()> {
         self.same_len("fmi2SetBoolean", vr.len(), v.len())?;
         let b: Vec<fmi2Boolean> = v.iter().map(|&x| x as fmi2Boolean).collect();
@@ -412,6 +445,7 @@ impl<'lib> Instance<'lib> {
         self.check("fmi2SetBoolean", s).map(|_| ())
     }
 
+    /// `fmi2GetBoolean` of the variables `vr` into `out` (same length).
     pub fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
         self.same_len("fmi2GetBoolean", vr.len(), out.len())?;
         let mut b = vec![0 as fmi2Boolean; vr.len()];
@@ -423,6 +457,7 @@ impl<'lib> Instance<'lib> {
         Ok(())
     }
 
+    /// `fmi2SetString` of `v` to the variables `vr` (same length); a string with a NUL byte is passed as empty.
     pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
         self.same_len("fmi2SetString", vr.len(), v.len())?;
         let owned: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap_or_default()).collect();
@@ -431,6 +466,7 @@ impl<'lib> Instance<'lib> {
         self.check("fmi2SetString", s).map(|_| ())
     }
 
+    /// `fmi2GetString` of the variables `vr`, copied before the FMU's next call can free them.
     pub fn get_string(&mut self, vr: &[u32]) -> Result<Vec<String>> {
         let mut p: Vec<fmi2String> = vec![std::ptr::null(); vr.len()];
         let s = unsafe { (self.lib.get_string)(self.c, vr.as_ptr(), vr.len(), p.as_mut_ptr()) };

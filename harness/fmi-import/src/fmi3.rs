@@ -50,17 +50,29 @@ type VersionFn = unsafe extern "C" fn() -> *const c_char;
 /// The scalar type of an FMI 3.0 variable, which picks its getter and setter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Type3 {
+    /// 64-bit floating point (`fmi3Float64`).
     Float64,
+    /// 32-bit floating point, exchanged as f64.
     Float32,
+    /// Signed 8-bit integer.
     Int8,
+    /// Unsigned 8-bit integer.
     UInt8,
+    /// Signed 16-bit integer.
     Int16,
+    /// Unsigned 16-bit integer.
     UInt16,
+    /// Signed 32-bit integer.
     Int32,
+    /// Unsigned 32-bit integer.
     UInt32,
+    /// Signed 64-bit integer (also an Enumeration).
     Int64,
+    /// Unsigned 64-bit integer, exchanged as i64: a value above 2^63 − 1 is refused.
     UInt64,
+    /// Boolean (`fmi3Boolean`, one byte).
     Boolean,
+    /// UTF-8 string.
     String,
 }
 

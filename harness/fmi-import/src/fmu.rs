@@ -14,6 +14,7 @@ pub const PLATFORM3: &str = "x86_64-linux";
 
 /// The loaded binary of an FMU, by FMI version.
 pub enum Binary {
+    /// An FMI 2.0 binary.
     Fmi2(Library),
     /// With the exact type of each variable, by value reference.
     Fmi3(Library3, TypeMap),
@@ -29,9 +30,13 @@ impl Binary {
     }
 }
 
+/// An FMU ready to instantiate: its archive unpacked into a temporary folder (removed when it is dropped), its model description and binary.
 pub struct Fmu {
+    /// The `.fmu` archive it was loaded from.
     pub path: PathBuf,
+    /// Its model description (FMI 2.0 or 3.0, read into one type).
     pub md: ModelDescription,
+    /// Its loaded binary for this platform.
     pub lib: Binary,
     dir: TempDir,
 }
@@ -65,10 +70,12 @@ fn binaries_held(root: &Path) -> String {
 }
 
 impl Fmu {
+    /// Loads the FMU at `path` with the default cap on its unpacked size (1 GiB).
     pub fn load(path: &Path) -> Result<Self> {
         Self::load_with_limit(path, DEFAULT_MAX_UNPACKED)
     }
 
+    /// Unpacks the FMU at `path` (at most `max_unpacked` bytes), reads its model description and loads this platform's binary.
     pub fn load_with_limit(path: &Path, max_unpacked: u64) -> Result<Self> {
         let dir = extract(path, max_unpacked)?;
         let md_path = dir.path().join("modelDescription.xml");
@@ -94,10 +101,12 @@ impl Fmu {
         Ok(Fmu { path: path.to_path_buf(), md, lib, dir })
     }
 
+    /// The folder the archive is unpacked in.
     pub fn unpacked(&self) -> &Path {
         self.dir.path()
     }
 
+    /// The `file://` URI of the unpacked `resources/` folder, as FMI 2.0's `fmuResourceLocation`.
     pub fn resource_uri(&self) -> String {
         file_uri(&self.dir.path().join("resources"))
     }
@@ -122,7 +131,7 @@ impl Fmu {
         }
     }
 
-    /// The FMI version of the FMU ("2.0" or "3.0").
+    /// The major FMI version of the FMU: 2 or 3.
     pub fn fmi_major(&self) -> u32 {
         match self.lib {
             Binary::Fmi2(_) => 2,

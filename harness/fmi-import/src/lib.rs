@@ -4,6 +4,8 @@
 //! their FMI version. Every status becomes a `Result` naming the instance, the function
 //! and the time.
 
+#![warn(missing_docs)]
+
 pub mod archive;
 pub mod error;
 pub mod fmi;
