@@ -121,8 +121,8 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     let frequency = timed(&mut times, "time domain against frequency domain", || frequency::study(fmu_dir))?;
     frequency::figure(&frequency, out)?;
     hydro::hydro_figures(&hydro, out)?;
-    studies::es_figures(&es, out, "")?;
-    studies::es_figures(&es_half_hs, out, "_hs2")?;
+    studies::es_figures(&es, out, "", &regimes.es_starts)?;
+    studies::es_figures(&es_half_hs, out, "_hs2", &[])?;
     studies::passive_figures(&passive, out)?;
     studies::fin_figures(&fins, out)?;
     studies::absorber_figures(&absorber, out)?;

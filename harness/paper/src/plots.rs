@@ -52,6 +52,36 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// At most `buckets` × 2 + 2 points of a long series that draw the same line: per bucket
+/// of x, its lowest and highest point in their order. A line of many more points than
+/// pixels, drawn whole, breaks into fragments (each segment shorter than a pixel).
+pub fn decimate(xs: &[f64], ys: &[f64], buckets: usize) -> Vec<(f64, f64)> {
+    let n = xs.len().min(ys.len());
+    if n <= 2 * buckets + 2 || buckets == 0 {
+        return xs.iter().copied().zip(ys.iter().copied()).take(n).collect();
+    }
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    out.push((xs[0], ys[0]));
+    for b in 0..buckets {
+        let (i0, i1) = (1 + b * (n - 2) / buckets, 1 + (b + 1) * (n - 2) / buckets);
+        if i0 >= i1 {
+            continue;
+        }
+        let idx: Vec<usize> = (i0..i1).filter(|&i| ys[i].is_finite()).collect();
+        let (Some(&lo), Some(&hi)) = (idx.iter().min_by(|&&a, &&b| ys[a].total_cmp(&ys[b])), idx.iter().max_by(|&&a, &&b| ys[a].total_cmp(&ys[b])))
+        else {
+            continue;
+        };
+        let (first, second) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push((xs[first], ys[first]));
+        if second != first {
+            out.push((xs[second], ys[second]));
+        }
+    }
+    out.push((xs[n - 1], ys[n - 1]));
+    out
+}
+
 /// Stacked line panels sharing an x axis.
 pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H * panels.len() as u32 / 2 + H / 2)).into_drawing_area();
@@ -70,7 +100,7 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
         c.configure_mesh().x_desc(x_label).y_desc(p.y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
         for (i, (name, xs, ys)) in p.lines.iter().enumerate() {
             let col = COLORS[i % COLORS.len()];
-            c.draw_series(LineSeries::new(xs.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))
+            c.draw_series(LineSeries::new(decimate(xs, ys, W as usize), col.stroke_width(2)))
                 .map_err(err)?
                 .label(*name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
@@ -83,6 +113,10 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
 
 /// A named path drawn on a heat map: its start is a dot, its end a square.
 pub type Trail<'a> = (&'a str, &'a [(f64, f64)]);
+
+/// Named (start, end) pairs drawn on a heat map: a thin line from a ring at the start
+/// to a filled triangle at the end.
+pub type Arrows<'a> = (&'a str, &'a [((f64, f64), (f64, f64))]);
 
 /// A heat map of z over a regular (x, y) grid, a marked minimum and paths drawn on it.
 #[allow(clippy::too_many_arguments)]
@@ -97,10 +131,11 @@ pub fn heat_map(
     z_label: &str,
     minimum: (f64, f64),
     trails: &[Trail],
+    arrows: &[Arrows],
 ) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H + 80)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let (main, bar) = root.split_horizontally(W - 150);
+    let (main, bar) = root.split_horizontally(W - 190);
     let dx = if xs.len() > 1 { xs[1] - xs[0] } else { 1.0 };
     let dy = if ys.len() > 1 { ys[1] - ys[0] } else { 1.0 };
     let (x0, x1) = (xs[0] - dx / 2.0, xs[xs.len() - 1] + dx / 2.0);
@@ -130,15 +165,30 @@ pub fn heat_map(
     for (k, (name, trail)) in trails.iter().enumerate() {
         let (Some(&start), Some(&end)) = (trail.first(), trail.last()) else { continue };
         let col = trail_colours[k % trail_colours.len()];
-        let legend = if k == 0 { BLACK } else { col };
-        c.draw_series(LineSeries::new(trail.iter().copied(), col.stroke_width(2)))
-            .map_err(err)?
-            .label(*name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], legend.stroke_width(3)));
+        // Every path has a black edge, so that the white one shows on the light cells and
+        // in the legend.
+        c.draw_series(LineSeries::new(trail.iter().copied(), BLACK.stroke_width(4))).map_err(err)?;
+        c.draw_series(LineSeries::new(trail.iter().copied(), col.stroke_width(2))).map_err(err)?.label(*name).legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (20, 0)], BLACK.stroke_width(5))
+                + PathElement::new(vec![(0, 0), (20, 0)], col.stroke_width(3))
+        });
         c.draw_series(std::iter::once(Circle::new(start, 6, col.filled()))).map_err(err)?;
         let corners = [(end.0 - dx * 0.45, end.1 - dy * 0.45), (end.0 + dx * 0.45, end.1 + dy * 0.45)];
         c.draw_series(std::iter::once(Rectangle::new(corners, col.filled()))).map_err(err)?;
         c.draw_series(std::iter::once(Rectangle::new(corners, BLACK.stroke_width(1)))).map_err(err)?;
+    }
+    let arrow_colours = [RGBColor(255, 255, 255), RGBColor(255, 127, 14)];
+    for (k, (name, pairs)) in arrows.iter().enumerate() {
+        let col = arrow_colours[k % arrow_colours.len()];
+        for (from, to) in pairs.iter() {
+            c.draw_series(LineSeries::new([*from, *to], col.stroke_width(1))).map_err(err)?;
+            c.draw_series(std::iter::once(Circle::new(*from, 4, col.stroke_width(2)))).map_err(err)?;
+        }
+        c.draw_series(pairs.iter().map(|(_, to)| TriangleMarker::new(*to, 7, col.filled())))
+            .map_err(err)?
+            .label(*name)
+            .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + TriangleMarker::new((0, 0), 7, col.filled()) + Circle::new((0, 0), 8, BLACK));
     }
     c.draw_series(std::iter::once(Cross::new(minimum, 9, RED.stroke_width(3))))
         .map_err(err)?
@@ -159,7 +209,16 @@ pub fn heat_map(
         .x_label_area_size(45)
         .build_cartesian_2d(0.0..1.0, zlo..zhi)
         .map_err(err)?;
-    cb.configure_mesh().disable_x_axis().disable_mesh().y_desc(z_label).label_style(("sans-serif", 14)).draw().map_err(err)?;
+    // Enough decimals that neighbouring labels differ, and no more.
+    let decimals = (2.0 - ((zhi - zlo) / 5.0).log10().floor()).clamp(0.0, 6.0) as usize;
+    cb.configure_mesh()
+        .disable_x_axis()
+        .disable_mesh()
+        .y_desc(z_label)
+        .y_label_formatter(&|v| format!("{v:.decimals$}"))
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
     let n = 100;
     for k in 0..n {
         let a = zlo + (zhi - zlo) * k as f64 / n as f64;
@@ -250,4 +309,26 @@ pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_lab
         c.draw_series(xy.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
     }
     legend_and_present(&mut c, &root, SeriesLabelPosition::UpperRight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate;
+
+    #[test]
+    fn decimation_keeps_each_buckets_extremes_in_order_and_the_ends() {
+        let xs: Vec<f64> = (0..100_000).map(|i| i as f64 * 0.01).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| (x * 7.3).sin() + if (*x - 500.0).abs() < 0.005 { 5.0 } else { 0.0 }).collect();
+        let d = decimate(&xs, &ys, 1000);
+        assert!(d.len() <= 2002, "{}", d.len());
+        assert_eq!(d.first(), Some(&(xs[0], ys[0])));
+        assert_eq!(d.last(), Some(&(xs[99_999], ys[99_999])));
+        assert!(d.windows(2).all(|w| w[0].0 <= w[1].0), "points out of order");
+        // The one-sample spike survives, and so do the sine's extremes.
+        let top = d.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let bottom = d.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert!(top > 4.0 && bottom < -0.999, "{top} {bottom}");
+        // A short series is drawn as it is.
+        assert_eq!(decimate(&xs[..50], &ys[..50], 1000).len(), 50);
+    }
 }

@@ -341,22 +341,28 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
     Ok(EsResult { amplitude: a, grid_r, grid_b, cost, grid_min, min, amp_initial_deg, amp_initial_sk_deg, open, dithered, paper_loop })
 }
 
-pub fn es_figures(es: &EsResult, out: &Path, suffix: &str) -> Result<()> {
+/// The cost map with both ES paths, and (when given) where both loops end from other
+/// starts (`regimes::RegimesStudy::es_starts`).
+pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64), [crate::regimes::EsEnd; 2])]) -> Result<()> {
     let mut trails = vec![("dithered ES (mode 1), mean over 1000 s", es.dithered.trail.as_slice())];
     if let Some(p) = &es.paper_loop {
         trails.push(("the paper's loop (mode 2), mean over 1000 s", p.trail.as_slice()));
     }
+    // The paper's start (5 m, 60 deg) is the drawn path; the others as start-to-end arrows.
+    let others = starts.iter().filter(|(p, _)| (p.0 - 5.0).abs() > 1e-9 || (p.1 - 60.0).abs() > 1e-9);
+    let (dithered_ends, paper_ends): (Vec<_>, Vec<_>) = others.map(|(p, [d, q])| ((*p, (d.0, d.1)), (*p, (q.0, q.1)))).unzip();
     heat_map(
         &out.join(format!("es_costmap{suffix}.png")),
         &format!("ES cost J = amplitude(ramp pitch) x 1.09^R, regular wave a = {:.3} m, pitch joints", es.amplitude),
         &es.grid_r,
         &es.grid_b,
-        &es.cost,
+        &es.cost.iter().map(|col| col.iter().map(|v| v * DEG).collect()).collect::<Vec<Vec<f64>>>(),
         "ramp length R [m]",
         "wave heading [deg]",
-        "cost J [rad]",
+        "cost J [deg]",
         (es.min.0, es.min.1),
         &trails,
+        &[("dithered ES from other starts: ring = start, triangle = end", &dithered_ends), ("the paper's loop from other starts", &paper_ends)],
     )?;
     if !suffix.is_empty() {
         return Ok(());
@@ -975,12 +981,13 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
         &format!("Absorber cost A(pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, a = {:.3} m", r.amplitude),
         &r.log_k,
         &r.log_k,
-        &r.cost,
+        &r.cost.iter().map(|col| col.iter().map(|v| v * DEG).collect()).collect::<Vec<Vec<f64>>>(),
         "log10 T-Craft joint pitch spring [N m/rad]",
         "log10 Sea Base joint pitch spring [N m/rad]",
-        "cost [rad]",
+        "cost [deg]",
         (r.grid_best.0.log10(), r.grid_best.1.log10()),
         &[("extremum seeking on the springs", trail.as_slice())],
+        &[],
     )?;
     let t = &r.series.time;
     let k1: Vec<f64> = k_tc.iter().map(|k| k.log10()).collect();
