@@ -1,5 +1,6 @@
 """Regression tests for hostile and careless input through the FMUs' C ABI (fmpy): every
 call is bounded, and nothing non-finite leaves an FMU with fmi2OK."""
+import zlib
 from ctypes import byref
 
 import numpy as np
@@ -133,13 +134,6 @@ def test_fin_lqr_never_returns_a_non_finite_output_with_ok(tmp_path, fmu_dir):
     s.freeInstance()
 
 
-def fnv1a(data):
-    h = 0xCBF29CE484222325
-    for b in data:
-        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-    return h
-
-
 def es_state(tmp_path, es_fmu, name, messages, penalty=1.2345678901):
     s, vr = open_fmu(es_fmu, tmp_path, name, messages)
     s.setReal([vr["penalty"]], [penalty])
@@ -177,10 +171,12 @@ def test_an_edited_state_with_a_valid_checksum_goes_through_the_setters_checks(t
     messages = []
     s, vr, blob = es_state(tmp_path, es_fmu, "ExtremumSeeking", messages)
     needle = np.float64(1.2345678901).tobytes()
-    body = blob[:-8]
+    # The state ends in the CRC-32 of the rest (zlib's, the same polynomial).
+    body = blob[:-4]
+    assert zlib.crc32(body).to_bytes(4, "little") == blob[-4:]
     assert needle in body
     edited = body.replace(needle, np.float64(float("nan")).tobytes(), 1)
-    edited += fnv1a(edited).to_bytes(8, "little")
+    edited += zlib.crc32(edited).to_bytes(4, "little")
     with pytest.raises(FMICallException):
         s.deSerializeFMUstate(edited)
     assert any("penalty" in m and "not finite" in m for m in messages), messages[-3:]

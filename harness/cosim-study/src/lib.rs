@@ -230,7 +230,7 @@ pub struct Study {
     pub swept: Vec<String>,
     /// Every cell, in index order.
     pub cells: Vec<Cell>,
-    /// FNV-1a of the study file's bytes and of each system file's (provenance).
+    /// The SHA-256 of the study file and the files it names ([`study_hash`], provenance).
     pub hash: String,
 }
 
@@ -238,14 +238,21 @@ fn bad(path: &Path, msg: impl std::fmt::Display) -> Error {
     Error::System(format!("{}: {msg}", path.display()))
 }
 
-/// FNV-1a, 64 bits, as hex (a content hash for provenance and caches; not cryptographic).
-pub fn fnv1a(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0100_0000_01b3);
+/// The SHA-256 of a study's files as hex: the study file's bytes, then each file it
+/// names (systems, sweep tables), each prefixed by its length so that no two sets of
+/// files hash alike. Read as a stream: a system may be an `.ssp` with its FMUs.
+pub fn study_hash(study_bytes: &[u8], files: &[PathBuf]) -> Result<String> {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    h.update((study_bytes.len() as u64).to_le_bytes());
+    h.update(study_bytes);
+    for f in files {
+        let mut file = std::fs::File::open(f).map_err(io(format!("hashing {}", f.display())))?;
+        let len = file.metadata().map_err(io(format!("hashing {}", f.display())))?.len();
+        h.update(len.to_le_bytes());
+        std::io::copy(&mut file, &mut h).map_err(io(format!("hashing {}", f.display())))?;
     }
-    format!("{h:016x}")
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
 /// The most cells a study may have.
@@ -451,11 +458,10 @@ impl Study {
                 }
             }
         }
-        let mut hashed = bytes;
-        for (_, sys, _) in &configurations {
-            hashed.extend(fmi_import::archive::read_bytes(sys, fmi_import::archive::MAX_DESCRIPTION, "system file").unwrap_or_default());
-        }
-        Ok(Study { path: path.to_path_buf(), hash: fnv1a(&hashed), file, configurations, swept, cells })
+        let mut hashed: Vec<PathBuf> = configurations.iter().map(|(_, sys, _)| sys.clone()).collect();
+        hashed.extend(file.sweeps.iter().filter_map(|s| s.table.as_ref().map(|t| base.join(t))));
+        let hash = study_hash(&bytes, &hashed)?;
+        Ok(Study { path: path.to_path_buf(), hash, file, configurations, swept, cells })
     }
 
     /// Sets a start value in every configuration (a caller's fixed input, such as the
@@ -792,7 +798,7 @@ fn csv_fields(line: &str) -> usize {
 
 /// The study hash a provenance file names, if it names one.
 fn provenance_hash(text: &str) -> Option<&str> {
-    let key = "\"study_hash_fnv1a64\":";
+    let key = "\"study_hash_sha256\":";
     let rest = text[text.find(key)? + key.len()..].trim_start().strip_prefix('"')?;
     rest.split('"').next()
 }
@@ -1062,7 +1068,7 @@ pub fn describe(study: &Study) -> Result<String> {
         .map(|(i, (n, _, _))| format!("\"{}\": [{}]", esc(n), prep.guids[i].iter().map(|g| format!("\"{}\"", esc(g))).collect::<Vec<_>>().join(", ")))
         .collect();
     Ok(format!(
-        "{{\"header\": \"{}\", \"cells\": {}, \"study_hash_fnv1a64\": \"{}\", \"rampsim_version\": \"{}\", \"fmu_guids\": {{{}}}}}",
+        "{{\"header\": \"{}\", \"cells\": {}, \"study_hash_sha256\": \"{}\", \"rampsim_version\": \"{}\", \"fmu_guids\": {{{}}}}}",
         esc(&study.header().join(",")),
         study.cells.len(),
         study.hash,
@@ -1076,7 +1082,7 @@ pub fn describe(study: &Study) -> Result<String> {
 fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {
     let mut s = String::from("{\n");
     s.push_str(&format!("  \"study\": \"{}\",\n", study.path.display().to_string().replace('\\', "\\\\").replace('"', "\\\"")));
-    s.push_str(&format!("  \"study_hash_fnv1a64\": \"{}\",\n", study.hash));
+    s.push_str(&format!("  \"study_hash_sha256\": \"{}\",\n", study.hash));
     s.push_str(&format!("  \"rampsim_version\": \"{}\",\n", env!("CARGO_PKG_VERSION")));
     s.push_str(&format!("  \"cells\": {},\n  \"configurations\": {{\n", study.cells.len()));
     for (i, (name, sys, _)) in study.configurations.iter().enumerate() {
@@ -1104,6 +1110,25 @@ pub fn provenance_path(out: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_study_hash_is_sha256_and_covers_every_named_file() {
+        let d = std::env::temp_dir().join(format!("study-hash-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("mkdir");
+        let table = d.join("table.csv");
+        std::fs::write(&table, "hs\n1\n").expect("write");
+        let a = study_hash(b"study", std::slice::from_ref(&table)).expect("hash");
+        assert_eq!(a.len(), 64);
+        std::fs::write(&table, "hs\n2\n").expect("write");
+        let b = study_hash(b"study", std::slice::from_ref(&table)).expect("hash");
+        assert_ne!(a, b, "editing a sweep table must change the hash");
+        // Where one file ends and the next begins is part of the hash.
+        assert_ne!(study_hash(b"ab", &[]).expect("hash"), study_hash(b"a", &[]).expect("hash"));
+        let missing = d.join("gone.csv");
+        let e = study_hash(b"study", &[missing]).unwrap_err().to_string();
+        assert!(e.contains("gone.csv"), "{e}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
 
     fn metric(kind: MetricKind, settle: f64) -> Metric {
         Metric {

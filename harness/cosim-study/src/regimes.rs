@@ -71,6 +71,7 @@ pub struct Windows {
 pub const TRANSIENT_SPREAD: f64 = 0.2;
 
 /// The statistics of `x` split into `windows` equal windows (at least one); samples after the last whole window are left out.
+/// With fewer than two samples a window the spread is undefined: NaN, and the run counts as a transient (not shown steady).
 pub fn windows(x: &[f64], windows: usize) -> Windows {
     let w = windows.max(1);
     let len = x.len() / w;
@@ -87,7 +88,13 @@ pub fn windows(x: &[f64], windows: usize) -> Windows {
         .collect();
     let (lo, hi) = half_ranges.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
     let mean = half_ranges.iter().sum::<f64>() / w as f64;
-    let spread = if mean > 0.0 { (hi - lo) / mean } else { 0.0 };
+    let spread = if len < 2 || !mean.is_finite() {
+        f64::NAN
+    } else if mean > 0.0 {
+        (hi - lo) / mean
+    } else {
+        0.0
+    };
     Windows { transient: !(spread <= TRANSIENT_SPREAD), half_ranges, spread }
 }
 
@@ -223,6 +230,16 @@ pub fn continuation_table(levels: &[f64], hold: f64) -> (Vec<f64>, Vec<(f64, f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_too_short_for_its_windows_is_not_called_steady() {
+        // Regression: fewer samples than windows gave spread 0 and transient false.
+        let w = windows(&[1.0, 2.0, 3.0], 10);
+        assert!(w.spread.is_nan() && w.transient, "{w:?}");
+        let steady: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.3).sin()).collect();
+        let w = windows(&steady, 4);
+        assert!(w.spread < 0.01 && !w.transient, "{w:?}");
+    }
 
     #[test]
     fn a_sine_has_its_power_at_its_frequency_and_a_subharmonic_shows() {

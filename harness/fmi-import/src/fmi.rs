@@ -460,7 +460,15 @@ impl<'lib> Instance<'lib> {
     /// `fmi2SetString` of `v` to the variables `vr` (same length); a string with a NUL byte is passed as empty.
     pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
         self.same_len("fmi2SetString", vr.len(), v.len())?;
-        let owned: Vec<CString> = v.iter().map(|s| CString::new(*s).unwrap_or_default()).collect();
+        // A value with a NUL byte cannot reach the FMU whole: refused, not cut or emptied.
+        let owned: Vec<CString> = v
+            .iter()
+            .zip(vr)
+            .map(|(s, r)| {
+                CString::new(*s)
+                    .map_err(|_| Error::Library(format!("instance \"{}\": the String value for valueReference {r} contains a NUL byte", self.name)))
+            })
+            .collect::<Result<_>>()?;
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let s = unsafe { (self.lib.set_string)(self.c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };
         self.check("fmi2SetString", s).map(|_| ())

@@ -142,7 +142,7 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     json.insert("cells".into(), serde_json::json!(study.cells.len()));
     json.insert("failed_cells".into(), serde_json::json!(failed));
     json.insert("seconds".into(), serde_json::json!(t0.elapsed().as_secs_f64()));
-    json.insert("study_hash_fnv1a64".into(), serde_json::json!(study.hash));
+    json.insert("study_hash_sha256".into(), serde_json::json!(study.hash));
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&serde_json::Value::Object(json))? + "\n")?;
 
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");

@@ -180,6 +180,24 @@ fn arguments_that_would_mislead_or_run_for_ever_are_named() {
 }
 
 #[test]
+fn a_string_start_value_with_a_nul_byte_is_refused_not_emptied() {
+    // Regression: the FMI 2.0 path passed such a value to the FMU as "" without a word.
+    let d = tmp("nul-string");
+    let sys = d.join("nul.toml");
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"hydro.tcraft.database\" = \"a\\u0000b.json\" }}\n",
+            fmu("ShipRampShip").display()
+        ),
+    )
+    .unwrap();
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", d.join("o.csv").to_str().unwrap()]);
+    let err = text(&o).1;
+    assert!(!o.status.success() && err.contains("contains a NUL byte"), "{err}");
+}
+
+#[test]
 fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
     // Regression: Ctrl-C was ignored while an archive unpacked.
     let d = tmp("unpack-interrupt");

@@ -27,7 +27,7 @@ fn one_thread_and_two_give_the_same_table() {
     assert_eq!(ta.lines().count(), 10);
     assert!(ta.lines().skip(1).all(|l| l.ends_with(',')), "a cell failed:\n{ta}");
     let prov = std::fs::read_to_string(d.join("a.csv.provenance.json")).unwrap();
-    assert!(prov.contains("study_hash_fnv1a64") && prov.contains("fmu_guids") && prov.contains("rampsim_version"), "{prov}");
+    assert!(prov.contains("study_hash_sha256") && prov.contains("fmu_guids") && prov.contains("rampsim_version"), "{prov}");
 }
 
 #[test]
