@@ -73,6 +73,19 @@ pub struct Plan {
 }
 
 fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
+    lookup_var(fmus, names, fmu_of, inst, var, what).map(|(r, v)| (r, v.causality()))
+}
+
+/// The variable `inst.var` and its reference, looked up once; the error names what was
+/// looked for and suggests a near name.
+fn lookup_var<'a>(
+    fmus: &[&'a Fmu],
+    names: &[String],
+    fmu_of: &[usize],
+    inst: &str,
+    var: &str,
+    what: &str,
+) -> Result<(VarRef, &'a fmi_import::md::ScalarVariable)> {
     let i = names
         .iter()
         .position(|n| n == inst)
@@ -88,7 +101,7 @@ fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &s
     if let Some(why) = &v.unsupported {
         return Err(Error::System(format!("{what}: \"{inst}.{var}\" is {why}, which rampsim cannot exchange")));
     }
-    Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v.causality()))
+    Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v))
 }
 
 impl Plan {
@@ -149,12 +162,13 @@ impl Plan {
         for d in &spec.instances {
             let mut s = Vec::new();
             for (var, val) in &d.start {
-                let (r, c) = lookup(fmus, &names, &fmu_of, &d.name, var, "start value")?;
+                let (r, v) = lookup_var(fmus, &names, &fmu_of, &d.name, var, "start value")?;
+                let c = v.causality();
                 let md = &fmus[fmu_of[r.instance]].md;
                 // An Enumeration's value may be given by its item's name (as SSP files do).
                 let enum_value;
-                let val = match (md.variable(var), val) {
-                    (Some(v), StartValue::Text(item)) if v.enumeration.is_some() => {
+                let val = match val {
+                    StartValue::Text(item) if v.enumeration.is_some() => {
                         let items = md.enumeration_item_values(v);
                         let Some((_, value)) = items.iter().find(|(n, _)| n == item) else {
                             let known: Vec<String> = items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
@@ -188,7 +202,34 @@ impl Plan {
                         return Err(Error::System(format!("start value: \"{}.{var}\" = {i} is outside the range of {what} ({lo} to {hi})", d.name)));
                     }
                 }
-                let settable_in_init = fmus[fmu_of[r.instance]].md.variable(var).is_some_and(|v| v.settable_in_initialization());
+                // The FMU's own bounds, checked before anything is instantiated (the FMU
+                // checks them again; this names the file's value, not a setter's).
+                let x = match val {
+                    StartValue::Real(x) => Some(*x),
+                    StartValue::Int(i) if r.ty != VarType::Boolean => Some(*i as f64),
+                    _ => None,
+                };
+                if let Some(x) = x {
+                    if !x.is_finite() {
+                        return Err(Error::System(format!("start value: \"{}.{var}\" = {x} is not finite", d.name)));
+                    }
+                    let (min, max) = v.range();
+                    if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                        let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
+                        return Err(Error::System(format!(
+                            "start value: \"{}.{var}\" = {} is outside its declared range (min {}, max {} in {}'s model description)",
+                            d.name,
+                            match val {
+                                StartValue::Int(i) => i.to_string(),
+                                _ => x.to_string(),
+                            },
+                            bound(min),
+                            bound(max),
+                            md.model_name
+                        )));
+                    }
+                }
+                let settable_in_init = v.settable_in_initialization();
                 s.push(StartSet { var: r, value: val.clone(), settable_in_init });
             }
             starts.push(s);

@@ -723,22 +723,9 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
     Ok(Loaded { fmus, spec, step, stop, dir: None, base: base.to_path_buf(), connectors })
 }
 
-/// Escapes text for an XML attribute.
-pub fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            '\'' => o.push_str("&apos;"),
-            '\n' => o.push_str("&#10;"),
-            c => o.push(c),
-        }
-    }
-    o
-}
+/// Escapes text for an XML attribute: the model-description writer's escape, so that
+/// every XML file the project writes escapes alike.
+pub use fmi_import::md::escape as esc;
 
 /// A number in the shortest form that reads back exactly.
 pub fn num(x: f64) -> String {

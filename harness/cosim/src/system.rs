@@ -26,7 +26,6 @@ use crate::error::{io, Error, Result};
 pub use crate::spec::{did_you_mean, levenshtein, split_name, Algorithm, Connection, StartValue};
 use crate::spec::{ExperimentSpec, InstanceSpec as Instance, SystemSpec};
 use serde::Deserialize;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The `[experiment]` table of a system file.
@@ -56,9 +55,29 @@ pub struct InstanceEntry {
     pub name: String,
     /// The FMU file; [`SystemFile::read`] resolves a relative path against the system file's folder.
     pub fmu: PathBuf,
-    /// Start values by variable name (a map, so kept sorted by name rather than in the file's order).
-    #[serde(default)]
-    pub start: BTreeMap<String, StartValue>,
+    /// Start values by variable name, in the file's order (the order they are set in).
+    #[serde(default, deserialize_with = "in_file_order")]
+    pub start: Vec<(String, StartValue)>,
+}
+
+/// A TOML table's entries in the order the file writes them (toml keeps the document's
+/// order with its `preserve_order` feature; a map type would sort them).
+fn in_file_order<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Vec<(String, StartValue)>, D::Error> {
+    struct V;
+    impl<'de> serde::de::Visitor<'de> for V {
+        type Value = Vec<(String, StartValue)>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a table of start values by variable name")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut m: A) -> std::result::Result<Self::Value, A::Error> {
+            let mut out = Vec::new();
+            while let Some((k, v)) = m.next_entry::<String, StartValue>()? {
+                out.push((k, v));
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(V)
 }
 
 /// A connection written as a table: a `[[connection]]` or a table in `connections`.
@@ -362,5 +381,24 @@ mod tests {
         assert_eq!(c[0].offset, 1.5);
         assert_eq!(c[2].factor, 2.0);
         assert_eq!(c[1].from, ("a".into(), "y".into()));
+    }
+
+    #[test]
+    fn start_values_keep_the_order_the_file_writes_them_in() {
+        // Regression: a map type set them in name order, whatever the file said.
+        let s: SystemFile = toml::from_str(
+            r#"
+            [experiment]
+            stop = 1.0
+            step = 0.1
+            [[instance]]
+            name = "a"
+            fmu = "a.fmu"
+            start = { "z.last" = 1, "a.first" = 2.5, "m.mode" = "on", "b.flag" = true }
+            "#,
+        )
+        .unwrap();
+        let names: Vec<&str> = s.instances[0].start.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(names, ["z.last", "a.first", "m.mode", "b.flag"]);
     }
 }

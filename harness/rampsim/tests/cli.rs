@@ -98,6 +98,21 @@ fn a_bad_start_value_name_gets_a_suggestion_and_exit_code_2() {
     assert!(text(&o).1.contains("did you mean \"jointCase\""), "{}", text(&o).1);
 }
 
+#[test]
+fn a_start_value_outside_the_fmus_declared_range_is_refused_before_instantiation() {
+    let d = tmp("declared-range");
+    for (value, shown) in
+        [("wave.Hs=25", "= 25 is outside its declared range (min 0.01, max 20"), ("jointCase=4", "= 4 is outside its declared range (min 1, max 3")]
+    {
+        let csv = d.join("o.csv");
+        let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--start-value", value, "--output-file", csv.to_str().unwrap()]);
+        let err = text(&o).1;
+        assert!(!o.status.success() && err.contains(shown) && err.contains("ShipRampShip's model description"), "{value}: {err}");
+        // Refused by the master's plan: no instance was made, so the FMU logged nothing.
+        assert!(!err.contains("fmi2Set"), "{value}: {err}");
+    }
+}
+
 fn write_system(d: &Path, body: &str) -> PathBuf {
     let p = d.join("system.toml");
     std::fs::write(&p, body).unwrap();
