@@ -260,6 +260,46 @@ impl Drop for CsvWriter {
     }
 }
 
+/// The records of a CSV text as the csv crate reads them (RFC 4180: quoted fields may hold
+/// commas, quotes and line breaks, so a header the writer quoted reads back), one at a
+/// time with the line it starts on; fields trimmed, blank lines skipped and, for tables
+/// that allow them, lines starting with `#`.
+struct Records<'t> {
+    reader: csv::Reader<&'t [u8]>,
+    record: csv::StringRecord,
+    comments: bool,
+}
+
+impl<'t> Records<'t> {
+    fn new(text: &'t str, comments: bool) -> Self {
+        let reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .comment(comments.then_some(b'#'))
+            .from_reader(text.as_bytes());
+        Records { reader, record: csv::StringRecord::new(), comments }
+    }
+
+    fn next(&mut self, bad: &dyn Fn(usize, String) -> Error) -> Result<Option<(usize, Vec<String>)>> {
+        loop {
+            let more = self.reader.read_record(&mut self.record).map_err(|e| {
+                let line = e.position().map_or(0, |p| p.line() as usize);
+                bad(line, format!("not a CSV record: {e}"))
+            })?;
+            if !more {
+                return Ok(None);
+            }
+            let line = self.record.position().map_or(0, |p| p.line() as usize);
+            let blank = self.record.iter().all(str::is_empty);
+            let comment = self.comments && self.record.get(0).is_some_and(|f| f.starts_with('#'));
+            if !blank && !comment {
+                return Ok(Some((line, self.record.iter().map(str::to_string).collect())));
+            }
+        }
+    }
+}
+
 /// A CSV of numbers with a header: named columns, rows of values (a study's table of
 /// value sets, such as a site's sea states). Lines starting with `#` are comments.
 #[derive(Debug, Clone)]
@@ -277,24 +317,21 @@ impl NumberTable {
             fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (_, header) = lines.next().ok_or_else(|| bad(1, "the file has no header".into()))?;
-        let names: Vec<String> = header.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
+        let mut records = Records::new(text, true);
+        let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file has no header".into()))?;
         let mut rows = Vec::new();
-        for (i, l) in lines {
-            let cells: Vec<&str> = l.split(',').collect();
+        while let Some((line, cells)) = records.next(&bad)? {
             if cells.len() != names.len() {
-                return Err(bad(i + 1, format!("{} cells where the header has {}", cells.len(), names.len())));
+                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
             }
             let row = cells
                 .iter()
                 .zip(&names)
                 .map(|(c, n)| {
-                    c.trim()
-                        .parse::<f64>()
+                    c.parse::<f64>()
                         .ok()
                         .filter(|x| x.is_finite())
-                        .ok_or_else(|| bad(i + 1, format!("\"{}\" in column \"{n}\" is not a finite number", c.trim())))
+                        .ok_or_else(|| bad(line, format!("\"{c}\" in column \"{n}\" is not a finite number")))
                 })
                 .collect::<Result<Vec<f64>>>()?;
             rows.push(row);
@@ -323,9 +360,8 @@ impl InputTable {
         // Spreadsheets write a UTF-8 byte-order mark first.
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
         let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or_else(|| bad(1, "the file is empty".into()))?;
-        let names: Vec<String> = header.split(',').map(|s| s.trim().trim_matches('"').to_string()).collect();
+        let mut records = Records::new(text, false);
+        let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file is empty".into()))?;
         if names.first().map(String::as_str) != Some("time") {
             return Err(bad(1, format!("the first column must be \"time\", not \"{}\"", names.first().cloned().unwrap_or_default())));
         }
@@ -336,27 +372,26 @@ impl InputTable {
         }
         let mut time = Vec::new();
         let mut columns = vec![Vec::new(); names.len() - 1];
-        for (i, l) in lines {
-            let cells: Vec<&str> = l.split(',').collect();
+        while let Some((line, cells)) = records.next(&bad)? {
             if cells.len() != names.len() {
-                return Err(bad(i + 1, format!("{} cells where the header has {}", cells.len(), names.len())));
+                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
             }
             let mut vals = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
                 // Boolean columns may say true and false (as fmpy's and spreadsheets' do).
-                let v: f64 = match cell.trim().to_ascii_lowercase().as_str() {
+                let v: f64 = match cell.to_ascii_lowercase().as_str() {
                     "true" if c > 0 => 1.0,
                     "false" if c > 0 => 0.0,
-                    t => t.parse().map_err(|_| bad(i + 1, format!("\"{}\" in column \"{}\" is not a number", cell.trim(), names[c])))?,
+                    t => t.parse().map_err(|_| bad(line, format!("\"{cell}\" in column \"{}\" is not a number", names[c])))?,
                 };
                 if !v.is_finite() {
-                    return Err(bad(i + 1, format!("{v} in column \"{}\" is not finite", names[c])));
+                    return Err(bad(line, format!("{v} in column \"{}\" is not finite", names[c])));
                 }
                 vals.push(v);
             }
             if let Some(&last) = time.last() {
                 if vals[0] < last {
-                    return Err(bad(i + 1, "time must not decrease".into()));
+                    return Err(bad(line, "time must not decrease".into()));
                 }
             }
             time.push(vals[0]);
@@ -401,6 +436,30 @@ impl InputTable {
 #[cfg(test)]
 mod format_tests {
     use super::*;
+
+    #[test]
+    fn a_header_the_writer_quotes_reads_back_as_an_input_file() {
+        // Regression: the readers split the header on every comma, so an output named
+        // like an array element, x[1,2], did not read back.
+        let path = std::env::temp_dir().join(format!("csv-quoted-{}.csv", std::process::id()));
+        {
+            let mut w = CsvWriter::create(Some(&path), &["x[1,2]".into(), "say \"hi\"".into()]).expect("create");
+            w.row(0.0, &[1.5, 2.0]).expect("row");
+            w.row(1.0, &[2.5, 3.0]).expect("row");
+            w.flush().expect("flush");
+        }
+        let t = InputTable::read(&path).expect("reads back");
+        assert_eq!(t.names, ["x[1,2]", "say \"hi\""]);
+        assert_eq!(t.columns[0], [1.5, 2.5]);
+        std::fs::write(&path, "# a comment, with a comma\nhs,tp\n\n 1.5 , 8\n# another\n2,9\n").expect("write");
+        let n = NumberTable::read(&path).expect("number table");
+        assert_eq!(n.names, ["hs", "tp"]);
+        assert_eq!(n.rows, [[1.5, 8.0], [2.0, 9.0]]);
+        std::fs::write(&path, "hs,tp\n1,2\n3\n").expect("write");
+        let e = NumberTable::read(&path).unwrap_err().to_string();
+        assert!(e.contains("line 3: 1 cells where the header has 2"), "{e}");
+        let _ = std::fs::remove_file(&path);
+    }
 
     #[test]
     fn rows_read_back_exactly_and_name_non_finite_values() {
