@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{590f437d-ad76-56b0-b849-f3725bf0969d}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{78cf12c6-abce-5162-8583-d696ce8cb92d}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -610,6 +610,10 @@
     <!-- index 138 -->
     <ScalarVariable name="constraintError" valueReference="137" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="joint.rollAxis" valueReference="138" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

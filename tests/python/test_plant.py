@@ -51,6 +51,27 @@ def test_default_start_values_run_600_s_in_every_joint_case(case, model, fmu_dir
     assert np.degrees(np.abs(res["joint.tc.roll"]).max()) < 80.0
 
 
+def test_the_turned_cross_keeps_the_vessels_roll_pin_normal_to_the_ramps_pitch_pin(fmu_dir):
+    # jointCase 2 is a Hooke joint. As built (joint.rollAxis = 1) the pins are the vessel's
+    # y and the ramp's x, so the ZYX relative yaw is held at zero; with the cross turned
+    # (2) they are the vessel's x and the ramp's y, and a relative yaw of the order of
+    # roll x pitch appears while the constraints still hold.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    outs = ["joint.tc.roll", "joint.tc.pitch", "joint.tc.yaw", "joint.sb.yaw", "constraintError"]
+
+    def run(axis):
+        start = {"jointCase": 2, "wave.amplitude": 0.05, "joint.rollAxis": axis}
+        return simulate_fmu(fmu, stop_time=300.0, output_interval=0.1, start_values=start, output=outs)
+
+    level, turned = run(1), run(2)
+    for r in (level, turned):
+        assert r["constraintError"].max() < 1e-6
+    assert np.abs(level["joint.tc.yaw"]).max() < 1e-9 and np.abs(level["joint.sb.yaw"]).max() < 1e-9
+    yaw = np.abs(turned["joint.tc.yaw"]).max()
+    bound = np.abs(turned["joint.tc.roll"] * turned["joint.tc.pitch"]).max()
+    assert 1e-6 < yaw < 2.0 * bound + 1e-6, (yaw, bound)
+
+
 def test_fins_make_no_torque_without_flow(fmu_dir):
     # The fin torque is lift: with no flow past the fins (fin.flowSpeed = 0) a commanded
     # torque moves nothing; at the paper's 10 m/s it is made in full.

@@ -46,12 +46,27 @@ pub struct RegimesStudy {
     /// Both ES loops from each start (R \[m\], heading \[deg\]): the dithered loop's and the
     /// paper's end (R, heading, ramp-pitch amplitude \[deg\]) over the last 1000 s.
     pub es_starts: Vec<((f64, f64), [EsEnd; 2])>,
+    /// PR with the joints' cross turned (`joint.rollAxis = 2`: the roll pin level in the
+    /// vessel, no longer tilting with the hinge pitch), everything else as the PR sweep's
+    /// runs: per amplitude, the T-Craft joint roll's half range over the run's second half
+    /// \[deg\], or the time the ramp folded over \[s\].
+    pub cross_turned: Vec<(f64, CrossTurned)>,
     /// PR, the Sea Base joint's roll spring k swept (N m/rad): its largest joint roll \[deg\].
     pub sb_roll_k: Vec<(f64, f64)>,
     /// P with `hydro.model = 2` at a = 0.9 m (only the 45° state exists there): the ramp
     /// pitch half range \[deg\] with viscous pitch damping ζ on one vessel alone: (which,
     /// ζ, value).
     pub bem_damping: Vec<(&'static str, f64, f64)>,
+}
+
+/// The outcome of a run with the PR joints' cross turned.
+#[derive(Clone, Debug)]
+pub enum CrossTurned {
+    /// The T-Craft joint roll's half range over the second half \[deg\] and the largest
+    /// joint yaw the turned cross lets through \[deg\].
+    Bounded { roll_deg: f64, yaw_deg: f64 },
+    /// The ramp folded over at this time \[s\].
+    FoldedAt(f64),
 }
 
 /// Where an ES loop ends: R \[m\], heading \[deg\], ramp-pitch amplitude \[deg\].
@@ -145,6 +160,40 @@ fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
     })
 }
 
+/// PR at amplitude `a` with the cross turned, as [`chaos`]'s runs otherwise.
+fn cross_turned(fmus: &Fmus, a: f64, span: f64) -> Result<CrossTurned> {
+    let (roll, yaw) = ("plant.joint.tc.roll", "plant.joint.tc.yaw");
+    let r = run(&RunSpec {
+        instances: vec![("plant", &fmus.plant, plant(2.0, a, 5.0, 45.0 / DEG, &[("joint.rollAxis", 2.0)]))],
+        connections: vec![],
+        record: vec![roll, yaw],
+        stop: span,
+        step: 0.1,
+        order: None,
+        every: 1,
+        input: None,
+    });
+    // The plant refuses a step in which the ramp folds over, and says when.
+    let s = match r {
+        Ok(s) => s,
+        Err(e) => {
+            let msg = format!("{e:#}");
+            let at = msg.find("folds over").and_then(|i| msg[i..].find("at t = ").map(|j| i + j + 7));
+            let t = at.and_then(|k| msg[k..].split_whitespace().next().and_then(|x| x.parse::<f64>().ok()));
+            return match t {
+                Some(t) => Ok(CrossTurned::FoldedAt(t)),
+                None => Err(e.context(format!("PR with the cross turned at a = {a} m"))),
+            };
+        }
+    };
+    if s.stopped.is_some() {
+        anyhow::bail!("PR with the cross turned at a = {a} m stopped early: {:?}", s.stopped);
+    }
+    let w = s.window(span / 2.0, f64::INFINITY);
+    let yaw_max = s.col(yaw)?.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    Ok(CrossTurned::Bounded { roll_deg: half_range(&s.col(roll)?[w]) * DEG, yaw_deg: yaw_max * DEG })
+}
+
 pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let hold = scale.secs(400.0, 60.0);
     let pr_levels: Vec<f64> = (0..15).map(|i| 0.25 + 0.025 * i as f64).collect();
@@ -189,6 +238,9 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     ];
     let span = scale.secs(6000.0, 600.0);
     let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
+    let turned_span = scale.secs(1200.0, 300.0);
+    let cross_turned =
+        [0.05, 0.1, 0.2, 0.3, a_cal, 0.55].iter().map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c))).collect::<Result<Vec<_>>>()?;
     let mut sensitivity = Vec::new();
     let factors = [0.9, 1.0, 1.1];
     let mut rows = Vec::new();
@@ -259,7 +311,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     })
     .into_iter()
     .collect::<Result<_>>()?;
-    Ok(RegimesStudy { sweeps, pr_roll, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
+    Ok(RegimesStudy { sweeps, pr_roll, cross_turned, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -335,6 +387,32 @@ pub fn text(r: &RegimesStudy) -> String {
             b.join(" / ")
         ));
     }
+    t.push_str(
+        "\n### The PR roll with the joints' cross turned\n\nThe suspect for the large-roll window is the tilt of the universal joint's \
+         roll axis with the hinge pitch (the roll axis is the ramp's own x axis, so it tilts by the joint pitch every wave cycle). These runs \
+         hold it level: `joint.rollAxis = 2` turns the cross of both Hooke joints, the roll pin fixed in the vessel (its x axis) and the pitch \
+         pin in the ramp, with everything else as the long runs above (PR, R = 5 m, 45 deg, the minimum springs). The two joints agree \
+         at the level state (each locks the relative yaw rate there) and differ at second order: with the cross turned a joint yaw of the \
+         order of roll × pitch appears (the last column). `regimes/pr_cross_turned`.\n\n| a [m] | T-Craft joint roll, half range over the second half | largest T-Craft joint yaw |\n|---|---|---|\n",
+    );
+    for (a, c) in &r.cross_turned {
+        match c {
+            CrossTurned::Bounded { roll_deg, yaw_deg } => t.push_str(&format!("| {a:.3} | {roll_deg:.2} deg | {yaw_deg:.2} deg |\n")),
+            CrossTurned::FoldedAt(at) => t.push_str(&format!("| {a:.3} | the ramp folds over at t = {at:.1} s | — |\n")),
+        }
+    }
+    let folds: Vec<f64> = r.cross_turned.iter().filter(|(_, c)| matches!(c, CrossTurned::FoldedAt(_))).map(|(a, _)| *a).collect();
+    t.push_str(&if folds.is_empty() {
+        "\nWith the roll axis held level the roll stays bounded at every amplitude run.\n".to_string()
+    } else {
+        format!(
+            "\nHolding the roll axis level does not remove the large roll: the ramp folds over at a = {} m (compare the PR sweep \
+             above, with the tilting axis, at the same amplitudes). The run does not support the suspect: without the tilt the roll is larger, \
+             not smaller. Nor does it isolate the tilt, since turning the cross also lets that yaw through; a run that keeps the tilt \
+             alone is still missing.\n",
+            folds.iter().map(|a| format!("{a:.3}")).collect::<Vec<_>>().join(", ")
+        )
+    });
     t.push_str(&format!(
         "\n### The calibration's sensitivity\n\nThe headlines at 0.9, 1.0 and 1.1 times the calibrated a = {:.3} m (600 s runs, after 200 s):\n\n| headline | 0.9 a | a | 1.1 a |\n|---|---|---|---|\n",
         r.calibrated
@@ -425,6 +503,18 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
         })
         .collect();
     regimes.insert("es_starts".into(), json!(starts));
+    regimes.insert(
+        "pr_cross_turned".into(),
+        json!(r
+            .cross_turned
+            .iter()
+            .map(|(a, c)| match c {
+                CrossTurned::Bounded { roll_deg, yaw_deg } =>
+                    json!({"amplitude": a, "tc_joint_roll_half_range_deg": roll_deg, "max_tc_joint_yaw_deg": yaw_deg}),
+                CrossTurned::FoldedAt(t) => json!({"amplitude": a, "folds_over_at_s": t}),
+            })
+            .collect::<Vec<_>>()),
+    );
     regimes.insert("sb_roll_k".into(), json!(r.sb_roll_k.iter().map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v})).collect::<Vec<_>>()));
     regimes.insert(
         "bem_damping".into(),

@@ -99,6 +99,11 @@ impl ShipRampShip {
         }
         let params = PlantParams {
             case,
+            roll_pin_in_vessel: match v.int(x.roll_axis) {
+                1 => false,
+                2 => true,
+                m => return Err(format!("joint.rollAxis = {m} must be 1 or 2")),
+            },
             t_craft: with_viscous(hull_params(v, &x.hulls[T_CRAFT], density), v, &x.viscous[T_CRAFT]),
             sea_base: with_viscous(hull_params(v, &x.hulls[SEA_BASE], density), v, &x.viscous[SEA_BASE]),
             ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
@@ -269,6 +274,7 @@ mod tests {
             "wave.gamma",
             "wave.components",
             "wave.saelid.realisation",
+            "joint.rollAxis",
             "tcraft.viscous.zetaHeave",
             "seabase.viscous.quadratic.pitch",
             "seabase.length",

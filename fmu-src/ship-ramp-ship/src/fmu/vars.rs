@@ -333,6 +333,10 @@ fmi2_export::declare_variables! {
         energy: RealVar = b.real("energy").output().unit("J").desc("mechanical energy: kinetic with added mass, hydrostatic, springs, ramp \
             gravity").add(),
         constraint_error: RealVar = b.real("constraintError").output().unit("m").desc("largest joint constraint residual").add(),
+        // Last, so that it moves no other variable's value reference.
+        roll_axis: IntVar = b.int("joint.rollAxis").parameter(1).range(1.0, 2.0).desc("pitch-roll joints (jointCase = 2): 1 = pitch pin in \
+            the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x \
+            axis, level) and pitch pin in the ramp (a diagnostic)").add(),
     }
 }
 

@@ -100,11 +100,14 @@ impl Plant {
                 active[row + k] = true;
             }
         }
-        // Joint orientations: the vessel's y axis stays normal to the ramp's x (and z).
+        // Joint orientations: the vessel's y axis stays normal to the ramp's x (and z). A
+        // pitch-roll joint is a Hooke joint: a pin fixed in each body, the two kept normal;
+        // with the cross turned, the vessel's x (roll pin) normal to the ramp's y.
         let pairs: &[(Vector3<f64>, Vector3<f64>)] = match self.params.case {
             JointCase::Pitch => {
                 &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)), (Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 1.0))]
             }
+            JointCase::PitchRoll if self.params.roll_pin_in_vessel => &[(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0))],
             JointCase::PitchRoll => &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0))],
             JointCase::PitchRollYaw => &[],
         };

@@ -84,6 +84,11 @@ impl Default for Tolerances {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
     pub case: JointCase,
+    /// Pitch-roll joints with the cross turned: the roll pin fixed in the vessel (its x
+    /// axis, level whatever the hinge pitch) and the pitch pin in the ramp (its y axis).
+    /// The default (false) is the pitch pin in the vessel and the roll axis the ramp's own
+    /// x axis, which tilts with the hinge pitch. A diagnostic switch (`joint.rollAxis`).
+    pub roll_pin_in_vessel: bool,
     pub sea_base: HullParams,
     pub t_craft: HullParams,
     pub ramp: RampParams,
@@ -167,6 +172,7 @@ impl Default for PlantParams {
     fn default() -> Self {
         PlantParams {
             case: JointCase::Pitch,
+            roll_pin_in_vessel: false,
             sea_base: HullParams::sea_base(),
             t_craft: HullParams::t_craft(),
             ramp: RampParams::default(),
