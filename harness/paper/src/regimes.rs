@@ -27,6 +27,7 @@ pub struct Continuation {
 }
 
 /// A long run's regime at one amplitude.
+#[derive(Clone, Debug)]
 pub struct Chaos {
     pub amplitude: f64,
     pub efold_s: Option<f64>,
@@ -40,6 +41,9 @@ pub struct RegimesStudy {
     pub sweeps: Vec<Continuation>,
     /// The PR T-Craft joint roll at the calibrated amplitude and at 0.6 m.
     pub pr_roll: Vec<Chaos>,
+    /// Per sweep (by index), the long runs of its quantity at the calibrated amplitude
+    /// (the PR sweep's is `pr_roll[0]`).
+    pub sweep_long: Vec<Chaos>,
     /// Headline, unit, and its value at 0.9, 1.0 and 1.1 times the calibrated amplitude.
     pub sensitivity: Vec<(&'static str, &'static str, [f64; 3])>,
     pub calibrated: f64,
@@ -130,10 +134,16 @@ fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continu
 }
 
 fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
-    let q = "plant.joint.tc.roll";
+    long_run(fmus, 2.0, &[], "plant.joint.tc.roll", a, span)
+}
+
+/// Two long runs 1e-9 rad apart in heading of a joint case at amplitude `a`: the
+/// e-folding time of their separation, the windows of the first after 200 s and its
+/// power by band of ω0.
+fn long_run(fmus: &Fmus, case: f64, extra: &[(&str, f64)], q: &str, a: f64, span: f64) -> Result<Chaos> {
     let go = |beta: f64| -> Result<Series> {
         let s = run(&RunSpec {
-            instances: vec![("plant", &fmus.plant, plant(2.0, a, 5.0, beta, &[]))],
+            instances: vec![("plant", &fmus.plant, plant(case, a, 5.0, beta, extra))],
             connections: vec![],
             record: vec![q],
             stop: span,
@@ -143,7 +153,7 @@ fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
             input: None,
         })?;
         match &s.stopped {
-            Some(why) => anyhow::bail!("PR at a = {a} m stopped early: {why}"),
+            Some(why) => anyhow::bail!("{q} at a = {a} m (jointCase {case}) stopped early: {why}"),
             None => Ok(s),
         }
     };
@@ -238,6 +248,11 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     ];
     let span = scale.secs(6000.0, 600.0);
     let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
+    let sweep_long = vec![
+        pr_roll[0].clone(),
+        long_run(fmus, 1.0, &[], "plant.ramp.pitch", a_cal, span)?,
+        long_run(fmus, 1.0, &[("hydro.model", 2.0)], "plant.ramp.pitch", a_cal, span)?,
+    ];
     let turned_span = scale.secs(1200.0, 300.0);
     let cross_turned =
         [0.05, 0.1, 0.2, 0.3, a_cal, 0.55].iter().map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c))).collect::<Result<Vec<_>>>()?;
@@ -311,7 +326,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     })
     .into_iter()
     .collect::<Result<_>>()?;
-    Ok(RegimesStudy { sweeps, pr_roll, cross_turned, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
+    Ok(RegimesStudy { sweeps, pr_roll, sweep_long, cross_turned, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -347,7 +362,7 @@ pub fn text(r: &RegimesStudy) -> String {
          left; the value is the half range over the second half of each hold. A change of more than 30 % between neighbouring levels is a \
          jump; up and down values more than 30 % apart at one level are two coexisting states (`cosim_study::regimes`).\n\n",
     );
-    for c in &r.sweeps {
+    for (k, c) in r.sweeps.iter().enumerate() {
         t.push_str(&format!("### {}\n\n", c.what));
         t.push_str("| a [m] | sweep up | sweep down |\n|---|---|---|\n");
         for (u, d) in c.up.iter().zip(c.down.iter().rev()) {
@@ -359,6 +374,16 @@ pub fn text(r: &RegimesStudy) -> String {
             .iter()
             .map(|j| format!("{} {:.3} → {:.3} m: {:.1} → {:.1} deg", j.sweep, j.from_level, j.to_level, j.from_value, j.to_value))
             .collect();
+        if let Some(l) = r.sweep_long.get(k) {
+            t.push_str(&format!(
+                "\nA long run at the calibrated a ({:.0} s, two runs 1e-9 rad apart in heading): e-folding {}; half ranges of six windows after 200 s \
+                 spread by {:.2} of their mean, so {}.\n",
+                l.span,
+                l.efold_s.map_or("none (the runs do not part)".into(), |x| format!("{x:.1} s")),
+                l.windows.spread,
+                if l.windows.transient { "a transient or not stationary" } else { "stationary over the run" }
+            ));
+        }
         t.push_str(&format!(
             "\n{} branches; jumps: {}; coexisting states at {} level(s). At the calibrated a = {:.3} m: {}.\n\n![{}](regime_{}.png)\n\n",
             c.found.branches.len(),
@@ -449,7 +474,8 @@ pub fn text(r: &RegimesStudy) -> String {
 
 pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
     let mut regimes = serde_json::Map::new();
-    for c in &r.sweeps {
+    for (k, c) in r.sweeps.iter().enumerate() {
+        let long = r.sweep_long.get(k);
         let br: Vec<serde_json::Value> = c
             .found
             .branches
@@ -469,6 +495,10 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
                 "jumps": jumps,
                 "coexisting": c.found.coexisting.iter().map(|x| json!({"amplitude": x.0, "up_deg": x.1, "down_deg": x.2})).collect::<Vec<_>>(),
                 "at_calibration": branch_at(c, r.calibrated),
+                "transient": long.map(|l| l.windows.transient),
+                "window_spread": long.map(|l| l.windows.spread),
+                "lyapunov_efold_s": long.and_then(|l| l.efold_s),
+                "long_run_s": long.map(|l| l.span),
             }),
         );
     }

@@ -192,17 +192,15 @@ fn minimum_with_penalty(es: &EsResult, penalty: f64) -> Option<(f64, f64)> {
 }
 
 /// A cause for an open-loop quantity of a joint case, from the runs that vary one suspect
-/// at a time: every run's value, and those that bring the model within 25 % of the paper
-/// (or the closest). Head seas remove the roll and yaw excitation and locking the pitch
+/// at a time: those that bring the model within 25 % of the paper (or the closest), with a
+/// link to the diagnosis section's table of every run. Head seas remove the roll and yaw excitation and locking the pitch
 /// hinge removes the joint pitch itself: they are shown, but not offered as causes of
 /// those quantities.
 fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(&PassiveRow) -> f64) -> String {
-    let mut parts = Vec::new();
     let mut within = Vec::new();
     let mut closest: Option<(&str, f64)> = None;
     for d in s.diag(case) {
         let v = q(&d.row);
-        parts.push(format!("{} {v:.2}", d.what));
         let suspect = !d.id.ends_with("head-seas") && !d.id.ends_with("-perturbed") && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
         if !suspect {
             continue;
@@ -221,7 +219,7 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
     } else {
         "no run varies a suspect".to_string()
     };
-    format!("{found} (runs `diag/{case}/*`: {})", parts.join("; "))
+    format!("{found}; every run in [the diagnosis](#what-makes-the-pr-roll-and-the-pry-yaw-large) (`diag/{case}/*`)")
 }
 
 fn comparison(s: &Studies) -> Vec<Cmp> {
@@ -257,8 +255,7 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     ] {
         let Some(r) = s.p(case, "none") else { continue };
         let name = ["roll", "pitch", "yaw"][axis];
-        let see = if (case, axis) == ("PR", 0) || (case, axis) == ("PRY", 2) { "; see \"What makes the PR roll and the PRY yaw large\"" } else { "" };
-        let mut cause = open_loop_cause(s, case, paper, axis, &|r| r.max_joint_deg[e][axis]) + see;
+        let mut cause = open_loop_cause(s, case, paper, axis, &|r| r.max_joint_deg[e][axis]);
         if (case, axis, end) == ("PR", 0, "TC") {
             // The PR roll is a state of a nonlinear response: which branch it is on.
             if let Some(c) = s.regimes.sweeps.iter().find(|c| c.name == "pr_tc_joint_roll") {
@@ -957,7 +954,7 @@ fn diagnosis_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, \
-                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll is fed by the T-Craft's pitch about the hinge, and the two exchange energy once the sea is large enough (a nonlinear coupling, so no linear scaling of the paper's 0.34 deg applies; the smallest sea here, 0.1 m, gives 0.44 deg). Station keeping lowers it to {:.2} deg. ",
+                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll needs the hinge pitch, and it is not a linear response (no scaling of the paper's 0.34 deg applies). It does not grow with the sea either: [the regimes section](#regimes-of-the-nonlinear-headlines) finds a window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level (`regimes/pr_cross_turned`) that does not remove it. Station keeping lowers it to {:.2} deg. ",
             pr.tc_world_deg[0], pr.max_joint_deg[0][0], pr.max_ramp_deg[0], pr1.max_joint_deg[0][0], pr2.max_joint_deg[0][0], pr.max_joint_deg[0][0], lock.max_joint_deg[0][0], pr2.max_joint_deg[0][1], p2.max_joint_deg[0][1], sk.max_joint_deg[0][0]
         );
     }
@@ -966,7 +963,7 @@ fn diagnosis_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a \
-                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the roll-pitch exchange above), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
+                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the regimes section measures how fast runs part), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
             c0.max_joint_deg[0][0],
             c1.max_joint_deg[0][0],
             c0.max_joint_deg[1][0],
