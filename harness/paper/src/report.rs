@@ -265,6 +265,23 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
                 ));
             }
         }
+        if (case, axis, end) == ("PR", 0, "SB") {
+            // Where the model's and the paper-matching spring sit on the k sweep.
+            let ks = &s.regimes.sb_roll_k;
+            let at = |k: f64| ks.iter().find(|(x, _)| (x / k - 1.0).abs() < 1e-9).map(|p| p.1);
+            if let (Some(peak), Some(v4), Some(v5)) = (ks.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)), at(1e4), at(1e5)) {
+                // The ramp spinning about its own axis on the two roll springs (the T-Craft's 1e2
+                // beside the swept one): its natural frequency at the peak.
+                let i_x = ship_ramp_ship::ramp::RampParams::default().mass_inertia(5.0).1[0];
+                let w_spin = ((peak.0 + 1e2) / i_x).sqrt();
+                cause.push_str(&format!(
+                    "; the roll-spring sweep (`regimes/sb_roll_k`) peaks at k = {:.1e} N m/rad ({:.1} deg), where the ramp's spin about its own axis \
+                     (I = {i_x:.0} kg m2 on both roll springs) has its natural frequency at {w_spin:.3} rad/s, against the wave's 0.714; k = 1e4 gives \
+                     {v4:.2} deg on that resonance's flank and the model's 1e5 gives {v5:.2} deg: matching the paper there would be a tuning, not a cause",
+                    peak.0, peak.1
+                ));
+            }
+        }
         push(format!("open-loop joint {name}, {case}, {end}"), format!("{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, cause);
     }
     // Mean delta heave.
