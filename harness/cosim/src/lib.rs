@@ -18,6 +18,7 @@ pub mod plan;
 pub mod spec;
 pub mod ssp;
 pub mod system;
+pub mod units;
 
 pub use error::{Error, Result};
 pub use fmi_import::{interrupt, Fmu};

@@ -181,6 +181,13 @@ impl Plan {
                         enum_value = StartValue::Int(*value);
                         &enum_value
                     }
+                    // A Real given with a unit ("45deg"): in the variable's own unit.
+                    StartValue::Text(text) if r.ty == VarType::Real => {
+                        let x =
+                            crate::units::real_value(md, v, text).map_err(|e| Error::System(format!("start value: \"{}.{var}\": {e}", d.name)))?;
+                        enum_value = StartValue::Real(x);
+                        &enum_value
+                    }
                     _ => val,
                 };
                 if !matches!(c, Causality::Parameter | Causality::Input) {

@@ -74,6 +74,10 @@ enum Cmd {
         /// output).
         #[arg(long, value_delimiter = ',')]
         output: Vec<String>,
+        /// INSTANCE.VARIABLE=VALUE, repeatable: set after the file's own start values (a
+        /// Real may carry a unit: plant.cmd.heading=45deg).
+        #[arg(long = "start-value", value_name = "INSTANCE.VARIABLE=VALUE")]
+        start_values: Vec<String>,
         #[arg(long)]
         quiet: bool,
         /// Record NaN and infinite outputs (with a warning per variable) instead of
@@ -149,9 +153,9 @@ fn main() {
             *debug_logging,
             *allow_nonfinite,
         ),
-        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, quiet, allow_nonfinite } => {
+        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, start_values, quiet, allow_nonfinite } => {
             let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
-            run::run_system(system, &over, output_file.as_ref(), *quiet, *allow_nonfinite)
+            run::run_system(system, &over, start_values, output_file.as_ref(), *quiet, *allow_nonfinite)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {

@@ -12,10 +12,33 @@ use fmi_import::md::Causality;
 use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 
-pub fn run_system(path: &Path, over: &Overrides, output_file: Option<&PathBuf>, quiet: bool, allow_nonfinite: bool) -> Result<()> {
+pub fn run_system(
+    path: &Path,
+    over: &Overrides,
+    start_values: &[String],
+    output_file: Option<&PathBuf>,
+    quiet: bool,
+    allow_nonfinite: bool,
+) -> Result<()> {
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
+    // Command-line start values: typed by the instance's model description, each
+    // replacing the file's value of the variable or added after them.
+    for s in start_values {
+        let (target, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
+        let (inst, var) = target.split_once('.').with_context(|| format!("--start-value \"{s}\": name the instance, as INSTANCE.VARIABLE"))?;
+        let names: Vec<&str> = loaded.spec.instances.iter().map(|i| i.name.as_str()).collect();
+        let Some(i) = names.iter().position(|n| *n == inst) else {
+            anyhow::bail!("--start-value \"{s}\": the system has no instance \"{inst}\"{}", cosim::system::did_you_mean(inst, names.iter().copied()));
+        };
+        let spec = &mut loaded.spec.instances[i];
+        let (name, v) = crate::simulate::typed_start(&fmus[spec.fmu].md, var, value)?;
+        match spec.start.iter_mut().find(|(n, _)| *n == name) {
+            Some(slot) => slot.1 = v,
+            None => spec.start.push((name, v)),
+        }
+    }
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;

@@ -10,17 +10,24 @@ use std::path::{Path, PathBuf};
 
 pub fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
     let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
-    let v = fmu.md.variable(name).with_context(|| {
+    typed_start(&fmu.md, name, value)
+}
+
+/// A command-line value typed as the model description declares its variable: a Real
+/// may carry its unit or a display unit (`45deg`), an Integer and a Boolean are read as
+/// such, never through a float.
+pub fn typed_start(md: &fmi_import::md::ModelDescription, name: &str, value: &str) -> Result<(String, StartValue)> {
+    let v = md.variable(name).with_context(|| {
         format!(
             "--start-value: {} has no variable \"{name}\"{}",
-            fmu.md.model_name,
-            cosim::system::did_you_mean(name, fmu.md.model_variables.variables.iter().map(|v| v.name.as_str()))
+            md.model_name,
+            cosim::system::did_you_mean(name, md.model_variables.variables.iter().map(|v| v.name.as_str()))
         )
     })?;
     let value = value.trim();
     let parsed = match v.var_type() {
         fmi_import::md::VarType::Real => {
-            StartValue::Real(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not a number"))?)
+            StartValue::Real(cosim::units::real_value(md, v, value).map_err(|e| anyhow::anyhow!("--start-value {name}: {e}"))?)
         }
         fmi_import::md::VarType::Integer => {
             StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?)

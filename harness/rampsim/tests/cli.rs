@@ -113,6 +113,64 @@ fn a_start_value_outside_the_fmus_declared_range_is_refused_before_instantiation
     }
 }
 
+#[test]
+fn start_values_take_display_units_on_the_command_line_and_in_files_and_run_takes_them_too() {
+    let d = tmp("units");
+    let first = |csv: &Path| -> f64 {
+        let t = std::fs::read_to_string(csv).unwrap();
+        t.lines().nth(1).unwrap().split(',').nth(1).unwrap().parse().unwrap()
+    };
+    // simulate: 45deg is pi/4 in the variable's rad.
+    let csv = d.join("sim.csv");
+    let fmu_path = fmu("ShipRampShip");
+    let o = rampsim(&[
+        "simulate",
+        fmu_path.to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--start-value",
+        "heading.initial=45deg",
+        "--start-value",
+        "cmd.heading=45deg",
+        "--output",
+        "heading",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    assert!((first(&csv) - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+    // run: a system file's instance, with a start value the file does not give.
+    let sys = d.join("plant.toml");
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"cmd.heading\" = \"30 deg\" }}\n",
+            fmu_path.display()
+        ),
+    )
+    .unwrap();
+    let csv = d.join("run.csv");
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--start-value",
+        "plant.heading.initial=30deg",
+        "--output",
+        "plant.heading",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    assert!((first(&csv) - std::f64::consts::FRAC_PI_6).abs() < 1e-15, "{}", first(&csv));
+    // A unit the variable does not have, and an instance the system does not have.
+    let o = rampsim(&["simulate", fmu_path.to_str().unwrap(), "--stop-time", "1", "--start-value", "cmd.heading=45furlong", "--quiet"]);
+    assert!(text(&o).1.contains("\"furlong\" is not a unit of \"cmd.heading\" (give a number or a number with rad or deg)"), "{}", text(&o).1);
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--start-value", "plnt.jointCase=2", "--quiet"]);
+    assert!(text(&o).1.contains("the system has no instance \"plnt\" (did you mean \"plant\"?)"), "{}", text(&o).1);
+}
+
 fn write_system(d: &Path, body: &str) -> PathBuf {
     let p = d.join("system.toml");
     std::fs::write(&p, body).unwrap();

@@ -1,0 +1,73 @@
+//! Values with a unit: `45deg`, `0.5 m/s`, `5e8N.m/rad`. The unit must be the variable's
+//! own or one of its display units from the model description's `<UnitDefinitions>`;
+//! a display value converts to the variable's unit as the standard defines it
+//! (display = factor × value + offset, so value = (display − offset) / factor).
+
+use fmi_import::md::{ModelDescription, ScalarVariable};
+
+/// The number a text gives for a Real variable, in the variable's unit: a plain number,
+/// or a number followed by the variable's unit or one of its display units (a space
+/// between them allowed). The error names the units the variable accepts.
+pub fn real_value(md: &ModelDescription, v: &ScalarVariable, text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    if let Ok(x) = t.parse::<f64>() {
+        return Ok(x);
+    }
+    // The longest prefix that reads as a number; the rest is the unit.
+    let split = (1..=t.len()).rev().filter(|&i| t.is_char_boundary(i)).find(|&i| t[..i].trim_end().parse::<f64>().is_ok());
+    let unit = v.unit();
+    let accepted = || {
+        let mut u: Vec<String> = unit.map(|u| vec![u.to_string()]).unwrap_or_default();
+        u.extend(display_units(md, unit).iter().map(|d| d.0.clone()));
+        if u.is_empty() {
+            "a plain number: the variable declares no unit".to_string()
+        } else {
+            format!("a number or a number with {}", u.join(" or "))
+        }
+    };
+    let Some(i) = split else {
+        return Err(format!("\"{text}\" is not a number ({} for \"{}\")", accepted(), v.name));
+    };
+    let (x, suffix) = (t[..i].trim_end().parse::<f64>().unwrap_or(f64::NAN), t[i..].trim());
+    if Some(suffix) == unit {
+        return Ok(x);
+    }
+    match display_units(md, unit).into_iter().find(|d| d.0 == suffix) {
+        Some((_, factor, offset)) => Ok((x - offset) / factor),
+        None => Err(format!("\"{text}\": \"{suffix}\" is not a unit of \"{}\" (give {})", v.name, accepted())),
+    }
+}
+
+/// The display units of a unit: (name, factor, offset).
+fn display_units(md: &ModelDescription, unit: Option<&str>) -> Vec<(String, f64, f64)> {
+    let Some(unit) = unit else { return Vec::new() };
+    md.unit_definitions
+        .iter()
+        .flat_map(|u| &u.units)
+        .filter(|u| u.name == unit)
+        .flat_map(|u| &u.display_units)
+        .map(|d| (d.name.clone(), d.factor.unwrap_or(1.0), d.offset.unwrap_or(0.0)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_display_unit_converts_and_a_wrong_one_is_named() {
+        let md = ModelDescription::parse(include_str!("../../../modelDescription/ShipRampShip.xml")).expect("parses");
+        let v = md.variable("cmd.heading").expect("cmd.heading");
+        let x = real_value(&md, v, "45deg").expect("45deg");
+        assert!((x - std::f64::consts::FRAC_PI_4).abs() < 1e-15, "{x}");
+        assert_eq!(real_value(&md, v, "0.5 rad"), Ok(0.5));
+        assert_eq!(real_value(&md, v, " 0.25 "), Ok(0.25));
+        let e = real_value(&md, v, "45 furlong").unwrap_err();
+        assert!(e.contains("\"furlong\" is not a unit of \"cmd.heading\"") && e.contains("rad or deg"), "{e}");
+        let e = real_value(&md, v, "deg").unwrap_err();
+        assert!(e.contains("is not a number"), "{e}");
+        let m = md.variable("wave.Hs").expect("wave.Hs");
+        assert_eq!(real_value(&md, m, "1.5m"), Ok(1.5));
+        assert!(real_value(&md, m, "1.5deg").is_err());
+    }
+}
