@@ -55,27 +55,47 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         bail!("the probabilities add up to {total_p}, not 1 (the table's, usable_not_run and unusable_not_run)");
     }
 
-    // The cells: configuration, Hs, heading, metric (NaN or an error: never usable).
-    let text = std::fs::read_to_string(&cells)?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().context("an empty cells table")?.split(',').collect();
-    let pos = |n: &str| header.iter().position(|h| *h == n).with_context(|| format!("no column {n} in {}", cells.display()));
-    let (p_conf, p_hs, p_head, p_m, p_err) =
-        (pos("configuration")?, pos("plant.wave.Hs")?, pos("plant.heading.initial")?, pos(&metric)?, pos("error")?);
-    // (configuration, heading bits, Hs bits) → (sum of fractions, seeds, diverged seeds).
-    let mut acc: BTreeMap<(String, u64, u64), (f64, usize, usize)> = BTreeMap::new();
-    for l in lines {
-        let f: Vec<&str> = l.splitn(header.len(), ',').collect();
-        if f.len() < header.len() {
-            continue;
-        }
-        let (hs, head): (f64, f64) = (f[p_hs].parse()?, f[p_head].parse()?);
-        let x: f64 = f[p_m].parse().unwrap_or(f64::NAN);
-        let failed = !f[p_err].is_empty() || !x.is_finite();
-        let e = acc.entry((f[p_conf].to_string(), head.to_bits(), hs.to_bits())).or_insert((0.0, 0, 0));
-        e.0 += if failed { 0.0 } else { x };
-        e.1 += 1;
-        e.2 += usize::from(failed);
+    // The limits one by one: which of them holds the least of the time limits a cell.
+    let names_of = |k: &str| -> Result<Vec<String>> {
+        op.get(k)
+            .and_then(|v| v.as_array())
+            .with_context(|| format!("[operability] {k} (a list of strings)"))?
+            .iter()
+            .map(|v| v.as_str().map(str::to_string).with_context(|| format!("[operability] {k}: not a string")))
+            .collect()
+    };
+    let (criteria, criteria_names) = (names_of("criteria")?, names_of("criteria_names")?);
+    if criteria.len() != criteria_names.len() {
+        bail!("[operability] criteria and criteria_names differ in length ({} and {})", criteria.len(), criteria_names.len());
+    }
+
+    // The cells: configuration, Hs, heading, seed, metric (NaN or an error: never usable)
+    // and each criterion's fraction of the time. Read with the csv crate: an error text
+    // may hold commas.
+    let mut reader = csv::ReaderBuilder::new().from_path(&cells).with_context(|| format!("reading {}", cells.display()))?;
+    let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
+    let pos = |n: &str| header.iter().position(|h| h == n).with_context(|| format!("no column {n} in {}", cells.display()));
+    let (p_conf, p_hs, p_head, p_seed, p_m, p_err) =
+        (pos("configuration")?, pos("plant.wave.Hs")?, pos("plant.heading.initial")?, pos("plant.wave.seed")?, pos(&metric)?, pos("error")?);
+    let p_crit: Vec<usize> = criteria.iter().map(|c| pos(c)).collect::<Result<_>>()?;
+    // (configuration, heading bits, Hs bits) → the cells over seeds.
+    let mut acc: BTreeMap<(String, u64, u64), Vec<CellResult>> = BTreeMap::new();
+    for rec in reader.records() {
+        let f = rec?;
+        let num = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        let (hs, head, seed, x) = (num(p_hs), num(p_head), num(p_seed), num(p_m));
+        let failed = !f.get(p_err).unwrap_or("").is_empty() || !x.is_finite();
+        let fractions: Vec<f64> = p_crit.iter().map(|&i| num(i)).collect();
+        let limiting = if failed {
+            Limiting::Diverged
+        } else if x < 1.0 {
+            let worst = fractions.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i).unwrap_or(0);
+            Limiting::Criterion(worst)
+        } else {
+            Limiting::None
+        };
+        let cell = CellResult { seed, usable: if failed { 0.0 } else { x }, failed, limiting };
+        acc.entry((f.get(p_conf).unwrap_or("").to_string(), head.to_bits(), hs.to_bits())).or_default().push(cell);
     }
     let mut by: ByHeading = BTreeMap::new();
     let mut per_sea: BTreeMap<(String, u64), Vec<f64>> = BTreeMap::new();
@@ -87,21 +107,56 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         h.dedup();
         h
     };
+    // Per configuration: the unusable time by the criterion that limits it (weighted by
+    // each sea state's probability), and the diverged cells by sea state.
+    let mut limited_by: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    let mut diverged_by_sea: BTreeMap<(String, u64), usize> = BTreeMap::new();
+    // Per configuration and heading: the operability of each seed taken as its own year.
+    let mut per_seed: BTreeMap<(String, u64), Vec<f64>> = BTreeMap::new();
     for c in &configs {
         for &h in &headings {
             let mut o = usable_not_run;
+            let mut by_seed: BTreeMap<u64, f64> = BTreeMap::new();
             for &(_, p, hs) in &seas {
-                let Some(&(sum, n, d)) = acc.get(&(c.clone(), h.to_bits(), hs.to_bits())) else {
+                let Some(list) = acc.get(&(c.clone(), h.to_bits(), hs.to_bits())) else {
                     bail!("no cells for configuration {c}, heading {h}, Hs {hs}");
                 };
-                let frac = sum / n as f64;
+                let n = list.len() as f64;
+                let frac = list.iter().map(|x| x.usable).sum::<f64>() / n;
                 o += p * frac;
+                let d = list.iter().filter(|x| x.failed).count();
                 *diverged.entry(c.clone()).or_default() += d;
+                *diverged_by_sea.entry((c.clone(), hs.to_bits())).or_default() += d;
                 per_sea.entry((c.clone(), hs.to_bits())).or_default().push(frac);
+                let lim = limited_by.entry(c.clone()).or_insert_with(|| vec![0.0; criteria.len() + 1]);
+                for x in list {
+                    let share = p * (1.0 - x.usable) / n / headings.len() as f64;
+                    match x.limiting {
+                        Limiting::Criterion(i) => lim[i] += share,
+                        Limiting::Diverged => lim[criteria.len()] += share,
+                        Limiting::None => {}
+                    }
+                    *by_seed.entry(x.seed.to_bits()).or_insert(usable_not_run) += p * x.usable;
+                }
             }
             by.entry(c.clone()).or_default().push((h.to_degrees(), o));
+            per_seed.insert((c.clone(), h.to_bits()), by_seed.into_values().collect());
         }
     }
+    // The 95 % interval of a configuration's best-heading operability over seeds (Student's
+    // t with n - 1 degrees of freedom: the seeds are few).
+    let interval = |c: &str, h_deg: f64| -> (f64, f64, usize) {
+        let h = headings.iter().copied().find(|x| (x.to_degrees() - h_deg).abs() < 1e-6).unwrap_or(f64::NAN);
+        let v = per_seed.get(&(c.to_string(), h.to_bits())).cloned().unwrap_or_default();
+        let n = v.len();
+        if n < 2 {
+            return (f64::NAN, f64::NAN, n);
+        }
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        let half = student_t95(n - 1) * sd / (n as f64).sqrt();
+        (mean - half, mean + half, n)
+    };
 
     // Every failed cell of the table (this run's and those resumed from).
     let failed: usize = diverged.values().sum();
@@ -130,11 +185,23 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         let mut m = serde_json::Map::new();
         m.insert("best_heading_deg".into(), serde_json::json!(round6(bh)));
         m.insert("best_operability".into(), serde_json::json!(bo));
-        let mut bh_map = serde_json::Map::new();
-        for (h, o) in &by[c] {
-            bh_map.insert(format!("{}", round6(*h)), serde_json::json!(o));
+        // An array in heading order (an object's keys would sort as text: 0, 105, 120, 15, ...).
+        let bh_list: Vec<serde_json::Value> = by[c].iter().map(|(h, o)| serde_json::json!({"heading_deg": round6(*h), "operability": o})).collect();
+        m.insert("by_heading".into(), serde_json::Value::Array(bh_list));
+        let (lo, hi, n) = interval(c, bh);
+        m.insert("best_operability_95_interval".into(), serde_json::json!({"low": lo, "high": hi, "seeds": n}));
+        let lim = &limited_by[c];
+        let total: f64 = lim.iter().sum();
+        let mut lm = serde_json::Map::new();
+        for (i, name) in criteria_names.iter().chain(std::iter::once(&"diverged (the ramp folded over)".to_string())).enumerate() {
+            lm.insert(name.clone(), serde_json::json!(if total > 0.0 { lim[i] / total } else { 0.0 }));
         }
-        m.insert("by_heading".into(), serde_json::Value::Object(bh_map));
+        m.insert("unusable_time_by_limiting_criterion".into(), serde_json::Value::Object(lm));
+        let ds: Vec<serde_json::Value> = seas
+            .iter()
+            .map(|(ss, _, hs)| serde_json::json!({"sea_state": ss, "hs": hs, "diverged_cells": diverged_by_sea.get(&(c.clone(), hs.to_bits())).copied().unwrap_or(0)}))
+            .collect();
+        m.insert("diverged_by_sea_state".into(), serde_json::Value::Array(ds));
         m.insert("diverged_cells".into(), serde_json::json!(diverged.get(c).copied().unwrap_or(0)));
         confs.insert(c.clone(), serde_json::Value::Object(m));
     }
@@ -164,11 +231,61 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         100.0 * usable_not_run,
         100.0 * unusable_not_run
     ));
-    md.push_str("| configuration | best heading [deg] | operability there | worst heading [deg] | operability there |\n|---|---|---|---|---|\n");
+    md.push_str(
+        "| configuration | best heading [deg] | operability there | 95 % interval over seeds | worst heading [deg] | operability there |\n\
+         |---|---|---|---|---|---|\n",
+    );
     for c in &configs {
         let (bh, bo) = best(c);
         let (wh, wo) = by[c].iter().copied().fold((f64::NAN, f64::INFINITY), |b, (h, o)| if o < b.1 { (h, o) } else { b });
-        md.push_str(&format!("| {c} | {bh:.0} | {:.1} % | {wh:.0} | {:.1} % |\n", 100.0 * bo, 100.0 * wo));
+        let (lo, hi, n) = interval(c, bh);
+        md.push_str(&format!(
+            "| {c} | {bh:.0} | {:.1} % | {:.1} to {:.1} % ({n} seeds) | {wh:.0} | {:.1} % |\n",
+            100.0 * bo,
+            100.0 * lo,
+            100.0 * hi,
+            100.0 * wo
+        ));
+    }
+    md.push_str(
+        "\nThe interval takes each seed as a year of its own (the same seed in every sea state) and is Student's t over them: it is the \
+         spread that finite records of random seas leave, not the uncertainty of the model or of the wave statistics.\n\n\
+         ## What limits the ramp\n\nThe unusable time (over all headings, weighted by each sea state's probability) by the limit that holds \
+         the least of the time in each cell; a cell whose ramp folded over counts as diverged.\n\n| configuration |",
+    );
+    for n in &criteria_names {
+        md.push_str(&format!(" {n} |"));
+    }
+    md.push_str(" diverged |\n|---|");
+    for _ in 0..=criteria_names.len() {
+        md.push_str("---|");
+    }
+    md.push('\n');
+    for c in &configs {
+        let lim = &limited_by[c];
+        let total: f64 = lim.iter().sum();
+        md.push_str(&format!("| {c} |"));
+        for x in lim {
+            md.push_str(&format!(" {:.1} % |", if total > 0.0 { 100.0 * x / total } else { 0.0 }));
+        }
+        md.push('\n');
+    }
+    md.push_str("\n## Diverged cells by sea state\n\n| configuration |");
+    for (ss, _, _) in &seas {
+        md.push_str(&format!(" SS {ss:.0} |"));
+    }
+    md.push_str("\n|---|");
+    for _ in &seas {
+        md.push_str("---|");
+    }
+    md.push('\n');
+    let per_cell = headings.len() * acc.values().next().map_or(0, Vec::len);
+    for c in &configs {
+        md.push_str(&format!("| {c} |"));
+        for (_, _, hs) in &seas {
+            md.push_str(&format!(" {} of {per_cell} |", diverged_by_sea.get(&(c.clone(), hs.to_bits())).copied().unwrap_or(0)));
+        }
+        md.push('\n');
     }
     md.push_str(
         "\n![operability by heading](operability-polar.png)\n\n## Fraction of the time usable, per sea state (mean over headings and \
@@ -213,6 +330,31 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     }
     println!("operability: results in {} ({:.0} s)", out.display(), t0.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// One cell's outcome: its seed, the fraction of the time usable, whether the plant
+/// diverged, and what limits it.
+struct CellResult {
+    seed: f64,
+    usable: f64,
+    failed: bool,
+    limiting: Limiting,
+}
+
+/// What limits a cell: nothing (usable all the time), a criterion (by index), or a
+/// fold-over.
+#[derive(Clone, Copy)]
+enum Limiting {
+    None,
+    Criterion(usize),
+    Diverged,
+}
+
+/// The 97.5 % quantile of Student's t with `dof` degrees of freedom (tabulated to 10, the
+/// normal's beyond).
+fn student_t95(dof: usize) -> f64 {
+    const T: [f64; 10] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
+    T.get(dof.wrapping_sub(1)).copied().unwrap_or(1.96)
 }
 
 fn round6(x: f64) -> f64 {
