@@ -181,6 +181,11 @@ impl Plan {
                         enum_value = StartValue::Int(*value);
                         &enum_value
                     }
+                    // A whole number written as a float ("jointCase" = 1.0) is that Integer.
+                    StartValue::Real(x) if r.ty == VarType::Integer && x.fract() == 0.0 && x.abs() < 9.007_199_254_740_992e15 => {
+                        enum_value = StartValue::Int(*x as i64);
+                        &enum_value
+                    }
                     // A Real given with a unit ("45deg"): in the variable's own unit.
                     StartValue::Text(text) if r.ty == VarType::Real => {
                         let x =

@@ -35,7 +35,8 @@ enum Cmd {
         /// NAME=VALUE, repeatable.
         #[arg(long = "start-value", value_name = "NAME=VALUE")]
         start_values: Vec<String>,
-        /// CSV with a time column and one column per input (linearly interpolated).
+        /// CSV with a time column and one column per input (continuous Reals interpolated
+        /// linearly; discrete and tunable Reals, Integers and Booleans held).
         #[arg(long)]
         input_file: Option<PathBuf>,
         /// Where to write the results (default: standard output).
@@ -175,6 +176,14 @@ fn main() {
         // Every part of rampsim stops at a signal with an error of its own (unpacking,
         // stepping, sweeping), however deep it is wrapped: a requested stop is the cause.
         let interrupted = cosim::interrupt::requested();
+        // The reader of standard output went away (`rampsim simulate FMU | head`): what it
+        // read is what it wanted, as for any Unix filter; not an error.
+        let broken_pipe = e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) || c.to_string().contains("Broken pipe")
+        });
+        if broken_pipe && !interrupted {
+            std::process::exit(0);
+        }
         eprintln!("rampsim: {}: {e}", if interrupted { "stopped" } else { "error" });
         for cause in e.chain().skip(1) {
             eprintln!("  caused by: {cause}");

@@ -49,17 +49,23 @@ pub fn run_system(
     if !quiet {
         let inputs: usize = fmus.iter().map(|f| f.md.model_variables.variables.iter().filter(|v| v.causality() == Causality::Input).count()).sum();
         eprintln!(
-            "rampsim: {} instances, {} connections ({} inputs in all), {} data exchange, {} steps to t = {} in {:.3} s",
-            plan.names.len(),
-            conns.len(),
-            inputs,
+            "rampsim: {}, {} ({} in all), {} data exchange, {} to t = {} in {:.3} s",
+            count(plan.names.len(), "instance"),
+            count(conns.len(), "connection"),
+            count(inputs, "input"),
             plan.algorithm.name(),
-            s.steps,
-            s.final_time,
+            count(s.steps as usize, "step"),
+            // The clock is start + n step; shown to the step's resolution, not as 774.4000000000001.
+            (s.final_time * 1e9).round() / 1e9,
             s.wall.as_secs_f64()
         );
     }
     Ok(())
+}
+
+/// "1 instance", "3 instances".
+fn count(n: usize, what: &str) -> String {
+    format!("{n} {what}{}", if n == 1 { "" } else { "s" })
 }
 
 /// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.

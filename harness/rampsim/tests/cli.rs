@@ -171,6 +171,38 @@ fn start_values_take_display_units_on_the_command_line_and_in_files_and_run_take
     assert!(text(&o).1.contains("the system has no instance \"plnt\" (did you mean \"plant\"?)"), "{}", text(&o).1);
 }
 
+#[test]
+fn a_whole_float_is_an_integer_and_a_closed_pipe_is_not_an_error() {
+    let d = tmp("whole-float");
+    let sys = d.join("s.toml");
+    let body = |model: &str| {
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"jointCase\" = 2.0, \"wave.model\" = {model} }}\n",
+            fmu("ShipRampShip").display()
+        )
+    };
+    std::fs::write(&sys, body("1.0")).unwrap();
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    std::fs::write(&sys, body("1.5")).unwrap();
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()]);
+    assert!(text(&o).1.contains("\"plant.wave.model\" is Integer but was given the number 1.5"), "{}", text(&o).1);
+    // `rampsim simulate FMU | head -1`: the reader leaves; rampsim ends quietly with 0.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "600", "--quiet"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = child.stdout.take().unwrap();
+    let mut first = [0u8; 64];
+    std::io::Read::read_exact(&mut out, &mut first).unwrap();
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 fn write_system(d: &Path, body: &str) -> PathBuf {
     let p = d.join("system.toml");
     std::fs::write(&p, body).unwrap();
