@@ -100,7 +100,10 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
         c.configure_mesh().x_desc(x_label).y_desc(p.y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
         for (i, (name, xs, ys)) in p.lines.iter().enumerate() {
             let col = COLORS[i % COLORS.len()];
-            c.draw_series(LineSeries::new(decimate(xs, ys, W as usize), col.stroke_width(2)))
+            // A dense series (its points closer than a pixel) is drawn 1 px wide: plotters'
+            // wider lines are polygons per segment, and near-vertical ones leave gaps.
+            let width = if xs.len() > 2 * W as usize { 1 } else { 2 };
+            c.draw_series(LineSeries::new(decimate(xs, ys, W as usize), col.stroke_width(width)))
                 .map_err(err)?
                 .label(*name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
@@ -330,5 +333,18 @@ mod tests {
         assert!(top > 4.0 && bottom < -0.999, "{top} {bottom}");
         // A short series is drawn as it is.
         assert_eq!(decimate(&xs[..50], &ys[..50], 1000).len(), 50);
+    }
+
+    #[test]
+    fn a_dense_noisy_series_draws_into_a_figure() {
+        super::init_font();
+        let xs: Vec<f64> = (0..18_000).map(|i| i as f64 * 0.1).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| (x * 0.9).sin() * (1.0 + (x * 0.013).sin()) + 0.3 * (x * 2.7).cos()).collect();
+        let path = std::env::temp_dir().join(format!("dense-{}.png", std::process::id()));
+        super::lines(&path, "time [s]", &[super::Panel { title: "dense", y_label: "y", lines: vec![("y", &xs, &ys)] }]).expect("draws");
+        assert!(std::fs::metadata(&path).expect("written").len() > 10_000);
+        if std::env::var_os("KEEP_FIGURE").is_none() {
+            let _ = std::fs::remove_file(&path);
+        }
     }
 }
