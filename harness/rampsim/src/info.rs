@@ -17,12 +17,17 @@ pub fn info(path: &Path) -> Result<()> {
         let _ = writeln!(o, "default experiment: start {}, stop {}, step {}", show(d.start_time), show(d.stop_time), show(d.step_size));
     }
     let _ = writeln!(o);
-    let _ =
-        writeln!(o, "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} description", "name", "vr", "type", "causality", "variability", "start", "unit");
+    let _ = writeln!(
+        o,
+        "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:>10} {:>10} {:<12} description",
+        "name", "vr", "type", "causality", "variability", "start", "min", "max", "unit (show)"
+    );
+    // A bound as declared, or "-"; the unit with its display unit, "rad (deg)".
+    let bound = |x: Option<f64>| x.map_or("-".to_string(), |b| b.to_string());
     for v in &md.model_variables.variables {
         let r = writeln!(
             o,
-            "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:<10} {}",
+            "{:<28} {:>5} {:<8} {:<20} {:<11} {:>14} {:>10} {:>10} {:<12} {}",
             v.name,
             v.value_reference,
             match &fmu.lib {
@@ -32,7 +37,12 @@ pub fn info(path: &Path) -> Result<()> {
             v.causality().as_str(),
             v.variability().as_str(),
             v.start_text().unwrap_or_default(),
-            v.unit().unwrap_or(""),
+            bound(v.range().0),
+            bound(v.range().1),
+            match (v.unit(), v.real.as_ref().and_then(|r| r.display_unit.as_deref())) {
+                (Some(u), Some(d)) if d != u => format!("{u} ({d})"),
+                (u, _) => u.unwrap_or("").to_string(),
+            },
             match (md.enumeration_items(v), &v.unsupported) {
                 (Some(items), _) => format!("{} [{items}]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
                 (None, Some(why)) => format!("{} [{why}: not exchanged]", v.description.clone().unwrap_or_default()).trim_start().to_string(),

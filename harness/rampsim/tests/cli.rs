@@ -14,9 +14,15 @@ fn info_prints_the_variables() {
     let o = rampsim(&["info", fmu("ShipRampShip").to_str().unwrap()]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
-    for n in ["ramp.pitch", "cmd.rampLength", "jointCase", "causality"] {
+    for n in ["ramp.pitch", "cmd.rampLength", "jointCase", "causality", "min", "max", "unit (show)"] {
         assert!(out.contains(n), "{n} missing from\n{out}");
     }
+    // Each variable's range and display unit, as its model description declares them.
+    let hs = out.lines().find(|l| l.starts_with("wave.Hs ")).unwrap_or_default();
+    let cols: Vec<&str> = hs.split_whitespace().collect();
+    assert_eq!(&cols[5..9], ["1.88", "0.01", "20", "m"], "{hs}");
+    let heading = out.lines().find(|l| l.starts_with("cmd.heading ")).unwrap_or_default();
+    assert!(heading.contains("-3.2") && heading.contains("rad (deg)"), "{heading}");
 }
 
 #[test]
