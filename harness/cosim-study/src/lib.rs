@@ -6,6 +6,7 @@
 //! ```toml
 //! system = "../harness/systems/plant.toml"       # any format `rampsim run` reads
 //! combine = "cross"                               # or "zip": how the sweeps combine
+//! start = { "plant.jointCase" = 2 }               # start values of every configuration
 //! [experiment]                                    # optional overrides of the system's
 //! stop = 600.0
 //! [[sweep]]                                       # one dimension
@@ -27,7 +28,7 @@
 //! ```
 //!
 //! Configurations (`[[configuration]]` with a name, a system and start values) are the
-//! outermost dimension. Each cell is independent; a failed cell is a row with its error.
+//! outermost dimension; a configuration's own start values win over the top-level ones. Each cell is independent; a failed cell is a row with its error.
 
 #![warn(missing_docs)]
 
@@ -41,6 +42,7 @@ use cosim::spec::{split_name, StartValue, SystemSpec};
 use cosim::system::{load_fmus, load_system, Overrides};
 use fmi_import::Fmu;
 use serde::Deserialize;
+use std::borrow::Borrow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -51,6 +53,10 @@ pub struct StudyFile {
     /// The one system every cell runs, relative to the study file (instead of `configuration` tables).
     #[serde(default)]
     pub system: Option<PathBuf>,
+    /// Start values (`instance.variable`) of every configuration, set before each
+    /// configuration's own (which win where both name a variable).
+    #[serde(default)]
+    pub start: BTreeMap<String, StartValue>,
     /// How the sweeps combine into cells (default: cross).
     #[serde(default)]
     pub combine: Combine,
@@ -355,14 +361,20 @@ impl Study {
         edit(&mut file);
         let base = path.parent().unwrap_or(Path::new("."));
         let mut configurations = Vec::new();
+        let common: Vec<(String, StartValue)> = file.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        for k in file.start.keys() {
+            split_name(k).map_err(|e| bad(path, format!("start: {e}")))?;
+        }
         match (&file.system, file.configurations.is_empty()) {
-            (Some(s), true) => configurations.push((String::new(), base.join(s), vec![])),
+            (Some(s), true) => configurations.push((String::new(), base.join(s), common.clone())),
             (None, false) => {
                 for c in &file.configurations {
                     if configurations.iter().any(|(n, _, _)| *n == c.name) {
                         return Err(bad(path, format!("configuration \"{}\" appears twice", c.name)));
                     }
-                    configurations.push((c.name.clone(), base.join(&c.system), c.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect()));
+                    let mut starts: Vec<(String, StartValue)> = common.iter().filter(|(k, _)| !c.start.contains_key(k)).cloned().collect();
+                    starts.extend(c.start.iter().map(|(k, v)| (k.clone(), v.clone())));
+                    configurations.push((c.name.clone(), base.join(&c.system), starts));
                 }
             }
             _ => return Err(bad(path, "give either system = \"...\" or [[configuration]] tables")),
@@ -662,9 +674,33 @@ impl Study {
 }
 
 impl Study {
+    /// A cell's system as the sweep runs it, for a caller that runs the cell itself and
+    /// has loaded the FMUs already (once for many studies, say): `fmu` gives the loaded
+    /// FMU for each FMU path the system names. The system keeps its own record list (the
+    /// sweep records only what its metrics read); the study's experiment replaces the
+    /// system's. Returns the system and the FMUs its instances index.
+    pub fn cell_system<'f>(&self, cell: &Cell, fmu: &dyn Fn(&Path) -> Option<&'f Fmu>) -> Result<(SystemSpec, Vec<&'f Fmu>)> {
+        let (name, sys, starts) =
+            self.configurations.get(cell.configuration).ok_or_else(|| bad(&self.path, format!("cell {} has no configuration", cell.index)))?;
+        let e = &self.file.experiment;
+        let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: vec![] };
+        let what = if name.is_empty() { sys.display().to_string() } else { format!("configuration \"{name}\" ({})", sys.display()) };
+        let mut loaded = load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
+        let fmus = loaded
+            .fmus
+            .iter()
+            .map(|p| fmu(p).ok_or_else(|| Error::System(format!("{what}: no loaded FMU was given for {}", p.display()))))
+            .collect::<Result<Vec<&Fmu>>>()?;
+        for (k, v) in starts {
+            let v = self.start_value(&loaded.spec, &fmus, k, v)?;
+            add_start(&mut loaded.spec, k, v)?;
+        }
+        Ok((with_cell(&loaded.spec, &self.swept, cell, &fmus)?, fmus))
+    }
+
     /// A configuration's start value as the FMU gets it: one that names a file (a String
     /// of declared type `File`) resolves against the study's folder.
-    fn start_value(&self, spec: &SystemSpec, fmus: &[Fmu], name: &str, v: &StartValue) -> Result<StartValue> {
+    fn start_value(&self, spec: &SystemSpec, fmus: &[impl Borrow<Fmu>], name: &str, v: &StartValue) -> Result<StartValue> {
         match v {
             StartValue::Text(t) if names_file(spec, fmus, name) => {
                 let base = self.path.parent().unwrap_or(Path::new("."));
@@ -677,9 +713,9 @@ impl Study {
 }
 
 /// Whether `instance.variable` is a String that names a file.
-fn names_file(spec: &SystemSpec, fmus: &[Fmu], name: &str) -> bool {
+fn names_file(spec: &SystemSpec, fmus: &[impl Borrow<Fmu>], name: &str) -> bool {
     let Ok((inst, var)) = split_name(name) else { return false };
-    spec.instances.iter().find(|d| d.name == inst).and_then(|d| fmus[d.fmu].md.variable(&var)).is_some_and(|x| x.names_file())
+    spec.instances.iter().find(|d| d.name == inst).and_then(|d| fmus[d.fmu].borrow().md.variable(&var)).is_some_and(|x| x.names_file())
 }
 
 fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
@@ -696,13 +732,13 @@ fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
 
 /// The system of a cell: its configuration's with the swept start values (whole
 /// numbers for Integer and Boolean variables, such as seeds and joint cases).
-pub fn with_cell(spec: &SystemSpec, swept: &[String], cell: &Cell, fmus: &[Fmu]) -> Result<SystemSpec> {
+pub fn with_cell(spec: &SystemSpec, swept: &[String], cell: &Cell, fmus: &[impl Borrow<Fmu>]) -> Result<SystemSpec> {
     let mut s = spec.clone();
     for (name, x) in swept.iter().zip(&cell.values) {
         add_start(&mut s, name, StartValue::Real(*x))?;
     }
     for inst in &mut s.instances {
-        type_whole_numbers(inst, &fmus[inst.fmu].md);
+        type_whole_numbers(inst, &fmus[inst.fmu].borrow().md);
     }
     Ok(s)
 }
@@ -1127,6 +1163,37 @@ mod tests {
         let missing = d.join("gone.csv");
         let e = study_hash(b"study", &[missing]).unwrap_err().to_string();
         assert!(e.contains("gone.csv"), "{e}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn top_level_start_values_reach_every_configuration_and_its_own_win() {
+        let d = std::env::temp_dir().join(format!("study-start-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("mkdir");
+        std::fs::write(d.join("sys.toml"), "").expect("write");
+        let study = d.join("study.toml");
+        let body = r#"start = { "plant.jointCase" = 2, "plant.wave.amplitude" = 0.3 }
+[[configuration]]
+name = "a"
+system = "sys.toml"
+[[configuration]]
+name = "b"
+system = "sys.toml"
+start = { "plant.jointCase" = 3 }
+[[metric]]
+name = "m"
+kind = "final"
+variable = "plant.ramp.pitch"
+"#;
+        std::fs::write(&study, body).expect("write");
+        let s = Study::read(&study).expect("read");
+        let get = |c: usize, k: &str| s.configurations[c].2.iter().filter(|(n, _)| n == k).map(|(_, v)| v.clone()).collect::<Vec<_>>();
+        assert!(matches!(get(0, "plant.jointCase").as_slice(), [StartValue::Int(2)]));
+        assert!(matches!(get(1, "plant.jointCase").as_slice(), [StartValue::Int(3)]), "the configuration's own value wins, set once");
+        assert!(matches!(get(1, "plant.wave.amplitude").as_slice(), [StartValue::Real(x)] if *x == 0.3));
+        std::fs::write(&study, body.replace("\"plant.wave.amplitude\"", "\"amplitude\"")).expect("write");
+        let e = Study::read(&study).err().expect("a start value without an instance is refused").to_string();
+        assert!(e.contains("start") && e.contains("amplitude"), "{e}");
         let _ = std::fs::remove_dir_all(&d);
     }
 

@@ -3,8 +3,8 @@
 //! ramp-pitch amplitude at the extremum seeker's start point, and the fin study's σ.
 
 use super::plots::{lines, Panel};
-use super::sim::{amplitude, mean, par_map, std_dev, Fmus};
-use super::studies::{fin_run, plant, single, FinsResult, DEG};
+use super::sim::{amplitude, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts};
+use super::studies::{fin_run, fin_study, FinsResult, DEG};
 use super::Scale;
 use anyhow::Result;
 use std::path::Path;
@@ -22,24 +22,29 @@ pub struct HydroStudy {
     pub seeds: u64,
 }
 
-const RAO_AMPLITUDE: f64 = 0.1;
-
 pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Result<HydroStudy> {
-    let omegas: Vec<f64> = if scale.quick { vec![0.5, 0.714, 1.0] } else { (0..=24).map(|i| 0.3 + 0.05 * i as f64).collect() };
-    let (stop, settle) = (scale.secs(600.0, 200.0), scale.secs(400.0, 120.0));
-    // Head seas, each vessel alone (ramp.detached); the Sea Base is held in surge and sway.
-    let items: Vec<(usize, f64)> = [1usize, 2].iter().flat_map(|&m| omegas.iter().map(move |&w| (m, w))).collect();
-    let record = ["plant.seabase.heave", "plant.seabase.pitch", "plant.tcraft.heave", "plant.tcraft.pitch"];
-    let runs = par_map(&items, "RAOs", |&(m, w)| -> Result<[f64; 4]> {
-        let st = plant(1.0, RAO_AMPLITUDE, 5.0, 0.0, &[("ramp.detached", 1.0), ("hydro.model", m as f64), ("wave.frequency", w)]);
-        let s = single(fmus, st, &record, stop)?;
-        if let Some(why) = &s.stopped {
-            anyhow::bail!("RAO run (hydro.model {m}, {w} rad/s) stopped: {why}");
+    // Head seas, each vessel alone (ramp.detached); the Sea Base is held in surge and sway
+    // (`studies/paper/rao.toml`; three frequencies in the quick job).
+    let study = PaperStudy::read_with("rao", |f| {
+        if scale.quick {
+            f.sweeps[0].values = Some(vec![0.5, 0.714, 1.0]);
         }
+    })?;
+    let settle = scale.secs(400.0, 120.0);
+    let record = ["plant.seabase.heave", "plant.seabase.pitch", "plant.tcraft.heave", "plant.tcraft.pitch"];
+    let models = [study.cells_of("paper model")?, study.cells_of("seakeeping")?];
+    let omegas: Vec<f64> = models[0].iter().map(|c| c.values[0]).collect();
+    let items: Vec<(usize, &cosim_study::Cell)> = models.iter().enumerate().flat_map(|(m, cs)| cs.iter().map(move |c| (m, *c))).collect();
+    let runs = par_map(&items, "RAOs", |&(m, cell)| -> Result<[f64; 4]> {
+        let s = study.run(fmus, cell, RunOpts::default().quick_stop(scale, 200.0))?;
+        if let Some(why) = &s.stopped {
+            anyhow::bail!("RAO run (hydro.model {}, {} rad/s) stopped: {why}", m + 1, cell.values[0]);
+        }
+        let a = study.start_of(cell, "plant.wave.amplitude")?;
         let win = s.window(settle, f64::INFINITY);
         let mut out = [0.0; 4];
         for (o, name) in out.iter_mut().zip(record) {
-            *o = amplitude(&s.col(name)?[win.clone()]) / RAO_AMPLITUDE;
+            *o = amplitude(&s.col(name)?[win.clone()]) / a;
         }
         Ok(out)
     });
@@ -47,13 +52,13 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
     for ((m, _), r) in items.iter().zip(runs) {
         let r = r?;
         for v in 0..2 {
-            rao[m - 1][v][0].push(r[2 * v]);
-            rao[m - 1][v][1].push(r[2 * v + 1] * DEG);
+            rao[*m][v][0].push(r[2 * v]);
+            rao[*m][v][1].push(r[2 * v + 1] * DEG);
         }
     }
-    let open_stop = scale.secs(800.0, 120.0);
+    let start = PaperStudy::read("es-start")?;
     let start_amp = |m: f64| -> Result<Result<f64, String>> {
-        let s = single(fmus, plant(1.0, a, 5.0, 60.0 / DEG, &[("hydro.model", m)]), &["plant.ramp.pitch"], open_stop)?;
+        let s = start.run(fmus, start.cell("free")?, plant_opts(a, &[("hydro.model", m)]).quick_stop(scale, 120.0))?;
         Ok(match &s.stopped {
             Some(why) => Err(why.clone()),
             None => Ok(amplitude(&s.col("plant.ramp.pitch")?[s.window(scale.secs(200.0, 60.0), f64::INFINITY)]) * DEG),
@@ -63,13 +68,17 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
     // The fin study's seeds with the database hydrodynamics; the paper model's σ of the
     // same seeds comes from the fin study itself.
     let seeds = fins.seeds.len() as u64;
-    let (fin_stop, fin_settle) = (scale.secs(1800.0, 200.0), scale.secs(200.0, 50.0));
-    let fin_items: Vec<(u64, bool)> = (1..=seeds).flat_map(|s| [(s, false), (s, true)]).collect();
-    let fin_runs = par_map(&fin_items, "fins, hydro.model 2", |&(seed, on)| fin_run(fmus, seed, on, 1.0, fin_stop, &[("hydro.model", 2.0)]));
+    let fin_settle = scale.secs(200.0, 50.0);
+    let fs = fin_study(scale)?;
+    let (off, on) = (fs.cells_of("off")?, fs.cells_of("on")?);
+    let fin_items: Vec<(&cosim_study::Cell, bool)> = off.iter().zip(&on).flat_map(|(a, b)| [(*a, false), (*b, true)]).collect();
+    let fin_runs = par_map(&fin_items, "fins, hydro.model 2", |&(cell, _)| {
+        fin_run(fmus, &fs, cell, RunOpts::starts(&[("plant.hydro.model", 2.0)]).quick_stop(scale, 200.0))
+    });
     let mut sig = [Vec::new(), Vec::new()];
     let mut failed = None;
     for ((_, on), r) in fin_items.iter().zip(fin_runs) {
-        match r.and_then(|s| Ok(std_dev(&s.col("plant.attach.dz")?[s.window(fin_settle, fin_stop)]))) {
+        match r.and_then(|s| Ok(std_dev(&s.col("plant.attach.dz")?[s.window(fin_settle, s.stop)]))) {
             Ok(x) => sig[usize::from(*on)].push(x),
             Err(e) => failed = Some(e.to_string()),
         }

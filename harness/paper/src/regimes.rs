@@ -7,8 +7,8 @@
 
 use crate::plots::{lines, Panel};
 use crate::sim::par_map;
-use crate::sim::{half_range, run, Fmus, RunSpec, Series};
-use crate::studies::{es_run_from, paper_loop_starts, passive_run, plant, ARRANGEMENTS, CASES, DEG};
+use crate::sim::{half_range, plant_opts, Fmus, PaperStudy, RunOpts, Series};
+use crate::studies::{es_run_from, passive_run, ARRANGEMENTS, CASES, DEG, ES_DITHERED, ES_PAPER_LOOP};
 use crate::Scale;
 use anyhow::{Context, Result};
 use cosim::csv::InputTable;
@@ -83,18 +83,23 @@ pub const ES_STARTS: [(f64, f64); 8] = [(5.0, 60.0), (5.0, 10.0), (5.0, 75.0), (
 /// levels (and two states at one level differ by as much).
 const JUMP: f64 = 0.3;
 
-/// What a sweep runs: its name in the summary, what it measures, the joint case, extra
-/// start values of the plant, and the variable whose half range it reports.
+/// What a sweep runs: its name in the summary, what it measures, the configuration of
+/// `studies/paper/regimes.toml`, and the variable whose half range it reports.
 struct SweepDef<'a> {
     name: &'static str,
     what: &'static str,
-    case: f64,
-    extra: &'a [(&'a str, f64)],
+    configuration: &'a str,
     quantity: &'a str,
 }
 
+/// A run of a configuration of `studies/paper/regimes.toml` (R = 5 m, heading 45°).
+fn regimes_run(fmus: &Fmus, configuration: &str, opts: RunOpts) -> Result<Series> {
+    let study = PaperStudy::read("regimes")?;
+    study.run(fmus, study.cell(configuration)?, opts)
+}
+
 fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continuation> {
-    let SweepDef { name, what, case, extra, quantity } = *d;
+    let SweepDef { name, what, configuration, quantity } = *d;
     let (seq, rows) = continuation_table(levels, hold);
     let input = InputTable {
         names: vec!["wave.amplitude".into()],
@@ -102,18 +107,9 @@ fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continu
         columns: vec![rows.iter().map(|r| r.1).collect()],
     };
     let stop = hold * seq.len() as f64;
-    let st = plant(case, levels[0], 5.0, 45.0 / DEG, extra);
-    let s: Series = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, st)],
-        connections: vec![],
-        record: vec![quantity],
-        stop,
-        step: 0.1,
-        order: None,
-        every: 1,
-        input: Some(input),
-    })
-    .with_context(|| format!("continuation sweep {name}"))?;
+    let mut opts = plant_opts(levels[0], &[]).input(input);
+    opts.stop = Some(stop);
+    let s: Series = regimes_run(fmus, configuration, opts).with_context(|| format!("continuation sweep {name}"))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("continuation sweep {name} stopped early: {why}");
     }
@@ -134,26 +130,19 @@ fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continu
 }
 
 fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
-    long_run(fmus, 2.0, &[], "plant.joint.tc.roll", a, span)
+    long_run(fmus, "PR", "plant.joint.tc.roll", a, span)
 }
 
 /// Two long runs 1e-9 rad apart in heading of a joint case at amplitude `a`: the
 /// e-folding time of their separation, the windows of the first after 200 s and its
 /// power by band of ω0.
-fn long_run(fmus: &Fmus, case: f64, extra: &[(&str, f64)], q: &str, a: f64, span: f64) -> Result<Chaos> {
+fn long_run(fmus: &Fmus, configuration: &str, q: &str, a: f64, span: f64) -> Result<Chaos> {
     let go = |beta: f64| -> Result<Series> {
-        let s = run(&RunSpec {
-            instances: vec![("plant", &fmus.plant, plant(case, a, 5.0, beta, extra))],
-            connections: vec![],
-            record: vec![q],
-            stop: span,
-            step: 0.1,
-            order: None,
-            every: 1,
-            input: None,
-        })?;
+        let mut opts = plant_opts(a, &[("heading.initial", beta), ("cmd.heading", beta)]);
+        opts.stop = Some(span);
+        let s = regimes_run(fmus, configuration, opts)?;
         match &s.stopped {
-            Some(why) => anyhow::bail!("{q} at a = {a} m (jointCase {case}) stopped early: {why}"),
+            Some(why) => anyhow::bail!("{q} at a = {a} m ({configuration}) stopped early: {why}"),
             None => Ok(s),
         }
     };
@@ -173,16 +162,9 @@ fn long_run(fmus: &Fmus, case: f64, extra: &[(&str, f64)], q: &str, a: f64, span
 /// PR at amplitude `a` with the cross turned, as [`chaos`]'s runs otherwise.
 fn cross_turned(fmus: &Fmus, a: f64, span: f64) -> Result<CrossTurned> {
     let (roll, yaw) = ("plant.joint.tc.roll", "plant.joint.tc.yaw");
-    let r = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, plant(2.0, a, 5.0, 45.0 / DEG, &[("joint.rollAxis", 2.0)]))],
-        connections: vec![],
-        record: vec![roll, yaw],
-        stop: span,
-        step: 0.1,
-        order: None,
-        every: 1,
-        input: None,
-    });
+    let mut opts = plant_opts(a, &[]);
+    opts.stop = Some(span);
+    let r = regimes_run(fmus, "PR cross turned", opts);
     // The plant refuses a step in which the ramp folds over, and says when.
     let s = match r {
         Ok(s) => s,
@@ -214,8 +196,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
             &SweepDef {
                 name: "pr_tc_joint_roll",
                 what: "PR T-Craft joint roll, half range [deg]",
-                case: 2.0,
-                extra: &[],
+                configuration: "PR",
                 quantity: "plant.joint.tc.roll",
             },
             &pr_levels,
@@ -226,8 +207,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
             &SweepDef {
                 name: "p_ramp_pitch_hydro1",
                 what: "P ramp pitch, half range [deg], hydro.model 1",
-                case: 1.0,
-                extra: &[],
+                configuration: "P",
                 quantity: "plant.ramp.pitch",
             },
             &p_levels,
@@ -238,8 +218,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
             &SweepDef {
                 name: "p_ramp_pitch_hydro2",
                 what: "P ramp pitch, half range [deg], hydro.model 2",
-                case: 1.0,
-                extra: &[("hydro.model", 2.0)],
+                configuration: "P seakeeping",
                 quantity: "plant.ramp.pitch",
             },
             &p_levels,
@@ -250,8 +229,8 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
     let sweep_long = vec![
         pr_roll[0].clone(),
-        long_run(fmus, 1.0, &[], "plant.ramp.pitch", a_cal, span)?,
-        long_run(fmus, 1.0, &[("hydro.model", 2.0)], "plant.ramp.pitch", a_cal, span)?,
+        long_run(fmus, "P", "plant.ramp.pitch", a_cal, span)?,
+        long_run(fmus, "P seakeeping", "plant.ramp.pitch", a_cal, span)?,
     ];
     let turned_span = scale.secs(1200.0, 300.0);
     let cross_turned =
@@ -276,7 +255,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     sensitivity.push(("PRY T-Craft joint yaw, largest", "deg", rows[2]));
     let items: Vec<((f64, f64), bool)> = ES_STARTS.iter().flat_map(|&p| [(p, false), (p, true)]).collect();
     let ends: Vec<(f64, f64, f64)> = par_map(&items, "ES from 8 starts", |&(from, paper)| -> Result<(f64, f64, f64)> {
-        let r = es_run_from(fmus, a_cal, if paper { paper_loop_starts() } else { vec![] }, scale, from)?;
+        let r = es_run_from(fmus, a_cal, if paper { ES_PAPER_LOOP } else { ES_DITHERED }, scale, from)?;
         Ok((r.final_r, r.final_b_deg, r.amp_final_deg))
     })
     .into_iter()
@@ -299,23 +278,16 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let stop = scale.secs(600.0, 100.0);
     let bem_damping = par_map(&items, "seakeeping 45 deg state, damping one vessel", |&(who, z)| -> Result<(&'static str, f64, f64)> {
         let var = format!("{who}.viscous.zetaPitch");
-        let mut extra: Vec<(&str, f64)> = vec![("hydro.model", 2.0)];
+        let mut extra: Vec<(&str, f64)> = vec![];
         if who != "none" {
             extra.push((var.as_str(), z));
         }
         // The amplitude rises from 0.5 m to 0.9 m over the first third (a start from rest
         // at 0.9 m throws the ramp over), then holds.
         let input = InputTable { names: vec!["wave.amplitude".into()], time: vec![0.0, stop / 3.0, stop], columns: vec![vec![0.5, 0.9, 0.9]] };
-        let r = run(&RunSpec {
-            instances: vec![("plant", &fmus.plant, plant(1.0, 0.5, 5.0, 45.0 / DEG, &extra))],
-            connections: vec![],
-            record: vec!["plant.ramp.pitch"],
-            stop,
-            step: 0.1,
-            order: None,
-            every: 1,
-            input: Some(input),
-        });
+        let mut opts = plant_opts(0.5, &extra).input(input);
+        opts.stop = Some(stop);
+        let r = regimes_run(fmus, "P seakeeping", opts);
         // A fold-over is an outcome of the run, shown as such (NaN).
         let s = match r {
             Ok(s) if s.stopped.is_none() => s,

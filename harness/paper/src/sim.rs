@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use cosim::execution::Simulation;
 use cosim::observer::TimeSeries;
 use cosim::plan::Plan;
-use cosim::spec::{Algorithm, Connection, ExperimentSpec, StartValue, SystemSpec};
+use cosim::spec::StartValue;
 use cosim::Fmu;
 use std::path::Path;
 
@@ -34,6 +34,8 @@ pub struct Series {
     pub time: Vec<f64>,
     /// Set when an FMU ended the run itself (fmi2Discard).
     pub stopped: Option<String>,
+    /// The stop time the run was given \[s\].
+    pub stop: f64,
 }
 
 impl Series {
@@ -57,55 +59,129 @@ impl Series {
     }
 }
 
-/// An instance of a run: its name, FMU and start values.
-pub type InstanceSpec<'a> = (&'a str, &'a Fmu, Vec<(String, StartValue)>);
+/// A paper study: `studies/paper/NAME.toml`, read by the study engine. Its cells are the
+/// study's runs; `rampsim sweep` runs the same file and tabulates its metrics.
+pub struct PaperStudy {
+    pub study: cosim_study::Study,
+}
 
-/// What to run.
-pub struct RunSpec<'a> {
-    pub instances: Vec<InstanceSpec<'a>>,
-    pub connections: Vec<(&'a str, &'a str)>,
-    pub record: Vec<&'a str>,
-    pub stop: f64,
-    pub step: f64,
-    pub order: Option<Vec<&'a str>>,
-    /// Keep every `every`-th step (not the initial point).
+/// How to run a cell beyond what its study file says.
+#[derive(Default)]
+pub struct RunOpts {
+    /// Start values (`instance.variable`) that replace the cell's.
+    pub starts: Vec<(String, StartValue)>,
+    /// A stop time in place of the study's (the quick job's shorter runs).
+    pub stop: Option<f64>,
+    /// Keep every `every`-th step (not the initial point); 0 and 1 keep every step.
     pub every: usize,
     /// Inputs of the first instance from a table (time, then one column per input).
     pub input: Option<cosim::csv::InputTable>,
 }
 
-/// Runs through the harness's one run loop. An FMU's error is an error here too; an FMU
-/// ending the run itself leaves `stopped` set.
-pub fn run(spec: &RunSpec) -> Result<Series> {
-    let fmus: Vec<&Fmu> = spec.instances.iter().map(|i| i.1).collect();
-    let instances = spec
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(k, (n, fmu, s))| {
-            let mut inst = cosim::spec::InstanceSpec { name: n.to_string(), fmu: k, start: s.clone() };
-            cosim_study::type_whole_numbers(&mut inst, &fmu.md);
-            inst
-        })
-        .collect();
-    let connections = spec.connections.iter().map(|(a, b)| Connection::between(a, b)).collect::<cosim::Result<Vec<_>>>()?;
-    let (algorithm, order): (Algorithm, Vec<String>) = match &spec.order {
-        Some(o) => (Algorithm::GaussSeidel, o.iter().map(|s| s.to_string()).collect()),
-        None => (Algorithm::Jacobi, vec![]),
-    };
-    let system = SystemSpec {
-        instances,
-        connections,
-        record: spec.record.iter().map(|s| s.to_string()).collect(),
-        experiment: ExperimentSpec { start: 0.0, stop: spec.stop, step: spec.step, algorithm, order },
-        input_table: spec.input.clone(),
-    };
-    let plan = Plan::new(&fmus, &system)?;
-    let mut sim = Simulation::new(&fmus, &plan, false)?;
-    let mut data = TimeSeries::new(spec.every as u64, false);
-    let summary = sim.run(&mut [&mut data])?;
-    let time = std::mem::take(&mut data.time);
-    Ok(Series { data, time, stopped: summary.ended_early })
+impl RunOpts {
+    /// Start values as numbers; the run types them by each FMU's model description (whole
+    /// numbers for Integer parameters, 0 and 1 for Boolean ones).
+    pub fn starts(list: &[(&str, f64)]) -> Self {
+        RunOpts { starts: starts(list), ..Default::default() }
+    }
+    /// With `quick` as the stop time in the quick job; the study's own otherwise.
+    pub fn quick_stop(mut self, scale: crate::Scale, quick: f64) -> Self {
+        if scale.quick {
+            self.stop = Some(quick);
+        }
+        self
+    }
+    /// Keeping every `every`-th step.
+    pub fn every(mut self, every: usize) -> Self {
+        self.every = every;
+        self
+    }
+    /// With the inputs of the first instance from a table.
+    pub fn input(mut self, input: cosim::csv::InputTable) -> Self {
+        self.input = Some(input);
+        self
+    }
+}
+
+/// Run options setting the plant's wave amplitude `a` and `extra` start values of the
+/// plant (named without the instance).
+pub fn plant_opts(a: f64, extra: &[(&str, f64)]) -> RunOpts {
+    let mut st = vec![("plant.wave.amplitude".to_string(), StartValue::Real(a))];
+    st.extend(extra.iter().map(|(k, v)| (format!("plant.{k}"), StartValue::Real(*v))));
+    RunOpts { starts: st, ..Default::default() }
+}
+
+impl PaperStudy {
+    /// Reads `studies/paper/NAME.toml`.
+    pub fn read(name: &str) -> Result<Self> {
+        Self::read_with(name, |_| {})
+    }
+
+    /// Reads `studies/paper/NAME.toml` and changes it (the quick job's smaller grids) before
+    /// its cells are laid out.
+    pub fn read_with(name: &str, edit: impl FnOnce(&mut cosim_study::StudyFile)) -> Result<Self> {
+        let path = crate::root().join("studies/paper").join(format!("{name}.toml"));
+        let study = cosim_study::Study::read_with(&path, edit).with_context(|| format!("reading the paper study {}", path.display()))?;
+        Ok(PaperStudy { study })
+    }
+
+    /// The cells of configuration `name`, in order.
+    pub fn cells_of(&self, name: &str) -> Result<Vec<&cosim_study::Cell>> {
+        let c = self.study.configurations.iter().position(|c| c.0 == name);
+        let c = c.with_context(|| format!("{} has no configuration \"{name}\"", self.study.path.display()))?;
+        Ok(self.study.cells.iter().filter(|x| x.configuration == c).collect())
+    }
+
+    /// The first cell of configuration `name` (the one cell of a study without sweeps).
+    pub fn cell(&self, name: &str) -> Result<&cosim_study::Cell> {
+        self.cells_of(name)?.first().copied().with_context(|| format!("{}: configuration \"{name}\" has no cells", self.study.path.display()))
+    }
+
+    /// The one cell of a study that has one system and no sweeps.
+    pub fn only(&self) -> Result<&cosim_study::Cell> {
+        self.study.cells.first().with_context(|| format!("{} has no cells", self.study.path.display()))
+    }
+
+    /// A start value a configuration's table sets as a number (`plant.wave.amplitude`, say).
+    pub fn start_of(&self, cell: &cosim_study::Cell, name: &str) -> Result<f64> {
+        let (conf, _, starts) = &self.study.configurations[cell.configuration];
+        match starts.iter().find(|(k, _)| k == name).map(|(_, v)| v) {
+            Some(StartValue::Real(x)) => Ok(*x),
+            Some(StartValue::Int(i)) => Ok(*i as f64),
+            _ => anyhow::bail!("{}: configuration \"{conf}\" sets no number {name}", self.study.path.display()),
+        }
+    }
+
+    /// Runs one cell through the harness's one run loop with the FMUs loaded once. An
+    /// FMU's error is an error here too; an FMU ending the run itself leaves `stopped` set.
+    pub fn run(&self, fmus: &Fmus, cell: &cosim_study::Cell, opts: RunOpts) -> Result<Series> {
+        let pick = |p: &Path| -> Option<&Fmu> {
+            match p.file_name()?.to_str()? {
+                "ShipRampShip.fmu" => Some(&fmus.plant),
+                "ExtremumSeeking.fmu" => Some(&fmus.es),
+                "FinLqr.fmu" => Some(&fmus.lqr),
+                _ => None,
+            }
+        };
+        let (mut system, refs) = self.study.cell_system(cell, &pick)?;
+        for (k, v) in opts.starts {
+            let (inst, var) = cosim::spec::split_name(&k)?;
+            let d = system.instances.iter_mut().find(|d| d.name == inst).with_context(|| format!("no instance \"{inst}\" for {k}"))?;
+            d.start.retain(|(n, _)| *n != var);
+            d.start.push((var, v));
+            cosim_study::type_whole_numbers(d, &refs[d.fmu].md);
+        }
+        if let Some(stop) = opts.stop {
+            system.experiment.stop = stop;
+        }
+        system.input_table = opts.input;
+        let plan = Plan::new(&refs, &system)?;
+        let mut sim = Simulation::new(&refs, &plan, false)?;
+        let mut data = TimeSeries::new(opts.every.max(1) as u64, false);
+        let summary = sim.run(&mut [&mut data])?;
+        let time = std::mem::take(&mut data.time);
+        Ok(Series { data, time, stopped: summary.ended_early, stop: plan.stop })
+    }
 }
 
 /// sqrt(2 · mean(y²)): the ES FMU's amplitude detector at steady state.

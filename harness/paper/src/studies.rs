@@ -3,10 +3,9 @@
 //! over several seeds, and extremum seeking on the absorbers (the paper's future work).
 
 use super::plots::{bars, heat_map, lines, Panel};
-use super::sim::{amplitude, half_range, max_abs, mean, par_map, run, starts, std_dev, Fmus, RunSpec, Series};
+use super::sim::{amplitude, half_range, max_abs, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts, Series};
 use super::Scale;
 use anyhow::{Context, Result};
-use cosim::system::StartValue;
 use std::path::Path;
 
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -23,37 +22,6 @@ pub const CALIBRATION_TARGET_DEG: f64 = 10.0;
 pub const UNITY_POWER_HS: f64 = 1.14;
 pub const SAELID_HS: f64 = 2.02;
 
-pub type Starts = Vec<(String, StartValue)>;
-
-/// A plant in a regular sea: joint case, amplitude \[m\], ramp length \[m\], heading \[rad\],
-/// then any further start values.
-pub fn plant(case: f64, a: f64, r: f64, beta: f64, extra: &[(&str, f64)]) -> Starts {
-    let mut s = starts(&[
-        ("jointCase", case),
-        ("wave.model", 1.0),
-        ("wave.amplitude", a),
-        ("ramp.initialLength", r),
-        ("cmd.rampLength", r),
-        ("heading.initial", beta),
-        ("cmd.heading", beta),
-    ]);
-    s.extend(starts(extra));
-    s
-}
-
-pub fn single(fmus: &Fmus, st: Starts, record: &[&str], stop: f64) -> Result<Series> {
-    run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, st)],
-        connections: vec![],
-        record: record.to_vec(),
-        stop,
-        step: 0.1,
-        order: None,
-        every: 1,
-        input: None,
-    })
-}
-
 // ---------------------------------------------------------------------------------------
 // The sea
 
@@ -69,36 +37,37 @@ pub struct SeaChoice {
     pub rule: String,
 }
 
-/// Mean of the largest |joint pitch| at both joints, P joints, R = 5 m, heading 45°, no
-/// absorbers, after the transient \[deg\].
-fn open_loop_joint_pitch(fmus: &Fmus, a: f64, scale: Scale) -> Result<f64> {
-    let (stop, settle) = (scale.secs(600.0, 120.0), scale.secs(200.0, 60.0));
-    let s = single(fmus, plant(1.0, a, 5.0, 45.0 / DEG, &[]), &["plant.joint.tc.pitch", "plant.joint.sb.pitch"], stop)?;
+/// Mean of the largest |joint pitch| at both joints after the transient, in the
+/// calibration study's one system (P joints, R = 5 m, heading 45°, no absorbers) \[deg\].
+fn open_loop_joint_pitch(fmus: &Fmus, study: &PaperStudy, a: f64, scale: Scale) -> Result<f64> {
+    let settle = scale.secs(200.0, 60.0);
+    let s = study.run(fmus, study.only()?, plant_opts(a, &[]).quick_stop(scale, 120.0))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("calibration run at a = {a} m stopped: {why}");
     }
-    let w = s.window(settle, stop);
+    let w = s.window(settle, s.stop);
     let [tc, sb] = s.cols(["plant.joint.tc.pitch", "plant.joint.sb.pitch"])?;
     Ok(0.5 * (max_abs(&tc[w.clone()]) + max_abs(&sb[w])) * DEG)
 }
 
 /// Bisection on the amplitude for the paper's ±10° open-loop joint pitch.
 pub fn calibrate(fmus: &Fmus, scale: Scale) -> Result<SeaChoice> {
+    let study = PaperStudy::read("calibration")?;
     let (mut lo, mut hi) = (0.02, HS / 2.0);
-    let half_hs_deg = open_loop_joint_pitch(fmus, hi, scale)?;
+    let half_hs_deg = open_loop_joint_pitch(fmus, &study, hi, scale)?;
     if half_hs_deg < CALIBRATION_TARGET_DEG {
         anyhow::bail!("the open-loop joint pitch at a = Hs/2 is {half_hs_deg:.2} deg, below the {CALIBRATION_TARGET_DEG} deg to calibrate on");
     }
     while hi - lo > 5e-4 {
         let mid = 0.5 * (lo + hi);
-        if open_loop_joint_pitch(fmus, mid, scale)? < CALIBRATION_TARGET_DEG {
+        if open_loop_joint_pitch(fmus, &study, mid, scale)? < CALIBRATION_TARGET_DEG {
             lo = mid;
         } else {
             hi = mid;
         }
     }
     let calibrated = (0.5 * (lo + hi) * 1e3).round() / 1e3;
-    let achieved_deg = open_loop_joint_pitch(fmus, calibrated, scale)?;
+    let achieved_deg = open_loop_joint_pitch(fmus, &study, calibrated, scale)?;
     let rule = format!(
         "one regular-wave amplitude for every regular-wave study, calibrated on one number of the paper: the open-loop joint pitch of about ±10 deg \
             (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
@@ -189,54 +158,33 @@ fn minima(z: &[Vec<f64>]) -> ((usize, usize), Option<(usize, usize)>) {
     ((bi, bj), interior)
 }
 
-/// The paper-loop (mode 2) settings for the plant: demodulation periods of 200 s and
-/// 1000 s, gains for excursions of 2 m and 0.12 rad at a relative cost of 1 (gain = 2ωa),
-/// the cost divided by its mean over about 2000 s.
-///
-/// Why these: the loop's second-order filter sits at each channel's own frequency, so the
-/// length channel's signal leaks into the heading channel at ω₁ − ω₂ and, through the
-/// cross-curvature of the map, biases the heading; with periods of 200 s and 300 s the
-/// heading ran to the beam-sea edge (90°), with 1000 s the leak is 25 times weaker.
-/// Shorter length periods (100 s) put the plant's lag (actuator, amplitude detector) past
-/// 90° and the length runs the wrong way. The loop's speed is ω a² per unit gradient, so
-/// the excursions cannot be small.
-pub(crate) fn paper_loop_starts() -> Starts {
-    let (w1, w2) = (2.0 * std::f64::consts::PI / 200.0, 2.0 * std::f64::consts::PI / 1000.0);
-    starts(&[
-        ("mode", 2.0),
-        ("highpass.frequency", 0.0005),
-        ("p1.ditherFrequency", w1),
-        ("p2.ditherFrequency", w2),
-        ("p1.gain", 2.0 * w1 * 2.0),
-        ("p2.gain", 2.0 * w2 * 0.12),
-        // The 2 m excursion at 200 s moves at up to 0.063 m/s.
-        ("p1.maxRate", 0.1),
-    ])
+/// The extremum-seeking configurations of `studies/paper/extremum-seeking.toml`: the ES
+/// FMU's own loop, and the paper's (mode 2; the file says why its settings are these).
+pub const ES_DITHERED: &str = "dithered";
+pub const ES_PAPER_LOOP: &str = "paper loop";
+
+fn es_run(fmus: &Fmus, a: f64, configuration: &str, scale: Scale) -> Result<EsRun> {
+    es_run_from(fmus, a, configuration, scale, (5.0, 60.0))
 }
 
-fn es_run(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale) -> Result<EsRun> {
-    es_run_from(fmus, a, es_starts, scale, (5.0, 60.0))
-}
-
-/// An ES run from ramp length `from.0` \[m\] and heading `from.1` \[deg\].
-pub(crate) fn es_run_from(fmus: &Fmus, a: f64, es_starts: Starts, scale: Scale, from: (f64, f64)) -> Result<EsRun> {
-    let t_es = scale.secs(12000.0, 600.0);
+/// An ES run of `configuration` from ramp length `from.0` \[m\] and heading `from.1` \[deg\].
+pub(crate) fn es_run_from(fmus: &Fmus, a: f64, configuration: &str, scale: Scale, from: (f64, f64)) -> Result<EsRun> {
+    let study = PaperStudy::read("extremum-seeking")?;
     let (r0, b0) = (from.0, from.1 / DEG);
-    let mut es = starts(&[("p1.initial", r0), ("p2.initial", b0)]);
-    es.extend(es_starts);
-    let s = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, plant(1.0, a, r0, b0, &[])), ("es", &fmus.es, es)],
-        connections: vec![("plant.ramp.pitch", "es.y"), ("es.p1", "plant.cmd.rampLength"), ("es.p2", "plant.cmd.heading")],
-        record: vec!["plant.ramp.pitch", "plant.ramp.length", "plant.heading", "es.amplitude", "es.cost"],
-        stop: t_es,
-        step: 0.1,
-        order: None,
-        every: 1,
-        input: None,
-    })?;
+    let opts = RunOpts::starts(&[
+        ("plant.wave.amplitude", a),
+        ("plant.ramp.initialLength", r0),
+        ("plant.cmd.rampLength", r0),
+        ("plant.heading.initial", b0),
+        ("plant.cmd.heading", b0),
+        ("es.p1.initial", r0),
+        ("es.p2.initial", b0),
+    ]);
+    let s = study.run(fmus, study.cell(configuration)?, opts.quick_stop(scale, 600.0))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("the ES run stopped early: {why}");
     }
+    let t_es = s.stop;
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
     let [pitch, length, heading] = s.cols(["plant.ramp.pitch", "plant.ramp.length", "plant.heading"])?;
     let trail = moving_mean_path(&s.time, length, heading, scale.secs(1000.0, 100.0));
@@ -273,18 +221,18 @@ fn moving_mean_path(time: &[f64], x: &[f64], y: &[f64], span: f64) -> Vec<(f64, 
 }
 
 /// The cost map J = amplitude(ramp pitch) · P^R over the grid, through the studies engine
-/// (`studies/paper-costmap.toml`, its grid replaced by this one and its times by the
+/// (`studies/paper/costmap.toml`, its grid replaced by this one and its times by the
 /// quick ones where asked), in the regular sea of amplitude `a`.
 fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<Vec<f64>>> {
-    let path = crate::root().join("studies/paper-costmap.toml");
     let (settle, stop) = (scale.secs(200.0, 60.0), scale.secs(400.0, 120.0));
-    let mut study = cosim_study::Study::read_with(&path, |f| {
+    let mut study = PaperStudy::read_with("costmap", |f| {
         f.experiment.stop = Some(stop);
         f.sweeps[0].linspace = None;
         f.sweeps[0].values = Some(grid_r.to_vec());
         f.sweeps[1].values = Some(grid_b.iter().map(|b| b / DEG).collect());
         f.metrics[0].settle = settle;
-    })?;
+    })?
+    .study;
     study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
     let out = std::env::temp_dir().join(format!("paper-costmap-{}-{}.csv", std::process::id(), a.to_bits()));
     let _ = std::fs::remove_file(&out);
@@ -328,16 +276,16 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
     let (mi, mj) = interior.unwrap_or((bi, bj));
     let min = refine(&grid_r, &grid_b, &cost, mi, mj);
 
-    let open_stop = scale.secs(800.0, 120.0);
-    let start_amp = |sk: f64| -> Result<(f64, Series)> {
-        let s = single(fmus, plant(1.0, a, 5.0, 60.0 / DEG, &[("tcraft.stationKeeping", sk)]), &["plant.ramp.pitch"], open_stop)?;
+    let start = PaperStudy::read("es-start")?;
+    let start_amp = |configuration: &str| -> Result<(f64, Series)> {
+        let s = start.run(fmus, start.cell(configuration)?, plant_opts(a, &[]).quick_stop(scale, 120.0))?;
         let w = s.window(scale.secs(200.0, 60.0), f64::INFINITY);
         Ok((amplitude(&s.col("plant.ramp.pitch")?[w]) * DEG, s))
     };
-    let (amp_initial_deg, open) = start_amp(0.0)?;
-    let (amp_initial_sk_deg, _) = start_amp(1.0)?;
-    let dithered = es_run(fmus, a, vec![], scale)?;
-    let paper_loop = if with_paper_loop { Some(es_run(fmus, a, paper_loop_starts(), scale)?) } else { None };
+    let (amp_initial_deg, open) = start_amp("free")?;
+    let (amp_initial_sk_deg, _) = start_amp("station keeping")?;
+    let dithered = es_run(fmus, a, ES_DITHERED, scale)?;
+    let paper_loop = if with_paper_loop { Some(es_run(fmus, a, ES_PAPER_LOOP, scale)?) } else { None };
     Ok(EsResult { amplitude: a, grid_r, grid_b, cost, grid_min, min, amp_initial_deg, amp_initial_sk_deg, open, dithered, paper_loop })
 }
 
@@ -433,28 +381,7 @@ const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 pub const CASES: [(&str, f64); 3] = [("P", 1.0), ("PR", 2.0), ("PRY", 3.0)];
 pub const ARRANGEMENTS: [(&str, [bool; 2]); 4] = [("none", [false, false]), ("tc", [true, false]), ("sb", [false, true]), ("both", [true, true])];
 
-/// Joint springs of the paper's §4 for a case and absorber arrangement: damping 100 N m
-/// s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N m/rad; joints without
-/// absorbers keep the minimum springs the free ramp axes need (docs/model.md §5: TC roll 1e2,
-/// SB roll 1e5, yaw 1e6).
-fn absorber_springs(case: &str, on: [bool; 2]) -> Vec<(String, f64)> {
-    let mut out = Vec::new();
-    for (e, end) in ENDS.iter().enumerate() {
-        let min_roll = if e == 0 { 1e2 } else { 1e5 };
-        let (kp, kr, ky, c) = match (case, on[e]) {
-            (_, false) => (0.0, if case == "P" { 0.0 } else { min_roll }, if case == "PRY" { 1e6 } else { 0.0 }, 0.0),
-            ("P", true) => (5e8, 0.0, 0.0, 100.0),
-            ("PR", true) => (5e8, 1e3f64.max(min_roll), 0.0, 100.0),
-            (_, true) => (5e8, 1e6, 1e8, 100.0),
-        };
-        for (axis, k) in [("pitch", kp), ("roll", kr), ("yaw", ky)] {
-            out.push((format!("joint.{end}.{axis}.k"), k));
-            out.push((format!("joint.{end}.{axis}.c"), if k > 0.0 { c } else { 0.0 }));
-        }
-    }
-    out
-}
-
+/// The columns a passive run reads, in the order [`passive_run`] indexes them.
 fn passive_record() -> Vec<String> {
     let mut record: Vec<String> = Vec::new();
     for end in ENDS {
@@ -473,7 +400,8 @@ fn passive_record() -> Vec<String> {
     record
 }
 
-/// One passive run: R = 5 m, heading 45°, in the regular sea `a`, with `extra` start values.
+/// One passive run: the configuration "CASE ARRANGEMENT" of `studies/paper/passive.toml`
+/// (R = 5 m, heading 45°) in the regular sea `a`, with `extra` start values of the plant.
 pub(crate) fn passive_run(
     fmus: &Fmus,
     case: (&'static str, f64),
@@ -482,15 +410,14 @@ pub(crate) fn passive_run(
     extra: &[(&str, f64)],
     scale: Scale,
 ) -> Result<PassiveRow> {
-    let (stop, settle) = (scale.secs(600.0, 60.0), scale.secs(200.0, 20.0));
-    let springs = absorber_springs(case.0, arr.1);
-    let mut ex: Vec<(&str, f64)> = springs.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    ex.extend_from_slice(extra);
+    let settle = scale.secs(200.0, 20.0);
+    let study = PaperStudy::read("passive")?;
     let record = passive_record();
-    let rec: Vec<&str> = record.iter().map(String::as_str).collect();
-    let s = single(fmus, plant(case.1, a, 5.0, 45.0 / DEG, &ex), &rec, stop)
+    let cell = study.cell(&format!("{} {}", case.0, arr.0))?;
+    let s = study
+        .run(fmus, cell, plant_opts(a, extra).quick_stop(scale, 60.0))
         .with_context(|| format!("passive study, {} with absorbers {}", case.0, arr.0))?;
-    let w = s.window(settle, stop);
+    let w = s.window(settle, s.stop);
     let w = if w.is_empty() { 0..s.time.len() } else { w };
     let cols: Vec<&[f64]> = record.iter().map(|n| s.col(n)).collect::<Result<_>>()?;
     let m = |k: usize| max_abs(&cols[k][w.clone()]);
@@ -667,83 +594,48 @@ pub struct FinsResult {
     pub closed: Series,
 }
 
-/// Frequencies \[rad/s\] and amplitude \[m\] of the regular-wave fin runs (ω₀ = 0.714 among them).
-pub const REGULAR_FIN_FREQUENCIES: [f64; 5] = [0.5, 0.6, 0.714, 0.85, 1.0];
+/// The amplitude of the regular-wave fin runs of `studies/paper/fins-regular.toml` \[m\].
 pub const REGULAR_FIN_AMPLITUDE: f64 = 0.5;
 
-/// The paper's fin study on the full plant: Saelid sea state 4, pitch joints, head seas,
-/// R = 10 m; open and closed loop per seed; `scale_sea` scales the sea's intensity.
-pub fn fin_run(fmus: &Fmus, seed: u64, enabled: bool, scale_sea: f64, stop: f64, extra: &[(&str, f64)]) -> Result<Series> {
-    let meas = [
-        "seabase.heave",
-        "seabase.pitch",
-        "seabase.heaveRate",
-        "seabase.pitchRate",
-        "tcraft.heave",
-        "tcraft.pitch",
-        "tcraft.heaveRate",
-        "tcraft.pitchRate",
-        "wave.elevation.sb",
-        "wave.elevation.tc",
-    ];
-    let conns: Vec<(String, String)> = meas
-        .iter()
-        .map(|m| (format!("plant.{m}"), format!("lqr.{m}")))
-        .chain(std::iter::once(("lqr.fin.torque".to_string(), "plant.fin.torque".to_string())))
-        .collect();
-    let mut plant = starts(&[
-        ("jointCase", 1.0),
-        ("wave.model", 2.0),
-        ("wave.seed", seed as f64),
-        ("wave.amplitude", HS / 2.0 * scale_sea),
-        ("ramp.initialLength", 10.0),
-        ("cmd.rampLength", 10.0),
-        ("heading.initial", 0.0),
-        ("cmd.heading", 0.0),
-    ]);
-    // The extra values replace the defaults above.
-    plant.retain(|(k, _)| !extra.iter().any(|(e, _)| e == k));
-    plant.extend(starts(extra));
-    let mut lqr = starts(&[("ramp.length", 10.0)]);
-    lqr.push(("enabled".into(), StartValue::Bool(enabled)));
-    let s = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, plant), ("lqr", &fmus.lqr, lqr)],
-        connections: conns.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect(),
-        record: vec!["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"],
-        stop,
-        step: 0.1,
-        order: Some(vec!["lqr", "plant"]),
-        every: 1,
-        input: None,
-    })?;
+/// One cell of a fin study (`studies/paper/fins.toml` or `fins-regular.toml`); an FMU
+/// ending the run early is an error.
+pub fn fin_run(fmus: &Fmus, study: &PaperStudy, cell: &cosim_study::Cell, opts: RunOpts) -> Result<Series> {
+    let s = study.run(fmus, cell, opts)?;
     if let Some(why) = &s.stopped {
-        anyhow::bail!("fin study (seed {seed}, fins {}) stopped early: {why}", if enabled { "on" } else { "off" });
+        let conf = &study.study.configurations[cell.configuration].0;
+        anyhow::bail!("fin study ({conf}, {:?}) stopped early: {why}", cell.values);
     }
     Ok(s)
 }
 
+/// The fin study's cells of configuration `name`, in seed order.
+fn fin_cells<'a>(study: &'a PaperStudy, name: &str) -> Result<Vec<&'a cosim_study::Cell>> {
+    study.cells_of(name)
+}
+
+/// `studies/paper/fins.toml`, with 2 seeds in the quick job.
+pub fn fin_study(scale: Scale) -> Result<PaperStudy> {
+    PaperStudy::read_with("fins", |f| {
+        if scale.quick {
+            f.sweeps[0].seeds = Some(2);
+        }
+    })
+}
+
 pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
-    let stop = scale.secs(1800.0, 200.0);
     // The Saelid filter takes a while to excite fully (§5.3): σ is taken after 200 s.
     let settle = scale.secs(200.0, 50.0);
-    let n_seeds: u64 = if scale.quick { 2 } else { 8 };
-    // Per seed: open, closed, open in the "unity power" sea, and open and closed in the
-    // paper's white-noise realisation of the same Saelid sea (wave.saelid.realisation = 2).
-    let white = [("wave.saelid.realisation", 2.0)];
-    let items: Vec<(u64, bool, f64, bool)> = (1..=n_seeds)
-        .flat_map(|s| {
-            [
-                (s, false, 1.0, false),
-                (s, true, 1.0, false),
-                (s, false, UNITY_POWER_HS / SAELID_HS, false),
-                (s, false, 1.0, true),
-                (s, true, 1.0, true),
-            ]
-        })
-        .collect();
-    let runs: Vec<Series> = par_map(&items, "fins", |&(seed, on, k, w)| fin_run(fmus, seed, on, k, stop, if w { &white } else { &[] }))
+    let study = fin_study(scale)?;
+    // Per seed: off, on, off in the "unity power" sea, and off and on in the paper's
+    // white-noise realisation of the same Saelid sea (wave.saelid.realisation = 2).
+    let confs = ["off", "on", "off, unity power", "off, white noise", "on, white noise"];
+    let by_conf: Vec<Vec<&cosim_study::Cell>> = confs.iter().map(|c| fin_cells(&study, c)).collect::<Result<_>>()?;
+    let n_seeds = by_conf[0].len();
+    let items: Vec<&cosim_study::Cell> = (0..n_seeds).flat_map(|i| by_conf.iter().map(move |c| c[i])).collect();
+    let runs: Vec<Series> = par_map(&items, "fins", |cell| fin_run(fmus, &study, cell, RunOpts::default().quick_stop(scale, 200.0)))
         .into_iter()
         .collect::<Result<_>>()?;
+    let stop = runs.first().map_or(0.0, |r| r.stop);
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
     let mut white_noise = Vec::new();
@@ -773,19 +665,20 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // Why the cut depends on the sea: the LQR rebuilds its wave states from the elevations
     // at the two vessels as if the sea were one component at ω₀. In regular waves of other
     // frequencies (the same amplitude, so the same linear range) that reading is wrong.
-    let regular_stop = scale.secs(600.0, 150.0);
-    let freq: Vec<(f64, bool)> = REGULAR_FIN_FREQUENCIES.iter().flat_map(|&w| [(w, false), (w, true)]).collect();
-    let reg: Vec<Series> = par_map(&freq, "fins in regular waves", |&(w, on)| {
-        fin_run(fmus, 1, on, 1.0, regular_stop, &[("wave.model", 1.0), ("wave.frequency", w), ("wave.amplitude", REGULAR_FIN_AMPLITUDE)])
-    })
-    .into_iter()
-    .collect::<Result<_>>()?;
+    let reg_study = PaperStudy::read("fins-regular")?;
+    let (off, on) = (fin_cells(&reg_study, "off")?, fin_cells(&reg_study, "on")?);
+    let freq: Vec<&cosim_study::Cell> = off.iter().zip(&on).flat_map(|(a, b)| [*a, *b]).collect();
+    let reg: Vec<Series> =
+        par_map(&freq, "fins in regular waves", |cell| fin_run(fmus, &reg_study, cell, RunOpts::default().quick_stop(scale, 150.0)))
+            .into_iter()
+            .collect::<Result<_>>()?;
     let mut regular = Vec::new();
-    for (k, pair) in reg.chunks(2).enumerate() {
+    for (cells, pair) in freq.chunks(2).zip(reg.chunks(2)) {
         let [o] = pair[0].cols(["plant.attach.dz"])?;
         let [c] = pair[1].cols(["plant.attach.dz"])?;
+        let regular_stop = pair[0].stop;
         let (a, b) = (pair[0].window(regular_stop / 2.0, regular_stop), pair[1].window(regular_stop / 2.0, regular_stop));
-        regular.push((REGULAR_FIN_FREQUENCIES[k], std_dev(&o[a]), std_dev(&c[b])));
+        regular.push((cells[0].values[0], std_dev(&o[a]), std_dev(&c[b])));
     }
     let mut it = runs.into_iter();
     let (open, closed) = (it.next().context("no fin run")?, it.next().context("no fin run")?);
@@ -879,97 +772,63 @@ pub struct AbsorberEs {
     pub amplitude: f64,
 }
 
-fn absorber_plant(a: f64, k_tc: f64, k_sb: f64) -> Starts {
-    plant(
-        3.0,
-        a,
-        5.0,
-        45.0 / DEG,
-        &[
-            ("joint.tc.pitch.k", k_tc),
-            ("joint.sb.pitch.k", k_sb),
-            ("joint.tc.pitch.c", 100.0),
-            ("joint.sb.pitch.c", 100.0),
-            ("joint.tc.roll.k", 1e2),
-            ("joint.sb.roll.k", 1e5),
-            ("joint.tc.yaw.k", 1e6),
-            ("joint.sb.yaw.k", 1e6),
-        ],
-    )
-}
-
 /// The cost of a fixed spring pair, as the ES FMU forms it at steady state.
-fn absorber_cost(fmus: &Fmus, a: f64, k_tc: f64, k_sb: f64, scale: Scale) -> Result<f64> {
-    let (stop, settle) = (scale.secs(600.0, 120.0), scale.secs(200.0, 60.0));
-    let s = single(fmus, absorber_plant(a, k_tc, k_sb), &["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"], stop)?;
+/// A cell of `studies/paper/absorber-grid.toml` (PRY, R = 5 m, heading 45°) with the
+/// springs `k_tc` and `k_sb` (None: the cell's own).
+fn absorber_cost(fmus: &Fmus, grid: &PaperStudy, cell: &cosim_study::Cell, a: f64, k: Option<(f64, f64)>, scale: Scale) -> Result<f64> {
+    let settle = scale.secs(200.0, 60.0);
+    let extra: Vec<(&str, f64)> = k.map_or(vec![], |(k_tc, k_sb)| vec![("joint.tc.pitch.k", k_tc), ("joint.sb.pitch.k", k_sb)]);
+    let s = grid.run(fmus, cell, plant_opts(a, &extra).quick_stop(scale, 120.0))?;
     if s.stopped.is_some() {
         return Ok(f64::NAN);
     }
-    let w = s.window(settle, stop);
+    let w = s.window(settle, s.stop);
     let [pitch, t_tc, t_sb] = s.cols(["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"])?;
     Ok(amplitude(&pitch[w.clone()]) * (1.0 + (amplitude(&t_tc[w.clone()]) + amplitude(&t_sb[w])) / TORQUE_REFERENCE))
 }
 
 pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
-    let n = if scale.quick { 3 } else { 11 };
+    // The grid of the study file; 3 x 3 over the same span in the quick job.
+    let grid = PaperStudy::read_with("absorber-grid", |f| {
+        if scale.quick {
+            let n = 3;
+            let ks: Vec<f64> = (0..n).map(|i| 10f64.powf(LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64)).collect();
+            f.sweeps[0].values = Some(ks.clone());
+            f.sweeps[1].values = Some(ks);
+        }
+    })?;
+    let cells = &grid.study.cells;
+    let n = grid.study.file.sweeps[0].values.as_ref().map_or(0, Vec::len);
+    if n < 2 || cells.len() != n * n || grid.study.file.sweeps[1].values.as_ref().map_or(0, Vec::len) != n {
+        anyhow::bail!("{}: the absorber grid needs two sweeps of one length (at least 2) crossed", grid.study.path.display());
+    }
+    // The first sweep (T-Craft) varies slowest: cell i·n + j is (k_tc[i], k_sb[j]).
+    let ks: Vec<f64> = cells.iter().take(n * n).step_by(n).map(|c| c.values[0]).collect();
     let log_k: Vec<f64> = (0..n).map(|i| LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64).collect();
-    let points: Vec<(usize, usize)> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
-    let costs = par_map(&points, "absorber grid", |&(i, j)| absorber_cost(fmus, a, 10f64.powf(log_k[i]), 10f64.powf(log_k[j]), scale));
+    if ks.iter().zip(&log_k).any(|(k, l)| (k.log10() - l).abs() > 1e-9) {
+        anyhow::bail!("{}: the grid is not {n} values evenly spaced in decades over 1e4-1e9", grid.study.path.display());
+    }
+    let costs = par_map(cells, "absorber grid", |cell| absorber_cost(fmus, &grid, cell, a, None, scale));
     let mut cost = vec![vec![f64::NAN; n]; n];
-    for (&(i, j), c) in points.iter().zip(costs) {
-        cost[i][j] = c?;
+    for (cell, c) in cells.iter().zip(costs) {
+        cost[cell.index / n][cell.index % n] = c?;
     }
     let ((bi, bj), _) = minima(&cost);
-    let grid_best = (10f64.powf(log_k[bi]), 10f64.powf(log_k[bj]), cost[bi][bj]);
-    // Dithered ES on ln J in decades of k: dither 0.2 decades at 200 s and 500 s periods.
-    let t_es = scale.secs(12000.0, 600.0);
-    let start = 7.0;
-    let es = starts(&[
-        ("p1.logScale", 1.0),
-        ("p2.logScale", 1.0),
-        ("p1.initial", start),
-        ("p2.initial", start),
-        ("p1.min", LOG_K_RANGE.0),
-        ("p2.min", LOG_K_RANGE.0),
-        ("p1.max", LOG_K_RANGE.1),
-        ("p2.max", LOG_K_RANGE.1),
-        ("p1.ditherAmplitude", 0.2),
-        ("p2.ditherAmplitude", 0.2),
-        ("p1.ditherFrequency", 2.0 * std::f64::consts::PI / 200.0),
-        ("p2.ditherFrequency", 2.0 * std::f64::consts::PI / 500.0),
-        ("p1.gain", 0.003),
-        ("p2.gain", 0.003),
-        ("p1.maxRate", 0.01),
-        ("p2.maxRate", 0.01),
-        ("penalty", 1.0),
-        ("z.reference", TORQUE_REFERENCE),
-        ("response.lag", 0.0),
-    ]);
-    let s = run(&RunSpec {
-        instances: vec![("plant", &fmus.plant, absorber_plant(a, 10f64.powf(start), 10f64.powf(start))), ("es", &fmus.es, es)],
-        connections: vec![
-            ("plant.ramp.pitch", "es.y"),
-            ("plant.joint.tc.pitch.torque", "es.z1"),
-            ("plant.joint.sb.pitch.torque", "es.z2"),
-            ("es.p1", "plant.joint.tc.pitch.k"),
-            ("es.p2", "plant.joint.sb.pitch.k"),
-        ],
-        record: vec!["es.p1.estimate", "es.p2.estimate", "es.cost", "plant.ramp.pitch"],
-        stop: t_es,
-        step: 0.1,
-        order: None,
-        every: 10,
-        input: None,
-    })?;
+    let grid_best = (ks[bi], ks[bj], cost[bi][bj]);
+    // Dithered ES on ln J in decades of k (`studies/paper/systems/plant-absorber-es.toml`).
+    let es_study = PaperStudy::read("absorber-es")?;
+    let s = es_study.run(fmus, es_study.only()?, plant_opts(a, &[]).quick_stop(scale, 600.0).every(10))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("the absorber ES run stopped early: {why}");
     }
+    let t_es = s.stop;
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
     let [k_tc, k_sb] = s.cols(["es.p1.estimate", "es.p2.estimate"])?;
     let lk = |c: &[f64]| mean(&c[last.clone()].iter().map(|k| k.log10()).collect::<Vec<_>>());
     let final_k = (10f64.powf(lk(k_tc)), 10f64.powf(lk(k_sb)));
-    let final_cost = absorber_cost(fmus, a, final_k.0, final_k.1, scale)?;
-    let start_cost = absorber_cost(fmus, a, 10f64.powf(start), 10f64.powf(start), scale)?;
+    let start = 7.0;
+    let final_cost = absorber_cost(fmus, &grid, &cells[0], a, Some(final_k), scale)?;
+    let start_cost = absorber_cost(fmus, &grid, &cells[0], a, Some((10f64.powf(start), 10f64.powf(start))), scale)?;
     Ok(AbsorberEs { log_k, cost, grid_best, final_k, final_cost, start_cost, series: s, amplitude: a })
 }
 

@@ -238,3 +238,45 @@ limits = [{{ variable = "plant.joint.tc.pitch.torque", max_abs = 10e6 }}, {{ var
     assert_eq!(col("motion"), 1.0, "{text}");
     assert!(col("load") < 1.0, "{text}");
 }
+
+/// The paper's studies are study files `rampsim sweep` runs as they are: each reads with
+/// the cells the paper's runs need, and the first cell of each short one runs to a row
+/// without an error (the two 12 000 s seekers only read).
+#[test]
+fn every_paper_study_is_a_study_file_rampsim_runs() {
+    let dir = root().join("studies/paper");
+    let want = [
+        ("absorber-es", 1),
+        ("absorber-grid", 121),
+        ("calibration", 5),
+        ("costmap", 31 * 37),
+        ("es-start", 2),
+        ("extremum-seeking", 2),
+        ("fins", 5 * 8),
+        ("fins-regular", 2 * 5),
+        ("passive", 3 * 4),
+        ("rao", 2 * 25),
+        ("regimes", 4),
+    ];
+    let mut found: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".toml").map(String::from)).collect();
+    found.sort();
+    assert_eq!(found, want.iter().map(|w| w.0.to_string()).collect::<Vec<_>>(), "a paper study without a cell count here");
+    let d = tmp("paper-studies");
+    for (name, cells) in want {
+        let study = dir.join(format!("{name}.toml"));
+        let out = Command::new(env!("CARGO_BIN_EXE_rampsim")).args(["sweep", study.to_str().unwrap(), "--describe"]).output().unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let desc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(desc["cells"], cells, "{name}");
+        if name == "absorber-es" || name == "extremum-seeking" {
+            continue;
+        }
+        let csv = d.join(format!("{name}.csv"));
+        let out = sweep(&study, &csv, &["--cells", "0"]);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let row = text.lines().nth(1).unwrap_or_default();
+        assert!(row.starts_with("0,") && row.ends_with(','), "{name}: the first cell failed: {row}");
+    }
+}

@@ -54,7 +54,7 @@ impl Plant {
     }
 
     pub(super) fn field(&self, t: f64, inp: &Inputs) -> Field {
-        let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+        let scale = self.sea_scale(inp);
         self.sea.field(t, inp.amplitude, inp.omega, scale)
     }
 
@@ -74,7 +74,7 @@ impl Plant {
         if self.params.wave_loads != WaveLoads::Expanded || self.hydro.is_some() {
             return false;
         }
-        let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+        let scale = self.sea_scale(inp);
         let pose = |v: usize| {
             let b = &self.bodies[v];
             let r = b.rot();

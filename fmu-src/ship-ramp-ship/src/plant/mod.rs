@@ -256,12 +256,24 @@ impl Plant {
         self.radiation().map(|(_, r, db)| db.stored_energy(&self.rad[r])).sum()
     }
 
+    /// What the wave input means: half the sea's wave height. For a regular sea it is the
+    /// amplitude itself; for the irregular seas it is Hs/2, and the sea's intensity is
+    /// scaled by its ratio to the design sea's Hs/2 (`design_amplitude`). The one place this
+    /// ratio is formed.
+    pub fn sea_scale(&self, inp: &Inputs) -> f64 {
+        if self.design_amplitude > 0.0 {
+            inp.amplitude / self.design_amplitude
+        } else {
+            0.0
+        }
+    }
+
     /// The outputs at the current state.
     pub fn report(&self, inp: &Inputs) -> Report {
         let rots = bodies::rots(&self.bodies);
         let elevation = match &self.sea {
             Sea::Spectrum(sp) => {
-                let scale = if self.design_amplitude > 0.0 { inp.amplitude / self.design_amplitude } else { 0.0 };
+                let scale = self.sea_scale(inp);
                 let at = |v: usize| (self.bodies[v].p.x, self.bodies[v].p.y);
                 sp.elevations(self.t, scale, BODY.map(at), self.heading)
             }
