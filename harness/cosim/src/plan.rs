@@ -186,6 +186,23 @@ impl Plan {
                         enum_value = StartValue::Int(*x as i64);
                         &enum_value
                     }
+                    // Text from a command line: an Integer's digits, a Boolean's word, typed
+                    // here, where the variable is looked up (the one place).
+                    StartValue::Text(text) if r.ty == VarType::Integer => {
+                        let t = text.trim();
+                        let i =
+                            t.parse::<i64>().map_err(|_| Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not an integer", d.name)))?;
+                        enum_value = StartValue::Int(i);
+                        &enum_value
+                    }
+                    StartValue::Text(text) if r.ty == VarType::Boolean => {
+                        enum_value = StartValue::Bool(match text.trim() {
+                            "true" | "1" => true,
+                            "false" | "0" => false,
+                            t => return Err(Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not true or false", d.name))),
+                        });
+                        &enum_value
+                    }
                     // A Real given with a unit ("45deg"): in the variable's own unit.
                     StartValue::Text(text) if r.ty == VarType::Real => {
                         let x =

@@ -23,8 +23,9 @@ pub fn run_system(
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
-    // Command-line start values: typed by the instance's model description, each
-    // replacing the file's value of the variable or added after them.
+    // Command-line start values: their text, which the plan types by the instance's model
+    // description where it looks the variable up; each replaces the file's value of the
+    // variable or comes after them.
     for s in start_values {
         let (target, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
         let (inst, var) = target.split_once('.').with_context(|| format!("--start-value \"{s}\": name the instance, as INSTANCE.VARIABLE"))?;
@@ -33,7 +34,7 @@ pub fn run_system(
             anyhow::bail!("--start-value \"{s}\": the system has no instance \"{inst}\"{}", cosim::system::did_you_mean(inst, names.iter().copied()));
         };
         let spec = &mut loaded.spec.instances[i];
-        let (name, v) = crate::simulate::typed_start(&fmus[spec.fmu].md, var, value)?;
+        let (name, v) = (var.to_string(), cosim::spec::StartValue::Text(value.trim().to_string()));
         match spec.start.iter_mut().find(|(n, _)| *n == name) {
             Some(slot) => slot.1 = v,
             None => spec.start.push((name, v)),

@@ -1,45 +1,19 @@
 //! `rampsim simulate`: one FMU run as fmusim and `fmpy simulate` run it.
 
 use crate::run::run;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use cosim::csv::InputTable;
 use cosim::plan::Plan;
 use cosim::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
 use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 
-pub fn parse_start(fmu: &Fmu, s: &str) -> Result<(String, StartValue)> {
+/// A `--start-value NAME=VALUE` as the plan takes it: the value's text, which the plan
+/// types where it looks the variable up (a Real with its unit or a display unit, `45deg`;
+/// an Integer's digits and a Boolean's word read as such, never through a float).
+pub fn parse_start(s: &str) -> Result<(String, StartValue)> {
     let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
-    typed_start(&fmu.md, name, value)
-}
-
-/// A command-line value typed as the model description declares its variable: a Real
-/// may carry its unit or a display unit (`45deg`), an Integer and a Boolean are read as
-/// such, never through a float.
-pub fn typed_start(md: &fmi_import::md::ModelDescription, name: &str, value: &str) -> Result<(String, StartValue)> {
-    let v = md.variable(name).with_context(|| {
-        format!(
-            "--start-value: {} has no variable \"{name}\"{}",
-            md.model_name,
-            cosim::system::did_you_mean(name, md.model_variables.variables.iter().map(|v| v.name.as_str()))
-        )
-    })?;
-    let value = value.trim();
-    let parsed = match v.var_type() {
-        fmi_import::md::VarType::Real => {
-            StartValue::Real(cosim::units::real_value(md, v, value).map_err(|e| anyhow::anyhow!("--start-value {name}: {e}"))?)
-        }
-        fmi_import::md::VarType::Integer => {
-            StartValue::Int(value.parse().with_context(|| format!("--start-value {name}: \"{value}\" is not an integer"))?)
-        }
-        fmi_import::md::VarType::Boolean => StartValue::Bool(match value {
-            "true" | "1" => true,
-            "false" | "0" => false,
-            _ => bail!("--start-value {name}: \"{value}\" is not true or false"),
-        }),
-        fmi_import::md::VarType::String => StartValue::Text(value.to_string()),
-    };
-    Ok((name.to_string(), parsed))
+    Ok((name.to_string(), StartValue::Text(value.trim().to_string())))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -61,7 +35,7 @@ pub fn simulate(
     let start = start_time.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
     let stop = stop_time.or(de.and_then(|d| d.stop_time)).unwrap_or(start + 1.0);
     let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
-    let starts = start_values.iter().map(|s| parse_start(&fmu, s)).collect::<Result<Vec<_>>>()?;
+    let starts = start_values.iter().map(|s| parse_start(s)).collect::<Result<Vec<_>>>()?;
     let table = input_file.map(|p| InputTable::read(p)).transpose()?;
     let spec = SystemSpec {
         // The instance is named by the modelIdentifier, a C identifier: a modelName such as

@@ -680,3 +680,28 @@ fn archives_with_duplicate_or_too_many_entries_are_refused_before_writing() {
     make_zip(&p, &refs, None);
     refused(&p, "entries, more than");
 }
+
+/// A command-line value is text the plan types where it looks the variable up: an Integer's
+/// digits and a Boolean's word are read as such, and a wrong one names the variable.
+#[test]
+fn command_line_integers_and_booleans_are_typed_by_the_plan_once() {
+    let d = tmp("typed-once");
+    let csv = d.join("o.csv");
+    let plant = fmu("ShipRampShip");
+    let args = |v: &'static str| {
+        ["simulate", plant.to_str().unwrap(), "--stop-time", "1", "--start-value", v, "--output-file", csv.to_str().unwrap(), "--quiet"]
+            .map(String::from)
+    };
+    for ok in ["ramp.detached=true", "ramp.detached=0", "jointCase=3"] {
+        let o = rampsim(&args(ok).iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{ok}: {}", text(&o).1);
+    }
+    for (bad, says) in [
+        ("ramp.detached=maybe", "\"ShipRampShip.ramp.detached\": \"maybe\" is not true or false"),
+        ("jointCase=two", "\"ShipRampShip.jointCase\": \"two\" is not an integer"),
+    ] {
+        let o = rampsim(&args(bad).iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(text(&o).1.contains(says), "{bad}: {}", text(&o).1);
+    }
+}
