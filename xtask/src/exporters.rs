@@ -87,7 +87,9 @@ fn fmi2_description(f: &CFmu) -> String {
     match f.extra {
         Extra::None => {}
         Extra::NanTime => vars.push(
-            r#"<ScalarVariable name="nanTime" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="0.5"/></ScalarVariable>"#.into(),
+            r#"<ScalarVariable name="nanTime" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real \
+                start="0.5"/></ScalarVariable>"#
+                .into(),
         ),
         Extra::Enumerations => {
             types = concat!(
@@ -99,8 +101,16 @@ fn fmi2_description(f: &CFmu) -> String {
                 "  </TypeDefinitions>\n"
             )
             .into();
-            vars.push(r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#.into());
-            vars.push(r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#.into());
+            vars.push(
+                r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" \
+                initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#
+                    .into(),
+            );
+            vars.push(
+                r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" \
+                initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#
+                    .into(),
+            );
             outputs.push(6);
         }
     }
@@ -110,7 +120,8 @@ fn fmi2_description(f: &CFmu) -> String {
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" \
             generationTool=\"tests/fmus/exporter2.c\" variableNamingConvention=\"structured\">\n  <CoSimulation modelIdentifier=\"{id}\" \
                 canHandleVariableCommunicationStepSize=\"true\"/>\n{types}  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"0.1\"/>\n  \
-                    <ModelVariables>\n{vars}  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n{outs}    </Outputs>\n    <InitialUnknowns>\n{outs}    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n",
+                    <ModelVariables>\n{vars}  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n{outs}    </Outputs>\n    \
+                    <InitialUnknowns>\n{outs}    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n",
         name = f.model_name,
         guid = guid(f.id),
         id = f.id,

@@ -495,7 +495,8 @@ pub fn synthetic_description(n: usize) -> String {
     s.push_str("  <CoSimulation modelIdentifier=\"big\"/>\n  <ModelVariables>\n");
     for i in 0..n {
         s.push_str(&format!(
-            "    <ScalarVariable name=\"p{i}\" valueReference=\"{i}\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\"><Real start=\"1\"/></ScalarVariable>\n"
+            "    <ScalarVariable name=\"p{i}\" valueReference=\"{i}\" causality=\"parameter\" variability=\"fixed\" \
+                initial=\"exact\"><Real start=\"1\"/></ScalarVariable>\n"
         ));
     }
     s.push_str(&format!("    <ScalarVariable name=\"y\" valueReference=\"{n}\" causality=\"output\"><Real/></ScalarVariable>\n"));

@@ -211,7 +211,8 @@ impl ModelInfo {
         let _ = write!(
             h,
             "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n<style>body{{font-family:sans-serif;margin:2em}}\
-             table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left;vertical-align:top}}</style></head><body>\n\
+             table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px \
+             6px;text-align:left;vertical-align:top}}</style></head><body>\n\
              <h1>{id}</h1>\n<p>{}</p>\n<p>FMI 2.0 Co-Simulation, GUID <code>{}</code>, {} variables.</p>\n",
             esc(self.description),
             esc(&self.guid),

@@ -867,7 +867,8 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
                 return Err(bad(
                     path,
                     format!(
-                        "holds results of another version of the study (its provenance names study hash {h}, the study now hashes to {}): its rows would not be this study's; remove it or choose another --output-file",
+                        "holds results of another version of the study (its provenance names study hash {h}, the study now hashes to {}): \
+                            its rows would not be this study's; remove it or choose another --output-file",
                         study.hash
                     ),
                 ))
@@ -875,7 +876,11 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
             _ => {
                 return Err(bad(
                     path,
-                    format!("has rows but no provenance ({}) naming the study that wrote them: remove it or choose another --output-file", prov.display()),
+                    format!(
+                        "has rows but no provenance ({}) naming the study that wrote them: remove it or choose another \
+                        --output-file",
+                        prov.display()
+                    ),
                 ))
             }
         }

@@ -121,7 +121,8 @@ impl Plan {
         let t_max = start.abs().max(stop.abs());
         if t_max + step == t_max {
             return Err(Error::System(format!(
-                "a step of {step} s is below the resolution of times near {t_max:e} s (adjacent f64 values differ by {:e} s there): choose a larger step or an earlier start",
+                "a step of {step} s is below the resolution of times near {t_max:e} s (adjacent f64 values differ by {:e} s there): \
+                    choose a larger step or an earlier start",
                 t_max * f64::EPSILON
             )));
         }

@@ -25,7 +25,8 @@ pub enum Error {
     #[error("{0}")]
     Library(String),
     /// An FMI call returned an error status (or NULL).
-    #[error("instance \"{instance}\": {function} returned {status} at t = {time}{}", if message.is_empty() { String::new() } else { format!(": {message}") })]
+    #[error("instance \"{instance}\": {function} returned {status} at t = \
+        {time}{}", if message.is_empty() { String::new() } else { format!(": {message}") })]
     Fmi {
         /// The name of the instance that was called.
         instance: String,

@@ -215,7 +215,8 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");
     md.push_str(&format!(
         "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` ({:.0} s for \
-            this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they count as never usable).\n\n",
+            this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they \
+            count as never usable).\n\n",
         study_path.strip_prefix(root).unwrap_or(study_path).display(),
         study.cells.len(),
         configs.len(),

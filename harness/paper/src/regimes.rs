@@ -348,7 +348,8 @@ pub fn text(r: &RegimesStudy) -> String {
             .collect();
         if let Some(l) = r.sweep_long.get(k) {
             t.push_str(&format!(
-                "\nA long run at the calibrated a ({:.0} s, two runs 1e-9 rad apart in heading): e-folding {}; half ranges of six windows after 200 s \
+                "\nA long run at the calibrated a ({:.0} s, two runs 1e-9 rad apart in heading): e-folding {}; half ranges of six windows \
+                    after 200 s \
                  spread by {:.2} of their mean, so {}.\n",
                 l.span,
                 l.efold_s.map_or("none (the runs do not part)".into(), |x| format!("{x:.1} s")),
@@ -368,8 +369,15 @@ pub fn text(r: &RegimesStudy) -> String {
         ));
     }
     t.push_str("### The PR T-Craft joint roll over a long run\n\n");
-    t.push_str("Two runs 1e-9 rad apart in heading: the e-folding time of their separation (finite-time Lyapunov estimate; none: they do not part); the half range in six equal windows after 200 s and their spread (over 20 %: a transient or not stationary); the roll's power by band of the wave frequency ω = 0.714 rad/s.\n\n");
-    t.push_str("| a [m] | run [s] | e-folding [s] | window half ranges [deg] | spread | transient | power below 0.3ω / ω/2 / ω / 2ω / above |\n|---|---|---|---|---|---|---|\n");
+    t.push_str(
+        "Two runs 1e-9 rad apart in heading: the e-folding time of their separation (finite-time Lyapunov estimate; none: they do \
+        not part); the half range in six equal windows after 200 s and their spread (over 20 %: a transient or not stationary); the \
+        roll's power by band of the wave frequency ω = 0.714 rad/s.\n\n",
+    );
+    t.push_str(
+        "| a [m] | run [s] | e-folding [s] | window half ranges [deg] | spread | transient | power below 0.3ω / ω/2 / ω / 2ω / \
+        above |\n|---|---|---|---|---|---|---|\n",
+    );
     for c in &r.pr_roll {
         let hr: Vec<String> = c.windows.half_ranges.iter().map(|x| format!("{:.1}", x * DEG)).collect();
         let b: Vec<String> = c.bands.iter().map(|x| format!("{:.0} %", 100.0 * x)).collect();
@@ -390,7 +398,8 @@ pub fn text(r: &RegimesStudy) -> String {
          hold it level: `joint.rollAxis = 2` turns the cross of both Hooke joints, the roll pin fixed in the vessel (its x axis) and the pitch \
          pin in the ramp, with everything else as the long runs above (PR, R = 5 m, 45 deg, the minimum springs). The two joints agree \
          at the level state (each locks the relative yaw rate there) and differ at second order: with the cross turned a joint yaw of the \
-         order of roll × pitch appears (the last column). `regimes/pr_cross_turned`.\n\n| a [m] | T-Craft joint roll, half range over the second half | largest T-Craft joint yaw |\n|---|---|---|\n",
+         order of roll × pitch appears (the last column). `regimes/pr_cross_turned`.\n\n| a [m] | T-Craft joint roll, half range over the \
+         second half | largest T-Craft joint yaw |\n|---|---|---|\n",
     );
     for (a, c) in &r.cross_turned {
         match c {
@@ -411,7 +420,8 @@ pub fn text(r: &RegimesStudy) -> String {
         )
     });
     t.push_str(&format!(
-        "\n### The calibration's sensitivity\n\nThe headlines at 0.9, 1.0 and 1.1 times the calibrated a = {:.3} m (600 s runs, after 200 s):\n\n| headline | 0.9 a | a | 1.1 a |\n|---|---|---|---|\n",
+        "\n### The calibration's sensitivity\n\nThe headlines at 0.9, 1.0 and 1.1 times the calibrated a = {:.3} m (600 s runs, after 200 \
+            s):\n\n| headline | 0.9 a | a | 1.1 a |\n|---|---|---|---|\n",
         r.calibrated
     ));
     for (name, unit, v) in &r.sensitivity {
@@ -419,7 +429,8 @@ pub fn text(r: &RegimesStudy) -> String {
     }
     t.push_str(
         "\n### Both ES loops from eight starts\n\nThe dithered loop and the paper's loop (mode 2) from starts over the cost map, each run as the \
-         ES study's, the end the mean over the last 1000 s (`es/starts`):\n\n| start R, heading | dithered: R, heading, ramp pitch | paper's loop: R, heading, ramp pitch |\n|---|---|---|\n",
+         ES study's, the end the mean over the last 1000 s (`es/starts`):\n\n| start R, heading | dithered: R, heading, ramp pitch | \
+         paper's loop: R, heading, ramp pitch |\n|---|---|---|\n",
     );
     for ((r0, b0), [d, p]) in &r.es_starts {
         t.push_str(&format!(
@@ -427,14 +438,18 @@ pub fn text(r: &RegimesStudy) -> String {
             d.0, d.1, d.2, p.0, p.1, p.2
         ));
     }
-    t.push_str("\n### The PR Sea Base roll against its roll spring\n\nPR, the Sea Base joint's roll spring swept, the rest held (`regimes/sb_roll_k`):\n\n| k [N m/rad] | largest Sea Base joint roll [deg] |\n|---|---|\n");
+    t.push_str(
+        "\n### The PR Sea Base roll against its roll spring\n\nPR, the Sea Base joint's roll spring swept, the rest held \
+        (`regimes/sb_roll_k`):\n\n| k [N m/rad] | largest Sea Base joint roll [deg] |\n|---|---|\n",
+    );
     for (k, v) in &r.sb_roll_k {
         t.push_str(&format!("| {k:.1e} | {v:.2} |\n"));
     }
     t.push_str(
         "\n### What holds the seakeeping model's 45° ramp pitch\n\nP with `hydro.model = 2` at a = 0.9 m, where the sweep finds only the upper \
          state (the amplitude raised from 0.5 m over the first 200 s, then held); viscous pitch damping (`*.viscous.zetaPitch`) on one vessel \
-         alone, the rest held; the ramp pitch's half range over the last 200 s of 600 s (`regimes/bem_damping`):\n\n| damped vessel | ζ | ramp pitch [deg] |\n|---|---|---|\n",
+         alone, the rest held; the ramp pitch's half range over the last 200 s of 600 s (`regimes/bem_damping`):\n\n| damped vessel | ζ | \
+         ramp pitch [deg] |\n|---|---|---|\n",
     );
     for (who, z, v) in &r.bem_damping {
         let v = if v.is_finite() { format!("{v:.1}") } else { "the ramp folds over".into() };

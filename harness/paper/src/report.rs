@@ -60,7 +60,8 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     let mut c = vec![
         (
             format!(
-                "in small seas the time domain is the frequency domain (σ within 10 %, elevation per band within 5 %): {passing} of {} runs (PRY, 45°, \
+                "in small seas the time domain is the frequency domain (σ within 10 %, elevation per band within 5 %): {passing} of {} \
+                    runs (PRY, 45°, \
                  JONSWAP and the Saelid spectrum, both hydrodynamic models)",
                 spectra.len()
             ),
@@ -74,7 +75,12 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
             (s.sea.achieved_deg - CALIBRATION_TARGET_DEG).abs() <= 0.1,
         ),
         (
-            format!("in the paper's white-noise sea, fins cut the seed-mean max |attach.dz| by {:.0} % over {} seeds (>= 70 %)", 100.0 * cut_max, f.seeds.len()),
+            format!(
+                "in the paper's white-noise sea, fins cut the seed-mean max |attach.dz| by {:.0} % over {} seeds (>= 70 \
+                %)",
+                100.0 * cut_max,
+                f.seeds.len()
+            ),
             cut_max >= 0.70,
         ),
         (format!("in the paper's white-noise sea, fins cut sigma of attach.dz by {:.0} % (>= 70 %)", 100.0 * cut_sigma), cut_sigma >= 0.70),
@@ -276,8 +282,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
                 let w_spin = ((peak.0 + 1e2) / i_x).sqrt();
                 cause.push_str(&format!(
                     "; the roll-spring sweep (`regimes/sb_roll_k`) peaks at k = {:.1e} N m/rad ({:.1} deg), where the ramp's spin about its own axis \
-                     (I = {i_x:.0} kg m2 on both roll springs) has its natural frequency at {w_spin:.3} rad/s, against the wave's 0.714; k = 1e4 gives \
-                     {v4:.2} deg on that resonance's flank and the model's 1e5 gives {v5:.2} deg: matching the paper there would be a tuning, not a cause",
+                     (I = {i_x:.0} kg m2 on both roll springs) has its natural frequency at {w_spin:.3} rad/s, against the wave's 0.714; \
+                     k = 1e4 gives \
+                     {v4:.2} deg on that resonance's flank and the model's 1e5 gives {v5:.2} deg: matching the paper there would be a \
+                     tuning, not a cause",
                     peak.0, peak.1
                 ));
             }
@@ -338,7 +346,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         let none = s.p(case, "none").map_or(f64::NAN, |h| h.max_joint_deg[e][axis]);
         let cause = format!(
             "neither sea brings it within 25 % (`passive/{case}/{arr}`: {:.3} deg at a = {a:.3} m, {hs:.3} deg at a = Hs/2); the absorber changes it \
-                from {none:.3} deg (`passive/{case}/none`), so the residual follows the open-loop {name} of the same joint, whose cause is in its own row",
+                from {none:.3} deg (`passive/{case}/none`), so the residual follows the open-loop {name} of the same joint, whose cause \
+                is in its own row",
             r.max_joint_deg[e][axis]
         );
         push(
@@ -399,7 +408,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let h = &s.es_half_hs;
     let pen = |p: f64| minimum_with_penalty(es, p).map_or("none".into(), |m| format!("{:.1} m, {:.1} deg", m.0, m.1));
     let map_cause = format!(
-        "the ramp penalty 1.09 is this project's choice (docs/model.md §8) and sets the length: on the same amplitude map the interior minimum is at {} \
+        "the ramp penalty 1.09 is this project's choice (docs/model.md §8) and sets the length: on the same amplitude map the interior \
+            minimum is at {} \
             with P = 1.08 and {} with P = 1.10 (`es/costmap`); at a = Hs/2 it is at {:.2} m, {:.1} deg (`es-hs2/costmap`)",
         pen(1.08),
         pen(1.10),
@@ -467,7 +477,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         None,
         format!(
             "the reduction is close to the paper's: {:.2} -> {:.2} deg is {:.1}x (`es/open`, `es/dithered`), the paper's 15 -> 5 deg 3.0x; the end \
-                value is lower as the start value is (see the row above); {:.2} deg at the map minimum (`es/costmap`), {:.2} deg at a = Hs/2 (`es-hs2/dithered`)",
+                value is lower as the start value is (see the row above); {:.2} deg at the map minimum (`es/costmap`), {:.2} deg at a = \
+                Hs/2 (`es-hs2/dithered`)",
             es.amp_initial_deg,
             es.dithered.amp_final_deg,
             es.amp_initial_deg / es.dithered.amp_final_deg,
@@ -485,7 +496,8 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "m",
         None,
         format!(
-            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', docs/model.md \
+            "the intensity of the Saelid sea: the paper's fit has Hs = {SAELID_HS} m; read as a Simulink noise power of 1 ('unity power', \
+                docs/model.md \
                 §4) its sea has Hs = {UNITY_POWER_HS} m, and the same seeds give a mean maximum of {:.2} m (`fins/unity-power`)",
             f.mean_max_open_unity_power
         ),
@@ -621,7 +633,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(
         w,
         "The paper never states its regular-wave amplitude, and the response is not linear in it. Rule: {}. The bisection gives **a = {a:.3} m** \
-            ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's Saelid sea, whose intensity the paper does state.\n",
+            ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, \
+            absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's \
+            Saelid sea, whose intensity the paper does state.\n",
         s.sea.rule, s.sea.achieved_deg, s.sea.half_hs, s.sea.half_hs_deg
     );
     let _ = writeln!(w, "## Checks\n");
@@ -629,8 +643,13 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
     }
     let _ = writeln!(w, "\n## Comparison with the paper (docs/model.md §8)\n");
-    let _ = writeln!(w, "Verdict \"matches\": a heading within {HEADING_TOL} deg, a ramp length within {LENGTH_TOL} m, any other quantity within 25 % of the paper's value; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
-        in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless the row says otherwise.\n");
+    let _ = writeln!(
+        w,
+        "Verdict \"matches\": a heading within {HEADING_TOL} deg, a ramp length within {LENGTH_TOL} m, any other quantity \
+        within 25 % of the paper's value; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
+        in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless \
+        the row says otherwise.\n"
+    );
     let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
     for c in cmp {
         let _ = writeln!(w, "| {} | {} | {:.3} {} | {} | {} |", c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause);
@@ -684,7 +703,12 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(
         w,
         "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: \
-            surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
+            surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is \
+            off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point \
+            (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, \
+            `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far \
+            slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the \
+            ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
         es.amp_initial_deg,
         es.amp_initial_sk_deg,
         100.0 * (es.amp_initial_sk_deg / es.amp_initial_deg - 1.0),
@@ -719,7 +743,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(
         w,
         "Cost map over {} ramp lengths and {} headings in the calibrated sea, the interior minimum (refined by a quadratic fit) marked, both \
-            seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
+            seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's \
+            loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the \
+            estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
         es.grid_r.len(),
         es.grid_b.len()
     );
@@ -731,8 +757,13 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         );
     }
     if es.grid_min.2 < es.min.2 {
-        let _ = writeln!(w, "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest \
-            at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 deg settles in the interior valley, as the paper's does.\n", es.grid_min.2, es.grid_min.0, es.grid_min.1);
+        let _ = writeln!(
+            w,
+            "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest \
+            at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 \
+            deg settles in the interior valley, as the paper's does.\n",
+            es.grid_min.2, es.grid_min.0, es.grid_min.1
+        );
     }
     let _ = writeln!(
         w,
@@ -779,7 +810,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(
         w,
         "PRY joints (minimum roll and yaw springs), R = 5 m, 45 deg, a = {a:.3} m, dampers 100 N m s/rad. The ExtremumSeeking FMU tunes log10 of \
-            both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
+            both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = \
+            A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of \
+            the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
         TORQUE_REFERENCE / 1e6,
         ab.log_k.len(),
         ab.log_k.len(),
@@ -827,9 +860,12 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         f.spread_max_closed,
         100.0 * (1.0 - f.mean_max_closed / f.mean_max_open)
     );
-    let _ = writeln!(w, "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a \
+    let _ = writeln!(
+        w,
+        "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a \
         statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a \
-            Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
+            Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum \
+            of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
         f.peak_torque / 1e6,
         f.fin_force / 1e6,
         f.fin_area,
@@ -840,7 +876,8 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     let _ = writeln!(
         w,
         "The paper drives its filter with white noise; as one sea component at ω₀ (`wave.saelid.realisation = 2`, the realisation of earlier \
-            versions) the same seeds give σ {:.3} m → {:.3} m ({:.0} % cut) and a mean maximum {:.2} m → {:.2} m ({:.0} % cut) (`fins/white-noise`). Only the \
+            versions) the same seeds give σ {:.3} m → {:.3} m ({:.0} % cut) and a mean maximum {:.2} m → {:.2} m ({:.0} % cut) \
+            (`fins/white-noise`). Only the \
             spectrum meets the frequency-domain checks (section \"Time domain against frequency domain\"), at every heading.\n\n\
             Why the cut depends on the sea: the LQR rebuilds its two wave states from the elevations at the two vessels as if the sea were one \
             component at ω₀ (the filter's own narrow-band field). The white-noise realisation is such a sea, so the reading is exact there; a sea \
@@ -900,8 +937,14 @@ fn hydro_text(h: &super::hydro::HydroStudy) -> String {
         "## Seakeeping hydrodynamics (`hydro.model = 2`)
 "
     );
-    let _ = writeln!(t, "The paper's hydrodynamics (constant added mass A33 = m, damping ratios ζ = 0.2 in heave and pitch, Froude–Krylov loads) against added mass, radiation memory and excitation with diffraction from Capytaine databases of the same hulls (`fmu-src/ship-ramp-ship/hydro/`). Each vessel alone (`ramp.detached`) in a {RAO_A} m regular head sea:
-", RAO_A = 0.1);
+    let _ = writeln!(
+        t,
+        "The paper's hydrodynamics (constant added mass A33 = m, damping ratios ζ = 0.2 in heave and pitch, Froude–Krylov \
+        loads) against added mass, radiation memory and excitation with diffraction from Capytaine databases of the same hulls \
+        (`fmu-src/ship-ramp-ship/hydro/`). Each vessel alone (`ramp.detached`) in a {RAO_A} m regular head sea:
+",
+        RAO_A = 0.1
+    );
     let _ = writeln!(
         t,
         "![RAOs of both hulls with each model](hydro_rao.png)
@@ -971,8 +1014,23 @@ fn diagnosis_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, \
-                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it is half as large again: the roll needs the hinge pitch, and it is not a linear response (no scaling of the paper's 0.34 deg applies). It does not grow with the sea either: [the regimes section](#regimes-of-the-nonlinear-headlines) finds a window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level (`regimes/pr_cross_turned`) that does not remove it. Station keeping lowers it to {:.2} deg. ",
-            pr.tc_world_deg[0], pr.max_joint_deg[0][0], pr.max_ramp_deg[0], pr1.max_joint_deg[0][0], pr2.max_joint_deg[0][0], pr.max_joint_deg[0][0], lock.max_joint_deg[0][0], pr2.max_joint_deg[0][1], p2.max_joint_deg[0][1], sk.max_joint_deg[0][0]
+                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 \
+                m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} \
+                deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it \
+                is half as large again: the roll needs the hinge pitch, and it is not a linear response (no scaling of the paper's 0.34 \
+                deg applies). It does not grow with the sea either: [the regimes section](#regimes-of-the-nonlinear-headlines) finds a \
+                window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level \
+                (`regimes/pr_cross_turned`) that does not remove it. Station keeping lowers it to {:.2} deg. ",
+            pr.tc_world_deg[0],
+            pr.max_joint_deg[0][0],
+            pr.max_ramp_deg[0],
+            pr1.max_joint_deg[0][0],
+            pr2.max_joint_deg[0][0],
+            pr.max_joint_deg[0][0],
+            lock.max_joint_deg[0][0],
+            pr2.max_joint_deg[0][1],
+            p2.max_joint_deg[0][1],
+            sk.max_joint_deg[0][0]
         );
     }
     let perturbed = |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
@@ -980,7 +1038,10 @@ fn diagnosis_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a \
-                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at 0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic (the regimes section measures how fast runs part), and its maxima over 400 s are statistics of the run, not properties of the sea: compare them in size, not in digits.",
+                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at \
+                0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic \
+                (the regimes section measures how fast runs part), and its maxima over 400 s are statistics of the run, not properties of \
+                the sea: compare them in size, not in digits.",
             c0.max_joint_deg[0][0],
             c1.max_joint_deg[0][0],
             c0.max_joint_deg[1][0],
@@ -995,7 +1056,11 @@ fn diagnosis_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m \
-                craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its T-Craft was held in yaw.",
+                craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters \
+                would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 \
+                deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for \
+                the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its \
+                T-Craft was held in yaw.",
             pry.tc_world_deg[1],
             pry.max_joint_deg[0][2],
             pry.max_joint_deg[1][2],
@@ -1024,7 +1089,9 @@ fn absorber_text(s: &Studies) -> String {
         let _ = write!(
             t,
             "The best lies on the edge of the range (k_tc = {:.0e}, k_sb = {:.0e}): a stiff Sea Base joint makes the ramp a cantilever of the Sea \
-                Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker runs to the bound, as the grid says it should.",
+                Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, \
+                while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker \
+                runs to the bound, as the grid says it should.",
             ab.grid_best.0,
             ab.grid_best.1,
             sb_stiff.map_or(String::new(), |r| format!(" ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)", r.peak_torque[1][1] / 1e6))

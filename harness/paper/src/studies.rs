@@ -70,7 +70,8 @@ pub fn calibrate(fmus: &Fmus, scale: Scale) -> Result<SeaChoice> {
     let achieved_deg = open_loop_joint_pitch(fmus, &study, calibrated, scale)?;
     let rule = format!(
         "one regular-wave amplitude for every regular-wave study, calibrated on one number of the paper: the open-loop joint pitch of about ±10 deg \
-            (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
+            (§4.3) in the P case (R = 5 m, heading 45 deg, no absorbers), read as the mean of the two joints' largest |pitch| after the \
+            transient = {CALIBRATION_TARGET_DEG} deg; every other number is a prediction"
     );
     Ok(SeaChoice { calibrated, half_hs: HS / 2.0, achieved_deg, half_hs_deg, rule })
 }

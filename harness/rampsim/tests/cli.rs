@@ -183,7 +183,8 @@ fn a_whole_float_is_an_integer_and_a_closed_pipe_is_not_an_error() {
     let sys = d.join("s.toml");
     let body = |model: &str| {
         format!(
-            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"jointCase\" = 2.0, \"wave.model\" = {model} }}\n",
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"jointCase\" = 2.0, \
+                \"wave.model\" = {model} }}\n",
             fmu("ShipRampShip").display()
         )
     };

@@ -187,7 +187,8 @@ fn a_string_start_value_with_a_nul_byte_is_refused_not_emptied() {
     std::fs::write(
         &sys,
         format!(
-            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"hydro.tcraft.database\" = \"a\\u0000b.json\" }}\n",
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"hydro.tcraft.database\" = \
+                \"a\\u0000b.json\" }}\n",
             fmu("ShipRampShip").display()
         ),
     )

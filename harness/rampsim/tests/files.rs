@@ -133,7 +133,8 @@ fn an_archive_packs_the_files_it_names_and_cannot_point_outside_itself() {
     std::fs::write(
         d.join("sys.toml"),
         format!(
-            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"hydro.model\" = 2, \"hydro.tcraft.database\" = \"t.json\" }}\n",
+            "[experiment]\nstop = 1.0\nstep = 0.1\n\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"hydro.model\" = 2, \
+                \"hydro.tcraft.database\" = \"t.json\" }}\n",
             plant.display()
         ),
     )

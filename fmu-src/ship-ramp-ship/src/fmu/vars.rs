@@ -263,11 +263,13 @@ fmi2_export::declare_variables! {
         fin_params: [RealVar; 5] = {
             let d = crate::plant::Fins::default();
             [
-                b.real("fin.flowSpeed").parameter(d.flow_speed).unit("m/s").range(0.0, 50.0).desc("flow speed past the fins (forward speed or current); \
+                b.real("fin.flowSpeed").parameter(d.flow_speed).unit("m/s").range(0.0, 50.0).desc("flow speed past the fins (forward \
+                    speed or current); \
                     0 = no flow, no lift").add(),
                 b.real("fin.area").parameter(d.area).unit("m2").range(0.0, 1e4).desc("fin area (all fins)").add(),
                 b.real("fin.lever").parameter(d.lever).unit("m").range(0.0, 1e3).desc("lever arm of the fin force about the T-Craft's centre").add(),
-                b.real("fin.liftSlope").parameter(d.lift_slope).unit("1/rad").range(0.0, 20.0).desc("fin lift slope dC_L/dalpha (2 pi: thin aerofoil)").add(),
+                b.real("fin.liftSlope").parameter(d.lift_slope).unit("1/rad").range(0.0, 20.0).desc("fin lift slope dC_L/dalpha (2 pi: \
+                    thin aerofoil)").add(),
                 b.real("fin.stallAngle").parameter(d.stall_angle).unit("rad").range(0.0, 1.5).desc("fin angle of the most lift").add(),
             ]
         },
