@@ -42,7 +42,8 @@ fmi2_export::declare_variables! {
             .min(0.0)
             .desc("reference of the penalty on the amplitudes of z1 and z2 (0 = no such term)")
             .add(),
-        highpass: RealVar = b.real("highpass.frequency").parameter(Params::default().highpass_frequency).unit("rad/s").min(0.0).desc("high-pass corner on the cost").add(),
+        highpass: RealVar = b.real("highpass.frequency").parameter(Params::default().highpass_frequency).unit("rad/s").min(0.0)
+            .desc("high-pass corner on the cost").add(),
         lowpass: RealVar = b
             .real("lowpass.frequency")
             .parameter(Params::default().lowpass_frequency)

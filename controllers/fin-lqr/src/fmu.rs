@@ -39,7 +39,8 @@ fmi2_export::declare_variables! {
             .range(1.0, 1e6)
             .desc("ramp mass per metre (as the plant's)")
             .add(),
-        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(RampParams::default().thickness).unit("m").range(0.01, 10.0).desc("ramp thickness (as the plant's)").add(),
+        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(RampParams::default().thickness).unit("m").range(0.01, 10.0)
+            .desc("ramp thickness (as the plant's)").add(),
         ramp_length: RealVar = b.real("ramp.length").parameter(10.0).unit("m").range(0.5, 100.0).desc("ramp length the gain is designed for").add(),
         joint_k: [RealVar; 2] = {
             // Declared T-Craft first, stored per vessel [Sea Base, T-Craft].

@@ -28,7 +28,8 @@
 //! ```
 //!
 //! Configurations (`[[configuration]]` with a name, a system and start values) are the
-//! outermost dimension; a configuration's own start values win over the top-level ones. Each cell is independent; a failed cell is a row with its error.
+//! outermost dimension; a configuration's own start values win over the top-level ones.
+//! Each cell is independent; a failed cell is a row with its error.
 
 #![warn(missing_docs)]
 

@@ -118,7 +118,8 @@ pub fn json(f: &FrequencyStudy) -> serde_json::Value {
                     "hydro_model": r.hydro,
                     "sea": r.sea,
                     "failures": r.c.failures(),
-                    "sigma": OUTPUTS.iter().zip(&r.c.outputs).map(|(n, o)| (n.to_string(), serde_json::json!({"td": o.0, "fd": o.1, "checked": o.2}))).collect::<serde_json::Map<_, _>>(),
+                    "sigma": OUTPUTS.iter().zip(&r.c.outputs).map(|(n, o)| (n.to_string(), serde_json::json!({"td": o.0, "fd": o.1,
+                        "checked": o.2}))).collect::<serde_json::Map<_, _>>(),
                 })
             })
             .collect(),

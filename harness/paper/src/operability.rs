@@ -199,7 +199,10 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         m.insert("unusable_time_by_limiting_criterion".into(), serde_json::Value::Object(lm));
         let ds: Vec<serde_json::Value> = seas
             .iter()
-            .map(|(ss, _, hs)| serde_json::json!({"sea_state": ss, "hs": hs, "diverged_cells": diverged_by_sea.get(&(c.clone(), hs.to_bits())).copied().unwrap_or(0)}))
+            .map(|(ss, _, hs)| {
+                serde_json::json!({"sea_state": ss, "hs": hs, "diverged_cells": diverged_by_sea.get(&(c.clone(),
+                hs.to_bits())).copied().unwrap_or(0)})
+            })
             .collect();
         m.insert("diverged_by_sea_state".into(), serde_json::Value::Array(ds));
         m.insert("diverged_cells".into(), serde_json::json!(diverged.get(c).copied().unwrap_or(0)));
@@ -226,7 +229,10 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         t0.elapsed().as_secs_f64(),
         failed
     ));
-    md.push_str("Operability = Σ p(sea state) × (fraction of the time every limit holds, mean over seeds), plus the calm sea states counted usable ");
+    md.push_str(
+        "Operability = Σ p(sea state) × (fraction of the time every limit holds, mean over seeds), plus the calm sea states \
+        counted usable ",
+    );
     md.push_str(&format!(
         "({:.2} %); sea states not run above the table ({:.2} %) count as unusable. The limits and seas are in the study file.\n\n",
         100.0 * usable_not_run,

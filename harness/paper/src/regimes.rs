@@ -472,8 +472,15 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
                 json!({"sweep": b.sweep, "amplitude_range": [lo, hi], "values_deg": b.points.iter().map(|p| p.1).collect::<Vec<_>>()})
             })
             .collect();
-        let jumps: Vec<serde_json::Value> =
-            c.found.jumps.iter().map(|j| json!({"sweep": j.sweep, "from_amplitude": j.from_level, "to_amplitude": j.to_level, "from_deg": j.from_value, "to_deg": j.to_value})).collect();
+        let jumps: Vec<serde_json::Value> = c
+            .found
+            .jumps
+            .iter()
+            .map(|j| {
+                json!({"sweep": j.sweep, "from_amplitude": j.from_level, "to_amplitude": j.to_level,
+                "from_deg": j.from_value, "to_deg": j.to_value})
+            })
+            .collect();
         regimes.insert(
             c.name.to_string(),
             json!({

@@ -571,7 +571,8 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         "es_half_hs": es_json(&s.es_half_hs),
         "passive": s.passive.iter().map(passive_json).collect::<Vec<_>>(),
         "passive_half_hs": s.passive_half_hs.iter().map(passive_json).collect::<Vec<_>>(),
-        "diagnosis": s.diagnosis.iter().map(|d| json!({"id": d.id, "what": d.what, "amplitude": d.amplitude, "run": passive_json(&d.row)})).collect::<Vec<_>>(),
+        "diagnosis": s.diagnosis.iter().map(|d| json!({"id": d.id, "what": d.what, "amplitude": d.amplitude, "run": passive_json(&d.row)}))
+            .collect::<Vec<_>>(),
         "fins": {
             "seeds": f.seeds.len(),
             "sigma_dz_open": f.sigma_open,
@@ -582,8 +583,10 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
             "max_dz_closed_spread": f.spread_max_closed,
             "max_dz_open_unity_power": f.mean_max_open_unity_power,
             "regular_head_waves": f.regular.iter().map(|r| json!({"omega": r.0, "sigma_dz_open": r.1, "sigma_dz_closed": r.2})).collect::<Vec<_>>(),
-            "white_noise_realisation": {"sigma_dz_open": f.white_noise[0], "sigma_dz_closed": f.white_noise[1], "max_dz_open": f.white_noise[2], "max_dz_closed": f.white_noise[3]},
-            "per_seed": f.seeds.iter().map(|r| json!({"seed": r.seed, "sigma_open": r.sigma_open, "sigma_closed": r.sigma_closed, "max_open": r.max_open, "max_closed": r.max_closed, "peak_torque": r.peak_torque})).collect::<Vec<_>>(),
+            "white_noise_realisation": {"sigma_dz_open": f.white_noise[0], "sigma_dz_closed": f.white_noise[1],
+                "max_dz_open": f.white_noise[2], "max_dz_closed": f.white_noise[3]},
+            "per_seed": f.seeds.iter().map(|r| json!({"seed": r.seed, "sigma_open": r.sigma_open, "sigma_closed": r.sigma_closed,
+                "max_open": r.max_open, "max_closed": r.max_closed, "peak_torque": r.peak_torque})).collect::<Vec<_>>(),
             "peak_torque": f.peak_torque,
             "fin_force": f.fin_force,
             "fin_area": f.fin_area,
@@ -603,7 +606,8 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         "frequency_check": super::frequency::json(&s.frequency),
         "regimes": super::regimes::json(&s.regimes).0,
         "calibration": {"sensitivity": super::regimes::json(&s.regimes).1},
-        "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model, "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
+        "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model,
+            "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
         "checks": checks.iter().map(|(t, ok)| json!({"check": t, "passed": ok})).collect::<Vec<_>>(),
         "seconds": s.times.iter().map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
     });
@@ -920,7 +924,10 @@ fn hydro_json(h: &super::hydro::HydroStudy) -> serde_json::Value {
         Ok((o, c)) => json!({"sigma_dz_open": o, "sigma_dz_closed": c}),
         Err(e) => json!({"stopped": e}),
     };
-    let rao = |m: usize| json!({"sea_base": {"heave": h.rao[m][0][0], "pitch_deg": h.rao[m][0][1]}, "t_craft": {"heave": h.rao[m][1][0], "pitch_deg": h.rao[m][1][1]}});
+    let rao = |m: usize| {
+        json!({"sea_base": {"heave": h.rao[m][0][0], "pitch_deg": h.rao[m][0][1]}, "t_craft": {"heave": h.rao[m][1][0],
+        "pitch_deg": h.rao[m][1][1]}})
+    };
     json!({
         "omega": h.omegas,
         "rao_head_seas": {"model_1": rao(0), "model_2": rao(1)},

@@ -100,14 +100,21 @@ fmi2_export::declare_variables! {
             let tcraft = viscous_vars(b, "tcraft");
             [viscous_vars(b, "seabase"), tcraft]
         },
-        sb_yaw_period: RealVar = b.real("seabase.yawPeriod").parameter(PlantParams::default().sb_yaw_period).unit("s").range(1.0, 1e6).desc("period of the Sea Base's weak yaw spring").add(),
-        density: RealVar = b.real("water.density").parameter(PlantParams::default().sea_base.density).unit("kg/m3").range(500.0, 2000.0).desc("sea water density").add(),
+        sb_yaw_period: RealVar = b.real("seabase.yawPeriod").parameter(PlantParams::default().sb_yaw_period).unit("s").range(1.0, 1e6)
+            .desc("period of the Sea Base's weak yaw spring").add(),
+        density: RealVar = b.real("water.density").parameter(PlantParams::default().sea_base.density).unit("kg/m3").range(500.0, 2000.0)
+            .desc("sea water density").add(),
         ramp_width: RealVar = b.real("ramp.width").parameter(PlantParams::default().ramp.width).unit("m").range(0.1, 100.0).desc("ramp width").add(),
-        ramp_mpl: RealVar = b.real("ramp.massPerLength").parameter(PlantParams::default().ramp.mass_per_length).unit("kg/m").range(1.0, 1e6).desc("ramp mass per metre of length").add(),
-        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(PlantParams::default().ramp.thickness).unit("m").range(0.01, 10.0).desc("ramp thickness").add(),
-        ramp_initial: RealVar = b.real("ramp.initialLength").parameter(PlantParams::default().initial_length).unit("m").range(2.0, 30.0).desc("ramp length at the start").add(),
-        ramp_min: RealVar = b.real("ramp.minLength").parameter(PlantParams::default().ramp_actuator.min).unit("m").range(0.5, 100.0).desc("shortest ramp").add(),
-        ramp_max: RealVar = b.real("ramp.maxLength").parameter(PlantParams::default().ramp_actuator.max).unit("m").range(0.5, 100.0).desc("longest ramp").add(),
+        ramp_mpl: RealVar = b.real("ramp.massPerLength").parameter(PlantParams::default().ramp.mass_per_length).unit("kg/m")
+            .range(1.0, 1e6).desc("ramp mass per metre of length").add(),
+        ramp_thickness: RealVar = b.real("ramp.thickness").parameter(PlantParams::default().ramp.thickness).unit("m").range(0.01, 10.0)
+            .desc("ramp thickness").add(),
+        ramp_initial: RealVar = b.real("ramp.initialLength").parameter(PlantParams::default().initial_length).unit("m").range(2.0, 30.0)
+            .desc("ramp length at the start").add(),
+        ramp_min: RealVar = b.real("ramp.minLength").parameter(PlantParams::default().ramp_actuator.min).unit("m").range(0.5, 100.0)
+            .desc("shortest ramp").add(),
+        ramp_max: RealVar = b.real("ramp.maxLength").parameter(PlantParams::default().ramp_actuator.max).unit("m").range(0.5, 100.0)
+            .desc("longest ramp").add(),
         ramp_tau: RealVar = b
         .real("ramp.timeConstant")
         .parameter(PlantParams::default().ramp_actuator.tau)
@@ -115,7 +122,8 @@ fmi2_export::declare_variables! {
         .range(1e-3, 1e4)
         .desc("time constant of the ramp-length actuator")
         .add(),
-        ramp_rate: RealVar = b.real("ramp.maxRate").parameter(PlantParams::default().ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0).desc("fastest ramp extension").add(),
+        ramp_rate: RealVar = b.real("ramp.maxRate").parameter(PlantParams::default().ramp_actuator.max_rate).unit("m/s").range(1e-6, 100.0)
+            .desc("fastest ramp extension").add(),
         heading_initial: RealVar = b
         .real("heading.initial")
         .parameter(PlantParams::default().initial_heading)
@@ -130,7 +138,8 @@ fmi2_export::declare_variables! {
         .range(1e-3, 1e5)
         .desc("time constant of turning the pair in the waves")
         .add(),
-        heading_rate: RealVar = b.real("heading.maxRate").parameter(PlantParams::default().heading_actuator.max_rate).unit("rad/s").range(1e-6, 10.0).desc("fastest turn").add(),
+        heading_rate: RealVar = b.real("heading.maxRate").parameter(PlantParams::default().heading_actuator.max_rate).unit("rad/s")
+            .range(1e-6, 10.0).desc("fastest turn").add(),
         max_step: RealVar = b
         .real("solver.maxStep")
         .parameter(PlantParams::default().max_step)
