@@ -55,12 +55,59 @@ pub struct RegimesStudy {
     /// runs: per amplitude, the T-Craft joint roll's half range over the run's second half
     /// \[deg\], or the time the ramp folded over \[s\].
     pub cross_turned: Vec<(f64, CrossTurned)>,
+    /// PR in head seas seeded by a 1e-6 rad heading, per amplitude ([`TiltAlone`]).
+    pub tilt_alone: Vec<TiltAlone>,
     /// PR, the Sea Base joint's roll spring k swept (N m/rad): its largest joint roll \[deg\].
     pub sb_roll_k: Vec<(f64, f64)>,
     /// P with `hydro.model = 2` at a = 0.9 m (only the 45° state exists there): the ramp
     /// pitch half range \[deg\] with viscous pitch damping ζ on one vessel alone: (which,
     /// ζ, value).
     pub bem_damping: Vec<(&'static str, f64, f64)>,
+}
+
+/// PR in head seas seeded by a heading of 1e-6 rad at one amplitude: the sea forces no
+/// joint roll (to first order in the seed), so the roll can grow out of the seed only
+/// through its coupling with the pitch, the roll axis tilting with the hinge pitch every
+/// cycle; the run keeps that coupling alone.
+#[derive(Clone, Debug)]
+pub struct TiltAlone {
+    pub amplitude: f64,
+    /// The largest T-Craft joint roll over the first and the last third of the run \[deg\].
+    pub early_deg: f64,
+    pub late_deg: f64,
+    /// The T-Craft joint pitch's half range over the last third \[deg\].
+    pub pitch_deg: f64,
+    pub span: f64,
+    /// Why the run stopped early, if it did.
+    pub stopped: Option<String>,
+}
+
+impl TiltAlone {
+    /// late / early: about 1 where the seed's forced roll just persists, far above 1 where
+    /// the pitch pumps the roll up.
+    pub fn growth(&self) -> f64 {
+        self.late_deg / self.early_deg
+    }
+}
+
+/// The seed of the head-sea runs: a heading of 1e-6 rad.
+pub const TILT_SEED_RAD: f64 = 1e-6;
+
+fn tilt_alone(fmus: &Fmus, a: f64, span: f64) -> Result<TiltAlone> {
+    let mut opts = plant_opts(a, &[("heading.initial", TILT_SEED_RAD), ("cmd.heading", TILT_SEED_RAD)]);
+    opts.stop = Some(span);
+    let s = regimes_run(fmus, "PR", opts)?;
+    let (roll, pitch) = (s.col("plant.joint.tc.roll")?, s.col("plant.joint.tc.pitch")?);
+    let (early, late) = (s.window(0.0, span / 3.0), s.window(2.0 * span / 3.0, span));
+    let peak = |w: std::ops::Range<usize>| roll[w].iter().fold(0.0f64, |m, v| m.max(v.abs())) * DEG;
+    Ok(TiltAlone {
+        amplitude: a,
+        early_deg: peak(early),
+        late_deg: peak(late.clone()),
+        pitch_deg: half_range(&pitch[late]) * DEG,
+        span,
+        stopped: s.stopped.clone(),
+    })
 }
 
 /// The outcome of a run with the PR joints' cross turned.
@@ -224,6 +271,17 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
             &p_levels,
             hold,
         )?,
+        sweep(
+            fmus,
+            &SweepDef {
+                name: "es_start_ramp_pitch",
+                what: "P ramp pitch at the ES start (R = 5 m, heading 60 deg), half range [deg]",
+                configuration: "P at the ES start",
+                quantity: "plant.ramp.pitch",
+            },
+            &p_levels,
+            hold,
+        )?,
     ];
     let span = scale.secs(6000.0, 600.0);
     let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
@@ -231,10 +289,14 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
         pr_roll[0].clone(),
         long_run(fmus, "P", "plant.ramp.pitch", a_cal, span)?,
         long_run(fmus, "P seakeeping", "plant.ramp.pitch", a_cal, span)?,
+        long_run(fmus, "P at the ES start", "plant.ramp.pitch", a_cal, span)?,
     ];
     let turned_span = scale.secs(1200.0, 300.0);
     let cross_turned =
         [0.05, 0.1, 0.2, 0.3, a_cal, 0.55].iter().map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c))).collect::<Result<Vec<_>>>()?;
+    let tilt_span = scale.secs(1500.0, 300.0);
+    let tilt_levels = [0.1, 0.2, 0.3, a_cal, 0.5];
+    let tilt_alone = par_map(&tilt_levels, "PR in head seas, seeded", |&a| tilt_alone(fmus, a, tilt_span)).into_iter().collect::<Result<Vec<_>>>()?;
     let mut sensitivity = Vec::new();
     let factors = [0.9, 1.0, 1.1];
     let mut rows = Vec::new();
@@ -298,7 +360,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     })
     .into_iter()
     .collect::<Result<_>>()?;
-    Ok(RegimesStudy { sweeps, pr_roll, sweep_long, cross_turned, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
+    Ok(RegimesStudy { sweeps, pr_roll, sweep_long, cross_turned, tilt_alone, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -325,6 +387,54 @@ pub fn branch_at(c: &Continuation, a: f64) -> String {
         (Some(u), _) => format!("one state near a = {:.3} m: {:.1} deg", u.0, u.1),
         _ => String::new(),
     }
+}
+
+/// The head-sea runs that keep the tilt alone, and what they say.
+fn tilt_text(r: &RegimesStudy) -> String {
+    let mut t = format!(
+        "\n### The PR roll with the tilt alone\n\nPR in head seas with the heading seeded at {TILT_SEED_RAD:e} rad, everything else as the \
+         long runs above: the sea then forces no joint roll or yaw (to first order in the seed), while the joint still pitches (the \
+         table's third column), so the roll axis tilts with the hinge pitch every cycle as in the oblique sea. The roll can leave the seed's level only \
+         through that coupling: if the tilting axis pumped the roll (a parametric resonance of the roll-yaw mode), the roll would grow \
+         from the seed. The largest T-Craft joint roll over the first and the last third of each run (`regimes/pr_tilt_alone`):\n\n\
+         | a [m] | run [s] | T-Craft joint pitch, half range [deg] | roll, first third [deg] | roll, last third [deg] | last / first |\n\
+         |---|---|---|---|---|---|\n"
+    );
+    for x in &r.tilt_alone {
+        match &x.stopped {
+            Some(why) => t.push_str(&format!("| {:.3} | {:.0} | — | — | — | stopped: {why} |\n", x.amplitude, x.span)),
+            None => t.push_str(&format!(
+                "| {:.3} | {:.0} | {:.2} | {:.2e} | {:.2e} | {:.2} |\n",
+                x.amplitude,
+                x.span,
+                x.pitch_deg,
+                x.early_deg,
+                x.late_deg,
+                x.growth()
+            )),
+        }
+    }
+    let grown: Vec<String> =
+        r.tilt_alone.iter().filter(|x| x.stopped.is_none() && x.growth() > 10.0).map(|x| format!("{:.3}", x.amplitude)).collect();
+    let ran = r.tilt_alone.iter().filter(|x| x.stopped.is_none()).count();
+    t.push_str(&if grown.is_empty() && ran == r.tilt_alone.len() {
+        format!(
+            "\nThe roll stays at the seed's level at every amplitude (it grows less than tenfold over each run) while the joint \
+             pitches: the tilting roll axis alone does not excite the roll within these runs. The large-roll state at 45 deg therefore needs \
+             the oblique sea's direct roll forcing; the tilt can at most shape that forced response, which these runs cannot separate \
+             from the rest of the joint's geometry. The suspect as stated, the tilt sweeping the roll-yaw mode across ω, is not a \
+             self-excited mechanism in this model ({ran} runs).\n"
+        )
+    } else {
+        format!(
+            "\nThe roll grows out of the seed at a = {} m ({} of {} runs ran to the end): there the pitch pumps the roll through the \
+             tilting axis, with no roll forcing from the sea.\n",
+            if grown.is_empty() { "none".to_string() } else { grown.join(", ") },
+            ran,
+            r.tilt_alone.len()
+        )
+    });
+    t
 }
 
 pub fn text(r: &RegimesStudy) -> String {
@@ -414,11 +524,12 @@ pub fn text(r: &RegimesStudy) -> String {
         format!(
             "\nHolding the roll axis level does not remove the large roll: the ramp folds over at a = {} m (compare the PR sweep \
              above, with the tilting axis, at the same amplitudes). The run does not support the suspect: without the tilt the roll is larger, \
-             not smaller. Nor does it isolate the tilt, since turning the cross also lets that yaw through; a run that keeps the tilt \
-             alone is still missing.\n",
+             not smaller. Nor does it isolate the tilt, since turning the cross also lets that yaw through; the runs below keep the tilt \
+             alone.\n",
             folds.iter().map(|a| format!("{a:.3}")).collect::<Vec<_>>().join(", ")
         )
     });
+    t.push_str(&tilt_text(r));
     t.push_str(&format!(
         "\n### The calibration's sensitivity\n\nThe headlines at 0.9, 1.0 and 1.1 times the calibrated a = {:.3} m (600 s runs, after 200 \
             s):\n\n| headline | 0.9 a | a | 1.1 a |\n|---|---|---|---|\n",
@@ -537,6 +648,16 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
                     json!({"amplitude": a, "tc_joint_roll_half_range_deg": roll_deg, "max_tc_joint_yaw_deg": yaw_deg}),
                 CrossTurned::FoldedAt(t) => json!({"amplitude": a, "folds_over_at_s": t}),
             })
+            .collect::<Vec<_>>()),
+    );
+    regimes.insert(
+        "pr_tilt_alone".into(),
+        json!(r
+            .tilt_alone
+            .iter()
+            .map(|x| json!({"amplitude": x.amplitude, "seed_heading_rad": TILT_SEED_RAD, "run_s": x.span,
+                "tc_joint_pitch_half_range_deg": x.pitch_deg, "tc_joint_roll_max_first_third_deg": x.early_deg,
+                "tc_joint_roll_max_last_third_deg": x.late_deg, "growth": x.growth(), "stopped": x.stopped}))
             .collect::<Vec<_>>()),
     );
     regimes.insert("sb_roll_k".into(), json!(r.sb_roll_k.iter().map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v})).collect::<Vec<_>>()));

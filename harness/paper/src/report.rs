@@ -233,7 +233,12 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let mut push =
         |quantity: String, paper: String, paper_value: f64, model: f64, unit: &'static str, verdict_override: Option<String>, cause: String| {
             let v = verdict_override.unwrap_or_else(|| verdict(&quantity, unit, model, paper_value).to_string());
-            let cause = if v == "matches" && !cause.starts_with("calibrated") { String::new() } else { cause };
+            // A matching row keeps only its regime: which state of a nonlinear response it is.
+            let cause = match cause.find("regime (") {
+                _ if v != "matches" || cause.starts_with("calibrated") => cause,
+                Some(k) => cause[k..].to_string(),
+                None => String::new(),
+            };
             rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
         };
     let a = s.sea.calibrated;
@@ -464,8 +469,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         "deg",
         None,
         format!(
-            "at a = Hs/2 it is {:.1} deg (`es-hs2/open`); with T-Craft station keeping {:.1} deg (`es/open-station-keeping`)",
-            h.amp_initial_deg, es.amp_initial_sk_deg
+            "at a = Hs/2 it is {:.1} deg (`es-hs2/open`); with T-Craft station keeping {:.1} deg (`es/open-station-keeping`); regime \
+             (`regimes/es_start_ramp_pitch`, half range): {}",
+            h.amp_initial_deg,
+            es.amp_initial_sk_deg,
+            s.regimes
+                .sweeps
+                .iter()
+                .find(|c| c.name == "es_start_ramp_pitch")
+                .map_or("not run".into(), |c| super::regimes::branch_at(c, s.sea.calibrated))
         ),
     );
     push(

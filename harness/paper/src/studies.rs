@@ -586,9 +586,9 @@ pub struct FinsResult {
     /// The same seeds in the paper's white-noise realisation of the Saelid sea
     /// (`wave.saelid.realisation = 2`), seed means: σ open, σ closed, max open, max closed \[m\].
     pub white_noise: [f64; 4],
-    /// Regular head waves of [`REGULAR_FIN_AMPLITUDE`] at each of
-    /// [`REGULAR_FIN_FREQUENCIES`]: (ω, σ of attach.dz fins off, fins on) over the second
-    /// half of the run.
+    /// Regular head waves of [`REGULAR_FIN_AMPLITUDE`] at each frequency of
+    /// `studies/paper/fins-regular.toml`: (ω, σ of attach.dz fins off, fins on) over the
+    /// second half of the run.
     pub regular: Vec<(f64, f64, f64)>,
     /// The first seed's runs, for the figures.
     pub open: Series,
