@@ -125,3 +125,54 @@ pub fn json(f: &FrequencyStudy) -> serde_json::Value {
             .collect(),
     )
 }
+
+/// The PR T-Craft joint roll per metre of wave amplitude in the plant's linear model about
+/// rest: R = 5 m, heading 45°, the T-Craft free, the minimum joint springs (the PR sweep's
+/// plant), ω from 0.30 to 1.50 rad/s every 0.01: (ω, |H| \[deg/m\]). The joint roll is the
+/// ramp's roll less the T-Craft's (the relative roll to first order).
+/// `tc_roll_k` replaces the T-Craft joint's roll spring (None: the minimum 1e2 N m/rad).
+pub fn pr_roll_response(tc_roll_k: Option<f64>) -> Result<Vec<(f64, f64)>> {
+    use ship_ramp_ship::plant::{Inputs, Plant, PlantParams};
+    let heading = 45f64.to_radians();
+    let params = PlantParams { case: JointCase::PitchRoll, initial_heading: heading, ..PlantParams::default() };
+    let mut joints = ship_ramp_ship::joints::MINIMUM_SPRINGS;
+    if let Some(k) = tc_roll_k {
+        joints[1].k[0] = k;
+    }
+    let inp = Inputs { joints, cmd_heading: heading, ..Inputs::default() };
+    let plant = Plant::new(params, Sea::Regular, 1.0, 0.0);
+    let lin = plant.frequency_model(&inp).map_err(|e| anyhow::anyhow!("the PR linear model: {e}"))?;
+    let (tc_roll, ramp_roll) = (index("tcraft.roll")?, index("ramp.roll")?);
+    (0..=120)
+        .map(|i| {
+            let w = 0.3 + 0.01 * i as f64;
+            let h = lin.transfer(w).map_err(|e| anyhow::anyhow!("the PR linear model at {w} rad/s: {e}"))?;
+            Ok((w, (h[ramp_roll] - h[tc_roll]).norm().to_degrees()))
+        })
+        .collect()
+}
+
+fn index(name: &str) -> Result<usize> {
+    OUTPUTS.iter().position(|o| *o == name).with_context(|| format!("the linear model has no output {name}"))
+}
+
+/// The local maxima of a response (ω, value), in order of ω.
+pub fn peaks(r: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    (1..r.len().saturating_sub(1)).filter(|&i| r[i].1 > r[i - 1].1 && r[i].1 > r[i + 1].1).map(|i| r[i]).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_pr_roll_response_of_the_linear_model_is_finite_and_its_peaks_are_maxima() {
+        let r = super::pr_roll_response(None).unwrap();
+        assert_eq!(r.len(), 121);
+        assert!(r.iter().all(|p| p.1.is_finite() && p.1 >= 0.0));
+        let stiff = super::pr_roll_response(Some(1e6)).unwrap();
+        // A stiff roll spring makes the T-Craft roll with the ramp: less relative roll.
+        assert!(stiff.iter().zip(&r).all(|(s, f)| s.1 < f.1), "the spring must reduce the joint roll at every frequency");
+        for p in super::peaks(&r) {
+            assert!(r.iter().filter(|q| (q.0 - p.0).abs() <= 0.011).all(|q| q.1 <= p.1));
+        }
+    }
+}

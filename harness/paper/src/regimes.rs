@@ -57,6 +57,12 @@ pub struct RegimesStudy {
     pub cross_turned: Vec<(f64, CrossTurned)>,
     /// PR in head seas seeded by a 1e-6 rad heading, per amplitude ([`TiltAlone`]).
     pub tilt_alone: Vec<TiltAlone>,
+    /// The PR T-Craft joint roll per metre of wave amplitude in the linear model, (ω,
+    /// deg/m): with the minimum roll spring, and with a roll spring of [`STIFF_TC_ROLL`].
+    pub pr_roll_linear: [Vec<(f64, f64)>; 2],
+    /// PR at small amplitudes (the PR sweep's plant): (a \[m\], the T-Craft joint roll's
+    /// amplitude over the second half \[deg\]), to hold against the linear model.
+    pub pr_roll_small: Vec<(f64, f64)>,
     /// PR, the Sea Base joint's roll spring k swept (N m/rad): its largest joint roll \[deg\].
     pub sb_roll_k: Vec<(f64, f64)>,
     /// P with `hydro.model = 2` at a = 0.9 m (only the 45° state exists there): the ramp
@@ -87,6 +93,23 @@ impl TiltAlone {
     /// the pitch pumps the roll up.
     pub fn growth(&self) -> f64 {
         self.late_deg / self.early_deg
+    }
+}
+
+/// The T-Craft joint roll spring of the linear model's second response \[N m/rad\]: if a
+/// peak were the joint's own roll mode, this spring would move it.
+pub const STIFF_TC_ROLL: f64 = 1e5;
+
+/// The regular sea's frequency \[rad/s\] (the plant's default `wave.frequency`).
+pub const OMEGA: f64 = 0.714;
+
+/// A response (ω, value) on an ascending grid, interpolated linearly at `w`.
+pub fn at(r: &[(f64, f64)], w: f64) -> f64 {
+    let k = r.partition_point(|p| p.0 < w).clamp(1, r.len().saturating_sub(1).max(1));
+    match (r.get(k - 1), r.get(k)) {
+        (Some(a), Some(b)) if b.0 > a.0 => a.1 + (b.1 - a.1) * (w - a.0) / (b.0 - a.0),
+        (Some(a), _) => a.1,
+        _ => f64::NAN,
     }
 }
 
@@ -294,6 +317,20 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let turned_span = scale.secs(1200.0, 300.0);
     let cross_turned =
         [0.05, 0.1, 0.2, 0.3, a_cal, 0.55].iter().map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c))).collect::<Result<Vec<_>>>()?;
+    let pr_roll_linear = [crate::frequency::pr_roll_response(None)?, crate::frequency::pr_roll_response(Some(STIFF_TC_ROLL))?];
+    let small_span = scale.secs(1200.0, 400.0);
+    let pr_roll_small = par_map(&[0.01, 0.02, 0.05, 0.1, 0.2], "PR at small amplitudes", |&a| -> Result<(f64, f64)> {
+        let mut opts = plant_opts(a, &[]);
+        opts.stop = Some(small_span);
+        let s = regimes_run(fmus, "PR", opts)?;
+        if let Some(why) = &s.stopped {
+            anyhow::bail!("PR at a = {a} m stopped early: {why}");
+        }
+        let w = s.window(small_span / 2.0, small_span);
+        Ok((a, crate::sim::amplitude(&s.col("plant.joint.tc.roll")?[w]) * DEG))
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>>>()?;
     let tilt_span = scale.secs(1500.0, 300.0);
     let tilt_levels = [0.1, 0.2, 0.3, a_cal, 0.5];
     let tilt_alone = par_map(&tilt_levels, "PR in head seas, seeded", |&a| tilt_alone(fmus, a, tilt_span)).into_iter().collect::<Result<Vec<_>>>()?;
@@ -360,7 +397,20 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     })
     .into_iter()
     .collect::<Result<_>>()?;
-    Ok(RegimesStudy { sweeps, pr_roll, sweep_long, cross_turned, tilt_alone, sensitivity, calibrated: a_cal, es_starts, sb_roll_k, bem_damping })
+    Ok(RegimesStudy {
+        sweeps,
+        pr_roll,
+        sweep_long,
+        cross_turned,
+        tilt_alone,
+        pr_roll_linear,
+        pr_roll_small,
+        sensitivity,
+        calibrated: a_cal,
+        es_starts,
+        sb_roll_k,
+        bem_damping,
+    })
 }
 
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
@@ -387,6 +437,48 @@ pub fn branch_at(c: &Continuation, a: f64) -> String {
         (Some(u), _) => format!("one state near a = {:.3} m: {:.1} deg", u.0, u.1),
         _ => String::new(),
     }
+}
+
+/// The PR sweep against linear theory: the small-amplitude runs and the sweep's half range
+/// over the linear model's amplitude at each level.
+fn linear_text(r: &RegimesStudy, c: &Continuation) -> String {
+    let [soft, stiff] = &r.pr_roll_linear;
+    let h = at(soft, OMEGA);
+    let fmt = |p: &[(f64, f64)]| p.iter().map(|x| format!("{:.2} rad/s ({:.2} deg/m)", x.0, x.1)).collect::<Vec<_>>().join(", ");
+    let (ps, pk) = (crate::frequency::peaks(soft), crate::frequency::peaks(stiff));
+    let same = ps.len() == pk.len() && ps.iter().zip(&pk).all(|(a, b)| (a.0 - b.0).abs() <= 0.015);
+    let over: Vec<(f64, f64)> = r.pr_roll_small.iter().map(|(a, v)| (*a, v / (h * a))).collect();
+    let small: Vec<String> = over.iter().map(|(a, x)| format!("{a:.2} m: {x:.3}")).collect();
+    let ratios: Vec<String> = c.up.iter().map(|(a, v)| format!("{a:.3} m: {:.1}", v / (h * a))).collect();
+    let agrees = over.first().is_some_and(|x| (x.1 - 1.0).abs() <= 0.02);
+    let departs = over.last().is_some_and(|x| x.1 > 1.1);
+    let mut t = format!(
+        "Linear theory (the plant's frequency-domain model about rest, the same plant: `regimes/pr_roll_linear`) gives the T-Craft \
+         joint roll {h:.2} deg per metre of wave amplitude at ω = {OMEGA} rad/s, with peaks at {}. With a T-Craft roll spring of \
+         {STIFF_TC_ROLL:e} N m/rad the peaks are at {}: {}.\n\n",
+        fmt(&ps),
+        fmt(&pk),
+        if same {
+            "they do not move with the spring, so none of them is the joint's own roll mode (which the spring would stiffen); what \
+             sets them (the hulls' roll forcing or their own modes) these runs do not separate"
+        } else {
+            "they move with the spring, so at least one is the joint's own roll mode"
+        },
+    );
+    t.push_str(&format!(
+        "The T-Craft joint roll's amplitude over the second half of a run, over the linear amplitude: {} (`regimes/pr_roll_small`). \
+         {}{}\n\nThe sweep up's half range over the linear amplitude, level by level: {}. Near 1 the roll is the linear forced response; \
+         inside the window it is a state linear theory does not have.\n\n",
+        small.join(", "),
+        if agrees {
+            "At the smallest amplitude the time domain is the linear model (within 2 %)"
+        } else {
+            "The time domain and the linear model differ even at the smallest amplitude"
+        },
+        if departs { "; the roll departs from linear theory as the sea grows." } else { "." },
+        ratios.join(", ")
+    ));
+    t
 }
 
 /// The head-sea runs that keep the tilt alone, and what they say.
@@ -477,6 +569,9 @@ pub fn text(r: &RegimesStudy) -> String {
             c.name,
             c.name
         ));
+        if c.name == "pr_tc_joint_roll" {
+            t.push_str(&linear_text(r, c));
+        }
     }
     t.push_str("### The PR T-Craft joint roll over a long run\n\n");
     t.push_str(
@@ -649,6 +744,19 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
                 CrossTurned::FoldedAt(t) => json!({"amplitude": a, "folds_over_at_s": t}),
             })
             .collect::<Vec<_>>()),
+    );
+    regimes.insert(
+        "pr_roll_linear".into(),
+        json!({
+            "omega": OMEGA,
+            "deg_per_m_at_omega": at(&r.pr_roll_linear[0], OMEGA),
+            "peaks": crate::frequency::peaks(&r.pr_roll_linear[0]).iter().map(|p| json!({"omega": p.0, "deg_per_m": p.1})).collect::<Vec<_>>(),
+            "stiff_tc_roll_k": STIFF_TC_ROLL,
+            "peaks_stiff": crate::frequency::peaks(&r.pr_roll_linear[1]).iter().map(|p| json!({"omega": p.0, "deg_per_m": p.1})).collect::<Vec<_>>(),
+            "response": r.pr_roll_linear[0].iter().map(|p| [p.0, p.1]).collect::<Vec<_>>(),
+            "time_domain_small": r.pr_roll_small.iter().map(|(a, v)| json!({"amplitude": a, "tc_joint_roll_amplitude_deg": v,
+                "over_linear": v / (at(&r.pr_roll_linear[0], OMEGA) * a)})).collect::<Vec<_>>(),
+        }),
     );
     regimes.insert(
         "pr_tilt_alone".into(),

@@ -57,7 +57,17 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     let d = &es.dithered;
     let spectra: Vec<&super::frequency::Row> = s.frequency.rows.iter().filter(|r| r.sea != "Saelid white noise").collect();
     let passing = spectra.iter().filter(|r| r.c.failures().is_empty()).count();
+    // The PR roll at the smallest amplitude against linear theory (the regimes' reference).
+    let h = super::regimes::at(&s.regimes.pr_roll_linear[0], super::regimes::OMEGA);
+    let small = s.regimes.pr_roll_small.first().map_or(f64::NAN, |(a, v)| v / (h * a));
     let mut c = vec![
+        (
+            format!(
+                "the PR T-Craft joint roll at a = {:.2} m is the linear model's within 2 % (time / linear {small:.3})",
+                s.regimes.pr_roll_small.first().map_or(f64::NAN, |x| x.0)
+            ),
+            (small - 1.0).abs() <= 0.02,
+        ),
         (
             format!(
                 "in small seas the time domain is the frequency domain (σ within 10 %, elevation per band within 5 %): {passing} of {} \
