@@ -37,7 +37,12 @@ def main(argv=None):
         print(f"rampcraft: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("rampcraft: stopped; the rows written so far are kept (run again to resume)", file=sys.stderr)
+        try:
+            with open(a.output_file) as f:
+                kept = max(sum(1 for _ in f) - 1, 0)
+        except OSError:
+            kept = 0
+        print(f"rampcraft: stopped; {kept} rows kept in {a.output_file} (run the same command again to resume)", file=sys.stderr)
         return 130
     return 0
 

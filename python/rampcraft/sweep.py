@@ -5,6 +5,7 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -20,6 +21,62 @@ def find_rampsim(explicit=None):
         if c and pathlib.Path(c).is_file():
             return str(pathlib.Path(c).resolve())
     raise RuntimeError("no rampsim binary: build it (cargo build --release -p rampsim), put it on PATH or pass --rampsim")
+
+
+def _interval():
+    """Seconds between progress lines off a terminal: 10, or $RAMPCRAFT_PROGRESS_SECONDS."""
+    try:
+        v = float(os.environ.get("RAMPCRAFT_PROGRESS_SECONDS", "10"))
+        return v if v >= 0 else 10.0
+    except ValueError:
+        return 10.0
+
+
+def _sig(x):
+    """About three significant figures, as rampsim's progress lines write them."""
+    if x >= 100:
+        return f"{x:.0f}"
+    s = f"{x:.3g}"
+    return s
+
+
+def progress_line(done, total, elapsed):
+    """A progress line: the count, the time, the rate and the time left, estimated from
+    finished cells only ("unknown" until one finishes, rather than a guess that grows)."""
+    if done == 0:
+        return f"rampcraft: 0/{total} cells, {_sig(elapsed)} s, time left unknown (none finished yet)"
+    rate = done / elapsed if elapsed > 0 else float("inf")
+    left = elapsed / done * (total - done)
+    return f"rampcraft: {done}/{total} cells, {_sig(elapsed)} s, {_sig(rate)} cells/s, about {_sig(left)} s left"
+
+
+class _Progress:
+    """A line that rewrites itself on a terminal; off one (a log file), a line every
+    interval and nothing in between."""
+
+    def __init__(self, total, quiet):
+        self.total, self.quiet, self.t0 = total, quiet, time.monotonic()
+        self.tty = sys.stderr.isatty()
+        self.every, self.last = _interval(), None
+
+    def update(self, done):
+        if self.quiet:
+            return
+        now = time.monotonic()
+        line = progress_line(done, self.total, now - self.t0)
+        if self.tty:
+            print("\r" + line, end="", file=sys.stderr, flush=True)
+        elif now - (self.last if self.last is not None else self.t0) >= self.every:
+            self.last = now
+            print(line, file=sys.stderr, flush=True)
+
+    def close(self, done, workers, out):
+        if self.quiet:
+            return
+        if self.tty:
+            print(file=sys.stderr)
+        el = time.monotonic() - self.t0
+        print(f"rampcraft: {done} of {self.total} cells in {_sig(el)} s on {workers} workers; results in {out}", file=sys.stderr, flush=True)
 
 
 def _run(args):
@@ -92,7 +149,16 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         return 0
     if scheduler.startswith("local:"):
         n = int(scheduler.split(":", 1)[1])
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        # The worker processes ignore Ctrl-C (they inherit the ignoring): this process
+        # stops the cluster itself, where a terminal's interrupt reaching every worker made
+        # each print a traceback.
+        # Their log then keeps errors only: cells cancelled by a stop are not news.
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        finally:
+            signal.signal(signal.SIGINT, previous)
         client = Client(cluster)
     else:
         cluster, client = None, Client(scheduler)
@@ -104,7 +170,9 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         # computed again rather than lost with its worker.
         shared = client.submit(lambda b: b, bundle, key=f"rampcraft-bundle-{digest}", pure=False)
         futures = [client.submit(run_chunk, shared, digest, c, rampsim, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3) for c in chunks]
-        pending, nxt, written, t0 = {}, 0, 0, time.monotonic()
+        pending, nxt, written = {}, 0, 0
+        bar = _Progress(len(todo), quiet)
+        bar.update(0)
         order = iter(todo)
         nxt = next(order, None)
         with open(out, "a") as f:
@@ -121,15 +189,11 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
                     f.flush()
                     written += 1
                     nxt = next(order, None)
-                if not quiet:
-                    el = time.monotonic() - t0
-                    eta = el / max(written, 1) * (len(todo) - written)
-                    print(f"\rrampcraft: {written}/{len(todo)} cells, {el:.0f} s, eta {eta:.0f} s", end="", file=sys.stderr, flush=True)
-        if not quiet:
-            print(file=sys.stderr)
+                bar.update(written)
         if written != len(todo):
             raise RuntimeError(f"{len(todo) - written} cells did not come back")
         _done(rampsim, study, out)  # rows in cell order after a resume
+        bar.close(written, workers, out)
         return written
     finally:
         client.close()

@@ -72,3 +72,46 @@ def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_row(tmp_path):
     cells = [l.split(",", 1)[0] for l in got.splitlines()[1:]]
     assert cells == [str(i) for i in range(9)], cells
     assert got == want
+
+
+def test_off_a_terminal_the_dask_command_reports_in_lines_and_ends_with_a_summary(tmp_path):
+    env = dict(os.environ, RAMPCRAFT_PROGRESS_SECONDS="0")
+    r = subprocess.run(
+        [sys.executable, "-m", "rampcraft", "sweep", str(SMOKE), "--output-file", "s.csv", "--scheduler", "local:2", "--rampsim", str(RAMPSIM)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert "\r" not in r.stderr, r.stderr
+    lines = r.stderr.splitlines()
+    assert lines[0].startswith("rampcraft: 0/9 cells") and "time left unknown" in lines[0], r.stderr
+    assert any("cells/s, about" in l for l in lines), r.stderr
+    assert lines[-1].startswith("rampcraft: 9 of 9 cells in ") and "on 2 workers" in lines[-1], r.stderr
+
+
+def test_ctrl_c_stops_the_dask_command_without_a_traceback_and_keeps_the_rows(tmp_path):
+    # A terminal's Ctrl-C reaches the whole process group: the command and its workers.
+    study = ROOT / "studies" / "paper" / "passive.toml"
+    env = dict(os.environ, RAMPCRAFT_PROGRESS_SECONDS="0")
+    p = subprocess.Popen(
+        [sys.executable, "-m", "rampcraft", "sweep", str(study), "--output-file", "p.csv", "--scheduler", "local:2", "--chunk", "1", "--rampsim", str(RAMPSIM)],
+        cwd=tmp_path,
+        env=env,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    seen, t0 = [], time.monotonic()
+    for line in p.stderr:
+        seen.append(line)
+        if "cells/s" in line or time.monotonic() - t0 > 120:
+            os.killpg(p.pid, signal.SIGINT)
+            break
+    rest = p.stderr.read()
+    assert p.wait(timeout=120) == 130, "".join(seen) + rest
+    assert "Traceback" not in rest, rest
+    kept = len((tmp_path / "p.csv").read_text().splitlines()) - 1
+    assert f"rampcraft: stopped; {kept} rows kept in p.csv" in rest, rest
+    assert 1 <= kept < 12

@@ -33,6 +33,7 @@
 
 #![warn(missing_docs)]
 
+pub mod progress;
 pub mod regimes;
 
 use cosim::error::{io, Error, Result};

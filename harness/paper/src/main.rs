@@ -10,6 +10,7 @@ mod frequency;
 mod hydro;
 mod operability;
 mod plots;
+mod progress;
 mod regimes;
 mod report;
 mod sim;

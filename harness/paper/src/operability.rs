@@ -27,17 +27,9 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
         std::fs::remove_file(&cells)?;
     }
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let bar = indicatif::ProgressBar::new(study.cells.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("operability: {bar:40} {pos}/{len} cells, eta {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let progress = |done: usize, total: usize| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    };
-    let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &progress)?;
-    bar.finish_and_clear();
+    let bar = crate::progress::Bar::new("operability", "cells", study.cells.len());
+    let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &|d, t| bar.set(d, t))?;
+    bar.finish();
     let sweep_s = t0.elapsed().as_secs_f64();
     eprintln!("operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads");
 

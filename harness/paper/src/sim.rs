@@ -201,19 +201,17 @@ pub fn std_dev(y: &[f64]) -> f64 {
 /// Runs `f` on every item on all cores, in order of the items, with a progress bar.
 pub fn par_map<T: Sync, R: Send>(items: &[T], label: &str, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
     use rayon::prelude::*;
-    let bar = indicatif::ProgressBar::new(items.len() as u64);
-    let style = format!("paper: {label} {{bar:40}} {{pos}}/{{len}} runs, eta {{eta}}");
-    bar.set_style(indicatif::ProgressStyle::with_template(&style).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    let bar = crate::progress::Bar::new(label, "runs", items.len());
     // rayon keeps the order of the items in the results.
     let out = items
         .par_iter()
         .map(|item| {
             let r = f(item);
-            bar.inc(1);
+            bar.inc();
             r
         })
         .collect();
-    bar.finish_and_clear();
+    bar.finish();
     out
 }
 

@@ -237,14 +237,10 @@ fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<
     study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
     let out = std::env::temp_dir().join(format!("paper-costmap-{}-{}.csv", std::process::id(), a.to_bits()));
     let _ = std::fs::remove_file(&out);
-    let bar = indicatif::ProgressBar::new(study.cells.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(&format!("paper: cost map (a = {a} m) {{bar:40}} {{pos}}/{{len}} runs, eta {{eta}}"))
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = crate::progress::Bar::new(&format!("cost map (a = {a} m)"), "runs", study.cells.len());
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    cosim_study::sweep(&study, &out, jobs, None, &|d, _| bar.set_position(d as u64))?;
-    bar.finish_and_clear();
+    cosim_study::sweep(&study, &out, jobs, None, &|d, t| bar.set(d, t))?;
+    bar.finish();
     let text = std::fs::read_to_string(&out)?;
     let _ = std::fs::remove_file(&out);
     let _ = std::fs::remove_file(cosim_study::provenance_path(&out));

@@ -31,18 +31,14 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
         b
     });
     // Without a terminal (a log, a batch job), a line every 10 s instead of a bar.
-    let last = std::sync::Mutex::new(std::time::Instant::now());
+    let lines = cosim_study::progress::ProgressLines::new("rampsim", "", "cells");
     let progress = |done: usize, total: usize| {
         if let Some(b) = &bar {
             b.set_length(total as u64);
             b.set_position(done as u64);
         } else if !quiet {
-            if let Ok(mut l) = last.lock() {
-                if l.elapsed().as_secs_f64() >= 10.0 {
-                    *l = std::time::Instant::now();
-                    let el = t0.elapsed().as_secs_f64();
-                    eprintln!("rampsim: {done}/{total} cells, {el:.0} s, eta {:.0} s", el / done.max(1) as f64 * (total - done) as f64);
-                }
+            if let Some(l) = lines.tick(done, total) {
+                eprintln!("{l}");
             }
         }
     };

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 mod common;
-use common::{fmu, fmu_entries, rampsim, text, tmp};
+use common::{fmu, fmu_entries, rampsim, root, text, tmp};
 
 #[test]
 fn info_prints_the_variables() {
@@ -705,4 +705,28 @@ fn command_line_integers_and_booleans_are_typed_by_the_plan_once() {
         assert_eq!(o.status.code(), Some(2), "{bad}");
         assert!(text(&o).1.contains(says), "{bad}: {}", text(&o).1);
     }
+}
+
+/// Off a terminal (here stderr is a pipe) long work reports itself in lines with the rate
+/// and the time left, and closes with a summary line; no carriage returns.
+#[test]
+fn long_work_reports_itself_in_lines_off_a_terminal() {
+    let d = tmp("progress-lines");
+    let csv = d.join("o.csv");
+    let run =
+        |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).env("RAMPCRAFT_PROGRESS_SECONDS", "0").output().unwrap();
+    let plant = fmu("ShipRampShip");
+    let o = run(&["simulate", plant.to_str().unwrap(), "--stop-time", "300", "--output-file", csv.to_str().unwrap()]);
+    let err = text(&o).1;
+    assert!(o.status.success(), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("rampsim: ") && l.contains("/3000 steps, ") && l.contains(" s left, t = ")), "{err}");
+    assert!(err.contains("rampsim: 3000 of 3000 steps in "), "{err}");
+    assert!(!err.contains('\r'), "{err:?}");
+    let smoke = root().join("studies/smoke.toml");
+    let table = d.join("s.csv");
+    let o = run(&["sweep", smoke.to_str().unwrap(), "--output-file", table.to_str().unwrap(), "--jobs", "1"]);
+    let err = text(&o).1;
+    assert!(o.status.success(), "{err}");
+    assert!(err.lines().any(|l| l.starts_with("rampsim: ") && l.contains("/9 cells, ") && l.contains("cells/s")), "{err}");
+    assert!(err.contains("cells run (0 failed) of 9"), "{err}");
 }
