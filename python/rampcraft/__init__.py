@@ -8,8 +8,12 @@ with the submitter: the study travels as a self-contained bundle (its systems as
 archives with their FMUs), named by its content hash and unpacked once per worker. The
 table has the rows `rampsim sweep` writes, bit for bit, in cell order; a lost worker's
 tasks run again elsewhere, and each cell's row is written once.
+
+`rampcraft.plot(table, "plot.png", output=[...])` draws a run's CSV or a sweep's table as
+`rampsim plot` does.
 """
 
+from .plot import plot  # noqa: F401
 from .sweep import sweep  # noqa: F401
 
 __version__ = "0.1.0"

@@ -42,3 +42,16 @@ def test_rampsim_simulate_equals_fmpy(name, stop, interval, start, fmu_dir, tmp_
     for i, col in enumerate(header):
         a, b = data[:, i], ref[col].astype(float)
         assert np.allclose(a, b, rtol=AGREEMENT, atol=AGREEMENT), f"{col}: largest difference {np.max(np.abs(a - b))}"
+
+
+def test_rampcraft_plot_draws_a_run_and_names_a_bad_column(fmu_dir, tmp_path):
+    import rampcraft
+
+    out = tmp_path / "run.csv"
+    subprocess.run([str(RAMPSIM), "simulate", str(fmu_dir / "ShipRampShip.fmu"), "--stop-time", "30", "--output", "ramp.pitch,attach.dz", "--output-file", str(out), "--quiet"], check=True)
+    png = rampcraft.plot(out, tmp_path / "run.png", output=["attach.dz"], rampsim=str(RAMPSIM))
+    data = pathlib.Path(png).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    assert int.from_bytes(data[16:20], "big") == 1100
+    with pytest.raises(RuntimeError, match='has no column "dz"'):
+        rampcraft.plot(out, tmp_path / "bad.png", output=["dz"], rampsim=str(RAMPSIM))

@@ -300,6 +300,43 @@ impl<'t> Records<'t> {
     }
 }
 
+/// A CSV with a header and cells as text, as a run or a sweep wrote it (for tools that
+/// read results back, such as `rampsim plot`).
+#[derive(Debug, Clone)]
+pub struct TextTable {
+    /// The column names, in the header's order.
+    pub names: Vec<String>,
+    /// The rows, one cell per column.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl TextTable {
+    /// Reads the table at `path` (at most [`fmi_import::archive::MAX_TABLE`] bytes); every
+    /// row must be as long as the header.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text =
+            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
+        let mut records = Records::new(text, false);
+        let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file has no header".into()))?;
+        let mut rows = Vec::new();
+        while let Some((line, cells)) = records.next(&bad)? {
+            if cells.len() != names.len() {
+                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
+            }
+            rows.push(cells);
+        }
+        Ok(TextTable { names, rows })
+    }
+
+    /// A column as numbers (NaN where a cell is not one), or None if there is no such column.
+    pub fn numbers(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r[k].parse::<f64>().unwrap_or(f64::NAN)).collect())
+    }
+}
+
 /// A CSV of numbers with a header: named columns, rows of values (a study's table of
 /// value sets, such as a site's sea states). Lines starting with `#` are comments.
 #[derive(Debug, Clone)]

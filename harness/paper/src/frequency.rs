@@ -4,8 +4,8 @@
 //! paper's white noise on one component (the realisation of earlier versions), each in
 //! the design sea scaled to a = 0.02 m. The full set is `frequency-check`.
 
-use crate::plots::bars;
 use anyhow::{Context, Result};
+use plots::bars;
 use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::JointCase;
 use ship_ramp_ship::plant::frequency::{compare_in_small_sea, Comparison, OUTPUTS, SMALL_SEA as A};

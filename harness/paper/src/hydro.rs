@@ -2,11 +2,11 @@
 //! from the boundary-element databases (`hydro.model = 2`): RAOs of both hulls alone, the
 //! ramp-pitch amplitude at the extremum seeker's start point, and the fin study's σ.
 
-use super::plots::{lines, Panel};
 use super::sim::{amplitude, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts};
 use super::studies::{fin_run, fin_study, FinsResult, DEG};
 use super::Scale;
 use anyhow::Result;
+use plots::{lines, Panel};
 use std::path::Path;
 
 /// Per hydrodynamic model (1, 2).

@@ -9,7 +9,6 @@
 mod frequency;
 mod hydro;
 mod operability;
-mod plots;
 mod progress;
 mod regimes;
 mod report;

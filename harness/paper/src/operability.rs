@@ -5,7 +5,6 @@
 //! fraction of time usable, plus the probability of the calm sea states counted usable.
 //! A cell whose plant diverged (the ramp folded over) counts as never usable.
 
-use super::plots;
 use anyhow::{bail, Context, Result};
 use cosim::csv::NumberTable;
 use cosim_study::Study;

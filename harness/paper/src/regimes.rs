@@ -5,7 +5,6 @@
 //! the response's power by band for the PR roll; and the headlines at 0.9× and 1.1× the
 //! calibrated amplitude.
 
-use crate::plots::{lines, Panel};
 use crate::sim::par_map;
 use crate::sim::{half_range, plant_opts, Fmus, PaperStudy, RunOpts, Series};
 use crate::studies::{es_run_from, passive_run, ARRANGEMENTS, CASES, DEG, ES_DITHERED, ES_PAPER_LOOP};
@@ -13,6 +12,7 @@ use crate::Scale;
 use anyhow::{Context, Result};
 use cosim::csv::InputTable;
 use cosim_study::regimes::{band_fractions, branches, continuation_table, efold_time, windows, Branches, Windows, STANDARD_BANDS};
+use plots::{lines, Panel};
 use serde_json::json;
 use std::path::Path;
 

@@ -2,16 +2,18 @@
 //! absorbers (§4), the runs that isolate the causes of the PR roll and PRY yaw, fins (§5)
 //! over several seeds, and extremum seeking on the absorbers (the paper's future work).
 
-use super::plots::{bars, heat_map, lines, Panel};
 use super::sim::{amplitude, half_range, max_abs, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts, Series};
 use super::Scale;
 use anyhow::{Context, Result};
+use plots::{bars, heat_map, lines, Panel};
 use std::path::Path;
 
 pub const DEG: f64 = 180.0 / std::f64::consts::PI;
 /// Ramp penalty P of the ES cost J = amplitude · P^R: this project's choice (docs/model.md §8:
 /// it puts the optimum near 11.5 m if the amplitude falls as 1/R), the ES FMU's default.
 pub const PENALTY: f64 = 1.09;
+/// The legend of a cost map's marked minimum.
+const COST_MAP_MINIMUM: &str = "cost-map minimum (paths: dot = start, square = end)";
 /// The sea-state-4 significant wave height (docs/model.md §4) \[m\].
 pub const HS: f64 = 1.88;
 /// The paper's open-loop joint pitch (§4.3: "about ±10 degrees" at both joints), the one
@@ -305,7 +307,7 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64)
         "ramp length R [m]",
         "wave heading [deg]",
         "cost J [deg]",
-        (es.min.0, es.min.1),
+        ((es.min.0, es.min.1), COST_MAP_MINIMUM),
         &trails,
         &[("dithered ES from other starts: ring = start, triangle = end", &dithered_ends), ("the paper's loop from other starts", &paper_ends)],
     )?;
@@ -841,7 +843,7 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
         "log10 T-Craft joint pitch spring [N m/rad]",
         "log10 Sea Base joint pitch spring [N m/rad]",
         "cost [deg]",
-        (r.grid_best.0.log10(), r.grid_best.1.log10()),
+        ((r.grid_best.0.log10(), r.grid_best.1.log10()), COST_MAP_MINIMUM),
         &[("extremum seeking on the springs", trail.as_slice())],
         &[],
     )?;

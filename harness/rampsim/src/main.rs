@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 mod export;
 mod info;
+mod plot;
 mod progress;
 mod run;
 mod simulate;
@@ -113,6 +114,29 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Draw a results table as a PNG: a run's CSV as panels against time, a sweep's table
+    /// as its metrics against a swept variable (a line per configuration) or one metric as
+    /// a heat map over two swept variables.
+    Plot {
+        table: PathBuf,
+        #[arg(long)]
+        output_file: PathBuf,
+        /// Comma-separated columns to draw (default: every column of a run, every metric of
+        /// a sweep; the first metric on a heat map).
+        #[arg(long, value_delimiter = ',')]
+        output: Vec<String>,
+        /// A sweep's swept variable along x (default: the first).
+        #[arg(long)]
+        x: Option<String>,
+        /// A second swept variable: a heat map over x and y (default with two or more swept).
+        #[arg(long)]
+        y: Option<String>,
+        /// The configuration a heat map shows (default: the first).
+        #[arg(long)]
+        configuration: Option<String>,
+        #[arg(long)]
+        title: Option<String>,
+    },
     /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
     ExportSsp { system: PathBuf, out: PathBuf },
     /// Write a system (any format `run` reads) as an OspSystemStructure.xml in a folder,
@@ -171,6 +195,15 @@ fn main() {
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
+        Cmd::Plot { table, output_file, output, x, y, configuration, title } => plot::plot(&plot::PlotArgs {
+            table,
+            output_file,
+            output,
+            x: x.as_deref(),
+            y: y.as_deref(),
+            configuration: configuration.as_deref(),
+            title: title.as_deref(),
+        }),
     };
     if let Err(e) = r {
         // Every part of rampsim stops at a signal with an error of its own (unpacking,

@@ -1,5 +1,6 @@
 //! Figures as PNG with plotters, with an embedded font (DejaVu Sans) so they render
-//! without system fonts.
+//! without system fonts: panels of lines, heat maps, bars and polar plots, for the paper's
+//! report and `rampsim plot`. Call [`init_font`] once before the first figure.
 
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
@@ -121,7 +122,8 @@ pub type Trail<'a> = (&'a str, &'a [(f64, f64)]);
 /// to a filled triangle at the end.
 pub type Arrows<'a> = (&'a str, &'a [((f64, f64), (f64, f64))]);
 
-/// A heat map of z over a regular (x, y) grid, a marked minimum and paths drawn on it.
+/// A heat map of z over a regular (x, y) grid, a marked minimum (where, and its legend) and
+/// paths drawn on it.
 #[allow(clippy::too_many_arguments)]
 pub fn heat_map(
     path: &Path,
@@ -132,7 +134,7 @@ pub fn heat_map(
     x_label: &str,
     y_label: &str,
     z_label: &str,
-    minimum: (f64, f64),
+    minimum: ((f64, f64), &str),
     trails: &[Trail],
     arrows: &[Arrows],
 ) -> Result<()> {
@@ -193,9 +195,9 @@ pub fn heat_map(
             .label(*name)
             .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + TriangleMarker::new((0, 0), 7, col.filled()) + Circle::new((0, 0), 8, BLACK));
     }
-    c.draw_series(std::iter::once(Cross::new(minimum, 9, RED.stroke_width(3))))
+    c.draw_series(std::iter::once(Cross::new(minimum.0, 9, RED.stroke_width(3))))
         .map_err(err)?
-        .label("cost-map minimum (paths: dot = start, square = end)")
+        .label(minimum.1)
         .legend(|(x, y)| Cross::new((x + 10, y), 6, RED.stroke_width(3)));
     c.configure_series_labels()
         .position(SeriesLabelPosition::LowerRight)

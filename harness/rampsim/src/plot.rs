@@ -1,0 +1,192 @@
+//! `rampsim plot`: a PNG from a results table, as a person would rather look at it than
+//! read it. A run's CSV (a `time` column first) gives one panel per chosen column against
+//! time. A sweep's table (`cell,configuration,…`) gives its metrics against one swept
+//! variable (a line per configuration), or one metric as a heat map over two.
+//!
+//! In a sweep table the swept variables are the columns after `configuration` that name
+//! `instance.variable` (they hold a dot), those equal row by row counted once (one sweep's
+//! variables); the metrics are the rest before `error`.
+
+use anyhow::{bail, Context, Result};
+use cosim::csv::TextTable;
+use plots::{heat_map, lines, Panel};
+use std::path::Path;
+
+/// A named line: its label, x and y.
+type Line = (String, Vec<f64>, Vec<f64>);
+
+/// Panels at most on one figure.
+const MAX_PANELS: usize = 8;
+
+pub struct PlotArgs<'a> {
+    pub table: &'a Path,
+    pub output_file: &'a Path,
+    pub output: &'a [String],
+    pub x: Option<&'a str>,
+    pub y: Option<&'a str>,
+    pub configuration: Option<&'a str>,
+    pub title: Option<&'a str>,
+}
+
+pub fn plot(a: &PlotArgs) -> Result<()> {
+    let t = TextTable::read(a.table)?;
+    plots::init_font();
+    let is_sweep = t.names.len() >= 3 && t.names[0] == "cell" && t.names[1] == "configuration" && t.names.last().is_some_and(|n| n == "error");
+    if is_sweep {
+        sweep_plot(&t, a)
+    } else if t.names.first().is_some_and(|n| n == "time") {
+        run_plot(&t, a)
+    } else {
+        bail!(
+            "{}: neither a run's results (a \"time\" column first) nor a sweep's table (\"cell,configuration,...,error\"); its columns: {}",
+            a.table.display(),
+            t.names.join(", ")
+        )
+    }
+}
+
+/// Chosen columns that exist, or an error naming the unknown one and what there is.
+fn chosen<'t>(t: &'t TextTable, asked: &[String], default: Vec<&'t str>, path: &Path) -> Result<Vec<&'t str>> {
+    if asked.is_empty() {
+        return Ok(default);
+    }
+    asked
+        .iter()
+        .map(|c| {
+            t.names.iter().find(|n| *n == c).map(String::as_str).with_context(|| {
+                format!("{} has no column \"{c}\"{}", path.display(), cosim::system::did_you_mean(c, t.names.iter().map(String::as_str)))
+            })
+        })
+        .collect()
+}
+
+fn too_many(n: usize, path: &Path) -> Result<()> {
+    if n > MAX_PANELS {
+        bail!("{}: {n} columns to plot, more than the {MAX_PANELS} panels of one figure: choose some with --output A,B,...", path.display());
+    }
+    if n == 0 {
+        bail!("{}: no column to plot", path.display());
+    }
+    Ok(())
+}
+
+fn run_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
+    let cols = chosen(t, a.output, t.names.iter().skip(1).map(String::as_str).collect(), a.table)?;
+    too_many(cols.len(), a.table)?;
+    let time = t.numbers("time").unwrap_or_default();
+    let data: Vec<Vec<f64>> = cols.iter().map(|c| t.numbers(c).unwrap_or_default()).collect();
+    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
+    let titles: Vec<String> = cols.iter().enumerate().map(|(i, c)| if i == 0 { format!("{title}: {c}") } else { c.to_string() }).collect();
+    let panels: Vec<Panel> = cols
+        .iter()
+        .zip(&data)
+        .zip(&titles)
+        .map(|((c, y), tt)| Panel { title: tt, y_label: c, lines: vec![(*c, time.as_slice(), y.as_slice())] })
+        .collect();
+    lines(a.output_file, "time [s]", &panels)
+}
+
+fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
+    let inner = &t.names[2..t.names.len() - 1];
+    // Swept variables that take each value together (one sweep's `variables`) are one
+    // dimension: the first of them stands for it.
+    let mut swept: Vec<&str> = Vec::new();
+    for n in inner.iter().filter(|n| n.contains('.')) {
+        let col = t.numbers(n).unwrap_or_default();
+        if !swept.iter().any(|s| t.numbers(s).unwrap_or_default().iter().zip(&col).all(|(a, b)| a.to_bits() == b.to_bits())) {
+            swept.push(n);
+        }
+    }
+    let metrics: Vec<&str> = inner.iter().filter(|n| !n.contains('.')).map(String::as_str).collect();
+    let pick = |v: Option<&str>, default: Option<&str>, what: &str| -> Result<String> {
+        let name = v
+            .or(default)
+            .with_context(|| format!("{}: choose the {what} with --{what} (the table's swept variables: {})", a.table.display(), swept.join(", ")))?;
+        if !t.names.iter().any(|n| n == name) {
+            bail!("{} has no column \"{name}\"{}", a.table.display(), cosim::system::did_you_mean(name, t.names.iter().map(String::as_str)));
+        }
+        Ok(name.to_string())
+    };
+    let confs: Vec<String> = {
+        let mut c: Vec<String> = Vec::new();
+        for r in &t.rows {
+            if !c.contains(&r[1]) {
+                c.push(r[1].clone());
+            }
+        }
+        c
+    };
+    let x = pick(a.x, swept.first().copied(), "x")?;
+    let two = a.y.is_some() || (a.x.is_none() && swept.len() >= 2);
+    if two {
+        let y = pick(a.y, swept.get(1).copied(), "y")?;
+        let metric = chosen(t, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
+        let [metric] = metric.as_slice() else { bail!("a heat map shows one metric: give one with --output") };
+        let conf = match a.configuration {
+            Some(c) if confs.iter().any(|x| x == c) => c.to_string(),
+            Some(c) => bail!("{} has no configuration \"{c}\" (it has: {})", a.table.display(), confs.join(", ")),
+            None => confs.first().cloned().unwrap_or_default(),
+        };
+        let k = |n: &str| t.names.iter().position(|c| c == n).unwrap_or(0);
+        let (kx, ky, km) = (k(&x), k(&y), k(metric));
+        let rows: Vec<&Vec<String>> = t.rows.iter().filter(|r| r[1] == conf).collect();
+        let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+        let mut xs: Vec<f64> = rows.iter().map(|r| num(&r[kx])).filter(|v| v.is_finite()).collect();
+        let mut ys: Vec<f64> = rows.iter().map(|r| num(&r[ky])).filter(|v| v.is_finite()).collect();
+        for v in [&mut xs, &mut ys] {
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+        }
+        if xs.len() < 2 || ys.len() < 2 {
+            bail!("{}: a heat map needs at least two values of {x} and of {y}", a.table.display());
+        }
+        let mut z = vec![vec![f64::NAN; ys.len()]; xs.len()];
+        for r in &rows {
+            let (Some(i), Some(j)) = (xs.iter().position(|v| *v == num(&r[kx])), ys.iter().position(|v| *v == num(&r[ky]))) else { continue };
+            z[i][j] = num(&r[km]);
+        }
+        let best = (0..xs.len())
+            .flat_map(|i| (0..ys.len()).map(move |j| (i, j)))
+            .filter(|&(i, j)| z[i][j].is_finite())
+            .min_by(|&(a, b), &(c, d)| z[a][b].total_cmp(&z[c][d]));
+        let mark = best.map_or((f64::NAN, f64::NAN), |(i, j)| (xs[i], ys[j]));
+        let title = a
+            .title
+            .map(String::from)
+            .unwrap_or_else(|| format!("{metric} over {x} and {y}{}", if conf.is_empty() { String::new() } else { format!(" ({conf})") }));
+        return heat_map(a.output_file, &title, &xs, &ys, &z, &x, &y, metric, (mark, "the smallest"), &[], &[]);
+    }
+    let cols = chosen(t, a.output, metrics.clone(), a.table)?;
+    too_many(cols.len(), a.table)?;
+    let kx = t.names.iter().position(|c| *c == x).unwrap_or(0);
+    let series: Vec<Vec<Line>> = cols
+        .iter()
+        .map(|m| {
+            let km = t.names.iter().position(|c| c == m).unwrap_or(0);
+            confs
+                .iter()
+                .map(|c| {
+                    let mut pts: Vec<(f64, f64)> = t
+                        .rows
+                        .iter()
+                        .filter(|r| r[1] == *c)
+                        .map(|r| (r[kx].parse::<f64>().unwrap_or(f64::NAN), r[km].parse::<f64>().unwrap_or(f64::NAN)))
+                        .filter(|p| p.0.is_finite())
+                        .collect();
+                    pts.sort_by(|p, q| p.0.total_cmp(&q.0));
+                    let (xs, ys): (Vec<f64>, Vec<f64>) = pts.into_iter().unzip();
+                    (if c.is_empty() { m.to_string() } else { c.clone() }, xs, ys)
+                })
+                .collect()
+        })
+        .collect();
+    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
+    let titles: Vec<String> = cols.iter().enumerate().map(|(i, m)| if i == 0 { format!("{title}: {m}") } else { m.to_string() }).collect();
+    let panels: Vec<Panel> = cols
+        .iter()
+        .zip(&series)
+        .zip(&titles)
+        .map(|((m, s), tt)| Panel { title: tt, y_label: m, lines: s.iter().map(|(n, xs, ys)| (n.as_str(), xs.as_slice(), ys.as_slice())).collect() })
+        .collect();
+    lines(a.output_file, &x, &panels)
+}
