@@ -9,10 +9,13 @@ archives with their FMUs), named by its content hash and unpacked once per worke
 table has the rows `rampsim sweep` writes, bit for bit, in cell order; a lost worker's
 tasks run again elsewhere, and each cell's row is written once.
 
-`rampcraft.plot(table, "plot.png", output=[...])` draws a run's CSV or a sweep's table as
-`rampsim plot` does.
+`rampcraft.simulate(fmu_or_system, start={...}, stop=..., outputs=[...])` runs an FMU or a
+system through rampsim and returns a pandas DataFrame (units in `attrs["units"]`);
+`rampcraft.read_results(path)` reads any table rampsim wrote; `rampcraft.plot(table,
+"plot.png", output=[...])` draws one as `rampsim plot` does.
 """
 
+from .frames import read_results, simulate  # noqa: F401
 from .plot import plot  # noqa: F401
 from .sweep import sweep  # noqa: F401
 

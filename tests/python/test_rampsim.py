@@ -55,3 +55,24 @@ def test_rampcraft_plot_draws_a_run_and_names_a_bad_column(fmu_dir, tmp_path):
     assert int.from_bytes(data[16:20], "big") == 1100
     with pytest.raises(RuntimeError, match='has no column "dz"'):
         rampcraft.plot(out, tmp_path / "bad.png", output=["dz"], rampsim=str(RAMPSIM))
+
+
+def test_rampcraft_simulate_returns_rampsims_results_as_a_dataframe_with_units(fmu_dir, tmp_path):
+    import rampcraft
+
+    fmu = fmu_dir / "ShipRampShip.fmu"
+    csv_path = tmp_path / "run.csv"
+    subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--stop-time", "20", "--start-value", "cmd.heading=30deg", "--start-value", "jointCase=2", "--output-file", str(csv_path), "--quiet"], check=True)
+    header, rows = read_csv(csv_path)
+    df = rampcraft.simulate(fmu, stop=20, start={"cmd.heading": "30deg", "jointCase": 2}, rampsim=str(RAMPSIM))
+    assert list(df.columns) == header
+    # The frame holds rampsim's numbers exactly (the CSV's shortest round-trip digits).
+    assert np.array_equal(df.to_numpy(dtype=float), np.array(rows, dtype=float))
+    assert df.attrs["units"]["time"] == "s" and df.attrs["units"]["ramp.pitch"] == "rad"
+    # A system, and a refused value with rampsim's message.
+    sys_df = rampcraft.simulate(ROOT / "harness" / "systems" / "plant.toml", stop=10, start={"plant.jointCase": 3}, outputs=["plant.ramp.pitch"], rampsim=str(RAMPSIM))
+    assert list(sys_df.columns) == ["time", "plant.ramp.pitch"] and len(sys_df) == 101
+    with pytest.raises(RuntimeError, match="jointCase"):
+        rampcraft.simulate(fmu, stop=1, start={"jointCase": 7}, rampsim=str(RAMPSIM))
+    back = rampcraft.read_results(csv_path)
+    assert np.array_equal(back.to_numpy(dtype=float), df.to_numpy(dtype=float))
