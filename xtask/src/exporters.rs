@@ -87,8 +87,7 @@ fn fmi2_description(f: &CFmu) -> String {
     match f.extra {
         Extra::None => {}
         Extra::NanTime => vars.push(
-            r#"<ScalarVariable name="nanTime" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real \
-                start="0.5"/></ScalarVariable>"#
+            r#"<ScalarVariable name="nanTime" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="0.5"/></ScalarVariable>"#
                 .into(),
         ),
         Extra::Enumerations => {
@@ -102,13 +101,11 @@ fn fmi2_description(f: &CFmu) -> String {
             )
             .into();
             vars.push(
-                r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" \
-                initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#
+                r#"<ScalarVariable name="shape" valueReference="5" causality="parameter" variability="fixed" initial="exact"><Enumeration declaredType="Shape" start="1"/></ScalarVariable>"#
                     .into(),
             );
             vars.push(
-                r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" \
-                initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#
+                r#"<ScalarVariable name="region" valueReference="6" causality="output" variability="discrete" initial="calculated"><Enumeration declaredType="Region"/></ScalarVariable>"#
                     .into(),
             );
             outputs.push(6);

@@ -171,7 +171,9 @@ impl Plan {
                 let val = match val {
                     StartValue::Text(item) if v.enumeration.is_some() => {
                         let items = md.enumeration_item_values(v);
-                        let Some((_, value)) = items.iter().find(|(n, _)| n == item) else {
+                        // By its item's name, or by its value as a command line gives it.
+                        let by_value = item.trim().parse::<i64>().ok().map(|x| (String::new(), x));
+                        let Some((_, value)) = items.iter().find(|(n, _)| n == item).or(by_value.as_ref()) else {
                             let known: Vec<String> = items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
                             return Err(Error::System(format!(
                                 "start value: Enumeration \"{}.{var}\" has no item \"{item}\" (its items: {})",

@@ -98,8 +98,7 @@ fn ssd(d: &Path, name: &str, elements: &str, rest: &str) -> PathBuf {
         &p,
         format!(
             r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription \
-xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" name="t" version="1.0">
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" name="t" version="1.0">
   <ssd:System name="t">
     <ssd:Elements>
       <ssd:Component name="a" source="Trivial.fmu"/>
@@ -138,16 +137,14 @@ fn unsupported_ssp_elements_are_named() {
             &d,
             "boolmap.ssd",
             r#"<ssd:Component name="b" source="Trivial.fmu"/>"#,
-            r#"<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="b" \
-                endConnector="u"><ssc:BooleanMappingTransformation/></ssd:Connection></ssd:Connections>"#,
+            r#"<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"><ssc:BooleanMappingTransformation/></ssd:Connection></ssd:Connections>"#,
         ),
         &["BooleanMappingTransformation", "only linear transformations"],
     );
     let prefixed = ssd(&d, "prefix.ssd", "", "");
     let text = std::fs::read_to_string(&prefixed).unwrap().replace(
         r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
-        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv" \
-            prefix="x."/></ssd:ParameterBindings></ssd:Component>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv" prefix="x."/></ssd:ParameterBindings></ssd:Component>"#,
     );
     std::fs::write(&prefixed, text).unwrap();
     refused(&prefixed, &["a parameter binding with a prefix"]);
@@ -164,8 +161,7 @@ fn parameter_sets_from_ssv_files_set_start_values() {
     let p = ssd(&d, "ssv.ssd", "", "");
     let text = std::fs::read_to_string(&p).unwrap().replace(
         r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
-        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding \
-            source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
     );
     std::fs::write(&p, text).unwrap();
     std::fs::write(
@@ -305,8 +301,7 @@ fn fmi_1_archives_are_named_and_fmi_3_archives_read() {
         z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
         write!(
             z,
-            r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m" \
-            instantiationToken="x"><ModelVariables/></fmiModelDescription>"#
+            r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m" instantiationToken="x"><ModelVariables/></fmiModelDescription>"#
         )
         .unwrap();
         z.finish().unwrap();
@@ -318,8 +313,7 @@ fn fmi_1_archives_are_named_and_fmi_3_archives_read() {
 }
 
 const SSD_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription \
-xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" name="s" version="1.0">"#;
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" name="s" version="1.0">"#;
 
 /// A gain FMU (y = k u) as `Gain.fmu` in `d`.
 fn gain(d: &Path) {
@@ -328,8 +322,7 @@ fn gain(d: &Path) {
 
 fn inline_set(params: &str) -> String {
     format!(
-        r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" \
-            name="p"><ssv:Parameters>{params}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#
+        r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>{params}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#
     )
 }
 
@@ -354,8 +347,7 @@ fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for(
       <ssd:Component name="c" source="Gain.fmu">{c}</ssd:Component>
     </ssd:Elements>
     <ssd:Connections>
-      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"><ssc:LinearTransformation factor="2" \
-      offset="1"/></ssd:Connection>
+      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection>
       <ssd:Connection startElement="b" startConnector="y" endElement="c" endConnector="u"/>
     </ssd:Connections>
   </ssd:System>
@@ -389,10 +381,8 @@ fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for(
           <ssd:Connector name="in" kind="input"><ssc:Real/></ssd:Connector>
           <ssd:Connector name="out" kind="output"><ssc:Real/></ssd:Connector>
         </ssd:Connectors>
-        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" \
-        name="m"><ssv:Parameters>{kc}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>
-          <ssd:ParameterMapping><ssm:ParameterMapping><ssm:MappingEntry source="kc" target="c.k"><ssc:LinearTransformation \
-          factor="2"/></ssm:MappingEntry></ssm:ParameterMapping></ssd:ParameterMapping>
+        <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="m"><ssv:Parameters>{kc}</ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>
+          <ssd:ParameterMapping><ssm:ParameterMapping><ssm:MappingEntry source="kc" target="c.k"><ssc:LinearTransformation factor="2"/></ssm:MappingEntry></ssm:ParameterMapping></ssd:ParameterMapping>
         </ssd:ParameterBinding></ssd:ParameterBindings>
         <ssd:Elements>
           <ssd:Component name="b" source="Gain.fmu"/>
@@ -407,8 +397,7 @@ fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for(
     </ssd:Elements>
     <ssd:Connections>
       <ssd:Connection startConnector="gain" endElement="a" endConnector="k"/>
-      <ssd:Connection startElement="a" startConnector="y" endElement="sub" endConnector="in"><ssc:LinearTransformation factor="2" \
-      offset="1"/></ssd:Connection>
+      <ssd:Connection startElement="a" startConnector="y" endElement="sub" endConnector="in"><ssc:LinearTransformation factor="2" offset="1"/></ssd:Connection>
       <ssd:Connection startElement="sub" startConnector="out" endConnector="result"/>
     </ssd:Connections>
   </ssd:System>
@@ -499,16 +488,14 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     let p = ssd(&d, "param2.ssd", "", "");
     let text = std::fs::read_to_string(&p).unwrap().replace(
         r#"<ssd:Component name="a" source="Trivial.fmu"/>"#,
-        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding \
-            source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
+        r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
     );
     std::fs::write(&p, text).unwrap();
     refused(&p, &["component \"a\" is given parameter \"stopAt\" twice"]);
     let r = ssd(&d, "rec2.ssd", "", "");
     let text = std::fs::read_to_string(&r).unwrap().replace(
         r#"<ssd:DefaultExperiment startTime="0" stopTime="1"/>"#,
-        r#"<ssd:DefaultExperiment startTime="0" stopTime="1"><ssd:Annotations><ssc:Annotation type="org.rampcraft.rampsim"><r:Rampsim \
-            xmlns:r="https://github.com/rampcraft/rampsim/ssp-annotation"><r:Record variable="a.y"/><r:Record variable="a.y"/></r:Rampsim></ssc:Annotation></ssd:Annotations></ssd:DefaultExperiment>"#,
+        r#"<ssd:DefaultExperiment startTime="0" stopTime="1"><ssd:Annotations><ssc:Annotation type="org.rampcraft.rampsim"><r:Rampsim xmlns:r="https://github.com/rampcraft/rampsim/ssp-annotation"><r:Record variable="a.y"/><r:Record variable="a.y"/></r:Rampsim></ssc:Annotation></ssd:Annotations></ssd:DefaultExperiment>"#,
     );
     std::fs::write(&r, text).unwrap();
     refused(&r, &["\"a.y\" is recorded twice"]);

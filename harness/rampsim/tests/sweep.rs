@@ -209,9 +209,7 @@ stop = 300.0
 [[configuration]]
 name = "absorbers"
 system = "{}"
-start = {{ "plant.wave.model" = 3, "plant.wave.Hs" = 2.0, "plant.wave.amplitude" = 1.0, "plant.ramp.initialLength" = 10.0, \
-"plant.cmd.rampLength" = 10.0, "plant.heading.initial" = 0.0, "plant.cmd.heading" = 0.0, "plant.joint.tc.pitch.k" = 5e8, \
-"plant.joint.tc.pitch.c" = 100.0, "plant.joint.sb.pitch.k" = 5e8, "plant.joint.sb.pitch.c" = 100.0 }}
+start = {{ "plant.wave.model" = 3, "plant.wave.Hs" = 2.0, "plant.wave.amplitude" = 1.0, "plant.ramp.initialLength" = 10.0, "plant.cmd.rampLength" = 10.0, "plant.heading.initial" = 0.0, "plant.cmd.heading" = 0.0, "plant.joint.tc.pitch.k" = 5e8, "plant.joint.tc.pitch.c" = 100.0, "plant.joint.sb.pitch.k" = 5e8, "plant.joint.sb.pitch.c" = 100.0 }}
 [[sweep]]
 variables = ["plant.wave.seed"]
 seeds = 1
@@ -219,8 +217,7 @@ seeds = 1
 name = "motion"
 kind = "within"
 settle = 100.0
-limits = [{{ variable = "plant.ramp.pitch", max_abs = 0.1396 }}, {{ variable = "plant.ramp.roll", max_abs = 0.0524 }}, {{ variable = \
-"plant.attach.dzRate", max_abs = 0.5 }}]
+limits = [{{ variable = "plant.ramp.pitch", max_abs = 0.1396 }}, {{ variable = "plant.ramp.roll", max_abs = 0.0524 }}, {{ variable = "plant.attach.dzRate", max_abs = 0.5 }}]
 [[metric]]
 name = "load"
 kind = "within"

@@ -114,8 +114,7 @@ fn nested_ssd(n: usize) -> String {
     let conns = "<ssd:Connection startConnector=\"in\" endElement=\"b\" endConnector=\"u\"/>\n".repeat(n);
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription \
-xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" name="s" version="1.0">
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" name="s" version="1.0">
 <ssd:System name="root"><ssd:Elements>
 <ssd:Component name="a" source="a.fmu"><ssd:Connectors><ssd:Connector name="y" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors></ssd:Component>
 <ssd:System name="sub"><ssd:Connectors><ssd:Connector name="in" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
