@@ -12,6 +12,8 @@
 //! [[sweep]]                                       # one dimension
 //! variables = ["plant.ramp.initialLength", "plant.cmd.rampLength"]   # all take each value
 //! linspace = [2.0, 30.0, 8]                       # or values = [...], logspace = [a, b, n]
+//! unit = "m"                                      # optional: the values' unit ("deg": a
+//!                                                 # display unit, converted for the FMU)
 //!                                                 # (10^a .. 10^b), seeds = n (1..=n),
 //!                                                 # rows = [[...], ...] one value per
 //!                                                 # variable, or table = "file.csv"
@@ -122,6 +124,11 @@ pub struct Configuration {
 pub struct Sweep {
     /// The swept start values as `instance.variable`, which take each value set together.
     pub variables: Vec<String>,
+    /// The unit the values are given in (`deg`, say): the variable's own or one of its
+    /// display units, converted as the model description defines it; the table keeps the
+    /// values as given. Default: the variable's unit.
+    #[serde(default)]
+    pub unit: Option<String>,
     /// The values, as listed; every variable takes each.
     pub values: Option<Vec<f64>>,
     /// `[a, b, n]`: n values evenly spaced from a to b.
@@ -236,6 +243,8 @@ pub struct Study {
     pub configurations: Vec<ConfigurationSpec>,
     /// The swept variables, in column order.
     pub swept: Vec<String>,
+    /// Per swept variable, the unit its values are given in (None: the variable's own).
+    pub swept_units: Vec<Option<String>>,
     /// Every cell, in index order.
     pub cells: Vec<Cell>,
     /// The SHA-256 of the study file and the files it names ([`study_hash`], provenance).
@@ -432,6 +441,10 @@ impl Study {
         }
         let dims: Vec<Vec<Vec<f64>>> = file.sweeps.iter().map(|s| s.sets(base, path)).collect::<Result<_>>()?;
         let swept: Vec<String> = file.sweeps.iter().flat_map(|s| s.variables.clone()).collect();
+        let swept_units: Vec<Option<String>> = file.sweeps.iter().flat_map(|s| s.variables.iter().map(|_| s.unit.clone())).collect();
+        if let Some(u) = swept_units.iter().flatten().find(|u| u.trim().is_empty() || u.chars().any(|c| c.is_ascii_digit() || c == ',')) {
+            return Err(bad(path, format!("sweep unit \"{u}\" is not a unit name")));
+        }
         for (i, v) in swept.iter().enumerate() {
             split_name(v).map_err(|e| bad(path, e))?;
             if swept[..i].contains(v) {
@@ -475,7 +488,7 @@ impl Study {
         let mut hashed: Vec<PathBuf> = configurations.iter().map(|(_, sys, _)| sys.clone()).collect();
         hashed.extend(file.sweeps.iter().filter_map(|s| s.table.as_ref().map(|t| base.join(t))));
         let hash = study_hash(&bytes, &hashed)?;
-        Ok(Study { path: path.to_path_buf(), hash, file, configurations, swept, cells })
+        Ok(Study { path: path.to_path_buf(), hash, file, configurations, swept, swept_units, cells })
     }
 
     /// Sets a start value in every configuration (a caller's fixed input, such as the
@@ -654,7 +667,7 @@ impl Study {
             }
             // Every swept variable must exist: check the first cell's plan now.
             if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
-                let spec = with_cell(&loaded.spec, &self.swept, cell, &f)?;
+                let spec = with_cell(&loaded.spec, &self.swept, &self.swept_units, cell, &f)?;
                 let refs: Vec<&Fmu> = f.iter().collect();
                 let plan = Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
                 // Metrics are numbers: a String variable has none to give.
@@ -697,7 +710,7 @@ impl Study {
             let v = self.start_value(&loaded.spec, &fmus, k, v)?;
             add_start(&mut loaded.spec, k, v)?;
         }
-        Ok((with_cell(&loaded.spec, &self.swept, cell, &fmus)?, fmus))
+        Ok((with_cell(&loaded.spec, &self.swept, &self.swept_units, cell, &fmus)?, fmus))
     }
 
     /// A configuration's start value as the FMU gets it: one that names a file (a String
@@ -734,10 +747,16 @@ fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
 
 /// The system of a cell: its configuration's with the swept start values (whole
 /// numbers for Integer and Boolean variables, such as seeds and joint cases).
-pub fn with_cell(spec: &SystemSpec, swept: &[String], cell: &Cell, fmus: &[impl Borrow<Fmu>]) -> Result<SystemSpec> {
+/// A value given in a unit goes to the plan as text (`45.0deg`), which converts it
+/// where it looks the variable up, as a start value with a unit in any file.
+pub fn with_cell(spec: &SystemSpec, swept: &[String], units: &[Option<String>], cell: &Cell, fmus: &[impl Borrow<Fmu>]) -> Result<SystemSpec> {
     let mut s = spec.clone();
-    for (name, x) in swept.iter().zip(&cell.values) {
-        add_start(&mut s, name, StartValue::Real(*x))?;
+    for (k, (name, x)) in swept.iter().zip(&cell.values).enumerate() {
+        let v = match units.get(k).cloned().flatten() {
+            Some(u) => StartValue::Text(format!("{x:?}{u}")),
+            None => StartValue::Real(*x),
+        };
+        add_start(&mut s, name, v)?;
     }
     for inst in &mut s.instances {
         type_whole_numbers(inst, &fmus[inst.fmu].borrow().md);
@@ -761,7 +780,7 @@ pub fn type_whole_numbers(inst: &mut cosim::spec::InstanceSpec, md: &fmi_import:
 /// Runs one cell: its metrics, or the error that ended it.
 pub fn run_cell(study: &Study, prep: &Prepared, cell: &Cell) -> std::result::Result<Vec<f64>, String> {
     let c = cell.configuration;
-    let spec = with_cell(&prep.specs[c], &study.swept, cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
+    let spec = with_cell(&prep.specs[c], &study.swept, &study.swept_units, cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
     let refs: Vec<&Fmu> = prep.fmus[c].iter().collect();
     let plan = Plan::new(&refs, &spec).map_err(|e| e.to_string())?;
     let names: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();

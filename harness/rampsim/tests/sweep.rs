@@ -280,3 +280,35 @@ fn every_paper_study_is_a_study_file_rampsim_runs() {
         assert!(row.starts_with("0,") && row.ends_with(','), "{name}: the first cell failed: {row}");
     }
 }
+
+/// A sweep may give its values in a display unit: the table keeps them as given and the
+/// FMU gets them in its own unit (degrees to radians here); a unit the variable does not
+/// have stops the sweep before any cell runs, naming it.
+#[test]
+fn a_sweep_in_degrees_reaches_the_fmu_in_radians() {
+    let d = tmp("sweep-deg");
+    let study = d.join("deg.toml");
+    let body = |unit: &str| {
+        format!(
+            "system = \"{}\"\n[experiment]\nstop = 1.0\n[[sweep]]\nvariables = [\"plant.heading.initial\", \"plant.cmd.heading\"]\n\
+             linspace = [0.0, 90.0, 3]\nunit = \"{unit}\"\n[[metric]]\nname = \"heading\"\nkind = \"final\"\nvariable = \"plant.heading\"\n",
+            root().join("harness/systems/plant.toml").display()
+        )
+    };
+    std::fs::write(&study, body("deg")).unwrap();
+    let out = d.join("deg.csv");
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.iter().map(|r| r[2]).collect::<Vec<_>>(), ["0.0", "45.0", "90.0"], "{text}");
+    for (r, want) in rows.iter().zip([0.0, std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2]) {
+        let got: f64 = r[4].parse().unwrap();
+        assert!((got - want).abs() < 1e-12, "{text}");
+    }
+    std::fs::write(&study, body("furlong")).unwrap();
+    let o = sweep(&study, &d.join("bad.csv"), &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("\"furlong\" is not a unit of \"heading.initial\" (give a number or a number with rad or deg)"), "{err}");
+}
