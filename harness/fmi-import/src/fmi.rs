@@ -193,13 +193,17 @@ unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_
         let c = unsafe { &*(ctx as *const LogContext) };
         let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
         let st = fmi2Status::from_raw(status).map(|s| s.name()).unwrap_or("?");
+        // An error's message goes into the error of the call that fails, once; it is
+        // echoed only if that call then reports no error (see `check`).
         if status >= fmi2Status::fmi2Error as c_int {
             if let Ok(mut l) = c.last_error.lock() {
-                *l = msg.clone();
+                if !l.is_empty() {
+                    l.push_str("; ");
+                }
+                l.push_str(&msg);
             }
-        }
-        if status != 0 || c.echo_info {
-            eprintln!("[{}] {st} {cat}: {msg}", c.instance);
+        } else if status != 0 || c.echo_info {
+            eprintln!("[{}] {} {cat}: {msg}", c.instance, st);
         }
     });
     let _ = r;
@@ -334,6 +338,9 @@ impl<'lib> Instance<'lib> {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });
         }
+        if let Some(logged) = log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)).filter(|s| !s.is_empty()) {
+            eprintln!("[{name}] fmi2Instantiate: {logged}");
+        }
         Ok(Instance { lib, c, name: name.to_string(), time: 0.0, _callbacks: callbacks, _sink: sink, log })
     }
 
@@ -347,15 +354,16 @@ impl<'lib> Instance<'lib> {
 
     fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
         let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
+        let logged = self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
         match st {
-            fmi2Status::fmi2OK | fmi2Status::fmi2Warning | fmi2Status::fmi2Discard | fmi2Status::fmi2Pending => Ok(st),
-            _ => Err(Error::Fmi {
-                instance: self.name.clone(),
-                function,
-                status: st.name(),
-                time: self.time,
-                message: self.log.last_error.lock().map(|s| s.clone()).unwrap_or_default(),
-            }),
+            fmi2Status::fmi2OK | fmi2Status::fmi2Warning | fmi2Status::fmi2Discard | fmi2Status::fmi2Pending => {
+                // An error logged by a call that reports none is still shown.
+                if !logged.is_empty() {
+                    eprintln!("[{}] {function}: {logged}", self.name);
+                }
+                Ok(st)
+            }
+            _ => Err(Error::Fmi { instance: self.name.clone(), function, status: st.name(), time: self.time, message: logged }),
         }
     }
 

@@ -224,12 +224,16 @@ unsafe extern "C" fn log3(env: *mut c_void, status: c_int, category: *const c_ch
         // SAFETY: env is the Log3 boxed for this instance; the strings are valid for the call.
         let c = unsafe { &*(env as *const Log3) };
         let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
+        // An error's message goes into the error of the call that fails, once; it is
+        // echoed only if that call then reports no error (see `check`).
         if status >= 3 {
             if let Ok(mut l) = c.last_error.lock() {
-                *l = msg.clone();
+                if !l.is_empty() {
+                    l.push_str("; ");
+                }
+                l.push_str(&msg);
             }
-        }
-        if status != 0 || c.echo_info {
+        } else if status != 0 || c.echo_info {
             eprintln!("[{}] {} {cat}: {msg}", c.instance, status_name(status));
         }
     });
@@ -292,19 +296,22 @@ impl<'lib> Instance3<'lib> {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi3InstantiateCoSimulation", status: "NULL", time: 0.0, message: why });
         }
+        if let Some(logged) = log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)).filter(|s| !s.is_empty()) {
+            eprintln!("[{name}] fmi3InstantiateCoSimulation: {logged}");
+        }
         Ok(Instance3 { lib, c, name: name.to_string(), time: 0.0, types, experiment: (None, 0.0, None), log })
     }
 
     fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
+        let logged = self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
         match status {
-            0..=2 => Ok(status),
-            _ => Err(Error::Fmi {
-                instance: self.name.clone(),
-                function,
-                status: status_name(status),
-                time: self.time,
-                message: self.log.last_error.lock().map(|s| s.clone()).unwrap_or_default(),
-            }),
+            0..=2 => {
+                if !logged.is_empty() {
+                    eprintln!("[{}] {function}: {logged}", self.name);
+                }
+                Ok(status)
+            }
+            _ => Err(Error::Fmi { instance: self.name.clone(), function, status: status_name(status), time: self.time, message: logged }),
         }
     }
 

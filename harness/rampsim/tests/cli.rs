@@ -730,3 +730,33 @@ fn long_work_reports_itself_in_lines_off_a_terminal() {
     assert!(err.lines().any(|l| l.starts_with("rampsim: ") && l.contains("/9 cells, ") && l.contains("cells/s")), "{err}");
     assert!(err.contains("cells run (0 failed) of 9"), "{err}");
 }
+
+/// An FMU's error is printed once: in rampsim's error, not also as a log line before it.
+#[test]
+fn an_fmus_error_is_one_message() {
+    let d = tmp("one-message");
+    let csv = d.join("o.csv");
+    let plant = fmu("ShipRampShip");
+    // PR with the cross turned folds over within 20 s at a = 0.3 m.
+    let o = rampsim(&[
+        "simulate",
+        plant.to_str().unwrap(),
+        "--stop-time",
+        "60",
+        "--start-value",
+        "jointCase=2",
+        "--start-value",
+        "joint.rollAxis=2",
+        "--start-value",
+        "wave.amplitude=0.3",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let err = text(&o).1;
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.matches("the ramp folds over").count(), 1, "{err}");
+    assert!(err.contains("fmi2DoStep returned fmi2Error"), "{err}");
+    // The rows before the failing step are kept.
+    assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 50);
+}
