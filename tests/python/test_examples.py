@@ -1,0 +1,54 @@
+"""Every example of examples/ runs as its README says, on small settings."""
+import csv
+import os
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+RAMPSIM = ROOT / "target" / "release" / "rampsim"
+ENV = dict(os.environ, RAMPSIM=str(RAMPSIM), PYTHON=sys.executable, STOP="30")
+
+
+def run(args, **kw):
+    r = subprocess.run(args, cwd=ROOT, env=ENV, capture_output=True, text=True, **kw)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def test_every_example_is_listed_and_tested():
+    listed = (ROOT / "examples" / "README.md").read_text()
+    files = sorted(p.name for p in (ROOT / "examples").iterdir() if p.name != "README.md")
+    assert files == sorted(["single-run.sh", "pr-roll-in-degrees.toml", "fins-in-the-loop.toml", "dataframes.py", "dask-sweep.sh"])
+    assert all(f"`{f}`" in listed for f in files)
+
+
+def test_single_run_writes_a_csv_and_its_plot(tmp_path):
+    run(["bash", "examples/single-run.sh", str(tmp_path)])
+    header = (tmp_path / "single-run.csv").read_text().splitlines()[0]
+    assert header == "time,ramp.pitch,ramp.roll,attach.dz"
+    assert (tmp_path / "single-run.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_the_study_in_degrees_keeps_degrees_in_its_table(tmp_path):
+    out = tmp_path / "pr.csv"
+    run([str(RAMPSIM), "sweep", "examples/pr-roll-in-degrees.toml", "--output-file", str(out), "--quiet"])
+    rows = list(csv.DictReader(out.open()))
+    assert [float(r["plant.heading.initial"]) for r in rows] == [0, 15, 30, 45, 60, 75, 90]
+    # Head seas force no roll; oblique seas do.
+    assert float(rows[0]["tc_joint_roll_max"]) == 0.0 and float(rows[3]["tc_joint_roll_max"]) > 0.0
+
+
+def test_fins_in_the_loop_runs_with_and_without_the_fins(tmp_path):
+    for on in ["true", "false"]:
+        run([str(RAMPSIM), "run", "examples/fins-in-the-loop.toml", "--stop-time", "30", "--start-value", f"lqr.enabled={on}", "--output-file", str(tmp_path / f"{on}.csv"), "--quiet"])
+    assert (tmp_path / "true.csv").read_text() != (tmp_path / "false.csv").read_text()
+
+
+def test_dataframes_prints_both_comparisons():
+    out = run([sys.executable, "examples/dataframes.py", "30"])
+    assert "heading 45deg: ramp pitch std" in out and "fins on: attach.dz std" in out
+
+
+def test_the_dask_sweep_equals_rampsim_sweep(tmp_path):
+    assert "the Dask table equals rampsim sweep's" in run(["bash", "examples/dask-sweep.sh", str(tmp_path)])
