@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{78cf12c6-abce-5162-8583-d696ce8cb92d}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{e08a66dc-2f37-577f-90cd-3ddb49865617}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -352,7 +352,7 @@
       <Real unit="m" min="0.5" max="100.0" start="5.0"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="cmd.heading" valueReference="73" description="commanded wave heading" causality="input" variability="continuous">
+    <ScalarVariable name="cmd.heading" valueReference="73" description="commanded wave heading (as heading.initial: 0 = waves from the T-Craft toward the Sea Base, pi/2 = beam seas)" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="-3.2" max="3.2" start="0.7853981633974483"/>
     </ScalarVariable>
     <!-- index 75 -->

@@ -241,7 +241,7 @@ fmi2_export::declare_variables! {
         .desc("commanded ramp length (held within ramp.minLength..maxLength)")
         .add(),
         cmd_heading: RealVar = b.real("cmd.heading").input(Inputs::default().cmd_heading).unit("rad").range(-3.2, 3.2).desc("commanded wave \
-            heading").add(),
+            heading (as heading.initial: 0 = waves from the T-Craft toward the Sea Base, pi/2 = beam seas)").add(),
         /// Joint spring-damper inputs, per vessel [Sea Base, T-Craft] and axis [roll, pitch, yaw].
         joint_springs: JointSpringVars = {
             let (mut k, mut c) = ([[RealVar(0); 3]; 2], [[RealVar(0); 3]; 2]);
