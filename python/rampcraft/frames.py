@@ -36,13 +36,15 @@ def _units(fmu):
     return units
 
 
-def simulate(fmu_or_system, start=None, stop=None, outputs=None, step=None, rampsim=None):
+def simulate(fmu_or_system, start=None, stop=None, outputs=None, step=None, display_units=False, rampsim=None):
     """Runs an FMU (`.fmu`: `rampsim simulate`) or a system (a TOML, SSP or OSP file:
     `rampsim run`) and returns its results as a DataFrame.
 
     `start`: start values by name (`INSTANCE.VARIABLE` for a system), numbers or text with
     a unit (`"45deg"`); `stop`: the stop time [s]; `step`: the output interval (an FMU) or
-    communication step (a system) [s]; `outputs`: the variables to record. Raises
+    communication step (a system) [s]; `outputs`: the variables to record;
+    `display_units`: Reals in their display units (degrees for angles), the units then
+    read from rampsim's header (for systems too). Raises
     RuntimeError with rampsim's message when it refuses a value or the run fails."""
     path = pathlib.Path(fmu_or_system)
     is_fmu = path.suffix.lower() == ".fmu"
@@ -55,6 +57,8 @@ def simulate(fmu_or_system, start=None, stop=None, outputs=None, step=None, ramp
         args += ["--start-value", f"{k}={v if isinstance(v, str) else repr(v) if not isinstance(v, bool) else str(v).lower()}"]
     if outputs:
         args += ["--output", ",".join(outputs)]
+    if display_units:
+        args += ["--display-units"]
     fd, out = tempfile.mkstemp(suffix=".csv", prefix="rampcraft-")
     os.close(fd)
     try:
@@ -64,7 +68,17 @@ def simulate(fmu_or_system, start=None, stop=None, outputs=None, step=None, ramp
         df = read_results(out)
     finally:
         os.unlink(out)
-    if is_fmu:
+    if display_units:
+        # "ramp.pitch [deg]": the name, and its unit into attrs.
+        units, names = {"time": "s"}, []
+        for c in df.columns:
+            name, _, unit = c.partition(" [")
+            names.append(name)
+            if unit.endswith("]"):
+                units[name] = unit[:-1]
+        df.columns = names
+        df.attrs["units"] = units
+    elif is_fmu:
         units = _units(path)
         df.attrs["units"] = {c: units[c] for c in df.columns if c in units}
         df.attrs["units"]["time"] = "s"

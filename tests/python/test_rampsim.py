@@ -76,3 +76,13 @@ def test_rampcraft_simulate_returns_rampsims_results_as_a_dataframe_with_units(f
         rampcraft.simulate(fmu, stop=1, start={"jointCase": 7}, rampsim=str(RAMPSIM))
     back = rampcraft.read_results(csv_path)
     assert np.array_equal(back.to_numpy(dtype=float), df.to_numpy(dtype=float))
+
+
+def test_rampcraft_simulate_in_display_units_gives_degrees_and_names_them(fmu_dir):
+    import rampcraft
+
+    fmu = fmu_dir / "ShipRampShip.fmu"
+    rad = rampcraft.simulate(fmu, stop=5, outputs=["ramp.pitch"], rampsim=str(RAMPSIM))
+    deg = rampcraft.simulate(fmu, stop=5, outputs=["ramp.pitch"], display_units=True, rampsim=str(RAMPSIM))
+    assert list(deg.columns) == ["time", "ramp.pitch"] and deg.attrs["units"]["ramp.pitch"] == "deg"
+    assert np.allclose(np.degrees(rad["ramp.pitch"].to_numpy()), deg["ramp.pitch"].to_numpy(), rtol=1e-12, atol=1e-12)

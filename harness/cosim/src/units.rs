@@ -38,6 +38,18 @@ pub fn real_value(md: &ModelDescription, v: &ScalarVariable, text: &str) -> Resu
     }
 }
 
+/// How a Real variable's values read in its display unit: (the unit's name, factor,
+/// offset), with display = factor × value + offset. Its declared `displayUnit` where the
+/// model description defines it, else its unit as it is (factor 1); None without a unit.
+pub fn display_of(md: &ModelDescription, v: &ScalarVariable) -> Option<(String, f64, f64)> {
+    let unit = v.unit()?;
+    let shown = v.real.as_ref().and_then(|r| r.display_unit.as_deref());
+    match shown.and_then(|d| display_units(md, Some(unit)).into_iter().find(|x| x.0 == d)) {
+        Some(d) => Some(d),
+        None => Some((unit.to_string(), 1.0, 0.0)),
+    }
+}
+
 /// The display units of a unit: (name, factor, offset).
 fn display_units(md: &ModelDescription, unit: Option<&str>) -> Vec<(String, f64, f64)> {
     let Some(unit) = unit else { return Vec::new() };

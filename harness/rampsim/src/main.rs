@@ -56,6 +56,10 @@ enum Cmd {
         /// stopping the run at the first.
         #[arg(long)]
         allow_nonfinite: bool,
+        /// Write each Real in its display unit (deg for an angle in rad, say) and name
+        /// every column's unit in the header: `ramp.pitch [deg]`.
+        #[arg(long)]
+        display_units: bool,
     },
     /// Run a system: a TOML system file, an SSP archive (.ssp) or system structure
     /// (.ssd), or an OSP system structure (OspSystemStructure.xml).
@@ -86,6 +90,10 @@ enum Cmd {
         /// stopping the run at the first.
         #[arg(long)]
         allow_nonfinite: bool,
+        /// Write each Real in its display unit (deg for an angle in rad, say) and name
+        /// every column's unit in the header: `ramp.pitch [deg]`.
+        #[arg(long)]
+        display_units: bool,
     },
     /// Run a study: one row per cell of its sweep, with the metrics computed as each run
     /// streams. Cells already in the output file are not run again.
@@ -165,6 +173,7 @@ fn main() {
             quiet,
             debug_logging,
             allow_nonfinite,
+            display_units,
         } => simulate::simulate(
             fmu,
             *start_time,
@@ -177,10 +186,11 @@ fn main() {
             *quiet,
             *debug_logging,
             *allow_nonfinite,
+            *display_units,
         ),
-        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, start_values, quiet, allow_nonfinite } => {
+        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, start_values, quiet, allow_nonfinite, display_units } => {
             let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
-            run::run_system(system, &over, start_values, output_file.as_ref(), *quiet, *allow_nonfinite)
+            run::run_system(system, &over, start_values, output_file.as_ref(), *quiet, *allow_nonfinite, *display_units)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {

@@ -19,6 +19,7 @@ pub fn run_system(
     output_file: Option<&PathBuf>,
     quiet: bool,
     allow_nonfinite: bool,
+    display_units: bool,
 ) -> Result<()> {
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
@@ -43,7 +44,7 @@ pub fn run_system(
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
-    let s = run(&fmus, &plan, output_file, quiet, false, allow_nonfinite).with_context(|| format!("running {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, false, allow_nonfinite, display_units).with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -69,10 +70,31 @@ fn count(n: usize, what: &str) -> String {
     format!("{n} {what}{}", if n == 1 { "" } else { "s" })
 }
 
-/// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers.
-pub fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: bool, debug: bool, allow_nonfinite: bool) -> cosim::Result<Summary> {
-    let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
-    let mut csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+/// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers; with
+/// `display_units`, each Real column in its display unit and the header naming the unit.
+pub fn run(
+    fmus: &[&Fmu],
+    plan: &Plan,
+    output_file: Option<&PathBuf>,
+    quiet: bool,
+    debug: bool,
+    allow_nonfinite: bool,
+    display_units: bool,
+) -> cosim::Result<Summary> {
+    let mut header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
+    let mut conv = vec![(1.0, 0.0); header.len()];
+    if display_units {
+        for (k, (r, _)) in plan.record.iter().enumerate() {
+            let md = &fmus[plan.fmu_of[r.instance]].md;
+            let var = md.model_variables.variables.iter().find(|v| v.value_reference == r.vr && v.var_type() == r.ty);
+            if let Some((unit, factor, offset)) = var.and_then(|v| cosim::units::display_of(md, v)) {
+                header[k] = format!("{} [{unit}]", header[k]);
+                conv[k] = (factor, offset);
+            }
+        }
+    }
+    let csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
+    let mut csv = InDisplayUnits { inner: csv, conv, buf: Vec::new() };
     let mut progress = Progress::default();
     let mut sim = Simulation::new(fmus, plan, debug)?;
     sim.allow_nonfinite(allow_nonfinite);
@@ -81,4 +103,32 @@ pub fn run(fmus: &[&Fmu], plan: &Plan, output_file: Option<&PathBuf>, quiet: boo
         observers.push(&mut progress);
     }
     sim.run(&mut observers)
+}
+
+/// The CSV writer with each column converted (display = factor × value + offset; the
+/// identity for columns without a display unit).
+struct InDisplayUnits {
+    inner: CsvWriter,
+    conv: Vec<(f64, f64)>,
+    buf: Vec<f64>,
+}
+
+impl Observer for InDisplayUnits {
+    fn column_kinds(&mut self, kinds: &[cosim::observer::ColumnKind]) {
+        self.inner.column_kinds(kinds);
+    }
+    fn sample_texts(&mut self, texts: &[String]) {
+        self.inner.sample_texts(texts);
+    }
+    fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> cosim::Result<()> {
+        if self.conv.iter().all(|c| *c == (1.0, 0.0)) {
+            return self.inner.sample(step, time, values);
+        }
+        self.buf.clear();
+        self.buf.extend(values.iter().zip(&self.conv).map(|(v, &(f, o))| if (f, o) == (1.0, 0.0) { *v } else { f * v + o }));
+        self.inner.sample(step, time, &self.buf)
+    }
+    fn finish(&mut self, ok: bool) -> cosim::Result<()> {
+        self.inner.finish(ok)
+    }
 }

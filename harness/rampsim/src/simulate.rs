@@ -29,6 +29,7 @@ pub fn simulate(
     quiet: bool,
     debug: bool,
     allow_nonfinite: bool,
+    display_units: bool,
 ) -> Result<()> {
     let fmu = Fmu::load(path)?;
     let de = fmu.md.default_experiment;
@@ -48,7 +49,7 @@ pub fn simulate(
     };
     let fmus = [&fmu];
     let plan = Plan::new(&fmus, &spec)?;
-    let s = run(&fmus, &plan, output_file, quiet, debug, allow_nonfinite).with_context(|| format!("simulating {}", path.display()))?;
+    let s = run(&fmus, &plan, output_file, quiet, debug, allow_nonfinite, display_units).with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }

@@ -760,3 +760,27 @@ fn an_fmus_error_is_one_message() {
     // The rows before the failing step are kept.
     assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 50);
 }
+
+/// `--display-units`: Reals in their display units, every unit named in the header.
+#[test]
+fn display_units_convert_the_columns_and_name_the_units() {
+    let d = tmp("display-units");
+    let plant = fmu("ShipRampShip");
+    let (a, b) = (d.join("a.csv"), d.join("b.csv"));
+    for (out, extra) in [(&a, None), (&b, Some("--display-units"))] {
+        let mut args = vec!["simulate", plant.to_str().unwrap(), "--stop-time", "20", "--output", "ramp.pitch,attach.dz,jointCase", "--quiet"];
+        args.extend(["--output-file", out.to_str().unwrap()]);
+        args.extend(extra);
+        let o = rampsim(&args);
+        assert!(o.status.success(), "{}", text(&o).1);
+    }
+    let (ta, tb) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
+    assert_eq!(tb.lines().next().unwrap(), "time,ramp.pitch [deg],attach.dz [m],jointCase");
+    for (la, lb) in ta.lines().zip(tb.lines()).skip(1) {
+        let (ra, rb): (Vec<f64>, Vec<f64>) =
+            (la.split(',').map(|x| x.parse().unwrap()).collect(), lb.split(',').map(|x| x.parse().unwrap()).collect());
+        assert_eq!(ra[0], rb[0]);
+        assert!((ra[1].to_degrees() - rb[1]).abs() <= 1e-12 * rb[1].abs().max(1.0), "{la} / {lb}");
+        assert_eq!((ra[2], ra[3]), (rb[2], rb[3]), "columns without a display unit are unchanged");
+    }
+}
