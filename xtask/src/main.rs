@@ -324,5 +324,23 @@ fn bench(_args: &[String]) -> Result<()> {
             b / a
         );
     }
+    // As a user runs them: whole processes writing their CSV, medians of five.
+    let rampsim = root().join("target/release/rampsim");
+    run(cargo().args(["build", "--release", "--quiet", "-p", "rampsim"]), "building rampsim")?;
+    let out = Command::new(venv()?)
+        .current_dir(root())
+        .arg("tests/python/bench_processes.py")
+        .arg(&rampsim)
+        .arg(steps)
+        .arg(&trivial)
+        .arg(&es)
+        .output()
+        .context("timing whole processes")?;
+    if !out.status.success() {
+        bail!("the whole-process timing failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    for l in String::from_utf8_lossy(&out.stdout).lines().filter(|l| !l.contains('=')) {
+        println!("{l}");
+    }
     Ok(())
 }
