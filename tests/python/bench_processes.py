@@ -17,7 +17,8 @@ import sys
 from fmpy import simulate_fmu
 from fmpy.util import write_csv
 r = simulate_fmu(sys.argv[1], fmi_type="CoSimulation", stop_time=float(sys.argv[2]), output_interval=0.1)
-write_csv(sys.argv[3], r)
+if sys.argv[3] != "-":
+    write_csv(sys.argv[3], r)
 """
 
 
@@ -39,9 +40,14 @@ def main():
             out_r, out_f = Path(d) / f"{name}-rampsim.csv", Path(d) / f"{name}-fmpy.csv"
             r = median_seconds([rampsim, "simulate", fmu, "--stop-time", str(stop), "--output-interval", "0.1", "--output-file", str(out_r), "--quiet"])
             f = median_seconds([sys.executable, "-c", FMPY, fmu, str(stop), str(out_f)])
+            # fmpy's CSV writing takes most of its time; without it, its run alone.
+            g = median_seconds([sys.executable, "-c", FMPY, fmu, str(stop), "-"])
             rows = sum(1 for _ in out_r.open()) - 1
-            print(f"{name}, {steps} steps, {rows} rows written, median of {RUNS} whole processes: rampsim simulate {r:.3f} s, fmpy simulate_fmu {f:.3f} s: {f / r:.0f}x")
-            print(f"PROCESS_{name}={r},{f}")
+            print(
+                f"{name}, {steps} steps, {rows} rows, median of {RUNS} whole processes: rampsim simulate writing its CSV {r:.3f} s; "
+                f"fmpy simulate_fmu with write_csv {f:.3f} s ({f / r:.0f}x), without writing {g:.3f} s ({g / r:.0f}x)"
+            )
+            print(f"PROCESS_{name}={r},{f},{g}")
 
 
 main()
