@@ -122,9 +122,18 @@ def _done(rampsim, study, path):
     return set(json.loads(_run([rampsim, "sweep", str(study), "--output-file", str(p), "--check"])))
 
 
+def _frame(out, ran):
+    from .frames import read_results
+
+    df = read_results(out)
+    df.attrs["cells_run"] = ran
+    return df
+
+
 def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=False):
-    """Runs `study` on Dask into `output_file` (resuming a partial one); returns the
-    number of cells run."""
+    """Runs `study` on Dask into `output_file` (resuming a partial one); returns the whole
+    table as a pandas DataFrame (`rampcraft.read_results`), with the number of cells this
+    call ran in `attrs["cells_run"]`."""
     local = scheduler.startswith("local:")
     if local and not scheduler.split(":", 1)[1].isdigit() or not local and "://" not in scheduler:
         raise ValueError(f"--scheduler {scheduler!r}: give local:N (N worker processes) or the address of a scheduler, tcp://HOST:PORT")
@@ -146,7 +155,7 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         prov.pop("header", None)
         pathlib.Path(str(out) + ".provenance.json").write_text(json.dumps(prov, indent=2) + "\n")
     if not todo:
-        return 0
+        return _frame(out, 0)
     if scheduler.startswith("local:"):
         n = int(scheduler.split(":", 1)[1])
         # The worker processes ignore Ctrl-C (they inherit the ignoring): this process
@@ -194,7 +203,7 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
             raise RuntimeError(f"{len(todo) - written} cells did not come back")
         _done(rampsim, study, out)  # rows in cell order after a resume
         bar.close(written, workers, out)
-        return written
+        return _frame(out, written)
     finally:
         client.close()
         if cluster is not None:

@@ -115,3 +115,15 @@ def test_ctrl_c_stops_the_dask_command_without_a_traceback_and_keeps_the_rows(tm
     kept = len((tmp_path / "p.csv").read_text().splitlines()) - 1
     assert f"rampcraft: stopped; {kept} rows kept in p.csv" in rest, rest
     assert 1 <= kept < 12
+
+
+def test_sweep_returns_the_table_as_a_dataframe(tmp_path):
+    out = tmp_path / "s.csv"
+    df = rampcraft.sweep(str(SMOKE), str(out), scheduler="local:2", rampsim=str(RAMPSIM), quiet=True)
+    assert df.attrs["cells_run"] == 9 and len(df) == 9
+    assert df.equals(rampcraft.read_results(out))
+    want = rampcraft.read_results(rampsim_sweep(SMOKE, tmp_path / "local.csv") and tmp_path / "local.csv")
+    assert df.equals(want)
+    # Resumed with nothing left to run: the same table, no cells run.
+    again = rampcraft.sweep(str(SMOKE), str(out), scheduler="local:2", rampsim=str(RAMPSIM), quiet=True)
+    assert again.attrs["cells_run"] == 0 and again.equals(df)
