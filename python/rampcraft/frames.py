@@ -13,8 +13,11 @@ from .sweep import find_rampsim
 
 
 def read_results(path):
-    """A results table as a DataFrame: a run's CSV (`time` first, Strings as text) or a
-    sweep's table (`cell`, `configuration`, the swept variables, the metrics, `error`)."""
+    """A results table as a DataFrame: a run's CSV or Parquet file (`time` first, Strings
+    as text) or a sweep's table (`cell`, `configuration`, the swept variables, the
+    metrics, `error`)."""
+    if str(path).lower().endswith(".parquet"):
+        return pd.read_parquet(path)
     # round_trip: the numbers rampsim wrote, bit for bit (pandas' default parser is not).
     df = pd.read_csv(path, keep_default_na=False, na_values=["NaN", "nan"], float_precision="round_trip")
     if "configuration" in df.columns:

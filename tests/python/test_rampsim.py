@@ -86,3 +86,14 @@ def test_rampcraft_simulate_in_display_units_gives_degrees_and_names_them(fmu_di
     deg = rampcraft.simulate(fmu, stop=5, outputs=["ramp.pitch"], display_units=True, rampsim=str(RAMPSIM))
     assert list(deg.columns) == ["time", "ramp.pitch"] and deg.attrs["units"]["ramp.pitch"] == "deg"
     assert np.allclose(np.degrees(rad["ramp.pitch"].to_numpy()), deg["ramp.pitch"].to_numpy(), rtol=1e-12, atol=1e-12)
+
+
+def test_rampsims_parquet_reads_in_pandas_as_its_csv_does(fmu_dir, tmp_path):
+    import rampcraft
+
+    fmu = fmu_dir / "ShipRampShip.fmu"
+    for name in ["r.csv", "r.parquet"]:
+        subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--stop-time", "20", "--output", "ramp.pitch,jointCase,attach.dz", "--output-file", str(tmp_path / name), "--quiet"], check=True)
+    a, b = rampcraft.read_results(tmp_path / "r.csv"), rampcraft.read_results(tmp_path / "r.parquet")
+    assert list(a.columns) == list(b.columns) and str(b["jointCase"].dtype) == "int64"
+    assert np.array_equal(a.to_numpy(dtype=float), b.to_numpy(dtype=float))

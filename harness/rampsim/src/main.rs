@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 mod export;
 mod info;
+mod parquet_out;
 mod plot;
 mod progress;
 mod run;
@@ -60,6 +61,9 @@ enum Cmd {
         /// every column's unit in the header: `ramp.pitch [deg]`.
         #[arg(long)]
         display_units: bool,
+        /// csv or parquet (default: parquet for an --output-file named .parquet, else csv).
+        #[arg(long)]
+        output_format: Option<String>,
     },
     /// Run a system: a TOML system file, an SSP archive (.ssp) or system structure
     /// (.ssd), or an OSP system structure (OspSystemStructure.xml).
@@ -94,6 +98,9 @@ enum Cmd {
         /// every column's unit in the header: `ramp.pitch [deg]`.
         #[arg(long)]
         display_units: bool,
+        /// csv or parquet (default: parquet for an --output-file named .parquet, else csv).
+        #[arg(long)]
+        output_format: Option<String>,
     },
     /// Run a study: one row per cell of its sweep, with the metrics computed as each run
     /// streams. Cells already in the output file are not run again.
@@ -174,6 +181,7 @@ fn main() {
             debug_logging,
             allow_nonfinite,
             display_units,
+            output_format,
         } => simulate::simulate(
             fmu,
             *start_time,
@@ -187,10 +195,24 @@ fn main() {
             *debug_logging,
             *allow_nonfinite,
             *display_units,
+            output_format.as_deref(),
         ),
-        Cmd::Run { system, output_file, start_time, stop_time, step_size, output, start_values, quiet, allow_nonfinite, display_units } => {
+        Cmd::Run {
+            system,
+            output_file,
+            start_time,
+            stop_time,
+            step_size,
+            output,
+            start_values,
+            quiet,
+            allow_nonfinite,
+            display_units,
+            output_format,
+        } => {
             let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
-            run::run_system(system, &over, start_values, output_file.as_ref(), *quiet, *allow_nonfinite, *display_units)
+            run::Output::new(output_file.as_ref(), output_format.as_deref(), *display_units)
+                .and_then(|out| run::run_system(system, &over, start_values, &out, *quiet, *allow_nonfinite))
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {

@@ -12,15 +12,7 @@ use fmi_import::md::Causality;
 use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 
-pub fn run_system(
-    path: &Path,
-    over: &Overrides,
-    start_values: &[String],
-    output_file: Option<&PathBuf>,
-    quiet: bool,
-    allow_nonfinite: bool,
-    display_units: bool,
-) -> Result<()> {
+pub fn run_system(path: &Path, over: &Overrides, start_values: &[String], out: &Output, quiet: bool, allow_nonfinite: bool) -> Result<()> {
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
@@ -44,7 +36,7 @@ pub fn run_system(
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
-    let s = run(&fmus, &plan, output_file, quiet, false, allow_nonfinite, display_units).with_context(|| format!("running {}", path.display()))?;
+    let s = run(&fmus, &plan, out, quiet, false, allow_nonfinite).with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
@@ -70,17 +62,37 @@ fn count(n: usize, what: &str) -> String {
     format!("{n} {what}{}", if n == 1 { "" } else { "s" })
 }
 
-/// Runs a plan with a CSV writer (and a progress bar unless quiet) as its observers; with
-/// `display_units`, each Real column in its display unit and the header naming the unit.
-pub fn run(
-    fmus: &[&Fmu],
-    plan: &Plan,
-    output_file: Option<&PathBuf>,
-    quiet: bool,
-    debug: bool,
-    allow_nonfinite: bool,
-    display_units: bool,
-) -> cosim::Result<Summary> {
+/// Where and how a run's results are written.
+pub struct Output<'a> {
+    /// The file (None: CSV on standard output).
+    pub file: Option<&'a PathBuf>,
+    /// Parquet instead of CSV (asked for, or the file named `.parquet`).
+    pub parquet: bool,
+    /// Each Real in its display unit, the header naming every unit.
+    pub display_units: bool,
+}
+
+impl<'a> Output<'a> {
+    /// The output for `file` in `format` (`csv`, `parquet`, or None: by the file's name).
+    pub fn new(file: Option<&'a PathBuf>, format: Option<&str>, display_units: bool) -> anyhow::Result<Self> {
+        let by_name = file.is_some_and(|f| f.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")));
+        let parquet = match format {
+            None => by_name,
+            Some("csv") => false,
+            Some("parquet") => true,
+            Some(f) => anyhow::bail!("--output-format {f}: give csv or parquet"),
+        };
+        if parquet && file.is_none() {
+            anyhow::bail!("--output-format parquet needs --output-file (Parquet is not written to standard output)");
+        }
+        Ok(Output { file, parquet, display_units })
+    }
+}
+
+/// Runs a plan with a results writer (CSV or Parquet; and a progress bar unless quiet) as
+/// its observers.
+pub fn run(fmus: &[&Fmu], plan: &Plan, out: &Output, quiet: bool, debug: bool, allow_nonfinite: bool) -> cosim::Result<Summary> {
+    let display_units = out.display_units;
     let mut header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let mut conv = vec![(1.0, 0.0); header.len()];
     if display_units {
@@ -93,8 +105,11 @@ pub fn run(
             }
         }
     }
-    let csv = CsvWriter::create(output_file.map(|p| p.as_path()), &header)?;
-    let mut csv = InDisplayUnits { inner: csv, conv, buf: Vec::new() };
+    let inner: Box<dyn Observer> = match (out.parquet, out.file) {
+        (true, Some(f)) => Box::new(crate::parquet_out::ParquetWriter::create(f, &header)?),
+        _ => Box::new(CsvWriter::create(out.file.map(|p| p.as_path()), &header)?),
+    };
+    let mut csv = InDisplayUnits { inner, conv, buf: Vec::new() };
     let mut progress = Progress::default();
     let mut sim = Simulation::new(fmus, plan, debug)?;
     sim.allow_nonfinite(allow_nonfinite);
@@ -108,7 +123,7 @@ pub fn run(
 /// The CSV writer with each column converted (display = factor × value + offset; the
 /// identity for columns without a display unit).
 struct InDisplayUnits {
-    inner: CsvWriter,
+    inner: Box<dyn Observer>,
     conv: Vec<(f64, f64)>,
     buf: Vec<f64>,
 }

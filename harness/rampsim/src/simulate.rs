@@ -30,7 +30,9 @@ pub fn simulate(
     debug: bool,
     allow_nonfinite: bool,
     display_units: bool,
+    output_format: Option<&str>,
 ) -> Result<()> {
+    let out = crate::run::Output::new(output_file, output_format, display_units)?;
     let fmu = Fmu::load(path)?;
     let de = fmu.md.default_experiment;
     let start = start_time.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
@@ -49,7 +51,7 @@ pub fn simulate(
     };
     let fmus = [&fmu];
     let plan = Plan::new(&fmus, &spec)?;
-    let s = run(&fmus, &plan, output_file, quiet, debug, allow_nonfinite, display_units).with_context(|| format!("simulating {}", path.display()))?;
+    let s = run(&fmus, &plan, &out, quiet, debug, allow_nonfinite).with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }

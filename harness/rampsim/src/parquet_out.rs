@@ -1,0 +1,159 @@
+//! Results as Parquet (`--output-format parquet`): one column per recorded variable, typed
+//! (Reals as DOUBLE, Integers and Booleans as INT64, Strings as UTF-8 text), `time`
+//! first. Rows are written in row groups of [`ROW_GROUP`] as the run goes, so memory stays
+//! bounded, and what was recorded is written and the file closed also when the run fails.
+
+use cosim::observer::{ColumnKind, Observer};
+use parquet::basic::{LogicalType, Repetition, Type as Physical};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
+use std::fs::File;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Rows per row group.
+pub const ROW_GROUP: usize = 65_536;
+
+pub struct ParquetWriter {
+    /// The file, until the schema is known (the column kinds come before the first sample).
+    file: Option<File>,
+    writer: Option<SerializedFileWriter<File>>,
+    names: Vec<String>,
+    kinds: Vec<ColumnKind>,
+    time: Vec<f64>,
+    numbers: Vec<Vec<f64>>,
+    texts: Vec<Vec<String>>,
+    pending_texts: Vec<String>,
+}
+
+fn err(e: impl std::fmt::Display) -> cosim::Error {
+    cosim::Error::Csv(format!("writing Parquet: {e}"))
+}
+
+impl ParquetWriter {
+    /// A writer to `path` for the columns `names` (after `time`).
+    pub fn create(path: &Path, names: &[String]) -> cosim::Result<Self> {
+        let file = File::create(path).map_err(|e| err(format!("{}: {e}", path.display())))?;
+        Ok(ParquetWriter {
+            file: Some(file),
+            writer: None,
+            names: names.to_vec(),
+            kinds: vec![ColumnKind::Number; names.len()],
+            time: Vec::new(),
+            numbers: vec![Vec::new(); names.len()],
+            texts: vec![Vec::new(); names.len()],
+            pending_texts: Vec::new(),
+        })
+    }
+
+    /// The file writer, opened with the schema on first use.
+    fn writer(&mut self) -> cosim::Result<&mut SerializedFileWriter<File>> {
+        if self.writer.is_none() {
+            let file = self.file.take().ok_or_else(|| err("the file is closed"))?;
+            self.writer = Some(self.open(file)?);
+        }
+        self.writer.as_mut().ok_or_else(|| err("the file is closed"))
+    }
+
+    fn open(&self, file: File) -> cosim::Result<SerializedFileWriter<File>> {
+        let col = |name: &str, kind: ColumnKind| -> cosim::Result<Arc<Type>> {
+            let b = match kind {
+                ColumnKind::Number => Type::primitive_type_builder(name, Physical::DOUBLE),
+                ColumnKind::Whole => Type::primitive_type_builder(name, Physical::INT64),
+                ColumnKind::Text => Type::primitive_type_builder(name, Physical::BYTE_ARRAY).with_logical_type(Some(LogicalType::String)),
+            };
+            Ok(Arc::new(b.with_repetition(Repetition::REQUIRED).build().map_err(err)?))
+        };
+        let mut fields = vec![col("time", ColumnKind::Number)?];
+        for (n, k) in self.names.iter().zip(&self.kinds) {
+            fields.push(col(n, *k)?);
+        }
+        let schema = Arc::new(Type::group_type_builder("schema").with_fields(fields).build().map_err(err)?);
+        SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build())).map_err(err)
+    }
+
+    /// Writes the held rows as one row group.
+    fn flush_group(&mut self) -> cosim::Result<()> {
+        if self.time.is_empty() {
+            return Ok(());
+        }
+        let time = std::mem::take(&mut self.time);
+        let numbers = std::mem::take(&mut self.numbers);
+        let texts = std::mem::take(&mut self.texts);
+        let kinds = self.kinds.clone();
+        let w = self.writer()?;
+        let mut rg = w.next_row_group().map_err(err)?;
+        let mut k = 0usize;
+        while let Some(mut c) = rg.next_column().map_err(err)? {
+            if k == 0 {
+                c.typed::<DoubleType>().write_batch(&time, None, None).map_err(err)?;
+            } else {
+                let i = k - 1;
+                match kinds[i] {
+                    ColumnKind::Number => {
+                        c.typed::<DoubleType>().write_batch(&numbers[i], None, None).map_err(err)?;
+                    }
+                    ColumnKind::Whole => {
+                        let v: Vec<i64> = numbers[i].iter().map(|x| *x as i64).collect();
+                        c.typed::<Int64Type>().write_batch(&v, None, None).map_err(err)?;
+                    }
+                    ColumnKind::Text => {
+                        let v: Vec<ByteArray> = texts[i].iter().map(|t| ByteArray::from(t.as_str())).collect();
+                        c.typed::<ByteArrayType>().write_batch(&v, None, None).map_err(err)?;
+                    }
+                }
+            }
+            c.close().map_err(err)?;
+            k += 1;
+        }
+        rg.close().map_err(err)?;
+        let n = self.names.len();
+        self.numbers = numbers
+            .into_iter()
+            .map(|mut v| {
+                v.clear();
+                v
+            })
+            .collect();
+        self.texts = vec![Vec::new(); n];
+        Ok(())
+    }
+}
+
+impl Observer for ParquetWriter {
+    fn column_kinds(&mut self, kinds: &[ColumnKind]) {
+        if kinds.len() == self.kinds.len() && self.writer.is_none() {
+            self.kinds = kinds.to_vec();
+        }
+    }
+    fn sample_texts(&mut self, texts: &[String]) {
+        self.pending_texts.clear();
+        self.pending_texts.extend_from_slice(texts);
+    }
+    fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> cosim::Result<()> {
+        self.time.push(time);
+        for (i, v) in values.iter().enumerate() {
+            if self.kinds[i] == ColumnKind::Text {
+                self.texts[i].push(self.pending_texts.get(i).cloned().unwrap_or_default());
+            } else {
+                self.numbers[i].push(*v);
+            }
+        }
+        if self.time.len() >= ROW_GROUP {
+            self.flush_group()?;
+        }
+        Ok(())
+    }
+    fn finish(&mut self, _ok: bool) -> cosim::Result<()> {
+        // What was recorded is written, also when the run failed.
+        self.flush_group()?;
+        // A run without a sample still leaves a valid file (the schema, no rows).
+        self.writer()?;
+        if let Some(w) = self.writer.take() {
+            w.close().map_err(err)?;
+        }
+        Ok(())
+    }
+}
