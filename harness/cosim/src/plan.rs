@@ -333,7 +333,30 @@ impl Plan {
             (0..names.len()).collect()
         };
         let mut inputs = Vec::new();
-        let input_table = spec.input_table.clone();
+        let mut input_table = spec.input_table.clone();
+        // A column named "cmd.heading [deg]" holds values in that unit (the variable's own or
+        // a display unit): converted here, where the variable is looked up.
+        if let Some(tab) = &mut input_table {
+            for col in 0..tab.names.len() {
+                let Some((base, unit)) = tab.names[col].strip_suffix(']').and_then(|n| n.rsplit_once(" [")) else { continue };
+                let (base, unit) = (base.trim().to_string(), unit.trim().to_string());
+                let md = &fmus[fmu_of[0]].md;
+                let var =
+                    md.variable(&base).ok_or_else(|| Error::System(format!("input file: column \"{}\": no variable \"{base}\"", tab.names[col])))?;
+                if var.var_type() != VarType::Real {
+                    return Err(Error::System(format!(
+                        "input file: column \"{}\": a unit is for Real inputs, and \"{base}\" is not one",
+                        tab.names[col]
+                    )));
+                }
+                let (f, o) =
+                    crate::units::unit_map(md, var, &unit).map_err(|e| Error::System(format!("input file: column \"{}\": {e}", tab.names[col])))?;
+                if (f, o) != (1.0, 0.0) {
+                    tab.columns[col].iter_mut().for_each(|x| *x = (*x - o) / f);
+                }
+                tab.names[col] = base;
+            }
+        }
         if let Some(tab) = &input_table {
             for (col, n) in tab.names.iter().enumerate() {
                 let (v, c) = lookup(fmus, &names, &fmu_of, &names[0], n, "input file")?;

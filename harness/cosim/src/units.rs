@@ -38,6 +38,26 @@ pub fn real_value(md: &ModelDescription, v: &ScalarVariable, text: &str) -> Resu
     }
 }
 
+/// The (factor, offset) that read `unit` as a Real variable's own unit: (1, 0) for the
+/// unit itself, a display unit's as the model description defines it (value = (display −
+/// offset) / factor); an error naming the units the variable takes otherwise.
+pub fn unit_map(md: &ModelDescription, v: &ScalarVariable, unit: &str) -> Result<(f64, f64), String> {
+    let own = v.unit();
+    if Some(unit) == own {
+        return Ok((1.0, 0.0));
+    }
+    if let Some((_, f, o)) = display_units(md, own).into_iter().find(|d| d.0 == unit) {
+        return Ok((f, o));
+    }
+    let mut u: Vec<String> = own.map(|u| vec![u.to_string()]).unwrap_or_default();
+    u.extend(display_units(md, own).iter().map(|d| d.0.clone()));
+    Err(format!(
+        "\"{unit}\" is not a unit of \"{}\" ({})",
+        v.name,
+        if u.is_empty() { "it declares no unit".to_string() } else { format!("it takes {}", u.join(" or ")) }
+    ))
+}
+
 /// How a Real variable's values read in its display unit: (the unit's name, factor,
 /// offset), with display = factor × value + offset. Its declared `displayUnit` where the
 /// model description defines it, else its unit as it is (factor 1); None without a unit.

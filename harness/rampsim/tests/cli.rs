@@ -784,3 +784,46 @@ fn display_units_convert_the_columns_and_name_the_units() {
         assert_eq!((ra[2], ra[3]), (rb[2], rb[3]), "columns without a display unit are unchanged");
     }
 }
+
+/// An input file's column may name its unit: "cmd.heading [deg]" gives the same run as the
+/// column in radians; a unit the variable does not take is named.
+#[test]
+fn an_input_files_column_may_be_in_a_display_unit() {
+    let d = tmp("input-units");
+    let plant = fmu("ShipRampShip");
+    let (deg, rad) = (d.join("deg.csv"), d.join("rad.csv"));
+    std::fs::write(&deg, "time,cmd.heading [deg]\n0,0\n10,90\n").unwrap();
+    std::fs::write(&rad, format!("time,cmd.heading\n0,0\n10,{:?}\n", std::f64::consts::FRAC_PI_2)).unwrap();
+    let out = |input: &std::path::Path, name: &str| {
+        let csv = d.join(name);
+        let o = rampsim(&[
+            "simulate",
+            plant.to_str().unwrap(),
+            "--stop-time",
+            "20",
+            "--input-file",
+            input.to_str().unwrap(),
+            "--output",
+            "heading,ramp.pitch",
+            "--output-file",
+            csv.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        std::fs::read_to_string(csv).unwrap()
+    };
+    let (a, b) = (out(&deg, "a.csv"), out(&rad, "b.csv"));
+    for (la, lb) in a.lines().zip(b.lines()).skip(1) {
+        for (x, y) in la.split(',').zip(lb.split(',')) {
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{la} / {lb}");
+        }
+    }
+    std::fs::write(&deg, "time,cmd.heading [furlong]\n0,0\n").unwrap();
+    let o = rampsim(&["simulate", plant.to_str().unwrap(), "--stop-time", "1", "--input-file", deg.to_str().unwrap(), "--quiet"]);
+    assert!(
+        text(&o).1.contains("column \"cmd.heading [furlong]\": \"furlong\" is not a unit of \"cmd.heading\" (it takes rad or deg)"),
+        "{}",
+        text(&o).1
+    );
+}
