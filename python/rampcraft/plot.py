@@ -4,15 +4,18 @@ import subprocess
 from .sweep import find_rampsim
 
 
-def plot(table, output_file, output=None, x=None, y=None, configuration=None, title=None, rampsim=None):
+def plot(table, output_file, output=None, x=None, y=None, configuration=None, title=None, polar=False, angle_unit=None, rampsim=None):
     """Draws `table` (a run's CSV or a sweep's table) into the PNG `output_file`, as
     `rampsim plot` does: `output` a list of columns, `x`/`y` the swept variables of a sweep
-    (both: a heat map), `configuration` the one a heat map shows. Returns the PNG's path;
+    (both: a heat map), `configuration` the one a heat map shows, `polar` a polar plot over
+    `x` (a heading; `angle_unit` "deg" or "rad"). Returns the PNG's path;
     raises RuntimeError with rampsim's message on a bad table or column."""
     args = [find_rampsim(rampsim), "plot", str(table), "--output-file", str(output_file)]
     if output:
         args += ["--output", ",".join(output)]
-    for flag, v in (("--x", x), ("--y", y), ("--configuration", configuration), ("--title", title)):
+    if polar:
+        args += ["--polar"]
+    for flag, v in (("--x", x), ("--y", y), ("--configuration", configuration), ("--title", title), ("--angle-unit", angle_unit)):
         if v is not None:
             args += [flag, str(v)]
     r = subprocess.run(args, capture_output=True, text=True)

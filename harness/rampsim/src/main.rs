@@ -151,6 +151,14 @@ enum Cmd {
         configuration: Option<String>,
         #[arg(long)]
         title: Option<String>,
+        /// A polar plot over --x (a heading): one metric over its largest, a curve per
+        /// configuration.
+        #[arg(long)]
+        polar: bool,
+        /// The unit of --x on a polar plot, deg or rad (default: rad if every value is
+        /// within 2 pi).
+        #[arg(long)]
+        angle_unit: Option<String>,
     },
     /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
     ExportSsp { system: PathBuf, out: PathBuf },
@@ -227,7 +235,7 @@ fn main() {
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
-        Cmd::Plot { table, output_file, output, x, y, configuration, title } => plot::plot(&plot::PlotArgs {
+        Cmd::Plot { table, output_file, output, x, y, configuration, title, polar, angle_unit } => plot::plot(&plot::PlotArgs {
             table,
             output_file,
             output,
@@ -235,6 +243,8 @@ fn main() {
             y: y.as_deref(),
             configuration: configuration.as_deref(),
             title: title.as_deref(),
+            polar: *polar,
+            angle_unit: angle_unit.as_deref(),
         }),
     };
     if let Err(e) = r {

@@ -26,6 +26,10 @@ pub struct PlotArgs<'a> {
     pub y: Option<&'a str>,
     pub configuration: Option<&'a str>,
     pub title: Option<&'a str>,
+    /// A polar plot over x, a heading: each metric over its largest, a curve per configuration.
+    pub polar: bool,
+    /// The unit of x on a polar plot: "deg" or "rad" (default: rad if every |x| <= 2π).
+    pub angle_unit: Option<&'a str>,
 }
 
 pub fn plot(a: &PlotArgs) -> Result<()> {
@@ -117,7 +121,7 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
         c
     };
     let x = pick(a.x, swept.first().copied(), "x")?;
-    let two = a.y.is_some() || (a.x.is_none() && swept.len() >= 2);
+    let two = !a.polar && (a.y.is_some() || (a.x.is_none() && swept.len() >= 2));
     if two {
         let y = pick(a.y, swept.get(1).copied(), "y")?;
         let metric = chosen(t, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
@@ -159,6 +163,40 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
     let cols = chosen(t, a.output, metrics.clone(), a.table)?;
     too_many(cols.len(), a.table)?;
     let kx = t.names.iter().position(|c| *c == x).unwrap_or(0);
+    if a.polar {
+        let [metric] = cols.as_slice() else { bail!("a polar plot shows one metric: give one with --output") };
+        let km = t.names.iter().position(|c| c == metric).unwrap_or(0);
+        let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+        let xs: Vec<f64> = t.rows.iter().map(|r| num(&r[kx])).collect();
+        let to_deg = match a.angle_unit {
+            Some("deg") => 1.0,
+            Some("rad") => 180.0 / std::f64::consts::PI,
+            Some(u) => bail!("--angle-unit {u}: give deg or rad"),
+            None if xs.iter().all(|x| x.abs() <= 2.0 * std::f64::consts::PI + 1e-9) => 180.0 / std::f64::consts::PI,
+            None => 1.0,
+        };
+        let top = t.rows.iter().map(|r| num(&r[km]).abs()).filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+        if top <= 0.0 {
+            bail!("{}: {metric} is zero or missing in every row: nothing to draw", a.table.display());
+        }
+        let series: Vec<(String, Vec<(f64, f64)>)> = confs
+            .iter()
+            .map(|c| {
+                let mut pts: Vec<(f64, f64)> = t
+                    .rows
+                    .iter()
+                    .filter(|r| r[1] == *c)
+                    .map(|r| (num(&r[kx]) * to_deg, num(&r[km]).abs() / top))
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                pts.sort_by(|p, q| p.0.total_cmp(&q.0));
+                (if c.is_empty() { metric.to_string() } else { c.clone() }, pts)
+            })
+            .collect();
+        let refs: Vec<(&str, Vec<(f64, f64)>)> = series.iter().map(|(n, p)| (n.as_str(), p.clone())).collect();
+        let title = a.title.map(String::from).unwrap_or_else(|| format!("{metric} over {x} (0 deg to the right, 90 deg up)"));
+        return plots::polar(a.output_file, &title, &refs, &format!("{metric} / its largest ({top:.4})"));
+    }
     let series: Vec<Vec<Line>> = cols
         .iter()
         .map(|m| {

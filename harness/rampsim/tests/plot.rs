@@ -72,6 +72,24 @@ fn a_runs_csv_and_a_sweeps_table_become_figures() {
     assert!(mink > 0.3, "a heat map fills its grid: {mink}");
     assert!(png_stats(&line).2 > 0.02);
 
+    // A polar plot over heading (radians in this table).
+    let polar = d.join("polar.png");
+    let o = rampsim(&[
+        "plot",
+        table.to_str().unwrap(),
+        "--output-file",
+        polar.to_str().unwrap(),
+        "--polar",
+        "--x",
+        "plant.heading.initial",
+        "--output",
+        "pitch_amplitude",
+    ]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let (pw, ph, pink) = png_stats(&polar);
+    assert_eq!((pw, ph), (900, 560));
+    assert!(pink > 0.01);
+
     // Bad requests are named.
     let o = rampsim(&["plot", csv.to_str().unwrap(), "--output-file", one.to_str().unwrap(), "--output", "attach.dzz"]);
     assert_eq!(o.status.code(), Some(2));
