@@ -53,7 +53,13 @@ fn usage() -> ! {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let r = if args.first().map(String::as_str) == Some("operability") {
+    // A signal stops the runs between steps (cosim::interrupt); the error path below says
+    // what was kept.
+    if let Err(e) = ctrlc::set_handler(cosim::interrupt::request) {
+        eprintln!("paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly");
+    }
+    let operability = args.first().map(String::as_str) == Some("operability");
+    let r = if operability {
         let study = args.get(1).map(PathBuf::from).unwrap_or_else(|| root().join("studies/operability-north-atlantic.toml"));
         operability::run(&root(), &study)
     } else {
@@ -71,6 +77,15 @@ fn main() {
         main_job(&fmu_dir, &out, Scale { quick })
     };
     if let Err(e) = r {
+        if cosim::interrupt::requested() {
+            eprintln!("paper: stopped by a signal");
+            if operability {
+                eprintln!("paper: the finished cells are kept in results/operability/cells.csv; run the same command again to resume");
+            } else {
+                eprintln!("paper: the studies run in memory and write their report at the end: nothing of this run was written");
+            }
+            std::process::exit(130);
+        }
         eprintln!("paper: error: {e:#}");
         std::process::exit(1);
     }
