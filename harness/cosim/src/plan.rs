@@ -383,6 +383,23 @@ impl Plan {
                 if links.iter().any(|l| l.to == v) {
                     return Err(Error::System(format!("input file: input \"{n}\" is also connected")));
                 }
+                // Every value of the file within the FMU's declared range, named by its row
+                // (not as an interpolated value at some time of the run).
+                if let Some(var) = fmus[fmu_of[0]].md.variable(n) {
+                    let (min, max) = var.range();
+                    let out = tab.columns[col].iter().enumerate().find(|(_, x)| min.is_some_and(|m| **x < m) || max.is_some_and(|m| **x > m));
+                    if let Some((k, x)) = out {
+                        let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
+                        return Err(Error::System(format!(
+                            "input file: row {} (time {}): column \"{n}\" = {x} is outside its declared range (min {}, max {} in {}'s model description)",
+                            k + 1,
+                            tab.time[k],
+                            bound(min),
+                            bound(max),
+                            fmus[fmu_of[0]].md.model_name
+                        )));
+                    }
+                }
                 inputs.push((v, col, held));
             }
         }

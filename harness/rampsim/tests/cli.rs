@@ -827,3 +827,17 @@ fn an_input_files_column_may_be_in_a_display_unit() {
         text(&o).1
     );
 }
+
+/// An input file's value outside the FMU's declared range is refused by its row and time
+/// before the run, not found later as an interpolated value.
+#[test]
+fn an_out_of_range_input_file_value_is_named_by_its_row() {
+    let d = tmp("input-range");
+    let input = d.join("in.csv");
+    std::fs::write(&input, "time,wave.amplitude\n0,0.5\n5,25\n").unwrap();
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "10", "--input-file", input.to_str().unwrap(), "--quiet"]);
+    let err = text(&o).1;
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("input file: row 2 (time 5): column \"wave.amplitude\" = 25 is outside its declared range (min 0, max 20"), "{err}");
+    assert!(!err.contains("fmi2DoStep"), "refused before the run: {err}");
+}
