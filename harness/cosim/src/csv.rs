@@ -310,24 +310,38 @@ pub struct TextTable {
     pub rows: Vec<Vec<String>>,
 }
 
+/// A row's line in its file and its cells.
+type LineCells = (usize, Vec<String>);
+
+/// A table's header and its rows, each with the line it starts on and as long as the
+/// header (at most [`fmi_import::archive::MAX_TABLE`] bytes; a byte-order mark skipped;
+/// lines starting with `#` skipped where `comments`).
+fn read_rows(path: &Path, comments: bool) -> Result<(Vec<String>, Vec<LineCells>)> {
+    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let bad = |line: usize, msg: String| table_error(path, line, msg);
+    let mut records = Records::new(text, comments);
+    let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file has no header".into()))?;
+    let mut rows = Vec::new();
+    while let Some((line, cells)) = records.next(&bad)? {
+        if cells.len() != names.len() {
+            return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
+        }
+        rows.push((line, cells));
+    }
+    Ok((names, rows))
+}
+
+fn table_error(path: &Path, line: usize, msg: String) -> Error {
+    Error::Csv(format!("{}, line {line}: {msg}", path.display()))
+}
+
 impl TextTable {
     /// Reads the table at `path` (at most [`fmi_import::archive::MAX_TABLE`] bytes); every
     /// row must be as long as the header.
     pub fn read(path: &Path) -> Result<Self> {
-        let text =
-            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
-        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-        let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
-        let mut records = Records::new(text, false);
-        let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file has no header".into()))?;
-        let mut rows = Vec::new();
-        while let Some((line, cells)) = records.next(&bad)? {
-            if cells.len() != names.len() {
-                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
-            }
-            rows.push(cells);
-        }
-        Ok(TextTable { names, rows })
+        let (names, rows) = read_rows(path, false)?;
+        Ok(TextTable { names, rows: rows.into_iter().map(|r| r.1).collect() })
     }
 
     /// A column as numbers (NaN where a cell is not one), or None if there is no such column.
@@ -350,29 +364,22 @@ pub struct NumberTable {
 impl NumberTable {
     /// Reads the table at `path`; every cell must be a finite number and every row as long as the header.
     pub fn read(path: &Path) -> Result<Self> {
-        let text =
-            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
-        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-        let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
-        let mut records = Records::new(text, true);
-        let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file has no header".into()))?;
-        let mut rows = Vec::new();
-        while let Some((line, cells)) = records.next(&bad)? {
-            if cells.len() != names.len() {
-                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
-            }
-            let row = cells
-                .iter()
-                .zip(&names)
-                .map(|(c, n)| {
-                    c.parse::<f64>()
-                        .ok()
-                        .filter(|x| x.is_finite())
-                        .ok_or_else(|| bad(line, format!("\"{c}\" in column \"{n}\" is not a finite number")))
-                })
-                .collect::<Result<Vec<f64>>>()?;
-            rows.push(row);
-        }
+        let (names, records) = read_rows(path, true)?;
+        let rows = records
+            .iter()
+            .map(|(line, cells)| {
+                cells
+                    .iter()
+                    .zip(&names)
+                    .map(|(c, n)| {
+                        c.parse::<f64>()
+                            .ok()
+                            .filter(|x| x.is_finite())
+                            .ok_or_else(|| table_error(path, *line, format!("\"{c}\" in column \"{n}\" is not a finite number")))
+                    })
+                    .collect::<Result<Vec<f64>>>()
+            })
+            .collect::<Result<_>>()?;
         Ok(NumberTable { names, rows })
     }
 }

@@ -7,6 +7,7 @@ use fmi2_abi::*;
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// The functions of an FMI 2.0 Co-Simulation binary this master calls.
@@ -184,6 +185,8 @@ pub struct LogContext {
     pub echo_info: bool,
     /// The text of the last message logged with status Error or Fatal, for the error of the failing call.
     pub last_error: Mutex<String>,
+    /// Set when `last_error` holds a message: the calls read the lock only then.
+    pub logged: AtomicBool,
 }
 
 unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
@@ -201,6 +204,7 @@ unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_
                     l.push_str("; ");
                 }
                 l.push_str(&msg);
+                c.logged.store(true, Ordering::Relaxed);
             }
         } else if status != 0 || c.echo_info {
             eprintln!("[{}] {} {cat}: {msg}", c.instance, st);
@@ -307,7 +311,8 @@ impl<'lib> Instance<'lib> {
     /// `fmi2Instantiate` for Co-Simulation; `echo_info` also switches on the FMU's debug
     /// logging (its `loggingOn` argument).
     pub fn new(lib: &'lib Library, name: &str, guid: &str, resource_uri: &str, echo_info: bool) -> Result<Self> {
-        let log = Box::new(LogContext { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()) });
+        let log =
+            Box::new(LogContext { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()), logged: AtomicBool::new(false) });
         let sink = Box::new(LogSink { sink: Some(log_sink), ctx: &*log as *const LogContext as *mut c_void });
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(fmi2_logger_shim),
@@ -338,7 +343,13 @@ impl<'lib> Instance<'lib> {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });
         }
-        if let Some(logged) = log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)).filter(|s| !s.is_empty()) {
+        if let Some(logged) = log
+            .logged
+            .swap(false, Ordering::Relaxed)
+            .then(|| log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)))
+            .flatten()
+            .filter(|s| !s.is_empty())
+        {
             eprintln!("[{name}] fmi2Instantiate: {logged}");
         }
         Ok(Instance { lib, c, name: name.to_string(), time: 0.0, _callbacks: callbacks, _sink: sink, log })
@@ -354,7 +365,12 @@ impl<'lib> Instance<'lib> {
 
     fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
         let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
-        let logged = self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
+        // The lock only when the call logged an error (every get, set and step comes here).
+        let logged = if self.log.logged.swap(false, Ordering::Relaxed) {
+            self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default()
+        } else {
+            String::new()
+        };
         match st {
             fmi2Status::fmi2OK | fmi2Status::fmi2Warning | fmi2Status::fmi2Discard | fmi2Status::fmi2Pending => {
                 // An error logged by a call that reports none is still shown.

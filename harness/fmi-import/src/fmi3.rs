@@ -14,6 +14,7 @@ use std::collections::HashMap;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 type Inst = *mut c_void;
@@ -217,6 +218,8 @@ struct Log3 {
     instance: String,
     echo_info: bool,
     last_error: Mutex<String>,
+    /// Set when `last_error` holds a message: the calls read the lock only then.
+    logged: AtomicBool,
 }
 
 unsafe extern "C" fn log3(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
@@ -232,6 +235,7 @@ unsafe extern "C" fn log3(env: *mut c_void, status: c_int, category: *const c_ch
                     l.push_str("; ");
                 }
                 l.push_str(&msg);
+                c.logged.store(true, Ordering::Relaxed);
             }
         } else if status != 0 || c.echo_info {
             eprintln!("[{}] {} {cat}: {msg}", c.instance, status_name(status));
@@ -270,7 +274,7 @@ impl<'lib> Instance3<'lib> {
     /// `fmi3InstantiateCoSimulation` without event mode, early return or intermediate
     /// update; `resource_dir` is the unpacked `resources/` folder (FMI 3.0 passes a path).
     pub fn new(lib: &'lib Library3, types: &'lib TypeMap, name: &str, token: &str, resource_dir: &Path, echo_info: bool) -> Result<Self> {
-        let log = Box::new(Log3 { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()) });
+        let log = Box::new(Log3 { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()), logged: AtomicBool::new(false) });
         let cs = |s: &str| CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")));
         let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
         let (n, t, r) = (cs(name)?, cs(token)?, cs(&res)?);
@@ -296,14 +300,25 @@ impl<'lib> Instance3<'lib> {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
             return Err(Error::Fmi { instance: name.into(), function: "fmi3InstantiateCoSimulation", status: "NULL", time: 0.0, message: why });
         }
-        if let Some(logged) = log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)).filter(|s| !s.is_empty()) {
+        if let Some(logged) = log
+            .logged
+            .swap(false, Ordering::Relaxed)
+            .then(|| log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)))
+            .flatten()
+            .filter(|s| !s.is_empty())
+        {
             eprintln!("[{name}] fmi3InstantiateCoSimulation: {logged}");
         }
         Ok(Instance3 { lib, c, name: name.to_string(), time: 0.0, types, experiment: (None, 0.0, None), log })
     }
 
     fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
-        let logged = self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default();
+        // The lock only when the call logged an error (every get, set and step comes here).
+        let logged = if self.log.logged.swap(false, Ordering::Relaxed) {
+            self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default()
+        } else {
+            String::new()
+        };
         match status {
             0..=2 => {
                 if !logged.is_empty() {

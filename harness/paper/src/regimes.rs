@@ -117,8 +117,7 @@ pub fn at(r: &[(f64, f64)], w: f64) -> f64 {
 pub const TILT_SEED_RAD: f64 = 1e-6;
 
 fn tilt_alone(fmus: &Fmus, a: f64, span: f64) -> Result<TiltAlone> {
-    let mut opts = plant_opts(a, &[("heading.initial", TILT_SEED_RAD), ("cmd.heading", TILT_SEED_RAD)]);
-    opts.stop = Some(span);
+    let opts = plant_opts(a, &[("heading.initial", TILT_SEED_RAD), ("cmd.heading", TILT_SEED_RAD)]).stop_at(span);
     let s = regimes_run(fmus, "PR", opts)?;
     let (roll, pitch) = (s.col("plant.joint.tc.roll")?, s.col("plant.joint.tc.pitch")?);
     let (early, late) = (s.window(0.0, span / 3.0), s.window(2.0 * span / 3.0, span));
@@ -177,8 +176,7 @@ fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continu
         columns: vec![rows.iter().map(|r| r.1).collect()],
     };
     let stop = hold * seq.len() as f64;
-    let mut opts = plant_opts(levels[0], &[]).input(input);
-    opts.stop = Some(stop);
+    let opts = plant_opts(levels[0], &[]).input(input).stop_at(stop);
     let s: Series = regimes_run(fmus, configuration, opts).with_context(|| format!("continuation sweep {name}"))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("continuation sweep {name} stopped early: {why}");
@@ -208,8 +206,7 @@ fn chaos(fmus: &Fmus, a: f64, span: f64) -> Result<Chaos> {
 /// power by band of ω0.
 fn long_run(fmus: &Fmus, configuration: &str, q: &str, a: f64, span: f64) -> Result<Chaos> {
     let go = |beta: f64| -> Result<Series> {
-        let mut opts = plant_opts(a, &[("heading.initial", beta), ("cmd.heading", beta)]);
-        opts.stop = Some(span);
+        let opts = plant_opts(a, &[("heading.initial", beta), ("cmd.heading", beta)]).stop_at(span);
         let s = regimes_run(fmus, configuration, opts)?;
         match &s.stopped {
             Some(why) => anyhow::bail!("{q} at a = {a} m ({configuration}) stopped early: {why}"),
@@ -232,8 +229,7 @@ fn long_run(fmus: &Fmus, configuration: &str, q: &str, a: f64, span: f64) -> Res
 /// PR at amplitude `a` with the cross turned, as [`chaos`]'s runs otherwise.
 fn cross_turned(fmus: &Fmus, a: f64, span: f64) -> Result<CrossTurned> {
     let (roll, yaw) = ("plant.joint.tc.roll", "plant.joint.tc.yaw");
-    let mut opts = plant_opts(a, &[]);
-    opts.stop = Some(span);
+    let opts = plant_opts(a, &[]).stop_at(span);
     let r = regimes_run(fmus, "PR cross turned", opts);
     // The plant refuses a step in which the ramp folds over, and says when.
     let s = match r {
@@ -320,8 +316,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let pr_roll_linear = [crate::frequency::pr_roll_response(None)?, crate::frequency::pr_roll_response(Some(STIFF_TC_ROLL))?];
     let small_span = scale.secs(1200.0, 400.0);
     let pr_roll_small = par_map(&[0.01, 0.02, 0.05, 0.1, 0.2], "PR at small amplitudes", |&a| -> Result<(f64, f64)> {
-        let mut opts = plant_opts(a, &[]);
-        opts.stop = Some(small_span);
+        let opts = plant_opts(a, &[]).stop_at(small_span);
         let s = regimes_run(fmus, "PR", opts)?;
         if let Some(why) = &s.stopped {
             anyhow::bail!("PR at a = {a} m stopped early: {why}");
@@ -384,8 +379,7 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
         // The amplitude rises from 0.5 m to 0.9 m over the first third (a start from rest
         // at 0.9 m throws the ramp over), then holds.
         let input = InputTable { names: vec!["wave.amplitude".into()], time: vec![0.0, stop / 3.0, stop], columns: vec![vec![0.5, 0.9, 0.9]] };
-        let mut opts = plant_opts(0.5, &extra).input(input);
-        opts.stop = Some(stop);
+        let opts = plant_opts(0.5, &extra).input(input).stop_at(stop);
         let r = regimes_run(fmus, "P seakeeping", opts);
         // A fold-over is an outcome of the run, shown as such (NaN).
         let s = match r {

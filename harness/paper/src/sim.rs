@@ -84,6 +84,11 @@ impl RunOpts {
     pub fn starts(list: &[(&str, f64)]) -> Self {
         RunOpts { starts: starts(list), ..Default::default() }
     }
+    /// With `stop` as the stop time in place of the study's.
+    pub fn stop_at(mut self, stop: f64) -> Self {
+        self.stop = Some(stop);
+        self
+    }
     /// With `quick` as the stop time in the quick job; the study's own otherwise.
     pub fn quick_stop(mut self, scale: crate::Scale, quick: f64) -> Self {
         if scale.quick {

@@ -607,11 +607,6 @@ pub fn fin_run(fmus: &Fmus, study: &PaperStudy, cell: &cosim_study::Cell, opts: 
     Ok(s)
 }
 
-/// The fin study's cells of configuration `name`, in seed order.
-fn fin_cells<'a>(study: &'a PaperStudy, name: &str) -> Result<Vec<&'a cosim_study::Cell>> {
-    study.cells_of(name)
-}
-
 /// `studies/paper/fins.toml`, with 2 seeds in the quick job.
 pub fn fin_study(scale: Scale) -> Result<PaperStudy> {
     PaperStudy::read_with("fins", |f| {
@@ -628,7 +623,7 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // Per seed: off, on, off in the "unity power" sea, and off and on in the paper's
     // white-noise realisation of the same Saelid sea (wave.saelid.realisation = 2).
     let confs = ["off", "on", "off, unity power", "off, white noise", "on, white noise"];
-    let by_conf: Vec<Vec<&cosim_study::Cell>> = confs.iter().map(|c| fin_cells(&study, c)).collect::<Result<_>>()?;
+    let by_conf: Vec<Vec<&cosim_study::Cell>> = confs.iter().map(|c| study.cells_of(c)).collect::<Result<_>>()?;
     let n_seeds = by_conf[0].len();
     let items: Vec<&cosim_study::Cell> = (0..n_seeds).flat_map(|i| by_conf.iter().map(move |c| c[i])).collect();
     let runs: Vec<Series> = par_map(&items, "fins", |cell| fin_run(fmus, &study, cell, RunOpts::default().quick_stop(scale, 200.0)))
@@ -665,7 +660,7 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // at the two vessels as if the sea were one component at ω₀. In regular waves of other
     // frequencies (the same amplitude, so the same linear range) that reading is wrong.
     let reg_study = PaperStudy::read("fins-regular")?;
-    let (off, on) = (fin_cells(&reg_study, "off")?, fin_cells(&reg_study, "on")?);
+    let (off, on) = (reg_study.cells_of("off")?, reg_study.cells_of("on")?);
     let freq: Vec<&cosim_study::Cell> = off.iter().zip(&on).flat_map(|(a, b)| [*a, *b]).collect();
     let reg: Vec<Series> =
         par_map(&freq, "fins in regular waves", |cell| fin_run(fmus, &reg_study, cell, RunOpts::default().quick_stop(scale, 150.0)))

@@ -79,28 +79,26 @@ impl ParquetWriter {
         if self.time.is_empty() {
             return Ok(());
         }
-        let time = std::mem::take(&mut self.time);
-        let numbers = std::mem::take(&mut self.numbers);
-        let texts = std::mem::take(&mut self.texts);
-        let kinds = self.kinds.clone();
-        let w = self.writer()?;
+        self.writer()?;
+        // Disjoint fields: the writer borrowed mutably, the held rows read.
+        let Some(w) = self.writer.as_mut() else { return Err(err("the file is closed")) };
         let mut rg = w.next_row_group().map_err(err)?;
         let mut k = 0usize;
         while let Some(mut c) = rg.next_column().map_err(err)? {
             if k == 0 {
-                c.typed::<DoubleType>().write_batch(&time, None, None).map_err(err)?;
+                c.typed::<DoubleType>().write_batch(&self.time, None, None).map_err(err)?;
             } else {
                 let i = k - 1;
-                match kinds[i] {
+                match self.kinds[i] {
                     ColumnKind::Number => {
-                        c.typed::<DoubleType>().write_batch(&numbers[i], None, None).map_err(err)?;
+                        c.typed::<DoubleType>().write_batch(&self.numbers[i], None, None).map_err(err)?;
                     }
                     ColumnKind::Whole => {
-                        let v: Vec<i64> = numbers[i].iter().map(|x| *x as i64).collect();
+                        let v: Vec<i64> = self.numbers[i].iter().map(|x| *x as i64).collect();
                         c.typed::<Int64Type>().write_batch(&v, None, None).map_err(err)?;
                     }
                     ColumnKind::Text => {
-                        let v: Vec<ByteArray> = texts[i].iter().map(|t| ByteArray::from(t.as_str())).collect();
+                        let v: Vec<ByteArray> = self.texts[i].iter().map(|t| ByteArray::from(t.as_str())).collect();
                         c.typed::<ByteArrayType>().write_batch(&v, None, None).map_err(err)?;
                     }
                 }
@@ -109,15 +107,9 @@ impl ParquetWriter {
             k += 1;
         }
         rg.close().map_err(err)?;
-        let n = self.names.len();
-        self.numbers = numbers
-            .into_iter()
-            .map(|mut v| {
-                v.clear();
-                v
-            })
-            .collect();
-        self.texts = vec![Vec::new(); n];
+        self.time.clear();
+        self.numbers.iter_mut().for_each(Vec::clear);
+        self.texts.iter_mut().for_each(Vec::clear);
         Ok(())
     }
 }

@@ -64,6 +64,13 @@ fn chosen<'t>(t: &'t TextTable, asked: &[String], default: Vec<&'t str>, path: &
         .collect()
 }
 
+/// Panel titles: the figure's title (`--title`, or the table's file name) and the first
+/// column on the first panel, the column alone on the others.
+fn panel_titles(a: &PlotArgs, cols: &[&str]) -> Vec<String> {
+    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
+    cols.iter().enumerate().map(|(i, c)| if i == 0 { format!("{title}: {c}") } else { c.to_string() }).collect()
+}
+
 fn too_many(n: usize, path: &Path) -> Result<()> {
     if n > MAX_PANELS {
         bail!("{}: {n} columns to plot, more than the {MAX_PANELS} panels of one figure: choose some with --output A,B,...", path.display());
@@ -79,8 +86,7 @@ fn run_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
     too_many(cols.len(), a.table)?;
     let time = t.numbers("time").unwrap_or_default();
     let data: Vec<Vec<f64>> = cols.iter().map(|c| t.numbers(c).unwrap_or_default()).collect();
-    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
-    let titles: Vec<String> = cols.iter().enumerate().map(|(i, c)| if i == 0 { format!("{title}: {c}") } else { c.to_string() }).collect();
+    let titles = panel_titles(a, &cols);
     let panels: Vec<Panel> = cols
         .iter()
         .zip(&data)
@@ -218,8 +224,7 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
                 .collect()
         })
         .collect();
-    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
-    let titles: Vec<String> = cols.iter().enumerate().map(|(i, m)| if i == 0 { format!("{title}: {m}") } else { m.to_string() }).collect();
+    let titles = panel_titles(a, &cols);
     let panels: Vec<Panel> = cols
         .iter()
         .zip(&series)

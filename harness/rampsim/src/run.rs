@@ -109,7 +109,8 @@ pub fn run(fmus: &[&Fmu], plan: &Plan, out: &Output, quiet: bool, debug: bool, a
         (true, Some(f)) => Box::new(crate::parquet_out::ParquetWriter::create(f, &header)?),
         _ => Box::new(CsvWriter::create(out.file.map(|p| p.as_path()), &header)?),
     };
-    let mut csv = InDisplayUnits { inner, conv, buf: Vec::new() };
+    let identity = conv.iter().all(|c| *c == (1.0, 0.0));
+    let mut csv = InDisplayUnits { inner, conv, identity, buf: Vec::new() };
     let mut progress = Progress::default();
     let mut sim = Simulation::new(fmus, plan, debug)?;
     sim.allow_nonfinite(allow_nonfinite);
@@ -125,6 +126,8 @@ pub fn run(fmus: &[&Fmu], plan: &Plan, out: &Output, quiet: bool, debug: bool, a
 struct InDisplayUnits {
     inner: Box<dyn Observer>,
     conv: Vec<(f64, f64)>,
+    /// No column converts: samples pass as they are.
+    identity: bool,
     buf: Vec<f64>,
 }
 
@@ -136,7 +139,7 @@ impl Observer for InDisplayUnits {
         self.inner.sample_texts(texts);
     }
     fn sample(&mut self, step: u64, time: f64, values: &[f64]) -> cosim::Result<()> {
-        if self.conv.iter().all(|c| *c == (1.0, 0.0)) {
+        if self.identity {
             return self.inner.sample(step, time, values);
         }
         self.buf.clear();

@@ -7,7 +7,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 mod common;
-use common::{fmu, fmu_entries, rampsim, root, text, tmp};
+use common::{fmu, fmu_entries, rampsim, root, text, tmp, FOLD_OVER};
 
 #[test]
 fn info_prints_the_variables() {
@@ -738,21 +738,9 @@ fn an_fmus_error_is_one_message() {
     let csv = d.join("o.csv");
     let plant = fmu("ShipRampShip");
     // PR with the cross turned folds over within 20 s at a = 0.3 m.
-    let o = rampsim(&[
-        "simulate",
-        plant.to_str().unwrap(),
-        "--stop-time",
-        "60",
-        "--start-value",
-        "jointCase=2",
-        "--start-value",
-        "joint.rollAxis=2",
-        "--start-value",
-        "wave.amplitude=0.3",
-        "--output-file",
-        csv.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let mut args = vec!["simulate", plant.to_str().unwrap(), "--stop-time", "60", "--output-file", csv.to_str().unwrap(), "--quiet"];
+    args.extend(FOLD_OVER);
+    let o = rampsim(&args);
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.matches("the ramp folds over").count(), 1, "{err}");

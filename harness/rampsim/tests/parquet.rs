@@ -7,7 +7,7 @@
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 mod common;
-use common::{fmu, rampsim, text, tmp};
+use common::{fmu, rampsim, text, tmp, FOLD_OVER};
 
 /// The file's rows as text cells, as the CSV writes them.
 fn rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
@@ -74,23 +74,10 @@ fn a_failing_run_keeps_its_rows_in_a_valid_parquet_file() {
     let d = tmp("parquet-fail");
     let pq = d.join("f.parquet");
     let plant = fmu("ShipRampShip");
-    let o = rampsim(&[
-        "simulate",
-        plant.to_str().unwrap(),
-        "--stop-time",
-        "60",
-        "--start-value",
-        "jointCase=2",
-        "--start-value",
-        "joint.rollAxis=2",
-        "--start-value",
-        "wave.amplitude=0.3",
-        "--output",
-        "ramp.pitch",
-        "--output-file",
-        pq.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let mut args =
+        vec!["simulate", plant.to_str().unwrap(), "--stop-time", "60", "--output", "ramp.pitch", "--output-file", pq.to_str().unwrap(), "--quiet"];
+    args.extend(FOLD_OVER);
+    let o = rampsim(&args);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
     let (names, got) = rows(&pq);
     assert_eq!(names, ["time", "ramp.pitch"]);

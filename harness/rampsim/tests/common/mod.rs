@@ -67,3 +67,7 @@ pub fn fmu_entries() -> Vec<(String, Vec<u8>)> {
     }
     v
 }
+
+/// Start values under which the plant folds over within 20 s (PR, the joints' cross turned,
+/// a = 0.3 m): a run that fails mid-way.
+pub const FOLD_OVER: [&str; 6] = ["--start-value", "jointCase=2", "--start-value", "joint.rollAxis=2", "--start-value", "wave.amplitude=0.3"];
