@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{e08a66dc-2f37-577f-90cd-3ddb49865617}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{4b115a4b-069a-50e8-b8ce-75be7098de81}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -614,6 +614,10 @@
     <!-- index 139 -->
     <ScalarVariable name="joint.rollAxis" valueReference="138" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="hydro.wavePose" valueReference="139" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -69,6 +69,73 @@ pub struct RegimesStudy {
     /// pitch half range \[deg\] with viscous pitch damping ζ on one vessel alone: (which,
     /// ζ, value).
     pub bem_damping: Vec<(&'static str, f64, f64)>,
+    /// The PR sweep again with each hull's wave loads evaluated at its rest pose
+    /// (`hydro.wavePose = 2`): the loads' dependence on the motion removed, nothing else.
+    pub loads_at_rest: Continuation,
+    /// The PR T-Craft joint roll per metre of wave amplitude against the wave frequency,
+    /// at a small and at the calibrated amplitude, with the linear model's.
+    pub roll_frequency: RollFrequency,
+}
+
+/// The PR T-Craft joint roll per metre of amplitude over a scan of the wave frequency
+/// (separate runs from rest, the rest as the long runs).
+#[derive(Clone, Debug)]
+pub struct RollFrequency {
+    /// The amplitudes scanned \[m\]: a small one, the calibrated one and one past the
+    /// window.
+    pub amplitudes: [f64; 3],
+    /// Per frequency (rad/s): the half range over the run's second half per metre of
+    /// amplitude \[deg/m\] at each amplitude (NaN where the run stopped early), and the
+    /// linear model's amplitude per metre.
+    pub points: Vec<(f64, [f64; 3], f64)>,
+    pub span: f64,
+}
+
+impl RollFrequency {
+    /// The frequency of the largest response per metre at amplitude `k` (0 or 1), and it.
+    pub fn peak(&self, k: usize) -> (f64, f64) {
+        self.points.iter().filter(|p| p.1[k].is_finite()).fold((f64::NAN, f64::NEG_INFINITY), |m, p| if p.1[k] > m.1 { (p.0, p.1[k]) } else { m })
+    }
+
+    /// The linear model's peak nearest 0.79 rad/s (the resonance the roll scan straddles).
+    pub fn resonance(&self) -> f64 {
+        let lin: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0, p.2)).collect();
+        crate::frequency::peaks(&lin).iter().map(|p| p.0).min_by(|a, b| (a - 0.79).abs().total_cmp(&(b - 0.79).abs())).unwrap_or(f64::NAN)
+    }
+
+    /// At amplitude `k`, the mean of the response over the linear model's on the side
+    /// below [`Self::resonance`] and on the side above it (each within 0.1 rad/s).
+    pub fn sides(&self, k: usize) -> (f64, f64) {
+        let wr = self.resonance();
+        let mean = |keep: &dyn Fn(f64) -> bool| {
+            let r: Vec<f64> = self.points.iter().filter(|p| keep(p.0) && p.1[k].is_finite()).map(|p| p.1[k] / p.2).collect();
+            r.iter().sum::<f64>() / r.len() as f64
+        };
+        (mean(&|w| w < wr && w >= wr - 0.1), mean(&|w| w > wr && w <= wr + 0.1))
+    }
+
+    /// The half-power band of the response at amplitude `k`: the run of frequencies about
+    /// the peak where the response per metre is at least half the peak's, (lowest, highest).
+    pub fn band(&self, k: usize) -> (f64, f64) {
+        let (w, v) = self.peak(k);
+        let Some(i) = self.points.iter().position(|p| p.0 == w) else { return (f64::NAN, f64::NAN) };
+        let keep = |j: usize| self.points[j].1[k] >= v / 2.0;
+        let (mut lo, mut hi) = (i, i);
+        while lo > 0 && keep(lo - 1) {
+            lo -= 1;
+        }
+        while hi + 1 < self.points.len() && keep(hi + 1) {
+            hi += 1;
+        }
+        (self.points[lo].0, self.points[hi].0)
+    }
+}
+
+/// The frequencies of the roll scan \[rad/s\]: 0.60 to 0.90 and the wave's own.
+pub fn roll_scan_omegas() -> Vec<f64> {
+    let mut w: Vec<f64> = (0..16).map(|i| 0.60 + 0.02 * i as f64).chain([OMEGA]).collect();
+    w.sort_by(f64::total_cmp);
+    w
 }
 
 /// PR in head seas seeded by a heading of 1e-6 rad at one amplitude: the sea forces no
@@ -302,6 +369,18 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
             hold,
         )?,
     ];
+    let loads_at_rest = sweep(
+        fmus,
+        &SweepDef {
+            name: "pr_loads_at_rest",
+            what: "PR T-Craft joint roll, half range [deg], wave loads at the hulls' rest poses",
+            configuration: "PR loads at rest",
+            quantity: "plant.joint.tc.roll",
+        },
+        &pr_levels,
+        hold,
+    )?;
+    let roll_frequency = roll_frequency(fmus, [0.1, a_cal, 0.5], scale.secs(1200.0, 300.0))?;
     let span = scale.secs(6000.0, 600.0);
     let pr_roll = vec![chaos(fmus, a_cal, span)?, chaos(fmus, 0.6, span)?];
     let sweep_long = vec![
@@ -404,11 +483,113 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
         es_starts,
         sb_roll_k,
         bem_damping,
+        loads_at_rest,
+        roll_frequency,
     })
 }
 
+/// The PR T-Craft joint roll per metre over [`roll_scan_omegas`] at two amplitudes, each
+/// run from rest for `span`, measured over its second half.
+fn roll_frequency(fmus: &Fmus, amplitudes: [f64; 3], span: f64) -> Result<RollFrequency> {
+    let omegas = roll_scan_omegas();
+    let items: Vec<(f64, f64)> = omegas.iter().flat_map(|&w| amplitudes.map(|a| (w, a))).collect();
+    let vals = par_map(&items, "PR roll against the wave frequency", |&(w, a)| -> Result<f64> {
+        let s = regimes_run(fmus, "PR", plant_opts(a, &[("wave.frequency", w)]).stop_at(span))?;
+        if s.stopped.is_some() {
+            return Ok(f64::NAN);
+        }
+        let win = s.window(span / 2.0, span);
+        Ok(half_range(&s.col("plant.joint.tc.roll")?[win]) * DEG / a)
+    })
+    .into_iter()
+    .collect::<Result<Vec<f64>>>()?;
+    let linear = crate::frequency::pr_roll_response(None)?;
+    let points = omegas.iter().enumerate().map(|(i, &w)| (w, [vals[3 * i], vals[3 * i + 1], vals[3 * i + 2]], at(&linear, w))).collect();
+    Ok(RollFrequency { amplitudes, points, span })
+}
+
+/// The two runs that locate the PR large roll's nonlinearity: the sweep with the loads at
+/// rest, and the roll's resonance against frequency at a small and the calibrated sea.
+fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
+    let c = &r.loads_at_rest;
+    let pairs: Vec<(f64, f64, f64)> = model.up.iter().zip(&c.up).map(|(m, x)| (m.0, m.1, x.1)).collect();
+    let worst = pairs.iter().map(|p| (p.2 - p.1).abs() / p.1.abs().max(1e-9)).fold(0.0f64, f64::max);
+    let window = |v: &[(f64, f64)]| v.iter().fold((0.0, 0.0), |m: (f64, f64), p| if p.1 > m.1 { *p } else { m });
+    let (wm, wr) = (window(&model.up), window(&c.up));
+    let mut t = format!(
+        "\n### Where the PR large roll's nonlinearity is\n\nThe wave loads on each hull depend on its horizontal position (the \
+         phase of the sea there) and its yaw (the relative heading): a nonlinearity of the loads. `hydro.wavePose = 2` evaluates them at \
+         each hull's rest pose, as the linear model does, and leaves everything else. The PR sweep run so (`regimes/pr_loads_at_rest`): \
+         its largest half range on the sweep up is {:.2} deg at a = {:.3} m, against {:.2} deg at {:.3} m with the model's loads; level \
+         by level the two sweeps differ by at most {:.0} %, so {}.\n\n| a [m] | sweep up, model | sweep up, loads at rest |\n|---|---|---|\n",
+        wr.1,
+        wr.0,
+        wm.1,
+        wm.0,
+        100.0 * worst,
+        if worst <= 0.15 {
+            "the loads' dependence on the motion plays no part in the window: the nonlinearity that makes it is the mechanics' (the \
+             bodies' large rotations and the joints' geometry)"
+        } else {
+            "the loads' dependence on the motion shapes the window"
+        }
+    );
+    for (a, m, x) in &pairs {
+        t.push_str(&format!("| {a:.3} | {m:.2} | {x:.2} |\n"));
+    }
+    t.push_str("\n![PR sweep with the loads at rest](regime_pr_loads_at_rest.png)\n");
+    let f = &r.roll_frequency;
+    let wr = f.resonance();
+    let at_wave = |k: usize| f.points.iter().find(|p| p.0 == OMEGA).map_or(f64::NAN, |p| p.1[k] / p.2);
+    let sides: Vec<(f64, f64)> = (0..3).map(|k| f.sides(k)).collect();
+    let per: Vec<String> = (0..3)
+        .map(|k| {
+            format!(
+                "a = {:.3} m: {:.2} below, {:.2} above, {:.2} at the wave",
+                f.amplitudes[k],
+                sides[k].0,
+                sides[k].1,
+                at_wave(k)
+            )
+        })
+        .collect();
+    let softens = sides[0].0 < 1.2 && sides[1].0 > 1.5 && sides[1].1 < 1.0;
+    t.push_str(&format!(
+        "\nThe roll against the wave frequency (separate runs from rest, {:.0} s each, the second half measured; `regimes/pr_roll_frequency`). \
+         The linear model's resonance nearest the wave is at {wr:.2} rad/s. The mean of the roll over the linear roll on the side below it \
+         (within 0.1 rad/s) and on the side above, and at the wave: {}.{}\n\n| ω [rad/s] | linear [deg/m] | a = {:.2} m | a = {:.3} m | \
+         a = {:.2} m |\n|---|---|---|---|---|\n",
+        f.span,
+        per.join("; "),
+        if softens {
+            format!(
+                " The small sea is the linear response on both sides. At the calibrated sea the roll is amplified below the resonance and \
+                 reduced above it: the resonance leans to lower frequencies with amplitude (it softens) and so reaches the wave below it, \
+                 where the roll is {:.1} times the linear one. A resonance that bends onto the forcing frequency is what makes a jump up on a \
+                 slow amplitude sweep and two coexisting states at its foot. At a = {:.2} m the amplification below the resonance is \
+                 smaller ({:.2}); why it falls back there these runs do not show. Which of the bodies' rotation terms and the joints' \
+                 geometry softens the resonance the plant offers no switch to separate.",
+                at_wave(1),
+                f.amplitudes[2],
+                sides[2].0
+            )
+        } else {
+            " The roll is not amplified below the resonance and reduced above it: no softening shows in these runs.".to_string()
+        },
+        f.amplitudes[0],
+        f.amplitudes[1],
+        f.amplitudes[2]
+    ));
+    for (w, v, l) in &f.points {
+        let cell = |x: f64| if x.is_finite() { format!("{x:.2}") } else { "stopped".into() };
+        t.push_str(&format!("| {w:.3} | {l:.2} | {} | {} | {} |\n", cell(v[0]), cell(v[1]), cell(v[2])));
+    }
+    t.push_str("\n![PR roll against the wave frequency](pr_roll_frequency.png)\n");
+    t
+}
+
 pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
-    for c in &r.sweeps {
+    for c in r.sweeps.iter().chain([&r.loads_at_rest]) {
         let (ux, uy): (Vec<f64>, Vec<f64>) = c.up.iter().copied().unzip();
         let (dx, dy): (Vec<f64>, Vec<f64>) = c.down.iter().copied().unzip();
         let title = format!("{}: swept up then down, {} s per level", c.what, c.hold);
@@ -418,6 +599,23 @@ pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
             &[Panel { title: &title, y_label: "half range [deg]", lines: vec![("sweep up", &ux, &uy), ("sweep down", &dx, &dy)] }],
         )?;
     }
+    let f = &r.roll_frequency;
+    let w: Vec<f64> = f.points.iter().map(|p| p.0).collect();
+    let lin: Vec<f64> = f.points.iter().map(|p| p.2).collect();
+    let small: Vec<f64> = f.points.iter().map(|p| p.1[0]).collect();
+    let cal: Vec<f64> = f.points.iter().map(|p| p.1[1]).collect();
+    let big: Vec<f64> = f.points.iter().map(|p| p.1[2]).collect();
+    let (l0, l1, l2) =
+        (format!("a = {:.2} m", f.amplitudes[0]), format!("a = {:.3} m (calibrated)", f.amplitudes[1]), format!("a = {:.2} m", f.amplitudes[2]));
+    lines(
+        &out.join("pr_roll_frequency.png"),
+        "wave frequency [rad/s]",
+        &[Panel {
+            title: "PR T-Craft joint roll per metre of wave amplitude",
+            y_label: "half range per amplitude [deg/m]",
+            lines: vec![("linear model", &w, &lin), (&l0, &w, &small), (&l1, &w, &cal), (&l2, &w, &big)],
+        }],
+    )?;
     Ok(())
 }
 
@@ -565,6 +763,7 @@ pub fn text(r: &RegimesStudy) -> String {
         ));
         if c.name == "pr_tc_joint_roll" {
             t.push_str(&linear_text(r, c));
+            t.push_str(&mechanism_text(r, c));
         }
     }
     t.push_str("### The PR T-Craft joint roll over a long run\n\n");
@@ -761,6 +960,24 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
                 "tc_joint_pitch_half_range_deg": x.pitch_deg, "tc_joint_roll_max_first_third_deg": x.early_deg,
                 "tc_joint_roll_max_last_third_deg": x.late_deg, "growth": x.growth(), "stopped": x.stopped}))
             .collect::<Vec<_>>()),
+    );
+    let c = &r.loads_at_rest;
+    regimes.insert(
+        "pr_loads_at_rest".into(),
+        json!({"what": c.what, "wave_pose": 2, "hold_s": c.hold, "up_deg": c.up, "down_deg": c.down,
+            "jumps": c.found.jumps.len(), "coexisting": c.found.coexisting.len()}),
+    );
+    let f = &r.roll_frequency;
+    let peaks: Vec<serde_json::Value> = (0..3)
+        .map(|k| {
+            let (p, b) = (f.peak(k), f.band(k));
+            json!({"amplitude": f.amplitudes[k], "omega": p.0, "deg_per_m": p.1, "half_power_band": [b.0, b.1]})
+        })
+        .collect();
+    regimes.insert(
+        "pr_roll_frequency".into(),
+        json!({"amplitudes": f.amplitudes, "run_s": f.span, "peaks": peaks,
+            "points": f.points.iter().map(|(w, v, l)| json!({"omega": w, "deg_per_m": v, "linear_deg_per_m": l})).collect::<Vec<_>>()}),
     );
     regimes.insert("sb_roll_k".into(), json!(r.sb_roll_k.iter().map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v})).collect::<Vec<_>>()));
     regimes.insert(

@@ -256,7 +256,7 @@ fn every_paper_study_is_a_study_file_rampsim_runs() {
         ("fins-regular", 2 * 5),
         ("passive", 3 * 4),
         ("rao", 2 * 25),
-        ("regimes", 5),
+        ("regimes", 6),
     ];
     let mut found: Vec<String> =
         std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".toml").map(String::from)).collect();

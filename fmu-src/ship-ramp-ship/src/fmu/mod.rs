@@ -3,7 +3,7 @@
 
 use crate::hydro::HydroDb;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
-use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, SEA_BASE, T_CRAFT};
+use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose, SEA_BASE, T_CRAFT};
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
@@ -131,6 +131,12 @@ impl ShipRampShip {
                 1 => WaveLoads::Exact,
                 2 => WaveLoads::Expanded,
                 m => return Err(format!("solver.waveLoads = {m} must be 1 or 2")),
+            },
+            wave_pose: match v.int(x.wave_pose) {
+                1 => WavePose::Current,
+                2 => WavePose::Rest,
+                3 => WavePose::RestPosition,
+                m => return Err(format!("hydro.wavePose = {m} must be 1, 2 or 3")),
             },
             split_roll: v.boolean(x.split_roll),
             tolerances: Tolerances::default(),

@@ -348,6 +348,9 @@ fmi2_export::declare_variables! {
         roll_axis: IntVar = b.int("joint.rollAxis").parameter(1).range(1.0, 2.0).desc("pitch-roll joints (jointCase = 2): 1 = pitch pin in \
             the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x \
             axis, level) and pitch pin in the ramp (a diagnostic)").add(),
+        wave_pose: IntVar = b.int("hydro.wavePose").parameter(1).range(1.0, 3.0).desc("where each hull's wave loads are evaluated: 1 = its \
+            current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current \
+            yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)").add(),
     }
 }
 

@@ -4,7 +4,7 @@
 //! Forces and torques are in body axes [N, N m].
 
 use super::bodies::Body;
-use super::{Inputs, Plant, Stage, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
+use super::{Inputs, Plant, Stage, WavePose, BODY, RAMP, SB, SEA_BASE, TC, T_CRAFT};
 use crate::hull::G;
 use crate::joints::{joint, JointState};
 use crate::loads::{excitation, Pose};
@@ -25,6 +25,20 @@ impl Plant {
     pub(super) fn tc_offset(&self, bodies: &[Body; 3], length: f64) -> (f64, f64) {
         let x_station = bodies[SB].p.x - self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0;
         (bodies[TC].p.x - x_station, bodies[TC].p.y - bodies[SB].p.y)
+    }
+
+    /// Where the wave loads on `vessel` (body `bd`, rotation `r`) are evaluated, as
+    /// `params.wave_pose` asks: its current position and yaw, or its rest position (the
+    /// Sea Base at the origin, the T-Craft a ramp of `length` astern of it) with yaw 0 or
+    /// its current yaw.
+    pub(super) fn load_pose(&self, vessel: usize, bd: &Body, r: &Matrix3<f64>, length: f64, heading: f64) -> Pose {
+        let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+        let rest_x = if vessel == T_CRAFT { -self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0 } else { 0.0 };
+        match self.params.wave_pose {
+            WavePose::Current => Pose { x: bd.p.x, y: bd.p.y, yaw, heading },
+            WavePose::Rest => Pose { x: rest_x, y: 0.0, yaw: 0.0, heading },
+            WavePose::RestPosition => Pose { x: rest_x, y: 0.0, yaw, heading },
+        }
     }
 
     /// External and gyroscopic forces per body, and the joints' states (per vessel).
@@ -52,8 +66,7 @@ impl Plant {
             let v = BODY[vessel];
             let (r, bd) = (&rots[v], &bodies[v]);
             let rt = r.transpose();
-            let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-            let pose = Pose { x: bd.p.x, y: bd.p.y, yaw, heading: st.heading };
+            let pose = self.load_pose(vessel, bd, r, st.length, st.heading);
             let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]);
             // Restoring from V = ½C55 R31² + ½C44 R32² (≈ ½C55 θ² + ½C44 φ²).
             let r3 = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
@@ -217,6 +230,43 @@ mod tests {
         let inp = Inputs { amplitude: 0.0, ..Inputs::default() };
         let (f, _) = p.forces(&p.bodies, &p.rad, &rots(&p.bodies), &st, &inp);
         (p, [f[tc][0].z, f[tc][1].y])
+    }
+
+    #[test]
+    fn the_wave_pose_switch_evaluates_the_loads_at_the_rest_pose_and_only_there() {
+        use super::super::WavePose;
+        let tc = BODY[T_CRAFT];
+        let at = |pose: WavePose, dx: f64, yaw: f64| {
+            let params = PlantParams { wave_pose: pose, ..PlantParams::default() };
+            let mut p = Plant::new(params, Sea::Regular, 0.714, 0.0);
+            // The rest pose: a ramp length astern of the Sea Base, on its centreline.
+            p.bodies[tc].p.x = -p.sb.p.length / 2.0 - p.length - p.tc.p.length / 2.0 + dx;
+            p.bodies[tc].p.y = 0.5 * dx;
+            p.bodies[tc].q = *nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
+            let st = Stage {
+                t: 3.0,
+                split_roll: false,
+                field: None,
+                expanded: None,
+                length: p.length,
+                length_rate: 0.0,
+                length_acc: 0.0,
+                heading: 0.7,
+            };
+            let inp = Inputs { amplitude: 1.0, ..Inputs::default() };
+            let r = rots(&p.bodies)[tc];
+            let pose = p.load_pose(T_CRAFT, &p.bodies[tc], &r, st.length, st.heading);
+            p.wave_loads(T_CRAFT, &p.tc, &st, &inp, pose)
+        };
+        let bits = |x: [f64; 3]| x.map(f64::to_bits);
+        let rest = at(WavePose::Current, 0.0, 0.0);
+        // The model's loads follow the hull: a displaced, yawed T-Craft meets another sea.
+        assert_ne!(bits(at(WavePose::Current, 20.0, 0.3)), bits(rest));
+        // At the rest pose they do not, whatever the hull's position and yaw.
+        assert_eq!(bits(at(WavePose::Rest, 20.0, 0.3)), bits(rest));
+        // The rest position keeps the hull's yaw, and only that.
+        assert_eq!(bits(at(WavePose::RestPosition, 20.0, 0.3)), bits(at(WavePose::Current, 0.0, 0.3)));
+        assert_ne!(bits(at(WavePose::RestPosition, 20.0, 0.3)), bits(rest));
     }
 
     #[test]

@@ -5,7 +5,6 @@
 use super::bodies::{advance, nu6, pack, rots, unpack, Body, Deriv, Vec18};
 use super::{Divergence, Inputs, Plant, Stage, WaveLoads, SEA_BASE, T_CRAFT};
 use super::{BODY, RAMP};
-use crate::loads::Pose;
 use crate::waves::Field;
 use crate::waves::{Sea, MAX_COMPONENTS};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -75,13 +74,12 @@ impl Plant {
             return false;
         }
         let scale = self.sea_scale(inp);
-        let pose = |v: usize| {
-            let b = &self.bodies[v];
-            let r = b.rot();
-            Pose { x: b.p.x, y: b.p.y, yaw: r[(1, 0)].atan2(r[(0, 0)]), heading: self.heading }
+        let pose = |vessel: usize| {
+            let b = &self.bodies[BODY[vessel]];
+            self.load_pose(vessel, b, &b.rot(), self.length, self.heading)
         };
         let comps = &sp.comps[..sp.comps.len().min(MAX_COMPONENTS)];
-        self.expansion.0.build(comps, scale, t0, dt, [(&self.sb, pose(BODY[SEA_BASE])), (&self.tc, pose(BODY[T_CRAFT]))]);
+        self.expansion.0.build(comps, scale, t0, dt, [(&self.sb, pose(SEA_BASE)), (&self.tc, pose(T_CRAFT))]);
         true
     }
 

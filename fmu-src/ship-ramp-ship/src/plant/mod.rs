@@ -36,7 +36,7 @@ pub use integrator::{
     substeps, SUBSTEP_SLACK, WORK_DATABASE, WORK_PER_COMPONENT_DATABASE, WORK_PER_COMPONENT_EXACT, WORK_PER_COMPONENT_EXPANDED,
     WORK_PER_RADIATION_STATE,
 };
-pub use params::{Fins, Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads};
+pub use params::{Fins, Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose};
 
 use crate::hull::{Hull, G};
 use crate::hydro::HydroDb;

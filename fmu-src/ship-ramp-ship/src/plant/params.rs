@@ -16,6 +16,20 @@ pub enum WaveLoads {
     Expanded,
 }
 
+/// Where each hull's wave loads are evaluated (a diagnostic, `hydro.wavePose`): the loads
+/// depend on the hull's horizontal position (the phase of the sea there) and its yaw (the
+/// relative heading), which makes them nonlinear in the motion; the rest poses keep only
+/// the sea's own dependence, as the linear model has it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WavePose {
+    /// The hull's current position and yaw (the model).
+    Current,
+    /// The hull's rest position and yaw 0.
+    Rest,
+    /// The hull's rest position with its current yaw.
+    RestPosition,
+}
+
 /// Station keeping of the T-Craft (docs/model.md §3): spring-dampers in surge, sway and yaw
 /// that stand for a dynamic-positioning loop holding the craft at the ramp's length behind
 /// the Sea Base. Each axis is set by its undamped natural period on the craft's own mass
@@ -114,6 +128,8 @@ pub struct PlantParams {
     pub station_keeping: StationKeeping,
     /// Evaluation of a spectral sea's loads (regular and Saelid seas are always exact).
     pub wave_loads: WaveLoads,
+    /// Where the hulls' wave loads are evaluated ([`WavePose`]).
+    pub wave_pose: WavePose,
     /// Where the joints' roll springs would shorten the internal step (the light ramp
     /// rolling about its own axis is then the fastest mode), apply them as kicks of half
     /// a step around each RK4 step (see `Plant::roll_kick`) instead.
@@ -188,6 +204,7 @@ impl Default for PlantParams {
             max_angle: 60f64.to_radians(),
             station_keeping: StationKeeping::default(),
             wave_loads: WaveLoads::Expanded,
+            wave_pose: WavePose::Current,
             split_roll: true,
             tolerances: Tolerances::default(),
             fins: Fins::default(),
