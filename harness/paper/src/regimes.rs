@@ -513,26 +513,34 @@ fn roll_frequency(fmus: &Fmus, amplitudes: [f64; 3], span: f64) -> Result<RollFr
 fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
     let c = &r.loads_at_rest;
     let pairs: Vec<(f64, f64, f64)> = model.up.iter().zip(&c.up).map(|(m, x)| (m.0, m.1, x.1)).collect();
-    let worst = pairs.iter().map(|p| (p.2 - p.1).abs() / p.1.abs().max(1e-9)).fold(0.0f64, f64::max);
+    let diff = |p: &(f64, f64, f64)| (p.2 - p.1).abs() / p.1.abs().max(1e-9);
+    let worst = pairs.iter().copied().max_by(|p, q| diff(p).total_cmp(&diff(q)));
     let window = |v: &[(f64, f64)]| v.iter().fold((0.0, 0.0), |m: (f64, f64), p| if p.1 > m.1 { *p } else { m });
     let (wm, wr) = (window(&model.up), window(&c.up));
+    let first_up = |x: &Continuation| x.found.jumps.iter().find(|j| j.sweep == "up").map(|j| (j.from_level, j.to_level));
+    let (jm, jr) = (first_up(model), first_up(c));
+    let same_jump = jm.is_some() && jm == jr;
+    let same_peak = (wr.1 - wm.1).abs() <= 0.1 * wm.1;
     let mut t = format!(
         "\n### Where the PR large roll's nonlinearity is\n\nThe wave loads on each hull depend on its horizontal position (the \
          phase of the sea there) and its yaw (the relative heading): a nonlinearity of the loads. `hydro.wavePose = 2` evaluates them at \
          each hull's rest pose, as the linear model does, and leaves everything else. The PR sweep run so (`regimes/pr_loads_at_rest`): \
-         its largest half range on the sweep up is {:.2} deg at a = {:.3} m, against {:.2} deg at {:.3} m with the model's loads; level \
-         by level the two sweeps differ by at most {:.0} %, so {}.\n\n| a [m] | sweep up, model | sweep up, loads at rest |\n|---|---|---|\n",
+         the first jump up is {}, against {} with the model's loads; the largest half range on the sweep up is {:.2} deg at a = {:.3} m, \
+         against {:.2} deg at {:.3} m. {}{}\n\n| a [m] | sweep up, model | sweep up, loads at rest |\n|---|---|---|\n",
+        jr.map_or("none".into(), |j| format!("from {:.3} to {:.3} m", j.0, j.1)),
+        jm.map_or("none".into(), |j| format!("from {:.3} to {:.3} m", j.0, j.1)),
         wr.1,
         wr.0,
         wm.1,
         wm.0,
-        100.0 * worst,
-        if worst <= 0.15 {
-            "the loads' dependence on the motion plays no part in the window: the nonlinearity that makes it is the mechanics' (the \
-             bodies' large rotations and the joints' geometry)"
+        if same_jump && same_peak {
+            "The window opens at the same level and peaks within 10 % of the same roll without the loads' dependence on the motion, so \
+             that dependence does not make it: the nonlinearity that does is in the mechanics (the bodies' large rotations, with the \
+             restoring and loads they turn, and the joints' geometry). "
         } else {
-            "the loads' dependence on the motion shapes the window"
-        }
+            "Without the loads' dependence on the motion the window moves or changes height, so that dependence takes part in it. "
+        },
+        worst.map_or(String::new(), |w| format!("Level by level the sweeps differ by at most {:.0} % (at a = {:.3} m).", 100.0 * diff(&w), w.0)),
     );
     for (a, m, x) in &pairs {
         t.push_str(&format!("| {a:.3} | {m:.2} | {x:.2} |\n"));
@@ -543,15 +551,7 @@ fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
     let at_wave = |k: usize| f.points.iter().find(|p| p.0 == OMEGA).map_or(f64::NAN, |p| p.1[k] / p.2);
     let sides: Vec<(f64, f64)> = (0..3).map(|k| f.sides(k)).collect();
     let per: Vec<String> = (0..3)
-        .map(|k| {
-            format!(
-                "a = {:.3} m: {:.2} below, {:.2} above, {:.2} at the wave",
-                f.amplitudes[k],
-                sides[k].0,
-                sides[k].1,
-                at_wave(k)
-            )
-        })
+        .map(|k| format!("a = {:.3} m: {:.2} below, {:.2} above, {:.2} at the wave", f.amplitudes[k], sides[k].0, sides[k].1, at_wave(k)))
         .collect();
     let softens = sides[0].0 < 1.2 && sides[1].0 > 1.5 && sides[1].1 < 1.0;
     t.push_str(&format!(

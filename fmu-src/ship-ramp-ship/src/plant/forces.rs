@@ -243,16 +243,8 @@ mod tests {
             p.bodies[tc].p.x = -p.sb.p.length / 2.0 - p.length - p.tc.p.length / 2.0 + dx;
             p.bodies[tc].p.y = 0.5 * dx;
             p.bodies[tc].q = *nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
-            let st = Stage {
-                t: 3.0,
-                split_roll: false,
-                field: None,
-                expanded: None,
-                length: p.length,
-                length_rate: 0.0,
-                length_acc: 0.0,
-                heading: 0.7,
-            };
+            let st =
+                Stage { t: 3.0, split_roll: false, field: None, expanded: None, length: p.length, length_rate: 0.0, length_acc: 0.0, heading: 0.7 };
             let inp = Inputs { amplitude: 1.0, ..Inputs::default() };
             let r = rots(&p.bodies)[tc];
             let pose = p.load_pose(T_CRAFT, &p.bodies[tc], &r, st.length, st.heading);
