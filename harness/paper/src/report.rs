@@ -1051,7 +1051,7 @@ fn diagnosis_text(s: &Studies) -> String {
                 window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level \
                 (`regimes/pr_cross_turned`) that does not remove it. The sweep with the wave loads at the hulls' rest poses \
                 (`regimes/pr_loads_at_rest`) keeps the window, so it is made in the mechanics, and the roll against the wave frequency \
-                (`regimes/pr_roll_frequency`) shows the joint's nearby resonance softening onto the wave as the sea grows. Station \
+                (`regimes/pr_roll_frequency`) shows the resonance near 0.78 rad/s softening onto the wave as the sea grows. Station \
                 keeping lowers it to {:.2} deg. ",
             pr.tc_world_deg[0],
             pr.max_joint_deg[0][0],
