@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{4b115a4b-069a-50e8-b8ce-75be7098de81}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{6d37afec-2243-5b4e-910b-aa30b67accfd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -27,6 +27,9 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -619,6 +622,26 @@
     <ScalarVariable name="hydro.wavePose" valueReference="139" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="attach.tc.zRate" valueReference="140" description="vertical velocity of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="attach.sb.zRate" valueReference="141" description="vertical velocity of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="attach.tc.zAcc" valueReference="142" description="vertical acceleration of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="attach.sb.zAcc" valueReference="143" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="attach.dzAcc" valueReference="144" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -668,6 +691,11 @@
       <Unknown index="136"/>
       <Unknown index="137"/>
       <Unknown index="138"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="93"/>
@@ -716,6 +744,11 @@
       <Unknown index="136"/>
       <Unknown index="137"/>
       <Unknown index="138"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -509,3 +509,63 @@ fn the_crash_gap_is_measured_along_the_sea_base_so_a_yawed_system_is_no_crash() 
         }
     }
 }
+
+#[test]
+fn joint_point_velocity_and_acceleration_are_the_rates_of_height_and_velocity() {
+    // Oblique regular waves in every joint case: each joint point's vertical velocity is
+    // the rate of its height, its acceleration the rate of its velocity (central
+    // differences over 0.01 s steps), and attach.dzRate the difference of the two rates.
+    let inp = Inputs { amplitude: 0.2, ..Inputs::default() };
+    for case in CASES {
+        let mut pl = plant(case, |_| {});
+        let h = 0.01;
+        let mut reps = Vec::new();
+        while pl.t < 60.0 - 1e-9 {
+            pl.step(h, &inp).unwrap();
+            if pl.t > 40.0 {
+                reps.push(pl.report(&inp));
+            }
+        }
+        for v in 0..2 {
+            let (mut worst_v, mut worst_a, mut scale_v, mut scale_a) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for k in 1..reps.len() - 1 {
+                let dz = (reps[k + 1].attach_z[v] - reps[k - 1].attach_z[v]) / (2.0 * h);
+                let dv = (reps[k + 1].attach_rate[v] - reps[k - 1].attach_rate[v]) / (2.0 * h);
+                worst_v = worst_v.max((dz - reps[k].attach_rate[v]).abs());
+                worst_a = worst_a.max((dv - reps[k].attach_acc[v]).abs());
+                scale_v = scale_v.max(reps[k].attach_rate[v].abs());
+                scale_a = scale_a.max(reps[k].attach_acc[v].abs());
+            }
+            assert!(scale_v > 1e-3 && scale_a > 1e-3, "{} vessel {v}: the points must move", case.name());
+            assert!(worst_v < 1e-3 * scale_v, "{} vessel {v}: velocity off its height's rate by {worst_v:e} of {scale_v:e}", case.name());
+            assert!(worst_a < 1e-3 * scale_a, "{} vessel {v}: acceleration off its velocity's rate by {worst_a:e} of {scale_a:e}", case.name());
+        }
+        for r in &reps {
+            assert!((r.attach_dz_rate - (r.attach_rate[1] - r.attach_rate[0])).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn the_steps_joint_point_accelerations_are_those_of_an_exact_evaluation() {
+    // In a spectral sea the step leaves the accelerations it evaluated with its own
+    // expanded wave loads; a plant without them (as after a restored state) evaluates the
+    // loads exactly. The two agree as the expanded loads do (within 1e-6).
+    let sea = Sea::Spectrum(ship_ramp_ship::waves::Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1));
+    for case in CASES {
+        let mut pl = Plant::new(PlantParams { case, ..PlantParams::default() }, sea.clone(), 0.94, 0.0);
+        let inp = Inputs { amplitude: 0.94, joints: ship_ramp_ship::joints::MINIMUM_SPRINGS, ..Inputs::default() };
+        let mut worst = 0.0f64;
+        while pl.t < 100.0 - 1e-9 {
+            pl.step(0.1, &inp).unwrap();
+            let stepped = pl.report(&inp).attach_acc;
+            let mut fresh = pl.clone();
+            fresh.point_acc = None;
+            let exact = fresh.report(&inp).attach_acc;
+            for v in 0..2 {
+                worst = worst.max((stepped[v] - exact[v]).abs() / exact[v].abs().max(0.05));
+            }
+        }
+        assert!(worst < 1e-5, "{}: the step's accelerations differ from the exact ones by {worst:e}", case.name());
+    }
+}

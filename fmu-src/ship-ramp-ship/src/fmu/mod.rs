@@ -219,6 +219,8 @@ impl Model for ShipRampShip {
             v.set_real(o.roll_rate, r.vessel_rates[i][0]);
             v.set_real(o.pitch_rate, r.vessel_rates[i][1]);
             v.set_real(x.attach_z[i], r.attach_z[i]);
+            v.set_real(x.attach_rate[i], r.attach_rate[i]);
+            v.set_real(x.attach_acc[i], r.attach_acc[i]);
             v.set_real(x.elevation[i], r.elevation[i]);
         }
         v.set_real(x.tc_surge, r.tc_surge);
@@ -226,6 +228,7 @@ impl Model for ShipRampShip {
         v.set_real(x.delta_heave, r.vessel_z[T_CRAFT] - r.vessel_z[SEA_BASE]);
         v.set_real(x.attach_dz, r.attach_z[T_CRAFT] - r.attach_z[SEA_BASE]);
         v.set_real(x.attach_dz_rate, r.attach_dz_rate);
+        v.set_real(x.attach_dz_acc, r.attach_acc[T_CRAFT] - r.attach_acc[SEA_BASE]);
         v.set_real(x.length, r.length);
         v.set_real(x.heading, r.heading);
         v.set_real(x.energy, r.energy);

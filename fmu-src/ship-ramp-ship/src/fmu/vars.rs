@@ -351,6 +351,15 @@ fmi2_export::declare_variables! {
         wave_pose: IntVar = b.int("hydro.wavePose").parameter(1).range(1.0, 3.0).desc("where each hull's wave loads are evaluated: 1 = its \
             current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current \
             yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)").add(),
+        attach_rate: [RealVar; 2] = {
+            let tc = b.real("attach.tc.zRate").output().unit("m/s").desc("vertical velocity of the T-Craft joint point (absolute)").add();
+            [b.real("attach.sb.zRate").output().unit("m/s").desc("vertical velocity of the Sea Base joint point (absolute)").add(), tc]
+        },
+        attach_acc: [RealVar; 2] = {
+            let tc = b.real("attach.tc.zAcc").output().unit("m/s2").desc("vertical acceleration of the T-Craft joint point (absolute)").add();
+            [b.real("attach.sb.zAcc").output().unit("m/s2").desc("vertical acceleration of the Sea Base joint point (absolute)").add(), tc]
+        },
+        attach_dz_acc: RealVar = b.real("attach.dzAcc").output().unit("m/s2").desc("rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc").add(),
     }
 }
 

@@ -59,6 +59,9 @@ impl Plant {
             return Err("the plant has radiation states but no hydrodynamic database".into());
         }
         self.check_derived()?;
+        if self.point_acc.is_some_and(|(t, a)| !(t.is_finite() && a.iter().all(|x| x.is_finite()))) {
+            return Err("the plant's joint-point accelerations are not finite".into());
+        }
         let scalars = [self.t, self.length, self.heading, self.length_rate, self.design_amplitude];
         if scalars.iter().any(|x| !x.is_finite()) || !(self.params.max_step > 0.0) {
             return Err("the plant's time, ramp length, heading or step is not finite".into());

@@ -59,7 +59,7 @@ impl Plant {
 
     /// The sea, ramp length and heading `dt` after the start `t0` of an internal step;
     /// `expanded` is the stage's index in the step's expansion, if it has one.
-    fn stage(&self, t0: f64, dt: f64, inp: &Inputs, expanded: Option<usize>) -> Stage {
+    pub(super) fn stage(&self, t0: f64, dt: f64, inp: &Inputs, expanded: Option<usize>) -> Stage {
         let (length, length_rate, length_acc) = self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
         let (heading, _, _) = self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
         let field = if expanded.is_some() { None } else { Some(self.field(t0 + dt, inp)) };
@@ -209,6 +209,7 @@ impl Plant {
         let n = substeps(h, max);
         let dt = h / n as f64;
         let t_start = self.t;
+        let (mut expanded_last, mut length_acc) = (false, 0.0);
         for i in 0..n {
             let t0 = t_start + i as f64 * dt;
             self.t = t0;
@@ -245,6 +246,7 @@ impl Plant {
             }
             self.length = s2.length;
             self.length_rate = s2.length_rate;
+            (expanded_last, length_acc) = (expanded, s2.length_acc);
             self.heading = s2.heading;
             self.t = t_start + (i + 1) as f64 * dt;
             if split {
@@ -254,6 +256,20 @@ impl Plant {
             self.max_drift = self.max_drift.max(drift);
             self.check()?;
         }
+        // The joint points' accelerations at the end, with the last internal step's wave
+        // loads (its expansion at its end, where it had one): a right-hand side of its own
+        // would cost as much as the step.
+        let st = Stage {
+            t: self.t,
+            split_roll: false,
+            field: if expanded_last { None } else { Some(self.field(self.t, inp)) },
+            expanded: expanded_last.then_some(2),
+            length: self.length,
+            length_rate: self.length_rate,
+            length_acc,
+            heading: self.heading,
+        };
+        self.point_acc = Some((self.t, self.point_accelerations(&st, inp)));
         Ok(())
     }
 }

@@ -88,6 +88,9 @@ pub struct Report {
     pub tc_sway: f64,
     pub attach_z: [f64; 2],
     pub attach_dz_rate: f64,
+    /// The joint points' vertical velocity and acceleration in the world \[m/s, m/s²\].
+    pub attach_rate: [f64; 2],
+    pub attach_acc: [f64; 2],
     pub length: f64,
     pub heading: f64,
     pub elevation: [f64; 2],
@@ -126,6 +129,10 @@ pub struct Plant {
     mass6: Mass6,
     /// Radiation states: the Sea Base's, then the T-Craft's.
     pub rad: Vec<f64>,
+    /// The joint points' vertical accelerations at the end of the last step, with its
+    /// time (evaluated there with the step's own wave loads; see `Plant::report`).
+    #[serde(default)]
+    pub point_acc: Option<(f64, [f64; 2])>,
     /// Per vessel, the excitation of each spectral component at its frequency for every
     /// heading of the database (rebuilt when missing; the same numbers either way).
     #[serde(skip)]
@@ -204,6 +211,7 @@ impl Plant {
             hydro: hydro.map(Box::new),
             mass6,
             rad: vec![0.0; states],
+            point_acc: None,
             spectral: Scratch::default(),
             expansion: Scratch::default(),
         };
@@ -268,6 +276,22 @@ impl Plant {
         }
     }
 
+    /// The joint points' vertical accelerations in the world at the current state and
+    /// stage `st` (NaN, which no output passes, should the constraint solve fail).
+    fn point_accelerations(&self, st: &Stage, inp: &Inputs) -> [f64; 2] {
+        let mut drad = vec![0.0; self.rad.len()];
+        let Ok(d) = self.derivative(&self.bodies, &self.rad, st, inp, &mut drad) else { return [f64::NAN; 2] };
+        let rots = bodies::rots(&self.bodies);
+        let points = [self.s_sb, self.s_tc];
+        let mut out = [0.0; 2];
+        for (i, v) in BODY.into_iter().enumerate() {
+            let (b, s) = (&self.bodies[v], points[i]);
+            // d/dt of R (u + ω × s): R (u̇ + ω̇ × s + ω × (u + ω × s)), u and ω in body axes.
+            out[i] = (rots[v] * (d[v].du + d[v].dw.cross(&s) + b.w.cross(&(b.u + b.w.cross(&s))))).z;
+        }
+        out
+    }
+
     /// The outputs at the current state.
     pub fn report(&self, inp: &Inputs) -> Report {
         let rots = bodies::rots(&self.bodies);
@@ -286,6 +310,12 @@ impl Plant {
         let mut r = Report { ramp_attitude: euler_zyx(&rots[RAMP]), joints: js, length: self.length, heading: self.heading, ..Report::default() };
         let points = [self.s_sb, self.s_tc];
         let mut dz_rate = 0.0;
+        // The joint points' accelerations: those the last step left for this time, or
+        // evaluated here (at the start, after a restored state).
+        let acc = match self.point_acc {
+            Some((t, a)) if t == self.t => a,
+            _ => self.point_accelerations(&self.stage(self.t, 0.0, inp, None), inp),
+        };
         for (i, v) in BODY.into_iter().enumerate() {
             let b = &self.bodies[v];
             let e = euler_zyx(&rots[v]);
@@ -297,6 +327,8 @@ impl Plant {
             r.attach_z[i] = (b.p + rots[v] * points[i]).z;
             let vz = (rots[v] * (b.u + b.w.cross(&points[i]))).z;
             dz_rate += if i == SEA_BASE { -vz } else { vz };
+            r.attach_rate[i] = vz;
+            r.attach_acc[i] = acc[i];
         }
         r.attach_dz_rate = dz_rate;
         r.elevation = elevation;
