@@ -80,7 +80,7 @@ pub mod xml;
 pub use builder::ModelBuilder;
 pub use fmi2_abi;
 pub use model::{Ctx, Model, ModelError, StepOutcome};
-pub use vars::{BoolVar, IntVar, ModelInfo, RealVar, StrVar, Values};
+pub use vars::{BoolVar, Causality, IntVar, ModelInfo, RealVar, StrVar, Values, VarType};
 
 /// Declares an FMU's variables once: each entry is a field of the handle struct and the
 /// builder calls that declare it, and the list order is the value-reference order.

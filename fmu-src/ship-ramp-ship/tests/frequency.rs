@@ -89,3 +89,26 @@ fn pry_on_station_keeping_with_the_seakeeping_model_rides_out_the_saelid_sea_at_
         p.step(0.1, &inp).unwrap_or_else(|e| panic!("at t = {}: {e}", p.t));
     }
 }
+
+#[test]
+fn the_criteria_transfers_agree_with_the_outputs_they_follow_from() {
+    // attach.tc.z − attach.sb.z is attach.dz, and a pitch joint's angle is the ramp's pitch
+    // less its vessel's (to first order), at every frequency of the band.
+    use ship_ramp_ship::plant::frequency::{CRITERIA, OUTPUTS};
+    let at = |names: &[&str], n: &str| names.iter().position(|x| *x == n).unwrap();
+    let params = PlantParams { case: JointCase::Pitch, initial_heading: 30f64.to_radians(), ..PlantParams::default() };
+    let inp = Inputs { joints: MINIMUM_SPRINGS, cmd_heading: 30f64.to_radians(), ..Inputs::default() };
+    let lin = Plant::new(params, Sea::Regular, 1.0, 0.0).frequency_model(&inp).unwrap();
+    for k in 0..40 {
+        let w = 0.3 + 0.05 * k as f64;
+        let (h, c) = lin.transfers(w).unwrap();
+        let dz = c[at(&CRITERIA, "attach.tc.z")] - c[at(&CRITERIA, "attach.sb.z")];
+        let want = h[at(&OUTPUTS, "attach.dz")];
+        assert!((dz - want).norm() <= 1e-6 * want.norm().max(1e-6), "ω {w}: {dz} against {want}");
+        for (joint, vessel) in [("joint.tc.pitch", "tcraft.pitch"), ("joint.sb.pitch", "seabase.pitch")] {
+            let rel = h[at(&OUTPUTS, "ramp.pitch")] - h[at(&OUTPUTS, vessel)];
+            let j = c[at(&CRITERIA, joint)];
+            assert!((j.norm() - rel.norm()).abs() <= 1e-4 * rel.norm().max(1e-6), "ω {w}: {joint} {j} against {rel}");
+        }
+    }
+}

@@ -50,6 +50,14 @@ fn inputs(v: &Values) -> Inputs {
     }
 }
 
+/// A start value for [`ShipRampShip::plant_of`]: a number (an Integer's or a Boolean's as
+/// a whole number) or a String's text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlantStart {
+    Number(f64),
+    Text(String),
+}
+
 /// The FMU's state: the plant, once initialized.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct ShipRampShip {
@@ -86,6 +94,40 @@ impl ShipRampShip {
     /// Builds the plant from a complete set of values (also used by tests and studies).
     pub fn plant_from(v: &Values, t0: f64) -> Result<Plant, String> {
         Self::plant_with(v, t0, None)
+    }
+
+    /// The plant and its inputs from start values by name, as a master would set them
+    /// on a fresh instance (the rest at their start values): each must be a parameter or
+    /// an input of the variable table, within its declared range, a whole number for an
+    /// Integer and 0 or 1 for a Boolean. `resources` is the unpacked FMU's resources
+    /// folder, for the databases of `hydro.model = 2`. For studies that take the plant
+    /// outside an FMU (its linear model, say) with the FMU's own parameters.
+    pub fn plant_of(starts: &[(&str, PlantStart)], resources: Option<&std::path::Path>) -> Result<(Plant, Inputs), String> {
+        use fmi2_export::{Causality, VarType};
+        let info = built();
+        let mut v = info.0.defaults.clone();
+        for (name, value) in starts {
+            let var = info.0.by_name(name).ok_or_else(|| format!("ShipRampShip has no variable {name}"))?;
+            if !matches!(var.causality, Causality::Parameter | Causality::Input) {
+                return Err(format!("{name} is not a parameter or an input"));
+            }
+            match (var.ty, value) {
+                (VarType::String, PlantStart::Text(t)) => v.strings[var.slot] = t.to_string(),
+                (VarType::String, PlantStart::Number(x)) => return Err(format!("{name} is a String, not {x}")),
+                (_, PlantStart::Text(t)) => return Err(format!("{name} needs a number, not \"{t}\"")),
+                (ty, PlantStart::Number(x)) => {
+                    var.check_range(*x)?;
+                    match ty {
+                        VarType::Real => v.reals[var.slot] = *x,
+                        VarType::Integer if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => v.ints[var.slot] = *x as i32,
+                        VarType::Boolean if *x == 0.0 || *x == 1.0 => v.bools[var.slot] = *x == 1.0,
+                        _ => return Err(format!("{name} = {x} is not a value of its type")),
+                    }
+                }
+            }
+        }
+        let dbs = Self::databases(&v, resources)?;
+        Ok((Self::plant_with(&v, 0.0, dbs)?, inputs(&v)))
     }
 
     /// As `plant_from`, with databases for `hydro.model = 2`.

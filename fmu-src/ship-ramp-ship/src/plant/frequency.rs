@@ -57,6 +57,20 @@ pub fn outputs(plant: &Plant, inp: &Inputs) -> [f64; 14] {
     y
 }
 
+/// Further outputs of the linear model, for operability criteria, in the order of
+/// [`Linear::criteria_transfer`]: the heights of the Sea Base's and the T-Craft's joint
+/// points \[m\] and the joint angles (roll, pitch, yaw) of the T-Craft's and the Sea
+/// Base's joint \[rad\].
+pub const CRITERIA: [&str; 8] =
+    ["attach.sb.z", "attach.tc.z", "joint.tc.roll", "joint.tc.pitch", "joint.tc.yaw", "joint.sb.roll", "joint.sb.pitch", "joint.sb.yaw"];
+
+/// The values of [`CRITERIA`] at a state.
+pub fn criteria_outputs(plant: &Plant, inp: &Inputs) -> [f64; 8] {
+    let r = plant.report(inp);
+    let (tc, sb) = (r.joints[T_CRAFT].angles, r.joints[SEA_BASE].angles);
+    [r.attach_z[SEA_BASE], r.attach_z[T_CRAFT], tc[0], tc[1], tc[2], sb[0], sb[1], sb[2]]
+}
+
 /// The linear model of a plant about one state.
 pub struct Linear {
     /// The state the model is taken about, and the inputs (no waves, no fin torque).
@@ -66,6 +80,8 @@ pub struct Linear {
     a: DMatrix<f64>,
     /// ∂y/∂x of the outputs (they depend on the bodies only).
     c: DMatrix<f64>,
+    /// ∂y/∂x of [`CRITERIA`].
+    c_criteria: DMatrix<f64>,
 }
 
 const BODY_STATES: usize = 36;
@@ -81,10 +97,12 @@ impl Plant {
         let eps = 1e-6;
         let mut a = DMatrix::<f64>::zeros(n, n);
         let mut c = DMatrix::<f64>::zeros(OUTPUTS.len(), n);
+        let mut c_criteria = DMatrix::<f64>::zeros(CRITERIA.len(), n);
         let calm = Field { n: 1, ..Field::default() };
         for col in 0..n {
             let mut rates = [DVector::<f64>::zeros(n), DVector::<f64>::zeros(n)];
             let mut ys = [[0.0; 14]; 2];
+            let mut zs = [[0.0; 8]; 2];
             for (si, sign) in [1.0, -1.0].into_iter().enumerate() {
                 let (bodies, rad) = rest.perturbed(col, sign * eps);
                 rates[si] = rest.rates(&bodies, &rad, &calm, &still)?;
@@ -92,14 +110,18 @@ impl Plant {
                     let mut p = rest.clone();
                     p.bodies = bodies;
                     ys[si] = outputs(&p, &still);
+                    zs[si] = criteria_outputs(&p, &still);
                 }
             }
             a.set_column(col, &((&rates[0] - &rates[1]) / (2.0 * eps)));
             for (i, (p, m)) in ys[0].iter().zip(&ys[1]).enumerate() {
                 c[(i, col)] = (p - m) / (2.0 * eps);
             }
+            for (i, (p, m)) in zs[0].iter().zip(&zs[1]).enumerate() {
+                c_criteria[(i, col)] = (p - m) / (2.0 * eps);
+            }
         }
-        Ok(Linear { rest, still, a, c })
+        Ok(Linear { rest, still, a, c, c_criteria })
     }
 
     /// The state with coordinate `col` moved by `h` (see the module's documentation).
@@ -175,6 +197,16 @@ impl Linear {
     /// The outputs' complex amplitudes per metre of wave amplitude at frequency ω (in the
     /// order of [`OUTPUTS`]).
     pub fn transfer(&self, omega: f64) -> Result<Vec<Complex<f64>>, Divergence> {
+        Ok(self.transfers(omega)?.0)
+    }
+
+    /// [`Linear::transfer`] of [`CRITERIA`].
+    pub fn criteria_transfer(&self, omega: f64) -> Result<Vec<Complex<f64>>, Divergence> {
+        Ok(self.transfers(omega)?.1)
+    }
+
+    /// The transfers of [`OUTPUTS`] and of [`CRITERIA`] at ω, from one solve.
+    pub fn transfers(&self, omega: f64) -> Result<(Vec<Complex<f64>>, Vec<Complex<f64>>), Divergence> {
         let f = self.forcing(omega)?;
         let nr = self.a.nrows() - BODY_STATES;
         let iw = Complex::new(0.0, omega);
@@ -208,8 +240,11 @@ impl Linear {
             }
         }
         let x = s.lu().solve(&rhs).ok_or(Divergence::Singular { t: self.rest.t })?;
-        let c = self.c.view((0, 0), (OUTPUTS.len(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
-        Ok((c * x).iter().copied().collect())
+        let of = |c: &DMatrix<f64>| -> Vec<Complex<f64>> {
+            let c = c.view((0, 0), (c.nrows(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
+            (c * &x).iter().copied().collect()
+        };
+        Ok((of(&self.c), of(&self.c_criteria)))
     }
 
     /// How far the radiation states' block is from 2 × 2 blocks on the diagonal (largest
