@@ -180,7 +180,7 @@ pub struct Spectrum {
 
 /// JONSWAP spectral shape (unnormalised) at ω for peak ωp and peakedness γ
 /// (DNV-RP-C205 §3.5.5; γ = 1 is Pierson–Moskowitz).
-fn jonswap_shape(w: f64, wp: f64, gamma: f64) -> f64 {
+pub fn jonswap_shape(w: f64, wp: f64, gamma: f64) -> f64 {
     let sigma = if w <= wp { 0.07 } else { 0.09 };
     let r = (-(w - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
     w.powi(-5) * (-1.25 * (wp / w).powi(4)).exp() * gamma.powf(r)

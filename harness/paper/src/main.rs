@@ -12,6 +12,7 @@ mod operability;
 mod progress;
 mod regimes;
 mod report;
+mod scatter;
 mod sim;
 mod studies;
 

@@ -20,6 +20,9 @@ pub fn run(root: &Path, study_path: &Path) -> Result<()> {
     let out = root.join("results/operability");
     std::fs::create_dir_all(&out)?;
     let study = Study::read(study_path)?;
+    if let Some(op) = study.file.operability.clone().filter(|op| op.contains_key("scatter")) {
+        return crate::scatter::run(root, study_path, study, &op);
+    }
     let cells = out.join("cells.csv");
     // A table of another version of the study is not resumed.
     if cells.exists() && std::fs::read_to_string(&cells).ok().and_then(|t| t.lines().next().map(str::to_string)) != Some(study.header().join(",")) {

@@ -281,37 +281,102 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
     legend_and_present(&mut c, &root, SeriesLabelPosition::UpperLeft)
 }
 
-/// A polar plot of r in [0, 1] against an angle in degrees (0 to 180, drawn as a half
-/// disc: 0 to the right, 90 up), one curve per series, with rings every 0.2.
+/// A polar plot of r in [0, 1] against an angle in degrees, one curve per series, with
+/// rings every 0.2: a half disc (0 to the right, 90 up) where every angle is within 0 to
+/// 180, else the whole circle (each curve closed).
 pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_label: &str) -> Result<()> {
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    let full = series.iter().flat_map(|s| s.1.iter()).any(|p| p.0 > 180.0 + 1e-9 || p.0 < -1e-9);
+    let (size, y0, top) = if full { ((900, 900), -1.2f64, 1.3f64) } else { ((900, 560), -0.08f64, 1.2f64) };
+    let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut c =
-        ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, -0.08f64..1.2f64).map_err(err)?;
+    let mut c = ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, y0..top).map_err(err)?;
     let grey = RGBColor(190, 190, 190);
+    let span = if full { 360 } else { 180 };
     for k in 1..=5 {
         let r = k as f64 * 0.2;
         c.draw_series(LineSeries::new(
-            (0..=180).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())),
+            (0..=span).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())),
             grey.stroke_width(1),
         ))
         .map_err(err)?;
         c.draw_series(std::iter::once(Text::new(format!("{r:.1}"), (r + 0.01, -0.05), ("sans-serif", 13)))).map_err(err)?;
     }
-    for d in (0..=180).step_by(30) {
+    for d in (0..=span).step_by(30).filter(|d| *d < 360) {
         let a = (d as f64).to_radians();
         c.draw_series(LineSeries::new([(0.0, 0.0), (a.cos(), a.sin())], grey.stroke_width(1))).map_err(err)?;
         c.draw_series(std::iter::once(Text::new(format!("{d}°"), (1.07 * a.cos() - 0.04, 1.07 * a.sin()), ("sans-serif", 14)))).map_err(err)?;
     }
-    c.draw_series(std::iter::once(Text::new(format!("radius: {r_label}; angle: wave heading"), (-1.1, 1.15), ("sans-serif", 14)))).map_err(err)?;
+    c.draw_series(std::iter::once(Text::new(format!("radius: {r_label}; angle: wave heading"), (-1.1, top - 0.05), ("sans-serif", 14))))
+        .map_err(err)?;
     for (i, (name, pts)) in series.iter().enumerate() {
         let col = COLORS[i % COLORS.len()];
-        let xy: Vec<(f64, f64)> = pts.iter().map(|&(deg, r)| (r * deg.to_radians().cos(), r * deg.to_radians().sin())).collect();
-        c.draw_series(LineSeries::new(xy.clone(), col.stroke_width(3)))
+        let mut xy: Vec<(f64, f64)> = pts.iter().map(|&(deg, r)| (r * deg.to_radians().cos(), r * deg.to_radians().sin())).collect();
+        let dots = xy.clone();
+        if full {
+            xy.extend(xy.first().copied());
+        }
+        c.draw_series(LineSeries::new(xy, col.stroke_width(3)))
             .map_err(err)?
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
-        c.draw_series(xy.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
+        c.draw_series(dots.iter().map(|&p| Circle::new(p, 4, col.filled()))).map_err(err)?;
+    }
+    legend_and_present(&mut c, &root, SeriesLabelPosition::UpperRight)
+}
+
+/// A map of categories over a grid: the cell at (xs\[i\], ys\[j\]) filled with the colour
+/// of category `cats[j][i]` (None: left white), one legend entry per name that occurs.
+pub fn categories(path: &Path, title: &str, xs: &[f64], ys: &[f64], cats: &[Vec<Option<usize>>], names: &[&str], x_label: &str, y_label: &str) -> Result<()> {
+    const PALETTE: [RGBColor; 8] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(23, 190, 207),
+        RGBColor(140, 86, 75),
+        RGBColor(127, 127, 127),
+    ];
+    // Cell edges halfway between neighbouring centres (a lone centre gets a width of 1).
+    let edges = |v: &[f64]| -> Vec<f64> {
+        let n = v.len();
+        let half = |a: usize, b: usize| if n > 1 { (v[b] - v[a]) / 2.0 } else { 0.5 };
+        let mut e = vec![v[0] - half(0, 1.min(n - 1))];
+        e.extend((1..n).map(|k| (v[k - 1] + v[k]) / 2.0));
+        e.push(v[n - 1] + half(n.saturating_sub(2), n - 1));
+        e
+    };
+    if xs.is_empty() || ys.is_empty() {
+        return Err(anyhow!("a category map needs at least one row and column"));
+    }
+    let (ex, ey) = (edges(xs), edges(ys));
+    let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut c = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(20)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .right_y_label_area_size(10)
+        .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+        .map_err(err)?;
+    c.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 14)).disable_mesh().draw().map_err(err)?;
+    for (j, row) in cats.iter().enumerate().take(ys.len()) {
+        for (i, cat) in row.iter().enumerate().take(xs.len()) {
+            if let Some(k) = cat {
+                let col = PALETTE[k % PALETTE.len()];
+                c.draw_series(std::iter::once(Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], col.filled()))).map_err(err)?;
+            }
+        }
+    }
+    for (k, name) in names.iter().enumerate() {
+        if cats.iter().flatten().any(|x| *x == Some(k)) {
+            let col = PALETTE[k % PALETTE.len()];
+            c.draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                .map_err(err)?
+                .label(*name)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], col.filled()));
+        }
     }
     legend_and_present(&mut c, &root, SeriesLabelPosition::UpperRight)
 }
