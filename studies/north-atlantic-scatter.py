@@ -61,7 +61,8 @@ def rows():
         total = sum(q for _, q in kept)
         for h in hs:
             for tp, q in kept:
-                out.append((ss, round(h, 4), float(tp), round(h / 2.0, 4), p * q / total / len(hs)))
+                h = round(h, 4)
+                out.append((ss, h, float(tp), h / 2.0, p * q / total / len(hs)))
     return out
 
 

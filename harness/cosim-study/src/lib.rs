@@ -854,7 +854,7 @@ fn csv_fields(line: &str) -> usize {
 }
 
 /// The study hash a provenance file names, if it names one.
-fn provenance_hash(text: &str) -> Option<&str> {
+pub fn provenance_hash(text: &str) -> Option<&str> {
     let key = "\"study_hash_sha256\":";
     let rest = text[text.find(key)? + key.len()..].trim_start().strip_prefix('"')?;
     rest.split('"').next()

@@ -4,7 +4,7 @@
 //! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`).
 //!
 //! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
-//!        paper operability \[STUDY\]
+//!        paper operability \[STUDY\] \[--out DIR\]
 
 mod frequency;
 mod hydro;
@@ -48,7 +48,7 @@ fn root() -> PathBuf {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: paper [--quick] [--fmu-dir DIR] [--out DIR]\n       paper operability [STUDY]");
+    eprintln!("usage: paper [--quick] [--fmu-dir DIR] [--out DIR]\n       paper operability [STUDY] [--out DIR]");
     std::process::exit(2)
 }
 
@@ -60,9 +60,18 @@ fn main() {
         eprintln!("paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly");
     }
     let operability = args.first().map(String::as_str) == Some("operability");
+    let mut op_out = root().join("results/operability");
     let r = if operability {
-        let study = args.get(1).map(PathBuf::from).unwrap_or_else(|| root().join("studies/operability-north-atlantic.toml"));
-        operability::run(&root(), &study)
+        let mut study = root().join("studies/operability-scatter.toml");
+        let mut it = args.iter().skip(1);
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--out" => op_out = it.next().map(PathBuf::from).unwrap_or_else(|| usage()),
+                _ if a.starts_with("--") => usage(),
+                _ => study = PathBuf::from(a),
+            }
+        }
+        operability::run(&root(), &study, &op_out)
     } else {
         let (mut quick, mut fmu_dir, mut out) = (false, root().join("target/fmu"), None);
         let mut it = args.iter();
@@ -81,7 +90,7 @@ fn main() {
         if cosim::interrupt::requested() {
             eprintln!("paper: stopped by a signal");
             if operability {
-                eprintln!("paper: the finished cells are kept in results/operability/cells.csv; run the same command again to resume");
+                eprintln!("paper: the finished cells are kept in {}; run the same command again to resume", op_out.join("cells.csv").display());
             } else {
                 eprintln!("paper: the studies run in memory and write their report at the end: nothing of this run was written");
             }

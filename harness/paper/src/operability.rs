@@ -15,13 +15,12 @@ use std::time::Instant;
 /// Per configuration, heading \[deg\] → operability in 0..1.
 type ByHeading = BTreeMap<String, Vec<(f64, f64)>>;
 
-pub fn run(root: &Path, study_path: &Path) -> Result<()> {
+pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     let t0 = Instant::now();
-    let out = root.join("results/operability");
-    std::fs::create_dir_all(&out)?;
+    std::fs::create_dir_all(out)?;
     let study = Study::read(study_path)?;
     if let Some(op) = study.file.operability.clone().filter(|op| op.contains_key("scatter")) {
-        return crate::scatter::run(root, study_path, study, &op);
+        return crate::scatter::run(root, study_path, study, &op, out);
     }
     let cells = out.join("cells.csv");
     // A table of another version of the study is not resumed.

@@ -65,7 +65,13 @@ fn source_of(variable: &str) -> Result<Source> {
         }
         _ => out(v, 0).or_else(|| crit(v, 0, None)),
     };
-    found.with_context(|| format!("the screen has no linear model of {variable} (it models {} and {}, their rates, and joint torques)", OUTPUTS.join(", "), CRITERIA.join(", ")))
+    found.with_context(|| {
+        format!(
+            "the screen has no linear model of {variable} (it models {} and {}, their rates, and joint torques)",
+            OUTPUTS.join(", "),
+            CRITERIA.join(", ")
+        )
+    })
 }
 
 /// What the study file's `[operability]` table says of a scatter assessment.
@@ -80,12 +86,20 @@ struct Settings {
     usable_above: f64,
     /// Nor those at or below this one.
     unusable_below: f64,
-    /// Every so many screened-out cells is run anyway, to measure the agreement.
+    /// Every so many cells of the diagram runs in the time domain whatever the screen
+    /// says: the sample that measures the agreement.
     sample_every: usize,
+    /// A band of the screen's usable fraction whose sample disagrees with the time domain
+    /// by more than this (mean |difference|) has its cells run too,
+    tolerance: f64,
+    /// as far as this many time-domain runs in all allow (the most probable seas first).
+    budget: usize,
 }
 
 fn settings(op: &toml::Table) -> Result<Settings> {
-    let f = |k: &str| op.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] {k} (a number)"));
+    let f = |k: &str| {
+        op.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] {k} (a number)"))
+    };
     let strings = |k: &str| -> Result<Vec<String>> {
         op.get(k)
             .and_then(|v| v.as_array())
@@ -95,7 +109,12 @@ fn settings(op: &toml::Table) -> Result<Settings> {
             .collect()
     };
     let screen = op.get("screen").and_then(|v| v.as_table()).context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
-    let g = |k: &str| screen.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] screen.{k} (a number)"));
+    let g = |k: &str| {
+        screen
+            .get(k)
+            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .with_context(|| format!("[operability] screen.{k} (a number)"))
+    };
     let s = Settings {
         metric: op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string(),
         criteria: strings("criteria")?,
@@ -106,6 +125,8 @@ fn settings(op: &toml::Table) -> Result<Settings> {
         usable_above: g("usable_above")?,
         unusable_below: g("unusable_below")?,
         sample_every: g("sample_every")? as usize,
+        tolerance: g("tolerance")?,
+        budget: g("budget")? as usize,
     };
     if s.criteria.len() != s.names.len() {
         bail!("[operability] criteria and criteria_names differ in length ({} and {})", s.criteria.len(), s.names.len());
@@ -241,7 +262,9 @@ fn libm_erf(x: f64) -> f64 {
     let r = t
         * (-z * z - 1.26551223
             + t * (1.00002368
-                + t * (0.37409196 + t * (0.09678418 + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
+                + t * (0.37409196
+                    + t * (0.09678418
+                        + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
             .exp();
     if x >= 0.0 {
         1.0 - r
@@ -258,11 +281,9 @@ struct Run {
     fractions: Vec<f64>,
 }
 
-pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Result<()> {
+pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: &Path) -> Result<()> {
     let t0 = Instant::now();
     let s = settings(op)?;
-    let out = root.join("results/operability");
-    std::fs::create_dir_all(&out)?;
     let base = study_path.parent().unwrap_or(Path::new("."));
     let table_path = base.join(op.get("scatter").and_then(|v| v.as_str()).context("[operability] scatter (a file)")?);
     let table = NumberTable::read(&table_path)?;
@@ -287,7 +308,12 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
         })
         .collect::<Result<_>>()?;
     if criteria.len() != s.criteria.len() {
-        bail!("[operability] criteria lists {} metrics, the {} metric has {} limits: one metric per limit, in its order", s.criteria.len(), s.metric, criteria.len());
+        bail!(
+            "[operability] criteria lists {} metrics, the {} metric has {} limits: one metric per limit, in its order",
+            s.criteria.len(),
+            s.metric,
+            criteria.len()
+        );
     }
     let settle = usable.settle;
     let span = study.file.experiment.stop.unwrap_or(1800.0) - settle;
@@ -300,7 +326,9 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
     headings.dedup();
     let heading_deg = |h: f64| if study.swept_units[i_head].as_deref() == Some("deg") { h } else { h.to_degrees() };
     let key_of = |c: &Cell| -> Result<Key> {
-        let sea = sea_of.get(&(c.values[i_hs].to_bits(), c.values[i_tp].to_bits())).with_context(|| format!("cell {}: its sea is not a row of the scatter table", c.index))?;
+        let sea = sea_of
+            .get(&(c.values[i_hs].to_bits(), c.values[i_tp].to_bits()))
+            .with_context(|| format!("cell {}: its sea is not a row of the scatter table", c.index))?;
         let h = headings.iter().position(|x| x.to_bits() == c.values[i_head].to_bits()).unwrap_or(0);
         Ok((c.configuration, h, *sea))
     };
@@ -323,7 +351,8 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
     let bar = Bar::new("operability screen", "models", first.len());
     let mut screened: BTreeMap<Key, Screened> = BTreeMap::new();
     for (k, ((cf, h), cell)) in first.iter().enumerate() {
-        let g = gains(&study, &prep, cell, &criteria).with_context(|| format!("screening {} at {:.0} deg", configs[*cf], heading_deg(headings[*h])))?;
+        let g =
+            gains(&study, &prep, cell, &criteria).with_context(|| format!("screening {} at {:.0} deg", configs[*cf], heading_deg(headings[*h])))?;
         for (si, sea) in seas.iter().enumerate() {
             screened.insert((*cf, *h, si), screen(&g, *sea, s.gamma, &criteria, span));
         }
@@ -333,70 +362,84 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
     drop(prep);
     let screen_s = t0.elapsed().as_secs_f64();
 
-    // The time domain: where the screen is near a limit, and every `sample_every`-th of
-    // the rest (in key order) to measure the agreement.
-    let near = |x: &Screened| x.usable > s.unusable_below && x.usable < s.usable_above;
-    let mut run_keys: BTreeSet<Key> = BTreeSet::new();
-    let mut sampled: BTreeSet<Key> = BTreeSet::new();
-    let mut outside = 0usize;
-    for (k, x) in &screened {
-        if near(x) {
-            run_keys.insert(*k);
-        } else {
-            if s.sample_every > 0 && outside % s.sample_every == 0 {
-                run_keys.insert(*k);
-                sampled.insert(*k);
-            }
-            outside += 1;
-        }
-    }
-    let mut indices = Vec::new();
-    let mut key_of_cell: BTreeMap<usize, Key> = BTreeMap::new();
+    // The time domain, in two stages. First a sample: every `sample_every`-th cell of the
+    // diagram (in key order), whatever the screen says. Then, per configuration and band
+    // of the screen's usable fraction whose sample disagrees by more than the tolerance,
+    // the band's other cells, the most probable seas first, as far as the budget of runs
+    // allows.
+    let seeds_per_cell = study.cells.len() / screened.len().max(1);
+    let mut cells_of: BTreeMap<Key, Vec<usize>> = BTreeMap::new();
     for c in &study.cells {
-        let k = key_of(c)?;
-        key_of_cell.insert(c.index, k);
-        if run_keys.contains(&k) {
-            indices.push(c.index);
-        }
+        cells_of.entry(key_of(c)?).or_default().push(c.index);
     }
+    let sampled: BTreeSet<Key> =
+        screened.keys().enumerate().filter(|(i, _)| s.sample_every > 0 && i % s.sample_every == 0).map(|(_, k)| *k).collect();
     let cells_csv = out.join("cells.csv");
-    if cells_csv.exists() && std::fs::read_to_string(&cells_csv).ok().and_then(|t| t.lines().next().map(str::to_string)) != Some(study.header().join(",")) {
-        std::fs::remove_file(&cells_csv)?;
-    }
+    set_aside_other_versions(&cells_csv, &study)?;
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let stage = |keys: &BTreeSet<Key>, what: &str| -> Result<(usize, usize)> {
+        let indices: Vec<usize> = keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
+        let bar = Bar::new(what, "cells", indices.len());
+        let r = cosim_study::sweep(&study, &cells_csv, jobs, Some(&indices), &|d, t| bar.set(d, t))?;
+        bar.finish();
+        Ok(r)
+    };
     eprintln!(
-        "operability: screened {} cells of the diagram in {screen_s:.1} s; {} near a limit and {} sampled go to the time domain ({} runs)",
+        "operability: screened {} cells of the diagram in {screen_s:.1} s; a sample of {} ({} runs) goes to the time domain",
         screened.len(),
-        run_keys.len() - sampled.len(),
         sampled.len(),
-        indices.len()
+        sampled.len() * seeds_per_cell
     );
-    let bar = Bar::new("operability time domain", "cells", indices.len());
-    let (ran, failed_now) = cosim_study::sweep(&study, &cells_csv, jobs, Some(&indices), &|d, t| bar.set(d, t))?;
-    bar.finish();
-    eprintln!("operability: {ran} cells run ({failed_now} failed) in {:.0} s on {jobs} threads", t0.elapsed().as_secs_f64() - screen_s);
-
-    // Read the runs back.
-    let mut reader = csv::ReaderBuilder::new().from_path(&cells_csv).with_context(|| format!("reading {}", cells_csv.display()))?;
-    let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
-    let hpos = |n: &str| header.iter().position(|h| h == n).with_context(|| format!("no column {n} in {}", cells_csv.display()));
-    let (p_cell, p_m, p_err) = (hpos("cell")?, hpos(&s.metric)?, hpos("error")?);
-    let p_crit: Vec<usize> = s.criteria.iter().map(|c| hpos(c)).collect::<Result<_>>()?;
-    let mut runs: BTreeMap<Key, Vec<(f64, Run)>> = BTreeMap::new();
-    let seed_of: BTreeMap<usize, f64> = study.cells.iter().map(|c| (c.index, c.values[i_seed])).collect();
-    for rec in reader.records() {
-        let f = rec?;
-        let num = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
-        let index = num(p_cell) as usize;
-        let Some(k) = key_of_cell.get(&index) else { continue };
-        if !run_keys.contains(k) {
-            continue;
-        }
-        let x = num(p_m);
-        let failed = !f.get(p_err).unwrap_or("").is_empty() || !x.is_finite();
-        let fractions = p_crit.iter().map(|&i| num(i)).collect();
-        runs.entry(*k).or_default().push((seed_of[&index], Run { usable: if failed { 0.0 } else { x }, failed, fractions }));
+    stage(&sampled, "operability sample")?;
+    let runs1 = read_runs(&cells_csv, &s, &key_of_index(&study, &key_of)?, &sampled, &study, i_seed)?;
+    let band_of = |u: f64| BANDS.iter().position(|&(lo, hi)| u >= lo && u <= hi).unwrap_or(0);
+    // Per configuration and band: the sample's mean |screen − time domain|.
+    // Also the sum and sum of squares of (time domain − screen), for the correction below.
+    let mut band_err: BTreeMap<(usize, usize), (usize, f64, f64, f64)> = BTreeMap::new();
+    for (k, list) in &runs1 {
+        let td = list.iter().map(|r| r.1.usable).sum::<f64>() / list.len() as f64;
+        let e = band_err.entry((k.0, band_of(screened[k].usable))).or_default();
+        let d = td - screened[k].usable;
+        e.0 += 1;
+        e.1 += d.abs();
+        e.2 += d;
+        e.3 += d * d;
     }
+    // Per configuration and band with at least 3 sampled cells: the mean difference (the
+    // screen's bias there) and its standard error.
+    let bias_of = |cf: usize, b: usize| -> Option<(f64, f64)> {
+        let &(n, _, sum, sq) = band_err.get(&(cf, b))?;
+        if n < 3 {
+            return None;
+        }
+        let m = sum / n as f64;
+        let var = ((sq - n as f64 * m * m) / (n as f64 - 1.0)).max(0.0);
+        Some((m, (var / n as f64).sqrt()))
+    };
+    let err_of = |cf: usize, b: usize| band_err.get(&(cf, b)).map_or(f64::INFINITY, |e| e.1 / e.0 as f64);
+    let mut wanted: Vec<(f64, Key)> = screened
+        .iter()
+        .filter(|(k, x)| {
+            !sampled.contains(k) && x.usable > s.unusable_below && x.usable < s.usable_above && err_of(k.0, band_of(x.usable)) > s.tolerance
+        })
+        .map(|(k, _)| (seas[k.2].p, *k))
+        .collect();
+    wanted.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let room = s.budget.saturating_sub(sampled.len() * seeds_per_cell) / seeds_per_cell.max(1);
+    let left_out = wanted.len().saturating_sub(room);
+    let second: BTreeSet<Key> = wanted.iter().take(room).map(|w| w.1).collect();
+    eprintln!(
+        "operability: {} cells of bands the sample finds off by more than {} go to the time domain ({} runs){}",
+        second.len(),
+        s.tolerance,
+        second.len() * seeds_per_cell,
+        if left_out > 0 { format!("; {left_out} more are left to the screen by the budget of {} runs", s.budget) } else { String::new() }
+    );
+    stage(&second, "operability time domain")?;
+    let run_keys: BTreeSet<Key> = sampled.union(&second).copied().collect();
+    let indices: Vec<usize> = run_keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
+    eprintln!("operability: time domain done in {:.0} s on {jobs} threads", t0.elapsed().as_secs_f64() - screen_s);
+    let runs = read_runs(&cells_csv, &s, &key_of_index(&study, &key_of)?, &run_keys, &study, i_seed)?;
 
     // Per cell of the diagram: the time domain's mean over seeds where it ran, else the
     // screen; the variance of that mean over seeds.
@@ -422,10 +465,20 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
             }
             _ => {
                 let lim = if x.usable < 1.0 - 1e-12 { x.within.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i) } else { None };
-                (x.usable, 0.0, lim)
+                // The screen corrected by its band's bias in the sample (a difference
+                // estimator over the systematic sample); uncorrected where the band has
+                // fewer than 3 sampled cells.
+                let u = bias_of(k.0, band_of(x.usable)).map_or(x.usable, |(m, _)| (x.usable + m).clamp(0.0, 1.0));
+                (u, 0.0, lim)
             }
         };
         value.insert(*k, (u, var, lim));
+    }
+    // The operability with the screen's values uncorrected, for comparison.
+    let mut uncorrected = vec![s.usable_not_run; configs.len()];
+    for (k, x) in &screened {
+        let u = if runs.get(k).is_some_and(|l| !l.is_empty()) { value[k].0 } else { x.usable };
+        uncorrected[k.0] += seas[k.2].p * p_heading * u;
     }
     // Operability per configuration and heading, and over the uniform heading distribution.
     let mut by_heading: Vec<Vec<f64>> = vec![vec![s.usable_not_run; nh]; configs.len()];
@@ -458,17 +511,57 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
         let bias = if n > 0 { rows.iter().map(|r| r.1 - r.2).sum::<f64>() / n as f64 } else { f64::NAN };
         json!({"cells": n, "mean_abs_difference": mae, "max_abs_difference": max, "mean_screen_minus_time_domain": bias})
     };
+    // Per configuration: the sample's agreement in each band of the screen's value, the
+    // second stage's, and an estimate of the error the screened cells leave in the
+    // operability (each screened cell's probability times its band's mean |difference|).
     let mut agreement = serde_json::Map::new();
+    let mut screen_error = vec![0.0f64; configs.len()];
+    let mut unmeasured = vec![0.0f64; configs.len()];
+    let mut band_mass: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    for (k, x) in &screened {
+        if runs.get(k).is_some_and(|l| !l.is_empty()) {
+            continue;
+        }
+        let w = seas[k.2].p * p_heading;
+        match bias_of(k.0, band_of(x.usable)) {
+            Some(_) => *band_mass.entry((k.0, band_of(x.usable))).or_default() += w,
+            None => unmeasured[k.0] += w,
+        }
+    }
+    // The corrected screen's 95 % error: per band, its mass of screened cells times 1.96
+    // standard errors of the band's mean bias, added over the bands (as if independent, in
+    // quadrature).
+    for (&(cf, b), &w) in &band_mass {
+        if let Some((_, se)) = bias_of(cf, b) {
+            screen_error[cf] += (1.96 * se * w).powi(2);
+        }
+    }
+    for e in &mut screen_error {
+        *e = e.sqrt();
+    }
     for (ci, c) in configs.iter().enumerate() {
         let all: Vec<&(Key, f64, f64, bool, bool)> = agree_rows.iter().filter(|r| r.0 .0 == ci).collect();
-        let samp: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| r.3).collect();
-        let near_rows: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| !r.3).collect();
-        // A screened-out cell whose time domain falls on the other side of the screen's
-        // thresholds would have been counted wrongly.
-        let wrong = samp.iter().filter(|r| (r.1 >= s.usable_above && r.2 < s.usable_above) || (r.1 <= s.unusable_below && r.2 > s.unusable_below)).count();
+        let bands: Vec<serde_json::Value> = BANDS
+            .iter()
+            .enumerate()
+            .map(|(b, (lo, hi))| {
+                let samp: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| r.3 && band_of(r.1) == b).collect();
+                let sec: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| !r.3 && band_of(r.1) == b).collect();
+                let bias = bias_of(ci, b);
+                json!({"screen_usable": [lo, hi], "sample": agreement_of(&samp), "second_stage": agreement_of(&sec),
+                       "correction": bias.map(|x| x.0), "correction_standard_error": bias.map(|x| x.1)})
+            })
+            .collect();
+        // A sampled cell the screen puts outside the band [unusable_below, usable_above]
+        // whose time domain falls on the other side.
+        let wrong = all
+            .iter()
+            .filter(|r| r.3 && ((r.1 >= s.usable_above && r.2 < s.usable_above) || (r.1 <= s.unusable_below && r.2 > s.unusable_below)))
+            .count();
         agreement.insert(
             c.clone(),
-            json!({"near_limit": agreement_of(&near_rows), "sampled_outside": agreement_of(&samp), "sampled_outside_on_the_wrong_side": wrong}),
+            json!({"by_band": bands, "sampled_outside_on_the_wrong_side": wrong,
+                   "screen_error95": screen_error[ci], "probability_screened_without_a_measured_band": unmeasured[ci]}),
         );
     }
     // Diverged cells.
@@ -504,6 +597,8 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
             json!({
                 "operability": op_all,
                 "ci95": 1.96 * var_total[ci].sqrt(),
+                "screen_error95": screen_error[ci],
+                "operability_screen_uncorrected": uncorrected[ci],
                 "best_heading_deg": heading_deg(headings[bh]),
                 "best_heading_operability": bo,
                 "best_heading_ci95": 1.96 * var_heading[ci][bh].sqrt(),
@@ -527,7 +622,11 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
             "cells": screened.len(),
             "time_domain_cells": run_keys.len(),
             "time_domain_runs": indices.len(),
-            "sampled_outside": sampled.len(),
+            "sample_cells": sampled.len(),
+            "second_stage_cells": second.len(),
+            "left_to_the_screen_by_the_budget": left_out,
+            "tolerance": s.tolerance,
+            "budget_runs": s.budget,
             "usable_above": s.usable_above,
             "unusable_below": s.unusable_below,
             "sample_every": s.sample_every,
@@ -566,7 +665,12 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
         .enumerate()
         .map(|(ci, c)| (c.as_str(), headings.iter().enumerate().map(|(h, x)| (heading_deg(*x), by_heading[ci][h])).collect()))
         .collect();
-    plots::polar(&out.join("operability-polar.png"), "Operability over the North Atlantic scatter diagram, by wave heading", &series, "fraction of the year usable")?;
+    plots::polar(
+        &out.join("operability-polar.png"),
+        "Operability over the North Atlantic scatter diagram, by wave heading",
+        &series,
+        "fraction of the year usable",
+    )?;
     // Per configuration, at its best heading: the limiting criterion of each sea.
     let mut tps: Vec<f64> = seas.iter().map(|x| x.tp).collect();
     tps.sort_by(f64::total_cmp);
@@ -612,21 +716,110 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table) -> Re
     Ok(())
 }
 
+/// A cell table of another version of the study (another header, or a provenance naming
+/// another study hash) is not resumed: it is moved aside, with its provenance, under a
+/// name with that version's hash, and kept.
+fn set_aside_other_versions(cells_csv: &Path, study: &Study) -> Result<()> {
+    if !cells_csv.exists() {
+        return Ok(());
+    }
+    let prov = cosim_study::provenance_path(cells_csv);
+    let header_ok = std::fs::read_to_string(cells_csv).ok().and_then(|t| t.lines().next().map(str::to_string)) == Some(study.header().join(","));
+    let hash = std::fs::read_to_string(&prov).ok().and_then(|t| cosim_study::provenance_hash(&t).map(str::to_string));
+    if header_ok && hash.as_deref() == Some(study.hash.as_str()) {
+        return Ok(());
+    }
+    let tag: String = hash.as_deref().unwrap_or("unknown").chars().take(12).collect();
+    let moved = cells_csv.with_file_name(format!("cells-{tag}.csv"));
+    std::fs::rename(cells_csv, &moved)?;
+    if prov.exists() {
+        std::fs::rename(&prov, cosim_study::provenance_path(&moved))?;
+    }
+    eprintln!("operability: {} holds another version of the study's cells: kept as {}", cells_csv.display(), moved.display());
+    Ok(())
+}
+
+/// The bands of the screen's usable fraction the agreement is measured in.
+const BANDS: [(f64, f64); 5] = [(0.0, 0.01), (0.01, 0.5), (0.5, 0.9), (0.9, 0.99), (0.99, 1.0)];
+
+/// Each cell index's place in the diagram.
+fn key_of_index(study: &Study, key_of: &dyn Fn(&Cell) -> Result<Key>) -> Result<BTreeMap<usize, Key>> {
+    study.cells.iter().map(|c| Ok((c.index, key_of(c)?))).collect()
+}
+
+/// The runs of `keys` in the cell table, per key: (seed, outcome).
+fn read_runs(
+    cells_csv: &Path,
+    s: &Settings,
+    key_of_cell: &BTreeMap<usize, Key>,
+    keys: &BTreeSet<Key>,
+    study: &Study,
+    i_seed: usize,
+) -> Result<BTreeMap<Key, Vec<(f64, Run)>>> {
+    let mut reader = csv::ReaderBuilder::new().from_path(cells_csv).with_context(|| format!("reading {}", cells_csv.display()))?;
+    let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
+    let hpos = |n: &str| header.iter().position(|h| h == n).with_context(|| format!("no column {n} in {}", cells_csv.display()));
+    let (p_cell, p_m, p_err) = (hpos("cell")?, hpos(&s.metric)?, hpos("error")?);
+    let p_crit: Vec<usize> = s.criteria.iter().map(|c| hpos(c)).collect::<Result<_>>()?;
+    let seed_of: BTreeMap<usize, f64> = study.cells.iter().map(|c| (c.index, c.values[i_seed])).collect();
+    let mut runs: BTreeMap<Key, Vec<(f64, Run)>> = BTreeMap::new();
+    for rec in reader.records() {
+        let f = rec?;
+        let num = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(f64::NAN);
+        let index = num(p_cell) as usize;
+        let Some(k) = key_of_cell.get(&index) else { continue };
+        if !keys.contains(k) {
+            continue;
+        }
+        let x = num(p_m);
+        let failed = !f.get(p_err).unwrap_or("").is_empty() || !x.is_finite();
+        let fractions = p_crit.iter().map(|&i| num(i)).collect();
+        runs.entry(*k).or_default().push((seed_of[&index], Run { usable: if failed { 0.0 } else { x }, failed, fractions }));
+    }
+    Ok(runs)
+}
+
 /// Whether configuration `ci`'s system has an instance other than the plant (a controller
 /// the screen leaves out).
 fn prep_has_controller(study: &Study, ci: usize) -> bool {
     std::fs::read_to_string(&study.configurations[ci].1).map(|t| t.matches("[[instance]]").count() > 1).unwrap_or(false)
 }
 
+/// A criterion's limit in the unit a reader expects.
+fn limit_text(k: &Criterion) -> String {
+    let v = &k.variable;
+    if v.ends_with(".torque") {
+        format!("{:.1} MN m", k.limit / 1e6)
+    } else if v.ends_with(".pitch") || v.ends_with(".roll") || v.ends_with(".yaw") {
+        format!("{:.1} deg", k.limit.to_degrees())
+    } else if v.ends_with("Acc") {
+        format!("{} m/s² ({:.2} g)", k.limit, k.limit / 9.80665)
+    } else if v.ends_with("Rate") {
+        format!("{} m/s", k.limit)
+    } else {
+        format!("{}", k.limit)
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
-fn report(s: &Settings, configs: &[String], sm: &serde_json::Value, criteria: &[Criterion], total_s: f64, screen_s: f64, jobs: usize, study: &Path) -> String {
+fn report(
+    s: &Settings,
+    configs: &[String],
+    sm: &serde_json::Value,
+    criteria: &[Criterion],
+    total_s: f64,
+    screen_s: f64,
+    jobs: usize,
+    study: &Path,
+) -> String {
     let scr = &sm["screen"];
     let mut md = String::from("# Operability of the ramp over the North Atlantic scatter diagram\n\n");
     md.push_str(&format!(
         "From `{}` (`cargo xtask operability`): {} seas of the scatter diagram (`{}`) × {} headings × {} configurations = {} cells, \
-         each first through the plant's linear model (the screen, {:.1} s); {} cells near a limit (the screen's usable fraction between \
-         {} and {}) and a sample of {} of the rest (every {}th) run in the time domain ({} runs of the study's seeds), {:.0} s in all on \
-         {jobs} threads.\n\n",
+         each first through the plant's linear model (the screen, {:.1} s). Then the time domain, in two stages: a sample of every {}th \
+         cell whatever the screen says ({} cells), which measures the screen's error per band of its value; then, in the bands between \
+         {} and {} whose sample is off by more than {}, the other cells, the most probable seas first, within a budget of {} runs ({} \
+         cells; {} left to the screen by the budget). {} runs of the study's seeds, {:.0} s in all on {jobs} threads.\n\n",
         study.display(),
         sm["scatter"]["seas"],
         sm["scatter"]["file"].as_str().unwrap_or(""),
@@ -634,34 +827,53 @@ fn report(s: &Settings, configs: &[String], sm: &serde_json::Value, criteria: &[
         configs.len(),
         scr["cells"],
         screen_s,
-        scr["time_domain_cells"].as_u64().unwrap_or(0) - scr["sampled_outside"].as_u64().unwrap_or(0),
+        s.sample_every,
+        scr["sample_cells"],
         s.unusable_below,
         s.usable_above,
-        scr["sampled_outside"],
-        s.sample_every,
+        s.tolerance,
+        s.budget,
+        scr["second_stage_cells"],
+        scr["left_to_the_screen_by_the_budget"],
         scr["time_domain_runs"],
         total_s
     ));
     md.push_str(
         "Operability = Σ over headings (uniform) and seas of p(sea) × the fraction of the time every limit holds: the time domain's mean \
-         over seeds where the cell ran, the screen's value elsewhere; calm seas count as usable and those above the table as not. The \
-         interval is 1.96 times the standard error over seeds of the time-domain cells (the screen's cells add none: their error is the \
-         agreement below).\n\n| configuration | operability (all headings) | 95 % interval | best heading [deg] | operability there |\n|---|---|---|---|---|\n",
+         over seeds where the cell ran, elsewhere the screen's value corrected by the mean difference (time domain − screen) the sample \
+         finds in its configuration and band (a difference estimator; uncorrected in a band with fewer than 3 sampled cells). Calm seas \
+         count as usable and those above the table as not. The interval over seeds is 1.96 standard errors of the time-domain cells' \
+         means; the corrected screen's error is 1.96 standard errors of each band's correction times the band's probability, added in \
+         quadrature over the bands; the screen uncorrected is beside them.\n\n| configuration | operability (all headings) | 95 % \
+         interval over seeds | the corrected screen's 95 % error | screen uncorrected | best heading [deg] | operability there |\n\
+         |---|---|---|---|---|---|---|\n",
     );
     for c in configs {
         let x = &sm["configurations"][c];
         md.push_str(&format!(
-            "| {c} | {:.1} % | ±{:.2} points | {:.0} | {:.1} % (±{:.2}) |\n",
+            "| {c} | {:.1} % | ±{:.2} points | ±{:.2} points | {:.1} % | {:.0} | {:.1} % (±{:.2}) |\n",
             100.0 * x["operability"].as_f64().unwrap_or(f64::NAN),
             100.0 * x["ci95"].as_f64().unwrap_or(f64::NAN),
+            100.0 * x["screen_error95"].as_f64().unwrap_or(f64::NAN),
+            100.0 * x["operability_screen_uncorrected"].as_f64().unwrap_or(f64::NAN),
             x["best_heading_deg"].as_f64().unwrap_or(f64::NAN),
             100.0 * x["best_heading_operability"].as_f64().unwrap_or(f64::NAN),
             100.0 * x["best_heading_ci95"].as_f64().unwrap_or(f64::NAN)
         ));
     }
+    let wide: Vec<&String> =
+        configs.iter().filter(|c| !(sm["configurations"][c.as_str()]["ci95"].as_f64().unwrap_or(f64::INFINITY) <= 0.01)).collect();
+    md.push_str(&if wide.is_empty() {
+        "\nWith the study's seeds every configuration's 95 % interval over seeds is within ±1 point.\n".to_string()
+    } else {
+        format!(
+            "\nThe 95 % interval over seeds is wider than ±1 point for {}: more seeds per cell (the study's `plant.wave.seed` sweep) narrow it.\n",
+            wide.iter().map(|c| c.as_str()).collect::<Vec<_>>().join(", ")
+        )
+    });
     md.push_str("\n![operability by heading](operability-polar.png)\n\n## The criteria\n\n| criterion | variable | limit |\n|---|---|---|\n");
     for (n, k) in s.names.iter().zip(criteria) {
-        md.push_str(&format!("| {n} | `{}` | {} |\n", k.variable, k.limit));
+        md.push_str(&format!("| {n} | `{}` | {} |\n", k.variable, limit_text(k)));
     }
     md.push_str("\n## What limits the ramp\n\nThe unusable time by the criterion that limits each cell (a fold-over counts as diverged):\n\n| configuration |");
     for n in &s.names {
@@ -685,26 +897,40 @@ fn report(s: &Settings, configs: &[String], sm: &serde_json::Value, criteria: &[
         md.push_str(&format!("![{c}: limiting criterion per sea](limiting-{}.png)\n\n", c.replace(' ', "-")));
     }
     md.push_str(
-        "## The screen against the time domain\n\nOn the cells run both ways: the mean and largest difference of the usable fraction (screen \
-         minus time domain), near the limits and on the sample of screened-out cells, and how many sampled cells the time domain puts on the \
-         other side of the screen's thresholds.\n\n| configuration | near limit: cells, mean |Δ|, mean Δ | sampled: cells, mean |Δ|, max |Δ| | \
-         sampled on the wrong side |\n|---|---|---|---|\n",
+        "## The screen against the time domain\n\nThe usable fraction, screen minus time domain (mean over seeds), by band of the screen's \
+         value: the sample (every cell of the band equally likely to be in it) and the second stage's cells; cells, mean |Δ|, mean Δ.\n\n\
+         | configuration | band of the screen |  sample | second stage |\n|---|---|---|---|\n",
     );
     for c in configs {
         let a = &scr["agreement"][c];
-        let (n, sp) = (&a["near_limit"], &a["sampled_outside"]);
-        md.push_str(&format!(
-            "| {c}{} | {}, {:.3}, {:+.3} | {}, {:.3}, {:.3} | {} |\n",
-            if sm["configurations"][c]["screened_by_the_plant_alone"].as_bool() == Some(true) { " (screened without its controller)" } else { "" },
-            n["cells"],
-            n["mean_abs_difference"].as_f64().unwrap_or(f64::NAN),
-            n["mean_screen_minus_time_domain"].as_f64().unwrap_or(f64::NAN),
-            sp["cells"],
-            sp["mean_abs_difference"].as_f64().unwrap_or(f64::NAN),
-            sp["max_abs_difference"].as_f64().unwrap_or(f64::NAN),
-            a["sampled_outside_on_the_wrong_side"]
-        ));
+        let controller = sm["configurations"][c]["screened_by_the_plant_alone"].as_bool() == Some(true);
+        for b in a["by_band"].as_array().into_iter().flatten() {
+            let f = |x: &serde_json::Value| {
+                if x["cells"].as_u64() == Some(0) {
+                    "—".to_string()
+                } else {
+                    format!(
+                        "{}, {:.3}, {:+.3}",
+                        x["cells"],
+                        x["mean_abs_difference"].as_f64().unwrap_or(f64::NAN),
+                        x["mean_screen_minus_time_domain"].as_f64().unwrap_or(f64::NAN)
+                    )
+                }
+            };
+            md.push_str(&format!(
+                "| {c}{} | {} to {} | {} | {} |\n",
+                if controller { " (screened without its controller)" } else { "" },
+                b["screen_usable"][0],
+                b["screen_usable"][1],
+                f(&b["sample"]),
+                f(&b["second_stage"])
+            ));
+        }
     }
+    md.push_str("\nSampled cells the screen puts outside its band whose time domain falls on the other side of it: ");
+    let wrong: Vec<String> = configs.iter().map(|c| format!("{c} {}", scr["agreement"][c]["sampled_outside_on_the_wrong_side"])).collect();
+    md.push_str(&wrong.join(", "));
+    md.push_str(".\n");
     md.push_str(&format!(
         "\nDiverged (the ramp folded over) in {} of {} time-domain runs; `summary.json` `/diverged` breaks them down by configuration, sea and \
          heading. `diagram.csv` lists every cell: the screen's σ and expected largest value of each criterion over the run, the time \
@@ -728,7 +954,14 @@ mod tests {
 
     #[test]
     fn every_criterion_of_the_study_has_a_source_and_an_unknown_one_is_named() {
-        for v in ["plant.ramp.pitch", "plant.ramp.roll", "plant.attach.dzRate", "plant.attach.tc.zAcc", "plant.attach.sb.zRate", "plant.joint.sb.pitch.torque"] {
+        for v in [
+            "plant.ramp.pitch",
+            "plant.ramp.roll",
+            "plant.attach.dzRate",
+            "plant.attach.tc.zAcc",
+            "plant.attach.sb.zRate",
+            "plant.joint.sb.pitch.torque",
+        ] {
             super::source_of(v).unwrap();
         }
         let e = super::source_of("plant.energy").unwrap_err().to_string();

@@ -326,7 +326,17 @@ pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_lab
 
 /// A map of categories over a grid: the cell at (xs\[i\], ys\[j\]) filled with the colour
 /// of category `cats[j][i]` (None: left white), one legend entry per name that occurs.
-pub fn categories(path: &Path, title: &str, xs: &[f64], ys: &[f64], cats: &[Vec<Option<usize>>], names: &[&str], x_label: &str, y_label: &str) -> Result<()> {
+#[allow(clippy::too_many_arguments)]
+pub fn categories(
+    path: &Path,
+    title: &str,
+    xs: &[f64],
+    ys: &[f64],
+    cats: &[Vec<Option<usize>>],
+    names: &[&str],
+    x_label: &str,
+    y_label: &str,
+) -> Result<()> {
     const PALETTE: [RGBColor; 8] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),

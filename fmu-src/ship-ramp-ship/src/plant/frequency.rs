@@ -64,6 +64,9 @@ pub fn outputs(plant: &Plant, inp: &Inputs) -> [f64; 14] {
 pub const CRITERIA: [&str; 8] =
     ["attach.sb.z", "attach.tc.z", "joint.tc.roll", "joint.tc.pitch", "joint.tc.yaw", "joint.sb.roll", "joint.sb.pitch", "joint.sb.yaw"];
 
+/// Per metre of wave amplitude, the complex amplitudes of [`OUTPUTS`] and of [`CRITERIA`].
+pub type Transfers = (Vec<Complex<f64>>, Vec<Complex<f64>>);
+
 /// The values of [`CRITERIA`] at a state.
 pub fn criteria_outputs(plant: &Plant, inp: &Inputs) -> [f64; 8] {
     let r = plant.report(inp);
@@ -206,7 +209,7 @@ impl Linear {
     }
 
     /// The transfers of [`OUTPUTS`] and of [`CRITERIA`] at ω, from one solve.
-    pub fn transfers(&self, omega: f64) -> Result<(Vec<Complex<f64>>, Vec<Complex<f64>>), Divergence> {
+    pub fn transfers(&self, omega: f64) -> Result<Transfers, Divergence> {
         let f = self.forcing(omega)?;
         let nr = self.a.nrows() - BODY_STATES;
         let iw = Complex::new(0.0, omega);

@@ -1,0 +1,100 @@
+//! The operability over a scatter diagram, on a small diagram of the real study's
+//! configurations and criteria: every cell screened, the sample and the second stage run
+//! in the time domain, the summary's shape, and the screen holding against the time
+//! domain where it is meant to (the plant alone, away from the fins' controller).
+
+#![allow(clippy::unwrap_used)]
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).unwrap().to_path_buf()
+}
+
+/// The real study with its systems' paths made absolute, a small scatter table, four
+/// headings and 600 s runs, written to a fresh folder.
+fn small_study(name: &str, table: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("paper-scatter-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let s = std::fs::read_to_string(root().join("studies/operability-scatter.toml")).unwrap();
+    let s = s
+        .replace("system = \"../harness/", &format!("system = \"{}/harness/", root().display()))
+        .replace("north-atlantic-scatter.csv", "small.csv")
+        .replace("linspace = [-165.0, 180.0, 24]", "linspace = [-90.0, 180.0, 4]")
+        .replace("stop = 1800.0", "stop = 600.0")
+        .replace("usable_not_run = 0.0070", "usable_not_run = 0.5")
+        .replace("unusable_not_run = 0.0005", "unusable_not_run = 0.0")
+        .replace("sample_every = 40, tolerance = 0.05, budget = 2000", "sample_every = 4, tolerance = 0.05, budget = 60");
+    assert!(s.contains("small.csv") && s.contains("budget = 60"), "the study file changed: update this test's edits");
+    std::fs::write(dir.join("study.toml"), s).unwrap();
+    std::fs::write(dir.join("small.csv"), table).unwrap();
+    dir
+}
+
+fn run(dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_paper"))
+        .args(["operability", dir.join("study.toml").to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()])
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn a_small_diagram_is_screened_run_and_summarised() {
+    assert!(root().join("target/fmu/ShipRampShip.fmu").exists(), "run `cargo xtask fmus` first");
+    let table =
+        "sea_state,wave.Hs,wave.Tp,wave.amplitude,probability\n3,0.5,6.0,0.25,0.1\n4,1.5,8.0,0.75,0.2\n5,3.0,10.0,1.5,0.15\n6,5.0,12.0,2.5,0.05\n";
+    let dir = small_study("small", table);
+    let o = run(&dir);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let sm: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    // 4 seas × 4 headings × 3 configurations, each screened.
+    assert_eq!(sm["screen"]["cells"], 48, "{sm:#}");
+    let td = sm["screen"]["time_domain_cells"].as_u64().unwrap();
+    assert!(td >= sm["screen"]["sample_cells"].as_u64().unwrap() && td < 48, "{sm:#}");
+    for c in ["none", "absorbers", "fins"] {
+        let x = &sm["configurations"][c];
+        let op = x["operability"].as_f64().unwrap();
+        // Half the year is calm (usable_not_run) and Hs 0.5 m is usable: between 0.5 and 1.
+        assert!((0.5..=1.0).contains(&op), "{c}: {op}");
+        assert!(x["ci95"].as_f64().unwrap() >= 0.0 && x["best_heading_deg"].is_number());
+        let shares: f64 = x["limiting_criterion_share"].as_object().unwrap().values().map(|v| v.as_f64().unwrap()).sum();
+        assert!((shares - 1.0).abs() < 1e-9, "{c}: the limiting shares add up to {shares}");
+        assert_eq!(x["by_heading"].as_array().unwrap().len(), 4);
+    }
+    assert_eq!(sm["configurations"]["fins"]["screened_by_the_plant_alone"], true);
+    assert!(sm["diverged"]["by_configuration"].is_object() && sm["diverged"]["by_sea"].is_array());
+    // The screen is the plant's linear model: without a controller, its sampled cells
+    // agree with the time domain within 0.1 of the usable fraction on average.
+    for c in ["none", "absorbers"] {
+        for b in sm["screen"]["agreement"][c]["by_band"].as_array().unwrap() {
+            if let Some(e) = b["sample"]["mean_abs_difference"].as_f64() {
+                assert!(e < 0.1 || b["sample"]["cells"] == 0, "{c}: band {}: {e}", b["screen_usable"]);
+            }
+        }
+    }
+    for f in ["report.md", "diagram.csv", "operability-polar.png", "limiting-none.png", "limiting-fins.png", "cells.csv"] {
+        assert!(dir.join("out").join(f).exists(), "{f}");
+    }
+    // Run again: every cell is resumed from the table, the summary is the same.
+    let o2 = run(&dir);
+    assert!(o2.status.success());
+    let sm2: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    for c in ["none", "absorbers", "fins"] {
+        assert_eq!(sm["configurations"][c]["operability"], sm2["configurations"][c]["operability"]);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_scatter_table_whose_probabilities_do_not_add_up_is_refused_by_name() {
+    let table = "sea_state,wave.Hs,wave.Tp,wave.amplitude,probability\n4,1.5,8.0,0.75,0.2\n";
+    let dir = small_study("bad", table);
+    let o = run(&dir);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("probabilities add up to") && err.contains("scatter table"), "{err}");
+    assert!(!dir.join("out/summary.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
