@@ -444,7 +444,33 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     // Per cell of the diagram: the time domain's mean over seeds where it ran, else the
     // screen; the variance of that mean over seeds.
     let nh = headings.len();
-    let p_heading = 1.0 / nh as f64;
+    // The heading distribution: uniform, or the `headings` table's (heading_deg,
+    // probability), which must give every heading of the study and add up to 1.
+    let ph: Vec<f64> = match op.get("headings").and_then(|v| v.as_str()) {
+        None => vec![1.0 / nh as f64; nh],
+        Some(f) => {
+            let path = base.join(f);
+            let t = NumberTable::read(&path)?;
+            let col = |n: &str| t.names.iter().position(|c| c == n).with_context(|| format!("{}: no column {n}", path.display()));
+            let (ch, cp) = (col("heading_deg")?, col("probability")?);
+            let ph = headings
+                .iter()
+                .map(|h| {
+                    let d = heading_deg(*h);
+                    t.rows
+                        .iter()
+                        .find(|r| (r[ch] - d).abs() < 1e-6)
+                        .map(|r| r[cp])
+                        .with_context(|| format!("{}: no row for the heading {d} deg", path.display()))
+                })
+                .collect::<Result<Vec<f64>>>()?;
+            let sum: f64 = ph.iter().sum();
+            if (sum - 1.0).abs() > 1e-6 || ph.iter().any(|p| !(*p >= 0.0)) {
+                bail!("{}: the headings' probabilities add up to {sum}, not 1, or one is negative", path.display());
+            }
+            ph
+        }
+    };
     let mut value: BTreeMap<Key, (f64, f64, Option<usize>)> = BTreeMap::new();
     for (k, x) in &screened {
         let (u, var, lim) = match runs.get(k) {
@@ -478,7 +504,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let mut uncorrected = vec![s.usable_not_run; configs.len()];
     for (k, x) in &screened {
         let u = if runs.get(k).is_some_and(|l| !l.is_empty()) { value[k].0 } else { x.usable };
-        uncorrected[k.0] += seas[k.2].p * p_heading * u;
+        uncorrected[k.0] += seas[k.2].p * ph[k.1] * u;
     }
     // Operability per configuration and heading, and over the uniform heading distribution.
     let mut by_heading: Vec<Vec<f64>> = vec![vec![s.usable_not_run; nh]; configs.len()];
@@ -489,9 +515,9 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         let p = seas[*si].p;
         by_heading[*cf][*h] += p * u;
         var_heading[*cf][*h] += p * p * var;
-        var_total[*cf] += (p * p_heading).powi(2) * var;
+        var_total[*cf] += (p * ph[*h]).powi(2) * var;
         if let Some(l) = lim {
-            limited[*cf][*l] += p * p_heading * (1.0 - u);
+            limited[*cf][*l] += p * ph[*h] * (1.0 - u);
         }
     }
     // Agreement on the cells run both ways.
@@ -522,7 +548,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         if runs.get(k).is_some_and(|l| !l.is_empty()) {
             continue;
         }
-        let w = seas[k.2].p * p_heading;
+        let w = seas[k.2].p * ph[k.1];
         match bias_of(k.0, band_of(x.usable)) {
             Some(_) => *band_mass.entry((k.0, band_of(x.usable))).or_default() += w,
             None => unmeasured[k.0] += w,
@@ -584,7 +610,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let mut confs = serde_json::Map::new();
     let mut best = Vec::new();
     for (ci, c) in configs.iter().enumerate() {
-        let op_all = by_heading[ci].iter().sum::<f64>() * p_heading;
+        let op_all = by_heading[ci].iter().zip(&ph).map(|(o, p)| o * p).sum::<f64>();
         let (bh, bo) = by_heading[ci].iter().enumerate().fold((0usize, f64::NEG_INFINITY), |b, (h, o)| if *o > b.1 { (h, *o) } else { b });
         best.push((bh, bo));
         let total_lim: f64 = limited[ci].iter().sum();
@@ -634,6 +660,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
             "seconds": screen_s,
         },
         "scatter": {"file": table_path.strip_prefix(root).unwrap_or(&table_path).display().to_string(), "seas": seas.len(), "headings": nh,
+            "heading_probabilities": ph,
             "gamma": s.gamma, "usable_not_run": s.usable_not_run, "unusable_not_run": s.unusable_not_run},
         "seconds": total_s,
         "study_hash_sha256": study.hash,
@@ -690,7 +717,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
             cats[j][i] = Some(lim.unwrap_or(if u >= 1.0 - 1e-12 { names.len() - 1 } else { 0 }));
         }
         plots::categories(
-            &out.join(format!("limiting-{}.png", c.replace(' ', "-"))),
+            &out.join(format!("limiting-{}.png", slug(c))),
             &format!("{c}: what limits the ramp in each sea, at its best heading {:.0}°", heading_deg(headings[bh])),
             &tps,
             &hss,
@@ -785,6 +812,19 @@ fn prep_has_controller(study: &Study, ci: usize) -> bool {
     std::fs::read_to_string(&study.configurations[ci].1).map(|t| t.matches("[[instance]]").count() > 1).unwrap_or(false)
 }
 
+/// A configuration's name as a file name: letters and digits, the rest as single dashes.
+fn slug(name: &str) -> String {
+    let mut out = String::new();
+    for ch in name.chars() {
+        if ch.is_ascii_alphanumeric() {
+            out.push(ch.to_ascii_lowercase());
+        } else if !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    out.trim_matches('-').to_string()
+}
+
 /// A criterion's limit in the unit a reader expects.
 fn limit_text(k: &Criterion) -> String {
     let v = &k.variable;
@@ -839,7 +879,7 @@ fn report(
         total_s
     ));
     md.push_str(
-        "Operability = Σ over headings (uniform) and seas of p(sea) × the fraction of the time every limit holds: the time domain's mean \
+        "Operability = Σ over headings and seas of p(heading) p(sea) × the fraction of the time every limit holds: the time domain's mean \
          over seeds where the cell ran, elsewhere the screen's value corrected by the mean difference (time domain − screen) the sample \
          finds in its configuration and band (a difference estimator; uncorrected in a band with fewer than 3 sampled cells). Calm seas \
          count as usable and those above the table as not. The interval over seeds is 1.96 standard errors of the time-domain cells' \
@@ -894,7 +934,7 @@ fn report(
     }
     md.push('\n');
     for c in configs {
-        md.push_str(&format!("![{c}: limiting criterion per sea](limiting-{}.png)\n\n", c.replace(' ', "-")));
+        md.push_str(&format!("![{c}: limiting criterion per sea](limiting-{}.png)\n\n", slug(c)));
     }
     md.push_str(
         "## The screen against the time domain\n\nThe usable fraction, screen minus time domain (mean over seeds), by band of the screen's \

@@ -49,11 +49,11 @@ fn a_small_diagram_is_screened_run_and_summarised() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     let sm: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
-    // 4 seas × 4 headings × 3 configurations, each screened.
-    assert_eq!(sm["screen"]["cells"], 48, "{sm:#}");
+    // 4 seas × 4 headings × 4 configurations, each screened.
+    assert_eq!(sm["screen"]["cells"], 64, "{sm:#}");
     let td = sm["screen"]["time_domain_cells"].as_u64().unwrap();
-    assert!(td >= sm["screen"]["sample_cells"].as_u64().unwrap() && td < 48, "{sm:#}");
-    for c in ["none", "absorbers", "fins"] {
+    assert!(td >= sm["screen"]["sample_cells"].as_u64().unwrap() && td < 64, "{sm:#}");
+    for c in ["none", "absorbers", "fins", "none, seakeeping model"] {
         let x = &sm["configurations"][c];
         let op = x["operability"].as_f64().unwrap();
         // Half the year is calm (usable_not_run) and Hs 0.5 m is usable: between 0.5 and 1.
@@ -81,9 +81,23 @@ fn a_small_diagram_is_screened_run_and_summarised() {
     let o2 = run(&dir);
     assert!(o2.status.success());
     let sm2: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
-    for c in ["none", "absorbers", "fins"] {
+    for c in ["none", "absorbers", "fins", "none, seakeeping model"] {
         assert_eq!(sm["configurations"][c]["operability"], sm2["configurations"][c]["operability"]);
     }
+    // A heading distribution of the user's: all the weight on 180 deg makes the
+    // operability that heading's (the earlier table is kept aside, not resumed).
+    let study = std::fs::read_to_string(dir.join("study.toml")).unwrap().replace("[operability]\n", "[operability]\nheadings = \"h.csv\"\n");
+    std::fs::write(dir.join("study.toml"), study).unwrap();
+    std::fs::write(dir.join("h.csv"), "heading_deg,probability\n-90,0\n0,0\n90,0\n180,1\n").unwrap();
+    let o3 = run(&dir);
+    assert!(o3.status.success(), "{}", String::from_utf8_lossy(&o3.stderr));
+    let sm3: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    for c in ["none", "absorbers"] {
+        let x = &sm3["configurations"][c];
+        let at180 = x["by_heading"].as_array().unwrap().iter().find(|h| h["heading_deg"] == 180.0).unwrap()["operability"].as_f64().unwrap();
+        assert!((x["operability"].as_f64().unwrap() - at180).abs() < 1e-12, "{c}");
+    }
+    assert!(std::fs::read_dir(dir.join("out")).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().starts_with("cells-")));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
