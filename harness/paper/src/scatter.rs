@@ -631,6 +631,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
                 "limiting_criterion_share": share,
                 "by_heading": headings.iter().enumerate().map(|(h, x)| json!({"heading_deg": heading_deg(*x), "operability": by_heading[ci][h]})).collect::<Vec<_>>(),
                 "screened_by_the_plant_alone": prep_has_controller(&study, ci),
+                "mirror_asymmetry_max": mirror_asymmetry(&headings.iter().map(|x| heading_deg(*x)).collect::<Vec<_>>(), &by_heading[ci]),
             }),
         );
     }
@@ -705,8 +706,13 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let mut hss: Vec<f64> = seas.iter().map(|x| x.hs).collect();
     hss.sort_by(f64::total_cmp);
     hss.dedup();
+    // The criteria, then a fold-over; "usable all the time" takes the maps' grey (index 11).
     let mut names: Vec<&str> = s.names.iter().map(String::as_str).collect();
     names.push("diverged");
+    if names.len() > 11 {
+        bail!("the limiting-criterion maps have colours for 10 criteria, the study has {}", s.names.len());
+    }
+    names.resize(11, "");
     names.push("usable all the time");
     for (ci, c) in configs.iter().enumerate() {
         let (bh, _) = best[ci];
@@ -812,6 +818,20 @@ fn prep_has_controller(study: &Study, ci: usize) -> bool {
     std::fs::read_to_string(&study.configurations[ci].1).map(|t| t.matches("[[instance]]").count() > 1).unwrap_or(false)
 }
 
+/// The largest difference of the operability between headings that mirror each other
+/// about the wave axis (β and −β; the plant is symmetric about its x–z plane, so the two
+/// should agree up to the seeds): NaN where no heading has its mirror.
+fn mirror_asymmetry(deg: &[f64], op: &[f64]) -> f64 {
+    let mut worst = f64::NAN;
+    for (i, d) in deg.iter().enumerate() {
+        if let Some(j) = deg.iter().position(|e| (e + d).abs() < 1e-6 && d.abs() > 1e-6) {
+            let x = (op[i] - op[j]).abs();
+            worst = if worst.is_nan() { x } else { worst.max(x) };
+        }
+    }
+    worst
+}
+
 /// A configuration's name as a file name: letters and digits, the rest as single dashes.
 fn slug(name: &str) -> String {
     let mut out = String::new();
@@ -901,6 +921,15 @@ fn report(
             100.0 * x["best_heading_ci95"].as_f64().unwrap_or(f64::NAN)
         ));
     }
+    let asym: Vec<String> = configs
+        .iter()
+        .map(|c| format!("{c} {:.2}", 100.0 * sm["configurations"][c.as_str()]["mirror_asymmetry_max"].as_f64().unwrap_or(f64::NAN)))
+        .collect();
+    md.push_str(&format!(
+        "\nHeadings that mirror each other about the wave axis (β and −β) differ by at most (points): {}. The plant is symmetric about its \
+         centre plane, so this is what the seeds and the screen's sampling leave; no symmetry is assumed in the sums.\n",
+        asym.join(", ")
+    ));
     let wide: Vec<&String> =
         configs.iter().filter(|c| !(sm["configurations"][c.as_str()]["ci95"].as_f64().unwrap_or(f64::INFINITY) <= 0.01)).collect();
     md.push_str(&if wide.is_empty() {

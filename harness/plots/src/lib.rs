@@ -325,7 +325,9 @@ pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_lab
 }
 
 /// A map of categories over a grid: the cell at (xs\[i\], ys\[j\]) filled with the colour
-/// of category `cats[j][i]` (None: left white), one legend entry per name that occurs.
+/// of category `cats[j][i]` (None: left white), one legend entry per name that occurs. Up to
+/// 12 categories have colours of their own; the 12th (index 11) is light grey, for a
+/// category that means "nothing".
 #[allow(clippy::too_many_arguments)]
 pub fn categories(
     path: &Path,
@@ -337,7 +339,7 @@ pub fn categories(
     x_label: &str,
     y_label: &str,
 ) -> Result<()> {
-    const PALETTE: [RGBColor; 8] = [
+    const PALETTE: [RGBColor; 12] = [
         RGBColor(31, 119, 180),
         RGBColor(214, 39, 40),
         RGBColor(44, 160, 44),
@@ -345,7 +347,11 @@ pub fn categories(
         RGBColor(148, 103, 189),
         RGBColor(23, 190, 207),
         RGBColor(140, 86, 75),
-        RGBColor(127, 127, 127),
+        RGBColor(227, 119, 194),
+        RGBColor(188, 189, 34),
+        RGBColor(0, 0, 128),
+        RGBColor(60, 60, 60),
+        RGBColor(225, 225, 225),
     ];
     // Cell edges halfway between neighbouring centres (a lone centre gets a width of 1).
     let edges = |v: &[f64]| -> Vec<f64> {
@@ -367,7 +373,6 @@ pub fn categories(
         .margin(20)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .right_y_label_area_size(10)
         .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
         .map_err(err)?;
     c.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 14)).disable_mesh().draw().map_err(err)?;
