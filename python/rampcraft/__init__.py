@@ -12,11 +12,12 @@ tasks run again elsewhere, and each cell's row is written once.
 `rampcraft.simulate(fmu_or_system, start={...}, stop=..., outputs=[...])` runs an FMU or a
 system through rampsim and returns a pandas DataFrame (units in `attrs["units"]`);
 `rampcraft.read_results(path)` reads any table rampsim wrote; `rampcraft.plot(table,
-"plot.png", output=[...])` draws one as `rampsim plot` does.
+"plot.png", output=[...])` draws one as `rampsim plot` does; `rampcraft.replay(csv,
+"replay.html")` writes its 3-D replay as `rampsim replay` does.
 """
 
 from .frames import read_results, simulate  # noqa: F401
-from .plot import plot  # noqa: F401
+from .plot import plot, replay  # noqa: F401
 from .sweep import sweep  # noqa: F401
 
 __version__ = "0.1.0"

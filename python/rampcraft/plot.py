@@ -22,3 +22,17 @@ def plot(table, output_file, output=None, x=None, y=None, configuration=None, ti
     if r.returncode != 0:
         raise RuntimeError(r.stderr.strip())
     return str(output_file)
+
+
+def replay(table, output_file, folded_at=None, rampsim=None):
+    """Writes the 3-D replay of a run's CSV `table` into the HTML file `output_file`, as
+    `rampsim replay` does (`folded_at`: the time the run ended in a fold-over). Returns the
+    file's path; raises RuntimeError with rampsim's message, which names the columns a
+    replay needs and the CSV lacks."""
+    args = [find_rampsim(rampsim), "replay", str(table), "--output-file", str(output_file)]
+    if folded_at is not None:
+        args += ["--folded-at", str(folded_at)]
+    r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr.strip())
+    return str(output_file)

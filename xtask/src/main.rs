@@ -119,11 +119,32 @@ fn test(args: &[String]) -> Result<()> {
     fmus::fuzz(&fmus, FUZZ_IN_TESTS, 1)?;
     parser_fuzz(PARSER_FUZZ_IN_TESTS, 1, 60.0)?;
     paper_quick_check()?;
+    replay_tools()?;
     let py = venv()?;
     let mut cmd = Command::new(py);
     cmd.current_dir(root()).args(["-m", "pytest", "-q", "tests/python"]).args(args);
     run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
     eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// What `rampsim replay` and its browser test need on a fresh machine: three.js from the
+/// npm registry at the lock file's version (`npm ci` in harness/replay), and Debian's
+/// Chromium (installed with apt where it is missing).
+fn replay_tools() -> Result<()> {
+    let dir = root().join("harness/replay");
+    if !dir.join("node_modules/three/build/three.min.js").exists() {
+        run(Command::new("npm").current_dir(&dir).args(["ci", "--no-audit", "--no-fund"]), "the replay's 3-D library (npm ci in harness/replay)")?;
+    }
+    let have = Command::new("sh").args(["-c", "command -v chromium"]).output().is_ok_and(|o| o.status.success());
+    if !have {
+        let mut apt = Command::new("apt-get");
+        apt.args(["install", "-y", "-q", "chromium"]).env("DEBIAN_FRONTEND", "noninteractive");
+        if run(&mut apt, "Chromium for the replay's browser test (apt-get install chromium)").is_err() {
+            run(Command::new("apt-get").args(["update", "-q"]), "the package lists (apt-get update)")?;
+            run(&mut apt, "Chromium for the replay's browser test (apt-get install chromium)")?;
+        }
+    }
     Ok(())
 }
 

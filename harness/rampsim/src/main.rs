@@ -9,6 +9,7 @@ mod info;
 mod parquet_out;
 mod plot;
 mod progress;
+mod replay;
 mod run;
 mod simulate;
 mod sweep;
@@ -160,6 +161,17 @@ enum Cmd {
         #[arg(long)]
         angle_unit: Option<String>,
     },
+    /// Write a run's CSV as a 3-D replay in one HTML file that opens offline (the hulls,
+    /// the ramp, the joints and the sea at each recorded time; play, speed, a time slider,
+    /// camera orbit and views; `#t=SECONDS` in the address opens it paused there).
+    Replay {
+        table: PathBuf,
+        #[arg(long)]
+        output_file: PathBuf,
+        /// The time the run ended in a fold-over (marked on its last frame).
+        #[arg(long)]
+        folded_at: Option<f64>,
+    },
     /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
     ExportSsp { system: PathBuf, out: PathBuf },
     /// Write a system (any format `run` reads) as an OspSystemStructure.xml in a folder,
@@ -235,6 +247,7 @@ fn main() {
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
+        Cmd::Replay { table, output_file, folded_at } => replay::replay(table, output_file, *folded_at),
         Cmd::Plot { table, output_file, output, x, y, configuration, title, polar, angle_unit } => plot::plot(&plot::PlotArgs {
             table,
             output_file,
