@@ -49,15 +49,7 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     }
 
     // The limits one by one: which of them holds the least of the time limits a cell.
-    let names_of = |k: &str| -> Result<Vec<String>> {
-        op.get(k)
-            .and_then(|v| v.as_array())
-            .with_context(|| format!("[operability] {k} (a list of strings)"))?
-            .iter()
-            .map(|v| v.as_str().map(str::to_string).with_context(|| format!("[operability] {k}: not a string")))
-            .collect()
-    };
-    let (criteria, criteria_names) = (names_of("criteria")?, names_of("criteria_names")?);
+    let (criteria, criteria_names) = (strings(&op, "criteria")?, strings(&op, "criteria_names")?);
     if criteria.len() != criteria_names.len() {
         bail!("[operability] criteria and criteria_names differ in length ({} and {})", criteria.len(), criteria_names.len());
     }
@@ -330,6 +322,23 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     }
     println!("operability: results in {} ({:.0} s)", out.display(), t0.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The list of strings `[operability] k` (`table` is that table, or one inside it named
+/// in `k`'s message).
+pub(crate) fn strings(table: &toml::Table, k: &str) -> Result<Vec<String>> {
+    table
+        .get(k)
+        .and_then(|v| v.as_array())
+        .with_context(|| format!("[operability] {k} (a list of strings)"))?
+        .iter()
+        .map(|v| v.as_str().map(str::to_string).with_context(|| format!("[operability] {k}: not a string")))
+        .collect()
+}
+
+/// The number `[operability] k` (an integer taken as one).
+pub(crate) fn number(table: &toml::Table, k: &str) -> Result<f64> {
+    table.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] {k} (a number)"))
 }
 
 /// One cell's outcome: its seed, the fraction of the time usable, whether the plant

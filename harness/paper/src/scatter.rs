@@ -97,31 +97,16 @@ struct Settings {
 }
 
 fn settings(op: &toml::Table) -> Result<Settings> {
-    let f = |k: &str| {
-        op.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] {k} (a number)"))
-    };
-    let strings = |k: &str| -> Result<Vec<String>> {
-        op.get(k)
-            .and_then(|v| v.as_array())
-            .with_context(|| format!("[operability] {k} (a list of strings)"))?
-            .iter()
-            .map(|v| v.as_str().map(str::to_string).with_context(|| format!("[operability] {k}: not a string")))
-            .collect()
-    };
+    use crate::operability::{number as f, strings};
     let screen = op.get("screen").and_then(|v| v.as_table()).context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
-    let g = |k: &str| {
-        screen
-            .get(k)
-            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-            .with_context(|| format!("[operability] screen.{k} (a number)"))
-    };
+    let g = |k: &str| f(screen, k).context("in [operability] screen");
     let s = Settings {
         metric: op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string(),
-        criteria: strings("criteria")?,
-        names: strings("criteria_names")?,
-        usable_not_run: f("usable_not_run")?,
-        unusable_not_run: f("unusable_not_run")?,
-        gamma: f("gamma")?,
+        criteria: strings(op, "criteria")?,
+        names: strings(op, "criteria_names")?,
+        usable_not_run: f(op, "usable_not_run")?,
+        unusable_not_run: f(op, "unusable_not_run")?,
+        gamma: f(op, "gamma")?,
         usable_above: g("usable_above")?,
         unusable_below: g("unusable_below")?,
         sample_every: g("sample_every")? as usize,
@@ -147,6 +132,10 @@ struct Sea {
 
 /// A cell of the diagram: configuration, heading (index), sea (index).
 type Key = (usize, usize, usize);
+
+/// A cell run both ways: its key, the screen's and the time domain's usable fraction, and
+/// whether it is of the sample.
+type Pair = (Key, f64, f64, bool);
 
 /// The screen's answer for one cell of the diagram.
 #[derive(Clone, Debug)]
@@ -239,7 +228,7 @@ fn screen(gain: &[Vec<f64>], sea: Sea, gamma: f64, criteria: &[Criterion], span:
     }
     let sigma: Vec<f64> = var.iter().map(|v| v.sqrt()).collect();
     let within: Vec<f64> =
-        criteria.iter().zip(&sigma).map(|(k, s)| if *s > 0.0 { libm_erf(k.limit / (s * std::f64::consts::SQRT_2)) } else { 1.0 }).collect();
+        criteria.iter().zip(&sigma).map(|(k, s)| if *s > 0.0 { erf(k.limit / (s * std::f64::consts::SQRT_2)) } else { 1.0 }).collect();
     let expected_max = (0..n)
         .map(|i| {
             let nu = if var[i] > 0.0 { (var2[i] / var[i]).sqrt() / (2.0 * std::f64::consts::PI) } else { 0.0 };
@@ -254,9 +243,8 @@ fn screen(gain: &[Vec<f64>], sea: Sea, gamma: f64, criteria: &[Criterion], span:
     Screened { usable: within.iter().product(), sigma, expected_max, within }
 }
 
-/// erf by Abramowitz & Stegun 7.1.26 refined: |error| < 1.2e-7 (Numerical Recipes' erfc
-/// Chebyshev fit).
-fn libm_erf(x: f64) -> f64 {
+/// The error function, from the Chebyshev fit of erfc in Numerical Recipes: |error| < 1.2e-7.
+fn erf(x: f64) -> f64 {
     let z = x.abs();
     let t = 1.0 / (1.0 + 0.5 * z);
     let r = t
@@ -359,6 +347,8 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         bar.set(k + 1, first.len());
     }
     bar.finish();
+    // A configuration with an instance besides the plant has a controller the screen leaves out.
+    let has_controller: Vec<bool> = prep.specs.iter().map(|sp| sp.instances.len() > 1).collect();
     drop(prep);
     let screen_s = t0.elapsed().as_secs_f64();
 
@@ -368,9 +358,10 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     // the band's other cells, the most probable seas first, as far as the budget of runs
     // allows.
     let seeds_per_cell = study.cells.len() / screened.len().max(1);
+    let key_of_cell = key_of_index(&study, &key_of)?;
     let mut cells_of: BTreeMap<Key, Vec<usize>> = BTreeMap::new();
-    for c in &study.cells {
-        cells_of.entry(key_of(c)?).or_default().push(c.index);
+    for (index, k) in &key_of_cell {
+        cells_of.entry(*k).or_default().push(*index);
     }
     let sampled: BTreeSet<Key> =
         screened.keys().enumerate().filter(|(i, _)| s.sample_every > 0 && i % s.sample_every == 0).map(|(_, k)| *k).collect();
@@ -391,7 +382,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         sampled.len() * seeds_per_cell
     );
     stage(&sampled, "operability sample")?;
-    let runs1 = read_runs(&cells_csv, &s, &key_of_index(&study, &key_of)?, &sampled, &study, i_seed)?;
+    let runs1 = read_runs(&cells_csv, &s, &key_of_cell, &sampled, &study, i_seed)?;
     let band_of = |u: f64| BANDS.iter().position(|&(lo, hi)| u >= lo && u <= hi).unwrap_or(0);
     // Per configuration and band: the sample's mean |screen − time domain|.
     // Also the sum and sum of squares of (time domain − screen), for the correction below.
@@ -439,7 +430,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let run_keys: BTreeSet<Key> = sampled.union(&second).copied().collect();
     let indices: Vec<usize> = run_keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
     eprintln!("operability: time domain done in {:.0} s on {jobs} threads", t0.elapsed().as_secs_f64() - screen_s);
-    let runs = read_runs(&cells_csv, &s, &key_of_index(&study, &key_of)?, &run_keys, &study, i_seed)?;
+    let runs = read_runs(&cells_csv, &s, &key_of_cell, &run_keys, &study, i_seed)?;
 
     // Per cell of the diagram: the time domain's mean over seeds where it ran, else the
     // screen; the variance of that mean over seeds.
@@ -528,9 +519,9 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         }
         let td = list.iter().map(|r| r.1.usable).sum::<f64>() / list.len() as f64;
         let sc = screened[k].usable;
-        agree_rows.push((*k, sc, td, sampled.contains(k), list.iter().any(|r| r.1.failed)));
+        agree_rows.push((*k, sc, td, sampled.contains(k)));
     }
-    let agreement_of = |rows: &[&(Key, f64, f64, bool, bool)]| {
+    let agreement_of = |rows: &[&Pair]| {
         let n = rows.len();
         let mae = if n > 0 { rows.iter().map(|r| (r.1 - r.2).abs()).sum::<f64>() / n as f64 } else { f64::NAN };
         let max = rows.iter().map(|r| (r.1 - r.2).abs()).fold(0.0f64, f64::max);
@@ -566,13 +557,13 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         *e = e.sqrt();
     }
     for (ci, c) in configs.iter().enumerate() {
-        let all: Vec<&(Key, f64, f64, bool, bool)> = agree_rows.iter().filter(|r| r.0 .0 == ci).collect();
+        let all: Vec<&Pair> = agree_rows.iter().filter(|r| r.0 .0 == ci).collect();
         let bands: Vec<serde_json::Value> = BANDS
             .iter()
             .enumerate()
             .map(|(b, (lo, hi))| {
-                let samp: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| r.3 && band_of(r.1) == b).collect();
-                let sec: Vec<&(Key, f64, f64, bool, bool)> = all.iter().copied().filter(|r| !r.3 && band_of(r.1) == b).collect();
+                let samp: Vec<&Pair> = all.iter().copied().filter(|r| r.3 && band_of(r.1) == b).collect();
+                let sec: Vec<&Pair> = all.iter().copied().filter(|r| !r.3 && band_of(r.1) == b).collect();
                 let bias = bias_of(ci, b);
                 json!({"screen_usable": [lo, hi], "sample": agreement_of(&samp), "second_stage": agreement_of(&sec),
                        "correction": bias.map(|x| x.0), "correction_standard_error": bias.map(|x| x.1)})
@@ -630,7 +621,7 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
                 "best_heading_ci95": 1.96 * var_heading[ci][bh].sqrt(),
                 "limiting_criterion_share": share,
                 "by_heading": headings.iter().enumerate().map(|(h, x)| json!({"heading_deg": heading_deg(*x), "operability": by_heading[ci][h]})).collect::<Vec<_>>(),
-                "screened_by_the_plant_alone": prep_has_controller(&study, ci),
+                "screened_by_the_plant_alone": has_controller[ci],
                 "mirror_asymmetry_max": mirror_asymmetry(&headings.iter().map(|x| heading_deg(*x)).collect::<Vec<_>>(), &by_heading[ci]),
             }),
         );
@@ -810,12 +801,6 @@ fn read_runs(
         runs.entry(*k).or_default().push((seed_of[&index], Run { usable: if failed { 0.0 } else { x }, failed, fractions }));
     }
     Ok(runs)
-}
-
-/// Whether configuration `ci`'s system has an instance other than the plant (a controller
-/// the screen leaves out).
-fn prep_has_controller(study: &Study, ci: usize) -> bool {
-    std::fs::read_to_string(&study.configurations[ci].1).map(|t| t.matches("[[instance]]").count() > 1).unwrap_or(false)
 }
 
 /// The largest difference of the operability between headings that mirror each other
@@ -1017,7 +1002,7 @@ mod tests {
     #[test]
     fn erf_matches_known_values() {
         for (x, want) in [(0.0, 0.0), (0.5, 0.5204998778130465), (1.0, 0.8427007929497149), (2.0, 0.9953222650189527), (-1.0, -0.8427007929497149)] {
-            assert!((super::libm_erf(x) - want).abs() < 2e-7, "erf({x})");
+            assert!((super::erf(x) - want).abs() < 2e-7, "erf({x})");
         }
     }
 
