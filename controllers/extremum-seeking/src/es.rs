@@ -33,6 +33,12 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The smallest positive value of a parameter the seeker divides by (`z_reference`, a
+/// channel's `dither_amplitude`): with signals within ±1e100, the FMU's input range, the
+/// amplitudes they divide stay below 1.5e100, and the quotients below 1e201, far from the
+/// overflow a subnormal divisor such as 5e-324 gives.
+pub const SMALLEST_DIVISOR: f64 = 1e-100;
+
 /// One tuned parameter (for the ramp: p1 = ramp length in m, p2 = heading in rad).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Channel {
@@ -143,6 +149,19 @@ impl Params {
             if self.mode == Mode::Dithered && !(c.dither_amplitude > 0.0) {
                 return Err(format!("p{n}.ditherAmplitude must be positive in mode 1"));
             }
+            divisor(&format!("p{n}.ditherAmplitude"), c.dither_amplitude)?;
+        }
+        divisor("z.reference", self.z_reference)?;
+        let c = &self.channels[0];
+        for (bound, p1) in [("p1.min", c.min), ("p1.max", c.max)] {
+            let f = self.penalty.powf(p1);
+            if !(f.is_finite() && f > 0.0) {
+                return Err(format!(
+                    "penalty^p1 = {}^{p1} at {bound} = {p1} is {f}: the cost J = A · penalty^p1 cannot be computed there; narrow p1's bounds \
+                     or bring the penalty nearer 1",
+                    self.penalty
+                ));
+            }
         }
         if self.mode == Mode::Dithered && self.channels[0].dither_frequency == self.channels[1].dither_frequency {
             return Err("p1.ditherFrequency and p2.ditherFrequency must differ in mode 1".into());
@@ -152,6 +171,18 @@ impl Params {
         }
         Ok(())
     }
+}
+
+/// Refuses a divisor `name = x` between 0 and [`SMALLEST_DIVISOR`] (0 itself is allowed: it
+/// disables the term that divides by it, or is refused where it must be positive).
+pub fn divisor(name: &str, x: f64) -> Result<(), String> {
+    if x != 0.0 && x.abs() < SMALLEST_DIVISOR {
+        return Err(format!(
+            "{name} = {x:e} refused: the seeker divides by it, and a value between 0 and {SMALLEST_DIVISOR:e} makes the quotient overflow for \
+             signals within their range (±1e100); use 0 to switch the term off or a value of at least {SMALLEST_DIVISOR:e}"
+        ));
+    }
+    Ok(())
 }
 
 impl Channel {

@@ -1,7 +1,8 @@
 //! The ExtremumSeeking FMU: the variable table (docs/interfaces.md) and the model hooks.
 
 use crate::es::{Channel, Mode, Params, Seeker};
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use fmi2_export::vars::Variable;
+use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values, VarType};
 use serde::{Deserialize, Serialize};
 
 struct ChannelVars {
@@ -217,6 +218,15 @@ impl Model for ExtremumSeeking {
         v.set_real(x.amplitude, s.amplitude());
     }
 
+    fn check_real(var: &Variable, value: f64) -> Result<(), String> {
+        let x = vars();
+        let divisors = [x.z_reference, x.ch[0].dither_amplitude, x.ch[1].dither_amplitude];
+        if var.ty == VarType::Real && divisors.iter().any(|d| d.0 == var.slot) {
+            return crate::es::divisor(&var.name, value);
+        }
+        Ok(())
+    }
+
     fn check_state(&self) -> Result<(), String> {
         match &self.seeker {
             Some(s) => match s.non_finite() {
@@ -254,6 +264,61 @@ impl Model for ExtremumSeeking {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fmi2_export::instance::Instance;
+    use fmi2_export::log::{Logger, Sink};
+    use std::sync::{Arc, Mutex};
+
+    /// An instance whose log lines land in the returned list.
+    fn instance() -> (Instance<ExtremumSeeking>, Arc<Mutex<Vec<String>>>) {
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let to = Arc::clone(&lines);
+        let sink: Sink = Box::new(move |_, _, m: &str| to.lock().expect("the log's lock").push(m.to_string()));
+        (Instance::new(Logger::with_sink(Some(sink), false, true), None), lines)
+    }
+
+    fn vr(name: &str) -> u32 {
+        ExtremumSeeking::info().by_name(name).expect("a variable of the FMU").vr
+    }
+
+    #[test]
+    fn a_divisor_between_zero_and_the_smallest_one_is_refused_by_the_setter() {
+        // Regression: z.reference = 5e-324 with a huge z2 overflowed the cost to inf · 0.
+        for name in ["z.reference", "p1.ditherAmplitude", "p2.ditherAmplitude"] {
+            let (mut inst, lines) = instance();
+            let before = inst.sim.values.clone();
+            assert_eq!(inst.set(&[vr(name)], &[5e-324], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2Error);
+            let log = lines.lock().expect("the log's lock").clone();
+            assert!(log.iter().any(|l| l.contains(&format!("fmi2SetReal: {name} = 5e-324 refused")) && l.contains("overflow")), "{log:?}");
+            assert!(inst.sim.values == before, "nothing of a refused call is applied");
+            // 0 switches the term off (z.reference) and 1e-100 is accepted.
+            let (mut inst, _) = instance();
+            assert_eq!(inst.set(&[vr(name)], &[SMALLEST], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK);
+        }
+        let (mut inst, _) = instance();
+        assert_eq!(inst.set(&[vr("z.reference")], &[0.0], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK);
+        let p = Params { z_reference: 5e-324, ..Params::default() };
+        assert!(p.check().is_err_and(|e| e.contains("z.reference")));
+    }
+
+    const SMALLEST: f64 = crate::es::SMALLEST_DIVISOR;
+
+    #[test]
+    fn the_smallest_divisor_keeps_the_cost_finite_at_the_largest_signals() {
+        let mut p = Params { z_reference: SMALLEST, start_delay: 0.0, penalty: 1.0, ..Params::default() };
+        p.channels[0].dither_amplitude = SMALLEST;
+        p.check().expect("the smallest divisors are accepted");
+        let mut s = Seeker::new(p, 0.0);
+        for _ in 0..100 {
+            s.step_with(1e100, [1e100, -1e100], 1.0);
+        }
+        assert!(s.non_finite().is_none() && s.cost().is_finite(), "cost {}", s.cost());
+    }
+
+    #[test]
+    fn a_penalty_that_overflows_at_a_bound_of_p1_is_refused_at_initialization() {
+        let p = Params { penalty: 1e300, ..Params::default() };
+        assert!(p.check().is_err_and(|e| e.contains("penalty^p1") && e.contains("p1.min")));
+    }
 
     /// `cargo xtask model-descriptions` regenerates the committed file.
     #[test]

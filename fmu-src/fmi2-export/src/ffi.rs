@@ -121,7 +121,9 @@ pub unsafe fn with_instance<M: Model>(c: fmi2Component, func: impl Call, body: i
     if !func.allowed(state) {
         // In the error state, say how it was reached and how to leave it.
         let why = match state {
-            CallState::Error => " (an earlier call returned an error, which its log line explains; reset the instance to go on)",
+            CallState::Error => {
+                " (an earlier call returned an error, which its log line explains; reset the instance or restore a saved FMU state to go on)"
+            }
             CallState::Fatal => " (an earlier call returned a fatal error; only freeing the instance is allowed)",
             _ => "",
         };
@@ -323,7 +325,14 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
 /// # Safety
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> c_int {
-    instance_call!(c, Func::Terminate, |i: &mut Instance<M>| i.terminate())
+    // SAFETY: forwarded as received.
+    unsafe { terminate_as::<M>(c, Func::Terminate) }
+}
+
+/// `fmi2Terminate` checked as `func` of another version's table.
+#[doc(hidden)]
+pub unsafe fn terminate_as<M: Model>(c: fmi2Component, func: impl Call) -> c_int {
+    instance_call!(c, func, |i: &mut Instance<M>| i.terminate())
 }
 
 /// `fmi2Reset`.

@@ -93,6 +93,10 @@ pub trait SetValue: Copy {
     fn check(self, var: &Variable) -> Result<(), String>;
     /// Writes the (checked) value into its slot.
     fn store(self, values: &mut Values, slot: usize);
+    /// The value as a Real, for the model's own check ([`Model::check_real`]).
+    fn real(self) -> Option<f64> {
+        None
+    }
 }
 
 impl SetValue for f64 {
@@ -105,6 +109,9 @@ impl SetValue for f64 {
     }
     fn store(self, values: &mut Values, slot: usize) {
         values.reals[slot] = self;
+    }
+    fn real(self) -> Option<f64> {
+        Some(self)
     }
 }
 
@@ -220,9 +227,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// Brings outputs up to date before a get. Before initialization (a get FMI 3.0 allows
-    /// there) the values are the start values, and nothing is computed.
+    /// there) the values are the start values, and after an error those the failed call
+    /// left (for debugging); nothing is computed in either.
     fn refresh(&mut self) -> Status {
-        if !self.sim.outputs_dirty || self.sim.state == CallState::Instantiated {
+        if !self.sim.outputs_dirty || matches!(self.sim.state, CallState::Instantiated | CallState::Error) {
             return OK;
         }
         if self.sim.state == CallState::InitializationMode {
@@ -292,6 +300,15 @@ impl<M: Model> Instance<M> {
         if s != OK {
             return s;
         }
+        // Nothing that is not finite leaves the FMU with fmi2OK, in any state: after an
+        // error the values are those the failed call left (for debugging), which may be.
+        if ty == VarType::Real {
+            let reals = &self.sim.values.reals;
+            if let Some(v) = self.vars(vrs).find(|v| !reals[v.slot].is_finite()) {
+                let x = reals[v.slot];
+                return self.fail(&format!("{func}: {} = {x} is not finite at t = {}: no value is returned", v.name, self.sim.time));
+            }
+        }
         for (o, v) in out.iter_mut().zip(self.vars(vrs)) {
             *o = read(&self.sim.values, v.slot);
         }
@@ -342,7 +359,8 @@ impl<M: Model> Instance<M> {
             return self.fail(&m);
         }
         for (v, x) in self.vars(vrs).zip(vals) {
-            if let Err(m) = x.check(v) {
+            let r = x.check(v).and_then(|()| x.real().map_or(Ok(()), |r| M::check_real(v, r)));
+            if let Err(m) = r {
                 return self.fail(&format!("{func}: {m}"));
             }
         }
@@ -465,7 +483,9 @@ impl<M: Model> Instance<M> {
     /// Every value of a restored state through the setters' checks (finite, within the
     /// declared range), the call state it carries, and the model's own check.
     fn check_restored(&self, sim: &Sim<M>) -> Result<(), String> {
-        if matches!(sim.state, CallState::Error | CallState::Fatal) {
+        // A state taken after an error carries the error state (FMI 2.0 and 3.0 allow
+        // taking one there, for debugging); after fmi2Fatal none can be taken.
+        if sim.state == CallState::Fatal {
             return Err(format!("the state carries the call state {:?}, which no state can be taken in", sim.state));
         }
         let times = [("time", sim.time), ("start time", sim.start_time), ("last successful time", sim.last_successful_time)];
@@ -476,7 +496,7 @@ impl<M: Model> Instance<M> {
         }
         for v in &self.info.variables {
             let r = match v.ty {
-                VarType::Real => sim.values.reals[v.slot].check(v),
+                VarType::Real => sim.values.reals[v.slot].check(v).and_then(|()| M::check_real(v, sim.values.reals[v.slot])),
                 VarType::Integer => sim.values.ints[v.slot].check(v),
                 _ => Ok(()),
             };

@@ -1,7 +1,7 @@
 //! The safe trait a model implements, and the context it is given.
 
 use crate::log::Logger;
-use crate::vars::{ModelInfo, Values};
+use crate::vars::{ModelInfo, Values, Variable};
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::Path;
 
@@ -81,6 +81,15 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Advances the state from `t` to `t + h` with the inputs in `values`.
     fn step(&mut self, values: &Values, t: f64, h: f64, ctx: &Ctx) -> Result<StepOutcome, ModelError>;
+
+    /// Checks a Real value the host sets (or a restored state carries) for a parameter or
+    /// an input, after the layer's checks (finite, within the declared min and max): for
+    /// values the declared range admits that the model's arithmetic cannot take, such as a
+    /// divisor so small that a quotient overflows. `Err` is the reason, for the log line of
+    /// the refusal; nothing of the call is applied then.
+    fn check_real(_var: &Variable, _value: f64) -> Result<(), String> {
+        Ok(())
+    }
 
     /// Checks a state restored from bytes (untrusted) before it is applied: everything the
     /// model would otherwise trust, such as finite numbers and sizes within their bounds.

@@ -1,6 +1,9 @@
 //! The FMI 2.0 Co-Simulation call-sequence table: in which states each function may be
-//! called (FMI 2.0.4 §4.2.4), with the project's rule that after fmi2Error only reset,
-//! terminate and free are accepted, and after fmi2Fatal only free.
+//! called (FMI 2.0.4 §4.2.4, the table of the Co-Simulation state machine). After
+//! fmi2Error the standard allows the getters and fmi2GetFMUstate (their values for
+//! debugging only), the other FMU-state functions (to roll the error back), debug logging,
+//! reset and free, and not fmi2Terminate; after fmi2Fatal only free, which releases the
+//! instance's memory.
 
 use serde::{Deserialize, Serialize};
 
@@ -104,20 +107,25 @@ const T: u8 = CallState::Terminated.bit();
 const E: u8 = CallState::Error.bit();
 const F: u8 = CallState::Fatal.bit();
 const ANY_BUT_ERROR: u8 = I | INIT | SC | SF | T;
-const GET: u8 = INIT | SC | SF | T;
+/// Every state but Fatal: FMI 2.0 allows these functions after fmi2Error as well.
+const SETTABLE: u8 = ANY_BUT_ERROR | E;
+/// The getters: after fmi2Error too, whose values are for debugging only (note 7 of the
+/// table); a value that is not finite is refused there as everywhere.
+const GET: u8 = INIT | SC | SF | T | E;
 const SET: u8 = I | INIT | SC;
 const AFTER_STEP: u8 = SC | SF | T;
 
 fmi_functions! {
     /// Every FMI 2.0 function that takes an instance.
     Func {
-    SetDebugLogging(fmi2SetDebugLogging) => ANY_BUT_ERROR,
-    FreeInstance(fmi2FreeInstance) => ANY_BUT_ERROR | E | F,
+    SetDebugLogging(fmi2SetDebugLogging) => SETTABLE,
+    FreeInstance(fmi2FreeInstance) => SETTABLE | F,
     SetupExperiment(fmi2SetupExperiment) => I,
     EnterInitializationMode(fmi2EnterInitializationMode) => I,
     ExitInitializationMode(fmi2ExitInitializationMode) => INIT,
-    Terminate(fmi2Terminate) => SC | SF | E,
-    Reset(fmi2Reset) => ANY_BUT_ERROR | E,
+    /// Not after an error: only reset, free or a restored FMU state leave the error state.
+    Terminate(fmi2Terminate) => SC | SF,
+    Reset(fmi2Reset) => SETTABLE,
     GetReal(fmi2GetReal) => GET,
     GetInteger(fmi2GetInteger) => GET,
     GetBoolean(fmi2GetBoolean) => GET,
@@ -126,15 +134,15 @@ fmi_functions! {
     SetInteger(fmi2SetInteger) => SET,
     SetBoolean(fmi2SetBoolean) => SET,
     SetString(fmi2SetString) => SET,
-    GetFMUstate(fmi2GetFMUstate) => ANY_BUT_ERROR,
-    SetFMUstate(fmi2SetFMUstate) => ANY_BUT_ERROR,
-    FreeFMUstate(fmi2FreeFMUstate) => ANY_BUT_ERROR,
-    SerializedFMUstateSize(fmi2SerializedFMUstateSize) => ANY_BUT_ERROR,
-    SerializeFMUstate(fmi2SerializeFMUstate) => ANY_BUT_ERROR,
-    DeSerializeFMUstate(fmi2DeSerializeFMUstate) => ANY_BUT_ERROR,
+    GetFMUstate(fmi2GetFMUstate) => SETTABLE,
+    SetFMUstate(fmi2SetFMUstate) => SETTABLE,
+    FreeFMUstate(fmi2FreeFMUstate) => SETTABLE,
+    SerializedFMUstateSize(fmi2SerializedFMUstateSize) => SETTABLE,
+    SerializeFMUstate(fmi2SerializeFMUstate) => SETTABLE,
+    DeSerializeFMUstate(fmi2DeSerializeFMUstate) => SETTABLE,
     GetDirectionalDerivative(fmi2GetDirectionalDerivative) => GET,
     SetRealInputDerivatives(fmi2SetRealInputDerivatives) => SET,
-    GetRealOutputDerivatives(fmi2GetRealOutputDerivatives) => AFTER_STEP,
+    GetRealOutputDerivatives(fmi2GetRealOutputDerivatives) => AFTER_STEP | E,
     DoStep(fmi2DoStep) => SC,
     /// Steps never run asynchronously, so there is never a step to cancel.
     CancelStep(fmi2CancelStep) => 0,
@@ -147,10 +155,12 @@ fmi_functions! {
 }
 
 /// FMI 3.0 lets a master read start values before initialization and read values after an
-/// error (for debugging), and roll an error back to a saved FMU state (FMI 3.0 §2.3): after
-/// fmi3Error the instance is as if Terminated for these.
-const GET3: u8 = I | GET | E;
-const STATE3: u8 = ANY_BUT_ERROR | E;
+/// error (for debugging), and roll an error back to a saved FMU state (FMI 3.0 §2.3): a
+/// function that returns fmi3Error moves the instance to Terminated, where the getters,
+/// the FMU-state functions, debug logging, reset and free are allowed, and fmi3Terminate
+/// is not (it is a call of the Initialized super state).
+const GET3: u8 = I | GET;
+const STATE3: u8 = SETTABLE;
 
 fmi_functions! {
     /// The FMI 3.0 functions whose states are checked by a table of their own (the others
@@ -170,6 +180,9 @@ fmi_functions! {
     SetOther(fmi3SetOtherType) => SET,
     EnterInitializationMode(fmi3EnterInitializationMode) => I,
     DoStep(fmi3DoStep) => SC,
+    /// In Step Mode only, also after the model ended the run; not in Terminated, nor after
+    /// an error (which FMI 3.0 makes Terminated).
+    Terminate(fmi3Terminate) => SC | SF,
     SetDebugLogging(fmi3SetDebugLogging) => STATE3,
     GetFMUState(fmi3GetFMUState) => STATE3,
     SetFMUState(fmi3SetFMUState) => STATE3,

@@ -338,7 +338,7 @@ fn every_function_in_every_state_answers_as_the_table_says() {
 }
 
 #[test]
-fn an_error_leaves_only_reset_terminate_and_free() {
+fn an_error_leaves_reset_and_free() {
     let env = Env::new();
     let c = unsafe { into_state(&env, CallState::Error) };
     unsafe {
@@ -647,4 +647,108 @@ fn the_guid_follows_the_variables() {
     b.real("u").input(1.0).desc("input").add();
     assert_eq!(b.finish().guid, other.guid, "the GUID is a function of the description");
     let _ = (vars().u, vars().k, vars().gain, vars().n, vars().panic_now, vars().stop_now, vars().label, vars().x, vars().y);
+}
+
+unsafe fn set_reals(c: fmi2Component, names: &[&str], values: &[f64]) -> c_int {
+    let r: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+    unsafe { ffi::set_real::<M>(c, r.as_ptr(), r.len(), values.as_ptr()) }
+}
+
+unsafe fn try_get_real(c: fmi2Component, name: &str) -> (c_int, f64) {
+    let r = [vr(name)];
+    let mut v = [0.0f64];
+    let s = unsafe { ffi::get_real::<M>(c, r.as_ptr(), 1, v.as_mut_ptr()) };
+    (s, v[0])
+}
+
+#[test]
+fn the_error_state_allows_what_fmi2_allows_there() {
+    // FMI 2.0.4 §4.2.4, the error column of the Co-Simulation table: the getters and
+    // fmi2GetFMUstate (for debugging), the other FMU-state functions, debug logging, reset
+    // and free; not fmi2Terminate, the setters, fmi2DoStep nor the status functions.
+    let allowed = [
+        Func::SetDebugLogging,
+        Func::FreeInstance,
+        Func::Reset,
+        Func::GetReal,
+        Func::GetInteger,
+        Func::GetBoolean,
+        Func::GetString,
+        Func::GetFMUstate,
+        Func::SetFMUstate,
+        Func::FreeFMUstate,
+        Func::SerializedFMUstateSize,
+        Func::SerializeFMUstate,
+        Func::DeSerializeFMUstate,
+        Func::GetDirectionalDerivative,
+        Func::GetRealOutputDerivatives,
+    ];
+    for f in Func::ALL {
+        assert_eq!(f.allowed_in(CallState::Error), allowed.contains(&f), "{} after an error", f.c_name());
+    }
+    let env = Env::new();
+    let c = unsafe { into_state(&env, CallState::Error) };
+    env.clear();
+    unsafe {
+        assert_eq!(ffi::terminate::<M>(c), ERROR);
+        assert!(env.any("fmi2Terminate: illegal call sequence"), "{:?}", env.messages());
+        // Values for debugging, and a state taken there that restores the error state.
+        assert_eq!(try_get_real(c, "u"), (OK, 1.0));
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(ffi::get_fmu_state::<M>(c, &mut state), OK);
+        let mut n = 0usize;
+        assert_eq!(ffi::serialized_fmu_state_size::<M>(c, state, &mut n), OK);
+        let mut buf = vec![0u8; n];
+        assert_eq!(ffi::serialize_fmu_state::<M>(c, state, buf.as_mut_ptr() as *mut fmi2Byte, n), OK);
+        let mut back: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(ffi::deserialize_fmu_state::<M>(c, buf.as_ptr() as *const fmi2Byte, n, &mut back), OK, "{:?}", env.messages());
+        assert_eq!(ffi::free_fmu_state::<M>(c, &mut back), OK);
+        assert_eq!(ffi::free_fmu_state::<M>(c, &mut state), OK);
+        assert_eq!(ffi::set_debug_logging::<M>(c, 1, 0, std::ptr::null()), OK);
+        assert_eq!(ffi::reset::<M>(c), OK);
+        ffi::free_instance::<M>(c);
+    }
+}
+
+#[test]
+fn a_saved_state_rolls_an_error_back() {
+    let env = Env::new();
+    let c = instantiate(&env);
+    unsafe {
+        init(c);
+        let mut saved: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(ffi::get_fmu_state::<M>(c, &mut saved), OK);
+        assert_eq!(set_reals(c, &["u"], &[f64::NAN]), ERROR);
+        assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), ERROR);
+        assert_eq!(ffi::set_fmu_state::<M>(c, saved), OK);
+        assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), OK);
+        assert_eq!(ffi::free_fmu_state::<M>(c, &mut saved), OK);
+        ffi::free_instance::<M>(c);
+    }
+}
+
+#[test]
+fn no_getter_returns_a_non_finite_value_with_ok_after_the_step_that_made_it() {
+    // gain · u overflows: the step's outputs are not finite, and the step fails. Neither
+    // fmi2Terminate nor a getter may then pass the NaN on with fmi2OK.
+    let env = Env::new();
+    let c = instantiate(&env);
+    unsafe {
+        init(c);
+        assert_eq!(set_reals(c, &["gain", "u"], &[1e308, 1e308]), OK);
+        assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), ERROR);
+        assert!(env.any("x = NaN is not finite"), "{:?}", env.messages());
+        env.clear();
+        assert_eq!(ffi::terminate::<M>(c), ERROR, "fmi2Terminate is not allowed after an error");
+        let (s, _) = try_get_real(c, "x");
+        assert_eq!(s, ERROR);
+        assert!(env.any("fmi2GetReal: x = NaN is not finite"), "{:?}", env.messages());
+        // A finite value is still read, for debugging.
+        assert_eq!(try_get_real(c, "u"), (OK, 1e308));
+        // Reset starts over from the start values.
+        assert_eq!(ffi::reset::<M>(c), OK);
+        init(c);
+        assert_eq!(try_get_real(c, "x"), (OK, 0.0));
+        ffi::free_instance::<M>(c);
+    }
 }

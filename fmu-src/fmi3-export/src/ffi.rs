@@ -176,6 +176,13 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     unsafe { with_instance::<M>(c, Func3::EnterInitializationMode, body) }
 }
 
+/// `fmi3Terminate`: FMI 2.0's, in FMI 3.0's states (Step Mode only: not after an error,
+/// which FMI 3.0 makes Terminated).
+pub unsafe fn terminate<M: Model>(c: *mut c_void) -> Fmi3Status {
+    // SAFETY: the same argument as fmi2Terminate takes.
+    unsafe { fmi2_export::ffi::terminate_as::<M>(c, Func3::Terminate) }
+}
+
 /// `fmi3DoStep`: the step, then its flags. An FMU without events never needs event
 /// handling nor returns early; `terminateSimulation` is set when the model ended the run,
 /// and `lastSuccessfulTime` is the time the step reached.

@@ -123,7 +123,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: I) -> S {
-                unsafe { $crate::fmi2_export::ffi::terminate::<M>(c) }
+                unsafe { ffi::terminate::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: I) -> S {

@@ -192,10 +192,21 @@ fn a_model_that_ends_the_run_says_so_with_terminate_simulation_on_ok() {
         }
     }
     assert_eq!(ended, Some(1.0), "the model ends the run at stopAt = 1 s");
+    let mut saved: *mut c_void = std::ptr::null_mut();
+    // SAFETY: an instance of M and a writable handle.
+    assert_eq!(unsafe { ffi::get_fmu_state::<M>(c, &mut saved) }, OK);
     assert_eq!(step(c, t, 0.25).0, ERROR, "no step after the end");
     assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3DoStep") && l.contains("after the model ended the run")), "{:?}", env.lines.borrow());
+    // The refused step is an error, after which fmi3Terminate is not allowed; back in the
+    // state after the end, it is.
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { fmi2_export::ffi::terminate::<M>(c) }, OK);
+    assert_eq!(unsafe { ffi::terminate::<M>(c) }, ERROR);
+    // SAFETY: the state this instance handed out.
+    assert_eq!(unsafe { ffi::set_fmu_state::<M>(c, saved) }, OK);
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { ffi::terminate::<M>(c) }, OK);
+    // SAFETY: the state this instance handed out, freed once.
+    assert_eq!(unsafe { ffi::free_fmu_state::<M>(c, &mut saved) }, OK);
     free(c);
 }
 
@@ -212,4 +223,37 @@ fn with_logging_off_only_errors_reach_the_importer() {
         assert!(env.lines.borrow().iter().any(|l| l.contains("not finite")), "an error is always logged");
         free(c);
     }
+}
+
+#[test]
+fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_value() {
+    // k · u overflows: computing y fails, which FMI 3.0 makes Terminated. fmi3Terminate is
+    // a call of the Initialized super state (not of Terminated), and a getter must not
+    // pass the infinity on with fmi3OK.
+    let env = Env { lines: RefCell::new(vec![]) };
+    let c = instance(&env, false, &[]);
+    assert_eq!(set(c, vr("stopAt"), 100.0), OK);
+    init(c);
+    assert_eq!(set(c, vr("k"), 1e308), ERROR, "a fixed parameter after initialization");
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { fmi2_export::ffi::reset::<M>(c) }, OK);
+    assert_eq!(set(c, vr("k"), 1e308), OK);
+    assert_eq!(set(c, vr("u"), 1e308), OK);
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { ffi::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { fmi2_export::ffi::exit_initialization_mode::<M>(c) }, ERROR);
+    env.lines.borrow_mut().clear();
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { ffi::terminate::<M>(c) }, ERROR);
+    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3Terminate: illegal call sequence")), "{:?}", env.lines.borrow());
+    assert_eq!(get(c, vr("y")).0, ERROR);
+    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3GetFloat64: y = inf is not finite")), "{:?}", env.lines.borrow());
+    // Finite values are read for debugging, and reset starts over.
+    assert_eq!(get(c, vr("u")), (OK, 1e308));
+    // SAFETY: an instance of M.
+    assert_eq!(unsafe { fmi2_export::ffi::reset::<M>(c) }, OK);
+    init(c);
+    assert_eq!(get(c, vr("y")), (OK, 0.0));
+    free(c);
 }
