@@ -39,6 +39,13 @@ use serde::{Deserialize, Serialize};
 /// overflow a subnormal divisor such as 5e-324 gives.
 pub const SMALLEST_DIVISOR: f64 = 1e-100;
 
+/// The dither phase [rad] up to which a sine takes the fast argument reduction of the C
+/// library; beyond it each costs a few times more.
+pub const FAST_PHASE: f64 = 1e8;
+/// The cost of an update whose dither phases pass [`FAST_PHASE`], in updates below it
+/// (measured by `es-work-bench`).
+pub const WORK_FAR_PHASE: f64 = 2.5;
+
 /// One tuned parameter (for the ramp: p1 = ramp length in m, p2 = heading in rad).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Channel {
@@ -315,32 +322,60 @@ impl Seeker {
         self.step_with(y, [0.0, 0.0], h);
     }
 
+    /// The updates one step of `h` takes: `h` cut into intervals of at most `max_dt`. A
+    /// step a few ULP longer than a whole number of intervals (h = t(n+1) − t(n) from a
+    /// master) still takes that number.
+    pub fn updates(&self, h: f64) -> f64 {
+        (h / self.p.max_dt * (1.0 - 1e-12)).ceil().max(1.0)
+    }
+
+    /// The work a step of `h` takes, in updates of the search with dither phases below
+    /// [`FAST_PHASE`]: its updates, each weighted [`WORK_FAR_PHASE`] when a phase of the
+    /// search (ω·(t − t_search), mode 1 and 2 alike) passes [`FAST_PHASE`] by the step's
+    /// end. Updates in the start delay, which cost less, count as searching ones.
+    pub fn work(&self, h: f64) -> f64 {
+        let span = self.t + h - self.t_search;
+        let far = self.p.channels.iter().any(|c| !(c.dither_frequency * span <= FAST_PHASE));
+        self.updates(h) * if far { WORK_FAR_PHASE } else { 1.0 }
+    }
+
     /// Advances by `h` with `y` and the penalised signals `z` held constant over the step.
     pub fn step_with(&mut self, y: f64, z: [f64; 2], h: f64) {
-        // A step a few ULP longer than a whole number of intervals (h = t(n+1) − t(n) from
-        // a master) still takes that number.
-        let n = (h / self.p.max_dt * (1.0 - 1e-12)).ceil().max(1.0);
+        let n = self.updates(h);
         let dt = h / n;
+        // The filters' factors depend on dt alone: computed once per step, not per update.
+        let k = Factors::new(&self.p, dt);
+        // The squares of the held signals, once per step (a square below the smallest
+        // normal number, as zero: see `flush`).
+        let squares = (flush(y * y), z.map(|x| flush(x * x)));
         let t0 = self.t;
         for i in 0..n as u64 {
-            self.substep(y, z, dt);
+            self.substep(squares, dt, &k);
             self.t = t0 + (i + 1) as f64 * dt;
         }
     }
 
-    fn substep(&mut self, y: f64, z: [f64; 2], dt: f64) {
-        let alpha = 1.0 - (-2.0 * dt / self.p.amplitude_time_constant).exp();
-        self.ms_stage += alpha * (y * y - self.ms_stage);
-        self.mean_square += alpha * (self.ms_stage - self.mean_square);
-        for (m, zk) in self.z_ms.iter_mut().zip(z) {
-            m[0] += alpha * (zk * zk - m[0]);
-            m[1] += alpha * (m[0] - m[1]);
+    fn substep(&mut self, (y2, z2): (f64, [f64; 2]), dt: f64, k: &Factors) {
+        let alpha = k.alpha;
+        self.ms_stage = flush(self.ms_stage + alpha * (y2 - self.ms_stage));
+        self.mean_square = flush(self.mean_square + alpha * (self.ms_stage - self.mean_square));
+        for (m, zk2) in self.z_ms.iter_mut().zip(z2) {
+            m[0] = flush(m[0] + alpha * (zk2 - m[0]));
+            m[1] = flush(m[1] + alpha * (m[0] - m[1]));
         }
-        let p1 = self.coordinate(0);
-        let lag = if self.p.response_lag > 0.0 { 1.0 - (-dt / self.p.response_lag).exp() } else { 1.0 };
-        self.p1_filtered[0] += lag * (p1 - self.p1_filtered[0]);
-        self.p1_filtered[1] += alpha * (self.p1_filtered[0] - self.p1_filtered[1]);
-        self.p1_filtered[2] += alpha * (self.p1_filtered[1] - self.p1_filtered[2]);
+        // Channel 1's dither phase, once for its dither and its demodulation in mode 1.
+        let ts = self.t - self.t_search;
+        let dithered = self.p.mode == Mode::Dithered && self.t >= self.t_search;
+        let sine0 = if dithered { (self.p.channels[0].dither_frequency * ts).sin() } else { 0.0 };
+        let p1 = {
+            let c = &self.p.channels[0];
+            let dither = if dithered { c.dither_amplitude * sine0 } else { 0.0 };
+            (self.estimate[0] + dither).clamp(c.min, c.max)
+        };
+        let f = &mut self.p1_filtered;
+        f[0] = flush(f[0] + k.lag * (p1 - f[0]));
+        f[1] = flush(f[1] + alpha * (f[0] - f[1]));
+        f[2] = flush(f[2] + alpha * (f[1] - f[2]));
         if self.t < self.t_search {
             return;
         }
@@ -351,41 +386,76 @@ impl Seeker {
             self.hp_state = signal;
             self.hp_ready = true;
         }
-        let beta = 1.0 - (-dt * self.p.highpass_frequency).exp();
-        self.hp_state += beta * (signal - self.hp_state);
+        self.hp_state = flush(self.hp_state + k.beta * (signal - self.hp_state));
         // Mode 1 removes the slow part of the cost; mode 2 divides by it and keeps the level.
         let xi = match self.p.mode {
             Mode::Dithered => signal - self.hp_state,
             Mode::PaperLoop => signal / self.hp_state.max(1e-300),
         };
-        let ts = self.t - self.t_search;
-        for k in 0..2 {
-            let c = self.p.channels[k];
+        for k_ch in 0..2 {
+            let c = self.p.channels[k_ch];
             let g = match self.p.mode {
                 Mode::Dithered => {
-                    let demod = 2.0 / c.dither_amplitude * xi * (c.dither_frequency * ts).sin();
-                    let a = 1.0 - (-dt * self.p.lowpass_frequency).exp();
-                    self.lp[k][0] += a * (demod - self.lp[k][0]);
-                    self.lp[k][0]
+                    let sine = if k_ch == 0 { sine0 } else { (c.dither_frequency * ts).sin() };
+                    let demod = 2.0 / c.dither_amplitude * xi * sine;
+                    let lp = &mut self.lp[k_ch][0];
+                    *lp = flush(*lp + k.lowpass * (demod - *lp));
+                    *lp
                 }
                 Mode::PaperLoop => {
                     // Demodulation with sin for p1 and cos for p2 (the paper's fig. 5), then a
                     // critically damped second-order low-pass at the channel's own frequency
                     // (a 90° lag there), integrated semi-implicitly.
-                    let demod = if k == 0 { (c.dither_frequency * ts).sin() } else { (c.dither_frequency * ts).cos() };
+                    let demod = if k_ch == 0 { (c.dither_frequency * ts).sin() } else { (c.dither_frequency * ts).cos() };
                     let wl = c.dither_frequency;
-                    let [x, v] = self.lp[k];
+                    let [x, v] = self.lp[k_ch];
                     let a = wl * wl * (xi * demod - x) - 2.0 * wl * v;
-                    let v = v + dt * a;
-                    let x = x + dt * v;
-                    self.lp[k] = [x, v];
+                    let v = flush(v + dt * a);
+                    let x = flush(x + dt * v);
+                    self.lp[k_ch] = [x, v];
                     x
                 }
             };
-            self.gradient[k] = g;
+            self.gradient[k_ch] = g;
             let rate = (-c.gain * g).clamp(-c.max_rate, c.max_rate);
-            self.estimate[k] = (self.estimate[k] + rate * dt).clamp(c.min, c.max);
+            self.estimate[k_ch] = flush((self.estimate[k_ch] + rate * dt).clamp(c.min, c.max));
         }
+    }
+}
+
+/// The filters' factors for an update interval `dt`, the same in every update of a step.
+struct Factors {
+    /// The amplitude detector's stages (and the penalty's delay alike).
+    alpha: f64,
+    /// The plant's response lag on p1.
+    lag: f64,
+    /// The high-pass on the cost.
+    beta: f64,
+    /// Mode 1's low-pass on the demodulated signal.
+    lowpass: f64,
+}
+
+impl Factors {
+    fn new(p: &Params, dt: f64) -> Self {
+        Factors {
+            alpha: 1.0 - (-2.0 * dt / p.amplitude_time_constant).exp(),
+            lag: if p.response_lag > 0.0 { 1.0 - (-dt / p.response_lag).exp() } else { 1.0 },
+            beta: 1.0 - (-dt * p.highpass_frequency).exp(),
+            lowpass: 1.0 - (-dt * p.lowpass_frequency).exp(),
+        }
+    }
+}
+
+/// A filter state with a subnormal magnitude as zero. A first-order filter decaying
+/// towards zero can stall at the smallest subnormal numbers (x·(1 − α) rounds back to x),
+/// where every operation is many times slower: an update's cost must not depend on it.
+/// Values this small (below 2.2e-308) carry nothing the seeker uses.
+#[inline]
+fn flush(x: f64) -> f64 {
+    if x.abs() < f64::MIN_POSITIVE {
+        0.0
+    } else {
+        x
     }
 }
 

@@ -1,6 +1,7 @@
 //! The ExtremumSeeking FMU: the variable table (docs/interfaces.md) and the model hooks.
 
 use crate::es::{Channel, Mode, Params, Seeker};
+pub use crate::es::{FAST_PHASE, WORK_FAR_PHASE};
 use fmi2_export::vars::Variable;
 use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values, VarType};
 use serde::{Deserialize, Serialize};
@@ -19,8 +20,10 @@ struct ChannelVars {
     gradient: RealVar,
 }
 
-/// The most internal updates one fmi2DoStep may take (well under a second of work).
-pub const MAX_SUBSTEPS: u64 = 10_000_000;
+/// The most work one fmi2DoStep may take, in updates of the search with dither phases
+/// below [`FAST_PHASE`] (the costliest kind otherwise; `Seeker::work`): about 0.2 s on one
+/// core (`es-work-bench` prints the figure).
+pub const MAX_WORK: f64 = 2e6;
 
 fmi2_export::declare_variables! {
     /// Every variable of the FMU, once, in value-reference order.
@@ -245,11 +248,11 @@ impl Model for ExtremumSeeking {
         for k in 0..2 {
             s.p.channels[k].gain = v.real(x.ch[k].gain);
         }
-        let n = h / s.p.max_dt;
-        if !(n <= MAX_SUBSTEPS as f64) {
+        let (n, work) = (s.updates(h), s.work(h));
+        if !(work <= MAX_WORK) {
             return Err(ModelError::error(format!(
-                "a step of {h} s needs {n:.3e} updates of solver.maxStep = {} s, more than the {MAX_SUBSTEPS} one call may take: take shorter \
-                    communication steps",
+                "a step of {h} s needs {n:.3e} updates of solver.maxStep = {} s, {work:.3e} units of work, more than the {MAX_WORK:e} one \
+                    call may take: take shorter communication steps",
                 s.p.max_dt
             )));
         }
@@ -301,6 +304,55 @@ mod tests {
     }
 
     const SMALLEST: f64 = crate::es::SMALLEST_DIVISOR;
+
+    /// An initialized instance with `sets` applied before initialization.
+    fn initialized(sets: &[(&str, f64)]) -> (Instance<ExtremumSeeking>, Arc<Mutex<Vec<String>>>) {
+        let (mut inst, lines) = instance();
+        for &(name, x) in sets {
+            assert_eq!(inst.set(&[vr(name)], &[x], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK, "{name}");
+        }
+        inst.setup_experiment(None, 0.0, None);
+        inst.enter_initialization_mode();
+        assert_eq!(inst.exit_initialization_mode(), fmi2_export::fmi2_abi::fmi2Status::fmi2OK);
+        (inst, lines)
+    }
+
+    #[test]
+    fn a_step_is_bounded_by_its_work_and_refused_before_it_runs() {
+        // Regression: h = 1e6 (1e7 updates of 0.1 s) ran for about a second of CPU.
+        let (mut inst, lines) = initialized(&[]);
+        assert_eq!(inst.do_step(0.0, 1e6), fmi2_export::fmi2_abi::fmi2Status::fmi2Error);
+        let log = lines.lock().expect("the log's lock").clone();
+        assert!(log.iter().any(|l| l.contains("1.000e7 updates") && l.contains("units of work")), "{log:?}");
+        assert_eq!(inst.sim.time, 0.0, "nothing of the refused step is taken");
+        // The bound counts updates: the largest step takes MAX_WORK of them...
+        let s = inst.sim.model.seeker.as_ref().expect("initialized");
+        let h = MAX_WORK * s.p.max_dt;
+        assert_eq!(s.work(h), MAX_WORK);
+        assert!(s.work(h * 1.001) > MAX_WORK);
+        // ...and fewer where the dither phases pass the sine's fast argument reduction.
+        let (inst, _) = initialized(&[("p1.ditherFrequency", 1e9)]);
+        let s = inst.sim.model.seeker.as_ref().expect("initialized");
+        assert_eq!(s.work(h), MAX_WORK * WORK_FAR_PHASE);
+        assert_eq!(s.work(1e-3), 1.0, "within the start delay no phase has begun");
+        let (inst, _) = initialized(&[("p1.ditherFrequency", 1.0), ("start.delay", 0.0)]);
+        let s = inst.sim.model.seeker.as_ref().expect("initialized");
+        assert_eq!(s.work(1e3), s.updates(1e3), "phases of 1e3 rad are fast");
+    }
+
+    #[test]
+    fn filters_decaying_to_zero_do_not_stall_at_subnormal_numbers() {
+        // x·(1 − α) rounds back to x at the smallest subnormal numbers: a decaying filter
+        // stalled there, and every update after it was many times slower.
+        let mut s = Seeker::new(Params { start_delay: 0.0, ..Params::default() }, 0.0);
+        s.step(1e-150, 10.0);
+        for _ in 0..2000 {
+            s.step(0.0, 10.0);
+        }
+        assert_eq!(s.amplitude(), 0.0, "the squared amplitude decays to zero, not to a subnormal number");
+        s.step_with(1e-160, [1e-160, 0.0], 1.0);
+        assert_eq!((s.amplitude(), s.z_amplitude(0)), (0.0, 0.0), "a square below the smallest normal number counts as zero");
+    }
 
     #[test]
     fn the_smallest_divisor_keeps_the_cost_finite_at_the_largest_signals() {
