@@ -5,12 +5,15 @@
 //! - `test`: every test of the project (Rust, C, Python with fmpy)
 //! - `paper`: the main job, the paper's studies end to end
 //! - `bench`: speed figures
+//! - `fuzz [N] [SEED]`: the C call-sequence fuzzer and the parser fuzzer; `fuzz --coverage`:
+//!   the coverage-guided cargo-fuzz targets of `fuzz/` (see `coverage.rs`)
 
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+mod coverage;
 mod exporters;
 mod fmus;
 
@@ -34,7 +37,7 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | operability [STUDY] | fuzz [SEQUENCES] [SEED]>");
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | operability [STUDY] | fuzz [SEQUENCES] [SEED] | fuzz --coverage [--seconds S] [--merge] [TARGET...]>");
     std::process::exit(2)
 }
 
@@ -334,6 +337,10 @@ fn operability(args: &[String]) -> Result<()> {
 }
 
 fn fuzz(args: &[String]) -> Result<()> {
+    // The coverage-guided targets of fuzz/ (cargo-fuzz, nightly): xtask/src/coverage.rs.
+    if args.first().map(String::as_str) == Some("--coverage") {
+        return coverage::fuzz(&args[1..]);
+    }
     let sequences = match args.first() {
         Some(a) => a.parse().with_context(|| format!("fuzz: \"{a}\" is not a number of sequences"))?,
         None => 100_000,

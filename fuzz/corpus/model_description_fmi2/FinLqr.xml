@@ -1,0 +1,318 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="FinLqr" guid="{d03053c8-a27f-5bfc-9519-1210ef4cb8f7}" description="Infinite-horizon LQR on the T-Craft's fins, designed at initialization from the control plant model (pitch joints, head seas)" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="FinLqr" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning or fmi2Discard"/>
+    <Category name="logEvents" description="Model events: initialization, termination requests"/>
+    <Category name="logCalls" description="Every call into the FMU"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="600.0" stepSize="0.1"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="seabase.heave" valueReference="0" description="measured heave about rest" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="seabase.pitch" valueReference="1" description="measured pitch" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="seabase.heaveRate" valueReference="2" description="measured heave rate" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="seabase.pitchRate" valueReference="3" description="measured pitch rate" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="tcraft.heave" valueReference="4" description="measured heave about rest" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="tcraft.pitch" valueReference="5" description="measured pitch" causality="input" variability="continuous">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="tcraft.heaveRate" valueReference="6" description="measured heave rate" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="tcraft.pitchRate" valueReference="7" description="measured pitch rate" causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="wave.elevation.sb" valueReference="8" description="wave elevation at the Sea Base's centre" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="wave.elevation.tc" valueReference="9" description="wave elevation at the T-Craft's centre" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="enabled" valueReference="10" description="fins on" causality="input" variability="discrete">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="tcraft.length" valueReference="11" description="length of the T-Craft" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1.0" max="1000.0" start="40.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="tcraft.radius" valueReference="12" description="radius of the T-Craft's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="tcraft.freeboard" valueReference="13" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="50.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="tcraft.zetaHeave" valueReference="14" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="tcraft.zetaRoll" valueReference="15" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="tcraft.zetaPitch" valueReference="16" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="tcraft.driftTime" valueReference="17" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="seabase.length" valueReference="18" description="length of the Sea Base" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1.0" max="1000.0" start="200.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="seabase.radius" valueReference="19" description="radius of the Sea Base's half-cylinder hull" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="16.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="seabase.freeboard" valueReference="20" description="deck height above the waterline (moves the joint point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" max="50.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="seabase.zetaHeave" valueReference="21" description="heave damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="seabase.zetaRoll" valueReference="22" description="roll damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="seabase.zetaPitch" valueReference="23" description="pitch damping ratio" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="10.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="seabase.driftTime" valueReference="24" description="surge, sway and yaw damping time: D = (M + A)/T_d" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.001" max="1000000000.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="hydro.density" valueReference="25" description="sea water density of the design model (the plant's water.density)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="500.0" max="2000.0" start="1025.0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="ramp.width" valueReference="26" description="ramp width (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="100.0" start="6.0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="ramp.massPerLength" valueReference="27" description="ramp mass per metre (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m" min="1.0" max="1000000.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="ramp.thickness" valueReference="28" description="ramp thickness (as the plant's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.01" max="10.0" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="ramp.length" valueReference="29" description="ramp length the gain is designed for" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.5" max="100.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="joint.tc.pitch.k" valueReference="30" description="pitch spring of the T-Craft joint in the design model" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="joint.sb.pitch.k" valueReference="31" description="pitch spring of the Sea Base joint in the design model" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="joint.tc.pitch.c" valueReference="32" description="pitch damper of the T-Craft joint in the design model" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="joint.sb.pitch.c" valueReference="33" description="pitch damper of the Sea Base joint in the design model" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="wave.frequency" valueReference="34" description="modal frequency of the design sea (Saelid filter)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.05" max="10.0" start="0.714"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="wave.saelid.lambda" valueReference="35" description="damping of the Saelid filter" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" max="0.999" start="0.257"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="wave.saelid.sigma" valueReference="36" description="intensity of the Saelid filter" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1e-6" max="10.0" start="0.6655"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="lqr.q" valueReference="37" description="weight on (attach.tc.z - attach.sb.z)^2 [1/m^2]" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="0.4"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="lqr.r" valueReference="38" description="weight on the fin torque^2 [1/(N m)^2]; 0 = Bryson's rule, 1/lqr.maxTorque^2" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="lqr.maxTorque" valueReference="39" description="torque scale of Bryson's rule" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="1.0" start="60000000.0"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="fin.lever" valueReference="40" description="lever arm of the fin force about the T-Craft's centre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.001" start="20.0"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="fin.speed" valueReference="41" description="flow speed over the fins" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.001" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="fin.liftCoefficient" valueReference="42" description="fin lift coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.001" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="water.density" valueReference="43" description="water density for the fin area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="500.0" max="2000.0" start="1030.0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="fin.maxTorque" valueReference="44" description="saturation of the fin torque" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0.0" start="60000000.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="fin.onTime" valueReference="45" description="the fins act from this time on" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="lqr.K[1]" valueReference="46" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="lqr.K[2]" valueReference="47" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="lqr.K[3]" valueReference="48" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="lqr.K[4]" valueReference="49" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="lqr.K[5]" valueReference="50" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="lqr.K[6]" valueReference="51" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="lqr.K[7]" valueReference="52" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="lqr.K[8]" valueReference="53" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="lqr.K[9]" valueReference="54" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="lqr.K[10]" valueReference="55" description="LQR gain on the model state (zSB, thSB, zTC, thTC, rates, w1, w2)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="fin.torque" valueReference="56" description="fin torque about the T-Craft's y axis, saturated" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="fin.force" valueReference="57" description="fin force: torque / fin.lever" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="fin.requiredArea" valueReference="58" description="fin area for the running peak force: F / (0.5 rho v^2 C_L)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m2"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="fin.torqueDemand" valueReference="59" description="the LQR's torque before saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
