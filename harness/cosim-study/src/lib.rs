@@ -264,7 +264,9 @@ pub fn study_hash(study_bytes: &[u8], files: &[PathBuf]) -> Result<String> {
     h.update((study_bytes.len() as u64).to_le_bytes());
     h.update(study_bytes);
     for f in files {
-        let mut file = std::fs::File::open(f).map_err(io(format!("hashing {}", f.display())))?;
+        // A regular file only, opened without blocking: a FIFO or a device named as a
+        // system would otherwise hold the hash (and a Ctrl-C) for ever.
+        let mut file = fmi_import::files::open_read(f, "file the study names").map_err(io(format!("hashing {}", f.display())))?;
         let len = file.metadata().map_err(io(format!("hashing {}", f.display())))?.len();
         h.update(len.to_le_bytes());
         std::io::copy(&mut file, &mut h).map_err(io(format!("hashing {}", f.display())))?;
@@ -406,6 +408,15 @@ impl Study {
             if !names_seen.insert(m.name.as_str()) {
                 return Err(bad(path, format!("metric name \"{}\" is used twice", m.name)));
             }
+            if ["cell", "configuration", "error"].contains(&m.name.as_str()) || file.sweeps.iter().any(|s| s.variables.contains(&m.name)) {
+                return Err(bad(
+                    path,
+                    format!(
+                        "metric name \"{}\" is already a column of the table (cell, configuration, the swept variables, error): choose another",
+                        m.name
+                    ),
+                ));
+            }
             let needs_var = m.kind != MetricKind::Within;
             if needs_var && m.variable.is_none() {
                 return Err(bad(path, format!("metric \"{}\" ({:?}) needs a variable", m.name, m.kind)));
@@ -487,6 +498,20 @@ impl Study {
         }
         let mut hashed: Vec<PathBuf> = configurations.iter().map(|(_, sys, _)| sys.clone()).collect();
         hashed.extend(file.sweeps.iter().filter_map(|s| s.table.as_ref().map(|t| base.join(t))));
+        // Files the start values name (a hydrodynamic database, say): a changed one changes
+        // the runs, so it changes the hash and a resume refuses the old rows. Which strings
+        // name files is known only once the FMUs are read; any string that is the path of
+        // an existing file counts here, which can only make a resume stricter.
+        for (_, _, starts) in &configurations {
+            for (_, v) in starts {
+                if let StartValue::Text(t) = v {
+                    let p = base.join(t.strip_prefix("file:").unwrap_or(t));
+                    if !t.is_empty() && p.is_file() && !hashed.contains(&p) {
+                        hashed.push(p);
+                    }
+                }
+            }
+        }
         let hash = study_hash(&bytes, &hashed)?;
         Ok(Study { path: path.to_path_buf(), hash, file, configurations, swept, swept_units, cells })
     }
@@ -771,7 +796,7 @@ pub fn type_whole_numbers(inst: &mut cosim::spec::InstanceSpec, md: &fmi_import:
     for (k, v) in &mut inst.start {
         if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
             if var.var_type() != fmi_import::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
-                *v = StartValue::Int(*x as i64);
+                *v = StartValue::Int(*x as i128);
             }
         }
     }
@@ -949,8 +974,20 @@ pub fn sort_rows(path: &Path) -> Result<()> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".sorting");
     let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, out).map_err(io(format!("writing {}", tmp.display())))?;
+    fmi_import::files::write(&tmp, out, "results table").map_err(io(format!("writing {}", tmp.display())))?;
     std::fs::rename(&tmp, path).map_err(io(format!("renaming {} to {}", tmp.display(), path.display())))
+}
+
+/// Takes the writer's lock of a results table (created if missing), which goes with the
+/// returned file and with the process however it ends: every writer and every rewrite of
+/// the table (a resume, `--check`'s sort) holds it, so that no rename replaces the file
+/// under a sweep that appends to it.
+pub fn lock_table(out: &Path) -> Result<std::fs::File> {
+    let lock = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
+    if lock.try_lock().is_err() {
+        return Err(bad(out, "another sweep is writing this file: wait for it or choose another --output-file"));
+    }
+    Ok(lock)
 }
 
 /// Runs the cells not yet in `out` on `jobs` threads, appending rows in cell order as they
@@ -967,10 +1004,7 @@ pub fn sweep(
     let header = study.header().join(",");
     // One writer at a time: the table stays locked while this sweep writes it (the lock
     // goes with the process, however it ends).
-    let lock = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io(format!("opening {}", out.display())))?;
-    if lock.try_lock().is_err() {
-        return Err(bad(out, "another sweep is writing this file: wait for it or choose another --output-file"));
-    }
+    let lock = lock_table(out)?;
     let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
     let done = if fresh { Default::default() } else { done_cells(study, out)? };
     if !fresh {
@@ -979,11 +1013,11 @@ pub fn sweep(
         // Drop a cut-off last line before appending.
         if !first.ends_with('\n') {
             let keep = first.rfind('\n').map_or(0, |i| i + 1);
-            std::fs::write(out, &first[..keep]).map_err(io(format!("writing {}", out.display())))?;
+            fmi_import::files::write(out, &first[..keep], "results table").map_err(io(format!("writing {}", out.display())))?;
         }
     }
     let todo: Vec<&Cell> = study.cells.iter().filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index))).collect();
-    let mut file = std::fs::OpenOptions::new().create(true).append(true).open(out).map_err(io(format!("opening {}", out.display())))?;
+    let mut file = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
     if fresh {
         writeln!(file, "{header}").map_err(io(format!("writing {}", out.display())))?;
         write_provenance(study, &prep, out)?;
@@ -1102,13 +1136,13 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     }
     let body = toml::to_string(&doc).map_err(|e| Error::System(format!("writing the bundled study: {e}")))?;
     let write = || -> std::io::Result<()> {
-        let mut z = zip::ZipWriter::new(std::fs::File::create(out)?);
+        let mut z = zip::ZipWriter::new(fmi_import::files::create(out, "bundle")?);
         let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
         z.start_file("study.toml", opts)?;
         z.write_all(body.as_bytes())?;
         for (i, p) in archives.iter().enumerate() {
             z.start_file(format!("system-{i}.ssp"), opts)?;
-            std::io::copy(&mut std::fs::File::open(p)?, &mut z)?;
+            std::io::copy(&mut fmi_import::files::open_read(p, "system archive")?, &mut z)?;
         }
         z.finish()?;
         Ok(())
@@ -1159,7 +1193,7 @@ fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {
     }
     s.push_str("  }\n}\n");
     let p = provenance_path(out);
-    std::fs::write(&p, s).map_err(io(format!("writing {}", p.display())))
+    fmi_import::files::write(&p, s, "provenance file").map_err(io(format!("writing {}", p.display())))
 }
 
 /// The provenance file of the results table `out`: `OUT.provenance.json` beside it.

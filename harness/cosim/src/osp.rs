@@ -285,6 +285,6 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
         }
     }
     let path = dir.join("OspSystemStructure.xml");
-    std::fs::write(&path, o).map_err(io(format!("writing {}", path.display())))?;
+    fmi_import::files::write(&path, o, "OSP system structure").map_err(io(format!("writing {}", path.display())))?;
     Ok(path)
 }

@@ -920,7 +920,7 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
     let ssd = ssd_text(name, d)?;
     let tmp = out.with_extension("ssp.part");
     let write = || -> std::io::Result<()> {
-        let file = std::fs::File::create(&tmp)?;
+        let file = fmi_import::files::create(&tmp, "SSP archive")?;
         let mut z = zip::ZipWriter::new(file);
         let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
         z.start_file("SystemStructure.ssd", opts)?;
@@ -929,12 +929,12 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
         for i in 0..d.fmus.len() {
             let name = resource_name(d.fmus, i);
             z.start_file(format!("resources/{name}"), opts.compression_method(zip::CompressionMethod::Stored))?;
-            let mut f = std::fs::File::open(&d.fmus[i])?;
+            let mut f = fmi_import::files::open_read(&d.fmus[i], "FMU")?;
             std::io::copy(&mut f, &mut z)?;
         }
         for (rel, src) in &files {
             z.start_file(rel.as_str(), opts)?;
-            let mut f = std::fs::File::open(src)?;
+            let mut f = fmi_import::files::open_read(src, "file a start value names")?;
             std::io::copy(&mut f, &mut z)?;
         }
         z.finish()?;

@@ -26,11 +26,8 @@ pub fn read_text(path: &Path, max: u64, what: &str) -> std::io::Result<String> {
 
 /// Reads a file of at most `max` bytes, a regular file only (see [`read_text`]).
 pub fn read_bytes(path: &Path, max: u64, what: &str) -> std::io::Result<Vec<u8>> {
-    let f = std::fs::File::open(path)?;
+    let f = crate::files::open_read(path, what)?;
     let meta = f.metadata()?;
-    if !meta.is_file() {
-        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("the {what} is not a regular file (a device, pipe or folder)")));
-    }
     if meta.len() > max {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidData,
@@ -59,13 +56,39 @@ impl TempDir {
         tempfile::Builder::new()
             .prefix(&format!("{prefix}-{}-", std::process::id()))
             .tempdir()
-            .map(|inner| TempDir { inner })
+            .map(|inner| {
+                open_folders().push(inner.path().to_path_buf());
+                TempDir { inner }
+            })
             .map_err(io(format!("creating a temporary folder in {}", std::env::temp_dir().display())))
     }
 
     /// The folder.
     pub fn path(&self) -> &Path {
         self.inner.path()
+    }
+}
+
+/// The folders of the [`TempDir`]s alive in this process, for [`remove_open_folders`].
+static OPEN: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn open_folders() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    OPEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let p = self.inner.path();
+        open_folders().retain(|q| q != p);
+    }
+}
+
+/// Removes every temporary folder this process still has open: for a process that is about
+/// to end without dropping them (a signal in a phase that cannot stop, see
+/// [`crate::interrupt::on_signal`]).
+pub fn remove_open_folders() {
+    for p in open_folders().drain(..) {
+        let _ = std::fs::remove_dir_all(p);
     }
 }
 
@@ -91,7 +114,7 @@ pub fn safe_relative(name: &str) -> Option<PathBuf> {
 /// than `max_bytes` are refused; nothing is written outside the folder.
 pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     let bad = |msg: String| Error::Archive { path: archive.to_path_buf(), msg };
-    let file = std::fs::File::open(archive).map_err(io(format!("opening {}", archive.display())))?;
+    let file = crate::files::open_read(archive, "FMU").map_err(io(format!("opening {}", archive.display())))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not a valid FMU (zip) archive: {e}")))?;
     // The zip reader keeps one entry per name (the last): compare with the count the
     // archive's end record declares, so that a second entry of one name is an error.
@@ -193,7 +216,7 @@ fn copy_interruptible(r: &mut impl Read, w: &mut impl std::io::Write) -> std::io
 /// archive or when the record is not found, which the zip reader then reports).
 fn listed_entries(archive: &Path) -> Option<u64> {
     use std::io::{Seek, SeekFrom};
-    let mut f = std::fs::File::open(archive).ok()?;
+    let mut f = crate::files::open_read(archive, "FMU").ok()?;
     let len = f.metadata().ok()?.len();
     let tail = len.min(65_557);
     f.seek(SeekFrom::Start(len - tail)).ok()?;

@@ -2,17 +2,56 @@
 //! and SIGHUP) and read while an archive unpacks (between chunks of each entry) and by the
 //! run loop between steps: either then ends as after an error, with its observers flushed,
 //! and the caller's FMUs (and their extraction folders) are dropped as usual.
+//!
+//! A phase that does not look at the request (a model description being parsed, a file
+//! being hashed) would keep the signal waiting until it ends: [`on_signal`], the handler a
+//! binary installs, gives the program one second to notice the request and otherwise ends
+//! the process itself, with exit code 130, after removing the extraction folders that are
+//! still open. A second signal ends it at once, the same way.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Duration;
 
 static REQUESTED: AtomicBool = AtomicBool::new(false);
+/// Set when the program has seen the request (a `requested()` that answered true).
+static NOTICED: AtomicBool = AtomicBool::new(false);
+static SIGNALS: AtomicUsize = AtomicUsize::new(0);
+
+/// How long the program has to notice a stop before [`on_signal`] ends it.
+pub const GRACE: Duration = Duration::from_secs(1);
 
 /// Asks every run in this process to stop after its current step.
 pub fn request() {
     REQUESTED.store(true, Ordering::SeqCst);
 }
 
-/// Whether a stop was asked for.
+/// Whether a stop was asked for (and, if so, that the program has seen it).
 pub fn requested() -> bool {
-    REQUESTED.load(Ordering::SeqCst)
+    let r = REQUESTED.load(Ordering::SeqCst);
+    if r {
+        NOTICED.store(true, Ordering::SeqCst);
+    }
+    r
+}
+
+/// The signal handler of a binary named `program` (run on the handler's own thread, as
+/// the `ctrlc` crate does): asks for a stop, and ends the process with exit code 130 if
+/// nothing has seen the request within [`GRACE`], or at a second signal, after removing
+/// the extraction folders still open (the rows an observer has written stay written).
+pub fn on_signal(program: &str) {
+    request();
+    if SIGNALS.fetch_add(1, Ordering::SeqCst) == 0 {
+        let step = Duration::from_millis(20);
+        let mut waited = Duration::ZERO;
+        while waited < GRACE {
+            std::thread::sleep(step);
+            waited += step;
+            if NOTICED.load(Ordering::SeqCst) {
+                return;
+            }
+        }
+    }
+    crate::archive::remove_open_folders();
+    eprintln!("{program}: stopped by a signal (its temporary folders removed)");
+    std::process::exit(130);
 }

@@ -57,7 +57,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     // A signal stops the runs between steps (cosim::interrupt); the error path below says
     // what was kept.
-    if let Err(e) = ctrlc::set_handler(cosim::interrupt::request) {
+    if let Err(e) = ctrlc::set_handler(|| cosim::interrupt::on_signal("paper")) {
         eprintln!("paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly");
     }
     let operability = args.first().map(String::as_str) == Some("operability");

@@ -1,5 +1,6 @@
 //! rampsim: run FMUs and systems of FMUs from the command line.
 
+use anyhow::Context;
 use clap::{Parser, Subcommand};
 use cosim::system::Overrides;
 use std::path::{Path, PathBuf};
@@ -119,7 +120,7 @@ enum Cmd {
         #[arg(long)]
         jobs: Option<usize>,
         /// Run only these cells (comma-separated indices; for distributed engines).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_parser = cell_index)]
         cells: Vec<usize>,
         /// Check the output file against the study (header, provenance, rows), put its rows
         /// in cell order, print the cells it holds as JSON, and stop (for distributed
@@ -183,14 +184,78 @@ enum Cmd {
     ExportOsp { system: PathBuf, out_dir: PathBuf },
 }
 
+/// A cell's index for `--cells`: a whole number from 0.
+fn cell_index(s: &str) -> Result<usize, String> {
+    s.trim().parse::<usize>().map_err(|_| format!("{s:?} is not a cell: cells are numbered from 0 (see `rampsim sweep STUDY --describe`)"))
+}
+
+/// The paths a command reads and those it writes, checked before anything is read: an
+/// output that exists as anything but a regular file (a FIFO, a device, a folder) is
+/// refused without being opened, and so is an output that is one of the inputs (it would
+/// be overwritten by the command that reads it).
+fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
+    let default_table = PathBuf::from("sweep.csv");
+    let (inputs, outputs): (Vec<(&str, &Path)>, Vec<(&str, &Path)>) = match cmd {
+        Cmd::Info { fmu } => (vec![("the FMU", fmu)], vec![]),
+        Cmd::Simulate { fmu, input_file, output_file, .. } => {
+            let mut i = vec![("the FMU", fmu.as_path())];
+            i.extend(input_file.as_deref().map(|p| ("--input-file", p)));
+            (i, output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
+        }
+        Cmd::Run { system, output_file, .. } => {
+            (vec![("the system", system)], output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
+        }
+        Cmd::Sweep { study, output_file, describe, bundle, check, .. } => {
+            let mut o: Vec<(&str, &Path)> = bundle.as_deref().map(|p| ("--bundle", p)).into_iter().collect();
+            if !describe && bundle.is_none() && !check {
+                o.push(("--output-file", output_file.as_deref().unwrap_or(&default_table)));
+            }
+            (vec![("the study", study)], o)
+        }
+        Cmd::Plot { table, output_file, .. } => (vec![("the table", table)], vec![("--output-file", output_file)]),
+        Cmd::Replay { table, output_file, .. } => (vec![("the table", table)], vec![("--output-file", output_file)]),
+        Cmd::ExportSsp { system, out } => (vec![("the system", system)], vec![("the archive", out)]),
+        Cmd::ExportOsp { system, .. } => (vec![("the system", system)], vec![]),
+    };
+    for (what, out) in &outputs {
+        fmi_import::files::check_output(out, "output file").with_context(|| format!("{what} {}", out.display()))?;
+        if let Some((iwhat, i)) = inputs.iter().find(|(_, i)| fmi_import::files::same_file(i, out)) {
+            anyhow::bail!(
+                "{what} {} is also an input of this command ({iwhat}, {}): it would be overwritten; choose another output file",
+                out.display(),
+                i.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `RAMPSIM_STOP_WITH_PARENT=PID` (a driver that starts rampsim, such as the Dask workers
+/// of `python -m rampcraft sweep`): rampsim stops, as at SIGTERM, when that process ends,
+/// however it ends (a worker killed outright leaves no rampsim running on).
+fn stop_with_parent() {
+    #[cfg(target_os = "linux")]
+    if let Some(parent) = std::env::var("RAMPSIM_STOP_WITH_PARENT").ok().and_then(|v| v.parse::<libc::pid_t>().ok()) {
+        // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid() take and return plain integers.
+        unsafe {
+            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong);
+            // The parent may have gone before the request was made.
+            if libc::getppid() != parent {
+                libc::raise(libc::SIGTERM);
+            }
+        }
+    }
+}
+
 fn main() {
     let cli = Cli::parse();
+    stop_with_parent();
     // SIGINT, SIGTERM, SIGHUP: the run stops after its current step, its rows are flushed,
     // and the FMUs (with their extraction folders) are dropped before the exit below.
-    if let Err(e) = ctrlc::set_handler(cosim::interrupt::request) {
+    if let Err(e) = ctrlc::set_handler(|| cosim::interrupt::on_signal("rampsim")) {
         eprintln!("rampsim: warning: no signal handler ({e}); an interrupt will not clean up");
     }
-    let r = match &cli.cmd {
+    let r = check_doors(&cli.cmd).and_then(|()| match &cli.cmd {
         Cmd::Info { fmu } => info::info(fmu),
         Cmd::Simulate {
             fmu,
@@ -265,7 +330,7 @@ fn main() {
             polar: *polar,
             angle_unit: angle_unit.as_deref(),
         }),
-    };
+    });
     if let Err(e) = r {
         // Every part of rampsim stops at a signal with an error of its own (unpacking,
         // stepping, sweeping), however deep it is wrapped: a requested stop is the cause.

@@ -35,7 +35,7 @@ fn err(e: impl std::fmt::Display) -> cosim::Error {
 impl ParquetWriter {
     /// A writer to `path` for the columns `names` (after `time`).
     pub fn create(path: &Path, names: &[String]) -> cosim::Result<Self> {
-        let file = File::create(path).map_err(|e| err(format!("{}: {e}", path.display())))?;
+        let file = fmi_import::files::create(path, "output file").map_err(|e| err(format!("{}: {e}", path.display())))?;
         Ok(ParquetWriter {
             file: Some(file),
             writer: None,

@@ -61,6 +61,10 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
 /// `--check`: the cells a results file holds, after the checks a resume makes.
 pub fn check(path: &Path, out: &Path) -> Result<()> {
     let study = cosim_study::Study::read(path)?;
+    // The writer's lock for the check's rewrite (the sort): a running sweep keeps it, and
+    // a rename under it would leave that sweep appending to a file no longer in the folder.
+    // A missing table is not created by a check.
+    let _lock = if out.exists() { Some(cosim_study::lock_table(out)?) } else { None };
     let mut done: Vec<usize> = cosim_study::done_cells(&study, out)?.into_iter().collect();
     if out.exists() {
         cosim_study::sort_rows(out)?;

@@ -121,9 +121,9 @@ fn devices_are_refused_as_every_kind_of_file() {
     let gain = fmu("Modelica_Blocks_Math_Gain");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["run", "/dev/zero"], "not a system file"),
-        (vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"], "the input file is not a regular file"),
-        (vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"], "the study file is not a regular file"),
-        (vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"], "the results table is not a regular file"),
+        (vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"], "the input file /dev/zero is a character device, not a regular file"),
+        (vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"], "the study file /dev/zero is a character device, not a regular file"),
+        (vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"], "the output file /dev/zero is a character device, not a regular file"),
     ];
     for (args, want) in cases {
         let o = rampsim(&args);
@@ -224,4 +224,178 @@ fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
     assert!(text(&o).1.contains("interrupted while unpacking"), "{}", text(&o).1);
     assert!(waited < std::time::Duration::from_secs(5), "the stop took {waited:?}");
     assert!(common::extraction_folders_left(pid).is_empty(), "extraction folder left behind");
+}
+
+/// Runs rampsim with a bound on its time: a door that blocks fails the test instead of
+/// hanging the suite (the bound is far above what a refusal takes, however loaded).
+fn rampsim_bounded(args: &[&str], tmpdir: &Path) -> (Option<i32>, String) {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(args)
+        .env("TMPDIR", tmpdir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while c.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            let _ = c.kill();
+            let _ = c.wait();
+            panic!("rampsim {args:?} did not return in 120 s: a door blocks");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let o = c.wait_with_output().unwrap();
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+#[test]
+fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
+    let d = tmp("fifo-doors");
+    let tmpdir = d.join("tmp");
+    std::fs::create_dir_all(&tmpdir).unwrap();
+    let fifo = |name: &str| {
+        let p = d.join(name);
+        assert!(std::process::Command::new("mkfifo").arg(&p).status().unwrap().success());
+        p.to_str().unwrap().to_string()
+    };
+    let (p_fmu, p_csv, p_toml, p_out) = (fifo("p.fmu"), fifo("p.csv"), fifo("p.toml"), fifo("p.out"));
+    fifo("p.ssv"); // the parameter set the SSP file binds
+    let gain = fmu("Modelica_Blocks_Math_Gain");
+    let g = gain.to_str().unwrap();
+    let trivial = fmu("Trivial");
+    // Inputs that name the FIFO from inside a file.
+    let sys_fifo_fmu = d.join("fifo-fmu.toml");
+    std::fs::write(&sys_fifo_fmu, format!("[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{p_fmu}\"\n")).unwrap();
+    let sys = d.join("sys.toml");
+    std::fs::write(&sys, format!("[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n", trivial.display())).unwrap();
+    let metric = "[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"a.y\"\n";
+    let study_table = d.join("table.toml");
+    std::fs::write(&study_table, format!("system = \"sys.toml\"\n[[sweep]]\nvariables = [\"a.u\"]\ntable = \"p.csv\"\n{metric}")).unwrap();
+    let study_zero = d.join("zero.toml");
+    std::fs::write(&study_zero, format!("system = \"/dev/zero\"\n{metric}")).unwrap();
+    let study = d.join("ok.toml");
+    std::fs::write(&study, format!("system = \"sys.toml\"\n{metric}")).unwrap();
+    std::fs::copy(&trivial, d.join("Trivial.fmu")).unwrap();
+    let ssd = d.join("fifo.ssd");
+    std::fs::write(
+        &ssd,
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" name="t" version="1.0">
+  <ssd:System name="t"><ssd:Elements>
+    <ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>
+  </ssd:Elements></ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="1"/>
+</ssd:SystemStructureDescription>
+"#,
+    )
+    .unwrap();
+    let run_csv = d.join("run.csv");
+    let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", run_csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let (s, sy, st, sz, stt, sd, rc) = (
+        study.to_str().unwrap(),
+        sys.to_str().unwrap(),
+        study_table.to_str().unwrap(),
+        study_zero.to_str().unwrap(),
+        sys_fifo_fmu.to_str().unwrap(),
+        ssd.to_str().unwrap(),
+        run_csv.to_str().unwrap(),
+    );
+    let fifo_msg = "is a FIFO (named pipe), not a regular file";
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["info", &p_fmu], fifo_msg),
+        (vec!["simulate", g, "--input-file", &p_csv], fifo_msg),
+        (vec!["run", &p_toml], fifo_msg),
+        (vec!["sweep", &p_toml, "--output-file", "/never/written.csv"], fifo_msg),
+        (vec!["replay", &p_csv, "--output-file", "/never/written.html"], fifo_msg),
+        (vec!["plot", &p_csv, "--output-file", "/never/written.png"], fifo_msg),
+        (vec!["run", stt], fifo_msg),
+        (vec!["sweep", st, "--output-file", "/never/written.csv"], fifo_msg),
+        (vec!["run", sd, "--step-size", "0.1"], fifo_msg),
+        (vec!["sweep", sz, "--output-file", "/never/written.csv"], "/dev/zero is a character device, not a regular file"),
+        (vec!["simulate", g, "--stop-time", "1", "--output-file", &p_out], fifo_msg),
+        (vec!["run", sy, "--output-file", &p_out], fifo_msg),
+        (vec!["sweep", s, "--output-file", &p_out], fifo_msg),
+        (vec!["sweep", s, "--bundle", &p_out], fifo_msg),
+        (vec!["plot", rc, "--output-file", &p_out], fifo_msg),
+        (vec!["replay", rc, "--output-file", &p_out], fifo_msg),
+    ];
+    for (args, want) in cases {
+        let (code, err) = rampsim_bounded(&args, &tmpdir);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let left: Vec<_> = std::fs::read_dir(&tmpdir).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
+}
+
+#[test]
+fn an_output_that_is_one_of_the_inputs_is_refused() {
+    let d = tmp("output-is-input");
+    let gain = fmu("Modelica_Blocks_Math_Gain");
+    let run_csv = d.join("run.csv");
+    let rc = run_csv.to_str().unwrap();
+    let o = rampsim(&["simulate", gain.to_str().unwrap(), "--stop-time", "1", "--output-file", rc]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let before = std::fs::read(&run_csv).unwrap();
+    let study = d.join("s.toml");
+    std::fs::write(&study, "system = \"sys.toml\"\n[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"a.y\"\n").unwrap();
+    let st = study.to_str().unwrap();
+    let study_before = std::fs::read(&study).unwrap();
+    for args in [
+        vec!["replay", rc, "--output-file", rc],
+        vec!["plot", rc, "--output-file", rc],
+        vec!["simulate", gain.to_str().unwrap(), "--input-file", rc, "--output-file", rc],
+        vec!["sweep", st, "--bundle", st],
+        vec!["sweep", st, "--output-file", st],
+    ] {
+        let o = rampsim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o).1);
+        assert!(text(&o).1.contains("is also an input of this command"), "{args:?}: {}", text(&o).1);
+    }
+    assert_eq!(std::fs::read(&run_csv).unwrap(), before);
+    assert_eq!(std::fs::read(&study).unwrap(), study_before);
+}
+
+/// A signal while a phase that does not look for it runs (a model description of a
+/// million variables being parsed) ends rampsim within its grace with exit code 130 and
+/// the extraction folder removed, where it used to wait for the parse to end.
+#[test]
+fn a_signal_during_a_long_parse_ends_rampsim_without_leftovers() {
+    let d = tmp("signal-parse");
+    let tmpdir = d.join("tmp");
+    std::fs::create_dir_all(&tmpdir).unwrap();
+    let mut vars = String::with_capacity(100 << 20);
+    for i in 0..1_000_000 {
+        vars.push_str(&format!("<ScalarVariable name=\"v{i}\" valueReference=\"{i}\" causality=\"parameter\" variability=\"fixed\"><Real start=\"0\"/></ScalarVariable>\n"));
+    }
+    let md = format!(
+        "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"big\" guid=\"{{0}}\"><CoSimulation modelIdentifier=\"big\"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"
+    );
+    let big = d.join("big.fmu");
+    write_zip(&big, &[("modelDescription.xml".into(), md.into_bytes())]);
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["info", big.to_str().unwrap()])
+        .env("TMPDIR", &tmpdir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the extraction folder exists, the handler is installed and the description is
+    // being read; the parse of 1e6 variables takes seconds more.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while std::fs::read_dir(&tmpdir).unwrap().next().is_none() {
+        assert!(c.try_wait().unwrap().is_none(), "rampsim ended before it unpacked");
+        assert!(std::time::Instant::now() < deadline, "no extraction folder in 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let ok = std::process::Command::new("kill").args(["-INT", &c.id().to_string()]).status().unwrap().success();
+    assert!(ok);
+    let o = c.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("rampsim: stopped"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(&tmpdir).unwrap().collect();
+    assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
