@@ -45,6 +45,12 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(task) = args.first() else { usage() };
     let rest = &args[1..];
+    // Every build embeds the replay's 3-D library in rampsim (harness/replay/build.rs):
+    // installed from the lock file before cargo builds anything.
+    if let Err(e) = replay_library() {
+        eprintln!("xtask: error: {e:#}");
+        std::process::exit(1);
+    }
     let r = match task.as_str() {
         "fmus" => fmus::build_all().map(|_| ()),
         "model-descriptions" => fmus::write_model_descriptions(),
@@ -161,10 +167,7 @@ fn test(args: &[String]) -> Result<()> {
 /// Chromium that cannot be installed is said and left out (the report's replays are
 /// then written without their stills).
 fn replay_tools(browser_required: bool) -> Result<()> {
-    let dir = root().join("harness/replay");
-    if !dir.join("node_modules/three/build/three.min.js").exists() {
-        run(Command::new("npm").current_dir(&dir).args(["ci", "--no-audit", "--no-fund"]), "the replay's 3-D library (npm ci in harness/replay)")?;
-    }
+    replay_library()?;
     let have = Command::new("sh").args(["-c", "command -v chromium"]).output().is_ok_and(|o| o.status.success());
     if !have {
         let install = || -> Result<()> {
@@ -180,6 +183,15 @@ fn replay_tools(browser_required: bool) -> Result<()> {
             Err(e) if !browser_required => eprintln!("xtask: Chromium could not be installed ({e:#}); the replays are written without stills"),
             r => r?,
         }
+    }
+    Ok(())
+}
+
+/// three.js at the lock file's version (`npm ci` in harness/replay), where it is missing.
+fn replay_library() -> Result<()> {
+    let dir = root().join("harness/replay");
+    if !dir.join("node_modules/three/build/three.min.js").exists() {
+        run(Command::new("npm").current_dir(&dir).args(["ci", "--no-audit", "--no-fund"]), "the replay's 3-D library (npm ci in harness/replay)")?;
     }
     Ok(())
 }

@@ -15,7 +15,7 @@ use ship_ramp_ship::fmu::PlantStart;
 use ship_ramp_ship::hull::G;
 use ship_ramp_ship::waves::Sea;
 use ship_ramp_ship::ShipRampShip;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// What a run must record for its replay (with or without an `instance.` prefix).
 pub const NEEDED: [&str; 18] = [
@@ -96,13 +96,45 @@ fn fold_over_of(mut plant: ship_ramp_ship::plant::Plant, inp: &ship_ramp_ship::p
 /// The replay's columns by name.
 type Columns<'a> = std::collections::BTreeMap<&'a str, Vec<f64>>;
 
-/// The bundled three.js: found beside the replay template (`npm ci` in harness/replay).
-fn three_js() -> Result<String> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let path = dir.join("node_modules/three/build/three.min.js");
-    std::fs::read_to_string(&path).with_context(|| {
-        format!("the 3-D library is not installed at {}: run `npm ci --prefix {}` (cargo xtask test does)", path.display(), dir.display())
-    })
+/// The bundled three.js, embedded at build time from the pinned package (`npm ci` in
+/// harness/replay; see build.rs).
+fn three_js() -> Result<&'static str> {
+    #[cfg(replay_three)]
+    {
+        Ok(include_str!(concat!(env!("OUT_DIR"), "/three.min.js")))
+    }
+    #[cfg(not(replay_three))]
+    {
+        let dir = env!("CARGO_MANIFEST_DIR");
+        anyhow::bail!(
+            "this rampsim was built without the replay's 3-D library: run `npm ci --prefix {dir}` and build it again (cargo xtask test and cargo \
+             xtask fmus do)"
+        )
+    }
+}
+
+/// The template with each placeholder replaced by its value, in one pass over the
+/// template alone: a value (the run's file name, the data) that holds a placeholder's
+/// text is not read again. Each placeholder must stand in the template once.
+fn fill(template: &str, values: &[(&str, &str)]) -> String {
+    let mut at: Vec<(usize, &str, &str)> = values
+        .iter()
+        .map(|&(k, v)| {
+            let i = template.find(k).unwrap_or_else(|| panic!("the replay template has no {k}"));
+            debug_assert!(template[i + k.len()..].find(k).is_none(), "{k} twice in the replay template");
+            (i, k, v)
+        })
+        .collect();
+    at.sort_unstable_by_key(|a| a.0);
+    let mut out = String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut from = 0;
+    for (i, k, v) in at {
+        out.push_str(&template[from..i]);
+        out.push_str(v);
+        from = i + k.len();
+    }
+    out.push_str(&template[from..]);
+    out
 }
 
 /// A replay's input: the run's CSV, the start values the run was given (the plant's,
@@ -309,7 +341,27 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     let title = table.file_name().map(|n| n.to_string_lossy().replace(['<', '>', '&'], "")).unwrap_or_default();
     // The data is JSON inside a script: a "</" in it must not end the script.
     let json = serde_json::to_string(&data)?.replace("</", "<\\/");
-    let html = template.replacen("__TITLE__", &title, 1).replacen("__THREE__", &three_js()?, 1).replacen("__DATA__", &json, 1);
-    std::fs::write(out, html).with_context(|| format!("writing {}", out.display()))?;
+    let html = fill(template, &[("__TITLE__", &title), ("__THREE__", three_js()?), ("__DATA__", &json)]);
+    fmi_import::files::write(out, html, "replay page").with_context(|| format!("writing {}", out.display()))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fill;
+
+    #[test]
+    fn values_that_hold_placeholders_are_not_substituted_again() {
+        let t = "<title>__TITLE__</title><script>__THREE__</script><script>const d = __DATA__;</script>";
+        let out = fill(t, &[("__TITLE__", "run__DATA__.csv"), ("__THREE__", "lib __TITLE__"), ("__DATA__", "{\"x\": 1}")]);
+        assert_eq!(out, "<title>run__DATA__.csv</title><script>lib __TITLE__</script><script>const d = {\"x\": 1};</script>");
+    }
+
+    #[test]
+    fn the_template_has_each_placeholder_once() {
+        let t = include_str!("../replay.html");
+        for k in ["__TITLE__", "__THREE__", "__DATA__"] {
+            assert_eq!(t.matches(k).count(), 1, "{k}");
+        }
+    }
 }
