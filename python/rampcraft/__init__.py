@@ -18,6 +18,6 @@ system through rampsim and returns a pandas DataFrame (units in `attrs["units"]`
 
 from .frames import read_results, simulate  # noqa: F401
 from .plot import plot, replay  # noqa: F401
-from .sweep import sweep  # noqa: F401
+from .sweep import Stopped, sweep  # noqa: F401
 
 __version__ = "0.1.0"

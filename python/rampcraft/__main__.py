@@ -29,21 +29,19 @@ def main(argv=None):
         except (RuntimeError, ValueError, KeyError, OSError) as e:
             print(f"rampcraft hydrodb: error: {e}", file=sys.stderr)
             return 2
-    from .sweep import sweep
+    from .sweep import Stopped, _rows, sweep
 
     try:
         sweep(a.study, a.output_file, scheduler=a.scheduler, chunk=a.chunk, rampsim=a.rampsim, quiet=a.quiet)
     except (RuntimeError, ValueError, OSError) as e:
         print(f"rampcraft: error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        try:
-            with open(a.output_file) as f:
-                kept = max(sum(1 for _ in f) - 1, 0)
-        except OSError:
-            kept = 0
+    except KeyboardInterrupt as e:
+        # Stopped: the sweep cleaned up first. A bare KeyboardInterrupt comes only from a
+        # Ctrl-C before the sweep installed its handlers (while the imports ran).
+        kept = e.kept if isinstance(e, Stopped) else _rows(a.output_file)
         print(f"rampcraft: stopped; {kept} rows kept in {a.output_file} (run the same command again to resume)", file=sys.stderr)
-        return 130
+        return 128 + e.signum if isinstance(e, Stopped) else 130
     return 0
 
 

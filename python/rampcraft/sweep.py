@@ -79,16 +79,123 @@ class _Progress:
         print(f"rampcraft: {done} of {self.total} cells in {_sig(el)} s on {workers} workers; results in {out}", file=sys.stderr, flush=True)
 
 
-def _run(args):
+class Stopped(KeyboardInterrupt):
+    """The sweep was stopped by a signal (SIGINT, SIGTERM or SIGHUP) after it had cleaned
+    up: the rows written so far are in the table, no task is left running on the cluster
+    and no rampsim process or temporary folder of it is left on the workers. Its
+    `signum` is the signal; the command line exits 128 + that number (130 for Ctrl-C)."""
+
+    def __init__(self, signum, kept, out):
+        super().__init__(f"stopped by signal {signum}; {kept} rows kept in {out}")
+        self.signum, self.kept, self.out = signum, kept, out
+
+
+class _StopFlag:
+    """SIGINT, SIGTERM and SIGHUP set a flag instead of raising wherever the interpreter
+    happens to be: the sweep looks at it between its phases and while it waits for cells
+    (every 50 ms), and then stops the cluster's work itself. Installed only in the main
+    thread (signal handlers can be set nowhere else); restored on exit."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+    def __init__(self):
+        import threading
+
+        self.event, self.signum, self.previous = threading.Event(), None, {}
+
+    def __enter__(self):
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            for s in self.SIGNALS:
+                self.previous[s] = signal.signal(s, self._set)
+        return self
+
+    def _set(self, signum, _frame):
+        if self.signum is None:
+            self.signum = signum
+        self.event.set()
+
+    def __exit__(self, *exc):
+        for s, h in self.previous.items():
+            signal.signal(s, h)
+
+    def wait(self, seconds):
+        """Sleeps up to `seconds`, less when a signal comes."""
+        self.event.wait(seconds)
+
+    @property
+    def set(self):
+        return self.event.is_set()
+
+
+class _ignored_by_children:
+    """While the cluster starts: SIGINT ignored, so that the worker processes inherit the
+    ignoring, and blocked in this thread, so that one that comes meanwhile is not lost (the
+    kernel keeps a blocked signal pending whatever its disposition) but reaches the stop
+    flag once the handler is back. The threads the cluster starts inherit the block and
+    leave every SIGINT to this one."""
+
+    def __init__(self, stop):
+        self.stop = stop
+
+    def __enter__(self):
+        if self.stop.previous:
+            self.mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def __exit__(self, *exc):
+        if self.stop.previous:
+            signal.signal(signal.SIGINT, self.stop._set)
+            signal.pthread_sigmask(signal.SIG_SETMASK, self.mask)
+
+
+def _run(args, stop=None):
     r = subprocess.run(args, capture_output=True, text=True)
+    if stop is not None and stop.set:
+        return None  # the caller stops; the child may have been stopped by the same signal
     if r.returncode != 0:
         raise RuntimeError(f"{' '.join(map(str, args))}: {r.stderr.strip()}")
     return r.stdout
 
 
+# On a worker: the rampsim processes its tasks run, with their temporary folders, so that a
+# stopped sweep can end them (`_stop_children`) rather than leave them running after the
+# worker is gone.
+_CHILDREN = {}
+_CHILDREN_LOCK = __import__("threading").Lock()
+
+
+def _stop_children(grace=10.0):
+    """On a worker: ends every rampsim process its tasks started (SIGTERM to its process
+    group, which rampsim answers by stopping after its current step; SIGKILL after
+    `grace` seconds), waits for each, and removes its temporary folder. Returns how many
+    it ended."""
+    with _CHILDREN_LOCK:
+        children = list(_CHILDREN.items())
+    for _, (p, _) in children:
+        try:
+            os.killpg(p.pid, signal.SIGTERM)
+        except (ProcessLookupError, PermissionError):
+            pass
+    deadline = time.monotonic() + grace
+    for _, (p, d) in children:
+        try:
+            p.wait(timeout=max(0.0, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
+            p.wait()
+        shutil.rmtree(d, ignore_errors=True)
+    return len(children)
+
+
 def run_chunk(bundle, digest, cells, rampsim):
     """On a worker: unpack the bundle once (into a cache named by its hash) and run the
-    cells with rampsim; returns [(cell, row)]."""
+    cells with rampsim; returns [(cell, row)]. The rampsim process runs in a process group
+    of its own, so that a terminal's Ctrl-C reaches the submitter, which ends it."""
     cache = pathlib.Path(tempfile.gettempdir()) / "rampcraft-cache" / digest
     if not (cache / "study.toml").is_file():
         tmp = pathlib.Path(tempfile.mkdtemp(prefix=f"rampcraft-{digest}-"))
@@ -102,10 +209,25 @@ def run_chunk(bundle, digest, cells, rampsim):
             tmp.rename(cache)
         except OSError:
             shutil.rmtree(tmp, ignore_errors=True)  # another task unpacked it first
-    with tempfile.TemporaryDirectory(prefix="rampcraft-cells-") as d:
+    d = tempfile.mkdtemp(prefix="rampcraft-cells-")
+    try:
         out = pathlib.Path(d) / "part.csv"
-        _run([rampsim, "sweep", str(cache / "study.toml"), "--output-file", str(out), "--cells", ",".join(map(str, cells)), "--jobs", "1", "--quiet"])
+        args = [rampsim, "sweep", str(cache / "study.toml"), "--output-file", str(out), "--cells", ",".join(map(str, cells)), "--jobs", "1", "--quiet"]
+        # rampsim ends with this worker, however it ends (RAMPSIM_STOP_WITH_PARENT).
+        env = dict(os.environ, RAMPSIM_STOP_WITH_PARENT=str(os.getpid()))
+        p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
+        with _CHILDREN_LOCK:
+            _CHILDREN[p.pid] = (p, d)
+        try:
+            _, err = p.communicate()
+        finally:
+            with _CHILDREN_LOCK:
+                _CHILDREN.pop(p.pid, None)
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(map(str, args))}: {err.strip()}")
         lines = out.read_text().splitlines()[1:]
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
     return [(int(l.split(",", 1)[0]), l) for l in lines]
 
 
@@ -130,24 +252,50 @@ def _frame(out, ran):
     return df
 
 
+def _rows(out):
+    try:
+        with open(out) as f:
+            return max(sum(1 for _ in f) - 1, 0)
+    except OSError:
+        return 0
+
+
 def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=False):
     """Runs `study` on Dask into `output_file` (resuming a partial one); returns the whole
     table as a pandas DataFrame (`rampcraft.read_results`), with the number of cells this
-    call ran in `attrs["cells_run"]`."""
+    call ran in `attrs["cells_run"]`.
+
+    A SIGINT (Ctrl-C), SIGTERM or SIGHUP while it runs (called from the main thread)
+    stops it cleanly: the cells running on the cluster are cancelled and their rampsim
+    processes ended and waited for, the rows written so far stay in the table (run the
+    same call again to resume), and `Stopped` (a KeyboardInterrupt) is raised."""
     local = scheduler.startswith("local:")
     if local and not scheduler.split(":", 1)[1].isdigit() or not local and "://" not in scheduler:
         raise ValueError(f"--scheduler {scheduler!r}: give local:N (N worker processes) or the address of a scheduler, tcp://HOST:PORT")
     rampsim = find_rampsim(rampsim)
-    study = pathlib.Path(study).resolve()
-    info = json.loads(_run([rampsim, "sweep", str(study), "--describe"]))
+    with _StopFlag() as stop:
+        result = _sweep(pathlib.Path(study).resolve(), pathlib.Path(output_file), scheduler, chunk, rampsim, quiet, stop)
+        if stop.set:
+            raise Stopped(stop.signum, _rows(output_file), output_file)
+        return result
+
+
+def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
+    """The sweep behind `sweep`, which looks at `stop` between phases: None when stopped."""
+    text = _run([rampsim, "sweep", str(study), "--describe"], stop)
+    if text is None:
+        return None
+    info = json.loads(text)
     header, ncells = info["header"], info["cells"]
     with tempfile.TemporaryDirectory(prefix="rampcraft-bundle-") as d:
         b = pathlib.Path(d) / "bundle.zip"
-        _run([rampsim, "sweep", str(study), "--bundle", str(b)])
+        if _run([rampsim, "sweep", str(study), "--bundle", str(b)], stop) is None:
+            return None
         bundle = b.read_bytes()
     digest = hashlib.sha256(bundle).hexdigest()[:32]
-    out = pathlib.Path(output_file)
     done = _done(rampsim, study, out)
+    if stop.set:
+        return None
     todo = [c for c in range(ncells) if c not in done]
     if not out.exists():
         out.write_text(header + "\n")
@@ -163,23 +311,28 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
         # each print a traceback.
         # Their log then keeps errors only: cells cancelled by a stop are not news.
         os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-        try:
+        with _ignored_by_children(stop):
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
-        finally:
-            signal.signal(signal.SIGINT, previous)
         client = Client(cluster)
     else:
         cluster, client = None, Client(scheduler)
+    futures = []
     try:
+        if stop.set:
+            return None
         workers = max(1, len(client.scheduler_info()["workers"]))
         k = chunk if chunk > 0 else max(1, len(todo) // (4 * workers))
         chunks = [todo[i : i + k] for i in range(0, len(todo), k)]
         # The bundle as a task's result (not scattered data), so that a lost copy is
         # computed again rather than lost with its worker.
         shared = client.submit(lambda b: b, bundle, key=f"rampcraft-bundle-{digest}", pure=False)
-        futures = [client.submit(run_chunk, shared, digest, c, rampsim, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3) for c in chunks]
-        pending, nxt, written = {}, 0, 0
+        # Earlier cells first (Dask does not keep the order of submission by itself): rows
+        # are written in cell order, so a table stopped or lost mid-way keeps the most.
+        futures = [
+            client.submit(run_chunk, shared, digest, c, rampsim, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3, priority=len(chunks) - i)
+            for i, c in enumerate(chunks)
+        ]
+        pending, written = {}, 0
         bar = _Progress(len(todo), quiet)
         bar.update(0)
         order = iter(todo)
@@ -190,21 +343,40 @@ def sweep(study, output_file, scheduler="local:2", chunk=0, rampsim=None, quiet=
                 fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
                 raise RuntimeError(f"{out}: another sweep is writing this file: wait for it or choose another --output-file") from None
-            for fut in as_completed(futures):
-                for cell, row in fut.result():
-                    pending.setdefault(cell, row)  # a cell's row once, whatever reruns
+            remaining = list(futures)
+            while remaining and not stop.set:
+                ready = [x for x in remaining if x.done()]
+                if not ready:
+                    stop.wait(0.05)
+                    continue
+                remaining = [x for x in remaining if not x.done()]
+                for fut in ready:
+                    for cell, row in fut.result():
+                        pending.setdefault(cell, row)  # a cell's row once, whatever reruns
                 while nxt is not None and nxt in pending:
                     f.write(pending.pop(nxt) + "\n")
                     f.flush()
                     written += 1
                     nxt = next(order, None)
                 bar.update(written)
+        if stop.set:
+            return None
         if written != len(todo):
             raise RuntimeError(f"{len(todo) - written} cells did not come back")
         _done(rampsim, study, out)  # rows in cell order after a resume
         bar.close(written, workers, out)
         return _frame(out, written)
     finally:
+        if stop.set or any(not x.done() for x in futures):
+            # Stopped (or failed): nothing of this sweep may run on after it. Cancel its
+            # tasks, then end the rampsim processes already running them on every worker,
+            # waiting for each (their folders removed).
+            try:
+                client.cancel(futures)
+                client.run(_stop_children)
+            except Exception as e:  # a lost scheduler: its workers go with the cluster
+                if not quiet:
+                    print(f"rampcraft: warning: the workers' rampsim processes could not be ended ({e})", file=sys.stderr)
         client.close()
         if cluster is not None:
             cluster.close()

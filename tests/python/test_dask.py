@@ -9,6 +9,8 @@ import sys
 import threading
 import time
 
+import pytest
+
 from distributed import Client, LocalCluster
 
 import rampcraft
@@ -91,30 +93,119 @@ def test_off_a_terminal_the_dask_command_reports_in_lines_and_ends_with_a_summar
     assert lines[-1].startswith("rampcraft: 9 of 9 cells in ") and "on 2 workers" in lines[-1], r.stderr
 
 
-def test_ctrl_c_stops_the_dask_command_without_a_traceback_and_keeps_the_rows(tmp_path):
-    # A terminal's Ctrl-C reaches the whole process group: the command and its workers.
-    study = ROOT / "studies" / "paper" / "passive.toml"
-    env = dict(os.environ, RAMPCRAFT_PROGRESS_SECONDS="0")
-    p = subprocess.Popen(
-        [sys.executable, "-m", "rampcraft", "sweep", str(study), "--output-file", "p.csv", "--scheduler", "local:2", "--chunk", "1", "--rampsim", str(RAMPSIM)],
-        cwd=tmp_path,
-        env=env,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
+def _stop_study(d):
+    """A study whose first configuration's three cells take a fraction of a second and
+    whose second's take hours (5e8 steps each): a stop after the first rows always finds
+    the second's cells running, whatever the machine's speed or load."""
+    fmu = ROOT / "target" / "fmu" / "ShipRampShip.fmu"
+    for name, stop in [("fast", 1.0), ("slow", 5e7)]:
+        (d / f"{name}.toml").write_text(
+            f'record = ["plant.ramp.pitch"]\n[experiment]\nstart = 0.0\nstop = {stop}\nstep = 0.1\n'
+            f'[[instance]]\nname = "plant"\nfmu = "{fmu}"\n'
+        )
+    study = d / "stop.toml"
+    study.write_text(
+        '[[configuration]]\nname = "fast"\nsystem = "fast.toml"\n[[configuration]]\nname = "slow"\nsystem = "slow.toml"\n'
+        '[[sweep]]\nvariables = ["plant.wave.amplitude"]\nvalues = [0.1, 0.2, 0.3]\n'
+        '[[metric]]\nname = "pitch_max"\nkind = "max_abs"\nvariable = "plant.ramp.pitch"\n'
     )
-    seen, t0 = [], time.monotonic()
-    for line in p.stderr:
-        seen.append(line)
-        if "cells/s" in line or time.monotonic() - t0 > 120:
-            os.killpg(p.pid, signal.SIGINT)
-            break
-    rest = p.stderr.read()
-    assert p.wait(timeout=120) == 130, "".join(seen) + rest
-    assert "Traceback" not in rest, rest
-    kept = len((tmp_path / "p.csv").read_text().splitlines()) - 1
-    assert f"rampcraft: stopped; {kept} rows kept in p.csv" in rest, rest
-    assert 1 <= kept < 12
+    return study
+
+
+def _rampsim_processes_under(folder):
+    """The pids of the processes whose command line names `folder` (the rampsim processes
+    of the workers, which run the bundle unpacked there)."""
+    found = []
+    for p in pathlib.Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                cmd = (p / "cmdline").read_bytes().decode(errors="replace")
+            except OSError:
+                continue
+            if str(folder) in cmd and "rampsim" in cmd:
+                found.append(int(p.name))
+    return found
+
+
+def _wait_rows(path, n, p, limit=300):
+    """Waits (at most `limit` s, polling) until `path` holds `n` rows or `p` exits."""
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline and p.poll() is None:
+        if path.exists() and len(path.read_text().splitlines()) - 1 >= n:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_stops_the_dask_command_cleanly_and_keeps_the_rows(tmp_path, signum):
+    # A terminal's Ctrl-C reaches the whole process group: the command and its workers;
+    # SIGTERM (a batch system's stop) reaches the command alone. Three rounds each: the
+    # outcome may not depend on timing.
+    study = _stop_study(tmp_path)
+    for round in range(3):
+        d = tmp_path / f"round{round}"
+        tmp = d / "tmp"
+        tmp.mkdir(parents=True)
+        env = dict(os.environ, RAMPCRAFT_PROGRESS_SECONDS="0", TMPDIR=str(tmp))
+        p = subprocess.Popen(
+            [sys.executable, "-m", "rampcraft", "sweep", str(study), "--output-file", "p.csv", "--scheduler", "local:2", "--chunk", "1", "--rampsim", str(RAMPSIM)],
+            cwd=d,
+            env=env,
+            stderr=subprocess.PIPE,
+            text=True,
+            start_new_session=True,
+        )
+        try:
+            # The first row is in (the earliest cells go first); slow cells run or wait.
+            assert _wait_rows(d / "p.csv", 1, p), p.stderr.read() if p.poll() is not None else "no row in 300 s"
+            (os.killpg if signum == signal.SIGINT else os.kill)(p.pid, signum)
+            _, err = p.communicate(timeout=120)
+        finally:
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGKILL)
+        assert p.returncode == 128 + signum, err
+        assert "Traceback" not in err, err
+        rows = (d / "p.csv").read_text().splitlines()
+        # Rows in cell order, only fast ones (the slow cells cannot have finished), and the
+        # count the message gives is the table's.
+        assert 2 <= len(rows) <= 4 and all(r.split(",")[:2] == [str(i), "fast"] for i, r in enumerate(rows[1:])), rows
+        assert f"rampcraft: stopped; {len(rows) - 1} rows kept in p.csv" in err, err
+        # Nothing of the sweep runs on or is left behind: no rampsim process of its workers,
+        # no temporary folder of a cell.
+        assert _rampsim_processes_under(tmp) == [], _rampsim_processes_under(tmp)
+        assert not list(tmp.rglob("rampcraft-cells-*")), list(tmp.rglob("*"))
+    # The same command again resumes: the table is this study's, with the rows it kept.
+    table = tmp_path / "round0" / "p.csv"
+    kept = len(table.read_text().splitlines()) - 1
+    r = subprocess.run([str(RAMPSIM), "sweep", str(study), "--output-file", str(table), "--check"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "[" + ",".join(map(str, range(kept))) + "]", r.stderr
+
+
+def test_a_stop_from_python_raises_stopped_after_cleaning_up(tmp_path):
+    # From a script or a notebook: the same clean stop, as an exception the caller sees.
+    study = _stop_study(tmp_path)
+    out = tmp_path / "p.csv"
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    code = (
+        "import rampcraft, sys\n"
+        "try:\n"
+        f"    rampcraft.sweep({str(study)!r}, {str(out)!r}, scheduler='local:2', chunk=1, rampsim={str(RAMPSIM)!r}, quiet=True)\n"
+        "except rampcraft.Stopped as e:\n"
+        "    print('stopped', e.signum, e.kept)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], env=dict(os.environ, TMPDIR=str(tmp)), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert _wait_rows(out, 1, p), "no rows"
+        os.kill(p.pid, signal.SIGINT)
+        o, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    kept = len(out.read_text().splitlines()) - 1
+    assert kept >= 1 and o.strip() == f"stopped {int(signal.SIGINT)} {kept}", o + err
+    assert _rampsim_processes_under(tmp) == []
 
 
 def test_sweep_returns_the_table_as_a_dataframe(tmp_path):
