@@ -40,6 +40,9 @@ pub struct CsvWriter {
     thread: Option<(std::sync::mpsc::SyncSender<Msg>, std::thread::JoinHandle<std::io::Result<()>>)>,
 }
 
+/// 2^63: whole f64 values in [−2^63, 2^63) are those of i64.
+const I64_END: f64 = 9_223_372_036_854_775_808.0;
+
 /// Formats one row into `buf`: numbers in the shortest form that reads back exactly,
 /// whole-number columns as integers, String columns quoted (from `texts`).
 fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String], buf: &mut Vec<u8>) {
@@ -62,7 +65,9 @@ fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String],
         buf.push(b',');
         match kind {
             ColumnKind::Number => buf.extend_from_slice(b.format(*v).as_bytes()),
-            ColumnKind::Whole if v.fract() == 0.0 && v.abs() < 9.0e15 => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
+            // An integer as an integer ("9007199254740992", not "9007199254740992.0"): every
+            // whole f64 of i64's range converts to i64 exactly.
+            ColumnKind::Whole if v.fract() == 0.0 && *v >= -I64_END && *v < I64_END => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
             ColumnKind::Whole => buf.extend_from_slice(b.format(*v).as_bytes()),
             ColumnKind::Text => {
                 buf.push(b'"');
@@ -555,5 +560,18 @@ mod format_tests {
             assert_eq!(f[2], i.to_string());
             assert_eq!(f[8], (i % 2).to_string());
         }
+    }
+
+    #[test]
+    fn integers_print_as_integers_across_the_range_of_int64() {
+        // Regression: 2^53, the largest integer rampsim exchanges, printed as
+        // "9007199254740992.0".
+        let values = [9_007_199_254_740_992.0, -9_007_199_254_740_992.0, 4_611_686_018_427_387_904.0, -I64_END, 1e300, 0.5];
+        let mut buf = Vec::new();
+        format_row(1.0, &values, &[ColumnKind::Whole; 6], &[], &mut buf);
+        assert_eq!(
+            String::from_utf8(buf).expect("UTF-8"),
+            "1.0,9007199254740992,-9007199254740992,4611686018427387904,-9223372036854775808,1e+300,0.5\n"
+        );
     }
 }

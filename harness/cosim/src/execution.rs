@@ -54,8 +54,18 @@ pub struct Simulation<'f> {
     warned: Vec<(usize, u32)>,
 }
 
-/// The largest integer an f64 holds exactly (2^53): integers are exchanged as f64.
-const EXACT_INTEGER: i64 = 1 << 53;
+/// The largest magnitude up to which an f64 holds every integer exactly (2^53): integers
+/// are carried between FMUs and into the results as f64.
+pub const EXACT_INTEGER: u128 = 1 << 53;
+
+/// An integer read from an FMU as the f64 the run carries, refused beyond 2^53 (where an
+/// f64 would round it), over the whole range of Int64 and UInt64 (−2^63 included).
+pub fn exact_integer(x: i128) -> std::result::Result<f64, String> {
+    if x.unsigned_abs() > EXACT_INTEGER {
+        return Err(format!("the integer {x} is beyond 2^53, which rampsim exchanges exactly"));
+    }
+    Ok(x as f64)
+}
 
 fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
     Ok(match v.ty {
@@ -65,17 +75,9 @@ fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
             x[0]
         }
         VarType::Integer => {
-            let mut x = [0i64];
+            let mut x = [0i128];
             inst.get_integer(&[v.vr], &mut x)?;
-            if x[0].abs() > EXACT_INTEGER {
-                return Err(Error::System(format!(
-                    "instance \"{}\": the integer {} (value reference {}) is beyond 2^53, which rampsim exchanges exactly",
-                    inst.name(),
-                    x[0],
-                    v.vr
-                )));
-            }
-            x[0] as f64
+            exact_integer(x[0]).map_err(|e| Error::System(format!("instance \"{}\": {e} (value reference {})", inst.name(), v.vr)))?
         }
         VarType::Boolean => {
             let mut x = [false];
@@ -89,7 +91,8 @@ fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
 fn write_one(inst: &mut (dyn Slave + Send + '_), v: VarRef, x: f64) -> Result<()> {
     match v.ty {
         VarType::Real => inst.set_real(&[v.vr], &[x])?,
-        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i64])?,
+        // A link's value came from an integer within ±2^53, or through a factor and offset.
+        VarType::Integer => inst.set_integer(&[v.vr], &[x.round() as i128])?,
         VarType::Boolean => inst.set_boolean(&[v.vr], &[x != 0.0])?,
         VarType::String => {}
     }
@@ -453,4 +456,23 @@ impl<'f> Simulation<'f> {
 /// relative to the time alone would be a whole second wide at t = 1e9.
 fn same_point(a: f64, b: f64, step: f64) -> bool {
     (a - b).abs() <= 1e-6 * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
+}
+
+#[cfg(test)]
+mod integer_tests {
+    use super::*;
+
+    #[test]
+    fn integers_beyond_2_53_are_refused_over_the_whole_range_of_int64_and_uint64() {
+        // Regression: i64::MIN.abs() wraps to i64::MIN, so −2^63 passed the check and was
+        // carried rounded.
+        for x in [i128::from(i64::MIN), i128::from(i64::MIN) + 1, i128::from(u64::MAX), (1 << 53) + 1, -(1 << 53) - 1] {
+            let e = exact_integer(x).expect_err("beyond 2^53");
+            assert!(e.contains(&format!("the integer {x} is beyond 2^53")), "{e}");
+        }
+        for x in [0, 1 << 53, -(1 << 53), (1 << 53) - 1, i128::from(i32::MIN)] {
+            assert_eq!(exact_integer(x), Ok(x as f64));
+            assert_eq!(exact_integer(x).map(|f| f as i128), Ok(x), "exact");
+        }
+    }
 }

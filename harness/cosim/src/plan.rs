@@ -181,20 +181,24 @@ impl Plan {
                                 if known.is_empty() { "none declared".to_string() } else { known.join(", ") }
                             )));
                         };
-                        enum_value = StartValue::Int(*value);
+                        enum_value = StartValue::Int((*value).into());
                         &enum_value
                     }
-                    // A whole number written as a float ("jointCase" = 1.0) is that Integer.
-                    StartValue::Real(x) if r.ty == VarType::Integer && x.fract() == 0.0 && x.abs() < 9.007_199_254_740_992e15 => {
-                        enum_value = StartValue::Int(*x as i64);
+                    // A whole number written as a float ("jointCase" = 1.0) is that Integer,
+                    // within ±2^53, where a float holds every integer (a larger one may be
+                    // the float's rounding of the integer meant).
+                    StartValue::Real(x) if r.ty == VarType::Integer && x.fract() == 0.0 && x.abs() <= crate::execution::EXACT_INTEGER as f64 => {
+                        enum_value = StartValue::Int(*x as i128);
                         &enum_value
                     }
                     // Text from a command line: an Integer's digits, a Boolean's word, typed
                     // here, where the variable is looked up (the one place).
                     StartValue::Text(text) if r.ty == VarType::Integer => {
                         let t = text.trim();
+                        // i128 holds every FMI integer type, UInt64's maximum included; the
+                        // type's own range is checked below.
                         let i =
-                            t.parse::<i64>().map_err(|_| Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not an integer", d.name)))?;
+                            t.parse::<i128>().map_err(|_| Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not an integer", d.name)))?;
                         enum_value = StartValue::Int(i);
                         &enum_value
                     }
@@ -230,15 +234,31 @@ impl Plan {
                 }
                 if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
                     let (lo, hi, what) = fmus[fmu_of[r.instance]].integer_range(r.vr);
-                    if (*i as i128) < lo || (*i as i128) > hi {
+                    if *i < lo || *i > hi {
                         return Err(Error::System(format!("start value: \"{}.{var}\" = {i} is outside the range of {what} ({lo} to {hi})", d.name)));
                     }
                 }
                 // The FMU's own bounds, checked before anything is instantiated (the FMU
                 // checks them again; this names the file's value, not a setter's).
+                // An integer's against its integer bounds, exactly (as f64 they would round
+                // beyond 2^53).
+                if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
+                    let attrs = v.integer.as_ref().or(v.enumeration.as_ref());
+                    let (min, max) = (attrs.and_then(|a| a.min), attrs.and_then(|a| a.max));
+                    if min.is_some_and(|m| *i < i128::from(m)) || max.is_some_and(|m| *i > i128::from(m)) {
+                        let bound = |b: Option<i64>| b.map_or("none".to_string(), |b| b.to_string());
+                        return Err(Error::System(format!(
+                            "start value: \"{}.{var}\" = {i} is outside its declared range (min {}, max {} in {}'s model description)",
+                            d.name,
+                            bound(min),
+                            bound(max),
+                            md.model_name
+                        )));
+                    }
+                }
                 let x = match val {
                     StartValue::Real(x) => Some(*x),
-                    StartValue::Int(i) if r.ty != VarType::Boolean => Some(*i as f64),
+                    StartValue::Int(i) if r.ty == VarType::Real => Some(*i as f64),
                     _ => None,
                 };
                 if let Some(x) = x {

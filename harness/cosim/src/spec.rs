@@ -33,8 +33,8 @@ impl Algorithm {
 pub enum StartValue {
     /// A boolean (`true`, `false`).
     Bool(bool),
-    /// A whole number.
-    Int(i64),
+    /// A whole number, exactly over the range of every FMI integer type (Int64, UInt64).
+    Int(i128),
     /// A number with a fraction or an exponent.
     Real(f64),
     /// A string.
@@ -55,10 +55,16 @@ impl<'de> Deserialize<'de> for StartValue {
                 Ok(StartValue::Bool(b))
             }
             fn visit_i64<E>(self, i: i64) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Int(i.into()))
+            }
+            fn visit_u64<E>(self, u: u64) -> std::result::Result<StartValue, E> {
+                Ok(StartValue::Int(u.into()))
+            }
+            fn visit_i128<E>(self, i: i128) -> std::result::Result<StartValue, E> {
                 Ok(StartValue::Int(i))
             }
-            fn visit_u64<E: serde::de::Error>(self, u: u64) -> std::result::Result<StartValue, E> {
-                i64::try_from(u).map(StartValue::Int).map_err(|_| E::custom(format!("the integer {u} is too large")))
+            fn visit_u128<E: serde::de::Error>(self, u: u128) -> std::result::Result<StartValue, E> {
+                i128::try_from(u).map(StartValue::Int).map_err(|_| E::custom(format!("the integer {u} is too large")))
             }
             fn visit_f64<E>(self, x: f64) -> std::result::Result<StartValue, E> {
                 Ok(StartValue::Real(x))

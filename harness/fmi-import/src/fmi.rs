@@ -269,10 +269,11 @@ pub trait Slave {
     fn get_real(&mut self, vr: &[u32], out: &mut [f64]) -> Result<()>;
     /// Sets the floating-point variables `vr` to `v` (one value each).
     fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()>;
-    /// Reads the integer variables `vr` into `out` (one value each).
-    fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()>;
+    /// Reads the integer variables `vr` into `out` (one value each), exactly for every
+    /// FMI integer type (i128 holds Int64 and UInt64 alike).
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i128]) -> Result<()>;
     /// Sets the integer variables `vr` to `v`, refusing a value outside a variable's type.
-    fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()>;
+    fn set_integer(&mut self, vr: &[u32], v: &[i128]) -> Result<()>;
     /// Reads the Boolean variables `vr` into `out` (one value each).
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()>;
     /// Sets the Boolean variables `vr` to `v` (one value each).
@@ -596,7 +597,7 @@ impl Slave for Instance<'_> {
     fn set_real(&mut self, vr: &[u32], v: &[f64]) -> Result<()> {
         Instance::set_real(self, vr, v)
     }
-    fn get_integer(&mut self, vr: &[u32], out: &mut [i64]) -> Result<()> {
+    fn get_integer(&mut self, vr: &[u32], out: &mut [i128]) -> Result<()> {
         // Calls in the run loop read one or a few values: no allocation for those.
         let mut stack = [0i32; 16];
         let mut heap = Vec::new();
@@ -608,11 +609,11 @@ impl Slave for Instance<'_> {
         };
         Instance::get_integer(self, vr, buf)?;
         for (o, x) in out.iter_mut().zip(buf.iter()) {
-            *o = *x as i64;
+            *o = i128::from(*x);
         }
         Ok(())
     }
-    fn set_integer(&mut self, vr: &[u32], v: &[i64]) -> Result<()> {
+    fn set_integer(&mut self, vr: &[u32], v: &[i128]) -> Result<()> {
         let (mut stack, mut heap) = ([0i32; 16], Vec::new());
         let buf = if v.len() <= stack.len() {
             &mut stack[..v.len()]

@@ -3,8 +3,8 @@
 //!
 //! Supported: `fmi3InstantiateCoSimulation` without event mode, early return or
 //! intermediate update; scalar Float64, Float32, Int8–Int64, UInt8–UInt64, Boolean and
-//! String variables (Float32 is exchanged as f64, the integer types as i64 with their
-//! ranges checked on every set); `fmi3DoStep` with `terminateSimulation` ending the run;
+//! String variables (Float32 is exchanged as f64, the integer types as i128, which holds
+//! each exactly, with their ranges checked on every set); `fmi3DoStep` with `terminateSimulation` ending the run;
 //! serialized FMU states. Arrays, Binary and Clock variables are refused by name when a
 //! system uses them (see `md3`).
 
@@ -69,7 +69,7 @@ pub enum Type3 {
     UInt32,
     /// Signed 64-bit integer (also an Enumeration).
     Int64,
-    /// Unsigned 64-bit integer, exchanged as i64: a value above 2^63 − 1 is refused.
+    /// Unsigned 64-bit integer.
     UInt64,
     /// Boolean (`fmi3Boolean`, one byte).
     Boolean,
@@ -421,39 +421,35 @@ impl Slave for Instance3<'_> {
         Ok(())
     }
 
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i64]) -> Result<()> {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i128]) -> Result<()> {
         let l = self.lib;
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             let (ty, name) = self.type_of(*vr)?;
             let v = *vr;
+            // Every integer type converts to i128 without loss.
             *o = match ty {
-                Type3::Int8 => self.get1(l.get_i8, "fmi3GetInt8", v)? as i64,
-                Type3::UInt8 => self.get1(l.get_u8, "fmi3GetUInt8", v)? as i64,
-                Type3::Int16 => self.get1(l.get_i16, "fmi3GetInt16", v)? as i64,
-                Type3::UInt16 => self.get1(l.get_u16, "fmi3GetUInt16", v)? as i64,
-                Type3::Int32 => self.get1(l.get_i32, "fmi3GetInt32", v)? as i64,
-                Type3::UInt32 => self.get1(l.get_u32, "fmi3GetUInt32", v)? as i64,
-                Type3::Int64 => self.get1(l.get_i64, "fmi3GetInt64", v)?,
-                Type3::UInt64 => {
-                    let x = self.get1(l.get_u64, "fmi3GetUInt64", v)?;
-                    i64::try_from(x).map_err(|_| {
-                        Error::Library(format!("instance \"{}\": {name} = {x} is beyond what rampsim exchanges (2^63 - 1)", self.name))
-                    })?
-                }
+                Type3::Int8 => self.get1(l.get_i8, "fmi3GetInt8", v)?.into(),
+                Type3::UInt8 => self.get1(l.get_u8, "fmi3GetUInt8", v)?.into(),
+                Type3::Int16 => self.get1(l.get_i16, "fmi3GetInt16", v)?.into(),
+                Type3::UInt16 => self.get1(l.get_u16, "fmi3GetUInt16", v)?.into(),
+                Type3::Int32 => self.get1(l.get_i32, "fmi3GetInt32", v)?.into(),
+                Type3::UInt32 => self.get1(l.get_u32, "fmi3GetUInt32", v)?.into(),
+                Type3::Int64 => self.get1(l.get_i64, "fmi3GetInt64", v)?.into(),
+                Type3::UInt64 => self.get1(l.get_u64, "fmi3GetUInt64", v)?.into(),
                 _ => return Err(self.wrong(name, ty, "an integer")),
             };
         }
         Ok(())
     }
 
-    fn set_integer(&mut self, vrs: &[u32], v: &[i64]) -> Result<()> {
+    fn set_integer(&mut self, vrs: &[u32], v: &[i128]) -> Result<()> {
         let l = self.lib;
         for (vr, x) in vrs.iter().zip(v) {
             let (ty, name) = self.type_of(*vr)?;
             let Some((lo, hi)) = ty.range() else {
                 return Err(self.wrong(name, ty, "an integer"));
             };
-            if (*x as i128) < lo || (*x as i128) > hi {
+            if *x < lo || *x > hi {
                 return Err(Error::Library(format!("instance \"{}\": {name} = {x} is outside the range of {ty:?} ({lo} to {hi})", self.name)));
             }
             let (r, x) = (*vr, *x);
@@ -465,7 +461,7 @@ impl Slave for Instance3<'_> {
                 Type3::UInt16 => self.set1(l.set_u16, "fmi3SetUInt16", r, x as u16)?,
                 Type3::Int32 => self.set1(l.set_i32, "fmi3SetInt32", r, x as i32)?,
                 Type3::UInt32 => self.set1(l.set_u32, "fmi3SetUInt32", r, x as u32)?,
-                Type3::Int64 => self.set1(l.set_i64, "fmi3SetInt64", r, x)?,
+                Type3::Int64 => self.set1(l.set_i64, "fmi3SetInt64", r, x as i64)?,
                 _ => self.set1(l.set_u64, "fmi3SetUInt64", r, x as u64)?,
             }
         }

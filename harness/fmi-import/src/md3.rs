@@ -3,7 +3,8 @@
 //! each variable kept beside it ([`TypeMap`]) for the instance's getters and setters.
 //!
 //! Float64 and Float32 read as Real; Int8–Int64, UInt8–UInt64 and Enumeration as Integer
-//! (exchanged as i64, exact to 2^53); Boolean; String. Arrays (a `<Dimension>`), Binary and
+//! (read and set as i128, exactly over each type's range; carried between FMUs and into
+//! results as f64, exactly up to 2^53); Boolean; String. Arrays (a `<Dimension>`), Binary and
 //! Clock variables and structural parameters are kept with the reason rampsim cannot
 //! exchange them, and refused by name when a system uses them.
 
