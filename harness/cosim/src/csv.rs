@@ -122,7 +122,9 @@ impl CsvWriter {
     /// Starts a CSV at `path` (standard output without one) and writes its header: `time`, then `header`, quoted where needed.
     pub fn create(path: Option<&Path>, header: &[String]) -> Result<Self> {
         let (mut out, what): (Out, String) = match path {
-            Some(p) => (Box::new(std::fs::File::create(p).map_err(io(format!("creating {}", p.display())))?), p.display().to_string()),
+            Some(p) => {
+                (Box::new(fmi_import::files::create(p, "output file").map_err(io(format!("creating {}", p.display())))?), p.display().to_string())
+            }
             None => (Box::new(std::io::stdout()), "standard output".into()),
         };
         let mut line = String::from("time");
@@ -356,6 +358,84 @@ impl TextTable {
     }
 }
 
+/// Some columns of a CSV as numbers, read as a stream: only the columns asked for are
+/// kept (8 bytes a value), never the file's text, so that a run of a million rows is read
+/// in the memory its chosen columns take (for `rampsim plot` and `rampsim replay`).
+#[derive(Debug, Clone)]
+pub struct ColumnTable {
+    /// Every column name, in the header's order.
+    pub names: Vec<String>,
+    /// Per column, its values where it was asked for (NaN where a cell is not a number).
+    pub columns: Vec<Option<Vec<f64>>>,
+    /// The number of rows.
+    pub rows: usize,
+}
+
+impl ColumnTable {
+    /// The header of the table at `path` (a regular file only).
+    pub fn header(path: &Path) -> Result<Vec<String>> {
+        Ok(Self::read(path, |_, _| false)?.names)
+    }
+
+    /// Reads the table at `path` (at most [`fmi_import::archive::MAX_TABLE`] bytes), keeping
+    /// the columns for which `keep(index, name)` is true; every row must be as long as the
+    /// header.
+    pub fn read(path: &Path, keep: impl Fn(usize, &str) -> bool) -> Result<Self> {
+        let file = fmi_import::files::open_read(path, "table").map_err(io(format!("reading {}", path.display())))?;
+        let max = fmi_import::archive::MAX_TABLE;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(std::io::Read::take(std::io::BufReader::new(file), max + 1));
+        let bad = |line: u64, msg: String| table_error(path, line as usize, msg);
+        let mut record = csv::ByteRecord::new();
+        let mut names: Option<Vec<String>> = None;
+        let mut columns: Vec<Option<Vec<f64>>> = Vec::new();
+        let mut rows = 0;
+        loop {
+            let more =
+                reader.read_byte_record(&mut record).map_err(|e| bad(e.position().map_or(0, |p| p.line()), format!("not a CSV record: {e}")))?;
+            if !more {
+                break;
+            }
+            let line = record.position().map_or(0, |p| p.line());
+            if record.position().is_some_and(|p| p.byte() > max) {
+                return Err(bad(line, format!("the table is more than the {max} bytes one may have")));
+            }
+            if record.iter().all(<[u8]>::is_empty) {
+                continue;
+            }
+            let Some(names) = &names else {
+                let header: Vec<String> = record.iter().map(|f| String::from_utf8_lossy(f).into_owned()).collect();
+                columns = header.iter().enumerate().map(|(i, n)| keep(i, n).then(Vec::new)).collect();
+                names = Some(header);
+                if columns.iter().all(Option::is_none) {
+                    break;
+                }
+                continue;
+            };
+            if record.len() != names.len() {
+                return Err(bad(line, format!("{} cells where the header has {}", record.len(), names.len())));
+            }
+            for (c, f) in columns.iter_mut().zip(record.iter()) {
+                if let Some(c) = c {
+                    c.push(std::str::from_utf8(f).ok().and_then(|t| t.parse::<f64>().ok()).unwrap_or(f64::NAN));
+                }
+            }
+            rows += 1;
+        }
+        let names = names.ok_or_else(|| bad(1, "the file has no header".into()))?;
+        Ok(ColumnTable { names, columns, rows })
+    }
+
+    /// A kept column's values, by name.
+    pub fn numbers(&self, name: &str) -> Option<&[f64]> {
+        let k = self.names.iter().position(|n| n == name)?;
+        self.columns[k].as_deref()
+    }
+}
+
 /// A CSV of numbers with a header: named columns, rows of values (a study's table of
 /// value sets, such as a site's sea states). Lines starting with `#` are comments.
 #[derive(Debug, Clone)]
@@ -485,6 +565,25 @@ impl InputTable {
 #[cfg(test)]
 mod format_tests {
     use super::*;
+
+    #[test]
+    fn a_column_table_keeps_only_the_columns_asked_for() {
+        let d = std::env::temp_dir().join(format!("cosim-columns-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("dir");
+        let path = d.join("run.csv");
+        std::fs::write(&path, "time,\"a,b\",c\n0,1,x\n\n0.1,2,3\n").expect("write");
+        let t = ColumnTable::read(&path, |i, n| i == 0 || n == "c").expect("read");
+        assert_eq!(t.names, ["time", "a,b", "c"]);
+        assert_eq!((t.rows, t.numbers("time")), (2, Some(&[0.0, 0.1][..])));
+        assert!(t.numbers("a,b").is_none());
+        let c = t.numbers("c").expect("c");
+        assert!(c[0].is_nan() && c[1] == 3.0);
+        assert_eq!(ColumnTable::header(&path).expect("header"), t.names);
+        std::fs::write(&path, "time,a\n0,1\n0.1\n").expect("write");
+        let e = ColumnTable::read(&path, |_, _| true).expect_err("short row").to_string();
+        assert!(e.contains("line 3: 1 cells where the header has 2"), "{e}");
+        std::fs::remove_dir_all(&d).ok();
+    }
 
     #[test]
     fn a_header_the_writer_quotes_reads_back_as_an_input_file() {

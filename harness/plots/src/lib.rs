@@ -44,13 +44,22 @@ pub struct Panel<'a> {
     pub lines: Vec<(&'a str, &'a [f64], &'a [f64])>,
 }
 
+/// The largest magnitude an axis reaches: its span (a difference of two ends) stays finite,
+/// which the tick marks need; values beyond it are drawn at the edge.
+const AXIS_LIMIT: f64 = f64::MAX / 4.0;
+
+/// An axis range for the finite values: their extent padded by 5 % on each side, finite
+/// for any finite data (its span as well, see [`AXIS_LIMIT`]) and never of zero width
+/// (a constant, however large, gets a pad its floating-point spacing can show).
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = vals.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
-    let pad = ((hi - lo) * 0.05).max(1e-9);
-    (lo - pad, hi + pad)
+    let (lo, hi) = (lo.clamp(-AXIS_LIMIT, AXIS_LIMIT), hi.clamp(-AXIS_LIMIT, AXIS_LIMIT));
+    // Halves first: hi - lo itself overflows for data such as ±1e308.
+    let pad = ((hi / 2.0 - lo / 2.0) * 0.1).max(lo.abs().max(hi.abs()) * 1e-9).max(1e-9);
+    ((lo - pad).max(-2.0 * AXIS_LIMIT), (hi + pad).min(2.0 * AXIS_LIMIT))
 }
 
 /// At most `buckets` × 2 + 2 points of a long series that draw the same line: per bucket
@@ -398,6 +407,15 @@ pub fn categories(
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn ranges_are_finite_and_wide_for_any_finite_data() {
+        for vals in [vec![1e308, -1e308], vec![f64::MAX, f64::MIN], vec![1e20, 1e20], vec![0.5236; 3], vec![f64::NAN, 2.0], vec![]] {
+            let (a, b) = super::range(vals.iter().copied());
+            assert!(a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a, "{vals:?}: {a} {b}");
+            assert!(vals.iter().filter(|v| v.is_finite() && v.abs() <= super::AXIS_LIMIT).all(|v| (a..=b).contains(v)), "{vals:?}");
+        }
+    }
+
     use super::decimate;
 
     #[test]

@@ -33,32 +33,34 @@ pub struct PlotArgs<'a> {
 }
 
 pub fn plot(a: &PlotArgs) -> Result<()> {
-    let t = TextTable::read(a.table)?;
+    // The header first: a run is read as a stream of the columns it plots (a run of a
+    // million rows in the memory of those columns), a sweep's table whole.
+    let names = cosim::csv::ColumnTable::header(a.table)?;
     plots::init_font();
-    let is_sweep = t.names.len() >= 3 && t.names[0] == "cell" && t.names[1] == "configuration" && t.names.last().is_some_and(|n| n == "error");
+    let is_sweep = names.len() >= 3 && names[0] == "cell" && names[1] == "configuration" && names.last().is_some_and(|n| n == "error");
     if is_sweep {
-        sweep_plot(&t, a)
-    } else if t.names.first().is_some_and(|n| n == "time") {
-        run_plot(&t, a)
+        sweep_plot(&TextTable::read(a.table)?, a)
+    } else if names.first().is_some_and(|n| n == "time") {
+        run_plot(&names, a)
     } else {
         bail!(
             "{}: neither a run's results (a \"time\" column first) nor a sweep's table (\"cell,configuration,...,error\"); its columns: {}",
             a.table.display(),
-            t.names.join(", ")
+            names.join(", ")
         )
     }
 }
 
 /// Chosen columns that exist, or an error naming the unknown one and what there is.
-fn chosen<'t>(t: &'t TextTable, asked: &[String], default: Vec<&'t str>, path: &Path) -> Result<Vec<&'t str>> {
+fn chosen<'t>(names: &'t [String], asked: &[String], default: Vec<&'t str>, path: &Path) -> Result<Vec<&'t str>> {
     if asked.is_empty() {
         return Ok(default);
     }
     asked
         .iter()
         .map(|c| {
-            t.names.iter().find(|n| *n == c).map(String::as_str).with_context(|| {
-                format!("{} has no column \"{c}\"{}", path.display(), cosim::system::did_you_mean(c, t.names.iter().map(String::as_str)))
+            names.iter().find(|n| *n == c).map(String::as_str).with_context(|| {
+                format!("{} has no column \"{c}\"{}", path.display(), cosim::system::did_you_mean(c, names.iter().map(String::as_str)))
             })
         })
         .collect()
@@ -81,11 +83,12 @@ fn too_many(n: usize, path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn run_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
-    let cols = chosen(t, a.output, t.names.iter().skip(1).map(String::as_str).collect(), a.table)?;
+fn run_plot(names: &[String], a: &PlotArgs) -> Result<()> {
+    let cols = chosen(names, a.output, names.iter().skip(1).map(String::as_str).collect(), a.table)?;
     too_many(cols.len(), a.table)?;
-    let time = t.numbers("time").unwrap_or_default();
-    let data: Vec<Vec<f64>> = cols.iter().map(|c| t.numbers(c).unwrap_or_default()).collect();
+    let t = cosim::csv::ColumnTable::read(a.table, |i, n| i == 0 || cols.contains(&n))?;
+    let time = t.numbers("time").unwrap_or_default().to_vec();
+    let data: Vec<Vec<f64>> = cols.iter().map(|c| t.numbers(c).unwrap_or_default().to_vec()).collect();
     let titles = panel_titles(a, &cols);
     let panels: Vec<Panel> = cols
         .iter()
@@ -130,7 +133,7 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
     let two = !a.polar && (a.y.is_some() || (a.x.is_none() && swept.len() >= 2));
     if two {
         let y = pick(a.y, swept.get(1).copied(), "y")?;
-        let metric = chosen(t, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
+        let metric = chosen(&t.names, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
         let [metric] = metric.as_slice() else { bail!("a heat map shows one metric: give one with --output") };
         let conf = match a.configuration {
             Some(c) if confs.iter().any(|x| x == c) => c.to_string(),
@@ -152,7 +155,10 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
         }
         let mut z = vec![vec![f64::NAN; ys.len()]; xs.len()];
         for r in &rows {
-            let (Some(i), Some(j)) = (xs.iter().position(|v| *v == num(&r[kx])), ys.iter().position(|v| *v == num(&r[ky]))) else { continue };
+            // The values are sorted and unique: a binary search keeps the map linear in its
+            // cells (a search along them made a 2000 x 2000 map run for minutes).
+            let at = |v: &[f64], x: f64| v.binary_search_by(|p| p.partial_cmp(&x).unwrap_or(std::cmp::Ordering::Less)).ok();
+            let (Some(i), Some(j)) = (at(&xs, num(&r[kx])), at(&ys, num(&r[ky]))) else { continue };
             z[i][j] = num(&r[km]);
         }
         let best = (0..xs.len())
@@ -166,7 +172,7 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
             .unwrap_or_else(|| format!("{metric} over {x} and {y}{}", if conf.is_empty() { String::new() } else { format!(" ({conf})") }));
         return heat_map(a.output_file, &title, &xs, &ys, &z, &x, &y, metric, (mark, "the smallest"), &[], &[]);
     }
-    let cols = chosen(t, a.output, metrics.clone(), a.table)?;
+    let cols = chosen(&t.names, a.output, metrics.clone(), a.table)?;
     too_many(cols.len(), a.table)?;
     let kx = t.names.iter().position(|c| *c == x).unwrap_or(0);
     if a.polar {

@@ -99,3 +99,38 @@ fn a_runs_csv_and_a_sweeps_table_become_figures() {
     let o = rampsim(&["plot", not_a_table.to_str().unwrap(), "--output-file", one.to_str().unwrap()]);
     assert!(text(&o).1.contains("neither a run's results"), "{}", text(&o).1);
 }
+
+/// Data at the ends of the floating-point range: the axis stays finite (its padding used
+/// to be infinite, and the tick marks never ended) and the figure is drawn.
+#[test]
+fn a_series_at_the_ends_of_the_range_is_drawn() {
+    let d = tmp("plot-extremes");
+    let csv = d.join("alt.csv");
+    let mut s = String::from("time,y,z\n");
+    for i in 0..200 {
+        s.push_str(&format!("{},{},{}\n", i as f64 * 0.1, if i % 2 == 0 { 1e308 } else { -1e308 }, f64::MAX));
+    }
+    std::fs::write(&csv, s).unwrap();
+    let png = d.join("alt.png");
+    let o = rampsim(&["plot", csv.to_str().unwrap(), "--output-file", png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let (w, h, inked) = png_stats(&png);
+    assert!(w > 0 && h > 0 && inked > 0.01);
+}
+
+/// A run longer than a replay page holds: every stride-th row and the last are drawn,
+/// and both the command and the page say so.
+#[test]
+fn a_long_run_is_replayed_in_a_bounded_number_of_frames() {
+    let d = tmp("replay-long");
+    let csv = d.join("long.csv");
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "6000", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let html = d.join("long.html");
+    let o = rampsim(&["replay", csv.to_str().unwrap(), "--output-file", html.to_str().unwrap()]);
+    let err = text(&o).1;
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("rampsim replay: 60001 rows; one in 2 is drawn, and the last (30001 frames: a replay shows at most 50000)"), "{err}");
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("\"rows\":60001") && page.contains("\"stride\":2"));
+}

@@ -96,6 +96,9 @@ fn fold_over_of(mut plant: ship_ramp_ship::plant::Plant, inp: &ship_ramp_ship::p
 /// The replay's columns by name.
 type Columns<'a> = std::collections::BTreeMap<&'a str, Vec<f64>>;
 
+/// The most frames a replay page holds (a run of 50 000 rows at 0.1 s is 83 minutes).
+pub const MAX_FRAMES: usize = 50_000;
+
 /// The bundled three.js, embedded at build time from the pinned package (`npm ci` in
 /// harness/replay; see build.rs).
 fn three_js() -> Result<&'static str> {
@@ -213,13 +216,12 @@ impl SeaData {
 /// Writes the replay of `r.table` (a run's CSV) to `out`.
 pub fn write(r: &Replay, out: &Path) -> Result<()> {
     let table = r.table;
-    let t = cosim::csv::TextTable::read(table)?;
+    let header = cosim::csv::ColumnTable::header(table)?;
     let (md, _) = fmi_import::md::parse_any(&ShipRampShip::model_description())?;
     // A column is the variable's name, with the instance in front in a system's run
     // (instance.variable) and its unit after it in a run written in display units
     // (`ramp.pitch [deg]`), whose values are read back into the variable's own unit.
-    let (names, units): (Vec<&str>, Vec<Option<&str>>) = t
-        .names
+    let (names, units): (Vec<&str>, Vec<Option<&str>>) = header
         .iter()
         .map(|c| match c.trim_end().strip_suffix(']').and_then(|c| c.rsplit_once(" [")) {
             Some((n, u)) => (n, Some(u)),
@@ -243,25 +245,27 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
             listed.join(",")
         );
     }
-    if t.rows.is_empty() {
+    let joints: Vec<&str> = JOINTS.iter().copied().filter(|j| find(j).is_some()).collect();
+    let wanted: Vec<(&str, usize)> = std::iter::once("time").chain(NEEDED).chain(joints.iter().copied()).map(|n| (n, find(n).unwrap_or(0))).collect();
+    // Only the columns the page draws, read as a stream.
+    let t = cosim::csv::ColumnTable::read(table, |i, _| wanted.iter().any(|w| w.1 == i))?;
+    if t.rows == 0 {
         bail!("{}: no rows to replay", table.display());
     }
-    let number = |s: &str| s.trim().parse::<f64>().ok().filter(|x| x.is_finite());
-    let joints: Vec<&str> = JOINTS.iter().copied().filter(|j| find(j).is_some()).collect();
     let mut columns = Columns::new();
-    for name in std::iter::once("time").chain(NEEDED).chain(joints.iter().copied()) {
-        let c = find(name).unwrap_or(0);
+    for &(name, c) in &wanted {
         let (factor, offset) = match (units[c], md.variable(name)) {
             (Some(u), Some(var)) => {
-                cosim::units::unit_map(&md, var, u).map_err(|e| anyhow::anyhow!("{}: column {}: {e}", table.display(), t.names[c]))?
+                cosim::units::unit_map(&md, var, u).map_err(|e| anyhow::anyhow!("{}: column {}: {e}", table.display(), header[c]))?
             }
             _ => (1.0, 0.0),
         };
-        let mut v = Vec::with_capacity(t.rows.len());
-        for (i, row) in t.rows.iter().enumerate() {
-            let x =
-                row.get(c).and_then(|s| number(s)).with_context(|| format!("{}: row {}: {name} is not a finite number", table.display(), i + 2))?;
-            v.push((x - offset) / factor);
+        let mut v = t.columns[c].clone().unwrap_or_default();
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            bail!("{}: row {}: {name} is not a finite number", table.display(), i + 2);
+        }
+        for x in &mut v {
+            *x = (*x - offset) / factor;
         }
         columns.insert(name, v);
     }
@@ -269,6 +273,28 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     let starts = plant_starts(&md, r.start_values)?;
     let starts: Vec<(&str, PlantStart)> = starts.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
     let (plant, inp) = ShipRampShip::plant_of(&starts, None).map_err(|e| anyhow::anyhow!("the run's start values: {e}"))?;
+    // A run that ended in a fold-over, where the caller did not say so: found by running
+    // the plant again over every recorded row.
+    let found_fold = if r.folded_at.is_none() { fold_over_of(plant.clone(), &inp, &columns) } else { None };
+    // A page draws at most MAX_FRAMES frames: a longer run keeps every stride-th row and its
+    // last (said here and in the page's data), so that its size and the memory of the
+    // browser that opens it stay bounded.
+    let rows = columns["time"].len();
+    let stride = rows.div_ceil(MAX_FRAMES);
+    if stride > 1 {
+        for v in columns.values_mut() {
+            let last = v[v.len() - 1];
+            let mut kept: Vec<f64> = v.iter().copied().step_by(stride).collect();
+            if (rows - 1) % stride != 0 {
+                kept.push(last);
+            }
+            *v = kept;
+        }
+        eprintln!(
+            "rampsim replay: {rows} rows; one in {stride} is drawn, and the last ({} frames: a replay shows at most {MAX_FRAMES})",
+            columns["time"].len()
+        );
+    }
     let time = &columns["time"];
     let sea = match &plant.sea {
         Sea::Regular => SeaData::Components { comps: vec![(inp.omega, inp.amplitude, 0.0)], scale: 1.0 },
@@ -319,15 +345,15 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
             bail!("--folded-at {at}: the run recorded frames up to t = {last} s, after that; a fold-over ends the run");
         }
     }
-    // A run that ended in a fold-over, where the caller did not say so: found by running
-    // the plant again.
-    let folded_at = r.folded_at.or_else(|| fold_over_of(plant.clone(), &inp, &columns));
+    let folded_at = r.folded_at.or(found_fold);
     let [s_sb, s_tc] = plant.joint_points();
     let hull = |h: &ship_ramp_ship::hull::Hull, z_rest: f64, joint: [f64; 3]| serde_json::json!({"length": h.p.length, "radius": h.p.radius, "freeboard": h.p.freeboard, "kb": h.kb, "z_rest": z_rest, "joint": joint});
     let data = serde_json::json!({
         "columns": columns,
         "joints": joints,
         "folded_at": folded_at,
+        "rows": rows,
+        "stride": stride.max(1),
         "geometry": {
             "seabase": hull(&plant.sb, plant.z_rest[0], s_sb),
             "tcraft": hull(&plant.tc, plant.z_rest[1], s_tc),
