@@ -59,11 +59,48 @@ struct RawHull {
     radius: Option<f64>,
 }
 
+/// A list read with a bound on its length, refused as soon as it passes it: a crafted
+/// file's list of 1e8 numbers would otherwise be held whole (1 GB) before its length is
+/// checked. `N` is one more than the largest length the checks accept, so that they, not
+/// this, name the limit of a list that is just too long.
+struct Bounded<T, const N: usize>(Vec<T>);
+
+impl<T, const N: usize> std::ops::Deref for Bounded<T, N> {
+    type Target = Vec<T>;
+    fn deref(&self) -> &Vec<T> {
+        &self.0
+    }
+}
+
+impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Bounded<T, N> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, SeqAccess, Visitor};
+        struct V<T, const N: usize>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for V<T, N> {
+            type Value = Bounded<T, N>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                write!(f, "a list of fewer than {N} elements")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Bounded<T, N>, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = a.next_element::<T>()? {
+                    if v.len() == N {
+                        return Err(A::Error::custom(format!("a list longer than {N} elements, more than a database may have")));
+                    }
+                    v.push(x);
+                }
+                Ok(Bounded(v))
+            }
+        }
+        d.deserialize_seq(V::<T, N>(std::marker::PhantomData))
+    }
+}
+
 #[derive(Deserialize)]
 struct RawTerm {
     omega: f64,
     zeta: f64,
-    direction: Vec<f64>,
+    direction: Bounded<f64, 7>,
 }
 
 #[derive(Deserialize)]
@@ -74,13 +111,13 @@ struct RawDb {
     rho: f64,
     g: f64,
     hull: RawHull,
-    modes: Vec<String>,
-    omega: Vec<f64>,
-    heading: Vec<f64>,
-    added_mass_inf: Vec<Vec<f64>>,
+    modes: Bounded<String, 7>,
+    omega: Bounded<f64, { MAX_FREQUENCIES + 1 }>,
+    heading: Bounded<f64, { MAX_HEADINGS + 1 }>,
+    added_mass_inf: Bounded<Bounded<f64, 7>, 7>,
     excitation_re: Table,
     excitation_im: Table,
-    radiation_terms: Vec<RawTerm>,
+    radiation_terms: Bounded<RawTerm, { MAX_TERMS + 1 }>,
 }
 
 /// A frequencies × headings × modes table read straight into one flat array (8 bytes a
@@ -185,7 +222,7 @@ impl HydroDb {
         if raw.version != VERSION {
             return Err(format!("version {} is not supported (this plant reads version {VERSION})", raw.version));
         }
-        if raw.modes != MODES {
+        if *raw.modes != MODES {
             return Err(format!("modes must be {MODES:?}"));
         }
         let (nw, nb) = (raw.omega.len(), raw.heading.len());
@@ -257,7 +294,7 @@ impl HydroDb {
             (Some(l), Some(r)) => Some((l, r)),
             _ => None,
         };
-        Ok(HydroDb { name: raw.name, omega: raw.omega, heading: raw.heading, a_inf, excitation, terms, rho: raw.rho, g: raw.g, cylinder })
+        Ok(HydroDb { name: raw.name, omega: raw.omega.0, heading: raw.heading.0, a_inf, excitation, terms, rho: raw.rho, g: raw.g, cylinder })
     }
 
     /// Reads a database file.
@@ -464,6 +501,13 @@ mod tests {
             let e = HydroDb::parse(&good.replacen(from, to, 1)).unwrap_err();
             assert!(e.contains(needle), "{e} should name {needle}");
         }
+        // A list far longer than a database may have is refused while it is read (at its
+        // 2002nd frequency), not held whole first.
+        let long = format!("\"omega\":[{}]", vec!["0.5"; 1_000_000].join(","));
+        let e = HydroDb::parse(&good.replacen("\"omega\":[0.5,1.0]", &long, 1)).unwrap_err();
+        assert!(e.contains("a list longer than 2001 elements"), "{e}");
+        let e = HydroDb::parse(&good.replacen("[0,0,2,0,0,0]", &format!("[{}]", vec!["0"; 100].join(",")), 1)).unwrap_err();
+        assert!(e.contains("a list longer than 7 elements"), "{e}");
         let e = HydroDb::parse(&good.replacen("[[1,1,1,1,1,1]", "[[1,1,1,1,1,1e999]", 1)).unwrap_err();
         assert!(e.contains("excitation_re[0][0][5]") || e.contains("not a hydrodynamic database"), "{e}");
     }
