@@ -184,6 +184,17 @@ enum Cmd {
     ExportOsp { system: PathBuf, out_dir: PathBuf },
 }
 
+/// The most characters of one message printed: a message that quotes a user's input (a
+/// name of 10 MB in a system file) is cut, with the count of what was left out.
+const MAX_MESSAGE: usize = 4000;
+
+fn bounded(msg: &str) -> std::borrow::Cow<'_, str> {
+    match msg.char_indices().nth(MAX_MESSAGE) {
+        None => msg.into(),
+        Some((at, _)) => format!("{}… ({} more characters)", &msg[..at], msg[at..].chars().count()).into(),
+    }
+}
+
 /// A cell's index for `--cells`: a whole number from 0.
 fn cell_index(s: &str) -> Result<usize, String> {
     s.trim().parse::<usize>().map_err(|_| format!("{s:?} is not a cell: cells are numbered from 0 (see `rampsim sweep STUDY --describe`)"))
@@ -343,9 +354,9 @@ fn main() {
         if broken_pipe && !interrupted {
             std::process::exit(0);
         }
-        eprintln!("rampsim: {}: {e}", if interrupted { "stopped" } else { "error" });
+        eprintln!("rampsim: {}: {}", if interrupted { "stopped" } else { "error" }, bounded(&e.to_string()));
         for cause in e.chain().skip(1) {
-            eprintln!("  caused by: {cause}");
+            eprintln!("  caused by: {}", bounded(&cause.to_string()));
         }
         if interrupted {
             eprintln!("rampsim: the rows computed so far are in the output");

@@ -399,3 +399,27 @@ fn a_signal_during_a_long_parse_ends_rampsim_without_leftovers() {
     let left: Vec<_> = std::fs::read_dir(&tmpdir).unwrap().collect();
     assert!(left.is_empty(), "left in TMPDIR: {left:?}");
 }
+
+#[test]
+fn a_huge_name_in_a_file_is_not_echoed_whole_and_a_negative_cell_is_named() {
+    let d = tmp("huge-name");
+    let sys = d.join("sys.toml");
+    let name = "x".repeat(10 << 20);
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\nstart = {{ \"{name}\" = 1.0 }}\n",
+            fmu("Trivial").display()
+        ),
+    )
+    .unwrap();
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet"]);
+    let err = text(&o).1;
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err.len() < 20_000 && err.contains(" more characters)"), "{} bytes: {}", err.len(), &err[..err.len().min(300)]);
+    let o =
+        rampsim(&["sweep", root().join("studies/smoke.toml").to_str().unwrap(), "--output-file", d.join("s.csv").to_str().unwrap(), "--cells", "-1"]);
+    let err = text(&o).1;
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("\"-1\" is not a cell: cells are numbered from 0") && !err.contains("-- -1"), "{err}");
+}
