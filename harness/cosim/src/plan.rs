@@ -265,6 +265,13 @@ impl Plan {
                     if !x.is_finite() {
                         return Err(Error::System(format!("start value: \"{}.{var}\" = {x} is not finite", d.name)));
                     }
+                    // A Float32 takes the nearest f32: not infinity or zero for a finite
+                    // value that is not zero.
+                    if fmus[fmu_of[r.instance]].is_float32(r.vr) {
+                        if let Some(why) = fmi_import::md3::float32_misfit(x) {
+                            return Err(Error::System(format!("start value: \"{}.{var}\" = {x:e} is {why}", d.name)));
+                        }
+                    }
                     let (min, max) = v.range();
                     if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
                         let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());

@@ -1,6 +1,7 @@
 //! Integers through the master, exactly over the whole range of FMI 3.0's Int64 and
 //! UInt64: start values typed, range-checked and set as integers, outputs carried as f64
-//! only within ±2^53 (refused beyond, −2^63 included) and written to the CSV as integers.
+//! only within ±2^53 (refused beyond, −2^63 included) and written to the CSV as integers;
+//! and Float32 start values that the type would make zero or infinite, refused.
 //! With tests/fmus/fmi3.c (Fmi3Types, built by `cargo xtask fmus`): i64_out = i64_in + 1
 //! and u64_out = u64_in + 1, both wrapping.
 
@@ -124,4 +125,22 @@ fn rewrite_description(from: &Path, to: &Path, edit: impl Fn(&str) -> String) {
         zout.write_all(&bytes).unwrap();
     }
     zout.finish().unwrap();
+}
+
+#[test]
+fn a_float32_start_value_that_the_type_would_make_zero_or_infinite_is_refused() {
+    // Regression: --start-value f32_in=1e-46 became 0 without a word.
+    let fmu = Fmu::load(&types_fmu()).unwrap();
+    let mut s = spec(&[("f32_in", "1e-46")]);
+    s.record = vec!["f32_out".into()];
+    let e = run(&fmu, &s, "f32-small").unwrap_err();
+    assert!(e.contains("start value: \"f3.f32_in\" = 1e-46 is below the smallest Float32 (1e-45), which would make it 0"), "{e}");
+    s.instances[0].start = vec![("f32_in".into(), StartValue::Real(1e39))];
+    let e = run(&fmu, &s, "f32-large").unwrap_err();
+    assert!(e.contains("start value: \"f3.f32_in\" = 1e39 is beyond the largest Float32 (3.4028235e38)"), "{e}");
+    // The smallest subnormal Float32 and zero are values of the type.
+    s.instances[0].start = vec![("f32_in".into(), StartValue::Real(1.5e-45))];
+    assert!(run(&fmu, &s, "f32-tiny").is_ok());
+    s.instances[0].start = vec![("f32_in".into(), StartValue::Real(0.0))];
+    assert!(run(&fmu, &s, "f32-zero").is_ok());
 }

@@ -131,6 +131,11 @@ impl Fmu {
         }
     }
 
+    /// Whether a variable is an FMI 3.0 Float32 (a Real of FMI 2.0 is a double).
+    pub fn is_float32(&self, vr: u32) -> bool {
+        matches!(&self.lib, Binary::Fmi3(_, types) if types.get(&vr).is_some_and(|(t, _)| *t == crate::fmi3::Type3::Float32))
+    }
+
     /// The major FMI version of the FMU: 2 or 3.
     pub fn fmi_major(&self) -> u32 {
         match self.lib {
