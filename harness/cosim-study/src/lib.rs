@@ -1227,6 +1227,32 @@ mod tests {
     }
 
     #[test]
+    fn a_file_a_start_value_names_is_in_the_hash_and_header_names_are_not_metrics() {
+        let d = std::env::temp_dir().join(format!("study-db-{}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("mkdir");
+        std::fs::write(d.join("sys.toml"), "").expect("write");
+        std::fs::write(d.join("db.json"), "{\"name\": \"a\"}").expect("write");
+        let study = d.join("study.toml");
+        let metric = "[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"plant.ramp.pitch\"\n";
+        std::fs::write(&study, format!("system = \"sys.toml\"\nstart = {{ \"plant.hydro.tcraft.database\" = \"db.json\" }}\n{metric}"))
+            .expect("write");
+        let a = Study::read(&study).expect("read").hash;
+        std::fs::write(d.join("db.json"), "{\"name\": \"b\"}").expect("write");
+        let b = Study::read(&study).expect("read").hash;
+        assert_ne!(a, b, "a changed database must change the study's hash, so that a resume refuses the old rows");
+        for name in ["cell", "configuration", "error", "plant.wave.amplitude"] {
+            let body = format!(
+                "system = \"sys.toml\"\n[[sweep]]\nvariables = [\"plant.wave.amplitude\"]\nvalues = [0.1]\n{}",
+                metric.replace("name = \"m\"", &format!("name = \"{name}\""))
+            );
+            std::fs::write(&study, body).expect("write");
+            let e = Study::read(&study).err().expect("refused").to_string();
+            assert!(e.contains(&format!("metric name \"{name}\" is already a column of the table")), "{e}");
+        }
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
     fn top_level_start_values_reach_every_configuration_and_its_own_win() {
         let d = std::env::temp_dir().join(format!("study-start-{}", std::process::id()));
         std::fs::create_dir_all(&d).expect("mkdir");

@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::process::Command;
 mod common;
-use common::{root, tmp};
+use common::{fmu, rampsim, root, text, tmp};
 
 fn sweep(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     assert!(root().join("target/fmu/ShipRampShip.fmu").exists(), "run `cargo xtask fmus` first");
@@ -311,4 +311,44 @@ fn a_sweep_in_degrees_reaches_the_fmu_in_radians() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("\"furlong\" is not a unit of \"heading.initial\" (give a number or a number with rad or deg)"), "{err}");
+}
+
+/// `--check` rewrites the table (its sort) only under the writer's lock: while a sweep
+/// writes the table, the check is refused and the sweep's rows stay in the file it writes.
+#[test]
+fn a_check_while_a_sweep_writes_the_table_is_refused() {
+    let d = tmp("check-locked");
+    let plant = fmu("ShipRampShip");
+    // One cell of 5e8 steps: the sweep holds the table for hours unless stopped.
+    std::fs::write(
+        d.join("slow.toml"),
+        format!("[experiment]\nstop = 5e7\nstep = 0.1\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n", plant.display()),
+    )
+    .unwrap();
+    let study = d.join("slow-study.toml");
+    std::fs::write(&study, "system = \"slow.toml\"\n[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"plant.ramp.pitch\"\n").unwrap();
+    let table = d.join("t.csv");
+    let (st, tt) = (study.to_str().unwrap(), table.to_str().unwrap());
+    let mut sweep = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args(["sweep", st, "--output-file", tt, "--quiet"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The header is written once the sweep holds the lock.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while std::fs::read_to_string(&table).map_or(true, |t| !t.ends_with('\n')) {
+        assert!(sweep.try_wait().unwrap().is_none(), "the sweep ended");
+        assert!(std::time::Instant::now() < deadline, "no header in 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let o = rampsim(&["sweep", st, "--output-file", tt, "--check"]);
+    let err = text(&o).1;
+    std::process::Command::new("kill").args(["-INT", &sweep.id().to_string()]).status().unwrap();
+    let out = sweep.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("another sweep is writing this file"), "{err}");
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    // Afterwards the check takes the lock and answers.
+    let o = rampsim(&["sweep", st, "--output-file", tt, "--check"]);
+    assert!(o.status.success() && text(&o).0.trim() == "[]", "{}", text(&o).1);
 }
