@@ -39,7 +39,7 @@ use serde::{Deserialize, Serialize};
 /// overflow a subnormal divisor such as 5e-324 gives.
 pub const SMALLEST_DIVISOR: f64 = 1e-100;
 
-/// The dither phase [rad] up to which a sine takes the fast argument reduction of the C
+/// The dither phase \[rad\] up to which a sine takes the fast argument reduction of the C
 /// library; beyond it each costs a few times more.
 pub const FAST_PHASE: f64 = 1e8;
 /// The cost of an update whose dither phases pass [`FAST_PHASE`], in updates below it
