@@ -878,11 +878,10 @@ fn csv_fields(line: &str) -> usize {
     n
 }
 
-/// The study hash a provenance file names, if it names one.
-pub fn provenance_hash(text: &str) -> Option<&str> {
-    let key = "\"study_hash_sha256\":";
-    let rest = text[text.find(key)? + key.len()..].trim_start().strip_prefix('"')?;
-    rest.split('"').next()
+/// The study hash a provenance file names, if it is JSON that names one.
+pub fn provenance_hash(text: &str) -> Option<String> {
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    v.get("study_hash_sha256")?.as_str().map(str::to_string)
 }
 
 /// The cells already in a results file, for resuming, after checking that the file is this
@@ -1156,44 +1155,37 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
 /// number of cells, and the provenance.
 pub fn describe(study: &Study) -> Result<String> {
     let prep = study.prepare()?;
-    let esc = |s: &str| s.replace('\\', "\\\\").replace('"', "\\\"");
-    let guids: Vec<String> = study
-        .configurations
-        .iter()
-        .enumerate()
-        .map(|(i, (n, _, _))| format!("\"{}\": [{}]", esc(n), prep.guids[i].iter().map(|g| format!("\"{}\"", esc(g))).collect::<Vec<_>>().join(", ")))
-        .collect();
-    Ok(format!(
-        "{{\"header\": \"{}\", \"cells\": {}, \"study_hash_sha256\": \"{}\", \"rampsim_version\": \"{}\", \"fmu_guids\": {{{}}}}}",
-        esc(&study.header().join(",")),
-        study.cells.len(),
-        study.hash,
-        env!("CARGO_PKG_VERSION"),
-        guids.join(", ")
-    ))
+    let guids: serde_json::Map<String, serde_json::Value> =
+        study.configurations.iter().enumerate().map(|(i, (n, _, _))| (n.clone(), serde_json::json!(prep.guids[i]))).collect();
+    let d = serde_json::json!({
+        "header": study.header().join(","),
+        "cells": study.cells.len(),
+        "study_hash_sha256": study.hash,
+        "rampsim_version": env!("CARGO_PKG_VERSION"),
+        "fmu_guids": guids,
+    });
+    Ok(d.to_string())
 }
 
 /// `OUT.provenance.json` beside the table: the study file's hash, each configuration's
-/// FMU GUIDs, rampsim's version.
+/// FMU GUIDs, rampsim's version (written by serde_json, so any name or path is escaped).
 fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Result<()> {
-    let mut s = String::from("{\n");
-    s.push_str(&format!("  \"study\": \"{}\",\n", study.path.display().to_string().replace('\\', "\\\\").replace('"', "\\\"")));
-    s.push_str(&format!("  \"study_hash_sha256\": \"{}\",\n", study.hash));
-    s.push_str(&format!("  \"rampsim_version\": \"{}\",\n", env!("CARGO_PKG_VERSION")));
-    s.push_str(&format!("  \"cells\": {},\n  \"configurations\": {{\n", study.cells.len()));
-    for (i, (name, sys, _)) in study.configurations.iter().enumerate() {
-        let guids: Vec<String> = prep.guids[i].iter().map(|g| format!("\"{g}\"")).collect();
-        s.push_str(&format!(
-            "    \"{}\": {{ \"system\": \"{}\", \"fmu_guids\": [{}] }}{}\n",
-            name.replace('"', "\\\""),
-            sys.display().to_string().replace('"', "\\\""),
-            guids.join(", "),
-            if i + 1 < study.configurations.len() { "," } else { "" }
-        ));
-    }
-    s.push_str("  }\n}\n");
-    let p = provenance_path(out);
-    fmi_import::files::write(&p, s, "provenance file").map_err(io(format!("writing {}", p.display())))
+    let configurations: serde_json::Map<String, serde_json::Value> = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(i, (name, sys, _))| (name.clone(), serde_json::json!({ "system": sys.display().to_string(), "fmu_guids": prep.guids[i] })))
+        .collect();
+    let p = serde_json::json!({
+        "study": study.path.display().to_string(),
+        "study_hash_sha256": study.hash,
+        "rampsim_version": env!("CARGO_PKG_VERSION"),
+        "cells": study.cells.len(),
+        "configurations": configurations,
+    });
+    let text = serde_json::to_string_pretty(&p).map_err(|e| Error::System(format!("writing the provenance: {e}")))? + "\n";
+    let path = provenance_path(out);
+    fmi_import::files::write(&path, text, "provenance file").map_err(io(format!("writing {}", path.display())))
 }
 
 /// The provenance file of the results table `out`: `OUT.provenance.json` beside it.

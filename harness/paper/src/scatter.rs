@@ -743,7 +743,7 @@ fn set_aside_other_versions(cells_csv: &Path, study: &Study) -> Result<()> {
     }
     let prov = cosim_study::provenance_path(cells_csv);
     let header_ok = std::fs::read_to_string(cells_csv).ok().and_then(|t| t.lines().next().map(str::to_string)) == Some(study.header().join(","));
-    let hash = std::fs::read_to_string(&prov).ok().and_then(|t| cosim_study::provenance_hash(&t).map(str::to_string));
+    let hash = std::fs::read_to_string(&prov).ok().and_then(|t| cosim_study::provenance_hash(&t));
     if header_ok && hash.as_deref() == Some(study.hash.as_str()) {
         return Ok(());
     }

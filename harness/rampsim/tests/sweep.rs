@@ -352,3 +352,29 @@ fn a_check_while_a_sweep_writes_the_table_is_refused() {
     let o = rampsim(&["sweep", st, "--output-file", tt, "--check"]);
     assert!(o.status.success() && text(&o).0.trim() == "[]", "{}", text(&o).1);
 }
+
+/// A configuration name and a path with a quote and a backslash: the provenance and
+/// `--describe` are JSON that a parser reads back, and a resume finds the hash in it.
+#[test]
+fn provenance_is_json_whatever_the_names() {
+    let d = tmp("prov-names").join("a\"b\\c");
+    std::fs::create_dir_all(&d).unwrap();
+    let plant = root().join("harness/systems/plant.toml");
+    let study = d.join("s.toml");
+    let body = format!(
+        "[experiment]\nstop = 1.0\n[[configuration]]\nname = 'q\"\\x'\nsystem = \"{}\"\n[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"plant.ramp.pitch\"\n",
+        plant.display()
+    );
+    std::fs::write(&study, body).unwrap();
+    let out = d.join("t.csv");
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let prov: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("t.csv.provenance.json")).unwrap()).unwrap();
+    assert!(prov["configurations"]["q\"\\x"]["fmu_guids"].is_array(), "{prov}");
+    assert_eq!(prov["study"].as_str().unwrap(), study.display().to_string());
+    let o = sweep(&study, &out, &[]);
+    assert!(o.status.success(), "the resume reads the hash back: {}", String::from_utf8_lossy(&o.stderr));
+    let o = rampsim(&["sweep", study.to_str().unwrap(), "--describe"]);
+    let desc: serde_json::Value = serde_json::from_str(&text(&o).0).unwrap();
+    assert_eq!(desc["study_hash_sha256"], prov["study_hash_sha256"]);
+}
