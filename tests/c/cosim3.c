@@ -194,10 +194,14 @@ int main(int argc, char **argv) {
     check(reset(c) == fmi3OK, "fmi3Reset after the error");
     check(enterInit(c, false, 0.0, 0.0, false, 0.0) == fmi3OK && exitInit(c) == fmi3OK, "initialized again after the reset");
     check(doStep(c, 0.0, 0.1, true, &e, &st, &er, &last) == fmi3OK && last == 0.1, "steps again");
+    check(terminate(c) == fmi3OK, "fmi3Terminate");
+    check(reset(c) == fmi3OK, "fmi3Reset after fmi3Terminate");
     check(setF64(c, &in, 1, &zero, 2) == fmi3Error, "a value count other than the references' is refused");
     check(reset(c) == fmi3OK, "fmi3Reset");
     check(enterStepMode(c) == fmi3Error, "fmi3EnterStepMode (event mode only) is refused");
-    check(terminate(c2) == fmi3OK, "fmi3Terminate");
+    /* The damaged bytes' error led the other instance to Terminated (FMI 3.0 section 2.3),
+       where fmi3Terminate, a call of the Initialized super state, is not allowed. */
+    check(terminate(c2) == fmi3Error, "fmi3Terminate after an error is refused");
     freeInstance(c);
     freeInstance(c2);
     dlclose(lib);
