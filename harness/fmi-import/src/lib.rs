@@ -8,8 +8,8 @@
 
 pub mod archive;
 pub mod error;
-pub mod fmi;
 pub mod files;
+pub mod fmi;
 pub mod fmi3;
 pub mod fmu;
 pub mod interrupt;
