@@ -409,7 +409,7 @@ pub fn categories(
 mod tests {
     #[test]
     fn ranges_are_finite_and_wide_for_any_finite_data() {
-        for vals in [vec![1e308, -1e308], vec![f64::MAX, f64::MIN], vec![1e20, 1e20], vec![0.5236; 3], vec![f64::NAN, 2.0], vec![]] {
+        for vals in [vec![1e308, -1e308], vec![f64::MAX, f64::MIN], vec![1e20, 1e20], vec![0.75; 3], vec![f64::NAN, 2.0], vec![]] {
             let (a, b) = super::range(vals.iter().copied());
             assert!(a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a, "{vals:?}: {a} {b}");
             assert!(vals.iter().filter(|v| v.is_finite() && v.abs() <= super::AXIS_LIMIT).all(|v| (a..=b).contains(v)), "{vals:?}");

@@ -200,13 +200,16 @@ fn cell_index(s: &str) -> Result<usize, String> {
     s.trim().parse::<usize>().map_err(|_| format!("{s:?} is not a cell: cells are numbered from 0 (see `rampsim sweep STUDY --describe`)"))
 }
 
+/// A path a command reads or writes, with what it is (`--output-file`, "the study").
+type Door<'a> = (&'a str, &'a Path);
+
 /// The paths a command reads and those it writes, checked before anything is read: an
 /// output that exists as anything but a regular file (a FIFO, a device, a folder) is
 /// refused without being opened, and so is an output that is one of the inputs (it would
 /// be overwritten by the command that reads it).
 fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
     let default_table = PathBuf::from("sweep.csv");
-    let (inputs, outputs): (Vec<(&str, &Path)>, Vec<(&str, &Path)>) = match cmd {
+    let (inputs, outputs): (Vec<Door>, Vec<Door>) = match cmd {
         Cmd::Info { fmu } => (vec![("the FMU", fmu)], vec![]),
         Cmd::Simulate { fmu, input_file, output_file, .. } => {
             let mut i = vec![("the FMU", fmu.as_path())];
@@ -217,7 +220,7 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             (vec![("the system", system)], output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
         }
         Cmd::Sweep { study, output_file, describe, bundle, check, .. } => {
-            let mut o: Vec<(&str, &Path)> = bundle.as_deref().map(|p| ("--bundle", p)).into_iter().collect();
+            let mut o: Vec<Door> = bundle.as_deref().map(|p| ("--bundle", p)).into_iter().collect();
             if !describe && bundle.is_none() && !check {
                 o.push(("--output-file", output_file.as_deref().unwrap_or(&default_table)));
             }

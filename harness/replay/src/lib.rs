@@ -285,7 +285,7 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
         for v in columns.values_mut() {
             let last = v[v.len() - 1];
             let mut kept: Vec<f64> = v.iter().copied().step_by(stride).collect();
-            if (rows - 1) % stride != 0 {
+            if !(rows - 1).is_multiple_of(stride) {
                 kept.push(last);
             }
             *v = kept;
