@@ -418,7 +418,7 @@ impl Seeker {
             };
             self.gradient[k_ch] = g;
             let rate = (-c.gain * g).clamp(-c.max_rate, c.max_rate);
-            self.estimate[k_ch] = flush((self.estimate[k_ch] + rate * dt).clamp(c.min, c.max));
+            self.estimate[k_ch] = flush(self.estimate[k_ch] + rate * dt).clamp(c.min, c.max);
         }
     }
 }

@@ -352,6 +352,16 @@ mod tests {
         assert_eq!(s.amplitude(), 0.0, "the squared amplitude decays to zero, not to a subnormal number");
         s.step_with(1e-160, [1e-160, 0.0], 1.0);
         assert_eq!((s.amplitude(), s.z_amplitude(0)), (0.0, 0.0), "a square below the smallest normal number counts as zero");
+        // A bound of a subnormal value still holds: the estimate is flushed before its clamp.
+        let mut p = Params { start_delay: 0.0, ..Params::default() };
+        p.channels[1].min = 1e-310;
+        p.channels[1].initial = 1e-310;
+        p.channels[1].gain = 0.0;
+        let mut s = Seeker::new(p, 0.0);
+        for _ in 0..100 {
+            s.step(0.1, 1.0);
+            assert!(s.estimate[1] >= 1e-310, "estimate {} below its bound", s.estimate[1]);
+        }
     }
 
     #[test]
