@@ -26,8 +26,9 @@ class Es:
         self.dir = extract(str(ES[version]))
         if version == 2:
             self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.dir, modelIdentifier="ExtremumSeeking", instanceName="es")
+            # FMI 2.0's log lines go to fmpy's own logger: the FMI 2.0 cases check the
+            # statuses, the FMI 3.0 cases the lines too.
             self.fmu.instantiate(loggingOn=True)
-            # fmpy's FMI 2.0 logger prints; keep the lines through its callback instead.
             self.fmu.setupExperiment(startTime=0.0)
         else:
             self.fmu = FMU3Slave(guid=md.guid, unzipDirectory=self.dir, modelIdentifier="ExtremumSeeking", instanceName="es")
