@@ -1,0 +1,244 @@
+//! The results table: rows formatted, checked for a resume, sorted, locked and written
+//! by a sweep.
+
+use crate::*;
+use cosim::error::{io, Error, Result};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A results row: the cell's index, configuration and swept values, then its metrics or
+/// an error (metrics NaN), formatted as `rampsim sweep` writes it.
+pub fn format_row(study: &Study, cell: &Cell, result: &std::result::Result<Vec<f64>, String>) -> String {
+    let mut b = zmij::Buffer::new();
+    let mut s = format!("{},{}", cell.index, quote(&study.configurations[cell.configuration].0));
+    for x in &cell.values {
+        s.push(',');
+        s.push_str(b.format(*x));
+    }
+    match result {
+        Ok(v) => {
+            for x in v {
+                s.push(',');
+                s.push_str(b.format(*x));
+            }
+            s.push(',');
+        }
+        Err(e) => {
+            for _ in &study.file.metrics {
+                s.push_str(",NaN");
+            }
+            s.push(',');
+            s.push_str(&quote(e));
+        }
+    }
+    s
+}
+
+pub(crate) fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The number of fields of a CSV row, with quoted fields (which may hold commas).
+pub(crate) fn csv_fields(line: &str) -> usize {
+    let (mut n, mut quoted) = (1, false);
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => n += 1,
+            _ => {}
+        }
+    }
+    n
+}
+
+/// study's: its header, the study hash its provenance names (a file from another version
+/// of the study is refused, not trusted), and every complete row (a number of fields that
+/// fits the header, the index of a cell of the study, named once). A last line cut off by
+/// an interrupted write has no end of line: it is run again.
+pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSet<usize>> {
+    let mut done = std::collections::HashSet::new();
+    let text = match fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table") {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
+        Err(e) => return Err(io(format!("reading {}", path.display()))(e)),
+    };
+    let header = study.header().join(",");
+    let mut lines = text.lines();
+    if lines.next() != Some(header.as_str()) {
+        return Err(bad(path, "exists with other columns than this study's: remove it or choose another --output-file"));
+    }
+    let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
+    let rows = complete.lines().skip(1).count();
+    if rows > 0 {
+        let prov = provenance_path(path);
+        let written_by = fmi_import::archive::read_text(&prov, fmi_import::archive::MAX_DESCRIPTION, "provenance file").ok();
+        match written_by.as_deref().map(provenance_hash) {
+            Some(Some(h)) if h == study.hash => {}
+            Some(Some(h)) => {
+                return Err(bad(
+                    path,
+                    format!(
+                        "holds results of another version of the study (its provenance names study hash {h}, the study now hashes to {}): \
+                            its rows would not be this study's; remove it or choose another --output-file",
+                        study.hash
+                    ),
+                ))
+            }
+            _ => {
+                return Err(bad(
+                    path,
+                    format!(
+                        "has rows but no provenance ({}) naming the study that wrote them: remove it or choose another \
+                        --output-file",
+                        prov.display()
+                    ),
+                ))
+            }
+        }
+    }
+    let fields = study.header().len();
+    for (k, l) in complete.lines().enumerate().skip(1) {
+        let line = k + 1;
+        let cell = l.split(',').next().and_then(|c| c.parse::<usize>().ok());
+        let Some(cell) = cell.filter(|_| csv_fields(l) == fields) else {
+            return Err(bad(
+                path,
+                format!("line {line} is not a row of this study's table ({fields} fields, the cell's index first): repair or remove it"),
+            ));
+        };
+        if cell >= study.cells.len() {
+            return Err(bad(path, format!("line {line} is a row of cell {cell}, but the study has {} cells", study.cells.len())));
+        }
+        if !done.insert(cell) {
+            return Err(bad(path, format!("line {line} repeats cell {cell}")));
+        }
+    }
+    Ok(done)
+}
+
+/// Puts the rows of a results file in cell order (a resume after `--cells` appends earlier
+/// cells after later ones), through a temporary file renamed over it.
+pub fn sort_rows(path: &Path) -> Result<()> {
+    let text =
+        fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table").map_err(io(format!("reading {}", path.display())))?;
+    let mut lines = text.lines();
+    let Some(header) = lines.next() else { return Ok(()) };
+    let key = |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
+    let mut rows: Vec<&str> = lines.collect();
+    if rows.windows(2).all(|w| key(w[0]) <= key(w[1])) {
+        return Ok(());
+    }
+    rows.sort_by_key(|l| key(l));
+    let mut out = String::with_capacity(text.len());
+    out.push_str(header);
+    out.push('\n');
+    for r in rows {
+        out.push_str(r);
+        out.push('\n');
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".sorting");
+    let tmp = PathBuf::from(tmp);
+    fmi_import::files::write(&tmp, out, "results table").map_err(io(format!("writing {}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(io(format!("renaming {} to {}", tmp.display(), path.display())))
+}
+
+/// Takes the writer's lock of a results table (created if missing), which goes with the
+/// returned file and with the process however it ends: every writer and every rewrite of
+/// the table (a resume, `--check`'s sort) holds it, so that no rename replaces the file
+/// under a sweep that appends to it.
+pub fn lock_table(out: &Path) -> Result<std::fs::File> {
+    let lock = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
+    if lock.try_lock().is_err() {
+        return Err(bad(out, "another sweep is writing this file: wait for it or choose another --output-file"));
+    }
+    Ok(lock)
+}
+
+/// Runs the cells not yet in `out` on `jobs` threads, appending rows in cell order as they
+/// complete in order; `progress` is told of each finished cell. Returns (run, failed).
+pub fn sweep(
+    study: &Study,
+    out: &Path,
+    jobs: usize,
+    cells_only: Option<&[usize]>,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(usize, usize)> {
+    use std::io::Write;
+    let prep = study.prepare()?;
+    let header = study.header().join(",");
+    // One writer at a time: the table stays locked while this sweep writes it (the lock
+    // goes with the process, however it ends).
+    let lock = lock_table(out)?;
+    let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
+    let done = if fresh { Default::default() } else { done_cells(study, out)? };
+    if !fresh {
+        let first = fmi_import::archive::read_text(out, fmi_import::archive::MAX_RESULTS, "results table")
+            .map_err(io(format!("reading {}", out.display())))?;
+        // Drop a cut-off last line before appending.
+        if !first.ends_with('\n') {
+            let keep = first.rfind('\n').map_or(0, |i| i + 1);
+            fmi_import::files::write(out, &first[..keep], "results table").map_err(io(format!("writing {}", out.display())))?;
+        }
+    }
+    let todo: Vec<&Cell> = study.cells.iter().filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index))).collect();
+    let mut file = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
+    if fresh {
+        writeln!(file, "{header}").map_err(io(format!("writing {}", out.display())))?;
+        write_provenance(study, &prep, out)?;
+    }
+    let total = todo.len();
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, String, bool)>();
+    let mut failed = 0;
+    let mut written = 0;
+    let result = std::thread::scope(|s| -> Result<()> {
+        let prep = &prep;
+        let todo = &todo;
+        s.spawn(move || {
+            pool.install(|| {
+                use rayon::prelude::*;
+                todo.par_iter().enumerate().for_each_with(tx, |tx, (k, cell)| {
+                    if cosim::interrupt::requested() {
+                        return;
+                    }
+                    let r = run_cell(study, prep, cell);
+                    // A cell cut short by the interrupt is no result: it is not written,
+                    // and a resume runs it again.
+                    if r.is_err() && cosim::interrupt::requested() {
+                        return;
+                    }
+                    let _ = tx.send((k, format_row(study, cell, &r), r.is_err()));
+                });
+            });
+        });
+        // Rows go out in cell order: a finished cell waits for those before it.
+        let mut pending: BTreeMap<usize, (String, bool)> = BTreeMap::new();
+        let mut next = 0;
+        for (k, row, err) in rx {
+            pending.insert(k, (row, err));
+            while let Some((row, err)) = pending.remove(&next) {
+                writeln!(file, "{row}").map_err(io(format!("writing {}", out.display())))?;
+                file.flush().map_err(io(format!("writing {}", out.display())))?;
+                failed += usize::from(err);
+                written += 1;
+                next += 1;
+                progress(written, total);
+            }
+        }
+        Ok(())
+    });
+    result?;
+    if cosim::interrupt::requested() && written < total {
+        return Err(Error::SweepInterrupted { cells: written, total });
+    }
+    drop(file);
+    sort_rows(out)?;
+    drop(lock);
+    Ok((written, failed))
+}
