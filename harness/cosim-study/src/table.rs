@@ -235,7 +235,9 @@ pub fn sweep(
     });
     result?;
     if cosim::interrupt::requested() && written < total {
-        return Err(Error::SweepInterrupted { cells: written, total });
+        // A stop the caller asked for (it knows from cosim::interrupt); the message says
+        // how far the sweep came.
+        return Err(Error::System(format!("interrupted after {written} of {total} cells")));
     }
     drop(file);
     sort_rows(out)?;

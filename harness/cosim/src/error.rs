@@ -44,14 +44,6 @@ pub enum Error {
         /// The steps it had completed.
         steps: u64,
     },
-    /// A signal asked a sweep to stop.
-    #[error("interrupted after {cells} of {total} cells")]
-    SweepInterrupted {
-        /// The cells whose rows were written.
-        cells: usize,
-        /// The cells of the whole sweep.
-        total: usize,
-    },
 }
 
 /// A result with [`Error`].
