@@ -69,7 +69,7 @@ const VARIABLES: [&str; 15] = [
 /// the schemas it includes); `None` for an element whose content is not checked
 /// (`<Annotations>`, which holds any tool's own XML).
 fn allowed_children(parent: &str) -> Option<&'static [&'static str]> {
-    const TYPES: [&str; 16] = [
+    const TYPES: [&str; 15] = [
         "Float32Type",
         "Float64Type",
         "Int8Type",
@@ -85,25 +85,6 @@ fn allowed_children(parent: &str) -> Option<&'static [&'static str]> {
         "BinaryType",
         "EnumerationType",
         "ClockType",
-        "Annotations",
-    ];
-    const VARIABLES_AND_ANNOTATIONS: [&str; 16] = [
-        "Float32",
-        "Float64",
-        "Int8",
-        "UInt8",
-        "Int16",
-        "UInt16",
-        "Int32",
-        "UInt32",
-        "Int64",
-        "UInt64",
-        "Boolean",
-        "String",
-        "Binary",
-        "Enumeration",
-        "Clock",
-        "Annotations",
     ];
     Some(match parent {
         "Annotations" => return None,
@@ -121,10 +102,10 @@ fn allowed_children(parent: &str) -> Option<&'static [&'static str]> {
         ],
         "UnitDefinitions" => &["Unit"],
         "Unit" => &["BaseUnit", "DisplayUnit", "Annotations"],
-        "TypeDefinitions" => &TYPES[..15],
+        "TypeDefinitions" => &TYPES,
         "EnumerationType" => &["Item", "Annotations"],
         "LogCategories" => &["Category"],
-        "ModelVariables" => &VARIABLES_AND_ANNOTATIONS[..15],
+        "ModelVariables" => &VARIABLES,
         "String" | "Binary" => &["Dimension", "Alias", "Start", "Annotations"],
         t if VARIABLES.contains(&t) => &["Dimension", "Alias", "Annotations"],
         "ModelStructure" => &["Output", "ContinuousStateDerivative", "ClockedState", "InitialUnknown", "EventIndicator"],
