@@ -57,8 +57,10 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
             }
         }
     }
-    let tmp = std::env::temp_dir().join(format!("rampsim-bundle-{}-{}", std::process::id(), study.hash));
-    std::fs::create_dir_all(&tmp).map_err(io(format!("creating {}", tmp.display())))?;
+    // A private folder with a random name, removed when dropped and by a signal's handler
+    // (a name from the process id and the hash could be taken, or left behind).
+    let folder = fmi_import::archive::TempDir::new("rampsim-bundle")?;
+    let tmp = folder.path();
     let mut archives = Vec::new();
     for (i, (loaded, fmus)) in loaded_systems.iter().enumerate() {
         let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
@@ -80,6 +82,6 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
         Ok(())
     };
     let r = write().map_err(io(format!("writing {}", out.display())));
-    let _ = std::fs::remove_dir_all(&tmp);
+    drop(folder);
     r
 }
