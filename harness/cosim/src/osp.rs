@@ -288,3 +288,53 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     fmi_import::files::write(&path, o, "OSP system structure").map_err(io(format!("writing {}", path.display())))?;
     Ok(path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(text: &str) -> (tempfile::TempDir, PathBuf) {
+        let d = tempfile::Builder::new().prefix("cosim-osp-").tempdir().expect("tempdir");
+        let p = d.path().join("OspSystemStructure.xml");
+        std::fs::write(&p, text).expect("write");
+        (d, p)
+    }
+
+    #[test]
+    fn simulators_connections_and_the_experiment_are_read() {
+        let (d, p) = write(
+            r#"<?xml version="1.0" encoding="utf-8"?>
+<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
+  <StartTime>0.0</StartTime>
+  <EndTime>20.0</EndTime>
+  <BaseStepSize>0.05</BaseStepSize>
+  <Simulators>
+    <Simulator name="plant" source="Plant.fmu">
+      <InitialValues><InitialValue variable="k"><Real value="4.5"/></InitialValue></InitialValues>
+    </Simulator>
+    <Simulator name="ctrl" source="sub/Ctrl.fmu"/>
+  </Simulators>
+  <Connections>
+    <VariableConnection><Variable simulator="plant" name="y"/><Variable simulator="ctrl" name="u"/></VariableConnection>
+  </Connections>
+</OspSystemStructure>
+"#,
+        );
+        let l = read(&p).expect("read");
+        assert_eq!(l.fmus, [d.path().join("Plant.fmu"), d.path().join("sub/Ctrl.fmu")]);
+        assert_eq!((l.step, l.stop), (Some(0.05), Some(20.0)));
+        assert!(matches!(l.spec.instances[0].start.as_slice(), [(k, StartValue::Real(x))] if k == "k" && *x == 4.5));
+        let c = &l.spec.connections[0];
+        assert_eq!((c.from.clone(), c.to.clone()), (("plant".into(), "y".into()), ("ctrl".into(), "u".into())));
+    }
+
+    #[test]
+    fn what_rampsim_does_not_run_is_refused_with_its_line() {
+        let (_d, p) = write("<OspSystemStructure>\n  <Algorithm>variableStep</Algorithm>\n  <Simulators/>\n</OspSystemStructure>\n");
+        let e = read(&p).err().expect("refused").to_string();
+        assert!(e.contains("variableStep") && e.contains("line 2"), "{e}");
+        let (_d, p) = write("<SystemStructure/>");
+        let e = read(&p).err().expect("refused").to_string();
+        assert!(e.contains("not OspSystemStructure"), "{e}");
+    }
+}
