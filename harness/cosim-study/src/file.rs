@@ -147,9 +147,9 @@ pub enum MetricKind {
     Within,
     /// The value of the last sample of the run.
     Final,
-    /// (max − min)/mean of the half range over `windows` windows ([`regimes::windows`]).
+    /// (max − min)/mean of the half range over `windows` windows ([`crate::regimes::windows`]).
     WindowSpread,
-    /// The fraction of the variance in `band` × `omega` ([`regimes::band_fractions`]).
+    /// The fraction of the variance in `band` × `omega` ([`crate::regimes::band_fractions`]).
     BandFraction,
 }
 
