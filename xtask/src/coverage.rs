@@ -3,7 +3,8 @@
 //! the other, each for S seconds (600 by default) in one process. Each starts from its
 //! committed corpus (`fuzz/corpus/<target>/`, read only) and its regressions, and writes
 //! what it finds into `fuzz/target/corpus/<target>/`; `--merge` adds the inputs of new
-//! coverage to the committed corpus afterwards (libFuzzer's `-merge=1`). A crash, a
+//! coverage to the committed corpus afterwards (libFuzzer's `-merge=1`, by edges alone:
+//! `-use_counters=0` keeps the committed corpus small). A crash, a
 //! timeout or a leak stops that target's run with its input in `fuzz/artifacts/<target>/`.
 //! Prints per target the executions, the coverage (libFuzzer's cov and ft), the corpus
 //! and the crashes; fails if any target crashed.
@@ -95,7 +96,11 @@ pub fn fuzz(args: &[String]) -> Result<()> {
         let stats = run_one(&dir, t, seconds, &logs.join(format!("{t}.log")))?;
         if merge {
             let mut cmd = nightly_cargo();
-            cmd.current_dir(&dir).args(["fuzz", "run", t]).arg(format!("corpus/{t}")).arg(format!("target/corpus/{t}")).args(["--", "-merge=1"]);
+            cmd.current_dir(&dir).args(["fuzz", "run", t]).arg(format!("corpus/{t}")).arg(format!("target/corpus/{t}")).args([
+                "--",
+                "-merge=1",
+                "-use_counters=0",
+            ]);
             run(&mut cmd, &format!("{t}: adding the inputs of new coverage to fuzz/corpus/{t}"))?;
         }
         rows.push((t.clone(), t0.elapsed().as_secs(), stats));

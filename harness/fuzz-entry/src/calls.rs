@@ -163,8 +163,10 @@ pub struct Log {
 }
 
 impl Log {
-    pub fn record(&mut self, message: &str) {
-        if message.contains("internal error (panic)") && self.panic.is_none() {
+    /// Keeps a line the FMU logged with `status`; a fatal line of the layer's panic guard
+    /// ("<function>: internal error (panic): ...") is kept as a finding.
+    pub fn record(&mut self, status: i32, message: &str) {
+        if status == FATAL && message.contains(": internal error (panic)") && self.panic.is_none() {
             self.panic = Some(message.to_string());
         }
         self.last.clear();
@@ -184,5 +186,14 @@ impl Log {
 pub fn assert_finite(func: &str, vrs: &[u32], values: &[f64], log: &Log) {
     for (vr, v) in vrs.iter().zip(values) {
         assert!(v.is_finite(), "{func} returned OK with the non-finite value {v} for value reference {vr} (last log line: {})", log.last);
+    }
+}
+
+/// With `FUZZ_ENTRY_TRACE` set, each call's operation, the state before and after it, and
+/// the FMU's last log line go to stderr (to read what an input does).
+pub fn trace(op: u8, before: Model, after: Model, log: &Log) {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    if *ON.get_or_init(|| std::env::var_os("FUZZ_ENTRY_TRACE").is_some()) {
+        eprintln!("op {op:>2}: {before:?} -> {after:?}  {}", log.last);
     }
 }

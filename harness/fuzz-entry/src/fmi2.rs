@@ -76,14 +76,14 @@ const MAX_STEPS: usize = 16;
 const SLOTS: usize = 4;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 
-unsafe extern "C" fn sink(ctx: *mut c_void, _instance: *const c_char, _status: c_int, _category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn sink(ctx: *mut c_void, _instance: *const c_char, status: c_int, _category: *const c_char, message: *const c_char) {
     if ctx.is_null() || message.is_null() {
         return;
     }
     // SAFETY: `ctx` is the `Log` the driver below owns for the whole input; the message a
     // NUL-terminated string from the logger shim.
     let (log, m) = unsafe { (&mut *(ctx as *mut Log), CStr::from_ptr(message)) };
-    log.record(&m.to_string_lossy());
+    log.record(status, &m.to_string_lossy());
 }
 
 /// One saved FMU state: its pointer and the call state it carries (Unknown when its
@@ -148,6 +148,7 @@ pub fn fmi2_calls(data: &[u8]) {
         if input.is_empty() {
             break;
         }
+        d.log.last.clear();
         d.call(&mut input, &mut steps);
         d.log.check("after the call");
     }
@@ -522,6 +523,7 @@ impl Driver {
         if self.model == Model::Fatal {
             assert!(self.log.panic.is_none(), "fmi2Fatal: {}", self.log.last);
         }
+        crate::calls::trace(op, before, self.model, &self.log);
     }
 
     /// The step's communication point: mostly the FMU's time, else any.

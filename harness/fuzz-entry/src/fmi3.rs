@@ -80,14 +80,14 @@ const SLOTS: usize = 4;
 /// The FMI 3.0 description's time variable.
 const TIME_VR: u32 = 1_000_000_000;
 
-unsafe extern "C" fn log_message(env: Fmi3InstanceEnvironment, _status: S, _category: Fmi3String, message: Fmi3String) {
+unsafe extern "C" fn log_message(env: Fmi3InstanceEnvironment, status: S, _category: Fmi3String, message: Fmi3String) {
     if env.is_null() || message.is_null() {
         return;
     }
     // SAFETY: `env` is the `Log` the driver owns for the whole input; the message a
     // NUL-terminated string.
     let (log, m) = unsafe { (&mut *(env as *mut Log), CStr::from_ptr(message)) };
-    log.record(&m.to_string_lossy());
+    log.record(status, &m.to_string_lossy());
 }
 
 #[derive(Clone, Copy)]
@@ -132,6 +132,7 @@ pub fn fmi3_calls(data: &[u8]) {
         if input.is_empty() {
             break;
         }
+        d.log.last.clear();
         d.call(&mut input, &mut steps);
         d.log.check("after the call");
     }
@@ -522,5 +523,6 @@ impl Driver {
             }
             _ => unreachable!("op < 24"),
         }
+        crate::calls::trace(op, before, self.model, &self.log);
     }
 }
