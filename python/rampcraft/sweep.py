@@ -231,7 +231,7 @@ def run_chunk(bundle, digest, cells, rampsim):
     return [(int(l.split(",", 1)[0]), l) for l in lines]
 
 
-def _done(rampsim, study, path):
+def _done(rampsim, study, path, stop=None):
     """Cells already in a results file, by rampsim's own rules for resuming (header,
     provenance naming this study, every row a cell of the study, once), with its rows put
     in cell order; a cut-off last line is dropped."""
@@ -241,7 +241,9 @@ def _done(rampsim, study, path):
     text = p.read_text()
     if text and not text.endswith("\n"):
         p.write_text(text[: text.rfind("\n") + 1])
-    return set(json.loads(_run([rampsim, "sweep", str(study), "--output-file", str(p), "--check"])))
+    out = _run([rampsim, "sweep", str(study), "--output-file", str(p), "--check"], stop)
+    # Stopped meanwhile (a terminal's Ctrl-C reaches the check too): the caller stops.
+    return set() if out is None else set(json.loads(out))
 
 
 def _frame(out, ran):
@@ -293,7 +295,7 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
             return None
         bundle = b.read_bytes()
     digest = hashlib.sha256(bundle).hexdigest()[:32]
-    done = _done(rampsim, study, out)
+    done = _done(rampsim, study, out, stop)
     if stop.set:
         return None
     todo = [c for c in range(ncells) if c not in done]
@@ -363,7 +365,9 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
             return None
         if written != len(todo):
             raise RuntimeError(f"{len(todo) - written} cells did not come back")
-        _done(rampsim, study, out)  # rows in cell order after a resume
+        _done(rampsim, study, out, stop)  # rows in cell order after a resume
+        if stop.set:
+            return None
         bar.close(written, workers, out)
         return _frame(out, written)
     finally:

@@ -47,9 +47,10 @@ fn main() {
     let rest = &args[1..];
     // Every build embeds the replay's 3-D library in rampsim (harness/replay/build.rs):
     // installed from the lock file before cargo builds anything.
+    // Where it cannot be installed (no npm, no registry) the build goes on without it and
+    // the tasks that need replays say so themselves.
     if let Err(e) = replay_library() {
-        eprintln!("xtask: error: {e:#}");
-        std::process::exit(1);
+        eprintln!("xtask: warning: the replay's 3-D library could not be installed ({e:#}); rampsim is built without replays");
     }
     let r = match task.as_str() {
         "fmus" => fmus::build_all().map(|_| ()),

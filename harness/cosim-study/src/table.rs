@@ -125,11 +125,14 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
 pub fn sort_rows(path: &Path) -> Result<()> {
     let text =
         fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table").map_err(io(format!("reading {}", path.display())))?;
-    let mut lines = text.lines();
+    // A cut-off last line (an interrupted write) is not a row: it stays out of the sort,
+    // which would otherwise end it and put it among the rows, and is run again.
+    let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
+    let mut lines = complete.lines();
     let Some(header) = lines.next() else { return Ok(()) };
     let key = |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
     let mut rows: Vec<&str> = lines.collect();
-    if rows.windows(2).all(|w| key(w[0]) <= key(w[1])) {
+    if rows.windows(2).all(|w| key(w[0]) <= key(w[1])) && complete.len() == text.len() {
         return Ok(());
     }
     rows.sort_by_key(|l| key(l));
@@ -174,15 +177,18 @@ pub fn sweep(
     // One writer at a time: the table stays locked while this sweep writes it (the lock
     // goes with the process, however it ends).
     let lock = lock_table(out)?;
+    // The cells look at a stop request between steps and the writer between rows.
+    let _polling = cosim::interrupt::Polling::start();
     let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
     let done = if fresh { Default::default() } else { done_cells(study, out)? };
     if !fresh {
         let first = fmi_import::archive::read_text(out, fmi_import::archive::MAX_RESULTS, "results table")
             .map_err(io(format!("reading {}", out.display())))?;
-        // Drop a cut-off last line before appending.
+        // Drop a cut-off last line before appending: truncated in place, on the locked
+        // file (a rewrite of the whole table could itself be cut off).
         if !first.ends_with('\n') {
             let keep = first.rfind('\n').map_or(0, |i| i + 1);
-            fmi_import::files::write(out, &first[..keep], "results table").map_err(io(format!("writing {}", out.display())))?;
+            lock.set_len(keep as u64).map_err(io(format!("writing {}", out.display())))?;
         }
     }
     let todo: Vec<&Cell> = study.cells.iter().filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index))).collect();
@@ -222,8 +228,10 @@ pub fn sweep(
         let mut next = 0;
         for (k, row, err) in rx {
             pending.insert(k, (row, err));
-            while let Some((row, err)) = pending.remove(&next) {
-                writeln!(file, "{row}").map_err(io(format!("writing {}", out.display())))?;
+            while let Some((mut row, err)) = pending.remove(&next) {
+                // The row and its end of line in one write: a row is never seen without it.
+                row.push('\n');
+                file.write_all(row.as_bytes()).map_err(io(format!("writing {}", out.display())))?;
                 file.flush().map_err(io(format!("writing {}", out.display())))?;
                 failed += usize::from(err);
                 written += 1;

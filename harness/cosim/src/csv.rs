@@ -383,6 +383,10 @@ impl ColumnTable {
     pub fn read(path: &Path, keep: impl Fn(usize, &str) -> bool) -> Result<Self> {
         let file = fmi_import::files::open_read(path, "table").map_err(io(format!("reading {}", path.display())))?;
         let max = fmi_import::archive::MAX_TABLE;
+        let len = file.metadata().map_err(io(format!("reading {}", path.display())))?.len();
+        if len > max {
+            return Err(table_error(path, 0, format!("the table is {len} bytes, more than the {max} one may have")));
+        }
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
@@ -400,9 +404,6 @@ impl ColumnTable {
                 break;
             }
             let line = record.position().map_or(0, |p| p.line());
-            if record.position().is_some_and(|p| p.byte() > max) {
-                return Err(bad(line, format!("the table is more than the {max} bytes one may have")));
-            }
             if record.iter().all(<[u8]>::is_empty) {
                 continue;
             }
@@ -424,6 +425,11 @@ impl ColumnTable {
                 }
             }
             rows += 1;
+        }
+        // A file that grew past the limit while it was read was cut at it: refused, not
+        // read short.
+        if reader.position().byte() > max {
+            return Err(table_error(path, 0, format!("the table grew past {max} bytes while it was read")));
         }
         let names = names.ok_or_else(|| bad(1, "the file has no header".into()))?;
         Ok(ColumnTable { names, columns, rows })

@@ -378,6 +378,9 @@ impl<'f> Simulation<'f> {
     /// an FMU ends the run itself (fmi2Discard) the run stops there, not terminated; on an
     /// error the observers are finished first and the error is returned.
     pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<Summary> {
+        // The loop looks at a stop request between steps: a signal is left to it, however
+        // long a step takes, so that the observers below always finish.
+        let _polling = crate::interrupt::Polling::start();
         let t0 = Instant::now();
         let names: Vec<String> = self.plan.record.iter().map(|r| r.1.clone()).collect();
         let r = self.run_observed(observers, &names);

@@ -109,8 +109,15 @@ pub fn safe_relative(name: &str) -> Option<PathBuf> {
     Some(out)
 }
 
+/// An entry's name with `\` read as the folder separator: archives written on Windows
+/// name `binaries\win64\a.dll` so, and the zip format's own separator is `/`. The checks
+/// then apply to the folders the name really makes (`..\x` is refused as `../x`).
+fn entry_name(raw: &str) -> String {
+    raw.replace('\\', "/")
+}
+
 /// Unpacks `archive` into a new temporary folder. Entries that would land outside it
-/// (`..`, absolute paths, backslashes), symbolic links, and archives that unpack to more
+/// (`..`, absolute paths, with `\` read as `/`), symbolic links, and archives that unpack to more
 /// than `max_bytes` are refused; nothing is written outside the folder.
 pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     let bad = |msg: String| Error::Archive { path: archive.to_path_buf(), msg };
@@ -133,7 +140,7 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     for i in 0..zip.len() {
         let entry = zip.by_index_raw(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
         declared = declared.saturating_add(entry.size());
-        let name = entry.name().trim_end_matches('/').to_string();
+        let name = entry_name(entry.name()).trim_end_matches('/').to_string();
         if !seen.insert(name.clone()) {
             return Err(bad(format!("entry \"{name}\" appears twice")));
         }
@@ -142,15 +149,17 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         return Err(bad(format!("unpacks to more than {max_bytes} bytes (its entries declare {declared})")));
     }
     let dir = TempDir::new("rampsim-fmu")?;
+    let _polling = crate::interrupt::Polling::start();
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         if crate::interrupt::requested() {
             return Err(Error::Interrupted(archive.to_path_buf()));
         }
         let mut entry = zip.by_index(i).map_err(|e| bad(format!("entry {i}: {e}")))?;
-        let name = entry.name().to_string();
+        let name = entry_name(entry.name());
         // The zip reader's own check (absolute names, `..` above the root, NUL bytes), and
-        // this importer's stricter one: no `..` at all and no backslashes.
+        // this importer's stricter one on the name with its separators made `/`: no `..`
+        // at all, nothing absolute.
         let rel = entry
             .enclosed_name()
             .and_then(|_| safe_relative(&name))
@@ -279,6 +288,13 @@ mod tests {
             assert!(safe_relative(bad).is_none() || !bad.contains(".."), "{bad}");
         }
         assert!(safe_relative("a/../b").is_none());
+    }
+
+    #[test]
+    fn backslashes_are_folders_and_still_cannot_climb() {
+        assert_eq!(safe_relative(&entry_name("binaries\\linux64\\a.so")), Some(PathBuf::from("binaries/linux64/a.so")));
+        assert!(safe_relative(&entry_name("..\\..\\etc\\passwd")).is_none());
+        assert!(safe_relative(&entry_name("\\abs")).is_none());
     }
 
     #[test]

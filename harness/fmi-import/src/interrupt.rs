@@ -7,7 +7,10 @@
 //! being hashed) would keep the signal waiting until it ends: [`on_signal`], the handler a
 //! binary installs, gives the program one second to notice the request and otherwise ends
 //! the process itself, with exit code 130, after removing the extraction folders that are
-//! still open. A second signal ends it at once, the same way.
+//! still open. A phase that does look at it (a run, an unpacking, a sweep) holds a
+//! [`Polling`] guard while it runs: then the handler leaves the stop to it however long its
+//! current step takes, so that its observers flush and its files close. A second signal
+//! ends the process at once, the same way.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
@@ -16,6 +19,32 @@ static REQUESTED: AtomicBool = AtomicBool::new(false);
 /// Set when the program has seen the request (a `requested()` that answered true).
 static NOTICED: AtomicBool = AtomicBool::new(false);
 static SIGNALS: AtomicUsize = AtomicUsize::new(0);
+/// The phases alive that look at the request (see [`Polling`]).
+static POLLING: AtomicUsize = AtomicUsize::new(0);
+
+/// Held by a phase that looks at [`requested`] as it goes (between steps, between chunks):
+/// while one is alive, a signal is left for it to notice, never answered by an exit.
+pub struct Polling(());
+
+impl Polling {
+    /// Marks a phase that polls the request, until the guard is dropped.
+    pub fn start() -> Self {
+        POLLING.fetch_add(1, Ordering::SeqCst);
+        Polling(())
+    }
+}
+
+impl Drop for Polling {
+    fn drop(&mut self) {
+        POLLING.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Whether the program will stop by itself: it has seen the request, or a phase that
+/// polls is running.
+fn in_hand() -> bool {
+    NOTICED.load(Ordering::SeqCst) || POLLING.load(Ordering::SeqCst) > 0
+}
 
 /// How long the program has to notice a stop before [`on_signal`] ends it.
 pub const GRACE: Duration = Duration::from_secs(1);
@@ -36,19 +65,20 @@ pub fn requested() -> bool {
 
 /// The signal handler of a binary named `program` (run on the handler's own thread, as
 /// the `ctrlc` crate does): asks for a stop, and ends the process with exit code 130 if
-/// nothing has seen the request within [`GRACE`], or at a second signal, after removing
+/// nothing has seen the request within [`GRACE`] and no [`Polling`] phase runs, or at a
+/// second signal, after removing
 /// the extraction folders still open (the rows an observer has written stay written).
 pub fn on_signal(program: &str) {
     request();
     if SIGNALS.fetch_add(1, Ordering::SeqCst) == 0 {
         let step = Duration::from_millis(20);
         let mut waited = Duration::ZERO;
-        while waited < GRACE {
+        while !in_hand() && waited < GRACE {
             std::thread::sleep(step);
             waited += step;
-            if NOTICED.load(Ordering::SeqCst) {
-                return;
-            }
+        }
+        if in_hand() {
+            return;
         }
     }
     crate::archive::remove_open_folders();

@@ -253,8 +253,10 @@ fn stop_with_parent() {
         // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid() take and return plain integers.
         unsafe {
             libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong);
-            // The parent may have gone before the request was made.
-            if libc::getppid() != parent {
+            // The parent may have gone before the request was made (rampsim was then
+            // adopted). A parent that is alive but not the direct one (a wrapper script that
+            // does not exec) is no reason to stop.
+            if libc::getppid() == 1 || libc::kill(parent, 0) != 0 {
                 libc::raise(libc::SIGTERM);
             }
         }

@@ -32,7 +32,18 @@ pub struct PlotArgs<'a> {
     pub angle_unit: Option<&'a str>,
 }
 
+/// Draws the figure into a temporary PNG, then copies it to `--output-file` through
+/// `fmi_import::files::create` (the figure library opens its path itself, and a FIFO that
+/// no process reads would keep that open waiting): a file, `/dev/stdout` or a pipe.
 pub fn plot(a: &PlotArgs) -> Result<()> {
+    let tmp = tempfile::Builder::new().prefix("rampsim-plot-").suffix(".png").tempfile().context("a temporary file for the figure")?;
+    draw(&PlotArgs { output_file: tmp.path(), ..*a })?;
+    let mut out = fmi_import::files::create(a.output_file, "output file").with_context(|| format!("writing {}", a.output_file.display()))?;
+    std::io::copy(&mut std::fs::File::open(tmp.path())?, &mut out).with_context(|| format!("writing {}", a.output_file.display()))?;
+    Ok(())
+}
+
+fn draw(a: &PlotArgs) -> Result<()> {
     // The header first: a run is read as a stream of the columns it plots (a run of a
     // million rows in the memory of those columns), a sweep's table whole.
     let names = cosim::csv::ColumnTable::header(a.table)?;

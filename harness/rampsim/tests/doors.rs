@@ -123,7 +123,10 @@ fn devices_are_refused_as_every_kind_of_file() {
         (vec!["run", "/dev/zero"], "not a system file"),
         (vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"], "the input file /dev/zero is a character device, not a regular file"),
         (vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"], "the study file /dev/zero is a character device, not a regular file"),
-        (vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"], "the output file /dev/zero is a character device, not a regular file"),
+        (
+            vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"],
+            "the results table /dev/zero is a character device, not a regular file",
+        ),
     ];
     for (args, want) in cases {
         let o = rampsim(&args);
@@ -293,6 +296,10 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
     let run_csv = d.join("run.csv");
     let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", run_csv.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o).1);
+    let plant_csv = d.join("plant.csv");
+    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "2", "--output-file", plant_csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let pc = plant_csv.to_str().unwrap();
     let (s, sy, st, sz, stt, sd, rc) = (
         study.to_str().unwrap(),
         sys.to_str().unwrap(),
@@ -303,6 +310,7 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
         run_csv.to_str().unwrap(),
     );
     let fifo_msg = "is a FIFO (named pipe), not a regular file";
+    let no_reader = "is a FIFO (named pipe) that no process reads";
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["info", &p_fmu], fifo_msg),
         (vec!["simulate", g, "--input-file", &p_csv], fifo_msg),
@@ -314,12 +322,13 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
         (vec!["sweep", st, "--output-file", "/never/written.csv"], fifo_msg),
         (vec!["run", sd, "--step-size", "0.1"], fifo_msg),
         (vec!["sweep", sz, "--output-file", "/never/written.csv"], "/dev/zero is a character device, not a regular file"),
-        (vec!["simulate", g, "--stop-time", "1", "--output-file", &p_out], fifo_msg),
-        (vec!["run", sy, "--output-file", &p_out], fifo_msg),
+        // An output may be a stream (/dev/stdout into a pipe), but not one nobody reads.
+        (vec!["simulate", g, "--stop-time", "1", "--output-file", &p_out], no_reader),
+        (vec!["run", sy, "--output-file", &p_out], no_reader),
         (vec!["sweep", s, "--output-file", &p_out], fifo_msg),
-        (vec!["sweep", s, "--bundle", &p_out], fifo_msg),
-        (vec!["plot", rc, "--output-file", &p_out], fifo_msg),
-        (vec!["replay", rc, "--output-file", &p_out], fifo_msg),
+        (vec!["sweep", s, "--bundle", &p_out], no_reader),
+        (vec!["plot", rc, "--output-file", &p_out], no_reader),
+        (vec!["replay", pc, "--output-file", &p_out], no_reader),
     ];
     for (args, want) in cases {
         let (code, err) = rampsim_bounded(&args, &tmpdir);
@@ -422,4 +431,55 @@ fn a_huge_name_in_a_file_is_not_echoed_whole_and_a_negative_cell_is_named() {
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("\"-1\" is not a cell: cells are numbered from 0") && !err.contains("-- -1"), "{err}");
+}
+
+/// An FMU written on Windows names its entries with backslashes: they are folders, as for
+/// fmpy, and a backslashed `..` is refused as a slashed one.
+#[test]
+fn backslashed_entry_names_are_folders() {
+    let d = tmp("backslashes");
+    let entries: Vec<(String, Vec<u8>)> = fmu_entries().into_iter().map(|(n, b)| (n.replace('/', "\\"), b)).collect();
+    let p = d.join("win.fmu");
+    write_zip(&p, &entries);
+    let o = rampsim(&["simulate", p.to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.5", "--quiet"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let mut bad = entries.clone();
+    bad.push(("..\\..\\escape.txt".into(), b"x".to_vec()));
+    write_zip(&p, &bad);
+    let o = rampsim(&["info", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("would be written outside the extraction folder"), "{}", text(&o).1);
+}
+
+/// Outputs that are streams: /dev/null takes a run's CSV and a figure, and a FIFO that a
+/// process reads gets the whole CSV.
+#[test]
+fn streams_take_outputs() {
+    let d = tmp("stream-outputs");
+    let gain = fmu("Modelica_Blocks_Math_Gain");
+    let g = gain.to_str().unwrap();
+    let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", "/dev/null"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let csv = d.join("run.csv");
+    let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let o = rampsim(&["plot", csv.to_str().unwrap(), "--output-file", "/dev/null"]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let p = d.join("p");
+    assert!(std::process::Command::new("mkfifo").arg(&p).status().unwrap().success());
+    let reader = std::process::Command::new("cat").arg(&p).stdout(std::process::Stdio::piped()).spawn().unwrap();
+    // The reader is there once it has the FIFO open; until then the run is refused.
+    let mut tries = 0;
+    loop {
+        let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", p.to_str().unwrap()]);
+        if o.status.success() {
+            break;
+        }
+        assert!(text(&o).1.contains("no process reads"), "{}", text(&o).1);
+        tries += 1;
+        assert!(tries < 600, "cat never opened the FIFO");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let got = reader.wait_with_output().unwrap().stdout;
+    assert_eq!(got, std::fs::read(&csv).unwrap());
 }

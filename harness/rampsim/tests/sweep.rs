@@ -378,3 +378,26 @@ fn provenance_is_json_whatever_the_names() {
     let desc: serde_json::Value = serde_json::from_str(&text(&o).0).unwrap();
     assert_eq!(desc["study_hash_sha256"], prov["study_hash_sha256"]);
 }
+
+/// `--check` on a table whose rows are out of order and whose last line was cut off: the
+/// rows are sorted and the fragment is left out (run again), not ended and sorted in.
+#[test]
+fn a_check_leaves_a_cut_off_line_out_of_the_sorted_rows() {
+    let d = tmp("check-fragment");
+    let smoke = root().join("studies/smoke.toml");
+    let table = d.join("t.csv");
+    let o = sweep(&smoke, &table, &["--cells", "0,1,2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&table).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let fragment = &lines[3][..lines[3].len() / 2];
+    std::fs::write(&table, format!("{}\n{}\n{}\n{fragment}", lines[0], lines[2], lines[1])).unwrap();
+    let o = rampsim(&["sweep", smoke.to_str().unwrap(), "--output-file", table.to_str().unwrap(), "--check"]);
+    assert!(o.status.success(), "{}", text_of(&o));
+    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "[0,1]");
+    assert_eq!(std::fs::read_to_string(&table).unwrap(), format!("{}\n{}\n{}\n", lines[0], lines[1], lines[2]));
+}
+
+fn text_of(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
