@@ -162,17 +162,22 @@ def _run(args, stop=None):
 # On a worker: the rampsim processes its tasks run, with their temporary folders, so that a
 # stopped sweep can end them (`_stop_children`) rather than leave them running after the
 # worker is gone.
+# Each sweep's tasks carry a token of that sweep; a stopped sweep's token is kept, so that a
+# task of it that the worker starts after the stop (its cancellation not yet there) starts
+# no rampsim.
 _CHILDREN = {}
+_STOPPED = set()
 _CHILDREN_LOCK = __import__("threading").Lock()
 
 
-def _stop_children(grace=10.0):
-    """On a worker: ends every rampsim process its tasks started (SIGTERM to its process
-    group, which rampsim answers by stopping after its current step; SIGKILL after
-    `grace` seconds), waits for each, and removes its temporary folder. Returns how many
-    it ended."""
+def _stop_children(token, grace=10.0):
+    """On a worker: marks the sweep `token` stopped and ends every rampsim process its tasks
+    started (SIGTERM to its process group, which rampsim answers by stopping after its
+    current step; SIGKILL after `grace` seconds), waits for each, and removes its temporary
+    folder. Returns how many it ended."""
     with _CHILDREN_LOCK:
-        children = list(_CHILDREN.items())
+        _STOPPED.add(token)
+        children = [(pid, (p, d)) for pid, (p, d, t) in _CHILDREN.items() if t == token]
     for _, (p, _) in children:
         try:
             os.killpg(p.pid, signal.SIGTERM)
@@ -192,7 +197,7 @@ def _stop_children(grace=10.0):
     return len(children)
 
 
-def run_chunk(bundle, digest, cells, rampsim):
+def run_chunk(bundle, digest, cells, rampsim, token=None):
     """On a worker: unpack the bundle once (into a cache named by its hash) and run the
     cells with rampsim; returns [(cell, row)]. The rampsim process runs in a process group
     of its own, so that a terminal's Ctrl-C reaches the submitter, which ends it."""
@@ -215,9 +220,13 @@ def run_chunk(bundle, digest, cells, rampsim):
         args = [rampsim, "sweep", str(cache / "study.toml"), "--output-file", str(out), "--cells", ",".join(map(str, cells)), "--jobs", "1", "--quiet"]
         # rampsim ends with this worker, however it ends (RAMPSIM_STOP_WITH_PARENT).
         env = dict(os.environ, RAMPSIM_STOP_WITH_PARENT=str(os.getpid()))
-        p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
         with _CHILDREN_LOCK:
-            _CHILDREN[p.pid] = (p, d)
+            # Started and registered under the lock: a stop either finds this process or
+            # has marked the sweep before it could start.
+            if token in _STOPPED:
+                raise RuntimeError("the sweep was stopped")
+            p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True, env=env)
+            _CHILDREN[p.pid] = (p, d, token)
         try:
             _, err = p.communicate()
         finally:
@@ -311,14 +320,18 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
         # The worker processes ignore Ctrl-C (they inherit the ignoring): this process
         # stops the cluster itself, where a terminal's interrupt reaching every worker made
         # each print a traceback.
-        # Their log then keeps errors only: cells cancelled by a stop are not news.
-        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
+        # Their log then keeps critical messages only: the driver reports failed cells and
+        # lost workers itself, and neither cells cancelled by a stop nor the races of a
+        # cluster's shutdown (a worker's heartbeat to a scheduler that is closing, logged
+        # as an error with a traceback) are news. A setting of the user's own wins.
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
         with _ignored_by_children(stop):
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     else:
         cluster, client = None, Client(scheduler)
     futures = []
+    token = os.urandom(8).hex()  # this sweep's, for a stop to reach its tasks alone
     try:
         if stop.set:
             return None
@@ -331,7 +344,7 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
         # Earlier cells first (Dask does not keep the order of submission by itself): rows
         # are written in cell order, so a table stopped or lost mid-way keeps the most.
         futures = [
-            client.submit(run_chunk, shared, digest, c, rampsim, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3, priority=len(chunks) - i)
+            client.submit(run_chunk, shared, digest, c, rampsim, token, key=f"rampcraft-cells-{digest}-{c[0]}-{len(c)}", retries=3, priority=len(chunks) - i)
             for i, c in enumerate(chunks)
         ]
         pending, written = {}, 0
@@ -377,7 +390,7 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
             # waiting for each (their folders removed).
             try:
                 client.cancel(futures)
-                client.run(_stop_children)
+                client.run(_stop_children, token)
             except Exception as e:  # a lost scheduler: its workers go with the cluster
                 if not quiet:
                     print(f"rampcraft: warning: the workers' rampsim processes could not be ended ({e})", file=sys.stderr)
