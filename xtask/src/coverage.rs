@@ -43,15 +43,22 @@ fn nightly_cargo() -> Command {
     let mut c = Command::new("cargo");
     c.arg("+nightly");
     // The project's xtask runs under stable cargo: its variables must not pick the toolchain.
-    c.env_remove("RUSTUP_TOOLCHAIN").env_remove("CARGO").env_remove("RUSTC").env_remove("CARGO_TARGET_DIR");
+    c.env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .env_remove("RUSTC")
+        .env_remove("CARGO_TARGET_DIR");
     c
 }
 
 /// cargo-fuzz, installed with cargo where it is missing.
 fn cargo_fuzz() -> Result<()> {
-    let have = nightly_cargo().args(["fuzz", "--version"]).output().is_ok_and(|o| o.status.success());
+    let have =
+        nightly_cargo().args(["fuzz", "--version"]).output().is_ok_and(|o| o.status.success());
     if !have {
-        run(nightly_cargo().args(["install", "cargo-fuzz"]), "installing cargo-fuzz (cargo install cargo-fuzz)")?;
+        run(
+            nightly_cargo().args(["install", "cargo-fuzz"]),
+            "installing cargo-fuzz (cargo install cargo-fuzz)",
+        )?;
     }
     Ok(())
 }
@@ -65,7 +72,9 @@ pub fn fuzz(args: &[String]) -> Result<()> {
         match a.as_str() {
             "--seconds" => {
                 let v = it.next().context("--seconds needs a number")?;
-                seconds = v.parse().with_context(|| format!("--seconds: \"{v}\" is not a whole number of seconds"))?;
+                seconds = v.parse().with_context(|| {
+                    format!("--seconds: \"{v}\" is not a whole number of seconds")
+                })?;
             }
             "--merge" => merge = true,
             t if t.starts_with('-') => bail!("fuzz --coverage: unknown option {t}"),
@@ -74,10 +83,22 @@ pub fn fuzz(args: &[String]) -> Result<()> {
     }
     cargo_fuzz()?;
     let dir = root().join("fuzz");
-    let listed = nightly_cargo().current_dir(&dir).args(["fuzz", "list"]).output().context("cargo fuzz list")?;
-    let all: Vec<String> = String::from_utf8_lossy(&listed.stdout).lines().map(str::trim).filter(|l| !l.is_empty()).map(String::from).collect();
+    let listed = nightly_cargo()
+        .current_dir(&dir)
+        .args(["fuzz", "list"])
+        .output()
+        .context("cargo fuzz list")?;
+    let all: Vec<String> = String::from_utf8_lossy(&listed.stdout)
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .map(String::from)
+        .collect();
     if all.is_empty() {
-        bail!("cargo fuzz list found no target in fuzz/: {}", String::from_utf8_lossy(&listed.stderr).trim());
+        bail!(
+            "cargo fuzz list found no target in fuzz/: {}",
+            String::from_utf8_lossy(&listed.stderr).trim()
+        );
     }
     for t in &targets {
         if !all.contains(t) {
@@ -87,7 +108,10 @@ pub fn fuzz(args: &[String]) -> Result<()> {
     if targets.is_empty() {
         targets = all;
     }
-    run(nightly_cargo().current_dir(&dir).args(["fuzz", "build"]), "building the fuzz targets (cargo +nightly fuzz build)")?;
+    run(
+        nightly_cargo().current_dir(&dir).args(["fuzz", "build"]),
+        "building the fuzz targets (cargo +nightly fuzz build)",
+    )?;
     let logs = dir.join("target/logs");
     std::fs::create_dir_all(&logs)?;
     let mut rows = Vec::new();
@@ -96,11 +120,11 @@ pub fn fuzz(args: &[String]) -> Result<()> {
         let stats = run_one(&dir, t, seconds, &logs.join(format!("{t}.log")))?;
         if merge {
             let mut cmd = nightly_cargo();
-            cmd.current_dir(&dir).args(["fuzz", "run", t]).arg(format!("corpus/{t}")).arg(format!("target/corpus/{t}")).args([
-                "--",
-                "-merge=1",
-                "-use_counters=0",
-            ]);
+            cmd.current_dir(&dir)
+                .args(["fuzz", "run", t])
+                .arg(format!("corpus/{t}"))
+                .arg(format!("target/corpus/{t}"))
+                .args(["--", "-merge=1", "-use_counters=0"]);
             run(&mut cmd, &format!("{t}: adding the inputs of new coverage to fuzz/corpus/{t}"))?;
         }
         rows.push((t.clone(), t0.elapsed().as_secs(), stats));
@@ -138,7 +162,10 @@ fn run_one(dir: &Path, target: &str, seconds: u64, log: &Path) -> Result<Stats> 
     let scratch = dir.join("target/corpus").join(target);
     std::fs::create_dir_all(&scratch)?;
     let mut cmd = nightly_cargo();
-    cmd.current_dir(dir).args(["fuzz", "run", target]).arg(&scratch).arg(format!("corpus/{target}"));
+    cmd.current_dir(dir)
+        .args(["fuzz", "run", target])
+        .arg(&scratch)
+        .arg(format!("corpus/{target}"));
     let regressions = dir.join("regressions").join(target);
     if regressions.is_dir() {
         cmd.arg(&regressions);
@@ -175,7 +202,8 @@ fn run_one(dir: &Path, target: &str, seconds: u64, log: &Path) -> Result<Stats> 
 /// One line of libFuzzer's output: its final statistics, its status lines and what it
 /// says of a crash.
 fn read_line(line: &str, st: &mut Stats, last_status: &mut String) {
-    let num = |l: &str| l.rsplit(':').next().and_then(|v| v.trim().parse::<u64>().ok()).unwrap_or(0);
+    let num =
+        |l: &str| l.rsplit(':').next().and_then(|v| v.trim().parse::<u64>().ok()).unwrap_or(0);
     if line.starts_with("stat::number_of_executed_units:") {
         st.executions = num(line);
     } else if line.starts_with("stat::average_exec_per_sec:") {
@@ -203,7 +231,8 @@ fn read_line(line: &str, st: &mut Stats, last_status: &mut String) {
 /// A status line ("12345 DONE cov: 1234 ft: 5678 corp: 90/31Kb ..."): coverage and corpus.
 fn read_status(l: &str, st: &mut Stats) {
     let words: Vec<&str> = l.split_whitespace().collect();
-    let after = |key: &str| words.iter().position(|w| *w == key).and_then(|i| words.get(i + 1)).copied();
+    let after =
+        |key: &str| words.iter().position(|w| *w == key).and_then(|i| words.get(i + 1)).copied();
     if let Some(n) = words.first().and_then(|w| w.parse().ok()) {
         st.executions = st.executions.max(n);
     }

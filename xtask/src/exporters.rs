@@ -55,7 +55,14 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         extra: Extra::None,
     },
-    CFmu { id: "NanOutput", model_name: "NanOutput", source: "exporter2.c", defines: &["EXPORTER_NAN"], fmi3: false, extra: Extra::NanTime },
+    CFmu {
+        id: "NanOutput",
+        model_name: "NanOutput",
+        source: "exporter2.c",
+        defines: &["EXPORTER_NAN"],
+        fmi3: false,
+        extra: Extra::NanTime,
+    },
     CFmu {
         id: "Enumerations",
         model_name: "Enumerations",
@@ -64,7 +71,14 @@ const C_FMUS: &[CFmu] = &[
         fmi3: false,
         extra: Extra::Enumerations,
     },
-    CFmu { id: "Fmi3Types", model_name: "Fmi3Types", source: "fmi3.c", defines: &[], fmi3: true, extra: Extra::None },
+    CFmu {
+        id: "Fmi3Types",
+        model_name: "Fmi3Types",
+        source: "fmi3.c",
+        defines: &[],
+        fmi3: true,
+        extra: Extra::None,
+    },
 ];
 
 fn guid(id: &str) -> String {
@@ -112,7 +126,8 @@ fn fmi2_description(f: &CFmu) -> String {
         }
     }
     let vars: String = vars.iter().map(|v| format!("    {v}\n")).collect();
-    let outs: String = outputs.iter().map(|i| format!("      <Unknown index=\"{i}\"/>\n")).collect();
+    let outs: String =
+        outputs.iter().map(|i| format!("      <Unknown index=\"{i}\"/>\n")).collect();
     format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{name}\" guid=\"{guid}\" \
             generationTool=\"tests/fmus/exporter2.c\" variableNamingConvention=\"structured\">\n  <CoSimulation modelIdentifier=\"{id}\" \
@@ -132,8 +147,12 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
     let out = root.join("target/test-fmu");
     std::fs::create_dir_all(&build)?;
     std::fs::create_dir_all(&out)?;
-    let compiler =
-        cc::Build::new().cargo_metadata(false).target("x86_64-unknown-linux-gnu").host("x86_64-unknown-linux-gnu").opt_level(1).get_compiler();
+    let compiler = cc::Build::new()
+        .cargo_metadata(false)
+        .target("x86_64-unknown-linux-gnu")
+        .host("x86_64-unknown-linux-gnu")
+        .opt_level(1)
+        .get_compiler();
     let mut paths = Vec::new();
     for f in C_FMUS {
         let so = build.join(format!("{}.so", f.id));
@@ -147,7 +166,10 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         run(&mut cmd, &format!("compiling the test FMU {} (tests/fmus/{})", f.id, f.source))?;
         let (xml, platform) = if f.fmi3 {
             let p = root.join("tests/fmus").join(format!("{}.xml", f.id));
-            (std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?, "x86_64-linux")
+            (
+                std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?,
+                "x86_64-linux",
+            )
         } else {
             (fmi2_description(f), "linux64")
         };
@@ -155,7 +177,8 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         let tmp = out.join(format!(".{}.fmu.part", f.id));
         {
             let mut z = zip::ZipWriter::new(std::fs::File::create(&tmp)?);
-            let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+            let opts = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Deflated);
             z.start_file("modelDescription.xml", opts)?;
             z.write_all(xml.as_bytes())?;
             z.add_directory(format!("binaries/{platform}/"), opts)?;

@@ -8,8 +8,20 @@ use std::process::Command;
 
 /// Test-only FMUs, packaged into `target/test-fmu`.
 pub const TEST_FMUS: &[Fmu] = &[
-    Fmu { package: "trivial-fmu", lib: "libtrivial_fmu.so", id: "Trivial", xml_bin: "trivial-model-description", resources: &[] },
-    Fmu { package: "typed-fmu", lib: "libtyped_fmu.so", id: "Typed", xml_bin: "typed-model-description", resources: &[] },
+    Fmu {
+        package: "trivial-fmu",
+        lib: "libtrivial_fmu.so",
+        id: "Trivial",
+        xml_bin: "trivial-model-description",
+        resources: &[],
+    },
+    Fmu {
+        package: "typed-fmu",
+        lib: "libtyped_fmu.so",
+        id: "Typed",
+        xml_bin: "typed-model-description",
+        resources: &[],
+    },
 ];
 
 /// One FMU of the project: the cargo package that builds its cdylib, the library file it
@@ -24,16 +36,31 @@ pub struct Fmu {
 }
 
 pub const FMUS: &[Fmu] = &[
-    Fmu { package: "extremum-seeking", lib: "libextremum_seeking.so", id: "ExtremumSeeking", xml_bin: "es-model-description", resources: &[] },
+    Fmu {
+        package: "extremum-seeking",
+        lib: "libextremum_seeking.so",
+        id: "ExtremumSeeking",
+        xml_bin: "es-model-description",
+        resources: &[],
+    },
     Fmu {
         package: "ship-ramp-ship-fmu",
         lib: "libship_ramp_ship_fmu.so",
         id: "ShipRampShip",
         xml_bin: "srs-model-description",
         // The hydrodynamic databases of the default hulls (hydro.model = 2).
-        resources: &["fmu-src/ship-ramp-ship/hydro/sea-base.json", "fmu-src/ship-ramp-ship/hydro/t-craft.json"],
+        resources: &[
+            "fmu-src/ship-ramp-ship/hydro/sea-base.json",
+            "fmu-src/ship-ramp-ship/hydro/t-craft.json",
+        ],
     },
-    Fmu { package: "fin-lqr", lib: "libfin_lqr.so", id: "FinLqr", xml_bin: "finlqr-model-description", resources: &[] },
+    Fmu {
+        package: "fin-lqr",
+        lib: "libfin_lqr.so",
+        id: "FinLqr",
+        xml_bin: "finlqr-model-description",
+        resources: &[],
+    },
 ];
 
 fn release_dir() -> PathBuf {
@@ -66,7 +93,10 @@ fn documentation(f: &Fmu) -> Result<String> {
 }
 
 fn description_bin(f: &Fmu, args: &[&str]) -> Result<String> {
-    let out = Command::new(release_dir().join(f.xml_bin)).args(args).output().with_context(|| format!("running {}", f.xml_bin))?;
+    let out = Command::new(release_dir().join(f.xml_bin))
+        .args(args)
+        .output()
+        .with_context(|| format!("running {}", f.xml_bin))?;
     if !out.status.success() {
         bail!("{} failed", f.xml_bin);
     }
@@ -101,13 +131,15 @@ fn package(list: &[Fmu], folder: &str, version: Version) -> Result<Vec<PathBuf>>
             Version::Two => (model_description(f)?, "linux64"),
             Version::Three => (model_description3(f)?, "x86_64-linux"),
         };
-        let lib = std::fs::read(release_dir().join(f.lib)).with_context(|| format!("reading {}", f.lib))?;
+        let lib = std::fs::read(release_dir().join(f.lib))
+            .with_context(|| format!("reading {}", f.lib))?;
         let path = dir.join(format!("{}.fmu", f.id));
         let tmp = dir.join(format!(".{}.fmu.part", f.id));
         {
             let file = std::fs::File::create(&tmp)?;
             let mut z = zip::ZipWriter::new(file);
-            let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+            let opts = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Deflated);
             z.start_file("modelDescription.xml", opts)?;
             z.write_all(xml.as_bytes())?;
             z.add_directory("binaries/", opts)?;
@@ -118,7 +150,8 @@ fn package(list: &[Fmu], folder: &str, version: Version) -> Result<Vec<PathBuf>>
                 z.add_directory("resources/", opts)?;
                 for r in f.resources {
                     let p = root().join(r);
-                    let bytes = std::fs::read(&p).with_context(|| format!("reading the resource {}", p.display()))?;
+                    let bytes = std::fs::read(&p)
+                        .with_context(|| format!("reading the resource {}", p.display()))?;
                     let name = p.file_name().and_then(|n| n.to_str()).context("resource name")?;
                     z.start_file(format!("resources/{name}"), opts)?;
                     z.write_all(&bytes)?;
@@ -172,7 +205,14 @@ fn compile_c(name: &str, opt_level: u32, what: &str) -> Result<PathBuf> {
         .get_compiler();
     let mut cmd = compiler.to_command();
     let src = root.join("tests/c").join(format!("{name}.c"));
-    cmd.arg("-std=c99").arg("-Wall").arg("-Werror").arg("-o").arg(&exe).arg(&src).arg("-ldl").arg("-lm");
+    cmd.arg("-std=c99")
+        .arg("-Wall")
+        .arg("-Werror")
+        .arg("-o")
+        .arg(&exe)
+        .arg(&src)
+        .arg("-ldl")
+        .arg("-lm");
     run(&mut cmd, &format!("compiling {what} (tests/c/{name}.c)"))?;
     Ok(exe)
 }
@@ -202,10 +242,24 @@ fn unpack(fmu: &std::path::Path, folder: &str) -> Result<Unpacked> {
     std::fs::create_dir_all(&dir)?;
     zip::ZipArchive::new(std::fs::File::open(fmu)?)?.extract(&dir)?;
     let xml = std::fs::read_to_string(dir.join("modelDescription.xml"))?;
-    let (key, platform) = if three { ("instantiationToken", "x86_64-linux") } else { ("guid", "linux64") };
-    let token = attr(&xml, "<fmiModelDescription", key).with_context(|| format!("{id}: {key}"))?.to_string();
-    let resources = if three { format!("{}/", dir.join("resources").display()) } else { format!("file://{}", dir.join("resources").display()) };
-    Ok(Unpacked { so: dir.join("binaries").join(platform).join(format!("{id}.so")), id, xml, token, resources, three })
+    let (key, platform) =
+        if three { ("instantiationToken", "x86_64-linux") } else { ("guid", "linux64") };
+    let token = attr(&xml, "<fmiModelDescription", key)
+        .with_context(|| format!("{id}: {key}"))?
+        .to_string();
+    let resources = if three {
+        format!("{}/", dir.join("resources").display())
+    } else {
+        format!("file://{}", dir.join("resources").display())
+    };
+    Ok(Unpacked {
+        so: dir.join("binaries").join(platform).join(format!("{id}.so")),
+        id,
+        xml,
+        token,
+        resources,
+        three,
+    })
 }
 
 /// The FMI 3.0 archive beside an FMI 2.0 one (`target/fmu/3.0/<id>.fmu`).
@@ -222,10 +276,15 @@ pub fn c_abi_test(fmus: &[PathBuf]) -> Result<()> {
     for fmu in fmus.iter().cloned().chain(fmus.iter().map(|f| fmi3_of(f))) {
         let u = unpack(&fmu, "target/c-abi")?;
         let (input, output) = c_test_variables(&u.id);
-        let in_vr = attr(&u.xml, &format!("name=\"{input}\""), "valueReference").context("input vr")?;
-        let out_vr = attr(&u.xml, &format!("name=\"{output}\""), "valueReference").context("output vr")?;
+        let in_vr =
+            attr(&u.xml, &format!("name=\"{input}\""), "valueReference").context("input vr")?;
+        let out_vr =
+            attr(&u.xml, &format!("name=\"{output}\""), "valueReference").context("output vr")?;
         let (exe, version) = if u.three { (&three, "3.0") } else { (&two, "2.0") };
-        run(Command::new(exe).arg(&u.so).arg(&u.token).arg(&u.resources).arg(in_vr).arg(out_vr), &format!("C ABI test on {} (FMI {version})", u.id))?;
+        run(
+            Command::new(exe).arg(&u.so).arg(&u.token).arg(&u.resources).arg(in_vr).arg(out_vr),
+            &format!("C ABI test on {} (FMI {version})", u.id),
+        )?;
     }
     Ok(())
 }
@@ -239,11 +298,20 @@ pub fn fuzz(fmus: &[PathBuf], sequences: u64, seed: u64) -> Result<()> {
     for fmu in fmus.iter().cloned().chain(fmus.iter().map(|f| fmi3_of(f))) {
         let u = unpack(&fmu, "target/c-abi/fuzz-fmus")?;
         // The variables: FMI 2.0's ScalarVariables, FMI 3.0's elements with a causality.
-        let nvars = if u.three { u.xml.matches(" causality=\"").count() } else { u.xml.matches("<ScalarVariable").count() };
+        let nvars = if u.three {
+            u.xml.matches(" causality=\"").count()
+        } else {
+            u.xml.matches("<ScalarVariable").count()
+        };
         let version = if u.three { "3.0" } else { "2.0" };
         eprintln!("xtask: fuzzing {}.fmu (FMI {version}) with {sequences} call sequences", u.id);
         let mut cmd = Command::new(&exe);
-        cmd.arg(&u.so).arg(&u.token).arg(&u.resources).arg(nvars.to_string()).arg(sequences.to_string()).arg(seed.to_string());
+        cmd.arg(&u.so)
+            .arg(&u.token)
+            .arg(&u.resources)
+            .arg(nvars.to_string())
+            .arg(sequences.to_string())
+            .arg(seed.to_string());
         if u.three {
             cmd.arg("3");
         }
@@ -253,7 +321,11 @@ pub fn fuzz(fmus: &[PathBuf], sequences: u64, seed: u64) -> Result<()> {
             println!("{}: {l}", u.id);
         }
         if !out.status.success() {
-            failures.push(format!("{} (FMI {version}): {}", u.id, String::from_utf8_lossy(&out.stderr).trim()));
+            failures.push(format!(
+                "{} (FMI {version}): {}",
+                u.id,
+                String::from_utf8_lossy(&out.stderr).trim()
+            ));
         }
     }
     if !failures.is_empty() {

@@ -18,7 +18,10 @@ mod exporters;
 mod fmus;
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
 }
 
 fn cargo() -> Command {
@@ -82,13 +85,24 @@ fn venv() -> Result<PathBuf> {
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
     run(Command::new(&python).args(["-m", "venv"]).arg(&venv), "creating .venv")?;
     run(
-        Command::new(&py).args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"]).arg(&req),
+        Command::new(&py)
+            .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
+            .arg(&req),
         "installing the pinned Python packages into .venv",
     )?;
     // The rampcraft package (python/), editable, with the pinned build backend.
     run(
         Command::new(&py)
-            .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-build-isolation", "--no-deps", "-e"])
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--quiet",
+                "--disable-pip-version-check",
+                "--no-build-isolation",
+                "--no-deps",
+                "-e",
+            ])
             .arg(root.join("python")),
         "installing rampcraft (python/) into .venv",
     )?;
@@ -101,7 +115,9 @@ fn venv() -> Result<PathBuf> {
 /// cargo caches by name and version only: a second run from the same folder would build
 /// against the first run's sources, not the ones just packaged.
 fn forget_packaged_sources(crates: &[&str]) -> Result<()> {
-    let home = std::env::var_os("CARGO_HOME").map(PathBuf::from).or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
+    let home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
     let Some(src) = home.map(|h| h.join("registry/src")) else { return Ok(()) };
     let Ok(registries) = std::fs::read_dir(&src) else { return Ok(()) };
     for reg in registries.flatten() {
@@ -121,9 +137,14 @@ fn forget_packaged_sources(crates: &[&str]) -> Result<()> {
 
 /// The toolchain's rustfmt and clippy, added with rustup where a minimal toolchain lacks them.
 fn lint_tools() -> Result<()> {
-    let have = |sub: &str| cargo().args([sub, "--version"]).output().map(|o| o.status.success()).unwrap_or(false);
+    let have = |sub: &str| {
+        cargo().args([sub, "--version"]).output().map(|o| o.status.success()).unwrap_or(false)
+    };
     if !(have("fmt") && have("clippy")) {
-        run(Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]), "adding rustfmt and clippy to the toolchain")?;
+        run(
+            Command::new("rustup").args(["component", "add", "rustfmt", "clippy"]),
+            "adding rustfmt and clippy to the toolchain",
+        )?;
     }
     Ok(())
 }
@@ -133,7 +154,16 @@ fn test(args: &[String]) -> Result<()> {
     lint_tools()?;
     run(cargo().args(["fmt", "--all", "--check"]), "formatting (cargo fmt --check)")?;
     run(
-        cargo().args(["clippy", "--release", "--workspace", "--all-targets", "--quiet", "--", "-D", "warnings"]),
+        cargo().args([
+            "clippy",
+            "--release",
+            "--workspace",
+            "--all-targets",
+            "--quiet",
+            "--",
+            "-D",
+            "warnings",
+        ]),
         "lints (cargo clippy, warnings denied)",
     )?;
     let mut doc = cargo();
@@ -143,11 +173,26 @@ fn test(args: &[String]) -> Result<()> {
     // the package, as crates others can use to export FMUs of either version from Rust.
     forget_packaged_sources(&["fmi2-abi", "fmi-schema", "fmi2-export", "fmi3-export"])?;
     run(
-        cargo().args(["package", "--quiet", "--allow-dirty", "-p", "fmi2-abi", "-p", "fmi-schema", "-p", "fmi2-export", "-p", "fmi3-export"]),
+        cargo().args([
+            "package",
+            "--quiet",
+            "--allow-dirty",
+            "-p",
+            "fmi2-abi",
+            "-p",
+            "fmi-schema",
+            "-p",
+            "fmi2-export",
+            "-p",
+            "fmi3-export",
+        ]),
         "fmi2-export and fmi3-export as packages of their own (cargo package)",
     )?;
     let fmus = fmus::build_all()?;
-    run(cargo().args(["test", "--release", "--workspace"]), "Rust tests (cargo test --release --workspace)")?;
+    run(
+        cargo().args(["test", "--release", "--workspace"]),
+        "Rust tests (cargo test --release --workspace)",
+    )?;
     fmus::c_abi_test(&fmus)?;
     // A bounded batch of the call-sequence fuzzer (`cargo xtask fuzz N` for more).
     fmus::fuzz(&fmus, FUZZ_IN_TESTS, 1)?;
@@ -169,13 +214,21 @@ fn test(args: &[String]) -> Result<()> {
 /// then written without their stills).
 fn replay_tools(browser_required: bool) -> Result<()> {
     replay_library()?;
-    let have = Command::new("sh").args(["-c", "command -v chromium"]).output().is_ok_and(|o| o.status.success());
+    let have = Command::new("sh")
+        .args(["-c", "command -v chromium"])
+        .output()
+        .is_ok_and(|o| o.status.success());
     if !have {
         let install = || -> Result<()> {
             let mut apt = Command::new("apt-get");
             apt.args(["install", "-y", "-q", "chromium"]).env("DEBIAN_FRONTEND", "noninteractive");
-            if run(&mut apt, "Chromium for the replays' browser (apt-get install chromium)").is_err() {
-                run(Command::new("apt-get").args(["update", "-q"]), "the package lists (apt-get update)")?;
+            if run(&mut apt, "Chromium for the replays' browser (apt-get install chromium)")
+                .is_err()
+            {
+                run(
+                    Command::new("apt-get").args(["update", "-q"]),
+                    "the package lists (apt-get update)",
+                )?;
                 run(&mut apt, "Chromium for the replays' browser (apt-get install chromium)")?;
             }
             Ok(())
@@ -192,7 +245,10 @@ fn replay_tools(browser_required: bool) -> Result<()> {
 fn replay_library() -> Result<()> {
     let dir = root().join("harness/replay");
     if !dir.join("node_modules/three/build/three.min.js").exists() {
-        run(Command::new("npm").current_dir(&dir).args(["ci", "--no-audit", "--no-fund"]), "the replay's 3-D library (npm ci in harness/replay)")?;
+        run(
+            Command::new("npm").current_dir(&dir).args(["ci", "--no-audit", "--no-fund"]),
+            "the replay's 3-D library (npm ci in harness/replay)",
+        )?;
     }
     Ok(())
 }
@@ -246,7 +302,10 @@ fn paper_quick_check() -> Result<()> {
         "/absorber_es/final_cost",
         "/absorber_es/grid_best_cost",
     ] {
-        check(v.pointer(key).and_then(|x| x.as_f64()).is_some_and(f64::is_finite), format!("summary.json has a number at {key}"));
+        check(
+            v.pointer(key).and_then(|x| x.as_f64()).is_some_and(f64::is_finite),
+            format!("summary.json has a number at {key}"),
+        );
     }
     let rows = v.pointer("/passive").and_then(|p| p.as_array()).map(|a| a.len()).unwrap_or(0);
     check(rows == 12, format!("summary.json has 12 passive rows, not {rows}"));
@@ -254,15 +313,26 @@ fn paper_quick_check() -> Result<()> {
     check(rule.contains("calibrated"), "summary.json states the amplitude rule".into());
     let cmp = v.pointer("/comparison").and_then(|p| p.as_array()).cloned().unwrap_or_default();
     // docs/model.md §8 has 44 numbers and statements to compare (with the mode-2 end point).
-    check(cmp.len() >= 44, format!("the comparison has a row for each number of docs/model.md §8 ({} rows)", cmp.len()));
+    check(
+        cmp.len() >= 44,
+        format!(
+            "the comparison has a row for each number of docs/model.md §8 ({} rows)",
+            cmp.len()
+        ),
+    );
     for c in &cmp {
         let q = c.get("quantity").and_then(|x| x.as_str()).unwrap_or("?");
-        let fields = ["paper", "verdict", "cause"].iter().all(|k| c.get(k).and_then(|x| x.as_str()).is_some())
+        let fields = ["paper", "verdict", "cause"]
+            .iter()
+            .all(|k| c.get(k).and_then(|x| x.as_str()).is_some())
             && c.get("model").and_then(|x| x.as_f64()).is_some();
         check(fields, format!("comparison row '{q}' has paper, model, verdict and cause"));
         let verdict = c.get("verdict").and_then(|x| x.as_str()).unwrap_or("");
         let cause = c.get("cause").and_then(|x| x.as_str()).unwrap_or("");
-        check(verdict != "differs" || cause.contains('`'), format!("comparison row '{q}' differs and names the run that shows its cause"));
+        check(
+            verdict != "differs" || cause.contains('`'),
+            format!("comparison row '{q}' differs and names the run that shows its cause"),
+        );
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap_or_default();
     for fig in [
@@ -281,20 +351,37 @@ fn paper_quick_check() -> Result<()> {
         "absorber_es_trajectory",
     ] {
         let bytes = std::fs::read(out.join(format!("{fig}.png"))).unwrap_or_default();
-        check(bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, format!("{fig}.png is a PNG with content"));
+        check(
+            bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000,
+            format!("{fig}.png is a PNG with content"),
+        );
         check(report.contains(&format!("({fig}.png)")), format!("report.md shows {fig}.png"));
     }
     // The replays of the runs the report discusses, each with its still (the test command
     // installs Chromium first), linked from the report.
     for slug in ["es-start", "es-end", "pr-large-roll", "fold-over"] {
-        let html = v.pointer(&format!("/replays/{slug}/html")).and_then(|x| x.as_str()).unwrap_or("");
-        let still = v.pointer(&format!("/replays/{slug}/still")).and_then(|x| x.as_str()).unwrap_or("");
+        let html =
+            v.pointer(&format!("/replays/{slug}/html")).and_then(|x| x.as_str()).unwrap_or("");
+        let still =
+            v.pointer(&format!("/replays/{slug}/still")).and_then(|x| x.as_str()).unwrap_or("");
         let page = std::fs::read_to_string(out.join(html)).unwrap_or_default();
-        check(!html.is_empty() && page.contains("const RUN = "), format!("the replay {slug} is written"));
-        check(report.contains(&format!("({html}#t=")), format!("report.md links the replay {slug}"));
+        check(
+            !html.is_empty() && page.contains("const RUN = "),
+            format!("the replay {slug} is written"),
+        );
+        check(
+            report.contains(&format!("({html}#t=")),
+            format!("report.md links the replay {slug}"),
+        );
         let bytes = std::fs::read(out.join(still)).unwrap_or_default();
-        check(!still.is_empty() && bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000, format!("the replay {slug} has a still"));
-        check(report.contains(&format!("({still})")), format!("report.md shows the still of {slug}"));
+        check(
+            !still.is_empty() && bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000,
+            format!("the replay {slug} has a still"),
+        );
+        check(
+            report.contains(&format!("({still})")),
+            format!("report.md shows the still of {slug}"),
+        );
     }
     println!("paper-quick: {passed} passed, {} failed", failed.len());
     if !failed.is_empty() {
@@ -355,7 +442,9 @@ fn fuzz(args: &[String]) -> Result<()> {
         return coverage::fuzz(&args[1..]);
     }
     let sequences = match args.first() {
-        Some(a) => a.parse().with_context(|| format!("fuzz: \"{a}\" is not a number of sequences"))?,
+        Some(a) => {
+            a.parse().with_context(|| format!("fuzz: \"{a}\" is not a number of sequences"))?
+        }
         None => 100_000,
     };
     let seed = match args.get(1) {
@@ -371,11 +460,27 @@ fn fuzz(args: &[String]) -> Result<()> {
 fn bench(_args: &[String]) -> Result<()> {
     fmus::build_all()?;
     run(
-        cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "plant-bench"]),
+        cargo().args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "ship-ramp-ship",
+            "--bin",
+            "plant-bench",
+        ]),
         "plant benchmark (one hour of sea state 4 per case and sea)",
     )?;
     run(
-        cargo().args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", "work-bench"]),
+        cargo().args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "ship-ramp-ship",
+            "--bin",
+            "work-bench",
+        ]),
         "plant work benchmark (the per-call bound's estimate against time)",
     )?;
     let steps = "200000";
@@ -393,20 +498,32 @@ fn bench(_args: &[String]) -> Result<()> {
         bail!("master benchmark failed: {}", String::from_utf8_lossy(&out.stderr));
     }
     let py = venv()?;
-    let out =
-        Command::new(py).current_dir(root()).arg("tests/python/bench_fmpy.py").arg(&trivial).arg(steps).arg(&es).output().context("timing fmpy")?;
+    let out = Command::new(py)
+        .current_dir(root())
+        .arg("tests/python/bench_fmpy.py")
+        .arg(&trivial)
+        .arg(steps)
+        .arg(&es)
+        .output()
+        .context("timing fmpy")?;
     let fmpy = String::from_utf8_lossy(&out.stdout).into_owned();
     if !out.status.success() {
         bail!("fmpy timing failed: {}", String::from_utf8_lossy(&out.stderr));
     }
-    let grab = |text: &str, key: &str| -> Option<f64> { text.lines().find_map(|l| l.strip_prefix(key)).and_then(|v| v.trim().parse().ok()) };
+    let grab = |text: &str, key: &str| -> Option<f64> {
+        text.lines().find_map(|l| l.strip_prefix(key)).and_then(|v| v.trim().parse().ok())
+    };
     for l in master.lines().chain(fmpy.lines()).filter(|l| !l.contains('=')) {
         println!("{l}");
     }
-    if let (Some(a), Some(b)) = (grab(&master, "RAMPSIM_SIMULATE_SECONDS="), grab(&fmpy, "FMPY_SECONDS=")) {
+    if let (Some(a), Some(b)) =
+        (grab(&master, "RAMPSIM_SIMULATE_SECONDS="), grab(&fmpy, "FMPY_SECONDS="))
+    {
         println!("rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps (trivial FMU)", b / a);
     }
-    if let (Some(a), Some(b)) = (grab(&master, "RAMPSIM_ES_SECONDS="), grab(&fmpy, "FMPY_ES_SECONDS=")) {
+    if let (Some(a), Some(b)) =
+        (grab(&master, "RAMPSIM_ES_SECONDS="), grab(&fmpy, "FMPY_ES_SECONDS="))
+    {
         println!(
             "rampsim simulate is {:.0}x faster than fmpy's simulate_fmu on the same {steps} steps (ExtremumSeeking, every output recorded)",
             b / a

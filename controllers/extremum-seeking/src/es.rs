@@ -151,7 +151,10 @@ impl Params {
                 return Err(format!("p{n}.min = {} must be below p{n}.max = {}", c.min, c.max));
             }
             if c.initial < c.min || c.initial > c.max {
-                return Err(format!("p{n}.initial = {} lies outside [p{n}.min, p{n}.max] = [{}, {}]", c.initial, c.min, c.max));
+                return Err(format!(
+                    "p{n}.initial = {} lies outside [p{n}.min, p{n}.max] = [{}, {}]",
+                    c.initial, c.min, c.max
+                ));
             }
             if self.mode == Mode::Dithered && !(c.dither_amplitude > 0.0) {
                 return Err(format!("p{n}.ditherAmplitude must be positive in mode 1"));
@@ -170,7 +173,9 @@ impl Params {
                 ));
             }
         }
-        if self.mode == Mode::Dithered && self.channels[0].dither_frequency == self.channels[1].dither_frequency {
+        if self.mode == Mode::Dithered
+            && self.channels[0].dither_frequency == self.channels[1].dither_frequency
+        {
             return Err("p1.ditherFrequency and p2.ditherFrequency must differ in mode 1".into());
         }
         if self.mode == Mode::PaperLoop && !(self.highpass_frequency > 0.0) {
@@ -279,7 +284,11 @@ impl Seeker {
     /// J = amplitude · penalty^p1 · (1 + (A(z1) + A(z2))/z_ref), with p1 (in its channel
     /// coordinate: decades on a log scale) delayed as the amplitude is.
     pub fn cost(&self) -> f64 {
-        let z = if self.p.z_reference > 0.0 { 1.0 + (self.z_amplitude(0) + self.z_amplitude(1)) / self.p.z_reference } else { 1.0 };
+        let z = if self.p.z_reference > 0.0 {
+            1.0 + (self.z_amplitude(0) + self.z_amplitude(1)) / self.p.z_reference
+        } else {
+            1.0
+        };
         self.amplitude() * self.p.penalty.powf(self.p1_filtered[2]) * z
     }
 
@@ -380,7 +389,8 @@ impl Seeker {
             return;
         }
         let j = self.cost();
-        let signal = if self.p.log_cost && self.p.mode == Mode::Dithered { j.max(1e-300).ln() } else { j };
+        let signal =
+            if self.p.log_cost && self.p.mode == Mode::Dithered { j.max(1e-300).ln() } else { j };
         if !self.hp_ready {
             // The high-pass starts from the settled cost, so the search starts without a jolt.
             self.hp_state = signal;
@@ -406,7 +416,11 @@ impl Seeker {
                     // Demodulation with sin for p1 and cos for p2 (the paper's fig. 5), then a
                     // critically damped second-order low-pass at the channel's own frequency
                     // (a 90° lag there), integrated semi-implicitly.
-                    let demod = if k_ch == 0 { (c.dither_frequency * ts).sin() } else { (c.dither_frequency * ts).cos() };
+                    let demod = if k_ch == 0 {
+                        (c.dither_frequency * ts).sin()
+                    } else {
+                        (c.dither_frequency * ts).cos()
+                    };
                     let wl = c.dither_frequency;
                     let [x, v] = self.lp[k_ch];
                     let a = wl * wl * (xi * demod - x) - 2.0 * wl * v;
@@ -562,8 +576,13 @@ mod tests {
     /// Mode-2 parameters for the static map, those of the paper study (`cargo xtask
     /// paper`): demodulation periods 200 s and 1000 s, excursions of 2 m and 0.12 rad.
     fn paper_loop_params() -> Params {
-        let mut p =
-            Params { mode: Mode::PaperLoop, penalty: (1.0f64 / 11.5).exp(), response_lag: 0.0, highpass_frequency: 0.0005, ..Params::default() };
+        let mut p = Params {
+            mode: Mode::PaperLoop,
+            penalty: (1.0f64 / 11.5).exp(),
+            response_lag: 0.0,
+            highpass_frequency: 0.0005,
+            ..Params::default()
+        };
         p.channels[0].dither_frequency = 2.0 * std::f64::consts::PI / 200.0;
         p.channels[1].dither_frequency = 2.0 * std::f64::consts::PI / 1000.0;
         p.channels[0].gain = Channel::paper_loop_gain(2.0, p.channels[0].dither_frequency);
@@ -603,8 +622,10 @@ mod tests {
 
     #[test]
     fn log_scale_channel_commands_powers_of_ten_and_penalises_z() {
-        let mut p = Params { penalty: 1.0, z_reference: 2.0, start_delay: 1e9, ..Params::default() };
-        p.channels[0] = Channel { initial: 6.0, min: 4.0, max: 9.0, log_scale: true, ..p.channels[0] };
+        let mut p =
+            Params { penalty: 1.0, z_reference: 2.0, start_delay: 1e9, ..Params::default() };
+        p.channels[0] =
+            Channel { initial: 6.0, min: 4.0, max: 9.0, log_scale: true, ..p.channels[0] };
         let mut s = Seeker::new(p, 0.0);
         for i in 0..20_000 {
             let t = i as f64 * 0.05;

@@ -3,7 +3,10 @@
 use crate::es::{Channel, Mode, Params, Seeker};
 pub use crate::es::{FAST_PHASE, WORK_FAR_PHASE};
 use fmi2_export::vars::Variable;
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values, VarType};
+use fmi2_export::{
+    BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values,
+    VarType,
+};
 use serde::{Deserialize, Serialize};
 
 struct ChannelVars {
@@ -88,7 +91,13 @@ fmi2_export::declare_variables! {
     }
 }
 
-fn channel(b: &mut ModelBuilder, n: usize, c: &Channel, what: &str, unit: &'static str) -> ChannelVars {
+fn channel(
+    b: &mut ModelBuilder,
+    n: usize,
+    c: &Channel,
+    what: &str,
+    unit: &'static str,
+) -> ChannelVars {
     let p = format!("p{n}");
     ChannelVars {
         initial: b.real(&format!("{p}.initial")).parameter(c.initial).unit(unit).desc(&format!("initial value of {what}")).add(),
@@ -234,7 +243,9 @@ impl Model for ExtremumSeeking {
         match &self.seeker {
             Some(s) => match s.non_finite() {
                 Some(what) => Err(format!("the seeker's {what} is not finite")),
-                None if !s.t.is_finite() || !(s.p.max_dt > 0.0) => Err("the seeker's time or update interval is not finite".into()),
+                None if !s.t.is_finite() || !(s.p.max_dt > 0.0) => {
+                    Err("the seeker's time or update interval is not finite".into())
+                }
                 None => Ok(()),
             },
             None => Ok(()),
@@ -258,7 +269,10 @@ impl Model for ExtremumSeeking {
         }
         s.step_with(v.real(x.y), [v.real(x.z[0]), v.real(x.z[1])], h);
         if let Some(what) = s.non_finite() {
-            return Err(ModelError::error(format!("the seeker's {what} is no longer finite at t = {}", s.t)));
+            return Err(ModelError::error(format!(
+                "the seeker's {what} is no longer finite at t = {}",
+                s.t
+            )));
         }
         Ok(StepOutcome::Continue)
     }
@@ -275,7 +289,8 @@ mod tests {
     fn instance() -> (Instance<ExtremumSeeking>, Arc<Mutex<Vec<String>>>) {
         let lines = Arc::new(Mutex::new(Vec::new()));
         let to = Arc::clone(&lines);
-        let sink: Sink = Box::new(move |_, _, m: &str| to.lock().expect("the log's lock").push(m.to_string()));
+        let sink: Sink =
+            Box::new(move |_, _, m: &str| to.lock().expect("the log's lock").push(m.to_string()));
         (Instance::new(Logger::with_sink(Some(sink), false, true), None), lines)
     }
 
@@ -289,16 +304,29 @@ mod tests {
         for name in ["z.reference", "p1.ditherAmplitude", "p2.ditherAmplitude"] {
             let (mut inst, lines) = instance();
             let before = inst.sim.values.clone();
-            assert_eq!(inst.set(&[vr(name)], &[5e-324], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2Error);
+            assert_eq!(
+                inst.set(&[vr(name)], &[5e-324], "fmi2SetReal"),
+                fmi2_export::fmi2_abi::fmi2Status::fmi2Error
+            );
             let log = lines.lock().expect("the log's lock").clone();
-            assert!(log.iter().any(|l| l.contains(&format!("fmi2SetReal: {name} = 5e-324 refused")) && l.contains("overflow")), "{log:?}");
+            assert!(
+                log.iter().any(|l| l.contains(&format!("fmi2SetReal: {name} = 5e-324 refused"))
+                    && l.contains("overflow")),
+                "{log:?}"
+            );
             assert!(inst.sim.values == before, "nothing of a refused call is applied");
             // 0 switches the term off (z.reference) and 1e-100 is accepted.
             let (mut inst, _) = instance();
-            assert_eq!(inst.set(&[vr(name)], &[SMALLEST], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK);
+            assert_eq!(
+                inst.set(&[vr(name)], &[SMALLEST], "fmi2SetReal"),
+                fmi2_export::fmi2_abi::fmi2Status::fmi2OK
+            );
         }
         let (mut inst, _) = instance();
-        assert_eq!(inst.set(&[vr("z.reference")], &[0.0], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK);
+        assert_eq!(
+            inst.set(&[vr("z.reference")], &[0.0], "fmi2SetReal"),
+            fmi2_export::fmi2_abi::fmi2Status::fmi2OK
+        );
         let p = Params { z_reference: 5e-324, ..Params::default() };
         assert!(p.check().is_err_and(|e| e.contains("z.reference")));
     }
@@ -309,7 +337,11 @@ mod tests {
     fn initialized(sets: &[(&str, f64)]) -> (Instance<ExtremumSeeking>, Arc<Mutex<Vec<String>>>) {
         let (mut inst, lines) = instance();
         for &(name, x) in sets {
-            assert_eq!(inst.set(&[vr(name)], &[x], "fmi2SetReal"), fmi2_export::fmi2_abi::fmi2Status::fmi2OK, "{name}");
+            assert_eq!(
+                inst.set(&[vr(name)], &[x], "fmi2SetReal"),
+                fmi2_export::fmi2_abi::fmi2Status::fmi2OK,
+                "{name}"
+            );
         }
         inst.setup_experiment(None, 0.0, None);
         inst.enter_initialization_mode();
@@ -323,7 +355,10 @@ mod tests {
         let (mut inst, lines) = initialized(&[]);
         assert_eq!(inst.do_step(0.0, 1e6), fmi2_export::fmi2_abi::fmi2Status::fmi2Error);
         let log = lines.lock().expect("the log's lock").clone();
-        assert!(log.iter().any(|l| l.contains("1.000e7 updates") && l.contains("units of work")), "{log:?}");
+        assert!(
+            log.iter().any(|l| l.contains("1.000e7 updates") && l.contains("units of work")),
+            "{log:?}"
+        );
         assert_eq!(inst.sim.time, 0.0, "nothing of the refused step is taken");
         // The bound counts updates: the largest step takes MAX_WORK of them...
         let s = inst.sim.model.seeker.as_ref().expect("initialized");
@@ -349,9 +384,17 @@ mod tests {
         for _ in 0..2000 {
             s.step(0.0, 10.0);
         }
-        assert_eq!(s.amplitude(), 0.0, "the squared amplitude decays to zero, not to a subnormal number");
+        assert_eq!(
+            s.amplitude(),
+            0.0,
+            "the squared amplitude decays to zero, not to a subnormal number"
+        );
         s.step_with(1e-160, [1e-160, 0.0], 1.0);
-        assert_eq!((s.amplitude(), s.z_amplitude(0)), (0.0, 0.0), "a square below the smallest normal number counts as zero");
+        assert_eq!(
+            (s.amplitude(), s.z_amplitude(0)),
+            (0.0, 0.0),
+            "a square below the smallest normal number counts as zero"
+        );
         // A bound of a subnormal value still holds: the estimate is flushed before its clamp.
         let mut p = Params { start_delay: 0.0, ..Params::default() };
         p.channels[1].min = 1e-310;
@@ -366,7 +409,8 @@ mod tests {
 
     #[test]
     fn the_smallest_divisor_keeps_the_cost_finite_at_the_largest_signals() {
-        let mut p = Params { z_reference: SMALLEST, start_delay: 0.0, penalty: 1.0, ..Params::default() };
+        let mut p =
+            Params { z_reference: SMALLEST, start_delay: 0.0, penalty: 1.0, ..Params::default() };
         p.channels[0].dither_amplitude = SMALLEST;
         p.check().expect("the smallest divisors are accepted");
         let mut s = Seeker::new(p, 0.0);
@@ -385,7 +429,11 @@ mod tests {
     /// `cargo xtask model-descriptions` regenerates the committed file.
     #[test]
     fn committed_model_description_is_current() {
-        fmi3_export::check_committed(ExtremumSeeking::info(), concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
+        fmi3_export::check_committed(
+            ExtremumSeeking::info(),
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription"),
+        )
+        .unwrap();
     }
 
     #[test]

@@ -74,7 +74,17 @@ impl Lqr {
         for (j, x) in x_eq.iter_mut().enumerate() {
             *x = xe[j];
         }
-        Ok((Lqr { k, x_eq, omega0: p.wave.omega0, gain: p.wave.gain, tc_phase: cm.tc_phase, residual: sol.relative_residual }, cm))
+        Ok((
+            Lqr {
+                k,
+                x_eq,
+                omega0: p.wave.omega0,
+                gain: p.wave.gain,
+                tc_phase: cm.tc_phase,
+                residual: sol.relative_residual,
+            },
+            cm,
+        ))
     }
 
     /// The model state from measurements.

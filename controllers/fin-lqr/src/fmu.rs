@@ -1,7 +1,9 @@
 //! The FinLqr FMU: variables of docs/interfaces.md; the gain is designed at initialization.
 
 use crate::design::{fin_area, DesignParams, Lqr, Measurements};
-use fmi2_export::{BoolVar, Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use fmi2_export::{
+    BoolVar, Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values,
+};
 use serde::{Deserialize, Serialize};
 use ship_ramp_ship::control_model::{WaveFilter, N};
 use ship_ramp_ship::hull::HullParams;
@@ -99,7 +101,11 @@ fn measurement_vars(b: &mut ModelBuilder, v: &str) -> [RealVar; 4] {
         b.real(&format!("{v}.heave")).input(0.0).unit("m").desc("measured heave about rest").add(),
         b.real(&format!("{v}.pitch")).input(0.0).unit("rad").desc("measured pitch").add(),
         b.real(&format!("{v}.heaveRate")).input(0.0).unit("m/s").desc("measured heave rate").add(),
-        b.real(&format!("{v}.pitchRate")).input(0.0).unit("rad/s").desc("measured pitch rate").add(),
+        b.real(&format!("{v}.pitchRate"))
+            .input(0.0)
+            .unit("rad/s")
+            .desc("measured pitch rate")
+            .add(),
     ]
 }
 
@@ -126,11 +132,21 @@ pub fn design_params(v: &Values) -> DesignParams {
     DesignParams {
         t_craft: hull_params(v, &x.hulls[T_CRAFT], rho),
         sea_base: hull_params(v, &x.hulls[SEA_BASE], rho),
-        ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
+        ramp: RampParams {
+            width: v.real(x.ramp_width),
+            mass_per_length: v.real(x.ramp_mpl),
+            thickness: v.real(x.ramp_thickness),
+        },
         length: v.real(x.ramp_length),
         joints: [
-            SpringDamper { k: [0.0, v.real(x.joint_k[SEA_BASE]), 0.0], c: [0.0, v.real(x.joint_c[SEA_BASE]), 0.0] },
-            SpringDamper { k: [0.0, v.real(x.joint_k[T_CRAFT]), 0.0], c: [0.0, v.real(x.joint_c[T_CRAFT]), 0.0] },
+            SpringDamper {
+                k: [0.0, v.real(x.joint_k[SEA_BASE]), 0.0],
+                c: [0.0, v.real(x.joint_c[SEA_BASE]), 0.0],
+            },
+            SpringDamper {
+                k: [0.0, v.real(x.joint_k[T_CRAFT]), 0.0],
+                c: [0.0, v.real(x.joint_c[T_CRAFT]), 0.0],
+            },
         ],
         wave: WaveFilter { omega0, lambda, gain: 2.0 * lambda * omega0 * v.real(x.sigma) },
         q: v.real(x.q),
@@ -141,8 +157,18 @@ pub fn design_params(v: &Values) -> DesignParams {
 fn measurements(v: &Values) -> Measurements {
     let x = vars();
     Measurements {
-        sb: [v.real(x.meas_sb[0]), v.real(x.meas_sb[1]), v.real(x.meas_sb[2]), v.real(x.meas_sb[3])],
-        tc: [v.real(x.meas_tc[0]), v.real(x.meas_tc[1]), v.real(x.meas_tc[2]), v.real(x.meas_tc[3])],
+        sb: [
+            v.real(x.meas_sb[0]),
+            v.real(x.meas_sb[1]),
+            v.real(x.meas_sb[2]),
+            v.real(x.meas_sb[3]),
+        ],
+        tc: [
+            v.real(x.meas_tc[0]),
+            v.real(x.meas_tc[1]),
+            v.real(x.meas_tc[2]),
+            v.real(x.meas_tc[3]),
+        ],
         eta_sb: v.real(x.eta_sb),
         eta_tc: v.real(x.eta_tc),
     }
@@ -178,7 +204,8 @@ impl Model for FinLqr {
     }
     fn initialize(&mut self, v: &Values, t0: f64, _ctx: &Ctx) -> Result<(), ModelError> {
         let p = design_params(v);
-        let (l, _) = Lqr::design(&p).map_err(|e| ModelError::error(format!("the LQR design failed: {e}")))?;
+        let (l, _) = Lqr::design(&p)
+            .map_err(|e| ModelError::error(format!("the LQR design failed: {e}")))?;
         self.lqr = Some(l);
         self.t = t0;
         self.peak_force = 0.0;
@@ -201,7 +228,9 @@ impl Model for FinLqr {
     }
     fn check_state(&self) -> Result<(), String> {
         let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
-        let lqr_ok = self.lqr.as_ref().is_none_or(|l| finite(&l.k) && finite(&l.x_eq) && finite(&[l.omega0, l.gain, l.tc_phase]));
+        let lqr_ok = self.lqr.as_ref().is_none_or(|l| {
+            finite(&l.k) && finite(&l.x_eq) && finite(&[l.omega0, l.gain, l.tc_phase])
+        });
         if lqr_ok && finite(&[self.t, self.peak_force]) {
             Ok(())
         } else {
@@ -224,7 +253,11 @@ mod tests {
 
     #[test]
     fn committed_model_description_is_current() {
-        fmi3_export::check_committed(FinLqr::info(), concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
+        fmi3_export::check_committed(
+            FinLqr::info(),
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription"),
+        )
+        .unwrap();
     }
 
     #[test]

@@ -30,10 +30,18 @@ pub struct Care {
     pub relative_residual: f64,
 }
 
-pub fn residual(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>, x: &DMatrix<f64>) -> f64 {
+pub fn residual(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+    x: &DMatrix<f64>,
+) -> f64 {
     let rinv = r.clone().try_inverse().unwrap_or_else(|| DMatrix::zeros(r.nrows(), r.ncols()));
     let res = a.transpose() * x + x * a - x * b * &rinv * b.transpose() * x + q;
-    let scale = (q.norm() + (a.transpose() * x).norm() + (x * b * &rinv * b.transpose() * x).norm()).max(1e-300);
+    let scale =
+        (q.norm() + (a.transpose() * x).norm() + (x * b * &rinv * b.transpose() * x).norm())
+            .max(1e-300);
     res.norm() / scale
 }
 
@@ -57,11 +65,22 @@ fn lyapunov(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     Some((&x + x.transpose()) * 0.5)
 }
 
-pub fn solve(a: &DMatrix<f64>, b: &DMatrix<f64>, q: &DMatrix<f64>, r: &DMatrix<f64>) -> Result<Care, CareError> {
+pub fn solve(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<Care, CareError> {
     let n = a.nrows();
     let m = b.ncols();
     if a.ncols() != n || b.nrows() != n || q.shape() != (n, n) || r.shape() != (m, m) {
-        return Err(CareError::Shape(format!("A {:?}, B {:?}, Q {:?}, R {:?}", a.shape(), b.shape(), q.shape(), r.shape())));
+        return Err(CareError::Shape(format!(
+            "A {:?}, B {:?}, Q {:?}, R {:?}",
+            a.shape(),
+            b.shape(),
+            q.shape(),
+            r.shape()
+        )));
     }
     let rsym = (r + r.transpose()) * 0.5;
     let chol = rsym.clone().cholesky().ok_or(CareError::RNotPositive)?;
@@ -146,17 +165,26 @@ mod tests {
         let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
         let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
         let s = solve(&a, &b, &DMatrix::identity(2, 2), &DMatrix::identity(1, 1)).unwrap();
-        assert!((s.k[(0, 0)] - 1.0).abs() < 1e-12 && (s.k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12, "{}", s.k);
+        assert!(
+            (s.k[(0, 0)] - 1.0).abs() < 1e-12 && (s.k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12,
+            "{}",
+            s.k
+        );
         assert!(s.relative_residual < RESIDUAL_TOL);
     }
 
     #[test]
     fn lightly_damped_oscillators_with_rank_one_weights() {
         // Like the ship model: two lightly damped modes, Q = cᵀc of one output.
-        let a = DMatrix::from_row_slice(4, 4, &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0, 0.2, -0.05, 0.0, 0.3, -4.0, 0.0, -0.1]);
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0, 0.2, -0.05, 0.0, 0.3, -4.0, 0.0, -0.1],
+        );
         let b = DMatrix::from_row_slice(4, 1, &[0.0, 0.0, 0.0, 1e-3]);
         let c = DMatrix::from_row_slice(1, 4, &[1.0, -1.0, 0.0, 0.0]);
-        let s = solve(&a, &b, &(c.transpose() * &c * 1e4), &DMatrix::from_element(1, 1, 1e-6)).unwrap();
+        let s =
+            solve(&a, &b, &(c.transpose() * &c * 1e4), &DMatrix::from_element(1, 1, 1e-6)).unwrap();
         assert!(s.relative_residual < RESIDUAL_TOL, "{}", s.relative_residual);
     }
 
@@ -171,6 +199,9 @@ mod tests {
     #[test]
     fn r_must_be_positive() {
         let a = DMatrix::identity(1, 1);
-        assert_eq!(solve(&a, &a, &a, &DMatrix::from_element(1, 1, -1.0)).unwrap_err(), CareError::RNotPositive);
+        assert_eq!(
+            solve(&a, &a, &a, &DMatrix::from_element(1, 1, -1.0)).unwrap_err(),
+            CareError::RNotPositive
+        );
     }
 }

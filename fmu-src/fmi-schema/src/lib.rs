@@ -432,7 +432,10 @@ impl ModelDescription {
             fmi_version: "2.0".into(),
             model_name: model_name.into(),
             guid: guid.into(),
-            co_simulation: Some(CoSimulation { model_identifier: model_name.into(), ..Default::default() }),
+            co_simulation: Some(CoSimulation {
+                model_identifier: model_name.into(),
+                ..Default::default()
+            }),
             ..Default::default()
         }
     }
@@ -440,7 +443,8 @@ impl ModelDescription {
     /// The items of an Enumeration variable's type as "1 = linear, 2 = square" (None for
     /// other variables or an undeclared type).
     pub fn enumeration_items(&self, v: &ScalarVariable) -> Option<String> {
-        let items: Vec<String> = self.enumeration_item_values(v).iter().map(|(n, i)| format!("{i} = {n}")).collect();
+        let items: Vec<String> =
+            self.enumeration_item_values(v).iter().map(|(n, i)| format!("{i} = {n}")).collect();
         (!items.is_empty()).then(|| items.join(", "))
     }
 
@@ -451,7 +455,9 @@ impl ModelDescription {
             return Vec::new();
         };
         let st = self.type_definitions.iter().flat_map(|t| &t.simple_types).find(|t| t.name == ty);
-        st.and_then(|t| t.enumeration.as_ref()).map(|e| e.items.iter().map(|i| (i.name.clone(), i.value)).collect()).unwrap_or_default()
+        st.and_then(|t| t.enumeration.as_ref())
+            .map(|e| e.items.iter().map(|i| (i.name.clone(), i.value)).collect())
+            .unwrap_or_default()
     }
 
     /// The variable of a name.
@@ -461,20 +467,28 @@ impl ModelDescription {
 
     /// The outputs a master can exchange (an FMI 3.0 array output is left out).
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.model_variables.variables.iter().filter(|v| v.causality() == Causality::Output && v.unsupported.is_none())
+        self.model_variables
+            .variables
+            .iter()
+            .filter(|v| v.causality() == Causality::Output && v.unsupported.is_none())
     }
 
     /// The Co-Simulation model identifier, checked to be what FMI 2.0 allows (a C
     /// identifier, §2.2.1): it names the binary's file, so anything else (`../x`, `/lib/x`)
     /// could point a master at a library outside the archive.
     pub fn model_identifier(&self) -> Result<&str> {
-        let id = self
-            .co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.as_str())
-            .ok_or_else(|| Error { line: None, msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs".into() })?;
+        let id =
+            self.co_simulation.as_ref().map(|c| c.model_identifier.as_str()).ok_or_else(|| {
+                Error {
+                    line: None,
+                    msg:
+                        "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs"
+                            .into(),
+                }
+            })?;
         let mut chars = id.chars();
-        let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+        let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !ok {
             return Err(Error {
                 line: None,

@@ -23,9 +23,10 @@ fn err(n: Node, msg: String) -> Error {
 pub fn document(text: &str) -> Result<Document<'_>> {
     Document::parse(text).map_err(|e| match e {
         // Reported at the root's start; the end of the text is where the reader stopped.
-        roxmltree::Error::UnclosedRootNode => {
-            Error { line: Some(line_of(text, text.len())), msg: "not well-formed XML: the document ends before its elements are closed".into() }
-        }
+        roxmltree::Error::UnclosedRootNode => Error {
+            line: Some(line_of(text, text.len())),
+            msg: "not well-formed XML: the document ends before its elements are closed".into(),
+        },
         e => Error { line: Some(e.pos().row as usize), msg: format!("not well-formed XML: {e}") },
     })
 }
@@ -44,7 +45,9 @@ fn children<'a, 'i: 'a>(n: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item = 
 }
 
 fn need(n: Node, a: &str) -> Result<String> {
-    n.attribute(a).map(str::to_string).ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
+    n.attribute(a)
+        .map(str::to_string)
+        .ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
 }
 
 fn text(n: Node, a: &str) -> Option<String> {
@@ -66,16 +69,33 @@ fn real(n: Node, a: &str, what: &dyn Fn() -> String) -> Result<Option<f64>> {
         "INF" => Ok(Some(f64::INFINITY)),
         "-INF" => Ok(Some(f64::NEG_INFINITY)),
         "NaN" => Ok(Some(f64::NAN)),
-        _ => t.parse().map(Some).map_err(|_| err(n, format!("{}{a}=\"{t}\" is not a valid Real value", what()))),
+        _ => t
+            .parse()
+            .map(Some)
+            .map_err(|_| err(n, format!("{}{a}=\"{t}\" is not a valid Real value", what()))),
     }
 }
 
-fn integer<T: std::str::FromStr>(n: Node, a: &str, what: &dyn Fn() -> String, kind: &str) -> Result<Option<T>> {
+fn integer<T: std::str::FromStr>(
+    n: Node,
+    a: &str,
+    what: &dyn Fn() -> String,
+    kind: &str,
+) -> Result<Option<T>> {
     let Some(t) = n.attribute(a) else { return Ok(None) };
-    t.trim().parse().map(Some).map_err(|_| err(n, format!("{}{a}=\"{}\" is not a valid {kind} value", what(), t.trim())))
+    t.trim()
+        .parse()
+        .map(Some)
+        .map_err(|_| err(n, format!("{}{a}=\"{}\" is not a valid {kind} value", what(), t.trim())))
 }
 
-fn schema<T: Copy + std::fmt::Display>(n: Node, a: &str, parse: fn(&str) -> Option<T>, all: &[T], name: &str) -> Result<Option<T>> {
+fn schema<T: Copy + std::fmt::Display>(
+    n: Node,
+    a: &str,
+    parse: fn(&str) -> Option<T>,
+    all: &[T],
+    name: &str,
+) -> Result<Option<T>> {
     let Some(t) = n.attribute(a) else { return Ok(None) };
     parse(t.trim()).map(Some).ok_or_else(|| {
         let allowed: Vec<String> = all.iter().map(|v| format!("\"{v}\"")).collect();
@@ -94,28 +114,54 @@ impl ModelDescription {
     pub fn from_document(doc: &Document) -> Result<Self> {
         let root = doc.root_element();
         if root.tag_name().name() != "fmiModelDescription" {
-            return Err(err(root, format!("the root element is <{}>, not <fmiModelDescription>", root.tag_name().name())));
+            return Err(err(
+                root,
+                format!(
+                    "the root element is <{}>, not <fmiModelDescription>",
+                    root.tag_name().name()
+                ),
+            ));
         }
         let fmi_version = need(root, "fmiVersion")?;
         let v = fmi_version.trim();
         if v != "2.0" {
             let which = match v.split('.').next() {
                 Some("1") => format!("an FMI 1.0 FMU (fmiVersion \"{v}\")"),
-                Some("3") => format!("an FMI 3.0 FMU (fmiVersion \"{v}\"), which this reader does not read"),
+                Some("3") => {
+                    format!("an FMI 3.0 FMU (fmiVersion \"{v}\"), which this reader does not read")
+                }
                 _ => format!("an FMU of fmiVersion \"{v}\""),
             };
-            return Err(err(root, format!("this is {which}; the FMI 2.0 reader reads fmiVersion \"2.0\"")));
+            return Err(err(
+                root,
+                format!("this is {which}; the FMI 2.0 reader reads fmiVersion \"2.0\""),
+            ));
         }
         let co_simulation = match child(root, "CoSimulation") {
             Some(cs) => Some(CoSimulation {
                 model_identifier: need(cs, "modelIdentifier")?,
                 needs_execution_tool: boolean(cs, "needsExecutionTool")?,
-                can_handle_variable_communication_step_size: boolean(cs, "canHandleVariableCommunicationStepSize")?,
+                can_handle_variable_communication_step_size: boolean(
+                    cs,
+                    "canHandleVariableCommunicationStepSize",
+                )?,
                 can_interpolate_inputs: boolean(cs, "canInterpolateInputs")?,
-                max_output_derivative_order: integer(cs, "maxOutputDerivativeOrder", &String::new, "unsigned")?.unwrap_or(0),
+                max_output_derivative_order: integer(
+                    cs,
+                    "maxOutputDerivativeOrder",
+                    &String::new,
+                    "unsigned",
+                )?
+                .unwrap_or(0),
                 can_run_asynchronuously: boolean(cs, "canRunAsynchronuously")?,
-                can_be_instantiated_only_once_per_process: boolean(cs, "canBeInstantiatedOnlyOncePerProcess")?,
-                can_not_use_memory_management_functions: boolean(cs, "canNotUseMemoryManagementFunctions")?,
+                can_be_instantiated_only_once_per_process: boolean(
+                    cs,
+                    "canBeInstantiatedOnlyOncePerProcess",
+                )?,
+                can_not_use_memory_management_functions: boolean(
+                    cs,
+                    "canNotUseMemoryManagementFunctions",
+                )?,
                 can_get_and_set_fmu_state: boolean(cs, "canGetAndSetFMUstate")?,
                 can_serialize_fmu_state: boolean(cs, "canSerializeFMUstate")?,
                 provides_directional_derivative: boolean(cs, "providesDirectionalDerivative")?,
@@ -124,13 +170,17 @@ impl ModelDescription {
         };
         let unit_definitions = unit_definitions(root)?;
         let type_definitions = match child(root, "TypeDefinitions") {
-            Some(td) => Some(TypeDefinitions { simple_types: children(td, "SimpleType").map(simple_type).collect::<Result<_>>()? }),
+            Some(td) => Some(TypeDefinitions {
+                simple_types: children(td, "SimpleType").map(simple_type).collect::<Result<_>>()?,
+            }),
             None => None,
         };
         let log_categories = match child(root, "LogCategories") {
             Some(lc) => Some(
                 children(lc, "Category")
-                    .map(|c| Ok(Category { name: need(c, "name")?, description: text(c, "description") }))
+                    .map(|c| {
+                        Ok(Category { name: need(c, "name")?, description: text(c, "description") })
+                    })
                     .collect::<Result<_>>()?,
             ),
             None => None,
@@ -156,7 +206,10 @@ impl ModelDescription {
             let name = v.attribute("name").unwrap_or_default();
             if let Some(first) = names.insert(name, v.range().start) {
                 let first = doc.text_pos_at(first).row;
-                return Err(err(v, format!("variable \"{name}\" is declared twice (first at line {first})")));
+                return Err(err(
+                    v,
+                    format!("variable \"{name}\" is declared twice (first at line {first})"),
+                ));
             }
             variables.push(sv);
         }
@@ -177,7 +230,10 @@ impl ModelDescription {
                 .collect::<Result<_>>()?;
             Ok(Some(Unknowns { unknowns }))
         };
-        let model_structure = ModelStructure { outputs: unknowns("Outputs")?, initial_unknowns: unknowns("InitialUnknowns")? };
+        let model_structure = ModelStructure {
+            outputs: unknowns("Outputs")?,
+            initial_unknowns: unknowns("InitialUnknowns")?,
+        };
         Ok(ModelDescription {
             fmi_version,
             model_name: need(root, "modelName")?,
@@ -186,7 +242,12 @@ impl ModelDescription {
             generation_tool: text(root, "generationTool"),
             generation_date_and_time: text(root, "generationDateAndTime"),
             variable_naming_convention: text(root, "variableNamingConvention"),
-            number_of_event_indicators: integer(root, "numberOfEventIndicators", &String::new, "unsigned")?,
+            number_of_event_indicators: integer(
+                root,
+                "numberOfEventIndicators",
+                &String::new,
+                "unsigned",
+            )?,
             co_simulation,
             unit_definitions,
             type_definitions,
@@ -202,7 +263,9 @@ impl ModelDescription {
 /// write alike (FMI 3.0's `inverse` display units aside).
 pub fn unit_definitions(root: Node) -> Result<Option<UnitDefinitions>> {
     match child(root, "UnitDefinitions") {
-        Some(ud) => Ok(Some(UnitDefinitions { units: children(ud, "Unit").map(unit).collect::<Result<_>>()? })),
+        Some(ud) => Ok(Some(UnitDefinitions {
+            units: children(ud, "Unit").map(unit).collect::<Result<_>>()?,
+        })),
         None => Ok(None),
     }
 }
@@ -221,27 +284,46 @@ fn unit(u: Node) -> Result<Unit> {
         None => None,
     };
     let display_units = children(u, "DisplayUnit")
-        .map(|d| Ok(DisplayUnit { name: need(d, "name")?, factor: real(d, "factor", &String::new)?, offset: real(d, "offset", &String::new)? }))
+        .map(|d| {
+            Ok(DisplayUnit {
+                name: need(d, "name")?,
+                factor: real(d, "factor", &String::new)?,
+                offset: real(d, "offset", &String::new)?,
+            })
+        })
         .collect::<Result<_>>()?;
     Ok(Unit { name: need(u, "name")?, base_unit, display_units })
 }
 
 fn simple_type(t: Node) -> Result<SimpleType> {
     let name = need(t, "name")?;
-    let element = t.children().find(|c| c.is_element()).ok_or_else(|| err(t, format!("simple type \"{name}\" has no type element")))?;
+    let element = t
+        .children()
+        .find(|c| c.is_element())
+        .ok_or_else(|| err(t, format!("simple type \"{name}\" has no type element")))?;
     let (base, enumeration) = match element.tag_name().name() {
         "Enumeration" => {
             let items = children(element, "Item")
                 .map(|i| {
-                    let value = integer(i, "value", &String::new, "Integer")?.ok_or_else(|| err(i, "<Item> has no value attribute".into()))?;
-                    Ok(EnumItem { name: need(i, "name")?, value, description: text(i, "description") })
+                    let value = integer(i, "value", &String::new, "Integer")?
+                        .ok_or_else(|| err(i, "<Item> has no value attribute".into()))?;
+                    Ok(EnumItem {
+                        name: need(i, "name")?,
+                        value,
+                        description: text(i, "description"),
+                    })
                 })
                 .collect::<Result<_>>()?;
             (None, Some(EnumerationType { items }))
         }
         other => match VarType::parse(other) {
             Some(ty) => (Some(ty), None),
-            None => return Err(err(element, format!("simple type \"{name}\": <{other}> is not a type element"))),
+            None => {
+                return Err(err(
+                    element,
+                    format!("simple type \"{name}\": <{other}> is not a type element"),
+                ))
+            }
         },
     };
     Ok(SimpleType { name, description: text(t, "description"), base, enumeration })
@@ -250,8 +332,14 @@ fn simple_type(t: Node) -> Result<SimpleType> {
 fn scalar_variable(v: Node) -> Result<ScalarVariable> {
     let name = need(v, "name")?;
     let vr = need(v, "valueReference")?;
-    let value_reference =
-        vr.trim().parse::<u32>().map_err(|_| err(v, format!("variable \"{name}\": valueReference \"{vr}\" is not an unsigned 32-bit number")))?;
+    let value_reference = vr.trim().parse::<u32>().map_err(|_| {
+        err(
+            v,
+            format!(
+                "variable \"{name}\": valueReference \"{vr}\" is not an unsigned 32-bit number"
+            ),
+        )
+    })?;
     let mut sv = ScalarVariable {
         name: name.clone(),
         value_reference,
@@ -293,18 +381,29 @@ fn scalar_variable(v: Node) -> Result<ScalarVariable> {
                 let start = text(e, "start");
                 if let Some(s) = &start {
                     if !matches!(s.trim(), "true" | "false" | "1" | "0") {
-                        return Err(err(e, format!("{}start=\"{s}\" is not a valid Boolean value", what())));
+                        return Err(err(
+                            e,
+                            format!("{}start=\"{s}\" is not a valid Boolean value", what()),
+                        ));
                     }
                 }
                 sv.boolean = Some(BoolAttrs { start })
             }
-            "String" => sv.string = Some(StrAttrs { declared_type: text(e, "declaredType"), start: text(e, "start") }),
+            "String" => {
+                sv.string = Some(StrAttrs {
+                    declared_type: text(e, "declaredType"),
+                    start: text(e, "start"),
+                })
+            }
             _ => continue,
         }
         n += 1;
     }
     if n != 1 {
-        return Err(err(v, format!("variable \"{name}\" must have exactly one type element (it has {n})")));
+        return Err(err(
+            v,
+            format!("variable \"{name}\" must have exactly one type element (it has {n})"),
+        ));
     }
     Ok(sv)
 }
@@ -322,7 +421,10 @@ mod tests {
         assert_eq!(md.model_variables.variables.len(), 100_001);
         let dup = text.replacen("name=\"p99999\"", "name=\"p5\"", 1);
         let e = ModelDescription::parse(&dup).unwrap_err().to_string();
-        assert!(e.contains("line 100004") && e.contains("declared twice (first at line 10)"), "{e}");
+        assert!(
+            e.contains("line 100004") && e.contains("declared twice (first at line 10)"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -342,20 +444,39 @@ mod tests {
     #[test]
     fn bad_attributes_name_the_line_and_the_variable() {
         assert!(ModelDescription::parse(ES).is_ok());
-        refused(&ES.replacen("valueReference=\"1\"", "valueReference=\"-5\"", 1), "valueReference \"-5\" is not an unsigned");
-        refused(&ES.replacen("start=\"0.0\"", "start=\"abc\"", 1), "start=\"abc\" is not a valid Real value");
+        refused(
+            &ES.replacen("valueReference=\"1\"", "valueReference=\"-5\"", 1),
+            "valueReference \"-5\" is not an unsigned",
+        );
+        refused(
+            &ES.replacen("start=\"0.0\"", "start=\"abc\"", 1),
+            "start=\"abc\" is not a valid Real value",
+        );
         refused(&ES.replacen("name=\"p1.initial\"", "name=\"y\"", 1), "is declared twice");
         refused(&ES.replacen("causality=\"input\"", "causality=input", 1), "not well-formed XML");
-        refused(&ES.replacen("causality=\"input\"", "causality=\"Input\"", 1), "causality \"Input\" is none of \"parameter\"");
-        refused(&ES.replacen("<Unknown index=\"", "<Unknown index=\"9", 1), "is not the index of a variable");
-        refused(&ES.replacen("canGetAndSetFMUstate=\"true\"", "canGetAndSetFMUstate=\"yes\"", 1), "is not a boolean");
+        refused(
+            &ES.replacen("causality=\"input\"", "causality=\"Input\"", 1),
+            "causality \"Input\" is none of \"parameter\"",
+        );
+        refused(
+            &ES.replacen("<Unknown index=\"", "<Unknown index=\"9", 1),
+            "is not the index of a variable",
+        );
+        refused(
+            &ES.replacen("canGetAndSetFMUstate=\"true\"", "canGetAndSetFMUstate=\"yes\"", 1),
+            "is not a boolean",
+        );
         refused(&ES.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"", 1), "an FMI 1.0 FMU");
     }
 
     #[test]
     fn an_integer_start_must_fit_in_32_bits() {
-        let text = synthetic_description(1).replace("<Real start=\"1\"/>", "<Integer start=\"4294967296\"/>");
+        let text = synthetic_description(1)
+            .replace("<Real start=\"1\"/>", "<Integer start=\"4294967296\"/>");
         let e = ModelDescription::parse(&text).unwrap_err().to_string();
-        assert!(e.contains("variable \"p0\": start=\"4294967296\" is not a valid Integer value"), "{e}");
+        assert!(
+            e.contains("variable \"p0\": start=\"4294967296\" is not a valid Integer value"),
+            "{e}"
+        );
     }
 }

@@ -67,7 +67,11 @@ impl ModelDescription {
         attr(&mut root, "generationTool", self.generation_tool.as_deref());
         attr(&mut root, "generationDateAndTime", self.generation_date_and_time.as_deref());
         attr(&mut root, "variableNamingConvention", self.variable_naming_convention.as_deref());
-        int_attr(&mut root, "numberOfEventIndicators", self.number_of_event_indicators.map(i64::from));
+        int_attr(
+            &mut root,
+            "numberOfEventIndicators",
+            self.number_of_event_indicators.map(i64::from),
+        );
         let _ = writeln!(w, "<fmiModelDescription{root}>");
 
         if let Some(cs) = &self.co_simulation {
@@ -76,12 +80,24 @@ impl ModelDescription {
             if cs.needs_execution_tool {
                 flag(&mut a, "needsExecutionTool", true);
             }
-            flag(&mut a, "canHandleVariableCommunicationStepSize", cs.can_handle_variable_communication_step_size);
+            flag(
+                &mut a,
+                "canHandleVariableCommunicationStepSize",
+                cs.can_handle_variable_communication_step_size,
+            );
             flag(&mut a, "canInterpolateInputs", cs.can_interpolate_inputs);
             let _ = write!(a, r#" maxOutputDerivativeOrder="{}""#, cs.max_output_derivative_order);
             flag(&mut a, "canRunAsynchronuously", cs.can_run_asynchronuously);
-            flag(&mut a, "canBeInstantiatedOnlyOncePerProcess", cs.can_be_instantiated_only_once_per_process);
-            flag(&mut a, "canNotUseMemoryManagementFunctions", cs.can_not_use_memory_management_functions);
+            flag(
+                &mut a,
+                "canBeInstantiatedOnlyOncePerProcess",
+                cs.can_be_instantiated_only_once_per_process,
+            );
+            flag(
+                &mut a,
+                "canNotUseMemoryManagementFunctions",
+                cs.can_not_use_memory_management_functions,
+            );
             flag(&mut a, "canGetAndSetFMUstate", cs.can_get_and_set_fmu_state);
             flag(&mut a, "canSerializeFMUstate", cs.can_serialize_fmu_state);
             flag(&mut a, "providesDirectionalDerivative", cs.provides_directional_derivative);
@@ -140,7 +156,11 @@ impl ModelDescription {
                         let _ = writeln!(w, "    </SimpleType>");
                     }
                     (None, base) => {
-                        let _ = writeln!(w, "    <SimpleType{a}><{}/></SimpleType>", base.unwrap_or(VarType::String).name());
+                        let _ = writeln!(
+                            w,
+                            "    <SimpleType{a}><{}/></SimpleType>",
+                            base.unwrap_or(VarType::String).name()
+                        );
                     }
                 }
             }
@@ -187,7 +207,12 @@ impl ModelDescription {
                 real_attr(&mut t, "max", r.max);
                 real_attr(&mut t, "start", r.start);
                 "Real"
-            } else if let Some((i, tag)) = v.integer.as_ref().map(|i| (i, "Integer")).or(v.enumeration.as_ref().map(|i| (i, "Enumeration"))) {
+            } else if let Some((i, tag)) = v
+                .integer
+                .as_ref()
+                .map(|i| (i, "Integer"))
+                .or(v.enumeration.as_ref().map(|i| (i, "Enumeration")))
+            {
                 attr(&mut t, "declaredType", i.declared_type.as_deref());
                 int_attr(&mut t, "min", i.min);
                 int_attr(&mut t, "max", i.max);
@@ -244,8 +269,16 @@ mod tests {
         md.unit_definitions = Some(UnitDefinitions {
             units: vec![Unit {
                 name: "degC".into(),
-                base_unit: Some(BaseUnit { exponents: [0, 0, 0, 0, 1, 0, 0, 0], factor: 1.0, offset: 273.15 }),
-                display_units: vec![DisplayUnit { name: "degF".into(), factor: Some(1.8), offset: Some(32.0) }],
+                base_unit: Some(BaseUnit {
+                    exponents: [0, 0, 0, 0, 1, 0, 0, 0],
+                    factor: 1.0,
+                    offset: 273.15,
+                }),
+                display_units: vec![DisplayUnit {
+                    name: "degF".into(),
+                    factor: Some(1.8),
+                    offset: Some(32.0),
+                }],
             }],
         });
         md.type_definitions = Some(TypeDefinitions {
@@ -256,36 +289,68 @@ mod tests {
                     base: None,
                     enumeration: Some(EnumerationType {
                         items: vec![
-                            EnumItem { name: "off".into(), value: 1, description: Some("no".into()) },
+                            EnumItem {
+                                name: "off".into(),
+                                value: 1,
+                                description: Some("no".into()),
+                            },
                             EnumItem { name: "on".into(), value: 2, description: None },
                         ],
                     }),
                 },
-                SimpleType { name: "File".into(), description: Some("a path".into()), base: Some(VarType::String), enumeration: None },
+                SimpleType {
+                    name: "File".into(),
+                    description: Some("a path".into()),
+                    base: Some(VarType::String),
+                    enumeration: None,
+                },
             ],
         });
         md.log_categories = Some(vec![Category { name: "logAll".into(), description: None }]);
-        md.default_experiment = Some(DefaultExperiment { start_time: Some(0.0), stop_time: Some(10.0), tolerance: Some(1e-6), step_size: None });
+        md.default_experiment = Some(DefaultExperiment {
+            start_time: Some(0.0),
+            stop_time: Some(10.0),
+            tolerance: Some(1e-6),
+            step_size: None,
+        });
         let vars = &mut md.model_variables.variables;
         vars.push(ScalarVariable {
             causality: Some(Causality::Parameter),
             variability: Some(Variability::Fixed),
             initial: Some(Initial::Exact),
-            real: Some(RealAttrs { min: Some(f64::NEG_INFINITY), max: Some(1e300), start: Some(0.1), ..Default::default() }),
+            real: Some(RealAttrs {
+                min: Some(f64::NEG_INFINITY),
+                max: Some(1e300),
+                start: Some(0.1),
+                ..Default::default()
+            }),
             ..ScalarVariable::new("r", 1)
         });
         vars.push(ScalarVariable {
-            enumeration: Some(IntAttrs { declared_type: Some("Mode".into()), start: Some(2), ..Default::default() }),
+            enumeration: Some(IntAttrs {
+                declared_type: Some("Mode".into()),
+                start: Some(2),
+                ..Default::default()
+            }),
             ..ScalarVariable::new("m", 2)
         });
-        vars.push(ScalarVariable { boolean: Some(BoolAttrs { start: Some("true".into()) }), ..ScalarVariable::new("b", 3) });
         vars.push(ScalarVariable {
-            string: Some(StrAttrs { declared_type: Some("File".into()), start: Some("a&b.json".into()) }),
+            boolean: Some(BoolAttrs { start: Some("true".into()) }),
+            ..ScalarVariable::new("b", 3)
+        });
+        vars.push(ScalarVariable {
+            string: Some(StrAttrs {
+                declared_type: Some("File".into()),
+                start: Some("a&b.json".into()),
+            }),
             ..ScalarVariable::new("f", 4)
         });
         md.model_structure.outputs = Some(Unknowns { unknowns: vec![Unknown { index: 1 }] });
         let back = ModelDescription::parse(&md.to_xml()).expect("reads back");
         assert_eq!(back, md);
-        assert_eq!(back.enumeration_items(back.variable("m").expect("m")).as_deref(), Some("1 = off, 2 = on"));
+        assert_eq!(
+            back.enumeration_items(back.variable("m").expect("m")).as_deref(),
+            Some("1 = off, 2 = on")
+        );
     }
 }

@@ -103,7 +103,9 @@ pub enum fmi2StatusKind {
 
 /// The variadic logger: `(env, instanceName, status, category, message, ...)`.
 /// The status travels as a C `int`.
-pub type fmi2CallbackLogger = Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, c_int, fmi2String, fmi2String, ...)>;
+pub type fmi2CallbackLogger = Option<
+    unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, c_int, fmi2String, fmi2String, ...),
+>;
 /// The importer's `calloc`: zeroed memory for n items of a size.
 pub type fmi2CallbackAllocateMemory = Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>;
 /// The importer's `free`.
@@ -133,14 +135,29 @@ pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
 /// The type of `fmi2GetVersion`, as fmi2FunctionTypes.h declares it.
 pub type fmi2GetVersionTYPE = unsafe extern "C" fn() -> *const c_char;
 /// The type of `fmi2SetDebugLogging`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetDebugLoggingTYPE = unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> c_int;
+pub type fmi2SetDebugLoggingTYPE =
+    unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> c_int;
 /// The type of `fmi2Instantiate`, as fmi2FunctionTypes.h declares it.
-pub type fmi2InstantiateTYPE =
-    unsafe extern "C" fn(fmi2String, c_int, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component;
+pub type fmi2InstantiateTYPE = unsafe extern "C" fn(
+    fmi2String,
+    c_int,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    fmi2Boolean,
+    fmi2Boolean,
+) -> fmi2Component;
 /// The type of `fmi2FreeInstance`, as fmi2FunctionTypes.h declares it.
 pub type fmi2FreeInstanceTYPE = unsafe extern "C" fn(fmi2Component);
 /// The type of `fmi2SetupExperiment`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> c_int;
+pub type fmi2SetupExperimentTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    fmi2Boolean,
+    fmi2Real,
+    fmi2Real,
+    fmi2Boolean,
+    fmi2Real,
+) -> c_int;
 /// The type of `fmi2EnterInitializationMode`, as fmi2FunctionTypes.h declares it.
 pub type fmi2EnterInitializationModeTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 /// The type of `fmi2ExitInitializationMode`, as fmi2FunctionTypes.h declares it.
@@ -150,21 +167,49 @@ pub type fmi2TerminateTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 /// The type of `fmi2Reset`, as fmi2FunctionTypes.h declares it.
 pub type fmi2ResetTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 /// The type of `fmi2GetReal`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetRealTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> c_int;
+pub type fmi2GetRealTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> c_int;
 /// The type of `fmi2GetInteger`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Integer) -> c_int;
+pub type fmi2GetIntegerTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *mut fmi2Integer,
+) -> c_int;
 /// The type of `fmi2GetBoolean`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Boolean) -> c_int;
+pub type fmi2GetBooleanTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *mut fmi2Boolean,
+) -> c_int;
 /// The type of `fmi2GetString`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetStringTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String) -> c_int;
+pub type fmi2GetStringTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2String) -> c_int;
 /// The type of `fmi2SetReal`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetRealTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> c_int;
+pub type fmi2SetRealTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> c_int;
 /// The type of `fmi2SetInteger`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> c_int;
+pub type fmi2SetIntegerTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+) -> c_int;
 /// The type of `fmi2SetBoolean`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Boolean) -> c_int;
+pub type fmi2SetBooleanTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Boolean,
+) -> c_int;
 /// The type of `fmi2SetString`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetStringTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2String) -> c_int;
+pub type fmi2SetStringTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2String,
+) -> c_int;
 /// The type of `fmi2GetFMUstate`, as fmi2FunctionTypes.h declares it.
 pub type fmi2GetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
 /// The type of `fmi2SetFMUstate`, as fmi2FunctionTypes.h declares it.
@@ -172,22 +217,43 @@ pub type fmi2SetFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate)
 /// The type of `fmi2FreeFMUstate`, as fmi2FunctionTypes.h declares it.
 pub type fmi2FreeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
 /// The type of `fmi2SerializedFMUstateSize`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SerializedFMUstateSizeTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int;
+pub type fmi2SerializedFMUstateSizeTYPE =
+    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int;
 /// The type of `fmi2SerializeFMUstate`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SerializeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> c_int;
+pub type fmi2SerializeFMUstateTYPE =
+    unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> c_int;
 /// The type of `fmi2DeSerializeFMUstate`, as fmi2FunctionTypes.h declares it.
-pub type fmi2DeSerializeFMUstateTYPE = unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> c_int;
+pub type fmi2DeSerializeFMUstateTYPE =
+    unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> c_int;
 /// The type of `fmi2GetDirectionalDerivative`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetDirectionalDerivativeTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2ValueReference, usize, *const fmi2Real, *mut fmi2Real) -> c_int;
+pub type fmi2GetDirectionalDerivativeTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Real,
+    *mut fmi2Real,
+) -> c_int;
 /// The type of `fmi2SetRealInputDerivatives`, as fmi2FunctionTypes.h declares it.
-pub type fmi2SetRealInputDerivativesTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> c_int;
+pub type fmi2SetRealInputDerivativesTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+    *const fmi2Real,
+) -> c_int;
 /// The type of `fmi2GetRealOutputDerivatives`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetRealOutputDerivativesTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *mut fmi2Real) -> c_int;
+pub type fmi2GetRealOutputDerivativesTYPE = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+    *mut fmi2Real,
+) -> c_int;
 /// The type of `fmi2DoStep`, as fmi2FunctionTypes.h declares it.
-pub type fmi2DoStepTYPE = unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> c_int;
+pub type fmi2DoStepTYPE =
+    unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> c_int;
 /// The type of `fmi2CancelStep`, as fmi2FunctionTypes.h declares it.
 pub type fmi2CancelStepTYPE = unsafe extern "C" fn(fmi2Component) -> c_int;
 /// The type of `fmi2GetStatus`, as fmi2FunctionTypes.h declares it.
@@ -195,11 +261,14 @@ pub type fmi2GetStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut c_i
 /// The type of `fmi2GetRealStatus`, as fmi2FunctionTypes.h declares it.
 pub type fmi2GetRealStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Real) -> c_int;
 /// The type of `fmi2GetIntegerStatus`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetIntegerStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Integer) -> c_int;
+pub type fmi2GetIntegerStatusTYPE =
+    unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Integer) -> c_int;
 /// The type of `fmi2GetBooleanStatus`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetBooleanStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Boolean) -> c_int;
+pub type fmi2GetBooleanStatusTYPE =
+    unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Boolean) -> c_int;
 /// The type of `fmi2GetStringStatus`, as fmi2FunctionTypes.h declares it.
-pub type fmi2GetStringStatusTYPE = unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2String) -> c_int;
+pub type fmi2GetStringStatusTYPE =
+    unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2String) -> c_int;
 
 /// The names of all 34 functions a Co-Simulation FMU must export (25 common + 9 CS).
 pub const CO_SIMULATION_FUNCTIONS: [&str; 34] = [
@@ -240,7 +309,8 @@ pub const CO_SIMULATION_FUNCTIONS: [&str; 34] = [
 ];
 
 /// Receiver of formatted log messages: `(ctx, instanceName, status, category, message)`.
-pub type LogSinkFn = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+pub type LogSinkFn =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
 
 /// What `componentEnvironment` must point to when [`fmi2_logger_shim`] is the logger.
 #[repr(C)]
@@ -254,5 +324,12 @@ pub struct LogSink {
 extern "C" {
     /// The C shim (csrc/logger_shim.c): a variadic FMI logger that formats its message
     /// and forwards it to the [`LogSink`] passed as component environment.
-    pub fn fmi2_logger_shim(env: fmi2ComponentEnvironment, instance: fmi2String, status: c_int, category: fmi2String, format: fmi2String, ...);
+    pub fn fmi2_logger_shim(
+        env: fmi2ComponentEnvironment,
+        instance: fmi2String,
+        status: c_int,
+        category: fmi2String,
+        format: fmi2String,
+        ...
+    );
 }

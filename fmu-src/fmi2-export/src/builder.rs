@@ -18,8 +18,19 @@ pub struct ModelBuilder {
 
 impl ModelBuilder {
     /// `generation_date` is an ISO 8601 date-time written into the XML.
-    pub fn new(model_identifier: &'static str, description: &'static str, generation_date: &'static str) -> Self {
-        ModelBuilder { model_identifier, description, generation_date, default_experiment: None, variables: Vec::new(), counts: [0; 4] }
+    pub fn new(
+        model_identifier: &'static str,
+        description: &'static str,
+        generation_date: &'static str,
+    ) -> Self {
+        ModelBuilder {
+            model_identifier,
+            description,
+            generation_date,
+            default_experiment: None,
+            variables: Vec::new(),
+            counts: [0; 4],
+        }
     }
 
     /// The default experiment: start and stop time and the step, in seconds.
@@ -64,7 +75,13 @@ impl ModelBuilder {
             }
         }
         let computed_reals = (self.variables.iter().enumerate())
-            .filter(|(_, v)| v.ty == VarType::Real && matches!(v.causality, Causality::Output | Causality::CalculatedParameter | Causality::Local))
+            .filter(|(_, v)| {
+                v.ty == VarType::Real
+                    && matches!(
+                        v.causality,
+                        Causality::Output | Causality::CalculatedParameter | Causality::Local
+                    )
+            })
             .map(|(i, _)| i)
             .collect();
         let mut info = ModelInfo {
@@ -106,7 +123,11 @@ impl<'a, H: Handle> Spec<'a, H> {
             ty: H::TYPE,
             slot: 0,
             causality: Causality::Local,
-            variability: if H::TYPE == VarType::Real { Variability::Continuous } else { Variability::Discrete },
+            variability: if H::TYPE == VarType::Real {
+                Variability::Continuous
+            } else {
+                Variability::Discrete
+            },
             initial: Some(Initial::Calculated),
             start: None,
             unit: None,

@@ -34,7 +34,10 @@ pub fn install_panic_hook() {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             if INSIDE.with(|c| c.get()) > 0 {
-                let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+                let at = info
+                    .location()
+                    .map(|l| format!(" at {}:{}", l.file(), l.line()))
+                    .unwrap_or_default();
                 PANIC_AT.with(|p| *p.borrow_mut() = at);
             } else {
                 previous(info);
@@ -110,7 +113,11 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 /// state. Any fmi2Error moves the instance to the error state and any fmi2Fatal or panic
 /// to the fatal state.
 #[doc(hidden)]
-pub unsafe fn with_instance<M: Model>(c: fmi2Component, func: impl Call, body: impl FnOnce(&mut Instance<M>) -> fmi2Status) -> c_int {
+pub unsafe fn with_instance<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    body: impl FnOnce(&mut Instance<M>) -> fmi2Status,
+) -> c_int {
     if c.is_null() {
         return ERROR;
     }
@@ -127,7 +134,11 @@ pub unsafe fn with_instance<M: Model>(c: fmi2Component, func: impl Call, body: i
             CallState::Fatal => " (an earlier call returned a fatal error; only freeing the instance is allowed)",
             _ => "",
         };
-        inst.logger.error(&format!("{}: illegal call sequence: not allowed in state {:?}{why}", func.name(), state));
+        inst.logger.error(&format!(
+            "{}: illegal call sequence: not allowed in state {:?}{why}",
+            func.name(),
+            state
+        ));
         if state != CallState::Fatal {
             inst.sim.state = CallState::Error;
         }
@@ -148,7 +159,9 @@ pub unsafe fn with_instance<M: Model>(c: fmi2Component, func: impl Call, body: i
             let at = PANIC_AT.with(|a| std::mem::take(&mut *a.borrow_mut()));
             let msg = format!("{}{at}", panic_text(&*p));
             // The logger itself may have panicked; a second panic must not escape either.
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.fatal(&format!("{}: internal error (panic): {msg}", func.name()))));
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.logger.fatal(&format!("{}: internal error (panic): {msg}", func.name()))
+            }));
             inst.sim.state = CallState::Fatal;
             FATAL
         }
@@ -195,23 +208,30 @@ pub unsafe fn instantiate<M: Model>(
             return std::ptr::null_mut();
         }
         if fmu_type != fmi2Type::fmi2CoSimulation as c_int {
-            logger.error(&format!("fmi2Instantiate: {} supports Co-Simulation only (fmuType = {fmu_type})", info.model_identifier));
+            logger.error(&format!(
+                "fmi2Instantiate: {} supports Co-Simulation only (fmuType = {fmu_type})",
+                info.model_identifier
+            ));
             return std::ptr::null_mut();
         }
         // SAFETY: the GUID is NULL or a NUL-terminated string (FMI 2.0 §2.1.5).
         let given = unsafe { str_arg(guid) }.unwrap_or_default();
         if given != info.guid {
-            logger.error(&format!("fmi2Instantiate: GUID {given} does not match {} of this binary of {}", info.guid, info.model_identifier));
+            logger.error(&format!(
+                "fmi2Instantiate: GUID {given} does not match {} of this binary of {}",
+                info.guid, info.model_identifier
+            ));
             return std::ptr::null_mut();
         }
         // SAFETY: the resource location is NULL or a NUL-terminated string.
-        let resources = unsafe { str_arg(resource_location) }.and_then(|u| match resource_path(&u) {
-            Ok(p) => Some(p),
-            Err(e) => {
-                logger.warning(&format!("fmi2Instantiate: resource location ignored: {e}"));
-                None
-            }
-        });
+        let resources =
+            unsafe { str_arg(resource_location) }.and_then(|u| match resource_path(&u) {
+                Ok(p) => Some(p),
+                Err(e) => {
+                    logger.warning(&format!("fmi2Instantiate: resource location ignored: {e}"));
+                    None
+                }
+            });
         let inst = Box::new(Instance::<M>::new(logger, resources));
         Box::into_raw(inst) as fmi2Component
     });
@@ -254,14 +274,25 @@ macro_rules! instance_call {
 ///
 /// # Safety
 /// `c` is an instance of `M`; `cats` is NULL or holds `n` valid strings.
-pub unsafe fn set_debug_logging<M: Model>(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    cats: *const fmi2String,
+) -> c_int {
     // SAFETY: forwarded as received.
     unsafe { set_debug_logging_as::<M>(c, Func::SetDebugLogging, on, n, cats) }
 }
 
 /// `fmi2SetDebugLogging` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn set_debug_logging_as<M: Model>(c: fmi2Component, func: impl Call, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
+pub unsafe fn set_debug_logging_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    on: fmi2Boolean,
+    n: usize,
+    cats: *const fmi2String,
+) -> c_int {
     // SAFETY: `cats` is NULL or holds `n` string pointers (FMI 2.0 §2.1.5).
     let cats = unsafe { slice(cats, n) };
     instance_call!(c, func, |i: &mut Instance<M>| {
@@ -300,7 +331,11 @@ pub unsafe fn setup_experiment<M: Model>(
     stop: fmi2Real,
 ) -> c_int {
     instance_call!(c, Func::SetupExperiment, |i: &mut Instance<M>| {
-        i.setup_experiment((tol_defined != 0).then_some(tol), start, (stop_defined != 0).then_some(stop))
+        i.setup_experiment(
+            (tol_defined != 0).then_some(tol),
+            start,
+            (stop_defined != 0).then_some(stop),
+        )
     })
 }
 
@@ -309,7 +344,8 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
-    instance_call!(c, Func::EnterInitializationMode, |i: &mut Instance<M>| i.enter_initialization_mode())
+    instance_call!(c, Func::EnterInitializationMode, |i: &mut Instance<M>| i
+        .enter_initialization_mode())
 }
 
 /// `fmi2ExitInitializationMode`.
@@ -317,7 +353,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
 /// # Safety
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
-    instance_call!(c, Func::ExitInitializationMode, |i: &mut Instance<M>| i.exit_initialization_mode())
+    instance_call!(c, Func::ExitInitializationMode, |i: &mut Instance<M>| i
+        .exit_initialization_mode())
 }
 
 /// `fmi2Terminate`.
@@ -354,7 +391,12 @@ macro_rules! getter {
         ///
         /// # Safety
         /// `c` is NULL or an instance of `M`; `vr` and the values hold `n` elements (or are NULL with `n` = 0).
-        pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut $ty) -> c_int {
+        pub unsafe fn $fname<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            n: usize,
+            out: *mut $ty,
+        ) -> c_int {
             // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
             let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
             instance_call!(c, $func, |i: &mut Instance<M>| {
@@ -369,13 +411,19 @@ macro_rules! getter {
 
 getter!(get_real, Func::GetReal, fmi2Real, VarType::Real, |v, s| v.reals[s]);
 getter!(get_integer, Func::GetInteger, fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
-getter!(get_boolean, Func::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s] as fmi2Boolean);
+getter!(get_boolean, Func::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s]
+    as fmi2Boolean);
 
 /// `fmi2GetString`; the strings stay valid until the next call on the instance.
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `vr` and `out` hold `n` elements.
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, out: *mut fmi2String) -> c_int {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    out: *mut fmi2String,
+) -> c_int {
     // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
     let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
     instance_call!(c, Func::GetString, |i: &mut Instance<M>| {
@@ -399,7 +447,12 @@ macro_rules! setter {
         ///
         /// # Safety
         /// `c` is NULL or an instance of `M`; `vr` and the values hold `n` elements (or are NULL with `n` = 0).
-        pub unsafe fn $fname<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const $ty) -> c_int {
+        pub unsafe fn $fname<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            n: usize,
+            v: *const $ty,
+        ) -> c_int {
             // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
             let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
             instance_call!(c, $func, |i: &mut Instance<M>| {
@@ -433,7 +486,12 @@ setter!(set_boolean, Func::SetBoolean, fmi2Boolean, booleans);
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `vr` and `v` hold `n` elements.
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *const fmi2String,
+) -> c_int {
     // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
     let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
     instance_call!(c, Func::SetString, |i: &mut Instance<M>| {
@@ -489,7 +547,11 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 
 /// `fmi2GetFMUstate` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn get_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call, state: *mut fmi2FMUstate) -> c_int {
+pub unsafe fn get_fmu_state_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    state: *mut fmi2FMUstate,
+) -> c_int {
     instance_call!(c, func, |i: &mut Instance<M>| {
         if state.is_null() {
             return i.fail("fmi2GetFMUstate: FMUstate is NULL");
@@ -513,7 +575,11 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 
 /// `fmi2SetFMUstate` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn set_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call, state: fmi2FMUstate) -> c_int {
+pub unsafe fn set_fmu_state_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    state: fmi2FMUstate,
+) -> c_int {
     instance_call!(c, func, |i: &mut Instance<M>| {
         if state.is_null() {
             return i.fail("fmi2SetFMUstate: FMUstate is NULL");
@@ -536,7 +602,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 
 /// `fmi2FreeFMUstate` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn free_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call, state: *mut fmi2FMUstate) -> c_int {
+pub unsafe fn free_fmu_state_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    state: *mut fmi2FMUstate,
+) -> c_int {
     instance_call!(c, func, |_i: &mut Instance<M>| {
         if state.is_null() {
             return fmi2Status::fmi2OK;
@@ -559,14 +629,23 @@ pub unsafe fn free_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call, sta
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `state` a state of `M`; `size` NULL or valid for writing.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> c_int {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> c_int {
     // SAFETY: forwarded as received.
     unsafe { serialized_fmu_state_size_as::<M>(c, Func::SerializedFMUstateSize, state, size) }
 }
 
 /// `fmi2SerializedFMUstateSize` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn serialized_fmu_state_size_as<M: Model>(c: fmi2Component, func: impl Call, state: fmi2FMUstate, size: *mut usize) -> c_int {
+pub unsafe fn serialized_fmu_state_size_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> c_int {
     instance_call!(c, func, |i: &mut Instance<M>| {
         if state.is_null() || size.is_null() {
             return i.fail("fmi2SerializedFMUstateSize: NULL argument");
@@ -588,14 +667,25 @@ pub unsafe fn serialized_fmu_state_size_as<M: Model>(c: fmi2Component, func: imp
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `state` a state of `M`; `out` NULL or valid for `size` bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> c_int {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    out: *mut fmi2Byte,
+    size: usize,
+) -> c_int {
     // SAFETY: forwarded as received.
     unsafe { serialize_fmu_state_as::<M>(c, Func::SerializeFMUstate, state, out, size) }
 }
 
 /// `fmi2SerializeFMUstate` checked as `func` of another version's table.
 #[doc(hidden)]
-pub unsafe fn serialize_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call, state: fmi2FMUstate, out: *mut fmi2Byte, size: usize) -> c_int {
+pub unsafe fn serialize_fmu_state_as<M: Model>(
+    c: fmi2Component,
+    func: impl Call,
+    state: fmi2FMUstate,
+    out: *mut fmi2Byte,
+    size: usize,
+) -> c_int {
     // SAFETY: `out` is NULL or holds `size` writable bytes (FMI 2.0 §2.1.8).
     let buffer = unsafe { slice_mut(out as *mut u8, size) };
     instance_call!(c, func, |i: &mut Instance<M>| {
@@ -609,7 +699,10 @@ pub unsafe fn serialize_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call
                 buffer[..b.len()].copy_from_slice(&b);
                 fmi2Status::fmi2OK
             }
-            Ok(b) => i.fail(&format!("fmi2SerializeFMUstate: buffer of {size} bytes is smaller than the {} needed", b.len())),
+            Ok(b) => i.fail(&format!(
+                "fmi2SerializeFMUstate: buffer of {size} bytes is smaller than the {} needed",
+                b.len()
+            )),
             Err(e) => i.fail(&e),
         }
     })
@@ -619,7 +712,12 @@ pub unsafe fn serialize_fmu_state_as<M: Model>(c: fmi2Component, func: impl Call
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `bytes` NULL or valid for `size` bytes; `state` NULL or valid for writing.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> c_int {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> c_int {
     // SAFETY: forwarded as received.
     unsafe { deserialize_fmu_state_as::<M>(c, Func::DeSerializeFMUstate, bytes, size, state) }
 }
@@ -671,14 +769,20 @@ pub unsafe fn refuse<M: Model>(c: fmi2Component, name: &str, why: &str) -> c_int
 
 /// The answer of every optional function this layer does not provide.
 pub unsafe fn unsupported<M: Model>(c: fmi2Component, func: Func, why: &str) -> c_int {
-    instance_call!(c, func, |i: &mut Instance<M>| i.fail(&format!("{}: not supported: {why}", func.c_name())))
+    instance_call!(c, func, |i: &mut Instance<M>| i
+        .fail(&format!("{}: not supported: {why}", func.c_name())))
 }
 
 /// `fmi2DoStep`.
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`.
-pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> c_int {
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> c_int {
     instance_call!(c, Func::DoStep, |i: &mut Instance<M>| i.do_step(t, h))
 }
 
@@ -686,7 +790,12 @@ pub unsafe fn do_step<M: Model>(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_
 ///
 /// # Safety
 /// `out` is NULL or writable.
-unsafe fn put_status<M: Model, T>(i: &mut Instance<M>, func: Func, out: *mut T, value: T) -> fmi2Status {
+unsafe fn put_status<M: Model, T>(
+    i: &mut Instance<M>,
+    func: Func,
+    out: *mut T,
+    value: T,
+) -> fmi2Status {
     if out.is_null() {
         return i.fail(&format!("{}: value is NULL", func.c_name()));
     }
@@ -717,7 +826,11 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut c_in
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Real) -> c_int {
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    out: *mut fmi2Real,
+) -> c_int {
     instance_call!(c, Func::GetRealStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2LastSuccessfulTime as c_int {
             let t = i.last_successful_time();
@@ -735,7 +848,11 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut
 ///
 /// # Safety
 /// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut fmi2Boolean) -> c_int {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    out: *mut fmi2Boolean,
+) -> c_int {
     instance_call!(c, Func::GetBooleanStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2Terminated as c_int {
             let b = i.terminated_by_model() as fmi2Boolean;

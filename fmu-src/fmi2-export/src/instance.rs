@@ -169,12 +169,15 @@ impl<M: Model> Instance<M> {
         }
         if let Some(stop) = stop {
             if !(stop >= start) {
-                return self.fail(&format!("fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}"));
+                return self.fail(&format!(
+                    "fmi2SetupExperiment: stopTime = {stop} is before startTime = {start}"
+                ));
             }
         }
         if let Some(t) = tol {
             if !(t > 0.0) {
-                return self.fail(&format!("fmi2SetupExperiment: tolerance = {t} must be positive"));
+                return self
+                    .fail(&format!("fmi2SetupExperiment: tolerance = {t} must be positive"));
             }
         }
         self.sim.start_time = start;
@@ -230,7 +233,9 @@ impl<M: Model> Instance<M> {
     /// there) the values are the start values, and after an error those the failed call
     /// left (for debugging); nothing is computed in either.
     fn refresh(&mut self) -> Status {
-        if !self.sim.outputs_dirty || matches!(self.sim.state, CallState::Instantiated | CallState::Error) {
+        if !self.sim.outputs_dirty
+            || matches!(self.sim.state, CallState::Instantiated | CallState::Error)
+        {
             return OK;
         }
         if self.sim.state == CallState::InitializationMode {
@@ -254,11 +259,20 @@ impl<M: Model> Instance<M> {
         self.sim.outputs_dirty = false;
         let info: &'static ModelInfo = self.info;
         let reals = &self.sim.values.reals;
-        let bad = info.computed_reals.iter().map(|&i| &info.variables[i]).find(|v| !reals[v.slot].is_finite());
+        let bad = info
+            .computed_reals
+            .iter()
+            .map(|&i| &info.variables[i])
+            .find(|v| !reals[v.slot].is_finite());
         match bad {
             Some(v) => {
                 let x = self.sim.values.reals[v.slot];
-                self.fail(&format!("{} at t = {}: {} = {x} is not finite", when(), self.sim.time, v.name))
+                self.fail(&format!(
+                    "{} at t = {}: {} = {x} is not finite",
+                    when(),
+                    self.sim.time,
+                    v.name
+                ))
             }
             None => OK,
         }
@@ -271,7 +285,14 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             match info.variable(vr) {
                 None => return Err(format!("{func}: unknown value reference {vr}")),
-                Some(v) if v.ty != ty => return Err(format!("{func}: value reference {vr} is {} \"{}\", not {}", v.ty.name(), v.name, ty.name())),
+                Some(v) if v.ty != ty => {
+                    return Err(format!(
+                        "{func}: value reference {vr} is {} \"{}\", not {}",
+                        v.ty.name(),
+                        v.name,
+                        ty.name()
+                    ))
+                }
                 Some(_) => {}
             }
         }
@@ -286,13 +307,25 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks the references and collects their variables (for the rarer calls).
-    fn lookup(&self, vrs: &[u32], ty: VarType, func: &str) -> Result<Vec<&'static Variable>, String> {
+    fn lookup(
+        &self,
+        vrs: &[u32],
+        ty: VarType,
+        func: &str,
+    ) -> Result<Vec<&'static Variable>, String> {
         self.check_refs(vrs, ty, func)?;
         Ok(self.vars(vrs).collect())
     }
 
     /// Reads values of one type by value reference, checking each reference first.
-    pub fn get<T>(&mut self, vrs: &[u32], out: &mut [T], ty: VarType, func: &str, read: impl Fn(&Values, usize) -> T) -> Status {
+    pub fn get<T>(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [T],
+        ty: VarType,
+        func: &str,
+        read: impl Fn(&Values, usize) -> T,
+    ) -> Status {
         if let Err(m) = self.check_refs(vrs, ty, func) {
             return self.fail(&m);
         }
@@ -306,7 +339,10 @@ impl<M: Model> Instance<M> {
             let reals = &self.sim.values.reals;
             if let Some(v) = self.vars(vrs).find(|v| !reals[v.slot].is_finite()) {
                 let x = reals[v.slot];
-                return self.fail(&format!("{func}: {} = {x} is not finite at t = {}: no value is returned", v.name, self.sim.time));
+                return self.fail(&format!(
+                    "{func}: {} = {x} is not finite at t = {}: no value is returned",
+                    v.name, self.sim.time
+                ));
             }
         }
         for (o, v) in out.iter_mut().zip(self.vars(vrs)) {
@@ -325,25 +361,41 @@ impl<M: Model> Instance<M> {
         if s != OK {
             return Err(s);
         }
-        self.string_out = vars.iter().map(|v| CString::new(self.sim.values.strings[v.slot].replace('\0', "")).unwrap_or_default()).collect();
+        self.string_out = vars
+            .iter()
+            .map(|v| {
+                CString::new(self.sim.values.strings[v.slot].replace('\0', "")).unwrap_or_default()
+            })
+            .collect();
         Ok(self.string_out.iter().map(|c| c.as_ptr()).collect())
     }
 
     /// Checks causality/variability against the state, then every value; stores nothing
     /// unless all pass.
-    fn check_settable<'v>(&self, vars: impl IntoIterator<Item = &'v Variable>, func: &str) -> Result<(), String> {
-        let before_exit = matches!(self.sim.state, CallState::Instantiated | CallState::InitializationMode);
+    fn check_settable<'v>(
+        &self,
+        vars: impl IntoIterator<Item = &'v Variable>,
+        func: &str,
+    ) -> Result<(), String> {
+        let before_exit =
+            matches!(self.sim.state, CallState::Instantiated | CallState::InitializationMode);
         let instantiated = self.sim.state == CallState::Instantiated;
         for v in vars {
             if !v.settable(before_exit, instantiated) {
                 let why = match v.causality {
-                    Causality::Parameter => "a fixed parameter can only be set before fmi2ExitInitializationMode",
+                    Causality::Parameter => {
+                        "a fixed parameter can only be set before fmi2ExitInitializationMode"
+                    }
                     Causality::Output | Causality::Local => "it is computed by the model",
                     Causality::CalculatedParameter => "it is a calculated parameter",
                     Causality::Independent => "it is the independent variable",
                     Causality::Input => "it cannot be set now",
                 };
-                let why = if v.variability == crate::vars::Variability::Constant { "it is a constant" } else { why };
+                let why = if v.variability == crate::vars::Variability::Constant {
+                    "it is a constant"
+                } else {
+                    why
+                };
                 return Err(format!("{func}: cannot set \"{}\": {why}", v.name));
             }
         }
@@ -391,23 +443,33 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep`: one communication step of the model.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         if !(h > 0.0) || !h.is_finite() {
-            return self.fail(&format!("fmi2DoStep: communicationStepSize = {h} must be positive and finite"));
+            return self.fail(&format!(
+                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+            ));
         }
         let now = self.sim.time;
         let tol = 1e-9 * now.abs().max(1.0) + 1e-6 * h;
         if !t.is_finite() || (t - now).abs() > tol {
-            return self.fail(&format!("fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {now}"));
+            return self.fail(&format!(
+                "fmi2DoStep: currentCommunicationPoint = {t} does not match the FMU's time {now}"
+            ));
         }
         if let Some(stop) = self.sim.stop_time {
             if now + h > stop + 1e-9 * stop.abs().max(1.0) + 1e-6 * h {
-                return self.fail(&format!("fmi2DoStep: a step of {h} from {now} passes the stop time {stop}"));
+                return self.fail(&format!(
+                    "fmi2DoStep: a step of {h} from {now} passes the stop time {stop}"
+                ));
             }
         }
         // Masters pass h = t(n+1) − t(n), which differs from the nominal step by a few ULP
         // of t from step to step: such a step is taken as the previous one, so the model
         // sees one step size and the run does not depend on the last bits of h.
         let snap = STEP_SNAP * self.sim.step_size + 8.0 * f64::EPSILON * now.abs();
-        let h = if self.sim.step_size > 0.0 && (h - self.sim.step_size).abs() <= snap { self.sim.step_size } else { h };
+        let h = if self.sim.step_size > 0.0 && (h - self.sim.step_size).abs() <= snap {
+            self.sim.step_size
+        } else {
+            h
+        };
         let r = {
             let ctx = Ctx { resources: self.resources.as_deref(), logger: &self.logger };
             self.sim.model.step(&self.sim.values, now, h, &ctx)
@@ -435,13 +497,18 @@ impl<M: Model> Instance<M> {
                         self.logger.log(
                             fmi2Status::fmi2Discard,
                             crate::log::CAT_WARNING,
-                            &format!("the model ends the simulation at t = {}: {why}", self.sim.time),
+                            &format!(
+                                "the model ends the simulation at t = {}: {why}",
+                                self.sim.time
+                            ),
                         );
                         fmi2Status::fmi2Discard
                     }
                 }
             }
-            Err(e) => self.model_error(&format!("fmi2DoStep from t = {now} with h = {h} failed"), e),
+            Err(e) => {
+                self.model_error(&format!("fmi2DoStep from t = {now} with h = {h} failed"), e)
+            }
         }
     }
 
@@ -473,7 +540,8 @@ impl<M: Model> Instance<M> {
         let guid = self.info.guid.as_bytes();
         out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         out.extend_from_slice(guid);
-        let body = postcard::to_stdvec(&snap.sim).map_err(|e| format!("serializing the FMU state failed: {e}"))?;
+        let body = postcard::to_stdvec(&snap.sim)
+            .map_err(|e| format!("serializing the FMU state failed: {e}"))?;
         out.extend_from_slice(&body);
         let sum = crc32fast::hash(&out);
         out.extend_from_slice(&sum.to_le_bytes());
@@ -486,9 +554,16 @@ impl<M: Model> Instance<M> {
         // A state taken after an error carries the error state (FMI 2.0 and 3.0 allow
         // taking one there, for debugging); after fmi2Fatal none can be taken.
         if sim.state == CallState::Fatal {
-            return Err(format!("the state carries the call state {:?}, which no state can be taken in", sim.state));
+            return Err(format!(
+                "the state carries the call state {:?}, which no state can be taken in",
+                sim.state
+            ));
         }
-        let times = [("time", sim.time), ("start time", sim.start_time), ("last successful time", sim.last_successful_time)];
+        let times = [
+            ("time", sim.time),
+            ("start time", sim.start_time),
+            ("last successful time", sim.last_successful_time),
+        ];
         for (what, t) in times {
             if !t.is_finite() {
                 return Err(format!("its {what} {t} is not finite"));
@@ -496,7 +571,9 @@ impl<M: Model> Instance<M> {
         }
         for v in &self.info.variables {
             let r = match v.ty {
-                VarType::Real => sim.values.reals[v.slot].check(v).and_then(|()| M::check_real(v, sim.values.reals[v.slot])),
+                VarType::Real => sim.values.reals[v.slot]
+                    .check(v)
+                    .and_then(|()| M::check_real(v, sim.values.reals[v.slot])),
                 VarType::Integer => sim.values.ints[v.slot].check(v),
                 _ => Ok(()),
             };
@@ -510,7 +587,9 @@ impl<M: Model> Instance<M> {
 
     /// A saved state from bytes, checked (checksum, then every value as a setter checks it).
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, String> {
-        let bad = || "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string();
+        let bad = || {
+            "fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU".to_string()
+        };
         if bytes.len() < 16 || &bytes[..8] != MAGIC {
             return Err(bad());
         }
@@ -531,7 +610,8 @@ impl<M: Model> Instance<M> {
                 self.info.guid
             ));
         }
-        let sim: Sim<M> = postcard::from_bytes(&bytes[12 + n..]).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        let sim: Sim<M> = postcard::from_bytes(&bytes[12 + n..])
+            .map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
         if sim.values.reals.len() != self.info.defaults.reals.len()
             || sim.values.ints.len() != self.info.defaults.ints.len()
             || sim.values.bools.len() != self.info.defaults.bools.len()

@@ -119,7 +119,8 @@ macro_rules! declare_variables {
 macro_rules! variable_table {
     ($vars:ty, $build:path) => {
         fn built() -> &'static ($crate::ModelInfo, $vars) {
-            static BUILT: std::sync::OnceLock<($crate::ModelInfo, $vars)> = std::sync::OnceLock::new();
+            static BUILT: std::sync::OnceLock<($crate::ModelInfo, $vars)> =
+                std::sync::OnceLock::new();
             BUILT.get_or_init($build)
         }
 
@@ -166,7 +167,12 @@ macro_rules! export_fmu {
                 ffi::get_version()
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                cats: *const fmi2String,
+            ) -> c_int {
                 $crate::__fmi2_forward!(set_debug_logging(c, on, n, cats))
             }
             #[no_mangle]
@@ -213,39 +219,82 @@ macro_rules! export_fmu {
                 $crate::__fmi2_forward!(reset(c))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Real,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_real(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> c_int {
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Integer,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_integer(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Boolean,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_boolean(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2String,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_string(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Real,
+            ) -> c_int {
                 $crate::__fmi2_forward!(set_real(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> c_int {
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Integer,
+            ) -> c_int {
                 $crate::__fmi2_forward!(set_integer(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Boolean,
+            ) -> c_int {
                 $crate::__fmi2_forward!(set_boolean(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int {
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2String,
+            ) -> c_int {
                 $crate::__fmi2_forward!(set_string(c, vr, n, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_fmu_state(c, s))
             }
             #[no_mangle]
@@ -253,19 +302,36 @@ macro_rules! export_fmu {
                 $crate::__fmi2_forward!(set_fmu_state(c, s))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> c_int {
                 $crate::__fmi2_forward!(free_fmu_state(c, s))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, n: *mut usize) -> c_int {
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                n: *mut usize,
+            ) -> c_int {
                 $crate::__fmi2_forward!(serialized_fmu_state_size(c, s, n))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, n: usize) -> c_int {
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                b: *mut fmi2Byte,
+                n: usize,
+            ) -> c_int {
                 $crate::__fmi2_forward!(serialize_fmu_state(c, s, b, n))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, b: *const fmi2Byte, n: usize, s: *mut fmi2FMUstate) -> c_int {
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                b: *const fmi2Byte,
+                n: usize,
+                s: *mut fmi2FMUstate,
+            ) -> c_int {
                 $crate::__fmi2_forward!(deserialize_fmu_state(c, b, n, s))
             }
             #[no_mangle]
@@ -278,7 +344,11 @@ macro_rules! export_fmu {
                 _dv: *const fmi2Real,
                 _df: *mut fmi2Real,
             ) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::GetDirectionalDerivative, "providesDirectionalDerivative is false"))
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::GetDirectionalDerivative,
+                    "providesDirectionalDerivative is false"
+                ))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
@@ -288,7 +358,11 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *const fmi2Real,
             ) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::SetRealInputDerivatives, "canInterpolateInputs is false"))
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::SetRealInputDerivatives,
+                    "canInterpolateInputs is false"
+                ))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
@@ -298,35 +372,76 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *mut fmi2Real,
             ) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0"))
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::GetRealOutputDerivatives,
+                    "maxOutputDerivativeOrder is 0"
+                ))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, p: fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                p: fmi2Boolean,
+            ) -> c_int {
                 $crate::__fmi2_forward!(do_step(c, t, h, p))
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::CancelStep, "steps never run asynchronously"))
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::CancelStep,
+                    "steps never run asynchronously"
+                ))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, k: c_int, v: *mut c_int) -> c_int {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                k: c_int,
+                v: *mut c_int,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_status(c, k, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, k: c_int, v: *mut fmi2Real) -> c_int {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: c_int,
+                v: *mut fmi2Real,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_real_status(c, k, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2Integer) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::GetIntegerStatus, "no integer status is defined for Co-Simulation"))
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                _k: c_int,
+                _v: *mut fmi2Integer,
+            ) -> c_int {
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::GetIntegerStatus,
+                    "no integer status is defined for Co-Simulation"
+                ))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, k: c_int, v: *mut fmi2Boolean) -> c_int {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                k: c_int,
+                v: *mut fmi2Boolean,
+            ) -> c_int {
                 $crate::__fmi2_forward!(get_boolean_status(c, k, v))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _k: c_int, _v: *mut fmi2String) -> c_int {
-                $crate::__fmi2_forward!(unsupported(c, Func::GetStringStatus, "asynchronous steps are not provided"))
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                _k: c_int,
+                _v: *mut fmi2String,
+            ) -> c_int {
+                $crate::__fmi2_forward!(unsupported(
+                    c,
+                    Func::GetStringStatus,
+                    "asynchronous steps are not provided"
+                ))
             }
         }
     };

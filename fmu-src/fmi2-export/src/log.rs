@@ -50,7 +50,12 @@ pub fn c_string(s: &str) -> CString {
 impl Logger {
     /// A logger for `instance_name` through an FMI 2.0 callback; `debug` switches on every
     /// category.
-    pub fn new(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, instance_name: &str, debug: bool) -> Self {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        instance_name: &str,
+        debug: bool,
+    ) -> Self {
         let sink = callback.map(|cb| {
             let (env, name) = (Env(env), c_string(instance_name));
             Box::new(move |status: fmi2Status, category: &str, msg: &str| {
@@ -58,7 +63,16 @@ impl Logger {
                 // SAFETY: every pointer passed is a valid NUL-terminated string that
                 // outlives the call; the message goes in as the argument of a "%s" format,
                 // never as the format.
-                unsafe { cb(env.get(), name.as_ptr(), status as c_int, cat.as_ptr(), c"%s".as_ptr(), text.as_ptr()) }
+                unsafe {
+                    cb(
+                        env.get(),
+                        name.as_ptr(),
+                        status as c_int,
+                        cat.as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    )
+                }
             }) as Sink
         });
         Self::with_sink(sink, debug, true)
@@ -76,7 +90,10 @@ impl Logger {
     /// errors, warnings) are passed on regardless; only a warning can be silenced, by name.
     pub fn set_debug(&mut self, on: bool) {
         for (i, e) in self.enabled.iter_mut().enumerate() {
-            *e = on || i == CAT_ERROR || i == CAT_FATAL || (i == CAT_WARNING && self.warnings_always);
+            *e = on
+                || i == CAT_ERROR
+                || i == CAT_FATAL
+                || (i == CAT_WARNING && self.warnings_always);
         }
     }
 

@@ -73,14 +73,21 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Builds the model's state from parameters and inputs. Called at
     /// fmi2ExitInitializationMode, and in initialization mode before outputs are read.
-    fn initialize(&mut self, values: &Values, start_time: f64, ctx: &Ctx) -> Result<(), ModelError>;
+    fn initialize(&mut self, values: &Values, start_time: f64, ctx: &Ctx)
+        -> Result<(), ModelError>;
 
     /// Writes every output (and calculated parameter) from the state and the current
     /// inputs. Must not fail and must not change the state.
     fn outputs(&self, values: &mut Values);
 
     /// Advances the state from `t` to `t + h` with the inputs in `values`.
-    fn step(&mut self, values: &Values, t: f64, h: f64, ctx: &Ctx) -> Result<StepOutcome, ModelError>;
+    fn step(
+        &mut self,
+        values: &Values,
+        t: f64,
+        h: f64,
+        ctx: &Ctx,
+    ) -> Result<StepOutcome, ModelError>;
 
     /// Checks a Real value the host sets (or a restored state carries) for a parameter or
     /// an input, after the layer's checks (finite, within the declared min and max): for

@@ -8,8 +8,11 @@ fn percent_decode(s: &str) -> Result<String, String> {
     let mut i = 0;
     while i < b.len() {
         if b[i] == b'%' {
-            let hex = s.get(i + 1..i + 3).ok_or_else(|| format!("truncated percent-escape in \"{s}\""))?;
-            let v = u8::from_str_radix(hex, 16).map_err(|_| format!("bad percent-escape %{hex} in \"{s}\""))?;
+            let hex = s
+                .get(i + 1..i + 3)
+                .ok_or_else(|| format!("truncated percent-escape in \"{s}\""))?;
+            let v = u8::from_str_radix(hex, 16)
+                .map_err(|_| format!("bad percent-escape %{hex} in \"{s}\""))?;
             out.push(v);
             i += 3;
         } else {
@@ -38,7 +41,12 @@ mod tests {
 
     #[test]
     fn all_file_uri_forms_give_the_same_path() {
-        for u in ["file:/tmp/a%20b/res", "file://tmp/a%20b/res", "file:///tmp/a%20b/res", "file://localhost/tmp/a%20b/res"] {
+        for u in [
+            "file:/tmp/a%20b/res",
+            "file://tmp/a%20b/res",
+            "file:///tmp/a%20b/res",
+            "file://localhost/tmp/a%20b/res",
+        ] {
             assert_eq!(resource_path(u).unwrap(), PathBuf::from("/tmp/a b/res"), "{u}");
         }
     }

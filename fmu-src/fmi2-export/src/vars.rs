@@ -231,8 +231,14 @@ pub struct LogCategory {
 pub const LOG_CATEGORIES: [LogCategory; 5] = [
     LogCategory { name: "logStatusError", description: "Messages of calls that return fmi2Error" },
     LogCategory { name: "logStatusFatal", description: "Messages of calls that return fmi2Fatal" },
-    LogCategory { name: "logStatusWarning", description: "Messages of calls that return fmi2Warning or fmi2Discard" },
-    LogCategory { name: "logEvents", description: "Model events: initialization, termination requests" },
+    LogCategory {
+        name: "logStatusWarning",
+        description: "Messages of calls that return fmi2Warning or fmi2Discard",
+    },
+    LogCategory {
+        name: "logEvents",
+        description: "Model events: initialization, termination requests",
+    },
     LogCategory { name: "logCalls", description: "Every call into the FMU" },
 ];
 

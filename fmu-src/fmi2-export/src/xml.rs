@@ -63,7 +63,11 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
     // Units actually used: the catalogue's in its order, then any other one (declared
     // without base units, which the schema allows), so every unit a variable names is
     // declared.
-    let mut used: Vec<(&str, [i32; 4])> = UNITS.iter().filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n))).copied().collect();
+    let mut used: Vec<(&str, [i32; 4])> = UNITS
+        .iter()
+        .filter(|(n, _)| info.variables.iter().any(|v| v.unit == Some(*n)))
+        .copied()
+        .collect();
     for v in &info.variables {
         if let Some(u) = v.unit {
             if !used.iter().any(|(n, _)| *n == u) {
@@ -84,8 +88,16 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
                 };
                 s::Unit {
                     name: name.to_string(),
-                    base_unit: (exponents != [0; 8]).then_some(s::BaseUnit { exponents, ..Default::default() }),
-                    display_units: display.map(|d| s::DisplayUnit { name: d.into(), factor: Some(DEG_PER_RAD), offset: None }).into_iter().collect(),
+                    base_unit: (exponents != [0; 8])
+                        .then_some(s::BaseUnit { exponents, ..Default::default() }),
+                    display_units: display
+                        .map(|d| s::DisplayUnit {
+                            name: d.into(),
+                            factor: Some(DEG_PER_RAD),
+                            offset: None,
+                        })
+                        .into_iter()
+                        .collect(),
                 }
             })
             .collect();
@@ -102,7 +114,12 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
             }],
         });
     }
-    md.log_categories = Some(LOG_CATEGORIES.iter().map(|c| s::Category { name: c.name.into(), description: Some(c.description.into()) }).collect());
+    md.log_categories = Some(
+        LOG_CATEGORIES
+            .iter()
+            .map(|c| s::Category { name: c.name.into(), description: Some(c.description.into()) })
+            .collect(),
+    );
     md.default_experiment = info.default_experiment.map(|d| s::DefaultExperiment {
         start_time: Some(d.start),
         stop_time: Some(d.stop),
@@ -118,7 +135,9 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
             causality: Some(v.causality),
             variability: Some(v.variability),
             // Inputs and the independent variable carry no initial attribute.
-            initial: v.initial.filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent)),
+            initial: v
+                .initial
+                .filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent)),
             ..s::ScalarVariable::new(&v.name, v.vr)
         };
         match v.ty {
@@ -168,11 +187,18 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
     }
 
     let index = |keep: &dyn Fn(&crate::vars::Variable) -> bool| -> Vec<s::Unknown> {
-        info.variables.iter().enumerate().filter(|(_, v)| keep(v)).map(|(i, _)| s::Unknown { index: i + 1 }).collect()
+        info.variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| keep(v))
+            .map(|(i, _)| s::Unknown { index: i + 1 })
+            .collect()
     };
-    md.model_structure.outputs = Some(s::Unknowns { unknowns: index(&|v| v.causality == Causality::Output) });
+    md.model_structure.outputs =
+        Some(s::Unknowns { unknowns: index(&|v| v.causality == Causality::Output) });
     let initial_unknowns = index(&|v| {
-        (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+        (v.causality == Causality::Output
+            && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
             || v.causality == Causality::CalculatedParameter
     });
     if !initial_unknowns.is_empty() {
@@ -293,12 +319,19 @@ mod tests {
         b.int("n").parameter(3).range(1.0, 7.0).add();
         let info = b.finish();
         let html = info.documentation();
-        assert!(html.contains("a &lt;documented&gt; model") && html.contains("where &amp; how"), "{html}");
+        assert!(
+            html.contains("a &lt;documented&gt; model") && html.contains("where &amp; how"),
+            "{html}"
+        );
         assert!(
             html.contains("<td><code>x.pos</code></td><td>parameter</td><td>fixed</td><td>Real</td><td>m</td><td>1.5</td><td>0.0</td><td>10.0</td>"),
             "{html}"
         );
-        assert!(html.contains("<td><code>n</code></td>") && html.contains("<td>3</td><td>1</td><td>7</td>"), "{html}");
+        assert!(
+            html.contains("<td><code>n</code></td>")
+                && html.contains("<td>3</td><td>1</td><td>7</td>"),
+            "{html}"
+        );
         assert!(html.contains(&info.guid));
     }
 
@@ -311,8 +344,13 @@ mod tests {
         let mut b = ModelBuilder::new("F", "files", "2026-12-12T00:00:00Z");
         b.string("db").parameter("x.json").file().add();
         let xml = b.finish().model_description();
-        let (types, log) = (xml.find("<TypeDefinitions>").unwrap(), xml.find("<LogCategories>").unwrap());
+        let (types, log) =
+            (xml.find("<TypeDefinitions>").unwrap(), xml.find("<LogCategories>").unwrap());
         assert!(types < log, "TypeDefinitions must precede LogCategories:\n{xml}");
-        assert!(xml.contains(r#"<SimpleType name="File""#) && xml.contains(r#"<String declaredType="File" start="x.json"/>"#), "{xml}");
+        assert!(
+            xml.contains(r#"<SimpleType name="File""#)
+                && xml.contains(r#"<String declaredType="File" start="x.json"/>"#),
+            "{xml}"
+        );
     }
 }

@@ -7,7 +7,10 @@
 use fmi2_export::ffi;
 use fmi2_export::fmi2_abi::*;
 use fmi2_export::state::{CallState, Func};
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar, Values};
+use fmi2_export::{
+    BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar,
+    Values,
+};
 use serde::{Deserialize, Serialize};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -72,7 +75,8 @@ impl Model for Integrator {
         }
         // Many small substeps with a nonlinear term, so that a wrong restore would show.
         for _ in 0..v.int(b.n) * 10 {
-            self.x += h / (v.int(b.n) * 10) as f64 * (v.real(b.k) * v.real(b.gain) * v.real(b.u) + 0.1 * self.x.sin());
+            self.x += h / (v.int(b.n) * 10) as f64
+                * (v.real(b.k) * v.real(b.gain) * v.real(b.u) + 0.1 * self.x.sin());
         }
         assert!(!v.string(b.label).is_empty());
         if v.boolean(b.stop_now) {
@@ -88,7 +92,13 @@ struct Log {
     lines: Mutex<Vec<(c_int, String, String)>>,
 }
 
-unsafe extern "C" fn sink(ctx: *mut c_void, _inst: *const c_char, status: c_int, cat: *const c_char, msg: *const c_char) {
+unsafe extern "C" fn sink(
+    ctx: *mut c_void,
+    _inst: *const c_char,
+    status: c_int,
+    cat: *const c_char,
+    msg: *const c_char,
+) {
     let log = unsafe { &*(ctx as *const Log) };
     let cat = unsafe { CStr::from_ptr(cat) }.to_string_lossy().into_owned();
     let msg = unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned();
@@ -135,7 +145,17 @@ fn instantiate(env: &Env) -> fmi2Component {
     let _ = &env.sink;
     let name = CString::new("inst").unwrap();
     let res = CString::new("file:///tmp/res%20dir").unwrap();
-    unsafe { ffi::instantiate::<M>(name.as_ptr(), fmi2Type::fmi2CoSimulation as c_int, guid().as_ptr(), res.as_ptr(), &*env.callbacks, 0, 0) }
+    unsafe {
+        ffi::instantiate::<M>(
+            name.as_ptr(),
+            fmi2Type::fmi2CoSimulation as c_int,
+            guid().as_ptr(),
+            res.as_ptr(),
+            &*env.callbacks,
+            0,
+            0,
+        )
+    }
 }
 
 const OK: c_int = 0;
@@ -249,7 +269,10 @@ unsafe fn call(f: Func, c: fmi2Component) -> c_int {
                 }
                 r
             }
-            Func::SetFMUstate | Func::FreeFMUstate | Func::SerializedFMUstateSize | Func::SerializeFMUstate => {
+            Func::SetFMUstate
+            | Func::FreeFMUstate
+            | Func::SerializedFMUstateSize
+            | Func::SerializeFMUstate => {
                 // Needs a state taken first; outside the allowed states the call is refused
                 // before the pointer is looked at, so a dangling-free dummy suffices.
                 let mut snap: fmi2FMUstate = std::ptr::null_mut();
@@ -257,10 +280,23 @@ unsafe fn call(f: Func, c: fmi2Component) -> c_int {
                 let _ = allowed;
                 let taken = ffi::get_fmu_state::<M>(c, &mut snap) == OK;
                 let r = match f {
-                    Func::SetFMUstate => ffi::set_fmu_state::<M>(c, if taken { snap } else { 8 as fmi2FMUstate }),
-                    Func::FreeFMUstate => ffi::free_fmu_state::<M>(c, if taken { &mut snap } else { &mut state }),
-                    Func::SerializedFMUstateSize => ffi::serialized_fmu_state_size::<M>(c, if taken { snap } else { 8 as fmi2FMUstate }, &mut size),
-                    _ => ffi::serialize_fmu_state::<M>(c, if taken { snap } else { 8 as fmi2FMUstate }, buf.as_mut_ptr(), buf.len()),
+                    Func::SetFMUstate => {
+                        ffi::set_fmu_state::<M>(c, if taken { snap } else { 8 as fmi2FMUstate })
+                    }
+                    Func::FreeFMUstate => {
+                        ffi::free_fmu_state::<M>(c, if taken { &mut snap } else { &mut state })
+                    }
+                    Func::SerializedFMUstateSize => ffi::serialized_fmu_state_size::<M>(
+                        c,
+                        if taken { snap } else { 8 as fmi2FMUstate },
+                        &mut size,
+                    ),
+                    _ => ffi::serialize_fmu_state::<M>(
+                        c,
+                        if taken { snap } else { 8 as fmi2FMUstate },
+                        buf.as_mut_ptr(),
+                        buf.len(),
+                    ),
                 };
                 if taken && !snap.is_null() {
                     // Free with the same rules; if the state no longer allows it, leak (test only).
@@ -317,16 +353,31 @@ fn every_function_in_every_state_answers_as_the_table_says() {
             let r = unsafe { call(f, c) };
             let illegal = env.any("illegal call sequence");
             if f.allowed_in(s) {
-                assert!(!illegal, "{} in {s:?} was refused as illegal: {:?}", f.c_name(), env.messages());
+                assert!(
+                    !illegal,
+                    "{} in {s:?} was refused as illegal: {:?}",
+                    f.c_name(),
+                    env.messages()
+                );
                 if !always_unsupported(f) {
-                    assert!(r == OK || r == DISCARD, "{} in {s:?} returned {r}: {:?}", f.c_name(), env.messages());
+                    assert!(
+                        r == OK || r == DISCARD,
+                        "{} in {s:?} returned {r}: {:?}",
+                        f.c_name(),
+                        env.messages()
+                    );
                 } else {
                     assert_eq!(r, ERROR, "{} is unsupported", f.c_name());
                     assert!(env.any("not supported"), "{}: {:?}", f.c_name(), env.messages());
                 }
             } else {
                 assert_eq!(r, ERROR, "{} in {s:?} should be refused", f.c_name());
-                assert!(illegal, "{} in {s:?}: no 'illegal call sequence' log: {:?}", f.c_name(), env.messages());
+                assert!(
+                    illegal,
+                    "{} in {s:?}: no 'illegal call sequence' log: {:?}",
+                    f.c_name(),
+                    env.messages()
+                );
             }
             if f != Func::FreeInstance {
                 unsafe { ffi::free_instance::<M>(c) };
@@ -355,7 +406,17 @@ fn wrong_guid_returns_null_with_a_log_line() {
     let env = Env::new();
     let name = CString::new("x").unwrap();
     let bad = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
-    let c = unsafe { ffi::instantiate::<M>(name.as_ptr(), 1, bad.as_ptr(), std::ptr::null(), &*env.callbacks, 0, 0) };
+    let c = unsafe {
+        ffi::instantiate::<M>(
+            name.as_ptr(),
+            1,
+            bad.as_ptr(),
+            std::ptr::null(),
+            &*env.callbacks,
+            0,
+            0,
+        )
+    };
     assert!(c.is_null());
     assert!(env.any("GUID"), "{:?}", env.messages());
 }
@@ -366,8 +427,26 @@ fn model_exchange_and_empty_names_are_refused() {
     let name = CString::new("x").unwrap();
     let empty = CString::new("").unwrap();
     unsafe {
-        assert!(ffi::instantiate::<M>(name.as_ptr(), 0, guid().as_ptr(), std::ptr::null(), &*env.callbacks, 0, 0).is_null());
-        assert!(ffi::instantiate::<M>(empty.as_ptr(), 1, guid().as_ptr(), std::ptr::null(), &*env.callbacks, 0, 0).is_null());
+        assert!(ffi::instantiate::<M>(
+            name.as_ptr(),
+            0,
+            guid().as_ptr(),
+            std::ptr::null(),
+            &*env.callbacks,
+            0,
+            0
+        )
+        .is_null());
+        assert!(ffi::instantiate::<M>(
+            empty.as_ptr(),
+            1,
+            guid().as_ptr(),
+            std::ptr::null(),
+            &*env.callbacks,
+            0,
+            0
+        )
+        .is_null());
     }
 }
 
@@ -381,7 +460,11 @@ fn nan_and_infinite_inputs_are_refused_naming_the_variable_and_nothing_is_applie
         unsafe {
             assert_eq!(ffi::set_real::<M>(c, r.as_ptr(), 2, v.as_ptr()), ERROR);
             assert!(env.any("\"u\"") || env.any("u = "), "{:?}", env.messages());
-            assert!(env.messages().iter().any(|m| m.contains("u = ") && m.contains("not finite")), "{:?}", env.messages());
+            assert!(
+                env.messages().iter().any(|m| m.contains("u = ") && m.contains("not finite")),
+                "{:?}",
+                env.messages()
+            );
             // The batch is refused whole: gain keeps its start value.
             assert_eq!(ffi::reset::<M>(c), OK);
             ffi::free_instance::<M>(c);
@@ -467,7 +550,13 @@ fn an_injected_panic_gives_fatal_and_a_log_message() {
         assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), FATAL);
         assert!(env.any("injected panic for the test"), "{:?}", env.messages());
         // The log line says where; nothing went to stderr (the FMU's panic hook).
-        assert!(env.messages().iter().any(|m| m.contains("injected panic for the test at ") && m.contains("layer.rs:")), "{:?}", env.messages());
+        assert!(
+            env.messages()
+                .iter()
+                .any(|m| m.contains("injected panic for the test at ") && m.contains("layer.rs:")),
+            "{:?}",
+            env.messages()
+        );
         // Only free is left.
         assert_eq!(ffi::reset::<M>(c), ERROR);
         ffi::free_instance::<M>(c);
@@ -476,9 +565,12 @@ fn an_injected_panic_gives_fatal_and_a_log_message() {
 
 #[test]
 fn do_step_checks_the_communication_point_the_step_size_and_the_stop_time() {
-    for (t, h, needle) in
-        [(0.5, 0.1, "does not match"), (0.0, 0.0, "must be positive"), (0.0, -1.0, "must be positive"), (0.0, 2.0, "passes the stop time")]
-    {
+    for (t, h, needle) in [
+        (0.5, 0.1, "does not match"),
+        (0.0, 0.0, "must be positive"),
+        (0.0, -1.0, "must be positive"),
+        (0.0, 2.0, "passes the stop time"),
+    ] {
         let env = Env::new();
         let c = instantiate(&env);
         unsafe {
@@ -625,8 +717,18 @@ fn the_model_ending_the_run_is_reported_through_discard_and_terminated() {
     let mut term = 0;
     let mut last = -1.0;
     unsafe {
-        assert_eq!(ffi::get_boolean_status::<M>(c, fmi2StatusKind::fmi2Terminated as c_int, &mut term), OK);
-        assert_eq!(ffi::get_real_status::<M>(c, fmi2StatusKind::fmi2LastSuccessfulTime as c_int, &mut last), OK);
+        assert_eq!(
+            ffi::get_boolean_status::<M>(c, fmi2StatusKind::fmi2Terminated as c_int, &mut term),
+            OK
+        );
+        assert_eq!(
+            ffi::get_real_status::<M>(
+                c,
+                fmi2StatusKind::fmi2LastSuccessfulTime as c_int,
+                &mut last
+            ),
+            OK
+        );
         assert_eq!(term, 1);
         assert_eq!(last, 0.1);
         assert_eq!(ffi::terminate::<M>(c), OK);
@@ -646,7 +748,17 @@ fn the_guid_follows_the_variables() {
     let mut b = ModelBuilder::new("LayerTest", "integrator test model", "2026-12-12T00:00:00Z");
     b.real("u").input(1.0).desc("input").add();
     assert_eq!(b.finish().guid, other.guid, "the GUID is a function of the description");
-    let _ = (vars().u, vars().k, vars().gain, vars().n, vars().panic_now, vars().stop_now, vars().label, vars().x, vars().y);
+    let _ = (
+        vars().u,
+        vars().k,
+        vars().gain,
+        vars().n,
+        vars().panic_now,
+        vars().stop_now,
+        vars().label,
+        vars().x,
+        vars().y,
+    );
 }
 
 unsafe fn set_reals(c: fmi2Component, names: &[&str], values: &[f64]) -> c_int {
@@ -684,7 +796,12 @@ fn the_error_state_allows_what_fmi2_allows_there() {
         Func::GetRealOutputDerivatives,
     ];
     for f in Func::ALL {
-        assert_eq!(f.allowed_in(CallState::Error), allowed.contains(&f), "{} after an error", f.c_name());
+        assert_eq!(
+            f.allowed_in(CallState::Error),
+            allowed.contains(&f),
+            "{} after an error",
+            f.c_name()
+        );
     }
     let env = Env::new();
     let c = unsafe { into_state(&env, CallState::Error) };
@@ -699,9 +816,17 @@ fn the_error_state_allows_what_fmi2_allows_there() {
         let mut n = 0usize;
         assert_eq!(ffi::serialized_fmu_state_size::<M>(c, state, &mut n), OK);
         let mut buf = vec![0u8; n];
-        assert_eq!(ffi::serialize_fmu_state::<M>(c, state, buf.as_mut_ptr() as *mut fmi2Byte, n), OK);
+        assert_eq!(
+            ffi::serialize_fmu_state::<M>(c, state, buf.as_mut_ptr() as *mut fmi2Byte, n),
+            OK
+        );
         let mut back: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(ffi::deserialize_fmu_state::<M>(c, buf.as_ptr() as *const fmi2Byte, n, &mut back), OK, "{:?}", env.messages());
+        assert_eq!(
+            ffi::deserialize_fmu_state::<M>(c, buf.as_ptr() as *const fmi2Byte, n, &mut back),
+            OK,
+            "{:?}",
+            env.messages()
+        );
         assert_eq!(ffi::free_fmu_state::<M>(c, &mut back), OK);
         assert_eq!(ffi::free_fmu_state::<M>(c, &mut state), OK);
         assert_eq!(ffi::set_debug_logging::<M>(c, 1, 0, std::ptr::null()), OK);

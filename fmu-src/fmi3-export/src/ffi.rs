@@ -4,8 +4,13 @@
 #![allow(clippy::missing_safety_doc)]
 
 use crate::xml::TIME_VR;
-use crate::{Fmi3Boolean, Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status, Fmi3String, Fmi3ValueReference};
-use fmi2_export::ffi::{as_passed, guarded, install_panic_hook, slice, slice_mut, str_arg, with_instance};
+use crate::{
+    Fmi3Boolean, Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status, Fmi3String,
+    Fmi3ValueReference,
+};
+use fmi2_export::ffi::{
+    as_passed, guarded, install_panic_hook, slice, slice_mut, str_arg, with_instance,
+};
 use fmi2_export::fmi2_abi::fmi2Status;
 use fmi2_export::instance::Instance;
 use fmi2_export::log::{c_string, Logger, Sink};
@@ -89,9 +94,22 @@ pub fn get_version() -> *const c_char {
 }
 
 /// `fmi3SetDebugLogging`, as the FMI 2.0 call.
-pub unsafe fn set_debug_logging<M: Model>(c: *mut c_void, on: Fmi3Boolean, n: usize, cats: *const Fmi3String) -> Fmi3Status {
+pub unsafe fn set_debug_logging<M: Model>(
+    c: *mut c_void,
+    on: Fmi3Boolean,
+    n: usize,
+    cats: *const Fmi3String,
+) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SetDebugLogging takes (FMI 3.0 §2.2.4).
-    unsafe { fmi2_export::ffi::set_debug_logging_as::<M>(c, Func3::SetDebugLogging, c_int::from(on != 0), n, cats) }
+    unsafe {
+        fmi2_export::ffi::set_debug_logging_as::<M>(
+            c,
+            Func3::SetDebugLogging,
+            c_int::from(on != 0),
+            n,
+            cats,
+        )
+    }
 }
 
 /// `fmi3InstantiateCoSimulation` for model `M`. The instantiation token is the GUID of
@@ -140,7 +158,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         }
         // FMI 3.0 passes the resources folder as a path (ending in a separator), not a URI.
         // SAFETY: as the name.
-        let resources = unsafe { str_arg(resources) }.filter(|p| !p.is_empty()).map(std::path::PathBuf::from);
+        let resources =
+            unsafe { str_arg(resources) }.filter(|p| !p.is_empty()).map(std::path::PathBuf::from);
         let inst = Box::new(Instance::<M>::new(logger, resources));
         Box::into_raw(inst) as *mut c_void
     });
@@ -149,8 +168,16 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 
 /// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: NULL, with a
 /// log line.
-pub unsafe fn instantiate_other<M: Model>(func: &str, _name: Fmi3String, env: Fmi3InstanceEnvironment, log: Fmi3LogMessageCallback) -> *mut c_void {
-    let _ = guarded(|| logger(log, env, false).error(&format!("{func}: {} supports Co-Simulation only", M::info().model_identifier)));
+pub unsafe fn instantiate_other<M: Model>(
+    func: &str,
+    _name: Fmi3String,
+    env: Fmi3InstanceEnvironment,
+    log: Fmi3LogMessageCallback,
+) -> *mut c_void {
+    let _ = guarded(|| {
+        logger(log, env, false)
+            .error(&format!("{func}: {} supports Co-Simulation only", M::info().model_identifier))
+    });
     std::ptr::null_mut()
 }
 
@@ -165,7 +192,11 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop: f64,
 ) -> Fmi3Status {
     let body = |i: &mut Instance<M>| {
-        let s = i.setup_experiment((tol_defined != 0).then_some(tol), start, (stop_defined != 0).then_some(stop));
+        let s = i.setup_experiment(
+            (tol_defined != 0).then_some(tol),
+            start,
+            (stop_defined != 0).then_some(stop),
+        );
         if s != OK {
             return s;
         }
@@ -196,7 +227,11 @@ pub unsafe fn do_step<M: Model>(
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
     let body = |i: &mut Instance<M>| {
-        if event_handling_needed.is_null() || terminate.is_null() || early_return.is_null() || last_successful_time.is_null() {
+        if event_handling_needed.is_null()
+            || terminate.is_null()
+            || early_return.is_null()
+            || last_successful_time.is_null()
+        {
             return i.fail("fmi3DoStep: an output argument is NULL");
         }
         let s = i.do_step(t, h);
@@ -223,7 +258,12 @@ pub unsafe fn do_step<M: Model>(
 
 /// Reads `n` value references and `nv` values: FMI 3.0's scalar variables take one value
 /// each, so the two counts must agree.
-unsafe fn arrays<'a, T>(vr: *const Fmi3ValueReference, n: usize, v: *mut T, nv: usize) -> Result<(&'a [u32], &'a mut [T]), &'static str> {
+unsafe fn arrays<'a, T>(
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *mut T,
+    nv: usize,
+) -> Result<(&'a [u32], &'a mut [T]), &'static str> {
     if n != nv {
         return Err("nValues differs from nValueReferences (the model has scalar variables only)");
     }
@@ -313,38 +353,106 @@ fn booleans(v: &[Fmi3Boolean]) -> Cow<'_, [bool]> {
 }
 
 /// `fmi3GetFloat64` (and `time`).
-pub unsafe fn get_float64<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *mut f64, nv: usize) -> Fmi3Status {
+pub unsafe fn get_float64<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *mut f64,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
-    unsafe { get::<M, f64>(c, Func3::GetFloat64, VarType::Real, vr, n, v, nv, |x, s| x.reals[s], Some) }
+    unsafe {
+        get::<M, f64>(c, Func3::GetFloat64, VarType::Real, vr, n, v, nv, |x, s| x.reals[s], Some)
+    }
 }
 /// `fmi3SetFloat64`.
-pub unsafe fn set_float64<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *const f64, nv: usize) -> Fmi3Status {
+pub unsafe fn set_float64<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *const f64,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
     unsafe { set::<M, f64, f64>(c, Func3::SetFloat64, vr, n, v, nv, as_passed) }
 }
 /// `fmi3GetInt32`.
-pub unsafe fn get_int32<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *mut i32, nv: usize) -> Fmi3Status {
+pub unsafe fn get_int32<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *mut i32,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
-    unsafe { get::<M, i32>(c, Func3::GetInt32, VarType::Integer, vr, n, v, nv, |x, s| x.ints[s], |_| None) }
+    unsafe {
+        get::<M, i32>(
+            c,
+            Func3::GetInt32,
+            VarType::Integer,
+            vr,
+            n,
+            v,
+            nv,
+            |x, s| x.ints[s],
+            |_| None,
+        )
+    }
 }
 /// `fmi3SetInt32`.
-pub unsafe fn set_int32<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *const i32, nv: usize) -> Fmi3Status {
+pub unsafe fn set_int32<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *const i32,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
     unsafe { set::<M, i32, i32>(c, Func3::SetInt32, vr, n, v, nv, as_passed) }
 }
 /// `fmi3GetBoolean`.
-pub unsafe fn get_boolean<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *mut Fmi3Boolean, nv: usize) -> Fmi3Status {
+pub unsafe fn get_boolean<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *mut Fmi3Boolean,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
-    unsafe { get::<M, u8>(c, Func3::GetBoolean, VarType::Boolean, vr, n, v, nv, |x, s| u8::from(x.bools[s]), |_| None) }
+    unsafe {
+        get::<M, u8>(
+            c,
+            Func3::GetBoolean,
+            VarType::Boolean,
+            vr,
+            n,
+            v,
+            nv,
+            |x, s| u8::from(x.bools[s]),
+            |_| None,
+        )
+    }
 }
 /// `fmi3SetBoolean`: any non-zero byte is true.
-pub unsafe fn set_boolean<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *const Fmi3Boolean, nv: usize) -> Fmi3Status {
+pub unsafe fn set_boolean<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *const Fmi3Boolean,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: forwarded as received.
     unsafe { set::<M, u8, bool>(c, Func3::SetBoolean, vr, n, v, nv, booleans) }
 }
 
 /// `fmi3GetString`; the strings stay valid until the next call on the instance.
-pub unsafe fn get_string<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *mut Fmi3String, nv: usize) -> Fmi3Status {
+pub unsafe fn get_string<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *mut Fmi3String,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: the host's arrays as FMI 3.0 defines them.
     let arrays = unsafe { arrays(vr, n, v, nv) };
     let body = |i: &mut Instance<M>| {
@@ -365,7 +473,13 @@ pub unsafe fn get_string<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference
 }
 
 /// `fmi3SetString`.
-pub unsafe fn set_string<M: Model>(c: *mut c_void, vr: *const Fmi3ValueReference, n: usize, v: *const Fmi3String, nv: usize) -> Fmi3Status {
+pub unsafe fn set_string<M: Model>(
+    c: *mut c_void,
+    vr: *const Fmi3ValueReference,
+    n: usize,
+    v: *const Fmi3String,
+    nv: usize,
+) -> Fmi3Status {
     // SAFETY: the host's arrays as FMI 3.0 defines them (read only).
     let arrays = unsafe { arrays(vr, n, v as *mut Fmi3String, nv) };
     let body = |i: &mut Instance<M>| {
@@ -411,7 +525,9 @@ pub unsafe fn no_type<M: Model>(
             None if first == TIME_VR => "\"time\", a Float64".into(),
             None => "unknown".into(),
         };
-        i.fail(&format!("{func}: value reference {first} is {what}: the model has no {ty} variables"))
+        i.fail(&format!(
+            "{func}: value reference {first} is {what}: the model has no {ty} variables"
+        ))
     };
     let table = if func.starts_with("fmi3Get") { Func3::GetOther } else { Func3::SetOther };
     // SAFETY: as in `enter_initialization_mode`.
@@ -434,19 +550,51 @@ pub unsafe fn free_fmu_state<M: Model>(c: *mut c_void, s: *mut *mut c_void) -> F
     unsafe { fmi2_export::ffi::free_fmu_state_as::<M>(c, Func3::FreeFMUState, s) }
 }
 /// `fmi3SerializedFMUStateSize`.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: *mut c_void, s: *mut c_void, n: *mut usize) -> Fmi3Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: *mut c_void,
+    s: *mut c_void,
+    n: *mut usize,
+) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SerializedFMUstateSize takes.
-    unsafe { fmi2_export::ffi::serialized_fmu_state_size_as::<M>(c, Func3::SerializedFMUStateSize, s, n) }
+    unsafe {
+        fmi2_export::ffi::serialized_fmu_state_size_as::<M>(c, Func3::SerializedFMUStateSize, s, n)
+    }
 }
 /// `fmi3SerializeFMUState`.
-pub unsafe fn serialize_fmu_state<M: Model>(c: *mut c_void, s: *mut c_void, b: *mut u8, n: usize) -> Fmi3Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: *mut c_void,
+    s: *mut c_void,
+    b: *mut u8,
+    n: usize,
+) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SerializeFMUstate takes.
-    unsafe { fmi2_export::ffi::serialize_fmu_state_as::<M>(c, Func3::SerializeFMUState, s, b as *mut _, n) }
+    unsafe {
+        fmi2_export::ffi::serialize_fmu_state_as::<M>(
+            c,
+            Func3::SerializeFMUState,
+            s,
+            b as *mut _,
+            n,
+        )
+    }
 }
 /// `fmi3DeserializeFMUState`: the bytes checked as FMI 2.0's are.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: *mut c_void, b: *const u8, n: usize, s: *mut *mut c_void) -> Fmi3Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: *mut c_void,
+    b: *const u8,
+    n: usize,
+    s: *mut *mut c_void,
+) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2DeSerializeFMUstate takes.
-    unsafe { fmi2_export::ffi::deserialize_fmu_state_as::<M>(c, Func3::DeserializeFMUState, b as *const _, n, s) }
+    unsafe {
+        fmi2_export::ffi::deserialize_fmu_state_as::<M>(
+            c,
+            Func3::DeserializeFMUState,
+            b as *const _,
+            n,
+            s,
+        )
+    }
 }
 
 /// A function FMI 3.0 defines that this FMU does not provide: fmi3Error, said in the log.

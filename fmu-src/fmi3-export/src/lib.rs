@@ -40,8 +40,14 @@ pub type Fmi3Boolean = u8;
 /// `fmi3Byte`.
 pub type Fmi3Byte = u8;
 /// `fmi3LogMessageCallback`.
-pub type Fmi3LogMessageCallback =
-    Option<unsafe extern "C" fn(env: Fmi3InstanceEnvironment, status: Fmi3Status, category: Fmi3String, message: Fmi3String)>;
+pub type Fmi3LogMessageCallback = Option<
+    unsafe extern "C" fn(
+        env: Fmi3InstanceEnvironment,
+        status: Fmi3Status,
+        category: Fmi3String,
+        message: Fmi3String,
+    ),
+>;
 
 /// Exports the FMI 3.0 Co-Simulation C API for a model type (call it once, in the crate
 /// that builds the FMU's cdylib, beside `fmi2_export::export_fmu!`).
@@ -291,7 +297,13 @@ macro_rules! __fmi3_no_type {
             unsafe { ffi::no_type::<M>(c, stringify!($get), $name, vr, n, nv) }
         }
         #[no_mangle]
-        pub unsafe extern "C" fn $set(c: I, vr: *const VR, n: usize, _v: *const $ty, nv: usize) -> S {
+        pub unsafe extern "C" fn $set(
+            c: I,
+            vr: *const VR,
+            n: usize,
+            _v: *const $ty,
+            nv: usize,
+        ) -> S {
             unsafe { ffi::no_type::<M>(c, stringify!($set), $name, vr, n, nv) }
         }
     };

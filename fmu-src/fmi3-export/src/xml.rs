@@ -79,11 +79,22 @@ pub fn model_description(info: &ModelInfo) -> String {
     }
     let _ = writeln!(w, "  <LogCategories>");
     for c in LOG_CATEGORIES {
-        let _ = writeln!(w, "    <Category name=\"{}\" description=\"{}\"/>", esc(c.name), esc(&c.description.replace("fmi2", "fmi3")));
+        let _ = writeln!(
+            w,
+            "    <Category name=\"{}\" description=\"{}\"/>",
+            esc(c.name),
+            esc(&c.description.replace("fmi2", "fmi3"))
+        );
     }
     let _ = writeln!(w, "  </LogCategories>");
     if let Some(d) = info.default_experiment {
-        let _ = writeln!(w, "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>", num(d.start), num(d.stop), num(d.step));
+        let _ = writeln!(
+            w,
+            "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
+            num(d.start),
+            num(d.stop),
+            num(d.step)
+        );
     }
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
@@ -102,11 +113,18 @@ pub fn model_description(info: &ModelInfo) -> String {
         if !v.description.is_empty() {
             let _ = write!(w, " description=\"{}\"", esc(&v.description));
         }
-        let _ = write!(w, " causality=\"{}\" variability=\"{}\"", v.causality.as_str(), v.variability.as_str());
+        let _ = write!(
+            w,
+            " causality=\"{}\" variability=\"{}\"",
+            v.causality.as_str(),
+            v.variability.as_str()
+        );
         if let Some(t) = v.declared_type {
             let _ = write!(w, " declaredType=\"{}\"", esc(t));
         }
-        if let Some(i) = v.initial.filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent)) {
+        if let Some(i) =
+            v.initial.filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent))
+        {
             let _ = write!(w, " initial=\"{}\"", i.as_str());
         }
         match v.ty {
@@ -159,7 +177,8 @@ pub fn model_description(info: &ModelInfo) -> String {
     }
     // As in FMI 2.0: outputs whose initial value is computed, and calculated parameters.
     for v in info.variables.iter().filter(|v| {
-        (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+        (v.causality == Causality::Output
+            && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
             || v.causality == Causality::CalculatedParameter
     }) {
         let _ = writeln!(w, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
@@ -183,10 +202,20 @@ mod tests {
         b.real("y").output().unit("m").add();
         let info = b.finish();
         let xml = super::model_description(&info);
-        assert!(xml.contains(&format!("instantiationToken=\"{}\"", info.guid)) && xml.contains("description=\"a &lt;model&gt;\""), "{xml}");
+        assert!(
+            xml.contains(&format!("instantiationToken=\"{}\"", info.guid))
+                && xml.contains("description=\"a &lt;model&gt;\""),
+            "{xml}"
+        );
         assert!(xml.contains("<Float64 name=\"time\" valueReference=\"1000000000\""), "{xml}");
-        assert!(xml.contains("<Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>"), "the time's unit is declared:\n{xml}");
-        assert!(xml.contains("<Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\""), "{xml}");
+        assert!(
+            xml.contains("<Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>"),
+            "the time's unit is declared:\n{xml}"
+        );
+        assert!(
+            xml.contains("<Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\""),
+            "{xml}"
+        );
         assert!(
             xml.contains(
                 "<Float64 name=\"x\" valueReference=\"0\" description=\"an angle\" causality=\"parameter\" variability=\"fixed\" initial=\"exact\" \
@@ -194,12 +223,31 @@ mod tests {
             ),
             "{xml}"
         );
-        assert!(xml.contains("<Int32 name=\"n\" valueReference=\"1\"") && xml.contains("min=\"1\" max=\"7\" start=\"3\"/>"), "{xml}");
-        assert!(xml.contains("<Boolean name=\"on\" valueReference=\"2\"") && xml.contains("start=\"true\"/>"), "{xml}");
-        assert!(xml.contains("declaredType=\"File\"") && xml.contains("<Start value=\"a&amp;b.json\"/>"), "{xml}");
+        assert!(
+            xml.contains("<Int32 name=\"n\" valueReference=\"1\"")
+                && xml.contains("min=\"1\" max=\"7\" start=\"3\"/>"),
+            "{xml}"
+        );
+        assert!(
+            xml.contains("<Boolean name=\"on\" valueReference=\"2\"")
+                && xml.contains("start=\"true\"/>"),
+            "{xml}"
+        );
+        assert!(
+            xml.contains("declaredType=\"File\"")
+                && xml.contains("<Start value=\"a&amp;b.json\"/>"),
+            "{xml}"
+        );
         assert!(xml.contains("<StringType name=\"File\""), "{xml}");
         assert!(xml.contains("<Output valueReference=\"4\"/>"), "{xml}");
-        let order = ["<CoSimulation", "<UnitDefinitions>", "<TypeDefinitions>", "<LogCategories>", "<ModelVariables>", "<ModelStructure>"];
+        let order = [
+            "<CoSimulation",
+            "<UnitDefinitions>",
+            "<TypeDefinitions>",
+            "<LogCategories>",
+            "<ModelVariables>",
+            "<ModelStructure>",
+        ];
         let at: Vec<usize> = order.iter().map(|e| xml.find(e).unwrap()).collect();
         assert!(at.windows(2).all(|w| w[0] < w[1]), "the schema's element order:\n{xml}");
     }

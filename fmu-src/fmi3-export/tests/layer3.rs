@@ -20,7 +20,8 @@ struct Vars {
 fn built() -> &'static (ModelInfo, Vars) {
     static B: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
     B.get_or_init(|| {
-        let mut b = ModelBuilder::new("Gain3", "y = k u, ending the run at stopAt", "2026-12-23T00:00:00Z");
+        let mut b =
+            ModelBuilder::new("Gain3", "y = k u, ending the run at stopAt", "2026-12-23T00:00:00Z");
         let v = Vars {
             u: b.real("u").input(0.0).add(),
             k: b.real("k").parameter(2.0).add(),
@@ -69,14 +70,20 @@ struct Env {
     lines: RefCell<Vec<String>>,
 }
 
-unsafe extern "C" fn log(env: *mut c_void, _status: c_int, _category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn log(
+    env: *mut c_void,
+    _status: c_int,
+    _category: *const c_char,
+    message: *const c_char,
+) {
     // SAFETY: the environment is the test's `Env`, the message a NUL-terminated string.
     let (env, msg) = unsafe { (&*(env as *const Env), CStr::from_ptr(message)) };
     env.lines.borrow_mut().push(msg.to_string_lossy().into_owned());
 }
 
 fn instance(env: &Env, logging: bool, required: &[u32]) -> *mut c_void {
-    let (name, token) = (c"g".to_owned(), CString::new(M::info().guid.clone()).expect("a GUID holds no NUL"));
+    let (name, token) =
+        (c"g".to_owned(), CString::new(M::info().guid.clone()).expect("a GUID holds no NUL"));
     // SAFETY: valid strings, a valid array of `required.len()` references, our callback.
     unsafe {
         ffi::instantiate_co_simulation::<M>(
@@ -161,7 +168,11 @@ fn an_error_is_rolled_back_to_a_saved_state() {
     // SAFETY: an instance of M and a writable handle.
     assert_eq!(unsafe { ffi::get_fmu_state::<M>(c, &mut saved) }, OK);
     assert_eq!(set(c, vr("u"), f64::NAN), ERROR);
-    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3SetFloat64") && l.contains("not finite")), "{:?}", env.lines.borrow());
+    assert!(
+        env.lines.borrow().iter().any(|l| l.contains("fmi3SetFloat64") && l.contains("not finite")),
+        "{:?}",
+        env.lines.borrow()
+    );
     // After the error: values may be read (for debugging) and the saved state restored.
     assert_eq!(get(c, vr("y")), (OK, 3.0));
     assert_eq!(step(c, 0.1, 0.1).0, ERROR, "no step in the error state");
@@ -196,7 +207,14 @@ fn a_model_that_ends_the_run_says_so_with_terminate_simulation_on_ok() {
     // SAFETY: an instance of M and a writable handle.
     assert_eq!(unsafe { ffi::get_fmu_state::<M>(c, &mut saved) }, OK);
     assert_eq!(step(c, t, 0.25).0, ERROR, "no step after the end");
-    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3DoStep") && l.contains("after the model ended the run")), "{:?}", env.lines.borrow());
+    assert!(
+        env.lines
+            .borrow()
+            .iter()
+            .any(|l| l.contains("fmi3DoStep") && l.contains("after the model ended the run")),
+        "{:?}",
+        env.lines.borrow()
+    );
     // The refused step is an error, after which fmi3Terminate is not allowed; back in the
     // state after the end, it is.
     // SAFETY: an instance of M.
@@ -220,7 +238,10 @@ fn with_logging_off_only_errors_reach_the_importer() {
         let warned = env.lines.borrow().iter().any(|l| l.contains("intermediate variables"));
         assert_eq!(warned, logging, "{:?}", env.lines.borrow());
         assert_eq!(set(c, vr("k"), f64::INFINITY), ERROR);
-        assert!(env.lines.borrow().iter().any(|l| l.contains("not finite")), "an error is always logged");
+        assert!(
+            env.lines.borrow().iter().any(|l| l.contains("not finite")),
+            "an error is always logged"
+        );
         free(c);
     }
 }
@@ -246,9 +267,17 @@ fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_v
     env.lines.borrow_mut().clear();
     // SAFETY: an instance of M.
     assert_eq!(unsafe { ffi::terminate::<M>(c) }, ERROR);
-    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3Terminate: illegal call sequence")), "{:?}", env.lines.borrow());
+    assert!(
+        env.lines.borrow().iter().any(|l| l.contains("fmi3Terminate: illegal call sequence")),
+        "{:?}",
+        env.lines.borrow()
+    );
     assert_eq!(get(c, vr("y")).0, ERROR);
-    assert!(env.lines.borrow().iter().any(|l| l.contains("fmi3GetFloat64: y = inf is not finite")), "{:?}", env.lines.borrow());
+    assert!(
+        env.lines.borrow().iter().any(|l| l.contains("fmi3GetFloat64: y = inf is not finite")),
+        "{:?}",
+        env.lines.borrow()
+    );
     // Finite values are read for debugging, and reset starts over.
     assert_eq!(get(c, vr("u")), (OK, 1e308));
     // SAFETY: an instance of M.

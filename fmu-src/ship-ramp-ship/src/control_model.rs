@@ -51,7 +51,15 @@ pub struct ControlModel {
 impl ControlModel {
     /// `joints` = [Sea Base, T-Craft] spring–dampers (only pitch is used);
     /// `x_tc` = the T-Craft's centre at rest (the phase delay of the waves).
-    pub fn new(sb: &Hull, tc: &Hull, ramp: &RampParams, length: f64, joints: &[SpringDamper; 2], wave: WaveFilter, damping: bool) -> Self {
+    pub fn new(
+        sb: &Hull,
+        tc: &Hull,
+        ramp: &RampParams,
+        length: f64,
+        joints: &[SpringDamper; 2],
+        wave: WaveFilter,
+        damping: bool,
+    ) -> Self {
         let (a1, a2) = (sb.p.length / 2.0, tc.p.length / 2.0);
         let (kb1, kb2) = (sb.kb + sb.p.freeboard, tc.kb + tc.p.freeboard);
         let r = length;
@@ -81,11 +89,18 @@ impl ControlModel {
         }
         let mut k = SMatrix::<f64, 4, 4>::from_diagonal(&V4::new(sb.c33, sb.c55, tc.c33, tc.c55));
         let mut d = if damping {
-            SMatrix::<f64, 4, 4>::from_diagonal(&V4::new(sb.damping[2], sb.damping[4], tc.damping[2], tc.damping[4]))
+            SMatrix::<f64, 4, 4>::from_diagonal(&V4::new(
+                sb.damping[2],
+                sb.damping[4],
+                tc.damping[2],
+                tc.damping[4],
+            ))
         } else {
             SMatrix::<f64, 4, 4>::zeros()
         };
-        for (j, th) in [(&joints[crate::plant::T_CRAFT], th_tc), (&joints[crate::plant::SEA_BASE], th_sb)] {
+        for (j, th) in
+            [(&joints[crate::plant::T_CRAFT], th_tc), (&joints[crate::plant::SEA_BASE], th_sb)]
+        {
             let g = ramp_pitch - th;
             k += g * g.transpose() * j.k[1];
             d += g * g.transpose() * j.c[1];
@@ -144,7 +159,17 @@ impl ControlModel {
             c[i] = y[i];
         }
         let ramp_weight = -(e_a1 + e_a2) / 2.0 * (mr * G);
-        ControlModel { a, b, e, c, mass, stiffness: k, damping: d, ramp_weight, tc_phase: kw * x_tc }
+        ControlModel {
+            a,
+            b,
+            e,
+            c,
+            mass,
+            stiffness: k,
+            damping: d,
+            ramp_weight,
+            tc_phase: kw * x_tc,
+        }
     }
 
     /// The static state under the ramp's weight, K q = f (velocities and waves zero).

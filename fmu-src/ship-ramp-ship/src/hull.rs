@@ -101,7 +101,14 @@ impl Hull {
         let m6 = [mass, mass, mass, inertia[0], inertia[1], inertia[2]];
         let crit = |c: f64, i: usize, z: f64| 2.0 * z * (c * (m6[i] + added[i])).sqrt();
         let drift = |i: usize| (m6[i] + added[i]) / p.drift_time;
-        let damping = [drift(0), drift(1), crit(c33, 2, p.zeta_heave), crit(c44, 3, p.zeta_roll), crit(c55, 4, p.zeta_pitch), drift(5)];
+        let damping = [
+            drift(0),
+            drift(1),
+            crit(c33, 2, p.zeta_heave),
+            crit(c44, 3, p.zeta_roll),
+            crit(c55, 4, p.zeta_pitch),
+            drift(5),
+        ];
         Hull { p, volume, mass, waterplane, kb, bm_t, bm_l, inertia, added, c33, c44, c55, damping }
     }
 
@@ -111,7 +118,10 @@ impl Hull {
     /// inertia), viscous heave and pitch (`viscous_zeta_*`, 0 by default) and the drift
     /// damping of surge, sway and yaw. Returns the 6 × 6 mass
     /// matrix (rigid body plus A∞, about G, body axes) and its inverse.
-    pub fn use_database(&mut self, db: &crate::hydro::HydroDb) -> Result<(nalgebra::Matrix6<f64>, nalgebra::Matrix6<f64>), String> {
+    pub fn use_database(
+        &mut self,
+        db: &crate::hydro::HydroDb,
+    ) -> Result<(nalgebra::Matrix6<f64>, nalgebra::Matrix6<f64>), String> {
         let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
         if let Some((l, r)) = db.cylinder {
             if !same(l, self.p.length) || !same(r, self.p.radius) {
@@ -128,10 +138,20 @@ impl Hull {
                 db.name, db.rho, db.g, self.p.density
             ));
         }
-        let m6 = [self.mass, self.mass, self.mass, self.inertia[0], self.inertia[1], self.inertia[2]];
-        let m = nalgebra::Matrix6::from_fn(|i, j| db.a_inf[i][j] + if i == j { m6[i] } else { 0.0 });
+        let m6 =
+            [self.mass, self.mass, self.mass, self.inertia[0], self.inertia[1], self.inertia[2]];
+        let m =
+            nalgebra::Matrix6::from_fn(|i, j| db.a_inf[i][j] + if i == j { m6[i] } else { 0.0 });
         let m = (m + m.transpose()) * 0.5;
-        let inv = m.cholesky().ok_or_else(|| format!("the mass matrix with the added mass of {} is not positive definite", db.name))?.inverse();
+        let inv = m
+            .cholesky()
+            .ok_or_else(|| {
+                format!(
+                    "the mass matrix with the added mass of {} is not positive definite",
+                    db.name
+                )
+            })?
+            .inverse();
         for i in 0..6 {
             self.added[i] = db.a_inf[i][i];
         }
@@ -160,7 +180,11 @@ impl Hull {
 
     /// Inertia plus added inertia (body axes) [kg m²].
     pub fn inertia_total(&self) -> [f64; 3] {
-        [self.inertia[0] + self.added[3], self.inertia[1] + self.added[4], self.inertia[2] + self.added[5]]
+        [
+            self.inertia[0] + self.added[3],
+            self.inertia[1] + self.added[4],
+            self.inertia[2] + self.added[5],
+        ]
     }
 
     /// Undamped natural frequencies of heave, roll, pitch, with or without added mass [rad/s].

@@ -85,7 +85,9 @@ impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Bounded<T, N
                 let mut v = Vec::new();
                 while let Some(x) = a.next_element::<T>()? {
                     if v.len() == N {
-                        return Err(A::Error::custom(format!("a list longer than {N} elements, more than a database may have")));
+                        return Err(A::Error::custom(format!(
+                            "a list longer than {N} elements, more than a database may have"
+                        )));
                     }
                     v.push(x);
                 }
@@ -177,7 +179,9 @@ impl<'de> Deserialize<'de> for Table {
                 while a.next_element_seed(Modes(&mut *self.0))?.is_some() {
                     n += 1;
                     if n > MAX_HEADINGS {
-                        return Err(A::Error::custom(format!("a frequency has more than {MAX_HEADINGS} headings")));
+                        return Err(A::Error::custom(format!(
+                            "a frequency has more than {MAX_HEADINGS} headings"
+                        )));
                     }
                 }
                 Ok(n)
@@ -194,7 +198,9 @@ impl<'de> Deserialize<'de> for Table {
                 while let Some(n) = a.next_element_seed(Headings(&mut t.values))? {
                     t.rows.push(n);
                     if t.rows.len() > MAX_FREQUENCIES {
-                        return Err(A::Error::custom(format!("more than {MAX_FREQUENCIES} frequencies")));
+                        return Err(A::Error::custom(format!(
+                            "more than {MAX_FREQUENCIES} frequencies"
+                        )));
                     }
                 }
                 Ok(t)
@@ -215,12 +221,16 @@ pub const MAX_FILE_BYTES: u64 = 256 << 20;
 impl HydroDb {
     /// Reads and checks a database file's text; the error names what is wrong.
     pub fn parse(text: &str) -> Result<Self, String> {
-        let raw: RawDb = serde_json::from_str(text).map_err(|e| format!("not a hydrodynamic database: {e}"))?;
+        let raw: RawDb =
+            serde_json::from_str(text).map_err(|e| format!("not a hydrodynamic database: {e}"))?;
         if raw.format != FORMAT {
             return Err(format!("format is \"{}\", expected \"{FORMAT}\"", raw.format));
         }
         if raw.version != VERSION {
-            return Err(format!("version {} is not supported (this plant reads version {VERSION})", raw.version));
+            return Err(format!(
+                "version {} is not supported (this plant reads version {VERSION})",
+                raw.version
+            ));
         }
         if *raw.modes != MODES {
             return Err(format!("modes must be {MODES:?}"));
@@ -233,10 +243,17 @@ impl HydroDb {
             return Err(format!("{nb} headings: between 2 and {MAX_HEADINGS} are needed"));
         }
         if raw.radiation_terms.len() > MAX_TERMS {
-            return Err(format!("{} radiation terms: at most {MAX_TERMS}", raw.radiation_terms.len()));
+            return Err(format!(
+                "{} radiation terms: at most {MAX_TERMS}",
+                raw.radiation_terms.len()
+            ));
         }
-        let finite = |x: f64, what: &str| if x.is_finite() { Ok(x) } else { Err(format!("{what} is {x}")) };
-        if !(raw.omega[0] > 0.0) || raw.omega.windows(2).any(|w| !(w[1] > w[0])) || !raw.omega[nw - 1].is_finite() {
+        let finite =
+            |x: f64, what: &str| if x.is_finite() { Ok(x) } else { Err(format!("{what} is {x}")) };
+        if !(raw.omega[0] > 0.0)
+            || raw.omega.windows(2).any(|w| !(w[1] > w[0]))
+            || !raw.omega[nw - 1].is_finite()
+        {
             return Err("omega must be positive, finite and increasing".into());
         }
         let step = 2.0 * std::f64::consts::PI / nb as f64;
@@ -251,7 +268,8 @@ impl HydroDb {
         }
         for i in 0..6 {
             for j in 0..6 {
-                a_inf[i][j] = finite(raw.added_mass_inf[i][j], &format!("added_mass_inf[{i}][{j}]"))?;
+                a_inf[i][j] =
+                    finite(raw.added_mass_inf[i][j], &format!("added_mass_inf[{i}][{j}]"))?;
             }
         }
         for i in 0..6 {
@@ -259,7 +277,9 @@ impl HydroDb {
                 let (a, b) = (a_inf[i][j], a_inf[j][i]);
                 let scale = (a_inf[i][i].abs() * a_inf[j][j].abs()).sqrt();
                 if (a - b).abs() > 1e-3 * scale {
-                    return Err(format!("added_mass_inf is not symmetric: [{i}][{j}] = {a}, [{j}][{i}] = {b}"));
+                    return Err(format!(
+                        "added_mass_inf is not symmetric: [{i}][{j}] = {a}, [{j}][{i}] = {b}"
+                    ));
                 }
             }
         }
@@ -267,7 +287,9 @@ impl HydroDb {
         for (part, table) in [(0usize, &raw.excitation_re), (6usize, &raw.excitation_im)] {
             let name = if part == 0 { "excitation_re" } else { "excitation_im" };
             if table.rows.len() != nw || table.rows.iter().any(|&r| r != nb) {
-                return Err(format!("{name} must be {nw} × {nb} × 6 (frequencies × headings × modes)"));
+                return Err(format!(
+                    "{name} must be {nw} × {nb} × 6 (frequencies × headings × modes)"
+                ));
             }
             for (i, x) in table.values.iter().enumerate() {
                 let (w, b, m) = (i / (6 * nb), (i / 6) % nb, i % 6);
@@ -277,9 +299,16 @@ impl HydroDb {
         let mut terms = Vec::with_capacity(raw.radiation_terms.len());
         for (n, t) in raw.radiation_terms.iter().enumerate() {
             if !(t.omega > 0.0 && t.omega.is_finite() && t.zeta > 0.0 && t.zeta.is_finite()) {
-                return Err(format!("radiation_terms[{n}]: omega = {} and zeta = {} must be positive and finite", t.omega, t.zeta));
+                return Err(format!(
+                    "radiation_terms[{n}]: omega = {} and zeta = {} must be positive and finite",
+                    t.omega, t.zeta
+                ));
             }
-            let d: [f64; 6] = t.direction.as_slice().try_into().map_err(|_| format!("radiation_terms[{n}].direction must have 6 entries"))?;
+            let d: [f64; 6] = t
+                .direction
+                .as_slice()
+                .try_into()
+                .map_err(|_| format!("radiation_terms[{n}].direction must have 6 entries"))?;
             for (m, x) in d.iter().enumerate() {
                 finite(*x, &format!("radiation_terms[{n}].direction[{m}]"))?;
             }
@@ -294,7 +323,17 @@ impl HydroDb {
             (Some(l), Some(r)) => Some((l, r)),
             _ => None,
         };
-        Ok(HydroDb { name: raw.name, omega: raw.omega.0, heading: raw.heading.0, a_inf, excitation, terms, rho: raw.rho, g: raw.g, cylinder })
+        Ok(HydroDb {
+            name: raw.name,
+            omega: raw.omega.0,
+            heading: raw.heading.0,
+            a_inf,
+            excitation,
+            terms,
+            rho: raw.rho,
+            g: raw.g,
+            cylinder,
+        })
     }
 
     /// Reads a database file.
@@ -307,9 +346,15 @@ impl HydroDb {
         }
         let mut text = String::new();
         let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        file.take(MAX_FILE_BYTES + 1).read_to_string(&mut text).map_err(|e| format!("{}: {e}", path.display()))?;
+        file.take(MAX_FILE_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         if text.len() as u64 > MAX_FILE_BYTES {
-            return Err(format!("{}: more than a database may have ({} MiB)", path.display(), MAX_FILE_BYTES >> 20));
+            return Err(format!(
+                "{}: more than a database may have ({} MiB)",
+                path.display(),
+                MAX_FILE_BYTES >> 20
+            ));
         }
         Self::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
@@ -327,10 +372,13 @@ impl HydroDb {
             && self.omega.iter().chain(&self.heading).all(|x| x.is_finite())
             && self.a_inf.iter().flatten().all(|x| x.is_finite())
             && self.excitation.iter().flatten().all(|x| x.is_finite())
-            && self
-                .terms
-                .iter()
-                .all(|t| t.omega > 0.0 && t.zeta > 0.0 && t.omega.is_finite() && t.zeta.is_finite() && t.d.iter().all(|x| x.is_finite()));
+            && self.terms.iter().all(|t| {
+                t.omega > 0.0
+                    && t.zeta > 0.0
+                    && t.omega.is_finite()
+                    && t.zeta.is_finite()
+                    && t.d.iter().all(|x| x.is_finite())
+            });
         if ok {
             Ok(())
         } else {
@@ -345,7 +393,16 @@ impl HydroDb {
 
     /// The largest |eigenvalue| of the radiation states [1/s] (for the step rule).
     pub fn fastest_rate(&self) -> f64 {
-        self.terms.iter().map(|t| if t.zeta <= 1.0 { t.omega } else { t.omega * (t.zeta + (t.zeta * t.zeta - 1.0).sqrt()) }).fold(0.0, f64::max)
+        self.terms
+            .iter()
+            .map(|t| {
+                if t.zeta <= 1.0 {
+                    t.omega
+                } else {
+                    t.omega * (t.zeta + (t.zeta * t.zeta - 1.0).sqrt())
+                }
+            })
+            .fold(0.0, f64::max)
     }
 
     /// The excitation per unit complex elevation at frequency `w` and relative heading
@@ -426,7 +483,11 @@ impl HydroDb {
 
     /// Energy held by the radiation states \[J\].
     pub fn stored_energy(&self, x: &[f64]) -> f64 {
-        self.terms.iter().zip(x.chunks_exact(2)).map(|(t, s)| 0.5 * (s[1] * s[1] + t.omega * t.omega * s[0] * s[0])).sum()
+        self.terms
+            .iter()
+            .zip(x.chunks_exact(2))
+            .map(|(t, s)| 0.5 * (s[1] * s[1] + t.omega * t.omega * s[0] * s[0]))
+            .sum()
     }
 
     /// K(iω) of the fitted radiation (for checks against the database).
@@ -459,7 +520,13 @@ mod tests {
     use super::*;
 
     fn tiny() -> String {
-        let exc = |v: f64| format!("[[{}],[{}]]", [v; 6].map(|x| x.to_string()).join(","), [v; 6].map(|x| x.to_string()).join(","));
+        let exc = |v: f64| {
+            format!(
+                "[[{}],[{}]]",
+                [v; 6].map(|x| x.to_string()).join(","),
+                [v; 6].map(|x| x.to_string()).join(",")
+            )
+        };
         let table = |v: f64| format!("[{},{}]", exc(v), exc(2.0 * v));
         format!(
             r#"{{"format":"rampcraft-hydrodb","version":1,"name":"tiny","rho":1025,"g":9.81,"hull":{{}},"modes":["surge","sway","heave","roll","pitch","yaw"],
@@ -506,10 +573,19 @@ mod tests {
         let long = format!("\"omega\":[{}]", vec!["0.5"; 1_000_000].join(","));
         let e = HydroDb::parse(&good.replacen("\"omega\":[0.5,1.0]", &long, 1)).unwrap_err();
         assert!(e.contains("a list longer than 2001 elements"), "{e}");
-        let e = HydroDb::parse(&good.replacen("[0,0,2,0,0,0]", &format!("[{}]", vec!["0"; 100].join(",")), 1)).unwrap_err();
+        let e = HydroDb::parse(&good.replacen(
+            "[0,0,2,0,0,0]",
+            &format!("[{}]", vec!["0"; 100].join(",")),
+            1,
+        ))
+        .unwrap_err();
         assert!(e.contains("a list longer than 7 elements"), "{e}");
-        let e = HydroDb::parse(&good.replacen("[[1,1,1,1,1,1]", "[[1,1,1,1,1,1e999]", 1)).unwrap_err();
-        assert!(e.contains("excitation_re[0][0][5]") || e.contains("not a hydrodynamic database"), "{e}");
+        let e =
+            HydroDb::parse(&good.replacen("[[1,1,1,1,1,1]", "[[1,1,1,1,1,1e999]", 1)).unwrap_err();
+        assert!(
+            e.contains("excitation_re[0][0][5]") || e.contains("not a hydrodynamic database"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -518,7 +594,8 @@ mod tests {
         // shape was checked. Now each table is counted as it is read.
         let good = tiny();
         let modes = "[1,1,1,1,1,1]";
-        let many_frequencies = format!("[{}]", vec![format!("[{modes}]"); MAX_FREQUENCIES + 1].join(","));
+        let many_frequencies =
+            format!("[{}]", vec![format!("[{modes}]"); MAX_FREQUENCIES + 1].join(","));
         let many_headings = format!("[[{}]]", vec![modes; MAX_HEADINGS + 1].join(","));
         for (table, needle) in [
             (many_frequencies, format!("more than {MAX_FREQUENCIES} frequencies")),

@@ -92,7 +92,10 @@ pub struct SpringDamper {
 /// (roll, pitch, yaw). A pitching ramp on free roll (and yaw) axes is pumped into spinning about
 /// its long axis and folds over within a minute; these hold it upright, so the FMU starts
 /// with them. Axes that a joint case locks ignore them.
-pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
+pub const MINIMUM_SPRINGS: [SpringDamper; 2] = [
+    SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] },
+    SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] },
+];
 
 /// What a joint reports.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -144,7 +147,11 @@ mod tests {
         let (roll, pitch, yaw) = (0.1, -0.2, 0.3);
         let r = Rotation3::from_euler_angles(roll, pitch, yaw).into_inner();
         let e = euler_zyx(&r);
-        assert!((e[0] - roll).abs() < 1e-12 && (e[1] - pitch).abs() < 1e-12 && (e[2] - yaw).abs() < 1e-12);
+        assert!(
+            (e[0] - roll).abs() < 1e-12
+                && (e[1] - pitch).abs() < 1e-12
+                && (e[2] - yaw).abs() < 1e-12
+        );
         let w = Vector3::new(0.3, -0.1, 0.2);
         let h = 1e-6;
         let r2 = r * Rotation3::from_scaled_axis(w * h).into_inner();

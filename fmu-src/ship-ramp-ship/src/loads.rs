@@ -72,7 +72,11 @@ fn shapes(u: f64, su: f64, cu: f64) -> ([f64; 3], [f64; 3]) {
     if u.abs() < 1e-2 {
         let u2 = u * u;
         (
-            [1.0 - u2 / 6.0 + u2 * u2 / 120.0, u * (-1.0 / 3.0 + u2 / 30.0 - u2 * u2 / 840.0), -1.0 / 3.0 + u2 / 10.0 - u2 * u2 / 168.0],
+            [
+                1.0 - u2 / 6.0 + u2 * u2 / 120.0,
+                u * (-1.0 / 3.0 + u2 / 30.0 - u2 * u2 / 840.0),
+                -1.0 / 3.0 + u2 / 10.0 - u2 * u2 / 168.0,
+            ],
             [
                 1.0 - u2 / 10.0 + u2 * u2 / 280.0 - u2 * u2 * u2 / 15_120.0,
                 u * (-1.0 / 5.0 + u2 / 70.0 - u2 * u2 / 2520.0),
@@ -167,10 +171,18 @@ pub struct Pose {
 impl Expansion {
     /// Builds the terms for components (ω_j, a_j, ε_j) scaled by `scale`, a step of dt
     /// from t0, and the two hulls at their poses at t0.
-    pub fn build(&mut self, comps: &[(f64, f64, f64)], scale: f64, t0: f64, dt: f64, hulls: [(&Hull, Pose); 2]) {
+    pub fn build(
+        &mut self,
+        comps: &[(f64, f64, f64)],
+        scale: f64,
+        t0: f64,
+        dt: f64,
+        hulls: [(&Hull, Pose); 2],
+    ) {
         let m = comps.len();
         let n = m.div_ceil(LANES) * LANES;
-        let k_changed = self.n != n || self.k.iter().zip(comps).any(|(k, c)| k.to_bits() != (c.0 * c.0 / G).to_bits());
+        let k_changed = self.n != n
+            || self.k.iter().zip(comps).any(|(k, c)| k.to_bits() != (c.0 * c.0 / G).to_bits());
         self.n = n;
         self.k.resize(n, 0.0);
         for (j, k) in self.k.iter_mut().enumerate() {
@@ -196,7 +208,9 @@ impl Expansion {
             terms.blocks.resize(n / LANES, Block::default());
             let depth = hull.volume / hull.waterplane;
             let key = [hull.p.length, hull.beam(), hull.p.density, depth, 0.0].map(f64::to_bits);
-            let same_hull = !k_changed && terms.key.is_some_and(|k| k[..4] == key[..4]) && terms.kappa.len() == n;
+            let same_hull = !k_changed
+                && terms.key.is_some_and(|k| k[..4] == key[..4])
+                && terms.kappa.len() == n;
             if !same_hull {
                 let rho_g = hull.p.density * G;
                 terms.kappa = self.k.iter().map(|k| rho_g * (-k * depth).exp()).collect();
@@ -259,7 +273,11 @@ impl Expansion {
             let (s_v, p_v) = shapes(u[n + j], su[n + j], cu[n + j]);
             let (su_j, pu_j) = (Jet::compose(s_u, uj), Jet::compose(p_u, uj));
             let (sv_j, pv_j) = (Jet::compose(s_v, vj), Jet::compose(p_v, vj));
-            let scale = [kappa * l * b, kappa * (l * b * b * b / 12.0) * k[j], -kappa * (b * l * l * l / 12.0) * k[j]];
+            let scale = [
+                kappa * l * b,
+                kappa * (l * b * b * b / 12.0) * k[j],
+                -kappa * (b * l * l * l / 12.0) * k[j],
+            ];
             let jets = [su_j.mul(sv_j), sin_r.mul(pv_j).mul(su_j), cos_r.mul(pu_j).mul(sv_j)];
             let (bl, lane) = (&mut terms.blocks[j / LANES], j % LANES);
             for m in 0..3 {
@@ -382,7 +400,11 @@ mod tests {
                 // waterplane), so that loads that vanish by symmetry compare too.
                 let (l, b, k) = (h.p.length, h.beam(), f.comps[0].k);
                 let base = h.p.density * G * (-k * h.volume / h.waterplane).exp() * 0.94;
-                let scale = [base * l * b, base * l * b.powi(3) / 12.0 * k, base * b * l.powi(3) / 12.0 * k];
+                let scale = [
+                    base * l * b,
+                    base * l * b.powi(3) / 12.0 * k,
+                    base * b * l.powi(3) / 12.0 * k,
+                ];
                 for i in 0..3 {
                     assert!(
                         (c[i] - q[i]).abs() / scale[i] < QUADRATURE_TOL,
@@ -410,8 +432,13 @@ mod tests {
         // One expansion for all poses: each is built twice, first a little turned, so that
         // the second build may reuse the waterplane factors of the first.
         let mut ex = Expansion::default();
-        for &(heading, yaw_sb, yaw_tc) in &[(0.0, 0.0, 0.0), (0.785, 0.01, -0.03), (1.55, -0.002, 0.2), (2.6, 0.0, 0.05)] {
-            let poses = [Pose { x: 0.3, y: -0.1, yaw: yaw_sb, heading }, Pose { x: -125.2, y: 0.7, yaw: yaw_tc, heading }];
+        for &(heading, yaw_sb, yaw_tc) in
+            &[(0.0, 0.0, 0.0), (0.785, 0.01, -0.03), (1.55, -0.002, 0.2), (2.6, 0.0, 0.05)]
+        {
+            let poses = [
+                Pose { x: 0.3, y: -0.1, yaw: yaw_sb, heading },
+                Pose { x: -125.2, y: 0.7, yaw: yaw_tc, heading },
+            ];
             let turned = poses.map(|p| Pose { yaw: p.yaw + 2e-6, ..p });
             ex.build(&comps, 0.8, t0 - dt, dt, [(&hulls[0], turned[0]), (&hulls[1], turned[1])]);
             ex.build(&comps, 0.8, t0, dt, [(&hulls[0], poses[0]), (&hulls[1], poses[1])]);
@@ -423,7 +450,14 @@ mod tests {
                 let dr_max = 0.999 * FACTOR_GUARD / 2.0 / (k_max * h.p.length.max(h.beam()) / 2.0);
                 for stage in 0..3 {
                     let field = sea.field(t0 + dt * stage as f64 / 2.0, 0.0, 0.0, 0.8);
-                    for (fx, fy, fr) in [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (-0.6, 0.5, 1.0), (0.3, -0.7, -1.0), (0.0, 0.0, 0.5)] {
+                    for (fx, fy, fr) in [
+                        (0.0, 0.0, 0.0),
+                        (1.0, 0.0, 0.0),
+                        (0.0, 1.0, 0.0),
+                        (-0.6, 0.5, 1.0),
+                        (0.3, -0.7, -1.0),
+                        (0.0, 0.0, 0.5),
+                    ] {
                         let p = poses[v];
                         // Move across and along the waves, and turn.
                         let (sb, cb) = p.heading.sin_cos();
@@ -441,8 +475,17 @@ mod tests {
                                 .iter()
                                 .map(|c| {
                                     let k = c.0 * c.0 / G;
-                                    let kappa = h.p.density * G * (-k * h.volume / h.waterplane).exp() * 0.8 * c.1;
-                                    kappa * [l * b, l * b.powi(3) / 12.0 * k, b * l.powi(3) / 12.0 * k][m]
+                                    let kappa = h.p.density
+                                        * G
+                                        * (-k * h.volume / h.waterplane).exp()
+                                        * 0.8
+                                        * c.1;
+                                    kappa
+                                        * [
+                                            l * b,
+                                            l * b.powi(3) / 12.0 * k,
+                                            b * l.powi(3) / 12.0 * k,
+                                        ][m]
                                 })
                                 .sum();
                             worst = worst.max((got[m] - want[m]).abs() / scale);
@@ -453,7 +496,13 @@ mod tests {
                 let p = poses[v];
                 assert!(ex.loads(v, 1, Pose { yaw: p.yaw + 3.02 * dr_max / 0.999, ..p }).is_none());
                 let s = 1.01 * dp_max / 0.999;
-                assert!(ex.loads(v, 1, Pose { x: p.x + s * p.heading.cos(), y: p.y + s * p.heading.sin(), ..p }).is_none());
+                assert!(ex
+                    .loads(
+                        v,
+                        1,
+                        Pose { x: p.x + s * p.heading.cos(), y: p.y + s * p.heading.sin(), ..p }
+                    )
+                    .is_none());
             }
         }
         assert!(worst < 1e-6, "largest relative difference {worst:e}");

@@ -16,8 +16,16 @@ const ROUNDER: f64 = 6_755_399_441_055_744.0;
 pub const MAX_ARGUMENT: f64 = 1.0e6;
 
 /// Taylor coefficients (−1)^k / (2k+1)! and (−1)^k / (2k)!, highest last.
-const SIN: [f64; 8] =
-    [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0, -1.0 / 39_916_800.0, 1.0 / 6_227_020_800.0, -1.0 / 1_307_674_368_000.0];
+const SIN: [f64; 8] = [
+    1.0,
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
+];
 const COS: [f64; 9] = [
     1.0,
     -1.0 / 2.0,
@@ -91,8 +99,14 @@ pub const SMALL_ANGLE: f64 = 0.1;
 #[inline(always)]
 pub fn small_rotation(t: f64) -> (f64, f64) {
     let t2 = t * t;
-    let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362_880.0)))));
-    let c = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40_320.0 + t2 * (-1.0 / 3_628_800.0)))));
+    let s = t
+        * (1.0
+            + t2 * (-1.0 / 6.0
+                + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362_880.0)))));
+    let c = 1.0
+        + t2 * (-0.5
+            + t2 * (1.0 / 24.0
+                + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40_320.0 + t2 * (-1.0 / 3_628_800.0)))));
     (s, c)
 }
 
@@ -110,14 +124,28 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
             // An irrational stride visits every quadrant and many reductions.
-            x += 0.618_033_988_749_894_9 * (1.0 + (i % 7) as f64) * if x.abs() < 10.0 { 1e-3 } else { 37.0 };
+            x += 0.618_033_988_749_894_9
+                * (1.0 + (i % 7) as f64)
+                * if x.abs() < 10.0 { 1e-3 } else { 37.0 };
             i += 1;
         }
         assert!(i > 10_000);
         assert!(worst < 4e-16, "largest difference {worst:e}");
-        for &x in &[0.0, -0.0, 1e-300, std::f64::consts::FRAC_PI_4, std::f64::consts::PI, -std::f64::consts::FRAC_PI_2, 2e6, -3e7] {
+        for &x in &[
+            0.0,
+            -0.0,
+            1e-300,
+            std::f64::consts::FRAC_PI_4,
+            std::f64::consts::PI,
+            -std::f64::consts::FRAC_PI_2,
+            2e6,
+            -3e7,
+        ] {
             let ((s, c), (s0, c0)) = (sin_cos(x), x.sin_cos());
-            assert!((s - s0).abs() < 4e-16 && (c - c0).abs() < 4e-16, "x = {x}: {s} {c} vs {s0} {c0}");
+            assert!(
+                (s - s0).abs() < 4e-16 && (c - c0).abs() < 4e-16,
+                "x = {x}: {s} {c} vs {s0} {c0}"
+            );
         }
     }
 

@@ -17,7 +17,13 @@ pub struct HullVars {
 /// Declares the hull variables of vessel `v` ("seabase" or "tcraft").
 pub fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> HullVars {
     HullVars {
-        length: b.real(&format!("{v}.length")).parameter(d.length).unit("m").range(1.0, 1000.0).desc(&format!("length of the {what}")).add(),
+        length: b
+            .real(&format!("{v}.length"))
+            .parameter(d.length)
+            .unit("m")
+            .range(1.0, 1000.0)
+            .desc(&format!("length of the {what}"))
+            .add(),
         radius: b
             .real(&format!("{v}.radius"))
             .parameter(d.radius)
@@ -33,9 +39,21 @@ pub fn hull_vars(b: &mut ModelBuilder, v: &str, d: &HullParams, what: &str) -> H
             .desc("deck height above the waterline (moves the joint point)")
             .add(),
         zeta: [
-            b.real(&format!("{v}.zetaHeave")).parameter(d.zeta_heave).range(0.0, 10.0).desc("heave damping ratio").add(),
-            b.real(&format!("{v}.zetaRoll")).parameter(d.zeta_roll).range(0.0, 10.0).desc("roll damping ratio").add(),
-            b.real(&format!("{v}.zetaPitch")).parameter(d.zeta_pitch).range(0.0, 10.0).desc("pitch damping ratio").add(),
+            b.real(&format!("{v}.zetaHeave"))
+                .parameter(d.zeta_heave)
+                .range(0.0, 10.0)
+                .desc("heave damping ratio")
+                .add(),
+            b.real(&format!("{v}.zetaRoll"))
+                .parameter(d.zeta_roll)
+                .range(0.0, 10.0)
+                .desc("roll damping ratio")
+                .add(),
+            b.real(&format!("{v}.zetaPitch"))
+                .parameter(d.zeta_pitch)
+                .range(0.0, 10.0)
+                .desc("pitch damping ratio")
+                .add(),
         ],
         drift: b
             .real(&format!("{v}.driftTime"))

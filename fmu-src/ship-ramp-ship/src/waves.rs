@@ -94,7 +94,16 @@ pub struct Saelid {
 impl Saelid {
     /// σ is the paper's intensity: K_w = 2λω₀σ.
     pub fn new(omega0: f64, lambda: f64, sigma: f64, dt: f64, seed: u64, t0: f64) -> Self {
-        Saelid { omega0, lambda, gain: 2.0 * lambda * omega0 * sigma, dt, seed, t0, j: 0, x: [0.0; 2] }
+        Saelid {
+            omega0,
+            lambda,
+            gain: 2.0 * lambda * omega0 * sigma,
+            dt,
+            seed,
+            t0,
+            j: 0,
+            x: [0.0; 2],
+        }
     }
 
     /// Variance of the elevation, K_w² π / (4 λ ω₀) \[m²\].
@@ -116,7 +125,10 @@ impl Saelid {
         let x2 = x[1];
         let e = (-sig * tau).exp();
         let (s, c) = (wd * tau).sin_cos();
-        [xp + e * (x1 * c + (x2 + sig * x1) / wd * s), e * (x2 * c - (w0 * w0 * x1 + sig * x2) / wd * s)]
+        [
+            xp + e * (x1 * c + (x2 + sig * x1) / wd * s),
+            e * (x2 * c - (w0 * w0 * x1 + sig * x2) / wd * s),
+        ]
     }
 
     fn interval(&self, t: f64) -> (u64, f64) {
@@ -167,7 +179,11 @@ impl Saelid {
 
     pub fn component(&self, t: f64) -> Component {
         let x = self.state_at(t);
-        Component { k: self.omega0 * self.omega0 / G, c: self.gain * x[1], s: self.gain * self.omega0 * x[0] }
+        Component {
+            k: self.omega0 * self.omega0 / G,
+            c: self.gain * x[1],
+            s: self.gain * self.omega0 * x[0],
+        }
     }
 }
 
@@ -196,7 +212,8 @@ impl Saelid {
     /// white noise: K_w² ω² / ((ω₀² − ω²)² + (2λω₀ω)²), whose integral is
     /// [`Saelid::variance`].
     pub fn density(omega0: f64, lambda: f64, gain: f64, w: f64) -> f64 {
-        gain * gain * w * w / ((omega0 * omega0 - w * w).powi(2) + (2.0 * lambda * omega0 * w).powi(2))
+        gain * gain * w * w
+            / ((omega0 * omega0 - w * w).powi(2) + (2.0 * lambda * omega0 * w).powi(2))
     }
 }
 
@@ -231,7 +248,11 @@ impl Spectrum {
                     .sum();
                 let variance = simpson * h / 3.0;
                 let w = a + uniform(seed, i as u64, 11) * (b - a);
-                (w, (2.0 * variance).sqrt(), 2.0 * std::f64::consts::PI * uniform(seed, i as u64, 13))
+                (
+                    w,
+                    (2.0 * variance).sqrt(),
+                    2.0 * std::f64::consts::PI * uniform(seed, i as u64, 13),
+                )
             })
             .collect();
         Spectrum { comps }
@@ -255,7 +276,13 @@ impl Spectrum {
         let comps = raw
             .iter()
             .enumerate()
-            .map(|(i, &(w, s))| (w, (2.0 * s * scale * dw).sqrt(), 2.0 * std::f64::consts::PI * uniform(seed, i as u64, 9)))
+            .map(|(i, &(w, s))| {
+                (
+                    w,
+                    (2.0 * s * scale * dw).sqrt(),
+                    2.0 * std::f64::consts::PI * uniform(seed, i as u64, 9),
+                )
+            })
             .collect();
         Spectrum { comps }
     }
@@ -265,7 +292,13 @@ impl Spectrum {
     /// Elevations \[m\] at world points (x, y) for waves travelling at heading β, at time t
     /// with the intensity scaled by `scale` (as [`Field::elevation`] of [`Sea::field`],
     /// with the vectorised sine and cosine).
-    pub fn elevations<const P: usize>(&self, t: f64, scale: f64, points: [(f64, f64); P], beta: f64) -> [f64; P] {
+    pub fn elevations<const P: usize>(
+        &self,
+        t: f64,
+        scale: f64,
+        points: [(f64, f64); P],
+        beta: f64,
+    ) -> [f64; P] {
         let comps = &self.comps[..self.comps.len().min(MAX_COMPONENTS)];
         let n = comps.len();
         let (sb, cb) = beta.sin_cos();
@@ -349,7 +382,11 @@ mod tests {
         }
         let mean = sum / n as f64;
         let var = sum2 / n as f64 - mean * mean;
-        assert!((var / m.variance() - 1.0).abs() < VARIANCE_TOL, "variance {var} vs {}", m.variance());
+        assert!(
+            (var / m.variance() - 1.0).abs() < VARIANCE_TOL,
+            "variance {var} vs {}",
+            m.variance()
+        );
     }
 
     #[test]

@@ -14,13 +14,19 @@ use ship_ramp_ship::waves::Sea;
 const EIGEN_TOL: f64 = 0.01; // relative (docs/model.md §7)
 
 fn compare(joints: [SpringDamper; 2], length: f64) {
-    let p = PlantParams { case: JointCase::Pitch, initial_heading: 0.0, initial_length: length, ..PlantParams::default() };
+    let p = PlantParams {
+        case: JointCase::Pitch,
+        initial_heading: 0.0,
+        initial_length: length,
+        ..PlantParams::default()
+    };
     let plant = Plant::new(p, Sea::Regular, 0.94, 0.0);
     let inp = Inputs { joints, cmd_heading: 0.0, cmd_length: length, ..Inputs::default() };
     let jac = plant.linearize(&inp).unwrap();
     let full: Vec<Complex<f64>> = jac.complex_eigenvalues().iter().copied().collect();
     let scale = full.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    let physical: Vec<Complex<f64>> = full.into_iter().filter(|z| z.norm() > 1e-6 * scale).collect();
+    let physical: Vec<Complex<f64>> =
+        full.into_iter().filter(|z| z.norm() > 1e-6 * scale).collect();
     let wave = WaveFilter { omega0: 0.714, lambda: 0.257, gain: 0.244 };
     let cm = ControlModel::new(&plant.sb, &plant.tc, &p.ramp, length, &joints, wave, true);
     let ev = cm.mechanical_eigenvalues();

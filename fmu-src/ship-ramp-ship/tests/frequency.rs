@@ -6,24 +6,37 @@
 
 use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
-use ship_ramp_ship::plant::frequency::{compare_in_small_sea, Comparison, DESIGN_AMPLITUDE as DESIGN};
+use ship_ramp_ship::plant::frequency::{
+    compare_in_small_sea, Comparison, DESIGN_AMPLITUDE as DESIGN,
+};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping};
 use ship_ramp_ship::waves::{Saelid, Sea, Spectrum, SAELID_BAND};
 
 fn databases() -> [HydroDb; 2] {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    [HydroDb::load(&dir.join("sea-base.json")).unwrap(), HydroDb::load(&dir.join("t-craft.json")).unwrap()]
+    [
+        HydroDb::load(&dir.join("sea-base.json")).unwrap(),
+        HydroDb::load(&dir.join("t-craft.json")).unwrap(),
+    ]
 }
 
 /// One comparison at 45° with the T-Craft on station keeping; `sea` is what the plant
 /// runs in, `spectrum` the components the frequency domain takes.
 fn run(case: JointCase, hydro: bool, sea: Sea, spectrum: &Spectrum) -> Comparison {
-    compare_in_small_sea(case, 45f64.to_radians(), if hydro { Some(databases()) } else { None }, sea, spectrum).unwrap()
+    compare_in_small_sea(
+        case,
+        45f64.to_radians(),
+        if hydro { Some(databases()) } else { None },
+        sea,
+        spectrum,
+    )
+    .unwrap()
 }
 
 #[test]
 fn in_small_seas_the_time_domain_is_the_frequency_domain() {
-    let seas = [Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1), Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)];
+    let seas =
+        [Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1), Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)];
     let mut failures = Vec::new();
     for case in [JointCase::Pitch, JointCase::PitchRollYaw] {
         for hydro in [false, true] {
@@ -31,9 +44,15 @@ fn in_small_seas_the_time_domain_is_the_frequency_domain() {
                 let c = run(case, hydro, Sea::Spectrum(sp.clone()), sp);
                 // Every motion the sea drives at 45° is checked, not left under the floor.
                 for i in [0, 2, 5, 6, 7, 11, 13] {
-                    assert!(c.outputs[i].2, "{case:?} hydro {hydro}: output {i} fell under the floor: {:?}", c.outputs[i]);
+                    assert!(
+                        c.outputs[i].2,
+                        "{case:?} hydro {hydro}: output {i} fell under the floor: {:?}",
+                        c.outputs[i]
+                    );
                 }
-                failures.extend(c.failures().into_iter().map(|f| format!("{case:?} hydro {hydro}: {f}")));
+                failures.extend(
+                    c.failures().into_iter().map(|f| format!("{case:?} hydro {hydro}: {f}")),
+                );
             }
         }
     }
@@ -45,9 +64,19 @@ fn the_papers_white_noise_realisation_fails_these_checks() {
     // The one component at ω₀ with its quadrature part: yaw and sway far above what the
     // sea's spectrum drives, and the T-Craft's elevation not the sea's.
     let sp = Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1);
-    let c = run(JointCase::Pitch, true, Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0)), &sp);
+    let c = run(
+        JointCase::Pitch,
+        true,
+        Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0)),
+        &sp,
+    );
     let f = c.failures().join("\n");
-    assert!(f.contains("tcraft.yaw") && f.contains("tcraft.sway") && f.contains("the elevation at the T-Craft"), "{f}");
+    assert!(
+        f.contains("tcraft.yaw")
+            && f.contains("tcraft.sway")
+            && f.contains("the elevation at the T-Craft"),
+        "{f}"
+    );
     let (td, fd, _) = c.outputs[9];
     assert!(td > 10.0 * fd, "T-Craft yaw σ {td} against {fd}");
 }
@@ -62,14 +91,17 @@ fn the_saelid_components_carry_the_filters_spectrum() {
     let n = 200_000;
     let h = (hi - lo) / n as f64;
     let f = |w: f64| Saelid::density(w0, lambda, gain, w);
-    let band: f64 = (0..n).map(|i| 0.5 * h * (f(lo + i as f64 * h) + f(lo + (i + 1) as f64 * h))).sum();
+    let band: f64 =
+        (0..n).map(|i| 0.5 * h * (f(lo + i as f64 * h) + f(lo + (i + 1) as f64 * h))).sum();
     let realised: f64 = sp.comps.iter().map(|c| c.1 * c.1 / 2.0).sum();
     assert!((realised / band - 1.0).abs() < 1e-4, "{realised} against {band}");
     // The band keeps 97.9 % of the filter's variance K_w² π / (4 λ ω₀).
     let whole = Saelid::new(w0, lambda, sigma, 0.05, 1, 0.0).variance();
     assert!((band / whole - 0.979).abs() < 0.001, "{}", band / whole);
     // Each component in its own band, in order, none repeated.
-    assert!(sp.comps.windows(2).all(|p| p[1].0 > p[0].0) && sp.comps[0].0 >= lo && sp.comps[63].0 <= hi);
+    assert!(
+        sp.comps.windows(2).all(|p| p[1].0 > p[0].0) && sp.comps[0].0 >= lo && sp.comps[63].0 <= hi
+    );
     assert_ne!(sp, Spectrum::saelid(w0, lambda, sigma, 64, 4));
 }
 
@@ -83,8 +115,20 @@ fn pry_on_station_keeping_with_the_seakeeping_model_rides_out_the_saelid_sea_at_
         station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
         ..PlantParams::default()
     };
-    let inp = Inputs { amplitude: DESIGN, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-    let mut p = Plant::with_hydro(params, Sea::Spectrum(Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)), DESIGN, 0.0, Some(databases())).unwrap();
+    let inp = Inputs {
+        amplitude: DESIGN,
+        joints: MINIMUM_SPRINGS,
+        cmd_heading: heading,
+        ..Inputs::default()
+    };
+    let mut p = Plant::with_hydro(
+        params,
+        Sea::Spectrum(Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)),
+        DESIGN,
+        0.0,
+        Some(databases()),
+    )
+    .unwrap();
     for _ in 0..18_000 {
         p.step(0.1, &inp).unwrap_or_else(|e| panic!("at t = {}: {e}", p.t));
     }
@@ -96,8 +140,13 @@ fn the_criteria_transfers_agree_with_the_outputs_they_follow_from() {
     // less its vessel's (to first order), at every frequency of the band.
     use ship_ramp_ship::plant::frequency::{CRITERIA, OUTPUTS};
     let at = |names: &[&str], n: &str| names.iter().position(|x| *x == n).unwrap();
-    let params = PlantParams { case: JointCase::Pitch, initial_heading: 30f64.to_radians(), ..PlantParams::default() };
-    let inp = Inputs { joints: MINIMUM_SPRINGS, cmd_heading: 30f64.to_radians(), ..Inputs::default() };
+    let params = PlantParams {
+        case: JointCase::Pitch,
+        initial_heading: 30f64.to_radians(),
+        ..PlantParams::default()
+    };
+    let inp =
+        Inputs { joints: MINIMUM_SPRINGS, cmd_heading: 30f64.to_radians(), ..Inputs::default() };
     let lin = Plant::new(params, Sea::Regular, 1.0, 0.0).frequency_model(&inp).unwrap();
     for k in 0..40 {
         let w = 0.3 + 0.05 * k as f64;
@@ -105,10 +154,15 @@ fn the_criteria_transfers_agree_with_the_outputs_they_follow_from() {
         let dz = c[at(&CRITERIA, "attach.tc.z")] - c[at(&CRITERIA, "attach.sb.z")];
         let want = h[at(&OUTPUTS, "attach.dz")];
         assert!((dz - want).norm() <= 1e-6 * want.norm().max(1e-6), "ω {w}: {dz} against {want}");
-        for (joint, vessel) in [("joint.tc.pitch", "tcraft.pitch"), ("joint.sb.pitch", "seabase.pitch")] {
+        for (joint, vessel) in
+            [("joint.tc.pitch", "tcraft.pitch"), ("joint.sb.pitch", "seabase.pitch")]
+        {
             let rel = h[at(&OUTPUTS, "ramp.pitch")] - h[at(&OUTPUTS, vessel)];
             let j = c[at(&CRITERIA, joint)];
-            assert!((j.norm() - rel.norm()).abs() <= 1e-4 * rel.norm().max(1e-6), "ω {w}: {joint} {j} against {rel}");
+            assert!(
+                (j.norm() - rel.norm()).abs() <= 1e-4 * rel.norm().max(1e-6),
+                "ω {w}: {joint} {j} against {rel}"
+            );
         }
     }
 }

@@ -13,13 +13,17 @@ use ship_ramp_ship::hull::{Hull, HullParams, G};
 use ship_ramp_ship::hydro::HydroDb;
 use ship_ramp_ship::joints::JointCase;
 use ship_ramp_ship::loads::excitation;
-use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping, SB, SEA_BASE, TC, T_CRAFT};
+use ship_ramp_ship::plant::{
+    Inputs, Plant, PlantParams, StationKeeping, SB, SEA_BASE, TC, T_CRAFT,
+};
 use ship_ramp_ship::waves::{Component, Field, Sea};
 
 const NAMES: [&str; 2] = ["sea-base", "t-craft"];
 
 fn path(vessel: usize) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro").join(format!("{}.json", NAMES[vessel]))
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("hydro")
+        .join(format!("{}.json", NAMES[vessel]))
 }
 
 fn raw(vessel: usize) -> Value {
@@ -43,7 +47,8 @@ fn table(raw: &Value, key: &str, w: f64) -> Vec<Vec<f64>> {
     let omega = arr(&raw["omega"]);
     let i = omega.partition_point(|&x| x <= w).clamp(1, omega.len() - 1) - 1;
     let f = (w - omega[i]) / (omega[i + 1] - omega[i]);
-    let row = |j: usize| -> Vec<Vec<f64>> { raw[key][j].as_array().unwrap().iter().map(arr).collect() };
+    let row =
+        |j: usize| -> Vec<Vec<f64>> { raw[key][j].as_array().unwrap().iter().map(arr).collect() };
     let (a, b) = (row(i), row(i + 1));
     a.iter().zip(&b).map(|(x, y)| x.iter().zip(y).map(|(p, q)| p + f * (q - p)).collect()).collect()
 }
@@ -113,7 +118,9 @@ fn radiation_fit_reproduces_the_database_damping() {
         let r = raw(vessel);
         let db = &dbs()[vessel];
         let omega = arr(&r["omega"]);
-        let b_at = |j: usize| -> Vec<Vec<f64>> { r["radiation_damping"][j].as_array().unwrap().iter().map(arr).collect() };
+        let b_at = |j: usize| -> Vec<Vec<f64>> {
+            r["radiation_damping"][j].as_array().unwrap().iter().map(arr).collect()
+        };
         let all: Vec<_> = (0..omega.len()).map(b_at).collect();
         let free: &[usize] = if vessel == SEA_BASE { &[2, 3, 4, 5] } else { &[0, 1, 2, 3, 4, 5] };
         let mut worst = 0.0f64;
@@ -131,7 +138,13 @@ fn radiation_fit_reproduces_the_database_damping() {
                     let k = db.fitted_kernel(w);
                     let err = (k[i][j].0 - all[wi][i][j]).abs() / scale;
                     worst = worst.max(err);
-                    assert!(err < 0.05, "{} B[{i}][{j}] at ω {w}: fit {:.4e}, database {:.4e}", NAMES[vessel], k[i][j].0, all[wi][i][j]);
+                    assert!(
+                        err < 0.05,
+                        "{} B[{i}][{j}] at ω {w}: fit {:.4e}, database {:.4e}",
+                        NAMES[vessel],
+                        k[i][j].0,
+                        all[wi][i][j]
+                    );
                 }
             }
         }
@@ -215,7 +228,8 @@ fn heave_free_decay_has_the_damped_period_the_database_predicts() {
             Complex::new(coef(key, w.re), w.im * slope)
         };
         let imp = |w: Complex<f64>| {
-            Complex::new(h.c33, 0.0) - w * w * (continued("added_mass", w) + h.mass) + Complex::<f64>::i() * w * continued("radiation_damping", w)
+            Complex::new(h.c33, 0.0) - w * w * (continued("added_mass", w) + h.mass)
+                + Complex::<f64>::i() * w * continued("radiation_damping", w)
         };
         let mut w = Complex::new((h.c33 / (h.mass + coef("added_mass", 0.7))).sqrt(), 0.1);
         for _ in 0..50 {
@@ -223,7 +237,11 @@ fn heave_free_decay_has_the_damped_period_the_database_predicts() {
             let slope = (imp(w + d) - imp(w - d)) / (2.0 * d);
             w -= imp(w) / slope;
         }
-        assert!(imp(w).norm() < 1e-6 * h.c33 && w.im > 0.0, "{}: no decaying root ({w})", NAMES[vessel]);
+        assert!(
+            imp(w).norm() < 1e-6 * h.c33 && w.im > 0.0,
+            "{}: no decaying root ({w})",
+            NAMES[vessel]
+        );
         let predicted = 2.0 * std::f64::consts::PI / w.re;
         let mut pl = detached(0.0, true);
         let inp = Inputs { amplitude: 0.0, ..Inputs::default() };
@@ -238,8 +256,15 @@ fn heave_free_decay_has_the_damped_period_the_database_predicts() {
             x.push(pl.bodies[v].p.z - z0);
         }
         let measured = period(&t, &x);
-        eprintln!("{}: heave decay period {measured:.3} s, database {predicted:.3} s (root {w:.4})", NAMES[vessel]);
-        assert!((measured / predicted - 1.0).abs() < 0.03, "{}: {measured} s vs {predicted} s", NAMES[vessel]);
+        eprintln!(
+            "{}: heave decay period {measured:.3} s, database {predicted:.3} s (root {w:.4})",
+            NAMES[vessel]
+        );
+        assert!(
+            (measured / predicted - 1.0).abs() < 0.03,
+            "{}: {measured} s vs {predicted} s",
+            NAMES[vessel]
+        );
     }
 }
 
@@ -297,7 +322,13 @@ fn regular_wave_response_matches_the_frequency_domain_rao() {
             // The wave rises smoothly over 100 s: a sudden start would leave the T-Craft,
             // which has no restoring in yaw, at a lasting yaw offset, and so at another
             // relative heading than the RAO's.
-            let rise = |t: f64| if t >= 100.0 { 1.0 } else { 0.5 - 0.5 * (std::f64::consts::PI * t / 100.0).cos() };
+            let rise = |t: f64| {
+                if t >= 100.0 {
+                    1.0
+                } else {
+                    0.5 - 0.5 * (std::f64::consts::PI * t / 100.0).cos()
+                }
+            };
             let mut sums = [[0.0f64; 2]; 2];
             let mut count = 0usize;
             let period = 2.0 * std::f64::consts::PI / w;
@@ -330,7 +361,12 @@ fn regular_wave_response_matches_the_frequency_domain_rao() {
                         ["heave", "pitch"][k],
                         100.0 * (got / want - 1.0)
                     );
-                    assert!(err < 0.03, "{} β {deg}° ω {w} {}: time domain {got:.5e}, RAO {want:.5e}", NAMES[v], ["heave", "pitch"][k]);
+                    assert!(
+                        err < 0.03,
+                        "{} β {deg}° ω {w} {}: time domain {got:.5e}, RAO {want:.5e}",
+                        NAMES[v],
+                        ["heave", "pitch"][k]
+                    );
                 }
             }
         }
@@ -367,7 +403,8 @@ fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
                     "saelid" => Sea::Spectrum(Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)),
                     _ => Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1)),
                 };
-                let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
+                let station_keeping =
+                    StationKeeping { enabled: station, ..StationKeeping::default() };
                 let p = PlantParams { case, station_keeping, ..PlantParams::default() };
                 let hydro = if model == 2 { Some(dbs()) } else { None };
                 let mut pl = Plant::with_hydro(p, sea, 0.94, 0.0, hydro).unwrap();
@@ -386,7 +423,12 @@ fn every_joint_case_and_sea_runs_with_the_database_hydrodynamics() {
                 }
                 if let Some(e) = &end {
                     use ship_ramp_ship::plant::Divergence;
-                    let physical = matches!(e, Divergence::Crash { .. } | Divergence::FoldOver { .. } | Divergence::Capsize { .. });
+                    let physical = matches!(
+                        e,
+                        Divergence::Crash { .. }
+                            | Divergence::FoldOver { .. }
+                            | Divergence::Capsize { .. }
+                    );
                     assert!(physical, "{case:?} {sea_name} hydro.model {model}: {e}");
                 }
                 completed += usize::from(end.is_none() && model == 2);

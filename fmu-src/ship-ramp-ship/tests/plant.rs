@@ -61,13 +61,20 @@ fn undamped_unforced_energy_drift_and_constraints_in_every_joint_case() {
         }
         assert!(worst < ENERGY_DRIFT_TOL, "{}: relative energy drift {worst:e}", case.name());
         assert!(worst_c < CONSTRAINT_TOL, "{}: constraint error {worst_c:e}", case.name());
-        assert!(pl.max_drift < CONSTRAINT_TOL, "{}: drift before projection {:e}", case.name(), pl.max_drift);
+        assert!(
+            pl.max_drift < CONSTRAINT_TOL,
+            "{}: drift before projection {:e}",
+            case.name(),
+            pl.max_drift
+        );
     }
 }
 
 #[test]
 fn degrees_of_freedom_from_the_rank_of_the_constraint_jacobian() {
-    for (case, dof) in [(JointCase::Pitch, 6), (JointCase::PitchRoll, 8), (JointCase::PitchRollYaw, 10)] {
+    for (case, dof) in
+        [(JointCase::Pitch, 6), (JointCase::PitchRoll, 8), (JointCase::PitchRollYaw, 10)]
+    {
         let mut pl = plant(case, |_| {});
         pl.perturb(|b| {
             b[SB].p.z += 0.2;
@@ -120,7 +127,10 @@ fn single_vessel_free_decay_periods() {
         for dof in 0..3 {
             let want = 2.0 * std::f64::consts::PI / w[dof];
             let got = period(&t, &sig[3 * i + dof]);
-            assert!((got / want - 1.0).abs() < PERIOD_TOL, "vessel {i} dof {dof}: {got} s vs {want} s");
+            assert!(
+                (got / want - 1.0).abs() < PERIOD_TOL,
+                "vessel {i} dof {dof}: {got} s vs {want} s"
+            );
         }
     }
 }
@@ -148,8 +158,9 @@ fn station_keeping_free_decay_gives_the_set_periods() {
             0 => b[TC].p.x += 2.0,
             1 => b[TC].p.y -= 1.5,
             _ => {
-                b[TC].q =
-                    (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05) * nalgebra::UnitQuaternion::new_normalize(b[TC].q)).into_inner()
+                b[TC].q = (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05)
+                    * nalgebra::UnitQuaternion::new_normalize(b[TC].q))
+                .into_inner()
             }
         });
         let (mut t, mut sig) = (Vec::new(), Vec::new());
@@ -161,13 +172,20 @@ fn station_keeping_free_decay_gives_the_set_periods() {
         }
         let want = sk.period[a] / (1.0 - zeta * zeta).sqrt();
         let got = period(&t, &sig);
-        assert!((got / want - 1.0).abs() < STATION_PERIOD_TOL, "axis {a}: damped period {got} s, want {want} s");
+        assert!(
+            (got / want - 1.0).abs() < STATION_PERIOD_TOL,
+            "axis {a}: damped period {got} s, want {want} s"
+        );
         // Decay over four periods against the damping ratio.
         let n = (want / 0.1) as usize;
         let peak = |k: usize| sig[k * n..(k + 1) * n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let ratio = peak(0) / peak(4);
-        let want_ratio = (2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt() * 4.0).exp();
-        assert!((ratio / want_ratio - 1.0).abs() < 0.05, "axis {a}: decay over 4 periods {ratio}, want {want_ratio}");
+        let want_ratio =
+            (2.0 * std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt() * 4.0).exp();
+        assert!(
+            (ratio / want_ratio - 1.0).abs() < 0.05,
+            "axis {a}: decay over 4 periods {ratio}, want {want_ratio}"
+        );
     }
     // Off, the same kick drifts away without returning.
     let mut free = plant(JointCase::Pitch, |p| {
@@ -211,7 +229,13 @@ fn amplitude(x: &[f64]) -> f64 {
     x.iter().map(|v| (v - mean).abs()).fold(0.0, f64::max)
 }
 
-fn run(case: JointCase, inp: &Inputs, t_end: f64, settle: f64, f: impl FnOnce(&mut PlantParams)) -> (Plant, Vec<Report>) {
+fn run(
+    case: JointCase,
+    inp: &Inputs,
+    t_end: f64,
+    settle: f64,
+    f: impl FnOnce(&mut PlantParams),
+) -> (Plant, Vec<Report>) {
     let mut pl = plant(case, f);
     let mut out = Vec::new();
     while pl.t < t_end - 1e-9 {
@@ -230,7 +254,11 @@ fn head_seas_keep_the_motion_symmetric() {
         let (_, reps) = run(case, &inp, 300.0, 0.0, |p| p.initial_heading = 0.0);
         for r in &reps {
             for v in 0..2 {
-                assert!(r.vessel_attitude[v][0].abs() < 1e-12 && r.vessel_attitude[v][2].abs() < 1e-12, "{}: roll/yaw", case.name());
+                assert!(
+                    r.vessel_attitude[v][0].abs() < 1e-12 && r.vessel_attitude[v][2].abs() < 1e-12,
+                    "{}: roll/yaw",
+                    case.name()
+                );
             }
             assert!(r.tc_sway.abs() < 1e-12 && r.ramp_attitude[0].abs() < 1e-12);
         }
@@ -243,7 +271,8 @@ fn long_waves_lift_the_craft_with_the_sea_and_short_waves_hardly_move_it() {
     for (w, lo, hi) in [(0.15, 0.9, 1.1), (2.5, 0.0, 0.05)] {
         let inp = Inputs { omega: w, cmd_heading: 0.0, ..Inputs::default() };
         let period = 2.0 * std::f64::consts::PI / w;
-        let (_, reps) = run(JointCase::Pitch, &inp, 400.0 + 3.0 * period, 400.0, |p| p.initial_heading = 0.0);
+        let (_, reps) =
+            run(JointCase::Pitch, &inp, 400.0 + 3.0 * period, 400.0, |p| p.initial_heading = 0.0);
         let heave = amplitude(&reps.iter().map(|r| r.vessel_heave[1]).collect::<Vec<_>>());
         let eta = amplitude(&reps.iter().map(|r| r.elevation[1]).collect::<Vec<_>>());
         let rao = heave / eta;
@@ -267,7 +296,8 @@ fn halving_the_step_changes_the_ramp_pitch_amplitude_by_less_than_a_tenth_of_a_p
             let (_, reps) = run(case, &inp, 400.0, 200.0, |p| p.max_step = h);
             amplitude(&reps.iter().map(|r| r.ramp_attitude[1]).collect::<Vec<_>>())
         };
-        let (a, b) = (amp(PlantParams::default().max_step), amp(PlantParams::default().max_step / 2.0));
+        let (a, b) =
+            (amp(PlantParams::default().max_step), amp(PlantParams::default().max_step / 2.0));
         assert!(((a - b) / b).abs() < REFINEMENT_TOL, "{}: {a} vs {b}", case.name());
     }
 }
@@ -275,13 +305,21 @@ fn halving_the_step_changes_the_ramp_pitch_amplitude_by_less_than_a_tenth_of_a_p
 #[test]
 fn reruns_are_bit_identical() {
     // PRY with the paper's minimum springs (docs/model.md §5).
-    let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
+    let mins = [
+        SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] },
+        SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] },
+    ];
     let inp = Inputs { joints: mins, ..Inputs::default() };
     let (a, ra) = run(JointCase::PitchRollYaw, &inp, 100.0, 0.0, |_| {});
     let (b, rb) = run(JointCase::PitchRollYaw, &inp, 100.0, 0.0, |_| {});
     assert_eq!(a, b);
     assert_eq!(ra, rb);
-    let mut sa = Plant::new(PlantParams::default(), Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 11, 0.0)), 0.94, 0.0);
+    let mut sa = Plant::new(
+        PlantParams::default(),
+        Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 11, 0.0)),
+        0.94,
+        0.0,
+    );
     let mut sb = sa.clone();
     for _ in 0..500 {
         sa.step(0.1, &inp).unwrap();
@@ -294,8 +332,14 @@ fn reruns_are_bit_identical() {
 fn divergence_is_detected_and_reported_not_returned_as_nan() {
     // PRY with no roll or yaw springs, driven hard in beam seas: the ramp spins about its
     // own axis without restoring.
-    let inp = Inputs { amplitude: 3.0, omega: 1.0, cmd_heading: std::f64::consts::FRAC_PI_2, ..Inputs::default() };
-    let mut pl = plant(JointCase::PitchRollYaw, |p| p.initial_heading = std::f64::consts::FRAC_PI_2);
+    let inp = Inputs {
+        amplitude: 3.0,
+        omega: 1.0,
+        cmd_heading: std::f64::consts::FRAC_PI_2,
+        ..Inputs::default()
+    };
+    let mut pl =
+        plant(JointCase::PitchRollYaw, |p| p.initial_heading = std::f64::consts::FRAC_PI_2);
     let mut err = None;
     for _ in 0..20_000 {
         if let Err(e) = pl.step(0.1, &inp) {
@@ -328,7 +372,12 @@ fn a_step_a_few_ulp_long_is_not_cut_in_two() {
         b.step(f64::from(n + 1) * 0.1 - f64::from(n) * 0.1, &inp).unwrap();
     }
     let (ra, rb) = (a.report(&inp), b.report(&inp));
-    assert!((ra.ramp_attitude[1] - rb.ramp_attitude[1]).abs() < 1e-12, "{} vs {}", ra.ramp_attitude[1], rb.ramp_attitude[1]);
+    assert!(
+        (ra.ramp_attitude[1] - rb.ramp_attitude[1]).abs() < 1e-12,
+        "{} vs {}",
+        ra.ramp_attitude[1],
+        rb.ramp_attitude[1]
+    );
 }
 
 #[test]
@@ -342,11 +391,15 @@ fn expanded_spectral_loads_follow_the_exact_ones_in_every_joint_case() {
     // bounds, see `loads`) moves it less than a change of 1e-8 of the exact run's sea does.
     use ship_ramp_ship::plant::WaveLoads;
     use ship_ramp_ship::waves::Spectrum;
-    let mins = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }, SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] }];
+    let mins = [
+        SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] },
+        SpringDamper { k: [1e2, 0.0, 1e6], c: [0.0; 3] },
+    ];
     let run = |case: JointCase, loads: WaveLoads, amplitude: f64| {
         let inp = Inputs { joints: mins, amplitude, ..Inputs::default() };
         let p = PlantParams { case, wave_loads: loads, ..PlantParams::default() };
-        let mut pl = Plant::new(p, Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 2)), 0.94, 0.0);
+        let mut pl =
+            Plant::new(p, Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 2)), 0.94, 0.0);
         (0..3000)
             .map(|_| {
                 pl.step(0.1, &inp).unwrap();
@@ -361,14 +414,16 @@ fn expanded_spectral_loads_follow_the_exact_ones_in_every_joint_case() {
     };
     for case in CASES {
         let amplitude = if case == JointCase::PitchRoll { 0.3 } else { 0.94 };
-        let (exact, expanded) = (run(case, WaveLoads::Exact, amplitude), run(case, WaveLoads::Expanded, amplitude));
+        let (exact, expanded) =
+            (run(case, WaveLoads::Exact, amplitude), run(case, WaveLoads::Expanded, amplitude));
         for m in 0..3 {
             let d = difference(&exact, &expanded, m);
             assert!(d < 1e-6, "{}: output {m} differs by {d:e} of its largest value", case.name());
         }
     }
     let pr = |loads, a| run(JointCase::PitchRoll, loads, a);
-    let sensitivity = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Exact, 0.94 * (1.0 + 1e-8)), 0);
+    let sensitivity =
+        difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Exact, 0.94 * (1.0 + 1e-8)), 0);
     let expansion = difference(&pr(WaveLoads::Exact, 0.94), &pr(WaveLoads::Expanded, 0.94), 0);
     eprintln!("PR at 0.94 m: ramp pitch moves by {sensitivity:e} for a 1e-8 change of the sea, by {expansion:e} with the expansion");
     assert!(expansion < sensitivity, "{sensitivity:e} {expansion:e}");
@@ -395,12 +450,28 @@ fn the_internal_step_resolves_the_fastest_linearised_mode_and_is_no_shorter() {
         // solved exactly: see the split test below).
         let pl = plant(case, |p| p.split_roll = false);
         let inp = Inputs { joints, ..Inputs::default() };
-        let fastest = pl.linearize(&inp).unwrap().complex_eigenvalues().iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let fastest = pl
+            .linearize(&inp)
+            .unwrap()
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max);
         let h = pl.internal_step(&inp);
         let wh = fastest * h;
-        assert!(wh <= 0.35, "{} {:?}: ω h = {wh} (ω = {fastest}, h = {h})", case.name(), joints[0].k);
+        assert!(
+            wh <= 0.35,
+            "{} {:?}: ω h = {wh} (ω = {fastest}, h = {h})",
+            case.name(),
+            joints[0].k
+        );
         if h < PlantParams::default().max_step {
-            assert!(wh >= 0.15, "{} {:?}: the step {h} is shorter than the fastest mode ω = {fastest} needs", case.name(), joints[0].k);
+            assert!(
+                wh >= 0.15,
+                "{} {:?}: the step {h} is shorter than the fastest mode ω = {fastest} needs",
+                case.name(),
+                joints[0].k
+            );
         }
     }
 }
@@ -419,7 +490,9 @@ fn stiff_roll_springs_as_kicks_follow_a_fine_explicit_run_at_the_step_of_p() {
     // (P's) against explicit RK4 at 0.01 s.
     let roll = SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] };
     let absorbers = SpringDamper { k: [1e6, 0.0, 1e6], c: [100.0, 0.0, 0.0] };
-    for (case, joints, a, tol) in [(JointCase::PitchRoll, roll, 0.3, 5e-4), (JointCase::PitchRollYaw, absorbers, 0.94, 1e-5)] {
+    for (case, joints, a, tol) in
+        [(JointCase::PitchRoll, roll, 0.3, 5e-4), (JointCase::PitchRollYaw, absorbers, 0.94, 1e-5)]
+    {
         let inp = Inputs { joints: [joints; 2], amplitude: a, ..Inputs::default() };
         let amps = |split: bool, max_step: f64| {
             let mut pl = plant(case, |p| {
@@ -444,7 +517,12 @@ fn stiff_roll_springs_as_kicks_follow_a_fine_explicit_run_at_the_step_of_p() {
         // As many internal steps as P.
         let p_case = plant(JointCase::Pitch, |_| {});
         let p_h = p_case.internal_step(&Inputs { joints: [SpringDamper::default(); 2], ..inp });
-        assert_eq!(ship_ramp_ship::plant::substeps(0.1, h), ship_ramp_ship::plant::substeps(0.1, p_h), "{}: {h} s against P's {p_h} s", case.name());
+        assert_eq!(
+            ship_ramp_ship::plant::substeps(0.1, h),
+            ship_ramp_ship::plant::substeps(0.1, p_h),
+            "{}: {h} s against P's {p_h} s",
+            case.name()
+        );
         assert!(((p - pf) / pf).abs() < tol, "{}: pitch {p} vs {pf}", case.name());
         assert!(((r - rf) / rf).abs() < tol, "{}: roll {r} vs {rf}", case.name());
     }
@@ -527,7 +605,8 @@ fn joint_point_velocity_and_acceleration_are_the_rates_of_height_and_velocity() 
             }
         }
         for v in 0..2 {
-            let (mut worst_v, mut worst_a, mut scale_v, mut scale_a) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            let (mut worst_v, mut worst_a, mut scale_v, mut scale_a) =
+                (0.0f64, 0.0f64, 0.0f64, 0.0f64);
             for k in 1..reps.len() - 1 {
                 let dz = (reps[k + 1].attach_z[v] - reps[k - 1].attach_z[v]) / (2.0 * h);
                 let dv = (reps[k + 1].attach_rate[v] - reps[k - 1].attach_rate[v]) / (2.0 * h);
@@ -536,9 +615,21 @@ fn joint_point_velocity_and_acceleration_are_the_rates_of_height_and_velocity() 
                 scale_v = scale_v.max(reps[k].attach_rate[v].abs());
                 scale_a = scale_a.max(reps[k].attach_acc[v].abs());
             }
-            assert!(scale_v > 1e-3 && scale_a > 1e-3, "{} vessel {v}: the points must move", case.name());
-            assert!(worst_v < 1e-3 * scale_v, "{} vessel {v}: velocity off its height's rate by {worst_v:e} of {scale_v:e}", case.name());
-            assert!(worst_a < 1e-3 * scale_a, "{} vessel {v}: acceleration off its velocity's rate by {worst_a:e} of {scale_a:e}", case.name());
+            assert!(
+                scale_v > 1e-3 && scale_a > 1e-3,
+                "{} vessel {v}: the points must move",
+                case.name()
+            );
+            assert!(
+                worst_v < 1e-3 * scale_v,
+                "{} vessel {v}: velocity off its height's rate by {worst_v:e} of {scale_v:e}",
+                case.name()
+            );
+            assert!(
+                worst_a < 1e-3 * scale_a,
+                "{} vessel {v}: acceleration off its velocity's rate by {worst_a:e} of {scale_a:e}",
+                case.name()
+            );
         }
         for r in &reps {
             assert!((r.attach_dz_rate - (r.attach_rate[1] - r.attach_rate[0])).abs() < 1e-12);
@@ -553,8 +644,13 @@ fn the_steps_joint_point_accelerations_are_those_of_an_exact_evaluation() {
     // loads exactly. The two agree as the expanded loads do (within 1e-6).
     let sea = Sea::Spectrum(ship_ramp_ship::waves::Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1));
     for case in CASES {
-        let mut pl = Plant::new(PlantParams { case, ..PlantParams::default() }, sea.clone(), 0.94, 0.0);
-        let inp = Inputs { amplitude: 0.94, joints: ship_ramp_ship::joints::MINIMUM_SPRINGS, ..Inputs::default() };
+        let mut pl =
+            Plant::new(PlantParams { case, ..PlantParams::default() }, sea.clone(), 0.94, 0.0);
+        let inp = Inputs {
+            amplitude: 0.94,
+            joints: ship_ramp_ship::joints::MINIMUM_SPRINGS,
+            ..Inputs::default()
+        };
         let mut worst = 0.0f64;
         while pl.t < 100.0 - 1e-9 {
             pl.step(0.1, &inp).unwrap();
@@ -566,6 +662,10 @@ fn the_steps_joint_point_accelerations_are_those_of_an_exact_evaluation() {
                 worst = worst.max((stepped[v] - exact[v]).abs() / exact[v].abs().max(0.05));
             }
         }
-        assert!(worst < 1e-5, "{}: the step's accelerations differ from the exact ones by {worst:e}", case.name());
+        assert!(
+            worst < 1e-5,
+            "{}: the step's accelerations differ from the exact ones by {worst:e}",
+            case.name()
+        );
     }
 }

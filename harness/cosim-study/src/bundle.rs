@@ -12,8 +12,12 @@ use std::path::Path;
 /// Running the copy gives the same rows as the original.
 pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     use std::io::Write;
-    let text = fmi_import::archive::read_text(&study.path, fmi_import::archive::MAX_DESCRIPTION, "study file")
-        .map_err(io(format!("reading {}", study.path.display())))?;
+    let text = fmi_import::archive::read_text(
+        &study.path,
+        fmi_import::archive::MAX_DESCRIPTION,
+        "study file",
+    )
+    .map_err(io(format!("reading {}", study.path.display())))?;
     let mut doc: toml::Table = toml::from_str(&text).map_err(|e| bad(&study.path, e))?;
     let base = study.path.parent().unwrap_or(Path::new("."));
     if doc.contains_key("system") {
@@ -52,7 +56,10 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
             if let (Some(t), true) = (s.as_table_mut(), def.table.is_some()) {
                 let sets = def.sets(base, &study.path)?;
                 t.remove("table");
-                let rows = sets.into_iter().map(|r| toml::Value::Array(r.into_iter().map(toml::Value::Float).collect())).collect();
+                let rows = sets
+                    .into_iter()
+                    .map(|r| toml::Value::Array(r.into_iter().map(toml::Value::Float).collect()))
+                    .collect();
                 t.insert("rows".into(), toml::Value::Array(rows));
             }
         }
@@ -63,15 +70,21 @@ pub fn bundle(study: &Study, out: &Path) -> Result<()> {
     let tmp = folder.path();
     let mut archives = Vec::new();
     for (i, (loaded, fmus)) in loaded_systems.iter().enumerate() {
-        let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
+        let d = cosim::ssp::Described {
+            spec: &loaded.spec,
+            fmus: &loaded.fmus,
+            mds: fmus.iter().map(|f| &f.md).collect(),
+        };
         let p = tmp.join(format!("system-{i}.ssp"));
         cosim::ssp::write_archive(&p, &format!("system-{i}"), &d)?;
         archives.push(p);
     }
-    let body = toml::to_string(&doc).map_err(|e| Error::System(format!("writing the bundled study: {e}")))?;
+    let body = toml::to_string(&doc)
+        .map_err(|e| Error::System(format!("writing the bundled study: {e}")))?;
     let write = || -> std::io::Result<()> {
         let mut z = zip::ZipWriter::new(fmi_import::files::create(out, "bundle")?);
-        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored);
         z.start_file("study.toml", opts)?;
         z.write_all(body.as_bytes())?;
         for (i, p) in archives.iter().enumerate() {

@@ -26,21 +26,35 @@ impl Study {
     /// Loads every configuration's system and FMUs, adds its start values and checks the plan of its first cell.
     pub fn prepare(&self) -> Result<Prepared> {
         let e = &self.file.experiment;
-        let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: Metrics::variables(&self.file.metrics) };
-        let (mut fmus, mut specs, mut guids, mut dirs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let over = Overrides {
+            start: e.start,
+            stop: e.stop,
+            step: e.step,
+            record: Metrics::variables(&self.file.metrics),
+        };
+        let (mut fmus, mut specs, mut guids, mut dirs) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (name, sys, starts) in &self.configurations {
-            let what = if name.is_empty() { sys.display().to_string() } else { format!("configuration \"{name}\" ({})", sys.display()) };
-            let mut loaded = load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
+            let what = if name.is_empty() {
+                sys.display().to_string()
+            } else {
+                format!("configuration \"{name}\" ({})", sys.display())
+            };
+            let mut loaded =
+                load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
             let f = load_fmus(&mut loaded).map_err(|e| Error::System(format!("{what}: {e}")))?;
             for (k, v) in starts {
                 let v = self.start_value(&loaded.spec, &f, k, v)?;
                 add_start(&mut loaded.spec, k, v)?;
             }
             // Every swept variable must exist: check the first cell's plan now.
-            if let Some(cell) = self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys) {
+            if let Some(cell) =
+                self.cells.iter().find(|c| self.configurations[c.configuration].1 == *sys)
+            {
                 let spec = with_cell(&loaded.spec, &self.swept, &self.swept_units, cell, &f)?;
                 let refs: Vec<&Fmu> = f.iter().collect();
-                let plan = Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
+                let plan =
+                    Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
                 // Metrics are numbers: a String variable has none to give.
                 for (v, name) in &plan.record {
                     if v.ty == fmi_import::md::VarType::String {
@@ -65,17 +79,32 @@ impl Study {
     /// FMU for each FMU path the system names. The system keeps its own record list (the
     /// sweep records only what its metrics read); the study's experiment replaces the
     /// system's. Returns the system and the FMUs its instances index.
-    pub fn cell_system<'f>(&self, cell: &Cell, fmu: &dyn Fn(&Path) -> Option<&'f Fmu>) -> Result<(SystemSpec, Vec<&'f Fmu>)> {
-        let (name, sys, starts) =
-            self.configurations.get(cell.configuration).ok_or_else(|| bad(&self.path, format!("cell {} has no configuration", cell.index)))?;
+    pub fn cell_system<'f>(
+        &self,
+        cell: &Cell,
+        fmu: &dyn Fn(&Path) -> Option<&'f Fmu>,
+    ) -> Result<(SystemSpec, Vec<&'f Fmu>)> {
+        let (name, sys, starts) = self
+            .configurations
+            .get(cell.configuration)
+            .ok_or_else(|| bad(&self.path, format!("cell {} has no configuration", cell.index)))?;
         let e = &self.file.experiment;
         let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: vec![] };
-        let what = if name.is_empty() { sys.display().to_string() } else { format!("configuration \"{name}\" ({})", sys.display()) };
-        let mut loaded = load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
+        let what = if name.is_empty() {
+            sys.display().to_string()
+        } else {
+            format!("configuration \"{name}\" ({})", sys.display())
+        };
+        let mut loaded =
+            load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
         let fmus = loaded
             .fmus
             .iter()
-            .map(|p| fmu(p).ok_or_else(|| Error::System(format!("{what}: no loaded FMU was given for {}", p.display()))))
+            .map(|p| {
+                fmu(p).ok_or_else(|| {
+                    Error::System(format!("{what}: no loaded FMU was given for {}", p.display()))
+                })
+            })
             .collect::<Result<Vec<&Fmu>>>()?;
         for (k, v) in starts {
             let v = self.start_value(&loaded.spec, &fmus, k, v)?;
@@ -86,11 +115,18 @@ impl Study {
 
     /// A configuration's start value as the FMU gets it: one that names a file (a String
     /// of declared type `File`) resolves against the study's folder.
-    pub(crate) fn start_value(&self, spec: &SystemSpec, fmus: &[impl Borrow<Fmu>], name: &str, v: &StartValue) -> Result<StartValue> {
+    pub(crate) fn start_value(
+        &self,
+        spec: &SystemSpec,
+        fmus: &[impl Borrow<Fmu>],
+        name: &str,
+        v: &StartValue,
+    ) -> Result<StartValue> {
         match v {
             StartValue::Text(t) if names_file(spec, fmus, name) => {
                 let base = self.path.parent().unwrap_or(Path::new("."));
-                let resolved = cosim::ssp::resolve_file_value(t, base, None).map_err(|e| bad(&self.path, format!("{name} = {e}")))?;
+                let resolved = cosim::ssp::resolve_file_value(t, base, None)
+                    .map_err(|e| bad(&self.path, format!("{name} = {e}")))?;
                 Ok(StartValue::Text(resolved))
             }
             _ => Ok(v.clone()),
@@ -101,16 +137,18 @@ impl Study {
 /// Whether `instance.variable` is a String that names a file.
 pub(crate) fn names_file(spec: &SystemSpec, fmus: &[impl Borrow<Fmu>], name: &str) -> bool {
     let Ok((inst, var)) = split_name(name) else { return false };
-    spec.instances.iter().find(|d| d.name == inst).and_then(|d| fmus[d.fmu].borrow().md.variable(&var)).is_some_and(|x| x.names_file())
+    spec.instances
+        .iter()
+        .find(|d| d.name == inst)
+        .and_then(|d| fmus[d.fmu].borrow().md.variable(&var))
+        .is_some_and(|x| x.names_file())
 }
 
 pub(crate) fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Result<()> {
     let (inst, var) = split_name(name)?;
-    let d = spec
-        .instances
-        .iter_mut()
-        .find(|d| d.name == inst)
-        .ok_or_else(|| Error::System(format!("\"{name}\": the system has no instance \"{inst}\"")))?;
+    let d = spec.instances.iter_mut().find(|d| d.name == inst).ok_or_else(|| {
+        Error::System(format!("\"{name}\": the system has no instance \"{inst}\""))
+    })?;
     d.start.retain(|(k, _)| *k != var);
     d.start.push((var, v));
     Ok(())
@@ -120,7 +158,13 @@ pub(crate) fn add_start(spec: &mut SystemSpec, name: &str, v: StartValue) -> Res
 /// numbers for Integer and Boolean variables, such as seeds and joint cases).
 /// A value given in a unit goes to the plan as text (`45.0deg`), which converts it
 /// where it looks the variable up, as a start value with a unit in any file.
-pub fn with_cell(spec: &SystemSpec, swept: &[String], units: &[Option<String>], cell: &Cell, fmus: &[impl Borrow<Fmu>]) -> Result<SystemSpec> {
+pub fn with_cell(
+    spec: &SystemSpec,
+    swept: &[String],
+    units: &[Option<String>],
+    cell: &Cell,
+    fmus: &[impl Borrow<Fmu>],
+) -> Result<SystemSpec> {
     let mut s = spec.clone();
     for (k, (name, x)) in swept.iter().zip(&cell.values).enumerate() {
         let v = match units.get(k).cloned().flatten() {
@@ -138,10 +182,16 @@ pub fn with_cell(spec: &SystemSpec, swept: &[String], units: &[Option<String>], 
 /// Start values given as numbers take their variable's type from the model description:
 /// a whole number for an Integer or Boolean variable becomes an integer (0 and 1 are
 /// Boolean values); the plan checks the rest.
-pub fn type_whole_numbers(inst: &mut cosim::spec::InstanceSpec, md: &fmi_import::md::ModelDescription) {
+pub fn type_whole_numbers(
+    inst: &mut cosim::spec::InstanceSpec,
+    md: &fmi_import::md::ModelDescription,
+) {
     for (k, v) in &mut inst.start {
         if let (Some(var), StartValue::Real(x)) = (md.variable(k), &*v) {
-            if var.var_type() != fmi_import::md::VarType::Real && x.fract() == 0.0 && x.abs() < 9.0e15 {
+            if var.var_type() != fmi_import::md::VarType::Real
+                && x.fract() == 0.0
+                && x.abs() < 9.0e15
+            {
                 *v = StartValue::Int(*x as i128);
             }
         }
@@ -149,9 +199,14 @@ pub fn type_whole_numbers(inst: &mut cosim::spec::InstanceSpec, md: &fmi_import:
 }
 
 /// Runs one cell: its metrics, or the error that ended it.
-pub fn run_cell(study: &Study, prep: &Prepared, cell: &Cell) -> std::result::Result<Vec<f64>, String> {
+pub fn run_cell(
+    study: &Study,
+    prep: &Prepared,
+    cell: &Cell,
+) -> std::result::Result<Vec<f64>, String> {
     let c = cell.configuration;
-    let spec = with_cell(&prep.specs[c], &study.swept, &study.swept_units, cell, &prep.fmus[c]).map_err(|e| e.to_string())?;
+    let spec = with_cell(&prep.specs[c], &study.swept, &study.swept_units, cell, &prep.fmus[c])
+        .map_err(|e| e.to_string())?;
     let refs: Vec<&Fmu> = prep.fmus[c].iter().collect();
     let plan = Plan::new(&refs, &spec).map_err(|e| e.to_string())?;
     let names: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();

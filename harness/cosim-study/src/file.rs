@@ -169,6 +169,8 @@ pub struct Limit {
 
 impl Limit {
     pub(crate) fn holds(&self, x: f64) -> bool {
-        self.max_abs.is_none_or(|m| x.abs() <= m) && self.min.is_none_or(|m| x >= m) && self.max.is_none_or(|m| x <= m)
+        self.max_abs.is_none_or(|m| x.abs() <= m)
+            && self.min.is_none_or(|m| x >= m)
+            && self.max.is_none_or(|m| x <= m)
     }
 }

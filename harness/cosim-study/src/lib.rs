@@ -86,7 +86,8 @@ mod tests {
         std::fs::write(d.join("sys.toml"), "").expect("write");
         std::fs::write(d.join("db.json"), "{\"name\": \"a\"}").expect("write");
         let study = d.join("study.toml");
-        let metric = "[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"plant.ramp.pitch\"\n";
+        let metric =
+            "[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"plant.ramp.pitch\"\n";
         std::fs::write(&study, format!("system = \"sys.toml\"\nstart = {{ \"plant.hydro.tcraft.database\" = \"db.json\" }}\n{metric}"))
             .expect("write");
         let a = Study::read(&study).expect("read").hash;
@@ -100,7 +101,10 @@ mod tests {
             );
             std::fs::write(&study, body).expect("write");
             let e = Study::read(&study).err().expect("refused").to_string();
-            assert!(e.contains(&format!("metric name \"{name}\" is already a column of the table")), "{e}");
+            assert!(
+                e.contains(&format!("metric name \"{name}\" is already a column of the table")),
+                "{e}"
+            );
         }
         let _ = std::fs::remove_dir_all(&d);
     }
@@ -126,12 +130,28 @@ variable = "plant.ramp.pitch"
 "#;
         std::fs::write(&study, body).expect("write");
         let s = Study::read(&study).expect("read");
-        let get = |c: usize, k: &str| s.configurations[c].2.iter().filter(|(n, _)| n == k).map(|(_, v)| v.clone()).collect::<Vec<_>>();
+        let get = |c: usize, k: &str| {
+            s.configurations[c]
+                .2
+                .iter()
+                .filter(|(n, _)| n == k)
+                .map(|(_, v)| v.clone())
+                .collect::<Vec<_>>()
+        };
         assert!(matches!(get(0, "plant.jointCase").as_slice(), [StartValue::Int(2)]));
-        assert!(matches!(get(1, "plant.jointCase").as_slice(), [StartValue::Int(3)]), "the configuration's own value wins, set once");
-        assert!(matches!(get(1, "plant.wave.amplitude").as_slice(), [StartValue::Real(x)] if *x == 0.3));
-        std::fs::write(&study, body.replace("\"plant.wave.amplitude\"", "\"amplitude\"")).expect("write");
-        let e = Study::read(&study).err().expect("a start value without an instance is refused").to_string();
+        assert!(
+            matches!(get(1, "plant.jointCase").as_slice(), [StartValue::Int(3)]),
+            "the configuration's own value wins, set once"
+        );
+        assert!(
+            matches!(get(1, "plant.wave.amplitude").as_slice(), [StartValue::Real(x)] if *x == 0.3)
+        );
+        std::fs::write(&study, body.replace("\"plant.wave.amplitude\"", "\"amplitude\""))
+            .expect("write");
+        let e = Study::read(&study)
+            .err()
+            .expect("a start value without an instance is refused")
+            .to_string();
         assert!(e.contains("start") && e.contains("amplitude"), "{e}");
         let _ = std::fs::remove_dir_all(&d);
     }
@@ -185,11 +205,22 @@ variable = "plant.ramp.pitch"
         let t_last = (t_end / 0.01).round() * 0.01;
         assert!((v[4] - 2.0 * (0.7 * t_last).sin()).abs() < 1e-9, "final {}", v[4]);
         // |a sin| exceeds a sin(π/2 · 0.9) a tenth of the time: its 90th percentile.
-        assert!((v[5] - 2.0 * (std::f64::consts::FRAC_PI_2 * 0.9).sin()).abs() < 2e-3, "p90 {}", v[5]);
+        assert!(
+            (v[5] - 2.0 * (std::f64::consts::FRAC_PI_2 * 0.9).sin()).abs() < 2e-3,
+            "p90 {}",
+            v[5]
+        );
         // A mean offset: the mean metric finds it.
-        assert!((stream(&[metric(MetricKind::Mean, 0.0)], 1.0, 0.25, t_end)[0] - 0.25).abs() < 1e-3);
+        assert!(
+            (stream(&[metric(MetricKind::Mean, 0.0)], 1.0, 0.25, t_end)[0] - 0.25).abs() < 1e-3
+        );
         // A steady sine: its windows agree and all its power is at ω (the band 0.75–1.5 ω).
-        let r = stream(&[metric(MetricKind::WindowSpread, 0.0), metric(MetricKind::BandFraction, 0.0)], 2.0, 0.0, t_end);
+        let r = stream(
+            &[metric(MetricKind::WindowSpread, 0.0), metric(MetricKind::BandFraction, 0.0)],
+            2.0,
+            0.0,
+            t_end,
+        );
         assert!(r[0] < 1e-3, "window spread {}", r[0]);
         assert!((r[1] - 1.0).abs() < 0.01, "band fraction {}", r[1]);
     }
@@ -199,7 +230,12 @@ variable = "plant.ramp.pitch"
         // |sin| ≤ 0.5 for a third of the time; cos ≥ 0 for half; both hold for a sixth.
         let period = 2.0 * std::f64::consts::PI / 0.7;
         let t_end = 40.0 * period;
-        let lim = |v: &str, max_abs: Option<f64>, min: Option<f64>| Limit { variable: v.into(), max_abs, min, max: None };
+        let lim = |v: &str, max_abs: Option<f64>, min: Option<f64>| Limit {
+            variable: v.into(),
+            max_abs,
+            min,
+            max: None,
+        };
         let within = |limits: Vec<Limit>| Metric {
             name: "w".into(),
             kind: MetricKind::Within,
@@ -213,7 +249,12 @@ variable = "plant.ramp.pitch"
         };
         let one = stream(&[within(vec![lim("x", Some(0.5), None)])], 1.0, 0.0, t_end)[0];
         assert!((one - 1.0 / 3.0).abs() < 2e-3, "{one}");
-        let both = stream(&[within(vec![lim("x", Some(0.5), None), lim("y", None, Some(0.0))])], 1.0, 0.0, t_end)[0];
+        let both = stream(
+            &[within(vec![lim("x", Some(0.5), None), lim("y", None, Some(0.0))])],
+            1.0,
+            0.0,
+            t_end,
+        )[0];
         assert!((both - 1.0 / 6.0).abs() < 2e-3, "{both}");
     }
 

@@ -22,11 +22,18 @@ pub struct Metrics<'a> {
 impl<'a> Metrics<'a> {
     /// For `metrics` over a run that records `names` (in this order).
     pub fn new(metrics: &'a [Metric], names: &[String]) -> Result<Self> {
-        let col = |v: &str| names.iter().position(|n| n == v).ok_or_else(|| Error::System(format!("metric: \"{v}\" is not recorded")));
+        let col = |v: &str| {
+            names
+                .iter()
+                .position(|n| n == v)
+                .ok_or_else(|| Error::System(format!("metric: \"{v}\" is not recorded")))
+        };
         let cols = metrics
             .iter()
             .map(|m| match m.kind {
-                MetricKind::Within => m.limits.iter().map(|l| col(&l.variable)).collect::<Result<Vec<_>>>(),
+                MetricKind::Within => {
+                    m.limits.iter().map(|l| col(&l.variable)).collect::<Result<Vec<_>>>()
+                }
                 _ => Ok(vec![col(m.variable.as_deref().unwrap_or_default())?]),
             })
             .collect::<Result<_>>()?;
@@ -74,13 +81,22 @@ impl<'a> Metrics<'a> {
                     MetricKind::Mean | MetricKind::Within => self.sum[i] / n,
                     MetricKind::MaxAbs => self.extreme[i],
                     MetricKind::Final => self.last[i],
-                    MetricKind::Percentile => percentile(&self.kept[i], self.metrics[i].p.unwrap_or(50.0)),
-                    MetricKind::WindowSpread => regimes::windows(&self.kept[i], self.metrics[i].windows.unwrap_or(2)).spread,
+                    MetricKind::Percentile => {
+                        percentile(&self.kept[i], self.metrics[i].p.unwrap_or(50.0))
+                    }
+                    MetricKind::WindowSpread => {
+                        regimes::windows(&self.kept[i], self.metrics[i].windows.unwrap_or(2)).spread
+                    }
                     MetricKind::BandFraction => {
                         let m = &self.metrics[i];
                         let dt = (self.span[i].1 - self.span[i].0) / (n - 1.0).max(1.0);
                         let [lo, hi] = m.band.unwrap_or([0.0, 0.0]);
-                        regimes::band_fractions(&self.kept[i], dt, m.omega.unwrap_or(f64::NAN), &[(lo, hi)])[0]
+                        regimes::band_fractions(
+                            &self.kept[i],
+                            dt,
+                            m.omega.unwrap_or(f64::NAN),
+                            &[(lo, hi)],
+                        )[0]
                     }
                 }
             })

@@ -31,8 +31,15 @@ impl ProgressLines {
     /// Lines for work named `prefix` (the program, `label` after it if not empty) counted
     /// in `unit` (plural), at the [`interval`].
     pub fn new(prefix: &str, label: &str, unit: &str) -> Self {
-        let prefix = if label.is_empty() { prefix.to_string() } else { format!("{prefix}: {label}") };
-        ProgressLines { prefix, unit: unit.to_string(), t0: Instant::now(), last: Mutex::new(None), every: interval() }
+        let prefix =
+            if label.is_empty() { prefix.to_string() } else { format!("{prefix}: {label}") };
+        ProgressLines {
+            prefix,
+            unit: unit.to_string(),
+            t0: Instant::now(),
+            last: Mutex::new(None),
+            every: interval(),
+        }
     }
 
     /// The line due now for `done` of `total`, if one is: the first after one interval,
@@ -51,7 +58,11 @@ impl ProgressLines {
     /// The closing line: how many of how many, in how long.
     pub fn summary(&self, done: usize, total: usize) -> String {
         let el = self.t0.elapsed().as_secs_f64();
-        let rate = if el > 0.0 { format!(", {} {}/s", sig(done as f64 / el), self.unit) } else { String::new() };
+        let rate = if el > 0.0 {
+            format!(", {} {}/s", sig(done as f64 / el), self.unit)
+        } else {
+            String::new()
+        };
         format!("{}: {done} of {total} {} in {} s{rate}", self.prefix, self.unit, sig(el))
     }
 }
@@ -63,7 +74,11 @@ pub fn line(prefix: &str, unit: &str, done: usize, total: usize, elapsed_s: f64)
     } else {
         format!("about {} s left", sig(elapsed_s / done as f64 * total.saturating_sub(done) as f64))
     };
-    let rate = if done > 0 && elapsed_s > 0.0 { format!(", {} {unit}/s", sig(done as f64 / elapsed_s)) } else { String::new() };
+    let rate = if done > 0 && elapsed_s > 0.0 {
+        format!(", {} {unit}/s", sig(done as f64 / elapsed_s))
+    } else {
+        String::new()
+    };
     format!("{prefix}: {done}/{total} {unit}, {} s{rate}, {left}", sig(elapsed_s))
 }
 
@@ -97,14 +112,29 @@ mod tests {
 
     #[test]
     fn a_line_gives_the_count_the_rate_and_the_time_left_from_finished_items_only() {
-        assert_eq!(line("rampsim", "cells", 0, 40, 12.0), "rampsim: 0/40 cells, 12 s, time left unknown (none finished yet)");
-        assert_eq!(line("paper: fins", "runs", 10, 40, 25.0), "paper: fins: 10/40 runs, 25 s, 0.4 runs/s, about 75 s left");
-        assert_eq!(line("x", "steps", 3, 3, 1234.5), "x: 3/3 steps, 1234 s, 0.00243 steps/s, about 0 s left");
+        assert_eq!(
+            line("rampsim", "cells", 0, 40, 12.0),
+            "rampsim: 0/40 cells, 12 s, time left unknown (none finished yet)"
+        );
+        assert_eq!(
+            line("paper: fins", "runs", 10, 40, 25.0),
+            "paper: fins: 10/40 runs, 25 s, 0.4 runs/s, about 75 s left"
+        );
+        assert_eq!(
+            line("x", "steps", 3, 3, 1234.5),
+            "x: 3/3 steps, 1234 s, 0.00243 steps/s, about 0 s left"
+        );
     }
 
     #[test]
     fn lines_come_once_per_interval_and_the_summary_counts() {
-        let p = ProgressLines { prefix: "t".into(), unit: "cells".into(), t0: Instant::now(), last: Mutex::new(None), every: Duration::ZERO };
+        let p = ProgressLines {
+            prefix: "t".into(),
+            unit: "cells".into(),
+            t0: Instant::now(),
+            last: Mutex::new(None),
+            every: Duration::ZERO,
+        };
         assert!(p.tick(1, 2).is_some_and(|l| l.starts_with("t: 1/2 cells")));
         let slow = ProgressLines { every: Duration::from_secs(3600), ..p };
         assert!(slow.tick(1, 2).is_none(), "no line before the first interval");

@@ -15,8 +15,12 @@ pub fn provenance_hash(text: &str) -> Option<String> {
 /// number of cells, and the provenance.
 pub fn describe(study: &Study) -> Result<String> {
     let prep = study.prepare()?;
-    let guids: serde_json::Map<String, serde_json::Value> =
-        study.configurations.iter().enumerate().map(|(i, (n, _, _))| (n.clone(), serde_json::json!(prep.guids[i]))).collect();
+    let guids: serde_json::Map<String, serde_json::Value> = study
+        .configurations
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _, _))| (n.clone(), serde_json::json!(prep.guids[i])))
+        .collect();
     let d = serde_json::json!({
         "header": study.header().join(","),
         "cells": study.cells.len(),
@@ -43,9 +47,12 @@ pub(crate) fn write_provenance(study: &Study, prep: &Prepared, out: &Path) -> Re
         "cells": study.cells.len(),
         "configurations": configurations,
     });
-    let text = serde_json::to_string_pretty(&p).map_err(|e| Error::System(format!("writing the provenance: {e}")))? + "\n";
+    let text = serde_json::to_string_pretty(&p)
+        .map_err(|e| Error::System(format!("writing the provenance: {e}")))?
+        + "\n";
     let path = provenance_path(out);
-    fmi_import::files::write(&path, text, "provenance file").map_err(io(format!("writing {}", path.display())))
+    fmi_import::files::write(&path, text, "provenance file")
+        .map_err(io(format!("writing {}", path.display())))
 }
 
 /// The provenance file of the results table `out`: `OUT.provenance.json` beside it.

@@ -51,8 +51,13 @@ pub fn band_fractions(x: &[f64], dt: f64, omega: f64, bands: &[(f64, f64)]) -> V
 
 /// The standard bands of a response to forcing at ω: below 0.3ω, around ω/2, around ω,
 /// around 2ω, and what is left above 2.5ω (multiples of ω).
-pub const STANDARD_BANDS: [(&str, (f64, f64)); 5] =
-    [("below 0.3w", (0.0, 0.3)), ("w/2", (0.3, 0.75)), ("w", (0.75, 1.5)), ("2w", (1.5, 2.5)), ("above 2.5w", (2.5, 1e9))];
+pub const STANDARD_BANDS: [(&str, (f64, f64)); 5] = [
+    ("below 0.3w", (0.0, 0.3)),
+    ("w/2", (0.3, 0.75)),
+    ("w", (0.75, 1.5)),
+    ("2w", (1.5, 2.5)),
+    ("above 2.5w", (2.5, 1e9)),
+];
 
 /// Window statistics of a long run: the half range (max − min)/2 in each of `windows`
 /// equal windows, and their spread (max − min)/mean. A run whose windows disagree by more
@@ -78,7 +83,9 @@ pub fn windows(x: &[f64], windows: usize) -> Windows {
     let half_ranges: Vec<f64> = (0..w)
         .map(|k| {
             let s = &x[k * len..(k + 1) * len];
-            let (lo, hi) = s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+            let (lo, hi) = s
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
             if s.is_empty() {
                 f64::NAN
             } else {
@@ -86,7 +93,9 @@ pub fn windows(x: &[f64], windows: usize) -> Windows {
             }
         })
         .collect();
-    let (lo, hi) = half_ranges.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (lo, hi) = half_ranges
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
     let mean = half_ranges.iter().sum::<f64>() / w as f64;
     let spread = if len < 2 || !mean.is_finite() {
         f64::NAN
@@ -117,14 +126,18 @@ pub fn efold_time(a: &[f64], b: &[f64], dt: f64) -> Option<f64> {
     // From the first sample above lo to the first above hi.
     let start = (0..n).find(|&i| (a[i] - b[i]).abs() > lo)?;
     let end = (start..n).find(|&i| (a[i] - b[i]).abs() > hi)?;
-    let pts: Vec<(f64, f64)> = (start..=end).map(|i| (i as f64 * dt, (a[i] - b[i]).abs().max(f64::MIN_POSITIVE).ln())).collect();
+    let pts: Vec<(f64, f64)> = (start..=end)
+        .map(|i| (i as f64 * dt, (a[i] - b[i]).abs().max(f64::MIN_POSITIVE).ln()))
+        .collect();
     if pts.len() < 3 {
         return None;
     }
     let m = pts.len() as f64;
     let (sx, sy) = pts.iter().fold((0.0, 0.0), |(x, y), p| (x + p.0, y + p.1));
     let (mx, my) = (sx / m, sy / m);
-    let (sxx, sxy) = pts.iter().fold((0.0, 0.0), |(xx, xy), p| (xx + (p.0 - mx).powi(2), xy + (p.0 - mx) * (p.1 - my)));
+    let (sxx, sxy) = pts
+        .iter()
+        .fold((0.0, 0.0), |(xx, xy), p| (xx + (p.0 - mx).powi(2), xy + (p.0 - mx) * (p.1 - my)));
     let slope = sxy / sxx;
     (slope > 0.0).then(|| 1.0 / slope)
 }
@@ -187,7 +200,13 @@ pub fn branches(up: &[(f64, f64)], down: &[(f64, f64)], jump: f64) -> Branches {
         let mut cur = Branch { sweep, points: vec![] };
         for (i, &p) in pts.iter().enumerate() {
             if i > 0 && differ(pts[i - 1].1, p.1) {
-                out.jumps.push(Jump { sweep, from_level: pts[i - 1].0, to_level: p.0, from_value: pts[i - 1].1, to_value: p.1 });
+                out.jumps.push(Jump {
+                    sweep,
+                    from_level: pts[i - 1].0,
+                    to_level: p.0,
+                    from_value: pts[i - 1].1,
+                    to_value: p.1,
+                });
                 out.branches.push(std::mem::replace(&mut cur, Branch { sweep, points: vec![] }));
             }
             cur.points.push(p);
@@ -244,7 +263,9 @@ mod tests {
     #[test]
     fn a_sine_has_its_power_at_its_frequency_and_a_subharmonic_shows() {
         let (dt, w) = (0.1, 0.7);
-        let x: Vec<f64> = (0..20_000).map(|i| (w * i as f64 * dt).sin() + 0.5 * (0.5 * w * i as f64 * dt).cos()).collect();
+        let x: Vec<f64> = (0..20_000)
+            .map(|i| (w * i as f64 * dt).sin() + 0.5 * (0.5 * w * i as f64 * dt).cos())
+            .collect();
         let bands: Vec<(f64, f64)> = STANDARD_BANDS.iter().map(|b| b.1).collect();
         let f = band_fractions(&x, dt, w, &bands);
         // Variances 0.5 and 0.125: 80 % at w, 20 % at w/2.
@@ -255,7 +276,9 @@ mod tests {
     #[test]
     fn a_decaying_run_is_a_transient_and_a_steady_one_is_not() {
         let steady: Vec<f64> = (0..6000).map(|i| (0.7 * i as f64 * 0.1).sin()).collect();
-        let decaying: Vec<f64> = (0..6000).map(|i| (-(i as f64) * 0.1 / 200.0).exp() * (0.7 * i as f64 * 0.1).sin()).collect();
+        let decaying: Vec<f64> = (0..6000)
+            .map(|i| (-(i as f64) * 0.1 / 200.0).exp() * (0.7 * i as f64 * 0.1).sin())
+            .collect();
         assert!(!windows(&steady, 4).transient);
         let w = windows(&decaying, 4);
         assert!(w.transient && w.half_ranges[0] > 2.0 * w.half_ranges[3], "{w:?}");
@@ -265,7 +288,8 @@ mod tests {
     fn the_efolding_time_of_an_exponential_separation_is_found_and_none_for_a_stable_pair() {
         let dt = 0.1;
         let a: Vec<f64> = (0..3000).map(|i| (0.7 * i as f64 * dt).sin()).collect();
-        let b: Vec<f64> = a.iter().enumerate().map(|(i, v)| v + 1e-9 * (i as f64 * dt / 5.0).exp()).collect();
+        let b: Vec<f64> =
+            a.iter().enumerate().map(|(i, v)| v + 1e-9 * (i as f64 * dt / 5.0).exp()).collect();
         let t = efold_time(&a, &b, dt).unwrap();
         assert!((t / 5.0 - 1.0).abs() < 0.01, "{t}");
         let c: Vec<f64> = a.iter().map(|v| v + 1e-9).collect();

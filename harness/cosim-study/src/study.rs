@@ -53,7 +53,8 @@ pub fn study_hash(study_bytes: &[u8], files: &[PathBuf]) -> Result<String> {
     for f in files {
         // A regular file only, opened without blocking: a FIFO or a device named as a
         // system would otherwise hold the hash (and a Ctrl-C) for ever.
-        let mut file = fmi_import::files::open_read(f, "file the study names").map_err(io(format!("hashing {}", f.display())))?;
+        let mut file = fmi_import::files::open_read(f, "file the study names")
+            .map_err(io(format!("hashing {}", f.display())))?;
         let len = file.metadata().map_err(io(format!("hashing {}", f.display())))?.len();
         h.update(len.to_le_bytes());
         std::io::copy(&mut file, &mut h).map_err(io(format!("hashing {}", f.display())))?;
@@ -87,7 +88,13 @@ impl Sweep {
         }
         let count = |n: usize| {
             if n == 0 || n > MAX_CELLS {
-                Err(bad(study, format!("sweep of {}: {n} points (1 to {MAX_CELLS})", self.variables.join(", "))))
+                Err(bad(
+                    study,
+                    format!(
+                        "sweep of {}: {n} points (1 to {MAX_CELLS})",
+                        self.variables.join(", ")
+                    ),
+                ))
             } else {
                 Ok(n)
             }
@@ -118,7 +125,14 @@ impl Sweep {
         } else if let Some(rows) = &self.rows {
             count(rows.len())?;
             if let Some(r) = rows.iter().find(|r| r.len() != nv) {
-                return Err(bad(study, format!("sweep of {}: the row {r:?} has {} values, not {nv}", self.variables.join(", "), r.len())));
+                return Err(bad(
+                    study,
+                    format!(
+                        "sweep of {}: the row {r:?} has {} values, not {nv}",
+                        self.variables.join(", "),
+                        r.len()
+                    ),
+                ));
             }
             rows.clone()
         } else {
@@ -129,17 +143,19 @@ impl Sweep {
                 .iter()
                 .map(|v| {
                     let short = v.split_once('.').map_or(v.as_str(), |x| x.1);
-                    t.names
-                        .iter()
-                        .position(|n| n == v || n == short)
-                        .ok_or_else(|| bad(&p, format!("no column \"{v}\" (columns: {})", t.names.join(", "))))
+                    t.names.iter().position(|n| n == v || n == short).ok_or_else(|| {
+                        bad(&p, format!("no column \"{v}\" (columns: {})", t.names.join(", ")))
+                    })
                 })
                 .collect::<Result<_>>()?;
             count(t.rows.len())?;
             t.rows.iter().map(|r| cols.iter().map(|&c| r[c]).collect()).collect()
         };
         if let Some(x) = sets.iter().flatten().find(|x| !x.is_finite()) {
-            return Err(bad(study, format!("sweep of {}: {x} is not finite", self.variables.join(", "))));
+            return Err(bad(
+                study,
+                format!("sweep of {}: {x} is not finite", self.variables.join(", ")),
+            ));
         }
         Ok(sets)
     }
@@ -154,14 +170,19 @@ impl Study {
     /// Reads a study file and lets the caller change it (a reduced grid, say) before its
     /// cells are laid out.
     pub fn read_with(path: &Path, edit: impl FnOnce(&mut StudyFile)) -> Result<Self> {
-        let bytes = fmi_import::archive::read_bytes(path, fmi_import::archive::MAX_DESCRIPTION, "study file")
-            .map_err(io(format!("reading {}", path.display())))?;
+        let bytes = fmi_import::archive::read_bytes(
+            path,
+            fmi_import::archive::MAX_DESCRIPTION,
+            "study file",
+        )
+        .map_err(io(format!("reading {}", path.display())))?;
         let text = String::from_utf8(bytes.clone()).map_err(|_| bad(path, "not UTF-8 text"))?;
         let mut file: StudyFile = toml::from_str(&text).map_err(|e| bad(path, e))?;
         edit(&mut file);
         let base = path.parent().unwrap_or(Path::new("."));
         let mut configurations = Vec::new();
-        let common: Vec<(String, StartValue)> = file.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+        let common: Vec<(String, StartValue)> =
+            file.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
         for k in file.start.keys() {
             split_name(k).map_err(|e| bad(path, format!("start: {e}")))?;
         }
@@ -170,9 +191,13 @@ impl Study {
             (None, false) => {
                 for c in &file.configurations {
                     if configurations.iter().any(|(n, _, _)| *n == c.name) {
-                        return Err(bad(path, format!("configuration \"{}\" appears twice", c.name)));
+                        return Err(bad(
+                            path,
+                            format!("configuration \"{}\" appears twice", c.name),
+                        ));
                     }
-                    let mut starts: Vec<(String, StartValue)> = common.iter().filter(|(k, _)| !c.start.contains_key(k)).cloned().collect();
+                    let mut starts: Vec<(String, StartValue)> =
+                        common.iter().filter(|(k, _)| !c.start.contains_key(k)).cloned().collect();
                     starts.extend(c.start.iter().map(|(k, v)| (k.clone(), v.clone())));
                     configurations.push((c.name.clone(), base.join(&c.system), starts));
                 }
@@ -195,7 +220,9 @@ impl Study {
             if !names_seen.insert(m.name.as_str()) {
                 return Err(bad(path, format!("metric name \"{}\" is used twice", m.name)));
             }
-            if ["cell", "configuration", "error"].contains(&m.name.as_str()) || file.sweeps.iter().any(|s| s.variables.contains(&m.name)) {
+            if ["cell", "configuration", "error"].contains(&m.name.as_str())
+                || file.sweeps.iter().any(|s| s.variables.contains(&m.name))
+            {
                 return Err(bad(
                     path,
                     format!(
@@ -206,7 +233,10 @@ impl Study {
             }
             let needs_var = m.kind != MetricKind::Within;
             if needs_var && m.variable.is_none() {
-                return Err(bad(path, format!("metric \"{}\" ({:?}) needs a variable", m.name, m.kind)));
+                return Err(bad(
+                    path,
+                    format!("metric \"{}\" ({:?}) needs a variable", m.name, m.kind),
+                ));
             }
             if m.kind == MetricKind::Within && m.limits.is_empty() {
                 return Err(bad(path, format!("metric \"{}\" (within) needs limits", m.name)));
@@ -214,14 +244,28 @@ impl Study {
             for l in &m.limits {
                 let bounds = [l.max_abs, l.min, l.max];
                 if bounds.iter().all(Option::is_none) {
-                    return Err(bad(path, format!("metric \"{}\": the limit on {} sets none of max_abs, min, max", m.name, l.variable)));
+                    return Err(bad(
+                        path,
+                        format!(
+                            "metric \"{}\": the limit on {} sets none of max_abs, min, max",
+                            m.name, l.variable
+                        ),
+                    ));
                 }
                 if let Some(x) = bounds.into_iter().flatten().find(|x| x.is_nan()) {
-                    return Err(bad(path, format!("metric \"{}\": the limit on {} is {x}", m.name, l.variable)));
+                    return Err(bad(
+                        path,
+                        format!("metric \"{}\": the limit on {} is {x}", m.name, l.variable),
+                    ));
                 }
             }
-            if m.kind == MetricKind::WindowSpread && !m.windows.is_some_and(|w| (2..=10_000).contains(&w)) {
-                return Err(bad(path, format!("metric \"{}\" (window_spread) needs windows, 2 to 10000", m.name)));
+            if m.kind == MetricKind::WindowSpread
+                && !m.windows.is_some_and(|w| (2..=10_000).contains(&w))
+            {
+                return Err(bad(
+                    path,
+                    format!("metric \"{}\" (window_spread) needs windows, 2 to 10000", m.name),
+                ));
             }
             if m.kind == MetricKind::BandFraction {
                 let ok_omega = m.omega.is_some_and(|w| w > 0.0 && w.is_finite());
@@ -230,17 +274,33 @@ impl Study {
                     return Err(bad(path, format!("metric \"{}\" (band_fraction) needs omega > 0 and band = [lo, hi] with 0 <= lo < hi", m.name)));
                 }
             }
-            if m.kind == MetricKind::Percentile && !m.p.is_some_and(|p| (0.0..=100.0).contains(&p)) {
-                return Err(bad(path, format!("metric \"{}\" (percentile) needs p in 0..=100", m.name)));
+            if m.kind == MetricKind::Percentile && !m.p.is_some_and(|p| (0.0..=100.0).contains(&p))
+            {
+                return Err(bad(
+                    path,
+                    format!("metric \"{}\" (percentile) needs p in 0..=100", m.name),
+                ));
             }
             if !(m.settle >= 0.0) || !m.settle.is_finite() {
-                return Err(bad(path, format!("metric \"{}\": settle = {} must be a finite time of at least 0", m.name, m.settle)));
+                return Err(bad(
+                    path,
+                    format!(
+                        "metric \"{}\": settle = {} must be a finite time of at least 0",
+                        m.name, m.settle
+                    ),
+                ));
             }
         }
-        let dims: Vec<Vec<Vec<f64>>> = file.sweeps.iter().map(|s| s.sets(base, path)).collect::<Result<_>>()?;
+        let dims: Vec<Vec<Vec<f64>>> =
+            file.sweeps.iter().map(|s| s.sets(base, path)).collect::<Result<_>>()?;
         let swept: Vec<String> = file.sweeps.iter().flat_map(|s| s.variables.clone()).collect();
-        let swept_units: Vec<Option<String>> = file.sweeps.iter().flat_map(|s| s.variables.iter().map(|_| s.unit.clone())).collect();
-        if let Some(u) = swept_units.iter().flatten().find(|u| u.trim().is_empty() || u.chars().any(|c| c.is_ascii_digit() || c == ',')) {
+        let swept_units: Vec<Option<String>> =
+            file.sweeps.iter().flat_map(|s| s.variables.iter().map(|_| s.unit.clone())).collect();
+        if let Some(u) = swept_units
+            .iter()
+            .flatten()
+            .find(|u| u.trim().is_empty() || u.chars().any(|c| c.is_ascii_digit() || c == ','))
+        {
             return Err(bad(path, format!("sweep unit \"{u}\" is not a unit name")));
         }
         for (i, v) in swept.iter().enumerate() {
@@ -252,16 +312,25 @@ impl Study {
         // Cells: configurations outermost, then the sweeps crossed (first slowest) or zipped.
         let combos: Vec<Vec<f64>> = match file.combine {
             Combine::Cross => {
-                let total = dims.iter().try_fold(1usize, |n, d| n.checked_mul(d.len()).filter(|&n| n <= MAX_CELLS));
+                let total = dims
+                    .iter()
+                    .try_fold(1usize, |n, d| n.checked_mul(d.len()).filter(|&n| n <= MAX_CELLS));
                 if total.is_none() {
                     return Err(bad(path, format!("the sweeps make more than {MAX_CELLS} cells")));
                 }
-                dims.iter().fold(vec![vec![]], |acc, d| acc.iter().flat_map(|a| d.iter().map(move |s| [a.clone(), s.clone()].concat())).collect())
+                dims.iter().fold(vec![vec![]], |acc, d| {
+                    acc.iter()
+                        .flat_map(|a| d.iter().map(move |s| [a.clone(), s.clone()].concat()))
+                        .collect()
+                })
             }
             Combine::Zip => {
                 let n = dims.first().map_or(1, Vec::len);
                 if let Some(d) = dims.iter().find(|d| d.len() != n) {
-                    return Err(bad(path, format!("zipped sweeps must have one length: {n} and {}", d.len())));
+                    return Err(bad(
+                        path,
+                        format!("zipped sweeps must have one length: {n} and {}", d.len()),
+                    ));
                 }
                 (0..n).map(|i| dims.iter().flat_map(|d| d[i].clone()).collect()).collect()
             }
@@ -274,7 +343,11 @@ impl Study {
         for c in 0..configurations.len() {
             if c + 1 < configurations.len() {
                 for combo in &combos {
-                    cells.push(Cell { index: cells.len(), configuration: c, values: combo.clone() });
+                    cells.push(Cell {
+                        index: cells.len(),
+                        configuration: c,
+                        values: combo.clone(),
+                    });
                 }
             } else {
                 // The last configuration takes the combinations themselves.
@@ -283,7 +356,8 @@ impl Study {
                 }
             }
         }
-        let mut hashed: Vec<PathBuf> = configurations.iter().map(|(_, sys, _)| sys.clone()).collect();
+        let mut hashed: Vec<PathBuf> =
+            configurations.iter().map(|(_, sys, _)| sys.clone()).collect();
         hashed.extend(file.sweeps.iter().filter_map(|s| s.table.as_ref().map(|t| base.join(t))));
         // Files the start values name (a hydrodynamic database, say): a changed one changes
         // the runs, so it changes the hash and a resume refuses the old rows. Which strings
@@ -300,7 +374,15 @@ impl Study {
             }
         }
         let hash = study_hash(&bytes, &hashed)?;
-        Ok(Study { path: path.to_path_buf(), hash, file, configurations, swept, swept_units, cells })
+        Ok(Study {
+            path: path.to_path_buf(),
+            hash,
+            file,
+            configurations,
+            swept,
+            swept_units,
+            cells,
+        })
     }
 
     /// Sets a start value in every configuration (a caller's fixed input, such as the

@@ -8,7 +8,11 @@ use std::path::{Path, PathBuf};
 
 /// A results row: the cell's index, configuration and swept values, then its metrics or
 /// an error (metrics NaN), formatted as `rampsim sweep` writes it.
-pub fn format_row(study: &Study, cell: &Cell, result: &std::result::Result<Vec<f64>, String>) -> String {
+pub fn format_row(
+    study: &Study,
+    cell: &Cell,
+    result: &std::result::Result<Vec<f64>, String>,
+) -> String {
     let mut b = zmij::Buffer::new();
     let mut s = format!("{},{}", cell.index, quote(&study.configurations[cell.configuration].0));
     for x in &cell.values {
@@ -61,7 +65,11 @@ pub(crate) fn csv_fields(line: &str) -> usize {
 /// an interrupted write has no end of line: it is run again.
 pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSet<usize>> {
     let mut done = std::collections::HashSet::new();
-    let text = match fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table") {
+    let text = match fmi_import::archive::read_text(
+        path,
+        fmi_import::archive::MAX_RESULTS,
+        "results table",
+    ) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(done),
         Err(e) => return Err(io(format!("reading {}", path.display()))(e)),
@@ -71,11 +79,20 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
     if lines.next() != Some(header.as_str()) {
         return Err(bad(path, "exists with other columns than this study's: remove it or choose another --output-file"));
     }
-    let complete = if text.ends_with('\n') { &text[..] } else { &text[..text.rfind('\n').map_or(0, |i| i + 1)] };
+    let complete = if text.ends_with('\n') {
+        &text[..]
+    } else {
+        &text[..text.rfind('\n').map_or(0, |i| i + 1)]
+    };
     let rows = complete.lines().skip(1).count();
     if rows > 0 {
         let prov = provenance_path(path);
-        let written_by = fmi_import::archive::read_text(&prov, fmi_import::archive::MAX_DESCRIPTION, "provenance file").ok();
+        let written_by = fmi_import::archive::read_text(
+            &prov,
+            fmi_import::archive::MAX_DESCRIPTION,
+            "provenance file",
+        )
+        .ok();
         match written_by.as_deref().map(provenance_hash) {
             Some(Some(h)) if h == study.hash => {}
             Some(Some(h)) => {
@@ -111,7 +128,13 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
             ));
         };
         if cell >= study.cells.len() {
-            return Err(bad(path, format!("line {line} is a row of cell {cell}, but the study has {} cells", study.cells.len())));
+            return Err(bad(
+                path,
+                format!(
+                    "line {line} is a row of cell {cell}, but the study has {} cells",
+                    study.cells.len()
+                ),
+            ));
         }
         if !done.insert(cell) {
             return Err(bad(path, format!("line {line} repeats cell {cell}")));
@@ -124,13 +147,15 @@ pub fn done_cells(study: &Study, path: &Path) -> Result<std::collections::HashSe
 /// cells after later ones), through a temporary file renamed over it.
 pub fn sort_rows(path: &Path) -> Result<()> {
     let text =
-        fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table").map_err(io(format!("reading {}", path.display())))?;
+        fmi_import::archive::read_text(path, fmi_import::archive::MAX_RESULTS, "results table")
+            .map_err(io(format!("reading {}", path.display())))?;
     // A cut-off last line (an interrupted write) is not a row: it stays out of the sort,
     // which would otherwise end it and put it among the rows, and is run again.
     let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
     let mut lines = complete.lines();
     let Some(header) = lines.next() else { return Ok(()) };
-    let key = |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
+    let key =
+        |l: &str| l.split(',').next().and_then(|c| c.parse::<usize>().ok()).unwrap_or(usize::MAX);
     let mut rows: Vec<&str> = lines.collect();
     if rows.windows(2).all(|w| key(w[0]) <= key(w[1])) && complete.len() == text.len() {
         return Ok(());
@@ -146,8 +171,13 @@ pub fn sort_rows(path: &Path) -> Result<()> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".sorting");
     let tmp = PathBuf::from(tmp);
-    fmi_import::files::write(&tmp, out, "results table").map_err(io(format!("writing {}", tmp.display())))?;
-    std::fs::rename(&tmp, path).map_err(io(format!("renaming {} to {}", tmp.display(), path.display())))
+    fmi_import::files::write(&tmp, out, "results table")
+        .map_err(io(format!("writing {}", tmp.display())))?;
+    std::fs::rename(&tmp, path).map_err(io(format!(
+        "renaming {} to {}",
+        tmp.display(),
+        path.display()
+    )))
 }
 
 /// Takes the writer's lock of a results table (created if missing), which goes with the
@@ -155,9 +185,13 @@ pub fn sort_rows(path: &Path) -> Result<()> {
 /// the table (a resume, `--check`'s sort) holds it, so that no rename replaces the file
 /// under a sweep that appends to it.
 pub fn lock_table(out: &Path) -> Result<std::fs::File> {
-    let lock = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
+    let lock = fmi_import::files::append(out, "results table")
+        .map_err(io(format!("opening {}", out.display())))?;
     if lock.try_lock().is_err() {
-        return Err(bad(out, "another sweep is writing this file: wait for it or choose another --output-file"));
+        return Err(bad(
+            out,
+            "another sweep is writing this file: wait for it or choose another --output-file",
+        ));
     }
     Ok(lock)
 }
@@ -182,8 +216,9 @@ pub fn sweep(
     let fresh = lock.metadata().map(|m| m.len() == 0).unwrap_or(false);
     let done = if fresh { Default::default() } else { done_cells(study, out)? };
     if !fresh {
-        let first = fmi_import::archive::read_text(out, fmi_import::archive::MAX_RESULTS, "results table")
-            .map_err(io(format!("reading {}", out.display())))?;
+        let first =
+            fmi_import::archive::read_text(out, fmi_import::archive::MAX_RESULTS, "results table")
+                .map_err(io(format!("reading {}", out.display())))?;
         // Drop a cut-off last line before appending: truncated in place, on the locked
         // file (a rewrite of the whole table could itself be cut off).
         if !first.ends_with('\n') {
@@ -191,15 +226,22 @@ pub fn sweep(
             lock.set_len(keep as u64).map_err(io(format!("writing {}", out.display())))?;
         }
     }
-    let todo: Vec<&Cell> = study.cells.iter().filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index))).collect();
-    let mut file = fmi_import::files::append(out, "results table").map_err(io(format!("opening {}", out.display())))?;
+    let todo: Vec<&Cell> = study
+        .cells
+        .iter()
+        .filter(|c| !done.contains(&c.index) && cells_only.is_none_or(|o| o.contains(&c.index)))
+        .collect();
+    let mut file = fmi_import::files::append(out, "results table")
+        .map_err(io(format!("opening {}", out.display())))?;
     if fresh {
         writeln!(file, "{header}").map_err(io(format!("writing {}", out.display())))?;
         write_provenance(study, &prep, out)?;
     }
     let total = todo.len();
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build().map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
     let (tx, rx) = std::sync::mpsc::channel::<(usize, String, bool)>();
     let mut failed = 0;
     let mut written = 0;

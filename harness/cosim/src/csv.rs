@@ -37,7 +37,8 @@ pub struct CsvWriter {
     text: Vec<u8>,
     /// The output until the formatting thread takes it with the first batch.
     out: Option<Out>,
-    thread: Option<(std::sync::mpsc::SyncSender<Msg>, std::thread::JoinHandle<std::io::Result<()>>)>,
+    thread:
+        Option<(std::sync::mpsc::SyncSender<Msg>, std::thread::JoinHandle<std::io::Result<()>>)>,
 }
 
 /// 2^63: whole f64 values in [−2^63, 2^63) are those of i64.
@@ -45,7 +46,13 @@ const I64_END: f64 = 9_223_372_036_854_775_808.0;
 
 /// Formats one row into `buf`: numbers in the shortest form that reads back exactly,
 /// whole-number columns as integers, String columns quoted (from `texts`).
-fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String], buf: &mut Vec<u8>) {
+fn format_row(
+    time: f64,
+    values: &[f64],
+    kinds: &[ColumnKind],
+    texts: &[String],
+    buf: &mut Vec<u8>,
+) {
     let mut b = zmij::Buffer::new();
     buf.extend_from_slice(b.format(time).as_bytes());
     // Rows of numbers alone (no kinds set) take the short path.
@@ -67,11 +74,15 @@ fn format_row(time: f64, values: &[f64], kinds: &[ColumnKind], texts: &[String],
             ColumnKind::Number => buf.extend_from_slice(b.format(*v).as_bytes()),
             // An integer as an integer ("9007199254740992", not "9007199254740992.0"): every
             // whole f64 of i64's range converts to i64 exactly.
-            ColumnKind::Whole if v.fract() == 0.0 && *v >= -I64_END && *v < I64_END => buf.extend_from_slice(ib.format(*v as i64).as_bytes()),
+            ColumnKind::Whole if v.fract() == 0.0 && *v >= -I64_END && *v < I64_END => {
+                buf.extend_from_slice(ib.format(*v as i64).as_bytes())
+            }
             ColumnKind::Whole => buf.extend_from_slice(b.format(*v).as_bytes()),
             ColumnKind::Text => {
                 buf.push(b'"');
-                buf.extend_from_slice(texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes());
+                buf.extend_from_slice(
+                    texts.get(c).map_or("", String::as_str).replace('"', "\"\"").as_bytes(),
+                );
                 buf.push(b'"');
             }
         }
@@ -92,7 +103,11 @@ fn format_rows(rows: &[f64], kinds: &[ColumnKind], buf: &mut Vec<u8>) {
 
 /// The formatting thread: formats each batch, writes in chunks, answers flushes; stops at
 /// the first write error, which it returns.
-fn writer(mut out: Out, kinds: Vec<ColumnKind>, rx: std::sync::mpsc::Receiver<Msg>) -> std::io::Result<()> {
+fn writer(
+    mut out: Out,
+    kinds: Vec<ColumnKind>,
+    rx: std::sync::mpsc::Receiver<Msg>,
+) -> std::io::Result<()> {
     let mut buf = Vec::with_capacity(CHUNK + 4096);
     for msg in rx {
         match msg {
@@ -122,9 +137,13 @@ impl CsvWriter {
     /// Starts a CSV at `path` (standard output without one) and writes its header: `time`, then `header`, quoted where needed.
     pub fn create(path: Option<&Path>, header: &[String]) -> Result<Self> {
         let (mut out, what): (Out, String) = match path {
-            Some(p) => {
-                (Box::new(fmi_import::files::create(p, "output file").map_err(io(format!("creating {}", p.display())))?), p.display().to_string())
-            }
+            Some(p) => (
+                Box::new(
+                    fmi_import::files::create(p, "output file")
+                        .map_err(io(format!("creating {}", p.display())))?,
+                ),
+                p.display().to_string(),
+            ),
             None => (Box::new(std::io::stdout()), "standard output".into()),
         };
         let mut line = String::from("time");
@@ -216,17 +235,23 @@ impl CsvWriter {
             if !self.text.is_empty() {
                 self.write_text()?;
             }
-            let Some(out) = self.out.take() else { return Err(self.failed(std::io::Error::other("the CSV writer stopped"))) };
+            let Some(out) = self.out.take() else {
+                return Err(self.failed(std::io::Error::other("the CSV writer stopped")));
+            };
             let (tx, rx) = std::sync::mpsc::sync_channel(4);
             let kinds = self.kinds.clone();
             let handle = std::thread::Builder::new()
                 .name("csv-writer".into())
                 .spawn(move || writer(out, kinds, rx))
-                .map_err(|e| Error::Io { what: "starting the CSV writer thread".into(), source: e })?;
+                .map_err(|e| Error::Io {
+                    what: "starting the CSV writer thread".into(),
+                    source: e,
+                })?;
             self.thread = Some((tx, handle));
         }
         let rows = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH + 64));
-        let sent = self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Rows(rows)).is_ok()).unwrap_or(false);
+        let sent =
+            self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Rows(rows)).is_ok()).unwrap_or(false);
         if sent {
             Ok(())
         } else {
@@ -245,7 +270,8 @@ impl CsvWriter {
         }
         self.send_batch()?;
         let (reply, answer) = std::sync::mpsc::sync_channel(1);
-        let asked = self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Flush(reply)).is_ok()).unwrap_or(false);
+        let asked =
+            self.thread.as_ref().map(|(tx, _)| tx.send(Msg::Flush(reply)).is_ok()).unwrap_or(false);
         match (asked, answer.recv()) {
             (true, Ok(Ok(()))) => Ok(()),
             (true, Ok(Err(e))) => {
@@ -288,7 +314,10 @@ impl<'t> Records<'t> {
         Records { reader, record: csv::StringRecord::new(), comments }
     }
 
-    fn next(&mut self, bad: &dyn Fn(usize, String) -> Error) -> Result<Option<(usize, Vec<String>)>> {
+    fn next(
+        &mut self,
+        bad: &dyn Fn(usize, String) -> Error,
+    ) -> Result<Option<(usize, Vec<String>)>> {
         loop {
             let more = self.reader.read_record(&mut self.record).map_err(|e| {
                 let line = e.position().map_or(0, |p| p.line() as usize);
@@ -324,7 +353,8 @@ type LineCells = (usize, Vec<String>);
 /// header (at most [`fmi_import::archive::MAX_TABLE`] bytes; a byte-order mark skipped;
 /// lines starting with `#` skipped where `comments`).
 fn read_rows(path: &Path, comments: bool) -> Result<(Vec<String>, Vec<LineCells>)> {
-    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table").map_err(io(format!("reading {}", path.display())))?;
+    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "table")
+        .map_err(io(format!("reading {}", path.display())))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let bad = |line: usize, msg: String| table_error(path, line, msg);
     let mut records = Records::new(text, comments);
@@ -332,7 +362,10 @@ fn read_rows(path: &Path, comments: bool) -> Result<(Vec<String>, Vec<LineCells>
     let mut rows = Vec::new();
     while let Some((line, cells)) = records.next(&bad)? {
         if cells.len() != names.len() {
-            return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
+            return Err(bad(
+                line,
+                format!("{} cells where the header has {}", cells.len(), names.len()),
+            ));
         }
         rows.push((line, cells));
     }
@@ -381,11 +414,16 @@ impl ColumnTable {
     /// the columns for which `keep(index, name)` is true; every row must be as long as the
     /// header.
     pub fn read(path: &Path, keep: impl Fn(usize, &str) -> bool) -> Result<Self> {
-        let file = fmi_import::files::open_read(path, "table").map_err(io(format!("reading {}", path.display())))?;
+        let file = fmi_import::files::open_read(path, "table")
+            .map_err(io(format!("reading {}", path.display())))?;
         let max = fmi_import::archive::MAX_TABLE;
         let len = file.metadata().map_err(io(format!("reading {}", path.display())))?.len();
         if len > max {
-            return Err(table_error(path, 0, format!("the table is {len} bytes, more than the {max} one may have")));
+            return Err(table_error(
+                path,
+                0,
+                format!("the table is {len} bytes, more than the {max} one may have"),
+            ));
         }
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
@@ -398,8 +436,9 @@ impl ColumnTable {
         let mut columns: Vec<Option<Vec<f64>>> = Vec::new();
         let mut rows = 0;
         loop {
-            let more =
-                reader.read_byte_record(&mut record).map_err(|e| bad(e.position().map_or(0, |p| p.line()), format!("not a CSV record: {e}")))?;
+            let more = reader.read_byte_record(&mut record).map_err(|e| {
+                bad(e.position().map_or(0, |p| p.line()), format!("not a CSV record: {e}"))
+            })?;
             if !more {
                 break;
             }
@@ -408,8 +447,10 @@ impl ColumnTable {
                 continue;
             }
             let Some(names) = &names else {
-                let header: Vec<String> = record.iter().map(|f| String::from_utf8_lossy(f).into_owned()).collect();
-                columns = header.iter().enumerate().map(|(i, n)| keep(i, n).then(Vec::new)).collect();
+                let header: Vec<String> =
+                    record.iter().map(|f| String::from_utf8_lossy(f).into_owned()).collect();
+                columns =
+                    header.iter().enumerate().map(|(i, n)| keep(i, n).then(Vec::new)).collect();
                 names = Some(header);
                 if columns.iter().all(Option::is_none) {
                     break;
@@ -417,11 +458,19 @@ impl ColumnTable {
                 continue;
             };
             if record.len() != names.len() {
-                return Err(bad(line, format!("{} cells where the header has {}", record.len(), names.len())));
+                return Err(bad(
+                    line,
+                    format!("{} cells where the header has {}", record.len(), names.len()),
+                ));
             }
             for (c, f) in columns.iter_mut().zip(record.iter()) {
                 if let Some(c) = c {
-                    c.push(std::str::from_utf8(f).ok().and_then(|t| t.parse::<f64>().ok()).unwrap_or(f64::NAN));
+                    c.push(
+                        std::str::from_utf8(f)
+                            .ok()
+                            .and_then(|t| t.parse::<f64>().ok())
+                            .unwrap_or(f64::NAN),
+                    );
                 }
             }
             rows += 1;
@@ -429,7 +478,11 @@ impl ColumnTable {
         // A file that grew past the limit while it was read was cut at it: refused, not
         // read short.
         if reader.position().byte() > max {
-            return Err(table_error(path, 0, format!("the table grew past {max} bytes while it was read")));
+            return Err(table_error(
+                path,
+                0,
+                format!("the table grew past {max} bytes while it was read"),
+            ));
         }
         let names = names.ok_or_else(|| bad(1, "the file has no header".into()))?;
         Ok(ColumnTable { names, columns, rows })
@@ -463,10 +516,13 @@ impl NumberTable {
                     .iter()
                     .zip(&names)
                     .map(|(c, n)| {
-                        c.parse::<f64>()
-                            .ok()
-                            .filter(|x| x.is_finite())
-                            .ok_or_else(|| table_error(path, *line, format!("\"{c}\" in column \"{n}\" is not a finite number")))
+                        c.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                            table_error(
+                                path,
+                                *line,
+                                format!("\"{c}\" in column \"{n}\" is not a finite number"),
+                            )
+                        })
                     })
                     .collect::<Result<Vec<f64>>>()
             })
@@ -491,14 +547,23 @@ impl InputTable {
     /// Reads the input file at `path`: `time` first, no name twice, finite numbers, times that do not decrease, at least one row.
     pub fn read(path: &Path) -> Result<Self> {
         let text =
-            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "input file").map_err(io(format!("reading {}", path.display())))?;
+            fmi_import::archive::read_text(path, fmi_import::archive::MAX_TABLE, "input file")
+                .map_err(io(format!("reading {}", path.display())))?;
         // Spreadsheets write a UTF-8 byte-order mark first.
         let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
-        let bad = |line: usize, msg: String| Error::Csv(format!("{}, line {line}: {msg}", path.display()));
+        let bad = |line: usize, msg: String| {
+            Error::Csv(format!("{}, line {line}: {msg}", path.display()))
+        };
         let mut records = Records::new(text, false);
         let (_, names) = records.next(&bad)?.ok_or_else(|| bad(1, "the file is empty".into()))?;
         if names.first().map(String::as_str) != Some("time") {
-            return Err(bad(1, format!("the first column must be \"time\", not \"{}\"", names.first().cloned().unwrap_or_default())));
+            return Err(bad(
+                1,
+                format!(
+                    "the first column must be \"time\", not \"{}\"",
+                    names.first().cloned().unwrap_or_default()
+                ),
+            ));
         }
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -509,7 +574,10 @@ impl InputTable {
         let mut columns = vec![Vec::new(); names.len() - 1];
         while let Some((line, cells)) = records.next(&bad)? {
             if cells.len() != names.len() {
-                return Err(bad(line, format!("{} cells where the header has {}", cells.len(), names.len())));
+                return Err(bad(
+                    line,
+                    format!("{} cells where the header has {}", cells.len(), names.len()),
+                ));
             }
             let mut vals = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
@@ -517,7 +585,9 @@ impl InputTable {
                 let v: f64 = match cell.to_ascii_lowercase().as_str() {
                     "true" if c > 0 => 1.0,
                     "false" if c > 0 => 0.0,
-                    t => t.parse().map_err(|_| bad(line, format!("\"{cell}\" in column \"{}\" is not a number", names[c])))?,
+                    t => t.parse().map_err(|_| {
+                        bad(line, format!("\"{cell}\" in column \"{}\" is not a number", names[c]))
+                    })?,
                 };
                 if !v.is_finite() {
                     return Err(bad(line, format!("{v} in column \"{}\" is not finite", names[c])));
@@ -597,7 +667,8 @@ mod format_tests {
         // like an array element, x[1,2], did not read back.
         let path = std::env::temp_dir().join(format!("csv-quoted-{}.csv", std::process::id()));
         {
-            let mut w = CsvWriter::create(Some(&path), &["x[1,2]".into(), "say \"hi\"".into()]).expect("create");
+            let mut w = CsvWriter::create(Some(&path), &["x[1,2]".into(), "say \"hi\"".into()])
+                .expect("create");
             w.row(0.0, &[1.5, 2.0]).expect("row");
             w.row(1.0, &[2.5, 3.0]).expect("row");
             w.flush().expect("flush");
@@ -605,7 +676,8 @@ mod format_tests {
         let t = InputTable::read(&path).expect("reads back");
         assert_eq!(t.names, ["x[1,2]", "say \"hi\""]);
         assert_eq!(t.columns[0], [1.5, 2.5]);
-        std::fs::write(&path, "# a comment, with a comma\nhs,tp\n\n 1.5 , 8\n# another\n2,9\n").expect("write");
+        std::fs::write(&path, "# a comment, with a comma\nhs,tp\n\n 1.5 , 8\n# another\n2,9\n")
+            .expect("write");
         let n = NumberTable::read(&path).expect("number table");
         assert_eq!(n.names, ["hs", "tp"]);
         assert_eq!(n.rows, [[1.5, 8.0], [2.0, 9.0]]);
@@ -618,7 +690,17 @@ mod format_tests {
     #[test]
     fn rows_read_back_exactly_and_name_non_finite_values() {
         let path = std::env::temp_dir().join(format!("csv-format-{}.csv", std::process::id()));
-        let values = [0.1, -2.5e-300, 1e16, 123456789.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.0];
+        let values = [
+            0.1,
+            -2.5e-300,
+            1e16,
+            123456789.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.0,
+            -0.0,
+        ];
         {
             let mut w = CsvWriter::create(Some(&path), &["a".into()]).expect("create");
             w.row(0.30000000000000004, &values).expect("row");
@@ -642,12 +724,17 @@ mod format_tests {
         let path = std::env::temp_dir().join(format!("csv-threaded-{}.csv", std::process::id()));
         let n = 20_000;
         {
-            let mut w = CsvWriter::create(Some(&path), &(0..8).map(|i| format!("c{i}")).collect::<Vec<_>>()).expect("create");
+            let mut w = CsvWriter::create(
+                Some(&path),
+                &(0..8).map(|i| format!("c{i}")).collect::<Vec<_>>(),
+            )
+            .expect("create");
             let (r, z) = (ColumnKind::Number, ColumnKind::Whole);
             w.set_kinds(&[r, z, r, r, r, r, r, z]);
             for i in 0..n {
                 let x = i as f64;
-                w.row(x * 0.1, &[x / 3.0, x, -x, 1e-7 * x, x * x, f64::NAN, 0.5, (i % 2) as f64]).expect("row");
+                w.row(x * 0.1, &[x / 3.0, x, -x, 1e-7 * x, x * x, f64::NAN, 0.5, (i % 2) as f64])
+                    .expect("row");
                 if i == n / 2 {
                     w.flush().expect("flush mid-run");
                 }
@@ -671,7 +758,14 @@ mod format_tests {
     fn integers_print_as_integers_across_the_range_of_int64() {
         // Regression: 2^53, the largest integer rampsim exchanges, printed as
         // "9007199254740992.0".
-        let values = [9_007_199_254_740_992.0, -9_007_199_254_740_992.0, 4_611_686_018_427_387_904.0, -I64_END, 1e300, 0.5];
+        let values = [
+            9_007_199_254_740_992.0,
+            -9_007_199_254_740_992.0,
+            4_611_686_018_427_387_904.0,
+            -I64_END,
+            1e300,
+            0.5,
+        ];
         let mut buf = Vec::new();
         format_row(1.0, &values, &[ColumnKind::Whole; 6], &[], &mut buf);
         assert_eq!(

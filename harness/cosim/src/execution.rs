@@ -77,7 +77,13 @@ fn read_one(inst: &mut (dyn Slave + Send + '_), v: VarRef) -> Result<f64> {
         VarType::Integer => {
             let mut x = [0i128];
             inst.get_integer(&[v.vr], &mut x)?;
-            exact_integer(x[0]).map_err(|e| Error::System(format!("instance \"{}\": {e} (value reference {})", inst.name(), v.vr)))?
+            exact_integer(x[0]).map_err(|e| {
+                Error::System(format!(
+                    "instance \"{}\": {e} (value reference {})",
+                    inst.name(),
+                    v.vr
+                ))
+            })?
         }
         VarType::Boolean => {
             let mut x = [false];
@@ -171,7 +177,9 @@ impl<'f> Simulation<'f> {
                 match &s.value {
                     StartValue::Real(x) => write_one(inst, v, *x)?,
                     // Integers and Booleans go to the FMU as they are, never through f64.
-                    StartValue::Int(x) if v.ty == VarType::Integer => inst.set_integer(&[v.vr], &[*x])?,
+                    StartValue::Int(x) if v.ty == VarType::Integer => {
+                        inst.set_integer(&[v.vr], &[*x])?
+                    }
                     StartValue::Int(x) => write_one(inst, v, *x as f64)?,
                     StartValue::Bool(b) => inst.set_boolean(&[v.vr], &[*b])?,
                     StartValue::Text(t) => inst.set_string(&[v.vr], &[t.as_str()])?,
@@ -257,7 +265,9 @@ impl<'f> Simulation<'f> {
                     write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
                 }
                 for inst in &mut self.instances {
-                    if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
+                    if let StepResult::Discarded { terminated, last_successful_time } =
+                        inst.do_step(t, h)?
+                    {
                         ended.get_or_insert(format!(
                             "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
                             inst.name()
@@ -269,7 +279,9 @@ impl<'f> Simulation<'f> {
                 for &i in &self.plan.order {
                     self.exchange_into(i)?;
                     let inst = &mut *self.instances[i];
-                    if let StepResult::Discarded { terminated, last_successful_time } = inst.do_step(t, h)? {
+                    if let StepResult::Discarded { terminated, last_successful_time } =
+                        inst.do_step(t, h)?
+                    {
                         ended.get_or_insert(format!(
                             "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
                             inst.name()
@@ -288,7 +300,13 @@ impl<'f> Simulation<'f> {
         if out.len() != n {
             // String columns read NaN (their texts come by `sample_texts`).
             out.clear();
-            out.extend(self.plan.record.iter().map(|(v, _)| if v.ty == VarType::String { f64::NAN } else { 0.0 }));
+            out.extend(self.plan.record.iter().map(|(v, _)| {
+                if v.ty == VarType::String {
+                    f64::NAN
+                } else {
+                    0.0
+                }
+            }));
         }
         for &(pos, v) in &self.sample_whole {
             out[pos] = read_one(&mut *self.instances[v.instance], v)?;
@@ -307,7 +325,9 @@ impl<'f> Simulation<'f> {
             // Rare: every non-finite column is reported (or the first stops the run).
             for (p, (v, col)) in self.plan.record.iter().enumerate().skip(first) {
                 if v.ty == VarType::Real && !out[p].is_finite() {
-                    let name = col.strip_prefix(&format!("{}.", self.plan.names[v.instance])).unwrap_or(col);
+                    let name = col
+                        .strip_prefix(&format!("{}.", self.plan.names[v.instance]))
+                        .unwrap_or(col);
                     self.non_finite(*v, name, out[p])?;
                 }
             }
@@ -326,7 +346,12 @@ impl<'f> Simulation<'f> {
     fn non_finite(&mut self, v: VarRef, name: &str, value: f64) -> Result<()> {
         let instance = self.plan.names[v.instance].clone();
         if !self.allow_nonfinite {
-            return Err(Error::NonFinite { instance, variable: name.to_string(), value, time: self.time });
+            return Err(Error::NonFinite {
+                instance,
+                variable: name.to_string(),
+                value,
+                time: self.time,
+            });
         }
         if !self.warned.contains(&(v.instance, v.vr)) {
             self.warned.push((v.instance, v.vr));
@@ -339,7 +364,9 @@ impl<'f> Simulation<'f> {
     pub fn sample_texts(&mut self, out: &mut [String]) -> Result<()> {
         for (pos, (v, _)) in self.plan.record.iter().enumerate() {
             if v.ty == VarType::String {
-                if let (Some(o), Some(s)) = (out.get_mut(pos), self.instances[v.instance].get_string(&[v.vr])?.pop()) {
+                if let (Some(o), Some(s)) =
+                    (out.get_mut(pos), self.instances[v.instance].get_string(&[v.vr])?.pop())
+                {
                     *o = s;
                 }
             }
@@ -398,7 +425,12 @@ impl<'f> Simulation<'f> {
 
     /// Samples the recorded variables (and the texts of String columns, where the plan
     /// has any) and hands them to every observer.
-    fn publish(&mut self, observers: &mut [&mut dyn Observer], row: &mut Vec<f64>, texts: Option<&mut Vec<String>>) -> Result<()> {
+    fn publish(
+        &mut self,
+        observers: &mut [&mut dyn Observer],
+        row: &mut Vec<f64>,
+        texts: Option<&mut Vec<String>>,
+    ) -> Result<()> {
         self.sample(row)?;
         let texts = match texts {
             Some(t) => {
@@ -416,7 +448,11 @@ impl<'f> Simulation<'f> {
         Ok(())
     }
 
-    fn run_observed(&mut self, observers: &mut [&mut dyn Observer], names: &[String]) -> Result<Option<String>> {
+    fn run_observed(
+        &mut self,
+        observers: &mut [&mut dyn Observer],
+        names: &[String],
+    ) -> Result<Option<String>> {
         let kinds: Vec<ColumnKind> = self
             .plan
             .record
@@ -469,7 +505,13 @@ mod integer_tests {
     fn integers_beyond_2_53_are_refused_over_the_whole_range_of_int64_and_uint64() {
         // Regression: i64::MIN.abs() wraps to i64::MIN, so −2^63 passed the check and was
         // carried rounded.
-        for x in [i128::from(i64::MIN), i128::from(i64::MIN) + 1, i128::from(u64::MAX), (1 << 53) + 1, -(1 << 53) - 1] {
+        for x in [
+            i128::from(i64::MIN),
+            i128::from(i64::MIN) + 1,
+            i128::from(u64::MAX),
+            (1 << 53) + 1,
+            -(1 << 53) - 1,
+        ] {
             let e = exact_integer(x).expect_err("beyond 2^53");
             assert!(e.contains(&format!("the integer {x} is beyond 2^53")), "{e}");
         }

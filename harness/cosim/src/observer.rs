@@ -74,7 +74,11 @@ impl TimeSeries {
 
     /// The column of a recorded variable, by the name it was recorded under.
     pub fn col(&self, name: &str) -> Result<&[f64]> {
-        let i = self.names.iter().position(|n| n == name).ok_or_else(|| Error::System(format!("\"{name}\" was not recorded")))?;
+        let i = self
+            .names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| Error::System(format!("\"{name}\" was not recorded")))?;
         Ok(&self.columns[i])
     }
 

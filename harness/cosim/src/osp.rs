@@ -6,7 +6,9 @@
 
 use crate::error::{io, Error, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use crate::ssp::{attr, bad, elements, esc, fmu_index, line, num, typed_value, unsupported, Described, Loaded};
+use crate::ssp::{
+    attr, bad, elements, esc, fmu_index, line, num, typed_value, unsupported, Described, Loaded,
+};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -18,31 +20,43 @@ fn child<'a, 'i>(n: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::No
 }
 
 fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<f64> {
-    text.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| bad(file, format!("line {}: {what} \"{}\" is not a finite number", line(n), text.trim())))
+    text.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+        bad(file, format!("line {}: {what} \"{}\" is not a finite number", line(n), text.trim()))
+    })
 }
 
 /// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
 pub fn read(path: &Path) -> Result<Loaded> {
-    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "OSP system structure")
-        .map_err(io(format!("reading {}", path.display())))?;
-    let doc = crate::ssp::parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let text = fmi_import::archive::read_text(
+        path,
+        fmi_import::archive::MAX_DESCRIPTION,
+        "OSP system structure",
+    )
+    .map_err(io(format!("reading {}", path.display())))?;
+    let doc =
+        crate::ssp::parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {
-        return Err(bad(path, format!("the root element is <{}>, not OspSystemStructure", root.tag_name().name())));
+        return Err(bad(
+            path,
+            format!("the root element is <{}>, not OspSystemStructure", root.tag_name().name()),
+        ));
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    let value = |name: &str| -> Result<Option<f64>> { child(root, name).map(|n| parse_num(path, n, n.text().unwrap_or(""), name)).transpose() };
+    let value = |name: &str| -> Result<Option<f64>> {
+        child(root, name).map(|n| parse_num(path, n, n.text().unwrap_or(""), name)).transpose()
+    };
     let start = value("StartTime")?.unwrap_or(0.0);
     let stop = value("EndTime")?;
     let mut step = value("BaseStepSize")?;
     if let Some(a) = child(root, "Algorithm") {
         let alg = a.text().unwrap_or("").trim();
         if alg != "fixedStep" {
-            return Err(unsupported(path, a, &format!("algorithm \"{alg}\" (rampsim runs fixedStep)")));
+            return Err(unsupported(
+                path,
+                a,
+                &format!("algorithm \"{alg}\" (rampsim runs fixedStep)"),
+            ));
         }
     }
     if let Some(e) = child(root, "EccoConfiguration") {
@@ -55,7 +69,10 @@ pub fn read(path: &Path) -> Result<Loaded> {
     for s in elements(sims).filter(|c| c.tag_name().name() == "Simulator") {
         let name = attr(path, s, "name")?.to_string();
         let src = attr(path, s, "source")?;
-        let rel = src.strip_prefix("file:///").map(|p| format!("/{p}")).unwrap_or_else(|| src.to_string());
+        let rel = src
+            .strip_prefix("file:///")
+            .map(|p| format!("/{p}"))
+            .unwrap_or_else(|| src.to_string());
         if rel.contains("://") {
             return Err(bad(path, format!("line {}: simulator \"{name}\": source \"{src}\" (only file paths are supported)", line(s))));
         }
@@ -73,7 +90,13 @@ pub fn read(path: &Path) -> Result<Loaded> {
             step = step.or(Some(h));
         }
         if let Some(first) = sim_lines.insert(name.clone(), line(s)) {
-            return Err(bad(path, format!("line {}: simulator \"{name}\" is declared twice (first at line {first})", line(s))));
+            return Err(bad(
+                path,
+                format!(
+                    "line {}: simulator \"{name}\" is declared twice (first at line {first})",
+                    line(s)
+                ),
+            ));
         }
         let fmu = fmu_index(&mut fmus, source);
         let mut start = Vec::new();
@@ -88,7 +111,10 @@ pub fn read(path: &Path) -> Result<Loaded> {
                     ));
                 }
                 let Some(v) = elements(iv).next() else {
-                    return Err(bad(path, format!("line {}: initial value of \"{var}\" has no value", line(iv))));
+                    return Err(bad(
+                        path,
+                        format!("line {}: initial value of \"{var}\" has no value", line(iv)),
+                    ));
                 };
                 let text = attr(path, v, "value")?;
                 let sv = match v.tag_name().name() {
@@ -117,7 +143,9 @@ pub fn read(path: &Path) -> Result<Loaded> {
         for f in elements(fs) {
             match f.tag_name().name() {
                 "LinearTransformation" => {
-                    let get = |k: &str, d: f64| f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k));
+                    let get = |k: &str, d: f64| {
+                        f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k))
+                    };
                     let name = attr(path, f, "name")?.to_string();
                     if let Some(first) = fn_lines.insert(name.clone(), line(f)) {
                         return Err(bad(path, format!("line {}: function \"{name}\" is defined twice (first at line {first})", line(f))));
@@ -140,19 +168,37 @@ pub fn read(path: &Path) -> Result<Loaded> {
             };
             match c.tag_name().name() {
                 "VariableConnection" => {
-                    let vs: Vec<_> = elements(c).filter(|v| v.tag_name().name() == "Variable").collect();
+                    let vs: Vec<_> =
+                        elements(c).filter(|v| v.tag_name().name() == "Variable").collect();
                     if vs.len() != 2 {
-                        return Err(bad(path, format!("line {}: a VariableConnection joins two variables", line(c))));
+                        return Err(bad(
+                            path,
+                            format!("line {}: a VariableConnection joins two variables", line(c)),
+                        ));
                     }
-                    connections.push(Connection { from: var(vs[0])?, to: var(vs[1])?, factor: 1.0, offset: 0.0 });
+                    connections.push(Connection {
+                        from: var(vs[0])?,
+                        to: var(vs[1])?,
+                        factor: 1.0,
+                        offset: 0.0,
+                    });
                 }
                 "SignalConnection" => {
                     let (Some(v), Some(s)) = (child(c, "Variable"), child(c, "Signal")) else {
-                        return Err(bad(path, format!("line {}: a SignalConnection joins a Variable and a Signal", line(c))));
+                        return Err(bad(
+                            path,
+                            format!(
+                                "line {}: a SignalConnection joins a Variable and a Signal",
+                                line(c)
+                            ),
+                        ));
                     };
                     let f = attr(path, s, "function")?.to_string();
                     if !functions.contains_key(&f) {
-                        return Err(bad(path, format!("line {}: unknown function \"{f}\"", line(s))));
+                        return Err(bad(
+                            path,
+                            format!("line {}: unknown function \"{f}\"", line(s)),
+                        ));
                     }
                     match attr(path, s, "name")? {
                         "in" => {
@@ -173,7 +219,9 @@ pub fn read(path: &Path) -> Result<Loaded> {
                         }
                     }
                 }
-                "VariableGroupConnection" | "SignalGroupConnection" => return Err(unsupported(path, c, "variable groups")),
+                "VariableGroupConnection" | "SignalGroupConnection" => {
+                    return Err(unsupported(path, c, "variable groups"))
+                }
                 _ => return Err(unsupported(path, c, "unknown connection")),
             }
         }
@@ -189,7 +237,10 @@ pub fn read(path: &Path) -> Result<Loaded> {
     for (f, targets) in outs {
         let &(factor, offset) = &functions[f];
         let Some(from) = ins.get(f) else {
-            return Err(bad(path, format!("function \"{f}\" has an output connection but no input")));
+            return Err(bad(
+                path,
+                format!("function \"{f}\" has an output connection but no input"),
+            ));
         };
         for to in targets {
             connections.push(Connection { from: from.clone(), to: to.clone(), factor, offset });
@@ -224,8 +275,13 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     let (spec, files) = crate::ssp::pack_files(d, "files")?;
     for (rel, src) in &files {
         let to = dir.join(rel);
-        std::fs::create_dir_all(dir.join("files")).map_err(io(format!("creating {}", dir.join("files").display())))?;
-        std::fs::copy(src, &to).map_err(io(format!("copying {} to {}", src.display(), to.display())))?;
+        std::fs::create_dir_all(dir.join("files"))
+            .map_err(io(format!("creating {}", dir.join("files").display())))?;
+        std::fs::copy(src, &to).map_err(io(format!(
+            "copying {} to {}",
+            src.display(),
+            to.display()
+        )))?;
     }
     let spec = &spec;
     let e = &spec.experiment;
@@ -241,11 +297,18 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     o.push_str("  <Algorithm>fixedStep</Algorithm>\n  <Simulators>\n");
     for inst in &spec.instances {
         let file = crate::ssp::resource_name(d.fmus, inst.fmu);
-        o.push_str(&format!("    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n", esc(&inst.name), esc(&file), num(e.step)));
+        o.push_str(&format!(
+            "    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n",
+            esc(&inst.name),
+            esc(&file),
+            num(e.step)
+        ));
         if !inst.start.is_empty() {
             o.push_str("      <InitialValues>\n");
             for (v, val) in &inst.start {
-                let var = d.mds[inst.fmu].variable(v).ok_or_else(|| Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name)))?;
+                let var = d.mds[inst.fmu].variable(v).ok_or_else(|| {
+                    Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name))
+                })?;
                 let (ty, text) = typed_value(var.var_type(), val);
                 o.push_str(&format!("        <InitialValue variable=\"{}\"><{ty} value=\"{text}\"/></InitialValue>\n", esc(v)));
             }
@@ -254,11 +317,16 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
         o.push_str("    </Simulator>\n");
     }
     o.push_str("  </Simulators>\n");
-    let transformed: Vec<&Connection> = spec.connections.iter().filter(|c| c.factor != 1.0 || c.offset != 0.0).collect();
+    let transformed: Vec<&Connection> =
+        spec.connections.iter().filter(|c| c.factor != 1.0 || c.offset != 0.0).collect();
     if !transformed.is_empty() {
         o.push_str("  <Functions>\n");
         for (i, c) in transformed.iter().enumerate() {
-            o.push_str(&format!("    <LinearTransformation name=\"lt{i}\" factor=\"{}\" offset=\"{}\"/>\n", num(c.factor), num(c.offset)));
+            o.push_str(&format!(
+                "    <LinearTransformation name=\"lt{i}\" factor=\"{}\" offset=\"{}\"/>\n",
+                num(c.factor),
+                num(c.offset)
+            ));
         }
         o.push_str("  </Functions>\n");
     }
@@ -266,13 +334,19 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
         o.push_str("  <Connections>\n");
         let mut k = 0;
         for c in &spec.connections {
-            let v = |x: &(String, String)| format!("<Variable simulator=\"{}\" name=\"{}\"/>", esc(&x.0), esc(&x.1));
+            let v = |x: &(String, String)| {
+                format!("<Variable simulator=\"{}\" name=\"{}\"/>", esc(&x.0), esc(&x.1))
+            };
             if c.factor != 1.0 || c.offset != 0.0 {
                 o.push_str(&format!("    <SignalConnection>{}<Signal function=\"lt{k}\" name=\"in\"/></SignalConnection>\n", v(&c.from)));
                 o.push_str(&format!("    <SignalConnection><Signal function=\"lt{k}\" name=\"out\"/>{}</SignalConnection>\n", v(&c.to)));
                 k += 1;
             } else {
-                o.push_str(&format!("    <VariableConnection>{}{}</VariableConnection>\n", v(&c.from), v(&c.to)));
+                o.push_str(&format!(
+                    "    <VariableConnection>{}{}</VariableConnection>\n",
+                    v(&c.from),
+                    v(&c.to)
+                ));
             }
         }
         o.push_str("  </Connections>\n");
@@ -281,11 +355,16 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     for i in 0..d.fmus.len() {
         let target = dir.join(crate::ssp::resource_name(d.fmus, i));
         if std::fs::canonicalize(&d.fmus[i]).ok() != std::fs::canonicalize(&target).ok() {
-            std::fs::copy(&d.fmus[i], &target).map_err(io(format!("copying {} to {}", d.fmus[i].display(), target.display())))?;
+            std::fs::copy(&d.fmus[i], &target).map_err(io(format!(
+                "copying {} to {}",
+                d.fmus[i].display(),
+                target.display()
+            )))?;
         }
     }
     let path = dir.join("OspSystemStructure.xml");
-    fmi_import::files::write(&path, o, "OSP system structure").map_err(io(format!("writing {}", path.display())))?;
+    fmi_import::files::write(&path, o, "OSP system structure")
+        .map_err(io(format!("writing {}", path.display())))?;
     Ok(path)
 }
 
@@ -323,9 +402,14 @@ mod tests {
         let l = read(&p).expect("read");
         assert_eq!(l.fmus, [d.path().join("Plant.fmu"), d.path().join("sub/Ctrl.fmu")]);
         assert_eq!((l.step, l.stop), (Some(0.05), Some(20.0)));
-        assert!(matches!(l.spec.instances[0].start.as_slice(), [(k, StartValue::Real(x))] if k == "k" && *x == 4.5));
+        assert!(
+            matches!(l.spec.instances[0].start.as_slice(), [(k, StartValue::Real(x))] if k == "k" && *x == 4.5)
+        );
         let c = &l.spec.connections[0];
-        assert_eq!((c.from.clone(), c.to.clone()), (("plant".into(), "y".into()), ("ctrl".into(), "u".into())));
+        assert_eq!(
+            (c.from.clone(), c.to.clone()),
+            (("plant".into(), "y".into()), ("ctrl".into(), "u".into()))
+        );
     }
 
     #[test]

@@ -72,7 +72,14 @@ pub struct Plan {
     pub(crate) input_table: Option<InputTable>,
 }
 
-fn lookup(fmus: &[&Fmu], names: &[String], fmu_of: &[usize], inst: &str, var: &str, what: &str) -> Result<(VarRef, Causality)> {
+fn lookup(
+    fmus: &[&Fmu],
+    names: &[String],
+    fmu_of: &[usize],
+    inst: &str,
+    var: &str,
+    what: &str,
+) -> Result<(VarRef, Causality)> {
     lookup_var(fmus, names, fmu_of, inst, var, what).map(|(r, v)| (r, v.causality()))
 }
 
@@ -86,10 +93,12 @@ fn lookup_var<'a>(
     var: &str,
     what: &str,
 ) -> Result<(VarRef, &'a fmi_import::md::ScalarVariable)> {
-    let i = names
-        .iter()
-        .position(|n| n == inst)
-        .ok_or_else(|| Error::System(format!("{what}: unknown instance \"{inst}\"{}", did_you_mean(inst, names.iter().map(String::as_str)))))?;
+    let i = names.iter().position(|n| n == inst).ok_or_else(|| {
+        Error::System(format!(
+            "{what}: unknown instance \"{inst}\"{}",
+            did_you_mean(inst, names.iter().map(String::as_str))
+        ))
+    })?;
     let md = &fmus[fmu_of[i]].md;
     let v = md.variable(var).ok_or_else(|| {
         Error::System(format!(
@@ -99,7 +108,9 @@ fn lookup_var<'a>(
         ))
     })?;
     if let Some(why) = &v.unsupported {
-        return Err(Error::System(format!("{what}: \"{inst}.{var}\" is {why}, which rampsim cannot exchange")));
+        return Err(Error::System(format!(
+            "{what}: \"{inst}.{var}\" is {why}, which rampsim cannot exchange"
+        )));
     }
     Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v))
 }
@@ -115,7 +126,9 @@ impl Plan {
             return Err(Error::System(format!("the step size must be positive, not {step}")));
         }
         if !(stop > start) || !stop.is_finite() || !start.is_finite() {
-            return Err(Error::System(format!("the stop time {stop} must come after the start time {start}")));
+            return Err(Error::System(format!(
+                "the stop time {stop} must come after the start time {start}"
+            )));
         }
         // Near large times a step can fall below the spacing of f64 times: t + h = t.
         let t_max = start.abs().max(stop.abs());
@@ -155,7 +168,12 @@ impl Plan {
         }
         for d in &spec.instances {
             if d.fmu >= fmus.len() {
-                return Err(Error::System(format!("instance \"{}\" names FMU {} of {}", d.name, d.fmu, fmus.len())));
+                return Err(Error::System(format!(
+                    "instance \"{}\" names FMU {} of {}",
+                    d.name,
+                    d.fmu,
+                    fmus.len()
+                )));
             }
         }
         let fmu_of: Vec<usize> = spec.instances.iter().map(|d| d.fmu).collect();
@@ -173,8 +191,11 @@ impl Plan {
                         let items = md.enumeration_item_values(v);
                         // By its item's name, or by its value as a command line gives it.
                         let by_value = item.trim().parse::<i64>().ok().map(|x| (String::new(), x));
-                        let Some((_, value)) = items.iter().find(|(n, _)| n == item).or(by_value.as_ref()) else {
-                            let known: Vec<String> = items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                        let Some((_, value)) =
+                            items.iter().find(|(n, _)| n == item).or(by_value.as_ref())
+                        else {
+                            let known: Vec<String> =
+                                items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
                             return Err(Error::System(format!(
                                 "start value: Enumeration \"{}.{var}\" has no item \"{item}\" (its items: {})",
                                 d.name,
@@ -187,7 +208,11 @@ impl Plan {
                     // A whole number written as a float ("jointCase" = 1.0) is that Integer,
                     // within ±2^53, where a float holds every integer (a larger one may be
                     // the float's rounding of the integer meant).
-                    StartValue::Real(x) if r.ty == VarType::Integer && x.fract() == 0.0 && x.abs() <= crate::execution::EXACT_INTEGER as f64 => {
+                    StartValue::Real(x)
+                        if r.ty == VarType::Integer
+                            && x.fract() == 0.0
+                            && x.abs() <= crate::execution::EXACT_INTEGER as f64 =>
+                    {
                         enum_value = StartValue::Int(*x as i128);
                         &enum_value
                     }
@@ -197,8 +222,12 @@ impl Plan {
                         let t = text.trim();
                         // i128 holds every FMI integer type, UInt64's maximum included; the
                         // type's own range is checked below.
-                        let i =
-                            t.parse::<i128>().map_err(|_| Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not an integer", d.name)))?;
+                        let i = t.parse::<i128>().map_err(|_| {
+                            Error::System(format!(
+                                "start value: \"{}.{var}\": \"{t}\" is not an integer",
+                                d.name
+                            ))
+                        })?;
                         enum_value = StartValue::Int(i);
                         &enum_value
                     }
@@ -206,21 +235,30 @@ impl Plan {
                         enum_value = StartValue::Bool(match text.trim() {
                             "true" | "1" => true,
                             "false" | "0" => false,
-                            t => return Err(Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not true or false", d.name))),
+                            t => {
+                                return Err(Error::System(format!(
+                                    "start value: \"{}.{var}\": \"{t}\" is not true or false",
+                                    d.name
+                                )))
+                            }
                         });
                         &enum_value
                     }
                     // A Real given with a unit ("45deg"): in the variable's own unit.
                     StartValue::Text(text) if r.ty == VarType::Real => {
-                        let x =
-                            crate::units::real_value(md, v, text).map_err(|e| Error::System(format!("start value: \"{}.{var}\": {e}", d.name)))?;
+                        let x = crate::units::real_value(md, v, text).map_err(|e| {
+                            Error::System(format!("start value: \"{}.{var}\": {e}", d.name))
+                        })?;
                         enum_value = StartValue::Real(x);
                         &enum_value
                     }
                     _ => val,
                 };
                 if !matches!(c, Causality::Parameter | Causality::Input) {
-                    return Err(Error::System(format!("start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set", d.name)));
+                    return Err(Error::System(format!(
+                        "start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set",
+                        d.name
+                    )));
                 }
                 let ok = matches!(
                     (r.ty, val),
@@ -230,7 +268,12 @@ impl Plan {
                         | (VarType::String, StartValue::Text(_))
                 );
                 if !ok {
-                    return Err(Error::System(format!("start value: \"{}.{var}\" is {} but was given {}", d.name, r.ty.name(), val.describe())));
+                    return Err(Error::System(format!(
+                        "start value: \"{}.{var}\" is {} but was given {}",
+                        d.name,
+                        r.ty.name(),
+                        val.describe()
+                    )));
                 }
                 if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
                     let (lo, hi, what) = fmus[fmu_of[r.instance]].integer_range(r.vr);
@@ -245,8 +288,11 @@ impl Plan {
                 if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
                     let attrs = v.integer.as_ref().or(v.enumeration.as_ref());
                     let (min, max) = (attrs.and_then(|a| a.min), attrs.and_then(|a| a.max));
-                    if min.is_some_and(|m| *i < i128::from(m)) || max.is_some_and(|m| *i > i128::from(m)) {
-                        let bound = |b: Option<i64>| b.map_or("none".to_string(), |b| b.to_string());
+                    if min.is_some_and(|m| *i < i128::from(m))
+                        || max.is_some_and(|m| *i > i128::from(m))
+                    {
+                        let bound =
+                            |b: Option<i64>| b.map_or("none".to_string(), |b| b.to_string());
                         return Err(Error::System(format!(
                             "start value: \"{}.{var}\" = {i} is outside its declared range (min {}, max {} in {}'s model description)",
                             d.name,
@@ -263,18 +309,25 @@ impl Plan {
                 };
                 if let Some(x) = x {
                     if !x.is_finite() {
-                        return Err(Error::System(format!("start value: \"{}.{var}\" = {x} is not finite", d.name)));
+                        return Err(Error::System(format!(
+                            "start value: \"{}.{var}\" = {x} is not finite",
+                            d.name
+                        )));
                     }
                     // A Float32 takes the nearest f32: not infinity or zero for a finite
                     // value that is not zero.
                     if fmus[fmu_of[r.instance]].is_float32(r.vr) {
                         if let Some(why) = fmi_import::md3::float32_misfit(x) {
-                            return Err(Error::System(format!("start value: \"{}.{var}\" = {x:e} is {why}", d.name)));
+                            return Err(Error::System(format!(
+                                "start value: \"{}.{var}\" = {x:e} is {why}",
+                                d.name
+                            )));
                         }
                     }
                     let (min, max) = v.range();
                     if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                        let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
+                        let bound =
+                            |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
                         return Err(Error::System(format!(
                             "start value: \"{}.{var}\" = {} is outside its declared range (min {}, max {} in {}'s model description)",
                             d.name,
@@ -299,27 +352,49 @@ impl Plan {
             let (f, fc) = lookup(fmus, &names, &fmu_of, &c.from.0, &c.from.1, &label)?;
             let (t, tc) = lookup(fmus, &names, &fmu_of, &c.to.0, &c.to.1, &label)?;
             if fc != Causality::Output {
-                return Err(Error::System(format!("{label}: \"{}.{}\" is {fc:?}, a connection starts at an output", c.from.0, c.from.1)));
+                return Err(Error::System(format!(
+                    "{label}: \"{}.{}\" is {fc:?}, a connection starts at an output",
+                    c.from.0, c.from.1
+                )));
             }
             if tc != Causality::Input {
-                return Err(Error::System(format!("{label}: \"{}.{}\" is {tc:?}, a connection ends at an input", c.to.0, c.to.1)));
+                return Err(Error::System(format!(
+                    "{label}: \"{}.{}\" is {tc:?}, a connection ends at an input",
+                    c.to.0, c.to.1
+                )));
             }
             if f.ty != t.ty {
-                return Err(Error::System(format!("{label}: connects {} to {}", f.ty.name(), t.ty.name())));
+                return Err(Error::System(format!(
+                    "{label}: connects {} to {}",
+                    f.ty.name(),
+                    t.ty.name()
+                )));
             }
             if f.ty == VarType::String {
-                return Err(Error::System(format!("{label}: String variables cannot be connected")));
+                return Err(Error::System(format!(
+                    "{label}: String variables cannot be connected"
+                )));
             }
             if links.iter().any(|l: &Link| l.to == t) {
-                return Err(Error::System(format!("{label}: input \"{}.{}\" is connected twice", c.to.0, c.to.1)));
+                return Err(Error::System(format!(
+                    "{label}: input \"{}.{}\" is connected twice",
+                    c.to.0, c.to.1
+                )));
             }
-            links.push(Link { from: f, to: t, from_name: c.from.1.clone(), factor: c.factor, offset: c.offset });
+            links.push(Link {
+                from: f,
+                to: t,
+                from_name: c.from.1.clone(),
+                factor: c.factor,
+                offset: c.offset,
+            });
         }
         let mut rec = Vec::new();
         if record.is_empty() {
             for (i, n) in names.iter().enumerate() {
                 for v in fmus[fmu_of[i]].md.outputs() {
-                    let h = if names.len() == 1 { v.name.clone() } else { format!("{n}.{}", v.name) };
+                    let h =
+                        if names.len() == 1 { v.name.clone() } else { format!("{n}.{}", v.name) };
                     rec.push((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, h));
                 }
             }
@@ -343,10 +418,12 @@ impl Plan {
         let order: Vec<usize> = if algorithm == Algorithm::GaussSeidel && !order.is_empty() {
             let mut o = Vec::new();
             for n in order {
-                let i = names
-                    .iter()
-                    .position(|x| x == n)
-                    .ok_or_else(|| Error::System(format!("order: unknown instance \"{n}\"{}", did_you_mean(n, names.iter().map(String::as_str)))))?;
+                let i = names.iter().position(|x| x == n).ok_or_else(|| {
+                    Error::System(format!(
+                        "order: unknown instance \"{n}\"{}",
+                        did_you_mean(n, names.iter().map(String::as_str))
+                    ))
+                })?;
                 if o.contains(&i) {
                     return Err(Error::System(format!("order: instance \"{n}\" appears twice")));
                 }
@@ -365,19 +442,28 @@ impl Plan {
         // a display unit): converted here, where the variable is looked up.
         if let Some(tab) = &mut input_table {
             for col in 0..tab.names.len() {
-                let Some((base, unit)) = tab.names[col].strip_suffix(']').and_then(|n| n.rsplit_once(" [")) else { continue };
+                let Some((base, unit)) =
+                    tab.names[col].strip_suffix(']').and_then(|n| n.rsplit_once(" ["))
+                else {
+                    continue;
+                };
                 let (base, unit) = (base.trim().to_string(), unit.trim().to_string());
                 let md = &fmus[fmu_of[0]].md;
-                let var =
-                    md.variable(&base).ok_or_else(|| Error::System(format!("input file: column \"{}\": no variable \"{base}\"", tab.names[col])))?;
+                let var = md.variable(&base).ok_or_else(|| {
+                    Error::System(format!(
+                        "input file: column \"{}\": no variable \"{base}\"",
+                        tab.names[col]
+                    ))
+                })?;
                 if var.var_type() != VarType::Real {
                     return Err(Error::System(format!(
                         "input file: column \"{}\": a unit is for Real inputs, and \"{base}\" is not one",
                         tab.names[col]
                     )));
                 }
-                let (f, o) =
-                    crate::units::unit_map(md, var, &unit).map_err(|e| Error::System(format!("input file: column \"{}\": {e}", tab.names[col])))?;
+                let (f, o) = crate::units::unit_map(md, var, &unit).map_err(|e| {
+                    Error::System(format!("input file: column \"{}\": {e}", tab.names[col]))
+                })?;
                 if (f, o) != (1.0, 0.0) {
                     tab.columns[col].iter_mut().for_each(|x| *x = (*x - o) / f);
                 }
@@ -388,35 +474,53 @@ impl Plan {
             for (col, n) in tab.names.iter().enumerate() {
                 let (v, c) = lookup(fmus, &names, &fmu_of, &names[0], n, "input file")?;
                 if c != Causality::Input {
-                    return Err(Error::System(format!("input file: column \"{n}\" is {c:?}, not an input")));
+                    return Err(Error::System(format!(
+                        "input file: column \"{n}\" is {c:?}, not an input"
+                    )));
                 }
                 let variability = fmus[fmu_of[0]].md.variable(n).map(|x| x.variability());
-                let held = v.ty != VarType::Real || matches!(variability, Some(Variability::Discrete | Variability::Tunable));
-                let bad = |what: &str| Error::System(format!("input file: column \"{n}\" feeds {} input \"{n}\", {what}", v.ty.name()));
+                let held = v.ty != VarType::Real
+                    || matches!(variability, Some(Variability::Discrete | Variability::Tunable));
+                let bad = |what: &str| {
+                    Error::System(format!(
+                        "input file: column \"{n}\" feeds {} input \"{n}\", {what}",
+                        v.ty.name()
+                    ))
+                };
                 match v.ty {
-                    VarType::String => return Err(bad("which an input file cannot set (it holds numbers)")),
+                    VarType::String => {
+                        return Err(bad("which an input file cannot set (it holds numbers)"))
+                    }
                     VarType::Integer => {
-                        if let Some(x) = tab.columns[col].iter().find(|x| x.fract() != 0.0 || !(**x >= i32::MIN as f64 && **x <= i32::MAX as f64)) {
+                        if let Some(x) = tab.columns[col].iter().find(|x| {
+                            x.fract() != 0.0 || !(**x >= i32::MIN as f64 && **x <= i32::MAX as f64)
+                        }) {
                             return Err(bad(&format!("but holds {x}, not a 32-bit integer")));
                         }
                     }
                     VarType::Boolean => {
-                        if let Some(x) = tab.columns[col].iter().find(|x| **x != 0.0 && **x != 1.0) {
+                        if let Some(x) = tab.columns[col].iter().find(|x| **x != 0.0 && **x != 1.0)
+                        {
                             return Err(bad(&format!("but holds {x}, not 0, 1, true or false")));
                         }
                     }
                     VarType::Real => {}
                 }
                 if links.iter().any(|l| l.to == v) {
-                    return Err(Error::System(format!("input file: input \"{n}\" is also connected")));
+                    return Err(Error::System(format!(
+                        "input file: input \"{n}\" is also connected"
+                    )));
                 }
                 // Every value of the file within the FMU's declared range, named by its row
                 // (not as an interpolated value at some time of the run).
                 if let Some(var) = fmus[fmu_of[0]].md.variable(n) {
                     let (min, max) = var.range();
-                    let out = tab.columns[col].iter().enumerate().find(|(_, x)| min.is_some_and(|m| **x < m) || max.is_some_and(|m| **x > m));
+                    let out = tab.columns[col].iter().enumerate().find(|(_, x)| {
+                        min.is_some_and(|m| **x < m) || max.is_some_and(|m| **x > m)
+                    });
                     if let Some((k, x)) = out {
-                        let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
+                        let bound =
+                            |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
                         return Err(Error::System(format!(
                             "input file: row {} (time {}): column \"{n}\" = {x} is outside its declared range (min {}, max {} in {}'s model description)",
                             k + 1,
@@ -430,6 +534,19 @@ impl Plan {
                 inputs.push((v, col, held));
             }
         }
-        Ok(Plan { names, fmu_of, starts, links, record: rec, order, start, stop, step, algorithm, inputs, input_table })
+        Ok(Plan {
+            names,
+            fmu_of,
+            starts,
+            links,
+            record: rec,
+            order,
+            start,
+            stop,
+            step,
+            algorithm,
+            inputs,
+            input_table,
+        })
     }
 }

@@ -63,8 +63,13 @@ impl<'de> Deserialize<'de> for StartValue {
             fn visit_i128<E>(self, i: i128) -> std::result::Result<StartValue, E> {
                 Ok(StartValue::Int(i))
             }
-            fn visit_u128<E: serde::de::Error>(self, u: u128) -> std::result::Result<StartValue, E> {
-                i128::try_from(u).map(StartValue::Int).map_err(|_| E::custom(format!("the integer {u} is too large")))
+            fn visit_u128<E: serde::de::Error>(
+                self,
+                u: u128,
+            ) -> std::result::Result<StartValue, E> {
+                i128::try_from(u)
+                    .map(StartValue::Int)
+                    .map_err(|_| E::custom(format!("the integer {u} is too large")))
             }
             fn visit_f64<E>(self, x: f64) -> std::result::Result<StartValue, E> {
                 Ok(StartValue::Real(x))
@@ -183,7 +188,10 @@ mod tests {
     #[test]
     fn suggestions_come_from_close_names() {
         assert_eq!(levenshtein("ramp.pitch", "ramp.pitch"), 0);
-        assert_eq!(did_you_mean("ramp.ptich", ["ramp.pitch", "ramp.roll"].into_iter()), " (did you mean \"ramp.pitch\"?)");
+        assert_eq!(
+            did_you_mean("ramp.ptich", ["ramp.pitch", "ramp.roll"].into_iter()),
+            " (did you mean \"ramp.pitch\"?)"
+        );
         assert_eq!(did_you_mean("xyz", ["ramp.pitch"].into_iter()), "");
     }
 }

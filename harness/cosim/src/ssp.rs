@@ -95,10 +95,17 @@ pub fn read_archive(path: &Path) -> Result<Loaded> {
     let dir = extract(path, DEFAULT_MAX_UNPACKED)?;
     let ssd = dir.path().join("SystemStructure.ssd");
     if !ssd.is_file() {
-        return Err(fmi_import::Error::Archive { path: path.to_path_buf(), msg: "the archive has no SystemStructure.ssd at its root".into() }.into());
+        return Err(fmi_import::Error::Archive {
+            path: path.to_path_buf(),
+            msg: "the archive has no SystemStructure.ssd at its root".into(),
+        }
+        .into());
     }
     let mut loaded = read_ssd_inside(&ssd, Some(dir.path())).map_err(|e| match e {
-        Error::System(m) => Error::System(m.replace(&ssd.display().to_string(), &format!("{} (SystemStructure.ssd)", path.display()))),
+        Error::System(m) => Error::System(m.replace(
+            &ssd.display().to_string(),
+            &format!("{} (SystemStructure.ssd)", path.display()),
+        )),
         e => e,
     })?;
     loaded.dir = Some(dir);
@@ -112,7 +119,13 @@ pub fn read_ssd(path: &Path) -> Result<Loaded> {
 
 /// A path named in the file, relative to `base`; inside `jail` when given (an archive's
 /// folder), so that an archive cannot point outside itself.
-fn resolve(file: &Path, base: &Path, jail: Option<&Path>, source: &str, what: &str) -> Result<PathBuf> {
+fn resolve(
+    file: &Path,
+    base: &Path,
+    jail: Option<&Path>,
+    source: &str,
+    what: &str,
+) -> Result<PathBuf> {
     let rel = source.strip_prefix("file:").unwrap_or(source);
     if rel.contains("://") {
         return Err(bad(file, format!("{what} \"{source}\": only relative paths are supported")));
@@ -121,8 +134,9 @@ fn resolve(file: &Path, base: &Path, jail: Option<&Path>, source: &str, what: &s
         Some(j) => {
             let inner = base.strip_prefix(j).unwrap_or(Path::new(""));
             let joined = inner.join(rel);
-            let safe =
-                safe_relative(&joined.to_string_lossy()).ok_or_else(|| bad(file, format!("{what} \"{source}\" points outside the archive")))?;
+            let safe = safe_relative(&joined.to_string_lossy()).ok_or_else(|| {
+                bad(file, format!("{what} \"{source}\" points outside the archive"))
+            })?;
             Ok(j.join(safe))
         }
         None => Ok(base.join(rel)),
@@ -132,7 +146,11 @@ fn resolve(file: &Path, base: &Path, jail: Option<&Path>, source: &str, what: &s
 /// A file-naming start value (a String whose declared type is `File`) as the FMU should
 /// get it: a relative path joined to `base`, and, in an archive (`jail`), refused unless
 /// it stays inside.
-pub fn resolve_file_value(value: &str, base: &Path, jail: Option<&Path>) -> std::result::Result<String, String> {
+pub fn resolve_file_value(
+    value: &str,
+    base: &Path,
+    jail: Option<&Path>,
+) -> std::result::Result<String, String> {
     if value.is_empty() {
         return Ok(String::new());
     }
@@ -153,7 +171,9 @@ pub fn resolve_file_value(value: &str, base: &Path, jail: Option<&Path>) -> std:
 }
 
 pub(crate) fn attr<'a>(file: &Path, n: roxmltree::Node<'a, '_>, name: &str) -> Result<&'a str> {
-    n.attribute(name).ok_or_else(|| bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name())))
+    n.attribute(name).ok_or_else(|| {
+        bad(file, format!("line {}: <{}> has no {name} attribute", line(n), n.tag_name().name()))
+    })
 }
 
 thread_local! {
@@ -164,7 +184,9 @@ thread_local! {
 }
 
 /// Parses an XML text (and forgets the line starts of the document before).
-pub(crate) fn parse_xml(text: &str) -> std::result::Result<roxmltree::Document<'_>, roxmltree::Error> {
+pub(crate) fn parse_xml(
+    text: &str,
+) -> std::result::Result<roxmltree::Document<'_>, roxmltree::Error> {
     LINE_STARTS.with(|c| c.borrow_mut().2.clear());
     roxmltree::Document::parse(text)
 }
@@ -180,7 +202,9 @@ pub(crate) fn line(n: roxmltree::Node) -> u32 {
         let mut c = c.borrow_mut();
         let key = (text.as_ptr() as usize, text.len());
         if (c.0, c.1) != key || c.2.is_empty() {
-            let starts = std::iter::once(0).chain(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1)).collect();
+            let starts = std::iter::once(0)
+                .chain(text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i + 1))
+                .collect();
             *c = (key.0, key.1, starts);
         }
         c.2.partition_point(|&s| s <= pos) as u32
@@ -189,18 +213,18 @@ pub(crate) fn line(n: roxmltree::Node) -> u32 {
 
 fn number(file: &Path, n: roxmltree::Node, name: &str) -> Result<f64> {
     let s = attr(file, n, name)?;
-    s.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| bad(file, format!("line {}: {name} = \"{s}\" is not a finite number", line(n))))
+    s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+        bad(file, format!("line {}: {name} = \"{s}\" is not a finite number", line(n)))
+    })
 }
 
 fn is(n: roxmltree::Node, ns: &str, name: &str) -> bool {
     n.is_element() && n.tag_name().name() == name && n.tag_name().namespace() == Some(ns)
 }
 
-pub(crate) fn elements<'a, 'i>(n: roxmltree::Node<'a, 'i>) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
+pub(crate) fn elements<'a, 'i>(
+    n: roxmltree::Node<'a, 'i>,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'i>> {
     n.children().filter(|c| c.is_element())
 }
 
@@ -219,24 +243,49 @@ fn parameter_set(file: &Path, set: roxmltree::Node) -> Result<Vec<(String, Start
             }
             let name = attr(file, p, "name")?.to_string();
             let Some(v) = elements(p).find(|c| c.tag_name().namespace() == Some(NS_SSV)) else {
-                return Err(bad(file, format!("line {}: parameter \"{name}\" has no value", line(p))));
+                return Err(bad(
+                    file,
+                    format!("line {}: parameter \"{name}\" has no value", line(p)),
+                ));
             };
             let text = attr(file, v, "value")?;
             let value = match v.tag_name().name() {
                 "Real" => StartValue::Real(number(file, v, "value")?),
-                "Integer" => StartValue::Int(
-                    text.trim().parse().map_err(|_| bad(file, format!("line {}: parameter \"{name}\": \"{text}\" is not an integer", line(v))))?,
-                ),
+                "Integer" => StartValue::Int(text.trim().parse().map_err(|_| {
+                    bad(
+                        file,
+                        format!(
+                            "line {}: parameter \"{name}\": \"{text}\" is not an integer",
+                            line(v)
+                        ),
+                    )
+                })?),
                 "Boolean" => StartValue::Bool(match text.trim() {
                     "true" | "1" => true,
                     "false" | "0" => false,
-                    _ => return Err(bad(file, format!("line {}: parameter \"{name}\": \"{text}\" is not true or false", line(v)))),
+                    _ => {
+                        return Err(bad(
+                            file,
+                            format!(
+                                "line {}: parameter \"{name}\": \"{text}\" is not true or false",
+                                line(v)
+                            ),
+                        ))
+                    }
                 }),
                 "String" => StartValue::Text(text.to_string()),
                 // An item's name; the plan turns it into the item's value with the FMU's
                 // own type definition.
                 "Enumeration" => StartValue::Text(text.to_string()),
-                other => return Err(bad(file, format!("line {}: parameter \"{name}\" has a value of unknown type <{other}>", line(v)))),
+                other => {
+                    return Err(bad(
+                        file,
+                        format!(
+                            "line {}: parameter \"{name}\" has a value of unknown type <{other}>",
+                            line(v)
+                        ),
+                    ))
+                }
             };
             out.push((name, value));
         }
@@ -289,7 +338,13 @@ pub const NESTED: char = '/';
 
 /// The parameter values of an element's `ssd:ParameterBindings`, after their parameter
 /// mappings, with the line of each binding.
-fn bindings(path: &Path, el: roxmltree::Node, base: &Path, jail: Option<&Path>, who: &str) -> Result<Vec<(String, StartValue, u32)>> {
+fn bindings(
+    path: &Path,
+    el: roxmltree::Node,
+    base: &Path,
+    jail: Option<&Path>,
+    who: &str,
+) -> Result<Vec<(String, StartValue, u32)>> {
     let mut start = Vec::new();
     let Some(bindings) = elements(el).find(|c| is(*c, NS_SSD, "ParameterBindings")) else {
         return Ok(start);
@@ -309,12 +364,23 @@ fn bindings(path: &Path, el: roxmltree::Node, base: &Path, jail: Option<&Path>, 
         let mut values = match b.attribute("source") {
             Some(src) => {
                 let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
-                let t = fmi_import::archive::read_text(&ssv, fmi_import::archive::MAX_DESCRIPTION, "parameter set (.ssv)")
-                    .map_err(io(format!("reading {}", ssv.display())))?;
-                let d = parse_xml(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
+                let t = fmi_import::archive::read_text(
+                    &ssv,
+                    fmi_import::archive::MAX_DESCRIPTION,
+                    "parameter set (.ssv)",
+                )
+                .map_err(io(format!("reading {}", ssv.display())))?;
+                let d =
+                    parse_xml(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
                 let set = d.root_element();
                 if !is(set, NS_SSV, "ParameterSet") {
-                    return Err(bad(&ssv, format!("the root element is <{}>, not ssv:ParameterSet", set.tag_name().name())));
+                    return Err(bad(
+                        &ssv,
+                        format!(
+                            "the root element is <{}>, not ssv:ParameterSet",
+                            set.tag_name().name()
+                        ),
+                    ));
                 }
                 parameter_set(&ssv, set)?
             }
@@ -356,8 +422,12 @@ fn mapped(
     let (file, mapping) = match m.attribute("source") {
         Some(src) => {
             let ssm = resolve(path, base, jail, src, &format!("{who}: parameter mapping"))?;
-            text = fmi_import::archive::read_text(&ssm, fmi_import::archive::MAX_DESCRIPTION, "parameter mapping (.ssm)")
-                .map_err(io(format!("reading {}", ssm.display())))?;
+            text = fmi_import::archive::read_text(
+                &ssm,
+                fmi_import::archive::MAX_DESCRIPTION,
+                "parameter mapping (.ssm)",
+            )
+            .map_err(io(format!("reading {}", ssm.display())))?;
             doc = parse_xml(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
             (ssm, doc.root_element())
         }
@@ -367,26 +437,45 @@ fn mapped(
         },
     };
     if !is(mapping, NS_SSM, "ParameterMapping") {
-        return Err(bad(&file, format!("line {}: <{}> is not an ssm:ParameterMapping", line(mapping), mapping.tag_name().name())));
+        return Err(bad(
+            &file,
+            format!(
+                "line {}: <{}> is not an ssm:ParameterMapping",
+                line(mapping),
+                mapping.tag_name().name()
+            ),
+        ));
     }
     let mut out = values;
     for e in elements(mapping).filter(|c| is(*c, NS_SSM, "MappingEntry")) {
         let (source, target) = (attr(&file, e, "source")?, attr(&file, e, "target")?);
         let Some(entry) = out.iter_mut().find(|(n, _)| n == source) else {
-            return Err(bad(&file, format!("line {}: mapping entry \"{source}\" names no parameter of the set", line(e))));
+            return Err(bad(
+                &file,
+                format!(
+                    "line {}: mapping entry \"{source}\" names no parameter of the set",
+                    line(e)
+                ),
+            ));
         };
         entry.0 = target.to_string();
         for t in elements(e) {
             if is(t, NS_SSC, "LinearTransformation") {
-                let factor = if t.attribute("factor").is_some() { number(&file, t, "factor")? } else { 1.0 };
-                let offset = if t.attribute("offset").is_some() { number(&file, t, "offset")? } else { 0.0 };
+                let factor =
+                    if t.attribute("factor").is_some() { number(&file, t, "factor")? } else { 1.0 };
+                let offset =
+                    if t.attribute("offset").is_some() { number(&file, t, "offset")? } else { 0.0 };
                 entry.1 = match &entry.1 {
                     StartValue::Real(x) => StartValue::Real(factor * x + offset),
                     StartValue::Int(i) => StartValue::Real(factor * *i as f64 + offset),
                     _ => return Err(bad(&file, format!("line {}: a linear transformation of the non-numeric parameter \"{source}\"", line(t)))),
                 };
             } else {
-                return Err(unsupported(&file, t, "only linear transformations in parameter mappings"));
+                return Err(unsupported(
+                    &file,
+                    t,
+                    "only linear transformations in parameter mappings",
+                ));
             }
         }
     }
@@ -404,7 +493,14 @@ fn system_connectors(system: roxmltree::Node) -> Vec<String> {
 }
 
 /// Reads one `ssd:System` (at `sys_path`, "" for the root) and what it contains into `flat`.
-fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path, jail: Option<&Path>, flat: &mut Flat) -> Result<()> {
+fn read_system(
+    path: &Path,
+    system: roxmltree::Node,
+    sys_path: &str,
+    base: &Path,
+    jail: Option<&Path>,
+    flat: &mut Flat,
+) -> Result<()> {
     let prefix = if sys_path.is_empty() { String::new() } else { format!("{sys_path}{NESTED}") };
     for part in elements(system) {
         if part.tag_name().name() == "SignalDictionaries" {
@@ -418,12 +514,20 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
         for el in elements(els) {
             match el.tag_name().name() {
                 "Component" | "System" => {}
-                "SignalDictionaryReference" => return Err(unsupported(path, el, "signal dictionaries")),
+                "SignalDictionaryReference" => {
+                    return Err(unsupported(path, el, "signal dictionaries"))
+                }
                 _ => return Err(unsupported(path, el, "only FMU components and systems")),
             }
             let name = attr(path, el, "name")?.to_string();
             if components.contains(&name) || systems.contains(&name) {
-                return Err(bad(path, format!("line {}: element name \"{name}\" is used twice in one system", line(el))));
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {}: element name \"{name}\" is used twice in one system",
+                        line(el)
+                    ),
+                ));
             }
             if el.tag_name().name() == "System" {
                 systems.push(name.clone());
@@ -442,11 +546,17 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 }
             }
             let who = format!("component \"{prefix}{name}\"");
-            let source = resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
+            let source =
+                resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
             let fmu = fmu_index(&mut flat.fmus, source);
             let instance = format!("{prefix}{name}");
-            let mut declared: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
-            for c in elements(el).filter(|c| is(*c, NS_SSD, "Connectors")).flat_map(elements).filter(|c| is(*c, NS_SSD, "Connector")) {
+            let mut declared: std::collections::HashMap<String, u32> =
+                std::collections::HashMap::new();
+            for c in elements(el)
+                .filter(|c| is(*c, NS_SSD, "Connectors"))
+                .flat_map(elements)
+                .filter(|c| is(*c, NS_SSD, "Connector"))
+            {
                 let cname = attr(path, c, "name")?.to_string();
                 if let Some(first) = declared.insert(cname.clone(), line(c)) {
                     return Err(bad(
@@ -456,7 +566,10 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 }
                 flat.connector_at.insert((instance.clone(), cname.clone()), flat.connectors.len());
                 flat.with_connectors.insert(instance.clone());
-                let ty = elements(c).find(|t| t.tag_name().namespace() == Some(NS_SSC)).map(|t| t.tag_name().name().to_string()).unwrap_or_default();
+                let ty = elements(c)
+                    .find(|t| t.tag_name().namespace() == Some(NS_SSC))
+                    .map(|t| t.tag_name().name().to_string())
+                    .unwrap_or_default();
                 let kind = c.attribute("kind").unwrap_or("").to_string();
                 flat.connectors.push(DeclaredConnector {
                     instance: instance.clone(),
@@ -467,7 +580,8 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 });
             }
             let mut start: Vec<(String, StartValue)> = Vec::new();
-            let mut given: std::collections::HashMap<String, u32> = std::collections::HashMap::new();
+            let mut given: std::collections::HashMap<String, u32> =
+                std::collections::HashMap::new();
             for (n, v, at) in bindings(path, el, base, jail, &who)? {
                 if let Some(first) = given.insert(n.clone(), at) {
                     return Err(bad(path, format!("line {at}: {who} is given parameter \"{n}\" twice (first in the binding at line {first})")));
@@ -483,7 +597,13 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
     // flows through its connections) or a connector of an element inside it
     // ("element.connector", "sub.element.connector").
     let own = system_connectors(system);
-    for (name, value, at) in bindings(path, system, base, jail, &format!("system \"{}\"", if sys_path.is_empty() { "(root)" } else { sys_path }))? {
+    for (name, value, at) in bindings(
+        path,
+        system,
+        base,
+        jail,
+        &format!("system \"{}\"", if sys_path.is_empty() { "(root)" } else { sys_path }),
+    )? {
         if own.contains(&name) {
             flat.bound.push((End::System(sys_path.to_string(), name), value, at));
             continue;
@@ -516,7 +636,8 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                     Some(e) => Err(bad(path, format!("line {}: the connection names element \"{e}\", which the system does not have", line(c)))),
                 }
             };
-            let (from, to) = (end(c.attribute("startElement"), sc)?, end(c.attribute("endElement"), ec)?);
+            let (from, to) =
+                (end(c.attribute("startElement"), sc)?, end(c.attribute("endElement"), ec)?);
             for (e, starts) in [(&from, true), (&to, false)] {
                 let End::Component(inst, conn) = e else { continue };
                 // A component that declares no connectors is taken at its FMU's word (the
@@ -524,7 +645,11 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
                 if !flat.with_connectors.contains(inst) {
                     continue;
                 }
-                let Some(d) = flat.connector_at.get(&(inst.clone(), conn.clone())).map(|&k| &flat.connectors[k]) else {
+                let Some(d) = flat
+                    .connector_at
+                    .get(&(inst.clone(), conn.clone()))
+                    .map(|&k| &flat.connectors[k])
+                else {
                     return Err(bad(
                         path,
                         format!("line {}: the connection names connector \"{conn}\" of component \"{inst}\", which it does not declare", line(c)),
@@ -551,8 +676,16 @@ fn read_system(path: &Path, system: roxmltree::Node, sys_path: &str, base: &Path
             let (mut factor, mut offset) = (1.0, 0.0);
             for t in elements(c) {
                 if is(t, NS_SSC, "LinearTransformation") {
-                    factor = if t.attribute("factor").is_some() { number(path, t, "factor")? } else { 1.0 };
-                    offset = if t.attribute("offset").is_some() { number(path, t, "offset")? } else { 0.0 };
+                    factor = if t.attribute("factor").is_some() {
+                        number(path, t, "factor")?
+                    } else {
+                        1.0
+                    };
+                    offset = if t.attribute("offset").is_some() {
+                        number(path, t, "offset")?
+                    } else {
+                        0.0
+                    };
                 } else if t.tag_name().name().ends_with("Transformation") {
                     return Err(unsupported(path, t, "only linear transformations on connections"));
                 }
@@ -596,11 +729,13 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
     let mut starts: Vec<(String, String, StartValue)> = Vec::new();
     // What feeds each end, and the value bound to each system connector: looked up by
     // hash so that resolving stays linear in the number of connections.
-    let mut feeding_of: std::collections::HashMap<&End, Vec<&Edge>> = std::collections::HashMap::new();
+    let mut feeding_of: std::collections::HashMap<&End, Vec<&Edge>> =
+        std::collections::HashMap::new();
     for x in &flat.edges {
         feeding_of.entry(&x.to).or_default().push(x);
     }
-    let mut bound_of: std::collections::HashMap<&End, &StartValue> = std::collections::HashMap::new();
+    let mut bound_of: std::collections::HashMap<&End, &StartValue> =
+        std::collections::HashMap::new();
     for (b, v, _) in &flat.bound {
         bound_of.entry(b).or_insert(v);
     }
@@ -610,15 +745,22 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
         while let End::System(..) = from {
             hops += 1;
             if hops > flat.edges.len() + 1 {
-                return Err(bad(path, format!("line {}: the connections through {} form a loop", e.line, show(&from))));
+                return Err(bad(
+                    path,
+                    format!("line {}: the connections through {} form a loop", e.line, show(&from)),
+                ));
             }
             if let Some(v) = bound_of.get(&from).copied() {
                 let value = match v {
                     StartValue::Real(x) => StartValue::Real(factor * x + offset),
-                    StartValue::Int(i) if factor != 1.0 || offset != 0.0 => StartValue::Real(factor * *i as f64 + offset),
+                    StartValue::Int(i) if factor != 1.0 || offset != 0.0 => {
+                        StartValue::Real(factor * *i as f64 + offset)
+                    }
                     other => other.clone(),
                 };
-                let End::Component(i, var) = &e.to else { unreachable!("filtered to component ends") };
+                let End::Component(i, var) = &e.to else {
+                    unreachable!("filtered to component ends")
+                };
                 starts.push((i.clone(), var.clone(), value));
                 break;
             }
@@ -644,7 +786,12 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
             }
         }
         if let (End::Component(fi, fv), End::Component(ti, tv)) = (&from, &e.to) {
-            connections.push(Connection { from: (fi.clone(), fv.clone()), to: (ti.clone(), tv.clone()), factor, offset });
+            connections.push(Connection {
+                from: (fi.clone(), fv.clone()),
+                to: (ti.clone(), tv.clone()),
+                factor,
+                offset,
+            });
         }
     }
     for (inst, var, value) in starts {
@@ -656,20 +803,33 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
 }
 
 fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
-    let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system structure (.ssd)")
-        .map_err(io(format!("reading {}", path.display())))?;
+    let text = fmi_import::archive::read_text(
+        path,
+        fmi_import::archive::MAX_DESCRIPTION,
+        "system structure (.ssd)",
+    )
+    .map_err(io(format!("reading {}", path.display())))?;
     let doc = parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if !is(root, NS_SSD, "SystemStructureDescription") {
-        return Err(bad(path, format!("the root element is <{}>, not an SSP 1.0 ssd:SystemStructureDescription", root.tag_name().name())));
+        return Err(bad(
+            path,
+            format!(
+                "the root element is <{}>, not an SSP 1.0 ssd:SystemStructureDescription",
+                root.tag_name().name()
+            ),
+        ));
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    let system = elements(root).find(|c| is(*c, NS_SSD, "System")).ok_or_else(|| bad(path, "there is no ssd:System"))?;
+    let system = elements(root)
+        .find(|c| is(*c, NS_SSD, "System"))
+        .ok_or_else(|| bad(path, "there is no ssd:System"))?;
     let mut flat = Flat::default();
     read_system(path, system, "", base, jail, &mut flat)?;
     let connections = resolve_edges(path, &mut flat)?;
     let Flat { fmus, instances, connectors, .. } = flat;
-    let (mut start, mut stop, mut step, mut record, mut algorithm) = (0.0, None, None, Vec::new(), Algorithm::Jacobi);
+    let (mut start, mut stop, mut step, mut record, mut algorithm) =
+        (0.0, None, None, Vec::new(), Algorithm::Jacobi);
     let mut order = Vec::new();
     if let Some(de) = elements(root).find(|c| is(*c, NS_SSD, "DefaultExperiment")) {
         if de.attribute("startTime").is_some() {
@@ -682,26 +842,48 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
             for a in elements(anns) {
                 match a.attribute("type") {
                     Some("com.opensimulationplatform") => {
-                        for alg in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "FixedStepAlgorithm") {
+                        for alg in a.descendants().filter(|d| {
+                            d.is_element() && d.tag_name().name() == "FixedStepAlgorithm"
+                        }) {
                             step = Some(number(path, alg, "baseStepSize")?);
                         }
                     }
                     Some(RAMPSIM_ANNOTATION) => {
-                        for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Record") {
+                        for r in a
+                            .descendants()
+                            .filter(|d| d.is_element() && d.tag_name().name() == "Record")
+                        {
                             let v = attr(path, r, "variable")?.to_string();
                             if record.contains(&v) {
-                                return Err(bad(path, format!("line {}: \"{v}\" is recorded twice", line(r))));
+                                return Err(bad(
+                                    path,
+                                    format!("line {}: \"{v}\" is recorded twice", line(r)),
+                                ));
                             }
                             record.push(v);
                         }
-                        for r in a.descendants().filter(|d| d.is_element() && d.tag_name().name() == "Order") {
+                        for r in a
+                            .descendants()
+                            .filter(|d| d.is_element() && d.tag_name().name() == "Order")
+                        {
                             order.push(attr(path, r, "instance")?.to_string());
                         }
-                        if let Some(x) = a.descendants().find(|d| d.is_element() && d.tag_name().name() == "Exchange") {
+                        if let Some(x) = a
+                            .descendants()
+                            .find(|d| d.is_element() && d.tag_name().name() == "Exchange")
+                        {
                             algorithm = match attr(path, x, "algorithm")? {
                                 "jacobi" => Algorithm::Jacobi,
                                 "gauss-seidel" => Algorithm::GaussSeidel,
-                                other => return Err(bad(path, format!("line {}: unknown data exchange \"{other}\"", line(x)))),
+                                other => {
+                                    return Err(bad(
+                                        path,
+                                        format!(
+                                            "line {}: unknown data exchange \"{other}\"",
+                                            line(x)
+                                        ),
+                                    ))
+                                }
                             };
                         }
                     }
@@ -717,7 +899,13 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         instances,
         connections,
         record,
-        experiment: ExperimentSpec { start, stop: stop.unwrap_or(f64::NAN), step: step.unwrap_or(f64::NAN), algorithm, order },
+        experiment: ExperimentSpec {
+            start,
+            stop: stop.unwrap_or(f64::NAN),
+            step: step.unwrap_or(f64::NAN),
+            algorithm,
+            order,
+        },
         input_table: None,
     };
     Ok(Loaded { fmus, spec, step, stop, dir: None, base: base.to_path_buf(), connectors })
@@ -791,7 +979,9 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
         if !used.is_empty() {
             o.push_str("        <ssd:Connectors>\n");
             for v in used {
-                let var = md.variable(v).ok_or_else(|| Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name)))?;
+                let var = md.variable(v).ok_or_else(|| {
+                    Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name))
+                })?;
                 let kind = match var.causality() {
                     Causality::Input => "input",
                     Causality::Output => "output",
@@ -811,7 +1001,9 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
             o.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
             o.push_str(&format!("              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n", esc(&inst.name)));
             for (v, val) in &inst.start {
-                let var = md.variable(v).ok_or_else(|| Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name)))?;
+                let var = md.variable(v).ok_or_else(|| {
+                    Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name))
+                })?;
                 let (ty, text) = typed_value(var.var_type(), val);
                 o.push_str(&format!("                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{text}\"/></ssv:Parameter>\n", esc(v)));
             }
@@ -847,7 +1039,11 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     }
     o.push_str("  </ssd:System>\n");
     let e = &spec.experiment;
-    o.push_str(&format!("  <ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\">\n    <ssd:Annotations>\n", num(e.start), num(e.stop)));
+    o.push_str(&format!(
+        "  <ssd:DefaultExperiment startTime=\"{}\" stopTime=\"{}\">\n    <ssd:Annotations>\n",
+        num(e.start),
+        num(e.stop)
+    ));
     o.push_str(&format!(
         "      <ssc:Annotation type=\"com.opensimulationplatform\">\n        <osp:Algorithm><osp:FixedStepAlgorithm \
             baseStepSize=\"{}\"/></osp:Algorithm>\n      </ssc:Annotation>\n",
@@ -868,7 +1064,11 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
 
 /// The file name FMU `i` gets inside the archive (its own, made unique).
 pub fn resource_name(fmus: &[PathBuf], i: usize) -> String {
-    let stem = |p: &Path| p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "model.fmu".into());
+    let stem = |p: &Path| {
+        p.file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "model.fmu".into())
+    };
     let own = stem(&fmus[i]);
     let clash = fmus[..i].iter().any(|p| stem(p) == own);
     if clash {
@@ -894,12 +1094,18 @@ pub fn pack_files(d: &Described, folder: &str) -> Result<(SystemSpec, Vec<(Strin
             }
             let src = PathBuf::from(t.as_str());
             if !src.is_file() {
-                return Err(Error::System(format!("instance \"{}\": {k} = \"{t}\" names no file to pack with the system", inst.name)));
+                return Err(Error::System(format!(
+                    "instance \"{}\": {k} = \"{t}\" names no file to pack with the system",
+                    inst.name
+                )));
             }
             let rel = match files.iter().find(|(_, p)| *p == src) {
                 Some((r, _)) => r.clone(),
                 None => {
-                    let own = src.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "file".into());
+                    let own = src
+                        .file_name()
+                        .map(|f| f.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| "file".into());
                     let r = format!("{folder}/{}-{own}", files.len());
                     files.push((r.clone(), src));
                     r
@@ -922,13 +1128,17 @@ pub fn write_archive(out: &Path, name: &str, d: &Described) -> Result<()> {
     let write = || -> std::io::Result<()> {
         let file = fmi_import::files::create(&tmp, "SSP archive")?;
         let mut z = zip::ZipWriter::new(file);
-        let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
         z.start_file("SystemStructure.ssd", opts)?;
         z.write_all(ssd.as_bytes())?;
         z.add_directory("resources/", opts)?;
         for i in 0..d.fmus.len() {
             let name = resource_name(d.fmus, i);
-            z.start_file(format!("resources/{name}"), opts.compression_method(zip::CompressionMethod::Stored))?;
+            z.start_file(
+                format!("resources/{name}"),
+                opts.compression_method(zip::CompressionMethod::Stored),
+            )?;
             let mut f = fmi_import::files::open_read(&d.fmus[i], "FMU")?;
             std::io::copy(&mut f, &mut z)?;
         }
@@ -992,7 +1202,10 @@ mod tests {
             matches!(l.spec.instances[0].start.as_slice(), [(k, StartValue::Real(x)), (n, StartValue::Int(3))] if k == "k" && *x == 2.5 && n == "n")
         );
         let c = &l.spec.connections[0];
-        assert_eq!((c.from.clone(), c.to.clone(), c.factor, c.offset), (("plant".into(), "y".into()), ("ctrl".into(), "u".into()), 1.0, 0.0));
+        assert_eq!(
+            (c.from.clone(), c.to.clone(), c.factor, c.offset),
+            (("plant".into(), "y".into()), ("ctrl".into(), "u".into()), 1.0, 0.0)
+        );
         assert_eq!(l.stop, Some(10.0));
     }
 
@@ -1014,13 +1227,26 @@ mod tests {
     #[test]
     fn file_values_resolve_against_their_file_and_stay_in_an_archive() {
         let base = Path::new("/data/study");
-        assert_eq!(resolve_file_value("db.json", base, None).expect("plain"), "/data/study/db.json");
-        assert_eq!(resolve_file_value("file:db.json", base, None).expect("file:"), "/data/study/db.json");
+        assert_eq!(
+            resolve_file_value("db.json", base, None).expect("plain"),
+            "/data/study/db.json"
+        );
+        assert_eq!(
+            resolve_file_value("file:db.json", base, None).expect("file:"),
+            "/data/study/db.json"
+        );
         assert_eq!(resolve_file_value("", base, None).expect("empty"), "");
-        assert!(resolve_file_value("https://x/db.json", base, None).unwrap_err().contains("only paths"));
+        assert!(resolve_file_value("https://x/db.json", base, None)
+            .unwrap_err()
+            .contains("only paths"));
         let jail = Path::new("/tmp/unpacked");
-        assert_eq!(resolve_file_value("resources/db.json", jail, Some(jail)).expect("inside"), "/tmp/unpacked/resources/db.json");
-        assert!(resolve_file_value("../../etc/passwd", jail, Some(jail)).unwrap_err().contains("points outside the archive"));
+        assert_eq!(
+            resolve_file_value("resources/db.json", jail, Some(jail)).expect("inside"),
+            "/tmp/unpacked/resources/db.json"
+        );
+        assert!(resolve_file_value("../../etc/passwd", jail, Some(jail))
+            .unwrap_err()
+            .contains("points outside the archive"));
     }
 
     #[test]

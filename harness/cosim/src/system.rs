@@ -62,14 +62,19 @@ pub struct InstanceEntry {
 
 /// A TOML table's entries in the order the file writes them (toml keeps the document's
 /// order with its `preserve_order` feature; a map type would sort them).
-fn in_file_order<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Vec<(String, StartValue)>, D::Error> {
+fn in_file_order<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Vec<(String, StartValue)>, D::Error> {
     struct V;
     impl<'de> serde::de::Visitor<'de> for V {
         type Value = Vec<(String, StartValue)>;
         fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
             f.write_str("a table of start values by variable name")
         }
-        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut m: A) -> std::result::Result<Self::Value, A::Error> {
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut m: A,
+        ) -> std::result::Result<Self::Value, A::Error> {
             let mut out = Vec::new();
             while let Some((k, v)) = m.next_entry::<String, StartValue>()? {
                 out.push((k, v));
@@ -118,8 +123,12 @@ impl<'de> Deserialize<'de> for ConnectionSpec {
             fn visit_str<E>(self, s: &str) -> std::result::Result<ConnectionSpec, E> {
                 Ok(ConnectionSpec::Arrow(s.to_string()))
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> std::result::Result<ConnectionSpec, A::Error> {
-                ConnectionTable::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(ConnectionSpec::Table)
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<ConnectionSpec, A::Error> {
+                ConnectionTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(ConnectionSpec::Table)
             }
         }
         d.deserialize_any(V)
@@ -149,9 +158,14 @@ pub struct SystemFile {
 impl SystemFile {
     /// Reads the system file at `path`, resolving relative FMU paths against its folder.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, "system file")
-            .map_err(io(format!("reading {}", path.display())))?;
-        let mut sys: SystemFile = toml::from_str(&text).map_err(|e| Error::System(format!("{}: {e}", path.display())))?;
+        let text = fmi_import::archive::read_text(
+            path,
+            fmi_import::archive::MAX_DESCRIPTION,
+            "system file",
+        )
+        .map_err(io(format!("reading {}", path.display())))?;
+        let mut sys: SystemFile =
+            toml::from_str(&text).map_err(|e| Error::System(format!("{}: {e}", path.display())))?;
         let base = path.parent().unwrap_or(Path::new("."));
         for i in &mut sys.instances {
             if i.fmu.is_relative() {
@@ -177,7 +191,13 @@ impl SystemFile {
                 .collect(),
             connections: self.connections()?,
             record: self.record.clone(),
-            experiment: ExperimentSpec { start: e.start, stop: e.stop, step: e.step, algorithm: e.algorithm, order: e.order.clone() },
+            experiment: ExperimentSpec {
+                start: e.start,
+                stop: e.stop,
+                step: e.step,
+                algorithm: e.algorithm,
+                order: e.order.clone(),
+            },
             input_table: None,
         })
     }
@@ -196,8 +216,15 @@ impl SystemFile {
         for c in &self.connections {
             match c {
                 ConnectionSpec::Arrow(s) => {
-                    let (a, b) = s.split_once("->").ok_or_else(|| Error::System(format!("connection \"{s}\" is not of the form a.x -> b.y")))?;
-                    out.push(Connection { from: split_name(a)?, to: split_name(b)?, factor: 1.0, offset: 0.0 });
+                    let (a, b) = s.split_once("->").ok_or_else(|| {
+                        Error::System(format!("connection \"{s}\" is not of the form a.x -> b.y"))
+                    })?;
+                    out.push(Connection {
+                        from: split_name(a)?,
+                        to: split_name(b)?,
+                        factor: 1.0,
+                        offset: 0.0,
+                    });
                 }
                 ConnectionSpec::Table(t) => out.push(Connection {
                     from: split_name(&t.from)?,
@@ -254,11 +281,21 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
     }
     e.stop = match over.stop.or(loaded.stop) {
         Some(t) => t,
-        None => return Err(Error::System(format!("{}: the file gives no stop time: give --stop-time", path.display()))),
+        None => {
+            return Err(Error::System(format!(
+                "{}: the file gives no stop time: give --stop-time",
+                path.display()
+            )))
+        }
     };
     e.step = match over.step.or(loaded.step) {
         Some(h) => h,
-        None => return Err(Error::System(format!("{}: the file gives no step size: give --step-size", path.display()))),
+        None => {
+            return Err(Error::System(format!(
+                "{}: the file gives no step size: give --step-size",
+                path.display()
+            )))
+        }
     };
     if !over.record.is_empty() {
         loaded.spec.record = over.record.clone();
@@ -284,9 +321,15 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
         budget = budget.saturating_sub(fmi_import::archive::folder_bytes(d.path()));
     }
     for (i, p) in loaded.fmus.iter().enumerate() {
-        let users: Vec<&str> = loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
-        let f = fmi_import::Fmu::load_with_limit(p, budget)
-            .map_err(|e| Error::System(format!("instance \"{}\": loading {}: {e}", users.join("\", \""), p.display())))?;
+        let users: Vec<&str> =
+            loaded.spec.instances.iter().filter(|d| d.fmu == i).map(|d| d.name.as_str()).collect();
+        let f = fmi_import::Fmu::load_with_limit(p, budget).map_err(|e| {
+            Error::System(format!(
+                "instance \"{}\": loading {}: {e}",
+                users.join("\", \""),
+                p.display()
+            ))
+        })?;
         if loaded.dir.is_some() {
             budget = budget.saturating_sub(fmi_import::archive::folder_bytes(f.unpacked()));
         }
@@ -307,7 +350,8 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
             )));
         };
         let ty = v.var_type().name();
-        let type_ok = d.ty.is_empty() || d.ty == ty || (d.ty == "Enumeration" && v.enumeration.is_some());
+        let type_ok =
+            d.ty.is_empty() || d.ty == ty || (d.ty == "Enumeration" && v.enumeration.is_some());
         if !type_ok {
             return Err(Error::System(format!(
                 "{}: connector \"{}\" of component \"{}\" is declared {} but the variable is {ty}",
@@ -330,8 +374,9 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
         for (k, v) in &mut inst.start {
             if let (Some(var), StartValue::Text(t)) = (md.variable(k), &mut *v) {
                 if var.names_file() {
-                    *t = crate::ssp::resolve_file_value(t, &loaded.base, jail.as_deref())
-                        .map_err(|e| Error::System(format!("instance \"{}\": {k} = {e}", inst.name)))?;
+                    *t = crate::ssp::resolve_file_value(t, &loaded.base, jail.as_deref()).map_err(
+                        |e| Error::System(format!("instance \"{}\": {k} = {e}", inst.name)),
+                    )?;
                 }
             }
         }

@@ -14,7 +14,10 @@ pub fn real_value(md: &ModelDescription, v: &ScalarVariable, text: &str) -> Resu
         return Ok(x);
     }
     // The longest prefix that reads as a number; the rest is the unit.
-    let split = (1..=t.len()).rev().filter(|&i| t.is_char_boundary(i)).find(|&i| t[..i].trim_end().parse::<f64>().is_ok());
+    let split = (1..=t.len())
+        .rev()
+        .filter(|&i| t.is_char_boundary(i))
+        .find(|&i| t[..i].trim_end().parse::<f64>().is_ok());
     let unit = v.unit();
     let accepted = || {
         let mut u: Vec<String> = unit.map(|u| vec![u.to_string()]).unwrap_or_default();
@@ -34,7 +37,11 @@ pub fn real_value(md: &ModelDescription, v: &ScalarVariable, text: &str) -> Resu
     }
     match display_units(md, unit).into_iter().find(|d| d.0 == suffix) {
         Some((_, factor, offset)) => Ok((x - offset) / factor),
-        None => Err(format!("\"{text}\": \"{suffix}\" is not a unit of \"{}\" (give {})", v.name, accepted())),
+        None => Err(format!(
+            "\"{text}\": \"{suffix}\" is not a unit of \"{}\" (give {})",
+            v.name,
+            accepted()
+        )),
     }
 }
 
@@ -51,10 +58,15 @@ pub enum Plain {
 
 /// The plain value of start value `v` of variable `name`; an error names a variable the
 /// model does not have and a text that is not of the variable's type.
-pub fn plain_value(md: &ModelDescription, name: &str, v: &crate::spec::StartValue) -> Result<Plain, String> {
+pub fn plain_value(
+    md: &ModelDescription,
+    name: &str,
+    v: &crate::spec::StartValue,
+) -> Result<Plain, String> {
     use crate::spec::StartValue;
     use fmi_import::md::VarType;
-    let var = md.variable(name).ok_or_else(|| format!("{} has no variable {name}", md.model_name))?;
+    let var =
+        md.variable(name).ok_or_else(|| format!("{} has no variable {name}", md.model_name))?;
     Ok(match (v, var.var_type()) {
         (StartValue::Real(x), _) => Plain::Number(*x),
         (StartValue::Int(i), _) => Plain::Number(*i as f64),
@@ -76,7 +88,11 @@ pub fn plain_value(md: &ModelDescription, name: &str, v: &crate::spec::StartValu
 /// The (factor, offset) that read `unit` as a Real variable's own unit: (1, 0) for the
 /// unit itself, a display unit's as the model description defines it (value = (display −
 /// offset) / factor); an error naming the units the variable takes otherwise.
-pub fn unit_map(md: &ModelDescription, v: &ScalarVariable, unit: &str) -> Result<(f64, f64), String> {
+pub fn unit_map(
+    md: &ModelDescription,
+    v: &ScalarVariable,
+    unit: &str,
+) -> Result<(f64, f64), String> {
     let own = v.unit();
     if Some(unit) == own {
         return Ok((1.0, 0.0));
@@ -89,7 +105,11 @@ pub fn unit_map(md: &ModelDescription, v: &ScalarVariable, unit: &str) -> Result
     Err(format!(
         "\"{unit}\" is not a unit of \"{}\" ({})",
         v.name,
-        if u.is_empty() { "it declares no unit".to_string() } else { format!("it takes {}", u.join(" or ")) }
+        if u.is_empty() {
+            "it declares no unit".to_string()
+        } else {
+            format!("it takes {}", u.join(" or "))
+        }
     ))
 }
 
@@ -123,14 +143,19 @@ mod tests {
 
     #[test]
     fn a_display_unit_converts_and_a_wrong_one_is_named() {
-        let md = ModelDescription::parse(include_str!("../../../modelDescription/ShipRampShip.xml")).expect("parses");
+        let md =
+            ModelDescription::parse(include_str!("../../../modelDescription/ShipRampShip.xml"))
+                .expect("parses");
         let v = md.variable("cmd.heading").expect("cmd.heading");
         let x = real_value(&md, v, "45deg").expect("45deg");
         assert!((x - std::f64::consts::FRAC_PI_4).abs() < 1e-15, "{x}");
         assert_eq!(real_value(&md, v, "0.5 rad"), Ok(0.5));
         assert_eq!(real_value(&md, v, " 0.25 "), Ok(0.25));
         let e = real_value(&md, v, "45 furlong").unwrap_err();
-        assert!(e.contains("\"furlong\" is not a unit of \"cmd.heading\"") && e.contains("rad or deg"), "{e}");
+        assert!(
+            e.contains("\"furlong\" is not a unit of \"cmd.heading\"") && e.contains("rad or deg"),
+            "{e}"
+        );
         let e = real_value(&md, v, "deg").unwrap_err();
         assert!(e.contains("is not a number"), "{e}");
         let m = md.variable("wave.Hs").expect("wave.Hs");

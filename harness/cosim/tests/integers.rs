@@ -39,11 +39,20 @@ fn spec(starts: &[(&str, &str)]) -> SystemSpec {
         instances: vec![InstanceSpec {
             name: "f3".into(),
             fmu: 0,
-            start: starts.iter().map(|(k, v)| (k.to_string(), StartValue::Text(v.to_string()))).collect(),
+            start: starts
+                .iter()
+                .map(|(k, v)| (k.to_string(), StartValue::Text(v.to_string())))
+                .collect(),
         }],
         connections: vec![],
         record: vec!["i64_out".into(), "u64_out".into()],
-        experiment: ExperimentSpec { start: 0.0, stop: 0.1, step: 0.1, algorithm: Algorithm::Jacobi, order: vec![] },
+        experiment: ExperimentSpec {
+            start: 0.0,
+            stop: 0.1,
+            step: 0.1,
+            algorithm: Algorithm::Jacobi,
+            order: vec![],
+        },
         input_table: None,
     }
 }
@@ -66,7 +75,12 @@ fn uint64_max_is_a_start_value_set_exactly_and_2_53_prints_as_an_integer() {
     // Regression: UInt64's maximum was refused as "not an integer", and 2^53 printed as
     // 9007199254740992.0.
     let fmu = Fmu::load(&types_fmu()).unwrap();
-    let csv = run(&fmu, &spec(&[("u64_in", "18446744073709551615"), ("i64_in", "9007199254740991")]), "max").unwrap();
+    let csv = run(
+        &fmu,
+        &spec(&[("u64_in", "18446744073709551615"), ("i64_in", "9007199254740991")]),
+        "max",
+    )
+    .unwrap();
     // u64_out = u64_in + 1 wraps to 0 only from the exact maximum; i64_out = 2^53.
     assert_eq!(csv, "time,i64_out,u64_out\n0.0,9007199254740992,0\n0.1,9007199254740992,0\n");
 }
@@ -77,7 +91,12 @@ fn an_int64_output_of_minus_2_63_is_refused_not_rounded() {
     // output was carried and written rounded.
     let fmu = Fmu::load(&types_fmu()).unwrap();
     let e = run(&fmu, &spec(&[("i64_in", "9223372036854775807")]), "min").unwrap_err();
-    assert!(e.contains("the integer -9223372036854775808 is beyond 2^53, which rampsim exchanges exactly"), "{e}");
+    assert!(
+        e.contains(
+            "the integer -9223372036854775808 is beyond 2^53, which rampsim exchanges exactly"
+        ),
+        "{e}"
+    );
     let e = run(&fmu, &spec(&[("i64_in", "9007199254740992")]), "past").unwrap_err();
     assert!(e.contains("the integer 9007199254740993 is beyond 2^53"), "{e}");
 }
@@ -110,7 +129,8 @@ fn rewrite_description(from: &Path, to: &Path, edit: impl Fn(&str) -> String) {
     for i in 0..zin.len() {
         let mut e = zin.by_index(i).unwrap();
         let name = e.name().to_string();
-        let opts = zip::write::SimpleFileOptions::default().unix_permissions(e.unix_mode().unwrap_or(0o644));
+        let opts = zip::write::SimpleFileOptions::default()
+            .unix_permissions(e.unix_mode().unwrap_or(0o644));
         if e.is_dir() {
             zout.add_directory(name, opts).unwrap();
             continue;
@@ -137,7 +157,12 @@ fn a_float32_start_value_that_the_type_would_make_zero_or_infinite_is_refused() 
     assert!(e.contains("start value: \"f3.f32_in\" = 1e-46 is below the smallest Float32 (1e-45), which would make it 0"), "{e}");
     s.instances[0].start = vec![("f32_in".into(), StartValue::Real(1e39))];
     let e = run(&fmu, &s, "f32-large").unwrap_err();
-    assert!(e.contains("start value: \"f3.f32_in\" = 1e39 is beyond the largest Float32 (3.4028235e38)"), "{e}");
+    assert!(
+        e.contains(
+            "start value: \"f3.f32_in\" = 1e39 is beyond the largest Float32 (3.4028235e38)"
+        ),
+        "{e}"
+    );
     // The smallest subnormal Float32 and zero are values of the type.
     s.instances[0].start = vec![("f32_in".into(), StartValue::Real(1.5e-45))];
     assert!(run(&fmu, &s, "f32-tiny").is_ok());

@@ -21,7 +21,12 @@ pub const MAX_RESULTS: u64 = 4 << 30;
 /// device or a pipe could be read for ever) and its size; the error says which limit.
 pub fn read_text(path: &Path, max: u64, what: &str) -> std::io::Result<String> {
     let bytes = read_bytes(path, max, what)?;
-    String::from_utf8(bytes).map_err(|_| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("the {what} is not UTF-8 text")))
+    String::from_utf8(bytes).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("the {what} is not UTF-8 text"),
+        )
+    })
 }
 
 /// Reads a file of at most `max` bytes, a regular file only (see [`read_text`]).
@@ -38,7 +43,10 @@ pub fn read_bytes(path: &Path, max: u64, what: &str) -> std::io::Result<Vec<u8>>
     // The file may grow while it is read: never past the limit.
     f.take(max + 1).read_to_end(&mut out)?;
     if out.len() as u64 > max {
-        return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, format!("the {what} grew past {max} bytes while it was read")));
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("the {what} grew past {max} bytes while it was read"),
+        ));
     }
     Ok(out)
 }
@@ -60,7 +68,10 @@ impl TempDir {
                 open_folders().push(inner.path().to_path_buf());
                 TempDir { inner }
             })
-            .map_err(io(format!("creating a temporary folder in {}", std::env::temp_dir().display())))
+            .map_err(io(format!(
+                "creating a temporary folder in {}",
+                std::env::temp_dir().display()
+            )))
     }
 
     /// The folder.
@@ -121,8 +132,10 @@ fn entry_name(raw: &str) -> String {
 /// than `max_bytes` are refused; nothing is written outside the folder.
 pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
     let bad = |msg: String| Error::Archive { path: archive.to_path_buf(), msg };
-    let file = crate::files::open_read(archive, "FMU").map_err(io(format!("opening {}", archive.display())))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| bad(format!("not a valid FMU (zip) archive: {e}")))?;
+    let file = crate::files::open_read(archive, "FMU")
+        .map_err(io(format!("opening {}", archive.display())))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| bad(format!("not a valid FMU (zip) archive: {e}")))?;
     // The zip reader keeps one entry per name (the last): compare with the count the
     // archive's end record declares, so that a second entry of one name is an error.
     if let Some(listed) = listed_entries(archive) {
@@ -131,7 +144,10 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         }
     }
     if zip.len() > MAX_ENTRIES {
-        return Err(bad(format!("the archive has {} entries, more than the {MAX_ENTRIES} an FMU may have", zip.len())));
+        return Err(bad(format!(
+            "the archive has {} entries, more than the {MAX_ENTRIES} an FMU may have",
+            zip.len()
+        )));
     }
     // What the headers declare, before anything is written (the inflated bytes are
     // counted again below: a header may lie).
@@ -146,7 +162,9 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         }
     }
     if declared > max_bytes {
-        return Err(bad(format!("unpacks to more than {max_bytes} bytes (its entries declare {declared})")));
+        return Err(bad(format!(
+            "unpacks to more than {max_bytes} bytes (its entries declare {declared})"
+        )));
     }
     let dir = TempDir::new("rampsim-fmu")?;
     let _polling = crate::interrupt::Polling::start();
@@ -160,22 +178,24 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
         // The zip reader's own check (absolute names, `..` above the root, NUL bytes), and
         // this importer's stricter one on the name with its separators made `/`: no `..`
         // at all, nothing absolute.
-        let rel = entry
-            .enclosed_name()
-            .and_then(|_| safe_relative(&name))
-            .ok_or_else(|| bad(format!("entry \"{name}\" would be written outside the extraction folder")))?;
+        let rel = entry.enclosed_name().and_then(|_| safe_relative(&name)).ok_or_else(|| {
+            bad(format!("entry \"{name}\" would be written outside the extraction folder"))
+        })?;
         if entry.is_symlink() {
             return Err(bad(format!("entry \"{name}\" is a symbolic link")));
         }
         let target = dir.path().join(&rel);
         if entry.is_dir() {
-            std::fs::create_dir_all(&target).map_err(io(format!("creating {}", target.display())))?;
+            std::fs::create_dir_all(&target)
+                .map_err(io(format!("creating {}", target.display())))?;
             continue;
         }
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent).map_err(io(format!("creating {}", parent.display())))?;
+            std::fs::create_dir_all(parent)
+                .map_err(io(format!("creating {}", parent.display())))?;
         }
-        let mut out = std::fs::File::create(&target).map_err(io(format!("creating {}", target.display())))?;
+        let mut out =
+            std::fs::File::create(&target).map_err(io(format!("creating {}", target.display())))?;
         // Count what is actually inflated, not what the header claims, and never more than
         // it claims: the declared sizes were checked against the budget above, so what
         // reaches the disk stays within it whatever the headers say.
@@ -187,15 +207,22 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
             .ok_or_else(|| Error::Interrupted(archive.to_path_buf()))?;
         total += copied;
         if copied > budget {
-            return Err(bad(format!("unpacks to more than {max_bytes} bytes (at entry \"{name}\")")));
+            return Err(bad(format!(
+                "unpacks to more than {max_bytes} bytes (at entry \"{name}\")"
+            )));
         }
         if copied > declared {
-            return Err(bad(format!("entry \"{name}\" inflates to more than the {declared} bytes its header declares")));
+            return Err(bad(format!(
+                "entry \"{name}\" inflates to more than the {declared} bytes its header declares"
+            )));
         }
         #[cfg(unix)]
         if let Some(mode) = entry.unix_mode() {
             use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(&target, std::fs::Permissions::from_mode(mode & 0o755 | 0o600));
+            let _ = std::fs::set_permissions(
+                &target,
+                std::fs::Permissions::from_mode(mode & 0o755 | 0o600),
+            );
         }
     }
     Ok(dir)
@@ -203,7 +230,10 @@ pub fn extract(archive: &Path, max_bytes: u64) -> Result<TempDir> {
 
 /// Copies in chunks of 1 MiB, checking between them whether a stop was asked for
 /// (None then); a large entry would otherwise keep a Ctrl-C waiting.
-fn copy_interruptible(r: &mut impl Read, w: &mut impl std::io::Write) -> std::io::Result<Option<u64>> {
+fn copy_interruptible(
+    r: &mut impl Read,
+    w: &mut impl std::io::Write,
+) -> std::io::Result<Option<u64>> {
     let mut buf = vec![0u8; 1 << 20];
     let mut n = 0u64;
     loop {
@@ -269,7 +299,9 @@ pub fn file_uri(path: &Path) -> String {
     let mut s = String::from("file://");
     for b in path.to_string_lossy().bytes() {
         match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => s.push(b as char),
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'/' | b'-' | b'_' | b'.' | b'~' => {
+                s.push(b as char)
+            }
             _ => s.push_str(&format!("%{b:02X}")),
         }
     }
@@ -292,7 +324,10 @@ mod tests {
 
     #[test]
     fn backslashes_are_folders_and_still_cannot_climb() {
-        assert_eq!(safe_relative(&entry_name("binaries\\linux64\\a.so")), Some(PathBuf::from("binaries/linux64/a.so")));
+        assert_eq!(
+            safe_relative(&entry_name("binaries\\linux64\\a.so")),
+            Some(PathBuf::from("binaries/linux64/a.so"))
+        );
         assert!(safe_relative(&entry_name("..\\..\\etc\\passwd")).is_none());
         assert!(safe_relative(&entry_name("\\abs")).is_none());
     }

@@ -41,7 +41,14 @@ pub fn kind_of(meta: &std::fs::Metadata) -> &'static str {
 }
 
 fn not_regular(path: &Path, what: &str, meta: &std::fs::Metadata) -> io::Error {
-    io::Error::new(io::ErrorKind::InvalidInput, format!("the {what} {} is {}, not a regular file: give a file's path", path.display(), kind_of(meta)))
+    io::Error::new(
+        io::ErrorKind::InvalidInput,
+        format!(
+            "the {what} {} is {}, not a regular file: give a file's path",
+            path.display(),
+            kind_of(meta)
+        ),
+    )
 }
 
 fn nonblocking(o: &mut OpenOptions) -> &mut OpenOptions {
@@ -197,11 +204,16 @@ mod tests {
         let e = create(&p, "output file").expect_err("a FIFO that nobody reads");
         assert!(e.to_string().contains("is a FIFO (named pipe) that no process reads"), "{e}");
         let e = append(&p, "results table").expect_err("a table is a file");
-        assert!(e.to_string().contains("the results table") && e.to_string().contains("not a regular file"), "{e}");
+        assert!(
+            e.to_string().contains("the results table")
+                && e.to_string().contains("not a regular file"),
+            "{e}"
+        );
         // With a reader, the FIFO takes the output, and writes wait for it as usual.
         let copy = d.path().join("copy");
         let sink = std::fs::File::create(&copy).expect("copy");
-        let mut reader = std::process::Command::new("cat").arg(&p).stdout(sink).spawn().expect("cat");
+        let mut reader =
+            std::process::Command::new("cat").arg(&p).stdout(sink).spawn().expect("cat");
         let mut tries = 0;
         let mut w = loop {
             match create(&p, "output file") {
@@ -217,7 +229,8 @@ mod tests {
         drop(w);
         assert!(reader.wait().expect("cat").success());
         assert_eq!(std::fs::metadata(&copy).expect("copy").len(), 1 << 20);
-        let mut null = create(Path::new("/dev/null"), "output file").expect("/dev/null takes output");
+        let mut null =
+            create(Path::new("/dev/null"), "output file").expect("/dev/null takes output");
         std::io::Write::write_all(&mut null, b"gone").expect("write");
         // Had any of these opens waited for the other end, this test would not return.
     }
@@ -241,7 +254,8 @@ mod tests {
         let a = d.path().join("a.csv");
         write(&a, "x\n1\n", "output").expect("write");
         let mut s = String::new();
-        std::io::Read::read_to_string(&mut open_read(&a, "table").expect("open"), &mut s).expect("read");
+        std::io::Read::read_to_string(&mut open_read(&a, "table").expect("open"), &mut s)
+            .expect("read");
         assert_eq!(s, "x\n1\n");
         assert!(same_file(&a, &d.path().join(".").join("a.csv")));
         assert!(!same_file(&a, &d.path().join("b.csv")));

@@ -48,10 +48,17 @@ macro_rules! sym {
     ($lib:expr, $path:expr, $name:literal) => {{
         // SAFETY: the symbol is looked up by its FMI name and cast to the function type
         // the standard gives it (fmi2FunctionTypes.h, fmi3FunctionTypes.h).
-        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
+        let s: std::result::Result<libloading::Symbol<'_, _>, _> =
+            unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
         match s {
             Ok(f) => *f,
-            Err(_) => return Err(Error::Library(format!("{}: the binary does not export {}", $path.display(), $name))),
+            Err(_) => {
+                return Err(Error::Library(format!(
+                    "{}: the binary does not export {}",
+                    $path.display(),
+                    $name
+                )))
+            }
         }
     }};
 }
@@ -59,7 +66,8 @@ macro_rules! sym {
 macro_rules! opt_sym {
     ($lib:expr, $name:literal) => {{
         // SAFETY: as for `sym!`.
-        let s: std::result::Result<libloading::Symbol<'_, _>, _> = unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
+        let s: std::result::Result<libloading::Symbol<'_, _>, _> =
+            unsafe { $lib.get(concat!($name, "\0").as_bytes()) };
         s.ok().map(|f| *f)
     }};
 }
@@ -71,8 +79,11 @@ pub(crate) use {opt_sym, sym};
 /// truncated one would otherwise fault on first touch); errors name the file and the
 /// loader's own reason.
 pub(crate) fn open_library(path: &Path) -> Result<libloading::Library> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
-    check_elf(&bytes).map_err(|why| Error::Library(format!("{}: not a loadable library: {why}", path.display())))?;
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::Library(format!("{}: cannot be read: {e}", path.display())))?;
+    check_elf(&bytes).map_err(|why| {
+        Error::Library(format!("{}: not a loadable library: {why}", path.display()))
+    })?;
     // SAFETY: loading a shared library runs its initializers; an FMU binary is code the
     // user chose to run, as in every FMI tool.
     unsafe { libloading::Library::new(path) }.map_err(|e| {
@@ -101,7 +112,11 @@ pub(crate) unsafe fn c_text(p: *const c_char) -> String {
 /// killing the master instead of giving an error.
 pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
     let u16_at = |o: usize| bytes.get(o..o + 2).map(|b| u16::from_le_bytes([b[0], b[1]]) as u64);
-    let u64_at = |o: usize| bytes.get(o..o + 8).map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]));
+    let u64_at = |o: usize| {
+        bytes
+            .get(o..o + 8)
+            .map(|b| u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]))
+    };
     if bytes.len() < 64 || &bytes[..4] != b"\x7fELF" {
         return Err("not an ELF file".into());
     }
@@ -113,9 +128,12 @@ pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
         return Err(format!("built for ELF machine {machine}, not x86-64 (62)"));
     }
     let size = bytes.len() as u64;
-    let short = |what: &str| format!("truncated: its {what} reach past the end of the file ({size} bytes)");
-    let (phoff, phentsize, phnum) = (u64_at(32).unwrap_or(0), u16_at(54).unwrap_or(0), u16_at(56).unwrap_or(0));
-    let (shoff, shentsize, shnum) = (u64_at(40).unwrap_or(0), u16_at(58).unwrap_or(0), u16_at(60).unwrap_or(0));
+    let short =
+        |what: &str| format!("truncated: its {what} reach past the end of the file ({size} bytes)");
+    let (phoff, phentsize, phnum) =
+        (u64_at(32).unwrap_or(0), u16_at(54).unwrap_or(0), u16_at(56).unwrap_or(0));
+    let (shoff, shentsize, shnum) =
+        (u64_at(40).unwrap_or(0), u16_at(58).unwrap_or(0), u16_at(60).unwrap_or(0));
     let end = |off: u64, len: u64| off.checked_add(len).filter(|e| *e <= size).is_some();
     if !end(phoff, phentsize * phnum) {
         return Err(short("program headers"));
@@ -125,7 +143,8 @@ pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
     }
     for k in 0..phnum {
         let o = (phoff + k * phentsize) as usize;
-        let ty = bytes.get(o..o + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).unwrap_or(0);
+        let ty =
+            bytes.get(o..o + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).unwrap_or(0);
         let (off, filesz) = (u64_at(o + 8).unwrap_or(0), u64_at(o + 32).unwrap_or(0));
         if ty == 1 && !end(off, filesz) {
             return Err(short("loadable segments"));
@@ -189,7 +208,13 @@ pub struct LogContext {
     pub logged: AtomicBool,
 }
 
-unsafe extern "C" fn log_sink(ctx: *mut c_void, _inst: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn log_sink(
+    ctx: *mut c_void,
+    _inst: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let r = std::panic::catch_unwind(|| {
         // SAFETY: ctx is the LogContext this module boxed for the instance; the strings
         // come from the C shim and are valid for the call.
@@ -256,7 +281,12 @@ pub trait Slave {
     fn name(&self) -> &str;
     /// FMI 2.0's fmi2SetupExperiment; FMI 3.0 passes the experiment on entering
     /// initialization mode.
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()>;
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<()>;
     /// Switches the FMU's debug logging on or off (all categories).
     fn set_debug_logging(&mut self, on: bool) -> Result<()>;
     /// Enters initialization mode, where start values and initial inputs are set.
@@ -311,10 +341,23 @@ unsafe impl Send for Instance<'_> {}
 impl<'lib> Instance<'lib> {
     /// `fmi2Instantiate` for Co-Simulation; `echo_info` also switches on the FMU's debug
     /// logging (its `loggingOn` argument).
-    pub fn new(lib: &'lib Library, name: &str, guid: &str, resource_uri: &str, echo_info: bool) -> Result<Self> {
-        let log =
-            Box::new(LogContext { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()), logged: AtomicBool::new(false) });
-        let sink = Box::new(LogSink { sink: Some(log_sink), ctx: &*log as *const LogContext as *mut c_void });
+    pub fn new(
+        lib: &'lib Library,
+        name: &str,
+        guid: &str,
+        resource_uri: &str,
+        echo_info: bool,
+    ) -> Result<Self> {
+        let log = Box::new(LogContext {
+            instance: name.to_string(),
+            echo_info,
+            last_error: Mutex::new(String::new()),
+            logged: AtomicBool::new(false),
+        });
+        let sink = Box::new(LogSink {
+            sink: Some(log_sink),
+            ctx: &*log as *const LogContext as *mut c_void,
+        });
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(fmi2_logger_shim),
             // FMI 2.0 allows NULL here only for FMUs that declare
@@ -325,7 +368,9 @@ impl<'lib> Instance<'lib> {
             stepFinished: None,
             componentEnvironment: &*sink as *const LogSink as *mut c_void,
         });
-        let cs = |s: &str| CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")));
+        let cs = |s: &str| {
+            CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
+        };
         let (n, g, r) = (cs(name)?, cs(guid)?, cs(resource_uri)?);
         // SAFETY: all pointers are valid for the call; the callbacks and the sink they
         // point to are boxed and live as long as the instance.
@@ -342,7 +387,13 @@ impl<'lib> Instance<'lib> {
         };
         if c.is_null() {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
-            return Err(Error::Fmi { instance: name.into(), function: "fmi2Instantiate", status: "NULL", time: 0.0, message: why });
+            return Err(Error::Fmi {
+                instance: name.into(),
+                function: "fmi2Instantiate",
+                status: "NULL",
+                time: 0.0,
+                message: why,
+            });
         }
         if let Some(logged) = log
             .logged
@@ -353,14 +404,25 @@ impl<'lib> Instance<'lib> {
         {
             eprintln!("[{name}] fmi2Instantiate: {logged}");
         }
-        Ok(Instance { lib, c, name: name.to_string(), time: 0.0, _callbacks: callbacks, _sink: sink, log })
+        Ok(Instance {
+            lib,
+            c,
+            name: name.to_string(),
+            time: 0.0,
+            _callbacks: callbacks,
+            _sink: sink,
+            log,
+        })
     }
 
     fn same_len(&self, function: &'static str, a: usize, b: usize) -> Result<()> {
         if a == b {
             Ok(())
         } else {
-            Err(Error::Library(format!("instance \"{}\": {function} called with {a} value references and {b} values", self.name)))
+            Err(Error::Library(format!(
+                "instance \"{}\": {function} called with {a} value references and {b} values",
+                self.name
+            )))
         }
     }
 
@@ -373,26 +435,41 @@ impl<'lib> Instance<'lib> {
             String::new()
         };
         match st {
-            fmi2Status::fmi2OK | fmi2Status::fmi2Warning | fmi2Status::fmi2Discard | fmi2Status::fmi2Pending => {
+            fmi2Status::fmi2OK
+            | fmi2Status::fmi2Warning
+            | fmi2Status::fmi2Discard
+            | fmi2Status::fmi2Pending => {
                 // An error logged by a call that reports none is still shown.
                 if !logged.is_empty() {
                     eprintln!("[{}] {function}: {logged}", self.name);
                 }
                 Ok(st)
             }
-            _ => Err(Error::Fmi { instance: self.name.clone(), function, status: st.name(), time: self.time, message: logged }),
+            _ => Err(Error::Fmi {
+                instance: self.name.clone(),
+                function,
+                status: st.name(),
+                time: self.time,
+                message: logged,
+            }),
         }
     }
 
     /// `fmi2SetDebugLogging` for all categories.
     pub fn set_debug_logging(&mut self, on: bool) -> Result<()> {
         // SAFETY: valid component; zero categories with a NULL array.
-        let s = unsafe { (self.lib.set_debug_logging)(self.c, on as fmi2Boolean, 0, std::ptr::null()) };
+        let s =
+            unsafe { (self.lib.set_debug_logging)(self.c, on as fmi2Boolean, 0, std::ptr::null()) };
         self.check("fmi2SetDebugLogging", s).map(|_| ())
     }
 
     /// `fmi2SetupExperiment`; `start` also becomes the instance's time \[s\].
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<()> {
         self.time = start;
         // SAFETY: valid component.
         let s = unsafe {
@@ -517,8 +594,16 @@ impl<'lib> Instance<'lib> {
             let mut term: fmi2Boolean = 0;
             let mut last = t;
             unsafe {
-                (self.lib.get_boolean_status)(self.c, fmi2StatusKind::fmi2Terminated as c_int, &mut term);
-                (self.lib.get_real_status)(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as c_int, &mut last);
+                (self.lib.get_boolean_status)(
+                    self.c,
+                    fmi2StatusKind::fmi2Terminated as c_int,
+                    &mut term,
+                );
+                (self.lib.get_real_status)(
+                    self.c,
+                    fmi2StatusKind::fmi2LastSuccessfulTime as c_int,
+                    &mut last,
+                );
             }
             self.time = last;
             return Ok(StepResult::Discarded { terminated: term != 0, last_successful_time: last });
@@ -529,9 +614,13 @@ impl<'lib> Instance<'lib> {
 
     /// The FMU's state as bytes (needs canSerializeFMUstate).
     pub fn save_state(&mut self) -> Result<Vec<u8>> {
-        let (Some(get), Some(size), Some(ser), Some(free)) = (self.lib.get_state, self.lib.state_size, self.lib.serialize, self.lib.free_state)
+        let (Some(get), Some(size), Some(ser), Some(free)) =
+            (self.lib.get_state, self.lib.state_size, self.lib.serialize, self.lib.free_state)
         else {
-            return Err(Error::Library(format!("instance \"{}\": the FMU cannot serialize its state", self.name)));
+            return Err(Error::Library(format!(
+                "instance \"{}\": the FMU cannot serialize its state",
+                self.name
+            )));
         };
         let mut st: fmi2FMUstate = std::ptr::null_mut();
         let s = unsafe { get(self.c, &mut st) };
@@ -550,8 +639,13 @@ impl<'lib> Instance<'lib> {
 
     /// Restores a state saved by [`Instance::save_state`]; `time` is the time it was saved at.
     pub fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()> {
-        let (Some(de), Some(set), Some(free)) = (self.lib.deserialize, self.lib.set_state, self.lib.free_state) else {
-            return Err(Error::Library(format!("instance \"{}\": the FMU cannot restore a serialized state", self.name)));
+        let (Some(de), Some(set), Some(free)) =
+            (self.lib.deserialize, self.lib.set_state, self.lib.free_state)
+        else {
+            return Err(Error::Library(format!(
+                "instance \"{}\": the FMU cannot restore a serialized state",
+                self.name
+            )));
         };
         let mut st: fmi2FMUstate = std::ptr::null_mut();
         let s = unsafe { de(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut st) };
@@ -576,7 +670,12 @@ impl Slave for Instance<'_> {
     fn name(&self) -> &str {
         &self.name
     }
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<()> {
         Instance::setup_experiment(self, tolerance, start, stop)
     }
     fn set_debug_logging(&mut self, on: bool) -> Result<()> {

@@ -19,7 +19,8 @@ use std::sync::Mutex;
 
 type Inst = *mut c_void;
 type LogFn = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-type IntermediateFn = unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut u8, *mut f64);
+type IntermediateFn =
+    unsafe extern "C" fn(*mut c_void, f64, bool, bool, bool, bool, *mut u8, *mut f64);
 type InstantiateFn = unsafe extern "C" fn(
     *const c_char,
     *const c_char,
@@ -40,7 +41,8 @@ type EnterInitFn = unsafe extern "C" fn(Inst, bool, f64, f64, bool, f64) -> c_in
 type DebugFn = unsafe extern "C" fn(Inst, bool, usize, *const *const c_char) -> c_int;
 type GetFn<T> = unsafe extern "C" fn(Inst, *const u32, usize, *mut T, usize) -> c_int;
 type SetFn<T> = unsafe extern "C" fn(Inst, *const u32, usize, *const T, usize) -> c_int;
-type DoStepFn = unsafe extern "C" fn(Inst, f64, f64, bool, *mut u8, *mut u8, *mut u8, *mut f64) -> c_int;
+type DoStepFn =
+    unsafe extern "C" fn(Inst, f64, f64, bool, *mut u8, *mut u8, *mut u8, *mut f64) -> c_int;
 type GetStateFn = unsafe extern "C" fn(Inst, *mut *mut c_void) -> c_int;
 type SetStateFn = unsafe extern "C" fn(Inst, *mut c_void) -> c_int;
 type StateSizeFn = unsafe extern "C" fn(Inst, *mut c_void, *mut usize) -> c_int;
@@ -222,7 +224,12 @@ struct Log3 {
     logged: AtomicBool,
 }
 
-unsafe extern "C" fn log3(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn log3(
+    env: *mut c_void,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let _ = std::panic::catch_unwind(|| {
         // SAFETY: env is the Log3 boxed for this instance; the strings are valid for the call.
         let c = unsafe { &*(env as *const Log3) };
@@ -273,9 +280,23 @@ unsafe impl Send for Instance3<'_> {}
 impl<'lib> Instance3<'lib> {
     /// `fmi3InstantiateCoSimulation` without event mode, early return or intermediate
     /// update; `resource_dir` is the unpacked `resources/` folder (FMI 3.0 passes a path).
-    pub fn new(lib: &'lib Library3, types: &'lib TypeMap, name: &str, token: &str, resource_dir: &Path, echo_info: bool) -> Result<Self> {
-        let log = Box::new(Log3 { instance: name.to_string(), echo_info, last_error: Mutex::new(String::new()), logged: AtomicBool::new(false) });
-        let cs = |s: &str| CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")));
+    pub fn new(
+        lib: &'lib Library3,
+        types: &'lib TypeMap,
+        name: &str,
+        token: &str,
+        resource_dir: &Path,
+        echo_info: bool,
+    ) -> Result<Self> {
+        let log = Box::new(Log3 {
+            instance: name.to_string(),
+            echo_info,
+            last_error: Mutex::new(String::new()),
+            logged: AtomicBool::new(false),
+        });
+        let cs = |s: &str| {
+            CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
+        };
         let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
         let (n, t, r) = (cs(name)?, cs(token)?, cs(&res)?);
         // SAFETY: every pointer is valid for the call; the log context is boxed and lives
@@ -298,7 +319,13 @@ impl<'lib> Instance3<'lib> {
         };
         if c.is_null() {
             let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
-            return Err(Error::Fmi { instance: name.into(), function: "fmi3InstantiateCoSimulation", status: "NULL", time: 0.0, message: why });
+            return Err(Error::Fmi {
+                instance: name.into(),
+                function: "fmi3InstantiateCoSimulation",
+                status: "NULL",
+                time: 0.0,
+                message: why,
+            });
         }
         if let Some(logged) = log
             .logged
@@ -309,7 +336,15 @@ impl<'lib> Instance3<'lib> {
         {
             eprintln!("[{name}] fmi3InstantiateCoSimulation: {logged}");
         }
-        Ok(Instance3 { lib, c, name: name.to_string(), time: 0.0, types, experiment: (None, 0.0, None), log })
+        Ok(Instance3 {
+            lib,
+            c,
+            name: name.to_string(),
+            time: 0.0,
+            types,
+            experiment: (None, 0.0, None),
+            log,
+        })
     }
 
     fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
@@ -326,15 +361,23 @@ impl<'lib> Instance3<'lib> {
                 }
                 Ok(status)
             }
-            _ => Err(Error::Fmi { instance: self.name.clone(), function, status: status_name(status), time: self.time, message: logged }),
+            _ => Err(Error::Fmi {
+                instance: self.name.clone(),
+                function,
+                status: status_name(status),
+                time: self.time,
+                message: logged,
+            }),
         }
     }
 
     fn type_of(&self, vr: u32) -> Result<(Type3, &str)> {
-        self.types
-            .get(&vr)
-            .map(|(t, n)| (*t, n.as_str()))
-            .ok_or_else(|| Error::Library(format!("instance \"{}\": no variable has value reference {vr}", self.name)))
+        self.types.get(&vr).map(|(t, n)| (*t, n.as_str())).ok_or_else(|| {
+            Error::Library(format!(
+                "instance \"{}\": no variable has value reference {vr}",
+                self.name
+            ))
+        })
     }
 
     fn wrong(&self, name: &str, ty: Type3, what: &str) -> Error {
@@ -361,7 +404,12 @@ impl Slave for Instance3<'_> {
         &self.name
     }
 
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<()> {
         self.experiment = (tolerance, start, stop);
         self.time = start;
         Ok(())
@@ -376,7 +424,16 @@ impl Slave for Instance3<'_> {
     fn enter_initialization_mode(&mut self) -> Result<()> {
         let (tol, start, stop) = self.experiment;
         // SAFETY: valid instance.
-        let s = unsafe { (self.lib.enter_init)(self.c, tol.is_some(), tol.unwrap_or(0.0), start, stop.is_some(), stop.unwrap_or(0.0)) };
+        let s = unsafe {
+            (self.lib.enter_init)(
+                self.c,
+                tol.is_some(),
+                tol.unwrap_or(0.0),
+                start,
+                stop.is_some(),
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi3EnterInitializationMode", s).map(|_| ())
     }
 
@@ -411,7 +468,10 @@ impl Slave for Instance3<'_> {
                 Type3::Float32 => {
                     let y = *x as f32;
                     if x.is_finite() && !y.is_finite() {
-                        return Err(Error::Library(format!("instance \"{}\": {name} = {x} is outside the range of a Float32", self.name)));
+                        return Err(Error::Library(format!(
+                            "instance \"{}\": {name} = {x} is outside the range of a Float32",
+                            self.name
+                        )));
                     }
                     self.set1(self.lib.set_f32, "fmi3SetFloat32", *vr, y)?
                 }
@@ -450,7 +510,10 @@ impl Slave for Instance3<'_> {
                 return Err(self.wrong(name, ty, "an integer"));
             };
             if *x < lo || *x > hi {
-                return Err(Error::Library(format!("instance \"{}\": {name} = {x} is outside the range of {ty:?} ({lo} to {hi})", self.name)));
+                return Err(Error::Library(format!(
+                    "instance \"{}\": {name} = {x} is outside the range of {ty:?} ({lo} to {hi})",
+                    self.name
+                )));
             }
             let (r, x) = (*vr, *x);
             // The range is checked above, so each cast keeps the value.
@@ -502,7 +565,12 @@ impl Slave for Instance3<'_> {
 
     fn set_string(&mut self, vrs: &[u32], v: &[&str]) -> Result<()> {
         for (vr, x) in vrs.iter().zip(v) {
-            let c = CString::new(*x).map_err(|_| Error::Library(format!("instance \"{}\": a String value contains a NUL byte", self.name)))?;
+            let c = CString::new(*x).map_err(|_| {
+                Error::Library(format!(
+                    "instance \"{}\": a String value contains a NUL byte",
+                    self.name
+                ))
+            })?;
             self.set1(self.lib.set_string, "fmi3SetString", *vr, c.as_ptr())?;
         }
         Ok(())
@@ -511,12 +579,26 @@ impl Slave for Instance3<'_> {
     fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult> {
         let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, t);
         // SAFETY: valid instance and out-pointers.
-        let s = unsafe { (self.lib.do_step)(self.c, t, h, true, &mut event, &mut terminate, &mut early, &mut last) };
+        let s = unsafe {
+            (self.lib.do_step)(
+                self.c,
+                t,
+                h,
+                true,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            )
+        };
         let st = self.check("fmi3DoStep", s)?;
         if terminate != 0 || st == 2 || early != 0 {
             let last = if last.is_finite() { last } else { t };
             self.time = last;
-            return Ok(StepResult::Discarded { terminated: terminate != 0, last_successful_time: last });
+            return Ok(StepResult::Discarded {
+                terminated: terminate != 0,
+                last_successful_time: last,
+            });
         }
         self.time = t + h;
         Ok(StepResult::Completed)
@@ -524,15 +606,22 @@ impl Slave for Instance3<'_> {
 
     fn save_state(&mut self) -> Result<Vec<u8>> {
         let l = self.lib;
-        let (Some(get), Some(size), Some(ser), Some(free)) = (l.get_state, l.state_size, l.serialize, l.free_state) else {
-            return Err(Error::Library(format!("instance \"{}\": the FMU cannot serialize its state", self.name)));
+        let (Some(get), Some(size), Some(ser), Some(free)) =
+            (l.get_state, l.state_size, l.serialize, l.free_state)
+        else {
+            return Err(Error::Library(format!(
+                "instance \"{}\": the FMU cannot serialize its state",
+                self.name
+            )));
         };
         let mut st: *mut c_void = std::ptr::null_mut();
         self.check("fmi3GetFMUState", unsafe { get(self.c, &mut st) })?;
         let mut n = 0usize;
         let r = self.check("fmi3SerializedFMUStateSize", unsafe { size(self.c, st, &mut n) });
         let mut buf = vec![0u8; if r.is_ok() { n } else { 0 }];
-        let r = r.and_then(|_| self.check("fmi3SerializeFMUState", unsafe { ser(self.c, st, buf.as_mut_ptr(), n) }));
+        let r = r.and_then(|_| {
+            self.check("fmi3SerializeFMUState", unsafe { ser(self.c, st, buf.as_mut_ptr(), n) })
+        });
         let f = self.check("fmi3FreeFMUState", unsafe { free(self.c, &mut st) });
         r?;
         f?;
@@ -542,10 +631,15 @@ impl Slave for Instance3<'_> {
     fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()> {
         let l = self.lib;
         let (Some(de), Some(set), Some(free)) = (l.deserialize, l.set_state, l.free_state) else {
-            return Err(Error::Library(format!("instance \"{}\": the FMU cannot restore a serialized state", self.name)));
+            return Err(Error::Library(format!(
+                "instance \"{}\": the FMU cannot restore a serialized state",
+                self.name
+            )));
         };
         let mut st: *mut c_void = std::ptr::null_mut();
-        self.check("fmi3DeserializeFMUState", unsafe { de(self.c, bytes.as_ptr(), bytes.len(), &mut st) })?;
+        self.check("fmi3DeserializeFMUState", unsafe {
+            de(self.c, bytes.as_ptr(), bytes.len(), &mut st)
+        })?;
         let r = self.check("fmi3SetFMUState", unsafe { set(self.c, st) });
         unsafe { free(self.c, &mut st) };
         r?;

@@ -44,7 +44,9 @@ pub struct Fmu {
 /// What an archive's binaries/ folder holds, for the message when this platform's binary
 /// is missing: only platform folders that hold a shared library count.
 fn binaries_held(root: &Path) -> String {
-    let is_lib = |p: &Path| p.is_file() && p.extension().is_some_and(|e| e == "so" || e == "dll" || e == "dylib");
+    let is_lib = |p: &Path| {
+        p.is_file() && p.extension().is_some_and(|e| e == "so" || e == "dll" || e == "dylib")
+    };
     let Ok(rd) = std::fs::read_dir(root.join("binaries")) else {
         return "the archive has no binaries folder".into();
     };
@@ -52,7 +54,9 @@ fn binaries_held(root: &Path) -> String {
     let mut empty = Vec::new();
     for e in rd.filter_map(|e| e.ok()) {
         let name = e.file_name().to_string_lossy().into_owned();
-        let has = std::fs::read_dir(e.path()).map(|d| d.filter_map(|f| f.ok()).any(|f| is_lib(&f.path()))).unwrap_or(false);
+        let has = std::fs::read_dir(e.path())
+            .map(|d| d.filter_map(|f| f.ok()).any(|f| is_lib(&f.path())))
+            .unwrap_or(false);
         if has {
             with_libs.push(name);
         } else {
@@ -61,7 +65,11 @@ fn binaries_held(root: &Path) -> String {
     }
     with_libs.sort();
     empty.sort();
-    let empty = if empty.is_empty() { String::new() } else { format!(" (binaries/{} hold no library)", empty.join("/, binaries/") + "/") };
+    let empty = if empty.is_empty() {
+        String::new()
+    } else {
+        format!(" (binaries/{} hold no library)", empty.join("/, binaries/") + "/")
+    };
     if with_libs.is_empty() {
         format!("the archive has no library for any platform{empty}")
     } else {
@@ -80,10 +88,17 @@ impl Fmu {
         let dir = extract(path, max_unpacked)?;
         let md_path = dir.path().join("modelDescription.xml");
         if !md_path.exists() {
-            return Err(Error::Archive { path: path.to_path_buf(), msg: "the archive has no modelDescription.xml at its root".into() });
+            return Err(Error::Archive {
+                path: path.to_path_buf(),
+                msg: "the archive has no modelDescription.xml at its root".into(),
+            });
         }
-        let text = crate::archive::read_text(&md_path, crate::archive::MAX_DESCRIPTION, "modelDescription.xml")
-            .map_err(io("reading modelDescription.xml"))?;
+        let text = crate::archive::read_text(
+            &md_path,
+            crate::archive::MAX_DESCRIPTION,
+            "modelDescription.xml",
+        )
+        .map_err(io("reading modelDescription.xml"))?;
         let (md, types) = crate::md::parse_any(&text)?;
         let id = md.model_identifier()?.to_string();
         let platform = if types.is_some() { PLATFORM3 } else { PLATFORM };
@@ -91,7 +106,10 @@ impl Fmu {
         if !bin.exists() {
             return Err(Error::Archive {
                 path: path.to_path_buf(),
-                msg: format!("no binary for this platform: looked for binaries/{platform}/{id}.so; {}", binaries_held(dir.path())),
+                msg: format!(
+                    "no binary for this platform: looked for binaries/{platform}/{id}.so; {}",
+                    binaries_held(dir.path())
+                ),
             });
         }
         let lib = match types {
@@ -114,8 +132,17 @@ impl Fmu {
     /// An instance of the FMU (FMI 2.0 or 3.0) behind the co-simulation's interface.
     pub fn instantiate(&self, name: &str, echo_info: bool) -> Result<Box<dyn Slave + Send + '_>> {
         Ok(match &self.lib {
-            Binary::Fmi2(lib) => Box::new(Instance::new(lib, name, &self.md.guid, &self.resource_uri(), echo_info)?),
-            Binary::Fmi3(lib, types) => Box::new(Instance3::new(lib, types, name, &self.md.guid, &self.dir.path().join("resources"), echo_info)?),
+            Binary::Fmi2(lib) => {
+                Box::new(Instance::new(lib, name, &self.md.guid, &self.resource_uri(), echo_info)?)
+            }
+            Binary::Fmi3(lib, types) => Box::new(Instance3::new(
+                lib,
+                types,
+                name,
+                &self.md.guid,
+                &self.dir.path().join("resources"),
+                echo_info,
+            )?),
         })
     }
 
@@ -123,11 +150,15 @@ impl Fmu {
     /// FMI 2.0, the variable's own type in FMI 3.0.
     pub fn integer_range(&self, vr: u32) -> (i128, i128, String) {
         match &self.lib {
-            Binary::Fmi3(_, types) => match types.get(&vr).and_then(|(t, _)| t.range().map(|r| (r, *t))) {
-                Some(((lo, hi), t)) => (lo, hi, format!("{t:?}")),
-                None => (i64::MIN as i128, i64::MAX as i128, "an integer".into()),
-            },
-            Binary::Fmi2(_) => (i32::MIN as i128, i32::MAX as i128, "an FMI Integer (32 bits)".into()),
+            Binary::Fmi3(_, types) => {
+                match types.get(&vr).and_then(|(t, _)| t.range().map(|r| (r, *t))) {
+                    Some(((lo, hi), t)) => (lo, hi, format!("{t:?}")),
+                    None => (i64::MIN as i128, i64::MAX as i128, "an integer".into()),
+                }
+            }
+            Binary::Fmi2(_) => {
+                (i32::MIN as i128, i32::MAX as i128, "an FMI Integer (32 bits)".into())
+            }
         }
     }
 

@@ -11,7 +11,8 @@
 use crate::error::{Error, Result};
 use crate::fmi3::{Type3, TypeMap};
 use crate::md::{
-    BoolAttrs, CoSimulation, DefaultExperiment, IntAttrs, ModelDescription, ModelStructure, ModelVariables, RealAttrs, ScalarVariable, StrAttrs,
+    BoolAttrs, CoSimulation, DefaultExperiment, IntAttrs, ModelDescription, ModelStructure,
+    ModelVariables, RealAttrs, ScalarVariable, StrAttrs,
 };
 use fmi_schema::{Causality, Initial, Variability};
 
@@ -108,7 +109,13 @@ fn allowed_children(parent: &str) -> Option<&'static [&'static str]> {
         "ModelVariables" => &VARIABLES,
         "String" | "Binary" => &["Dimension", "Alias", "Start", "Annotations"],
         t if VARIABLES.contains(&t) => &["Dimension", "Alias", "Annotations"],
-        "ModelStructure" => &["Output", "ContinuousStateDerivative", "ClockedState", "InitialUnknown", "EventIndicator"],
+        "ModelStructure" => &[
+            "Output",
+            "ContinuousStateDerivative",
+            "ClockedState",
+            "InitialUnknown",
+            "EventIndicator",
+        ],
         "BaseUnit" | "Dimension" | "Start" => &[],
         // The interface types, display units, the other types, enumeration items, log
         // categories, the default experiment, aliases and the model structure's entries.
@@ -124,7 +131,10 @@ fn check_elements(n: roxmltree::Node) -> Result<()> {
     for c in n.children().filter(|c| c.is_element()) {
         let name = c.tag_name().name();
         if !allowed.contains(&name) {
-            return Err(err(c, format!("<{name}> is not an element FMI 3.0 defines in <{parent}>")));
+            return Err(err(
+                c,
+                format!("<{name}> is not an element FMI 3.0 defines in <{parent}>"),
+            ));
         }
         check_elements(c)?;
     }
@@ -136,9 +146,13 @@ fn check_elements(n: roxmltree::Node) -> Result<()> {
 fn is_fmi_3_0(v: &str) -> bool {
     let release = v.split_once('-').map_or(v, |(r, _)| r);
     let mut parts = release.split('.');
-    let digits = |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
+    let digits =
+        |p: Option<&str>| p.is_some_and(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()));
     let (major, minor, patch) = (parts.next(), parts.next(), parts.next());
-    major == Some("3") && minor == Some("0") && (patch.is_none() || digits(patch)) && parts.next().is_none()
+    major == Some("3")
+        && minor == Some("0")
+        && (patch.is_none() || digits(patch))
+        && parts.next().is_none()
 }
 
 /// Every value of a numeric attribute (an array's start lists several), as written.
@@ -148,7 +162,12 @@ fn values<'a>(n: roxmltree::Node<'a, 'a>, attr: &str) -> impl Iterator<Item = &'
 
 /// The integer values of `attr` (all of an array's start), exactly.
 fn int_values(n: roxmltree::Node, what: &str, attr: &str) -> Result<Vec<i128>> {
-    values(n, attr).map(|t| t.parse::<i128>().map_err(|_| err(n, format!("{what}: {attr}=\"{t}\" is not an integer")))).collect()
+    values(n, attr)
+        .map(|t| {
+            t.parse::<i128>()
+                .map_err(|_| err(n, format!("{what}: {attr}=\"{t}\" is not an integer")))
+        })
+        .collect()
 }
 
 /// The float values of `attr` (INF, -INF and NaN as FMI 3.0 writes them).
@@ -158,7 +177,9 @@ fn float_values(n: roxmltree::Node, what: &str, attr: &str) -> Result<Vec<f64>> 
             "INF" => Ok(f64::INFINITY),
             "-INF" => Ok(f64::NEG_INFINITY),
             "NaN" => Ok(f64::NAN),
-            x => x.parse::<f64>().map_err(|_| err(n, format!("{what}: {attr}=\"{t}\" is not a number"))),
+            x => x
+                .parse::<f64>()
+                .map_err(|_| err(n, format!("{what}: {attr}=\"{t}\" is not a number"))),
         })
         .collect()
 }
@@ -199,11 +220,20 @@ fn bounds(n: roxmltree::Node, what: &str, ty: &str, inherited: Option<&Bounds>) 
         }
     };
     if base == "Float32" || base == "Float64" {
-        let (mut min, mut max) = (one(float_values(n, what, "min")?, "min")?, one(float_values(n, what, "max")?, "max")?);
+        let (mut min, mut max) = (
+            one(float_values(n, what, "min")?, "min")?,
+            one(float_values(n, what, "max")?, "max")?,
+        );
         if base == "Float32" {
             for (attr, x) in [("min", min), ("max", max)] {
                 if let Some(why) = x.and_then(float32_misfit) {
-                    return Err(err(n, format!("{what}: {attr}=\"{}\" is {why}", n.attribute(attr).unwrap_or("").trim())));
+                    return Err(err(
+                        n,
+                        format!(
+                            "{what}: {attr}=\"{}\" is {why}",
+                            n.attribute(attr).unwrap_or("").trim()
+                        ),
+                    ));
                 }
             }
         }
@@ -218,7 +248,9 @@ fn bounds(n: roxmltree::Node, what: &str, ty: &str, inherited: Option<&Bounds>) 
         }
         return Ok(Bounds::Float(min, max));
     }
-    let Some((lo, hi)) = Type3::parse(base).and_then(Type3::range).filter(|_| base != "Enumeration") else {
+    let Some((lo, hi)) =
+        Type3::parse(base).and_then(Type3::range).filter(|_| base != "Enumeration")
+    else {
         return Ok(Bounds::None);
     };
     let mut m = [None, None];
@@ -229,7 +261,10 @@ fn bounds(n: roxmltree::Node, what: &str, ty: &str, inherited: Option<&Bounds>) 
         }
         if let Some(&x) = vals.first() {
             if x < lo || x > hi {
-                return Err(err(n, format!("{what}: {attr}=\"{x}\" is outside the range of {base} ({lo} to {hi})")));
+                return Err(err(
+                    n,
+                    format!("{what}: {attr}=\"{x}\" is outside the range of {base} ({lo} to {hi})"),
+                ));
             }
             m[k] = Some(x);
         }
@@ -258,19 +293,39 @@ fn check_start(n: roxmltree::Node, what: &str, tag: &str, b: &Bounds) -> Result<
                 }
                 if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
                     let bound = |b: &Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
-                    return Err(err(n, format!("{what}: start = {x} is outside its min and max ({} to {})", bound(min), bound(max))));
+                    return Err(err(
+                        n,
+                        format!(
+                            "{what}: start = {x} is outside its min and max ({} to {})",
+                            bound(min),
+                            bound(max)
+                        ),
+                    ));
                 }
             }
         }
         Bounds::Int(min, max) => {
-            let (lo, hi) = Type3::parse(tag).and_then(Type3::range).unwrap_or((i128::MIN, i128::MAX));
+            let (lo, hi) =
+                Type3::parse(tag).and_then(Type3::range).unwrap_or((i128::MIN, i128::MAX));
             for x in int_values(n, what, "start")? {
                 if x < lo || x > hi {
-                    return Err(err(n, format!("{what}: start=\"{x}\" is outside the range of {tag} ({lo} to {hi})")));
+                    return Err(err(
+                        n,
+                        format!(
+                            "{what}: start=\"{x}\" is outside the range of {tag} ({lo} to {hi})"
+                        ),
+                    ));
                 }
                 if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
                     let bound = |b: &Option<i128>| b.map_or("none".to_string(), |b| b.to_string());
-                    return Err(err(n, format!("{what}: start = {x} is outside its min and max ({} to {})", bound(min), bound(max))));
+                    return Err(err(
+                        n,
+                        format!(
+                            "{what}: start = {x} is outside its min and max ({} to {})",
+                            bound(min),
+                            bound(max)
+                        ),
+                    ));
                 }
             }
         }
@@ -288,7 +343,9 @@ fn check_start(n: roxmltree::Node, what: &str, tag: &str, b: &Bounds) -> Result<
 pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, TypeMap)> {
     let root = doc.root_element();
     let need = |n: roxmltree::Node, a: &str| {
-        n.attribute(a).map(str::to_string).ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
+        n.attribute(a)
+            .map(str::to_string)
+            .ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
     };
     let fmi_version = need(root, "fmiVersion")?;
     if !is_fmi_3_0(fmi_version.trim()) {
@@ -298,12 +355,17 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
         ));
     }
     if root.tag_name().name() != "fmiModelDescription" {
-        return Err(err(root, format!("the root element is <{}>, not <fmiModelDescription>", root.tag_name().name())));
+        return Err(err(
+            root,
+            format!("the root element is <{}>, not <fmiModelDescription>", root.tag_name().name()),
+        ));
     }
     check_elements(root)?;
     // The simple types' bounds, by name, for the variables that declare them.
     let mut declared = std::collections::HashMap::new();
-    if let Some(td) = root.children().find(|c| c.is_element() && c.tag_name().name() == "TypeDefinitions") {
+    if let Some(td) =
+        root.children().find(|c| c.is_element() && c.tag_name().name() == "TypeDefinitions")
+    {
         for t in td.children().filter(|c| c.is_element()) {
             let tname = need(t, "name")?;
             let what = format!("<{} name=\"{tname}\">", t.tag_name().name());
@@ -313,19 +375,27 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
     }
     let model_name = need(root, "modelName")?;
     let guid = need(root, "instantiationToken")?;
-    let child = |name: &str| root.children().find(|c| c.is_element() && c.tag_name().name() == name);
+    let child =
+        |name: &str| root.children().find(|c| c.is_element() && c.tag_name().name() == name);
     let co_simulation = match child("CoSimulation") {
         Some(cs) => {
             let flag = |a: &str| cs.attribute(a).is_some_and(|v| v.trim() == "true");
             if flag("needsExecutionTool") {
-                return Err(err(cs, "the FMU needs its execution tool, which rampsim does not provide".into()));
+                return Err(err(
+                    cs,
+                    "the FMU needs its execution tool, which rampsim does not provide".into(),
+                ));
             }
             Some(CoSimulation {
                 model_identifier: need(cs, "modelIdentifier")?,
-                can_handle_variable_communication_step_size: flag("canHandleVariableCommunicationStepSize"),
+                can_handle_variable_communication_step_size: flag(
+                    "canHandleVariableCommunicationStepSize",
+                ),
                 can_get_and_set_fmu_state: flag("canGetAndSetFMUState"),
                 can_serialize_fmu_state: flag("canSerializeFMUState"),
-                can_be_instantiated_only_once_per_process: flag("canBeInstantiatedOnlyOncePerProcess"),
+                can_be_instantiated_only_once_per_process: flag(
+                    "canBeInstantiatedOnlyOncePerProcess",
+                ),
                 ..Default::default()
             })
         }
@@ -344,7 +414,10 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
     let mut types = TypeMap::new();
     let mut names = std::collections::HashMap::new();
     let Some(mv) = child("ModelVariables") else {
-        return Err(Error::ModelDescription { line: None, msg: "there is no <ModelVariables>".into() });
+        return Err(Error::ModelDescription {
+            line: None,
+            msg: "there is no <ModelVariables>".into(),
+        });
     };
     let mut refs = std::collections::HashMap::new();
     let mut independent: Option<(String, usize)> = None;
@@ -362,7 +435,10 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
         // The byte position of the first declaration; its line is counted only on error.
         if let Some(first) = names.insert(name.clone(), v.range().start) {
             let first = doc.text_pos_at(first).row;
-            return Err(err(v, format!("variable \"{name}\" is declared twice (first at line {first})")));
+            return Err(err(
+                v,
+                format!("variable \"{name}\" is declared twice (first at line {first})"),
+            ));
         }
         // FMI 3.0 §2.4.7: a value reference is unique among all variables (aliases are
         // <Alias> elements of one variable).
@@ -398,21 +474,36 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
                 unsupported = Some("a structural parameter (set in configuration mode, which rampsim does not enter)".to_string());
                 Some(Causality::Parameter)
             }
-            Some(c) => {
-                Some(Causality::parse(c).ok_or_else(|| err(v, format!("variable \"{name}\": causality \"{c}\" is not an FMI 3.0 causality")))?)
-            }
+            Some(c) => Some(Causality::parse(c).ok_or_else(|| {
+                err(
+                    v,
+                    format!("variable \"{name}\": causality \"{c}\" is not an FMI 3.0 causality"),
+                )
+            })?),
         };
         let variability = match schema("variability") {
-            Some(x) => Some(Variability::parse(x).ok_or_else(|| err(v, format!("variable \"{name}\": variability \"{x}\" is unknown")))?),
-            None => Some(if tag.starts_with("Float") { Variability::Continuous } else { Variability::Discrete }),
+            Some(x) => Some(Variability::parse(x).ok_or_else(|| {
+                err(v, format!("variable \"{name}\": variability \"{x}\" is unknown"))
+            })?),
+            None => Some(if tag.starts_with("Float") {
+                Variability::Continuous
+            } else {
+                Variability::Discrete
+            }),
         };
         let initial = match schema("initial") {
-            Some(x) => Some(Initial::parse(x).ok_or_else(|| err(v, format!("variable \"{name}\": initial \"{x}\" is unknown")))?),
+            Some(x) => Some(Initial::parse(x).ok_or_else(|| {
+                err(v, format!("variable \"{name}\": initial \"{x}\" is unknown"))
+            })?),
             None => None,
         };
-        let dims = v.children().filter(|c| c.is_element() && c.tag_name().name() == "Dimension").count();
+        let dims =
+            v.children().filter(|c| c.is_element() && c.tag_name().name() == "Dimension").count();
         if dims > 0 {
-            unsupported = Some(format!("an array ({dims} dimension{}); rampsim exchanges scalars", if dims == 1 { "" } else { "s" }));
+            unsupported = Some(format!(
+                "an array ({dims} dimension{}); rampsim exchanges scalars",
+                if dims == 1 { "" } else { "s" }
+            ));
         }
         let mut sv = ScalarVariable {
             name: name.clone(),
@@ -439,9 +530,14 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
                     start: float_attr(v, "start")?,
                 })
             }
-            Some(Type3::Boolean) => sv.boolean = Some(BoolAttrs { start: v.attribute("start").map(str::to_string) }),
+            Some(Type3::Boolean) => {
+                sv.boolean = Some(BoolAttrs { start: v.attribute("start").map(str::to_string) })
+            }
             Some(Type3::String) => {
-                let start = v.children().find(|c| c.is_element() && c.tag_name().name() == "Start").and_then(|s| s.attribute("value"));
+                let start = v
+                    .children()
+                    .find(|c| c.is_element() && c.tag_name().name() == "Start")
+                    .and_then(|s| s.attribute("value"));
                 sv.string = Some(StrAttrs { declared_type: None, start: start.map(str::to_string) })
             }
             Some(_) => {
@@ -502,7 +598,10 @@ mod tests {
     fn refused(xml: &str) -> (String, Option<usize>) {
         match read(xml) {
             Err(Error::ModelDescription { line, msg }) => (msg, line),
-            other => panic!("not refused as a model description: {:?}", other.map(|(md, _)| md.model_name)),
+            other => panic!(
+                "not refused as a model description: {:?}",
+                other.map(|(md, _)| md.model_name)
+            ),
         }
     }
 
@@ -528,7 +627,8 @@ mod tests {
             read(xml).expect("an FMI 3.0 description");
         }
         for v in ["3.0", "3.0.2", "3.0-beta.2", "3.0.1-rc.1"] {
-            read(&TYPES.replacen(r#"fmiVersion="3.0""#, &format!(r#"fmiVersion="{v}""#), 1)).expect(v);
+            read(&TYPES.replacen(r#"fmiVersion="3.0""#, &format!(r#"fmiVersion="{v}""#), 1))
+                .expect(v);
         }
     }
 
@@ -536,7 +636,8 @@ mod tests {
     fn another_fmi_version_than_3_0_is_refused() {
         // Regression: fmiVersion="3.1" was read as FMI 3.0.
         for v in ["3.1", "3.10", "3", "3.0.x", "3.0.1.2"] {
-            let (msg, line) = refused(&TYPES.replacen(r#"fmiVersion="3.0""#, &format!(r#"fmiVersion="{v}""#), 1));
+            let (msg, line) =
+                refused(&TYPES.replacen(r#"fmiVersion="3.0""#, &format!(r#"fmiVersion="{v}""#), 1));
             assert_eq!(msg, format!("<fmiModelDescription> fmiVersion=\"{v}\" is not FMI 3.0 (3.0 or 3.0.x); rampsim reads FMI 2.0 and FMI 3.0"));
             assert_eq!(line, Some(2));
         }
@@ -545,7 +646,11 @@ mod tests {
     #[test]
     fn elements_fmi_3_0_does_not_define_are_refused_with_their_line() {
         let cases = [
-            (r#"  <DefaultExperiment"#, r#"  <Extras/><DefaultExperiment"#, "<Extras> is not an element FMI 3.0 defines in <fmiModelDescription>"),
+            (
+                r#"  <DefaultExperiment"#,
+                r#"  <Extras/><DefaultExperiment"#,
+                "<Extras> is not an element FMI 3.0 defines in <fmiModelDescription>",
+            ),
             (
                 r#"<Int8 name="i8_in" valueReference="7" causality="input" variability="discrete" start="0"/>"#,
                 r#"<Int8 name="i8_in" valueReference="7" causality="input" variability="discrete" start="0"><Start value="1"/></Int8>"#,
@@ -575,8 +680,12 @@ mod tests {
 
     #[test]
     fn a_value_reference_of_two_variables_and_a_second_independent_variable_are_refused() {
-        let to = r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous"/>"#;
-        let xml = edited(r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous"/>"#, to);
+        let to =
+            r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous"/>"#;
+        let xml = edited(
+            r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous"/>"#,
+            to,
+        );
         let (msg, line) = refused(&xml);
         assert_eq!(
             msg,
@@ -594,7 +703,9 @@ mod tests {
             r#"<Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>"#,
             r#"<Int32 name="time" valueReference="0" causality="independent" variability="discrete"/>"#,
         );
-        assert!(refused(&xml).0.contains("the independent variable is a Float32 or Float64 without a start"));
+        assert!(refused(&xml)
+            .0
+            .contains("the independent variable is a Float32 or Float64 without a start"));
     }
 
     #[test]
@@ -635,13 +746,25 @@ mod tests {
         let types = r#"  <TypeDefinitions><Float64Type name="Angle" min="1" max="0"/><Int16Type name="Small" min="0" max="9"/></TypeDefinitions>
   <ModelVariables>"#;
         let xml = edited("  <ModelVariables>", types);
-        assert_eq!(refused(&xml), ("<Float64Type name=\"Angle\">: min = 1 is above max = 0".to_string(), Some(line_of(&xml, "Angle"))));
-        let xml = edited("  <ModelVariables>", &types.replace(r#"min="1" max="0""#, r#"min="0" max="1""#));
+        assert_eq!(
+            refused(&xml),
+            (
+                "<Float64Type name=\"Angle\">: min = 1 is above max = 0".to_string(),
+                Some(line_of(&xml, "Angle"))
+            )
+        );
+        let xml = edited(
+            "  <ModelVariables>",
+            &types.replace(r#"min="1" max="0""#, r#"min="0" max="1""#),
+        );
         let xml = xml.replacen(
             r#"<UInt16 name="u16_in" valueReference="9" causality="input" variability="discrete" start="0"/>"#,
             r#"<Int16 name="u16_in" valueReference="9" causality="input" variability="discrete" declaredType="Small" start="10"/>"#,
             1,
         );
-        assert_eq!(refused(&xml).0, "<Int16 name=\"u16_in\">: start = 10 is outside its min and max (0 to 9)");
+        assert_eq!(
+            refused(&xml).0,
+            "<Int16 name=\"u16_in\">: start = 10 is outside its min and max (0 to 9)"
+        );
     }
 }

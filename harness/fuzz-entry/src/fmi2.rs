@@ -8,7 +8,10 @@
 //! fmi2DoStep outside step mode or with a step size that is not positive and finite.
 
 use crate::calls::{assert_finite, Input, Log, Model, DISCARD, ERROR, OK};
-use fmi2_abi::{fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2String, fmi2ValueReference};
+use fmi2_abi::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2String, fmi2ValueReference,
+};
 use fmi2_abi::{LogSink, LogSinkFn};
 use fmi2_export::Model as _;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -21,7 +24,12 @@ use extremum_seeking as _;
 extern "C" {
     fn fmi2GetTypesPlatform() -> *const c_char;
     fn fmi2GetVersion() -> *const c_char;
-    fn fmi2SetDebugLogging(c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> c_int;
+    fn fmi2SetDebugLogging(
+        c: fmi2Component,
+        on: fmi2Boolean,
+        n: usize,
+        cats: *const fmi2String,
+    ) -> c_int;
     fn fmi2Instantiate(
         name: fmi2String,
         ty: c_int,
@@ -32,25 +40,82 @@ extern "C" {
         logging: fmi2Boolean,
     ) -> fmi2Component;
     fn fmi2FreeInstance(c: fmi2Component);
-    fn fmi2SetupExperiment(c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> c_int;
+    fn fmi2SetupExperiment(
+        c: fmi2Component,
+        td: fmi2Boolean,
+        tol: fmi2Real,
+        t0: fmi2Real,
+        sd: fmi2Boolean,
+        t1: fmi2Real,
+    ) -> c_int;
     fn fmi2EnterInitializationMode(c: fmi2Component) -> c_int;
     fn fmi2ExitInitializationMode(c: fmi2Component) -> c_int;
     fn fmi2Terminate(c: fmi2Component) -> c_int;
     fn fmi2Reset(c: fmi2Component) -> c_int;
-    fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> c_int;
-    fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> c_int;
-    fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> c_int;
-    fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> c_int;
-    fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> c_int;
-    fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> c_int;
-    fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> c_int;
-    fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> c_int;
+    fn fmi2GetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2Real,
+    ) -> c_int;
+    fn fmi2GetInteger(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2Integer,
+    ) -> c_int;
+    fn fmi2GetBoolean(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2Boolean,
+    ) -> c_int;
+    fn fmi2GetString(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *mut fmi2String,
+    ) -> c_int;
+    fn fmi2SetReal(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Real,
+    ) -> c_int;
+    fn fmi2SetInteger(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Integer,
+    ) -> c_int;
+    fn fmi2SetBoolean(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2Boolean,
+    ) -> c_int;
+    fn fmi2SetString(
+        c: fmi2Component,
+        vr: *const fmi2ValueReference,
+        n: usize,
+        v: *const fmi2String,
+    ) -> c_int;
     fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int;
     fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> c_int;
     fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> c_int;
     fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, n: *mut usize) -> c_int;
-    fn fmi2SerializeFMUstate(c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, n: usize) -> c_int;
-    fn fmi2DeSerializeFMUstate(c: fmi2Component, b: *const fmi2Byte, n: usize, s: *mut fmi2FMUstate) -> c_int;
+    fn fmi2SerializeFMUstate(
+        c: fmi2Component,
+        s: fmi2FMUstate,
+        b: *mut fmi2Byte,
+        n: usize,
+    ) -> c_int;
+    fn fmi2DeSerializeFMUstate(
+        c: fmi2Component,
+        b: *const fmi2Byte,
+        n: usize,
+        s: *mut fmi2FMUstate,
+    ) -> c_int;
     fn fmi2GetDirectionalDerivative(
         c: fmi2Component,
         u: *const fmi2ValueReference,
@@ -76,7 +141,13 @@ const MAX_STEPS: usize = 16;
 const SLOTS: usize = 4;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 
-unsafe extern "C" fn sink(ctx: *mut c_void, _instance: *const c_char, status: c_int, _category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn sink(
+    ctx: *mut c_void,
+    _instance: *const c_char,
+    status: c_int,
+    _category: *const c_char,
+    message: *const c_char,
+) {
     if ctx.is_null() || message.is_null() {
         return;
     }
@@ -130,7 +201,12 @@ pub fn fmi2_calls(data: &[u8]) {
         time: 0.0,
         slots: [Slot { state: null_mut(), carries: Model::Unknown }; SLOTS],
         serialized: Vec::new(),
-        reals: info.variables.iter().filter(|v| v.ty == fmi2_export::VarType::Real).map(|v| v.vr).collect(),
+        reals: info
+            .variables
+            .iter()
+            .filter(|v| v.ty == fmi2_export::VarType::Real)
+            .map(|v| v.vr)
+            .collect(),
         nvars: info.variables.len() as u32,
         guid: CString::new(info.guid.as_str()).unwrap_or_default(),
         log,
@@ -159,7 +235,9 @@ impl Driver {
     fn instantiate_good(&mut self) {
         let name = c"fuzz";
         // SAFETY: valid strings and callbacks that outlive the instance.
-        self.c = unsafe { fmi2Instantiate(name.as_ptr(), 1, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0) };
+        self.c = unsafe {
+            fmi2Instantiate(name.as_ptr(), 1, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0)
+        };
         assert!(!self.c.is_null(), "fmi2Instantiate with the right GUID failed: {}", self.log.last);
         self.model = Model::Instantiated;
         self.time = 0.0;
@@ -201,7 +279,10 @@ impl Driver {
             // SAFETY: a live instance; a writable real.
             let st = unsafe { fmi2GetRealStatus(self.c, LAST_SUCCESSFUL_TIME, &mut t) };
             if st == OK {
-                assert!(t.is_finite(), "fmi2GetRealStatus(fmi2LastSuccessfulTime) returned OK with {t}");
+                assert!(
+                    t.is_finite(),
+                    "fmi2GetRealStatus(fmi2LastSuccessfulTime) returned OK with {t}"
+                );
                 self.time = t;
             } else {
                 self.model = self.model.after(st, self.model);
@@ -213,7 +294,8 @@ impl Driver {
     fn read_all_reals(&mut self) {
         let mut v = vec![0.0; self.reals.len()];
         // SAFETY: a live instance; arrays of the length passed.
-        let st = unsafe { fmi2GetReal(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr()) };
+        let st =
+            unsafe { fmi2GetReal(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr()) };
         if st == OK {
             assert_finite("fmi2GetReal after fmi2DoStep", &self.reals, &v, &self.log);
         }
@@ -239,19 +321,37 @@ impl Driver {
             0 => {
                 self.free_instance();
                 let name = input.string();
-                let guid = if input.byte() & 3 == 0 { input.string() } else { Some(self.guid.clone()) };
+                let guid =
+                    if input.byte() & 3 == 0 { input.string() } else { Some(self.guid.clone()) };
                 let res = input.string();
                 let ty = c_int::from(input.byte() % 3);
-                let callbacks: *const fmi2CallbackFunctions = if input.byte() == 0xff { null() } else { &*self.callbacks };
+                let callbacks: *const fmi2CallbackFunctions =
+                    if input.byte() == 0xff { null() } else { &*self.callbacks };
                 let ptr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
                 // SAFETY: NULL or valid strings; NULL or callbacks that outlive the instance.
-                self.c = unsafe { fmi2Instantiate(ptr(&name), ty, ptr(&guid), ptr(&res), callbacks, 0, c_int::from(input.byte() & 1)) };
+                self.c = unsafe {
+                    fmi2Instantiate(
+                        ptr(&name),
+                        ty,
+                        ptr(&guid),
+                        ptr(&res),
+                        callbacks,
+                        0,
+                        c_int::from(input.byte() & 1),
+                    )
+                };
                 self.model = Model::Instantiated;
                 self.time = 0.0;
             }
             1 => self.free_instance(),
             2 => {
-                let (td, tol, t0, sd, t1) = (c_int::from(input.byte() & 1), input.real(), input.real(), c_int::from(input.byte() & 1), input.real());
+                let (td, tol, t0, sd, t1) = (
+                    c_int::from(input.byte() & 1),
+                    input.real(),
+                    input.real(),
+                    c_int::from(input.byte() & 1),
+                    input.real(),
+                );
                 // SAFETY: a live instance.
                 let st = unsafe { fmi2SetupExperiment(c, td, tol, t0, sd, t1) };
                 if st == OK {
@@ -302,7 +402,10 @@ impl Driver {
                 // SAFETY: arrays of `n` (or NULL).
                 let st = unsafe { fmi2SetReal(c, vr.as_ptr(), n, p) };
                 if st == OK {
-                    assert!(v.iter().all(|x| x.is_finite()), "fmi2SetReal accepted a non-finite value: {v:?}");
+                    assert!(
+                        v.iter().all(|x| x.is_finite()),
+                        "fmi2SetReal accepted a non-finite value: {v:?}"
+                    );
                 }
                 self.model = before.after(st, before);
             }
@@ -357,7 +460,8 @@ impl Driver {
                 let n = input.count();
                 let vr = self.vrs(input, n);
                 let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let v: Vec<fmi2String> = owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                let v: Vec<fmi2String> =
+                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
                 // SAFETY: arrays of `n` of NULL or valid strings.
                 let st = unsafe { fmi2SetString(c, vr.as_ptr(), n, v.as_ptr()) };
                 self.model = before.after(st, before);
@@ -387,7 +491,10 @@ impl Driver {
                 // SAFETY: NULL or a state of this model.
                 let st = unsafe { fmi2FreeFMUstate(c, &mut self.slots[i].state) };
                 if st == OK {
-                    assert!(self.slots[i].state.is_null(), "fmi2FreeFMUstate returned OK and left the state");
+                    assert!(
+                        self.slots[i].state.is_null(),
+                        "fmi2FreeFMUstate returned OK and left the state"
+                    );
                 }
                 self.model = before.after(st, before);
             }
@@ -403,7 +510,9 @@ impl Driver {
                     let len = if input.byte() == 0xff { n / 2 } else { n };
                     let mut buf = vec![0u8; len];
                     // SAFETY: a buffer of `len` bytes.
-                    let st = unsafe { fmi2SerializeFMUstate(c, slot.state, buf.as_mut_ptr() as *mut fmi2Byte, len) };
+                    let st = unsafe {
+                        fmi2SerializeFMUstate(c, slot.state, buf.as_mut_ptr() as *mut fmi2Byte, len)
+                    };
                     if st == OK {
                         self.serialized = buf;
                     }
@@ -413,9 +522,15 @@ impl Driver {
             19 => {
                 let i = usize::from(input.byte()) % SLOTS;
                 let bytes = damaged(&self.serialized, input);
-                let (p, n) = if input.byte() == 0xff { (null(), bytes.len()) } else { (bytes.as_ptr(), bytes.len()) };
+                let (p, n) = if input.byte() == 0xff {
+                    (null(), bytes.len())
+                } else {
+                    (bytes.as_ptr(), bytes.len())
+                };
                 // SAFETY: `n` readable bytes (or NULL); NULL or a state of this model.
-                let st = unsafe { fmi2DeSerializeFMUstate(c, p as *const fmi2Byte, n, &mut self.slots[i].state) };
+                let st = unsafe {
+                    fmi2DeSerializeFMUstate(c, p as *const fmi2Byte, n, &mut self.slots[i].state)
+                };
                 if st == OK {
                     self.slots[i].carries = Model::Unknown;
                 }
@@ -426,7 +541,11 @@ impl Driver {
                     return;
                 }
                 *steps += 1;
-                let (t, h) = if op == 25 { (self.time, 0.1 * f64::from(1 + input.byte() % 20)) } else { (self.time_arg(input), input.real()) };
+                let (t, h) = if op == 25 {
+                    (self.time, 0.1 * f64::from(1 + input.byte() % 20))
+                } else {
+                    (self.time_arg(input), input.real())
+                };
                 // SAFETY: a live instance.
                 let st = unsafe { fmi2DoStep(c, t, h, c_int::from(input.byte() & 1)) };
                 if st == OK || st == DISCARD || st == 1 {
@@ -435,7 +554,10 @@ impl Driver {
                         "fmi2DoStep returned {st} in state {before:?} (last log line: {})",
                         self.log.last
                     );
-                    assert!(h > 0.0 && h.is_finite() && t.is_finite(), "fmi2DoStep returned {st} for t = {t}, h = {h}");
+                    assert!(
+                        h > 0.0 && h.is_finite() && t.is_finite(),
+                        "fmi2DoStep returned {st} for t = {t}, h = {h}"
+                    );
                 }
                 self.model = match st {
                     DISCARD => Model::StepFailed,
@@ -453,12 +575,16 @@ impl Driver {
                     0 => {
                         let mut v = 0;
                         // SAFETY: NULL or a writable value.
-                        unsafe { fmi2GetStatus(c, kind, if null_out { null_mut() } else { &mut v }) }
+                        unsafe {
+                            fmi2GetStatus(c, kind, if null_out { null_mut() } else { &mut v })
+                        }
                     }
                     1 => {
                         let mut v = 0.0;
                         // SAFETY: NULL or a writable value.
-                        let st = unsafe { fmi2GetRealStatus(c, kind, if null_out { null_mut() } else { &mut v }) };
+                        let st = unsafe {
+                            fmi2GetRealStatus(c, kind, if null_out { null_mut() } else { &mut v })
+                        };
                         if st == OK {
                             assert!(v.is_finite(), "fmi2GetRealStatus returned OK with {v}");
                         }
@@ -467,17 +593,31 @@ impl Driver {
                     2 => {
                         let mut v = 0;
                         // SAFETY: NULL or a writable value.
-                        unsafe { fmi2GetIntegerStatus(c, kind, if null_out { null_mut() } else { &mut v }) }
+                        unsafe {
+                            fmi2GetIntegerStatus(
+                                c,
+                                kind,
+                                if null_out { null_mut() } else { &mut v },
+                            )
+                        }
                     }
                     3 => {
                         let mut v = 0;
                         // SAFETY: NULL or a writable value.
-                        unsafe { fmi2GetBooleanStatus(c, kind, if null_out { null_mut() } else { &mut v }) }
+                        unsafe {
+                            fmi2GetBooleanStatus(
+                                c,
+                                kind,
+                                if null_out { null_mut() } else { &mut v },
+                            )
+                        }
                     }
                     _ => {
                         let mut v: fmi2String = null();
                         // SAFETY: NULL or a writable value.
-                        unsafe { fmi2GetStringStatus(c, kind, if null_out { null_mut() } else { &mut v }) }
+                        unsafe {
+                            fmi2GetStringStatus(c, kind, if null_out { null_mut() } else { &mut v })
+                        }
                     }
                 };
                 self.model = before.after(st, before);
@@ -485,7 +625,8 @@ impl Driver {
             22 => {
                 let n = input.count();
                 let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let cats: Vec<fmi2String> = owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                let cats: Vec<fmi2String> =
+                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
                 let p = if null_array(input) { null() } else { cats.as_ptr() };
                 // SAFETY: `n` NULL or valid strings (or a NULL array).
                 let st = unsafe { fmi2SetDebugLogging(c, c_int::from(input.byte() & 1), n, p) };
@@ -499,7 +640,17 @@ impl Driver {
                     let (u, z, du) = ([0u32], [11u32], [1.0]);
                     let mut dz = [0.0];
                     // SAFETY: arrays of one.
-                    unsafe { fmi2GetDirectionalDerivative(c, u.as_ptr(), 1, z.as_ptr(), 1, du.as_ptr(), dz.as_mut_ptr()) }
+                    unsafe {
+                        fmi2GetDirectionalDerivative(
+                            c,
+                            u.as_ptr(),
+                            1,
+                            z.as_ptr(),
+                            1,
+                            du.as_ptr(),
+                            dz.as_mut_ptr(),
+                        )
+                    }
                 };
                 assert!(st >= ERROR, "an unsupported function returned {st}");
                 self.model = before.after(st, before);

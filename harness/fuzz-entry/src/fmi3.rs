@@ -11,7 +11,10 @@
 
 use crate::calls::{assert_finite, Input, Log, Model, ERROR, OK};
 use fmi2_export::Model as _;
-use fmi3_export::{Fmi3Boolean as B, Fmi3Byte, Fmi3FmuState, Fmi3Instance as I, Fmi3InstanceEnvironment, Fmi3Status as S, Fmi3String};
+use fmi3_export::{
+    Fmi3Boolean as B, Fmi3Byte, Fmi3FmuState, Fmi3Instance as I, Fmi3InstanceEnvironment,
+    Fmi3Status as S, Fmi3String,
+};
 use fmi3_export::{Fmi3LogMessageCallback, Fmi3ValueReference as VR};
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
@@ -45,11 +48,27 @@ extern "C" {
         log: Fmi3LogMessageCallback,
     ) -> I;
     fn fmi3FreeInstance(c: I);
-    fn fmi3EnterInitializationMode(c: I, tol_defined: B, tol: f64, start: f64, stop_defined: B, stop: f64) -> S;
+    fn fmi3EnterInitializationMode(
+        c: I,
+        tol_defined: B,
+        tol: f64,
+        start: f64,
+        stop_defined: B,
+        stop: f64,
+    ) -> S;
     fn fmi3ExitInitializationMode(c: I) -> S;
     fn fmi3Terminate(c: I) -> S;
     fn fmi3Reset(c: I) -> S;
-    fn fmi3DoStep(c: I, t: f64, h: f64, no_set_prior: B, event: *mut B, terminate: *mut B, early: *mut B, last: *mut f64) -> S;
+    fn fmi3DoStep(
+        c: I,
+        t: f64,
+        h: f64,
+        no_set_prior: B,
+        event: *mut B,
+        terminate: *mut B,
+        early: *mut B,
+        last: *mut f64,
+    ) -> S;
     fn fmi3GetFloat64(c: I, vr: *const VR, n: usize, v: *mut f64, nv: usize) -> S;
     fn fmi3SetFloat64(c: I, vr: *const VR, n: usize, v: *const f64, nv: usize) -> S;
     fn fmi3GetInt32(c: I, vr: *const VR, n: usize, v: *mut i32, nv: usize) -> S;
@@ -60,7 +79,14 @@ extern "C" {
     fn fmi3SetString(c: I, vr: *const VR, n: usize, v: *const Fmi3String, nv: usize) -> S;
     fn fmi3GetFloat32(c: I, vr: *const VR, n: usize, v: *mut f32, nv: usize) -> S;
     fn fmi3SetUInt64(c: I, vr: *const VR, n: usize, v: *const u64, nv: usize) -> S;
-    fn fmi3GetBinary(c: I, vr: *const VR, n: usize, sizes: *mut usize, v: *mut *const u8, nv: usize) -> S;
+    fn fmi3GetBinary(
+        c: I,
+        vr: *const VR,
+        n: usize,
+        sizes: *mut usize,
+        v: *mut *const u8,
+        nv: usize,
+    ) -> S;
     fn fmi3GetClock(c: I, vr: *const VR, n: usize, v: *mut B) -> S;
     fn fmi3GetFMUState(c: I, s: *mut Fmi3FmuState) -> S;
     fn fmi3SetFMUState(c: I, s: Fmi3FmuState) -> S;
@@ -80,7 +106,12 @@ const SLOTS: usize = 4;
 /// The FMI 3.0 description's time variable.
 const TIME_VR: u32 = 1_000_000_000;
 
-unsafe extern "C" fn log_message(env: Fmi3InstanceEnvironment, status: S, _category: Fmi3String, message: Fmi3String) {
+unsafe extern "C" fn log_message(
+    env: Fmi3InstanceEnvironment,
+    status: S,
+    _category: Fmi3String,
+    message: Fmi3String,
+) {
     if env.is_null() || message.is_null() {
         return;
     }
@@ -118,7 +149,13 @@ pub fn fmi3_calls(data: &[u8]) {
         time: 0.0,
         slots: [Slot { state: null_mut(), carries: Model::Unknown }; SLOTS],
         serialized: Vec::new(),
-        reals: info.variables.iter().filter(|v| v.ty == fmi2_export::VarType::Real).map(|v| v.vr).chain([TIME_VR]).collect(),
+        reals: info
+            .variables
+            .iter()
+            .filter(|v| v.ty == fmi2_export::VarType::Real)
+            .map(|v| v.vr)
+            .chain([TIME_VR])
+            .collect(),
         nvars: info.variables.len() as u32,
         token: CString::new(info.guid.as_str()).unwrap_or_default(),
         log: Box::new(Log::default()),
@@ -148,9 +185,26 @@ impl Driver {
         let env = self.env();
         // SAFETY: valid strings; an environment and a callback that outlive the instance.
         self.c = unsafe {
-            fmi3InstantiateCoSimulation(c"fuzz".as_ptr(), self.token.as_ptr(), null(), 0, 0, 0, 0, null(), 0, env, Some(log_message), null())
+            fmi3InstantiateCoSimulation(
+                c"fuzz".as_ptr(),
+                self.token.as_ptr(),
+                null(),
+                0,
+                0,
+                0,
+                0,
+                null(),
+                0,
+                env,
+                Some(log_message),
+                null(),
+            )
         };
-        assert!(!self.c.is_null(), "fmi3InstantiateCoSimulation with the right token failed: {}", self.log.last);
+        assert!(
+            !self.c.is_null(),
+            "fmi3InstantiateCoSimulation with the right token failed: {}",
+            self.log.last
+        );
         self.model = Model::Instantiated;
         self.time = 0.0;
     }
@@ -197,7 +251,9 @@ impl Driver {
     fn read_all_reals(&mut self) {
         let mut v = vec![0.0; self.reals.len()];
         // SAFETY: a live instance; arrays of the lengths passed.
-        let st = unsafe { fmi3GetFloat64(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr(), v.len()) };
+        let st = unsafe {
+            fmi3GetFloat64(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr(), v.len())
+        };
         if st == OK {
             assert_finite("fmi3GetFloat64 after fmi3DoStep", &self.reals, &v, &self.log);
         }
@@ -229,17 +285,29 @@ impl Driver {
             0 => {
                 self.free_instance();
                 let name = input.string();
-                let token = if input.byte() & 3 == 0 { input.string() } else { Some(self.token.clone()) };
+                let token =
+                    if input.byte() & 3 == 0 { input.string() } else { Some(self.token.clone()) };
                 let res = input.string();
                 let flags = input.byte();
                 let ptr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
                 let env = if flags & 0x40 != 0 { null_mut() } else { self.env() };
-                let log: Fmi3LogMessageCallback = if flags & 0x80 != 0 { None } else { Some(log_message) };
+                let log: Fmi3LogMessageCallback =
+                    if flags & 0x80 != 0 { None } else { Some(log_message) };
                 let required = [input.vr(self.nvars)];
                 let n_required = usize::from(input.byte() % 2);
                 self.c = if flags & 0x20 != 0 {
                     // SAFETY: NULL or valid strings; the environment and callback outlive the instance.
-                    unsafe { fmi3InstantiateModelExchange(ptr(&name), ptr(&token), ptr(&res), 0, flags & 1, env, log) }
+                    unsafe {
+                        fmi3InstantiateModelExchange(
+                            ptr(&name),
+                            ptr(&token),
+                            ptr(&res),
+                            0,
+                            flags & 1,
+                            env,
+                            log,
+                        )
+                    }
                 } else {
                     // SAFETY: as above; `required` holds `n_required` references.
                     unsafe {
@@ -264,7 +332,8 @@ impl Driver {
             }
             1 => self.free_instance(),
             2 => {
-                let (td, tol, t0, sd, t1) = (input.byte() & 1, input.real(), input.real(), input.byte() & 1, input.real());
+                let (td, tol, t0, sd, t1) =
+                    (input.byte() & 1, input.real(), input.real(), input.byte() & 1, input.real());
                 // SAFETY: a live instance.
                 let st = unsafe { fmi3EnterInitializationMode(c, td, tol, t0, sd, t1) };
                 if st == OK {
@@ -310,7 +379,10 @@ impl Driver {
                 // SAFETY: `n` references, `nv` values.
                 let st = unsafe { fmi3SetFloat64(c, vr.as_ptr(), n, v.as_ptr(), nv) };
                 if st == OK {
-                    assert!(v.iter().all(|x| x.is_finite()), "fmi3SetFloat64 accepted a non-finite value: {v:?}");
+                    assert!(
+                        v.iter().all(|x| x.is_finite()),
+                        "fmi3SetFloat64 accepted a non-finite value: {v:?}"
+                    );
                 }
                 self.model = before.after(st, before);
             }
@@ -372,7 +444,8 @@ impl Driver {
                 let vr = self.vrs(input, n);
                 let nv = Self::nv(input, n);
                 let owned: Vec<Option<CString>> = (0..nv).map(|_| input.string()).collect();
-                let v: Vec<Fmi3String> = owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                let v: Vec<Fmi3String> =
+                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
                 // SAFETY: `n` references, `nv` NULL or valid strings.
                 let st = unsafe { fmi3SetString(c, vr.as_ptr(), n, v.as_ptr(), nv) };
                 self.model = before.after(st, before);
@@ -394,7 +467,9 @@ impl Driver {
                     2 => {
                         let (mut sizes, mut v) = (vec![0usize; n], vec![null(); n]);
                         // SAFETY: arrays of `n`.
-                        unsafe { fmi3GetBinary(c, vr.as_ptr(), n, sizes.as_mut_ptr(), v.as_mut_ptr(), n) }
+                        unsafe {
+                            fmi3GetBinary(c, vr.as_ptr(), n, sizes.as_mut_ptr(), v.as_mut_ptr(), n)
+                        }
                     }
                     _ => {
                         let mut v = vec![0u8; n];
@@ -431,7 +506,10 @@ impl Driver {
                 // SAFETY: NULL or a state of this model.
                 let st = unsafe { fmi3FreeFMUState(c, &mut self.slots[i].state) };
                 if st == OK {
-                    assert!(self.slots[i].state.is_null(), "fmi3FreeFMUState returned OK and left the state");
+                    assert!(
+                        self.slots[i].state.is_null(),
+                        "fmi3FreeFMUState returned OK and left the state"
+                    );
                 }
                 self.model = before.after(st, before);
             }
@@ -458,7 +536,8 @@ impl Driver {
                 let bytes = crate::fmi2::damaged(&self.serialized, input);
                 let p = if input.byte() == 0xff { null() } else { bytes.as_ptr() };
                 // SAFETY: `len` readable bytes (or NULL); NULL or a state of this model.
-                let st = unsafe { fmi3DeserializeFMUState(c, p, bytes.len(), &mut self.slots[i].state) };
+                let st =
+                    unsafe { fmi3DeserializeFMUState(c, p, bytes.len(), &mut self.slots[i].state) };
                 if st == OK {
                     self.slots[i].carries = Model::Unknown;
                 }
@@ -478,18 +557,42 @@ impl Driver {
                 let null_out = input.byte() == 0xff;
                 let last_p: *mut f64 = if null_out { null_mut() } else { &mut last };
                 // SAFETY: a live instance; writable flags and time (or a NULL one).
-                let st = unsafe { fmi3DoStep(c, t, h, input.byte() & 1, &mut event, &mut terminate, &mut early, last_p) };
+                let st = unsafe {
+                    fmi3DoStep(
+                        c,
+                        t,
+                        h,
+                        input.byte() & 1,
+                        &mut event,
+                        &mut terminate,
+                        &mut early,
+                        last_p,
+                    )
+                };
                 if st < ERROR {
                     assert!(
                         matches!(before, Model::StepComplete | Model::Unknown),
                         "fmi3DoStep returned {st} in state {before:?} (last log line: {})",
                         self.log.last
                     );
-                    assert!(h > 0.0 && h.is_finite() && t.is_finite(), "fmi3DoStep returned {st} for t = {t}, h = {h}");
-                    assert!(last.is_finite(), "fmi3DoStep returned {st} with lastSuccessfulTime {last}");
-                    assert!(event == 0 && early == 0 && terminate <= 1, "fmi3DoStep's flags: {event} {early} {terminate}");
+                    assert!(
+                        h > 0.0 && h.is_finite() && t.is_finite(),
+                        "fmi3DoStep returned {st} for t = {t}, h = {h}"
+                    );
+                    assert!(
+                        last.is_finite(),
+                        "fmi3DoStep returned {st} with lastSuccessfulTime {last}"
+                    );
+                    assert!(
+                        event == 0 && early == 0 && terminate <= 1,
+                        "fmi3DoStep's flags: {event} {early} {terminate}"
+                    );
                 }
-                self.model = if st < ERROR && terminate == 1 { Model::StepFailed } else { before.after(st, Model::StepComplete) };
+                self.model = if st < ERROR && terminate == 1 {
+                    Model::StepFailed
+                } else {
+                    before.after(st, Model::StepComplete)
+                };
                 if st == OK {
                     self.read_all_reals();
                     self.sync_time();
@@ -498,7 +601,8 @@ impl Driver {
             21 => {
                 let n = input.count();
                 let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let cats: Vec<Fmi3String> = owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
+                let cats: Vec<Fmi3String> =
+                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
                 let p = if input.byte() == 0xff { null() } else { cats.as_ptr() };
                 // SAFETY: `n` NULL or valid strings (or a NULL array).
                 let st = unsafe { fmi3SetDebugLogging(c, input.byte() & 1, n, p) };
@@ -515,7 +619,9 @@ impl Driver {
                     _ => {
                         let mut n = 0usize;
                         // SAFETY: a live instance; a writable count.
-                        unsafe { fmi3GetNumberOfVariableDependencies(c, input.vr(self.nvars), &mut n) }
+                        unsafe {
+                            fmi3GetNumberOfVariableDependencies(c, input.vr(self.nvars), &mut n)
+                        }
                     }
                 };
                 assert!(st >= ERROR, "an entry point the model refuses returned {st}");

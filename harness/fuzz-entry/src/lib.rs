@@ -126,7 +126,10 @@ pub fn study(data: &[u8]) {
         ("plant.toml", include_str!("../../systems/plant.toml")),
         ("plant-es.toml", include_str!("../../systems/plant-es.toml")),
         ("plant-fins.toml", include_str!("../../systems/plant-fins.toml")),
-        ("plant-absorber-es.toml", include_str!("../../../studies/paper/systems/plant-absorber-es.toml")),
+        (
+            "plant-absorber-es.toml",
+            include_str!("../../../studies/paper/systems/plant-absorber-es.toml"),
+        ),
     ];
     static LAID_OUT: std::sync::Once = std::sync::Once::new();
     LAID_OUT.call_once(|| {
@@ -168,7 +171,11 @@ pub fn hydro(data: &[u8]) {
 fn scratch() -> &'static Path {
     static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = tempfile::Builder::new().prefix("fuzz-entry-").tempdir().map(|d| d.keep()).unwrap_or_else(|_| std::env::temp_dir());
+        let dir = tempfile::Builder::new()
+            .prefix("fuzz-entry-")
+            .tempdir()
+            .map(|d| d.keep())
+            .unwrap_or_else(|_| std::env::temp_dir());
         dir
     })
 }

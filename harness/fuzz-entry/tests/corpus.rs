@@ -10,8 +10,9 @@ fn fuzz_dir() -> PathBuf {
 }
 
 fn files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> =
-        std::fs::read_dir(dir).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_file()).collect()).unwrap_or_default();
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_file()).collect())
+        .unwrap_or_default();
     v.sort();
     v
 }
@@ -24,7 +25,11 @@ fn replay(target: &str) -> usize {
         for f in files(&fuzz_dir().join(kind).join(target)) {
             let data = std::fs::read(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
             if let Err(e) = std::panic::catch_unwind(|| entry(&data)) {
-                let msg = e.downcast_ref::<String>().cloned().or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+                let msg = e
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
                 panic!("{target}: {} fails: {msg}", f.display());
             }
             n += 1;
@@ -53,4 +58,17 @@ macro_rules! replays {
     };
 }
 
-replays!(model_description_fmi2, model_description_fmi3, ssd, ssv, ssm, osp, system_toml, study, csv, hydro, fmi2_calls, fmi3_calls,);
+replays!(
+    model_description_fmi2,
+    model_description_fmi3,
+    ssd,
+    ssv,
+    ssm,
+    osp,
+    system_toml,
+    study,
+    csv,
+    hydro,
+    fmi2_calls,
+    fmi3_calls,
+);

@@ -38,7 +38,9 @@ pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
         ] {
             let h = if hydro == 2 { Some(dbs.clone()) } else { None };
             let c = compare_in_small_sea(JointCase::PitchRollYaw, 45f64.to_radians(), h, sea, sp)
-                .map_err(|e| anyhow::anyhow!("frequency check ({name}, hydro.model {hydro}): {e}"))?;
+                .map_err(|e| {
+                anyhow::anyhow!("frequency check ({name}, hydro.model {hydro}): {e}")
+            })?;
             rows.push(Row { hydro, sea: name, c });
         }
     }
@@ -55,7 +57,10 @@ fn databases(fmu: &Path) -> Result<[HydroDb; 2]> {
 
 /// Short names of the outputs, for the figure's axis.
 fn short(name: &str) -> String {
-    name.replace("seabase.", "SB ").replace("tcraft.", "TC ").replace("ramp.", "ramp ").replace("attach.dz", "dz")
+    name.replace("seabase.", "SB ")
+        .replace("tcraft.", "TC ")
+        .replace("ramp.", "ramp ")
+        .replace("attach.dz", "dz")
 }
 
 pub fn figure(f: &FrequencyStudy, out: &Path) -> Result<()> {
@@ -65,7 +70,17 @@ pub fn figure(f: &FrequencyStudy, out: &Path) -> Result<()> {
             .rows
             .iter()
             .filter(|r| r.hydro == hydro)
-            .map(|r| (r.sea, r.c.outputs.iter().map(|(td, fd, checked)| if *checked { (td / fd).log10() } else { f64::NAN }).collect()))
+            .map(|r| {
+                (
+                    r.sea,
+                    r.c.outputs
+                        .iter()
+                        .map(
+                            |(td, fd, checked)| if *checked { (td / fd).log10() } else { f64::NAN },
+                        )
+                        .collect(),
+                )
+            })
             .collect();
         bars(
             &out.join(format!("frequency_check_h{hydro}.png")),
@@ -134,31 +149,44 @@ pub fn json(f: &FrequencyStudy) -> serde_json::Value {
 pub fn pr_roll_response(tc_roll_k: Option<f64>) -> Result<Vec<(f64, f64)>> {
     use ship_ramp_ship::plant::{Inputs, Plant, PlantParams};
     let heading = 45f64.to_radians();
-    let params = PlantParams { case: JointCase::PitchRoll, initial_heading: heading, ..PlantParams::default() };
+    let params = PlantParams {
+        case: JointCase::PitchRoll,
+        initial_heading: heading,
+        ..PlantParams::default()
+    };
     let mut joints = ship_ramp_ship::joints::MINIMUM_SPRINGS;
     if let Some(k) = tc_roll_k {
         joints[1].k[0] = k;
     }
     let inp = Inputs { joints, cmd_heading: heading, ..Inputs::default() };
     let plant = Plant::new(params, Sea::Regular, 1.0, 0.0);
-    let lin = plant.frequency_model(&inp).map_err(|e| anyhow::anyhow!("the PR linear model: {e}"))?;
+    let lin =
+        plant.frequency_model(&inp).map_err(|e| anyhow::anyhow!("the PR linear model: {e}"))?;
     let (tc_roll, ramp_roll) = (index("tcraft.roll")?, index("ramp.roll")?);
     (0..=120)
         .map(|i| {
             let w = 0.3 + 0.01 * i as f64;
-            let h = lin.transfer(w).map_err(|e| anyhow::anyhow!("the PR linear model at {w} rad/s: {e}"))?;
+            let h = lin
+                .transfer(w)
+                .map_err(|e| anyhow::anyhow!("the PR linear model at {w} rad/s: {e}"))?;
             Ok((w, (h[ramp_roll] - h[tc_roll]).norm().to_degrees()))
         })
         .collect()
 }
 
 fn index(name: &str) -> Result<usize> {
-    OUTPUTS.iter().position(|o| *o == name).with_context(|| format!("the linear model has no output {name}"))
+    OUTPUTS
+        .iter()
+        .position(|o| *o == name)
+        .with_context(|| format!("the linear model has no output {name}"))
 }
 
 /// The local maxima of a response (ω, value), in order of ω.
 pub fn peaks(r: &[(f64, f64)]) -> Vec<(f64, f64)> {
-    (1..r.len().saturating_sub(1)).filter(|&i| r[i].1 > r[i - 1].1 && r[i].1 > r[i + 1].1).map(|i| r[i]).collect()
+    (1..r.len().saturating_sub(1))
+        .filter(|&i| r[i].1 > r[i - 1].1 && r[i].1 > r[i + 1].1)
+        .map(|i| r[i])
+        .collect()
 }
 
 #[cfg(test)]
@@ -170,7 +198,10 @@ mod tests {
         assert!(r.iter().all(|p| p.1.is_finite() && p.1 >= 0.0));
         let stiff = super::pr_roll_response(Some(1e6)).unwrap();
         // A stiff roll spring makes the T-Craft roll with the ramp: less relative roll.
-        assert!(stiff.iter().zip(&r).all(|(s, f)| s.1 < f.1), "the spring must reduce the joint roll at every frequency");
+        assert!(
+            stiff.iter().zip(&r).all(|(s, f)| s.1 < f.1),
+            "the spring must reduce the joint roll at every frequency"
+        );
         for p in super::peaks(&r) {
             assert!(r.iter().filter(|q| (q.0 - p.0).abs() <= 0.011).all(|q| q.1 <= p.1));
         }

@@ -31,14 +31,20 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
         }
     })?;
     let settle = scale.secs(400.0, 120.0);
-    let record = ["plant.seabase.heave", "plant.seabase.pitch", "plant.tcraft.heave", "plant.tcraft.pitch"];
+    let record =
+        ["plant.seabase.heave", "plant.seabase.pitch", "plant.tcraft.heave", "plant.tcraft.pitch"];
     let models = [study.cells_of("paper model")?, study.cells_of("seakeeping")?];
     let omegas: Vec<f64> = models[0].iter().map(|c| c.values[0]).collect();
-    let items: Vec<(usize, &cosim_study::Cell)> = models.iter().enumerate().flat_map(|(m, cs)| cs.iter().map(move |c| (m, *c))).collect();
+    let items: Vec<(usize, &cosim_study::Cell)> =
+        models.iter().enumerate().flat_map(|(m, cs)| cs.iter().map(move |c| (m, *c))).collect();
     let runs = par_map(&items, "RAOs", |&(m, cell)| -> Result<[f64; 4]> {
         let s = study.run(fmus, cell, RunOpts::default().quick_stop(scale, 200.0))?;
         if let Some(why) = &s.stopped {
-            anyhow::bail!("RAO run (hydro.model {}, {} rad/s) stopped: {why}", m + 1, cell.values[0]);
+            anyhow::bail!(
+                "RAO run (hydro.model {}, {} rad/s) stopped: {why}",
+                m + 1,
+                cell.values[0]
+            );
         }
         let a = study.start_of(cell, "plant.wave.amplitude")?;
         let win = s.window(settle, f64::INFINITY);
@@ -58,10 +64,16 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
     }
     let start = PaperStudy::read("es-start")?;
     let start_amp = |m: f64| -> Result<Result<f64, String>> {
-        let s = start.run(fmus, start.cell("free")?, plant_opts(a, &[("hydro.model", m)]).quick_stop(scale, 120.0))?;
+        let s = start.run(
+            fmus,
+            start.cell("free")?,
+            plant_opts(a, &[("hydro.model", m)]).quick_stop(scale, 120.0),
+        )?;
         Ok(match &s.stopped {
             Some(why) => Err(why.clone()),
-            None => Ok(amplitude(&s.col("plant.ramp.pitch")?[s.window(scale.secs(200.0, 60.0), f64::INFINITY)]) * DEG),
+            None => Ok(amplitude(
+                &s.col("plant.ramp.pitch")?[s.window(scale.secs(200.0, 60.0), f64::INFINITY)],
+            ) * DEG),
         })
     };
     let start_amp_deg = [start_amp(1.0)?, start_amp(2.0)?];
@@ -71,14 +83,21 @@ pub fn hydro_models(fmus: &Fmus, a: f64, fins: &FinsResult, scale: Scale) -> Res
     let fin_settle = scale.secs(200.0, 50.0);
     let fs = fin_study(scale)?;
     let (off, on) = (fs.cells_of("off")?, fs.cells_of("on")?);
-    let fin_items: Vec<(&cosim_study::Cell, bool)> = off.iter().zip(&on).flat_map(|(a, b)| [(*a, false), (*b, true)]).collect();
+    let fin_items: Vec<(&cosim_study::Cell, bool)> =
+        off.iter().zip(&on).flat_map(|(a, b)| [(*a, false), (*b, true)]).collect();
     let fin_runs = par_map(&fin_items, "fins, hydro.model 2", |&(cell, _)| {
-        fin_run(fmus, &fs, cell, RunOpts::starts(&[("plant.hydro.model", 2.0)]).quick_stop(scale, 200.0))
+        fin_run(
+            fmus,
+            &fs,
+            cell,
+            RunOpts::starts(&[("plant.hydro.model", 2.0)]).quick_stop(scale, 200.0),
+        )
     });
     let mut sig = [Vec::new(), Vec::new()];
     let mut failed = None;
     for ((_, on), r) in fin_items.iter().zip(fin_runs) {
-        match r.and_then(|s| Ok(std_dev(&s.col("plant.attach.dz")?[s.window(fin_settle, s.stop)]))) {
+        match r.and_then(|s| Ok(std_dev(&s.col("plant.attach.dz")?[s.window(fin_settle, s.stop)])))
+        {
             Ok(x) => sig[usize::from(*on)].push(x),
             Err(e) => failed = Some(e.to_string()),
         }
@@ -109,5 +128,9 @@ pub fn hydro_figures(h: &HydroStudy, out: &Path) -> Result<()> {
             });
         }
     }
-    lines(&out.join("hydro_rao.png"), "wave frequency [rad/s] (head seas, each vessel alone)", &panels)
+    lines(
+        &out.join("hydro_rao.png"),
+        "wave frequency [rad/s] (head seas, each vessel alone)",
+        &panels,
+    )
 }

@@ -45,7 +45,11 @@ pub struct Outcome {
 
 /// The repository's root (the studies and the FMUs are found from it).
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."))
 }
 
 fn usage() -> ! {
@@ -58,7 +62,9 @@ fn main() {
     // A signal stops the runs between steps (cosim::interrupt); the error path below says
     // what was kept.
     if let Err(e) = ctrlc::set_handler(|| cosim::interrupt::on_signal("paper")) {
-        eprintln!("paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly");
+        eprintln!(
+            "paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly"
+        );
     }
     let operability = args.first().map(String::as_str) == Some("operability");
     let mut op_out = root().join("results/operability");
@@ -84,7 +90,9 @@ fn main() {
                 _ => usage(),
             }
         }
-        let out = out.unwrap_or_else(|| root().join(if quick { "target/paper-quick" } else { "results/paper" }));
+        let out = out.unwrap_or_else(|| {
+            root().join(if quick { "target/paper-quick" } else { "results/paper" })
+        });
         main_job(&fmu_dir, &out, Scale { quick })
     };
     if let Err(e) = r {
@@ -109,7 +117,11 @@ fn main_job(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<()> {
     for (s, ok) in &o.checks {
         eprintln!("paper: {} {s}", if *ok { "PASS" } else { "FAIL" });
     }
-    eprintln!("paper: wrote {} (report.md, summary.json, figures) in {:.0} s", o.dir.display(), t0.elapsed().as_secs_f64());
+    eprintln!(
+        "paper: wrote {} (report.md, summary.json, figures) in {:.0} s",
+        o.dir.display(),
+        t0.elapsed().as_secs_f64()
+    );
     if !scale.quick && o.checks.iter().any(|c| !c.1) {
         anyhow::bail!("some checks of the studies failed (see {}/report.md)", o.dir.display());
     }
@@ -117,7 +129,11 @@ fn main_job(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<()> {
 }
 
 /// Times a study and says so.
-fn timed<T>(times: &mut Vec<(&'static str, f64)>, name: &'static str, f: impl FnOnce() -> Result<T>) -> Result<T> {
+fn timed<T>(
+    times: &mut Vec<(&'static str, f64)>,
+    name: &'static str,
+    f: impl FnOnce() -> Result<T>,
+) -> Result<T> {
     let t = Instant::now();
     let r = f()?;
     let s = t.elapsed().as_secs_f64();
@@ -132,19 +148,39 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     let fmus = sim::Fmus::load(fmu_dir)?;
     let mut times = Vec::new();
     let sea = timed(&mut times, "sea calibration", || studies::calibrate(&fmus, scale))?;
-    eprintln!("paper: regular-wave amplitude {:.3} m (open-loop joint pitch {:.2} deg)", sea.calibrated, sea.achieved_deg);
-    let es = timed(&mut times, "extremum seeking", || studies::extremum_seeking(&fmus, sea.calibrated, true, scale))?;
-    let es_half_hs = timed(&mut times, "extremum seeking at Hs/2", || studies::extremum_seeking(&fmus, sea.half_hs, false, scale))?;
-    let passive = timed(&mut times, "passive absorbers", || studies::passive(&fmus, sea.calibrated, scale))?;
-    let passive_half_hs = timed(&mut times, "passive absorbers at Hs/2", || studies::passive(&fmus, sea.half_hs, scale))?;
-    let diagnosis = timed(&mut times, "PR roll and PRY yaw diagnosis", || studies::diagnosis(&fmus, sea.calibrated, scale))?;
+    eprintln!(
+        "paper: regular-wave amplitude {:.3} m (open-loop joint pitch {:.2} deg)",
+        sea.calibrated, sea.achieved_deg
+    );
+    let es = timed(&mut times, "extremum seeking", || {
+        studies::extremum_seeking(&fmus, sea.calibrated, true, scale)
+    })?;
+    let es_half_hs = timed(&mut times, "extremum seeking at Hs/2", || {
+        studies::extremum_seeking(&fmus, sea.half_hs, false, scale)
+    })?;
+    let passive =
+        timed(&mut times, "passive absorbers", || studies::passive(&fmus, sea.calibrated, scale))?;
+    let passive_half_hs = timed(&mut times, "passive absorbers at Hs/2", || {
+        studies::passive(&fmus, sea.half_hs, scale)
+    })?;
+    let diagnosis = timed(&mut times, "PR roll and PRY yaw diagnosis", || {
+        studies::diagnosis(&fmus, sea.calibrated, scale)
+    })?;
     let fins = timed(&mut times, "fins", || studies::fins(&fmus, scale))?;
-    let absorber = timed(&mut times, "absorber extremum seeking", || studies::absorber_es(&fmus, sea.calibrated, scale))?;
-    let hydro = timed(&mut times, "hydrodynamic models", || hydro::hydro_models(&fmus, sea.calibrated, &fins, scale))?;
-    let regimes =
-        timed(&mut times, "regimes (continuation sweeps, long runs, calibration sensitivity)", || regimes::study(&fmus, sea.calibrated, scale))?;
+    let absorber = timed(&mut times, "absorber extremum seeking", || {
+        studies::absorber_es(&fmus, sea.calibrated, scale)
+    })?;
+    let hydro = timed(&mut times, "hydrodynamic models", || {
+        hydro::hydro_models(&fmus, sea.calibrated, &fins, scale)
+    })?;
+    let regimes = timed(
+        &mut times,
+        "regimes (continuation sweeps, long runs, calibration sensitivity)",
+        || regimes::study(&fmus, sea.calibrated, scale),
+    )?;
     regimes::figures(&regimes, out)?;
-    let frequency = timed(&mut times, "time domain against frequency domain", || frequency::study(fmu_dir))?;
+    let frequency =
+        timed(&mut times, "time domain against frequency domain", || frequency::study(fmu_dir))?;
     frequency::figure(&frequency, out)?;
     hydro::hydro_figures(&hydro, out)?;
     studies::es_figures(&es, out, "", &regimes.es_starts)?;
@@ -152,8 +188,24 @@ pub fn run(fmu_dir: &Path, out: &Path, scale: Scale) -> Result<Outcome> {
     studies::passive_figures(&passive, out)?;
     studies::fin_figures(&fins, out)?;
     studies::absorber_figures(&absorber, out)?;
-    let replays = timed(&mut times, "replays", || replays::write(&fmus, sea.calibrated, &es, &regimes, out, scale))?;
-    let all = report::Studies { sea, es, es_half_hs, passive, passive_half_hs, diagnosis, fins, absorber, hydro, frequency, regimes, replays, times };
+    let replays = timed(&mut times, "replays", || {
+        replays::write(&fmus, sea.calibrated, &es, &regimes, out, scale)
+    })?;
+    let all = report::Studies {
+        sea,
+        es,
+        es_half_hs,
+        passive,
+        passive_half_hs,
+        diagnosis,
+        fins,
+        absorber,
+        hydro,
+        frequency,
+        regimes,
+        replays,
+        times,
+    };
     let checks = report::checks(&all);
     report::write(out, &all, &checks, scale)?;
     Ok(Outcome { dir: out.to_path_buf(), checks })

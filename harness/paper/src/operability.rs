@@ -24,7 +24,10 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     }
     let cells = out.join("cells.csv");
     // A table of another version of the study is not resumed.
-    if cells.exists() && std::fs::read_to_string(&cells).ok().and_then(|t| t.lines().next().map(str::to_string)) != Some(study.header().join(",")) {
+    if cells.exists()
+        && std::fs::read_to_string(&cells).ok().and_then(|t| t.lines().next().map(str::to_string))
+            != Some(study.header().join(","))
+    {
         std::fs::remove_file(&cells)?;
     }
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
@@ -32,17 +35,34 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &|d, t| bar.set(d, t))?;
     bar.finish();
     let sweep_s = t0.elapsed().as_secs_f64();
-    eprintln!("operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads");
+    eprintln!(
+        "operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads"
+    );
 
     let op = study.file.operability.clone().context("the study has no [operability] table")?;
-    let get_f = |k: &str| op.get(k).and_then(|v| v.as_float()).with_context(|| format!("[operability] {k} (a number)"));
-    let metric = op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string();
-    let table_path = study_path.parent().unwrap_or(Path::new(".")).join(op.get("table").and_then(|v| v.as_str()).context("[operability] table")?);
+    let get_f = |k: &str| {
+        op.get(k)
+            .and_then(|v| v.as_float())
+            .with_context(|| format!("[operability] {k} (a number)"))
+    };
+    let metric =
+        op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string();
+    let table_path = study_path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join(op.get("table").and_then(|v| v.as_str()).context("[operability] table")?);
     let (usable_not_run, unusable_not_run) = (get_f("usable_not_run")?, get_f("unusable_not_run")?);
     let table = NumberTable::read(&table_path)?;
-    let col = |n: &str| table.names.iter().position(|c| c == n).with_context(|| format!("{}: no column {n}", table_path.display()));
+    let col = |n: &str| {
+        table
+            .names
+            .iter()
+            .position(|c| c == n)
+            .with_context(|| format!("{}: no column {n}", table_path.display()))
+    };
     let (c_ss, c_p, c_hs) = (col("sea_state")?, col("probability")?, col("wave.Hs")?);
-    let seas: Vec<(f64, f64, f64)> = table.rows.iter().map(|r| (r[c_ss], r[c_p], r[c_hs])).collect();
+    let seas: Vec<(f64, f64, f64)> =
+        table.rows.iter().map(|r| (r[c_ss], r[c_p], r[c_hs])).collect();
     let total_p: f64 = seas.iter().map(|s| s.1).sum::<f64>() + usable_not_run + unusable_not_run;
     if (total_p - 1.0).abs() > 1e-3 {
         bail!("the probabilities add up to {total_p}, not 1 (the table's, usable_not_run and unusable_not_run)");
@@ -51,17 +71,34 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     // The limits one by one: which of them holds the least of the time limits a cell.
     let (criteria, criteria_names) = (strings(&op, "criteria")?, strings(&op, "criteria_names")?);
     if criteria.len() != criteria_names.len() {
-        bail!("[operability] criteria and criteria_names differ in length ({} and {})", criteria.len(), criteria_names.len());
+        bail!(
+            "[operability] criteria and criteria_names differ in length ({} and {})",
+            criteria.len(),
+            criteria_names.len()
+        );
     }
 
     // The cells: configuration, Hs, heading, seed, metric (NaN or an error: never usable)
     // and each criterion's fraction of the time. Read with the csv crate: an error text
     // may hold commas.
-    let mut reader = csv::ReaderBuilder::new().from_path(&cells).with_context(|| format!("reading {}", cells.display()))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(&cells)
+        .with_context(|| format!("reading {}", cells.display()))?;
     let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
-    let pos = |n: &str| header.iter().position(|h| h == n).with_context(|| format!("no column {n} in {}", cells.display()));
-    let (p_conf, p_hs, p_head, p_seed, p_m, p_err) =
-        (pos("configuration")?, pos("plant.wave.Hs")?, pos("plant.heading.initial")?, pos("plant.wave.seed")?, pos(&metric)?, pos("error")?);
+    let pos = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .with_context(|| format!("no column {n} in {}", cells.display()))
+    };
+    let (p_conf, p_hs, p_head, p_seed, p_m, p_err) = (
+        pos("configuration")?,
+        pos("plant.wave.Hs")?,
+        pos("plant.heading.initial")?,
+        pos("plant.wave.seed")?,
+        pos(&metric)?,
+        pos("error")?,
+    );
     let p_crit: Vec<usize> = criteria.iter().map(|c| pos(c)).collect::<Result<_>>()?;
     // (configuration, heading bits, Hs bits) → the cells over seeds.
     let mut acc: BTreeMap<(String, u64, u64), Vec<CellResult>> = BTreeMap::new();
@@ -74,13 +111,20 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
         let limiting = if failed {
             Limiting::Diverged
         } else if x < 1.0 {
-            let worst = fractions.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i).unwrap_or(0);
+            let worst = fractions
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(i, _)| i)
+                .unwrap_or(0);
             Limiting::Criterion(worst)
         } else {
             Limiting::None
         };
         let cell = CellResult { seed, usable: if failed { 0.0 } else { x }, failed, limiting };
-        acc.entry((f.get(p_conf).unwrap_or("").to_string(), head.to_bits(), hs.to_bits())).or_default().push(cell);
+        acc.entry((f.get(p_conf).unwrap_or("").to_string(), head.to_bits(), hs.to_bits()))
+            .or_default()
+            .push(cell);
     }
     let mut by: ByHeading = BTreeMap::new();
     let mut per_sea: BTreeMap<(String, u64), Vec<f64>> = BTreeMap::new();
@@ -113,7 +157,8 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
                 *diverged.entry(c.clone()).or_default() += d;
                 *diverged_by_sea.entry((c.clone(), hs.to_bits())).or_default() += d;
                 per_sea.entry((c.clone(), hs.to_bits())).or_default().push(frac);
-                let lim = limited_by.entry(c.clone()).or_insert_with(|| vec![0.0; criteria.len() + 1]);
+                let lim =
+                    limited_by.entry(c.clone()).or_insert_with(|| vec![0.0; criteria.len() + 1]);
                 for x in list {
                     let share = p * (1.0 - x.usable) / n / headings.len() as f64;
                     match x.limiting {
@@ -131,7 +176,11 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     // The 95 % interval of a configuration's best-heading operability over seeds (Student's
     // t with n - 1 degrees of freedom: the seeds are few).
     let interval = |c: &str, h_deg: f64| -> (f64, f64, usize) {
-        let h = headings.iter().copied().find(|x| (x.to_degrees() - h_deg).abs() < 1e-6).unwrap_or(f64::NAN);
+        let h = headings
+            .iter()
+            .copied()
+            .find(|x| (x.to_degrees() - h_deg).abs() < 1e-6)
+            .unwrap_or(f64::NAN);
         let v = per_seed.get(&(c.to_string(), h.to_bits())).cloned().unwrap_or_default();
         let n = v.len();
         if n < 2 {
@@ -155,14 +204,20 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     }
     std::fs::write(out.join("operability.csv"), csv)?;
     plots::init_font();
-    let series: Vec<(&str, Vec<(f64, f64)>)> = configs.iter().map(|c| (c.as_str(), by[c].clone())).collect();
+    let series: Vec<(&str, Vec<(f64, f64)>)> =
+        configs.iter().map(|c| (c.as_str(), by[c].clone())).collect();
     plots::polar(
         &out.join("operability-polar.png"),
         "Yearly operability in the North Atlantic by wave heading",
         &series,
         "fraction of the year the ramp is usable",
     )?;
-    let best = |c: &str| by[c].iter().copied().fold((f64::NAN, f64::NEG_INFINITY), |b, (h, o)| if o > b.1 { (h, o) } else { b });
+    let best = |c: &str| {
+        by[c]
+            .iter()
+            .copied()
+            .fold((f64::NAN, f64::NEG_INFINITY), |b, (h, o)| if o > b.1 { (h, o) } else { b })
+    };
     let mut json = serde_json::Map::new();
     let mut confs = serde_json::Map::new();
     for c in &configs {
@@ -171,15 +226,28 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
         m.insert("best_heading_deg".into(), serde_json::json!(round6(bh)));
         m.insert("best_operability".into(), serde_json::json!(bo));
         // An array in heading order (an object's keys would sort as text: 0, 105, 120, 15, ...).
-        let bh_list: Vec<serde_json::Value> = by[c].iter().map(|(h, o)| serde_json::json!({"heading_deg": round6(*h), "operability": o})).collect();
+        let bh_list: Vec<serde_json::Value> = by[c]
+            .iter()
+            .map(|(h, o)| serde_json::json!({"heading_deg": round6(*h), "operability": o}))
+            .collect();
         m.insert("by_heading".into(), serde_json::Value::Array(bh_list));
         let (lo, hi, n) = interval(c, bh);
-        m.insert("best_operability_95_interval".into(), serde_json::json!({"low": lo, "high": hi, "seeds": n}));
+        m.insert(
+            "best_operability_95_interval".into(),
+            serde_json::json!({"low": lo, "high": hi, "seeds": n}),
+        );
         let lim = &limited_by[c];
         let total: f64 = lim.iter().sum();
         let mut lm = serde_json::Map::new();
-        for (i, name) in criteria_names.iter().chain(std::iter::once(&"diverged (the ramp folded over)".to_string())).enumerate() {
-            lm.insert(name.clone(), serde_json::json!(if total > 0.0 { lim[i] / total } else { 0.0 }));
+        for (i, name) in criteria_names
+            .iter()
+            .chain(std::iter::once(&"diverged (the ramp folded over)".to_string()))
+            .enumerate()
+        {
+            lm.insert(
+                name.clone(),
+                serde_json::json!(if total > 0.0 { lim[i] / total } else { 0.0 }),
+            );
         }
         m.insert("unusable_time_by_limiting_criterion".into(), serde_json::Value::Object(lm));
         let ds: Vec<serde_json::Value> = seas
@@ -198,7 +266,10 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     json.insert("failed_cells".into(), serde_json::json!(failed));
     json.insert("seconds".into(), serde_json::json!(t0.elapsed().as_secs_f64()));
     json.insert("study_hash_sha256".into(), serde_json::json!(study.hash));
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&serde_json::Value::Object(json))? + "\n")?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(&serde_json::Value::Object(json))? + "\n",
+    )?;
 
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");
     md.push_str(&format!(
@@ -229,7 +300,11 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     );
     for c in &configs {
         let (bh, bo) = best(c);
-        let (wh, wo) = by[c].iter().copied().fold((f64::NAN, f64::INFINITY), |b, (h, o)| if o < b.1 { (h, o) } else { b });
+        let (wh, wo) =
+            by[c]
+                .iter()
+                .copied()
+                .fold((f64::NAN, f64::INFINITY), |b, (h, o)| if o < b.1 { (h, o) } else { b });
         let (lo, hi, n) = interval(c, bh);
         md.push_str(&format!(
             "| {c} | {bh:.0} | {:.1} % | {:.1} to {:.1} % ({n} seeds) | {wh:.0} | {:.1} % |\n",
@@ -275,7 +350,10 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     for c in &configs {
         md.push_str(&format!("| {c} |"));
         for (_, _, hs) in &seas {
-            md.push_str(&format!(" {} of {per_cell} |", diverged_by_sea.get(&(c.clone(), hs.to_bits())).copied().unwrap_or(0)));
+            md.push_str(&format!(
+                " {} of {per_cell} |",
+                diverged_by_sea.get(&(c.clone(), hs.to_bits())).copied().unwrap_or(0)
+            ));
         }
         md.push('\n');
     }
@@ -332,13 +410,20 @@ pub(crate) fn strings(table: &toml::Table, k: &str) -> Result<Vec<String>> {
         .and_then(|v| v.as_array())
         .with_context(|| format!("[operability] {k} (a list of strings)"))?
         .iter()
-        .map(|v| v.as_str().map(str::to_string).with_context(|| format!("[operability] {k}: not a string")))
+        .map(|v| {
+            v.as_str()
+                .map(str::to_string)
+                .with_context(|| format!("[operability] {k}: not a string"))
+        })
         .collect()
 }
 
 /// The number `[operability] k` (an integer taken as one).
 pub(crate) fn number(table: &toml::Table, k: &str) -> Result<f64> {
-    table.get(k).and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))).with_context(|| format!("[operability] {k} (a number)"))
+    table
+        .get(k)
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .with_context(|| format!("[operability] {k} (a number)"))
 }
 
 /// One cell's outcome: its seed, the fraction of the time usable, whether the plant

@@ -18,10 +18,18 @@ impl Bar {
         let bar = std::io::stderr().is_terminal().then(|| {
             let b = indicatif::ProgressBar::new(total as u64);
             let style = format!("paper: {label} {{bar:40}} {{pos}}/{{len}} {unit}, eta {{eta}}");
-            b.set_style(indicatif::ProgressStyle::with_template(&style).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&style)
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
             b
         });
-        Bar { bar, lines: ProgressLines::new("paper", label, unit), done: AtomicUsize::new(0), total: AtomicUsize::new(total) }
+        Bar {
+            bar,
+            lines: ProgressLines::new("paper", label, unit),
+            done: AtomicUsize::new(0),
+            total: AtomicUsize::new(total),
+        }
     }
 
     /// `done` of `total` finished.
@@ -51,7 +59,11 @@ impl Bar {
     pub fn finish(self) {
         match self.bar {
             Some(b) => b.finish_and_clear(),
-            None => eprintln!("{}", self.lines.summary(self.done.load(Ordering::Relaxed), self.total.load(Ordering::Relaxed))),
+            None => eprintln!(
+                "{}",
+                self.lines
+                    .summary(self.done.load(Ordering::Relaxed), self.total.load(Ordering::Relaxed))
+            ),
         }
     }
 }

@@ -7,11 +7,16 @@
 
 use crate::sim::par_map;
 use crate::sim::{half_range, plant_opts, Fmus, PaperStudy, RunOpts, Series};
-use crate::studies::{es_run_from, passive_run, ARRANGEMENTS, CASES, DEG, ES_DITHERED, ES_PAPER_LOOP};
+use crate::studies::{
+    es_run_from, passive_run, ARRANGEMENTS, CASES, DEG, ES_DITHERED, ES_PAPER_LOOP,
+};
 use crate::Scale;
 use anyhow::{Context, Result};
 use cosim::csv::InputTable;
-use cosim_study::regimes::{band_fractions, branches, continuation_table, efold_time, windows, Branches, Windows, STANDARD_BANDS};
+use cosim_study::regimes::{
+    band_fractions, branches, continuation_table, efold_time, windows, Branches, Windows,
+    STANDARD_BANDS,
+};
 use plots::{lines, Panel};
 use serde_json::json;
 use std::path::Path;
@@ -94,13 +99,20 @@ pub struct RollFrequency {
 impl RollFrequency {
     /// The frequency of the largest response per metre at amplitude `k` (0 or 1), and it.
     pub fn peak(&self, k: usize) -> (f64, f64) {
-        self.points.iter().filter(|p| p.1[k].is_finite()).fold((f64::NAN, f64::NEG_INFINITY), |m, p| if p.1[k] > m.1 { (p.0, p.1[k]) } else { m })
+        self.points.iter().filter(|p| p.1[k].is_finite()).fold(
+            (f64::NAN, f64::NEG_INFINITY),
+            |m, p| if p.1[k] > m.1 { (p.0, p.1[k]) } else { m },
+        )
     }
 
     /// The linear model's peak nearest 0.79 rad/s (the resonance the roll scan straddles).
     pub fn resonance(&self) -> f64 {
         let lin: Vec<(f64, f64)> = self.points.iter().map(|p| (p.0, p.2)).collect();
-        crate::frequency::peaks(&lin).iter().map(|p| p.0).min_by(|a, b| (a - 0.79).abs().total_cmp(&(b - 0.79).abs())).unwrap_or(f64::NAN)
+        crate::frequency::peaks(&lin)
+            .iter()
+            .map(|p| p.0)
+            .min_by(|a, b| (a - 0.79).abs().total_cmp(&(b - 0.79).abs()))
+            .unwrap_or(f64::NAN)
     }
 
     /// At amplitude `k`, the mean of the response over the linear model's on the side
@@ -108,7 +120,12 @@ impl RollFrequency {
     pub fn sides(&self, k: usize) -> (f64, f64) {
         let wr = self.resonance();
         let mean = |keep: &dyn Fn(f64) -> bool| {
-            let r: Vec<f64> = self.points.iter().filter(|p| keep(p.0) && p.1[k].is_finite()).map(|p| p.1[k] / p.2).collect();
+            let r: Vec<f64> = self
+                .points
+                .iter()
+                .filter(|p| keep(p.0) && p.1[k].is_finite())
+                .map(|p| p.1[k] / p.2)
+                .collect();
             r.iter().sum::<f64>() / r.len() as f64
         };
         (mean(&|w| w < wr && w >= wr - 0.1), mean(&|w| w > wr && w <= wr + 0.1))
@@ -118,7 +135,9 @@ impl RollFrequency {
     /// the peak where the response per metre is at least half the peak's, (lowest, highest).
     pub fn band(&self, k: usize) -> (f64, f64) {
         let (w, v) = self.peak(k);
-        let Some(i) = self.points.iter().position(|p| p.0 == w) else { return (f64::NAN, f64::NAN) };
+        let Some(i) = self.points.iter().position(|p| p.0 == w) else {
+            return (f64::NAN, f64::NAN);
+        };
         let keep = |j: usize| self.points[j].1[k] >= v / 2.0;
         let (mut lo, mut hi) = (i, i);
         while lo > 0 && keep(lo - 1) {
@@ -184,7 +203,8 @@ pub fn at(r: &[(f64, f64)], w: f64) -> f64 {
 pub const TILT_SEED_RAD: f64 = 1e-6;
 
 fn tilt_alone(fmus: &Fmus, a: f64, span: f64) -> Result<TiltAlone> {
-    let opts = plant_opts(a, &[("heading.initial", TILT_SEED_RAD), ("cmd.heading", TILT_SEED_RAD)]).stop_at(span);
+    let opts = plant_opts(a, &[("heading.initial", TILT_SEED_RAD), ("cmd.heading", TILT_SEED_RAD)])
+        .stop_at(span);
     let s = regimes_run(fmus, "PR", opts)?;
     let (roll, pitch) = (s.col("plant.joint.tc.roll")?, s.col("plant.joint.tc.pitch")?);
     let (early, late) = (s.window(0.0, span / 3.0), s.window(2.0 * span / 3.0, span));
@@ -213,7 +233,16 @@ pub enum CrossTurned {
 pub type EsEnd = (f64, f64, f64);
 
 /// Starts of the ES loops over the map (the paper's (5 m, 60°) first).
-pub const ES_STARTS: [(f64, f64); 8] = [(5.0, 60.0), (5.0, 10.0), (5.0, 75.0), (12.0, 10.0), (12.0, 75.0), (20.0, 10.0), (20.0, 35.0), (20.0, 60.0)];
+pub const ES_STARTS: [(f64, f64); 8] = [
+    (5.0, 60.0),
+    (5.0, 10.0),
+    (5.0, 75.0),
+    (12.0, 10.0),
+    (12.0, 75.0),
+    (20.0, 10.0),
+    (20.0, 35.0),
+    (20.0, 60.0),
+];
 
 /// A jump is a change of more than this fraction of the larger value between neighbouring
 /// levels (and two states at one level differ by as much).
@@ -244,7 +273,8 @@ fn sweep(fmus: &Fmus, d: &SweepDef, levels: &[f64], hold: f64) -> Result<Continu
     };
     let stop = hold * seq.len() as f64;
     let opts = plant_opts(levels[0], &[]).input(input).stop_at(stop);
-    let s: Series = regimes_run(fmus, configuration, opts).with_context(|| format!("continuation sweep {name}"))?;
+    let s: Series = regimes_run(fmus, configuration, opts)
+        .with_context(|| format!("continuation sweep {name}"))?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("continuation sweep {name} stopped early: {why}");
     }
@@ -319,7 +349,10 @@ fn cross_turned(fmus: &Fmus, a: f64, span: f64) -> Result<CrossTurned> {
     }
     let w = s.window(span / 2.0, f64::INFINITY);
     let yaw_max = s.col(yaw)?.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    Ok(CrossTurned::Bounded { roll_deg: half_range(&s.col(roll)?[w]) * DEG, yaw_deg: yaw_max * DEG })
+    Ok(CrossTurned::Bounded {
+        roll_deg: half_range(&s.col(roll)?[w]) * DEG,
+        yaw_deg: yaw_max * DEG,
+    })
 }
 
 pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
@@ -393,24 +426,36 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
         long_run(fmus, "P at the ES start", "plant.ramp.pitch", a_cal, span)?,
     ];
     let turned_span = scale.secs(1200.0, 300.0);
-    let cross_turned =
-        [0.05, 0.1, 0.2, 0.3, a_cal, 0.55].iter().map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c))).collect::<Result<Vec<_>>>()?;
-    let pr_roll_linear = [crate::frequency::pr_roll_response(None)?, crate::frequency::pr_roll_response(Some(STIFF_TC_ROLL))?];
+    let cross_turned = [0.05, 0.1, 0.2, 0.3, a_cal, 0.55]
+        .iter()
+        .map(|&a| cross_turned(fmus, a, turned_span).map(|c| (a, c)))
+        .collect::<Result<Vec<_>>>()?;
+    let pr_roll_linear = [
+        crate::frequency::pr_roll_response(None)?,
+        crate::frequency::pr_roll_response(Some(STIFF_TC_ROLL))?,
+    ];
     let small_span = scale.secs(1200.0, 400.0);
-    let pr_roll_small = par_map(&[0.01, 0.02, 0.05, 0.1, 0.2], "PR at small amplitudes", |&a| -> Result<(f64, f64)> {
-        let opts = plant_opts(a, &[]).stop_at(small_span);
-        let s = regimes_run(fmus, "PR", opts)?;
-        if let Some(why) = &s.stopped {
-            anyhow::bail!("PR at a = {a} m stopped early: {why}");
-        }
-        let w = s.window(small_span / 2.0, small_span);
-        Ok((a, crate::sim::amplitude(&s.col("plant.joint.tc.roll")?[w]) * DEG))
-    })
+    let pr_roll_small = par_map(
+        &[0.01, 0.02, 0.05, 0.1, 0.2],
+        "PR at small amplitudes",
+        |&a| -> Result<(f64, f64)> {
+            let opts = plant_opts(a, &[]).stop_at(small_span);
+            let s = regimes_run(fmus, "PR", opts)?;
+            if let Some(why) = &s.stopped {
+                anyhow::bail!("PR at a = {a} m stopped early: {why}");
+            }
+            let w = s.window(small_span / 2.0, small_span);
+            Ok((a, crate::sim::amplitude(&s.col("plant.joint.tc.roll")?[w]) * DEG))
+        },
+    )
     .into_iter()
     .collect::<Result<Vec<_>>>()?;
     let tilt_span = scale.secs(1500.0, 300.0);
     let tilt_levels = [0.1, 0.2, 0.3, a_cal, 0.5];
-    let tilt_alone = par_map(&tilt_levels, "PR in head seas, seeded", |&a| tilt_alone(fmus, a, tilt_span)).into_iter().collect::<Result<Vec<_>>>()?;
+    let tilt_alone =
+        par_map(&tilt_levels, "PR in head seas, seeded", |&a| tilt_alone(fmus, a, tilt_span))
+            .into_iter()
+            .collect::<Result<Vec<_>>>()?;
     let mut sensitivity = Vec::new();
     let factors = [0.9, 1.0, 1.1];
     let mut rows = Vec::new();
@@ -426,22 +471,36 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
         }
         rows.push(v);
     }
-    sensitivity.push(("P open-loop joint pitch (mean of the two joints' largest), the calibration's own quantity", "deg", rows[0]));
+    sensitivity.push((
+        "P open-loop joint pitch (mean of the two joints' largest), the calibration's own quantity",
+        "deg",
+        rows[0],
+    ));
     sensitivity.push(("PR T-Craft joint roll, largest", "deg", rows[1]));
     sensitivity.push(("PRY T-Craft joint yaw, largest", "deg", rows[2]));
-    let items: Vec<((f64, f64), bool)> = ES_STARTS.iter().flat_map(|&p| [(p, false), (p, true)]).collect();
-    let ends: Vec<(f64, f64, f64)> = par_map(&items, "ES from 8 starts", |&(from, paper)| -> Result<(f64, f64, f64)> {
-        let r = es_run_from(fmus, a_cal, if paper { ES_PAPER_LOOP } else { ES_DITHERED }, scale, from)?;
-        Ok((r.final_r, r.final_b_deg, r.amp_final_deg))
-    })
-    .into_iter()
-    .collect::<Result<_>>()?;
-    let es_starts = ES_STARTS.iter().enumerate().map(|(i, &p)| (p, [ends[2 * i], ends[2 * i + 1]])).collect();
+    let items: Vec<((f64, f64), bool)> =
+        ES_STARTS.iter().flat_map(|&p| [(p, false), (p, true)]).collect();
+    let ends: Vec<(f64, f64, f64)> =
+        par_map(&items, "ES from 8 starts", |&(from, paper)| -> Result<(f64, f64, f64)> {
+            let r = es_run_from(
+                fmus,
+                a_cal,
+                if paper { ES_PAPER_LOOP } else { ES_DITHERED },
+                scale,
+                from,
+            )?;
+            Ok((r.final_r, r.final_b_deg, r.amp_final_deg))
+        })
+        .into_iter()
+        .collect::<Result<_>>()?;
+    let es_starts =
+        ES_STARTS.iter().enumerate().map(|(i, &p)| (p, [ends[2 * i], ends[2 * i + 1]])).collect();
     // The Sea Base roll of the PR case against its roll spring: the ramp spinning about
     // its own axis meets the wave frequency on the way.
     let ks = [1e3, 3e3, 1e4, 1.5e4, 2e4, 3e4, 1e5, 1e6];
     let sb_roll_k = par_map(&ks, "PR Sea Base roll spring sweep", |&k| -> Result<(f64, f64)> {
-        let r = passive_run(fmus, CASES[1], ARRANGEMENTS[0], a_cal, &[("joint.sb.roll.k", k)], scale)?;
+        let r =
+            passive_run(fmus, CASES[1], ARRANGEMENTS[0], a_cal, &[("joint.sb.roll.k", k)], scale)?;
         Ok((k, r.max_joint_deg[1][0]))
     })
     .into_iter()
@@ -449,28 +508,38 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     // What holds the seakeeping model's 45° ramp pitch: viscous pitch damping on one
     // vessel alone, the rest held (the Sea Base's radiation pitch resonance sits at
     // 0.70 rad/s, on the wave).
-    let items: Vec<(&'static str, f64)> =
-        [("none", 0.0)].into_iter().chain([0.05, 0.1, 0.2].into_iter().flat_map(|z| [("seabase", z), ("tcraft", z)])).collect();
+    let items: Vec<(&'static str, f64)> = [("none", 0.0)]
+        .into_iter()
+        .chain([0.05, 0.1, 0.2].into_iter().flat_map(|z| [("seabase", z), ("tcraft", z)]))
+        .collect();
     let stop = scale.secs(600.0, 100.0);
-    let bem_damping = par_map(&items, "seakeeping 45 deg state, damping one vessel", |&(who, z)| -> Result<(&'static str, f64, f64)> {
-        let var = format!("{who}.viscous.zetaPitch");
-        let mut extra: Vec<(&str, f64)> = vec![];
-        if who != "none" {
-            extra.push((var.as_str(), z));
-        }
-        // The amplitude rises from 0.5 m to 0.9 m over the first third (a start from rest
-        // at 0.9 m throws the ramp over), then holds.
-        let input = InputTable { names: vec!["wave.amplitude".into()], time: vec![0.0, stop / 3.0, stop], columns: vec![vec![0.5, 0.9, 0.9]] };
-        let opts = plant_opts(0.5, &extra).input(input).stop_at(stop);
-        let r = regimes_run(fmus, "P seakeeping", opts);
-        // A fold-over is an outcome of the run, shown as such (NaN).
-        let s = match r {
-            Ok(s) if s.stopped.is_none() => s,
-            _ => return Ok((who, z, f64::NAN)),
-        };
-        let w = s.window(2.0 * stop / 3.0, stop);
-        Ok((who, z, half_range(&s.col("plant.ramp.pitch")?[w]) * DEG))
-    })
+    let bem_damping = par_map(
+        &items,
+        "seakeeping 45 deg state, damping one vessel",
+        |&(who, z)| -> Result<(&'static str, f64, f64)> {
+            let var = format!("{who}.viscous.zetaPitch");
+            let mut extra: Vec<(&str, f64)> = vec![];
+            if who != "none" {
+                extra.push((var.as_str(), z));
+            }
+            // The amplitude rises from 0.5 m to 0.9 m over the first third (a start from rest
+            // at 0.9 m throws the ramp over), then holds.
+            let input = InputTable {
+                names: vec!["wave.amplitude".into()],
+                time: vec![0.0, stop / 3.0, stop],
+                columns: vec![vec![0.5, 0.9, 0.9]],
+            };
+            let opts = plant_opts(0.5, &extra).input(input).stop_at(stop);
+            let r = regimes_run(fmus, "P seakeeping", opts);
+            // A fold-over is an outcome of the run, shown as such (NaN).
+            let s = match r {
+                Ok(s) if s.stopped.is_none() => s,
+                _ => return Ok((who, z, f64::NAN)),
+            };
+            let w = s.window(2.0 * stop / 3.0, stop);
+            Ok((who, z, half_range(&s.col("plant.ramp.pitch")?[w]) * DEG))
+        },
+    )
     .into_iter()
     .collect::<Result<_>>()?;
     Ok(RegimesStudy {
@@ -507,7 +576,11 @@ fn roll_frequency(fmus: &Fmus, amplitudes: [f64; 3], span: f64) -> Result<RollFr
     .into_iter()
     .collect::<Result<Vec<f64>>>()?;
     let linear = crate::frequency::pr_roll_response(None)?;
-    let points = omegas.iter().enumerate().map(|(i, &w)| (w, [vals[3 * i], vals[3 * i + 1], vals[3 * i + 2]], at(&linear, w))).collect();
+    let points = omegas
+        .iter()
+        .enumerate()
+        .map(|(i, &w)| (w, [vals[3 * i], vals[3 * i + 1], vals[3 * i + 2]], at(&linear, w)))
+        .collect();
     Ok(RollFrequency { amplitudes, points, span })
 }
 
@@ -515,12 +588,17 @@ fn roll_frequency(fmus: &Fmus, amplitudes: [f64; 3], span: f64) -> Result<RollFr
 /// rest, and the roll's resonance against frequency at a small and the calibrated sea.
 fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
     let c = &r.loads_at_rest;
-    let pairs: Vec<(f64, f64, f64)> = model.up.iter().zip(&c.up).map(|(m, x)| (m.0, m.1, x.1)).collect();
+    let pairs: Vec<(f64, f64, f64)> =
+        model.up.iter().zip(&c.up).map(|(m, x)| (m.0, m.1, x.1)).collect();
     let diff = |p: &(f64, f64, f64)| (p.2 - p.1).abs() / p.1.abs().max(1e-9);
     let worst = pairs.iter().copied().max_by(|p, q| diff(p).total_cmp(&diff(q)));
-    let window = |v: &[(f64, f64)]| v.iter().fold((0.0, 0.0), |m: (f64, f64), p| if p.1 > m.1 { *p } else { m });
+    let window = |v: &[(f64, f64)]| {
+        v.iter().fold((0.0, 0.0), |m: (f64, f64), p| if p.1 > m.1 { *p } else { m })
+    };
     let (wm, wr) = (window(&model.up), window(&c.up));
-    let first_up = |x: &Continuation| x.found.jumps.iter().find(|j| j.sweep == "up").map(|j| (j.from_level, j.to_level));
+    let first_up = |x: &Continuation| {
+        x.found.jumps.iter().find(|j| j.sweep == "up").map(|j| (j.from_level, j.to_level))
+    };
     let (jm, jr) = (first_up(model), first_up(c));
     let same_jump = jm.is_some() && jm == jr;
     let same_peak = (wr.1 - wm.1).abs() <= 0.1 * wm.1;
@@ -551,10 +629,19 @@ fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
     t.push_str("\n![PR sweep with the loads at rest](regime_pr_loads_at_rest.png)\n");
     let f = &r.roll_frequency;
     let wr = f.resonance();
-    let at_wave = |k: usize| f.points.iter().find(|p| p.0 == OMEGA).map_or(f64::NAN, |p| p.1[k] / p.2);
+    let at_wave =
+        |k: usize| f.points.iter().find(|p| p.0 == OMEGA).map_or(f64::NAN, |p| p.1[k] / p.2);
     let sides: Vec<(f64, f64)> = (0..3).map(|k| f.sides(k)).collect();
     let per: Vec<String> = (0..3)
-        .map(|k| format!("a = {:.3} m: {:.2} below, {:.2} above, {:.2} at the wave", f.amplitudes[k], sides[k].0, sides[k].1, at_wave(k)))
+        .map(|k| {
+            format!(
+                "a = {:.3} m: {:.2} below, {:.2} above, {:.2} at the wave",
+                f.amplitudes[k],
+                sides[k].0,
+                sides[k].1,
+                at_wave(k)
+            )
+        })
         .collect();
     let softens = sides[0].0 < 1.2 && sides[1].0 > 1.5 && sides[1].1 < 1.0;
     t.push_str(&format!(
@@ -585,7 +672,12 @@ fn mechanism_text(r: &RegimesStudy, model: &Continuation) -> String {
     ));
     for (w, v, l) in &f.points {
         let cell = |x: f64| if x.is_finite() { format!("{x:.2}") } else { "stopped".into() };
-        t.push_str(&format!("| {w:.3} | {l:.2} | {} | {} | {} |\n", cell(v[0]), cell(v[1]), cell(v[2])));
+        t.push_str(&format!(
+            "| {w:.3} | {l:.2} | {} | {} | {} |\n",
+            cell(v[0]),
+            cell(v[1]),
+            cell(v[2])
+        ));
     }
     t.push_str("\n![PR roll against the wave frequency](pr_roll_frequency.png)\n");
     t
@@ -599,7 +691,11 @@ pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
         lines(
             &out.join(format!("regime_{}.png", c.name)),
             "wave amplitude a [m]",
-            &[Panel { title: &title, y_label: "half range [deg]", lines: vec![("sweep up", &ux, &uy), ("sweep down", &dx, &dy)] }],
+            &[Panel {
+                title: &title,
+                y_label: "half range [deg]",
+                lines: vec![("sweep up", &ux, &uy), ("sweep down", &dx, &dy)],
+            }],
         )?;
     }
     let f = &r.roll_frequency;
@@ -608,15 +704,23 @@ pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
     let small: Vec<f64> = f.points.iter().map(|p| p.1[0]).collect();
     let cal: Vec<f64> = f.points.iter().map(|p| p.1[1]).collect();
     let big: Vec<f64> = f.points.iter().map(|p| p.1[2]).collect();
-    let (l0, l1, l2) =
-        (format!("a = {:.2} m", f.amplitudes[0]), format!("a = {:.3} m (calibrated)", f.amplitudes[1]), format!("a = {:.2} m", f.amplitudes[2]));
+    let (l0, l1, l2) = (
+        format!("a = {:.2} m", f.amplitudes[0]),
+        format!("a = {:.3} m (calibrated)", f.amplitudes[1]),
+        format!("a = {:.2} m", f.amplitudes[2]),
+    );
     lines(
         &out.join("pr_roll_frequency.png"),
         "wave frequency [rad/s]",
         &[Panel {
             title: "PR T-Craft joint roll per metre of wave amplitude",
             y_label: "half range per amplitude [deg/m]",
-            lines: vec![("linear model", &w, &lin), (&l0, &w, &small), (&l1, &w, &cal), (&l2, &w, &big)],
+            lines: vec![
+                ("linear model", &w, &lin),
+                (&l0, &w, &small),
+                (&l1, &w, &cal),
+                (&l2, &w, &big),
+            ],
         }],
     )?;
     Ok(())
@@ -624,7 +728,9 @@ pub fn figures(r: &RegimesStudy, out: &Path) -> Result<()> {
 
 /// Which branch of a sweep holds the value nearest `x` at level `a` (for the report's rows).
 pub fn branch_at(c: &Continuation, a: f64) -> String {
-    let near = |pts: &[(f64, f64)]| pts.iter().min_by(|p, q| (p.0 - a).abs().total_cmp(&(q.0 - a).abs())).copied();
+    let near = |pts: &[(f64, f64)]| {
+        pts.iter().min_by(|p, q| (p.0 - a).abs().total_cmp(&(q.0 - a).abs())).copied()
+    };
     match (near(&c.up), near(&c.down)) {
         (Some(u), Some(d)) if (u.1 - d.1).abs() > JUMP * u.1.abs().max(d.1.abs()) => {
             format!("two states coexist near a = {:.3} m: {:.1} deg (sweep up) and {:.1} deg (sweep down)", u.0, u.1, d.1)
@@ -639,12 +745,18 @@ pub fn branch_at(c: &Continuation, a: f64) -> String {
 fn linear_text(r: &RegimesStudy, c: &Continuation) -> String {
     let [soft, stiff] = &r.pr_roll_linear;
     let h = at(soft, OMEGA);
-    let fmt = |p: &[(f64, f64)]| p.iter().map(|x| format!("{:.2} rad/s ({:.2} deg/m)", x.0, x.1)).collect::<Vec<_>>().join(", ");
+    let fmt = |p: &[(f64, f64)]| {
+        p.iter()
+            .map(|x| format!("{:.2} rad/s ({:.2} deg/m)", x.0, x.1))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     let (ps, pk) = (crate::frequency::peaks(soft), crate::frequency::peaks(stiff));
     let same = ps.len() == pk.len() && ps.iter().zip(&pk).all(|(a, b)| (a.0 - b.0).abs() <= 0.015);
     let over: Vec<(f64, f64)> = r.pr_roll_small.iter().map(|(a, v)| (*a, v / (h * a))).collect();
     let small: Vec<String> = over.iter().map(|(a, x)| format!("{a:.2} m: {x:.3}")).collect();
-    let ratios: Vec<String> = c.up.iter().map(|(a, v)| format!("{a:.3} m: {:.1}", v / (h * a))).collect();
+    let ratios: Vec<String> =
+        c.up.iter().map(|(a, v)| format!("{a:.3} m: {:.1}", v / (h * a))).collect();
     let agrees = over.first().is_some_and(|x| (x.1 - 1.0).abs() <= 0.02);
     let departs = over.last().is_some_and(|x| x.1 > 1.1);
     let mut t = format!(
@@ -689,7 +801,10 @@ fn tilt_text(r: &RegimesStudy) -> String {
     );
     for x in &r.tilt_alone {
         match &x.stopped {
-            Some(why) => t.push_str(&format!("| {:.3} | {:.0} | — | — | — | stopped: {why} |\n", x.amplitude, x.span)),
+            Some(why) => t.push_str(&format!(
+                "| {:.3} | {:.0} | — | — | — | stopped: {why} |\n",
+                x.amplitude, x.span
+            )),
             None => t.push_str(&format!(
                 "| {:.3} | {:.0} | {:.2} | {:.2e} | {:.2e} | {:.2} |\n",
                 x.amplitude,
@@ -701,8 +816,12 @@ fn tilt_text(r: &RegimesStudy) -> String {
             )),
         }
     }
-    let grown: Vec<String> =
-        r.tilt_alone.iter().filter(|x| x.stopped.is_none() && x.growth() > 10.0).map(|x| format!("{:.3}", x.amplitude)).collect();
+    let grown: Vec<String> = r
+        .tilt_alone
+        .iter()
+        .filter(|x| x.stopped.is_none() && x.growth() > 10.0)
+        .map(|x| format!("{:.3}", x.amplitude))
+        .collect();
     let ran = r.tilt_alone.iter().filter(|x| x.stopped.is_none()).count();
     t.push_str(&if grown.is_empty() && ran == r.tilt_alone.len() {
         format!(
@@ -741,7 +860,12 @@ pub fn text(r: &RegimesStudy) -> String {
             .found
             .jumps
             .iter()
-            .map(|j| format!("{} {:.3} → {:.3} m: {:.1} → {:.1} deg", j.sweep, j.from_level, j.to_level, j.from_value, j.to_value))
+            .map(|j| {
+                format!(
+                    "{} {:.3} → {:.3} m: {:.1} → {:.1} deg",
+                    j.sweep, j.from_level, j.to_level, j.from_value, j.to_value
+                )
+            })
             .collect();
         if let Some(l) = r.sweep_long.get(k) {
             t.push_str(&format!(
@@ -780,7 +904,8 @@ pub fn text(r: &RegimesStudy) -> String {
         above |\n|---|---|---|---|---|---|---|\n",
     );
     for c in &r.pr_roll {
-        let hr: Vec<String> = c.windows.half_ranges.iter().map(|x| format!("{:.1}", x * DEG)).collect();
+        let hr: Vec<String> =
+            c.windows.half_ranges.iter().map(|x| format!("{:.1}", x * DEG)).collect();
         let b: Vec<String> = c.bands.iter().map(|x| format!("{:.0} %", 100.0 * x)).collect();
         t.push_str(&format!(
             "| {:.3} | {:.0} | {} | {} | {:.2} | {} | {} |\n",
@@ -804,11 +929,20 @@ pub fn text(r: &RegimesStudy) -> String {
     );
     for (a, c) in &r.cross_turned {
         match c {
-            CrossTurned::Bounded { roll_deg, yaw_deg } => t.push_str(&format!("| {a:.3} | {roll_deg:.2} deg | {yaw_deg:.2} deg |\n")),
-            CrossTurned::FoldedAt(at) => t.push_str(&format!("| {a:.3} | the ramp folds over at t = {at:.1} s | — |\n")),
+            CrossTurned::Bounded { roll_deg, yaw_deg } => {
+                t.push_str(&format!("| {a:.3} | {roll_deg:.2} deg | {yaw_deg:.2} deg |\n"))
+            }
+            CrossTurned::FoldedAt(at) => {
+                t.push_str(&format!("| {a:.3} | the ramp folds over at t = {at:.1} s | — |\n"))
+            }
         }
     }
-    let folds: Vec<f64> = r.cross_turned.iter().filter(|(_, c)| matches!(c, CrossTurned::FoldedAt(_))).map(|(a, _)| *a).collect();
+    let folds: Vec<f64> = r
+        .cross_turned
+        .iter()
+        .filter(|(_, c)| matches!(c, CrossTurned::FoldedAt(_)))
+        .map(|(a, _)| *a)
+        .collect();
     t.push_str(&if folds.is_empty() {
         "\nWith the roll axis held level the roll stays bounded at every amplitude run.\n".to_string()
     } else {
@@ -827,7 +961,10 @@ pub fn text(r: &RegimesStudy) -> String {
         r.calibrated
     ));
     for (name, unit, v) in &r.sensitivity {
-        t.push_str(&format!("| {name} | {:.2} {unit} | {:.2} {unit} | {:.2} {unit} |\n", v[0], v[1], v[2]));
+        t.push_str(&format!(
+            "| {name} | {:.2} {unit} | {:.2} {unit} | {:.2} {unit} |\n",
+            v[0], v[1], v[2]
+        ));
     }
     t.push_str(
         "\n### Both ES loops from eight starts\n\nThe dithered loop and the paper's loop (mode 2) from starts over the cost map, each run as the \
@@ -982,10 +1119,21 @@ pub fn json(r: &RegimesStudy) -> (serde_json::Value, serde_json::Value) {
         json!({"amplitudes": f.amplitudes, "run_s": f.span, "peaks": peaks,
             "points": f.points.iter().map(|(w, v, l)| json!({"omega": w, "deg_per_m": v, "linear_deg_per_m": l})).collect::<Vec<_>>()}),
     );
-    regimes.insert("sb_roll_k".into(), json!(r.sb_roll_k.iter().map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v})).collect::<Vec<_>>()));
+    regimes.insert(
+        "sb_roll_k".into(),
+        json!(r
+            .sb_roll_k
+            .iter()
+            .map(|(k, v)| json!({"k": k, "max_sb_joint_roll_deg": v}))
+            .collect::<Vec<_>>()),
+    );
     regimes.insert(
         "bem_damping".into(),
-        json!(r.bem_damping.iter().map(|(w, z, v)| json!({"damped": w, "zeta_pitch": z, "ramp_pitch_half_range_deg": v})).collect::<Vec<_>>()),
+        json!(r
+            .bem_damping
+            .iter()
+            .map(|(w, z, v)| json!({"damped": w, "zeta_pitch": z, "ramp_pitch_half_range_deg": v}))
+            .collect::<Vec<_>>()),
     );
     (serde_json::Value::Object(regimes), sens)
 }

@@ -55,14 +55,30 @@ enum Moment {
 /// Writes the replays into `out/replays` and returns them. A replay that cannot be written
 /// (the 3-D library missing, say) is an error; a still that cannot be taken is said in
 /// its `still`.
-pub fn write(fmus: &Fmus, a_cal: f64, es: &EsResult, regimes: &RegimesStudy, out: &Path, scale: Scale) -> Result<Vec<ReplayRun>> {
+pub fn write(
+    fmus: &Fmus,
+    a_cal: f64,
+    es: &EsResult,
+    regimes: &RegimesStudy,
+    out: &Path,
+    scale: Scale,
+) -> Result<Vec<ReplayRun>> {
     let dir = out.join(DIR);
     std::fs::create_dir_all(&dir)?;
     let span = scale.secs(600.0, 60.0);
     let settle = span / 2.0;
     let at = |r: f64, b_deg: f64| {
         let b = b_deg.to_radians();
-        crate::sim::plant_opts(a_cal, &[("ramp.initialLength", r), ("cmd.rampLength", r), ("heading.initial", b), ("cmd.heading", b)]).stop_at(span)
+        crate::sim::plant_opts(
+            a_cal,
+            &[
+                ("ramp.initialLength", r),
+                ("cmd.rampLength", r),
+                ("heading.initial", b),
+                ("cmd.heading", b),
+            ],
+        )
+        .stop_at(span)
     };
     let mut plans = vec![
         Plan {
@@ -91,7 +107,13 @@ pub fn write(fmus: &Fmus, a_cal: f64, es: &EsResult, regimes: &RegimesStudy, out
         },
     ];
     // The first amplitude at which the PR ramp with its cross turned folds over.
-    if let Some((a, t)) = regimes.cross_turned.iter().find_map(|(a, c)| if let CrossTurned::FoldedAt(t) = c { Some((*a, *t)) } else { None }) {
+    if let Some((a, t)) = regimes.cross_turned.iter().find_map(|(a, c)| {
+        if let CrossTurned::FoldedAt(t) = c {
+            Some((*a, *t))
+        } else {
+            None
+        }
+    }) {
         plans.push(Plan {
             slug: "fold-over",
             title: format!("a fold-over: PR with the joint's cross turned (joint.rollAxis = 2) at a = {a:.3} m, folding at t = {t:.1} s"),
@@ -106,14 +128,19 @@ pub fn write(fmus: &Fmus, a_cal: f64, es: &EsResult, regimes: &RegimesStudy, out
     for p in plans {
         let study = PaperStudy::read(p.study)?;
         let csv = dir.join(format!("{}.csv", p.slug));
-        let run = study.write_csv(fmus, study.cell(p.configuration)?, p.opts, &csv).with_context(|| format!("the replay run {}", p.slug))?;
+        let run = study
+            .write_csv(fmus, study.cell(p.configuration)?, p.opts, &csv)
+            .with_context(|| format!("the replay run {}", p.slug))?;
         let folded_at = run.failed.as_deref().and_then(crate::regimes::folded_at);
         if let (Some(why), None) = (&run.failed, folded_at) {
             anyhow::bail!("the replay run {} ended early: {why}", p.slug);
         }
         let html = dir.join(format!("{}.html", p.slug));
-        replay::write(&replay::Replay { table: &csv, start_values: &run.plant_starts, folded_at }, &html)
-            .with_context(|| format!("the replay of {}", p.slug))?;
+        replay::write(
+            &replay::Replay { table: &csv, start_values: &run.plant_starts, folded_at },
+            &html,
+        )
+        .with_context(|| format!("the replay of {}", p.slug))?;
         let table = cosim::csv::TextTable::read(&csv)?;
         let time = table.numbers("time").context("the replay run has no time")?;
         let at = match p.moment {
@@ -123,37 +150,61 @@ pub fn write(fmus: &Fmus, a_cal: f64, es: &EsResult, regimes: &RegimesStudy, out
                     .numbers(name)
                     .or_else(|| table.numbers(&format!("plant.{name}")))
                     .with_context(|| format!("the replay run records no {name}"))?;
-                let best =
-                    time.iter().zip(&y).filter(|(t, _)| **t >= after).fold((0.0, -1.0), |b, (t, v)| if v.abs() > b.1 { (*t, v.abs()) } else { b });
+                let best = time
+                    .iter()
+                    .zip(&y)
+                    .filter(|(t, _)| **t >= after)
+                    .fold((0.0, -1.0), |b, (t, v)| if v.abs() > b.1 { (*t, v.abs()) } else { b });
                 best.0
             }
         };
         let png = dir.join(format!("{}.png", p.slug));
         let still = match &chromium {
             Some(c) => still(c, &html, at, &png).map(|_| format!("{DIR}/{}.png", p.slug)),
-            None => Err("Chromium is not installed (cargo xtask paper and cargo xtask test install it)".into()),
+            None => {
+                Err("Chromium is not installed (cargo xtask paper and cargo xtask test install it)"
+                    .into())
+            }
         };
         if let Err(why) = &still {
             eprintln!("paper: no still of the replay {}: {why}", p.slug);
         }
-        done.push(ReplayRun { slug: p.slug, title: p.title, html: format!("{DIR}/{}.html", p.slug), still, at, folded_at });
+        done.push(ReplayRun {
+            slug: p.slug,
+            title: p.title,
+            html: format!("{DIR}/{}.html", p.slug),
+            still,
+            at,
+            folded_at,
+        });
     }
     Ok(done)
 }
 
 fn which(program: &str) -> Option<PathBuf> {
-    std::env::var_os("PATH").and_then(|paths| std::env::split_paths(&paths).map(|d| d.join(program)).find(|p| p.is_file()))
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths).map(|d| d.join(program)).find(|p| p.is_file())
+    })
 }
 
 /// A still of the replay `html` at time `t`: headless Chromium's screenshot of the page
 /// opened paused there close to the ramp (software WebGL, no network), within two minutes.
 fn still(chromium: &Path, html: &Path, t: f64, png: &Path) -> Result<(), String> {
-    let url = format!("file://{}#t={t:.3}&view=ramp", std::fs::canonicalize(html).map_err(|e| e.to_string())?.display());
+    let url = format!(
+        "file://{}#t={t:.3}&view=ramp",
+        std::fs::canonicalize(html).map_err(|e| e.to_string())?.display()
+    );
     let _ = std::fs::remove_file(png);
     let out = Command::new("timeout")
         .arg("120")
         .arg(chromium)
-        .args(["--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--virtual-time-budget=4000"])
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--virtual-time-budget=4000",
+        ])
         .args(["--no-proxy-server", "--window-size=1100,650"])
         .arg(format!("--screenshot={}", png.display()))
         .arg(url)
@@ -161,6 +212,9 @@ fn still(chromium: &Path, html: &Path, t: f64, png: &Path) -> Result<(), String>
         .map_err(|e| format!("running {}: {e}", chromium.display()))?;
     match std::fs::metadata(png) {
         Ok(m) if m.len() > 0 => Ok(()),
-        _ => Err(format!("Chromium wrote no picture: {}", String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or(""))),
+        _ => Err(format!(
+            "Chromium wrote no picture: {}",
+            String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("")
+        )),
     }
 }

@@ -2,8 +2,8 @@
 //! `report.md` of the paper's studies.
 
 use super::studies::{
-    AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG, PENALTY, REGULAR_FIN_AMPLITUDE, SAELID_HS,
-    TORQUE_REFERENCE, UNITY_POWER_HS,
+    AbsorberEs, DiagRow, EsResult, FinsResult, PassiveRow, SeaChoice, CALIBRATION_TARGET_DEG, DEG,
+    PENALTY, REGULAR_FIN_AMPLITUDE, SAELID_HS, TORQUE_REFERENCE, UNITY_POWER_HS,
 };
 use super::Scale;
 use anyhow::Result;
@@ -54,10 +54,16 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     // reading is exact in regular waves at ω₀. The spectrum's cut is reported, with why.
     let cut_max = 1.0 - f.white_noise[3] / f.white_noise[2];
     let cut_sigma = 1.0 - f.white_noise[1] / f.white_noise[0];
-    let at_w0 = f.regular.iter().find(|r| (r.0 - 0.714).abs() < 1e-9).map(|r| 1.0 - r.2 / r.1).unwrap_or(f64::NAN);
+    let at_w0 = f
+        .regular
+        .iter()
+        .find(|r| (r.0 - 0.714).abs() < 1e-9)
+        .map(|r| 1.0 - r.2 / r.1)
+        .unwrap_or(f64::NAN);
     let es = &s.es;
     let d = &es.dithered;
-    let spectra: Vec<&super::frequency::Row> = s.frequency.rows.iter().filter(|r| r.sea != "Saelid white noise").collect();
+    let spectra: Vec<&super::frequency::Row> =
+        s.frequency.rows.iter().filter(|r| r.sea != "Saelid white noise").collect();
     let passing = spectra.iter().filter(|r| r.c.failures().is_empty()).count();
     // The PR roll at the smallest amplitude against linear theory (the regimes' reference).
     let h = super::regimes::at(&s.regimes.pr_roll_linear[0], super::regimes::OMEGA);
@@ -195,8 +201,12 @@ const LENGTH_TOL: f64 = 0.5;
 /// amplitude map is the cost over P^R).
 fn minimum_with_penalty(es: &EsResult, penalty: f64) -> Option<(f64, f64)> {
     let mut best: Option<(f64, f64, f64)> = None;
-    let z: Vec<Vec<f64>> =
-        es.cost.iter().zip(&es.grid_r).map(|(row, r)| row.iter().map(|c| c / PENALTY.powf(*r) * penalty.powf(*r)).collect()).collect();
+    let z: Vec<Vec<f64>> = es
+        .cost
+        .iter()
+        .zip(&es.grid_r)
+        .map(|(row, r)| row.iter().map(|c| c / PENALTY.powf(*r) * penalty.powf(*r)).collect())
+        .collect();
     for i in 1..z.len().saturating_sub(1) {
         for j in 1..z[i].len().saturating_sub(1) {
             let c = z[i][j];
@@ -214,12 +224,20 @@ fn minimum_with_penalty(es: &EsResult, penalty: f64) -> Option<(f64, f64)> {
 /// link to the diagnosis section's table of every run. Head seas remove the roll and yaw excitation and locking the pitch
 /// hinge removes the joint pitch itself: they are shown, but not offered as causes of
 /// those quantities.
-fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(&PassiveRow) -> f64) -> String {
+fn open_loop_cause(
+    s: &Studies,
+    case: &str,
+    paper: f64,
+    axis: usize,
+    q: &dyn Fn(&PassiveRow) -> f64,
+) -> String {
     let mut within = Vec::new();
     let mut closest: Option<(&str, f64)> = None;
     for d in s.diag(case) {
         let v = q(&d.row);
-        let suspect = !d.id.ends_with("head-seas") && !d.id.ends_with("-perturbed") && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
+        let suspect = !d.id.ends_with("head-seas")
+            && !d.id.ends_with("-perturbed")
+            && (axis != 1 || !d.id.ends_with("tc-pitch-locked"));
         if !suspect {
             continue;
         }
@@ -242,20 +260,33 @@ fn open_loop_cause(s: &Studies, case: &str, paper: f64, axis: usize, q: &dyn Fn(
 
 fn comparison(s: &Studies) -> Vec<Cmp> {
     let mut rows = Vec::new();
-    let mut push =
-        |quantity: String, paper: String, paper_value: f64, model: f64, unit: &'static str, verdict_override: Option<String>, cause: String| {
-            let v = verdict_override.unwrap_or_else(|| verdict(&quantity, unit, model, paper_value).to_string());
-            // A matching row keeps only its regime: which state of a nonlinear response it is.
-            let cause = match cause.find("regime (") {
-                _ if v != "matches" || cause.starts_with("calibrated") => cause,
-                Some(k) => cause[k..].to_string(),
-                None => String::new(),
-            };
-            rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
+    let mut push = |quantity: String,
+                    paper: String,
+                    paper_value: f64,
+                    model: f64,
+                    unit: &'static str,
+                    verdict_override: Option<String>,
+                    cause: String| {
+        let v = verdict_override
+            .unwrap_or_else(|| verdict(&quantity, unit, model, paper_value).to_string());
+        // A matching row keeps only its regime: which state of a nonlinear response it is.
+        let cause = match cause.find("regime (") {
+            _ if v != "matches" || cause.starts_with("calibrated") => cause,
+            Some(k) => cause[k..].to_string(),
+            None => String::new(),
         };
+        rows.push(Cmp { quantity, paper, paper_value, model, unit, verdict: v, cause });
+    };
     let a = s.sea.calibrated;
     // Passive, open loop.
-    for (case, e, end) in [("P", 0, "TC"), ("P", 1, "SB"), ("PR", 0, "TC"), ("PR", 1, "SB"), ("PRY", 0, "TC"), ("PRY", 1, "SB")] {
+    for (case, e, end) in [
+        ("P", 0, "TC"),
+        ("P", 1, "SB"),
+        ("PR", 0, "TC"),
+        ("PR", 1, "SB"),
+        ("PRY", 0, "TC"),
+        ("PRY", 1, "SB"),
+    ] {
         let Some(r) = s.p(case, "none") else { continue };
         let m = r.max_joint_deg[e][1];
         let (ov, cause) = if case == "P" {
@@ -266,7 +297,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         } else {
             (None, open_loop_cause(s, case, 10.0, 1, &|r| r.max_joint_deg[e][1]))
         };
-        push(format!("open-loop joint pitch, {case}, {end}"), "about ±10 deg".into(), 10.0, m, "deg", ov, cause);
+        push(
+            format!("open-loop joint pitch, {case}, {end}"),
+            "about ±10 deg".into(),
+            10.0,
+            m,
+            "deg",
+            ov,
+            cause,
+        );
     }
     for (case, axis, e, end, paper) in [
         ("PR", 0, 0, "TC", 0.34),
@@ -292,7 +331,9 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
             // Where the model's and the paper-matching spring sit on the k sweep.
             let ks = &s.regimes.sb_roll_k;
             let at = |k: f64| ks.iter().find(|(x, _)| (x / k - 1.0).abs() < 1e-9).map(|p| p.1);
-            if let (Some(peak), Some(v4), Some(v5)) = (ks.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)), at(1e4), at(1e5)) {
+            if let (Some(peak), Some(v4), Some(v5)) =
+                (ks.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)), at(1e4), at(1e5))
+            {
                 // The ramp spinning about its own axis on the two roll springs (the T-Craft's 1e2
                 // beside the swept one): its natural frequency at the peak.
                 let i_x = ship_ramp_ship::ramp::RampParams::default().mass_inertia(5.0).1[0];
@@ -307,11 +348,20 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
                 ));
             }
         }
-        push(format!("open-loop joint {name}, {case}, {end}"), format!("{paper} deg"), paper, r.max_joint_deg[e][axis], "deg", None, cause);
+        push(
+            format!("open-loop joint {name}, {case}, {end}"),
+            format!("{paper} deg"),
+            paper,
+            r.max_joint_deg[e][axis],
+            "deg",
+            None,
+            cause,
+        );
     }
     // Mean delta heave.
     let statics = 4.0 * (16.0 - 6.0) / (3.0 * std::f64::consts::PI);
-    let papers = [("none", [3.89, 4.01, 4.00]), ("tc", [3.03, 3.07, 3.07]), ("sb", [3.02, 3.07, 3.07])];
+    let papers =
+        [("none", [3.89, 4.01, 4.00]), ("tc", [3.03, 3.07, 3.07]), ("sb", [3.02, 3.07, 3.07])];
     for (arr, vals) in papers {
         for (k, case) in ["P", "PR", "PRY"].iter().enumerate() {
             let (Some(r), Some(r0)) = (s.p(case, arr), s.p(case, "none")) else { continue };
@@ -346,7 +396,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
                 0.10 / DEG * 5e8 / 1e6,
                 t / (0.10 / DEG * 5e8)
             );
-            push(format!("joint pitch with absorber K = 5e8, {case}, {end}"), "about ±0.10 deg".into(), 0.10, m, "deg", None, cause);
+            push(
+                format!("joint pitch with absorber K = 5e8, {case}, {end}"),
+                "about ±0.10 deg".into(),
+                0.10,
+                m,
+                "deg",
+                None,
+                cause,
+            );
         }
     }
     for (case, axis, e, end, arr, paper, k) in [
@@ -382,8 +440,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     let mut smallest_sb_pitch = 0;
     for case in ["P", "PR", "PRY"] {
         for ax in 0..3 {
-            let vals: Vec<(&str, f64)> =
-                ["none", "tc", "sb", "both"].iter().filter_map(|arr| s.p(case, arr).map(|r| (*arr, r.max_ramp_deg[ax]))).collect();
+            let vals: Vec<(&str, f64)> = ["none", "tc", "sb", "both"]
+                .iter()
+                .filter_map(|arr| s.p(case, arr).map(|r| (*arr, r.max_ramp_deg[ax])))
+                .collect();
             if let Some(best) = vals.iter().min_by(|x, y| x.1.total_cmp(&y.1)) {
                 if best.0 == "both" {
                     smallest_both += 1;
@@ -423,7 +483,10 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
     // Extremum seeking.
     let es = &s.es;
     let h = &s.es_half_hs;
-    let pen = |p: f64| minimum_with_penalty(es, p).map_or("none".into(), |m| format!("{:.1} m, {:.1} deg", m.0, m.1));
+    let pen = |p: f64| {
+        minimum_with_penalty(es, p)
+            .map_or("none".into(), |m| format!("{:.1} m, {:.1} deg", m.0, m.1))
+    };
     let map_cause = format!(
         "the ramp penalty 1.09 is this project's choice (docs/model.md §8) and sets the length: on the same amplitude map the interior \
             minimum is at {} \
@@ -433,8 +496,24 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         h.min.0,
         h.min.1
     );
-    push("cost-map minimum, ramp length".into(), "just under 11.5 m".into(), 11.5, es.min.0, "m", None, map_cause.clone());
-    push("cost-map minimum, heading".into(), "just under 28.5 deg".into(), 28.5, es.min.1, "deg", None, map_cause);
+    push(
+        "cost-map minimum, ramp length".into(),
+        "just under 11.5 m".into(),
+        11.5,
+        es.min.0,
+        "m",
+        None,
+        map_cause.clone(),
+    );
+    push(
+        "cost-map minimum, heading".into(),
+        "just under 28.5 deg".into(),
+        28.5,
+        es.min.1,
+        "deg",
+        None,
+        map_cause,
+    );
     let follow = |run: &str, r: f64, b: f64| {
         format!(
             "the seeker settles on this model's map minimum ({:.2} m, {:.1} deg, `es/costmap`): the difference is the map's (see the cost-map \
@@ -452,7 +531,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         None,
         follow("es/dithered", d.final_r, d.final_b_deg),
     );
-    push("ES (dithered) final heading".into(), "28.5 deg".into(), 28.5, d.final_b_deg, "deg", None, follow("es/dithered", d.final_r, d.final_b_deg));
+    push(
+        "ES (dithered) final heading".into(),
+        "28.5 deg".into(),
+        28.5,
+        d.final_b_deg,
+        "deg",
+        None,
+        follow("es/dithered", d.final_r, d.final_b_deg),
+    );
     if let Some(p) = &es.paper_loop {
         push(
             "ES (the paper's loop) final ramp length".into(),
@@ -535,7 +622,15 @@ fn comparison(s: &Studies) -> Vec<Cmp> {
         Some("input".into()),
         "imposed by the LQR weight (Bryson's rule at 60 MN m) and the saturation: an input, not a result".into(),
     );
-    push("fin force at a 20 m lever".into(), "3 MN".into(), 3.0, f.fin_force / 1e6, "MN", None, "follows the peak torque (`fins/*`)".into());
+    push(
+        "fin force at a 20 m lever".into(),
+        "3 MN".into(),
+        3.0,
+        f.fin_force / 1e6,
+        "MN",
+        None,
+        "follows the peak torque (`fins/*`)".into(),
+    );
     push(
         "fin area (10 m/s, 1030 kg/m3, C_L = 1)".into(),
         "58 m2".into(),
@@ -688,12 +783,20 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     );
     let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
     for c in cmp {
-        let _ = writeln!(w, "| {} | {} | {:.3} {} | {} | {} |", c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause);
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.3} {} | {} | {} |",
+            c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause
+        );
     }
     let es = &s.es;
     let h = &s.es_half_hs;
     let _ = writeln!(w, "\n## Headline numbers in both seas\n");
-    let _ = writeln!(w, "| quantity | a = {a:.3} m (calibrated) | a = Hs/2 = {:.2} m | paper |\n|---|---|---|---|", s.sea.half_hs);
+    let _ = writeln!(
+        w,
+        "| quantity | a = {a:.3} m (calibrated) | a = Hs/2 = {:.2} m | paper |\n|---|---|---|---|",
+        s.sea.half_hs
+    );
     let _ = writeln!(
         w,
         "| open-loop joint pitch, P (mean of both joints) | {:.2} deg | {:.2} deg | about ±10 deg |",
@@ -709,8 +812,11 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         "| dithered ES end point | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | 11.5 m, 28.5 deg |",
         es.dithered.final_r, es.dithered.final_b_deg, h.dithered.final_r, h.dithered.final_b_deg
     );
-    let _ =
-        writeln!(w, "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |", es.amp_initial_deg, h.amp_initial_deg);
+    let _ = writeln!(
+        w,
+        "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |",
+        es.amp_initial_deg, h.amp_initial_deg
+    );
     let _ = writeln!(
         w,
         "| ramp-pitch amplitude at the end of ES | {:.1} deg | {:.1} deg | just over 5 deg |",
@@ -770,7 +876,15 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         let _ = writeln!(
             w,
             "| `{}` | {}{note} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
-            d.id, d.what, j[0][1], j[0][0], j[1][0], j[0][2], j[1][2], d.row.tc_world_deg[0], d.row.tc_world_deg[1]
+            d.id,
+            d.what,
+            j[0][1],
+            j[0][0],
+            j[1][0],
+            j[0][2],
+            j[1][2],
+            d.row.tc_world_deg[0],
+            d.row.tc_world_deg[1]
         );
     }
     let _ = writeln!(w, "\n{}\n", diagnosis_text(s));
@@ -807,7 +921,11 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         "![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n\nThe same map at a = Hs/2, with \
         its dithered ES path:\n\n![cost map at Hs/2](es_costmap_hs2.png)\n"
     );
-    let _ = writeln!(w, "{}", replay_links(s, &[("es-start", "the start point"), ("es-end", "the end point")]));
+    let _ = writeln!(
+        w,
+        "{}",
+        replay_links(s, &[("es-start", "the start point"), ("es-end", "the end point")])
+    );
 
     let _ = writeln!(w, "## Passive absorbers (paper §4)\n");
     let _ = writeln!(
@@ -821,7 +939,9 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
         | max ramp pitch / roll / yaw [deg] | at Hs/2: TC / SB joint pitch [deg] | note |\n|---|---|---|---|---|---|---|---|---|"
     );
     for p in &s.passive {
-        let hh = s.h(p.case, p.absorbers).map_or("-".into(), |q| format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1]));
+        let hh = s.h(p.case, p.absorbers).map_or("-".into(), |q| {
+            format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1])
+        });
         let _ = writeln!(
             w,
             "| {} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.2} / {:.2} / {:.2} | {hh} | {} |",
@@ -933,7 +1053,11 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     // The T-Craft's centre is 130 m behind the Sea Base's (100 + 10 + 20 m).
     for (om, o, c) in &f.regular {
         let dphi = (om * om - 0.714f64.powi(2)) / 9.81 * 130.0;
-        let _ = writeln!(w, "| {om:.3} | {dphi:+.2} | {o:.3} m | {c:.3} m | {:.0} % |", 100.0 * (1.0 - c / o));
+        let _ = writeln!(
+            w,
+            "| {om:.3} | {dphi:+.2} | {o:.3} m | {c:.3} m | {:.0} % |",
+            100.0 * (1.0 - c / o)
+        );
     }
     let _ = writeln!(
         w,
@@ -946,7 +1070,10 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
     r.push_str(&hydro_text(&s.hydro));
     r.push_str(&super::frequency::text(&s.frequency));
     r.push_str(&super::regimes::text(&s.regimes));
-    r.push_str(&replay_links(s, &[("pr-large-roll", "the PR large roll"), ("fold-over", "a fold-over")]));
+    r.push_str(&replay_links(
+        s,
+        &[("pr-large-roll", "the PR large roll"), ("fold-over", "a fold-over")],
+    ));
     r.push_str(&replays_text(&s.replays));
     r
 }
@@ -954,11 +1081,17 @@ fn markdown(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -
 /// A line linking the replays `which` (slug, text) where the report has them; empty when
 /// it has none of them.
 fn replay_links(s: &Studies, which: &[(&str, &str)]) -> String {
-    let links: Vec<String> = which.iter().filter_map(|(slug, text)| s.replays.iter().find(|r| r.slug == *slug).map(|r| r.link(text))).collect();
+    let links: Vec<String> = which
+        .iter()
+        .filter_map(|(slug, text)| s.replays.iter().find(|r| r.slug == *slug).map(|r| r.link(text)))
+        .collect();
     if links.is_empty() {
         return String::new();
     }
-    format!("\nWatch {} (3-D replays; the section \"Replays\" has their stills).\n\n", links.join(" and "))
+    format!(
+        "\nWatch {} (3-D replays; the section \"Replays\" has their stills).\n\n",
+        links.join(" and ")
+    )
 }
 
 /// The section of the replays, each with its still.
@@ -975,7 +1108,9 @@ fn replays_text(replays: &[super::replays::ReplayRun]) -> String {
             x.title,
             x.link("replay"),
             x.at,
-            x.folded_at.map(|t| format!("; the plant stops the run at t = {t:.2} s")).unwrap_or_default()
+            x.folded_at
+                .map(|t| format!("; the plant stops the run at t = {t:.2} s"))
+                .unwrap_or_default()
         );
         let _ = match &x.still {
             Ok(png) => writeln!(r, "\n  ![{}]({png})\n", x.slug),
@@ -1028,7 +1163,10 @@ fn hydro_text(h: &super::hydro::HydroStudy) -> String {
 "
     );
     let peak = |v: &[f64]| {
-        let (i, x) = v.iter().enumerate().fold((0, 0.0f64), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
+        let (i, x) = v
+            .iter()
+            .enumerate()
+            .fold((0, 0.0f64), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
         (h.omegas[i], x)
     };
     for (v, name) in [(1usize, "T-Craft"), (0, "Sea Base")] {
@@ -1113,7 +1251,8 @@ fn diagnosis_text(s: &Studies) -> String {
             sk.max_joint_deg[0][0]
         );
     }
-    let perturbed = |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
+    let perturbed =
+        |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
     if let ((Some(c0), Some(c1)), (Some(h0), Some(h1))) = (perturbed(a), perturbed(0.6)) {
         let _ = write!(
             t,
@@ -1132,7 +1271,9 @@ fn diagnosis_text(s: &Studies) -> String {
             h1.max_joint_deg[1][0]
         );
     }
-    if let (Some(pry), Some(sk), Some(head)) = (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas")) {
+    if let (Some(pry), Some(sk), Some(head)) =
+        (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas"))
+    {
         let _ = write!(
             t,
             "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m \
@@ -1177,7 +1318,11 @@ fn absorber_text(s: &Studies) -> String {
             sb_stiff.map_or(String::new(), |r| format!(" ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)", r.peak_torque[1][1] / 1e6))
         );
     } else {
-        let _ = write!(t, "The best is inside the range, at k_tc = {:.2e} and k_sb = {:.2e} N m/rad.", ab.grid_best.0, ab.grid_best.1);
+        let _ = write!(
+            t,
+            "The best is inside the range, at k_tc = {:.2e} and k_sb = {:.2e} N m/rad.",
+            ab.grid_best.0, ab.grid_best.1
+        );
     }
     t
 }

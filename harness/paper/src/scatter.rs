@@ -49,18 +49,39 @@ struct Criterion {
 }
 
 fn source_of(variable: &str) -> Result<Source> {
-    let v = variable.strip_prefix("plant.").with_context(|| format!("the screen models the plant instance's variables only, not {variable}"))?;
-    let out = |n: &str, order: u32| OUTPUTS.iter().position(|o| *o == n).map(|index| Source { criteria: false, index, order, spring: None });
-    let crit = |n: &str, order: u32, spring| CRITERIA.iter().position(|o| *o == n).map(|index| Source { criteria: true, index, order, spring });
+    let v = variable.strip_prefix("plant.").with_context(|| {
+        format!("the screen models the plant instance's variables only, not {variable}")
+    })?;
+    let out = |n: &str, order: u32| {
+        OUTPUTS.iter().position(|o| *o == n).map(|index| Source {
+            criteria: false,
+            index,
+            order,
+            spring: None,
+        })
+    };
+    let crit = |n: &str, order: u32, spring| {
+        CRITERIA.iter().position(|o| *o == n).map(|index| Source {
+            criteria: true,
+            index,
+            order,
+            spring,
+        })
+    };
     let found = match v {
         "attach.dzRate" => out("attach.dz", 1),
         "attach.dzAcc" => out("attach.dz", 2),
-        _ if v.starts_with("attach.") && v.ends_with(".zRate") => crit(&v.replace(".zRate", ".z"), 1, None),
-        _ if v.starts_with("attach.") && v.ends_with(".zAcc") => crit(&v.replace(".zAcc", ".z"), 2, None),
+        _ if v.starts_with("attach.") && v.ends_with(".zRate") => {
+            crit(&v.replace(".zRate", ".z"), 1, None)
+        }
+        _ if v.starts_with("attach.") && v.ends_with(".zAcc") => {
+            crit(&v.replace(".zAcc", ".z"), 2, None)
+        }
         _ if v.starts_with("joint.") && v.ends_with(".torque") => {
             let angle = v.trim_end_matches(".torque");
             let vessel = if angle.starts_with("joint.tc.") { T_CRAFT } else { SEA_BASE };
-            let axis = ["roll", "pitch", "yaw"].iter().position(|a| angle.ends_with(a)).unwrap_or(0);
+            let axis =
+                ["roll", "pitch", "yaw"].iter().position(|a| angle.ends_with(a)).unwrap_or(0);
             crit(angle, 0, Some((vessel, axis)))
         }
         _ => out(v, 0).or_else(|| crit(v, 0, None)),
@@ -98,10 +119,17 @@ struct Settings {
 
 fn settings(op: &toml::Table) -> Result<Settings> {
     use crate::operability::{number as f, strings};
-    let screen = op.get("screen").and_then(|v| v.as_table()).context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
+    let screen = op
+        .get("screen")
+        .and_then(|v| v.as_table())
+        .context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
     let g = |k: &str| f(screen, k).context("in [operability] screen");
     let s = Settings {
-        metric: op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string(),
+        metric: op
+            .get("metric")
+            .and_then(|v| v.as_str())
+            .context("[operability] metric")?
+            .to_string(),
         criteria: strings(op, "criteria")?,
         names: strings(op, "criteria_names")?,
         usable_not_run: f(op, "usable_not_run")?,
@@ -114,10 +142,18 @@ fn settings(op: &toml::Table) -> Result<Settings> {
         budget: g("budget")? as usize,
     };
     if s.criteria.len() != s.names.len() {
-        bail!("[operability] criteria and criteria_names differ in length ({} and {})", s.criteria.len(), s.names.len());
+        bail!(
+            "[operability] criteria and criteria_names differ in length ({} and {})",
+            s.criteria.len(),
+            s.names.len()
+        );
     }
     if !(0.0 <= s.unusable_below && s.unusable_below < s.usable_above && s.usable_above <= 1.0) {
-        bail!("[operability] screen: need 0 <= unusable_below < usable_above <= 1, got {} and {}", s.unusable_below, s.usable_above);
+        bail!(
+            "[operability] screen: need 0 <= unusable_below < usable_above <= 1, got {} and {}",
+            s.unusable_below,
+            s.usable_above
+        );
     }
     Ok(s)
 }
@@ -152,12 +188,18 @@ struct Screened {
 fn grid() -> (Vec<f64>, Vec<f64>) {
     let (lo, hi, n) = (0.12f64, 5.0f64, 400);
     let w: Vec<f64> = (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect();
-    let dw: Vec<f64> = (0..n).map(|i| (w[(i + 1).min(n - 1)] - w[i.saturating_sub(1)]) / 2.0).collect();
+    let dw: Vec<f64> =
+        (0..n).map(|i| (w[(i + 1).min(n - 1)] - w[i.saturating_sub(1)]) / 2.0).collect();
     (w, dw)
 }
 
 /// Per grid frequency and criterion, |H|² per metre² of wave amplitude.
-fn gains(study: &Study, prep: &cosim_study::Prepared, cell: &Cell, criteria: &[Criterion]) -> Result<Vec<Vec<f64>>> {
+fn gains(
+    study: &Study,
+    prep: &cosim_study::Prepared,
+    cell: &Cell,
+    criteria: &[Criterion],
+) -> Result<Vec<Vec<f64>>> {
     let c = cell.configuration;
     let spec = with_cell(&prep.specs[c], &study.swept, &study.swept_units, cell, &prep.fmus[c])?;
     let fmus = &prep.fmus[c];
@@ -165,7 +207,12 @@ fn gains(study: &Study, prep: &cosim_study::Prepared, cell: &Cell, criteria: &[C
         .instances
         .iter()
         .find(|i| fmus[i.fmu].md.model_identifier().ok() == Some("ShipRampShip"))
-        .with_context(|| format!("configuration {}: no ShipRampShip instance to screen", study.configurations[c].0))?;
+        .with_context(|| {
+            format!(
+                "configuration {}: no ShipRampShip instance to screen",
+                study.configurations[c].0
+            )
+        })?;
     let md = &fmus[inst.fmu].md;
     let mut starts = Vec::new();
     for (name, v) in &inst.start {
@@ -176,12 +223,17 @@ fn gains(study: &Study, prep: &cosim_study::Prepared, cell: &Cell, criteria: &[C
         starts.push((name.as_str(), x));
     }
     let resources = fmus[inst.fmu].unpacked().join("resources");
-    let (plant, inp) = ShipRampShip::plant_of(&starts, Some(&resources)).map_err(|e| anyhow::anyhow!("the screen's plant: {e}"))?;
-    let lin = plant.frequency_model(&inp).map_err(|e| anyhow::anyhow!("the screen's linear model: {e}"))?;
+    let (plant, inp) = ShipRampShip::plant_of(&starts, Some(&resources))
+        .map_err(|e| anyhow::anyhow!("the screen's plant: {e}"))?;
+    let lin = plant
+        .frequency_model(&inp)
+        .map_err(|e| anyhow::anyhow!("the screen's linear model: {e}"))?;
     let (w, _) = grid();
     w.iter()
         .map(|&om| {
-            let (h, hc) = lin.transfers(om).map_err(|e| anyhow::anyhow!("the linear model at {om} rad/s: {e}"))?;
+            let (h, hc) = lin
+                .transfers(om)
+                .map_err(|e| anyhow::anyhow!("the linear model at {om} rad/s: {e}"))?;
             Ok(criteria
                 .iter()
                 .map(|k| {
@@ -205,7 +257,10 @@ fn screen(gain: &[Vec<f64>], sea: Sea, gamma: f64, criteria: &[Criterion], span:
     let (w, dw) = grid();
     let wp = 2.0 * std::f64::consts::PI / sea.tp;
     let band = |om: f64| om >= 0.5 * wp && om <= 3.0 * wp;
-    let shape: Vec<f64> = w.iter().map(|&om| if band(om) { ship_ramp_ship::waves::jonswap_shape(om, wp, gamma) } else { 0.0 }).collect();
+    let shape: Vec<f64> = w
+        .iter()
+        .map(|&om| if band(om) { ship_ramp_ship::waves::jonswap_shape(om, wp, gamma) } else { 0.0 })
+        .collect();
     let m0: f64 = shape.iter().zip(&dw).map(|(s, d)| s * d).sum();
     let scale = if m0 > 0.0 { (sea.hs / 4.0).powi(2) / m0 } else { 0.0 };
     let n = criteria.len();
@@ -221,11 +276,18 @@ fn screen(gain: &[Vec<f64>], sea: Sea, gamma: f64, criteria: &[Criterion], span:
         }
     }
     let sigma: Vec<f64> = var.iter().map(|v| v.sqrt()).collect();
-    let within: Vec<f64> =
-        criteria.iter().zip(&sigma).map(|(k, s)| if *s > 0.0 { erf(k.limit / (s * std::f64::consts::SQRT_2)) } else { 1.0 }).collect();
+    let within: Vec<f64> = criteria
+        .iter()
+        .zip(&sigma)
+        .map(|(k, s)| if *s > 0.0 { erf(k.limit / (s * std::f64::consts::SQRT_2)) } else { 1.0 })
+        .collect();
     let expected_max = (0..n)
         .map(|i| {
-            let nu = if var[i] > 0.0 { (var2[i] / var[i]).sqrt() / (2.0 * std::f64::consts::PI) } else { 0.0 };
+            let nu = if var[i] > 0.0 {
+                (var2[i] / var[i]).sqrt() / (2.0 * std::f64::consts::PI)
+            } else {
+                0.0
+            };
             let x = (2.0 * (nu * span).max(1.0).ln()).sqrt();
             if x > 0.0 {
                 sigma[i] * (x + 0.5772 / x)
@@ -246,7 +308,10 @@ fn erf(x: f64) -> f64 {
             + t * (1.00002368
                 + t * (0.37409196
                     + t * (0.09678418
-                        + t * (-0.18628806 + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
+                        + t * (-0.18628806
+                            + t * (0.27886807
+                                + t * (-1.13520398
+                                    + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
             .exp();
     if x >= 0.0 {
         1.0 - r
@@ -263,29 +328,63 @@ struct Run {
     fractions: Vec<f64>,
 }
 
-pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: &Path) -> Result<()> {
+pub fn run(
+    root: &Path,
+    study_path: &Path,
+    study: Study,
+    op: &toml::Table,
+    out: &Path,
+) -> Result<()> {
     let t0 = Instant::now();
     let s = settings(op)?;
     let base = study_path.parent().unwrap_or(Path::new("."));
-    let table_path = base.join(op.get("scatter").and_then(|v| v.as_str()).context("[operability] scatter (a file)")?);
+    let table_path = base.join(
+        op.get("scatter").and_then(|v| v.as_str()).context("[operability] scatter (a file)")?,
+    );
     let table = NumberTable::read(&table_path)?;
-    let col = |n: &str| table.names.iter().position(|c| c == n).with_context(|| format!("{}: no column {n}", table_path.display()));
+    let col = |n: &str| {
+        table
+            .names
+            .iter()
+            .position(|c| c == n)
+            .with_context(|| format!("{}: no column {n}", table_path.display()))
+    };
     let (c_hs, c_tp, c_p) = (col("wave.Hs")?, col("wave.Tp")?, col("probability")?);
-    let seas: Vec<Sea> = table.rows.iter().map(|r| Sea { hs: r[c_hs], tp: r[c_tp], p: r[c_p] }).collect();
-    if let Some((i, x)) = seas.iter().enumerate().find(|(_, x)| !(x.hs > 0.0 && x.tp > 0.0 && x.p >= 0.0 && x.p.is_finite())) {
-        bail!("{} row {}: Hs {}, Tp {}, probability {}: need Hs > 0, Tp > 0 and a probability >= 0", table_path.display(), i + 2, x.hs, x.tp, x.p);
+    let seas: Vec<Sea> =
+        table.rows.iter().map(|r| Sea { hs: r[c_hs], tp: r[c_tp], p: r[c_p] }).collect();
+    if let Some((i, x)) = seas
+        .iter()
+        .enumerate()
+        .find(|(_, x)| !(x.hs > 0.0 && x.tp > 0.0 && x.p >= 0.0 && x.p.is_finite()))
+    {
+        bail!(
+            "{} row {}: Hs {}, Tp {}, probability {}: need Hs > 0, Tp > 0 and a probability >= 0",
+            table_path.display(),
+            i + 2,
+            x.hs,
+            x.tp,
+            x.p
+        );
     }
-    let total_p: f64 = seas.iter().map(|x| x.p).sum::<f64>() + s.usable_not_run + s.unusable_not_run;
+    let total_p: f64 =
+        seas.iter().map(|x| x.p).sum::<f64>() + s.usable_not_run + s.unusable_not_run;
     if (total_p - 1.0).abs() > 1e-3 {
         bail!("the probabilities add up to {total_p}, not 1 (the scatter table's, usable_not_run and unusable_not_run)");
     }
     // The criteria: the usable metric's limits, in the order of `criteria`.
-    let usable = study.file.metrics.iter().find(|m| m.name == s.metric).with_context(|| format!("no metric {} in the study", s.metric))?;
+    let usable = study
+        .file
+        .metrics
+        .iter()
+        .find(|m| m.name == s.metric)
+        .with_context(|| format!("no metric {} in the study", s.metric))?;
     let criteria: Vec<Criterion> = usable
         .limits
         .iter()
         .map(|l| {
-            let limit = l.max_abs.with_context(|| format!("the screen needs max_abs limits; {} has none", l.variable))?;
+            let limit = l.max_abs.with_context(|| {
+                format!("the screen needs max_abs limits; {} has none", l.variable)
+            })?;
             Ok(Criterion { variable: l.variable.clone(), limit, source: source_of(&l.variable)? })
         })
         .collect::<Result<_>>()?;
@@ -300,24 +399,41 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let settle = usable.settle;
     let span = study.file.experiment.stop.unwrap_or(1800.0) - settle;
     // Each cell's place in the diagram.
-    let pos = |n: &str| study.swept.iter().position(|x| x == n).with_context(|| format!("the study sweeps no {n}"));
-    let (i_hs, i_tp, i_head, i_seed) = (pos("plant.wave.Hs")?, pos("plant.wave.Tp")?, pos("plant.heading.initial")?, pos("plant.wave.seed")?);
-    let sea_of: BTreeMap<(u64, u64), usize> = seas.iter().enumerate().map(|(i, x)| ((x.hs.to_bits(), x.tp.to_bits()), i)).collect();
+    let pos = |n: &str| {
+        study.swept.iter().position(|x| x == n).with_context(|| format!("the study sweeps no {n}"))
+    };
+    let (i_hs, i_tp, i_head, i_seed) = (
+        pos("plant.wave.Hs")?,
+        pos("plant.wave.Tp")?,
+        pos("plant.heading.initial")?,
+        pos("plant.wave.seed")?,
+    );
+    let sea_of: BTreeMap<(u64, u64), usize> =
+        seas.iter().enumerate().map(|(i, x)| ((x.hs.to_bits(), x.tp.to_bits()), i)).collect();
     let mut headings: Vec<f64> = study.cells.iter().map(|c| c.values[i_head]).collect();
     headings.sort_by(f64::total_cmp);
     headings.dedup();
-    let heading_deg = |h: f64| if study.swept_units[i_head].as_deref() == Some("deg") { h } else { h.to_degrees() };
+    let heading_deg = |h: f64| {
+        if study.swept_units[i_head].as_deref() == Some("deg") {
+            h
+        } else {
+            h.to_degrees()
+        }
+    };
     let key_of = |c: &Cell| -> Result<Key> {
-        let sea = sea_of
-            .get(&(c.values[i_hs].to_bits(), c.values[i_tp].to_bits()))
-            .with_context(|| format!("cell {}: its sea is not a row of the scatter table", c.index))?;
-        let h = headings.iter().position(|x| x.to_bits() == c.values[i_head].to_bits()).unwrap_or(0);
+        let sea = sea_of.get(&(c.values[i_hs].to_bits(), c.values[i_tp].to_bits())).with_context(
+            || format!("cell {}: its sea is not a row of the scatter table", c.index),
+        )?;
+        let h =
+            headings.iter().position(|x| x.to_bits() == c.values[i_head].to_bits()).unwrap_or(0);
         Ok((c.configuration, h, *sea))
     };
     let configs: Vec<String> = study.configurations.iter().map(|c| c.0.clone()).collect();
     for (name, _, starts) in &study.configurations {
         for (k, v) in starts {
-            if k == "plant.wave.gamma" && !matches!(v, StartValue::Real(x) if (*x - s.gamma).abs() < 1e-12) {
+            if k == "plant.wave.gamma"
+                && !matches!(v, StartValue::Real(x) if (*x - s.gamma).abs() < 1e-12)
+            {
                 bail!("configuration {name}: plant.wave.gamma is {v:?}, the screen's [operability] gamma {}", s.gamma);
             }
         }
@@ -333,8 +449,9 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let bar = Bar::new("operability screen", "models", first.len());
     let mut screened: BTreeMap<Key, Screened> = BTreeMap::new();
     for (k, ((cf, h), cell)) in first.iter().enumerate() {
-        let g =
-            gains(&study, &prep, cell, &criteria).with_context(|| format!("screening {} at {:.0} deg", configs[*cf], heading_deg(headings[*h])))?;
+        let g = gains(&study, &prep, cell, &criteria).with_context(|| {
+            format!("screening {} at {:.0} deg", configs[*cf], heading_deg(headings[*h]))
+        })?;
         for (si, sea) in seas.iter().enumerate() {
             screened.insert((*cf, *h, si), screen(&g, *sea, s.gamma, &criteria, span));
         }
@@ -357,15 +474,21 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     for (index, k) in &key_of_cell {
         cells_of.entry(*k).or_default().push(*index);
     }
-    let sampled: BTreeSet<Key> =
-        screened.keys().enumerate().filter(|(i, _)| s.sample_every > 0 && i % s.sample_every == 0).map(|(_, k)| *k).collect();
+    let sampled: BTreeSet<Key> = screened
+        .keys()
+        .enumerate()
+        .filter(|(i, _)| s.sample_every > 0 && i % s.sample_every == 0)
+        .map(|(_, k)| *k)
+        .collect();
     let cells_csv = out.join("cells.csv");
     set_aside_other_versions(&cells_csv, &study)?;
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let stage = |keys: &BTreeSet<Key>, what: &str| -> Result<(usize, usize)> {
-        let indices: Vec<usize> = keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
+        let indices: Vec<usize> =
+            keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
         let bar = Bar::new(what, "cells", indices.len());
-        let r = cosim_study::sweep(&study, &cells_csv, jobs, Some(&indices), &|d, t| bar.set(d, t))?;
+        let r =
+            cosim_study::sweep(&study, &cells_csv, jobs, Some(&indices), &|d, t| bar.set(d, t))?;
         bar.finish();
         Ok(r)
     };
@@ -401,11 +524,15 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         let var = ((sq - n as f64 * m * m) / (n as f64 - 1.0)).max(0.0);
         Some((m, (var / n as f64).sqrt()))
     };
-    let err_of = |cf: usize, b: usize| band_err.get(&(cf, b)).map_or(f64::INFINITY, |e| e.1 / e.0 as f64);
+    let err_of =
+        |cf: usize, b: usize| band_err.get(&(cf, b)).map_or(f64::INFINITY, |e| e.1 / e.0 as f64);
     let mut wanted: Vec<(f64, Key)> = screened
         .iter()
         .filter(|(k, x)| {
-            !sampled.contains(k) && x.usable > s.unusable_below && x.usable < s.usable_above && err_of(k.0, band_of(x.usable)) > s.tolerance
+            !sampled.contains(k)
+                && x.usable > s.unusable_below
+                && x.usable < s.usable_above
+                && err_of(k.0, band_of(x.usable)) > s.tolerance
         })
         .map(|(k, _)| (seas[k.2].p, *k))
         .collect();
@@ -422,8 +549,12 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     );
     stage(&second, "operability time domain")?;
     let run_keys: BTreeSet<Key> = sampled.union(&second).copied().collect();
-    let indices: Vec<usize> = run_keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
-    eprintln!("operability: time domain done in {:.0} s on {jobs} threads", t0.elapsed().as_secs_f64() - screen_s);
+    let indices: Vec<usize> =
+        run_keys.iter().flat_map(|k| cells_of.get(k).cloned().unwrap_or_default()).collect();
+    eprintln!(
+        "operability: time domain done in {:.0} s on {jobs} threads",
+        t0.elapsed().as_secs_f64() - screen_s
+    );
     let runs = read_runs(&cells_csv, &s, &key_of_cell, &run_keys, &study, i_seed)?;
 
     // Per cell of the diagram: the time domain's mean over seeds where it ran, else the
@@ -436,22 +567,28 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         Some(f) => {
             let path = base.join(f);
             let t = NumberTable::read(&path)?;
-            let col = |n: &str| t.names.iter().position(|c| c == n).with_context(|| format!("{}: no column {n}", path.display()));
+            let col = |n: &str| {
+                t.names
+                    .iter()
+                    .position(|c| c == n)
+                    .with_context(|| format!("{}: no column {n}", path.display()))
+            };
             let (ch, cp) = (col("heading_deg")?, col("probability")?);
             let ph = headings
                 .iter()
                 .map(|h| {
                     let d = heading_deg(*h);
-                    t.rows
-                        .iter()
-                        .find(|r| (r[ch] - d).abs() < 1e-6)
-                        .map(|r| r[cp])
-                        .with_context(|| format!("{}: no row for the heading {d} deg", path.display()))
+                    t.rows.iter().find(|r| (r[ch] - d).abs() < 1e-6).map(|r| r[cp]).with_context(
+                        || format!("{}: no row for the heading {d} deg", path.display()),
+                    )
                 })
                 .collect::<Result<Vec<f64>>>()?;
             let sum: f64 = ph.iter().sum();
             if (sum - 1.0).abs() > 1e-6 || ph.iter().any(|p| !(*p >= 0.0)) {
-                bail!("{}: the headings' probabilities add up to {sum}, not 1, or one is negative", path.display());
+                bail!(
+                    "{}: the headings' probabilities add up to {sum}, not 1, or one is negative",
+                    path.display()
+                );
             }
             ph
         }
@@ -462,12 +599,18 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
             Some(list) if !list.is_empty() => {
                 let n = list.len() as f64;
                 let mean = list.iter().map(|r| r.1.usable).sum::<f64>() / n;
-                let var = if list.len() > 1 { list.iter().map(|r| (r.1.usable - mean).powi(2)).sum::<f64>() / (n - 1.0) / n } else { 0.0 };
+                let var = if list.len() > 1 {
+                    list.iter().map(|r| (r.1.usable - mean).powi(2)).sum::<f64>() / (n - 1.0) / n
+                } else {
+                    0.0
+                };
                 // The limiting criterion: a fold-over, else the one holding least of the time.
                 let lim = if list.iter().any(|r| r.1.failed) {
                     Some(criteria.len())
                 } else if mean < 1.0 {
-                    let avg: Vec<f64> = (0..criteria.len()).map(|i| list.iter().map(|r| r.1.fractions[i]).sum::<f64>() / n).collect();
+                    let avg: Vec<f64> = (0..criteria.len())
+                        .map(|i| list.iter().map(|r| r.1.fractions[i]).sum::<f64>() / n)
+                        .collect();
                     avg.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
                 } else {
                     None
@@ -475,11 +618,16 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
                 (mean, var, lim)
             }
             _ => {
-                let lim = if x.usable < 1.0 - 1e-12 { x.within.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i) } else { None };
+                let lim = if x.usable < 1.0 - 1e-12 {
+                    x.within.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map(|(i, _)| i)
+                } else {
+                    None
+                };
                 // The screen corrected by its band's bias in the sample (a difference
                 // estimator over the systematic sample); uncorrected where the band has
                 // fewer than 3 sampled cells.
-                let u = bias_of(k.0, band_of(x.usable)).map_or(x.usable, |(m, _)| (x.usable + m).clamp(0.0, 1.0));
+                let u = bias_of(k.0, band_of(x.usable))
+                    .map_or(x.usable, |(m, _)| (x.usable + m).clamp(0.0, 1.0));
                 (u, 0.0, lim)
             }
         };
@@ -517,9 +665,14 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     }
     let agreement_of = |rows: &[&Pair]| {
         let n = rows.len();
-        let mae = if n > 0 { rows.iter().map(|r| (r.1 - r.2).abs()).sum::<f64>() / n as f64 } else { f64::NAN };
+        let mae = if n > 0 {
+            rows.iter().map(|r| (r.1 - r.2).abs()).sum::<f64>() / n as f64
+        } else {
+            f64::NAN
+        };
         let max = rows.iter().map(|r| (r.1 - r.2).abs()).fold(0.0f64, f64::max);
-        let bias = if n > 0 { rows.iter().map(|r| r.1 - r.2).sum::<f64>() / n as f64 } else { f64::NAN };
+        let bias =
+            if n > 0 { rows.iter().map(|r| r.1 - r.2).sum::<f64>() / n as f64 } else { f64::NAN };
         json!({"cells": n, "mean_abs_difference": mae, "max_abs_difference": max, "mean_screen_minus_time_domain": bias})
     };
     // Per configuration: the sample's agreement in each band of the screen's value, the
@@ -567,7 +720,10 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         // whose time domain falls on the other side.
         let wrong = all
             .iter()
-            .filter(|r| r.3 && ((r.1 >= s.usable_above && r.2 < s.usable_above) || (r.1 <= s.unusable_below && r.2 > s.unusable_below)))
+            .filter(|r| {
+                r.3 && ((r.1 >= s.usable_above && r.2 < s.usable_above)
+                    || (r.1 <= s.unusable_below && r.2 > s.unusable_below))
+            })
             .count();
         agreement.insert(
             c.clone(),
@@ -596,12 +752,23 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let mut best = Vec::new();
     for (ci, c) in configs.iter().enumerate() {
         let op_all = by_heading[ci].iter().zip(&ph).map(|(o, p)| o * p).sum::<f64>();
-        let (bh, bo) = by_heading[ci].iter().enumerate().fold((0usize, f64::NEG_INFINITY), |b, (h, o)| if *o > b.1 { (h, *o) } else { b });
+        let (bh, bo) = by_heading[ci]
+            .iter()
+            .enumerate()
+            .fold((0usize, f64::NEG_INFINITY), |b, (h, o)| if *o > b.1 { (h, *o) } else { b });
         best.push((bh, bo));
         let total_lim: f64 = limited[ci].iter().sum();
         let mut share = serde_json::Map::new();
-        for (i, n) in s.names.iter().chain(std::iter::once(&"diverged (the ramp folded over)".to_string())).enumerate() {
-            share.insert(n.clone(), json!(if total_lim > 0.0 { limited[ci][i] / total_lim } else { 0.0 }));
+        for (i, n) in s
+            .names
+            .iter()
+            .chain(std::iter::once(&"diverged (the ramp folded over)".to_string()))
+            .enumerate()
+        {
+            share.insert(
+                n.clone(),
+                json!(if total_lim > 0.0 { limited[ci][i] / total_lim } else { 0.0 }),
+            );
         }
         confs.insert(
             c.clone(),
@@ -661,22 +828,47 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     for (k, x) in &screened {
         let (cf, h, si) = *k;
         let sea = seas[si];
-        t.push_str(&format!("{},{},{},{},{},{}", configs[cf], heading_deg(headings[h]), sea.hs, sea.tp, sea.p, x.usable));
+        t.push_str(&format!(
+            "{},{},{},{},{},{}",
+            configs[cf],
+            heading_deg(headings[h]),
+            sea.hs,
+            sea.tp,
+            sea.p,
+            x.usable
+        ));
         for i in 0..criteria.len() {
             t.push_str(&format!(",{},{}", x.sigma[i], x.expected_max[i]));
         }
         let list = runs.get(k);
-        let td = list.filter(|l| !l.is_empty()).map(|l| l.iter().map(|r| r.1.usable).sum::<f64>() / l.len() as f64);
+        let td = list
+            .filter(|l| !l.is_empty())
+            .map(|l| l.iter().map(|r| r.1.usable).sum::<f64>() / l.len() as f64);
         let (u, _, lim) = value[k];
-        let lim_name = lim.map_or(String::new(), |l| s.names.get(l).cloned().unwrap_or_else(|| "diverged".into()));
-        t.push_str(&format!(",{},{},{u},{lim_name}\n", list.map_or(0, Vec::len), td.map_or(String::new(), |x| x.to_string())));
+        let lim_name = lim.map_or(String::new(), |l| {
+            s.names.get(l).cloned().unwrap_or_else(|| "diverged".into())
+        });
+        t.push_str(&format!(
+            ",{},{},{u},{lim_name}\n",
+            list.map_or(0, Vec::len),
+            td.map_or(String::new(), |x| x.to_string())
+        ));
     }
     std::fs::write(out.join("diagram.csv"), t)?;
     plots::init_font();
     let series: Vec<(&str, Vec<(f64, f64)>)> = configs
         .iter()
         .enumerate()
-        .map(|(ci, c)| (c.as_str(), headings.iter().enumerate().map(|(h, x)| (heading_deg(*x), by_heading[ci][h])).collect()))
+        .map(|(ci, c)| {
+            (
+                c.as_str(),
+                headings
+                    .iter()
+                    .enumerate()
+                    .map(|(h, x)| (heading_deg(*x), by_heading[ci][h]))
+                    .collect(),
+            )
+        })
         .collect();
     plots::polar(
         &out.join("operability-polar.png"),
@@ -695,7 +887,10 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
     let mut names: Vec<&str> = s.names.iter().map(String::as_str).collect();
     names.push("diverged");
     if names.len() > 11 {
-        bail!("the limiting-criterion maps have colours for 10 criteria, the study has {}", s.names.len());
+        bail!(
+            "the limiting-criterion maps have colours for 10 criteria, the study has {}",
+            s.names.len()
+        );
     }
     names.resize(11, "");
     names.push("usable all the time");
@@ -703,13 +898,19 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
         let (bh, _) = best[ci];
         let mut cats = vec![vec![None; tps.len()]; hss.len()];
         for (si, sea) in seas.iter().enumerate() {
-            let (j, i) = (hss.iter().position(|x| *x == sea.hs).unwrap_or(0), tps.iter().position(|x| *x == sea.tp).unwrap_or(0));
+            let (j, i) = (
+                hss.iter().position(|x| *x == sea.hs).unwrap_or(0),
+                tps.iter().position(|x| *x == sea.tp).unwrap_or(0),
+            );
             let (u, _, lim) = value[&(ci, bh, si)];
             cats[j][i] = Some(lim.unwrap_or(if u >= 1.0 - 1e-12 { names.len() - 1 } else { 0 }));
         }
         plots::categories(
             &out.join(format!("limiting-{}.png", slug(c))),
-            &format!("{c}: what limits the ramp in each sea, at its best heading {:.0}°", heading_deg(headings[bh])),
+            &format!(
+                "{c}: what limits the ramp in each sea, at its best heading {:.0}°",
+                heading_deg(headings[bh])
+            ),
             &tps,
             &hss,
             &cats,
@@ -718,7 +919,16 @@ pub fn run(root: &Path, study_path: &Path, study: Study, op: &toml::Table, out: 
             "significant wave height Hs [m]",
         )?;
     }
-    let md = report(&s, &configs, &summary, &criteria, total_s, screen_s, jobs, study_path.strip_prefix(root).unwrap_or(study_path));
+    let md = report(
+        &s,
+        &configs,
+        &summary,
+        &criteria,
+        total_s,
+        screen_s,
+        jobs,
+        study_path.strip_prefix(root).unwrap_or(study_path),
+    );
     std::fs::write(out.join("report.md"), md)?;
     for (ci, c) in configs.iter().enumerate() {
         let (bh, bo) = best[ci];
@@ -742,7 +952,9 @@ fn set_aside_other_versions(cells_csv: &Path, study: &Study) -> Result<()> {
         return Ok(());
     }
     let prov = cosim_study::provenance_path(cells_csv);
-    let header_ok = std::fs::read_to_string(cells_csv).ok().and_then(|t| t.lines().next().map(str::to_string)) == Some(study.header().join(","));
+    let header_ok =
+        std::fs::read_to_string(cells_csv).ok().and_then(|t| t.lines().next().map(str::to_string))
+            == Some(study.header().join(","));
     let hash = std::fs::read_to_string(&prov).ok().and_then(|t| cosim_study::provenance_hash(&t));
     if header_ok && hash.as_deref() == Some(study.hash.as_str()) {
         return Ok(());
@@ -753,7 +965,11 @@ fn set_aside_other_versions(cells_csv: &Path, study: &Study) -> Result<()> {
     if prov.exists() {
         std::fs::rename(&prov, cosim_study::provenance_path(&moved))?;
     }
-    eprintln!("operability: {} holds another version of the study's cells: kept as {}", cells_csv.display(), moved.display());
+    eprintln!(
+        "operability: {} holds another version of the study's cells: kept as {}",
+        cells_csv.display(),
+        moved.display()
+    );
     Ok(())
 }
 
@@ -761,7 +977,10 @@ fn set_aside_other_versions(cells_csv: &Path, study: &Study) -> Result<()> {
 const BANDS: [(f64, f64); 5] = [(0.0, 0.01), (0.01, 0.5), (0.5, 0.9), (0.9, 0.99), (0.99, 1.0)];
 
 /// Each cell index's place in the diagram.
-fn key_of_index(study: &Study, key_of: &dyn Fn(&Cell) -> Result<Key>) -> Result<BTreeMap<usize, Key>> {
+fn key_of_index(
+    study: &Study,
+    key_of: &dyn Fn(&Cell) -> Result<Key>,
+) -> Result<BTreeMap<usize, Key>> {
     study.cells.iter().map(|c| Ok((c.index, key_of(c)?))).collect()
 }
 
@@ -774,12 +993,20 @@ fn read_runs(
     study: &Study,
     i_seed: usize,
 ) -> Result<BTreeMap<Key, Vec<(f64, Run)>>> {
-    let mut reader = csv::ReaderBuilder::new().from_path(cells_csv).with_context(|| format!("reading {}", cells_csv.display()))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(cells_csv)
+        .with_context(|| format!("reading {}", cells_csv.display()))?;
     let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
-    let hpos = |n: &str| header.iter().position(|h| h == n).with_context(|| format!("no column {n} in {}", cells_csv.display()));
+    let hpos = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .with_context(|| format!("no column {n} in {}", cells_csv.display()))
+    };
     let (p_cell, p_m, p_err) = (hpos("cell")?, hpos(&s.metric)?, hpos("error")?);
     let p_crit: Vec<usize> = s.criteria.iter().map(|c| hpos(c)).collect::<Result<_>>()?;
-    let seed_of: BTreeMap<usize, f64> = study.cells.iter().map(|c| (c.index, c.values[i_seed])).collect();
+    let seed_of: BTreeMap<usize, f64> =
+        study.cells.iter().map(|c| (c.index, c.values[i_seed])).collect();
     let mut runs: BTreeMap<Key, Vec<(f64, Run)>> = BTreeMap::new();
     for rec in reader.records() {
         let f = rec?;
@@ -792,7 +1019,10 @@ fn read_runs(
         let x = num(p_m);
         let failed = !f.get(p_err).unwrap_or("").is_empty() || !x.is_finite();
         let fractions = p_crit.iter().map(|&i| num(i)).collect();
-        runs.entry(*k).or_default().push((seed_of[&index], Run { usable: if failed { 0.0 } else { x }, failed, fractions }));
+        runs.entry(*k).or_default().push((
+            seed_of[&index],
+            Run { usable: if failed { 0.0 } else { x }, failed, fractions },
+        ));
     }
     Ok(runs)
 }
@@ -852,7 +1082,8 @@ fn report(
     study: &Path,
 ) -> String {
     let scr = &sm["screen"];
-    let mut md = String::from("# Operability of the ramp over the North Atlantic scatter diagram\n\n");
+    let mut md =
+        String::from("# Operability of the ramp over the North Atlantic scatter diagram\n\n");
     md.push_str(&format!(
         "From `{}` (`cargo xtask operability`): {} seas of the scatter diagram (`{}`) × {} headings × {} configurations = {} cells, \
          each first through the plant's linear model (the screen, {:.1} s). Then the time domain, in two stages: a sample of every {}th \
@@ -902,15 +1133,27 @@ fn report(
     }
     let asym: Vec<String> = configs
         .iter()
-        .map(|c| format!("{c} {:.2}", 100.0 * sm["configurations"][c.as_str()]["mirror_asymmetry_max"].as_f64().unwrap_or(f64::NAN)))
+        .map(|c| {
+            format!(
+                "{c} {:.2}",
+                100.0
+                    * sm["configurations"][c.as_str()]["mirror_asymmetry_max"]
+                        .as_f64()
+                        .unwrap_or(f64::NAN)
+            )
+        })
         .collect();
     md.push_str(&format!(
         "\nHeadings that mirror each other about the wave axis (β and −β) differ by at most (points): {}. The plant is symmetric about its \
          centre plane, so this is what the seeds and the screen's sampling leave; no symmetry is assumed in the sums.\n",
         asym.join(", ")
     ));
-    let wide: Vec<&String> =
-        configs.iter().filter(|c| !(sm["configurations"][c.as_str()]["ci95"].as_f64().unwrap_or(f64::INFINITY) <= 0.01)).collect();
+    let wide: Vec<&String> = configs
+        .iter()
+        .filter(|c| {
+            !(sm["configurations"][c.as_str()]["ci95"].as_f64().unwrap_or(f64::INFINITY) <= 0.01)
+        })
+        .collect();
     md.push_str(&if wide.is_empty() {
         "\nWith the study's seeds every configuration's 95 % interval over seeds is within ±1 point.\n".to_string()
     } else {
@@ -935,7 +1178,9 @@ fn report(
     for c in configs {
         md.push_str(&format!("| {c} |"));
         let sh = &sm["configurations"][c]["limiting_criterion_share"];
-        for n in s.names.iter().chain(std::iter::once(&"diverged (the ramp folded over)".to_string())) {
+        for n in
+            s.names.iter().chain(std::iter::once(&"diverged (the ramp folded over)".to_string()))
+        {
             md.push_str(&format!(" {:.1} % |", 100.0 * sh[n].as_f64().unwrap_or(0.0)));
         }
         md.push('\n');
@@ -951,7 +1196,8 @@ fn report(
     );
     for c in configs {
         let a = &scr["agreement"][c];
-        let controller = sm["configurations"][c]["screened_by_the_plant_alone"].as_bool() == Some(true);
+        let controller =
+            sm["configurations"][c]["screened_by_the_plant_alone"].as_bool() == Some(true);
         for b in a["by_band"].as_array().into_iter().flatten() {
             let f = |x: &serde_json::Value| {
                 if x["cells"].as_u64() == Some(0) {
@@ -976,7 +1222,10 @@ fn report(
         }
     }
     md.push_str("\nSampled cells the screen puts outside its band whose time domain falls on the other side of it: ");
-    let wrong: Vec<String> = configs.iter().map(|c| format!("{c} {}", scr["agreement"][c]["sampled_outside_on_the_wrong_side"])).collect();
+    let wrong: Vec<String> = configs
+        .iter()
+        .map(|c| format!("{c} {}", scr["agreement"][c]["sampled_outside_on_the_wrong_side"]))
+        .collect();
     md.push_str(&wrong.join(", "));
     md.push_str(".\n");
     md.push_str(&format!(
@@ -995,7 +1244,13 @@ fn report(
 mod tests {
     #[test]
     fn erf_matches_known_values() {
-        for (x, want) in [(0.0, 0.0), (0.5, 0.5204998778130465), (1.0, 0.8427007929497149), (2.0, 0.9953222650189527), (-1.0, -0.8427007929497149)] {
+        for (x, want) in [
+            (0.0, 0.0),
+            (0.5, 0.5204998778130465),
+            (1.0, 0.8427007929497149),
+            (2.0, 0.9953222650189527),
+            (-1.0, -0.8427007929497149),
+        ] {
             assert!((super::erf(x) - want).abs() < 2e-7, "erf({x})");
         }
     }

@@ -17,8 +17,14 @@ pub struct Fmus {
 
 impl Fmus {
     pub fn load(dir: &Path) -> Result<Self> {
-        let load = |n: &str| Fmu::load(&dir.join(format!("{n}.fmu"))).with_context(|| format!("loading {n}.fmu"));
-        Ok(Fmus { plant: load("ShipRampShip")?, es: load("ExtremumSeeking")?, lqr: load("FinLqr")? })
+        let load = |n: &str| {
+            Fmu::load(&dir.join(format!("{n}.fmu"))).with_context(|| format!("loading {n}.fmu"))
+        };
+        Ok(Fmus {
+            plant: load("ShipRampShip")?,
+            es: load("ExtremumSeeking")?,
+            lqr: load("FinLqr")?,
+        })
     }
 }
 
@@ -126,25 +132,33 @@ impl PaperStudy {
     /// its cells are laid out.
     pub fn read_with(name: &str, edit: impl FnOnce(&mut cosim_study::StudyFile)) -> Result<Self> {
         let path = crate::root().join("studies/paper").join(format!("{name}.toml"));
-        let study = cosim_study::Study::read_with(&path, edit).with_context(|| format!("reading the paper study {}", path.display()))?;
+        let study = cosim_study::Study::read_with(&path, edit)
+            .with_context(|| format!("reading the paper study {}", path.display()))?;
         Ok(PaperStudy { study })
     }
 
     /// The cells of configuration `name`, in order.
     pub fn cells_of(&self, name: &str) -> Result<Vec<&cosim_study::Cell>> {
         let c = self.study.configurations.iter().position(|c| c.0 == name);
-        let c = c.with_context(|| format!("{} has no configuration \"{name}\"", self.study.path.display()))?;
+        let c = c.with_context(|| {
+            format!("{} has no configuration \"{name}\"", self.study.path.display())
+        })?;
         Ok(self.study.cells.iter().filter(|x| x.configuration == c).collect())
     }
 
     /// The first cell of configuration `name` (the one cell of a study without sweeps).
     pub fn cell(&self, name: &str) -> Result<&cosim_study::Cell> {
-        self.cells_of(name)?.first().copied().with_context(|| format!("{}: configuration \"{name}\" has no cells", self.study.path.display()))
+        self.cells_of(name)?.first().copied().with_context(|| {
+            format!("{}: configuration \"{name}\" has no cells", self.study.path.display())
+        })
     }
 
     /// The one cell of a study that has one system and no sweeps.
     pub fn only(&self) -> Result<&cosim_study::Cell> {
-        self.study.cells.first().with_context(|| format!("{} has no cells", self.study.path.display()))
+        self.study
+            .cells
+            .first()
+            .with_context(|| format!("{} has no cells", self.study.path.display()))
     }
 
     /// A start value a configuration's table sets as a number (`plant.wave.amplitude`, say).
@@ -153,13 +167,21 @@ impl PaperStudy {
         match starts.iter().find(|(k, _)| k == name).map(|(_, v)| v) {
             Some(StartValue::Real(x)) => Ok(*x),
             Some(StartValue::Int(i)) => Ok(*i as f64),
-            _ => anyhow::bail!("{}: configuration \"{conf}\" sets no number {name}", self.study.path.display()),
+            _ => anyhow::bail!(
+                "{}: configuration \"{conf}\" sets no number {name}",
+                self.study.path.display()
+            ),
         }
     }
 
     /// The system of one cell with `opts` applied (its start values, stop time and input
     /// table), and the FMUs it runs.
-    fn system<'f>(&self, fmus: &'f Fmus, cell: &cosim_study::Cell, opts: RunOpts) -> Result<(cosim::spec::SystemSpec, Vec<&'f Fmu>)> {
+    fn system<'f>(
+        &self,
+        fmus: &'f Fmus,
+        cell: &cosim_study::Cell,
+        opts: RunOpts,
+    ) -> Result<(cosim::spec::SystemSpec, Vec<&'f Fmu>)> {
         let pick = |p: &Path| -> Option<&'f Fmu> {
             match p.file_name()?.to_str()? {
                 "ShipRampShip.fmu" => Some(&fmus.plant),
@@ -171,7 +193,11 @@ impl PaperStudy {
         let (mut system, refs) = self.study.cell_system(cell, &pick)?;
         for (k, v) in opts.starts {
             let (inst, var) = cosim::spec::split_name(&k)?;
-            let d = system.instances.iter_mut().find(|d| d.name == inst).with_context(|| format!("no instance \"{inst}\" for {k}"))?;
+            let d = system
+                .instances
+                .iter_mut()
+                .find(|d| d.name == inst)
+                .with_context(|| format!("no instance \"{inst}\" for {k}"))?;
             d.start.retain(|(n, _)| *n != var);
             d.start.push((var, v));
             cosim_study::type_whole_numbers(d, &refs[d.fmu].md);
@@ -198,11 +224,22 @@ impl PaperStudy {
 
     /// Runs one cell recording every output into the CSV `path`, as `rampsim run` writes it.
     /// An FMU's error ends the run with the rows so far kept, and is returned.
-    pub fn write_csv(&self, fmus: &Fmus, cell: &cosim_study::Cell, opts: RunOpts, path: &Path) -> Result<CsvRun> {
+    pub fn write_csv(
+        &self,
+        fmus: &Fmus,
+        cell: &cosim_study::Cell,
+        opts: RunOpts,
+        path: &Path,
+    ) -> Result<CsvRun> {
         let (mut system, refs) = self.system(fmus, cell, opts)?;
         system.record.clear();
-        let plant = system.instances.iter().find(|d| refs[d.fmu].md.model_identifier().ok() == Some("ShipRampShip"));
-        let plant_starts = plant.map(|d| d.start.iter().map(|(n, v)| format!("{n}={}", start_text(v))).collect()).unwrap_or_default();
+        let plant = system
+            .instances
+            .iter()
+            .find(|d| refs[d.fmu].md.model_identifier().ok() == Some("ShipRampShip"));
+        let plant_starts = plant
+            .map(|d| d.start.iter().map(|(n, v)| format!("{n}={}", start_text(v))).collect())
+            .unwrap_or_default();
         let plan = Plan::new(&refs, &system)?;
         let mut sim = Simulation::new(&refs, &plan, false)?;
         let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
@@ -273,6 +310,7 @@ pub fn mean(y: &[f64]) -> f64 {
 
 /// (max − min)/2.
 pub fn half_range(y: &[f64]) -> f64 {
-    let (lo, hi) = y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (lo, hi) =
+        y.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
     (hi - lo) / 2.0
 }

@@ -2,7 +2,10 @@
 //! absorbers (§4), the runs that isolate the causes of the PR roll and PRY yaw, fins (§5)
 //! over several seeds, and extremum seeking on the absorbers (the paper's future work).
 
-use super::sim::{amplitude, half_range, max_abs, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts, Series};
+use super::sim::{
+    amplitude, half_range, max_abs, mean, par_map, plant_opts, std_dev, Fmus, PaperStudy, RunOpts,
+    Series,
+};
 use super::Scale;
 use anyhow::{Context, Result};
 use plots::{bars, heat_map, lines, Panel};
@@ -127,8 +130,15 @@ fn refine(xs: &[f64], ys: &[f64], z: &[Vec<f64>], i: usize, j: usize) -> (f64, f
     let h = nalgebra::Matrix2::new(2.0 * c[3], c[5], c[5], 2.0 * c[4]);
     let g = nalgebra::Vector2::new(-c[1], -c[2]);
     match h.lu().solve(&g) {
-        Some(s) if h.determinant() > 0.0 && h[(0, 0)] > 0.0 && s.x.abs() <= 1.0 && s.y.abs() <= 1.0 => {
-            let val = c[0] + c[1] * s.x + c[2] * s.y + c[3] * s.x * s.x + c[4] * s.y * s.y + c[5] * s.x * s.y;
+        Some(s)
+            if h.determinant() > 0.0 && h[(0, 0)] > 0.0 && s.x.abs() <= 1.0 && s.y.abs() <= 1.0 =>
+        {
+            let val = c[0]
+                + c[1] * s.x
+                + c[2] * s.y
+                + c[3] * s.x * s.x
+                + c[4] * s.y * s.y
+                + c[5] * s.x * s.y;
             (xs[i] + s.x * dx, ys[j] + s.y * dy, val)
         }
         _ => (xs[i], ys[j], z[i][j]),
@@ -171,7 +181,13 @@ fn es_run(fmus: &Fmus, a: f64, configuration: &str, scale: Scale) -> Result<EsRu
 }
 
 /// An ES run of `configuration` from ramp length `from.0` \[m\] and heading `from.1` \[deg\].
-pub(crate) fn es_run_from(fmus: &Fmus, a: f64, configuration: &str, scale: Scale, from: (f64, f64)) -> Result<EsRun> {
+pub(crate) fn es_run_from(
+    fmus: &Fmus,
+    a: f64,
+    configuration: &str,
+    scale: Scale,
+    from: (f64, f64),
+) -> Result<EsRun> {
     let study = PaperStudy::read("extremum-seeking")?;
     let (r0, b0) = (from.0, from.1 / DEG);
     let opts = RunOpts::starts(&[
@@ -189,7 +205,8 @@ pub(crate) fn es_run_from(fmus: &Fmus, a: f64, configuration: &str, scale: Scale
     }
     let t_es = s.stop;
     let last = s.window(t_es - scale.secs(1000.0, 100.0), t_es);
-    let [pitch, length, heading] = s.cols(["plant.ramp.pitch", "plant.ramp.length", "plant.heading"])?;
+    let [pitch, length, heading] =
+        s.cols(["plant.ramp.pitch", "plant.ramp.length", "plant.heading"])?;
     let trail = moving_mean_path(&s.time, length, heading, scale.secs(1000.0, 100.0));
     Ok(EsRun {
         final_r: mean(&length[last.clone()]),
@@ -237,9 +254,14 @@ fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<
     })?
     .study;
     study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
-    let out = std::env::temp_dir().join(format!("paper-costmap-{}-{}.csv", std::process::id(), a.to_bits()));
+    let out = std::env::temp_dir().join(format!(
+        "paper-costmap-{}-{}.csv",
+        std::process::id(),
+        a.to_bits()
+    ));
     let _ = std::fs::remove_file(&out);
-    let bar = crate::progress::Bar::new(&format!("cost map (a = {a} m)"), "runs", study.cells.len());
+    let bar =
+        crate::progress::Bar::new(&format!("cost map (a = {a} m)"), "runs", study.cells.len());
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     cosim_study::sweep(&study, &out, jobs, None, &|d, t| bar.set(d, t))?;
     bar.finish();
@@ -250,7 +272,8 @@ fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<
     let nb = grid_b.len();
     for l in text.lines().skip(1) {
         let f: Vec<&str> = l.split(',').collect();
-        let (cell, amp, err): (usize, f64, &str) = (f[0].parse()?, f[f.len() - 2].parse().unwrap_or(f64::NAN), f[f.len() - 1]);
+        let (cell, amp, err): (usize, f64, &str) =
+            (f[0].parse()?, f[f.len() - 2].parse().unwrap_or(f64::NAN), f[f.len() - 1]);
         let (i, j) = (cell / nb, cell % nb);
         if !err.is_empty() || !amp.is_finite() {
             anyhow::bail!("cost map at R = {} m, heading {} deg: {err}", grid_r[i], grid_b[j]);
@@ -262,12 +285,20 @@ fn cost_map(a: f64, grid_r: &[f64], grid_b: &[f64], scale: Scale) -> Result<Vec<
 
 /// Cost map, the open loop at the start point (with and without station keeping) and the
 /// ES runs, in the regular sea of amplitude `a`.
-pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale) -> Result<EsResult> {
+pub fn extremum_seeking(
+    fmus: &Fmus,
+    a: f64,
+    with_paper_loop: bool,
+    scale: Scale,
+) -> Result<EsResult> {
     // Cost map over R = 5–20 m and heading 0–90°, every 0.5 m and 2.5°.
     let (grid_r, grid_b): (Vec<f64>, Vec<f64>) = if scale.quick {
         (vec![5.0, 10.0, 15.0, 20.0], vec![0.0, 30.0, 60.0, 90.0])
     } else {
-        ((0..=30).map(|i| 5.0 + 0.5 * i as f64).collect(), (0..=36).map(|j| 2.5 * j as f64).collect())
+        (
+            (0..=30).map(|i| 5.0 + 0.5 * i as f64).collect(),
+            (0..=36).map(|j| 2.5 * j as f64).collect(),
+        )
     };
     let cost = cost_map(a, &grid_r, &grid_b, scale)?;
     let ((bi, bj), interior) = minima(&cost);
@@ -277,30 +308,57 @@ pub fn extremum_seeking(fmus: &Fmus, a: f64, with_paper_loop: bool, scale: Scale
 
     let start = PaperStudy::read("es-start")?;
     let start_amp = |configuration: &str| -> Result<(f64, Series)> {
-        let s = start.run(fmus, start.cell(configuration)?, plant_opts(a, &[]).quick_stop(scale, 120.0))?;
+        let s = start.run(
+            fmus,
+            start.cell(configuration)?,
+            plant_opts(a, &[]).quick_stop(scale, 120.0),
+        )?;
         let w = s.window(scale.secs(200.0, 60.0), f64::INFINITY);
         Ok((amplitude(&s.col("plant.ramp.pitch")?[w]) * DEG, s))
     };
     let (amp_initial_deg, open) = start_amp("free")?;
     let (amp_initial_sk_deg, _) = start_amp("station keeping")?;
     let dithered = es_run(fmus, a, ES_DITHERED, scale)?;
-    let paper_loop = if with_paper_loop { Some(es_run(fmus, a, ES_PAPER_LOOP, scale)?) } else { None };
-    Ok(EsResult { amplitude: a, grid_r, grid_b, cost, grid_min, min, amp_initial_deg, amp_initial_sk_deg, open, dithered, paper_loop })
+    let paper_loop =
+        if with_paper_loop { Some(es_run(fmus, a, ES_PAPER_LOOP, scale)?) } else { None };
+    Ok(EsResult {
+        amplitude: a,
+        grid_r,
+        grid_b,
+        cost,
+        grid_min,
+        min,
+        amp_initial_deg,
+        amp_initial_sk_deg,
+        open,
+        dithered,
+        paper_loop,
+    })
 }
 
 /// The cost map with both ES paths, and (when given) where both loops end from other
 /// starts (`regimes::RegimesStudy::es_starts`).
-pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64), [crate::regimes::EsEnd; 2])]) -> Result<()> {
+pub fn es_figures(
+    es: &EsResult,
+    out: &Path,
+    suffix: &str,
+    starts: &[((f64, f64), [crate::regimes::EsEnd; 2])],
+) -> Result<()> {
     let mut trails = vec![("dithered ES (mode 1), mean over 1000 s", es.dithered.trail.as_slice())];
     if let Some(p) = &es.paper_loop {
         trails.push(("the paper's loop (mode 2), mean over 1000 s", p.trail.as_slice()));
     }
     // The paper's start (5 m, 60 deg) is the drawn path; the others as start-to-end arrows.
-    let others = starts.iter().filter(|(p, _)| (p.0 - 5.0).abs() > 1e-9 || (p.1 - 60.0).abs() > 1e-9);
-    let (dithered_ends, paper_ends): (Vec<_>, Vec<_>) = others.map(|(p, [d, q])| ((*p, (d.0, d.1)), (*p, (q.0, q.1)))).unzip();
+    let others =
+        starts.iter().filter(|(p, _)| (p.0 - 5.0).abs() > 1e-9 || (p.1 - 60.0).abs() > 1e-9);
+    let (dithered_ends, paper_ends): (Vec<_>, Vec<_>) =
+        others.map(|(p, [d, q])| ((*p, (d.0, d.1)), (*p, (q.0, q.1)))).unzip();
     heat_map(
         &out.join(format!("es_costmap{suffix}.png")),
-        &format!("ES cost J = amplitude(ramp pitch) x 1.09^R, regular wave a = {:.3} m, pitch joints", es.amplitude),
+        &format!(
+            "ES cost J = amplitude(ramp pitch) x 1.09^R, regular wave a = {:.3} m, pitch joints",
+            es.amplitude
+        ),
         &es.grid_r,
         &es.grid_b,
         &es.cost.iter().map(|col| col.iter().map(|v| v * DEG).collect()).collect::<Vec<Vec<f64>>>(),
@@ -309,7 +367,10 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64)
         "cost J [deg]",
         ((es.min.0, es.min.1), COST_MAP_MINIMUM),
         &trails,
-        &[("dithered ES from other starts: ring = start, triangle = end", &dithered_ends), ("the paper's loop from other starts", &paper_ends)],
+        &[
+            ("dithered ES from other starts: ring = start, triangle = end", &dithered_ends),
+            ("the paper's loop from other starts", &paper_ends),
+        ],
     )?;
     if !suffix.is_empty() {
         return Ok(());
@@ -317,10 +378,15 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64)
     let d = &es.dithered.series;
     let rl = d.col("plant.ramp.length")?.to_vec();
     let hd: Vec<f64> = d.col("plant.heading")?.iter().map(|v| v * DEG).collect();
-    let (mut rl_lines, mut hd_lines) =
-        (vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())], vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())]);
+    let (mut rl_lines, mut hd_lines) = (
+        vec![("dithered (mode 1)", d.time.as_slice(), rl.as_slice())],
+        vec![("dithered (mode 1)", d.time.as_slice(), hd.as_slice())],
+    );
     let (prl, phd): (Vec<f64>, Vec<f64>) = match &es.paper_loop {
-        Some(p) => (p.series.col("plant.ramp.length")?.to_vec(), p.series.col("plant.heading")?.iter().map(|v| v * DEG).collect()),
+        Some(p) => (
+            p.series.col("plant.ramp.length")?.to_vec(),
+            p.series.col("plant.heading")?.iter().map(|v| v * DEG).collect(),
+        ),
         None => (vec![], vec![]),
     };
     if let Some(p) = &es.paper_loop {
@@ -331,8 +397,16 @@ pub fn es_figures(es: &EsResult, out: &Path, suffix: &str, starts: &[((f64, f64)
         &out.join("es_trajectory.png"),
         "time [s]",
         &[
-            Panel { title: "Ramp length under extremum seeking", y_label: "ramp length [m]", lines: rl_lines },
-            Panel { title: "Wave heading under extremum seeking", y_label: "heading [deg]", lines: hd_lines },
+            Panel {
+                title: "Ramp length under extremum seeking",
+                y_label: "ramp length [m]",
+                lines: rl_lines,
+            },
+            Panel {
+                title: "Wave heading under extremum seeking",
+                y_label: "heading [deg]",
+                lines: hd_lines,
+            },
         ],
     )?;
     // 120 s of each, on one scale: without ES at the start point after its transient, and
@@ -378,7 +452,12 @@ pub struct PassiveRow {
 const ENDS: [&str; 2] = ["tc", "sb"];
 const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 pub const CASES: [(&str, f64); 3] = [("P", 1.0), ("PR", 2.0), ("PRY", 3.0)];
-pub const ARRANGEMENTS: [(&str, [bool; 2]); 4] = [("none", [false, false]), ("tc", [true, false]), ("sb", [false, true]), ("both", [true, true])];
+pub const ARRANGEMENTS: [(&str, [bool; 2]); 4] = [
+    ("none", [false, false]),
+    ("tc", [true, false]),
+    ("sb", [false, true]),
+    ("both", [true, true]),
+];
 
 /// The columns a passive run reads, in the order [`passive_run`] indexes them.
 fn passive_record() -> Vec<String> {
@@ -394,7 +473,15 @@ fn passive_record() -> Vec<String> {
         }
     }
     record.extend(
-        ["plant.deltaHeave", "plant.ramp.roll", "plant.ramp.pitch", "plant.ramp.yaw", "plant.tcraft.roll", "plant.tcraft.yaw"].map(String::from),
+        [
+            "plant.deltaHeave",
+            "plant.ramp.roll",
+            "plant.ramp.pitch",
+            "plant.ramp.yaw",
+            "plant.tcraft.roll",
+            "plant.tcraft.yaw",
+        ]
+        .map(String::from),
     );
     record
 }
@@ -442,8 +529,13 @@ pub(crate) fn passive_run(
 
 /// The 12 runs of §4 (3 joint cases × 4 absorber arrangements) in the regular sea `a`.
 pub fn passive(fmus: &Fmus, a: f64, scale: Scale) -> Result<Vec<PassiveRow>> {
-    let items: Vec<_> = CASES.iter().flat_map(|&c| ARRANGEMENTS.iter().map(move |&r| (c, r))).collect();
-    par_map(&items, &format!("passive (a = {a} m)"), |&(c, r)| passive_run(fmus, c, r, a, &[], scale)).into_iter().collect()
+    let items: Vec<_> =
+        CASES.iter().flat_map(|&c| ARRANGEMENTS.iter().map(move |&r| (c, r))).collect();
+    par_map(&items, &format!("passive (a = {a} m)"), |&(c, r)| {
+        passive_run(fmus, c, r, a, &[], scale)
+    })
+    .into_iter()
+    .collect()
 }
 
 pub fn passive_figures(rows: &[PassiveRow], out: &Path) -> Result<()> {
@@ -479,7 +571,11 @@ pub fn passive_figures(rows: &[PassiveRow], out: &Path) -> Result<()> {
         &out.join("passive_ramp_angles.png"),
         "Largest ramp angles in the world",
         &groups,
-        &[("pitch", col(&|r| r.max_ramp_deg[1])), ("roll", col(&|r| r.max_ramp_deg[0])), ("yaw", col(&|r| r.max_ramp_deg[2]))],
+        &[
+            ("pitch", col(&|r| r.max_ramp_deg[1])),
+            ("roll", col(&|r| r.max_ramp_deg[0])),
+            ("yaw", col(&|r| r.max_ramp_deg[2])),
+        ],
         "max |ramp angle| [deg]",
     )?;
     Ok(())
@@ -508,7 +604,13 @@ pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> 
     let mut items: Vec<DiagItem> = Vec::new();
     for case in [CASES[0], CASES[1], CASES[2]] {
         for a in [0.1, 0.2, a_cal, 0.6, HS / 2.0] {
-            items.push((format!("diag/{}/a={a}", case.0), format!("amplitude {a} m"), case, a, vec![]));
+            items.push((
+                format!("diag/{}/a={a}", case.0),
+                format!("amplitude {a} m"),
+                case,
+                a,
+                vec![],
+            ));
         }
     }
     for case in [CASES[1], CASES[2]] {
@@ -545,7 +647,13 @@ pub fn diagnosis(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<Vec<DiagRow>> 
     // change moves the maxima (the PR response at larger seas is chaotic).
     for a in [a_cal, 0.6] {
         let perturbed = a * (1.0 + 1e-12);
-        items.push((format!("diag/PR/a={a}-perturbed"), format!("amplitude {a} m x (1 + 1e-12)"), CASES[1], perturbed, vec![]));
+        items.push((
+            format!("diag/PR/a={a}-perturbed"),
+            format!("amplitude {a} m x (1 + 1e-12)"),
+            CASES[1],
+            perturbed,
+            vec![],
+        ));
     }
     let rows = par_map(&items, "diagnosis", |(id, what, case, a, extra)| -> Result<DiagRow> {
         let row = passive_run(fmus, *case, ARRANGEMENTS[0], *a, extra, scale)?;
@@ -598,7 +706,12 @@ pub const REGULAR_FIN_AMPLITUDE: f64 = 0.5;
 
 /// One cell of a fin study (`studies/paper/fins.toml` or `fins-regular.toml`); an FMU
 /// ending the run early is an error.
-pub fn fin_run(fmus: &Fmus, study: &PaperStudy, cell: &cosim_study::Cell, opts: RunOpts) -> Result<Series> {
+pub fn fin_run(
+    fmus: &Fmus,
+    study: &PaperStudy,
+    cell: &cosim_study::Cell,
+    opts: RunOpts,
+) -> Result<Series> {
     let s = study.run(fmus, cell, opts)?;
     if let Some(why) = &s.stopped {
         let conf = &study.study.configurations[cell.configuration].0;
@@ -623,12 +736,16 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     // Per seed: off, on, off in the "unity power" sea, and off and on in the paper's
     // white-noise realisation of the same Saelid sea (wave.saelid.realisation = 2).
     let confs = ["off", "on", "off, unity power", "off, white noise", "on, white noise"];
-    let by_conf: Vec<Vec<&cosim_study::Cell>> = confs.iter().map(|c| study.cells_of(c)).collect::<Result<_>>()?;
+    let by_conf: Vec<Vec<&cosim_study::Cell>> =
+        confs.iter().map(|c| study.cells_of(c)).collect::<Result<_>>()?;
     let n_seeds = by_conf[0].len();
-    let items: Vec<&cosim_study::Cell> = (0..n_seeds).flat_map(|i| by_conf.iter().map(move |c| c[i])).collect();
-    let runs: Vec<Series> = par_map(&items, "fins", |cell| fin_run(fmus, &study, cell, RunOpts::default().quick_stop(scale, 200.0)))
-        .into_iter()
-        .collect::<Result<_>>()?;
+    let items: Vec<&cosim_study::Cell> =
+        (0..n_seeds).flat_map(|i| by_conf.iter().map(move |c| c[i])).collect();
+    let runs: Vec<Series> = par_map(&items, "fins", |cell| {
+        fin_run(fmus, &study, cell, RunOpts::default().quick_stop(scale, 200.0))
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
     let stop = runs.first().map_or(0.0, |r| r.stop);
     let mut seeds = Vec::new();
     let mut unity = Vec::new();
@@ -639,7 +756,8 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
         let (a, b) = (chunk[3].window(settle, stop), chunk[4].window(settle, stop));
         white_noise.push([std_dev(&wo_dz[a]), std_dev(&wc_dz[b]), max_abs(wo_dz), max_abs(wc_dz)]);
         let [o_dz] = chunk[0].cols(["plant.attach.dz"])?;
-        let [c_dz, c_torque, c_area] = chunk[1].cols(["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"])?;
+        let [c_dz, c_torque, c_area] =
+            chunk[1].cols(["plant.attach.dz", "lqr.fin.torque", "lqr.fin.requiredArea"])?;
         let [u_dz] = chunk[2].cols(["plant.attach.dz"])?;
         let (o, c) = (&chunk[0], &chunk[1]);
         let (wo, wc) = (o.window(settle, stop), c.window(settle, stop));
@@ -662,16 +780,20 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
     let reg_study = PaperStudy::read("fins-regular")?;
     let (off, on) = (reg_study.cells_of("off")?, reg_study.cells_of("on")?);
     let freq: Vec<&cosim_study::Cell> = off.iter().zip(&on).flat_map(|(a, b)| [*a, *b]).collect();
-    let reg: Vec<Series> =
-        par_map(&freq, "fins in regular waves", |cell| fin_run(fmus, &reg_study, cell, RunOpts::default().quick_stop(scale, 150.0)))
-            .into_iter()
-            .collect::<Result<_>>()?;
+    let reg: Vec<Series> = par_map(&freq, "fins in regular waves", |cell| {
+        fin_run(fmus, &reg_study, cell, RunOpts::default().quick_stop(scale, 150.0))
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
     let mut regular = Vec::new();
     for (cells, pair) in freq.chunks(2).zip(reg.chunks(2)) {
         let [o] = pair[0].cols(["plant.attach.dz"])?;
         let [c] = pair[1].cols(["plant.attach.dz"])?;
         let regular_stop = pair[0].stop;
-        let (a, b) = (pair[0].window(regular_stop / 2.0, regular_stop), pair[1].window(regular_stop / 2.0, regular_stop));
+        let (a, b) = (
+            pair[0].window(regular_stop / 2.0, regular_stop),
+            pair[1].window(regular_stop / 2.0, regular_stop),
+        );
         regular.push((cells[0].values[0], std_dev(&o[a]), std_dev(&c[b])));
     }
     let mut it = runs.into_iter();
@@ -688,7 +810,9 @@ pub fn fins(fmus: &Fmus, scale: Scale) -> Result<FinsResult> {
         fin_area: pick(&|s| s.fin_area).into_iter().fold(0.0, f64::max),
         mean_max_open_unity_power: mean(&unity),
         regular,
-        white_noise: std::array::from_fn(|k| mean(&white_noise.iter().map(|r| r[k]).collect::<Vec<f64>>())),
+        white_noise: std::array::from_fn(|k| {
+            mean(&white_noise.iter().map(|r| r[k]).collect::<Vec<f64>>())
+        }),
         seeds,
         open,
         closed,
@@ -702,7 +826,11 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
     let [closed_dz, closed_torque] = closed.cols(["plant.attach.dz", "lqr.fin.torque"])?;
     let torque_mn: Vec<f64> = closed_torque.iter().map(|v| v / 1e6).collect();
     // A 100 s detail around the largest open-loop excursion, where the waveforms show.
-    let peak_at = open_dz.iter().enumerate().fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) }).0;
+    let peak_at = open_dz
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |(k, m), (i, v)| if v.abs() > m { (i, v.abs()) } else { (k, m) })
+        .0;
     let tp = open.time.get(peak_at).copied().unwrap_or(0.0);
     let dw = open.window(tp - 50.0, tp + 50.0);
     let cw = closed.window(tp - 50.0, tp + 50.0);
@@ -726,7 +854,11 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
         &out.join("fins_torque.png"),
         "time [s]",
         &[
-            Panel { title: "Fin torque of the LQR (seed 1)", y_label: "fin torque [MN m]", lines: vec![("fin.torque", &closed.time, &torque_mn)] },
+            Panel {
+                title: "Fin torque of the LQR (seed 1)",
+                y_label: "fin torque [MN m]",
+                lines: vec![("fin.torque", &closed.time, &torque_mn)],
+            },
             Panel {
                 title: "Detail (the same 100 s)",
                 y_label: "fin torque [MN m]",
@@ -739,7 +871,10 @@ pub fn fin_figures(f: &FinsResult, out: &Path) -> Result<()> {
         &out.join("fins_seeds.png"),
         "Largest |attach.dz| over 1800 s per seed, fins off and on",
         &groups,
-        &[("fins off", f.seeds.iter().map(|s| s.max_open).collect()), ("fins on", f.seeds.iter().map(|s| s.max_closed).collect())],
+        &[
+            ("fins off", f.seeds.iter().map(|s| s.max_open).collect()),
+            ("fins on", f.seeds.iter().map(|s| s.max_closed).collect()),
+        ],
         "max |attach.dz| [m]",
     )?;
     Ok(())
@@ -769,16 +904,27 @@ pub struct AbsorberEs {
 /// The cost of a fixed spring pair, as the ES FMU forms it at steady state.
 /// A cell of `studies/paper/absorber-grid.toml` (PRY, R = 5 m, heading 45°) with the
 /// springs `k_tc` and `k_sb` (None: the cell's own).
-fn absorber_cost(fmus: &Fmus, grid: &PaperStudy, cell: &cosim_study::Cell, a: f64, k: Option<(f64, f64)>, scale: Scale) -> Result<f64> {
+fn absorber_cost(
+    fmus: &Fmus,
+    grid: &PaperStudy,
+    cell: &cosim_study::Cell,
+    a: f64,
+    k: Option<(f64, f64)>,
+    scale: Scale,
+) -> Result<f64> {
     let settle = scale.secs(200.0, 60.0);
-    let extra: Vec<(&str, f64)> = k.map_or(vec![], |(k_tc, k_sb)| vec![("joint.tc.pitch.k", k_tc), ("joint.sb.pitch.k", k_sb)]);
+    let extra: Vec<(&str, f64)> = k.map_or(vec![], |(k_tc, k_sb)| {
+        vec![("joint.tc.pitch.k", k_tc), ("joint.sb.pitch.k", k_sb)]
+    });
     let s = grid.run(fmus, cell, plant_opts(a, &extra).quick_stop(scale, 120.0))?;
     if s.stopped.is_some() {
         return Ok(f64::NAN);
     }
     let w = s.window(settle, s.stop);
-    let [pitch, t_tc, t_sb] = s.cols(["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"])?;
-    Ok(amplitude(&pitch[w.clone()]) * (1.0 + (amplitude(&t_tc[w.clone()]) + amplitude(&t_sb[w])) / TORQUE_REFERENCE))
+    let [pitch, t_tc, t_sb] =
+        s.cols(["plant.ramp.pitch", "plant.joint.tc.pitch.torque", "plant.joint.sb.pitch.torque"])?;
+    Ok(amplitude(&pitch[w.clone()])
+        * (1.0 + (amplitude(&t_tc[w.clone()]) + amplitude(&t_sb[w])) / TORQUE_REFERENCE))
 }
 
 pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
@@ -786,23 +932,41 @@ pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
     let grid = PaperStudy::read_with("absorber-grid", |f| {
         if scale.quick {
             let n = 3;
-            let ks: Vec<f64> = (0..n).map(|i| 10f64.powf(LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64)).collect();
+            let ks: Vec<f64> = (0..n)
+                .map(|i| {
+                    10f64.powf(
+                        LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64,
+                    )
+                })
+                .collect();
             f.sweeps[0].values = Some(ks.clone());
             f.sweeps[1].values = Some(ks);
         }
     })?;
     let cells = &grid.study.cells;
     let n = grid.study.file.sweeps[0].values.as_ref().map_or(0, Vec::len);
-    if n < 2 || cells.len() != n * n || grid.study.file.sweeps[1].values.as_ref().map_or(0, Vec::len) != n {
-        anyhow::bail!("{}: the absorber grid needs two sweeps of one length (at least 2) crossed", grid.study.path.display());
+    if n < 2
+        || cells.len() != n * n
+        || grid.study.file.sweeps[1].values.as_ref().map_or(0, Vec::len) != n
+    {
+        anyhow::bail!(
+            "{}: the absorber grid needs two sweeps of one length (at least 2) crossed",
+            grid.study.path.display()
+        );
     }
     // The first sweep (T-Craft) varies slowest: cell i·n + j is (k_tc[i], k_sb[j]).
     let ks: Vec<f64> = cells.iter().take(n * n).step_by(n).map(|c| c.values[0]).collect();
-    let log_k: Vec<f64> = (0..n).map(|i| LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64).collect();
+    let log_k: Vec<f64> = (0..n)
+        .map(|i| LOG_K_RANGE.0 + (LOG_K_RANGE.1 - LOG_K_RANGE.0) * i as f64 / (n - 1) as f64)
+        .collect();
     if ks.iter().zip(&log_k).any(|(k, l)| (k.log10() - l).abs() > 1e-9) {
-        anyhow::bail!("{}: the grid is not {n} values evenly spaced in decades over 1e4-1e9", grid.study.path.display());
+        anyhow::bail!(
+            "{}: the grid is not {n} values evenly spaced in decades over 1e4-1e9",
+            grid.study.path.display()
+        );
     }
-    let costs = par_map(cells, "absorber grid", |cell| absorber_cost(fmus, &grid, cell, a, None, scale));
+    let costs =
+        par_map(cells, "absorber grid", |cell| absorber_cost(fmus, &grid, cell, a, None, scale));
     let mut cost = vec![vec![f64::NAN; n]; n];
     for (cell, c) in cells.iter().zip(costs) {
         cost[cell.index / n][cell.index % n] = c?;
@@ -811,7 +975,11 @@ pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
     let grid_best = (ks[bi], ks[bj], cost[bi][bj]);
     // Dithered ES on ln J in decades of k (`studies/paper/systems/plant-absorber-es.toml`).
     let es_study = PaperStudy::read("absorber-es")?;
-    let s = es_study.run(fmus, es_study.only()?, plant_opts(a, &[]).quick_stop(scale, 600.0).every(10))?;
+    let s = es_study.run(
+        fmus,
+        es_study.only()?,
+        plant_opts(a, &[]).quick_stop(scale, 600.0).every(10),
+    )?;
     if let Some(why) = &s.stopped {
         anyhow::bail!("the absorber ES run stopped early: {why}");
     }
@@ -822,16 +990,36 @@ pub fn absorber_es(fmus: &Fmus, a: f64, scale: Scale) -> Result<AbsorberEs> {
     let final_k = (10f64.powf(lk(k_tc)), 10f64.powf(lk(k_sb)));
     let start = 7.0;
     let final_cost = absorber_cost(fmus, &grid, &cells[0], a, Some(final_k), scale)?;
-    let start_cost = absorber_cost(fmus, &grid, &cells[0], a, Some((10f64.powf(start), 10f64.powf(start))), scale)?;
-    Ok(AbsorberEs { log_k, cost, grid_best, final_k, final_cost, start_cost, series: s, amplitude: a })
+    let start_cost = absorber_cost(
+        fmus,
+        &grid,
+        &cells[0],
+        a,
+        Some((10f64.powf(start), 10f64.powf(start))),
+        scale,
+    )?;
+    Ok(AbsorberEs {
+        log_k,
+        cost,
+        grid_best,
+        final_k,
+        final_cost,
+        start_cost,
+        series: s,
+        amplitude: a,
+    })
 }
 
 pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
     let [k_tc, k_sb, cost] = r.series.cols(["es.p1.estimate", "es.p2.estimate", "es.cost"])?;
-    let trail: Vec<(f64, f64)> = (0..r.series.time.len()).step_by(10).map(|k| (k_tc[k].log10(), k_sb[k].log10())).collect();
+    let trail: Vec<(f64, f64)> =
+        (0..r.series.time.len()).step_by(10).map(|k| (k_tc[k].log10(), k_sb[k].log10())).collect();
     heat_map(
         &out.join("absorber_es_costmap.png"),
-        &format!("Absorber cost A(pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, a = {:.3} m", r.amplitude),
+        &format!(
+            "Absorber cost A(pitch) x (1 + (A(T_tc) + A(T_sb)) / 1 MN m), PRY, a = {:.3} m",
+            r.amplitude
+        ),
         &r.log_k,
         &r.log_k,
         &r.cost.iter().map(|col| col.iter().map(|v| v * DEG).collect()).collect::<Vec<Vec<f64>>>(),
@@ -855,7 +1043,11 @@ pub fn absorber_figures(r: &AbsorberEs, out: &Path) -> Result<()> {
                 y_label: "log10 k [N m/rad]",
                 lines: vec![("T-Craft joint", t, &k1), ("Sea Base joint", t, &k2)],
             },
-            Panel { title: "Cost seen by the seeker", y_label: "J [deg]", lines: vec![("cost", t, &c)] },
+            Panel {
+                title: "Cost seen by the seeker",
+                y_label: "J [deg]",
+                lines: vec![("cost", t, &c)],
+            },
         ],
     )?;
     Ok(())

@@ -25,8 +25,14 @@ fn small_study(name: &str, table: &str) -> PathBuf {
         .replace("stop = 1800.0", "stop = 600.0")
         .replace("usable_not_run = 0.0070", "usable_not_run = 0.5")
         .replace("unusable_not_run = 0.0005", "unusable_not_run = 0.0")
-        .replace("sample_every = 40, tolerance = 0.05, budget = 2000", "sample_every = 4, tolerance = 0.05, budget = 60");
-    assert!(s.contains("small.csv") && s.contains("budget = 60"), "the study file changed: update this test's edits");
+        .replace(
+            "sample_every = 40, tolerance = 0.05, budget = 2000",
+            "sample_every = 4, tolerance = 0.05, budget = 60",
+        );
+    assert!(
+        s.contains("small.csv") && s.contains("budget = 60"),
+        "the study file changed: update this test's edits"
+    );
     std::fs::write(dir.join("study.toml"), s).unwrap();
     std::fs::write(dir.join("small.csv"), table).unwrap();
     dir
@@ -34,7 +40,12 @@ fn small_study(name: &str, table: &str) -> PathBuf {
 
 fn run(dir: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_paper"))
-        .args(["operability", dir.join("study.toml").to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()])
+        .args([
+            "operability",
+            dir.join("study.toml").to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
         .output()
         .unwrap()
 }
@@ -48,7 +59,9 @@ fn a_small_diagram_is_screened_run_and_summarised() {
     let o = run(&dir);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    let sm: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    let sm: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
     // 4 seas × 4 headings × 4 configurations, each screened.
     assert_eq!(sm["screen"]["cells"], 64, "{sm:#}");
     let td = sm["screen"]["time_domain_cells"].as_u64().unwrap();
@@ -59,7 +72,12 @@ fn a_small_diagram_is_screened_run_and_summarised() {
         // Half the year is calm (usable_not_run) and Hs 0.5 m is usable: between 0.5 and 1.
         assert!((0.5..=1.0).contains(&op), "{c}: {op}");
         assert!(x["ci95"].as_f64().unwrap() >= 0.0 && x["best_heading_deg"].is_number());
-        let shares: f64 = x["limiting_criterion_share"].as_object().unwrap().values().map(|v| v.as_f64().unwrap()).sum();
+        let shares: f64 = x["limiting_criterion_share"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_f64().unwrap())
+            .sum();
         assert!((shares - 1.0).abs() < 1e-9, "{c}: the limiting shares add up to {shares}");
         assert_eq!(x["by_heading"].as_array().unwrap().len(), 4);
     }
@@ -70,34 +88,60 @@ fn a_small_diagram_is_screened_run_and_summarised() {
     for c in ["none", "absorbers"] {
         for b in sm["screen"]["agreement"][c]["by_band"].as_array().unwrap() {
             if let Some(e) = b["sample"]["mean_abs_difference"].as_f64() {
-                assert!(e < 0.1 || b["sample"]["cells"] == 0, "{c}: band {}: {e}", b["screen_usable"]);
+                assert!(
+                    e < 0.1 || b["sample"]["cells"] == 0,
+                    "{c}: band {}: {e}",
+                    b["screen_usable"]
+                );
             }
         }
     }
-    for f in ["report.md", "diagram.csv", "operability-polar.png", "limiting-none.png", "limiting-fins.png", "cells.csv"] {
+    for f in [
+        "report.md",
+        "diagram.csv",
+        "operability-polar.png",
+        "limiting-none.png",
+        "limiting-fins.png",
+        "cells.csv",
+    ] {
         assert!(dir.join("out").join(f).exists(), "{f}");
     }
     // Run again: every cell is resumed from the table, the summary is the same.
     let o2 = run(&dir);
     assert!(o2.status.success());
-    let sm2: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    let sm2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
     for c in ["none", "absorbers", "fins", "none, seakeeping model"] {
         assert_eq!(sm["configurations"][c]["operability"], sm2["configurations"][c]["operability"]);
     }
     // A heading distribution of the user's: all the weight on 180 deg makes the
     // operability that heading's (the earlier table is kept aside, not resumed).
-    let study = std::fs::read_to_string(dir.join("study.toml")).unwrap().replace("[operability]\n", "[operability]\nheadings = \"h.csv\"\n");
+    let study = std::fs::read_to_string(dir.join("study.toml"))
+        .unwrap()
+        .replace("[operability]\n", "[operability]\nheadings = \"h.csv\"\n");
     std::fs::write(dir.join("study.toml"), study).unwrap();
-    std::fs::write(dir.join("h.csv"), "heading_deg,probability\n-90,0\n0,0\n90,0\n180,1\n").unwrap();
+    std::fs::write(dir.join("h.csv"), "heading_deg,probability\n-90,0\n0,0\n90,0\n180,1\n")
+        .unwrap();
     let o3 = run(&dir);
     assert!(o3.status.success(), "{}", String::from_utf8_lossy(&o3.stderr));
-    let sm3: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap()).unwrap();
+    let sm3: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
     for c in ["none", "absorbers"] {
         let x = &sm3["configurations"][c];
-        let at180 = x["by_heading"].as_array().unwrap().iter().find(|h| h["heading_deg"] == 180.0).unwrap()["operability"].as_f64().unwrap();
+        let at180 =
+            x["by_heading"].as_array().unwrap().iter().find(|h| h["heading_deg"] == 180.0).unwrap()
+                ["operability"]
+                .as_f64()
+                .unwrap();
         assert!((x["operability"].as_f64().unwrap() - at180).abs() < 1e-12, "{c}");
     }
-    assert!(std::fs::read_dir(dir.join("out")).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().starts_with("cells-")));
+    assert!(std::fs::read_dir(dir.join("out")).unwrap().any(|e| e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with("cells-")));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

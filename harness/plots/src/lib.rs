@@ -12,17 +12,26 @@ const H: u32 = 620;
 pub fn init_font() {
     // Registering twice is harmless; failure leaves plotters without text, which the
     // first figure then reports.
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+    let _ =
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("drawing a figure failed: {e:?}")
 }
 
-type Chart<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Chart<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
 /// Draws the legend at `pos` and writes the figure.
-fn legend_and_present(c: &mut Chart<'_>, root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>, pos: SeriesLabelPosition) -> Result<()> {
+fn legend_and_present(
+    c: &mut Chart<'_>,
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    pos: SeriesLabelPosition,
+) -> Result<()> {
     c.configure_series_labels()
         .position(pos)
         .background_style(WHITE.mix(0.85))
@@ -34,8 +43,14 @@ fn legend_and_present(c: &mut Chart<'_>, root: &DrawingArea<BitMapBackend<'_>, p
     Ok(())
 }
 
-const COLORS: [RGBColor; 6] =
-    [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(255, 127, 14), RGBColor(148, 103, 189), RGBColor(23, 190, 207)];
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(23, 190, 207),
+];
 
 /// One panel of lines.
 pub struct Panel<'a> {
@@ -52,7 +67,9 @@ const AXIS_LIMIT: f64 = f64::MAX / 4.0;
 /// for any finite data (its span as well, see [`AXIS_LIMIT`]) and never of zero width
 /// (a constant, however large, gets a pad its floating-point spacing can show).
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = vals.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = vals
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -78,8 +95,10 @@ pub fn decimate(xs: &[f64], ys: &[f64], buckets: usize) -> Vec<(f64, f64)> {
             continue;
         }
         let idx: Vec<usize> = (i0..i1).filter(|&i| ys[i].is_finite()).collect();
-        let (Some(&lo), Some(&hi)) = (idx.iter().min_by(|&&a, &&b| ys[a].total_cmp(&ys[b])), idx.iter().max_by(|&&a, &&b| ys[a].total_cmp(&ys[b])))
-        else {
+        let (Some(&lo), Some(&hi)) = (
+            idx.iter().min_by(|&&a, &&b| ys[a].total_cmp(&ys[b])),
+            idx.iter().max_by(|&&a, &&b| ys[a].total_cmp(&ys[b])),
+        ) else {
             continue;
         };
         let (first, second) = if lo <= hi { (lo, hi) } else { (hi, lo) };
@@ -94,7 +113,8 @@ pub fn decimate(xs: &[f64], ys: &[f64], buckets: usize) -> Vec<(f64, f64)> {
 
 /// Stacked line panels sharing an x axis.
 pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
-    let root = BitMapBackend::new(path, (W, H * panels.len() as u32 / 2 + H / 2)).into_drawing_area();
+    let root =
+        BitMapBackend::new(path, (W, H * panels.len() as u32 / 2 + H / 2)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let areas = root.split_evenly((panels.len(), 1));
     for (area, p) in areas.iter().zip(panels) {
@@ -107,7 +127,12 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
-        c.configure_mesh().x_desc(x_label).y_desc(p.y_label).label_style(("sans-serif", 15)).draw().map_err(err)?;
+        c.configure_mesh()
+            .x_desc(x_label)
+            .y_desc(p.y_label)
+            .label_style(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
         for (i, (name, xs, ys)) in p.lines.iter().enumerate() {
             let col = COLORS[i % COLORS.len()];
             // A dense series (its points closer than a pixel) is drawn 1 px wide: plotters'
@@ -116,9 +141,16 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
             c.draw_series(LineSeries::new(decimate(xs, ys, W as usize), col.stroke_width(width)))
                 .map_err(err)?
                 .label(*name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
+                });
         }
-        c.configure_series_labels().background_style(WHITE.mix(0.85)).border_style(BLACK).label_font(("sans-serif", 15)).draw().map_err(err)?;
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .draw()
+            .map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
@@ -166,13 +198,22 @@ pub fn heat_map(
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
-    c.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 15)).disable_mesh().draw().map_err(err)?;
+    c.configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 15))
+        .disable_mesh()
+        .draw()
+        .map_err(err)?;
     for (i, x) in xs.iter().enumerate() {
         for (j, y) in ys.iter().enumerate() {
             let v = z[i][j];
             let col = if v.is_finite() { colour(v) } else { RGBColor(200, 200, 200) };
-            c.draw_series(std::iter::once(Rectangle::new([(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)], col.filled())))
-                .map_err(err)?;
+            c.draw_series(std::iter::once(Rectangle::new(
+                [(x - dx / 2.0, y - dy / 2.0), (x + dx / 2.0, y + dy / 2.0)],
+                col.filled(),
+            )))
+            .map_err(err)?;
         }
     }
     let trail_colours = [WHITE, RGBColor(255, 127, 14), RGBColor(23, 190, 207)];
@@ -181,28 +222,39 @@ pub fn heat_map(
         let col = trail_colours[k % trail_colours.len()];
         // Every path has a black edge, so that the white one shows on the light cells and
         // in the legend.
-        c.draw_series(LineSeries::new(trail.iter().copied(), BLACK.stroke_width(4))).map_err(err)?;
-        c.draw_series(LineSeries::new(trail.iter().copied(), col.stroke_width(2))).map_err(err)?.label(*name).legend(move |(x, y)| {
-            EmptyElement::at((x, y))
-                + PathElement::new(vec![(0, 0), (20, 0)], BLACK.stroke_width(5))
-                + PathElement::new(vec![(0, 0), (20, 0)], col.stroke_width(3))
-        });
+        c.draw_series(LineSeries::new(trail.iter().copied(), BLACK.stroke_width(4)))
+            .map_err(err)?;
+        c.draw_series(LineSeries::new(trail.iter().copied(), col.stroke_width(2)))
+            .map_err(err)?
+            .label(*name)
+            .legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, 0), (20, 0)], BLACK.stroke_width(5))
+                    + PathElement::new(vec![(0, 0), (20, 0)], col.stroke_width(3))
+            });
         c.draw_series(std::iter::once(Circle::new(start, 6, col.filled()))).map_err(err)?;
-        let corners = [(end.0 - dx * 0.45, end.1 - dy * 0.45), (end.0 + dx * 0.45, end.1 + dy * 0.45)];
+        let corners =
+            [(end.0 - dx * 0.45, end.1 - dy * 0.45), (end.0 + dx * 0.45, end.1 + dy * 0.45)];
         c.draw_series(std::iter::once(Rectangle::new(corners, col.filled()))).map_err(err)?;
-        c.draw_series(std::iter::once(Rectangle::new(corners, BLACK.stroke_width(1)))).map_err(err)?;
+        c.draw_series(std::iter::once(Rectangle::new(corners, BLACK.stroke_width(1))))
+            .map_err(err)?;
     }
     let arrow_colours = [RGBColor(255, 255, 255), RGBColor(255, 127, 14)];
     for (k, (name, pairs)) in arrows.iter().enumerate() {
         let col = arrow_colours[k % arrow_colours.len()];
         for (from, to) in pairs.iter() {
             c.draw_series(LineSeries::new([*from, *to], col.stroke_width(1))).map_err(err)?;
-            c.draw_series(std::iter::once(Circle::new(*from, 4, col.stroke_width(2)))).map_err(err)?;
+            c.draw_series(std::iter::once(Circle::new(*from, 4, col.stroke_width(2))))
+                .map_err(err)?;
         }
         c.draw_series(pairs.iter().map(|(_, to)| TriangleMarker::new(*to, 7, col.filled())))
             .map_err(err)?
             .label(*name)
-            .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + TriangleMarker::new((0, 0), 7, col.filled()) + Circle::new((0, 0), 8, BLACK));
+            .legend(move |(x, y)| {
+                EmptyElement::at((x + 10, y))
+                    + TriangleMarker::new((0, 0), 7, col.filled())
+                    + Circle::new((0, 0), 8, BLACK)
+            });
     }
     c.draw_series(std::iter::once(Cross::new(minimum.0, 9, RED.stroke_width(3))))
         .map_err(err)?
@@ -237,20 +289,40 @@ pub fn heat_map(
     for k in 0..n {
         let a = zlo + (zhi - zlo) * k as f64 / n as f64;
         let b = zlo + (zhi - zlo) * (k + 1) as f64 / n as f64;
-        cb.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], colour((a + b) / 2.0).filled()))).map_err(err)?;
+        cb.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            colour((a + b) / 2.0).filled(),
+        )))
+        .map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
 }
 
 /// Grouped bars: `groups` along x, one bar per series in each group.
-pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f64>)], y_label: &str) -> Result<()> {
+pub fn bars(
+    path: &Path,
+    title: &str,
+    groups: &[String],
+    series: &[(&str, Vec<f64>)],
+    y_label: &str,
+) -> Result<()> {
     let root = BitMapBackend::new(path, (W, H)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let ymax = series.iter().flat_map(|s| s.1.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::max) * 1.15;
+    let ymax = series
+        .iter()
+        .flat_map(|s| s.1.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max)
+        * 1.15;
     let ymax = if ymax > 0.0 { ymax } else { 1.0 };
     // Negative values (a log of a ratio below 1) hang below the axis.
-    let ymin = series.iter().flat_map(|s| s.1.iter().copied()).filter(|v| v.is_finite()).fold(0.0f64, f64::min) * 1.15;
+    let ymin = series
+        .iter()
+        .flat_map(|s| s.1.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::min)
+        * 1.15;
     let n = groups.len() as f64;
     let mut c = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))
@@ -293,33 +365,62 @@ pub fn bars(path: &Path, title: &str, groups: &[String], series: &[(&str, Vec<f6
 /// A polar plot of r in [0, 1] against an angle in degrees, one curve per series, with
 /// rings every 0.2: a half disc (0 to the right, 90 up) where every angle is within 0 to
 /// 180, else the whole circle (each curve closed).
-pub fn polar(path: &Path, title: &str, series: &[(&str, Vec<(f64, f64)>)], r_label: &str) -> Result<()> {
+pub fn polar(
+    path: &Path,
+    title: &str,
+    series: &[(&str, Vec<(f64, f64)>)],
+    r_label: &str,
+) -> Result<()> {
     let full = series.iter().flat_map(|s| s.1.iter()).any(|p| p.0 > 180.0 + 1e-9 || p.0 < -1e-9);
-    let (size, y0, top) = if full { ((900, 900), -1.2f64, 1.3f64) } else { ((900, 560), -0.08f64, 1.2f64) };
+    let (size, y0, top) =
+        if full { ((900, 900), -1.2f64, 1.3f64) } else { ((900, 560), -0.08f64, 1.2f64) };
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
-    let mut c = ChartBuilder::on(&root).caption(title, ("sans-serif", 22)).margin(20).build_cartesian_2d(-1.15f64..1.15f64, y0..top).map_err(err)?;
+    let mut c = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(20)
+        .build_cartesian_2d(-1.15f64..1.15f64, y0..top)
+        .map_err(err)?;
     let grey = RGBColor(190, 190, 190);
     let span = if full { 360 } else { 180 };
     for k in 1..=5 {
         let r = k as f64 * 0.2;
         c.draw_series(LineSeries::new(
-            (0..=span).map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())),
+            (0..=span)
+                .map(|d| (r * (d as f64).to_radians().cos(), r * (d as f64).to_radians().sin())),
             grey.stroke_width(1),
         ))
         .map_err(err)?;
-        c.draw_series(std::iter::once(Text::new(format!("{r:.1}"), (r + 0.01, -0.05), ("sans-serif", 13)))).map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(
+            format!("{r:.1}"),
+            (r + 0.01, -0.05),
+            ("sans-serif", 13),
+        )))
+        .map_err(err)?;
     }
     for d in (0..=span).step_by(30).filter(|d| *d < 360) {
         let a = (d as f64).to_radians();
-        c.draw_series(LineSeries::new([(0.0, 0.0), (a.cos(), a.sin())], grey.stroke_width(1))).map_err(err)?;
-        c.draw_series(std::iter::once(Text::new(format!("{d}°"), (1.07 * a.cos() - 0.04, 1.07 * a.sin()), ("sans-serif", 14)))).map_err(err)?;
-    }
-    c.draw_series(std::iter::once(Text::new(format!("radius: {r_label}; angle: wave heading"), (-1.1, top - 0.05), ("sans-serif", 14))))
+        c.draw_series(LineSeries::new([(0.0, 0.0), (a.cos(), a.sin())], grey.stroke_width(1)))
+            .map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(
+            format!("{d}°"),
+            (1.07 * a.cos() - 0.04, 1.07 * a.sin()),
+            ("sans-serif", 14),
+        )))
         .map_err(err)?;
+    }
+    c.draw_series(std::iter::once(Text::new(
+        format!("radius: {r_label}; angle: wave heading"),
+        (-1.1, top - 0.05),
+        ("sans-serif", 14),
+    )))
+    .map_err(err)?;
     for (i, (name, pts)) in series.iter().enumerate() {
         let col = COLORS[i % COLORS.len()];
-        let mut xy: Vec<(f64, f64)> = pts.iter().map(|&(deg, r)| (r * deg.to_radians().cos(), r * deg.to_radians().sin())).collect();
+        let mut xy: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|&(deg, r)| (r * deg.to_radians().cos(), r * deg.to_radians().sin()))
+            .collect();
         let dots = xy.clone();
         if full {
             xy.extend(xy.first().copied());
@@ -384,12 +485,22 @@ pub fn categories(
         .y_label_area_size(60)
         .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
         .map_err(err)?;
-    c.configure_mesh().x_desc(x_label).y_desc(y_label).label_style(("sans-serif", 14)).disable_mesh().draw().map_err(err)?;
+    c.configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .disable_mesh()
+        .draw()
+        .map_err(err)?;
     for (j, row) in cats.iter().enumerate().take(ys.len()) {
         for (i, cat) in row.iter().enumerate().take(xs.len()) {
             if let Some(k) = cat {
                 let col = PALETTE[k % PALETTE.len()];
-                c.draw_series(std::iter::once(Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], col.filled()))).map_err(err)?;
+                c.draw_series(std::iter::once(Rectangle::new(
+                    [(ex[i], ey[j]), (ex[i + 1], ey[j + 1])],
+                    col.filled(),
+                )))
+                .map_err(err)?;
             }
         }
     }
@@ -409,10 +520,25 @@ pub fn categories(
 mod tests {
     #[test]
     fn ranges_are_finite_and_wide_for_any_finite_data() {
-        for vals in [vec![1e308, -1e308], vec![f64::MAX, f64::MIN], vec![1e20, 1e20], vec![0.75; 3], vec![f64::NAN, 2.0], vec![]] {
+        for vals in [
+            vec![1e308, -1e308],
+            vec![f64::MAX, f64::MIN],
+            vec![1e20, 1e20],
+            vec![0.75; 3],
+            vec![f64::NAN, 2.0],
+            vec![],
+        ] {
             let (a, b) = super::range(vals.iter().copied());
-            assert!(a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a, "{vals:?}: {a} {b}");
-            assert!(vals.iter().filter(|v| v.is_finite() && v.abs() <= super::AXIS_LIMIT).all(|v| (a..=b).contains(v)), "{vals:?}");
+            assert!(
+                a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a,
+                "{vals:?}: {a} {b}"
+            );
+            assert!(
+                vals.iter()
+                    .filter(|v| v.is_finite() && v.abs() <= super::AXIS_LIMIT)
+                    .all(|v| (a..=b).contains(v)),
+                "{vals:?}"
+            );
         }
     }
 
@@ -421,7 +547,10 @@ mod tests {
     #[test]
     fn decimation_keeps_each_buckets_extremes_in_order_and_the_ends() {
         let xs: Vec<f64> = (0..100_000).map(|i| i as f64 * 0.01).collect();
-        let ys: Vec<f64> = xs.iter().map(|x| (x * 7.3).sin() + if (*x - 500.0).abs() < 0.005 { 5.0 } else { 0.0 }).collect();
+        let ys: Vec<f64> = xs
+            .iter()
+            .map(|x| (x * 7.3).sin() + if (*x - 500.0).abs() < 0.005 { 5.0 } else { 0.0 })
+            .collect();
         let d = decimate(&xs, &ys, 1000);
         assert!(d.len() <= 2002, "{}", d.len());
         assert_eq!(d.first(), Some(&(xs[0], ys[0])));
@@ -439,9 +568,17 @@ mod tests {
     fn a_dense_noisy_series_draws_into_a_figure() {
         super::init_font();
         let xs: Vec<f64> = (0..18_000).map(|i| i as f64 * 0.1).collect();
-        let ys: Vec<f64> = xs.iter().map(|x| (x * 0.9).sin() * (1.0 + (x * 0.013).sin()) + 0.3 * (x * 2.7).cos()).collect();
+        let ys: Vec<f64> = xs
+            .iter()
+            .map(|x| (x * 0.9).sin() * (1.0 + (x * 0.013).sin()) + 0.3 * (x * 2.7).cos())
+            .collect();
         let path = std::env::temp_dir().join(format!("dense-{}.png", std::process::id()));
-        super::lines(&path, "time [s]", &[super::Panel { title: "dense", y_label: "y", lines: vec![("y", &xs, &ys)] }]).expect("draws");
+        super::lines(
+            &path,
+            "time [s]",
+            &[super::Panel { title: "dense", y_label: "y", lines: vec![("y", &xs, &ys)] }],
+        )
+        .expect("draws");
         assert!(std::fs::metadata(&path).expect("written").len() > 10_000);
         if std::env::var_os("KEEP_FIGURE").is_none() {
             let _ = std::fs::remove_file(&path);

@@ -14,8 +14,15 @@ pub fn export(system: &Path, out: &Path, ssp: bool) -> Result<()> {
     let refs: Vec<&Fmu> = fmus.iter().collect();
     // The same checks as a run, so that what is written runs.
     Plan::new(&refs, &loaded.spec).with_context(|| format!("checking {}", system.display()))?;
-    let d = cosim::ssp::Described { spec: &loaded.spec, fmus: &loaded.fmus, mds: fmus.iter().map(|f| &f.md).collect() };
-    let name = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
+    let d = cosim::ssp::Described {
+        spec: &loaded.spec,
+        fmus: &loaded.fmus,
+        mds: fmus.iter().map(|f| &f.md).collect(),
+    };
+    let name = system
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "system".into());
     if ssp {
         cosim::ssp::write_archive(out, &name, &d)?;
         eprintln!("rampsim: wrote {}", out.display());

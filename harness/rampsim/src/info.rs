@@ -11,10 +11,22 @@ pub fn info(path: &Path) -> Result<()> {
     // Output errors (a closed pipe, as with `| head`) end the listing quietly.
     let mut o = std::io::stdout().lock();
     let _ = writeln!(o, "{} ({})", md.model_name, md.description.clone().unwrap_or_default());
-    let _ = writeln!(o, "FMI {}  GUID {}  binary reports FMI {}", md.fmi_version, md.guid, fmu.lib.version());
+    let _ = writeln!(
+        o,
+        "FMI {}  GUID {}  binary reports FMI {}",
+        md.fmi_version,
+        md.guid,
+        fmu.lib.version()
+    );
     if let Some(d) = md.default_experiment {
         let show = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());
-        let _ = writeln!(o, "default experiment: start {}, stop {}, step {}", show(d.start_time), show(d.stop_time), show(d.step_size));
+        let _ = writeln!(
+            o,
+            "default experiment: start {}, stop {}, step {}",
+            show(d.start_time),
+            show(d.stop_time),
+            show(d.step_size)
+        );
     }
     let _ = writeln!(o);
     let _ = writeln!(
@@ -31,7 +43,10 @@ pub fn info(path: &Path) -> Result<()> {
             v.name,
             v.value_reference,
             match &fmu.lib {
-                fmi_import::fmu::Binary::Fmi3(_, types) => types.get(&v.value_reference).map(|t| format!("{:?}", t.0)).unwrap_or_else(|| "-".into()),
+                fmi_import::fmu::Binary::Fmi3(_, types) => types
+                    .get(&v.value_reference)
+                    .map(|t| format!("{:?}", t.0))
+                    .unwrap_or_else(|| "-".into()),
                 fmi_import::fmu::Binary::Fmi2(_) => v.var_type().name().to_string(),
             },
             v.causality().as_str(),
@@ -44,8 +59,14 @@ pub fn info(path: &Path) -> Result<()> {
                 (u, _) => u.unwrap_or("").to_string(),
             },
             match (md.enumeration_items(v), &v.unsupported) {
-                (Some(items), _) => format!("{} [{items}]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
-                (None, Some(why)) => format!("{} [{why}: not exchanged]", v.description.clone().unwrap_or_default()).trim_start().to_string(),
+                (Some(items), _) =>
+                    format!("{} [{items}]", v.description.clone().unwrap_or_default())
+                        .trim_start()
+                        .to_string(),
+                (None, Some(why)) =>
+                    format!("{} [{why}: not exchanged]", v.description.clone().unwrap_or_default())
+                        .trim_start()
+                        .to_string(),
                 (None, None) => v.description.clone().unwrap_or_default(),
             }
         );

@@ -15,7 +15,11 @@ mod simulate;
 mod sweep;
 
 #[derive(Parser)]
-#[command(name = "rampsim", version, about = "Run FMI 2.0 and FMI 3.0 Co-Simulation FMUs and systems of them")]
+#[command(
+    name = "rampsim",
+    version,
+    about = "Run FMI 2.0 and FMI 3.0 Co-Simulation FMUs and systems of them"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -191,13 +195,19 @@ const MAX_MESSAGE: usize = 4000;
 fn bounded(msg: &str) -> std::borrow::Cow<'_, str> {
     match msg.char_indices().nth(MAX_MESSAGE) {
         None => msg.into(),
-        Some((at, _)) => format!("{}… ({} more characters)", &msg[..at], msg[at..].chars().count()).into(),
+        Some((at, _)) => {
+            format!("{}… ({} more characters)", &msg[..at], msg[at..].chars().count()).into()
+        }
     }
 }
 
 /// A cell's index for `--cells`: a whole number from 0.
 fn cell_index(s: &str) -> Result<usize, String> {
-    s.trim().parse::<usize>().map_err(|_| format!("{s:?} is not a cell: cells are numbered from 0 (see `rampsim sweep STUDY --describe`)"))
+    s.trim().parse::<usize>().map_err(|_| {
+        format!(
+            "{s:?} is not a cell: cells are numbered from 0 (see `rampsim sweep STUDY --describe`)"
+        )
+    })
 }
 
 /// A path a command reads or writes, with what it is (`--output-file`, "the study").
@@ -216,9 +226,10 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             i.extend(input_file.as_deref().map(|p| ("--input-file", p)));
             (i, output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
         }
-        Cmd::Run { system, output_file, .. } => {
-            (vec![("the system", system)], output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
-        }
+        Cmd::Run { system, output_file, .. } => (
+            vec![("the system", system)],
+            output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect(),
+        ),
         Cmd::Sweep { study, output_file, describe, bundle, check, .. } => {
             let mut o: Vec<Door> = bundle.as_deref().map(|p| ("--bundle", p)).into_iter().collect();
             if !describe && bundle.is_none() && !check {
@@ -226,14 +237,22 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             }
             (vec![("the study", study)], o)
         }
-        Cmd::Plot { table, output_file, .. } => (vec![("the table", table)], vec![("--output-file", output_file)]),
-        Cmd::Replay { table, output_file, .. } => (vec![("the table", table)], vec![("--output-file", output_file)]),
-        Cmd::ExportSsp { system, out } => (vec![("the system", system)], vec![("the archive", out)]),
+        Cmd::Plot { table, output_file, .. } => {
+            (vec![("the table", table)], vec![("--output-file", output_file)])
+        }
+        Cmd::Replay { table, output_file, .. } => {
+            (vec![("the table", table)], vec![("--output-file", output_file)])
+        }
+        Cmd::ExportSsp { system, out } => {
+            (vec![("the system", system)], vec![("the archive", out)])
+        }
         Cmd::ExportOsp { system, .. } => (vec![("the system", system)], vec![]),
     };
     for (what, out) in &outputs {
-        fmi_import::files::check_output(out, "output file").with_context(|| format!("{what} {}", out.display()))?;
-        if let Some((iwhat, i)) = inputs.iter().find(|(_, i)| fmi_import::files::same_file(i, out)) {
+        fmi_import::files::check_output(out, "output file")
+            .with_context(|| format!("{what} {}", out.display()))?;
+        if let Some((iwhat, i)) = inputs.iter().find(|(_, i)| fmi_import::files::same_file(i, out))
+        {
             anyhow::bail!(
                 "{what} {} is also an input of this command ({iwhat}, {}): it would be overwritten; choose another output file",
                 out.display(),
@@ -249,7 +268,9 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
 /// however it ends (a worker killed outright leaves no rampsim running on).
 fn stop_with_parent() {
     #[cfg(target_os = "linux")]
-    if let Some(parent) = std::env::var("RAMPSIM_STOP_WITH_PARENT").ok().and_then(|v| v.parse::<libc::pid_t>().ok()) {
+    if let Some(parent) =
+        std::env::var("RAMPSIM_STOP_WITH_PARENT").ok().and_then(|v| v.parse::<libc::pid_t>().ok())
+    {
         // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid() take and return plain integers.
         unsafe {
             libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong);
@@ -315,37 +336,58 @@ fn main() {
             display_units,
             output_format,
         } => {
-            let over = Overrides { start: *start_time, stop: *stop_time, step: *step_size, record: output.clone() };
+            let over = Overrides {
+                start: *start_time,
+                stop: *stop_time,
+                step: *step_size,
+                record: output.clone(),
+            };
             run::Output::new(output_file.as_ref(), output_format.as_deref(), *display_units)
-                .and_then(|out| run::run_system(system, &over, start_values, &out, *quiet, *allow_nonfinite))
+                .and_then(|out| {
+                    run::run_system(system, &over, start_values, &out, *quiet, *allow_nonfinite)
+                })
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {
             if *check {
                 sweep::check(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")))
             } else if *describe {
-                cosim_study::Study::read(study).and_then(|s| cosim_study::describe(&s)).map(|d| println!("{d}")).map_err(Into::into)
+                cosim_study::Study::read(study)
+                    .and_then(|s| cosim_study::describe(&s))
+                    .map(|d| println!("{d}"))
+                    .map_err(Into::into)
             } else if let Some(b) = bundle {
-                cosim_study::Study::read(study).and_then(|s| cosim_study::bundle(&s, b)).map_err(Into::into)
+                cosim_study::Study::read(study)
+                    .and_then(|s| cosim_study::bundle(&s, b))
+                    .map_err(Into::into)
             } else {
-                sweep::sweep(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")), *jobs, cells, *quiet)
+                sweep::sweep(
+                    study,
+                    output_file.as_deref().unwrap_or(Path::new("sweep.csv")),
+                    *jobs,
+                    cells,
+                    *quiet,
+                )
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
-        Cmd::Replay { table, output_file, folded_at, start_values } => {
-            replay::write(&replay::Replay { table, start_values, folded_at: *folded_at }, output_file)
-        }
-        Cmd::Plot { table, output_file, output, x, y, configuration, title, polar, angle_unit } => plot::plot(&plot::PlotArgs {
-            table,
+        Cmd::Replay { table, output_file, folded_at, start_values } => replay::write(
+            &replay::Replay { table, start_values, folded_at: *folded_at },
             output_file,
-            output,
-            x: x.as_deref(),
-            y: y.as_deref(),
-            configuration: configuration.as_deref(),
-            title: title.as_deref(),
-            polar: *polar,
-            angle_unit: angle_unit.as_deref(),
-        }),
+        ),
+        Cmd::Plot { table, output_file, output, x, y, configuration, title, polar, angle_unit } => {
+            plot::plot(&plot::PlotArgs {
+                table,
+                output_file,
+                output,
+                x: x.as_deref(),
+                y: y.as_deref(),
+                configuration: configuration.as_deref(),
+                title: title.as_deref(),
+                polar: *polar,
+                angle_unit: angle_unit.as_deref(),
+            })
+        }
     });
     if let Err(e) = r {
         // Every part of rampsim stops at a signal with an error of its own (unpacking,
@@ -354,12 +396,18 @@ fn main() {
         // The reader of standard output went away (`rampsim simulate FMU | head`): what it
         // read is what it wanted, as for any Unix filter; not an error.
         let broken_pipe = e.chain().any(|c| {
-            c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) || c.to_string().contains("Broken pipe")
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+                || c.to_string().contains("Broken pipe")
         });
         if broken_pipe && !interrupted {
             std::process::exit(0);
         }
-        eprintln!("rampsim: {}: {}", if interrupted { "stopped" } else { "error" }, bounded(&e.to_string()));
+        eprintln!(
+            "rampsim: {}: {}",
+            if interrupted { "stopped" } else { "error" },
+            bounded(&e.to_string())
+        );
         for cause in e.chain().skip(1) {
             eprintln!("  caused by: {}", bounded(&cause.to_string()));
         }

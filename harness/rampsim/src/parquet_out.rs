@@ -35,7 +35,8 @@ fn err(e: impl std::fmt::Display) -> cosim::Error {
 impl ParquetWriter {
     /// A writer to `path` for the columns `names` (after `time`).
     pub fn create(path: &Path, names: &[String]) -> cosim::Result<Self> {
-        let file = fmi_import::files::create(path, "output file").map_err(|e| err(format!("{}: {e}", path.display())))?;
+        let file = fmi_import::files::create(path, "output file")
+            .map_err(|e| err(format!("{}: {e}", path.display())))?;
         Ok(ParquetWriter {
             file: Some(file),
             writer: None,
@@ -62,7 +63,8 @@ impl ParquetWriter {
             let b = match kind {
                 ColumnKind::Number => Type::primitive_type_builder(name, Physical::DOUBLE),
                 ColumnKind::Whole => Type::primitive_type_builder(name, Physical::INT64),
-                ColumnKind::Text => Type::primitive_type_builder(name, Physical::BYTE_ARRAY).with_logical_type(Some(LogicalType::String)),
+                ColumnKind::Text => Type::primitive_type_builder(name, Physical::BYTE_ARRAY)
+                    .with_logical_type(Some(LogicalType::String)),
             };
             Ok(Arc::new(b.with_repetition(Repetition::REQUIRED).build().map_err(err)?))
         };
@@ -70,8 +72,10 @@ impl ParquetWriter {
         for (n, k) in self.names.iter().zip(&self.kinds) {
             fields.push(col(n, *k)?);
         }
-        let schema = Arc::new(Type::group_type_builder("schema").with_fields(fields).build().map_err(err)?);
-        SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build())).map_err(err)
+        let schema =
+            Arc::new(Type::group_type_builder("schema").with_fields(fields).build().map_err(err)?);
+        SerializedFileWriter::new(file, schema, Arc::new(WriterProperties::builder().build()))
+            .map_err(err)
     }
 
     /// Writes the held rows as one row group.
@@ -91,14 +95,17 @@ impl ParquetWriter {
                 let i = k - 1;
                 match self.kinds[i] {
                     ColumnKind::Number => {
-                        c.typed::<DoubleType>().write_batch(&self.numbers[i], None, None).map_err(err)?;
+                        c.typed::<DoubleType>()
+                            .write_batch(&self.numbers[i], None, None)
+                            .map_err(err)?;
                     }
                     ColumnKind::Whole => {
                         let v: Vec<i64> = self.numbers[i].iter().map(|x| *x as i64).collect();
                         c.typed::<Int64Type>().write_batch(&v, None, None).map_err(err)?;
                     }
                     ColumnKind::Text => {
-                        let v: Vec<ByteArray> = self.texts[i].iter().map(|t| ByteArray::from(t.as_str())).collect();
+                        let v: Vec<ByteArray> =
+                            self.texts[i].iter().map(|t| ByteArray::from(t.as_str())).collect();
                         c.typed::<ByteArrayType>().write_batch(&v, None, None).map_err(err)?;
                     }
                 }

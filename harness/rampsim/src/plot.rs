@@ -36,10 +36,16 @@ pub struct PlotArgs<'a> {
 /// `fmi_import::files::create` (the figure library opens its path itself, and a FIFO that
 /// no process reads would keep that open waiting): a file, `/dev/stdout` or a pipe.
 pub fn plot(a: &PlotArgs) -> Result<()> {
-    let tmp = tempfile::Builder::new().prefix("rampsim-plot-").suffix(".png").tempfile().context("a temporary file for the figure")?;
+    let tmp = tempfile::Builder::new()
+        .prefix("rampsim-plot-")
+        .suffix(".png")
+        .tempfile()
+        .context("a temporary file for the figure")?;
     draw(&PlotArgs { output_file: tmp.path(), ..*a })?;
-    let mut out = fmi_import::files::create(a.output_file, "output file").with_context(|| format!("writing {}", a.output_file.display()))?;
-    std::io::copy(&mut std::fs::File::open(tmp.path())?, &mut out).with_context(|| format!("writing {}", a.output_file.display()))?;
+    let mut out = fmi_import::files::create(a.output_file, "output file")
+        .with_context(|| format!("writing {}", a.output_file.display()))?;
+    std::io::copy(&mut std::fs::File::open(tmp.path())?, &mut out)
+        .with_context(|| format!("writing {}", a.output_file.display()))?;
     Ok(())
 }
 
@@ -48,7 +54,10 @@ fn draw(a: &PlotArgs) -> Result<()> {
     // million rows in the memory of those columns), a sweep's table whole.
     let names = cosim::csv::ColumnTable::header(a.table)?;
     plots::init_font();
-    let is_sweep = names.len() >= 3 && names[0] == "cell" && names[1] == "configuration" && names.last().is_some_and(|n| n == "error");
+    let is_sweep = names.len() >= 3
+        && names[0] == "cell"
+        && names[1] == "configuration"
+        && names.last().is_some_and(|n| n == "error");
     if is_sweep {
         sweep_plot(&TextTable::read(a.table)?, a)
     } else if names.first().is_some_and(|n| n == "time") {
@@ -63,7 +72,12 @@ fn draw(a: &PlotArgs) -> Result<()> {
 }
 
 /// Chosen columns that exist, or an error naming the unknown one and what there is.
-fn chosen<'t>(names: &'t [String], asked: &[String], default: Vec<&'t str>, path: &Path) -> Result<Vec<&'t str>> {
+fn chosen<'t>(
+    names: &'t [String],
+    asked: &[String],
+    default: Vec<&'t str>,
+    path: &Path,
+) -> Result<Vec<&'t str>> {
     if asked.is_empty() {
         return Ok(default);
     }
@@ -71,7 +85,11 @@ fn chosen<'t>(names: &'t [String], asked: &[String], default: Vec<&'t str>, path
         .iter()
         .map(|c| {
             names.iter().find(|n| *n == c).map(String::as_str).with_context(|| {
-                format!("{} has no column \"{c}\"{}", path.display(), cosim::system::did_you_mean(c, names.iter().map(String::as_str)))
+                format!(
+                    "{} has no column \"{c}\"{}",
+                    path.display(),
+                    cosim::system::did_you_mean(c, names.iter().map(String::as_str))
+                )
             })
         })
         .collect()
@@ -80,8 +98,13 @@ fn chosen<'t>(names: &'t [String], asked: &[String], default: Vec<&'t str>, path
 /// Panel titles: the figure's title (`--title`, or the table's file name) and the first
 /// column on the first panel, the column alone on the others.
 fn panel_titles(a: &PlotArgs, cols: &[&str]) -> Vec<String> {
-    let title = a.title.map(String::from).unwrap_or_else(|| a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned()));
-    cols.iter().enumerate().map(|(i, c)| if i == 0 { format!("{title}: {c}") } else { c.to_string() }).collect()
+    let title = a.title.map(String::from).unwrap_or_else(|| {
+        a.table.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned())
+    });
+    cols.iter()
+        .enumerate()
+        .map(|(i, c)| if i == 0 { format!("{title}: {c}") } else { c.to_string() })
+        .collect()
 }
 
 fn too_many(n: usize, path: &Path) -> Result<()> {
@@ -95,17 +118,23 @@ fn too_many(n: usize, path: &Path) -> Result<()> {
 }
 
 fn run_plot(names: &[String], a: &PlotArgs) -> Result<()> {
-    let cols = chosen(names, a.output, names.iter().skip(1).map(String::as_str).collect(), a.table)?;
+    let cols =
+        chosen(names, a.output, names.iter().skip(1).map(String::as_str).collect(), a.table)?;
     too_many(cols.len(), a.table)?;
     let t = cosim::csv::ColumnTable::read(a.table, |i, n| i == 0 || cols.contains(&n))?;
     let time = t.numbers("time").unwrap_or_default().to_vec();
-    let data: Vec<Vec<f64>> = cols.iter().map(|c| t.numbers(c).unwrap_or_default().to_vec()).collect();
+    let data: Vec<Vec<f64>> =
+        cols.iter().map(|c| t.numbers(c).unwrap_or_default().to_vec()).collect();
     let titles = panel_titles(a, &cols);
     let panels: Vec<Panel> = cols
         .iter()
         .zip(&data)
         .zip(&titles)
-        .map(|((c, y), tt)| Panel { title: tt, y_label: c, lines: vec![(*c, time.as_slice(), y.as_slice())] })
+        .map(|((c, y), tt)| Panel {
+            title: tt,
+            y_label: c,
+            lines: vec![(*c, time.as_slice(), y.as_slice())],
+        })
         .collect();
     lines(a.output_file, "time [s]", &panels)
 }
@@ -117,17 +146,32 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
     let mut swept: Vec<&str> = Vec::new();
     for n in inner.iter().filter(|n| n.contains('.')) {
         let col = t.numbers(n).unwrap_or_default();
-        if !swept.iter().any(|s| t.numbers(s).unwrap_or_default().iter().zip(&col).all(|(a, b)| a.to_bits() == b.to_bits())) {
+        if !swept.iter().any(|s| {
+            t.numbers(s)
+                .unwrap_or_default()
+                .iter()
+                .zip(&col)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        }) {
             swept.push(n);
         }
     }
-    let metrics: Vec<&str> = inner.iter().filter(|n| !n.contains('.')).map(String::as_str).collect();
+    let metrics: Vec<&str> =
+        inner.iter().filter(|n| !n.contains('.')).map(String::as_str).collect();
     let pick = |v: Option<&str>, default: Option<&str>, what: &str| -> Result<String> {
-        let name = v
-            .or(default)
-            .with_context(|| format!("{}: choose the {what} with --{what} (the table's swept variables: {})", a.table.display(), swept.join(", ")))?;
+        let name = v.or(default).with_context(|| {
+            format!(
+                "{}: choose the {what} with --{what} (the table's swept variables: {})",
+                a.table.display(),
+                swept.join(", ")
+            )
+        })?;
         if !t.names.iter().any(|n| n == name) {
-            bail!("{} has no column \"{name}\"{}", a.table.display(), cosim::system::did_you_mean(name, t.names.iter().map(String::as_str)));
+            bail!(
+                "{} has no column \"{name}\"{}",
+                a.table.display(),
+                cosim::system::did_you_mean(name, t.names.iter().map(String::as_str))
+            );
         }
         Ok(name.to_string())
     };
@@ -144,11 +188,18 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
     let two = !a.polar && (a.y.is_some() || (a.x.is_none() && swept.len() >= 2));
     if two {
         let y = pick(a.y, swept.get(1).copied(), "y")?;
-        let metric = chosen(&t.names, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
-        let [metric] = metric.as_slice() else { bail!("a heat map shows one metric: give one with --output") };
+        let metric =
+            chosen(&t.names, a.output, metrics.iter().take(1).copied().collect(), a.table)?;
+        let [metric] = metric.as_slice() else {
+            bail!("a heat map shows one metric: give one with --output")
+        };
         let conf = match a.configuration {
             Some(c) if confs.iter().any(|x| x == c) => c.to_string(),
-            Some(c) => bail!("{} has no configuration \"{c}\" (it has: {})", a.table.display(), confs.join(", ")),
+            Some(c) => bail!(
+                "{} has no configuration \"{c}\" (it has: {})",
+                a.table.display(),
+                confs.join(", ")
+            ),
             None => confs.first().cloned().unwrap_or_default(),
         };
         let k = |n: &str| t.names.iter().position(|c| c == n).unwrap_or(0);
@@ -168,7 +219,9 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
         for r in &rows {
             // The values are sorted and unique: a binary search keeps the map linear in its
             // cells (a search along them made a 2000 x 2000 map run for minutes).
-            let at = |v: &[f64], x: f64| v.binary_search_by(|p| p.partial_cmp(&x).unwrap_or(std::cmp::Ordering::Less)).ok();
+            let at = |v: &[f64], x: f64| {
+                v.binary_search_by(|p| p.partial_cmp(&x).unwrap_or(std::cmp::Ordering::Less)).ok()
+            };
             let (Some(i), Some(j)) = (at(&xs, num(&r[kx])), at(&ys, num(&r[ky]))) else { continue };
             z[i][j] = num(&r[km]);
         }
@@ -177,17 +230,33 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
             .filter(|&(i, j)| z[i][j].is_finite())
             .min_by(|&(a, b), &(c, d)| z[a][b].total_cmp(&z[c][d]));
         let mark = best.map_or((f64::NAN, f64::NAN), |(i, j)| (xs[i], ys[j]));
-        let title = a
-            .title
-            .map(String::from)
-            .unwrap_or_else(|| format!("{metric} over {x} and {y}{}", if conf.is_empty() { String::new() } else { format!(" ({conf})") }));
-        return heat_map(a.output_file, &title, &xs, &ys, &z, &x, &y, metric, (mark, "the smallest"), &[], &[]);
+        let title = a.title.map(String::from).unwrap_or_else(|| {
+            format!(
+                "{metric} over {x} and {y}{}",
+                if conf.is_empty() { String::new() } else { format!(" ({conf})") }
+            )
+        });
+        return heat_map(
+            a.output_file,
+            &title,
+            &xs,
+            &ys,
+            &z,
+            &x,
+            &y,
+            metric,
+            (mark, "the smallest"),
+            &[],
+            &[],
+        );
     }
     let cols = chosen(&t.names, a.output, metrics.clone(), a.table)?;
     too_many(cols.len(), a.table)?;
     let kx = t.names.iter().position(|c| *c == x).unwrap_or(0);
     if a.polar {
-        let [metric] = cols.as_slice() else { bail!("a polar plot shows one metric: give one with --output") };
+        let [metric] = cols.as_slice() else {
+            bail!("a polar plot shows one metric: give one with --output")
+        };
         let km = t.names.iter().position(|c| c == metric).unwrap_or(0);
         let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
         let xs: Vec<f64> = t.rows.iter().map(|r| num(&r[kx])).collect();
@@ -195,12 +264,22 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
             Some("deg") => 1.0,
             Some("rad") => 180.0 / std::f64::consts::PI,
             Some(u) => bail!("--angle-unit {u}: give deg or rad"),
-            None if xs.iter().all(|x| x.abs() <= 2.0 * std::f64::consts::PI + 1e-9) => 180.0 / std::f64::consts::PI,
+            None if xs.iter().all(|x| x.abs() <= 2.0 * std::f64::consts::PI + 1e-9) => {
+                180.0 / std::f64::consts::PI
+            }
             None => 1.0,
         };
-        let top = t.rows.iter().map(|r| num(&r[km]).abs()).filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+        let top = t
+            .rows
+            .iter()
+            .map(|r| num(&r[km]).abs())
+            .filter(|v| v.is_finite())
+            .fold(0.0f64, f64::max);
         if top <= 0.0 {
-            bail!("{}: {metric} is zero or missing in every row: nothing to draw", a.table.display());
+            bail!(
+                "{}: {metric} is zero or missing in every row: nothing to draw",
+                a.table.display()
+            );
         }
         let series: Vec<(String, Vec<(f64, f64)>)> = confs
             .iter()
@@ -216,9 +295,18 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
                 (if c.is_empty() { metric.to_string() } else { c.clone() }, pts)
             })
             .collect();
-        let refs: Vec<(&str, Vec<(f64, f64)>)> = series.iter().map(|(n, p)| (n.as_str(), p.clone())).collect();
-        let title = a.title.map(String::from).unwrap_or_else(|| format!("{metric} over {x} (0 deg to the right, 90 deg up)"));
-        return plots::polar(a.output_file, &title, &refs, &format!("{metric} / its largest ({top:.4})"));
+        let refs: Vec<(&str, Vec<(f64, f64)>)> =
+            series.iter().map(|(n, p)| (n.as_str(), p.clone())).collect();
+        let title = a
+            .title
+            .map(String::from)
+            .unwrap_or_else(|| format!("{metric} over {x} (0 deg to the right, 90 deg up)"));
+        return plots::polar(
+            a.output_file,
+            &title,
+            &refs,
+            &format!("{metric} / its largest ({top:.4})"),
+        );
     }
     let series: Vec<Vec<Line>> = cols
         .iter()
@@ -231,7 +319,12 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
                         .rows
                         .iter()
                         .filter(|r| r[1] == *c)
-                        .map(|r| (r[kx].parse::<f64>().unwrap_or(f64::NAN), r[km].parse::<f64>().unwrap_or(f64::NAN)))
+                        .map(|r| {
+                            (
+                                r[kx].parse::<f64>().unwrap_or(f64::NAN),
+                                r[km].parse::<f64>().unwrap_or(f64::NAN),
+                            )
+                        })
                         .filter(|p| p.0.is_finite())
                         .collect();
                     pts.sort_by(|p, q| p.0.total_cmp(&q.0));
@@ -246,7 +339,11 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
         .iter()
         .zip(&series)
         .zip(&titles)
-        .map(|((m, s), tt)| Panel { title: tt, y_label: m, lines: s.iter().map(|(n, xs, ys)| (n.as_str(), xs.as_slice(), ys.as_slice())).collect() })
+        .map(|((m, s), tt)| Panel {
+            title: tt,
+            y_label: m,
+            lines: s.iter().map(|(n, xs, ys)| (n.as_str(), xs.as_slice(), ys.as_slice())).collect(),
+        })
         .collect();
     lines(a.output_file, &x, &panels)
 }

@@ -17,7 +17,8 @@ pub struct Progress {
 
 impl Default for Progress {
     fn default() -> Self {
-        let lines = (!std::io::stderr().is_terminal()).then(|| cosim_study::progress::ProgressLines::new("rampsim", "", "steps"));
+        let lines = (!std::io::stderr().is_terminal())
+            .then(|| cosim_study::progress::ProgressLines::new("rampsim", "", "steps"));
         Progress { t0: Instant::now(), bar: None, lines, last: (0, 0) }
     }
 }
@@ -34,11 +35,16 @@ impl Observer for Progress {
         if let Some(l) = self.lines.as_ref().and_then(|l| l.tick(step as usize, total as usize)) {
             eprintln!("{l}, t = {time:.1} s");
         }
-        if self.bar.is_none() && self.t0.elapsed() > Duration::from_secs(1) && std::io::stderr().is_terminal() {
+        if self.bar.is_none()
+            && self.t0.elapsed() > Duration::from_secs(1)
+            && std::io::stderr().is_terminal()
+        {
             let b = indicatif::ProgressBar::new(total);
             b.set_style(
-                indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps, t = {msg} s, eta {eta}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                indicatif::ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps, t = {msg} s, eta {eta}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             self.bar = Some(b);
         }

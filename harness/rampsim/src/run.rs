@@ -12,7 +12,14 @@ use fmi_import::md::Causality;
 use fmi_import::Fmu;
 use std::path::{Path, PathBuf};
 
-pub fn run_system(path: &Path, over: &Overrides, start_values: &[String], out: &Output, quiet: bool, allow_nonfinite: bool) -> Result<()> {
+pub fn run_system(
+    path: &Path,
+    over: &Overrides,
+    start_values: &[String],
+    out: &Output,
+    quiet: bool,
+    allow_nonfinite: bool,
+) -> Result<()> {
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
@@ -20,11 +27,18 @@ pub fn run_system(path: &Path, over: &Overrides, start_values: &[String], out: &
     // description where it looks the variable up; each replaces the file's value of the
     // variable or comes after them.
     for s in start_values {
-        let (target, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
-        let (inst, var) = target.split_once('.').with_context(|| format!("--start-value \"{s}\": name the instance, as INSTANCE.VARIABLE"))?;
+        let (target, value) = s
+            .split_once('=')
+            .with_context(|| format!("--start-value \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
+        let (inst, var) = target.split_once('.').with_context(|| {
+            format!("--start-value \"{s}\": name the instance, as INSTANCE.VARIABLE")
+        })?;
         let names: Vec<&str> = loaded.spec.instances.iter().map(|i| i.name.as_str()).collect();
         let Some(i) = names.iter().position(|n| *n == inst) else {
-            anyhow::bail!("--start-value \"{s}\": the system has no instance \"{inst}\"{}", cosim::system::did_you_mean(inst, names.iter().copied()));
+            anyhow::bail!(
+                "--start-value \"{s}\": the system has no instance \"{inst}\"{}",
+                cosim::system::did_you_mean(inst, names.iter().copied())
+            );
         };
         let spec = &mut loaded.spec.instances[i];
         let (name, v) = (var.to_string(), cosim::spec::StartValue::Text(value.trim().to_string()));
@@ -36,12 +50,22 @@ pub fn run_system(path: &Path, over: &Overrides, start_values: &[String], out: &
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
-    let s = run(&fmus, &plan, out, quiet, false, allow_nonfinite).with_context(|| format!("running {}", path.display()))?;
+    let s = run(&fmus, &plan, out, quiet, false, allow_nonfinite)
+        .with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
     if !quiet {
-        let inputs: usize = fmus.iter().map(|f| f.md.model_variables.variables.iter().filter(|v| v.causality() == Causality::Input).count()).sum();
+        let inputs: usize = fmus
+            .iter()
+            .map(|f| {
+                f.md.model_variables
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality() == Causality::Input)
+                    .count()
+            })
+            .sum();
         eprintln!(
             "rampsim: {}, {} ({} in all), {} data exchange, {} to t = {} in {:.3} s",
             count(plan.names.len(), "instance"),
@@ -74,8 +98,13 @@ pub struct Output<'a> {
 
 impl<'a> Output<'a> {
     /// The output for `file` in `format` (`csv`, `parquet`, or None: by the file's name).
-    pub fn new(file: Option<&'a PathBuf>, format: Option<&str>, display_units: bool) -> anyhow::Result<Self> {
-        let by_name = file.is_some_and(|f| f.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")));
+    pub fn new(
+        file: Option<&'a PathBuf>,
+        format: Option<&str>,
+        display_units: bool,
+    ) -> anyhow::Result<Self> {
+        let by_name =
+            file.is_some_and(|f| f.extension().is_some_and(|e| e.eq_ignore_ascii_case("parquet")));
         let parquet = match format {
             None => by_name,
             Some("csv") => false,
@@ -91,15 +120,27 @@ impl<'a> Output<'a> {
 
 /// Runs a plan with a results writer (CSV or Parquet; and a progress bar unless quiet) as
 /// its observers.
-pub fn run(fmus: &[&Fmu], plan: &Plan, out: &Output, quiet: bool, debug: bool, allow_nonfinite: bool) -> cosim::Result<Summary> {
+pub fn run(
+    fmus: &[&Fmu],
+    plan: &Plan,
+    out: &Output,
+    quiet: bool,
+    debug: bool,
+    allow_nonfinite: bool,
+) -> cosim::Result<Summary> {
     let display_units = out.display_units;
     let mut header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
     let mut conv = vec![(1.0, 0.0); header.len()];
     if display_units {
         for (k, (r, _)) in plan.record.iter().enumerate() {
             let md = &fmus[plan.fmu_of[r.instance]].md;
-            let var = md.model_variables.variables.iter().find(|v| v.value_reference == r.vr && v.var_type() == r.ty);
-            if let Some((unit, factor, offset)) = var.and_then(|v| cosim::units::display_of(md, v)) {
+            let var = md
+                .model_variables
+                .variables
+                .iter()
+                .find(|v| v.value_reference == r.vr && v.var_type() == r.ty);
+            if let Some((unit, factor, offset)) = var.and_then(|v| cosim::units::display_of(md, v))
+            {
                 header[k] = format!("{} [{unit}]", header[k]);
                 conv[k] = (factor, offset);
             }
@@ -143,7 +184,13 @@ impl Observer for InDisplayUnits {
             return self.inner.sample(step, time, values);
         }
         self.buf.clear();
-        self.buf.extend(values.iter().zip(&self.conv).map(|(v, &(f, o))| if (f, o) == (1.0, 0.0) { *v } else { f * v + o }));
+        self.buf.extend(values.iter().zip(&self.conv).map(|(v, &(f, o))| {
+            if (f, o) == (1.0, 0.0) {
+                *v
+            } else {
+                f * v + o
+            }
+        }));
         self.inner.sample(step, time, &self.buf)
     }
     fn finish(&mut self, ok: bool) -> cosim::Result<()> {

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 /// types where it looks the variable up (a Real with its unit or a display unit, `45deg`;
 /// an Integer's digits and a Boolean's word read as such, never through a float).
 pub fn parse_start(s: &str) -> Result<(String, StartValue)> {
-    let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
+    let (name, value) =
+        s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
     Ok((name.to_string(), StartValue::Text(value.trim().to_string())))
 }
 
@@ -43,20 +44,36 @@ pub fn simulate(
     let spec = SystemSpec {
         // The instance is named by the modelIdentifier, a C identifier: a modelName such as
         // Modelica.Blocks.Math.Add may hold dots, which instance names cannot.
-        instances: vec![InstanceSpec { name: fmu.md.model_identifier()?.to_string(), fmu: 0, start: starts }],
+        instances: vec![InstanceSpec {
+            name: fmu.md.model_identifier()?.to_string(),
+            fmu: 0,
+            start: starts,
+        }],
         connections: vec![],
         record: output.to_vec(),
-        experiment: ExperimentSpec { start, stop, step, algorithm: Algorithm::Jacobi, order: vec![] },
+        experiment: ExperimentSpec {
+            start,
+            stop,
+            step,
+            algorithm: Algorithm::Jacobi,
+            order: vec![],
+        },
         input_table: table,
     };
     let fmus = [&fmu];
     let plan = Plan::new(&fmus, &spec)?;
-    let s = run(&fmus, &plan, &out, quiet, debug, allow_nonfinite).with_context(|| format!("simulating {}", path.display()))?;
+    let s = run(&fmus, &plan, &out, quiet, debug, allow_nonfinite)
+        .with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
     }
     if !quiet {
-        eprintln!("rampsim: {} steps to t = {} in {:.3} s", s.steps, s.final_time, s.wall.as_secs_f64());
+        eprintln!(
+            "rampsim: {} steps to t = {} in {:.3} s",
+            s.steps,
+            s.final_time,
+            s.wall.as_secs_f64()
+        );
     }
     Ok(())
 }

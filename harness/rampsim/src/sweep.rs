@@ -6,7 +6,13 @@ use std::path::Path;
 /// The most threads `--jobs` may ask for.
 const MAX_JOBS: usize = 1024;
 
-pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quiet: bool) -> Result<()> {
+pub fn sweep(
+    path: &Path,
+    out: &Path,
+    jobs: Option<usize>,
+    cells: &[usize],
+    quiet: bool,
+) -> Result<()> {
     use std::io::IsTerminal;
     let study = cosim_study::Study::read(path)?;
     if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
@@ -16,7 +22,9 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
     // More threads than cells or than a few per core only cost their start.
     let jobs = match jobs {
         Some(0) => bail!("--jobs 0: give at least one thread"),
-        Some(j) if j > MAX_JOBS => bail!("--jobs {j}: at most {MAX_JOBS} threads (this machine has {cores} cores)"),
+        Some(j) if j > MAX_JOBS => {
+            bail!("--jobs {j}: at most {MAX_JOBS} threads (this machine has {cores} cores)")
+        }
         Some(j) => j,
         None => cores,
     }
@@ -25,8 +33,10 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(0);
         b.set_style(
-            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} cells, eta {eta}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} cells, eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
         b
     });
@@ -43,7 +53,8 @@ pub fn sweep(path: &Path, out: &Path, jobs: Option<usize>, cells: &[usize], quie
         }
     };
     let only = (!cells.is_empty()).then_some(cells);
-    let (run, failed) = cosim_study::sweep(&study, out, jobs, only, &progress).with_context(|| format!("sweeping {}", path.display()))?;
+    let (run, failed) = cosim_study::sweep(&study, out, jobs, only, &progress)
+        .with_context(|| format!("sweeping {}", path.display()))?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -14,7 +14,8 @@ fn info_prints_the_variables() {
     let o = rampsim(&["info", fmu("ShipRampShip").to_str().unwrap()]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
-    for n in ["ramp.pitch", "cmd.rampLength", "jointCase", "causality", "min", "max", "unit (show)"] {
+    for n in ["ramp.pitch", "cmd.rampLength", "jointCase", "causality", "min", "max", "unit (show)"]
+    {
         assert!(out.contains(n), "{n} missing from\n{out}");
     }
     // Each variable's range and display unit, as its model description declares them.
@@ -43,7 +44,10 @@ fn simulate_writes_time_then_every_output() {
     assert!(o.status.success(), "{}", text(&o).1);
     let t = std::fs::read_to_string(&csv).unwrap();
     let mut lines = t.lines();
-    assert_eq!(lines.next().unwrap(), "time,p1,p1.estimate,p1.gradient,p2,p2.estimate,p2.gradient,cost,amplitude");
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,p1,p1.estimate,p1.gradient,p2,p2.estimate,p2.gradient,cost,amplitude"
+    );
     assert_eq!(t.lines().count(), 1 + 11);
     assert!(t.lines().last().unwrap().starts_with("5.0,"));
 }
@@ -99,7 +103,12 @@ fn simulate_records_chosen_outputs_whose_names_contain_dots() {
 
 #[test]
 fn a_bad_start_value_name_gets_a_suggestion_and_exit_code_2() {
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--start-value", "jointCas=2"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--start-value",
+        "jointCas=2",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).1.contains("did you mean \"jointCase\""), "{}", text(&o).1);
 }
@@ -107,13 +116,26 @@ fn a_bad_start_value_name_gets_a_suggestion_and_exit_code_2() {
 #[test]
 fn a_start_value_outside_the_fmus_declared_range_is_refused_before_instantiation() {
     let d = tmp("declared-range");
-    for (value, shown) in
-        [("wave.Hs=25", "= 25 is outside its declared range (min 0.01, max 20"), ("jointCase=4", "= 4 is outside its declared range (min 1, max 3")]
-    {
+    for (value, shown) in [
+        ("wave.Hs=25", "= 25 is outside its declared range (min 0.01, max 20"),
+        ("jointCase=4", "= 4 is outside its declared range (min 1, max 3"),
+    ] {
         let csv = d.join("o.csv");
-        let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--start-value", value, "--output-file", csv.to_str().unwrap()]);
+        let o = rampsim(&[
+            "simulate",
+            fmu("ShipRampShip").to_str().unwrap(),
+            "--start-value",
+            value,
+            "--output-file",
+            csv.to_str().unwrap(),
+        ]);
         let err = text(&o).1;
-        assert!(!o.status.success() && err.contains(shown) && err.contains("ShipRampShip's model description"), "{value}: {err}");
+        assert!(
+            !o.status.success()
+                && err.contains(shown)
+                && err.contains("ShipRampShip's model description"),
+            "{value}: {err}"
+        );
         // Refused by the master's plan: no instance was made, so the FMU logged nothing.
         assert!(!err.contains("fmi2Set"), "{value}: {err}");
     }
@@ -171,10 +193,23 @@ fn start_values_take_display_units_on_the_command_line_and_in_files_and_run_take
     assert!(o.status.success(), "{}", text(&o).1);
     assert!((first(&csv) - std::f64::consts::FRAC_PI_6).abs() < 1e-15, "{}", first(&csv));
     // A unit the variable does not have, and an instance the system does not have.
-    let o = rampsim(&["simulate", fmu_path.to_str().unwrap(), "--stop-time", "1", "--start-value", "cmd.heading=45furlong", "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu_path.to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--start-value",
+        "cmd.heading=45furlong",
+        "--quiet",
+    ]);
     assert!(text(&o).1.contains("\"furlong\" is not a unit of \"cmd.heading\" (give a number or a number with rad or deg)"), "{}", text(&o).1);
-    let o = rampsim(&["run", sys.to_str().unwrap(), "--start-value", "plnt.jointCase=2", "--quiet"]);
-    assert!(text(&o).1.contains("the system has no instance \"plnt\" (did you mean \"plant\"?)"), "{}", text(&o).1);
+    let o =
+        rampsim(&["run", sys.to_str().unwrap(), "--start-value", "plnt.jointCase=2", "--quiet"]);
+    assert!(
+        text(&o).1.contains("the system has no instance \"plnt\" (did you mean \"plant\"?)"),
+        "{}",
+        text(&o).1
+    );
 }
 
 #[test]
@@ -189,11 +224,27 @@ fn a_whole_float_is_an_integer_and_a_closed_pipe_is_not_an_error() {
         )
     };
     std::fs::write(&sys, body("1.0")).unwrap();
-    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()]);
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--quiet",
+        "--output-file",
+        d.join("o.csv").to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     std::fs::write(&sys, body("1.5")).unwrap();
-    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()]);
-    assert!(text(&o).1.contains("\"plant.wave.model\" is Integer but was given the number 1.5"), "{}", text(&o).1);
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--quiet",
+        "--output-file",
+        d.join("o.csv").to_str().unwrap(),
+    ]);
+    assert!(
+        text(&o).1.contains("\"plant.wave.model\" is Integer but was given the number 1.5"),
+        "{}",
+        text(&o).1
+    );
     // `rampsim simulate FMU | head -1`: the reader leaves; rampsim ends quietly with 0.
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
         .args(["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "600", "--quiet"])
@@ -278,9 +329,14 @@ fn jacobi_delays_a_chain_by_one_step_and_gauss_seidel_does_not() {
         let csv = d.join(format!("{alg}.csv"));
         let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", csv.to_str().unwrap()]);
         assert!(o.status.success(), "{}", text(&o).1);
-        assert!(text(&o).1.contains(&format!("{alg} data exchange")), "the run says which algorithm it used: {}", text(&o).1);
+        assert!(
+            text(&o).1.contains(&format!("{alg} data exchange")),
+            "the run says which algorithm it used: {}",
+            text(&o).1
+        );
         let s = std::fs::read_to_string(&csv).unwrap();
-        let last: Vec<f64> = s.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+        let last: Vec<f64> =
+            s.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
         assert!((last[0] - 0.3).abs() < 1e-12 && (last[1] - 0.3).abs() < 1e-12, "{s}");
         assert!((last[2] - want).abs() < 1e-12, "{alg}: b.y = {} ({s})", last[2]);
     }
@@ -305,7 +361,11 @@ fn an_fmu_failing_mid_run_leaves_a_partial_csv_and_exit_code_2() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     let err = text(&o).1;
-    assert!(err.contains("instance \"Trivial\": fmi2DoStep returned fmi2Error at t = 3") && err.contains("failAt = 3.2 reached"), "{err}");
+    assert!(
+        err.contains("instance \"Trivial\": fmi2DoStep returned fmi2Error at t = 3")
+            && err.contains("failAt = 3.2 reached"),
+        "{err}"
+    );
     let t = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(t.lines().count(), 1 + 7, "header and rows up to t = 3.0:\n{t}");
     assert!(t.lines().last().unwrap().starts_with("3.0,"));
@@ -399,9 +459,13 @@ fn hostile_archives_are_refused_and_write_nothing_outside() {
     let d = tmp("hostile");
     let mut entries = fmu_entries();
     let marker = format!("rampsim-escape-{}.txt", std::process::id());
-    for (i, evil) in [format!("../{marker}"), format!("/tmp/{marker}"), format!("a/../../{marker}")].iter().enumerate() {
+    for (i, evil) in [format!("../{marker}"), format!("/tmp/{marker}"), format!("a/../../{marker}")]
+        .iter()
+        .enumerate()
+    {
         entries.push((evil.clone(), b"pwned".to_vec()));
-        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let refs: Vec<(&str, &[u8])> =
+            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
         let p = d.join(format!("evil{i}.fmu"));
         make_zip(&p, &refs, None);
         refused(&p, "outside the extraction folder");
@@ -409,7 +473,8 @@ fn hostile_archives_are_refused_and_write_nothing_outside() {
         assert!(!std::env::temp_dir().join(&marker).exists());
         assert!(!Path::new("/tmp").join(&marker).exists());
     }
-    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let refs: Vec<(&str, &[u8])> =
+        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
     let p = d.join("link.fmu");
     make_zip(&p, &refs, Some(("resources/passwd", "/etc/passwd")));
     refused(&p, "symbolic link");
@@ -421,7 +486,8 @@ fn an_oversize_archive_is_refused() {
     let mut entries = fmu_entries();
     let big = vec![0u8; 4 << 20];
     entries.push(("resources/big.bin".into(), big));
-    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let refs: Vec<(&str, &[u8])> =
+        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
     let p = d.join("big.fmu");
     make_zip(&p, &refs, None);
     let e = fmi_import::Fmu::load_with_limit(&p, 1 << 20).err().expect("refused");
@@ -444,7 +510,11 @@ fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
     let p = d.join("cut.fmu");
     make_zip(&p, &refs, None);
     refused(&p, "modelDescription.xml, line ");
-    let nobin: Vec<(&str, &[u8])> = entries.iter().filter(|(n, _)| !n.starts_with("binaries/")).map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let nobin: Vec<(&str, &[u8])> = entries
+        .iter()
+        .filter(|(n, _)| !n.starts_with("binaries/"))
+        .map(|(n, b)| (n.as_str(), b.as_slice()))
+        .collect();
     let p = d.join("nobin.fmu");
     make_zip(&p, &nobin, None);
     refused(&p, "looked for binaries/linux64/Trivial.so");
@@ -456,20 +526,47 @@ fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
 fn saved_system_states_continue_bit_identically() {
     use cosim::execution::Simulation;
     use cosim::plan::Plan;
-    use cosim::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
+    use cosim::spec::{
+        Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec,
+    };
     let plant = fmi_import::Fmu::load(&fmu("ShipRampShip")).unwrap();
     let es = fmi_import::Fmu::load(&fmu("ExtremumSeeking")).unwrap();
     let fmus = [&plant, &es];
     let instances = vec![
-        InstanceSpec { name: "plant".into(), fmu: 0, start: vec![("wave.model".into(), StartValue::Int(2))] },
-        InstanceSpec { name: "es".into(), fmu: 1, start: vec![("start.delay".into(), StartValue::Real(5.0))] },
+        InstanceSpec {
+            name: "plant".into(),
+            fmu: 0,
+            start: vec![("wave.model".into(), StartValue::Int(2))],
+        },
+        InstanceSpec {
+            name: "es".into(),
+            fmu: 1,
+            start: vec![("start.delay".into(), StartValue::Real(5.0))],
+        },
     ];
     let connections = vec![
-        Connection { from: ("plant".into(), "ramp.pitch".into()), to: ("es".into(), "y".into()), factor: 1.0, offset: 0.0 },
-        Connection { from: ("es".into(), "p1".into()), to: ("plant".into(), "cmd.rampLength".into()), factor: 1.0, offset: 0.0 },
+        Connection {
+            from: ("plant".into(), "ramp.pitch".into()),
+            to: ("es".into(), "y".into()),
+            factor: 1.0,
+            offset: 0.0,
+        },
+        Connection {
+            from: ("es".into(), "p1".into()),
+            to: ("plant".into(), "cmd.rampLength".into()),
+            factor: 1.0,
+            offset: 0.0,
+        },
     ];
-    let record = vec!["plant.ramp.pitch".to_string(), "es.p1".to_string(), "plant.ramp.length".to_string()];
-    let experiment = ExperimentSpec { start: 0.0, stop: 100.0, step: 0.1, algorithm: Algorithm::Jacobi, order: vec![] };
+    let record =
+        vec!["plant.ramp.pitch".to_string(), "es.p1".to_string(), "plant.ramp.length".to_string()];
+    let experiment = ExperimentSpec {
+        start: 0.0,
+        stop: 100.0,
+        step: 0.1,
+        algorithm: Algorithm::Jacobi,
+        order: vec![],
+    };
     let spec = SystemSpec { instances, connections, record, experiment, input_table: None };
     let plan = Plan::new(&fmus, &spec).unwrap();
     let mut sim = Simulation::new(&fmus, &plan, false).unwrap();
@@ -502,11 +599,14 @@ fn a_model_identifier_that_leaves_the_archive_is_refused() {
         let mut entries = fmu_entries();
         for e in &mut entries {
             if e.0 == "modelDescription.xml" {
-                let text = String::from_utf8(e.1.clone()).unwrap().replace("modelIdentifier=\"Trivial\"", &format!("modelIdentifier=\"{evil}\""));
+                let text = String::from_utf8(e.1.clone())
+                    .unwrap()
+                    .replace("modelIdentifier=\"Trivial\"", &format!("modelIdentifier=\"{evil}\""));
                 e.1 = text.into_bytes();
             }
         }
-        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let refs: Vec<(&str, &[u8])> =
+            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
         let p = d.join(format!("id{i}.fmu"));
         make_zip(&p, &refs, None);
         refused(&p, "is not a C identifier");
@@ -517,7 +617,9 @@ fn a_model_identifier_that_leaves_the_archive_is_refused() {
 fn a_truncated_or_foreign_binary_is_refused_before_it_is_loaded() {
     // Regression: a truncated library was mapped and killed rampsim with SIGBUS.
     let d = tmp("badlib");
-    for (i, (cut, needle)) in [(Some(0.6), "truncated"), (None, "not an ELF file")].iter().enumerate() {
+    for (i, (cut, needle)) in
+        [(Some(0.6), "truncated"), (None, "not an ELF file")].iter().enumerate()
+    {
         let mut entries = fmu_entries();
         for e in &mut entries {
             if e.0.ends_with(".so") {
@@ -530,7 +632,8 @@ fn a_truncated_or_foreign_binary_is_refused_before_it_is_loaded() {
                 }
             }
         }
-        let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+        let refs: Vec<(&str, &[u8])> =
+            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
         let p = d.join(format!("lib{i}.fmu"));
         make_zip(&p, &refs, None);
         refused(&p, needle);
@@ -546,20 +649,63 @@ fn careless_numbers_on_the_command_line_are_errors_not_silent_changes() {
     let o = out.to_str().unwrap();
     // Regression: an integer beyond 32 bits ran saturated.
     let plant = fmu("ShipRampShip");
-    let r =
-        rampsim(&["simulate", plant.to_str().unwrap(), "--start-value", "wave.seed=4294967301", "--stop-time", "1", "--output-file", o, "--quiet"]);
+    let r = rampsim(&[
+        "simulate",
+        plant.to_str().unwrap(),
+        "--start-value",
+        "wave.seed=4294967301",
+        "--stop-time",
+        "1",
+        "--output-file",
+        o,
+        "--quiet",
+    ]);
     assert_eq!(r.status.code(), Some(2), "{}", text(&r).1);
     assert!(text(&r).1.contains("outside the range of an FMI Integer"), "{}", text(&r).1);
     // Regression: an output interval of 1e-300 was accepted and ran until the disk was full.
-    let r = rampsim(&["simulate", f, "--stop-time", "1", "--output-interval", "1e-300", "--output-file", o, "--quiet"]);
+    let r = rampsim(&[
+        "simulate",
+        f,
+        "--stop-time",
+        "1",
+        "--output-interval",
+        "1e-300",
+        "--output-file",
+        o,
+        "--quiet",
+    ]);
     assert_eq!(r.status.code(), Some(2));
     assert!(text(&r).1.contains("below the resolution of times near 1e0 s"), "{}", text(&r).1);
     // Regression: --start-time -1 got clap's tip about unexpected arguments.
-    let r = rampsim(&["simulate", f, "--start-time", "-1", "--stop-time", "1", "--output-interval", "0.5", "--output-file", o, "--quiet"]);
+    let r = rampsim(&[
+        "simulate",
+        f,
+        "--start-time",
+        "-1",
+        "--stop-time",
+        "1",
+        "--output-interval",
+        "0.5",
+        "--output-file",
+        o,
+        "--quiet",
+    ]);
     assert!(r.status.success(), "{}", text(&r).1);
     assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 1 + 5);
     // Regression: a run far from t = 0 ended a second early (a tolerance relative to t).
-    let r = rampsim(&["simulate", f, "--start-time", "1e9", "--stop-time", "1000000010", "--output-interval", "0.1", "--output-file", o, "--quiet"]);
+    let r = rampsim(&[
+        "simulate",
+        f,
+        "--start-time",
+        "1e9",
+        "--stop-time",
+        "1000000010",
+        "--output-interval",
+        "0.1",
+        "--output-file",
+        o,
+        "--quiet",
+    ]);
     assert!(r.status.success(), "{}", text(&r).1);
     let t = std::fs::read_to_string(&out).unwrap();
     assert_eq!(t.lines().count(), 1 + 101, "rows");
@@ -573,7 +719,13 @@ fn careless_system_and_input_files_are_errors() {
     let sys = |body: &str| {
         let p = d.join("s.toml");
         std::fs::write(&p, body).unwrap();
-        rampsim(&["run", p.to_str().unwrap(), "--quiet", "--output-file", d.join("o.csv").to_str().unwrap()])
+        rampsim(&[
+            "run",
+            p.to_str().unwrap(),
+            "--quiet",
+            "--output-file",
+            d.join("o.csv").to_str().unwrap(),
+        ])
     };
     let inst = format!("[[instance]]\nname = \"a\"\nfmu = \"{}\"\n", trivial.display());
     // Regression: a system without instances ran and exited 0.
@@ -585,7 +737,8 @@ fn careless_system_and_input_files_are_errors() {
     assert_eq!(r.status.code(), Some(2));
     assert!(text(&r).1.contains("order"), "{}", text(&r).1);
     // Regression: a start value of the wrong shape said "did not match any variant".
-    let r = sys(&format!("[experiment]\nstop = 1.0\nstep = 0.1\n{inst}start = {{ \"u\" = [1, 2] }}\n"));
+    let r =
+        sys(&format!("[experiment]\nstop = 1.0\nstep = 0.1\n{inst}start = {{ \"u\" = [1, 2] }}\n"));
     assert_eq!(r.status.code(), Some(2));
     assert!(text(&r).1.contains("a number, a boolean or a string"), "{}", text(&r).1);
     // Regression: a connection table with a misspelt field said "did not match any variant".
@@ -631,22 +784,45 @@ fn an_interrupt_stops_cleanly_keeps_the_rows_and_removes_the_extraction_folder()
     for signal in ["INT", "TERM", "HUP"] {
         let out = d.join(format!("{signal}.csv"));
         let child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
-            .args(["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "1e7", "--output-file", out.to_str().unwrap(), "--quiet"])
+            .args([
+                "simulate",
+                fmu("ShipRampShip").to_str().unwrap(),
+                "--stop-time",
+                "1e7",
+                "--output-file",
+                out.to_str().unwrap(),
+                "--quiet",
+            ])
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap();
         let pid = child.id();
         std::thread::sleep(std::time::Duration::from_millis(1500));
-        assert!(Command::new("kill").args([format!("-{signal}"), pid.to_string()]).status().unwrap().success());
+        assert!(Command::new("kill")
+            .args([format!("-{signal}"), pid.to_string()])
+            .status()
+            .unwrap()
+            .success());
         let o = child.wait_with_output().unwrap();
         assert_eq!(o.status.code(), Some(130), "{signal}: {}", text(&o).1);
         assert!(text(&o).1.contains("interrupted at t ="), "{}", text(&o).1);
         let t = std::fs::read_to_string(&out).unwrap();
         let last = t.lines().last().unwrap();
-        assert!(t.ends_with('\n') && t.lines().count() > 100, "{signal}: {} rows", t.lines().count());
-        assert_eq!(last.split(',').count(), t.lines().next().unwrap().split(',').count(), "the last row is whole");
-        assert!(common::extraction_folders_left(pid).is_empty(), "{signal}: extraction folder left behind");
+        assert!(
+            t.ends_with('\n') && t.lines().count() > 100,
+            "{signal}: {} rows",
+            t.lines().count()
+        );
+        assert_eq!(
+            last.split(',').count(),
+            t.lines().next().unwrap().split(',').count(),
+            "the last row is whole"
+        );
+        assert!(
+            common::extraction_folders_left(pid).is_empty(),
+            "{signal}: extraction folder left behind"
+        );
     }
 }
 
@@ -660,7 +836,8 @@ fn archives_with_duplicate_or_too_many_entries_are_refused_before_writing() {
     // The zip writer refuses a second name: write another of the same length, then rename
     // it in the bytes (local header and central directory).
     entries.push(("modelDescription.xmX".into(), md));
-    let refs: Vec<(&str, &[u8])> = entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
+    let refs: Vec<(&str, &[u8])> =
+        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
     let p = d.join("dup.fmu");
     make_zip(&p, &refs, None);
     let mut bytes = std::fs::read(&p).unwrap();
@@ -690,8 +867,18 @@ fn command_line_integers_and_booleans_are_typed_by_the_plan_once() {
     let csv = d.join("o.csv");
     let plant = fmu("ShipRampShip");
     let args = |v: &'static str| {
-        ["simulate", plant.to_str().unwrap(), "--stop-time", "1", "--start-value", v, "--output-file", csv.to_str().unwrap(), "--quiet"]
-            .map(String::from)
+        [
+            "simulate",
+            plant.to_str().unwrap(),
+            "--stop-time",
+            "1",
+            "--start-value",
+            v,
+            "--output-file",
+            csv.to_str().unwrap(),
+            "--quiet",
+        ]
+        .map(String::from)
     };
     for ok in ["ramp.detached=true", "ramp.detached=0", "jointCase=3"] {
         let o = rampsim(&args(ok).iter().map(String::as_str).collect::<Vec<_>>());
@@ -713,21 +900,50 @@ fn command_line_integers_and_booleans_are_typed_by_the_plan_once() {
 fn long_work_reports_itself_in_lines_off_a_terminal() {
     let d = tmp("progress-lines");
     let csv = d.join("o.csv");
-    let run =
-        |args: &[&str]| std::process::Command::new(env!("CARGO_BIN_EXE_rampsim")).args(args).env("RAMPCRAFT_PROGRESS_SECONDS", "0").output().unwrap();
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+            .args(args)
+            .env("RAMPCRAFT_PROGRESS_SECONDS", "0")
+            .output()
+            .unwrap()
+    };
     let plant = fmu("ShipRampShip");
-    let o = run(&["simulate", plant.to_str().unwrap(), "--stop-time", "300", "--output-file", csv.to_str().unwrap()]);
+    let o = run(&[
+        "simulate",
+        plant.to_str().unwrap(),
+        "--stop-time",
+        "300",
+        "--output-file",
+        csv.to_str().unwrap(),
+    ]);
     let err = text(&o).1;
     assert!(o.status.success(), "{err}");
-    assert!(err.lines().any(|l| l.starts_with("rampsim: ") && l.contains("/3000 steps, ") && l.contains(" s left, t = ")), "{err}");
+    assert!(
+        err.lines().any(|l| l.starts_with("rampsim: ")
+            && l.contains("/3000 steps, ")
+            && l.contains(" s left, t = ")),
+        "{err}"
+    );
     assert!(err.contains("rampsim: 3000 of 3000 steps in "), "{err}");
     assert!(!err.contains('\r'), "{err:?}");
     let smoke = root().join("studies/smoke.toml");
     let table = d.join("s.csv");
-    let o = run(&["sweep", smoke.to_str().unwrap(), "--output-file", table.to_str().unwrap(), "--jobs", "1"]);
+    let o = run(&[
+        "sweep",
+        smoke.to_str().unwrap(),
+        "--output-file",
+        table.to_str().unwrap(),
+        "--jobs",
+        "1",
+    ]);
     let err = text(&o).1;
     assert!(o.status.success(), "{err}");
-    assert!(err.lines().any(|l| l.starts_with("rampsim: ") && l.contains("/9 cells, ") && l.contains("cells/s")), "{err}");
+    assert!(
+        err.lines().any(|l| l.starts_with("rampsim: ")
+            && l.contains("/9 cells, ")
+            && l.contains("cells/s")),
+        "{err}"
+    );
     assert!(err.contains("cells run (0 failed) of 9"), "{err}");
 }
 
@@ -738,7 +954,15 @@ fn an_fmus_error_is_one_message() {
     let csv = d.join("o.csv");
     let plant = fmu("ShipRampShip");
     // PR with the cross turned folds over within 20 s at a = 0.3 m.
-    let mut args = vec!["simulate", plant.to_str().unwrap(), "--stop-time", "60", "--output-file", csv.to_str().unwrap(), "--quiet"];
+    let mut args = vec![
+        "simulate",
+        plant.to_str().unwrap(),
+        "--stop-time",
+        "60",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ];
     args.extend(FOLD_OVER);
     let o = rampsim(&args);
     let err = text(&o).1;
@@ -756,7 +980,15 @@ fn display_units_convert_the_columns_and_name_the_units() {
     let plant = fmu("ShipRampShip");
     let (a, b) = (d.join("a.csv"), d.join("b.csv"));
     for (out, extra) in [(&a, None), (&b, Some("--display-units"))] {
-        let mut args = vec!["simulate", plant.to_str().unwrap(), "--stop-time", "20", "--output", "ramp.pitch,attach.dz,jointCase", "--quiet"];
+        let mut args = vec![
+            "simulate",
+            plant.to_str().unwrap(),
+            "--stop-time",
+            "20",
+            "--output",
+            "ramp.pitch,attach.dz,jointCase",
+            "--quiet",
+        ];
         args.extend(["--output-file", out.to_str().unwrap()]);
         args.extend(extra);
         let o = rampsim(&args);
@@ -765,8 +997,10 @@ fn display_units_convert_the_columns_and_name_the_units() {
     let (ta, tb) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
     assert_eq!(tb.lines().next().unwrap(), "time,ramp.pitch [deg],attach.dz [m],jointCase");
     for (la, lb) in ta.lines().zip(tb.lines()).skip(1) {
-        let (ra, rb): (Vec<f64>, Vec<f64>) =
-            (la.split(',').map(|x| x.parse().unwrap()).collect(), lb.split(',').map(|x| x.parse().unwrap()).collect());
+        let (ra, rb): (Vec<f64>, Vec<f64>) = (
+            la.split(',').map(|x| x.parse().unwrap()).collect(),
+            lb.split(',').map(|x| x.parse().unwrap()).collect(),
+        );
         assert_eq!(ra[0], rb[0]);
         assert!((ra[1].to_degrees() - rb[1]).abs() <= 1e-12 * rb[1].abs().max(1.0), "{la} / {lb}");
         assert_eq!((ra[2], ra[3]), (rb[2], rb[3]), "columns without a display unit are unchanged");
@@ -781,7 +1015,8 @@ fn an_input_files_column_may_be_in_a_display_unit() {
     let plant = fmu("ShipRampShip");
     let (deg, rad) = (d.join("deg.csv"), d.join("rad.csv"));
     std::fs::write(&deg, "time,cmd.heading [deg]\n0,0\n10,90\n").unwrap();
-    std::fs::write(&rad, format!("time,cmd.heading\n0,0\n10,{:?}\n", std::f64::consts::FRAC_PI_2)).unwrap();
+    std::fs::write(&rad, format!("time,cmd.heading\n0,0\n10,{:?}\n", std::f64::consts::FRAC_PI_2))
+        .unwrap();
     let out = |input: &std::path::Path, name: &str| {
         let csv = d.join(name);
         let o = rampsim(&[
@@ -808,7 +1043,15 @@ fn an_input_files_column_may_be_in_a_display_unit() {
         }
     }
     std::fs::write(&deg, "time,cmd.heading [furlong]\n0,0\n").unwrap();
-    let o = rampsim(&["simulate", plant.to_str().unwrap(), "--stop-time", "1", "--input-file", deg.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        plant.to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--input-file",
+        deg.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(
         text(&o).1.contains("column \"cmd.heading [furlong]\": \"furlong\" is not a unit of \"cmd.heading\" (it takes rad or deg)"),
         "{}",
@@ -823,7 +1066,15 @@ fn an_out_of_range_input_file_value_is_named_by_its_row() {
     let d = tmp("input-range");
     let input = d.join("in.csv");
     std::fs::write(&input, "time,wave.amplitude\n0,0.5\n5,25\n").unwrap();
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "10", "--input-file", input.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--stop-time",
+        "10",
+        "--input-file",
+        input.to_str().unwrap(),
+        "--quiet",
+    ]);
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("input file: row 2 (time 5): column \"wave.amplitude\" = 25 is outside its declared range (min 0, max 20"), "{err}");

@@ -11,7 +11,8 @@ use common::{fmu, fmu_entries, rampsim, root, text, tmp};
 
 fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) {
     let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
-    let o = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let o = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
     for (n, b) in entries {
         z.start_file(n.as_str(), o).unwrap();
         z.write_all(b).unwrap();
@@ -106,7 +107,9 @@ fn an_entry_that_inflates_past_its_declared_size_is_stopped_there() {
     let name = b"resources/zeros.bin";
     for (sig, off) in [([0x50u8, 0x4b, 0x03, 0x04], 22usize), ([0x50, 0x4b, 0x01, 0x02], 24)] {
         let name_at = if sig[2] == 3 { 30 } else { 46 };
-        let at = (0..b.len() - 4).find(|&i| b[i..i + 4] == sig && b[i + name_at..].starts_with(name)).unwrap();
+        let at = (0..b.len() - 4)
+            .find(|&i| b[i..i + 4] == sig && b[i + name_at..].starts_with(name))
+            .unwrap();
         b[at + off..at + off + 4].copy_from_slice(&1000u32.to_le_bytes());
     }
     std::fs::write(&p, b).unwrap();
@@ -121,8 +124,14 @@ fn devices_are_refused_as_every_kind_of_file() {
     let gain = fmu("Modelica_Blocks_Math_Gain");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["run", "/dev/zero"], "not a system file"),
-        (vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"], "the input file /dev/zero is a character device, not a regular file"),
-        (vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"], "the study file /dev/zero is a character device, not a regular file"),
+        (
+            vec!["simulate", gain.to_str().unwrap(), "--input-file", "/dev/zero"],
+            "the input file /dev/zero is a character device, not a regular file",
+        ),
+        (
+            vec!["sweep", "/dev/zero", "--output-file", "/tmp/never.csv"],
+            "the study file /dev/zero is a character device, not a regular file",
+        ),
         (
             vec!["sweep", smoke.to_str().unwrap(), "--output-file", "/dev/zero"],
             "the results table /dev/zero is a character device, not a regular file",
@@ -147,12 +156,27 @@ fn arguments_that_would_mislead_or_run_for_ever_are_named() {
     let gain = fmu("Modelica_Blocks_Math_Gain");
     let g = gain.to_str().unwrap();
     for (args, want) in [
-        (vec!["simulate", g, "--output-interval", "-0.1"], "the step size must be positive, not -0.1"),
         (
-            vec!["simulate", g, "--start-time", "1e17", "--stop-time", "1.00000000000001e17", "--output-interval", "0.1"],
+            vec!["simulate", g, "--output-interval", "-0.1"],
+            "the step size must be positive, not -0.1",
+        ),
+        (
+            vec![
+                "simulate",
+                g,
+                "--start-time",
+                "1e17",
+                "--stop-time",
+                "1.00000000000001e17",
+                "--output-interval",
+                "0.1",
+            ],
             "below the resolution of times",
         ),
-        (vec!["simulate", g, "--stop-time", "1e8", "--output-interval", "0.1"], "1.000e9 communication steps; a run takes fewer than 1000000000"),
+        (
+            vec!["simulate", g, "--stop-time", "1e8", "--output-interval", "0.1"],
+            "1.000e9 communication steps; a run takes fewer than 1000000000",
+        ),
     ] {
         let o = rampsim(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -162,22 +186,54 @@ fn arguments_that_would_mislead_or_run_for_ever_are_named() {
     let plant = root().join("harness/systems/plant.toml");
     let study = |name: &str, metric: &str| {
         let p = d.join(name);
-        std::fs::write(&p, format!("system = \"{}\"\n[experiment]\nstop = 1.0\n[[metric]]\n{metric}\n", plant.display())).unwrap();
+        std::fs::write(
+            &p,
+            format!(
+                "system = \"{}\"\n[experiment]\nstop = 1.0\n[[metric]]\n{metric}\n",
+                plant.display()
+            ),
+        )
+        .unwrap();
         p
     };
-    let comma = study("comma.toml", "name = \"a,b\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"");
+    let comma =
+        study("comma.toml", "name = \"a,b\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"");
     let out = d.join("o.csv");
     let o = rampsim(&["sweep", comma.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
-    assert!(text(&o).1.contains("metric name \"a,b\" must be non-empty, without commas"), "{}", text(&o).1);
+    assert!(
+        text(&o).1.contains("metric name \"a,b\" must be non-empty, without commas"),
+        "{}",
+        text(&o).1
+    );
     let ok = study("ok.toml", "name = \"m\"\nkind = \"rms\"\nvariable = \"plant.ramp.pitch\"");
-    let o = rampsim(&["sweep", ok.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--jobs", "100000"]);
+    let o = rampsim(&[
+        "sweep",
+        ok.to_str().unwrap(),
+        "--output-file",
+        out.to_str().unwrap(),
+        "--jobs",
+        "100000",
+    ]);
     assert!(text(&o).1.contains("--jobs 100000: at most 1024 threads"), "{}", text(&o).1);
     // A metric on a String variable (the typed test FMU's) has no numbers to give.
     let sys = d.join("typed.toml");
-    std::fs::write(&sys, format!("[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"t\"\nfmu = \"{}\"\n", fmu("Typed").display()))
-        .unwrap();
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"t\"\nfmu = \"{}\"\n",
+            fmu("Typed").display()
+        ),
+    )
+    .unwrap();
     let s = d.join("string.toml");
-    std::fs::write(&s, format!("system = \"{}\"\n[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"t.label\"\n", sys.display())).unwrap();
+    std::fs::write(
+        &s,
+        format!(
+            "system = \"{}\"\n[[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"t.label\"\n",
+            sys.display()
+        ),
+    )
+    .unwrap();
     let o = rampsim(&["sweep", s.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
     assert!(text(&o).1.contains("a String variable: metrics need numbers"), "{}", text(&o).1);
 }
@@ -196,7 +252,12 @@ fn a_string_start_value_with_a_nul_byte_is_refused_not_emptied() {
         ),
     )
     .unwrap();
-    let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", d.join("o.csv").to_str().unwrap()]);
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--output-file",
+        d.join("o.csv").to_str().unwrap(),
+    ]);
     let err = text(&o).1;
     assert!(!o.status.success() && err.contains("contains a NUL byte"), "{err}");
 }
@@ -220,7 +281,11 @@ fn an_interrupt_while_an_fmu_unpacks_stops_it_and_leaves_no_folder() {
     let pid = child.id();
     std::thread::sleep(std::time::Duration::from_millis(300));
     let t0 = std::time::Instant::now();
-    assert!(std::process::Command::new("kill").args(["-INT", &pid.to_string()]).status().unwrap().success());
+    assert!(std::process::Command::new("kill")
+        .args(["-INT", &pid.to_string()])
+        .status()
+        .unwrap()
+        .success());
     let o = child.wait_with_output().unwrap();
     let waited = t0.elapsed();
     assert_eq!(o.status.code(), Some(130), "{}", text(&o).1);
@@ -262,19 +327,39 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
         assert!(std::process::Command::new("mkfifo").arg(&p).status().unwrap().success());
         p.to_str().unwrap().to_string()
     };
-    let (p_fmu, p_csv, p_toml, p_out) = (fifo("p.fmu"), fifo("p.csv"), fifo("p.toml"), fifo("p.out"));
+    let (p_fmu, p_csv, p_toml, p_out) =
+        (fifo("p.fmu"), fifo("p.csv"), fifo("p.toml"), fifo("p.out"));
     fifo("p.ssv"); // the parameter set the SSP file binds
     let gain = fmu("Modelica_Blocks_Math_Gain");
     let g = gain.to_str().unwrap();
     let trivial = fmu("Trivial");
     // Inputs that name the FIFO from inside a file.
     let sys_fifo_fmu = d.join("fifo-fmu.toml");
-    std::fs::write(&sys_fifo_fmu, format!("[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{p_fmu}\"\n")).unwrap();
+    std::fs::write(
+        &sys_fifo_fmu,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{p_fmu}\"\n"
+        ),
+    )
+    .unwrap();
     let sys = d.join("sys.toml");
-    std::fs::write(&sys, format!("[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n", trivial.display())).unwrap();
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"a\"\nfmu = \"{}\"\n",
+            trivial.display()
+        ),
+    )
+    .unwrap();
     let metric = "[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"a.y\"\n";
     let study_table = d.join("table.toml");
-    std::fs::write(&study_table, format!("system = \"sys.toml\"\n[[sweep]]\nvariables = [\"a.u\"]\ntable = \"p.csv\"\n{metric}")).unwrap();
+    std::fs::write(
+        &study_table,
+        format!(
+            "system = \"sys.toml\"\n[[sweep]]\nvariables = [\"a.u\"]\ntable = \"p.csv\"\n{metric}"
+        ),
+    )
+    .unwrap();
     let study_zero = d.join("zero.toml");
     std::fs::write(&study_zero, format!("system = \"/dev/zero\"\n{metric}")).unwrap();
     let study = d.join("ok.toml");
@@ -294,10 +379,18 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
     )
     .unwrap();
     let run_csv = d.join("run.csv");
-    let o = rampsim(&["simulate", g, "--stop-time", "1", "--output-file", run_csv.to_str().unwrap()]);
+    let o =
+        rampsim(&["simulate", g, "--stop-time", "1", "--output-file", run_csv.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o).1);
     let plant_csv = d.join("plant.csv");
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "2", "--output-file", plant_csv.to_str().unwrap()]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--stop-time",
+        "2",
+        "--output-file",
+        plant_csv.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let pc = plant_csv.to_str().unwrap();
     let (s, sy, st, sz, stt, sd, rc) = (
@@ -321,7 +414,10 @@ fn a_fifo_or_a_device_at_any_door_is_refused_without_blocking() {
         (vec!["run", stt], fifo_msg),
         (vec!["sweep", st, "--output-file", "/never/written.csv"], fifo_msg),
         (vec!["run", sd, "--step-size", "0.1"], fifo_msg),
-        (vec!["sweep", sz, "--output-file", "/never/written.csv"], "/dev/zero is a character device, not a regular file"),
+        (
+            vec!["sweep", sz, "--output-file", "/never/written.csv"],
+            "/dev/zero is a character device, not a regular file",
+        ),
         // An output may be a stream (/dev/stdout into a pipe), but not one nobody reads.
         (vec!["simulate", g, "--stop-time", "1", "--output-file", &p_out], no_reader),
         (vec!["run", sy, "--output-file", &p_out], no_reader),
@@ -349,7 +445,11 @@ fn an_output_that_is_one_of_the_inputs_is_refused() {
     assert!(o.status.success(), "{}", text(&o).1);
     let before = std::fs::read(&run_csv).unwrap();
     let study = d.join("s.toml");
-    std::fs::write(&study, "system = \"sys.toml\"\n[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"a.y\"\n").unwrap();
+    std::fs::write(
+        &study,
+        "system = \"sys.toml\"\n[[metric]]\nname = \"m\"\nkind = \"max_abs\"\nvariable = \"a.y\"\n",
+    )
+    .unwrap();
     let st = study.to_str().unwrap();
     let study_before = std::fs::read(&study).unwrap();
     for args in [
@@ -361,7 +461,11 @@ fn an_output_that_is_one_of_the_inputs_is_refused() {
     ] {
         let o = rampsim(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o).1);
-        assert!(text(&o).1.contains("is also an input of this command"), "{args:?}: {}", text(&o).1);
+        assert!(
+            text(&o).1.contains("is also an input of this command"),
+            "{args:?}: {}",
+            text(&o).1
+        );
     }
     assert_eq!(std::fs::read(&run_csv).unwrap(), before);
     assert_eq!(std::fs::read(&study).unwrap(), study_before);
@@ -399,7 +503,11 @@ fn a_signal_during_a_long_parse_ends_rampsim_without_leftovers() {
         assert!(std::time::Instant::now() < deadline, "no extraction folder in 120 s");
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let ok = std::process::Command::new("kill").args(["-INT", &c.id().to_string()]).status().unwrap().success();
+    let ok = std::process::Command::new("kill")
+        .args(["-INT", &c.id().to_string()])
+        .status()
+        .unwrap()
+        .success();
     assert!(ok);
     let o = c.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
@@ -425,12 +533,26 @@ fn a_huge_name_in_a_file_is_not_echoed_whole_and_a_negative_cell_is_named() {
     let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet"]);
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2));
-    assert!(err.len() < 20_000 && err.contains(" more characters)"), "{} bytes: {}", err.len(), &err[..err.len().min(300)]);
-    let o =
-        rampsim(&["sweep", root().join("studies/smoke.toml").to_str().unwrap(), "--output-file", d.join("s.csv").to_str().unwrap(), "--cells", "-1"]);
+    assert!(
+        err.len() < 20_000 && err.contains(" more characters)"),
+        "{} bytes: {}",
+        err.len(),
+        &err[..err.len().min(300)]
+    );
+    let o = rampsim(&[
+        "sweep",
+        root().join("studies/smoke.toml").to_str().unwrap(),
+        "--output-file",
+        d.join("s.csv").to_str().unwrap(),
+        "--cells",
+        "-1",
+    ]);
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("\"-1\" is not a cell: cells are numbered from 0") && !err.contains("-- -1"), "{err}");
+    assert!(
+        err.contains("\"-1\" is not a cell: cells are numbered from 0") && !err.contains("-- -1"),
+        "{err}"
+    );
 }
 
 /// An FMU written on Windows names its entries with backslashes: they are folders, as for
@@ -438,17 +560,30 @@ fn a_huge_name_in_a_file_is_not_echoed_whole_and_a_negative_cell_is_named() {
 #[test]
 fn backslashed_entry_names_are_folders() {
     let d = tmp("backslashes");
-    let entries: Vec<(String, Vec<u8>)> = fmu_entries().into_iter().map(|(n, b)| (n.replace('/', "\\"), b)).collect();
+    let entries: Vec<(String, Vec<u8>)> =
+        fmu_entries().into_iter().map(|(n, b)| (n.replace('/', "\\"), b)).collect();
     let p = d.join("win.fmu");
     write_zip(&p, &entries);
-    let o = rampsim(&["simulate", p.to_str().unwrap(), "--stop-time", "1", "--output-interval", "0.5", "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--stop-time",
+        "1",
+        "--output-interval",
+        "0.5",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let mut bad = entries.clone();
     bad.push(("..\\..\\escape.txt".into(), b"x".to_vec()));
     write_zip(&p, &bad);
     let o = rampsim(&["info", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("would be written outside the extraction folder"), "{}", text(&o).1);
+    assert!(
+        text(&o).1.contains("would be written outside the extraction folder"),
+        "{}",
+        text(&o).1
+    );
 }
 
 /// Outputs that are streams: /dev/null takes a run's CSV and a figure, and a FIFO that a
@@ -467,7 +602,11 @@ fn streams_take_outputs() {
     assert!(o.status.success(), "{}", text(&o).1);
     let p = d.join("p");
     assert!(std::process::Command::new("mkfifo").arg(&p).status().unwrap().success());
-    let reader = std::process::Command::new("cat").arg(&p).stdout(std::process::Stdio::piped()).spawn().unwrap();
+    let reader = std::process::Command::new("cat")
+        .arg(&p)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
     // The reader is there once it has the FIFO open; until then the run is refused.
     let mut tries = 0;
     loop {

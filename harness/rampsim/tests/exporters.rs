@@ -12,7 +12,8 @@ fn simulate(name: &str, extra: &[&str]) -> (std::process::Output, String) {
     let d = tmp(&format!("exp-{name}"));
     let csv = d.join("out.csv");
     let f = fmu(name);
-    let mut args = vec!["simulate", f.to_str().unwrap(), "--output-file", csv.to_str().unwrap(), "--quiet"];
+    let mut args =
+        vec!["simulate", f.to_str().unwrap(), "--output-file", csv.to_str().unwrap(), "--quiet"];
     args.extend_from_slice(extra);
     let o = rampsim(&args);
     let t = std::fs::read_to_string(&csv).unwrap_or_default();
@@ -23,7 +24,10 @@ fn simulate(name: &str, extra: &[&str]) -> (std::process::Output, String) {
 fn column(csv: &str, col: &str) -> Vec<f64> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let i = header.iter().position(|h| *h == col).unwrap_or_else(|| panic!("no column {col} in {header:?}"));
+    let i = header
+        .iter()
+        .position(|h| *h == col)
+        .unwrap_or_else(|| panic!("no column {col} in {header:?}"));
     lines.map(|l| l.split(',').nth(i).unwrap().parse().unwrap()).collect()
 }
 
@@ -44,7 +48,17 @@ fn start_values_are_set_after_setup_experiment_and_again_in_initialization_mode(
     assert!(column(&csv, "y").iter().all(|y| *y == 69.0 * 1.5), "{csv}");
     // The order of the calls, from the FMU's own log of them.
     let f = fmu("ResetInSetup");
-    let o = rampsim(&["simulate", f.to_str().unwrap(), "--start-value", "k=69", "--stop-time", "0.2", "--output-interval", "0.1", "--debug-logging"]);
+    let o = rampsim(&[
+        "simulate",
+        f.to_str().unwrap(),
+        "--start-value",
+        "k=69",
+        "--stop-time",
+        "0.2",
+        "--output-interval",
+        "0.1",
+        "--debug-logging",
+    ]);
     let err = text(&o).1;
     let calls: Vec<&str> = err.lines().filter_map(|l| l.split("logCalls: ").nth(1)).collect();
     assert_eq!(
@@ -82,7 +96,8 @@ fn a_dotted_model_name_runs_and_a_dotted_instance_name_is_told_how_to_name_it() 
     let err = text(&o).1;
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
-        err.contains("instance name \"Modelica.Blocks.Math.Gain\" contains a dot") && err.contains("name it \"Modelica_Blocks_Math_Gain\""),
+        err.contains("instance name \"Modelica.Blocks.Math.Gain\" contains a dot")
+            && err.contains("name it \"Modelica_Blocks_Math_Gain\""),
         "{err}"
     );
 }
@@ -95,7 +110,8 @@ fn a_missing_binary_lists_only_folders_that_hold_a_library() {
         let md = std::fs::read(fmu("Modelica_Blocks_Math_Gain")).unwrap();
         let mut src = zip::ZipArchive::new(std::io::Cursor::new(md)).unwrap();
         let mut xml = String::new();
-        std::io::Read::read_to_string(&mut src.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
+        std::io::Read::read_to_string(&mut src.by_name("modelDescription.xml").unwrap(), &mut xml)
+            .unwrap();
         let mut z = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
         let o = zip::write::SimpleFileOptions::default();
         z.start_file("modelDescription.xml", o).unwrap();
@@ -119,10 +135,17 @@ fn a_non_finite_output_stops_the_run_naming_it_and_keeps_the_rows() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("instance \"NanOutput\": y is NaN at t = 0.5"), "{err}");
     assert_eq!(column(&csv, "t"), [0.0, 0.1, 0.2, 0.30000000000000004, 0.4], "{csv}");
-    let (o, csv) = simulate("NanOutput", &["--start-value", "u=1", "--output-interval", "0.1", "--allow-nonfinite"]);
+    let (o, csv) = simulate(
+        "NanOutput",
+        &["--start-value", "u=1", "--output-interval", "0.1", "--allow-nonfinite"],
+    );
     let err = text(&o).1;
     assert!(o.status.success(), "{err}");
-    assert_eq!(err.matches("warning: instance \"NanOutput\": y is NaN at t = 0.5").count(), 1, "{err}");
+    assert_eq!(
+        err.matches("warning: instance \"NanOutput\": y is NaN at t = 0.5").count(),
+        1,
+        "{err}"
+    );
     let y = column(&csv, "y");
     assert_eq!(y.len(), 11);
     assert!(y[..5].iter().all(|v| *v == 2.0) && y[5..].iter().all(|v| v.is_nan()), "{csv}");
@@ -144,21 +167,53 @@ fn fmi3_co_simulation_runs_alone_and_beside_fmi2() {
     // Every scalar type through a start value; y = k u, i8_out wraps at 127.
     let (o, csv) = simulate(
         "Fmi3Types",
-        &["--start-value", "u=1.5", "--start-value", "k=3", "--start-value", "i8_in=127", "--start-value", "u64_in=9007199254740993"],
+        &[
+            "--start-value",
+            "u=1.5",
+            "--start-value",
+            "k=3",
+            "--start-value",
+            "i8_in=127",
+            "--start-value",
+            "u64_in=9007199254740993",
+        ],
     );
     let err = text(&o).1;
-    assert!(!o.status.success() && err.contains("beyond 2^53"), "a UInt64 past 2^53 is refused, not rounded: {err}");
+    assert!(
+        !o.status.success() && err.contains("beyond 2^53"),
+        "a UInt64 past 2^53 is refused, not rounded: {err}"
+    );
     let (o, csv2) = simulate(
         "Fmi3Types",
-        &["--start-value", "u=1.5", "--start-value", "k=3", "--start-value", "i8_in=127", "--start-value", "u64_in=41", "--start-value", "label=sea"],
+        &[
+            "--start-value",
+            "u=1.5",
+            "--start-value",
+            "k=3",
+            "--start-value",
+            "i8_in=127",
+            "--start-value",
+            "u64_in=41",
+            "--start-value",
+            "label=sea",
+        ],
     );
     assert!(o.status.success(), "{}", text(&o).1);
     let last = csv2.lines().last().unwrap();
-    assert_eq!(csv2.lines().next().unwrap(), "time,y,x,f32_out,i8_out,u16_out,i32_out,i64_out,u64_out,b_out,label_out,counter");
+    assert_eq!(
+        csv2.lines().next().unwrap(),
+        "time,y,x,f32_out,i8_out,u16_out,i32_out,i64_out,u64_out,b_out,label_out,counter"
+    );
     assert_eq!(last, "1.0,4.5,1.4999999999999998,0.0,-128,0,0,1,42,1,\"sea\",10", "{csv}");
     // Out of a type's range (checked before instantiation), or an array: refused by name.
     let (o, _) = simulate("Fmi3Types", &["--start-value", "i8_in=300"]);
-    assert!(text(&o).1.contains("start value: \"Fmi3Types.i8_in\" = 300 is outside the range of Int8 (-128 to 127)"), "{}", text(&o).1);
+    assert!(
+        text(&o).1.contains(
+            "start value: \"Fmi3Types.i8_in\" = 300 is outside the range of Int8 (-128 to 127)"
+        ),
+        "{}",
+        text(&o).1
+    );
     let (o, _) = simulate("Fmi3Types", &["--output", "vec"]);
     assert!(text(&o).1.contains("\"Fmi3Types.vec\" is an array (1 dimension)"), "{}", text(&o).1);
     // A system of an FMI 3.0 and an FMI 2.0 FMU in a ring: gain.u = f3.y = k u,
@@ -187,7 +242,8 @@ fmu = "{}"
     )
     .unwrap();
     let out = d.join("mixed.csv");
-    let o = rampsim(&["run", sys.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"]);
+    let o =
+        rampsim(&["run", sys.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"]);
     assert!(o.status.success(), "{}", text(&o).1);
     let rows = std::fs::read_to_string(&out).unwrap();
     // The FMI 3.0 FMU computes its outputs on leaving initialization mode, so gain.u is

@@ -67,7 +67,10 @@ fn a_database_named_in_a_study_resolves_against_the_study_and_travels_in_its_bun
     let elsewhere = d.join("elsewhere");
     std::fs::create_dir_all(&elsewhere).unwrap();
     let out = d.join("out.csv");
-    let o = rampsim_in(&elsewhere, &["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"]);
+    let o = rampsim_in(
+        &elsewhere,
+        &["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let got = rows(&out);
     assert_eq!(got.len(), 2);
@@ -77,27 +80,56 @@ fn a_database_named_in_a_study_resolves_against_the_study_and_travels_in_its_bun
     let bad = d.join("bad");
     let study_bad = study_with_database(&bad, b"{ not a database");
     let out_bad = d.join("bad.csv");
-    let o = rampsim_in(&elsewhere, &["sweep", study_bad.to_str().unwrap(), "--output-file", out_bad.to_str().unwrap(), "--quiet"]);
+    let o = rampsim_in(
+        &elsewhere,
+        &[
+            "sweep",
+            study_bad.to_str().unwrap(),
+            "--output-file",
+            out_bad.to_str().unwrap(),
+            "--quiet",
+        ],
+    );
     let text = std::fs::read_to_string(&out_bad).unwrap_or_default();
-    assert!(text.contains("hydro.tcraft.database") && text.contains("not a hydrodynamic database"), "{text}\n{}", stderr(&o));
+    assert!(
+        text.contains("hydro.tcraft.database") && text.contains("not a hydrodynamic database"),
+        "{text}\n{}",
+        stderr(&o)
+    );
 
     // The bundle carries the database inside its system archive; unpacked elsewhere and
     // run from another folder, it gives the same rows.
     let bundle = d.join("b.zip");
-    let o = rampsim_in(&elsewhere, &["sweep", study.to_str().unwrap(), "--bundle", bundle.to_str().unwrap()]);
+    let o = rampsim_in(
+        &elsewhere,
+        &["sweep", study.to_str().unwrap(), "--bundle", bundle.to_str().unwrap()],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let unpacked = d.join("unpacked");
     std::fs::create_dir_all(&unpacked).unwrap();
     let mut z = zip::ZipArchive::new(std::fs::File::open(&bundle).unwrap()).unwrap();
     z.extract(&unpacked).unwrap();
     let bundled_study = std::fs::read_to_string(unpacked.join("study.toml")).unwrap();
-    assert!(!bundled_study.contains("db/t.json"), "the study still names the file:\n{bundled_study}");
-    let ssp = zip::ZipArchive::new(std::fs::File::open(unpacked.join("system-0.ssp")).unwrap()).unwrap();
+    assert!(
+        !bundled_study.contains("db/t.json"),
+        "the study still names the file:\n{bundled_study}"
+    );
+    let ssp =
+        zip::ZipArchive::new(std::fs::File::open(unpacked.join("system-0.ssp")).unwrap()).unwrap();
     let names: Vec<&str> = ssp.file_names().collect();
     assert!(names.contains(&"resources/files/0-t.json"), "{names:?}");
     std::fs::remove_dir_all(d.join("study")).unwrap();
     let out2 = d.join("out2.csv");
-    let o = rampsim_in(&elsewhere, &["sweep", unpacked.join("study.toml").to_str().unwrap(), "--output-file", out2.to_str().unwrap(), "--quiet"]);
+    let o = rampsim_in(
+        &elsewhere,
+        &[
+            "sweep",
+            unpacked.join("study.toml").to_str().unwrap(),
+            "--output-file",
+            out2.to_str().unwrap(),
+            "--quiet",
+        ],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(rows(&out2), got);
 }
@@ -106,7 +138,8 @@ fn a_database_named_in_a_study_resolves_against_the_study_and_travels_in_its_bun
 fn edit_ssd(ssp: &Path, out: &Path, edit: impl Fn(&str) -> String) {
     let mut z = zip::ZipArchive::new(std::fs::File::open(ssp).unwrap()).unwrap();
     let mut w = zip::ZipWriter::new(std::fs::File::create(out).unwrap());
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    let opts =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
     for i in 0..z.len() {
         let mut e = z.by_index(i).unwrap();
         let name = e.name().to_string();
@@ -143,17 +176,32 @@ fn an_archive_packs_the_files_it_names_and_cannot_point_outside_itself() {
     let o = rampsim_in(&d, &["export-ssp", "sys.toml", ssp.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let z = zip::ZipArchive::new(std::fs::File::open(&ssp).unwrap()).unwrap();
-    assert!(z.file_names().any(|n| n == "resources/files/0-t.json"), "{:?}", z.file_names().collect::<Vec<_>>());
+    assert!(
+        z.file_names().any(|n| n == "resources/files/0-t.json"),
+        "{:?}",
+        z.file_names().collect::<Vec<_>>()
+    );
     // The archive runs on its own, from any folder, with the original file gone.
     std::fs::remove_file(d.join("t.json")).unwrap();
-    let o = rampsim_in(&std::env::temp_dir(), &["run", ssp.to_str().unwrap(), "--output-file", d.join("a.csv").to_str().unwrap()]);
+    let o = rampsim_in(
+        &std::env::temp_dir(),
+        &["run", ssp.to_str().unwrap(), "--output-file", d.join("a.csv").to_str().unwrap()],
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     // A value that leaves the archive is refused with the parameter's name.
     for outside in ["../t.json", "/etc/passwd", "resources/../../t.json"] {
         let evil = d.join("evil.ssp");
         edit_ssd(&ssp, &evil, |t| t.replace("resources/files/0-t.json", outside));
-        let o = rampsim_in(&d, &["run", evil.to_str().unwrap(), "--output-file", d.join("b.csv").to_str().unwrap()]);
+        let o = rampsim_in(
+            &d,
+            &["run", evil.to_str().unwrap(), "--output-file", d.join("b.csv").to_str().unwrap()],
+        );
         let e = stderr(&o);
-        assert!(!o.status.success() && e.contains("hydro.tcraft.database") && e.contains("points outside the archive"), "{outside}: {e}");
+        assert!(
+            !o.status.success()
+                && e.contains("hydro.tcraft.database")
+                && e.contains("points outside the archive"),
+            "{outside}: {e}"
+        );
     }
 }

@@ -44,7 +44,8 @@ start = {{ "stopAt" = 100 }}
 
 fn run(system: &Path, d: &Path, extra: &[&str]) -> String {
     let out = d.join(format!("{}.csv", system.file_name().unwrap().to_string_lossy()));
-    let mut args = vec!["run", system.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
+    let mut args =
+        vec!["run", system.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
     args.extend_from_slice(extra);
     let o = rampsim(&args);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -65,7 +66,10 @@ fn ssp_and_osp_round_trips_give_the_rows_of_the_toml() {
     let o = rampsim(&["export-osp", toml.to_str().unwrap(), osp.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     // An OSP structure carries no record list: name the columns.
-    assert_eq!(run(&osp.join("OspSystemStructure.xml"), &d, &["--output", "a.y,b.y,a.steps"]), want);
+    assert_eq!(
+        run(&osp.join("OspSystemStructure.xml"), &d, &["--output", "a.y,b.y,a.steps"]),
+        want
+    );
     // The unpacked archive runs as the archive does, and the command line overrides the
     // experiment (a negative start time is a value, not an option).
     let unpacked = d.join("unpacked");
@@ -77,15 +81,21 @@ fn ssp_and_osp_round_trips_give_the_rows_of_the_toml() {
     let gs = d.join("gs.toml");
     std::fs::write(
         &gs,
-        std::fs::read_to_string(&toml).unwrap().replace("step = 0.25", "step = 0.25\nalgorithm = \"gauss-seidel\"\norder = [\"b\", \"a\"]"),
+        std::fs::read_to_string(&toml).unwrap().replace(
+            "step = 0.25",
+            "step = 0.25\nalgorithm = \"gauss-seidel\"\norder = [\"b\", \"a\"]",
+        ),
     )
     .unwrap();
     let gs_rows = run(&gs, &d, &[]);
     assert_ne!(gs_rows, want);
     let gs_ssp = d.join("gs.ssp");
-    assert!(rampsim(&["export-ssp", gs.to_str().unwrap(), gs_ssp.to_str().unwrap()]).status.success());
+    assert!(rampsim(&["export-ssp", gs.to_str().unwrap(), gs_ssp.to_str().unwrap()])
+        .status
+        .success());
     assert_eq!(run(&gs_ssp, &d, &[]), gs_rows);
-    let shifted = run(&ssp, &d, &["--start-time", "-1", "--stop-time", "0.5", "--step-size", "0.5"]);
+    let shifted =
+        run(&ssp, &d, &["--start-time", "-1", "--stop-time", "0.5", "--step-size", "0.5"]);
     assert_eq!(shifted.lines().nth(1).unwrap().split(',').next(), Some("-1.0"));
     assert_eq!(shifted.lines().count(), 5);
 }
@@ -127,9 +137,17 @@ fn refused(system: &Path, expect: &[&str]) {
 #[test]
 fn unsupported_ssp_elements_are_named() {
     let d = tmp("unsupported");
-    refused(&ssd(&d, "dict.ssd", r#"<ssd:SignalDictionaryReference name="s" dictionary="d"/>"#, ""), &["signal dictionaries"]);
     refused(
-        &ssd(&d, "sysconn.ssd", "", r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#),
+        &ssd(&d, "dict.ssd", r#"<ssd:SignalDictionaryReference name="s" dictionary="d"/>"#, ""),
+        &["signal dictionaries"],
+    );
+    refused(
+        &ssd(
+            &d,
+            "sysconn.ssd",
+            "",
+            r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#,
+        ),
         &["line 8", "the system's connector \"x\" feeds a.u but is connected to nothing"],
     );
     refused(
@@ -233,7 +251,10 @@ fn osp_structures_take_functions_either_order_and_refuse_groups() {
     );
     let rows = run(&p, &d, &["--stop-time", "3", "--output", "a.y,b.y,a.steps"]);
     assert_eq!(rows, run(&ring_toml(&d), &d, &[]));
-    refused(&write("sum.xml", "", r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#), &["<Sum> is not supported"]);
+    refused(
+        &write("sum.xml", "", r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#),
+        &["<Sum> is not supported"],
+    );
     // Conflicting or dangling definitions are refused with their lines, not resolved.
     let f2 = r#"<Functions><LinearTransformation name="f" factor="0.5"/><LinearTransformation name="f" factor="2"/></Functions>"#;
     refused(&write("twofn.xml", "", f2), &["function \"f\" is defined twice (first at line"]);
@@ -243,14 +264,19 @@ fn osp_structures_take_functions_either_order_and_refuse_groups() {
 <SignalConnection><Signal function="f" name="out"/><Variable simulator="a" name="u"/></SignalConnection>"#;
     refused(&write("twoin.xml", two_in, f1), &["function \"f\" has a second \"in\" signal"]);
     let no_out = r#"<SignalConnection><Variable simulator="a" name="y"/><Signal function="f" name="in"/></SignalConnection>"#;
-    refused(&write("noout.xml", no_out, f1), &["function \"f\" has an input but no \"out\" signal"]);
+    refused(
+        &write("noout.xml", no_out, f1),
+        &["function \"f\" has an input but no \"out\" signal"],
+    );
     let text = std::fs::read_to_string(write("iv.xml", "", "")).unwrap().replace(
         r#"<InitialValue variable="u"><Real value="2"/></InitialValue>"#,
         r#"<InitialValue variable="u"><Real value="2"/></InitialValue><InitialValue variable="u"><Real value="3"/></InitialValue>"#,
     );
     std::fs::write(d.join("iv.xml"), text).unwrap();
     refused(&d.join("iv.xml"), &["gives \"u\" an initial value twice"]);
-    let text = std::fs::read_to_string(write("sim2.xml", "", "")).unwrap().replace(r#"<Simulator name="b""#, r#"<Simulator name="a""#);
+    let text = std::fs::read_to_string(write("sim2.xml", "", ""))
+        .unwrap()
+        .replace(r#"<Simulator name="b""#, r#"<Simulator name="a""#);
     std::fs::write(d.join("sim2.xml"), text).unwrap();
     refused(&d.join("sim2.xml"), &["simulator \"a\" is declared twice"]);
     refused(
@@ -276,16 +302,37 @@ fn input_files_of_every_type_are_checked_against_their_inputs() {
     let go = |name: &str, table: &str| {
         let p = d.join(name);
         std::fs::write(&p, table).unwrap();
-        rampsim(&["simulate", typed().to_str().unwrap(), "--stop-time", "1", "--input-file", p.to_str().unwrap(), "--quiet"])
+        rampsim(&[
+            "simulate",
+            typed().to_str().unwrap(),
+            "--stop-time",
+            "1",
+            "--input-file",
+            p.to_str().unwrap(),
+            "--quiet",
+        ])
     };
     let o = go("ok.csv", "time,ui,ub,ud\n0,1,true,0.5\n1,2,FALSE,1.5\n");
     assert!(o.status.success(), "{}", stderr(&o));
     let o = go("frac.csv", "time,ui\n0,1\n1,2.5\n");
-    assert!(!o.status.success() && stderr(&o).contains("column \"ui\" feeds Integer input \"ui\", but holds 2.5"), "{}", stderr(&o));
+    assert!(
+        !o.status.success()
+            && stderr(&o).contains("column \"ui\" feeds Integer input \"ui\", but holds 2.5"),
+        "{}",
+        stderr(&o)
+    );
     let o = go("bool.csv", "time,ub\n0,2\n");
-    assert!(!o.status.success() && stderr(&o).contains("not 0, 1, true or false"), "{}", stderr(&o));
+    assert!(
+        !o.status.success() && stderr(&o).contains("not 0, 1, true or false"),
+        "{}",
+        stderr(&o)
+    );
     let o = go("out.csv", "time,yi\n0,2\n");
-    assert!(!o.status.success() && stderr(&o).contains("is Output, not an input"), "{}", stderr(&o));
+    assert!(
+        !o.status.success() && stderr(&o).contains("is Output, not an input"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -317,7 +364,8 @@ const SSD_HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 
 /// A gain FMU (y = k u) as `Gain.fmu` in `d`.
 fn gain(d: &Path) {
-    std::fs::copy(root().join("target/test-fmu/Modelica_Blocks_Math_Gain.fmu"), d.join("Gain.fmu")).unwrap();
+    std::fs::copy(root().join("target/test-fmu/Modelica_Blocks_Math_Gain.fmu"), d.join("Gain.fmu"))
+        .unwrap();
 }
 
 fn inline_set(params: &str) -> String {
@@ -414,10 +462,15 @@ fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for(
     assert!(f.lines().last().unwrap() == "1.0,4.5,5.0,20.0", "{f}");
     let mut nl = n.lines();
     assert_eq!(nl.next().unwrap(), "time,a.y,sub/b.y,sub/c.y");
-    assert_eq!(nl.collect::<Vec<_>>(), f.lines().skip(1).collect::<Vec<_>>(), "nested:\n{n}\nflat:\n{f}");
+    assert_eq!(
+        nl.collect::<Vec<_>>(),
+        f.lines().skip(1).collect::<Vec<_>>(),
+        "nested:\n{n}\nflat:\n{f}"
+    );
     // An unknown name in a system's binding is refused with its line.
     let bad = d.join("bad.ssd");
-    std::fs::write(&bad, std::fs::read_to_string(&nested).unwrap().replace("sub.b.k", "sub.x.k")).unwrap();
+    std::fs::write(&bad, std::fs::read_to_string(&nested).unwrap().replace("sub.b.k", "sub.x.k"))
+        .unwrap();
     refused(&bad, &["the system's parameter \"sub.x.k\" names none of its connectors"]);
 }
 
@@ -440,19 +493,35 @@ fn enumeration_parameters_are_given_by_item_name_or_value() {
         .unwrap();
         p
     };
-    let by_name = run(&write("n.ssd", r#"<ssv:Enumeration value="square"/>"#), &d, &["--step-size", "0.5", "--output", "e.y,e.region"]);
-    let by_value = run(&write("v.ssd", r#"<ssv:Integer value="2"/>"#), &d, &["--step-size", "0.5", "--output", "e.y,e.region"]);
+    let by_name = run(
+        &write("n.ssd", r#"<ssv:Enumeration value="square"/>"#),
+        &d,
+        &["--step-size", "0.5", "--output", "e.y,e.region"],
+    );
+    let by_value = run(
+        &write("v.ssd", r#"<ssv:Integer value="2"/>"#),
+        &d,
+        &["--step-size", "0.5", "--output", "e.y,e.region"],
+    );
     assert_eq!(by_name, "time,e.y,e.region\n0.0,18.0,2\n0.5,18.0,2\n1.0,18.0,2\n");
     assert_eq!(by_name, by_value);
-    refused(&write("x.ssd", r#"<ssv:Enumeration value="cubic"/>"#), &["has no item \"cubic\" (its items: linear = 1, square = 2)"]);
+    refused(
+        &write("x.ssd", r#"<ssv:Enumeration value="cubic"/>"#),
+        &["has no item \"cubic\" (its items: linear = 1, square = 2)"],
+    );
 }
 
 #[test]
 fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     let d = tmp("ssp-conflicts");
-    let conn = |name: &str, kind: &str, ty: &str| format!(r#"<ssd:Connector name="{name}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#);
-    let b =
-        |connectors: &str| format!(r#"<ssd:Component name="b" source="Trivial.fmu"><ssd:Connectors>{connectors}</ssd:Connectors></ssd:Component>"#);
+    let conn = |name: &str, kind: &str, ty: &str| {
+        format!(r#"<ssd:Connector name="{name}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#)
+    };
+    let b = |connectors: &str| {
+        format!(
+            r#"<ssd:Component name="b" source="Trivial.fmu"><ssd:Connectors>{connectors}</ssd:Connectors></ssd:Component>"#
+        )
+    };
     let link = r#"<ssd:Connections><ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/></ssd:Connections>"#;
     // A connection to a connector b does not declare (where b declares its connectors).
     refused(
@@ -461,16 +530,29 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     );
     // A connector declared twice, of the wrong kind, of the wrong type, or of no variable.
     refused(
-        &ssd(&d, "twice.ssd", &b(&(conn("u", "input", "Real") + &conn("u", "input", "Real"))), link),
+        &ssd(
+            &d,
+            "twice.ssd",
+            &b(&(conn("u", "input", "Real") + &conn("u", "input", "Real"))),
+            link,
+        ),
         &["component \"b\" declares connector \"u\" twice"],
     );
-    refused(&ssd(&d, "kind.ssd", &b(&conn("u", "output", "Real")), link), &["connector \"u\" of component \"b\" is of kind \"output\""]);
+    refused(
+        &ssd(&d, "kind.ssd", &b(&conn("u", "output", "Real")), link),
+        &["connector \"u\" of component \"b\" is of kind \"output\""],
+    );
     refused(
         &ssd(&d, "type.ssd", &b(&conn("u", "input", "Integer")), link),
         &["connector \"u\" of component \"b\" is declared Integer but the variable is Real"],
     );
     refused(
-        &ssd(&d, "novar.ssd", &b(&(conn("u", "input", "Real") + &conn("v", "input", "Real"))), link),
+        &ssd(
+            &d,
+            "novar.ssd",
+            &b(&(conn("u", "input", "Real") + &conn("v", "input", "Real"))),
+            link,
+        ),
         &["connector \"v\" of component \"b\" names no variable of Trivial"],
     );
     // Declared right, it runs.

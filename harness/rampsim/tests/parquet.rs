@@ -12,7 +12,14 @@ use common::{fmu, rampsim, text, tmp, FOLD_OVER};
 /// The file's rows as text cells, as the CSV writes them.
 fn rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
     let r = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
-    let names = r.metadata().file_metadata().schema_descr().columns().iter().map(|c| c.name().to_string()).collect();
+    let names = r
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
     let rows = r
         .get_row_iter(None)
         .unwrap()
@@ -60,7 +67,11 @@ fn parquet_holds_the_csvs_rows_typed() {
     for (g, w) in got.iter().zip(&want) {
         for (a, b) in g.iter().zip(w) {
             // Numbers compare by value (the CSV writes 3 for an integer, 0.5 for a Real).
-            let same = a == b || a.parse::<f64>().ok().zip(b.parse::<f64>().ok()).is_some_and(|(x, y)| x.to_bits() == y.to_bits());
+            let same = a == b
+                || a.parse::<f64>()
+                    .ok()
+                    .zip(b.parse::<f64>().ok())
+                    .is_some_and(|(x, y)| x.to_bits() == y.to_bits());
             assert!(same, "{a} against {b}\n{g:?}\n{w:?}");
         }
     }
@@ -74,8 +85,17 @@ fn a_failing_run_keeps_its_rows_in_a_valid_parquet_file() {
     let d = tmp("parquet-fail");
     let pq = d.join("f.parquet");
     let plant = fmu("ShipRampShip");
-    let mut args =
-        vec!["simulate", plant.to_str().unwrap(), "--stop-time", "60", "--output", "ramp.pitch", "--output-file", pq.to_str().unwrap(), "--quiet"];
+    let mut args = vec![
+        "simulate",
+        plant.to_str().unwrap(),
+        "--stop-time",
+        "60",
+        "--output",
+        "ramp.pitch",
+        "--output-file",
+        pq.to_str().unwrap(),
+        "--quiet",
+    ];
     args.extend(FOLD_OVER);
     let o = rampsim(&args);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);

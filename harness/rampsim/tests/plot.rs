@@ -51,7 +51,13 @@ fn a_runs_csv_and_a_sweeps_table_become_figures() {
 
     // A sweep over ramp length and heading: a heat map by default, lines along one of them.
     let table = d.join("smoke.csv");
-    let o = rampsim(&["sweep", root().join("studies/smoke.toml").to_str().unwrap(), "--output-file", table.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "sweep",
+        root().join("studies/smoke.toml").to_str().unwrap(),
+        "--output-file",
+        table.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let (map, line) = (d.join("map.png"), d.join("line.png"));
     let o = rampsim(&["plot", table.to_str().unwrap(), "--output-file", map.to_str().unwrap()]);
@@ -91,12 +97,25 @@ fn a_runs_csv_and_a_sweeps_table_become_figures() {
     assert!(pink > 0.01);
 
     // Bad requests are named.
-    let o = rampsim(&["plot", csv.to_str().unwrap(), "--output-file", one.to_str().unwrap(), "--output", "attach.dzz"]);
+    let o = rampsim(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--output-file",
+        one.to_str().unwrap(),
+        "--output",
+        "attach.dzz",
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("has no column \"attach.dzz\"") && text(&o).1.contains("did you mean \"attach.dz\""), "{}", text(&o).1);
+    assert!(
+        text(&o).1.contains("has no column \"attach.dzz\"")
+            && text(&o).1.contains("did you mean \"attach.dz\""),
+        "{}",
+        text(&o).1
+    );
     let not_a_table = d.join("x.csv");
     std::fs::write(&not_a_table, "a,b\n1,2\n").unwrap();
-    let o = rampsim(&["plot", not_a_table.to_str().unwrap(), "--output-file", one.to_str().unwrap()]);
+    let o =
+        rampsim(&["plot", not_a_table.to_str().unwrap(), "--output-file", one.to_str().unwrap()]);
     assert!(text(&o).1.contains("neither a run's results"), "{}", text(&o).1);
 }
 
@@ -108,7 +127,12 @@ fn a_series_at_the_ends_of_the_range_is_drawn() {
     let csv = d.join("alt.csv");
     let mut s = String::from("time,y,z\n");
     for i in 0..200 {
-        s.push_str(&format!("{},{},{}\n", i as f64 * 0.1, if i % 2 == 0 { 1e308 } else { -1e308 }, f64::MAX));
+        s.push_str(&format!(
+            "{},{},{}\n",
+            i as f64 * 0.1,
+            if i % 2 == 0 { 1e308 } else { -1e308 },
+            f64::MAX
+        ));
     }
     std::fs::write(&csv, s).unwrap();
     let png = d.join("alt.png");
@@ -124,7 +148,15 @@ fn a_series_at_the_ends_of_the_range_is_drawn() {
 fn a_long_run_is_replayed_in_a_bounded_number_of_frames() {
     let d = tmp("replay-long");
     let csv = d.join("long.csv");
-    let o = rampsim(&["simulate", fmu("ShipRampShip").to_str().unwrap(), "--stop-time", "6000", "--output-file", csv.to_str().unwrap(), "--quiet"]);
+    let o = rampsim(&[
+        "simulate",
+        fmu("ShipRampShip").to_str().unwrap(),
+        "--stop-time",
+        "6000",
+        "--output-file",
+        csv.to_str().unwrap(),
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", text(&o).1);
     let html = d.join("long.html");
     let o = rampsim(&["replay", csv.to_str().unwrap(), "--output-file", html.to_str().unwrap()]);

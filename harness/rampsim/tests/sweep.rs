@@ -10,7 +10,8 @@ use common::{fmu, rampsim, root, text, tmp};
 
 fn sweep(study: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     assert!(root().join("target/fmu/ShipRampShip.fmu").exists(), "run `cargo xtask fmus` first");
-    let mut args = vec!["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
+    let mut args =
+        vec!["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"];
     args.extend_from_slice(extra);
     Command::new(env!("CARGO_BIN_EXE_rampsim")).args(&args).output().unwrap()
 }
@@ -27,7 +28,12 @@ fn one_thread_and_two_give_the_same_table() {
     assert_eq!(ta.lines().count(), 10);
     assert!(ta.lines().skip(1).all(|l| l.ends_with(',')), "a cell failed:\n{ta}");
     let prov = std::fs::read_to_string(d.join("a.csv.provenance.json")).unwrap();
-    assert!(prov.contains("study_hash_sha256") && prov.contains("fmu_guids") && prov.contains("rampsim_version"), "{prov}");
+    assert!(
+        prov.contains("study_hash_sha256")
+            && prov.contains("fmu_guids")
+            && prov.contains("rampsim_version"),
+        "{prov}"
+    );
 }
 
 #[test]
@@ -81,7 +87,11 @@ fn study_files_name_their_mistakes() {
     let d = tmp("mistakes");
     let bad = |body: &str, want: &str| {
         let p = d.join("bad.toml");
-        std::fs::write(&p, format!("system = \"{}\"\n{body}", root().join("harness/systems/plant.toml").display())).unwrap();
+        std::fs::write(
+            &p,
+            format!("system = \"{}\"\n{body}", root().join("harness/systems/plant.toml").display()),
+        )
+        .unwrap();
         let o = sweep(&p, &d.join("o.csv"), &[]);
         let err = String::from_utf8_lossy(&o.stderr).into_owned();
         assert!(!o.status.success() && err.contains(want), "expected \"{want}\" in {err}");
@@ -104,7 +114,10 @@ fn study_files_name_their_mistakes() {
 /// The smoke study with its stop time shortened (a study of its own: another hash).
 fn short_smoke(d: &Path, name: &str, stop: f64) -> std::path::PathBuf {
     let text = std::fs::read_to_string(root().join("studies/smoke.toml")).unwrap();
-    let text = text.replace("../harness/systems/plant.toml", &root().join("harness/systems/plant.toml").display().to_string());
+    let text = text.replace(
+        "../harness/systems/plant.toml",
+        &root().join("harness/systems/plant.toml").display().to_string(),
+    );
     let p = d.join(name);
     std::fs::write(&p, text.replace("stop = 300.0", &format!("stop = {stop}"))).unwrap();
     p
@@ -123,26 +136,43 @@ fn a_resume_refuses_a_table_that_is_not_this_studys() {
     let good = std::fs::read_to_string(&out).unwrap();
     // The study's values change: its old rows are refused, not kept.
     let text = std::fs::read_to_string(&study).unwrap();
-    std::fs::write(&study, text.replace("values = [4.0, 8.0, 12.0]", "values = [4.0, 8.0, 13.0]")).unwrap();
+    std::fs::write(&study, text.replace("values = [4.0, 8.0, 12.0]", "values = [4.0, 8.0, 13.0]"))
+        .unwrap();
     let o = sweep(&study, &out, &[]);
-    assert!(!o.status.success() && stderr_of(&o).contains("holds results of another version of the study"), "{}", stderr_of(&o));
+    assert!(
+        !o.status.success()
+            && stderr_of(&o).contains("holds results of another version of the study"),
+        "{}",
+        stderr_of(&o)
+    );
     std::fs::write(&study, text).unwrap();
     // Damaged rows, a cell the study does not have, a repeated cell: refused with the line.
     let lines: Vec<&str> = good.lines().collect();
     for (bad, want) in [
         (format!("{}\n{}\nthis is not a row\n", lines[0], lines[1]), "line 3 is not a row"),
-        (format!("{}\n{}\n", lines[0], lines[1].replacen("0,", "99,", 1)), "line 2 is a row of cell 99, but the study has 9 cells"),
+        (
+            format!("{}\n{}\n", lines[0], lines[1].replacen("0,", "99,", 1)),
+            "line 2 is a row of cell 99, but the study has 9 cells",
+        ),
         (format!("{}\n{}\n{}\n", lines[0], lines[1], lines[1]), "line 3 repeats cell 0"),
     ] {
         std::fs::write(&out, bad).unwrap();
         let o = sweep(&study, &out, &[]);
-        assert!(!o.status.success() && stderr_of(&o).contains(want), "expected \"{want}\": {}", stderr_of(&o));
+        assert!(
+            !o.status.success() && stderr_of(&o).contains(want),
+            "expected \"{want}\": {}",
+            stderr_of(&o)
+        );
     }
     // Without its provenance, a table with rows cannot tell which study wrote it.
     std::fs::write(&out, &good).unwrap();
     std::fs::remove_file(d.join("out.csv.provenance.json")).unwrap();
     let o = sweep(&study, &out, &[]);
-    assert!(!o.status.success() && stderr_of(&o).contains("has rows but no provenance"), "{}", stderr_of(&o));
+    assert!(
+        !o.status.success() && stderr_of(&o).contains("has rows but no provenance"),
+        "{}",
+        stderr_of(&o)
+    );
 }
 
 #[test]
@@ -164,13 +194,22 @@ fn one_writer_at_a_time_and_rows_in_cell_order_after_a_partial_run() {
         .args(["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--check"])
         .output()
         .unwrap();
-    assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "[0,1,2,3,4,5,6,7,8]", "{}", stderr_of(&o));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        "[0,1,2,3,4,5,6,7,8]",
+        "{}",
+        stderr_of(&o)
+    );
     // A second sweep into a file another one is writing (holding its lock) is refused.
     let busy = d.join("busy.csv");
     let held = std::fs::OpenOptions::new().create(true).append(true).open(&busy).unwrap();
     held.lock().unwrap();
     let o = sweep(&study, &busy, &[]);
-    assert!(!o.status.success() && stderr_of(&o).contains("another sweep is writing this file"), "{}", stderr_of(&o));
+    assert!(
+        !o.status.success() && stderr_of(&o).contains("another sweep is writing this file"),
+        "{}",
+        stderr_of(&o)
+    );
     drop(held);
     assert!(sweep(&study, &busy, &[]).status.success());
     assert_eq!(std::fs::read_to_string(&busy).unwrap(), want);
@@ -182,7 +221,15 @@ fn an_interrupted_cell_is_not_a_result() {
     let study = short_smoke(&d, "s.toml", 3000.0);
     let out = d.join("out.csv");
     let mut child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
-        .args(["sweep", study.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet", "--jobs", "2"])
+        .args([
+            "sweep",
+            study.to_str().unwrap(),
+            "--output-file",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--jobs",
+            "2",
+        ])
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(700));
@@ -191,7 +238,10 @@ fn an_interrupted_cell_is_not_a_result() {
     assert_eq!(st.code(), Some(130));
     let t = std::fs::read_to_string(&out).unwrap();
     assert!(!t.contains("interrupted"), "an interrupted cell was written as a row:\n{t}");
-    assert!(t.lines().count() < 10, "the sweep ended before the interrupt; make its cells longer:\n{t}");
+    assert!(
+        t.lines().count() < 10,
+        "the sweep ended before the interrupt; make its cells longer:\n{t}"
+    );
 }
 
 #[test]
@@ -258,14 +308,23 @@ fn every_paper_study_is_a_study_file_rampsim_runs() {
         ("rao", 2 * 25),
         ("regimes", 6),
     ];
-    let mut found: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".toml").map(String::from)).collect();
+    let mut found: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.strip_suffix(".toml").map(String::from))
+        .collect();
     found.sort();
-    assert_eq!(found, want.iter().map(|w| w.0.to_string()).collect::<Vec<_>>(), "a paper study without a cell count here");
+    assert_eq!(
+        found,
+        want.iter().map(|w| w.0.to_string()).collect::<Vec<_>>(),
+        "a paper study without a cell count here"
+    );
     let d = tmp("paper-studies");
     for (name, cells) in want {
         let study = dir.join(format!("{name}.toml"));
-        let out = Command::new(env!("CARGO_BIN_EXE_rampsim")).args(["sweep", study.to_str().unwrap(), "--describe"]).output().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_rampsim"))
+            .args(["sweep", study.to_str().unwrap(), "--describe"])
+            .output()
+            .unwrap();
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let desc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(desc["cells"], cells, "{name}");
@@ -277,7 +336,10 @@ fn every_paper_study_is_a_study_file_rampsim_runs() {
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let text = std::fs::read_to_string(&csv).unwrap();
         let row = text.lines().nth(1).unwrap_or_default();
-        assert!(row.starts_with("0,") && row.ends_with(','), "{name}: the first cell failed: {row}");
+        assert!(
+            row.starts_with("0,") && row.ends_with(','),
+            "{name}: the first cell failed: {row}"
+        );
     }
 }
 
@@ -302,7 +364,9 @@ fn a_sweep_in_degrees_reaches_the_fmu_in_radians() {
     let text = std::fs::read_to_string(&out).unwrap();
     let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.iter().map(|r| r[2]).collect::<Vec<_>>(), ["0.0", "45.0", "90.0"], "{text}");
-    for (r, want) in rows.iter().zip([0.0, std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2]) {
+    for (r, want) in
+        rows.iter().zip([0.0, std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_2])
+    {
         let got: f64 = r[4].parse().unwrap();
         assert!((got - want).abs() < 1e-12, "{text}");
     }
@@ -322,7 +386,10 @@ fn a_check_while_a_sweep_writes_the_table_is_refused() {
     // One cell of 5e8 steps: the sweep holds the table for hours unless stopped.
     std::fs::write(
         d.join("slow.toml"),
-        format!("[experiment]\nstop = 5e7\nstep = 0.1\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n", plant.display()),
+        format!(
+            "[experiment]\nstop = 5e7\nstep = 0.1\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\n",
+            plant.display()
+        ),
     )
     .unwrap();
     let study = d.join("slow-study.toml");
@@ -369,11 +436,17 @@ fn provenance_is_json_whatever_the_names() {
     let out = d.join("t.csv");
     let o = sweep(&study, &out, &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let prov: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("t.csv.provenance.json")).unwrap()).unwrap();
+    let prov: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("t.csv.provenance.json")).unwrap())
+            .unwrap();
     assert!(prov["configurations"]["q\"\\x"]["fmu_guids"].is_array(), "{prov}");
     assert_eq!(prov["study"].as_str().unwrap(), study.display().to_string());
     let o = sweep(&study, &out, &[]);
-    assert!(o.status.success(), "the resume reads the hash back: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "the resume reads the hash back: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let o = rampsim(&["sweep", study.to_str().unwrap(), "--describe"]);
     let desc: serde_json::Value = serde_json::from_str(&text(&o).0).unwrap();
     assert_eq!(desc["study_hash_sha256"], prov["study_hash_sha256"]);
@@ -391,11 +464,21 @@ fn a_check_leaves_a_cut_off_line_out_of_the_sorted_rows() {
     let text = std::fs::read_to_string(&table).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     let fragment = &lines[3][..lines[3].len() / 2];
-    std::fs::write(&table, format!("{}\n{}\n{}\n{fragment}", lines[0], lines[2], lines[1])).unwrap();
-    let o = rampsim(&["sweep", smoke.to_str().unwrap(), "--output-file", table.to_str().unwrap(), "--check"]);
+    std::fs::write(&table, format!("{}\n{}\n{}\n{fragment}", lines[0], lines[2], lines[1]))
+        .unwrap();
+    let o = rampsim(&[
+        "sweep",
+        smoke.to_str().unwrap(),
+        "--output-file",
+        table.to_str().unwrap(),
+        "--check",
+    ]);
     assert!(o.status.success(), "{}", text_of(&o));
     assert_eq!(String::from_utf8_lossy(&o.stdout).trim(), "[0,1]");
-    assert_eq!(std::fs::read_to_string(&table).unwrap(), format!("{}\n{}\n{}\n", lines[0], lines[1], lines[2]));
+    assert_eq!(
+        std::fs::read_to_string(&table).unwrap(),
+        format!("{}\n{}\n{}\n", lines[0], lines[1], lines[2])
+    );
 }
 
 fn text_of(o: &std::process::Output) -> String {

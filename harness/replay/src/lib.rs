@@ -40,7 +40,14 @@ pub const NEEDED: [&str; 18] = [
 ];
 
 /// Joint angles shown in the readout where the run has them.
-const JOINTS: [&str; 6] = ["joint.tc.pitch", "joint.tc.roll", "joint.tc.yaw", "joint.sb.pitch", "joint.sb.roll", "joint.sb.yaw"];
+const JOINTS: [&str; 6] = [
+    "joint.tc.pitch",
+    "joint.tc.roll",
+    "joint.tc.yaw",
+    "joint.sb.pitch",
+    "joint.sb.roll",
+    "joint.sb.yaw",
+];
 
 /// The largest difference \[m\] between the sea made from the start values and the run's
 /// recorded elevation that still counts as the same sea (the CSV holds each number to its
@@ -61,14 +68,20 @@ const RERUN_ROWS: usize = 100_000;
 /// 1e-9), it is the run's plant, and the step after is the one that ended the run. None
 /// when that step folds nothing over, and when the run is not the plant's alone with
 /// constant inputs (a controller, an input table or a seakeeping database changes it).
-fn fold_over_of(mut plant: ship_ramp_ship::plant::Plant, inp: &ship_ramp_ship::plant::Inputs, columns: &Columns) -> Option<f64> {
+fn fold_over_of(
+    mut plant: ship_ramp_ship::plant::Plant,
+    inp: &ship_ramp_ship::plant::Inputs,
+    columns: &Columns,
+) -> Option<f64> {
     let time = &columns["time"];
     let n = time.len();
     if !(2..=RERUN_ROWS).contains(&n) || time[0] != 0.0 {
         return None;
     }
     let h = time[1] - time[0];
-    if !(h > 0.0) || time.iter().enumerate().any(|(k, t)| (t - k as f64 * h).abs() > 1e-9 * (1.0 + t.abs())) {
+    if !(h > 0.0)
+        || time.iter().enumerate().any(|(k, t)| (t - k as f64 * h).abs() > 1e-9 * (1.0 + t.abs()))
+    {
         return None;
     }
     for _ in 1..n {
@@ -124,12 +137,16 @@ fn fill(template: &str, values: &[(&str, &str)]) -> String {
         .iter()
         .map(|&(k, v)| {
             let i = template.find(k).unwrap_or_else(|| panic!("the replay template has no {k}"));
-            debug_assert!(template[i + k.len()..].find(k).is_none(), "{k} twice in the replay template");
+            debug_assert!(
+                template[i + k.len()..].find(k).is_none(),
+                "{k} twice in the replay template"
+            );
             (i, k, v)
         })
         .collect();
     at.sort_unstable_by_key(|a| a.0);
-    let mut out = String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
     let mut from = 0;
     for (i, k, v) in at {
         out.push_str(&template[from..i]);
@@ -153,10 +170,15 @@ pub struct Replay<'a> {
 /// an instance prefix dropped where the plant has no variable of the whole name.
 /// `hydro.*` is left out: the seakeeping databases change neither the hulls' shape nor the
 /// sea.
-fn plant_starts(md: &fmi_import::md::ModelDescription, texts: &[String]) -> Result<Vec<(String, PlantStart)>> {
+fn plant_starts(
+    md: &fmi_import::md::ModelDescription,
+    texts: &[String],
+) -> Result<Vec<(String, PlantStart)>> {
     let mut out = Vec::new();
     for s in texts {
-        let (name, value) = s.split_once('=').with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
+        let (name, value) = s
+            .split_once('=')
+            .with_context(|| format!("--start-value \"{s}\" is not NAME=VALUE"))?;
         let given = name.trim();
         // An instance prefix (plant.wave.seed) is dropped where the plant has a variable of
         // the rest; a name it has neither way is refused with the closest one.
@@ -165,7 +187,10 @@ fn plant_starts(md: &fmi_import::md::ModelDescription, texts: &[String]) -> Resu
             (None, Some((_, rest))) if md.variable(rest).is_some() => rest,
             _ => {
                 let names = md.model_variables.variables.iter().map(|v| v.name.as_str());
-                bail!("--start-value {s}: the plant has no variable \"{given}\"{}", cosim::spec::did_you_mean(given, names));
+                bail!(
+                    "--start-value {s}: the plant has no variable \"{given}\"{}",
+                    cosim::spec::did_you_mean(given, names)
+                );
             }
         };
         if name.starts_with("hydro.") {
@@ -196,7 +221,13 @@ enum SeaData {
 impl SeaData {
     fn elevation(&self, frame: usize, t: f64, p: f64) -> f64 {
         match self {
-            SeaData::Components { comps, scale } => scale * comps.iter().map(|&(w, a, e)| a * (w * t + e - w * w / G * p).cos()).sum::<f64>(),
+            SeaData::Components { comps, scale } => {
+                scale
+                    * comps
+                        .iter()
+                        .map(|&(w, a, e)| a * (w * t + e - w * w / G * p).cos())
+                        .sum::<f64>()
+            }
             SeaData::PerFrame { k, c, s } => {
                 let (sp, cp) = (k[frame] * p).sin_cos();
                 c[frame] * cp + s[frame] * sp
@@ -229,15 +260,29 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
         })
         .unzip();
     let find = |name: &str| -> Option<usize> {
-        names.iter().position(|c| *c == name).or_else(|| names.iter().position(|c| c.split_once('.').is_some_and(|(_, v)| v == name)))
+        names.iter().position(|c| *c == name).or_else(|| {
+            names.iter().position(|c| c.split_once('.').is_some_and(|(_, v)| v == name))
+        })
     };
-    let missing: Vec<&str> = std::iter::once("time").chain(NEEDED).filter(|n| find(n).is_none()).collect();
+    let missing: Vec<&str> =
+        std::iter::once("time").chain(NEEDED).filter(|n| find(n).is_none()).collect();
     if !missing.is_empty() {
         // A system's run: the columns named as its record list and --output take them.
-        let instance =
-            names.iter().find_map(|c| c.split_once('.').filter(|(_, v)| md.variable(v).is_some() && md.variable(c).is_none()).map(|p| p.0));
-        let listed: Vec<String> =
-            missing.iter().map(|n| if *n == "time" { n.to_string() } else { instance.map_or(n.to_string(), |i| format!("{i}.{n}")) }).collect();
+        let instance = names.iter().find_map(|c| {
+            c.split_once('.')
+                .filter(|(_, v)| md.variable(v).is_some() && md.variable(c).is_none())
+                .map(|p| p.0)
+        });
+        let listed: Vec<String> = missing
+            .iter()
+            .map(|n| {
+                if *n == "time" {
+                    n.to_string()
+                } else {
+                    instance.map_or(n.to_string(), |i| format!("{i}.{n}"))
+                }
+            })
+            .collect();
         bail!(
             "{}: a replay needs the column(s) {} (record them: rampsim simulate records every output by default; a system needs them in its \
              record list or --output)",
@@ -246,7 +291,11 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
         );
     }
     let joints: Vec<&str> = JOINTS.iter().copied().filter(|j| find(j).is_some()).collect();
-    let wanted: Vec<(&str, usize)> = std::iter::once("time").chain(NEEDED).chain(joints.iter().copied()).map(|n| (n, find(n).unwrap_or(0))).collect();
+    let wanted: Vec<(&str, usize)> = std::iter::once("time")
+        .chain(NEEDED)
+        .chain(joints.iter().copied())
+        .map(|n| (n, find(n).unwrap_or(0)))
+        .collect();
     // Only the columns the page draws, read as a stream.
     let t = cosim::csv::ColumnTable::read(table, |i, _| wanted.iter().any(|w| w.1 == i))?;
     if t.rows == 0 {
@@ -255,9 +304,8 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     let mut columns = Columns::new();
     for &(name, c) in &wanted {
         let (factor, offset) = match (units[c], md.variable(name)) {
-            (Some(u), Some(var)) => {
-                cosim::units::unit_map(&md, var, u).map_err(|e| anyhow::anyhow!("{}: column {}: {e}", table.display(), header[c]))?
-            }
+            (Some(u), Some(var)) => cosim::units::unit_map(&md, var, u)
+                .map_err(|e| anyhow::anyhow!("{}: column {}: {e}", table.display(), header[c]))?,
             _ => (1.0, 0.0),
         };
         let mut v = t.columns[c].clone().unwrap_or_default();
@@ -271,11 +319,14 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     }
     // The plant the run had: its hulls, joint points and sea.
     let starts = plant_starts(&md, r.start_values)?;
-    let starts: Vec<(&str, PlantStart)> = starts.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
-    let (plant, inp) = ShipRampShip::plant_of(&starts, None).map_err(|e| anyhow::anyhow!("the run's start values: {e}"))?;
+    let starts: Vec<(&str, PlantStart)> =
+        starts.iter().map(|(n, v)| (n.as_str(), v.clone())).collect();
+    let (plant, inp) = ShipRampShip::plant_of(&starts, None)
+        .map_err(|e| anyhow::anyhow!("the run's start values: {e}"))?;
     // A run that ended in a fold-over, where the caller did not say so: found by running
     // the plant again over every recorded row.
-    let found_fold = if r.folded_at.is_none() { fold_over_of(plant.clone(), &inp, &columns) } else { None };
+    let found_fold =
+        if r.folded_at.is_none() { fold_over_of(plant.clone(), &inp, &columns) } else { None };
     // A page draws at most MAX_FRAMES frames: a longer run keeps every stride-th row and its
     // last (said here and in the page's data), so that its size and the memory of the
     // browser that opens it stay bounded.
@@ -297,8 +348,12 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     }
     let time = &columns["time"];
     let sea = match &plant.sea {
-        Sea::Regular => SeaData::Components { comps: vec![(inp.omega, inp.amplitude, 0.0)], scale: 1.0 },
-        Sea::Spectrum(sp) => SeaData::Components { comps: sp.comps.clone(), scale: plant.sea_scale(&inp) },
+        Sea::Regular => {
+            SeaData::Components { comps: vec![(inp.omega, inp.amplitude, 0.0)], scale: 1.0 }
+        }
+        Sea::Spectrum(sp) => {
+            SeaData::Components { comps: sp.comps.clone(), scale: plant.sea_scale(&inp) }
+        }
         Sea::Saelid(m) => {
             let (mut m, scale) = (m.clone(), plant.sea_scale(&inp));
             let (mut k, mut c, mut s) = (Vec::new(), Vec::new(), Vec::new());
@@ -314,12 +369,21 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
     };
     // The check: the sea drawn is the sea the run had, at both vessels and every frame.
     let x_tc = plant.tc_rest_x();
-    let (surge, sway, heading) = (&columns["tcraft.surge"], &columns["tcraft.sway"], &columns["heading"]);
-    let sb_agrees = |upto: usize| (0..=upto).all(|k| (sea.elevation(k, time[k], 0.0) - columns["wave.elevation.sb"][k]).abs() <= SEA_TOLERANCE);
+    let (surge, sway, heading) =
+        (&columns["tcraft.surge"], &columns["tcraft.sway"], &columns["heading"]);
+    let sb_agrees = |upto: usize| {
+        (0..=upto).all(|k| {
+            (sea.elevation(k, time[k], 0.0) - columns["wave.elevation.sb"][k]).abs()
+                <= SEA_TOLERANCE
+        })
+    };
     for (i, &tk) in time.iter().enumerate() {
         let (sb, cb) = heading[i].sin_cos();
         // Along the wave: the Sea Base is held at the origin, the T-Craft at its rest x plus surge.
-        for (p, name) in [(0.0, "wave.elevation.sb"), ((x_tc + surge[i]) * cb + sway[i] * sb, "wave.elevation.tc")] {
+        for (p, name) in [
+            (0.0, "wave.elevation.sb"),
+            ((x_tc + surge[i]) * cb + sway[i] * sb, "wave.elevation.tc"),
+        ] {
             let (ours, theirs) = (sea.elevation(i, tk, p), columns[name][i]);
             if (ours - theirs).abs() > SEA_TOLERANCE {
                 // At the Sea Base (held at the origin) only the sea can differ; at the T-Craft
@@ -364,11 +428,16 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
         "sea": sea.json(),
     });
     let template = include_str!("../replay.html");
-    let title = table.file_name().map(|n| n.to_string_lossy().replace(['<', '>', '&'], "")).unwrap_or_default();
+    let title = table
+        .file_name()
+        .map(|n| n.to_string_lossy().replace(['<', '>', '&'], ""))
+        .unwrap_or_default();
     // The data is JSON inside a script: a "</" in it must not end the script.
     let json = serde_json::to_string(&data)?.replace("</", "<\\/");
-    let html = fill(template, &[("__TITLE__", &title), ("__THREE__", three_js()?), ("__DATA__", &json)]);
-    fmi_import::files::write(out, html, "replay page").with_context(|| format!("writing {}", out.display()))?;
+    let html =
+        fill(template, &[("__TITLE__", &title), ("__THREE__", three_js()?), ("__DATA__", &json)]);
+    fmi_import::files::write(out, html, "replay page")
+        .with_context(|| format!("writing {}", out.display()))?;
     Ok(())
 }
 
@@ -379,7 +448,14 @@ mod tests {
     #[test]
     fn values_that_hold_placeholders_are_not_substituted_again() {
         let t = "<title>__TITLE__</title><script>__THREE__</script><script>const d = __DATA__;</script>";
-        let out = fill(t, &[("__TITLE__", "run__DATA__.csv"), ("__THREE__", "lib __TITLE__"), ("__DATA__", "{\"x\": 1}")]);
+        let out = fill(
+            t,
+            &[
+                ("__TITLE__", "run__DATA__.csv"),
+                ("__THREE__", "lib __TITLE__"),
+                ("__DATA__", "{\"x\": 1}"),
+            ],
+        );
         assert_eq!(out, "<title>run__DATA__.csv</title><script>lib __TITLE__</script><script>const d = {\"x\": 1};</script>");
     }
 

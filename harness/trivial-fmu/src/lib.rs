@@ -1,7 +1,9 @@
 //! Trivial: y = u and a step counter, with `failAt` (fmi2Error from that time on) and
 //! `stopAt` (the FMU ends the run with fmi2Discard). For testing and timing the master.
 
-use fmi2_export::{Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
+use fmi2_export::{
+    Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values,
+};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -17,14 +19,29 @@ struct Vars {
 fn built() -> &'static (ModelInfo, Vars) {
     static B: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
     B.get_or_init(|| {
-        let mut b = ModelBuilder::new("Trivial", "y = u; test FMU for the master", "2026-12-12T00:00:00Z");
+        let mut b =
+            ModelBuilder::new("Trivial", "y = u; test FMU for the master", "2026-12-12T00:00:00Z");
         b.default_experiment(0.0, 10.0, 0.1);
         let v = Vars {
             u: b.real("u").input(0.0).desc("input").add(),
-            fail_at: b.real("failAt").parameter(f64::MAX).unit("s").desc("from this time on every step fails with fmi2Error").add(),
-            stop_at: b.real("stopAt").parameter(f64::MAX).unit("s").desc("at this time the FMU ends the run (fmi2Discard)").add(),
+            fail_at: b
+                .real("failAt")
+                .parameter(f64::MAX)
+                .unit("s")
+                .desc("from this time on every step fails with fmi2Error")
+                .add(),
+            stop_at: b
+                .real("stopAt")
+                .parameter(f64::MAX)
+                .unit("s")
+                .desc("at this time the FMU ends the run (fmi2Discard)")
+                .add(),
             y: b.real("y").output().desc("y = u").add(),
-            t: b.real("clock").output().unit("s").desc("the time at the end of the last step").add(),
+            t: b.real("clock")
+                .output()
+                .unit("s")
+                .desc("the time at the end of the last step")
+                .add(),
             steps: b.int("steps").output().discrete().desc("steps taken").add(),
         };
         (b.finish(), v)

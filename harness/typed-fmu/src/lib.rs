@@ -3,7 +3,10 @@
 //! a master feeds and records variables of each type (interpolated continuous Reals,
 //! held discrete Reals, Integers and Booleans, quoted Strings).
 
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar, Values};
+use fmi2_export::{
+    BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar,
+    Values,
+};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -22,7 +25,11 @@ struct Vars {
 fn built() -> &'static (ModelInfo, Vars) {
     static B: OnceLock<(ModelInfo, Vars)> = OnceLock::new();
     B.get_or_init(|| {
-        let mut b = ModelBuilder::new("Typed", "inputs and outputs of every type; test FMU for the master", "2026-12-13T00:00:00Z");
+        let mut b = ModelBuilder::new(
+            "Typed",
+            "inputs and outputs of every type; test FMU for the master",
+            "2026-12-13T00:00:00Z",
+        );
         b.default_experiment(0.0, 10.0, 0.1);
         let v = Vars {
             uc: b.real("uc").input(0.0).desc("continuous Real input").add(),
@@ -66,7 +73,13 @@ impl Model for Typed {
         v.set_boolean(x.yb, self.held.3);
         v.set_string(x.label, &format!("step {}, ub = {}", self.steps, self.held.3));
     }
-    fn step(&mut self, v: &Values, _t: f64, _h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
+    fn step(
+        &mut self,
+        v: &Values,
+        _t: f64,
+        _h: f64,
+        _ctx: &Ctx,
+    ) -> Result<StepOutcome, ModelError> {
         let x = &built().1;
         self.held = (v.real(x.uc), v.real(x.ud), v.int(x.ui), v.boolean(x.ub));
         self.steps += 1;

@@ -33,7 +33,10 @@ fn main() {
         }
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
+    let dbs = [
+        HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"),
+        HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json"),
+    ];
     let a = SMALL_SEA;
     let cases: &[(&str, JointCase)] = if quick {
         &[("P", JointCase::Pitch), ("PRY", JointCase::PitchRollYaw)]
@@ -41,7 +44,10 @@ fn main() {
         &[("P", JointCase::Pitch), ("PR", JointCase::PitchRoll), ("PRY", JointCase::PitchRollYaw)]
     };
     let headings: &[f64] = if quick { &[45.0] } else { &[0.0, 45.0, 90.0] };
-    let seas = [("jonswap", Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1)), ("saelid", Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1))];
+    let seas = [
+        ("jonswap", Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1)),
+        ("saelid", Spectrum::saelid(0.714, 0.257, 0.6655, 64, 1)),
+    ];
     println!("time domain (td) against frequency domain (fd), a = {a} m; '-' = below the floor (not checked)");
     let mut failed = 0;
     let mut runs = 0;
@@ -55,27 +61,49 @@ fn main() {
                         Sea::Spectrum(sp.clone())
                     };
                     let h = if hydro == 2 { Some(dbs.clone()) } else { None };
-                    let c = compare_in_small_sea(case, deg.to_radians(), h, sea, sp).expect("a run in the linear range");
+                    let c = compare_in_small_sea(case, deg.to_radians(), h, sea, sp)
+                        .expect("a run in the linear range");
                     let fails = c.failures();
                     runs += 1;
                     println!(
                         "\n{cname} hydro.model {hydro}, {deg}°, {sname}: {}",
-                        if fails.is_empty() { "pass".to_string() } else { format!("{} FAILED", fails.len()) }
+                        if fails.is_empty() {
+                            "pass".to_string()
+                        } else {
+                            format!("{} FAILED", fails.len())
+                        }
                     );
                     let row: Vec<String> = c
                         .outputs
                         .iter()
                         .enumerate()
-                        .map(|(i, (td, fd, chk))| format!("{}={}", OUTPUTS[i], if *chk { format!("{:.3}", td / fd) } else { "-".into() }))
+                        .map(|(i, (td, fd, chk))| {
+                            format!(
+                                "{}={}",
+                                OUTPUTS[i],
+                                if *chk { format!("{:.3}", td / fd) } else { "-".into() }
+                            )
+                        })
                         .collect();
                     println!("  td/fd σ: {}", row.join(" "));
                     for (v, bands) in c.elevation.iter().enumerate() {
                         let r: Vec<String> = bands
                             .iter()
                             .enumerate()
-                            .map(|(b, (x, chk))| format!("{}-{}:{}", BANDS[b], BANDS[b + 1], if *chk { format!("{x:.3}") } else { "-".into() }))
+                            .map(|(b, (x, chk))| {
+                                format!(
+                                    "{}-{}:{}",
+                                    BANDS[b],
+                                    BANDS[b + 1],
+                                    if *chk { format!("{x:.3}") } else { "-".into() }
+                                )
+                            })
                             .collect();
-                        println!("  elevation at the {} / the sea's, per band [rad/s]: {}", ["Sea Base", "T-Craft"][v], r.join(" "));
+                        println!(
+                            "  elevation at the {} / the sea's, per band [rad/s]: {}",
+                            ["Sea Base", "T-Craft"][v],
+                            r.join(" ")
+                        );
                     }
                     for f in &fails {
                         println!("  FAILED {f}");

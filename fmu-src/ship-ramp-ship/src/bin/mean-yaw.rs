@@ -11,10 +11,16 @@ use ship_ramp_ship::waves::Sea;
 
 fn main() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
+    let dbs = [
+        HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"),
+        HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json"),
+    ];
     let heading = 45f64.to_radians();
     let amplitudes = [0.05, 0.1, 0.2, 0.4];
-    println!("{:<7} {:>6} {:>14} {:>14} {:>14}", "model", "a [m]", "mean yaw [deg]", "mean sway [m]", "yaw / a^2");
+    println!(
+        "{:<7} {:>6} {:>14} {:>14} {:>14}",
+        "model", "a [m]", "mean yaw [deg]", "mean sway [m]", "yaw / a^2"
+    );
     for hydro in [1, 2] {
         let mut pts = Vec::new();
         for &a in &amplitudes {
@@ -24,8 +30,20 @@ fn main() {
                 station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
                 ..PlantParams::default()
             };
-            let inp = Inputs { amplitude: a, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-            let mut p = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, if hydro == 2 { Some(dbs.clone()) } else { None }).expect("plant");
+            let inp = Inputs {
+                amplitude: a,
+                joints: MINIMUM_SPRINGS,
+                cmd_heading: heading,
+                ..Inputs::default()
+            };
+            let mut p = Plant::with_hydro(
+                params,
+                Sea::Regular,
+                0.94,
+                0.0,
+                if hydro == 2 { Some(dbs.clone()) } else { None },
+            )
+            .expect("plant");
             let (mut yaw, mut sway, mut n) = (0.0, 0.0, 0.0);
             let mut ok = true;
             for i in 0..18000 {
@@ -42,21 +60,46 @@ fn main() {
             }
             let (yaw, sway) = (yaw / n, sway / n);
             let note = if ok { "" } else { "  (diverged)" };
-            println!("{:<7} {a:>6.2} {:>14.5} {sway:>14.5} {:>14.4}{note}", hydro, yaw.to_degrees(), yaw.to_degrees() / (a * a));
+            println!(
+                "{:<7} {a:>6.2} {:>14.5} {sway:>14.5} {:>14.4}{note}",
+                hydro,
+                yaw.to_degrees(),
+                yaw.to_degrees() / (a * a)
+            );
             pts.push((a, yaw.abs()));
         }
-        let (n, sx, sy, sxx, sxy) = pts.iter().fold((0.0, 0.0, 0.0, 0.0, 0.0), |(n, sx, sy, sxx, sxy), &(a, y)| {
-            let (x, y) = (a.ln(), y.ln());
-            (n + 1.0, sx + x, sy + y, sxx + x * x, sxy + x * y)
-        });
-        println!("hydro.model {hydro}: mean yaw ∝ a^{:.2}", (n * sxy - sx * sy) / (n * sxx - sx * sx));
+        let (n, sx, sy, sxx, sxy) =
+            pts.iter().fold((0.0, 0.0, 0.0, 0.0, 0.0), |(n, sx, sy, sxx, sxy), &(a, y)| {
+                let (x, y) = (a.ln(), y.ln());
+                (n + 1.0, sx + x, sy + y, sxx + x * x, sxy + x * y)
+            });
+        println!(
+            "hydro.model {hydro}: mean yaw ∝ a^{:.2}",
+            (n * sxy - sx * sy) / (n * sxx - sx * sx)
+        );
     }
     println!("\nthe free T-Craft (no station keeping), same waves: time to fold");
     for hydro in [1, 2] {
         for &a in &[0.2, 0.386, 0.94] {
-            let params = PlantParams { case: JointCase::PitchRollYaw, initial_heading: heading, ..PlantParams::default() };
-            let inp = Inputs { amplitude: a, joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-            let mut p = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, if hydro == 2 { Some(dbs.clone()) } else { None }).expect("plant");
+            let params = PlantParams {
+                case: JointCase::PitchRollYaw,
+                initial_heading: heading,
+                ..PlantParams::default()
+            };
+            let inp = Inputs {
+                amplitude: a,
+                joints: MINIMUM_SPRINGS,
+                cmd_heading: heading,
+                ..Inputs::default()
+            };
+            let mut p = Plant::with_hydro(
+                params,
+                Sea::Regular,
+                0.94,
+                0.0,
+                if hydro == 2 { Some(dbs.clone()) } else { None },
+            )
+            .expect("plant");
             let mut end = String::from("runs 3600 s");
             let mut yaw_600 = f64::NAN;
             for i in 0..36000 {
@@ -68,7 +111,9 @@ fn main() {
                     yaw_600 = p.report(&inp).vessel_attitude[T_CRAFT][2].to_degrees();
                 }
             }
-            println!("hydro.model {hydro}, a = {a:.3} m: T-Craft yaw {yaw_600:.1} deg at 600 s; {end}");
+            println!(
+                "hydro.model {hydro}, a = {a:.3} m: T-Craft yaw {yaw_600:.1} deg at 600 s; {end}"
+            );
         }
     }
 }

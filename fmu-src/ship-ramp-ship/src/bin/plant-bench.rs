@@ -14,18 +14,36 @@ use std::time::Instant;
 fn cpu() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split(':').nth(1)).map(|m| m.trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
         .unwrap_or_else(|| "unknown".into())
 }
 
 /// Wall time and real-time factor of one hour at a 0.1 s step (or up to a divergence),
 /// the internal steps per step, and whether it ran to the end.
 /// `station` holds the T-Craft on station keeping; `hydro` gives the seakeeping databases.
-fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea, station: bool, hydro: Option<[HydroDb; 2]>) -> (f64, f64, u64, bool) {
+fn run(
+    case: JointCase,
+    joints: [SpringDamper; 2],
+    sea: Sea,
+    station: bool,
+    hydro: Option<[HydroDb; 2]>,
+) -> (f64, f64, u64, bool) {
     let (hour, h) = (3600.0, 0.1);
     let inp = Inputs { joints, ..Inputs::default() };
     let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
-    let mut plant = Plant::with_hydro(PlantParams { case, station_keeping, ..PlantParams::default() }, sea, 0.94, 0.0, hydro).expect("the plant");
+    let mut plant = Plant::with_hydro(
+        PlantParams { case, station_keeping, ..PlantParams::default() },
+        sea,
+        0.94,
+        0.0,
+        hydro,
+    )
+    .expect("the plant");
     let sub = ship_ramp_ship::plant::substeps(h, plant.internal_step(&inp));
     let n = (hour / h) as usize;
     let t0 = Instant::now();
@@ -44,7 +62,10 @@ fn run(case: JointCase, joints: [SpringDamper; 2], sea: Sea, station: bool, hydr
 
 fn main() {
     println!("CPU: {}", cpu());
-    println!("{:<5} {:<9} {:>12} {:>14} {:>12} {:>10}", "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps");
+    println!(
+        "{:<5} {:<9} {:>12} {:>14} {:>12} {:>10}",
+        "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps"
+    );
     // The paper's minimum springs on the free roll and yaw axes (docs/model.md §5), and a
     // stiff roll absorber on PR, whose light ramp rolling alone is the fastest mode there.
     let stiff_roll = [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2];
@@ -66,15 +87,23 @@ fn main() {
         for (name, sea) in seas() {
             let (wall, x, sub, ok) = run(case, joints, sea, false, None);
             let note = if ok { "" } else { "  (diverged)" };
-            println!("{label:<5} {name:<9} {wall:>12.3} {x:>14.0} {:>12.1} {sub:>10}{note}", wall / 36000.0 * 1e6);
+            println!(
+                "{label:<5} {name:<9} {wall:>12.3} {x:>14.0} {:>12.1} {sub:>10}{note}",
+                wall / 36000.0 * 1e6
+            );
             speed.insert((label, name), x);
         }
     }
     // hydro.model = 2: the databases of the default hulls.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    let dbs = [HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"), HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json")];
+    let dbs = [
+        HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"),
+        HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json"),
+    ];
     let mut hydro_ratio = Vec::new();
-    for (label, case) in [("P", JointCase::Pitch), ("PR", JointCase::PitchRoll), ("PRY", JointCase::PitchRollYaw)] {
+    for (label, case) in
+        [("P", JointCase::Pitch), ("PR", JointCase::PitchRoll), ("PRY", JointCase::PitchRollYaw)]
+    {
         let mut joints = MINIMUM_SPRINGS;
         if case == JointCase::PitchRoll {
             // The README's PR runs: roll springs of 1e5 N m/rad.
@@ -83,18 +112,32 @@ fn main() {
         for (name, sea) in seas() {
             let (_, x1, _, ok1) = run(case, joints, sea.clone(), true, None);
             let (wall, x2, sub, ok2) = run(case, joints, sea, true, Some(dbs.clone()));
-            let note = if ok1 && ok2 { String::new() } else { format!("  (diverged: paper {}, database {})", !ok1, !ok2) };
-            println!("{:<5} {name:<9} {wall:>12.3} {x2:>14.0} {:>12.1} {sub:>10}{note}", format!("{label}h2"), wall / 36000.0 * 1e6);
+            let note = if ok1 && ok2 {
+                String::new()
+            } else {
+                format!("  (diverged: paper {}, database {})", !ok1, !ok2)
+            };
+            println!(
+                "{:<5} {name:<9} {wall:>12.3} {x2:>14.0} {:>12.1} {sub:>10}{note}",
+                format!("{label}h2"),
+                wall / 36000.0 * 1e6
+            );
             hydro_ratio.push((label, name, x2 / x1));
         }
     }
     println!("PR* = PR with roll absorbers k = 1e6 N m/rad, c = 1e4 N m s/rad; the others carry the paper's minimum springs");
     println!("ratios (real-time factors; they carry from one machine to another):");
     for label in ["P", "PR", "PRY", "PR*"] {
-        println!("  {label:<4} spectrum / regular = {:.2}", speed[&(label, "spectrum")] / speed[&(label, "regular")]);
+        println!(
+            "  {label:<4} spectrum / regular = {:.2}",
+            speed[&(label, "spectrum")] / speed[&(label, "regular")]
+        );
     }
     for label in ["PR", "PRY", "PR*"] {
-        println!("  {label:<4} / P in regular waves = {:.2}", speed[&(label, "regular")] / speed[&("P", "regular")]);
+        println!(
+            "  {label:<4} / P in regular waves = {:.2}",
+            speed[&(label, "regular")] / speed[&("P", "regular")]
+        );
     }
     println!("Ph2, PRh2, PRYh2 = hydro.model = 2 (database hydrodynamics), T-Craft on station keeping (PR roll springs 1e5)");
     for (label, name, r) in hydro_ratio {

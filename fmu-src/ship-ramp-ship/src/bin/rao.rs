@@ -23,7 +23,11 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let value = |name: &str| args.windows(2).find(|w| w[0] == name).map(|w| w[1].clone());
     let number = |name: &str, default: f64| match value(name) {
-        Some(v) => v.parse::<f64>().ok().filter(|x| x.is_finite()).unwrap_or_else(|| fail(&format!("{name} {v}: not a finite number"))),
+        Some(v) => v
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .unwrap_or_else(|| fail(&format!("{name} {v}: not a finite number"))),
         None => default,
     };
     let case = match number("--case", 3.0) as i64 {
@@ -56,7 +60,8 @@ fn main() {
         ..PlantParams::default()
     };
     let inp = Inputs { joints: MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
-    let plant = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, dbs).unwrap_or_else(|e| fail(&e));
+    let plant =
+        Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, dbs).unwrap_or_else(|e| fail(&e));
     let lin = plant.frequency_model(&inp).unwrap_or_else(|e| fail(&e.to_string()));
     if let Some(sea) = value("--sea") {
         let a = number("--amplitude", 0.94);
@@ -73,12 +78,16 @@ fn main() {
         }
         return;
     }
-    let head: Vec<String> = OUTPUTS.iter().flat_map(|n| [format!("{n}.amplitude"), format!("{n}.phase")]).collect();
+    let head: Vec<String> =
+        OUTPUTS.iter().flat_map(|n| [format!("{n}.amplitude"), format!("{n}.phase")]).collect();
     println!("omega,{}", head.join(","));
     for i in 0..points as usize {
         let w = from + (to - from) * i as f64 / (points - 1.0);
         let h = lin.transfer(w).unwrap_or_else(|e| fail(&e.to_string()));
-        let row: Vec<String> = h.iter().flat_map(|z| [format!("{:.6e}", z.norm()), format!("{:.6}", z.arg())]).collect();
+        let row: Vec<String> = h
+            .iter()
+            .flat_map(|z| [format!("{:.6e}", z.norm()), format!("{:.6}", z.arg())])
+            .collect();
         println!("{w:.6},{}", row.join(","));
     }
 }

@@ -14,7 +14,13 @@ use std::time::Instant;
 
 /// Microseconds per internal step over `span` seconds at h = 1 s (median of 3), and the
 /// plant's work estimate per internal step.
-fn time(case: JointCase, sea: &Sea, loads: WaveLoads, hydro: Option<&[HydroDb; 2]>, span: f64) -> (f64, f64) {
+fn time(
+    case: JointCase,
+    sea: &Sea,
+    loads: WaveLoads,
+    hydro: Option<&[HydroDb; 2]>,
+    span: f64,
+) -> (f64, f64) {
     let inp = Inputs { joints: MINIMUM_SPRINGS, ..Inputs::default() };
     let params = PlantParams {
         case,
@@ -25,7 +31,8 @@ fn time(case: JointCase, sea: &Sea, loads: WaveLoads, hydro: Option<&[HydroDb; 2
     let mut runs = Vec::new();
     let mut work = 0.0;
     for _ in 0..3 {
-        let mut plant = Plant::with_hydro(params, sea.clone(), 0.94, 0.0, hydro.cloned()).expect("the plant");
+        let mut plant =
+            Plant::with_hydro(params, sea.clone(), 0.94, 0.0, hydro.cloned()).expect("the plant");
         work = plant.work_per_substep();
         let (mut sub, t0) = (0u64, Instant::now());
         while plant.t < span {
@@ -45,8 +52,12 @@ type Row<'a> = (&'static str, JointCase, Sea, WaveLoads, Option<&'a [HydroDb; 2]
 
 fn main() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    let read = |f: &str| std::fs::read_to_string(dir.join(f)).expect("a database of the default hulls");
-    let dbs = [HydroDb::parse(&read("sea-base.json")).expect("sea-base.json"), HydroDb::parse(&read("t-craft.json")).expect("t-craft.json")];
+    let read =
+        |f: &str| std::fs::read_to_string(dir.join(f)).expect("a database of the default hulls");
+    let dbs = [
+        HydroDb::parse(&read("sea-base.json")).expect("sea-base.json"),
+        HydroDb::parse(&read("t-craft.json")).expect("t-craft.json"),
+    ];
     // The largest radiation memory a database may have: the default terms repeated (each
     // copy weakened so that the memory's total stays that of the original).
     let big = |f: &str| {

@@ -3,11 +3,16 @@
 
 use crate::hydro::HydroDb;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
-use crate::plant::{Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose, SEA_BASE, T_CRAFT};
+use crate::plant::{
+    Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose, SEA_BASE, T_CRAFT,
+};
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
 use crate::waves::{Saelid, Sea, Spectrum};
-use fmi2_export::{BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar, Values};
+use fmi2_export::{
+    BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar,
+    Values,
+};
 use serde::{Deserialize, Serialize};
 
 mod vars;
@@ -68,7 +73,10 @@ impl ShipRampShip {
     /// The databases of `hydro.model = 2`: the files the parameters name, or the FMU's
     /// own resources (`resources` is the unpacked FMU's resources folder); None for
     /// `hydro.model = 1`.
-    pub fn databases(v: &Values, resources: Option<&std::path::Path>) -> Result<Option<[HydroDb; 2]>, String> {
+    pub fn databases(
+        v: &Values,
+        resources: Option<&std::path::Path>,
+    ) -> Result<Option<[HydroDb; 2]>, String> {
         let x = vars();
         match v.int(x.hydro_model) {
             1 => return Ok(None),
@@ -76,7 +84,10 @@ impl ShipRampShip {
             m => return Err(format!("hydro.model = {m} must be 1 or 2")),
         }
         let load = |vessel: usize| -> Result<HydroDb, String> {
-            let (name, file) = [("hydro.seabase.database", "sea-base.json"), ("hydro.tcraft.database", "t-craft.json")][vessel];
+            let (name, file) = [
+                ("hydro.seabase.database", "sea-base.json"),
+                ("hydro.tcraft.database", "t-craft.json"),
+            ][vessel];
             let given = v.string(x.databases[vessel]);
             let path = if given.is_empty() {
                 let dir = resources.ok_or_else(|| {
@@ -108,24 +119,36 @@ impl ShipRampShip {
     /// Integer and 0 or 1 for a Boolean. `resources` is the unpacked FMU's resources
     /// folder, for the databases of `hydro.model = 2`. For studies that take the plant
     /// outside an FMU (its linear model, say) with the FMU's own parameters.
-    pub fn plant_of(starts: &[(&str, PlantStart)], resources: Option<&std::path::Path>) -> Result<(Plant, Inputs), String> {
+    pub fn plant_of(
+        starts: &[(&str, PlantStart)],
+        resources: Option<&std::path::Path>,
+    ) -> Result<(Plant, Inputs), String> {
         use fmi2_export::{Causality, VarType};
         let info = built();
         let mut v = info.0.defaults.clone();
         for (name, value) in starts {
-            let var = info.0.by_name(name).ok_or_else(|| format!("ShipRampShip has no variable {name}"))?;
+            let var = info
+                .0
+                .by_name(name)
+                .ok_or_else(|| format!("ShipRampShip has no variable {name}"))?;
             if !matches!(var.causality, Causality::Parameter | Causality::Input) {
                 return Err(format!("{name} is not a parameter or an input"));
             }
             match (var.ty, value) {
                 (VarType::String, PlantStart::Text(t)) => v.strings[var.slot] = t.to_string(),
-                (VarType::String, PlantStart::Number(x)) => return Err(format!("{name} is a String, not {x}")),
-                (_, PlantStart::Text(t)) => return Err(format!("{name} needs a number, not \"{t}\"")),
+                (VarType::String, PlantStart::Number(x)) => {
+                    return Err(format!("{name} is a String, not {x}"))
+                }
+                (_, PlantStart::Text(t)) => {
+                    return Err(format!("{name} needs a number, not \"{t}\""))
+                }
                 (ty, PlantStart::Number(x)) => {
                     var.check_range(*x)?;
                     match ty {
                         VarType::Real => v.reals[var.slot] = *x,
-                        VarType::Integer if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => v.ints[var.slot] = *x as i32,
+                        VarType::Integer if x.fract() == 0.0 && x.abs() <= i32::MAX as f64 => {
+                            v.ints[var.slot] = *x as i32
+                        }
                         VarType::Boolean if *x == 0.0 || *x == 1.0 => v.bools[var.slot] = *x == 1.0,
                         _ => return Err(format!("{name} = {x} is not a value of its type")),
                     }
@@ -152,10 +175,27 @@ impl ShipRampShip {
                 2 => true,
                 m => return Err(format!("joint.rollAxis = {m} must be 1 or 2")),
             },
-            t_craft: with_viscous(hull_params(v, &x.hulls[T_CRAFT], density), v, &x.viscous[T_CRAFT]),
-            sea_base: with_viscous(hull_params(v, &x.hulls[SEA_BASE], density), v, &x.viscous[SEA_BASE]),
-            ramp: RampParams { width: v.real(x.ramp_width), mass_per_length: v.real(x.ramp_mpl), thickness: v.real(x.ramp_thickness) },
-            ramp_actuator: Actuator { tau: v.real(x.ramp_tau), max_rate: v.real(x.ramp_rate), min: rmin, max: rmax },
+            t_craft: with_viscous(
+                hull_params(v, &x.hulls[T_CRAFT], density),
+                v,
+                &x.viscous[T_CRAFT],
+            ),
+            sea_base: with_viscous(
+                hull_params(v, &x.hulls[SEA_BASE], density),
+                v,
+                &x.viscous[SEA_BASE],
+            ),
+            ramp: RampParams {
+                width: v.real(x.ramp_width),
+                mass_per_length: v.real(x.ramp_mpl),
+                thickness: v.real(x.ramp_thickness),
+            },
+            ramp_actuator: Actuator {
+                tau: v.real(x.ramp_tau),
+                max_rate: v.real(x.ramp_rate),
+                min: rmin,
+                max: rmax,
+            },
             heading_actuator: Actuator {
                 tau: v.real(x.heading_tau),
                 max_rate: v.real(x.heading_rate),
@@ -201,11 +241,30 @@ impl ShipRampShip {
         let sea = match v.int(x.wave_model) {
             1 => Sea::Regular,
             2 => match v.int(x.saelid_realisation) {
-                1 => Sea::Spectrum(Spectrum::saelid(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.int(x.components) as usize, seed)),
-                2 => Sea::Saelid(Saelid::new(v.real(x.frequency), v.real(x.lambda), v.real(x.sigma), v.real(x.noise_dt), seed, t0)),
+                1 => Sea::Spectrum(Spectrum::saelid(
+                    v.real(x.frequency),
+                    v.real(x.lambda),
+                    v.real(x.sigma),
+                    v.int(x.components) as usize,
+                    seed,
+                )),
+                2 => Sea::Saelid(Saelid::new(
+                    v.real(x.frequency),
+                    v.real(x.lambda),
+                    v.real(x.sigma),
+                    v.real(x.noise_dt),
+                    seed,
+                    t0,
+                )),
                 m => return Err(format!("wave.saelid.realisation = {m} must be 1 or 2")),
             },
-            3 => Sea::Spectrum(Spectrum::jonswap(hs, v.real(x.tp), v.real(x.gamma), v.int(x.components) as usize, seed)),
+            3 => Sea::Spectrum(Spectrum::jonswap(
+                hs,
+                v.real(x.tp),
+                v.real(x.gamma),
+                v.int(x.components) as usize,
+                seed,
+            )),
             m => return Err(format!("wave.model = {m} must be 1, 2 or 3")),
         };
         if hydro.is_none() && v.int(x.hydro_model) == 2 {
@@ -216,7 +275,11 @@ impl ShipRampShip {
 }
 
 /// A hull's parameters with its viscous damping.
-fn with_viscous(h: crate::hull::HullParams, v: &Values, x: &ViscousVars) -> crate::hull::HullParams {
+fn with_viscous(
+    h: crate::hull::HullParams,
+    v: &Values,
+    x: &ViscousVars,
+) -> crate::hull::HullParams {
     crate::hull::HullParams {
         viscous_zeta_heave: v.real(x.zeta_heave),
         viscous_zeta_pitch: v.real(x.zeta_pitch),
@@ -316,7 +379,11 @@ mod tests {
     /// `cargo xtask model-descriptions` regenerates the committed file.
     #[test]
     fn committed_model_description_is_current() {
-        fmi3_export::check_committed(ShipRampShip::info(), concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription")).unwrap();
+        fmi3_export::check_committed(
+            ShipRampShip::info(),
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../../modelDescription"),
+        )
+        .unwrap();
     }
 
     #[test]

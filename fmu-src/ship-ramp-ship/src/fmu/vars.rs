@@ -369,15 +369,46 @@ pub const AXES: [&str; 3] = ["roll", "pitch", "yaw"];
 
 pub fn vessel_out(b: &mut ModelBuilder, v: &str) -> VesselOut {
     VesselOut {
-        heave: b.real(&format!("{v}.heave")).output().unit("m").desc("heave of the centre of gravity about its unloaded rest, up").add(),
-        z: b.real(&format!("{v}.z")).output().unit("m").desc("absolute height of the centre of gravity").add(),
+        heave: b
+            .real(&format!("{v}.heave"))
+            .output()
+            .unit("m")
+            .desc("heave of the centre of gravity about its unloaded rest, up")
+            .add(),
+        z: b.real(&format!("{v}.z"))
+            .output()
+            .unit("m")
+            .desc("absolute height of the centre of gravity")
+            .add(),
         attitude: [
-            b.real(&format!("{v}.roll")).output().unit("rad").desc("roll (ZYX Euler), positive lowers starboard").add(),
-            b.real(&format!("{v}.pitch")).output().unit("rad").desc("pitch (ZYX Euler), positive lowers the bow").add(),
-            b.real(&format!("{v}.yaw")).output().unit("rad").desc("yaw (ZYX Euler), positive turns the bow to port").add(),
+            b.real(&format!("{v}.roll"))
+                .output()
+                .unit("rad")
+                .desc("roll (ZYX Euler), positive lowers starboard")
+                .add(),
+            b.real(&format!("{v}.pitch"))
+                .output()
+                .unit("rad")
+                .desc("pitch (ZYX Euler), positive lowers the bow")
+                .add(),
+            b.real(&format!("{v}.yaw"))
+                .output()
+                .unit("rad")
+                .desc("yaw (ZYX Euler), positive turns the bow to port")
+                .add(),
         ],
-        heave_rate: b.real(&format!("{v}.heaveRate")).output().unit("m/s").desc("vertical velocity of the centre of gravity").add(),
+        heave_rate: b
+            .real(&format!("{v}.heaveRate"))
+            .output()
+            .unit("m/s")
+            .desc("vertical velocity of the centre of gravity")
+            .add(),
         roll_rate: b.real(&format!("{v}.rollRate")).output().unit("rad/s").desc("roll rate").add(),
-        pitch_rate: b.real(&format!("{v}.pitchRate")).output().unit("rad/s").desc("pitch rate").add(),
+        pitch_rate: b
+            .real(&format!("{v}.pitchRate"))
+            .output()
+            .unit("rad/s")
+            .desc("pitch rate")
+            .add(),
     }
 }

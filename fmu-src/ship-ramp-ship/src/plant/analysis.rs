@@ -21,7 +21,9 @@ impl Plant {
             let v = BODY[vessel];
             let r = &rots[v];
             let z = self.bodies[v].p.z - self.z_rest[vessel];
-            e += 0.5 * h.c33 * z * z + 0.5 * h.c55 * r[(2, 0)].powi(2) + 0.5 * h.c44 * r[(2, 1)].powi(2);
+            e += 0.5 * h.c33 * z * z
+                + 0.5 * h.c55 * r[(2, 0)].powi(2)
+                + 0.5 * h.c44 * r[(2, 1)].powi(2);
         }
         e += 0.5 * self.c66 * rots[SB][(1, 0)].powi(2);
         let [(kx, _), (ky, _), (kz, _)] = self.station_keeping_coefficients();
@@ -32,7 +34,14 @@ impl Plant {
         }
         for vessel in [T_CRAFT, SEA_BASE] {
             let v = BODY[vessel];
-            let (s, _, _) = joint(self.params.case, &inp.joints[vessel], &rots[v], &self.bodies[v].w, &rots[RAMP], &self.bodies[RAMP].w);
+            let (s, _, _) = joint(
+                self.params.case,
+                &inp.joints[vessel],
+                &rots[v],
+                &self.bodies[v].w,
+                &rots[RAMP],
+                &self.bodies[RAMP].w,
+            );
             e += s.energy;
         }
         e

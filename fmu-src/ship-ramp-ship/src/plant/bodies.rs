@@ -67,7 +67,10 @@ pub(super) fn pack(parts: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> Vec
 
 /// Body b's (linear, angular) pair of a packed 18-vector.
 pub(super) fn unpack(v: &Vec18, b: usize) -> (Vector3<f64>, Vector3<f64>) {
-    (Vector3::new(v[6 * b], v[6 * b + 1], v[6 * b + 2]), Vector3::new(v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]))
+    (
+        Vector3::new(v[6 * b], v[6 * b + 1], v[6 * b + 2]),
+        Vector3::new(v[6 * b + 3], v[6 * b + 4], v[6 * b + 5]),
+    )
 }
 
 /// The rotation matrices of the three bodies.
@@ -139,7 +142,9 @@ impl Plant {
     /// The inverse of the mass matrix.
     pub(super) fn inv_mass(&self, length: f64) -> InvMass {
         let ms = self.masses(length);
-        let diag = pack(|b| (Vector3::from(ms[b].0).map(|m| 1.0 / m), Vector3::from(ms[b].1).map(|i| 1.0 / i)));
+        let diag = pack(|b| {
+            (Vector3::from(ms[b].0).map(|m| 1.0 / m), Vector3::from(ms[b].1).map(|i| 1.0 / i))
+        });
         let mut full = [None; 3];
         for (vessel, v) in BODY.into_iter().enumerate() {
             full[v] = self.mass6[vessel].map(|(_, inv)| inv);
@@ -148,7 +153,12 @@ impl Plant {
     }
 
     /// A body's momentum (linear, angular) M ν in body axes.
-    pub(super) fn momentum(&self, b: usize, bd: &Body, ms: &[([f64; 3], [f64; 3]); 3]) -> (Vector3<f64>, Vector3<f64>) {
+    pub(super) fn momentum(
+        &self,
+        b: usize,
+        bd: &Body,
+        ms: &[([f64; 3], [f64; 3]); 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         if let Some(vessel) = BODY.iter().position(|&v| v == b) {
             if let Some((m, _)) = &self.mass6[vessel] {
                 let p = m * nu6(bd);

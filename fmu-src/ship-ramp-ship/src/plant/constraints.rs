@@ -52,7 +52,14 @@ impl Constraints {
 impl Plant {
     /// The constraint system at `bodies` for a ramp of `length` [m] changing at `rate`
     /// [m/s] with acceleration `acc` [m/s²].
-    pub(super) fn constraints(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], length: f64, rate: f64, acc: f64) -> Constraints {
+    pub(super) fn constraints(
+        &self,
+        bodies: &[Body; 3],
+        rots: &[Matrix3<f64>; 3],
+        length: f64,
+        rate: f64,
+        acc: f64,
+    ) -> Constraints {
         let mut j = Jac::zeros();
         let mut c = RowVec::zeros();
         let mut vt = RowVec::zeros();
@@ -104,10 +111,13 @@ impl Plant {
         // pitch-roll joint is a Hooke joint: a pin fixed in each body, the two kept normal;
         // with the cross turned, the vessel's x (roll pin) normal to the ramp's y.
         let pairs: &[(Vector3<f64>, Vector3<f64>)] = match self.params.case {
-            JointCase::Pitch => {
-                &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)), (Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 1.0))]
+            JointCase::Pitch => &[
+                (Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0)),
+                (Vector3::new(0.0, 1.0, 0.0), Vector3::new(0.0, 0.0, 1.0)),
+            ],
+            JointCase::PitchRoll if self.params.roll_pin_in_vessel => {
+                &[(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0))]
             }
-            JointCase::PitchRoll if self.params.roll_pin_in_vessel => &[(Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0))],
             JointCase::PitchRoll => &[(Vector3::new(0.0, 1.0, 0.0), Vector3::new(1.0, 0.0, 0.0))],
             JointCase::PitchRollYaw => &[],
         };

@@ -25,16 +25,24 @@ pub enum Divergence {
 impl std::fmt::Display for Divergence {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Divergence::NonFinite { body, t } => write!(f, "the state of the {body} is no longer finite at t = {t:.3} s"),
-            Divergence::Singular { t } => write!(f, "the constraint system became singular at t = {t:.3} s"),
-            Divergence::Constraints { error, t } => write!(f, "the joint constraints fail by {error:.3e} m at t = {t:.3} s"),
+            Divergence::NonFinite { body, t } => {
+                write!(f, "the state of the {body} is no longer finite at t = {t:.3} s")
+            }
+            Divergence::Singular { t } => {
+                write!(f, "the constraint system became singular at t = {t:.3} s")
+            }
+            Divergence::Constraints { error, t } => {
+                write!(f, "the joint constraints fail by {error:.3e} m at t = {t:.3} s")
+            }
             Divergence::Capsize { vessel, t, roll, pitch, limit } => {
                 write!(f, "the {vessel} capsizes at t = {t:.3} s (roll {roll:.1} deg, pitch {pitch:.1} deg, limit {limit:.0} deg)")
             }
             Divergence::FoldOver { vessel, t, roll, pitch, yaw } => {
                 write!(f, "the ramp folds over at the {vessel} joint at t = {t:.3} s (relative roll {roll:.1}, pitch {pitch:.1}, yaw {yaw:.1} deg)")
             }
-            Divergence::Crash { t, gap } => write!(f, "the ships crash at t = {t:.3} s (gap {gap:.2} m)"),
+            Divergence::Crash { t, gap } => {
+                write!(f, "the ships crash at t = {t:.3} s (gap {gap:.2} m)")
+            }
         }
     }
 }
@@ -53,13 +61,17 @@ impl Plant {
                 n += db.states();
             }
             if self.rad.len() != n {
-                return Err(format!("the plant has {} radiation states, its databases need {n}", self.rad.len()));
+                return Err(format!(
+                    "the plant has {} radiation states, its databases need {n}",
+                    self.rad.len()
+                ));
             }
         } else if !self.rad.is_empty() {
             return Err("the plant has radiation states but no hydrodynamic database".into());
         }
         self.check_derived()?;
-        if self.point_acc.is_some_and(|(t, a)| !(t.is_finite() && a.iter().all(|x| x.is_finite()))) {
+        if self.point_acc.is_some_and(|(t, a)| !(t.is_finite() && a.iter().all(|x| x.is_finite())))
+        {
             return Err("the plant's joint-point accelerations are not finite".into());
         }
         let scalars = [self.t, self.length, self.heading, self.length_rate, self.design_amplitude];
@@ -70,8 +82,16 @@ impl Plant {
             crate::waves::Sea::Regular => Ok(()),
             crate::waves::Sea::Saelid(s) => s.check(self.t),
             crate::waves::Sea::Spectrum(s) => {
-                if s.comps.len() > crate::waves::MAX_COMPONENTS || s.comps.iter().any(|c| !(c.0.is_finite() && c.1.is_finite() && c.2.is_finite())) {
-                    Err(format!("the spectrum has {} components (at most {}) or non-finite ones", s.comps.len(), crate::waves::MAX_COMPONENTS))
+                if s.comps.len() > crate::waves::MAX_COMPONENTS
+                    || s.comps
+                        .iter()
+                        .any(|c| !(c.0.is_finite() && c.1.is_finite() && c.2.is_finite()))
+                {
+                    Err(format!(
+                        "the spectrum has {} components (at most {}) or non-finite ones",
+                        s.comps.len(),
+                        crate::waves::MAX_COMPONENTS
+                    ))
                 } else {
                     Ok(())
                 }
@@ -86,7 +106,8 @@ impl Plant {
             return Err(Divergence::NonFinite { body: "radiation states", t });
         }
         for (body, b) in ["Sea Base", "ramp", "T-Craft"].into_iter().zip(&self.bodies) {
-            let ok = b.p.iter().chain(b.u.iter()).chain(b.w.iter()).all(|x| x.is_finite()) && b.q.coords.iter().all(|x| x.is_finite());
+            let ok = b.p.iter().chain(b.u.iter()).chain(b.w.iter()).all(|x| x.is_finite())
+                && b.q.coords.iter().all(|x| x.is_finite());
             if !ok {
                 return Err(Divergence::NonFinite { body, t });
             }
@@ -98,14 +119,26 @@ impl Plant {
         for (vessel, v) in [("Sea Base", SB), ("T-Craft", TC)] {
             let e = euler_zyx(&self.bodies[v].rot());
             if e[0].abs() > lim || e[1].abs() > lim {
-                return Err(Divergence::Capsize { vessel, t, roll: e[0].to_degrees(), pitch: e[1].to_degrees(), limit: lim.to_degrees() });
+                return Err(Divergence::Capsize {
+                    vessel,
+                    t,
+                    roll: e[0].to_degrees(),
+                    pitch: e[1].to_degrees(),
+                    limit: lim.to_degrees(),
+                });
             }
         }
         let rots = rots(&self.bodies);
         for (vessel, v) in [("T-Craft", TC), ("Sea Base", SB)] {
             let e = euler_zyx(&(rots[v].transpose() * rots[RAMP]));
             if e.iter().any(|a| a.abs() > lim.max(tol.fold_angle)) {
-                return Err(Divergence::FoldOver { vessel, t, roll: e[0].to_degrees(), pitch: e[1].to_degrees(), yaw: e[2].to_degrees() });
+                return Err(Divergence::FoldOver {
+                    vessel,
+                    t,
+                    roll: e[0].to_degrees(),
+                    pitch: e[1].to_degrees(),
+                    yaw: e[2].to_degrees(),
+                });
             }
         }
         if self.params.detached {
@@ -113,7 +146,8 @@ impl Plant {
         }
         // The T-Craft's bow must stay astern of the Sea Base's stern, measured along the
         // Sea Base's own x axis (so that a yaw of the whole system is no crash).
-        let bow = self.bodies[TC].p + rots[TC] * nalgebra::Vector3::new(self.tc.p.length / 2.0, 0.0, 0.0);
+        let bow =
+            self.bodies[TC].p + rots[TC] * nalgebra::Vector3::new(self.tc.p.length / 2.0, 0.0, 0.0);
         let gap = -self.sb.p.length / 2.0 - (rots[SB].transpose() * (bow - self.bodies[SB].p)).x;
         if gap < tol.min_gap {
             return Err(Divergence::Crash { t, gap });

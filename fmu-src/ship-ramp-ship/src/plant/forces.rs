@@ -31,9 +31,20 @@ impl Plant {
     /// `params.wave_pose` asks: its current position and yaw, or its rest position (the
     /// Sea Base at the origin, the T-Craft a ramp of `length` astern of it) with yaw 0 or
     /// its current yaw.
-    pub(super) fn load_pose(&self, vessel: usize, bd: &Body, r: &Matrix3<f64>, length: f64, heading: f64) -> Pose {
+    pub(super) fn load_pose(
+        &self,
+        vessel: usize,
+        bd: &Body,
+        r: &Matrix3<f64>,
+        length: f64,
+        heading: f64,
+    ) -> Pose {
         let yaw = r[(1, 0)].atan2(r[(0, 0)]);
-        let rest_x = if vessel == T_CRAFT { -self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0 } else { 0.0 };
+        let rest_x = if vessel == T_CRAFT {
+            -self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0
+        } else {
+            0.0
+        };
         match self.params.wave_pose {
             WavePose::Current => Pose { x: bd.p.x, y: bd.p.y, yaw, heading },
             WavePose::Rest => Pose { x: rest_x, y: 0.0, yaw: 0.0, heading },
@@ -75,7 +86,8 @@ impl Plant {
                 // The database's loads are in body axes: excitation and radiation.
                 let exc = self.database_loads(vessel, db, st, inp, pose);
                 let rad = db.radiation_force(&rad[range]);
-                f[v][0] += rt * Vector3::new(0.0, 0.0, fz) + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
+                f[v][0] += rt * Vector3::new(0.0, 0.0, fz)
+                    + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
                 if params.damping {
                     // Viscous heave on top of radiation (body axes, as the database's loads).
                     f[v][0].z -= hull.damping[2] * bd.u.z;
@@ -98,8 +110,16 @@ impl Plant {
                 f[v][1] -= Vector3::new(d[3] * bd.w.x, d[4] * bd.w.y, d[5] * bd.w.z);
                 let q = &hull.p.quadratic;
                 if q.iter().any(|&x| x != 0.0) {
-                    f[v][0] -= Vector3::new(q[0] * bd.u.x.abs() * bd.u.x, q[1] * bd.u.y.abs() * bd.u.y, q[2] * bd.u.z.abs() * bd.u.z);
-                    f[v][1] -= Vector3::new(q[3] * bd.w.x.abs() * bd.w.x, q[4] * bd.w.y.abs() * bd.w.y, q[5] * bd.w.z.abs() * bd.w.z);
+                    f[v][0] -= Vector3::new(
+                        q[0] * bd.u.x.abs() * bd.u.x,
+                        q[1] * bd.u.y.abs() * bd.u.y,
+                        q[2] * bd.u.z.abs() * bd.u.z,
+                    );
+                    f[v][1] -= Vector3::new(
+                        q[3] * bd.w.x.abs() * bd.w.x,
+                        q[4] * bd.w.y.abs() * bd.w.y,
+                        q[5] * bd.w.z.abs() * bd.w.z,
+                    );
                 }
             }
         }
@@ -118,7 +138,8 @@ impl Plant {
             f[TC][0] += r.transpose() * fw;
             // Yaw: V = ½ k R21², as the Sea Base's yaw spring, and a damper on the world yaw rate.
             let r2 = Vector3::new(r[(1, 0)], r[(1, 1)], r[(1, 2)]);
-            f[TC][1] += -kz * r[(1, 0)] * ex.cross(&r2) - r.transpose() * Vector3::new(0.0, 0.0, cz * (r * bd.w).z);
+            f[TC][1] += -kz * r[(1, 0)] * ex.cross(&r2)
+                - r.transpose() * Vector3::new(0.0, 0.0, cz * (r * bd.w).z);
         }
         if params.ramp_gravity {
             let m = ms[RAMP].0[0];
@@ -143,23 +164,43 @@ impl Plant {
 
     /// Per vessel, the joint's state and its spring–damper torques on the ramp and on the
     /// vessel (body axes).
-    pub(super) fn joint_loads(&self, bodies: &[Body; 3], rots: &[Matrix3<f64>; 3], inp: &Inputs) -> [(JointState, Vector3<f64>, Vector3<f64>); 2] {
+    pub(super) fn joint_loads(
+        &self,
+        bodies: &[Body; 3],
+        rots: &[Matrix3<f64>; 3],
+        inp: &Inputs,
+    ) -> [(JointState, Vector3<f64>, Vector3<f64>); 2] {
         [SEA_BASE, T_CRAFT].map(|vessel| {
             let v = BODY[vessel];
-            joint(self.params.case, &inp.joints[vessel], &rots[v], &bodies[v].w, &rots[RAMP], &bodies[RAMP].w)
+            joint(
+                self.params.case,
+                &inp.joints[vessel],
+                &rots[v],
+                &bodies[v].w,
+                &rots[RAMP],
+                &bodies[RAMP].w,
+            )
         })
     }
 
     /// A database's wave excitation on its hull (force, moment in body axes): per
     /// component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the hull's
     /// centre (see `hydro`).
-    fn database_loads(&self, vessel: usize, db: &crate::hydro::HydroDb, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 6] {
+    fn database_loads(
+        &self,
+        vessel: usize,
+        db: &crate::hydro::HydroDb,
+        st: &Stage,
+        inp: &Inputs,
+        pose: Pose,
+    ) -> [f64; 6] {
         let eval = |field: &crate::waves::Field| {
             let (sb, cb) = pose.heading.sin_cos();
             let beta = pose.heading - pose.yaw;
             let comps = field.components();
             let mut phase = [0.0; crate::waves::MAX_COMPONENTS];
-            let (mut sp, mut cp) = ([0.0; crate::waves::MAX_COMPONENTS], [0.0; crate::waves::MAX_COMPONENTS]);
+            let (mut sp, mut cp) =
+                ([0.0; crate::waves::MAX_COMPONENTS], [0.0; crate::waves::MAX_COMPONENTS]);
             let n = comps.len();
             for (p, q) in phase.iter_mut().zip(comps) {
                 *p = q.k * (pose.x * cb + pose.y * sb);
@@ -171,7 +212,11 @@ impl Plant {
             let mut out = [0.0; 6];
             for (j, q) in comps.iter().enumerate() {
                 let (zr, zi) = (q.c * cp[j] + q.s * sp[j], q.s * cp[j] - q.c * sp[j]);
-                let x = if cached { db.at_heading(&table[j], beta) } else { db.at((G * q.k).sqrt(), beta) };
+                let x = if cached {
+                    db.at_heading(&table[j], beta)
+                } else {
+                    db.at((G * q.k).sqrt(), beta)
+                };
                 for m in 0..6 {
                     out[m] += x[m] * zr - x[6 + m] * zi;
                 }
@@ -186,11 +231,20 @@ impl Plant {
 
     /// The wave loads on one hull: from the step's expansion where the stage has one and
     /// the pose is within its bounds, otherwise evaluated exactly.
-    fn wave_loads(&self, vessel: usize, hull: &crate::hull::Hull, st: &Stage, inp: &Inputs, pose: Pose) -> [f64; 3] {
+    fn wave_loads(
+        &self,
+        vessel: usize,
+        hull: &crate::hull::Hull,
+        st: &Stage,
+        inp: &Inputs,
+        pose: Pose,
+    ) -> [f64; 3] {
         if let Some(loads) = st.expanded.and_then(|i| self.expansion.0.loads(vessel, i, pose)) {
             return loads;
         }
-        let exact = |field: &crate::waves::Field| excitation(hull, field, pose.x, pose.y, pose.yaw, pose.heading);
+        let exact = |field: &crate::waves::Field| {
+            excitation(hull, field, pose.x, pose.y, pose.yaw, pose.heading)
+        };
         match &st.field {
             Some(field) => exact(field),
             None => exact(&self.field(st.t, inp)),
@@ -210,7 +264,10 @@ mod tests {
     /// 0.3 m/s and pitches at 0.02 rad/s, with the given hull parameters.
     fn loads(edit: impl Fn(&mut crate::hull::HullParams)) -> (Plant, [f64; 2]) {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-        let dbs = [HydroDb::load(&dir.join("sea-base.json")).unwrap(), HydroDb::load(&dir.join("t-craft.json")).unwrap()];
+        let dbs = [
+            HydroDb::load(&dir.join("sea-base.json")).unwrap(),
+            HydroDb::load(&dir.join("t-craft.json")).unwrap(),
+        ];
         let mut params = PlantParams::default();
         edit(&mut params.t_craft);
         let mut p = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, Some(dbs)).unwrap();
@@ -243,8 +300,16 @@ mod tests {
             p.bodies[tc].p.x = -p.sb.p.length / 2.0 - p.length - p.tc.p.length / 2.0 + dx;
             p.bodies[tc].p.y = 0.5 * dx;
             p.bodies[tc].q = *nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, yaw);
-            let st =
-                Stage { t: 3.0, split_roll: false, field: None, expanded: None, length: p.length, length_rate: 0.0, length_acc: 0.0, heading: 0.7 };
+            let st = Stage {
+                t: 3.0,
+                split_roll: false,
+                field: None,
+                expanded: None,
+                length: p.length,
+                length_rate: 0.0,
+                length_acc: 0.0,
+                heading: 0.7,
+            };
             let inp = Inputs { amplitude: 1.0, ..Inputs::default() };
             let r = rots(&p.bodies)[tc];
             let pose = p.load_pose(T_CRAFT, &p.bodies[tc], &r, st.length, st.heading);
@@ -257,7 +322,10 @@ mod tests {
         // At the rest pose they do not, whatever the hull's position and yaw.
         assert_eq!(bits(at(WavePose::Rest, 20.0, 0.3)), bits(rest));
         // The rest position keeps the hull's yaw, and only that.
-        assert_eq!(bits(at(WavePose::RestPosition, 20.0, 0.3)), bits(at(WavePose::Current, 0.0, 0.3)));
+        assert_eq!(
+            bits(at(WavePose::RestPosition, 20.0, 0.3)),
+            bits(at(WavePose::Current, 0.0, 0.3))
+        );
         assert_ne!(bits(at(WavePose::RestPosition, 20.0, 0.3)), bits(rest));
     }
 

@@ -61,8 +61,16 @@ pub fn outputs(plant: &Plant, inp: &Inputs) -> [f64; 14] {
 /// [`Linear::criteria_transfer`]: the heights of the Sea Base's and the T-Craft's joint
 /// points \[m\] and the joint angles (roll, pitch, yaw) of the T-Craft's and the Sea
 /// Base's joint \[rad\].
-pub const CRITERIA: [&str; 8] =
-    ["attach.sb.z", "attach.tc.z", "joint.tc.roll", "joint.tc.pitch", "joint.tc.yaw", "joint.sb.roll", "joint.sb.pitch", "joint.sb.yaw"];
+pub const CRITERIA: [&str; 8] = [
+    "attach.sb.z",
+    "attach.tc.z",
+    "joint.tc.roll",
+    "joint.tc.pitch",
+    "joint.tc.yaw",
+    "joint.sb.roll",
+    "joint.sb.pitch",
+    "joint.sb.yaw",
+];
 
 /// Per metre of wave amplitude, the complex amplitudes of [`OUTPUTS`] and of [`CRITERIA`].
 pub type Transfers = (Vec<Complex<f64>>, Vec<Complex<f64>>);
@@ -93,7 +101,13 @@ impl Plant {
     /// The linear model about the current state, with the joints, station keeping and
     /// actuators of `inp` and no waves or fin torque.
     pub fn frequency_model(&self, inp: &Inputs) -> Result<Linear, Divergence> {
-        let still = Inputs { amplitude: 0.0, fin_torque: 0.0, cmd_length: self.length, cmd_heading: self.heading, ..*inp };
+        let still = Inputs {
+            amplitude: 0.0,
+            fin_torque: 0.0,
+            cmd_length: self.length,
+            cmd_heading: self.heading,
+            ..*inp
+        };
         let mut rest = self.clone();
         rest.sea = crate::waves::Sea::Regular;
         let n = BODY_STATES + self.rad.len();
@@ -141,7 +155,9 @@ impl Plant {
             1 => {
                 let mut r = Vector3::zeros();
                 r[k % 3] = h;
-                y[b].q = (UnitQuaternion::new_normalize(y[b].q) * UnitQuaternion::from_scaled_axis(r)).into_inner();
+                y[b].q = (UnitQuaternion::new_normalize(y[b].q)
+                    * UnitQuaternion::from_scaled_axis(r))
+                .into_inner();
             }
             2 => y[b].u[k % 3] += h,
             _ => y[b].w[k % 3] += h,
@@ -150,7 +166,13 @@ impl Plant {
     }
 
     /// The state's rates in the model's coordinates with the sea `field` held.
-    pub(super) fn rates(&self, bodies: &[Body; 3], rad: &[f64], field: &Field, inp: &Inputs) -> Result<DVector<f64>, Divergence> {
+    pub(super) fn rates(
+        &self,
+        bodies: &[Body; 3],
+        rad: &[f64],
+        field: &Field,
+        inp: &Inputs,
+    ) -> Result<DVector<f64>, Divergence> {
         let st = Stage {
             t: self.t,
             split_roll: false,
@@ -296,7 +318,13 @@ pub struct TimeDomain {
 
 /// Runs `plant` for `span` seconds at communication steps `dt` with inputs `inp` and
 /// measures, after `settle` seconds, σ of the outputs and the elevation at each vessel.
-pub fn time_domain(mut plant: Plant, inp: &Inputs, span: f64, settle: f64, dt: f64) -> Result<TimeDomain, Divergence> {
+pub fn time_domain(
+    mut plant: Plant,
+    inp: &Inputs,
+    span: f64,
+    settle: f64,
+    dt: f64,
+) -> Result<TimeDomain, Divergence> {
     let n = (span / dt).round() as usize;
     let skip = (settle / dt).round() as usize;
     let (mut sum, mut sum2) = ([0.0; 14], [0.0; 14]);
@@ -326,7 +354,8 @@ pub fn time_domain(mut plant: Plant, inp: &Inputs, span: f64, settle: f64, dt: f
 pub fn band_variance(x: &[f64], dt: f64, bands: &[f64]) -> Vec<f64> {
     let n = x.len();
     let mean = x.iter().sum::<f64>() / n as f64;
-    let hann: Vec<f64> = (0..n).map(|i| (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2)).collect();
+    let hann: Vec<f64> =
+        (0..n).map(|i| (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2)).collect();
     let power = hann.iter().map(|w| w * w).sum::<f64>() / n as f64;
     let x: Vec<f64> = x.iter().zip(&hann).map(|(v, w)| (v - mean) * w).collect();
     let mean = 0.0;
@@ -375,23 +404,42 @@ pub const BANDS: [f64; 7] = [0.1, 0.3, 0.5, 0.7, 0.9, 1.2, 2.0];
 
 /// Runs `plant` in the sea `comps` (ω, amplitude as the plant sees it) for `span`
 /// seconds (the first `settle` discarded) and compares with its linear model.
-pub fn compare(plant: Plant, inp: &Inputs, comps: &[(f64, f64)], span: f64, settle: f64) -> Result<Comparison, Divergence> {
+pub fn compare(
+    plant: Plant,
+    inp: &Inputs,
+    comps: &[(f64, f64)],
+    span: f64,
+    settle: f64,
+) -> Result<Comparison, Divergence> {
     let lin = plant.frequency_model(inp)?;
     let fd = lin.sigma(comps)?;
     let td = time_domain(plant, inp, span, settle, 0.1)?;
-    let length = |i: usize| OUTPUTS[i].ends_with("heave") || OUTPUTS[i].ends_with("sway") || OUTPUTS[i] == "attach.dz";
-    let largest = |len: bool| (0..14).filter(|&i| length(i) == len).map(|i| fd[i]).fold(0.0, f64::max);
+    let length = |i: usize| {
+        OUTPUTS[i].ends_with("heave") || OUTPUTS[i].ends_with("sway") || OUTPUTS[i] == "attach.dz"
+    };
+    let largest =
+        |len: bool| (0..14).filter(|&i| length(i) == len).map(|i| fd[i]).fold(0.0, f64::max);
     let (big_len, big_ang) = (largest(true), largest(false));
     let outputs = std::array::from_fn(|i| {
         let floor = FLOOR * if length(i) { big_len } else { big_ang };
         (td.sigma[i], fd[i], td.sigma[i].max(fd[i]) > floor)
     });
     let total: f64 = comps.iter().map(|c| c.1 * c.1 / 2.0).sum();
-    let want: Vec<f64> =
-        (0..BANDS.len() - 1).map(|b| comps.iter().filter(|c| c.0 >= BANDS[b] && c.0 < BANDS[b + 1]).map(|c| c.1 * c.1 / 2.0).sum()).collect();
+    let want: Vec<f64> = (0..BANDS.len() - 1)
+        .map(|b| {
+            comps
+                .iter()
+                .filter(|c| c.0 >= BANDS[b] && c.0 < BANDS[b + 1])
+                .map(|c| c.1 * c.1 / 2.0)
+                .sum()
+        })
+        .collect();
     let elevation = [0, 1].map(|v| {
         let got = band_variance(&td.elevation[v], td.dt, &BANDS);
-        got.iter().zip(&want).map(|(g, w)| (if *w > 0.0 { g / w } else { f64::NAN }, *w >= 0.01 * total)).collect()
+        got.iter()
+            .zip(&want)
+            .map(|(g, w)| (if *w > 0.0 { g / w } else { f64::NAN }, *w >= 0.01 * total))
+            .collect()
     });
     Ok(Comparison { outputs, elevation })
 }
@@ -402,7 +450,10 @@ impl Comparison {
         let mut out = Vec::new();
         for (i, &(td, fd, checked)) in self.outputs.iter().enumerate() {
             if checked && !((td / fd - 1.0).abs() <= SIGMA_TOLERANCE) {
-                out.push(format!("{}: σ {td:.4e} in the time domain, {fd:.4e} in the frequency domain", OUTPUTS[i]));
+                out.push(format!(
+                    "{}: σ {td:.4e} in the time domain, {fd:.4e} in the frequency domain",
+                    OUTPUTS[i]
+                ));
             }
         }
         for (v, bands) in self.elevation.iter().enumerate() {
@@ -441,11 +492,20 @@ pub fn compare_in_small_sea(
     let params = super::PlantParams {
         case,
         initial_heading: heading,
-        station_keeping: super::StationKeeping { enabled: true, ..super::StationKeeping::default() },
+        station_keeping: super::StationKeeping {
+            enabled: true,
+            ..super::StationKeeping::default()
+        },
         ..super::PlantParams::default()
     };
-    let inp = Inputs { amplitude: SMALL_SEA, joints: crate::joints::MINIMUM_SPRINGS, cmd_heading: heading, ..Inputs::default() };
+    let inp = Inputs {
+        amplitude: SMALL_SEA,
+        joints: crate::joints::MINIMUM_SPRINGS,
+        cmd_heading: heading,
+        ..Inputs::default()
+    };
     let plant = Plant::with_hydro(params, sea, DESIGN_AMPLITUDE, 0.0, hydro)?;
-    let comps: Vec<(f64, f64)> = spectrum.comps.iter().map(|c| (c.0, c.1 * SMALL_SEA / DESIGN_AMPLITUDE)).collect();
+    let comps: Vec<(f64, f64)> =
+        spectrum.comps.iter().map(|c| (c.0, c.1 * SMALL_SEA / DESIGN_AMPLITUDE)).collect();
     compare(plant, &inp, &comps, 2400.0, 600.0).map_err(|e| e.to_string())
 }

@@ -43,11 +43,15 @@ impl Plant {
         match &self.hydro {
             Some(db) => {
                 let states = (db[0].states() + db[1].states()) as f64;
-                1.0 + WORK_DATABASE + WORK_PER_RADIATION_STATE * states + WORK_PER_COMPONENT_DATABASE * n
+                1.0 + WORK_DATABASE
+                    + WORK_PER_RADIATION_STATE * states
+                    + WORK_PER_COMPONENT_DATABASE * n
             }
             // One regular or Saelid component is the reference's own.
             None if !matches!(self.sea, Sea::Spectrum(_)) => 1.0,
-            None if self.params.wave_loads == WaveLoads::Expanded => 1.0 + WORK_PER_COMPONENT_EXPANDED * n,
+            None if self.params.wave_loads == WaveLoads::Expanded => {
+                1.0 + WORK_PER_COMPONENT_EXPANDED * n
+            }
             None => 1.0 + WORK_PER_COMPONENT_EXACT * n,
         }
     }
@@ -60,10 +64,21 @@ impl Plant {
     /// The sea, ramp length and heading `dt` after the start `t0` of an internal step;
     /// `expanded` is the stage's index in the step's expansion, if it has one.
     pub(super) fn stage(&self, t0: f64, dt: f64, inp: &Inputs, expanded: Option<usize>) -> Stage {
-        let (length, length_rate, length_acc) = self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
-        let (heading, _, _) = self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
+        let (length, length_rate, length_acc) =
+            self.params.ramp_actuator.advance(self.length, inp.cmd_length, dt);
+        let (heading, _, _) =
+            self.params.heading_actuator.advance(self.heading, inp.cmd_heading, dt);
         let field = if expanded.is_some() { None } else { Some(self.field(t0 + dt, inp)) };
-        Stage { t: t0 + dt, split_roll: false, field, expanded, length, length_rate, length_acc, heading }
+        Stage {
+            t: t0 + dt,
+            split_roll: false,
+            field,
+            expanded,
+            length,
+            length_rate,
+            length_acc,
+            heading,
+        }
     }
 
     /// Builds the wave-load expansion of an internal step of `dt` from `t0` where the sea
@@ -79,13 +94,26 @@ impl Plant {
             self.load_pose(vessel, b, &b.rot(), self.length, self.heading)
         };
         let comps = &sp.comps[..sp.comps.len().min(MAX_COMPONENTS)];
-        self.expansion.0.build(comps, scale, t0, dt, [(&self.sb, pose(SEA_BASE)), (&self.tc, pose(T_CRAFT))]);
+        self.expansion.0.build(
+            comps,
+            scale,
+            t0,
+            dt,
+            [(&self.sb, pose(SEA_BASE)), (&self.tc, pose(T_CRAFT))],
+        );
         true
     }
 
     /// The state derivative with the constraint forces from the Schur-complement solve
     /// (J M⁻¹ Jᵀ) λ = γ − J M⁻¹ f; the radiation states' rates go to `drad`.
-    pub(super) fn derivative(&self, bodies: &[Body; 3], rad: &[f64], st: &Stage, inp: &Inputs, drad: &mut [f64]) -> Result<[Deriv; 3], Divergence> {
+    pub(super) fn derivative(
+        &self,
+        bodies: &[Body; 3],
+        rad: &[f64],
+        st: &Stage,
+        inp: &Inputs,
+        drad: &mut [f64],
+    ) -> Result<[Deriv; 3], Divergence> {
         let rots = rots(bodies);
         let (f, _) = self.forces(bodies, rad, &rots, st, inp);
         for (vessel, range, db) in self.radiation() {
@@ -99,7 +127,12 @@ impl Plant {
         let chol = cs.factor(&minv).ok_or(Divergence::Singular { t: self.t })?;
         let lambda = chol.solve(&(cs.gamma - cs.jacobian * a_free));
         let acc = a_free + minv.apply(&(cs.jacobian.transpose() * lambda));
-        let mut d = [Deriv { dp: Vector3::zeros(), dq: Quaternion::identity(), du: Vector3::zeros(), dw: Vector3::zeros() }; 3];
+        let mut d = [Deriv {
+            dp: Vector3::zeros(),
+            dq: Quaternion::identity(),
+            du: Vector3::zeros(),
+            dw: Vector3::zeros(),
+        }; 3];
         for (b, (db, bd)) in d.iter_mut().zip(bodies).enumerate() {
             db.dp = rots[b] * bd.u;
             db.dq = bd.q * Quaternion::new(0.0, bd.w.x, bd.w.y, bd.w.z) * 0.5;
@@ -145,7 +178,10 @@ impl Plant {
         let free = self.params.case.free_axes();
         // The radiation states: ω h ≤ 0.5 on their fastest eigenvalue.
         let rate = self.radiation().map(|(_, _, db)| db.fastest_rate()).fold(0.0, f64::max);
-        let mut h = [if rate > 0.0 { self.params.max_step.min(0.5 / rate) } else { self.params.max_step }, f64::INFINITY];
+        let mut h = [
+            if rate > 0.0 { self.params.max_step.min(0.5 / rate) } else { self.params.max_step },
+            f64::INFINITY,
+        ];
         // The joint points lie on the ramp's x axis, so the ramp rolls alone, but it
         // cannot pitch or yaw without moving a joint point: pitch and yaw springs turn it
         // against the T-Craft's bow (the Sea Base, far heavier, is the pivot), whose
@@ -219,13 +255,17 @@ impl Plant {
             }
             let expanded = self.expand(t0, dt, inp);
             let index = |i: usize| if expanded { Some(i) } else { None };
-            let stage = |tau: f64, i: usize| Stage { split_roll: split, ..self.stage(t0, tau, inp, index(i)) };
+            let stage = |tau: f64, i: usize| Stage {
+                split_roll: split,
+                ..self.stage(t0, tau, inp, index(i))
+            };
             let (s0, s1, s2) = (stage(0.0, 0), stage(dt / 2.0, 1), stage(dt, 2));
             let y = self.bodies;
             // The radiation states ride along (empty with the paper's hydrodynamics).
             let yr = self.rad.clone();
             let mut kr = [(); 4].map(|_| vec![0.0; yr.len()]);
-            let at = |k: &[f64], h: f64| yr.iter().zip(k).map(|(a, b)| a + h * b).collect::<Vec<f64>>();
+            let at =
+                |k: &[f64], h: f64| yr.iter().zip(k).map(|(a, b)| a + h * b).collect::<Vec<f64>>();
             let k1 = self.derivative(&y, &yr, &s0, inp, &mut kr[0])?;
             let r1 = at(&kr[0], dt / 2.0);
             let k2 = self.derivative(&advance(&y, &k1, dt / 2.0), &r1, &s1, inp, &mut kr[1])?;

@@ -33,8 +33,8 @@ mod params;
 pub use bodies::Body;
 pub use divergence::Divergence;
 pub use integrator::{
-    substeps, SUBSTEP_SLACK, WORK_DATABASE, WORK_PER_COMPONENT_DATABASE, WORK_PER_COMPONENT_EXACT, WORK_PER_COMPONENT_EXPANDED,
-    WORK_PER_RADIATION_STATE,
+    substeps, SUBSTEP_SLACK, WORK_DATABASE, WORK_PER_COMPONENT_DATABASE, WORK_PER_COMPONENT_EXACT,
+    WORK_PER_COMPONENT_EXPANDED, WORK_PER_RADIATION_STATE,
 };
 pub use params::{Fins, Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose};
 
@@ -159,13 +159,21 @@ type Mass6 = [Option<(Matrix6<f64>, Matrix6<f64>)>; 2];
 
 /// The two hulls from their parameters, with the databases' added mass and damping where
 /// there are databases, and the vessels' full mass matrices.
-fn hulls(params: &PlantParams, hydro: Option<&[HydroDb; 2]>) -> Result<(Hull, Hull, Mass6), String> {
+fn hulls(
+    params: &PlantParams,
+    hydro: Option<&[HydroDb; 2]>,
+) -> Result<(Hull, Hull, Mass6), String> {
     let mut sb = Hull::new(params.sea_base);
     let mut tc = Hull::new(params.t_craft);
     let mut mass6 = [None; 2];
     if let Some(dbs) = hydro {
-        for (vessel, (hull, db)) in [(&mut sb, &dbs[SEA_BASE]), (&mut tc, &dbs[T_CRAFT])].into_iter().enumerate() {
-            mass6[vessel] = Some(hull.use_database(db).map_err(|e| format!("{}: {e}", ["Sea Base", "T-Craft"][vessel]))?);
+        for (vessel, (hull, db)) in
+            [(&mut sb, &dbs[SEA_BASE]), (&mut tc, &dbs[T_CRAFT])].into_iter().enumerate()
+        {
+            mass6[vessel] = Some(
+                hull.use_database(db)
+                    .map_err(|e| format!("{}: {e}", ["Sea Base", "T-Craft"][vessel]))?,
+            );
         }
     }
     Ok((sb, tc, mass6))
@@ -175,12 +183,19 @@ impl Plant {
     /// The plant at rest at time t0 (vessels sunk and trimmed statically by the ramp's
     /// weight, ramp between its joint points).
     pub fn new(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64) -> Self {
-        Self::with_hydro(params, sea, design_amplitude, t0, None).expect("the paper's hydrodynamics cannot fail")
+        Self::with_hydro(params, sea, design_amplitude, t0, None)
+            .expect("the paper's hydrodynamics cannot fail")
     }
 
     /// The plant at rest with the seakeeping hydrodynamics of `hydro` (per vessel), or the
     /// paper's where None. Refuses a database that is not of the hull it is given for.
-    pub fn with_hydro(params: PlantParams, sea: Sea, design_amplitude: f64, t0: f64, hydro: Option<[HydroDb; 2]>) -> Result<Self, String> {
+    pub fn with_hydro(
+        params: PlantParams,
+        sea: Sea,
+        design_amplitude: f64,
+        t0: f64,
+        hydro: Option<[HydroDb; 2]>,
+    ) -> Result<Self, String> {
         let (sb, tc, mass6) = hulls(&params, hydro.as_ref())?;
         let states = hydro.iter().flatten().map(HydroDb::states).sum();
         let it = sb.inertia_total();
@@ -237,13 +252,17 @@ impl Plant {
     pub(super) fn check_derived(&self) -> Result<(), String> {
         let (sb, tc, mass6) = hulls(&self.params, self.hydro.as_deref())?;
         if sb != self.sb || tc != self.tc || mass6 != self.mass6 {
-            return Err("the restored hulls or mass matrices do not follow from their parameters".into());
+            return Err(
+                "the restored hulls or mass matrices do not follow from their parameters".into()
+            );
         }
         Ok(())
     }
 
     /// Per vessel, the range of its radiation states in `rad` and its database.
-    pub(super) fn radiation(&self) -> impl Iterator<Item = (usize, std::ops::Range<usize>, &HydroDb)> {
+    pub(super) fn radiation(
+        &self,
+    ) -> impl Iterator<Item = (usize, std::ops::Range<usize>, &HydroDb)> {
         let mut start = 0;
         self.hydro.iter().flat_map(|dbs| dbs.iter().enumerate()).map(move |(vessel, db)| {
             let r = start..start + db.states();
@@ -290,14 +309,17 @@ impl Plant {
     /// stage `st` (NaN, which no output passes, should the constraint solve fail).
     fn point_accelerations(&self, st: &Stage, inp: &Inputs) -> [f64; 2] {
         let mut drad = vec![0.0; self.rad.len()];
-        let Ok(d) = self.derivative(&self.bodies, &self.rad, st, inp, &mut drad) else { return [f64::NAN; 2] };
+        let Ok(d) = self.derivative(&self.bodies, &self.rad, st, inp, &mut drad) else {
+            return [f64::NAN; 2];
+        };
         let rots = bodies::rots(&self.bodies);
         let points = [self.s_sb, self.s_tc];
         let mut out = [0.0; 2];
         for (i, v) in BODY.into_iter().enumerate() {
             let (b, s) = (&self.bodies[v], points[i]);
             // d/dt of R (u + ω × s): R (u̇ + ω̇ × s + ω × (u + ω × s)), u and ω in body axes.
-            out[i] = (rots[v] * (d[v].du + d[v].dw.cross(&s) + b.w.cross(&(b.u + b.w.cross(&s))))).z;
+            out[i] =
+                (rots[v] * (d[v].du + d[v].dw.cross(&s) + b.w.cross(&(b.u + b.w.cross(&s))))).z;
         }
         out
     }
@@ -317,7 +339,13 @@ impl Plant {
             }
         };
         let js = self.joint_loads(&self.bodies, &rots, inp).map(|j| j.0);
-        let mut r = Report { ramp_attitude: euler_zyx(&rots[RAMP]), joints: js, length: self.length, heading: self.heading, ..Report::default() };
+        let mut r = Report {
+            ramp_attitude: euler_zyx(&rots[RAMP]),
+            joints: js,
+            length: self.length,
+            heading: self.heading,
+            ..Report::default()
+        };
         let points = [self.s_sb, self.s_tc];
         let mut dz_rate = 0.0;
         // The joint points' accelerations: those the last step left for this time, or

@@ -90,7 +90,13 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Tolerances { projection_residual: 1e-13, projection_iterations: 5, constraint_limit: 1e-6, fold_angle: 80f64.to_radians(), min_gap: 0.5 }
+        Tolerances {
+            projection_residual: 1e-13,
+            projection_iterations: 5,
+            constraint_limit: 1e-6,
+            fold_angle: 80f64.to_radians(),
+            min_gap: 0.5,
+        }
     }
 }
 
@@ -161,7 +167,13 @@ pub struct Fins {
 
 impl Default for Fins {
     fn default() -> Self {
-        Fins { flow_speed: 10.0, area: 58.25, lever: 20.0, lift_slope: 2.0 * std::f64::consts::PI, stall_angle: 15f64.to_radians() }
+        Fins {
+            flow_speed: 10.0,
+            area: 58.25,
+            lever: 20.0,
+            lift_slope: 2.0 * std::f64::consts::PI,
+            stall_angle: 15f64.to_radians(),
+        }
     }
 }
 
@@ -193,7 +205,12 @@ impl Default for PlantParams {
             t_craft: HullParams::t_craft(),
             ramp: RampParams::default(),
             ramp_actuator: Actuator { tau: 5.0, max_rate: 0.5, min: 2.0, max: 30.0 },
-            heading_actuator: Actuator { tau: 20.0, max_rate: 0.5f64.to_radians(), min: -std::f64::consts::PI, max: std::f64::consts::PI },
+            heading_actuator: Actuator {
+                tau: 20.0,
+                max_rate: 0.5f64.to_radians(),
+                min: -std::f64::consts::PI,
+                max: std::f64::consts::PI,
+            },
             initial_length: 5.0,
             initial_heading: 45f64.to_radians(),
             sb_yaw_period: 300.0,

@@ -19,12 +19,23 @@ fn main() -> anyhow::Result<()> {
 
     // Two instances in a ring, so every step sets an input and reads an output of each.
     let instance = |name: &str| InstanceSpec { name: name.into(), fmu: 0, start: vec![] };
-    let experiment = ExperimentSpec { start: 0.0, stop, step: h, algorithm: Algorithm::Jacobi, order: vec![] };
+    let experiment =
+        ExperimentSpec { start: 0.0, stop, step: h, algorithm: Algorithm::Jacobi, order: vec![] };
     let ring = SystemSpec {
         instances: vec![instance("a"), instance("b")],
         connections: vec![
-            Connection { from: ("a".into(), "y".into()), to: ("b".into(), "u".into()), factor: 1.0, offset: 0.5 },
-            Connection { from: ("b".into(), "y".into()), to: ("a".into(), "u".into()), factor: 0.5, offset: 0.0 },
+            Connection {
+                from: ("a".into(), "y".into()),
+                to: ("b".into(), "u".into()),
+                factor: 1.0,
+                offset: 0.5,
+            },
+            Connection {
+                from: ("b".into(), "y".into()),
+                to: ("a".into(), "u".into()),
+                factor: 0.5,
+                offset: 0.0,
+            },
         ],
         record: vec!["a.y".into()],
         experiment: experiment.clone(),
@@ -50,7 +61,8 @@ fn main() -> anyhow::Result<()> {
         };
         let plan = Plan::new(&fmus, &single)?;
         let header: Vec<String> = plan.record.iter().map(|r| r.1.clone()).collect();
-        let out_path = std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
+        let out_path =
+            std::env::temp_dir().join(format!("master-bench-{}.csv", std::process::id()));
         let mut out = CsvWriter::create(Some(&out_path), &header)?;
         let t0 = Instant::now();
         let s = Simulation::new(&fmus, &plan, false)?.run(&mut [&mut out])?;
@@ -61,7 +73,10 @@ fn main() -> anyhow::Result<()> {
     };
     let (sim_s, n, _) = simulate(&owned, "Trivial")?;
     println!("master overhead (two instances, Jacobi exchange, no recording): {ring_us:.3} us per FMU per step");
-    println!("rampsim simulate, {n} steps with CSV recording: {sim_s:.3} s ({:.3} us per step)", sim_s / n as f64 * 1e6);
+    println!(
+        "rampsim simulate, {n} steps with CSV recording: {sim_s:.3} s ({:.3} us per step)",
+        sim_s / n as f64 * 1e6
+    );
     println!("RAMPSIM_SIMULATE_SECONDS={sim_s}");
     if let Some(es) = std::env::args().nth(3) {
         let es = Fmu::load(std::path::Path::new(&es))?;
@@ -83,10 +98,17 @@ fn main() -> anyhow::Result<()> {
             })
             .collect::<Result<_, _>>()?;
         t.sort_by(f64::total_cmp);
-        println!("modelDescription.xml of {n} variables ({} MB): parsed in {:.3} s (median of 3)", text.len() / 1_000_000, t[1]);
+        println!(
+            "modelDescription.xml of {n} variables ({} MB): parsed in {:.3} s (median of 3)",
+            text.len() / 1_000_000,
+            t[1]
+        );
         per.push(t[1] / n as f64);
     }
-    println!("parse time per variable, 100 000 / 10 000 variables: {:.2} (1 is linear)", per[1] / per[0]);
+    println!(
+        "parse time per variable, 100 000 / 10 000 variables: {:.2} (1 is linear)",
+        per[1] / per[0]
+    );
     // An .ssd with a nested system and n connections inside it (each keeps its line for
     // messages): 16 000 against 2 000, median of 3 (it was quadratic: 4 000 took 0.63 s).
     let dir = tempfile::tempdir()?;
@@ -111,7 +133,8 @@ fn main() -> anyhow::Result<()> {
 
 /// An .ssd whose nested system "sub" holds `n` connections from its connector to b.u.
 fn nested_ssd(n: usize) -> String {
-    let conns = "<ssd:Connection startConnector=\"in\" endElement=\"b\" endConnector=\"u\"/>\n".repeat(n);
+    let conns =
+        "<ssd:Connection startConnector=\"in\" endElement=\"b\" endConnector=\"u\"/>\n".repeat(n);
     format!(
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" name="s" version="1.0">

@@ -202,7 +202,10 @@ fn readers(root: &Path) -> Vec<Reader> {
         Reader {
             name: "system-toml",
             file: "system.toml",
-            seeds: vec![seed(root, "harness/systems/plant-es.toml"), seed(root, "harness/systems/plant-fins.toml")],
+            seeds: vec![
+                seed(root, "harness/systems/plant-es.toml"),
+                seed(root, "harness/systems/plant-fins.toml"),
+            ],
             read: |p, _| {
                 let _ = cosim::system::load_system(p, &cosim::system::Overrides::default());
             },
@@ -210,7 +213,10 @@ fn readers(root: &Path) -> Vec<Reader> {
         Reader {
             name: "study",
             file: "study.toml",
-            seeds: vec![seed(root, "studies/smoke.toml"), seed(root, "studies/operability-north-atlantic.toml")],
+            seeds: vec![
+                seed(root, "studies/smoke.toml"),
+                seed(root, "studies/operability-north-atlantic.toml"),
+            ],
             read: |p, _| {
                 let _ = cosim_study::Study::read(p);
             },
@@ -218,7 +224,10 @@ fn readers(root: &Path) -> Vec<Reader> {
         Reader {
             name: "csv",
             file: "table.csv",
-            seeds: vec![b"time,u,k\n0,1,2\n0.5,1.5,2\n1,2,2\n".to_vec(), seed(root, "studies/north-atlantic-sea-states.csv")],
+            seeds: vec![
+                b"time,u,k\n0,1,2\n0.5,1.5,2\n1,2,2\n".to_vec(),
+                seed(root, "studies/north-atlantic-sea-states.csv"),
+            ],
             read: |p, _| {
                 let _ = cosim::csv::InputTable::read(p);
                 let _ = cosim::csv::NumberTable::read(p);
@@ -232,7 +241,11 @@ fn main() {
     let inputs: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20_000);
     let seed: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(1);
     let budget = Duration::from_secs_f64(args.get(2).and_then(|a| a.parse().ok()).unwrap_or(600.0));
-    let root: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    let root: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
     let dir = match tempfile::Builder::new().prefix("rampsim-parser-fuzz-").tempdir() {
         Ok(d) => d,
         Err(e) => {
@@ -247,7 +260,10 @@ fn main() {
         return;
     }
     let mut problems = 0;
-    println!("{:<18} {:>8} {:>8} {:>12} {:>12} {:>14}", "reader", "inputs", "crashes", "slowest ms", "its bytes", "ns/byte vs seed");
+    println!(
+        "{:<18} {:>8} {:>8} {:>12} {:>12} {:>14}",
+        "reader", "inputs", "crashes", "slowest ms", "its bytes", "ns/byte vs seed"
+    );
     for r in readers(&root) {
         let seeds: Vec<&Vec<u8>> = r.seeds.iter().filter(|s| !s.is_empty()).collect();
         if seeds.is_empty() {
@@ -270,7 +286,8 @@ fn main() {
         // Below the smallest seed's size a reader's fixed cost dominates: such an input is
         // compared by its whole time with the slowest seed's, not per byte.
         let smallest = seeds.iter().map(|s| s.len()).min().unwrap_or(1);
-        let (mut n, mut crashes, mut slowest, mut slowest_len, mut worst_ratio) = (0usize, 0usize, 0.0f64, 0usize, 0.0f64);
+        let (mut n, mut crashes, mut slowest, mut slowest_len, mut worst_ratio) =
+            (0usize, 0usize, 0.0f64, 0usize, 0.0f64);
         let t0 = Instant::now();
         while n < inputs && t0.elapsed() < budget {
             let pick = rng.below(seeds.len());
@@ -327,7 +344,12 @@ fn main() {
         // Super-linear: an input at least 5 ms long whose time per byte is 10 times the
         // seeds' (repeated ranges make inputs up to ~400 times larger).
         let suspect = worst_ratio > 10.0;
-        println!("{:<18} {n:>8} {crashes:>8} {:>12.2} {slowest_len:>12} {:>14.1}", r.name, slowest * 1e3, worst_ratio);
+        println!(
+            "{:<18} {n:>8} {crashes:>8} {:>12.2} {slowest_len:>12} {:>14.1}",
+            r.name,
+            slowest * 1e3,
+            worst_ratio
+        );
         if crashes > 0 || suspect {
             problems += 1;
         }
@@ -343,7 +365,9 @@ fn main() {
 /// suspect from a busy machine shows its true ratio here.
 fn retime(root: &Path, tmp: &Path) {
     let kept = root.join("target/parser-fuzz");
-    let files: Vec<PathBuf> = std::fs::read_dir(&kept).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+    let files: Vec<PathBuf> = std::fs::read_dir(&kept)
+        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default();
     let best = |r: &Reader, path: &Path, bytes: &[u8]| -> f64 {
         let _ = std::fs::write(path, bytes);
         (0..5)
@@ -357,13 +381,29 @@ fn retime(root: &Path, tmp: &Path) {
     let mut worst = 0.0f64;
     for r in readers(root) {
         let path = tmp.join(r.file);
-        let seed_rate = r.seeds.iter().filter(|s| !s.is_empty()).map(|s| best(&r, &path, s) / s.len() as f64).fold(0.0, f64::max);
-        for f in files.iter().filter(|f| f.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(&format!("slow-{}-", r.name)))) {
+        let seed_rate = r
+            .seeds
+            .iter()
+            .filter(|s| !s.is_empty())
+            .map(|s| best(&r, &path, s) / s.len() as f64)
+            .fold(0.0, f64::max);
+        for f in files.iter().filter(|f| {
+            f.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(&format!("slow-{}-", r.name)))
+        }) {
             let Ok(bytes) = std::fs::read(f) else { continue };
             let t = best(&r, &path, &bytes);
             let ratio = t / bytes.len().max(1) as f64 / seed_rate.max(1e-12);
             worst = worst.max(ratio);
-            println!("{:<18} {:>10} bytes {:>10.2} ms {:>8.1}x the seeds' time per byte  {}", r.name, bytes.len(), t * 1e3, ratio, f.display());
+            println!(
+                "{:<18} {:>10} bytes {:>10.2} ms {:>8.1}x the seeds' time per byte  {}",
+                r.name,
+                bytes.len(),
+                t * 1e3,
+                ratio,
+                f.display()
+            );
         }
     }
     println!("parser-fuzz: worst ratio on a second timing {worst:.1}");

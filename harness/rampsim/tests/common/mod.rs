@@ -33,7 +33,10 @@ pub fn tmp(name: &str) -> PathBuf {
 
 /// Standard output and standard error as text.
 pub fn text(o: &std::process::Output) -> (String, String) {
-    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
 }
 
 pub fn stderr(o: &std::process::Output) -> String {
@@ -70,4 +73,11 @@ pub fn fmu_entries() -> Vec<(String, Vec<u8>)> {
 
 /// Start values under which the plant folds over within 20 s (PR, the joints' cross turned,
 /// a = 0.3 m): a run that fails mid-way.
-pub const FOLD_OVER: [&str; 6] = ["--start-value", "jointCase=2", "--start-value", "joint.rollAxis=2", "--start-value", "wave.amplitude=0.3"];
+pub const FOLD_OVER: [&str; 6] = [
+    "--start-value",
+    "jointCase=2",
+    "--start-value",
+    "joint.rollAxis=2",
+    "--start-value",
+    "wave.amplitude=0.3",
+];
