@@ -1,4 +1,4 @@
-//! The FMI 2.0 model-description schema's enumerations (FMI 2.0.4 §2.2.7), with their
+//! The model-description schemas' enumerations (FMI 2.0.4 §2.2.7, FMI 3.0 §2.4.7), with their
 //! standard spellings: one definition for the exporter that writes modelDescription.xml,
 //! the importer that reads it and the tools that print it.
 
@@ -40,6 +40,41 @@ schema_enum! {
         Output = "output",
         Local = "local",
         Independent = "independent",
+    }
+}
+
+schema_enum! {
+    /// `causality` of an FMI 3.0 variable (`fmi3Variable.xsd`'s order): FMI 2.0's and the
+    /// structural parameter.
+    Causality3 {
+        Parameter = "parameter",
+        CalculatedParameter = "calculatedParameter",
+        StructuralParameter = "structuralParameter",
+        Input = "input",
+        Output = "output",
+        Local = "local",
+        Independent = "independent",
+    }
+}
+
+schema_enum! {
+    /// The variable elements of FMI 3.0 (`fmi3Variable.xsd`).
+    Element3 {
+        Float32 = "Float32",
+        Float64 = "Float64",
+        Int8 = "Int8",
+        UInt8 = "UInt8",
+        Int16 = "Int16",
+        UInt16 = "UInt16",
+        Int32 = "Int32",
+        UInt32 = "UInt32",
+        Int64 = "Int64",
+        UInt64 = "UInt64",
+        Boolean = "Boolean",
+        String = "String",
+        Binary = "Binary",
+        Enumeration = "Enumeration",
+        Clock = "Clock",
     }
 }
 

@@ -1,12 +1,15 @@
 //! The FMI 3.0 modelDescription.xml of a model, written from the same variable table as
 //! its FMI 2.0 one (`fmi2_export::xml`): the same variables, value references, units,
 //! start values and ranges, in FMI 3.0's elements, with the independent variable FMI 3.0
-//! asks for and the GUID as the instantiation token.
+//! asks for and the GUID as the instantiation token, as `fmi_schema::fmi3`'s type, which
+//! writes the text.
 
 use fmi2_export::vars::{Causality, Initial, ModelInfo, Start, VarType, FILE_TYPE, LOG_CATEGORIES};
 use fmi2_export::xml::unit_exponents;
-use fmi_schema::{escape as esc, number as num};
-use std::fmt::Write;
+use fmi_schema::fmi3::{self, Bounds, SimpleType, Values, Variable};
+use fmi_schema::{
+    BaseUnit, Category, DefaultExperiment, DisplayUnit, Element3, Unit, UnitDefinitions,
+};
 
 /// The value reference of `time`, the independent variable: one FMI 2.0 has no variable
 /// for, so it lies outside the table's references.
@@ -14,178 +17,170 @@ pub const TIME_VR: u32 = 1_000_000_000;
 
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
-/// The text of `info`'s FMI 3.0 model description.
-pub fn model_description(info: &ModelInfo) -> String {
-    let mut x = String::new();
-    let w = &mut x;
-    let _ = writeln!(w, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-    let _ = writeln!(
-        w,
-        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{}\" description=\"{}\" generationTool=\"ramp-craft \
-         fmi3-export {}\" generationDateAndTime=\"{}\" variableNamingConvention=\"structured\">",
-        esc(info.model_identifier),
-        esc(&info.guid),
-        esc(info.description),
-        env!("CARGO_PKG_VERSION"),
-        esc(info.generation_date)
-    );
-    let _ = writeln!(
-        w,
-        "  <CoSimulation modelIdentifier=\"{}\" canHandleVariableCommunicationStepSize=\"true\" canGetAndSetFMUState=\"true\" \
-         canSerializeFMUState=\"true\" hasEventMode=\"false\" providesIntermediateUpdate=\"false\" \
-         canReturnEarlyAfterIntermediateUpdate=\"false\"/>",
-        esc(info.model_identifier)
-    );
-    // The units the variables name, in their order of first use, each with its SI base
-    // units and, for angles, degrees as the display unit.
-    let mut units: Vec<&str> = Vec::new();
-    // `time`'s second first among them.
+/// The units the variables name, in their order of first use (`time`'s second first),
+/// each with its SI base units and, for angles, degrees as the display unit.
+fn units(info: &ModelInfo) -> UnitDefinitions {
+    let mut names: Vec<&str> = Vec::new();
     for u in std::iter::once("s").chain(info.variables.iter().filter_map(|v| v.unit)) {
-        if !units.contains(&u) {
-            units.push(u);
+        if !names.contains(&u) {
+            names.push(u);
         }
     }
-    if !units.is_empty() {
-        let _ = writeln!(w, "  <UnitDefinitions>");
-        for u in &units {
-            let _ = write!(w, "    <Unit name=\"{}\">", esc(u));
-            if let Some(e) = unit_exponents(u).filter(|e| *e != [0; 4]) {
-                let _ = write!(w, "<BaseUnit");
+    let units = names
+        .iter()
+        .map(|u| {
+            let base_unit = unit_exponents(u).filter(|e| *e != [0; 4]).map(|e| {
+                let mut b = BaseUnit::default();
                 for (name, k) in ["kg", "m", "s", "rad"].iter().zip(e) {
-                    if k != 0 {
-                        let _ = write!(w, " {name}=\"{k}\"");
-                    }
+                    let at = BaseUnit::NAMES.iter().position(|n| n == name).unwrap_or(0);
+                    b.exponents[at] = k;
                 }
-                let _ = write!(w, "/>");
-            }
+                b
+            });
             let display = match *u {
                 "rad" => Some("deg"),
                 "rad/s" => Some("deg/s"),
                 _ => None,
             };
-            if let Some(d) = display {
-                let _ = write!(w, "<DisplayUnit name=\"{d}\" factor=\"{}\"/>", num(DEG_PER_RAD));
-            }
-            let _ = writeln!(w, "</Unit>");
-        }
-        let _ = writeln!(w, "  </UnitDefinitions>");
+            let display_units = display
+                .map(|d| DisplayUnit { name: d.into(), factor: Some(DEG_PER_RAD), offset: None })
+                .into_iter()
+                .collect();
+            Unit { name: u.to_string(), base_unit, display_units }
+        })
+        .collect();
+    UnitDefinitions { units }
+}
+
+/// A variable of the table in FMI 3.0's element for its type.
+fn variable(v: &fmi2_export::vars::Variable) -> Variable {
+    let (element, values) = match v.ty {
+        VarType::Real => (
+            Element3::Float64,
+            Values::Float {
+                min: v.min,
+                max: v.max,
+                unit: v.unit.map(str::to_string),
+                display_unit: v.display_unit.map(str::to_string),
+                start: match v.start {
+                    Some(Start::Real(x)) => vec![x],
+                    _ => vec![],
+                },
+            },
+        ),
+        VarType::Integer => (
+            Element3::Int32,
+            Values::Int {
+                min: v.min.map(|x| x as i64 as i128),
+                max: v.max.map(|x| x as i64 as i128),
+                start: match v.start {
+                    Some(Start::Integer(x)) => vec![x.into()],
+                    _ => vec![],
+                },
+            },
+        ),
+        VarType::Boolean => (
+            Element3::Boolean,
+            Values::Boolean {
+                start: match v.start {
+                    Some(Start::Boolean(x)) => Some(x.to_string()),
+                    _ => None,
+                },
+            },
+        ),
+        VarType::String => (
+            Element3::String,
+            Values::String {
+                start: match &v.start {
+                    Some(Start::String(s)) => vec![s.to_string()],
+                    _ => vec![],
+                },
+            },
+        ),
+    };
+    Variable {
+        description: (!v.description.is_empty()).then(|| v.description.to_string()),
+        causality: fmi3::Causality::parse(v.causality.as_str()),
+        variability: Some(v.variability),
+        declared_type: v.declared_type.map(str::to_string),
+        initial: v
+            .initial
+            .filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent)),
+        values,
+        ..Variable::new(element, &v.name, v.vr)
     }
+}
+
+/// `info`'s FMI 3.0 model description: the table's variables after the independent
+/// `time`, the GUID as the instantiation token.
+pub fn description(info: &ModelInfo) -> fmi3::ModelDescription {
+    let mut md = fmi3::ModelDescription::new(info.model_identifier, &info.guid);
+    md.description = Some(info.description.to_string());
+    md.generation_tool = Some(format!("ramp-craft fmi3-export {}", env!("CARGO_PKG_VERSION")));
+    md.generation_date_and_time = Some(info.generation_date.to_string());
+    md.variable_naming_convention = Some("structured".into());
+    md.co_simulation = Some(fmi3::CoSimulation {
+        model_identifier: info.model_identifier.into(),
+        can_handle_variable_communication_step_size: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        ..Default::default()
+    });
+    md.unit_definitions = Some(units(info));
     if info.variables.iter().any(|v| v.declared_type == Some(FILE_TYPE)) {
-        let _ = writeln!(
-            w,
-            "  <TypeDefinitions>\n    <StringType name=\"{FILE_TYPE}\" description=\"a path to a file; a master resolves a relative path against \
-             the file that gives the value\"/>\n  </TypeDefinitions>"
-        );
+        md.type_definitions = Some(vec![SimpleType {
+            element: "StringType".into(),
+            name: FILE_TYPE.into(),
+            description: Some(
+                "a path to a file; a master resolves a relative path against the file that \
+                 gives the value"
+                    .into(),
+            ),
+            bounds: Bounds::None,
+        }]);
     }
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in LOG_CATEGORIES {
-        let _ = writeln!(
-            w,
-            "    <Category name=\"{}\" description=\"{}\"/>",
-            esc(c.name),
-            esc(&c.description.replace("fmi2", "fmi3"))
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    if let Some(d) = info.default_experiment {
-        let _ = writeln!(
-            w,
-            "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>",
-            num(d.start),
-            num(d.stop),
-            num(d.step)
-        );
-    }
-    let _ = writeln!(w, "  <ModelVariables>");
-    let _ = writeln!(
-        w,
-        "    <Float64 name=\"time\" valueReference=\"{TIME_VR}\" description=\"Simulation time\" causality=\"independent\" \
-         variability=\"continuous\" unit=\"s\"/>"
+    md.log_categories = Some(
+        LOG_CATEGORIES
+            .iter()
+            .map(|c| Category {
+                name: c.name.into(),
+                description: Some(c.description.replace("fmi2", "fmi3")),
+            })
+            .collect(),
     );
-    for v in &info.variables {
-        let element = match v.ty {
-            VarType::Real => "Float64",
-            VarType::Integer => "Int32",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        };
-        let _ = write!(w, "    <{element} name=\"{}\" valueReference=\"{}\"", esc(&v.name), v.vr);
-        if !v.description.is_empty() {
-            let _ = write!(w, " description=\"{}\"", esc(&v.description));
-        }
-        let _ = write!(
-            w,
-            " causality=\"{}\" variability=\"{}\"",
-            v.causality.as_str(),
-            v.variability.as_str()
-        );
-        if let Some(t) = v.declared_type {
-            let _ = write!(w, " declaredType=\"{}\"", esc(t));
-        }
-        if let Some(i) =
-            v.initial.filter(|_| !matches!(v.causality, Causality::Input | Causality::Independent))
-        {
-            let _ = write!(w, " initial=\"{}\"", i.as_str());
-        }
-        match v.ty {
-            VarType::Real => {
-                for (name, x) in [("min", v.min), ("max", v.max)] {
-                    if let Some(x) = x {
-                        let _ = write!(w, " {name}=\"{}\"", num(x));
-                    }
-                }
-                if let Some(u) = v.unit {
-                    let _ = write!(w, " unit=\"{}\"", esc(u));
-                }
-                if let Some(d) = v.display_unit {
-                    let _ = write!(w, " displayUnit=\"{}\"", esc(d));
-                }
-                if let Some(Start::Real(x)) = v.start {
-                    let _ = write!(w, " start=\"{}\"", num(x));
-                }
-            }
-            VarType::Integer => {
-                for (name, x) in [("min", v.min), ("max", v.max)] {
-                    if let Some(x) = x {
-                        let _ = write!(w, " {name}=\"{}\"", x as i64);
-                    }
-                }
-                if let Some(Start::Integer(x)) = v.start {
-                    let _ = write!(w, " start=\"{x}\"");
-                }
-            }
-            VarType::Boolean => {
-                if let Some(Start::Boolean(x)) = v.start {
-                    let _ = write!(w, " start=\"{x}\"");
-                }
-            }
-            VarType::String => {}
-        }
-        match (&v.ty, &v.start) {
-            (VarType::String, Some(Start::String(s))) => {
-                let _ = writeln!(w, ">\n      <Start value=\"{}\"/>\n    </{element}>", esc(s));
-            }
-            _ => {
-                let _ = writeln!(w, "/>");
-            }
-        }
+    md.default_experiment = info.default_experiment.map(|d| DefaultExperiment {
+        start_time: Some(d.start),
+        stop_time: Some(d.stop),
+        tolerance: None,
+        step_size: Some(d.step),
+    });
+    let mut time = Variable::new(Element3::Float64, "time", TIME_VR);
+    time.description = Some("Simulation time".into());
+    time.causality = Some(fmi3::Causality::Independent);
+    time.variability = Some(fmi_schema::Variability::Continuous);
+    if let Values::Float { unit, .. } = &mut time.values {
+        *unit = Some("s".into());
     }
-    let _ = writeln!(w, "  </ModelVariables>");
-    let _ = writeln!(w, "  <ModelStructure>");
-    for v in info.variables.iter().filter(|v| v.causality == Causality::Output) {
-        let _ = writeln!(w, "    <Output valueReference=\"{}\"/>", v.vr);
-    }
+    md.model_variables = std::iter::once(time).chain(info.variables.iter().map(variable)).collect();
+    let outputs = info.variables.iter().filter(|v| v.causality == Causality::Output);
+    md.model_structure.outputs = outputs.map(|v| v.vr).collect();
     // As in FMI 2.0: outputs whose initial value is computed, and calculated parameters.
-    for v in info.variables.iter().filter(|v| {
-        (v.causality == Causality::Output
-            && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
-            || v.causality == Causality::CalculatedParameter
-    }) {
-        let _ = writeln!(w, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
-    }
-    let _ = writeln!(w, "  </ModelStructure>");
-    let _ = writeln!(w, "</fmiModelDescription>");
-    x
+    md.model_structure.initial_unknowns = info
+        .variables
+        .iter()
+        .filter(|v| {
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx) | Some(Initial::Calculated)))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .map(|v| v.vr)
+        .collect();
+    md
+}
+
+/// The text of `info`'s FMI 3.0 model description.
+pub fn model_description(info: &ModelInfo) -> String {
+    description(info).to_xml()
 }
 
 #[cfg(test)]

@@ -11,11 +11,11 @@ pub fn line_of(text: &str, pos: usize) -> usize {
     text.as_bytes()[..pos.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
 }
 
-fn line(n: Node) -> usize {
+pub(crate) fn line(n: Node) -> usize {
     n.document().text_pos_at(n.range().start).row as usize
 }
 
-fn err(n: Node, msg: String) -> Error {
+pub(crate) fn err(n: Node, msg: String) -> Error {
     Error { line: Some(line(n)), msg }
 }
 
@@ -31,12 +31,23 @@ pub fn document(text: &str) -> Result<Document<'_>> {
     })
 }
 
+/// Refuses a root element that is not `<fmiModelDescription>`.
+pub(crate) fn check_root(root: Node) -> Result<()> {
+    if root.tag_name().name() != "fmiModelDescription" {
+        return Err(err(
+            root,
+            format!("the root element is <{}>, not <fmiModelDescription>", root.tag_name().name()),
+        ));
+    }
+    Ok(())
+}
+
 /// The trimmed `fmiVersion` of a document's root element.
 pub fn fmi_version<'a>(doc: &'a Document) -> Option<&'a str> {
     doc.root_element().attribute("fmiVersion").map(str::trim)
 }
 
-fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
+pub(crate) fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>> {
     n.children().find(|c| c.is_element() && c.tag_name().name() == name)
 }
 
@@ -44,7 +55,7 @@ fn children<'a, 'i: 'a>(n: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item = 
     n.children().filter(move |c| c.is_element() && c.tag_name().name() == name)
 }
 
-fn need(n: Node, a: &str) -> Result<String> {
+pub(crate) fn need(n: Node, a: &str) -> Result<String> {
     n.attribute(a)
         .map(str::to_string)
         .ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
@@ -113,15 +124,7 @@ impl ModelDescription {
     /// Reads an FMI 2.0 model description from a parsed document.
     pub fn from_document(doc: &Document) -> Result<Self> {
         let root = doc.root_element();
-        if root.tag_name().name() != "fmiModelDescription" {
-            return Err(err(
-                root,
-                format!(
-                    "the root element is <{}>, not <fmiModelDescription>",
-                    root.tag_name().name()
-                ),
-            ));
-        }
+        check_root(root)?;
         let fmi_version = need(root, "fmiVersion")?;
         let v = fmi_version.trim();
         if v != "2.0" {
@@ -434,7 +437,7 @@ mod tests {
         assert!(e.starts_with("modelDescription.xml, line 4: not well-formed"), "{e}");
     }
 
-    const ES: &str = include_str!("../../../modelDescription/ExtremumSeeking.xml");
+    const ES: &str = include_str!("../../../../modelDescription/ExtremumSeeking.xml");
 
     fn refused(text: &str, needle: &str) {
         let e = ModelDescription::parse(text).expect_err("refused").to_string();

@@ -24,13 +24,13 @@ pub fn number(x: f64) -> String {
 }
 
 /// Appends ` name="value"` (escaped) when the value is given.
-fn attr(out: &mut String, name: &str, value: Option<&str>) {
+pub(crate) fn attr(out: &mut String, name: &str, value: Option<&str>) {
     if let Some(v) = value {
         let _ = write!(out, r#" {name}="{}""#, escape(v));
     }
 }
 
-fn real_attr(out: &mut String, name: &str, value: Option<f64>) {
+pub(crate) fn real_attr(out: &mut String, name: &str, value: Option<f64>) {
     attr(out, name, value.map(number).as_deref());
 }
 
@@ -38,8 +38,80 @@ fn int_attr(out: &mut String, name: &str, value: Option<i64>) {
     attr(out, name, value.map(|x| x.to_string()).as_deref());
 }
 
-fn flag(out: &mut String, name: &str, value: bool) {
+pub(crate) fn flag(out: &mut String, name: &str, value: bool) {
     let _ = write!(out, r#" {name}="{value}""#);
+}
+
+/// `<UnitDefinitions>`: each unit's base and display units on lines of their own (FMI 2.0)
+/// or on the unit's line (`one_line`, FMI 3.0).
+pub(crate) fn write_units(w: &mut String, ud: &Option<UnitDefinitions>, one_line: bool) {
+    let Some(ud) = ud else { return };
+    let (before, end) = if one_line { ("", "") } else { ("\n      ", "\n    ") };
+    let _ = writeln!(w, "  <UnitDefinitions>");
+    for u in &ud.units {
+        let _ = write!(w, r#"    <Unit name="{}">"#, escape(&u.name));
+        if let Some(b) = &u.base_unit {
+            let _ = write!(w, "{before}<BaseUnit{}/>", base_unit_attrs(b));
+        }
+        for d in &u.display_units {
+            let _ = write!(w, "{before}<DisplayUnit{}/>", display_unit_attrs(d));
+        }
+        let _ = writeln!(w, "{end}</Unit>");
+    }
+    let _ = writeln!(w, "  </UnitDefinitions>");
+}
+
+/// The attributes of a `<BaseUnit>`: its exponents that are not 0, a factor other than 1
+/// and an offset other than 0.
+fn base_unit_attrs(b: &BaseUnit) -> String {
+    let mut a = String::new();
+    for (k, name) in BaseUnit::NAMES.iter().enumerate() {
+        if b.exponents[k] != 0 {
+            let _ = write!(a, r#" {name}="{}""#, b.exponents[k]);
+        }
+    }
+    if b.factor != 1.0 {
+        real_attr(&mut a, "factor", Some(b.factor));
+    }
+    if b.offset != 0.0 {
+        real_attr(&mut a, "offset", Some(b.offset));
+    }
+    a
+}
+
+/// The attributes of a `<DisplayUnit>`.
+fn display_unit_attrs(d: &DisplayUnit) -> String {
+    let mut a = String::new();
+    attr(&mut a, "name", Some(&d.name));
+    real_attr(&mut a, "factor", d.factor);
+    real_attr(&mut a, "offset", d.offset);
+    a
+}
+
+/// `<LogCategories>` and `<DefaultExperiment>`, which FMI 2.0 and FMI 3.0 write alike.
+pub(crate) fn log_categories_and_experiment(
+    w: &mut String,
+    categories: &Option<Vec<Category>>,
+    experiment: &Option<DefaultExperiment>,
+) {
+    if let Some(cats) = categories {
+        let _ = writeln!(w, "  <LogCategories>");
+        for c in cats {
+            let mut a = String::new();
+            attr(&mut a, "name", Some(&c.name));
+            attr(&mut a, "description", c.description.as_deref());
+            let _ = writeln!(w, "    <Category{a}/>");
+        }
+        let _ = writeln!(w, "  </LogCategories>");
+    }
+    if let Some(d) = experiment {
+        let mut a = String::new();
+        real_attr(&mut a, "startTime", d.start_time);
+        real_attr(&mut a, "stopTime", d.stop_time);
+        real_attr(&mut a, "tolerance", d.tolerance);
+        real_attr(&mut a, "stepSize", d.step_size);
+        let _ = writeln!(w, "  <DefaultExperiment{a}/>");
+    }
 }
 
 fn unknowns(w: &mut String, tag: &str, list: &Option<Unknowns>) {
@@ -104,36 +176,7 @@ impl ModelDescription {
             let _ = writeln!(w, "  <CoSimulation{a}/>");
         }
 
-        if let Some(ud) = &self.unit_definitions {
-            let _ = writeln!(w, "  <UnitDefinitions>");
-            for u in &ud.units {
-                let _ = writeln!(w, r#"    <Unit name="{}">"#, escape(&u.name));
-                if let Some(b) = &u.base_unit {
-                    let mut a = String::new();
-                    for (k, name) in BaseUnit::NAMES.iter().enumerate() {
-                        if b.exponents[k] != 0 {
-                            let _ = write!(a, r#" {name}="{}""#, b.exponents[k]);
-                        }
-                    }
-                    if b.factor != 1.0 {
-                        real_attr(&mut a, "factor", Some(b.factor));
-                    }
-                    if b.offset != 0.0 {
-                        real_attr(&mut a, "offset", Some(b.offset));
-                    }
-                    let _ = writeln!(w, "      <BaseUnit{a}/>");
-                }
-                for d in &u.display_units {
-                    let mut a = String::new();
-                    attr(&mut a, "name", Some(&d.name));
-                    real_attr(&mut a, "factor", d.factor);
-                    real_attr(&mut a, "offset", d.offset);
-                    let _ = writeln!(w, "      <DisplayUnit{a}/>");
-                }
-                let _ = writeln!(w, "    </Unit>");
-            }
-            let _ = writeln!(w, "  </UnitDefinitions>");
-        }
+        write_units(w, &self.unit_definitions, false);
 
         if let Some(td) = &self.type_definitions {
             let _ = writeln!(w, "  <TypeDefinitions>");
@@ -167,25 +210,7 @@ impl ModelDescription {
             let _ = writeln!(w, "  </TypeDefinitions>");
         }
 
-        if let Some(cats) = &self.log_categories {
-            let _ = writeln!(w, "  <LogCategories>");
-            for c in cats {
-                let mut a = String::new();
-                attr(&mut a, "name", Some(&c.name));
-                attr(&mut a, "description", c.description.as_deref());
-                let _ = writeln!(w, "    <Category{a}/>");
-            }
-            let _ = writeln!(w, "  </LogCategories>");
-        }
-
-        if let Some(d) = &self.default_experiment {
-            let mut a = String::new();
-            real_attr(&mut a, "startTime", d.start_time);
-            real_attr(&mut a, "stopTime", d.stop_time);
-            real_attr(&mut a, "tolerance", d.tolerance);
-            real_attr(&mut a, "stepSize", d.step_size);
-            let _ = writeln!(w, "  <DefaultExperiment{a}/>");
-        }
+        log_categories_and_experiment(w, &self.log_categories, &self.default_experiment);
 
         let _ = writeln!(w, "  <ModelVariables>");
         for (i, v) in self.model_variables.variables.iter().enumerate() {
@@ -246,9 +271,9 @@ mod tests {
     use crate::*;
 
     const COMMITTED: [(&str, &str); 3] = [
-        ("ExtremumSeeking", include_str!("../../../modelDescription/ExtremumSeeking.xml")),
-        ("FinLqr", include_str!("../../../modelDescription/FinLqr.xml")),
-        ("ShipRampShip", include_str!("../../../modelDescription/ShipRampShip.xml")),
+        ("ExtremumSeeking", include_str!("../../../../modelDescription/ExtremumSeeking.xml")),
+        ("FinLqr", include_str!("../../../../modelDescription/FinLqr.xml")),
+        ("ShipRampShip", include_str!("../../../../modelDescription/ShipRampShip.xml")),
     ];
 
     #[test]

@@ -1,0 +1,174 @@
+//! The writer: an FMI 3.0 model description as indented XML, one element per line (a
+//! unit with its base and display units on one line).
+
+use super::{Bounds, ModelDescription, Values, Variable};
+use crate::fmi2::write::{attr, flag, log_categories_and_experiment, real_attr, write_units};
+use crate::{escape, number, Causality3, Initial, Variability};
+use std::fmt::Write;
+
+/// ` min="…" max="…"` of a type or a variable.
+fn bounds(a: &mut String, b: &Bounds) {
+    match *b {
+        Bounds::Float(min, max) => {
+            real_attr(a, "min", min);
+            real_attr(a, "max", max);
+        }
+        Bounds::Int(min, max) => {
+            attr(a, "min", min.map(|x| x.to_string()).as_deref());
+            attr(a, "max", max.map(|x| x.to_string()).as_deref());
+        }
+        Bounds::None => {}
+    }
+}
+
+/// Several values of an attribute as one, separated by spaces (None when there is none).
+fn list<T>(values: &[T], text: impl Fn(&T) -> String) -> Option<String> {
+    (!values.is_empty()).then(|| values.iter().map(text).collect::<Vec<_>>().join(" "))
+}
+
+/// A variable's element, with its `<Start>` children for a String.
+fn variable(w: &mut String, v: &Variable) {
+    let element = v.element.as_str();
+    let mut a = String::new();
+    attr(&mut a, "name", Some(&v.name));
+    let _ = write!(a, r#" valueReference="{}""#, v.value_reference);
+    attr(&mut a, "description", v.description.as_deref());
+    attr(&mut a, "causality", v.causality.map(Causality3::as_str));
+    attr(&mut a, "variability", v.variability.map(Variability::as_str));
+    attr(&mut a, "declaredType", v.declared_type.as_deref());
+    attr(&mut a, "initial", v.initial.map(Initial::as_str));
+    let mut starts: &[String] = &[];
+    match &v.values {
+        Values::Float { min, max, unit, display_unit, start } => {
+            bounds(&mut a, &Bounds::Float(*min, *max));
+            attr(&mut a, "unit", unit.as_deref());
+            attr(&mut a, "displayUnit", display_unit.as_deref());
+            attr(&mut a, "start", list(start, |x| number(*x)).as_deref());
+        }
+        Values::Int { min, max, start } => {
+            bounds(&mut a, &Bounds::Int(*min, *max));
+            attr(&mut a, "start", list(start, |x| x.to_string()).as_deref());
+        }
+        Values::Boolean { start } => attr(&mut a, "start", start.as_deref()),
+        Values::String { start } => starts = start,
+        Values::Other => {}
+    }
+    if starts.is_empty() {
+        let _ = writeln!(w, "    <{element}{a}/>");
+    } else {
+        let _ = writeln!(w, "    <{element}{a}>");
+        for s in starts {
+            let _ = writeln!(w, "      <Start value=\"{}\"/>", escape(s));
+        }
+        let _ = writeln!(w, "    </{element}>");
+    }
+}
+
+impl ModelDescription {
+    /// The modelDescription.xml text (UTF-8, with its XML declaration).
+    pub fn to_xml(&self) -> String {
+        // Writing into a String cannot fail; the results of write! are ignored for that reason.
+        let mut x = String::new();
+        let w = &mut x;
+        let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let mut root = String::new();
+        attr(&mut root, "fmiVersion", Some(&self.fmi_version));
+        attr(&mut root, "modelName", Some(&self.model_name));
+        attr(&mut root, "instantiationToken", Some(&self.instantiation_token));
+        attr(&mut root, "description", self.description.as_deref());
+        attr(&mut root, "generationTool", self.generation_tool.as_deref());
+        attr(&mut root, "generationDateAndTime", self.generation_date_and_time.as_deref());
+        attr(&mut root, "variableNamingConvention", self.variable_naming_convention.as_deref());
+        let _ = writeln!(w, "<fmiModelDescription{root}>");
+
+        if let Some(cs) = &self.co_simulation {
+            let mut a = String::new();
+            attr(&mut a, "modelIdentifier", Some(&cs.model_identifier));
+            if cs.needs_execution_tool {
+                flag(&mut a, "needsExecutionTool", true);
+            }
+            flag(
+                &mut a,
+                "canHandleVariableCommunicationStepSize",
+                cs.can_handle_variable_communication_step_size,
+            );
+            flag(&mut a, "canGetAndSetFMUState", cs.can_get_and_set_fmu_state);
+            flag(&mut a, "canSerializeFMUState", cs.can_serialize_fmu_state);
+            if cs.can_be_instantiated_only_once_per_process {
+                flag(&mut a, "canBeInstantiatedOnlyOncePerProcess", true);
+            }
+            flag(&mut a, "hasEventMode", cs.has_event_mode);
+            flag(&mut a, "providesIntermediateUpdate", cs.provides_intermediate_update);
+            flag(
+                &mut a,
+                "canReturnEarlyAfterIntermediateUpdate",
+                cs.can_return_early_after_intermediate_update,
+            );
+            let _ = writeln!(w, "  <CoSimulation{a}/>");
+        }
+
+        write_units(w, &self.unit_definitions, true);
+
+        if let Some(types) = &self.type_definitions {
+            let _ = writeln!(w, "  <TypeDefinitions>");
+            for t in types {
+                let mut a = String::new();
+                attr(&mut a, "name", Some(&t.name));
+                attr(&mut a, "description", t.description.as_deref());
+                bounds(&mut a, &t.bounds);
+                let _ = writeln!(w, "    <{}{a}/>", t.element);
+            }
+            let _ = writeln!(w, "  </TypeDefinitions>");
+        }
+
+        log_categories_and_experiment(w, &self.log_categories, &self.default_experiment);
+
+        let _ = writeln!(w, "  <ModelVariables>");
+        for v in &self.model_variables {
+            variable(w, v);
+        }
+        let _ = writeln!(w, "  </ModelVariables>");
+
+        let _ = writeln!(w, "  <ModelStructure>");
+        for vr in &self.model_structure.outputs {
+            let _ = writeln!(w, "    <Output valueReference=\"{vr}\"/>");
+        }
+        for vr in &self.model_structure.initial_unknowns {
+            let _ = writeln!(w, "    <InitialUnknown valueReference=\"{vr}\"/>");
+        }
+        let _ = writeln!(w, "  </ModelStructure>");
+        let _ = writeln!(w, "</fmiModelDescription>");
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::ModelDescription;
+
+    /// The project's FMI 3.0 descriptions, as written by fmi3-export.
+    const OURS: [(&str, &str); 3] = [
+        ("ExtremumSeeking", include_str!("../../../../modelDescription/3.0/ExtremumSeeking.xml")),
+        ("FinLqr", include_str!("../../../../modelDescription/3.0/FinLqr.xml")),
+        ("ShipRampShip", include_str!("../../../../modelDescription/3.0/ShipRampShip.xml")),
+    ];
+
+    #[test]
+    fn the_project_s_descriptions_read_and_write_back_to_the_same_bytes() {
+        for (name, xml) in OURS {
+            let md = ModelDescription::parse(xml).expect(name);
+            assert_eq!(md.to_xml(), xml, "{name}");
+            assert_eq!(ModelDescription::parse(&md.to_xml()).as_ref(), Ok(&md), "{name}");
+        }
+    }
+
+    #[test]
+    fn a_written_description_reads_back_to_its_value() {
+        let xml = include_str!("../../../../tests/fmus/Fmi3Types.xml");
+        let mut md = ModelDescription::parse(xml).expect("the C test FMU's description");
+        assert_eq!(md.model_variables.iter().map(|v| v.dimensions).sum::<usize>(), 1);
+        // The writer writes scalars: an array's dimensions are counted, not modelled.
+        md.model_variables.iter_mut().for_each(|v| v.dimensions = 0);
+        assert_eq!(ModelDescription::parse(&md.to_xml()), Ok(md));
+    }
+}
