@@ -1,4 +1,6 @@
-//! The FMI 2.0 Co-Simulation export layer shared by every FMU of the project.
+//! The FMI 2.0 Co-Simulation export layer shared by every FMU of the project: the ABI of
+//! FMI 2.0 on the version-neutral core (`fmi-export-core`, re-exported here under the
+//! names models have always used).
 //!
 //! A model implements the safe [`Model`] trait and declares its variables once with a
 //! [`ModelBuilder`]; [`export_fmu!`] then exports all 34 `fmi2*` functions for it. The
@@ -67,69 +69,18 @@
 
 #![warn(missing_docs)]
 
-pub mod builder;
 pub mod ffi;
-pub mod instance;
-pub mod log;
-pub mod model;
-pub mod state;
-pub mod uri;
-pub mod vars;
-pub mod xml;
 
-pub use builder::ModelBuilder;
 pub use fmi2_abi;
-pub use model::{Ctx, Model, ModelError, StepOutcome};
-pub use vars::{BoolVar, Causality, IntVar, ModelInfo, RealVar, StrVar, Values, VarType};
-
-/// Declares an FMU's variables once: each entry is a field of the handle struct and the
-/// builder calls that declare it, and the list order is the value-reference order.
-///
-/// ```ignore
-/// fmi2_export::declare_variables! {
-///     /// The handles of the model's variables.
-///     struct Vars(b) {
-///         gain: RealVar = b.real("gain").parameter(1.0).desc("gain").add(),
-///         y: RealVar = b.real("y").output().add(),
-///     }
-/// }
-/// let vars = Vars::declare(&mut builder);
-/// ```
-#[macro_export]
-macro_rules! declare_variables {
-    ($(#[$meta:meta])* $vis:vis struct $name:ident($b:ident) { $($(#[$fmeta:meta])* $field:ident : $ty:ty = $init:expr),* $(,)? }) => {
-        $(#[$meta])*
-        $vis struct $name {
-            $($(#[$fmeta])* pub $field: $ty),*
-        }
-
-        impl $name {
-            /// Declares every variable on the builder, in list order (value-reference order).
-            pub fn declare($b: &mut $crate::ModelBuilder) -> Self {
-                $(let $field: $ty = $init;)*
-                $name { $($field),* }
-            }
-        }
-    };
-}
-
-/// Declares `fn built() -> &'static (ModelInfo, Vars)`, the table built once by the given
-/// function, and `fn vars() -> &'static Vars`, the handles the model reads and writes by.
-#[macro_export]
-macro_rules! variable_table {
-    ($vars:ty, $build:path) => {
-        fn built() -> &'static ($crate::ModelInfo, $vars) {
-            static BUILT: std::sync::OnceLock<($crate::ModelInfo, $vars)> =
-                std::sync::OnceLock::new();
-            BUILT.get_or_init($build)
-        }
-
-        #[allow(dead_code)]
-        fn vars() -> &'static $vars {
-            &built().1
-        }
-    };
-}
+pub use fmi_export_core;
+/// The FMI 2.0 model description of a table and its GUID.
+pub use fmi_export_core::fmi2_xml as xml;
+pub use fmi_export_core::{builder, instance, log, model, state, uri, vars};
+pub use fmi_export_core::{declare_variables, variable_table};
+pub use fmi_export_core::{
+    BoolVar, Causality, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar,
+    StepOutcome, StrVar, Values, VarType,
+};
 
 /// One exported entry point's call into the generic `ffi` function of the model `M` in
 /// scope (used by [`export_fmu!`]).

@@ -1,4 +1,4 @@
-//! The `fmi3*` entry points, written once for every model on the FMI 2.0 layer's instance:
+//! The `fmi3*` entry points, written once for every model on the export core's instance:
 //! its null checks, slices, call-state table and panic guard, with FMI 3.0's signatures,
 //! callbacks and names.
 #![allow(clippy::missing_safety_doc)]
@@ -8,15 +8,15 @@ use crate::{
     Fmi3Boolean, Fmi3InstanceEnvironment, Fmi3LogMessageCallback, Fmi3Status, Fmi3String,
     Fmi3ValueReference,
 };
-use fmi2_export::ffi::{
-    as_passed, guarded, install_panic_hook, slice, slice_mut, str_arg, with_instance,
+use fmi_export_core::calls::{
+    self, as_passed, guarded, install_panic_hook, slice, slice_mut, str_arg, with_instance,
 };
-use fmi2_export::fmi2_abi::fmi2Status;
-use fmi2_export::instance::Instance;
-use fmi2_export::log::{c_string, Logger, Sink};
-use fmi2_export::model::Model;
-use fmi2_export::state::Func3;
-use fmi2_export::vars::VarType;
+use fmi_export_core::fmi2_abi::fmi2Status;
+use fmi_export_core::instance::Instance;
+use fmi_export_core::log::{c_string, Logger, Sink};
+use fmi_export_core::model::Model;
+use fmi_export_core::state::Func3;
+use fmi_export_core::vars::VarType;
 use std::borrow::Cow;
 use std::os::raw::{c_char, c_int, c_void};
 
@@ -102,13 +102,7 @@ pub unsafe fn set_debug_logging<M: Model>(
 ) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SetDebugLogging takes (FMI 3.0 §2.2.4).
     unsafe {
-        fmi2_export::ffi::set_debug_logging_as::<M>(
-            c,
-            Func3::SetDebugLogging,
-            c_int::from(on != 0),
-            n,
-            cats,
-        )
+        calls::set_debug_logging::<M>(c, Func3::SetDebugLogging, c_int::from(on != 0), n, cats)
     }
 }
 
@@ -211,7 +205,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 /// which FMI 3.0 makes Terminated).
 pub unsafe fn terminate<M: Model>(c: *mut c_void) -> Fmi3Status {
     // SAFETY: the same argument as fmi2Terminate takes.
-    unsafe { fmi2_export::ffi::terminate_as::<M>(c, Func3::Terminate) }
+    unsafe { calls::terminate::<M>(c, Func3::Terminate) }
 }
 
 /// `fmi3DoStep`: the step, then its flags. An FMU without events never needs event
@@ -285,7 +279,7 @@ unsafe fn get<M: Model, T: Copy>(
     n: usize,
     v: *mut T,
     nv: usize,
-    read: impl Fn(&fmi2_export::Values, usize) -> T,
+    read: impl Fn(&fmi_export_core::Values, usize) -> T,
     time: impl Fn(f64) -> Option<T>,
 ) -> Fmi3Status {
     // SAFETY: the host's arrays as FMI 3.0 defines them.
@@ -321,7 +315,7 @@ unsafe fn get<M: Model, T: Copy>(
 /// A setter of one of the model's types: every reference and value checked before any is
 /// stored, as FMI 2.0's. `convert` gives the values as the model stores them (Float64 and
 /// Int32 as passed, without a copy per call; Booleans converted).
-unsafe fn set<M: Model, T: Copy, U: fmi2_export::instance::SetValue>(
+unsafe fn set<M: Model, T: Copy, U: fmi_export_core::instance::SetValue>(
     c: *mut c_void,
     func: Func3,
     vr: *const Fmi3ValueReference,
@@ -537,17 +531,17 @@ pub unsafe fn no_type<M: Model>(
 /// `fmi3GetFMUState`: the FMI 2.0 layer's, in FMI 3.0's states (also after an error).
 pub unsafe fn get_fmu_state<M: Model>(c: *mut c_void, s: *mut *mut c_void) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2GetFMUstate takes.
-    unsafe { fmi2_export::ffi::get_fmu_state_as::<M>(c, Func3::GetFMUState, s) }
+    unsafe { calls::get_fmu_state::<M>(c, Func3::GetFMUState, s) }
 }
 /// `fmi3SetFMUState`: also after an error, which it rolls back.
 pub unsafe fn set_fmu_state<M: Model>(c: *mut c_void, s: *mut c_void) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SetFMUstate takes.
-    unsafe { fmi2_export::ffi::set_fmu_state_as::<M>(c, Func3::SetFMUState, s) }
+    unsafe { calls::set_fmu_state::<M>(c, Func3::SetFMUState, s) }
 }
 /// `fmi3FreeFMUState`.
 pub unsafe fn free_fmu_state<M: Model>(c: *mut c_void, s: *mut *mut c_void) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2FreeFMUstate takes.
-    unsafe { fmi2_export::ffi::free_fmu_state_as::<M>(c, Func3::FreeFMUState, s) }
+    unsafe { calls::free_fmu_state::<M>(c, Func3::FreeFMUState, s) }
 }
 /// `fmi3SerializedFMUStateSize`.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
@@ -556,9 +550,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     n: *mut usize,
 ) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SerializedFMUstateSize takes.
-    unsafe {
-        fmi2_export::ffi::serialized_fmu_state_size_as::<M>(c, Func3::SerializedFMUStateSize, s, n)
-    }
+    unsafe { calls::serialized_fmu_state_size::<M>(c, Func3::SerializedFMUStateSize, s, n) }
 }
 /// `fmi3SerializeFMUState`.
 pub unsafe fn serialize_fmu_state<M: Model>(
@@ -568,15 +560,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     n: usize,
 ) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2SerializeFMUstate takes.
-    unsafe {
-        fmi2_export::ffi::serialize_fmu_state_as::<M>(
-            c,
-            Func3::SerializeFMUState,
-            s,
-            b as *mut _,
-            n,
-        )
-    }
+    unsafe { calls::serialize_fmu_state::<M>(c, Func3::SerializeFMUState, s, b as *mut _, n) }
 }
 /// `fmi3DeserializeFMUState`: the bytes checked as FMI 2.0's are.
 pub unsafe fn deserialize_fmu_state<M: Model>(
@@ -586,21 +570,13 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     s: *mut *mut c_void,
 ) -> Fmi3Status {
     // SAFETY: the same arguments as fmi2DeSerializeFMUstate takes.
-    unsafe {
-        fmi2_export::ffi::deserialize_fmu_state_as::<M>(
-            c,
-            Func3::DeserializeFMUState,
-            b as *const _,
-            n,
-            s,
-        )
-    }
+    unsafe { calls::deserialize_fmu_state::<M>(c, Func3::DeserializeFMUState, b as *const _, n, s) }
 }
 
 /// A function FMI 3.0 defines that this FMU does not provide: fmi3Error, said in the log.
 pub unsafe fn refuse<M: Model>(c: *mut c_void, func: &str, why: &str) -> Fmi3Status {
     // SAFETY: `c` is NULL or an instance this layer created and has not freed.
-    unsafe { fmi2_export::ffi::refuse::<M>(c, func, why) }
+    unsafe { calls::refuse::<M>(c, func, why) }
 }
 
 /// A type's FMI 3.0 name.

@@ -1,5 +1,5 @@
 //! The FMI 3.0 Co-Simulation export layer, beside the FMI 2.0 one (`fmi2-export`) and on
-//! the same model: the same [`fmi2_export::Model`] implementation, the same variable
+//! the same core (`fmi-export-core`): the same [`fmi_export_core::Model`] implementation, the same variable
 //! table, the same instance (call-state checks, refusals of non-finite and out-of-range
 //! values, bounded work, checked restored states) behind the `fmi3*` entry points.
 //!
@@ -18,7 +18,7 @@
 pub mod ffi;
 pub mod xml;
 
-pub use fmi2_export;
+pub use fmi_export_core;
 
 use std::os::raw::{c_char, c_int, c_void};
 
@@ -117,7 +117,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3FreeInstance(c: I) {
-                unsafe { $crate::fmi2_export::ffi::free_instance::<M>(c) }
+                unsafe { $crate::fmi_export_core::calls::free_instance::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterInitializationMode(c: I, tol_defined: B, tol: f64, start: f64, stop_defined: B, stop: f64) -> S {
@@ -125,7 +125,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: I) -> S {
-                unsafe { $crate::fmi2_export::ffi::exit_initialization_mode::<M>(c) }
+                unsafe { $crate::fmi_export_core::calls::exit_initialization_mode::<M>(c, $crate::fmi_export_core::state::Func::ExitInitializationMode) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: I) -> S {
@@ -133,7 +133,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: I) -> S {
-                unsafe { $crate::fmi2_export::ffi::reset::<M>(c) }
+                unsafe { $crate::fmi_export_core::calls::reset::<M>(c, $crate::fmi_export_core::state::Func::Reset) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
@@ -312,7 +312,7 @@ macro_rules! __fmi3_no_type {
 /// The main of a model's description printer (used by `cargo xtask fmus`): the FMI 2.0
 /// modelDescription.xml; with `--fmi3`, the FMI 3.0 one; with `--documentation`, the
 /// FMU's documentation/index.html.
-pub fn print_description(info: &fmi2_export::ModelInfo) {
+pub fn print_description(info: &fmi_export_core::ModelInfo) {
     let flag = |f: &str| std::env::args().any(|a| a == f);
     if flag("--documentation") {
         print!("{}", info.documentation());
@@ -326,7 +326,7 @@ pub fn print_description(info: &fmi2_export::ModelInfo) {
 /// Compares the committed model descriptions of both versions, `<dir>/<id>.xml` and
 /// `<dir>/3.0/<id>.xml`, with those the table gives; `Err` names a stale one and how to
 /// regenerate it.
-pub fn check_committed(info: &fmi2_export::ModelInfo, dir: &str) -> Result<(), String> {
+pub fn check_committed(info: &fmi_export_core::ModelInfo, dir: &str) -> Result<(), String> {
     info.check_committed(dir)?;
     let path = std::path::Path::new(dir).join("3.0").join(format!("{}.xml", info.model_identifier));
     if std::fs::read_to_string(&path).unwrap_or_default() == xml::model_description(info) {

@@ -1,24 +1,21 @@
 //! The FMI 3.0 modelDescription.xml of a model, written from the same variable table as
-//! its FMI 2.0 one (`fmi2_export::xml`): the same variables, value references, units,
+//! its FMI 2.0 one (`fmi_export_core::fmi2_xml`): the same variables, value references, units,
 //! start values and ranges, in FMI 3.0's elements, with the independent variable FMI 3.0
 //! asks for and the GUID as the instantiation token, as `fmi_schema::fmi3`'s type, which
 //! writes the text.
 
-use fmi2_export::vars::{Causality, Initial, ModelInfo, Start, VarType, FILE_TYPE, LOG_CATEGORIES};
-use fmi2_export::xml::unit_exponents;
-use fmi_schema::fmi3::{self, Bounds, SimpleType, Values, Variable};
-use fmi_schema::{
-    BaseUnit, Category, DefaultExperiment, DisplayUnit, Element3, Unit, UnitDefinitions,
+use fmi_export_core::units::schema_unit;
+use fmi_export_core::vars::{
+    Causality, Initial, ModelInfo, Start, VarType, FILE_TYPE, LOG_CATEGORIES,
 };
+use fmi_schema::fmi3::{self, Bounds, SimpleType, Values, Variable};
+use fmi_schema::{Category, DefaultExperiment, Element3, UnitDefinitions};
 
 /// The value reference of `time`, the independent variable: one FMI 2.0 has no variable
 /// for, so it lies outside the table's references.
 pub const TIME_VR: u32 = 1_000_000_000;
 
-const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
-
-/// The units the variables name, in their order of first use (`time`'s second first),
-/// each with its SI base units and, for angles, degrees as the display unit.
+/// The units the variables name, in their order of first use (`time`'s second first).
 fn units(info: &ModelInfo) -> UnitDefinitions {
     let mut names: Vec<&str> = Vec::new();
     for u in std::iter::once("s").chain(info.variables.iter().filter_map(|v| v.unit)) {
@@ -26,34 +23,11 @@ fn units(info: &ModelInfo) -> UnitDefinitions {
             names.push(u);
         }
     }
-    let units = names
-        .iter()
-        .map(|u| {
-            let base_unit = unit_exponents(u).filter(|e| *e != [0; 4]).map(|e| {
-                let mut b = BaseUnit::default();
-                for (name, k) in ["kg", "m", "s", "rad"].iter().zip(e) {
-                    let at = BaseUnit::NAMES.iter().position(|n| n == name).unwrap_or(0);
-                    b.exponents[at] = k;
-                }
-                b
-            });
-            let display = match *u {
-                "rad" => Some("deg"),
-                "rad/s" => Some("deg/s"),
-                _ => None,
-            };
-            let display_units = display
-                .map(|d| DisplayUnit { name: d.into(), factor: Some(DEG_PER_RAD), offset: None })
-                .into_iter()
-                .collect();
-            Unit { name: u.to_string(), base_unit, display_units }
-        })
-        .collect();
-    UnitDefinitions { units }
+    UnitDefinitions { units: names.into_iter().map(schema_unit).collect() }
 }
 
 /// A variable of the table in FMI 3.0's element for its type.
-fn variable(v: &fmi2_export::vars::Variable) -> Variable {
+fn variable(v: &fmi_export_core::vars::Variable) -> Variable {
     let (element, values) = match v.ty {
         VarType::Real => (
             Element3::Float64,
@@ -185,7 +159,7 @@ pub fn model_description(info: &ModelInfo) -> String {
 
 #[cfg(test)]
 mod tests {
-    use fmi2_export::ModelBuilder;
+    use fmi_export_core::ModelBuilder;
 
     #[test]
     fn the_description_has_the_tables_variables_the_time_and_the_token() {

@@ -2,8 +2,12 @@
 //! before initialization, an error rolled back to a saved state, a model that ends the run
 //! reported with terminateSimulation on fmi3OK, and logging off meaning only errors.
 
-use fmi2_export::{Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values};
 use fmi3_export::ffi;
+use fmi_export_core::calls;
+use fmi_export_core::state::Func;
+use fmi_export_core::{
+    Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values,
+};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::ffi::{CStr, CString};
@@ -116,7 +120,7 @@ fn init(c: *mut c_void) {
     // SAFETY: an instance of M.
     unsafe {
         assert_eq!(ffi::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2_export::ffi::exit_initialization_mode::<M>(c), OK);
+        assert_eq!(calls::exit_initialization_mode::<M>(c, Func::ExitInitializationMode), OK);
     }
 }
 
@@ -138,7 +142,7 @@ fn vr(name: &str) -> u32 {
 
 fn free(c: *mut c_void) {
     // SAFETY: an instance of M, freed once.
-    unsafe { fmi2_export::ffi::free_instance::<M>(c) }
+    unsafe { calls::free_instance::<M>(c) }
 }
 
 #[test]
@@ -257,13 +261,16 @@ fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_v
     init(c);
     assert_eq!(set(c, vr("k"), 1e308), ERROR, "a fixed parameter after initialization");
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { fmi2_export::ffi::reset::<M>(c) }, OK);
+    assert_eq!(unsafe { calls::reset::<M>(c, Func::Reset) }, OK);
     assert_eq!(set(c, vr("k"), 1e308), OK);
     assert_eq!(set(c, vr("u"), 1e308), OK);
     // SAFETY: an instance of M.
     assert_eq!(unsafe { ffi::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { fmi2_export::ffi::exit_initialization_mode::<M>(c) }, ERROR);
+    assert_eq!(
+        unsafe { calls::exit_initialization_mode::<M>(c, Func::ExitInitializationMode) },
+        ERROR
+    );
     env.lines.borrow_mut().clear();
     // SAFETY: an instance of M.
     assert_eq!(unsafe { ffi::terminate::<M>(c) }, ERROR);
@@ -281,7 +288,7 @@ fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_v
     // Finite values are read for debugging, and reset starts over.
     assert_eq!(get(c, vr("u")), (OK, 1e308));
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { fmi2_export::ffi::reset::<M>(c) }, OK);
+    assert_eq!(unsafe { calls::reset::<M>(c, Func::Reset) }, OK);
     init(c);
     assert_eq!(get(c, vr("y")), (OK, 0.0));
     free(c);

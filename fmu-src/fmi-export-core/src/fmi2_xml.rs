@@ -1,44 +1,10 @@
-//! The modelDescription.xml writer and the GUID derived from it.
+//! The FMI 2.0 modelDescription.xml of a table and the GUID derived from it, which the
+//! FMI 3.0 description also carries as its instantiation token; the FMU's documentation
+//! page and the check of the committed description.
 
+use crate::units::{schema_unit, UNITS};
 use crate::vars::{Causality, Initial, ModelInfo, Start, VarType, FILE_TYPE, LOG_CATEGORIES};
 use std::fmt::Write;
-
-/// SI base-unit exponents (kg, m, s, rad) of every unit a variable may name.
-/// A unit missing here is a programming error caught by the layer's tests.
-const UNITS: &[(&str, [i32; 4])] = &[
-    ("m", [0, 1, 0, 0]),
-    ("m2", [0, 2, 0, 0]),
-    ("m3", [0, 3, 0, 0]),
-    ("s", [0, 0, 1, 0]),
-    ("kg", [1, 0, 0, 0]),
-    ("kg/m", [1, -1, 0, 0]),
-    ("kg/m3", [1, -3, 0, 0]),
-    ("kg.m2", [1, 2, 0, 0]),
-    ("rad", [0, 0, 0, 1]),
-    ("rad/s", [0, 0, -1, 1]),
-    ("m/s", [0, 1, -1, 0]),
-    ("m/s2", [0, 1, -2, 0]),
-    ("N", [1, 1, -2, 0]),
-    ("N/m", [1, 0, -2, 0]),
-    ("N.s/m", [1, 0, -1, 0]),
-    ("N.m", [1, 2, -2, 0]),
-    ("N.m/rad", [1, 2, -2, -1]),
-    ("N.m.s/rad", [1, 2, -1, -1]),
-    ("J", [1, 2, -2, 0]),
-    ("1/s", [0, 0, -1, 0]),
-    ("m2.s", [0, 2, 1, 0]),
-    // Quadratic damping: force per (m/s)², moment per (rad/s)²; a lift slope per radian.
-    ("N.s2/m2", [1, -1, 0, 0]),
-    ("N.m.s2/rad2", [1, 2, 0, -2]),
-    ("1/rad", [0, 0, 0, -1]),
-];
-
-const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
-
-/// The SI base-unit exponents (kg, m, s, rad) of a unit this writer knows, for its `<BaseUnit>`.
-pub fn unit_exponents(unit: &str) -> Option<[i32; 4]> {
-    UNITS.iter().find(|(n, _)| *n == unit).map(|(_, e)| *e)
-}
 
 use fmi_schema::{escape as esc, number as num};
 
@@ -76,31 +42,7 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
         }
     }
     if !used.is_empty() {
-        let units = used
-            .iter()
-            .map(|(name, e)| {
-                // kg, m, s and rad in the schema's order of eight (kg m s A K mol cd rad).
-                let exponents = [e[0], e[1], e[2], 0, 0, 0, 0, e[3]];
-                let display = match *name {
-                    "rad" => Some("deg"),
-                    "rad/s" => Some("deg/s"),
-                    _ => None,
-                };
-                s::Unit {
-                    name: name.to_string(),
-                    base_unit: (exponents != [0; 8])
-                        .then_some(s::BaseUnit { exponents, ..Default::default() }),
-                    display_units: display
-                        .map(|d| s::DisplayUnit {
-                            name: d.into(),
-                            factor: Some(DEG_PER_RAD),
-                            offset: None,
-                        })
-                        .into_iter()
-                        .collect(),
-                }
-            })
-            .collect();
+        let units = used.iter().map(|(name, _)| schema_unit(name)).collect();
         md.unit_definitions = Some(s::UnitDefinitions { units });
     }
 

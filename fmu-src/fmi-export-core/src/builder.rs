@@ -94,7 +94,7 @@ impl ModelBuilder {
             guid: String::new(),
             computed_reals,
         };
-        info.guid = crate::xml::guid_of(&info);
+        info.guid = crate::fmi2_xml::guid_of(&info);
         info
     }
 }
