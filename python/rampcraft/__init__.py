@@ -13,10 +13,13 @@ tasks run again elsewhere, and each cell's row is written once.
 system through rampsim and returns a pandas DataFrame (units in `attrs["units"]`);
 `rampcraft.read_results(path)` reads any table rampsim wrote; `rampcraft.plot(table,
 "plot.png", output=[...])` draws one as `rampsim plot` does; `rampcraft.replay(csv,
-"replay.html")` writes its 3-D replay as `rampsim replay` does.
+"replay.html")` writes its 3-D replay as `rampsim replay` does;
+`rampcraft.operability(study, "out")` runs a study's operability assessment (over its
+scatter diagram or sea-state table) as `rampsim operability` does and returns its summary.
 """
 
 from .frames import read_results, simulate  # noqa: F401
+from .operability import operability  # noqa: F401
 from .plot import plot, replay  # noqa: F401
 from .sweep import Stopped, sweep  # noqa: F401
 

@@ -1,19 +1,18 @@
 //! `paper`: the paper's studies on this project's model, run through the project's own
 //! co-simulation and study engine, written to `results/paper/` as figures, `report.md` and
 //! `summary.json` (`cargo xtask paper` builds the FMUs and runs it), and the North
-//! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`).
+//! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`:
+//! the `operability` crate's, as `rampsim operability` runs it).
 //!
 //! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
 //!        paper operability \[STUDY\] \[--out DIR\]
 
 mod frequency;
 mod hydro;
-mod operability;
 mod progress;
 mod regimes;
 mod replays;
 mod report;
-mod scatter;
 mod sim;
 mod studies;
 
@@ -78,7 +77,18 @@ fn main() {
                 _ => study = PathBuf::from(a),
             }
         }
-        operability::run(&root(), &study, &op_out)
+        let stages = progress::Stages::default();
+        let opts = operability::Options {
+            command: "cargo xtask operability".into(),
+            base: root(),
+            progress: &stages,
+            ..Default::default()
+        };
+        operability::assess(&study, &op_out, &opts).map(|o| {
+            for line in &o.headline {
+                println!("{line}");
+            }
+        })
     } else {
         let (mut quick, mut fmu_dir, mut out) = (false, root().join("target/fmu"), None);
         let mut it = args.iter();

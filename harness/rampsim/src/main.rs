@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 mod export;
 mod info;
+mod operability;
 mod parquet_out;
 mod plot;
 mod progress;
@@ -134,6 +135,20 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// The operability of a study with an [operability] table: the fraction of the year
+    /// the ramp is usable per configuration and heading, over its scatter diagram or
+    /// sea-state table, into a folder (cells.csv, summary.json, report.md, figures). The
+    /// cells already in the folder's cells.csv are not run again.
+    Operability {
+        study: PathBuf,
+        #[arg(long)]
+        output_dir: PathBuf,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Draw a results table as a PNG: a run's CSV as panels against time, a sweep's table
     /// as its metrics against a swept variable (a line per configuration) or one metric as
     /// a heat map over two swept variables.
@@ -237,6 +252,7 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             }
             (vec![("the study", study)], o)
         }
+        Cmd::Operability { study, .. } => (vec![("the study", study)], vec![]),
         Cmd::Plot { table, output_file, .. } => {
             (vec![("the table", table)], vec![("--output-file", output_file)])
         }
@@ -371,6 +387,9 @@ fn main() {
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
+        Cmd::Operability { study, output_dir, jobs, quiet } => {
+            operability::operability(study, output_dir, *jobs, *quiet)
+        }
         Cmd::Replay { table, output_file, folded_at, start_values } => replay::write(
             &replay::Replay { table, start_values, folded_at: *folded_at },
             output_file,

@@ -1,13 +1,15 @@
-//! `cargo xtask operability`: the operability of the ramp over a year of weather (see
+//! A sea-state table study: the operability of the ramp over a year of weather (see
 //! `studies/operability-north-atlantic.toml` and the README): the study's cells run through
 //! the studies engine, then per configuration and heading
 //! operability = Σ over the sea states run of p(sea state) · mean over seeds of the
 //! fraction of time usable, plus the probability of the calm sea states counted usable.
 //! A cell whose plant diverged (the ramp folded over) counts as never usable.
 
+use crate::settings::{number, strings};
+use crate::tables::{self, column};
+use crate::{Job, Options, Outcome};
 use anyhow::{bail, Context, Result};
 use cosim::csv::NumberTable;
-use cosim_study::Study;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Instant;
@@ -15,13 +17,11 @@ use std::time::Instant;
 /// Per configuration, heading \[deg\] → operability in 0..1.
 type ByHeading = BTreeMap<String, Vec<(f64, f64)>>;
 
-pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
+/// The sea-state table assessment of a study.
+pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
+    let Job { study_path, study, op, out } = job;
+    let op = &op;
     let t0 = Instant::now();
-    std::fs::create_dir_all(out)?;
-    let study = Study::read(study_path)?;
-    if let Some(op) = study.file.operability.clone().filter(|op| op.contains_key("scatter")) {
-        return crate::scatter::run(root, study_path, study, &op, out);
-    }
     let cells = out.join("cells.csv");
     // A table of another version of the study is not resumed.
     if cells.exists()
@@ -30,36 +30,26 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     {
         std::fs::remove_file(&cells)?;
     }
-    let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let bar = crate::progress::Bar::new("operability", "cells", study.cells.len());
-    let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &|d, t| bar.set(d, t))?;
-    bar.finish();
+    let jobs = opts.jobs.max(1);
+    let p = opts.progress;
+    p.start("operability", "cells", study.cells.len());
+    let (ran, failed_now) = cosim_study::sweep(&study, &cells, jobs, None, &|d, t| p.set(d, t))?;
+    p.finish();
     let sweep_s = t0.elapsed().as_secs_f64();
-    eprintln!(
+    p.note(&format!(
         "operability: {ran} cells run ({failed_now} failed) in {sweep_s:.0} s on {jobs} threads"
-    );
+    ));
 
-    let op = study.file.operability.clone().context("the study has no [operability] table")?;
-    let get_f = |k: &str| {
-        op.get(k)
-            .and_then(|v| v.as_float())
-            .with_context(|| format!("[operability] {k} (a number)"))
-    };
     let metric =
         op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string();
     let table_path = study_path
         .parent()
         .unwrap_or(Path::new("."))
         .join(op.get("table").and_then(|v| v.as_str()).context("[operability] table")?);
-    let (usable_not_run, unusable_not_run) = (get_f("usable_not_run")?, get_f("unusable_not_run")?);
+    let (usable_not_run, unusable_not_run) =
+        (number(op, "usable_not_run")?, number(op, "unusable_not_run")?);
     let table = NumberTable::read(&table_path)?;
-    let col = |n: &str| {
-        table
-            .names
-            .iter()
-            .position(|c| c == n)
-            .with_context(|| format!("{}: no column {n}", table_path.display()))
-    };
+    let col = |n: &str| column(&table.names, &table_path, n);
     let (c_ss, c_p, c_hs) = (col("sea_state")?, col("probability")?, col("wave.Hs")?);
     let seas: Vec<(f64, f64, f64)> =
         table.rows.iter().map(|r| (r[c_ss], r[c_p], r[c_hs])).collect();
@@ -69,7 +59,7 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     }
 
     // The limits one by one: which of them holds the least of the time limits a cell.
-    let (criteria, criteria_names) = (strings(&op, "criteria")?, strings(&op, "criteria_names")?);
+    let (criteria, criteria_names) = (strings(op, "criteria")?, strings(op, "criteria_names")?);
     if criteria.len() != criteria_names.len() {
         bail!(
             "[operability] criteria and criteria_names differ in length ({} and {})",
@@ -81,16 +71,8 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     // The cells: configuration, Hs, heading, seed, metric (NaN or an error: never usable)
     // and each criterion's fraction of the time. Read with the csv crate: an error text
     // may hold commas.
-    let mut reader = csv::ReaderBuilder::new()
-        .from_path(&cells)
-        .with_context(|| format!("reading {}", cells.display()))?;
-    let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
-    let pos = |n: &str| {
-        header
-            .iter()
-            .position(|h| h == n)
-            .with_context(|| format!("no column {n} in {}", cells.display()))
-    };
+    let (mut reader, header) = tables::cells(&cells)?;
+    let pos = |n: &str| column(&header, &cells, n);
     let (p_conf, p_hs, p_head, p_seed, p_m, p_err) = (
         pos("configuration")?,
         pos("plant.wave.Hs")?,
@@ -266,22 +248,21 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
     json.insert("failed_cells".into(), serde_json::json!(failed));
     json.insert("seconds".into(), serde_json::json!(t0.elapsed().as_secs_f64()));
     json.insert("study_hash_sha256".into(), serde_json::json!(study.hash));
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(&serde_json::Value::Object(json))? + "\n",
-    )?;
+    let summary = serde_json::Value::Object(json);
+    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary)? + "\n")?;
 
     let mut md = String::from("# Operability of the ramp in the North Atlantic\n\n");
     md.push_str(&format!(
-        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `cargo xtask operability` ({:.0} s for \
+        "From `{}` ({} cells: {} configurations × {} sea states × {} headings × seeds, {} s each), run by `{}` ({:.0} s for \
             this run on {jobs} threads; cells already in `cells.csv` are not run again; {} cells diverged: the ramp folded over; they \
             count as never usable).\n\n",
-        study_path.strip_prefix(root).unwrap_or(study_path).display(),
+        opts.shown(study_path).display(),
         study.cells.len(),
         configs.len(),
         seas.len(),
         headings.len(),
         study.file.experiment.stop.unwrap_or(f64::NAN),
+        opts.command,
         t0.elapsed().as_secs_f64(),
         failed
     ));
@@ -394,36 +375,19 @@ pub fn run(root: &Path, study_path: &Path, out: &Path) -> Result<()> {
         md.push('\n');
     }
     std::fs::write(out.join("report.md"), md)?;
-    for c in &configs {
-        let (bh, bo) = best(c);
-        println!("operability: {c}: {:.1} % at {bh:.0} deg (best heading)", 100.0 * bo);
-    }
-    println!("operability: results in {} ({:.0} s)", out.display(), t0.elapsed().as_secs_f64());
-    Ok(())
-}
-
-/// The list of strings `[operability] k` (`table` is that table, or one inside it named
-/// in `k`'s message).
-pub(crate) fn strings(table: &toml::Table, k: &str) -> Result<Vec<String>> {
-    table
-        .get(k)
-        .and_then(|v| v.as_array())
-        .with_context(|| format!("[operability] {k} (a list of strings)"))?
+    let mut headline: Vec<String> = configs
         .iter()
-        .map(|v| {
-            v.as_str()
-                .map(str::to_string)
-                .with_context(|| format!("[operability] {k}: not a string"))
+        .map(|c| {
+            let (bh, bo) = best(c);
+            format!("operability: {c}: {:.1} % at {bh:.0} deg (best heading)", 100.0 * bo)
         })
-        .collect()
-}
-
-/// The number `[operability] k` (an integer taken as one).
-pub(crate) fn number(table: &toml::Table, k: &str) -> Result<f64> {
-    table
-        .get(k)
-        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-        .with_context(|| format!("[operability] {k} (a number)"))
+        .collect();
+    headline.push(format!(
+        "operability: results in {} ({:.0} s)",
+        out.display(),
+        t0.elapsed().as_secs_f64()
+    ));
+    Ok(Outcome { dir: out.to_path_buf(), summary, headline })
 }
 
 /// One cell's outcome: its seed, the fraction of the time usable, whether the plant

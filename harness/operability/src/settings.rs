@@ -1,0 +1,91 @@
+//! The study file's `[operability]` table: its numbers and lists, and what a scatter
+//! assessment reads of it.
+
+use anyhow::{bail, Context, Result};
+
+/// The list of strings `[operability] k` (`table` is that table, or one inside it named
+/// in `k`'s message).
+pub(crate) fn strings(table: &toml::Table, k: &str) -> Result<Vec<String>> {
+    table
+        .get(k)
+        .and_then(|v| v.as_array())
+        .with_context(|| format!("[operability] {k} (a list of strings)"))?
+        .iter()
+        .map(|v| {
+            v.as_str()
+                .map(str::to_string)
+                .with_context(|| format!("[operability] {k}: not a string"))
+        })
+        .collect()
+}
+
+/// The number `[operability] k` (an integer taken as one).
+pub(crate) fn number(table: &toml::Table, k: &str) -> Result<f64> {
+    table
+        .get(k)
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .with_context(|| format!("[operability] {k} (a number)"))
+}
+
+/// What the study file's `[operability]` table says of a scatter assessment.
+pub(crate) struct Settings {
+    pub(crate) metric: String,
+    pub(crate) criteria: Vec<String>,
+    pub(crate) names: Vec<String>,
+    pub(crate) usable_not_run: f64,
+    pub(crate) unusable_not_run: f64,
+    pub(crate) gamma: f64,
+    /// Screened cells at or above this usable fraction are not run in the time domain.
+    pub(crate) usable_above: f64,
+    /// Nor those at or below this one.
+    pub(crate) unusable_below: f64,
+    /// Every so many cells of the diagram runs in the time domain whatever the screen
+    /// says: the sample that measures the agreement.
+    pub(crate) sample_every: usize,
+    /// A band of the screen's usable fraction whose sample disagrees with the time domain
+    /// by more than this (mean |difference|) has its cells run too,
+    pub(crate) tolerance: f64,
+    /// as far as this many time-domain runs in all allow (the most probable seas first).
+    pub(crate) budget: usize,
+}
+
+pub(crate) fn settings(op: &toml::Table) -> Result<Settings> {
+    let f = number;
+    let screen = op
+        .get("screen")
+        .and_then(|v| v.as_table())
+        .context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
+    let g = |k: &str| f(screen, k).context("in [operability] screen");
+    let s = Settings {
+        metric: op
+            .get("metric")
+            .and_then(|v| v.as_str())
+            .context("[operability] metric")?
+            .to_string(),
+        criteria: strings(op, "criteria")?,
+        names: strings(op, "criteria_names")?,
+        usable_not_run: f(op, "usable_not_run")?,
+        unusable_not_run: f(op, "unusable_not_run")?,
+        gamma: f(op, "gamma")?,
+        usable_above: g("usable_above")?,
+        unusable_below: g("unusable_below")?,
+        sample_every: g("sample_every")? as usize,
+        tolerance: g("tolerance")?,
+        budget: g("budget")? as usize,
+    };
+    if s.criteria.len() != s.names.len() {
+        bail!(
+            "[operability] criteria and criteria_names differ in length ({} and {})",
+            s.criteria.len(),
+            s.names.len()
+        );
+    }
+    if !(0.0 <= s.unusable_below && s.unusable_below < s.usable_above && s.usable_above <= 1.0) {
+        bail!(
+            "[operability] screen: need 0 <= unusable_below < usable_above <= 1, got {} and {}",
+            s.unusable_below,
+            s.usable_above
+        );
+    }
+    Ok(s)
+}

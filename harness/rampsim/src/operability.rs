@@ -1,0 +1,65 @@
+//! `rampsim operability`: the operability assessment of a study (the `operability` crate)
+//! into a folder, with a progress line every 10 s per stage.
+
+use anyhow::{bail, Context, Result};
+use cosim_study::progress::ProgressLines;
+use std::path::Path;
+use std::sync::Mutex;
+
+/// The stages' progress as lines on stderr (none with `--quiet`).
+struct Lines {
+    quiet: bool,
+    stage: Mutex<Option<(ProgressLines, usize, usize)>>,
+}
+
+impl Lines {
+    fn stage(&self) -> std::sync::MutexGuard<'_, Option<(ProgressLines, usize, usize)>> {
+        self.stage.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+}
+
+impl operability::Progress for Lines {
+    fn start(&self, label: &str, unit: &str, total: usize) {
+        *self.stage() = Some((ProgressLines::new("rampsim", label, unit), 0, total));
+    }
+    fn set(&self, done: usize, total: usize) {
+        if let Some((l, d, t)) = self.stage().as_mut() {
+            (*d, *t) = (done, total);
+            match l.tick(done, total) {
+                Some(line) if !self.quiet => eprintln!("{line}"),
+                _ => {}
+            }
+        }
+    }
+    fn finish(&self) {
+        if let Some((l, d, t)) = self.stage().take() {
+            if !self.quiet && t > 0 {
+                eprintln!("{}", l.summary(d, t));
+            }
+        }
+    }
+    fn note(&self, line: &str) {
+        if !self.quiet {
+            eprintln!("rampsim: {line}");
+        }
+    }
+}
+
+pub fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -> Result<()> {
+    if out.exists() && !out.is_dir() {
+        bail!("--output-dir {}: not a folder", out.display());
+    }
+    let progress = Lines { quiet, stage: Mutex::new(None) };
+    let mut opts = operability::Options { progress: &progress, ..Default::default() };
+    match jobs {
+        Some(0) => bail!("--jobs 0: give at least one thread"),
+        Some(j) => opts.jobs = j,
+        None => {}
+    }
+    let o = operability::assess(study, out, &opts)
+        .with_context(|| format!("assessing {}", study.display()))?;
+    for line in &o.headline {
+        println!("{line}");
+    }
+    Ok(())
+}

@@ -1,0 +1,136 @@
+//! `rampsim operability`: a small scatter study end to end (the screen, the time domain, the
+//! outputs, a resume), and the refusals that name the bad input.
+
+#![allow(clippy::unwrap_used)]
+
+mod common;
+use common::{rampsim, root, stderr, tmp};
+use std::path::Path;
+
+const SCATTER: &str = "sea_state,wave.Hs,wave.Tp,wave.amplitude,probability\n\
+                       3,1.0,7.0,0.5,0.6\n\
+                       5,3.0,9.0,1.5,0.4\n";
+
+/// A scatter study of two seas, two headings and two seeds of 60 s on the plant alone,
+/// every cell of the diagram sampled (run in the time domain too), in `dir`.
+fn write_study(dir: &Path, operability: &str) -> std::path::PathBuf {
+    std::fs::write(dir.join("scatter.csv"), SCATTER).unwrap();
+    let system = root().join("harness/systems/plant.toml");
+    let limit = |name: &str, v: &str, x: f64| {
+        format!(
+            "[[metric]]\nname = \"{name}\"\nkind = \"within\"\nsettle = 10.0\nlimits = [{{ variable = \"{v}\", max_abs = {x} }}]\n"
+        )
+    };
+    let study = format!(
+        "[[configuration]]\nname = \"none\"\nsystem = {system:?}\n\
+         start = {{ \"plant.wave.model\" = 3, \"plant.wave.gamma\" = 3.3, \"plant.wave.components\" = 16, \"plant.ramp.initialLength\" = 10.0, \"plant.cmd.rampLength\" = 10.0 }}\n\
+         [experiment]\nstop = 60.0\n\
+         [[sweep]]\nvariables = [\"plant.wave.Hs\", \"plant.wave.Tp\", \"plant.wave.amplitude\"]\ntable = \"scatter.csv\"\n\
+         [[sweep]]\nvariables = [\"plant.heading.initial\", \"plant.cmd.heading\"]\nlinspace = [0.0, 90.0, 2]\nunit = \"deg\"\n\
+         [[sweep]]\nvariables = [\"plant.wave.seed\"]\nseeds = 2\n\
+         [[metric]]\nname = \"usable\"\nkind = \"within\"\nsettle = 10.0\n\
+         limits = [{{ variable = \"plant.ramp.pitch\", max_abs = 0.05 }}, {{ variable = \"plant.attach.dzRate\", max_abs = 0.5 }}]\n\
+         {}{}{operability}",
+        limit("ok_pitch", "plant.ramp.pitch", 0.05),
+        limit("ok_rate", "plant.attach.dzRate", 0.5),
+    );
+    let path = dir.join("study.toml");
+    std::fs::write(&path, study).unwrap();
+    path
+}
+
+const OPERABILITY: &str = "[operability]\nscatter = \"scatter.csv\"\nmetric = \"usable\"\n\
+    criteria = [\"ok_pitch\", \"ok_rate\"]\ncriteria_names = [\"ramp pitch\", \"end-height rate\"]\n\
+    usable_not_run = 0.0\nunusable_not_run = 0.0\ngamma = 3.3\n\
+    screen = { usable_above = 0.99, unusable_below = 0.01, sample_every = 1, tolerance = 0.05, budget = 100 }\n";
+
+fn run(study: &Path, out: &Path) -> std::process::Output {
+    rampsim(&[
+        "operability",
+        study.to_str().unwrap(),
+        "--output-dir",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ])
+}
+
+#[test]
+fn a_scatter_study_writes_its_assessment_and_resumes() {
+    let dir = tmp("operability-scatter");
+    let study = write_study(&dir, OPERABILITY);
+    let out = dir.join("out");
+    let o = run(&study, &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("operability: none: "), "{stdout}");
+
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let op = v.pointer("/configurations/none/operability").and_then(|x| x.as_f64()).unwrap();
+    assert!((0.0..=1.0).contains(&op), "operability {op}");
+    // Two seas × two headings, each in the sample: every cell ran, both seeds.
+    assert_eq!(v.pointer("/screen/cells").and_then(|x| x.as_u64()), Some(4), "{text}");
+    assert_eq!(v.pointer("/screen/time_domain_runs").and_then(|x| x.as_u64()), Some(8), "{text}");
+    let headings = v.pointer("/configurations/none/by_heading").and_then(|x| x.as_array()).unwrap();
+    assert_eq!(headings.len(), 2);
+
+    let diagram = std::fs::read_to_string(out.join("diagram.csv")).unwrap();
+    assert_eq!(diagram.lines().count(), 5, "{diagram}");
+    let cells = std::fs::read_to_string(out.join("cells.csv")).unwrap();
+    assert_eq!(cells.lines().count(), 9, "{cells}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("`rampsim operability`"), "{report}");
+    assert!(report.contains("| ramp pitch | `plant.ramp.pitch` |"), "{report}");
+    let png = std::fs::read(out.join("operability-polar.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+
+    // Again into the same folder: the cells are taken from cells.csv, the result the same.
+    let o = run(&study, &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("0 cells run"), "{}", stderr(&o));
+    let again: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(again.pointer("/configurations/none"), v.pointer("/configurations/none"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_study_without_an_operability_table_is_refused_by_name() {
+    let dir = tmp("operability-none");
+    let study = write_study(&dir, "");
+    let o = run(&study, &dir.join("out"));
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("study.toml") && e.contains("no [operability] table"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bad_scatter_table_or_setting_is_named() {
+    let dir = tmp("operability-bad");
+    // The table lacks the peak period.
+    let study = write_study(&dir, OPERABILITY);
+    std::fs::write(dir.join("scatter.csv"), SCATTER.replace("wave.Tp", "period")).unwrap();
+    let o = run(&study, &dir.join("out"));
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("scatter.csv") && e.contains("wave.Tp"), "{e}");
+
+    // A screen whose bounds are the wrong way round.
+    let study =
+        write_study(&dir, &OPERABILITY.replace("unusable_below = 0.01", "unusable_below = 1.5"));
+    let o = run(&study, &dir.join("out"));
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("[operability] screen") && e.contains("1.5"), "{e}");
+
+    // An output folder that is a file.
+    let study = write_study(&dir, OPERABILITY);
+    let file = dir.join("taken");
+    std::fs::write(&file, "x").unwrap();
+    let o = run(&study, &file);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--output-dir") && stderr(&o).contains("not a folder"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
