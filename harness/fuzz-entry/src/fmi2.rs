@@ -7,14 +7,14 @@
 //! and returns fmi2Fatal), no fmi2OK read of a non-finite Real, and no successful
 //! fmi2DoStep outside step mode or with a step size that is not positive and finite.
 
-use crate::calls::{assert_finite, Input, Log, Model, DISCARD, ERROR, OK};
+use crate::calls::{Input, Log, Model, DISCARD, ERROR, OK};
+use crate::driver::{ptr, Abi, Driver, Inst, State, Str};
 use fmi2_abi::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2String, fmi2ValueReference,
 };
 use fmi2_abi::{LogSink, LogSinkFn};
-use fmi2_export::Model as _;
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr::{null, null_mut};
 
 // The model's C entry points (exported by `fmi2_export::export_fmu!` in the
@@ -134,11 +134,6 @@ extern "C" {
     fn fmi2GetStringStatus(c: fmi2Component, k: c_int, v: *mut fmi2String) -> c_int;
 }
 
-/// The most calls one input makes, and the most steps among them (each step is bounded
-/// by the model's own limit on internal updates).
-const MAX_CALLS: usize = 256;
-const MAX_STEPS: usize = 16;
-const SLOTS: usize = 4;
 const LAST_SUCCESSFUL_TIME: c_int = 2;
 
 unsafe extern "C" fn sink(
@@ -157,177 +152,189 @@ unsafe extern "C" fn sink(
     log.record(status, &m.to_string_lossy());
 }
 
-/// One saved FMU state: its pointer and the call state it carries (Unknown when its
-/// bytes were made by the fuzzer).
-#[derive(Clone, Copy)]
-struct Slot {
-    state: fmi2FMUstate,
-    carries: Model,
-}
-
-struct Driver {
-    c: fmi2Component,
-    model: Model,
-    time: f64,
-    slots: [Slot; SLOTS],
-    serialized: Vec<u8>,
-    reals: Vec<u32>,
-    nvars: u32,
-    guid: CString,
-    // Boxed: the FMU keeps their addresses for the instance's life.
-    log: Box<Log>,
+/// FMI 2.0's entry points, and the logger callbacks an instance keeps.
+pub(crate) struct Fmi2 {
     // Read by the FMU only, through `callbacks`.
     _sink: Box<LogSink>,
     callbacks: Box<fmi2CallbackFunctions>,
 }
 
-/// Runs the calls the input decodes into against the FMI 2.0 entry points, checking the
-/// invariants after each (see the module's documentation).
-pub fn fmi2_calls(data: &[u8]) {
-    let info = extremum_seeking::ExtremumSeeking::info();
-    let mut log = Box::new(Log::default());
-    let sink_fn: LogSinkFn = sink;
-    let sink = Box::new(LogSink { sink: Some(sink_fn), ctx: &mut *log as *mut Log as *mut c_void });
-    let callbacks = Box::new(fmi2CallbackFunctions {
-        logger: Some(fmi2_abi::fmi2_logger_shim),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &*sink as *const LogSink as *mut c_void,
-    });
-    let mut d = Driver {
-        c: null_mut(),
-        model: Model::Instantiated,
-        time: 0.0,
-        slots: [Slot { state: null_mut(), carries: Model::Unknown }; SLOTS],
-        serialized: Vec::new(),
-        reals: info
-            .variables
-            .iter()
-            .filter(|v| v.ty == fmi2_export::VarType::Real)
-            .map(|v| v.vr)
-            .collect(),
-        nvars: info.variables.len() as u32,
-        guid: CString::new(info.guid.as_str()).unwrap_or_default(),
-        log,
-        _sink: sink,
-        callbacks,
-    };
-    // SAFETY: the version strings are static NUL-terminated strings.
-    unsafe {
-        assert!(!fmi2GetTypesPlatform().is_null() && !fmi2GetVersion().is_null());
-    }
-    d.instantiate_good();
-    let mut input = Input::new(data);
-    let mut steps = 0;
-    for _ in 0..MAX_CALLS {
-        if input.is_empty() {
-            break;
-        }
-        d.log.last.clear();
-        d.call(&mut input, &mut steps);
-        d.log.check("after the call");
-    }
-    d.finish();
-}
+impl Abi for Fmi2 {
+    type Bool = fmi2Boolean;
+    const GET_REAL: &'static str = "fmi2GetReal";
+    const SET_REAL: &'static str = "fmi2SetReal";
+    const GET_STRING: &'static str = "fmi2GetString";
+    const FREE_STATE: &'static str = "fmi2FreeFMUstate";
+    const STATE_SIZE: &'static str = "fmi2SerializedFMUstateSize";
+    const FREE_AT_END: &'static str = " after fmi2Reset";
+    const DO_STEP: &'static str = "fmi2DoStep";
+    const FATAL: &'static str = "fmi2Fatal";
+    const OPS: u8 = 26;
 
-impl Driver {
-    fn instantiate_good(&mut self) {
+    fn bool_value(input: &mut Input) -> fmi2Boolean {
+        input.i32()
+    }
+    fn value_count(_input: &mut Input, n: usize) -> usize {
+        n
+    }
+    fn real_array<T>(input: &mut Input, p: *const T) -> *const T {
+        // A NULL array with a non-zero count, now and then.
+        if input.byte() == 0xff {
+            null()
+        } else {
+            p
+        }
+    }
+    unsafe fn get_f64(c: Inst, vr: *const u32, n: usize, v: *mut f64, _nv: usize) -> c_int {
+        // SAFETY: the caller's arguments, as FMI 2.0 takes them.
+        unsafe { fmi2GetReal(c, vr, n, v) }
+    }
+    unsafe fn set_f64(c: Inst, vr: *const u32, n: usize, v: *const f64, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetReal(c, vr, n, v) }
+    }
+    unsafe fn get_i32(c: Inst, vr: *const u32, n: usize, v: *mut i32, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2GetInteger(c, vr, n, v) }
+    }
+    unsafe fn set_i32(c: Inst, vr: *const u32, n: usize, v: *const i32, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetInteger(c, vr, n, v) }
+    }
+    unsafe fn get_bool(c: Inst, vr: *const u32, n: usize, v: *mut c_int, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2GetBoolean(c, vr, n, v) }
+    }
+    unsafe fn set_bool(c: Inst, vr: *const u32, n: usize, v: *const c_int, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetBoolean(c, vr, n, v) }
+    }
+    unsafe fn get_str(c: Inst, vr: *const u32, n: usize, v: *mut Str, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2GetString(c, vr, n, v) }
+    }
+    unsafe fn set_str(c: Inst, vr: *const u32, n: usize, v: *const Str, _nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetString(c, vr, n, v) }
+    }
+    unsafe fn get_state(c: Inst, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2GetFMUstate(c, s) }
+    }
+    unsafe fn set_state(c: Inst, s: State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetFMUstate(c, s) }
+    }
+    unsafe fn free_state(c: Inst, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2FreeFMUstate(c, s) }
+    }
+    unsafe fn state_size(c: Inst, s: State, n: *mut usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SerializedFMUstateSize(c, s, n) }
+    }
+    unsafe fn serialize(c: Inst, s: State, b: *mut u8, n: usize) -> c_int {
+        // SAFETY: as above (fmi2Byte is a byte).
+        unsafe { fmi2SerializeFMUstate(c, s, b as *mut fmi2Byte, n) }
+    }
+    unsafe fn deserialize(c: Inst, b: *const u8, n: usize, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2DeSerializeFMUstate(c, b as *const fmi2Byte, n, s) }
+    }
+    unsafe fn set_debug_logging(c: Inst, on: u8, n: usize, cats: *const Str) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2SetDebugLogging(c, c_int::from(on), n, cats) }
+    }
+    unsafe fn free_instance(c: Inst) {
+        // SAFETY: as above.
+        unsafe { fmi2FreeInstance(c) }
+    }
+    unsafe fn exit_initialization_mode(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2ExitInitializationMode(c) }
+    }
+    unsafe fn terminate(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2Terminate(c) }
+    }
+    unsafe fn reset(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi2Reset(c) }
+    }
+    unsafe fn before_freeing_states(c: Inst) {
+        // SAFETY: a live instance.
+        unsafe { fmi2Reset(c) };
+    }
+
+    fn instantiate_good(d: &mut Driver<Self>) {
         let name = c"fuzz";
         // SAFETY: valid strings and callbacks that outlive the instance.
-        self.c = unsafe {
-            fmi2Instantiate(name.as_ptr(), 1, self.guid.as_ptr(), null(), &*self.callbacks, 0, 0)
+        d.c = unsafe {
+            fmi2Instantiate(name.as_ptr(), 1, d.token.as_ptr(), null(), &*d.host.callbacks, 0, 0)
         };
-        assert!(!self.c.is_null(), "fmi2Instantiate with the right GUID failed: {}", self.log.last);
-        self.model = Model::Instantiated;
-        self.time = 0.0;
-    }
-
-    fn free_instance(&mut self) {
-        if !self.c.is_null() {
-            // SAFETY: an instance from fmi2Instantiate, not yet freed.
-            unsafe { fmi2FreeInstance(self.c) };
-            self.c = null_mut();
-        }
-    }
-
-    /// Frees every saved state (leaving the error state first, where freeing one is not
-    /// allowed), then the instance.
-    fn finish(&mut self) {
-        if self.slots.iter().any(|s| !s.state.is_null()) {
-            if self.c.is_null() || matches!(self.model, Model::Fatal) {
-                self.free_instance();
-                self.instantiate_good();
-            }
-            // SAFETY: a live instance.
-            unsafe { fmi2Reset(self.c) };
-            for s in &mut self.slots {
-                if !s.state.is_null() {
-                    // SAFETY: a state this instance's model handed out.
-                    let st = unsafe { fmi2FreeFMUstate(self.c, &mut s.state) };
-                    assert_eq!(st, OK, "fmi2FreeFMUstate after fmi2Reset: {}", self.log.last);
-                }
-            }
-        }
-        self.free_instance();
+        assert!(!d.c.is_null(), "fmi2Instantiate with the right GUID failed: {}", d.log.last);
+        d.model = Model::Instantiated;
+        d.time = 0.0;
     }
 
     /// Reads the time the FMU is at where the state allows it (after a step, a restore).
-    fn sync_time(&mut self) {
-        if matches!(self.model, Model::StepComplete | Model::StepFailed | Model::Terminated) {
+    fn sync_time(d: &mut Driver<Self>) {
+        if matches!(d.model, Model::StepComplete | Model::StepFailed | Model::Terminated) {
             let mut t = f64::NAN;
             // SAFETY: a live instance; a writable real.
-            let st = unsafe { fmi2GetRealStatus(self.c, LAST_SUCCESSFUL_TIME, &mut t) };
+            let st = unsafe { fmi2GetRealStatus(d.c, LAST_SUCCESSFUL_TIME, &mut t) };
             if st == OK {
                 assert!(
                     t.is_finite(),
                     "fmi2GetRealStatus(fmi2LastSuccessfulTime) returned OK with {t}"
                 );
-                self.time = t;
+                d.time = t;
             } else {
-                self.model = self.model.after(st, self.model);
+                d.model = d.model.after(st, d.model);
             }
         }
     }
 
-    /// After a successful step: every Real the model has, which must be finite.
-    fn read_all_reals(&mut self) {
-        let mut v = vec![0.0; self.reals.len()];
-        // SAFETY: a live instance; arrays of the length passed.
-        let st =
-            unsafe { fmi2GetReal(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr()) };
-        if st == OK {
-            assert_finite("fmi2GetReal after fmi2DoStep", &self.reals, &v, &self.log);
-        }
-        self.model = self.model.after(st, self.model);
+    fn call(d: &mut Driver<Self>, op: u8, input: &mut Input, steps: &mut usize) -> bool {
+        d.call(op, input, steps)
     }
+}
 
-    fn vrs(&self, input: &mut Input, n: usize) -> Vec<u32> {
-        (0..n).map(|_| input.vr(self.nvars)).collect()
+/// Runs the calls the input decodes into against the FMI 2.0 entry points, checking the
+/// invariants after each (see the module's documentation).
+pub fn fmi2_calls(data: &[u8]) {
+    let mut d = Driver::of_model(
+        |log| {
+            let sink_fn: LogSinkFn = sink;
+            let sink = Box::new(LogSink { sink: Some(sink_fn), ctx: log });
+            let callbacks = Box::new(fmi2CallbackFunctions {
+                logger: Some(fmi2_abi::fmi2_logger_shim),
+                allocateMemory: None,
+                freeMemory: None,
+                stepFinished: None,
+                componentEnvironment: &*sink as *const LogSink as *mut c_void,
+            });
+            Fmi2 { _sink: sink, callbacks }
+        },
+        &[],
+    );
+    // SAFETY: the version strings are static NUL-terminated strings.
+    unsafe {
+        assert!(!fmi2GetTypesPlatform().is_null() && !fmi2GetVersion().is_null());
     }
+    d.run(data);
+}
 
-    fn call(&mut self, input: &mut Input, steps: &mut usize) {
-        let op = input.byte() % 26;
-        if self.c.is_null() && op != 0 {
-            // Without an instance only fmi2Instantiate can be called: start one as a host would.
-            self.instantiate_good();
-            return;
-        }
+impl Driver<Fmi2> {
+    fn call(&mut self, op: u8, input: &mut Input, steps: &mut usize) -> bool {
         let c = self.c;
-        // A NULL array with a non-zero count, now and then.
-        let null_array = |input: &mut Input| input.byte() == 0xff;
         let before = self.model;
         match op {
             0 => {
-                self.free_instance();
-                let name = input.string();
-                let guid =
-                    if input.byte() & 3 == 0 { input.string() } else { Some(self.guid.clone()) };
-                let res = input.string();
+                let [name, guid, res] = self.instantiate_args(input);
                 let ty = c_int::from(input.byte() % 3);
                 let callbacks: *const fmi2CallbackFunctions =
-                    if input.byte() == 0xff { null() } else { &*self.callbacks };
-                let ptr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
+                    if input.byte() == 0xff { null() } else { &*self.host.callbacks };
                 // SAFETY: NULL or valid strings; NULL or callbacks that outlive the instance.
                 self.c = unsafe {
                     fmi2Instantiate(
@@ -364,209 +371,34 @@ impl Driver {
                 let st = unsafe { fmi2EnterInitializationMode(c) };
                 self.model = before.after(st, Model::Initialization);
             }
-            4 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi2ExitInitializationMode(c) };
-                self.model = before.after(st, Model::StepComplete);
-            }
-            5 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi2Terminate(c) };
-                self.model = before.after(st, Model::Terminated);
-            }
-            6 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi2Reset(c) };
-                self.model = before.after(st, Model::Instantiated);
-                if st == OK {
-                    self.time = 0.0;
-                }
-            }
-            7 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let mut v = vec![0.0; n];
-                let p = if null_array(input) { null() } else { vr.as_ptr() };
-                // SAFETY: arrays of `n` (or NULL).
-                let st = unsafe { fmi2GetReal(c, p, n, v.as_mut_ptr()) };
-                if st == OK {
-                    assert_finite("fmi2GetReal", &vr, &v, &self.log);
-                }
-                self.model = before.after(st, before);
-            }
-            8 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let v: Vec<f64> = (0..n).map(|_| input.real()).collect();
-                let p = if null_array(input) { null() } else { v.as_ptr() };
-                // SAFETY: arrays of `n` (or NULL).
-                let st = unsafe { fmi2SetReal(c, vr.as_ptr(), n, p) };
-                if st == OK {
-                    assert!(
-                        v.iter().all(|x| x.is_finite()),
-                        "fmi2SetReal accepted a non-finite value: {v:?}"
-                    );
-                }
-                self.model = before.after(st, before);
-            }
-            9 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let mut v = vec![0; n];
-                // SAFETY: arrays of `n`.
-                let st = unsafe { fmi2GetInteger(c, vr.as_ptr(), n, v.as_mut_ptr()) };
-                self.model = before.after(st, before);
-            }
-            10 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let v: Vec<i32> = (0..n).map(|_| input.i32()).collect();
-                // SAFETY: arrays of `n`.
-                let st = unsafe { fmi2SetInteger(c, vr.as_ptr(), n, v.as_ptr()) };
-                self.model = before.after(st, before);
-            }
-            11 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let mut v = vec![0; n];
-                // SAFETY: arrays of `n`.
-                let st = unsafe { fmi2GetBoolean(c, vr.as_ptr(), n, v.as_mut_ptr()) };
-                self.model = before.after(st, before);
-            }
-            12 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let v: Vec<i32> = (0..n).map(|_| input.i32()).collect();
-                // SAFETY: arrays of `n`.
-                let st = unsafe { fmi2SetBoolean(c, vr.as_ptr(), n, v.as_ptr()) };
-                self.model = before.after(st, before);
-            }
-            13 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let mut v: Vec<fmi2String> = vec![null(); n];
-                // SAFETY: arrays of `n`.
-                let st = unsafe { fmi2GetString(c, vr.as_ptr(), n, v.as_mut_ptr()) };
-                if st == OK {
-                    for s in &v {
-                        assert!(!s.is_null(), "fmi2GetString returned OK with a NULL string");
-                        // SAFETY: the FMU's string, valid until its next call.
-                        let _ = unsafe { CStr::from_ptr(*s) }.to_bytes().len();
-                    }
-                }
-                self.model = before.after(st, before);
-            }
-            14 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let v: Vec<fmi2String> =
-                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
-                // SAFETY: arrays of `n` of NULL or valid strings.
-                let st = unsafe { fmi2SetString(c, vr.as_ptr(), n, v.as_ptr()) };
-                self.model = before.after(st, before);
-            }
-            15 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                let slot = &mut self.slots[i];
-                // SAFETY: NULL or a state of this model (reused in place, as FMI 2.0 allows).
-                let st = unsafe { fmi2GetFMUstate(c, &mut slot.state) };
-                if st == OK {
-                    slot.carries = before;
-                }
-                self.model = before.after(st, before);
-            }
-            16 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                let slot = self.slots[i];
-                // SAFETY: NULL or a state of this model.
-                let st = unsafe { fmi2SetFMUstate(c, slot.state) };
-                self.model = before.after(st, slot.carries);
-                if st == OK {
-                    self.sync_time();
-                }
-            }
-            17 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                // SAFETY: NULL or a state of this model.
-                let st = unsafe { fmi2FreeFMUstate(c, &mut self.slots[i].state) };
-                if st == OK {
-                    assert!(
-                        self.slots[i].state.is_null(),
-                        "fmi2FreeFMUstate returned OK and left the state"
-                    );
-                }
-                self.model = before.after(st, before);
-            }
-            18 => {
-                let slot = self.slots[usize::from(input.byte()) % SLOTS];
-                let mut n = 0usize;
-                // SAFETY: NULL or a state of this model; a writable size.
-                let st = unsafe { fmi2SerializedFMUstateSize(c, slot.state, &mut n) };
-                self.model = before.after(st, before);
-                if st == OK {
-                    assert!(n < 1 << 24, "fmi2SerializedFMUstateSize: {n} bytes");
-                    // Sometimes a buffer too small.
-                    let len = if input.byte() == 0xff { n / 2 } else { n };
-                    let mut buf = vec![0u8; len];
-                    // SAFETY: a buffer of `len` bytes.
-                    let st = unsafe {
-                        fmi2SerializeFMUstate(c, slot.state, buf.as_mut_ptr() as *mut fmi2Byte, len)
-                    };
-                    if st == OK {
-                        self.serialized = buf;
-                    }
-                    self.model = self.model.after(st, self.model);
-                }
-            }
-            19 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                let bytes = damaged(&self.serialized, input);
-                let (p, n) = if input.byte() == 0xff {
-                    (null(), bytes.len())
-                } else {
-                    (bytes.as_ptr(), bytes.len())
-                };
-                // SAFETY: `n` readable bytes (or NULL); NULL or a state of this model.
-                let st = unsafe {
-                    fmi2DeSerializeFMUstate(c, p as *const fmi2Byte, n, &mut self.slots[i].state)
-                };
-                if st == OK {
-                    self.slots[i].carries = Model::Unknown;
-                }
-                self.model = before.after(st, before);
-            }
+            4 => self.exit_initialization_mode(),
+            5 => self.terminate(),
+            6 => self.reset(),
+            7 => self.get_reals(input),
+            8 => self.set_reals(input),
+            9 => self.get_ints(input),
+            10 => self.set_ints(input),
+            11 => self.get_bools(input),
+            12 => self.set_bools(input),
+            13 => self.get_strings(input),
+            14 => self.set_strings(input),
+            15 => self.get_state(input),
+            16 => self.set_state(input),
+            17 => self.free_state(input),
+            18 => self.serialize(input),
+            19 => self.deserialize(input),
             20 | 25 => {
-                if *steps >= MAX_STEPS {
-                    return;
-                }
-                *steps += 1;
-                let (t, h) = if op == 25 {
-                    (self.time, 0.1 * f64::from(1 + input.byte() % 20))
-                } else {
-                    (self.time_arg(input), input.real())
-                };
+                let Some((t, h)) = self.step_args(input, steps, op == 25) else { return false };
                 // SAFETY: a live instance.
                 let st = unsafe { fmi2DoStep(c, t, h, c_int::from(input.byte() & 1)) };
                 if st == OK || st == DISCARD || st == 1 {
-                    assert!(
-                        matches!(before, Model::StepComplete | Model::Unknown),
-                        "fmi2DoStep returned {st} in state {before:?} (last log line: {})",
-                        self.log.last
-                    );
-                    assert!(
-                        h > 0.0 && h.is_finite() && t.is_finite(),
-                        "fmi2DoStep returned {st} for t = {t}, h = {h}"
-                    );
+                    self.check_step(before, st, t, h);
                 }
                 self.model = match st {
                     DISCARD => Model::StepFailed,
                     _ => before.after(st, Model::StepComplete),
                 };
-                if st == OK {
-                    self.read_all_reals();
-                    self.sync_time();
-                }
+                self.after_step(st);
             }
             21 => {
                 let kind = c_int::from(input.byte() % 5);
@@ -622,16 +454,7 @@ impl Driver {
                 };
                 self.model = before.after(st, before);
             }
-            22 => {
-                let n = input.count();
-                let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let cats: Vec<fmi2String> =
-                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
-                let p = if null_array(input) { null() } else { cats.as_ptr() };
-                // SAFETY: `n` NULL or valid strings (or a NULL array).
-                let st = unsafe { fmi2SetDebugLogging(c, c_int::from(input.byte() & 1), n, p) };
-                self.model = before.after(st, before);
-            }
+            22 => self.set_debug_logging(input),
             23 => {
                 let st = if input.byte() & 1 == 0 {
                     // SAFETY: a live instance.
@@ -671,59 +494,6 @@ impl Driver {
                 self.model = self.model.after(st, Model::StepComplete);
             }
         }
-        if self.model == Model::Fatal {
-            assert!(self.log.panic.is_none(), "fmi2Fatal: {}", self.log.last);
-        }
-        crate::calls::trace(op, before, self.model, &self.log);
+        true
     }
-
-    /// The step's communication point: mostly the FMU's time, else any.
-    fn time_arg(&self, input: &mut Input) -> f64 {
-        if input.byte() & 3 == 0 {
-            input.real()
-        } else {
-            self.time
-        }
-    }
-}
-
-/// The bytes a deserialization is given: the last serialized state as it is, damaged
-/// (with or without its checksum made right again, so that the checks behind it are
-/// reached), cut short, or bytes of the input.
-pub(crate) fn damaged(serialized: &[u8], input: &mut Input) -> Vec<u8> {
-    let mut b = serialized.to_vec();
-    match input.byte() % 5 {
-        0 => {}
-        1 | 2 => {
-            for _ in 0..1 + input.byte() % 4 {
-                if !b.is_empty() {
-                    let at = (input.u32() as usize) % b.len();
-                    b[at] = input.byte();
-                }
-            }
-            if input.byte() & 1 == 0 && b.len() > 4 {
-                reseal(&mut b);
-            }
-        }
-        3 => {
-            let n = (input.u32() as usize) % (b.len() + 1);
-            b.truncate(n);
-            if b.len() > 4 && input.byte() & 1 == 0 {
-                reseal(&mut b);
-            }
-        }
-        _ => {
-            let n = usize::from(input.byte());
-            b = input.bytes(n).to_vec();
-        }
-    }
-    b
-}
-
-/// Writes the CRC-32 of everything before the last four bytes into them, as the layer's
-/// serializer does.
-fn reseal(b: &mut [u8]) {
-    let n = b.len() - 4;
-    let sum = crc32fast::hash(&b[..n]);
-    b[n..].copy_from_slice(&sum.to_le_bytes());
 }

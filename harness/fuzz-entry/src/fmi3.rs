@@ -9,14 +9,14 @@
 //! non-finite Float64, no successful fmi3DoStep outside step mode or with a step size
 //! that is not positive and finite (and none after a step that asked to terminate).
 
-use crate::calls::{assert_finite, Input, Log, Model, ERROR, OK};
-use fmi2_export::Model as _;
+use crate::calls::{Input, Log, Model, ERROR, OK};
+use crate::driver::{ptr, Abi, Driver, Inst, State, Str};
 use fmi3_export::{
     Fmi3Boolean as B, Fmi3Byte, Fmi3FmuState, Fmi3Instance as I, Fmi3InstanceEnvironment,
     Fmi3Status as S, Fmi3String,
 };
 use fmi3_export::{Fmi3LogMessageCallback, Fmi3ValueReference as VR};
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr::{null, null_mut};
 
 use extremum_seeking as _;
@@ -100,9 +100,6 @@ extern "C" {
     fn fmi3GetNumberOfVariableDependencies(c: I, vr: VR, n: *mut usize) -> S;
 }
 
-const MAX_CALLS: usize = 256;
-const MAX_STEPS: usize = 16;
-const SLOTS: usize = 4;
 /// The FMI 3.0 description's time variable.
 const TIME_VR: u32 = 1_000_000_000;
 
@@ -121,73 +118,122 @@ unsafe extern "C" fn log_message(
     log.record(status, &m.to_string_lossy());
 }
 
-#[derive(Clone, Copy)]
-struct Slot {
-    state: Fmi3FmuState,
-    carries: Model,
-}
+/// FMI 3.0's entry points (an instance keeps no callbacks of the host's beyond the log's).
+pub(crate) struct Fmi3;
 
-struct Driver {
-    c: I,
-    model: Model,
-    time: f64,
-    slots: [Slot; SLOTS],
-    serialized: Vec<u8>,
-    reals: Vec<u32>,
-    nvars: u32,
-    token: CString,
-    log: Box<Log>,
-}
+impl Abi for Fmi3 {
+    type Bool = B;
+    const GET_REAL: &'static str = "fmi3GetFloat64";
+    const SET_REAL: &'static str = "fmi3SetFloat64";
+    const GET_STRING: &'static str = "fmi3GetString";
+    const FREE_STATE: &'static str = "fmi3FreeFMUState";
+    const STATE_SIZE: &'static str = "fmi3SerializedFMUStateSize";
+    const FREE_AT_END: &'static str = "";
+    const DO_STEP: &'static str = "fmi3DoStep";
+    const FATAL: &'static str = "fmi3Fatal";
+    const OPS: u8 = 24;
 
-/// Runs the calls the input decodes into against the FMI 3.0 entry points, checking the
-/// invariants after each (see the module's documentation).
-pub fn fmi3_calls(data: &[u8]) {
-    let info = extremum_seeking::ExtremumSeeking::info();
-    let mut d = Driver {
-        c: null_mut(),
-        model: Model::Instantiated,
-        time: 0.0,
-        slots: [Slot { state: null_mut(), carries: Model::Unknown }; SLOTS],
-        serialized: Vec::new(),
-        reals: info
-            .variables
-            .iter()
-            .filter(|v| v.ty == fmi2_export::VarType::Real)
-            .map(|v| v.vr)
-            .chain([TIME_VR])
-            .collect(),
-        nvars: info.variables.len() as u32,
-        token: CString::new(info.guid.as_str()).unwrap_or_default(),
-        log: Box::new(Log::default()),
-    };
-    // SAFETY: a static NUL-terminated string.
-    assert!(!unsafe { fmi3GetVersion() }.is_null());
-    d.instantiate_good();
-    let mut input = Input::new(data);
-    let mut steps = 0;
-    for _ in 0..MAX_CALLS {
-        if input.is_empty() {
-            break;
+    fn bool_value(input: &mut Input) -> B {
+        // Any byte: FMI 3.0's bool is read as a byte, non-zero is true.
+        input.byte()
+    }
+    /// The count of values given with `n` references: mostly `n`, sometimes another.
+    fn value_count(input: &mut Input, n: usize) -> usize {
+        if input.byte() == 0xff {
+            input.count()
+        } else {
+            n
         }
-        d.log.last.clear();
-        d.call(&mut input, &mut steps);
-        d.log.check("after the call");
     }
-    d.finish();
-}
-
-impl Driver {
-    fn env(&mut self) -> Fmi3InstanceEnvironment {
-        &mut *self.log as *mut Log as *mut c_void
+    fn real_array<T>(_input: &mut Input, p: *const T) -> *const T {
+        p
     }
+    unsafe fn get_f64(c: Inst, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> c_int {
+        // SAFETY: the caller's arguments, as FMI 3.0 takes them.
+        unsafe { fmi3GetFloat64(c, vr, n, v, nv) }
+    }
+    unsafe fn set_f64(c: Inst, vr: *const u32, n: usize, v: *const f64, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetFloat64(c, vr, n, v, nv) }
+    }
+    unsafe fn get_i32(c: Inst, vr: *const u32, n: usize, v: *mut i32, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3GetInt32(c, vr, n, v, nv) }
+    }
+    unsafe fn set_i32(c: Inst, vr: *const u32, n: usize, v: *const i32, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetInt32(c, vr, n, v, nv) }
+    }
+    unsafe fn get_bool(c: Inst, vr: *const u32, n: usize, v: *mut B, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3GetBoolean(c, vr, n, v, nv) }
+    }
+    unsafe fn set_bool(c: Inst, vr: *const u32, n: usize, v: *const B, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetBoolean(c, vr, n, v, nv) }
+    }
+    unsafe fn get_str(c: Inst, vr: *const u32, n: usize, v: *mut Str, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3GetString(c, vr, n, v, nv) }
+    }
+    unsafe fn set_str(c: Inst, vr: *const u32, n: usize, v: *const Str, nv: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetString(c, vr, n, v, nv) }
+    }
+    unsafe fn get_state(c: Inst, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3GetFMUState(c, s) }
+    }
+    unsafe fn set_state(c: Inst, s: State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetFMUState(c, s) }
+    }
+    unsafe fn free_state(c: Inst, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3FreeFMUState(c, s) }
+    }
+    unsafe fn state_size(c: Inst, s: State, n: *mut usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SerializedFMUStateSize(c, s, n) }
+    }
+    unsafe fn serialize(c: Inst, s: State, b: *mut u8, n: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SerializeFMUState(c, s, b, n) }
+    }
+    unsafe fn deserialize(c: Inst, b: *const u8, n: usize, s: *mut State) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3DeserializeFMUState(c, b, n, s) }
+    }
+    unsafe fn set_debug_logging(c: Inst, on: u8, n: usize, cats: *const Str) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3SetDebugLogging(c, on, n, cats) }
+    }
+    unsafe fn free_instance(c: Inst) {
+        // SAFETY: as above.
+        unsafe { fmi3FreeInstance(c) }
+    }
+    unsafe fn exit_initialization_mode(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3ExitInitializationMode(c) }
+    }
+    unsafe fn terminate(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3Terminate(c) }
+    }
+    unsafe fn reset(c: Inst) -> c_int {
+        // SAFETY: as above.
+        unsafe { fmi3Reset(c) }
+    }
+    /// FMI 3.0 allows freeing a state in any state but the fatal one.
+    unsafe fn before_freeing_states(_c: Inst) {}
 
-    fn instantiate_good(&mut self) {
-        let env = self.env();
+    fn instantiate_good(d: &mut Driver<Self>) {
+        let env = d.log_ptr();
         // SAFETY: valid strings; an environment and a callback that outlive the instance.
-        self.c = unsafe {
+        d.c = unsafe {
             fmi3InstantiateCoSimulation(
                 c"fuzz".as_ptr(),
-                self.token.as_ptr(),
+                d.token.as_ptr(),
                 null(),
                 0,
                 0,
@@ -201,96 +247,49 @@ impl Driver {
             )
         };
         assert!(
-            !self.c.is_null(),
+            !d.c.is_null(),
             "fmi3InstantiateCoSimulation with the right token failed: {}",
-            self.log.last
+            d.log.last
         );
-        self.model = Model::Instantiated;
-        self.time = 0.0;
-    }
-
-    fn free_instance(&mut self) {
-        if !self.c.is_null() {
-            // SAFETY: an instance from fmi3Instantiate*, not yet freed.
-            unsafe { fmi3FreeInstance(self.c) };
-            self.c = null_mut();
-        }
-    }
-
-    /// Frees every saved state (FMI 3.0 allows it in any state but the fatal one), then
-    /// the instance.
-    fn finish(&mut self) {
-        if self.slots.iter().any(|s| !s.state.is_null()) {
-            if self.c.is_null() || matches!(self.model, Model::Fatal) {
-                self.free_instance();
-                self.instantiate_good();
-            }
-            for s in &mut self.slots {
-                if !s.state.is_null() {
-                    // SAFETY: a state this model handed out.
-                    let st = unsafe { fmi3FreeFMUState(self.c, &mut s.state) };
-                    assert_eq!(st, OK, "fmi3FreeFMUState: {}", self.log.last);
-                }
-            }
-        }
-        self.free_instance();
+        d.model = Model::Instantiated;
+        d.time = 0.0;
     }
 
     /// The FMU's time, read from its time variable (allowed in every state but the fatal one).
-    fn sync_time(&mut self) {
+    fn sync_time(d: &mut Driver<Self>) {
         let mut t = f64::NAN;
         // SAFETY: a live instance; arrays of one.
-        let st = unsafe { fmi3GetFloat64(self.c, &TIME_VR, 1, &mut t, 1) };
+        let st = unsafe { fmi3GetFloat64(d.c, &TIME_VR, 1, &mut t, 1) };
         if st == OK {
             assert!(t.is_finite(), "fmi3GetFloat64(time) returned OK with {t}");
-            self.time = t;
+            d.time = t;
         }
-        self.model = self.model.after(st, self.model);
+        d.model = d.model.after(st, d.model);
     }
 
-    fn read_all_reals(&mut self) {
-        let mut v = vec![0.0; self.reals.len()];
-        // SAFETY: a live instance; arrays of the lengths passed.
-        let st = unsafe {
-            fmi3GetFloat64(self.c, self.reals.as_ptr(), self.reals.len(), v.as_mut_ptr(), v.len())
-        };
-        if st == OK {
-            assert_finite("fmi3GetFloat64 after fmi3DoStep", &self.reals, &v, &self.log);
-        }
-        self.model = self.model.after(st, self.model);
+    fn call(d: &mut Driver<Self>, op: u8, input: &mut Input, steps: &mut usize) -> bool {
+        d.call(op, input, steps)
     }
+}
 
-    fn vrs(&self, input: &mut Input, n: usize) -> Vec<u32> {
-        (0..n).map(|_| input.vr(self.nvars)).collect()
-    }
+/// Runs the calls the input decodes into against the FMI 3.0 entry points, checking the
+/// invariants after each (see the module's documentation).
+pub fn fmi3_calls(data: &[u8]) {
+    let mut d = Driver::of_model(|_| Fmi3, &[TIME_VR]);
+    // SAFETY: a static NUL-terminated string.
+    assert!(!unsafe { fmi3GetVersion() }.is_null());
+    d.run(data);
+}
 
-    /// The count of values given with `n` references: mostly `n`, sometimes another.
-    fn nv(input: &mut Input, n: usize) -> usize {
-        if input.byte() == 0xff {
-            input.count()
-        } else {
-            n
-        }
-    }
-
-    fn call(&mut self, input: &mut Input, steps: &mut usize) {
-        let op = input.byte() % 24;
-        if self.c.is_null() && op != 0 {
-            self.instantiate_good();
-            return;
-        }
+impl Driver<Fmi3> {
+    fn call(&mut self, op: u8, input: &mut Input, steps: &mut usize) -> bool {
         let c = self.c;
         let before = self.model;
         match op {
             0 => {
-                self.free_instance();
-                let name = input.string();
-                let token =
-                    if input.byte() & 3 == 0 { input.string() } else { Some(self.token.clone()) };
-                let res = input.string();
+                let [name, token, res] = self.instantiate_args(input);
                 let flags = input.byte();
-                let ptr = |s: &Option<CString>| s.as_ref().map_or(null(), |s| s.as_ptr());
-                let env = if flags & 0x40 != 0 { null_mut() } else { self.env() };
+                let env = if flags & 0x40 != 0 { null_mut() } else { self.log_ptr() };
                 let log: Fmi3LogMessageCallback =
                     if flags & 0x80 != 0 { None } else { Some(log_message) };
                 let required = [input.vr(self.nvars)];
@@ -341,115 +340,17 @@ impl Driver {
                 }
                 self.model = before.after(st, Model::Initialization);
             }
-            3 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi3ExitInitializationMode(c) };
-                self.model = before.after(st, Model::StepComplete);
-            }
-            4 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi3Terminate(c) };
-                self.model = before.after(st, Model::Terminated);
-            }
-            5 => {
-                // SAFETY: a live instance.
-                let st = unsafe { fmi3Reset(c) };
-                self.model = before.after(st, Model::Instantiated);
-                if st == OK {
-                    self.time = 0.0;
-                }
-            }
-            6 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let mut v = vec![0.0; nv];
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3GetFloat64(c, vr.as_ptr(), n, v.as_mut_ptr(), nv) };
-                if st == OK {
-                    assert_finite("fmi3GetFloat64", &vr, &v, &self.log);
-                }
-                self.model = before.after(st, before);
-            }
-            7 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let v: Vec<f64> = (0..nv).map(|_| input.real()).collect();
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3SetFloat64(c, vr.as_ptr(), n, v.as_ptr(), nv) };
-                if st == OK {
-                    assert!(
-                        v.iter().all(|x| x.is_finite()),
-                        "fmi3SetFloat64 accepted a non-finite value: {v:?}"
-                    );
-                }
-                self.model = before.after(st, before);
-            }
-            8 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let mut v = vec![0; nv];
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3GetInt32(c, vr.as_ptr(), n, v.as_mut_ptr(), nv) };
-                self.model = before.after(st, before);
-            }
-            9 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let v: Vec<i32> = (0..nv).map(|_| input.i32()).collect();
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3SetInt32(c, vr.as_ptr(), n, v.as_ptr(), nv) };
-                self.model = before.after(st, before);
-            }
-            10 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let mut v = vec![0; nv];
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3GetBoolean(c, vr.as_ptr(), n, v.as_mut_ptr(), nv) };
-                self.model = before.after(st, before);
-            }
-            11 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                // Any byte: FMI 3.0's bool is read as a byte, non-zero is true.
-                let v: Vec<u8> = (0..nv).map(|_| input.byte()).collect();
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3SetBoolean(c, vr.as_ptr(), n, v.as_ptr(), nv) };
-                self.model = before.after(st, before);
-            }
-            12 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let mut v: Vec<Fmi3String> = vec![null(); nv];
-                // SAFETY: `n` references, `nv` values.
-                let st = unsafe { fmi3GetString(c, vr.as_ptr(), n, v.as_mut_ptr(), nv) };
-                if st == OK {
-                    for s in &v {
-                        assert!(!s.is_null(), "fmi3GetString returned OK with a NULL string");
-                        // SAFETY: the FMU's string, valid until its next call.
-                        let _ = unsafe { CStr::from_ptr(*s) }.to_bytes().len();
-                    }
-                }
-                self.model = before.after(st, before);
-            }
-            13 => {
-                let n = input.count();
-                let vr = self.vrs(input, n);
-                let nv = Self::nv(input, n);
-                let owned: Vec<Option<CString>> = (0..nv).map(|_| input.string()).collect();
-                let v: Vec<Fmi3String> =
-                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
-                // SAFETY: `n` references, `nv` NULL or valid strings.
-                let st = unsafe { fmi3SetString(c, vr.as_ptr(), n, v.as_ptr(), nv) };
-                self.model = before.after(st, before);
-            }
+            3 => self.exit_initialization_mode(),
+            4 => self.terminate(),
+            5 => self.reset(),
+            6 => self.get_reals(input),
+            7 => self.set_reals(input),
+            8 => self.get_ints(input),
+            9 => self.set_ints(input),
+            10 => self.get_bools(input),
+            11 => self.set_bools(input),
+            12 => self.get_strings(input),
+            13 => self.set_strings(input),
             14 => {
                 let n = input.count();
                 let vr = self.vrs(input, n);
@@ -482,77 +383,13 @@ impl Driver {
                 }
                 self.model = before.after(st, before);
             }
-            15 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                let slot = &mut self.slots[i];
-                // SAFETY: NULL or a state of this model (reused in place).
-                let st = unsafe { fmi3GetFMUState(c, &mut slot.state) };
-                if st == OK {
-                    slot.carries = before;
-                }
-                self.model = before.after(st, before);
-            }
-            16 => {
-                let slot = self.slots[usize::from(input.byte()) % SLOTS];
-                // SAFETY: NULL or a state of this model.
-                let st = unsafe { fmi3SetFMUState(c, slot.state) };
-                self.model = before.after(st, slot.carries);
-                if st == OK {
-                    self.sync_time();
-                }
-            }
-            17 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                // SAFETY: NULL or a state of this model.
-                let st = unsafe { fmi3FreeFMUState(c, &mut self.slots[i].state) };
-                if st == OK {
-                    assert!(
-                        self.slots[i].state.is_null(),
-                        "fmi3FreeFMUState returned OK and left the state"
-                    );
-                }
-                self.model = before.after(st, before);
-            }
-            18 => {
-                let slot = self.slots[usize::from(input.byte()) % SLOTS];
-                let mut n = 0usize;
-                // SAFETY: NULL or a state of this model; a writable size.
-                let st = unsafe { fmi3SerializedFMUStateSize(c, slot.state, &mut n) };
-                self.model = before.after(st, before);
-                if st == OK {
-                    assert!(n < 1 << 24, "fmi3SerializedFMUStateSize: {n} bytes");
-                    let len = if input.byte() == 0xff { n / 2 } else { n };
-                    let mut buf = vec![0u8; len];
-                    // SAFETY: a buffer of `len` bytes.
-                    let st = unsafe { fmi3SerializeFMUState(c, slot.state, buf.as_mut_ptr(), len) };
-                    if st == OK {
-                        self.serialized = buf;
-                    }
-                    self.model = self.model.after(st, self.model);
-                }
-            }
-            19 => {
-                let i = usize::from(input.byte()) % SLOTS;
-                let bytes = crate::fmi2::damaged(&self.serialized, input);
-                let p = if input.byte() == 0xff { null() } else { bytes.as_ptr() };
-                // SAFETY: `len` readable bytes (or NULL); NULL or a state of this model.
-                let st =
-                    unsafe { fmi3DeserializeFMUState(c, p, bytes.len(), &mut self.slots[i].state) };
-                if st == OK {
-                    self.slots[i].carries = Model::Unknown;
-                }
-                self.model = before.after(st, before);
-            }
+            15 => self.get_state(input),
+            16 => self.set_state(input),
+            17 => self.free_state(input),
+            18 => self.serialize(input),
+            19 => self.deserialize(input),
             20 | 23 => {
-                if *steps >= MAX_STEPS {
-                    return;
-                }
-                *steps += 1;
-                let (t, h) = if op == 23 {
-                    (self.time, 0.1 * f64::from(1 + input.byte() % 20))
-                } else {
-                    (if input.byte() & 3 == 0 { input.real() } else { self.time }, input.real())
-                };
+                let Some((t, h)) = self.step_args(input, steps, op == 23) else { return false };
                 let (mut event, mut terminate, mut early, mut last) = (7u8, 7u8, 7u8, f64::NAN);
                 let null_out = input.byte() == 0xff;
                 let last_p: *mut f64 = if null_out { null_mut() } else { &mut last };
@@ -570,15 +407,7 @@ impl Driver {
                     )
                 };
                 if st < ERROR {
-                    assert!(
-                        matches!(before, Model::StepComplete | Model::Unknown),
-                        "fmi3DoStep returned {st} in state {before:?} (last log line: {})",
-                        self.log.last
-                    );
-                    assert!(
-                        h > 0.0 && h.is_finite() && t.is_finite(),
-                        "fmi3DoStep returned {st} for t = {t}, h = {h}"
-                    );
+                    self.check_step(before, st, t, h);
                     assert!(
                         last.is_finite(),
                         "fmi3DoStep returned {st} with lastSuccessfulTime {last}"
@@ -593,21 +422,9 @@ impl Driver {
                 } else {
                     before.after(st, Model::StepComplete)
                 };
-                if st == OK {
-                    self.read_all_reals();
-                    self.sync_time();
-                }
+                self.after_step(st);
             }
-            21 => {
-                let n = input.count();
-                let owned: Vec<Option<CString>> = (0..n).map(|_| input.string()).collect();
-                let cats: Vec<Fmi3String> =
-                    owned.iter().map(|s| s.as_ref().map_or(null(), |s| s.as_ptr())).collect();
-                let p = if input.byte() == 0xff { null() } else { cats.as_ptr() };
-                // SAFETY: `n` NULL or valid strings (or a NULL array).
-                let st = unsafe { fmi3SetDebugLogging(c, input.byte() & 1, n, p) };
-                self.model = before.after(st, before);
-            }
+            21 => self.set_debug_logging(input),
             22 => {
                 let st = match input.byte() % 4 {
                     // SAFETY: a live instance.
@@ -629,6 +446,6 @@ impl Driver {
             }
             _ => unreachable!("op < 24"),
         }
-        crate::calls::trace(op, before, self.model, &self.log);
+        true
     }
 }

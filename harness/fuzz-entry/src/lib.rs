@@ -11,6 +11,7 @@
 use std::path::{Path, PathBuf};
 
 mod calls;
+mod driver;
 pub mod fmi2;
 pub mod fmi3;
 
