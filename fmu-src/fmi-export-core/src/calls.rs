@@ -2,7 +2,7 @@
 //! checks, pointer-to-slice conversion, the call-state check and the panic guard around
 //! the instance, and the functions whose work is the same in FMI 2.0 and FMI 3.0 (debug
 //! logging, terminate, FMU states), each checked as the function of the caller's
-//! call-state table (`state::Func` or `state::Func3`). FMI 3.0's status, instance and
+//! call-state table (`state::Func2` or `state::Func3`). FMI 3.0's status, instance and
 //! state handles have FMI 2.0's values and layout, so the FMI 2.0 C types serve both.
 #![allow(clippy::missing_safety_doc)]
 

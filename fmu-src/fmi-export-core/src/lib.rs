@@ -7,7 +7,7 @@
 //! - [`vars`] and [`builder`]: the variable table, declared once with a [`ModelBuilder`];
 //! - [`instance`]: an instance of a model, which checks every value before it is applied,
 //!   and its FMU states (postcard body, CRC-32);
-//! - [`state`]: the call-state tables of FMI 2.0 (`Func`) and of the FMI 3.0 functions
+//! - [`state`]: the call-state tables of FMI 2.0 (`Func2`) and of the FMI 3.0 functions
 //!   whose states differ (`Func3`);
 //! - [`calls`]: the C side both versions share (null checks, slices, the panic guard, the
 //!   functions whose work is the same in both);

@@ -117,7 +117,7 @@ const AFTER_STEP: u8 = SC | SF | T;
 
 fmi_functions! {
     /// Every FMI 2.0 function that takes an instance.
-    Func {
+    Func2 {
     SetDebugLogging(fmi2SetDebugLogging) => SETTABLE,
     FreeInstance(fmi2FreeInstance) => SETTABLE | F,
     SetupExperiment(fmi2SetupExperiment) => I,

@@ -12,7 +12,7 @@ use fmi_export_core::instance::Instance;
 use fmi_export_core::instance_call;
 use fmi_export_core::log::Logger;
 use fmi_export_core::model::Model;
-use fmi_export_core::state::Func;
+use fmi_export_core::state::Func2;
 use fmi_export_core::uri::resource_path;
 use fmi_export_core::vars::VarType;
 use std::os::raw::{c_char, c_int};
@@ -105,7 +105,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     cats: *const fmi2String,
 ) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::set_debug_logging::<M>(c, Func::SetDebugLogging, on, n, cats) }
+    unsafe { calls::set_debug_logging::<M>(c, Func2::SetDebugLogging, on, n, cats) }
 }
 
 /// `fmi2SetupExperiment`.
@@ -120,7 +120,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: fmi2Boolean,
     stop: fmi2Real,
 ) -> c_int {
-    instance_call!(c, Func::SetupExperiment, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::SetupExperiment, |i: &mut Instance<M>| {
         i.setup_experiment(
             (tol_defined != 0).then_some(tol),
             start,
@@ -134,7 +134,7 @@ pub unsafe fn setup_experiment<M: Model>(
 /// # Safety
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
-    instance_call!(c, Func::EnterInitializationMode, |i: &mut Instance<M>| i
+    instance_call!(c, Func2::EnterInitializationMode, |i: &mut Instance<M>| i
         .enter_initialization_mode())
 }
 
@@ -144,7 +144,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::exit_initialization_mode::<M>(c, Func::ExitInitializationMode) }
+    unsafe { calls::exit_initialization_mode::<M>(c, Func2::ExitInitializationMode) }
 }
 
 /// `fmi2Terminate`.
@@ -153,7 +153,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> c_int {
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::terminate::<M>(c, Func::Terminate) }
+    unsafe { calls::terminate::<M>(c, Func2::Terminate) }
 }
 
 /// `fmi2Reset`.
@@ -162,11 +162,11 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> c_int {
 /// `c` is NULL or an instance of `M`.
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::reset::<M>(c, Func::Reset) }
+    unsafe { calls::reset::<M>(c, Func2::Reset) }
 }
 
 /// "fmiXxx: NULL array with nvr > 0" for a value function.
-fn null_array(func: Func) -> String {
+fn null_array(func: Func2) -> String {
     format!("{}: NULL array with nvr > 0", func.c_name())
 }
 
@@ -194,9 +194,9 @@ macro_rules! getter {
     };
 }
 
-getter!(get_real, Func::GetReal, fmi2Real, VarType::Real, |v, s| v.reals[s]);
-getter!(get_integer, Func::GetInteger, fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
-getter!(get_boolean, Func::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s]
+getter!(get_real, Func2::GetReal, fmi2Real, VarType::Real, |v, s| v.reals[s]);
+getter!(get_integer, Func2::GetInteger, fmi2Integer, VarType::Integer, |v, s| v.ints[s]);
+getter!(get_boolean, Func2::GetBoolean, fmi2Boolean, VarType::Boolean, |v, s| v.bools[s]
     as fmi2Boolean);
 
 /// `fmi2GetString`; the strings stay valid until the next call on the instance.
@@ -211,9 +211,9 @@ pub unsafe fn get_string<M: Model>(
 ) -> c_int {
     // SAFETY: `vr` and `out` are NULL or hold `n` elements, `out` writable (FMI 2.0 §2.1.7).
     let (vr, out) = unsafe { (slice(vr, n), slice_mut(out, n)) };
-    instance_call!(c, Func::GetString, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::GetString, |i: &mut Instance<M>| {
         let (Some(vr), Some(out)) = (vr, out) else {
-            return i.fail(&null_array(Func::GetString));
+            return i.fail(&null_array(Func2::GetString));
         };
         match i.get_strings(vr) {
             Ok(ptrs) => {
@@ -256,9 +256,9 @@ fn booleans(v: &[fmi2Boolean]) -> std::borrow::Cow<'static, [bool]> {
     std::borrow::Cow::Owned(v.iter().map(|&x| x != 0).collect())
 }
 
-setter!(set_real, Func::SetReal, fmi2Real, as_passed);
-setter!(set_integer, Func::SetInteger, fmi2Integer, as_passed);
-setter!(set_boolean, Func::SetBoolean, fmi2Boolean, booleans);
+setter!(set_real, Func2::SetReal, fmi2Real, as_passed);
+setter!(set_integer, Func2::SetInteger, fmi2Integer, as_passed);
+setter!(set_boolean, Func2::SetBoolean, fmi2Boolean, booleans);
 
 /// `fmi2SetString`.
 ///
@@ -272,9 +272,9 @@ pub unsafe fn set_string<M: Model>(
 ) -> c_int {
     // SAFETY: `vr` and `v` are NULL or hold `n` elements (FMI 2.0 §2.1.7).
     let (vr, v) = unsafe { (slice(vr, n), slice(v, n)) };
-    instance_call!(c, Func::SetString, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::SetString, |i: &mut Instance<M>| {
         let (Some(vr), Some(v)) = (vr, v) else {
-            return i.fail(&null_array(Func::SetString));
+            return i.fail(&null_array(Func2::SetString));
         };
         let mut s = Vec::with_capacity(n);
         for &p in v {
@@ -294,7 +294,7 @@ pub unsafe fn set_string<M: Model>(
 /// `c` is NULL or an instance of `M`; `state` is NULL or valid for writing.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::get_fmu_state::<M>(c, Func::GetFMUstate, state) }
+    unsafe { calls::get_fmu_state::<M>(c, Func2::GetFMUstate, state) }
 }
 
 /// `fmi2SetFMUstate`.
@@ -303,7 +303,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// `c` is NULL or an instance of `M`; `state` is NULL or a state of `M`.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::set_fmu_state::<M>(c, Func::SetFMUstate, state) }
+    unsafe { calls::set_fmu_state::<M>(c, Func2::SetFMUstate, state) }
 }
 
 /// `fmi2FreeFMUstate`.
@@ -312,7 +312,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// `c` is NULL or an instance of `M`; `state` is NULL or points to a state of `M` (or NULL).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::free_fmu_state::<M>(c, Func::FreeFMUstate, state) }
+    unsafe { calls::free_fmu_state::<M>(c, Func2::FreeFMUstate, state) }
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -325,7 +325,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::serialized_fmu_state_size::<M>(c, Func::SerializedFMUstateSize, state, size) }
+    unsafe { calls::serialized_fmu_state_size::<M>(c, Func2::SerializedFMUstateSize, state, size) }
 }
 
 /// `fmi2SerializeFMUstate`.
@@ -339,7 +339,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::serialize_fmu_state::<M>(c, Func::SerializeFMUstate, state, out, size) }
+    unsafe { calls::serialize_fmu_state::<M>(c, Func2::SerializeFMUstate, state, out, size) }
 }
 
 /// `fmi2DeSerializeFMUstate`: the bytes are checked (checksum, values) before a state is made.
@@ -353,11 +353,11 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi2FMUstate,
 ) -> c_int {
     // SAFETY: forwarded as received.
-    unsafe { calls::deserialize_fmu_state::<M>(c, Func::DeSerializeFMUstate, bytes, size, state) }
+    unsafe { calls::deserialize_fmu_state::<M>(c, Func2::DeSerializeFMUstate, bytes, size, state) }
 }
 
 /// The answer of every optional function this layer does not provide.
-pub unsafe fn unsupported<M: Model>(c: fmi2Component, func: Func, why: &str) -> c_int {
+pub unsafe fn unsupported<M: Model>(c: fmi2Component, func: Func2, why: &str) -> c_int {
     instance_call!(c, func, |i: &mut Instance<M>| i
         .fail(&format!("{}: not supported: {why}", func.c_name())))
 }
@@ -372,7 +372,7 @@ pub unsafe fn do_step<M: Model>(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> c_int {
-    instance_call!(c, Func::DoStep, |i: &mut Instance<M>| i.do_step(t, h))
+    instance_call!(c, Func2::DoStep, |i: &mut Instance<M>| i.do_step(t, h))
 }
 
 /// Writes a status value through the host's pointer, or fails when it is NULL.
@@ -381,7 +381,7 @@ pub unsafe fn do_step<M: Model>(
 /// `out` is NULL or writable.
 unsafe fn put_status<M: Model, T>(
     i: &mut Instance<M>,
-    func: Func,
+    func: Func2,
     out: *mut T,
     value: T,
 ) -> fmi2Status {
@@ -398,11 +398,11 @@ unsafe fn put_status<M: Model, T>(
 /// # Safety
 /// `c` is NULL or an instance of `M`; `out` NULL or valid for writing.
 pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, out: *mut c_int) -> c_int {
-    instance_call!(c, Func::GetStatus, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::GetStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2DoStepStatus as c_int {
             // Steps complete synchronously: there is never a step in progress to report.
             // SAFETY: the host passes NULL or a writable status.
-            return unsafe { put_status(i, Func::GetStatus, out, OK) };
+            return unsafe { put_status(i, Func2::GetStatus, out, OK) };
         }
         if out.is_null() {
             return i.fail("fmi2GetStatus: value is NULL");
@@ -420,11 +420,11 @@ pub unsafe fn get_real_status<M: Model>(
     kind: c_int,
     out: *mut fmi2Real,
 ) -> c_int {
-    instance_call!(c, Func::GetRealStatus, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::GetRealStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2LastSuccessfulTime as c_int {
             let t = i.last_successful_time();
             // SAFETY: the host passes NULL or a writable value.
-            return unsafe { put_status(i, Func::GetRealStatus, out, t) };
+            return unsafe { put_status(i, Func2::GetRealStatus, out, t) };
         }
         if out.is_null() {
             return i.fail("fmi2GetRealStatus: value is NULL");
@@ -442,11 +442,11 @@ pub unsafe fn get_boolean_status<M: Model>(
     kind: c_int,
     out: *mut fmi2Boolean,
 ) -> c_int {
-    instance_call!(c, Func::GetBooleanStatus, |i: &mut Instance<M>| {
+    instance_call!(c, Func2::GetBooleanStatus, |i: &mut Instance<M>| {
         if kind == fmi2StatusKind::fmi2Terminated as c_int {
             let b = i.terminated_by_model() as fmi2Boolean;
             // SAFETY: the host passes NULL or a writable value.
-            return unsafe { put_status(i, Func::GetBooleanStatus, out, b) };
+            return unsafe { put_status(i, Func2::GetBooleanStatus, out, b) };
         }
         if out.is_null() {
             return i.fail("fmi2GetBooleanStatus: value is NULL");

@@ -106,7 +106,7 @@ macro_rules! export_fmu {
             use std::os::raw::{c_char, c_int};
             use $crate::ffi;
             use $crate::fmi2_abi::*;
-            use $crate::state::Func;
+            use $crate::state::Func2;
             type M = $model;
 
             #[no_mangle]
@@ -297,7 +297,7 @@ macro_rules! export_fmu {
             ) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::GetDirectionalDerivative,
+                    Func2::GetDirectionalDerivative,
                     "providesDirectionalDerivative is false"
                 ))
             }
@@ -311,7 +311,7 @@ macro_rules! export_fmu {
             ) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::SetRealInputDerivatives,
+                    Func2::SetRealInputDerivatives,
                     "canInterpolateInputs is false"
                 ))
             }
@@ -325,7 +325,7 @@ macro_rules! export_fmu {
             ) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::GetRealOutputDerivatives,
+                    Func2::GetRealOutputDerivatives,
                     "maxOutputDerivativeOrder is 0"
                 ))
             }
@@ -342,7 +342,7 @@ macro_rules! export_fmu {
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::CancelStep,
+                    Func2::CancelStep,
                     "steps never run asynchronously"
                 ))
             }
@@ -370,7 +370,7 @@ macro_rules! export_fmu {
             ) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::GetIntegerStatus,
+                    Func2::GetIntegerStatus,
                     "no integer status is defined for Co-Simulation"
                 ))
             }
@@ -390,7 +390,7 @@ macro_rules! export_fmu {
             ) -> c_int {
                 $crate::__fmi2_forward!(unsupported(
                     c,
-                    Func::GetStringStatus,
+                    Func2::GetStringStatus,
                     "asynchronous steps are not provided"
                 ))
             }

@@ -11,7 +11,7 @@ use common::*;
 #[test]
 fn every_function_in_every_state_answers_as_the_table_says() {
     let mut checked = 0;
-    for f in Func::ALL {
+    for f in Func2::ALL {
         for s in CallState::ALL {
             let env = Env::new();
             let c = unsafe { into_state(&env, s) };
@@ -45,7 +45,7 @@ fn every_function_in_every_state_answers_as_the_table_says() {
                     env.messages()
                 );
             }
-            if f != Func::FreeInstance {
+            if f != Func2::FreeInstance {
                 unsafe { ffi::free_instance::<M>(c) };
             }
             checked += 1;
@@ -122,23 +122,23 @@ fn the_error_state_allows_what_fmi2_allows_there() {
     // fmi2GetFMUstate (for debugging), the other FMU-state functions, debug logging, reset
     // and free; not fmi2Terminate, the setters, fmi2DoStep nor the status functions.
     let allowed = [
-        Func::SetDebugLogging,
-        Func::FreeInstance,
-        Func::Reset,
-        Func::GetReal,
-        Func::GetInteger,
-        Func::GetBoolean,
-        Func::GetString,
-        Func::GetFMUstate,
-        Func::SetFMUstate,
-        Func::FreeFMUstate,
-        Func::SerializedFMUstateSize,
-        Func::SerializeFMUstate,
-        Func::DeSerializeFMUstate,
-        Func::GetDirectionalDerivative,
-        Func::GetRealOutputDerivatives,
+        Func2::SetDebugLogging,
+        Func2::FreeInstance,
+        Func2::Reset,
+        Func2::GetReal,
+        Func2::GetInteger,
+        Func2::GetBoolean,
+        Func2::GetString,
+        Func2::GetFMUstate,
+        Func2::SetFMUstate,
+        Func2::FreeFMUstate,
+        Func2::SerializedFMUstateSize,
+        Func2::SerializeFMUstate,
+        Func2::DeSerializeFMUstate,
+        Func2::GetDirectionalDerivative,
+        Func2::GetRealOutputDerivatives,
     ];
-    for f in Func::ALL {
+    for f in Func2::ALL {
         assert_eq!(
             f.allowed_in(CallState::Error),
             allowed.contains(&f),

@@ -125,7 +125,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3ExitInitializationMode(c: I) -> S {
-                unsafe { $crate::fmi_export_core::calls::exit_initialization_mode::<M>(c, $crate::fmi_export_core::state::Func::ExitInitializationMode) }
+                unsafe { $crate::fmi_export_core::calls::exit_initialization_mode::<M>(c, $crate::fmi_export_core::state::Func2::ExitInitializationMode) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(c: I) -> S {
@@ -133,7 +133,7 @@ macro_rules! export_fmu3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Reset(c: I) -> S {
-                unsafe { $crate::fmi_export_core::calls::reset::<M>(c, $crate::fmi_export_core::state::Func::Reset) }
+                unsafe { $crate::fmi_export_core::calls::reset::<M>(c, $crate::fmi_export_core::state::Func2::Reset) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(

@@ -4,7 +4,7 @@
 
 use fmi3_export::ffi;
 use fmi_export_core::calls;
-use fmi_export_core::state::Func;
+use fmi_export_core::state::Func2;
 use fmi_export_core::{
     Ctx, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, Values,
 };
@@ -120,7 +120,7 @@ fn init(c: *mut c_void) {
     // SAFETY: an instance of M.
     unsafe {
         assert_eq!(ffi::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(calls::exit_initialization_mode::<M>(c, Func::ExitInitializationMode), OK);
+        assert_eq!(calls::exit_initialization_mode::<M>(c, Func2::ExitInitializationMode), OK);
     }
 }
 
@@ -261,14 +261,14 @@ fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_v
     init(c);
     assert_eq!(set(c, vr("k"), 1e308), ERROR, "a fixed parameter after initialization");
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { calls::reset::<M>(c, Func::Reset) }, OK);
+    assert_eq!(unsafe { calls::reset::<M>(c, Func2::Reset) }, OK);
     assert_eq!(set(c, vr("k"), 1e308), OK);
     assert_eq!(set(c, vr("u"), 1e308), OK);
     // SAFETY: an instance of M.
     assert_eq!(unsafe { ffi::enter_initialization_mode::<M>(c, 0, 0.0, 0.0, 0, 0.0) }, OK);
     // SAFETY: an instance of M.
     assert_eq!(
-        unsafe { calls::exit_initialization_mode::<M>(c, Func::ExitInitializationMode) },
+        unsafe { calls::exit_initialization_mode::<M>(c, Func2::ExitInitializationMode) },
         ERROR
     );
     env.lines.borrow_mut().clear();
@@ -288,7 +288,7 @@ fn after_an_error_fmi3_terminate_is_refused_and_no_getter_returns_a_non_finite_v
     // Finite values are read for debugging, and reset starts over.
     assert_eq!(get(c, vr("u")), (OK, 1e308));
     // SAFETY: an instance of M.
-    assert_eq!(unsafe { calls::reset::<M>(c, Func::Reset) }, OK);
+    assert_eq!(unsafe { calls::reset::<M>(c, Func2::Reset) }, OK);
     init(c);
     assert_eq!(get(c, vr("y")), (OK, 0.0));
     free(c);

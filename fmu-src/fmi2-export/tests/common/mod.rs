@@ -7,7 +7,7 @@
 
 pub use fmi2_export::ffi;
 pub use fmi2_export::fmi2_abi::*;
-pub use fmi2_export::state::{CallState, Func};
+pub use fmi2_export::state::{CallState, Func2};
 pub use fmi2_export::{
     BoolVar, Ctx, IntVar, Model, ModelBuilder, ModelError, ModelInfo, RealVar, StepOutcome, StrVar,
     Values,
@@ -228,7 +228,7 @@ pub unsafe fn into_state(env: &Env, s: CallState) -> fmi2Component {
 }
 
 /// Calls `f` with valid arguments; returns its status (free returns OK).
-pub unsafe fn call(f: Func, c: fmi2Component) -> c_int {
+pub unsafe fn call(f: Func2, c: fmi2Component) -> c_int {
     let vr_u = [vr("u")];
     let vr_n = [vr("n")];
     let vr_b = [vr("stopNow")];
@@ -243,37 +243,37 @@ pub unsafe fn call(f: Func, c: fmi2Component) -> c_int {
     let mut status: c_int = 0;
     unsafe {
         match f {
-            Func::SetDebugLogging => ffi::set_debug_logging::<M>(c, 1, 0, std::ptr::null()),
-            Func::FreeInstance => {
+            Func2::SetDebugLogging => ffi::set_debug_logging::<M>(c, 1, 0, std::ptr::null()),
+            Func2::FreeInstance => {
                 ffi::free_instance::<M>(c);
                 OK
             }
-            Func::SetupExperiment => ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
-            Func::EnterInitializationMode => ffi::enter_initialization_mode::<M>(c),
-            Func::ExitInitializationMode => ffi::exit_initialization_mode::<M>(c),
-            Func::Terminate => ffi::terminate::<M>(c),
-            Func::Reset => ffi::reset::<M>(c),
-            Func::GetReal => ffi::get_real::<M>(c, vr_u.as_ptr(), 1, real.as_mut_ptr()),
-            Func::GetInteger => ffi::get_integer::<M>(c, vr_n.as_ptr(), 1, int.as_mut_ptr()),
-            Func::GetBoolean => ffi::get_boolean::<M>(c, vr_b.as_ptr(), 1, boo.as_mut_ptr()),
-            Func::GetString => ffi::get_string::<M>(c, vr_s.as_ptr(), 1, st.as_mut_ptr()),
-            Func::SetReal => ffi::set_real::<M>(c, vr_u.as_ptr(), 1, [0.5].as_ptr()),
+            Func2::SetupExperiment => ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
+            Func2::EnterInitializationMode => ffi::enter_initialization_mode::<M>(c),
+            Func2::ExitInitializationMode => ffi::exit_initialization_mode::<M>(c),
+            Func2::Terminate => ffi::terminate::<M>(c),
+            Func2::Reset => ffi::reset::<M>(c),
+            Func2::GetReal => ffi::get_real::<M>(c, vr_u.as_ptr(), 1, real.as_mut_ptr()),
+            Func2::GetInteger => ffi::get_integer::<M>(c, vr_n.as_ptr(), 1, int.as_mut_ptr()),
+            Func2::GetBoolean => ffi::get_boolean::<M>(c, vr_b.as_ptr(), 1, boo.as_mut_ptr()),
+            Func2::GetString => ffi::get_string::<M>(c, vr_s.as_ptr(), 1, st.as_mut_ptr()),
+            Func2::SetReal => ffi::set_real::<M>(c, vr_u.as_ptr(), 1, [0.5].as_ptr()),
             // n is a fixed parameter: settable before exitInitializationMode only, so use an
             // input for the state table and test parameters separately.
-            Func::SetInteger => ffi::set_integer::<M>(c, std::ptr::null(), 0, std::ptr::null()),
-            Func::SetBoolean => ffi::set_boolean::<M>(c, vr_b.as_ptr(), 1, [0].as_ptr()),
-            Func::SetString => ffi::set_string::<M>(c, std::ptr::null(), 0, std::ptr::null()),
-            Func::GetFMUstate => {
+            Func2::SetInteger => ffi::set_integer::<M>(c, std::ptr::null(), 0, std::ptr::null()),
+            Func2::SetBoolean => ffi::set_boolean::<M>(c, vr_b.as_ptr(), 1, [0].as_ptr()),
+            Func2::SetString => ffi::set_string::<M>(c, std::ptr::null(), 0, std::ptr::null()),
+            Func2::GetFMUstate => {
                 let r = ffi::get_fmu_state::<M>(c, &mut state);
                 if r == OK {
                     ffi::free_fmu_state::<M>(c, &mut state);
                 }
                 r
             }
-            Func::SetFMUstate
-            | Func::FreeFMUstate
-            | Func::SerializedFMUstateSize
-            | Func::SerializeFMUstate => {
+            Func2::SetFMUstate
+            | Func2::FreeFMUstate
+            | Func2::SerializedFMUstateSize
+            | Func2::SerializeFMUstate => {
                 // Needs a state taken first; outside the allowed states the call is refused
                 // before the pointer is looked at, so a dangling-free dummy suffices.
                 let mut snap: fmi2FMUstate = std::ptr::null_mut();
@@ -281,13 +281,13 @@ pub unsafe fn call(f: Func, c: fmi2Component) -> c_int {
                 let _ = allowed;
                 let taken = ffi::get_fmu_state::<M>(c, &mut snap) == OK;
                 let r = match f {
-                    Func::SetFMUstate => {
+                    Func2::SetFMUstate => {
                         ffi::set_fmu_state::<M>(c, if taken { snap } else { 8 as fmi2FMUstate })
                     }
-                    Func::FreeFMUstate => {
+                    Func2::FreeFMUstate => {
                         ffi::free_fmu_state::<M>(c, if taken { &mut snap } else { &mut state })
                     }
-                    Func::SerializedFMUstateSize => ffi::serialized_fmu_state_size::<M>(
+                    Func2::SerializedFMUstateSize => ffi::serialized_fmu_state_size::<M>(
                         c,
                         if taken { snap } else { 8 as fmi2FMUstate },
                         &mut size,
@@ -305,7 +305,7 @@ pub unsafe fn call(f: Func, c: fmi2Component) -> c_int {
                 }
                 r
             }
-            Func::DeSerializeFMUstate => {
+            Func2::DeSerializeFMUstate => {
                 let mut snap: fmi2FMUstate = std::ptr::null_mut();
                 let taken = ffi::get_fmu_state::<M>(c, &mut snap) == OK;
                 let mut n = 0usize;
@@ -316,30 +316,30 @@ pub unsafe fn call(f: Func, c: fmi2Component) -> c_int {
                 }
                 ffi::deserialize_fmu_state::<M>(c, buf.as_ptr(), n.max(1), &mut state)
             }
-            Func::GetDirectionalDerivative => ffi::unsupported::<M>(c, f, "test"),
-            Func::SetRealInputDerivatives => ffi::unsupported::<M>(c, f, "test"),
-            Func::GetRealOutputDerivatives => ffi::unsupported::<M>(c, f, "test"),
-            Func::DoStep => ffi::do_step::<M>(c, 0.0, 0.1, 1),
-            Func::CancelStep => ffi::unsupported::<M>(c, f, "test"),
-            Func::GetStatus => ffi::get_status::<M>(c, 0, &mut status),
-            Func::GetRealStatus => ffi::get_real_status::<M>(c, 2, &mut real[0]),
-            Func::GetIntegerStatus => ffi::unsupported::<M>(c, f, "test"),
-            Func::GetBooleanStatus => ffi::get_boolean_status::<M>(c, 3, &mut boo[0]),
-            Func::GetStringStatus => ffi::unsupported::<M>(c, f, "test"),
+            Func2::GetDirectionalDerivative => ffi::unsupported::<M>(c, f, "test"),
+            Func2::SetRealInputDerivatives => ffi::unsupported::<M>(c, f, "test"),
+            Func2::GetRealOutputDerivatives => ffi::unsupported::<M>(c, f, "test"),
+            Func2::DoStep => ffi::do_step::<M>(c, 0.0, 0.1, 1),
+            Func2::CancelStep => ffi::unsupported::<M>(c, f, "test"),
+            Func2::GetStatus => ffi::get_status::<M>(c, 0, &mut status),
+            Func2::GetRealStatus => ffi::get_real_status::<M>(c, 2, &mut real[0]),
+            Func2::GetIntegerStatus => ffi::unsupported::<M>(c, f, "test"),
+            Func2::GetBooleanStatus => ffi::get_boolean_status::<M>(c, 3, &mut boo[0]),
+            Func2::GetStringStatus => ffi::unsupported::<M>(c, f, "test"),
         }
     }
 }
 
 /// Functions that answer fmi2Error by design even where they may be called.
-pub fn always_unsupported(f: Func) -> bool {
+pub fn always_unsupported(f: Func2) -> bool {
     matches!(
         f,
-        Func::GetDirectionalDerivative
-            | Func::SetRealInputDerivatives
-            | Func::GetRealOutputDerivatives
-            | Func::CancelStep
-            | Func::GetIntegerStatus
-            | Func::GetStringStatus
+        Func2::GetDirectionalDerivative
+            | Func2::SetRealInputDerivatives
+            | Func2::GetRealOutputDerivatives
+            | Func2::CancelStep
+            | Func2::GetIntegerStatus
+            | Func2::GetStringStatus
     )
 }
 
