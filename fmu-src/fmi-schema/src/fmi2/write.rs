@@ -42,6 +42,27 @@ pub(crate) fn flag(out: &mut String, name: &str, value: bool) {
     let _ = write!(out, r#" {name}="{value}""#);
 }
 
+/// The XML declaration and the root's start tag with the attributes both versions write,
+/// in their order: `fmiVersion` and `modelName`, the GUID or the instantiation token
+/// (`token`: its attribute and value), `description`, `generationTool`,
+/// `generationDateAndTime` and `variableNamingConvention` when given, then `more`.
+pub(crate) fn document_start(
+    [version, name]: [&str; 2],
+    token: (&str, &str),
+    [description, tool, date, naming]: [Option<&str>; 4],
+    more: &str,
+) -> String {
+    let mut root = String::new();
+    attr(&mut root, "fmiVersion", Some(version));
+    attr(&mut root, "modelName", Some(name));
+    attr(&mut root, token.0, Some(token.1));
+    attr(&mut root, "description", description);
+    attr(&mut root, "generationTool", tool);
+    attr(&mut root, "generationDateAndTime", date);
+    attr(&mut root, "variableNamingConvention", naming);
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription{root}{more}>\n")
+}
+
 /// `<UnitDefinitions>`: each unit's base and display units on lines of their own (FMI 2.0)
 /// or on the unit's line (`one_line`, FMI 3.0).
 pub(crate) fn write_units(w: &mut String, ud: &Option<UnitDefinitions>, one_line: bool) {
@@ -127,24 +148,25 @@ fn unknowns(w: &mut String, tag: &str, list: &Option<Unknowns>) {
 impl ModelDescription {
     /// The modelDescription.xml text (UTF-8, with its XML declaration).
     pub fn to_xml(&self) -> String {
-        // Writing into a String cannot fail; the results of write! are ignored for that reason.
-        let mut x = String::new();
-        let w = &mut x;
-        let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-        let mut root = String::new();
-        attr(&mut root, "fmiVersion", Some(&self.fmi_version));
-        attr(&mut root, "modelName", Some(&self.model_name));
-        attr(&mut root, "guid", Some(&self.guid));
-        attr(&mut root, "description", self.description.as_deref());
-        attr(&mut root, "generationTool", self.generation_tool.as_deref());
-        attr(&mut root, "generationDateAndTime", self.generation_date_and_time.as_deref());
-        attr(&mut root, "variableNamingConvention", self.variable_naming_convention.as_deref());
+        let mut events = String::new();
         int_attr(
-            &mut root,
+            &mut events,
             "numberOfEventIndicators",
             self.number_of_event_indicators.map(i64::from),
         );
-        let _ = writeln!(w, "<fmiModelDescription{root}>");
+        let mut x = document_start(
+            [&self.fmi_version, &self.model_name],
+            ("guid", &self.guid),
+            [
+                self.description.as_deref(),
+                self.generation_tool.as_deref(),
+                self.generation_date_and_time.as_deref(),
+                self.variable_naming_convention.as_deref(),
+            ],
+            &events,
+        );
+        // Writing into a String cannot fail; the results of write! are ignored for that reason.
+        let w = &mut x;
 
         if let Some(cs) = &self.co_simulation {
             let mut a = String::new();

@@ -2,7 +2,9 @@
 //! unit with its base and display units on one line).
 
 use super::{Bounds, ModelDescription, Values, Variable};
-use crate::fmi2::write::{attr, flag, log_categories_and_experiment, real_attr, write_units};
+use crate::fmi2::write::{
+    attr, document_start, flag, log_categories_and_experiment, real_attr, write_units,
+};
 use crate::{escape, number, Causality3, Initial, Variability};
 use std::fmt::Write;
 
@@ -67,19 +69,19 @@ fn variable(w: &mut String, v: &Variable) {
 impl ModelDescription {
     /// The modelDescription.xml text (UTF-8, with its XML declaration).
     pub fn to_xml(&self) -> String {
+        let mut x = document_start(
+            [&self.fmi_version, &self.model_name],
+            ("instantiationToken", &self.instantiation_token),
+            [
+                self.description.as_deref(),
+                self.generation_tool.as_deref(),
+                self.generation_date_and_time.as_deref(),
+                self.variable_naming_convention.as_deref(),
+            ],
+            "",
+        );
         // Writing into a String cannot fail; the results of write! are ignored for that reason.
-        let mut x = String::new();
         let w = &mut x;
-        let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-        let mut root = String::new();
-        attr(&mut root, "fmiVersion", Some(&self.fmi_version));
-        attr(&mut root, "modelName", Some(&self.model_name));
-        attr(&mut root, "instantiationToken", Some(&self.instantiation_token));
-        attr(&mut root, "description", self.description.as_deref());
-        attr(&mut root, "generationTool", self.generation_tool.as_deref());
-        attr(&mut root, "generationDateAndTime", self.generation_date_and_time.as_deref());
-        attr(&mut root, "variableNamingConvention", self.variable_naming_convention.as_deref());
-        let _ = writeln!(w, "<fmiModelDescription{root}>");
 
         if let Some(cs) = &self.co_simulation {
             let mut a = String::new();
