@@ -1,0 +1,576 @@
+//! `report.md`.
+
+use super::comparison::*;
+use super::inputs::*;
+use crate::studies::{
+    PassiveRow, DEG, REGULAR_FIN_AMPLITUDE, SAELID_HS, TORQUE_REFERENCE, UNITY_POWER_HS,
+};
+use crate::Scale;
+use anyhow::Result;
+use std::fmt::Write as _;
+
+pub(crate) fn markdown(
+    s: &Studies,
+    checks: &[(String, bool)],
+    cmp: &[Cmp],
+    scale: Scale,
+) -> String {
+    let mut r = String::new();
+    let w = &mut r;
+    let a = s.sea.calibrated;
+    let _ = writeln!(w, "# The paper's studies on the ship-ramp-ship model\n");
+    if scale.quick {
+        let _ = writeln!(w, "**Reduced run** (coarse grids, short runs, few seeds): for the tests, not for reading.\n");
+    }
+    let times: Vec<String> = s.times.iter().map(|(k, v)| format!("{k} {v:.0} s")).collect();
+    let _ = writeln!(
+        w,
+        "Krstic, Toubi, Doblack, Veksler, Basturk, *Optimization of Wave-Induced Motion of Ramp-Interconnected Craft for Cargo \
+        Transfer*, rebuilt on this project's FMUs (`ShipRampShip`, `ExtremumSeeking`, `FinLqr`) and master. Study times: {}.\n",
+        times.join(", ")
+    );
+    let _ = writeln!(w, "## The sea\n");
+    let _ = writeln!(
+        w,
+        "The paper never states its regular-wave amplitude, and the response is not linear in it. Rule: {}. The bisection gives **a = {a:.3} m** \
+            ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, \
+            absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's \
+            Saelid sea, whose intensity the paper does state.\n",
+        s.sea.rule, s.sea.achieved_deg, s.sea.half_hs, s.sea.half_hs_deg
+    );
+    let _ = writeln!(w, "## Checks\n");
+    for (t, ok) in checks {
+        let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
+    }
+    let _ = writeln!(w, "\n## Comparison with the paper (docs/model.md §8)\n");
+    let _ = writeln!(
+        w,
+        "Verdict \"matches\": a heading within {HEADING_TOL} deg, a ramp length within {LENGTH_TOL} m, any other quantity \
+        within 25 % of the paper's value; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
+        in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless \
+        the row says otherwise.\n"
+    );
+    let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
+    for c in cmp {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.3} {} | {} | {} |",
+            c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause
+        );
+    }
+    let es = &s.es;
+    let h = &s.es_half_hs;
+    let _ = writeln!(w, "\n## Headline numbers in both seas\n");
+    let _ = writeln!(
+        w,
+        "| quantity | a = {a:.3} m (calibrated) | a = Hs/2 = {:.2} m | paper |\n|---|---|---|---|",
+        s.sea.half_hs
+    );
+    let _ = writeln!(
+        w,
+        "| open-loop joint pitch, P (mean of both joints) | {:.2} deg | {:.2} deg | about ±10 deg |",
+        s.sea.achieved_deg, s.sea.half_hs_deg
+    );
+    let _ = writeln!(
+        w,
+        "| cost-map interior minimum | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | just under 11.5 m, 28.5 deg |",
+        es.min.0, es.min.1, h.min.0, h.min.1
+    );
+    let _ = writeln!(
+        w,
+        "| dithered ES end point | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | 11.5 m, 28.5 deg |",
+        es.dithered.final_r, es.dithered.final_b_deg, h.dithered.final_r, h.dithered.final_b_deg
+    );
+    let _ = writeln!(
+        w,
+        "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |",
+        es.amp_initial_deg, h.amp_initial_deg
+    );
+    let _ = writeln!(
+        w,
+        "| ramp-pitch amplitude at the end of ES | {:.1} deg | {:.1} deg | just over 5 deg |",
+        es.dithered.amp_final_deg, h.dithered.amp_final_deg
+    );
+    for (case, e) in [("PR", 0usize), ("PRY", 0)] {
+        if let (Some(p), Some(q)) = (s.p(case, "none"), s.h(case, "none")) {
+            let _ = writeln!(
+                w,
+                "| open-loop TC joint roll, {case} | {:.2} deg | {:.2} deg | {} |",
+                p.max_joint_deg[e][0],
+                q.max_joint_deg[e][0],
+                if case == "PR" { "0.34 deg" } else { "2.93 deg" }
+            );
+        }
+    }
+    if let (Some(p), Some(q)) = (s.p("PRY", "none"), s.h("PRY", "none")) {
+        let _ = writeln!(
+            w,
+            "| open-loop joint yaw, PRY, TC / SB | {:.2} / {:.2} deg | {:.2} / {:.2} deg | 1.14 / 1.09 deg |",
+            p.max_joint_deg[0][2], p.max_joint_deg[1][2], q.max_joint_deg[0][2], q.max_joint_deg[1][2]
+        );
+    }
+
+    let _ = writeln!(w, "\n## T-Craft station keeping\n");
+    let _ = writeln!(
+        w,
+        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: \
+            surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is \
+            off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point \
+            (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, \
+            `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far \
+            slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the \
+            ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
+        es.amp_initial_deg,
+        es.amp_initial_sk_deg,
+        100.0 * (es.amp_initial_sk_deg / es.amp_initial_deg - 1.0),
+        h.amp_initial_deg,
+        h.amp_initial_sk_deg,
+        100.0 * (h.amp_initial_sk_deg / h.amp_initial_deg - 1.0)
+    );
+
+    let _ = writeln!(w, "## What makes the PR roll and the PRY yaw large\n");
+    let _ = writeln!(
+        w,
+        "Open loop (no absorbers, minimum springs), R = 5 m, 45 deg; one suspect varied at a time, the rest held. Angles are the \
+        largest |.| after the transient, in deg; \"TC world\" is the T-Craft's own roll and yaw.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| run | what is varied | TC joint pitch | TC joint roll | SB joint roll | TC joint yaw | SB joint yaw | TC world roll | TC \
+        world yaw |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for d in &s.diagnosis {
+        let j = &d.row.max_joint_deg;
+        let note = d.row.stopped.as_deref().map(|x| format!(" (stopped: {x})")).unwrap_or_default();
+        let _ = writeln!(
+            w,
+            "| `{}` | {}{note} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            d.id,
+            d.what,
+            j[0][1],
+            j[0][0],
+            j[1][0],
+            j[0][2],
+            j[1][2],
+            d.row.tc_world_deg[0],
+            d.row.tc_world_deg[1]
+        );
+    }
+    let _ = writeln!(w, "\n{}\n", diagnosis_text(s));
+    let _ = writeln!(w, "{}", replay_links(s, &[("pr-large-roll", "the PR large roll in 3-D")]));
+
+    let _ = writeln!(w, "## Extremum seeking (paper §3)\n");
+    let _ = writeln!(
+        w,
+        "Cost map over {} ramp lengths and {} headings in the calibrated sea, the interior minimum (refined by a quadratic fit) marked, both \
+            seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's \
+            loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the \
+            estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
+        es.grid_r.len(),
+        es.grid_b.len()
+    );
+    if let Some(p) = &es.paper_loop {
+        let _ = writeln!(
+            w,
+            "End points: dithered {:.2} m, {:.1} deg; paper's loop {:.2} m, {:.1} deg; map minimum {:.2} m, {:.1} deg.\n",
+            es.dithered.final_r, es.dithered.final_b_deg, p.final_r, p.final_b_deg, es.min.0, es.min.1
+        );
+    }
+    if es.grid_min.2 < es.min.2 {
+        let _ = writeln!(
+            w,
+            "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest \
+            at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 \
+            deg settles in the interior valley, as the paper's does.\n",
+            es.grid_min.2, es.grid_min.0, es.grid_min.1
+        );
+    }
+    let _ = writeln!(
+        w,
+        "![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n\nThe same map at a = Hs/2, with \
+        its dithered ES path:\n\n![cost map at Hs/2](es_costmap_hs2.png)\n"
+    );
+    let _ = writeln!(
+        w,
+        "{}",
+        replay_links(s, &[("es-start", "the start point"), ("es-end", "the end point")])
+    );
+
+    let _ = writeln!(w, "## Passive absorbers (paper §4)\n");
+    let _ = writeln!(
+        w,
+        "R = 5 m, heading 45 deg, a = {a:.3} m, damping 100 N m s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N \
+        m/rad; joints without absorbers keep the minimum springs the free ramp axes need.\n"
+    );
+    let _ = writeln!(
+        w,
+        "| case | absorbers | max TC joint pitch [deg] | max SB joint pitch [deg] | delta heave mean [m] | delta heave amplitude [m] \
+        | max ramp pitch / roll / yaw [deg] | at Hs/2: TC / SB joint pitch [deg] | note |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for p in &s.passive {
+        let hh = s.h(p.case, p.absorbers).map_or("-".into(), |q| {
+            format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1])
+        });
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.2} / {:.2} / {:.2} | {hh} | {} |",
+            p.case,
+            p.absorbers,
+            p.max_joint_deg[0][1],
+            p.max_joint_deg[1][1],
+            p.delta_heave_mean,
+            p.delta_heave_amplitude,
+            p.max_ramp_deg[1],
+            p.max_ramp_deg[0],
+            p.max_ramp_deg[2],
+            p.stopped.clone().unwrap_or_default()
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\n![joint pitch](passive_joint_pitch.png)\n\n![joint roll and yaw](passive_joint_roll_yaw.png)\n\n![delta \
+        heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n"
+    );
+
+    let ab = &s.absorber;
+    let _ = writeln!(w, "## Extremum seeking on the absorbers (the paper's future work)\n");
+    let _ = writeln!(
+        w,
+        "PRY joints (minimum roll and yaw springs), R = 5 m, 45 deg, a = {a:.3} m, dampers 100 N m s/rad. The ExtremumSeeking FMU tunes log10 of \
+            both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = \
+            A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of \
+            the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
+        TORQUE_REFERENCE / 1e6,
+        ab.log_k.len(),
+        ab.log_k.len(),
+        ab.log_k.first().copied().unwrap_or(0.0),
+        ab.log_k.last().copied().unwrap_or(0.0)
+    );
+    let _ = writeln!(
+        w,
+        "| | k_tc [N m/rad] | k_sb [N m/rad] | cost [deg] |\n|---|---|---|---|\n| start | 1e7 | 1e7 | {:.4} |\n| ES end point | {:.3e} | {:.3e} | \
+            {:.4} |\n| grid best | {:.3e} | {:.3e} | {:.4} |\n",
+        ab.start_cost * DEG,
+        ab.final_k.0,
+        ab.final_k.1,
+        ab.final_cost * DEG,
+        ab.grid_best.0,
+        ab.grid_best.1,
+        ab.grid_best.2 * DEG
+    );
+    let _ = writeln!(w, "{}\n", absorber_text(s));
+    let _ = writeln!(w, "![absorber cost map](absorber_es_costmap.png)\n\n![absorber ES](absorber_es_trajectory.png)\n");
+
+    let f = &s.fins;
+    let _ = writeln!(w, "## Fins (paper §5)\n");
+    let _ = writeln!(
+        w,
+        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m) as the filter's spectrum in 64 components (`wave.saelid.realisation = 1`, \
+            docs/model.md §4), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the vessels' start), maxima over the \
+            whole record.\n",
+        f.seeds.len()
+    );
+    let _ = writeln!(w, "| | fins off | fins on | cut |\n|---|---|---|---|");
+    let _ = writeln!(
+        w,
+        "| sigma of attach.dz (seed mean) | {:.3} m | {:.3} m | {:.0} % |",
+        f.sigma_open,
+        f.sigma_closed,
+        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
+    );
+    let _ = writeln!(
+        w,
+        "| max over the record, mean ± spread over seeds | {:.2} ± {:.2} m | {:.2} ± {:.2} m | {:.0} % |",
+        f.mean_max_open,
+        f.spread_max_open,
+        f.mean_max_closed,
+        f.spread_max_closed,
+        100.0 * (1.0 - f.mean_max_closed / f.mean_max_open)
+    );
+    let _ = writeln!(
+        w,
+        "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a \
+        statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a \
+            Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum \
+            of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
+        f.peak_torque / 1e6,
+        f.fin_force / 1e6,
+        f.fin_area,
+        f.seeds.iter().map(|x| x.max_open).fold(f64::INFINITY, f64::min),
+        f.seeds.iter().map(|x| x.max_open).fold(0.0, f64::max),
+        f.mean_max_open_unity_power
+    );
+    let _ = writeln!(
+        w,
+        "The paper drives its filter with white noise; as one sea component at ω₀ (`wave.saelid.realisation = 2`, the realisation of earlier \
+            versions) the same seeds give σ {:.3} m → {:.3} m ({:.0} % cut) and a mean maximum {:.2} m → {:.2} m ({:.0} % cut) \
+            (`fins/white-noise`). Only the \
+            spectrum meets the frequency-domain checks (section \"Time domain against frequency domain\"), at every heading.\n\n\
+            Why the cut depends on the sea: the LQR rebuilds its two wave states from the elevations at the two vessels as if the sea were one \
+            component at ω₀ (the filter's own narrow-band field). The white-noise realisation is such a sea, so the reading is exact there; a sea \
+            with the filter's spectrum has components at other frequencies, whose phase delay between the vessels (130 m apart, k x of 6.8 rad \
+            at ω₀) is not ω₀'s. The same LQR in regular head waves of {REGULAR_FIN_AMPLITUDE} m, the frequency varied and the rest held \
+            (`fins/regular`, σ of attach.dz over the second half of the run):\n",
+        f.white_noise[0],
+        f.white_noise[1],
+        100.0 * (1.0 - f.white_noise[1] / f.white_noise[0]),
+        f.white_noise[2],
+        f.white_noise[3],
+        100.0 * (1.0 - f.white_noise[3] / f.white_noise[2])
+    );
+    let _ = writeln!(w, "| ω [rad/s] | phase delay between the vessels minus ω₀'s [rad] | fins off | fins on | cut |\n|---|---|---|---|---|");
+    // The T-Craft's centre is 130 m behind the Sea Base's (100 + 10 + 20 m).
+    for (om, o, c) in &f.regular {
+        let dphi = (om * om - 0.714f64.powi(2)) / 9.81 * 130.0;
+        let _ = writeln!(
+            w,
+            "| {om:.3} | {dphi:+.2} | {o:.3} m | {c:.3} m | {:.0} % |",
+            100.0 * (1.0 - c / o)
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nThe cut is the paper's where the phase delay is ω₀'s, and comes back where it differs by about a full turn (2π = 6.28 rad); in \
+         between, the fins act on a wrong reading of the sea. A spectrum spreads its energy over such frequencies, so the cut falls to {:.0} %. \
+         A reading of the wave states that allows for the spread is not part of this study.\n",
+        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
+    );
+    let _ = writeln!(w, "![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n\n![per seed](fins_seeds.png)\n");
+    r.push_str(&hydro_text(&s.hydro));
+    r.push_str(&crate::frequency::text(&s.frequency));
+    r.push_str(&crate::regimes::text(&s.regimes));
+    r.push_str(&replay_links(
+        s,
+        &[("pr-large-roll", "the PR large roll"), ("fold-over", "a fold-over")],
+    ));
+    r.push_str(&replays_text(&s.replays));
+    r
+}
+
+/// A line linking the replays `which` (slug, text) where the report has them; empty when
+/// it has none of them.
+pub(crate) fn replay_links(s: &Studies, which: &[(&str, &str)]) -> String {
+    let links: Vec<String> = which
+        .iter()
+        .filter_map(|(slug, text)| s.replays.iter().find(|r| r.slug == *slug).map(|r| r.link(text)))
+        .collect();
+    if links.is_empty() {
+        return String::new();
+    }
+    format!(
+        "\nWatch {} (3-D replays; the section \"Replays\" has their stills).\n\n",
+        links.join(" and ")
+    )
+}
+
+/// The section of the replays, each with its still.
+pub(crate) fn replays_text(replays: &[crate::replays::ReplayRun]) -> String {
+    let mut r = String::from(
+        "\n## Replays\n\nEach run below is written as a CSV of every output and replayed in 3-D (`rampsim replay`): one HTML file that \
+         opens offline, with the hulls, the ramp, the joints and the run's own sea. A link opens the replay paused at the moment its \
+         still shows (the largest value after the transient, or the last frame before a fold-over).\n\n",
+    );
+    for x in replays {
+        let _ = writeln!(
+            r,
+            "- **{}**: {} at t = {:.1} s{}.",
+            x.title,
+            x.link("replay"),
+            x.at,
+            x.folded_at
+                .map(|t| format!("; the plant stops the run at t = {t:.2} s"))
+                .unwrap_or_default()
+        );
+        let _ = match &x.still {
+            Ok(png) => writeln!(r, "\n  ![{}]({png})\n", x.slug),
+            Err(why) => writeln!(r, "  No still: {why}.\n"),
+        };
+    }
+    r
+}
+
+/// The section on the two hydrodynamic models.
+pub(crate) fn hydro_text(h: &crate::hydro::HydroStudy) -> String {
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "## Seakeeping hydrodynamics (`hydro.model = 2`)
+"
+    );
+    let _ = writeln!(
+        t,
+        "The paper's hydrodynamics (constant added mass A33 = m, damping ratios ζ = 0.2 in heave and pitch, Froude–Krylov \
+        loads) against added mass, radiation memory and excitation with diffraction from Capytaine databases of the same hulls \
+        (`fmu-src/ship-ramp-ship/hydro/`). Each vessel alone (`ramp.detached`) in a {RAO_A} m regular head sea:
+",
+        RAO_A = 0.1
+    );
+    let _ = writeln!(
+        t,
+        "![RAOs of both hulls with each model](hydro_rao.png)
+"
+    );
+    let peak = |v: &[f64]| {
+        let (i, x) = v
+            .iter()
+            .enumerate()
+            .fold((0, 0.0f64), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
+        (h.omegas[i], x)
+    };
+    for (v, name) in [(1usize, "T-Craft"), (0, "Sea Base")] {
+        let (w1, p1) = peak(&h.rao[0][v][1]);
+        let (w2, p2) = peak(&h.rao[1][v][1]);
+        let _ = writeln!(
+            t,
+            "- {name} pitch peaks at {p1:.2} deg/m near {w1:.2} rad/s with the paper's model and at {p2:.2} deg/m near {w2:.2} rad/s \
+            with the database's."
+        );
+    }
+    let fmt = |r: &Result<f64, String>| match r {
+        Ok(x) => format!("{x:.1} deg"),
+        Err(e) => format!("stopped: {e}"),
+    };
+    let fins = |r: &Result<(f64, f64), String>| match r {
+        Ok((o, c)) => format!("{o:.3} m → {c:.3} m ({:.0} % cut)", 100.0 * (1.0 - c / o)),
+        Err(e) => format!("stopped: {e}"),
+    };
+    let _ = writeln!(
+        t,
+        "
+| | hydro.model = 1 (paper) | hydro.model = 2 (database) |
+|---|---|---|"
+    );
+    let _ = writeln!(
+        t,
+        "| ramp-pitch amplitude at the ES start point (5 m, 60 deg, calibrated sea, free T-Craft) | {} | {} |",
+        fmt(&h.start_amp_deg[0]),
+        fmt(&h.start_amp_deg[1])
+    );
+    let _ = writeln!(
+        t,
+        "| fin study: σ of attach.dz, fins off → on ({} seeds, the LQR designed on the paper's model) | {} | {} |
+",
+        h.seeds,
+        fins(&h.fin_sigma[0]),
+        fins(&h.fin_sigma[1])
+    );
+    t
+}
+
+pub(crate) fn find<'a>(s: &'a Studies, id: &str) -> Option<&'a PassiveRow> {
+    s.diagnosis.iter().find(|d| d.id == id).map(|d| &d.row)
+}
+
+/// The causes of the PR roll and the PRY yaw, in words computed from the diagnosis runs.
+pub(crate) fn diagnosis_text(s: &Studies) -> String {
+    let a = s.sea.calibrated;
+    let mut t = String::new();
+    let cal = |case: &str| format!("diag/{case}/a={a}");
+    if let (Some(pr), Some(pr1), Some(pr2), Some(lock), Some(sk), Some(p2)) = (
+        find(s, &cal("PR")),
+        find(s, "diag/PR/a=0.1"),
+        find(s, "diag/PR/a=0.2"),
+        find(s, "diag/PR/tc-pitch-locked"),
+        find(s, "diag/PR/station-keeping"),
+        find(s, "diag/P/a=0.2"),
+    ) {
+        let _ = write!(
+            t,
+            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, \
+                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 \
+                m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} \
+                deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it \
+                is half as large again: the roll needs the hinge pitch, and it is not a linear response (no scaling of the paper's 0.34 \
+                deg applies). It does not grow with the sea either: [the regimes section](#regimes-of-the-nonlinear-headlines) finds a \
+                window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level \
+                (`regimes/pr_cross_turned`) that does not remove it. The sweep with the wave loads at the hulls' rest poses \
+                (`regimes/pr_loads_at_rest`) keeps the window, so it is made in the mechanics, and the roll against the wave frequency \
+                (`regimes/pr_roll_frequency`) shows the resonance near 0.78 rad/s softening onto the wave as the sea grows. Station \
+                keeping lowers it to {:.2} deg. ",
+            pr.tc_world_deg[0],
+            pr.max_joint_deg[0][0],
+            pr.max_ramp_deg[0],
+            pr1.max_joint_deg[0][0],
+            pr2.max_joint_deg[0][0],
+            pr.max_joint_deg[0][0],
+            lock.max_joint_deg[0][0],
+            pr2.max_joint_deg[0][1],
+            p2.max_joint_deg[0][1],
+            sk.max_joint_deg[0][0]
+        );
+    }
+    let perturbed =
+        |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
+    if let ((Some(c0), Some(c1)), (Some(h0), Some(h1))) = (perturbed(a), perturbed(0.6)) {
+        let _ = write!(
+            t,
+            "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a \
+                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at \
+                0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic \
+                (the regimes section measures how fast runs part), and its maxima over 400 s are statistics of the run, not properties of \
+                the sea: compare them in size, not in digits.",
+            c0.max_joint_deg[0][0],
+            c1.max_joint_deg[0][0],
+            c0.max_joint_deg[1][0],
+            c1.max_joint_deg[1][0],
+            h0.max_joint_deg[0][0],
+            h1.max_joint_deg[0][0],
+            h0.max_joint_deg[1][0],
+            h1.max_joint_deg[1][0]
+        );
+    }
+    if let (Some(pry), Some(sk), Some(head)) =
+        (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas"))
+    {
+        let _ = write!(
+            t,
+            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m \
+                craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters \
+                would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 \
+                deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for \
+                the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its \
+                T-Craft was held in yaw.",
+            pry.tc_world_deg[1],
+            pry.max_joint_deg[0][2],
+            pry.max_joint_deg[1][2],
+            sk.max_joint_deg[0][2],
+            sk.max_joint_deg[1][2],
+            head.max_joint_deg[0][2],
+            head.max_joint_deg[1][2],
+            100.0 * (sk.max_joint_deg[0][2] / 1.14 - 1.0),
+            100.0 * (sk.max_joint_deg[1][2] / 1.09 - 1.0)
+        );
+    }
+    t
+}
+
+pub(crate) fn absorber_text(s: &Studies) -> String {
+    let ab = &s.absorber;
+    let n = ab.log_k.len();
+    let (bi, bj) = (ab.grid_best.0.log10(), ab.grid_best.1.log10());
+    let on_edge = |x: f64| (x - ab.log_k[0]).abs() < 1e-9 || (x - ab.log_k[n - 1]).abs() < 1e-9;
+    let mut t = format!(
+        "The ES end point's cost is {:+.1} % from the grid's best (a fixed 600 s run at the end point, the same cost as the grid). ",
+        100.0 * (ab.final_cost / ab.grid_best.2 - 1.0)
+    );
+    if on_edge(bi) || on_edge(bj) {
+        let sb_stiff = s.passive.iter().find(|r| r.case == "PRY" && r.absorbers == "sb");
+        let _ = write!(
+            t,
+            "The best lies on the edge of the range (k_tc = {:.0e}, k_sb = {:.0e}): a stiff Sea Base joint makes the ramp a cantilever of the Sea \
+                Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, \
+                while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker \
+                runs to the bound, as the grid says it should.",
+            ab.grid_best.0,
+            ab.grid_best.1,
+            sb_stiff.map_or(String::new(), |r| format!(" ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)", r.peak_torque[1][1] / 1e6))
+        );
+    } else {
+        let _ = write!(
+            t,
+            "The best is inside the range, at k_tc = {:.2e} and k_sb = {:.2e} N m/rad.",
+            ab.grid_best.0, ab.grid_best.1
+        );
+    }
+    t
+}
