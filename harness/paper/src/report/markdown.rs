@@ -2,113 +2,64 @@
 
 use super::comparison::*;
 use super::inputs::*;
+use super::template;
 use crate::studies::{
     PassiveRow, DEG, REGULAR_FIN_AMPLITUDE, SAELID_HS, TORQUE_REFERENCE, UNITY_POWER_HS,
 };
 use crate::Scale;
 use anyhow::Result;
+use serde_json::json;
 use std::fmt::Write as _;
+
+/// The values of the report's opening sections (`opening.md.j2`): the sea, the checks, the
+/// comparison with the paper and the headline numbers in both seas.
+fn opening(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) -> serde_json::Value {
+    let es = |e: &crate::studies::EsResult| {
+        json!({"min_r": e.min.0, "min_b": e.min.1, "final_r": e.dithered.final_r,
+               "final_b": e.dithered.final_b_deg, "amp_initial": e.amp_initial_deg,
+               "amp_final": e.dithered.amp_final_deg})
+    };
+    let times: Vec<String> = s.times.iter().map(|(k, v)| format!("{k} {v:.0} s")).collect();
+    let roll: Vec<serde_json::Value> = [("PR", "0.34 deg"), ("PRY", "2.93 deg")]
+        .iter()
+        .filter_map(|&(case, paper)| {
+            let (p, q) = (s.p(case, "none")?, s.h(case, "none")?);
+            Some(json!({"case": case, "calibrated": p.max_joint_deg[0][0],
+                        "hs2": q.max_joint_deg[0][0], "paper": paper}))
+        })
+        .collect();
+    let yaw = s.p("PRY", "none").zip(s.h("PRY", "none")).map(|(p, q)| {
+        [p.max_joint_deg[0][2], p.max_joint_deg[1][2], q.max_joint_deg[0][2], q.max_joint_deg[1][2]]
+    });
+    json!({
+        "quick": scale.quick,
+        "times": times.join(", "),
+        "sea": {"rule": s.sea.rule, "calibrated": s.sea.calibrated, "achieved_deg": s.sea.achieved_deg,
+                "half_hs": s.sea.half_hs, "half_hs_deg": s.sea.half_hs_deg},
+        "checks": checks.iter().map(|(t, ok)| json!({"verdict": if *ok { "PASS" } else { "FAIL" }, "text": t})).collect::<Vec<_>>(),
+        "heading_tol": format!("{HEADING_TOL}"),
+        "length_tol": format!("{LENGTH_TOL}"),
+        "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "model": c.model,
+                                                "unit": c.unit, "verdict": c.verdict, "cause": c.cause})).collect::<Vec<_>>(),
+        "es": es(&s.es),
+        "es_hs2": es(&s.es_half_hs),
+        "roll": roll,
+        "yaw": yaw,
+    })
+}
 
 pub(crate) fn markdown(
     s: &Studies,
     checks: &[(String, bool)],
     cmp: &[Cmp],
     scale: Scale,
-) -> String {
+) -> Result<String> {
     let mut r = String::new();
     let w = &mut r;
     let a = s.sea.calibrated;
-    let _ = writeln!(w, "# The paper's studies on the ship-ramp-ship model\n");
-    if scale.quick {
-        let _ = writeln!(w, "**Reduced run** (coarse grids, short runs, few seeds): for the tests, not for reading.\n");
-    }
-    let times: Vec<String> = s.times.iter().map(|(k, v)| format!("{k} {v:.0} s")).collect();
-    let _ = writeln!(
-        w,
-        "Krstic, Toubi, Doblack, Veksler, Basturk, *Optimization of Wave-Induced Motion of Ramp-Interconnected Craft for Cargo \
-        Transfer*, rebuilt on this project's FMUs (`ShipRampShip`, `ExtremumSeeking`, `FinLqr`) and master. Study times: {}.\n",
-        times.join(", ")
-    );
-    let _ = writeln!(w, "## The sea\n");
-    let _ = writeln!(
-        w,
-        "The paper never states its regular-wave amplitude, and the response is not linear in it. Rule: {}. The bisection gives **a = {a:.3} m** \
-            ({:.2} deg; a = Hs/2 = {:.2} m gives {:.2} deg). The regular-wave studies below (extremum seeking, passive absorbers, \
-            absorber ES, the diagnosis) all use it; the headline numbers at a = Hs/2 stand beside them. The fin study uses the paper's \
-            Saelid sea, whose intensity the paper does state.\n",
-        s.sea.rule, s.sea.achieved_deg, s.sea.half_hs, s.sea.half_hs_deg
-    );
-    let _ = writeln!(w, "## Checks\n");
-    for (t, ok) in checks {
-        let _ = writeln!(w, "- {} {t}", if *ok { "PASS" } else { "FAIL" });
-    }
-    let _ = writeln!(w, "\n## Comparison with the paper (docs/model.md §8)\n");
-    let _ = writeln!(
-        w,
-        "Verdict \"matches\": a heading within {HEADING_TOL} deg, a ramp length within {LENGTH_TOL} m, any other quantity \
-        within 25 % of the paper's value; each \"differs\" names the run that shows its cause (run names: `passive/CASE/ABSORBERS` \
-        in the calibrated sea, `diag/CASE/...` below, `es/...`, `fins/...`). Numbers are the largest |angle| after the transient unless \
-        the row says otherwise.\n"
-    );
-    let _ = writeln!(w, "| quantity | paper | model | verdict | cause |\n|---|---|---|---|---|");
-    for c in cmp {
-        let _ = writeln!(
-            w,
-            "| {} | {} | {:.3} {} | {} | {} |",
-            c.quantity, c.paper, c.model, c.unit, c.verdict, c.cause
-        );
-    }
     let es = &s.es;
     let h = &s.es_half_hs;
-    let _ = writeln!(w, "\n## Headline numbers in both seas\n");
-    let _ = writeln!(
-        w,
-        "| quantity | a = {a:.3} m (calibrated) | a = Hs/2 = {:.2} m | paper |\n|---|---|---|---|",
-        s.sea.half_hs
-    );
-    let _ = writeln!(
-        w,
-        "| open-loop joint pitch, P (mean of both joints) | {:.2} deg | {:.2} deg | about ±10 deg |",
-        s.sea.achieved_deg, s.sea.half_hs_deg
-    );
-    let _ = writeln!(
-        w,
-        "| cost-map interior minimum | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | just under 11.5 m, 28.5 deg |",
-        es.min.0, es.min.1, h.min.0, h.min.1
-    );
-    let _ = writeln!(
-        w,
-        "| dithered ES end point | {:.2} m, {:.1} deg | {:.2} m, {:.1} deg | 11.5 m, 28.5 deg |",
-        es.dithered.final_r, es.dithered.final_b_deg, h.dithered.final_r, h.dithered.final_b_deg
-    );
-    let _ = writeln!(
-        w,
-        "| ramp-pitch amplitude at the ES start (5 m, 60 deg) | {:.1} deg | {:.1} deg | 15 deg |",
-        es.amp_initial_deg, h.amp_initial_deg
-    );
-    let _ = writeln!(
-        w,
-        "| ramp-pitch amplitude at the end of ES | {:.1} deg | {:.1} deg | just over 5 deg |",
-        es.dithered.amp_final_deg, h.dithered.amp_final_deg
-    );
-    for (case, e) in [("PR", 0usize), ("PRY", 0)] {
-        if let (Some(p), Some(q)) = (s.p(case, "none"), s.h(case, "none")) {
-            let _ = writeln!(
-                w,
-                "| open-loop TC joint roll, {case} | {:.2} deg | {:.2} deg | {} |",
-                p.max_joint_deg[e][0],
-                q.max_joint_deg[e][0],
-                if case == "PR" { "0.34 deg" } else { "2.93 deg" }
-            );
-        }
-    }
-    if let (Some(p), Some(q)) = (s.p("PRY", "none"), s.h("PRY", "none")) {
-        let _ = writeln!(
-            w,
-            "| open-loop joint yaw, PRY, TC / SB | {:.2} / {:.2} deg | {:.2} / {:.2} deg | 1.14 / 1.09 deg |",
-            p.max_joint_deg[0][2], p.max_joint_deg[1][2], q.max_joint_deg[0][2], q.max_joint_deg[1][2]
-        );
-    }
+    w.push_str(&template::render("opening.md.j2", &opening(s, checks, cmp, scale))?);
 
     let _ = writeln!(w, "\n## T-Craft station keeping\n");
     let _ = writeln!(
@@ -344,7 +295,7 @@ pub(crate) fn markdown(
         &[("pr-large-roll", "the PR large roll"), ("fold-over", "a fold-over")],
     ));
     r.push_str(&replays_text(&s.replays));
-    r
+    Ok(r)
 }
 
 /// A line linking the replays `which` (slug, text) where the report has them; empty when

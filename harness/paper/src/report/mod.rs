@@ -6,6 +6,7 @@ mod comparison;
 mod inputs;
 mod json;
 mod markdown;
+mod template;
 
 pub use checks::checks;
 pub use inputs::Studies;
@@ -87,6 +88,6 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         .collect::<serde_json::Map<_, _>>()
         .into();
     std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(&summary)?)?;
-    std::fs::write(out.join("report.md"), markdown(s, checks, &cmp, scale))?;
+    std::fs::write(out.join("report.md"), markdown(s, checks, &cmp, scale)?)?;
     Ok(())
 }
