@@ -48,6 +48,77 @@ fn opening(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) ->
     })
 }
 
+/// The values of the T-Craft station keeping section (`station_keeping.md.j2`) from ES in
+/// the calibrated sea and at Hs/2.
+fn station_keeping(
+    es: &crate::studies::EsResult,
+    hs2: &crate::studies::EsResult,
+) -> serde_json::Value {
+    let one = |e: &crate::studies::EsResult| {
+        json!({"amp_initial": e.amp_initial_deg, "amp_initial_sk": e.amp_initial_sk_deg,
+               "sk_change": 100.0 * (e.amp_initial_sk_deg / e.amp_initial_deg - 1.0)})
+    };
+    json!({"es": one(es), "hs2": one(hs2)})
+}
+
+/// The values of the section on extremum seeking on the absorbers (`absorber_es.md.j2`).
+fn absorber_es(s: &Studies) -> serde_json::Value {
+    let ab = &s.absorber;
+    json!({
+        "amplitude": s.sea.calibrated,
+        "torque_reference_mn": TORQUE_REFERENCE / 1e6,
+        "grid_n": ab.log_k.len(),
+        "log_k_low": ab.log_k.first().copied().unwrap_or(0.0),
+        "log_k_high": ab.log_k.last().copied().unwrap_or(0.0),
+        "start_cost": ab.start_cost * DEG,
+        "final_k_tc": ab.final_k.0,
+        "final_k_sb": ab.final_k.1,
+        "final_cost": ab.final_cost * DEG,
+        "grid_k_tc": ab.grid_best.0,
+        "grid_k_sb": ab.grid_best.1,
+        "grid_cost": ab.grid_best.2 * DEG,
+        "text": absorber_text(s),
+    })
+}
+
+/// The values of the fins' section (`fins.md.j2`).
+fn fins(f: &crate::studies::FinsResult) -> serde_json::Value {
+    let cut = |open: f64, closed: f64| 100.0 * (1.0 - closed / open);
+    let wn = &f.white_noise;
+    // The T-Craft's centre is 130 m behind the Sea Base's (100 + 10 + 20 m).
+    let regular: Vec<serde_json::Value> = f
+        .regular
+        .iter()
+        .map(|&(om, o, c)| {
+            let dphi = (om * om - 0.714f64.powi(2)) / 9.81 * 130.0;
+            json!({"om": om, "dphi": dphi, "o": o, "c": c, "cut": 100.0 * (1.0 - c / o)})
+        })
+        .collect();
+    json!({
+        "saelid_hs": format!("{SAELID_HS}"),
+        "unity_power_hs": format!("{UNITY_POWER_HS}"),
+        "regular_fin_amplitude": format!("{REGULAR_FIN_AMPLITUDE}"),
+        "seeds": f.seeds.len(),
+        "sigma_open": f.sigma_open,
+        "sigma_closed": f.sigma_closed,
+        "sigma_cut": cut(f.sigma_open, f.sigma_closed),
+        "max_open": f.mean_max_open,
+        "spread_open": f.spread_max_open,
+        "max_closed": f.mean_max_closed,
+        "spread_closed": f.spread_max_closed,
+        "max_cut": cut(f.mean_max_open, f.mean_max_closed),
+        "peak_torque_mn": f.peak_torque / 1e6,
+        "fin_force_mn": f.fin_force / 1e6,
+        "fin_area": f.fin_area,
+        "open_max_low": f.seeds.iter().map(|x| x.max_open).fold(f64::INFINITY, f64::min),
+        "open_max_high": f.seeds.iter().map(|x| x.max_open).fold(0.0, f64::max),
+        "max_open_unity_power": f.mean_max_open_unity_power,
+        "white_noise": {"sigma_open": wn[0], "sigma_closed": wn[1], "sigma_cut": cut(wn[0], wn[1]),
+                        "max_open": wn[2], "max_closed": wn[3], "max_cut": cut(wn[2], wn[3])},
+        "regular": regular,
+    })
+}
+
 pub(crate) fn markdown(
     s: &Studies,
     checks: &[(String, bool)],
@@ -61,23 +132,7 @@ pub(crate) fn markdown(
     let h = &s.es_half_hs;
     w.push_str(&template::render("opening.md.j2", &opening(s, checks, cmp, scale))?);
 
-    let _ = writeln!(w, "\n## T-Craft station keeping\n");
-    let _ = writeln!(
-        w,
-        "The paper's T-Craft is held only by the ramp (§4.1 grounds the Sea Base alone). The plant offers station keeping (`tcraft.stationKeeping`: \
-            surge, sway and yaw spring-dampers with 100 s periods and damping ratio 0.7, as dynamic-positioning loops are tuned); it is \
-            off in every study above, where the paper's free T-Craft is meant, and on only in the runs named here. At the ES start point \
-            (5 m, 60 deg) the ramp-pitch amplitude is {:.2} deg with the free T-Craft and {:.2} deg with station keeping ({:+.1} %, \
-            `es/open` and `es/open-station-keeping`); at a = Hs/2, {:.1} and {:.1} deg ({:+.1} %). A loop with a 100 s period is far \
-            slower than the 8.8 s waves: it holds the craft's slow drift and yaw, not its motion at the wave frequency, which sets the \
-            ramp pitch. Where it does matter is the PRY yaw and, in part, the PR roll (`diag/*/station-keeping` below).\n",
-        es.amp_initial_deg,
-        es.amp_initial_sk_deg,
-        100.0 * (es.amp_initial_sk_deg / es.amp_initial_deg - 1.0),
-        h.amp_initial_deg,
-        h.amp_initial_sk_deg,
-        100.0 * (h.amp_initial_sk_deg / h.amp_initial_deg - 1.0)
-    );
+    w.push_str(&template::render("station_keeping.md.j2", &station_keeping(es, h))?);
 
     let _ = writeln!(w, "## What makes the PR roll and the PRY yaw large\n");
     let _ = writeln!(
@@ -183,110 +238,9 @@ pub(crate) fn markdown(
         heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n"
     );
 
-    let ab = &s.absorber;
-    let _ = writeln!(w, "## Extremum seeking on the absorbers (the paper's future work)\n");
-    let _ = writeln!(
-        w,
-        "PRY joints (minimum roll and yaw springs), R = 5 m, 45 deg, a = {a:.3} m, dampers 100 N m s/rad. The ExtremumSeeking FMU tunes log10 of \
-            both joints' pitch spring constants (`p1.logScale`, `p2.logScale`, from 1e7 N m/rad, dithered by 0.2 decades) to minimise J = \
-            A(ramp pitch) x (1 + (A(T_tc) + A(T_sb)) / {:.0} MN m), the torques entering as `z1`, `z2`. A grid of {} x {} fixed runs of \
-            the same cost over 1e{:.0}..1e{:.0} N m/rad checks the end point.\n",
-        TORQUE_REFERENCE / 1e6,
-        ab.log_k.len(),
-        ab.log_k.len(),
-        ab.log_k.first().copied().unwrap_or(0.0),
-        ab.log_k.last().copied().unwrap_or(0.0)
-    );
-    let _ = writeln!(
-        w,
-        "| | k_tc [N m/rad] | k_sb [N m/rad] | cost [deg] |\n|---|---|---|---|\n| start | 1e7 | 1e7 | {:.4} |\n| ES end point | {:.3e} | {:.3e} | \
-            {:.4} |\n| grid best | {:.3e} | {:.3e} | {:.4} |\n",
-        ab.start_cost * DEG,
-        ab.final_k.0,
-        ab.final_k.1,
-        ab.final_cost * DEG,
-        ab.grid_best.0,
-        ab.grid_best.1,
-        ab.grid_best.2 * DEG
-    );
-    let _ = writeln!(w, "{}\n", absorber_text(s));
-    let _ = writeln!(w, "![absorber cost map](absorber_es_costmap.png)\n\n![absorber ES](absorber_es_trajectory.png)\n");
+    w.push_str(&template::render("absorber_es.md.j2", &absorber_es(s))?);
 
-    let f = &s.fins;
-    let _ = writeln!(w, "## Fins (paper §5)\n");
-    let _ = writeln!(
-        w,
-        "Saelid sea state 4 (the paper's fit, Hs = {SAELID_HS} m) as the filter's spectrum in 64 components (`wave.saelid.realisation = 1`, \
-            docs/model.md §4), head seas, P joints, R = 10 m, 1800 s, {} seeds; sigma after the first 200 s (the vessels' start), maxima over the \
-            whole record.\n",
-        f.seeds.len()
-    );
-    let _ = writeln!(w, "| | fins off | fins on | cut |\n|---|---|---|---|");
-    let _ = writeln!(
-        w,
-        "| sigma of attach.dz (seed mean) | {:.3} m | {:.3} m | {:.0} % |",
-        f.sigma_open,
-        f.sigma_closed,
-        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
-    );
-    let _ = writeln!(
-        w,
-        "| max over the record, mean ± spread over seeds | {:.2} ± {:.2} m | {:.2} ± {:.2} m | {:.0} % |",
-        f.mean_max_open,
-        f.spread_max_open,
-        f.mean_max_closed,
-        f.spread_max_closed,
-        100.0 * (1.0 - f.mean_max_closed / f.mean_max_open)
-    );
-    let _ = writeln!(
-        w,
-        "\nPeak fin torque {:.1} MN m, fin force {:.2} MN at 20 m, required area {:.1} m² (C_L = 1). A maximum of a random sea is a \
-        statistic: the open-loop maximum ranges over {:.2}..{:.2} m across the seeds. The paper's white noise has \"unity power\"; if that means a \
-            Simulink noise power of 1, its sea had Hs ≈ {UNITY_POWER_HS} m, and the same seeds in a sea scaled to it give a mean maximum \
-            of {:.2} m (`fins/unity-power`), against the paper's 2.2 m.\n",
-        f.peak_torque / 1e6,
-        f.fin_force / 1e6,
-        f.fin_area,
-        f.seeds.iter().map(|x| x.max_open).fold(f64::INFINITY, f64::min),
-        f.seeds.iter().map(|x| x.max_open).fold(0.0, f64::max),
-        f.mean_max_open_unity_power
-    );
-    let _ = writeln!(
-        w,
-        "The paper drives its filter with white noise; as one sea component at ω₀ (`wave.saelid.realisation = 2`, the realisation of earlier \
-            versions) the same seeds give σ {:.3} m → {:.3} m ({:.0} % cut) and a mean maximum {:.2} m → {:.2} m ({:.0} % cut) \
-            (`fins/white-noise`). Only the \
-            spectrum meets the frequency-domain checks (section \"Time domain against frequency domain\"), at every heading.\n\n\
-            Why the cut depends on the sea: the LQR rebuilds its two wave states from the elevations at the two vessels as if the sea were one \
-            component at ω₀ (the filter's own narrow-band field). The white-noise realisation is such a sea, so the reading is exact there; a sea \
-            with the filter's spectrum has components at other frequencies, whose phase delay between the vessels (130 m apart, k x of 6.8 rad \
-            at ω₀) is not ω₀'s. The same LQR in regular head waves of {REGULAR_FIN_AMPLITUDE} m, the frequency varied and the rest held \
-            (`fins/regular`, σ of attach.dz over the second half of the run):\n",
-        f.white_noise[0],
-        f.white_noise[1],
-        100.0 * (1.0 - f.white_noise[1] / f.white_noise[0]),
-        f.white_noise[2],
-        f.white_noise[3],
-        100.0 * (1.0 - f.white_noise[3] / f.white_noise[2])
-    );
-    let _ = writeln!(w, "| ω [rad/s] | phase delay between the vessels minus ω₀'s [rad] | fins off | fins on | cut |\n|---|---|---|---|---|");
-    // The T-Craft's centre is 130 m behind the Sea Base's (100 + 10 + 20 m).
-    for (om, o, c) in &f.regular {
-        let dphi = (om * om - 0.714f64.powi(2)) / 9.81 * 130.0;
-        let _ = writeln!(
-            w,
-            "| {om:.3} | {dphi:+.2} | {o:.3} m | {c:.3} m | {:.0} % |",
-            100.0 * (1.0 - c / o)
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\nThe cut is the paper's where the phase delay is ω₀'s, and comes back where it differs by about a full turn (2π = 6.28 rad); in \
-         between, the fins act on a wrong reading of the sea. A spectrum spreads its energy over such frequencies, so the cut falls to {:.0} %. \
-         A reading of the wave states that allows for the spread is not part of this study.\n",
-        100.0 * (1.0 - f.sigma_closed / f.sigma_open)
-    );
-    let _ = writeln!(w, "![attach.dz](fins_dz.png)\n\n![fin torque](fins_torque.png)\n\n![per seed](fins_seeds.png)\n");
+    w.push_str(&template::render("fins.md.j2", &fins(&s.fins))?);
     r.push_str(&hydro_text(&s.hydro));
     r.push_str(&crate::frequency::text(&s.frequency));
     r.push_str(&crate::regimes::text(&s.regimes));
