@@ -48,6 +48,63 @@ fn opening(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) ->
     })
 }
 
+/// The values of the section on the causes of the PR roll and the PRY yaw (`diagnosis.md.j2`).
+fn diagnosis(s: &Studies) -> serde_json::Value {
+    let runs: Vec<serde_json::Value> = s
+        .diagnosis
+        .iter()
+        .map(|d| {
+            let j = &d.row.max_joint_deg;
+            let note =
+                d.row.stopped.as_deref().map(|x| format!(" (stopped: {x})")).unwrap_or_default();
+            json!({"id": d.id, "what": d.what, "note": note, "tc_pitch": j[0][1], "tc_roll": j[0][0],
+                   "sb_roll": j[1][0], "tc_yaw": j[0][2], "sb_yaw": j[1][2],
+                   "tc_world_roll": d.row.tc_world_deg[0], "tc_world_yaw": d.row.tc_world_deg[1]})
+        })
+        .collect();
+    json!({
+        "runs": runs,
+        "text": diagnosis_text(s),
+        "replays": replay_links(s, &[("pr-large-roll", "the PR large roll in 3-D")]),
+    })
+}
+
+/// The values of the extremum seeking section (`es.md.j2`).
+fn extremum_seeking(s: &Studies) -> serde_json::Value {
+    let es = &s.es;
+    json!({
+        "grid_r": es.grid_r.len(),
+        "grid_b": es.grid_b.len(),
+        "dithered_r": es.dithered.final_r,
+        "dithered_b": es.dithered.final_b_deg,
+        "paper_loop": es.paper_loop.as_ref().map(|p| json!({"r": p.final_r, "b": p.final_b_deg})),
+        "min_r": es.min.0,
+        "min_b": es.min.1,
+        "edge": (es.grid_min.2 < es.min.2)
+            .then(|| json!({"cost": es.grid_min.2, "r": es.grid_min.0, "b": es.grid_min.1})),
+        "replays": replay_links(s, &[("es-start", "the start point"), ("es-end", "the end point")]),
+    })
+}
+
+/// The values of the passive absorbers' section (`passive.md.j2`).
+fn passive(s: &Studies) -> serde_json::Value {
+    let rows: Vec<serde_json::Value> = s
+        .passive
+        .iter()
+        .map(|p| {
+            let at_hs2 = s.h(p.case, p.absorbers).map_or("-".into(), |q| {
+                format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1])
+            });
+            json!({"case": p.case, "absorbers": p.absorbers, "tc_pitch": p.max_joint_deg[0][1],
+                   "sb_pitch": p.max_joint_deg[1][1], "dh_mean": p.delta_heave_mean,
+                   "dh_amplitude": p.delta_heave_amplitude, "ramp_pitch": p.max_ramp_deg[1],
+                   "ramp_roll": p.max_ramp_deg[0], "ramp_yaw": p.max_ramp_deg[2], "at_hs2": at_hs2,
+                   "stopped": p.stopped.clone().unwrap_or_default()})
+        })
+        .collect();
+    json!({"amplitude": s.sea.calibrated, "rows": rows})
+}
+
 /// The values of the T-Craft station keeping section (`station_keeping.md.j2`) from ES in
 /// the calibrated sea and at Hs/2.
 fn station_keeping(
@@ -125,122 +182,20 @@ pub(crate) fn markdown(
     cmp: &[Cmp],
     scale: Scale,
 ) -> Result<String> {
+    // The sections written from templates, in the report's order.
+    let sections = [
+        ("opening.md.j2", opening(s, checks, cmp, scale)),
+        ("station_keeping.md.j2", station_keeping(&s.es, &s.es_half_hs)),
+        ("diagnosis.md.j2", diagnosis(s)),
+        ("es.md.j2", extremum_seeking(s)),
+        ("passive.md.j2", passive(s)),
+        ("absorber_es.md.j2", absorber_es(s)),
+        ("fins.md.j2", fins(&s.fins)),
+    ];
     let mut r = String::new();
-    let w = &mut r;
-    let a = s.sea.calibrated;
-    let es = &s.es;
-    let h = &s.es_half_hs;
-    w.push_str(&template::render("opening.md.j2", &opening(s, checks, cmp, scale))?);
-
-    w.push_str(&template::render("station_keeping.md.j2", &station_keeping(es, h))?);
-
-    let _ = writeln!(w, "## What makes the PR roll and the PRY yaw large\n");
-    let _ = writeln!(
-        w,
-        "Open loop (no absorbers, minimum springs), R = 5 m, 45 deg; one suspect varied at a time, the rest held. Angles are the \
-        largest |.| after the transient, in deg; \"TC world\" is the T-Craft's own roll and yaw.\n"
-    );
-    let _ = writeln!(
-        w,
-        "| run | what is varied | TC joint pitch | TC joint roll | SB joint roll | TC joint yaw | SB joint yaw | TC world roll | TC \
-        world yaw |\n|---|---|---|---|---|---|---|---|---|"
-    );
-    for d in &s.diagnosis {
-        let j = &d.row.max_joint_deg;
-        let note = d.row.stopped.as_deref().map(|x| format!(" (stopped: {x})")).unwrap_or_default();
-        let _ = writeln!(
-            w,
-            "| `{}` | {}{note} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
-            d.id,
-            d.what,
-            j[0][1],
-            j[0][0],
-            j[1][0],
-            j[0][2],
-            j[1][2],
-            d.row.tc_world_deg[0],
-            d.row.tc_world_deg[1]
-        );
+    for (name, values) in &sections {
+        r.push_str(&template::render(name, values)?);
     }
-    let _ = writeln!(w, "\n{}\n", diagnosis_text(s));
-    let _ = writeln!(w, "{}", replay_links(s, &[("pr-large-roll", "the PR large roll in 3-D")]));
-
-    let _ = writeln!(w, "## Extremum seeking (paper §3)\n");
-    let _ = writeln!(
-        w,
-        "Cost map over {} ramp lengths and {} headings in the calibrated sea, the interior minimum (refined by a quadratic fit) marked, both \
-            seekers' paths from (5 m, 60 deg) drawn on it, each ending in a square: the dithered ES (Ariyur & Krstic) and the paper's \
-            loop (mode 2: no added dither; the cost's level, demodulated and lagged 90 deg by the second-order filter, is what moves the \
-            estimate, see `controllers/extremum-seeking/src/es.rs`).\n",
-        es.grid_r.len(),
-        es.grid_b.len()
-    );
-    if let Some(p) = &es.paper_loop {
-        let _ = writeln!(
-            w,
-            "End points: dithered {:.2} m, {:.1} deg; paper's loop {:.2} m, {:.1} deg; map minimum {:.2} m, {:.1} deg.\n",
-            es.dithered.final_r, es.dithered.final_b_deg, p.final_r, p.final_b_deg, es.min.0, es.min.1
-        );
-    }
-    if es.grid_min.2 < es.min.2 {
-        let _ = writeln!(
-            w,
-            "The lowest cost on the map, {:.3} at {:.1} m and {:.0} deg, is on its edge: in beam seas both vessels meet each crest \
-            at once and the ramp pitches least (it rolls with the vessels instead, which the cost does not count); a seeker started at 60 \
-            deg settles in the interior valley, as the paper's does.\n",
-            es.grid_min.2, es.grid_min.0, es.grid_min.1
-        );
-    }
-    let _ = writeln!(
-        w,
-        "![cost map](es_costmap.png)\n\n![trajectory](es_trajectory.png)\n\n![pitch](es_pitch.png)\n\nThe same map at a = Hs/2, with \
-        its dithered ES path:\n\n![cost map at Hs/2](es_costmap_hs2.png)\n"
-    );
-    let _ = writeln!(
-        w,
-        "{}",
-        replay_links(s, &[("es-start", "the start point"), ("es-end", "the end point")])
-    );
-
-    let _ = writeln!(w, "## Passive absorbers (paper §4)\n");
-    let _ = writeln!(
-        w,
-        "R = 5 m, heading 45 deg, a = {a:.3} m, damping 100 N m s/rad, springs pitch 5e8, PR roll 1e3, PRY roll 1e6 and yaw 1e8 N \
-        m/rad; joints without absorbers keep the minimum springs the free ramp axes need.\n"
-    );
-    let _ = writeln!(
-        w,
-        "| case | absorbers | max TC joint pitch [deg] | max SB joint pitch [deg] | delta heave mean [m] | delta heave amplitude [m] \
-        | max ramp pitch / roll / yaw [deg] | at Hs/2: TC / SB joint pitch [deg] | note |\n|---|---|---|---|---|---|---|---|---|"
-    );
-    for p in &s.passive {
-        let hh = s.h(p.case, p.absorbers).map_or("-".into(), |q| {
-            format!("{:.2} / {:.2}", q.max_joint_deg[0][1], q.max_joint_deg[1][1])
-        });
-        let _ = writeln!(
-            w,
-            "| {} | {} | {:.2} | {:.2} | {:.3} | {:.3} | {:.2} / {:.2} / {:.2} | {hh} | {} |",
-            p.case,
-            p.absorbers,
-            p.max_joint_deg[0][1],
-            p.max_joint_deg[1][1],
-            p.delta_heave_mean,
-            p.delta_heave_amplitude,
-            p.max_ramp_deg[1],
-            p.max_ramp_deg[0],
-            p.max_ramp_deg[2],
-            p.stopped.clone().unwrap_or_default()
-        );
-    }
-    let _ = writeln!(
-        w,
-        "\n![joint pitch](passive_joint_pitch.png)\n\n![joint roll and yaw](passive_joint_roll_yaw.png)\n\n![delta \
-        heave](passive_delta_heave.png)\n\n![ramp angles](passive_ramp_angles.png)\n"
-    );
-
-    w.push_str(&template::render("absorber_es.md.j2", &absorber_es(s))?);
-
-    w.push_str(&template::render("fins.md.j2", &fins(&s.fins))?);
     r.push_str(&hydro_text(&s.hydro));
     r.push_str(&crate::frequency::text(&s.frequency));
     r.push_str(&crate::regimes::text(&s.regimes));
