@@ -49,7 +49,7 @@ fn opening(s: &Studies, checks: &[(String, bool)], cmp: &[Cmp], scale: Scale) ->
 }
 
 /// The values of the section on the causes of the PR roll and the PRY yaw (`diagnosis.md.j2`).
-fn diagnosis(s: &Studies) -> serde_json::Value {
+fn diagnosis(s: &Studies) -> Result<serde_json::Value> {
     let runs: Vec<serde_json::Value> = s
         .diagnosis
         .iter()
@@ -62,11 +62,11 @@ fn diagnosis(s: &Studies) -> serde_json::Value {
                    "tc_world_roll": d.row.tc_world_deg[0], "tc_world_yaw": d.row.tc_world_deg[1]})
         })
         .collect();
-    json!({
+    Ok(json!({
         "runs": runs,
-        "text": diagnosis_text(s),
+        "text": diagnosis_text(s)?,
         "replays": replay_links(s, &[("pr-large-roll", "the PR large roll in 3-D")]),
-    })
+    }))
 }
 
 /// The values of the extremum seeking section (`es.md.j2`).
@@ -119,9 +119,9 @@ fn station_keeping(
 }
 
 /// The values of the section on extremum seeking on the absorbers (`absorber_es.md.j2`).
-fn absorber_es(s: &Studies) -> serde_json::Value {
+fn absorber_es(s: &Studies) -> Result<serde_json::Value> {
     let ab = &s.absorber;
-    json!({
+    Ok(json!({
         "amplitude": s.sea.calibrated,
         "torque_reference_mn": TORQUE_REFERENCE / 1e6,
         "grid_n": ab.log_k.len(),
@@ -134,8 +134,8 @@ fn absorber_es(s: &Studies) -> serde_json::Value {
         "grid_k_tc": ab.grid_best.0,
         "grid_k_sb": ab.grid_best.1,
         "grid_cost": ab.grid_best.2 * DEG,
-        "text": absorber_text(s),
-    })
+        "text": absorber_text(s)?,
+    }))
 }
 
 /// The values of the fins' section (`fins.md.j2`).
@@ -186,10 +186,10 @@ pub(crate) fn markdown(
     let sections = [
         ("opening.md.j2", opening(s, checks, cmp, scale)),
         ("station_keeping.md.j2", station_keeping(&s.es, &s.es_half_hs)),
-        ("diagnosis.md.j2", diagnosis(s)),
+        ("diagnosis.md.j2", diagnosis(s)?),
         ("es.md.j2", extremum_seeking(s)),
         ("passive.md.j2", passive(s)),
-        ("absorber_es.md.j2", absorber_es(s)),
+        ("absorber_es.md.j2", absorber_es(s)?),
         ("fins.md.j2", fins(&s.fins)),
     ];
     let mut r = String::new();
@@ -321,12 +321,12 @@ pub(crate) fn find<'a>(s: &'a Studies, id: &str) -> Option<&'a PassiveRow> {
     s.diagnosis.iter().find(|d| d.id == id).map(|d| &d.row)
 }
 
-/// The causes of the PR roll and the PRY yaw, in words computed from the diagnosis runs.
-pub(crate) fn diagnosis_text(s: &Studies) -> String {
+/// The causes of the PR roll and the PRY yaw, in words computed from the diagnosis runs
+/// (`diagnosis_text.md.j2`).
+pub(crate) fn diagnosis_text(s: &Studies) -> Result<String> {
     let a = s.sea.calibrated;
-    let mut t = String::new();
     let cal = |case: &str| format!("diag/{case}/a={a}");
-    if let (Some(pr), Some(pr1), Some(pr2), Some(lock), Some(sk), Some(p2)) = (
+    let roll = match (
         find(s, &cal("PR")),
         find(s, "diag/PR/a=0.1"),
         find(s, "diag/PR/a=0.2"),
@@ -334,103 +334,67 @@ pub(crate) fn diagnosis_text(s: &Studies) -> String {
         find(s, "diag/PR/station-keeping"),
         find(s, "diag/P/a=0.2"),
     ) {
-        let _ = write!(
-            t,
-            "**PR T-Craft joint roll.** It is the T-Craft rolling, not the ramp: its world roll {:.2} deg nearly equals the joint roll {:.2} deg, \
-                while the ramp's own roll stays at {:.2} deg. It grows much faster than the sea: {:.2} deg at a = 0.1 m, {:.2} deg at 0.2 \
-                m, {:.2} deg at {a:.3} m. Locking the T-Craft's pitch about the bow hinge (`diag/PR/tc-pitch-locked`) cuts it to {:.2} \
-                deg, and at 0.2 m the PR joint pitch still equals the P case's ({:.2} against {:.2} deg) while at the calibrated sea it \
-                is half as large again: the roll needs the hinge pitch, and it is not a linear response (no scaling of the paper's 0.34 \
-                deg applies). It does not grow with the sea either: [the regimes section](#regimes-of-the-nonlinear-headlines) finds a \
-                window of large roll on slow amplitude sweeps and coexisting states in it, and a run with the roll axis held level \
-                (`regimes/pr_cross_turned`) that does not remove it. The sweep with the wave loads at the hulls' rest poses \
-                (`regimes/pr_loads_at_rest`) keeps the window, so it is made in the mechanics, and the roll against the wave frequency \
-                (`regimes/pr_roll_frequency`) shows the resonance near 0.78 rad/s softening onto the wave as the sea grows. Station \
-                keeping lowers it to {:.2} deg. ",
-            pr.tc_world_deg[0],
-            pr.max_joint_deg[0][0],
-            pr.max_ramp_deg[0],
-            pr1.max_joint_deg[0][0],
-            pr2.max_joint_deg[0][0],
-            pr.max_joint_deg[0][0],
-            lock.max_joint_deg[0][0],
-            pr2.max_joint_deg[0][1],
-            p2.max_joint_deg[0][1],
-            sk.max_joint_deg[0][0]
-        );
-    }
+        (Some(pr), Some(pr1), Some(pr2), Some(lock), Some(sk), Some(p2)) => json!({
+            "tc_world": pr.tc_world_deg[0], "joint": pr.max_joint_deg[0][0],
+            "ramp": pr.max_ramp_deg[0], "at_01": pr1.max_joint_deg[0][0],
+            "at_02": pr2.max_joint_deg[0][0], "locked": lock.max_joint_deg[0][0],
+            "pr_pitch_02": pr2.max_joint_deg[0][1], "p_pitch_02": p2.max_joint_deg[0][1],
+            "station_keeping": sk.max_joint_deg[0][0],
+        }),
+        _ => serde_json::Value::Null,
+    };
     let perturbed =
         |x: f64| (find(s, &format!("diag/PR/a={x}")), find(s, &format!("diag/PR/a={x}-perturbed")));
-    if let ((Some(c0), Some(c1)), (Some(h0), Some(h1))) = (perturbed(a), perturbed(0.6)) {
-        let _ = write!(
-            t,
-            "\n\n**How reproducible the PR maxima are.** The same runs with the amplitude changed by one part in 1e12 (`diag/PR/*-perturbed`): at a \
-                = {a:.3} m the T-Craft joint roll goes from {:.3} to {:.3} deg and the Sea Base joint roll from {:.3} to {:.3} deg; at \
-                0.6 m from {:.3} to {:.3} and from {:.3} to {:.3} deg. Where these differ by more than rounding the response is chaotic \
-                (the regimes section measures how fast runs part), and its maxima over 400 s are statistics of the run, not properties of \
-                the sea: compare them in size, not in digits.",
-            c0.max_joint_deg[0][0],
-            c1.max_joint_deg[0][0],
-            c0.max_joint_deg[1][0],
-            c1.max_joint_deg[1][0],
-            h0.max_joint_deg[0][0],
-            h1.max_joint_deg[0][0],
-            h0.max_joint_deg[1][0],
-            h1.max_joint_deg[1][0]
-        );
-    }
-    if let (Some(pry), Some(sk), Some(head)) =
-        (find(s, &cal("PRY")), find(s, "diag/PRY/station-keeping"), find(s, "diag/PRY/head-seas"))
-    {
-        let _ = write!(
-            t,
-            "\n\n**PRY joint yaw.** The T-Craft yaws: its world yaw reaches {:.2} deg, held only by the ramp's yaw springs (1e6 N m/rad on a 40 m \
-                craft of 2.3e6 kg). With station keeping (`diag/PRY/station-keeping`, a yaw spring-damper on the T-Craft as its thrusters \
-                would give) the joint yaw falls from {:.2} / {:.2} deg (TC / SB) to {:.2} / {:.2} deg against the paper's 1.14 / 1.09 \
-                deg; in head seas (`diag/PRY/head-seas`, no yaw excitation) it is {:.2} / {:.2} deg. The T-Craft's free yaw accounts for \
-                the difference: restrained, the model's joint yaw is {:+.0} / {:+.0} % from the paper's. The paper does not say how its \
-                T-Craft was held in yaw.",
-            pry.tc_world_deg[1],
-            pry.max_joint_deg[0][2],
-            pry.max_joint_deg[1][2],
-            sk.max_joint_deg[0][2],
-            sk.max_joint_deg[1][2],
-            head.max_joint_deg[0][2],
-            head.max_joint_deg[1][2],
-            100.0 * (sk.max_joint_deg[0][2] / 1.14 - 1.0),
-            100.0 * (sk.max_joint_deg[1][2] / 1.09 - 1.0)
-        );
-    }
-    t
+    let repro = match (perturbed(a), perturbed(0.6)) {
+        ((Some(c0), Some(c1)), (Some(h0), Some(h1))) => json!({
+            "tc_cal": c0.max_joint_deg[0][0], "tc_cal_perturbed": c1.max_joint_deg[0][0],
+            "sb_cal": c0.max_joint_deg[1][0], "sb_cal_perturbed": c1.max_joint_deg[1][0],
+            "tc_06": h0.max_joint_deg[0][0], "tc_06_perturbed": h1.max_joint_deg[0][0],
+            "sb_06": h0.max_joint_deg[1][0], "sb_06_perturbed": h1.max_joint_deg[1][0],
+        }),
+        _ => serde_json::Value::Null,
+    };
+    let yaw = match (
+        find(s, &cal("PRY")),
+        find(s, "diag/PRY/station-keeping"),
+        find(s, "diag/PRY/head-seas"),
+    ) {
+        (Some(pry), Some(sk), Some(head)) => json!({
+            "tc_world": pry.tc_world_deg[1], "tc": pry.max_joint_deg[0][2],
+            "sb": pry.max_joint_deg[1][2], "tc_sk": sk.max_joint_deg[0][2],
+            "sb_sk": sk.max_joint_deg[1][2], "tc_head": head.max_joint_deg[0][2],
+            "sb_head": head.max_joint_deg[1][2],
+            "tc_change": 100.0 * (sk.max_joint_deg[0][2] / 1.14 - 1.0),
+            "sb_change": 100.0 * (sk.max_joint_deg[1][2] / 1.09 - 1.0),
+        }),
+        _ => serde_json::Value::Null,
+    };
+    template::render(
+        "diagnosis_text.md.j2",
+        &json!({"amplitude": a, "roll": roll, "repro": repro, "yaw": yaw}),
+    )
 }
 
-pub(crate) fn absorber_text(s: &Studies) -> String {
+/// Where the absorbers' ES ends against the grid's best (`absorber_text.md.j2`).
+pub(crate) fn absorber_text(s: &Studies) -> Result<String> {
     let ab = &s.absorber;
     let n = ab.log_k.len();
     let (bi, bj) = (ab.grid_best.0.log10(), ab.grid_best.1.log10());
     let on_edge = |x: f64| (x - ab.log_k[0]).abs() < 1e-9 || (x - ab.log_k[n - 1]).abs() < 1e-9;
-    let mut t = format!(
-        "The ES end point's cost is {:+.1} % from the grid's best (a fixed 600 s run at the end point, the same cost as the grid). ",
-        100.0 * (ab.final_cost / ab.grid_best.2 - 1.0)
-    );
-    if on_edge(bi) || on_edge(bj) {
-        let sb_stiff = s.passive.iter().find(|r| r.case == "PRY" && r.absorbers == "sb");
-        let _ = write!(
-            t,
-            "The best lies on the edge of the range (k_tc = {:.0e}, k_sb = {:.0e}): a stiff Sea Base joint makes the ramp a cantilever of the Sea \
-                Base, which barely pitches, and the torque it takes saturates at what carries the T-Craft's bow over the ramp length{}, \
-                while the ramp pitch keeps falling as the spring stiffens. A penalty on the torque alone cannot stop that; the seeker \
-                runs to the bound, as the grid says it should.",
-            ab.grid_best.0,
-            ab.grid_best.1,
-            sb_stiff.map_or(String::new(), |r| format!(" ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)", r.peak_torque[1][1] / 1e6))
-        );
-    } else {
-        let _ = write!(
-            t,
-            "The best is inside the range, at k_tc = {:.2e} and k_sb = {:.2e} N m/rad.",
-            ab.grid_best.0, ab.grid_best.1
-        );
-    }
-    t
+    let sb_stiff = s.passive.iter().find(|r| r.case == "PRY" && r.absorbers == "sb");
+    template::render(
+        "absorber_text.md.j2",
+        &json!({
+            "change": 100.0 * (ab.final_cost / ab.grid_best.2 - 1.0),
+            "on_edge": on_edge(bi) || on_edge(bj),
+            "k_tc": ab.grid_best.0,
+            "k_sb": ab.grid_best.1,
+            "sb_stiff": sb_stiff.map_or(String::new(), |r| {
+                format!(
+                    " ({:.2} MN m with K = 5e8 at the Sea Base, `passive/PRY/sb`)",
+                    r.peak_torque[1][1] / 1e6
+                )
+            }),
+        }),
+    )
 }

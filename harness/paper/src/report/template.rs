@@ -7,13 +7,15 @@ use anyhow::{Context, Result};
 use minijinja::{AutoEscape, Environment};
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 7] = [
+const TEMPLATES: [(&str, &str); 9] = [
     ("opening.md.j2", include_str!("opening.md.j2")),
     ("station_keeping.md.j2", include_str!("station_keeping.md.j2")),
     ("diagnosis.md.j2", include_str!("diagnosis.md.j2")),
+    ("diagnosis_text.md.j2", include_str!("diagnosis_text.md.j2")),
     ("es.md.j2", include_str!("es.md.j2")),
     ("passive.md.j2", include_str!("passive.md.j2")),
     ("absorber_es.md.j2", include_str!("absorber_es.md.j2")),
+    ("absorber_text.md.j2", include_str!("absorber_text.md.j2")),
     ("fins.md.j2", include_str!("fins.md.j2")),
 ];
 
