@@ -9,7 +9,6 @@ use crate::studies::{
 use crate::Scale;
 use anyhow::Result;
 use serde_json::json;
-use std::fmt::Write as _;
 
 /// The values of the report's opening sections (`opening.md.j2`): the sea, the checks, the
 /// comparison with the paper and the headline numbers in both seas.
@@ -196,14 +195,14 @@ pub(crate) fn markdown(
     for (name, values) in &sections {
         r.push_str(&template::render(name, values)?);
     }
-    r.push_str(&hydro_text(&s.hydro));
+    r.push_str(&hydro_text(&s.hydro)?);
     r.push_str(&crate::frequency::text(&s.frequency));
     r.push_str(&crate::regimes::text(&s.regimes));
     r.push_str(&replay_links(
         s,
         &[("pr-large-roll", "the PR large roll"), ("fold-over", "a fold-over")],
     ));
-    r.push_str(&replays_text(&s.replays));
+    r.push_str(&replays_text(&s.replays)?);
     Ok(r)
 }
 
@@ -223,53 +222,24 @@ pub(crate) fn replay_links(s: &Studies, which: &[(&str, &str)]) -> String {
     )
 }
 
-/// The section of the replays, each with its still.
-pub(crate) fn replays_text(replays: &[crate::replays::ReplayRun]) -> String {
-    let mut r = String::from(
-        "\n## Replays\n\nEach run below is written as a CSV of every output and replayed in 3-D (`rampsim replay`): one HTML file that \
-         opens offline, with the hulls, the ramp, the joints and the run's own sea. A link opens the replay paused at the moment its \
-         still shows (the largest value after the transient, or the last frame before a fold-over).\n\n",
-    );
-    for x in replays {
-        let _ = writeln!(
-            r,
-            "- **{}**: {} at t = {:.1} s{}.",
-            x.title,
-            x.link("replay"),
-            x.at,
-            x.folded_at
+/// The section of the replays, each with its still (`replays.md.j2`).
+pub(crate) fn replays_text(replays: &[crate::replays::ReplayRun]) -> Result<String> {
+    let replays: Vec<serde_json::Value> = replays
+        .iter()
+        .map(|x| {
+            let folded = x
+                .folded_at
                 .map(|t| format!("; the plant stops the run at t = {t:.2} s"))
-                .unwrap_or_default()
-        );
-        let _ = match &x.still {
-            Ok(png) => writeln!(r, "\n  ![{}]({png})\n", x.slug),
-            Err(why) => writeln!(r, "  No still: {why}.\n"),
-        };
-    }
-    r
+                .unwrap_or_default();
+            json!({"title": x.title, "link": x.link("replay"), "at": x.at, "folded": folded,
+                   "slug": x.slug, "still": x.still.as_ref().ok(), "why": x.still.as_ref().err()})
+        })
+        .collect();
+    template::render("replays.md.j2", &json!({ "replays": replays }))
 }
 
-/// The section on the two hydrodynamic models.
-pub(crate) fn hydro_text(h: &crate::hydro::HydroStudy) -> String {
-    let mut t = String::new();
-    let _ = writeln!(
-        t,
-        "## Seakeeping hydrodynamics (`hydro.model = 2`)
-"
-    );
-    let _ = writeln!(
-        t,
-        "The paper's hydrodynamics (constant added mass A33 = m, damping ratios ζ = 0.2 in heave and pitch, Froude–Krylov \
-        loads) against added mass, radiation memory and excitation with diffraction from Capytaine databases of the same hulls \
-        (`fmu-src/ship-ramp-ship/hydro/`). Each vessel alone (`ramp.detached`) in a {RAO_A} m regular head sea:
-",
-        RAO_A = 0.1
-    );
-    let _ = writeln!(
-        t,
-        "![RAOs of both hulls with each model](hydro_rao.png)
-"
-    );
+/// The section on the two hydrodynamic models (`hydro.md.j2`).
+pub(crate) fn hydro_text(h: &crate::hydro::HydroStudy) -> Result<String> {
     let peak = |v: &[f64]| {
         let (i, x) = v
             .iter()
@@ -277,16 +247,16 @@ pub(crate) fn hydro_text(h: &crate::hydro::HydroStudy) -> String {
             .fold((0, 0.0f64), |acc, (i, &x)| if x > acc.1 { (i, x) } else { acc });
         (h.omegas[i], x)
     };
-    for (v, name) in [(1usize, "T-Craft"), (0, "Sea Base")] {
-        let (w1, p1) = peak(&h.rao[0][v][1]);
-        let (w2, p2) = peak(&h.rao[1][v][1]);
-        let _ = writeln!(
-            t,
-            "- {name} pitch peaks at {p1:.2} deg/m near {w1:.2} rad/s with the paper's model and at {p2:.2} deg/m near {w2:.2} rad/s \
-            with the database's."
-        );
-    }
-    let fmt = |r: &Result<f64, String>| match r {
+    let vessels: Vec<serde_json::Value> = [(1usize, "T-Craft"), (0, "Sea Base")]
+        .iter()
+        .map(|&(v, name)| {
+            let (w1, p1) = peak(&h.rao[0][v][1]);
+            let (w2, p2) = peak(&h.rao[1][v][1]);
+            json!({"name": name, "paper_peak": p1, "paper_omega": w1, "database_peak": p2,
+                   "database_omega": w2})
+        })
+        .collect();
+    let amplitude = |r: &Result<f64, String>| match r {
         Ok(x) => format!("{x:.1} deg"),
         Err(e) => format!("stopped: {e}"),
     };
@@ -294,27 +264,15 @@ pub(crate) fn hydro_text(h: &crate::hydro::HydroStudy) -> String {
         Ok((o, c)) => format!("{o:.3} m → {c:.3} m ({:.0} % cut)", 100.0 * (1.0 - c / o)),
         Err(e) => format!("stopped: {e}"),
     };
-    let _ = writeln!(
-        t,
-        "
-| | hydro.model = 1 (paper) | hydro.model = 2 (database) |
-|---|---|---|"
-    );
-    let _ = writeln!(
-        t,
-        "| ramp-pitch amplitude at the ES start point (5 m, 60 deg, calibrated sea, free T-Craft) | {} | {} |",
-        fmt(&h.start_amp_deg[0]),
-        fmt(&h.start_amp_deg[1])
-    );
-    let _ = writeln!(
-        t,
-        "| fin study: σ of attach.dz, fins off → on ({} seeds, the LQR designed on the paper's model) | {} | {} |
-",
-        h.seeds,
-        fins(&h.fin_sigma[0]),
-        fins(&h.fin_sigma[1])
-    );
-    t
+    template::render(
+        "hydro.md.j2",
+        &json!({
+            "vessels": vessels,
+            "start_amp": [amplitude(&h.start_amp_deg[0]), amplitude(&h.start_amp_deg[1])],
+            "seeds": h.seeds,
+            "fins": [fins(&h.fin_sigma[0]), fins(&h.fin_sigma[1])],
+        }),
+    )
 }
 
 pub(crate) fn find<'a>(s: &'a Studies, id: &str) -> Option<&'a PassiveRow> {

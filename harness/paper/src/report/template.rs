@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use minijinja::{AutoEscape, Environment};
 
 /// The templates, by name.
-const TEMPLATES: [(&str, &str); 9] = [
+const TEMPLATES: [(&str, &str); 11] = [
     ("opening.md.j2", include_str!("opening.md.j2")),
     ("station_keeping.md.j2", include_str!("station_keeping.md.j2")),
     ("diagnosis.md.j2", include_str!("diagnosis.md.j2")),
@@ -17,6 +17,8 @@ const TEMPLATES: [(&str, &str); 9] = [
     ("absorber_es.md.j2", include_str!("absorber_es.md.j2")),
     ("absorber_text.md.j2", include_str!("absorber_text.md.j2")),
     ("fins.md.j2", include_str!("fins.md.j2")),
+    ("hydro.md.j2", include_str!("hydro.md.j2")),
+    ("replays.md.j2", include_str!("replays.md.j2")),
 ];
 
 /// The templates with the filters, ready to render.
