@@ -15,62 +15,46 @@ pub fn study(fmus: &Fmus, a_cal: f64, scale: Scale) -> Result<RegimesStudy> {
     let hold = scale.secs(400.0, 60.0);
     let pr_levels: Vec<f64> = (0..15).map(|i| 0.25 + 0.025 * i as f64).collect();
     let p_levels: Vec<f64> = (0..14).map(|i| 0.35 + 0.05 * i as f64).collect();
+    let run = |name, what, configuration, quantity, levels: &[f64]| {
+        sweep(fmus, &SweepDef { name, what, configuration, quantity }, levels, hold)
+    };
+    let (tc_roll, pitch) = ("plant.joint.tc.roll", "plant.ramp.pitch");
     let sweeps = vec![
-        sweep(
-            fmus,
-            &SweepDef {
-                name: "pr_tc_joint_roll",
-                what: "PR T-Craft joint roll, half range [deg]",
-                configuration: "PR",
-                quantity: "plant.joint.tc.roll",
-            },
+        run(
+            "pr_tc_joint_roll",
+            "PR T-Craft joint roll, half range [deg]",
+            "PR",
+            tc_roll,
             &pr_levels,
-            hold,
         )?,
-        sweep(
-            fmus,
-            &SweepDef {
-                name: "p_ramp_pitch_hydro1",
-                what: "P ramp pitch, half range [deg], hydro.model 1",
-                configuration: "P",
-                quantity: "plant.ramp.pitch",
-            },
+        run(
+            "p_ramp_pitch_hydro1",
+            "P ramp pitch, half range [deg], hydro.model 1",
+            "P",
+            pitch,
             &p_levels,
-            hold,
         )?,
-        sweep(
-            fmus,
-            &SweepDef {
-                name: "p_ramp_pitch_hydro2",
-                what: "P ramp pitch, half range [deg], hydro.model 2",
-                configuration: "P seakeeping",
-                quantity: "plant.ramp.pitch",
-            },
+        run(
+            "p_ramp_pitch_hydro2",
+            "P ramp pitch, half range [deg], hydro.model 2",
+            "P seakeeping",
+            pitch,
             &p_levels,
-            hold,
         )?,
-        sweep(
-            fmus,
-            &SweepDef {
-                name: "es_start_ramp_pitch",
-                what: "P ramp pitch at the ES start (R = 5 m, heading 60 deg), half range [deg]",
-                configuration: "P at the ES start",
-                quantity: "plant.ramp.pitch",
-            },
+        run(
+            "es_start_ramp_pitch",
+            "P ramp pitch at the ES start (R = 5 m, heading 60 deg), half range [deg]",
+            "P at the ES start",
+            pitch,
             &p_levels,
-            hold,
         )?,
     ];
-    let loads_at_rest = sweep(
-        fmus,
-        &SweepDef {
-            name: "pr_loads_at_rest",
-            what: "PR T-Craft joint roll, half range [deg], wave loads at the hulls' rest poses",
-            configuration: "PR loads at rest",
-            quantity: "plant.joint.tc.roll",
-        },
+    let loads_at_rest = run(
+        "pr_loads_at_rest",
+        "PR T-Craft joint roll, half range [deg], wave loads at the hulls' rest poses",
+        "PR loads at rest",
+        tc_roll,
         &pr_levels,
-        hold,
     )?;
     let roll_frequency = roll_frequency(fmus, [0.1, a_cal, 0.5], scale.secs(1200.0, 300.0))?;
     let span = scale.secs(6000.0, 600.0);
