@@ -19,6 +19,7 @@ pub mod spec;
 pub mod ssp;
 pub mod system;
 pub mod units;
+mod xml;
 
 pub use error::{Error, Result};
 pub use fmi_import::{interrupt, Fmu};

@@ -6,9 +6,8 @@
 
 use crate::error::{io, Error, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use crate::ssp::{
-    attr, bad, elements, esc, fmu_index, line, num, typed_value, unsupported, Described, Loaded,
-};
+use crate::ssp::{fmu_index, typed_value, Described, Loaded};
+use crate::xml::{attr, bad, elements, esc, line, num, parse_xml, unsupported};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -33,8 +32,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
         "OSP system structure",
     )
     .map_err(io(format!("reading {}", path.display())))?;
-    let doc =
-        crate::ssp::parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let doc = parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {
         return Err(bad(
