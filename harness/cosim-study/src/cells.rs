@@ -19,6 +19,9 @@ pub struct Prepared {
     pub specs: Vec<SystemSpec>,
     /// Per configuration, the sorted GUIDs of its FMUs (provenance).
     pub guids: Vec<Vec<String>>,
+    /// What the systems do that is allowed but may not be meant (from reading them and
+    /// from the plan of each configuration's first cell), each once, for the caller to show.
+    pub warnings: Vec<String>,
     _dirs: Vec<Option<fmi_import::archive::TempDir>>,
 }
 
@@ -34,6 +37,7 @@ impl Study {
         };
         let (mut fmus, mut specs, mut guids, mut dirs) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut warnings: Vec<String> = Vec::new();
         for (name, sys, starts) in &self.configurations {
             let what = if name.is_empty() {
                 sys.display().to_string()
@@ -43,6 +47,7 @@ impl Study {
             let mut loaded =
                 load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
             let f = load_fmus(&mut loaded).map_err(|e| Error::System(format!("{what}: {e}")))?;
+            let mut said = std::mem::take(&mut loaded.warnings);
             for (k, v) in starts {
                 let v = self.start_value(&loaded.spec, &f, k, v)?;
                 add_start(&mut loaded.spec, k, v)?;
@@ -55,11 +60,18 @@ impl Study {
                 let refs: Vec<&Fmu> = f.iter().collect();
                 let plan =
                     Plan::new(&refs, &spec).map_err(|e| Error::System(format!("{what}: {e}")))?;
+                said.extend(plan.warnings.iter().cloned());
                 // Metrics are numbers: a String variable has none to give.
                 for (v, name) in &plan.record {
                     if v.ty == fmi_import::md::VarType::String {
                         return Err(Error::System(format!("{what}: a metric reads \"{name}\", a String variable: metrics need numbers")));
                     }
+                }
+            }
+            for w in said {
+                let w = format!("{what}: {w}");
+                if !warnings.contains(&w) {
+                    warnings.push(w);
                 }
             }
             let mut g: Vec<String> = f.iter().map(|x| x.md.guid.clone()).collect();
@@ -69,7 +81,7 @@ impl Study {
             specs.push(loaded.spec);
             dirs.push(loaded.dir);
         }
-        Ok(Prepared { fmus, specs, guids, _dirs: dirs })
+        Ok(Prepared { fmus, specs, guids, warnings, _dirs: dirs })
     }
 }
 

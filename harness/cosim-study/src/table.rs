@@ -207,6 +207,9 @@ pub fn sweep(
 ) -> Result<(usize, usize)> {
     use std::io::Write;
     let prep = study.prepare()?;
+    for w in &prep.warnings {
+        eprintln!("rampsim: warning: {w}");
+    }
     let header = study.header().join(",");
     // One writer at a time: the table stays locked while this sweep writes it (the lock
     // goes with the process, however it ends).

@@ -4,9 +4,9 @@
 //! functions between a variable and a variable. Sum and vector-sum functions, variable
 //! groups and ECCO configurations are errors that name the element.
 
-use crate::error::{io, Error, Result};
+use crate::error::{io, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use crate::ssp::{fmu_index, typed_value, Described, Loaded};
+use crate::ssp::{fmu_index, start_element, Described, Loaded};
 use crate::xml::{attr, bad, elements, esc, line, num, parse_xml, unsupported};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -263,7 +263,17 @@ pub fn read(path: &Path) -> Result<Loaded> {
         input_table: None,
     };
     let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    Ok(Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![] })
+    Ok(Loaded {
+        fmus,
+        spec,
+        step,
+        stop,
+        dir: None,
+        base,
+        connectors: vec![],
+        warnings: vec![],
+        ignore_unknown_starts: false,
+    })
 }
 
 /// Writes `dir/OspSystemStructure.xml` for a system with its FMUs copied beside it.
@@ -304,10 +314,7 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
         if !inst.start.is_empty() {
             o.push_str("      <InitialValues>\n");
             for (v, val) in &inst.start {
-                let var = d.mds[inst.fmu].variable(v).ok_or_else(|| {
-                    Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name))
-                })?;
-                let (ty, text) = typed_value(var.var_type(), val);
+                let (ty, text) = start_element(d.mds[inst.fmu], &inst.name, v, val)?;
                 o.push_str(&format!("        <InitialValue variable=\"{}\"><{ty} value=\"{text}\"/></InitialValue>\n", esc(v)));
             }
             o.push_str("      </InitialValues>\n");

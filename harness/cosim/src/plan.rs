@@ -70,6 +70,9 @@ pub struct Plan {
     /// interpolated.
     pub(crate) inputs: Vec<(VarRef, usize, bool)>,
     pub(crate) input_table: Option<InputTable>,
+    /// What the system does that is allowed but may not be meant (a start value on an
+    /// input that a connection feeds), for the caller to show.
+    pub warnings: Vec<String>,
 }
 
 fn lookup(
@@ -115,37 +118,114 @@ fn lookup_var<'a>(
     Ok((VarRef { instance: i, vr: v.value_reference, ty: v.var_type() }, v))
 }
 
-impl Plan {
-    /// Checks `spec` against the model descriptions of `fmus` (which its instances index):
-    /// every name, causality, type and the experiment, before anything is instantiated.
-    pub fn new(fmus: &[&Fmu], spec: &SystemSpec) -> Result<Self> {
-        let e = &spec.experiment;
-        let (start, stop, step, algorithm) = (e.start, e.stop, e.step, e.algorithm);
-        let (order, record, connections) = (&e.order, &spec.record, &spec.connections);
-        if !(step > 0.0) || !step.is_finite() {
-            return Err(Error::System(format!("the step size must be positive, not {step}")));
+/// The experiment's times: a positive step, a stop after the start, steps that change
+/// the time and fewer than [`MAX_STEPS`] of them.
+fn check_experiment(start: f64, stop: f64, step: f64) -> Result<()> {
+    if !(step > 0.0) || !step.is_finite() {
+        return Err(Error::System(format!("the step size must be positive, not {step}")));
+    }
+    if !(stop > start) || !stop.is_finite() || !start.is_finite() {
+        return Err(Error::System(format!(
+            "the stop time {stop} must come after the start time {start}"
+        )));
+    }
+    // Near large times a step can fall below the spacing of f64 times: t + h = t.
+    let t_max = start.abs().max(stop.abs());
+    if t_max + step == t_max {
+        return Err(Error::System(format!(
+            "a step of {step} s is below the resolution of times near {t_max:e} s (adjacent f64 values differ by {:e} s there): \
+                choose a larger step or an earlier start",
+            t_max * f64::EPSILON
+        )));
+    }
+    let steps = ((stop - start) / step).ceil();
+    if !(steps < MAX_STEPS as f64) {
+        return Err(Error::System(format!(
+            "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps; a run takes fewer than {MAX_STEPS}: choose a \
+                longer step"
+        )));
+    }
+    Ok(())
+}
+
+/// A start value as its variable `v` of `md` takes it: an Enumeration item by name, a
+/// whole float for an Integer, text typed, a Real with a unit in the variable's own unit.
+pub(crate) fn typed_start(
+    md: &fmi_import::md::ModelDescription,
+    v: &fmi_import::md::ScalarVariable,
+    ty: VarType,
+    inst: &str,
+    var: &str,
+    val: &StartValue,
+) -> Result<StartValue> {
+    // An Enumeration's value may be given by its item's name (as SSP files do).
+    Ok(match val {
+        StartValue::Text(item) if v.enumeration.is_some() => {
+            let items = md.enumeration_item_values(v);
+            // By its item's name, or by its value as a command line gives it.
+            let by_value = item.trim().parse::<i64>().ok().map(|x| (String::new(), x));
+            let Some((_, value)) = items.iter().find(|(n, _)| n == item).or(by_value.as_ref())
+            else {
+                let known: Vec<String> = items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                return Err(Error::System(format!(
+                    "start value: Enumeration \"{}.{var}\" has no item \"{item}\" (its items: {})",
+                    inst,
+                    if known.is_empty() { "none declared".to_string() } else { known.join(", ") }
+                )));
+            };
+            StartValue::Int((*value).into())
         }
-        if !(stop > start) || !stop.is_finite() || !start.is_finite() {
-            return Err(Error::System(format!(
-                "the stop time {stop} must come after the start time {start}"
-            )));
+        // A whole number written as a float ("jointCase" = 1.0) is that Integer,
+        // within ±2^53, where a float holds every integer (a larger one may be
+        // the float's rounding of the integer meant).
+        StartValue::Real(x)
+            if ty == VarType::Integer
+                && x.fract() == 0.0
+                && x.abs() <= crate::execution::EXACT_INTEGER as f64 =>
+        {
+            StartValue::Int(*x as i128)
         }
-        // Near large times a step can fall below the spacing of f64 times: t + h = t.
-        let t_max = start.abs().max(stop.abs());
-        if t_max + step == t_max {
-            return Err(Error::System(format!(
-                "a step of {step} s is below the resolution of times near {t_max:e} s (adjacent f64 values differ by {:e} s there): \
-                    choose a larger step or an earlier start",
-                t_max * f64::EPSILON
-            )));
+        // Text from a command line: an Integer's digits, a Boolean's word, typed
+        // here, where the variable is looked up (the one place).
+        StartValue::Text(text) if ty == VarType::Integer => {
+            let t = text.trim();
+            // i128 holds every FMI integer type, UInt64's maximum included; the
+            // type's own range is checked below.
+            let i = t.parse::<i128>().map_err(|_| {
+                Error::System(format!("start value: \"{}.{var}\": \"{t}\" is not an integer", inst))
+            })?;
+            StartValue::Int(i)
         }
-        let steps = ((stop - start) / step).ceil();
-        if !(steps < MAX_STEPS as f64) {
-            return Err(Error::System(format!(
-                "from {start} to {stop} in steps of {step} is {steps:.3e} communication steps; a run takes fewer than {MAX_STEPS}: choose a \
-                    longer step"
-            )));
+        StartValue::Text(text) if ty == VarType::Boolean => StartValue::Bool(match text.trim() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            t => {
+                return Err(Error::System(format!(
+                    "start value: \"{}.{var}\": \"{t}\" is not true or false",
+                    inst
+                )))
+            }
+        }),
+        // A Real given with a unit ("45deg"): in the variable's own unit.
+        StartValue::Text(text) if ty == VarType::Real => {
+            let x = crate::units::real_value(md, v, text)
+                .map_err(|e| Error::System(format!("start value: \"{}.{var}\": {e}", inst)))?;
+            StartValue::Real(x)
         }
+        _ => val.clone(),
+    })
+}
+
+/// The instances' names, each unique, not empty and without a dot, and the FMU of each,
+/// with what the checks look things up in.
+struct Lookup<'a> {
+    fmus: &'a [&'a Fmu],
+    names: Vec<String>,
+    fmu_of: Vec<usize>,
+}
+
+impl<'a> Lookup<'a> {
+    fn new(fmus: &'a [&'a Fmu], spec: &SystemSpec) -> Result<Self> {
         if spec.instances.is_empty() {
             return Err(Error::System("the system has no instances".into()));
         }
@@ -177,180 +257,131 @@ impl Plan {
             }
         }
         let fmu_of: Vec<usize> = spec.instances.iter().map(|d| d.fmu).collect();
-        let mut starts = Vec::new();
-        for d in &spec.instances {
-            let mut s = Vec::new();
-            for (var, val) in &d.start {
-                let (r, v) = lookup_var(fmus, &names, &fmu_of, &d.name, var, "start value")?;
-                let c = v.causality();
-                let md = &fmus[fmu_of[r.instance]].md;
-                // An Enumeration's value may be given by its item's name (as SSP files do).
-                let enum_value;
-                let val = match val {
-                    StartValue::Text(item) if v.enumeration.is_some() => {
-                        let items = md.enumeration_item_values(v);
-                        // By its item's name, or by its value as a command line gives it.
-                        let by_value = item.trim().parse::<i64>().ok().map(|x| (String::new(), x));
-                        let Some((_, value)) =
-                            items.iter().find(|(n, _)| n == item).or(by_value.as_ref())
-                        else {
-                            let known: Vec<String> =
-                                items.iter().map(|(n, v)| format!("{n} = {v}")).collect();
-                            return Err(Error::System(format!(
-                                "start value: Enumeration \"{}.{var}\" has no item \"{item}\" (its items: {})",
-                                d.name,
-                                if known.is_empty() { "none declared".to_string() } else { known.join(", ") }
-                            )));
-                        };
-                        enum_value = StartValue::Int((*value).into());
-                        &enum_value
-                    }
-                    // A whole number written as a float ("jointCase" = 1.0) is that Integer,
-                    // within ±2^53, where a float holds every integer (a larger one may be
-                    // the float's rounding of the integer meant).
-                    StartValue::Real(x)
-                        if r.ty == VarType::Integer
-                            && x.fract() == 0.0
-                            && x.abs() <= crate::execution::EXACT_INTEGER as f64 =>
-                    {
-                        enum_value = StartValue::Int(*x as i128);
-                        &enum_value
-                    }
-                    // Text from a command line: an Integer's digits, a Boolean's word, typed
-                    // here, where the variable is looked up (the one place).
-                    StartValue::Text(text) if r.ty == VarType::Integer => {
-                        let t = text.trim();
-                        // i128 holds every FMI integer type, UInt64's maximum included; the
-                        // type's own range is checked below.
-                        let i = t.parse::<i128>().map_err(|_| {
-                            Error::System(format!(
-                                "start value: \"{}.{var}\": \"{t}\" is not an integer",
-                                d.name
-                            ))
-                        })?;
-                        enum_value = StartValue::Int(i);
-                        &enum_value
-                    }
-                    StartValue::Text(text) if r.ty == VarType::Boolean => {
-                        enum_value = StartValue::Bool(match text.trim() {
-                            "true" | "1" => true,
-                            "false" | "0" => false,
-                            t => {
-                                return Err(Error::System(format!(
-                                    "start value: \"{}.{var}\": \"{t}\" is not true or false",
-                                    d.name
-                                )))
-                            }
-                        });
-                        &enum_value
-                    }
-                    // A Real given with a unit ("45deg"): in the variable's own unit.
-                    StartValue::Text(text) if r.ty == VarType::Real => {
-                        let x = crate::units::real_value(md, v, text).map_err(|e| {
-                            Error::System(format!("start value: \"{}.{var}\": {e}", d.name))
-                        })?;
-                        enum_value = StartValue::Real(x);
-                        &enum_value
-                    }
-                    _ => val,
-                };
-                if !matches!(c, Causality::Parameter | Causality::Input) {
-                    return Err(Error::System(format!(
-                        "start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set",
-                        d.name
-                    )));
-                }
-                let ok = matches!(
-                    (r.ty, val),
-                    (VarType::Real, StartValue::Real(_) | StartValue::Int(_))
-                        | (VarType::Integer, StartValue::Int(_))
-                        | (VarType::Boolean, StartValue::Bool(_) | StartValue::Int(0 | 1))
-                        | (VarType::String, StartValue::Text(_))
-                );
-                if !ok {
-                    return Err(Error::System(format!(
-                        "start value: \"{}.{var}\" is {} but was given {}",
-                        d.name,
-                        r.ty.name(),
-                        val.describe()
-                    )));
-                }
-                if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
-                    let (lo, hi, what) = fmus[fmu_of[r.instance]].integer_range(r.vr);
-                    if *i < lo || *i > hi {
-                        return Err(Error::System(format!("start value: \"{}.{var}\" = {i} is outside the range of {what} ({lo} to {hi})", d.name)));
-                    }
-                }
-                // The FMU's own bounds, checked before anything is instantiated (the FMU
-                // checks them again; this names the file's value, not a setter's).
-                // An integer's against its integer bounds, exactly (as f64 they would round
-                // beyond 2^53).
-                if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
-                    let attrs = v.integer.as_ref().or(v.enumeration.as_ref());
-                    let (min, max) = (attrs.and_then(|a| a.min), attrs.and_then(|a| a.max));
-                    if min.is_some_and(|m| *i < i128::from(m))
-                        || max.is_some_and(|m| *i > i128::from(m))
-                    {
-                        let bound =
-                            |b: Option<i64>| b.map_or("none".to_string(), |b| b.to_string());
-                        return Err(Error::System(format!(
-                            "start value: \"{}.{var}\" = {i} is outside its declared range (min {}, max {} in {}'s model description)",
-                            d.name,
-                            bound(min),
-                            bound(max),
-                            md.model_name
-                        )));
-                    }
-                }
-                let x = match val {
-                    StartValue::Real(x) => Some(*x),
-                    StartValue::Int(i) if r.ty == VarType::Real => Some(*i as f64),
-                    _ => None,
-                };
-                if let Some(x) = x {
-                    if !x.is_finite() {
-                        return Err(Error::System(format!(
-                            "start value: \"{}.{var}\" = {x} is not finite",
-                            d.name
-                        )));
-                    }
-                    // A Float32 takes the nearest f32: not infinity or zero for a finite
-                    // value that is not zero.
-                    if fmus[fmu_of[r.instance]].is_float32(r.vr) {
-                        if let Some(why) = fmi_import::md3::float32_misfit(x) {
-                            return Err(Error::System(format!(
-                                "start value: \"{}.{var}\" = {x:e} is {why}",
-                                d.name
-                            )));
-                        }
-                    }
-                    let (min, max) = v.range();
-                    if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
-                        let bound =
-                            |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
-                        return Err(Error::System(format!(
-                            "start value: \"{}.{var}\" = {} is outside its declared range (min {}, max {} in {}'s model description)",
-                            d.name,
-                            match val {
-                                StartValue::Int(i) => i.to_string(),
-                                _ => x.to_string(),
-                            },
-                            bound(min),
-                            bound(max),
-                            md.model_name
-                        )));
-                    }
-                }
-                let settable_in_init = v.settable_in_initialization();
-                s.push(StartSet { var: r, value: val.clone(), settable_in_init });
-            }
-            starts.push(s);
+        Ok(Lookup { fmus, names, fmu_of })
+    }
+
+    /// Each instance's start values, typed by its variable and checked against its type,
+    /// causality and range.
+    fn start_values(&self, spec: &SystemSpec) -> Result<Vec<Vec<StartSet>>> {
+        spec.instances
+            .iter()
+            .map(|d| d.start.iter().map(|(var, val)| self.start_set(&d.name, var, val)).collect())
+            .collect()
+    }
+
+    /// `inst.var = val` as the run sets it: typed, then checked against the variable's
+    /// type, causality and range.
+    fn start_set(&self, inst: &str, var: &str, val: &StartValue) -> Result<StartSet> {
+        let (fmus, fmu_of) = (self.fmus, &self.fmu_of);
+        let (r, v) = lookup_var(fmus, &self.names, fmu_of, inst, var, "start value")?;
+        let c = v.causality();
+        let md = &fmus[fmu_of[r.instance]].md;
+        let typed = typed_start(md, v, r.ty, inst, var, val)?;
+        let val = &typed;
+        if !matches!(c, Causality::Parameter | Causality::Input) {
+            return Err(Error::System(format!(
+                "start value: \"{}.{var}\" is {c:?}, only parameters and inputs can be set",
+                inst
+            )));
         }
+        let ok = matches!(
+            (r.ty, val),
+            (VarType::Real, StartValue::Real(_) | StartValue::Int(_))
+                | (VarType::Integer, StartValue::Int(_))
+                | (VarType::Boolean, StartValue::Bool(_) | StartValue::Int(0 | 1))
+                | (VarType::String, StartValue::Text(_))
+        );
+        if !ok {
+            return Err(Error::System(format!(
+                "start value: \"{}.{var}\" is {} but was given {}",
+                inst,
+                r.ty.name(),
+                val.describe()
+            )));
+        }
+        if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
+            let (lo, hi, what) = fmus[fmu_of[r.instance]].integer_range(r.vr);
+            if *i < lo || *i > hi {
+                return Err(Error::System(format!(
+                    "start value: \"{}.{var}\" = {i} is outside the range of {what} ({lo} to {hi})",
+                    inst
+                )));
+            }
+        }
+        // The FMU's own bounds, checked before anything is instantiated (the FMU
+        // checks them again; this names the file's value, not a setter's).
+        // An integer's against its integer bounds, exactly (as f64 they would round
+        // beyond 2^53).
+        if let (VarType::Integer, StartValue::Int(i)) = (r.ty, val) {
+            let attrs = v.integer.as_ref().or(v.enumeration.as_ref());
+            let (min, max) = (attrs.and_then(|a| a.min), attrs.and_then(|a| a.max));
+            if min.is_some_and(|m| *i < i128::from(m)) || max.is_some_and(|m| *i > i128::from(m)) {
+                let bound = |b: Option<i64>| b.map_or("none".to_string(), |b| b.to_string());
+                return Err(Error::System(format!(
+                    "start value: \"{}.{var}\" = {i} is outside its declared range (min {}, max {} in {}'s model description)",
+                    inst,
+                    bound(min),
+                    bound(max),
+                    md.model_name
+                )));
+            }
+        }
+        let x = match val {
+            StartValue::Real(x) => Some(*x),
+            StartValue::Int(i) if r.ty == VarType::Real => Some(*i as f64),
+            _ => None,
+        };
+        if let Some(x) = x {
+            if !x.is_finite() {
+                return Err(Error::System(format!(
+                    "start value: \"{}.{var}\" = {x} is not finite",
+                    inst
+                )));
+            }
+            // A Float32 takes the nearest f32: not infinity or zero for a finite
+            // value that is not zero.
+            if fmus[fmu_of[r.instance]].is_float32(r.vr) {
+                if let Some(why) = fmi_import::md3::float32_misfit(x) {
+                    return Err(Error::System(format!(
+                        "start value: \"{}.{var}\" = {x:e} is {why}",
+                        inst
+                    )));
+                }
+            }
+            let (min, max) = v.range();
+            if min.is_some_and(|m| x < m) || max.is_some_and(|m| x > m) {
+                let bound = |b: Option<f64>| b.map_or("none".to_string(), |b| b.to_string());
+                return Err(Error::System(format!(
+                    "start value: \"{}.{var}\" = {} is outside its declared range (min {}, max {} in {}'s model description)",
+                    inst,
+                    match val {
+                        StartValue::Int(i) => i.to_string(),
+                        _ => x.to_string(),
+                    },
+                    bound(min),
+                    bound(max),
+                    md.model_name
+                )));
+            }
+        }
+        let settable_in_init = v.settable_in_initialization();
+        Ok(StartSet { var: r, value: val.clone(), settable_in_init })
+    }
+
+    /// The connections, from an output to an input of the same type, each input fed once.
+    fn links(&self, connections: &[crate::spec::Connection]) -> Result<Vec<Link>> {
+        let (fmus, names, fmu_of) = (self.fmus, &self.names, &self.fmu_of);
         let mut links = Vec::new();
         for c in connections {
             let label = format!("connection {}.{} -> {}.{}", c.from.0, c.from.1, c.to.0, c.to.1);
-            let (f, fc) = lookup(fmus, &names, &fmu_of, &c.from.0, &c.from.1, &label)?;
-            let (t, tc) = lookup(fmus, &names, &fmu_of, &c.to.0, &c.to.1, &label)?;
+            let (f, fc) = lookup(fmus, names, fmu_of, &c.from.0, &c.from.1, &label)?;
+            let (t, tc) = lookup(fmus, names, fmu_of, &c.to.0, &c.to.1, &label)?;
+            if fc == tc && matches!(fc, Causality::Input | Causality::Output) {
+                return Err(Error::System(format!(
+                    "{label}: both ends are {}s: a connection joins an output to an input",
+                    if fc == Causality::Input { "input" } else { "output" }
+                )));
+            }
             if fc != Causality::Output {
                 return Err(Error::System(format!(
                     "{label}: \"{}.{}\" is {fc:?}, a connection starts at an output",
@@ -389,6 +420,12 @@ impl Plan {
                 offset: c.offset,
             });
         }
+        Ok(links)
+    }
+
+    /// The recorded variables and their column names (every output when `record` is empty).
+    fn records(&self, record: &[String]) -> Result<Vec<(VarRef, String)>> {
+        let (fmus, names, fmu_of) = (self.fmus, &self.names, &self.fmu_of);
         let mut rec = Vec::new();
         if record.is_empty() {
             for (i, n) in names.iter().enumerate() {
@@ -408,10 +445,17 @@ impl Plan {
                     None if names.len() == 1 => (names[0].clone(), r.clone()),
                     None => crate::system::split_name(r)?,
                 };
-                let (v, _) = lookup(fmus, &names, &fmu_of, &inst, &var, "record")?;
+                let (v, _) = lookup(fmus, names, fmu_of, &inst, &var, "record")?;
                 rec.push((v, r.clone()));
             }
         }
+        Ok(rec)
+    }
+
+    /// The order the instances step in: Gauss–Seidel's `order`, each instance once, else
+    /// declaration order.
+    fn step_order(&self, algorithm: Algorithm, order: &[String]) -> Result<Vec<usize>> {
+        let names = &self.names;
         if algorithm == Algorithm::Jacobi && !order.is_empty() {
             return Err(Error::System("order: only Gauss-Seidel steps instances in an order; with algorithm = \"jacobi\" leave it out".into()));
         }
@@ -436,8 +480,19 @@ impl Plan {
         } else {
             (0..names.len()).collect()
         };
+        Ok(order)
+    }
+
+    /// The input table's columns, each an input of the first instance that no connection
+    /// feeds, converted from a unit in its header and within the variable's range.
+    #[allow(clippy::type_complexity)]
+    fn input_columns(
+        &self,
+        mut input_table: Option<InputTable>,
+        links: &[Link],
+    ) -> Result<(Vec<(VarRef, usize, bool)>, Option<InputTable>)> {
+        let (fmus, names, fmu_of) = (self.fmus, &self.names, &self.fmu_of);
         let mut inputs = Vec::new();
-        let mut input_table = spec.input_table.clone();
         // A column named "cmd.heading [deg]" holds values in that unit (the variable's own or
         // a display unit): converted here, where the variable is looked up.
         if let Some(tab) = &mut input_table {
@@ -472,7 +527,7 @@ impl Plan {
         }
         if let Some(tab) = &input_table {
             for (col, n) in tab.names.iter().enumerate() {
-                let (v, c) = lookup(fmus, &names, &fmu_of, &names[0], n, "input file")?;
+                let (v, c) = lookup(fmus, names, fmu_of, &names[0], n, "input file")?;
                 if c != Causality::Input {
                     return Err(Error::System(format!(
                         "input file: column \"{n}\" is {c:?}, not an input"
@@ -534,19 +589,62 @@ impl Plan {
                 inputs.push((v, col, held));
             }
         }
+        Ok((inputs, input_table))
+    }
+}
+
+/// A warning for each start value on an input that a connection also feeds: the
+/// connection's value replaces it when the run starts.
+fn connected_starts(lookup: &Lookup, starts: &[Vec<StartSet>], links: &[Link]) -> Vec<String> {
+    let mut w = Vec::new();
+    for (i, s) in starts.iter().enumerate() {
+        for set in s {
+            if let Some(l) = links.iter().find(|l| l.to == set.var) {
+                let var = lookup.fmus[lookup.fmu_of[i]]
+                    .md
+                    .model_variables
+                    .variables
+                    .iter()
+                    .find(|v| v.value_reference == set.var.vr && v.var_type() == set.var.ty)
+                    .map_or("?", |v| v.name.as_str());
+                w.push(format!(
+                    "start value: \"{}.{var}\" is an input that the connection from \"{}.{}\" feeds: the connection's value replaces the start value when the run starts",
+                    lookup.names[i], lookup.names[l.from.instance], l.from_name
+                ));
+            }
+        }
+    }
+    w
+}
+
+impl Plan {
+    /// Checks `spec` against the model descriptions of `fmus` (which its instances index):
+    /// every name, causality, type and the experiment, before anything is instantiated.
+    pub fn new(fmus: &[&Fmu], spec: &SystemSpec) -> Result<Self> {
+        let e = &spec.experiment;
+        check_experiment(e.start, e.stop, e.step)?;
+        let lookup = Lookup::new(fmus, spec)?;
+        let starts = lookup.start_values(spec)?;
+        let links = lookup.links(&spec.connections)?;
+        let record = lookup.records(&spec.record)?;
+        let order = lookup.step_order(e.algorithm, &e.order)?;
+        let (inputs, input_table) = lookup.input_columns(spec.input_table.clone(), &links)?;
+        let warnings = connected_starts(&lookup, &starts, &links);
+        let Lookup { names, fmu_of, .. } = lookup;
         Ok(Plan {
             names,
             fmu_of,
             starts,
             links,
-            record: rec,
+            record,
             order,
-            start,
-            stop,
-            step,
-            algorithm,
+            start: e.start,
+            stop: e.stop,
+            step: e.step,
+            algorithm: e.algorithm,
             inputs,
             input_table,
+            warnings,
         })
     }
 }

@@ -266,7 +266,7 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
             let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
             let fmus = sys.instances.iter().map(|i| i.fmu.clone()).collect();
             let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-            crate::ssp::Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![] }
+            crate::ssp::Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![], warnings: vec![], ignore_unknown_starts: false }
         }
         _ => {
             return Err(Error::System(format!(
@@ -366,6 +366,27 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
             )));
         }
     }
+    // Names of parameter sets that match no variable (SSP ignores them).
+    if loaded.ignore_unknown_starts {
+        for inst in &mut loaded.spec.instances {
+            let md = &fmus[inst.fmu].md;
+            let name = &inst.name;
+            inst.start.retain(|(k, _)| {
+                let known = md.variable(k).is_some();
+                if !known {
+                    loaded.warnings.push(format!(
+                        "instance \"{name}\": parameter \"{k}\" names no variable of {}{}; ignored",
+                        md.model_name,
+                        did_you_mean(
+                            k,
+                            md.model_variables.variables.iter().map(|v| v.name.as_str())
+                        )
+                    ));
+                }
+                known
+            });
+        }
+    }
     // Values that name files resolve against the system file (inside an archive, which
     // they may not leave); the FMU gets the resolved path.
     let jail = loaded.dir.as_ref().map(|d| d.path().to_path_buf());
@@ -387,10 +408,10 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
     };
     let mut conns = loaded.spec.connections.clone();
     for c in &mut conns {
+        // A transformation maps the output's value to the input's, whichever end the
+        // file names first.
         if causality(&c.from.0, &c.from.1) == Some(fmi_import::md::Causality::Input)
             && causality(&c.to.0, &c.to.1) == Some(fmi_import::md::Causality::Output)
-            && c.factor == 1.0
-            && c.offset == 0.0
         {
             std::mem::swap(&mut c.from, &mut c.to);
         }

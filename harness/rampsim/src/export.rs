@@ -13,7 +13,11 @@ pub fn export(system: &Path, out: &Path, ssp: bool) -> Result<()> {
     let fmus = load_fmus(&mut loaded)?;
     let refs: Vec<&Fmu> = fmus.iter().collect();
     // The same checks as a run, so that what is written runs.
-    Plan::new(&refs, &loaded.spec).with_context(|| format!("checking {}", system.display()))?;
+    let plan =
+        Plan::new(&refs, &loaded.spec).with_context(|| format!("checking {}", system.display()))?;
+    for w in loaded.warnings.iter().chain(&plan.warnings) {
+        eprintln!("rampsim: warning: {w}");
+    }
     let d = cosim::ssp::Described {
         spec: &loaded.spec,
         fmus: &loaded.fmus,

@@ -50,6 +50,9 @@ pub fn run_system(
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
+    for w in loaded.warnings.iter().chain(&plan.warnings) {
+        eprintln!("rampsim: warning: {w}");
+    }
     let s = run(&fmus, &plan, out, quiet, false, allow_nonfinite)
         .with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {

@@ -467,11 +467,23 @@ fn a_nested_system_with_system_parameters_runs_as_the_flat_system_it_stands_for(
         f.lines().skip(1).collect::<Vec<_>>(),
         "nested:\n{n}\nflat:\n{f}"
     );
-    // An unknown name in a system's binding is refused with its line.
-    let bad = d.join("bad.ssd");
-    std::fs::write(&bad, std::fs::read_to_string(&nested).unwrap().replace("sub.b.k", "sub.x.k"))
-        .unwrap();
-    refused(&bad, &["the system's parameter \"sub.x.k\" names none of its connectors"]);
+    // A name in a system's binding that matches nothing is ignored, as SSP says, with a
+    // warning that names it and its line; so is one that names a component's variable
+    // its FMU does not have. The run goes on with the FMU's own value there.
+    for (name, said) in [
+        ("sub.x.k", "the system's parameter \"sub.x.k\" names none of its connectors"),
+        ("sub.b.kk", "instance \"sub/b\": parameter \"kk\" names no variable"),
+    ] {
+        let odd = d.join("odd.ssd");
+        std::fs::write(&odd, std::fs::read_to_string(&nested).unwrap().replace("sub.b.k", name))
+            .unwrap();
+        let out = d.join("odd.csv");
+        let (odd, out) = (odd.to_str().unwrap(), out.to_str().unwrap());
+        let o = rampsim(&["run", odd, "--step-size", "0.25", "--output-file", out]);
+        let err = stderr(&o);
+        assert!(o.status.success(), "{err}");
+        assert!(err.contains("warning") && err.contains(said) && err.contains("ignored"), "{err}");
+    }
 }
 
 #[test]
@@ -540,7 +552,7 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     );
     refused(
         &ssd(&d, "kind.ssd", &b(&conn("u", "output", "Real")), link),
-        &["connector \"u\" of component \"b\" is of kind \"output\""],
+        &["line 6: connector \"u\" of component \"b\" is declared of kind \"output\" but the variable is input"],
     );
     refused(
         &ssd(&d, "type.ssd", &b(&conn("u", "input", "Integer")), link),
@@ -558,7 +570,8 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     // Declared right, it runs.
     let ok = ssd(&d, "ok.ssd", &b(&conn("u", "input", "Real")), link);
     run(&ok, &d, &["--step-size", "0.5"]);
-    // A parameter given twice to one component, and a variable recorded twice.
+    // A parameter given twice to one component: the later value counts (SSP), with a
+    // warning; a variable recorded twice is refused.
     std::fs::write(
         d.join("p.ssv"),
         r#"<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="p"><ssv:Parameters>
@@ -573,7 +586,15 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
         r#"<ssd:Component name="a" source="Trivial.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="p.ssv"/></ssd:ParameterBindings></ssd:Component>"#,
     );
     std::fs::write(&p, text).unwrap();
-    refused(&p, &["component \"a\" is given parameter \"stopAt\" twice"]);
+    let o = rampsim(&["run", p.to_str().unwrap(), "--step-size", "0.1", "--quiet"]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("is given parameter \"stopAt\" again"),
+        "{err}"
+    );
+    // The model stops at stopAt: the later value's time, not the earlier one's.
+    assert!(err.contains("stopAt = 0.7 reached") && !err.contains("0.5 reached"), "{err}");
     let r = ssd(&d, "rec2.ssd", "", "");
     let text = std::fs::read_to_string(&r).unwrap().replace(
         r#"<ssd:DefaultExperiment startTime="0" stopTime="1"/>"#,

@@ -28,7 +28,9 @@ mod write;
 
 pub use crate::xml::{esc, num};
 pub use read::{read_archive, read_ssd, resolve_file_value};
-pub use write::{pack_files, resource_name, ssd_text, typed_value, write_archive, Described};
+pub use write::{
+    pack_files, resource_name, ssd_text, start_element, typed_value, write_archive, Described,
+};
 
 /// The XML namespace of SSP 1.0 system structure descriptions (`.ssd`).
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -65,6 +67,14 @@ pub struct Loaded {
     /// The connectors an SSP file declares for its components, checked against the FMUs'
     /// variables when they are loaded.
     pub connectors: Vec<DeclaredConnector>,
+    /// What the file does that its standard allows but a user may not mean (a later
+    /// binding overriding an earlier one, a name that matches nothing), for the caller to
+    /// show.
+    pub warnings: Vec<String>,
+    /// Whether start values that name no variable of their FMU are dropped with a warning
+    /// when the FMUs are loaded (SSP ignores parameter-set names that match nothing)
+    /// rather than refused.
+    pub ignore_unknown_starts: bool,
 }
 
 /// A component's connector as an SSP file declares it.

@@ -23,13 +23,16 @@ pub fn read_archive(path: &Path) -> Result<Loaded> {
         }
         .into());
     }
+    // Messages name the archive the user gave, not the folder it was unpacked into.
+    let (inside, named) =
+        (ssd.display().to_string(), format!("{} (SystemStructure.ssd)", path.display()));
     let mut loaded = read_ssd_inside(&ssd, Some(dir.path())).map_err(|e| match e {
-        Error::System(m) => Error::System(m.replace(
-            &ssd.display().to_string(),
-            &format!("{} (SystemStructure.ssd)", path.display()),
-        )),
+        Error::System(m) => Error::System(m.replace(&inside, &named)),
         e => e,
     })?;
+    for w in &mut loaded.warnings {
+        *w = w.replace(&inside, &named);
+    }
     loaded.dir = Some(dir);
     Ok(loaded)
 }
@@ -189,6 +192,10 @@ struct Flat {
     instance_at: std::collections::HashMap<String, usize>,
     connector_at: std::collections::HashMap<(String, String), usize>,
     with_connectors: std::collections::HashSet<String>,
+    /// The kind of each system's own connectors: (system path, connector) to kind.
+    system_kinds: std::collections::HashMap<(String, String), String>,
+    /// What the file does that the standard allows but a user may not mean.
+    warnings: Vec<String>,
 }
 /// The parameter values of an element's `ssd:ParameterBindings`, after their parameter
 /// mappings, with the line of each binding.
@@ -198,6 +205,7 @@ fn bindings(
     base: &Path,
     jail: Option<&Path>,
     who: &str,
+    warnings: &mut Vec<String>,
 ) -> Result<Vec<(String, StartValue, u32)>> {
     let mut start = Vec::new();
     let Some(bindings) = elements(el).find(|c| is(*c, NS_SSD, "ParameterBindings")) else {
@@ -247,7 +255,7 @@ fn bindings(
             }
         };
         if let Some(m) = elements(b).find(|c| is(*c, NS_SSD, "ParameterMapping")) {
-            values = mapped(path, m, base, jail, who, values)?;
+            values = mapped(path, m, base, jail, who, values, warnings)?;
         }
         start.extend(values.into_iter().map(|(n, v)| (n, v, line(b))));
     }
@@ -265,6 +273,7 @@ fn mapped(
     jail: Option<&Path>,
     who: &str,
     values: Vec<(String, StartValue)>,
+    warnings: &mut Vec<String>,
 ) -> Result<Vec<(String, StartValue)>> {
     if let Some(t) = m.attribute("type") {
         if t != "application/x-ssp-parameter-mapping" {
@@ -300,26 +309,29 @@ fn mapped(
             ),
         ));
     }
-    let mut out = values;
+    // Each entry gives its target the value of its source, transformed; one parameter
+    // may feed several targets. A parameter that an entry maps is known by its targets
+    // alone; the others keep their names.
+    let mut targets: Vec<Vec<(String, StartValue)>> = vec![Vec::new(); values.len()];
     for e in elements(mapping).filter(|c| is(*c, NS_SSM, "MappingEntry")) {
         let (source, target) = (attr(&file, e, "source")?, attr(&file, e, "target")?);
-        let Some(entry) = out.iter_mut().find(|(n, _)| n == source) else {
-            return Err(bad(
-                &file,
-                format!(
-                    "line {}: mapping entry \"{source}\" names no parameter of the set",
-                    line(e)
-                ),
+        let Some(k) = values.iter().position(|(n, _)| n == source) else {
+            // SSP: what matches nothing is ignored.
+            warnings.push(format!(
+                "{}: line {}: mapping entry \"{source}\" names no parameter of the set; ignored",
+                file.display(),
+                line(e)
             ));
+            continue;
         };
-        entry.0 = target.to_string();
+        let mut value = values[k].1.clone();
         for t in elements(e) {
             if is(t, NS_SSC, "LinearTransformation") {
                 let factor =
                     if t.attribute("factor").is_some() { number(&file, t, "factor")? } else { 1.0 };
                 let offset =
                     if t.attribute("offset").is_some() { number(&file, t, "offset")? } else { 0.0 };
-                entry.1 = match &entry.1 {
+                value = match &value {
                     StartValue::Real(x) => StartValue::Real(factor * x + offset),
                     StartValue::Int(i) => StartValue::Real(factor * *i as f64 + offset),
                     _ => return Err(bad(&file, format!("line {}: a linear transformation of the non-numeric parameter \"{source}\"", line(t)))),
@@ -332,17 +344,26 @@ fn mapped(
                 ));
             }
         }
+        targets[k].push((target.to_string(), value));
     }
+    let out = values
+        .into_iter()
+        .zip(targets)
+        .flat_map(|(own, mapped)| if mapped.is_empty() { vec![own] } else { mapped })
+        .collect();
     Ok(out)
 }
 
-/// The names of a system's own connectors.
-fn system_connectors(system: roxmltree::Node) -> Vec<String> {
+/// The names and kinds of a system's own connectors.
+fn system_connectors(system: roxmltree::Node) -> Vec<(String, String)> {
     elements(system)
         .filter(|c| is(*c, NS_SSD, "Connectors"))
         .flat_map(elements)
         .filter(|c| is(*c, NS_SSD, "Connector"))
-        .filter_map(|c| c.attribute("name").map(str::to_string))
+        .filter_map(|c| {
+            let name = c.attribute("name")?.to_string();
+            Some((name, c.attribute("kind").unwrap_or("").to_string()))
+        })
         .collect()
 }
 
@@ -356,6 +377,10 @@ fn read_system(
     flat: &mut Flat,
 ) -> Result<()> {
     let prefix = if sys_path.is_empty() { String::new() } else { format!("{sys_path}{NESTED}") };
+    let own = system_connectors(system);
+    for (name, kind) in &own {
+        flat.system_kinds.insert((sys_path.to_string(), name.clone()), kind.clone());
+    }
     for part in elements(system) {
         if part.tag_name().name() == "SignalDictionaries" {
             return Err(unsupported(path, part, "signal dictionaries"));
@@ -436,9 +461,11 @@ fn read_system(
             let mut start: Vec<(String, StartValue)> = Vec::new();
             let mut given: std::collections::HashMap<String, u32> =
                 std::collections::HashMap::new();
-            for (n, v, at) in bindings(path, el, base, jail, &who)? {
+            for (n, v, at) in bindings(path, el, base, jail, &who, &mut flat.warnings)? {
+                // SSP: of two bindings of one parameter, the later one counts.
                 if let Some(first) = given.insert(n.clone(), at) {
-                    return Err(bad(path, format!("line {at}: {who} is given parameter \"{n}\" twice (first in the binding at line {first})")));
+                    flat.warnings.push(format!("{}: line {at}: {who} is given parameter \"{n}\" again (first at line {first}); the later value counts", path.display()));
+                    start.retain(|(k, _)| *k != n);
                 }
                 start.push((n, v));
             }
@@ -450,33 +477,38 @@ fn read_system(
     // The system's own parameter bindings: a name is one of its connectors (whose value
     // flows through its connections) or a connector of an element inside it
     // ("element.connector", "sub.element.connector").
-    let own = system_connectors(system);
     for (name, value, at) in bindings(
         path,
         system,
         base,
         jail,
         &format!("system \"{}\"", if sys_path.is_empty() { "(root)" } else { sys_path }),
+        &mut flat.warnings,
     )? {
-        if own.contains(&name) {
+        if own.iter().any(|(n, _)| *n == name) {
             flat.bound.push((End::System(sys_path.to_string(), name), value, at));
             continue;
         }
         let target = bound_target(&name, &prefix, flat);
         match target {
             Some(End::Component(inst, var)) => match flat.instance_at.get(&inst).copied() {
-                Some(i) => flat.instances[i].start.push((var, value)),
+                Some(i) => {
+                    // The system's binding comes after the component's own: it counts.
+                    let start = &mut flat.instances[i].start;
+                    if start.iter().any(|(k, _)| *k == var) {
+                        flat.warnings.push(format!("{}: line {at}: the system's parameter \"{name}\" overrides the value component \"{inst}\" binds itself", path.display()));
+                        start.retain(|(k, _)| *k != var);
+                    }
+                    start.push((var, value))
+                }
                 None => return Err(bad(path, format!("line {at}: parameter \"{name}\" names no connector"))),
             },
             Some(end @ End::System(..)) => flat.bound.push((end, value, at)),
-            None => {
-                return Err(bad(
-                    path,
-                    format!(
-                        "line {at}: the system's parameter \"{name}\" names none of its connectors nor \"element.connector\" of an element in it"
-                    ),
-                ))
-            }
+            // SSP: a parameter that matches nothing is ignored.
+            None => flat.warnings.push(format!(
+                "{}: line {at}: the system's parameter \"{name}\" names none of its connectors nor \"element.connector\" of an element in it; ignored",
+                path.display()
+            )),
         }
     }
     if let Some(conns) = elements(system).find(|c| is(*c, NS_SSD, "Connections")) {
@@ -490,42 +522,31 @@ fn read_system(
                     Some(e) => Err(bad(path, format!("line {}: the connection names element \"{e}\", which the system does not have", line(c)))),
                 }
             };
-            let (from, to) =
-                (end(c.attribute("startElement"), sc)?, end(c.attribute("endElement"), ec)?);
-            for (e, starts) in [(&from, true), (&to, false)] {
-                let End::Component(inst, conn) = e else { continue };
-                // A component that declares no connectors is taken at its FMU's word (the
-                // plan checks the names); one that declares some must declare this one.
-                if !flat.with_connectors.contains(inst) {
-                    continue;
+            // An empty element name is the same as none: the system's own connector.
+            let element = |a: &str| c.attribute(a).filter(|e| !e.is_empty());
+            let (mut from, mut to) =
+                (end(element("startElement"), sc)?, end(element("endElement"), ec)?);
+            // SSP's start and end do not say which way a value flows: the ends' kinds do.
+            let (rf, rt) =
+                (role(path, c, &from, sys_path, flat)?, role(path, c, &to, sys_path, flat)?);
+            match (rf.0, rt.0) {
+                (Role::Sink, Role::Source | Role::Either) | (Role::Either, Role::Source) => {
+                    std::mem::swap(&mut from, &mut to)
                 }
-                let Some(d) = flat
-                    .connector_at
-                    .get(&(inst.clone(), conn.clone()))
-                    .map(|&k| &flat.connectors[k])
-                else {
-                    return Err(bad(
-                        path,
-                        format!("line {}: the connection names connector \"{conn}\" of component \"{inst}\", which it does not declare", line(c)),
-                    ));
-                };
-                let ok = if starts {
-                    matches!(d.kind.as_str(), "output" | "parameter" | "calculatedParameter")
-                } else {
-                    matches!(d.kind.as_str(), "input" | "parameter")
-                };
-                if !ok {
+                (Role::Sink, Role::Sink) | (Role::Source, Role::Source) => {
+                    let what = if rf.0 == Role::Sink { "takes a value" } else { "gives one" };
                     return Err(bad(
                         path,
                         format!(
-                            "line {}: connector \"{conn}\" of component \"{inst}\" is of kind \"{}\": a connection {} (declared at {})",
+                            "line {}: both ends of the connection are {}s ({} and {}): each {what}, and a connection needs one end that gives a value and one that takes it",
                             line(c),
-                            d.kind,
-                            if starts { "starts at an output" } else { "ends at an input or a parameter" },
-                            d.at
+                            if rf.0 == Role::Sink { "input" } else { "output" },
+                            rf.1,
+                            rt.1
                         ),
                     ));
                 }
+                _ => {}
             }
             let (mut factor, mut offset) = (1.0, 0.0);
             for t in elements(c) {
@@ -548,6 +569,77 @@ fn read_system(
         }
     }
     Ok(())
+}
+
+/// Which way a connection's end passes values: it gives one (a component's output, a
+/// system's own input seen from inside, a nested system's output), takes one (the
+/// reverse), may do either (a component's parameter) or is not declared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    Source,
+    Sink,
+    Either,
+    Unknown,
+}
+
+/// The role of one end of connection `c` written in the system at `sys_path`, with how
+/// a message names it. A component that declares no connectors is taken at its FMU's
+/// word (the plan checks the names and turns a connection around where the causalities
+/// say so); one that declares some must declare this one.
+fn role(
+    path: &Path,
+    c: roxmltree::Node,
+    e: &End,
+    sys_path: &str,
+    flat: &Flat,
+) -> Result<(Role, String)> {
+    match e {
+        End::Component(inst, conn) => {
+            let name = format!("connector \"{conn}\" of component \"{inst}\"");
+            if !flat.with_connectors.contains(inst) {
+                return Ok((Role::Unknown, name));
+            }
+            let Some(d) =
+                flat.connector_at.get(&(inst.clone(), conn.clone())).map(|&k| &flat.connectors[k])
+            else {
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {}: the connection names {name}, which it does not declare",
+                        line(c)
+                    ),
+                ));
+            };
+            let role = match d.kind.as_str() {
+                "output" | "calculatedParameter" => Role::Source,
+                "input" => Role::Sink,
+                "parameter" => Role::Either,
+                _ => Role::Unknown,
+            };
+            Ok((role, format!("{name}, of kind \"{}\" at {}", d.kind, d.at)))
+        }
+        End::System(s, conn) => {
+            let kind = flat.system_kinds.get(&(s.clone(), conn.clone())).map_or("", String::as_str);
+            // Seen from inside its own system, a system's input gives a value; seen from
+            // the system around it, it takes one.
+            let own = s == sys_path;
+            let role = match (kind, own) {
+                ("input" | "parameter", true) | ("output" | "calculatedParameter", false) => {
+                    Role::Source
+                }
+                ("output" | "calculatedParameter", true) | ("input" | "parameter", false) => {
+                    Role::Sink
+                }
+                _ => Role::Unknown,
+            };
+            let name = if s.is_empty() {
+                format!("the system's connector \"{conn}\"")
+            } else {
+                format!("connector \"{conn}\" of system \"{s}\"")
+            };
+            Ok((role, format!("{name}, of kind \"{kind}\"")))
+        }
+    }
 }
 
 /// Where a hierarchical parameter name ("element.connector", "sub.element.connector")
@@ -681,7 +773,7 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
     let mut flat = Flat::default();
     read_system(path, system, "", base, jail, &mut flat)?;
     let connections = resolve_edges(path, &mut flat)?;
-    let Flat { fmus, instances, connectors, .. } = flat;
+    let Flat { fmus, instances, connectors, warnings, .. } = flat;
     let (mut start, mut stop, mut step, mut record, mut algorithm) =
         (0.0, None, None, Vec::new(), Algorithm::Jacobi);
     let mut order = Vec::new();
@@ -762,5 +854,15 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         },
         input_table: None,
     };
-    Ok(Loaded { fmus, spec, step, stop, dir: None, base: base.to_path_buf(), connectors })
+    Ok(Loaded {
+        fmus,
+        spec,
+        step,
+        stop,
+        dir: None,
+        base: base.to_path_buf(),
+        connectors,
+        warnings,
+        ignore_unknown_starts: true,
+    })
 }

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::spec::StartValue;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 fn folder(name: &str) -> tempfile::TempDir {
     tempfile::Builder::new().prefix(&format!("cosim-ssp-{name}-")).tempdir().expect("tempdir")
@@ -94,4 +94,154 @@ fn numbers_are_written_so_that_they_read_back_exactly() {
     for x in [0.1, 1.0 / 3.0, 1e-300, -2.5e17, 5e-324] {
         assert_eq!(num(x).parse::<f64>().expect("a number"), x, "{}", num(x));
     }
+}
+
+/// A system file of `elements` and `connections` inside the root system, whose own
+/// connectors and bindings are `system`.
+fn system_file(d: &tempfile::TempDir, system: &str, elements: &str, connections: &str) -> PathBuf {
+    let ssd = d.path().join("s.ssd");
+    let body = format!(
+        r#"{HEAD}
+  <ssd:System name="t">
+    {system}
+    <ssd:Elements>
+{elements}
+    </ssd:Elements>
+    <ssd:Connections>
+{connections}
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>
+"#
+    )
+    .replace(
+        "<ssd:SystemStructureDescription ",
+        r#"<ssd:SystemStructureDescription xmlns:ssm="http://ssp-standard.org/SSP1/SystemStructureParameterMapping" xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" "#,
+    );
+    std::fs::write(&ssd, body).expect("write");
+    ssd
+}
+
+/// A component with declared connectors `(name, kind)` of type Real.
+fn component(name: &str, connectors: &[(&str, &str)]) -> String {
+    let c: String = connectors
+        .iter()
+        .map(|(n, k)| {
+            format!(r#"<ssd:Connector name="{n}" kind="{k}"><ssc:Real/></ssd:Connector>"#)
+        })
+        .collect();
+    format!(
+        r#"      <ssd:Component name="{name}" source="{name}.fmu"><ssd:Connectors>{c}</ssd:Connectors></ssd:Component>"#
+    )
+}
+
+fn real_start(l: &Loaded, inst: &str, var: &str) -> Vec<f64> {
+    let i = l.spec.instances.iter().find(|i| i.name == inst).expect("instance");
+    i.start
+        .iter()
+        .filter(|(n, _)| n == var)
+        .map(|(_, v)| match v {
+            StartValue::Real(x) => *x,
+            other => panic!("{other:?}"),
+        })
+        .collect()
+}
+
+const SET: &str = r#"<ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+          <ssv:Parameter name="L"><ssv:Real value="3"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>"#;
+
+#[test]
+fn one_mapped_parameter_feeds_every_target_its_entries_name() {
+    let d = folder("map-many");
+    let bindings = format!(
+        r#"<ssd:ParameterBindings><ssd:ParameterBinding>{SET}
+        <ssd:ParameterMapping><ssm:ParameterMapping version="1.0">
+          <ssm:MappingEntry source="L" target="pipeA.L"/>
+          <ssm:MappingEntry source="L" target="pipeB.L"><ssc:LinearTransformation factor="2" offset="1"/></ssm:MappingEntry>
+          <ssm:MappingEntry source="nothing" target="pipeB.x"/>
+        </ssm:ParameterMapping></ssd:ParameterMapping>
+      </ssd:ParameterBinding></ssd:ParameterBindings>"#
+    );
+    let elements =
+        [component("pipeA", &[("L", "parameter")]), component("pipeB", &[("L", "parameter")])]
+            .join("\n");
+    let l = read_ssd(&system_file(&d, &bindings, &elements, "")).expect("read");
+    assert_eq!(real_start(&l, "pipeA", "L"), [3.0]);
+    assert_eq!(real_start(&l, "pipeB", "L"), [7.0]);
+    // The entry whose source is in no set maps nothing, and says so.
+    assert!(
+        l.warnings.iter().any(|w| w.contains("\"nothing\"") && w.contains("ignored")),
+        "{:?}",
+        l.warnings
+    );
+}
+
+#[test]
+fn a_connection_written_from_input_to_output_runs_from_the_output() {
+    let d = folder("reversed");
+    let elements =
+        [component("a", &[("y", "output")]), component("b", &[("u", "input")])].join("\n");
+    let conn = r#"      <ssd:Connection startElement="b" startConnector="u" endElement="a" endConnector="y">
+        <ssc:LinearTransformation factor="2" offset="0.5"/>
+      </ssd:Connection>"#;
+    let l = read_ssd(&system_file(&d, "", &elements, conn)).expect("read");
+    let c = &l.spec.connections[0];
+    assert_eq!(
+        (c.from.clone(), c.to.clone(), c.factor, c.offset),
+        (("a".into(), "y".into()), ("b".into(), "u".into()), 2.0, 0.5)
+    );
+    // Two inputs, or two outputs, cannot be joined: the message names both ends.
+    let both = r#"      <ssd:Connection startElement="b" startConnector="u" endElement="b2" endConnector="u"/>"#;
+    let elements =
+        [component("b", &[("u", "input")]), component("b2", &[("u", "input")])].join("\n");
+    let e = read_ssd(&system_file(&d, "", &elements, both)).err().expect("refused").to_string();
+    assert!(
+        e.contains("both ends of the connection are inputs")
+            && e.contains("\"b2\"")
+            && e.contains("line "),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_system_input_feeds_a_component_whichever_end_is_written_first() {
+    let d = folder("system-input");
+    let system = r#"<ssd:Connectors><ssd:Connector name="x" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+    <ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+      <ssv:Parameter name="x"><ssv:Real value="4"/></ssv:Parameter>
+    </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#;
+    let elements = component("a", &[("u", "input")]);
+    // Written from the component's input to the system's connector, with an empty
+    // endElement (the same as none: the system's own connector).
+    let conn = r#"      <ssd:Connection startElement="a" startConnector="u" endElement="" endConnector="x"/>"#;
+    let l = read_ssd(&system_file(&d, system, &elements, conn)).expect("read");
+    assert_eq!(real_start(&l, "a", "u"), [4.0]);
+    assert!(l.spec.connections.is_empty());
+}
+
+#[test]
+fn a_later_binding_counts_and_a_name_that_matches_nothing_is_ignored_with_a_warning() {
+    let d = folder("bindings");
+    let set = |v: &str| {
+        format!(
+            r#"<ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+          <ssv:Parameter name="k"><ssv:Real value="{v}"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>"#
+        )
+    };
+    let elements = format!(
+        r#"      <ssd:Component name="a" source="a.fmu"><ssd:ParameterBindings>{}{}</ssd:ParameterBindings></ssd:Component>"#,
+        set("1"),
+        set("2")
+    );
+    let system = r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+      <ssv:Parameter name="nobody.k"><ssv:Real value="9"/></ssv:Parameter>
+    </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings>"#;
+    let l = read_ssd(&system_file(&d, system, &elements, "")).expect("read");
+    assert_eq!(real_start(&l, "a", "k"), [2.0]);
+    assert_eq!(l.warnings.len(), 2, "{:?}", l.warnings);
+    assert!(l.warnings[0].contains("again") && l.warnings[0].contains("later value counts"));
+    assert!(l.warnings[1].contains("\"nobody.k\"") && l.warnings[1].contains("ignored"));
+    assert!(l.ignore_unknown_starts, "names the FMU lacks are dropped when it is loaded");
 }

@@ -9,6 +9,27 @@ use fmi_import::md::{Causality, ModelDescription, VarType};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The start value `inst.name = val` as the element and value a file writes for it: typed
+/// by the variable as a run types it (a Real given with a unit, "30deg", in the
+/// variable's own unit, as other tools read it), then [`typed_value`].
+pub fn start_element(
+    md: &ModelDescription,
+    inst: &str,
+    name: &str,
+    val: &StartValue,
+) -> Result<(&'static str, String)> {
+    let var = md
+        .variable(name)
+        .ok_or_else(|| Error::System(format!("instance \"{inst}\" has no variable \"{name}\"")))?;
+    // An Enumeration keeps its item's name (SSP writes items by name).
+    let typed = if var.enumeration.is_some() {
+        val.clone()
+    } else {
+        crate::plan::typed_start(md, var, var.var_type(), inst, name, val)?
+    };
+    Ok(typed_value(var.var_type(), &typed))
+}
+
 /// A start value as the element and value of its type (`Real`, `Integer`, ...) for a
 /// variable of type `ty`.
 pub fn typed_value(ty: VarType, v: &StartValue) -> (&'static str, String) {
@@ -90,10 +111,7 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
             o.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
             o.push_str(&format!("              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n", esc(&inst.name)));
             for (v, val) in &inst.start {
-                let var = md.variable(v).ok_or_else(|| {
-                    Error::System(format!("instance \"{}\" has no variable \"{v}\"", inst.name))
-                })?;
-                let (ty, text) = typed_value(var.var_type(), val);
+                let (ty, text) = start_element(md, &inst.name, v, val)?;
                 o.push_str(&format!("                  <ssv:Parameter name=\"{}\"><ssv:{ty} value=\"{text}\"/></ssv:Parameter>\n", esc(v)));
             }
             o.push_str(
