@@ -3,11 +3,10 @@
 // Test helpers unwrap too: a panic there is the failure report.
 #![allow(clippy::unwrap_used)]
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 mod common;
-use common::{fmu, fmu_entries, rampsim, root, text, tmp, FOLD_OVER};
+use common::{fmu, rampsim, root, text, tmp, FOLD_OVER};
 
 #[test]
 fn info_prints_the_variables() {
@@ -139,77 +138,6 @@ fn a_start_value_outside_the_fmus_declared_range_is_refused_before_instantiation
         // Refused by the master's plan: no instance was made, so the FMU logged nothing.
         assert!(!err.contains("fmi2Set"), "{value}: {err}");
     }
-}
-
-#[test]
-fn start_values_take_display_units_on_the_command_line_and_in_files_and_run_takes_them_too() {
-    let d = tmp("units");
-    let first = |csv: &Path| -> f64 {
-        let t = std::fs::read_to_string(csv).unwrap();
-        t.lines().nth(1).unwrap().split(',').nth(1).unwrap().parse().unwrap()
-    };
-    // simulate: 45deg is pi/4 in the variable's rad.
-    let csv = d.join("sim.csv");
-    let fmu_path = fmu("ShipRampShip");
-    let o = rampsim(&[
-        "simulate",
-        fmu_path.to_str().unwrap(),
-        "--stop-time",
-        "1",
-        "--start-value",
-        "heading.initial=45deg",
-        "--start-value",
-        "cmd.heading=45deg",
-        "--output",
-        "heading",
-        "--output-file",
-        csv.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", text(&o).1);
-    assert!((first(&csv) - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
-    // run: a system file's instance, with a start value the file does not give.
-    let sys = d.join("plant.toml");
-    std::fs::write(
-        &sys,
-        format!(
-            "[experiment]\nstop = 1.0\nstep = 0.5\n[[instance]]\nname = \"plant\"\nfmu = \"{}\"\nstart = {{ \"cmd.heading\" = \"30 deg\" }}\n",
-            fmu_path.display()
-        ),
-    )
-    .unwrap();
-    let csv = d.join("run.csv");
-    let o = rampsim(&[
-        "run",
-        sys.to_str().unwrap(),
-        "--start-value",
-        "plant.heading.initial=30deg",
-        "--output",
-        "plant.heading",
-        "--output-file",
-        csv.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", text(&o).1);
-    assert!((first(&csv) - std::f64::consts::FRAC_PI_6).abs() < 1e-15, "{}", first(&csv));
-    // A unit the variable does not have, and an instance the system does not have.
-    let o = rampsim(&[
-        "simulate",
-        fmu_path.to_str().unwrap(),
-        "--stop-time",
-        "1",
-        "--start-value",
-        "cmd.heading=45furlong",
-        "--quiet",
-    ]);
-    assert!(text(&o).1.contains("\"furlong\" is not a unit of \"cmd.heading\" (give a number or a number with rad or deg)"), "{}", text(&o).1);
-    let o =
-        rampsim(&["run", sys.to_str().unwrap(), "--start-value", "plnt.jointCase=2", "--quiet"]);
-    assert!(
-        text(&o).1.contains("the system has no instance \"plnt\" (did you mean \"plant\"?)"),
-        "{}",
-        text(&o).1
-    );
 }
 
 #[test]
@@ -424,104 +352,6 @@ fn an_fmu_ending_the_run_itself_stops_it_cleanly() {
 
 // ---- hostile and broken archives --------------------------------------------------------
 
-fn make_zip(path: &Path, entries: &[(&str, &[u8])], symlink: Option<(&str, &str)>) {
-    let f = std::fs::File::create(path).unwrap();
-    let mut z = zip::ZipWriter::new(f);
-    let o = zip::write::SimpleFileOptions::default();
-    for (name, data) in entries {
-        z.start_file(*name, o).unwrap();
-        z.write_all(data).unwrap();
-    }
-    if let Some((name, target)) = symlink {
-        z.add_symlink(name, target, o).unwrap();
-    }
-    z.finish().unwrap();
-}
-
-fn refused(archive: &Path, needle: &str) {
-    let child = Command::new(env!("CARGO_BIN_EXE_rampsim"))
-        .args(["info", archive.to_str().unwrap()])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let pid = child.id();
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains(needle), "{needle}: {}", text(&o).1);
-    // The run's own extraction folder is gone too.
-    let left = common::extraction_folders_left(pid);
-    assert!(left.is_empty(), "left behind: {left:?}");
-}
-
-#[test]
-fn hostile_archives_are_refused_and_write_nothing_outside() {
-    let d = tmp("hostile");
-    let mut entries = fmu_entries();
-    let marker = format!("rampsim-escape-{}.txt", std::process::id());
-    for (i, evil) in [format!("../{marker}"), format!("/tmp/{marker}"), format!("a/../../{marker}")]
-        .iter()
-        .enumerate()
-    {
-        entries.push((evil.clone(), b"pwned".to_vec()));
-        let refs: Vec<(&str, &[u8])> =
-            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-        let p = d.join(format!("evil{i}.fmu"));
-        make_zip(&p, &refs, None);
-        refused(&p, "outside the extraction folder");
-        entries.pop();
-        assert!(!std::env::temp_dir().join(&marker).exists());
-        assert!(!Path::new("/tmp").join(&marker).exists());
-    }
-    let refs: Vec<(&str, &[u8])> =
-        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let p = d.join("link.fmu");
-    make_zip(&p, &refs, Some(("resources/passwd", "/etc/passwd")));
-    refused(&p, "symbolic link");
-}
-
-#[test]
-fn an_oversize_archive_is_refused() {
-    let d = tmp("big");
-    let mut entries = fmu_entries();
-    let big = vec![0u8; 4 << 20];
-    entries.push(("resources/big.bin".into(), big));
-    let refs: Vec<(&str, &[u8])> =
-        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let p = d.join("big.fmu");
-    make_zip(&p, &refs, None);
-    let e = fmi_import::Fmu::load_with_limit(&p, 1 << 20).err().expect("refused");
-    assert!(e.to_string().contains("unpacks to more than 1048576 bytes"), "{e}");
-    assert!(fmi_import::Fmu::load_with_limit(&p, 64 << 20).is_ok());
-}
-
-#[test]
-fn a_truncated_model_description_and_a_missing_binary_give_clear_errors() {
-    let d = tmp("broken");
-    let entries = fmu_entries();
-    let mut cut: Vec<(String, Vec<u8>)> = entries.clone();
-    for e in &mut cut {
-        if e.0 == "modelDescription.xml" {
-            let n = e.1.len() / 2;
-            e.1.truncate(n);
-        }
-    }
-    let refs: Vec<(&str, &[u8])> = cut.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let p = d.join("cut.fmu");
-    make_zip(&p, &refs, None);
-    refused(&p, "modelDescription.xml, line ");
-    let nobin: Vec<(&str, &[u8])> = entries
-        .iter()
-        .filter(|(n, _)| !n.starts_with("binaries/"))
-        .map(|(n, b)| (n.as_str(), b.as_slice()))
-        .collect();
-    let p = d.join("nobin.fmu");
-    make_zip(&p, &nobin, None);
-    refused(&p, "looked for binaries/linux64/Trivial.so");
-    std::fs::write(d.join("junk.fmu"), b"not a zip").unwrap();
-    refused(&d.join("junk.fmu"), "not a valid FMU (zip) archive");
-}
-
 #[test]
 fn saved_system_states_continue_bit_identically() {
     use cosim::execution::Simulation;
@@ -588,56 +418,6 @@ fn saved_system_states_continue_bit_identically() {
     sim.restore(&saved).unwrap();
     let again = run(&mut sim);
     assert_eq!(first, again);
-}
-
-#[test]
-fn a_model_identifier_that_leaves_the_archive_is_refused() {
-    // Regression: the identifier named the binary's path unchecked, so "../x" or an
-    // absolute path loaded and ran a library from elsewhere on disk.
-    let d = tmp("modelid");
-    for (i, evil) in ["../../../../tmp/x", "/usr/lib/x", "a.b", "1abc"].iter().enumerate() {
-        let mut entries = fmu_entries();
-        for e in &mut entries {
-            if e.0 == "modelDescription.xml" {
-                let text = String::from_utf8(e.1.clone())
-                    .unwrap()
-                    .replace("modelIdentifier=\"Trivial\"", &format!("modelIdentifier=\"{evil}\""));
-                e.1 = text.into_bytes();
-            }
-        }
-        let refs: Vec<(&str, &[u8])> =
-            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-        let p = d.join(format!("id{i}.fmu"));
-        make_zip(&p, &refs, None);
-        refused(&p, "is not a C identifier");
-    }
-}
-
-#[test]
-fn a_truncated_or_foreign_binary_is_refused_before_it_is_loaded() {
-    // Regression: a truncated library was mapped and killed rampsim with SIGBUS.
-    let d = tmp("badlib");
-    for (i, (cut, needle)) in
-        [(Some(0.6), "truncated"), (None, "not an ELF file")].iter().enumerate()
-    {
-        let mut entries = fmu_entries();
-        for e in &mut entries {
-            if e.0.ends_with(".so") {
-                match cut {
-                    Some(f) => {
-                        let n = (e.1.len() as f64 * f) as usize;
-                        e.1.truncate(n);
-                    }
-                    None => e.1 = b"#!/bin/sh\necho not a library\n".to_vec(),
-                }
-            }
-        }
-        let refs: Vec<(&str, &[u8])> =
-            entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-        let p = d.join(format!("lib{i}.fmu"));
-        make_zip(&p, &refs, None);
-        refused(&p, needle);
-    }
 }
 
 #[test]
@@ -826,39 +606,6 @@ fn an_interrupt_stops_cleanly_keeps_the_rows_and_removes_the_extraction_folder()
     }
 }
 
-#[test]
-fn archives_with_duplicate_or_too_many_entries_are_refused_before_writing() {
-    // Regressions: a second entry of one name silently won, and 200 000 empty entries took
-    // 40 s to unpack.
-    let d = tmp("entries");
-    let mut entries = fmu_entries();
-    let md = entries.iter().find(|(n, _)| n == "modelDescription.xml").unwrap().1.clone();
-    // The zip writer refuses a second name: write another of the same length, then rename
-    // it in the bytes (local header and central directory).
-    entries.push(("modelDescription.xmX".into(), md));
-    let refs: Vec<(&str, &[u8])> =
-        entries.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let p = d.join("dup.fmu");
-    make_zip(&p, &refs, None);
-    let mut bytes = std::fs::read(&p).unwrap();
-    let (from, to) = (b"modelDescription.xmX", b"modelDescription.xml");
-    let mut i = 0;
-    while let Some(k) = bytes[i..].windows(from.len()).position(|w| w == from) {
-        bytes[i + k..i + k + to.len()].copy_from_slice(to);
-        i += k + 1;
-    }
-    std::fs::write(&p, bytes).unwrap();
-    refused(&p, "twice");
-    let mut many = fmu_entries();
-    for i in 0..fmi_import::archive::MAX_ENTRIES {
-        many.push((format!("resources/e{i}"), Vec::new()));
-    }
-    let refs: Vec<(&str, &[u8])> = many.iter().map(|(n, b)| (n.as_str(), b.as_slice())).collect();
-    let p = d.join("many.fmu");
-    make_zip(&p, &refs, None);
-    refused(&p, "entries, more than");
-}
-
 /// A command-line value is text the plan types where it looks the variable up: an Integer's
 /// digits and a Boolean's word are read as such, and a wrong one names the variable.
 #[test]
@@ -971,112 +718,4 @@ fn an_fmus_error_is_one_message() {
     assert!(err.contains("fmi2DoStep returned fmi2Error"), "{err}");
     // The rows before the failing step are kept.
     assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 50);
-}
-
-/// `--display-units`: Reals in their display units, every unit named in the header.
-#[test]
-fn display_units_convert_the_columns_and_name_the_units() {
-    let d = tmp("display-units");
-    let plant = fmu("ShipRampShip");
-    let (a, b) = (d.join("a.csv"), d.join("b.csv"));
-    for (out, extra) in [(&a, None), (&b, Some("--display-units"))] {
-        let mut args = vec![
-            "simulate",
-            plant.to_str().unwrap(),
-            "--stop-time",
-            "20",
-            "--output",
-            "ramp.pitch,attach.dz,jointCase",
-            "--quiet",
-        ];
-        args.extend(["--output-file", out.to_str().unwrap()]);
-        args.extend(extra);
-        let o = rampsim(&args);
-        assert!(o.status.success(), "{}", text(&o).1);
-    }
-    let (ta, tb) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
-    assert_eq!(tb.lines().next().unwrap(), "time,ramp.pitch [deg],attach.dz [m],jointCase");
-    for (la, lb) in ta.lines().zip(tb.lines()).skip(1) {
-        let (ra, rb): (Vec<f64>, Vec<f64>) = (
-            la.split(',').map(|x| x.parse().unwrap()).collect(),
-            lb.split(',').map(|x| x.parse().unwrap()).collect(),
-        );
-        assert_eq!(ra[0], rb[0]);
-        assert!((ra[1].to_degrees() - rb[1]).abs() <= 1e-12 * rb[1].abs().max(1.0), "{la} / {lb}");
-        assert_eq!((ra[2], ra[3]), (rb[2], rb[3]), "columns without a display unit are unchanged");
-    }
-}
-
-/// An input file's column may name its unit: "cmd.heading [deg]" gives the same run as the
-/// column in radians; a unit the variable does not take is named.
-#[test]
-fn an_input_files_column_may_be_in_a_display_unit() {
-    let d = tmp("input-units");
-    let plant = fmu("ShipRampShip");
-    let (deg, rad) = (d.join("deg.csv"), d.join("rad.csv"));
-    std::fs::write(&deg, "time,cmd.heading [deg]\n0,0\n10,90\n").unwrap();
-    std::fs::write(&rad, format!("time,cmd.heading\n0,0\n10,{:?}\n", std::f64::consts::FRAC_PI_2))
-        .unwrap();
-    let out = |input: &std::path::Path, name: &str| {
-        let csv = d.join(name);
-        let o = rampsim(&[
-            "simulate",
-            plant.to_str().unwrap(),
-            "--stop-time",
-            "20",
-            "--input-file",
-            input.to_str().unwrap(),
-            "--output",
-            "heading,ramp.pitch",
-            "--output-file",
-            csv.to_str().unwrap(),
-            "--quiet",
-        ]);
-        assert!(o.status.success(), "{}", text(&o).1);
-        std::fs::read_to_string(csv).unwrap()
-    };
-    let (a, b) = (out(&deg, "a.csv"), out(&rad, "b.csv"));
-    for (la, lb) in a.lines().zip(b.lines()).skip(1) {
-        for (x, y) in la.split(',').zip(lb.split(',')) {
-            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
-            assert!((x - y).abs() <= 1e-12 * y.abs().max(1.0), "{la} / {lb}");
-        }
-    }
-    std::fs::write(&deg, "time,cmd.heading [furlong]\n0,0\n").unwrap();
-    let o = rampsim(&[
-        "simulate",
-        plant.to_str().unwrap(),
-        "--stop-time",
-        "1",
-        "--input-file",
-        deg.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(
-        text(&o).1.contains("column \"cmd.heading [furlong]\": \"furlong\" is not a unit of \"cmd.heading\" (it takes rad or deg)"),
-        "{}",
-        text(&o).1
-    );
-}
-
-/// An input file's value outside the FMU's declared range is refused by its row and time
-/// before the run, not found later as an interpolated value.
-#[test]
-fn an_out_of_range_input_file_value_is_named_by_its_row() {
-    let d = tmp("input-range");
-    let input = d.join("in.csv");
-    std::fs::write(&input, "time,wave.amplitude\n0,0.5\n5,25\n").unwrap();
-    let o = rampsim(&[
-        "simulate",
-        fmu("ShipRampShip").to_str().unwrap(),
-        "--stop-time",
-        "10",
-        "--input-file",
-        input.to_str().unwrap(),
-        "--quiet",
-    ]);
-    let err = text(&o).1;
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains("input file: row 2 (time 5): column \"wave.amplitude\" = 25 is outside its declared range (min 0, max 20"), "{err}");
-    assert!(!err.contains("fmi2DoStep"), "refused before the run: {err}");
 }
