@@ -171,7 +171,13 @@ fn test(args: &[String]) -> Result<()> {
     run(&mut doc, "API documentation without warnings (cargo doc --no-deps)")?;
     // The export layers stand alone: packaged (with the ABI and schema crates they need) and built from
     // the package, as crates others can use to export FMUs of either version from Rust.
-    forget_packaged_sources(&["fmi2-abi", "fmi-schema", "fmi2-export", "fmi3-export"])?;
+    forget_packaged_sources(&[
+        "fmi2-abi",
+        "fmi-schema",
+        "fmi-export-core",
+        "fmi2-export",
+        "fmi3-export",
+    ])?;
     run(
         cargo().args([
             "package",
@@ -182,11 +188,13 @@ fn test(args: &[String]) -> Result<()> {
             "-p",
             "fmi-schema",
             "-p",
+            "fmi-export-core",
+            "-p",
             "fmi2-export",
             "-p",
             "fmi3-export",
         ]),
-        "fmi2-export and fmi3-export as packages of their own (cargo package)",
+        "the export core, fmi2-export and fmi3-export as packages of their own (cargo package)",
     )?;
     let fmus = fmus::build_all()?;
     run(
