@@ -175,6 +175,39 @@ pub struct ExtremumSeeking {
     seeker: Option<Seeker>,
 }
 
+/// The checks a state's copy of the parameters gets: every number finite, the rate
+/// limits and time constants not negative (as their variables declare), and the checks of
+/// the set as a whole that initialization gives them.
+fn restored_params(p: &Params) -> Result<(), String> {
+    let channels = p.channels.iter().flat_map(|c| {
+        [c.initial, c.min, c.max, c.gain, c.dither_amplitude, c.dither_frequency, c.max_rate]
+    });
+    let rest = [
+        p.highpass_frequency,
+        p.lowpass_frequency,
+        p.amplitude_time_constant,
+        p.penalty,
+        p.start_delay,
+        p.max_dt,
+        p.response_lag,
+        p.z_reference,
+    ];
+    if !channels.chain(rest).all(f64::is_finite) {
+        return Err("a value is not finite".into());
+    }
+    let not_negative = p.channels.iter().flat_map(|c| [c.max_rate, c.dither_frequency]).chain([
+        p.highpass_frequency,
+        p.lowpass_frequency,
+        p.amplitude_time_constant,
+        p.start_delay,
+        p.response_lag,
+    ]);
+    if not_negative.into_iter().any(|x| x < 0.0) {
+        return Err("a rate limit, frequency, time constant or delay is negative".into());
+    }
+    p.check()
+}
+
 fn params(v: &Values) -> Params {
     let x = vars();
     let ch = |c: &ChannelVars| Channel {
@@ -246,7 +279,10 @@ impl Model for ExtremumSeeking {
                 None if !s.t.is_finite() || !(s.p.max_dt > 0.0) => {
                     Err("the seeker's time or update interval is not finite".into())
                 }
-                None => Ok(()),
+                // The parameters a state carries pass the checks initialization gives
+                // them (bounds in order, the initial point inside them, ...): a state
+                // with p1.min above p1.max made the next step panic in clamp.
+                None => restored_params(&s.p).map_err(|e| format!("the seeker's parameters: {e}")),
             },
             None => Ok(()),
         }
