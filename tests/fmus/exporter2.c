@@ -122,8 +122,9 @@ EXPORT void fmi2FreeInstance(fmi2Component c) {
 EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tol_defined, fmi2Real tol, fmi2Real start,
                                       fmi2Boolean stop_defined, fmi2Real stop) {
     Instance *m = (Instance *)c;
-    (void)tol_defined; (void)tol; (void)stop_defined; (void)stop;
-    TRACE(m, "fmi2SetupExperiment");
+    (void)stop_defined; (void)stop;
+    /* The tolerance is traced, so that a master's test can see what it passed. */
+    TRACE(m, "fmi2SetupExperiment(toleranceDefined = %d, tolerance = %g)", (int)tol_defined, tol);
     m->time = start;
 #ifdef EXPORTER_RESET_IN_SETUP
     m->k = 0.0;

@@ -149,8 +149,9 @@ impl<'f> Simulation<'f> {
         // parameters in fmi2SetupExperiment), fmi2EnterInitializationMode, the start values
         // FMI 2.0 allows there again (inputs and initial = "exact"; for FMUs that reset on
         // entering it) and the inputs, then fmi2ExitInitializationMode.
-        for inst in &mut sim.instances {
-            inst.setup_experiment(None, plan.start, Some(plan.stop))?;
+        // Each FMU's own DefaultExperiment tolerance (or the caller's), as fmpy passes it.
+        for (inst, tol) in sim.instances.iter_mut().zip(&plan.tolerances) {
+            inst.setup_experiment(*tol, plan.start, Some(plan.stop))?;
         }
         sim.apply_starts(false)?;
         for inst in &mut sim.instances {
@@ -493,7 +494,7 @@ impl<'f> Simulation<'f> {
 /// Whether two communication points are the same: within a millionth of a step, or a few
 /// rounding errors of the times themselves (start + n·step at large times). A tolerance
 /// relative to the time alone would be a whole second wide at t = 1e9.
-fn same_point(a: f64, b: f64, step: f64) -> bool {
+pub(crate) fn same_point(a: f64, b: f64, step: f64) -> bool {
     (a - b).abs() <= 1e-6 * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }
 

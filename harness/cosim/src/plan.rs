@@ -73,6 +73,10 @@ pub struct Plan {
     /// What the system does that is allowed but may not be meant (a start value on an
     /// input that a connection feeds), for the caller to show.
     pub warnings: Vec<String>,
+    /// The relative tolerance each instance is given for its own solver
+    /// (fmi2SetupExperiment, fmi3EnterInitializationMode): its FMU's DefaultExperiment
+    /// tolerance, as fmpy passes it, unless the caller sets another.
+    pub tolerances: Vec<Option<f64>>,
 }
 
 fn lookup(
@@ -452,6 +456,40 @@ impl<'a> Lookup<'a> {
         Ok(rec)
     }
 
+    /// The stop time the run reaches: `stop`, or, where an FMU cannot vary its
+    /// communication step (`canHandleVariableCommunicationStepSize="false"`) and the last
+    /// step would be shorter than the others, the last full step before it (as fmpy
+    /// stops), with a warning.
+    fn last_full_step(
+        &self,
+        start: f64,
+        stop: f64,
+        step: f64,
+        warnings: &mut Vec<String>,
+    ) -> Result<f64> {
+        let fixed = self.names.iter().zip(&self.fmu_of).find(|(_, &f)| {
+            let cs = self.fmus[f].md.co_simulation.as_ref();
+            cs.is_some_and(|c| !c.can_handle_variable_communication_step_size)
+        });
+        let Some((name, _)) = fixed else { return Ok(stop) };
+        let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
+        let last = start + n * step;
+        if crate::execution::same_point(last, stop, step) {
+            return Ok(stop);
+        }
+        if n < 1.0 {
+            return Err(Error::System(format!(
+                "instance \"{name}\" cannot vary its communication step (canHandleVariableCommunicationStepSize=\"false\"), and the run from {start} to {stop} is shorter than one step of {step}"
+            )));
+        }
+        warnings.push(format!(
+            "instance \"{name}\" cannot vary its communication step (canHandleVariableCommunicationStepSize=\"false\"): the run stops at t = {}, its last full step before the stop time {stop}",
+            // start + n step, shown to the step's resolution (not 0.8999999999999999).
+            (last * 1e9).round() / 1e9
+        ));
+        Ok(last)
+    }
+
     /// The order the instances step in: Gauss–Seidel's `order`, each instance once, else
     /// declaration order.
     fn step_order(&self, algorithm: Algorithm, order: &[String]) -> Result<Vec<usize>> {
@@ -629,7 +667,13 @@ impl Plan {
         let record = lookup.records(&spec.record)?;
         let order = lookup.step_order(e.algorithm, &e.order)?;
         let (inputs, input_table) = lookup.input_columns(spec.input_table.clone(), &links)?;
-        let warnings = connected_starts(&lookup, &starts, &links);
+        let mut warnings = connected_starts(&lookup, &starts, &links);
+        let stop = lookup.last_full_step(e.start, e.stop, e.step, &mut warnings)?;
+        let tolerances = lookup
+            .fmu_of
+            .iter()
+            .map(|&f| fmus[f].md.default_experiment.and_then(|d| d.tolerance))
+            .collect();
         let Lookup { names, fmu_of, .. } = lookup;
         Ok(Plan {
             names,
@@ -639,12 +683,13 @@ impl Plan {
             record,
             order,
             start: e.start,
-            stop: e.stop,
+            stop,
             step: e.step,
             algorithm: e.algorithm,
             inputs,
             input_table,
             warnings,
+            tolerances,
         })
     }
 }

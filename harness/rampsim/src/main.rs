@@ -31,52 +31,11 @@ enum Cmd {
     /// Print a model's variables as a table.
     Info { fmu: PathBuf },
     /// Run one FMU.
-    Simulate {
-        fmu: PathBuf,
-        #[arg(long, allow_negative_numbers = true)]
-        start_time: Option<f64>,
-        #[arg(long, allow_negative_numbers = true)]
-        stop_time: Option<f64>,
-        /// Communication step and output interval, in seconds.
-        #[arg(long, allow_negative_numbers = true)]
-        output_interval: Option<f64>,
-        /// NAME=VALUE, repeatable.
-        #[arg(long = "start-value", value_name = "NAME=VALUE")]
-        start_values: Vec<String>,
-        /// CSV with a time column and one column per input (continuous Reals interpolated
-        /// linearly; discrete and tunable Reals, Integers and Booleans held).
-        #[arg(long)]
-        input_file: Option<PathBuf>,
-        /// Where to write the results (default: standard output).
-        #[arg(long)]
-        output_file: Option<PathBuf>,
-        /// Comma-separated variables to record (default: every output).
-        #[arg(long, value_delimiter = ',')]
-        output: Vec<String>,
-        /// No progress bar and no informational messages.
-        #[arg(long)]
-        quiet: bool,
-        /// Switch on the FMU's debug logging and echo its messages.
-        #[arg(long)]
-        debug_logging: bool,
-        /// Record NaN and infinite outputs (with a warning per variable) instead of
-        /// stopping the run at the first.
-        #[arg(long)]
-        allow_nonfinite: bool,
-        /// Write each Real in its display unit (deg for an angle in rad, say) and name
-        /// every column's unit in the header: `ramp.pitch [deg]`.
-        #[arg(long)]
-        display_units: bool,
-        /// csv or parquet (default: parquet for an --output-file named .parquet, else csv).
-        #[arg(long)]
-        output_format: Option<String>,
-    },
+    Simulate(simulate::SimulateArgs),
     /// Run a system: a TOML system file, an SSP archive (.ssp) or system structure
     /// (.ssd), or an OSP system structure (OspSystemStructure.xml).
     Run {
         system: PathBuf,
-        #[arg(long)]
-        output_file: Option<PathBuf>,
         /// Start time in seconds (overrides the file's).
         #[arg(long, allow_negative_numbers = true)]
         start_time: Option<f64>,
@@ -86,27 +45,12 @@ enum Cmd {
         /// Communication step in seconds (overrides the file's).
         #[arg(long, allow_negative_numbers = true)]
         step_size: Option<f64>,
-        /// Comma-separated INSTANCE.VARIABLE to record (default: the file's list, or every
-        /// output).
-        #[arg(long, value_delimiter = ',')]
-        output: Vec<String>,
         /// INSTANCE.VARIABLE=VALUE, repeatable: set after the file's own start values (a
         /// Real may carry a unit: plant.cmd.heading=45deg).
         #[arg(long = "start-value", value_name = "INSTANCE.VARIABLE=VALUE")]
         start_values: Vec<String>,
-        #[arg(long)]
-        quiet: bool,
-        /// Record NaN and infinite outputs (with a warning per variable) instead of
-        /// stopping the run at the first.
-        #[arg(long)]
-        allow_nonfinite: bool,
-        /// Write each Real in its display unit (deg for an angle in rad, say) and name
-        /// every column's unit in the header: `ramp.pitch [deg]`.
-        #[arg(long)]
-        display_units: bool,
-        /// csv or parquet (default: parquet for an --output-file named .parquet, else csv).
-        #[arg(long)]
-        output_format: Option<String>,
+        #[command(flatten)]
+        opts: run::RunOptions,
     },
     /// Run a study: one row per cell of its sweep, with the metrics computed as each run
     /// streams. Cells already in the output file are not run again.
@@ -236,14 +180,14 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
     let default_table = PathBuf::from("sweep.csv");
     let (inputs, outputs): (Vec<Door>, Vec<Door>) = match cmd {
         Cmd::Info { fmu } => (vec![("the FMU", fmu)], vec![]),
-        Cmd::Simulate { fmu, input_file, output_file, .. } => {
-            let mut i = vec![("the FMU", fmu.as_path())];
-            i.extend(input_file.as_deref().map(|p| ("--input-file", p)));
-            (i, output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
+        Cmd::Simulate(a) => {
+            let mut i = vec![("the FMU", a.fmu.as_path())];
+            i.extend(a.input_file.as_deref().map(|p| ("--input-file", p)));
+            (i, a.opts.output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect())
         }
-        Cmd::Run { system, output_file, .. } => (
+        Cmd::Run { system, opts, .. } => (
             vec![("the system", system)],
-            output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect(),
+            opts.output_file.as_deref().map(|p| ("--output-file", p)).into_iter().collect(),
         ),
         Cmd::Sweep { study, output_file, describe, bundle, check, .. } => {
             let mut o: Vec<Door> = bundle.as_deref().map(|p| ("--bundle", p)).into_iter().collect();
@@ -310,58 +254,15 @@ fn main() {
     }
     let r = check_doors(&cli.cmd).and_then(|()| match &cli.cmd {
         Cmd::Info { fmu } => info::info(fmu),
-        Cmd::Simulate {
-            fmu,
-            start_time,
-            stop_time,
-            output_interval,
-            start_values,
-            input_file,
-            output_file,
-            output,
-            quiet,
-            debug_logging,
-            allow_nonfinite,
-            display_units,
-            output_format,
-        } => simulate::simulate(
-            fmu,
-            *start_time,
-            *stop_time,
-            *output_interval,
-            start_values,
-            input_file.as_ref(),
-            output_file.as_ref(),
-            output,
-            *quiet,
-            *debug_logging,
-            *allow_nonfinite,
-            *display_units,
-            output_format.as_deref(),
-        ),
-        Cmd::Run {
-            system,
-            output_file,
-            start_time,
-            stop_time,
-            step_size,
-            output,
-            start_values,
-            quiet,
-            allow_nonfinite,
-            display_units,
-            output_format,
-        } => {
+        Cmd::Simulate(a) => simulate::simulate(a),
+        Cmd::Run { system, start_time, stop_time, step_size, start_values, opts } => {
             let over = Overrides {
                 start: *start_time,
                 stop: *stop_time,
                 step: *step_size,
-                record: output.clone(),
+                record: opts.output.clone(),
             };
-            run::Output::new(output_file.as_ref(), output_format.as_deref(), *display_units)
-                .and_then(|out| {
-                    run::run_system(system, &over, start_values, &out, *quiet, *allow_nonfinite)
-                })
+            run::run_system(system, &over, start_values, opts)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {

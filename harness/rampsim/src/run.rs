@@ -16,10 +16,10 @@ pub fn run_system(
     path: &Path,
     over: &Overrides,
     start_values: &[String],
-    out: &Output,
-    quiet: bool,
-    allow_nonfinite: bool,
+    opts: &RunOptions,
 ) -> Result<()> {
+    let out = opts.output()?;
+    let (quiet, allow_nonfinite) = (opts.quiet, opts.allow_nonfinite);
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
@@ -49,11 +49,13 @@ pub fn run_system(
     }
     let spec = &loaded.spec;
     let conns = &spec.connections;
-    let plan = Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
+    let mut plan =
+        Plan::new(&fmus, spec).with_context(|| format!("checking {}", path.display()))?;
+    opts.apply(&mut plan)?;
     for w in loaded.warnings.iter().chain(&plan.warnings) {
         eprintln!("rampsim: warning: {w}");
     }
-    let s = run(&fmus, &plan, out, quiet, false, allow_nonfinite)
+    let s = run(&fmus, &plan, &out, quiet, false, allow_nonfinite)
         .with_context(|| format!("running {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
@@ -87,6 +89,54 @@ pub fn run_system(
 /// "1 instance", "3 instances".
 fn count(n: usize, what: &str) -> String {
     format!("{n} {what}{}", if n == 1 { "" } else { "s" })
+}
+
+/// What `simulate` and `run` share: where the results go and how, and how the FMUs run.
+#[derive(clap::Args)]
+pub struct RunOptions {
+    /// Where to write the results (default: standard output).
+    #[arg(long)]
+    pub output_file: Option<PathBuf>,
+    /// Comma-separated variables to record: NAME with one FMU, INSTANCE.VARIABLE in a
+    /// system (default: the system file's list, or every output).
+    #[arg(long, value_delimiter = ',')]
+    pub output: Vec<String>,
+    /// No progress bar and no informational messages.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Record NaN and infinite outputs (with a warning per variable) instead of
+    /// stopping the run at the first.
+    #[arg(long)]
+    pub allow_nonfinite: bool,
+    /// Write each Real in its display unit (deg for an angle in rad, say) and name
+    /// every column's unit in the header: `ramp.pitch [deg]`.
+    #[arg(long)]
+    pub display_units: bool,
+    /// csv or parquet (default: parquet for an --output-file named .parquet, else csv).
+    #[arg(long)]
+    pub output_format: Option<String>,
+    /// The relative tolerance every FMU is given for its own solver (default: each
+    /// FMU's DefaultExperiment tolerance, as fmpy passes it; none where it has none).
+    #[arg(long, allow_negative_numbers = true)]
+    pub relative_tolerance: Option<f64>,
+}
+
+impl RunOptions {
+    /// Where the results go, checked.
+    pub fn output(&self) -> Result<Output<'_>> {
+        Output::new(self.output_file.as_ref(), self.output_format.as_deref(), self.display_units)
+    }
+
+    /// The plan with `--relative-tolerance` given to every instance, checked.
+    pub fn apply(&self, plan: &mut Plan) -> Result<()> {
+        if let Some(t) = self.relative_tolerance {
+            if !(t > 0.0 && t < 1.0) {
+                anyhow::bail!("--relative-tolerance {t}: give a number between 0 and 1");
+            }
+            plan.tolerances.iter_mut().for_each(|x| *x = Some(t));
+        }
+        Ok(())
+    }
 }
 
 /// Where and how a run's results are written.

@@ -6,7 +6,7 @@ use cosim::csv::InputTable;
 use cosim::plan::Plan;
 use cosim::spec::{Algorithm, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
 use fmi_import::Fmu;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// A `--start-value NAME=VALUE` as the plan takes it: the value's text, which the plan
 /// types where it looks the variable up (a Real with its unit or a display unit, `45deg`;
@@ -17,30 +17,43 @@ pub fn parse_start(s: &str) -> Result<(String, StartValue)> {
     Ok((name.to_string(), StartValue::Text(value.trim().to_string())))
 }
 
-#[allow(clippy::too_many_arguments)]
-pub fn simulate(
-    path: &Path,
-    start_time: Option<f64>,
-    stop_time: Option<f64>,
-    interval: Option<f64>,
-    start_values: &[String],
-    input_file: Option<&PathBuf>,
-    output_file: Option<&PathBuf>,
-    output: &[String],
-    quiet: bool,
-    debug: bool,
-    allow_nonfinite: bool,
-    display_units: bool,
-    output_format: Option<&str>,
-) -> Result<()> {
-    let out = crate::run::Output::new(output_file, output_format, display_units)?;
+/// `rampsim simulate`'s arguments.
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    pub fmu: PathBuf,
+    #[arg(long, allow_negative_numbers = true)]
+    pub start_time: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    pub stop_time: Option<f64>,
+    /// Communication step and output interval, in seconds.
+    #[arg(long, allow_negative_numbers = true)]
+    pub output_interval: Option<f64>,
+    /// NAME=VALUE, repeatable.
+    #[arg(long = "start-value", value_name = "NAME=VALUE")]
+    pub start_values: Vec<String>,
+    /// CSV with a time column and one column per input (continuous Reals interpolated
+    /// linearly; discrete and tunable Reals, Integers and Booleans held).
+    #[arg(long)]
+    pub input_file: Option<PathBuf>,
+    /// Switch on the FMU's debug logging and echo its messages.
+    #[arg(long)]
+    pub debug_logging: bool,
+    #[command(flatten)]
+    pub opts: crate::run::RunOptions,
+}
+
+pub fn simulate(a: &SimulateArgs) -> Result<()> {
+    let path = &a.fmu;
+    let (start_time, stop_time, interval) = (a.start_time, a.stop_time, a.output_interval);
+    let (quiet, debug, allow_nonfinite) = (a.opts.quiet, a.debug_logging, a.opts.allow_nonfinite);
+    let out = a.opts.output()?;
     let fmu = Fmu::load(path)?;
     let de = fmu.md.default_experiment;
     let start = start_time.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
     let stop = stop_time.or(de.and_then(|d| d.stop_time)).unwrap_or(start + 1.0);
     let step = interval.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
-    let starts = start_values.iter().map(|s| parse_start(s)).collect::<Result<Vec<_>>>()?;
-    let table = input_file.map(|p| InputTable::read(p)).transpose()?;
+    let starts = a.start_values.iter().map(|s| parse_start(s)).collect::<Result<Vec<_>>>()?;
+    let table = a.input_file.as_ref().map(|p| InputTable::read(p)).transpose()?;
     let spec = SystemSpec {
         // The instance is named by the modelIdentifier, a C identifier: a modelName such as
         // Modelica.Blocks.Math.Add may hold dots, which instance names cannot.
@@ -50,7 +63,7 @@ pub fn simulate(
             start: starts,
         }],
         connections: vec![],
-        record: output.to_vec(),
+        record: a.opts.output.clone(),
         experiment: ExperimentSpec {
             start,
             stop,
@@ -61,7 +74,11 @@ pub fn simulate(
         input_table: table,
     };
     let fmus = [&fmu];
-    let plan = Plan::new(&fmus, &spec)?;
+    let mut plan = Plan::new(&fmus, &spec)?;
+    a.opts.apply(&mut plan)?;
+    for w in &plan.warnings {
+        eprintln!("rampsim: warning: {w}");
+    }
     let s = run(&fmus, &plan, &out, quiet, debug, allow_nonfinite)
         .with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {

@@ -65,7 +65,7 @@ fn start_values_are_set_after_setup_experiment_and_again_in_initialization_mode(
         calls,
         [
             "fmi2Instantiate",
-            "fmi2SetupExperiment",
+            "fmi2SetupExperiment(toleranceDefined = 0, tolerance = 0)",
             "fmi2SetReal 2 = 69",
             "fmi2EnterInitializationMode",
             "fmi2SetReal 2 = 69",

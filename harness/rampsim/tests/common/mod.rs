@@ -56,7 +56,28 @@ pub fn extraction_folders_left(pid: u32) -> Vec<String> {
 
 /// The file entries of the Trivial test FMU (name, bytes).
 pub fn fmu_entries() -> Vec<(String, Vec<u8>)> {
-    let f = std::fs::File::open(fmu("Trivial")).unwrap();
+    fmu_entries_of("Trivial")
+}
+
+/// Test FMU `name` written to `out` with its modelDescription.xml changed by `edit`, as
+/// another exporter would have written it (the binary is the same).
+pub fn repacked(name: &str, out: &Path, edit: impl Fn(&str) -> String) {
+    use std::io::Write;
+    let mut z = zip::ZipWriter::new(std::fs::File::create(out).unwrap());
+    for (entry, bytes) in fmu_entries_of(name) {
+        z.start_file(entry.as_str(), zip::write::SimpleFileOptions::default()).unwrap();
+        if entry == "modelDescription.xml" {
+            z.write_all(edit(std::str::from_utf8(&bytes).unwrap()).as_bytes()).unwrap();
+        } else {
+            z.write_all(&bytes).unwrap();
+        }
+    }
+    z.finish().unwrap();
+}
+
+/// The file entries of test FMU `name` (name, bytes).
+pub fn fmu_entries_of(name: &str) -> Vec<(String, Vec<u8>)> {
+    let f = std::fs::File::open(fmu(name)).unwrap();
     let mut z = zip::ZipArchive::new(f).unwrap();
     let mut v = Vec::new();
     for i in 0..z.len() {

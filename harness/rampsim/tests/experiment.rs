@@ -1,0 +1,78 @@
+//! What an FMU's own description asks of the master: the DefaultExperiment's tolerance
+//! passed to fmi2SetupExperiment (as fmpy passes it, overridable with
+//! `--relative-tolerance`), and, for an FMU that cannot vary its communication step, no
+//! short last step: the run stops at its last full step and says so.
+//! With the gain test FMU of tests/fmus/exporter2.c, repacked with an edited description.
+
+#![allow(clippy::unwrap_used)]
+
+mod common;
+use common::{repacked, stderr, tmp};
+
+fn gain_with(d: &std::path::Path, name: &str, edit: impl Fn(&str) -> String) -> String {
+    let p = d.join(name);
+    repacked("Modelica_Blocks_Math_Gain", &p, edit);
+    p.to_string_lossy().into_owned()
+}
+
+fn simulate(args: &[&str]) -> (std::process::Output, String) {
+    let o = common::rampsim(&[&["simulate"], args].concat());
+    let e = stderr(&o);
+    (o, e)
+}
+
+#[test]
+fn the_default_experiments_tolerance_reaches_the_fmu_unless_another_is_given() {
+    let d = tmp("tolerance");
+    let with = gain_with(&d, "with.fmu", |md| {
+        md.replace(r#"<DefaultExperiment "#, r#"<DefaultExperiment tolerance="1e-07" "#)
+    });
+    let without = gain_with(&d, "without.fmu", |md| md.to_string());
+    let (o, e) = simulate(&[&with, "--debug-logging", "--quiet"]);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("toleranceDefined = 1, tolerance = 1e-07"), "{e}");
+    let (o, e) = simulate(&[&with, "--debug-logging", "--quiet", "--relative-tolerance", "1e-5"]);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("toleranceDefined = 1, tolerance = 1e-05"), "{e}");
+    let (o, e) = simulate(&[&without, "--debug-logging", "--quiet"]);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("toleranceDefined = 0"), "{e}");
+    for bad in ["0", "-0.001", "1", "nan"] {
+        let (o, e) = simulate(&[&with, "--quiet", "--relative-tolerance", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {e}");
+        assert!(e.contains("--relative-tolerance"), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn an_fmu_that_cannot_vary_its_step_stops_at_the_last_full_step() {
+    let d = tmp("fixed-step");
+    let fixed = gain_with(&d, "fixed.fmu", |md| {
+        let md = md.replace(
+            r#"canHandleVariableCommunicationStepSize="true""#,
+            r#"canHandleVariableCommunicationStepSize="false""#,
+        );
+        assert!(md.contains(r#"canHandleVariableCommunicationStepSize="false""#));
+        md
+    });
+    // 1 s in steps of 0.3 s: three full steps, to t = 0.9; no step of 0.1 s.
+    let out = d.join("fixed.csv");
+    let out = out.to_str().unwrap();
+    let args = [&fixed, "--stop-time", "1", "--output-interval", "0.3", "--output-file", out];
+    let (o, e) = simulate(&args);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("cannot vary its communication step") && e.contains("t = 0.9"), "{e}");
+    let rows: Vec<String> =
+        std::fs::read_to_string(out).unwrap().lines().map(String::from).collect();
+    let times: Vec<&str> = rows[1..].iter().map(|r| r.split(',').next().unwrap()).collect();
+    assert_eq!(times.len(), 4, "{rows:?}");
+    let last: f64 = times.last().unwrap().parse().unwrap();
+    assert!((last - 0.9).abs() < 1e-12, "{rows:?}");
+    // Where the steps fit, nothing is said.
+    let (o, e) = simulate(&[&fixed, "--stop-time", "1.2", "--output-interval", "0.3", "--quiet"]);
+    assert!(o.status.success() && !e.contains("cannot vary"), "{e}");
+    // A run shorter than one step cannot be made of full steps.
+    let (o, e) = simulate(&[&fixed, "--stop-time", "0.2", "--output-interval", "0.3"]);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("shorter than one step"), "{e}");
+}
