@@ -326,7 +326,9 @@ def _sweep(study, out, scheduler, chunk, rampsim, quiet, stop):
         # as an error with a traceback) are news. A setting of the user's own wins.
         os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
         with _ignored_by_children(stop):
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            # The scheduler's HTTP server on a free local port: with none given it takes
+            # 8787 and warns, in the user's terminal, when another cluster holds it.
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0")
         client = Client(cluster)
     else:
         cluster, client = None, Client(scheduler)

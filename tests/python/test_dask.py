@@ -76,6 +76,28 @@ def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_row(tmp_path):
     assert got == want
 
 
+def test_a_busy_dashboard_port_is_no_warning_of_the_dask_command(tmp_path):
+    # Another cluster (a second run on the same machine, say) holds Dask's default port
+    # 8787: the command's own cluster takes a free port without a word about it.
+    import socket
+
+    held = socket.socket()
+    try:
+        held.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        held.bind(("", 8787))
+        held.listen()
+    except OSError:
+        pass  # already held, which is the case under test too
+    try:
+        r = subprocess.run(
+            [sys.executable, "-m", "rampcraft", "sweep", str(SMOKE), "--output-file", "s.csv", "--scheduler", "local:1", "--rampsim", str(RAMPSIM)],
+            cwd=tmp_path, capture_output=True, text=True, check=True,
+        )
+    finally:
+        held.close()
+    assert "already in use" not in r.stderr and "Warning" not in r.stderr, r.stderr
+
+
 def test_off_a_terminal_the_dask_command_reports_in_lines_and_ends_with_a_summary(tmp_path):
     env = dict(os.environ, RAMPCRAFT_PROGRESS_SECONDS="0")
     r = subprocess.run(
