@@ -19,7 +19,7 @@ pub struct Chaos {
     pub amplitude: f64,
     pub efold_s: Option<f64>,
     pub windows: Windows,
-    /// Fractions of the variance in [`STANDARD_BANDS`].
+    /// Fractions of the variance in [`cosim_study::regimes::STANDARD_BANDS`].
     pub bands: Vec<f64>,
     pub span: f64,
 }
