@@ -25,6 +25,16 @@ pub struct Prepared {
     _dirs: Vec<Option<fmi_import::archive::TempDir>>,
 }
 
+/// How messages name a configuration: by its name and system file, or (a study of one
+/// system) by the file alone.
+fn named(name: &str, sys: &Path) -> String {
+    if name.is_empty() {
+        sys.display().to_string()
+    } else {
+        format!("configuration \"{name}\" ({})", sys.display())
+    }
+}
+
 impl Study {
     /// Loads every configuration's system and FMUs, adds its start values and checks the plan of its first cell.
     pub fn prepare(&self) -> Result<Prepared> {
@@ -39,11 +49,7 @@ impl Study {
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut warnings: Vec<String> = Vec::new();
         for (name, sys, starts) in &self.configurations {
-            let what = if name.is_empty() {
-                sys.display().to_string()
-            } else {
-                format!("configuration \"{name}\" ({})", sys.display())
-            };
+            let what = named(name, sys);
             let mut loaded =
                 load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
             let f = load_fmus(&mut loaded).map_err(|e| Error::System(format!("{what}: {e}")))?;
@@ -102,11 +108,7 @@ impl Study {
             .ok_or_else(|| bad(&self.path, format!("cell {} has no configuration", cell.index)))?;
         let e = &self.file.experiment;
         let over = Overrides { start: e.start, stop: e.stop, step: e.step, record: vec![] };
-        let what = if name.is_empty() {
-            sys.display().to_string()
-        } else {
-            format!("configuration \"{name}\" ({})", sys.display())
-        };
+        let what = named(name, sys);
         let mut loaded =
             load_system(sys, &over).map_err(|e| Error::System(format!("{what}: {e}")))?;
         let fmus = loaded

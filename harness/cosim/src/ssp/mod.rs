@@ -21,6 +21,7 @@ use crate::spec::SystemSpec;
 use fmi_import::archive::TempDir;
 use std::path::PathBuf;
 
+mod params;
 mod read;
 #[cfg(test)]
 mod tests;
