@@ -285,9 +285,6 @@ fn read_system(
             let (rf, rt) =
                 (role(path, c, &from, sys_path, flat)?, role(path, c, &to, sys_path, flat)?);
             match (rf.0, rt.0) {
-                (Role::Sink, Role::Source | Role::Either) | (Role::Either, Role::Source) => {
-                    std::mem::swap(&mut from, &mut to)
-                }
                 (Role::Sink, Role::Sink) | (Role::Source, Role::Source) => {
                     let what = if rf.0 == Role::Sink { "takes a value" } else { "gives one" };
                     return Err(bad(
@@ -301,6 +298,8 @@ fn read_system(
                         ),
                     ));
                 }
+                // Written from the end that takes a value, or to the end that gives one.
+                (Role::Sink, _) | (_, Role::Source) => std::mem::swap(&mut from, &mut to),
                 _ => {}
             }
             let (mut factor, mut offset) = (1.0, 0.0);

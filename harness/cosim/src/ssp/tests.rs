@@ -218,6 +218,22 @@ fn a_system_input_feeds_a_component_whichever_end_is_written_first() {
     let l = read_ssd(&system_file(&d, system, &elements, conn)).expect("read");
     assert_eq!(real_start(&l, "a", "u"), [4.0]);
     assert!(l.spec.connections.is_empty());
+    // Inside a nested system, a component that declares no connectors feeds the
+    // system's output, written output-connector first: the system's kind alone says
+    // which way the value flows, and c outside reads b's output through it.
+    let elements = r#"      <ssd:System name="sub">
+        <ssd:Connectors><ssd:Connector name="out" kind="output"><ssc:Real/></ssd:Connector></ssd:Connectors>
+        <ssd:Elements><ssd:Component name="b" source="b.fmu"/></ssd:Elements>
+        <ssd:Connections><ssd:Connection startConnector="out" endElement="b" endConnector="y"/></ssd:Connections>
+      </ssd:System>
+      <ssd:Component name="c" source="c.fmu"/>"#;
+    let conn = r#"      <ssd:Connection startElement="sub" startConnector="out" endElement="c" endConnector="u"/>"#;
+    let l = read_ssd(&system_file(&d, "", elements, conn)).expect("read");
+    let c = &l.spec.connections[0];
+    assert_eq!(
+        (c.from.clone(), c.to.clone()),
+        (("sub/b".into(), "y".into()), ("c".into(), "u".into()))
+    );
 }
 
 #[test]
