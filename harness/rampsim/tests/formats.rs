@@ -146,9 +146,18 @@ fn unsupported_ssp_elements_are_named() {
             &d,
             "sysconn.ssd",
             "",
-            r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#,
+            r#"<ssd:Connectors><ssd:Connector name="x" kind="input"/></ssd:Connectors><ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#,
         ),
         &["line 8", "the system's connector \"x\" feeds a.u but is connected to nothing"],
+    );
+    refused(
+        &ssd(
+            &d,
+            "undeclared-sysconn.ssd",
+            "",
+            r#"<ssd:Connections><ssd:Connection startConnector="x" endElement="a" endConnector="u"/></ssd:Connections>"#,
+        ),
+        &["line 8", "the connection names the system's connector \"x\", which it does not declare"],
     );
     refused(
         &ssd(

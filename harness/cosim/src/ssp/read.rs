@@ -373,7 +373,22 @@ fn role(
             Ok((role, format!("{name}, of kind \"{}\" at {}", d.kind, d.at)))
         }
         End::System(s, conn) => {
-            let kind = flat.system_kinds.get(&(s.clone(), conn.clone())).map_or("", String::as_str);
+            let name = if s.is_empty() {
+                format!("the system's connector \"{conn}\"")
+            } else {
+                format!("connector \"{conn}\" of system \"{s}\"")
+            };
+            // A connection to a connector the system does not declare would carry nothing.
+            let Some(kind) = flat.system_kinds.get(&(s.clone(), conn.clone())) else {
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {}: the connection names {name}, which it does not declare",
+                        line(c)
+                    ),
+                ));
+            };
+            let kind = kind.as_str();
             // Seen from inside its own system, a system's input gives a value; seen from
             // the system around it, it takes one.
             let own = s == sys_path;
@@ -385,11 +400,6 @@ fn role(
                     Role::Sink
                 }
                 _ => Role::Unknown,
-            };
-            let name = if s.is_empty() {
-                format!("the system's connector \"{conn}\"")
-            } else {
-                format!("connector \"{conn}\" of system \"{s}\"")
             };
             Ok((role, format!("{name}, of kind \"{kind}\"")))
         }
@@ -436,8 +446,17 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
     }
     let mut bound_of: std::collections::HashMap<&End, &StartValue> =
         std::collections::HashMap::new();
-    for (b, v, _) in &flat.bound {
-        bound_of.entry(b).or_insert(v);
+    // SSP: of two bindings, the later counts, and an enclosing system's (read after the
+    // systems inside it) over theirs.
+    let mut overridden = Vec::new();
+    for (b, v, at) in &flat.bound {
+        if bound_of.insert(b, v).is_some() {
+            overridden.push(format!(
+                "{}: line {at}: {} is bound again; the later value counts",
+                path.display(),
+                show(b)
+            ));
+        }
     }
     for e in flat.edges.iter().filter(|e| matches!(e.to, End::Component(..))) {
         let (mut from, mut factor, mut offset) = (e.from.clone(), e.factor, e.offset);
@@ -499,6 +518,7 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
             flat.instances[i].start.push((var, value));
         }
     }
+    flat.warnings.extend(overridden);
     Ok(connections)
 }
 

@@ -261,3 +261,39 @@ fn a_later_binding_counts_and_a_name_that_matches_nothing_is_ignored_with_a_warn
     assert!(l.warnings[1].contains("\"nobody.k\"") && l.warnings[1].contains("ignored"));
     assert!(l.ignore_unknown_starts, "names the FMU lacks are dropped when it is loaded");
 }
+
+#[test]
+fn a_system_connector_bound_twice_takes_the_later_value_and_an_undeclared_one_is_refused() {
+    let d = folder("system-bound");
+    let bind = |v: &str| {
+        format!(
+            r#"<ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+      <ssv:Parameter name="x"><ssv:Real value="{v}"/></ssv:Parameter>
+    </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>"#
+        )
+    };
+    let system = format!(
+        r#"<ssd:Connectors><ssd:Connector name="x" kind="input"><ssc:Real/></ssd:Connector></ssd:Connectors>
+    <ssd:ParameterBindings>{}{}</ssd:ParameterBindings>"#,
+        bind("1"),
+        bind("2")
+    );
+    let elements = component("a", &[("u", "input")]);
+    let conn = r#"      <ssd:Connection startConnector="x" endElement="a" endConnector="u"/>"#;
+    let l = read_ssd(&system_file(&d, &system, &elements, conn)).expect("read");
+    assert_eq!(real_start(&l, "a", "u"), [2.0]);
+    assert!(
+        l.warnings.iter().any(|w| w.contains("bound again") && w.contains("later value counts")),
+        "{:?}",
+        l.warnings
+    );
+    // A connector the system does not declare carries nothing: refused, with the line.
+    let typo = r#"      <ssd:Connection startElement="a" startConnector="u" endConnector="typo"/>"#;
+    let e =
+        read_ssd(&system_file(&d, &system, &elements, typo)).err().expect("refused").to_string();
+    assert!(
+        e.contains("the system's connector \"typo\", which it does not declare")
+            && e.contains("line "),
+        "{e}"
+    );
+}
