@@ -7,7 +7,7 @@
 use crate::error::{io, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
 use crate::ssp::{fmu_index, start_element, Described, Loaded};
-use crate::xml::{attr, bad, elements, esc, line, num, parse_xml, unsupported};
+use crate::xml::{attr, bad, elements, esc, line, num, parse_file, read_file, unsupported};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -26,13 +26,8 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
 
 /// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
 pub fn read(path: &Path) -> Result<Loaded> {
-    let text = fmi_import::archive::read_text(
-        path,
-        fmi_import::archive::MAX_DESCRIPTION,
-        "OSP system structure",
-    )
-    .map_err(io(format!("reading {}", path.display())))?;
-    let doc = parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let text = read_file(path, "OSP system structure")?;
+    let doc = parse_file(path, &text)?;
     let root = doc.root_element();
     if root.tag_name().name() != "OspSystemStructure" {
         return Err(bad(

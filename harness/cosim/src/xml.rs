@@ -2,7 +2,7 @@
 //! found once per document, attribute and element lookups whose errors name the file and
 //! the line, and the escaping and number forms every written file uses.
 
-use crate::error::{Error, Result};
+use crate::error::{io, Error, Result};
 use std::path::Path;
 
 /// An error about a system file: the file's path, then what is wrong.
@@ -82,4 +82,16 @@ pub use fmi_import::md::escape as esc;
 /// A number in the shortest form that reads back exactly.
 pub fn num(x: f64) -> String {
     zmij::Buffer::new().format(x).to_string()
+}
+
+/// The text of the XML file `path` (a `what`, for messages), read within the size limit of
+/// a model description.
+pub(crate) fn read_file(path: &Path, what: &str) -> Result<String> {
+    fmi_import::archive::read_text(path, fmi_import::archive::MAX_DESCRIPTION, what)
+        .map_err(io(format!("reading {}", path.display())))
+}
+
+/// `text`, read from `path`, parsed; an error names the file.
+pub(crate) fn parse_file<'t>(path: &Path, text: &'t str) -> Result<roxmltree::Document<'t>> {
+    parse_xml(text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))
 }

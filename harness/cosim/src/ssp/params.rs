@@ -3,9 +3,9 @@
 //! in `.ssm` files; and the paths a file names, resolved inside an archive.
 
 use super::{NS_SSC, NS_SSD, NS_SSM, NS_SSV};
-use crate::error::{io, Result};
+use crate::error::Result;
 use crate::spec::StartValue;
-use crate::xml::{attr, bad, elements, is, line, number, parse_xml, unsupported};
+use crate::xml::{attr, bad, elements, is, line, number, parse_file, read_file, unsupported};
 use fmi_import::archive::safe_relative;
 use std::path::{Path, PathBuf};
 
@@ -124,14 +124,8 @@ pub(super) fn bindings(
         let mut values = match b.attribute("source") {
             Some(src) => {
                 let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
-                let t = fmi_import::archive::read_text(
-                    &ssv,
-                    fmi_import::archive::MAX_DESCRIPTION,
-                    "parameter set (.ssv)",
-                )
-                .map_err(io(format!("reading {}", ssv.display())))?;
-                let d =
-                    parse_xml(&t).map_err(|e| bad(&ssv, format!("not well-formed XML: {e}")))?;
+                let t = read_file(&ssv, "parameter set (.ssv)")?;
+                let d = parse_file(&ssv, &t)?;
                 let set = d.root_element();
                 if !is(set, NS_SSV, "ParameterSet") {
                     return Err(bad(
@@ -183,13 +177,8 @@ fn mapped(
     let (file, mapping) = match m.attribute("source") {
         Some(src) => {
             let ssm = resolve(path, base, jail, src, &format!("{who}: parameter mapping"))?;
-            text = fmi_import::archive::read_text(
-                &ssm,
-                fmi_import::archive::MAX_DESCRIPTION,
-                "parameter mapping (.ssm)",
-            )
-            .map_err(io(format!("reading {}", ssm.display())))?;
-            doc = parse_xml(&text).map_err(|e| bad(&ssm, format!("not well-formed XML: {e}")))?;
+            text = read_file(&ssm, "parameter mapping (.ssm)")?;
+            doc = parse_file(&ssm, &text)?;
             (ssm, doc.root_element())
         }
         None => match elements(m).find(|c| is(*c, NS_SSM, "ParameterMapping")) {

@@ -3,9 +3,9 @@
 
 use super::params::{bindings, resolve};
 use super::{fmu_index, DeclaredConnector, Loaded, NESTED, NS_SSC, NS_SSD, RAMPSIM_ANNOTATION};
-use crate::error::{io, Error, Result};
+use crate::error::{Error, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
-use crate::xml::{attr, bad, elements, is, line, number, parse_xml, unsupported};
+use crate::xml::{attr, bad, elements, is, line, number, parse_file, read_file, unsupported};
 use fmi_import::archive::{extract, safe_relative, DEFAULT_MAX_UNPACKED};
 use std::path::{Path, PathBuf};
 
@@ -523,13 +523,8 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
 }
 
 fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
-    let text = fmi_import::archive::read_text(
-        path,
-        fmi_import::archive::MAX_DESCRIPTION,
-        "system structure (.ssd)",
-    )
-    .map_err(io(format!("reading {}", path.display())))?;
-    let doc = parse_xml(&text).map_err(|e| bad(path, format!("not well-formed XML: {e}")))?;
+    let text = read_file(path, "system structure (.ssd)")?;
+    let doc = parse_file(path, &text)?;
     let root = doc.root_element();
     if !is(root, NS_SSD, "SystemStructureDescription") {
         return Err(bad(
