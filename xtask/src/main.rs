@@ -30,6 +30,13 @@ fn cargo() -> Command {
     c
 }
 
+/// `cargo run` of one of the plant crate's programs, built for release.
+fn plant_bin(bin: &str) -> Command {
+    let mut c = cargo();
+    c.args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", bin]);
+    c
+}
+
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
     eprintln!("xtask: {what}");
     let st = cmd.status().with_context(|| format!("could not start: {what}"))?;
@@ -437,11 +444,15 @@ fn parser_fuzz(inputs: u64, seed: u64, seconds: f64) -> Result<()> {
 /// Call sequences per FMU that `cargo xtask test` runs (well under a minute in all).
 const FUZZ_IN_TESTS: u64 = 3000;
 
+/// The North Atlantic operability assessment (or the study `args[0]`) into
+/// results/operability, by `rampsim operability`.
 fn operability(args: &[String]) -> Result<()> {
     fmus::build_all()?;
-    let mut cmd = paper_cmd();
-    cmd.arg("operability").args(args.first());
-    run(&mut cmd, "the operability assessment (paper operability)")
+    let study = args.first().map_or("studies/operability-scatter.toml", String::as_str);
+    let mut cmd = cargo();
+    cmd.args(["run", "--release", "--quiet", "-p", "rampsim", "--", "operability", study])
+        .args(["--output-dir", "results/operability"]);
+    run(&mut cmd, "the operability assessment (rampsim operability)")
 }
 
 fn fuzz(args: &[String]) -> Result<()> {
@@ -468,27 +479,11 @@ fn fuzz(args: &[String]) -> Result<()> {
 fn bench(_args: &[String]) -> Result<()> {
     fmus::build_all()?;
     run(
-        cargo().args([
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "ship-ramp-ship",
-            "--bin",
-            "plant-bench",
-        ]),
+        &mut plant_bin("plant-bench"),
         "plant benchmark (one hour of sea state 4 per case and sea)",
     )?;
     run(
-        cargo().args([
-            "run",
-            "--release",
-            "--quiet",
-            "-p",
-            "ship-ramp-ship",
-            "--bin",
-            "work-bench",
-        ]),
+        &mut plant_bin("work-bench"),
         "plant work benchmark (the per-call bound's estimate against time)",
     )?;
     let steps = "200000";

@@ -150,38 +150,10 @@ macro_rules! export_fmu3 {
             }
 
             // The model's types: Float64, Int32, Boolean, String.
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(c: I, vr: *const VR, n: usize, v: *mut f64, nv: usize) -> S {
-                unsafe { ffi::get_float64::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(c: I, vr: *const VR, n: usize, v: *const f64, nv: usize) -> S {
-                unsafe { ffi::set_float64::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt32(c: I, vr: *const VR, n: usize, v: *mut i32, nv: usize) -> S {
-                unsafe { ffi::get_int32::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt32(c: I, vr: *const VR, n: usize, v: *const i32, nv: usize) -> S {
-                unsafe { ffi::set_int32::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBoolean(c: I, vr: *const VR, n: usize, v: *mut B, nv: usize) -> S {
-                unsafe { ffi::get_boolean::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBoolean(c: I, vr: *const VR, n: usize, v: *const B, nv: usize) -> S {
-                unsafe { ffi::set_boolean::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(c: I, vr: *const VR, n: usize, v: *mut Fmi3String, nv: usize) -> S {
-                unsafe { ffi::get_string::<M>(c, vr, n, v, nv) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(c: I, vr: *const VR, n: usize, v: *const Fmi3String, nv: usize) -> S {
-                unsafe { ffi::set_string::<M>(c, vr, n, v, nv) }
-            }
+            $crate::__fmi3_typed!(fmi3GetFloat64, get_float64, fmi3SetFloat64, set_float64, f64);
+            $crate::__fmi3_typed!(fmi3GetInt32, get_int32, fmi3SetInt32, set_int32, i32);
+            $crate::__fmi3_typed!(fmi3GetBoolean, get_boolean, fmi3SetBoolean, set_boolean, B);
+            $crate::__fmi3_typed!(fmi3GetString, get_string, fmi3SetString, set_string, Fmi3String);
 
             // Types the model has no variable of: any reference is refused by name.
             $crate::__fmi3_no_type!(fmi3GetFloat32, fmi3SetFloat32, f32, "Float32");
@@ -284,6 +256,29 @@ macro_rules! __fmi3_refused {
                 unsafe { ffi::refuse::<M>(c, stringify!($name), $why) }
             }
         )*
+    };
+}
+
+/// The getter and setter of one of the model's types, calling `ffi`'s (used by
+/// [`export_fmu3!`]).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_typed {
+    ($get:ident, $ffi_get:ident, $set:ident, $ffi_set:ident, $ty:ty) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(c: I, vr: *const VR, n: usize, v: *mut $ty, nv: usize) -> S {
+            unsafe { ffi::$ffi_get::<M>(c, vr, n, v, nv) }
+        }
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            c: I,
+            vr: *const VR,
+            n: usize,
+            v: *const $ty,
+            nv: usize,
+        ) -> S {
+            unsafe { ffi::$ffi_set::<M>(c, vr, n, v, nv) }
+        }
     };
 }
 

@@ -279,24 +279,13 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
     if let Some(t) = over.start {
         e.start = t;
     }
-    e.stop = match over.stop.or(loaded.stop) {
-        Some(t) => t,
-        None => {
-            return Err(Error::System(format!(
-                "{}: the file gives no stop time: give --stop-time",
-                path.display()
-            )))
-        }
+    let given = |v: Option<f64>, what: &str, flag: &str| {
+        v.ok_or_else(|| {
+            Error::System(format!("{}: the file gives no {what}: give {flag}", path.display()))
+        })
     };
-    e.step = match over.step.or(loaded.step) {
-        Some(h) => h,
-        None => {
-            return Err(Error::System(format!(
-                "{}: the file gives no step size: give --step-size",
-                path.display()
-            )))
-        }
-    };
+    e.stop = given(over.stop.or(loaded.stop), "stop time", "--stop-time")?;
+    e.step = given(over.step.or(loaded.step), "step size", "--step-size")?;
     if !over.record.is_empty() {
         loaded.spec.record = over.record.clone();
     }

@@ -3,12 +3,11 @@
 //! function and the time.
 
 use crate::error::{Error, Result};
+pub use crate::log::LogContext;
 use fmi2_abi::*;
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 
 /// The functions of an FMI 2.0 Co-Simulation binary this master calls.
 pub struct Library {
@@ -196,18 +195,6 @@ impl Library {
     }
 }
 
-/// Where the FMU's log messages go.
-pub struct LogContext {
-    /// The instance's name, which prefixes every echoed message.
-    pub instance: String,
-    /// Echo messages with status OK (debug output) to stderr.
-    pub echo_info: bool,
-    /// The text of the last message logged with status Error or Fatal, for the error of the failing call.
-    pub last_error: Mutex<String>,
-    /// Set when `last_error` holds a message: the calls read the lock only then.
-    pub logged: AtomicBool,
-}
-
 unsafe extern "C" fn log_sink(
     ctx: *mut c_void,
     _inst: *const c_char,
@@ -221,19 +208,7 @@ unsafe extern "C" fn log_sink(
         let c = unsafe { &*(ctx as *const LogContext) };
         let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
         let st = fmi2Status::from_raw(status).map(|s| s.name()).unwrap_or("?");
-        // An error's message goes into the error of the call that fails, once; it is
-        // echoed only if that call then reports no error (see `check`).
-        if status >= fmi2Status::fmi2Error as c_int {
-            if let Ok(mut l) = c.last_error.lock() {
-                if !l.is_empty() {
-                    l.push_str("; ");
-                }
-                l.push_str(&msg);
-                c.logged.store(true, Ordering::Relaxed);
-            }
-        } else if status != 0 || c.echo_info {
-            eprintln!("[{}] {} {cat}: {msg}", c.instance, st);
-        }
+        c.message(status >= fmi2Status::fmi2Error as c_int, status == 0, st, &cat, &msg);
     });
     let _ = r;
 }
@@ -348,12 +323,7 @@ impl<'lib> Instance<'lib> {
         resource_uri: &str,
         echo_info: bool,
     ) -> Result<Self> {
-        let log = Box::new(LogContext {
-            instance: name.to_string(),
-            echo_info,
-            last_error: Mutex::new(String::new()),
-            logged: AtomicBool::new(false),
-        });
+        let log = Box::new(LogContext::new(name, echo_info));
         let sink = Box::new(LogSink {
             sink: Some(log_sink),
             ctx: &*log as *const LogContext as *mut c_void,
@@ -385,25 +355,7 @@ impl<'lib> Instance<'lib> {
                 echo_info as fmi2Boolean,
             )
         };
-        if c.is_null() {
-            let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
-            return Err(Error::Fmi {
-                instance: name.into(),
-                function: "fmi2Instantiate",
-                status: "NULL",
-                time: 0.0,
-                message: why,
-            });
-        }
-        if let Some(logged) = log
-            .logged
-            .swap(false, Ordering::Relaxed)
-            .then(|| log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)))
-            .flatten()
-            .filter(|s| !s.is_empty())
-        {
-            eprintln!("[{name}] fmi2Instantiate: {logged}");
-        }
+        log.instantiated("fmi2Instantiate", c.is_null())?;
         Ok(Instance {
             lib,
             c,
@@ -428,31 +380,14 @@ impl<'lib> Instance<'lib> {
 
     fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
         let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
-        // The lock only when the call logged an error (every get, set and step comes here).
-        let logged = if self.log.logged.swap(false, Ordering::Relaxed) {
-            self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default()
-        } else {
-            String::new()
-        };
-        match st {
+        let failed = !matches!(
+            st,
             fmi2Status::fmi2OK
-            | fmi2Status::fmi2Warning
-            | fmi2Status::fmi2Discard
-            | fmi2Status::fmi2Pending => {
-                // An error logged by a call that reports none is still shown.
-                if !logged.is_empty() {
-                    eprintln!("[{}] {function}: {logged}", self.name);
-                }
-                Ok(st)
-            }
-            _ => Err(Error::Fmi {
-                instance: self.name.clone(),
-                function,
-                status: st.name(),
-                time: self.time,
-                message: logged,
-            }),
-        }
+                | fmi2Status::fmi2Warning
+                | fmi2Status::fmi2Discard
+                | fmi2Status::fmi2Pending
+        );
+        self.log.ended(function, failed, st.name(), self.time).map(|_| st)
     }
 
     /// `fmi2SetDebugLogging` for all categories.

@@ -10,12 +10,11 @@
 
 use crate::error::{Error, Result};
 use crate::fmi::{c_text, opt_sym, sym, Slave, StepResult};
+use crate::log::LogContext;
 use std::collections::HashMap;
 use std::ffi::CString;
 use std::os::raw::{c_char, c_int, c_void};
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 
 type Inst = *mut c_void;
 type LogFn = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
@@ -215,15 +214,6 @@ impl Library3 {
     }
 }
 
-/// Where an FMI 3.0 instance's log messages go.
-struct Log3 {
-    instance: String,
-    echo_info: bool,
-    last_error: Mutex<String>,
-    /// Set when `last_error` holds a message: the calls read the lock only then.
-    logged: AtomicBool,
-}
-
 unsafe extern "C" fn log3(
     env: *mut c_void,
     status: c_int,
@@ -231,22 +221,10 @@ unsafe extern "C" fn log3(
     message: *const c_char,
 ) {
     let _ = std::panic::catch_unwind(|| {
-        // SAFETY: env is the Log3 boxed for this instance; the strings are valid for the call.
-        let c = unsafe { &*(env as *const Log3) };
+        // SAFETY: env is the LogContext boxed for this instance; the strings are valid for the call.
+        let c = unsafe { &*(env as *const LogContext) };
         let (cat, msg) = unsafe { (c_text(category), c_text(message)) };
-        // An error's message goes into the error of the call that fails, once; it is
-        // echoed only if that call then reports no error (see `check`).
-        if status >= 3 {
-            if let Ok(mut l) = c.last_error.lock() {
-                if !l.is_empty() {
-                    l.push_str("; ");
-                }
-                l.push_str(&msg);
-                c.logged.store(true, Ordering::Relaxed);
-            }
-        } else if status != 0 || c.echo_info {
-            eprintln!("[{}] {} {cat}: {msg}", c.instance, status_name(status));
-        }
+        c.message(status >= 3, status == 0, status_name(status), &cat, &msg);
     });
 }
 
@@ -270,7 +248,7 @@ pub struct Instance3<'lib> {
     types: &'lib TypeMap,
     /// fmi3EnterInitializationMode takes the experiment that FMI 2.0 sets up separately.
     experiment: (Option<f64>, f64, Option<f64>),
-    log: Box<Log3>,
+    log: Box<LogContext>,
 }
 
 // SAFETY: calls are never concurrent (`&mut self` on every call), as FMI 3.0 allows an
@@ -288,12 +266,7 @@ impl<'lib> Instance3<'lib> {
         resource_dir: &Path,
         echo_info: bool,
     ) -> Result<Self> {
-        let log = Box::new(Log3 {
-            instance: name.to_string(),
-            echo_info,
-            last_error: Mutex::new(String::new()),
-            logged: AtomicBool::new(false),
-        });
+        let log = Box::new(LogContext::new(name, echo_info));
         let cs = |s: &str| {
             CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
         };
@@ -312,30 +285,12 @@ impl<'lib> Instance3<'lib> {
                 false,
                 std::ptr::null(),
                 0,
-                &*log as *const Log3 as *mut c_void,
+                &*log as *const LogContext as *mut c_void,
                 Some(log3),
                 None,
             )
         };
-        if c.is_null() {
-            let why = log.last_error.lock().map(|s| s.clone()).unwrap_or_default();
-            return Err(Error::Fmi {
-                instance: name.into(),
-                function: "fmi3InstantiateCoSimulation",
-                status: "NULL",
-                time: 0.0,
-                message: why,
-            });
-        }
-        if let Some(logged) = log
-            .logged
-            .swap(false, Ordering::Relaxed)
-            .then(|| log.last_error.lock().ok().map(|mut s| std::mem::take(&mut *s)))
-            .flatten()
-            .filter(|s| !s.is_empty())
-        {
-            eprintln!("[{name}] fmi3InstantiateCoSimulation: {logged}");
-        }
+        log.instantiated("fmi3InstantiateCoSimulation", c.is_null())?;
         Ok(Instance3 {
             lib,
             c,
@@ -348,27 +303,9 @@ impl<'lib> Instance3<'lib> {
     }
 
     fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
-        // The lock only when the call logged an error (every get, set and step comes here).
-        let logged = if self.log.logged.swap(false, Ordering::Relaxed) {
-            self.log.last_error.lock().map(|mut s| std::mem::take(&mut *s)).unwrap_or_default()
-        } else {
-            String::new()
-        };
-        match status {
-            0..=2 => {
-                if !logged.is_empty() {
-                    eprintln!("[{}] {function}: {logged}", self.name);
-                }
-                Ok(status)
-            }
-            _ => Err(Error::Fmi {
-                instance: self.name.clone(),
-                function,
-                status: status_name(status),
-                time: self.time,
-                message: logged,
-            }),
-        }
+        self.log
+            .ended(function, !(0..=2).contains(&status), status_name(status), self.time)
+            .map(|_| status)
     }
 
     fn type_of(&self, vr: u32) -> Result<(Type3, &str)> {

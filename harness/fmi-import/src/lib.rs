@@ -13,6 +13,7 @@ pub mod fmi;
 pub mod fmi3;
 pub mod fmu;
 pub mod interrupt;
+pub mod log;
 pub mod md;
 pub mod md3;
 

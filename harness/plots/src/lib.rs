@@ -32,6 +32,13 @@ fn legend_and_present(
     root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     pos: SeriesLabelPosition,
 ) -> Result<()> {
+    legend(c, pos)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The series' labels in a box at `pos`.
+fn legend(c: &mut Chart<'_>, pos: SeriesLabelPosition) -> Result<()> {
     c.configure_series_labels()
         .position(pos)
         .background_style(WHITE.mix(0.85))
@@ -39,7 +46,6 @@ fn legend_and_present(
         .label_font(("sans-serif", 15))
         .draw()
         .map_err(err)?;
-    root.present().map_err(err)?;
     Ok(())
 }
 
@@ -145,12 +151,7 @@ pub fn lines(path: &Path, x_label: &str, panels: &[Panel]) -> Result<()> {
                     PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3))
                 });
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(err)?;
+        legend(&mut c, SeriesLabelPosition::MiddleRight)?;
     }
     root.present().map_err(err)?;
     Ok(())

@@ -9,13 +9,32 @@ use ship_ramp_ship::joints::{JointCase, MINIMUM_SPRINGS};
 use ship_ramp_ship::plant::{Inputs, Plant, PlantParams, StationKeeping, T_CRAFT};
 use ship_ramp_ship::waves::Sea;
 
-fn main() {
+/// The wave heading \[rad\].
+const HEADING: f64 = std::f64::consts::FRAC_PI_4;
+
+/// PRY with the minimum springs in regular waves of amplitude `a` at 45°, with the strip
+/// model (`hydro` 1) or the seakeeping databases (2), on station keeping or free.
+fn plant(a: f64, hydro: u8, station_keeping: bool) -> (Plant, Inputs) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro");
-    let dbs = [
-        HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"),
-        HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json"),
-    ];
-    let heading = 45f64.to_radians();
+    let dbs = (hydro == 2).then(|| {
+        [
+            HydroDb::load(&dir.join("sea-base.json")).expect("sea-base.json"),
+            HydroDb::load(&dir.join("t-craft.json")).expect("t-craft.json"),
+        ]
+    });
+    let params = PlantParams {
+        case: JointCase::PitchRollYaw,
+        initial_heading: HEADING,
+        station_keeping: StationKeeping { enabled: station_keeping, ..StationKeeping::default() },
+        ..PlantParams::default()
+    };
+    let inp =
+        Inputs { amplitude: a, joints: MINIMUM_SPRINGS, cmd_heading: HEADING, ..Inputs::default() };
+    let p = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, dbs).expect("plant");
+    (p, inp)
+}
+
+fn main() {
     let amplitudes = [0.05, 0.1, 0.2, 0.4];
     println!(
         "{:<7} {:>6} {:>14} {:>14} {:>14}",
@@ -24,26 +43,7 @@ fn main() {
     for hydro in [1, 2] {
         let mut pts = Vec::new();
         for &a in &amplitudes {
-            let params = PlantParams {
-                case: JointCase::PitchRollYaw,
-                initial_heading: heading,
-                station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-                ..PlantParams::default()
-            };
-            let inp = Inputs {
-                amplitude: a,
-                joints: MINIMUM_SPRINGS,
-                cmd_heading: heading,
-                ..Inputs::default()
-            };
-            let mut p = Plant::with_hydro(
-                params,
-                Sea::Regular,
-                0.94,
-                0.0,
-                if hydro == 2 { Some(dbs.clone()) } else { None },
-            )
-            .expect("plant");
+            let (mut p, inp) = plant(a, hydro, true);
             let (mut yaw, mut sway, mut n) = (0.0, 0.0, 0.0);
             let mut ok = true;
             for i in 0..18000 {
@@ -81,25 +81,7 @@ fn main() {
     println!("\nthe free T-Craft (no station keeping), same waves: time to fold");
     for hydro in [1, 2] {
         for &a in &[0.2, 0.386, 0.94] {
-            let params = PlantParams {
-                case: JointCase::PitchRollYaw,
-                initial_heading: heading,
-                ..PlantParams::default()
-            };
-            let inp = Inputs {
-                amplitude: a,
-                joints: MINIMUM_SPRINGS,
-                cmd_heading: heading,
-                ..Inputs::default()
-            };
-            let mut p = Plant::with_hydro(
-                params,
-                Sea::Regular,
-                0.94,
-                0.0,
-                if hydro == 2 { Some(dbs.clone()) } else { None },
-            )
-            .expect("plant");
+            let (mut p, inp) = plant(a, hydro, false);
             let mut end = String::from("runs 3600 s");
             let mut yaw_600 = f64::NAN;
             for i in 0..36000 {
