@@ -18,7 +18,7 @@ Derivation (the assumptions are this file's, not the sources')
   1 s bins centred on whole seconds; bins holding less than 1e-5 of the year are dropped
   and the rest scaled so that each sea state keeps its published probability.
 - Sea states 0-1 (0.70 %) are calm and count as usable; above 8 (0.05 %) as unusable: the
-  study file says so ([operability] usable_not_run, unusable_not_run).
+  study file says so ([tool.operability] usable_not_run, unusable_not_run).
 - wave.amplitude = Hs/2 is the plant's input for the sea at its own intensity.
 
 Replace the CSV with a site's measured diagram (same columns); `python3

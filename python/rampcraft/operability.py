@@ -7,7 +7,7 @@ from .sweep import find_rampsim
 
 
 def operability(study, output_dir, jobs=None, rampsim=None, quiet=True):
-    """Runs the operability assessment of `study` (a study file with an `[operability]`
+    """Runs the operability assessment of `study` (a study file with an `[tool.operability]`
     table: a scatter diagram or a sea-state table) into the folder `output_dir`, as
     `rampsim operability` does: `cells.csv`, `summary.json`, `report.md` and the figures;
     the cells already in its `cells.csv` are not run again. `jobs`: threads (default: one

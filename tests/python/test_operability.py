@@ -1,12 +1,12 @@
 """`rampcraft.operability`: a small scatter study through `rampsim operability`, and a study
-without an [operability] table refused with rampsim's message."""
+without an [tool.operability] table refused with rampsim's message."""
 import pytest
 
 import rampcraft
 
 SCATTER = "sea_state,wave.Hs,wave.Tp,wave.amplitude,probability\n3,1.0,7.0,0.5,0.6\n5,3.0,9.0,1.5,0.4\n"
 
-OPERABILITY = """[operability]
+OPERABILITY = """[tool.operability]
 scatter = "scatter.csv"
 metric = "usable"
 criteria = ["ok_pitch"]
@@ -74,5 +74,5 @@ def test_a_scatter_study_returns_its_summary(tmp_path, root, fmu_dir):
 
 def test_a_study_without_an_operability_table_is_refused(tmp_path, root, fmu_dir):
     study = write_study(tmp_path, root, "")
-    with pytest.raises(RuntimeError, match=r"no \[operability\] table"):
+    with pytest.raises(RuntimeError, match=r"no \[tool\.operability\] table"):
         rampcraft.operability(study, tmp_path / "out")

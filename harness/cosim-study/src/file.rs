@@ -31,10 +31,10 @@ pub struct StudyFile {
     /// The `[[metric]]` tables: the results table's columns after the swept values.
     #[serde(default, rename = "metric")]
     pub metrics: Vec<Metric>,
-    /// Settings of tools that read the table (the operability assessment); the sweep
-    /// ignores them.
+    /// The `[tool.NAME]` tables: settings of the tools that read the study's results (as
+    /// in pyproject.toml), by the tool's name; the sweep ignores them.
     #[serde(default)]
-    pub operability: Option<toml::Table>,
+    pub tool: BTreeMap<String, toml::Table>,
 }
 
 /// How the sweeps' dimensions combine into cells.

@@ -62,8 +62,8 @@ mod tests {
 
     #[test]
     fn the_study_hash_is_sha256_and_covers_every_named_file() {
-        let d = std::env::temp_dir().join(format!("study-hash-{}", std::process::id()));
-        std::fs::create_dir_all(&d).expect("mkdir");
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let d = tmp.path();
         let table = d.join("table.csv");
         std::fs::write(&table, "hs\n1\n").expect("write");
         let a = study_hash(b"study", std::slice::from_ref(&table)).expect("hash");
@@ -76,13 +76,12 @@ mod tests {
         let missing = d.join("gone.csv");
         let e = study_hash(b"study", &[missing]).unwrap_err().to_string();
         assert!(e.contains("gone.csv"), "{e}");
-        let _ = std::fs::remove_dir_all(&d);
     }
 
     #[test]
     fn a_file_a_start_value_names_is_in_the_hash_and_header_names_are_not_metrics() {
-        let d = std::env::temp_dir().join(format!("study-db-{}", std::process::id()));
-        std::fs::create_dir_all(&d).expect("mkdir");
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let d = tmp.path();
         std::fs::write(d.join("sys.toml"), "").expect("write");
         std::fs::write(d.join("db.json"), "{\"name\": \"a\"}").expect("write");
         let study = d.join("study.toml");
@@ -106,13 +105,12 @@ mod tests {
                 "{e}"
             );
         }
-        let _ = std::fs::remove_dir_all(&d);
     }
 
     #[test]
     fn top_level_start_values_reach_every_configuration_and_its_own_win() {
-        let d = std::env::temp_dir().join(format!("study-start-{}", std::process::id()));
-        std::fs::create_dir_all(&d).expect("mkdir");
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let d = tmp.path();
         std::fs::write(d.join("sys.toml"), "").expect("write");
         let study = d.join("study.toml");
         let body = r#"start = { "plant.jointCase" = 2, "plant.wave.amplitude" = 0.3 }
@@ -153,7 +151,6 @@ variable = "plant.ramp.pitch"
             .expect("a start value without an instance is refused")
             .to_string();
         assert!(e.contains("start") && e.contains("amplitude"), "{e}");
-        let _ = std::fs::remove_dir_all(&d);
     }
 
     fn metric(kind: MetricKind, settle: f64) -> Metric {
@@ -270,5 +267,59 @@ variable = "plant.ramp.pitch"
         }
         assert!((m.values()[0] - 1.0).abs() < 1e-3);
         assert!(percentile(&[], 50.0).is_nan());
+    }
+
+    #[test]
+    fn sweep_rows_hands_every_result_over_in_cell_order_and_stops_at_a_sink_error() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let fmu = root.join("target/test-fmu/Trivial.fmu");
+        assert!(fmu.exists(), "run `cargo xtask fmus` first");
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let d = tmp.path();
+        std::fs::write(
+            d.join("sys.toml"),
+            format!(
+                "[experiment]\nstop = 1.0\nstep = 0.1\n[[instance]]\nname = \"t\"\nfmu = {:?}\nstart = {{ \"u\" = 2.0 }}\n",
+                fmu.display().to_string()
+            ),
+        )
+        .expect("write");
+        let study = d.join("study.toml");
+        std::fs::write(
+            &study,
+            "system = \"sys.toml\"\n[[sweep]]\nvariables = [\"t.failAt\"]\n\
+             values = [0.45, 100.0, 100.0, 0.25, 100.0, 100.0]\n\
+             [[metric]]\nname = \"y\"\nkind = \"final\"\nvariable = \"t.y\"\n",
+        )
+        .expect("write");
+        let s = Study::read(&study).expect("read");
+        let prep = s.prepare().expect("prepare");
+        let cells: Vec<&Cell> = s.cells.iter().collect();
+        let mut seen = Vec::new();
+        let (done, total) = sweep_rows(&s, &prep, &cells, 2, &|_, _| {}, &mut |c, r| {
+            seen.push((c.index, r.clone()));
+            Ok(())
+        })
+        .expect("sweep");
+        assert_eq!((done, total), (6, 6));
+        assert_eq!(seen.iter().map(|x| x.0).collect::<Vec<_>>(), [0, 1, 2, 3, 4, 5]);
+        for (i, r) in &seen {
+            match r {
+                Ok(m) => assert!([1, 2, 4, 5].contains(i) && m == &[2.0], "cell {i}: {m:?}"),
+                Err(e) => assert!([0, 3].contains(i) && e.contains("failAt"), "cell {i}: {e}"),
+            }
+        }
+        // A sink's error ends the run with that error, after the results handed over.
+        let mut n = 0;
+        let e = sweep_rows(&s, &prep, &cells, 2, &|_, _| {}, &mut |_, _| {
+            n += 1;
+            if n == 3 {
+                Err(cosim::error::Error::System("the sink is full".into()))
+            } else {
+                Ok(())
+            }
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("the sink is full") && n == 3, "{e}");
     }
 }

@@ -240,53 +240,16 @@ pub fn sweep(
         writeln!(file, "{header}").map_err(io(format!("writing {}", out.display())))?;
         write_provenance(study, &prep, out)?;
     }
-    let total = todo.len();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
-    let (tx, rx) = std::sync::mpsc::channel::<(usize, String, bool)>();
     let mut failed = 0;
-    let mut written = 0;
-    let result = std::thread::scope(|s| -> Result<()> {
-        let prep = &prep;
-        let todo = &todo;
-        s.spawn(move || {
-            pool.install(|| {
-                use rayon::prelude::*;
-                todo.par_iter().enumerate().for_each_with(tx, |tx, (k, cell)| {
-                    if cosim::interrupt::requested() {
-                        return;
-                    }
-                    let r = run_cell(study, prep, cell);
-                    // A cell cut short by the interrupt is no result: it is not written,
-                    // and a resume runs it again.
-                    if r.is_err() && cosim::interrupt::requested() {
-                        return;
-                    }
-                    let _ = tx.send((k, format_row(study, cell, &r), r.is_err()));
-                });
-            });
-        });
-        // Rows go out in cell order: a finished cell waits for those before it.
-        let mut pending: BTreeMap<usize, (String, bool)> = BTreeMap::new();
-        let mut next = 0;
-        for (k, row, err) in rx {
-            pending.insert(k, (row, err));
-            while let Some((mut row, err)) = pending.remove(&next) {
-                // The row and its end of line in one write: a row is never seen without it.
-                row.push('\n');
-                file.write_all(row.as_bytes()).map_err(io(format!("writing {}", out.display())))?;
-                file.flush().map_err(io(format!("writing {}", out.display())))?;
-                failed += usize::from(err);
-                written += 1;
-                next += 1;
-                progress(written, total);
-            }
-        }
+    let (written, total) = sweep_rows(study, &prep, &todo, jobs, progress, &mut |cell, r| {
+        // The row and its end of line in one write: a row is never seen without it.
+        let mut row = format_row(study, cell, r);
+        row.push('\n');
+        file.write_all(row.as_bytes()).map_err(io(format!("writing {}", out.display())))?;
+        file.flush().map_err(io(format!("writing {}", out.display())))?;
+        failed += usize::from(r.is_err());
         Ok(())
-    });
-    result?;
+    })?;
     if cosim::interrupt::requested() && written < total {
         // A stop the caller asked for (it knows from cosim::interrupt); the message says
         // how far the sweep came.
@@ -296,4 +259,70 @@ pub fn sweep(
     sort_rows(out)?;
     drop(lock);
     Ok((written, failed))
+}
+
+/// A cell's result: its metrics, or why it failed.
+pub type CellResult = std::result::Result<Vec<f64>, String>;
+
+/// Runs `cells` (of the prepared `study`) on `jobs` threads and hands each result to
+/// `sink` in the cells' order, a finished cell waiting for those before it; `progress` is
+/// told of each one handed over. A stop request ends the run between cells (a cell it cut
+/// short is not handed over). Returns (handed over, cells), with an error from `sink`
+/// ending the run.
+pub fn sweep_rows(
+    study: &Study,
+    prep: &Prepared,
+    cells: &[&Cell],
+    jobs: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    sink: &mut dyn FnMut(&Cell, &CellResult) -> Result<()>,
+) -> Result<(usize, usize)> {
+    let total = cells.len();
+    // The cells look at a stop request between steps.
+    let _polling = cosim::interrupt::Polling::start();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| Error::System(format!("starting {jobs} threads: {e}")))?;
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, CellResult)>();
+    let mut written = 0;
+    // Set when the sink fails: the cells not yet started are not run.
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    std::thread::scope(|s| -> Result<()> {
+        let failed = &failed;
+        s.spawn(move || {
+            pool.install(|| {
+                use rayon::prelude::*;
+                cells.par_iter().enumerate().for_each_with(tx, |tx, (k, cell)| {
+                    if cosim::interrupt::requested()
+                        || failed.load(std::sync::atomic::Ordering::Relaxed)
+                    {
+                        return;
+                    }
+                    let r = run_cell(study, prep, cell);
+                    // A cell cut short by the interrupt is no result: it is not handed
+                    // over, and a resume runs it again.
+                    if r.is_err() && cosim::interrupt::requested() {
+                        return;
+                    }
+                    let _ = tx.send((k, r));
+                });
+            });
+        });
+        // Results go out in cell order: a finished cell waits for those before it.
+        let mut pending: BTreeMap<usize, CellResult> = BTreeMap::new();
+        for (k, r) in rx {
+            pending.insert(k, r);
+            while let Some(r) = pending.remove(&written) {
+                if let Err(e) = sink(cells[written], &r) {
+                    failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Err(e);
+                }
+                written += 1;
+                progress(written, total);
+            }
+        }
+        Ok(())
+    })?;
+    Ok((written, total))
 }

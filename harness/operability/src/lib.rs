@@ -1,13 +1,13 @@
 //! The operability of the ramp: the fraction of a year it is usable (every limit of the
 //! study's usable metric holds at once), per configuration and wave heading, from a study
-//! (`cosim_study`) whose `[operability]` table says how to weigh its cells.
+//! (`cosim_study`) whose `[tool.operability]` table says how to weigh its cells.
 //!
 //! Two kinds of study:
-//! - a **scatter diagram** (`[operability] scatter = "table.csv"`, columns `wave.Hs`,
+//! - a **scatter diagram** (`[tool.operability] scatter = "table.csv"`, columns `wave.Hs`,
 //!   `wave.Tp`, `probability`): every cell of the diagram first through the plant's linear
 //!   model, then the time domain where that screen is near a limit, plus a sample that
 //!   measures how well the two agree (`studies/operability-scatter.toml`, docs/model.md §10);
-//! - a **sea-state table** (`[operability] table = "table.csv"`, columns `sea_state`,
+//! - a **sea-state table** (`[tool.operability] table = "table.csv"`, columns `sea_state`,
 //!   `probability`, `wave.Hs`): every cell in the time domain
 //!   (`studies/operability-north-atlantic.toml`).
 //!
@@ -92,7 +92,7 @@ pub struct Outcome {
     pub headline: Vec<String>,
 }
 
-/// What an assessment works on: the study read from `study_path`, its `[operability]`
+/// What an assessment works on: the study read from `study_path`, its `[tool.operability]`
 /// table, and the output folder.
 struct Job<'a> {
     study_path: &'a Path,
@@ -102,14 +102,14 @@ struct Job<'a> {
 }
 
 /// Runs the operability assessment of the study file `study_path` into the folder `out`
-/// (created where missing): a scatter-diagram study where its `[operability]` table names a
+/// (created where missing): a scatter-diagram study where its `[tool.operability]` table names a
 /// `scatter` file, else a sea-state table study. The finished cells of an earlier run of
 /// the same study in `out/cells.csv` are not run again.
 pub fn assess(study_path: &Path, out: &Path, opts: &Options) -> Result<Outcome> {
     let study = Study::read(study_path)?;
-    let op = study.file.operability.clone().with_context(|| {
+    let op = study.file.tool.get("operability").cloned().with_context(|| {
         format!(
-            "{}: the study has no [operability] table (a scatter or table file and the metric to weigh)",
+            "{}: the study has no [tool.operability] table (a scatter or table file and the metric to weigh)",
             study_path.display()
         )
     })?;

@@ -1,33 +1,33 @@
-//! The study file's `[operability]` table: its numbers and lists, and what a scatter
+//! The study file's `[tool.operability]` table: its numbers and lists, and what a scatter
 //! assessment reads of it.
 
 use anyhow::{bail, Context, Result};
 
-/// The list of strings `[operability] k` (`table` is that table, or one inside it named
+/// The list of strings `[tool.operability] k` (`table` is that table, or one inside it named
 /// in `k`'s message).
 pub(crate) fn strings(table: &toml::Table, k: &str) -> Result<Vec<String>> {
     table
         .get(k)
         .and_then(|v| v.as_array())
-        .with_context(|| format!("[operability] {k} (a list of strings)"))?
+        .with_context(|| format!("[tool.operability] {k} (a list of strings)"))?
         .iter()
         .map(|v| {
             v.as_str()
                 .map(str::to_string)
-                .with_context(|| format!("[operability] {k}: not a string"))
+                .with_context(|| format!("[tool.operability] {k}: not a string"))
         })
         .collect()
 }
 
-/// The number `[operability] k` (an integer taken as one).
+/// The number `[tool.operability] k` (an integer taken as one).
 pub(crate) fn number(table: &toml::Table, k: &str) -> Result<f64> {
     table
         .get(k)
         .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-        .with_context(|| format!("[operability] {k} (a number)"))
+        .with_context(|| format!("[tool.operability] {k} (a number)"))
 }
 
-/// What the study file's `[operability]` table says of a scatter assessment.
+/// What the study file's `[tool.operability]` table says of a scatter assessment.
 pub(crate) struct Settings {
     pub(crate) metric: String,
     pub(crate) criteria: Vec<String>,
@@ -51,16 +51,15 @@ pub(crate) struct Settings {
 
 pub(crate) fn settings(op: &toml::Table) -> Result<Settings> {
     let f = number;
-    let screen = op
-        .get("screen")
-        .and_then(|v| v.as_table())
-        .context("[operability] screen (a table: usable_above, unusable_below, sample_every)")?;
-    let g = |k: &str| f(screen, k).context("in [operability] screen");
+    let screen = op.get("screen").and_then(|v| v.as_table()).context(
+        "[tool.operability] screen (a table: usable_above, unusable_below, sample_every)",
+    )?;
+    let g = |k: &str| f(screen, k).context("in [tool.operability] screen");
     let s = Settings {
         metric: op
             .get("metric")
             .and_then(|v| v.as_str())
-            .context("[operability] metric")?
+            .context("[tool.operability] metric")?
             .to_string(),
         criteria: strings(op, "criteria")?,
         names: strings(op, "criteria_names")?,
@@ -75,14 +74,14 @@ pub(crate) fn settings(op: &toml::Table) -> Result<Settings> {
     };
     if s.criteria.len() != s.names.len() {
         bail!(
-            "[operability] criteria and criteria_names differ in length ({} and {})",
+            "[tool.operability] criteria and criteria_names differ in length ({} and {})",
             s.criteria.len(),
             s.names.len()
         );
     }
     if !(0.0 <= s.unusable_below && s.unusable_below < s.usable_above && s.usable_above <= 1.0) {
         bail!(
-            "[operability] screen: need 0 <= unusable_below < usable_above <= 1, got {} and {}",
+            "[tool.operability] screen: need 0 <= unusable_below < usable_above <= 1, got {} and {}",
             s.unusable_below,
             s.usable_above
         );

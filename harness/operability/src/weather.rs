@@ -41,11 +41,11 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
     ));
 
     let metric =
-        op.get("metric").and_then(|v| v.as_str()).context("[operability] metric")?.to_string();
+        op.get("metric").and_then(|v| v.as_str()).context("[tool.operability] metric")?.to_string();
     let table_path = study_path
         .parent()
         .unwrap_or(Path::new("."))
-        .join(op.get("table").and_then(|v| v.as_str()).context("[operability] table")?);
+        .join(op.get("table").and_then(|v| v.as_str()).context("[tool.operability] table")?);
     let (usable_not_run, unusable_not_run) =
         (number(op, "usable_not_run")?, number(op, "unusable_not_run")?);
     let table = NumberTable::read(&table_path)?;
@@ -62,7 +62,7 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
     let (criteria, criteria_names) = (strings(op, "criteria")?, strings(op, "criteria_names")?);
     if criteria.len() != criteria_names.len() {
         bail!(
-            "[operability] criteria and criteria_names differ in length ({} and {})",
+            "[tool.operability] criteria and criteria_names differ in length ({} and {})",
             criteria.len(),
             criteria_names.len()
         );

@@ -1,11 +1,9 @@
 //! `paper`: the paper's studies on this project's model, run through the project's own
 //! co-simulation and study engine, written to `results/paper/` as figures, `report.md` and
-//! `summary.json` (`cargo xtask paper` builds the FMUs and runs it), and the North
-//! Atlantic operability assessment (`paper operability [STUDY]`, `cargo xtask operability`:
-//! the `operability` crate's, as `rampsim operability` runs it).
+//! `summary.json` (`cargo xtask paper` builds the FMUs and runs it). The North Atlantic
+//! operability assessment is `rampsim operability` (`cargo xtask operability`).
 //!
 //! usage: paper [--quick] [--fmu-dir DIR] [--out DIR]
-//!        paper operability \[STUDY\] \[--out DIR\]
 
 mod frequency;
 mod hydro;
@@ -52,7 +50,7 @@ fn root() -> PathBuf {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: paper [--quick] [--fmu-dir DIR] [--out DIR]\n       paper operability [STUDY] [--out DIR]");
+    eprintln!("usage: paper [--quick] [--fmu-dir DIR] [--out DIR]");
     std::process::exit(2)
 }
 
@@ -65,31 +63,7 @@ fn main() {
             "paper: warning: no signal handler ({e}); an interrupt will end the runs abruptly"
         );
     }
-    let operability = args.first().map(String::as_str) == Some("operability");
-    let mut op_out = root().join("results/operability");
-    let r = if operability {
-        let mut study = root().join("studies/operability-scatter.toml");
-        let mut it = args.iter().skip(1);
-        while let Some(a) = it.next() {
-            match a.as_str() {
-                "--out" => op_out = it.next().map(PathBuf::from).unwrap_or_else(|| usage()),
-                _ if a.starts_with("--") => usage(),
-                _ => study = PathBuf::from(a),
-            }
-        }
-        let stages = progress::Stages::default();
-        let opts = operability::Options {
-            command: "cargo xtask operability".into(),
-            base: root(),
-            progress: &stages,
-            ..Default::default()
-        };
-        operability::assess(&study, &op_out, &opts).map(|o| {
-            for line in &o.headline {
-                println!("{line}");
-            }
-        })
-    } else {
+    let r = {
         let (mut quick, mut fmu_dir, mut out) = (false, root().join("target/fmu"), None);
         let mut it = args.iter();
         while let Some(a) = it.next() {
@@ -108,11 +82,7 @@ fn main() {
     if let Err(e) = r {
         if cosim::interrupt::requested() {
             eprintln!("paper: stopped by a signal");
-            if operability {
-                eprintln!("paper: the finished cells are kept in {}; run the same command again to resume", op_out.join("cells.csv").display());
-            } else {
-                eprintln!("paper: the studies run in memory and write their report at the end: nothing of this run was written");
-            }
+            eprintln!("paper: the studies run in memory and write their report at the end: nothing of this run was written");
             std::process::exit(130);
         }
         eprintln!("paper: error: {e:#}");

@@ -67,32 +67,3 @@ impl Bar {
         }
     }
 }
-
-/// The stages of the operability assessment, each as a [`Bar`], and its lines on stderr.
-#[derive(Default)]
-pub struct Stages(std::sync::Mutex<Option<Bar>>);
-
-impl Stages {
-    fn bar(&self) -> std::sync::MutexGuard<'_, Option<Bar>> {
-        self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-    }
-}
-
-impl operability::Progress for Stages {
-    fn start(&self, label: &str, unit: &str, total: usize) {
-        *self.bar() = Some(Bar::new(label, unit, total));
-    }
-    fn set(&self, done: usize, total: usize) {
-        if let Some(b) = self.bar().as_ref() {
-            b.set(done, total);
-        }
-    }
-    fn finish(&self) {
-        if let Some(b) = self.bar().take() {
-            b.finish();
-        }
-    }
-    fn note(&self, line: &str) {
-        eprintln!("{line}");
-    }
-}

@@ -79,7 +79,7 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
-    /// The operability of a study with an [operability] table: the fraction of the year
+    /// The operability of a study with an [tool.operability] table: the fraction of the year
     /// the ramp is usable per configuration and heading, over its scatter diagram or
     /// sea-state table, into a folder (cells.csv, summary.json, report.md, figures). The
     /// cells already in the folder's cells.csv are not run again.

@@ -50,7 +50,9 @@ pub fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -
         bail!("--output-dir {}: not a folder", out.display());
     }
     let progress = Lines { quiet, stage: Mutex::new(None) };
-    let mut opts = operability::Options { progress: &progress, ..Default::default() };
+    // Paths in the report relative to where the command runs, where they are inside it.
+    let base = std::env::current_dir().unwrap_or_else(|_| Path::new(".").to_path_buf());
+    let mut opts = operability::Options { progress: &progress, base, ..Default::default() };
     match jobs {
         Some(0) => bail!("--jobs 0: give at least one thread"),
         Some(j) => opts.jobs = j,

@@ -39,7 +39,7 @@ fn write_study(dir: &Path, operability: &str) -> std::path::PathBuf {
     path
 }
 
-const OPERABILITY: &str = "[operability]\nscatter = \"scatter.csv\"\nmetric = \"usable\"\n\
+const OPERABILITY: &str = "[tool.operability]\nscatter = \"scatter.csv\"\nmetric = \"usable\"\n\
     criteria = [\"ok_pitch\", \"ok_rate\"]\ncriteria_names = [\"ramp pitch\", \"end-height rate\"]\n\
     usable_not_run = 0.0\nunusable_not_run = 0.0\ngamma = 3.3\n\
     screen = { usable_above = 0.99, unusable_below = 0.01, sample_every = 1, tolerance = 0.05, budget = 100 }\n";
@@ -102,7 +102,7 @@ fn a_study_without_an_operability_table_is_refused_by_name() {
     let o = run(&study, &dir.join("out"));
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
-    assert!(e.contains("study.toml") && e.contains("no [operability] table"), "{e}");
+    assert!(e.contains("study.toml") && e.contains("no [tool.operability] table"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -123,7 +123,7 @@ fn a_bad_scatter_table_or_setting_is_named() {
     let o = run(&study, &dir.join("out"));
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
-    assert!(e.contains("[operability] screen") && e.contains("1.5"), "{e}");
+    assert!(e.contains("[tool.operability] screen") && e.contains("1.5"), "{e}");
 
     // An output folder that is a file.
     let study = write_study(&dir, OPERABILITY);

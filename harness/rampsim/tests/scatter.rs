@@ -4,19 +4,15 @@
 //! domain where it is meant to (the plant alone, away from the fins' controller).
 
 #![allow(clippy::unwrap_used)]
-use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).ancestors().nth(2).unwrap().to_path_buf()
-}
+mod common;
+use common::{rampsim, root, tmp};
+use std::path::{Path, PathBuf};
 
 /// The real study with its systems' paths made absolute, a small scatter table, four
 /// headings and 600 s runs, written to a fresh folder.
 fn small_study(name: &str, table: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("paper-scatter-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = tmp(&format!("scatter-{name}"));
     let s = std::fs::read_to_string(root().join("studies/operability-scatter.toml")).unwrap();
     let s = s
         .replace("system = \"../harness/", &format!("system = \"{}/harness/", root().display()))
@@ -39,15 +35,8 @@ fn small_study(name: &str, table: &str) -> PathBuf {
 }
 
 fn run(dir: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_paper"))
-        .args([
-            "operability",
-            dir.join("study.toml").to_str().unwrap(),
-            "--out",
-            dir.join("out").to_str().unwrap(),
-        ])
-        .output()
-        .unwrap()
+    let (study, out) = (dir.join("study.toml"), dir.join("out"));
+    rampsim(&["operability", study.to_str().unwrap(), "--output-dir", out.to_str().unwrap()])
 }
 
 #[test]
@@ -119,7 +108,7 @@ fn a_small_diagram_is_screened_run_and_summarised() {
     // operability that heading's (the earlier table is kept aside, not resumed).
     let study = std::fs::read_to_string(dir.join("study.toml"))
         .unwrap()
-        .replace("[operability]\n", "[operability]\nheadings = \"h.csv\"\n");
+        .replace("[tool.operability]\n", "[tool.operability]\nheadings = \"h.csv\"\n");
     std::fs::write(dir.join("study.toml"), study).unwrap();
     std::fs::write(dir.join("h.csv"), "heading_deg,probability\n-90,0\n0,0\n90,0\n180,1\n")
         .unwrap();

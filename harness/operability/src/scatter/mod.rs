@@ -1,4 +1,4 @@
-//! The operability over a wave scatter diagram (a study whose `[operability]` names a
+//! The operability over a wave scatter diagram (a study whose `[tool.operability]` names a
 //! `scatter` table): every cell of the diagram (sea × heading × configuration) first
 //! through the plant's linear model, time-domain runs of the study's cells only where that
 //! screen is near a limit, plus a sample of the rest to measure how well the two agree
@@ -42,7 +42,9 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
     let s = settings(op)?;
     let base = study_path.parent().unwrap_or(Path::new("."));
     let table_path = base.join(
-        op.get("scatter").and_then(|v| v.as_str()).context("[operability] scatter (a file)")?,
+        op.get("scatter")
+            .and_then(|v| v.as_str())
+            .context("[tool.operability] scatter (a file)")?,
     );
     let table = NumberTable::read(&table_path)?;
     let col = |n: &str| column(&table.names, &table_path, n);
@@ -87,7 +89,7 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
         .collect::<Result<_>>()?;
     if criteria.len() != s.criteria.len() {
         bail!(
-            "[operability] criteria lists {} metrics, the {} metric has {} limits: one metric per limit, in its order",
+            "[tool.operability] criteria lists {} metrics, the {} metric has {} limits: one metric per limit, in its order",
             s.criteria.len(),
             s.metric,
             criteria.len()
@@ -131,7 +133,7 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
             if k == "plant.wave.gamma"
                 && !matches!(v, StartValue::Real(x) if (*x - s.gamma).abs() < 1e-12)
             {
-                bail!("configuration {name}: plant.wave.gamma is {v:?}, the screen's [operability] gamma {}", s.gamma);
+                bail!("configuration {name}: plant.wave.gamma is {v:?}, the screen's [tool.operability] gamma {}", s.gamma);
             }
         }
     }

@@ -191,31 +191,34 @@ pub(crate) fn cost_map(
     })?
     .study;
     study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
-    let out = std::env::temp_dir().join(format!(
-        "paper-costmap-{}-{}.csv",
-        std::process::id(),
-        a.to_bits()
-    ));
-    let _ = std::fs::remove_file(&out);
     let bar =
         crate::progress::Bar::new(&format!("cost map (a = {a} m)"), "runs", study.cells.len());
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    cosim_study::sweep(&study, &out, jobs, None, &|d, t| bar.set(d, t))?;
-    bar.finish();
-    let text = std::fs::read_to_string(&out)?;
-    let _ = std::fs::remove_file(&out);
-    let _ = std::fs::remove_file(cosim_study::provenance_path(&out));
-    let mut cost = vec![vec![f64::NAN; grid_b.len()]; grid_r.len()];
+    let prep = study.prepare()?;
+    let cells: Vec<&cosim_study::Cell> = study.cells.iter().collect();
     let nb = grid_b.len();
-    for l in text.lines().skip(1) {
-        let f: Vec<&str> = l.split(',').collect();
-        let (cell, amp, err): (usize, f64, &str) =
-            (f[0].parse()?, f[f.len() - 2].parse().unwrap_or(f64::NAN), f[f.len() - 1]);
-        let (i, j) = (cell / nb, cell % nb);
-        if !err.is_empty() || !amp.is_finite() {
-            anyhow::bail!("cost map at R = {} m, heading {} deg: {err}", grid_r[i], grid_b[j]);
+    let mut cost = vec![vec![f64::NAN; nb]; grid_r.len()];
+    let mut sink = |cell: &cosim_study::Cell, r: &cosim_study::CellResult| {
+        let (i, j) = (cell.index / nb, cell.index % nb);
+        // The last metric is the ramp pitch's amplitude.
+        match r.as_ref().map(|m| m.last().copied().unwrap_or(f64::NAN)) {
+            Ok(amp) if amp.is_finite() => {
+                cost[i][j] = amp * PENALTY.powf(grid_r[i]);
+                Ok(())
+            }
+            other => Err(cosim::error::Error::System(format!(
+                "cost map at R = {} m, heading {} deg: {}",
+                grid_r[i],
+                grid_b[j],
+                other.err().map_or("the amplitude is not finite", String::as_str)
+            ))),
         }
-        cost[i][j] = amp * PENALTY.powf(grid_r[i]);
+    };
+    let (done, total) =
+        cosim_study::sweep_rows(&study, &prep, &cells, jobs, &|d, t| bar.set(d, t), &mut sink)?;
+    bar.finish();
+    if done < total {
+        anyhow::bail!("cost map (a = {a} m): interrupted after {done} of {total} cells");
     }
     Ok(cost)
 }
