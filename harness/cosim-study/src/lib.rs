@@ -322,4 +322,32 @@ variable = "plant.ramp.pitch"
         .unwrap_err();
         assert!(e.to_string().contains("the sink is full") && n == 3, "{e}");
     }
+
+    #[test]
+    fn a_row_is_one_line_that_a_csv_reader_reads_back() {
+        let tmp = tempfile::tempdir().expect("a temporary folder");
+        let d = tmp.path();
+        std::fs::write(d.join("sys.toml"), "").expect("write");
+        let study = d.join("study.toml");
+        std::fs::write(
+            &study,
+            "[[configuration]]\nname = \"fins, \\\"LQR\\\"\"\nsystem = \"sys.toml\"\n\
+             [[sweep]]\nvariables = [\"plant.wave.amplitude\"]\nvalues = [0.25]\n\
+             [[metric]]\nname = \"m\"\nkind = \"final\"\nvariable = \"plant.ramp.pitch\"\n",
+        )
+        .expect("write");
+        let s = Study::read(&study).expect("read");
+        let cell = &s.cells[0];
+        let err = Err("step 3: \"plant\" failed,\nthen stopped\r\n".to_string());
+        let row = format_row(&s, cell, &err);
+        assert!(!row.contains('\n') && !row.contains('\r'), "{row}");
+        let mut r = csv::ReaderBuilder::new().has_headers(false).from_reader(row.as_bytes());
+        let rec = r.records().next().expect("a record").expect("parses");
+        let fields: Vec<&str> = rec.iter().collect();
+        assert_eq!(
+            fields,
+            ["0", "fins, \"LQR\"", "0.25", "NaN", "step 3: \"plant\" failed, then stopped  "]
+        );
+        assert_eq!(format_row(&s, cell, &Ok(vec![1.5])), "0,\"fins, \"\"LQR\"\"\",0.25,1.5,");
+    }
 }

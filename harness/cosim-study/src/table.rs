@@ -7,43 +7,39 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A results row: the cell's index, configuration and swept values, then its metrics or
-/// an error (metrics NaN), formatted as `rampsim sweep` writes it.
-pub fn format_row(
-    study: &Study,
-    cell: &Cell,
-    result: &std::result::Result<Vec<f64>, String>,
-) -> String {
+/// an error (metrics NaN), formatted as `rampsim sweep` writes it: one line, by the `csv`
+/// crate's writer (a field with a comma or a quote is quoted).
+///
+/// A row is one line, so that a resume can tell a complete row from one an interrupted
+/// append cut off, and engines that merge rows by line (the Dask driver) keep them whole:
+/// a line break in a configuration's name or an error's message becomes a space.
+pub fn format_row(study: &Study, cell: &Cell, result: &CellResult) -> String {
     let mut b = zmij::Buffer::new();
-    let mut s = format!("{},{}", cell.index, quote(&study.configurations[cell.configuration].0));
-    for x in &cell.values {
-        s.push(',');
-        s.push_str(b.format(*x));
-    }
+    let one_line = |s: &str| s.replace(['\r', '\n'], " ");
+    let mut fields: Vec<String> =
+        Vec::with_capacity(3 + cell.values.len() + study.file.metrics.len());
+    fields.push(cell.index.to_string());
+    fields.push(one_line(&study.configurations[cell.configuration].0));
+    fields.extend(cell.values.iter().map(|x| b.format(*x).to_string()));
     match result {
         Ok(v) => {
-            for x in v {
-                s.push(',');
-                s.push_str(b.format(*x));
-            }
-            s.push(',');
+            fields.extend(v.iter().map(|x| b.format(*x).to_string()));
+            fields.push(String::new());
         }
         Err(e) => {
-            for _ in &study.file.metrics {
-                s.push_str(",NaN");
-            }
-            s.push(',');
-            s.push_str(&quote(e));
+            fields.extend(study.file.metrics.iter().map(|_| "NaN".to_string()));
+            fields.push(one_line(e));
         }
     }
-    s
-}
-
-pub(crate) fn quote(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
-    } else {
-        s.to_string()
-    }
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::with_capacity(16 * fields.len()));
+    // Writing to memory cannot fail, and every field is UTF-8.
+    let _ = w.write_record(&fields);
+    let mut line =
+        w.into_inner().map(|v| String::from_utf8_lossy(&v).into_owned()).unwrap_or_default();
+    line.pop();
+    line
 }
 
 /// The number of fields of a CSV row, with quoted fields (which may hold commas).
