@@ -6,8 +6,8 @@ use cosim::system::Overrides;
 use std::path::{Path, PathBuf};
 
 mod export;
+mod front;
 mod info;
-mod operability;
 mod parquet_out;
 mod plot;
 mod progress;
@@ -83,16 +83,7 @@ enum Cmd {
     /// the ramp is usable per configuration and heading, over its scatter diagram or
     /// sea-state table, into a folder (cells.csv, summary.json, report.md, figures). The
     /// cells already in the folder's cells.csv are not run again.
-    Operability {
-        study: PathBuf,
-        #[arg(long)]
-        output_dir: PathBuf,
-        /// Threads (default: one per core).
-        #[arg(long)]
-        jobs: Option<usize>,
-        #[arg(long)]
-        quiet: bool,
-    },
+    Operability(front::OperabilityArgs),
     /// Draw a results table as a PNG: a run's CSV as panels against time, a sweep's table
     /// as its metrics against a swept variable (a line per configuration) or one metric as
     /// a heat map over two swept variables.
@@ -127,37 +118,12 @@ enum Cmd {
     /// Write a run's CSV as a 3-D replay in one HTML file that opens offline (the hulls,
     /// the ramp, the joints and the sea at each recorded time; play, speed, a time slider,
     /// camera orbit and views; `#t=SECONDS` in the address opens it paused there).
-    Replay {
-        table: PathBuf,
-        #[arg(long)]
-        output_file: PathBuf,
-        /// The time the run ended in a fold-over (marked on its last frame).
-        #[arg(long)]
-        folded_at: Option<f64>,
-        /// NAME=VALUE, repeatable: the plant start values the run was given, as for
-        /// simulate (those of the sea and the hulls make the replay's sea and geometry; the
-        /// replay checks its sea against the run's recorded elevations).
-        #[arg(long = "start-value", value_name = "NAME=VALUE")]
-        start_values: Vec<String>,
-    },
+    Replay(front::ReplayArgs),
     /// Write a system (any format `run` reads) as an SSP archive with its FMUs.
     ExportSsp { system: PathBuf, out: PathBuf },
     /// Write a system (any format `run` reads) as an OspSystemStructure.xml in a folder,
     /// with its FMUs copied beside it.
     ExportOsp { system: PathBuf, out_dir: PathBuf },
-}
-
-/// The most characters of one message printed: a message that quotes a user's input (a
-/// name of 10 MB in a system file) is cut, with the count of what was left out.
-const MAX_MESSAGE: usize = 4000;
-
-fn bounded(msg: &str) -> std::borrow::Cow<'_, str> {
-    match msg.char_indices().nth(MAX_MESSAGE) {
-        None => msg.into(),
-        Some((at, _)) => {
-            format!("{}… ({} more characters)", &msg[..at], msg[at..].chars().count()).into()
-        }
-    }
 }
 
 /// A cell's index for `--cells`: a whole number from 0.
@@ -196,13 +162,11 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             }
             (vec![("the study", study)], o)
         }
-        Cmd::Operability { study, .. } => (vec![("the study", study)], vec![]),
+        Cmd::Operability(a) => (vec![("the study", &a.study)], vec![]),
         Cmd::Plot { table, output_file, .. } => {
             (vec![("the table", table)], vec![("--output-file", output_file)])
         }
-        Cmd::Replay { table, output_file, .. } => {
-            (vec![("the table", table)], vec![("--output-file", output_file)])
-        }
+        Cmd::Replay(a) => (vec![("the table", &a.table)], vec![("--output-file", &a.output_file)]),
         Cmd::ExportSsp { system, out } => {
             (vec![("the system", system)], vec![("the archive", out)])
         }
@@ -223,35 +187,9 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `RAMPSIM_STOP_WITH_PARENT=PID` (a driver that starts rampsim, such as the Dask workers
-/// of `python -m rampcraft sweep`): rampsim stops, as at SIGTERM, when that process ends,
-/// however it ends (a worker killed outright leaves no rampsim running on).
-fn stop_with_parent() {
-    #[cfg(target_os = "linux")]
-    if let Some(parent) =
-        std::env::var("RAMPSIM_STOP_WITH_PARENT").ok().and_then(|v| v.parse::<libc::pid_t>().ok())
-    {
-        // SAFETY: prctl(PR_SET_PDEATHSIG) and getppid() take and return plain integers.
-        unsafe {
-            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM as libc::c_ulong);
-            // The parent may have gone before the request was made (rampsim was then
-            // adopted). A parent that is alive but not the direct one (a wrapper script that
-            // does not exec) is no reason to stop.
-            if libc::getppid() == 1 || libc::kill(parent, 0) != 0 {
-                libc::raise(libc::SIGTERM);
-            }
-        }
-    }
-}
-
 fn main() {
     let cli = Cli::parse();
-    stop_with_parent();
-    // SIGINT, SIGTERM, SIGHUP: the run stops after its current step, its rows are flushed,
-    // and the FMUs (with their extraction folders) are dropped before the exit below.
-    if let Err(e) = ctrlc::set_handler(|| cosim::interrupt::on_signal("rampsim")) {
-        eprintln!("rampsim: warning: no signal handler ({e}); an interrupt will not clean up");
-    }
+    front::start("rampsim");
     let r = check_doors(&cli.cmd).and_then(|()| match &cli.cmd {
         Cmd::Info { fmu } => info::info(fmu),
         Cmd::Simulate(a) => simulate::simulate(a),
@@ -288,13 +226,9 @@ fn main() {
             }
         }
         Cmd::ExportOsp { system, out_dir } => export::export(system, out_dir, false),
-        Cmd::Operability { study, output_dir, jobs, quiet } => {
-            operability::operability(study, output_dir, *jobs, *quiet)
-        }
-        Cmd::Replay { table, output_file, folded_at, start_values } => replay::write(
-            &replay::Replay { table, start_values, folded_at: *folded_at },
-            output_file,
-        ),
+        // The plant's own tools, programs beside rampsim (which links no model).
+        Cmd::Operability(_) => front::tool("operability"),
+        Cmd::Replay(_) => front::tool("replay"),
         Cmd::Plot { table, output_file, output, x, y, configuration, title, polar, angle_unit } => {
             plot::plot(&plot::PlotArgs {
                 table,
@@ -309,31 +243,5 @@ fn main() {
             })
         }
     });
-    if let Err(e) = r {
-        // Every part of rampsim stops at a signal with an error of its own (unpacking,
-        // stepping, sweeping), however deep it is wrapped: a requested stop is the cause.
-        let interrupted = cosim::interrupt::requested();
-        // The reader of standard output went away (`rampsim simulate FMU | head`): what it
-        // read is what it wanted, as for any Unix filter; not an error.
-        let broken_pipe = e.chain().any(|c| {
-            c.downcast_ref::<std::io::Error>()
-                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
-                || c.to_string().contains("Broken pipe")
-        });
-        if broken_pipe && !interrupted {
-            std::process::exit(0);
-        }
-        eprintln!(
-            "rampsim: {}: {}",
-            if interrupted { "stopped" } else { "error" },
-            bounded(&e.to_string())
-        );
-        for cause in e.chain().skip(1) {
-            eprintln!("  caused by: {}", bounded(&cause.to_string()));
-        }
-        if interrupted {
-            eprintln!("rampsim: the rows computed so far are in the output");
-        }
-        std::process::exit(if interrupted { 130 } else { 2 });
-    }
+    front::finish("rampsim", r);
 }

@@ -1,5 +1,13 @@
-//! `rampsim operability`: the operability assessment of a study (the `operability` crate)
-//! into a folder, with a progress line every 10 s per stage.
+//! `rampsim operability` (this program, which rampsim runs in its place): the operability
+//! assessment of a study (the `operability` crate, which links the plant's linear model for
+//! its screen) into a folder, with a progress line every 10 s per stage.
+
+// The shared front; rampsim's own dispatch to the tools is not used here.
+#[allow(dead_code)]
+#[path = "../front.rs"]
+mod front;
+
+use clap::Parser;
 
 use anyhow::{bail, Context, Result};
 use cosim_study::progress::ProgressLines;
@@ -45,7 +53,7 @@ impl operability::Progress for Lines {
     }
 }
 
-pub fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -> Result<()> {
+fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -> Result<()> {
     if out.exists() && !out.is_dir() {
         bail!("--output-dir {}: not a folder", out.display());
     }
@@ -64,4 +72,18 @@ pub fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -
         println!("{line}");
     }
     Ok(())
+}
+
+/// The command line: `rampsim operability`'s.
+#[derive(Parser)]
+#[command(name = "rampsim operability", bin_name = "rampsim operability", version)]
+struct Cli {
+    #[command(flatten)]
+    a: front::OperabilityArgs,
+}
+
+fn main() {
+    let Cli { a } = Cli::parse();
+    front::start("rampsim");
+    front::finish("rampsim", operability(&a.study, &a.output_dir, a.jobs, a.quiet));
 }
