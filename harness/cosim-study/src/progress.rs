@@ -5,6 +5,9 @@
 //!
 //! The interval is 10 s, or `RAMPCRAFT_PROGRESS_SECONDS` where set (0: a line at every
 //! update, for tests).
+//!
+//! With the feature `bar`, [`Bar`] is the programs' one progress display: a bar on a
+//! terminal, these lines off one.
 
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -103,6 +106,91 @@ fn sig(x: f64) -> String {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s
+    }
+}
+
+/// Progress of `total` items: a bar on a terminal (indicatif), [`ProgressLines`] off one
+/// (a log, a pipe), and a summary line there at the end; nothing when quiet.
+#[cfg(feature = "bar")]
+pub struct Bar {
+    bar: Option<indicatif::ProgressBar>,
+    lines: ProgressLines,
+    quiet: bool,
+    done: std::sync::atomic::AtomicUsize,
+    total: std::sync::atomic::AtomicUsize,
+}
+
+#[cfg(feature = "bar")]
+impl Bar {
+    /// Progress of `total` items (`unit`, plural) of the work `label` of the program
+    /// `prefix`; `quiet` shows nothing.
+    pub fn new(prefix: &str, label: &str, unit: &str, total: usize, quiet: bool) -> Self {
+        use std::io::IsTerminal;
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(total as u64);
+            let name =
+                if label.is_empty() { prefix.to_string() } else { format!("{prefix}: {label}") };
+            let style = format!(
+                "{name} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed_precise}}, eta {{eta}}"
+            );
+            b.set_style(
+                indicatif::ProgressStyle::with_template(&style)
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            b
+        });
+        Bar {
+            bar,
+            lines: ProgressLines::new(prefix, label, unit),
+            quiet,
+            done: 0.into(),
+            total: total.into(),
+        }
+    }
+
+    /// `done` of `total` finished.
+    pub fn set(&self, done: usize, total: usize) {
+        use std::sync::atomic::Ordering;
+        self.done.store(done, Ordering::Relaxed);
+        self.total.store(total, Ordering::Relaxed);
+        match &self.bar {
+            Some(b) => {
+                b.set_length(total as u64);
+                b.set_position(done as u64);
+            }
+            None if !self.quiet => {
+                if let Some(l) = self.lines.tick(done, total) {
+                    eprintln!("{l}");
+                }
+            }
+            None => {}
+        }
+    }
+
+    /// One more finished.
+    pub fn inc(&self) {
+        use std::sync::atomic::Ordering;
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        self.set(done, self.total.load(Ordering::Relaxed));
+    }
+
+    /// Clears the bar, for a caller that closes with a summary of its own.
+    pub fn clear(self) {
+        if let Some(b) = self.bar {
+            b.finish_and_clear();
+        }
+    }
+
+    /// Clears the bar; off a terminal, says how many finished in how long (when any were
+    /// to be done).
+    pub fn finish(self) {
+        use std::sync::atomic::Ordering;
+        let (done, total) = (self.done.load(Ordering::Relaxed), self.total.load(Ordering::Relaxed));
+        match self.bar {
+            Some(b) => b.finish_and_clear(),
+            None if !self.quiet && total > 0 => eprintln!("{}", self.lines.summary(done, total)),
+            None => {}
+        }
     }
 }
 

@@ -7,7 +7,6 @@
 
 mod frequency;
 mod hydro;
-mod progress;
 mod regimes;
 mod replays;
 mod report;

@@ -286,7 +286,7 @@ pub fn std_dev(y: &[f64]) -> f64 {
 /// Runs `f` on every item on all cores, in order of the items, with a progress bar.
 pub fn par_map<T: Sync, R: Send>(items: &[T], label: &str, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
     use rayon::prelude::*;
-    let bar = crate::progress::Bar::new(label, "runs", items.len());
+    let bar = cosim_study::progress::Bar::new("paper", label, "runs", items.len(), false);
     // rayon keeps the order of the items in the results.
     let out = items
         .par_iter()

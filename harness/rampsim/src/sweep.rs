@@ -13,7 +13,6 @@ pub fn sweep(
     cells: &[usize],
     quiet: bool,
 ) -> Result<()> {
-    use std::io::IsTerminal;
     let study = cosim_study::Study::read(path)?;
     if let Some(&c) = cells.iter().find(|&&c| c >= study.cells.len()) {
         bail!("--cells: the study has {} cells, there is no cell {c}", study.cells.len());
@@ -30,34 +29,13 @@ pub fn sweep(
     }
     .min(study.cells.len().max(1));
     let t0 = std::time::Instant::now();
-    let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-        let b = indicatif::ProgressBar::new(0);
-        b.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} cells, eta {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    });
-    // Without a terminal (a log, a batch job), a line every 10 s instead of a bar.
-    let lines = cosim_study::progress::ProgressLines::new("rampsim", "", "cells");
-    let progress = |done: usize, total: usize| {
-        if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-        } else if !quiet {
-            if let Some(l) = lines.tick(done, total) {
-                eprintln!("{l}");
-            }
-        }
-    };
+    // A bar on a terminal; without one (a log, a batch job), a line every 10 s.
+    let bar = cosim_study::progress::Bar::new("rampsim", "", "cells", 0, quiet);
+    let progress = |done: usize, total: usize| bar.set(done, total);
     let only = (!cells.is_empty()).then_some(cells);
     let (run, failed) = cosim_study::sweep(&study, out, jobs, only, &progress)
         .with_context(|| format!("sweeping {}", path.display()))?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
+    bar.clear();
     if !quiet {
         eprintln!(
             "rampsim: {run} cells run ({failed} failed) of {} in {:.1} s on {jobs} threads; results in {}",

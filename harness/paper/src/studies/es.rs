@@ -191,8 +191,13 @@ pub(crate) fn cost_map(
     })?
     .study;
     study.set_start("plant.wave.amplitude", cosim::spec::StartValue::Real(a));
-    let bar =
-        crate::progress::Bar::new(&format!("cost map (a = {a} m)"), "runs", study.cells.len());
+    let bar = cosim_study::progress::Bar::new(
+        "paper",
+        &format!("cost map (a = {a} m)"),
+        "runs",
+        study.cells.len(),
+        false,
+    );
     let jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let prep = study.prepare()?;
     let cells: Vec<&cosim_study::Cell> = study.cells.iter().collect();

@@ -10,40 +10,34 @@ mod front;
 use clap::Parser;
 
 use anyhow::{bail, Context, Result};
-use cosim_study::progress::ProgressLines;
+use cosim_study::progress::Bar;
 use std::path::Path;
 use std::sync::Mutex;
 
-/// The stages' progress as lines on stderr (none with `--quiet`).
-struct Lines {
+/// The stages' progress: a bar each on a terminal, lines off one (none with `--quiet`).
+struct Stages {
     quiet: bool,
-    stage: Mutex<Option<(ProgressLines, usize, usize)>>,
+    stage: Mutex<Option<Bar>>,
 }
 
-impl Lines {
-    fn stage(&self) -> std::sync::MutexGuard<'_, Option<(ProgressLines, usize, usize)>> {
+impl Stages {
+    fn stage(&self) -> std::sync::MutexGuard<'_, Option<Bar>> {
         self.stage.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 }
 
-impl operability::Progress for Lines {
+impl operability::Progress for Stages {
     fn start(&self, label: &str, unit: &str, total: usize) {
-        *self.stage() = Some((ProgressLines::new("rampsim", label, unit), 0, total));
+        *self.stage() = Some(Bar::new("rampsim", label, unit, total, self.quiet));
     }
     fn set(&self, done: usize, total: usize) {
-        if let Some((l, d, t)) = self.stage().as_mut() {
-            (*d, *t) = (done, total);
-            match l.tick(done, total) {
-                Some(line) if !self.quiet => eprintln!("{line}"),
-                _ => {}
-            }
+        if let Some(b) = self.stage().as_ref() {
+            b.set(done, total);
         }
     }
     fn finish(&self) {
-        if let Some((l, d, t)) = self.stage().take() {
-            if !self.quiet && t > 0 {
-                eprintln!("{}", l.summary(d, t));
-            }
+        if let Some(b) = self.stage().take() {
+            b.finish();
         }
     }
     fn note(&self, line: &str) {
@@ -57,7 +51,7 @@ fn operability(study: &Path, out: &Path, jobs: Option<usize>, quiet: bool) -> Re
     if out.exists() && !out.is_dir() {
         bail!("--output-dir {}: not a folder", out.display());
     }
-    let progress = Lines { quiet, stage: Mutex::new(None) };
+    let progress = Stages { quiet, stage: Mutex::new(None) };
     // Paths in the report relative to where the command runs, where they are inside it.
     let base = std::env::current_dir().unwrap_or_else(|_| Path::new(".").to_path_buf());
     let mut opts = operability::Options { progress: &progress, base, ..Default::default() };
