@@ -522,3 +522,121 @@ mod integer_tests {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The run loop on two instances of the Trivial test FMU (y = u, `clock` the time at
+    //! the end of the last step, `failAt` and `stopAt` to fail or end a run).
+
+    use super::*;
+    use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, SystemSpec};
+    use crate::Fmu;
+
+    fn trivial() -> Fmu {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../target/test-fmu/Trivial.fmu");
+        assert!(p.exists(), "{} is missing: run `cargo xtask fmus` first", p.display());
+        Fmu::load(&p).expect("the Trivial FMU loads")
+    }
+
+    /// a.clock → b.u, scaled by 2 and offset by 1; b.y recorded; steps of 0.25 s to 1 s.
+    fn chain(algorithm: Algorithm, b_start: Vec<(String, StartValue)>) -> SystemSpec {
+        let inst = |name: &str, start| InstanceSpec { name: name.into(), fmu: 0, start };
+        let mut link = Connection::between("a.clock", "b.u").expect("names");
+        (link.factor, link.offset) = (2.0, 1.0);
+        SystemSpec {
+            instances: vec![inst("a", vec![]), inst("b", b_start)],
+            connections: vec![link],
+            record: vec!["b.y".into(), "a.clock".into()],
+            experiment: ExperimentSpec {
+                start: 0.0,
+                stop: 1.0,
+                step: 0.25,
+                algorithm,
+                order: vec![],
+            },
+            input_table: None,
+        }
+    }
+
+    /// b.y and a.clock after each step.
+    fn rows(sim: &mut Simulation<'_>) -> Vec<[f64; 2]> {
+        let mut out = Vec::new();
+        let mut row = Vec::new();
+        while !sim.done() {
+            assert_eq!(sim.step().expect("a step"), None);
+            sim.sample(&mut row).expect("a sample");
+            out.push([row[0], row[1]]);
+        }
+        out
+    }
+
+    #[test]
+    fn jacobi_gives_the_outputs_of_the_last_point_and_gauss_seidel_those_of_this_step() {
+        let fmu = trivial();
+        let fmus = [&fmu];
+        for (algorithm, lag) in [(Algorithm::Jacobi, 1.0), (Algorithm::GaussSeidel, 0.0)] {
+            let spec = chain(algorithm, vec![]);
+            let plan = Plan::new(&fmus, &spec).expect("plan");
+            let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+            let got = rows(&mut sim);
+            assert_eq!(got.len(), 4);
+            for (k, [by, clock]) in got.iter().enumerate() {
+                let t = 0.25 * (k + 1) as f64;
+                assert_eq!(*clock, t, "{algorithm:?}");
+                // b.u is set before b steps: from a.clock at t − h (Jacobi) or t (G–S).
+                let want = 2.0 * (t - lag * 0.25) + 1.0;
+                assert_eq!(*by, want, "{algorithm:?} at t = {t}");
+            }
+            assert_eq!((sim.steps(), sim.time()), (4, 1.0));
+            let e = sim.step().expect_err("past the stop time").to_string();
+            assert!(e.contains("stop time 1"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_restored_state_takes_the_run_back_and_it_goes_the_same_way_again() {
+        let fmu = trivial();
+        let fmus = [&fmu];
+        let spec = chain(Algorithm::Jacobi, vec![]);
+        let plan = Plan::new(&fmus, &spec).expect("plan");
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        sim.step().expect("a step");
+        let saved = sim.save().expect("saved");
+        let first = rows(&mut sim);
+        sim.restore(&saved).expect("restored");
+        assert_eq!((sim.steps(), sim.time()), (1, 0.25));
+        assert_eq!(rows(&mut sim), first);
+    }
+
+    #[test]
+    fn an_fmu_s_error_names_it_and_an_fmu_that_ends_the_run_says_when() {
+        let fmu = trivial();
+        let fmus = [&fmu];
+        let at = |k: &str, t: f64| vec![(k.to_string(), StartValue::Real(t))];
+        let plan = Plan::new(&fmus, &chain(Algorithm::Jacobi, at("failAt", 0.5))).expect("plan");
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        sim.step().expect("0.25 s");
+        sim.step().expect("0.5 s");
+        let e = format!("{:#}", sim.step().expect_err("failAt = 0.5"));
+        assert!(e.contains("\"b\"") && e.contains("fmi2DoStep") && e.contains("failAt"), "{e}");
+        let plan =
+            Plan::new(&fmus, &chain(Algorithm::GaussSeidel, at("stopAt", 0.5))).expect("plan");
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        assert_eq!(sim.step().expect("0.25 s"), None);
+        // The step to 0.5 s is the one in which b ends the run.
+        let why = sim.step().expect("0.5 s").expect("b ends the run");
+        assert!(why.contains("instance \"b\" ended the run at t = 0.5"), "{why}");
+    }
+
+    #[test]
+    fn the_same_point_is_a_millionth_of_a_step_or_a_few_roundings_of_the_time() {
+        assert!(same_point(1.0, 1.0 + 1e-9, 0.1));
+        assert!(!same_point(1.0, 1.0 + 1e-6, 0.1));
+        // 0.1 · 3 is not 0.3, but the same point.
+        assert!(same_point(0.1 * 3.0, 0.3, 0.1));
+        // At t = 1e9 a relative tolerance alone would be a second wide; this is not.
+        assert!(!same_point(1e9, 1e9 + 1e-3, 0.1));
+        assert!(same_point(1e9, 1e9 + 1e-7, 0.1));
+    }
+}

@@ -443,7 +443,75 @@ pub fn write(r: &Replay, out: &Path) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::fill;
+    use super::*;
+
+    fn md() -> fmi_import::md::ModelDescription {
+        fmi_import::md::parse_any(&ShipRampShip::model_description()).expect("the plant's").0
+    }
+
+    #[test]
+    fn start_values_are_read_in_the_plant_s_units_with_or_without_the_instance() {
+        let texts =
+            ["plant.heading.initial=30deg", "wave.seed = 7", "hydro.model=2"].map(String::from);
+        let got = plant_starts(&md(), &texts).expect("read");
+        // hydro.* is left out: it changes neither the hulls nor the sea.
+        assert_eq!(got.len(), 2, "{got:?}");
+        assert_eq!(got[0].0, "heading.initial");
+        match &got[0].1 {
+            PlantStart::Number(x) => assert!((x - 30f64.to_radians()).abs() < 1e-15, "{x}"),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(got[1].0, "wave.seed");
+        assert!(matches!(got[1].1, PlantStart::Number(x) if x == 7.0));
+    }
+
+    #[test]
+    fn a_start_value_the_plant_has_not_is_refused_with_the_closest_name() {
+        for (text, says) in [
+            ("wave.amplitud=1", "no variable \"wave.amplitud\""),
+            ("wave.amplitude", "is not NAME=VALUE"),
+            ("wave.amplitude=1parsec", "wave.amplitude=1parsec"),
+        ] {
+            let e = plant_starts(&md(), &[text.to_string()]).unwrap_err().to_string();
+            assert!(e.contains(says), "{text}: {e}");
+        }
+        let e = plant_starts(&md(), &["wave.amplitud=1".into()]).unwrap_err().to_string();
+        assert!(e.contains("wave.amplitude"), "the closest name: {e}");
+    }
+
+    #[test]
+    fn the_drawn_sea_is_the_sum_of_its_components_travelling_along_the_heading() {
+        // One deep-water component: eta = scale a cos(w t + e - k p), k = w^2 / g.
+        let (w, a, e, scale) = (0.8, 0.5, 0.3, 2.0);
+        let sea = SeaData::Components { comps: vec![(w, a, e)], scale };
+        let k = w * w / G;
+        for (t, p) in [(0.0, 0.0), (3.7, 12.0), (10.0, -40.0)] {
+            let want = scale * a * (w * t + e - k * p).cos();
+            assert!((sea.elevation(0, t, p) - want).abs() < 1e-12, "t = {t}, p = {p}");
+        }
+        // A crest moves at the phase speed g / w.
+        let c = G / w;
+        let at = |t: f64| sea.elevation(0, t, c * t);
+        assert!((at(0.0) - at(5.0)).abs() < 1e-12);
+        // Frame by frame: c cos kp + s sin kp.
+        let per = SeaData::PerFrame { k: vec![0.1, 0.2], c: vec![1.0, 0.0], s: vec![0.0, 2.0] };
+        assert!((per.elevation(1, 99.0, 5.0) - 2.0 * (0.2f64 * 5.0).sin()).abs() < 1e-12);
+        assert!(per.json()["k"].as_array().is_some_and(|k| k.len() == 2));
+    }
+
+    #[test]
+    fn no_fold_over_is_looked_for_in_a_run_of_uneven_steps_or_of_another_plant() {
+        let starts: Vec<(&str, PlantStart)> = vec![];
+        let (plant, inp) = ShipRampShip::plant_of(&starts, None).expect("the default plant");
+        let uneven: Columns = [("time", vec![0.0, 0.1, 0.3])].into_iter().collect();
+        assert_eq!(fold_over_of(plant.clone(), &inp, &uneven), None);
+        // Even steps, but not where this plant is after them: not the run's plant.
+        let mut other: Columns = [("time", vec![0.0, 0.1, 0.2])].into_iter().collect();
+        for n in ["ramp.pitch", "ramp.roll", "ramp.yaw", "tcraft.heave"] {
+            other.insert(n, vec![0.0, 0.0, 1.0]);
+        }
+        assert_eq!(fold_over_of(plant, &inp, &other), None);
+    }
 
     #[test]
     fn values_that_hold_placeholders_are_not_substituted_again() {
