@@ -450,13 +450,14 @@ pub fn categories(
     x_label: &str,
     y_label: &str,
 ) -> Result<()> {
+    // The lines' colours, then six more.
     const PALETTE: [RGBColor; 12] = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(255, 127, 14),
-        RGBColor(148, 103, 189),
-        RGBColor(23, 190, 207),
+        COLORS[0],
+        COLORS[1],
+        COLORS[2],
+        COLORS[3],
+        COLORS[4],
+        COLORS[5],
         RGBColor(140, 86, 75),
         RGBColor(227, 119, 194),
         RGBColor(188, 189, 34),

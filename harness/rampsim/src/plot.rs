@@ -15,6 +15,9 @@ use std::path::Path;
 /// A named line: its label, x and y.
 type Line = (String, Vec<f64>, Vec<f64>);
 
+/// A line as a panel draws it: its name, its x and its y.
+type LineRef<'a> = (&'a str, &'a [f64], &'a [f64]);
+
 /// Panels at most on one figure.
 const MAX_PANELS: usize = 8;
 
@@ -107,6 +110,23 @@ fn panel_titles(a: &PlotArgs, cols: &[&str]) -> Vec<String> {
         .collect()
 }
 
+/// One panel per column of `cols`, with the lines `series` gives it, against `x_label`.
+fn draw_panels(
+    a: &PlotArgs,
+    cols: &[&str],
+    x_label: &str,
+    series: Vec<Vec<LineRef<'_>>>,
+) -> Result<()> {
+    let titles = panel_titles(a, cols);
+    let panels: Vec<Panel> = cols
+        .iter()
+        .zip(series)
+        .zip(&titles)
+        .map(|((c, lines), title)| Panel { title, y_label: c, lines })
+        .collect();
+    lines(a.output_file, x_label, &panels)
+}
+
 fn too_many(n: usize, path: &Path) -> Result<()> {
     if n > MAX_PANELS {
         bail!("{}: {n} columns to plot, more than the {MAX_PANELS} panels of one figure: choose some with --output A,B,...", path.display());
@@ -125,18 +145,9 @@ fn run_plot(names: &[String], a: &PlotArgs) -> Result<()> {
     let time = t.numbers("time").unwrap_or_default().to_vec();
     let data: Vec<Vec<f64>> =
         cols.iter().map(|c| t.numbers(c).unwrap_or_default().to_vec()).collect();
-    let titles = panel_titles(a, &cols);
-    let panels: Vec<Panel> = cols
-        .iter()
-        .zip(&data)
-        .zip(&titles)
-        .map(|((c, y), tt)| Panel {
-            title: tt,
-            y_label: c,
-            lines: vec![(*c, time.as_slice(), y.as_slice())],
-        })
-        .collect();
-    lines(a.output_file, "time [s]", &panels)
+    let series: Vec<Vec<LineRef>> =
+        cols.iter().zip(&data).map(|(c, y)| vec![(*c, time.as_slice(), y.as_slice())]).collect();
+    draw_panels(a, &cols, "time [s]", series)
 }
 
 fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
@@ -334,16 +345,9 @@ fn sweep_plot(t: &TextTable, a: &PlotArgs) -> Result<()> {
                 .collect()
         })
         .collect();
-    let titles = panel_titles(a, &cols);
-    let panels: Vec<Panel> = cols
+    let series = series
         .iter()
-        .zip(&series)
-        .zip(&titles)
-        .map(|((m, s), tt)| Panel {
-            title: tt,
-            y_label: m,
-            lines: s.iter().map(|(n, xs, ys)| (n.as_str(), xs.as_slice(), ys.as_slice())).collect(),
-        })
+        .map(|s| s.iter().map(|(n, xs, ys)| (n.as_str(), xs.as_slice(), ys.as_slice())).collect())
         .collect();
-    lines(a.output_file, &x, &panels)
+    draw_panels(a, &cols, &x, series)
 }
