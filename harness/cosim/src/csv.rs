@@ -1,7 +1,7 @@
 //! CSV in and out, with a `time` column first.
 
 use crate::error::{io, Error, Result};
-use crate::observer::ColumnKind;
+use crate::observer::{ColumnKind, Observer};
 use std::io::Write;
 use std::path::Path;
 
@@ -635,6 +635,22 @@ impl InputTable {
             return xs[i];
         }
         xs[i - 1] + (xs[i] - xs[i - 1]) * (t - t0) / (t1 - t0)
+    }
+}
+
+/// Every sample as a CSV row, the initial point first.
+impl Observer for CsvWriter {
+    fn column_kinds(&mut self, kinds: &[ColumnKind]) {
+        self.set_kinds(kinds);
+    }
+    fn sample_texts(&mut self, texts: &[String]) {
+        self.set_texts(texts);
+    }
+    fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
+        self.row(time, values)
+    }
+    fn finish(&mut self, _ok: bool) -> Result<()> {
+        self.flush()
     }
 }
 

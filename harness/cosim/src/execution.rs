@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::observer::{ColumnKind, Observer};
-use crate::plan::{Plan, VarRef};
+use crate::plan::{same_point, Plan, VarRef, EXACT_INTEGER};
 use crate::spec::{Algorithm, StartValue};
 use fmi_import::fmi::{Slave, StepResult};
 use fmi_import::md::VarType;
@@ -53,10 +53,6 @@ pub struct Simulation<'f> {
     /// Variables already warned about: (instance, value reference).
     warned: Vec<(usize, u32)>,
 }
-
-/// The largest magnitude up to which an f64 holds every integer exactly (2^53): integers
-/// are carried between FMUs and into the results as f64.
-pub const EXACT_INTEGER: u128 = 1 << 53;
 
 /// An integer read from an FMU as the f64 the run carries, refused beyond 2^53 (where an
 /// f64 would round it), over the whole range of Int64 and UInt64 (−2^63 included).
@@ -489,13 +485,6 @@ impl<'f> Simulation<'f> {
         self.terminate()?;
         Ok(None)
     }
-}
-
-/// Whether two communication points are the same: within a millionth of a step, or a few
-/// rounding errors of the times themselves (start + n·step at large times). A tolerance
-/// relative to the time alone would be a whole second wide at t = 1e9.
-pub(crate) fn same_point(a: f64, b: f64, step: f64) -> bool {
-    (a - b).abs() <= 1e-6 * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }
 
 #[cfg(test)]

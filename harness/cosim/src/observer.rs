@@ -1,9 +1,8 @@
 //! Observers of an execution, as libcosim has them: each is told the recorded columns,
 //! then every sample and the progress, and is finished when the run ends (also when it
-//! fails, so what was written stays). A CSV writer, an in-memory time series and a
-//! progress bar are the ones here.
+//! fails, so what was written stays). An in-memory time series is the one here; the CSV
+//! writer (`crate::csv`) is one too.
 
-use crate::csv::CsvWriter;
 use crate::error::{Error, Result};
 
 /// What a recorded column holds.
@@ -36,22 +35,6 @@ pub trait Observer {
     /// The run is over (normally or not); flush what is held.
     fn finish(&mut self, _ok: bool) -> Result<()> {
         Ok(())
-    }
-}
-
-/// Every sample as a CSV row, the initial point first.
-impl Observer for CsvWriter {
-    fn column_kinds(&mut self, kinds: &[ColumnKind]) {
-        self.set_kinds(kinds);
-    }
-    fn sample_texts(&mut self, texts: &[String]) {
-        self.set_texts(texts);
-    }
-    fn sample(&mut self, _step: u64, time: f64, values: &[f64]) -> Result<()> {
-        self.row(time, values)
-    }
-    fn finish(&mut self, _ok: bool) -> Result<()> {
-        self.flush()
     }
 }
 

@@ -183,9 +183,7 @@ pub(crate) fn typed_start(
         // within ±2^53, where a float holds every integer (a larger one may be
         // the float's rounding of the integer meant).
         StartValue::Real(x)
-            if ty == VarType::Integer
-                && x.fract() == 0.0
-                && x.abs() <= crate::execution::EXACT_INTEGER as f64 =>
+            if ty == VarType::Integer && x.fract() == 0.0 && x.abs() <= EXACT_INTEGER as f64 =>
         {
             StartValue::Int(*x as i128)
         }
@@ -474,7 +472,7 @@ impl<'a> Lookup<'a> {
         let Some((name, _)) = fixed else { return Ok(stop) };
         let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
         let last = start + n * step;
-        if crate::execution::same_point(last, stop, step) {
+        if same_point(last, stop, step) {
             return Ok(stop);
         }
         if n < 1.0 {
@@ -692,4 +690,15 @@ impl Plan {
             tolerances,
         })
     }
+}
+
+/// The largest magnitude up to which an f64 holds every integer exactly (2^53): integers
+/// are carried between FMUs and into the results as f64.
+pub const EXACT_INTEGER: u128 = 1 << 53;
+
+/// Whether two communication points are the same: within a millionth of a step, or a few
+/// rounding errors of the times themselves (start + n·step at large times). A tolerance
+/// relative to the time alone would be a whole second wide at t = 1e9.
+pub(crate) fn same_point(a: f64, b: f64, step: f64) -> bool {
+    (a - b).abs() <= 1e-6 * step + 4.0 * f64::EPSILON * a.abs().max(b.abs())
 }

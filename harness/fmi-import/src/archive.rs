@@ -65,7 +65,8 @@ impl TempDir {
             .prefix(&format!("{prefix}-{}-", std::process::id()))
             .tempdir()
             .map(|inner| {
-                open_folders().push(inner.path().to_path_buf());
+                // Removed by the signal handler if the process ends without dropping it.
+                crate::interrupt::folder_opened(inner.path());
                 TempDir { inner }
             })
             .map_err(io(format!(
@@ -80,26 +81,9 @@ impl TempDir {
     }
 }
 
-/// The folders of the [`TempDir`]s alive in this process, for [`remove_open_folders`].
-static OPEN: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
-
-fn open_folders() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
-    OPEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
 impl Drop for TempDir {
     fn drop(&mut self) {
-        let p = self.inner.path();
-        open_folders().retain(|q| q != p);
-    }
-}
-
-/// Removes every temporary folder this process still has open: for a process that is about
-/// to end without dropping them (a signal in a phase that cannot stop, see
-/// [`crate::interrupt::on_signal`]).
-pub fn remove_open_folders() {
-    for p in open_folders().drain(..) {
-        let _ = std::fs::remove_dir_all(p);
+        crate::interrupt::folder_closed(self.inner.path());
     }
 }
 

@@ -63,6 +63,32 @@ pub fn requested() -> bool {
     r
 }
 
+/// The temporary folders alive in this process (`archive::TempDir`), which a signal that
+/// ends the process removes.
+static OPEN: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn open_folders() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    OPEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// A temporary folder was created: [`on_signal`] removes it if the process ends first.
+pub fn folder_opened(path: &std::path::Path) {
+    open_folders().push(path.to_path_buf());
+}
+
+/// A temporary folder was removed by its owner.
+pub fn folder_closed(path: &std::path::Path) {
+    open_folders().retain(|q| q != path);
+}
+
+/// Removes every temporary folder this process still has open: for a process that is about
+/// to end without dropping them (a signal in a phase that cannot stop, see [`on_signal`]).
+pub fn remove_open_folders() {
+    for p in open_folders().drain(..) {
+        let _ = std::fs::remove_dir_all(p);
+    }
+}
+
 /// The signal handler of a binary named `program` (run on the handler's own thread, as
 /// the `ctrlc` crate does): asks for a stop, and ends the process with exit code 130 if
 /// nothing has seen the request within [`GRACE`] and no [`Polling`] phase runs, or at a
@@ -81,7 +107,7 @@ pub fn on_signal(program: &str) {
             return;
         }
     }
-    crate::archive::remove_open_folders();
+    remove_open_folders();
     eprintln!("{program}: stopped by a signal (its temporary folders removed)");
     std::process::exit(130);
 }

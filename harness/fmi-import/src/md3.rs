@@ -11,11 +11,12 @@
 
 use crate::error::{Error, Result};
 use crate::fmi3::{Type3, TypeMap};
-use crate::md::{
+// The FMI 2.0 types the rest of the crate reads (`md` re-exports them).
+use fmi_schema::fmi3::{self, Values};
+use fmi_schema::{
     BoolAttrs, CoSimulation, DefaultExperiment, IntAttrs, ModelDescription, ModelStructure,
     ModelVariables, RealAttrs, ScalarVariable, StrAttrs,
 };
-use fmi_schema::fmi3::{self, Values};
 use fmi_schema::{Causality, Element3, Variability};
 
 pub use fmi_schema::fmi3::float32_misfit;
