@@ -1,7 +1,9 @@
 """Our FMUs and systems in libcosim (DNV's Open Simulation Platform engine, through
 libcosimpy): each FMU loads and runs there, and the plant with extremum seeking, written
 from its TOML system file as an SSP archive and as an OSP system structure, gives in
-libcosim the trajectories `rampsim run` gives from the same files."""
+libcosim the trajectories `rampsim run` gives from the same files; so do the plant and the
+fin controller stepping at different rates (each instance at a step of its own), and an
+OSP VariableGroupConnection read through the simulators' OspModelDescription files."""
 import csv
 import math
 import pathlib
@@ -120,3 +122,106 @@ def test_the_exported_ssp_validates_against_the_ssp_schema(exported):
     sys_ = read_ssd(str(ssp), validate=True)
     assert [c.name for c in sys_.system.elements] == ["plant", "es"]
     assert len(sys_.system.connections) == 3
+
+
+def multi_rate_system(tmp_path, base, plant_step=None, lqr_step=None):
+    """The plant with the fin controller (Jacobi) at a base step of `base`, each instance at
+    a step of its own where given, written as TOML and exported to OSP and SSP."""
+    text = (ROOT / "harness" / "systems" / "plant-fins.toml").read_text()
+    text = text.replace('algorithm = "gauss-seidel"\n', "").replace('order = ["lqr", "plant"]\n', "")
+    text = text.replace("../../target/fmu", str(ROOT / "target" / "fmu")).replace("step = 0.1\n", f"step = {base}\n")
+    for name, step in [("plant", plant_step), ("lqr", lqr_step)]:
+        if step is not None:
+            text = text.replace(f'name = "{name}"\n', f'name = "{name}"\nstep = {step}\n')
+    d = tmp_path / f"mr-{base}-{plant_step}-{lqr_step}"
+    d.mkdir()
+    toml = d / "system.toml"
+    toml.write_text(text)
+    subprocess.run([str(RAMPSIM), "export-osp", str(toml), str(d / "osp")], check=True, capture_output=True)
+    subprocess.run([str(RAMPSIM), "export-ssp", str(toml), str(d / "system.ssp")], check=True, capture_output=True)
+    return toml, d / "osp" / "OspSystemStructure.xml", d / "system.ssp"
+
+
+MR_NAMES = [("plant", "ramp.pitch"), ("plant", "attach.dz"), ("lqr", "fin.torque"), ("lqr", "fin.requiredArea")]
+
+
+def libcosim_rows(ex, steps, names):
+    idx = {s.name.decode(): s.index for s in ex.slave_infos()}
+    refs = [(idx[i], variables(ex, idx[i])[v].reference) for i, v in names]
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    rows = []
+    for _ in range(steps):
+        assert ex.step()
+        rows.append([obs.last_real_values(s, [r])[0] for s, r in refs])
+    return rows
+
+
+@pytest.mark.parametrize(
+    "base,plant_step,lqr_step,seconds",
+    [(0.1, None, 0.5, 300.0), (0.02, 0.1, None, 60.0)],
+    ids=["controller at 5x the plant's step", "controller at a fifth of the plant's step"],
+)
+def test_a_plant_and_controller_at_different_rates_give_libcosim_s_rows(tmp_path, base, plant_step, lqr_step, seconds):
+    toml, osp, ssp = multi_rate_system(tmp_path, base, plant_step, lqr_step)
+    ours = rampsim_run(toml, tmp_path, seconds, MR_NAMES)
+    steps = int(round(seconds / base))
+    assert len(ours) == steps
+    # rampsim reads the steps back from both files it wrote.
+    assert rampsim_run(osp, tmp_path, seconds, MR_NAMES) == ours
+    assert rampsim_run(ssp, tmp_path, seconds, MR_NAMES) == ours
+    for ex in (CosimExecution.from_osp_config_file(str(osp)), CosimExecution.from_ssp_file(str(ssp))):
+        theirs = libcosim_rows(ex, steps, MR_NAMES)
+        worst = max(abs(x - y) for ra, rb in zip(ours, theirs) for x, y in zip(ra, rb))
+        assert worst < AGREEMENT, f"largest difference {worst:e}"
+    # The rates matter: the same system with every instance at the base step runs otherwise.
+    single, _, _ = multi_rate_system(tmp_path, base)
+    same_rate = rampsim_run(single, tmp_path, seconds, MR_NAMES)
+    assert max(abs(x - y) for ra, rb in zip(ours, same_rate) for x, y in zip(ra, rb)) > 1e-6
+    # The slow instance's outputs hold between the ends of its steps.
+    k = int(round((lqr_step or plant_step) / base))
+    col = 2 if lqr_step else 0
+    assert all(ours[j][col] == ours[j - 1][col] for j in range(1, steps) if (j + 1) % k != 0)
+
+
+MEASURED = ["seabase.heave", "seabase.pitch", "seabase.heaveRate", "seabase.pitchRate", "tcraft.heave", "tcraft.pitch",
+            "tcraft.heaveRate", "tcraft.pitchRate", "wave.elevation.sb", "wave.elevation.tc"]
+
+
+def osp_model_description(command_first=False):
+    """An OspModelDescription with a group "fins" holding the measured motions and the fin
+    command (nested groups, in that order, or the other way round)."""
+    measured = "".join(f'<Variable ref="{v}"/>' for v in MEASURED)
+    groups = [f'<Generic name="measured">{measured}</Generic>', '<Generic name="command"><Variable ref="fin.torque"/></Generic>']
+    if command_first:
+        groups.reverse()
+    return ('<?xml version="1.0" encoding="utf-8"?>\n'
+            '<OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">\n'
+            f'  <VariableGroups><Generic name="fins">{"".join(groups)}</Generic></VariableGroups>\n</OspModelDescription>\n')
+
+
+def test_an_osp_variable_group_connection_runs_as_its_variable_connections_in_rampsim_and_libcosim(tmp_path):
+    toml, plain, _ = multi_rate_system(tmp_path, 0.1)
+    d = plain.parent
+    grouped = d / "Grouped.xml"
+    text = plain.read_text()
+    start, end = text.index("  <Connections>"), text.index("</Connections>") + len("</Connections>")
+    grouped.write_text(text[:start] + '  <Connections>\n    <VariableGroupConnection>\n'
+                       '      <VariableGroup simulator="lqr" name="fins"/>\n      <VariableGroup simulator="plant" name="fins"/>\n'
+                       '    </VariableGroupConnection>\n  </Connections>' + text[end:])
+    # libcosim finds <modelName>_OspModelDescription.xml beside the FMU, as rampsim does.
+    for model in ["ShipRampShip", "FinLqr"]:
+        (d / f"{model}_OspModelDescription.xml").write_text(osp_model_description())
+    seconds = 120.0
+    ours = rampsim_run(grouped, tmp_path, seconds, MR_NAMES)
+    assert ours == rampsim_run(plain, tmp_path, seconds, MR_NAMES)
+    theirs = libcosim_rows(CosimExecution.from_osp_config_file(str(grouped)), int(seconds / 0.1), MR_NAMES)
+    worst = max(abs(x - y) for ra, rb in zip(ours, theirs) for x, y in zip(ra, rb))
+    assert worst < AGREEMENT, f"largest difference {worst:e}"
+    # Groups are matched in order: with the controller's nested groups the other way
+    # round, the measured motions would meet the fin command; refused with both groups named.
+    (d / "FinLqr_OspModelDescription.xml").write_text(osp_model_description(command_first=True))
+    r = subprocess.run([str(RAMPSIM), "run", str(grouped), "--stop-time", "1", "--output-file", str(tmp_path / "x.csv")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "lqr:command and plant:measured do not match: 1 and 10 variables" in r.stderr, r.stderr

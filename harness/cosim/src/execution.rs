@@ -41,10 +41,15 @@ pub struct Simulation<'f> {
     /// Recorded Real variables grouped per instance (one fmi2GetReal each):
     /// (instance, value references, positions in the row, buffer).
     sample_groups: Vec<SampleGroup>,
-    /// Recorded Integer and Boolean variables: (position in the row, variable).
-    sample_whole: Vec<(usize, VarRef)>,
+    /// Recorded Integer and Boolean variables: (position in the row, variable, the last
+    /// value read).
+    sample_whole: Vec<(usize, VarRef, f64)>,
     /// Latest value of every connection source, per link.
     link_values: Vec<f64>,
+    /// Every how many base steps each link hands its value over: the least common
+    /// multiple of its ends' own steps (libcosim's decimation), 1 where both step at the
+    /// base step.
+    link_every: Vec<u64>,
     /// The clock: start + steps · step, owned by the execution.
     time: f64,
     steps: u64,
@@ -127,7 +132,7 @@ impl<'f> Simulation<'f> {
             .iter()
             .enumerate()
             .filter(|(_, (v, _))| matches!(v.ty, VarType::Integer | VarType::Boolean))
-            .map(|(p, (v, _))| (p, *v))
+            .map(|(p, (v, _))| (p, *v, 0.0))
             .collect();
         let mut sim = Simulation {
             plan,
@@ -135,6 +140,11 @@ impl<'f> Simulation<'f> {
             sample_groups,
             sample_whole,
             link_values: vec![0.0; plan.links.len()],
+            link_every: plan
+                .links
+                .iter()
+                .map(|l| lcm(plan.every[l.from.instance], plan.every[l.to.instance]))
+                .collect(),
             time: plan.start,
             steps: 0,
             allow_nonfinite: false,
@@ -161,7 +171,22 @@ impl<'f> Simulation<'f> {
         for inst in &mut sim.instances {
             inst.exit_initialization_mode()?;
         }
+        sim.read_held()?;
         Ok(sim)
+    }
+
+    /// Reads the recorded values of the instances with a step of their own, which a
+    /// sample shows until each ends its next step (at the start, and after a restore:
+    /// what they are at that point).
+    fn read_held(&mut self) -> Result<()> {
+        let every = &self.plan.every;
+        for (_, v, last) in self.sample_whole.iter_mut().filter(|w| every[w.1.instance] > 1) {
+            *last = read_one(&mut *self.instances[v.instance], *v)?;
+        }
+        for (inst, vrs, _, buf) in self.sample_groups.iter_mut().filter(|g| every[g.0] > 1) {
+            self.instances[*inst].get_real(vrs, buf)?;
+        }
+        Ok(())
     }
 
     /// Writes the start values: all of them (`in_init` false, before initialization mode)
@@ -244,45 +269,77 @@ impl<'f> Simulation<'f> {
         Ok(ended)
     }
 
+    /// The end of instance `i`'s step that starts at base step n: start + (n + k)·step
+    /// for its own k base steps, or the stop time.
+    fn own_step_end(&self, i: usize, n: u64) -> f64 {
+        let plan = self.plan;
+        let end = plan.start + (n + plan.every[i]) as f64 * plan.step;
+        if end > plan.stop && !same_point(end, plan.stop, plan.step) {
+            plan.stop
+        } else {
+            end
+        }
+    }
+
+    /// Whether instance `i` starts a step of its own at base step `n`.
+    fn due(&self, i: usize, n: u64) -> bool {
+        n.is_multiple_of(self.plan.every[i])
+    }
+
     fn exchange_and_step(&mut self, h: f64) -> Result<Option<String>> {
         let t = self.time;
+        let n = self.steps;
         self.apply_inputs(t)?;
         let mut ended = None;
+        let mut end_of = |inst: &dyn Slave, r: StepResult| {
+            if let StepResult::Discarded { terminated, last_successful_time } = r {
+                ended.get_or_insert(format!(
+                    "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
+                    inst.name()
+                ));
+                true
+            } else {
+                false
+            }
+        };
         match self.plan.algorithm {
             Algorithm::Jacobi => {
-                // Every input from the outputs at t, then every step.
+                // Every input from the outputs at t, then every step; a link hands over
+                // at the base steps where both of its ends have just ended a step.
                 for (k, l) in self.plan.links.iter().enumerate() {
-                    let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
-                    if !x.is_finite() {
-                        self.non_finite(l.from, &l.from_name, x)?;
+                    if n.is_multiple_of(self.link_every[k]) {
+                        let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
+                        if !x.is_finite() {
+                            self.non_finite(l.from, &l.from_name, x)?;
+                        }
+                        self.link_values[k] = l.factor * x + l.offset;
                     }
-                    self.link_values[k] = l.factor * x + l.offset;
                 }
                 for (k, l) in self.plan.links.iter().enumerate() {
-                    write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
-                }
-                for inst in &mut self.instances {
-                    if let StepResult::Discarded { terminated, last_successful_time } =
-                        inst.do_step(t, h)?
-                    {
-                        ended.get_or_insert(format!(
-                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
-                            inst.name()
-                        ));
+                    if n.is_multiple_of(self.link_every[k]) {
+                        write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
                     }
+                }
+                for i in 0..self.instances.len() {
+                    if !self.due(i, n) {
+                        continue;
+                    }
+                    let hi = if self.plan.every[i] == 1 { h } else { self.own_step_end(i, n) - t };
+                    let r = self.instances[i].do_step(t, hi)?;
+                    end_of(&*self.instances[i], r);
                 }
             }
             Algorithm::GaussSeidel => {
+                // In order, each instance that starts a step takes its inputs from the
+                // outputs as they are just before it.
                 for &i in &self.plan.order {
+                    if !self.due(i, n) {
+                        continue;
+                    }
                     self.exchange_into(i)?;
-                    let inst = &mut *self.instances[i];
-                    if let StepResult::Discarded { terminated, last_successful_time } =
-                        inst.do_step(t, h)?
-                    {
-                        ended.get_or_insert(format!(
-                            "instance \"{}\" ended the run at t = {last_successful_time} (terminated: {terminated})",
-                            inst.name()
-                        ));
+                    let hi = if self.plan.every[i] == 1 { h } else { self.own_step_end(i, n) - t };
+                    let r = self.instances[i].do_step(t, hi)?;
+                    if end_of(&*self.instances[i], r) {
                         break;
                     }
                 }
@@ -305,12 +362,23 @@ impl<'f> Simulation<'f> {
                 }
             }));
         }
-        for &(pos, v) in &self.sample_whole {
-            out[pos] = read_one(&mut *self.instances[v.instance], v)?;
+        // An instance in the middle of a step of its own is not read: its outputs are
+        // already those at the end of that step.
+        // An instance with a step of its own is read at the ends of its steps and shows
+        // those values in between, as libcosim's observers do.
+        let (every, steps) = (&self.plan.every, self.steps);
+        let read = |i: usize| steps.is_multiple_of(every[i]);
+        for (pos, v, last) in &mut self.sample_whole {
+            if read(v.instance) {
+                *last = read_one(&mut *self.instances[v.instance], *v)?;
+            }
+            out[*pos] = *last;
         }
         let mut bad = None;
         for (inst, vrs, positions, buf) in &mut self.sample_groups {
-            self.instances[*inst].get_real(vrs, buf)?;
+            if read(*inst) {
+                self.instances[*inst].get_real(vrs, buf)?;
+            }
             for (p, x) in positions.iter().zip(buf.iter()) {
                 out[*p] = *x;
                 if !x.is_finite() && bad.is_none() {
@@ -387,7 +455,7 @@ impl<'f> Simulation<'f> {
         }
         self.time = saved.0;
         self.steps = saved.1;
-        Ok(())
+        self.read_held()
     }
 
     /// Terminates every instance (`fmi2Terminate`), stopping at the first error.
@@ -487,6 +555,15 @@ impl<'f> Simulation<'f> {
     }
 }
 
+/// The least common multiple of two step counts.
+fn lcm(a: u64, b: u64) -> u64 {
+    let (mut x, mut y) = (a, b);
+    while y != 0 {
+        (x, y) = (y, x % y);
+    }
+    a / x.max(1) * b
+}
+
 #[cfg(test)]
 mod integer_tests {
     use super::*;
@@ -530,7 +607,8 @@ mod tests {
 
     /// a.clock → b.u, scaled by 2 and offset by 1; b.y recorded; steps of 0.25 s to 1 s.
     fn chain(algorithm: Algorithm, b_start: Vec<(String, StartValue)>) -> SystemSpec {
-        let inst = |name: &str, start| InstanceSpec { name: name.into(), fmu: 0, start };
+        let inst =
+            |name: &str, start| InstanceSpec { name: name.into(), fmu: 0, start, step: None };
         let mut link = Connection::between("a.clock", "b.u").expect("names");
         (link.factor, link.offset) = (2.0, 1.0);
         SystemSpec {
@@ -616,6 +694,29 @@ mod tests {
         // The step to 0.5 s is the one in which b ends the run.
         let why = sim.step().expect("0.5 s").expect("b ends the run");
         assert!(why.contains("instance \"b\" ended the run at t = 0.5"), "{why}");
+    }
+
+    #[test]
+    fn an_instance_with_twice_the_step_steps_every_other_point_and_shows_its_step_s_end() {
+        let fmu = trivial();
+        let fmus = [&fmu];
+        let mut spec = chain(Algorithm::Jacobi, vec![]);
+        spec.instances[1].step = Some(0.5);
+        spec.record = vec!["b.y".into(), "b.clock".into()];
+        let plan = Plan::new(&fmus, &spec).expect("plan");
+        assert_eq!(plan.every, [1, 2]);
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        // b steps 0 → 0.5 and 0.5 → 1 in one call each; the link hands over at 0 and 0.5
+        // (where both ends have ended a step): b.u = 2·a.clock + 1 = 1, then 2. Between
+        // its steps, b shows what it showed at the end of the last one.
+        assert_eq!(rows(&mut sim), [[1.0, 0.0], [1.0, 0.5], [1.0, 0.5], [2.0, 1.0]]);
+        for (h, says) in
+            [(0.3, "not a whole multiple of the base step 0.25"), (0.0, "not a positive")]
+        {
+            spec.instances[1].step = Some(h);
+            let e = Plan::new(&fmus, &spec).unwrap_err().to_string();
+            assert!(e.contains("instance \"b\": step") && e.contains(says), "{e}");
+        }
     }
 
     #[test]

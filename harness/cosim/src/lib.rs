@@ -14,6 +14,7 @@ pub mod error;
 pub mod execution;
 pub mod observer;
 pub mod osp;
+pub mod osp_groups;
 pub mod plan;
 pub mod spec;
 pub mod ssp;

@@ -70,18 +70,9 @@ pub fn read(path: &Path) -> Result<Loaded> {
             return Err(bad(path, format!("line {}: simulator \"{name}\": source \"{src}\" (only file paths are supported)", line(s))));
         }
         let source = base.join(rel);
-        if let Some(h) = s.attribute("stepSize") {
-            let h = parse_num(path, s, h, "stepSize")?;
-            // rampsim steps every simulator at the base step.
-            if step.is_some_and(|b| (h - b).abs() > 1e-12 * b.abs()) {
-                return Err(unsupported(
-                    path,
-                    s,
-                    &format!("simulator \"{name}\" with its own step size {h} (rampsim steps every simulator at the base step)"),
-                ));
-            }
-            step = step.or(Some(h));
-        }
+        // A step of its own, a whole multiple of the base step (checked by the plan).
+        let own_step =
+            s.attribute("stepSize").map(|h| parse_num(path, s, h, "stepSize")).transpose()?;
         if let Some(first) = sim_lines.insert(name.clone(), line(s)) {
             return Err(bad(
                 path,
@@ -128,7 +119,11 @@ pub fn read(path: &Path) -> Result<Loaded> {
                 start.push((var, sv));
             }
         }
-        instances.push(InstanceSpec { name, fmu, start });
+        instances.push(InstanceSpec { name, fmu, start, step: own_step });
+    }
+    // Without a BaseStepSize, the shortest of the simulators' own steps is the base.
+    if step.is_none() {
+        step = instances.iter().filter_map(|i: &InstanceSpec| i.step).min_by(f64::total_cmp);
     }
     let mut functions: HashMap<String, (f64, f64)> = HashMap::new();
     let mut fn_lines: HashMap<String, u32> = HashMap::new();
@@ -150,6 +145,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
         }
     }
     let mut connections = Vec::new();
+    let mut groups = Vec::new();
     // Signal ends of each linear transformation: (its input's source, its output's target).
     let mut ins: HashMap<String, (String, String)> = HashMap::new();
     let mut outs: HashMap<String, Vec<(String, String)>> = HashMap::new();
@@ -212,8 +208,30 @@ pub fn read(path: &Path) -> Result<Loaded> {
                         }
                     }
                 }
-                "VariableGroupConnection" | "SignalGroupConnection" => {
-                    return Err(unsupported(path, c, "variable groups"))
+                "VariableGroupConnection" => {
+                    let gs: Vec<_> =
+                        elements(c).filter(|v| v.tag_name().name() == "VariableGroup").collect();
+                    if gs.len() != 2 {
+                        return Err(bad(
+                            path,
+                            format!(
+                                "line {}: a VariableGroupConnection joins two variable groups",
+                                line(c)
+                            ),
+                        ));
+                    }
+                    groups.push(crate::osp_groups::GroupConnection {
+                        a: var(gs[0])?,
+                        b: var(gs[1])?,
+                        at: crate::osp_groups::at(path, c),
+                    });
+                }
+                "SignalGroupConnection" => {
+                    return Err(unsupported(
+                        path,
+                        c,
+                        "signal groups (they join VectorSum functions, which rampsim does not run)",
+                    ))
                 }
                 _ => return Err(unsupported(path, c, "unknown connection")),
             }
@@ -268,6 +286,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
         connectors: vec![],
         warnings: vec![],
         ignore_unknown_starts: false,
+        group_connections: groups,
     })
 }
 
@@ -304,7 +323,7 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
             "    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n",
             esc(&inst.name),
             esc(&file),
-            num(e.step)
+            num(inst.step.unwrap_or(e.step))
         ));
         if !inst.start.is_empty() {
             o.push_str("      <InitialValues>\n");
@@ -420,5 +439,25 @@ mod tests {
         let (_d, p) = write("<SystemStructure/>");
         let e = read(&p).err().expect("refused").to_string();
         assert!(e.contains("not OspSystemStructure"), "{e}");
+    }
+
+    #[test]
+    fn a_simulator_s_own_step_is_read_and_the_shortest_is_the_base_without_one() {
+        let body = |base: &str| {
+            format!(
+                "<OspSystemStructure xmlns=\"http://opensimulationplatform.com/MSMI/OSPSystemStructure\" version=\"0.1\">\n\
+                 {base}<Simulators>\n\
+                 <Simulator name=\"plant\" source=\"Plant.fmu\" stepSize=\"0.02\"/>\n\
+                 <Simulator name=\"ctrl\" source=\"Ctrl.fmu\" stepSize=\"0.1\"/>\n\
+                 <Simulator name=\"log\" source=\"Log.fmu\"/>\n\
+                 </Simulators>\n</OspSystemStructure>\n"
+            )
+        };
+        let (_d, p) = write(&body("<BaseStepSize>0.01</BaseStepSize>\n"));
+        let l = read(&p).expect("read");
+        let steps: Vec<Option<f64>> = l.spec.instances.iter().map(|i| i.step).collect();
+        assert_eq!((l.step, steps), (Some(0.01), vec![Some(0.02), Some(0.1), None]));
+        let (_d, p) = write(&body(""));
+        assert_eq!(read(&p).expect("read").step, Some(0.02));
     }
 }

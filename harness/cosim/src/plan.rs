@@ -61,8 +61,11 @@ pub struct Plan {
     pub start: f64,
     /// The run's stop time \[s\].
     pub stop: f64,
-    /// The communication step size \[s\].
+    /// The base communication step size \[s\].
     pub step: f64,
+    /// How many base steps each instance's own step spans (1: it steps at every base
+    /// step), by instance.
+    pub every: Vec<u64>,
     /// How outputs reach inputs within a step: all before stepping (Jacobi) or instance by instance (Gauss–Seidel).
     pub algorithm: Algorithm,
     /// Input-file columns: the input, its column, and whether it is held piecewise
@@ -462,14 +465,24 @@ impl<'a> Lookup<'a> {
         &self,
         start: f64,
         stop: f64,
-        step: f64,
+        base: f64,
+        every: &[u64],
         warnings: &mut Vec<String>,
     ) -> Result<f64> {
-        let fixed = self.names.iter().zip(&self.fmu_of).find(|(_, &f)| {
-            let cs = self.fmus[f].md.co_simulation.as_ref();
-            cs.is_some_and(|c| !c.can_handle_variable_communication_step_size)
-        });
-        let Some((name, _)) = fixed else { return Ok(stop) };
+        // Of the instances with a fixed step, the one whose last full step ends first.
+        let fixed = (0..self.names.len())
+            .filter(|&i| {
+                let cs = self.fmus[self.fmu_of[i]].md.co_simulation.as_ref();
+                cs.is_some_and(|c| !c.can_handle_variable_communication_step_size)
+            })
+            .map(|i| {
+                let step = base * every[i] as f64;
+                let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
+                (start + n * step, i, step)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let Some((_, i, step)) = fixed else { return Ok(stop) };
+        let name = &self.names[i];
         let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
         let last = start + n * step;
         if same_point(last, stop, step) {
@@ -666,7 +679,8 @@ impl Plan {
         let order = lookup.step_order(e.algorithm, &e.order)?;
         let (inputs, input_table) = lookup.input_columns(spec.input_table.clone(), &links)?;
         let mut warnings = connected_starts(&lookup, &starts, &links);
-        let stop = lookup.last_full_step(e.start, e.stop, e.step, &mut warnings)?;
+        let every = own_steps(&spec.instances, e.step)?;
+        let stop = lookup.last_full_step(e.start, e.stop, e.step, &every, &mut warnings)?;
         let tolerances = lookup
             .fmu_of
             .iter()
@@ -683,6 +697,7 @@ impl Plan {
             start: e.start,
             stop,
             step: e.step,
+            every,
             algorithm: e.algorithm,
             inputs,
             input_table,
@@ -690,6 +705,32 @@ impl Plan {
             tolerances,
         })
     }
+}
+
+/// How many base steps of `base` each instance's own step spans: 1 where it has none,
+/// else its step over the base, which must be a whole number (to a millionth).
+fn own_steps(instances: &[crate::spec::InstanceSpec], base: f64) -> Result<Vec<u64>> {
+    instances
+        .iter()
+        .map(|inst| {
+            let Some(h) = inst.step else { return Ok(1) };
+            let k = h / base;
+            if !(h.is_finite() && h > 0.0) {
+                return Err(Error::System(format!(
+                    "instance \"{}\": step {h} is not a positive number of seconds",
+                    inst.name
+                )));
+            }
+            let whole = k.round();
+            if whole < 1.0 || (k - whole).abs() > 1e-6 * k.max(1.0) || whole > 1e12 {
+                return Err(Error::System(format!(
+                    "instance \"{}\": step {h} is not a whole multiple of the base step {base} (an instance steps every k-th base step, k = 1, 2, ...)",
+                    inst.name
+                )));
+            }
+            Ok(whole as u64)
+        })
+        .collect()
 }
 
 /// The largest magnitude up to which an f64 holds every integer exactly (2^53): integers

@@ -125,6 +125,11 @@ pub struct InstanceSpec {
     /// them; the run sets them in this order after fmi2SetupExperiment and, those FMI 2.0
     /// allows there (inputs, `initial = "exact"`), again in initialization mode (`execution`).
     pub start: Vec<(String, StartValue)>,
+    /// The instance's own communication step \[s\], a whole multiple of the experiment's
+    /// base step (None: the base step). A slower instance steps every k-th base step, over
+    /// k base steps; a connection hands its value over at the steps where both of its
+    /// ends have just ended a step of their own (libcosim's fixed-step decimation).
+    pub step: Option<f64>,
 }
 
 /// The experiment: time span, communication step and data exchange.

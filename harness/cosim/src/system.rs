@@ -58,6 +58,10 @@ pub struct InstanceEntry {
     /// Start values by variable name, in the file's order (the order they are set in).
     #[serde(default, deserialize_with = "in_file_order")]
     pub start: Vec<(String, StartValue)>,
+    /// The instance's own communication step \[s\], a whole multiple of the experiment's
+    /// (default: the experiment's).
+    #[serde(default)]
+    pub step: Option<f64>,
 }
 
 /// A TOML table's entries in the order the file writes them (toml keeps the document's
@@ -187,6 +191,7 @@ impl SystemFile {
                     name: inst.name.clone(),
                     fmu: i,
                     start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                    step: inst.step,
                 })
                 .collect(),
             connections: self.connections()?,
@@ -266,7 +271,7 @@ pub fn load_system(path: &Path, over: &Overrides) -> Result<crate::ssp::Loaded> 
             let (step, stop) = (Some(spec.experiment.step), Some(spec.experiment.stop));
             let fmus = sys.instances.iter().map(|i| i.fmu.clone()).collect();
             let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-            crate::ssp::Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![], warnings: vec![], ignore_unknown_starts: false }
+            crate::ssp::Loaded { fmus, spec, step, stop, dir: None, base, connectors: vec![], warnings: vec![], ignore_unknown_starts: false, group_connections: vec![] }
         }
         _ => {
             return Err(Error::System(format!(
@@ -348,7 +353,9 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
             )));
         }
         let c = v.causality().as_str();
-        if !d.kind.is_empty() && d.kind != c {
+        // SSP's "inout" fits an input or an output: which way it carries the connection says.
+        let inout = d.kind == "inout" && matches!(c, "input" | "output");
+        if !d.kind.is_empty() && d.kind != c && !inout {
             return Err(Error::System(format!(
                 "{}: connector \"{}\" of component \"{}\" is declared of kind \"{}\" but the variable is {c}",
                 d.at, d.name, d.instance, d.kind
@@ -390,6 +397,33 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
                 }
             }
         }
+    }
+    // OSP variable groups, from the OspModelDescription of each end's model.
+    for gc in std::mem::take(&mut loaded.group_connections) {
+        let mut ends = Vec::new();
+        for (sim, group) in [&gc.a, &gc.b] {
+            let inst = loaded
+                .spec
+                .instances
+                .iter()
+                .find(|d| d.name == *sim)
+                .ok_or_else(|| Error::System(format!("{}: no simulator \"{sim}\"", gc.at)))?;
+            let file = crate::osp_groups::description_path(
+                &fmus[inst.fmu].md.model_name,
+                &loaded.fmus[inst.fmu],
+                &loaded.base,
+            );
+            let groups = crate::osp_groups::read_groups(&file).map_err(|e| {
+                Error::System(format!(
+                    "{}: the variable group {sim}:{group} needs {}: {e}",
+                    gc.at,
+                    file.display()
+                ))
+            })?;
+            let found = crate::osp_groups::find(&groups, group, &file, &gc.at)?.clone();
+            ends.push(found);
+        }
+        crate::osp_groups::expand(&gc, &ends[0], &ends[1], &mut loaded.spec.connections)?;
     }
     let causality = |inst: &str, var: &str| {
         let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;

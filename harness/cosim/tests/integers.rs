@@ -43,6 +43,7 @@ fn spec(starts: &[(&str, &str)]) -> SystemSpec {
                 .iter()
                 .map(|(k, v)| (k.to_string(), StartValue::Text(v.to_string())))
                 .collect(),
+            step: None,
         }],
         connections: vec![],
         record: vec!["i64_out".into(), "u64_out".into()],

@@ -61,6 +61,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
             name: fmu.md.model_identifier()?.to_string(),
             fmu: 0,
             start: starts,
+            step: None,
         }],
         connections: vec![],
         record: a.opts.output.clone(),

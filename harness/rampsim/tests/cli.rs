@@ -367,11 +367,13 @@ fn saved_system_states_continue_bit_identically() {
             name: "plant".into(),
             fmu: 0,
             start: vec![("wave.model".into(), StartValue::Int(2))],
+            step: None,
         },
         InstanceSpec {
             name: "es".into(),
             fmu: 1,
             start: vec![("start.delay".into(), StartValue::Real(5.0))],
+            step: None,
         },
     ];
     let connections = vec![

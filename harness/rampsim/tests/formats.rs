@@ -228,7 +228,7 @@ fn an_ssp_archive_cannot_point_outside_itself() {
 }
 
 #[test]
-fn osp_structures_take_functions_either_order_and_refuse_groups() {
+fn osp_structures_take_functions_either_order_and_name_what_groups_need() {
     let d = tmp("osp");
     std::fs::copy(trivial(), d.join("Trivial.fmu")).unwrap();
     let write = |name: &str, connections: &str, functions: &str| {
@@ -288,13 +288,28 @@ fn osp_structures_take_functions_either_order_and_refuse_groups() {
         .replace(r#"<Simulator name="b""#, r#"<Simulator name="a""#);
     std::fs::write(d.join("sim2.xml"), text).unwrap();
     refused(&d.join("sim2.xml"), &["simulator \"a\" is declared twice"]);
+    // A variable group needs its simulator's OspModelDescription, found as libcosim finds
+    // it; signal groups feed VectorSum functions, which are not run.
+    let groups = write(
+        "groups.xml",
+        r#"<VariableGroupConnection><VariableGroup simulator="a" name="g"/><VariableGroup simulator="b" name="g"/></VariableGroupConnection>"#,
+        "",
+    );
+    let o = rampsim(&["run", groups.to_str().unwrap(), "--stop-time", "1", "--quiet"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("groups.xml, line 8: the variable group a:g needs")
+            && err.contains("Trivial_OspModelDescription.xml"),
+        "{err}"
+    );
     refused(
         &write(
-            "groups.xml",
-            r#"<VariableGroupConnection><VariableGroup simulator="a" name="g"/><VariableGroup simulator="b" name="g"/></VariableGroupConnection>"#,
+            "signals.xml",
+            r#"<SignalGroupConnection><SignalGroup function="f" name="in"/><VariableGroup simulator="b" name="g"/></SignalGroupConnection>"#,
             "",
         ),
-        &["variable groups"],
+        &["signal groups", "VectorSum"],
     );
     refused(&write("nostop.xml", "", ""), &["no stop time"]);
 }
@@ -576,9 +591,11 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
         ),
         &["connector \"v\" of component \"b\" names no variable of Trivial"],
     );
-    // Declared right, it runs.
+    // Declared right, it runs; so does SSP's "inout", which fits an input or an output.
     let ok = ssd(&d, "ok.ssd", &b(&conn("u", "input", "Real")), link);
-    run(&ok, &d, &["--step-size", "0.5"]);
+    let rows = run(&ok, &d, &["--step-size", "0.5"]);
+    let inout = ssd(&d, "inout.ssd", &b(&conn("u", "inout", "Real")), link);
+    assert_eq!(run(&inout, &d, &["--step-size", "0.5"]), rows);
     // A parameter given twice to one component: the later value counts (SSP), with a
     // warning; a variable recorded twice is refused.
     std::fs::write(

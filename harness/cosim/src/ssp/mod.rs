@@ -76,6 +76,9 @@ pub struct Loaded {
     /// when the FMUs are loaded (SSP ignores parameter-set names that match nothing)
     /// rather than refused.
     pub ignore_unknown_starts: bool,
+    /// An OSP file's variable-group connections, made connections when the FMUs (whose
+    /// model names find their OspModelDescription files) are loaded.
+    pub group_connections: Vec<crate::osp_groups::GroupConnection>,
 }
 
 /// A component's connector as an SSP file declares it.

@@ -121,7 +121,16 @@ pub(super) fn bindings(
                 return Err(unsupported(path, b, &format!("parameter bindings of type {t}")));
             }
         }
-        let mut values = match b.attribute("source") {
+        // A source relative to the component's own (inside its FMU) is not read.
+        if b.attribute("sourceBase") == Some("component") {
+            return Err(unsupported(
+                path,
+                b,
+                "a parameter binding with sourceBase=\"component\" (a parameter set inside the FMU); give its source relative to the system file",
+            ));
+        }
+        // An empty source is an elided one: the values are inline.
+        let mut values = match b.attribute("source").filter(|s| !s.trim().is_empty()) {
             Some(src) => {
                 let ssv = resolve(path, base, jail, src, &format!("{who}: parameter set"))?;
                 let t = read_file(&ssv, "parameter set (.ssv)")?;

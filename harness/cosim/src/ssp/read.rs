@@ -224,9 +224,21 @@ fn read_system(
                 }
                 start.push((n, v));
             }
+            // libcosim's step of its own: <osp:StepSizeHint value="..."/> in the
+            // component's com.opensimulationplatform annotation.
+            let mut step = None;
+            for hint in elements(el)
+                .filter(|c| is(*c, NS_SSD, "Annotations"))
+                .flat_map(elements)
+                .filter(|a| a.attribute("type") == Some("com.opensimulationplatform"))
+                .flat_map(|a| a.descendants())
+                .filter(|d| d.is_element() && d.tag_name().name() == "StepSizeHint")
+            {
+                step = Some(number(path, hint, "value")?);
+            }
             components.push(name.clone());
             flat.instance_at.insert(instance.clone(), flat.instances.len());
-            flat.instances.push(InstanceSpec { name: instance, fmu, start });
+            flat.instances.push(InstanceSpec { name: instance, fmu, start, step });
         }
     }
     // The system's own parameter bindings: a name is one of its connectors (whose value
@@ -633,5 +645,6 @@ fn read_ssd_inside(path: &Path, jail: Option<&Path>) -> Result<Loaded> {
         connectors,
         warnings,
         ignore_unknown_starts: true,
+        group_connections: vec![],
     })
 }

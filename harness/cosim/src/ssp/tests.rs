@@ -297,3 +297,23 @@ fn a_system_connector_bound_twice_takes_the_later_value_and_an_undeclared_one_is
         "{e}"
     );
 }
+
+#[test]
+fn an_empty_binding_source_is_inline_and_a_source_inside_the_component_is_refused() {
+    let d = folder("binding-source");
+    let binding = |attrs: &str| {
+        format!(
+            r#"      <ssd:Component name="a" source="a.fmu"><ssd:ParameterBindings><ssd:ParameterBinding{attrs}><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+          <ssv:Parameter name="k"><ssv:Real value="3"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>"#
+        )
+    };
+    let l = read_ssd(&system_file(&d, "", &binding(r#" source="""#), "")).expect("read");
+    assert_eq!(real_start(&l, "a", "k"), [3.0]);
+    let e =
+        read_ssd(&system_file(&d, "", &binding(r#" source="p.ssv" sourceBase="component""#), ""))
+            .err()
+            .expect("refused")
+            .to_string();
+    assert!(e.contains("sourceBase=\"component\"") && e.contains("line "), "{e}");
+}

@@ -119,6 +119,14 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
                 </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n",
             );
         }
+        // A step of its own, as libcosim reads it.
+        if let Some(h) = inst.step {
+            o.push_str(&format!(
+                "        <ssd:Annotations>\n          <ssc:Annotation type=\"com.opensimulationplatform\">\n            \
+                 <osp:StepSizeHint value=\"{}\"/>\n          </ssc:Annotation>\n        </ssd:Annotations>\n",
+                num(h)
+            ));
+        }
         o.push_str("      </ssd:Component>\n");
     }
     o.push_str("    </ssd:Elements>\n");
