@@ -4,8 +4,12 @@
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.1"/>
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
-    <Float64 name="u" valueReference="1" causality="input" variability="continuous" start="0"/>
-    <Float64 name="y" valueReference="2" causality="output" variability="continuous"/>
+    <Float64 name="u" valueReference="1" causality="input" variability="continuous" start="0">
+      <Alias name="gain.u"/>
+    </Float64>
+    <Float64 name="y" valueReference="2" causality="output" variability="continuous">
+      <Alias name="gain.y" description="y under its block's name"/>
+    </Float64>
     <Float64 name="k" valueReference="3" causality="parameter" variability="fixed" start="2"/>
     <Float64 name="x" valueReference="4" causality="output" variability="continuous"/>
     <Float32 name="f32_in" valueReference="5" causality="input" variability="continuous" start="0"/>
@@ -24,6 +28,7 @@
     <Boolean name="b_out" valueReference="18" causality="output" variability="discrete"/>
     <String name="label" valueReference="19" causality="parameter" variability="fixed">
       <Start value="fmi3"/>
+      <Alias name="tag"/>
     </String>
     <String name="label_out" valueReference="20" causality="output" variability="discrete"/>
     <Int32 name="counter" valueReference="21" causality="output" variability="discrete"/>

@@ -278,3 +278,41 @@ def test_both_archives_hold_the_same_binary():
         three = zipfile.ZipFile(THREE / f"{fmu_id}.fmu").read(f"binaries/x86_64-linux/{fmu_id}.so")
         assert two == three
 
+
+
+def test_fmi3_aliases_are_named_set_and_recorded_as_fmpy_does(tmp_path):
+    # The C test FMU declares <Alias> elements: gain.u of the input u, gain.y of the output
+    # y = k u, tag of the String parameter label.
+    fmu = ROOT / "target" / "test-fmu" / "Fmi3Types.fmu"
+    theirs = simulate_fmu(str(fmu), output=["y", "gain.y", "x"], start_values={"gain.u": 1.5}, stop_time=0.3, output_interval=0.1)
+    out = tmp_path / "alias.csv"
+    subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--start-value", "gain.u=1.5", "--output", "y,gain.y,x,tag",
+                    "--stop-time", "0.3", "--output-file", str(out), "--quiet"], check=True)
+    ours = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert len(ours) == len(theirs) == 4
+    # The alias is the variable: the same values under both names, set through its alias.
+    assert list(ours["gainy"]) == list(ours["y"]) == list(theirs["gain.y"]) == [3.0] * 4
+    assert np.allclose(ours["x"], theirs["x"], rtol=0, atol=1e-12)
+    assert {str(t).strip('"') for t in ours["tag"]} == {"fmi3"}
+
+
+def test_fmi2_aliases_by_value_reference_are_named_set_and_recorded_as_fmpy_does(tmp_path):
+    # FMI 2.0 writes an alias as a second ScalarVariable of the same value reference:
+    # the Trivial test FMU (y = u) with gain.u and gain.y added that way.
+    src = ROOT / "target" / "test-fmu" / "Trivial.fmu"
+    fmu = tmp_path / "Aliased.fmu"
+    aliases = ('<ScalarVariable name="gain.u" valueReference="0" causality="input" variability="continuous"><Real start="0.0"/></ScalarVariable>\n'
+               '<ScalarVariable name="gain.y" valueReference="3" causality="output" variability="continuous" initial="calculated"><Real/></ScalarVariable>\n'
+               "</ModelVariables>")
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(fmu, "w") as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = data.decode().replace("</ModelVariables>", aliases, 1).encode()
+            zout.writestr(item, data)
+    theirs = simulate_fmu(str(fmu), output=["y", "gain.y"], start_values={"gain.u": 2.5}, stop_time=0.3, output_interval=0.1)
+    out = tmp_path / "alias2.csv"
+    subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--start-value", "gain.u=2.5", "--output", "y,gain.y",
+                    "--stop-time", "0.3", "--output-file", str(out), "--quiet"], check=True)
+    ours = np.genfromtxt(out, delimiter=",", names=True)
+    assert list(ours["gainy"]) == list(ours["y"]) == list(theirs["gain.y"]) == list(theirs["y"]) == [2.5] * len(theirs)

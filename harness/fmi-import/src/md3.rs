@@ -131,11 +131,25 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
     };
     let mut types = TypeMap::new();
     let mut variables = Vec::new();
-    for v in md.model_variables {
+    for mut v in md.model_variables {
         if let Some(t) = Type3::parse(v.element.as_str()) {
             types.insert(v.value_reference, (t, v.name.clone()));
         }
-        variables.push(scalar(v));
+        let aliases = std::mem::take(&mut v.aliases);
+        let sv = scalar(v);
+        variables.push(sv.clone());
+        // An alias is the same variable under another name (as FMI 2.0 writes aliases: a
+        // second ScalarVariable of the same value reference), with its own description and
+        // display unit (else the variable's).
+        for a in aliases {
+            let mut alias = sv.clone();
+            alias.name = a.name;
+            alias.description = a.description;
+            if let (Some(r), Some(d)) = (alias.real.as_mut(), a.display_unit) {
+                r.display_unit = Some(d);
+            }
+            variables.push(alias);
+        }
     }
     let default_experiment: Option<DefaultExperiment> = md.default_experiment;
     let md = ModelDescription {
@@ -253,9 +267,9 @@ mod tests {
     #[test]
     fn a_value_reference_of_two_variables_and_a_second_independent_variable_are_refused() {
         let to =
-            r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous"/>"#;
+            r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous">"#;
         let xml = edited(
-            r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous"/>"#,
+            r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous">"#,
             to,
         );
         let (msg, line) = refused(&xml);
@@ -284,7 +298,7 @@ mod tests {
     fn bounds_and_start_values_outside_their_type_or_each_other_are_refused() {
         let i8_in = r#"<Int8 name="i8_in" valueReference="7" causality="input" variability="discrete" start="0"/>"#;
         let f32_in = r#"<Float32 name="f32_in" valueReference="5" causality="input" variability="continuous" start="0"/>"#;
-        let u = r#"<Float64 name="u" valueReference="1" causality="input" variability="continuous" start="0"/>"#;
+        let u = r#"<Float64 name="u" valueReference="1" causality="input" variability="continuous" start="0">"#;
         let cases = [
             // Regression: start="300" for an Int8 was read (and kept out of the range check).
             (
@@ -338,5 +352,25 @@ mod tests {
             refused(&xml).0,
             "<Int16 name=\"u16_in\">: start = 10 is outside its min and max (0 to 9)"
         );
+    }
+
+    #[test]
+    fn an_alias_is_the_variable_under_another_name_and_a_name_is_used_once() {
+        let (md, types) = read(TYPES).expect("read");
+        let (y, alias) = (md.variable("y").expect("y"), md.variable("gain.y").expect("alias"));
+        assert_eq!((alias.value_reference, alias.causality()), (y.value_reference, y.causality()));
+        assert_eq!(alias.description.as_deref(), Some("y under its block's name"));
+        assert_eq!(md.variable("tag").expect("a String's alias").value_reference, 19);
+        // The type map keeps the variable's own name for the value reference.
+        assert_eq!(types[&2].1, "y");
+        let (msg, line) = refused(&edited(r#"<Alias name="gain.u"/>"#, r#"<Alias name="time"/>"#));
+        assert!(msg.contains("alias \"time\" is a name declared already (line 6)"), "{msg}");
+        assert_eq!(line, Some(line_of(TYPES, r#"<Alias name="gain.u"/>"#)));
+        // An alias named as a later variable: that variable is the second declaration.
+        let (msg, _) = refused(&edited(r#"<Alias name="gain.u"/>"#, r#"<Alias name="k"/>"#));
+        assert!(msg.contains("variable \"k\" is declared twice"), "{msg}");
+        let (msg, _) =
+            refused(&edited(r#"<Alias name="tag"/>"#, r#"<Alias name="tag" displayUnit="m"/>"#));
+        assert!(msg.contains("only a Float variable's alias may have"), "{msg}");
     }
 }

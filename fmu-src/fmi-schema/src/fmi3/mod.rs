@@ -9,8 +9,9 @@
 //! Float32 or Float64 without a start), a min above a max, a min, max or start outside the
 //! range of its type (a Float32 value the type would make infinite or zero included), a
 //! start outside its min and max.
-//! Aliases, annotations and the model structure's derivatives, clocked states and event
-//! indicators are skipped; an array's `<Dimension>` elements are counted.
+//! Annotations and the model structure's derivatives, clocked states and event indicators
+//! are skipped; an array's `<Dimension>` elements are counted; aliases are read (a name
+//! used by a variable and an alias, or by two aliases, is refused too).
 //!
 //! ```
 //! use fmi_schema::fmi3::{ModelDescription, Values, Variable};
@@ -142,6 +143,20 @@ pub struct Variable {
     pub dimensions: usize,
     /// The values the element's type carries.
     pub values: Values,
+    /// The `<Alias>` elements: other names of the same variable, in order.
+    pub aliases: Vec<Alias>,
+}
+
+/// `<Alias>`: another name of a variable (FMI 3.0 §2.4.7.5), with its own description and,
+/// for a Float, its own display unit.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Alias {
+    /// `name`, unique among the model's variables and aliases.
+    pub name: String,
+    /// `description`.
+    pub description: Option<String>,
+    /// `displayUnit` (Float32 and Float64 only).
+    pub display_unit: Option<String>,
 }
 
 /// The attributes of a variable that depend on its type.
@@ -239,6 +254,7 @@ impl Variable {
             initial: None,
             dimensions: 0,
             values,
+            aliases: Vec::new(),
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The reader: FMI 3.0's rules checked on the parsed tree, every error with its line.
 
-use super::{Bounds, CoSimulation, ModelDescription, ModelStructure, SimpleType, Values, Variable};
+use super::{
+    Alias, Bounds, CoSimulation, ModelDescription, ModelStructure, SimpleType, Values, Variable,
+};
 use crate::fmi2::read::{check_root, child, err, need};
 use crate::{
     unit_definitions, Category, Causality3, DefaultExperiment, Element3, Error, Initial, Result,
@@ -447,6 +449,26 @@ fn variables(
             None => None,
         };
         let values = type_values(v, &what, element)?;
+        let mut aliases = Vec::new();
+        for a in v.children().filter(|c| c.is_element() && c.tag_name().name() == "Alias") {
+            let an = need(a, "name")?;
+            if let Some(first) = names.insert(an.clone(), a.range().start) {
+                let first = doc.text_pos_at(first).row;
+                return Err(err(
+                    a,
+                    format!("{what}: alias \"{an}\" is a name declared already (line {first})"),
+                ));
+            }
+            let display_unit = a.attribute("displayUnit").map(str::to_string);
+            if display_unit.is_some() && !element.is_float() {
+                return Err(err(a, format!("{what}: alias \"{an}\" has a displayUnit, which only a Float variable's alias may have")));
+            }
+            aliases.push(Alias {
+                name: an,
+                description: a.attribute("description").map(str::to_string),
+                display_unit,
+            });
+        }
         variables.push(Variable {
             element,
             value_reference: vr,
@@ -460,6 +482,7 @@ fn variables(
                 .filter(|c| c.is_element() && c.tag_name().name() == "Dimension")
                 .count(),
             values,
+            aliases,
             name,
         });
     }

@@ -55,12 +55,20 @@ fn variable(w: &mut String, v: &Variable) {
         Values::String { start } => starts = start,
         Values::Other => {}
     }
-    if starts.is_empty() {
+    if starts.is_empty() && v.aliases.is_empty() {
         let _ = writeln!(w, "    <{element}{a}/>");
     } else {
         let _ = writeln!(w, "    <{element}{a}>");
         for s in starts {
             let _ = writeln!(w, "      <Start value=\"{}\"/>", escape(s));
+        }
+        // After a String's starts, as the schema orders them.
+        for al in &v.aliases {
+            let mut b = String::new();
+            attr(&mut b, "name", Some(&al.name));
+            attr(&mut b, "description", al.description.as_deref());
+            attr(&mut b, "displayUnit", al.display_unit.as_deref());
+            let _ = writeln!(w, "      <Alias{b}/>");
         }
         let _ = writeln!(w, "    </{element}>");
     }
@@ -172,5 +180,21 @@ mod tests {
         // The writer writes scalars: an array's dimensions are counted, not modelled.
         md.model_variables.iter_mut().for_each(|v| v.dimensions = 0);
         assert_eq!(ModelDescription::parse(&md.to_xml()), Ok(md));
+    }
+
+    #[test]
+    fn aliases_are_written_where_the_schema_puts_them_and_read_back() {
+        let text = include_str!("../../../../tests/fmus/Fmi3Types.xml");
+        let md = ModelDescription::parse(text).expect("the C test FMU's description");
+        let u = md.model_variables.iter().find(|v| v.name == "u").expect("u");
+        assert_eq!(u.aliases.len(), 1);
+        let xml = md.to_xml();
+        // A String's aliases after its starts.
+        let label = &xml[xml.find("name=\"label\"").expect("label")..];
+        assert!(label.find("<Start").expect("start") < label.find("<Alias").expect("alias"));
+        // The writer writes scalars: the one array comes back without its dimension.
+        let mut want = md.clone();
+        want.model_variables.iter_mut().for_each(|v| v.dimensions = 0);
+        assert_eq!(ModelDescription::parse(&xml).expect("reads back"), want);
     }
 }
