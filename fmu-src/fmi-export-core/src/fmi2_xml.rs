@@ -133,7 +133,7 @@ pub fn schema(info: &ModelInfo, guid: &str) -> fmi_schema::ModelDescription {
             .iter()
             .enumerate()
             .filter(|(_, v)| keep(v))
-            .map(|(i, _)| s::Unknown { index: i + 1 })
+            .map(|(i, _)| s::Unknown { index: i + 1, dependencies: None })
             .collect()
     };
     md.model_structure.outputs =

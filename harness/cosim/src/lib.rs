@@ -12,6 +12,7 @@
 pub mod csv;
 pub mod error;
 pub mod execution;
+mod loops;
 pub mod observer;
 pub mod osp;
 pub mod osp_groups;

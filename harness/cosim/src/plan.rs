@@ -679,6 +679,15 @@ impl Plan {
         let order = lookup.step_order(e.algorithm, &e.order)?;
         let (inputs, input_table) = lookup.input_columns(spec.input_table.clone(), &links)?;
         let mut warnings = connected_starts(&lookup, &starts, &links);
+        let mds: Vec<&fmi_import::md::ModelDescription> =
+            lookup.fmu_of.iter().map(|&f| &fmus[f].md).collect();
+        warnings.extend(crate::loops::algebraic_loops(
+            &mds,
+            &lookup.names,
+            &links,
+            e.algorithm,
+            &order,
+        ));
         let every = own_steps(&spec.instances, e.step)?;
         let stop = lookup.last_full_step(e.start, e.stop, e.step, &every, &mut warnings)?;
         let tolerances = lookup

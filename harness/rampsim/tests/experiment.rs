@@ -76,3 +76,54 @@ fn an_fmu_that_cannot_vary_its_step_stops_at_the_last_full_step() {
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("shorter than one step"), "{e}");
 }
+
+/// Two Trivial instances fed by each other's y (y = u), with their FMU declaring y's direct
+/// dependence on u (`dependencies`) or not.
+fn loop_system(d: &std::path::Path, declared: bool, algorithm: &str, link: &str) -> String {
+    let fmu = d.join(if declared { "declared.fmu" } else { "plain.fmu" });
+    repacked("Trivial", &fmu, |md| {
+        if declared {
+            md.replacen(r#"<Unknown index="4"/>"#, r#"<Unknown index="4" dependencies="1"/>"#, 1)
+        } else {
+            md.to_string()
+        }
+    });
+    let sys = d.join(format!("loop-{declared}-{algorithm}-{link}.toml"));
+    let order = if algorithm == "gauss-seidel" { "order = [\"a\", \"b\"]\n" } else { "" };
+    std::fs::write(
+        &sys,
+        format!(
+            "connections = [\"a.{link} -> b.u\", \"b.y -> a.u\"]\n[experiment]\nstop = 1.0\nstep = 0.5\n\
+             algorithm = \"{algorithm}\"\n{order}\
+             [[instance]]\nname = \"a\"\nfmu = {fmu:?}\n[[instance]]\nname = \"b\"\nfmu = {fmu:?}\n"
+        ),
+    )
+    .unwrap();
+    sys.to_string_lossy().into_owned()
+}
+
+#[test]
+fn an_algebraic_loop_is_named_with_where_the_exchange_breaks_it() {
+    let d = tmp("loops");
+    let run = |sys: &str| {
+        let out = d.join("loop.csv");
+        let o = common::rampsim(&["run", sys, "--output-file", out.to_str().unwrap(), "--quiet"]);
+        let e = stderr(&o);
+        assert!(o.status.success(), "{e}");
+        e
+    };
+    let e = run(&loop_system(&d, true, "jacobi", "y"));
+    assert!(
+        e.contains("warning: algebraic loop: a.u -> a.y -> b.u -> b.y -> a.u")
+            && e.contains("Jacobi breaks it by the step delay"),
+        "{e}"
+    );
+    let e = run(&loop_system(&d, true, "gauss-seidel", "y"));
+    assert!(e.contains("Gauss-Seidel breaks it at b.y -> a.u: \"a\" steps first"), "{e}");
+    // No loop where the FMU declares nothing, or where the cycle runs through an output
+    // that does not depend on the input (clock).
+    for sys in [loop_system(&d, false, "jacobi", "y"), loop_system(&d, true, "jacobi", "clock")] {
+        let e = run(&sys);
+        assert!(!e.contains("algebraic loop"), "{e}");
+    }
+}

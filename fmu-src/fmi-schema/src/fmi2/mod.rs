@@ -308,10 +308,14 @@ pub struct Unknowns {
 }
 
 /// `<Unknown>`: a variable by its 1-based index in ModelVariables.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Unknown {
     /// `index`.
     pub index: usize,
+    /// `dependencies`: the 1-based indices of the variables it depends on directly (an
+    /// output's inputs); None where the attribute is absent, which FMI 2.0 reads as
+    /// "depends on every known".
+    pub dependencies: Option<Vec<usize>>,
 }
 
 impl ScalarVariable {

@@ -228,7 +228,18 @@ impl ModelDescription {
                     if index == 0 || index > variables.len() {
                         return Err(err(u, format!("<Unknown index=\"{index}\"> is not the index of a variable (1 to {})", variables.len())));
                     }
-                    Ok(Unknown { index })
+                    let dependencies = match u.attribute("dependencies") {
+                        None => None,
+                        Some(list) => Some(
+                            list.split_whitespace()
+                                .map(|d| match d.parse::<usize>() {
+                                    Ok(k) if k >= 1 && k <= variables.len() => Ok(k),
+                                    _ => Err(err(u, format!("<Unknown index=\"{index}\"> dependencies: \"{d}\" is not the index of a variable (1 to {})", variables.len()))),
+                                })
+                                .collect::<Result<Vec<usize>>>()?,
+                        ),
+                    };
+                    Ok(Unknown { index, dependencies })
                 })
                 .collect::<Result<_>>()?;
             Ok(Some(Unknowns { unknowns }))

@@ -139,7 +139,20 @@ fn unknowns(w: &mut String, tag: &str, list: &Option<Unknowns>) {
     if let Some(list) = list {
         let _ = writeln!(w, "    <{tag}>");
         for u in &list.unknowns {
-            let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, u.index);
+            match &u.dependencies {
+                None => {
+                    let _ = writeln!(w, r#"      <Unknown index="{}"/>"#, u.index);
+                }
+                Some(d) => {
+                    let list: Vec<String> = d.iter().map(usize::to_string).collect();
+                    let _ = writeln!(
+                        w,
+                        r#"      <Unknown index="{}" dependencies="{}"/>"#,
+                        u.index,
+                        list.join(" ")
+                    );
+                }
+            }
         }
         let _ = writeln!(w, "    </{tag}>");
     }
@@ -392,7 +405,8 @@ mod tests {
             }),
             ..ScalarVariable::new("f", 4)
         });
-        md.model_structure.outputs = Some(Unknowns { unknowns: vec![Unknown { index: 1 }] });
+        md.model_structure.outputs =
+            Some(Unknowns { unknowns: vec![Unknown { index: 1, dependencies: None }] });
         let back = ModelDescription::parse(&md.to_xml()).expect("reads back");
         assert_eq!(back, md);
         assert_eq!(
