@@ -3,7 +3,6 @@
 //! fixed-step master does not solve such a loop; it breaks it by a step delay. The plan
 //! names each loop and says where it is broken.
 
-use crate::plan::Link;
 use crate::spec::Algorithm;
 use fmi_import::md::{Causality, ModelDescription};
 use std::collections::{BTreeMap, BTreeSet};
@@ -12,7 +11,7 @@ use std::collections::{BTreeMap, BTreeSet};
 const MAX_NAMED: usize = 5;
 
 /// A connected variable: (instance, value reference).
-type Node = (usize, u32);
+pub(crate) type Node = (usize, u32);
 
 /// Each output's inputs by value reference, where the description declares them: an
 /// output without a `dependencies` attribute is left out (FMI 2.0 reads it as depending
@@ -35,25 +34,24 @@ fn feedthrough(md: &ModelDescription) -> BTreeMap<u32, Vec<u32>> {
     out
 }
 
-/// Warnings naming each algebraic loop of `links` (at most [`MAX_NAMED`]) and where the
-/// data exchange breaks it. `mds` and `names` are by instance; `order` is the stepping
-/// order.
+/// Warnings naming each algebraic loop of the connections `links` (output, input; at most
+/// [`MAX_NAMED`]) and where the data exchange breaks it. `mds` and `names` are by
+/// instance; `order` is the stepping order.
 pub(crate) fn algebraic_loops(
     mds: &[&ModelDescription],
     names: &[String],
-    links: &[Link],
+    links: &[(Node, Node)],
     algorithm: Algorithm,
     order: &[usize],
 ) -> Vec<String> {
     let through: Vec<BTreeMap<u32, Vec<u32>>> = mds.iter().map(|md| feedthrough(md)).collect();
     let mut next: BTreeMap<Node, Vec<(Node, Option<usize>)>> = BTreeMap::new();
-    for (k, l) in links.iter().enumerate() {
-        let to: Node = (l.to.instance, l.to.vr);
-        next.entry((l.from.instance, l.from.vr)).or_default().push((to, Some(k)));
+    for (k, &(from, to)) in links.iter().enumerate() {
+        next.entry(from).or_default().push((to, Some(k)));
         // Through the receiving instance: its input to every output that depends on it.
-        for (out, ins) in &through[l.to.instance] {
-            if ins.contains(&l.to.vr) {
-                next.entry(to).or_default().push(((l.to.instance, *out), None));
+        for (out, ins) in &through[to.0] {
+            if ins.contains(&to.1) {
+                next.entry(to).or_default().push(((to.0, *out), None));
             }
         }
     }
@@ -109,13 +107,13 @@ pub(crate) fn algebraic_loops(
                     let pos = |i: usize| order.iter().position(|&o| o == i).unwrap_or(usize::MAX);
                     // A link from an instance that steps later than (or as) its target
                     // carries the output of the previous step.
-                    let late = loop_links.iter().map(|&k| &links[k]).find(|l| pos(l.from.instance) >= pos(l.to.instance));
+                    let late = loop_links.iter().map(|&k| links[k]).find(|(f, t)| pos(f.0) >= pos(t.0));
                     match late {
-                        Some(l) => format!(
+                        Some((f, t)) => format!(
                             "Gauss-Seidel breaks it at {} -> {}: \"{}\" steps first and takes that output of the previous step",
-                            name((l.from.instance, l.from.vr)),
-                            name((l.to.instance, l.to.vr)),
-                            names[l.to.instance]
+                            name(f),
+                            name(t),
+                            names[t.0]
                         ),
                         None => "Gauss-Seidel breaks it by the step delay".to_string(),
                     }

@@ -681,10 +681,14 @@ impl Plan {
         let mut warnings = connected_starts(&lookup, &starts, &links);
         let mds: Vec<&fmi_import::md::ModelDescription> =
             lookup.fmu_of.iter().map(|&f| &fmus[f].md).collect();
+        let edges: Vec<_> = links
+            .iter()
+            .map(|l| ((l.from.instance, l.from.vr), (l.to.instance, l.to.vr)))
+            .collect();
         warnings.extend(crate::loops::algebraic_loops(
             &mds,
             &lookup.names,
-            &links,
+            &edges,
             e.algorithm,
             &order,
         ));
