@@ -387,16 +387,21 @@ impl<'a> Lookup<'a> {
                     if fc == Causality::Input { "input" } else { "output" }
                 )));
             }
-            if fc != Causality::Output {
+            // As libcosim allows: from an output or a calculated parameter, to an input.
+            if !matches!(fc, Causality::Output | Causality::CalculatedParameter) {
                 return Err(Error::System(format!(
-                    "{label}: \"{}.{}\" is {fc:?}, a connection starts at an output",
-                    c.from.0, c.from.1
+                    "{label}: \"{}.{}\" is {}, a connection starts at an output or a calculated parameter",
+                    c.from.0,
+                    c.from.1,
+                    fc.as_str()
                 )));
             }
             if tc != Causality::Input {
                 return Err(Error::System(format!(
-                    "{label}: \"{}.{}\" is {tc:?}, a connection ends at an input",
-                    c.to.0, c.to.1
+                    "{label}: \"{}.{}\" is {}, a connection ends at an input",
+                    c.to.0,
+                    c.to.1,
+                    tc.as_str()
                 )));
             }
             if f.ty != t.ty {

@@ -101,3 +101,26 @@ offset = 1.0
     let refs: Vec<&Fmu> = fmus.iter().collect();
     Plan::new(&refs, &loaded.spec).unwrap();
 }
+
+#[test]
+fn a_calculated_parameter_may_feed_an_input_as_libcosim_allows_and_a_parameter_may_not() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let lqr = Fmu::load(&root.join("target/fmu/FinLqr.fmu")).unwrap();
+    let gain = Fmu::load(&gain()).unwrap();
+    let fmus = [&lqr, &gain];
+    let spec = |from: &str, to: &str| {
+        let mut s = two_gains(vec![Connection::between(from, to).unwrap()], vec![]);
+        s.instances[0].fmu = 0;
+        s.instances[1].fmu = 1;
+        s
+    };
+    // lqr.K[1] is a calculated parameter: the gain's input takes its value.
+    Plan::new(&fmus, &spec("a.lqr.K[1]", "b.u")).unwrap();
+    for (from, to, says) in [
+        ("a.ramp.length", "b.u", "\"a.ramp.length\" is parameter, a connection starts at an output or a calculated parameter"),
+        ("a.lqr.K[1]", "b.k", "\"b.k\" is parameter, a connection ends at an input"),
+    ] {
+        let e = Plan::new(&fmus, &spec(from, to)).unwrap_err().to_string();
+        assert!(e.contains(says), "{from} -> {to}: {e}");
+    }
+}
