@@ -45,16 +45,8 @@ def test_each_fmu_loads_and_runs_in_libcosim(name, fmu_dir):
 
 
 def libcosim_run(ex, seconds, names):
-    """Steps an execution and samples (instance, variable) pairs after every step."""
-    idx = {s.name.decode(): s.index for s in ex.slave_infos()}
-    refs = [(idx[i], variables(ex, idx[i])[v].reference) for i, v in names]
-    obs = CosimObserver.create_last_value()
-    ex.add_observer(obs)
-    rows = []
-    for _ in range(int(round(seconds / STEP))):
-        assert ex.step()
-        rows.append([obs.last_real_values(s, [r])[0] for s, r in refs])
-    return rows
+    """Steps an execution of STEP and samples (instance, variable) pairs after every step."""
+    return libcosim_rows(ex, int(round(seconds / STEP)), names)
 
 
 def rampsim_run(path, tmp_path, seconds, names):
@@ -146,6 +138,7 @@ MR_NAMES = [("plant", "ramp.pitch"), ("plant", "attach.dz"), ("lqr", "fin.torque
 
 
 def libcosim_rows(ex, steps, names):
+    """Takes `steps` steps of an execution and samples (instance, variable) pairs after each."""
     idx = {s.name.decode(): s.index for s in ex.slave_infos()}
     refs = [(idx[i], variables(ex, idx[i])[v].reference) for i, v in names]
     obs = CosimObserver.create_last_value()
