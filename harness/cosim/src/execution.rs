@@ -366,8 +366,9 @@ impl<'f> Simulation<'f> {
         // already those at the end of that step.
         // An instance with a step of its own is read at the ends of its steps and shows
         // those values in between, as libcosim's observers do.
-        let (every, steps) = (&self.plan.every, self.steps);
-        let read = |i: usize| steps.is_multiple_of(every[i]);
+        // At the stop time every instance has ended its last (perhaps shorter) step.
+        let (every, steps, end) = (&self.plan.every, self.steps, self.done());
+        let read = |i: usize| end || steps.is_multiple_of(every[i]);
         for (pos, v, last) in &mut self.sample_whole {
             if read(v.instance) {
                 *last = read_one(&mut *self.instances[v.instance], *v)?;
@@ -710,6 +711,15 @@ mod tests {
         // (where both ends have ended a step): b.u = 2·a.clock + 1 = 1, then 2. Between
         // its steps, b shows what it showed at the end of the last one.
         assert_eq!(rows(&mut sim), [[1.0, 0.0], [1.0, 0.5], [1.0, 0.5], [2.0, 1.0]]);
+        // A stop time within b's step: its last step is cut there, and the last row shows
+        // where that step ended.
+        spec.experiment.stop = 1.25;
+        let plan = Plan::new(&fmus, &spec).expect("plan");
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        let got = rows(&mut sim);
+        assert_eq!(got.len(), 5);
+        assert_eq!(got[4][1], 1.25, "{got:?}");
+        spec.experiment.stop = 1.0;
         for (h, says) in
             [(0.3, "not a whole multiple of the base step 0.25"), (0.0, "not a positive")]
         {
