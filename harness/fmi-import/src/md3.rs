@@ -15,7 +15,7 @@ use crate::fmi3::{Type3, TypeMap};
 use fmi_schema::fmi3::{self, Values};
 use fmi_schema::{
     BoolAttrs, CoSimulation, DefaultExperiment, IntAttrs, ModelDescription, ModelStructure,
-    ModelVariables, RealAttrs, ScalarVariable, StrAttrs,
+    ModelVariables, RealAttrs, ScalarVariable, StrAttrs, Unknown, Unknowns,
 };
 use fmi_schema::{Causality, Element3, Variability};
 
@@ -131,6 +131,7 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
     };
     let mut types = TypeMap::new();
     let mut variables = Vec::new();
+    let structure = md.model_structure;
     for mut v in md.model_variables {
         if let Some(t) = Type3::parse(v.element.as_str()) {
             types.insert(v.value_reference, (t, v.name.clone()));
@@ -151,6 +152,23 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
             variables.push(alias);
         }
     }
+    // The outputs as FMI 2.0 lists them (1-based indices of the variables), with the
+    // dependencies FMI 3.0 gives by value reference, for the plan's loop check.
+    let index_of = |vr: u32| variables.iter().position(|v| v.value_reference == vr).map(|i| i + 1);
+    let outputs = structure
+        .outputs
+        .iter()
+        .filter_map(|&vr| {
+            let index = index_of(vr)?;
+            let dependencies = structure
+                .output_dependencies
+                .get(&vr)
+                .map(|d| d.iter().filter_map(|&x| index_of(x)).collect());
+            Some(Unknown { index, dependencies })
+        })
+        .collect();
+    let model_structure =
+        ModelStructure { outputs: Some(Unknowns { unknowns: outputs }), initial_unknowns: None };
     let default_experiment: Option<DefaultExperiment> = md.default_experiment;
     let md = ModelDescription {
         fmi_version: md.fmi_version,
@@ -164,7 +182,7 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
         type_definitions: None,
         default_experiment,
         model_variables: ModelVariables { variables },
-        model_structure: ModelStructure::default(),
+        model_structure,
         ..Default::default()
     };
     Ok((md, types))

@@ -120,6 +120,26 @@ fn an_algebraic_loop_is_named_with_where_the_exchange_breaks_it() {
     );
     let e = run(&loop_system(&d, true, "gauss-seidel", "y"));
     assert!(e.contains("Gauss-Seidel breaks it at b.y -> a.u: \"a\" steps first"), "{e}");
+    // FMI 3.0 gives the dependencies by value reference: y (2) on u (1).
+    let fmu3 = d.join("declared3.fmu");
+    repacked("Fmi3Types", &fmu3, |md| {
+        md.replacen(
+            r#"<Output valueReference="2"/>"#,
+            r#"<Output valueReference="2" dependencies="1"/>"#,
+            1,
+        )
+    });
+    let sys3 = d.join("loop3.toml");
+    std::fs::write(
+        &sys3,
+        format!(
+            "connections = [\"a.y -> b.u\", \"b.y -> a.u\"]\n[experiment]\nstop = 0.2\nstep = 0.1\n\
+             [[instance]]\nname = \"a\"\nfmu = {fmu3:?}\n[[instance]]\nname = \"b\"\nfmu = {fmu3:?}\n"
+        ),
+    )
+    .unwrap();
+    let e = run(sys3.to_str().unwrap());
+    assert!(e.contains("warning: algebraic loop: a.u -> a.y -> b.u -> b.y -> a.u"), "{e}");
     // No loop where the FMU declares nothing, or where the cycle runs through an output
     // that does not depend on the input (clock).
     for sys in [loop_system(&d, false, "jacobi", "y"), loop_system(&d, true, "jacobi", "clock")] {

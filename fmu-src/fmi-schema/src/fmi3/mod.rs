@@ -205,6 +205,9 @@ pub struct ModelStructure {
     pub outputs: Vec<u32>,
     /// `<InitialUnknown>` elements.
     pub initial_unknowns: Vec<u32>,
+    /// The `dependencies` of the `<Output>` elements that give them (the value references
+    /// of the variables an output depends on directly), by the output's value reference.
+    pub output_dependencies: std::collections::BTreeMap<u32, Vec<u32>>,
 }
 
 impl Element3 {

@@ -359,7 +359,7 @@ fn model_structure(root: Node) -> Result<ModelStructure> {
             _ => continue,
         };
         let t = need(e, "valueReference")?;
-        list.push(t.trim().parse().map_err(|_| {
+        let vr: u32 = t.trim().parse().map_err(|_| {
             err(
                 e,
                 format!(
@@ -367,7 +367,19 @@ fn model_structure(root: Node) -> Result<ModelStructure> {
                     e.tag_name().name()
                 ),
             )
-        })?);
+        })?;
+        list.push(vr);
+        if let (Some(d), "Output") = (e.attribute("dependencies"), e.tag_name().name()) {
+            let deps = d
+                .split_whitespace()
+                .map(|x| {
+                    x.parse::<u32>().map_err(|_| {
+                        err(e, format!("<Output valueReference=\"{vr}\"> dependencies: \"{x}\" is not a value reference"))
+                    })
+                })
+                .collect::<Result<Vec<u32>>>()?;
+            ms.output_dependencies.insert(vr, deps);
+        }
     }
     Ok(ms)
 }

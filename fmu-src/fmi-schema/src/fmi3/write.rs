@@ -141,6 +141,15 @@ impl ModelDescription {
 
         let _ = writeln!(w, "  <ModelStructure>");
         for vr in &self.model_structure.outputs {
+            if let Some(d) = self.model_structure.output_dependencies.get(vr) {
+                let list: Vec<String> = d.iter().map(u32::to_string).collect();
+                let _ = writeln!(
+                    w,
+                    "    <Output valueReference=\"{vr}\" dependencies=\"{}\"/>",
+                    list.join(" ")
+                );
+                continue;
+            }
             let _ = writeln!(w, "    <Output valueReference=\"{vr}\"/>");
         }
         for vr in &self.model_structure.initial_unknowns {
@@ -196,5 +205,21 @@ mod tests {
         let mut want = md.clone();
         want.model_variables.iter_mut().for_each(|v| v.dimensions = 0);
         assert_eq!(ModelDescription::parse(&xml).expect("reads back"), want);
+    }
+
+    #[test]
+    fn an_output_s_dependencies_are_read_and_written_by_value_reference() {
+        let text = include_str!("../../../../tests/fmus/Fmi3Types.xml").replacen(
+            r#"<Output valueReference="2"/>"#,
+            r#"<Output valueReference="2" dependencies="1 3"/>"#,
+            1,
+        );
+        let md = ModelDescription::parse(&text).expect("read");
+        assert_eq!(md.model_structure.output_dependencies.get(&2), Some(&vec![1, 3]));
+        let xml = md.to_xml();
+        assert!(xml.contains(r#"<Output valueReference="2" dependencies="1 3"/>"#), "{xml}");
+        let bad = text.replace(r#"dependencies="1 3""#, r#"dependencies="1 u""#);
+        let e = ModelDescription::parse(&bad).unwrap_err().to_string();
+        assert!(e.contains("\"u\" is not a value reference"), "{e}");
     }
 }
