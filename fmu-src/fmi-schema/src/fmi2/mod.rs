@@ -445,12 +445,15 @@ impl ModelDescription {
         self.model_variables.variables.iter().find(|v| v.name == name)
     }
 
-    /// The outputs a master can exchange (an FMI 3.0 array output is left out).
+    /// The outputs a master can exchange, each once: an alias (a later variable of the
+    /// same value reference and type) and an FMI 3.0 array output are left out.
     pub fn outputs(&self) -> impl Iterator<Item = &ScalarVariable> {
-        self.model_variables
-            .variables
-            .iter()
-            .filter(|v| v.causality() == Causality::Output && v.unsupported.is_none())
+        let mut seen = std::collections::HashSet::new();
+        self.model_variables.variables.iter().filter(move |v| {
+            v.causality() == Causality::Output
+                && v.unsupported.is_none()
+                && seen.insert((v.value_reference, v.var_type().name()))
+        })
     }
 
     /// The Co-Simulation model identifier, checked to be what FMI 2.0 allows (a C
