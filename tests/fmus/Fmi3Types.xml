@@ -5,11 +5,9 @@
   <ModelVariables>
     <Float64 name="time" valueReference="0" causality="independent" variability="continuous"/>
     <Float64 name="u" valueReference="1" causality="input" variability="continuous" start="0">
-      <Alias name="gain.u"/>
+      <Alias name="gain.u" description="u under its block's name"/>
     </Float64>
-    <Float64 name="y" valueReference="2" causality="output" variability="continuous">
-      <Alias name="gain.y" description="y under its block's name"/>
-    </Float64>
+    <Float64 name="y" valueReference="2" causality="output" variability="continuous"/>
     <Float64 name="k" valueReference="3" causality="parameter" variability="fixed" start="2"/>
     <Float64 name="x" valueReference="4" causality="output" variability="continuous"/>
     <Float32 name="f32_in" valueReference="5" causality="input" variability="continuous" start="0"/>

@@ -281,17 +281,19 @@ def test_both_archives_hold_the_same_binary():
 
 
 def test_fmi3_aliases_are_named_set_and_recorded_as_fmpy_does(tmp_path):
-    # The C test FMU declares <Alias> elements: gain.u of the input u, gain.y of the output
-    # y = k u, tag of the String parameter label.
+    # The C test FMU declares <Alias> elements: gain.u of the input u (y = k u) and tag of
+    # the String parameter label. (An output's alias is left out: fmpy's validator then
+    # misses it in InitialUnknowns, which list it by its value reference.)
     fmu = ROOT / "target" / "test-fmu" / "Fmi3Types.fmu"
-    theirs = simulate_fmu(str(fmu), output=["y", "gain.y", "x"], start_values={"gain.u": 1.5}, stop_time=0.3, output_interval=0.1)
+    theirs = simulate_fmu(str(fmu), output=["y", "u", "gain.u", "x"], start_values={"gain.u": 1.5}, stop_time=0.3, output_interval=0.1)
     out = tmp_path / "alias.csv"
-    subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--start-value", "gain.u=1.5", "--output", "y,gain.y,x,tag",
+    subprocess.run([str(RAMPSIM), "simulate", str(fmu), "--start-value", "gain.u=1.5", "--output", "y,u,gain.u,x,tag",
                     "--stop-time", "0.3", "--output-file", str(out), "--quiet"], check=True)
     ours = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding="utf-8")
     assert len(ours) == len(theirs) == 4
-    # The alias is the variable: the same values under both names, set through its alias.
-    assert list(ours["gainy"]) == list(ours["y"]) == list(theirs["gain.y"]) == [3.0] * 4
+    # The alias is the variable: set through its alias, the same values under both names.
+    assert list(ours["gainu"]) == list(ours["u"]) == list(theirs["gain.u"]) == list(theirs["u"]) == [1.5] * 4
+    assert list(ours["y"]) == list(theirs["y"]) == [3.0] * 4
     assert np.allclose(ours["x"], theirs["x"], rtol=0, atol=1e-12)
     assert {str(t).strip('"') for t in ours["tag"]} == {"fmi3"}
 

@@ -285,9 +285,9 @@ mod tests {
     #[test]
     fn a_value_reference_of_two_variables_and_a_second_independent_variable_are_refused() {
         let to =
-            r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous">"#;
+            r#"<Float64 name="y" valueReference="1" causality="output" variability="continuous"/>"#;
         let xml = edited(
-            r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous">"#,
+            r#"<Float64 name="y" valueReference="2" causality="output" variability="continuous"/>"#,
             to,
         );
         let (msg, line) = refused(&xml);
@@ -375,17 +375,18 @@ mod tests {
     #[test]
     fn an_alias_is_the_variable_under_another_name_and_a_name_is_used_once() {
         let (md, types) = read(TYPES).expect("read");
-        let (y, alias) = (md.variable("y").expect("y"), md.variable("gain.y").expect("alias"));
-        assert_eq!((alias.value_reference, alias.causality()), (y.value_reference, y.causality()));
-        assert_eq!(alias.description.as_deref(), Some("y under its block's name"));
+        let (u, alias) = (md.variable("u").expect("u"), md.variable("gain.u").expect("alias"));
+        assert_eq!((alias.value_reference, alias.causality()), (u.value_reference, u.causality()));
+        assert_eq!(alias.description.as_deref(), Some("u under its block's name"));
         assert_eq!(md.variable("tag").expect("a String's alias").value_reference, 19);
         // The type map keeps the variable's own name for the value reference.
-        assert_eq!(types[&2].1, "y");
-        let (msg, line) = refused(&edited(r#"<Alias name="gain.u"/>"#, r#"<Alias name="time"/>"#));
+        assert_eq!(types[&1].1, "u");
+        let gain_u = r#"<Alias name="gain.u" description="u under its block's name"/>"#;
+        let (msg, line) = refused(&edited(gain_u, r#"<Alias name="time"/>"#));
         assert!(msg.contains("alias \"time\" is a name declared already (line 6)"), "{msg}");
-        assert_eq!(line, Some(line_of(TYPES, r#"<Alias name="gain.u"/>"#)));
+        assert_eq!(line, Some(line_of(TYPES, gain_u)));
         // An alias named as a later variable: that variable is the second declaration.
-        let (msg, _) = refused(&edited(r#"<Alias name="gain.u"/>"#, r#"<Alias name="k"/>"#));
+        let (msg, _) = refused(&edited(gain_u, r#"<Alias name="k"/>"#));
         assert!(msg.contains("variable \"k\" is declared twice"), "{msg}");
         let (msg, _) =
             refused(&edited(r#"<Alias name="tag"/>"#, r#"<Alias name="tag" displayUnit="m"/>"#));
