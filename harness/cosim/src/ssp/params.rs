@@ -211,7 +211,8 @@ fn mapped(
     let mut targets: Vec<Vec<(String, StartValue)>> = vec![Vec::new(); values.len()];
     for e in elements(mapping).filter(|c| is(*c, NS_SSM, "MappingEntry")) {
         let (source, target) = (attr(&file, e, "source")?, attr(&file, e, "target")?);
-        let Some(k) = values.iter().position(|(n, _)| n == source) else {
+        // Of a name the set gives twice, the later value counts (as for bindings).
+        let Some(k) = values.iter().rposition(|(n, _)| n == source) else {
             // SSP: what matches nothing is ignored.
             warnings.push(format!(
                 "{}: line {}: mapping entry \"{source}\" names no parameter of the set; ignored",
@@ -242,10 +243,25 @@ fn mapped(
         }
         targets[k].push((target.to_string(), value));
     }
+    // A mapped name is known by its targets alone, also where the set gives it twice.
+    let mapped_names: std::collections::HashSet<String> = values
+        .iter()
+        .zip(&targets)
+        .filter(|(_, t)| !t.is_empty())
+        .map(|((n, _), _)| n.clone())
+        .collect();
     let out = values
         .into_iter()
         .zip(targets)
-        .flat_map(|(own, mapped)| if mapped.is_empty() { vec![own] } else { mapped })
+        .flat_map(|(own, mapped)| {
+            if !mapped.is_empty() {
+                mapped
+            } else if mapped_names.contains(&own.0) {
+                vec![]
+            } else {
+                vec![own]
+            }
+        })
         .collect();
     Ok(out)
 }

@@ -178,6 +178,24 @@ fn one_mapped_parameter_feeds_every_target_its_entries_name() {
 }
 
 #[test]
+fn a_name_the_set_gives_twice_is_mapped_from_its_later_value_and_only_by_its_targets() {
+    let d = folder("map-twice");
+    let bindings = r#"<ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="p"><ssv:Parameters>
+          <ssv:Parameter name="L"><ssv:Real value="3"/></ssv:Parameter>
+          <ssv:Parameter name="L"><ssv:Real value="5"/></ssv:Parameter>
+        </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues>
+        <ssd:ParameterMapping><ssm:ParameterMapping version="1.0">
+          <ssm:MappingEntry source="L" target="pipeA.L"/>
+        </ssm:ParameterMapping></ssd:ParameterMapping>
+      </ssd:ParameterBinding></ssd:ParameterBindings>"#;
+    let elements = component("pipeA", &[("L", "parameter")]);
+    let l = read_ssd(&system_file(&d, bindings, &elements, "")).expect("read");
+    assert_eq!(real_start(&l, "pipeA", "L"), [5.0]);
+    // The unmapped name "L" is not also bound to the system as itself.
+    assert!(l.warnings.iter().all(|w| !w.contains("\"L\"")), "{:?}", l.warnings);
+}
+
+#[test]
 fn a_connection_written_from_input_to_output_runs_from_the_output() {
     let d = folder("reversed");
     let elements =
