@@ -30,7 +30,14 @@ pub struct Summary {
 type SampleGroup = (usize, Vec<u32>, Vec<usize>, Vec<f64>);
 
 /// Every instance's state with the clock and step count, from [`Simulation::save`].
-pub type SavedState = (f64, u64, Vec<Vec<u8>>);
+#[derive(Debug, Clone)]
+pub struct SavedState {
+    time: f64,
+    steps: u64,
+    states: Vec<Vec<u8>>,
+    /// The values a sample shows of the instances in the middle of a step of their own.
+    held: (Vec<f64>, Vec<Vec<f64>>, Vec<Option<String>>),
+}
 
 /// A system being simulated: its instances and the values exchanged between them.
 pub struct Simulation<'f> {
@@ -57,6 +64,8 @@ pub struct Simulation<'f> {
     allow_nonfinite: bool,
     /// Variables already warned about: (instance, value reference).
     warned: Vec<(usize, u32)>,
+    /// The last texts read of the recorded String variables, by position in the row.
+    held_texts: Vec<Option<String>>,
 }
 
 /// An integer read from an FMU as the f64 the run carries, refused beyond 2^53 (where an
@@ -149,6 +158,7 @@ impl<'f> Simulation<'f> {
             steps: 0,
             allow_nonfinite: false,
             warned: Vec::new(),
+            held_texts: Vec::new(),
         };
         // The calling order of fmpy and libcosim (README, "FMUs from other tools"):
         // fmi2SetupExperiment, then the start values (some exporters reset their
@@ -428,13 +438,22 @@ impl<'f> Simulation<'f> {
 
     /// The recorded String variables' current texts, at their columns.
     pub fn sample_texts(&mut self, out: &mut [String]) -> Result<()> {
+        let (every, steps, end) = (&self.plan.every, self.steps, self.done());
+        if self.held_texts.len() != self.plan.record.len() {
+            self.held_texts = vec![None; self.plan.record.len()];
+        }
         for (pos, (v, _)) in self.plan.record.iter().enumerate() {
-            if v.ty == VarType::String {
-                if let (Some(o), Some(s)) =
-                    (out.get_mut(pos), self.instances[v.instance].get_string(&[v.vr])?.pop())
-                {
-                    *o = s;
-                }
+            if v.ty != VarType::String {
+                continue;
+            }
+            // A slow instance's texts are read at the ends of its steps and held between,
+            // as its numbers are.
+            let held = &mut self.held_texts[pos];
+            if held.is_none() || end || steps.is_multiple_of(every[v.instance]) {
+                *held = self.instances[v.instance].get_string(&[v.vr])?.pop();
+            }
+            if let (Some(o), Some(s)) = (out.get_mut(pos), held.as_ref()) {
+                o.clone_from(s);
             }
         }
         Ok(())
@@ -442,21 +461,35 @@ impl<'f> Simulation<'f> {
 
     /// Saves every instance's state (for sweeps and what-if runs).
     pub fn save(&mut self) -> Result<SavedState> {
-        let mut v = Vec::new();
+        let mut states = Vec::new();
         for inst in &mut self.instances {
-            v.push(inst.save_state()?);
+            states.push(inst.save_state()?);
         }
-        Ok((self.time, self.steps, v))
+        let held = (
+            self.sample_whole.iter().map(|w| w.2).collect(),
+            self.sample_groups.iter().map(|g| g.3.clone()).collect(),
+            self.held_texts.clone(),
+        );
+        Ok(SavedState { time: self.time, steps: self.steps, states, held })
     }
 
     /// Restores a state from [`Simulation::save`]: every instance's, the clock and the step count.
     pub fn restore(&mut self, saved: &SavedState) -> Result<()> {
-        for (inst, s) in self.instances.iter_mut().zip(&saved.2) {
-            inst.restore_state(s, saved.0)?;
+        for (inst, s) in self.instances.iter_mut().zip(&saved.states) {
+            inst.restore_state(s, saved.time)?;
         }
-        self.time = saved.0;
-        self.steps = saved.1;
-        self.read_held()
+        self.time = saved.time;
+        self.steps = saved.steps;
+        // What a slow instance showed at that point, not what it is now (the end of the
+        // step it is in).
+        for (w, x) in self.sample_whole.iter_mut().zip(&saved.held.0) {
+            w.2 = *x;
+        }
+        for (g, b) in self.sample_groups.iter_mut().zip(&saved.held.1) {
+            g.3.clone_from(b);
+        }
+        self.held_texts.clone_from(&saved.held.2);
+        Ok(())
     }
 
     /// Terminates every instance (`fmi2Terminate`), stopping at the first error.
@@ -562,7 +595,8 @@ fn lcm(a: u64, b: u64) -> u64 {
     while y != 0 {
         (x, y) = (y, x % y);
     }
-    a / x.max(1) * b
+    // Saturated: a link between steps this long hands over only at the start.
+    (a / x.max(1)).saturating_mul(b)
 }
 
 #[cfg(test)]
@@ -720,6 +754,14 @@ mod tests {
         assert_eq!(got.len(), 5);
         assert_eq!(got[4][1], 1.25, "{got:?}");
         spec.experiment.stop = 1.0;
+        // Saved and restored in the middle of b's step, the run shows what it showed.
+        let plan = Plan::new(&fmus, &spec).expect("plan");
+        let mut sim = Simulation::new(&fmus, &plan, false).expect("instantiated");
+        sim.step().expect("a step");
+        let saved = sim.save().expect("saved");
+        let first = rows(&mut sim);
+        sim.restore(&saved).expect("restored");
+        assert_eq!(rows(&mut sim), first);
         for (h, says) in
             [(0.3, "not a whole multiple of the base step 0.25"), (0.0, "not a positive")]
         {

@@ -10,13 +10,17 @@ use std::collections::{BTreeMap, BTreeSet};
 /// The most loops named (a system of many FMUs could have very many).
 const MAX_NAMED: usize = 5;
 
-/// A connected variable: (instance, value reference).
-pub(crate) type Node = (usize, u32);
+/// A connected variable: (instance, type, value reference); FMI 2.0 numbers each type's
+/// value references apart.
+pub(crate) type Node = (usize, &'static str, u32);
+
+/// A variable of one instance: (type, value reference).
+type Var = (&'static str, u32);
 
 /// Each output's inputs by value reference, where the description declares them: an
 /// output without a `dependencies` attribute is left out (FMI 2.0 reads it as depending
 /// on every input, which would make every feedback a loop).
-fn feedthrough(md: &ModelDescription) -> BTreeMap<u32, Vec<u32>> {
+fn feedthrough(md: &ModelDescription) -> BTreeMap<Var, Vec<Var>> {
     let vars = &md.model_variables.variables;
     let mut out = BTreeMap::new();
     for u in md.model_structure.outputs.iter().flat_map(|o| &o.unknowns) {
@@ -27,9 +31,9 @@ fn feedthrough(md: &ModelDescription) -> BTreeMap<u32, Vec<u32>> {
             .iter()
             .filter_map(|&d| vars.get(d.wrapping_sub(1)))
             .filter(|v| v.causality() == Causality::Input)
-            .map(|v| v.value_reference)
+            .map(|v| (v.var_type().name(), v.value_reference))
             .collect();
-        out.insert(o.value_reference, inputs);
+        out.insert((o.var_type().name(), o.value_reference), inputs);
     }
     out
 }
@@ -44,19 +48,23 @@ pub(crate) fn algebraic_loops(
     algorithm: Algorithm,
     order: &[usize],
 ) -> Vec<String> {
-    let through: Vec<BTreeMap<u32, Vec<u32>>> = mds.iter().map(|md| feedthrough(md)).collect();
+    let through: Vec<BTreeMap<Var, Vec<Var>>> = mds.iter().map(|md| feedthrough(md)).collect();
     let mut next: BTreeMap<Node, Vec<(Node, Option<usize>)>> = BTreeMap::new();
     for (k, &(from, to)) in links.iter().enumerate() {
         next.entry(from).or_default().push((to, Some(k)));
         // Through the receiving instance: its input to every output that depends on it.
         for (out, ins) in &through[to.0] {
-            if ins.contains(&to.1) {
-                next.entry(to).or_default().push(((to.0, *out), None));
+            if ins.contains(&(to.1, to.2)) {
+                next.entry(to).or_default().push(((to.0, out.0, out.1), None));
             }
         }
     }
-    let name = |(i, vr): Node| {
-        let v = mds[i].model_variables.variables.iter().find(|v| v.value_reference == vr);
+    let name = |(i, ty, vr): Node| {
+        let v = mds[i]
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.value_reference == vr && v.var_type().name() == ty);
         format!("{}.{}", names[i], v.map_or("?", |v| v.name.as_str()))
     };
     let mut found: Vec<Vec<(Node, Option<usize>)>> = Vec::new();

@@ -125,6 +125,15 @@ pub fn read(path: &Path) -> Result<Loaded> {
     if step.is_none() {
         step = instances.iter().filter_map(|i: &InstanceSpec| i.step).min_by(f64::total_cmp);
     }
+    // A simulator at the base step has no step of its own (a --step-size given then sets
+    // its step too, as it does every other's).
+    if let Some(b) = step {
+        for i in &mut instances {
+            if i.step.is_some_and(|h| (h - b).abs() <= 1e-12 * b.abs()) {
+                i.step = None;
+            }
+        }
+    }
     let mut functions: HashMap<String, (f64, f64)> = HashMap::new();
     let mut fn_lines: HashMap<String, u32> = HashMap::new();
     if let Some(fs) = child(root, "Functions") {
@@ -450,14 +459,18 @@ mod tests {
                  <Simulator name=\"plant\" source=\"Plant.fmu\" stepSize=\"0.02\"/>\n\
                  <Simulator name=\"ctrl\" source=\"Ctrl.fmu\" stepSize=\"0.1\"/>\n\
                  <Simulator name=\"log\" source=\"Log.fmu\"/>\n\
+                 <Simulator name=\"base\" source=\"Log.fmu\" stepSize=\"0.01\"/>\n\
                  </Simulators>\n</OspSystemStructure>\n"
             )
         };
         let (_d, p) = write(&body("<BaseStepSize>0.01</BaseStepSize>\n"));
         let l = read(&p).expect("read");
         let steps: Vec<Option<f64>> = l.spec.instances.iter().map(|i| i.step).collect();
-        assert_eq!((l.step, steps), (Some(0.01), vec![Some(0.02), Some(0.1), None]));
+        // A step equal to the base is no step of its own (a --step-size then sets it too).
+        assert_eq!((l.step, steps), (Some(0.01), vec![Some(0.02), Some(0.1), None, None]));
         let (_d, p) = write(&body(""));
-        assert_eq!(read(&p).expect("read").step, Some(0.02));
+        let l = read(&p).expect("read");
+        let steps: Vec<Option<f64>> = l.spec.instances.iter().map(|i| i.step).collect();
+        assert_eq!((l.step, steps), (Some(0.01), vec![Some(0.02), Some(0.1), None, None]));
     }
 }

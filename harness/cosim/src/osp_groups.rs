@@ -45,7 +45,16 @@ impl Group {
     }
 }
 
-fn group_of(path: &Path, n: roxmltree::Node) -> Result<Group> {
+/// The deepest nesting of groups read (ports hold two or three levels).
+const MAX_DEPTH: usize = 64;
+
+fn group_of(path: &Path, n: roxmltree::Node, depth: usize) -> Result<Group> {
+    if depth > MAX_DEPTH {
+        return Err(bad(
+            path,
+            format!("line {}: variable groups nested deeper than {MAX_DEPTH}", line(n)),
+        ));
+    }
     let mut g = Group {
         name: attr(path, n, "name")?.to_string(),
         kind: n.tag_name().name().to_string(),
@@ -55,7 +64,7 @@ fn group_of(path: &Path, n: roxmltree::Node) -> Result<Group> {
     for c in elements(n) {
         match c.tag_name().name() {
             "Variable" => g.variables.push(attr(path, c, "ref")?.to_string()),
-            _ => g.groups.push(group_of(path, c)?),
+            _ => g.groups.push(group_of(path, c, depth + 1)?),
         }
     }
     Ok(g)
@@ -75,7 +84,7 @@ pub fn read_groups(path: &Path) -> Result<Vec<Group>> {
     let Some(groups) = elements(root).find(|c| c.tag_name().name() == "VariableGroups") else {
         return Ok(Vec::new());
     };
-    elements(groups).map(|g| group_of(path, g)).collect()
+    elements(groups).map(|g| group_of(path, g, 1)).collect()
 }
 
 /// Where libcosim looks for a simulator's OspModelDescription: `<model_name>_OspModelDescription.xml`

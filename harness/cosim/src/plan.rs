@@ -474,20 +474,24 @@ impl<'a> Lookup<'a> {
         every: &[u64],
         warnings: &mut Vec<String>,
     ) -> Result<f64> {
-        // Of the instances with a fixed step, the one whose last full step ends first.
-        let fixed = (0..self.names.len())
+        // The instances with a fixed step: the run ends where every one of them ends a
+        // whole step of its own, a whole number of the lcm of their steps.
+        let fixed: Vec<usize> = (0..self.names.len())
             .filter(|&i| {
                 let cs = self.fmus[self.fmu_of[i]].md.co_simulation.as_ref();
                 cs.is_some_and(|c| !c.can_handle_variable_communication_step_size)
             })
-            .map(|i| {
-                let step = base * every[i] as f64;
-                let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
-                (start + n * step, i, step)
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        let Some((_, i, step)) = fixed else { return Ok(stop) };
-        let name = &self.names[i];
+            .collect();
+        let Some(&first) = fixed.first() else { return Ok(stop) };
+        let k = fixed.iter().fold(1u64, |acc, &i| {
+            let (mut x, mut y) = (acc, every[i]);
+            while y != 0 {
+                (x, y) = (y, x % y);
+            }
+            (acc / x.max(1)).saturating_mul(every[i])
+        });
+        let step = base * k as f64;
+        let name = &self.names[first];
         let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
         let last = start + n * step;
         if same_point(last, stop, step) {
@@ -688,7 +692,10 @@ impl Plan {
             lookup.fmu_of.iter().map(|&f| &fmus[f].md).collect();
         let edges: Vec<_> = links
             .iter()
-            .map(|l| ((l.from.instance, l.from.vr), (l.to.instance, l.to.vr)))
+            .map(|l| {
+                let end = |v: &VarRef| (v.instance, v.ty.name(), v.vr);
+                (end(&l.from), end(&l.to))
+            })
             .collect();
         warnings.extend(crate::loops::algebraic_loops(
             &mds,

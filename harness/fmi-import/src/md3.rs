@@ -154,7 +154,11 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
     }
     // The outputs as FMI 2.0 lists them (1-based indices of the variables), with the
     // dependencies FMI 3.0 gives by value reference, for the plan's loop check.
-    let index_of = |vr: u32| variables.iter().position(|v| v.value_reference == vr).map(|i| i + 1);
+    let mut first: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        first.entry(v.value_reference).or_insert(i + 1);
+    }
+    let index_of = |vr: u32| first.get(&vr).copied();
     let outputs = structure
         .outputs
         .iter()

@@ -75,6 +75,25 @@ fn an_fmu_that_cannot_vary_its_step_stops_at_the_last_full_step() {
     let (o, e) = simulate(&[&fixed, "--stop-time", "0.2", "--output-interval", "0.3"]);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert!(e.contains("shorter than one step"), "{e}");
+    // Two such instances with steps of their own, 2 and 3 base steps of 1 s: the run ends
+    // at a whole step of both, 6 s (of 9.5), not at 8 s where the slower would be cut.
+    let sys = d.join("two-fixed.toml");
+    std::fs::write(
+        &sys,
+        format!(
+            "[experiment]\nstop = 9.5\nstep = 1.0\n[[instance]]\nname = \"a\"\nfmu = {fixed:?}\nstep = 2.0\n\
+             [[instance]]\nname = \"b\"\nfmu = {fixed:?}\nstep = 3.0\n"
+        ),
+    )
+    .unwrap();
+    let out = d.join("two-fixed.csv");
+    let o =
+        common::rampsim(&["run", sys.to_str().unwrap(), "--output-file", out.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains("the run stops at t = 6,"), "{e}");
+    let last = std::fs::read_to_string(&out).unwrap().lines().last().unwrap().to_string();
+    assert!(last.starts_with("6.0,"), "{last}");
 }
 
 /// Two Trivial instances fed by each other's y (y = u), with their FMU declaring y's direct
