@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::observer::{ColumnKind, Observer};
-use crate::plan::{same_point, Plan, VarRef, EXACT_INTEGER};
+use crate::plan::{lcm, same_point, Plan, VarRef, EXACT_INTEGER};
 use crate::spec::{Algorithm, StartValue};
 use fmi_import::fmi::{Slave, StepResult};
 use fmi_import::md::VarType;
@@ -587,16 +587,6 @@ impl<'f> Simulation<'f> {
         self.terminate()?;
         Ok(None)
     }
-}
-
-/// The least common multiple of two step counts.
-fn lcm(a: u64, b: u64) -> u64 {
-    let (mut x, mut y) = (a, b);
-    while y != 0 {
-        (x, y) = (y, x % y);
-    }
-    // Saturated: a link between steps this long hands over only at the start.
-    (a / x.max(1)).saturating_mul(b)
 }
 
 #[cfg(test)]

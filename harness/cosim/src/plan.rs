@@ -483,13 +483,7 @@ impl<'a> Lookup<'a> {
             })
             .collect();
         let Some(&first) = fixed.first() else { return Ok(stop) };
-        let k = fixed.iter().fold(1u64, |acc, &i| {
-            let (mut x, mut y) = (acc, every[i]);
-            while y != 0 {
-                (x, y) = (y, x % y);
-            }
-            (acc / x.max(1)).saturating_mul(every[i])
-        });
+        let k = fixed.iter().fold(1u64, |acc, &i| lcm(acc, every[i]));
         let step = base * k as f64;
         let name = &self.names[first];
         let n = ((stop - start) / step * (1.0 + 1e-9)).floor();
@@ -730,6 +724,16 @@ impl Plan {
             tolerances,
         })
     }
+}
+
+/// The least common multiple of two step counts, saturated (a link between steps this
+/// long hands over only at the start).
+pub(crate) fn lcm(a: u64, b: u64) -> u64 {
+    let (mut x, mut y) = (a, b);
+    while y != 0 {
+        (x, y) = (y, x % y);
+    }
+    (a / x.max(1)).saturating_mul(b)
 }
 
 /// How many base steps of `base` each instance's own step spans: 1 where it has none,
