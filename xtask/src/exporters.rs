@@ -16,9 +16,10 @@ struct CFmu {
     source: &'static str,
     /// Preprocessor switches that select the behaviour.
     defines: &'static [&'static str],
-    /// FMI 2.0 model descriptions are written by [`fmi2_description`]; FMI 3.0 ones are
-    /// committed beside the source (`tests/fmus/<id>.xml`).
-    fmi3: bool,
+    /// FMI 2.0 model descriptions are written by [`fmi2_description`]; FMI 1.0 and 3.0
+    /// ones are committed beside the source (`tests/fmus/<id>.xml`), and this is the
+    /// platform folder of their binary.
+    committed: Option<&'static str>,
     /// Extra variables of the FMI 2.0 description (after u, y, k, t), and their outputs.
     extra: Extra,
 }
@@ -36,7 +37,7 @@ const C_FMUS: &[CFmu] = &[
         model_name: "MemoryCallbacks",
         source: "exporter2.c",
         defines: &["EXPORTER_MEMORY"],
-        fmi3: false,
+        committed: None,
         extra: Extra::None,
     },
     CFmu {
@@ -44,7 +45,7 @@ const C_FMUS: &[CFmu] = &[
         model_name: "ResetInSetup",
         source: "exporter2.c",
         defines: &["EXPORTER_RESET_IN_SETUP"],
-        fmi3: false,
+        committed: None,
         extra: Extra::None,
     },
     CFmu {
@@ -52,7 +53,7 @@ const C_FMUS: &[CFmu] = &[
         model_name: "Modelica.Blocks.Math.Gain",
         source: "exporter2.c",
         defines: &[],
-        fmi3: false,
+        committed: None,
         extra: Extra::None,
     },
     CFmu {
@@ -60,7 +61,7 @@ const C_FMUS: &[CFmu] = &[
         model_name: "NanOutput",
         source: "exporter2.c",
         defines: &["EXPORTER_NAN"],
-        fmi3: false,
+        committed: None,
         extra: Extra::NanTime,
     },
     CFmu {
@@ -68,7 +69,7 @@ const C_FMUS: &[CFmu] = &[
         model_name: "Enumerations",
         source: "exporter2.c",
         defines: &["EXPORTER_ENUM"],
-        fmi3: false,
+        committed: None,
         extra: Extra::Enumerations,
     },
     CFmu {
@@ -76,7 +77,15 @@ const C_FMUS: &[CFmu] = &[
         model_name: "Fmi3Types",
         source: "fmi3.c",
         defines: &[],
-        fmi3: true,
+        committed: Some("x86_64-linux"),
+        extra: Extra::None,
+    },
+    CFmu {
+        id: "Fmi1Types",
+        model_name: "Fmi1Types",
+        source: "fmi1.c",
+        defines: &[],
+        committed: Some("linux64"),
         extra: Extra::None,
     },
 ];
@@ -164,11 +173,11 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         }
         cmd.arg("-o").arg(&so).arg(root.join("tests/fmus").join(f.source)).arg("-lm");
         run(&mut cmd, &format!("compiling the test FMU {} (tests/fmus/{})", f.id, f.source))?;
-        let (xml, platform) = if f.fmi3 {
+        let (xml, platform) = if let Some(platform) = f.committed {
             let p = root.join("tests/fmus").join(format!("{}.xml", f.id));
             (
                 std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?,
-                "x86_64-linux",
+                platform,
             )
         } else {
             (fmi2_description(f), "linux64")

@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 mod enums;
+pub mod fmi1;
 pub mod fmi2;
 pub mod fmi3;
 

@@ -3,6 +3,7 @@
 use crate::archive::{extract, file_uri, TempDir, DEFAULT_MAX_UNPACKED};
 use crate::error::{io, Error, Result};
 use crate::fmi::{Instance, Library, Slave};
+use crate::fmi1::{Instance1, Library1};
 use crate::fmi3::{Instance3, Library3, TypeMap};
 use crate::md::ModelDescription;
 use std::path::{Path, PathBuf};
@@ -14,6 +15,8 @@ pub const PLATFORM3: &str = "x86_64-linux";
 
 /// The loaded binary of an FMU, by FMI version.
 pub enum Binary {
+    /// An FMI 1.0 Co-Simulation binary.
+    Fmi1(Library1),
     /// An FMI 2.0 binary.
     Fmi2(Library),
     /// With the exact type of each variable, by value reference.
@@ -24,6 +27,7 @@ impl Binary {
     /// The version the binary reports (fmi2GetVersion, fmi3GetVersion).
     pub fn version(&self) -> String {
         match self {
+            Binary::Fmi1(l) => l.version(),
             Binary::Fmi2(l) => l.version(),
             Binary::Fmi3(l, _) => l.version(),
         }
@@ -34,7 +38,7 @@ impl Binary {
 pub struct Fmu {
     /// The `.fmu` archive it was loaded from.
     pub path: PathBuf,
-    /// Its model description (FMI 2.0 or 3.0, read into one type).
+    /// Its model description (FMI 1.0, 2.0 or 3.0, read into one type).
     pub md: ModelDescription,
     /// Its loaded binary for this platform.
     pub lib: Binary,
@@ -113,6 +117,9 @@ impl Fmu {
             });
         }
         let lib = match types {
+            None if md.fmi_version.trim().starts_with('1') => {
+                Binary::Fmi1(Library1::load(&bin, &id)?)
+            }
             None => Binary::Fmi2(Library::load(&bin)?),
             Some(t) => Binary::Fmi3(Library3::load(&bin)?, t),
         };
@@ -129,9 +136,16 @@ impl Fmu {
         file_uri(&self.dir.path().join("resources"))
     }
 
-    /// An instance of the FMU (FMI 2.0 or 3.0) behind the co-simulation's interface.
+    /// An instance of the FMU (FMI 1.0, 2.0 or 3.0) behind the co-simulation's interface.
     pub fn instantiate(&self, name: &str, echo_info: bool) -> Result<Box<dyn Slave + Send + '_>> {
         Ok(match &self.lib {
+            Binary::Fmi1(lib) => Box::new(Instance1::new(
+                lib,
+                name,
+                &self.md.guid,
+                &file_uri(self.dir.path()),
+                echo_info,
+            )?),
             Binary::Fmi2(lib) => {
                 Box::new(Instance::new(lib, name, &self.md.guid, &self.resource_uri(), echo_info)?)
             }
@@ -156,7 +170,7 @@ impl Fmu {
                     None => (i64::MIN as i128, i64::MAX as i128, "an integer".into()),
                 }
             }
-            Binary::Fmi2(_) => {
+            Binary::Fmi1(_) | Binary::Fmi2(_) => {
                 (i32::MIN as i128, i32::MAX as i128, "an FMI Integer (32 bits)".into())
             }
         }
@@ -167,9 +181,10 @@ impl Fmu {
         matches!(&self.lib, Binary::Fmi3(_, types) if types.get(&vr).is_some_and(|(t, _)| *t == crate::fmi3::Type3::Float32))
     }
 
-    /// The major FMI version of the FMU: 2 or 3.
+    /// The major FMI version of the FMU: 1, 2 or 3.
     pub fn fmi_major(&self) -> u32 {
         match self.lib {
+            Binary::Fmi1(_) => 1,
             Binary::Fmi2(_) => 2,
             Binary::Fmi3(..) => 3,
         }

@@ -1,5 +1,5 @@
 //! FMU import: an FMU archive unpacked with limits (untrusted input), its model
-//! description read (FMI 2.0 and FMI 3.0 into one type), its binary checked and loaded,
+//! description read (FMI 1.0, 2.0 and 3.0 into one type), its binary checked and loaded,
 //! and instances called through the C ABI behind one [`fmi::Slave`] interface whatever
 //! their FMI version. Every status becomes a `Result` naming the instance, the function
 //! and the time.
@@ -10,6 +10,7 @@ pub mod archive;
 pub mod error;
 pub mod files;
 pub mod fmi;
+pub mod fmi1;
 pub mod fmi3;
 pub mod fmu;
 pub mod interrupt;

@@ -42,7 +42,7 @@ pub fn target(name: &str) -> Option<Entry> {
     TARGETS.iter().find(|(n, _)| *n == name).map(|(_, f)| *f)
 }
 
-/// A model description as rampsim reads one from an FMU (either version, by its
+/// A model description as rampsim reads one from an FMU (any version, by its
 /// fmiVersion): `fmi_import::md::parse_any`.
 pub fn model_description_fmi2(data: &[u8]) {
     let _ = fmi_import::md::parse_any(&String::from_utf8_lossy(data));

@@ -47,7 +47,9 @@ pub fn info(path: &Path) -> Result<()> {
                     .get(&v.value_reference)
                     .map(|t| format!("{:?}", t.0))
                     .unwrap_or_else(|| "-".into()),
-                fmi_import::fmu::Binary::Fmi2(_) => v.var_type().name().to_string(),
+                fmi_import::fmu::Binary::Fmi1(_) | fmi_import::fmu::Binary::Fmi2(_) => {
+                    v.var_type().name().to_string()
+                }
             },
             v.causality().as_str(),
             v.variability().as_str(),

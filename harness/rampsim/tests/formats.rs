@@ -360,19 +360,26 @@ fn input_files_of_every_type_are_checked_against_their_inputs() {
 }
 
 #[test]
-fn fmi_1_archives_are_named_and_fmi_3_archives_read() {
+fn fmi_1_model_exchange_and_other_versions_are_named_and_fmi_3_archives_read() {
     let d = tmp("versions");
     for (v, want) in [
-        ("1.0", "this is an FMI 1.0 FMU (fmiVersion \"1.0\"); rampsim runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"),
+        ("1.0", "this is an FMI 1.0 Model Exchange FMU (it has no <Implementation>)"),
+        ("4.0", "this is an FMU of fmiVersion \"4.0\"; rampsim runs FMI 1.0, 2.0 and 3.0"),
         ("3.0", "the FMU has no <CoSimulation> element"),
         ("3.0-beta.2", "the FMU has no <CoSimulation> element"),
     ] {
         let p = d.join(format!("v{v}.fmu"));
         let mut z = zip::ZipWriter::new(std::fs::File::create(&p).unwrap());
         z.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+        // FMI 1.0 names the model identifier and the GUID at the root.
+        let root = if v == "1.0" {
+            r#"modelIdentifier="m" guid="x""#
+        } else {
+            r#"instantiationToken="x""#
+        };
         write!(
             z,
-            r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m" instantiationToken="x"><ModelVariables/></fmiModelDescription>"#
+            r#"<?xml version="1.0"?><fmiModelDescription fmiVersion="{v}" modelName="m" {root}><ModelVariables/></fmiModelDescription>"#
         )
         .unwrap();
         z.finish().unwrap();

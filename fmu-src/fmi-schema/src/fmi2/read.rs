@@ -51,7 +51,10 @@ pub(crate) fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Option<Node<'a, 'i>>
     n.children().find(|c| c.is_element() && c.tag_name().name() == name)
 }
 
-fn children<'a, 'i: 'a>(n: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
+pub(crate) fn children<'a, 'i: 'a>(
+    n: Node<'a, 'i>,
+    name: &'a str,
+) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
     n.children().filter(move |c| c.is_element() && c.tag_name().name() == name)
 }
 
@@ -61,11 +64,11 @@ pub(crate) fn need(n: Node, a: &str) -> Result<String> {
         .ok_or_else(|| err(n, format!("<{}> has no {a} attribute", n.tag_name().name())))
 }
 
-fn text(n: Node, a: &str) -> Option<String> {
+pub(crate) fn text(n: Node, a: &str) -> Option<String> {
     n.attribute(a).map(str::to_string)
 }
 
-fn boolean(n: Node, a: &str) -> Result<bool> {
+pub(crate) fn boolean(n: Node, a: &str) -> Result<bool> {
     match n.attribute(a).map(str::trim) {
         None | Some("false") | Some("0") => Ok(false),
         Some("true") | Some("1") => Ok(true),
@@ -73,7 +76,7 @@ fn boolean(n: Node, a: &str) -> Result<bool> {
     }
 }
 
-fn real(n: Node, a: &str, what: &dyn Fn() -> String) -> Result<Option<f64>> {
+pub(crate) fn real(n: Node, a: &str, what: &dyn Fn() -> String) -> Result<Option<f64>> {
     let Some(t) = n.attribute(a) else { return Ok(None) };
     let t = t.trim();
     match t {
@@ -87,7 +90,7 @@ fn real(n: Node, a: &str, what: &dyn Fn() -> String) -> Result<Option<f64>> {
     }
 }
 
-fn integer<T: std::str::FromStr>(
+pub(crate) fn integer<T: std::str::FromStr>(
     n: Node,
     a: &str,
     what: &dyn Fn() -> String,
