@@ -9,6 +9,7 @@ import math
 import pathlib
 import subprocess
 
+import numpy as np
 import pytest
 from libcosimpy.CosimEnums import CosimVariableCausality, CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
@@ -218,3 +219,81 @@ def test_an_osp_variable_group_connection_runs_as_its_variable_connections_in_ra
                        capture_output=True, text=True)
     assert r.returncode == 2
     assert "lqr:command and plant:measured do not match: 1 and 10 variables" in r.stderr, r.stderr
+
+
+SUM_NAMES = [("c", "yc"), ("c", "yd"), ("b", "yc"), ("one", "x")]
+
+
+def sum_system(d):
+    """Three Typed FMUs (outputs are the inputs at the start of the last step) and the FMI
+    1.0 integrator (x += u h): c's inputs are the vector sum of a's and b's outputs, the
+    integrator's input the sum of c's two outputs, and b.uc its state; written as an OSP
+    structure with a VectorSum and a Sum, and as TOML with summed connections. The loop
+    runs through the integrator's state, which its input does not change during
+    initialization, so the initial values do not depend on how often a master passes
+    them around before the first step (libcosim does it once per simulator and function)."""
+    for name in ["Typed", "Fmi1Types"]:
+        (d / f"{name}.fmu").write_bytes((ROOT / "target" / "test-fmu" / f"{name}.fmu").read_bytes())
+    (d / "Typed_OspModelDescription.xml").write_text(
+        '<?xml version="1.0" encoding="utf-8"?>\n'
+        '<OspModelDescription xmlns="https://open-simulation-platform.com/OspModelDescription/1.0.0" version="1.0">\n'
+        '  <VariableGroups><Generic name="in"><Variable ref="uc"/><Variable ref="ud"/></Generic>'
+        '<Generic name="out"><Variable ref="yc"/><Variable ref="yd"/></Generic></VariableGroups>\n</OspModelDescription>\n')
+    sim = lambda n, init="", src="Typed": f'<Simulator name="{n}" source="{src}.fmu">{init}</Simulator>'
+    real = lambda v, x: f'<InitialValue variable="{v}"><Real value="{x}"/></InitialValue>'
+    osp = d / "OspSystemStructure.xml"
+    osp.write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">\n'
+        '  <StartTime>0</StartTime><EndTime>2</EndTime><BaseStepSize>0.1</BaseStepSize><Algorithm>fixedStep</Algorithm>\n'
+        f'  <Simulators>{sim("a", "<InitialValues>" + real("uc", 1.0) + real("ud", -2.0) + "</InitialValues>")}'
+        f'{sim("b", "<InitialValues>" + real("ud", 0.5) + "</InitialValues>")}{sim("c")}{sim("one", src="Fmi1Types")}</Simulators>\n'
+        '  <Functions><Sum name="s" inputCount="2"/><VectorSum name="vs" inputCount="2" dimension="2"/></Functions>\n'
+        '  <Connections>\n'
+        '    <SignalGroupConnection><VariableGroup simulator="a" name="out"/><SignalGroup function="vs" name="in[0]"/></SignalGroupConnection>\n'
+        '    <SignalGroupConnection><VariableGroup simulator="b" name="out"/><SignalGroup function="vs" name="in[1]"/></SignalGroupConnection>\n'
+        '    <SignalGroupConnection><SignalGroup function="vs" name="out"/><VariableGroup simulator="c" name="in"/></SignalGroupConnection>\n'
+        '    <SignalConnection><Variable simulator="c" name="yc"/><Signal function="s" name="in[0]"/></SignalConnection>\n'
+        '    <SignalConnection><Variable simulator="c" name="yd"/><Signal function="s" name="in[1]"/></SignalConnection>\n'
+        '    <SignalConnection><Signal function="s" name="out"/><Variable simulator="one" name="u"/></SignalConnection>\n'
+        '    <VariableConnection><Variable simulator="one" name="x"/><Variable simulator="b" name="uc"/></VariableConnection>\n'
+        '  </Connections>\n</OspSystemStructure>\n')
+    table = lambda f, t, s: f'  {{ from = "{f}", to = "{t}", sum = "{s}" }},\n'
+    toml = d / "sums.toml"
+    toml.write_text(
+        "connections = [\n" + table("a.yc", "c.uc", "vs") + table("b.yc", "c.uc", "vs") + table("a.yd", "c.ud", "vs")
+        + table("b.yd", "c.ud", "vs") + table("c.yc", "one.u", "s") + table("c.yd", "one.u", "s") + '  "one.x -> b.uc",\n]\n\n'
+        "[experiment]\nstart = 0.0\nstop = 2.0\nstep = 0.1\n\n"
+        '[[instance]]\nname = "a"\nfmu = "Typed.fmu"\nstart = { uc = 1.0, ud = -2.0 }\n\n'
+        '[[instance]]\nname = "b"\nfmu = "Typed.fmu"\nstart = { ud = 0.5 }\n\n'
+        '[[instance]]\nname = "c"\nfmu = "Typed.fmu"\n\n'
+        '[[instance]]\nname = "one"\nfmu = "Fmi1Types.fmu"\n')
+    return osp, toml
+
+
+def test_osp_sum_and_vector_sum_functions_give_libcosim_s_rows(tmp_path):
+    osp, toml = sum_system(tmp_path)
+    seconds = 2.0
+    ours = rampsim_run(osp, tmp_path, seconds, SUM_NAMES)
+    assert len(ours) == 20
+    # The sums by hand: each Typed output is its input at the start of the step, so after
+    # a step c = a + b (element-wise), x grows by h (c.yc + c.yd) and b.yc = x, all of the
+    # step's start; a = (1, -2) and b.yd = 0.5 are fixed, and c = (1, -1.5) from the start.
+    c, bc, x = (1.0, -1.5), 0.0, 0.0
+    for row in ours:
+        c, bc, x = (1.0 + bc, -1.5), x, x + 0.1 * (c[0] + c[1])
+        assert np.allclose(row, [c[0], c[1], bc, x], rtol=0, atol=1e-12), (row, c, bc, x)
+    assert len({r[3] for r in ours}) > 10, "the integrator moves"
+    assert rampsim_run(toml, tmp_path, seconds, SUM_NAMES) == ours
+    # Written back as OSP (each input's sum a Sum function), the same rows in both tools.
+    subprocess.run([str(RAMPSIM), "export-osp", str(osp), str(tmp_path / "back")], check=True, capture_output=True)
+    back = tmp_path / "back" / "OspSystemStructure.xml"
+    assert "<Sum " in back.read_text()
+    assert rampsim_run(back, tmp_path, seconds, SUM_NAMES) == ours
+    for path in [osp, back]:
+        theirs = libcosim_rows(CosimExecution.from_osp_config_file(str(path)), 20, SUM_NAMES)
+        worst = max(abs(x - y) for ra, rb in zip(ours, theirs) for x, y in zip(ra, rb))
+        assert worst < AGREEMENT, f"{path.name}: largest difference {worst:e}"
+    # SSP has no sum of connections: the export says so instead of writing something else.
+    r = subprocess.run([str(RAMPSIM), "export-ssp", str(osp), str(tmp_path / "x.ssp")], capture_output=True, text=True)
+    assert r.returncode == 2 and "which SSP 1.0 cannot express" in r.stderr, r.stderr

@@ -239,8 +239,12 @@ impl<'f> Simulation<'f> {
                 if !x.is_finite() {
                     self.non_finite(l.from, &l.from_name, x)?;
                 }
-                self.link_values[k] = l.factor * x + l.offset;
-                write_one(&mut *self.instances[target], l.to, self.link_values[k])?;
+                let term = l.factor * x + l.offset;
+                self.link_values[k] =
+                    if l.sum_rest { self.link_values[k - 1] + term } else { term };
+                if !l.sum_more {
+                    write_one(&mut *self.instances[target], l.to, self.link_values[k])?;
+                }
             }
         }
         Ok(())
@@ -322,11 +326,13 @@ impl<'f> Simulation<'f> {
                         if !x.is_finite() {
                             self.non_finite(l.from, &l.from_name, x)?;
                         }
-                        self.link_values[k] = l.factor * x + l.offset;
+                        let term = l.factor * x + l.offset;
+                        self.link_values[k] =
+                            if l.sum_rest { self.link_values[k - 1] + term } else { term };
                     }
                 }
                 for (k, l) in self.plan.links.iter().enumerate() {
-                    if n.is_multiple_of(self.link_every[k]) {
+                    if !l.sum_more && n.is_multiple_of(self.link_every[k]) {
                         write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
                     }
                 }

@@ -1,8 +1,11 @@
 //! OSP system structures (`OspSystemStructure.xml`, the Open Simulation Platform's
 //! format, as libcosim reads it): simulators with their FMU source, step size and
-//! initial values of every type, variable connections, and linear-transformation
-//! functions between a variable and a variable. Sum and vector-sum functions, variable
-//! groups and ECCO configurations are errors that name the element.
+//! initial values of every type, variable connections, variable group connections,
+//! linear-transformation functions between a variable and variables, and sum functions:
+//! `Sum` over variables (`SignalConnection`s to `in[k]` and `out`) and `VectorSum` over
+//! variable groups (`SignalGroupConnection`s), each an input fed by the sum of its terms
+//! (rampsim's summed connections). ECCO configurations and other algorithms are errors
+//! that name the element.
 
 use crate::error::{io, Result};
 use crate::spec::{Algorithm, Connection, ExperimentSpec, InstanceSpec, StartValue, SystemSpec};
@@ -22,6 +25,64 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
     text.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
         bad(file, format!("line {}: {what} \"{}\" is not a finite number", line(n), text.trim()))
     })
+}
+
+/// The most inputs (or dimensions) a Sum or VectorSum function is read with.
+const MAX_TERMS: usize = 10_000;
+
+/// An OSP function: what its `out` signal is made of.
+enum Function {
+    /// `out = factor * in + offset`.
+    Linear(f64, f64),
+    /// `out = in[0] + … + in[n-1]`, for n inputs.
+    Sum(usize),
+    /// The same, element by element, for n input groups of a dimension each.
+    VectorSum(usize, usize),
+}
+
+impl Function {
+    fn kind(&self) -> &'static str {
+        match self {
+            Function::Linear(..) => "the linear transformation",
+            Function::Sum(_) => "the sum",
+            Function::VectorSum(..) => "the vector sum",
+        }
+    }
+
+    fn inputs(&self) -> usize {
+        match *self {
+            Function::Linear(..) => 1,
+            Function::Sum(n) | Function::VectorSum(n, _) => n,
+        }
+    }
+
+    fn input_name(&self, k: usize) -> String {
+        match self {
+            Function::Linear(..) => "in".into(),
+            _ => format!("in[{k}]"),
+        }
+    }
+
+    /// The index of an input signal's name: `in` for a linear transformation, `in[k]`
+    /// (k below its input count) for a sum.
+    fn input_index(&self, signal: &str) -> Option<usize> {
+        match self {
+            Function::Linear(..) => (signal == "in").then_some(0),
+            _ => signal
+                .strip_prefix("in[")
+                .and_then(|r| r.strip_suffix(']'))
+                .and_then(|k| k.parse::<usize>().ok())
+                .filter(|&k| k < self.inputs()),
+        }
+    }
+
+    /// Its signals, for messages.
+    fn signals(&self) -> String {
+        match self {
+            Function::Linear(..) => "signals \"in\" and \"out\"".into(),
+            _ => format!("signals \"in[0]\" to \"in[{}]\" and \"out\"", self.inputs() - 1),
+        }
+    }
 }
 
 /// Reads an `OspSystemStructure.xml`; FMU sources are relative to its folder.
@@ -134,31 +195,70 @@ pub fn read(path: &Path) -> Result<Loaded> {
             }
         }
     }
-    let mut functions: HashMap<String, (f64, f64)> = HashMap::new();
+    let mut functions: HashMap<String, Function> = HashMap::new();
     let mut fn_lines: HashMap<String, u32> = HashMap::new();
     if let Some(fs) = child(root, "Functions") {
         for f in elements(fs) {
-            match f.tag_name().name() {
+            let get = |k: &str, d: f64| f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k));
+            let count = |k: &str| -> Result<usize> {
+                let t = attr(path, f, k)?;
+                t.trim().parse::<usize>().ok().filter(|n| (1..=MAX_TERMS).contains(n)).ok_or_else(
+                    || {
+                        bad(
+                            path,
+                            format!(
+                                "line {}: {k} \"{t}\" is not a whole number from 1 to {MAX_TERMS}",
+                                line(f)
+                            ),
+                        )
+                    },
+                )
+            };
+            let function = match f.tag_name().name() {
                 "LinearTransformation" => {
-                    let get = |k: &str, d: f64| {
-                        f.attribute(k).map_or(Ok(d), |t| parse_num(path, f, t, k))
-                    };
-                    let name = attr(path, f, "name")?.to_string();
-                    if let Some(first) = fn_lines.insert(name.clone(), line(f)) {
-                        return Err(bad(path, format!("line {}: function \"{name}\" is defined twice (first at line {first})", line(f))));
-                    }
-                    functions.insert(name, (get("factor", 1.0)?, get("offset", 0.0)?));
+                    Function::Linear(get("factor", 1.0)?, get("offset", 0.0)?)
                 }
-                _ => return Err(unsupported(path, f, "only LinearTransformation functions")),
+                "Sum" => Function::Sum(count("inputCount")?),
+                "VectorSum" => Function::VectorSum(count("inputCount")?, count("dimension")?),
+                _ => {
+                    return Err(unsupported(
+                        path,
+                        f,
+                        "only LinearTransformation, Sum and VectorSum functions",
+                    ))
+                }
+            };
+            if let Some(kind) = f.attribute("numericType").filter(|t| t.trim() != "real") {
+                return Err(unsupported(
+                    path,
+                    f,
+                    &format!("numericType \"{kind}\" (rampsim sums Reals)"),
+                ));
             }
+            let name = attr(path, f, "name")?.to_string();
+            if let Some(first) = fn_lines.insert(name.clone(), line(f)) {
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {}: function \"{name}\" is defined twice (first at line {first})",
+                        line(f)
+                    ),
+                ));
+            }
+            functions.insert(name, function);
         }
     }
     let mut connections = Vec::new();
     let mut groups = Vec::new();
-    // Signal ends of each linear transformation: (its input's source, its output's target).
-    let mut ins: HashMap<String, (String, String)> = HashMap::new();
+    // The signal ends of each function: its inputs' sources by index (one for a linear
+    // transformation) and its output's targets.
+    let mut ins: HashMap<String, Vec<Option<(String, String)>>> = HashMap::new();
     let mut outs: HashMap<String, Vec<(String, String)>> = HashMap::new();
-    let mut in_lines: HashMap<String, u32> = HashMap::new();
+    let mut in_lines: HashMap<(String, usize), u32> = HashMap::new();
+    // The same for vector sums' signal groups: (simulator, variable group) ends.
+    let mut group_ins: HashMap<String, Vec<Option<(String, String)>>> = HashMap::new();
+    let mut group_outs: HashMap<String, Vec<(String, String)>> = HashMap::new();
+    let mut group_at: HashMap<String, String> = HashMap::new();
     if let Some(cs) = child(root, "Connections") {
         for c in elements(cs) {
             let var = |n: roxmltree::Node| -> Result<(String, String)> {
@@ -179,43 +279,77 @@ pub fn read(path: &Path) -> Result<Loaded> {
                         to: var(vs[1])?,
                         factor: 1.0,
                         offset: 0.0,
+                        sum: None,
                     });
                 }
-                "SignalConnection" => {
-                    let (Some(v), Some(s)) = (child(c, "Variable"), child(c, "Signal")) else {
+                kind @ ("SignalConnection" | "SignalGroupConnection") => {
+                    let grouped = kind == "SignalGroupConnection";
+                    let (vtag, stag) = if grouped {
+                        ("VariableGroup", "SignalGroup")
+                    } else {
+                        ("Variable", "Signal")
+                    };
+                    let (Some(v), Some(sig)) = (child(c, vtag), child(c, stag)) else {
+                        return Err(bad(
+                            path,
+                            format!("line {}: a {kind} joins a {vtag} and a {stag}", line(c)),
+                        ));
+                    };
+                    let f = attr(path, sig, "function")?.to_string();
+                    let Some(function) = functions.get(&f) else {
+                        return Err(bad(
+                            path,
+                            format!("line {}: unknown function \"{f}\"", line(sig)),
+                        ));
+                    };
+                    let wants_groups = matches!(function, Function::VectorSum(..));
+                    if grouped != wants_groups {
                         return Err(bad(
                             path,
                             format!(
-                                "line {}: a SignalConnection joins a Variable and a Signal",
-                                line(c)
+                                "line {}: function \"{f}\" is {}, which a {} joins",
+                                line(c),
+                                function.kind(),
+                                if wants_groups {
+                                    "SignalGroupConnection"
+                                } else {
+                                    "SignalConnection"
+                                }
+                            ),
+                        ));
+                    }
+                    let signal = attr(path, sig, "name")?;
+                    let (ins, outs) = if grouped {
+                        (&mut group_ins, &mut group_outs)
+                    } else {
+                        (&mut ins, &mut outs)
+                    };
+                    if grouped {
+                        group_at.entry(f.clone()).or_insert_with(|| crate::osp_groups::at(path, c));
+                    }
+                    if signal == "out" {
+                        outs.entry(f).or_default().push(var(v)?);
+                        continue;
+                    }
+                    let Some(k) = function.input_index(signal) else {
+                        return Err(bad(
+                            path,
+                            format!(
+                                "line {}: {} \"{f}\" has {}, not a signal \"{signal}\"",
+                                line(sig),
+                                function.kind(),
+                                function.signals()
                             ),
                         ));
                     };
-                    let f = attr(path, s, "function")?.to_string();
-                    if !functions.contains_key(&f) {
+                    if let Some(prev) = in_lines.insert((f.clone(), k), line(sig)) {
                         return Err(bad(
                             path,
-                            format!("line {}: unknown function \"{f}\"", line(s)),
+                            format!("line {}: function \"{f}\" has a second \"{signal}\" signal (first at line {prev})", line(sig)),
                         ));
                     }
-                    match attr(path, s, "name")? {
-                        "in" => {
-                            if let Some(prev) = in_lines.insert(f.clone(), line(s)) {
-                                return Err(bad(
-                                    path,
-                                    format!("line {}: function \"{f}\" has a second \"in\" signal (first at line {prev})", line(s)),
-                                ));
-                            }
-                            ins.insert(f, var(v)?);
-                        }
-                        "out" => outs.entry(f).or_default().push(var(v)?),
-                        other => {
-                            return Err(bad(
-                                path,
-                                format!("line {}: a linear transformation has signals \"in\" and \"out\", not \"{other}\"", line(s)),
-                            ))
-                        }
-                    }
+                    let slots = ins.entry(f).or_insert_with(|| vec![None; function.inputs()]);
+                    slots[k] = Some(var(v)?);
                 }
                 "VariableGroupConnection" => {
                     let gs: Vec<_> =
@@ -233,37 +367,85 @@ pub fn read(path: &Path) -> Result<Loaded> {
                         a: var(gs[0])?,
                         b: var(gs[1])?,
                         at: crate::osp_groups::at(path, c),
+                        sum: None,
                     });
-                }
-                "SignalGroupConnection" => {
-                    return Err(unsupported(
-                        path,
-                        c,
-                        "signal groups (they join VectorSum functions, which rampsim does not run)",
-                    ))
                 }
                 _ => return Err(unsupported(path, c, "unknown connection")),
             }
         }
     }
     // Functions in a fixed order, so that errors and connections do not depend on hashing.
-    let mut with_in: Vec<&String> = ins.keys().collect();
-    with_in.sort();
-    if let Some(f) = with_in.into_iter().find(|f| !outs.contains_key(*f)) {
-        return Err(bad(path, format!("line {}: function \"{f}\" has an input but no \"out\" signal: its value would go nowhere", in_lines[f])));
-    }
-    let mut outs: Vec<(&String, &Vec<(String, String)>)> = outs.iter().collect();
-    outs.sort_by(|a, b| a.0.cmp(b.0));
-    for (f, targets) in outs {
-        let &(factor, offset) = &functions[f];
-        let Some(from) = ins.get(f) else {
+    let mut names: Vec<&String> = functions.keys().collect();
+    names.sort();
+    for f in names {
+        let function = &functions[f];
+        let (ins, outs) = match function {
+            Function::VectorSum(..) => (group_ins.get(f), group_outs.get(f)),
+            _ => (ins.get(f), outs.get(f)),
+        };
+        let line_of = fn_lines[f];
+        let Some(sources) = ins else {
+            if outs.is_some() {
+                return Err(bad(
+                    path,
+                    format!(
+                        "line {line_of}: function \"{f}\" has an output connection but no input"
+                    ),
+                ));
+            }
+            continue;
+        };
+        if let Some(k) = sources.iter().position(Option::is_none) {
             return Err(bad(
                 path,
-                format!("function \"{f}\" has an output connection but no input"),
+                format!(
+                    "line {line_of}: {} \"{f}\" has no connection to its signal \"{}\"",
+                    function.kind(),
+                    function.input_name(k)
+                ),
             ));
+        }
+        let Some(targets) = outs else {
+            return Err(bad(path, format!("line {line_of}: function \"{f}\" has an input but no \"out\" signal: its value would go nowhere")));
         };
-        for to in targets {
-            connections.push(Connection { from: from.clone(), to: to.clone(), factor, offset });
+        let sources = sources.iter().flatten();
+        match *function {
+            Function::Linear(factor, offset) => {
+                for (from, to) in sources.flat_map(|s| targets.iter().map(move |t| (s, t))) {
+                    connections.push(Connection {
+                        from: from.clone(),
+                        to: to.clone(),
+                        factor,
+                        offset,
+                        sum: None,
+                    });
+                }
+            }
+            Function::Sum(_) => {
+                for to in targets {
+                    for from in sources.clone() {
+                        connections.push(Connection {
+                            from: from.clone(),
+                            to: to.clone(),
+                            factor: 1.0,
+                            offset: 0.0,
+                            sum: Some(f.clone()),
+                        });
+                    }
+                }
+            }
+            Function::VectorSum(_, dimension) => {
+                for to in targets {
+                    for from in sources.clone() {
+                        groups.push(crate::osp_groups::GroupConnection {
+                            a: from.clone(),
+                            b: to.clone(),
+                            at: group_at[f].clone(),
+                            sum: Some((f.clone(), dimension)),
+                        });
+                    }
+                }
+            }
         }
     }
     // libcosim lets a VariableConnection name its ends in either order: put the output
@@ -345,9 +527,30 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
         o.push_str("    </Simulator>\n");
     }
     o.push_str("  </Simulators>\n");
-    let transformed: Vec<&Connection> =
-        spec.connections.iter().filter(|c| c.factor != 1.0 || c.offset != 0.0).collect();
-    if !transformed.is_empty() {
+    let transformed: Vec<&Connection> = spec
+        .connections
+        .iter()
+        .filter(|c| c.sum.is_none() && (c.factor != 1.0 || c.offset != 0.0))
+        .collect();
+    // Each input a sum feeds gets a Sum function of its own, named after the input (a
+    // vector sum is written as its element-wise sums).
+    let mut sums: Vec<((String, String), Vec<&Connection>)> = Vec::new();
+    for c in spec.connections.iter().filter(|c| c.sum.is_some()) {
+        if c.factor != 1.0 || c.offset != 0.0 {
+            return Err(crate::error::Error::System(format!(
+                "{}.{}: a term of the sum \"{}\" with a factor or an offset has no OSP form",
+                c.to.0,
+                c.to.1,
+                c.sum.as_deref().unwrap_or_default()
+            )));
+        }
+        match sums.iter_mut().find(|(to, _)| *to == c.to) {
+            Some((_, terms)) => terms.push(c),
+            None => sums.push((c.to.clone(), vec![c])),
+        }
+    }
+    let sum_name = |to: &(String, String)| esc(&format!("sum.{}.{}", to.0, to.1));
+    if !transformed.is_empty() || !sums.is_empty() {
         o.push_str("  <Functions>\n");
         for (i, c) in transformed.iter().enumerate() {
             o.push_str(&format!(
@@ -356,15 +559,29 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
                 num(c.offset)
             ));
         }
+        for (to, terms) in &sums {
+            o.push_str(&format!(
+                "    <Sum name=\"{}\" inputCount=\"{}\"/>\n",
+                sum_name(to),
+                terms.len()
+            ));
+        }
         o.push_str("  </Functions>\n");
     }
     if !spec.connections.is_empty() {
         o.push_str("  <Connections>\n");
         let mut k = 0;
-        for c in &spec.connections {
-            let v = |x: &(String, String)| {
-                format!("<Variable simulator=\"{}\" name=\"{}\"/>", esc(&x.0), esc(&x.1))
-            };
+        let v = |x: &(String, String)| {
+            format!("<Variable simulator=\"{}\" name=\"{}\"/>", esc(&x.0), esc(&x.1))
+        };
+        for (to, terms) in &sums {
+            let f = sum_name(to);
+            for (i, c) in terms.iter().enumerate() {
+                o.push_str(&format!("    <SignalConnection>{}<Signal function=\"{f}\" name=\"in[{i}]\"/></SignalConnection>\n", v(&c.from)));
+            }
+            o.push_str(&format!("    <SignalConnection><Signal function=\"{f}\" name=\"out\"/>{}</SignalConnection>\n", v(to)));
+        }
+        for c in spec.connections.iter().filter(|c| c.sum.is_none()) {
             if c.factor != 1.0 || c.offset != 0.0 {
                 o.push_str(&format!("    <SignalConnection>{}<Signal function=\"lt{k}\" name=\"in\"/></SignalConnection>\n", v(&c.from)));
                 o.push_str(&format!("    <SignalConnection><Signal function=\"lt{k}\" name=\"out\"/>{}</SignalConnection>\n", v(&c.to)));

@@ -19,6 +19,9 @@ pub struct GroupConnection {
     pub b: (String, String),
     /// The system file and line, for errors.
     pub at: String,
+    /// The `VectorSum` function (its name and dimension) whose input group `a` is and
+    /// whose output feeds group `b`: each pair of variables becomes a term of a sum.
+    pub sum: Option<(String, usize)>,
 }
 
 /// A variable group of an OspModelDescription: its kind (`Force`, `Generic`, ...), its
@@ -124,6 +127,7 @@ pub fn expand(c: &GroupConnection, a: &Group, b: &Group, out: &mut Vec<Connectio
             to: (c.b.0.clone(), vb.clone()),
             factor: 1.0,
             offset: 0.0,
+            sum: c.sum.as_ref().map(|s| s.0.clone()),
         });
     }
     Ok(())
@@ -191,6 +195,7 @@ mod tests {
             a: ("a".into(), "port".into()),
             b: ("b".into(), "port".into()),
             at: "here".into(),
+            sum: None,
         };
         let mut out = Vec::new();
         expand(&c, port, port, &mut out).expect("same shape");
@@ -209,6 +214,7 @@ mod tests {
             a: ("a".into(), "port".into()),
             b: ("b".into(), "one".into()),
             at: "sys.xml, line 9".into(),
+            sum: None,
         };
         let mut out = Vec::new();
         let (port, one) =

@@ -32,6 +32,12 @@ pub(crate) struct Link {
     pub(crate) from_name: String,
     pub(crate) factor: f64,
     pub(crate) offset: f64,
+    /// The sum function the link is a term of (see [`crate::spec::Connection::sum`]).
+    pub(crate) sum: Option<String>,
+    /// A term of a sum after the first: its value is added to the link's before it.
+    pub(crate) sum_rest: bool,
+    /// A term of a sum with more to come: the input is set by the last term only.
+    pub(crate) sum_more: bool,
 }
 
 /// A start value resolved to its variable.
@@ -416,10 +422,18 @@ impl<'a> Lookup<'a> {
                     "{label}: String variables cannot be connected"
                 )));
             }
-            if links.iter().any(|l: &Link| l.to == t) {
+            // The terms of one sum function may feed the same input; nothing else may.
+            let sum = c.sum.as_ref();
+            if links.iter().any(|l: &Link| l.to == t && (sum.is_none() || l.sum.as_ref() != sum)) {
                 return Err(Error::System(format!(
                     "{label}: input \"{}.{}\" is connected twice",
                     c.to.0, c.to.1
+                )));
+            }
+            if let (Some(s), false) = (sum, f.ty == VarType::Real) {
+                return Err(Error::System(format!(
+                    "{label}: the sum function \"{s}\" adds Reals, and this connects {}s",
+                    f.ty.name()
                 )));
             }
             links.push(Link {
@@ -428,9 +442,12 @@ impl<'a> Lookup<'a> {
                 from_name: c.from.1.clone(),
                 factor: c.factor,
                 offset: c.offset,
+                sum: c.sum.clone(),
+                sum_rest: false,
+                sum_more: false,
             });
         }
-        Ok(links)
+        Ok(summed_adjacent(links))
     }
 
     /// The recorded variables and their column names (every output when `record` is empty).
@@ -669,6 +686,49 @@ fn connected_starts(lookup: &Lookup, starts: &[Vec<StartSet>], links: &[Link]) -
     w
 }
 
+/// The links with the terms of each sum that feed one input next to each other (in their
+/// order, where the first term stands), marked so that the exchange adds each term to the
+/// one before it and sets the input once, with the whole sum.
+fn summed_adjacent(links: Vec<Link>) -> Vec<Link> {
+    let mut ordered: Vec<Link> = Vec::with_capacity(links.len());
+    for l in links {
+        let last_term = l
+            .sum
+            .as_ref()
+            .and_then(|s| ordered.iter().rposition(|o| o.to == l.to && o.sum.as_ref() == Some(s)));
+        match last_term {
+            Some(k) => ordered.insert(k + 1, l),
+            None => ordered.push(l),
+        }
+    }
+    for k in 1..ordered.len() {
+        let (before, this) = (&ordered[k - 1], &ordered[k]);
+        if this.sum.is_some() && before.to == this.to && before.sum == this.sum {
+            ordered[k].sum_rest = true;
+            ordered[k - 1].sum_more = true;
+        }
+    }
+    ordered
+}
+
+/// Refuses a sum whose terms would hand over at different base steps (their instances
+/// step at different rates): rampsim adds terms that arrive together only.
+fn check_sum_rates(links: &[Link], every: &[u64], names: &[String]) -> Result<()> {
+    let at = |l: &Link| lcm(every[l.from.instance], every[l.to.instance]);
+    for (k, l) in links.iter().enumerate().skip(1) {
+        if l.sum_rest && at(l) != at(&links[k - 1]) {
+            return Err(Error::System(format!(
+                "the sum function \"{}\" adds {}.{} and an output of an instance that steps at another rate; its terms must come from instances stepping together with {}",
+                l.sum.as_deref().unwrap_or_default(),
+                names[l.from.instance],
+                l.from_name,
+                names[l.to.instance]
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl Plan {
     /// Checks `spec` against the model descriptions of `fmus` (which its instances index):
     /// every name, causality, type and the experiment, before anything is instantiated.
@@ -699,6 +759,7 @@ impl Plan {
             &order,
         ));
         let every = own_steps(&spec.instances, e.step)?;
+        check_sum_rates(&links, &every, &lookup.names)?;
         let stop = lookup.last_full_step(e.start, e.stop, e.step, &every, &mut warnings)?;
         let tolerances = lookup
             .fmu_of

@@ -105,12 +105,22 @@ pub struct Connection {
     pub factor: f64,
     /// The offset added after the factor, in the input's unit.
     pub offset: f64,
+    /// The sum function (an OSP `Sum` or `VectorSum`) this connection is a term of: the
+    /// input is the sum of the terms of the same function that feed it, which may be
+    /// several; None for a connection that feeds its input alone.
+    pub sum: Option<String>,
 }
 
 impl Connection {
     /// A plain connection between `instance.variable` names.
     pub fn between(from: &str, to: &str) -> Result<Self> {
-        Ok(Connection { from: split_name(from)?, to: split_name(to)?, factor: 1.0, offset: 0.0 })
+        Ok(Connection {
+            from: split_name(from)?,
+            to: split_name(to)?,
+            factor: 1.0,
+            offset: 0.0,
+            sum: None,
+        })
     }
 }
 

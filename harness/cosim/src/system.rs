@@ -103,6 +103,10 @@ pub struct ConnectionTable {
     /// The offset added after the factor (default 0).
     #[serde(default)]
     pub offset: Option<f64>,
+    /// A name shared by the connections whose values are added into one input (an OSP
+    /// `Sum`); without one an input is fed by one connection.
+    #[serde(default)]
+    pub sum: Option<String>,
 }
 
 /// A connection as written: `"a.y -> b.u"` or a table `{ from, to, factor, offset }`.
@@ -216,6 +220,7 @@ impl SystemFile {
                 to: split_name(&t.to)?,
                 factor: t.factor.unwrap_or(1.0),
                 offset: t.offset.unwrap_or(0.0),
+                sum: t.sum.clone(),
             });
         }
         for c in &self.connections {
@@ -229,6 +234,7 @@ impl SystemFile {
                         to: split_name(b)?,
                         factor: 1.0,
                         offset: 0.0,
+                        sum: None,
                     });
                 }
                 ConnectionSpec::Table(t) => out.push(Connection {
@@ -236,6 +242,7 @@ impl SystemFile {
                     to: split_name(&t.to)?,
                     factor: t.factor.unwrap_or(1.0),
                     offset: t.offset.unwrap_or(0.0),
+                    sum: t.sum.clone(),
                 }),
             }
         }
@@ -423,7 +430,17 @@ pub fn load_fmus(loaded: &mut crate::ssp::Loaded) -> Result<Vec<fmi_import::Fmu>
             let found = crate::osp_groups::find(&groups, group, &file, &gc.at)?.clone();
             ends.push(found);
         }
+        let before = loaded.spec.connections.len();
         crate::osp_groups::expand(&gc, &ends[0], &ends[1], &mut loaded.spec.connections)?;
+        if let Some((f, dimension)) = &gc.sum {
+            let n = loaded.spec.connections.len() - before;
+            if n != *dimension {
+                return Err(Error::System(format!(
+                    "{}: the vector sum \"{f}\" has dimension {dimension}, and the variable groups {}:{} and {}:{} hold {n} variables each",
+                    gc.at, gc.a.0, gc.a.1, gc.b.0, gc.b.1
+                )));
+            }
+        }
     }
     let causality = |inst: &str, var: &str| {
         let d = loaded.spec.instances.iter().find(|d| d.name == inst)?;

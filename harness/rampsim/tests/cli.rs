@@ -382,12 +382,14 @@ fn saved_system_states_continue_bit_identically() {
             to: ("es".into(), "y".into()),
             factor: 1.0,
             offset: 0.0,
+            sum: None,
         },
         Connection {
             from: ("es".into(), "p1".into()),
             to: ("plant".into(), "cmd.rampLength".into()),
             factor: 1.0,
             offset: 0.0,
+            sum: None,
         },
     ];
     let record =

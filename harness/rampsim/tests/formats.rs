@@ -260,9 +260,44 @@ fn osp_structures_take_functions_either_order_and_name_what_groups_need() {
     );
     let rows = run(&p, &d, &["--stop-time", "3", "--output", "a.y,b.y,a.steps"]);
     assert_eq!(rows, run(&ring_toml(&d), &d, &[]));
+    // A sum: a.u = b.y + a.y (each term read at the step's start, as any connection).
+    let sum = r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#;
+    let terms = r#"<SignalConnection><Variable simulator="b" name="y"/><Signal function="s" name="in[0]"/></SignalConnection>
+<SignalConnection><Variable simulator="a" name="y"/><Signal function="s" name="in[1]"/></SignalConnection>
+<SignalConnection><Signal function="s" name="out"/><Variable simulator="a" name="u"/></SignalConnection>
+<VariableConnection><Variable simulator="a" name="y"/><Variable simulator="b" name="u"/></VariableConnection>"#;
+    let rows = run(&write("sum.xml", terms, sum), &d, &["--stop-time", "2", "--output", "a.y,b.y"]);
+    // y = u in both: from a.u = 2 at the start (so b.y = 2 after initialization),
+    // a.y(n+1) = a.y(n) + b.y(n) and b.y(n+1) = a.y(n).
+    let (mut a, mut b) = (2.0, 2.0);
+    let values: Vec<Vec<f64>> =
+        rows.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(values.len(), 9, "{rows}");
+    assert_eq!((values[0][1], values[0][2]), (2.0, 2.0), "{rows}");
+    for r in values.iter().skip(1) {
+        (a, b) = (a + b, a);
+        assert_eq!((r[1], r[2]), (a, b), "{rows}");
+    }
     refused(
-        &write("sum.xml", "", r#"<Functions><Sum name="s" inputCount="2"/></Functions>"#),
-        &["<Sum> is not supported"],
+        &write("sum1.xml", &terms.replacen("in[1]", "in[2]", 1), sum),
+        &["the sum \"s\" has signals \"in[0]\" to \"in[1]\" and \"out\", not a signal \"in[2]\""],
+    );
+    refused(
+        &write("sum2.xml", &terms.replacen("in[1]", "in[0]", 1), sum),
+        &["function \"s\" has a second \"in[0]\" signal"],
+    );
+    let one_term = terms.replacen(r#"<SignalConnection><Variable simulator="a" name="y"/><Signal function="s" name="in[1]"/></SignalConnection>"#, "", 1);
+    refused(
+        &write("sum3.xml", &one_term, sum),
+        &["the sum \"s\" has no connection to its signal \"in[1]\""],
+    );
+    // A term of a sum and a plain connection into one input: refused when planned.
+    let twice = write("sum4.xml", &terms.replace("<Variable simulator=\"a\" name=\"u\"/></SignalConnection>\n<VariableConnection>", "<Variable simulator=\"a\" name=\"u\"/></SignalConnection>\n<VariableConnection><Variable simulator=\"b\" name=\"y\"/><Variable simulator=\"a\" name=\"u\"/></VariableConnection><VariableConnection>"), sum);
+    let o = rampsim(&["run", twice.to_str().unwrap(), "--stop-time", "1", "--quiet"]);
+    assert!(stderr(&o).contains("input \"a.u\" is connected twice"), "{}", stderr(&o));
+    refused(
+        &write("sum5.xml", terms, r#"<Functions><Sum name="s" inputCount="0"/></Functions>"#),
+        &["inputCount \"0\" is not a whole number from 1 to"],
     );
     // Conflicting or dangling definitions are refused with their lines, not resolved.
     let f2 = r#"<Functions><LinearTransformation name="f" factor="0.5"/><LinearTransformation name="f" factor="2"/></Functions>"#;
@@ -289,7 +324,7 @@ fn osp_structures_take_functions_either_order_and_name_what_groups_need() {
     std::fs::write(d.join("sim2.xml"), text).unwrap();
     refused(&d.join("sim2.xml"), &["simulator \"a\" is declared twice"]);
     // A variable group needs its simulator's OspModelDescription, found as libcosim finds
-    // it; signal groups feed VectorSum functions, which are not run.
+    // it.
     let groups = write(
         "groups.xml",
         r#"<VariableGroupConnection><VariableGroup simulator="a" name="g"/><VariableGroup simulator="b" name="g"/></VariableGroupConnection>"#,
@@ -303,13 +338,22 @@ fn osp_structures_take_functions_either_order_and_name_what_groups_need() {
             && err.contains("Trivial_OspModelDescription.xml"),
         "{err}"
     );
+    // Signal groups join vector sums, and signals the other functions.
     refused(
         &write(
             "signals.xml",
             r#"<SignalGroupConnection><SignalGroup function="f" name="in"/><VariableGroup simulator="b" name="g"/></SignalGroupConnection>"#,
-            "",
+            r#"<Functions><LinearTransformation name="f"/></Functions>"#,
         ),
-        &["signal groups", "VectorSum"],
+        &["function \"f\" is the linear transformation, which a SignalConnection joins"],
+    );
+    refused(
+        &write(
+            "vsum.xml",
+            r#"<SignalConnection><Variable simulator="b" name="y"/><Signal function="v" name="in[0]"/></SignalConnection>"#,
+            r#"<Functions><VectorSum name="v" inputCount="2" dimension="2"/></Functions>"#,
+        ),
+        &["function \"v\" is the vector sum, which a SignalGroupConnection joins"],
     );
     refused(&write("nostop.xml", "", ""), &["no stop time"]);
 }
@@ -635,4 +679,53 @@ fn conflicting_ssp_definitions_are_refused_with_their_lines() {
     );
     std::fs::write(&r, text).unwrap();
     refused(&r, &["\"a.y\" is recorded twice"]);
+}
+
+/// Two trivial FMUs (y = u) whose outputs are summed into a third's input, written as TOML
+/// with `sum` tables: `extra` goes into b's instance table.
+fn summed_toml(d: &Path, name: &str, extra: &str) -> PathBuf {
+    let p = d.join(name);
+    std::fs::write(
+        &p,
+        format!(
+            r#"record = ["c.y"]
+connections = [{{ from = "a.y", to = "c.u", sum = "s" }}, {{ from = "b.y", to = "c.u", sum = "s", factor = 2.0 }}]
+[experiment]
+stop = 1.0
+step = 0.25
+[[instance]]
+name = "a"
+fmu = "{f}"
+start = {{ u = 1.5 }}
+[[instance]]
+name = "b"
+fmu = "{f}"
+start = {{ u = -4.0 }}
+{extra}
+[[instance]]
+name = "c"
+fmu = "{f}"
+"#,
+            f = trivial().display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn toml_sums_add_their_terms_and_terms_at_other_rates_are_refused() {
+    let d = tmp("sums");
+    let rows = run(&summed_toml(&d, "sum.toml", ""), &d, &[]);
+    // c.y = a.y + 2 b.y = 1.5 - 8, from initialization on.
+    let last: Vec<&str> = rows.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    assert_eq!(last, ["-6.5"; 5], "{rows}");
+    let o =
+        rampsim(&["run", summed_toml(&d, "rates.toml", "step = 0.5").to_str().unwrap(), "--quiet"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("the sum function \"s\" adds b.y and an output of an instance that steps at another rate"),
+        "{err}"
+    );
 }

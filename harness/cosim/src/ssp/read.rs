@@ -522,6 +522,7 @@ fn resolve_edges(path: &Path, flat: &mut Flat) -> Result<Vec<Connection>> {
                 to: (ti.clone(), tv.clone()),
                 factor,
                 offset,
+                sum: None,
             });
         }
     }

@@ -60,6 +60,15 @@ pub struct Described<'a> {
 /// The text of `SystemStructure.ssd` for the system `d`, named `name`, with its FMUs at `resources/<file name>`.
 pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     let spec = d.spec;
+    // SSP joins one output to an input per connection, and has no sum of several.
+    if let Some(c) = spec.connections.iter().find(|c| c.sum.is_some()) {
+        return Err(crate::error::Error::System(format!(
+            "{}.{} is fed by the sum function \"{}\", which SSP 1.0 cannot express (export-osp writes it as an OSP Sum)",
+            c.to.0,
+            c.to.1,
+            c.sum.as_deref().unwrap_or_default()
+        )));
+    }
     let mut o = String::new();
     o.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     o.push_str(&format!(
