@@ -156,8 +156,26 @@ fn lint_tools() -> Result<()> {
     Ok(())
 }
 
+/// SUNDIALS' CVODE for Model Exchange FMUs (Debian's libsundials-dev, linked statically
+/// into rampsim), installed with apt where its header is missing. Without it rampsim still
+/// builds, with the Euler solver only; the tests need it.
+fn cvode_library() -> Result<()> {
+    if std::path::Path::new("/usr/include/cvode/cvode.h").exists() {
+        return Ok(());
+    }
+    let mut apt = Command::new("apt-get");
+    apt.args(["install", "-y", "-q", "libsundials-dev"]).env("DEBIAN_FRONTEND", "noninteractive");
+    let what = "SUNDIALS CVODE for Model Exchange (apt-get install libsundials-dev)";
+    if run(&mut apt, what).is_err() {
+        run(Command::new("apt-get").args(["update", "-q"]), "the package lists (apt-get update)")?;
+        run(&mut apt, what)?;
+    }
+    Ok(())
+}
+
 fn test(args: &[String]) -> Result<()> {
     let t0 = Instant::now();
+    cvode_library()?;
     lint_tools()?;
     run(cargo().args(["fmt", "--all", "--check"]), "formatting (cargo fmt --check)")?;
     run(
@@ -415,6 +433,11 @@ fn paper_cmd() -> Command {
 fn paper(args: &[String]) -> Result<()> {
     let quick = args.iter().any(|a| a == "--quick");
     let t0 = Instant::now();
+    // Not needed by the paper's own FMUs; installed so that the rampsim it builds runs
+    // users' Model Exchange FMUs with CVODE.
+    if let Err(e) = cvode_library() {
+        eprintln!("xtask: CVODE could not be installed ({e:#}); Model Exchange FMUs run with the Euler solver");
+    }
     fmus::build_all()?;
     // The report's replays need three.js, and their stills Chromium.
     replay_tools(false)?;

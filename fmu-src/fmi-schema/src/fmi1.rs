@@ -148,6 +148,7 @@ pub fn from_document(doc: &Document) -> Result<ModelDescription> {
             "unsigned",
         )?,
         co_simulation: Some(co_simulation),
+        model_exchange: None,
         unit_definitions: (!units.is_empty()).then_some(UnitDefinitions { units }),
         type_definitions: (!simple_types.is_empty()).then_some(TypeDefinitions { simple_types }),
         log_categories: None,
@@ -156,6 +157,7 @@ pub fn from_document(doc: &Document) -> Result<ModelDescription> {
         model_structure: ModelStructure {
             outputs: Some(Unknowns { unknowns: outputs }),
             initial_unknowns: None,
+            derivatives: None,
         },
     })
 }

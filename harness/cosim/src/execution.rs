@@ -23,6 +23,9 @@ pub struct Summary {
     pub ended_early: Option<String>,
     /// The wall-clock time the run took, observers included.
     pub wall: Duration,
+    /// Each instance's solver statistics, where it integrates an FMU's equations itself
+    /// (Model Exchange): (instance, text).
+    pub solvers: Vec<(String, String)>,
 }
 
 /// Recorded Real variables of one instance, read with one fmi2GetReal: (instance, value
@@ -120,7 +123,9 @@ impl<'f> Simulation<'f> {
     pub fn new(fmus: &[&'f Fmu], plan: &'f Plan, echo_info: bool) -> Result<Self> {
         let mut instances = Vec::with_capacity(plan.names.len());
         for (i, n) in plan.names.iter().enumerate() {
-            instances.push(fmus[plan.fmu_of[i]].instantiate(n, echo_info)?);
+            let fmu = &fmus[plan.fmu_of[i]];
+            let interface = plan.interfaces[i].unwrap_or_else(|| fmu.default_interface());
+            instances.push(fmu.instantiate_as(n, echo_info, interface)?);
         }
         let mut sample_groups: Vec<SampleGroup> = Vec::new();
         for (pos, (v, _)) in plan.record.iter().enumerate() {
@@ -525,7 +530,18 @@ impl<'f> Simulation<'f> {
         }
         let ended_early = r?;
         finished?;
-        Ok(Summary { steps: self.steps, final_time: self.time, ended_early, wall: t0.elapsed() })
+        let solvers = self
+            .instances
+            .iter()
+            .filter_map(|i| i.statistics().map(|s| (i.name().to_string(), s)))
+            .collect();
+        Ok(Summary {
+            steps: self.steps,
+            final_time: self.time,
+            ended_early,
+            wall: t0.elapsed(),
+            solvers,
+        })
     }
 
     /// Samples the recorded variables (and the texts of String columns, where the plan
@@ -638,8 +654,13 @@ mod tests {
 
     /// a.clock → b.u, scaled by 2 and offset by 1; b.y recorded; steps of 0.25 s to 1 s.
     fn chain(algorithm: Algorithm, b_start: Vec<(String, StartValue)>) -> SystemSpec {
-        let inst =
-            |name: &str, start| InstanceSpec { name: name.into(), fmu: 0, start, step: None };
+        let inst = |name: &str, start| InstanceSpec {
+            name: name.into(),
+            fmu: 0,
+            start,
+            step: None,
+            interface: None,
+        };
         let mut link = Connection::between("a.clock", "b.u").expect("names");
         (link.factor, link.offset) = (2.0, 1.0);
         SystemSpec {

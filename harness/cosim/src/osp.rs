@@ -180,7 +180,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
                 start.push((var, sv));
             }
         }
-        instances.push(InstanceSpec { name, fmu, start, step: own_step });
+        instances.push(InstanceSpec { name, fmu, start, step: own_step, interface: None });
     }
     // Without a BaseStepSize, the shortest of the simulators' own steps is the base.
     if step.is_none() {
@@ -509,6 +509,12 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
     ));
     o.push_str("  <Algorithm>fixedStep</Algorithm>\n  <Simulators>\n");
     for inst in &spec.instances {
+        if let Some(fmi_import::fmu::Interface::ModelExchange(_)) = inst.interface {
+            return Err(crate::error::Error::System(format!(
+                "instance \"{}\" runs as Model Exchange, which an OSP system structure cannot ask for (libcosim runs Co-Simulation only); export-ssp can",
+                inst.name
+            )));
+        }
         let file = crate::ssp::resource_name(d.fmus, inst.fmu);
         o.push_str(&format!(
             "    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n",

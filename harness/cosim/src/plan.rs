@@ -72,6 +72,8 @@ pub struct Plan {
     /// How many base steps each instance's own step spans (1: it steps at every base
     /// step), by instance.
     pub every: Vec<u64>,
+    /// The interface each instance uses (None: its FMU's default), by instance.
+    pub interfaces: Vec<Option<fmi_import::fmu::Interface>>,
     /// How outputs reach inputs within a step: all before stepping (Jacobi) or instance by instance (Gauss–Seidel).
     pub algorithm: Algorithm,
     /// Input-file columns: the input, its column, and whether it is held piecewise
@@ -778,6 +780,7 @@ impl Plan {
             stop,
             step: e.step,
             every,
+            interfaces: spec.instances.iter().map(|i| i.interface).collect(),
             algorithm: e.algorithm,
             inputs,
             input_table,

@@ -140,6 +140,9 @@ pub struct InstanceSpec {
     /// k base steps; a connection hands its value over at the steps where both of its
     /// ends have just ended a step of their own (libcosim's fixed-step decimation).
     pub step: Option<f64>,
+    /// The FMU's interface the instance uses (None: Co-Simulation where the FMU has it,
+    /// else Model Exchange).
+    pub interface: Option<fmi_import::fmu::Interface>,
 }
 
 /// The experiment: time span, communication step and data exchange.

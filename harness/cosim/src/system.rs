@@ -62,6 +62,43 @@ pub struct InstanceEntry {
     /// (default: the experiment's).
     #[serde(default)]
     pub step: Option<f64>,
+    /// The FMU's interface: `co-simulation` or `model-exchange` (default: Co-Simulation
+    /// where the FMU has it, else Model Exchange).
+    #[serde(default)]
+    pub interface: Option<String>,
+    /// The solver of a Model Exchange instance: `cvode` (the default) or `euler`.
+    #[serde(default)]
+    pub solver: Option<String>,
+}
+
+/// The interface an instance table (or a command line) asks for (`interface`, `solver`),
+/// or an error naming `who` and the value.
+pub fn interface_of(
+    who: &str,
+    interface: Option<&str>,
+    solver: Option<&str>,
+) -> Result<Option<fmi_import::fmu::Interface>> {
+    use fmi_import::fmu::Interface;
+    let solver = match solver {
+        None => fmi_import::me::Solver::default_solver(),
+        Some(s) => fmi_import::me::Solver::parse(s).ok_or_else(|| {
+            Error::System(format!("{who}: solver \"{s}\" is neither cvode nor euler"))
+        })?,
+    };
+    let me = Some(Interface::ModelExchange(solver));
+    Ok(match interface.map(|s| s.trim().to_ascii_lowercase()) {
+        None if solver == fmi_import::me::Solver::default_solver() => None,
+        None => me,
+        Some(s) if matches!(s.as_str(), "me" | "model-exchange" | "modelexchange") => me,
+        Some(s) if matches!(s.as_str(), "cs" | "co-simulation" | "cosimulation") => {
+            Some(Interface::CoSimulation)
+        }
+        Some(s) => {
+            return Err(Error::System(format!(
+                "{who}: interface \"{s}\" is neither co-simulation (cs) nor model-exchange (me)"
+            )))
+        }
+    })
 }
 
 /// A TOML table's entries in the order the file writes them (toml keeps the document's
@@ -191,13 +228,20 @@ impl SystemFile {
                 .instances
                 .iter()
                 .enumerate()
-                .map(|(i, inst)| Instance {
-                    name: inst.name.clone(),
-                    fmu: i,
-                    start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
-                    step: inst.step,
+                .map(|(i, inst)| {
+                    Ok(Instance {
+                        name: inst.name.clone(),
+                        fmu: i,
+                        start: inst.start.iter().map(|(k, v)| (k.clone(), v.clone())).collect(),
+                        step: inst.step,
+                        interface: interface_of(
+                            &format!("instance \"{}\"", inst.name),
+                            inst.interface.as_deref(),
+                            inst.solver.as_deref(),
+                        )?,
+                    })
                 })
-                .collect(),
+                .collect::<Result<_>>()?,
             connections: self.connections()?,
             record: self.record.clone(),
             experiment: ExperimentSpec {

@@ -44,6 +44,7 @@ fn spec(starts: &[(&str, &str)]) -> SystemSpec {
                 .map(|(k, v)| (k.to_string(), StartValue::Text(v.to_string())))
                 .collect(),
             step: None,
+            interface: None,
         }],
         connections: vec![],
         record: vec!["i64_out".into(), "u64_out".into()],

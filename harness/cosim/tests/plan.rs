@@ -19,7 +19,13 @@ fn gain() -> PathBuf {
 
 /// Two gains `a` and `b` with `connections`, and `b`'s start values.
 fn two_gains(connections: Vec<Connection>, b_start: Vec<(String, StartValue)>) -> SystemSpec {
-    let inst = |name: &str, start| InstanceSpec { name: name.into(), fmu: 0, start, step: None };
+    let inst = |name: &str, start| InstanceSpec {
+        name: name.into(),
+        fmu: 0,
+        start,
+        step: None,
+        interface: None,
+    };
     SystemSpec {
         instances: vec![inst("a", vec![]), inst("b", b_start)],
         connections,

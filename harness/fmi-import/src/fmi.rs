@@ -32,9 +32,11 @@ pub struct Library {
     set_integer: fmi2SetIntegerTYPE,
     set_boolean: fmi2SetBooleanTYPE,
     set_string: fmi2SetStringTYPE,
-    do_step: fmi2DoStepTYPE,
-    get_real_status: fmi2GetRealStatusTYPE,
-    get_boolean_status: fmi2GetBooleanStatusTYPE,
+    do_step: Option<fmi2DoStepTYPE>,
+    get_real_status: Option<fmi2GetRealStatusTYPE>,
+    get_boolean_status: Option<fmi2GetBooleanStatusTYPE>,
+    /// The Model Exchange functions, where the binary exports them all.
+    pub(crate) me: Option<crate::me::MeFunctions>,
     get_state: Option<fmi2GetFMUstateTYPE>,
     set_state: Option<fmi2SetFMUstateTYPE>,
     free_state: Option<fmi2FreeFMUstateTYPE>,
@@ -153,7 +155,9 @@ pub fn check_elf(bytes: &[u8]) -> std::result::Result<(), String> {
 }
 
 impl Library {
-    /// Opens the binary at `path` (after the whole-ELF check) and resolves its FMI 2.0 functions; the state functions are optional.
+    /// Opens the binary at `path` (after the whole-ELF check) and resolves its FMI 2.0
+    /// functions; the state functions, those of Co-Simulation (`fmi2DoStep`, checked when
+    /// a Co-Simulation instance is made) and those of Model Exchange are optional.
     pub fn load(path: &Path) -> Result<Self> {
         let lib = open_library(path)?;
         Ok(Library {
@@ -175,9 +179,10 @@ impl Library {
             set_integer: sym!(lib, path, "fmi2SetInteger"),
             set_boolean: sym!(lib, path, "fmi2SetBoolean"),
             set_string: sym!(lib, path, "fmi2SetString"),
-            do_step: sym!(lib, path, "fmi2DoStep"),
-            get_real_status: sym!(lib, path, "fmi2GetRealStatus"),
-            get_boolean_status: sym!(lib, path, "fmi2GetBooleanStatus"),
+            do_step: opt_sym!(lib, "fmi2DoStep"),
+            get_real_status: opt_sym!(lib, "fmi2GetRealStatus"),
+            get_boolean_status: opt_sym!(lib, "fmi2GetBooleanStatus"),
+            me: crate::me::MeFunctions::load(&lib),
             get_state: opt_sym!(lib, "fmi2GetFMUstate"),
             set_state: opt_sym!(lib, "fmi2SetFMUstate"),
             free_state: opt_sym!(lib, "fmi2FreeFMUstate"),
@@ -294,12 +299,17 @@ pub trait Slave {
     fn save_state(&mut self) -> Result<Vec<u8>>;
     /// Restores a state saved by [`Slave::save_state`] at `time`.
     fn restore_state(&mut self, bytes: &[u8], time: f64) -> Result<()>;
+    /// What the instance's own solver did, where rampsim integrates the FMU (Model
+    /// Exchange): steps, function evaluations, events.
+    fn statistics(&self) -> Option<String> {
+        None
+    }
 }
 
 /// One instance of an FMU.
 pub struct Instance<'lib> {
-    lib: &'lib Library,
-    c: fmi2Component,
+    pub(crate) lib: &'lib Library,
+    pub(crate) c: fmi2Component,
     /// The instance's name, as passed to `fmi2Instantiate`.
     pub name: String,
     /// The time of the last successful step (for error messages).
@@ -322,6 +332,26 @@ impl<'lib> Instance<'lib> {
         guid: &str,
         resource_uri: &str,
         echo_info: bool,
+    ) -> Result<Self> {
+        if lib.do_step.is_none()
+            || lib.get_real_status.is_none()
+            || lib.get_boolean_status.is_none()
+        {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": the binary does not export fmi2DoStep, fmi2GetRealStatus and fmi2GetBooleanStatus, which Co-Simulation needs"
+            )));
+        }
+        Self::of_type(lib, name, guid, resource_uri, echo_info, fmi2Type::fmi2CoSimulation)
+    }
+
+    /// `fmi2Instantiate` of the interface `kind`.
+    pub(crate) fn of_type(
+        lib: &'lib Library,
+        name: &str,
+        guid: &str,
+        resource_uri: &str,
+        echo_info: bool,
+        kind: fmi2Type,
     ) -> Result<Self> {
         let log = Box::new(LogContext::new(name, echo_info));
         let sink = Box::new(LogSink {
@@ -347,7 +377,7 @@ impl<'lib> Instance<'lib> {
         let c = unsafe {
             (lib.instantiate)(
                 n.as_ptr(),
-                fmi2Type::fmi2CoSimulation as c_int,
+                kind as c_int,
                 g.as_ptr(),
                 r.as_ptr(),
                 &*callbacks,
@@ -378,7 +408,7 @@ impl<'lib> Instance<'lib> {
         }
     }
 
-    fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
+    pub(crate) fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
         let st = fmi2Status::from_raw(status).unwrap_or(fmi2Status::fmi2Fatal);
         let failed = !matches!(
             st,
@@ -522,23 +552,23 @@ impl<'lib> Instance<'lib> {
 
     /// `fmi2DoStep`; a discard is answered with what the FMU says about it.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepResult> {
+        let (Some(step), Some(real_status), Some(boolean_status)) =
+            (self.lib.do_step, self.lib.get_real_status, self.lib.get_boolean_status)
+        else {
+            return Err(Error::Library(format!(
+                "instance \"{}\": the binary has no fmi2DoStep",
+                self.name
+            )));
+        };
         // SAFETY: valid component.
-        let s = unsafe { (self.lib.do_step)(self.c, t, h, fmi2True) };
+        let s = unsafe { step(self.c, t, h, fmi2True) };
         let st = self.check("fmi2DoStep", s)?;
         if st == fmi2Status::fmi2Discard {
             let mut term: fmi2Boolean = 0;
             let mut last = t;
             unsafe {
-                (self.lib.get_boolean_status)(
-                    self.c,
-                    fmi2StatusKind::fmi2Terminated as c_int,
-                    &mut term,
-                );
-                (self.lib.get_real_status)(
-                    self.c,
-                    fmi2StatusKind::fmi2LastSuccessfulTime as c_int,
-                    &mut last,
-                );
+                boolean_status(self.c, fmi2StatusKind::fmi2Terminated as c_int, &mut term);
+                real_status(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as c_int, &mut last);
             }
             self.time = last;
             return Ok(StepResult::Discarded { terminated: term != 0, last_successful_time: last });

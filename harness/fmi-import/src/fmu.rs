@@ -13,6 +13,15 @@ pub const PLATFORM: &str = "linux64";
 /// The platform folder of FMI 3.0 binaries (a platform tuple).
 pub const PLATFORM3: &str = "x86_64-linux";
 
+/// Which interface of an FMU an instance uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation: the FMU steps itself.
+    CoSimulation,
+    /// Model Exchange (FMI 2.0): rampsim integrates the FMU's equations with this solver.
+    ModelExchange(crate::me::Solver),
+}
+
 /// The loaded binary of an FMU, by FMI version.
 pub enum Binary {
     /// An FMI 1.0 Co-Simulation binary.
@@ -136,8 +145,79 @@ impl Fmu {
         file_uri(&self.dir.path().join("resources"))
     }
 
-    /// An instance of the FMU (FMI 1.0, 2.0 or 3.0) behind the co-simulation's interface.
+    /// Whether the FMU offers Co-Simulation and Model Exchange (FMI 2.0's, which rampsim
+    /// runs), in that order.
+    pub fn interfaces(&self) -> (bool, bool) {
+        let me = matches!(self.lib, Binary::Fmi2(_)) && self.md.model_exchange.is_some();
+        (self.md.co_simulation.is_some(), me)
+    }
+
+    /// The interface an instance uses when none is asked for: Co-Simulation where the FMU
+    /// has it, else Model Exchange with CVODE (Euler where rampsim is built without it).
+    pub fn default_interface(&self) -> Interface {
+        match self.interfaces() {
+            (false, true) => Interface::ModelExchange(crate::me::Solver::default_solver()),
+            _ => Interface::CoSimulation,
+        }
+    }
+
+    /// An instance of the FMU (FMI 1.0, 2.0 or 3.0) behind the co-simulation's interface,
+    /// through its default interface.
     pub fn instantiate(&self, name: &str, echo_info: bool) -> Result<Box<dyn Slave + Send + '_>> {
+        self.instantiate_as(name, echo_info, self.default_interface())
+    }
+
+    /// An instance through the interface `interface`; Model Exchange is refused, naming
+    /// what the FMU offers, where it has none.
+    pub fn instantiate_as(
+        &self,
+        name: &str,
+        echo_info: bool,
+        interface: Interface,
+    ) -> Result<Box<dyn Slave + Send + '_>> {
+        let (cs, me) = self.interfaces();
+        let offers = match (cs, me) {
+            (true, true) => "Co-Simulation and Model Exchange",
+            (true, false) => "Co-Simulation only",
+            (false, true) => "Model Exchange only",
+            (false, false) => "neither interface",
+        };
+        if let Interface::ModelExchange(solver) = interface {
+            let Binary::Fmi2(lib) = &self.lib else {
+                return Err(Error::Library(format!(
+                    "instance \"{name}\": rampsim runs Model Exchange for FMI 2.0 FMUs only; this is FMI {}",
+                    self.fmi_major()
+                )));
+            };
+            let ids = (self.md.co_simulation.as_ref(), self.md.model_exchange.as_ref());
+            match ids {
+                (_, None) => {
+                    return Err(Error::Library(format!(
+                        "instance \"{name}\": the FMU has no <ModelExchange> (it offers {offers})"
+                    )))
+                }
+                (Some(c), Some(m)) if c.model_identifier != m.model_identifier => {
+                    return Err(Error::Library(format!(
+                        "instance \"{name}\": Model Exchange is in another binary ({}) than Co-Simulation ({}), which rampsim does not load",
+                        m.model_identifier, c.model_identifier
+                    )))
+                }
+                _ => {}
+            }
+            return Ok(Box::new(crate::me::MeInstance::new(
+                lib,
+                &self.md,
+                name,
+                &self.resource_uri(),
+                echo_info,
+                solver,
+            )?));
+        }
+        if !cs {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": the FMU has no <CoSimulation> (it offers {offers}): run it as Model Exchange"
+            )));
+        }
         Ok(match &self.lib {
             Binary::Fmi1(lib) => Box::new(Instance1::new(
                 lib,

@@ -7,6 +7,8 @@
 #![warn(missing_docs)]
 
 pub mod archive;
+#[cfg(cvode)]
+mod cvode;
 pub mod error;
 pub mod files;
 pub mod fmi;
@@ -17,6 +19,7 @@ pub mod interrupt;
 pub mod log;
 pub mod md;
 pub mod md3;
+pub mod me;
 
 pub use error::{Error, Result};
 pub use fmu::Fmu;

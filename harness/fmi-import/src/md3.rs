@@ -172,7 +172,7 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
         })
         .collect();
     let model_structure =
-        ModelStructure { outputs: Some(Unknowns { unknowns: outputs }), initial_unknowns: None };
+        ModelStructure { outputs: Some(Unknowns { unknowns: outputs }), ..Default::default() };
     let default_experiment: Option<DefaultExperiment> = md.default_experiment;
     let md = ModelDescription {
         fmi_version: md.fmi_version,

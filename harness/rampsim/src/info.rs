@@ -11,12 +11,23 @@ pub fn info(path: &Path) -> Result<()> {
     // Output errors (a closed pipe, as with `| head`) end the listing quietly.
     let mut o = std::io::stdout().lock();
     let _ = writeln!(o, "{} ({})", md.model_name, md.description.clone().unwrap_or_default());
+    let (cs, me) = fmu.interfaces();
+    let mut offers = Vec::new();
+    if cs {
+        offers.push("Co-Simulation".to_string());
+    }
+    if me {
+        let nx = md.model_structure.derivatives.as_ref().map_or(0, |d| d.unknowns.len());
+        let nz = md.number_of_event_indicators.unwrap_or(0);
+        offers.push(format!("Model Exchange ({nx} states, {nz} event indicators)"));
+    }
     let _ = writeln!(
         o,
-        "FMI {}  GUID {}  binary reports FMI {}",
+        "FMI {}  GUID {}  binary reports FMI {}  interfaces: {}",
         md.fmi_version,
         md.guid,
-        fmu.lib.version()
+        fmu.lib.version(),
+        if offers.is_empty() { "none rampsim runs".to_string() } else { offers.join(", ") }
     );
     if let Some(d) = md.default_experiment {
         let show = |x: Option<f64>| x.map_or("-".to_string(), |v| v.to_string());

@@ -38,6 +38,17 @@ pub struct SimulateArgs {
     /// Switch on the FMU's debug logging and echo its messages.
     #[arg(long)]
     pub debug_logging: bool,
+    /// The FMU's interface: cs (Co-Simulation, the default where the FMU has it) or me
+    /// (Model Exchange, the default where it has only that).
+    #[arg(long, value_name = "cs|me")]
+    pub interface: Option<String>,
+    /// The Model Exchange solver: cvode (BDF with root finding, the default) or euler (one
+    /// explicit step per output interval).
+    #[arg(long, value_name = "cvode|euler")]
+    pub solver: Option<String>,
+    /// Print the Model Exchange solver's statistics (steps, function evaluations, events).
+    #[arg(long)]
+    pub verbose: bool,
     #[command(flatten)]
     pub opts: crate::run::RunOptions,
 }
@@ -62,6 +73,11 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
             fmu: 0,
             start: starts,
             step: None,
+            interface: cosim::system::interface_of(
+                "--interface/--solver",
+                a.interface.as_deref(),
+                a.solver.as_deref(),
+            )?,
         }],
         connections: vec![],
         record: a.opts.output.clone(),
@@ -84,6 +100,11 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         .with_context(|| format!("simulating {}", path.display()))?;
     if let Some(why) = s.ended_early {
         eprintln!("rampsim: {why}");
+    }
+    if a.verbose {
+        for (inst, stats) in &s.solvers {
+            eprintln!("rampsim: {inst}: {stats}");
+        }
     }
     if !quiet {
         eprintln!(

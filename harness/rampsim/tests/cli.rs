@@ -368,12 +368,14 @@ fn saved_system_states_continue_bit_identically() {
             fmu: 0,
             start: vec![("wave.model".into(), StartValue::Int(2))],
             step: None,
+            interface: None,
         },
         InstanceSpec {
             name: "es".into(),
             fmu: 1,
             start: vec![("start.delay".into(), StartValue::Real(5.0))],
             step: None,
+            interface: None,
         },
     ];
     let connections = vec![

@@ -55,6 +55,8 @@ pub struct ModelDescription {
     pub number_of_event_indicators: Option<u32>,
     /// `<CoSimulation>`, if the model offers it.
     pub co_simulation: Option<CoSimulation>,
+    /// `<ModelExchange>`, if the model offers it.
+    pub model_exchange: Option<ModelExchange>,
     /// `<UnitDefinitions>`.
     pub unit_definitions: Option<UnitDefinitions>,
     /// `<TypeDefinitions>`.
@@ -94,6 +96,22 @@ pub struct CoSimulation {
     pub can_serialize_fmu_state: bool,
     /// `providesDirectionalDerivative`.
     pub provides_directional_derivative: bool,
+}
+
+/// `<ModelExchange>`: the model identifier and the capability flags a master of the
+/// model's equations needs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    /// `modelIdentifier`: names the binary.
+    pub model_identifier: String,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+    /// `completedIntegratorStepNotNeeded`.
+    pub completed_integrator_step_not_needed: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// `canGetAndSetFMUstate`.
+    pub can_get_and_set_fmu_state: bool,
 }
 
 /// `<UnitDefinitions>`.
@@ -298,6 +316,8 @@ pub struct ModelStructure {
     pub outputs: Option<Unknowns>,
     /// `<InitialUnknowns>`.
     pub initial_unknowns: Option<Unknowns>,
+    /// `<Derivatives>`: the state derivatives, one per continuous state (Model Exchange).
+    pub derivatives: Option<Unknowns>,
 }
 
 /// A list of `<Unknown>`.
@@ -456,18 +476,20 @@ impl ModelDescription {
         })
     }
 
-    /// The Co-Simulation model identifier, checked to be what FMI 2.0 allows (a C
+    /// The Co-Simulation model identifier (the Model Exchange one where the FMU has no
+    /// Co-Simulation), checked to be what FMI 2.0 allows (a C
     /// identifier, §2.2.1): it names the binary's file, so anything else (`../x`, `/lib/x`)
     /// could point a master at a library outside the archive.
     pub fn model_identifier(&self) -> Result<&str> {
-        let id =
-            self.co_simulation.as_ref().map(|c| c.model_identifier.as_str()).ok_or_else(|| {
-                Error {
-                    line: None,
-                    msg:
-                        "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs"
-                            .into(),
-                }
+        let id = self
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.as_str())
+            .or(self.model_exchange.as_ref().map(|m| m.model_identifier.as_str()))
+            .ok_or_else(|| Error {
+                line: None,
+                msg: "the FMU has no <CoSimulation> element: this master runs Co-Simulation FMUs (and FMI 2.0 Model Exchange FMUs)"
+                    .into(),
             })?;
         let mut chars = id.chars();
         let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')

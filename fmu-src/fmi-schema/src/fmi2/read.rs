@@ -174,6 +174,22 @@ impl ModelDescription {
             }),
             None => None,
         };
+        let model_exchange = match child(root, "ModelExchange") {
+            Some(me) => Some(ModelExchange {
+                model_identifier: need(me, "modelIdentifier")?,
+                needs_execution_tool: boolean(me, "needsExecutionTool")?,
+                completed_integrator_step_not_needed: boolean(
+                    me,
+                    "completedIntegratorStepNotNeeded",
+                )?,
+                can_be_instantiated_only_once_per_process: boolean(
+                    me,
+                    "canBeInstantiatedOnlyOncePerProcess",
+                )?,
+                can_get_and_set_fmu_state: boolean(me, "canGetAndSetFMUstate")?,
+            }),
+            None => None,
+        };
         let unit_definitions = unit_definitions(root)?;
         let type_definitions = match child(root, "TypeDefinitions") {
             Some(td) => Some(TypeDefinitions {
@@ -250,6 +266,7 @@ impl ModelDescription {
         let model_structure = ModelStructure {
             outputs: unknowns("Outputs")?,
             initial_unknowns: unknowns("InitialUnknowns")?,
+            derivatives: unknowns("Derivatives")?,
         };
         Ok(ModelDescription {
             fmi_version,
@@ -266,6 +283,7 @@ impl ModelDescription {
                 "unsigned",
             )?,
             co_simulation,
+            model_exchange,
             unit_definitions,
             type_definitions,
             log_categories,

@@ -210,6 +210,22 @@ impl ModelDescription {
             flag(&mut a, "providesDirectionalDerivative", cs.provides_directional_derivative);
             let _ = writeln!(w, "  <CoSimulation{a}/>");
         }
+        if let Some(me) = &self.model_exchange {
+            let mut a = format!(r#" modelIdentifier="{}""#, escape(&me.model_identifier));
+            flag(&mut a, "needsExecutionTool", me.needs_execution_tool);
+            flag(
+                &mut a,
+                "completedIntegratorStepNotNeeded",
+                me.completed_integrator_step_not_needed,
+            );
+            flag(
+                &mut a,
+                "canBeInstantiatedOnlyOncePerProcess",
+                me.can_be_instantiated_only_once_per_process,
+            );
+            flag(&mut a, "canGetAndSetFMUstate", me.can_get_and_set_fmu_state);
+            let _ = writeln!(w, "  <ModelExchange{a}/>");
+        }
 
         write_units(w, &self.unit_definitions, false);
 
@@ -294,6 +310,7 @@ impl ModelDescription {
 
         let _ = writeln!(w, "  <ModelStructure>");
         unknowns(w, "Outputs", &self.model_structure.outputs);
+        unknowns(w, "Derivatives", &self.model_structure.derivatives);
         unknowns(w, "InitialUnknowns", &self.model_structure.initial_unknowns);
         let _ = writeln!(w, "  </ModelStructure>");
         let _ = writeln!(w, "</fmiModelDescription>");

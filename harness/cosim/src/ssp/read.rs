@@ -174,11 +174,17 @@ fn read_system(
                     return Err(unsupported(path, el, &format!("component \"{name}\" of type {t} (only FMUs, application/x-fmu-sharedlibrary)")));
                 }
             }
-            if let Some(i) = el.attribute("implementation") {
-                if i != "CoSimulation" && i != "any" {
-                    return Err(unsupported(path, el, &format!("component \"{name}\" with implementation {i} (rampsim runs Co-Simulation FMUs)")));
+            // The interface the component asks for; "any" leaves the choice to the master.
+            let interface = match el.attribute("implementation") {
+                None | Some("any") => None,
+                Some("CoSimulation") => Some(fmi_import::fmu::Interface::CoSimulation),
+                Some("ModelExchange") => Some(fmi_import::fmu::Interface::ModelExchange(
+                    fmi_import::me::Solver::default_solver(),
+                )),
+                Some(i) => {
+                    return Err(unsupported(path, el, &format!("component \"{name}\" with implementation {i} (rampsim runs Co-Simulation and Model Exchange FMUs)")));
                 }
-            }
+            };
             let who = format!("component \"{prefix}{name}\"");
             let source =
                 resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
@@ -238,7 +244,7 @@ fn read_system(
             }
             components.push(name.clone());
             flat.instance_at.insert(instance.clone(), flat.instances.len());
-            flat.instances.push(InstanceSpec { name: instance, fmu, start, step });
+            flat.instances.push(InstanceSpec { name: instance, fmu, start, step, interface });
         }
     }
     // The system's own parameter bindings: a name is one of its connectors (whose value

@@ -81,8 +81,16 @@ pub fn ssd_text(name: &str, d: &Described) -> Result<String> {
     for inst in &spec.instances {
         let md = d.mds[inst.fmu];
         let file = resource_name(d.fmus, inst.fmu);
+        // The interface the instance asks for (none: the FMU's default).
+        let implementation = match inst.interface {
+            Some(fmi_import::fmu::Interface::CoSimulation) => " implementation=\"CoSimulation\"",
+            Some(fmi_import::fmu::Interface::ModelExchange(_)) => {
+                " implementation=\"ModelExchange\""
+            }
+            None => "",
+        };
         o.push_str(&format!(
-            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\">\n",
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{}\"{implementation}>\n",
             esc(&inst.name),
             esc(&file)
         ));

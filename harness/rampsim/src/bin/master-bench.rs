@@ -18,8 +18,13 @@ fn main() -> anyhow::Result<()> {
     let stop = steps as f64 * h;
 
     // Two instances in a ring, so every step sets an input and reads an output of each.
-    let instance =
-        |name: &str| InstanceSpec { name: name.into(), fmu: 0, start: vec![], step: None };
+    let instance = |name: &str| InstanceSpec {
+        name: name.into(),
+        fmu: 0,
+        start: vec![],
+        step: None,
+        interface: None,
+    };
     let experiment =
         ExperimentSpec { start: 0.0, stop, step: h, algorithm: Algorithm::Jacobi, order: vec![] };
     let ring = SystemSpec {
@@ -56,7 +61,13 @@ fn main() -> anyhow::Result<()> {
     let simulate = |fmu: &Fmu, name: &str| -> anyhow::Result<(f64, u64, usize)> {
         let fmus = [fmu];
         let single = SystemSpec {
-            instances: vec![InstanceSpec { name: name.into(), fmu: 0, start: vec![], step: None }],
+            instances: vec![InstanceSpec {
+                name: name.into(),
+                fmu: 0,
+                start: vec![],
+                step: None,
+                interface: None,
+            }],
             connections: vec![],
             record: vec![],
             experiment: experiment.clone(),
