@@ -573,5 +573,17 @@ fn bench(_args: &[String]) -> Result<()> {
     for l in String::from_utf8_lossy(&out.stdout).lines().filter(|l| !l.contains('=')) {
         println!("{l}");
     }
+    // Model Exchange, rampsim's CVODE against fmpy's, the same way.
+    let out = Command::new(venv()?)
+        .current_dir(root())
+        .arg("tests/python/bench_me.py")
+        .arg(&rampsim)
+        .arg(root().join("target/test-fmu"))
+        .output()
+        .context("timing Model Exchange")?;
+    if !out.status.success() {
+        bail!("the Model Exchange timing failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    print!("{}", String::from_utf8_lossy(&out.stdout));
     Ok(())
 }
