@@ -17,7 +17,7 @@ from fmpy.validation import validate_fmu
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 RAMPSIM = ROOT / "target" / "release" / "rampsim"
 TEST_FMUS = ROOT / "target" / "test-fmu"
-MODELS = ["MeBall", "MeStair", "MeVanDerPol", "MeDahlquist"]
+MODELS = ["MeBall", "MeStair", "MeVanDerPol", "MeDahlquist", "MeBall3"]
 
 
 def fmu(name):
@@ -188,3 +188,19 @@ def test_an_interface_the_fmu_lacks_is_refused_by_name(tmp_path):
     assert r.returncode != 0 and "has no <ModelExchange> (it offers Co-Simulation only)" in r.stderr, r.stderr
     r = rampsim("simulate", fmu("MeBall"), "--interface", "hybrid", "--quiet", check=False)
     assert r.returncode != 0 and 'interface "hybrid" is neither co-simulation (cs) nor model-exchange (me)' in r.stderr
+
+
+def test_fmi3_model_exchange_runs_the_same_ball_and_agrees_with_fmpy(tmp_path):
+    assert validate_fmu(str(fmu("MeBall3"))) == []
+    cols = "h,v,bounces,lastBounce"
+    three, err = ours(tmp_path, "MeBall3", "--output-interval", "0.01", "--output", cols)
+    assert "11 events" in err, err
+    # The same equations and events through FMI 3.0's functions: the FMI 2.0 ball's rows.
+    two, _ = ours(tmp_path, "MeBall", "--output-interval", "0.01", "--output", cols)
+    for c in cols.split(","):
+        assert np.array_equal(three[c], two[c]), c
+    ref = on_grid(simulate_fmu(str(fmu("MeBall3")), fmi_type="ModelExchange", output_interval=0.01,
+                               output=cols.split(",")), three["time"])
+    assert list(ref["bounces"]) == list(three["bounces"])
+    assert np.allclose(three["lastBounce"], ref["lastBounce"], rtol=0, atol=2e-6)
+    assert np.allclose(three["h"], ref["h"], rtol=0, atol=1e-6)

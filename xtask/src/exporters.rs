@@ -113,6 +113,14 @@ const C_FMUS: &[CFmu] = &[
         extra: Extra::None,
     },
     CFmu {
+        id: "MeBall3",
+        model_name: "MeBall3",
+        source: "me3.c",
+        defines: &[],
+        committed: Some("x86_64-linux"),
+        extra: Extra::None,
+    },
+    CFmu {
         id: "Fmi1Types",
         model_name: "Fmi1Types",
         source: "fmi1.c",

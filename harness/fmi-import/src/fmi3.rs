@@ -40,6 +40,16 @@ type EnterInitFn = unsafe extern "C" fn(Inst, bool, f64, f64, bool, f64) -> c_in
 type DebugFn = unsafe extern "C" fn(Inst, bool, usize, *const *const c_char) -> c_int;
 type GetFn<T> = unsafe extern "C" fn(Inst, *const u32, usize, *mut T, usize) -> c_int;
 type SetFn<T> = unsafe extern "C" fn(Inst, *const u32, usize, *const T, usize) -> c_int;
+/// fmi3InstantiateModelExchange.
+type InstantiateMeFn = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    *mut c_void,
+    Option<LogFn>,
+) -> Inst;
 type DoStepFn =
     unsafe extern "C" fn(Inst, f64, f64, bool, *mut u8, *mut u8, *mut u8, *mut f64) -> c_int;
 type GetStateFn = unsafe extern "C" fn(Inst, *mut *mut c_void) -> c_int;
@@ -121,7 +131,10 @@ pub type TypeMap = HashMap<u32, (Type3, String)>;
 pub struct Library3 {
     _lib: libloading::Library,
     get_version: VersionFn,
-    instantiate: InstantiateFn,
+    instantiate: Option<InstantiateFn>,
+    /// fmi3InstantiateModelExchange and the Model Exchange functions, where the binary
+    /// exports them all.
+    pub(crate) me: Option<(InstantiateMeFn, crate::me::MeFunctions)>,
     free_instance: FreeFn,
     set_debug_logging: DebugFn,
     enter_init: EnterInitFn,
@@ -151,7 +164,7 @@ pub struct Library3 {
     set_bool: SetFn<u8>,
     get_string: GetFn<*const c_char>,
     set_string: SetFn<*const c_char>,
-    do_step: DoStepFn,
+    do_step: Option<DoStepFn>,
     get_state: Option<GetStateFn>,
     set_state: Option<SetStateFn>,
     free_state: Option<GetStateFn>,
@@ -166,7 +179,9 @@ impl Library3 {
         let lib = crate::fmi::open_library(path)?;
         Ok(Library3 {
             get_version: sym!(lib, path, "fmi3GetVersion"),
-            instantiate: sym!(lib, path, "fmi3InstantiateCoSimulation"),
+            instantiate: opt_sym!(lib, "fmi3InstantiateCoSimulation"),
+            me: opt_sym!(lib, "fmi3InstantiateModelExchange")
+                .and_then(|i| Some((i, crate::me::MeFunctions::load3(&lib)?))),
             free_instance: sym!(lib, path, "fmi3FreeInstance"),
             set_debug_logging: sym!(lib, path, "fmi3SetDebugLogging"),
             enter_init: sym!(lib, path, "fmi3EnterInitializationMode"),
@@ -196,7 +211,7 @@ impl Library3 {
             set_bool: sym!(lib, path, "fmi3SetBoolean"),
             get_string: sym!(lib, path, "fmi3GetString"),
             set_string: sym!(lib, path, "fmi3SetString"),
-            do_step: sym!(lib, path, "fmi3DoStep"),
+            do_step: opt_sym!(lib, "fmi3DoStep"),
             get_state: opt_sym!(lib, "fmi3GetFMUState"),
             set_state: opt_sym!(lib, "fmi3SetFMUState"),
             free_state: opt_sym!(lib, "fmi3FreeFMUState"),
@@ -242,9 +257,9 @@ fn status_name(s: c_int) -> &'static str {
 /// One instance of an FMI 3.0 Co-Simulation FMU.
 pub struct Instance3<'lib> {
     lib: &'lib Library3,
-    c: Inst,
-    name: String,
-    time: f64,
+    pub(crate) c: Inst,
+    pub(crate) name: String,
+    pub(crate) time: f64,
     types: &'lib TypeMap,
     /// fmi3EnterInitializationMode takes the experiment that FMI 2.0 sets up separately.
     experiment: (Option<f64>, f64, Option<f64>),
@@ -266,6 +281,11 @@ impl<'lib> Instance3<'lib> {
         resource_dir: &Path,
         echo_info: bool,
     ) -> Result<Self> {
+        let (Some(instantiate), Some(_)) = (lib.instantiate, lib.do_step) else {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": the binary does not export fmi3InstantiateCoSimulation and fmi3DoStep, which Co-Simulation needs"
+            )));
+        };
         let log = Box::new(LogContext::new(name, echo_info));
         let cs = |s: &str| {
             CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
@@ -275,7 +295,7 @@ impl<'lib> Instance3<'lib> {
         // SAFETY: every pointer is valid for the call; the log context is boxed and lives
         // as long as the instance.
         let c = unsafe {
-            (lib.instantiate)(
+            instantiate(
                 n.as_ptr(),
                 t.as_ptr(),
                 r.as_ptr(),
@@ -302,7 +322,51 @@ impl<'lib> Instance3<'lib> {
         })
     }
 
-    fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
+    /// `fmi3InstantiateModelExchange`, for rampsim to integrate (see `me`).
+    pub(crate) fn new_me(
+        lib: &'lib Library3,
+        types: &'lib TypeMap,
+        name: &str,
+        token: &str,
+        resource_dir: &Path,
+        echo_info: bool,
+    ) -> Result<Self> {
+        let Some((instantiate, _)) = lib.me else {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": the binary does not export the FMI 3.0 Model Exchange functions"
+            )));
+        };
+        let log = Box::new(LogContext::new(name, echo_info));
+        let cs = |s: &str| {
+            CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
+        };
+        let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
+        let (n, t, r) = (cs(name)?, cs(token)?, cs(&res)?);
+        // SAFETY: as for `new`.
+        let c = unsafe {
+            instantiate(
+                n.as_ptr(),
+                t.as_ptr(),
+                r.as_ptr(),
+                false,
+                echo_info,
+                &*log as *const LogContext as *mut c_void,
+                Some(log3),
+            )
+        };
+        log.instantiated("fmi3InstantiateModelExchange", c.is_null())?;
+        Ok(Instance3 {
+            lib,
+            c,
+            name: name.to_string(),
+            time: 0.0,
+            types,
+            experiment: (None, 0.0, None),
+            log,
+        })
+    }
+
+    pub(crate) fn check(&self, function: &'static str, status: c_int) -> Result<c_int> {
         self.log
             .ended(function, !(0..=2).contains(&status), status_name(status), self.time)
             .map(|_| status)
@@ -517,7 +581,7 @@ impl Slave for Instance3<'_> {
         let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, t);
         // SAFETY: valid instance and out-pointers.
         let s = unsafe {
-            (self.lib.do_step)(
+            (self.lib.do_step.expect("checked when instantiated"))(
                 self.c,
                 t,
                 h,

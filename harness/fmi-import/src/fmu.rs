@@ -145,10 +145,10 @@ impl Fmu {
         file_uri(&self.dir.path().join("resources"))
     }
 
-    /// Whether the FMU offers Co-Simulation and Model Exchange (FMI 2.0's, which rampsim
-    /// runs), in that order.
+    /// Whether the FMU offers Co-Simulation and Model Exchange (FMI 2.0's or 3.0's, which
+    /// rampsim runs), in that order.
     pub fn interfaces(&self) -> (bool, bool) {
-        let me = matches!(self.lib, Binary::Fmi2(_)) && self.md.model_exchange.is_some();
+        let me = !matches!(self.lib, Binary::Fmi1(_)) && self.md.model_exchange.is_some();
         (self.md.co_simulation.is_some(), me)
     }
 
@@ -183,12 +183,11 @@ impl Fmu {
             (false, false) => "neither interface",
         };
         if let Interface::ModelExchange(solver) = interface {
-            let Binary::Fmi2(lib) = &self.lib else {
+            if let Binary::Fmi1(_) = &self.lib {
                 return Err(Error::Library(format!(
-                    "instance \"{name}\": rampsim runs Model Exchange for FMI 2.0 FMUs only; this is FMI {}",
-                    self.fmi_major()
+                    "instance \"{name}\": rampsim runs Model Exchange for FMI 2.0 and 3.0 FMUs; this is FMI 1.0"
                 )));
-            };
+            }
             let ids = (self.md.co_simulation.as_ref(), self.md.model_exchange.as_ref());
             match ids {
                 (_, None) => {
@@ -204,14 +203,26 @@ impl Fmu {
                 }
                 _ => {}
             }
-            return Ok(Box::new(crate::me::MeInstance::new(
-                lib,
-                &self.md,
-                name,
-                &self.resource_uri(),
-                echo_info,
-                solver,
-            )?));
+            return Ok(Box::new(match &self.lib {
+                Binary::Fmi3(lib, types) => crate::me::MeInstance::new3(
+                    lib,
+                    types,
+                    &self.md,
+                    name,
+                    &self.dir.path().join("resources"),
+                    echo_info,
+                    solver,
+                )?,
+                Binary::Fmi2(lib) => crate::me::MeInstance::new(
+                    lib,
+                    &self.md,
+                    name,
+                    &self.resource_uri(),
+                    echo_info,
+                    solver,
+                )?,
+                Binary::Fmi1(_) => unreachable!("refused above"),
+            }));
         }
         if !cs {
             return Err(Error::Library(format!(

@@ -106,6 +106,22 @@ fn scalar(v: fmi3::Variable) -> ScalarVariable {
 /// an FMU that needs its execution tool.
 pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, TypeMap)> {
     let md = fmi3::ModelDescription::from_document(doc)?;
+    let model_exchange = match md.model_exchange {
+        Some(me) if me.needs_execution_tool => {
+            let root = doc.root_element();
+            let node = root.children().find(|c| c.has_tag_name("ModelExchange"));
+            return Err(Error::ModelDescription {
+                line: node.map(|n| doc.text_pos_at(n.range().start).row as usize),
+                msg: "the FMU needs its execution tool, which rampsim does not provide".into(),
+            });
+        }
+        Some(me) => Some(fmi_schema::ModelExchange {
+            model_identifier: me.model_identifier,
+            completed_integrator_step_not_needed: !me.needs_completed_integrator_step,
+            ..Default::default()
+        }),
+        None => None,
+    };
     let co_simulation = match md.co_simulation {
         Some(cs) => {
             if cs.needs_execution_tool {
@@ -171,8 +187,18 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
             Some(Unknown { index, dependencies })
         })
         .collect();
-    let model_structure =
-        ModelStructure { outputs: Some(Unknowns { unknowns: outputs }), ..Default::default() };
+    // One state per continuous-state derivative (Model Exchange), as FMI 2.0's <Derivatives>.
+    let derivatives = structure
+        .continuous_state_derivatives
+        .iter()
+        .filter_map(|&vr| Some(Unknown { index: index_of(vr)?, dependencies: None }))
+        .collect::<Vec<_>>();
+    let model_structure = ModelStructure {
+        outputs: Some(Unknowns { unknowns: outputs }),
+        derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
+        ..Default::default()
+    };
+    let event_indicators = structure.event_indicators.len() as u32;
     let default_experiment: Option<DefaultExperiment> = md.default_experiment;
     let md = ModelDescription {
         fmi_version: md.fmi_version,
@@ -182,6 +208,8 @@ pub fn from_document(doc: &roxmltree::Document) -> Result<(ModelDescription, Typ
         generation_tool: md.generation_tool,
         variable_naming_convention: md.variable_naming_convention,
         co_simulation,
+        model_exchange,
+        number_of_event_indicators: (event_indicators > 0).then_some(event_indicators),
         unit_definitions: md.unit_definitions,
         type_definitions: None,
         default_experiment,

@@ -44,50 +44,185 @@ struct EventInfo {
     next_event_time: f64,
 }
 
-/// The Model Exchange functions of an FMI 2.0 binary.
+/// The event functions, whose signatures differ between the versions.
+#[derive(Clone, Copy)]
+enum Events {
+    Two {
+        new_discrete_states: unsafe extern "C" fn(fmi2Component, *mut EventInfo) -> Status,
+        completed_integrator_step: unsafe extern "C" fn(
+            fmi2Component,
+            fmi2Boolean,
+            *mut fmi2Boolean,
+            *mut fmi2Boolean,
+        ) -> Status,
+    },
+    Three {
+        update_discrete_states: unsafe extern "C" fn(
+            fmi2Component,
+            *mut bool,
+            *mut bool,
+            *mut bool,
+            *mut bool,
+            *mut bool,
+            *mut f64,
+        ) -> Status,
+        completed_integrator_step:
+            unsafe extern "C" fn(fmi2Component, bool, *mut bool, *mut bool) -> Status,
+    },
+}
+
+/// The Model Exchange functions of an FMI 2.0 or FMI 3.0 binary (the same signatures but
+/// for the event iteration and the completed step).
 #[derive(Clone, Copy)]
 pub(crate) struct MeFunctions {
     enter_event_mode: unsafe extern "C" fn(fmi2Component) -> Status,
-    new_discrete_states: unsafe extern "C" fn(fmi2Component, *mut EventInfo) -> Status,
     enter_continuous_time_mode: unsafe extern "C" fn(fmi2Component) -> Status,
-    completed_integrator_step: unsafe extern "C" fn(
-        fmi2Component,
-        fmi2Boolean,
-        *mut fmi2Boolean,
-        *mut fmi2Boolean,
-    ) -> Status,
     set_time: unsafe extern "C" fn(fmi2Component, f64) -> Status,
     set_continuous_states: unsafe extern "C" fn(fmi2Component, *const f64, usize) -> Status,
     get_derivatives: unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> Status,
     get_event_indicators: unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> Status,
     get_continuous_states: unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> Status,
     get_nominals: unsafe extern "C" fn(fmi2Component, *mut f64, usize) -> Status,
+    events: Events,
+}
+
+macro_rules! me_sym {
+    ($lib:expr, $name:literal) => {{
+        // SAFETY: looked up by its FMI name and read as the standard's headers declare it.
+        let s: libloading::Symbol<'_, _> =
+            unsafe { $lib.get(concat!($name, "\0").as_bytes()) }.ok()?;
+        *s
+    }};
 }
 
 impl MeFunctions {
-    /// The functions, if the binary exports every one of them.
+    /// FMI 2.0's functions, if the binary exports every one of them.
     pub(crate) fn load(lib: &libloading::Library) -> Option<Self> {
-        macro_rules! get {
-            ($name:literal) => {{
-                // SAFETY: looked up by its FMI 2.0 name and read as fmi2FunctionTypes.h
-                // declares it.
-                let s: libloading::Symbol<'_, _> =
-                    unsafe { lib.get(concat!($name, "\0").as_bytes()) }.ok()?;
-                *s
-            }};
-        }
         Some(MeFunctions {
-            enter_event_mode: get!("fmi2EnterEventMode"),
-            new_discrete_states: get!("fmi2NewDiscreteStates"),
-            enter_continuous_time_mode: get!("fmi2EnterContinuousTimeMode"),
-            completed_integrator_step: get!("fmi2CompletedIntegratorStep"),
-            set_time: get!("fmi2SetTime"),
-            set_continuous_states: get!("fmi2SetContinuousStates"),
-            get_derivatives: get!("fmi2GetDerivatives"),
-            get_event_indicators: get!("fmi2GetEventIndicators"),
-            get_continuous_states: get!("fmi2GetContinuousStates"),
-            get_nominals: get!("fmi2GetNominalsOfContinuousStates"),
+            enter_event_mode: me_sym!(lib, "fmi2EnterEventMode"),
+            enter_continuous_time_mode: me_sym!(lib, "fmi2EnterContinuousTimeMode"),
+            set_time: me_sym!(lib, "fmi2SetTime"),
+            set_continuous_states: me_sym!(lib, "fmi2SetContinuousStates"),
+            get_derivatives: me_sym!(lib, "fmi2GetDerivatives"),
+            get_event_indicators: me_sym!(lib, "fmi2GetEventIndicators"),
+            get_continuous_states: me_sym!(lib, "fmi2GetContinuousStates"),
+            get_nominals: me_sym!(lib, "fmi2GetNominalsOfContinuousStates"),
+            events: Events::Two {
+                new_discrete_states: me_sym!(lib, "fmi2NewDiscreteStates"),
+                completed_integrator_step: me_sym!(lib, "fmi2CompletedIntegratorStep"),
+            },
         })
+    }
+
+    /// FMI 3.0's functions, if the binary exports every one of them.
+    pub(crate) fn load3(lib: &libloading::Library) -> Option<Self> {
+        Some(MeFunctions {
+            enter_event_mode: me_sym!(lib, "fmi3EnterEventMode"),
+            enter_continuous_time_mode: me_sym!(lib, "fmi3EnterContinuousTimeMode"),
+            set_time: me_sym!(lib, "fmi3SetTime"),
+            set_continuous_states: me_sym!(lib, "fmi3SetContinuousStates"),
+            get_derivatives: me_sym!(lib, "fmi3GetContinuousStateDerivatives"),
+            get_event_indicators: me_sym!(lib, "fmi3GetEventIndicators"),
+            get_continuous_states: me_sym!(lib, "fmi3GetContinuousStates"),
+            get_nominals: me_sym!(lib, "fmi3GetNominalsOfContinuousStates"),
+            events: Events::Three {
+                update_discrete_states: me_sym!(lib, "fmi3UpdateDiscreteStates"),
+                completed_integrator_step: me_sym!(lib, "fmi3CompletedIntegratorStep"),
+            },
+        })
+    }
+
+    /// The function names of this version, for messages.
+    fn name(&self, two: &'static str, three: &'static str) -> &'static str {
+        match self.events {
+            Events::Two { .. } => two,
+            Events::Three { .. } => three,
+        }
+    }
+
+    /// One pass of the event iteration: (status, discrete states need an update,
+    /// terminate, the next event time).
+    fn update(&self, c: fmi2Component) -> (Status, bool, bool, Option<f64>) {
+        // SAFETY: a live component and valid pointers.
+        unsafe {
+            match self.events {
+                Events::Two { new_discrete_states, .. } => {
+                    let mut e = EventInfo::default();
+                    let s = new_discrete_states(c, &mut e);
+                    let next = (e.next_event_time_defined != 0).then_some(e.next_event_time);
+                    (s, e.new_discrete_states_needed != 0, e.terminate_simulation != 0, next)
+                }
+                Events::Three { update_discrete_states, .. } => {
+                    let (mut more, mut stop, mut nominals, mut values, mut defined) =
+                        (false, false, false, false, false);
+                    let mut next = 0.0;
+                    let s = update_discrete_states(
+                        c,
+                        &mut more,
+                        &mut stop,
+                        &mut nominals,
+                        &mut values,
+                        &mut defined,
+                        &mut next,
+                    );
+                    (s, more, stop, defined.then_some(next))
+                }
+            }
+        }
+    }
+
+    /// `CompletedIntegratorStep`: (status, enter event mode, terminate).
+    fn completed(&self, c: fmi2Component) -> (Status, bool, bool) {
+        // SAFETY: a live component and valid pointers.
+        unsafe {
+            match self.events {
+                Events::Two { completed_integrator_step, .. } => {
+                    let (mut enter, mut stop) = (0, 0);
+                    let s = completed_integrator_step(c, 1, &mut enter, &mut stop);
+                    (s, enter != 0, stop != 0)
+                }
+                Events::Three { completed_integrator_step, .. } => {
+                    let (mut enter, mut stop) = (false, false);
+                    let s = completed_integrator_step(c, true, &mut enter, &mut stop);
+                    (s, enter, stop)
+                }
+            }
+        }
+    }
+}
+
+/// What the Model Exchange loop needs of the instance it wraps, beside the common calls:
+/// its component, its status check (with what the FMU logged) and its clock.
+pub(crate) trait MeCore: Slave + Send {
+    /// The FMU's instance pointer.
+    fn component(&self) -> fmi2Component;
+    /// The result of a call that returned `status`.
+    fn checked(&self, function: &'static str, status: Status) -> Result<()>;
+    /// Sets the time messages name.
+    fn set_clock(&mut self, t: f64);
+}
+
+impl MeCore for Instance<'_> {
+    fn component(&self) -> fmi2Component {
+        self.c
+    }
+    fn checked(&self, function: &'static str, status: Status) -> Result<()> {
+        self.check(function, status).map(|_| ())
+    }
+    fn set_clock(&mut self, t: f64) {
+        self.time = t;
+    }
+}
+
+impl MeCore for crate::fmi3::Instance3<'_> {
+    fn component(&self) -> fmi2Component {
+        self.c
+    }
+    fn checked(&self, function: &'static str, status: Status) -> Result<()> {
+        self.check(function, status).map(|_| ())
+    }
+    fn set_clock(&mut self, t: f64) {
+        self.time = t;
     }
 }
 
@@ -401,7 +536,7 @@ mod integrator {
 
 /// One Model Exchange instance behind the co-simulation interface.
 pub struct MeInstance<'lib> {
-    inst: Instance<'lib>,
+    inst: Box<dyn MeCore + 'lib>,
     model: Model,
     solver: Solver,
     #[cfg(cvode)]
@@ -424,9 +559,8 @@ pub struct MeInstance<'lib> {
 unsafe impl Send for MeInstance<'_> {}
 
 impl<'lib> MeInstance<'lib> {
-    /// `fmi2Instantiate(fmi2ModelExchange)` of an FMU with `nx` continuous states and `nz`
-    /// event indicators, integrated by `solver`.
-    #[allow(clippy::too_many_arguments)]
+    /// The FMI 2.0 instance of `md`, `fmi2Instantiate(fmi2ModelExchange)`, integrated by
+    /// `solver`.
     pub fn new(
         lib: &'lib Library,
         md: &crate::md::ModelDescription,
@@ -440,20 +574,7 @@ impl<'lib> MeInstance<'lib> {
                 "instance \"{name}\": the binary does not export the FMI 2.0 Model Exchange functions (fmi2GetDerivatives, fmi2NewDiscreteStates, ...)"
             )));
         };
-        if solver == Solver::Cvode && !Solver::cvode_built() {
-            return Err(Error::Library(format!(
-                "instance \"{name}\": this rampsim was built without CVODE (install libsundials-dev and rebuild), or choose the Euler solver"
-            )));
-        }
-        let me = md.model_exchange.as_ref();
-        let nx = md.model_structure.derivatives.as_ref().map_or(0, |d| d.unknowns.len());
-        let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
-        const MAX: usize = 1 << 20;
-        if nx > MAX || nz > MAX {
-            return Err(Error::Library(format!(
-                "instance \"{name}\": {nx} states and {nz} event indicators: more than {MAX}"
-            )));
-        }
+        Self::check_solver(name, solver)?;
         let inst = Instance::of_type(
             lib,
             name,
@@ -462,7 +583,58 @@ impl<'lib> MeInstance<'lib> {
             echo_info,
             fmi2Type::fmi2ModelExchange,
         )?;
-        let c = inst.c;
+        Self::around(Box::new(inst), f, md, solver)
+    }
+
+    /// The FMI 3.0 instance of `md`, `fmi3InstantiateModelExchange`, integrated by `solver`.
+    pub fn new3(
+        lib: &'lib crate::fmi3::Library3,
+        types: &'lib crate::fmi3::TypeMap,
+        md: &crate::md::ModelDescription,
+        name: &str,
+        resource_dir: &std::path::Path,
+        echo_info: bool,
+        solver: Solver,
+    ) -> Result<Self> {
+        let Some((_, f)) = lib.me else {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": the binary does not export the FMI 3.0 Model Exchange functions (fmi3InstantiateModelExchange, fmi3GetContinuousStateDerivatives, ...)"
+            )));
+        };
+        Self::check_solver(name, solver)?;
+        let inst =
+            crate::fmi3::Instance3::new_me(lib, types, name, &md.guid, resource_dir, echo_info)?;
+        Self::around(Box::new(inst), f, md, solver)
+    }
+
+    fn check_solver(name: &str, solver: Solver) -> Result<()> {
+        if solver == Solver::Cvode && !Solver::cvode_built() {
+            return Err(Error::Library(format!(
+                "instance \"{name}\": this rampsim was built without CVODE (install libsundials-dev and rebuild), or choose the Euler solver"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The loop around an instance of `md` with `nx` continuous states (its derivatives)
+    /// and `nz` event indicators.
+    fn around(
+        inst: Box<dyn MeCore + 'lib>,
+        f: MeFunctions,
+        md: &crate::md::ModelDescription,
+        solver: Solver,
+    ) -> Result<Self> {
+        let me = md.model_exchange.as_ref();
+        let nx = md.model_structure.derivatives.as_ref().map_or(0, |d| d.unknowns.len());
+        let nz = md.number_of_event_indicators.unwrap_or(0) as usize;
+        const MAX: usize = 1 << 20;
+        if nx > MAX || nz > MAX {
+            return Err(Error::Library(format!(
+                "instance \"{}\": {nx} states and {nz} event indicators: more than {MAX}",
+                inst.name()
+            )));
+        }
+        let c = inst.component();
         Ok(MeInstance {
             inst,
             model: Model { c, f, nx, nz, failed: None },
@@ -487,37 +659,35 @@ impl<'lib> MeInstance<'lib> {
     /// The error of the callback call that failed, with what the FMU logged.
     fn model_error(&mut self, otherwise: String) -> Error {
         match self.model.failed.take() {
-            Some((function, status)) => match self.inst.check(function, status) {
+            Some((function, status)) => match self.inst.checked(function, status) {
                 Err(e) => e,
                 Ok(_) => Error::Library(otherwise),
             },
-            None => Error::Library(format!("instance \"{}\": {otherwise}", self.inst.name)),
+            None => Error::Library(format!("instance \"{}\": {otherwise}", self.inst.name())),
         }
     }
 
     fn call(&mut self, function: &'static str, s: Status) -> Result<()> {
-        self.inst.check(function, s).map(|_| ())
+        self.inst.checked(function, s)
     }
 
     /// The event iteration: `fmi2NewDiscreteStates` until no new discrete states are
     /// needed; returns whether the FMU asks to terminate.
     fn event_iteration(&mut self) -> Result<bool> {
         for _ in 0..MAX_EVENT_ITERATIONS {
-            let mut info = EventInfo::default();
-            // SAFETY: a live component and a valid struct.
-            let s = unsafe { (self.model.f.new_discrete_states)(self.model.c, &mut info) };
-            self.call("fmi2NewDiscreteStates", s)?;
-            self.next_event = (info.next_event_time_defined != 0).then_some(info.next_event_time);
-            if info.terminate_simulation != 0 {
+            let (s, more, terminate, next) = self.model.f.update(self.model.c);
+            self.call(self.model.f.name("fmi2NewDiscreteStates", "fmi3UpdateDiscreteStates"), s)?;
+            self.next_event = next;
+            if terminate {
                 return Ok(true);
             }
-            if info.new_discrete_states_needed == 0 {
+            if !more {
                 return Ok(false);
             }
         }
         Err(Error::Library(format!(
             "instance \"{}\": the event iteration at t = {} did not settle in {MAX_EVENT_ITERATIONS} passes",
-            self.inst.name, self.time
+            self.inst.name(), self.time
         )))
     }
 
@@ -542,7 +712,9 @@ impl<'lib> MeInstance<'lib> {
         if let Some(k) = self.x.iter().position(|v| !v.is_finite()) {
             return Err(Error::Library(format!(
                 "instance \"{}\": continuous state {k} is {} at t = {}",
-                self.inst.name, self.x[k], self.time
+                self.inst.name(),
+                self.x[k],
+                self.time
             )));
         }
         Ok(())
@@ -667,7 +839,7 @@ impl<'lib> MeInstance<'lib> {
 
 impl Slave for MeInstance<'_> {
     fn name(&self) -> &str {
-        &self.inst.name
+        self.inst.name()
     }
     fn setup_experiment(
         &mut self,
@@ -695,7 +867,7 @@ impl Slave for MeInstance<'_> {
         if self.event_iteration()? {
             return Err(Error::Library(format!(
                 "instance \"{}\": the FMU asked to terminate in its initial event iteration",
-                self.inst.name
+                self.inst.name()
             )));
         }
         // SAFETY: a live component.
@@ -714,10 +886,10 @@ impl Slave for MeInstance<'_> {
         self.inst.set_real(vr, v)
     }
     fn get_integer(&mut self, vr: &[u32], out: &mut [i128]) -> Result<()> {
-        Slave::get_integer(&mut self.inst, vr, out)
+        self.inst.get_integer(vr, out)
     }
     fn set_integer(&mut self, vr: &[u32], v: &[i128]) -> Result<()> {
-        Slave::set_integer(&mut self.inst, vr, v)
+        self.inst.set_integer(vr, v)
     }
     fn get_boolean(&mut self, vr: &[u32], out: &mut [bool]) -> Result<()> {
         self.inst.get_boolean(vr, out)
@@ -735,7 +907,8 @@ impl Slave for MeInstance<'_> {
         if !same(t, self.time) {
             return Err(Error::Library(format!(
                 "instance \"{}\": a step from t = {t}, where the instance is at t = {}",
-                self.inst.name, self.time
+                self.inst.name(),
+                self.time
             )));
         }
         let end = t + h;
@@ -751,24 +924,17 @@ impl Slave for MeInstance<'_> {
                 self.next_event.is_some_and(|te| same(te, self.time) || te < self.time);
             let mut step_event = false;
             if self.completed_needed {
-                let (mut enter, mut terminate) = (0, 0);
-                // SAFETY: a live component and valid pointers.
-                let s = unsafe {
-                    (self.model.f.completed_integrator_step)(
-                        self.model.c,
-                        1,
-                        &mut enter,
-                        &mut terminate,
-                    )
-                };
-                self.call("fmi2CompletedIntegratorStep", s)?;
-                if terminate != 0 {
+                let (s, enter, terminate) = self.model.f.completed(self.model.c);
+                let f =
+                    self.model.f.name("fmi2CompletedIntegratorStep", "fmi3CompletedIntegratorStep");
+                self.call(f, s)?;
+                if terminate {
                     return Ok(StepResult::Discarded {
                         terminated: true,
                         last_successful_time: self.time,
                     });
                 }
-                step_event = enter != 0;
+                step_event = enter;
             }
             if time_event || state_event || step_event {
                 if self.handle_event()? {
@@ -781,18 +947,18 @@ impl Slave for MeInstance<'_> {
                 if events > MAX_EVENTS_PER_STEP {
                     return Err(Error::Library(format!(
                         "instance \"{}\": more than {MAX_EVENTS_PER_STEP} events in the step from t = {t} (the FMU chatters)",
-                        self.inst.name
+                        self.inst.name()
                     )));
                 }
             }
         }
-        self.inst.time = self.time;
+        self.inst.set_clock(self.time);
         Ok(StepResult::Completed)
     }
     fn save_state(&mut self) -> Result<Vec<u8>> {
         Err(Error::Library(format!(
             "instance \"{}\": the state of a Model Exchange instance (FMU and solver) is not saved",
-            self.inst.name
+            self.inst.name()
         )))
     }
     fn restore_state(&mut self, _bytes: &[u8], _time: f64) -> Result<()> {

@@ -56,6 +56,8 @@ pub struct ModelDescription {
     pub variable_naming_convention: Option<String>,
     /// The Co-Simulation interface, if the model offers one.
     pub co_simulation: Option<CoSimulation>,
+    /// The Model Exchange interface, if the model offers one.
+    pub model_exchange: Option<ModelExchange>,
     /// The units, in the same elements as FMI 2.0's.
     pub unit_definitions: Option<UnitDefinitions>,
     /// The types variables declare (None when the element is absent).
@@ -68,6 +70,18 @@ pub struct ModelDescription {
     pub model_variables: Vec<Variable>,
     /// The outputs and initial unknowns, by value reference.
     pub model_structure: ModelStructure,
+}
+
+/// `<ModelExchange>` of FMI 3.0: the model identifier and the flags a master of the
+/// model's equations needs.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModelExchange {
+    /// `modelIdentifier`: names the binary.
+    pub model_identifier: String,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+    /// `needsCompletedIntegratorStep` (FMI 3.0's default: false).
+    pub needs_completed_integrator_step: bool,
 }
 
 /// `<CoSimulation>` of FMI 3.0: the model identifier and the capability flags.
@@ -208,6 +222,10 @@ pub struct ModelStructure {
     /// The `dependencies` of the `<Output>` elements that give them (the value references
     /// of the variables an output depends on directly), by the output's value reference.
     pub output_dependencies: std::collections::BTreeMap<u32, Vec<u32>>,
+    /// `<ContinuousStateDerivative>` elements (Model Exchange's states, one each).
+    pub continuous_state_derivatives: Vec<u32>,
+    /// `<EventIndicator>` elements.
+    pub event_indicators: Vec<u32>,
 }
 
 impl Element3 {

@@ -1,7 +1,8 @@
 //! The reader: FMI 3.0's rules checked on the parsed tree, every error with its line.
 
 use super::{
-    Alias, Bounds, CoSimulation, ModelDescription, ModelStructure, SimpleType, Values, Variable,
+    Alias, Bounds, CoSimulation, ModelDescription, ModelExchange, ModelStructure, SimpleType,
+    Values, Variable,
 };
 use crate::fmi2::read::{check_root, child, err, need};
 use crate::{
@@ -356,6 +357,8 @@ fn model_structure(root: Node) -> Result<ModelStructure> {
         let list = match e.tag_name().name() {
             "Output" => &mut ms.outputs,
             "InitialUnknown" => &mut ms.initial_unknowns,
+            "ContinuousStateDerivative" => &mut ms.continuous_state_derivatives,
+            "EventIndicator" => &mut ms.event_indicators,
             _ => continue,
         };
         let t = need(e, "valueReference")?;
@@ -565,6 +568,17 @@ impl ModelDescription {
             }
             None => None,
         };
+        let model_exchange = match child(root, "ModelExchange") {
+            Some(me) => {
+                let flag = |a: &str| me.attribute(a).is_some_and(|v| v.trim() == "true");
+                Some(ModelExchange {
+                    model_identifier: need(me, "modelIdentifier")?,
+                    needs_execution_tool: flag("needsExecutionTool"),
+                    needs_completed_integrator_step: flag("needsCompletedIntegratorStep"),
+                })
+            }
+            None => None,
+        };
         let default_experiment = match child(root, "DefaultExperiment") {
             Some(de) => Some(DefaultExperiment {
                 start_time: float_attr(de, "startTime")?,
@@ -603,6 +617,7 @@ impl ModelDescription {
                 .attribute("variableNamingConvention")
                 .map(str::to_string),
             co_simulation,
+            model_exchange,
             // The same elements as FMI 2.0's: display units such as deg for rad work alike.
             unit_definitions: unit_definitions(root)?,
             type_definitions,

@@ -91,6 +91,15 @@ impl ModelDescription {
         // Writing into a String cannot fail; the results of write! are ignored for that reason.
         let w = &mut x;
 
+        if let Some(me) = &self.model_exchange {
+            let mut a = String::new();
+            attr(&mut a, "modelIdentifier", Some(&me.model_identifier));
+            if me.needs_execution_tool {
+                flag(&mut a, "needsExecutionTool", true);
+            }
+            flag(&mut a, "needsCompletedIntegratorStep", me.needs_completed_integrator_step);
+            let _ = writeln!(w, "  <ModelExchange{a}/>");
+        }
         if let Some(cs) = &self.co_simulation {
             let mut a = String::new();
             attr(&mut a, "modelIdentifier", Some(&cs.model_identifier));
@@ -152,8 +161,14 @@ impl ModelDescription {
             }
             let _ = writeln!(w, "    <Output valueReference=\"{vr}\"/>");
         }
+        for vr in &self.model_structure.continuous_state_derivatives {
+            let _ = writeln!(w, "    <ContinuousStateDerivative valueReference=\"{vr}\"/>");
+        }
         for vr in &self.model_structure.initial_unknowns {
             let _ = writeln!(w, "    <InitialUnknown valueReference=\"{vr}\"/>");
+        }
+        for vr in &self.model_structure.event_indicators {
+            let _ = writeln!(w, "    <EventIndicator valueReference=\"{vr}\"/>");
         }
         let _ = writeln!(w, "  </ModelStructure>");
         let _ = writeln!(w, "</fmiModelDescription>");
