@@ -1,4 +1,4 @@
-//! Builds the FMI 1.0 logger shim, and links SUNDIALS' CVODE statically where its
+//! Links SUNDIALS' CVODE statically where its
 //! development files are installed (Debian's libsundials-dev; `cargo xtask test` installs
 //! them where missing), setting `cfg(cvode)`. Without them the crate builds all the same,
 //! and Model Exchange runs with the explicit Euler solver only.
@@ -13,8 +13,6 @@ const LIBS: [&str; 5] = [
 ];
 
 fn main() {
-    println!("cargo:rerun-if-changed=csrc/fmi1_logger.c");
-    cc::Build::new().file("csrc/fmi1_logger.c").std("c11").warnings(true).compile("fmi1_logger");
     println!("cargo::rustc-check-cfg=cfg(cvode)");
     let dir =
         std::env::var("SUNDIALS_LIB_DIR").unwrap_or_else(|_| "/usr/lib/x86_64-linux-gnu".into());

@@ -22,7 +22,9 @@
 //! - an output's `<DirectDependency>` lists the inputs it depends on by name (without the
 //!   element, FMI 1.0 says it depends on all of them), read as FMI 2.0's dependencies.
 
-use crate::fmi2::read::{boolean, check_root, child, children, err, integer, need, real, text};
+use crate::fmi2::read::{
+    boolean, boolean_start, check_root, child, children, err, integer, need, real, text,
+};
 use crate::*;
 use roxmltree::{Document, Node};
 use std::collections::HashMap;
@@ -339,18 +341,7 @@ fn scalar_variable(v: Node, types: &HashMap<String, Inherited>) -> Result<Scalar
                 sv.enumeration = Some(attrs)
             }
         }
-        "Boolean" => {
-            let start = text(e, "start");
-            if let Some(s) = &start {
-                if !matches!(s.trim(), "true" | "false" | "1" | "0") {
-                    return Err(err(
-                        e,
-                        format!("{}start=\"{s}\" is not a valid Boolean value", what()),
-                    ));
-                }
-            }
-            sv.boolean = Some(BoolAttrs { start })
-        }
+        "Boolean" => sv.boolean = Some(BoolAttrs { start: boolean_start(e, &what)? }),
         _ => sv.string = Some(StrAttrs { declared_type: declared, start: text(e, "start") }),
     }
     let parameter = variability1 == "parameter";

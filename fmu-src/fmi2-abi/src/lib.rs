@@ -332,4 +332,19 @@ extern "C" {
         format: fmi2String,
         ...
     );
+
+    /// The same shim for FMI 1.0, whose logger gets the calling component and no
+    /// environment: each message goes to the sink set with [`fmi1_set_sink`].
+    pub fn fmi1_logger_shim(
+        component: *mut c_void,
+        instance: fmi2String,
+        status: c_int,
+        category: fmi2String,
+        format: fmi2String,
+        ...
+    );
+
+    /// Sets the function [`fmi1_logger_shim`] hands each formatted message to (the
+    /// component, the instance name, the status, the category and the message).
+    pub fn fmi1_set_sink(sink: LogSinkFn);
 }

@@ -107,6 +107,31 @@ pub(crate) unsafe fn c_text(p: *const c_char) -> String {
     }
 }
 
+/// Refuses a call with as many values as value references, naming the instance.
+pub(crate) fn same_len(instance: &str, function: &'static str, a: usize, b: usize) -> Result<()> {
+    if a == b {
+        return Ok(());
+    }
+    Err(Error::Library(format!(
+        "instance \"{instance}\": {function} called with {a} value references and {b} values"
+    )))
+}
+
+/// The String values `v` as C strings: a value with a NUL byte cannot reach the FMU whole,
+/// so it is refused (naming its value reference), not cut or emptied.
+pub(crate) fn c_strings(instance: &str, vr: &[u32], v: &[&str]) -> Result<Vec<CString>> {
+    v.iter()
+        .zip(vr)
+        .map(|(s, r)| {
+            CString::new(*s).map_err(|_| {
+                Error::Library(format!(
+                    "instance \"{instance}\": the String value for valueReference {r} contains a NUL byte"
+                ))
+            })
+        })
+        .collect()
+}
+
 /// Checks that `bytes` are a whole 64-bit little-endian ELF shared object for x86-64:
 /// every program header, every loadable segment and the section headers lie inside the
 /// file. A truncated library would otherwise be mapped and fault (SIGBUS) on first touch,
@@ -225,7 +250,7 @@ extern "C" {
 
 /// `allocateMemory`: the C library's `calloc` (zeroed memory, as FMI 2.0 §2.1.5 asks),
 /// NULL for a zero-sized request.
-unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
+pub(crate) unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
     if n == 0 || size == 0 {
         return std::ptr::null_mut();
     }
@@ -234,7 +259,7 @@ unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
 }
 
 /// `freeMemory`: the C library's `free` (NULL is allowed and does nothing).
-unsafe extern "C" fn free_memory(p: *mut c_void) {
+pub(crate) unsafe extern "C" fn free_memory(p: *mut c_void) {
     // SAFETY: p is NULL or came from `allocate_memory` (the FMU's contract).
     unsafe { free(p) }
 }
@@ -398,14 +423,7 @@ impl<'lib> Instance<'lib> {
     }
 
     fn same_len(&self, function: &'static str, a: usize, b: usize) -> Result<()> {
-        if a == b {
-            Ok(())
-        } else {
-            Err(Error::Library(format!(
-                "instance \"{}\": {function} called with {a} value references and {b} values",
-                self.name
-            )))
-        }
+        same_len(&self.name, function, a, b)
     }
 
     pub(crate) fn check(&self, function: &'static str, status: c_int) -> Result<fmi2Status> {
@@ -527,15 +545,7 @@ impl<'lib> Instance<'lib> {
     /// `fmi2SetString` of `v` to the variables `vr` (same length); a string with a NUL byte is passed as empty.
     pub fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
         self.same_len("fmi2SetString", vr.len(), v.len())?;
-        // A value with a NUL byte cannot reach the FMU whole: refused, not cut or emptied.
-        let owned: Vec<CString> = v
-            .iter()
-            .zip(vr)
-            .map(|(s, r)| {
-                CString::new(*s)
-                    .map_err(|_| Error::Library(format!("instance \"{}\": the String value for valueReference {r} contains a NUL byte", self.name)))
-            })
-            .collect::<Result<_>>()?;
+        let owned = c_strings(&self.name, vr, v)?;
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let s = unsafe { (self.lib.set_string)(self.c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };
         self.check("fmi2SetString", s).map(|_| ())

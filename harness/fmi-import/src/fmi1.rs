@@ -43,23 +43,8 @@ struct Callbacks {
     step_finished: Option<unsafe extern "C" fn(Component, Status)>,
 }
 
-type Sink = unsafe extern "C" fn(Component, *const c_char, c_int, *const c_char, *const c_char);
-
-extern "C" {
-    /// csrc/fmi1_logger.c: the logger every FMI 1.0 instance is given.
-    fn fmi1_logger_shim(
-        c: Component,
-        i: *const c_char,
-        s: Status,
-        cat: *const c_char,
-        f: *const c_char,
-        ...
-    );
-    /// Sets the function the shim hands each formatted message to.
-    fn fmi1_set_sink(sink: Sink);
-    fn calloc(n: usize, size: usize) -> *mut c_void;
-    fn free(p: *mut c_void);
-}
+use crate::fmi::{allocate_memory, free_memory};
+use fmi2_abi::{fmi1_logger_shim, fmi1_set_sink};
 
 const STATUS: [&str; 6] =
     ["fmiOK", "fmiWarning", "fmiDiscard", "fmiError", "fmiFatal", "fmiPending"];
@@ -102,21 +87,6 @@ unsafe extern "C" fn sink(
             unsafe { &*log }.message(error, ok, st, &cat, &msg);
         }
     });
-}
-
-/// `allocateMemory`: zeroed memory, as FMI 1.0 asks.
-unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
-    if n == 0 || size == 0 {
-        return std::ptr::null_mut();
-    }
-    // SAFETY: calloc checks n * size for overflow itself.
-    unsafe { calloc(n, size) }
-}
-
-/// `freeMemory`.
-unsafe extern "C" fn free_memory(p: *mut c_void) {
-    // SAFETY: p is NULL or came from `allocate_memory`.
-    unsafe { free(p) }
 }
 
 /// The functions of an FMI 1.0 Co-Simulation binary this master calls.
@@ -278,13 +248,7 @@ impl<'lib> Instance1<'lib> {
     }
 
     fn same_len(&self, function: &'static str, a: usize, b: usize) -> Result<()> {
-        if a == b {
-            return Ok(());
-        }
-        Err(Error::Library(format!(
-            "instance \"{}\": {function} called with {a} value references and {b} values",
-            self.name
-        )))
+        crate::fmi::same_len(&self.name, function, a, b)
     }
 
     /// The refusal of a state save or restore, which FMI 1.0 has no functions for.
@@ -413,18 +377,7 @@ impl Slave for Instance1<'_> {
     }
     fn set_string(&mut self, vr: &[u32], v: &[&str]) -> Result<()> {
         self.same_len("fmiSetString", vr.len(), v.len())?;
-        let owned = v
-            .iter()
-            .zip(vr)
-            .map(|(s, r)| {
-                CString::new(*s).map_err(|_| {
-                    Error::Library(format!(
-                        "instance \"{}\": the String value for valueReference {r} contains a NUL byte",
-                        self.name
-                    ))
-                })
-            })
-            .collect::<Result<Vec<CString>>>()?;
+        let owned = crate::fmi::c_strings(&self.name, vr, v)?;
         let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: both arrays hold vr.len() elements; the strings live through the call.
         let s = unsafe { (self.lib.set_string)(self.c, vr.as_ptr(), vr.len(), ptrs.as_ptr()) };

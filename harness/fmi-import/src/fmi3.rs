@@ -270,6 +270,20 @@ pub struct Instance3<'lib> {
 // instance to be used from another thread then.
 unsafe impl Send for Instance3<'_> {}
 
+/// The instance name, the instantiation token and the resource folder (FMI 3.0 passes a
+/// path ending in a separator) as C strings.
+fn instantiation_strings(
+    name: &str,
+    token: &str,
+    resource_dir: &Path,
+) -> Result<(CString, CString, CString)> {
+    let cs = |s: &str| {
+        CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
+    };
+    let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
+    Ok((cs(name)?, cs(token)?, cs(&res)?))
+}
+
 impl<'lib> Instance3<'lib> {
     /// `fmi3InstantiateCoSimulation` without event mode, early return or intermediate
     /// update; `resource_dir` is the unpacked `resources/` folder (FMI 3.0 passes a path).
@@ -287,11 +301,7 @@ impl<'lib> Instance3<'lib> {
             )));
         };
         let log = Box::new(LogContext::new(name, echo_info));
-        let cs = |s: &str| {
-            CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
-        };
-        let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
-        let (n, t, r) = (cs(name)?, cs(token)?, cs(&res)?);
+        let (n, t, r) = instantiation_strings(name, token, resource_dir)?;
         // SAFETY: every pointer is valid for the call; the log context is boxed and lives
         // as long as the instance.
         let c = unsafe {
@@ -310,16 +320,7 @@ impl<'lib> Instance3<'lib> {
                 None,
             )
         };
-        log.instantiated("fmi3InstantiateCoSimulation", c.is_null())?;
-        Ok(Instance3 {
-            lib,
-            c,
-            name: name.to_string(),
-            time: 0.0,
-            types,
-            experiment: (None, 0.0, None),
-            log,
-        })
+        Self::made(lib, types, name, log, c, "fmi3InstantiateCoSimulation")
     }
 
     /// `fmi3InstantiateModelExchange`, for rampsim to integrate (see `me`).
@@ -337,11 +338,7 @@ impl<'lib> Instance3<'lib> {
             )));
         };
         let log = Box::new(LogContext::new(name, echo_info));
-        let cs = |s: &str| {
-            CString::new(s).map_err(|_| Error::Library(format!("\"{s}\" contains a NUL byte")))
-        };
-        let res = format!("{}{}", resource_dir.display(), std::path::MAIN_SEPARATOR);
-        let (n, t, r) = (cs(name)?, cs(token)?, cs(&res)?);
+        let (n, t, r) = instantiation_strings(name, token, resource_dir)?;
         // SAFETY: as for `new`.
         let c = unsafe {
             instantiate(
@@ -354,7 +351,20 @@ impl<'lib> Instance3<'lib> {
                 Some(log3),
             )
         };
-        log.instantiated("fmi3InstantiateModelExchange", c.is_null())?;
+        Self::made(lib, types, name, log, c, "fmi3InstantiateModelExchange")
+    }
+
+    /// The instance an instantiation function returned (NULL: the error with what it
+    /// logged).
+    fn made(
+        lib: &'lib Library3,
+        types: &'lib TypeMap,
+        name: &str,
+        log: Box<LogContext>,
+        c: Inst,
+        function: &'static str,
+    ) -> Result<Self> {
+        log.instantiated(function, c.is_null())?;
         Ok(Instance3 {
             lib,
             c,

@@ -364,6 +364,17 @@ fn simple_type(t: Node) -> Result<SimpleType> {
     Ok(SimpleType { name, description: text(t, "description"), base, enumeration })
 }
 
+/// A Boolean element's `start` as written, refused unless true, false, 1 or 0.
+pub(crate) fn boolean_start(e: Node, what: &dyn Fn() -> String) -> Result<Option<String>> {
+    let start = text(e, "start");
+    if let Some(s) = &start {
+        if !matches!(s.trim(), "true" | "false" | "1" | "0") {
+            return Err(err(e, format!("{}start=\"{s}\" is not a valid Boolean value", what())));
+        }
+    }
+    Ok(start)
+}
+
 fn scalar_variable(v: Node) -> Result<ScalarVariable> {
     let name = need(v, "name")?;
     let vr = need(v, "valueReference")?;
@@ -412,18 +423,7 @@ fn scalar_variable(v: Node) -> Result<ScalarVariable> {
                     sv.enumeration = Some(attrs)
                 }
             }
-            "Boolean" => {
-                let start = text(e, "start");
-                if let Some(s) = &start {
-                    if !matches!(s.trim(), "true" | "false" | "1" | "0") {
-                        return Err(err(
-                            e,
-                            format!("{}start=\"{s}\" is not a valid Boolean value", what()),
-                        ));
-                    }
-                }
-                sv.boolean = Some(BoolAttrs { start })
-            }
+            "Boolean" => sv.boolean = Some(BoolAttrs { start: boolean_start(e, &what)? }),
             "String" => {
                 sv.string = Some(StrAttrs {
                     declared_type: text(e, "declaredType"),
