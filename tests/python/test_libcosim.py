@@ -5,6 +5,7 @@ libcosim the trajectories `rampsim run` gives from the same files; so do the pla
 fin controller stepping at different rates (each instance at a step of its own), and an
 OSP VariableGroupConnection read through the simulators' OspModelDescription files."""
 import csv
+import json
 import math
 import pathlib
 import subprocess
@@ -14,6 +15,7 @@ import pytest
 from libcosimpy.CosimEnums import CosimVariableCausality, CosimVariableType
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
@@ -297,3 +299,42 @@ def test_osp_sum_and_vector_sum_functions_give_libcosim_s_rows(tmp_path):
     # SSP has no sum of connections: the export says so instead of writing something else.
     r = subprocess.run([str(RAMPSIM), "export-ssp", str(osp), str(tmp_path / "x.ssp")], capture_output=True, text=True)
     assert r.returncode == 2 and "which SSP 1.0 cannot express" in r.stderr, r.stderr
+
+
+def test_a_libcosim_scenario_gives_libcosim_s_rows_in_rampsim(tmp_path):
+    # libcosim's JSON scenario on the plant and fin controller (Jacobi, one step): a bias
+    # on the controller's output from 20 s, an override of the plant's fin torque input
+    # from 30 s, a reset of the bias at 40 s, and the scenario's end (every modifier
+    # removed) at 50 s.
+    toml, osp, _ = multi_rate_system(tmp_path, 0.1)
+    scenario = tmp_path / "faults.json"
+    scenario.write_text(json.dumps({
+        "events": [
+            {"time": 20.0, "model": "lqr", "variable": "fin.torque", "action": "bias", "value": 2.0e6},
+            {"time": 30.0, "model": "plant", "variable": "fin.torque", "action": "override", "value": -1.0e6},
+            {"time": 40.0, "model": "lqr", "variable": "fin.torque", "action": "reset"},
+        ],
+        "end": 50.0,
+    }))
+    seconds = 60.0
+    names = MR_NAMES
+    out = tmp_path / "scenario.csv"
+    cols = [f"{i}.{v}" for i, v in names]
+    subprocess.run([str(RAMPSIM), "run", str(osp), "--stop-time", str(seconds), "--output", ",".join(cols),
+                    "--scenario", str(scenario), "--output-file", str(out), "--quiet"], check=True)
+    with open(out) as f:
+        ours = [[float(r[c]) for c in cols] for r in list(csv.DictReader(f))[1:]]
+    plain = rampsim_run(osp, tmp_path, seconds, names)
+    # The events land where they say: nothing changes before 20 s; the bias shows on the
+    # controller's column from the step that starts at 20 s until the one at 40 s.
+    assert ours[:200] == plain[:200]
+    torque = cols.index("lqr.fin.torque")
+    assert ours[200][torque] != plain[200][torque]
+    ex = CosimExecution.from_osp_config_file(str(osp))
+    manipulator = CosimManipulator.create_scenario_manager()
+    assert ex.add_manipulator(manipulator)
+    assert ex.load_scenario(manipulator, str(scenario))
+    theirs = libcosim_rows(ex, int(seconds / 0.1), names)
+    worst = max(abs(x - y) for ra, rb in zip(ours, theirs) for x, y in zip(ra, rb))
+    scale = max(abs(x) for r in theirs for x in r)
+    assert worst <= 1e-9 * scale, f"largest difference {worst:e} (of values up to {scale:e})"

@@ -8,7 +8,7 @@ use crate::observer::{ColumnKind, Observer};
 use crate::plan::{lcm, same_point, Plan, VarRef, EXACT_INTEGER};
 use crate::spec::{Algorithm, StartValue};
 use fmi_import::fmi::{Slave, StepResult};
-use fmi_import::md::VarType;
+use fmi_import::md::{Causality, VarType};
 use fmi_import::Fmu;
 use std::time::{Duration, Instant};
 
@@ -69,6 +69,51 @@ pub struct Simulation<'f> {
     warned: Vec<(usize, u32)>,
     /// The last texts read of the recorded String variables, by position in the row.
     held_texts: Vec<Option<String>>,
+    /// A scenario's modifiers, where one is attached.
+    scenario: Option<Box<Scenarios>>,
+}
+
+/// A variable a scenario changes, and its modifier in force.
+struct ScenarioVar {
+    var: VarRef,
+    name: String,
+    /// An input that no connection feeds: the modifier is written to it every step.
+    unfed_input: bool,
+    /// Its value when its first modifier took effect (an unfed input gets it back at a
+    /// reset).
+    base: Option<f64>,
+    modifier: Option<crate::scenario::Modifier>,
+    /// The step of the last noise deviate drawn.
+    drawn_at: Option<u64>,
+}
+
+/// A scenario attached to a run: its events by variable, in time order, and where its
+/// variables meet the links and the recorded columns.
+struct Scenarios {
+    events: Vec<(f64, usize, crate::scenario::Action)>,
+    next: usize,
+    end: Option<f64>,
+    /// Without an end, the modifiers go once the last event has fired (libcosim's
+    /// scenarios); else they last to the run's end.
+    ends_after_last_event: bool,
+    ended: bool,
+    vars: Vec<ScenarioVar>,
+    /// Per link: the modified variable it reads, and the one it sets.
+    link_from: Vec<Option<usize>>,
+    link_to: Vec<Option<usize>>,
+    /// Recorded columns of modified outputs: (position in the row, variable).
+    samples: Vec<(usize, usize)>,
+}
+
+impl Scenarios {
+    /// `x` as variable `i`'s modifier makes it at `t` in step `step`.
+    fn apply(&mut self, i: usize, x: f64, t: f64, step: u64) -> f64 {
+        let v = &mut self.vars[i];
+        let Some(m) = v.modifier.as_mut() else { return x };
+        let fresh = v.drawn_at != Some(step);
+        v.drawn_at = Some(step);
+        m.apply(x, t, fresh)
+    }
 }
 
 /// An integer read from an FMU as the f64 the run carries, refused beyond 2^53 (where an
@@ -164,6 +209,7 @@ impl<'f> Simulation<'f> {
             allow_nonfinite: false,
             warned: Vec::new(),
             held_texts: Vec::new(),
+            scenario: None,
         };
         // The calling order of fmpy and libcosim (README, "FMUs from other tools"):
         // fmi2SetupExperiment, then the start values (some exporters reset their
@@ -238,17 +284,29 @@ impl<'f> Simulation<'f> {
 
     /// Reads the sources of the links that feed instance `target` and sets its inputs.
     fn exchange_into(&mut self, target: usize) -> Result<()> {
+        let (t, n) = (self.time, self.steps);
         for (k, l) in self.plan.links.iter().enumerate() {
             if l.to.instance == target {
-                let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
+                let mut x = read_one(&mut *self.instances[l.from.instance], l.from)?;
                 if !x.is_finite() {
                     self.non_finite(l.from, &l.from_name, x)?;
+                }
+                if let Some(sc) = self.scenario.as_mut() {
+                    if let Some(i) = sc.link_from[k] {
+                        x = sc.apply(i, x, t, n);
+                    }
                 }
                 let term = l.factor * x + l.offset;
                 self.link_values[k] =
                     if l.sum_rest { self.link_values[k - 1] + term } else { term };
                 if !l.sum_more {
-                    write_one(&mut *self.instances[target], l.to, self.link_values[k])?;
+                    let mut v = self.link_values[k];
+                    if let Some(sc) = self.scenario.as_mut() {
+                        if let Some(i) = sc.link_to[k] {
+                            v = sc.apply(i, v, t, n);
+                        }
+                    }
+                    write_one(&mut *self.instances[target], l.to, v)?;
                 }
             }
         }
@@ -305,6 +363,163 @@ impl<'f> Simulation<'f> {
         n.is_multiple_of(self.plan.every[i])
     }
 
+    /// Attaches a scenario: each event's variable is looked up (a Real input or output
+    /// of an instance; an error names the event otherwise), and its modifiers then act
+    /// from the first communication point at or after each event's time.
+    pub fn attach_scenario(
+        &mut self,
+        fmus: &[&Fmu],
+        scenario: &crate::scenario::Scenario,
+    ) -> Result<()> {
+        let plan = self.plan;
+        let mut vars: Vec<ScenarioVar> = Vec::new();
+        let mut events = Vec::new();
+        for (k, e) in scenario.events.iter().enumerate() {
+            let at = format!(
+                "scenario event {} ({}.{} at t = {})",
+                k + 1,
+                e.instance,
+                e.variable,
+                e.time
+            );
+            let Some(instance) = plan.names.iter().position(|n| *n == e.instance) else {
+                return Err(Error::System(format!(
+                    "{at}: no instance \"{}\" (the system has {})",
+                    e.instance,
+                    plan.names.join(", ")
+                )));
+            };
+            let md = &fmus[plan.fmu_of[instance]].md;
+            let Some(v) = md.variable(&e.variable) else {
+                return Err(Error::System(format!(
+                    "{at}: instance \"{}\" has no variable \"{}\"",
+                    e.instance, e.variable
+                )));
+            };
+            let c = v.causality();
+            if v.var_type() != VarType::Real || !matches!(c, Causality::Input | Causality::Output) {
+                return Err(Error::System(format!(
+                    "{at}: a scenario changes Real inputs and outputs; \"{}\" is a {} {}",
+                    e.variable,
+                    v.var_type().name(),
+                    c.as_str()
+                )));
+            }
+            let var = VarRef { instance, vr: v.value_reference, ty: VarType::Real };
+            let i = match vars.iter().position(|x| x.var == var) {
+                Some(i) => i,
+                None => {
+                    let fed = plan.links.iter().any(|l| l.to == var);
+                    vars.push(ScenarioVar {
+                        var,
+                        name: format!("{}.{}", e.instance, e.variable),
+                        unfed_input: c == Causality::Input && !fed,
+                        base: None,
+                        modifier: None,
+                        drawn_at: None,
+                    });
+                    vars.len() - 1
+                }
+            };
+            events.push((e.time, i, e.action));
+        }
+        let find = |v: &VarRef| vars.iter().position(|x| x.var == *v);
+        let link_from = plan.links.iter().map(|l| find(&l.from)).collect();
+        let link_to = plan.links.iter().map(|l| find(&l.to)).collect();
+        // The recorded outputs a modifier changes (an input's column shows what the
+        // FMU was given, read from it).
+        let outputs: Vec<bool> = vars
+            .iter()
+            .map(|v| {
+                let md = &fmus[plan.fmu_of[v.var.instance]].md;
+                md.model_variables.variables.iter().any(|x| {
+                    x.value_reference == v.var.vr
+                        && x.var_type() == VarType::Real
+                        && x.causality() == Causality::Output
+                })
+            })
+            .collect();
+        let samples = plan
+            .record
+            .iter()
+            .enumerate()
+            .filter_map(|(p, (v, _))| find(v).filter(|&i| outputs[i]).map(|i| (p, i)))
+            .collect();
+        self.scenario = Some(Box::new(Scenarios {
+            events,
+            next: 0,
+            end: scenario.end,
+            ends_after_last_event: scenario.ends_after_last_event,
+            ended: false,
+            vars,
+            link_from,
+            link_to,
+            samples,
+        }));
+        Ok(())
+    }
+
+    /// The scenario's events due at `t` (its end, too), and the unfed inputs' modified
+    /// values written.
+    fn fire_events(&mut self, t: f64) -> Result<()> {
+        let Some(sc) = self.scenario.as_mut() else { return Ok(()) };
+        let tol = 1e-9 * self.plan.step.abs().max(f64::MIN_POSITIVE);
+        // libcosim's end: once no event is left and the end has come (for its scenarios
+        // without an end, at once), every modifier goes.
+        let timed_out = match sc.end {
+            Some(e) => t >= e - tol,
+            None => sc.ends_after_last_event,
+        };
+        if !sc.ended && sc.next == sc.events.len() && timed_out {
+            sc.ended = true;
+            for v in &mut sc.vars {
+                if v.modifier.take().is_some() && v.unfed_input {
+                    if let Some(b) = v.base {
+                        write_one(&mut *self.instances[v.var.instance], v.var, b)?;
+                    }
+                }
+            }
+        }
+        while let Some(&(te, i, action)) = sc.events.get(sc.next) {
+            if te > t + tol {
+                break;
+            }
+            sc.next += 1;
+            let v = &mut sc.vars[i];
+            let now = read_one(&mut *self.instances[v.var.instance], v.var)?;
+            let base = *v.base.get_or_insert(now);
+            v.modifier = match action {
+                crate::scenario::Action::Reset => {
+                    if v.unfed_input {
+                        write_one(&mut *self.instances[v.var.instance], v.var, base)?;
+                    }
+                    None
+                }
+                a => Some(crate::scenario::Modifier::new(
+                    a,
+                    t,
+                    if v.unfed_input { base } else { now },
+                )),
+            };
+        }
+        let steps = self.steps;
+        for i in 0..sc.vars.len() {
+            let v = &sc.vars[i];
+            if v.unfed_input && v.modifier.is_some() {
+                let (var, base) = (v.var, v.base.unwrap_or(0.0));
+                let x = sc.apply(i, base, t, steps);
+                if !x.is_finite() {
+                    return Err(Error::System(format!(
+                        "scenario: {} would be set to {x} at t = {t}",
+                        sc.vars[i].name
+                    )));
+                }
+                write_one(&mut *self.instances[var.instance], var, x)?;
+            }
+        }
+        Ok(())
+    }
+
     fn exchange_and_step(&mut self, h: f64) -> Result<Option<String>> {
         let t = self.time;
         let n = self.steps;
@@ -327,18 +542,32 @@ impl<'f> Simulation<'f> {
                 // at the base steps where both of its ends have just ended a step.
                 for (k, l) in self.plan.links.iter().enumerate() {
                     if n.is_multiple_of(self.link_every[k]) {
-                        let x = read_one(&mut *self.instances[l.from.instance], l.from)?;
+                        let mut x = read_one(&mut *self.instances[l.from.instance], l.from)?;
                         if !x.is_finite() {
                             self.non_finite(l.from, &l.from_name, x)?;
+                        }
+                        if let Some(sc) = self.scenario.as_mut() {
+                            if let Some(i) = sc.link_from[k] {
+                                x = sc.apply(i, x, t, n);
+                            }
                         }
                         let term = l.factor * x + l.offset;
                         self.link_values[k] =
                             if l.sum_rest { self.link_values[k - 1] + term } else { term };
                     }
                 }
+                // As libcosim: the outputs handed over now were read, and modified, at
+                // the end of the last step; the events due now act from this step on.
+                self.fire_events(t)?;
                 for (k, l) in self.plan.links.iter().enumerate() {
                     if !l.sum_more && n.is_multiple_of(self.link_every[k]) {
-                        write_one(&mut *self.instances[l.to.instance], l.to, self.link_values[k])?;
+                        let mut v = self.link_values[k];
+                        if let Some(sc) = self.scenario.as_mut() {
+                            if let Some(i) = sc.link_to[k] {
+                                v = sc.apply(i, v, t, n);
+                            }
+                        }
+                        write_one(&mut *self.instances[l.to.instance], l.to, v)?;
                     }
                 }
                 for i in 0..self.instances.len() {
@@ -351,6 +580,7 @@ impl<'f> Simulation<'f> {
                 }
             }
             Algorithm::GaussSeidel => {
+                self.fire_events(t)?;
                 // In order, each instance that starts a step takes its inputs from the
                 // outputs as they are just before it.
                 for &i in &self.plan.order {
@@ -406,6 +636,14 @@ impl<'f> Simulation<'f> {
                 if !x.is_finite() && bad.is_none() {
                     bad = Some(*p);
                 }
+            }
+        }
+        // A scenario's modified outputs show as their readers see them.
+        if let Some(sc) = self.scenario.as_mut() {
+            let (t, n) = (self.time, self.steps);
+            for k in 0..sc.samples.len() {
+                let (p, i) = sc.samples[k];
+                out[p] = sc.apply(i, out[p], t, n);
             }
         }
         if let Some(first) = bad {

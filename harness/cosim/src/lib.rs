@@ -17,6 +17,7 @@ pub mod observer;
 pub mod osp;
 pub mod osp_groups;
 pub mod plan;
+pub mod scenario;
 pub mod spec;
 pub mod ssp;
 pub mod system;

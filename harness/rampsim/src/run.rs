@@ -119,12 +119,22 @@ pub struct RunOptions {
     /// FMU's DefaultExperiment tolerance, as fmpy passes it; none where it has none).
     #[arg(long, allow_negative_numbers = true)]
     pub relative_tolerance: Option<f64>,
+    /// A scenario file of timed events and faults on the instances' variables (TOML, or
+    /// libcosim's JSON).
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
 }
 
 impl RunOptions {
-    /// Where the results go, checked.
+    /// Where the results go, checked, with the scenario read.
     pub fn output(&self) -> Result<Output<'_>> {
-        Output::new(self.output_file.as_ref(), self.output_format.as_deref(), self.display_units)
+        let mut out = Output::new(
+            self.output_file.as_ref(),
+            self.output_format.as_deref(),
+            self.display_units,
+        )?;
+        out.scenario = self.scenario.as_deref().map(cosim::scenario::Scenario::read).transpose()?;
+        Ok(out)
     }
 
     /// The plan with `--relative-tolerance` given to every instance, checked.
@@ -147,6 +157,8 @@ pub struct Output<'a> {
     pub parquet: bool,
     /// Each Real in its display unit, the header naming every unit.
     pub display_units: bool,
+    /// Timed events and faults applied during the run.
+    pub scenario: Option<cosim::scenario::Scenario>,
 }
 
 impl<'a> Output<'a> {
@@ -167,7 +179,7 @@ impl<'a> Output<'a> {
         if parquet && file.is_none() {
             anyhow::bail!("--output-format parquet needs --output-file (Parquet is not written to standard output)");
         }
-        Ok(Output { file, parquet, display_units })
+        Ok(Output { file, parquet, display_units, scenario: None })
     }
 }
 
@@ -208,6 +220,9 @@ pub fn run(
     let mut progress = Progress::default();
     let mut sim = Simulation::new(fmus, plan, debug)?;
     sim.allow_nonfinite(allow_nonfinite);
+    if let Some(sc) = &out.scenario {
+        sim.attach_scenario(fmus, sc)?;
+    }
     let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
     if !quiet {
         observers.push(&mut progress);
