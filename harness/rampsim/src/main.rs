@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use cosim::system::Overrides;
 use std::path::{Path, PathBuf};
 
+mod bench;
 mod export;
 mod front;
 mod info;
@@ -51,6 +52,24 @@ enum Cmd {
         start_values: Vec<String>,
         #[command(flatten)]
         opts: run::RunOptions,
+    },
+    /// Run a bench: every case of a system (start values, scenarios of events and faults)
+    /// against the criteria on its recorded variables; a table of the measured values
+    /// against their limits, exit code 1 when any fails.
+    Test {
+        bench: PathBuf,
+        /// Write the results as JUnit XML (for CI servers).
+        #[arg(long)]
+        junit: Option<PathBuf>,
+        /// Draw each failing criterion's signal, limits and event times here (PNG files).
+        #[arg(long)]
+        plots: Option<PathBuf>,
+        /// Cases run at once (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// No line per finished case.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run a study: one row per cell of its sweep, with the metrics computed as each run
     /// streams. Cells already in the output file are not run again.
@@ -163,6 +182,10 @@ fn check_doors(cmd: &Cmd) -> anyhow::Result<()> {
             (vec![("the study", study)], o)
         }
         Cmd::Operability(a) => (vec![("the study", &a.study)], vec![]),
+        Cmd::Test { bench, junit, .. } => (
+            vec![("the bench", bench)],
+            junit.as_deref().map(|p| ("--junit", p)).into_iter().collect(),
+        ),
         Cmd::Plot { table, output_file, .. } => {
             (vec![("the table", table)], vec![("--output-file", output_file)])
         }
@@ -203,6 +226,12 @@ fn main() {
             run::run_system(system, &over, start_values, opts)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
+        Cmd::Test { bench, junit, plots, jobs, quiet } => {
+            match bench::test(bench, junit.as_deref(), plots.as_deref(), *jobs, *quiet) {
+                Ok(false) => std::process::exit(1),
+                r => r.map(|_| ()),
+            }
+        }
         Cmd::Sweep { study, output_file, describe, bundle, jobs, cells, check, quiet } => {
             if *check {
                 sweep::check(study, output_file.as_deref().unwrap_or(Path::new("sweep.csv")))

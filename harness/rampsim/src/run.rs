@@ -23,30 +23,7 @@ pub fn run_system(
     let mut loaded = load_system(path, over)?;
     let fmus = load_fmus(&mut loaded)?;
     let fmus: Vec<&Fmu> = fmus.iter().collect();
-    // Command-line start values: their text, which the plan types by the instance's model
-    // description where it looks the variable up; each replaces the file's value of the
-    // variable or comes after them.
-    for s in start_values {
-        let (target, value) = s
-            .split_once('=')
-            .with_context(|| format!("--start-value \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
-        let (inst, var) = target.split_once('.').with_context(|| {
-            format!("--start-value \"{s}\": name the instance, as INSTANCE.VARIABLE")
-        })?;
-        let names: Vec<&str> = loaded.spec.instances.iter().map(|i| i.name.as_str()).collect();
-        let Some(i) = names.iter().position(|n| *n == inst) else {
-            anyhow::bail!(
-                "--start-value \"{s}\": the system has no instance \"{inst}\"{}",
-                cosim::system::did_you_mean(inst, names.iter().copied())
-            );
-        };
-        let spec = &mut loaded.spec.instances[i];
-        let (name, v) = (var.to_string(), cosim::spec::StartValue::Text(value.trim().to_string()));
-        match spec.start.iter_mut().find(|(n, _)| *n == name) {
-            Some(slot) => slot.1 = v,
-            None => spec.start.push((name, v)),
-        }
-    }
+    override_starts(&mut loaded, start_values, "--start-value")?;
     let spec = &loaded.spec;
     let conns = &spec.connections;
     let mut plan =
@@ -82,6 +59,38 @@ pub fn run_system(
             (s.final_time * 1e9).round() / 1e9,
             s.wall.as_secs_f64()
         );
+    }
+    Ok(())
+}
+
+/// Start values given as `INSTANCE.VARIABLE=VALUE` (`flag` names them in errors): their
+/// text, which the plan types by the instance's model description where it looks the
+/// variable up; each replaces the file's value of the variable or comes after them.
+pub fn override_starts(
+    loaded: &mut cosim::ssp::Loaded,
+    start_values: &[String],
+    flag: &str,
+) -> Result<()> {
+    for s in start_values {
+        let (target, value) = s
+            .split_once('=')
+            .with_context(|| format!("{flag} \"{s}\" is not INSTANCE.VARIABLE=VALUE"))?;
+        let (inst, var) = target
+            .split_once('.')
+            .with_context(|| format!("{flag} \"{s}\": name the instance, as INSTANCE.VARIABLE"))?;
+        let names: Vec<&str> = loaded.spec.instances.iter().map(|i| i.name.as_str()).collect();
+        let Some(i) = names.iter().position(|n| *n == inst) else {
+            anyhow::bail!(
+                "{flag} \"{s}\": the system has no instance \"{inst}\"{}",
+                cosim::system::did_you_mean(inst, names.iter().copied())
+            );
+        };
+        let spec = &mut loaded.spec.instances[i];
+        let (name, v) = (var.to_string(), cosim::spec::StartValue::Text(value.trim().to_string()));
+        match spec.start.iter_mut().find(|(n, _)| *n == name) {
+            Some(slot) => slot.1 = v,
+            None => spec.start.push((name, v)),
+        }
     }
     Ok(())
 }
