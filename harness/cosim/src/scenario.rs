@@ -197,9 +197,11 @@ impl Scenario {
                 "override" => Action::Override(value()?),
                 "bias" => Action::Bias(value()?),
                 "reset" => Action::Reset,
-                other => return Err(format!(
+                other => {
+                    return Err(format!(
                     "event {n}: action \"{other}\" is none of override, bias, reset (libcosim's)"
-                )),
+                ))
+                }
             };
             events.push(Event {
                 time,
