@@ -585,5 +585,26 @@ fn bench(_args: &[String]) -> Result<()> {
         bail!("the Model Exchange timing failed: {}", String::from_utf8_lossy(&out.stderr));
     }
     print!("{}", String::from_utf8_lossy(&out.stdout));
+    // Real-time pacing: a 60 s run of the plant with the fin controller at 1x, timed as
+    // a whole process, with rampsim's own count of late communication points.
+    let csv = root().join("target/bench-real-time.csv");
+    let t0 = Instant::now();
+    let out = Command::new(&rampsim)
+        .arg("run")
+        .arg(root().join("harness/systems/plant-fins.toml"))
+        .args(["--stop-time", "60", "--real-time", "1", "--quiet", "--output-file"])
+        .arg(&csv)
+        .output()
+        .context("timing a paced run")?;
+    let wall = t0.elapsed().as_secs_f64();
+    if !out.status.success() {
+        bail!("the paced run failed: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let report = String::from_utf8_lossy(&out.stderr);
+    println!(
+        "real time (--real-time 1): 60 s simulated in {wall:.3} s of wall-clock time ({:+.2} %); {}",
+        (wall / 60.0 - 1.0) * 100.0,
+        report.trim().trim_start_matches("rampsim: ")
+    );
     Ok(())
 }

@@ -132,6 +132,11 @@ pub struct RunOptions {
     /// libcosim's JSON).
     #[arg(long)]
     pub scenario: Option<PathBuf>,
+    /// Pace the communication steps against the wall clock: FACTOR simulated seconds per
+    /// second (1, the default when given without a value, is real time); overruns (steps
+    /// that end after their time) are counted and the worst is reported.
+    #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
+    pub real_time: Option<f64>,
 }
 
 impl RunOptions {
@@ -143,6 +148,12 @@ impl RunOptions {
             self.display_units,
         )?;
         out.scenario = self.scenario.as_deref().map(cosim::scenario::Scenario::read).transpose()?;
+        if let Some(f) = self.real_time {
+            if !(f.is_finite() && f > 0.0) {
+                anyhow::bail!("--real-time {f}: give a factor above 0 (1 is real time)");
+            }
+            out.real_time = Some(f);
+        }
         Ok(out)
     }
 
@@ -168,6 +179,8 @@ pub struct Output<'a> {
     pub display_units: bool,
     /// Timed events and faults applied during the run.
     pub scenario: Option<cosim::scenario::Scenario>,
+    /// Simulated seconds per wall-clock second, where the run is paced.
+    pub real_time: Option<f64>,
 }
 
 impl<'a> Output<'a> {
@@ -188,7 +201,7 @@ impl<'a> Output<'a> {
         if parquet && file.is_none() {
             anyhow::bail!("--output-format parquet needs --output-file (Parquet is not written to standard output)");
         }
-        Ok(Output { file, parquet, display_units, scenario: None })
+        Ok(Output { file, parquet, display_units, scenario: None, real_time: None })
     }
 }
 
@@ -232,11 +245,66 @@ pub fn run(
     if let Some(sc) = &out.scenario {
         sim.attach_scenario(fmus, sc)?;
     }
+    let mut pacer = out.real_time.map(Pacer::new);
     let mut observers: Vec<&mut dyn Observer> = vec![&mut csv];
+    if let Some(p) = pacer.as_mut() {
+        observers.push(p);
+    }
     if !quiet {
         observers.push(&mut progress);
     }
-    sim.run(&mut observers)
+    let r = sim.run(&mut observers);
+    if let Some(p) = &pacer {
+        eprintln!("rampsim: {}", p.report());
+    }
+    r
+}
+
+/// Paces a run against the wall clock: each sample waits until its simulated time, scaled
+/// by the factor, has passed since the first; a sample that comes later than that is an
+/// overrun.
+struct Pacer {
+    factor: f64,
+    origin: Option<(std::time::Instant, f64)>,
+    samples: u64,
+    overruns: u64,
+    worst: std::time::Duration,
+}
+
+impl Pacer {
+    fn new(factor: f64) -> Self {
+        Pacer { factor, origin: None, samples: 0, overruns: 0, worst: std::time::Duration::ZERO }
+    }
+
+    fn report(&self) -> String {
+        format!(
+            "paced at {}x real time: {} of {} communication points late{}",
+            self.factor,
+            self.overruns,
+            self.samples,
+            if self.overruns > 0 {
+                format!(" (the latest by {:.3} ms)", self.worst.as_secs_f64() * 1e3)
+            } else {
+                String::new()
+            }
+        )
+    }
+}
+
+impl Observer for Pacer {
+    fn sample(&mut self, _step: u64, time: f64, _values: &[f64]) -> cosim::Result<()> {
+        let now = std::time::Instant::now();
+        let (t0, start) = *self.origin.get_or_insert((now, time));
+        self.samples += 1;
+        let due = t0 + std::time::Duration::from_secs_f64(((time - start) / self.factor).max(0.0));
+        if now < due {
+            std::thread::sleep(due - now);
+        } else if now > due && self.samples > 1 {
+            self.overruns += 1;
+            self.worst = self.worst.max(now - due);
+        }
+        Ok(())
+    }
 }
 
 /// The CSV writer with each column converted (display = factor × value + offset; the

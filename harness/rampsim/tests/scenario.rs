@@ -128,3 +128,41 @@ fn a_scenario_that_names_what_the_system_lacks_is_refused() {
         assert!(stderr(&o).contains(want), "{}", stderr(&o));
     }
 }
+
+#[test]
+fn real_time_pacing_keeps_the_rows_and_reports_its_lateness() {
+    let d = tmp("real-time");
+    let sys = system(&d);
+    let (plain, paced) = (d.join("plain.csv"), d.join("paced.csv"));
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--output-file",
+        plain.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Fast enough to take no time to speak of; the rows are those of an unpaced run.
+    let o = rampsim(&[
+        "run",
+        sys.to_str().unwrap(),
+        "--real-time",
+        "1000",
+        "--output-file",
+        paced.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&plain).unwrap(), std::fs::read(&paced).unwrap());
+    let err = stderr(&o);
+    assert!(
+        err.contains("paced at 1000x real time: ")
+            && err.contains(" of 13 communication points late"),
+        "{err}"
+    );
+    for bad in ["0", "-2", "nan", "inf"] {
+        let o = rampsim(&["run", sys.to_str().unwrap(), &format!("--real-time={bad}"), "--quiet"]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("give a factor above 0"), "{}", stderr(&o));
+    }
+}
