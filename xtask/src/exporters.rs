@@ -121,6 +121,14 @@ const C_FMUS: &[CFmu] = &[
         extra: Extra::None,
     },
     CFmu {
+        id: "PdFinC",
+        model_name: "PdFinC",
+        source: "examples/controller/c/pd_fin.c",
+        defines: &[],
+        committed: Some("linux64"),
+        extra: Extra::None,
+    },
+    CFmu {
         id: "Fmi1Types",
         model_name: "Fmi1Types",
         source: "fmi1.c",
@@ -211,10 +219,17 @@ pub fn build_all() -> Result<Vec<PathBuf>> {
         for d in f.defines {
             cmd.arg(format!("-D{d}"));
         }
-        cmd.arg("-o").arg(&so).arg(root.join("tests/fmus").join(f.source)).arg("-lm");
+        // A source named by its path from the root (the controller template), else in
+        // tests/fmus; its committed description beside it.
+        let source = if f.source.contains('/') {
+            root.join(f.source)
+        } else {
+            root.join("tests/fmus").join(f.source)
+        };
+        cmd.arg("-o").arg(&so).arg(&source).arg("-lm");
         run(&mut cmd, &format!("compiling the test FMU {} (tests/fmus/{})", f.id, f.source))?;
         let (xml, platform) = if let Some(platform) = f.committed {
-            let p = root.join("tests/fmus").join(format!("{}.xml", f.id));
+            let p = source.with_file_name(format!("{}.xml", f.id));
             (
                 std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?,
                 platform,

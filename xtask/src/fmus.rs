@@ -16,6 +16,13 @@ pub const TEST_FMUS: &[Fmu] = &[
         resources: &[],
     },
     Fmu {
+        package: "pd-fin",
+        lib: "libpd_fin.so",
+        id: "PdFin",
+        xml_bin: "pd-fin-model-description",
+        resources: &[],
+    },
+    Fmu {
         package: "typed-fmu",
         lib: "libtyped_fmu.so",
         id: "Typed",
