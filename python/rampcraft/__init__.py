@@ -15,9 +15,12 @@ system through rampsim and returns a pandas DataFrame (units in `attrs["units"]`
 "plot.png", output=[...])` draws one as `rampsim plot` does; `rampcraft.replay(csv,
 "replay.html")` writes its 3-D replay as `rampsim replay` does;
 `rampcraft.operability(study, "out")` runs a study's operability assessment (over its
-scatter diagram or sea-state table) as `rampsim operability` does and returns its summary.
+scatter diagram or sea-state table) as `rampsim operability` does and returns its summary;
+`rampcraft.test(bench)` runs a bench of a controller's cases and criteria as `rampsim test`
+does and returns its table (measured values against limits) as a DataFrame.
 """
 
+from .bench import test  # noqa: F401
 from .frames import read_results, simulate  # noqa: F401
 from .operability import operability  # noqa: F401
 from .plot import plot, replay  # noqa: F401

@@ -67,3 +67,15 @@ max_abs = 10.0
     bench.write_text(bench.read_text().replace("max_abs = 10.0\n", ""))
     r = subprocess.run([str(RAMPSIM), "test", str(bench), "--quiet"], capture_output=True, text=True)
     assert r.returncode == 2 and "sets no limit" in r.stderr, r.stderr
+
+
+def test_rampcraft_test_returns_the_table_as_a_dataframe(tmp_path):
+    import rampcraft
+
+    frame = rampcraft.test(ROOT / "examples" / "controller" / "bench.toml", rampsim=RAMPSIM, junit=tmp_path / "j.xml")
+    assert list(frame.columns) == ["case", "criterion", "measured", "limit", "result", "error", "passed"]
+    assert len(frame) == 10 and frame["passed"].sum() == 8
+    assert set(frame.loc[~frame["passed"], "case"]) == {"fin-stuck"}
+    rms = frame[(frame["case"] == "saelid-head") & (frame["criterion"] == "plant.attach.dz rms")]["measured"].item()
+    assert 0.4 < rms < 0.7
+    assert (tmp_path / "j.xml").exists()

@@ -248,14 +248,19 @@ fn run_case(base: &Path, bench: &BenchFile, case: &CaseFile) -> Result<(Series, 
     Ok((series, events))
 }
 
+/// Where `rampsim test` writes besides its table on stdout.
+pub struct Outputs<'a> {
+    /// JUnit XML.
+    pub junit: Option<&'a Path>,
+    /// A folder for the failing criteria's plots.
+    pub plots: Option<&'a Path>,
+    /// The table as CSV.
+    pub table: Option<&'a Path>,
+}
+
 /// What `rampsim test` does; Ok(false) when a criterion fails or a case cannot run.
-pub fn test(
-    path: &Path,
-    junit: Option<&Path>,
-    plots: Option<&Path>,
-    jobs: Option<usize>,
-    quiet: bool,
-) -> Result<bool> {
+pub fn test(path: &Path, outputs: &Outputs, jobs: Option<usize>, quiet: bool) -> Result<bool> {
+    let (junit, plots) = (outputs.junit, outputs.plots);
     let text = fmi_import::archive::read_text(path, 16 << 20, "bench file")
         .with_context(|| format!("reading {}", path.display()))?;
     let bench: BenchFile =
@@ -387,6 +392,10 @@ pub fn test(
         total - failures - errors,
         t0.elapsed().as_secs_f64()
     );
+    if let Some(p) = outputs.table {
+        std::fs::write(p, table_csv(&results))
+            .with_context(|| format!("writing {}", p.display()))?;
+    }
     if let Some(j) = junit {
         std::fs::write(j, junit_xml(&name, &results, t0.elapsed().as_secs_f64()))
             .with_context(|| format!("writing {}", j.display()))?;
@@ -395,6 +404,28 @@ pub fn test(
         failure_plots(dir, &results)?;
     }
     Ok(failures == 0 && errors == 0)
+}
+
+/// The table as CSV (RFC 4180 quoting for the texts).
+fn table_csv(results: &[CaseResult]) -> String {
+    let q = |s: &str| format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "));
+    let mut o = String::from("case,criterion,measured,limit,result,error\n");
+    for r in results {
+        if let Some(e) = &r.error {
+            o.push_str(&format!("{},{},,,error,{}\n", q(&r.name), q("the run"), q(e)));
+        }
+        for c in &r.checks {
+            o.push_str(&format!(
+                "{},{},{},{},{},\n",
+                q(&c.case),
+                q(&c.label),
+                c.measured,
+                q(&c.limit),
+                if c.pass { "pass" } else { "fail" }
+            ));
+        }
+    }
+    o
 }
 
 fn esc(s: &str) -> String {

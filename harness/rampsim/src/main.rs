@@ -64,6 +64,10 @@ enum Cmd {
         /// Draw each failing criterion's signal, limits and event times here (PNG files).
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// Write the table as CSV: case, criterion, measured, limit, result (pass, fail,
+        /// error) and the error's text.
+        #[arg(long)]
+        output_file: Option<PathBuf>,
         /// Cases run at once (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
@@ -226,8 +230,13 @@ fn main() {
             run::run_system(system, &over, start_values, opts)
         }
         Cmd::ExportSsp { system, out } => export::export(system, out, true),
-        Cmd::Test { bench, junit, plots, jobs, quiet } => {
-            match bench::test(bench, junit.as_deref(), plots.as_deref(), *jobs, *quiet) {
+        Cmd::Test { bench, junit, plots, output_file, jobs, quiet } => {
+            let outputs = bench::Outputs {
+                junit: junit.as_deref(),
+                plots: plots.as_deref(),
+                table: output_file.as_deref(),
+            };
+            match bench::test(bench, &outputs, *jobs, *quiet) {
                 Ok(false) => std::process::exit(1),
                 r => r.map(|_| ()),
             }
