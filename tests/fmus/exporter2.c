@@ -13,6 +13,9 @@
  *   EXPORTER_NAN             y turns NaN from t >= nanTime on (fmi2OK all the same)
  *   EXPORTER_ENUM            an Enumeration parameter `shape` and an Enumeration output
  *                            `region` (1: u <= 0, 2: u > 0)
+ *   EXPORTER_CRASH           fmi2DoStep dereferences a null pointer (SIGSEGV) in the step
+ *                            that would pass `crashAt` (value reference 4), as a broken
+ *                            FMU's code does
  * Without any, it is a plain gain (the dotted-modelName FMU uses that build). */
 #include <math.h>
 #include <stdarg.h>
@@ -64,7 +67,11 @@ static double output_y(const Instance *m) {
 static void set_defaults(Instance *m) {
     m->u = 0.0;
     m->k = 2.0;
+#ifdef EXPORTER_CRASH
+    m->nan_time = 5.0; /* crashAt */
+#else
     m->nan_time = 0.5;
+#endif
     m->shape = 1;
 }
 
@@ -226,6 +233,12 @@ EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolea
         logf_(m, fmi2Error, "fmi2DoStep: not initialized or h = %g", h);
         return fmi2Error;
     }
+#ifdef EXPORTER_CRASH
+    if (t + h > m->nan_time + 1e-9) {
+        volatile int *nowhere = NULL;
+        *nowhere = 1;
+    }
+#endif
     m->time = t + h;
     return fmi2OK;
 }

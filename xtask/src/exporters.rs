@@ -28,6 +28,7 @@ struct CFmu {
 enum Extra {
     None,
     NanTime,
+    CrashTime,
     Enumerations,
 }
 
@@ -63,6 +64,14 @@ const C_FMUS: &[CFmu] = &[
         defines: &["EXPORTER_NAN"],
         committed: None,
         extra: Extra::NanTime,
+    },
+    CFmu {
+        id: "Crashes",
+        model_name: "Crashes",
+        source: "exporter2.c",
+        defines: &["EXPORTER_CRASH"],
+        committed: None,
+        extra: Extra::CrashTime,
     },
     CFmu {
         id: "Enumerations",
@@ -159,6 +168,10 @@ fn fmi2_description(f: &CFmu) -> String {
         Extra::None => {}
         Extra::NanTime => vars.push(
             r#"<ScalarVariable name="nanTime" valueReference="4" causality="parameter" variability="fixed" initial="exact"><Real start="0.5"/></ScalarVariable>"#
+                .into(),
+        ),
+        Extra::CrashTime => vars.push(
+            r#"<ScalarVariable name="crashAt" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="the step that would pass this time crashes (SIGSEGV)"><Real start="5"/></ScalarVariable>"#
                 .into(),
         ),
         Extra::Enumerations => {

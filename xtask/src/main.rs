@@ -606,5 +606,37 @@ fn bench(_args: &[String]) -> Result<()> {
         (wall / 60.0 - 1.0) * 100.0,
         report.trim().trim_start_matches("rampsim: ")
     );
+    // An FMU in a process of its own: the trivial FMU's 200 000 steps in rampsim's process
+    // and in a host process, whole processes writing their CSV, medians of five.
+    let csv = root().join("target/bench-process.csv");
+    let median = |separate: bool| -> Result<f64> {
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            let mut cmd = Command::new(&rampsim);
+            cmd.arg("simulate").arg(&trivial).args([
+                "--stop-time",
+                "20000",
+                "--output-interval",
+                "0.1",
+            ]);
+            cmd.args(["--quiet", "--output-file"]).arg(&csv);
+            if separate {
+                cmd.arg("--separate-process");
+            }
+            let t0 = Instant::now();
+            let st = cmd.status().context("timing a run")?;
+            if !st.success() {
+                bail!("the timed run failed ({st})");
+            }
+            times.push(t0.elapsed().as_secs_f64());
+        }
+        times.sort_by(f64::total_cmp);
+        Ok(times[2])
+    };
+    let (inside, outside) = (median(false)?, median(true)?);
+    println!(
+        "FMU in its own process (--separate-process), trivial FMU, 200000 steps, median of 5 whole processes: {inside:.3} s in rampsim's process, {outside:.3} s in its own: {:.2} us more per step",
+        (outside - inside) / 200000.0 * 1e6
+    );
     Ok(())
 }

@@ -166,11 +166,17 @@ fn write_one(inst: &mut (dyn Slave + Send + '_), v: VarRef, x: f64) -> Result<()
 impl<'f> Simulation<'f> {
     /// Instantiates every FMU, applies start values, and initializes the system.
     pub fn new(fmus: &[&'f Fmu], plan: &'f Plan, echo_info: bool) -> Result<Self> {
-        let mut instances = Vec::with_capacity(plan.names.len());
+        let mut instances: Vec<Box<dyn Slave + Send + 'f>> = Vec::with_capacity(plan.names.len());
         for (i, n) in plan.names.iter().enumerate() {
             let fmu = &fmus[plan.fmu_of[i]];
             let interface = plan.interfaces[i].unwrap_or_else(|| fmu.default_interface());
-            instances.push(fmu.instantiate_as(n, echo_info, interface)?);
+            if plan.separate[i] {
+                instances.push(Box::new(fmi_import::remote::RemoteSlave::spawn(
+                    &fmu.path, n, echo_info, interface,
+                )?));
+            } else {
+                instances.push(fmu.instantiate_as(n, echo_info, interface)?);
+            }
         }
         let mut sample_groups: Vec<SampleGroup> = Vec::new();
         for (pos, (v, _)) in plan.record.iter().enumerate() {
@@ -898,6 +904,7 @@ mod tests {
             start,
             step: None,
             interface: None,
+            separate_process: false,
         };
         let mut link = Connection::between("a.clock", "b.u").expect("names");
         (link.factor, link.offset) = (2.0, 1.0);

@@ -180,7 +180,14 @@ pub fn read(path: &Path) -> Result<Loaded> {
                 start.push((var, sv));
             }
         }
-        instances.push(InstanceSpec { name, fmu, start, step: own_step, interface: None });
+        instances.push(InstanceSpec {
+            name,
+            fmu,
+            start,
+            step: own_step,
+            interface: None,
+            separate_process: false,
+        });
     }
     // Without a BaseStepSize, the shortest of the simulators' own steps is the base.
     if step.is_none() {

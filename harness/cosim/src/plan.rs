@@ -74,6 +74,8 @@ pub struct Plan {
     pub every: Vec<u64>,
     /// The interface each instance uses (None: its FMU's default), by instance.
     pub interfaces: Vec<Option<fmi_import::fmu::Interface>>,
+    /// Whether each instance runs in a process of its own, by instance.
+    pub separate: Vec<bool>,
     /// How outputs reach inputs within a step: all before stepping (Jacobi) or instance by instance (Gauss–Seidel).
     pub algorithm: Algorithm,
     /// Input-file columns: the input, its column, and whether it is held piecewise
@@ -781,6 +783,7 @@ impl Plan {
             step: e.step,
             every,
             interfaces: spec.instances.iter().map(|i| i.interface).collect(),
+            separate: spec.instances.iter().map(|i| i.separate_process).collect(),
             algorithm: e.algorithm,
             inputs,
             input_table,

@@ -143,6 +143,9 @@ pub struct InstanceSpec {
     /// The FMU's interface the instance uses (None: Co-Simulation where the FMU has it,
     /// else Model Exchange).
     pub interface: Option<fmi_import::fmu::Interface>,
+    /// Whether the FMU runs in a process of its own (`fmi_import::remote`): a crash in it
+    /// ends the run with an error instead of ending the master.
+    pub separate_process: bool,
 }
 
 /// The experiment: time span, communication step and data exchange.

@@ -69,6 +69,9 @@ pub struct InstanceEntry {
     /// The solver of a Model Exchange instance: `cvode` (the default) or `euler`.
     #[serde(default)]
     pub solver: Option<String>,
+    /// `separate`: the FMU runs in a process of its own (default `same`).
+    #[serde(default)]
+    pub process: Option<String>,
 }
 
 /// The interface an instance table (or a command line) asks for (`interface`, `solver`),
@@ -239,6 +242,16 @@ impl SystemFile {
                             inst.interface.as_deref(),
                             inst.solver.as_deref(),
                         )?,
+                        separate_process: match inst.process.as_deref().map(str::trim) {
+                            None | Some("same") => false,
+                            Some("separate") => true,
+                            Some(p) => {
+                                return Err(Error::System(format!(
+                                    "instance \"{}\": process \"{p}\" is neither same nor separate",
+                                    inst.name
+                                )))
+                            }
+                        },
                     })
                 })
                 .collect::<Result<_>>()?,

@@ -45,6 +45,7 @@ fn spec(starts: &[(&str, &str)]) -> SystemSpec {
                 .collect(),
             step: None,
             interface: None,
+            separate_process: false,
         }],
         connections: vec![],
         record: vec!["i64_out".into(), "u64_out".into()],

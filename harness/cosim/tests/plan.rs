@@ -25,6 +25,7 @@ fn two_gains(connections: Vec<Connection>, b_start: Vec<(String, StartValue)>) -
         start,
         step: None,
         interface: None,
+        separate_process: false,
     };
     SystemSpec {
         instances: vec![inst("a", vec![]), inst("b", b_start)],

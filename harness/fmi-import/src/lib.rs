@@ -20,6 +20,7 @@ pub mod log;
 pub mod md;
 pub mod md3;
 pub mod me;
+pub mod remote;
 
 pub use error::{Error, Result};
 pub use fmu::Fmu;

@@ -49,6 +49,10 @@ pub struct SimulateArgs {
     /// Print the Model Exchange solver's statistics (steps, function evaluations, events).
     #[arg(long)]
     pub verbose: bool,
+    /// Run the FMU in a process of its own: a crash in it ends the run with an error
+    /// naming the call and the time, the rows so far kept.
+    #[arg(long)]
+    pub separate_process: bool,
     #[command(flatten)]
     pub opts: crate::run::RunOptions,
 }
@@ -78,6 +82,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
                 a.interface.as_deref(),
                 a.solver.as_deref(),
             )?,
+            separate_process: a.separate_process,
         }],
         connections: vec![],
         record: a.opts.output.clone(),

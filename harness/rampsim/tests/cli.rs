@@ -369,6 +369,7 @@ fn saved_system_states_continue_bit_identically() {
             start: vec![("wave.model".into(), StartValue::Int(2))],
             step: None,
             interface: None,
+            separate_process: false,
         },
         InstanceSpec {
             name: "es".into(),
@@ -376,6 +377,7 @@ fn saved_system_states_continue_bit_identically() {
             start: vec![("start.delay".into(), StartValue::Real(5.0))],
             step: None,
             interface: None,
+            separate_process: false,
         },
     ];
     let connections = vec![

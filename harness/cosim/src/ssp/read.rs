@@ -244,7 +244,14 @@ fn read_system(
             }
             components.push(name.clone());
             flat.instance_at.insert(instance.clone(), flat.instances.len());
-            flat.instances.push(InstanceSpec { name: instance, fmu, start, step, interface });
+            flat.instances.push(InstanceSpec {
+                name: instance,
+                fmu,
+                start,
+                step,
+                interface,
+                separate_process: false,
+            });
         }
     }
     // The system's own parameter bindings: a name is one of its connectors (whose value

@@ -24,6 +24,7 @@ fn main() -> anyhow::Result<()> {
         start: vec![],
         step: None,
         interface: None,
+        separate_process: false,
     };
     let experiment =
         ExperimentSpec { start: 0.0, stop, step: h, algorithm: Algorithm::Jacobi, order: vec![] };
@@ -67,6 +68,7 @@ fn main() -> anyhow::Result<()> {
                 start: vec![],
                 step: None,
                 interface: None,
+                separate_process: false,
             }],
             connections: vec![],
             record: vec![],

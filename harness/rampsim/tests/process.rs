@@ -1,0 +1,89 @@
+//! FMUs in a process of their own (`process = "separate"`, `simulate --separate-process`):
+//! the rows are bit for bit those of an instance in rampsim's process, and an FMU that
+//! crashes ends the run with an error naming the instance, the call and the time, the rows
+//! up to it kept.
+
+#![allow(clippy::unwrap_used)]
+
+mod common;
+use common::*;
+
+#[test]
+fn a_separate_process_gives_the_same_rows_and_survives_a_crashing_fmu() {
+    let d = tmp("separate-process");
+    // The plant with the fin controller in a process of its own.
+    let src = std::fs::read_to_string(root().join("harness/systems/plant-fins.toml")).unwrap();
+    let fmus = root().join("target/fmu");
+    let same = src.replace("../../target/fmu", fmus.to_str().unwrap());
+    let separate = same.replace("name = \"lqr\"\n", "name = \"lqr\"\nprocess = \"separate\"\n");
+    assert_ne!(same, separate);
+    let mut rows = Vec::new();
+    for (name, text) in [("same.toml", &same), ("separate.toml", &separate)] {
+        let sys = d.join(name);
+        std::fs::write(&sys, text).unwrap();
+        let out = d.join(format!("{name}.csv"));
+        let o = rampsim(&[
+            "run",
+            sys.to_str().unwrap(),
+            "--stop-time",
+            "60",
+            "--output-file",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        rows.push(std::fs::read(out).unwrap());
+    }
+    assert_eq!(rows[0], rows[1]);
+    // An FMU whose fmi2DoStep dereferences a null pointer in the step past t = 5 s.
+    let crashes = root().join("target/test-fmu/Crashes.fmu");
+    let out = d.join("crash.csv");
+    let o = rampsim(&[
+        "simulate",
+        crashes.to_str().unwrap(),
+        "--stop-time",
+        "10",
+        "--output-interval",
+        "1",
+        "--separate-process",
+        "--output-file",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("instance \"Crashes\": the FMU's process ended during do_step at t = 5: it was killed by signal 11 (SIGSEGV"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let times: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(times, ["0.0", "1.0", "2.0", "3.0", "4.0", "5.0"]);
+    // In rampsim's own process the same FMU takes rampsim down with it.
+    let o = rampsim(&[
+        "simulate",
+        crashes.to_str().unwrap(),
+        "--stop-time",
+        "10",
+        "--quiet",
+        "--output-file",
+        d.join("x.csv").to_str().unwrap(),
+    ]);
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(o.status.signal(), Some(11), "{}", stderr(&o));
+    }
+    // A value the host's FMU refuses comes back as that FMU's error, by name.
+    let gain = root().join("target/test-fmu/Modelica_Blocks_Math_Gain.fmu");
+    let o = rampsim(&[
+        "simulate",
+        gain.to_str().unwrap(),
+        "--separate-process",
+        "--start-value",
+        "nosuch=1",
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("nosuch"), "{}", stderr(&o));
+}
