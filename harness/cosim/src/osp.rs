@@ -27,6 +27,27 @@ fn parse_num(file: &Path, n: roxmltree::Node, text: &str, what: &str) -> Result<
     })
 }
 
+/// The FMU file of libcosim's `proxyfmu://localhost?file=PATH` source (None for another
+/// source), or why it cannot run here: rampsim runs proxied FMUs on this machine, in a
+/// process of their own.
+pub fn proxied(src: &str) -> Option<std::result::Result<&str, String>> {
+    let rest = src.strip_prefix("proxyfmu://")?;
+    let (host, query) = rest.split_once('?').unwrap_or((rest, ""));
+    let host = host.split(':').next().unwrap_or_default();
+    if !matches!(host, "localhost" | "127.0.0.1" | "") {
+        return Some(Err(format!(
+            "an FMU on the host \"{host}\": rampsim runs proxied FMUs on this machine only (proxyfmu://localhost?file=...)"
+        )));
+    }
+    Some(
+        query
+            .split('&')
+            .find_map(|kv| kv.strip_prefix("file="))
+            .filter(|f| !f.is_empty())
+            .ok_or_else(|| "no file=PATH in the proxyfmu source".to_string()),
+    )
+}
+
 /// The most inputs (or dimensions) a Sum or VectorSum function is read with.
 const MAX_TERMS: usize = 10_000;
 
@@ -123,6 +144,18 @@ pub fn read(path: &Path) -> Result<Loaded> {
     for s in elements(sims).filter(|c| c.tag_name().name() == "Simulator") {
         let name = attr(path, s, "name")?.to_string();
         let src = attr(path, s, "source")?;
+        // libcosim's proxied FMU, proxyfmu://localhost?file=...: the FMU runs in a process
+        // of its own.
+        let (src, separate_process) = match proxied(src) {
+            Some(Ok(file)) => (file, true),
+            Some(Err(why)) => {
+                return Err(bad(
+                    path,
+                    format!("line {}: simulator \"{name}\": source \"{src}\": {why}", line(s)),
+                ))
+            }
+            None => (src, false),
+        };
         let rel = src
             .strip_prefix("file:///")
             .map(|p| format!("/{p}"))
@@ -186,7 +219,7 @@ pub fn read(path: &Path) -> Result<Loaded> {
             start,
             step: own_step,
             interface: None,
-            separate_process: false,
+            separate_process,
         });
     }
     // Without a BaseStepSize, the shortest of the simulators' own steps is the base.
@@ -523,6 +556,9 @@ pub fn write(dir: &Path, d: &Described) -> Result<PathBuf> {
             )));
         }
         let file = crate::ssp::resource_name(d.fmus, inst.fmu);
+        // An instance in a process of its own is a proxied FMU, as libcosim names one.
+        let file =
+            if inst.separate_process { format!("proxyfmu://localhost?file={file}") } else { file };
         o.push_str(&format!(
             "    <Simulator name=\"{}\" source=\"{}\" stepSize=\"{}\">\n",
             esc(&inst.name),

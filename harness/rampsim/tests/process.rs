@@ -87,3 +87,48 @@ fn a_separate_process_gives_the_same_rows_and_survives_a_crashing_fmu() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nosuch"), "{}", stderr(&o));
 }
+
+#[test]
+fn an_osp_proxyfmu_source_runs_in_a_process_of_its_own_and_exports_so() {
+    let d = tmp("proxyfmu");
+    std::fs::copy(root().join("target/test-fmu/Crashes.fmu"), d.join("Crashes.fmu")).unwrap();
+    let osp = |source: &str| {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
+  <StartTime>0</StartTime><EndTime>10</EndTime><BaseStepSize>1</BaseStepSize>
+  <Simulators><Simulator name="c" source="{source}"/></Simulators>
+</OspSystemStructure>
+"#
+        )
+    };
+    let sys = d.join("OspSystemStructure.xml");
+    std::fs::write(&sys, osp("proxyfmu://localhost?file=Crashes.fmu")).unwrap();
+    let out = d.join("rows.csv");
+    let o =
+        rampsim(&["run", sys.to_str().unwrap(), "--output-file", out.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the FMU's process ended during do_step at t = 5"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 7);
+    // Written back, the instance is a proxied FMU again.
+    let back = d.join("back");
+    let o = rampsim(&["export-osp", sys.to_str().unwrap(), back.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(back.join("OspSystemStructure.xml")).unwrap();
+    assert!(text.contains("source=\"proxyfmu://localhost?file=Crashes.fmu\""), "{text}");
+    // Another machine's FMU is refused by name.
+    std::fs::write(&sys, osp("proxyfmu://ship-host.example:9090?file=Crashes.fmu")).unwrap();
+    let o = rampsim(&["run", sys.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "an FMU on the host \"ship-host.example\": rampsim runs proxied FMUs on this machine only"
+        ),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -186,8 +186,19 @@ fn read_system(
                 }
             };
             let who = format!("component \"{prefix}{name}\"");
-            let source =
-                resolve(path, base, jail, attr(path, el, "source")?, &format!("{who}: source"))?;
+            let raw = attr(path, el, "source")?;
+            // libcosim's proxied FMU: the file it names, in a process of its own.
+            let (raw, separate_process) = match crate::osp::proxied(raw) {
+                Some(Ok(file)) => (file, true),
+                Some(Err(why)) => {
+                    return Err(bad(
+                        path,
+                        format!("line {}: {who}: source \"{raw}\": {why}", line(el)),
+                    ))
+                }
+                None => (raw, false),
+            };
+            let source = resolve(path, base, jail, raw, &format!("{who}: source"))?;
             let fmu = fmu_index(&mut flat.fmus, source);
             let instance = format!("{prefix}{name}");
             let mut declared: std::collections::HashMap<String, u32> =
@@ -250,7 +261,7 @@ fn read_system(
                 start,
                 step,
                 interface,
-                separate_process: false,
+                separate_process,
             });
         }
     }
