@@ -289,29 +289,43 @@ impl<'f> Simulation<'f> {
     }
 
     /// Reads the sources of the links that feed instance `target` and sets its inputs.
+    /// Reads link `k`'s source into its value: the output (as a scenario modifies it),
+    /// its factor and offset, added to the terms before it where it is a term of a sum.
+    fn read_link(&mut self, k: usize, t: f64, n: u64) -> Result<()> {
+        let l = &self.plan.links[k];
+        let mut x = read_one(&mut *self.instances[l.from.instance], l.from)?;
+        if !x.is_finite() {
+            self.non_finite(l.from, &l.from_name, x)?;
+        }
+        if let Some(sc) = self.scenario.as_mut() {
+            if let Some(i) = sc.link_from[k] {
+                x = sc.apply(i, x, t, n);
+            }
+        }
+        let term = l.factor * x + l.offset;
+        self.link_values[k] = if l.sum_rest { self.link_values[k - 1] + term } else { term };
+        Ok(())
+    }
+
+    /// The value link `k` sets its input to (as a scenario modifies the input).
+    fn link_input(&mut self, k: usize, t: f64, n: u64) -> f64 {
+        let v = self.link_values[k];
+        match self.scenario.as_mut() {
+            Some(sc) => match sc.link_to[k] {
+                Some(i) => sc.apply(i, v, t, n),
+                None => v,
+            },
+            None => v,
+        }
+    }
+
     fn exchange_into(&mut self, target: usize) -> Result<()> {
         let (t, n) = (self.time, self.steps);
         for (k, l) in self.plan.links.iter().enumerate() {
             if l.to.instance == target {
-                let mut x = read_one(&mut *self.instances[l.from.instance], l.from)?;
-                if !x.is_finite() {
-                    self.non_finite(l.from, &l.from_name, x)?;
-                }
-                if let Some(sc) = self.scenario.as_mut() {
-                    if let Some(i) = sc.link_from[k] {
-                        x = sc.apply(i, x, t, n);
-                    }
-                }
-                let term = l.factor * x + l.offset;
-                self.link_values[k] =
-                    if l.sum_rest { self.link_values[k - 1] + term } else { term };
+                self.read_link(k, t, n)?;
                 if !l.sum_more {
-                    let mut v = self.link_values[k];
-                    if let Some(sc) = self.scenario.as_mut() {
-                        if let Some(i) = sc.link_to[k] {
-                            v = sc.apply(i, v, t, n);
-                        }
-                    }
+                    let v = self.link_input(k, t, n);
                     write_one(&mut *self.instances[target], l.to, v)?;
                 }
             }
@@ -546,20 +560,9 @@ impl<'f> Simulation<'f> {
             Algorithm::Jacobi => {
                 // Every input from the outputs at t, then every step; a link hands over
                 // at the base steps where both of its ends have just ended a step.
-                for (k, l) in self.plan.links.iter().enumerate() {
+                for k in 0..self.plan.links.len() {
                     if n.is_multiple_of(self.link_every[k]) {
-                        let mut x = read_one(&mut *self.instances[l.from.instance], l.from)?;
-                        if !x.is_finite() {
-                            self.non_finite(l.from, &l.from_name, x)?;
-                        }
-                        if let Some(sc) = self.scenario.as_mut() {
-                            if let Some(i) = sc.link_from[k] {
-                                x = sc.apply(i, x, t, n);
-                            }
-                        }
-                        let term = l.factor * x + l.offset;
-                        self.link_values[k] =
-                            if l.sum_rest { self.link_values[k - 1] + term } else { term };
+                        self.read_link(k, t, n)?;
                     }
                 }
                 // As libcosim: the outputs handed over now were read, and modified, at
@@ -567,12 +570,7 @@ impl<'f> Simulation<'f> {
                 self.fire_events(t)?;
                 for (k, l) in self.plan.links.iter().enumerate() {
                     if !l.sum_more && n.is_multiple_of(self.link_every[k]) {
-                        let mut v = self.link_values[k];
-                        if let Some(sc) = self.scenario.as_mut() {
-                            if let Some(i) = sc.link_to[k] {
-                                v = sc.apply(i, v, t, n);
-                            }
-                        }
+                        let v = self.link_input(k, t, n);
                         write_one(&mut *self.instances[l.to.instance], l.to, v)?;
                     }
                 }
