@@ -19,8 +19,10 @@ def run(args, **kw):
 def test_every_example_is_listed_and_tested():
     listed = (ROOT / "examples" / "README.md").read_text()
     files = sorted(p.name for p in (ROOT / "examples").iterdir() if p.name != "README.md")
-    assert files == sorted(["single-run.sh", "pr-roll-in-degrees.toml", "fins-in-the-loop.toml", "dataframes.py", "dask-sweep.sh"])
-    assert all(f"`{f}`" in listed for f in files)
+    # The two folders are run by their own tests: test_controller.py and test_bench.py.
+    assert files == sorted(["single-run.sh", "pr-roll-in-degrees.toml", "fins-in-the-loop.toml", "dataframes.py", "dask-sweep.sh",
+                            "controller", "benches"])
+    assert all(f"`{f}`" in listed or f"`{f}/" in listed for f in files)
 
 
 def test_single_run_writes_a_csv_and_its_plot(tmp_path):
