@@ -544,6 +544,8 @@ pub struct MeInstance<'lib> {
     x: Vec<f64>,
     dx: Vec<f64>,
     z: Vec<f64>,
+    /// The indicators at the start of an Euler step.
+    z_before: Vec<f64>,
     atol: Vec<f64>,
     time: f64,
     start: f64,
@@ -644,6 +646,7 @@ impl<'lib> MeInstance<'lib> {
             x: vec![0.0; nx.max(1)],
             dx: vec![0.0; nx.max(1)],
             z: vec![0.0; nz],
+            z_before: vec![0.0; nz],
             atol: vec![1.0; nx.max(1)],
             time: 0.0,
             start: 0.0,
@@ -760,7 +763,8 @@ impl<'lib> MeInstance<'lib> {
             Solver::Cvode => unreachable!("refused when instantiated"),
             Solver::Euler => {
                 // One explicit step; a state event where an indicator changed sign.
-                let before = self.z.clone();
+                // The indicators at the step's start become the reference for sign changes.
+                std::mem::swap(&mut self.z, &mut self.z_before);
                 let t0 = self.time;
                 let n = self.model.nx;
                 if !self.model.derivatives(t0, &self.x[..n.max(1)], &mut self.dx) {
@@ -769,14 +773,12 @@ impl<'lib> MeInstance<'lib> {
                 for (x, d) in self.x.iter_mut().zip(&self.dx).take(n) {
                     *x += (tout - t0) * d;
                 }
-                let mut z = std::mem::take(&mut self.z);
-                let ok = self.model.indicators(tout, &self.x[..n.max(1)], &mut z);
-                self.z = z;
-                if !ok {
+                if !self.model.indicators(tout, &self.x[..n.max(1)], &mut self.z) {
                     return Err(self.model_error("fmi2GetEventIndicators failed".into()));
                 }
                 self.euler_steps += 1;
-                let crossed = before.iter().zip(&self.z).any(|(a, b)| (*a > 0.0) != (*b > 0.0));
+                let crossed =
+                    self.z_before.iter().zip(&self.z).any(|(a, b)| (*a > 0.0) != (*b > 0.0));
                 (tout, crossed)
             }
         };
@@ -793,9 +795,10 @@ impl<'lib> MeInstance<'lib> {
         Ok((t, root))
     }
 
-    /// The event indicators now (the Euler solver's reference for sign changes).
+    /// The event indicators now: the Euler solver's reference for sign changes (CVODE
+    /// evaluates them itself).
     fn read_indicators(&mut self) -> Result<()> {
-        if self.model.nz == 0 {
+        if self.model.nz == 0 || self.solver != Solver::Euler {
             return Ok(());
         }
         // SAFETY: z holds nz values.

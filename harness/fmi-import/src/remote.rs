@@ -39,10 +39,9 @@ enum Op {
     DoStep,
     Save,
     Restore,
-    Statistics,
 }
 
-const OPS: [Op; 17] = [
+const OPS: [Op; 16] = [
     Op::Setup,
     Op::Debug,
     Op::EnterInit,
@@ -59,7 +58,6 @@ const OPS: [Op; 17] = [
     Op::DoStep,
     Op::Save,
     Op::Restore,
-    Op::Statistics,
 ];
 
 impl Op {
@@ -82,7 +80,6 @@ impl Op {
             Op::DoStep => "do_step",
             Op::Save => "save_state",
             Op::Restore => "restore_state",
-            Op::Statistics => "statistics",
         }
     }
 }
@@ -355,8 +352,8 @@ impl RemoteSlave {
 
 impl Drop for RemoteSlave {
     fn drop(&mut self) {
-        // Closing the pipe ends the host, which frees the instance; a host that hangs is
-        // killed.
+        // The host goes with the instance (the system frees what the FMU held); killing
+        // it also ends one that hangs in the FMU.
         let _ = self.to.flush();
         let _ = self.child.kill();
         let _ = self.child.wait();
@@ -459,9 +456,6 @@ impl Slave for RemoteSlave {
         self.call(Op::Restore, Msg::default().bytes(bytes).f64(time))?;
         self.time = time;
         Ok(())
-    }
-    fn statistics(&self) -> Option<String> {
-        None
     }
 }
 
@@ -596,7 +590,6 @@ fn handle(s: &mut (dyn Slave + Send + '_), body: &[u8]) -> std::result::Result<V
             let (b, t) = (r.bytes()?, r.f64()?);
             s.restore_state(&b, t).map_err(e)?
         }
-        Op::Statistics => {}
     }
     Ok(out.0)
 }

@@ -59,16 +59,23 @@ fn a_separate_process_gives_the_same_rows_and_survives_a_crashing_fmu() {
     let text = std::fs::read_to_string(&out).unwrap();
     let times: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
     assert_eq!(times, ["0.0", "1.0", "2.0", "3.0", "4.0", "5.0"]);
-    // In rampsim's own process the same FMU takes rampsim down with it.
-    let o = rampsim(&[
-        "simulate",
-        crashes.to_str().unwrap(),
-        "--stop-time",
-        "10",
-        "--quiet",
-        "--output-file",
-        d.join("x.csv").to_str().unwrap(),
-    ]);
+    // In rampsim's own process the same FMU takes rampsim down with it (before it can
+    // remove its extraction folder, which goes to the test's folder here).
+    let scratch = d.join("scratch");
+    std::fs::create_dir_all(&scratch).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_rampsim"))
+        .args([
+            "simulate",
+            crashes.to_str().unwrap(),
+            "--stop-time",
+            "10",
+            "--quiet",
+            "--output-file",
+        ])
+        .arg(d.join("x.csv"))
+        .env("TMPDIR", &scratch)
+        .output()
+        .unwrap();
     #[cfg(unix)]
     {
         use std::os::unix::process::ExitStatusExt;
