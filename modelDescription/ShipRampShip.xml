@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{c01d9240-eb75-5d8f-bf29-0fa38c51ae0a}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{d1c620ce-7f51-5ab0-90f3-1e1a756661dd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -30,6 +30,9 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -649,6 +652,34 @@
     <ScalarVariable name="wave.spreading" valueReference="145" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="100.0" start="0.0"/>
     </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="hydro.secondOrder" valueReference="146" description="second-order wave loads with hydro.model = 2: 0 = those the nonlinear terms make (loads at the hulls' current pose, in their body axes, and the added mass's Munk terms; no drift); 1 = mean and slow wave drift from potential flow (the databases' drift forms on the coupled linear motions, Newman's approximation) with the first-order loads at the rest pose; 2 = as 1 without the drift (a diagnostic)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="seabase.drift.surge" valueReference="147" description="wave drift surge force on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="seabase.drift.sway" valueReference="148" description="wave drift sway force on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable name="seabase.drift.yaw" valueReference="149" description="wave drift yaw moment on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable name="tcraft.drift.surge" valueReference="150" description="wave drift surge force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable name="tcraft.drift.sway" valueReference="151" description="wave drift sway force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable name="tcraft.drift.yaw" valueReference="152" description="wave drift yaw moment on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -703,6 +734,12 @@
       <Unknown index="143"/>
       <Unknown index="144"/>
       <Unknown index="145"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="93"/>
@@ -756,6 +793,12 @@
       <Unknown index="143"/>
       <Unknown index="144"/>
       <Unknown index="145"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

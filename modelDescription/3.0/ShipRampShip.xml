@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{c01d9240-eb75-5d8f-bf29-0fa38c51ae0a}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{d1c620ce-7f51-5ab0-90f3-1e1a756661dd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -18,6 +18,7 @@
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <StringType name="File" description="a path to a file; a master resolves a relative path against the file that gives the value"/>
@@ -182,6 +183,13 @@
     <Float64 name="attach.sb.zAcc" valueReference="143" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
     <Float64 name="attach.dzAcc" valueReference="144" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
     <Float64 name="wave.spreading" valueReference="145" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact" min="0.0" max="100.0" start="0.0"/>
+    <Int32 name="hydro.secondOrder" valueReference="146" description="second-order wave loads with hydro.model = 2: 0 = those the nonlinear terms make (loads at the hulls' current pose, in their body axes, and the added mass's Munk terms; no drift); 1 = mean and slow wave drift from potential flow (the databases' drift forms on the coupled linear motions, Newman's approximation) with the first-order loads at the rest pose; 2 = as 1 without the drift (a diagnostic)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="seabase.drift.surge" valueReference="147" description="wave drift surge force on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="seabase.drift.sway" valueReference="148" description="wave drift sway force on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="seabase.drift.yaw" valueReference="149" description="wave drift yaw moment on the Sea Base (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="tcraft.drift.surge" valueReference="150" description="wave drift surge force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="tcraft.drift.sway" valueReference="151" description="wave drift sway force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="tcraft.drift.yaw" valueReference="152" description="wave drift yaw moment on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="92"/>
@@ -235,6 +243,12 @@
     <Output valueReference="142"/>
     <Output valueReference="143"/>
     <Output valueReference="144"/>
+    <Output valueReference="147"/>
+    <Output valueReference="148"/>
+    <Output valueReference="149"/>
+    <Output valueReference="150"/>
+    <Output valueReference="151"/>
+    <Output valueReference="152"/>
     <InitialUnknown valueReference="92"/>
     <InitialUnknown valueReference="93"/>
     <InitialUnknown valueReference="94"/>
@@ -286,5 +300,11 @@
     <InitialUnknown valueReference="142"/>
     <InitialUnknown valueReference="143"/>
     <InitialUnknown valueReference="144"/>
+    <InitialUnknown valueReference="147"/>
+    <InitialUnknown valueReference="148"/>
+    <InitialUnknown valueReference="149"/>
+    <InitialUnknown valueReference="150"/>
+    <InitialUnknown valueReference="151"/>
+    <InitialUnknown valueReference="152"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -20,8 +20,8 @@ def main(argv=None):
     hydrodb.add_parser(sub)
     a = p.parse_args(argv)
     if a.cmd == "hydrodb":
-        if not (a.hull or a.mesh or a.refit or (a.length and a.radius)):
-            p.error("hydrodb needs --hull, --mesh, --refit or both --length and --radius")
+        if not (a.hull or a.mesh or a.refit or a.update_drift or (a.length and a.radius)):
+            p.error("hydrodb needs --hull, --mesh, --refit, --update-drift or both --length and --radius")
         if a.mesh and a.cog is None:
             p.error("--mesh needs the hull's centre of gravity: --cog X Y Z")
         try:

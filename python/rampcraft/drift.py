@@ -89,6 +89,60 @@ def mean_drift(h, dh, h_b, dh_b, omega, k, beta, rho):
     return np.stack([fx, fy, mz], axis=-1)
 
 
+def quadratic_forms(hd, dhd, hr, dhr, n, omega, k, beta, rho):
+    """The mean drift as a quadratic form in the motions, per heading: for the disturbance
+    H = H_d + sum_j xi_j H_j (Capytaine's conventions), [F_x, F_y, M_z] = v^H Q v with
+    v = (1, xi_1, ..., xi_6). `hd`, `dhd` are the diffraction Kochin functions (and their
+    derivatives) of shape (n + headings, headings): rows the n angles of a uniform grid over
+    [0, 2 pi) then the headings themselves; `hr`, `dhr` the radiation ones, (n + headings, 6).
+    Returns dd (headings, 3) = Q_00, dr (headings, 3, 6) = Q_0j and rr (3, 6, 6) = Q_ij
+    (i, j >= 1), which does not depend on the heading. With xi = 0 this is `mean_drift` of
+    the fixed hull; the linear terms of Maruo's and Newman's formulas (Re H(b), Im H'(b))
+    enter Q_00 and Q_0j, the flux terms every entry."""
+    theta = np.arange(n) * (2 * math.pi / n)
+    d = 2 * math.pi / n
+    nb = len(beta)
+    cx, cy = -2 * math.pi * rho * k * k * d * np.cos(theta), -2 * math.pi * rho * k * k * d * np.sin(theta)
+    cm = -2 * math.pi * rho * k * d
+    dd = np.zeros((nb, 3))
+    dr = np.zeros((nb, 3, 6), dtype=complex)
+    rr = None
+    for b in range(nb):
+        g = np.concatenate([hd[:, b : b + 1], hr], axis=1)
+        dg = np.concatenate([dhd[:, b : b + 1], dhr], axis=1)
+        gt, dgt = g[:n], dg[:n]
+        q = np.empty((3, 7, 7), dtype=complex)
+        q[0] = np.einsum("t,tp,tq->pq", cx, np.conj(gt), gt)
+        q[1] = np.einsum("t,tp,tq->pq", cy, np.conj(gt), gt)
+        q[2] = cm * (np.conj(gt).T @ dgt - np.conj(dgt).T @ gt) / 2j
+        # The interference terms, linear in H(b) and H'(b): Re(g v) and Im(g' v) as forms.
+        gb, dgb = g[n + b], dg[n + b]
+        for load, coef, vec, part in ((0, -2 * math.pi * rho * omega * math.cos(beta[b]), gb, "re"), (1, -2 * math.pi * rho * omega * math.sin(beta[b]), gb, "re"), (2, -2 * math.pi * rho * omega / k, dgb, "im")):
+            lin = np.zeros((7, 7), dtype=complex)
+            if part == "re":
+                lin[0, 0] = vec[0].real
+                lin[0, 1:] = vec[1:] / 2
+            else:
+                lin[0, 0] = vec[0].imag
+                lin[0, 1:] = vec[1:] / 2j
+            lin[1:, 0] = np.conj(lin[0, 1:])
+            q[load] += coef * lin
+        dd[b] = q[:, 0, 0].real
+        dr[b] = q[:, 0, 1:]
+        if rr is None:
+            rr = q[:, 1:, 1:]
+    return {"dd": dd, "dr": dr, "rr": rr}
+
+
+def evaluate(forms, xi):
+    """D per heading and load from `quadratic_forms` (or their stored, project-convention
+    counterparts) for motions xi of shape (headings, 6) in the forms' own convention."""
+    dd, dr, rr = forms["dd"], forms["dr"], forms["rr"]
+    lin = 2 * np.real(np.einsum("blj,bj->bl", dr, xi))
+    quad = np.real(np.einsum("bi,lij,bj->bl", np.conj(xi), rr, xi))
+    return dd + lin + quad
+
+
 def energy_flux(h, h_b, omega, k, rho, g):
     """The mean energy flux out through a far cylinder: scattered part and its interference
     with the incident wave, per unit amplitude squared (minus the power the body absorbs)."""

@@ -316,6 +316,7 @@ def mean_drift_tables(body, results, omegas, headings, added, damping, excitatio
         by[(float(r.omega), key)] = r.sources
     nb = len(headings)
     fixed, free, balance, balance_free, n_angles = [], [], [], [], []
+    dd, dr, rr = [], [], []
     for wi, w in enumerate(omegas):
         k = w * w / G
         theta = drift.angles(k, r_max)
@@ -338,6 +339,11 @@ def mean_drift_tables(body, results, omegas, headings, added, damping, excitatio
         fixed.append(rows[0].tolist())
         free.append(rows[1].tolist())
         n_angles.append(n)
+        forms = drift.quadratic_forms(h[:, :nb], dh[:, :nb], h[:, nb:], dh[:, nb:], n, w, k, beta, RHO)
+        # The project's time factor: its motions are the conjugates of Capytaine's.
+        dd.append(forms["dd"].tolist())
+        dr.append(np.conj(forms["dr"]))
+        rr.append(np.conj(forms["rr"]))
     return {
         "method": (
             "far-field momentum flux from Capytaine's Kochin functions: Maruo (1960) for surge and sway, "
@@ -350,6 +356,21 @@ def mean_drift_tables(body, results, omegas, headings, added, damping, excitatio
         "free_body": {"mass": mass.tolist(), "stiffness": c.tolist(), "damping": d.tolist(), "zeta_roll": ZETA_ROLL},
         "energy_balance_error": {"fixed": balance, "free": balance_free},
         "kochin_angles": n_angles,
+        "quadratic": {
+            "description": (
+                "the mean drift of any motions: for motions xi (6 complex amplitudes per metre of wave amplitude, "
+                "the project's time factor e^{+iwt}, relative to the elevation at the hull's centre, about G in body axes), "
+                "D = dd + 2 Re(sum_j dr_j xi_j) + sum_ij conj(xi_i) rr_ij xi_j per unit wave amplitude squared, "
+                "per frequency, heading and load (surge, sway, yaw); rr does not depend on the heading. "
+                "The plant evaluates them for its coupled linear motions (hydro.secondOrder = 1)"
+            ),
+            "layout": "dd[w][b][load]; dr[w][3 b + load][j]; rr[w][6 load + i][j]",
+            "dd": dd,
+            "dr_re": np.real(np.reshape(dr, (len(omegas), 3 * nb, 6))).tolist(),
+            "dr_im": np.imag(np.reshape(dr, (len(omegas), 3 * nb, 6))).tolist(),
+            "rr_re": np.real(np.reshape(rr, (len(omegas), 18, 6))).tolist(),
+            "rr_im": np.imag(np.reshape(rr, (len(omegas), 18, 6))).tolist(),
+        },
     }
 
 
@@ -403,7 +424,7 @@ def summary(db):
 
 def main(a):
     check_output(a.output)
-    for name, path in (("--mesh", a.mesh), ("--refit", a.refit)):
+    for name, path in (("--mesh", a.mesh), ("--refit", a.refit), ("--update-drift", a.update_drift)):
         if path and not os.path.isfile(path):
             raise OSError(f"{name} {path}: no such file")
     if a.refit:
@@ -419,6 +440,8 @@ def main(a):
         if not a.quiet:
             print(summary(db))
         return 0
+    if a.update_drift:
+        return update_drift(a)
     if a.hull:
         spec = HULLS[a.hull]
         res = tuple(a.resolution) if a.resolution else spec["resolution"]
@@ -436,12 +459,40 @@ def main(a):
     return 0
 
 
+def update_drift(a):
+    """The `mean_drift` field of a default hull's database computed again on its own grids;
+    every other field is kept as it is (the radiation fit, a least-squares problem that
+    round-off steers, would otherwise change with the machine)."""
+    with open(a.update_drift) as f:
+        try:
+            db = json.load(f)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"--update-drift {a.update_drift}: not JSON ({e})") from None
+    if db.get("format") != FORMAT:
+        raise ValueError(f"--update-drift {a.update_drift}: not a {FORMAT} database")
+    spec = next((dict(HULLS[h], name=h) for h in HULLS if HULLS[h]["length"] == db["hull"].get("length") and HULLS[h]["radius"] == db["hull"].get("radius")), None)
+    if spec is None:
+        raise ValueError(f"--update-drift {a.update_drift}: not one of the default hulls ({', '.join(sorted(HULLS))})")
+    res = tuple(db["hull"].get("mesh_resolution", spec["resolution"]))
+    new = build(db["name"], length=spec["length"], radius=spec["radius"], resolution=res, omegas=db["omega"], headings=db["heading"], progress=not a.quiet)
+    for key in ("omega", "heading", "excitation_re", "added_mass"):
+        ref, got = np.array(db[key]), np.array(new[key])
+        if ref.shape != got.shape or np.max(np.abs(got - ref)) > 1e-9 * np.max(np.abs(ref)):
+            raise ValueError(f"--update-drift {a.update_drift}: its {key} differs from the solver's now; compute the database anew")
+    db["mean_drift"] = new["mean_drift"]
+    write(db, a.output)
+    if not a.quiet:
+        print(summary(db))
+    return 0
+
+
 def add_parser(sub):
     h = sub.add_parser("hydrodb", help="compute a hydrodynamic database with Capytaine (hydro.model = 2)")
     g = h.add_mutually_exclusive_group()
     g.add_argument("--hull", choices=sorted(HULLS), help="one of the default hulls")
     g.add_argument("--mesh", help="a mesh file Capytaine reads (any hull; needs --cog)")
     g.add_argument("--refit", metavar="DATABASE", help="fit the radiation memory of an existing database again")
+    g.add_argument("--update-drift", metavar="DATABASE", help="compute the mean drift tables of a default hull's database again, keeping the rest")
     h.add_argument("--length", type=float, help="half cylinder length [m] (without --hull or --mesh)")
     h.add_argument("--radius", type=float, help="half cylinder radius [m]")
     h.add_argument("--resolution", type=int, nargs=3, metavar=("NR", "NTHETA", "NX"), help="cylinder mesh resolution (full circle)")

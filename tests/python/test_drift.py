@@ -218,3 +218,33 @@ def test_the_hulls_far_field_conserves_energy_and_the_free_hull_rides_long_waves
     beta = np.array(hull_db["heading"])
     along = fixed[:, :, 0] * np.cos(beta) + fixed[:, :, 1] * np.sin(beta)
     assert np.all(along > 0), along
+
+
+def test_the_quadratic_forms_give_the_fixed_and_free_hulls_drift(hull_db):
+    # The stored forms (the project's time factor) evaluated for no motion give the fixed
+    # hull's table, and for the free hull's motions (the conjugates of Capytaine's, solved
+    # here from the database's own coefficients) the free hull's table: the forms are what
+    # the plant evaluates for its coupled motions.
+    md = hull_db["mean_drift"]
+    q = md["quadratic"]
+    dd = np.array(q["dd"])
+    dr = np.reshape(np.array(q["dr_re"]) + 1j * np.array(q["dr_im"]), (4, 8, 3, 6))
+    rr = np.reshape(np.array(q["rr_re"]) + 1j * np.array(q["rr_im"]), (4, 3, 6, 6))
+    assert dd.shape == (4, 8, 3) and dr.shape == (4, 8, 3, 6) and rr.shape == (4, 3, 6, 6)
+    # Each load is a Hermitian form (its value is real for every motion).
+    assert np.max(np.abs(rr - np.conj(np.swapaxes(rr, -1, -2)))) <= 1e-9 * np.max(np.abs(rr))
+    fixed, free = np.array(md["fixed"]), np.array(md["free"])
+    body = md["free_body"]
+    m, c, d = (np.array(body[key]) for key in ("mass", "stiffness", "damping"))
+    exc = np.array(hull_db["excitation_re"]) + 1j * np.array(hull_db["excitation_im"])
+    scale = np.max(np.abs(fixed), axis=(0, 1))
+    for wi, w in enumerate(hull_db["omega"]):
+        forms = {"dd": dd[wi], "dr": dr[wi], "rr": rr[wi]}
+        still = drift.evaluate(forms, np.zeros((8, 6), dtype=complex))
+        assert np.max(np.abs(still - fixed[wi]) / scale) < 1e-9, (w, still, fixed[wi])
+        added, damping = (np.array(hull_db[key][wi]) for key in ("added_mass", "radiation_damping"))
+        xi = np.conj(drift.responses(m, c, d, added, damping, np.conj(exc[wi]), w))
+        moving = drift.evaluate(forms, xi)
+        assert np.max(np.abs(moving - free[wi]) / scale) < 1e-9, (w, moving, free[wi])
+        # The motions matter: the forms are not their constant part alone.
+        assert np.max(np.abs(moving - still) / scale) > 1e-3

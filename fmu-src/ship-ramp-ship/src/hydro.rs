@@ -51,6 +51,9 @@ pub struct HydroDb {
     pub g: f64,
     /// The half cylinder's length and radius, where the database is of one \[m\].
     pub cylinder: Option<(f64, f64)>,
+    /// The mean drift's quadratic forms, where the file has them.
+    #[serde(default)]
+    pub drift: Option<DriftForms>,
 }
 
 #[derive(Deserialize)]
@@ -120,82 +123,86 @@ struct RawDb {
     excitation_re: Table,
     excitation_im: Table,
     radiation_terms: Bounded<RawTerm, { MAX_TERMS + 1 }>,
+    mean_drift: Option<RawDrift>,
 }
 
 /// A frequencies × headings × modes table read straight into one flat array (8 bytes a
 /// number, not a vector per innermost triple), its sizes checked while it is read: no
 /// more than [`MAX_FREQUENCIES`] × [`MAX_HEADINGS`] rows of 6 numbers, so a crafted file
 /// cannot cost more memory than the largest database before it is refused.
-struct Table {
+///
+/// `W` numbers a row (6 modes for the excitation) and at most `R` rows a frequency (the
+/// headings, or the rows of a drift form).
+struct Table<const W: usize = 6, const R: usize = MAX_HEADINGS> {
     values: Vec<f64>,
-    /// Per frequency, the number of headings it has.
+    /// Per frequency, the number of rows it has.
     rows: Vec<usize>,
 }
 
-impl<'de> Deserialize<'de> for Table {
+impl<'de, const W: usize, const R: usize> Deserialize<'de> for Table<W, R> {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         use serde::de::{Error, SeqAccess, Visitor};
-        struct Modes<'a>(&'a mut Vec<f64>);
-        impl<'de> serde::de::DeserializeSeed<'de> for Modes<'_> {
+        struct Modes<'a, const W: usize>(&'a mut Vec<f64>);
+        impl<'de, const W: usize> serde::de::DeserializeSeed<'de> for Modes<'_, W> {
             type Value = ();
             fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
                 d.deserialize_seq(self)
             }
         }
-        impl<'de> Visitor<'de> for Modes<'_> {
+        impl<'de, const W: usize> Visitor<'de> for Modes<'_, W> {
             type Value = ();
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("6 numbers (one per mode)")
+                write!(f, "{W} numbers (a row)")
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<(), A::Error> {
                 let mut n = 0;
                 while let Some(x) = a.next_element::<f64>()? {
                     n += 1;
-                    if n > 6 {
-                        return Err(A::Error::custom("a heading has more than 6 modes"));
+                    if n > W {
+                        return Err(A::Error::custom(format!("a row has more than {W} numbers")));
                     }
                     self.0.push(x);
                 }
-                if n != 6 {
-                    return Err(A::Error::custom(format!("a heading has {n} modes, not 6")));
+                if n != W {
+                    return Err(A::Error::custom(format!("a row has {n} numbers, not {W}")));
                 }
                 Ok(())
             }
         }
-        struct Headings<'a>(&'a mut Vec<f64>);
-        impl<'de> serde::de::DeserializeSeed<'de> for Headings<'_> {
+        struct Headings<'a, const W: usize, const R: usize>(&'a mut Vec<f64>);
+        impl<'de, const W: usize, const R: usize> serde::de::DeserializeSeed<'de> for Headings<'_, W, R> {
             type Value = usize;
             fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<usize, D::Error> {
                 d.deserialize_seq(self)
             }
         }
-        impl<'de> Visitor<'de> for Headings<'_> {
+        impl<'de, const W: usize, const R: usize> Visitor<'de> for Headings<'_, W, R> {
             type Value = usize;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a list of headings")
+                f.write_str("a list of rows")
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<usize, A::Error> {
                 let mut n = 0;
-                while a.next_element_seed(Modes(&mut *self.0))?.is_some() {
+                while a.next_element_seed(Modes::<W>(&mut *self.0))?.is_some() {
                     n += 1;
-                    if n > MAX_HEADINGS {
+                    if n > R {
                         return Err(A::Error::custom(format!(
-                            "a frequency has more than {MAX_HEADINGS} headings"
+                            "a frequency has more than {R} rows"
                         )));
                     }
                 }
                 Ok(n)
             }
         }
-        struct Frequencies;
-        impl<'de> Visitor<'de> for Frequencies {
-            type Value = Table;
+        struct Frequencies<const W: usize, const R: usize>;
+        impl<'de, const W: usize, const R: usize> Visitor<'de> for Frequencies<W, R> {
+            type Value = Table<W, R>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a frequencies × headings × modes table")
+                f.write_str("a frequencies × rows × numbers table")
             }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Table, A::Error> {
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Table<W, R>, A::Error> {
                 let mut t = Table { values: Vec::new(), rows: Vec::new() };
-                while let Some(n) = a.next_element_seed(Headings(&mut t.values))? {
+                while let Some(n) = a.next_element_seed(Headings::<W, R>(&mut t.values))? {
                     t.rows.push(n);
                     if t.rows.len() > MAX_FREQUENCIES {
                         return Err(A::Error::custom(format!(
@@ -206,7 +213,150 @@ impl<'de> Deserialize<'de> for Table {
                 Ok(t)
             }
         }
-        d.deserialize_seq(Frequencies)
+        d.deserialize_seq(Frequencies::<W, R>)
+    }
+}
+
+impl<const W: usize, const R: usize> Table<W, R> {
+    /// The table's numbers, checked to be `nw` frequencies × `rows` rows of `W`, finite.
+    fn checked(&self, name: &str, nw: usize, rows: usize) -> Result<&[f64], String> {
+        if self.rows.len() != nw || self.rows.iter().any(|&r| r != rows) {
+            return Err(format!("{name} must be {nw} × {rows} × {W}"));
+        }
+        if let Some(i) = self.values.iter().position(|x| !x.is_finite()) {
+            let (w, r, m) = (i / (W * rows), (i / W) % rows, i % W);
+            return Err(format!("{name}[{w}][{r}][{m}] is {}", self.values[i]));
+        }
+        Ok(&self.values)
+    }
+}
+
+/// The `mean_drift` field of a database: only its quadratic forms are read.
+#[derive(Deserialize)]
+struct RawDrift {
+    quadratic: Option<RawForms>,
+}
+
+#[derive(Deserialize)]
+struct RawForms {
+    dd: Table<3, MAX_HEADINGS>,
+    dr_re: Table<6, { 3 * MAX_HEADINGS }>,
+    dr_im: Table<6, { 3 * MAX_HEADINGS }>,
+    rr_re: Table<6, 18>,
+    rr_im: Table<6, 18>,
+}
+
+/// A 6 × 6 complex matrix, (re, im) per entry.
+pub type Form6 = [[(f64, f64); 6]; 6];
+
+/// The mean wave drift of any motions, as quadratic forms (`mean_drift.quadratic`,
+/// fmu-src/ship-ramp-ship/hydro/README.md): for motions ξ per metre of wave amplitude
+/// (about G in body axes, time factor e^{+iωt}, relative to the elevation at the hull's
+/// centre), the drift per unit amplitude squared of each load l (surge, sway, yaw) is
+/// D_l = dd_l + 2 Re(Σ_j dr_lj ξ_j) + Σ_ij conj(ξ_i) rr_lij ξ_j.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriftForms {
+    /// Per (frequency, heading), per load.
+    pub dd: Vec<[f64; 3]>,
+    /// Per (frequency, heading), per load, per mode: (re, im).
+    pub dr: Vec<[[(f64, f64); 6]; 3]>,
+    /// Per frequency, per load, 6 × 6: (re, im).
+    pub rr: Vec<[Form6; 3]>,
+}
+
+impl DriftForms {
+    fn from_raw(raw: &RawForms, nw: usize, nb: usize) -> Result<Self, String> {
+        let dd = raw.dd.checked("mean_drift.quadratic.dd", nw, nb)?;
+        let dr_re = raw.dr_re.checked("mean_drift.quadratic.dr_re", nw, 3 * nb)?;
+        let dr_im = raw.dr_im.checked("mean_drift.quadratic.dr_im", nw, 3 * nb)?;
+        let rr_re = raw.rr_re.checked("mean_drift.quadratic.rr_re", nw, 18)?;
+        let rr_im = raw.rr_im.checked("mean_drift.quadratic.rr_im", nw, 18)?;
+        let forms = DriftForms {
+            dd: dd.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            dr: (0..nw * nb)
+                .map(|wb| {
+                    std::array::from_fn(|l| {
+                        std::array::from_fn(|j| {
+                            let i = (wb * 3 + l) * 6 + j;
+                            (dr_re[i], dr_im[i])
+                        })
+                    })
+                })
+                .collect(),
+            rr: (0..nw)
+                .map(|w| {
+                    std::array::from_fn(|l| {
+                        std::array::from_fn(|i| {
+                            std::array::from_fn(|j| {
+                                let k = ((w * 3 + l) * 6 + i) * 6 + j;
+                                (rr_re[k], rr_im[k])
+                            })
+                        })
+                    })
+                })
+                .collect(),
+        };
+        forms.check(nw, nb)?;
+        Ok(forms)
+    }
+
+    /// Sizes, finite numbers and Hermitian `rr` (a form whose value is real), as read.
+    fn check(&self, nw: usize, nb: usize) -> Result<(), String> {
+        if self.dd.len() != nw * nb || self.dr.len() != nw * nb || self.rr.len() != nw {
+            return Err(
+                "mean_drift.quadratic does not match the frequency and heading grids".into()
+            );
+        }
+        let finite = self.dd.iter().flatten().all(|x| x.is_finite())
+            && self.dr.iter().flatten().flatten().all(|(a, b)| a.is_finite() && b.is_finite())
+            && self
+                .rr
+                .iter()
+                .flatten()
+                .flatten()
+                .flatten()
+                .all(|(a, b)| a.is_finite() && b.is_finite());
+        if !finite {
+            return Err("mean_drift.quadratic has a number that is not finite".into());
+        }
+        for (w, r) in self.rr.iter().enumerate() {
+            for (l, m) in r.iter().enumerate() {
+                let scale =
+                    m.iter().flatten().map(|(a, b)| a.abs().max(b.abs())).fold(0.0, f64::max);
+                for i in 0..6 {
+                    for j in 0..6 {
+                        let (a, b) = (m[i][j], m[j][i]);
+                        if (a.0 - b.0).abs() > 1e-6 * scale || (a.1 + b.1).abs() > 1e-6 * scale {
+                            return Err(format!(
+                                "mean_drift.quadratic.rr[{w}][{l}] is not Hermitian at [{i}][{j}]"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// D per load at grid frequency `wi` and grid heading `bi` for motions `xi`.
+    pub fn value(&self, nb: usize, wi: usize, bi: usize, xi: &[(f64, f64); 6]) -> [f64; 3] {
+        let (dd, dr, rr) = (&self.dd[wi * nb + bi], &self.dr[wi * nb + bi], &self.rr[wi]);
+        std::array::from_fn(|l| {
+            let mut d = dd[l];
+            for j in 0..6 {
+                let (a, b) = dr[l][j];
+                d += 2.0 * (a * xi[j].0 - b * xi[j].1);
+            }
+            for i in 0..6 {
+                for j in 0..6 {
+                    // Re(conj(x_i) q x_j)
+                    let (qr, qi) = rr[l][i][j];
+                    let (pr, pi) = (qr * xi[j].0 - qi * xi[j].1, qr * xi[j].1 + qi * xi[j].0);
+                    d += xi[i].0 * pr + xi[i].1 * pi;
+                }
+            }
+            d
+        })
     }
 }
 
@@ -323,7 +473,12 @@ impl HydroDb {
             (Some(l), Some(r)) => Some((l, r)),
             _ => None,
         };
+        let drift = match raw.mean_drift.as_ref().and_then(|d| d.quadratic.as_ref()) {
+            Some(forms) => Some(DriftForms::from_raw(forms, nw, nb)?),
+            None => None,
+        };
         Ok(HydroDb {
+            drift,
             name: raw.name,
             omega: raw.omega.0,
             heading: raw.heading.0,
@@ -379,10 +534,12 @@ impl HydroDb {
                     && t.zeta.is_finite()
                     && t.d.iter().all(|x| x.is_finite())
             });
-        if ok {
-            Ok(())
-        } else {
-            Err(format!("the hydrodynamic database {} is malformed", self.name))
+        if !ok {
+            return Err(format!("the hydrodynamic database {} is malformed", self.name));
+        }
+        match &self.drift {
+            Some(d) => d.check(self.omega.len(), nb).map_err(|e| format!("{}: {e}", self.name)),
+            None => Ok(()),
         }
     }
 
@@ -435,7 +592,8 @@ impl HydroDb {
         blend(&table[j0], &table[j1], fb)
     }
 
-    fn frequency_weight(&self, w: f64) -> (usize, f64) {
+    /// The grid interval of frequency `w` and its weight in it (constant beyond the grid).
+    pub fn frequency_weight(&self, w: f64) -> (usize, f64) {
         let nw = self.omega.len();
         if w <= self.omega[0] {
             (0, 0.0)
@@ -447,7 +605,8 @@ impl HydroDb {
         }
     }
 
-    fn heading_weight(&self, beta: f64) -> (usize, usize, f64) {
+    /// The grid headings either side of `beta` and its weight between them.
+    pub fn heading_weight(&self, beta: f64) -> (usize, usize, f64) {
         let nb = self.heading.len();
         let step = 2.0 * std::f64::consts::PI / nb as f64;
         let x = beta.rem_euclid(2.0 * std::f64::consts::PI) / step;
@@ -599,9 +758,9 @@ mod tests {
         let many_headings = format!("[[{}]]", vec![modes; MAX_HEADINGS + 1].join(","));
         for (table, needle) in [
             (many_frequencies, format!("more than {MAX_FREQUENCIES} frequencies")),
-            (many_headings, format!("more than {MAX_HEADINGS} headings")),
-            ("[[[1,1,1,1,1,1,1]]]".to_string(), "more than 6 modes".to_string()),
-            ("[[[1,1,1]]]".to_string(), "3 modes, not 6".to_string()),
+            (many_headings, format!("more than {MAX_HEADINGS} rows")),
+            ("[[[1,1,1,1,1,1,1]]]".to_string(), "more than 6 numbers".to_string()),
+            ("[[[1,1,1]]]".to_string(), "3 numbers, not 6".to_string()),
         ] {
             let start = good.find("\"excitation_re\":").unwrap() + "\"excitation_re\":".len();
             let end = good.find(",\"excitation_im\"").unwrap();
@@ -609,6 +768,57 @@ mod tests {
             let e = HydroDb::parse(&text).unwrap_err();
             assert!(e.contains(&needle), "{e} should say {needle}");
         }
+    }
+
+    /// `tiny()` with drift forms: `rr` at frequency 0, load 2, entry [0][1] replaced.
+    fn with_forms(rr01: &str) -> String {
+        let rows = |n: usize, w: usize| {
+            format!("[{}]", vec![format!("[{}]", vec!["0"; w].join(",")); n].join(","))
+        };
+        let table = |n: usize, w: usize| format!("[{},{}]", rows(n, w), rows(n, w));
+        let mut rr: Vec<Vec<String>> = vec![vec!["0".to_string(); 6]; 18];
+        rr[12][1] = rr01.to_string();
+        rr[12][0] = "1".to_string();
+        let rr0 = format!(
+            "[{}]",
+            rr.iter().map(|r| format!("[{}]", r.join(","))).collect::<Vec<_>>().join(",")
+        );
+        let forms = format!(
+            r#""mean_drift":{{"quadratic":{{"dd":{},"dr_re":{},"dr_im":{},"rr_re":[{rr0},{}],"rr_im":{}}}}}"#,
+            table(2, 3),
+            table(6, 6),
+            table(6, 6),
+            rows(18, 6),
+            table(18, 6)
+        );
+        let t = tiny();
+        format!("{},{forms}}}", &t[..t.rfind('}').unwrap()])
+    }
+
+    #[test]
+    fn drift_forms_are_read_and_checked() {
+        // A Hermitian rr (real symmetric here) is read; the form's value is the entry
+        // times the motions.
+        let db = HydroDb::parse(&with_forms("0")).unwrap();
+        let forms = db.drift.as_ref().unwrap();
+        let xi = [(2.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)];
+        assert_eq!(forms.value(2, 0, 0, &xi), [0.0, 0.0, 4.0]);
+        db.check().unwrap();
+        // Not Hermitian (rr[0][1] without rr[1][0]), or not finite: refused, named.
+        let e = HydroDb::parse(&with_forms("0.5")).unwrap_err();
+        assert!(e.contains("mean_drift.quadratic.rr[0][2] is not Hermitian at [0][1]"), "{e}");
+        let e = HydroDb::parse(&with_forms("1e999")).unwrap_err();
+        assert!(e.contains("not a hydrodynamic database") || e.contains("inf"), "{e}");
+        // Forms of another grid are refused.
+        let e = HydroDb::parse(
+            &with_forms("0").replace(r#""dd":[[[0,0,0],[0,0,0]],"#, r#""dd":[[[0,0,0]],"#),
+        )
+        .unwrap_err();
+        assert!(e.contains("mean_drift.quadratic.dd must be 2 × 2 × 3"), "{e}");
+        // A restored database whose forms went wrong is refused too.
+        let mut bad = db.clone();
+        bad.drift.as_mut().unwrap().rr[0][2][0][1] = (f64::NAN, 0.0);
+        assert!(bad.check().unwrap_err().contains("not finite"));
     }
 
     #[test]

@@ -4,7 +4,8 @@
 use crate::hydro::HydroDb;
 use crate::joints::{JointCase, SpringDamper, MINIMUM_SPRINGS};
 use crate::plant::{
-    Inputs, Plant, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose, SEA_BASE, T_CRAFT,
+    Inputs, Plant, PlantParams, SecondOrder, StationKeeping, Tolerances, WaveLoads, WavePose,
+    SEA_BASE, T_CRAFT,
 };
 use crate::ramp::{Actuator, RampParams};
 use crate::vessel_vars::{hull_params, hull_vars, HullVars};
@@ -226,6 +227,13 @@ impl ShipRampShip {
                 3 => WavePose::RestPosition,
                 m => return Err(format!("hydro.wavePose = {m} must be 1, 2 or 3")),
             },
+            second_order: match v.int(x.second_order) {
+                0 => SecondOrder::Incidental,
+                1 => SecondOrder::Potential,
+                2 => SecondOrder::FirstOrder,
+                m => return Err(format!("hydro.secondOrder = {m} must be 0, 1 or 2")),
+            },
+            rigid_second_order: true,
             split_roll: v.boolean(x.split_roll),
             tolerances: Tolerances::default(),
             fins: crate::plant::Fins {
@@ -345,6 +353,11 @@ impl Model for ShipRampShip {
             v.set_real(x.elevation[i], r.elevation[i]);
         }
         v.set_real(x.tc_surge, r.tc_surge);
+        for (vessel, loads) in x.drift.iter().enumerate() {
+            for (var, value) in loads.iter().zip(r.drift[vessel]) {
+                v.set_real(*var, value);
+            }
+        }
         v.set_real(x.tc_sway, r.tc_sway);
         v.set_real(x.delta_heave, r.vessel_z[T_CRAFT] - r.vessel_z[SEA_BASE]);
         v.set_real(x.attach_dz, r.attach_z[T_CRAFT] - r.attach_z[SEA_BASE]);

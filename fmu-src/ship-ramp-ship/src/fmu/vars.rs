@@ -369,7 +369,28 @@ fmi2_export::declare_variables! {
         .desc("directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels \
             at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one")
         .add(),
+        second_order: IntVar = b.int("hydro.secondOrder").parameter(0).range(0.0, 2.0).desc("second-order wave loads with hydro.model = 2: \
+            0 = those the nonlinear terms make (loads at the hulls' current pose, in their body axes, and the added mass's Munk terms; no \
+            drift); 1 = mean and slow wave drift from potential flow (the databases' drift forms on the coupled linear motions, Newman's \
+            approximation) with the first-order loads at the rest pose; 2 = as 1 without the drift (a diagnostic)").add(),
+        drift: [[RealVar; 3]; 2] = [drift_vars(b, "seabase", "Sea Base"), drift_vars(b, "tcraft", "T-Craft")],
     }
+}
+
+/// The wave drift load outputs of one vessel (`hydro.secondOrder = 1`).
+fn drift_vars(b: &mut ModelBuilder, v: &str, name: &str) -> [RealVar; 3] {
+    let what = ["surge force", "sway force", "yaw moment"];
+    let unit = ["N", "N", "N.m"];
+    std::array::from_fn(|i| {
+        b.real(&format!("{v}.drift.{}", ["surge", "sway", "yaw"][i]))
+            .output()
+            .unit(unit[i])
+            .desc(&format!(
+                "wave drift {} on the {name} (mean and slow, body axes; 0 unless hydro.secondOrder = 1)",
+                what[i]
+            ))
+            .add()
+    })
 }
 
 /// The joint ends in declaration (value reference) order, with their vessel index.

@@ -168,6 +168,26 @@ impl Plant {
         (Vector3::from(ms[b].0).component_mul(&bd.u), Vector3::from(ms[b].1).component_mul(&bd.w))
     }
 
+    /// The momentum whose turning makes the gyroscopic terms −ω × p: [`Plant::momentum`],
+    /// or the rigid body's alone for a vessel with a database where the second order is
+    /// made consistent (the added mass's Kirchhoff terms are then left to the drift).
+    pub(super) fn gyroscopic_momentum(
+        &self,
+        b: usize,
+        bd: &Body,
+        ms: &[([f64; 3], [f64; 3]); 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        if self.params.second_order.consistent() {
+            if let Some(vessel) = BODY.iter().position(|&v| v == b) {
+                if self.mass6[vessel].is_some() {
+                    let hull = if vessel == super::SEA_BASE { &self.sb } else { &self.tc };
+                    return (bd.u * hull.mass, Vector3::from(hull.inertia).component_mul(&bd.w));
+                }
+            }
+        }
+        self.momentum(b, bd, ms)
+    }
+
     /// Changes the state (for initial conditions), then puts it back on the constraints.
     pub fn perturb(&mut self, f: impl FnOnce(&mut [Body; 3])) {
         f(&mut self.bodies);

@@ -70,6 +70,7 @@ impl Plant {
             return Err("the plant has radiation states but no hydrodynamic database".into());
         }
         self.check_derived()?;
+        self.check_drift_cells()?;
         if self.point_acc.is_some_and(|(t, a)| !(t.is_finite() && a.iter().all(|x| x.is_finite())))
         {
             return Err("the plant's joint-point accelerations are not finite".into());

@@ -66,9 +66,11 @@ impl Plant {
         let mut f = [[Vector3::zeros(); 2]; 3];
         for b in 0..3 {
             let (u, w) = (bodies[b].u, bodies[b].w);
-            let (pu, pw) = self.momentum(b, &bodies[b], &ms);
-            f[b][0] = -w.cross(&pu);
-            f[b][1] = -w.cross(&pw) - u.cross(&pu);
+            let (pu, pw) = self.gyroscopic_momentum(b, &bodies[b], &ms);
+            if b == RAMP || params.rigid_second_order {
+                f[b][0] = -w.cross(&pu);
+                f[b][1] = -w.cross(&pw) - u.cross(&pu);
+            }
         }
         let ex = Vector3::new(1.0, 0.0, 0.0);
         let ey = Vector3::new(0.0, 1.0, 0.0);
@@ -77,17 +79,34 @@ impl Plant {
             let v = BODY[vessel];
             let (r, bd) = (&rots[v], &bodies[v]);
             let rt = r.transpose();
-            let pose = self.load_pose(vessel, bd, r, st.length, st.heading);
+            let pose = self.wave_load_pose(vessel, bd, r, st.length, st.heading);
             let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]);
             // Restoring from V = ½C55 R31² + ½C44 R32² (≈ ½C55 θ² + ½C44 φ²).
             let r3 = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
-            f[v][1] += -hull.c55 * r[(2, 0)] * ex.cross(&r3) - hull.c44 * r[(2, 1)] * ey.cross(&r3);
+            if params.rigid_second_order {
+                f[v][1] +=
+                    -hull.c55 * r[(2, 0)] * ex.cross(&r3) - hull.c44 * r[(2, 1)] * ey.cross(&r3);
+            } else {
+                // The restoring moment of the small-angle theory, about the body's x and y.
+                let e = crate::joints::euler_zyx(r);
+                f[v][1] += Vector3::new(-hull.c44 * e[0], -hull.c55 * e[1], 0.0);
+            }
             if let Some((_, range, db)) = dbs.next() {
                 // The database's loads are in body axes: excitation and radiation.
-                let exc = self.database_loads(vessel, db, st, inp, pose);
+                let (mut exc, drift) = self.database_loads(vessel, db, st, inp, pose);
+                if params.second_order.consistent() {
+                    // The first-order loads of the rest pose, in axes that do not turn
+                    // with the hull (its rest axes, the world's).
+                    let fw = rt * Vector3::new(exc[0], exc[1], exc[2]);
+                    let mw = rt * Vector3::new(exc[3], exc[4], exc[5]);
+                    exc = [fw.x, fw.y, fw.z, mw.x, mw.y, mw.z];
+                }
                 let rad = db.radiation_force(&rad[range]);
                 f[v][0] += rt * Vector3::new(0.0, 0.0, fz)
                     + Vector3::new(exc[0] + rad[0], exc[1] + rad[1], exc[2] + rad[2]);
+                f[v][0].x += drift[0];
+                f[v][0].y += drift[1];
+                f[v][1].z += drift[2];
                 if params.damping {
                     // Viscous heave on top of radiation (body axes, as the database's loads).
                     f[v][0].z -= hull.damping[2] * bd.u.z;
@@ -183,17 +202,42 @@ impl Plant {
         })
     }
 
-    /// A database's wave excitation on its hull (force, moment in body axes): per
-    /// component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the hull's
-    /// centre (see `hydro`).
-    fn database_loads(
+    /// The pose the wave loads are evaluated at: [`Plant::load_pose`], or the rest pose
+    /// where the second order is made consistent ([`super::SecondOrder::consistent`]).
+    pub(super) fn wave_load_pose(
+        &self,
+        vessel: usize,
+        bd: &Body,
+        r: &Matrix3<f64>,
+        length: f64,
+        heading: f64,
+    ) -> Pose {
+        let pose = self.load_pose(vessel, bd, r, length, heading);
+        if self.hydro.is_some() && self.params.second_order.consistent() {
+            let x = if vessel == T_CRAFT { self.rest_x_tc(length) } else { 0.0 };
+            return Pose { x, y: 0.0, yaw: 0.0, heading: pose.heading };
+        }
+        pose
+    }
+
+    /// The T-Craft's rest position along x for a ramp of `length` \[m\].
+    fn rest_x_tc(&self, length: f64) -> f64 {
+        -self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0
+    }
+
+    /// A database's wave excitation on its hull (force, moment in the axes of the pose):
+    /// per component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the
+    /// hull's centre (see `hydro`); and its wave drift (surge, sway, yaw; zero unless
+    /// `hydro.secondOrder = 1`).
+    pub(super) fn database_loads(
         &self,
         vessel: usize,
         db: &crate::hydro::HydroDb,
         st: &Stage,
         inp: &Inputs,
         pose: Pose,
-    ) -> [f64; 6] {
+    ) -> ([f64; 6], [f64; 3]) {
+        let with_drift = self.params.second_order == super::SecondOrder::Potential;
         let eval = |field: &crate::waves::Field| {
             let (sb, cb) = pose.heading.sin_cos();
             let beta = pose.heading - pose.yaw;
@@ -215,8 +259,10 @@ impl Plant {
             let table = &self.spectral.0[vessel];
             let cached = table.len() == n;
             let mut out = [0.0; 6];
+            let mut z = [(0.0, 0.0); crate::waves::MAX_COMPONENTS];
             for (j, q) in comps.iter().enumerate() {
                 let (zr, zi) = (q.c * cp[j] + q.s * sp[j], q.s * cp[j] - q.c * sp[j]);
+                z[j] = (zr, zi);
                 let x = if cached {
                     db.at_heading(&table[j], beta + q.dir)
                 } else {
@@ -226,7 +272,12 @@ impl Plant {
                     out[m] += x[m] * zr - x[6 + m] * zi;
                 }
             }
-            out
+            let drift = if with_drift {
+                self.drift_loads(vessel, db, comps, &z[..n], beta)
+            } else {
+                [0.0; 3]
+            };
+            (out, drift)
         };
         match &st.field {
             Some(field) => eval(field),

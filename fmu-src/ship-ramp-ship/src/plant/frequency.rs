@@ -242,13 +242,34 @@ impl Linear {
 
     /// [`Linear::transfers`] of a wave travelling `dir` off the plant's heading.
     pub fn transfers_at(&self, omega: f64, dir: f64) -> Result<Transfers, Divergence> {
-        let f = self.forcing_at(omega, dir)?;
+        let x = self.body_responses(omega, &[dir])?.remove(0);
+        let of = |c: &DMatrix<f64>| -> Vec<Complex<f64>> {
+            let c = c.view((0, 0), (c.nrows(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
+            (c * &x).iter().copied().collect()
+        };
+        Ok((of(&self.c), of(&self.c_criteria)))
+    }
+
+    /// The complex amplitudes of the 36 body coordinates (per body: position, rotation
+    /// vector in body axes, u, ω) per metre of wave amplitude at ω, for waves travelling
+    /// each of `dirs` off the plant's heading: one elimination of the radiation states and
+    /// one factorisation for all of them.
+    pub fn body_responses(
+        &self,
+        omega: f64,
+        dirs: &[f64],
+    ) -> Result<Vec<DVector<Complex<f64>>>, Divergence> {
+        let forcings =
+            dirs.iter().map(|&d| self.forcing_at(omega, d)).collect::<Result<Vec<_>, _>>()?;
         let nr = self.a.nrows() - BODY_STATES;
         let iw = Complex::new(0.0, omega);
         // Eliminate the radiation states: each term's 2 × 2 block stands alone.
         let abb = self.a.view((0, 0), (BODY_STATES, BODY_STATES)).map(|x| Complex::new(x, 0.0));
         let mut s = DMatrix::<Complex<f64>>::identity(BODY_STATES, BODY_STATES) * iw - abb;
-        let mut rhs = f.rows(0, BODY_STATES).into_owned();
+        let mut rhs = DMatrix::<Complex<f64>>::zeros(BODY_STATES, forcings.len());
+        for (i, f) in forcings.iter().enumerate() {
+            rhs.set_column(i, &f.rows(0, BODY_STATES));
+        }
         for j in (0..nr).step_by(2) {
             let r = BODY_STATES + j;
             let blk = |i: usize, k: usize| Complex::new(self.a[(r + i, r + k)], 0.0);
@@ -268,18 +289,16 @@ impl Linear {
                     let x1 = inv[1][0] * arb[0] + inv[1][1] * arb[1];
                     s[(p, q)] -= x0 * abr[0] + x1 * abr[1];
                 }
-                let fr = [f[r], f[r + 1]];
-                let x0 = inv[0][0] * fr[0] + inv[0][1] * fr[1];
-                let x1 = inv[1][0] * fr[0] + inv[1][1] * fr[1];
-                rhs[p] += x0 * abr[0] + x1 * abr[1];
+                for (i, f) in forcings.iter().enumerate() {
+                    let fr = [f[r], f[r + 1]];
+                    let x0 = inv[0][0] * fr[0] + inv[0][1] * fr[1];
+                    let x1 = inv[1][0] * fr[0] + inv[1][1] * fr[1];
+                    rhs[(p, i)] += x0 * abr[0] + x1 * abr[1];
+                }
             }
         }
         let x = s.lu().solve(&rhs).ok_or(Divergence::Singular { t: self.rest.t })?;
-        let of = |c: &DMatrix<f64>| -> Vec<Complex<f64>> {
-            let c = c.view((0, 0), (c.nrows(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
-            (c * &x).iter().copied().collect()
-        };
-        Ok((of(&self.c), of(&self.c_criteria)))
+        Ok((0..forcings.len()).map(|i| x.column(i).into_owned()).collect())
     }
 
     /// How far the radiation states' block is from 2 × 2 blocks on the diagonal (largest

@@ -246,6 +246,7 @@ impl Plant {
         if self.hydro.is_some() && self.spectral.0[0].is_empty() {
             self.build_spectral();
         }
+        self.ensure_drift(inp)?;
         let (max, split) = self.step_plan(inp);
         let n = substeps(h, max);
         let dt = h / n as f64;

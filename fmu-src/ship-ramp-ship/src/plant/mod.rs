@@ -25,6 +25,7 @@ mod analysis;
 mod bodies;
 mod constraints;
 mod divergence;
+mod drift;
 mod forces;
 pub mod frequency;
 mod integrator;
@@ -36,7 +37,9 @@ pub use integrator::{
     substeps, SUBSTEP_SLACK, WORK_DATABASE, WORK_PER_COMPONENT_DATABASE, WORK_PER_COMPONENT_EXACT,
     WORK_PER_COMPONENT_EXPANDED, WORK_PER_RADIATION_STATE,
 };
-pub use params::{Fins, Inputs, PlantParams, StationKeeping, Tolerances, WaveLoads, WavePose};
+pub use params::{
+    Fins, Inputs, PlantParams, SecondOrder, StationKeeping, Tolerances, WaveLoads, WavePose,
+};
 
 use crate::hull::{Hull, G};
 use crate::hydro::HydroDb;
@@ -94,6 +97,8 @@ pub struct Report {
     pub length: f64,
     pub heading: f64,
     pub elevation: [f64; 2],
+    /// The wave drift loads per vessel (surge, sway \[N\], yaw \[N m\]; body axes).
+    pub drift: [[f64; 3]; 2],
     pub energy: f64,
     pub constraint_error: f64,
 }
@@ -137,6 +142,9 @@ pub struct Plant {
     /// heading of the database (rebuilt when missing; the same numbers either way).
     #[serde(skip)]
     spectral: Scratch<[Vec<Vec<[f64; 12]>>; 2]>,
+    /// The mean drift of the coupled motions per grid cell (`hydro.secondOrder = 1`).
+    #[serde(default)]
+    pub drift_cells: drift::DriftCells,
     /// The current internal step's wave-load expansion (rebuilt from the state at every
     /// internal step, so it carries nothing from one step to the next).
     #[serde(skip)]
@@ -197,6 +205,22 @@ impl Plant {
         hydro: Option<[HydroDb; 2]>,
     ) -> Result<Self, String> {
         let (sb, tc, mass6) = hulls(&params, hydro.as_ref())?;
+        if params.second_order != SecondOrder::Incidental {
+            let Some(dbs) = &hydro else {
+                return Err(
+                    "hydro.secondOrder = 1 or 2 needs hydro.model = 2 (the databases)".into()
+                );
+            };
+            if params.second_order == SecondOrder::Potential {
+                if let Some(db) = dbs.iter().find(|d| d.drift.is_none()) {
+                    return Err(format!(
+                        "hydro.secondOrder = 1: the hydrodynamic database {} has no mean drift forms (mean_drift.quadratic); compute them with \
+                         python -m rampcraft hydrodb --update-drift FILE",
+                        db.name
+                    ));
+                }
+            }
+        }
         let states = hydro.iter().flatten().map(HydroDb::states).sum();
         let it = sb.inertia_total();
         let c66 = it[2] * (2.0 * std::f64::consts::PI / params.sb_yaw_period).powi(2);
@@ -228,6 +252,7 @@ impl Plant {
             rad: vec![0.0; states],
             point_acc: None,
             spectral: Scratch::default(),
+            drift_cells: Default::default(),
             expansion: Scratch::default(),
         };
         plant.build_spectral();
@@ -372,6 +397,15 @@ impl Plant {
         r.elevation = elevation;
         r.tc_surge = self.bodies[TC].p.x - self.x_tc_rest;
         r.tc_sway = self.bodies[TC].p.y;
+        if self.params.second_order == SecondOrder::Potential {
+            let st = self.stage(self.t, 0.0, inp, None);
+            for (vessel, _, db) in self.radiation() {
+                let v = BODY[vessel];
+                let pose =
+                    self.wave_load_pose(vessel, &self.bodies[v], &rots[v], st.length, st.heading);
+                r.drift[vessel] = self.database_loads(vessel, db, &st, inp, pose).1;
+            }
+        }
         r.energy = self.energy(inp);
         r.constraint_error = self.constraint_error;
         r

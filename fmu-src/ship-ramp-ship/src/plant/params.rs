@@ -6,6 +6,10 @@ use crate::joints::{JointCase, SpringDamper};
 use crate::ramp::{Actuator, RampParams};
 use serde::{Deserialize, Serialize};
 
+fn yes() -> bool {
+    true
+}
+
 /// How the wave loads of a many-component sea are evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WaveLoads {
@@ -28,6 +32,33 @@ pub enum WavePose {
     Rest,
     /// The hull's rest position with its current yaw.
     RestPosition,
+}
+
+/// Which second-order (in the wave amplitude) hydrodynamic loads the plant has with
+/// `hydro.model = 2` (`hydro.secondOrder`, docs/model.md §3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SecondOrder {
+    /// The ones the model's nonlinear terms happen to make: wave loads at each hull's
+    /// current pose ([`WavePose`]), applied in its body axes, and the added mass's
+    /// Kirchhoff (Munk) terms. No wave drift.
+    #[default]
+    Incidental,
+    /// The mean and slow wave drift from potential flow instead: the databases' mean drift
+    /// forms evaluated for the coupled linear motions (`hydro::DriftForms`), with Newman's
+    /// approximation for the difference frequencies; the first-order wave loads at each
+    /// hull's rest pose in axes that do not turn with it, and no added-mass Kirchhoff
+    /// terms, so that the drift is the only second-order wave load.
+    Potential,
+    /// As [`SecondOrder::Potential`] without the drift: what is left of second order in
+    /// the plant's hydrodynamics (a diagnostic).
+    FirstOrder,
+}
+
+impl SecondOrder {
+    /// The first-order loads at the rest pose in non-turning axes, without Munk terms.
+    pub fn consistent(self) -> bool {
+        self != SecondOrder::Incidental
+    }
 }
 
 /// Station keeping of the T-Craft (docs/model.md §3): spring-dampers in surge, sway and yaw
@@ -136,6 +167,15 @@ pub struct PlantParams {
     pub wave_loads: WaveLoads,
     /// Where the hulls' wave loads are evaluated ([`WavePose`]).
     pub wave_pose: WavePose,
+    /// The second-order wave loads ([`SecondOrder`]; with the databases only).
+    #[serde(default)]
+    pub second_order: SecondOrder,
+    /// The vessels' own second-order rigid-body terms: the gyroscopic ω × Iω and the
+    /// hydrostatic moment's component about the tilted hull's z axis. False leaves both out
+    /// (a diagnostic of `cargo run --release -p ship-ramp-ship --bin second-order`; the
+    /// rigid body's equations are then not exact).
+    #[serde(default = "yes")]
+    pub rigid_second_order: bool,
     /// Where the joints' roll springs would shorten the internal step (the light ramp
     /// rolling about its own axis is then the fastest mode), apply them as kicks of half
     /// a step around each RK4 step (see `Plant::roll_kick`) instead.
@@ -222,6 +262,8 @@ impl Default for PlantParams {
             station_keeping: StationKeeping::default(),
             wave_loads: WaveLoads::Expanded,
             wave_pose: WavePose::Current,
+            second_order: SecondOrder::Incidental,
+            rigid_second_order: true,
             split_roll: true,
             tolerances: Tolerances::default(),
             fins: Fins::default(),
