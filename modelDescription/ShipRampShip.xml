@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{c01d9240-eb75-5d8f-bf29-0fa38c51ae0a}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{7f11b1a1-bdac-542d-b3f6-9e476bfac199}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -30,6 +30,9 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -442,211 +445,223 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="ramp.roll" valueReference="94" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.thrust.surge" valueReference="94" description="thruster force on the T-Craft along its x axis (forward), at its centre of gravity" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="ramp.pitch" valueReference="95" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.thrust.sway" valueReference="95" description="thruster force on the T-Craft along its y axis (to port), at its centre of gravity" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000.0" max="1000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="ramp.yaw" valueReference="96" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.thrust.yaw" valueReference="96" description="thruster moment on the T-Craft about its z axis (up; positive turns the bow to port)" causality="input" variability="continuous">
+      <Real unit="N.m" min="-100000000000.0" max="100000000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="joint.tc.pitch" valueReference="97" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.roll" valueReference="97" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="joint.tc.roll" valueReference="98" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.pitch" valueReference="98" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="joint.tc.yaw" valueReference="99" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.yaw" valueReference="99" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="joint.sb.pitch" valueReference="100" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.pitch" valueReference="100" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="joint.sb.roll" valueReference="101" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.roll" valueReference="101" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="joint.sb.yaw" valueReference="102" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.yaw" valueReference="102" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="joint.tc.pitch.torque" valueReference="103" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.pitch" valueReference="103" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="joint.tc.roll.torque" valueReference="104" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.roll" valueReference="104" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="joint.tc.yaw.torque" valueReference="105" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N.m"/>
+    <ScalarVariable name="joint.sb.yaw" valueReference="105" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="joint.sb.pitch.torque" valueReference="106" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.pitch.torque" valueReference="106" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="joint.sb.roll.torque" valueReference="107" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.roll.torque" valueReference="107" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="joint.sb.yaw.torque" valueReference="108" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="joint.tc.yaw.torque" valueReference="108" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="tcraft.heave" valueReference="109" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.pitch.torque" valueReference="109" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="tcraft.z" valueReference="110" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="joint.sb.roll.torque" valueReference="110" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="tcraft.roll" valueReference="111" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="joint.sb.yaw.torque" valueReference="111" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="tcraft.pitch" valueReference="112" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.heave" valueReference="112" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="tcraft.yaw" valueReference="113" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
+    <ScalarVariable name="tcraft.z" valueReference="113" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="tcraft.heaveRate" valueReference="114" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="tcraft.roll" valueReference="114" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="tcraft.rollRate" valueReference="115" description="roll rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="tcraft.pitch" valueReference="115" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="tcraft.pitchRate" valueReference="116" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="tcraft.yaw" valueReference="116" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="seabase.heave" valueReference="117" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 119 -->
-    <ScalarVariable name="seabase.z" valueReference="118" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
-    </ScalarVariable>
-    <!-- index 120 -->
-    <ScalarVariable name="seabase.roll" valueReference="119" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 121 -->
-    <ScalarVariable name="seabase.pitch" valueReference="120" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 122 -->
-    <ScalarVariable name="seabase.yaw" valueReference="121" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 123 -->
-    <ScalarVariable name="seabase.heaveRate" valueReference="122" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.heaveRate" valueReference="117" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 124 -->
-    <ScalarVariable name="seabase.rollRate" valueReference="123" description="roll rate" causality="output" variability="continuous" initial="calculated">
+    <!-- index 119 -->
+    <ScalarVariable name="tcraft.rollRate" valueReference="118" description="roll rate" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="tcraft.pitchRate" valueReference="119" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="seabase.heave" valueReference="120" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="seabase.z" valueReference="121" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="seabase.roll" valueReference="122" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="seabase.pitch" valueReference="123" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 125 -->
-    <ScalarVariable name="seabase.pitchRate" valueReference="124" description="pitch rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+    <ScalarVariable name="seabase.yaw" valueReference="124" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 126 -->
-    <ScalarVariable name="tcraft.surge" valueReference="125" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.heaveRate" valueReference="125" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 127 -->
-    <ScalarVariable name="tcraft.sway" valueReference="126" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.rollRate" valueReference="126" description="roll rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="deltaHeave" valueReference="127" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+    <ScalarVariable name="seabase.pitchRate" valueReference="127" description="pitch rate" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
     </ScalarVariable>
     <!-- index 129 -->
-    <ScalarVariable name="attach.tc.z" valueReference="128" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.surge" valueReference="128" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 130 -->
-    <ScalarVariable name="attach.sb.z" valueReference="129" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="tcraft.sway" valueReference="129" description="T-Craft sway" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 131 -->
-    <ScalarVariable name="attach.dz" valueReference="130" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="deltaHeave" valueReference="130" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 132 -->
-    <ScalarVariable name="attach.dzRate" valueReference="131" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="attach.tc.z" valueReference="131" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 133 -->
-    <ScalarVariable name="ramp.length" valueReference="132" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.sb.z" valueReference="132" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="heading" valueReference="133" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 135 -->
-    <ScalarVariable name="wave.elevation.tc" valueReference="134" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="attach.dz" valueReference="133" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="attach.dzRate" valueReference="134" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="wave.elevation.sb" valueReference="135" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="ramp.length" valueReference="135" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="energy" valueReference="136" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+    <ScalarVariable name="heading" valueReference="136" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 138 -->
-    <ScalarVariable name="constraintError" valueReference="137" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="wave.elevation.tc" valueReference="137" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 139 -->
-    <ScalarVariable name="joint.rollAxis" valueReference="138" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="wave.elevation.sb" valueReference="138" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 140 -->
-    <ScalarVariable name="hydro.wavePose" valueReference="139" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="3" start="1"/>
+    <ScalarVariable name="energy" valueReference="139" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
     </ScalarVariable>
     <!-- index 141 -->
-    <ScalarVariable name="attach.tc.zRate" valueReference="140" description="vertical velocity of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="constraintError" valueReference="140" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 142 -->
-    <ScalarVariable name="attach.sb.zRate" valueReference="141" description="vertical velocity of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s"/>
+    <ScalarVariable name="joint.rollAxis" valueReference="141" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 143 -->
-    <ScalarVariable name="attach.tc.zAcc" valueReference="142" description="vertical acceleration of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="hydro.wavePose" valueReference="142" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <!-- index 144 -->
-    <ScalarVariable name="attach.sb.zAcc" valueReference="143" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="attach.tc.zRate" valueReference="143" description="vertical velocity of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 145 -->
-    <ScalarVariable name="attach.dzAcc" valueReference="144" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s2"/>
+    <ScalarVariable name="attach.sb.zRate" valueReference="144" description="vertical velocity of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 146 -->
-    <ScalarVariable name="wave.spreading" valueReference="145" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="attach.tc.zAcc" valueReference="145" description="vertical acceleration of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="attach.sb.zAcc" valueReference="146" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="attach.dzAcc" valueReference="147" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="wave.spreading" valueReference="148" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="100.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -654,9 +669,6 @@
     <Outputs>
       <Unknown index="93"/>
       <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
       <Unknown index="98"/>
       <Unknown index="99"/>
       <Unknown index="100"/>
@@ -698,18 +710,18 @@
       <Unknown index="136"/>
       <Unknown index="137"/>
       <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
       <Unknown index="141"/>
-      <Unknown index="142"/>
-      <Unknown index="143"/>
       <Unknown index="144"/>
       <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="93"/>
       <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
       <Unknown index="98"/>
       <Unknown index="99"/>
       <Unknown index="100"/>
@@ -751,11 +763,14 @@
       <Unknown index="136"/>
       <Unknown index="137"/>
       <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
       <Unknown index="141"/>
-      <Unknown index="142"/>
-      <Unknown index="143"/>
       <Unknown index="144"/>
       <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{c01d9240-eb75-5d8f-bf29-0fa38c51ae0a}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{7f11b1a1-bdac-542d-b3f6-9e476bfac199}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -16,6 +16,7 @@
     <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m2"><BaseUnit m="2"/></Unit>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
   </UnitDefinitions>
@@ -130,65 +131,65 @@
     <Float64 name="fin.stallAngle" valueReference="91" description="fin angle of the most lift" causality="parameter" variability="fixed" initial="exact" min="0.0" max="1.5" unit="rad" displayUnit="deg" start="0.2617993877991494"/>
     <Float64 name="fin.appliedTorque" valueReference="92" description="fin torque the fins make: the command, or the torque at stall (0 without flow)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
     <Float64 name="fin.angle" valueReference="93" description="fin angle the applied torque needs" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="ramp.roll" valueReference="94" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="ramp.pitch" valueReference="95" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="ramp.yaw" valueReference="96" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.tc.pitch" valueReference="97" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.tc.roll" valueReference="98" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.tc.yaw" valueReference="99" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.sb.pitch" valueReference="100" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.sb.roll" valueReference="101" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.sb.yaw" valueReference="102" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="joint.tc.pitch.torque" valueReference="103" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="joint.tc.roll.torque" valueReference="104" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="joint.tc.yaw.torque" valueReference="105" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="joint.sb.pitch.torque" valueReference="106" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="joint.sb.roll.torque" valueReference="107" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="joint.sb.yaw.torque" valueReference="108" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="tcraft.heave" valueReference="109" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="tcraft.z" valueReference="110" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="tcraft.roll" valueReference="111" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="tcraft.pitch" valueReference="112" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="tcraft.yaw" valueReference="113" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="tcraft.heaveRate" valueReference="114" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="tcraft.rollRate" valueReference="115" description="roll rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="tcraft.pitchRate" valueReference="116" description="pitch rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="seabase.heave" valueReference="117" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="seabase.z" valueReference="118" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="seabase.roll" valueReference="119" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="seabase.pitch" valueReference="120" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="seabase.yaw" valueReference="121" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="seabase.heaveRate" valueReference="122" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="seabase.rollRate" valueReference="123" description="roll rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="seabase.pitchRate" valueReference="124" description="pitch rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="tcraft.surge" valueReference="125" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="tcraft.sway" valueReference="126" description="T-Craft sway" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="deltaHeave" valueReference="127" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="attach.tc.z" valueReference="128" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="attach.sb.z" valueReference="129" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="attach.dz" valueReference="130" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="attach.dzRate" valueReference="131" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="ramp.length" valueReference="132" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="heading" valueReference="133" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
-    <Float64 name="wave.elevation.tc" valueReference="134" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="wave.elevation.sb" valueReference="135" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="energy" valueReference="136" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated" unit="J"/>
-    <Float64 name="constraintError" valueReference="137" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Int32 name="joint.rollAxis" valueReference="138" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
-    <Int32 name="hydro.wavePose" valueReference="139" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact" min="1" max="3" start="1"/>
-    <Float64 name="attach.tc.zRate" valueReference="140" description="vertical velocity of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="attach.sb.zRate" valueReference="141" description="vertical velocity of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="attach.tc.zAcc" valueReference="142" description="vertical acceleration of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="attach.sb.zAcc" valueReference="143" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="attach.dzAcc" valueReference="144" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="wave.spreading" valueReference="145" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact" min="0.0" max="100.0" start="0.0"/>
+    <Float64 name="tcraft.thrust.surge" valueReference="94" description="thruster force on the T-Craft along its x axis (forward), at its centre of gravity" causality="input" variability="continuous" min="-1000000000.0" max="1000000000.0" unit="N" start="0.0"/>
+    <Float64 name="tcraft.thrust.sway" valueReference="95" description="thruster force on the T-Craft along its y axis (to port), at its centre of gravity" causality="input" variability="continuous" min="-1000000000.0" max="1000000000.0" unit="N" start="0.0"/>
+    <Float64 name="tcraft.thrust.yaw" valueReference="96" description="thruster moment on the T-Craft about its z axis (up; positive turns the bow to port)" causality="input" variability="continuous" min="-100000000000.0" max="100000000000.0" unit="N.m" start="0.0"/>
+    <Float64 name="ramp.roll" valueReference="97" description="ramp roll in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="ramp.pitch" valueReference="98" description="ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="ramp.yaw" valueReference="99" description="ramp yaw in the world (ZYX Euler)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.tc.pitch" valueReference="100" description="pitch of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.tc.roll" valueReference="101" description="roll of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.tc.yaw" valueReference="102" description="yaw of the ramp relative to the tc vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.sb.pitch" valueReference="103" description="pitch of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.sb.roll" valueReference="104" description="roll of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.sb.yaw" valueReference="105" description="yaw of the ramp relative to the sb vessel (a locked axis reads its residual)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="joint.tc.pitch.torque" valueReference="106" description="spring-damper torque on the tc pitch axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="joint.tc.roll.torque" valueReference="107" description="spring-damper torque on the tc roll axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="joint.tc.yaw.torque" valueReference="108" description="spring-damper torque on the tc yaw axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="joint.sb.pitch.torque" valueReference="109" description="spring-damper torque on the sb pitch axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="joint.sb.roll.torque" valueReference="110" description="spring-damper torque on the sb roll axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="joint.sb.yaw.torque" valueReference="111" description="spring-damper torque on the sb yaw axis" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="tcraft.heave" valueReference="112" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tcraft.z" valueReference="113" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tcraft.roll" valueReference="114" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="tcraft.pitch" valueReference="115" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="tcraft.yaw" valueReference="116" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="tcraft.heaveRate" valueReference="117" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="tcraft.rollRate" valueReference="118" description="roll rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="tcraft.pitchRate" valueReference="119" description="pitch rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="seabase.heave" valueReference="120" description="heave of the centre of gravity about its unloaded rest, up" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="seabase.z" valueReference="121" description="absolute height of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="seabase.roll" valueReference="122" description="roll (ZYX Euler), positive lowers starboard" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="seabase.pitch" valueReference="123" description="pitch (ZYX Euler), positive lowers the bow" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="seabase.yaw" valueReference="124" description="yaw (ZYX Euler), positive turns the bow to port" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="seabase.heaveRate" valueReference="125" description="vertical velocity of the centre of gravity" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="seabase.rollRate" valueReference="126" description="roll rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="seabase.pitchRate" valueReference="127" description="pitch rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
+    <Float64 name="tcraft.surge" valueReference="128" description="T-Craft surge about its rest position" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="tcraft.sway" valueReference="129" description="T-Craft sway" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="deltaHeave" valueReference="130" description="tcraft.z - seabase.z" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="attach.tc.z" valueReference="131" description="height of the T-Craft joint point" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="attach.sb.z" valueReference="132" description="height of the Sea Base joint point" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="attach.dz" valueReference="133" description="attach.tc.z - attach.sb.z" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="attach.dzRate" valueReference="134" description="rate of attach.dz" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="ramp.length" valueReference="135" description="actual ramp length after its actuator" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="heading" valueReference="136" description="actual wave heading after its actuator" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="wave.elevation.tc" valueReference="137" description="wave elevation at the T-Craft's centre" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="wave.elevation.sb" valueReference="138" description="wave elevation at the Sea Base's centre" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="energy" valueReference="139" description="mechanical energy: kinetic with added mass, hydrostatic, springs, ramp gravity" causality="output" variability="continuous" initial="calculated" unit="J"/>
+    <Float64 name="constraintError" valueReference="140" description="largest joint constraint residual" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Int32 name="joint.rollAxis" valueReference="141" description="pitch-roll joints (jointCase = 2): 1 = pitch pin in the vessel, the roll axis the ramp's own x axis, tilting with the hinge pitch; 2 = the cross turned, roll pin in the vessel (its x axis, level) and pitch pin in the ramp (a diagnostic)" causality="parameter" variability="fixed" initial="exact" min="1" max="2" start="1"/>
+    <Int32 name="hydro.wavePose" valueReference="142" description="where each hull's wave loads are evaluated: 1 = its current position and yaw; 2 = its rest position and yaw 0, as the linear model has them; 3 = its rest position with its current yaw (2 and 3 are diagnostics: they remove the loads' dependence on the motion)" causality="parameter" variability="fixed" initial="exact" min="1" max="3" start="1"/>
+    <Float64 name="attach.tc.zRate" valueReference="143" description="vertical velocity of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="attach.sb.zRate" valueReference="144" description="vertical velocity of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="attach.tc.zAcc" valueReference="145" description="vertical acceleration of the T-Craft joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="attach.sb.zAcc" valueReference="146" description="vertical acceleration of the Sea Base joint point (absolute)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="attach.dzAcc" valueReference="147" description="rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Float64 name="wave.spreading" valueReference="148" description="directional spreading s of the spectral seas (model 3, and model 2 with wave.saelid.realisation = 1): each component travels at its own direction off the heading, D(theta) ~ cos^2s(theta/2); 0 = long-crested (the default), 2 a wide sea, 10 a narrow one" causality="parameter" variability="fixed" initial="exact" min="0.0" max="100.0" start="0.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="92"/>
     <Output valueReference="93"/>
-    <Output valueReference="94"/>
-    <Output valueReference="95"/>
-    <Output valueReference="96"/>
     <Output valueReference="97"/>
     <Output valueReference="98"/>
     <Output valueReference="99"/>
@@ -230,16 +231,16 @@
     <Output valueReference="135"/>
     <Output valueReference="136"/>
     <Output valueReference="137"/>
+    <Output valueReference="138"/>
+    <Output valueReference="139"/>
     <Output valueReference="140"/>
-    <Output valueReference="141"/>
-    <Output valueReference="142"/>
     <Output valueReference="143"/>
     <Output valueReference="144"/>
+    <Output valueReference="145"/>
+    <Output valueReference="146"/>
+    <Output valueReference="147"/>
     <InitialUnknown valueReference="92"/>
     <InitialUnknown valueReference="93"/>
-    <InitialUnknown valueReference="94"/>
-    <InitialUnknown valueReference="95"/>
-    <InitialUnknown valueReference="96"/>
     <InitialUnknown valueReference="97"/>
     <InitialUnknown valueReference="98"/>
     <InitialUnknown valueReference="99"/>
@@ -281,10 +282,13 @@
     <InitialUnknown valueReference="135"/>
     <InitialUnknown valueReference="136"/>
     <InitialUnknown valueReference="137"/>
+    <InitialUnknown valueReference="138"/>
+    <InitialUnknown valueReference="139"/>
     <InitialUnknown valueReference="140"/>
-    <InitialUnknown valueReference="141"/>
-    <InitialUnknown valueReference="142"/>
     <InitialUnknown valueReference="143"/>
     <InitialUnknown valueReference="144"/>
+    <InitialUnknown valueReference="145"/>
+    <InitialUnknown valueReference="146"/>
+    <InitialUnknown valueReference="147"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -201,6 +201,58 @@ fn station_keeping_free_decay_gives_the_set_periods() {
 }
 
 #[test]
+fn thrust_accelerates_the_free_t_craft_in_its_body_axes() {
+    // The T-Craft alone, hydrodynamic damping off: a constant thrust F from rest moves it
+    // by F t² / (2 (M + A)) along its own axis (turned by its yaw), and a yaw moment N turns
+    // it by N t² / (2 I_z), I_z with added inertia.
+    let tc = Hull::new(PlantParams::default().t_craft);
+    let (m, i) = (tc.mass_total(), tc.inertia_total());
+    let t_end = 100.0;
+    for (a, load, yaw0) in
+        [(0, 1e5, 0.0), (1, -2e5, 0.0), (2, 2e4, 0.0), (0, 1e5, 0.5), (1, 1e5, 0.5)]
+    {
+        let mut pl = plant(JointCase::Pitch, |p| {
+            p.detached = true;
+            p.damping = false;
+            p.ramp_gravity = false;
+        });
+        pl.perturb(|b| {
+            b[TC].q = (nalgebra::UnitQuaternion::from_euler_angles(0.0, 0.0, yaw0)
+                * nalgebra::UnitQuaternion::new_normalize(b[TC].q))
+            .into_inner()
+        });
+        let mut thrust = [0.0; 3];
+        thrust[a] = load;
+        let inp = Inputs { thrust, ..still() };
+        let before = pl.report(&inp);
+        for _ in 0..(t_end / 0.1) as usize {
+            pl.step(0.1, &inp).unwrap();
+        }
+        let r = pl.report(&inp);
+        let moved = [
+            r.tc_surge - before.tc_surge,
+            r.tc_sway - before.tc_sway,
+            r.vessel_attitude[1][2] - before.vessel_attitude[1][2],
+        ];
+        let inertia = [m[0], m[1], i[2]][a];
+        let want = load * t_end * t_end / (2.0 * inertia);
+        // The body's x and y axes in the world, turned by the initial yaw.
+        let (s, c) = f64::sin_cos(yaw0);
+        let expected = match a {
+            0 => [want * c, want * s, 0.0],
+            1 => [-want * s, want * c, 0.0],
+            _ => [0.0, 0.0, want],
+        };
+        for k in 0..3 {
+            assert!(
+                (moved[k] - expected[k]).abs() < 1e-3 * want.abs(),
+                "thrust {a} (yaw {yaw0}): moved {moved:?}, want {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
 fn station_keeping_conserves_energy_undamped() {
     let mut pl = plant(JointCase::PitchRollYaw, |p| {
         p.damping = false;

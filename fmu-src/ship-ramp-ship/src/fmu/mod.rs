@@ -52,6 +52,7 @@ fn inputs(v: &Values) -> Inputs {
         cmd_heading: v.real(x.cmd_heading),
         joints,
         fin_torque: v.real(x.fin),
+        thrust: x.thrust.map(|t| v.real(t)),
     }
 }
 
@@ -397,6 +398,36 @@ mod tests {
     }
 
     #[test]
+    fn a_thrust_that_is_not_finite_or_out_of_range_is_refused_by_name() {
+        use fmi2_export::fmi2_abi::fmi2Status;
+        use fmi2_export::instance::Instance;
+        use fmi2_export::log::{Logger, Sink};
+        use std::sync::{Arc, Mutex};
+        for name in ["tcraft.thrust.surge", "tcraft.thrust.sway", "tcraft.thrust.yaw"] {
+            let vr = ShipRampShip::info().by_name(name).expect("a thrust input").vr;
+            for (bad, why) in
+                [(f64::NAN, "refused"), (f64::INFINITY, "refused"), (-1e12, "below its minimum")]
+            {
+                let lines = Arc::new(Mutex::new(Vec::new()));
+                let to = Arc::clone(&lines);
+                let sink: Sink = Box::new(move |_, _, m: &str| {
+                    to.lock().expect("the log's lock").push(m.to_string())
+                });
+                let mut inst: Instance<ShipRampShip> =
+                    Instance::new(Logger::with_sink(Some(sink), false, true), None);
+                let before = inst.sim.values.clone();
+                assert_eq!(inst.set(&[vr], &[bad], "fmi2SetReal"), fmi2Status::fmi2Error);
+                let log = lines.lock().expect("the log's lock").clone();
+                assert!(
+                    log.iter().any(|l| l.contains(&format!("{name} = {bad}")) && l.contains(why)),
+                    "{name} = {bad}: {log:?}"
+                );
+                assert!(inst.sim.values == before, "nothing of a refused call is applied");
+            }
+        }
+    }
+
+    #[test]
     fn interface_names_are_present() {
         let info = ShipRampShip::info();
         let mut names = vec![
@@ -440,6 +471,9 @@ mod tests {
             "constraintError",
             "tcraft.surge",
             "tcraft.sway",
+            "tcraft.thrust.surge",
+            "tcraft.thrust.sway",
+            "tcraft.thrust.yaw",
         ]
         .into_iter()
         .map(String::from)

@@ -287,6 +287,15 @@ fmi2_export::declare_variables! {
         fin_applied: RealVar = b.real("fin.appliedTorque").output().unit("N.m").desc("fin torque the fins make: the command, or the torque at stall \
             (0 without flow)").add(),
         fin_angle: RealVar = b.real("fin.angle").output().unit("rad").desc("fin angle the applied torque needs").add(),
+        /// The T-Craft's thruster loads (surge, sway, yaw), body axes, at its centre of gravity.
+        thrust: [RealVar; 3] = [
+            b.real("tcraft.thrust.surge").input(0.0).unit("N").range(-1e9, 1e9).desc("thruster force on the T-Craft along its x axis \
+                (forward), at its centre of gravity").add(),
+            b.real("tcraft.thrust.sway").input(0.0).unit("N").range(-1e9, 1e9).desc("thruster force on the T-Craft along its y axis \
+                (to port), at its centre of gravity").add(),
+            b.real("tcraft.thrust.yaw").input(0.0).unit("N.m").range(-1e11, 1e11).desc("thruster moment on the T-Craft about its z axis \
+                (up; positive turns the bow to port)").add(),
+        ],
         ramp_att: [RealVar; 3] = [
         b.real("ramp.roll").output().unit("rad").desc("ramp roll in the world (ZYX Euler)").add(),
         b.real("ramp.pitch").output().unit("rad").desc("ramp pitch in the world (ZYX Euler), positive lowers the Sea Base end").add(),

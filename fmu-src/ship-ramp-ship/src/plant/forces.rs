@@ -1,6 +1,6 @@
 //! External and gyroscopic forces on the three bodies at one stage: hydrostatics and wave
 //! loads (docs/model.md §4), hydrodynamic damping, the Sea Base's yaw spring, the T-Craft's
-//! station keeping and fin torque, the ramp's weight and the joint spring–dampers.
+//! station keeping, fin torque and thrust, the ramp's weight and the joint spring–dampers.
 //! Forces and torques are in body axes [N, N m].
 
 use super::bodies::Body;
@@ -129,6 +129,10 @@ impl Plant {
         f[SB][1] += -self.c66 * r[(1, 0)] * ex.cross(&r2);
         // The fins make the commanded torque only as far as their lift allows.
         f[TC][1].y += self.params.fins.apply(inp.fin_torque, self.tc.p.density).0;
+        // The thrusters' loads at the T-Craft's centre of gravity, in its body axes.
+        f[TC][0].x += inp.thrust[0];
+        f[TC][0].y += inp.thrust[1];
+        f[TC][1].z += inp.thrust[2];
         let [(kx, cx), (ky, cy), (kz, cz)] = self.station_keeping_coefficients();
         if kx > 0.0 || ky > 0.0 || kz > 0.0 {
             let (r, bd) = (&rots[TC], &bodies[TC]);

@@ -99,11 +99,12 @@ const BODY_STATES: usize = 36;
 
 impl Plant {
     /// The linear model about the current state, with the joints, station keeping and
-    /// actuators of `inp` and no waves or fin torque.
+    /// actuators of `inp` and no waves, fin torque or thrust.
     pub fn frequency_model(&self, inp: &Inputs) -> Result<Linear, Divergence> {
         let still = Inputs {
             amplitude: 0.0,
             fin_torque: 0.0,
+            thrust: [0.0; 3],
             cmd_length: self.length,
             cmd_heading: self.heading,
             ..*inp

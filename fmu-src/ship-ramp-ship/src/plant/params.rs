@@ -245,6 +245,9 @@ pub struct Inputs {
     pub joints: [SpringDamper; 2],
     /// Torque about the T-Craft's y axis [N m].
     pub fin_torque: f64,
+    /// The T-Craft's thruster loads at its centre of gravity, body axes: surge and sway
+    /// force \[N\], yaw moment \[N m\].
+    pub thrust: [f64; 3],
 }
 
 impl Default for Inputs {
@@ -256,6 +259,7 @@ impl Default for Inputs {
             cmd_heading: 45f64.to_radians(),
             joints: [SpringDamper::default(); 2],
             fin_torque: 0.0,
+            thrust: [0.0; 3],
         }
     }
 }
