@@ -21,7 +21,7 @@ def test_every_example_is_listed_and_tested():
     files = sorted(p.name for p in (ROOT / "examples").iterdir() if p.name != "README.md")
     # The two folders are run by their own tests: test_controller.py and test_bench.py.
     assert files == sorted(["single-run.sh", "pr-roll-in-degrees.toml", "fins-in-the-loop.toml", "dataframes.py", "dask-sweep.sh",
-                            "controller", "benches"])
+                            "dynamic-positioning.toml", "controller", "benches"])
     assert all(f"`{f}`" in listed or f"`{f}/" in listed for f in files)
 
 
@@ -46,6 +46,19 @@ def test_fins_in_the_loop_runs_with_and_without_the_fins(tmp_path):
     for on in ["true", "false"]:
         run([str(RAMPSIM), "run", "examples/fins-in-the-loop.toml", "--stop-time", "30", "--start-value", f"lqr.enabled={on}", "--output-file", str(tmp_path / f"{on}.csv"), "--quiet"])
     assert (tmp_path / "true.csv").read_text() != (tmp_path / "false.csv").read_text()
+
+
+def test_dynamic_positioning_runs_with_the_dp_and_with_the_spring(tmp_path):
+    # The DP's thrust moves the T-Craft; with the DP off and the spring on, no thrust.
+    runs = {"dp": [], "spring": ["--start-value", "dp.enabled=false", "--start-value", "plant.tcraft.stationKeeping=true"]}
+    for name, extra in runs.items():
+        run([str(RAMPSIM), "run", "examples/dynamic-positioning.toml", "--stop-time", "30", *extra, "--output-file", str(tmp_path / f"{name}.csv"),
+             "--quiet"])
+    dp = list(csv.DictReader((tmp_path / "dp.csv").open()))
+    spring = list(csv.DictReader((tmp_path / "spring.csv").open()))
+    assert any(float(r["dp.tcraft.thrust.sway"]) != 0.0 for r in dp)
+    assert all(float(r["dp.tcraft.thrust.sway"]) == 0.0 for r in spring)
+    assert dp[-1]["plant.tcraft.sway"] != spring[-1]["plant.tcraft.sway"]
 
 
 def test_dataframes_prints_both_comparisons():

@@ -68,6 +68,13 @@ pub const FMUS: &[Fmu] = &[
         xml_bin: "finlqr-model-description",
         resources: &[],
     },
+    Fmu {
+        package: "dynamic-positioning",
+        lib: "libdynamic_positioning.so",
+        id: "DynamicPositioning",
+        xml_bin: "dp-model-description",
+        resources: &[],
+    },
 ];
 
 fn release_dir() -> PathBuf {
@@ -347,6 +354,7 @@ fn c_test_variables(id: &str) -> (&'static str, &'static str) {
         "ExtremumSeeking" => ("y", "amplitude"),
         "ShipRampShip" => ("fin.torque", "ramp.pitch"),
         "FinLqr" => ("tcraft.heave", "fin.torque"),
+        "DynamicPositioning" => ("tcraft.sway", "tcraft.thrust.sway"),
         _ => ("", ""),
     }
 }
