@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{d1c620ce-7f51-5ab0-90f3-1e1a756661dd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ShipRampShip" guid="{176702cf-da33-541b-bc9e-59393a4cc501}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi2-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -679,6 +679,18 @@
     <!-- index 153 -->
     <ScalarVariable name="tcraft.drift.yaw" valueReference="152" description="wave drift yaw moment on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable name="tcraft.thrust.surge" valueReference="153" description="thruster force on the T-Craft along its x axis (forward), at its centre of gravity" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000.0" max="1000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 155 -->
+    <ScalarVariable name="tcraft.thrust.sway" valueReference="154" description="thruster force on the T-Craft along its y axis (to port), at its centre of gravity" causality="input" variability="continuous">
+      <Real unit="N" min="-1000000000.0" max="1000000000.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 156 -->
+    <ScalarVariable name="tcraft.thrust.yaw" valueReference="155" description="thruster moment on the T-Craft about its z axis (up; positive turns the bow to port)" causality="input" variability="continuous">
+      <Real unit="N.m" min="-100000000000.0" max="100000000000.0" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{d1c620ce-7f51-5ab0-90f3-1e1a756661dd}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="ShipRampShip" instantiationToken="{176702cf-da33-541b-bc9e-59393a4cc501}" description="Sea Base and T-Craft (half-cylinder hulls) joined by a ramp, in regular or irregular long-crested waves" generationTool="ramp-craft fmi3-export 0.1.0" generationDateAndTime="2026-12-12T00:00:00Z" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="ShipRampShip" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s"><BaseUnit s="1"/></Unit>
@@ -190,6 +190,9 @@
     <Float64 name="tcraft.drift.surge" valueReference="150" description="wave drift surge force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="tcraft.drift.sway" valueReference="151" description="wave drift sway force on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="tcraft.drift.yaw" valueReference="152" description="wave drift yaw moment on the T-Craft (mean and slow, body axes; 0 unless hydro.secondOrder = 1)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="tcraft.thrust.surge" valueReference="153" description="thruster force on the T-Craft along its x axis (forward), at its centre of gravity" causality="input" variability="continuous" min="-1000000000.0" max="1000000000.0" unit="N" start="0.0"/>
+    <Float64 name="tcraft.thrust.sway" valueReference="154" description="thruster force on the T-Craft along its y axis (to port), at its centre of gravity" causality="input" variability="continuous" min="-1000000000.0" max="1000000000.0" unit="N" start="0.0"/>
+    <Float64 name="tcraft.thrust.yaw" valueReference="155" description="thruster moment on the T-Craft about its z axis (up; positive turns the bow to port)" causality="input" variability="continuous" min="-100000000000.0" max="100000000000.0" unit="N.m" start="0.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="92"/>

@@ -374,6 +374,15 @@ fmi2_export::declare_variables! {
             drift); 1 = mean and slow wave drift from potential flow (the databases' drift forms on the coupled linear motions, Newman's \
             approximation) with the first-order loads at the rest pose; 2 = as 1 without the drift (a diagnostic)").add(),
         drift: [[RealVar; 3]; 2] = [drift_vars(b, "seabase", "Sea Base"), drift_vars(b, "tcraft", "T-Craft")],
+        /// The T-Craft's thruster loads (surge, sway, yaw), body axes, at its centre of gravity.
+        thrust: [RealVar; 3] = [
+            b.real("tcraft.thrust.surge").input(0.0).unit("N").range(-1e9, 1e9).desc("thruster force on the T-Craft along its x axis \
+                (forward), at its centre of gravity").add(),
+            b.real("tcraft.thrust.sway").input(0.0).unit("N").range(-1e9, 1e9).desc("thruster force on the T-Craft along its y axis \
+                (to port), at its centre of gravity").add(),
+            b.real("tcraft.thrust.yaw").input(0.0).unit("N.m").range(-1e11, 1e11).desc("thruster moment on the T-Craft about its z axis \
+                (up; positive turns the bow to port)").add(),
+        ],
     }
 }
 
