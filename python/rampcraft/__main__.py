@@ -1,5 +1,7 @@
 """Command line: python -m rampcraft sweep STUDY.toml --output-file OUT.csv [--scheduler ...], and
-python -m rampcraft hydrodb --hull t-craft --output FILE.json (a hydrodynamic database)."""
+python -m rampcraft hydrodb --hull t-craft --output FILE.json (a hydrodynamic database),
+python -m rampcraft hydrodb --pair --ramp-length 5 8 12 --output pair.json (the two hulls
+together) and python -m rampcraft pair-report pair.json (what their interaction does)."""
 import argparse
 import sys
 
@@ -18,10 +20,21 @@ def main(argv=None):
     from . import hydrodb
 
     hydrodb.add_parser(sub)
+    from . import pair
+
+    pair.add_report_parser(sub)
     a = p.parse_args(argv)
+    if a.cmd == "pair-report":
+        try:
+            return pair.main_report(a)
+        except (ValueError, KeyError, OSError) as e:
+            print(f"rampcraft pair-report: error: {e}", file=sys.stderr)
+            return 2
     if a.cmd == "hydrodb":
-        if not (a.hull or a.mesh or a.refit or (a.length and a.radius)):
-            p.error("hydrodb needs --hull, --mesh, --refit or both --length and --radius")
+        if not (a.hull or a.mesh or a.refit or a.pair or (a.length and a.radius)):
+            p.error("hydrodb needs --hull, --mesh, --refit, --pair or both --length and --radius")
+        if not a.pair and (a.ramp_length or a.resolution_sb or a.resolution_tc):
+            p.error("--ramp-length, --resolution-sb and --resolution-tc go with --pair")
         if a.mesh and a.cog is None:
             p.error("--mesh needs the hull's centre of gravity: --cog X Y Z")
         try:

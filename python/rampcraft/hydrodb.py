@@ -402,6 +402,14 @@ def summary(db):
 
 
 def main(a):
+    # The pair's grid is coarser: it solves a body with both hulls' panels at each frequency.
+    for key, single, pair in (("omega_min", 0.05, 0.1), ("omega_max", 3.0, 2.0), ("omega_step", 0.05, 0.1)):
+        if getattr(a, key) is None:
+            setattr(a, key, pair if a.pair else single)
+    if a.pair:
+        from . import pair
+
+        return pair.main(a)
     check_output(a.output)
     for name, path in (("--mesh", a.mesh), ("--refit", a.refit)):
         if path and not os.path.isfile(path):
@@ -442,13 +450,17 @@ def add_parser(sub):
     g.add_argument("--hull", choices=sorted(HULLS), help="one of the default hulls")
     g.add_argument("--mesh", help="a mesh file Capytaine reads (any hull; needs --cog)")
     g.add_argument("--refit", metavar="DATABASE", help="fit the radiation memory of an existing database again")
+    g.add_argument("--pair", action="store_true", help="the two default hulls solved together, a ramp length apart (hydrodynamic interaction)")
     h.add_argument("--length", type=float, help="half cylinder length [m] (without --hull or --mesh)")
     h.add_argument("--radius", type=float, help="half cylinder radius [m]")
     h.add_argument("--resolution", type=int, nargs=3, metavar=("NR", "NTHETA", "NX"), help="cylinder mesh resolution (full circle)")
     h.add_argument("--cog", type=float, nargs=3, metavar=("X", "Y", "Z"), help="centre of gravity of a mesh file's hull [m]")
-    h.add_argument("--omega-min", type=float, default=0.05)
-    h.add_argument("--omega-max", type=float, default=3.0)
-    h.add_argument("--omega-step", type=float, default=0.05)
+    h.add_argument("--ramp-length", type=float, nargs="+", metavar="L", help="--pair: the ramp lengths [m] (default 5 8 12)")
+    h.add_argument("--resolution-sb", type=int, nargs=3, metavar=("NR", "NTHETA", "NX"), help="--pair: the Sea Base's mesh resolution")
+    h.add_argument("--resolution-tc", type=int, nargs=3, metavar=("NR", "NTHETA", "NX"), help="--pair: the T-Craft's mesh resolution")
+    h.add_argument("--omega-min", type=float, help="[rad/s] (default 0.05; 0.1 with --pair)")
+    h.add_argument("--omega-max", type=float, help="[rad/s] (default 3.0; 2.0 with --pair)")
+    h.add_argument("--omega-step", type=float, help="[rad/s] (default 0.05; 0.1 with --pair)")
     h.add_argument("--heading-step", type=float, default=15.0, help="[deg], over the full circle")
     h.add_argument("--name")
     h.add_argument("--quiet", action="store_true")
