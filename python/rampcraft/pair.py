@@ -325,19 +325,21 @@ def report(db, headings_deg=(0.0, 45.0, 90.0, 180.0), rao_headings=(0.0, 45.0, 9
             lines.append(f"  A {MODES[mode]:5s} " + " ".join(f"{r:5.2f}" for r in a[:, i, i] / a0[:, i, i]))
             lines.append(f"  B {MODES[mode]:5s} " + " ".join(f"{r:5.2f}" if b0[k, i, i] > 1e-3 * b0[:, i, i].max() else "   - " for k, r in enumerate(b[:, i, i] / np.where(b0[:, i, i] > 0, b0[:, i, i], 1))))
         gap = _complex(pair, "gap_elevation")
-        lines.append("gap centre elevation |eta| / a, hulls held:")
+        lines.append("gap centre elevation |eta| / a, hulls held (peak within the mesh's range):")
         for deg in headings_deg:
             bi = heading_index(db, deg)
-            k = int(np.argmax(np.abs(gap[:, bi])))
+            k = int(np.argmax(np.where(w <= valid, np.abs(gap[:, bi]), -1)))
             lines.append(f"  {deg:5g} deg " + " ".join(f"{v:5.2f}" for v in np.abs(gap[:, bi])) + f"   peak {np.abs(gap[k, bi]):.2f} at {w[k]:g} rad/s")
         xi, xi0 = responses(db, pair), responses(db, pair, "alone")
-        lines.append("RAOs with (pair) and without (alone) interaction: T-Craft heave [m/m], roll, pitch [deg/m], ends' relative heave [m/m]:")
+        lines.append("RAOs with (pair) and without (alone) interaction: T-Craft heave [m/m], roll, pitch [deg/m], ends' relative heave [m/m] (peaks within the mesh's range):")
         for deg in rao_headings:
             bi = heading_index(db, deg)
             lines.append(f" heading {deg:g} deg")
             for label, f in (("heave", lambda v: np.abs(v[..., 8])), ("roll", lambda v: np.degrees(np.abs(v[..., 9]))), ("pitch", lambda v: np.degrees(np.abs(v[..., 10]))), ("rel.heave", lambda v: np.abs(ends_relative_heave(v)))):
                 for tag, v in (("pair", xi), ("alone", xi0)):
-                    lines.append(f"  {label:9s} {tag:5s} " + " ".join(f"{r:5.2f}" for r in f(v[:, bi])))
+                    r = f(v[:, bi])
+                    k = int(np.argmax(np.where(w <= valid, r, -1)))
+                    lines.append(f"  {label:9s} {tag:5s} " + " ".join(f"{x:5.2f}" for x in r) + f"   peak {r[k]:.2f} at {w[k]:g} rad/s")
     lines.append("\nomega [rad/s]: " + " ".join(f"{v:5.2f}" for v in w))
     return "\n".join(lines)
 
