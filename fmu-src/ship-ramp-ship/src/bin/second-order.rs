@@ -26,6 +26,18 @@ use ship_ramp_ship::waves::{Sea, Spectrum};
 
 const HEADING: f64 = std::f64::consts::FRAC_PI_4;
 
+/// PRY on station keeping at 45° with the given second order.
+fn params(order: SecondOrder, rigid: bool) -> PlantParams {
+    PlantParams {
+        case: JointCase::PitchRollYaw,
+        initial_heading: HEADING,
+        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
+        second_order: order,
+        rigid_second_order: rigid,
+        ..PlantParams::default()
+    }
+}
+
 fn main() {
     let dir = std::env::args()
         .nth(1)
@@ -52,14 +64,7 @@ fn main() {
             (SecondOrder::Potential, "1"),
             (SecondOrder::FirstOrder, "2"),
         ] {
-            let params = PlantParams {
-                case: JointCase::PitchRollYaw,
-                initial_heading: HEADING,
-                station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-                second_order: order,
-                rigid_second_order: rigid,
-                ..PlantParams::default()
-            };
+            let params = params(order, rigid);
             let inp = Inputs {
                 amplitude: a,
                 joints: MINIMUM_SPRINGS,
@@ -156,14 +161,7 @@ fn design_seas(dbs: &[HydroDb; 2]) {
             (SecondOrder::FirstOrder, false, false, 0.0, 0.25),
         ] {
             {
-                let params = PlantParams {
-                    case: JointCase::PitchRollYaw,
-                    initial_heading: HEADING,
-                    station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
-                    second_order: order,
-                    rigid_second_order: rigid,
-                    ..PlantParams::default()
-                };
+                let params = params(order, rigid);
                 let mut joints = MINIMUM_SPRINGS;
                 if damped {
                     joints[SEA_BASE].c[0] = c;

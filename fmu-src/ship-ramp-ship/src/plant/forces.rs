@@ -30,7 +30,8 @@ impl Plant {
     /// Where the wave loads on `vessel` (body `bd`, rotation `r`) are evaluated, as
     /// `params.wave_pose` asks: its current position and yaw, or its rest position (the
     /// Sea Base at the origin, the T-Craft a ramp of `length` astern of it) with yaw 0 or
-    /// its current yaw.
+    /// its current yaw. Where the second order is made consistent
+    /// ([`super::SecondOrder::consistent`], with the databases), always the rest pose.
     pub(super) fn load_pose(
         &self,
         vessel: usize,
@@ -45,7 +46,12 @@ impl Plant {
         } else {
             0.0
         };
-        match self.params.wave_pose {
+        let how = if self.hydro.is_some() && self.params.second_order.consistent() {
+            WavePose::Rest
+        } else {
+            self.params.wave_pose
+        };
+        match how {
             WavePose::Current => Pose { x: bd.p.x, y: bd.p.y, yaw, heading },
             WavePose::Rest => Pose { x: rest_x, y: 0.0, yaw: 0.0, heading },
             WavePose::RestPosition => Pose { x: rest_x, y: 0.0, yaw, heading },
@@ -79,7 +85,7 @@ impl Plant {
             let v = BODY[vessel];
             let (r, bd) = (&rots[v], &bodies[v]);
             let rt = r.transpose();
-            let pose = self.wave_load_pose(vessel, bd, r, st.length, st.heading);
+            let pose = self.load_pose(vessel, bd, r, st.length, st.heading);
             let mut fz = -hull.c33 * (bd.p.z - self.z_rest[vessel]);
             // Restoring from V = ½C55 R31² + ½C44 R32² (≈ ½C55 θ² + ½C44 φ²).
             let r3 = Vector3::new(r[(2, 0)], r[(2, 1)], r[(2, 2)]);
@@ -204,29 +210,6 @@ impl Plant {
                 &bodies[RAMP].w,
             )
         })
-    }
-
-    /// The pose the wave loads are evaluated at: [`Plant::load_pose`], or the rest pose
-    /// where the second order is made consistent ([`super::SecondOrder::consistent`]).
-    pub(super) fn wave_load_pose(
-        &self,
-        vessel: usize,
-        bd: &Body,
-        r: &Matrix3<f64>,
-        length: f64,
-        heading: f64,
-    ) -> Pose {
-        let pose = self.load_pose(vessel, bd, r, length, heading);
-        if self.hydro.is_some() && self.params.second_order.consistent() {
-            let x = if vessel == T_CRAFT { self.rest_x_tc(length) } else { 0.0 };
-            return Pose { x, y: 0.0, yaw: 0.0, heading: pose.heading };
-        }
-        pose
-    }
-
-    /// The T-Craft's rest position along x for a ramp of `length` \[m\].
-    fn rest_x_tc(&self, length: f64) -> f64 {
-        -self.sb.p.length / 2.0 - length - self.tc.p.length / 2.0
     }
 
     /// A database's wave excitation on its hull (force, moment in the axes of the pose):

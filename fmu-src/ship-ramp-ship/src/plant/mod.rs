@@ -401,8 +401,7 @@ impl Plant {
             let st = self.stage(self.t, 0.0, inp, None);
             for (vessel, _, db) in self.radiation() {
                 let v = BODY[vessel];
-                let pose =
-                    self.wave_load_pose(vessel, &self.bodies[v], &rots[v], st.length, st.heading);
+                let pose = self.load_pose(vessel, &self.bodies[v], &rots[v], st.length, st.heading);
                 r.drift[vessel] = self.database_loads(vessel, db, &st, inp, pose).1;
             }
         }
