@@ -176,9 +176,14 @@ fn go_no_go_takes_the_expected_maxima_over_the_operation() {
     let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
     let limits = [("plant.ramp.pitch", 0.05), ("plant.attach.dzRate", 0.5)];
     let mut screen_prob = 0.0;
+    // The interval over seeds from the cells' own workable fractions: each seed workable or
+    // not, the variance of the mean w (1 − w)/(n − 1), weighted by the cell's probability.
+    let mut var = 0.0;
     for l in lines {
         let f: Vec<&str> = l.split(',').collect();
         let num = |n: &str| f[col(n)].parse::<f64>().unwrap();
+        let (w, n) = (num("workable"), num("time_domain_runs"));
+        var += (num("probability") * 0.5).powi(2) * w * (1.0 - w) / (n - 1.0);
         let ok = limits.iter().all(|(v, lim)| {
             let (s, nu) = (num(&format!("sigma:{v}")), num(&format!("nu:{v}")));
             let x = (2.0 * (nu * 3600.0).max(1.0).ln()).sqrt();
@@ -189,6 +194,7 @@ fn go_no_go_takes_the_expected_maxima_over_the_operation() {
         assert!([0.0, 0.5, 1.0].contains(&w), "{l}");
     }
     assert!((screen_prob - g(&short, "operability_screen")).abs() < 1e-12, "{screen_prob}");
+    assert!((1.96 * var.sqrt() - g(&short, "ci95")).abs() < 1e-12, "{var}");
     let report = std::fs::read_to_string(dir.join("short/report.md")).unwrap();
     assert!(report.contains("## Go/no-go for an operation of 1.0 h"), "{report}");
     // A bad duration is named.

@@ -360,8 +360,8 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
         worst(&r)
     };
     // (workable fraction, the limiting criterion where not workable, from the time domain,
-    // the screen's own verdict)
-    let mut go: BTreeMap<Key, (f64, Option<usize>, bool, bool)> = BTreeMap::new();
+    // the screen's own verdict, the variance of the fraction over seeds)
+    let mut go: BTreeMap<Key, (f64, Option<usize>, bool, bool, f64)> = BTreeMap::new();
     // The time domain's largest values over the run against the screen's expected ones.
     let mut extreme_ratio: Vec<Vec<f64>> = vec![Vec::new(); configs.len()];
     for (k, x) in &screened {
@@ -396,15 +396,17 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
                     }
                 }
                 let lim = (ok < list.len()).then(|| worst(&lims).0);
-                (ok as f64 / list.len() as f64, lim, true)
+                let (w, var) = seed_fraction(ok, list.len());
+                (w, lim, true, var)
             }
             None => (
                 if screen_worst <= 1.0 { 1.0 } else { 0.0 },
                 (screen_worst > 1.0).then_some(screen_lim),
                 false,
+                0.0,
             ),
         };
-        go.insert(*k, (v.0, v.1, v.2, screen_worst <= 1.0));
+        go.insert(*k, (v.0, v.1, v.2, screen_worst <= 1.0, v.3));
     }
     // Seas steeper than a stated limit break, which the linear seas do not model: flagged
     // as their own category (Hs over the peak's deep-water wavelength g Tp²/2π).
@@ -417,9 +419,13 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
     let mut go_steep = vec![0.0; configs.len()];
     let mut go_screen_only = vec![s.usable_not_run; configs.len()];
     let mut go_limited: Vec<Vec<f64>> = vec![vec![0.0; criteria.len() + 1]; configs.len()];
-    for ((cf, h, si), (w, lim, _, screen_ok)) in &go {
+    let mut go_var = vec![0.0; configs.len()];
+    let mut go_var_heading: Vec<Vec<f64>> = vec![vec![0.0; nh]; configs.len()];
+    for ((cf, h, si), (w, lim, _, screen_ok, var)) in &go {
         let p = seas[*si].p;
         go_by_heading[*cf][*h] += p * w;
+        go_var_heading[*cf][*h] += p * p * var;
+        go_var[*cf] += (p * ph[*h]).powi(2) * var;
         go_screen_only[*cf] += p * ph[*h] * if *screen_ok { 1.0 } else { 0.0 };
         if let Some(l) = lim {
             go_limited[*cf][*l] += p * ph[*h] * (1.0 - w);
@@ -681,6 +687,8 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
         let q = |f: f64| er.get(((er.len() as f64 - 1.0) * f).round() as usize).copied();
         let go_no_go = json!({
             "operability": go_all,
+            "ci95": 1.96 * go_var[ci].sqrt(),
+            "by_heading_ci95": go_var_heading[ci].iter().map(|v| 1.96 * v.sqrt()).collect::<Vec<_>>(),
             "operability_screen": go_screen_only[ci],
             "by_heading": headings.iter().enumerate().map(|(h, x)| json!({"heading_deg": heading_deg(*x), "operability": go_by_heading[ci][h]})).collect::<Vec<_>>(),
             "limiting_criterion_share": go_share,
@@ -774,7 +782,7 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
         let lim_name = lim.map_or(String::new(), |l| {
             s.names.get(l).cloned().unwrap_or_else(|| "diverged".into())
         });
-        let (w, glim, _, _) = go[k];
+        let (w, glim, _, _, _) = go[k];
         let glim_name = glim.map_or(String::new(), |l| {
             s.names.get(l).cloned().unwrap_or_else(|| "diverged".into())
         });
@@ -885,6 +893,15 @@ pub(crate) fn run(job: Job, opts: &Options) -> Result<Outcome> {
     Ok(Outcome { dir: out.to_path_buf(), summary, headline })
 }
 
+/// The fraction of `n` seeds that are workable (`ok` of them) and its variance as an
+/// estimate of the cell's probability: each seed workable or not, the seeds' sample
+/// variance n/(n − 1) w (1 − w) over n, as the usable fraction's (none from one seed).
+fn seed_fraction(ok: usize, n: usize) -> (f64, f64) {
+    let w = ok as f64 / n as f64;
+    let var = if n > 1 { w * (1.0 - w) / (n as f64 - 1.0) } else { 0.0 };
+    (w, var)
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -897,5 +914,23 @@ mod tests {
         let mut r = csv::ReaderBuilder::new().has_headers(false).from_reader(line.as_bytes());
         let rec = r.records().next().unwrap().unwrap();
         assert_eq!((rec.len(), &rec[0]), (2, "none, seakeeping \"model\""));
+    }
+}
+
+#[cfg(test)]
+mod seed_tests {
+    use super::seed_fraction;
+
+    #[test]
+    fn a_cells_workable_fraction_has_the_variance_of_its_seeds_mean() {
+        // 1 of 2: the seeds 1 and 0 have sample variance 1/2, the mean's 1/4.
+        assert_eq!(seed_fraction(1, 2), (0.5, 0.25));
+        // 2 of 5: values 1, 1, 0, 0, 0; sample variance (2·0.36 + 3·0.16)/4 = 0.3, over 5.
+        let (w, v) = seed_fraction(2, 5);
+        assert!((w - 0.4).abs() < 1e-15 && (v - 0.06).abs() < 1e-15, "{v}");
+        // All alike, or one seed: no spread to measure.
+        assert_eq!(seed_fraction(5, 5), (1.0, 0.0));
+        assert_eq!(seed_fraction(0, 3), (0.0, 0.0));
+        assert_eq!(seed_fraction(1, 1), (1.0, 0.0));
     }
 }

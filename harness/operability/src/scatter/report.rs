@@ -101,9 +101,10 @@ pub(super) fn report(
         "\n## Go/no-go for an operation of {:.1} h\n\nA crew decides whether to start: a cell (sea and heading) is workable when the {} \
          largest value of every criterion over the operation's {:.1} h stays within its limit. The screen's from each criterion's σ and \
          zero up-crossing rate (the Gaussian narrow-band maxima of Cartwright and Longuet-Higgins); {}. The operability is the probability \
-         of the workable cells; the fraction of the time within the limits (above) answers another question.\n\n| configuration | \
-         go/no-go operability | the screen's alone | time-domain cells | time domain's largest over the run / screen's expected (median, \
-         5–95 %) |\n|---|---|---|---|---|\n",
+         of the workable cells; the fraction of the time within the limits (above) answers another question. The interval over seeds is \
+         1.96 standard errors of the time-domain cells' workable fractions (each seed workable or not), weighted as the operability; the \
+         screened cells add none.\n\n| configuration | go/no-go operability | 95 % interval over seeds | the screen's alone | time-domain \
+         cells | time domain's largest over the run / screen's expected (median, 5–95 %) |\n|---|---|---|---|---|---|\n",
         opn["duration_h"].as_f64().unwrap_or(f64::NAN),
         if opn["statistic"] == "expected" { "expected (mean)" } else { "most probable" },
         opn["duration_h"].as_f64().unwrap_or(f64::NAN),
@@ -119,8 +120,9 @@ pub(super) fn report(
         let r = &g["time_domain_max_over_screen_expected_max"];
         let f = |v: &serde_json::Value| v.as_f64().map_or("–".to_string(), |x| format!("{x:.2}"));
         md.push_str(&format!(
-            "| {c} | {:.1} % | {:.1} % | {} | {} ({}–{}) |\n",
+            "| {c} | {:.1} % | ±{:.1} points | {:.1} % | {} | {} ({}–{}) |\n",
             100.0 * g["operability"].as_f64().unwrap_or(f64::NAN),
+            100.0 * g["ci95"].as_f64().unwrap_or(f64::NAN),
             100.0 * g["operability_screen"].as_f64().unwrap_or(f64::NAN),
             g["time_domain_cells"],
             f(&r["median"]),
