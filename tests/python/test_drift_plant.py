@@ -3,7 +3,9 @@ potential-flow drift for the same motions: the T-Craft's motions are read from t
 domain, and the drift forms packed with the FMU (mean_drift.quadratic, evaluated here in
 numpy) turn them into the mean drift the plant should apply. The plant computes its own
 from its frequency-domain motions, so the two agree only where the time domain moves as
-the linear model says and the conventions (time factor, phase reference, axes) match."""
+the linear model says and the conventions (time factor, phase reference, axes) match. The
+forms themselves are the same on both sides; test_drift.py checks them against the
+far-field drift computed directly from the Kochin functions."""
 import json
 
 import numpy as np

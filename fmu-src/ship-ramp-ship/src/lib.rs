@@ -8,6 +8,7 @@ pub mod hull;
 pub mod hydro;
 pub mod joints;
 pub mod loads;
+pub mod pair;
 pub mod plant;
 pub mod ramp;
 pub mod trig;

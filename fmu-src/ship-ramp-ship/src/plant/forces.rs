@@ -158,6 +158,13 @@ impl Plant {
         f[TC][0].x += inp.thrust[0];
         f[TC][0].y += inp.thrust[1];
         f[TC][1].z += inp.thrust[2];
+        if let Some(probe) = &self.probe.0 {
+            for (vessel, l) in probe.iter().enumerate() {
+                let v = BODY[vessel];
+                f[v][0] += Vector3::new(l[0], l[1], l[2]);
+                f[v][1] += Vector3::new(l[3], l[4], l[5]);
+            }
+        }
         let [(kx, cx), (ky, cy), (kz, cz)] = self.station_keeping_coefficients();
         if kx > 0.0 || ky > 0.0 || kz > 0.0 {
             let (r, bd) = (&rots[TC], &bodies[TC]);

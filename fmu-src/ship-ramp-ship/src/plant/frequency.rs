@@ -93,6 +93,20 @@ pub struct Linear {
     c: DMatrix<f64>,
     /// ∂y/∂x of [`CRITERIA`].
     c_criteria: DMatrix<f64>,
+    /// ∂ẋ/∂L of the body coordinates for a load L per vessel (force, moment in its body
+    /// axes at its centre of gravity; 12 columns, Sea Base first), through the joints'
+    /// constraint forces: what a hydrodynamic coupling of the two hulls adds acts here.
+    g: DMatrix<f64>,
+}
+
+/// A hydrodynamic coupling of the two hulls added to the linear model at one frequency
+/// (from a database of both hulls solved together, less each alone): the impedance Z, the
+/// force Z ν for the vessels' velocities ν (12: the Sea Base's surge … yaw, then the
+/// T-Craft's; Z = −(iω ΔA + ΔB)), and per wave direction the extra excitation (12, per
+/// metre of wave amplitude at the world's origin).
+pub struct Coupling {
+    pub impedance: DMatrix<Complex<f64>>,
+    pub forcing: Vec<DVector<Complex<f64>>>,
 }
 
 const BODY_STATES: usize = 36;
@@ -139,7 +153,22 @@ impl Plant {
                 c_criteria[(i, col)] = (p - m) / (2.0 * eps);
             }
         }
-        Ok(Linear { rest, still, a, c, c_criteria })
+        // The rates are linear in an applied load: a unit load each way.
+        let mut g = DMatrix::<f64>::zeros(BODY_STATES, 12);
+        for col in 0..12 {
+            let mut rates = [DVector::<f64>::zeros(n), DVector::<f64>::zeros(n)];
+            for (si, sign) in [1.0, -1.0].into_iter().enumerate() {
+                let mut probe = [[0.0; 6]; 2];
+                probe[col / 6][col % 6] = sign;
+                let mut p = rest.clone();
+                p.probe.0 = Some(probe);
+                rates[si] = p.rates(&rest.bodies, &rest.rad, &calm, &still)?;
+            }
+            for r in 0..BODY_STATES {
+                g[(r, col)] = (rates[0][r] - rates[1][r]) / 2.0;
+            }
+        }
+        Ok(Linear { rest, still, a, c, c_criteria, g })
     }
 
     /// The state with coordinate `col` moved by `h` (see the module's documentation).
@@ -244,11 +273,7 @@ impl Linear {
     /// [`Linear::transfers`] of a wave travelling `dir` off the plant's heading.
     pub fn transfers_at(&self, omega: f64, dir: f64) -> Result<Transfers, Divergence> {
         let x = self.body_responses(omega, &[dir])?.remove(0);
-        let of = |c: &DMatrix<f64>| -> Vec<Complex<f64>> {
-            let c = c.view((0, 0), (c.nrows(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
-            (c * &x).iter().copied().collect()
-        };
-        Ok((of(&self.c), of(&self.c_criteria)))
+        Ok(self.outputs_of(&x))
     }
 
     /// The complex amplitudes of the 36 body coordinates (per body: position, rotation
@@ -259,6 +284,17 @@ impl Linear {
         &self,
         omega: f64,
         dirs: &[f64],
+    ) -> Result<Vec<DVector<Complex<f64>>>, Divergence> {
+        self.coupled_responses(omega, dirs, None)
+    }
+
+    /// [`Linear::body_responses`] with a hydrodynamic coupling of the hulls added (its
+    /// forcing per direction of `dirs`).
+    pub fn coupled_responses(
+        &self,
+        omega: f64,
+        dirs: &[f64],
+        coupling: Option<&Coupling>,
     ) -> Result<Vec<DVector<Complex<f64>>>, Divergence> {
         let forcings =
             dirs.iter().map(|&d| self.forcing_at(omega, d)).collect::<Result<Vec<_>, _>>()?;
@@ -298,8 +334,35 @@ impl Linear {
                 }
             }
         }
+        if let Some(cp) = coupling {
+            // The vessels' velocities in the body coordinates: u then ω of the Sea Base
+            // (body 0) and of the T-Craft (body 2).
+            let vel: Vec<usize> = (6..12).chain(30..36).collect();
+            let g = self.g.map(|v| Complex::new(v, 0.0));
+            let gz = &g * &cp.impedance;
+            for (k, &q) in vel.iter().enumerate() {
+                for p in 0..BODY_STATES {
+                    s[(p, q)] -= gz[(p, k)];
+                }
+            }
+            for (i, f) in cp.forcing.iter().enumerate() {
+                let add = &g * f;
+                for p in 0..BODY_STATES {
+                    rhs[(p, i)] += add[p];
+                }
+            }
+        }
         let x = s.lu().solve(&rhs).ok_or(Divergence::Singular { t: self.rest.t })?;
         Ok((0..forcings.len()).map(|i| x.column(i).into_owned()).collect())
+    }
+
+    /// The outputs ([`OUTPUTS`]) and criteria ([`CRITERIA`]) of body responses.
+    pub fn outputs_of(&self, x: &DVector<Complex<f64>>) -> Transfers {
+        let of = |c: &DMatrix<f64>| -> Vec<Complex<f64>> {
+            let c = c.view((0, 0), (c.nrows(), BODY_STATES)).map(|v| Complex::new(v, 0.0));
+            (c * x).iter().copied().collect()
+        };
+        (of(&self.c), of(&self.c_criteria))
     }
 
     /// How far the radiation states' block is from 2 × 2 blocks on the diagonal (largest

@@ -149,6 +149,10 @@ pub struct Plant {
     /// internal step, so it carries nothing from one step to the next).
     #[serde(skip)]
     expansion: Scratch<Expansion>,
+    /// A load per vessel (force, moment; body axes at its centre of gravity) added to the
+    /// rest for the linear model's sensitivity to a load (`frequency`); None otherwise.
+    #[serde(skip)]
+    pub(crate) probe: Scratch<Option<[[f64; 6]; 2]>>,
 }
 
 /// Working memory that is rebuilt before it is read: every two are equal, and it is not
@@ -254,6 +258,7 @@ impl Plant {
             spectral: Scratch::default(),
             drift_cells: Default::default(),
             expansion: Scratch::default(),
+            probe: Scratch::default(),
         };
         plant.build_spectral();
         // Linear statics of half the ramp's weight on each joint point.
