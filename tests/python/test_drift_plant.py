@@ -66,9 +66,15 @@ def test_the_plants_drift_is_the_databases_for_the_motions_it_makes(runs, root):
     dd, dr, rr = forms_at(db, W, BETA)
     want = dd + 2 * np.real(dr @ xi) + np.real(np.einsum("i,lij,j->l", np.conj(xi), rr, xi))
     got = np.array([np.mean(res[name][tail]) for name in LOADS]) / A**2
-    # The plant's load is steady in a regular wave (a mean, no 2w ripple).
+    # The plant's load has no 2w ripple in a regular wave: Newman's form has no sum
+    # frequencies, where a square of the elevation would ripple at 2w by as much as its
+    # mean. It follows the T-Craft's yaw, which moves it by about 1 % at w (and by a
+    # little at 2w through the yaw's own harmonics).
     for name in LOADS:
-        assert np.ptp(res[name][tail]) <= 1e-6 * np.max(np.abs(res[name][tail])), name
+        x = res[name][tail]
+        ripple = abs(amplitude(t[tail], x, 2 * W))
+        print(f"{name}: mean {np.mean(x):.4g}, at w {abs(amplitude(t[tail], x, W)):.3g}, at 2w {ripple:.3g}")
+        assert ripple <= 1e-2 * abs(np.mean(x)), name
     # Yaw moment and sway force within 20 %, sign included; the surge force of a hull in
     # oblique seas is a near cancellation, checked against the largest load.
     for l, name in ((1, "sway"), (2, "yaw")):

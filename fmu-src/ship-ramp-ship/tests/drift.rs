@@ -37,17 +37,18 @@ fn plant_with(case: JointCase, sea: Sea, a: f64) -> (Plant, Inputs) {
     (Plant::with_hydro(params, sea, 0.94, 0.0, Some(databases())).unwrap(), inp)
 }
 
-/// The T-Craft's drift loads after each of `n` steps of 0.1 s.
-fn drift_series(p: &mut Plant, inp: &Inputs, n: usize) -> Vec<[f64; 3]> {
-    drift_every(p, inp, n, 0.1)
-}
-
 /// The T-Craft's drift loads after each of `n` steps of `h`.
 fn drift_every(p: &mut Plant, inp: &Inputs, n: usize, h: f64) -> Vec<[f64; 3]> {
+    drift_and_yaw(p, inp, n, h).into_iter().map(|x| x.0).collect()
+}
+
+/// The T-Craft's drift loads and its yaw after each of `n` steps of `h`.
+fn drift_and_yaw(p: &mut Plant, inp: &Inputs, n: usize, h: f64) -> Vec<([f64; 3], f64)> {
     (0..n)
         .map(|_| {
             p.step(h, inp).unwrap();
-            p.report(inp).drift[T_CRAFT]
+            let r = p.report(inp);
+            (r.drift[T_CRAFT], r.vessel_attitude[T_CRAFT][2])
         })
         .collect()
 }
@@ -55,10 +56,15 @@ fn drift_every(p: &mut Plant, inp: &Inputs, n: usize, h: f64) -> Vec<[f64; 3]> {
 /// D of the T-Craft at ω for waves at the plant's heading, interpolated in its cells as
 /// the plant does (after a run that made them).
 fn d_of(p: &Plant, w: f64) -> [f64; 3] {
+    d_at(p, w, HEADING)
+}
+
+/// D of the T-Craft at ω for waves at `beta` relative to it.
+fn d_at(p: &Plant, w: f64, beta: f64) -> [f64; 3] {
     let db = &p.hydro.as_ref().unwrap()[T_CRAFT];
     let cells = &p.drift_cells[T_CRAFT];
     let (i0, fw) = db.frequency_weight(w);
-    let (j0, j1, fb) = db.heading_weight(HEADING);
+    let (j0, j1, fb) = db.heading_weight(beta);
     let (c0, c1) = (cells[i0].as_ref().unwrap(), cells[i0 + 1].as_ref().unwrap());
     std::array::from_fn(|l| {
         let at = |c: &[[f64; 3]]| c[j0][l] + fb * (c[j1][l] - c[j0][l]);
@@ -71,20 +77,22 @@ fn in_a_regular_wave_the_drift_is_steady_and_goes_with_the_amplitude_squared() {
     let mut out = Vec::new();
     for a in [0.1, 0.2] {
         let (mut p, inp) = plant(Sea::Regular, a);
-        let s = drift_series(&mut p, &inp, 50);
-        let d = d_of(&p, inp.omega);
-        for (l, x) in s.iter().flat_map(|x| x.iter().enumerate()) {
-            // No oscillation at 2ω (Newman's form has no sum frequencies): a² D exactly.
-            assert!(
-                (x - a * a * d[l]).abs() <= 1e-9 * (a * a * d[l]).abs(),
-                "{a} {l}: {x} {}",
-                d[l]
-            );
+        let s = drift_and_yaw(&mut p, &inp, 50, 0.1);
+        for (x, yaw) in &s {
+            // No oscillation at 2ω (Newman's form has no sum frequencies): a² D exactly,
+            // D at the heading the T-Craft meets the waves at.
+            let d = d_at(&p, inp.omega, HEADING - yaw);
+            for l in 0..3 {
+                let want = a * a * d[l];
+                assert!((x[l] - want).abs() <= 1e-9 * want.abs(), "{a} {l}: {x:?} {want}");
+            }
         }
-        out.push(s[0]);
+        out.push(s[0].0);
     }
+    // The T-Craft has hardly turned after one step (its yaw is of order a², 1e-6 rad):
+    // a² to 1e-4.
     for l in 0..3 {
-        assert!((out[1][l] / out[0][l] - 4.0).abs() < 1e-9, "{out:?}");
+        assert!((out[1][l] / out[0][l] - 4.0).abs() < 1e-4, "{out:?}");
     }
     // The moment is not a trace of round-off: the T-Craft has a yaw drift at 45°.
     assert!(out[1][2].abs() > 1e3, "{out:?}");
@@ -95,14 +103,14 @@ fn two_components_beat_at_their_difference_frequency_as_newmans_approximation_sa
     let (w1, w2, a1, a2, e1, e2) = (0.62, 0.71, 0.15, 0.2, 0.3, 1.9);
     let sea = Sea::Spectrum(Spectrum { comps: vec![(w1, a1, e1), (w2, a2, e2)], dirs: Vec::new() });
     let (mut p, inp) = plant(sea, 0.94);
-    let s = drift_series(&mut p, &inp, 1500);
-    let (d1, d2) = (d_of(&p, w1), d_of(&p, w2));
+    let s = drift_and_yaw(&mut p, &inp, 1500, 0.1);
     // The elevations at the T-Craft's rest centre: the phases there are the components'
     // less k x cos β.
     let x = p.tc_rest_x();
     let shift = |w: f64| -(w * w / G) * x * HEADING.cos();
-    for (i, f) in s.iter().enumerate() {
+    for (i, (f, yaw)) in s.iter().enumerate() {
         let t = 0.1 * (i + 1) as f64;
+        let (d1, d2) = (d_at(&p, w1, HEADING - yaw), d_at(&p, w2, HEADING - yaw));
         let (t1, t2) = (w1 * t + e1 + shift(w1), w2 * t + e2 + shift(w2));
         for l in 0..3 {
             let (s1, s2) = (d1[l].signum(), d2[l].signum());

@@ -99,7 +99,8 @@ impl Plant {
             }
             if let Some((_, range, db)) = dbs.next() {
                 // The database's loads are in body axes: excitation and radiation.
-                let (mut exc, drift) = self.database_loads(vessel, db, st, inp, pose);
+                let yaw = r[(1, 0)].atan2(r[(0, 0)]);
+                let (mut exc, drift) = self.database_loads(vessel, db, st, inp, pose, yaw);
                 if params.second_order.consistent() {
                     // The first-order loads of the rest pose, in axes that do not turn
                     // with the hull (its rest axes, the world's).
@@ -222,7 +223,8 @@ impl Plant {
     /// A database's wave excitation on its hull (force, moment in the axes of the pose):
     /// per component, Re(X(ω, β − ψ) Z) with Z the component's complex elevation at the
     /// hull's centre (see `hydro`); and its wave drift (surge, sway, yaw; zero unless
-    /// `hydro.secondOrder = 1`).
+    /// `hydro.secondOrder = 1`) for the hull's current yaw `yaw`: a slowly turning hull
+    /// meets the waves at another relative heading, and its drift changes with it.
     pub(super) fn database_loads(
         &self,
         vessel: usize,
@@ -230,6 +232,7 @@ impl Plant {
         st: &Stage,
         inp: &Inputs,
         pose: Pose,
+        yaw: f64,
     ) -> ([f64; 6], [f64; 3]) {
         let with_drift = self.params.second_order == super::SecondOrder::Potential;
         let eval = |field: &crate::waves::Field| {
@@ -267,7 +270,7 @@ impl Plant {
                 }
             }
             let drift = if with_drift {
-                self.drift_loads(vessel, db, comps, &z[..n], beta)
+                self.drift_loads(vessel, db, comps, &z[..n], pose.heading - yaw)
             } else {
                 [0.0; 3]
             };

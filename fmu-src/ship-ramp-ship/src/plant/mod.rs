@@ -407,7 +407,8 @@ impl Plant {
             for (vessel, _, db) in self.radiation() {
                 let v = BODY[vessel];
                 let pose = self.load_pose(vessel, &self.bodies[v], &rots[v], st.length, st.heading);
-                r.drift[vessel] = self.database_loads(vessel, db, &st, inp, pose).1;
+                let yaw = rots[v][(1, 0)].atan2(rots[v][(0, 0)]);
+                r.drift[vessel] = self.database_loads(vessel, db, &st, inp, pose, yaw).1;
             }
         }
         r.energy = self.energy(inp);
