@@ -318,16 +318,13 @@ impl Model for ExtremumSeeking {
 mod tests {
     use super::*;
     use fmi2_export::instance::Instance;
-    use fmi2_export::log::{Logger, Sink};
+    use fmi2_export::log::Logger;
     use std::sync::{Arc, Mutex};
 
     /// An instance whose log lines land in the returned list.
     fn instance() -> (Instance<ExtremumSeeking>, Arc<Mutex<Vec<String>>>) {
-        let lines = Arc::new(Mutex::new(Vec::new()));
-        let to = Arc::clone(&lines);
-        let sink: Sink =
-            Box::new(move |_, _, m: &str| to.lock().expect("the log's lock").push(m.to_string()));
-        (Instance::new(Logger::with_sink(Some(sink), false, true), None), lines)
+        let (logger, lines) = Logger::capturing();
+        (Instance::new(logger, None), lines)
     }
 
     fn vr(name: &str) -> u32 {

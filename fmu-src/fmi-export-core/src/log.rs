@@ -78,6 +78,19 @@ impl Logger {
         Self::with_sink(sink, debug, true)
     }
 
+    /// A logger whose messages (all categories, warnings included) are collected in the
+    /// returned list: for tests of what a model logs.
+    pub fn capturing() -> (Self, std::sync::Arc<std::sync::Mutex<Vec<String>>>) {
+        let lines = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let to = std::sync::Arc::clone(&lines);
+        let sink: Sink = Box::new(move |_, _, m: &str| {
+            if let Ok(mut l) = to.lock() {
+                l.push(m.to_string());
+            }
+        });
+        (Logger::with_sink(Some(sink), false, true), lines)
+    }
+
     /// A logger that writes through `sink` (another version's callback); `debug` switches
     /// on every category, and `warnings_always` lets warnings through without it.
     pub fn with_sink(sink: Option<Sink>, debug: bool, warnings_always: bool) -> Self {
