@@ -436,14 +436,7 @@ def main(a):
         if path and not os.path.isfile(path):
             raise OSError(f"{name} {path}: no such file")
     if a.refit:
-        with open(a.refit) as f:
-            try:
-                db = json.load(f)
-            except json.JSONDecodeError as e:
-                raise ValueError(f"--refit {a.refit}: not JSON ({e})") from None
-        if db.get("format") != FORMAT:
-            raise ValueError(f"--refit {a.refit}: not a {FORMAT} database")
-        db = refit(db)
+        db = refit(read_database(a.refit, "--refit"))
         write(db, a.output)
         if not a.quiet:
             print(summary(db))
@@ -467,17 +460,23 @@ def main(a):
     return 0
 
 
+def read_database(path, option):
+    """A database file given with `option`, read and checked to be one."""
+    with open(path) as f:
+        try:
+            db = json.load(f)
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{option} {path}: not JSON ({e})") from None
+    if db.get("format") != FORMAT:
+        raise ValueError(f"{option} {path}: not a {FORMAT} database")
+    return db
+
+
 def update_drift(a):
     """The `mean_drift` field of a default hull's database computed again on its own grids;
     every other field is kept as it is (the radiation fit, a least-squares problem that
     round-off steers, would otherwise change with the machine)."""
-    with open(a.update_drift) as f:
-        try:
-            db = json.load(f)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"--update-drift {a.update_drift}: not JSON ({e})") from None
-    if db.get("format") != FORMAT:
-        raise ValueError(f"--update-drift {a.update_drift}: not a {FORMAT} database")
+    db = read_database(a.update_drift, "--update-drift")
     spec = next((dict(HULLS[h], name=h) for h in HULLS if HULLS[h]["length"] == db["hull"].get("length") and HULLS[h]["radius"] == db["hull"].get("radius")), None)
     if spec is None:
         raise ValueError(f"--update-drift {a.update_drift}: not one of the default hulls ({', '.join(sorted(HULLS))})")

@@ -191,3 +191,27 @@ def test_hydrodb_names_a_wrong_argument_and_leaves_nothing_behind(tmp_path):
         assert r.returncode == 2, (args, r.stderr)
         assert needle in r.stderr and "Traceback" not in r.stderr, r.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notdb.json"]
+
+
+def test_update_drift_recomputes_the_drift_and_keeps_the_rest(coarse, tmp_path):
+    # The drift of a database computed again on its own grids and mesh: the same tables
+    # (the same solver), every other field as it was; the drift removed first is back.
+    db = json.loads(coarse.read_text())
+    stripped = dict(db)
+    stripped["mean_drift"] = {}
+    src, out = tmp_path / "stripped.json", tmp_path / "updated.json"
+    src.write_text(json.dumps(stripped))
+    subprocess.run([sys.executable, "-m", "rampcraft", "hydrodb", "--update-drift", str(src), "--output", str(out), "--quiet"], check=True, timeout=600)
+    new = json.loads(out.read_text())
+    assert {k: v for k, v in new.items() if k != "mean_drift"} == {k: v for k, v in stripped.items() if k != "mean_drift"}
+    for case in ("fixed", "free"):
+        np.testing.assert_allclose(new["mean_drift"][case], db["mean_drift"][case], rtol=1e-9, atol=1e-9 * np.max(np.abs(db["mean_drift"][case])))
+    assert set(new["mean_drift"]["quadratic"]) >= {"dd", "dr_re", "dr_im", "rr_re", "rr_im"}
+    # Not a database, or not a default hull's: refused by name, nothing written.
+    other = dict(db)
+    other["hull"] = dict(db["hull"], length=41.0)
+    bad = tmp_path / "other.json"
+    bad.write_text(json.dumps(other))
+    r = subprocess.run([sys.executable, "-m", "rampcraft", "hydrodb", "--update-drift", str(bad), "--output", str(tmp_path / "no.json")], capture_output=True, text=True, timeout=600)
+    assert r.returncode != 0 and "not one of the default hulls" in r.stderr, r.stderr
+    assert not (tmp_path / "no.json").exists()
