@@ -222,3 +222,59 @@ impl Interaction {
         Ok(Coupling { impedance, forcing })
     }
 }
+
+/// The headline outputs the interaction is shown on ([`crate::plant::frequency::OUTPUTS`]
+/// index, name with its unit, whether it is an angle shown in degrees).
+pub const HEADLINE: [(usize, &str, bool); 5] = [
+    (13, "attach.dz [m]", false),
+    (11, "ramp.pitch [deg]", true),
+    (10, "ramp.roll [deg]", true),
+    (5, "tcraft.heave [m]", false),
+    (7, "tcraft.pitch [deg]", true),
+];
+
+/// σ of the [`HEADLINE`] outputs in the sea `sp` (long-crested, travelling toward
+/// `heading` from +x), each hull alone and with `pair`'s interaction, in the linear model:
+/// PRY with the minimum springs, the T-Craft on station keeping, `hydro.model = 2` with
+/// `dbs`, the pair's ramp length.
+pub fn headline_sigmas(
+    dbs: &[crate::hydro::HydroDb; 2],
+    pair: &Interaction,
+    sp: &crate::waves::Spectrum,
+    heading: f64,
+) -> Result<[(f64, f64); 5], String> {
+    use crate::joints::{JointCase, MINIMUM_SPRINGS};
+    use crate::plant::{Inputs, Plant, PlantParams, StationKeeping};
+    let length = pair.ramp_length;
+    let params = PlantParams {
+        case: JointCase::PitchRollYaw,
+        initial_heading: heading,
+        initial_length: length,
+        station_keeping: StationKeeping { enabled: true, ..StationKeeping::default() },
+        ..PlantParams::default()
+    };
+    let inp = Inputs {
+        joints: MINIMUM_SPRINGS,
+        cmd_heading: heading,
+        cmd_length: length,
+        ..Inputs::default()
+    };
+    let p = Plant::with_hydro(params, crate::waves::Sea::Regular, 0.94, 0.0, Some(dbs.clone()))?;
+    let lin = p.frequency_model(&inp).map_err(|e| e.to_string())?;
+    let mut var = [[0.0; 2]; HEADLINE.len()];
+    for &(w, a, _) in &sp.comps {
+        let cp = pair.coupling(w, &[heading])?;
+        let alone = lin.outputs_of(&lin.body_responses(w, &[0.0]).map_err(|e| e.to_string())?[0]).0;
+        let with = lin
+            .outputs_of(&lin.coupled_responses(w, &[0.0], Some(&cp)).map_err(|e| e.to_string())?[0])
+            .0;
+        for (k, (i, _, _)) in HEADLINE.iter().enumerate() {
+            var[k][0] += alone[*i].norm_sqr() * a * a / 2.0;
+            var[k][1] += with[*i].norm_sqr() * a * a / 2.0;
+        }
+    }
+    Ok(std::array::from_fn(|k| {
+        let f = |v: f64| if HEADLINE[k].2 { v.sqrt().to_degrees() } else { v.sqrt() };
+        (f(var[k][0]), f(var[k][1]))
+    }))
+}

@@ -21,6 +21,21 @@ pub struct Row {
 
 pub struct FrequencyStudy {
     pub rows: Vec<Row>,
+    /// The hulls' interaction in the linear model (a ramp of [`INTERACTION_RAMP`] m): per
+    /// sea and heading [deg], σ of the `pair::HEADLINE` outputs alone and with it.
+    pub interaction: Vec<InteractionRow>,
+}
+
+/// A sea, a heading [deg], and σ of the `pair::HEADLINE` outputs (alone, with).
+pub type InteractionRow = (&'static str, f64, [(f64, f64); 5]);
+
+/// The ramp length of the interaction's table \[m\] (one of the pair database's).
+pub const INTERACTION_RAMP: f64 = 8.0;
+
+/// The pair database the report reads (docs/model.md §11).
+fn pair_file() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fmu-src/ship-ramp-ship/hydro/pair-medium.json")
 }
 
 pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
@@ -44,7 +59,58 @@ pub fn study(fmu_dir: &Path) -> Result<FrequencyStudy> {
             rows.push(Row { hydro, sea: name, c });
         }
     }
-    Ok(FrequencyStudy { rows })
+    let pair = ship_ramp_ship::pair::Interaction::load(&pair_file(), INTERACTION_RAMP)
+        .map_err(anyhow::Error::msg)?;
+    let mut interaction = Vec::new();
+    for (name, sp) in [("JONSWAP", &jonswap), ("Saelid spectrum", &saelid)] {
+        for deg in [0.0f64, 45.0, 90.0, 135.0, 180.0] {
+            let s = ship_ramp_ship::pair::headline_sigmas(&dbs, &pair, sp, deg.to_radians())
+                .map_err(anyhow::Error::msg)?;
+            interaction.push((name, deg, s));
+        }
+    }
+    Ok(FrequencyStudy { rows, interaction })
+}
+
+/// The section on the hulls' interaction.
+pub fn interaction_text(f: &FrequencyStudy) -> String {
+    use ship_ramp_ship::pair::HEADLINE;
+    let mut t = String::from("## The hulls' hydrodynamic interaction (linear model)\n\n");
+    t.push_str(&format!(
+        "Each hull's database is solved alone. Solved together (`python -m rampcraft hydrodb --pair`, \
+         fmu-src/ship-ramp-ship/hydro/pair-medium.json; docs/model.md §11), the Sea Base shields the T-Craft in its lee and reflects the \
+         waves back onto it from its stern. The linear model of the whole system takes the difference (12 × 12 added mass and damping, \
+         the excitation with the other hull in the water) as a load on both hulls through the joints. σ in the design seas (64 \
+         components), PRY with the minimum springs, the T-Craft on station keeping, `hydro.model = 2`, a ramp of {INTERACTION_RAMP} m, \
+         alone → with the interaction. The time-domain studies above are of the hulls alone.\n\n| sea | heading [deg] |"
+    ));
+    for (_, name, _) in HEADLINE {
+        t.push_str(&format!(" {name} |"));
+    }
+    t.push_str("\n|---|---|");
+    t.push_str(&"---|".repeat(HEADLINE.len()));
+    t.push('\n');
+    for (sea, deg, s) in &f.interaction {
+        t.push_str(&format!("| {sea} | {deg:.0} |"));
+        for (a, w) in s {
+            t.push_str(&format!(" {a:.3} → {w:.3} |"));
+        }
+        t.push('\n');
+    }
+    t.push('\n');
+    t
+}
+
+pub fn interaction_json(f: &FrequencyStudy) -> serde_json::Value {
+    use ship_ramp_ship::pair::HEADLINE;
+    serde_json::json!({
+        "ramp_length_m": INTERACTION_RAMP,
+        "rows": f.interaction.iter().map(|(sea, deg, s)| serde_json::json!({
+            "sea": sea, "heading_deg": deg,
+            "sigma": HEADLINE.iter().zip(s).map(|((_, n, _), (a, w))| (n.to_string(), serde_json::json!({"alone": a, "with": w})))
+                .collect::<serde_json::Map<_, _>>(),
+        })).collect::<Vec<_>>(),
+    })
 }
 
 /// The two databases inside the plant FMU's resources.

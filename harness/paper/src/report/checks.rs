@@ -23,7 +23,23 @@ pub fn checks(s: &Studies) -> Vec<(String, bool)> {
     // The PR roll at the smallest amplitude against linear theory (the regimes' reference).
     let h = crate::regimes::at(&s.regimes.pr_roll_linear[0], crate::regimes::OMEGA);
     let small = s.regimes.pr_roll_small.first().map_or(f64::NAN, |(a, v)| v / (h * a));
+    // The hulls' interaction on the ends' relative heave (linear model, JONSWAP).
+    let dz = |deg: f64| {
+        s.frequency
+            .interaction
+            .iter()
+            .find(|r| r.0 == "JONSWAP" && r.1 == deg)
+            .map_or(f64::NAN, |r| r.2[0].1 / r.2[0].0)
+    };
+    let (lee, upwave) = (dz(180.0), dz(0.0));
     let mut c = vec![
+        (
+            format!(
+                "the Sea Base shields the T-Craft in its lee: with the hulls' interaction σ(attach.dz) at 180° is {lee:.2} of the hulls alone \
+                 (below 0.8), and at 0° {upwave:.2} (above 1: the Sea Base's stern reflects the waves back), linear model, JONSWAP"
+            ),
+            lee < 0.8 && upwave > 1.0,
+        ),
         (
             format!(
                 "the PR T-Craft joint roll at a = {:.2} m is the linear model's within 2 % (time / linear {small:.3})",

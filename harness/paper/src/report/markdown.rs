@@ -197,6 +197,7 @@ pub(crate) fn markdown(
     }
     r.push_str(&hydro_text(&s.hydro)?);
     r.push_str(&crate::frequency::text(&s.frequency));
+    r.push_str(&crate::frequency::interaction_text(&s.frequency));
     r.push_str(&crate::regimes::text(&s.regimes));
     r.push_str(&replay_links(
         s,

@@ -70,6 +70,7 @@ pub fn write(out: &Path, s: &Studies, checks: &[(String, bool)], scale: Scale) -
         },
         "hydro_models": hydro_json(&s.hydro),
         "frequency_check": crate::frequency::json(&s.frequency),
+        "interaction": crate::frequency::interaction_json(&s.frequency),
         "regimes": crate::regimes::json(&s.regimes).0,
         "calibration": {"sensitivity": crate::regimes::json(&s.regimes).1},
         "comparison": cmp.iter().map(|c| json!({"quantity": c.quantity, "paper": c.paper, "paper_value": c.paper_value, "model": c.model,
