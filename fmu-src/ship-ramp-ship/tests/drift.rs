@@ -194,3 +194,18 @@ fn the_drift_cells_do_not_depend_on_when_they_are_made() {
     let restored: Plant = postcard::from_bytes(&postcard::to_stdvec(&p).unwrap()).unwrap();
     assert_eq!(restored.drift_cells, p.drift_cells);
 }
+
+#[test]
+fn the_drift_asks_for_what_it_needs_by_name() {
+    // Without databases, or with one that has no drift forms: refused, saying how to fix it.
+    let params = PlantParams { second_order: SecondOrder::Potential, ..PlantParams::default() };
+    let e = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, None).unwrap_err();
+    assert!(e.contains("hydro.secondOrder") && e.contains("hydro.model = 2"), "{e}");
+    let mut dbs = databases();
+    dbs[1].drift = None;
+    let e = Plant::with_hydro(params, Sea::Regular, 0.94, 0.0, Some(dbs.clone())).unwrap_err();
+    assert!(e.contains(&dbs[1].name) && e.contains("--update-drift"), "{e}");
+    // The diagnostic without the drift does not need the forms.
+    let first = PlantParams { second_order: SecondOrder::FirstOrder, ..params };
+    assert!(Plant::with_hydro(first, Sea::Regular, 0.94, 0.0, Some(dbs)).is_ok());
+}
