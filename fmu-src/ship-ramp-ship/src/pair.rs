@@ -31,10 +31,16 @@ struct RawPair {
 }
 
 #[derive(Deserialize)]
+struct RawHull {
+    omega_valid_max: f64,
+}
+
+#[derive(Deserialize)]
 struct Raw {
     format: String,
     omega: Vec<f64>,
     heading: Vec<f64>,
+    hulls: std::collections::BTreeMap<String, RawHull>,
     alone: std::collections::BTreeMap<String, RawAlone>,
     pairs: Vec<RawPair>,
 }
@@ -48,6 +54,9 @@ pub struct Interaction {
     pub heading: Vec<f64>,
     /// Each hull's centre [x, y] \[m\].
     pub centres: [[f64; 2]; 2],
+    /// Where the coarser mesh stops resolving the waves (eight panels a wavelength) [rad/s]:
+    /// above it the coupling is left out.
+    pub omega_valid: f64,
     d_added: Vec<DMatrix<f64>>,
     d_damping: Vec<DMatrix<f64>>,
     /// Per frequency × heading.
@@ -94,6 +103,25 @@ impl Interaction {
                 path.display()
             ));
         }
+        let step = 2.0 * std::f64::consts::PI / nb as f64;
+        if raw.heading.iter().enumerate().any(|(i, b)| !((b - i as f64 * step).abs() <= 1e-9)) {
+            return Err(format!(
+                "{}: headings must be uniform over the full circle from 0",
+                path.display()
+            ));
+        }
+        let omega_valid = ["sea-base", "t-craft"]
+            .iter()
+            .map(|n| raw.hulls.get(*n).map(|h| h.omega_valid_max))
+            .collect::<Option<Vec<f64>>>()
+            .ok_or_else(|| {
+                format!("{}: hulls.sea-base and hulls.t-craft are needed", path.display())
+            })?
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        if !(omega_valid > 0.0) {
+            return Err(format!("{}: omega_valid_max must be positive", path.display()));
+        }
         let lengths: Vec<f64> = raw.pairs.iter().map(|p| p.ramp_length).collect();
         let pair =
             raw.pairs.iter().find(|p| (p.ramp_length - ramp_length).abs() < 1e-9).ok_or_else(
@@ -109,6 +137,18 @@ impl Interaction {
             .iter()
             .map(|n| raw.alone.get(*n).ok_or_else(|| format!("{}: no alone.{n}", path.display())))
             .collect::<Result<_, _>>()?;
+        let sizes = |t: &[Vec<Vec<f64>>]| t.len() == nw && t.iter().all(|r| r.len() == nb);
+        if !sizes(&pair.excitation_re)
+            || !sizes(&pair.excitation_im)
+            || alone.iter().any(|a| !sizes(&a.excitation_re) || !sizes(&a.excitation_im))
+            || pair.added_mass.len() != nw
+            || pair.radiation_damping.len() != nw
+        {
+            return Err(format!(
+                "{}: the tables must be {nw} frequencies (× {nb} headings)",
+                path.display()
+            ));
+        }
         let mut d_added = Vec::with_capacity(nw);
         let mut d_damping = Vec::with_capacity(nw);
         let mut d_excitation = Vec::with_capacity(nw * nb);
@@ -170,17 +210,25 @@ impl Interaction {
             omega: raw.omega,
             heading: raw.heading,
             centres: [centre(0)?, centre(1)?],
+            omega_valid,
             d_added,
             d_damping,
             d_excitation,
         })
     }
 
-    /// The coupling at frequency ω (linear between the grid's frequencies, the ends held
-    /// beyond it) for waves travelling toward each of `headings` (in the world: direction
+    /// The coupling at frequency ω (linear between the grid's frequencies, the end held
+    /// below it; none above [`Interaction::omega_valid`], where the meshes do not resolve
+    /// the waves) for waves travelling toward each of `headings` (in the world: direction
     /// of travel from +x, the hulls at rest with yaw 0; each must be a grid heading).
     pub fn coupling(&self, omega: f64, headings: &[f64]) -> Result<Coupling, String> {
         let nw = self.omega.len();
+        if omega > self.omega_valid.min(self.omega[nw - 1]) {
+            return Ok(Coupling {
+                impedance: DMatrix::zeros(12, 12),
+                forcing: vec![DVector::zeros(12); headings.len()],
+            });
+        }
         let (i, f) = if omega <= self.omega[0] {
             (0, 0.0)
         } else if omega >= self.omega[nw - 1] {

@@ -86,3 +86,34 @@ fn the_sea_base_shields_the_t_craft_in_its_lee() {
         .contains("no pair at a ramp of 7 m"));
     assert!(pair.coupling(0.7, &[0.1]).is_err());
 }
+
+#[test]
+fn a_coupling_forcing_as_large_as_the_hulls_own_doubles_the_response() {
+    // The forcing of a coupling is the excitation per metre of wave at the world's origin:
+    // each hull's own (its database's, referred to its centre) shifted by e^{−ik x cos β}.
+    // Given as the coupling's forcing it doubles every response, which fixes the forcing's
+    // phase reference and its order of modes and hulls (to 1e-5 of the largest response; a
+    // wrong phase or order is off by the response itself).
+    let h = 45f64.to_radians();
+    let (p, inp) = plant(8.0, h, 0.0);
+    let lin = p.frequency_model(&inp).unwrap();
+    let dbs = p.hydro.as_ref().unwrap();
+    // Where the hulls are in the state the model is taken about (the T-Craft a few mm off
+    // its nominal rest x after the projection onto the joints).
+    let centres = [p.bodies[0].p.x, p.bodies[2].p.x];
+    for w in [0.5, 0.714, 1.0] {
+        let k = w * w / ship_ramp_ship::hull::G;
+        let forcing = DVector::from_fn(12, |m, _| {
+            let (re, im) = dbs[m / 6].excitation(w, h);
+            let shift = Complex::new(0.0, -k * centres[m / 6] * h.cos()).exp();
+            Complex::new(re[m % 6], im[m % 6]) * shift
+        });
+        let cp = Coupling { impedance: DMatrix::zeros(12, 12), forcing: vec![forcing] };
+        let twice = lin.outputs_of(&lin.coupled_responses(w, &[0.0], Some(&cp)).unwrap()[0]).0;
+        let once = lin.outputs_of(&lin.body_responses(w, &[0.0]).unwrap()[0]).0;
+        let scale = once.iter().map(|x| x.norm()).fold(0.0, f64::max);
+        for (i, (a, b)) in twice.iter().zip(&once).enumerate() {
+            assert!((a - b * 2.0).norm() < 1e-5 * scale, "ω {w}, output {i}: {a} against 2 × {b}");
+        }
+    }
+}
