@@ -179,3 +179,27 @@ fn the_wave_filter_attenuates_wave_frequency_motion_in_the_thrust() {
         }
     }
 }
+
+#[test]
+fn a_world_offset_is_pushed_back_in_the_craft_s_own_axes() {
+    // The craft turned 90° to port (its x along the world's y, its y along the world's −x)
+    // and 1 m ahead of its station along the world's x: that is 1 m to its starboard
+    // (body y = −1), so the thrust pushes it to port (body sway > 0) with no surge. Held
+    // there, the filter settles and the demand is the law's on the body-axis error.
+    let design = Design::new(Params::default()).unwrap();
+    let y = [1.0, 0.0, std::f64::consts::FRAC_PI_2];
+    let mut c = Controller::new(design, y);
+    for _ in 0..10 {
+        c.step(y, H);
+    }
+    let d = c.demand();
+    assert!(d[1] > 0.0, "{d:?}");
+    assert!(d[0].abs() < 1e-9 * d[1].abs(), "{d:?}");
+    // Turned the other way, the same offset is to port: pushed to starboard.
+    let y = [1.0, 0.0, -std::f64::consts::FRAC_PI_2];
+    let mut c = Controller::new(Design::new(Params::default()).unwrap(), y);
+    for _ in 0..10 {
+        c.step(y, H);
+    }
+    assert!(c.demand()[1] < 0.0, "{:?}", c.demand());
+}
