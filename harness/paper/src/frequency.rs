@@ -22,11 +22,11 @@ pub struct Row {
 pub struct FrequencyStudy {
     pub rows: Vec<Row>,
     /// The hulls' interaction in the linear model (a ramp of [`INTERACTION_RAMP`] m): per
-    /// sea and heading [deg], σ of the `pair::HEADLINE` outputs alone and with it.
+    /// sea and heading \[deg\], σ of the `pair::HEADLINE` outputs alone and with it.
     pub interaction: Vec<InteractionRow>,
 }
 
-/// A sea, a heading [deg], and σ of the `pair::HEADLINE` outputs (alone, with).
+/// A sea, a heading \[deg\], and σ of the `pair::HEADLINE` outputs (alone, with).
 pub type InteractionRow = (&'static str, f64, [(f64, f64); 5]);
 
 /// The ramp length of the interaction's table \[m\] (one of the pair database's).
