@@ -594,15 +594,7 @@ impl HydroDb {
 
     /// The grid interval of frequency `w` and its weight in it (constant beyond the grid).
     pub fn frequency_weight(&self, w: f64) -> (usize, f64) {
-        let nw = self.omega.len();
-        if w <= self.omega[0] {
-            (0, 0.0)
-        } else if w >= self.omega[nw - 1] {
-            (nw - 2, 1.0)
-        } else {
-            let i = (self.omega.partition_point(|&x| x <= w) - 1).min(nw - 2);
-            (i, (w - self.omega[i]) / (self.omega[i + 1] - self.omega[i]))
-        }
+        grid_weight(&self.omega, w)
     }
 
     /// The grid headings either side of `beta` and its weight between them.
@@ -666,6 +658,20 @@ impl HydroDb {
             }
         }
         k
+    }
+}
+
+/// The interval of an increasing grid (two or more points) that `w` falls in and its
+/// weight in it: the first interval's start below the grid, the last one's end above it.
+pub fn grid_weight(grid: &[f64], w: f64) -> (usize, f64) {
+    let n = grid.len();
+    if w <= grid[0] {
+        (0, 0.0)
+    } else if w >= grid[n - 1] {
+        (n - 2, 1.0)
+    } else {
+        let i = (grid.partition_point(|&x| x <= w) - 1).min(n - 2);
+        (i, (w - grid[i]) / (grid[i + 1] - grid[i]))
     }
 }
 

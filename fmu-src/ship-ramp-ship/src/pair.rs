@@ -229,14 +229,7 @@ impl Interaction {
                 forcing: vec![DVector::zeros(12); headings.len()],
             });
         }
-        let (i, f) = if omega <= self.omega[0] {
-            (0, 0.0)
-        } else if omega >= self.omega[nw - 1] {
-            (nw - 2, 1.0)
-        } else {
-            let i = (self.omega.partition_point(|&x| x <= omega) - 1).min(nw - 2);
-            (i, (omega - self.omega[i]) / (self.omega[i + 1] - self.omega[i]))
-        };
+        let (i, f) = crate::hydro::grid_weight(&self.omega, omega);
         let lerp = |a: &DMatrix<f64>, b: &DMatrix<f64>| a + (b - a) * f;
         let (da, db) = (
             lerp(&self.d_added[i], &self.d_added[i + 1]),

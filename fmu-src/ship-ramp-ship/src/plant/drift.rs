@@ -81,19 +81,21 @@ impl Plant {
     }
 
     /// The drift loads on `vessel` (body axes: surge, sway force, yaw moment) for the
-    /// components `comps` with complex elevations `z` (re, im) at the hull, travelling at
-    /// `beta` + their own direction relative to the hull.
+    /// components `comps` whose phases at the hull have the cosines and sines `phase`,
+    /// travelling at `beta` + their own direction relative to the hull.
     pub(super) fn drift_loads(
         &self,
         vessel: usize,
         db: &HydroDb,
         comps: &[Component],
-        z: &[(f64, f64)],
+        phase: (&[f64], &[f64]),
         beta: f64,
     ) -> [f64; 3] {
         let cells = &self.drift_cells[vessel];
         let (mut a, mut b) = ([(0.0, 0.0); 3], [(0.0, 0.0); 3]);
-        for (q, &(zr, zi)) in comps.iter().zip(z) {
+        for ((q, &cp), &sp) in comps.iter().zip(phase.0).zip(phase.1) {
+            // The component's complex elevation at the hull, as the excitation takes it.
+            let (zr, zi) = (q.c * cp + q.s * sp, q.s * cp - q.c * sp);
             let (i0, fw) = db.frequency_weight((G * q.k).sqrt());
             let (Some(Some(c0)), Some(Some(c1))) = (cells.get(i0), cells.get(i0 + 1)) else {
                 continue;

@@ -71,12 +71,13 @@ impl Plant {
         let ms = self.masses(st.length);
         let mut f = [[Vector3::zeros(); 2]; 3];
         for b in 0..3 {
+            if b != RAMP && !params.rigid_second_order {
+                continue;
+            }
             let (u, w) = (bodies[b].u, bodies[b].w);
             let (pu, pw) = self.gyroscopic_momentum(b, &bodies[b], &ms);
-            if b == RAMP || params.rigid_second_order {
-                f[b][0] = -w.cross(&pu);
-                f[b][1] = -w.cross(&pw) - u.cross(&pu);
-            }
+            f[b][0] = -w.cross(&pu);
+            f[b][1] = -w.cross(&pw) - u.cross(&pu);
         }
         let ex = Vector3::new(1.0, 0.0, 0.0);
         let ey = Vector3::new(0.0, 1.0, 0.0);
@@ -256,10 +257,8 @@ impl Plant {
             let table = &self.spectral.0[vessel];
             let cached = table.len() == n;
             let mut out = [0.0; 6];
-            let mut z = [(0.0, 0.0); crate::waves::MAX_COMPONENTS];
             for (j, q) in comps.iter().enumerate() {
                 let (zr, zi) = (q.c * cp[j] + q.s * sp[j], q.s * cp[j] - q.c * sp[j]);
-                z[j] = (zr, zi);
                 let x = if cached {
                     db.at_heading(&table[j], beta + q.dir)
                 } else {
@@ -270,7 +269,7 @@ impl Plant {
                 }
             }
             let drift = if with_drift {
-                self.drift_loads(vessel, db, comps, &z[..n], pose.heading - yaw)
+                self.drift_loads(vessel, db, comps, (&cp[..n], &sp[..n]), pose.heading - yaw)
             } else {
                 [0.0; 3]
             };
