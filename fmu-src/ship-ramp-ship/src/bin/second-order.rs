@@ -43,7 +43,12 @@ fn main() {
         .nth(1)
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("hydro"));
-    let load = |f: &str| HydroDb::load(&dir.join(f)).unwrap_or_else(|e| panic!("{e}"));
+    let load = |f: &str| {
+        HydroDb::load(&dir.join(f)).unwrap_or_else(|e| {
+            eprintln!("second-order: {e}");
+            std::process::exit(2)
+        })
+    };
     let dbs = [load("sea-base.json"), load("t-craft.json")];
     println!(
         "{:<6} {:<6} {:>6} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>12}",
