@@ -39,9 +39,15 @@ fn plant_bin(bin: &str) -> Command {
 
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
     eprintln!("xtask: {what}");
+    let t0 = Instant::now();
     let st = cmd.status().with_context(|| format!("could not start: {what}"))?;
     if !st.success() {
         bail!("{what} failed ({st})");
+    }
+    // Each phase's wall time, so that a slow test command says where its time goes.
+    let secs = t0.elapsed().as_secs_f64();
+    if secs >= 1.0 {
+        eprintln!("xtask: ({secs:.0} s: {what})");
     }
     Ok(())
 }
@@ -234,7 +240,9 @@ fn test(args: &[String]) -> Result<()> {
     paper_quick_check()?;
     let py = venv()?;
     let mut cmd = Command::new(py);
-    cmd.current_dir(root()).args(["-m", "pytest", "-q", "tests/python"]).args(args);
+    cmd.current_dir(root())
+        .args(["-m", "pytest", "-q", "--durations=15", "tests/python"])
+        .args(args);
     run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
     eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
     Ok(())

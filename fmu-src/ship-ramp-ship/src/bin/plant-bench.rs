@@ -33,7 +33,19 @@ fn run(
     station: bool,
     hydro: Option<[HydroDb; 2]>,
 ) -> (f64, f64, u64, bool) {
-    let (hour, h) = (3600.0, 0.1);
+    run_for(case, joints, sea, station, hydro, 3600.0)
+}
+
+/// [`run`] for `hour` seconds of simulated time.
+fn run_for(
+    case: JointCase,
+    joints: [SpringDamper; 2],
+    sea: Sea,
+    station: bool,
+    hydro: Option<[HydroDb; 2]>,
+    hour: f64,
+) -> (f64, f64, u64, bool) {
+    let h = 0.1;
     let inp = Inputs { joints, ..Inputs::default() };
     let station_keeping = StationKeeping { enabled: station, ..StationKeeping::default() };
     let mut plant = Plant::with_hydro(
@@ -60,28 +72,57 @@ fn run(
     (wall, (plant.t - 0.0).min(hour) / wall, sub, ok)
 }
 
+/// The joint cases of the table: the paper's minimum springs on the free roll and yaw axes
+/// (docs/model.md §5), and a stiff roll absorber on PR, whose light ramp rolling alone is
+/// the fastest mode there.
+fn rows() -> [(&'static str, JointCase, [SpringDamper; 2]); 4] {
+    let stiff_roll = [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2];
+    [
+        ("P", JointCase::Pitch, MINIMUM_SPRINGS),
+        ("PR", JointCase::PitchRoll, MINIMUM_SPRINGS),
+        ("PRY", JointCase::PitchRollYaw, MINIMUM_SPRINGS),
+        ("PR*", JointCase::PitchRoll, stiff_roll),
+    ]
+}
+
+/// The seas of the table.
+fn seas() -> [(&'static str, Sea); 3] {
+    [
+        ("regular", Sea::Regular),
+        ("saelid", Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0))),
+        ("spectrum", Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1))),
+    ]
+}
+
+/// One row of the table, `hours` long, for a profiler (`cargo xtask bench --profile`).
+fn one(case: &str, sea: &str, hours: f64) {
+    let Some((label, case, joints)) = rows().into_iter().find(|r| r.0 == case) else {
+        eprintln!("plant-bench: no case {case:?}: P, PR, PRY or PR*");
+        std::process::exit(2);
+    };
+    let Some((name, sea)) = seas().into_iter().find(|r| r.0 == sea) else {
+        eprintln!("plant-bench: no sea {sea:?}: regular, saelid or spectrum");
+        std::process::exit(2);
+    };
+    let (wall, x, sub, ok) = run_for(case, joints, sea, false, None, hours * 3600.0);
+    let note = if ok { "" } else { "  (diverged)" };
+    println!("{label} {name}: {wall:.3} s wall, {x:.0}x real time, {sub} substeps{note}");
+}
+
 fn main() {
+    // `plant-bench CASE SEA [HOURS]` runs that row alone, for a profiler.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [case, sea, rest @ ..] = args.as_slice() {
+        let hours =
+            rest.first().and_then(|h| h.parse().ok()).filter(|h: &f64| *h > 0.0 && *h <= 100.0);
+        return one(case, sea, hours.unwrap_or(1.0));
+    }
     println!("CPU: {}", cpu());
     println!(
         "{:<5} {:<9} {:>12} {:>14} {:>12} {:>10}",
         "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps"
     );
-    // The paper's minimum springs on the free roll and yaw axes (docs/model.md §5), and a
-    // stiff roll absorber on PR, whose light ramp rolling alone is the fastest mode there.
-    let stiff_roll = [SpringDamper { k: [1e6, 0.0, 0.0], c: [1e4, 0.0, 0.0] }; 2];
-    let rows = [
-        ("P", JointCase::Pitch, MINIMUM_SPRINGS),
-        ("PR", JointCase::PitchRoll, MINIMUM_SPRINGS),
-        ("PRY", JointCase::PitchRollYaw, MINIMUM_SPRINGS),
-        ("PR*", JointCase::PitchRoll, stiff_roll),
-    ];
-    let seas = || {
-        [
-            ("regular", Sea::Regular),
-            ("saelid", Sea::Saelid(Saelid::new(0.714, 0.257, 0.6655, 0.05, 1, 0.0))),
-            ("spectrum", Sea::Spectrum(Spectrum::jonswap(1.88, 8.8, 3.3, 64, 1))),
-        ]
-    };
+    let rows = rows();
     let mut speed = std::collections::BTreeMap::new();
     for (label, case, joints) in rows {
         for (name, sea) in seas() {

@@ -130,8 +130,8 @@ impl Plant {
         let fv = pack(|b| (f[b][0], f[b][1]));
         let a_free = minv.apply(&fv);
         let chol = cs.factor(&minv).ok_or(Divergence::Singular { t: self.t })?;
-        let lambda = chol.solve(&(cs.gamma - cs.jacobian * a_free));
-        let acc = a_free + minv.apply(&(cs.jacobian.transpose() * lambda));
+        let lambda = chol.solve(&(cs.gamma - cs.times(&a_free)));
+        let acc = a_free + minv.apply(&cs.transpose_times(&lambda));
         let mut d = [Deriv {
             dp: Vector3::zeros(),
             dq: Quaternion::identity(),
