@@ -112,3 +112,39 @@ def test_a_spread_sea_rolls_the_vessels_in_following_seas_and_is_refused_where_i
     r = subprocess.run([str(rampsim), "simulate", fmu, "--stop-time", "10", "--start-value", "wave.model=1",
                         "--start-value", "wave.spreading=2"], capture_output=True, text=True)
     assert r.returncode == 2 and "wave.spreading = 2 spreads a spectral sea only" in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("model", [1, 2, 3])
+def test_the_joint_point_accelerations_read_alone_are_those_read_with_everything(model, fmu_dir):
+    # The FMU computes attach.*.zAcc and attach.dzAcc (a right-hand side each step) only
+    # when a host reads them. Read alone, or only now and then, they are the values a run
+    # reading every output gets, to the bit, and the relative one is their difference.
+    fmu = str(fmu_dir / "ShipRampShip.fmu")
+    start = {"wave.model": model}
+    acc = ["attach.sb.zAcc", "attach.tc.zAcc", "attach.dzAcc"]
+    full = simulate_fmu(fmu, stop_time=60.0, output_interval=0.1, start_values=start)
+    alone = simulate_fmu(fmu, stop_time=60.0, output_interval=0.1, start_values=start, output=acc)
+    # Steps of 0.1 s, as fmpy takes them, read after every tenth.
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu), modelIdentifier="ShipRampShip", instanceName="sparse")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.setInteger([vr["wave.model"]], [model])
+    slave.exitInitializationMode()
+    sparse = []
+    for n in range(600):
+        slave.doStep(n * 0.1, 0.1)
+        if (n + 1) % 10 == 0:
+            sparse.append(slave.getReal([vr[a] for a in acc]))
+    slave.terminate()
+    slave.freeInstance()
+    for name in acc:
+        assert np.array_equal(full[name], alone[name]), name
+        assert np.abs(full[name][full["time"] > 10.0]).max() > 0.01, name
+    assert np.array_equal(np.array(sparse), np.column_stack([full[a][10::10] for a in acc]))
+    assert np.array_equal(full["attach.dzAcc"], full["attach.tc.zAcc"] - full["attach.sb.zAcc"])

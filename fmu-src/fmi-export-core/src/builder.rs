@@ -74,14 +74,26 @@ impl ModelBuilder {
                 None => {}
             }
         }
+        let computed = |v: &Variable| {
+            v.ty == VarType::Real
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter | Causality::Local
+                )
+        };
+        for v in &self.variables {
+            assert!(
+                !v.on_demand || computed(v),
+                "{}: only a computed Real can be on demand",
+                v.name
+            );
+        }
         let computed_reals = (self.variables.iter().enumerate())
-            .filter(|(_, v)| {
-                v.ty == VarType::Real
-                    && matches!(
-                        v.causality,
-                        Causality::Output | Causality::CalculatedParameter | Causality::Local
-                    )
-            })
+            .filter(|(_, v)| computed(v) && !v.on_demand)
+            .map(|(i, _)| i)
+            .collect();
+        let on_demand_reals = (self.variables.iter().enumerate())
+            .filter(|(_, v)| v.on_demand)
             .map(|(i, _)| i)
             .collect();
         let mut info = ModelInfo {
@@ -93,6 +105,7 @@ impl ModelBuilder {
             defaults,
             guid: String::new(),
             computed_reals,
+            on_demand_reals,
         };
         info.guid = crate::fmi2_xml::guid_of(&info);
         info
@@ -136,6 +149,7 @@ impl<'a, H: Handle> Spec<'a, H> {
             max: None,
             description: String::new(),
             declared_type: None,
+            on_demand: false,
         };
         Spec { builder, var, _h: PhantomData }
     }
@@ -173,6 +187,12 @@ impl<'a, H: Handle> Spec<'a, H> {
         self.var.causality = Causality::Output;
         self.var.initial = Some(Initial::Calculated);
         self.var.start = None;
+        self
+    }
+    /// Computed only when a host reads it, by [`crate::model::Model::on_demand_outputs`]
+    /// (the model description is the same either way).
+    pub fn on_demand(mut self) -> Self {
+        self.var.on_demand = true;
         self
     }
     /// Changes only at communication points (variability discrete).

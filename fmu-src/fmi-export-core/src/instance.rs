@@ -37,6 +37,10 @@ pub struct Sim<M: Model> {
     step_size: f64,
     step_count: u64,
     outputs_dirty: bool,
+    /// The outputs computed on demand are older than the others (set where the others
+    /// are computed, cleared where these are).
+    #[serde(skip)]
+    on_demand_dirty: bool,
     terminated: bool,
     last_successful_time: f64,
 }
@@ -54,6 +58,7 @@ impl<M: Model> Sim<M> {
             step_size: 0.0,
             step_count: 0,
             outputs_dirty: true,
+            on_demand_dirty: false,
             terminated: false,
             last_successful_time: 0.0,
         }
@@ -257,6 +262,7 @@ impl<M: Model> Instance<M> {
     fn compute_outputs(&mut self, when: impl FnOnce() -> String) -> Status {
         self.sim.model.outputs(&mut self.sim.values);
         self.sim.outputs_dirty = false;
+        self.sim.on_demand_dirty = !self.info.on_demand_reals.is_empty();
         let info: &'static ModelInfo = self.info;
         let reals = &self.sim.values.reals;
         let bad = info
@@ -332,6 +338,10 @@ impl<M: Model> Instance<M> {
         let s = self.refresh();
         if s != OK {
             return s;
+        }
+        if ty == VarType::Real && self.sim.on_demand_dirty && self.vars(vrs).any(|v| v.on_demand) {
+            self.sim.model.on_demand_outputs(&mut self.sim.values);
+            self.sim.on_demand_dirty = false;
         }
         // Nothing that is not finite leaves the FMU with fmi2OK, in any state: after an
         // error the values are those the failed call left (for debugging), which may be.

@@ -80,6 +80,11 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// inputs. Must not fail and must not change the state.
     fn outputs(&self, values: &mut Values);
 
+    /// Writes the outputs declared on demand (`Spec::on_demand`), after [`Model::outputs`]
+    /// and only when a host reads one of them. Must not fail and must not change the
+    /// state; the layer checks them for finiteness as it checks the others.
+    fn on_demand_outputs(&self, _values: &mut Values) {}
+
     /// Advances the state from `t` to `t + h` with the inputs in `values`.
     fn step(
         &mut self,

@@ -71,6 +71,10 @@ pub struct Variable {
     pub declared_type: Option<&'static str>,
     /// The description.
     pub description: String,
+    /// A computed Real the model writes only when it is read
+    /// ([`crate::model::Model::on_demand_outputs`]), for an output that costs much and
+    /// that few hosts read.
+    pub on_demand: bool,
 }
 
 impl Variable {
@@ -261,7 +265,10 @@ pub struct ModelInfo {
     pub guid: String,
     /// Indices into `variables` of the Reals the model computes (outputs, calculated
     /// parameters, locals): the ones checked for finiteness after each computation.
+    /// Those computed on demand are not among them.
     pub computed_reals: Vec<usize>,
+    /// Indices into `variables` of the Reals computed on demand.
+    pub on_demand_reals: Vec<usize>,
 }
 
 #[derive(Clone, Copy, Debug)]

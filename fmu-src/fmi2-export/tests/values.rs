@@ -217,3 +217,40 @@ fn no_getter_returns_a_non_finite_value_with_ok_after_the_step_that_made_it() {
         ffi::free_instance::<M>(c);
     }
 }
+
+#[test]
+fn an_on_demand_output_is_computed_only_when_read_once_per_change_and_checked() {
+    let calls = || ON_DEMAND_CALLS.with(|c| c.get());
+    let env = Env::new();
+    let c = instantiate(&env);
+    unsafe {
+        init(c);
+        assert_eq!(ffi::do_step::<M>(c, 0.0, 0.1, 1), OK);
+        let before = calls();
+        // Reading the others does not compute it.
+        let x = get_real(c, "x");
+        assert!(x > 0.0);
+        assert_eq!(get_real(c, "y"), x + 1.0);
+        assert_eq!(calls(), before);
+        // Reading it does, once, with the others' state and inputs.
+        assert_eq!(get_real(c, "z"), 2.0 * x / (1.0 - 3.0));
+        assert_eq!(get_real(c, "z"), 2.0 * x / (1.0 - 3.0));
+        assert_eq!(calls(), before + 1);
+        // A new input, then a step: each makes it stale, and the next read recomputes it.
+        assert_eq!(set_reals(c, &["u"], &[2.0]), OK);
+        assert_eq!(get_real(c, "z"), 2.0 * x / (2.0 - 3.0));
+        assert_eq!(calls(), before + 2);
+        assert_eq!(ffi::do_step::<M>(c, 0.1, 0.1, 1), OK);
+        let x2 = get_real(c, "x");
+        assert_eq!(calls(), before + 2);
+        assert_eq!(get_real(c, "z"), 2.0 * x2 / (2.0 - 3.0));
+        assert_eq!(calls(), before + 3);
+        // Not finite: refused with fmi2Error naming it, though the step that made it passed.
+        assert_eq!(set_reals(c, &["u"], &[3.0]), OK);
+        assert_eq!(ffi::do_step::<M>(c, 0.2, 0.1, 1), OK);
+        let (s, _) = try_get_real(c, "z");
+        assert_eq!(s, ERROR);
+        assert!(env.any("fmi2GetReal: z = inf is not finite"), "{:?}", env.messages());
+        ffi::free_instance::<M>(c);
+    }
+}

@@ -27,6 +27,12 @@ pub struct Vars {
     pub label: StrVar,
     pub x: RealVar,
     pub y: RealVar,
+    pub z: RealVar,
+}
+
+thread_local! {
+    /// How often this thread's instances computed their on-demand output `z`.
+    pub static ON_DEMAND_CALLS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
 }
 
 pub fn built() -> &'static (ModelInfo, Vars) {
@@ -43,6 +49,7 @@ pub fn built() -> &'static (ModelInfo, Vars) {
             label: b.string("label").parameter("abc").add(),
             x: b.real("x").output().desc("integral of k * gain * u").add(),
             y: b.real("y").output().desc("x + u (direct feedthrough)").add(),
+            z: b.real("z").output().on_demand().desc("2 x / (u - 3), computed when read").add(),
         };
         (b.finish(), v)
     })
@@ -68,6 +75,11 @@ impl Model for Integrator {
         let b = &built().1;
         v.set_real(b.x, self.x);
         v.set_real(b.y, self.x + v.real(b.u));
+    }
+    fn on_demand_outputs(&self, v: &mut Values) {
+        let b = &built().1;
+        ON_DEMAND_CALLS.with(|c| c.set(c.get() + 1));
+        v.set_real(b.z, 2.0 * self.x / (v.real(b.u) - 3.0));
     }
     fn step(&mut self, v: &Values, _t: f64, h: f64, _ctx: &Ctx) -> Result<StepOutcome, ModelError> {
         let b = &built().1;

@@ -316,6 +316,16 @@ impl Model for ShipRampShip {
         ShipRampShip { plant: None }
     }
 
+    fn on_demand_outputs(&self, v: &mut Values) {
+        let Some(pl) = &self.plant else { return };
+        let acc = pl.attach_accelerations(&inputs(v));
+        let x = vars();
+        for i in [SEA_BASE, T_CRAFT] {
+            v.set_real(x.attach_acc[i], acc[i]);
+        }
+        v.set_real(x.attach_dz_acc, acc[T_CRAFT] - acc[SEA_BASE]);
+    }
+
     fn initialize(&mut self, v: &Values, t0: f64, ctx: &Ctx) -> Result<(), ModelError> {
         let hydro = Self::databases(v, ctx.resources).map_err(ModelError::error)?;
         self.plant = Some(Self::plant_with(v, t0, hydro).map_err(ModelError::error)?);
@@ -325,7 +335,8 @@ impl Model for ShipRampShip {
     fn outputs(&self, v: &mut Values) {
         let Some(pl) = &self.plant else { return };
         let inp = inputs(v);
-        let r = pl.report(&inp);
+        // The joint points' accelerations cost a right-hand side: `on_demand_outputs`.
+        let r = pl.report_with(&inp, false);
         let x = vars();
         let (applied, angle) = pl.params.fins.apply(inp.fin_torque, pl.tc.p.density);
         v.set_real(x.fin_applied, applied);
@@ -350,7 +361,6 @@ impl Model for ShipRampShip {
             v.set_real(o.pitch_rate, r.vessel_rates[i][1]);
             v.set_real(x.attach_z[i], r.attach_z[i]);
             v.set_real(x.attach_rate[i], r.attach_rate[i]);
-            v.set_real(x.attach_acc[i], r.attach_acc[i]);
             v.set_real(x.elevation[i], r.elevation[i]);
         }
         v.set_real(x.tc_surge, r.tc_surge);
@@ -363,7 +373,6 @@ impl Model for ShipRampShip {
         v.set_real(x.delta_heave, r.vessel_z[T_CRAFT] - r.vessel_z[SEA_BASE]);
         v.set_real(x.attach_dz, r.attach_z[T_CRAFT] - r.attach_z[SEA_BASE]);
         v.set_real(x.attach_dz_rate, r.attach_dz_rate);
-        v.set_real(x.attach_dz_acc, r.attach_acc[T_CRAFT] - r.attach_acc[SEA_BASE]);
         v.set_real(x.length, r.length);
         v.set_real(x.heading, r.heading);
         v.set_real(x.energy, r.energy);

@@ -358,10 +358,10 @@ fmi2_export::declare_variables! {
             [b.real("attach.sb.zRate").output().unit("m/s").desc("vertical velocity of the Sea Base joint point (absolute)").add(), tc]
         },
         attach_acc: [RealVar; 2] = {
-            let tc = b.real("attach.tc.zAcc").output().unit("m/s2").desc("vertical acceleration of the T-Craft joint point (absolute)").add();
-            [b.real("attach.sb.zAcc").output().unit("m/s2").desc("vertical acceleration of the Sea Base joint point (absolute)").add(), tc]
+            let tc = b.real("attach.tc.zAcc").output().on_demand().unit("m/s2").desc("vertical acceleration of the T-Craft joint point (absolute)").add();
+            [b.real("attach.sb.zAcc").output().on_demand().unit("m/s2").desc("vertical acceleration of the Sea Base joint point (absolute)").add(), tc]
         },
-        attach_dz_acc: RealVar = b.real("attach.dzAcc").output().unit("m/s2").desc("rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc").add(),
+        attach_dz_acc: RealVar = b.real("attach.dzAcc").output().on_demand().unit("m/s2").desc("rate of attach.dzRate: attach.tc.zAcc - attach.sb.zAcc").add(),
         spreading: RealVar = b
         .real("wave.spreading")
         .parameter(0.0)

@@ -75,6 +75,9 @@ impl Plant {
         {
             return Err("the plant's joint-point accelerations are not finite".into());
         }
+        if self.end_length_acc.is_some_and(|(t, a)| !(t.is_finite() && a.is_finite())) {
+            return Err("the plant's end-of-step ramp-length acceleration is not finite".into());
+        }
         let scalars = [self.t, self.length, self.heading, self.length_rate, self.design_amplitude];
         if scalars.iter().any(|x| !x.is_finite()) || !(self.params.max_step > 0.0) {
             return Err("the plant's time, ramp length, heading or step is not finite".into());

@@ -304,18 +304,16 @@ impl Plant {
         }
         // The joint points' accelerations at the end, with the last internal step's wave
         // loads (its expansion at its end, where it had one): a right-hand side of its own
-        // would cost as much as the step.
-        let st = Stage {
-            t: self.t,
-            split_roll: false,
-            field: if expanded_last { None } else { Some(self.field(self.t, inp)) },
-            expanded: expanded_last.then_some(2),
-            length: self.length,
-            length_rate: self.length_rate,
-            length_acc,
-            heading: self.heading,
-        };
-        self.point_acc = Some((self.t, self.point_accelerations(&st, inp)));
+        // would cost as much as the step. With an expansion, which a serialized state does
+        // not keep, now; otherwise when they are asked for.
+        if expanded_last {
+            let st = self.end_stage(true, length_acc, inp);
+            self.point_acc = Some((self.t, self.point_accelerations(&st, inp)));
+            self.end_length_acc = None;
+        } else {
+            self.point_acc = None;
+            self.end_length_acc = Some((self.t, length_acc));
+        }
         Ok(())
     }
 }

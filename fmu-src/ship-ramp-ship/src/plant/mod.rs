@@ -136,8 +136,15 @@ pub struct Plant {
     pub rad: Vec<f64>,
     /// The joint points' vertical accelerations at the end of the last step, with its
     /// time (evaluated there with the step's own wave loads; see `Plant::report`).
+    /// Where the last step had an expansion of the wave loads, which a serialized state
+    /// does not keep; otherwise they are evaluated when asked for
+    /// ([`Plant::attach_accelerations`]) from `end_length_acc`.
     #[serde(default)]
     pub point_acc: Option<(f64, [f64; 2])>,
+    /// The end time of the last step and the ramp-length acceleration there, for the
+    /// joint points' accelerations at that time where `point_acc` does not hold them.
+    #[serde(default)]
+    pub end_length_acc: Option<(f64, f64)>,
     /// Per vessel, the excitation of each spectral component at its frequency for every
     /// heading of the database (rebuilt when missing; the same numbers either way).
     #[serde(skip)]
@@ -255,6 +262,7 @@ impl Plant {
             mass6,
             rad: vec![0.0; states],
             point_acc: None,
+            end_length_acc: None,
             spectral: Scratch::default(),
             drift_cells: Default::default(),
             expansion: Scratch::default(),
@@ -354,8 +362,43 @@ impl Plant {
         out
     }
 
+    /// The stage at the end of the last step: its wave loads (its expansion at its end,
+    /// where it had one), ramp length and heading.
+    fn end_stage(&self, expanded: bool, length_acc: f64, inp: &Inputs) -> Stage {
+        Stage {
+            t: self.t,
+            split_roll: false,
+            field: if expanded { None } else { Some(self.field(self.t, inp)) },
+            expanded: expanded.then_some(2),
+            length: self.length,
+            length_rate: self.length_rate,
+            length_acc,
+            heading: self.heading,
+        }
+    }
+
+    /// The joint points' vertical accelerations in the world \[m/s²\] (Sea Base, T-Craft):
+    /// those the last step left for this time, or evaluated at the end of the last step,
+    /// or (at the start, after a restored state without them) at the current stage. Each
+    /// costs a right-hand side, which is why the FMU computes them only when they are read.
+    pub fn attach_accelerations(&self, inp: &Inputs) -> [f64; 2] {
+        match (self.point_acc, self.end_length_acc) {
+            (Some((t, a)), _) if t == self.t => a,
+            (_, Some((t, acc))) if t == self.t => {
+                self.point_accelerations(&self.end_stage(false, acc, inp), inp)
+            }
+            _ => self.point_accelerations(&self.stage(self.t, 0.0, inp, None), inp),
+        }
+    }
+
     /// The outputs at the current state.
     pub fn report(&self, inp: &Inputs) -> Report {
+        self.report_with(inp, true)
+    }
+
+    /// The outputs at the current state, the joint points' accelerations (`attach_acc`)
+    /// left at zero unless `accelerations`.
+    pub fn report_with(&self, inp: &Inputs, accelerations: bool) -> Report {
         let rots = bodies::rots(&self.bodies);
         let elevation = match &self.sea {
             Sea::Spectrum(sp) => {
@@ -378,12 +421,7 @@ impl Plant {
         };
         let points = [self.s_sb, self.s_tc];
         let mut dz_rate = 0.0;
-        // The joint points' accelerations: those the last step left for this time, or
-        // evaluated here (at the start, after a restored state).
-        let acc = match self.point_acc {
-            Some((t, a)) if t == self.t => a,
-            _ => self.point_accelerations(&self.stage(self.t, 0.0, inp, None), inp),
-        };
+        let acc = if accelerations { self.attach_accelerations(inp) } else { [0.0; 2] };
         for (i, v) in BODY.into_iter().enumerate() {
             let b = &self.bodies[v];
             let e = euler_zyx(&rots[v]);
