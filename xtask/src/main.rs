@@ -16,6 +16,7 @@ use std::time::Instant;
 mod coverage;
 mod exporters;
 mod fmus;
+mod profile;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -53,7 +54,7 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench | operability [STUDY] | fuzz [SEQUENCES] [SEED] | fuzz --coverage [--seconds S] [--merge] [TARGET...]>");
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench [--profile] | operability [STUDY] | fuzz [SEQUENCES] [SEED] | fuzz --coverage [--seconds S] [--merge] [TARGET...]>");
     std::process::exit(2)
 }
 
@@ -518,7 +519,10 @@ fn fuzz(args: &[String]) -> Result<()> {
     parser_fuzz(sequences, seed, 600.0)
 }
 
-fn bench(_args: &[String]) -> Result<()> {
+fn bench(args: &[String]) -> Result<()> {
+    if args.first().map(String::as_str) == Some("--profile") {
+        return profile::profile(&root());
+    }
     fmus::build_all()?;
     run(
         &mut plant_bin("plant-bench"),
