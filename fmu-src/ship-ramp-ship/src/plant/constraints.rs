@@ -31,6 +31,7 @@ pub(super) struct Factor {
 impl Factor {
     /// Factorizes the symmetric `s`, of which only the lower triangle is read; `None`
     /// where a pivot is not positive (or not a number).
+    #[cfg(test)]
     pub fn new(s: &SMatrix<f64, ROWS, ROWS>) -> Option<Factor> {
         let mut l = [[0.0; ROWS]; ROWS];
         for (j, col) in l.iter_mut().enumerate() {
@@ -38,6 +39,11 @@ impl Factor {
                 col[i] = s[(i, j)];
             }
         }
+        Self::factorize(l)
+    }
+
+    /// [`Factor::new`] of the lower triangle held by columns (`l[j][i]`, i ≥ j).
+    fn factorize(mut l: [[f64; ROWS]; ROWS]) -> Option<Factor> {
         for j in 0..ROWS {
             for k in 0..j {
                 let f = -l[k][j];
@@ -140,27 +146,30 @@ impl Constraints {
     /// Only the lower triangle is formed, the part the factorization reads; each entry
     /// is the sum over the columns in ascending order that the dense product makes.
     pub fn factor(&self, minv: &InvMass) -> Option<Factor> {
-        let j = &self.jacobian;
-        let jm = minv.right_apply(j);
-        let mut s = SMatrix::<f64, ROWS, ROWS>::zeros();
-        for r in 0..ROWS {
-            for c in 0..=r {
+        let jm = minv.right_apply(&self.jacobian);
+        // Column-major storage: entry (r, k) at k·ROWS + r.
+        let (j, jm) = (self.jacobian.as_slice(), jm.as_slice());
+        let mut l = [[0.0; ROWS]; ROWS];
+        for (c, col) in l.iter_mut().enumerate() {
+            for (r, out) in col.iter_mut().enumerate().skip(c) {
                 let common = self.bodies[r] & self.bodies[c];
                 let mut acc = 0.0;
-                for b in (0..3).filter(|b| common & (1 << b) != 0) {
-                    for k in 6 * b..6 * b + 6 {
-                        acc += jm[(r, k)] * j[(c, k)];
+                for b in 0..3 {
+                    if common & (1 << b) != 0 {
+                        for k in 6 * b..6 * b + 6 {
+                            acc += jm[k * ROWS + r] * j[k * ROWS + c];
+                        }
                     }
                 }
-                s[(r, c)] = acc;
+                *out = acc;
             }
         }
         for (r, a) in self.active.iter().enumerate() {
             if !a {
-                s[(r, r)] = 1.0;
+                l[r][r] = 1.0;
             }
         }
-        Factor::new(&s)
+        Factor::factorize(l)
     }
 
     /// J v, the blocks that are zero left out.
