@@ -32,10 +32,18 @@ fn cargo() -> Command {
 }
 
 /// `cargo run` of one of the plant crate's programs, built for release.
-fn plant_bin(bin: &str) -> Command {
+/// `cargo run` of a workspace binary by its name alone: without `-p`, cargo resolves the
+/// features of the whole workspace, as the builds and tests before it did, and reuses
+/// their artifacts (with `-p`, a crate that another workspace member gives more features,
+/// such as num-traits and so nalgebra, the plant and the master, is built a second time).
+fn workspace_bin(bin: &str) -> Command {
     let mut c = cargo();
-    c.args(["run", "--release", "--quiet", "-p", "ship-ramp-ship", "--bin", bin]);
+    c.args(["run", "--release", "--quiet", "--bin", bin]);
     c
+}
+
+fn plant_bin(bin: &str) -> Command {
+    workspace_bin(bin)
 }
 
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
@@ -54,7 +62,7 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench [--profile] | operability [STUDY] | fuzz [SEQUENCES] [SEED] | fuzz --coverage [--seconds S] [--merge] [TARGET...]>");
+    eprintln!("usage: cargo xtask <fmus | model-descriptions | test | paper | bench [--profile] | venv | operability [STUDY] | fuzz [SEQUENCES] [SEED] | fuzz --coverage [--seconds S] [--merge] [TARGET...]>");
     std::process::exit(2)
 }
 
@@ -75,6 +83,7 @@ fn main() {
         "test" => test(rest),
         "paper" => paper(rest),
         "bench" => bench(rest),
+        "venv" => venv().map(|py| println!("{}", py.display())),
         "fuzz" => fuzz(rest),
         "operability" => operability(rest),
         _ => usage(),
@@ -85,43 +94,92 @@ fn main() {
     }
 }
 
-/// The Python virtual environment with the pinned test packages, created when missing.
+/// The Python virtual environment of the tests, as `.venv` in the clone: the pinned
+/// packages of tests/requirements.txt, installed once per lock (its text) and Python and
+/// kept in the user's cache (`$XDG_CACHE_HOME/rampcraft`, else `~/.cache/rampcraft`,
+/// `venv-` and a hash of the two), to which `.venv` links; each clone installs its own
+/// rampcraft (python/) into it, editable, when it is not already the one there. A `.venv`
+/// folder of the clone's own with the same pins serves as it is.
 fn venv() -> Result<PathBuf> {
     let root = root();
-    let venv = root.join(".venv");
-    let py = venv.join("bin/python");
+    let link = root.join(".venv");
     let req = root.join("tests/requirements.txt");
-    let stamp = venv.join(".requirements.txt");
     let want = std::fs::read_to_string(&req).context("reading tests/requirements.txt")?;
-    if py.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) {
-        return Ok(py);
+    let own = std::fs::symlink_metadata(&link).is_ok_and(|m| m.is_dir());
+    if own {
+        if std::fs::read_to_string(link.join(".requirements.txt")).ok().as_deref() == Some(&want) {
+            return Ok(link.join("bin/python"));
+        }
+        std::fs::remove_dir_all(&link).context("removing the outdated .venv")?;
     }
     let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
-    run(Command::new(&python).args(["-m", "venv"]).arg(&venv), "creating .venv")?;
-    run(
-        Command::new(&py)
-            .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
-            .arg(&req),
-        "installing the pinned Python packages into .venv",
-    )?;
-    // The rampcraft package (python/), editable, with the pinned build backend.
-    run(
-        Command::new(&py)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-                "--no-build-isolation",
-                "--no-deps",
-                "-e",
-            ])
-            .arg(root.join("python")),
-        "installing rampcraft (python/) into .venv",
-    )?;
-    std::fs::write(&stamp, want)?;
-    Ok(py)
+    let version = Command::new(&python)
+        .arg("--version")
+        .output()
+        .with_context(|| format!("running {python} --version"))?;
+    let key = fnv1a(&[want.as_bytes(), &version.stdout, python.as_bytes()]);
+    let cache = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))
+        .context("neither XDG_CACHE_HOME nor HOME is set: no cache for the Python environment")?
+        .join("rampcraft");
+    let venv = cache.join(format!("venv-{key:016x}"));
+    let py = venv.join("bin/python");
+    let stamp = venv.join(".requirements.txt");
+    if !(py.exists() && std::fs::read_to_string(&stamp).ok().as_deref() == Some(&want)) {
+        // Unfinished (no stamp): made again from the start.
+        if venv.exists() {
+            std::fs::remove_dir_all(&venv)?;
+        }
+        std::fs::create_dir_all(&cache)?;
+        let what = format!("creating the Python environment {}", venv.display());
+        run(Command::new(&python).args(["-m", "venv"]).arg(&venv), &what)?;
+        run(
+            Command::new(&py)
+                .args(["-m", "pip", "install", "--quiet", "--disable-pip-version-check", "-r"])
+                .arg(&req),
+            "installing the pinned Python packages",
+        )?;
+        std::fs::write(&stamp, &want)?;
+    }
+    if std::fs::read_link(&link).ok().as_deref() != Some(venv.as_path()) {
+        if std::fs::symlink_metadata(&link).is_ok() {
+            std::fs::remove_file(&link).context("replacing the .venv link")?;
+        }
+        std::os::unix::fs::symlink(&venv, &link).context("linking .venv")?;
+    }
+    // The rampcraft package of this clone (python/), editable, with the pinned build backend.
+    let source = venv.join(".rampcraft-source");
+    let here = root.join("python");
+    if std::fs::read_to_string(&source).ok().as_deref() != here.to_str() {
+        run(
+            Command::new(&py)
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "--quiet",
+                    "--disable-pip-version-check",
+                    "--no-build-isolation",
+                    "--no-deps",
+                    "-e",
+                ])
+                .arg(&here),
+            "installing rampcraft (python/) into .venv",
+        )?;
+        std::fs::write(&source, here.to_string_lossy().as_bytes())?;
+    }
+    Ok(link.join("bin/python"))
+}
+
+/// FNV-1a (64 bits) of the parts in order: the cache key of the Python environment.
+fn fnv1a(parts: &[&[u8]]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in parts.iter().flat_map(|p| p.iter()) {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
 }
 
 /// Removes cargo's extracted copies of this workspace's own packaged crates. `cargo package`
@@ -199,7 +257,9 @@ fn test(args: &[String]) -> Result<()> {
         "lints (cargo clippy, warnings denied)",
     )?;
     let mut doc = cargo();
-    doc.args(["doc", "--workspace", "--no-deps", "--quiet"]).env("RUSTDOCFLAGS", "-D warnings");
+    // In release, as clippy before it: the dependencies' metadata is clippy's.
+    doc.args(["doc", "--release", "--workspace", "--no-deps", "--quiet"])
+        .env("RUSTDOCFLAGS", "-D warnings");
     run(&mut doc, "API documentation without warnings (cargo doc --no-deps)")?;
     // The export layers stand alone: packaged (with the ABI and schema crates they need) and built from
     // the package, as crates others can use to export FMUs of either version from Rust.
@@ -242,7 +302,8 @@ fn test(args: &[String]) -> Result<()> {
     let py = venv()?;
     let mut cmd = Command::new(py);
     cmd.current_dir(root())
-        .args(["-m", "pytest", "-q", "--durations=15", "tests/python"])
+        // Two workers (pytest-xdist), one per core: most tests wait on one process.
+        .args(["-m", "pytest", "-q", "-n", "2", "--durations=15", "tests/python"])
         .args(args);
     run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
     eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
@@ -434,8 +495,8 @@ fn paper_quick_check() -> Result<()> {
 
 /// The paper binary (harness/paper), built in release.
 fn paper_cmd() -> Command {
-    let mut c = cargo();
-    c.args(["run", "--release", "--quiet", "-p", "paper", "--"]);
+    let mut c = workspace_bin("paper");
+    c.arg("--");
     c
 }
 
@@ -466,7 +527,7 @@ const PARSER_FUZZ_IN_TESTS: u64 = 1500;
 /// `inputs` mutated inputs per reader, at most `seconds` each.
 fn parser_fuzz(inputs: u64, seed: u64, seconds: f64) -> Result<()> {
     let mut cmd = cargo();
-    cmd.args(["run", "--release", "--quiet", "-p", "rampsim", "--bin", "parser-fuzz", "--"])
+    cmd.args(["run", "--release", "--quiet", "--bin", "parser-fuzz", "--"])
         .arg(inputs.to_string())
         .arg(seed.to_string())
         .arg(seconds.to_string());
@@ -536,7 +597,7 @@ fn bench(args: &[String]) -> Result<()> {
     let trivial = root().join("target/test-fmu/Trivial.fmu");
     let es = root().join("target/fmu/ExtremumSeeking.fmu");
     let out = cargo()
-        .args(["run", "--release", "--quiet", "-p", "rampsim", "--bin", "master-bench", "--"])
+        .args(["run", "--release", "--quiet", "--bin", "master-bench", "--"])
         .arg(&trivial)
         .arg(steps)
         .arg(&es)
