@@ -23,20 +23,9 @@ fn cpu() -> String {
         .unwrap_or_else(|| "unknown".into())
 }
 
-/// Wall time and real-time factor of one hour at a 0.1 s step (or up to a divergence),
+/// Wall time and real-time factor of `hour` seconds at a 0.1 s step (or up to a divergence),
 /// the internal steps per step, and whether it ran to the end.
 /// `station` holds the T-Craft on station keeping; `hydro` gives the seakeeping databases.
-fn run(
-    case: JointCase,
-    joints: [SpringDamper; 2],
-    sea: Sea,
-    station: bool,
-    hydro: Option<[HydroDb; 2]>,
-) -> (f64, f64, u64, bool) {
-    run_for(case, joints, sea, station, hydro, 3600.0)
-}
-
-/// [`run`] for `hour` seconds of simulated time.
 fn run_for(
     case: JointCase,
     joints: [SpringDamper; 2],
@@ -126,7 +115,7 @@ fn main() {
     let mut speed = std::collections::BTreeMap::new();
     for (label, case, joints) in rows {
         for (name, sea) in seas() {
-            let (wall, x, sub, ok) = run(case, joints, sea, false, None);
+            let (wall, x, sub, ok) = run_for(case, joints, sea, false, None, 3600.0);
             let note = if ok { "" } else { "  (diverged)" };
             println!(
                 "{label:<5} {name:<9} {wall:>12.3} {x:>14.0} {:>12.1} {sub:>10}{note}",
@@ -151,8 +140,8 @@ fn main() {
             joints = [SpringDamper { k: [1e5, 0.0, 1e6], c: [0.0; 3] }; 2];
         }
         for (name, sea) in seas() {
-            let (_, x1, _, ok1) = run(case, joints, sea.clone(), true, None);
-            let (wall, x2, sub, ok2) = run(case, joints, sea, true, Some(dbs.clone()));
+            let (_, x1, _, ok1) = run_for(case, joints, sea.clone(), true, None, 3600.0);
+            let (wall, x2, sub, ok2) = run_for(case, joints, sea, true, Some(dbs.clone()), 3600.0);
             let note = if ok1 && ok2 {
                 String::new()
             } else {
