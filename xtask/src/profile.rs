@@ -34,8 +34,9 @@ const KINDS: &[(&str, &[&str])] = &[
 /// What the step was doing: the first of these that a frame names (a right-hand side
 /// called by the projection or for the end accelerations counts there, not as a stage).
 const CALLERS: &[(&str, &str)] = &[
-    ("the outputs (report)", "Plant::report"),
-    ("end-of-step point accelerations", "point_accelerations"),
+    // At the end of a step, or when the outputs ask for them (on demand).
+    ("joint-point accelerations (a right-hand side)", "point_accelerations"),
+    ("the other outputs (report)", "Plant::report"),
     ("projection onto the constraints", "Plant>::project"),
     ("roll-spring kicks", "roll_kick"),
     ("RK4 stages (right-hand sides)", "Plant>::derivative"),
@@ -45,8 +46,8 @@ const CALLERS: &[(&str, &str)] = &[
 /// The rows profiled: (case, sea) as `plant-bench` names them.
 const ROWS: &[(&str, &str)] = &[("P", "regular"), ("P", "spectrum"), ("PRY", "spectrum")];
 
-/// Hours of simulated time per row: enough samples (about 2 000) for a percent.
-const HOURS: &str = "0.5";
+/// Hours of simulated time per row: enough samples (over a thousand) for a percent.
+const HOURS: &str = "1";
 
 fn perf_available() -> bool {
     Command::new("perf").arg("--version").output().is_ok_and(|o| o.status.success())
@@ -218,7 +219,7 @@ plant-bench
         assert_eq!(n, 2, "the set-up sample is outside the step");
         assert_eq!(kinds["wave loads and elevations"], 1);
         assert_eq!(kinds["constraints: Schur complement and Cholesky"], 1);
-        assert_eq!(callers["end-of-step point accelerations"], 1);
+        assert_eq!(callers["joint-point accelerations (a right-hand side)"], 1);
         assert_eq!(callers["RK4 stages (right-hand sides)"], 1);
     }
 }

@@ -112,6 +112,9 @@ fn main() {
         "case", "waves", "wall [s/h]", "real-time x", "us/doStep", "substeps"
     );
     let rows = rows();
+    // A warm-up hour, not shown: the first row would otherwise pay for the processor's
+    // clock rising and the caches filling (P regular came out 10-40 % slow as the first).
+    let _ = run_for(JointCase::Pitch, MINIMUM_SPRINGS, Sea::Regular, false, None, 3600.0);
     let mut speed = std::collections::BTreeMap::new();
     for (label, case, joints) in rows {
         for (name, sea) in seas() {
