@@ -339,7 +339,13 @@ impl<M: Model> Instance<M> {
         if s != OK {
             return s;
         }
-        if ty == VarType::Real && self.sim.on_demand_dirty && self.vars(vrs).any(|v| v.on_demand) {
+        // As `refresh`: nothing is computed before initialization or after an error.
+        let computes = !matches!(self.sim.state, CallState::Instantiated | CallState::Error);
+        if ty == VarType::Real
+            && computes
+            && self.sim.on_demand_dirty
+            && self.vars(vrs).any(|v| v.on_demand)
+        {
             self.sim.model.on_demand_outputs(&mut self.sim.values);
             self.sim.on_demand_dirty = false;
         }
