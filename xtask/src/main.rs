@@ -46,6 +46,9 @@ fn plant_bin(bin: &str) -> Command {
     workspace_bin(bin)
 }
 
+/// The phases this process ran through [`run`], with their wall times [s].
+static PHASES: std::sync::Mutex<Vec<(String, f64)>> = std::sync::Mutex::new(Vec::new());
+
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
     eprintln!("xtask: {what}");
     let t0 = Instant::now();
@@ -58,7 +61,65 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
     if secs >= 1.0 {
         eprintln!("xtask: ({secs:.0} s: {what})");
     }
+    if let Ok(mut p) = PHASES.lock() {
+        p.push((what.to_string(), secs));
+    }
     Ok(())
+}
+
+/// Where `task`'s last complete run keeps its times (read by `cargo xtask bench`).
+fn timings_file(task: &str) -> PathBuf {
+    root().join("target/timings").join(format!("{task}.txt"))
+}
+
+/// Writes the total and the phases of this run of `task`: its first line the total
+/// and the commit, then one phase a line ("seconds<TAB>what").
+fn save_timings(task: &str, total: f64) {
+    let commit = Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .current_dir(root())
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown".into());
+    let mut text = format!("{total:.0}\tthe whole task, at commit {commit}\n");
+    for (what, secs) in PHASES.lock().map(|p| p.clone()).unwrap_or_default() {
+        text.push_str(&format!("{secs:.0}\t{what}\n"));
+    }
+    let path = timings_file(task);
+    let written = path
+        .parent()
+        .map(std::fs::create_dir_all)
+        .transpose()
+        .and_then(|_| std::fs::write(&path, text));
+    if let Err(e) = written {
+        eprintln!("xtask: warning: could not keep the times in {} ({e})", path.display());
+    }
+}
+
+/// The lines `cargo xtask bench` prints of `task`'s kept times, if it has any.
+fn timings_lines(task: &str, name: &str) -> Vec<String> {
+    let Ok(text) = std::fs::read_to_string(timings_file(task)) else {
+        return vec![format!("{name}: no complete run in this tree yet (run it to measure it)")];
+    };
+    let mut lines = text.lines();
+    let head = lines.next().unwrap_or_default().replacen('\t', " s, ", 1);
+    let mut out = vec![format!("{name}, its last complete run here: {head}")];
+    out.extend(lines.map(|l| format!("  {}", l.replacen('\t', " s  ", 1))));
+    out
+}
+
+/// The times `cargo xtask test` and `cargo xtask paper` kept of their last complete runs.
+fn print_timings() {
+    for (task, name) in [
+        ("test", "the test command (cargo xtask test)"),
+        ("paper", "the main job (cargo xtask paper)"),
+    ] {
+        for l in timings_lines(task, name) {
+            println!("{l}");
+        }
+    }
 }
 
 fn usage() -> ! {
@@ -307,6 +368,7 @@ fn test(args: &[String]) -> Result<()> {
         .args(args);
     run(&mut cmd, "Python tests with fmpy (pytest tests/python)")?;
     eprintln!("xtask: all tests passed in {:.0} s", t0.elapsed().as_secs_f64());
+    save_timings("test", t0.elapsed().as_secs_f64());
     Ok(())
 }
 
@@ -517,6 +579,9 @@ fn paper(args: &[String]) -> Result<()> {
     }
     run(&mut cmd, "the paper's studies (harness/paper)")?;
     eprintln!("xtask: paper done in {:.0} s with the build", t0.elapsed().as_secs_f64());
+    if !quick {
+        save_timings("paper", t0.elapsed().as_secs_f64());
+    }
     Ok(())
 }
 
@@ -722,5 +787,27 @@ fn bench(args: &[String]) -> Result<()> {
         "FMU in its own process (--separate-process), trivial FMU, 200000 steps, median of 5 whole processes: {inside:.3} s in rampsim's process, {outside:.3} s in its own: {:.2} us more per step",
         (outside - inside) / 200000.0 * 1e6
     );
+    // The two long tasks are not run again here: their last runs' own times.
+    print_timings();
     Ok(())
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod timing_tests {
+    use super::{save_timings, timings_file, timings_lines, PHASES};
+
+    #[test]
+    fn a_runs_kept_times_read_back_as_bench_prints_them() {
+        let task = "xtask-unit-test";
+        let _ = std::fs::remove_file(timings_file(task));
+        assert!(timings_lines(task, "T")[0].contains("no complete run"));
+        PHASES.lock().unwrap().push(("building".into(), 12.4));
+        save_timings(task, 30.0);
+        let lines = timings_lines(task, "T");
+        let head = "T, its last complete run here: 30 s, the whole task, at commit ";
+        assert!(lines[0].starts_with(head), "{lines:?}");
+        assert!(lines.contains(&"  12 s  building".to_string()), "{lines:?}");
+        std::fs::remove_file(timings_file(task)).unwrap();
+    }
 }
