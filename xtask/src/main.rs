@@ -46,7 +46,7 @@ fn plant_bin(bin: &str) -> Command {
     workspace_bin(bin)
 }
 
-/// The phases this process ran through [`run`], with their wall times [s].
+/// The phases this process ran through [`run`], with their wall times in seconds.
 static PHASES: std::sync::Mutex<Vec<(String, f64)>> = std::sync::Mutex::new(Vec::new());
 
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
@@ -73,7 +73,7 @@ fn timings_file(task: &str) -> PathBuf {
 }
 
 /// Writes the total and the phases of this run of `task`: its first line the total
-/// and the commit, then one phase a line ("seconds<TAB>what").
+/// and the commit, then one phase a line (its seconds, a tab, what it was).
 fn save_timings(task: &str, total: f64) {
     let commit = Command::new("git")
         .args(["rev-parse", "--short", "HEAD"])
