@@ -42,11 +42,8 @@ fn workspace_bin(bin: &str) -> Command {
     c
 }
 
-fn plant_bin(bin: &str) -> Command {
-    workspace_bin(bin)
-}
-
-/// The phases this process ran through [`run`], with their wall times in seconds.
+/// The phases of a second or more this process ran through [`run`], with their wall
+/// times in seconds.
 static PHASES: std::sync::Mutex<Vec<(String, f64)>> = std::sync::Mutex::new(Vec::new());
 
 fn run(cmd: &mut Command, what: &str) -> Result<()> {
@@ -60,9 +57,9 @@ fn run(cmd: &mut Command, what: &str) -> Result<()> {
     let secs = t0.elapsed().as_secs_f64();
     if secs >= 1.0 {
         eprintln!("xtask: ({secs:.0} s: {what})");
-    }
-    if let Ok(mut p) = PHASES.lock() {
-        p.push((what.to_string(), secs));
+        if let Ok(mut p) = PHASES.lock() {
+            p.push((what.to_string(), secs));
+        }
     }
     Ok(())
 }
@@ -651,11 +648,11 @@ fn bench(args: &[String]) -> Result<()> {
     }
     fmus::build_all()?;
     run(
-        &mut plant_bin("plant-bench"),
+        &mut workspace_bin("plant-bench"),
         "plant benchmark (one hour of sea state 4 per case and sea)",
     )?;
     run(
-        &mut plant_bin("work-bench"),
+        &mut workspace_bin("work-bench"),
         "plant work benchmark (the per-call bound's estimate against time)",
     )?;
     let steps = "200000";
